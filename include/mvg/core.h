@@ -1,0 +1,149 @@
+/* mvg/core.h - scalar type, status codes, workspace arena, PRNG, input checks.
+ *
+ * The core layer uses only <stddef.h>, <stdint.h>, <float.h>, <math.h> and
+ * <string.h>.  Nothing here allocates, prints or keeps global state.
+ */
+#ifndef MVG_CORE_H
+#define MVG_CORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <float.h>
+#include <math.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- scalar */
+
+/* @@ MVG_REAL_FLOAT: define to build the whole library in single precision
+ * (for single-precision FPUs such as the Cortex-M4F).  Default: double. */
+#ifdef MVG_REAL_FLOAT
+typedef float mvg_real;
+#define MVG_EPS FLT_EPSILON       /* 1.19e-7  */
+#define MVG_REAL_MAX FLT_MAX
+#define MVG_REAL_MIN FLT_MIN      /* smallest normal */
+#define MVG_M(fn) fn##f           /* MVG_M(sqrt)(x) -> sqrtf(x) */
+#define MVG_R(c) ((float)(c))     /* real literal */
+#else
+typedef double mvg_real;
+#define MVG_EPS DBL_EPSILON       /* 2.22e-16 */
+#define MVG_REAL_MAX DBL_MAX
+#define MVG_REAL_MIN DBL_MIN
+#define MVG_M(fn) fn
+#define MVG_R(c) ((double)(c))
+#endif
+
+#define MVG_PI MVG_R(3.14159265358979323846)
+
+/* Size of mvg_real the library was compiled with; compare with
+ * sizeof(mvg_real) to detect a header/library mismatch. */
+size_t mvg_build_real_size(void);
+
+/* ---------------------------------------------------------------- status */
+
+typedef enum mvg_status {
+    MVG_OK = 0,
+    MVG_EINVAL,        /* NULL pointer, impossible dimension, NaN/Inf input  */
+    MVG_ENOMEM,        /* workspace arena too small; nothing was written     */
+    MVG_ESINGULAR,     /* matrix singular to working precision               */
+    MVG_ENOTPD,        /* matrix not (numerically) positive definite         */
+    MVG_EDEGENERATE,   /* degenerate geometry (too few / coplanar / ...)     */
+    MVG_ENOCONV,       /* iteration limit reached without convergence        */
+    MVG_EINFEASIBLE,   /* LP: no feasible point                              */
+    MVG_EUNBOUNDED,    /* LP: objective unbounded                            */
+    MVG_ECALLBACK,     /* a user callback returned nonzero (stop requested)  */
+    MVG_ENONFINITE,    /* a user callback produced NaN/Inf                   */
+    MVG_EIO,           /* file could not be opened/read/written (src/io)     */
+    MVG_EPARSE,        /* malformed file contents (src/io)                   */
+    MVG_EUNSUPPORTED,  /* feature not available in this build                */
+    MVG_STATUS_COUNT_
+} mvg_status;
+
+/* Static English description of a status; never NULL ("unknown status"
+ * for values out of range). */
+const char *mvg_strerror(mvg_status s);
+/* Static short name of a status ("MVG_OK", "MVG_EINVAL", ...). */
+const char *mvg_status_name(mvg_status s);
+
+/* ---------------------------------------------------------------- arena */
+
+/* @@ MVG_ALIGN: alignment in bytes of every arena block (power of two). */
+#ifndef MVG_ALIGN
+#define MVG_ALIGN 16
+#endif
+
+/* Caller-owned bump allocator.  The library takes scratch from it and gives
+ * it back (mvg_arena_reset to a mark) before returning.  Initialise with
+ * mvg_arena_init; the fields may be read but should not be written. */
+typedef struct mvg_arena {
+    unsigned char *base;   /* start of the caller's buffer        */
+    size_t cap;            /* bytes in the buffer                 */
+    size_t used;           /* bytes handed out (incl. padding)    */
+    size_t high;           /* high-water mark of used             */
+} mvg_arena;
+
+/* Bytes an arena block of n bytes may consume, including worst-case
+ * alignment padding.  Workspace queries sum these.  Saturates at SIZE_MAX. */
+size_t mvg_ws_bytes(size_t n);
+/* Same for n mvg_real / n int values. */
+size_t mvg_ws_reals(size_t n);
+size_t mvg_ws_ints(size_t n);
+/* Saturating size arithmetic for workspace queries (SIZE_MAX = overflow). */
+size_t mvg_size_add(size_t a, size_t b);
+size_t mvg_size_mul(size_t a, size_t b);
+
+/* Make an arena over buf[0..bytes).  buf may be NULL only if bytes == 0.
+ * Returns MVG_EINVAL on a NULL arena or (NULL, nonzero) buffer. */
+mvg_status mvg_arena_init(mvg_arena *a, void *buf, size_t bytes);
+/* MVG_ALIGN-aligned block of n bytes, or NULL when the arena is full (or a
+ * is NULL).  n == 0 returns a valid non-NULL pointer to zero bytes. */
+void *mvg_arena_alloc(mvg_arena *a, size_t n);
+mvg_real *mvg_arena_reals(mvg_arena *a, size_t n);
+int *mvg_arena_ints(mvg_arena *a, size_t n);
+/* Current position, and rewind to a position obtained from mark. */
+size_t mvg_arena_mark(const mvg_arena *a);
+void mvg_arena_reset(mvg_arena *a, size_t mark);
+/* Highest value `used` has reached since init (peak workspace). */
+size_t mvg_arena_high_water(const mvg_arena *a);
+/* Bytes still free (ignoring alignment padding of the next block). */
+size_t mvg_arena_remaining(const mvg_arena *a);
+
+/* ---------------------------------------------------------------- PRNG */
+
+/* xoshiro256** seeded through splitmix64.  Deterministic on every target. */
+typedef struct mvg_rng {
+    uint64_t s[4];
+    mvg_real spare;        /* cached second Gaussian deviate */
+    int has_spare;
+} mvg_rng;
+
+void mvg_rng_seed(mvg_rng *r, uint64_t seed);
+uint64_t mvg_rng_u64(mvg_rng *r);
+/* Uniform integer in [0, n) (n > 0; returns 0 when n == 0), unbiased. */
+uint32_t mvg_rng_below(mvg_rng *r, uint32_t n);
+/* Uniform real in [0, 1). */
+mvg_real mvg_rng_uniform(mvg_rng *r);
+/* Uniform real in [lo, hi). */
+mvg_real mvg_rng_range(mvg_rng *r, mvg_real lo, mvg_real hi);
+/* Standard normal deviate (polar Box-Muller). */
+mvg_real mvg_rng_gauss(mvg_rng *r);
+
+/* ---------------------------------------------------------------- checks */
+
+/* 1 if every x[i], i < n, is finite (n == 0: 1; x NULL with n > 0: 0). */
+int mvg_all_finite(const mvg_real *x, size_t n);
+/* 1 if every entry of the rows x cols matrix with leading dimension ld is
+ * finite. */
+int mvg_mat_finite(int rows, int cols, const mvg_real *a, int ld);
+/* MVG_OK if rows >= 0, cols >= 0, ld >= max(1, cols) and (a != NULL or
+ * rows*cols == 0); MVG_EINVAL otherwise. */
+mvg_status mvg_check_mat(int rows, int cols, const void *a, int ld);
+/* mvg_check_mat plus all-finite. */
+mvg_status mvg_check_mat_finite(int rows, int cols, const mvg_real *a, int ld);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MVG_CORE_H */

@@ -1,0 +1,78 @@
+/* src/core/rng.c - xoshiro256** PRNG (Blackman & Vigna), seeded by
+ * splitmix64; uniform and Gaussian deviates. */
+#include "mvg/core.h"
+
+static uint64_t splitmix64(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+void mvg_rng_seed(mvg_rng *r, uint64_t seed)
+{
+    int i;
+    if (!r) return;
+    for (i = 0; i < 4; i++) r->s[i] = splitmix64(&seed);
+    r->spare = 0;
+    r->has_spare = 0;
+}
+
+uint64_t mvg_rng_u64(mvg_rng *r)
+{
+    uint64_t *s = r->s;
+    uint64_t res = rotl(s[1] * 5, 7) * 9;
+    uint64_t t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+    return res;
+}
+
+uint32_t mvg_rng_below(mvg_rng *r, uint32_t n)
+{
+    uint64_t x, lim;
+    if (n == 0) return 0;
+    lim = UINT64_MAX - UINT64_MAX % n;   /* reject the biased tail */
+    do x = mvg_rng_u64(r); while (x >= lim);
+    return (uint32_t)(x % n);
+}
+
+mvg_real mvg_rng_uniform(mvg_rng *r)
+{
+    /* 53 (or 24) high bits -> [0, 1) exactly representable */
+#ifdef MVG_REAL_FLOAT
+    return (mvg_real)(mvg_rng_u64(r) >> 40) * (mvg_real)(1.0f / 16777216.0f);
+#else
+    return (mvg_real)(mvg_rng_u64(r) >> 11) * (1.0 / 9007199254740992.0);
+#endif
+}
+
+mvg_real mvg_rng_range(mvg_rng *r, mvg_real lo, mvg_real hi)
+{
+    return lo + (hi - lo) * mvg_rng_uniform(r);
+}
+
+mvg_real mvg_rng_gauss(mvg_rng *r)
+{
+    mvg_real u, v, s, f;
+    if (r->has_spare) {
+        r->has_spare = 0;
+        return r->spare;
+    }
+    do {
+        u = MVG_R(2.0) * mvg_rng_uniform(r) - MVG_R(1.0);
+        v = MVG_R(2.0) * mvg_rng_uniform(r) - MVG_R(1.0);
+        s = u * u + v * v;
+    } while (s >= MVG_R(1.0) || s == MVG_R(0.0));
+    f = MVG_M(sqrt)(MVG_R(-2.0) * MVG_M(log)(s) / s);
+    r->spare = v * f;
+    r->has_spare = 1;
+    return u * f;
+}
