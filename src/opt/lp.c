@@ -1,0 +1,741 @@
+/* src/opt/lp.c - dense bounded revised simplex (see include/mvg/lp.h).
+ *
+ * Internal form: variables 0..n-1 are the (scaled) structurals, n..n+m-1
+ * the logicals s_i = a_i^T x; the equality system is [A -I](x, s) = 0 and
+ * every variable carries bounds.  Basis positions are rows: the starting
+ * basis is all logicals, B0 = -I, and B^-1 = E_k ... E_1 B0^-1 in product
+ * form (each eta stores the FTRAN'd entering column and its pivot row).
+ */
+#include "mvg/lp.h"
+#include <string.h>
+
+#define NB_LO (-1)     /* nonbasic at lower bound (also fixed variables) */
+#define NB_UP (-2)     /* nonbasic at upper bound                        */
+#define NB_FREE (-3)   /* nonbasic free variable (keeps its value)       */
+
+typedef struct lp {
+    int m, n, N;
+    mvg_real *A;        /* m x n scaled, column-major: A[j*m + i]  */
+    mvg_real *rs, *cs;  /* row scales (m), column scales (n)        */
+    mvg_real *lo, *up, *x, *cost;   /* N each (scaled)            */
+    mvg_real *olo, *oup;            /* N: unperturbed bounds      */
+    mvg_real *eta;      /* cap x m                                  */
+    mvg_real *d, *y, *w; /* m each                                  */
+    mvg_real *bt, *bv;  /* 2m: phase-1 breakpoints (step, bound hit) */
+    int *bi, *bp;       /* 2m: heap order, basis position           */
+    int *head;          /* m: variable at basis position            */
+    int *where;         /* N: basis position or NB_*                */
+    int *epiv;          /* cap: pivot position of each eta          */
+    int *flag, *newhead; /* m each, reinversion scratch             */
+    int neta, cap;
+    mvg_real ptol, dtol, pivtol;
+    mvg_lp_report *rep;
+} lp;
+
+void mvg_lp_options_default(mvg_lp_options *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->max_iter = 0;
+    o->primal_tol = MVG_R(0.1) * MVG_M(sqrt)(MVG_EPS);
+    o->dual_tol = MVG_R(0.1) * MVG_M(sqrt)(MVG_EPS);
+    o->pivot_tol = MVG_M(sqrt)(MVG_EPS);
+    o->scale = 1;
+    o->bland = 0;
+    o->stall_limit = 50;
+    o->progress = NULL;
+    o->user = NULL;
+}
+
+static int eta_cap(int m, int n)
+{
+    return (m < n ? m : n) + MVG_LP_REFACTOR;
+}
+
+size_t mvg_lp_workspace(int rows, int cols)
+{
+    size_t m, n, N, cap, s = 0;
+    if (rows < 0 || cols < 0 || rows > (1 << 28) || cols > (1 << 28)) return SIZE_MAX;
+    m = (size_t)rows; n = (size_t)cols; N = m + n;
+    cap = (size_t)eta_cap(rows, cols);
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(m, n)));
+    s = mvg_size_add(s, mvg_ws_reals(m));
+    s = mvg_size_add(s, mvg_ws_reals(n));
+    s = mvg_size_add(s, mvg_size_mul(6, mvg_ws_reals(N)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(cap, m)));
+    s = mvg_size_add(s, mvg_size_mul(3, mvg_ws_reals(m)));
+    s = mvg_size_add(s, mvg_ws_ints(m));
+    s = mvg_size_add(s, mvg_ws_ints(N));
+    s = mvg_size_add(s, mvg_ws_ints(cap));
+    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_ints(m)));
+    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_reals(mvg_size_mul(2, m))));
+    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_ints(mvg_size_mul(2, m))));
+    return s;
+}
+
+/* Same order and sizes as mvg_lp_workspace. */
+static int lp_alloc(lp *L, mvg_arena *ws)
+{
+    size_t m = (size_t)L->m, n = (size_t)L->n, N = (size_t)L->N;
+    size_t cap = (size_t)L->cap;
+    L->A = mvg_arena_reals(ws, m * n);
+    L->rs = mvg_arena_reals(ws, m);
+    L->cs = mvg_arena_reals(ws, n);
+    L->lo = mvg_arena_reals(ws, N);
+    L->up = mvg_arena_reals(ws, N);
+    L->x = mvg_arena_reals(ws, N);
+    L->cost = mvg_arena_reals(ws, N);
+    L->olo = mvg_arena_reals(ws, N);
+    L->oup = mvg_arena_reals(ws, N);
+    L->eta = mvg_arena_reals(ws, cap * m);
+    L->d = mvg_arena_reals(ws, m);
+    L->y = mvg_arena_reals(ws, m);
+    L->w = mvg_arena_reals(ws, m);
+    L->head = mvg_arena_ints(ws, m);
+    L->where = mvg_arena_ints(ws, N);
+    L->epiv = mvg_arena_ints(ws, cap);
+    L->flag = mvg_arena_ints(ws, m);
+    L->newhead = mvg_arena_ints(ws, m);
+    L->bt = mvg_arena_reals(ws, 2 * m);
+    L->bv = mvg_arena_reals(ws, 2 * m);
+    L->bi = mvg_arena_ints(ws, 2 * m);
+    L->bp = mvg_arena_ints(ws, 2 * m);
+    return L->A && L->rs && L->cs && L->lo && L->up && L->x && L->cost && L->olo && L->oup &&
+           L->eta && L->d && L->y && L->w && L->head && L->where &&
+           L->epiv && L->flag && L->newhead && L->bt && L->bv && L->bi && L->bp;
+}
+
+static int finite_bound(mvg_real b)
+{
+    return b > -MVG_REAL_MAX && b < MVG_REAL_MAX;
+}
+
+/* Nearest power of two (keeps the scaled data exact). */
+static mvg_real pow2_round(mvg_real v)
+{
+    int e;
+    mvg_real f;
+    if (!(v > 0) || !finite_bound(v)) return MVG_R(1.0);
+    f = MVG_M(frexp)(v, &e);            /* v = f 2^e, f in [0.5, 1) */
+    if (f < MVG_R(0.70710678118654752)) e--;
+    return MVG_M(ldexp)(MVG_R(1.0), e);
+}
+
+/* ---------------------------------------------------------------- scaling */
+
+static void lp_scale(lp *L, const mvg_lp_problem *p, int on)
+{
+    int m = L->m, n = L->n, i, j, pass;
+    for (i = 0; i < m; i++) L->rs[i] = 1;
+    for (j = 0; j < n; j++) L->cs[j] = 1;
+    if (on) {
+        /* four geometric-mean passes (row, then column), then equilibrate */
+        for (pass = 0; pass < 5; pass++) {
+            int geo = pass < 4;
+            for (i = 0; i < m; i++) {
+                mvg_real mn = MVG_REAL_MAX, mx = 0;
+                const mvg_real *a = p->A + (size_t)i * p->lda;
+                for (j = 0; j < n; j++) {
+                    mvg_real v = MVG_M(fabs)(a[j]) * L->cs[j];
+                    if (v > 0) { if (v < mn) mn = v; if (v > mx) mx = v; }
+                }
+                if (mx > 0) L->rs[i] = geo ? MVG_R(1.0) / MVG_M(sqrt)(mn * mx) : MVG_R(1.0) / mx;
+            }
+            for (j = 0; j < n; j++) {
+                mvg_real mn = MVG_REAL_MAX, mx = 0;
+                for (i = 0; i < m; i++) {
+                    mvg_real v = MVG_M(fabs)(p->A[(size_t)i * p->lda + j]) * L->rs[i];
+                    if (v > 0) { if (v < mn) mn = v; if (v > mx) mx = v; }
+                }
+                if (mx > 0) L->cs[j] = geo ? MVG_R(1.0) / MVG_M(sqrt)(mn * mx) : MVG_R(1.0) / mx;
+            }
+        }
+        for (i = 0; i < m; i++) L->rs[i] = pow2_round(L->rs[i]);
+        for (j = 0; j < n; j++) L->cs[j] = pow2_round(L->cs[j]);
+    }
+    for (j = 0; j < n; j++)
+        for (i = 0; i < m; i++)
+            L->A[(size_t)j * m + i] = p->A[(size_t)i * p->lda + j] * L->rs[i] * L->cs[j];
+}
+
+/* ---------------------------------------------------------------- basis */
+
+/* w := B^-1 w, where on entry w already holds B0^-1 a = -a. */
+static void apply_etas(const lp *L, mvg_real *w)
+{
+    int t, i, m = L->m;
+    for (t = 0; t < L->neta; t++) {
+        const mvg_real *e = L->eta + (size_t)t * m;
+        int pv = L->epiv[t];
+        mvg_real wp = w[pv];
+        if (wp == 0) continue;
+        wp /= e[pv];
+        for (i = 0; i < m; i++) w[i] -= e[i] * wp;
+        w[pv] = wp;
+    }
+}
+
+/* d := B^-1 a_j for variable j. */
+static void ftran_col(const lp *L, int j, mvg_real *d)
+{
+    int i, m = L->m;
+    if (j < L->n) {
+        const mvg_real *a = L->A + (size_t)j * m;
+        for (i = 0; i < m; i++) d[i] = -a[i];
+    } else {
+        for (i = 0; i < m; i++) d[i] = 0;
+        d[j - L->n] = 1;                   /* B0^-1 (-e_i) = e_i */
+    }
+    apply_etas(L, d);
+}
+
+/* y := B^-T c (c overwritten). */
+static void btran(const lp *L, mvg_real *c, mvg_real *y)
+{
+    int t, i, m = L->m;
+    for (t = L->neta - 1; t >= 0; t--) {
+        const mvg_real *e = L->eta + (size_t)t * m;
+        int pv = L->epiv[t];
+        mvg_real s = c[pv];
+        for (i = 0; i < m; i++)
+            if (i != pv) s -= e[i] * c[i];
+        c[pv] = s / e[pv];
+    }
+    for (i = 0; i < m; i++) y[i] = -c[i];
+}
+
+/* Make nonbasic variable j sit at its nearest finite bound. */
+static void set_nonbasic(lp *L, int j)
+{
+    mvg_real lo = L->lo[j], up = L->up[j], v = L->x[j];
+    int fl = finite_bound(lo), fu = finite_bound(up);
+    if (!fl && !fu) { L->where[j] = NB_FREE; return; }
+    if (fl && (!fu || MVG_M(fabs)(v - lo) <= MVG_M(fabs)(up - v))) {
+        L->where[j] = NB_LO; L->x[j] = lo;
+    } else {
+        L->where[j] = NB_UP; L->x[j] = up;
+    }
+}
+
+/* x_B := B^-1 (-N x_N). */
+static void compute_xb(lp *L)
+{
+    int m = L->m, n = L->n, i, j;
+    mvg_real *r = L->w;
+    for (i = 0; i < m; i++) r[i] = 0;
+    for (j = 0; j < n; j++) {
+        if (L->where[j] < 0 && L->x[j] != 0) {
+            const mvg_real *a = L->A + (size_t)j * m;
+            mvg_real xj = L->x[j];
+            for (i = 0; i < m; i++) r[i] -= a[i] * xj;
+        }
+    }
+    for (i = 0; i < m; i++)
+        if (L->where[n + i] < 0) r[i] += L->x[n + i];
+    /* B0^-1 r = -r, then the etas */
+    for (i = 0; i < m; i++) r[i] = -r[i];
+    apply_etas(L, r);
+    for (i = 0; i < m; i++) L->x[L->head[i]] = r[i];
+}
+
+/* Rebuild the eta file for the current basis from B0 = -I with partial
+ * pivoting; structurals that turn out dependent leave the basis (their
+ * row's logical takes the position).  Then recompute x_B. */
+static void reinvert(lp *L)
+{
+    int m = L->m, n = L->n, i, p;
+    L->neta = 0;
+    for (i = 0; i < m; i++) { L->flag[i] = 1; L->newhead[i] = -1; }
+    for (p = 0; p < m; p++) {              /* basic logicals keep their row */
+        int j = L->head[p];
+        if (j >= n) { L->flag[j - n] = 0; L->newhead[j - n] = j; }
+    }
+    for (p = 0; p < m; p++) {
+        int j = L->head[p], best = -1;
+        mvg_real big = 0;
+        if (j >= n) continue;
+        ftran_col(L, j, L->d);
+        for (i = 0; i < m; i++)
+            if (L->flag[i] && MVG_M(fabs)(L->d[i]) > big) { big = MVG_M(fabs)(L->d[i]); best = i; }
+        if (best < 0 || big <= L->pivtol) {
+            set_nonbasic(L, j);            /* dependent column */
+            continue;
+        }
+        memcpy(L->eta + (size_t)L->neta * m, L->d, (size_t)m * sizeof(mvg_real));
+        L->epiv[L->neta++] = best;
+        L->flag[best] = 0;
+        L->newhead[best] = j;
+    }
+    for (i = 0; i < m; i++) {
+        if (L->newhead[i] < 0) L->newhead[i] = n + i;    /* slack fills the gap */
+        L->head[i] = L->newhead[i];
+        L->where[L->head[i]] = i;
+    }
+    compute_xb(L);
+    if (L->rep) L->rep->refactorizations++;
+}
+
+/* ---------------------------------------------------------------- pricing */
+
+/* Effective bounds of basic variable j in the given phase (phase 1 lets an
+ * infeasible variable move only toward its violated bound). */
+static void eff_bounds(const lp *L, int j, int phase, mvg_real *lb, mvg_real *ub)
+{
+    mvg_real v = L->x[j];
+    *lb = L->lo[j]; *ub = L->up[j];
+    if (phase == 1) {
+        if (v < L->lo[j] - L->ptol) { *lb = -MVG_LP_INF; *ub = L->lo[j]; }
+        else if (v > L->up[j] + L->ptol) { *lb = L->up[j]; *ub = MVG_LP_INF; }
+    }
+}
+
+/* Sum of bound violations of the basic variables beyond ptol. */
+static mvg_real infeasibility(const lp *L)
+{
+    int i;
+    mvg_real s = 0;
+    for (i = 0; i < L->m; i++) {
+        int j = L->head[i];
+        mvg_real v = L->x[j];
+        if (v < L->lo[j] - L->ptol) s += L->lo[j] - v;
+        else if (v > L->up[j] + L->ptol) s += v - L->up[j];
+    }
+    return s;
+}
+
+/* y from the basic costs of the phase. */
+static void duals(lp *L, int phase)
+{
+    int i;
+    for (i = 0; i < L->m; i++) {
+        int j = L->head[i];
+        if (phase == 1) {
+            mvg_real v = L->x[j];
+            L->w[i] = v < L->lo[j] - L->ptol ? MVG_R(-1.0) :
+                      v > L->up[j] + L->ptol ? MVG_R(1.0) : MVG_R(0.0);
+        } else {
+            L->w[i] = L->cost[j];
+        }
+    }
+    btran(L, L->w, L->y);
+}
+
+static mvg_real reduced_cost(const lp *L, int j, int phase)
+{
+    int m = L->m, i;
+    mvg_real dj;
+    if (j >= L->n) return L->y[j - L->n];   /* column -e_i, cost 0 */
+    dj = phase == 1 ? MVG_R(0.0) : L->cost[j];
+    {
+        const mvg_real *a = L->A + (size_t)j * m;
+        for (i = 0; i < m; i++) dj -= a[i] * L->y[i];
+    }
+    return dj;
+}
+
+/* Entering variable: Dantzig (largest |d_j|) or Bland (smallest index).
+ * Returns -1 when no variable can improve. */
+static int price(const lp *L, int phase, int bland, int *dir, mvg_real *djq)
+{
+    int j, q = -1;
+    mvg_real best = 0;
+    for (j = 0; j < L->N; j++) {
+        int wj = L->where[j], s = 0;
+        mvg_real dj;
+        if (wj >= 0) continue;
+        if (L->lo[j] == L->up[j]) continue;        /* fixed */
+        dj = reduced_cost(L, j, phase);
+        if (wj == NB_LO) { if (dj < -L->dtol) s = 1; }
+        else if (wj == NB_UP) { if (dj > L->dtol) s = -1; }
+        else if (MVG_M(fabs)(dj) > L->dtol) s = dj < 0 ? 1 : -1;
+        if (!s) continue;
+        if (bland) { *dir = s; *djq = dj; return j; }
+        if (MVG_M(fabs)(dj) > best) { best = MVG_M(fabs)(dj); q = j; *dir = s; *djq = dj; }
+    }
+    return q;
+}
+
+/* Ratio test for entering q moving in direction dir (d = B^-1 a_q).
+ * Returns 0 (pivot: leaving position *r, hitting value *hit), 1 (bound
+ * flip of q), 2 (no block: unbounded ray). */
+static int ratio_test(const lp *L, int q, int dir, int phase, int bland,
+                      mvg_real *theta, int *r, mvg_real *hit)
+{
+    int m = L->m, i, best = -1;
+    mvg_real tmax = MVG_LP_INF, range = L->up[q] - L->lo[q], big = 0;
+    if (!finite_bound(L->lo[q]) || !finite_bound(L->up[q])) range = MVG_LP_INF;
+    if (bland) {
+        /* textbook minimum ratio, ties to the smallest variable index */
+        mvg_real tmin = MVG_LP_INF;
+        for (i = 0; i < m; i++) {
+            int j = L->head[i];
+            mvg_real al = -(mvg_real)dir * L->d[i], lb, ub, t;
+            if (MVG_M(fabs)(al) <= L->pivtol) continue;
+            eff_bounds(L, j, phase, &lb, &ub);
+            if (al > 0) { if (!finite_bound(ub)) continue; t = (ub - L->x[j]) / al; }
+            else { if (!finite_bound(lb)) continue; t = (lb - L->x[j]) / al; }
+            if (t < 0) t = 0;
+            if (best < 0 || t < tmin - MVG_EPS * (1 + tmin) ||
+                (t <= tmin + MVG_EPS * (1 + tmin) && j < L->head[best])) {
+                if (best < 0 || t < tmin) tmin = t;
+                best = i;
+            }
+        }
+        if (finite_bound(range) && range <= tmin) { *theta = range; return 1; }
+        if (best < 0) return 2;
+        *theta = tmin;
+    } else {
+        /* Harris pass 1: largest step with bounds relaxed by ptol */
+        for (i = 0; i < m; i++) {
+            int j = L->head[i];
+            mvg_real al = -(mvg_real)dir * L->d[i], lb, ub, t;
+            if (MVG_M(fabs)(al) <= L->pivtol) continue;
+            eff_bounds(L, j, phase, &lb, &ub);
+            if (al > 0) { if (!finite_bound(ub)) continue; t = (ub - L->x[j] + L->ptol) / al; }
+            else { if (!finite_bound(lb)) continue; t = (lb - L->x[j] - L->ptol) / al; }
+            if (t < tmax) tmax = t;
+        }
+        if (finite_bound(range) && range <= tmax) { *theta = range; return 1; }
+        if (!finite_bound(tmax)) return 2;
+        /* pass 2: among steps within tmax, the largest pivot */
+        for (i = 0; i < m; i++) {
+            int j = L->head[i];
+            mvg_real al = -(mvg_real)dir * L->d[i], lb, ub, t;
+            if (MVG_M(fabs)(al) <= L->pivtol) continue;
+            eff_bounds(L, j, phase, &lb, &ub);
+            if (al > 0) { if (!finite_bound(ub)) continue; t = (ub - L->x[j]) / al; }
+            else { if (!finite_bound(lb)) continue; t = (lb - L->x[j]) / al; }
+            if (t <= tmax && MVG_M(fabs)(al) > big) { big = MVG_M(fabs)(al); best = i; *theta = t; }
+        }
+        if (best < 0) return 2;
+        if (*theta < 0) *theta = 0;
+    }
+    {
+        int j = L->head[best];
+        mvg_real al = -(mvg_real)dir * L->d[best], lb, ub;
+        eff_bounds(L, j, phase, &lb, &ub);
+        *hit = al > 0 ? ub : lb;
+    }
+    *r = best;
+    return 0;
+}
+
+/* Phase-1 long-step ratio test.  The sum of infeasibilities is piecewise
+ * linear along the ray; its slope starts at slope0 < 0 and grows by |alpha_i|
+ * at each breakpoint (a basic variable reaching a bound).  Step to the
+ * breakpoint where the slope turns nonnegative, passing the earlier ones
+ * (infeasible variables become feasible, feasible ones may overshoot, the
+ * sum still decreases).  Among breakpoints up to that step (with a Harris
+ * relaxation) the largest |alpha| leaves.  Returns as ratio_test. */
+static void heap_down(const mvg_real *t, int *h, int k, int i)
+{
+    for (;;) {
+        int l = 2 * i + 1, s = i, tmp;
+        if (l < k && t[h[l]] < t[h[s]]) s = l;
+        if (l + 1 < k && t[h[l + 1]] < t[h[s]]) s = l + 1;
+        if (s == i) return;
+        tmp = h[i]; h[i] = h[s]; h[s] = tmp;
+        i = s;
+    }
+}
+
+static int ratio_long(lp *L, int q, int dir, mvg_real slope0,
+                      mvg_real *theta, int *r, mvg_real *hit)
+{
+    int m = L->m, i, k = 0, kk, best = -1;
+    mvg_real slope = slope0, tstop = MVG_LP_INF, range = L->up[q] - L->lo[q], big = 0;
+    int *pos = L->bp;
+    int *h = L->bi;
+    if (!finite_bound(L->lo[q]) || !finite_bound(L->up[q])) range = MVG_LP_INF;
+    for (i = 0; i < m; i++) {
+        int j = L->head[i];
+        mvg_real al = -(mvg_real)dir * L->d[i], v = L->x[j], lo = L->lo[j], up = L->up[j];
+        if (MVG_M(fabs)(al) <= L->pivtol) continue;
+        if (al > 0) {
+            if (v < lo - L->ptol) { L->bt[k] = (lo - v) / al; L->bv[k] = lo; pos[k++] = i; }
+            if (v <= up + L->ptol && finite_bound(up)) {
+                L->bt[k] = (up - v) / al; L->bv[k] = up; pos[k++] = i;
+            }
+        } else {
+            if (v > up + L->ptol) { L->bt[k] = (up - v) / al; L->bv[k] = up; pos[k++] = i; }
+            if (v >= lo - L->ptol && finite_bound(lo)) {
+                L->bt[k] = (lo - v) / al; L->bv[k] = lo; pos[k++] = i;
+            }
+        }
+        if (k > 0 && L->bt[k - 1] < 0) L->bt[k - 1] = 0;
+        if (k > 1 && L->bt[k - 2] < 0) L->bt[k - 2] = 0;
+    }
+    for (i = 0; i < k; i++) h[i] = i;
+    for (i = k / 2 - 1; i >= 0; i--) heap_down(L->bt, h, k, i);
+    for (kk = k; kk > 0;) {
+        int b = h[0];
+        slope += MVG_M(fabs)(L->d[pos[b]]);
+        if (slope >= 0) { tstop = L->bt[b]; break; }
+        h[0] = h[--kk];
+        heap_down(L->bt, h, kk, 0);
+    }
+    if (finite_bound(range) && range <= tstop) { *theta = range; return 1; }
+    if (!finite_bound(tstop)) return 2;
+    for (i = 0; i < k; i++) {
+        mvg_real al = MVG_M(fabs)(L->d[pos[i]]);
+        if (L->bt[i] <= tstop + L->ptol / al && al > big) { big = al; best = i; }
+    }
+    *theta = L->bt[best];
+    *r = pos[best];
+    *hit = L->bv[best];
+    return 0;
+}
+
+/* ---------------------------------------------------------------- degeneracy */
+
+/* Widen the bounds of the basic variables by small random amounts
+ * (~100 ptol (1 + |bound|)), so that a degenerate vertex becomes a cluster
+ * of nearby nondegenerate ones.  Nonbasic variables keep their bounds, so
+ * x is unchanged. */
+static void perturb(lp *L, mvg_rng *rng)
+{
+    int i;
+    mvg_real base = 100 * L->ptol;
+    for (i = 0; i < L->m; i++) {
+        int j = L->head[i];
+        mvg_real u1 = mvg_rng_range(rng, MVG_R(0.5), MVG_R(1.0));
+        mvg_real u2 = mvg_rng_range(rng, MVG_R(0.5), MVG_R(1.0));
+        if (finite_bound(L->lo[j])) L->lo[j] -= base * u1 * (1 + MVG_M(fabs)(L->lo[j]));
+        if (finite_bound(L->up[j])) L->up[j] += base * u2 * (1 + MVG_M(fabs)(L->up[j]));
+    }
+}
+
+/* Back to the true bounds: nonbasic variables move onto them, x_B is
+ * recomputed (the caller re-enters phase 1 if that broke feasibility). */
+static void unperturb(lp *L)
+{
+    int j;
+    memcpy(L->lo, L->olo, (size_t)L->N * sizeof(mvg_real));
+    memcpy(L->up, L->oup, (size_t)L->N * sizeof(mvg_real));
+    for (j = 0; j < L->N; j++) {
+        if (L->where[j] == NB_LO) L->x[j] = L->lo[j];
+        else if (L->where[j] == NB_UP) L->x[j] = L->up[j];
+    }
+    reinvert(L);
+}
+
+/* ---------------------------------------------------------------- driver */
+
+static mvg_status check_problem(const mvg_lp_problem *p)
+{
+    int i, j;
+    if (!p || p->rows < 0 || p->cols < 0 || p->rows > (1 << 28) || p->cols > (1 << 28))
+        return MVG_EINVAL;
+    if (mvg_check_mat_finite(p->rows, p->cols, p->A, p->lda) != MVG_OK) return MVG_EINVAL;
+    if (p->cols > 0 && (!p->c || !mvg_all_finite(p->c, (size_t)p->cols))) return MVG_EINVAL;
+    if (p->rows > 0 && (!p->row_lo || !p->row_up)) return MVG_EINVAL;
+    if (p->obj_offset != p->obj_offset || !finite_bound(p->obj_offset)) return MVG_EINVAL;
+    for (i = 0; i < p->rows; i++) {
+        mvg_real lo = p->row_lo[i], up = p->row_up[i];
+        if (lo != lo || up != up || lo > up || lo >= MVG_REAL_MAX || up <= -MVG_REAL_MAX)
+            return MVG_EINVAL;
+    }
+    for (j = 0; j < p->cols; j++) {
+        mvg_real lo = p->col_lo ? p->col_lo[j] : 0, up = p->col_up ? p->col_up[j] : MVG_LP_INF;
+        if (lo != lo || up != up || lo > up || lo >= MVG_REAL_MAX || up <= -MVG_REAL_MAX)
+            return MVG_EINVAL;
+    }
+    return MVG_OK;
+}
+
+static mvg_real inf_or(mvg_real b, mvg_real scaled)
+{
+    return finite_bound(b) ? scaled : (b < 0 ? -MVG_LP_INF : MVG_LP_INF);
+}
+
+/* Set up bounds, costs and the slack basis; returns the cost scale. */
+static mvg_real lp_setup(lp *L, const mvg_lp_problem *p)
+{
+    int m = L->m, n = L->n, i, j;
+    mvg_real sig, sgn = p->maximize ? MVG_R(-1.0) : MVG_R(1.0);
+    for (j = 0; j < n; j++) {
+        mvg_real lo = p->col_lo ? p->col_lo[j] : 0, up = p->col_up ? p->col_up[j] : MVG_LP_INF;
+        L->lo[j] = inf_or(lo, lo / L->cs[j]);
+        L->up[j] = inf_or(up, up / L->cs[j]);
+        L->cost[j] = sgn * p->c[j] * L->cs[j];
+        L->x[j] = 0;
+        set_nonbasic(L, j);
+    }
+    /* The cost is not rescaled (sig = 1): dividing by max |c_j| makes the
+     * dual tolerance relative to the largest cost and lets columns with
+     * small costs end dual infeasible (seen in REAL=float).  The sig
+     * plumbing stays so an objective scale can be reintroduced. */
+    sig = MVG_R(1.0);
+    for (i = 0; i < m; i++) {
+        L->lo[n + i] = inf_or(p->row_lo[i], p->row_lo[i] * L->rs[i]);
+        L->up[n + i] = inf_or(p->row_up[i], p->row_up[i] * L->rs[i]);
+        L->cost[n + i] = 0;
+        L->head[i] = n + i;
+        L->where[n + i] = i;
+    }
+    memcpy(L->olo, L->lo, (size_t)L->N * sizeof(mvg_real));
+    memcpy(L->oup, L->up, (size_t)L->N * sizeof(mvg_real));
+    L->neta = 0;
+    compute_xb(L);
+    return sig;
+}
+
+/* Unscaled x, y, z and the report's residuals. */
+static void lp_finish(lp *L, const mvg_lp_problem *p, mvg_real sig,
+                      mvg_real *x, mvg_real *y, mvg_real *z, mvg_lp_report *rep)
+{
+    int m = L->m, n = L->n, i, j;
+    mvg_real sgn = p->maximize ? MVG_R(-1.0) : MVG_R(1.0), obj = p->obj_offset;
+    mvg_real pinf = 0, dinf = 0;
+    duals(L, 2);
+    for (j = 0; j < n; j++) {
+        mvg_real xj = L->x[j] * L->cs[j];
+        mvg_real lo = p->col_lo ? p->col_lo[j] : 0, up = p->col_up ? p->col_up[j] : MVG_LP_INF;
+        x[j] = xj;
+        obj += p->c[j] * xj;
+        if (lo - xj > pinf) pinf = lo - xj;
+        if (xj - up > pinf) pinf = xj - up;
+    }
+    for (i = 0; i < m; i++) {
+        mvg_real act = 0;
+        const mvg_real *a = p->A + (size_t)i * p->lda;
+        for (j = 0; j < n; j++) act += a[j] * x[j];
+        if (p->row_lo[i] - act > pinf) pinf = p->row_lo[i] - act;
+        if (act - p->row_up[i] > pinf) pinf = act - p->row_up[i];
+    }
+    /* dual sign conditions (internal minimisation convention) */
+    for (j = 0; j < L->N; j++) {
+        mvg_real dj = reduced_cost(L, j, 2), v;
+        mvg_real un = j < n ? MVG_R(1.0) / (sig * L->cs[j]) : L->rs[j - n] / sig;
+        int wj = L->where[j];
+        if (wj >= 0 || wj == NB_FREE) v = MVG_M(fabs)(dj);
+        else if (L->lo[j] == L->up[j]) v = 0;
+        else if (wj == NB_LO) v = dj < 0 ? -dj : 0;
+        else v = dj > 0 ? dj : 0;
+        if (v * un > dinf) dinf = v * un;
+        if (j < n) { if (z) z[j] = sgn * dj * un; }
+        else if (y) y[j - n] = sgn * dj * un;
+    }
+    rep->objective = obj;
+    rep->primal_infeas = pinf;
+    rep->dual_infeas = dinf;
+}
+
+mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
+                        mvg_real *x, mvg_real *y, mvg_real *z,
+                        mvg_lp_report *rep, mvg_arena *ws)
+{
+    mvg_lp_options o;
+    mvg_lp_report r;
+    lp L;
+    size_t mark;
+    mvg_status st = MVG_ENOCONV;
+    mvg_real sig;
+    int max_iter, fresh = 1, bland, deg = 0, pert = 0;
+    mvg_rng rng;
+
+    if (!ws || check_problem(p) != MVG_OK || (p->cols > 0 && !x)) return MVG_EINVAL;
+    if (opt) o = *opt; else mvg_lp_options_default(&o);
+    if (!(o.primal_tol > 0) || !(o.dual_tol > 0) || !(o.pivot_tol > 0) || o.max_iter < 0)
+        return MVG_EINVAL;
+    if (mvg_lp_workspace(p->rows, p->cols) > mvg_arena_remaining(ws)) return MVG_ENOMEM;
+
+    memset(&L, 0, sizeof L);
+    memset(&r, 0, sizeof r);
+    L.m = p->rows; L.n = p->cols; L.N = L.m + L.n;
+    L.cap = eta_cap(L.m, L.n);
+    L.ptol = o.primal_tol; L.dtol = o.dual_tol; L.pivtol = o.pivot_tol;
+    L.rep = &r;
+    mark = mvg_arena_mark(ws);
+    if (!lp_alloc(&L, ws)) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    max_iter = o.max_iter > 0 ? o.max_iter : 50 * (L.m + L.n) + 1000;
+    bland = o.bland != 0;
+    mvg_rng_seed(&rng, 0x6c70u);
+
+    lp_scale(&L, p, o.scale);
+    sig = lp_setup(&L, p);
+
+    for (;;) {
+        int q, dir = 0, rpos = -1, kind, phase;
+        mvg_real djq = 0, theta = 0, hit = 0, inf, objv = 0;
+        inf = infeasibility(&L);
+        phase = inf > 0 ? 1 : 2;
+        if (o.progress) {
+            mvg_lp_progress pr;
+            int j;
+            for (j = 0; j < L.N; j++) objv += L.cost[j] * L.x[j];
+            pr.iteration = r.iterations; pr.phase = phase;
+            pr.infeasibility = inf; pr.objective = objv;
+            if (o.progress(o.user, &pr)) { st = MVG_ECALLBACK; break; }
+        }
+        duals(&L, phase);
+        q = price(&L, phase, bland, &dir, &djq);
+        if (q < 0) {
+            if (!fresh) { reinvert(&L); fresh = 1; continue; }
+            if (pert == 1) { unperturb(&L); pert = 2; deg = 0; continue; }
+            st = phase == 1 ? MVG_EINFEASIBLE : MVG_OK;
+            break;
+        }
+        if (r.iterations >= max_iter) { st = MVG_ENOCONV; break; }
+        ftran_col(&L, q, L.d);
+        if (phase == 1 && !bland)
+            kind = ratio_long(&L, q, dir, (mvg_real)dir * djq, &theta, &rpos, &hit);
+        else
+            kind = ratio_test(&L, q, dir, phase, bland, &theta, &rpos, &hit);
+        if (kind == 2) {
+            if (!fresh) { reinvert(&L); fresh = 1; continue; }
+            if (pert == 1) { unperturb(&L); pert = 2; deg = 0; continue; }
+            /* phase 1 cannot be unbounded: only numerical trouble gets here */
+            st = phase == 2 ? MVG_EUNBOUNDED : MVG_ENOCONV;
+            break;
+        }
+        r.iterations++;
+        if (phase == 1) r.phase1_iterations++;
+        if (bland) r.bland_iterations++;
+        /* step: x_q += dir theta, x_B -= dir theta d */
+        if (theta != 0) {
+            int i;
+            mvg_real st_ = (mvg_real)dir * theta;
+            L.x[q] += st_;
+            for (i = 0; i < L.m; i++) L.x[L.head[i]] -= st_ * L.d[i];
+        }
+        fresh = 0;
+        if (kind == 1) {
+            L.where[q] = dir > 0 ? NB_UP : NB_LO;
+            L.x[q] = dir > 0 ? L.up[q] : L.lo[q];
+            r.bound_flips++;
+        } else {
+            int lv = L.head[rpos];
+            L.x[lv] = hit;
+            if (hit == L.lo[lv]) L.where[lv] = NB_LO;
+            else if (hit == L.up[lv]) L.where[lv] = NB_UP;
+            else L.where[lv] = hit < L.x[lv] ? NB_LO : NB_UP;  /* not reached */
+            L.head[rpos] = q;
+            L.where[q] = rpos;
+            memcpy(L.eta + (size_t)L.neta * L.m, L.d, (size_t)L.m * sizeof(mvg_real));
+            L.epiv[L.neta++] = rpos;
+            if (L.neta >= L.cap) { reinvert(&L); fresh = 1; }
+        }
+        /* anti-cycling: after a run of degenerate steps perturb the bounds
+         * (once); if that stalls too, Bland's rule until the objective moves */
+        {
+            mvg_real gain = theta * MVG_M(fabs)(djq);
+            objv = phase == 1 ? inf : 0;
+            if (gain <= MVG_EPS * (1 + MVG_M(fabs)(objv))) {
+                if (++deg >= o.stall_limit && !o.bland) {
+                    if (pert == 0) { perturb(&L, &rng); pert = 1; deg = 0; }
+                    else bland = 1;
+                }
+            } else {
+                deg = 0;
+                if (!o.bland) bland = 0;
+            }
+        }
+    }
+
+    r.status = st;
+    if (st == MVG_OK) lp_finish(&L, p, sig, x, y, z, &r);
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    return st;
+}
