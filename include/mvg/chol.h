@@ -16,16 +16,22 @@ extern "C" {
 /* In place: the lower triangle of A (n x n, symmetric) overwritten by L with
  * A = L L^T; the strict upper triangle is set to zero.  No workspace. */
 mvg_status mvg_chol_factor(int n, mvg_real *A, int lda);
-/* Solve L L^T X = B with L from mvg_chol_factor; B (n x nrhs) overwritten. */
+/* Solve L L^T X = B with L from mvg_chol_factor (lower triangle read);
+ * B (n x nrhs) overwritten.  MVG_EINVAL (B untouched) also when some
+ * l_ii <= 0.  No workspace. */
 mvg_status mvg_chol_solve_factored(int n, int nrhs, const mvg_real *L, int ldl,
                                    mvg_real *B, int ldb);
 size_t mvg_chol_workspace(int n);
-/* A X = B, A symmetric positive definite untouched, B overwritten by X. */
+/* A X = B, A symmetric positive definite untouched (lower triangle read),
+ * B overwritten by X.  Workspace mvg_chol_workspace(n). */
 mvg_status mvg_chol_solve(int n, int nrhs, const mvg_real *A, int lda,
                           mvg_real *B, int ldb, mvg_arena *ws);
 /* C (n x n symmetric PD, untouched) = K K^T with K upper triangular with a
  * positive diagonal (Hartley §8: C = K K^T gives the calibration K).
- * K (n x n) gets zeros below the diagonal. No workspace. */
+ * Only the upper triangle of C is read.  K (n x n) gets zeros below the
+ * diagonal; K may be C itself (same leading dimension).  No workspace, so
+ * on MVG_ENOTPD K cannot be left untouched: it is set to zero.
+ * MVG_EINVAL: K untouched. */
 mvg_status mvg_chol_upper(int n, const mvg_real *C, int ldc, mvg_real *K, int ldk);
 
 #ifdef __cplusplus

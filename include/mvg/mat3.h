@@ -6,10 +6,12 @@
 extern "C" {
 #endif
 
+/* det A by cofactors (may under/overflow for extreme scales). */
 mvg_real mvg_det3(const mvg_real A[9]);
 /* Ainv = A^-1 (may alias A).  MVG_ESINGULAR when |det| <= 8*MVG_EPS*
- * prod of row norms; MVG_EINVAL on NULL or non-finite input; Ainv
- * untouched on failure. */
+ * prod of row norms (scale invariant; A is first scaled by a power of two
+ * so det cannot under/overflow); MVG_EINVAL on NULL or non-finite input;
+ * Ainv untouched on failure. */
 mvg_status mvg_inv3(const mvg_real A[9], mvg_real Ainv[9]);
 /* c = a x b (c may alias a or b). */
 void mvg_cross3(const mvg_real a[3], const mvg_real b[3], mvg_real c[3]);
@@ -22,6 +24,7 @@ void mvg_mul3v(const mvg_real A[9], const mvg_real x[3], mvg_real y[3]);
 /* B = A^T (may alias). */
 void mvg_transpose3(const mvg_real A[9], mvg_real B[9]);
 mvg_real mvg_dot3(const mvg_real a[3], const mvg_real b[3]);
+/* Overflow/underflow-safe Euclidean norm. */
 mvg_real mvg_norm3(const mvg_real a[3]);
 
 #ifdef __cplusplus

@@ -1,8 +1,8 @@
 /* mvg/qr.h - Householder QR (m >= n), least squares, RQ of a square matrix.
  *
  * Statuses: MVG_OK, MVG_EINVAL (NULL, bad dims incl. m < n, NaN/Inf input),
- * MVG_ENOMEM (arena too small; outputs untouched), MVG_ESINGULAR (rank
- * deficient: |r_kk| <= max(m,n) * MVG_EPS * |r_11|, for least squares).
+ * MVG_ENOMEM (arena too small; outputs untouched), MVG_ESINGULAR (see
+ * each function).  No column pivoting: rank decisions are on |r_kk|.
  */
 #ifndef MVG_QR_H
 #define MVG_QR_H
@@ -19,22 +19,28 @@ mvg_status mvg_qr_factor(int m, int n, mvg_real *A, int lda, mvg_real *tau);
 
 size_t mvg_qr_workspace(int m, int n);
 /* Thin QR of A (m x n, m >= n, untouched): Q (m x n, orthonormal columns;
- * may be NULL) and R (n x n upper triangular, zeros below; may be NULL). */
+ * may be NULL) and R (n x n upper triangular, zeros below, nonnegative
+ * diagonal; may be NULL).  Q and R must not overlap each other; either may
+ * be A's storage.  Workspace mvg_qr_workspace(m, n).  Never ESINGULAR. */
 mvg_status mvg_qr(int m, int n, const mvg_real *A, int lda, mvg_real *Q, int ldq,
                   mvg_real *R, int ldr, mvg_arena *ws);
 
 size_t mvg_qr_lstsq_workspace(int m, int n, int nrhs);
 /* X (n x nrhs) = argmin ||A X - B||_F, A m x n (m >= n, full column rank),
  * B m x nrhs; A, B untouched.  X may alias neither.  *rcond (may be NULL)
- * gets min|r_kk| / max|r_kk|. */
+ * gets min|r_kk| / max|r_kk| (1 for n == 0; written on MVG_OK and
+ * MVG_ESINGULAR), a cheap conditioning indicator, not a true estimate.
+ * MVG_ESINGULAR (X untouched) when min|r_kk| <= m * MVG_EPS * max|r_kk|. */
 mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
                         const mvg_real *B, int ldb, mvg_real *X, int ldx,
                         mvg_real *rcond, mvg_arena *ws);
 
 size_t mvg_rq_workspace(int n);
 /* A (n x n) = R Q with R upper triangular with a positive diagonal and Q
- * orthogonal (det Q = sign det A).  R or Q may be NULL.  A singular A gives
- * MVG_ESINGULAR (R would have a zero on its diagonal). */
+ * orthogonal (det Q = sign det A).  R or Q may be NULL; either may be A's
+ * storage, not each other's.  MVG_ESINGULAR (outputs untouched) when some
+ * |r_kk| <= n * MVG_EPS * max|a_ij|.  Computed as the QR of A^T E
+ * (E = exchange matrix): A = (E R0^T E)(E Q0^T), then signs fixed. */
 mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
                   mvg_real *Q, int ldq, mvg_arena *ws);
 

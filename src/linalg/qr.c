@@ -1,0 +1,228 @@
+/* src/linalg/qr.c - Householder QR, least squares, RQ (Golub & Van Loan
+ * §5.1-5.2; RQ by QR of the row-reversed transpose). */
+#include "mvg/qr.h"
+#include "linalg_priv.h"
+
+/* Householder vector for x = A[k:m, k] (LAPACK dlarfg): returns tau, puts
+ * beta in A[k][k] and v(1:) below it. */
+static mvg_real house_gen(int m, int k, mvg_real *A, int lda)
+{
+    mvg_real alpha = MVG__AT(A, lda, k, k), xn, beta, scal;
+    int i;
+    if (k + 1 >= m) return MVG_R(0.0);
+    xn = mvg__norm2_block(m - k - 1, 1, &MVG__AT(A, lda, k + 1, k), lda);
+    if (xn == MVG_R(0.0)) return MVG_R(0.0);     /* H = I */
+    beta = MVG_M(hypot)(alpha, xn);
+    if (alpha > MVG_R(0.0)) beta = -beta;         /* no cancellation in alpha - beta */
+    scal = MVG_R(1.0) / (alpha - beta);
+    for (i = k + 1; i < m; i++) MVG__AT(A, lda, i, k) *= scal;
+    MVG__AT(A, lda, k, k) = beta;
+    return (beta - alpha) / beta;
+}
+
+void mvg__qr_apply_one(int m, int k, const mvg_real *QR, int ldqr, mvg_real tauk,
+                       int nb, mvg_real *B, int ldb)
+{
+    int i, j;
+    if (tauk == MVG_R(0.0)) return;
+    for (j = 0; j < nb; j++) {                    /* b <- b - tau v (v^T b) */
+        mvg_real s = MVG__AT(B, ldb, k, j);
+        for (i = k + 1; i < m; i++) s += MVG__AT(QR, ldqr, i, k) * MVG__AT(B, ldb, i, j);
+        s *= tauk;
+        MVG__AT(B, ldb, k, j) -= s;
+        for (i = k + 1; i < m; i++) MVG__AT(B, ldb, i, j) -= s * MVG__AT(QR, ldqr, i, k);
+    }
+}
+
+void mvg__qr_house(int m, int n, mvg_real *A, int lda, mvg_real *tau)
+{
+    int k;
+    for (k = 0; k < n; k++) {
+        tau[k] = house_gen(m, k, A, lda);
+        if (k + 1 < n)                            /* H_k to the trailing columns */
+            mvg__qr_apply_one(m, k, A, lda, tau[k], n - k - 1, A + k + 1, lda);
+    }
+}
+
+void mvg__qr_form_q(int m, int n, const mvg_real *QR, int ldqr, const mvg_real *tau,
+                    mvg_real *Q, int ldq)
+{
+    int i, j, k;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++) MVG__AT(Q, ldq, i, j) = (i == j) ? MVG_R(1.0) : MVG_R(0.0);
+    /* Q = H_0 (H_1 (... H_{n-1} [I; 0])); H_k leaves columns < k alone */
+    for (k = n - 1; k >= 0; k--)
+        mvg__qr_apply_one(m, k, QR, ldqr, tau[k], n - k, Q + k, ldq);
+}
+
+mvg_status mvg_qr_factor(int m, int n, mvg_real *A, int lda, mvg_real *tau)
+{
+    if (m < n || mvg_check_mat_finite(m, n, A, lda) != MVG_OK || (n > 0 && !tau))
+        return MVG_EINVAL;
+    mvg__qr_house(m, n, A, lda, tau);
+    return MVG_OK;
+}
+
+size_t mvg_qr_workspace(int m, int n)
+{
+    if (m < 0 || n < 0) return 0;
+    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)m, (size_t)n)),
+                        mvg_ws_reals((size_t)n));
+}
+
+/* Copies A (m x n) to arena scratch (leading dimension max(n,1)) and
+ * factors it; NULL when the arena is full. */
+static mvg_real *qr_scratch(int m, int n, const mvg_real *A, int lda, mvg_arena *ws,
+                            mvg_real **tau)
+{
+    mvg_real *W = mvg_arena_reals(ws, (size_t)m * (size_t)n);
+    int i, j, ldw = n > 0 ? n : 1;
+    *tau = mvg_arena_reals(ws, (size_t)n);
+    if (!W || !*tau) return NULL;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++) MVG__AT(W, ldw, i, j) = MVG__AT(A, lda, i, j);
+    mvg__qr_house(m, n, W, ldw, *tau);
+    return W;
+}
+
+mvg_status mvg_qr(int m, int n, const mvg_real *A, int lda, mvg_real *Q, int ldq,
+                  mvg_real *R, int ldr, mvg_arena *ws)
+{
+    mvg_real *W, *tau;
+    int i, j, ldw = n > 0 ? n : 1;
+    size_t mark;
+    if (!ws || m < n || mvg_check_mat_finite(m, n, A, lda) != MVG_OK ||
+        (Q && mvg_check_mat(m, n, Q, ldq) != MVG_OK) ||
+        (R && mvg_check_mat(n, n, R, ldr) != MVG_OK))
+        return MVG_EINVAL;
+    mark = mvg_arena_mark(ws);
+    W = qr_scratch(m, n, A, lda, ws, &tau);
+    if (!W) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if (Q) {
+        mvg__qr_form_q(m, n, W, ldw, tau, Q, ldq);
+        for (j = 0; j < n; j++)                   /* sign so that r_jj >= 0 */
+            if (MVG__AT(W, ldw, j, j) < MVG_R(0.0))
+                for (i = 0; i < m; i++) MVG__AT(Q, ldq, i, j) = -MVG__AT(Q, ldq, i, j);
+    }
+    if (R)
+        for (i = 0; i < n; i++) {
+            mvg_real s = MVG__AT(W, ldw, i, i) < MVG_R(0.0) ? MVG_R(-1.0) : MVG_R(1.0);
+            for (j = 0; j < n; j++)
+                MVG__AT(R, ldr, i, j) = j < i ? MVG_R(0.0) : s * MVG__AT(W, ldw, i, j);
+        }
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
+
+size_t mvg_qr_lstsq_workspace(int m, int n, int nrhs)
+{
+    if (m < 0 || n < 0 || nrhs < 0) return 0;
+    return mvg_size_add(mvg_qr_workspace(m, n),
+                        mvg_ws_reals(mvg_size_mul((size_t)m, (size_t)nrhs)));
+}
+
+/* min |r_kk| and max |r_kk| of a factored QR. */
+static void diag_range(int n, const mvg_real *W, int ldw, mvg_real *mn, mvg_real *mx)
+{
+    int k;
+    *mn = MVG_REAL_MAX;
+    *mx = MVG_R(0.0);
+    for (k = 0; k < n; k++) {
+        mvg_real d = MVG_M(fabs)(MVG__AT(W, ldw, k, k));
+        if (d < *mn) *mn = d;
+        if (d > *mx) *mx = d;
+    }
+}
+
+mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
+                        const mvg_real *B, int ldb, mvg_real *X, int ldx,
+                        mvg_real *rcond, mvg_arena *ws)
+{
+    mvg_real *W, *tau, *C, mn, mx;
+    int i, j, k, ldw = n > 0 ? n : 1, ldc = nrhs > 0 ? nrhs : 1;
+    size_t mark;
+    mvg_status st = MVG_OK;
+    if (!ws || nrhs < 0 || m < n || mvg_check_mat_finite(m, n, A, lda) != MVG_OK ||
+        mvg_check_mat_finite(m, nrhs, B, ldb) != MVG_OK ||
+        mvg_check_mat(n, nrhs, X, ldx) != MVG_OK)
+        return MVG_EINVAL;
+    mark = mvg_arena_mark(ws);
+    W = qr_scratch(m, n, A, lda, ws, &tau);
+    C = mvg_arena_reals(ws, (size_t)m * (size_t)nrhs);
+    if (!W || !C) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    diag_range(n, W, ldw, &mn, &mx);
+    if (n == 0) mn = mx = MVG_R(1.0);
+    if (mn <= (mvg_real)m * MVG_EPS * mx) st = MVG_ESINGULAR;  /* also mx == 0 */
+    else {
+        for (i = 0; i < m; i++)
+            for (j = 0; j < nrhs; j++) MVG__AT(C, ldc, i, j) = MVG__AT(B, ldb, i, j);
+        for (k = 0; k < n; k++)                   /* C <- Q^T B */
+            mvg__qr_apply_one(m, k, W, ldw, tau[k], nrhs, C, ldc);
+        for (i = n - 1; i >= 0; i--) {            /* R X = C(0:n) */
+            mvg_real d = MVG__AT(W, ldw, i, i);
+            for (j = 0; j < nrhs; j++) {
+                mvg_real s = MVG__AT(C, ldc, i, j);
+                for (k = i + 1; k < n; k++) s -= MVG__AT(W, ldw, i, k) * MVG__AT(C, ldc, k, j);
+                MVG__AT(C, ldc, i, j) = s / d;
+            }
+        }
+        for (i = 0; i < n; i++)
+            for (j = 0; j < nrhs; j++) MVG__AT(X, ldx, i, j) = MVG__AT(C, ldc, i, j);
+    }
+    if (rcond) *rcond = mx > MVG_R(0.0) ? mn / mx : MVG_R(0.0);
+    mvg_arena_reset(ws, mark);
+    return st;
+}
+
+size_t mvg_rq_workspace(int n)
+{
+    if (n < 0) return 0;
+    return mvg_size_add(mvg_qr_workspace(n, n),
+                        mvg_ws_reals(mvg_size_mul((size_t)n, (size_t)n)));
+}
+
+mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
+                  mvg_real *Q, int ldq, mvg_arena *ws)
+{
+    mvg_real *W, *tau, *Q0, amax, mn, mx;
+    int i, j, ldw = n > 0 ? n : 1;
+    size_t mark;
+    if (!ws || mvg_check_mat_finite(n, n, A, lda) != MVG_OK ||
+        (R && mvg_check_mat(n, n, R, ldr) != MVG_OK) ||
+        (Q && mvg_check_mat(n, n, Q, ldq) != MVG_OK))
+        return MVG_EINVAL;
+    mark = mvg_arena_mark(ws);
+    W = mvg_arena_reals(ws, (size_t)n * (size_t)n);
+    tau = mvg_arena_reals(ws, (size_t)n);
+    Q0 = mvg_arena_reals(ws, (size_t)n * (size_t)n);
+    if (!W || !tau || !Q0) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    /* With the exchange matrix E: A^T E = Q0 R0 gives
+     * A = (E R0^T E)(E Q0^T), and E R0^T E is upper triangular. */
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) MVG__AT(W, ldw, i, j) = MVG__AT(A, lda, n - 1 - j, i);
+    mvg__qr_house(n, n, W, ldw, tau);
+    amax = mvg__max_abs(n, n, A, lda);
+    diag_range(n, W, ldw, &mn, &mx);
+    if (n > 0 && mn <= (mvg_real)n * MVG_EPS * amax) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ESINGULAR;
+    }
+    mvg__qr_form_q(n, n, W, ldw, tau, Q0, ldw);
+    /* r_ij = r0[n-1-j][n-1-i], q_ij = q0[j][n-1-i]; then D = sign(diag R):
+     * R <- R D, Q <- D Q so that diag R > 0. */
+    for (i = 0; i < n; i++) {
+        mvg_real si = MVG__AT(W, ldw, n - 1 - i, n - 1 - i) < MVG_R(0.0) ? MVG_R(-1.0)
+                                                                      : MVG_R(1.0);
+        if (Q)
+            for (j = 0; j < n; j++) MVG__AT(Q, ldq, i, j) = si * MVG__AT(Q0, ldw, j, n - 1 - i);
+        if (R)
+            for (j = 0; j < n; j++) {
+                mvg_real sj = MVG__AT(W, ldw, n - 1 - j, n - 1 - j) < MVG_R(0.0)
+                                  ? MVG_R(-1.0) : MVG_R(1.0);
+                MVG__AT(R, ldr, i, j) =
+                    j < i ? MVG_R(0.0) : sj * MVG__AT(W, ldw, n - 1 - j, n - 1 - i);
+            }
+    }
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
