@@ -1,0 +1,99 @@
+# mk/embedded.mk - Cortex-M builds, footprint report and the test suites on
+# emulated cores (issue 11).  See docs/footprint.md and embedded/README.md.
+#
+#   make embedded     libmvg.a (every layer but src/io) for three targets:
+#                       m7   Cortex-M7, fpv5-d16 hard float, double build
+#                       m4f  Cortex-M4F, fpv4-sp-d16 hard float, float build
+#                       m3   Cortex-M3, no FPU, double (soft float)
+#                     with -fstack-usage and the stack gate below; checks
+#                     that no object references the heap (arm-none-eabi-nm -u)
+#   make footprint    docs/footprint.md (sizes, stack depth, arena bytes)
+#   make check-qemu   tests/test_*.c through the CMocka shim under QEMU:
+#                     M7 on mps2-an500 (double), M4F on mps2-an386 (float)
+#   make check-qemu-m3  the same on mps2-an385 (Cortex-M3, soft double)
+#
+# Stack gate: no library function may have a frame above EMB_STACK_MAX bytes
+# (-Wstack-usage, an error under -Werror; VLAs/alloca, i.e. unbounded
+# frames, fail it too).  2048 bytes admits the fixed-size geometry arrays
+# the house rules ask for (a 9x9 double system with its SVD factors is
+# ~2 KB) and nothing that scales with the problem: that belongs in the
+# arena.  With call chains ~10 deep this keeps the worst case a few KB,
+# well inside the 64 KB RAM aim for 15 views x 50 points.
+
+EMB_CC   ?= arm-none-eabi-gcc
+EMB_AR   ?= arm-none-eabi-ar
+EMB_SIZE ?= arm-none-eabi-size
+EMB_NM   ?= arm-none-eabi-nm
+EMB_QEMU ?= qemu-system-arm
+EMB_OPT  ?= -Os -g
+EMB_STACK_MAX ?= 2048
+EMB_TIMEOUT ?= 120
+EMB_DIR  := build/embedded
+EMB_TARGETS := m7 m4f m3
+
+EMB_ARCH_m7  := -mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard
+EMB_ARCH_m4f := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -DMVG_REAL_FLOAT
+EMB_ARCH_m3  := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+EMB_QEMU_m7  := -M mps2-an500 -cpu cortex-m7
+EMB_QEMU_m4f := -M mps2-an386 -cpu cortex-m4
+EMB_QEMU_m3  := -M mps2-an385 -cpu cortex-m3
+EMB_LD_m7    := -Wl,--defsym=__psram_base=0x60000000
+
+# -fno-math-errno: the library never reads errno, so sqrt becomes vsqrt on
+# the FPU targets instead of a libm call with an errno path.
+EMB_LIBFLAGS := $(CSTD) $(EMB_OPT) $(WARN) -Werror -Iinclude \
+   -ffunction-sections -fdata-sections -fno-math-errno \
+   -fstack-usage -fcallgraph-info=su -Wstack-usage=$(EMB_STACK_MAX)
+# test images: the suites' own flags plus the shim ahead of any cmocka.h
+EMB_TESTFLAGS := $(CSTD) -O2 -g -Wall -Wextra -Wno-unused-parameter -Werror \
+   -Werror=implicit-function-declaration -ffunction-sections -fdata-sections \
+   -Iembedded/cmocka -Iembedded -Iinclude -Itests
+EMB_LDFLAGS := -nostartfiles -Tembedded/mps2.ld -Wl,--gc-sections
+EMB_HEAP_SYMS := malloc calloc realloc free _sbrk _malloc_r _calloc_r _realloc_r _free_r
+EMB_WRAP := -Wl,$(subst $(eval) ,$(comma),$(patsubst %,--wrap=%,$(EMB_HEAP_SYMS)))
+comma := ,
+
+EMB_TEST_SRC := $(sort $(wildcard tests/test_*.c))
+EMB_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
+EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim.c
+
+.PHONY: embedded footprint check-qemu check-qemu-m3 $(EMB_TARGETS:%=embedded-%) $(EMB_TARGETS:%=check-qemu-%)
+
+define EMB_target
+EMB_OBJ_$(1) := $$(LIB_SRC:%.c=$(EMB_DIR)/$(1)/%.o)
+$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h)
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -c $$< -o $$@
+$(EMB_DIR)/$(1)/libmvg.a: $$(EMB_OBJ_$(1))
+	@rm -f $$@
+	$(EMB_AR) rcs $$@ $$^
+embedded-$(1): $(EMB_DIR)/$(1)/libmvg.a
+	@bad=$$$$($(EMB_NM) -u $$< | grep -wE '$(subst $(eval) ,|,$(EMB_HEAP_SYMS))' || true); \
+	if [ -n "$$$$bad" ]; then echo "heap references in $$<:"; echo "$$$$bad"; exit 1; fi
+	@$(EMB_SIZE) -t $$< | tail -1 | awk '{printf "embedded $(1): text %s data %s bss %s bytes, no heap references\n", $$$$1, $$$$2, $$$$3}'
+
+# runtime + test images (same tests/test_*.c as natively)
+$(EMB_DIR)/$(1)/rt/%.o: embedded/%.c $$(wildcard embedded/*.h embedded/cmocka/*.h)
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) -c $$< -o $$@
+$(EMB_DIR)/$(1)/tests/support/%.o: tests/support/%.c $$(wildcard tests/*.h include/mvg/*.h embedded/cmocka/*.h)
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) -c $$< -o $$@
+EMB_RT_$(1) := $$(EMB_RT_SRC:embedded/%.c=$(EMB_DIR)/$(1)/rt/%.o) $$(EMB_SUPPORT_SRC:%.c=$(EMB_DIR)/$(1)/%.o)
+EMB_IMG_$(1) := $$(EMB_TEST_SRC:tests/%.c=$(EMB_DIR)/$(1)/tests/%.elf)
+$(EMB_DIR)/$(1)/tests/%.elf: tests/%.c $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a $$(wildcard tests/*.h embedded/cmocka/*.h) embedded/mps2.ld
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a -lm -lc -lgcc -o $$@
+check-qemu-$(1): $$(EMB_IMG_$(1))
+	@embedded/run-qemu.sh "$(EMB_QEMU) $(EMB_QEMU_$(1))" $(EMB_TIMEOUT) $(1) $$^
+endef
+$(foreach t,$(EMB_TARGETS),$(eval $(call EMB_target,$(t))))
+
+embedded: $(EMB_TARGETS:%=embedded-%)
+
+check-qemu: check-qemu-m7 check-qemu-m4f
+
+# keep the runtime objects (pattern-rule intermediates)
+.SECONDARY: $(foreach t,$(EMB_TARGETS),$(EMB_RT_$(t)))
+
+ci-extra:: embedded check-qemu
