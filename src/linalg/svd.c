@@ -1,0 +1,479 @@
+/* src/linalg/svd.c - SVD by one-sided (Hestenes) Jacobi with a Householder
+ * QR preconditioning step, and unit null vectors.
+ *
+ * Method.  For m >= n the matrix is first reduced, A = Q R (Householder QR,
+ * Golub & Van Loan Alg. 5.2.1), so that the Jacobi sweeps run on the small
+ * n x n triangle R and the whole cost is O(m n^2) (Kanatani §4.5 needs
+ * 3M x N measurement matrices with M in the thousands).  For m == n the
+ * Jacobi sweeps run on A itself.  Hestenes' one-sided Jacobi then
+ * orthogonalises the columns of B (= R or A) by plane rotations applied on
+ * the right, B J_1 J_2 ... = B V = U_B diag(s); V is the product of the
+ * rotations (orthogonal to working precision, so right singular vectors and
+ * null vectors are accurate even for tiny singular values), s_k are the
+ * column norms and U_B the normalised columns.  Finally U = Q [U_B; 0].
+ * Wide matrices (m < n) go through A^T = V S U^T.
+ *
+ * Storage: the columns of B are kept as the contiguous ROWS of a scratch
+ * matrix G (G = B^T), and V likewise as Vt = V^T, so every rotation touches
+ * two contiguous rows.  The working copy is scaled by a power of two so its
+ * largest entry is in [0.5, 1) (exact; protects the squared norms from
+ * overflow) and the singular values are scaled back at the end.
+ */
+#include "mvg/svd.h"
+
+#define SVD_MAX_SWEEPS 60
+
+/* ------------------------------------------------------------ Householder */
+
+/* In place Householder QR of the m x n (m >= n) matrix A: R in the upper
+ * triangle, v_k below the diagonal (implicit 1 at (k,k)), H_k = I - tau_k
+ * v_k v_k^T, Q = H_0 ... H_{n-1}.  w: n scratch reals.  Same storage
+ * convention as mvg_qr_factor (include/mvg/qr.h). */
+static void hh_qr(int m, int n, mvg_real *A, size_t lda, mvg_real *tau, mvg_real *w)
+{
+    int i, j, k;
+    for (k = 0; k < n; k++) {
+        mvg_real alpha = A[(size_t)k * lda + k], sigma = 0, nrm, beta, scal;
+        for (i = k + 1; i < m; i++) {
+            mvg_real x = A[(size_t)i * lda + k];
+            sigma += x * x;
+        }
+        if (sigma == 0) { tau[k] = 0; continue; }   /* H_k = I */
+        nrm = MVG_M(sqrt)(alpha * alpha + sigma);
+        beta = alpha >= 0 ? -nrm : nrm;
+        tau[k] = (beta - alpha) / beta;
+        scal = 1 / (alpha - beta);
+        for (i = k + 1; i < m; i++) A[(size_t)i * lda + k] *= scal;
+        A[(size_t)k * lda + k] = beta;
+        /* apply H_k to the trailing columns k+1..n-1, row by row */
+        for (j = k + 1; j < n; j++) w[j] = A[(size_t)k * lda + j];
+        for (i = k + 1; i < m; i++) {
+            const mvg_real *ai = A + (size_t)i * lda;
+            mvg_real v = ai[k];
+            for (j = k + 1; j < n; j++) w[j] += v * ai[j];
+        }
+        for (j = k + 1; j < n; j++) w[j] *= tau[k];
+        for (j = k + 1; j < n; j++) A[(size_t)k * lda + j] -= w[j];
+        for (i = k + 1; i < m; i++) {
+            mvg_real *ai = A + (size_t)i * lda;
+            mvg_real v = ai[k];
+            for (j = k + 1; j < n; j++) ai[j] -= v * w[j];
+        }
+    }
+}
+
+/* X (m x c) <- Q X = H_0 ... H_{nr-1} X with the reflectors of hh_qr.
+ * w: c scratch reals. */
+static void hh_apply_q(int m, int nr, const mvg_real *H, size_t ldh, const mvg_real *tau,
+                       int c, mvg_real *X, size_t ldx, mvg_real *w)
+{
+    int i, j, k;
+    for (k = nr - 1; k >= 0; k--) {
+        mvg_real t = tau[k];
+        if (t == 0) continue;
+        for (j = 0; j < c; j++) w[j] = X[(size_t)k * ldx + j];
+        for (i = k + 1; i < m; i++) {
+            mvg_real v = H[(size_t)i * ldh + k];
+            const mvg_real *xi = X + (size_t)i * ldx;
+            if (v != 0)
+                for (j = 0; j < c; j++) w[j] += v * xi[j];
+        }
+        for (j = 0; j < c; j++) {
+            w[j] *= t;
+            X[(size_t)k * ldx + j] -= w[j];
+        }
+        for (i = k + 1; i < m; i++) {
+            mvg_real v = H[(size_t)i * ldh + k];
+            mvg_real *xi = X + (size_t)i * ldx;
+            if (v != 0)
+                for (j = 0; j < c; j++) xi[j] -= v * w[j];
+        }
+    }
+}
+
+/* ----------------------------------------------------------------- Jacobi */
+
+/* One-sided Jacobi on the n rows (length len, stride ldg) of G: rotates
+ * pairs of rows until all are mutually orthogonal to tolerance
+ * |g_i.g_j| <= tol ||g_i|| ||g_j||.  The same rotations are applied to the
+ * rows of Vt (n x n) when Vt != NULL.  Returns the number of sweeps, or -1
+ * when the sweep limit is reached. */
+static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, size_t ldv)
+{
+    int sweep, i, j, k;
+    mvg_real tol = MVG_EPS * MVG_M(sqrt)((mvg_real)(len > 1 ? len : 1));
+    for (sweep = 1; sweep <= SVD_MAX_SWEEPS; sweep++) {
+        int rotated = 0;
+        for (i = 0; i < n - 1; i++) {
+            mvg_real *gi = G + (size_t)i * ldg;
+            for (j = i + 1; j < n; j++) {
+                mvg_real *gj = G + (size_t)j * ldg;
+                mvg_real a = 0, b = 0, c = 0, zeta, t, cs, sn;
+                for (k = 0; k < len; k++) {
+                    mvg_real x = gi[k], y = gj[k];
+                    a += x * x;
+                    b += y * y;
+                    c += x * y;
+                }
+                if (!(MVG_M(fabs)(c) > tol * MVG_M(sqrt)(a) * MVG_M(sqrt)(b)))
+                    continue;
+                rotated = 1;
+                /* Rutishauser's rotation: cot 2theta = (b - a) / (2c),
+                 * t = tan theta the smaller root (Golub & Van Loan 8.5.2) */
+                zeta = (b - a) / (2 * c);
+                if (MVG_M(fabs)(zeta) > 1)
+                    t = 1 / (MVG_M(fabs)(zeta) *
+                             (1 + MVG_M(sqrt)(1 + 1 / (zeta * zeta))));
+                else
+                    t = 1 / (MVG_M(fabs)(zeta) + MVG_M(sqrt)(1 + zeta * zeta));
+                if (zeta < 0) t = -t;
+                cs = 1 / MVG_M(sqrt)(1 + t * t);
+                sn = cs * t;
+                for (k = 0; k < len; k++) {
+                    mvg_real x = gi[k], y = gj[k];
+                    gi[k] = cs * x - sn * y;
+                    gj[k] = sn * x + cs * y;
+                }
+                if (Vt) {
+                    mvg_real *vi = Vt + (size_t)i * ldv, *vj = Vt + (size_t)j * ldv;
+                    for (k = 0; k < n; k++) {
+                        mvg_real x = vi[k], y = vj[k];
+                        vi[k] = cs * x - sn * y;
+                        vj[k] = sn * x + cs * y;
+                    }
+                }
+            }
+        }
+        if (!rotated) return sweep;
+    }
+    return -1;
+}
+
+/* Euclidean norm of a row of length len whose entries are at most ~1 in
+ * magnitude (the working copy is pre-scaled). */
+static mvg_real row_norm(int len, const mvg_real *x)
+{
+    mvg_real s = 0;
+    int k;
+    for (k = 0; k < len; k++) s += x[k] * x[k];
+    return MVG_M(sqrt)(s);
+}
+
+/* Replace the rows perm[0..n-1] of G (length len >= n, unnormalised left
+ * vectors scaled by sv) with an orthonormal set, in that order: normalise,
+ * re-orthogonalise against the earlier ones (classical Gram-Schmidt, twice:
+ * "twice is enough"), and where a row has vanished (zero or negligible
+ * singular value) substitute the unit vector e_i that keeps the most norm
+ * after projection.  The changes are O(eps s_1 / s_k) in u_k, hence
+ * O(eps s_1) in U S V^T. */
+static void orthonormalise_rows(int n, int len, mvg_real *G, size_t ldg, const int *perm,
+                                const mvg_real *sv)
+{
+    int a, b, k, pass;
+    for (a = 0; a < n; a++) {
+        mvg_real *g = G + (size_t)perm[a] * ldg, nrm = 0;
+        if (sv[perm[a]] >= MVG_REAL_MIN) {
+            mvg_real inv = 1 / sv[perm[a]];
+            for (k = 0; k < len; k++) g[k] *= inv;
+            for (pass = 0; pass < 2; pass++)
+                for (b = 0; b < a; b++) {
+                    const mvg_real *h = G + (size_t)perm[b] * ldg;
+                    mvg_real d = 0;
+                    for (k = 0; k < len; k++) d += h[k] * g[k];
+                    for (k = 0; k < len; k++) g[k] -= d * h[k];
+                }
+            nrm = row_norm(len, g);
+        }
+        if (!(nrm > MVG_R(0.5))) {
+            /* completion: best unit vector, projected off the earlier rows */
+            int best = 0;
+            mvg_real bestn = -1;
+            for (k = 0; k < len; k++) {
+                mvg_real r = 1;
+                for (b = 0; b < a; b++) {
+                    mvg_real h = G[(size_t)perm[b] * ldg + k];
+                    r -= h * h;
+                }
+                if (r > bestn + MVG_EPS) { bestn = r; best = k; }
+            }
+            for (k = 0; k < len; k++) g[k] = 0;
+            g[best] = 1;
+            for (pass = 0; pass < 2; pass++)
+                for (b = 0; b < a; b++) {
+                    const mvg_real *h = G + (size_t)perm[b] * ldg;
+                    mvg_real d = h[best];
+                    if (pass) {
+                        d = 0;
+                        for (k = 0; k < len; k++) d += h[k] * g[k];
+                    }
+                    for (k = 0; k < len; k++) g[k] -= d * h[k];
+                }
+            nrm = row_norm(len, g);
+        }
+        {
+            mvg_real inv = 1 / nrm;
+            for (k = 0; k < len; k++) g[k] *= inv;
+        }
+    }
+}
+
+/* ------------------------------------------------------------- the driver */
+
+/* Scratch of one decomposition of an M x N (M >= N) matrix B0. */
+typedef struct svd_work {
+    int M, N;
+    mvg_real *H;     /* M x N: scaled copy, then Householder QR (if M > N) */
+    mvg_real *tau;   /* N */
+    mvg_real *G;     /* N x N: rows = columns of B (R or the square B0) */
+    mvg_real *Vt;    /* N x N: rotations (rows = right vectors of B), or NULL */
+    mvg_real *sv;    /* N: singular values (scaled), unsorted */
+    mvg_real *w;     /* max(M, N) scratch */
+    int *perm;       /* N: indices by descending sv */
+    int expo;        /* B0 = 2^expo * (scaled copy) */
+} svd_work;
+
+static size_t svd_work_bytes(int M, int N, int want_v)
+{
+    size_t mn = (size_t)M * (size_t)N, nn = (size_t)N * (size_t)N, b;
+    if (M > 0 && mn / (size_t)M != (size_t)N) return SIZE_MAX;
+    b = mvg_ws_reals(M > N ? mn : 0);
+    b = mvg_size_add(b, mvg_ws_reals((size_t)N));
+    b = mvg_size_add(b, mvg_ws_reals(nn));
+    if (want_v) b = mvg_size_add(b, mvg_ws_reals(nn));
+    b = mvg_size_add(b, mvg_ws_reals((size_t)N));
+    b = mvg_size_add(b, mvg_ws_reals((size_t)(M > N ? M : N)));
+    b = mvg_size_add(b, mvg_ws_ints((size_t)N));
+    return b;
+}
+
+/* Takes all scratch from ws; 0 on success, -1 when the arena is too small. */
+static int svd_work_alloc(svd_work *s, int M, int N, int want_v, mvg_arena *ws)
+{
+    s->M = M;
+    s->N = N;
+    s->H = mvg_arena_reals(ws, M > N ? (size_t)M * (size_t)N : 0);
+    s->tau = mvg_arena_reals(ws, (size_t)N);
+    s->G = mvg_arena_reals(ws, (size_t)N * (size_t)N);
+    s->Vt = want_v ? mvg_arena_reals(ws, (size_t)N * (size_t)N) : NULL;
+    s->sv = mvg_arena_reals(ws, (size_t)N);
+    s->w = mvg_arena_reals(ws, (size_t)(M > N ? M : N));
+    s->perm = mvg_arena_ints(ws, (size_t)N);
+    if (!s->H || !s->tau || !s->G || (want_v && !s->Vt) || !s->sv || !s->w || !s->perm)
+        return -1;
+    return 0;
+}
+
+/* Scaled copy of B0 = (trans ? A^T : A), an M x N (M >= N >= 1) matrix,
+ * reduced to the N x N matrix B (B = R of B0 = Q R when M > N, else B0);
+ * G = B^T. */
+static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans)
+{
+    int M = s->M, N = s->N, i, j;
+    size_t ldn = (size_t)N;
+    mvg_real amax = 0, scale;
+    /* exact power-of-two scaling of the working copy */
+    for (i = 0; i < (trans ? N : M); i++)
+        for (j = 0; j < (trans ? M : N); j++) {
+            mvg_real x = MVG_M(fabs)(A[(size_t)i * lda + j]);
+            if (x > amax) amax = x;
+        }
+    s->expo = 0;
+    if (amax > 0) (void)MVG_M(frexp)(amax, &s->expo);
+    scale = MVG_M(ldexp)(MVG_R(1.0), -s->expo);
+    if (M > N) {
+        /* H = scaled B0, then B0 = Q R; G = R^T */
+        for (i = 0; i < M; i++)
+            for (j = 0; j < N; j++)
+                s->H[(size_t)i * ldn + j] =
+                    scale * (trans ? A[(size_t)j * lda + i] : A[(size_t)i * lda + j]);
+        hh_qr(M, N, s->H, ldn, s->tau, s->w);
+        for (j = 0; j < N; j++)
+            for (i = 0; i < N; i++)
+                s->G[(size_t)j * ldn + i] = i <= j ? s->H[(size_t)i * ldn + j] : 0;
+    } else {
+        for (j = 0; j < N; j++)
+            for (i = 0; i < N; i++)
+                s->G[(size_t)j * ldn + i] =
+                    scale * (trans ? A[(size_t)j * lda + i] : A[(size_t)i * lda + j]);
+    }
+}
+
+/* Jacobi on G: sv/perm, Vt (if allocated) and, if want_u, orthonormal left
+ * vectors of B in the rows of G (mapped through Q by svd_left).  Returns
+ * 0, or -1 if Jacobi did not converge. */
+static int svd_jacobi(svd_work *s, int want_u)
+{
+    int N = s->N, i, j;
+    size_t ldn = (size_t)N;
+    if (s->Vt)
+        for (i = 0; i < N; i++)
+            for (j = 0; j < N; j++) s->Vt[(size_t)i * ldn + j] = i == j ? 1 : 0;
+    if (jacobi_rows(N, N, s->G, ldn, s->Vt, ldn) < 0) return -1;
+    /* singular values and their descending order (insertion sort: stable) */
+    for (i = 0; i < N; i++) {
+        int k = i;
+        s->sv[i] = row_norm(N, s->G + (size_t)i * ldn);
+        while (k > 0 && s->sv[s->perm[k - 1]] < s->sv[i]) {
+            s->perm[k] = s->perm[k - 1];
+            k--;
+        }
+        s->perm[k] = i;
+    }
+    if (want_u) orthonormalise_rows(N, N, s->G, ldn, s->perm, s->sv);
+    return 0;
+}
+
+/* X (M x c, c = N or M with full) <- left singular vectors of B0 in
+ * descending order: X = Q [U_B 0; 0 I]. */
+static void svd_left(const svd_work *s, int full, mvg_real *X, size_t ldx)
+{
+    int M = s->M, N = s->N, c = full ? M : N, i, k;
+    size_t ldn = (size_t)N;
+    for (i = 0; i < M; i++)
+        for (k = 0; k < c; k++) {
+            mvg_real v;
+            if (k < N)
+                v = i < N ? s->G[(size_t)s->perm[k] * ldn + i] : 0;
+            else
+                v = i == k ? 1 : 0;
+            X[(size_t)i * ldx + k] = v;
+        }
+    if (M > N) hh_apply_q(M, N, s->H, ldn, s->tau, c, X, ldx, s->w);
+}
+
+/* Y (N x N) <- right singular vectors of B0 (columns) in descending order. */
+static void svd_right(const svd_work *s, mvg_real *Y, size_t ldy)
+{
+    int N = s->N, i, k;
+    for (i = 0; i < N; i++)
+        for (k = 0; k < N; k++)
+            Y[(size_t)i * ldy + k] = s->Vt[(size_t)s->perm[k] * (size_t)N + i];
+}
+
+size_t mvg_svd_workspace(int m, int n, int flags)
+{
+    (void)flags;
+    if (m < 0 || n < 0) return 0;
+    if (m >= n) return svd_work_bytes(m, n, 1);
+    return svd_work_bytes(n, m, 1);
+}
+
+mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
+                   mvg_real *U, int ldu, mvg_real *V, int ldv, int flags,
+                   mvg_arena *ws)
+{
+    int p = m < n ? m : n, full = (flags & MVG_SVD_FULL_U) != 0, ucols, tall = m >= n;
+    int M = tall ? m : n, N = tall ? n : m, i, k;
+    size_t mark;
+    svd_work w;
+    mvg_status st;
+
+    if ((flags & ~MVG_SVD_FULL_U) != 0 || !ws) return MVG_EINVAL;
+    st = mvg_check_mat_finite(m, n, A, lda);
+    if (st != MVG_OK) return st;
+    ucols = full ? m : p;
+    if (p > 0 && !s) return MVG_EINVAL;
+    if (U && mvg_check_mat(m, ucols, U, ldu) != MVG_OK) return MVG_EINVAL;
+    if (V && mvg_check_mat(n, p, V, ldv) != MVG_OK) return MVG_EINVAL;
+    if (p == 0) {
+        if (U)
+            for (i = 0; i < m; i++)
+                for (k = 0; k < ucols; k++) U[(size_t)i * ldu + k] = i == k ? 1 : 0;
+        return MVG_OK;
+    }
+
+    mark = mvg_arena_mark(ws);
+    /* right vectors of B0 are needed for V (tall) or U (wide) */
+    if (svd_work_alloc(&w, M, N, tall ? V != NULL : U != NULL, ws) != 0) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    svd_reduce(&w, A, (size_t)lda, !tall);
+    if (svd_jacobi(&w, tall ? U != NULL : V != NULL) != 0) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOCONV;
+    }
+    for (k = 0; k < p; k++) s[k] = MVG_M(ldexp)(w.sv[w.perm[k]], w.expo);
+    if (tall) {
+        if (U) svd_left(&w, full, U, (size_t)ldu);
+        if (V) svd_right(&w, V, (size_t)ldv);
+    } else {
+        if (U) svd_right(&w, U, (size_t)ldu);
+        if (V) svd_left(&w, 0, V, (size_t)ldv);
+    }
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
+
+/* ----------------------------------------------------------- null vector */
+
+size_t mvg_null_vector_workspace(int m, int n)
+{
+    if (m < 0 || n < 1) return 0;
+    if (m >= n) return svd_work_bytes(m, n, 1);
+    /* QR of A^T (n x m), then singular values of R (values only) */
+    return svd_work_bytes(n, m, 0);
+}
+
+mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x,
+                           mvg_real *smin, mvg_real *ratio, mvg_arena *ws)
+{
+    size_t mark;
+    svd_work w;
+    mvg_real r, big = 0, tmp;
+    int i, ibig = 0;
+    mvg_status st;
+
+    if (n < 1 || !x || !ws) return MVG_EINVAL;
+    st = mvg_check_mat_finite(m, n, A, lda);
+    if (st != MVG_OK) return st;
+
+    mark = mvg_arena_mark(ws);
+    if (m >= n) {
+        mvg_real s1, s2;
+        if (svd_work_alloc(&w, m, n, 1, ws) != 0) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOMEM;
+        }
+        svd_reduce(&w, A, (size_t)lda, 0);
+        if (svd_jacobi(&w, 0) != 0) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOCONV;
+        }
+        s1 = w.sv[w.perm[n - 1]];
+        s2 = n > 1 ? w.sv[w.perm[n - 2]] : 0;
+        for (i = 0; i < n; i++) x[i] = w.Vt[(size_t)w.perm[n - 1] * (size_t)n + i];
+        if (smin) *smin = MVG_M(ldexp)(s1, w.expo);
+        r = n == 1 ? 0 : (s2 > 0 ? s1 / s2 : 1);
+    } else {
+        /* m < n: the last column of the full Q of A^T = Q R is orthogonal to
+         * every row of A, whatever the rank of A. */
+        if (svd_work_alloc(&w, n, m, 0, ws) != 0) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOMEM;
+        }
+        r = 1;               /* n - m >= 2: at least two zero singular values */
+        if (m > 0) {
+            svd_reduce(&w, A, (size_t)lda, 1);
+            if (n - m == 1) {
+                /* the second smallest singular value is s_m(A) */
+                if (svd_jacobi(&w, 0) != 0) {
+                    mvg_arena_reset(ws, mark);
+                    return MVG_ENOCONV;
+                }
+                r = w.sv[w.perm[m - 1]] > 0 ? 0 : 1;
+            }
+        }
+        for (i = 0; i < n; i++) x[i] = i == n - 1 ? 1 : 0;
+        if (m > 0) hh_apply_q(n, m, w.H, (size_t)m, w.tau, 1, x, 1, &tmp);
+        if (smin) *smin = 0;
+    }
+    /* sign convention: the entry of largest magnitude is positive */
+    for (i = 0; i < n; i++)
+        if (MVG_M(fabs)(x[i]) > big) { big = MVG_M(fabs)(x[i]); ibig = i; }
+    if (x[ibig] < 0)
+        for (i = 0; i < n; i++) x[i] = -x[i];
+    if (ratio) *ratio = r;
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
