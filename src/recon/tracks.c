@@ -1,0 +1,121 @@
+/* src/recon/tracks.c - validation and counts of track sets (mvg/tracks.h). */
+#include "mvg/tracks.h"
+
+static int tracks_header_ok(const mvg_tracks *t)
+{
+    if (!t) return 0;
+    if (t->n_views < 0 || t->n_tracks < 0 || t->n_obs < 0) return 0;
+    if (t->n_obs > 0 && !t->obs) return 0;
+    return 1;
+}
+
+mvg_status mvg_tracks_counts(const mvg_tracks *t, int *view_count, int *track_len)
+{
+    int k;
+    if (!tracks_header_ok(t)) return MVG_EINVAL;
+    if (view_count)
+        for (k = 0; k < t->n_views; k++) view_count[k] = 0;
+    if (track_len)
+        for (k = 0; k < t->n_tracks; k++) track_len[k] = 0;
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *o = &t->obs[k];
+        if (o->view < 0 || o->view >= t->n_views) continue;
+        if (o->track < 0 || o->track >= t->n_tracks) continue;
+        if (view_count) view_count[o->view]++;
+        if (track_len) track_len[o->track]++;
+    }
+    return MVG_OK;
+}
+
+size_t mvg_tracks_validate_workspace(int n_views, int n_tracks, int n_obs)
+{
+    size_t s;
+    if (n_views < 0 || n_tracks < 0 || n_obs < 0) return SIZE_MAX;
+    s = mvg_ws_ints((size_t)n_tracks + 1);          /* CSR offsets by track */
+    s = mvg_size_add(s, mvg_ws_ints((size_t)n_obs)); /* observations by track */
+    s = mvg_size_add(s, mvg_ws_ints((size_t)n_views)); /* per-view stamp/count */
+    return s;
+}
+
+mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
+                               mvg_arena *ws)
+{
+    mvg_tracks_info r;
+    size_t mark;
+    int *off, *perm, *vmark;
+    int k, j, nv, nt;
+
+    if (!tracks_header_ok(t) || !ws) return MVG_EINVAL;
+    nv = t->n_views;
+    nt = t->n_tracks;
+    mark = mvg_arena_mark(ws);
+    off = mvg_arena_ints(ws, (size_t)nt + 1);
+    perm = mvg_arena_ints(ws, (size_t)t->n_obs);
+    vmark = mvg_arena_ints(ws, (size_t)nv);
+    if (!off || !perm || !vmark) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+
+    r.bad_obs = -1;
+    r.bad_reason = 0;
+    r.dup_obs = -1;
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *o = &t->obs[k];
+        int why = 0;
+        if (o->view < 0 || o->view >= nv) why = MVG_TRACKS_BAD_VIEW;
+        else if (o->track < 0 || o->track >= nt) why = MVG_TRACKS_BAD_TRACK;
+        else if (!isfinite(o->x) || !isfinite(o->y)) why = MVG_TRACKS_BAD_COORD;
+        if (why) {
+            r.bad_obs = k;
+            r.bad_reason = why;
+            break;
+        }
+    }
+
+    r.min_view_obs = 0;
+    r.min_view = -1;
+    r.n_empty_views = 0;
+    r.n_short_tracks = 0;
+    r.n_usable_tracks = 0;
+    r.max_track_len = 0;
+    if (r.bad_obs < 0) {
+        /* counting sort of the observations by track, then one pass per
+         * track marking the views seen (duplicate = view marked twice) */
+        for (j = 0; j <= nt; j++) off[j] = 0;
+        for (k = 0; k < t->n_obs; k++) off[t->obs[k].track + 1]++;
+        for (j = 0; j < nt; j++) off[j + 1] += off[j];
+        for (k = 0; k < t->n_obs; k++) perm[off[t->obs[k].track]++] = k;
+        for (j = nt; j > 0; j--) off[j] = off[j - 1];
+        off[0] = 0;
+        for (k = 0; k < nv; k++) vmark[k] = -1;
+        for (j = 0; j < nt && r.dup_obs < 0; j++) {
+            int len = off[j + 1] - off[j];
+            for (k = off[j]; k < off[j + 1]; k++) {
+                int v = t->obs[perm[k]].view;
+                if (vmark[v] == j) {
+                    r.dup_obs = perm[k];
+                    break;
+                }
+                vmark[v] = j;
+            }
+            if (len < 2) r.n_short_tracks++;
+            else r.n_usable_tracks++;
+            if (len > r.max_track_len) r.max_track_len = len;
+        }
+        if (r.dup_obs < 0) {
+            for (k = 0; k < nv; k++) vmark[k] = 0;
+            for (k = 0; k < t->n_obs; k++) vmark[t->obs[k].view]++;
+            for (k = 0; k < nv; k++) {
+                if (vmark[k] == 0) r.n_empty_views++;
+                if (r.min_view < 0 || vmark[k] < r.min_view_obs) {
+                    r.min_view_obs = vmark[k];
+                    r.min_view = k;
+                }
+            }
+        }
+    }
+    mvg_arena_reset(ws, mark);
+    if (info) *info = r;
+    return (r.bad_obs >= 0 || r.dup_obs >= 0) ? MVG_EINVAL : MVG_OK;
+}
