@@ -53,7 +53,11 @@ EMB_HEAP_SYMS := malloc calloc realloc free _sbrk _malloc_r _calloc_r _realloc_r
 EMB_WRAP := -Wl,$(subst $(eval) ,$(comma),$(patsubst %,--wrap=%,$(EMB_HEAP_SYMS)))
 comma := ,
 
-EMB_TEST_SRC := $(sort $(wildcard tests/test_*.c))
+# Suites that need the file layer (an mvg/*_io.h header: src/io is not
+# built for the target) or a POSIX file system stay native-only; the rest
+# run on the target unchanged.  EMB_NATIVE_ONLY may be extended by hand.
+EMB_NATIVE_ONLY += $(shell grep -lE '^[ ]*\#[ ]*include[ ]*[<"]mvg/[a-z0-9_]*_io\.h|mkdtemp|mkstemp' tests/test_*.c 2>/dev/null)
+EMB_TEST_SRC := $(filter-out $(EMB_NATIVE_ONLY),$(sort $(wildcard tests/test_*.c)))
 EMB_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
 EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim.c
 
@@ -85,6 +89,7 @@ $(EMB_DIR)/$(1)/tests/%.elf: tests/%.c $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a 
 	@mkdir -p $$(dir $$@)
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a -lm -lc -lgcc -o $$@
 check-qemu-$(1): $$(EMB_IMG_$(1))
+	@$(if $(strip $(EMB_NATIVE_ONLY)),echo "$(1): native-only suites (src/io or POSIX files) not run on the target: $(notdir $(basename $(EMB_NATIVE_ONLY)))")
 	@embedded/run-qemu.sh "$(EMB_QEMU) $(EMB_QEMU_$(1))" $(EMB_TIMEOUT) $(1) $$^
 endef
 $(foreach t,$(EMB_TARGETS),$(eval $(call EMB_target,$(t))))
