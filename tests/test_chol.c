@@ -116,7 +116,7 @@ static void test_chol_hilbert(void **state)
     (void)state;
     for (n = 2; n <= 8; n++) {
         mvg_status st;
-        tu_hilbert(n, H, n);
+        tu_hilbert(n, n, H, n);
         memcpy(L, H, sizeof(mvg_real) * n * n);
         st = mvg_chol_factor(n, L, n);
         if (sizeof(mvg_real) == sizeof(double) || n <= 4) {

@@ -42,7 +42,7 @@ static double lu_resid(int n, const mvg_real *A, int lda, const mvg_real *LU, in
         for (j = 0; j < n; j++) {
             double v = 0;
             for (k = 0; k <= (i < j ? i : j); k++)
-                v += (k == i ? 1.0 : (double)TU_AT(LU, ldl, i, k)) * (double)TU_AT(LU, ldl, k, j);
+                v += (k == i ? 1.0 : TU_AT(LU, ldl, i, k)) * TU_AT(LU, ldl, k, j);
             M[i * n + j] = v;
         }
     for (k = n - 1; k >= 0; k--)                 /* undo the interchanges */
@@ -54,7 +54,7 @@ static double lu_resid(int n, const mvg_real *A, int lda, const mvg_real *LU, in
             }
     for (i = 0; i < n; i++)
         for (j = 0; j < n; j++) {
-            double d = M[i * n + j] - (double)TU_AT(A, lda, i, j);
+            double d = M[i * n + j] - TU_AT(A, lda, i, j);
             s += d * d;
         }
     free(M);
@@ -183,7 +183,7 @@ static void test_lu_hilbert(void **state)
     tu_arena t;
     (void)state;
     tu_arena_open(&t, mvg_lu_workspace(10));
-    tu_hilbert(4, H, 4);
+    tu_hilbert(4, 4, H, 4);
     assert_ok(mvg_lu_det(4, H, 4, &det, &t.a));
     /* relative error of det ~ cond(H4) eps = 1.6e4 eps */
     assert_near(det * 6048000, 1.0, TOL(4 * 16000));
@@ -191,7 +191,7 @@ static void test_lu_hilbert(void **state)
     for (n = 2; n <= (sizeof(mvg_real) == sizeof(double) ? 10 : 5); n++) {
         mvg_real x[10], b[10];
         int i;
-        tu_hilbert(n, H, n);
+        tu_hilbert(n, n, H, n);
         for (i = 0; i < n; i++) b[i] = x[i] = 1;
         assert_ok(mvg_lu_solve(n, 1, H, n, x, 1, &t.a));
         assert_le(tu_prod_resid(n, 1, n, H, n, 0, x, 1, 0, b, 1),

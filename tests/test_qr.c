@@ -46,7 +46,7 @@ static void check_qr(mvg_rng *r, int m, int n, const mvg_real *A, int lda)
     tu_arena_close(&t, 0);
     /* ||A - QR|| <= c m n eps ||A||, ||Q^T Q - I|| <= c m n eps */
     assert_le(tu_prod_resid(m, n, n, Q, ldq, 0, R, ldr, 0, A, lda), TOL(2 * m * n + 4) * an);
-    assert_le(tu_orth_resid(m, n, Q, ldq), TOL(2 * m * n + 4));
+    assert_le(tu_orth_err(m, n, Q, ldq), TOL(2 * m * n + 4));
     for (i = 0; i < n; i++) {
         assert_true(R[i * ldr + i] >= 0);
         for (j = 0; j < i; j++) assert_true(R[i * ldr + j] == 0);
@@ -185,7 +185,7 @@ static void test_rq(void **state)
             tu_arena_close(&t, 0);
             assert_memory_equal(A, Ac, sizeof(mvg_real) * n * ld);
             assert_le(tu_prod_resid(n, n, n, R, ld, 0, Q, ld, 0, A, ld), TOL(4 * n * n) * an);
-            assert_le(tu_orth_resid(n, n, Q, ld), TOL(4 * n * n));
+            assert_le(tu_orth_err(n, n, Q, ld), TOL(4 * n * n));
             for (i = 0; i < n; i++) {
                 assert_true(R[i * ld + i] > 0);
                 for (j = 0; j < i; j++) assert_true(R[i * ld + j] == 0);

@@ -1,20 +1,97 @@
-/* tests/tu_linalg.h - helpers for the dense linear-algebra suites:
- * reference arithmetic in double, special matrices, workspace sweeps.
- * Include after testutil.h. */
+/* tests/tu_linalg.h - residual measures for the eigen/SVD suites (and the
+ * linalg benchmark), computed in double whatever mvg_real is.
+ *
+ * Include after testutil.h (or after <math.h> and "mvg/core.h"; the
+ * helpers in the second part need testutil.h).
+ */
 #ifndef MVG_TU_LINALG_H
 #define MVG_TU_LINALG_H
+#include <math.h>
+#include <stddef.h>
+#include "mvg/core.h"
 
-#define TU_AT(A, ld, i, j) ((A)[(size_t)(i) * (size_t)(ld) + (size_t)(j)])
+#define TU_AT(M, ld, i, j) ((double)(M)[(size_t)(i) * (size_t)(ld) + (size_t)(j)])
 
-/* Frobenius norm (in double) of an m x n block. */
-static inline double tu_fro(int m, int n, const mvg_real *A, int ld)
+/* Frobenius norm of an m x n block. */
+static inline double tu_fro(int m, int n, const mvg_real *A, int lda)
 {
     double s = 0;
     int i, j;
     for (i = 0; i < m; i++)
-        for (j = 0; j < n; j++) s += (double)TU_AT(A, ld, i, j) * (double)TU_AT(A, ld, i, j);
+        for (j = 0; j < n; j++) s += TU_AT(A, lda, i, j) * TU_AT(A, lda, i, j);
     return sqrt(s);
 }
+
+/* ||Q^T Q - I||_F for the c columns of the r x c matrix Q. */
+static inline double tu_orth_err(int r, int c, const mvg_real *Q, int ldq)
+{
+    double e = 0;
+    int i, j, k;
+    for (i = 0; i < c; i++)
+        for (j = 0; j < c; j++) {
+            double d = i == j ? -1.0 : 0.0;
+            for (k = 0; k < r; k++) d += TU_AT(Q, ldq, k, i) * TU_AT(Q, ldq, k, j);
+            e += d * d;
+        }
+    return sqrt(e);
+}
+
+/* ||A - U diag(s) V^T||_F, A m x n, U m x p, V n x p. */
+static inline double tu_svd_resid(int m, int n, int p, const mvg_real *A, int lda,
+                                  const mvg_real *U, int ldu, const mvg_real *s,
+                                  const mvg_real *V, int ldv)
+{
+    double e = 0;
+    int i, j, k;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++) {
+            double d = TU_AT(A, lda, i, j);
+            for (k = 0; k < p; k++)
+                d -= TU_AT(U, ldu, i, k) * (double)s[k] * TU_AT(V, ldv, j, k);
+            e += d * d;
+        }
+    return sqrt(e);
+}
+
+/* ||A V - V diag(w)||_F for the n x n symmetric A (full storage). */
+static inline double tu_eig_resid(int n, const mvg_real *A, int lda, const mvg_real *w,
+                                  const mvg_real *V, int ldv)
+{
+    double e = 0;
+    int i, j, k;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) {
+            double d = -TU_AT(V, ldv, i, j) * (double)w[j];
+            for (k = 0; k < n; k++) d += TU_AT(A, lda, i, k) * TU_AT(V, ldv, k, j);
+            e += d * d;
+        }
+    return sqrt(e);
+}
+
+/* ||A x||_2 for A m x n and x n. */
+static inline double tu_matvec_norm(int m, int n, const mvg_real *A, int lda, const mvg_real *x)
+{
+    double e = 0;
+    int i, j;
+    for (i = 0; i < m; i++) {
+        double d = 0;
+        for (j = 0; j < n; j++) d += TU_AT(A, lda, i, j) * (double)x[j];
+        e += d * d;
+    }
+    return sqrt(e);
+}
+
+/* Hilbert matrix H_ij = 1 / (i + j + 1), m x n. */
+static inline void tu_hilbert(int m, int n, mvg_real *A, int lda)
+{
+    int i, j;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++) A[(size_t)i * lda + j] = (mvg_real)(1.0 / (i + j + 1));
+}
+
+/* ---- for the blas/lu/qr/chol/mat3 suites: these use CMocka's asserts
+ * and testutil.h, so they exist only when testutil.h came first */
+#ifdef MVG_TESTUTIL_H
 
 /* ||op(A) op(B) - C||_F in double, op = transpose when tA / tB is set:
  * op(A) is m x k, op(B) k x n. */
@@ -27,18 +104,12 @@ static inline double tu_prod_resid(int m, int n, int k, const mvg_real *A, int l
         for (j = 0; j < n; j++) {
             double d = 0;
             for (p = 0; p < k; p++)
-                d += (double)(tA ? TU_AT(A, lda, p, i) : TU_AT(A, lda, i, p)) *
-                     (double)(tB ? TU_AT(B, ldb, j, p) : TU_AT(B, ldb, p, j));
-            d -= C ? (double)TU_AT(C, ldc, i, j) : (i == j ? 1.0 : 0.0);
+                d += (tA ? TU_AT(A, lda, p, i) : TU_AT(A, lda, i, p)) *
+                     (tB ? TU_AT(B, ldb, j, p) : TU_AT(B, ldb, p, j));
+            d -= C ? TU_AT(C, ldc, i, j) : (i == j ? 1.0 : 0.0);
             s += d * d;
         }
     return sqrt(s);
-}
-
-/* ||Q^T Q - I||_F for the m x n block Q. */
-static inline double tu_orth_resid(int m, int n, const mvg_real *Q, int ldq)
-{
-    return tu_prod_resid(n, n, m, Q, ldq, 1, Q, ldq, 0, NULL, 0);
 }
 
 /* det of the n x n block A (n <= 16) by Gaussian elimination in double. */
@@ -48,7 +119,7 @@ static inline double tu_det(int n, const mvg_real *A, int lda)
     int i, j, k;
     assert_true(n <= 16);
     for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) W[i * n + j] = (double)TU_AT(A, lda, i, j);
+        for (j = 0; j < n; j++) W[i * n + j] = TU_AT(A, lda, i, j);
     for (k = 0; k < n; k++) {
         int big = k;
         for (i = k + 1; i < n; i++)
@@ -71,13 +142,6 @@ static inline double tu_det(int n, const mvg_real *A, int lda)
     return d;
 }
 
-static inline void tu_hilbert(int n, mvg_real *A, int ld)
-{
-    int i, j;
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) TU_AT(A, ld, i, j) = MVG_R(1.0) / (mvg_real)(i + j + 1);
-}
-
 /* Random symmetric positive definite: A = M M^T / n + shift I. */
 static inline void tu_rand_spd(mvg_rng *r, int n, mvg_real shift, mvg_real *A, int ld)
 {
@@ -89,7 +153,7 @@ static inline void tu_rand_spd(mvg_rng *r, int n, mvg_real shift, mvg_real *A, i
         for (j = 0; j < n; j++) {
             double s = 0;
             for (p = 0; p < n; p++) s += (double)M[i * n + p] * (double)M[j * n + p];
-            TU_AT(A, ld, i, j) = (mvg_real)(s / n) + (i == j ? shift : MVG_R(0.0));
+            A[(size_t)i * ld + j] = (mvg_real)(s / n) + (i == j ? shift : MVG_R(0.0));
         }
     free(M);
 }
@@ -155,5 +219,7 @@ static inline size_t tu_ws_sweep(tu_ws_fn fn, void *ctx, size_t need, mvg_real *
     free(save);
     return used;
 }
+
+#endif /* MVG_TESTUTIL_H */
 
 #endif
