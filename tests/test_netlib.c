@@ -1,4 +1,5 @@
-/* tests/test_netlib.c - the 21 Netlib LP problems in ../shared/data/netlib-lp
+/* tests/test_netlib.c - the MPS reader (inline files, malformed input with
+ * line numbers) and the 21 Netlib LP problems in ../shared/data/netlib-lp
  * read with mvg_mps_read and solved with mvg_lp_solve, against the known
  * optima of optimal_values.csv.
  *
@@ -104,6 +105,183 @@ static void check_solution(const mvg_lp_problem *p, const mvg_real *x,
 }
 #endif
 
+/* ------------------------------------------------------------ the reader */
+
+/* Every section and bound type, free format; the arrays are checked entry
+ * by entry and the LP solved (the optimum worked out by hand below). */
+static const char free_mps[] =
+    "* a comment\n"
+    "NAME          TINY\n"
+    "OBJSENSE\n"
+    "    MAX\n"
+    "ROWS\n"
+    " N  obj\n"
+    " L  lim1\n"
+    " G  lim2\n"
+    " E  eq1\n"
+    " E  eq2\n"
+    " N  other\n"
+    "COLUMNS\n"
+    "    x1  obj  1  lim1  1\n"
+    "    x1  eq1  1\n"
+    "    x2  obj  2  lim2  1\n"
+    "    x2  other 5\n"
+    "    x3  obj  -1  eq2  1\n"
+    "    x4  lim1  1\n"
+    "    x5  obj  1  lim2  1\n"
+    "    x6  eq1  1\n"
+    "    x7  obj  0.5  eq2  1\n"
+    "RHS\n"
+    "    RHS  lim1  4  lim2  -1\n"
+    "    RHS  eq1  2   obj  -3.5\n"
+    "    RHS  eq2  1\n"
+    "    OTHER  lim1  99\n"
+    "RANGES\n"
+    "    RNG  lim1  2.5  eq1  -1\n"
+    "    RNG  eq2  2\n"
+    "BOUNDS\n"
+    " UP BND  x1  3\n"
+    " LO BND  x2  -1\n"
+    " UP BND  x2  1.5\n"
+    " FX BND  x3  0.25\n"
+    " FR BND  x4\n"
+    " MI BND  x5\n"
+    " UP BND  x5  -2\n"
+    " BV BND  x6\n"
+    " UP BND  x7  -1\n"
+    " PL BND  x7\n"
+    "ENDATA\n";
+
+static void test_mps_free(void **state)
+{
+    mvg_mps mp;
+    char err[256];
+    const double inf = (double)MVG_LP_INF;
+    (void)state;
+    assert_ok(mvg_mps_parse(free_mps, sizeof free_mps - 1, "tiny", MVG_MPS_FREE, &mp, err, sizeof err));
+    assert_string_equal(mp.name, "TINY");
+    assert_string_equal(mp.obj_name, "obj");
+    assert_int_equal(mp.lp.rows, 4);
+    assert_int_equal(mp.lp.cols, 7);
+    assert_int_equal(mp.lp.maximize, 1);
+    assert_string_equal(mp.row_names[3], "eq2");
+    assert_string_equal(mp.col_names[6], "x7");
+    assert_near(mp.lp.obj_offset, 3.5, 0);          /* RHS on obj = -constant */
+    assert_near(mp.c[0], 1, 0); assert_near(mp.c[2], -1, 0); assert_near(mp.c[3], 0, 0);
+    assert_near(mp.A[0 * 7 + 0], 1, 0); assert_near(mp.A[0 * 7 + 3], 1, 0);
+    assert_near(mp.A[2 * 7 + 5], 1, 0); assert_near(mp.A[1 * 7 + 1], 1, 0);
+    /* lim1: L 4 range 2.5 -> [1.5, 4]; lim2: G -1 -> [-1, inf);
+     * eq1: E 2 range -1 -> [1, 2]; eq2: E 1 range 2 -> [1, 3]; OTHER set ignored */
+    assert_near(mp.row_lo[0], 1.5, 0); assert_near(mp.row_up[0], 4, 0);
+    assert_near(mp.row_lo[1], -1, 0); assert_true((double)mp.row_up[1] == inf);
+    assert_near(mp.row_lo[2], 1, 0); assert_near(mp.row_up[2], 2, 0);
+    assert_near(mp.row_lo[3], 1, 0); assert_near(mp.row_up[3], 3, 0);
+    assert_near(mp.col_lo[0], 0, 0); assert_near(mp.col_up[0], 3, 0);
+    assert_near(mp.col_lo[1], -1, 0); assert_near(mp.col_up[1], 1.5, 0);
+    assert_near(mp.col_lo[2], 0.25, 0); assert_near(mp.col_up[2], 0.25, 0);
+    assert_true((double)mp.col_lo[3] == -inf && (double)mp.col_up[3] == inf);
+    assert_true((double)mp.col_lo[4] == -inf); assert_near(mp.col_up[4], -2, 0);
+    assert_near(mp.col_lo[5], 0, 0); assert_near(mp.col_up[5], 1, 0);
+    /* UP -1 with lower 0 -> lower -inf, then PL removes the upper bound */
+    assert_true((double)mp.col_lo[6] == -inf && (double)mp.col_up[6] == inf);
+    {
+        /* max x1 + 2 x2 - x3 + x5 + 0.5 x7 + 3.5 with x5 + x2 >= -1 (x5 <= -2),
+         * x7 = eq2 - x3 in [0.75, 2.75], x1 + x6 in [1, 2], x1 + x4 in [1.5, 4]:
+         * x1 = 2 (x6 = 0), x2 = 1.5, x3 = 0.25, x5 = -2, x7 = 2.75:
+         * 2 + 3 - 0.25 - 2 + 1.375 + 3.5 = 7.625 */
+        size_t need = mvg_lp_workspace(mp.lp.rows, mp.lp.cols);
+        tu_arena ta;
+        mvg_real x[7];
+        mvg_lp_report rep;
+        tu_arena_open(&ta, need);
+        assert_ok(mvg_lp_solve(&mp.lp, NULL, x, NULL, NULL, &rep, &ta.a));
+        tu_arena_close(&ta, 0);
+        assert_near(rep.objective, 7.625, TOL(100));
+        assert_near(x[0], 2, TOL(100));
+        assert_near(x[6], 2.75, TOL(100));
+    }
+    mvg_mps_free(&mp);
+    mvg_mps_free(&mp);                               /* idempotent */
+}
+
+/* Fixed format: names with blanks, fields by column, no RHS set name. */
+static void test_mps_fixed(void **state)
+{
+    static const char fixed[] =
+        "NAME          FIX\n"
+        "ROWS\n"
+        " N  COST\n"
+        " G  ROW A\n"
+        " L  ROW B\n"
+        "COLUMNS\n"
+        "    X ONE     COST      1.0            ROW A     1.0\n"
+        "    X ONE     ROW B     1.0\n"
+        "    X TWO     COST      2.0            ROW A     1.0\n"
+        "RHS\n"
+        "              ROW A     2.0            ROW B     1.5\n"
+        "BOUNDS\n"
+        " UP BND       X TWO     5.0\n"
+        "ENDATA\n";
+    mvg_mps mp;
+    char err[256];
+    (void)state;
+    assert_ok(mvg_mps_parse(fixed, sizeof fixed - 1, "fix", MVG_MPS_FIXED, &mp, err, sizeof err));
+    assert_int_equal(mp.lp.rows, 2);
+    assert_int_equal(mp.lp.cols, 2);
+    assert_string_equal(mp.row_names[0], "ROW A");
+    assert_string_equal(mp.col_names[1], "X TWO");
+    assert_near(mp.row_lo[0], 2, 0);
+    assert_near(mp.row_up[1], 1.5, 0);
+    assert_near(mp.col_up[1], 5, 0);
+    assert_near(mp.A[1 * 2 + 0], 1, 0);
+    mvg_mps_free(&mp);
+    /* read as free MPS the blanks split the names: a clear error */
+    assert_status(mvg_mps_parse(fixed, sizeof fixed - 1, "fix", MVG_MPS_FREE, &mp, err, sizeof err),
+                  MVG_EPARSE);
+    assert_non_null(strstr(err, "fix:4:"));
+    assert_null(mp.A);
+}
+
+/* Malformed files: the status, and the line number in the message. */
+static void test_mps_errors(void **state)
+{
+    static const struct { const char *text; int line; const char *what; } bad[] = {
+        {"NAME X\nROWS\n N obj\n L r1\nCOLUMNS\n x obj 1 r9 2\nENDATA\n", 6, "unknown row"},
+        {"NAME X\nROWS\n N obj\n L r1\nCOLUMNS\n x obj 1 r1 2..5\nENDATA\n", 6, "bad coefficient"},
+        {"NAME X\nROWS\n N obj\n Q r1\nENDATA\n", 4, "unknown row type"},
+        {"NAME X\nROWS\n N obj\n L r1\nCOLUMNS\n x obj 1\nRHS\n rhs r1 1\nBOUNDS\n XX b x 1\nENDATA\n", 10, "unknown bound type"},
+        {"NAME X\nROWS\n N obj\n L r1\nCOLUMNS\n x obj 1\nBOUNDS\n UP b y 1\nENDATA\n", 8, "unknown column"},
+        {"NAME X\nROWS\n N obj\nCOLUMNS\n x obj 1\n", 6, "missing ENDATA"},
+        {"NAME X\nROWS\n L r1\nCOLUMNS\n x r1 1\nENDATA\n", 6, "no objective"},
+        {"NAME X\nROWS\n N obj\nFOO\nENDATA\n", 4, "unknown section"},
+        {"NAME X\nROWS\n N obj\n L obj\nENDATA\n", 4, "duplicate row"},
+        {"NAME X\nROWS\n N obj\n L r\nCOLUMNS\n x obj 1\n y obj 1\n x r 1\nENDATA\n", 8, "continues"},
+        {"NAME X\nROWS\n N obj\n L r\nCOLUMNS\n x obj 1\nBOUNDS\n UP b x\nENDATA\n", 8, "bad bound value"},
+        {"NAME X\nROWS\n N obj\n L r\nCOLUMNS\n x obj 1\nBOUNDS\n UP x\nENDATA\n", 8, "needs a value"},
+        {"NAME X\nROWS\n N obj\n L r\nCOLUMNS\n x obj 1\nRHS\n rhs r 1e400x\nENDATA\n", 8, "bad value"},
+    };
+    size_t k;
+    char err[256], want[32];
+    mvg_mps mp;
+    (void)state;
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        mvg_status st = mvg_mps_parse(bad[k].text, strlen(bad[k].text), "bad.mps", MVG_MPS_FREE,
+                                      &mp, err, sizeof err);
+        if (st != MVG_EPARSE || !strstr(err, bad[k].what)) print_error("case %d: %s\n", (int)k, err);
+        assert_status(st, MVG_EPARSE);
+        snprintf(want, sizeof want, "bad.mps:%d: ", bad[k].line);
+        if (strncmp(err, want, strlen(want)) != 0) print_error("case %d: '%s' lacks '%s'\n", (int)k, err, want);
+        assert_true(strncmp(err, want, strlen(want)) == 0);
+        assert_non_null(strstr(err, bad[k].what));
+        assert_null(mp.A);
+    }
+    assert_status(mvg_mps_read("/nonexistent/x.mps", MVG_MPS_FREE, &mp, err, sizeof err), MVG_EIO);
+    assert_non_null(strstr(err, "cannot open"));
+    assert_status(mvg_mps_read(NULL, MVG_MPS_FREE, &mp, err, sizeof err), MVG_EINVAL);
+    assert_status(mvg_mps_parse("x", 1, "s", (mvg_mps_format)7, &mp, err, sizeof err), MVG_EINVAL);
+    mvg_mps_free(NULL);
+}
+
 static void test_netlib(void **state)
 {
     char dirbuf[512], path[1024], err[512];
@@ -168,6 +346,9 @@ static void test_netlib(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mps_free),
+        cmocka_unit_test(test_mps_fixed),
+        cmocka_unit_test(test_mps_errors),
         cmocka_unit_test(test_netlib),
     };
     return cmocka_run_group_tests_name("netlib", tests, NULL, NULL);
