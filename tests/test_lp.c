@@ -450,7 +450,7 @@ static void test_workspace(void **state)
     tu_arena_close(&t, 0);
     assert_near(x[0], 2, TOL(100));
     assert_int_equal(mvg_lp_workspace(-1, 3), SIZE_MAX);
-    assert_true(mvg_lp_workspace(5000, 4) < 4u * 1024 * 1024);   /* cheiral stays small */
+    assert_true(mvg_lp_workspace(5000, 4) < 2u * 1024 * 1024);   /* cheiral stays small */
 }
 
 static int stop_at_2(void *user, const mvg_lp_progress *pr)

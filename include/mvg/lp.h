@@ -23,15 +23,18 @@
  * until the objective moves, so degenerate problems terminate.  The basis
  * inverse is kept in product form (eta file, dense vectors of length rows)
  * starting from B0 = -I, and reinverted with partial pivoting every
- * MVG_LP_REFACTOR updates; x_B is then recomputed from scratch.  Rows and
+ * MVG_LP_REFACTOR updates (fewer, down to 8, when min(rows, cols) is
+ * small); x_B is then recomputed from scratch.  Rows and
  * columns are scaled by powers of two (geometric mean passes, then
  * equilibration), so the tolerances in mvg_lp_options apply to data of
  * unit size; the cost is not rescaled (dual_tol is absolute on c_j times
  * the column scale).
  *
- * Cost per iteration ~ rows * (cols + etas); memory is dense rows x cols
- * plus (min(rows, cols) + MVG_LP_REFACTOR) x rows for the eta file, so a
- * problem with few columns and many rows (the cheiral LP) stays small.
+ * A and the etas are stored packed (nonzeros only), so an iteration costs
+ * about nnz(A) + nnz(etas) + rows.  The workspace is sized for the dense
+ * worst case: rows x cols (value + index) for A and (min(rows, cols) +
+ * refactor period) x rows for the eta file, so a problem with few columns
+ * and many rows (the cheiral LP) stays small: about 1.7 MB for 5015 x 4.
  *
  * Duals: on MVG_OK, y (rows) and z (cols) satisfy c = A^T y + z.  For a
  * minimisation y_i >= 0 when the lower side of row i is active, <= 0 at the

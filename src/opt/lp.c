@@ -4,7 +4,9 @@
  * the logicals s_i = a_i^T x; the equality system is [A -I](x, s) = 0 and
  * every variable carries bounds.  Basis positions are rows: the starting
  * basis is all logicals, B0 = -I, and B^-1 = E_k ... E_1 B0^-1 in product
- * form (each eta stores the FTRAN'd entering column and its pivot row).
+ * form (each eta stores the FTRAN'd entering column, packed, and its pivot
+ * row).  A is kept packed by columns, so pricing and FTRAN cost the number
+ * of nonzeros, not m n.
  */
 #include "mvg/lp.h"
 #include <string.h>
@@ -15,11 +17,13 @@
 
 typedef struct lp {
     int m, n, N;
-    mvg_real *A;        /* m x n scaled, column-major: A[j*m + i]  */
+    mvg_real *Av;       /* scaled A, packed by column (<= m n)      */
+    int *Ai, *Ap;       /* row indices, column starts (n + 1)       */
     mvg_real *rs, *cs;  /* row scales (m), column scales (n)        */
     mvg_real *lo, *up, *x, *cost;   /* N each (scaled)            */
     mvg_real *olo, *oup;            /* N: unperturbed bounds      */
-    mvg_real *eta;      /* cap x m                                  */
+    mvg_real *ev, *epv; /* eta entries (<= cap m), pivot values (cap) */
+    int *ei, *ep;       /* eta row indices, starts (cap + 1)        */
     mvg_real *d, *y, *w; /* m each                                  */
     mvg_real *bt, *bv;  /* 2m: phase-1 breakpoints (step, bound hit) */
     int *bi, *bp;       /* 2m: heap order, basis position           */
@@ -47,9 +51,14 @@ void mvg_lp_options_default(mvg_lp_options *o)
     o->user = NULL;
 }
 
+/* Eta file capacity: the reinversion's min(m, n) etas plus the updates
+ * between reinversions, MVG_LP_REFACTOR at most, fewer for narrow problems
+ * (the cheiral LP: m in the thousands, n = 4), where reinverting is cheap
+ * (O(m k^2), k <= n) and dense etas of length m dominate the memory. */
 static int eta_cap(int m, int n)
 {
-    return (m < n ? m : n) + MVG_LP_REFACTOR;
+    int k = m < n ? m : n, r = 2 * k < 8 ? 8 : 2 * k;
+    return k + (r < MVG_LP_REFACTOR ? r : MVG_LP_REFACTOR);
 }
 
 size_t mvg_lp_workspace(int rows, int cols)
@@ -59,10 +68,15 @@ size_t mvg_lp_workspace(int rows, int cols)
     m = (size_t)rows; n = (size_t)cols; N = m + n;
     cap = (size_t)eta_cap(rows, cols);
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(m, n)));
+    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul(m, n)));
+    s = mvg_size_add(s, mvg_ws_ints(n + 1));
     s = mvg_size_add(s, mvg_ws_reals(m));
     s = mvg_size_add(s, mvg_ws_reals(n));
     s = mvg_size_add(s, mvg_size_mul(6, mvg_ws_reals(N)));
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(cap, m)));
+    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul(cap, m)));
+    s = mvg_size_add(s, mvg_ws_reals(cap));
+    s = mvg_size_add(s, mvg_ws_ints(cap + 1));
     s = mvg_size_add(s, mvg_size_mul(3, mvg_ws_reals(m)));
     s = mvg_size_add(s, mvg_ws_ints(m));
     s = mvg_size_add(s, mvg_ws_ints(N));
@@ -78,7 +92,9 @@ static int lp_alloc(lp *L, mvg_arena *ws)
 {
     size_t m = (size_t)L->m, n = (size_t)L->n, N = (size_t)L->N;
     size_t cap = (size_t)L->cap;
-    L->A = mvg_arena_reals(ws, m * n);
+    L->Av = mvg_arena_reals(ws, m * n);
+    L->Ai = mvg_arena_ints(ws, m * n);
+    L->Ap = mvg_arena_ints(ws, n + 1);
     L->rs = mvg_arena_reals(ws, m);
     L->cs = mvg_arena_reals(ws, n);
     L->lo = mvg_arena_reals(ws, N);
@@ -87,7 +103,10 @@ static int lp_alloc(lp *L, mvg_arena *ws)
     L->cost = mvg_arena_reals(ws, N);
     L->olo = mvg_arena_reals(ws, N);
     L->oup = mvg_arena_reals(ws, N);
-    L->eta = mvg_arena_reals(ws, cap * m);
+    L->ev = mvg_arena_reals(ws, cap * m);
+    L->ei = mvg_arena_ints(ws, cap * m);
+    L->epv = mvg_arena_reals(ws, cap);
+    L->ep = mvg_arena_ints(ws, cap + 1);
     L->d = mvg_arena_reals(ws, m);
     L->y = mvg_arena_reals(ws, m);
     L->w = mvg_arena_reals(ws, m);
@@ -100,8 +119,8 @@ static int lp_alloc(lp *L, mvg_arena *ws)
     L->bv = mvg_arena_reals(ws, 2 * m);
     L->bi = mvg_arena_ints(ws, 2 * m);
     L->bp = mvg_arena_ints(ws, 2 * m);
-    return L->A && L->rs && L->cs && L->lo && L->up && L->x && L->cost && L->olo && L->oup &&
-           L->eta && L->d && L->y && L->w && L->head && L->where &&
+    return L->Av && L->Ai && L->Ap && L->rs && L->cs && L->lo && L->up && L->x && L->cost && L->olo && L->oup &&
+           L->ev && L->ei && L->epv && L->ep && L->d && L->y && L->w && L->head && L->where &&
            L->epiv && L->flag && L->newhead && L->bt && L->bv && L->bi && L->bp;
 }
 
@@ -153,9 +172,17 @@ static void lp_scale(lp *L, const mvg_lp_problem *p, int on)
         for (i = 0; i < m; i++) L->rs[i] = pow2_round(L->rs[i]);
         for (j = 0; j < n; j++) L->cs[j] = pow2_round(L->cs[j]);
     }
-    for (j = 0; j < n; j++)
-        for (i = 0; i < m; i++)
-            L->A[(size_t)j * m + i] = p->A[(size_t)i * p->lda + j] * L->rs[i] * L->cs[j];
+    {
+        size_t k = 0;
+        for (j = 0; j < n; j++) {
+            L->Ap[j] = (int)k;
+            for (i = 0; i < m; i++) {
+                mvg_real a = p->A[(size_t)i * p->lda + j];
+                if (a != 0) { L->Av[k] = a * L->rs[i] * L->cs[j]; L->Ai[k++] = i; }
+            }
+        }
+        L->Ap[n] = (int)k;
+    }
 }
 
 /* ---------------------------------------------------------------- basis */
@@ -163,27 +190,37 @@ static void lp_scale(lp *L, const mvg_lp_problem *p, int on)
 /* w := B^-1 w, where on entry w already holds B0^-1 a = -a. */
 static void apply_etas(const lp *L, mvg_real *w)
 {
-    int t, i, m = L->m;
+    int t, k;
     for (t = 0; t < L->neta; t++) {
-        const mvg_real *e = L->eta + (size_t)t * m;
         int pv = L->epiv[t];
         mvg_real wp = w[pv];
         if (wp == 0) continue;
-        wp /= e[pv];
-        for (i = 0; i < m; i++) w[i] -= e[i] * wp;
+        wp /= L->epv[t];
+        for (k = L->ep[t]; k < L->ep[t + 1]; k++) w[L->ei[k]] -= L->ev[k] * wp;
         w[pv] = wp;
     }
+}
+
+/* Append d (pivot position r) to the eta file. */
+static void push_eta(lp *L, const mvg_real *d, int r)
+{
+    int i, k = L->ep[L->neta];
+    for (i = 0; i < L->m; i++)
+        if (i != r && d[i] != 0) { L->ev[k] = d[i]; L->ei[k++] = i; }
+    L->epv[L->neta] = d[r];
+    L->epiv[L->neta++] = r;
+    L->ep[L->neta] = k;
 }
 
 /* d := B^-1 a_j for variable j. */
 static void ftran_col(const lp *L, int j, mvg_real *d)
 {
     int i, m = L->m;
+    for (i = 0; i < m; i++) d[i] = 0;
     if (j < L->n) {
-        const mvg_real *a = L->A + (size_t)j * m;
-        for (i = 0; i < m; i++) d[i] = -a[i];
+        int k;
+        for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) d[L->Ai[k]] = -L->Av[k];
     } else {
-        for (i = 0; i < m; i++) d[i] = 0;
         d[j - L->n] = 1;                   /* B0^-1 (-e_i) = e_i */
     }
     apply_etas(L, d);
@@ -192,14 +229,12 @@ static void ftran_col(const lp *L, int j, mvg_real *d)
 /* y := B^-T c (c overwritten). */
 static void btran(const lp *L, mvg_real *c, mvg_real *y)
 {
-    int t, i, m = L->m;
+    int t, i, k, m = L->m;
     for (t = L->neta - 1; t >= 0; t--) {
-        const mvg_real *e = L->eta + (size_t)t * m;
         int pv = L->epiv[t];
         mvg_real s = c[pv];
-        for (i = 0; i < m; i++)
-            if (i != pv) s -= e[i] * c[i];
-        c[pv] = s / e[pv];
+        for (k = L->ep[t]; k < L->ep[t + 1]; k++) s -= L->ev[k] * c[L->ei[k]];
+        c[pv] = s / L->epv[t];
     }
     for (i = 0; i < m; i++) y[i] = -c[i];
 }
@@ -225,9 +260,9 @@ static void compute_xb(lp *L)
     for (i = 0; i < m; i++) r[i] = 0;
     for (j = 0; j < n; j++) {
         if (L->where[j] < 0 && L->x[j] != 0) {
-            const mvg_real *a = L->A + (size_t)j * m;
+            int k;
             mvg_real xj = L->x[j];
-            for (i = 0; i < m; i++) r[i] -= a[i] * xj;
+            for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) r[L->Ai[k]] -= L->Av[k] * xj;
         }
     }
     for (i = 0; i < m; i++)
@@ -245,6 +280,7 @@ static void reinvert(lp *L)
 {
     int m = L->m, n = L->n, i, p;
     L->neta = 0;
+    L->ep[0] = 0;
     for (i = 0; i < m; i++) { L->flag[i] = 1; L->newhead[i] = -1; }
     for (p = 0; p < m; p++) {              /* basic logicals keep their row */
         int j = L->head[p];
@@ -261,8 +297,7 @@ static void reinvert(lp *L)
             set_nonbasic(L, j);            /* dependent column */
             continue;
         }
-        memcpy(L->eta + (size_t)L->neta * m, L->d, (size_t)m * sizeof(mvg_real));
-        L->epiv[L->neta++] = best;
+        push_eta(L, L->d, best);
         L->flag[best] = 0;
         L->newhead[best] = j;
     }
@@ -322,14 +357,11 @@ static void duals(lp *L, int phase)
 
 static mvg_real reduced_cost(const lp *L, int j, int phase)
 {
-    int m = L->m, i;
+    int k;
     mvg_real dj;
     if (j >= L->n) return L->y[j - L->n];   /* column -e_i, cost 0 */
     dj = phase == 1 ? MVG_R(0.0) : L->cost[j];
-    {
-        const mvg_real *a = L->A + (size_t)j * m;
-        for (i = 0; i < m; i++) dj -= a[i] * L->y[i];
-    }
+    for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) dj -= L->Av[k] * L->y[L->Ai[k]];
     return dj;
 }
 
@@ -576,6 +608,7 @@ static mvg_real lp_setup(lp *L, const mvg_lp_problem *p)
     memcpy(L->olo, L->lo, (size_t)L->N * sizeof(mvg_real));
     memcpy(L->oup, L->up, (size_t)L->N * sizeof(mvg_real));
     L->neta = 0;
+    L->ep[0] = 0;
     compute_xb(L);
     return sig;
 }
@@ -712,8 +745,7 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
             else L.where[lv] = hit < L.x[lv] ? NB_LO : NB_UP;  /* not reached */
             L.head[rpos] = q;
             L.where[q] = rpos;
-            memcpy(L.eta + (size_t)L.neta * L.m, L.d, (size_t)L.m * sizeof(mvg_real));
-            L.epiv[L.neta++] = rpos;
+            push_eta(&L, L.d, rpos);
             if (L.neta >= L.cap) { reinvert(&L); fresh = 1; }
         }
         /* anti-cycling: after a run of degenerate steps perturb the bounds
