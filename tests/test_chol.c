@@ -41,7 +41,7 @@ static void test_chol_random(void **state)
         assert_ok(mvg_chol_factor(n, L, ld));
         an = tu_fro(n, n, A, ld);
         /* ||L L^T - A|| <= c n eps ||A|| */
-        assert_le(tu_prod_resid(n, n, n, L, ld, 0, L, ld, 1, A, ld), TOL(4 * n) * an);
+        assert_le(tu_prod_resid(n, n, n, L, ld, 0, L, ld, 1, A, ld), TOL(2 * n) * an);
         for (i = 0; i < n; i++) {
             assert_true(L[i * ld + i] > 0);
             for (j = i + 1; j < n; j++) assert_true(L[i * ld + j] == 0);
@@ -58,7 +58,7 @@ static void test_chol_random(void **state)
         /* backward error ||A X - B|| <= c n eps ||A|| ||X|| */
         res = tu_prod_resid(n, 2, n, A, ld, 0, X, 2, 0, B, 2);
         xn = tu_fro(n, 2, X, 2);
-        assert_le(res, TOL(8 * n) * an * xn);
+        assert_le(res, TOL(2 * n) * an * xn);
         free(A); free(L); free(B); free(X);
     }
 }
@@ -152,7 +152,7 @@ static void test_chol_graded(void **state)
             double s = 0;
             for (k = 0; k <= j; k++) s += (double)L[i * N + k] * (double)L[j * N + k];
             /* relative to the scale d_i d_j of the entry */
-            assert_le(fabs(s - (double)A[i * N + j]) / ((double)d[i] * (double)d[j]), TOL(8 * N));
+            assert_le(fabs(s - (double)A[i * N + j]) / ((double)d[i] * (double)d[j]), TOL(N));
         }
 }
 
@@ -256,7 +256,7 @@ static void test_chol_upper_random(void **state)
         assert_ok(mvg_chol_upper(n, C, n, K, ldk));
         for (i = 0; i < n; i++)
             for (j = 0; j < i; j++) C[i * n + j] = C[j * n + i];
-        assert_le(tu_prod_resid(n, n, n, K, ldk, 0, K, ldk, 1, C, n), TOL(4 * n) * tu_fro(n, n, C, n));
+        assert_le(tu_prod_resid(n, n, n, K, ldk, 0, K, ldk, 1, C, n), TOL(2 * n) * tu_fro(n, n, C, n));
         for (i = 0; i < n; i++) {
             assert_true(K[i * ldk + i] > 0);
             for (j = 0; j < i; j++) assert_true(K[i * ldk + j] == 0);

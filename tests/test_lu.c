@@ -73,32 +73,32 @@ static void test_lu_random(void **state)
         mvg_real *A = malloc(sizeof(mvg_real) * n * ld), *LU = malloc(sizeof(mvg_real) * n * ld);
         mvg_real *Ai = malloc(sizeof(mvg_real) * n * ld), *B = malloc(sizeof(mvg_real) * n * 3);
         mvg_real *X = malloc(sizeof(mvg_real) * n * 3), det;
-        double an, ain, growth;
+        double an, ain;
         tu_arena t;
         tu_rand_mat(&r, n, ld, A, ld);           /* padding columns random too */
         memcpy(LU, A, sizeof(mvg_real) * n * ld);
         assert_ok(mvg_lu_factor(n, LU, ld, piv, &sign));
         an = tu_fro(n, n, A, ld);
-        /* partial pivoting: |l_ij| <= 1, and ||P^T L U - A|| <= c n eps ||A|| g */
-        growth = tu_fro(n, n, LU, ld) / an;
+        /* partial pivoting: |l_ij| <= 1, and ||P^T L U - A|| <= c n eps ||A||
+         * (the growth factor of random matrices is small) */
         for (i = 0; i < n; i++) {
             int j;
             for (j = 0; j < i; j++) assert_true(MVG_M(fabs)(LU[i * ld + j]) <= 1);
             for (j = n; j < ld; j++) assert_true(LU[i * ld + j] == A[i * ld + j]); /* pad */
         }
-        assert_le(lu_resid(n, A, ld, LU, ld, piv), TOL(2 * n) * an * (1 + growth));
+        assert_le(lu_resid(n, A, ld, LU, ld, piv), TOL(n) * an);
         tu_arena_open(&t, mvg_lu_workspace(n));
         tu_fill(Ai, (size_t)n * ld, MVG_R(9.0));
         assert_ok(mvg_lu_inverse(n, A, ld, Ai, ld, &t.a));
         ain = tu_fro(n, n, Ai, ld);
         /* ||A A^-1 - I|| <= c n eps ||A|| ||A^-1|| */
-        assert_le(tu_prod_resid(n, n, n, A, ld, 0, Ai, ld, 0, NULL, 0), TOL(4 * n) * an * ain);
+        assert_le(tu_prod_resid(n, n, n, A, ld, 0, Ai, ld, 0, NULL, 0), TOL(n) * an * ain);
         for (i = 0; i < n; i++) assert_true(Ai[i * ld + n] == MVG_R(9.0));
         tu_rand_mat(&r, n, 3, B, 3);
         memcpy(X, B, sizeof(mvg_real) * n * 3);
         assert_ok(mvg_lu_solve(n, 3, A, ld, X, 3, &t.a));
         assert_le(tu_prod_resid(n, 3, n, A, ld, 0, X, 3, 0, B, 3),
-                  TOL(4 * n) * an * tu_fro(n, 3, X, 3));
+                  TOL(n) * an * tu_fro(n, 3, X, 3));
         /* solve_factored gives the same X */
         memcpy(B + 0, B, 0);
         {
@@ -107,7 +107,7 @@ static void test_lu_random(void **state)
             memcpy(X, Y, sizeof(mvg_real) * n * 3);
             assert_ok(mvg_lu_solve_factored(n, 3, LU, ld, piv, X, 3));
             assert_le(tu_prod_resid(n, 3, n, A, ld, 0, X, 3, 0, Y, 3),
-                      TOL(4 * n) * an * tu_fro(n, 3, X, 3));
+                      TOL(n) * an * tu_fro(n, 3, X, 3));
             free(Y);
         }
         /* det = sign prod u_kk, and det(A) det(A^-1) = 1 */
@@ -225,7 +225,7 @@ static void test_lu_graded(void **state)
     assert_ok(mvg_lu_solve(N, 1, A, N, x, 1, &t.a));
     tu_arena_close(&t, 0);
     assert_le(tu_prod_resid(N, 1, N, A, N, 0, x, 1, 0, b, 1),
-              TOL(4 * N) * tu_fro(N, N, A, N) * tu_fro(N, 1, x, 1));
+              TOL(N) * tu_fro(N, N, A, N) * tu_fro(N, 1, x, 1));
 }
 
 static void test_lu_edge(void **state)
@@ -244,6 +244,20 @@ static void test_lu_edge(void **state)
     assert_near(inv[0], 0.25, 0);
     assert_ok(mvg_lu_inverse(1, one, 1, one, 1, &t.a));   /* in place */
     assert_near(one[0], 0.25, 0);
+    tu_arena_close(&t, 0);
+    {
+        mvg_real M[25], M0[25];
+        mvg_rng r;
+        mvg_rng_seed(&r, 6);
+        tu_rand_mat(&r, 5, 5, M, 5);
+        memcpy(M0, M, sizeof M);
+        tu_arena_open(&t, mvg_lu_workspace(5));
+        assert_ok(mvg_lu_inverse(5, M, 5, M, 5, &t.a));      /* in place, n = 5 */
+        assert_le(tu_prod_resid(5, 5, 5, M0, 5, 0, M, 5, 0, NULL, 0),
+                  TOL(5) * tu_fro(5, 5, M0, 5) * tu_fro(5, 5, M, 5));
+        tu_arena_close(&t, 0);
+    }
+    tu_arena_open(&t, 256);
     /* NaN / Inf / bad dims: EINVAL, nothing written */
     nanm[3] = MVG_M(nan)("");
     memcpy(bs, b, sizeof b);

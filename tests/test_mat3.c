@@ -46,10 +46,10 @@ static void test_inv_random(void **state)
         int i;
         tu_rand_mat(&r, 3, 3, A, 3);
         for (i = 0; i < 9; i++) A[i] *= s;
-        assert_near(mvg_det3(A), tu_det(3, A, 3), TOL(16) * pow(tu_fro(3, 3, A, 3), 3));
+        assert_near(mvg_det3(A), tu_det(3, A, 3), TOL(4) * pow(tu_fro(3, 3, A, 3), 3));
         if (mvg_inv3(A, Ai) != MVG_OK) continue;
         assert_le(tu_prod_resid(3, 3, 3, A, 3, 0, Ai, 3, 0, NULL, 0),
-                  TOL(16) * tu_fro(3, 3, A, 3) * tu_fro(3, 3, Ai, 3));
+                  TOL(4) * tu_fro(3, 3, A, 3) * tu_fro(3, 3, Ai, 3));
     }
 }
 

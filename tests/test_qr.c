@@ -44,9 +44,9 @@ static void check_qr(mvg_rng *r, int m, int n, const mvg_real *A, int lda)
     tu_arena_open(&t, mvg_qr_workspace(m, n));
     assert_ok(mvg_qr(m, n, A, lda, Q, ldq, R, ldr, &t.a));
     tu_arena_close(&t, 0);
-    /* ||A - QR|| <= c m n eps ||A||, ||Q^T Q - I|| <= c m n eps */
-    assert_le(tu_prod_resid(m, n, n, Q, ldq, 0, R, ldr, 0, A, lda), TOL(2 * m * n + 4) * an);
-    assert_le(tu_orth_err(m, n, Q, ldq), TOL(2 * m * n + 4));
+    /* ||A - QR|| <= c (m + n) eps ||A||, ||Q^T Q - I|| <= c (m + n) eps */
+    assert_le(tu_prod_resid(m, n, n, Q, ldq, 0, R, ldr, 0, A, lda), TOL(m + n) * an);
+    assert_le(tu_orth_err(m, n, Q, ldq), TOL(m + n));
     for (i = 0; i < n; i++) {
         assert_true(R[i * ldr + i] >= 0);
         for (j = 0; j < i; j++) assert_true(R[i * ldr + j] == 0);
@@ -104,6 +104,26 @@ static void test_qr_hard(void **state)
     check_qr(&r, M, N, A, N);
     for (i = 0; i < M * N; i++) A[i] = (i % N == 0) ? MVG_R(1.0) : MVG_R(0.0);
     check_qr(&r, M, N, A, N);                     /* already-zero sub-columns */
+    tu_hilbert(M, N, A, N);                       /* cond ~ 1e6: residuals still hold */
+    check_qr(&r, M, N, A, N);
+}
+
+/* Q may be written over A (same storage): A is copied to the workspace. */
+static void test_qr_alias(void **state)
+{
+    enum { M = 6, N = 4 };
+    mvg_real A[M * N], A0[M * N], R[N * N];
+    mvg_rng r;
+    tu_arena t;
+    (void)state;
+    mvg_rng_seed(&r, 4);
+    tu_rand_mat(&r, M, N, A, N);
+    memcpy(A0, A, sizeof A);
+    tu_arena_open(&t, mvg_qr_workspace(M, N));
+    assert_ok(mvg_qr(M, N, A, N, A, N, R, N, &t.a));
+    tu_arena_close(&t, 0);
+    assert_le(tu_prod_resid(M, N, N, A, N, 0, R, N, 0, A0, N), TOL(M + N) * tu_fro(M, N, A0, N));
+    assert_le(tu_orth_err(M, N, A, N), TOL(M + N));
 }
 
 static void test_lstsq(void **state)
@@ -152,7 +172,7 @@ static void test_lstsq(void **state)
             }
         res = sqrt(s);
     }
-    assert_le(res, TOL(8 * M * N) * an * (an * tu_fro(N, K, X, K) + tu_fro(M, K, B, K)));
+    assert_le(res, TOL(4 * M * N) * an * (an * tu_fro(N, K, X, K) + tu_fro(M, K, B, K)));
     /* rank deficient: ESINGULAR, X untouched, rcond reported */
     for (i = 0; i < M; i++) A[i * N + 3] = 2 * A[i * N + 1];
     tu_fill(X, N * K, MVG_R(-2.0));
@@ -160,6 +180,46 @@ static void test_lstsq(void **state)
     assert_true(tu_all_equal(X, N * K, MVG_R(-2.0)));
     assert_le(rcond, TOL(M));
     tu_arena_close(&t, 0);
+}
+
+/* Leading dimensions larger than the column counts; square and one-column
+ * systems; X's padding untouched. */
+static void test_lstsq_ld(void **state)
+{
+    static const int dims[][3] = {{5, 5, 1}, {9, 1, 3}, {7, 3, 2}};
+    mvg_rng r;
+    size_t s;
+    (void)state;
+    mvg_rng_seed(&r, 71);
+    for (s = 0; s < sizeof dims / sizeof dims[0]; s++) {
+        int m = dims[s][0], n = dims[s][1], k = dims[s][2], i, j, p;
+        int lda = n + 2, ldb = k + 3, ldx = k + 1;
+        mvg_real A[9 * 7], B[9 * 6], X[5 * 4];
+        double s2 = 0;
+        tu_arena t;
+        tu_rand_mat(&r, m, lda, A, lda);
+        tu_rand_mat(&r, m, ldb, B, ldb);
+        tu_fill(X, sizeof X / sizeof X[0], MVG_R(6.0));
+        tu_arena_open(&t, mvg_qr_lstsq_workspace(m, n, k));
+        assert_ok(mvg_qr_lstsq(m, n, k, A, lda, B, ldb, X, ldx, NULL, &t.a));
+        tu_arena_close(&t, 0);
+        for (i = 0; i < n; i++)
+            for (j = k; j < ldx; j++) assert_true(X[i * ldx + j] == MVG_R(6.0));
+        /* normal equations A^T (A X - B) = 0 */
+        for (i = 0; i < n; i++)
+            for (j = 0; j < k; j++) {
+                double g = 0;
+                for (p = 0; p < m; p++) {
+                    double rp = -TU_AT(B, ldb, p, j);
+                    int q;
+                    for (q = 0; q < n; q++) rp += TU_AT(A, lda, p, q) * TU_AT(X, ldx, q, j);
+                    g += TU_AT(A, lda, p, i) * rp;
+                }
+                s2 += g * g;
+            }
+        assert_le(sqrt(s2), TOL(4 * m) * tu_fro(m, n, A, lda) *
+                                (tu_fro(m, n, A, lda) * tu_fro(n, k, X, ldx) + tu_fro(m, k, B, ldb)));
+    }
 }
 
 static void test_rq(void **state)
@@ -184,8 +244,8 @@ static void test_rq(void **state)
             assert_ok(mvg_rq(n, A, ld, R, ld, Q, ld, &t.a));
             tu_arena_close(&t, 0);
             assert_memory_equal(A, Ac, sizeof(mvg_real) * n * ld);
-            assert_le(tu_prod_resid(n, n, n, R, ld, 0, Q, ld, 0, A, ld), TOL(4 * n * n) * an);
-            assert_le(tu_orth_err(n, n, Q, ld), TOL(4 * n * n));
+            assert_le(tu_prod_resid(n, n, n, R, ld, 0, Q, ld, 0, A, ld), TOL(4 * n) * an);
+            assert_le(tu_orth_err(n, n, Q, ld), TOL(4 * n));
             for (i = 0; i < n; i++) {
                 assert_true(R[i * ld + i] > 0);
                 for (j = 0; j < i; j++) assert_true(R[i * ld + j] == 0);
@@ -198,6 +258,26 @@ static void test_rq(void **state)
             free(A); free(R); free(Q); free(Ac);
         }
     }
+}
+
+/* Exact cases: an upper triangular matrix with a positive diagonal is its
+ * own R (Q = I); diag(-2, 3, -4) gives R = diag(2, 3, 4), Q = diag(-1, 1, -1). */
+static void test_rq_exact(void **state)
+{
+    const mvg_real U[9] = {2, 1, -3, 0, 5, 4, 0, 0, MVG_R(0.5)};
+    const mvg_real D[9] = {-2, 0, 0, 0, 3, 0, 0, 0, -4};
+    mvg_real R[9], Q[9];
+    int i;
+    tu_arena t;
+    (void)state;
+    tu_arena_open(&t, mvg_rq_workspace(3));
+    assert_ok(mvg_rq(3, U, 3, R, 3, Q, 3, &t.a));
+    for (i = 0; i < 9; i++) assert_near(R[i], U[i], TOL(8) * 5);
+    for (i = 0; i < 9; i++) assert_near(Q[i], i % 4 == 0 ? 1 : 0, TOL(8));
+    assert_ok(mvg_rq(3, D, 3, R, 3, Q, 3, &t.a));
+    for (i = 0; i < 9; i++) assert_near(R[i], i % 4 == 0 ? MVG_M(fabs)(D[i]) : 0, TOL(8) * 4);
+    for (i = 0; i < 9; i++) assert_near(Q[i], i % 4 == 0 ? (D[i] < 0 ? -1 : 1) : 0, TOL(8));
+    tu_arena_close(&t, 0);
 }
 
 /* P = K [R | t]: the left 3x3 block M = K R splits back into K and R. */
@@ -309,8 +389,11 @@ int main(void)
         cmocka_unit_test(test_qr_exact),
         cmocka_unit_test(test_qr_random),
         cmocka_unit_test(test_qr_hard),
+        cmocka_unit_test(test_qr_alias),
         cmocka_unit_test(test_lstsq),
+        cmocka_unit_test(test_lstsq_ld),
         cmocka_unit_test(test_rq),
+        cmocka_unit_test(test_rq_exact),
         cmocka_unit_test(test_rq_camera),
         cmocka_unit_test(test_qr_edge),
         cmocka_unit_test(test_qr_workspace),
