@@ -50,8 +50,10 @@ EMB_TESTFLAGS := $(CSTD) -O2 -g -Wall -Wextra -Wno-unused-parameter -Werror \
    -Iembedded/cmocka -Iembedded -Iinclude -Itests
 EMB_LDFLAGS := -nostartfiles -Tembedded/mps2.ld -Wl,--gc-sections
 EMB_HEAP_SYMS := malloc calloc realloc free _sbrk _malloc_r _calloc_r _realloc_r _free_r
-EMB_WRAP := -Wl,$(subst $(eval) ,$(comma),$(patsubst %,--wrap=%,$(EMB_HEAP_SYMS)))
 comma := ,
+empty :=
+space := $(empty) $(empty)
+EMB_WRAP := -Wl,$(subst $(space),$(comma),$(patsubst %,--wrap=%,$(EMB_HEAP_SYMS)))
 
 # Suites that need the file layer (an mvg/*_io.h header: src/io is not
 # built for the target) or a POSIX file system stay native-only; the rest
@@ -61,7 +63,7 @@ EMB_TEST_SRC := $(filter-out $(EMB_NATIVE_ONLY),$(sort $(wildcard tests/test_*.c
 EMB_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
 EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim.c
 
-.PHONY: embedded footprint check-qemu check-qemu-m3 $(EMB_TARGETS:%=embedded-%) $(EMB_TARGETS:%=check-qemu-%)
+.PHONY: embedded footprint check-qemu $(EMB_TARGETS:%=embedded-%) $(EMB_TARGETS:%=check-qemu-%)
 
 define EMB_target
 EMB_OBJ_$(1) := $$(LIB_SRC:%.c=$(EMB_DIR)/$(1)/%.o)
@@ -72,7 +74,7 @@ $(EMB_DIR)/$(1)/libmvg.a: $$(EMB_OBJ_$(1))
 	@rm -f $$@
 	$(EMB_AR) rcs $$@ $$^
 embedded-$(1): $(EMB_DIR)/$(1)/libmvg.a
-	@bad=$$$$($(EMB_NM) -u $$< | grep -wE '$(subst $(eval) ,|,$(EMB_HEAP_SYMS))' || true); \
+	@bad=$$$$($(EMB_NM) -u $$< | grep -wE '$(subst $(space),|,$(EMB_HEAP_SYMS))' || true); \
 	if [ -n "$$$$bad" ]; then echo "heap references in $$<:"; echo "$$$$bad"; exit 1; fi
 	@$(EMB_SIZE) -t $$< | tail -1 | awk '{printf "embedded $(1): text %s data %s bss %s bytes, no heap references\n", $$$$1, $$$$2, $$$$3}'
 
@@ -99,6 +101,45 @@ embedded: $(EMB_TARGETS:%=embedded-%)
 check-qemu: check-qemu-m7 check-qemu-m4f
 
 # keep the runtime objects (pattern-rule intermediates)
-.SECONDARY: $(foreach t,$(EMB_TARGETS),$(EMB_RT_$(t)))
+.SECONDARY: $(foreach t,$(EMB_TARGETS),$(EMB_RT_$(t)) $(EMB_DIR)/$(t)/.wl-pipeline $(EMB_DIR)/$(t)/.wl-standin)
 
-ci-extra:: embedded check-qemu
+ci-extra:: embedded footprint check-qemu
+
+# ---- footprint -------------------------------------------------------------
+# The workload (embedded/workload.h) is the uncalibrated pipeline as soon as
+# a header in include/mvg declares mvg_reconstruct_uncalibrated; until then
+# a stand-in (affine factorization by SVD).  docs/footprint.md says which.
+EMB_PIPELINE_HDR := $(firstword $(shell grep -lw mvg_reconstruct_uncalibrated include/mvg/*.h 2>/dev/null))
+EMB_WL_DEFS := $(if $(EMB_PIPELINE_HDR),-DMVG_EMB_PIPELINE -DMVG_EMB_PIPELINE_HDR='"$(EMB_PIPELINE_HDR:include/%=%)"')
+EMB_FP_SRC := embedded/workload.c embedded/pipeline_min.c embedded/probe.c
+
+define EMB_fp_target
+$(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h) $(EMB_DIR)/$(1)/.wl-$$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -c $$< -o $$@
+$(EMB_DIR)/$(1)/.wl-%:
+	@mkdir -p $$(dir $$@)
+	@rm -f $(EMB_DIR)/$(1)/.wl-*
+	@touch $$@
+# the no-heap link: no syscall library, every heap entry point wrapped
+$(EMB_DIR)/$(1)/pipeline_min.elf: $(EMB_DIR)/$(1)/fp/pipeline_min.o $(EMB_DIR)/$(1)/fp/workload.o $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld mk/embedded.mk
+	$(EMB_CC) $(EMB_ARCH_$(1)) --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) -Wl,-Map=$$@.map $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
+$(EMB_DIR)/$(1)/probe.elf: $(EMB_DIR)/$(1)/fp/probe.o $(EMB_DIR)/$(1)/fp/workload.o $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
+$(EMB_DIR)/$(1)/probe.log: $(EMB_DIR)/$(1)/probe.elf
+	timeout $(EMB_TIMEOUT) $(EMB_QEMU) $(EMB_QEMU_$(1)) -icount shift=0 -nographic -monitor none -serial none \
+	  -chardev stdio,id=sh0 -semihosting-config enable=on,target=native,chardev=sh0 -kernel $$< > $$@.tmp 2>&1 </dev/null \
+	  || { cat $$@.tmp; echo "probe on $(1) failed"; }
+	@mv $$@.tmp $$@
+endef
+$(foreach t,m7 m4f,$(eval $(call EMB_fp_target,$(t))))
+
+$(EMB_DIR)/tools/stackdepth: embedded/tools/stackdepth.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $< -o $@
+
+footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_DIR)/m7/probe.log $(EMB_DIR)/m4f/probe.log
+	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" \
+	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
+	  embedded/footprint.sh > docs/footprint.md.tmp && mv docs/footprint.md.tmp docs/footprint.md
+	@tail -1 docs/footprint.md
