@@ -3,7 +3,7 @@
 # artefacts `make footprint` builds: build/embedded/<target>/ objects, .su
 # and .ci files, the M7 minimal program and the QEMU probe logs.
 # Environment: EMB_DIR, EMB_STACK_MAX, LAYERS, PIPELINE_HDR, HEAP_SYMS.
-set -euo pipefail
+set -eu  # no pipefail: "| head" closes pipes early by design
 D=${EMB_DIR:-build/embedded}
 SD=$D/tools/stackdepth
 targets="m7 m4f m3"
