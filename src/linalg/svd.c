@@ -62,32 +62,51 @@ static void hh_qr(int m, int n, mvg_real *A, size_t lda, mvg_real *tau, mvg_real
     }
 }
 
-/* X (m x c) <- Q X = H_0 ... H_{nr-1} X with the reflectors of hh_qr.
+/* X (m x c, c >= nr) <- the first c columns of Q = H_0 ... H_{nr-1} (the
+ * reflectors of hh_qr), formed by backward accumulation on [I_c; 0] as
+ * LAPACK's dorg2r does: H_k leaves the columns j < k (still e_j) alone.
  * w: c scratch reals. */
-static void hh_apply_q(int m, int nr, const mvg_real *H, size_t ldh, const mvg_real *tau,
-                       int c, mvg_real *X, size_t ldx, mvg_real *w)
+static void hh_form_q(int m, int nr, const mvg_real *H, size_t ldh, const mvg_real *tau,
+                      int c, mvg_real *X, size_t ldx, mvg_real *w)
 {
     int i, j, k;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < c; j++) X[(size_t)i * ldx + j] = i == j ? 1 : 0;
     for (k = nr - 1; k >= 0; k--) {
         mvg_real t = tau[k];
+        mvg_real *xk = X + (size_t)k * ldx;
         if (t == 0) continue;
-        for (j = 0; j < c; j++) w[j] = X[(size_t)k * ldx + j];
+        /* w = t (X_k + sum_i v_i X_i) over the columns k..c-1 */
+        for (j = k; j < c; j++) w[j] = xk[j];
         for (i = k + 1; i < m; i++) {
             mvg_real v = H[(size_t)i * ldh + k];
             const mvg_real *xi = X + (size_t)i * ldx;
-            if (v != 0)
-                for (j = 0; j < c; j++) w[j] += v * xi[j];
+            for (j = k; j < c; j++) w[j] += v * xi[j];
         }
-        for (j = 0; j < c; j++) {
+        for (j = k; j < c; j++) {
             w[j] *= t;
-            X[(size_t)k * ldx + j] -= w[j];
+            xk[j] -= w[j];
         }
         for (i = k + 1; i < m; i++) {
             mvg_real v = H[(size_t)i * ldh + k];
             mvg_real *xi = X + (size_t)i * ldx;
-            if (v != 0)
-                for (j = 0; j < c; j++) xi[j] -= v * w[j];
+            for (j = k; j < c; j++) xi[j] -= v * w[j];
         }
+    }
+}
+
+/* x (m) <- Q x with the reflectors of hh_qr. */
+static void hh_apply_vec(int m, int nr, const mvg_real *H, size_t ldh, const mvg_real *tau,
+                         mvg_real *x)
+{
+    int i, k;
+    for (k = nr - 1; k >= 0; k--) {
+        mvg_real d = x[k];
+        if (tau[k] == 0) continue;
+        for (i = k + 1; i < m; i++) d += H[(size_t)i * ldh + k] * x[i];
+        d *= tau[k];
+        x[k] -= d;
+        for (i = k + 1; i < m; i++) x[i] -= d * H[(size_t)i * ldh + k];
     }
 }
 
@@ -323,22 +342,31 @@ static int svd_jacobi(svd_work *s, int want_u)
     return 0;
 }
 
-/* X (M x c, c = N or M with full) <- left singular vectors of B0 in
- * descending order: X = Q [U_B 0; 0 I]. */
+/* X (M x c, c = N, or M with full) <- left singular vectors of B0 in
+ * descending order: X = Q [U_B 0; 0 I].  Q is formed explicitly first and
+ * then multiplied by U_B row by row (short dot products of length N), as
+ * LAPACK's dgesvd does for tall matrices: more accurate than applying the
+ * reflectors to U_B (long sums over M for every column). */
 static void svd_left(const svd_work *s, int full, mvg_real *X, size_t ldx)
 {
-    int M = s->M, N = s->N, c = full ? M : N, i, k;
+    int M = s->M, N = s->N, c = full ? M : N, i, j, k;
     size_t ldn = (size_t)N;
-    for (i = 0; i < M; i++)
-        for (k = 0; k < c; k++) {
-            mvg_real v;
-            if (k < N)
-                v = i < N ? s->G[(size_t)s->perm[k] * ldn + i] : 0;
-            else
-                v = i == k ? 1 : 0;
-            X[(size_t)i * ldx + k] = v;
+    if (M > N) {
+        hh_form_q(M, N, s->H, ldn, s->tau, c, X, ldx, s->w);
+        for (i = 0; i < M; i++) {
+            mvg_real *xi = X + (size_t)i * ldx;
+            for (k = 0; k < N; k++) {
+                const mvg_real *u = s->G + (size_t)s->perm[k] * ldn;
+                mvg_real d = 0;
+                for (j = 0; j < N; j++) d += xi[j] * u[j];
+                s->w[k] = d;
+            }
+            for (k = 0; k < N; k++) xi[k] = s->w[k];
         }
-    if (M > N) hh_apply_q(M, N, s->H, ldn, s->tau, c, X, ldx, s->w);
+    } else {
+        for (i = 0; i < N; i++)
+            for (k = 0; k < N; k++) X[(size_t)i * ldx + k] = s->G[(size_t)s->perm[k] * ldn + i];
+    }
 }
 
 /* Y (N x N) <- right singular vectors of B0 (columns) in descending order. */
@@ -420,7 +448,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
 {
     size_t mark;
     svd_work w;
-    mvg_real r, big = 0, tmp;
+    mvg_real r, big = 0;
     int i, ibig = 0;
     mvg_status st;
 
@@ -465,7 +493,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
             }
         }
         for (i = 0; i < n; i++) x[i] = i == n - 1 ? 1 : 0;
-        if (m > 0) hh_apply_q(n, m, w.H, (size_t)m, w.tau, 1, x, 1, &tmp);
+        if (m > 0) hh_apply_vec(n, m, w.H, (size_t)m, w.tau, x);
         if (smin) *smin = 0;
     }
     /* sign convention: the entry of largest magnitude is positive */
