@@ -48,7 +48,7 @@ void dgeqrf_(const int *m, const int *n, double *a, const int *lda, double *tau,
 void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda,
              const double *tau, double *work, const int *lwork, int *info);
 
-#define BENCH_TRIALS 21
+#define BENCH_TRIALS 61
 #define BENCH_INPUTS 8
 #define EPS DBL_EPSILON
 
@@ -89,34 +89,67 @@ static void to_colmajor(int r, int c, const double *A, double *B)
 /* One benchmark case: run(ctx, input index) performs one call. */
 typedef void (*run_fn)(void *ctx, int k);
 
-/* Median seconds per call: batches of `reps` calls cycling over the inputs,
- * reps chosen so a batch takes about 2 ms. */
-static double median_time(run_fn f, void *ctx)
+/* Batches of `reps` calls cycling over the inputs, reps chosen so a batch
+ * of f takes about 0.3 ms (short, so load spikes hit few batches). */
+static long calibrate(run_fn f, void *ctx)
 {
-    double t[BENCH_TRIALS], t0, dt;
     long reps = 1, r;
-    int i;
-    for (;;) {                       /* calibrate */
-        t0 = now();
+    for (;;) {
+        double t0 = now();
         for (r = 0; r < reps; r++) f(ctx, (int)(r % BENCH_INPUTS));
-        dt = now() - t0;
-        if (dt > 2e-3 || reps > (1L << 24)) break;
+        if (now() - t0 > 3e-4 || reps > (1L << 24)) return reps;
         reps *= 2;
     }
+}
+
+static double batch(run_fn f, void *ctx, long reps)
+{
+    double t0 = now();
+    long r;
+    for (r = 0; r < reps; r++) f(ctx, (int)(r % BENCH_INPUTS));
+    return (now() - t0) / (double)reps;
+}
+
+/* Median seconds per call of f and g, measured in alternating batches so
+ * both see the same machine load; *ratio = median of the per-trial ratios
+ * f/g. */
+static void median_pair(run_fn f, void *cf, run_fn g, void *cg, double *tf, double *tg,
+                        double *ratio)
+{
+    double a[BENCH_TRIALS], b[BENCH_TRIALS], q[BENCH_TRIALS];
+    long rf = calibrate(f, cf), rg = calibrate(g, cg);
+    int i;
     for (i = 0; i < BENCH_TRIALS; i++) {
-        t0 = now();
-        for (r = 0; r < reps; r++) f(ctx, (int)(r % BENCH_INPUTS));
-        t[i] = (now() - t0) / (double)reps;
+        a[i] = batch(f, cf, rf);
+        b[i] = batch(g, cg, rg);
+        q[i] = a[i] / b[i];
     }
+    qsort(a, BENCH_TRIALS, sizeof a[0], cmp_double);
+    qsort(b, BENCH_TRIALS, sizeof b[0], cmp_double);
+    qsort(q, BENCH_TRIALS, sizeof q[0], cmp_double);
+    *tf = a[BENCH_TRIALS / 2];
+    *tg = b[BENCH_TRIALS / 2];
+    *ratio = q[BENCH_TRIALS / 2];
+}
+
+#if !defined(BENCH_HAVE_CHOL) || !defined(BENCH_HAVE_QR)
+/* one routine alone (LAPACK, when the mvg peer is not in this tree) */
+static double median_time(run_fn f, void *ctx)
+{
+    double t[BENCH_TRIALS];
+    long reps = calibrate(f, ctx);
+    int i;
+    for (i = 0; i < BENCH_TRIALS; i++) t[i] = batch(f, ctx, reps);
     qsort(t, BENCH_TRIALS, sizeof t[0], cmp_double);
     return t[BENCH_TRIALS / 2];
 }
+#endif
 
-static void row(const char *what, const char *peer, double tm, double tl,
+static void row(const char *what, const char *peer, double tm, double tl, double ratio,
                 const char *acc_m, const char *acc_l)
 {
     printf("| %-22s | %-7s | %10.2f | %10.2f | %5.2f | %-34s | %-34s |\n", what, peer,
-           tm * 1e6, tl * 1e6, tm / tl, acc_m, acc_l);
+           tm * 1e6, tl * 1e6, ratio, acc_m, acc_l);
     fflush(stdout);
 }
 
@@ -152,7 +185,7 @@ static void run_eig_lapack(void *c, int k)
 static void bench_eig(int n, mvg_rng *rng)
 {
     eig_ctx e;
-    double q, tm, tl, rm = 0, om = 0, rl = 0, ol = 0;
+    double q, tm, tl, ratio, rm = 0, om = 0, rl = 0, ol = 0;
     char am[64], al[64];
     int i, j, k, info, lw = -1;
     size_t nn = (size_t)n * (size_t)n;
@@ -182,14 +215,13 @@ static void bench_eig(int n, mvg_rng *rng)
         ol = fmax(ol, tu_orth_err(n, n, Zr, n) / EPS);
         free(Zr);
     }
-    tm = median_time(run_eig_mvg, &e);
-    tl = median_time(run_eig_lapack, &e);
+    median_pair(run_eig_mvg, &e, run_eig_lapack, &e, &tm, &tl, &ratio);
     snprintf(am, sizeof am, "AV-VW %.1f, VtV-I %.1f", rm, om);
     snprintf(al, sizeof al, "AV-VW %.1f, VtV-I %.1f", rl, ol);
     {
         char what[64];
         snprintf(what, sizeof what, "eig_jacobi %dx%d", n, n);
-        row(what, "dsyev", tm, tl, am, al);
+        row(what, "dsyev", tm, tl, ratio, am, al);
     }
     for (k = 0; k < BENCH_INPUTS; k++) free(e.A[k]);
     free(e.w); free(e.V); free(e.Z); free(e.work); free(e.buf);
@@ -228,7 +260,7 @@ static void run_svd_lapack(void *c, int k)
 static void bench_svd(int m, int n, mvg_rng *rng)
 {
     svd_ctx e;
-    double q, tm, tl, rm = 0, um = 0, vm = 0, rl = 0, ul = 0, vl = 0;
+    double q, tm, tl, ratio, rm = 0, um = 0, vm = 0, rl = 0, ul = 0, vl = 0;
     char am[64], al[64], what[64];
     int k, info, lw = -1, p = m < n ? m : n;
     size_t mn = (size_t)m * (size_t)n;
@@ -275,12 +307,11 @@ static void bench_svd(int m, int n, mvg_rng *rng)
         free(Ur);
         free(Vr);
     }
-    tm = median_time(run_svd_mvg, &e);
-    tl = median_time(run_svd_lapack, &e);
+    median_pair(run_svd_mvg, &e, run_svd_lapack, &e, &tm, &tl, &ratio);
     snprintf(am, sizeof am, "A-USVt %.1f, U %.1f, V %.1f", rm, um, vm);
     snprintf(al, sizeof al, "A-USVt %.1f, U %.1f, V %.1f", rl, ul, vl);
     snprintf(what, sizeof what, "svd %dx%d (U,V)", m, n);
-    row(what, "dgesvd", tm, tl, am, al);
+    row(what, "dgesvd", tm, tl, ratio, am, al);
     for (k = 0; k < BENCH_INPUTS; k++) { free(e.A[k]); free(e.Ac[k]); }
     free(e.s); free(e.U); free(e.V); free(e.Ul); free(e.VTl); free(e.Z); free(e.work);
     free(e.buf);
@@ -405,7 +436,7 @@ static void run_qr_mvg(void *c, int k)
 static void bench_chol(int n, mvg_rng *rng)
 {
     fac_ctx e;
-    double tl, rl = 0, tm = 0, rm = 0, *L = (double *)xmalloc(sizeof(double) * (size_t)(n * n));
+    double tl, ratio, rl = 0, tm = 0, rm = 0, *L = (double *)xmalloc(sizeof(double) * (size_t)(n * n));
     char al[64], am[64], what[64];
     int k, i, j;
     fac_inputs(&e, n, 1, rng);
@@ -420,15 +451,15 @@ static void bench_chol(int n, mvg_rng *rng)
         rm = fmax(rm, chol_resid(n, e.A[k], e.Z));
 #endif
     }
-    tl = median_time(run_chol_lapack, &e);
     snprintf(al, sizeof al, "A-LLt %.1f", rl);
     snprintf(what, sizeof what, "chol_factor %dx%d", n, n);
 #ifdef BENCH_HAVE_CHOL
-    tm = median_time(run_chol_mvg, &e);
+    median_pair(run_chol_mvg, &e, run_chol_lapack, &e, &tm, &tl, &ratio);
     snprintf(am, sizeof am, "A-LLt %.1f", rm);
-    row(what, "dpotrf", tm, tl, am, al);
+    row(what, "dpotrf", tm, tl, ratio, am, al);
 #else
-    (void)tm; (void)rm; (void)am;
+    tl = median_time(run_chol_lapack, &e);
+    (void)tm; (void)rm; (void)am; (void)ratio;
     printf("| %-22s | %-7s | %10s | %10.2f | %5s | %-34s | %-34s |\n", what, "dpotrf",
            "n/a", tl * 1e6, "-", "(mvg_chol_factor not in this tree)", al);
 #endif
@@ -439,7 +470,7 @@ static void bench_chol(int n, mvg_rng *rng)
 static void bench_qr(int n, mvg_rng *rng)
 {
     fac_ctx e;
-    double q, tl, rl = 0, ol = 0, tm = 0, rm = 0, om = 0;
+    double q, tl, ratio, rl = 0, ol = 0, tm = 0, rm = 0, om = 0;
     double *Qr = (double *)xmalloc(sizeof(double) * (size_t)(n * n));
     double *Rr = (double *)xmalloc(sizeof(double) * (size_t)(n * n));
     char al[64], am[64], what[64];
@@ -477,15 +508,15 @@ static void bench_qr(int n, mvg_rng *rng)
         }
 #endif
     }
-    tl = median_time(run_qr_lapack, &e);
     snprintf(al, sizeof al, "A-QR %.1f, QtQ-I %.1f", rl, ol);
     snprintf(what, sizeof what, "qr_factor %dx%d", n, n);
 #ifdef BENCH_HAVE_QR
-    tm = median_time(run_qr_mvg, &e);
+    median_pair(run_qr_mvg, &e, run_qr_lapack, &e, &tm, &tl, &ratio);
     snprintf(am, sizeof am, "A-QR %.1f, QtQ-I %.1f", rm, om);
-    row(what, "dgeqrf", tm, tl, am, al);
+    row(what, "dgeqrf", tm, tl, ratio, am, al);
 #else
-    (void)tm; (void)rm; (void)om; (void)am;
+    tl = median_time(run_qr_lapack, &e);
+    (void)tm; (void)rm; (void)om; (void)am; (void)ratio;
     printf("| %-22s | %-7s | %10s | %10.2f | %5s | %-34s | %-34s |\n", what, "dgeqrf",
            "n/a", tl * 1e6, "-", "(mvg_qr_factor not in this tree)", al);
 #endif

@@ -13,9 +13,10 @@
  * accurate).  Converged when every off-diagonal entry is zero; a sweep
  * limit turns non-convergence into MVG_ENOCONV.
  *
- * Storage: the working matrix S is kept full (both triangles), so a
- * rotation updates rows p and q contiguously and mirrors them into the
- * columns; V is kept transposed (Vt rows = eigenvectors), contiguous too.
+ * Storage: the working matrix is kept as its strict upper triangle S and
+ * its diagonal d (as in Numerical Recipes' jacobi), so a rotation touches
+ * each of the 2(n-2) other entries of rows/columns p and q once; V is kept
+ * transposed (Vt rows = eigenvectors) so its update is contiguous.
  */
 #include "mvg/eig.h"
 
@@ -27,7 +28,7 @@ size_t mvg_eig_workspace(int n)
     if (n < 0) return 0;
     nn = mvg_size_mul((size_t)n, (size_t)n);
     return mvg_size_add(mvg_size_add(mvg_ws_reals(nn), mvg_ws_reals(nn)),
-                        mvg_ws_ints((size_t)n));
+                        mvg_size_add(mvg_ws_reals((size_t)n), mvg_ws_ints((size_t)n)));
 }
 
 /* |x| negligible next to the diagonal pair (d1, d2), or below the range
@@ -39,13 +40,18 @@ static int negligible(mvg_real x, mvg_real d1, mvg_real d2)
            ax <= MVG_REAL_MIN / MVG_EPS;
 }
 
-/* One rotation annihilating S[p][q] (p < q), S n x n full symmetric. */
-static void rotate(int n, mvg_real *S, size_t lds, mvg_real *Vt, int p, int q)
+/* The plane rotation of Rutishauser's formulas on the pair (g, h):
+ * g' = g - s (h + tau g), h' = h + s (g - tau h). */
+#define EIG_ROT(g, h) do { mvg_real g_ = (g), h_ = (h); \
+        (g) = g_ - s * (h_ + tau * g_); (h) = h_ + s * (g_ - tau * h_); } while (0)
+
+/* One rotation annihilating a_pq (p < q) of the matrix held as its strict
+ * upper triangle in S and its diagonal in d. */
+static void rotate(int n, mvg_real *S, size_t lds, mvg_real *d, mvg_real *Vt, int p, int q)
 {
     mvg_real *sp = S + (size_t)p * lds, *sq = S + (size_t)q * lds;
-    mvg_real apq = sp[q], app = sp[p], aqq = sq[q];
-    mvg_real theta = (aqq - app) / (2 * apq), t, c, s, tau;
-    int r;
+    mvg_real apq = sp[q], theta = (d[q] - d[p]) / (2 * apq), t, r, c, s, tau;
+    int k;
     /* t = tan(phi), the smaller root of t^2 + 2 t theta - 1 = 0
      * (Golub & Van Loan 8.5.2); overflow-safe for huge theta */
     if (MVG_M(fabs)(theta) > 1)
@@ -53,39 +59,27 @@ static void rotate(int n, mvg_real *S, size_t lds, mvg_real *Vt, int p, int q)
     else
         t = 1 / (MVG_M(fabs)(theta) + MVG_M(sqrt)(1 + theta * theta));
     if (theta < 0) t = -t;
-    c = 1 / MVG_M(sqrt)(1 + t * t);
+    r = MVG_M(sqrt)(1 + t * t);
+    c = 1 / r;
     s = t * c;
-    tau = s / (1 + c);
-    sp[p] = app - t * apq;
-    sq[q] = aqq + t * apq;
-    sp[q] = sq[p] = 0;
-    /* Rutishauser's update of the other entries of rows/columns p, q:
-     * a_rp' = a_rp - s (a_rq + tau a_rp), a_rq' = a_rq + s (a_rp - tau a_rq) */
-    for (r = 0; r < n; r++) {
-        mvg_real x, y;
-        if (r == p || r == q) continue;
-        x = sp[r];
-        y = sq[r];
-        sp[r] = x - s * (y + tau * x);
-        sq[r] = y + s * (x - tau * y);
-    }
-    for (r = 0; r < n; r++) {
-        if (r == p || r == q) continue;
-        S[(size_t)r * lds + p] = sp[r];
-        S[(size_t)r * lds + q] = sq[r];
-    }
+    tau = t / (1 + r);              /* = s / (1 + c) */
+    d[p] -= t * apq;
+    d[q] += t * apq;
+    sp[q] = 0;
+    /* rows/columns p and q, reading the upper triangle only:
+     * a_kp, a_kq at S[k][p], S[k][q] (k < p), S[p][k], S[k][q] (p < k < q),
+     * S[p][k], S[q][k] (k > q) */
+    for (k = 0; k < p; k++) EIG_ROT(S[(size_t)k * lds + p], S[(size_t)k * lds + q]);
+    for (k = p + 1; k < q; k++) EIG_ROT(sp[k], S[(size_t)k * lds + q]);
+    for (k = q + 1; k < n; k++) EIG_ROT(sp[k], sq[k]);
     if (Vt) {
         mvg_real *vp = Vt + (size_t)p * (size_t)n, *vq = Vt + (size_t)q * (size_t)n;
-        for (r = 0; r < n; r++) {
-            mvg_real x = vp[r], y = vq[r];
-            vp[r] = x - s * (y + tau * x);
-            vq[r] = y + s * (x - tau * y);
-        }
+        for (k = 0; k < n; k++) EIG_ROT(vp[k], vq[k]);
     }
 }
 
-/* Row-cyclic sweeps on S; returns the sweep count or -1 at the limit. */
-static int jacobi_sweeps(int n, mvg_real *S, mvg_real *Vt)
+/* Row-cyclic sweeps; returns the sweep count or -1 at the limit. */
+static int jacobi_sweeps(int n, mvg_real *S, mvg_real *d, mvg_real *Vt)
 {
     size_t lds = (size_t)n;
     int sweep, p, q;
@@ -94,8 +88,7 @@ static int jacobi_sweeps(int n, mvg_real *S, mvg_real *Vt)
         for (p = 0; p < n - 1; p++)
             for (q = p + 1; q < n; q++) {
                 mvg_real *x = S + (size_t)p * lds + q;
-                if (*x != 0 && negligible(*x, S[(size_t)p * lds + p], S[(size_t)q * lds + q]))
-                    *x = S[(size_t)q * lds + p] = 0;
+                if (*x != 0 && negligible(*x, d[p], d[q])) *x = 0;
                 off += MVG_M(fabs)(*x);
             }
         if (off == 0) return sweep - 1;
@@ -104,12 +97,12 @@ static int jacobi_sweeps(int n, mvg_real *S, mvg_real *Vt)
             for (q = p + 1; q < n; q++) {
                 mvg_real x = S[(size_t)p * lds + q];
                 if (x == 0) continue;
-                if (negligible(x, S[(size_t)p * lds + p], S[(size_t)q * lds + q])) {
-                    S[(size_t)p * lds + q] = S[(size_t)q * lds + p] = 0;
+                if (negligible(x, d[p], d[q])) {
+                    S[(size_t)p * lds + q] = 0;
                     continue;
                 }
                 if (MVG_M(fabs)(x) <= thresh) continue;
-                rotate(n, S, lds, Vt, p, q);
+                rotate(n, S, lds, d, Vt, p, q);
             }
     }
     return -1;
@@ -119,7 +112,7 @@ mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
                           mvg_real *V, int ldv, int *sweeps, mvg_arena *ws)
 {
     size_t mark, nn, ldn = (size_t)n;
-    mvg_real *S, *Vt, amax = 0, scale;
+    mvg_real *S, *Vt, *d, amax = 0, scale;
     int *perm, i, j, k, nsw, expo = 0;
     mvg_status st;
 
@@ -138,38 +131,38 @@ mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
     mark = mvg_arena_mark(ws);
     S = mvg_arena_reals(ws, nn);
     Vt = V ? mvg_arena_reals(ws, nn) : NULL;
+    d = mvg_arena_reals(ws, ldn);
     perm = mvg_arena_ints(ws, ldn);
-    if (!S || (V && !Vt) || !perm) {
+    if (!S || (V && !Vt) || !d || !perm) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
     /* exact power-of-two scaling keeps every intermediate in range */
     if (amax > 0) (void)MVG_M(frexp)(amax, &expo);
     scale = MVG_M(ldexp)(MVG_R(1.0), -expo);
-    for (i = 0; i < n; i++)
-        for (j = 0; j <= i; j++)
-            S[(size_t)i * ldn + j] = S[(size_t)j * ldn + i] =
-                scale * A[(size_t)i * (size_t)lda + j];
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < i; j++) S[(size_t)j * ldn + i] = scale * A[(size_t)i * (size_t)lda + j];
+        d[i] = scale * A[(size_t)i * (size_t)lda + i];
+    }
     if (Vt)
         for (i = 0; i < n; i++)
             for (j = 0; j < n; j++) Vt[(size_t)i * ldn + j] = i == j ? 1 : 0;
-    nsw = jacobi_sweeps(n, S, Vt);
+    nsw = jacobi_sweeps(n, S, d, Vt);
     if (nsw < 0) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOCONV;
     }
     /* ascending order (insertion sort; stable) */
     for (i = 0; i < n; i++) {
-        mvg_real d = S[(size_t)i * ldn + i];
         k = i;
-        while (k > 0 && S[(size_t)perm[k - 1] * ldn + perm[k - 1]] > d) {
+        while (k > 0 && d[perm[k - 1]] > d[i]) {
             perm[k] = perm[k - 1];
             k--;
         }
         perm[k] = i;
     }
     for (k = 0; k < n; k++)
-        w[k] = MVG_M(ldexp)(S[(size_t)perm[k] * ldn + perm[k]], expo);
+        w[k] = MVG_M(ldexp)(d[perm[k]], expo);
     if (V)
         for (i = 0; i < n; i++)
             for (k = 0; k < n; k++)

@@ -20,95 +20,9 @@
  * overflow) and the singular values are scaled back at the end.
  */
 #include "mvg/svd.h"
+#include "linalg_priv.h"   /* mvg__qr_house, mvg__qr_form_q, mvg__qr_apply_one (qr.c) */
 
 #define SVD_MAX_SWEEPS 60
-
-/* ------------------------------------------------------------ Householder */
-
-/* In place Householder QR of the m x n (m >= n) matrix A: R in the upper
- * triangle, v_k below the diagonal (implicit 1 at (k,k)), H_k = I - tau_k
- * v_k v_k^T, Q = H_0 ... H_{n-1}.  w: n scratch reals.  Same storage
- * convention as mvg_qr_factor (include/mvg/qr.h). */
-static void hh_qr(int m, int n, mvg_real *A, size_t lda, mvg_real *tau, mvg_real *w)
-{
-    int i, j, k;
-    for (k = 0; k < n; k++) {
-        mvg_real alpha = A[(size_t)k * lda + k], sigma = 0, nrm, beta, scal;
-        for (i = k + 1; i < m; i++) {
-            mvg_real x = A[(size_t)i * lda + k];
-            sigma += x * x;
-        }
-        if (sigma == 0) { tau[k] = 0; continue; }   /* H_k = I */
-        nrm = MVG_M(sqrt)(alpha * alpha + sigma);
-        beta = alpha >= 0 ? -nrm : nrm;
-        tau[k] = (beta - alpha) / beta;
-        scal = 1 / (alpha - beta);
-        for (i = k + 1; i < m; i++) A[(size_t)i * lda + k] *= scal;
-        A[(size_t)k * lda + k] = beta;
-        /* apply H_k to the trailing columns k+1..n-1, row by row */
-        for (j = k + 1; j < n; j++) w[j] = A[(size_t)k * lda + j];
-        for (i = k + 1; i < m; i++) {
-            const mvg_real *ai = A + (size_t)i * lda;
-            mvg_real v = ai[k];
-            for (j = k + 1; j < n; j++) w[j] += v * ai[j];
-        }
-        for (j = k + 1; j < n; j++) w[j] *= tau[k];
-        for (j = k + 1; j < n; j++) A[(size_t)k * lda + j] -= w[j];
-        for (i = k + 1; i < m; i++) {
-            mvg_real *ai = A + (size_t)i * lda;
-            mvg_real v = ai[k];
-            for (j = k + 1; j < n; j++) ai[j] -= v * w[j];
-        }
-    }
-}
-
-/* X (m x c, c >= nr) <- the first c columns of Q = H_0 ... H_{nr-1} (the
- * reflectors of hh_qr), formed by backward accumulation on [I_c; 0] as
- * LAPACK's dorg2r does: H_k leaves the columns j < k (still e_j) alone.
- * w: c scratch reals. */
-static void hh_form_q(int m, int nr, const mvg_real *H, size_t ldh, const mvg_real *tau,
-                      int c, mvg_real *X, size_t ldx, mvg_real *w)
-{
-    int i, j, k;
-    for (i = 0; i < m; i++)
-        for (j = 0; j < c; j++) X[(size_t)i * ldx + j] = i == j ? 1 : 0;
-    for (k = nr - 1; k >= 0; k--) {
-        mvg_real t = tau[k];
-        mvg_real *xk = X + (size_t)k * ldx;
-        if (t == 0) continue;
-        /* w = t (X_k + sum_i v_i X_i) over the columns k..c-1 */
-        for (j = k; j < c; j++) w[j] = xk[j];
-        for (i = k + 1; i < m; i++) {
-            mvg_real v = H[(size_t)i * ldh + k];
-            const mvg_real *xi = X + (size_t)i * ldx;
-            for (j = k; j < c; j++) w[j] += v * xi[j];
-        }
-        for (j = k; j < c; j++) {
-            w[j] *= t;
-            xk[j] -= w[j];
-        }
-        for (i = k + 1; i < m; i++) {
-            mvg_real v = H[(size_t)i * ldh + k];
-            mvg_real *xi = X + (size_t)i * ldx;
-            for (j = k; j < c; j++) xi[j] -= v * w[j];
-        }
-    }
-}
-
-/* x (m) <- Q x with the reflectors of hh_qr. */
-static void hh_apply_vec(int m, int nr, const mvg_real *H, size_t ldh, const mvg_real *tau,
-                         mvg_real *x)
-{
-    int i, k;
-    for (k = nr - 1; k >= 0; k--) {
-        mvg_real d = x[k];
-        if (tau[k] == 0) continue;
-        for (i = k + 1; i < m; i++) d += H[(size_t)i * ldh + k] * x[i];
-        d *= tau[k];
-        x[k] -= d;
-        for (i = k + 1; i < m; i++) x[i] -= d * H[(size_t)i * ldh + k];
-    }
-}
 
 /* ----------------------------------------------------------------- Jacobi */
 
@@ -305,7 +219,7 @@ static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans)
             for (j = 0; j < N; j++)
                 s->H[(size_t)i * ldn + j] =
                     scale * (trans ? A[(size_t)j * lda + i] : A[(size_t)i * lda + j]);
-        hh_qr(M, N, s->H, ldn, s->tau, s->w);
+        mvg__qr_house(M, N, s->H, N, s->tau);
         for (j = 0; j < N; j++)
             for (i = 0; i < N; i++)
                 s->G[(size_t)j * ldn + i] = i <= j ? s->H[(size_t)i * ldn + j] : 0;
@@ -349,10 +263,18 @@ static int svd_jacobi(svd_work *s, int want_u)
  * reflectors to U_B (long sums over M for every column). */
 static void svd_left(const svd_work *s, int full, mvg_real *X, size_t ldx)
 {
-    int M = s->M, N = s->N, c = full ? M : N, i, j, k;
+    int M = s->M, N = s->N, i, j, k;
     size_t ldn = (size_t)N;
     if (M > N) {
-        hh_form_q(M, N, s->H, ldn, s->tau, c, X, ldx, s->w);
+        if (!full) {
+            mvg__qr_form_q(M, N, s->H, N, s->tau, X, (int)ldx);
+        } else {
+            /* all M columns: H_k leaves the columns j < k (e_j) alone */
+            for (i = 0; i < M; i++)
+                for (k = 0; k < M; k++) X[(size_t)i * ldx + k] = i == k ? 1 : 0;
+            for (k = N - 1; k >= 0; k--)
+                mvg__qr_apply_one(M, k, s->H, N, s->tau[k], M - k, X + k, (int)ldx);
+        }
         for (i = 0; i < M; i++) {
             mvg_real *xi = X + (size_t)i * ldx;
             for (k = 0; k < N; k++) {
@@ -493,7 +415,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
             }
         }
         for (i = 0; i < n; i++) x[i] = i == n - 1 ? 1 : 0;
-        if (m > 0) hh_apply_vec(n, m, w.H, (size_t)m, w.tau, x);
+        for (i = m - 1; i >= 0; i--) mvg__qr_apply_one(n, i, w.H, m, w.tau[i], 1, x, 1);
         if (smin) *smin = 0;
     }
     /* sign convention: the entry of largest magnitude is positive */
