@@ -20,6 +20,9 @@
 # arena.  With call chains ~10 deep this keeps the worst case a few KB,
 # well inside the 64 KB RAM aim for 15 views x 50 points.
 
+comma := ,
+empty :=
+space := $(empty) $(empty)
 EMB_CC   ?= arm-none-eabi-gcc
 EMB_AR   ?= arm-none-eabi-ar
 EMB_SIZE ?= arm-none-eabi-size
@@ -50,15 +53,16 @@ EMB_TESTFLAGS := $(CSTD) -O2 -g -Wall -Wextra -Wno-unused-parameter -Werror \
    -Iembedded/cmocka -Iembedded -Iinclude -Itests
 EMB_LDFLAGS := -nostartfiles -Tembedded/mps2.ld -Wl,--gc-sections
 EMB_HEAP_SYMS := malloc calloc realloc free _sbrk _malloc_r _calloc_r _realloc_r _free_r
-comma := ,
-empty :=
-space := $(empty) $(empty)
 EMB_WRAP := -Wl,$(subst $(space),$(comma),$(patsubst %,--wrap=%,$(EMB_HEAP_SYMS)))
 
-# Suites that need the file layer (an mvg/*_io.h header: src/io is not
-# built for the target) or a POSIX file system stay native-only; the rest
-# run on the target unchanged.  EMB_NATIVE_ONLY may be extended by hand.
-EMB_NATIVE_ONLY += $(shell grep -lE '^[ ]*\#[ ]*include[ ]*[<"]mvg/[a-z0-9_]*_io\.h|mkdtemp|mkstemp' tests/test_*.c 2>/dev/null)
+# Suites that need the file layer stay native-only (src/io is not built for
+# the target): those including a header that only src/io uses (e.g.
+# mvg/tracks_io.h, mvg/mps.h), or using a POSIX file system.  The rest run
+# on the target unchanged.  EMB_NATIVE_ONLY may be extended by hand.
+EMB_IO_HDRS := $(sort $(filter-out $(shell grep -ho 'mvg/[a-z0-9_]*\.h' $(LIB_SRC) /dev/null),\
+    $(shell grep -ho 'mvg/[a-z0-9_]*\.h' $(IO_SRC) /dev/null)))
+EMB_IO_RE := $(subst $(space),|,$(strip mkdtemp mkstemp $(foreach h,$(EMB_IO_HDRS),[<"]$(subst .,\.,$(h))[>"])))
+EMB_NATIVE_ONLY := $(EMB_NATIVE_ONLY) $(shell grep -lE '$(EMB_IO_RE)' tests/test_*.c 2>/dev/null)
 EMB_TEST_SRC := $(filter-out $(EMB_NATIVE_ONLY),$(sort $(wildcard tests/test_*.c)))
 EMB_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
 EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim.c
