@@ -112,15 +112,22 @@ static void test_textbook_diet(void **state)
     mvg_real x[2], y[3], z[2];
     mvg_lp_report rep;
     (void)state;
+    mvg_lp_options o;
+    int dual;
     problem(&p, 3, 2, A, c, lo, up, NULL, NULL, 0);
     p.obj_offset = 10;
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_near(rep.objective, 12.25, TOL(100));
-    assert_near(x[0], 3.75, TOL(100));
-    assert_near(x[1], 0, TOL(100));
-    assert_near(y[1], 0.15, TOL(100));
-    assert_near(z[1], 0.05, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
+    for (dual = 0; dual < 2; dual++) {     /* c >= 0: the slack basis is dual feasible */
+        mvg_lp_options_default(&o);
+        o.dual = dual;
+        assert_ok(solve(&p, &o, x, y, z, &rep));
+        assert_near(rep.objective, 12.25, TOL(100));
+        assert_near(x[0], 3.75, TOL(100));
+        assert_near(x[1], 0, TOL(100));
+        assert_near(y[1], 0.15, TOL(100));
+        assert_near(z[1], 0.05, TOL(100));
+        check_kkt(&p, x, y, z, (double)rep.objective);
+        assert_true(dual ? rep.dual_iterations > 0 : rep.dual_iterations == 0);
+    }
 }
 
 /* Free and boxed variables, an equality and a range row:
@@ -179,10 +186,16 @@ static void test_infeasible(void **state)
     mvg_real x[2] = {-7, -7};
     mvg_lp_report rep;
     (void)state;
+    mvg_lp_options o;
     problem(&p, 2, 2, A, c, lo, up, NULL, NULL, 0);
-    assert_status(solve(&p, NULL, x, NULL, NULL, &rep), MVG_EINFEASIBLE);
+    assert_status(solve(&p, NULL, x, NULL, NULL, &rep), MVG_EINFEASIBLE);   /* dual path */
     assert_int_equal(rep.status, MVG_EINFEASIBLE);
+    assert_true(rep.dual_iterations > 0);
     assert_near(x[0], -7, 0);                      /* untouched */
+    mvg_lp_options_default(&o);
+    o.dual = 0;                                    /* primal phase 1 */
+    assert_status(solve(&p, &o, x, NULL, NULL, &rep), MVG_EINFEASIBLE);
+    assert_int_equal(rep.dual_iterations, 0);
     problem(&p, 1, 1, A2, c2, lo2, up2, clo2, cup2, 1);     /* x in [0,1], x >= 3 */
     assert_status(solve(&p, NULL, x, NULL, NULL, &rep), MVG_EINFEASIBLE);
 }
@@ -357,6 +370,53 @@ static void test_random_duality(void **state)
     }
 }
 
+/* Random covering-type LPs min c^T x, c >= 0, x in [0, u] or [0, inf),
+ * rows >= b (or ranges) made feasible by a known x0: the slack basis is
+ * dual feasible, so the dual simplex runs; its optimum must satisfy the
+ * KKT conditions and equal the primal-only one. */
+static void test_random_dual(void **state)
+{
+    enum { MMAX = 40, NMAX = 25 };
+    mvg_real A[MMAX * NMAX], c[NMAX], rlo[MMAX], rup[MMAX], clo[NMAX], cup[NMAX];
+    mvg_real x[NMAX], y[MMAX], z[NMAX];
+    mvg_rng rng;
+    int trial;
+    (void)state;
+    int dual_runs = 0;
+    mvg_rng_seed(&rng, 77);
+    for (trial = 0; trial < 40; trial++) {
+        int m = 1 + (int)mvg_rng_below(&rng, MMAX), n = 1 + (int)mvg_rng_below(&rng, NMAX), i, j;
+        mvg_lp_problem p;
+        mvg_lp_options o;
+        mvg_lp_report rd, rp;
+        double od;
+        for (j = 0; j < n; j++) {
+            c[j] = mvg_rng_range(&rng, MVG_R(0.0), MVG_R(1.0));
+            clo[j] = 0;
+            cup[j] = j % 3 == 0 ? MVG_R(2.0) : INF;
+        }
+        for (i = 0; i < m; i++) {
+            mvg_real act = 0;
+            for (j = 0; j < n; j++) {
+                A[(size_t)i * n + j] = mvg_rng_uniform(&rng) < MVG_R(0.5) ? 0 : mvg_rng_range(&rng, MVG_R(-0.5), MVG_R(1.0));
+                act += A[(size_t)i * n + j] * MVG_R(1.5);      /* x0 = 1.5 */
+            }
+            rlo[i] = act - mvg_rng_range(&rng, MVG_R(0.0), MVG_R(0.5));
+            rup[i] = i % 4 == 0 ? act + 1 : INF;
+        }
+        problem(&p, m, n, A, c, rlo, rup, clo, cup, 0);
+        assert_ok(solve(&p, NULL, x, y, z, &rd));
+        od = check_kkt(&p, x, y, z, (double)rd.objective);
+        dual_runs += rd.dual_iterations > 0;
+        mvg_lp_options_default(&o);
+        o.dual = 0;
+        assert_ok(solve(&p, &o, x, y, z, &rp));
+        check_kkt(&p, x, y, z, (double)rp.objective);
+        assert_near(od, rp.objective, STOL * (1 + fabs((double)rp.objective)));
+    }
+    assert_true(dual_runs >= 20);
+}
+
 /* ------------------------------------------------------------ cheiral LP */
 
 /* Hartley §9 in the shape mvg's recon layer uses it: maximise delta
@@ -396,7 +456,18 @@ static void test_cheiral_margin(void **state)
             A[4 * i + 3] = -1;
         }
         problem(&p, N, 4, A, c, lo, up, clo, cup, 1);
-        assert_ok(solve(&p, NULL, x, y, z, &rep));
+        {
+            /* the primal simplex alone reaches the same margin */
+            mvg_lp_options o;
+            mvg_lp_report rp;
+            mvg_lp_options_default(&o);
+            o.dual = 0;
+            assert_ok(solve(&p, &o, x, y, z, &rp));
+            check_kkt(&p, x, y, z, (double)rp.objective);
+            assert_ok(solve(&p, NULL, x, y, z, &rep));
+            assert_true(rep.dual_iterations > 0);       /* delta at its cap: dual feasible */
+            assert_near(rep.objective, rp.objective, STOL * (1 + fabs((double)rp.objective)));
+        }
         check_kkt(&p, x, y, z, (double)rep.objective);
         assert_near(rep.objective, x[3], 0);
         assert_true((double)x[3] >= (double)smin - STOL);
@@ -451,6 +522,7 @@ static void test_workspace(void **state)
     assert_near(x[0], 2, TOL(100));
     assert_int_equal(mvg_lp_workspace(-1, 3), SIZE_MAX);
     assert_true(mvg_lp_workspace(5000, 4) < 2u * 1024 * 1024);   /* cheiral stays small */
+    assert_int_equal(mvg_lp_workspace(100000, 100000), SIZE_MAX);   /* index overflow */
 }
 
 static int stop_at_2(void *user, const mvg_lp_progress *pr)
@@ -547,6 +619,7 @@ int main(void)
         cmocka_unit_test(test_degenerate_assignment),
         cmocka_unit_test(test_redundant_equalities),
         cmocka_unit_test(test_random_duality),
+        cmocka_unit_test(test_random_dual),
         cmocka_unit_test(test_cheiral_margin),
         cmocka_unit_test(test_workspace),
         cmocka_unit_test(test_limits_and_callback),

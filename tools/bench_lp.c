@@ -108,7 +108,7 @@ static result run_mvg(const mvg_lp_problem *p)
     return R;
 }
 
-static result run_glpk(const mvg_lp_problem *p)
+static result run_glpk(const mvg_lp_problem *p, int meth)
 {
     result R = {0, 1e300, 0, 0, ""};
     int r, reps = 1;
@@ -119,6 +119,7 @@ static result run_glpk(const mvg_lp_problem *p)
         int ret, gs;
         glp_init_smcp(&parm);
         parm.msg_lev = GLP_MSG_OFF;
+        parm.meth = meth;
         t0 = now();
         glp_scale_prob(lp, GLP_SF_AUTO);
         glp_adv_basis(lp, 0);
@@ -139,17 +140,22 @@ static result run_glpk(const mvg_lp_problem *p)
 
 static double tot_mvg, tot_glpk;
 
+/* One table row: mvg, GLPK primal and GLPK dual simplex on problem p;
+ * the ratio is against the faster GLPK method. */
 static void row(const char *name, const mvg_lp_problem *p, double ref)
 {
-    result a = run_mvg(p), b = run_glpk(p);
-    double rel = fabs(a.obj - b.obj) / fmax(1.0, fabs(b.obj));
-    char refs[40] = "";
+    result a = run_mvg(p), b = run_glpk(p, GLP_PRIMAL), d = run_glpk(p, GLP_DUALP);
+    double rel = fmax(fabs(a.obj - b.obj), fabs(a.obj - d.obj)) / fmax(1.0, fabs(b.obj));
+    double best = fmin(b.t, d.t);
+    char refs[40] = "-";
     if (!isnan(ref)) snprintf(refs, sizeof refs, "%.1e", fabs(a.obj - ref) / fmax(1.0, fabs(ref)));
-    printf("| %-10s | %5d x %-4d | %-19.11g | %-19.11g | %7.1e | %8s | %6d | %6d | %9.3f | %9.3f | %5.2f |\n",
-           name, p->rows, p->cols, a.obj, b.obj, rel, refs, a.it, b.it, 1e3 * a.t, 1e3 * b.t, a.t / b.t);
-    if (!a.ok || !b.ok) printf("|            | status: mvg %s, glpk %s |\n", a.st, b.st);
+    printf("| %-10s | %5d x %-4d | %-19.11g | %-19.11g | %7.1e | %7s | %5d | %5d / %-5d | %8.3f | %8.3f / %-8.3f | %5.2f |\n",
+           name, p->rows, p->cols, a.obj, b.obj, rel, refs, a.it, b.it, d.it, 1e3 * a.t,
+           1e3 * b.t, 1e3 * d.t, a.t / best);
+    if (!a.ok || !b.ok || !d.ok)
+        printf("|            | status: mvg %s, glpk primal %s, dual %s |\n", a.st, b.st, d.st);
     tot_mvg += a.t;
-    tot_glpk += b.t;
+    tot_glpk += best;
 }
 
 /* ---------------------------------------------------------------- cheiral */
@@ -252,10 +258,11 @@ int main(int argc, char **argv)
     int variant;
     double nl_mvg, nl_glpk;
     glp_term_out(GLP_OFF);
-    printf("mvg_lp_solve vs GLPK %s glp_simplex (times: ms, min over repetitions; ratio = mvg/GLPK)\n\n",
-           glp_version());
-    printf("| problem    | rows x cols | mvg objective       | GLPK objective      | rel diff | vs ref   | mvg it | GLPK it | mvg ms    | GLPK ms   | ratio |\n");
-    printf("|------------|-------------|---------------------|---------------------|---------|----------|--------|--------|-----------|-----------|-------|\n");
+    printf("mvg_lp_solve vs GLPK %s glp_simplex, primal and dual (times: ms, min over repetitions;\n"
+           "ratio = mvg / faster GLPK method; rel diff: |mvg - GLPK| / max(1, |GLPK|), worst of the two;\n"
+           "vs ref: mvg against optimal_values.csv, objective constant included)\n\n", glp_version());
+    printf("| problem    | rows x cols | mvg objective       | GLPK objective      | rel diff | vs ref  | mvg it | GLPK it p / d | mvg ms   | GLPK ms primal / dual | ratio |\n");
+    printf("|------------|-------------|---------------------|---------------------|---------|---------|-------|---------------|----------|-----------------------|-------|\n");
     snprintf(path, sizeof path, "%s/optimal_values.csv", dir);
     f = fopen(path, "r");
     if (!f) {
@@ -289,7 +296,8 @@ int main(int argc, char **argv)
         row(variant ? "cheiral(-)" : "cheiral(+)", &p, NAN);
         free(store[0]); free(store[1]); free(store[2]); free(store[3]);
     }
-    printf("\nNetlib total: mvg %.1f ms, GLPK %.1f ms (ratio %.2f); cheiral total: mvg %.2f ms, GLPK %.2f ms (ratio %.2f)\n",
+    printf("\nNetlib total: mvg %.1f ms, GLPK (faster method per problem) %.1f ms, ratio %.2f\n"
+           "cheiral total: mvg %.2f ms, GLPK (faster method) %.2f ms, ratio %.3f\n",
            1e3 * nl_mvg, 1e3 * nl_glpk, nl_mvg / nl_glpk, 1e3 * (tot_mvg - nl_mvg),
            1e3 * (tot_glpk - nl_glpk), (tot_mvg - nl_mvg) / (tot_glpk - nl_glpk));
     return 0;

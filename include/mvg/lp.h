@@ -16,8 +16,12 @@
  *
  * Method: revised simplex on [A  -I] (x, s) = 0 with one logical s_i = a_i^T x
  * per row carrying the row bounds; all variables bounded (bound flips in the
- * ratio test).  Composite phase 1 minimises the sum of bound violations,
- * phase 2 the cost.  Dantzig pricing with a Harris two-pass ratio test; after
+ * ratio test).  If the all-logical start is dual feasible (the cheiral LP;
+ * min c^T x with c >= 0 at lower bounds) a dual simplex (largest violation
+ * leaves, Harris dual ratio test) runs first.  Otherwise, or when the dual
+ * stalls, composite primal phase 1 minimises the sum of bound violations
+ * with a long-step (breakpoint-passing) ratio test; phase 2 the cost; the
+ * primal simplex always makes the final optimality check.  Dantzig pricing with a Harris two-pass ratio test; after
  * opts.stall_limit consecutive degenerate steps the solver switches to
  * Bland's rule (smallest index enters, smallest index leaves among ties)
  * until the objective moves, so degenerate problems terminate.  The basis
@@ -111,7 +115,11 @@ typedef struct mvg_lp_options {
     mvg_real pivot_tol;      /* smallest pivot accepted; default sqrt(MVG_EPS) */
     int scale;               /* nonzero (default): scale rows and columns    */
     int bland;               /* nonzero: Bland's rule from the start         */
-    int stall_limit;         /* degenerate steps before Bland; default 50    */
+    int stall_limit;         /* degenerate steps before perturbing, then
+                                before Bland; default 50                     */
+    int dual;                /* nonzero (default): when the slack basis is
+                                dual feasible but not primal feasible, start
+                                with the dual simplex                        */
     /* Called once per iteration (may be NULL); nonzero return stops the
      * solve with MVG_ECALLBACK. */
     int (*progress)(void *user, const mvg_lp_progress *pr);
@@ -125,6 +133,7 @@ typedef struct mvg_lp_report {
     int phase1_iterations;   /* of which in phase 1                          */
     int bound_flips;
     int bland_iterations;    /* iterations taken under Bland's rule          */
+    int dual_iterations;     /* iterations of the dual simplex               */
     int refactorizations;
     mvg_real primal_infeas;  /* max bound violation of x and Ax (unscaled)   */
     mvg_real dual_infeas;    /* max sign violation of y, z (unscaled)        */
@@ -132,8 +141,8 @@ typedef struct mvg_lp_report {
 
 void mvg_lp_options_default(mvg_lp_options *o);
 
-/* Workspace bytes for a problem of the given size (SIZE_MAX on overflow or
- * negative sizes). */
+/* Workspace bytes for a problem of the given size (SIZE_MAX on overflow,
+ * negative sizes or sizes mvg_lp_solve rejects). */
 size_t mvg_lp_workspace(int rows, int cols);
 
 /* Solve the LP.
@@ -147,7 +156,8 @@ size_t mvg_lp_workspace(int rows, int cols);
  *                   and MVG_ENOMEM.
  * @param[in,out] ws arena with mvg_lp_workspace(rows, cols) bytes free.
  * x, y, z must not alias each other or the problem arrays.
- * @return MVG_OK optimal; MVG_EINVAL NULL/bad dimensions/NaN/Inf in A or c,
+ * @return MVG_OK optimal; MVG_EINVAL NULL/bad dimensions (also rows x cols
+ *   or the eta file beyond 2^31 - 1 entries)/NaN/Inf in A or c,
  *   NaN bound or lo > up; MVG_ENOMEM arena too small (nothing written);
  *   MVG_EINFEASIBLE no point satisfies the constraints (to primal_tol);
  *   MVG_EUNBOUNDED the objective is unbounded on the feasible set;

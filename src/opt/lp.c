@@ -47,6 +47,7 @@ void mvg_lp_options_default(mvg_lp_options *o)
     o->scale = 1;
     o->bland = 0;
     o->stall_limit = 50;
+    o->dual = 1;
     o->progress = NULL;
     o->user = NULL;
 }
@@ -61,10 +62,18 @@ static int eta_cap(int m, int n)
     return k + (r < MVG_LP_REFACTOR ? r : MVG_LP_REFACTOR);
 }
 
+/* Sizes whose packed storage fits int indices (nnz(A), eta entries). */
+static int size_ok(int rows, int cols)
+{
+    if (rows < 0 || cols < 0 || rows > (1 << 28) || cols > (1 << 28)) return 0;
+    return (double)rows * (double)cols <= (double)INT32_MAX &&
+           (double)eta_cap(rows, cols) * (double)rows <= (double)INT32_MAX;
+}
+
 size_t mvg_lp_workspace(int rows, int cols)
 {
     size_t m, n, N, cap, s = 0;
-    if (rows < 0 || cols < 0 || rows > (1 << 28) || cols > (1 << 28)) return SIZE_MAX;
+    if (!size_ok(rows, cols)) return SIZE_MAX;
     m = (size_t)rows; n = (size_t)cols; N = m + n;
     cap = (size_t)eta_cap(rows, cols);
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(m, n)));
@@ -551,13 +560,132 @@ static void unperturb(lp *L)
     reinvert(L);
 }
 
+/* ---------------------------------------------------------------- dual */
+
+/* 1 if the current basis is dual feasible for the cost (phase 2). */
+static int dual_feasible(lp *L)
+{
+    int j;
+    duals(L, 2);
+    for (j = 0; j < L->N; j++) {
+        int wj = L->where[j];
+        mvg_real dj;
+        if (wj >= 0 || L->lo[j] == L->up[j]) continue;
+        dj = reduced_cost(L, j, 2);
+        if ((wj == NB_LO && dj < -L->dtol) || (wj == NB_UP && dj > L->dtol) ||
+            (wj == NB_FREE && MVG_M(fabs)(dj) > L->dtol))
+            return 0;
+    }
+    return 1;
+}
+
+enum { DUAL_FEASIBLE, DUAL_INFEASIBLE, DUAL_GAVE_UP, DUAL_STOPPED, DUAL_LIMIT };
+
+/* Dual simplex (Dantzig's rule on the largest bound violation, Harris
+ * two-pass dual ratio test) from a dual feasible basis, until the basis is
+ * primal feasible too.  On a run of degenerate steps it gives up and the
+ * caller continues with the primal simplex from the basis reached. */
+static int dual_simplex(lp *L, const mvg_lp_options *o, int max_iter, int stall)
+{
+    int m = L->m, fresh = 0, deg = 0;
+    mvg_real *rho = L->bt;                   /* row r of B^-1 (bt has 2m) */
+    for (;;) {
+        int i, j, rpos = -1, below = 0, q = -1, dir = 0;
+        mvg_real worst = 0, tmax = MVG_LP_INF, big = 0, tq = 0, delta, target;
+        for (i = 0; i < m; i++) {
+            int hj = L->head[i];
+            mvg_real v = L->x[hj];
+            if (v < L->lo[hj] - L->ptol && L->lo[hj] - v > worst) { worst = L->lo[hj] - v; rpos = i; below = 1; }
+            else if (v > L->up[hj] + L->ptol && v - L->up[hj] > worst) { worst = v - L->up[hj]; rpos = i; below = 0; }
+        }
+        if (rpos < 0) return DUAL_FEASIBLE;
+        if (L->rep->iterations >= max_iter) return DUAL_LIMIT;
+        if (o->progress) {
+            mvg_lp_progress pr;
+            pr.iteration = L->rep->iterations; pr.phase = 1;
+            pr.infeasibility = infeasibility(L); pr.objective = 0;
+            for (j = 0; j < L->N; j++) pr.objective += L->cost[j] * L->x[j];
+            if (o->progress(o->user, &pr)) return DUAL_STOPPED;
+        }
+        duals(L, 2);
+        for (i = 0; i < m; i++) L->w[i] = 0;
+        L->w[rpos] = 1;
+        btran(L, L->w, rho);
+        /* x_r moves by -delta alpha_j when x_j moves by delta: the entering
+         * variable must push x_r toward its violated bound */
+        for (j = 0; j < L->N; j++) {
+            int wj = L->where[j], s;
+            mvg_real al, dj, t;
+            if (wj >= 0 || L->lo[j] == L->up[j]) continue;
+            if (j < L->n) {
+                int k;
+                al = 0;
+                for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) al += L->Av[k] * rho[L->Ai[k]];
+            } else {
+                al = -rho[j - L->n];
+            }
+            if (MVG_M(fabs)(al) <= L->pivtol) continue;
+            s = below ? (al < 0 ? 1 : -1) : (al > 0 ? 1 : -1);   /* sign of delta */
+            if ((wj == NB_LO && s < 0) || (wj == NB_UP && s > 0)) continue;
+            dj = reduced_cost(L, j, 2);
+            t = (MVG_M(fabs)(dj) + L->dtol) / MVG_M(fabs)(al);
+            if (t < tmax) tmax = t;
+        }
+        for (j = 0; j < L->N && finite_bound(tmax); j++) {
+            int wj = L->where[j], s;
+            mvg_real al, dj, t;
+            if (wj >= 0 || L->lo[j] == L->up[j]) continue;
+            if (j < L->n) {
+                int k;
+                al = 0;
+                for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) al += L->Av[k] * rho[L->Ai[k]];
+            } else {
+                al = -rho[j - L->n];
+            }
+            if (MVG_M(fabs)(al) <= L->pivtol) continue;
+            s = below ? (al < 0 ? 1 : -1) : (al > 0 ? 1 : -1);
+            if ((wj == NB_LO && s < 0) || (wj == NB_UP && s > 0)) continue;
+            dj = reduced_cost(L, j, 2);
+            t = MVG_M(fabs)(dj) / MVG_M(fabs)(al);
+            if (t <= tmax && MVG_M(fabs)(al) > big) { big = MVG_M(fabs)(al); q = j; dir = s; tq = t; }
+        }
+        if (q < 0) {
+            if (!fresh) { reinvert(L); fresh = 1; continue; }
+            return DUAL_INFEASIBLE;            /* row rpos cannot be repaired */
+        }
+        ftran_col(L, q, L->d);
+        if (MVG_M(fabs)(L->d[rpos]) <= L->pivtol) {
+            if (!fresh) { reinvert(L); fresh = 1; continue; }
+            return DUAL_GAVE_UP;
+        }
+        {
+            int lv = L->head[rpos];
+            target = below ? L->lo[lv] : L->up[lv];
+            delta = (L->x[lv] - target) / L->d[rpos];
+            if ((mvg_real)dir * delta < 0) delta = 0;     /* rounding */
+            L->x[q] += delta;
+            for (i = 0; i < m; i++) L->x[L->head[i]] -= delta * L->d[i];
+            L->x[lv] = target;
+            L->where[lv] = below ? NB_LO : NB_UP;
+            L->head[rpos] = q;
+            L->where[q] = rpos;
+            push_eta(L, L->d, rpos);
+        }
+        fresh = 0;
+        L->rep->iterations++;
+        L->rep->dual_iterations++;
+        if (L->neta >= L->cap) { reinvert(L); fresh = 1; }
+        if (tq * big <= MVG_EPS) { if (++deg >= stall) return DUAL_GAVE_UP; }
+        else deg = 0;
+    }
+}
+
 /* ---------------------------------------------------------------- driver */
 
 static mvg_status check_problem(const mvg_lp_problem *p)
 {
     int i, j;
-    if (!p || p->rows < 0 || p->cols < 0 || p->rows > (1 << 28) || p->cols > (1 << 28))
-        return MVG_EINVAL;
+    if (!p || !size_ok(p->rows, p->cols)) return MVG_EINVAL;
     if (mvg_check_mat_finite(p->rows, p->cols, p->A, p->lda) != MVG_OK) return MVG_EINVAL;
     if (p->cols > 0 && (!p->c || !mvg_all_finite(p->c, (size_t)p->cols))) return MVG_EINVAL;
     if (p->rows > 0 && (!p->row_lo || !p->row_up)) return MVG_EINVAL;
@@ -681,12 +809,24 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
     L.rep = &r;
     mark = mvg_arena_mark(ws);
     if (!lp_alloc(&L, ws)) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
-    max_iter = o.max_iter > 0 ? o.max_iter : 50 * (L.m + L.n) + 1000;
+    max_iter = o.max_iter > 0 ? o.max_iter :
+               L.m + L.n > (INT32_MAX - 1000) / 50 ? INT32_MAX : 50 * (L.m + L.n) + 1000;
     bland = o.bland != 0;
     mvg_rng_seed(&rng, 0x6c70u);
 
     lp_scale(&L, p, o.scale);
     sig = lp_setup(&L, p);
+
+    /* a dual feasible start (e.g. max delta in the cheiral LP, min c^T x
+     * with c >= 0, x >= 0) goes to the dual simplex first */
+    if (o.dual && !o.bland && infeasibility(&L) > 0 && dual_feasible(&L)) {
+        int d = dual_simplex(&L, &o, max_iter, o.stall_limit);
+        if (d == DUAL_INFEASIBLE) st = MVG_EINFEASIBLE;
+        else if (d == DUAL_STOPPED) st = MVG_ECALLBACK;
+        else if (d == DUAL_LIMIT) st = MVG_ENOCONV;
+        fresh = 0;
+        if (d == DUAL_INFEASIBLE || d == DUAL_STOPPED || d == DUAL_LIMIT) goto done;
+    }
 
     for (;;) {
         int q, dir = 0, rpos = -1, kind, phase;
@@ -765,6 +905,7 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
         }
     }
 
+done:
     r.status = st;
     if (st == MVG_OK) lp_finish(&L, p, sig, x, y, z, &r);
     mvg_arena_reset(ws, mark);
