@@ -54,25 +54,8 @@ mvg_status mvg_chol_factor(int n, mvg_real *A, int lda)
 /* B <- L^-T L^-1 B. */
 static void chol_solve_raw(int n, int nrhs, const mvg_real *L, int ldl, mvg_real *B, int ldb)
 {
-    int i, j, k;
-    for (i = 0; i < n; i++) {                     /* L y = b */
-        mvg_real *bi = B + (size_t)i * (size_t)ldb, d = MVG__AT(L, ldl, i, i);
-        for (k = 0; k < i; k++) {
-            mvg_real l = MVG__AT(L, ldl, i, k);
-            const mvg_real *bk = B + (size_t)k * (size_t)ldb;
-            for (j = 0; j < nrhs; j++) bi[j] -= l * bk[j];
-        }
-        for (j = 0; j < nrhs; j++) bi[j] /= d;
-    }
-    for (i = n - 1; i >= 0; i--) {                /* L^T x = y */
-        mvg_real *bi = B + (size_t)i * (size_t)ldb, d = MVG__AT(L, ldl, i, i);
-        for (k = i + 1; k < n; k++) {
-            mvg_real l = MVG__AT(L, ldl, k, i);
-            const mvg_real *bk = B + (size_t)k * (size_t)ldb;
-            for (j = 0; j < nrhs; j++) bi[j] -= l * bk[j];
-        }
-        for (j = 0; j < nrhs; j++) bi[j] /= d;
-    }
+    mvg__tri_solve(n, nrhs, L, ldl, 1, 0, 0, B, ldb);    /* L y = b */
+    mvg__tri_solve(n, nrhs, L, ldl, 1, 1, 0, B, ldb);    /* L^T x = y */
 }
 
 mvg_status mvg_chol_solve_factored(int n, int nrhs, const mvg_real *L, int ldl,

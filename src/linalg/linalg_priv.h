@@ -29,6 +29,12 @@ void mvg__qr_apply_one(int m, int k, const mvg_real *QR, int ldqr, mvg_real tauk
 void mvg__qr_form_q(int m, int n, const mvg_real *QR, int ldqr, const mvg_real *tau,
                     mvg_real *Q, int ldq);
 
+/* B (n x nrhs) <- op(T)^-1 B for the triangular n x n T: lower (nonzero)
+ * or upper triangle of T, op = transpose when trans, unit diagonal
+ * assumed when unit.  Diagonal entries must be nonzero (not checked). */
+void mvg__tri_solve(int n, int nrhs, const mvg_real *T, int ldt, int lower, int trans,
+                    int unit, mvg_real *B, int ldb);
+
 /* In-place LU with partial pivoting that never stops: an exactly zero pivot
  * column is skipped.  Returns min |u_kk| (+Inf for n == 0); *sign gets the
  * permutation's sign. */

@@ -55,29 +55,14 @@ mvg_status mvg_lu_factor(int n, mvg_real *A, int lda, int *piv, int *sign)
 static void lu_solve_raw(int n, int nrhs, const mvg_real *LU, int lda, const int *piv,
                          mvg_real *B, int ldb)
 {
-    int i, j, k;
+    int j, k;
     for (k = 0; k < n; k++)                       /* row interchanges, in order */
         if (piv[k] != k) {
             mvg_real *a = B + (size_t)k * (size_t)ldb, *b = B + (size_t)piv[k] * (size_t)ldb;
             for (j = 0; j < nrhs; j++) { mvg_real t = a[j]; a[j] = b[j]; b[j] = t; }
         }
-    for (i = 1; i < n; i++) {                     /* L y = P b, unit diagonal */
-        mvg_real *bi = B + (size_t)i * (size_t)ldb;
-        for (k = 0; k < i; k++) {
-            mvg_real l = MVG__AT(LU, lda, i, k);
-            const mvg_real *bk = B + (size_t)k * (size_t)ldb;
-            for (j = 0; j < nrhs; j++) bi[j] -= l * bk[j];
-        }
-    }
-    for (i = n - 1; i >= 0; i--) {                /* U x = y */
-        mvg_real *bi = B + (size_t)i * (size_t)ldb, d = MVG__AT(LU, lda, i, i);
-        for (k = i + 1; k < n; k++) {
-            mvg_real u = MVG__AT(LU, lda, i, k);
-            const mvg_real *bk = B + (size_t)k * (size_t)ldb;
-            for (j = 0; j < nrhs; j++) bi[j] -= u * bk[j];
-        }
-        for (j = 0; j < nrhs; j++) bi[j] /= d;
-    }
+    mvg__tri_solve(n, nrhs, LU, lda, 1, 0, 1, B, ldb);   /* L y = P b, unit L */
+    mvg__tri_solve(n, nrhs, LU, lda, 0, 0, 0, B, ldb);   /* U x = y */
 }
 
 mvg_status mvg_lu_solve_factored(int n, int nrhs, const mvg_real *LU, int lda,

@@ -158,14 +158,7 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
             for (j = 0; j < nrhs; j++) MVG__AT(C, ldc, i, j) = MVG__AT(B, ldb, i, j);
         for (k = 0; k < n; k++)                   /* C <- Q^T B */
             mvg__qr_apply_one(m, k, W, ldw, tau[k], nrhs, C, ldc);
-        for (i = n - 1; i >= 0; i--) {            /* R X = C(0:n) */
-            mvg_real d = MVG__AT(W, ldw, i, i);
-            for (j = 0; j < nrhs; j++) {
-                mvg_real s = MVG__AT(C, ldc, i, j);
-                for (k = i + 1; k < n; k++) s -= MVG__AT(W, ldw, i, k) * MVG__AT(C, ldc, k, j);
-                MVG__AT(C, ldc, i, j) = s / d;
-            }
-        }
+        mvg__tri_solve(n, nrhs, W, ldw, 0, 0, 0, C, ldc);   /* R X = C(0:n) */
         for (i = 0; i < n; i++)
             for (j = 0; j < nrhs; j++) MVG__AT(X, ldx, i, j) = MVG__AT(C, ldc, i, j);
     }
