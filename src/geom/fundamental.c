@@ -1,0 +1,349 @@
+/* src/geom/fundamental.c - fundamental matrix: normalized 8-point, 7-point,
+ * from cameras (Kanatani (20)), epipoles, lines, distances, canonical pair
+ * (Hartley §6). */
+#include "mvg/fundamental.h"
+#include "mvg/normalize.h"
+#include "mvg/svd.h"
+#include "mvg/mat3.h"
+#include "geom_internal.h"
+#include <string.h>
+
+#define DEG_TOL (64 * MVG_EPS)   /* relative singular-value floor */
+
+static mvg_status check_pairs(int n, const mvg_real *x1, int ld1, const mvg_real *x2, int ld2)
+{
+    if (mvg__check_pts(n, 2, x1, ld1) != MVG_OK || mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+        return MVG_EINVAL;
+    return MVG_OK;
+}
+
+/* Row of the linear system x2^T F x1 = 0 in the entries of F (row-major). */
+static void epi_row(const mvg_real T1[9], const mvg_real T2[9], const mvg_real *p1,
+                    const mvg_real *p2, mvg_real *row)
+{
+    mvg_real a = T1[0] * p1[0] + T1[2], b = T1[4] * p1[1] + T1[5];
+    mvg_real c = T2[0] * p2[0] + T2[2], d = T2[4] * p2[1] + T2[5];
+    row[0] = c * a; row[1] = c * b; row[2] = c;
+    row[3] = d * a; row[4] = d * b; row[5] = d;
+    row[6] = a;     row[7] = b;     row[8] = 1;
+}
+
+/* F = T2^T Fn T1, then unit norm / sign. */
+static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_real Fn[9],
+                        mvg_real F[9])
+{
+    mvg_real A[9], T2t[9];
+    mvg_transpose3(T2, T2t);
+    mvg_mul3(T2t, Fn, A);
+    mvg_mul3(A, T1, F);
+    mvg__sign_unit(9, F);
+}
+
+size_t mvg_fundamental_8pt_workspace(int n)
+{
+    int m = n < 9 ? 9 : n;
+    size_t s = mvg_ws_reals((size_t)m * 9);
+    s = mvg_size_add(s, mvg_ws_reals(81));
+    s = mvg_size_add(s, mvg_svd_workspace(m, 9, 0));
+    return s;
+}
+
+mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
+                               int ld2, mvg_real F[9], mvg_arena *ws)
+{
+    mvg_real T1[9], T2[9], s[9], Fn[9], U[9], V[9], sv[3], *A, *VA;
+    size_t mark;
+    mvg_status st;
+    int m, i, j, k;
+    if (!F || !ws || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK) return MVG_EINVAL;
+    if (n < 8) return MVG_EDEGENERATE;
+    if ((st = mvg_normalize_2d(n, x1, ld1, T1)) != MVG_OK) return st;
+    if ((st = mvg_normalize_2d(n, x2, ld2, T2)) != MVG_OK) return st;
+    mark = mvg_arena_mark(ws);
+    m = n < 9 ? 9 : n;                     /* pad to >= 9 rows: full V */
+    A = mvg_arena_reals(ws, (size_t)m * 9);
+    VA = mvg_arena_reals(ws, 81);
+    if (!A || !VA) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    for (i = 0; i < n; i++)
+        epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
+    for (i = n; i < m; i++)
+        for (j = 0; j < 9; j++) A[(size_t)i * 9 + j] = 0;
+    st = mvg_svd(m, 9, A, 9, s, NULL, 9, VA, 9, 0, ws);
+    if (st == MVG_OK && !(s[7] > DEG_TOL * s[0])) st = MVG_EDEGENERATE;
+    if (st == MVG_OK) {
+        for (j = 0; j < 9; j++) Fn[j] = VA[j * 9 + 8];  /* smallest right s.v. */
+        /* rank 2: zero the smallest singular value of Fn */
+        st = mvg_svd(3, 3, Fn, 3, sv, U, 3, V, 3, 0, ws);
+    }
+    if (st == MVG_OK) {
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                mvg_real acc = 0;
+                for (k = 0; k < 2; k++) acc += U[3 * i + k] * sv[k] * V[3 * j + k];
+                Fn[3 * i + j] = acc;
+            }
+        denormalize(T1, T2, Fn, F);
+    }
+    mvg_arena_reset(ws, mark);
+    return st;
+}
+
+/* ----------------------------------------------------------- 7-point */
+
+/* Real roots of c3 a^3 + c2 a^2 + c1 a + c0; returns the count (0..3). */
+static int cubic_roots(mvg_real c3, mvg_real c2, mvg_real c1, mvg_real c0, mvg_real r[3])
+{
+    mvg_real big = MVG_M(fmax)(MVG_M(fmax)(MVG_M(fabs)(c3), MVG_M(fabs)(c2)),
+                               MVG_M(fmax)(MVG_M(fabs)(c1), MVG_M(fabs)(c0)));
+    int nr = 0, i, it;
+    if (!(big > 0)) return 0;
+    if (MVG_M(fabs)(c3) <= 16 * MVG_EPS * big) {     /* quadratic or linear */
+        if (MVG_M(fabs)(c2) <= 16 * MVG_EPS * big) {
+            if (c1 == 0) return 0;
+            r[0] = -c0 / c1;
+            return 1;
+        } else {
+            mvg_real disc = c1 * c1 - 4 * c2 * c0, q;
+            if (disc < 0) return 0;
+            q = -MVG_R(0.5) * (c1 + (c1 >= 0 ? MVG_R(1.0) : MVG_R(-1.0)) * MVG_M(sqrt)(disc));
+            r[nr++] = q / c2;
+            if (q != 0) r[nr++] = c0 / q;
+            return nr;
+        }
+    } else {
+        mvg_real a = c2 / c3, b = c1 / c3, c = c0 / c3;
+        mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
+        mvg_real Q3 = Q * Q * Q;
+        if (R * R < Q3) {                            /* three real roots */
+            mvg_real th = MVG_M(acos)(R / MVG_M(sqrt)(Q3)), sq = -2 * MVG_M(sqrt)(Q);
+            r[0] = sq * MVG_M(cos)(th / 3) - a / 3;
+            r[1] = sq * MVG_M(cos)((th + 2 * MVG_PI) / 3) - a / 3;
+            r[2] = sq * MVG_M(cos)((th - 2 * MVG_PI) / 3) - a / 3;
+            nr = 3;
+        } else {
+            mvg_real A = (R >= 0 ? MVG_R(-1.0) : MVG_R(1.0)) *
+                         MVG_M(cbrt)(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
+            mvg_real B = (A != 0) ? Q / A : 0;
+            r[0] = (A + B) - a / 3;
+            nr = 1;
+        }
+        for (i = 0; i < nr; i++)                     /* polish by Newton */
+            for (it = 0; it < 2; it++) {
+                mvg_real x = r[i];
+                mvg_real f = ((c3 * x + c2) * x + c1) * x + c0;
+                mvg_real df = (3 * c3 * x + 2 * c2) * x + c1;
+                if (df != 0) r[i] = x - f / df;
+            }
+        return nr;
+    }
+}
+
+static mvg_real det_comb(mvg_real a, const mvg_real F1[9], const mvg_real F2[9])
+{
+    mvg_real G[9];
+    int j;
+    for (j = 0; j < 9; j++) G[j] = a * F1[j] + (1 - a) * F2[j];
+    return mvg_det3(G);
+}
+
+size_t mvg_fundamental_7pt_workspace(void)
+{
+    return mvg_size_add(mvg_ws_reals(81 + 81), mvg_svd_workspace(9, 9, 0));
+}
+
+mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, int ld2,
+                               mvg_real F[27], int *nsol, mvg_arena *ws)
+{
+    mvg_real T1[9], T2[9], s[9], F1[9], F2[9], G[9], out[27], roots[3];
+    mvg_real d0, d1, dm, d2, c0, c1, c2, c3, p, *A, *VA;
+    size_t mark;
+    mvg_status st;
+    int i, j, nr, ns = 0;
+    if (!F || !nsol || !ws || check_pairs(7, x1, ld1, x2, ld2) != MVG_OK) return MVG_EINVAL;
+    if ((st = mvg_normalize_2d(7, x1, ld1, T1)) != MVG_OK) return st;
+    if ((st = mvg_normalize_2d(7, x2, ld2, T2)) != MVG_OK) return st;
+    mark = mvg_arena_mark(ws);
+    A = mvg_arena_reals(ws, 81);
+    VA = mvg_arena_reals(ws, 81);
+    if (!A || !VA) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    memset(A, 0, 81 * sizeof *A);          /* rows 7, 8 stay zero */
+    for (i = 0; i < 7; i++)
+        epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
+    st = mvg_svd(9, 9, A, 9, s, NULL, 9, VA, 9, 0, ws);
+    mvg_arena_reset(ws, mark);
+    if (st != MVG_OK) return st;
+    if (!(s[6] > DEG_TOL * s[0])) return MVG_EDEGENERATE;
+    for (j = 0; j < 9; j++) { F1[j] = VA[j * 9 + 7]; F2[j] = VA[j * 9 + 8]; }
+    /* det(a F1 + (1 - a) F2) is a cubic in a: interpolate at a = 0, 1, -1, 2 */
+    d0 = det_comb(MVG_R(0.0), F1, F2);
+    d1 = det_comb(MVG_R(1.0), F1, F2);
+    dm = det_comb(MVG_R(-1.0), F1, F2);
+    d2 = det_comb(MVG_R(2.0), F1, F2);
+    c0 = d0;
+    c2 = (d1 + dm) / 2 - c0;
+    p = (d1 - dm) / 2;                      /* c3 + c1 */
+    c3 = (d2 - c0 - 4 * c2 - 2 * p) / 6;
+    c1 = p - c3;
+    nr = cubic_roots(c3, c2, c1, c0, roots);
+    for (i = 0; i < nr; i++) {
+        for (j = 0; j < 9; j++) G[j] = roots[i] * F1[j] + (1 - roots[i]) * F2[j];
+        if (!MVG__FINITE(G, 9)) continue;
+        denormalize(T1, T2, G, out + 9 * ns);
+        if (MVG__FINITE(out + 9 * ns, 9)) ns++;
+    }
+    if (ns == 0) return MVG_EDEGENERATE;
+    memcpy(F, out, (size_t)ns * 9 * sizeof *F);
+    *nsol = ns;
+    return MVG_OK;
+}
+
+/* ------------------------------------------------------ from cameras */
+
+mvg_status mvg_fundamental_from_cameras(const mvg_real P1[12], const mvg_real P2[12],
+                                        mvg_real F[9])
+{
+    /* (k, l) with eps_ikl = +1 for i = 0, 1, 2 */
+    static const int ck[3] = {1, 2, 0}, cl[3] = {2, 0, 1};
+    mvg_real out[9], n1 = 0, n2 = 0, nf;
+    int i, j;
+    if (!P1 || !P2 || !F || !MVG__FINITE(P1, 12) || !MVG__FINITE(P2, 12)) return MVG_EINVAL;
+    for (i = 0; i < 12; i++) { n1 += P1[i] * P1[i]; n2 += P2[i] * P2[i]; }
+    /* Kanatani (20) with the views swapped (our x2^T F x1 = 0); each of the
+     * four nonzero (k,l),(m,n) orderings contributes the same term, so
+     * F_ij = 4 det(P2^k; P2^l; P1^m; P1^n) for the cyclic (i,k,l), (j,m,n). */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            out[3 * i + j] = 4 * mvg__det4_rows(P2 + 4 * ck[i], P2 + 4 * cl[i],
+                                                P1 + 4 * ck[j], P1 + 4 * cl[j]);
+    nf = mvg__sign_unit(9, out);
+    if (!(nf > DEG_TOL * n1 * n2)) return MVG_EDEGENERATE;
+    memcpy(F, out, sizeof out);
+    return MVG_OK;
+}
+
+/* ------------------------------------------------ epipoles and lines */
+
+size_t mvg_fundamental_epipoles_workspace(void)
+{
+    return mvg_svd_workspace(3, 3, 0);
+}
+
+/* SVD-based epipoles; st MVG_EDEGENERATE when rank F < 2. */
+static mvg_status epipoles(const mvg_real F[9], mvg_real e1[3], mvg_real e2[3],
+                           mvg_arena *ws)
+{
+    mvg_real s[3], U[9], V[9];
+    int i;
+    mvg_status st = mvg_svd(3, 3, F, 3, s, U, 3, V, 3, 0, ws);
+    if (st != MVG_OK) return st;
+    if (!(s[1] > DEG_TOL * s[0])) return MVG_EDEGENERATE;
+    for (i = 0; i < 3; i++) { e1[i] = V[3 * i + 2]; e2[i] = U[3 * i + 2]; }
+    mvg__sign_unit(3, e1);
+    mvg__sign_unit(3, e2);
+    return MVG_OK;
+}
+
+mvg_status mvg_fundamental_epipoles(const mvg_real F[9], mvg_real e1[3], mvg_real e2[3],
+                                    mvg_arena *ws)
+{
+    mvg_real a[3], b[3];
+    mvg_status st;
+    if (!F || !ws || !MVG__FINITE(F, 9)) return MVG_EINVAL;
+    st = epipoles(F, a, b, ws);
+    if (st != MVG_OK) return st;
+    if (e1) memcpy(e1, a, sizeof a);
+    if (e2) memcpy(e2, b, sizeof b);
+    return MVG_OK;
+}
+
+mvg_status mvg_fundamental_epilines(const mvg_real F[9], int view, int n, const mvg_real *x,
+                                    int ld, mvg_real *l, int ldl)
+{
+    int pass, i, k;
+    if (!F || !MVG__FINITE(F, 9) || (view != 1 && view != 2) || ldl < 3 ||
+        (n > 0 && !l) || mvg__check_pts(n, 2, x, ld) != MVG_OK)
+        return MVG_EINVAL;
+    /* pass 0 checks every line is defined, pass 1 writes */
+    for (pass = 0; pass < 2; pass++)
+        for (i = 0; i < n; i++) {
+            const mvg_real *p = x + (size_t)i * ld;
+            mvg_real v[3], h;
+            for (k = 0; k < 3; k++)
+                v[k] = view == 1 ? F[3 * k] * p[0] + F[3 * k + 1] * p[1] + F[3 * k + 2]
+                                 : F[k] * p[0] + F[3 + k] * p[1] + F[6 + k];
+            h = MVG_M(sqrt)(v[0] * v[0] + v[1] * v[1]);
+            if (pass == 0) {
+                if (!(h > MVG_REAL_MIN)) return MVG_EDEGENERATE;
+            } else {
+                for (k = 0; k < 3; k++) l[(size_t)i * ldl + k] = v[k] / h;
+            }
+        }
+    return MVG_OK;
+}
+
+mvg_status mvg_fundamental_sampson(const mvg_real F[9], int n, const mvg_real *x1, int ld1,
+                                   const mvg_real *x2, int ld2, mvg_real *d)
+{
+    int i;
+    if (!F || !MVG__FINITE(F, 9) || (n > 0 && !d) || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK)
+        return MVG_EINVAL;
+    for (i = 0; i < n; i++)
+        d[i] = mvg__sampson1(F, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+    return MVG_OK;
+}
+
+mvg_status mvg_fundamental_symmetric(const mvg_real F[9], int n, const mvg_real *x1,
+                                     int ld1, const mvg_real *x2, int ld2, mvg_real *d)
+{
+    int i;
+    if (!F || !MVG__FINITE(F, 9) || (n > 0 && !d) || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK)
+        return MVG_EINVAL;
+    for (i = 0; i < n; i++) {
+        const mvg_real *p = x1 + (size_t)i * ld1, *q = x2 + (size_t)i * ld2;
+        mvg_real a0 = F[0] * p[0] + F[1] * p[1] + F[2];
+        mvg_real a1 = F[3] * p[0] + F[4] * p[1] + F[5];
+        mvg_real a2 = F[6] * p[0] + F[7] * p[1] + F[8];
+        mvg_real b0 = F[0] * q[0] + F[3] * q[1] + F[6];
+        mvg_real b1 = F[1] * q[0] + F[4] * q[1] + F[7];
+        mvg_real e = q[0] * a0 + q[1] * a1 + a2, ha = a0 * a0 + a1 * a1, hb = b0 * b0 + b1 * b1;
+        mvg_real s = 0;
+        (void)a2;
+        if (ha > 0) s += e * e / ha;
+        if (hb > 0) s += e * e / hb;
+        d[i] = MVG_M(sqrt)(s);
+    }
+    return MVG_OK;
+}
+
+/* ------------------------------------------------- canonical cameras */
+
+size_t mvg_fundamental_cameras_workspace(void)
+{
+    return mvg_fundamental_epipoles_workspace();
+}
+
+mvg_status mvg_fundamental_cameras(const mvg_real F[9], mvg_real P1[12], mvg_real P2[12],
+                                   mvg_arena *ws)
+{
+    mvg_real e1[3], e2[3], S[9], M[9];
+    mvg_status st;
+    int i, j;
+    if (!F || !P1 || !P2 || !ws || !MVG__FINITE(F, 9)) return MVG_EINVAL;
+    st = epipoles(F, e1, e2, ws);
+    if (st != MVG_OK) return st;
+    /* Hartley §6: F = [p']x M.  With unit p' = e2 and e2^T F = 0,
+     * [p']x (-[p']x F) = F - p' p'^T F = F (rank-2 part of F). */
+    mvg_skew3(e2, S);
+    mvg_mul3(S, F, M);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) M[3 * i + j] = -M[3 * i + j] + e2[i] * e1[j];
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            P1[4 * i + j] = (i == j) ? 1 : 0;
+            P2[4 * i + j] = M[3 * i + j];
+        }
+        P1[4 * i + 3] = 0;
+        P2[4 * i + 3] = e2[i];
+    }
+    return MVG_OK;
+}

@@ -1,0 +1,37 @@
+/* src/geom/geom_internal.h - private helpers shared by the geom modules
+ * (mvg__ prefix, not installed). */
+#ifndef MVG_GEOM_INTERNAL_H
+#define MVG_GEOM_INTERNAL_H
+#include "mvg/core.h"
+
+/* 1 if all n entries of x are finite (x non-NULL). */
+#define MVG__FINITE(x, n) mvg_all_finite((x), (size_t)(n))
+
+/* det of the 4x4 matrix whose rows are r0..r3 (each 4 reals). */
+mvg_real mvg__det4_rows(const mvg_real *r0, const mvg_real *r1,
+                        const mvg_real *r2, const mvg_real *r3);
+/* Levi-Civita symbol eps_{ijk}, indices 0..2. */
+int mvg__levi(int i, int j, int k);
+/* Scale v (n) to unit Euclidean norm; returns the old norm (0: unchanged). */
+mvg_real mvg__unit(int n, mvg_real *v);
+/* Validate an n x c point array with leading dimension ld (ld >= c),
+ * non-NULL when n > 0, all entries finite.  MVG_OK or MVG_EINVAL. */
+mvg_status mvg__check_pts(int n, int c, const mvg_real *x, int ld);
+/* Homogeneous projection of Euclidean X[3] by P: y = P (X, 1). */
+void mvg__proj(const mvg_real P[12], const mvg_real X[3], mvg_real y[3]);
+/* Reprojection residual of X[3] in P against x[2]: r = proj - x, and the
+ * 2x3 Jacobian J (row-major, may be NULL) of r w.r.t. X.  Returns 0 when
+ * the point is on the principal plane (depth 0; r, J untouched). */
+int mvg__reproj(const mvg_real P[12], const mvg_real X[3], const mvg_real x[2],
+                mvg_real r[2], mvg_real J[6]);
+/* 2-D points lie on one line (or coincide) at relative tolerance tol:
+ * the smallest singular value of the centred n x 2 set <= tol * largest. */
+int mvg__collinear2(int n, const mvg_real *x, int ld, mvg_real tol);
+
+/* Scale v (n) to unit norm with its entry of largest magnitude positive;
+ * returns the old norm (0: v unchanged). */
+mvg_real mvg__sign_unit(int n, mvg_real *v);
+/* Sampson distance (pixels) of one match under F (x2^T F x1 = 0). */
+mvg_real mvg__sampson1(const mvg_real F[9], const mvg_real x1[2], const mvg_real x2[2]);
+
+#endif

@@ -1,0 +1,162 @@
+/* src/geom/ransac.c - robust fundamental matrix: RANSAC over 7/8-point
+ * samples, Sampson-distance inliers, refit on the inliers. */
+#include "mvg/fundamental.h"
+#include "geom_internal.h"
+#include <string.h>
+
+void mvg_ransac_options_default(mvg_ransac_options *o)
+{
+    if (!o) return;
+    o->threshold = 1;
+    o->max_iter = 2000;
+    o->confidence = MVG_R(0.999);
+    o->seed = 1;
+    o->minimal_7pt = 1;
+    o->max_refits = 5;
+    o->progress = NULL;
+    o->user = NULL;
+}
+
+static size_t max_size(size_t a, size_t b) { return a > b ? a : b; }
+
+size_t mvg_fundamental_ransac_workspace(int n)
+{
+    size_t s;
+    if (n < 0) n = 0;
+    s = mvg_ws_reals((size_t)n * 4);            /* inlier copies x1, x2 */
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)n)); /* current mask */
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)n)); /* new mask */
+    s = mvg_size_add(s, max_size(mvg_fundamental_8pt_workspace(n),
+                                 max_size(mvg_fundamental_8pt_workspace(8),
+                                          mvg_fundamental_7pt_workspace())));
+    return s;
+}
+
+static int count_inliers(const mvg_real F[9], int n, const mvg_real *x1, int ld1,
+                         const mvg_real *x2, int ld2, mvg_real thr, unsigned char *mask,
+                         mvg_real *ss)
+{
+    int i, c = 0;
+    mvg_real acc = 0;
+    for (i = 0; i < n; i++) {
+        mvg_real d = mvg__sampson1(F, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+        int in = d <= thr;
+        if (mask) mask[i] = (unsigned char)in;
+        if (in) { c++; acc += d * d; }
+    }
+    if (ss) *ss = acc;
+    return c;
+}
+
+/* Samples needed so that an all-inlier sample is drawn with prob. conf. */
+static int needed(int n_in, int n, int k, mvg_real conf, int cap)
+{
+    mvg_real w = (mvg_real)n_in / (mvg_real)n, wk = 1, den, need;
+    int i;
+    for (i = 0; i < k; i++) wk *= w;
+    if (wk >= 1) return 1;
+    if (wk <= 0) return cap;
+    den = MVG_M(log)(1 - wk);
+    if (!(den < 0)) return cap;
+    need = MVG_M(ceil)(MVG_M(log)(1 - conf) / den);
+    return need < (mvg_real)cap ? (int)need : cap;
+}
+
+mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
+                                  int ld2, const mvg_ransac_options *opt, mvg_real F[9],
+                                  unsigned char *inlier, mvg_ransac_report *report,
+                                  mvg_arena *ws)
+{
+    mvg_ransac_options o;
+    mvg_ransac_report rep;
+    mvg_real best[9], cand[27], s1[16], s2[16], *c1, *c2, ss;
+    unsigned char *mask, *mnew;
+    mvg_rng rng;
+    size_t mark;
+    mvg_status st = MVG_OK;
+    int it, lim, k, i, j, nbest = -1, idx[8];
+    if (opt) o = *opt; else mvg_ransac_options_default(&o);
+    if (!F || !ws || mvg__check_pts(n, 2, x1, ld1) != MVG_OK ||
+        mvg__check_pts(n, 2, x2, ld2) != MVG_OK || !(o.threshold > 0) || o.max_iter < 1 ||
+        !(o.confidence > 0 && o.confidence < 1) || o.max_refits < 0)
+        return MVG_EINVAL;
+    if (n < 8) return MVG_EDEGENERATE;
+    mark = mvg_arena_mark(ws);
+    c1 = mvg_arena_reals(ws, (size_t)n * 2);
+    c2 = mvg_arena_reals(ws, (size_t)n * 2);
+    mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    if (!c1 || !c2 || !mask || !mnew) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    memset(&rep, 0, sizeof rep);
+    rep.termination = MVG_RANSAC_MAX_ITER;
+    mvg_rng_seed(&rng, o.seed);
+    k = o.minimal_7pt ? 7 : 8;
+    lim = o.max_iter;
+    for (it = 0; it < lim; it++) {
+        int nsol = 0, s;
+        for (i = 0; i < k; i++) {            /* k distinct indices */
+            int dup;
+            do {
+                idx[i] = (int)mvg_rng_below(&rng, (uint32_t)n);
+                for (dup = 0, j = 0; j < i; j++) dup |= idx[j] == idx[i];
+            } while (dup);
+            s1[2 * i] = x1[(size_t)idx[i] * ld1]; s1[2 * i + 1] = x1[(size_t)idx[i] * ld1 + 1];
+            s2[2 * i] = x2[(size_t)idx[i] * ld2]; s2[2 * i + 1] = x2[(size_t)idx[i] * ld2 + 1];
+        }
+        if (k == 7)
+            st = mvg_fundamental_7pt(s1, 2, s2, 2, cand, &nsol, ws);
+        else {
+            st = mvg_fundamental_8pt(8, s1, 2, s2, 2, cand, ws);
+            nsol = 1;
+        }
+        rep.iterations = it + 1;
+        if (st == MVG_ENOMEM) goto done;
+        if (st == MVG_OK)
+            for (s = 0; s < nsol; s++) {
+                int c = count_inliers(cand + 9 * s, n, x1, ld1, x2, ld2, o.threshold, NULL, NULL);
+                if (c > nbest) {
+                    nbest = c;
+                    memcpy(best, cand + 9 * s, sizeof best);
+                    lim = needed(nbest, n, k, o.confidence, o.max_iter);
+                    if (lim <= it + 1) lim = it + 1;
+                }
+            }
+        if (it + 1 >= lim && lim < o.max_iter) rep.termination = MVG_RANSAC_CONFIDENCE;
+        if (o.progress && o.progress(o.user, it + 1, nbest < 0 ? 0 : nbest)) {
+            rep.termination = MVG_RANSAC_USER_STOP;
+            break;
+        }
+    }
+    st = MVG_OK;
+    if (nbest < 8) { st = MVG_EDEGENERATE; goto done; }
+    /* refit on the inliers until the set stops changing */
+    nbest = count_inliers(best, n, x1, ld1, x2, ld2, o.threshold, mask, NULL);
+    for (rep.refits = 0; rep.refits < o.max_refits; rep.refits++) {
+        int m = 0, cnew;
+        for (i = 0; i < n; i++)
+            if (mask[i]) {
+                c1[2 * m] = x1[(size_t)i * ld1]; c1[2 * m + 1] = x1[(size_t)i * ld1 + 1];
+                c2[2 * m] = x2[(size_t)i * ld2]; c2[2 * m + 1] = x2[(size_t)i * ld2 + 1];
+                m++;
+            }
+        st = mvg_fundamental_8pt(m, c1, 2, c2, 2, cand, ws);
+        if (st == MVG_ENOMEM) goto done;
+        if (st != MVG_OK) { st = MVG_OK; break; }   /* keep the sample model */
+        cnew = count_inliers(cand, n, x1, ld1, x2, ld2, o.threshold, mnew, NULL);
+        if (cnew < 8 || cnew < nbest / 2) break;     /* refit collapsed: keep */
+        memcpy(best, cand, sizeof best);
+        nbest = cnew;
+        if (memcmp(mask, mnew, (size_t)n) == 0) { rep.refits++; break; }
+        memcpy(mask, mnew, (size_t)n);
+    }
+    nbest = count_inliers(best, n, x1, ld1, x2, ld2, o.threshold, mask, &ss);
+    if (nbest < 8) { st = MVG_EDEGENERATE; goto done; }
+    rep.n_inliers = nbest;
+    rep.inlier_rms = MVG_M(sqrt)(ss / (mvg_real)nbest);
+    memcpy(F, best, sizeof best);
+    if (inlier) memcpy(inlier, mask, (size_t)n);
+    if (report) *report = rep;
+done:
+    mvg_arena_reset(ws, mark);
+    return st;
+}

@@ -1,0 +1,130 @@
+/* src/geom/rotation.c - Euler angles, incremental rotations (Hartley §5),
+ * Rodrigues vectors, quaternions. */
+#include "mvg/rotation.h"
+#include "mvg/mat3.h"
+#include "geom_internal.h"
+#include <string.h>
+
+mvg_status mvg_rot_euler(const mvg_real a[3], mvg_real R[9])
+{
+    mvg_real ct, st, cp, sp, ck, sk;
+    if (!a || !R || !MVG__FINITE(a, 3)) return MVG_EINVAL;
+    ct = MVG_M(cos)(a[0]); st = MVG_M(sin)(a[0]);
+    cp = MVG_M(cos)(a[1]); sp = MVG_M(sin)(a[1]);
+    ck = MVG_M(cos)(a[2]); sk = MVG_M(sin)(a[2]);
+    /* Rx(theta) Ry(phi) Rz(kappa), multiplied out */
+    R[0] = cp * ck;                 R[1] = -cp * sk;                R[2] = sp;
+    R[3] = ct * sk + st * sp * ck;  R[4] = ct * ck - st * sp * sk;  R[5] = -st * cp;
+    R[6] = st * sk - ct * sp * ck;  R[7] = st * ck + ct * sp * sk;  R[8] = ct * cp;
+    return MVG_OK;
+}
+
+mvg_status mvg_rot_euler_angles(const mvg_real R[9], mvg_real a[3])
+{
+    mvg_real s, cphi, out[3];
+    if (!R || !a || !MVG__FINITE(R, 9)) return MVG_EINVAL;
+    s = MVG_M(fmax)(MVG_R(-1.0), MVG_M(fmin)(MVG_R(1.0), R[2]));
+    cphi = MVG_M(sqrt)(R[0] * R[0] + R[1] * R[1]);
+    out[1] = MVG_M(atan2)(s, cphi);
+    if (cphi > 16 * MVG_EPS) {
+        out[0] = MVG_M(atan2)(-R[5], R[8]);
+        out[2] = MVG_M(atan2)(-R[1], R[0]);
+    } else {  /* gimbal lock: theta := 0, row 2 of R = (sin k, cos k, 0) */
+        out[0] = 0;
+        out[2] = MVG_M(atan2)(R[3], R[4]);
+    }
+    memcpy(a, out, sizeof out);
+    return MVG_OK;
+}
+
+mvg_status mvg_rot_incremental(const mvg_real X[9], const mvg_real a[3], mvg_real R[9])
+{
+    mvg_real D[9];
+    mvg_status st;
+    if (!X || !R || !MVG__FINITE(X, 9)) return MVG_EINVAL;
+    st = mvg_rot_euler(a, D);
+    if (st != MVG_OK) return st;
+    mvg_mul3(X, D, R);      /* Hartley §5: R_i = X_i Delta(theta, phi, kappa) */
+    return MVG_OK;
+}
+
+mvg_status mvg_rot_rodrigues(const mvg_real w[3], mvg_real R[9])
+{
+    mvg_real th2, th, A, B, S[9], S2[9];
+    int i;
+    if (!w || !R || !MVG__FINITE(w, 3)) return MVG_EINVAL;
+    th2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    th = MVG_M(sqrt)(th2);
+    if (th < MVG_M(sqrt)(MVG_M(sqrt)(MVG_EPS))) {  /* series: error O(th^4) */
+        A = 1 - th2 / 6;
+        B = MVG_R(0.5) - th2 / 24;
+    } else {
+        A = MVG_M(sin)(th) / th;
+        B = (1 - MVG_M(cos)(th)) / th2;
+    }
+    mvg_skew3(w, S);
+    mvg_mul3(S, S, S2);
+    for (i = 0; i < 9; i++) R[i] = A * S[i] + B * S2[i];
+    R[0] += 1; R[4] += 1; R[8] += 1;
+    return MVG_OK;
+}
+
+mvg_status mvg_rot_rodrigues_from(const mvg_real R[9], mvg_real w[3])
+{
+    mvg_real q[4], vn, ang;
+    mvg_status st = mvg_rot_to_quat(R, q);
+    if (st != MVG_OK || !w) return MVG_EINVAL;
+    vn = MVG_M(sqrt)(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    /* angle = 2 atan2(|v|, w), w >= 0: angle in [0, pi] */
+    ang = 2 * MVG_M(atan2)(vn, q[0]);
+    if (vn > 0) {
+        w[0] = ang * q[1] / vn; w[1] = ang * q[2] / vn; w[2] = ang * q[3] / vn;
+    } else {
+        w[0] = w[1] = w[2] = 0;
+    }
+    return MVG_OK;
+}
+
+mvg_status mvg_rot_from_quat(const mvg_real q[4], mvg_real R[9])
+{
+    mvg_real u[4], w, x, y, z;
+    if (!q || !R || !MVG__FINITE(q, 4)) return MVG_EINVAL;
+    memcpy(u, q, sizeof u);
+    if (!(mvg__unit(4, u) > 0)) return MVG_EINVAL;
+    w = u[0]; x = u[1]; y = u[2]; z = u[3];
+    R[0] = 1 - 2 * (y * y + z * z); R[1] = 2 * (x * y - w * z);     R[2] = 2 * (x * z + w * y);
+    R[3] = 2 * (x * y + w * z);     R[4] = 1 - 2 * (x * x + z * z); R[5] = 2 * (y * z - w * x);
+    R[6] = 2 * (x * z - w * y);     R[7] = 2 * (y * z + w * x);     R[8] = 1 - 2 * (x * x + y * y);
+    return MVG_OK;
+}
+
+mvg_status mvg_rot_to_quat(const mvg_real R[9], mvg_real q[4])
+{
+    mvg_real tr, s, u[4];
+    int i;
+    if (!R || !q || !MVG__FINITE(R, 9)) return MVG_EINVAL;
+    tr = R[0] + R[4] + R[8];
+    /* Shepperd: divide by the largest of 4w^2, 4x^2, 4y^2, 4z^2 */
+    if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
+        s = 2 * MVG_M(sqrt)(1 + tr);
+        u[0] = s / 4;
+        u[1] = (R[7] - R[5]) / s; u[2] = (R[2] - R[6]) / s; u[3] = (R[3] - R[1]) / s;
+    } else if (R[0] >= R[4] && R[0] >= R[8]) {
+        s = 2 * MVG_M(sqrt)(MVG_M(fmax)(1 + R[0] - R[4] - R[8], MVG_EPS));
+        u[1] = s / 4;
+        u[0] = (R[7] - R[5]) / s; u[2] = (R[1] + R[3]) / s; u[3] = (R[2] + R[6]) / s;
+    } else if (R[4] >= R[8]) {
+        s = 2 * MVG_M(sqrt)(MVG_M(fmax)(1 - R[0] + R[4] - R[8], MVG_EPS));
+        u[2] = s / 4;
+        u[0] = (R[2] - R[6]) / s; u[1] = (R[1] + R[3]) / s; u[3] = (R[5] + R[7]) / s;
+    } else {
+        s = 2 * MVG_M(sqrt)(MVG_M(fmax)(1 - R[0] - R[4] + R[8], MVG_EPS));
+        u[3] = s / 4;
+        u[0] = (R[3] - R[1]) / s; u[1] = (R[2] + R[6]) / s; u[2] = (R[5] + R[7]) / s;
+    }
+    if (u[0] < 0)
+        for (i = 0; i < 4; i++) u[i] = -u[i];
+    mvg__unit(4, u);
+    memcpy(q, u, sizeof u);
+    return MVG_OK;
+}
