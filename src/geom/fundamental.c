@@ -41,11 +41,33 @@ static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_re
 
 size_t mvg_fundamental_8pt_workspace(int n)
 {
-    int m = n < 9 ? 9 : n;
-    size_t s = mvg_ws_reals((size_t)m * 9);
+    size_t s;
+    if (n < 8) n = 8;
+    s = mvg_ws_reals((size_t)n * 9);
     s = mvg_size_add(s, mvg_ws_reals(81));
-    s = mvg_size_add(s, mvg_svd_workspace(m, 9, 0));
+    s = mvg_size_add(s, mvg_svd_workspace(n, 9, 0));
+    s = mvg_size_add(s, mvg_null_vector_workspace(n, 9));
     return s;
+}
+
+/* Singular values s[min(m,9)] of the m x 9 system A (m >= 7) and its
+ * least-squares null vector f (unit).  For m >= 9 from one SVD; for
+ * m < 9 the values come from the SVD of A and f from mvg_null_vector (no
+ * zero padding rows). */
+static mvg_status null9(int m, const mvg_real *A, mvg_real *s, mvg_real *VA, mvg_real f[9],
+                        mvg_arena *ws)
+{
+    mvg_status st;
+    int j;
+    if (m >= 9) {
+        st = mvg_svd(m, 9, A, 9, s, NULL, 9, VA, 9, 0, ws);
+        if (st == MVG_OK)
+            for (j = 0; j < 9; j++) f[j] = VA[j * 9 + 8];
+        return st;
+    }
+    st = mvg_svd(m, 9, A, 9, s, NULL, 9, NULL, 9, 0, ws);
+    if (st == MVG_OK) st = mvg_null_vector(m, 9, A, 9, f, NULL, NULL, ws);
+    return st;
 }
 
 mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
@@ -60,18 +82,15 @@ mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_rea
     if ((st = mvg_normalize_2d(n, x1, ld1, T1)) != MVG_OK) return st;
     if ((st = mvg_normalize_2d(n, x2, ld2, T2)) != MVG_OK) return st;
     mark = mvg_arena_mark(ws);
-    m = n < 9 ? 9 : n;                     /* pad to >= 9 rows: full V */
+    m = n;
     A = mvg_arena_reals(ws, (size_t)m * 9);
     VA = mvg_arena_reals(ws, 81);
     if (!A || !VA) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     for (i = 0; i < n; i++)
         epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
-    for (i = n; i < m; i++)
-        for (j = 0; j < 9; j++) A[(size_t)i * 9 + j] = 0;
-    st = mvg_svd(m, 9, A, 9, s, NULL, 9, VA, 9, 0, ws);
+    st = null9(m, A, s, VA, Fn, ws);
     if (st == MVG_OK && !(s[7] > DEG_TOL * s[0])) st = MVG_EDEGENERATE;
     if (st == MVG_OK) {
-        for (j = 0; j < 9; j++) Fn[j] = VA[j * 9 + 8];  /* smallest right s.v. */
         /* rank 2: zero the smallest singular value of Fn */
         st = mvg_svd(3, 3, Fn, 3, sv, U, 3, V, 3, 0, ws);
     }
@@ -148,14 +167,16 @@ static mvg_real det_comb(mvg_real a, const mvg_real F1[9], const mvg_real F2[9])
 
 size_t mvg_fundamental_7pt_workspace(void)
 {
-    return mvg_size_add(mvg_ws_reals(81 + 81), mvg_svd_workspace(9, 9, 0));
+    size_t s = mvg_ws_reals(72);
+    s = mvg_size_add(s, mvg_svd_workspace(7, 9, 0));
+    return mvg_size_add(s, mvg_null_vector_workspace(8, 9));
 }
 
 mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, int ld2,
                                mvg_real F[27], int *nsol, mvg_arena *ws)
 {
     mvg_real T1[9], T2[9], s[9], F1[9], F2[9], G[9], out[27], roots[3];
-    mvg_real d0, d1, dm, d2, c0, c1, c2, c3, p, *A, *VA;
+    mvg_real d0, d1, dm, d2, c0, c1, c2, c3, p, *A;
     size_t mark;
     mvg_status st;
     int i, j, nr, ns = 0;
@@ -163,17 +184,21 @@ mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, 
     if ((st = mvg_normalize_2d(7, x1, ld1, T1)) != MVG_OK) return st;
     if ((st = mvg_normalize_2d(7, x2, ld2, T2)) != MVG_OK) return st;
     mark = mvg_arena_mark(ws);
-    A = mvg_arena_reals(ws, 81);
-    VA = mvg_arena_reals(ws, 81);
-    if (!A || !VA) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
-    memset(A, 0, 81 * sizeof *A);          /* rows 7, 8 stay zero */
+    A = mvg_arena_reals(ws, 72);
+    if (!A) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     for (i = 0; i < 7; i++)
         epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
-    st = mvg_svd(9, 9, A, 9, s, NULL, 9, VA, 9, 0, ws);
+    /* two-dimensional null space: F2 = null vector of A, F1 = null vector
+     * of A with the row F2^T appended (orthogonal to F2) */
+    st = mvg_svd(7, 9, A, 9, s, NULL, 9, NULL, 9, 0, ws);
+    if (st == MVG_OK && !(s[6] > DEG_TOL * s[0])) st = MVG_EDEGENERATE;
+    if (st == MVG_OK) st = mvg_null_vector(7, 9, A, 9, F2, NULL, NULL, ws);
+    if (st == MVG_OK) {
+        memcpy(A + 63, F2, 9 * sizeof *A);
+        st = mvg_null_vector(8, 9, A, 9, F1, NULL, NULL, ws);
+    }
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK) return st;
-    if (!(s[6] > DEG_TOL * s[0])) return MVG_EDEGENERATE;
-    for (j = 0; j < 9; j++) { F1[j] = VA[j * 9 + 7]; F2[j] = VA[j * 9 + 8]; }
     /* det(a F1 + (1 - a) F2) is a cubic in a: interpolate at a = 0, 1, -1, 2 */
     d0 = det_comb(MVG_R(0.0), F1, F2);
     d1 = det_comb(MVG_R(1.0), F1, F2);
