@@ -47,18 +47,19 @@ static void test_resection_noisy_refine(void **state)
     mvg_rng r;
     mvg_real P[12], X[3 * NP], x[2 * NP], Q[12], Q0[12];
     mvg_refine_report rep;
-    tu_arena ta;
+    tu_arena ta, tr;
     int trial;
     (void)state;
     mvg_rng_seed(&r, 42);
     tu_arena_open(&ta, mvg_resection_dlt_workspace(NP));
+    tu_arena_open(&tr, mvg_resection_refine_workspace());
     for (trial = 0; trial < 10; trial++) {
         double e0, e1, et;
         tu_scene(&r, 1, NP, 4, 1, P, X, x, NULL, NULL, NULL);
         assert_ok(mvg_resection_dlt(NP, X, 3, x, 2, Q, &ta.a));
         memcpy(Q0, Q, sizeof Q);
         e0 = reproj_rms(Q, NP, X, x);
-        assert_ok(mvg_resection_refine(NP, X, 3, x, 2, Q, NULL, &rep));
+        assert_ok(mvg_resection_refine(NP, X, 3, x, 2, Q, NULL, &rep, &tr.a));
         e1 = reproj_rms(Q, NP, X, x);
         et = reproj_rms(P, NP, X, x);
         /* reported cost is the pixel reprojection error */
@@ -74,7 +75,14 @@ static void test_resection_noisy_refine(void **state)
             assert_true(dot > 0);
         }
     }
+    tu_arena_close(&tr, 0);
     tu_arena_close(&ta, 0);
+    /* short arena: MVG_ENOMEM, P untouched */
+    tu_arena_open(&tr, mvg_resection_refine_workspace() / 2);
+    memcpy(Q0, Q, sizeof Q);
+    assert_status(mvg_resection_refine(NP, X, 3, x, 2, Q, NULL, &rep, &tr.a), MVG_ENOMEM);
+    assert_true(memcmp(Q0, Q, sizeof Q) == 0);
+    tu_arena_close(&tr, 0);
 }
 
 static void test_resection_degenerate(void **state)
@@ -89,7 +97,7 @@ static void test_resection_degenerate(void **state)
     tu_scene(&r, 1, NP, 4, 0, P, X, x, NULL, NULL, NULL);
     tu_arena_open(&ta, need);
     assert_status(mvg_resection_dlt(5, X, 3, x, 2, Q, &ta.a), MVG_EDEGENERATE);
-    assert_status(mvg_resection_refine(5, X, 3, x, 2, P, NULL, NULL), MVG_EDEGENERATE);
+    assert_status(mvg_resection_refine(5, X, 3, x, 2, P, NULL, NULL, &ta.a), MVG_EDEGENERATE);
     /* coplanar world points (z = 0.3 x - 0.2 y + 0.1) */
     {
         mvg_real Xp[3 * NP], xp[2 * NP];
@@ -109,7 +117,7 @@ static void test_resection_degenerate(void **state)
     assert_true(Q[0] == 42);
     X[4] = INFINITY;
     assert_status(mvg_resection_dlt(NP, X, 3, x, 2, Q, &ta.a), MVG_EINVAL);
-    assert_status(mvg_resection_refine(NP, X, 3, x, 2, P, NULL, NULL), MVG_EINVAL);
+    assert_status(mvg_resection_refine(NP, X, 3, x, 2, P, NULL, NULL, &ta.a), MVG_EINVAL);
     tu_arena_close(&ta, 0);
     tu_scene(&r, 1, NP, 4, 0, P, X, x, NULL, NULL, NULL);
     for (b = 0; b < need; b += 211) {

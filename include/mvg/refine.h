@@ -1,7 +1,7 @@
 /* mvg/refine.h - options and report of the geom layer's small nonlinear
  * refinements (triangulation, resection): a damped Gauss-Newton
  * (Levenberg-Marquardt, Hartley §4.2) on the reprojection error, with the
- * normal equations solved by Cholesky (at most 12 parameters, no arena).
+ * normal equations solved by Cholesky (3 or 12 parameters).
  */
 #ifndef MVG_REFINE_H
 #define MVG_REFINE_H

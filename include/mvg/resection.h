@@ -27,17 +27,19 @@ size_t mvg_resection_dlt_workspace(int n);
 mvg_status mvg_resection_dlt(int n, const mvg_real *X, int ldX, const mvg_real *x, int ldx,
                              mvg_real P[12], mvg_arena *ws);
 
+size_t mvg_resection_refine_workspace(void);
 /* Refine P (in/out) by LM over its 12 entries minimizing the reprojection
  * error sum |proj(P X_i) - x_i|^2 (px^2; computed in Hartley-normalized
  * coordinates for conditioning, reported in pixels).  P keeps unit norm and
- * its sign on return.  opt NULL = defaults; rep may be NULL.  No workspace.
+ * its sign on return.  opt NULL = defaults; rep may be NULL.  Workspace:
+ * mvg_resection_refine_workspace() bytes (MVG_ENOMEM: P untouched).
  * MVG_EDEGENERATE: n < 6, coincident points, or a point on the principal
  * plane of the starting P (P untouched).  MVG_ECALLBACK: stopped by the
  * progress callback; P holds the best estimate so far.  Reaching max_iter
  * is MVG_OK (see rep->termination). */
 mvg_status mvg_resection_refine(int n, const mvg_real *X, int ldX, const mvg_real *x,
                                 int ldx, mvg_real P[12], const mvg_refine_options *opt,
-                                mvg_refine_report *rep);
+                                mvg_refine_report *rep, mvg_arena *ws);
 
 #ifdef __cplusplus
 }

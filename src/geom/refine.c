@@ -27,10 +27,11 @@ int mvg__refine_options_ok(const mvg_refine_options *o)
 }
 
 mvg_status mvg__lm_small(int np, mvg_real *p, mvg__lm_eval eval, void *ctx,
-                         const mvg_refine_options *o, mvg_refine_report *rep)
+                         const mvg_refine_options *o, mvg_refine_report *rep,
+                         mvg_real *scratch)
 {
-    mvg_real JtJ[MVG__LM_MAXP * MVG__LM_MAXP], Jtr[MVG__LM_MAXP];
-    mvg_real A[MVG__LM_MAXP * MVG__LM_MAXP], d[MVG__LM_MAXP], q[MVG__LM_MAXP];
+    mvg_real *JtJ = scratch, *A = JtJ + np * np, *Jtr = A + np * np;
+    mvg_real *d = Jtr + np, *q = d + np;
     mvg_real cost, cnew, mu = 0, pn, dn;
     mvg_refine_report r;
     int i;

@@ -186,26 +186,36 @@ static int res_eval(void *c, const mvg_real *p, mvg_real *cost, mvg_real *JtJ, m
     return isfinite(acc) ? 0 : 1;
 }
 
+size_t mvg_resection_refine_workspace(void)
+{
+    return mvg_ws_reals(MVG__LM_SCRATCH(12));
+}
+
 mvg_status mvg_resection_refine(int n, const mvg_real *X, int ldX, const mvg_real *x,
                                 int ldx, mvg_real P[12], const mvg_refine_options *opt,
-                                mvg_refine_report *rep)
+                                mvg_refine_report *rep, mvg_arena *ws)
 {
     mvg_refine_options o;
     res_ctx c;
-    mvg_real p[12], out[12], sgn = 0;
+    mvg_real p[12], out[12], sgn = 0, *scratch;
     mvg_status st;
+    size_t mark;
     int i;
     if (opt) o = *opt; else mvg_refine_options_default(&o);
-    if (!P || !MVG__FINITE(P, 12) || !mvg__refine_options_ok(&o) ||
+    if (!P || !ws || !MVG__FINITE(P, 12) || !mvg__refine_options_ok(&o) ||
         check_in(n, X, ldX, x, ldx) != MVG_OK)
         return MVG_EINVAL;
     if (n < 6) return MVG_EDEGENERATE;
     if ((st = mvg_normalize_2d(n, x, ldx, c.T2)) != MVG_OK) return st;
     if ((st = mvg_normalize_3d(n, X, ldX, c.T3)) != MVG_OK) return st;
     c.n = n; c.ldX = ldX; c.ldx = ldx; c.X = X; c.x = x;
+    mark = mvg_arena_mark(ws);
+    scratch = mvg_arena_reals(ws, MVG__LM_SCRATCH(12));
+    if (!scratch) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     norm_P(c.T2, c.T3, P, p);
     mvg__unit(12, p);
-    st = mvg__lm_small(12, p, res_eval, &c, &o, rep);
+    st = mvg__lm_small(12, p, res_eval, &c, &o, rep, scratch);
+    mvg_arena_reset(ws, mark);
     if (st != MVG_OK && st != MVG_ECALLBACK) return st;
     denorm_P(c.T2, c.T3, p, out);
     mvg__unit(12, out);
