@@ -121,7 +121,7 @@ static void test_refine_cheirality(void **state)
             mvg_refine_report rep2;
             memcpy(W, Z, sizeof W);
             assert_ok(mvg_triangulate_refine(NV, P, xo, 2, NULL, W, NULL, &rep2));
-            assert_le(rep2.initial_cost - rep2.final_cost, 1e-6 * rep2.initial_cost + TOL(100));
+            assert_le(rep2.initial_cost - rep2.final_cost, TOL(1e4) * rep2.initial_cost);
         }
         for (k = 0; k < 3; k++) {
             e_dlt += (double)(Y[k] - X[3 * j + k]) * (Y[k] - X[3 * j + k]);
