@@ -1,0 +1,349 @@
+/* mvg/ba.h - block-sparse Levenberg-Marquardt bundle adjustment
+ * (Hartley §4.2 damping, §4.4 block structure).
+ *
+ * The unknowns are an optional SHARED block (a calibration K common to all
+ * views, Hartley §5), CAMERA blocks (one per view) and POINT blocks (one per
+ * 3-D point).  Every observation k says "camera obs[k].cam sees point
+ * obs[k].point at image position obs[k].x"; the visibility is this list,
+ * never a dense mask.  A user callback predicts one observation and gives
+ * its Jacobian blocks (SBA's per-(camera, point) callback).
+ *
+ * Cost (halved, as Ceres and the BAL README define it):
+ *     cost(x) = 1/2 sum_k rho( |U_k (f_k(x) - x_k)|^2 )
+ * with f_k the prediction, x_k the measurement, U_k^T U_k = W_k the
+ * optional 2x2 weight (inverse covariance, Hartley §4.3) and rho the loss
+ * (identity, Huber or Cauchy).
+ *
+ * Each LM iteration (Hartley §4.2) solves the augmented normal equations
+ *     (N + lambda D) delta = -J^T e,  D = diag(max(N_ii, min_diag)),
+ * i.e. N'_ii = N_ii (1 + lambda) for every non-tiny N_ii; a step that lowers
+ * the cost is taken and lambda /= 10, otherwise lambda *= 10 and the system
+ * is solved again.  lambda starts at 1e-3.  The system is reduced to the
+ * camera(+shared) unknowns by the Schur complement over the point blocks
+ * (Hartley §4.4): with N = [A B; B^T C], C block diagonal (one small block
+ * per point),
+ *     (A - B C^-1 B^T) delta_a = r_a - B C^-1 r_b,
+ *     delta_b = C^-1 (r_b - B^T delta_a)          (back-substitution),
+ * at a cost linear in the number of points.  The reduced system is solved
+ * by dense Cholesky in the arena (MVG_BA_DENSE, the default and the only
+ * solver in embedded and WASM builds) or, in a native build made with
+ * `make WITH_CHOLMOD=1`, by SuiteSparse CHOLMOD (MVG_BA_CHOLMOD), which
+ * exploits the sparsity between cameras and is the one place in the library
+ * that allocates (CHOLMOD's own malloc).
+ *
+ * Parameter vector x (ambient sizes; the caller's in/out array):
+ *     x = [ shared (shared_dim) | camera 0 .. n_cams-1 (cam_dim each)
+ *         | point 0 .. n_points-1 (point_dim each) ]
+ * Steps delta live in the tangent space: each block has a tangent size
+ * (cam_tan etc., 0 = same as the ambient size).  Blocks whose tangent size
+ * differs from their ambient size need a `plus` callback (a manifold:
+ * rotations kept as 3x3 matrices and updated by incremental Euler angles as
+ * in Hartley §5, unit homogeneous 4-vectors updated on the sphere).
+ * Jacobians returned by `project` are with respect to the tangent step at
+ * delta = 0: J = d f(plus(x, delta)) / d delta.
+ *
+ * Fixing: whole blocks (fixed_cams, fixed_points, fixed_shared) or single
+ * tangent coordinates (fixed_params).  A fixed block is never passed to
+ * `plus` and keeps its input value bit for bit; a fixed tangent coordinate
+ * gets a step of exactly 0 (the block is still passed to `plus` if another
+ * of its coordinates is free, so `plus(x, delta)` must leave x unchanged
+ * along zero components for that coordinate to stay exact - true for
+ * additive and for the Euler updates below).
+ *
+ * Workspace: mvg_ba_workspace(problem, options) bytes; everything is taken
+ * from the arena before anything is computed, so a too-small arena returns
+ * MVG_ENOMEM with x and the report untouched.  The arena is restored on
+ * every path.  Reentrant: no globals; the callbacks receive `user`.
+ *
+ * ------------------------------------------------------------------------
+ * Example 1: projective bundle adjustment (Hartley §6): 12-parameter
+ * cameras P (row-major 3x4), homogeneous points X (4-vectors), camera 0
+ * held fixed (gauge).  Prediction u = (P X)_{1,2} / (P X)_3.
+ *
+ *   static int proj_project(void *user, int k, int cam, int pt,
+ *                           const mvg_real *shared, const mvg_real *P,
+ *                           const mvg_real *X, mvg_real pred[2],
+ *                           mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+ *   {
+ *       mvg_real y[3]; int r, c;
+ *       for (r = 0; r < 3; r++)
+ *           y[r] = P[4*r]*X[0] + P[4*r+1]*X[1] + P[4*r+2]*X[2] + P[4*r+3]*X[3];
+ *       if (y[2] == 0) return 1;                       // stop: point at infinity
+ *       pred[0] = y[0] / y[2]; pred[1] = y[1] / y[2];
+ *       if (!Jc) return 0;                             // prediction only
+ *       for (r = 0; r < 2; r++) {                      // d pred_r / d P, d X
+ *           for (c = 0; c < 12; c++) Jc[12*r + c] = 0;
+ *           for (c = 0; c < 4; c++) {
+ *               Jc[12*r + 4*r + c] = X[c] / y[2];
+ *               Jc[12*r + 8 + c]   = -pred[r] * X[c] / y[2];
+ *               Jp[4*r + c] = (P[4*r + c] - pred[r] * P[8 + c]) / y[2];
+ *           }
+ *       }
+ *       return 0;
+ *   }
+ *   ...
+ *   mvg_ba_problem pb = {0};
+ *   unsigned char fixed[NCAM] = {1};                   // camera 0 fixed
+ *   pb.n_cams = NCAM; pb.n_points = NPT;
+ *   pb.cam_dim = 12; pb.point_dim = 4;                 // tangent = ambient
+ *   pb.n_obs = nobs; pb.obs = obs;                     // {cam, point, {u, v}}
+ *   pb.project = proj_project; pb.user = NULL;
+ *   pb.fixed_cams = fixed;
+ *   // x = [P_0 .. P_{NCAM-1} | X_0 .. X_{NPT-1}], length mvg_ba_n_params(&pb)
+ *   mvg_ba_options opt; mvg_ba_report rep;
+ *   mvg_ba_options_default(&opt);
+ *   size_t need = mvg_ba_workspace(&pb, &opt);        // bytes of arena
+ *   mvg_status st = mvg_ba_solve(&pb, &opt, x, &rep, &arena);
+ *
+ *   (The scale of each P and X is a free direction of this cost; the
+ *   multiplicative damping keeps the system definite.  To remove it, give
+ *   point_tan = 3 and a `plus` that moves X on the unit sphere.)
+ *
+ * ------------------------------------------------------------------------
+ * Example 2: Euclidean bundle adjustment with one unknown calibration
+ * (Hartley §5): shared K (5 values fx, s, cx, fy, cy), camera = R (row-major
+ * 3x3, ambient 9) and t (3), updated as R <- R Delta(theta, phi, kappa)
+ * (incremental Euler angles, Hartley §5), t <- t + dt; points additive.
+ * Camera 0 is the gauge: fix it, and fix one coordinate of camera 1's t
+ * (the scale) through fixed_params.
+ *
+ *   pb.shared_dim = 5;                     // K, additive
+ *   pb.cam_dim = 12; pb.cam_tan = 6;        // [R(9) t(3)], step [angles(3) dt(3)]
+ *   pb.point_dim = 3;
+ *   pb.plus = eucl_plus;                    // see below
+ *   pb.fixed_cams = fixed;                  // fixed[0] = 1
+ *   pb.fixed_params = fixed_tan;            // tangent layout, see mvg_ba_n_tangent
+ *   // fixed_tan[shared_tan + 1*cam_tan + 3] = 1 : t_x of camera 1
+ *
+ *   static int eucl_plus(void *user, mvg_ba_block kind, int index,
+ *                        const mvg_real *x, const mvg_real *d, mvg_real *xn)
+ *   {
+ *       int i;
+ *       if (kind != MVG_BA_CAMERA) {       // K and points: x + d
+ *           int n = kind == MVG_BA_SHARED ? 5 : 3;
+ *           for (i = 0; i < n; i++) xn[i] = x[i] + d[i];
+ *           return 0;
+ *       }
+ *       // xn[0..8] = R * Delta(d[0], d[1], d[2]); xn[9..11] = t + d[3..5]
+ *       ...
+ *       return 0;
+ *   }
+ *
+ *   The Jacobian of the camera block is then taken at Delta = I:
+ *   d/dtheta (K R Delta X) with dDelta/dtheta = [e_x]_x etc.
+ *
+ * ------------------------------------------------------------------------
+ * Timing: the library has no clock.  Give options.clock (a function
+ * returning seconds as a double, e.g. clock_gettime(CLOCK_MONOTONIC) in
+ * a native program, performance.now()/1000 on the web, a cycle counter on a
+ * microcontroller) and the report splits the time into Jacobian
+ * evaluation, cost evaluation, normal equations + Schur complement,
+ * factorization and back-substitution; without it the times are 0.
+ */
+#ifndef MVG_BA_H
+#define MVG_BA_H
+#include "mvg/core.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Largest tangent size of a point block (the per-point systems are solved
+ * by a fixed-size Cholesky). */
+#define MVG_BA_MAX_POINT_TAN 4
+
+/* Which kind of block a `plus` call is about. */
+typedef enum mvg_ba_block {
+    MVG_BA_SHARED = 0,
+    MVG_BA_CAMERA = 1,
+    MVG_BA_POINT = 2
+} mvg_ba_block;
+
+/* One observation: camera `cam` (0..n_cams-1) sees point `point`
+ * (0..n_points-1) at image position x. */
+typedef struct mvg_ba_obs {
+    int cam;
+    int point;
+    mvg_real x[2];
+} mvg_ba_obs;
+
+/* Predict observation k (camera cam, point pt).  shared/cam_x/point_x are
+ * the ambient parameter blocks (shared is NULL when shared_dim == 0).
+ * Write the prediction to pred[2].  When Jc is non-NULL also write the
+ * Jacobian blocks of pred with respect to the tangent steps, row-major:
+ *   Js: 2 x shared_tan (NULL when shared_tan == 0), Jc: 2 x cam_tan,
+ *   Jp: 2 x point_tan.
+ * When Jc is NULL all three are NULL (prediction only).  Blocks that are
+ * fixed may get any values (they are ignored).  Return 0, or nonzero to stop
+ * the solve (mvg_ba_solve then returns MVG_ECALLBACK).  NaN/Inf output at the
+ * starting point gives MVG_ENONFINITE; at a trial point it rejects the step. */
+typedef int (*mvg_ba_project_fn)(void *user, int k, int cam, int pt,
+                                 const mvg_real *shared, const mvg_real *cam_x,
+                                 const mvg_real *point_x, mvg_real pred[2],
+                                 mvg_real *Js, mvg_real *Jc, mvg_real *Jp);
+
+/* Manifold update of one block: x_new = x (+) delta, with x the ambient
+ * block (size *_dim), delta the tangent step (size *_tan) and x_new (size
+ * *_dim, never aliasing x or delta).  `index` is the camera or point index
+ * (0 for the shared block).  Must give x_new = x for delta = 0.  Return 0,
+ * or nonzero to stop the solve (MVG_ECALLBACK). */
+typedef int (*mvg_ba_plus_fn)(void *user, mvg_ba_block kind, int index,
+                              const mvg_real *x, const mvg_real *delta,
+                              mvg_real *x_new);
+
+typedef struct mvg_ba_problem {
+    int n_cams;              /* >= 0 */
+    int n_points;            /* >= 0 */
+    int shared_dim;          /* ambient size of the shared block, >= 0      */
+    int cam_dim;             /* ambient size of a camera block, >= 1        */
+    int point_dim;           /* ambient size of a point block, >= 1         */
+    int shared_tan;          /* tangent sizes: 0 = same as ambient;         */
+    int cam_tan;             /*   point_tan <= MVG_BA_MAX_POINT_TAN;        */
+    int point_tan;           /*   != ambient needs `plus`                   */
+    int n_obs;               /* >= 0 */
+    const mvg_ba_obs *obs;   /* n_obs observations, finite x               */
+    /* Optional n_obs x 4 weights: row k is the symmetric positive definite
+     * 2x2 W_k = [w0 w1; w2 w3] (w1 == w2), row-major.  NULL: identity. */
+    const mvg_real *weights;
+    mvg_ba_project_fn project;   /* required */
+    mvg_ba_plus_fn plus;         /* NULL: x + delta everywhere */
+    void *user;                  /* passed to project and plus */
+    /* Optional flags, nonzero = held fixed. */
+    const unsigned char *fixed_cams;    /* n_cams or NULL   */
+    const unsigned char *fixed_points;  /* n_points or NULL */
+    int fixed_shared;                   /* whole shared block */
+    /* n_tangent flags over the tangent layout
+     * [shared_tan | n_cams x cam_tan | n_points x point_tan], or NULL. */
+    const unsigned char *fixed_params;
+} mvg_ba_problem;
+
+typedef enum mvg_ba_loss {
+    MVG_BA_LOSS_NONE = 0,    /* rho(s) = s                                   */
+    MVG_BA_LOSS_HUBER,       /* rho(s) = s (s <= a^2), 2 a sqrt(s) - a^2     */
+    MVG_BA_LOSS_CAUCHY       /* rho(s) = a^2 log(1 + s / a^2)                */
+} mvg_ba_loss;
+
+typedef enum mvg_ba_solver {
+    MVG_BA_DENSE = 0,        /* dense Cholesky of the reduced system, arena  */
+    MVG_BA_CHOLMOD = 1       /* sparse CHOLMOD (WITH_CHOLMOD builds only)    */
+} mvg_ba_solver;
+
+/* How the solve ended.  x holds the lowest-cost point reached in every case
+ * except MVG_BA_NOT_RUN (x untouched). */
+typedef enum mvg_ba_termination {
+    MVG_BA_NOT_RUN = 0,      /* invalid input / no memory: nothing done      */
+    MVG_BA_GTOL,             /* max |gradient| <= gtol              (MVG_OK) */
+    MVG_BA_FTOL,             /* relative cost decrease <= ftol      (MVG_OK) */
+    MVG_BA_XTOL,             /* |delta| <= xtol (|x| + xtol)        (MVG_OK) */
+    MVG_BA_NO_DECREASE,      /* lambda > lambda_max without a decrease:
+                                a minimum to working precision      (MVG_OK) */
+    MVG_BA_MAX_ITER,         /* max_iter iterations            (MVG_ENOCONV) */
+    MVG_BA_USER_STOP,        /* progress returned nonzero     (MVG_ECALLBACK) */
+    MVG_BA_CALLBACK_FAILED,  /* project/plus returned nonzero (MVG_ECALLBACK) */
+    MVG_BA_NONFINITE_START   /* NaN/Inf at the start         (MVG_ENONFINITE) */
+} mvg_ba_termination;
+
+/* Passed to the progress callback after every LM iteration (accepted step). */
+typedef struct mvg_ba_iter {
+    int iteration;           /* 1, 2, ...                                   */
+    mvg_real cost;           /* cost after the step                         */
+    mvg_real lambda;         /* damping that gave the step (before /10)     */
+    mvg_real step_norm;      /* |delta| (tangent)                           */
+    mvg_real grad_inf;       /* max |J^T e| before the step                 */
+    int n_solves;            /* linear systems solved so far                */
+} mvg_ba_iter;
+
+typedef struct mvg_ba_options {
+    int max_iter;            /* LM iterations (accepted steps); default 100 */
+    mvg_real ftol;           /* default 1e-6 (Ceres function_tolerance)     */
+    mvg_real xtol;           /* default 1e-8 (Ceres parameter_tolerance)    */
+    mvg_real gtol;           /* default 1e-10 (Ceres gradient_tolerance)    */
+    mvg_real lambda0;        /* default 1e-3 (Hartley §4.2)                 */
+    mvg_real lambda_factor;  /* default 10: lambda *= / /= on fail/success  */
+    mvg_real lambda_max;     /* default 1e16: give up (MVG_BA_NO_DECREASE)  */
+    mvg_real min_diag;       /* default 1e-6: floor of D (zero columns)    */
+    mvg_ba_loss loss;        /* default MVG_BA_LOSS_NONE                    */
+    mvg_real loss_scale;     /* a > 0 in the loss, whitened residual units  */
+    mvg_ba_solver solver;    /* default MVG_BA_DENSE                        */
+    /* Optional progress callback; nonzero return stops (MVG_ECALLBACK). */
+    int (*progress)(void *user, const mvg_ba_iter *it);
+    void *progress_user;
+    /* Optional clock in seconds (see "Timing" above); NULL: times are 0. */
+    double (*clock)(void *user);
+    void *clock_user;
+} mvg_ba_options;
+
+typedef struct mvg_ba_report {
+    mvg_ba_termination termination;
+    int iterations;          /* accepted LM steps                           */
+    int n_solves;            /* reduced systems solved (incl. rejected)     */
+    int n_evals;             /* cost-only evaluations of all observations   */
+    int n_jacobians;         /* Jacobian evaluations of all observations    */
+    mvg_real initial_cost;
+    mvg_real final_cost;
+    mvg_real lambda;         /* damping at the end                          */
+    mvg_real grad_inf;       /* max |J^T e| at the last Jacobian            */
+    mvg_real step_norm;      /* |delta| of the last accepted step           */
+    int n_reduced;           /* size of the reduced (camera+shared) system  */
+    /* Seconds from options.clock (0 without it).  Doubles because a clock
+     * reading needs more digits than a float has. */
+    double time_total;
+    double time_jacobian;    /* project() with Jacobians                    */
+    double time_cost;        /* project() without Jacobians (trial points)  */
+    double time_schur;       /* normal equations + Schur complement         */
+    double time_factor;      /* factorization + solve of reduced system     */
+    double time_backsub;     /* point back-substitution + plus updates      */
+} mvg_ba_report;
+
+/* Defaults listed in mvg_ba_options.  o NULL: no-op. */
+void mvg_ba_options_default(mvg_ba_options *o);
+
+/* Ambient length of x, and length of the tangent layout (fixed_params).
+ * 0 for a NULL problem or impossible sizes. */
+size_t mvg_ba_n_params(const mvg_ba_problem *pb);
+size_t mvg_ba_n_tangent(const mvg_ba_problem *pb);
+
+/* Arena bytes mvg_ba_solve needs for this problem and options (o NULL:
+ * defaults).  Depends on the sizes and on how many observations the
+ * most-observed point has.  0 when the problem or options are invalid
+ * (mvg_ba_solve would return MVG_EINVAL or MVG_EUNSUPPORTED); SIZE_MAX on
+ * overflow.  With MVG_BA_CHOLMOD the reduced matrix is not in the arena
+ * (CHOLMOD allocates it). */
+size_t mvg_ba_workspace(const mvg_ba_problem *pb, const mvg_ba_options *o);
+
+/* Cost at x (definition above; o NULL: defaults, only loss/loss_scale are
+ * read).  No workspace.
+ * MVG_OK; MVG_EINVAL (NULL, bad sizes/indices, NaN/Inf in x, obs or
+ * weights, weights not symmetric positive definite, bad loss options);
+ * MVG_ECALLBACK (project returned nonzero); MVG_ENONFINITE (NaN/Inf
+ * prediction).  *cost untouched on failure. */
+mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                       const mvg_real *x, mvg_real *cost);
+
+/* Minimise the cost over x (in/out, length mvg_ba_n_params) from the given
+ * start.  o NULL: defaults.  rep may be NULL.
+ * Returns:
+ *   MVG_OK          converged (termination GTOL, FTOL, XTOL or NO_DECREASE);
+ *   MVG_ENOCONV     max_iter reached (x = best point reached);
+ *   MVG_ECALLBACK   progress, project or plus returned nonzero (x = best
+ *                   point reached, termination USER_STOP/CALLBACK_FAILED);
+ *   MVG_ENONFINITE  NaN/Inf prediction or Jacobian at the start (x untouched);
+ *   MVG_EINVAL      NULL problem/x/arena/callback, bad sizes, an observation
+ *                   index out of range, NaN/Inf in x, obs or weights, a weight
+ *                   not symmetric positive definite, a tangent size !=
+ *                   ambient without plus, bad options (max_iter < 0,
+ *                   negative tolerances, lambda0 <= 0, lambda_factor <= 1,
+ *                   loss_scale <= 0 with a loss); x and rep untouched;
+ *   MVG_EUNSUPPORTED  MVG_BA_CHOLMOD in a build without CHOLMOD; untouched;
+ *   MVG_ENOMEM      arena too small (or CHOLMOD out of memory); x and rep
+ *                   untouched.
+ * The arena is restored on every path. */
+mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                        mvg_real *x, mvg_ba_report *rep, mvg_arena *ws);
+
+/* Static name of a termination reason ("MVG_BA_FTOL", ...). */
+const char *mvg_ba_termination_name(mvg_ba_termination t);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MVG_BA_H */

@@ -1,0 +1,971 @@
+/* src/opt/ba.c - block-sparse Levenberg-Marquardt bundle adjustment:
+ * validation, workspace, cost, the LM loop (Hartley §4.2), normal
+ * equations, Schur complement over point blocks and back-substitution
+ * (Hartley §4.4), dense reduced-system solve. */
+#include <string.h>
+#include "mvg/ba.h"
+#include "mvg/chol.h"
+#include "ba_internal.h"
+
+/* ------------------------------------------------------------ options */
+
+void mvg_ba_options_default(mvg_ba_options *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->max_iter = 100;
+    o->ftol = MVG_R(1e-6);
+    o->xtol = MVG_R(1e-8);
+    o->gtol = MVG_R(1e-10);
+    o->lambda0 = MVG_R(1e-3);          /* Hartley §4.2 */
+    o->lambda_factor = MVG_R(10.0);    /* Hartley §4.2 */
+    o->lambda_max = MVG_R(1e16);
+    o->min_diag = MVG_R(1e-6);
+    o->loss = MVG_BA_LOSS_NONE;
+    o->loss_scale = MVG_R(1.0);
+    o->solver = MVG_BA_DENSE;
+}
+
+const char *mvg_ba_termination_name(mvg_ba_termination t)
+{
+    switch (t) {
+    case MVG_BA_NOT_RUN: return "MVG_BA_NOT_RUN";
+    case MVG_BA_GTOL: return "MVG_BA_GTOL";
+    case MVG_BA_FTOL: return "MVG_BA_FTOL";
+    case MVG_BA_XTOL: return "MVG_BA_XTOL";
+    case MVG_BA_NO_DECREASE: return "MVG_BA_NO_DECREASE";
+    case MVG_BA_MAX_ITER: return "MVG_BA_MAX_ITER";
+    case MVG_BA_USER_STOP: return "MVG_BA_USER_STOP";
+    case MVG_BA_CALLBACK_FAILED: return "MVG_BA_CALLBACK_FAILED";
+    case MVG_BA_NONFINITE_START: return "MVG_BA_NONFINITE_START";
+    }
+    return "unknown termination";
+}
+
+static int ba_finite(mvg_real v) { return v - v == 0; }
+
+static int ba_options_ok(const mvg_ba_options *o)
+{
+    if (o->max_iter < 0) return 0;
+    if (!ba_finite(o->ftol) || o->ftol < 0) return 0;
+    if (!ba_finite(o->xtol) || o->xtol < 0) return 0;
+    if (!ba_finite(o->gtol) || o->gtol < 0) return 0;
+    if (!ba_finite(o->lambda0) || !(o->lambda0 > 0)) return 0;
+    if (!ba_finite(o->lambda_factor) || !(o->lambda_factor > 1)) return 0;
+    if (!ba_finite(o->lambda_max) || !(o->lambda_max >= o->lambda0)) return 0;
+    if (!ba_finite(o->min_diag) || !(o->min_diag > 0)) return 0;
+    if (o->loss != MVG_BA_LOSS_NONE && o->loss != MVG_BA_LOSS_HUBER &&
+        o->loss != MVG_BA_LOSS_CAUCHY) return 0;
+    if (o->loss != MVG_BA_LOSS_NONE &&
+        (!ba_finite(o->loss_scale) || !(o->loss_scale > 0))) return 0;
+    if (o->solver != MVG_BA_DENSE && o->solver != MVG_BA_CHOLMOD) return 0;
+    return 1;
+}
+
+/* ------------------------------------------------------------ validation */
+
+/* Sizes only (no data scan).  0 on impossible sizes. */
+static int ba_dims(const mvg_ba_problem *pb, mvg__ba_dims *d)
+{
+    size_t nx, nt, nr;
+    if (!pb) return 0;
+    if (pb->n_cams < 0 || pb->n_points < 0 || pb->n_obs < 0) return 0;
+    if (pb->shared_dim < 0 || pb->cam_dim < 1 || pb->point_dim < 1) return 0;
+    if (pb->shared_tan < 0 || pb->cam_tan < 0 || pb->point_tan < 0) return 0;
+    d->C = pb->n_cams;
+    d->P = pb->n_points;
+    d->N = pb->n_obs;
+    d->sa = pb->shared_dim;
+    d->ca = pb->cam_dim;
+    d->pa = pb->point_dim;
+    d->st = pb->shared_tan ? pb->shared_tan : pb->shared_dim;
+    d->ct = pb->cam_tan ? pb->cam_tan : pb->cam_dim;
+    d->pt = pb->point_tan ? pb->point_tan : pb->point_dim;
+    if (d->sa == 0 && d->st != 0) return 0;
+    if (d->pt > MVG_BA_MAX_POINT_TAN) return 0;
+    if (!pb->plus && (d->st != d->sa || d->ct != d->ca || d->pt != d->pa)) return 0;
+    d->hs = d->st > 0;
+    nx = mvg_size_add(mvg_size_add((size_t)d->sa, mvg_size_mul((size_t)d->C, (size_t)d->ca)),
+                      mvg_size_mul((size_t)d->P, (size_t)d->pa));
+    nr = mvg_size_add((size_t)d->st, mvg_size_mul((size_t)d->C, (size_t)d->ct));
+    nt = mvg_size_add(nr, mvg_size_mul((size_t)d->P, (size_t)d->pt));
+    if (nx == SIZE_MAX || nt == SIZE_MAX || nr > (size_t)INT32_MAX) return 0;
+    if ((size_t)d->C + (size_t)d->hs > (size_t)INT32_MAX) return 0;
+    d->nb = d->hs + d->C;
+    d->nr = (int)nr;
+    d->nx = nx;
+    d->nt = nt;
+    return 1;
+}
+
+size_t mvg_ba_n_params(const mvg_ba_problem *pb)
+{
+    mvg__ba_dims d;
+    return ba_dims(pb, &d) ? d.nx : 0;
+}
+
+size_t mvg_ba_n_tangent(const mvg_ba_problem *pb)
+{
+    mvg__ba_dims d;
+    return ba_dims(pb, &d) ? d.nt : 0;
+}
+
+/* Upper factor U of a 2x2 weight (U^T U = W): u[0] = U00, u[1] = U01,
+ * u[2] = U11.  0 if W is not symmetric positive definite. */
+static int ba_weight_factor(const mvg_real *w, mvg_real u[3])
+{
+    mvg_real a = w[0], b = w[1], c = w[3], r;
+    if (!(a > 0) || b != w[2] || !ba_finite(a) || !ba_finite(b) || !ba_finite(c))
+        return 0;
+    u[0] = MVG_M(sqrt)(a);
+    u[1] = b / u[0];
+    r = c - u[1] * u[1];
+    if (!(r > MVG_EPS * c)) return 0;
+    u[2] = MVG_M(sqrt)(r);
+    return 1;
+}
+
+/* Full validation of problem and options (scans the observations). */
+static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                           mvg__ba_dims *d)
+{
+    int k;
+    if (!pb || !o || !ba_dims(pb, d) || !ba_options_ok(o)) return MVG_EINVAL;
+    if (!pb->project) return MVG_EINVAL;
+    if (d->N > 0 && !pb->obs) return MVG_EINVAL;
+    for (k = 0; k < d->N; k++) {
+        const mvg_ba_obs *ob = &pb->obs[k];
+        mvg_real u[3];
+        if (ob->cam < 0 || ob->cam >= d->C || ob->point < 0 || ob->point >= d->P)
+            return MVG_EINVAL;
+        if (!ba_finite(ob->x[0]) || !ba_finite(ob->x[1])) return MVG_EINVAL;
+        if (pb->weights && !ba_weight_factor(pb->weights + 4 * (size_t)k, u))
+            return MVG_EINVAL;
+    }
+#ifndef MVG_WITH_CHOLMOD
+    if (o->solver == MVG_BA_CHOLMOD) return MVG_EUNSUPPORTED;
+#endif
+    return MVG_OK;
+}
+
+/* ------------------------------------------------------------ workspace */
+
+/* Everything mvg_ba_solve takes from the arena, in allocation order. */
+typedef struct ba_work {
+    mvg_real *xc, *xt;       /* current and trial point (nx)               */
+    mvg_real *delta;         /* tangent step (nt)                           */
+    mvg_real *e;             /* whitened, loss-scaled residuals (2N)        */
+    mvg_real *Js, *Jc, *Jp;  /* Jacobian blocks per observation             */
+    mvg_real *Y;             /* Jc^T Jp V*^-1 per observation (ct x pt)     */
+    mvg_real *Uss, *Ucc, *Ucs; /* camera-side blocks of J^T J              */
+    mvg_real *ga, *rhs;      /* -J_a^T e, reduced right-hand side (nr)      */
+    mvg_real *V, *Vinv, *gb; /* point blocks of J^T J, damped inverses      */
+    mvg_real *R;             /* dense reduced matrix (nr x nr), or NULL     */
+    mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
+    mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
+    int *pt_ptr, *pt_obs;    /* observations grouped by point (CSR)         */
+    unsigned char *fr;       /* 1 = tangent coordinate free (nt)            */
+} ba_work;
+
+typedef struct ba_req { void **p; size_t n; size_t elem; } ba_req;
+
+static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
+                       ba_work *w, ba_req *q)
+{
+    size_t N = (size_t)d->N, P = (size_t)d->P, C = (size_t)d->C;
+    size_t st = (size_t)d->st, ct = (size_t)d->ct, pt = (size_t)d->pt;
+    size_t nr = (size_t)d->nr;
+    int dense = o->solver == MVG_BA_DENSE, n = 0;
+#define BA_REQ(ptr, count, type) do { q[n].p = (void **)(void *)&w->ptr; \
+        q[n].n = (count); q[n].elem = sizeof(type); n++; } while (0)
+    BA_REQ(xc, d->nx, mvg_real);
+    BA_REQ(xt, d->nx, mvg_real);
+    BA_REQ(delta, d->nt, mvg_real);
+    BA_REQ(e, mvg_size_mul(2, N), mvg_real);
+    BA_REQ(Js, mvg_size_mul(2 * st, N), mvg_real);
+    BA_REQ(Jc, mvg_size_mul(2 * ct, N), mvg_real);
+    BA_REQ(Jp, mvg_size_mul(2 * pt, N), mvg_real);
+    BA_REQ(Y, mvg_size_mul(ct * pt, N), mvg_real);
+    BA_REQ(Uss, st * st, mvg_real);
+    BA_REQ(Ucc, mvg_size_mul(ct * ct, C), mvg_real);
+    BA_REQ(Ucs, mvg_size_mul(mvg_size_mul(ct, st), C), mvg_real);
+    BA_REQ(ga, nr, mvg_real);
+    BA_REQ(rhs, nr, mvg_real);
+    BA_REQ(V, mvg_size_mul(pt * pt, P), mvg_real);
+    BA_REQ(Vinv, mvg_size_mul(pt * pt, P), mvg_real);
+    BA_REQ(gb, mvg_size_mul(pt, P), mvg_real);
+    BA_REQ(R, dense ? mvg_size_mul(nr, nr) : 0, mvg_real);
+    BA_REQ(scale, dense ? nr : 0, mvg_real);
+    BA_REQ(Ws, st * pt, mvg_real);
+    BA_REQ(Ys, st * pt, mvg_real);
+    BA_REQ(pt_ptr, mvg_size_add(P, 1), int);
+    BA_REQ(pt_obs, N, int);
+    BA_REQ(fr, d->nt, unsigned char);
+#undef BA_REQ
+    return n;
+}
+
+#define BA_NREQ 23
+
+static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
+{
+    ba_work w;
+    ba_req q[BA_NREQ];
+    size_t total = 0;
+    int i, n = ba_requests(d, o, &w, q);
+    for (i = 0; i < n; i++)
+        total = mvg_size_add(total, mvg_ws_bytes(mvg_size_mul(q[i].n, q[i].elem)));
+    return total;
+}
+
+size_t mvg_ba_workspace(const mvg_ba_problem *pb, const mvg_ba_options *o)
+{
+    mvg_ba_options def;
+    mvg__ba_dims d;
+    if (!o) { mvg_ba_options_default(&def); o = &def; }
+    if (ba_check(pb, o, &d) != MVG_OK) return 0;
+    return ba_ws_size(&d, o);
+}
+
+static int ba_alloc(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_options *o,
+                    ba_work *w)
+{
+    ba_req q[BA_NREQ];
+    int i, n = ba_requests(d, o, w, q);
+    for (i = 0; i < n; i++) {
+        size_t b = mvg_size_mul(q[i].n, q[i].elem);
+        void *p = b == SIZE_MAX ? NULL : mvg_arena_alloc(a, b);
+        if (!p) return 0;
+        *q[i].p = p;
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------ evaluation */
+
+typedef struct ba_ctx {
+    const mvg_ba_problem *pb;
+    const mvg_ba_options *o;
+    mvg__ba_dims d;
+    ba_work w;
+    mvg__ba_sparse *sp;
+    mvg_ba_report rep;
+} ba_ctx;
+
+/* Loss rho(s) and its derivative rho'(s) (s = squared whitened norm). */
+static mvg_real ba_loss(const mvg_ba_options *o, mvg_real s, mvg_real *drho)
+{
+    mvg_real a = o->loss_scale, a2 = a * a;
+    switch (o->loss) {
+    case MVG_BA_LOSS_HUBER:
+        if (s <= a2) { *drho = 1; return s; }
+        {
+            mvg_real r = MVG_M(sqrt)(s);
+            *drho = a / r;
+            return 2 * a * r - a2;
+        }
+    case MVG_BA_LOSS_CAUCHY:
+        *drho = 1 / (1 + s / a2);
+        return a2 * MVG_M(log1p)(s / a2);
+    case MVG_BA_LOSS_NONE:
+    default:
+        *drho = 1;
+        return s;
+    }
+}
+
+static int ba_all_finite(const mvg_real *v, int n)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        if (!ba_finite(v[i])) return 0;
+    return 1;
+}
+
+/* Whiten and loss-scale one 2-row Jacobian block in place:
+ * J <- sc * U J, then zero the columns of fixed coordinates. */
+static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
+                          const unsigned char *fr)
+{
+    int c;
+    for (c = 0; c < n; c++) {
+        mvg_real j0 = J[c], j1 = J[n + c];
+        if (u) { j0 = u[0] * j0 + u[1] * j1; j1 = u[2] * j1; }
+        if (fr && !fr[c]) { j0 = 0; j1 = 0; }
+        J[c] = sc * j0;
+        J[n + c] = sc * j1;
+    }
+}
+
+/* Cost at x; with jac (ctx must have its workspace) also the whitened,
+ * loss-scaled residuals and Jacobian blocks.  MVG_OK, MVG_ECALLBACK,
+ * MVG_ENONFINITE. */
+static mvg_status ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                          const mvg__ba_dims *d, const mvg_real *x, int jac,
+                          ba_work *w, mvg_real *cost)
+{
+    const mvg_real *xs = d->sa ? x : NULL;
+    const mvg_real *xcam = x + d->sa;
+    const mvg_real *xpt = xcam + (size_t)d->C * d->ca;
+    mvg_real sum = 0, comp = 0;   /* Neumaier-compensated sum: float builds
+                                     add 10^4..10^6 terms */
+    int k;
+    for (k = 0; k < d->N; k++) {
+        const mvg_ba_obs *ob = &pb->obs[k];
+        mvg_real pred[2], r0, r1, s, drho, rho, u[3], *up = NULL;
+        mvg_real *Js = NULL, *Jc = NULL, *Jp = NULL;
+        if (jac) {
+            Js = d->st ? w->Js + (size_t)k * 2 * d->st : NULL;
+            Jc = w->Jc + (size_t)k * 2 * d->ct;
+            Jp = w->Jp + (size_t)k * 2 * d->pt;
+        }
+        if (pb->project(pb->user, k, ob->cam, ob->point, xs,
+                        xcam + (size_t)ob->cam * d->ca, xpt + (size_t)ob->point * d->pa,
+                        pred, Js, Jc, Jp))
+            return MVG_ECALLBACK;
+        r0 = pred[0] - ob->x[0];
+        r1 = pred[1] - ob->x[1];
+        if (pb->weights) {
+            ba_weight_factor(pb->weights + 4 * (size_t)k, u);   /* checked */
+            up = u;
+            r0 = u[0] * r0 + u[1] * r1;
+            r1 = u[2] * r1;
+        }
+        s = r0 * r0 + r1 * r1;
+        if (!ba_finite(s)) return MVG_ENONFINITE;
+        rho = ba_loss(o, s, &drho);
+        {
+            mvg_real t = sum + rho;
+            comp += MVG_M(fabs)(sum) >= MVG_M(fabs)(rho) ? (sum - t) + rho : (rho - t) + sum;
+            sum = t;
+        }
+        if (jac) {
+            mvg_real sc = o->loss == MVG_BA_LOSS_NONE ? 1 : MVG_M(sqrt)(drho);
+            const unsigned char *fr = w->fr;
+            if (!ba_all_finite(Jc, 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
+                (Js && !ba_all_finite(Js, 2 * d->st)))
+                return MVG_ENONFINITE;
+            if (Js) ba_scale_rows(Js, d->st, up, sc, fr);
+            ba_scale_rows(Jc, d->ct, up, sc, fr + d->st + (size_t)ob->cam * d->ct);
+            ba_scale_rows(Jp, d->pt, up, sc,
+                          fr + d->nr + (size_t)ob->point * d->pt);
+            w->e[2 * k] = sc * r0;
+            w->e[2 * k + 1] = sc * r1;
+        }
+    }
+    sum += comp;
+    if (!ba_finite(sum)) return MVG_ENONFINITE;
+    *cost = sum / 2;
+    return MVG_OK;
+}
+
+mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                       const mvg_real *x, mvg_real *cost)
+{
+    mvg_ba_options def;
+    mvg__ba_dims d;
+    mvg_real c;
+    mvg_status st;
+    if (!o) { mvg_ba_options_default(&def); o = &def; }
+    st = ba_check(pb, o, &d);
+    if (st == MVG_EUNSUPPORTED) st = MVG_OK;     /* the solver is not used */
+    if (st != MVG_OK) return st;
+    if (!x || !cost || !mvg_all_finite(x, d.nx)) return MVG_EINVAL;
+    st = ba_eval(pb, o, &d, x, 0, NULL, &c);
+    if (st == MVG_OK) *cost = c;
+    return st;
+}
+
+/* ------------------------------------------------------------ small blocks */
+
+/* C (m x n) -= A (m x k) B^T (n x k), row-major, C leading dimension ldc. */
+static void ba_sub_abt(int m, int n, int k, const mvg_real *A, const mvg_real *B,
+                       mvg_real *Cm, int ldc)
+{
+    int i, j, l;
+    for (i = 0; i < m; i++) {
+        const mvg_real *a = A + (size_t)i * k;
+        mvg_real *c = Cm + (size_t)i * ldc;
+        for (j = 0; j < n; j++) {
+            const mvg_real *b = B + (size_t)j * k;
+            mvg_real s = 0;
+            for (l = 0; l < k; l++) s += a[l] * b[l];
+            c[j] -= s;
+        }
+    }
+}
+
+/* C (m x n) += A^T B for 2-row A (2 x m) and B (2 x n). */
+static void ba_add_t2(int m, int n, const mvg_real *A, const mvg_real *B,
+                      mvg_real *Cm, int ldc)
+{
+    int i, j;
+    for (i = 0; i < m; i++) {
+        mvg_real a0 = A[i], a1 = A[m + i];
+        mvg_real *c = Cm + (size_t)i * ldc;
+        for (j = 0; j < n; j++) c[j] += a0 * B[j] + a1 * B[n + j];
+    }
+}
+
+/* g (n) -= A^T e for 2-row A (2 x n). */
+static void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_real *g)
+{
+    int i;
+    for (i = 0; i < n; i++) g[i] -= A[i] * e[0] + A[n + i] * e[1];
+}
+
+/* Inverse of a small symmetric positive definite n x n block (n <=
+ * MVG_BA_MAX_POINT_TAN) by Cholesky: the fixed-size point-block inverse of
+ * the Schur complement (Hartley §4.4).  0 if not positive definite. */
+static int ba_small_inv(int n, const mvg_real *A, mvg_real *Ainv)
+{
+    mvg_real L[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+    mvg_real maxd = 0, thr;
+    int i, j, l, c;
+    for (i = 0; i < n; i++)
+        if (A[i * n + i] > maxd) maxd = A[i * n + i];
+    thr = (mvg_real)n * MVG_EPS * maxd;
+    for (j = 0; j < n; j++) {
+        mvg_real s = A[j * n + j];
+        for (l = 0; l < j; l++) s -= L[j * n + l] * L[j * n + l];
+        if (!(s > thr) || !ba_finite(s)) return 0;
+        L[j * n + j] = MVG_M(sqrt)(s);
+        for (i = j + 1; i < n; i++) {
+            mvg_real t = A[i * n + j];
+            for (l = 0; l < j; l++) t -= L[i * n + l] * L[j * n + l];
+            L[i * n + j] = t / L[j * n + j];
+        }
+    }
+    for (c = 0; c < n; c++) {          /* column c of the inverse */
+        mvg_real y[MVG_BA_MAX_POINT_TAN];
+        for (i = 0; i < n; i++) {
+            mvg_real t = i == c ? 1 : 0;
+            for (l = 0; l < i; l++) t -= L[i * n + l] * y[l];
+            y[i] = t / L[i * n + i];
+        }
+        for (i = n - 1; i >= 0; i--) {
+            mvg_real t = y[i];
+            for (l = i + 1; l < n; l++) t -= L[l * n + i] * y[l];
+            y[i] = t / L[i * n + i];
+        }
+        for (i = 0; i < n; i++) Ainv[i * n + c] = y[i];
+    }
+    return 1;
+}
+
+/* Augmented diagonal (Hartley §4.2): N_ii (1 + lambda), with the floor
+ * min_diag for (near-)zero columns; fixed coordinates get 1. */
+static mvg_real ba_damp(mvg_real dii, mvg_real lambda, mvg_real min_diag, int free_)
+{
+    if (!free_) return 1;
+    return dii + lambda * (dii > min_diag ? dii : min_diag);
+}
+
+/* ------------------------------------------------------------ normal eq. */
+
+/* Undamped camera-side blocks, point blocks and gradients from the stored
+ * Jacobian; returns max |J^T e| over free coordinates. */
+static mvg_real ba_normal(ba_ctx *c)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    int st = d->st, ct = d->ct, pt = d->pt, k;
+    mvg_real g = 0;
+    size_t i;
+    memset(w->Uss, 0, sizeof(mvg_real) * (size_t)st * st);
+    memset(w->Ucc, 0, sizeof(mvg_real) * (size_t)d->C * ct * ct);
+    memset(w->Ucs, 0, sizeof(mvg_real) * (size_t)d->C * ct * st);
+    memset(w->ga, 0, sizeof(mvg_real) * (size_t)d->nr);
+    memset(w->V, 0, sizeof(mvg_real) * (size_t)d->P * pt * pt);
+    memset(w->gb, 0, sizeof(mvg_real) * (size_t)d->P * pt);
+    for (k = 0; k < d->N; k++) {
+        int j = c->pb->obs[k].cam, p = c->pb->obs[k].point;
+        const mvg_real *e = w->e + 2 * (size_t)k;
+        const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
+        const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
+        if (st) {
+            const mvg_real *Js = w->Js + (size_t)k * 2 * st;
+            ba_add_t2(st, st, Js, Js, w->Uss, st);
+            ba_add_t2(ct, st, Jc, Js, w->Ucs + (size_t)j * ct * st, st);
+            ba_sub_t2v(st, Js, e, w->ga);
+        }
+        ba_add_t2(ct, ct, Jc, Jc, w->Ucc + (size_t)j * ct * ct, ct);
+        ba_sub_t2v(ct, Jc, e, w->ga + st + (size_t)j * ct);
+        ba_add_t2(pt, pt, Jp, Jp, w->V + (size_t)p * pt * pt, pt);
+        ba_sub_t2v(pt, Jp, e, w->gb + (size_t)p * pt);
+    }
+    for (i = 0; i < (size_t)d->nr; i++)
+        if (MVG_M(fabs)(w->ga[i]) > g) g = MVG_M(fabs)(w->ga[i]);
+    for (i = 0; i < (size_t)d->P * pt; i++)
+        if (MVG_M(fabs)(w->gb[i]) > g) g = MVG_M(fabs)(w->gb[i]);
+    return g;
+}
+
+/* Block (a, b), a >= b, of the reduced matrix and its leading dimension. */
+static mvg_real *ba_block(ba_ctx *c, int a, int b, int *ld)
+{
+#ifdef MVG_WITH_CHOLMOD
+    if (c->sp) {
+        *ld = mvg__ba_bsize(&c->d, b);
+        return mvg__ba_sparse_block(c->sp, a, b);
+    }
+#endif
+    *ld = c->d.nr;
+    return c->w.R + (size_t)mvg__ba_boff(&c->d, a) * c->d.nr + mvg__ba_boff(&c->d, b);
+}
+
+static int ba_cam_fixed(const ba_ctx *c, int j)
+{
+    return c->pb->fixed_cams && c->pb->fixed_cams[j];
+}
+
+/* Reduced camera(+shared) system for damping lambda (Hartley §4.4):
+ * M = A* - B C*^-1 B^T, rhs = r_a - B C*^-1 r_b; the damped point inverses
+ * C*^-1 and Y = B C*^-1 are kept for back-substitution.  0 if a point
+ * block is not positive definite. */
+static int ba_reduce(ba_ctx *c, mvg_real lambda)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    const mvg_ba_obs *obs = c->pb->obs;
+    const unsigned char *fr = w->fr;
+    mvg_real md = c->o->min_diag;
+    int st = d->st, ct = d->ct, pt = d->pt, hs = d->hs, j, p, ld, q;
+    mvg_real *B;
+
+    if (c->sp) {
+#ifdef MVG_WITH_CHOLMOD
+        mvg__ba_sparse_zero(c->sp);
+#endif
+    } else {
+        memset(w->R, 0, sizeof(mvg_real) * (size_t)d->nr * d->nr);
+    }
+    memcpy(w->rhs, w->ga, sizeof(mvg_real) * (size_t)d->nr);
+    if (hs) {                                       /* A*: shared block */
+        B = ba_block(c, 0, 0, &ld);
+        for (q = 0; q < st; q++) {
+            int r;
+            for (r = 0; r < st; r++) B[q * ld + r] = w->Uss[q * st + r];
+            B[q * ld + q] = ba_damp(w->Uss[q * st + q], lambda, md, fr[q]);
+        }
+    }
+    for (j = 0; j < d->C; j++) {                    /* A*: camera blocks */
+        const mvg_real *U = w->Ucc + (size_t)j * ct * ct;
+        const unsigned char *f = fr + st + (size_t)j * ct;
+        B = ba_block(c, hs + j, hs + j, &ld);
+        for (q = 0; q < ct; q++) {
+            int r;
+            for (r = 0; r < ct; r++) B[q * ld + r] = U[q * ct + r];
+            B[q * ld + q] = ba_damp(U[q * ct + q], lambda, md, f[q]);
+        }
+        if (hs) {
+            const mvg_real *Us = w->Ucs + (size_t)j * ct * st;
+            B = ba_block(c, hs + j, 0, &ld);
+            for (q = 0; q < ct; q++) {
+                int r;
+                for (r = 0; r < st; r++) B[q * ld + r] = Us[q * st + r];
+            }
+        }
+    }
+    for (p = 0; p < d->P; p++) {                    /* - B C*^-1 B^T */
+        mvg_real Vd[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+        const mvg_real *V = w->V + (size_t)p * pt * pt;
+        mvg_real *Vi = w->Vinv + (size_t)p * pt * pt;
+        const mvg_real *gb = w->gb + (size_t)p * pt;
+        const unsigned char *f = fr + d->nr + (size_t)p * pt;
+        int k0 = w->pt_ptr[p], k1 = w->pt_ptr[p + 1], a, b, r;
+        if (c->pb->fixed_points && c->pb->fixed_points[p]) continue;
+        for (q = 0; q < pt * pt; q++) Vd[q] = V[q];
+        for (q = 0; q < pt; q++) Vd[q * pt + q] = ba_damp(V[q * pt + q], lambda, md, f[q]);
+        if (!ba_small_inv(pt, Vd, Vi)) return 0;
+        if (hs) {                                   /* W_s = sum Js^T Jp */
+            memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
+            for (a = k0; a < k1; a++) {
+                int k = w->pt_obs[a];
+                ba_add_t2(st, pt, w->Js + (size_t)k * 2 * st,
+                          w->Jp + (size_t)k * 2 * pt, w->Ws, pt);
+            }
+            memset(w->Ys, 0, sizeof(mvg_real) * (size_t)st * pt);
+            ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt);   /* Ys = -Ws Vi */
+            for (q = 0; q < st * pt; q++) w->Ys[q] = -w->Ys[q];
+            for (q = 0; q < st; q++) {
+                mvg_real s = 0;
+                for (r = 0; r < pt; r++) s += w->Ys[q * pt + r] * gb[r];
+                w->rhs[q] -= s;
+            }
+            B = ba_block(c, 0, 0, &ld);
+            ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld);
+        }
+        for (a = k0; a < k1; a++) {                 /* Y_k = Jc^T (Jp Vi) */
+            int k = w->pt_obs[a], jk = obs[k].cam;
+            const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
+            const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
+            mvg_real Q[2 * MVG_BA_MAX_POINT_TAN], *Y = w->Y + (size_t)k * ct * pt;
+            mvg_real *rc = w->rhs + st + (size_t)jk * ct;
+            if (ba_cam_fixed(c, jk)) continue;
+            for (q = 0; q < 2; q++)
+                for (r = 0; r < pt; r++) {
+                    mvg_real s = 0;
+                    int l;
+                    for (l = 0; l < pt; l++) s += Jp[q * pt + l] * Vi[l * pt + r];
+                    Q[q * pt + r] = s;
+                }
+            memset(Y, 0, sizeof(mvg_real) * (size_t)ct * pt);
+            ba_add_t2(ct, pt, Jc, Q, Y, pt);
+            for (q = 0; q < ct; q++) {
+                mvg_real s = 0;
+                for (r = 0; r < pt; r++) s += Y[q * pt + r] * gb[r];
+                rc[q] -= s;
+            }
+            if (hs) {
+                B = ba_block(c, hs + jk, 0, &ld);
+                ba_sub_abt(ct, st, pt, Y, w->Ws, B, ld);
+            }
+        }
+        for (a = k0; a < k1; a++) {                 /* camera-camera pairs */
+            int k = w->pt_obs[a], jk = obs[k].cam;
+            const mvg_real *Y = w->Y + (size_t)k * ct * pt;
+            if (ba_cam_fixed(c, jk)) continue;
+            for (b = k0; b < k1; b++) {
+                int l = w->pt_obs[b], jl = obs[l].cam;
+                const mvg_real *Jp = w->Jp + (size_t)l * 2 * pt;
+                const mvg_real *Jc = w->Jc + (size_t)l * 2 * ct;
+                mvg_real Z[2];
+                if (jl > jk || ba_cam_fixed(c, jl)) continue;
+                B = ba_block(c, hs + jk, hs + jl, &ld);
+                for (q = 0; q < ct; q++) {          /* row q: (Y_k Jp_l^T) Jc_l */
+                    mvg_real *Bq = B + (size_t)q * ld;
+                    int m;
+                    Z[0] = 0; Z[1] = 0;
+                    for (r = 0; r < pt; r++) {
+                        Z[0] += Y[q * pt + r] * Jp[r];
+                        Z[1] += Y[q * pt + r] * Jp[pt + r];
+                    }
+                    for (m = 0; m < ct; m++) Bq[m] -= Z[0] * Jc[m] + Z[1] * Jc[ct + m];
+                }
+            }
+        }
+    }
+    return 1;
+}
+
+/* Dense solve of the reduced system (lower triangle of R) with Jacobi
+ * scaling, so that the Cholesky pivot test is relative to a unit diagonal
+ * whatever the parameter scales (focal lengths vs distortion).  The
+ * solution replaces rhs. */
+static mvg_status ba_dense_solve(ba_ctx *c)
+{
+    int n = c->d.nr, i, j;
+    mvg_real *R = c->w.R, *s = c->w.scale, *b = c->w.rhs;
+    mvg_status st;
+    for (i = 0; i < n; i++) {
+        mvg_real dii = R[(size_t)i * n + i];
+        if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
+        s[i] = 1 / MVG_M(sqrt)(dii);
+    }
+    for (i = 0; i < n; i++) {
+        mvg_real *Ri = R + (size_t)i * n;
+        for (j = 0; j <= i; j++) Ri[j] *= s[i] * s[j];
+        b[i] *= s[i];
+    }
+    st = mvg_chol_factor(n, R, n);
+    if (st != MVG_OK) return st;
+    st = mvg_chol_solve_factored(n, 1, R, n, b, 1);
+    if (st != MVG_OK) return st;
+    for (i = 0; i < n; i++) b[i] *= s[i];
+    return MVG_OK;
+}
+
+/* delta_b = C*^-1 (r_b - B^T delta_a) for every free point (Hartley §4.4);
+ * delta_a = rhs is copied to delta first. */
+static void ba_backsub(ba_ctx *c)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    int st = d->st, ct = d->ct, pt = d->pt, p, q;
+    memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
+    for (p = 0; p < d->P; p++) {
+        mvg_real r[MVG_BA_MAX_POINT_TAN];
+        mvg_real *db = w->delta + d->nr + (size_t)p * pt;
+        const mvg_real *Vi = w->Vinv + (size_t)p * pt * pt;
+        int a;
+        if (c->pb->fixed_points && c->pb->fixed_points[p]) {
+            for (q = 0; q < pt; q++) db[q] = 0;
+            continue;
+        }
+        for (q = 0; q < pt; q++) r[q] = w->gb[(size_t)p * pt + q];
+        for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++) {
+            int k = w->pt_obs[a], jk = c->pb->obs[k].cam, l;
+            const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
+            const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
+            const mvg_real *da = w->delta + st + (size_t)jk * ct;
+            mvg_real t0 = 0, t1 = 0;
+            for (l = 0; l < ct; l++) { t0 += Jc[l] * da[l]; t1 += Jc[ct + l] * da[l]; }
+            if (st) {
+                const mvg_real *Js = w->Js + (size_t)k * 2 * st;
+                for (l = 0; l < st; l++) { t0 += Js[l] * w->delta[l]; t1 += Js[st + l] * w->delta[l]; }
+            }
+            for (q = 0; q < pt; q++) r[q] -= Jp[q] * t0 + Jp[pt + q] * t1;
+        }
+        for (q = 0; q < pt; q++) {
+            mvg_real s = 0;
+            int l;
+            for (l = 0; l < pt; l++) s += Vi[q * pt + l] * r[l];
+            db[q] = s;
+        }
+    }
+}
+
+/* One block update x_new = x (+) delta. */
+static int ba_plus_block(const ba_ctx *c, mvg_ba_block kind, int idx, int fixed,
+                         const mvg_real *x, const mvg_real *dl, mvg_real *xn,
+                         int na, int nt)
+{
+    int i;
+    if (fixed) {
+        for (i = 0; i < na; i++) xn[i] = x[i];
+        return 0;
+    }
+    if (c->pb->plus) return c->pb->plus(c->pb->user, kind, idx, x, dl, xn);
+    for (i = 0; i < nt; i++) xn[i] = x[i] + dl[i];
+    return 0;
+}
+
+/* xt = xc (+) delta over all blocks.  0 or nonzero (callback stop). */
+static int ba_plus(const ba_ctx *c)
+{
+    const mvg__ba_dims *d = &c->d;
+    const ba_work *w = &c->w;
+    const mvg_ba_problem *pb = c->pb;
+    size_t xo = (size_t)d->sa, to = (size_t)d->st;
+    int j;
+    if (d->sa && ba_plus_block(c, MVG_BA_SHARED, 0, pb->fixed_shared != 0, w->xc,
+                               w->delta, w->xt, d->sa, d->st))
+        return 1;
+    for (j = 0; j < d->C; j++, xo += (size_t)d->ca, to += (size_t)d->ct)
+        if (ba_plus_block(c, MVG_BA_CAMERA, j, ba_cam_fixed(c, j), w->xc + xo,
+                          w->delta + to, w->xt + xo, d->ca, d->ct))
+            return 1;
+    for (j = 0; j < d->P; j++, xo += (size_t)d->pa, to += (size_t)d->pt)
+        if (ba_plus_block(c, MVG_BA_POINT, j, pb->fixed_points && pb->fixed_points[j],
+                          w->xc + xo, w->delta + to, w->xt + xo, d->pa, d->pt))
+            return 1;
+    return 0;
+}
+
+/* ------------------------------------------------------------ setup */
+
+static void ba_setup(ba_ctx *c, const mvg_real *x)
+{
+    const mvg__ba_dims *d = &c->d;
+    const mvg_ba_problem *pb = c->pb;
+    ba_work *w = &c->w;
+    size_t i;
+    int k, j, q;
+    memcpy(w->xc, x, sizeof(mvg_real) * d->nx);
+    memcpy(w->xt, x, sizeof(mvg_real) * d->nx);
+    memset(w->delta, 0, sizeof(mvg_real) * d->nt);
+    /* free mask over the tangent layout */
+    for (i = 0; i < d->nt; i++) w->fr[i] = pb->fixed_params ? !pb->fixed_params[i] : 1;
+    if (pb->fixed_shared)
+        for (q = 0; q < d->st; q++) w->fr[q] = 0;
+    for (j = 0; j < d->C; j++)
+        if (ba_cam_fixed(c, j))
+            for (q = 0; q < d->ct; q++) w->fr[d->st + (size_t)j * d->ct + q] = 0;
+    for (j = 0; j < d->P; j++)
+        if (pb->fixed_points && pb->fixed_points[j])
+            for (q = 0; q < d->pt; q++) w->fr[d->nr + (size_t)j * d->pt + q] = 0;
+    /* observations grouped by point (counting sort, stable) */
+    for (j = 0; j <= d->P; j++) w->pt_ptr[j] = 0;
+    for (k = 0; k < d->N; k++) w->pt_ptr[pb->obs[k].point + 1]++;
+    for (j = 0; j < d->P; j++) w->pt_ptr[j + 1] += w->pt_ptr[j];
+    for (k = 0; k < d->N; k++) {
+        int p = pb->obs[k].point;
+        w->pt_obs[w->pt_ptr[p]++] = k;
+    }
+    for (j = d->P; j > 0; j--) w->pt_ptr[j] = w->pt_ptr[j - 1];
+    w->pt_ptr[0] = 0;
+}
+
+static double ba_now(const mvg_ba_options *o)
+{
+    return o->clock ? o->clock(o->clock_user) : 0.0;
+}
+
+static mvg_real ba_norm(const mvg_real *v, size_t n)
+{
+    mvg_real s = 0;
+    size_t i;
+    for (i = 0; i < n; i++) s += v[i] * v[i];
+    return MVG_M(sqrt)(s);
+}
+
+/* ------------------------------------------------------------ solve */
+
+/* The LM loop on a set-up context.  Returns the final status; c->rep and
+ * c->w.xc (best point) are filled. */
+static mvg_status ba_run(ba_ctx *c)
+{
+    const mvg_ba_options *o = c->o;
+    mvg_ba_report *rep = &c->rep;
+    ba_work *w = &c->w;
+    mvg_real cost, lambda = o->lambda0, g;
+    mvg_status st;
+    double t0 = ba_now(o), t;
+    int it;
+
+    st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &cost);
+    rep->n_jacobians++;
+    rep->time_jacobian += ba_now(o) - t0;
+    if (st == MVG_ENONFINITE) { rep->termination = MVG_BA_NONFINITE_START; return st; }
+    if (st != MVG_OK) { rep->termination = MVG_BA_CALLBACK_FAILED; return st; }
+    rep->initial_cost = rep->final_cost = cost;
+    t = ba_now(o);
+    g = ba_normal(c);
+    rep->time_schur += ba_now(o) - t;
+    rep->grad_inf = g;
+
+    for (it = 0;; it++) {
+        mvg_real newcost = 0, snorm = 0, lam_used = lambda;
+        int accepted = 0;
+        if (g <= o->gtol) { rep->termination = MVG_BA_GTOL; break; }
+        if (it >= o->max_iter) { rep->termination = MVG_BA_MAX_ITER; break; }
+        while (!accepted) {                         /* Hartley §4.2 */
+            int ok;
+            if (lambda > o->lambda_max) break;
+            rep->n_solves++;
+            t = ba_now(o);
+            ok = ba_reduce(c, lambda);
+            rep->time_schur += ba_now(o) - t;
+            if (ok) {
+                t = ba_now(o);
+#ifdef MVG_WITH_CHOLMOD
+                if (c->sp) {
+                    st = mvg__ba_sparse_solve(c->sp, w->rhs, w->rhs);
+                    if (st == MVG_ENOMEM) { rep->termination = MVG_BA_NOT_RUN; return st; }
+                } else
+#endif
+                    st = ba_dense_solve(c);
+                rep->time_factor += ba_now(o) - t;
+                ok = st == MVG_OK;
+            }
+            if (ok) {
+                t = ba_now(o);
+                ba_backsub(c);
+                snorm = ba_norm(w->delta, c->d.nt);
+                if (snorm <= o->xtol * (ba_norm(w->xc, c->d.nx) + o->xtol)) {
+                    rep->time_backsub += ba_now(o) - t;
+                    rep->termination = MVG_BA_XTOL;
+                    return MVG_OK;
+                }
+                if (ba_plus(c)) {
+                    rep->termination = MVG_BA_CALLBACK_FAILED;
+                    return MVG_ECALLBACK;
+                }
+                rep->time_backsub += ba_now(o) - t;
+                t = ba_now(o);
+                st = ba_eval(c->pb, o, &c->d, w->xt, 0, w, &newcost);
+                rep->n_evals++;
+                rep->time_cost += ba_now(o) - t;
+                if (st == MVG_ECALLBACK) {
+                    rep->termination = MVG_BA_CALLBACK_FAILED;
+                    return st;
+                }
+                ok = st == MVG_OK && newcost < cost;
+            }
+            lam_used = lambda;
+            if (ok) {
+                accepted = 1;
+                lambda /= o->lambda_factor;
+            } else {
+                lambda *= o->lambda_factor;
+            }
+        }
+        rep->lambda = lambda;
+        if (!accepted) { rep->termination = MVG_BA_NO_DECREASE; break; }
+        {
+            mvg_real *tmp = w->xc;                   /* accept the step */
+            mvg_real old = cost;
+            w->xc = w->xt;
+            w->xt = tmp;
+            cost = newcost;
+            rep->iterations++;
+            rep->final_cost = cost;
+            rep->step_norm = snorm;
+            if (o->progress) {
+                mvg_ba_iter iv;
+                iv.iteration = rep->iterations;
+                iv.cost = cost;
+                iv.lambda = lam_used;
+                iv.step_norm = snorm;
+                iv.grad_inf = g;
+                iv.n_solves = rep->n_solves;
+                if (o->progress(o->progress_user, &iv)) {
+                    rep->termination = MVG_BA_USER_STOP;
+                    return MVG_ECALLBACK;
+                }
+            }
+            if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_FTOL; break; }
+        }
+        t = ba_now(o);
+        st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost);
+        rep->n_jacobians++;
+        rep->time_jacobian += ba_now(o) - t;
+        if (st != MVG_OK) {       /* the cost evaluated fine a moment ago */
+            rep->termination = MVG_BA_CALLBACK_FAILED;
+            return st == MVG_ECALLBACK ? st : MVG_ENONFINITE;
+        }
+        t = ba_now(o);
+        g = ba_normal(c);
+        rep->time_schur += ba_now(o) - t;
+        rep->grad_inf = g;
+    }
+    return rep->termination == MVG_BA_MAX_ITER ? MVG_ENOCONV : MVG_OK;
+}
+
+mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                        mvg_real *x, mvg_ba_report *rep, mvg_arena *ws)
+{
+    mvg_ba_options def;
+    ba_ctx c;
+    size_t mark;
+    mvg_status st;
+    double t0;
+    if (!o) { mvg_ba_options_default(&def); o = &def; }
+    st = ba_check(pb, o, &c.d);
+    if (st != MVG_OK) return st;
+    if (!x || !ws || !mvg_all_finite(x, c.d.nx)) return MVG_EINVAL;
+    t0 = ba_now(o);
+    c.pb = pb;
+    c.o = o;
+    c.sp = NULL;
+    memset(&c.rep, 0, sizeof c.rep);
+    c.rep.n_reduced = c.d.nr;
+    mark = mvg_arena_mark(ws);
+    if (!ba_alloc(ws, &c.d, o, &c.w)) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    ba_setup(&c, x);
+#ifdef MVG_WITH_CHOLMOD
+    if (o->solver == MVG_BA_CHOLMOD &&
+        mvg__ba_sparse_create(&c.sp, &c.d, c.w.pt_ptr, c.w.pt_obs, pb->obs) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+#endif
+    st = ba_run(&c);
+#ifdef MVG_WITH_CHOLMOD
+    if (c.sp) mvg__ba_sparse_destroy(c.sp);
+#endif
+    if (st == MVG_ENOMEM) {                 /* CHOLMOD ran out: write nothing */
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    /* the best point (equal to the input when nothing was accepted) */
+    memcpy(x, c.w.xc, sizeof(mvg_real) * c.d.nx);
+    c.rep.time_total = ba_now(o) - t0;
+    if (rep) *rep = c.rep;
+    mvg_arena_reset(ws, mark);
+    return st;
+}

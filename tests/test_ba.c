@@ -1,0 +1,873 @@
+/* tests/test_ba.c - block-sparse LM bundle adjustment (Hartley §4.4) on
+ * synthetic scenes: BAL camera model, projective cameras with homogeneous
+ * points, Euclidean cameras on a rotation manifold with a shared K. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include "testutil.h"
+#include "mvg/ba.h"
+#include "../tools/bal_model.c"
+
+/* ------------------------------------------------------------ scene */
+
+#define SC_MAXC 8
+#define SC_MAXP 80
+
+typedef struct scene {
+    int C, P, N;
+    mvg_real x_true[9 * SC_MAXC + 3 * SC_MAXP];
+    mvg_real x0[9 * SC_MAXC + 3 * SC_MAXP];      /* perturbed start */
+    mvg_ba_obs obs[SC_MAXC * SC_MAXP];
+} scene;
+
+/* C BAL cameras at distance 6 looking at the origin, P points in the unit
+ * cube, observations with Gaussian noise sigma.  drop: a point k with
+ * k % 5 == 1 is seen only by cameras 0 and 1; k % 5 == 2 misses camera
+ * (k % C). */
+static void scene_make(scene *s, int C, int P, mvg_real sigma, uint64_t seed)
+{
+    mvg_rng r;
+    int j, i, q;
+    mvg_rng_seed(&r, seed);
+    s->C = C;
+    s->P = P;
+    s->N = 0;
+    for (j = 0; j < C; j++) {
+        mvg_real *c = s->x_true + 9 * j;
+        c[0] = mvg_rng_range(&r, MVG_R(-0.3), MVG_R(0.3));
+        c[1] = MVG_R(0.25) * (mvg_real)j - MVG_R(0.6);
+        c[2] = mvg_rng_range(&r, MVG_R(-0.3), MVG_R(0.3));
+        c[3] = mvg_rng_range(&r, MVG_R(-0.2), MVG_R(0.2));
+        c[4] = mvg_rng_range(&r, MVG_R(-0.2), MVG_R(0.2));
+        c[5] = MVG_R(-6.0);
+        c[6] = mvg_rng_range(&r, MVG_R(450.0), MVG_R(550.0));
+        c[7] = mvg_rng_range(&r, MVG_R(-0.05), MVG_R(0.05));
+        c[8] = mvg_rng_range(&r, MVG_R(-0.01), MVG_R(0.01));
+    }
+    for (i = 0; i < P; i++)
+        for (q = 0; q < 3; q++)
+            s->x_true[9 * C + 3 * i + q] = mvg_rng_range(&r, MVG_R(-1.0), MVG_R(1.0));
+    for (i = 0; i < P; i++)
+        for (j = 0; j < C; j++) {
+            mvg_ba_obs *o = &s->obs[s->N];
+            mvg_real u[2];
+            if (i % 5 == 1 && j > 1) continue;
+            if (i % 5 == 2 && j == i % C) continue;
+            assert_int_equal(bal_project(s->x_true + 9 * j, s->x_true + 9 * C + 3 * i,
+                                         u, NULL, NULL), 0);
+            o->cam = j;
+            o->point = i;
+            o->x[0] = u[0] + sigma * mvg_rng_gauss(&r);
+            o->x[1] = u[1] + sigma * mvg_rng_gauss(&r);
+            s->N++;
+        }
+    for (i = 0; i < 9 * C + 3 * P; i++) s->x0[i] = s->x_true[i];
+    for (j = 0; j < C; j++) {
+        mvg_real *c = s->x0 + 9 * j;
+        for (q = 0; q < 3; q++) c[q] += mvg_rng_range(&r, MVG_R(-0.02), MVG_R(0.02));
+        for (q = 3; q < 6; q++) c[q] += mvg_rng_range(&r, MVG_R(-0.05), MVG_R(0.05));
+        c[6] *= 1 + mvg_rng_range(&r, MVG_R(-0.03), MVG_R(0.03));
+        c[7] = 0;
+        c[8] = 0;
+    }
+    for (i = 0; i < 3 * P; i++)
+        s->x0[9 * C + i] += mvg_rng_range(&r, MVG_R(-0.05), MVG_R(0.05));
+}
+
+static void scene_problem(const scene *s, mvg_ba_problem *pb)
+{
+    memset(pb, 0, sizeof *pb);
+    pb->n_cams = s->C;
+    pb->n_points = s->P;
+    pb->cam_dim = 9;
+    pb->point_dim = 3;
+    pb->n_obs = s->N;
+    pb->obs = s->obs;
+    pb->project = bal_ba_project;
+}
+
+/* Solve with an arena of exactly the queried size (canaries checked). */
+static mvg_status solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                        mvg_real *x, mvg_ba_report *rep)
+{
+    tu_arena t;
+    size_t need = mvg_ba_workspace(pb, o);
+    mvg_status st;
+    assert_true(need > 0 && need < SIZE_MAX);
+    tu_arena_open(&t, need);
+    st = mvg_ba_solve(pb, o, x, rep, &t.a);
+    tu_arena_close(&t, 0);
+    return st;
+}
+
+static double cost_at(const mvg_ba_problem *pb, const mvg_ba_options *o, const mvg_real *x)
+{
+    mvg_real c = -1;
+    assert_ok(mvg_ba_cost(pb, o, x, &c));
+    return (double)c;
+}
+
+/* ------------------------------------------------------------ tests */
+
+/* Analytic BAL Jacobians against central differences, at generic and at
+ * zero / tiny rotations (the series branch). */
+static void test_bal_jacobian_fd(void **state)
+{
+    mvg_rng r;
+    int trial, i, j;
+    (void)state;
+    mvg_rng_seed(&r, 11);
+    for (trial = 0; trial < 40; trial++) {
+        mvg_real cam[9], X[3], u[2], Jc[18], Jp[6], wscale;
+        wscale = trial < 5 ? 0 : trial < 10 ? MVG_R(1e-5) : MVG_R(1.5);
+        for (i = 0; i < 3; i++) cam[i] = wscale * mvg_rng_range(&r, -1, 1);
+        for (i = 3; i < 6; i++) cam[i] = mvg_rng_range(&r, -1, 1);
+        cam[5] -= 8;
+        cam[6] = mvg_rng_range(&r, 300, 800);
+        cam[7] = mvg_rng_range(&r, MVG_R(-0.2), MVG_R(0.2));
+        cam[8] = mvg_rng_range(&r, MVG_R(-0.05), MVG_R(0.05));
+        for (i = 0; i < 3; i++) X[i] = mvg_rng_range(&r, -1, 1);
+        assert_int_equal(bal_project(cam, X, u, Jc, Jp), 0);
+        for (j = 0; j < 12; j++) {
+            mvg_real cp[9], cm[9], Xp[3], Xm[3], up[2], um[2], h, *v, *w;
+            memcpy(cp, cam, sizeof cp); memcpy(cm, cam, sizeof cm);
+            memcpy(Xp, X, sizeof Xp); memcpy(Xm, X, sizeof Xm);
+            v = j < 9 ? cp + j : Xp + (j - 9);
+            w = j < 9 ? cm + j : Xm + (j - 9);
+            h = MVG_M(cbrt)(MVG_EPS) * (MVG_M(fabs)(*v) + MVG_R(0.1));
+            *v += h; *w -= h;
+            bal_project(cp, Xp, up, NULL, NULL);
+            bal_project(cm, Xm, um, NULL, NULL);
+            for (i = 0; i < 2; i++) {
+                double fd = ((double)up[i] - (double)um[i]) / (2.0 * (double)h);
+                double an = j < 9 ? (double)Jc[9 * i + j] : (double)Jp[3 * i + j - 9];
+                /* central-difference error ~ eps^(2/3) relative to the scale
+                 * of u (hundreds of pixels) */
+                double tol = 200 * pow((double)MVG_EPS, 2.0 / 3) *
+                             (fabs(an) + fabs((double)u[i]) + 1);
+                assert_near(an, fd, tol);
+            }
+        }
+    }
+}
+
+/* A synthetic scene with missing observations and points seen by only two
+ * cameras, solved from a perturbed start: the cost must come down to the
+ * noise level (at or below the cost of the true parameters, and about
+ * sigma^2/2 per residual), and with cameras 0 and 1 fixed (no gauge
+ * freedom left) the points land on the true ones within the noise. */
+static void test_synthetic_noise_level(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    unsigned char fixc[SC_MAXC] = {1, 1};
+    mvg_real x[sizeof s.x0 / sizeof s.x0[0]];
+    double c_true, err = 0, err0 = 0, err2 = 0, err20 = 0, sigma = 0.5, expect;
+    int i, q, nfree;
+    (void)state;
+    scene_make(&s, 6, 60, MVG_R(0.5), 5);
+    scene_problem(&s, &pb);
+    for (i = 0; i < 9 * 2; i++) s.x0[i] = s.x_true[i];   /* fixed = true */
+    pb.fixed_cams = fixc;
+    mvg_ba_options_default(&o);
+    memcpy(x, s.x0, sizeof x);
+    c_true = cost_at(&pb, &o, s.x_true);
+    assert_true(cost_at(&pb, &o, x) > 20 * c_true);
+    assert_ok(solve(&pb, &o, x, &rep));
+    assert_true(rep.termination == MVG_BA_FTOL || rep.termination == MVG_BA_XTOL ||
+                rep.termination == MVG_BA_GTOL || rep.termination == MVG_BA_NO_DECREASE);
+    assert_true(rep.iterations >= 2 && rep.iterations <= 50);
+    assert_near(rep.final_cost, cost_at(&pb, &o, x), TOL(1));
+    assert_le(rep.final_cost, c_true * (1 + 1e-6));
+    nfree = 9 * 4 + 3 * s.P;
+    expect = 0.5 * sigma * sigma * (2.0 * s.N - nfree);
+    assert_true(rep.final_cost > 0.6 * expect && rep.final_cost < 1.5 * expect);
+    assert_near(rep.initial_cost, cost_at(&pb, &o, s.x0), TOL(10) * rep.initial_cost);
+    for (i = 0; i < s.P; i++)               /* RMS point errors, start vs end */
+        for (q = 0; q < 3; q++) {
+            size_t at = 9 * (size_t)s.C + 3 * i + q;
+            double e = (double)x[at] - (double)s.x_true[at];
+            double e0 = (double)s.x0[at] - (double)s.x_true[at];
+            if (i % 5 == 1) { err2 += e * e; err20 += e0 * e0; }
+            else { err += e * e; err0 += e0 * e0; }
+        }
+    /* start RMS ~0.03; the noise (0.5 px at f = 500, depth 6) allows
+     * ~0.005 with 4-6 views, somewhat more with two */
+    assert_le(sqrt(err0 / (2.4 * s.P)), 0.035);
+    assert_le(sqrt(err / (2.4 * s.P)), 0.01);
+    assert_le(sqrt(err2 / (0.6 * s.P)), 0.015);     /* seen by two cameras */
+    for (i = 0; i < 18; i++) assert_true(x[i] == s.x_true[i]);   /* fixed, exactly */
+}
+
+/* Fixed blocks and fixed single coordinates keep their values bit for bit
+ * while the rest moves. */
+static void test_fixed_exact(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    unsigned char fixc[SC_MAXC] = {1, 0, 0, 1};
+    unsigned char fixp[SC_MAXP] = {0};
+    unsigned char fixt[9 * SC_MAXC + 3 * SC_MAXP] = {0};
+    mvg_real x[sizeof s.x0 / sizeof s.x0[0]];
+    int i, C = 5;
+    (void)state;
+    scene_make(&s, C, 40, MVG_R(0.3), 9);
+    scene_problem(&s, &pb);
+    fixp[3] = fixp[17] = 1;
+    fixt[9 * 2 + 6] = 1;                /* f of camera 2 */
+    fixt[9 * 4 + 0] = 1;                /* w_x of camera 4 */
+    fixt[9 * C + 3 * 7 + 2] = 1;        /* z of point 7 */
+    pb.fixed_cams = fixc;
+    pb.fixed_points = fixp;
+    pb.fixed_params = fixt;
+    /* the held values are the true ones, so the optimum is at noise level */
+    for (i = 0; i < 9; i++) { s.x0[i] = s.x_true[i]; s.x0[27 + i] = s.x_true[27 + i]; }
+    s.x0[9 * 2 + 6] = s.x_true[9 * 2 + 6];
+    s.x0[9 * 4] = s.x_true[9 * 4];
+    s.x0[9 * C + 3 * 7 + 2] = s.x_true[9 * C + 3 * 7 + 2];
+    for (i = 0; i < 3; i++) {
+        s.x0[9 * C + 9 + i] = s.x_true[9 * C + 9 + i];
+        s.x0[9 * C + 51 + i] = s.x_true[9 * C + 51 + i];
+    }
+    mvg_ba_options_default(&o);
+    memcpy(x, s.x0, sizeof x);
+    assert_ok(solve(&pb, &o, x, &rep));
+    assert_true(rep.initial_cost > 10 * rep.final_cost);
+    assert_le(rep.final_cost, cost_at(&pb, &o, s.x_true) * (1 + 1e-6));
+    for (i = 0; i < 9; i++) {
+        assert_true(x[i] == s.x0[i]);
+        assert_true(x[27 + i] == s.x0[27 + i]);
+    }
+    assert_true(x[9 * 2 + 6] == s.x0[9 * 2 + 6]);
+    assert_true(x[9 * 4] == s.x0[9 * 4]);
+    assert_true(x[9 * C + 3 * 7 + 2] == s.x0[9 * C + 3 * 7 + 2]);
+    for (i = 0; i < 3; i++) {
+        assert_true(x[9 * C + 9 + i] == s.x0[9 * C + 9 + i]);
+        assert_true(x[9 * C + 51 + i] == s.x0[9 * C + 51 + i]);
+    }
+    assert_true(x[9 * 2 + 5] != s.x0[9 * 2 + 5]);     /* free ones moved */
+    assert_true(x[9 * 4 + 1] != s.x0[9 * 4 + 1]);
+    assert_true(x[9 * C + 3 * 7] != s.x0[9 * C + 3 * 7]);
+}
+
+/* ---- Euclidean cameras on a rotation manifold with a shared K -------- */
+
+/* camera ambient [R (9, row-major) | t (3)], tangent [angles (3) | dt (3)];
+ * shared K = (f, cx, cy); u = (f P_x / P_z + cx, f P_y / P_z + cy),
+ * P = R X + t (camera looks along +z). */
+static int eu_project(void *user, int k, int cam, int pt, const mvg_real *K,
+                      const mvg_real *c, const mvg_real *X, mvg_real pred[2],
+                      mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    mvg_real P[3], a, b;
+    int i, q;
+    (void)user; (void)k; (void)cam; (void)pt;
+    for (i = 0; i < 3; i++)
+        P[i] = c[3 * i] * X[0] + c[3 * i + 1] * X[1] + c[3 * i + 2] * X[2] + c[9 + i];
+    if (!(P[2] > 0)) return 1;
+    a = P[0] / P[2];
+    b = P[1] / P[2];
+    pred[0] = K[0] * a + K[1];
+    pred[1] = K[0] * b + K[2];
+    if (!Jc) return 0;
+    Js[0] = a; Js[1] = 1; Js[2] = 0;
+    Js[3] = b; Js[4] = 0; Js[5] = 1;
+    {
+        /* du/dP = f/Pz [1 0 -a; 0 1 -b]; dP/dt = I; dP/dX = R;
+         * dP/dangles = -R [X]_x (R <- R Delta, Delta ~ I + [d]_x) */
+        mvg_real D[6], RS[9];
+        D[0] = K[0] / P[2]; D[1] = 0; D[2] = -K[0] * a / P[2];
+        D[3] = 0; D[4] = K[0] / P[2]; D[5] = -K[0] * b / P[2];
+        for (i = 0; i < 3; i++) {      /* RS = -R [X]_x */
+            const mvg_real *Ri = c + 3 * i;
+            RS[3 * i + 0] = -(Ri[1] * X[2] - Ri[2] * X[1]);
+            RS[3 * i + 1] = -(Ri[2] * X[0] - Ri[0] * X[2]);
+            RS[3 * i + 2] = -(Ri[0] * X[1] - Ri[1] * X[0]);
+        }
+        for (i = 0; i < 2; i++)
+            for (q = 0; q < 3; q++) {
+                Jc[6 * i + q] = D[3 * i] * RS[q] + D[3 * i + 1] * RS[3 + q] + D[3 * i + 2] * RS[6 + q];
+                Jc[6 * i + 3 + q] = D[3 * i + q];
+                Jp[3 * i + q] = D[3 * i] * c[q] + D[3 * i + 1] * c[3 + q] + D[3 * i + 2] * c[6 + q];
+            }
+    }
+    return 0;
+}
+
+/* R <- R Rx(theta) Ry(phi) Rz(kappa) (incremental Euler, Hartley §5). */
+static int eu_plus(void *user, mvg_ba_block kind, int index, const mvg_real *x,
+                   const mvg_real *d, mvg_real *xn)
+{
+    int i, j, l, *calls = (int *)user;
+    (void)index;
+    calls[kind]++;
+    if (kind != MVG_BA_CAMERA) {
+        for (i = 0; i < 3; i++) xn[i] = x[i] + d[i];
+        return 0;
+    }
+    {
+        mvg_real cx = MVG_M(cos)(d[0]), sx = MVG_M(sin)(d[0]);
+        mvg_real cy = MVG_M(cos)(d[1]), sy = MVG_M(sin)(d[1]);
+        mvg_real cz = MVG_M(cos)(d[2]), sz = MVG_M(sin)(d[2]);
+        mvg_real Rx[9] = {1, 0, 0, 0, 0, 0, 0, 0, 0}, Ry[9], Rz[9], T[9], D[9];
+        Rx[4] = cx; Rx[5] = -sx; Rx[7] = sx; Rx[8] = cx;
+        Ry[0] = cy; Ry[1] = 0; Ry[2] = sy; Ry[3] = 0; Ry[4] = 1; Ry[5] = 0;
+        Ry[6] = -sy; Ry[7] = 0; Ry[8] = cy;
+        Rz[0] = cz; Rz[1] = -sz; Rz[2] = 0; Rz[3] = sz; Rz[4] = cz; Rz[5] = 0;
+        Rz[6] = 0; Rz[7] = 0; Rz[8] = 1;
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                T[3 * i + j] = 0;
+                for (l = 0; l < 3; l++) T[3 * i + j] += Rx[3 * i + l] * Ry[3 * l + j];
+            }
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                D[3 * i + j] = 0;
+                for (l = 0; l < 3; l++) D[3 * i + j] += T[3 * i + l] * Rz[3 * l + j];
+            }
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                xn[3 * i + j] = 0;
+                for (l = 0; l < 3; l++) xn[3 * i + j] += x[3 * i + l] * D[3 * l + j];
+            }
+        for (i = 0; i < 3; i++) xn[9 + i] = x[9 + i] + d[3 + i];
+    }
+    return 0;
+}
+
+/* Rotation about axis (unit-normalised) by angle. */
+static void rot_axis(mvg_real ax, mvg_real ay, mvg_real az, mvg_real ang, mvg_real R[9])
+{
+    mvg_real n = MVG_M(sqrt)(ax * ax + ay * ay + az * az), c = MVG_M(cos)(ang), s = MVG_M(sin)(ang), v;
+    ax /= n; ay /= n; az /= n;
+    v = 1 - c;
+    R[0] = c + ax * ax * v;      R[1] = ax * ay * v - az * s; R[2] = ax * az * v + ay * s;
+    R[3] = ay * ax * v + az * s; R[4] = c + ay * ay * v;      R[5] = ay * az * v - ax * s;
+    R[6] = az * ax * v - ay * s; R[7] = az * ay * v + ax * s; R[8] = c + az * az * v;
+}
+
+#define EU_C 5
+#define EU_P 40
+
+/* Shared K converges, cameras move on the manifold (R stays a rotation),
+ * camera 0 and the scale (t_x of camera 1) held fixed.  Noise-free: the
+ * cost goes to ~0 and K is recovered. */
+static void test_shared_manifold(void **state)
+{
+    mvg_real x[3 + 12 * EU_C + 3 * EU_P], xt[3 + 12 * EU_C + 3 * EU_P];
+    mvg_real x0[3 + 12 * EU_C + 3 * EU_P];
+    mvg_ba_obs obs[EU_C * EU_P];
+    unsigned char fixc[EU_C] = {1};
+    unsigned char fixt[3 + 6 * EU_C + 3 * EU_P] = {0};
+    int calls[3] = {0, 0, 0}, i, j, q, N = 0;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    mvg_rng r;
+    double err = 0;
+    (void)state;
+    mvg_rng_seed(&r, 77);
+    xt[0] = 800; xt[1] = 320; xt[2] = 240;
+    for (j = 0; j < EU_C; j++) {             /* cameras on an arc, facing the origin */
+        mvg_real *c = xt + 3 + 12 * j, ang = MVG_R(0.15) * (mvg_real)(j - 2);
+        rot_axis(MVG_R(0.1), 1, MVG_R(0.05), ang, c);
+        c[9] = mvg_rng_range(&r, MVG_R(-0.1), MVG_R(0.1));
+        c[10] = mvg_rng_range(&r, MVG_R(-0.1), MVG_R(0.1));
+        c[11] = 5;
+    }
+    for (i = 0; i < 3 * EU_P; i++) xt[3 + 12 * EU_C + i] = mvg_rng_range(&r, -1, 1);
+    for (i = 0; i < EU_P; i++)
+        for (j = 0; j < EU_C; j++) {
+            if ((i + j) % 7 == 3) continue;           /* missing */
+            obs[N].cam = j;
+            obs[N].point = i;
+            assert_int_equal(eu_project(NULL, N, j, i, xt, xt + 3 + 12 * j,
+                                        xt + 3 + 12 * EU_C + 3 * i, obs[N].x, NULL, NULL, NULL), 0);
+            N++;
+        }
+    memcpy(x, xt, sizeof x);
+    x[0] = 880; x[1] = 300; x[2] = 255;               /* K off by 10% / 20 px */
+    for (j = 1; j < EU_C; j++) {
+        mvg_real d[6], tmp[12];
+        for (q = 0; q < 6; q++) d[q] = mvg_rng_range(&r, MVG_R(-0.02), MVG_R(0.02));
+        d[3] = 0;                                     /* t_x of cam 1 is the scale */
+        eu_plus(calls, MVG_BA_CAMERA, j, x + 3 + 12 * j, d, tmp);
+        memcpy(x + 3 + 12 * j, tmp, sizeof tmp);
+    }
+    for (i = 0; i < 3 * EU_P; i++) x[3 + 12 * EU_C + i] += mvg_rng_range(&r, MVG_R(-0.03), MVG_R(0.03));
+    memset(&pb, 0, sizeof pb);
+    pb.n_cams = EU_C; pb.n_points = EU_P;
+    pb.shared_dim = 3; pb.cam_dim = 12; pb.cam_tan = 6; pb.point_dim = 3;
+    pb.n_obs = N; pb.obs = obs;
+    pb.project = eu_project; pb.plus = eu_plus; pb.user = calls;
+    pb.fixed_cams = fixc;
+    fixt[3 + 6 * 1 + 3] = 1;
+    pb.fixed_params = fixt;
+    assert_int_equal(mvg_ba_n_params(&pb), 3 + 12 * EU_C + 3 * EU_P);
+    assert_int_equal(mvg_ba_n_tangent(&pb), 3 + 6 * EU_C + 3 * EU_P);
+    mvg_ba_options_default(&o);
+    o.ftol = 0; o.xtol = 0;
+    o.max_iter = 60;
+    o.gtol = MVG_R(1e-7);
+    calls[0] = calls[1] = calls[2] = 0;
+    memcpy(x0, x, sizeof x);
+    (void)solve(&pb, &o, x, &rep);
+    assert_true(rep.initial_cost > 1e3);
+    assert_le(rep.final_cost, TOL(1e4) * rep.initial_cost);
+    assert_near(x[0], 800, 800 * TOL(1e4));
+    assert_near(x[1], 320, 320 * TOL(1e5));
+    assert_near(x[2], 240, 240 * TOL(1e5));
+    assert_true(calls[MVG_BA_SHARED] > 0 && calls[MVG_BA_POINT] > 0);
+    assert_true(calls[MVG_BA_CAMERA] == (EU_C - 1) * calls[MVG_BA_SHARED]);
+    for (i = 0; i < 12; i++) assert_true(x[3 + i] == xt[3 + i]);    /* camera 0 */
+    assert_true(x[3 + 12 + 9] == xt[3 + 12 + 9]);                    /* t_x of 1 */
+    for (j = 0; j < EU_C; j++) {          /* R^T R = I and R close to truth */
+        const mvg_real *R = x + 3 + 12 * j;
+        for (i = 0; i < 3; i++)
+            for (q = 0; q < 3; q++) {
+                double d = (double)(R[i] * R[q] + R[3 + i] * R[3 + q] + R[6 + i] * R[6 + q]);
+                assert_near(d, i == q ? 1.0 : 0.0, TOL(200));
+                if (fabs((double)R[3 * i + q] - (double)xt[3 + 12 * j + 3 * i + q]) > err)
+                    err = fabs((double)R[3 * i + q] - (double)xt[3 + 12 * j + 3 * i + q]);
+            }
+    }
+    assert_le(err, TOL(1e5));
+#ifdef MVG_WITH_CHOLMOD
+    {   /* the sparse back end with a shared block: same path, same costs */
+        mvg_ba_report rc;
+        o.solver = MVG_BA_CHOLMOD;
+        o.max_iter = 8;
+        memcpy(x, x0, sizeof x);
+        (void)solve(&pb, &o, x, &rc);
+        o.solver = MVG_BA_DENSE;
+        memcpy(x, x0, sizeof x);
+        (void)solve(&pb, &o, x, &rep);
+        assert_int_equal(rep.n_solves, rc.n_solves);
+        assert_near(rep.final_cost, rc.final_cost, 1e-9 * rep.final_cost);
+        assert_true(rep.final_cost < 1e-3 * rep.initial_cost);
+    }
+#endif
+}
+
+/* ---- projective cameras, homogeneous 4-vector points (Hartley §6) ---- */
+
+static int pr_project(void *user, int k, int cam, int pt, const mvg_real *sh,
+                      const mvg_real *P, const mvg_real *X, mvg_real pred[2],
+                      mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    mvg_real y[3];
+    int r, c;
+    (void)user; (void)k; (void)cam; (void)pt; (void)sh; (void)Js;
+    for (r = 0; r < 3; r++)
+        y[r] = P[4 * r] * X[0] + P[4 * r + 1] * X[1] + P[4 * r + 2] * X[2] + P[4 * r + 3] * X[3];
+    if (y[2] == 0) return 1;
+    pred[0] = y[0] / y[2];
+    pred[1] = y[1] / y[2];
+    if (!Jc) return 0;
+    for (r = 0; r < 2; r++) {
+        for (c = 0; c < 12; c++) Jc[12 * r + c] = 0;
+        for (c = 0; c < 4; c++) {
+            Jc[12 * r + 4 * r + c] = X[c] / y[2];
+            Jc[12 * r + 8 + c] = -pred[r] * X[c] / y[2];
+            Jp[4 * r + c] = (P[4 * r + c] - pred[r] * P[8 + c]) / y[2];
+        }
+    }
+    return 0;
+}
+
+static void test_projective_homogeneous(void **state)
+{
+    enum { C = 4, P = 30 };
+    mvg_real xt[12 * C + 4 * P], x[12 * C + 4 * P];
+    mvg_ba_obs obs[C * P];
+    unsigned char fixc[C] = {1};
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    mvg_rng r;
+    int i, j, N = 0;
+    double sigma = 0.2, c_true;
+    (void)state;
+    mvg_rng_seed(&r, 3);
+    for (j = 0; j < C; j++) {            /* K [R | t] with random entries mixed in */
+        mvg_real R[9], *Pm = xt + 12 * j;
+        int a, b;
+        rot_axis(MVG_R(0.2), 1, MVG_R(0.1), MVG_R(0.2) * (mvg_real)j, R);
+        for (a = 0; a < 3; a++) {
+            for (b = 0; b < 3; b++) Pm[4 * a + b] = R[3 * a + b];
+            Pm[4 * a + 3] = a == 2 ? 5 : mvg_rng_range(&r, MVG_R(-0.2), MVG_R(0.2));
+        }
+        for (b = 0; b < 4; b++) {        /* K = diag(500, 500, 1) */
+            Pm[b] *= 500; Pm[4 + b] *= 500;
+        }
+    }
+    for (i = 0; i < P; i++) {
+        mvg_real *X = xt + 12 * C + 4 * i;
+        X[0] = mvg_rng_range(&r, -1, 1); X[1] = mvg_rng_range(&r, -1, 1);
+        X[2] = mvg_rng_range(&r, -1, 1); X[3] = 1;
+    }
+    for (i = 0; i < P; i++)
+        for (j = 0; j < C; j++) {
+            if (i % 4 == 1 && j >= 2) continue;
+            obs[N].cam = j; obs[N].point = i;
+            pr_project(NULL, N, j, i, NULL, xt + 12 * j, xt + 12 * C + 4 * i, obs[N].x, NULL, NULL, NULL);
+            obs[N].x[0] += (mvg_real)sigma * mvg_rng_gauss(&r);
+            obs[N].x[1] += (mvg_real)sigma * mvg_rng_gauss(&r);
+            N++;
+        }
+    memcpy(x, xt, sizeof x);
+    for (i = 12; i < 12 * C; i++) x[i] *= 1 + mvg_rng_range(&r, MVG_R(-0.01), MVG_R(0.01));
+    for (i = 0; i < 4 * P; i++) x[12 * C + i] += mvg_rng_range(&r, MVG_R(-0.03), MVG_R(0.03));
+    memset(&pb, 0, sizeof pb);
+    pb.n_cams = C; pb.n_points = P; pb.cam_dim = 12; pb.point_dim = 4;
+    pb.n_obs = N; pb.obs = obs; pb.project = pr_project; pb.fixed_cams = fixc;
+    mvg_ba_options_default(&o);
+    c_true = cost_at(&pb, &o, xt);
+    (void)solve(&pb, &o, x, &rep);
+    assert_true(rep.initial_cost > 50 * c_true);
+    assert_le(rep.final_cost, c_true * (1 + 1e-5));
+    assert_true(rep.final_cost > 0.2 * c_true);
+    for (i = 0; i < 12; i++) assert_true(x[i] == xt[i]);
+}
+
+/* ---- weights, robust losses ------------------------------------------ */
+
+static void test_weights_and_loss_values(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_real W[4 * SC_MAXC * SC_MAXP], c1, c4, ch, cc, a = 2;
+    double ref_h = 0, ref_c = 0;
+    int k;
+    (void)state;
+    scene_make(&s, 3, 10, MVG_R(3.0), 21);
+    scene_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    assert_ok(mvg_ba_cost(&pb, &o, s.x_true, &c1));
+    for (k = 0; k < s.N; k++) { W[4 * k] = 4; W[4 * k + 1] = W[4 * k + 2] = 0; W[4 * k + 3] = 4; }
+    pb.weights = W;
+    assert_ok(mvg_ba_cost(&pb, &o, s.x_true, &c4));
+    assert_near(c4, 4 * c1, TOL(100) * c4);
+    pb.weights = NULL;
+    for (k = 0; k < s.N; k++) {            /* reference loss values */
+        mvg_real u[2];
+        double r0, r1, sq;
+        bal_project(s.x_true + 9 * s.obs[k].cam, s.x_true + 9 * s.C + 3 * s.obs[k].point, u, NULL, NULL);
+        r0 = (double)u[0] - (double)s.obs[k].x[0];
+        r1 = (double)u[1] - (double)s.obs[k].x[1];
+        sq = r0 * r0 + r1 * r1;
+        ref_h += sq <= 4 ? sq : 2 * 2 * sqrt(sq) - 4;
+        ref_c += 4 * log1p(sq / 4);
+    }
+    o.loss = MVG_BA_LOSS_HUBER; o.loss_scale = a;
+    assert_ok(mvg_ba_cost(&pb, &o, s.x_true, &ch));
+    o.loss = MVG_BA_LOSS_CAUCHY;
+    assert_ok(mvg_ba_cost(&pb, &o, s.x_true, &cc));
+    assert_near(ch, ref_h / 2, TOL(100) * ref_h);
+    assert_near(cc, ref_c / 2, TOL(100) * ref_c);
+    assert_true(cc < ch && ch < c1);
+    /* an off-diagonal weight: W = [2 1; 1 3] */
+    for (k = 0; k < s.N; k++) { W[4 * k] = 2; W[4 * k + 1] = W[4 * k + 2] = 1; W[4 * k + 3] = 3; }
+    pb.weights = W;
+    o.loss = MVG_BA_LOSS_NONE;
+    assert_ok(mvg_ba_cost(&pb, &o, s.x_true, &c4));
+    {
+        double ref = 0;
+        for (k = 0; k < s.N; k++) {
+            mvg_real u[2];
+            double r0, r1;
+            bal_project(s.x_true + 9 * s.obs[k].cam, s.x_true + 9 * s.C + 3 * s.obs[k].point, u, NULL, NULL);
+            r0 = (double)u[0] - (double)s.obs[k].x[0];
+            r1 = (double)u[1] - (double)s.obs[k].x[1];
+            ref += 2 * r0 * r0 + 2 * r0 * r1 + 3 * r1 * r1;
+        }
+        assert_near(c4, ref / 2, TOL(100) * ref);
+    }
+}
+
+/* 15% of the observations are 40-px outliers: with Cauchy the points come
+ * back to the truth, plain least squares is pulled away. */
+static void test_robust_outliers(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    unsigned char fixc[SC_MAXC] = {1, 1};
+    mvg_real x[sizeof s.x0 / sizeof s.x0[0]];
+    mvg_rng r;
+    double err_ls = 0, err_c = 0;
+    int i, k;
+    (void)state;
+    scene_make(&s, 6, 50, MVG_R(0.3), 31);
+    scene_problem(&s, &pb);
+    for (i = 0; i < 18; i++) s.x0[i] = s.x_true[i];
+    pb.fixed_cams = fixc;
+    mvg_rng_seed(&r, 8);
+    for (k = 0; k < s.N; k++)
+        if (mvg_rng_uniform(&r) < MVG_R(0.15) && s.obs[k].point % 5 != 1) {
+            s.obs[k].x[0] += 40;
+            s.obs[k].x[1] -= 30;
+        }
+    mvg_ba_options_default(&o);
+    memcpy(x, s.x0, sizeof x);
+    (void)solve(&pb, &o, x, &rep);
+    for (i = 9 * s.C; i < 9 * s.C + 3 * s.P; i++)
+        err_ls += fabs((double)x[i] - (double)s.x_true[i]);
+    o.loss = MVG_BA_LOSS_CAUCHY;
+    o.loss_scale = 1;
+    memcpy(x, s.x0, sizeof x);
+    (void)solve(&pb, &o, x, &rep);
+    assert_near(rep.final_cost, cost_at(&pb, &o, x), TOL(10) * rep.final_cost);
+    for (i = 9 * s.C; i < 9 * s.C + 3 * s.P; i++)
+        err_c += fabs((double)x[i] - (double)s.x_true[i]);
+    assert_true(err_c < 0.2 * err_ls);
+    assert_le(err_c / (3 * s.P), 0.01);
+    o.loss = MVG_BA_LOSS_HUBER;
+    o.loss_scale = 1;
+    memcpy(x, s.x0, sizeof x);
+    (void)solve(&pb, &o, x, &rep);
+    assert_near(rep.final_cost, cost_at(&pb, &o, x), TOL(10) * rep.final_cost);
+    assert_true(rep.final_cost < rep.initial_cost);
+}
+
+/* ---- failures --------------------------------------------------------- */
+
+static void test_invalid(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep, rep0;
+    mvg_real x[sizeof s.x0 / sizeof s.x0[0]], c;
+    unsigned char buf[64];
+    mvg_arena a;
+    mvg_real W[4 * SC_MAXC * SC_MAXP];
+    int k;
+    (void)state;
+    scene_make(&s, 3, 10, MVG_R(0.5), 2);
+    scene_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    memcpy(x, s.x0, sizeof x);
+    mvg_arena_init(&a, buf, sizeof buf);
+    memset(&rep, 0x5a, sizeof rep);
+    rep0 = rep;
+#define EXPECT(stt) do { assert_status(mvg_ba_solve(&pb, &o, x, &rep, &a), stt); \
+        assert_memory_equal(x, s.x0, sizeof x); \
+        assert_memory_equal(&rep, &rep0, sizeof rep); \
+        assert_int_equal(a.used, 0); } while (0)
+    s.obs[4].x[1] = NAN;
+    EXPECT(MVG_EINVAL);
+    assert_status(mvg_ba_cost(&pb, &o, s.x0, &c), MVG_EINVAL);
+    assert_int_equal(mvg_ba_workspace(&pb, &o), 0);
+    s.obs[4].x[1] = 10;
+    s.obs[2].x[0] = INFINITY;
+    EXPECT(MVG_EINVAL);
+    s.obs[2].x[0] = 10;
+    s.obs[3].cam = 3;
+    EXPECT(MVG_EINVAL);
+    s.obs[3].cam = 0;
+    s.obs[3].point = -1;
+    EXPECT(MVG_EINVAL);
+    s.obs[3].point = 0;
+    x[5] = NAN;
+    assert_status(mvg_ba_solve(&pb, &o, x, &rep, &a), MVG_EINVAL);
+    x[5] = s.x0[5];
+    assert_status(mvg_ba_solve(NULL, &o, x, &rep, &a), MVG_EINVAL);
+    assert_status(mvg_ba_solve(&pb, &o, NULL, &rep, &a), MVG_EINVAL);
+    assert_status(mvg_ba_solve(&pb, &o, x, &rep, NULL), MVG_EINVAL);
+    pb.project = NULL; EXPECT(MVG_EINVAL); pb.project = bal_ba_project;
+    pb.cam_tan = 6; EXPECT(MVG_EINVAL); pb.cam_tan = 0;      /* no plus */
+    pb.point_tan = 5; EXPECT(MVG_EINVAL); pb.point_tan = 0;
+    pb.n_points = -1; EXPECT(MVG_EINVAL); pb.n_points = s.P;
+    pb.cam_dim = 0; EXPECT(MVG_EINVAL); pb.cam_dim = 9;
+    for (k = 0; k < s.N; k++) { W[4 * k] = 1; W[4 * k + 1] = W[4 * k + 2] = 0; W[4 * k + 3] = 1; }
+    pb.weights = W;
+    W[4 * 5 + 1] = 2; W[4 * 5 + 2] = 2;            /* [1 2; 2 1] indefinite */
+    EXPECT(MVG_EINVAL);
+    W[4 * 5 + 2] = 0;                              /* not symmetric */
+    EXPECT(MVG_EINVAL);
+    pb.weights = NULL;
+    o.lambda0 = 0; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.lambda_factor = 1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.max_iter = -1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.ftol = -1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.loss = MVG_BA_LOSS_HUBER; o.loss_scale = 0; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.solver = (mvg_ba_solver)7; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+#ifndef MVG_WITH_CHOLMOD
+    o.solver = MVG_BA_CHOLMOD; EXPECT(MVG_EUNSUPPORTED);
+    assert_int_equal(mvg_ba_workspace(&pb, &o), 0);
+    mvg_ba_options_default(&o);
+#endif
+#undef EXPECT
+    assert_int_equal(mvg_ba_n_params(NULL), 0);
+    assert_string_equal(mvg_ba_termination_name(MVG_BA_FTOL), "MVG_BA_FTOL");
+}
+
+/* Arena too small (0, a few sizes, and one byte below the peak a solve
+ * used): MVG_ENOMEM, x and the report untouched, the arena given back. */
+static void test_nomem(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep, rep0;
+    mvg_real x[sizeof s.x0 / sizeof s.x0[0]];
+    size_t need, peak, sizes[6];
+    unsigned char *buf;
+    mvg_arena a;
+    int i;
+    (void)state;
+    scene_make(&s, 4, 20, MVG_R(0.5), 4);
+    scene_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    need = mvg_ba_workspace(&pb, &o);
+    buf = (unsigned char *)malloc(need);
+    assert_non_null(buf);
+    mvg_arena_init(&a, buf, need);
+    memcpy(x, s.x0, sizeof x);
+    assert_ok(mvg_ba_solve(&pb, &o, x, &rep, &a));
+    peak = mvg_arena_high_water(&a);
+    assert_true(peak <= need && a.used == 0);
+    sizes[0] = 0; sizes[1] = 1; sizes[2] = peak / 3; sizes[3] = peak / 2;
+    sizes[4] = peak - 64; sizes[5] = peak - 1;
+    memset(&rep, 0x33, sizeof rep);
+    rep0 = rep;
+    for (i = 0; i < 6; i++) {
+        memcpy(x, s.x0, sizeof x);
+        mvg_arena_init(&a, buf, sizes[i]);
+        assert_status(mvg_ba_solve(&pb, &o, x, &rep, &a), MVG_ENOMEM);
+        assert_memory_equal(x, s.x0, sizeof x);
+        assert_memory_equal(&rep, &rep0, sizeof rep);
+        assert_int_equal(a.used, 0);
+    }
+    free(buf);
+}
+
+static int fail_at;
+static int nan_project(void *user, int k, int cam, int pt, const mvg_real *sh,
+                       const mvg_real *c, const mvg_real *X, mvg_real pred[2],
+                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    int rc = bal_ba_project(user, k, cam, pt, sh, c, X, pred, Js, Jc, Jp);
+    (void)user;
+    if (k == 3 && Jc && fail_at == 1) Jc[4] = NAN;
+    if (k == 2 && fail_at == 2) return 1;
+    return rc;
+}
+
+static int stop_after;
+static int progress_stop(void *user, const mvg_ba_iter *it)
+{
+    double *seen = (double *)user;
+    assert_true(it->iteration >= 1);
+    assert_true(it->cost < seen[0]);          /* strictly decreasing */
+    assert_true(it->lambda > 0);
+    seen[0] = (double)it->cost;
+    seen[1] = it->iteration;
+    return it->iteration >= stop_after;
+}
+
+static double fake_clock(void *user)
+{
+    double *t = (double *)user;
+    *t += 0.25;
+    return *t;
+}
+
+/* Callback failures, user stop with the best point kept, the clock. */
+static void test_callbacks(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    mvg_real x[sizeof s.x0 / sizeof s.x0[0]];
+    double seen[2], clk = 0;
+    (void)state;
+    scene_make(&s, 4, 20, MVG_R(0.5), 6);
+    scene_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    pb.project = nan_project;
+    fail_at = 1;
+    memcpy(x, s.x0, sizeof x);
+    assert_status(solve(&pb, &o, x, &rep), MVG_ENONFINITE);
+    assert_int_equal(rep.termination, MVG_BA_NONFINITE_START);
+    assert_memory_equal(x, s.x0, sizeof x);
+    fail_at = 2;
+    assert_status(solve(&pb, &o, x, &rep), MVG_ECALLBACK);
+    assert_int_equal(rep.termination, MVG_BA_CALLBACK_FAILED);
+    assert_memory_equal(x, s.x0, sizeof x);
+    fail_at = 0;
+    stop_after = 2;
+    seen[0] = 1e300;
+    o.progress = progress_stop;
+    o.progress_user = seen;
+    o.clock = fake_clock;
+    o.clock_user = &clk;
+    assert_status(solve(&pb, &o, x, &rep), MVG_ECALLBACK);
+    assert_int_equal(rep.termination, MVG_BA_USER_STOP);
+    assert_int_equal(rep.iterations, 2);
+    assert_int_equal((int)seen[1], 2);
+    assert_near(rep.final_cost, seen[0], 0);
+    assert_near(cost_at(&pb, &o, x), rep.final_cost, 0);
+    assert_true(rep.time_total > 0);
+    assert_true(rep.time_jacobian > 0 && rep.time_schur > 0 && rep.time_factor > 0 &&
+                rep.time_backsub > 0 && rep.time_cost > 0);
+    assert_true(rep.time_jacobian + rep.time_cost + rep.time_schur + rep.time_factor +
+                rep.time_backsub <= rep.time_total);
+    o.progress = NULL;
+    o.clock = NULL;
+    o.max_iter = 1;                                /* iteration cap */
+    memcpy(x, s.x0, sizeof x);
+    assert_status(solve(&pb, &o, x, &rep), MVG_ENOCONV);
+    assert_int_equal(rep.termination, MVG_BA_MAX_ITER);
+    assert_int_equal(rep.iterations, 1);
+    assert_true(rep.final_cost < rep.initial_cost);
+    assert_true(rep.time_total == 0);
+}
+
+/* Empty problems and an unobserved point. */
+static void test_zero_sizes(void **state)
+{
+    mvg_ba_problem pb;
+    mvg_ba_report rep;
+    mvg_real x[9 + 6] = {0, 0, 0, 0, 0, -5, 500, 0, 0, 0.1, 0.2, 0.3, 1, 2, 3};
+    mvg_ba_obs ob[1];
+    (void)state;
+    memset(&pb, 0, sizeof pb);
+    pb.cam_dim = 9; pb.point_dim = 3; pb.project = bal_ba_project;
+    assert_ok(solve(&pb, NULL, x, &rep));
+    assert_int_equal(rep.termination, MVG_BA_GTOL);
+    assert_near(rep.final_cost, 0, 0);
+    pb.n_cams = 1; pb.n_points = 2; pb.n_obs = 1; pb.obs = ob;
+    ob[0].cam = 0; ob[0].point = 0; ob[0].x[0] = 3; ob[0].x[1] = -2;
+    assert_ok(solve(&pb, NULL, x, &rep));              /* point 1 unseen */
+    assert_le(rep.final_cost, 1e-6 * rep.initial_cost);
+    assert_true(x[12] == 1 && x[13] == 2 && x[14] == 3);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bal_jacobian_fd),
+        cmocka_unit_test(test_synthetic_noise_level),
+        cmocka_unit_test(test_fixed_exact),
+        cmocka_unit_test(test_shared_manifold),
+        cmocka_unit_test(test_projective_homogeneous),
+        cmocka_unit_test(test_weights_and_loss_values),
+        cmocka_unit_test(test_robust_outliers),
+        cmocka_unit_test(test_invalid),
+        cmocka_unit_test(test_nomem),
+        cmocka_unit_test(test_callbacks),
+        cmocka_unit_test(test_zero_sizes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,246 @@
+/* tests/test_ba_bal.c - BAL reader and bundle adjustment on the BAL data
+ * (../shared/data/bal), plus dense vs CHOLMOD back ends (WITH_CHOLMOD=1).
+ * Native only (mvg/bal_io.h is in libmvgio). */
+#define _POSIX_C_SOURCE 200809L
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <unistd.h>
+#include <cmocka.h>
+#include "testutil.h"
+#include "mvg/ba.h"
+#include "mvg/bal_io.h"
+#include "../tools/bal_model.c"
+
+static int bal_path(const char *file, char *buf, size_t len)
+{
+    char dir[512];
+    if (!tu_data_dir("bal", dir, sizeof dir)) return 0;
+    snprintf(buf, len, "%s/%s", dir, file);
+    return 1;
+}
+
+static void bal_problem(const mvg_bal *b, mvg_ba_problem *pb)
+{
+    memset(pb, 0, sizeof *pb);
+    pb->n_cams = b->n_cams;
+    pb->n_points = b->n_points;
+    pb->cam_dim = 9;
+    pb->point_dim = 3;
+    pb->n_obs = b->n_obs;
+    pb->obs = b->obs;
+    pb->project = bal_ba_project;
+}
+
+static mvg_status solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                        mvg_real *x, mvg_ba_report *rep)
+{
+    tu_arena t;
+    size_t need = mvg_ba_workspace(pb, o);
+    mvg_status st;
+    assert_true(need > 0 && need < SIZE_MAX);
+    tu_arena_open(&t, need);
+    st = mvg_ba_solve(pb, o, x, rep, &t.a);
+    tu_arena_close(&t, 0);
+    return st;
+}
+
+/* Sizes and initial costs as listed in the data README. */
+static void test_bal_read_costs(void **state)
+{
+    static const struct { const char *f; int c, p, n; double cost; } t[] = {
+        {"problem-49-7776-pre.txt", 49, 7776, 31843, 8.509125e+05},
+        {"problem-21-11315-pre.txt", 21, 11315, 36455, 4.413239e+06},
+        {"dubrovnik-3-7-pre.txt", 3, 7, 19, 2.764220e+03},
+        {"dubrovnik-1-1-pre.txt", 1, 1, 1, 6.331642e+01},
+    };
+    char path[1200];
+    size_t i;
+    (void)state;
+    if (!bal_path("", path, sizeof path)) return;
+    for (i = 0; i < sizeof t / sizeof t[0]; i++) {
+        mvg_bal b;
+        mvg_ba_problem pb;
+        mvg_real c;
+        bal_path(t[i].f, path, sizeof path);
+        assert_ok(mvg_bal_read(path, &b));
+        assert_int_equal(b.n_cams, t[i].c);
+        assert_int_equal(b.n_points, t[i].p);
+        assert_int_equal(b.n_obs, t[i].n);
+        bal_problem(&b, &pb);
+        assert_ok(mvg_ba_cost(&pb, NULL, b.x, &c));
+        /* README gives 7 digits; float sums carry ~1e-5 */
+        assert_near(c, t[i].cost, t[i].cost * (5e-7 + TOL(100)));
+        mvg_bal_free(&b);
+    }
+}
+
+static void test_bal_read_errors(void **state)
+{
+    static const char *bad[] = {
+        "2 1 1\n0 0 1.0 2.0\n",                     /* too few parameters */
+        "1 1 1\n0 1 1.0 2.0\n",                     /* point index out of range */
+        "x 1 1\n",                                  /* bad header */
+        "1 1 1\n0 0 1.0 nan 0 0 0 0 0 0 1 0 0 1 2 3\n",
+    };
+    char tmpl[] = "/tmp/mvg_bal_XXXXXX";
+    mvg_bal b;
+    size_t i;
+    int fd;
+    (void)state;
+    assert_status(mvg_bal_read("/nonexistent/bal.txt", &b), MVG_EIO);
+    assert_null(b.obs);
+    assert_status(mvg_bal_read(NULL, &b), MVG_EINVAL);
+    assert_status(mvg_bal_read("x", NULL), MVG_EINVAL);
+    fd = mkstemp(tmpl);
+    assert_true(fd >= 0);
+    close(fd);
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        FILE *f = fopen(tmpl, "w");
+        assert_non_null(f);
+        fputs(bad[i], f);
+        fclose(f);
+        assert_status(mvg_bal_read(tmpl, &b), MVG_EPARSE);
+        assert_null(b.x);
+    }
+    remove(tmpl);
+    mvg_bal_free(NULL);
+}
+
+/* The 3-camera Dubrovnik subset: two orders of magnitude of the cost go in
+ * the first iterations. */
+static void test_bal_dubrovnik(void **state)
+{
+    char path[1200];
+    mvg_bal b;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    mvg_real c;
+    (void)state;
+    if (!bal_path("dubrovnik-3-7-pre.txt", path, sizeof path)) return;
+    assert_ok(mvg_bal_read(path, &b));
+    bal_problem(&b, &pb);
+    mvg_ba_options_default(&o);
+    o.max_iter = 10;
+    (void)solve(&pb, &o, b.x, &rep);
+    assert_true(rep.iterations <= 10);
+    assert_ok(mvg_ba_cost(&pb, &o, b.x, &c));
+    assert_near(c, rep.final_cost, TOL(10) * rep.final_cost);
+    assert_le(rep.final_cost, 1e-3 * rep.initial_cost);
+    mvg_bal_free(&b);
+}
+
+/* A subset of the Ladybug problem (cameras 0..ncam-1 and the points they
+ * see at least twice), renumbered. */
+static void ladybug_subset(const mvg_bal *b, int ncam, mvg_bal *s)
+{
+    int *cnt = (int *)calloc((size_t)b->n_points, sizeof(int));
+    int *newid = (int *)malloc(sizeof(int) * (size_t)b->n_points);
+    int k, p, np = 0, no = 0;
+    assert_non_null(cnt);
+    assert_non_null(newid);
+    for (k = 0; k < b->n_obs; k++)
+        if (b->obs[k].cam < ncam) cnt[b->obs[k].point]++;
+    for (p = 0; p < b->n_points; p++) newid[p] = cnt[p] >= 2 ? np++ : -1;
+    s->n_cams = ncam;
+    s->n_points = np;
+    s->obs = (mvg_ba_obs *)malloc(sizeof(mvg_ba_obs) * (size_t)b->n_obs);
+    s->x = (mvg_real *)malloc(sizeof(mvg_real) * (9 * (size_t)ncam + 3 * (size_t)np));
+    assert_non_null(s->obs);
+    assert_non_null(s->x);
+    for (k = 0; k < b->n_obs; k++)
+        if (b->obs[k].cam < ncam && newid[b->obs[k].point] >= 0) {
+            s->obs[no] = b->obs[k];
+            s->obs[no].point = newid[b->obs[k].point];
+            no++;
+        }
+    s->n_obs = no;
+    memcpy(s->x, b->x, sizeof(mvg_real) * 9 * (size_t)ncam);
+    for (p = 0; p < b->n_points; p++)
+        if (newid[p] >= 0)
+            memcpy(s->x + 9 * ncam + 3 * newid[p], b->x + 9 * b->n_cams + 3 * p,
+                   3 * sizeof(mvg_real));
+    free(cnt);
+    free(newid);
+}
+
+static void test_bal_ladybug_subset(void **state)
+{
+    char path[1200];
+    mvg_bal b, s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    (void)state;
+    if (!bal_path("problem-49-7776-pre.txt", path, sizeof path)) return;
+    assert_ok(mvg_bal_read(path, &b));
+    ladybug_subset(&b, 8, &s);
+    assert_true(s.n_points > 500 && s.n_obs > 2000);
+    bal_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    o.max_iter = 12;
+    (void)solve(&pb, &o, s.x, &rep);
+    assert_true(rep.iterations <= 12);
+    assert_le(rep.final_cost, 0.05 * rep.initial_cost);
+    mvg_bal_free(&s);
+    mvg_bal_free(&b);
+}
+
+/* Dense and CHOLMOD back ends give the same costs (1e-9 relative) on the
+ * Ladybug subset and the full Trafalgar problem's first iterations. */
+static void test_dense_vs_cholmod(void **state)
+{
+#ifdef MVG_WITH_CHOLMOD
+    static const char *files[] = {"problem-49-7776-pre.txt", "dubrovnik-3-7-pre.txt"};
+    char path[1200];
+    size_t f;
+    (void)state;
+    if (!bal_path(files[0], path, sizeof path)) return;
+    for (f = 0; f < 2; f++) {
+        mvg_bal b, s;
+        mvg_ba_problem pb;
+        mvg_ba_options o;
+        mvg_ba_report rd, rc;
+        mvg_real *x2;
+        size_t nx;
+        bal_path(files[f], path, sizeof path);
+        assert_ok(mvg_bal_read(path, &b));
+        if (f == 0) { ladybug_subset(&b, 6, &s); mvg_bal_free(&b); }
+        else s = b;
+        bal_problem(&s, &pb);
+        nx = mvg_ba_n_params(&pb);
+        x2 = (mvg_real *)malloc(sizeof(mvg_real) * nx);
+        assert_non_null(x2);
+        memcpy(x2, s.x, sizeof(mvg_real) * nx);
+        mvg_ba_options_default(&o);
+        o.max_iter = 8;
+        (void)solve(&pb, &o, s.x, &rd);
+        o.solver = MVG_BA_CHOLMOD;
+        (void)solve(&pb, &o, x2, &rc);
+        assert_int_equal(rd.iterations, rc.iterations);
+        assert_int_equal(rd.n_solves, rc.n_solves);
+        assert_near(rd.initial_cost, rc.initial_cost, 0);
+        assert_near(rd.final_cost, rc.final_cost, 1e-9 * rd.final_cost);
+        assert_true(rd.final_cost < 0.5 * rd.initial_cost);
+        free(x2);
+        mvg_bal_free(&s);
+    }
+#else
+    (void)state;
+    printf("[  SKIP    ] dense vs CHOLMOD: build with WITH_CHOLMOD=1\n");
+#endif
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bal_read_costs),
+        cmocka_unit_test(test_bal_read_errors),
+        cmocka_unit_test(test_bal_dubrovnik),
+        cmocka_unit_test(test_bal_ladybug_subset),
+        cmocka_unit_test(test_dense_vs_cholmod),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
