@@ -1,0 +1,185 @@
+/* tools/bench_ba.c - bundle adjustment on every BAL problem in a folder:
+ * mvg (dense and CHOLMOD reduced solvers) vs Ceres (SPARSE_SCHUR and
+ * DENSE_SCHUR), one thread, same start, same iteration cap and tolerances.
+ * Each run is a forked child, so that its peak RSS (above a child that
+ * only reads the problem) is its memory.
+ *
+ *   build/bench/bench_ba [DIR] [MAX_ITER]     (make bench-ba)
+ *
+ * Last line: "BA vs Ceres: worst time ratio X, worst final-cost ratio Y"
+ * with mvg dense / Ceres DENSE_SCHUR and mvg CHOLMOD / Ceres SPARSE_SCHUR,
+ * the worst over all problems and both pairings. */
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+#include <sys/resource.h>
+#include <sys/time.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include "mvg/ba.h"
+#include "bench_ba.h"
+
+enum { S_BASE, S_DENSE, S_CHOLMOD, S_CERES_SPARSE, S_CERES_DENSE, S_N };
+static const char *solver_name[S_N] = {
+    "(baseline)", "mvg dense", "mvg CHOLMOD", "Ceres SPARSE_SCHUR", "Ceres DENSE_SCHUR"
+};
+
+static double now(void *user)
+{
+    struct timespec t;
+    (void)user;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int mvg_run(mvg_bal *b, int cholmod, const bench_opts *bo, bench_result *r)
+{
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    mvg_arena a;
+    size_t need;
+    void *buf;
+    mvg_status st;
+    memset(&pb, 0, sizeof pb);
+    pb.n_cams = b->n_cams;
+    pb.n_points = b->n_points;
+    pb.cam_dim = BAL_CAM_DIM;
+    pb.point_dim = BAL_POINT_DIM;
+    pb.n_obs = b->n_obs;
+    pb.obs = b->obs;
+    pb.project = bal_ba_project;
+    mvg_ba_options_default(&o);
+    o.max_iter = bo->max_iter;
+    o.ftol = bo->ftol;
+    o.xtol = bo->xtol;
+    o.gtol = bo->gtol;
+    o.solver = cholmod ? MVG_BA_CHOLMOD : MVG_BA_DENSE;
+    o.clock = now;
+    need = mvg_ba_workspace(&pb, &o);
+    buf = malloc(need);
+    if (!buf || mvg_arena_init(&a, buf, need) != MVG_OK) return 1;
+    st = mvg_ba_solve(&pb, &o, b->x, &rep, &a);
+    free(buf);
+    r->initial_cost = rep.initial_cost;
+    r->final_cost = rep.final_cost;
+    r->time = rep.time_total;
+    r->iterations = rep.iterations;
+    r->solves = rep.n_solves;
+    r->t_jac = rep.time_jacobian;
+    r->t_cost = rep.time_cost;
+    r->t_linear = rep.time_schur + rep.time_factor + rep.time_backsub;
+    snprintf(r->term, sizeof r->term, "%s %s", mvg_status_name(st),
+             mvg_ba_termination_name(rep.termination));
+    return st == MVG_OK || st == MVG_ENOCONV ? 0 : 1;
+}
+
+/* One solver on one problem in a child process. */
+static int run_child(const char *path, int solver, const bench_opts *bo, bench_result *r)
+{
+    int fd[2];
+    pid_t pid;
+    struct rusage ru;
+    int wst;
+    memset(r, 0, sizeof *r);
+    if (pipe(fd) != 0) return 1;
+    fflush(stdout);
+    pid = fork();
+    if (pid < 0) return 1;
+    if (pid == 0) {
+        mvg_bal b;
+        bench_result cr;
+        memset(&cr, 0, sizeof cr);
+        close(fd[0]);
+        if (mvg_bal_read(path, &b) != MVG_OK) _exit(2);
+        switch (solver) {
+        case S_DENSE: cr.status = mvg_run(&b, 0, bo, &cr); break;
+        case S_CHOLMOD: cr.status = mvg_run(&b, 1, bo, &cr); break;
+        case S_CERES_SPARSE: cr.status = bench_ceres_solve(&b, 1, bo, &cr); break;
+        case S_CERES_DENSE: cr.status = bench_ceres_solve(&b, 0, bo, &cr); break;
+        default: break;
+        }
+        if (write(fd[1], &cr, sizeof cr) != (ssize_t)sizeof cr) _exit(3);
+        _exit(0);
+    }
+    close(fd[1]);
+    if (read(fd[0], r, sizeof *r) != (ssize_t)sizeof *r) r->status = -1;
+    close(fd[0]);
+    if (wait4(pid, &wst, 0, &ru) < 0 || !WIFEXITED(wst) || WEXITSTATUS(wst) != 0)
+        r->status = -1;
+    r->peak_kb = ru.ru_maxrss;
+    return r->status;
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+int main(int argc, char **argv)
+{
+    const char *dir = argc > 1 ? argv[1] : "../shared/data/bal";
+    bench_opts bo;
+    DIR *d;
+    struct dirent *e;
+    char *files[256];
+    int nf = 0, i, s;
+    double worst_t = 0, worst_c = 0;
+    bo.max_iter = argc > 2 ? atoi(argv[2]) : 50;
+    bo.ftol = 1e-6;
+    bo.xtol = 1e-8;
+    bo.gtol = 1e-10;
+    d = opendir(dir);
+    if (!d) { fprintf(stderr, "bench_ba: cannot open %s\n", dir); return 1; }
+    while ((e = readdir(d)) && nf < 256) {
+        size_t n = strlen(e->d_name);
+        if (n > 4 && strcmp(e->d_name + n - 4, ".txt") == 0) {
+            files[nf] = (char *)malloc(strlen(dir) + n + 2);
+            sprintf(files[nf], "%s/%s", dir, e->d_name);
+            nf++;
+        }
+    }
+    closedir(d);
+    qsort(files, (size_t)nf, sizeof files[0], cmp_str);
+    printf("BA benchmark: %d BAL problems in %s; max %d iterations, ftol %g, xtol %g, "
+           "gtol %g; one thread\n", nf, dir, bo.max_iter, bo.ftol, bo.xtol, bo.gtol);
+    printf("mvg: Hartley LM (lambda 1e-3, x/÷10), iterations = accepted steps; "
+           "Ceres: trust-region LM, iterations = successful steps; solves = linear systems\n");
+    for (i = 0; i < nf; i++) {
+        bench_result r[S_N];
+        mvg_bal b;
+        long base;
+        if (mvg_bal_read(files[i], &b) != MVG_OK) { printf("%s: unreadable\n", files[i]); continue; }
+        printf("\n%s: %d cameras, %d points, %d observations\n", strrchr(files[i], '/') + 1,
+               b.n_cams, b.n_points, b.n_obs);
+        mvg_bal_free(&b);
+        printf("  %-19s %13s %13s %5s %6s %9s %9s %8s  %s\n", "solver", "initial cost",
+               "final cost", "iter", "solves", "time s", "s/solve", "peak MB", "termination");
+        for (s = 0; s < S_N; s++) run_child(files[i], s, &bo, &r[s]);
+        base = r[S_BASE].peak_kb;
+        for (s = 1; s < S_N; s++) {
+            if (r[s].status < 0) { printf("  %-19s failed\n", solver_name[s]); continue; }
+            printf("  %-19s %13.6e %13.6e %5d %6d %9.4f %9.5f %8.1f  %s\n", solver_name[s],
+                   r[s].initial_cost, r[s].final_cost, r[s].iterations, r[s].solves, r[s].time,
+                   r[s].time / (r[s].solves > 0 ? r[s].solves : 1),
+                   (double)(r[s].peak_kb - base) / 1024.0, r[s].term);
+        }
+        for (s = 0; s < 2; s++) {
+            int m = s ? S_CHOLMOD : S_DENSE, c = s ? S_CERES_SPARSE : S_CERES_DENSE;
+            double tr, cr;
+            if (r[m].status < 0 || r[c].status < 0) continue;
+            tr = r[m].time / r[c].time;
+            cr = r[m].final_cost / r[c].final_cost;
+            printf("  %s / %s: time ratio %.3f, final-cost ratio %.6f\n", solver_name[m],
+                   solver_name[c], tr, cr);
+            if (tr > worst_t) worst_t = tr;
+            if (cr > worst_c) worst_c = cr;
+        }
+        free(files[i]);
+    }
+    printf("\nBA vs Ceres: worst time ratio %.3f, worst final-cost ratio %.6f\n", worst_t, worst_c);
+    return 0;
+}

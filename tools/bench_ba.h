@@ -1,0 +1,33 @@
+/* tools/bench_ba.h - shared between tools/bench_ba.c and its Ceres driver. */
+#ifndef MVG_TOOLS_BENCH_BA_H
+#define MVG_TOOLS_BENCH_BA_H
+#include "mvg/bal_io.h"
+#include "bal_model.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct bench_opts {
+    int max_iter;
+    double ftol, xtol, gtol;
+} bench_opts;
+
+typedef struct bench_result {
+    double initial_cost, final_cost;
+    double time;            /* solve, seconds                          */
+    double build_time;      /* Ceres: Problem construction             */
+    double t_jac, t_cost, t_linear;
+    int iterations;         /* accepted steps                          */
+    int solves;             /* linear solves (accepted + rejected)     */
+    long peak_kb;           /* peak RSS of the solve above a baseline  */
+    int status;
+    char term[64];
+} bench_result;
+
+/* Ceres SPARSE_SCHUR (sparse != 0) or DENSE_SCHUR on b (x updated). */
+int bench_ceres_solve(mvg_bal *b, int sparse, const bench_opts *bo, bench_result *res);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
