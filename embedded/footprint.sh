@@ -13,9 +13,9 @@ sizes() { # objects... -> "text data bss" totals
     if [ $# -eq 0 ]; then echo "0 0 0"; return; fi
     arm-none-eabi-size -t "$@" | tail -1 | awk '{print $1, $2, $3}'
 }
-probe_field() { # log n m sigma field
-    awk -v n="$2" -v m="$3" -v s="$4" -v f="$5" '$1=="probe" && $2==n && $3==m && $4==s {
-        for (i = 5; i <= NF; i++) { split($i, kv, "="); if (kv[1]==f) print kv[2] } }' "$1" | head -1
+probe_field() { # log kind(probe|query) n m field: first matching line
+    awk -v k="$2" -v n="$3" -v m="$4" -v f="$5" '$1==k && $2==n && $3==m {
+        for (i = 4; i <= NF; i++) { split($i, kv, "="); if (kv[1]==f) print kv[2] } }' "$1" | head -1
 }
 
 echo "# mvg footprint on Cortex-M"
@@ -112,59 +112,63 @@ echo
 echo '```'
 echo "$sdout"
 echo '```'
-[ $sdrc -eq 2 ] && echo "**Recursion in the call graph: the static bound does not hold.**"
+if [ $sdrc -eq 2 ]; then echo "**Recursion in the call graph: the static bound does not hold.**"; fi
 echo "libc/libm leaves (memset, frexp, ...) have no stack information and count 0; the"
-echo "measured figures below (painted stack on QEMU) include them."
+echo "measured figures (painted stack on QEMU) include them."
 echo
-echo "| target | static worst case (bytes) | measured, 15x50 (bytes) | measured, 30x200 (bytes) |"
-echo "|---|---:|---:|---:|"
+echo "| target | static worst case (bytes) | measured, 15x50 at 1 px (bytes) |"
+echo "|---|---:|---:|"
 for t in m7 m4f; do
-    L=$D/$t/probe.log
+    L=$D/$t/probe0.log
     st=$($SD main $(ls $D/$t/src/*/*.ci $D/$t/fp/pipeline_min.ci $D/$t/fp/workload.ci 2>/dev/null) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
-    [ -f $D/$t/fp/pipeline_min.ci ] || st="(not built)"
-    echo "| $t | ${st:-?} | $(probe_field $L 15 50 1 stack) | $(probe_field $L 30 200 1 stack) |"
+    echo "| $t | ${st:-?} | $(probe_field $L probe 15 50 stack) |"
 done
 echo
 echo "## Arena bytes"
 echo
-echo "Workspace query (\`ws\`; 0 = no query, arena sized by the high-water mark) and high-water"
-echo "mark after the run, Hartley §11 Table 2 scenes (σ = 1 px), on QEMU:"
+echo "Workspace query (0 = the workload has none: size by the high-water mark) and the"
+echo "high-water mark of a run, Hartley §11 Table 2 scenes (σ = 1 px), on QEMU. The"
+echo "30 x 200 problem is only queried here (too long to emulate in CI); \`make bench\`"
+echo "runs it (docs/bench/embedded.md)."
 echo
-echo "| target | 15x50 query | 15x50 high-water | 30x200 query | 30x200 high-water |"
-echo "|---|---:|---:|---:|---:|"
+echo "| target | 15x50 query | 15x50 high-water | 30x200 query |"
+echo "|---|---:|---:|---:|"
 for t in m7 m4f; do
-    L=$D/$t/probe.log
-    echo "| $t | $(probe_field $L 15 50 1 ws) | $(probe_field $L 15 50 1 high) | $(probe_field $L 30 200 1 ws) | $(probe_field $L 30 200 1 high) |"
+    L=$D/$t/probe0.log
+    echo "| $t | $(probe_field $L query 15 50 ws) | $(probe_field $L probe 15 50 high) | $(probe_field $L query 30 200 ws) |"
 done
-arena=$(probe_field $D/m7/probe.log 15 50 1 ws)
-[ "${arena:-0}" = 0 ] && arena=$(probe_field $D/m7/probe.log 15 50 1 high)
+arena=$(probe_field $D/m7/probe0.log query 15 50 ws)
+if [ "${arena:-0}" = 0 ]; then arena=$(probe_field $D/m7/probe0.log probe 15 50 high); fi
 echo
 echo "## Emulated instruction counts (QEMU \`-icount shift=0\`, SysTick; embedded/probe.c)"
 echo
-echo "$(grep '^calibration' $D/m7/probe.log || true) (m7)."
+echo "$(grep '^calibration' $D/m7/probe0.log || true) (m7)."
 echo
-echo "| target | problem | σ (px) | status | quality | instructions | ms at 216 MHz, 1 insn/cycle |"
-echo "|---|---|---:|---|---:|---:|---:|"
+echo "| target | problem | σ (px) | seed | status | quality | K error | instructions | ms at 216 MHz, 1 insn/cycle |"
+echo "|---|---|---:|---:|---|---:|---:|---:|---:|"
 for t in m7 m4f; do
-    awk -v t=$t '$1=="probe" { for (i = 5; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
-        printf "| %s | %sx%s | %s | %s | %s | %s | %.2f |\n", t, $2, $3, $4, f["status"], f["quality"], f["insn"], f["insn"] / 216e3 }' $D/$t/probe.log
+    awk -v t=$t '$1=="probe" { for (i = 6; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
+        printf "| %s | %sx%s | %s | %s | %s | %s | %s | %s | %.1f |\n", t, $2, $3, $4, $5, f["status"], f["quality"], f["kerr"], f["insn"], f["insn"] / 216e3 }' $D/$t/probe0.log
+done
+echo
+echo "Per stage (the same runs; instructions between the workload's stage marks):"
+echo
+echo "| target | stage | instructions | ms at 216 MHz |"
+echo "|---|---|---:|---:|"
+for t in m7 m4f; do
+    awk -v t=$t '$1=="stage" && $2==15 { split($5, kv, "="); name = $6; for (i = 7; i <= NF; i++) name = name " " $i
+        printf "| %s | %s | %s | %.1f |\n", t, name, kv[2], kv[2] / 216e3 }' $D/$t/probe0.log
 done
 echo
 echo "Instructions, not cycles: on a real M7 at 216 MHz, flash wait states, cache misses and"
 echo "dual issue move the time either way; the column assumes one instruction per cycle."
-echo "quality: $( [ -n "${PIPELINE_HDR:-}" ] && echo "RMS reprojection error (px)" || echo "σ4/σ3 of the centred measurement matrix (stand-in)")."
+if [ -n "${PIPELINE_HDR:-}" ]; then q="RMS reprojection error (px)"; else q="σ4/σ3 of the centred measurement matrix (stand-in)"; fi
+echo "quality: $q; K error: ‖K/K₃₃ − K_true‖_F / ‖K_true‖_F (-1: no K estimated)."
+echo "Floating-point operation counts per stage: docs/bench/embedded.md (\`make bench\`)."
 echo
 echo "## Single precision (M4F, float build)"
 echo
-echo "The M4F runs the float build of the library (its FPU is single precision). What holds:"
+cat embedded/single_precision.md
 echo
-echo "- the test suites run in float on the emulated M4F (\`make check-qemu\`, tolerances scaled"
-echo "  by FLT_EPSILON), the same suites as natively with \`make check REAL=float\`;"
-echo "- the probe (table above) runs the same scenes in float and double: compare the"
-echo "  status and quality columns of m4f against m7 at each σ."
-if [ -z "${PIPELINE_HDR:-}" ]; then
-    echo "- stage-by-stage reliability of the pipeline in float cannot be stated until the"
-    echo "  pipeline is in main; see docs/bench/embedded.md for the kernel-level analysis."
-fi
-echo
-echo "pipeline M7: $flash bytes flash, ${stack_static:-?} bytes stack, ${arena:-?} bytes arena for 15x50$( [ -z "${PIPELINE_HDR:-}" ] && echo " (STAND-IN workload: pipeline not in main yet)")"
+if [ -n "${PIPELINE_HDR:-}" ]; then note=""; else note=" (STAND-IN workload: pipeline not in main yet)"; fi
+echo "pipeline M7: $flash bytes flash, ${stack_static:-?} bytes stack, ${arena:-?} bytes arena for 15x50$note"

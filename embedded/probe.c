@@ -9,11 +9,16 @@
  * counted in the SysTick interrupt.  The count includes the probe's own
  * bookkeeping (a few hundred instructions).
  *
- * Output lines: "probe N M SIGMA status=S quality=Q ws=W high=H stack=B insn=I".
+ * Output lines: "probe N M SIGMA SEED status=S quality=Q kerr=E ws=W high=H
+ * stack=B insn=I" (kerr: ||K/K33 - K_true||_F / ||K_true||_F, -1 when the
+ * workload gives no K), and for the runs with stage marks
+ * "stage N M SIGMA insn=I NAME", and "query N M ws=W" (workspace query
+ * only).  EMB_PROBE_MODE (below) picks the runs.
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 #include "mvg/synth.h"
 #include "workload.h"
 
@@ -23,6 +28,9 @@
 #define INSN_PER_TICK 40u  /* 1 ns per insn (-icount shift=0), 25 MHz clock */
 #define PAINT_BYTES (256u * 1024u)
 #define PAINT_WORD 0xC5A3C5A3u
+#ifndef EMB_PROBE_SEEDS
+#define EMB_PROBE_SEEDS 5
+#endif
 
 static volatile uint32_t systick_wraps;
 void mvg_emb_systick(void);
@@ -45,6 +53,20 @@ static void systick_start(void)
     SYST_CSR = 7u; /* enable, interrupt, processor clock */
 }
 
+/* per-stage instruction counts (emb_stage overrides the workload's no-op) */
+#define MAX_STAGES 16
+static const char *stage_name[MAX_STAGES];
+static uint64_t stage_t0[MAX_STAGES];
+static int n_stages;
+
+void emb_stage(const char *name)
+{
+    if (n_stages < MAX_STAGES) {
+        stage_name[n_stages] = name;
+        stage_t0[n_stages++] = ticks();
+    }
+}
+
 static uint32_t *paint_lo;
 /* Paint PAINT_BYTES below the caller's stack pointer (leaving 256 bytes). */
 static __attribute__((noinline)) void paint_stack(void)
@@ -62,7 +84,7 @@ static size_t stack_used(uint32_t sp_at_call)
     return (size_t)(sp_at_call - (uint32_t)p);
 }
 
-static int run(int n, int m, double sigma, unsigned seed)
+static void run(int n, int m, double sigma, unsigned seed, int show_stages)
 {
     mvg_synth_options o;
     mvg_synth_scene s;
@@ -72,8 +94,10 @@ static int run(int n, int m, double sigma, unsigned seed)
     unsigned char *buf;
     uint64_t t0, t1;
     uint32_t sp;
-    double q = -1;
+    double q = -1, kerr = -1;
+    mvg_real K[9];
     mvg_status st;
+    int i;
     mvg_synth_options_table2(&o);
     o.n_views = n;
     o.n_points = m;
@@ -86,25 +110,41 @@ static int run(int n, int m, double sigma, unsigned seed)
     mvg_rng_seed(&rng, seed);
     if (!s.R || !s.t || !s.X || !s.obs || mvg_synth_generate(&o, &rng, &s) != MVG_OK) {
         printf("probe %d %d %g scene generation failed\n", n, m, sigma);
-        return 1;
+        return;
     }
-    ws = emb_workload_workspace(n, m);
+    ws = emb_workload_workspace(&s.tracks);
     cap = ws ? ws : (size_t)8 << 20;
     buf = malloc(cap);
-    if (!buf || mvg_arena_init(&a, buf, cap) != MVG_OK) return 1;
+    if (!buf || mvg_arena_init(&a, buf, cap) != MVG_OK) {
+        printf("probe %d %d %g no memory for the arena\n", n, m, sigma);
+        return;
+    }
     paint_stack();
     __asm__ volatile("mov %0, sp" : "=r"(sp));
     systick_start();
+    n_stages = 0;
     t0 = ticks();
     st = emb_workload_run(&s.tracks, &a, &q);
     t1 = ticks();
-    printf("probe %d %d %g status=%s quality=%.3g ws=%lu high=%lu stack=%lu insn=%llu\n",
-           n, m, sigma, mvg_status_name(st), q, (unsigned long)ws,
+    if (st == MVG_OK && emb_workload_K(K) && K[8] != 0) {
+        double num = 0, den = 0;
+        for (i = 0; i < 9; i++) {
+            double d = (double)K[i] / (double)K[8] - (double)s.K[i] / (double)s.K[8];
+            num += d * d;
+            den += ((double)s.K[i] / (double)s.K[8]) * ((double)s.K[i] / (double)s.K[8]);
+        }
+        kerr = sqrt(num / den);
+    }
+    printf("probe %d %d %g %u status=%s quality=%.3g kerr=%.3g ws=%lu high=%lu stack=%lu insn=%llu\n",
+           n, m, sigma, seed, mvg_status_name(st), q, kerr, (unsigned long)ws,
            (unsigned long)mvg_arena_high_water(&a), (unsigned long)stack_used(sp),
            (unsigned long long)((t1 - t0) * INSN_PER_TICK));
+    for (i = 0; show_stages && i + 1 < n_stages; i++)
+        printf("stage %d %d %g insn=%llu %s\n", n, m, sigma,
+               (unsigned long long)((stage_t0[i + 1] - stage_t0[i]) * INSN_PER_TICK),
+               stage_name[i] ? stage_name[i] : "?");
     free(buf);
     free(s.R); free(s.t); free(s.X); free(s.obs);
-    return st != MVG_OK;
 }
 
 /* calibration: a loop of known length (4 instructions per iteration) */
@@ -113,22 +153,64 @@ static __attribute__((noinline)) void spin(uint32_t n)
     __asm__ volatile("1: subs %0, %0, #1\n\tnop\n\tnop\n\tbne 1b" : "+r"(n));
 }
 
+/* workspace query only (no run): for problems too long to emulate in CI */
+static void query(int n, int m)
+{
+    mvg_synth_options o;
+    mvg_synth_scene s;
+    mvg_rng rng;
+    mvg_synth_options_table2(&o);
+    o.n_views = n;
+    o.n_points = m;
+    memset(&s, 0, sizeof s);
+    s.R = malloc(sizeof(mvg_real) * 9 * (size_t)n);
+    s.t = malloc(sizeof(mvg_real) * 3 * (size_t)n);
+    s.X = malloc(sizeof(mvg_real) * 3 * (size_t)m);
+    s.obs = malloc(sizeof(mvg_obs) * (size_t)n * (size_t)m);
+    mvg_rng_seed(&rng, 1u);
+    if (s.R && s.t && s.X && s.obs && mvg_synth_generate(&o, &rng, &s) == MVG_OK)
+        printf("query %d %d ws=%lu\n", n, m, (unsigned long)emb_workload_workspace(&s.tracks));
+    free(s.R); free(s.t); free(s.X); free(s.obs);
+}
+
+/* EMB_PROBE_MODE 0 (make footprint, CI): one 15 x 50 run at 1 px with the
+ * stage breakdown, the 30 x 200 workspace query.  1 (make bench): noise
+ * sweep over EMB_PROBE_SEEDS scenes per sigma and a 30 x 200 run.  2: one
+ * 15 x 50 run only (for fpcount). */
+#ifndef EMB_PROBE_MODE
+#define EMB_PROBE_MODE 0
+#endif
+
 int main(void)
 {
-    static const double sigmas[] = {0, 0.5, 1, 2, 4};
     uint64_t t0, t1;
-    unsigned i;
-    int bad = 0;
     printf("workload: %s\nreal: %s\n", emb_workload_name,
            sizeof(mvg_real) == 4 ? "float" : "double");
     systick_start();
+#if EMB_PROBE_MODE == 2
+    (void)t0; (void)t1;
+    run(15, 50, 1.0, 1u, 1);
+#else
     t0 = ticks();
     spin(1000000u);
     t1 = ticks();
     printf("calibration: 4000000 instructions counted as %llu\n",
            (unsigned long long)((t1 - t0) * INSN_PER_TICK));
-    for (i = 0; i < sizeof sigmas / sizeof sigmas[0]; i++)
-        bad += run(15, 50, sigmas[i], 11u);
-    bad += run(30, 200, 1.0, 12u);
-    return bad ? 1 : 0;
+#if EMB_PROBE_MODE == 1
+    {
+        static const double sigmas[] = {0, 0.5, 1, 2, 4};
+        unsigned i, seed;
+        for (i = 0; i < sizeof sigmas / sizeof sigmas[0]; i++)
+            for (seed = 1; seed <= EMB_PROBE_SEEDS; seed++)
+                run(15, 50, sigmas[i], seed, sigmas[i] == 1.0 && seed == 1);
+        run(30, 200, 1.0, 1u, 1);
+    }
+#else
+    run(15, 50, 1.0, 1u, 1);
+#endif
+    query(15, 50);
+    query(30, 200);
+#endif
+    /* a failed reconstruction is a measurement, not a probe failure */
+    return 0;
 }

@@ -4,10 +4,15 @@
 #include <string.h>
 #include "workload.h"
 #ifdef MVG_EMB_PIPELINE
-#include "mvg/recon.h"
+#include MVG_EMB_PIPELINE_HDR
 #else
 #include "mvg/svd.h"
 #endif
+
+__attribute__((weak, noinline)) void emb_stage(const char *name)
+{
+    __asm__ volatile("" : : "r"(name) : "memory"); /* keep the call */
+}
 
 #ifdef MVG_EMB_PIPELINE
 const int emb_workload_is_pipeline = 1;
@@ -22,10 +27,16 @@ static mvg_real emb_s[EMB_MAX_POINTS];
 static mvg_real emb_U[2 * EMB_MAX_VIEWS * 2 * EMB_MAX_VIEWS];
 static mvg_real emb_V[EMB_MAX_POINTS * 2 * EMB_MAX_VIEWS];
 
-size_t emb_workload_workspace(int n_views, int n_points)
+int emb_workload_K(mvg_real K[9])
 {
-    return mvg_size_add(mvg_ws_reals((size_t)(2 * n_views) * (size_t)n_points),
-                        mvg_svd_workspace(2 * n_views, n_points, 0));
+    (void)K;
+    return 0;
+}
+
+size_t emb_workload_workspace(const mvg_tracks *t)
+{
+    return mvg_size_add(mvg_ws_reals((size_t)(2 * t->n_views) * (size_t)t->n_tracks),
+                        mvg_svd_workspace(2 * t->n_views, t->n_tracks, 0));
 }
 
 mvg_status emb_workload_run(const mvg_tracks *t, mvg_arena *a, double *quality)
@@ -36,6 +47,7 @@ mvg_status emb_workload_run(const mvg_tracks *t, mvg_arena *a, double *quality)
     mvg_status st;
     if (n < 1 || m < 1 || n > EMB_MAX_VIEWS || m > EMB_MAX_POINTS || t->n_obs != n * m)
         return MVG_EINVAL;
+    emb_stage("measurement matrix");
     W = mvg_arena_reals(a, (size_t)(2 * n) * (size_t)m);
     if (!W) return MVG_ENOMEM;
     for (k = 0; k < t->n_obs; k++) {
@@ -50,10 +62,12 @@ mvg_status emb_workload_run(const mvg_tracks *t, mvg_arena *a, double *quality)
         for (k = 0; k < m; k++) W[(size_t)r * m + k] -= mean;
     }
     p = 2 * n < m ? 2 * n : m;
+    emb_stage("SVD");
     st = mvg_svd(2 * n, m, W, m, emb_s, emb_U, p, emb_V, p, 0, a);
     if (st == MVG_OK && quality)
         *quality = p > 3 && emb_s[2] > 0 ? (double)emb_s[3] / (double)emb_s[2] : 0.0;
     mvg_arena_reset(a, mark);
+    emb_stage(NULL);
     return st;
 }
 #endif

@@ -22,9 +22,19 @@ extern const int emb_workload_is_pipeline;
 /* Name of what runs ("mvg_reconstruct_uncalibrated", "stand-in: ..."). */
 extern const char emb_workload_name[];
 
-/* Arena bytes emb_workload_run needs for a complete n x m track set
- * (0 if there is no query: then measure the high-water mark). */
-size_t emb_workload_workspace(int n_views, int n_points);
+/* Arena bytes emb_workload_run needs for track set t (0 if there is no
+ * query: then measure the high-water mark). */
+size_t emb_workload_workspace(const mvg_tracks *t);
+
+/* K (row-major) from the last successful run; 0 if the workload does not
+ * estimate K (stand-in). */
+int emb_workload_K(mvg_real K[9]);
+
+/* Called by the workload at the start of each stage (name) and once at the
+ * end (NULL).  The default does nothing; the probe overrides it to count
+ * instructions per stage, and its address marks the stages for
+ * embedded/tools/fpcount.c. */
+void emb_stage(const char *name);
 
 /* Run on tracks t (complete, n_views x n_points); *quality receives a
  * figure of merit (pipeline: RMS reprojection error in pixels; stand-in:

@@ -14,11 +14,13 @@
 #
 # Stack gate: no library function may have a frame above EMB_STACK_MAX bytes
 # (-Wstack-usage, an error under -Werror; VLAs/alloca, i.e. unbounded
-# frames, fail it too).  2048 bytes admits the fixed-size geometry arrays
-# the house rules ask for (a 9x9 double system with its SVD factors is
-# ~2 KB) and nothing that scales with the problem: that belongs in the
-# arena.  With call chains ~10 deep this keeps the worst case a few KB,
-# well inside the 64 KB RAM aim for 15 views x 50 points.
+# frames, fail it too).  3072 bytes: the largest legitimate fixed-size frame
+# is the dense small-problem LM of the geometry refinements (J^T J and its
+# damped copy for up to 12 parameters, 2 x 12 x 12 doubles + locals =
+# 2752 bytes on M7 and M3); anything that grows with the problem belongs in
+# the arena, and a 20 x 20 double matrix on the stack already fails.  The
+# worst-case chain (docs/footprint.md) is what sizes the stack; the gate
+# keeps single frames from creeping up.
 
 comma := ,
 empty :=
@@ -29,7 +31,7 @@ EMB_SIZE ?= arm-none-eabi-size
 EMB_NM   ?= arm-none-eabi-nm
 EMB_QEMU ?= qemu-system-arm
 EMB_OPT  ?= -Os -g
-EMB_STACK_MAX ?= 2048
+EMB_STACK_MAX ?= 3072
 EMB_TIMEOUT ?= 120
 EMB_DIR  := build/embedded
 EMB_TARGETS := m7 m4f m3
@@ -104,8 +106,9 @@ embedded: $(EMB_TARGETS:%=embedded-%)
 
 check-qemu: check-qemu-m7 check-qemu-m4f
 
-# keep the runtime objects (pattern-rule intermediates)
-.SECONDARY: $(foreach t,$(EMB_TARGETS),$(EMB_RT_$(t)) $(EMB_DIR)/$(t)/.wl-pipeline $(EMB_DIR)/$(t)/.wl-standin)
+# keep the objects and images (pattern-rule intermediates)
+.PRECIOUS: $(foreach t,$(EMB_TARGETS),$(EMB_DIR)/$(t)/rt/%.o $(EMB_DIR)/$(t)/tests/support/%.o \
+    $(EMB_DIR)/$(t)/fp/probe-mode%.o $(EMB_DIR)/$(t)/fp/%.o $(EMB_DIR)/$(t)/probe%.elf $(EMB_DIR)/$(t)/.wl-%)
 
 ci-extra:: embedded footprint check-qemu
 
@@ -115,7 +118,6 @@ ci-extra:: embedded footprint check-qemu
 # a stand-in (affine factorization by SVD).  docs/footprint.md says which.
 EMB_PIPELINE_HDR := $(firstword $(shell grep -lw mvg_reconstruct_uncalibrated include/mvg/*.h 2>/dev/null))
 EMB_WL_DEFS := $(if $(EMB_PIPELINE_HDR),-DMVG_EMB_PIPELINE -DMVG_EMB_PIPELINE_HDR='"$(EMB_PIPELINE_HDR:include/%=%)"')
-EMB_FP_SRC := embedded/workload.c embedded/pipeline_min.c embedded/probe.c
 
 define EMB_fp_target
 $(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h) $(EMB_DIR)/$(1)/.wl-$$(if $(EMB_PIPELINE_HDR),pipeline,standin)
@@ -128,10 +130,14 @@ $(EMB_DIR)/$(1)/.wl-%:
 # the no-heap link: no syscall library, every heap entry point wrapped
 $(EMB_DIR)/$(1)/pipeline_min.elf: $(EMB_DIR)/$(1)/fp/pipeline_min.o $(EMB_DIR)/$(1)/fp/workload.o $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld mk/embedded.mk
 	$(EMB_CC) $(EMB_ARCH_$(1)) --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) -Wl,-Map=$$@.map $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
-$(EMB_DIR)/$(1)/probe.elf: $(EMB_DIR)/$(1)/fp/probe.o $(EMB_DIR)/$(1)/fp/workload.o $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld
+$(EMB_DIR)/$(1)/fp/probe-mode%.o: embedded/probe.c embedded/workload.h $$(wildcard include/mvg/*.h) $(EMB_DIR)/$(1)/.wl-$$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -DEMB_PROBE_MODE=$$* -c $$< -o $$@
+$(EMB_DIR)/$(1)/probe%.elf: $(EMB_DIR)/$(1)/fp/probe-mode%.o $(EMB_DIR)/$(1)/fp/workload.o $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
-$(EMB_DIR)/$(1)/probe.log: $(EMB_DIR)/$(1)/probe.elf
-	timeout $(EMB_TIMEOUT) $(EMB_QEMU) $(EMB_QEMU_$(1)) -icount shift=0 -nographic -monitor none -serial none \
+# probe0: make footprint (CI); probe1: noise sweep (make bench)
+$(EMB_DIR)/$(1)/probe%.log: $(EMB_DIR)/$(1)/probe%.elf
+	timeout $$(if $$(filter 0,$$*),$(EMB_TIMEOUT),1800) $(EMB_QEMU) $(EMB_QEMU_$(1)) -icount shift=0 -nographic -monitor none -serial none \
 	  -chardev stdio,id=sh0 -semihosting-config enable=on,target=native,chardev=sh0 -kernel $$< > $$@.tmp 2>&1 </dev/null \
 	  || { cat $$@.tmp; echo "probe on $(1) failed"; }
 	@mv $$@.tmp $$@
@@ -142,7 +148,7 @@ $(EMB_DIR)/tools/stackdepth: embedded/tools/stackdepth.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $< -o $@
 
-footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_DIR)/m7/probe.log $(EMB_DIR)/m4f/probe.log
+footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log
 	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" \
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
 	  embedded/footprint.sh > docs/footprint.md.tmp && mv docs/footprint.md.tmp docs/footprint.md
