@@ -21,6 +21,8 @@
 #include "mvg/eig.h"
 
 #define EIG_MAX_SWEEPS 60
+/* sqrt(smallest normal) / eps: above it, squares are normal to full precision */
+#define EIG_TINY (MVG_M(sqrt)(MVG_REAL_MIN) / MVG_EPS)
 
 size_t mvg_eig_workspace(int n)
 {
@@ -32,12 +34,13 @@ size_t mvg_eig_workspace(int n)
 }
 
 /* |x| negligible next to the diagonal pair (d1, d2), or below the range
- * where relative accuracy means anything. */
+ * where relative accuracy means anything.  (d1 d2 cannot overflow: the
+ * matrix is scaled to max |a_ij| < 1; if it underflows the test is merely
+ * conservative.) */
 static int negligible(mvg_real x, mvg_real d1, mvg_real d2)
 {
     mvg_real ax = MVG_M(fabs)(x);
-    return ax <= MVG_EPS * MVG_M(sqrt)(MVG_M(fabs)(d1)) * MVG_M(sqrt)(MVG_M(fabs)(d2)) ||
-           ax <= MVG_REAL_MIN / MVG_EPS;
+    return ax <= MVG_EPS * MVG_M(sqrt)(MVG_M(fabs)(d1 * d2)) || ax <= MVG_REAL_MIN / MVG_EPS;
 }
 
 /* The plane rotation of Rutishauser's formulas on the pair (g, h):
@@ -45,20 +48,49 @@ static int negligible(mvg_real x, mvg_real d1, mvg_real d2)
 #define EIG_ROT(g, h) do { mvg_real g_ = (g), h_ = (h); \
         (g) = g_ - s * (h_ + tau * g_); (h) = h_ + s * (g_ - tau * h_); } while (0)
 
+/* EIG_ROT over two disjoint contiguous rows (restrict, and unrolled by two
+ * so that -O2's straight-line vectoriser pairs the operations). */
+static void rot_rows(int len, mvg_real *restrict x, mvg_real *restrict y, mvg_real s,
+                     mvg_real tau)
+{
+    int k;
+    for (k = 0; k + 1 < len; k += 2) {
+        mvg_real g0 = x[k], h0 = y[k], g1 = x[k + 1], h1 = y[k + 1];
+        x[k] = g0 - s * (h0 + tau * g0);
+        x[k + 1] = g1 - s * (h1 + tau * g1);
+        y[k] = h0 + s * (g0 - tau * h0);
+        y[k + 1] = h1 + s * (g1 - tau * h1);
+    }
+    for (; k < len; k++) {
+        mvg_real g = x[k], h = y[k];
+        x[k] = g - s * (h + tau * g);
+        y[k] = h + s * (g - tau * h);
+    }
+}
+
 /* One rotation annihilating a_pq (p < q) of the matrix held as its strict
  * upper triangle in S and its diagonal in d. */
 static void rotate(int n, mvg_real *S, size_t lds, mvg_real *d, mvg_real *Vt, int p, int q)
 {
     mvg_real *sp = S + (size_t)p * lds, *sq = S + (size_t)q * lds;
-    mvg_real apq = sp[q], theta = (d[q] - d[p]) / (2 * apq), t, r, c, s, tau;
+    mvg_real apq = sp[q], h = d[q] - d[p], g = 2 * apq, ah = MVG_M(fabs)(h), t, r, c, s, tau;
     int k;
-    /* t = tan(phi), the smaller root of t^2 + 2 t theta - 1 = 0
-     * (Golub & Van Loan 8.5.2); overflow-safe for huge theta */
-    if (MVG_M(fabs)(theta) > 1)
-        t = 1 / (MVG_M(fabs)(theta) * (1 + MVG_M(sqrt)(1 + 1 / (theta * theta))));
-    else
-        t = 1 / (MVG_M(fabs)(theta) + MVG_M(sqrt)(1 + theta * theta));
-    if (theta < 0) t = -t;
+    /* t = tan(phi), the smaller root of t^2 + 2 t theta - 1 = 0 with
+     * theta = h / g (Golub & Van Loan 8.5.2), written without the division
+     * for theta: t = sign(h) g / (|h| + sqrt(h^2 + g^2)).  The matrix is
+     * scaled to |a_ij| < 1, so h^2 + g^2 cannot overflow; where it could
+     * lose precision to underflow, the theta form is used. */
+    if (ah > EIG_TINY || MVG_M(fabs)(g) > EIG_TINY) {
+        t = g / (ah + MVG_M(sqrt)(h * h + g * g));
+        if (h < 0) t = -t;
+    } else {
+        mvg_real theta = h / g;
+        if (MVG_M(fabs)(theta) > 1)
+            t = 1 / (MVG_M(fabs)(theta) * (1 + MVG_M(sqrt)(1 + 1 / (theta * theta))));
+        else
+            t = 1 / (MVG_M(fabs)(theta) + MVG_M(sqrt)(1 + theta * theta));
+        if (theta < 0) t = -t;
+    }
     r = MVG_M(sqrt)(1 + t * t);
     c = 1 / r;
     s = t * c;
@@ -71,11 +103,8 @@ static void rotate(int n, mvg_real *S, size_t lds, mvg_real *d, mvg_real *Vt, in
      * S[p][k], S[q][k] (k > q) */
     for (k = 0; k < p; k++) EIG_ROT(S[(size_t)k * lds + p], S[(size_t)k * lds + q]);
     for (k = p + 1; k < q; k++) EIG_ROT(sp[k], S[(size_t)k * lds + q]);
-    for (k = q + 1; k < n; k++) EIG_ROT(sp[k], sq[k]);
-    if (Vt) {
-        mvg_real *vp = Vt + (size_t)p * (size_t)n, *vq = Vt + (size_t)q * (size_t)n;
-        for (k = 0; k < n; k++) EIG_ROT(vp[k], vq[k]);
-    }
+    rot_rows(n - q - 1, sp + q + 1, sq + q + 1, s, tau);
+    if (Vt) rot_rows(n, Vt + (size_t)p * (size_t)n, Vt + (size_t)q * (size_t)n, s, tau);
 }
 
 /* Row-cyclic sweeps; returns the sweep count or -1 at the limit. */

@@ -26,6 +26,52 @@
 
 /* ----------------------------------------------------------------- Jacobi */
 
+/* x <- c x - s y, y <- s x + c y over two disjoint rows (restrict, and
+ * unrolled by two so that -O2's straight-line vectoriser pairs them). */
+static void rot_rows(int len, mvg_real *restrict x, mvg_real *restrict y, mvg_real cs,
+                     mvg_real sn)
+{
+    int k;
+    for (k = 0; k + 1 < len; k += 2) {
+        mvg_real a0 = x[k], b0 = y[k], a1 = x[k + 1], b1 = y[k + 1];
+        x[k] = cs * a0 - sn * b0;
+        x[k + 1] = cs * a1 - sn * b1;
+        y[k] = sn * a0 + cs * b0;
+        y[k + 1] = sn * a1 + cs * b1;
+    }
+    for (; k < len; k++) {
+        mvg_real a = x[k], b = y[k];
+        x[k] = cs * a - sn * b;
+        y[k] = sn * a + cs * b;
+    }
+}
+
+/* *a = x.x, *b = y.y, *c = x.y in one pass, with two partial sums each
+ * (even/odd entries) so the pass vectorises. */
+static void dots(int len, const mvg_real *x, const mvg_real *y, mvg_real *a, mvg_real *b,
+                 mvg_real *c)
+{
+    mvg_real a0 = 0, a1 = 0, b0 = 0, b1 = 0, c0 = 0, c1 = 0;
+    int k;
+    for (k = 0; k + 1 < len; k += 2) {
+        mvg_real x0 = x[k], x1 = x[k + 1], y0 = y[k], y1 = y[k + 1];
+        a0 += x0 * x0;
+        a1 += x1 * x1;
+        b0 += y0 * y0;
+        b1 += y1 * y1;
+        c0 += x0 * y0;
+        c1 += x1 * y1;
+    }
+    if (k < len) {
+        a0 += x[k] * x[k];
+        b0 += y[k] * y[k];
+        c0 += x[k] * y[k];
+    }
+    *a = a0 + a1;
+    *b = b0 + b1;
+    *c = c0 + c1;
+}
+
 /* One-sided Jacobi on the n rows (length len, stride ldg) of G: rotates
  * pairs of rows until all are mutually orthogonal to tolerance
  * |g_i.g_j| <= tol ||g_i|| ||g_j||.  The same rotations are applied to the
@@ -33,7 +79,7 @@
  * when the sweep limit is reached. */
 static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, size_t ldv)
 {
-    int sweep, i, j, k;
+    int sweep, i, j;
     mvg_real tol = MVG_EPS * MVG_M(sqrt)((mvg_real)(len > 1 ? len : 1));
     for (sweep = 1; sweep <= SVD_MAX_SWEEPS; sweep++) {
         int rotated = 0;
@@ -41,13 +87,8 @@ static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, si
             mvg_real *gi = G + (size_t)i * ldg;
             for (j = i + 1; j < n; j++) {
                 mvg_real *gj = G + (size_t)j * ldg;
-                mvg_real a = 0, b = 0, c = 0, zeta, t, cs, sn;
-                for (k = 0; k < len; k++) {
-                    mvg_real x = gi[k], y = gj[k];
-                    a += x * x;
-                    b += y * y;
-                    c += x * y;
-                }
+                mvg_real a, b, c, zeta, t, cs, sn;
+                dots(len, gi, gj, &a, &b, &c);
                 if (!(MVG_M(fabs)(c) > tol * MVG_M(sqrt)(a) * MVG_M(sqrt)(b)))
                     continue;
                 rotated = 1;
@@ -62,19 +103,8 @@ static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, si
                 if (zeta < 0) t = -t;
                 cs = 1 / MVG_M(sqrt)(1 + t * t);
                 sn = cs * t;
-                for (k = 0; k < len; k++) {
-                    mvg_real x = gi[k], y = gj[k];
-                    gi[k] = cs * x - sn * y;
-                    gj[k] = sn * x + cs * y;
-                }
-                if (Vt) {
-                    mvg_real *vi = Vt + (size_t)i * ldv, *vj = Vt + (size_t)j * ldv;
-                    for (k = 0; k < n; k++) {
-                        mvg_real x = vi[k], y = vj[k];
-                        vi[k] = cs * x - sn * y;
-                        vj[k] = sn * x + cs * y;
-                    }
-                }
+                rot_rows(len, gi, gj, cs, sn);
+                if (Vt) rot_rows(n, Vt + (size_t)i * ldv, Vt + (size_t)j * ldv, cs, sn);
             }
         }
         if (!rotated) return sweep;
@@ -199,36 +229,54 @@ static int svd_work_alloc(svd_work *s, int M, int N, int want_v, mvg_arena *ws)
 /* Scaled copy of B0 = (trans ? A^T : A), an M x N (M >= N >= 1) matrix,
  * reduced to the N x N matrix B (B = R of B0 = Q R when M > N, else B0);
  * G = B^T. */
-static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans)
+static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans, mvg_real amax)
 {
     int M = s->M, N = s->N, i, j;
     size_t ldn = (size_t)N;
-    mvg_real amax = 0, scale;
+    mvg_real scale, *dst = M > N ? s->H : s->G;
     /* exact power-of-two scaling of the working copy */
-    for (i = 0; i < (trans ? N : M); i++)
-        for (j = 0; j < (trans ? M : N); j++) {
-            mvg_real x = MVG_M(fabs)(A[(size_t)i * lda + j]);
-            if (x > amax) amax = x;
-        }
     s->expo = 0;
     if (amax > 0) (void)MVG_M(frexp)(amax, &s->expo);
     scale = MVG_M(ldexp)(MVG_R(1.0), -s->expo);
+    /* dst = scaled B0 when it is to be QR-factored (M > N), else G = B0^T
+     * (rows = columns of B0) */
+    if ((M > N) != (trans != 0)) {
+        /* dst[i][j] = A[i][j]: B0 = A to be factored, or G = A^T^T = A */
+        for (i = 0; i < (M > N ? M : N); i++) {
+            const mvg_real *a = A + (size_t)i * lda;
+            mvg_real *d = dst + (size_t)i * ldn;
+            for (j = 0; j < N; j++) d[j] = scale * a[j];
+        }
+    } else {
+        /* dst[i][j] = A[j][i] */
+        for (j = 0; j < N; j++) {
+            const mvg_real *a = A + (size_t)j * lda;
+            for (i = 0; i < (M > N ? M : N); i++) dst[(size_t)i * ldn + j] = scale * a[i];
+        }
+    }
     if (M > N) {
-        /* H = scaled B0, then B0 = Q R; G = R^T */
-        for (i = 0; i < M; i++)
-            for (j = 0; j < N; j++)
-                s->H[(size_t)i * ldn + j] =
-                    scale * (trans ? A[(size_t)j * lda + i] : A[(size_t)i * lda + j]);
         mvg__qr_house(M, N, s->H, N, s->tau);
-        for (j = 0; j < N; j++)
+        for (j = 0; j < N; j++)         /* G = R^T */
             for (i = 0; i < N; i++)
                 s->G[(size_t)j * ldn + i] = i <= j ? s->H[(size_t)i * ldn + j] : 0;
-    } else {
-        for (j = 0; j < N; j++)
-            for (i = 0; i < N; i++)
-                s->G[(size_t)j * ldn + i] =
-                    scale * (trans ? A[(size_t)j * lda + i] : A[(size_t)i * lda + j]);
     }
+}
+
+/* max |a_ij| of the m x n matrix A, or -1 if an entry is NaN or infinite
+ * (the finiteness check and the scaling share one pass). */
+static mvg_real max_abs_finite(int m, int n, const mvg_real *A, size_t lda)
+{
+    mvg_real amax = 0;
+    int i, j;
+    for (i = 0; i < m; i++) {
+        const mvg_real *a = A + (size_t)i * lda;
+        for (j = 0; j < n; j++) {
+            mvg_real x = MVG_M(fabs)(a[j]);
+            if (!(x <= MVG_REAL_MAX)) return -1;
+            if (x > amax) amax = x;
+        }
+    }
+    return amax;
 }
 
 /* Jacobi on G: sv/perm, Vt (if allocated) and, if want_u, orthonormal left
@@ -256,6 +304,25 @@ static int svd_jacobi(svd_work *s, int want_u)
     return 0;
 }
 
+/* x (n) <- x B for the n x n matrix B (row-major, leading dimension n);
+ * t: n scratch. */
+static void row_times(int n, mvg_real *restrict x, const mvg_real *restrict B,
+                      mvg_real *restrict t)
+{
+    int j, k;
+    for (k = 0; k < n; k++) t[k] = 0;
+    for (j = 0; j < n; j++) {
+        const mvg_real *b = B + (size_t)j * (size_t)n;
+        mvg_real xj = x[j];
+        for (k = 0; k + 1 < n; k += 2) {
+            t[k] += xj * b[k];
+            t[k + 1] += xj * b[k + 1];
+        }
+        if (k < n) t[k] += xj * b[k];
+    }
+    for (k = 0; k < n; k++) x[k] = t[k];
+}
+
 /* X (M x c, c = N, or M with full) <- left singular vectors of B0 in
  * descending order: X = Q [U_B 0; 0 I].  Q is formed explicitly first and
  * then multiplied by U_B row by row (short dot products of length N), as
@@ -275,16 +342,12 @@ static void svd_left(const svd_work *s, int full, mvg_real *X, size_t ldx)
             for (k = N - 1; k >= 0; k--)
                 mvg__qr_apply_one(M, k, s->H, N, s->tau[k], M - k, X + k, (int)ldx);
         }
-        for (i = 0; i < M; i++) {
-            mvg_real *xi = X + (size_t)i * ldx;
-            for (k = 0; k < N; k++) {
-                const mvg_real *u = s->G + (size_t)s->perm[k] * ldn;
-                mvg_real d = 0;
-                for (j = 0; j < N; j++) d += xi[j] * u[j];
-                s->w[k] = d;
-            }
-            for (k = 0; k < N; k++) xi[k] = s->w[k];
-        }
+        /* the reflectors are spent: H's first N*N entries take U_B in
+         * descending order, UB[j][k] = u_k(j), and each row of X becomes
+         * x_i U_B */
+        for (j = 0; j < N; j++)
+            for (k = 0; k < N; k++) s->H[(size_t)j * ldn + k] = s->G[(size_t)s->perm[k] * ldn + j];
+        for (i = 0; i < M; i++) row_times(N, X + (size_t)i * ldx, s->H, s->w);
     } else {
         for (i = 0; i < N; i++)
             for (k = 0; k < N; k++) X[(size_t)i * ldx + k] = s->G[(size_t)s->perm[k] * ldn + i];
@@ -316,11 +379,12 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
     int M = tall ? m : n, N = tall ? n : m, i, k;
     size_t mark;
     svd_work w;
-    mvg_status st;
+    mvg_real amax;
 
     if ((flags & ~MVG_SVD_FULL_U) != 0 || !ws) return MVG_EINVAL;
-    st = mvg_check_mat_finite(m, n, A, lda);
-    if (st != MVG_OK) return st;
+    if (mvg_check_mat(m, n, A, lda) != MVG_OK) return MVG_EINVAL;
+    amax = max_abs_finite(m, n, A, (size_t)lda);
+    if (amax < 0) return MVG_EINVAL;
     ucols = full ? m : p;
     if (p > 0 && !s) return MVG_EINVAL;
     if (U && mvg_check_mat(m, ucols, U, ldu) != MVG_OK) return MVG_EINVAL;
@@ -338,7 +402,7 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
-    svd_reduce(&w, A, (size_t)lda, !tall);
+    svd_reduce(&w, A, (size_t)lda, !tall, amax);
     if (svd_jacobi(&w, tall ? U != NULL : V != NULL) != 0) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOCONV;
@@ -370,13 +434,12 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
 {
     size_t mark;
     svd_work w;
-    mvg_real r, big = 0;
+    mvg_real r, big = 0, amax;
     int i, ibig = 0;
-    mvg_status st;
 
-    if (n < 1 || !x || !ws) return MVG_EINVAL;
-    st = mvg_check_mat_finite(m, n, A, lda);
-    if (st != MVG_OK) return st;
+    if (n < 1 || !x || !ws || mvg_check_mat(m, n, A, lda) != MVG_OK) return MVG_EINVAL;
+    amax = max_abs_finite(m, n, A, (size_t)lda);
+    if (amax < 0) return MVG_EINVAL;
 
     mark = mvg_arena_mark(ws);
     if (m >= n) {
@@ -385,7 +448,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
             mvg_arena_reset(ws, mark);
             return MVG_ENOMEM;
         }
-        svd_reduce(&w, A, (size_t)lda, 0);
+        svd_reduce(&w, A, (size_t)lda, 0, amax);
         if (svd_jacobi(&w, 0) != 0) {
             mvg_arena_reset(ws, mark);
             return MVG_ENOCONV;
@@ -404,7 +467,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
         }
         r = 1;               /* n - m >= 2: at least two zero singular values */
         if (m > 0) {
-            svd_reduce(&w, A, (size_t)lda, 1);
+            svd_reduce(&w, A, (size_t)lda, 1, amax);
             if (n - m == 1) {
                 /* the second smallest singular value is s_m(A) */
                 if (svd_jacobi(&w, 0) != 0) {
