@@ -108,6 +108,37 @@ static void test_qr_hard(void **state)
     check_qr(&r, M, N, A, N);
 }
 
+/* Entries near the overflow threshold (and near underflow): the
+ * Householder norms must not overflow/underflow, so Q is the same as for
+ * the unscaled matrix and R scales exactly. */
+static void test_qr_extreme_scale(void **state)
+{
+    enum { M = 7, N = 4 };
+    const mvg_real scales[2] = {MVG_REAL_MAX / 8, MVG_REAL_MIN * 4};
+    mvg_real A[M * N], S[M * N], Q0[M * N], R0[N * N], Q[M * N], R[N * N];
+    mvg_rng r;
+    int i, k;
+    tu_arena t;
+    (void)state;
+    mvg_rng_seed(&r, 13);
+    tu_rand_mat(&r, M, N, A, N);
+    tu_arena_open(&t, mvg_qr_workspace(M, N));
+    assert_ok(mvg_qr(M, N, A, N, Q0, N, R0, N, &t.a));
+    for (k = 0; k < 2; k++) {
+        for (i = 0; i < M * N; i++) S[i] = A[i] * scales[k];
+        assert_ok(mvg_qr(M, N, S, N, Q, N, R, N, &t.a));
+        assert_true(mvg_all_finite(Q, M * N) && mvg_all_finite(R, N * N));
+        /* Q and R / scale agree with the unscaled factorization (the
+         * scaled inputs carry one rounding each; near underflow, subnormal inputs
+         * and products carry absolute errors of MVG_REAL_MIN eps, i.e.
+         * ~eps relative to the scale 4 MVG_REAL_MIN) */
+        assert_le(tu_max_diff(M, N, Q, N, Q0, N), TOL(M));
+        for (i = 0; i < N * N; i++)
+            assert_near(R[i] / scales[k], R0[i], TOL(M) * 4);
+    }
+    tu_arena_close(&t, 0);
+}
+
 /* Q may be written over A (same storage): A is copied to the workspace. */
 static void test_qr_alias(void **state)
 {
@@ -390,6 +421,7 @@ int main(void)
         cmocka_unit_test(test_qr_random),
         cmocka_unit_test(test_qr_hard),
         cmocka_unit_test(test_qr_alias),
+        cmocka_unit_test(test_qr_extreme_scale),
         cmocka_unit_test(test_lstsq),
         cmocka_unit_test(test_lstsq_ld),
         cmocka_unit_test(test_rq),
