@@ -77,6 +77,20 @@ static double check_kkt(const mvg_lp_problem *p, const mvg_real *x,
     return dobj;
 }
 
+/* Solve, then check the status, the objective, x against xexp (n values)
+ * and the KKT conditions. */
+static void expect_optimum(const mvg_lp_problem *p, const mvg_lp_options *o, double obj,
+                           const double *xexp, mvg_real *x, mvg_real *y, mvg_real *z,
+                           mvg_lp_report *rep)
+{
+    int j;
+    assert_ok(solve(p, o, x, y, z, rep));
+    assert_int_equal(rep->status, MVG_OK);
+    assert_near(rep->objective, obj, TOL(100) * (1 + fabs(obj)));
+    for (j = 0; j < p->cols; j++) assert_near(x[j], xexp[j], TOL(100));
+    check_kkt(p, x, y, z, (double)rep->objective);
+}
+
 /* ------------------------------------------------------------ textbook */
 
 /* max 3x + 5y, x <= 4, 2y <= 12, 3x + 2y <= 18: optimum 36 at (2, 6),
@@ -88,17 +102,13 @@ static void test_textbook_max(void **state)
     mvg_lp_problem p;
     mvg_real x[2], y[3], z[2];
     mvg_lp_report rep;
+    const double xs[] = {2, 6};
     (void)state;
     problem(&p, 3, 2, A, c, lo, up, NULL, NULL, 1);
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_int_equal(rep.status, MVG_OK);
-    assert_near(rep.objective, 36, TOL(100));
-    assert_near(x[0], 2, TOL(100));
-    assert_near(x[1], 6, TOL(100));
+    expect_optimum(&p, NULL, 36, xs, x, y, z, &rep);
     assert_near(y[0], 0, TOL(100));
     assert_near(y[1], 1.5, TOL(100));
     assert_near(y[2], 1, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
     assert_true(rep.iterations > 0);
 }
 
@@ -117,15 +127,12 @@ static void test_textbook_diet(void **state)
     problem(&p, 3, 2, A, c, lo, up, NULL, NULL, 0);
     p.obj_offset = 10;
     for (dual = 0; dual < 2; dual++) {     /* c >= 0: the slack basis is dual feasible */
+        const double xs[] = {3.75, 0};
         mvg_lp_options_default(&o);
         o.dual = dual;
-        assert_ok(solve(&p, &o, x, y, z, &rep));
-        assert_near(rep.objective, 12.25, TOL(100));
-        assert_near(x[0], 3.75, TOL(100));
-        assert_near(x[1], 0, TOL(100));
+        expect_optimum(&p, &o, 12.25, xs, x, y, z, &rep);
         assert_near(y[1], 0.15, TOL(100));
         assert_near(z[1], 0.05, TOL(100));
-        check_kkt(&p, x, y, z, (double)rep.objective);
         assert_true(dual ? rep.dual_iterations > 0 : rep.dual_iterations == 0);
     }
 }
@@ -141,13 +148,10 @@ static void test_textbook_free_range(void **state)
     mvg_lp_problem p;
     mvg_real x[2], y[2], z[2];
     mvg_lp_report rep;
+    const double xs[] = {0, 1};
     (void)state;
     problem(&p, 2, 2, A, c, lo, up, clo, cup, 0);
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_near(rep.objective, -1, TOL(100));
-    assert_near(x[0], 0, TOL(100));
-    assert_near(x[1], 1, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
+    expect_optimum(&p, NULL, -1, xs, x, y, z, &rep);
 }
 
 /* No rows: the bounds alone decide. No columns: feasible iff 0 is. */
@@ -234,13 +238,8 @@ static void test_beale_cycling(void **state)
         if (mode == 1) o.bland = 1;                      /* Bland throughout */
         if (mode == 2) o.stall_limit = 1;                /* perturb at once  */
         if (mode == 3) { o.scale = 0; o.stall_limit = 1; }
-        assert_ok(solve(&p, &o, x, y, z, &rep));
-        assert_near(rep.objective, -1.25, TOL(100));
-        assert_near(x[0], 1, TOL(100));
-        assert_near(x[1], 0, TOL(100));
-        assert_near(x[2], 1, TOL(100));
-        assert_near(x[3], 0, TOL(100));
-        check_kkt(&p, x, y, z, (double)rep.objective);
+        const double xs[] = {1, 0, 1, 0};
+        expect_optimum(&p, &o, -1.25, xs, x, y, z, &rep);
         if (mode == 1) assert_int_equal(rep.bland_iterations, rep.iterations);
         assert_true(rep.iterations < 50);
     }
@@ -303,14 +302,10 @@ static void test_redundant_equalities(void **state)
     mvg_lp_problem p;
     mvg_real x[3], y[4], z[3];
     mvg_lp_report rep;
+    const double xs[] = {1.5, 1.5, 0};
     (void)state;
     problem(&p, 4, 3, A, c, lo, up, NULL, NULL, 0);
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_near(rep.objective, -1.5, TOL(100));
-    assert_near(x[0], 1.5, TOL(100));
-    assert_near(x[1], 1.5, TOL(100));
-    assert_near(x[2], 0, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
+    expect_optimum(&p, NULL, -1.5, xs, x, y, z, &rep);
 }
 
 /* ------------------------------------------------------------ random LPs */

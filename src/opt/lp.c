@@ -70,67 +70,65 @@ static int size_ok(int rows, int cols)
            (double)eta_cap(rows, cols) * (double)rows <= (double)INT32_MAX;
 }
 
-size_t mvg_lp_workspace(int rows, int cols)
+/* One block of the layout: with an arena, allocate it; without, add its
+ * worst-case size to *bytes (and return a dummy non-NULL pointer). */
+static void *blk(mvg_arena *ws, size_t *bytes, size_t count, int is_int)
 {
-    size_t m, n, N, cap, s = 0;
-    if (!size_ok(rows, cols)) return SIZE_MAX;
-    m = (size_t)rows; n = (size_t)cols; N = m + n;
-    cap = (size_t)eta_cap(rows, cols);
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(m, n)));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul(m, n)));
-    s = mvg_size_add(s, mvg_ws_ints(n + 1));
-    s = mvg_size_add(s, mvg_ws_reals(m));
-    s = mvg_size_add(s, mvg_ws_reals(n));
-    s = mvg_size_add(s, mvg_size_mul(6, mvg_ws_reals(N)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(cap, m)));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul(cap, m)));
-    s = mvg_size_add(s, mvg_ws_reals(cap));
-    s = mvg_size_add(s, mvg_ws_ints(cap + 1));
-    s = mvg_size_add(s, mvg_size_mul(3, mvg_ws_reals(m)));
-    s = mvg_size_add(s, mvg_ws_ints(m));
-    s = mvg_size_add(s, mvg_ws_ints(N));
-    s = mvg_size_add(s, mvg_ws_ints(cap));
-    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_ints(m)));
-    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_reals(mvg_size_mul(2, m))));
-    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_ints(mvg_size_mul(2, m))));
-    return s;
+    if (!ws) {
+        *bytes = mvg_size_add(*bytes, is_int ? mvg_ws_ints(count) : mvg_ws_reals(count));
+        return bytes;
+    }
+    return is_int ? (void *)mvg_arena_ints(ws, count) : (void *)mvg_arena_reals(ws, count);
 }
 
-/* Same order and sizes as mvg_lp_workspace. */
-static int lp_alloc(lp *L, mvg_arena *ws)
+/* The workspace layout, shared by the size query (ws NULL) and the
+ * allocation; returns 0 if a block did not fit. */
+static int lp_layout(lp *L, mvg_arena *ws, size_t *bytes)
 {
-    size_t m = (size_t)L->m, n = (size_t)L->n, N = (size_t)L->N;
-    size_t cap = (size_t)L->cap;
-    L->Av = mvg_arena_reals(ws, m * n);
-    L->Ai = mvg_arena_ints(ws, m * n);
-    L->Ap = mvg_arena_ints(ws, n + 1);
-    L->rs = mvg_arena_reals(ws, m);
-    L->cs = mvg_arena_reals(ws, n);
-    L->lo = mvg_arena_reals(ws, N);
-    L->up = mvg_arena_reals(ws, N);
-    L->x = mvg_arena_reals(ws, N);
-    L->cost = mvg_arena_reals(ws, N);
-    L->olo = mvg_arena_reals(ws, N);
-    L->oup = mvg_arena_reals(ws, N);
-    L->ev = mvg_arena_reals(ws, cap * m);
-    L->ei = mvg_arena_ints(ws, cap * m);
-    L->epv = mvg_arena_reals(ws, cap);
-    L->ep = mvg_arena_ints(ws, cap + 1);
-    L->d = mvg_arena_reals(ws, m);
-    L->y = mvg_arena_reals(ws, m);
-    L->w = mvg_arena_reals(ws, m);
-    L->head = mvg_arena_ints(ws, m);
-    L->where = mvg_arena_ints(ws, N);
-    L->epiv = mvg_arena_ints(ws, cap);
-    L->flag = mvg_arena_ints(ws, m);
-    L->newhead = mvg_arena_ints(ws, m);
-    L->bt = mvg_arena_reals(ws, 2 * m);
-    L->bv = mvg_arena_reals(ws, 2 * m);
-    L->bi = mvg_arena_ints(ws, 2 * m);
-    L->bp = mvg_arena_ints(ws, 2 * m);
-    return L->Av && L->Ai && L->Ap && L->rs && L->cs && L->lo && L->up && L->x && L->cost && L->olo && L->oup &&
-           L->ev && L->ei && L->epv && L->ep && L->d && L->y && L->w && L->head && L->where &&
-           L->epiv && L->flag && L->newhead && L->bt && L->bv && L->bi && L->bp;
+    size_t m = (size_t)L->m, n = (size_t)L->n, N = (size_t)L->N, cap = (size_t)L->cap;
+    size_t mn = mvg_size_mul(m, n), capm = mvg_size_mul(cap, m);
+    L->Av = blk(ws, bytes, mn, 0);
+    L->Ai = blk(ws, bytes, mn, 1);
+    L->Ap = blk(ws, bytes, n + 1, 1);
+    L->rs = blk(ws, bytes, m, 0);
+    L->cs = blk(ws, bytes, n, 0);
+    L->lo = blk(ws, bytes, N, 0);
+    L->up = blk(ws, bytes, N, 0);
+    L->x = blk(ws, bytes, N, 0);
+    L->cost = blk(ws, bytes, N, 0);
+    L->olo = blk(ws, bytes, N, 0);
+    L->oup = blk(ws, bytes, N, 0);
+    L->ev = blk(ws, bytes, capm, 0);
+    L->ei = blk(ws, bytes, capm, 1);
+    L->epv = blk(ws, bytes, cap, 0);
+    L->ep = blk(ws, bytes, cap + 1, 1);
+    L->d = blk(ws, bytes, m, 0);
+    L->y = blk(ws, bytes, m, 0);
+    L->w = blk(ws, bytes, m, 0);
+    L->head = blk(ws, bytes, m, 1);
+    L->where = blk(ws, bytes, N, 1);
+    L->epiv = blk(ws, bytes, cap, 1);
+    L->flag = blk(ws, bytes, m, 1);
+    L->newhead = blk(ws, bytes, m, 1);
+    L->bt = blk(ws, bytes, 2 * m, 0);
+    L->bv = blk(ws, bytes, 2 * m, 0);
+    L->bi = blk(ws, bytes, 2 * m, 1);
+    L->bp = blk(ws, bytes, 2 * m, 1);
+    return L->Av && L->Ai && L->Ap && L->rs && L->cs && L->lo && L->up && L->x &&
+           L->cost && L->olo && L->oup && L->ev && L->ei && L->epv && L->ep && L->d &&
+           L->y && L->w && L->head && L->where && L->epiv && L->flag && L->newhead &&
+           L->bt && L->bv && L->bi && L->bp;
+}
+
+size_t mvg_lp_workspace(int rows, int cols)
+{
+    lp L;
+    size_t bytes = 0;
+    if (!size_ok(rows, cols)) return SIZE_MAX;
+    memset(&L, 0, sizeof L);
+    L.m = rows; L.n = cols; L.N = rows + cols; L.cap = eta_cap(rows, cols);
+    lp_layout(&L, NULL, &bytes);
+    return bytes;
 }
 
 static int finite_bound(mvg_real b)
@@ -581,6 +579,26 @@ static int dual_feasible(lp *L)
 
 enum { DUAL_FEASIBLE, DUAL_INFEASIBLE, DUAL_GAVE_UP, DUAL_STOPPED, DUAL_LIMIT };
 
+/* Pivot-row entry alpha_j = rho^T a_j of nonbasic j, and whether moving
+ * x_j within its bounds (direction *s) pushes the leaving x_r toward its
+ * violated bound (x_r changes by -delta alpha_j). */
+static int dual_candidate(const lp *L, int j, const mvg_real *rho, int below,
+                          mvg_real *al, int *s)
+{
+    int wj = L->where[j];
+    if (wj >= 0 || L->lo[j] == L->up[j]) return 0;
+    if (j < L->n) {
+        int k;
+        *al = 0;
+        for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) *al += L->Av[k] * rho[L->Ai[k]];
+    } else {
+        *al = -rho[j - L->n];
+    }
+    if (MVG_M(fabs)(*al) <= L->pivtol) return 0;
+    *s = below ? (*al < 0 ? 1 : -1) : (*al > 0 ? 1 : -1);
+    return !((wj == NB_LO && *s < 0) || (wj == NB_UP && *s > 0));
+}
+
 /* Dual simplex (Dantzig's rule on the largest bound violation, Harris
  * two-pass dual ratio test) from a dual feasible basis, until the basis is
  * primal feasible too.  On a run of degenerate steps it gives up and the
@@ -611,42 +629,20 @@ static int dual_simplex(lp *L, const mvg_lp_options *o, int max_iter, int stall)
         for (i = 0; i < m; i++) L->w[i] = 0;
         L->w[rpos] = 1;
         btran(L, L->w, rho);
-        /* x_r moves by -delta alpha_j when x_j moves by delta: the entering
-         * variable must push x_r toward its violated bound */
+        /* Harris pass 1: largest dual step with d_j relaxed by dtol;
+         * pass 2: within it, the largest |alpha_j| enters */
         for (j = 0; j < L->N; j++) {
-            int wj = L->where[j], s;
-            mvg_real al, dj, t;
-            if (wj >= 0 || L->lo[j] == L->up[j]) continue;
-            if (j < L->n) {
-                int k;
-                al = 0;
-                for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) al += L->Av[k] * rho[L->Ai[k]];
-            } else {
-                al = -rho[j - L->n];
-            }
-            if (MVG_M(fabs)(al) <= L->pivtol) continue;
-            s = below ? (al < 0 ? 1 : -1) : (al > 0 ? 1 : -1);   /* sign of delta */
-            if ((wj == NB_LO && s < 0) || (wj == NB_UP && s > 0)) continue;
-            dj = reduced_cost(L, j, 2);
-            t = (MVG_M(fabs)(dj) + L->dtol) / MVG_M(fabs)(al);
+            int s;
+            mvg_real al, t;
+            if (!dual_candidate(L, j, rho, below, &al, &s)) continue;
+            t = (MVG_M(fabs)(reduced_cost(L, j, 2)) + L->dtol) / MVG_M(fabs)(al);
             if (t < tmax) tmax = t;
         }
         for (j = 0; j < L->N && finite_bound(tmax); j++) {
-            int wj = L->where[j], s;
-            mvg_real al, dj, t;
-            if (wj >= 0 || L->lo[j] == L->up[j]) continue;
-            if (j < L->n) {
-                int k;
-                al = 0;
-                for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) al += L->Av[k] * rho[L->Ai[k]];
-            } else {
-                al = -rho[j - L->n];
-            }
-            if (MVG_M(fabs)(al) <= L->pivtol) continue;
-            s = below ? (al < 0 ? 1 : -1) : (al > 0 ? 1 : -1);
-            if ((wj == NB_LO && s < 0) || (wj == NB_UP && s > 0)) continue;
-            dj = reduced_cost(L, j, 2);
-            t = MVG_M(fabs)(dj) / MVG_M(fabs)(al);
+            int s;
+            mvg_real al, t;
+            if (!dual_candidate(L, j, rho, below, &al, &s)) continue;
+            t = MVG_M(fabs)(reduced_cost(L, j, 2)) / MVG_M(fabs)(al);
             if (t <= tmax && MVG_M(fabs)(al) > big) { big = MVG_M(fabs)(al); q = j; dir = s; tq = t; }
         }
         if (q < 0) {
@@ -808,7 +804,7 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
     L.ptol = o.primal_tol; L.dtol = o.dual_tol; L.pivtol = o.pivot_tol;
     L.rep = &r;
     mark = mvg_arena_mark(ws);
-    if (!lp_alloc(&L, ws)) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if (!lp_layout(&L, ws, NULL)) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     max_iter = o.max_iter > 0 ? o.max_iter :
                L.m + L.n > (INT32_MAX - 1000) / 50 ? INT32_MAX : 50 * (L.m + L.n) + 1000;
     bland = o.bland != 0;
