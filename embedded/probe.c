@@ -188,7 +188,7 @@ int main(void)
            sizeof(mvg_real) == 4 ? "float" : "double");
     systick_start();
 #if EMB_PROBE_MODE == 2
-    (void)t0; (void)t1;
+    (void)t0; (void)t1; (void)spin; (void)query;
     run(15, 50, 1.0, 1u, 1);
 #else
     t0 = ticks();

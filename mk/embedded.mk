@@ -153,3 +153,27 @@ footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
 	  embedded/footprint.sh > docs/footprint.md.tmp && mv docs/footprint.md.tmp docs/footprint.md
 	@tail -1 docs/footprint.md
+
+# ---- benchmark (make bench; not in CI) ----------------------------------------
+# docs/bench/embedded.md: floating-point operations per stage from the
+# instrumented native build (embedded/tools/flopcount.hpp: the library
+# compiled as C++ with a counting double), the noise sweep in float (M4F)
+# and double (M7) under QEMU, the 30 x 200 run.  Needs g++.
+EMB_FLOP_DIR := $(EMB_DIR)/native-flops
+EMB_FLOP_SRC := $(filter-out %cholmod.c,$(LIB_SRC)) embedded/workload.c embedded/tools/flops.c
+EMB_FLOP_OBJ := $(EMB_FLOP_SRC:%.c=$(EMB_FLOP_DIR)/%.o)
+$(EMB_FLOP_DIR)/%.o: %.c embedded/tools/flopcount.hpp embedded/workload.h $(wildcard include/mvg/*.h embedded/*.inc) $(EMB_DIR)/m7/.wl-$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+	@mkdir -p $(dir $@)
+	g++ -std=gnu++17 -fpermissive -w -O2 -Iinclude -Iembedded -include embedded/tools/flopcount.hpp $(EMB_WL_DEFS) -x c++ -c $< -o $@
+$(EMB_FLOP_DIR)/flops: $(EMB_FLOP_OBJ)
+	g++ $^ -o $@ -lm
+$(EMB_FLOP_DIR)/flops.log: $(EMB_FLOP_DIR)/flops
+	$< > $@
+
+.PHONY: bench-embedded
+bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_DIR)/m7/probe1.log $(EMB_DIR)/m4f/probe1.log
+	@mkdir -p docs/bench
+	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" embedded/bench.sh > docs/bench/embedded.md.tmp && \
+	  mv docs/bench/embedded.md.tmp docs/bench/embedded.md
+	@echo "wrote docs/bench/embedded.md"
+bench:: bench-embedded
