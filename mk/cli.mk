@@ -1,0 +1,64 @@
+# mk/cli.mk - the `mvg` command-line program, `make demo`, `make fuzz`.
+#
+#   make mvg        build $(BUILD)/tools/mvg
+#   make demo       reconstruct a synthetic Table-2 scene and (when the data
+#                   is present) the Oxford house; pictures in build/demo/
+#   make fuzz       libFuzzer targets for every reader (clang), FUZZ_SECONDS each
+
+MVG_CLI := $(BUILD)/tools/mvg
+CLI_SRC := $(sort $(wildcard tools/cli/*.c)) tools/bal_model.c
+CLI_OBJ := $(CLI_SRC:tools/%.c=$(BUILD)/cli-obj/%.o)
+CFLAGS_TOOL = $(CSTD) $(OPT) -Wall -Wextra -Wno-unused-parameter $(SANFLAGS) $(CPPFLAGS) -Itools
+# the pipeline and the table tool come from the recon layer; until they are
+# in the tree the program says so instead of failing to build
+ifneq ($(wildcard include/mvg/recon.h),)
+ifneq ($(wildcard tools/hartley_tables.c),)
+CLI_OBJ += $(BUILD)/cli-obj/cli/hartley_tables.o
+else
+CFLAGS_TOOL += -DMVG_CLI_NO_TABLES
+endif
+else
+CFLAGS_TOOL += -DMVG_CLI_NO_RECON -DMVG_CLI_NO_TABLES
+endif
+
+$(BUILD)/cli-obj/%.o: tools/%.c $(wildcard include/mvg/*.h) $(wildcard tools/*.h) $(wildcard tools/cli/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) -D_POSIX_C_SOURCE=200809L -c $< -o $@
+
+$(BUILD)/cli-obj/cli/hartley_tables.o: tools/hartley_tables.c $(wildcard include/mvg/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) -D_POSIX_C_SOURCE=200809L -Dmain=hartley_tables_main -c $< -o $@
+
+$(MVG_CLI): $(CLI_OBJ) $(LIB) $(IOLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) $(CLI_OBJ) $(IOLIB) $(LIB) -o $@ $(LDLIBS_EXTRA) -lm
+
+.PHONY: mvg demo fuzz
+mvg: $(MVG_CLI)
+
+# the end-to-end CLI test runs the built program
+$(BUILD)/tests/test_cli: $(MVG_CLI)
+
+demo: $(MVG_CLI)
+	@MVG_DATA="$(MVG_DATA)" sh tools/demo.sh $(MVG_CLI) build/demo
+
+# ---- fuzzing (clang + libFuzzer) -----------------------------------------
+FUZZ_SECONDS ?= 20
+FUZZ_DIR := build/fuzz
+FUZZ_TARGETS := $(patsubst tools/fuzz/fuzz_%.c,%,$(wildcard tools/fuzz/fuzz_*.c))
+FUZZ_LIB_SRC := $(LIB_SRC) $(IO_SRC)
+
+$(FUZZ_DIR)/fuzz_%: tools/fuzz/fuzz_%.c $(FUZZ_LIB_SRC) $(wildcard include/mvg/*.h)
+	@mkdir -p $(dir $@)
+	clang -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude -Isrc/io $< $(FUZZ_LIB_SRC) -o $@ -lm
+
+fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
+	@for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_DIR)/corpus_$$t; \
+	  cp -n tools/fuzz/seeds/$$t.* $(FUZZ_DIR)/corpus_$$t/ 2>/dev/null || true; \
+	  echo "== fuzz $$t for $(FUZZ_SECONDS) s"; \
+	  $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=0 \
+	      $(FUZZ_DIR)/corpus_$$t 2>&1 | tail -3 || exit 1; \
+	done
+
+ci-extra:: demo

@@ -1,0 +1,562 @@
+/* src/io/model_io.c - model files: JSON (read/write), PLY, COLMAP text, SVG. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include "mvg/model_io.h"
+#include "json_priv.h"
+
+#define MERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+
+static void num(FILE *f, mvg_real x)
+{
+    if (isfinite(x)) fprintf(f, "%.17g", (double)x);
+    else fputs("null", f);
+}
+
+static void jstr(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; s && *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+        else if (c == '\n') fputs("\\n", f);
+        else if (c < 0x20) fprintf(f, "\\u%04x", c);
+        else fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+static mvg_status check_model(const mvg_model *m)
+{
+    if (!m || m->n_views < 0 || m->n_points < 0 || m->n_warnings < 0) return MVG_EINVAL;
+    if (m->n_views && (!m->R || !m->t)) return MVG_EINVAL;
+    if (m->n_points && (!m->X || !m->track)) return MVG_EINVAL;
+    if (m->n_warnings && !m->warnings) return MVG_EINVAL;
+    return MVG_OK;
+}
+
+static void view_name(const mvg_model *m, int i, char *buf, size_t len)
+{
+    if (m->view_names && m->view_names[i]) snprintf(buf, len, "%s", m->view_names[i]);
+    else snprintf(buf, len, "view%03d", i);
+}
+
+static FILE *open_out(const char *path, char *err, size_t errlen)
+{
+    FILE *f = strcmp(path, "-") == 0 ? stdout : fopen(path, "w");
+    if (!f) MERR("%s: cannot open for writing", path);
+    return f;
+}
+
+static mvg_status close_out(FILE *f, const char *path, char *err, size_t errlen)
+{
+    int bad = ferror(f);
+    if (f == stdout) bad |= fflush(f);
+    else bad |= fclose(f);
+    if (bad) { MERR("%s: write error", path); return MVG_EIO; }
+    return MVG_OK;
+}
+
+mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err, size_t errlen)
+{
+    FILE *f;
+    int i, j;
+    char nm[80];
+    if (!path || check_model(m) != MVG_OK) { MERR("invalid model"); return MVG_EINVAL; }
+    f = open_out(path, err, errlen);
+    if (!f) return MVG_EIO;
+    fputs("{\n  \"format\": \"mvg-model 1\",\n  \"status\": ", f);
+    jstr(f, m->status);
+    fputs(",\n  \"message\": ", f);
+    jstr(f, m->message);
+    fputs(",\n  \"K\": [", f);
+    for (i = 0; i < 3; i++) {
+        fputs(i ? ", [" : "[", f);
+        for (j = 0; j < 3; j++) { if (j) fputs(", ", f); num(f, m->K[3 * i + j]); }
+        fputc(']', f);
+    }
+    fputs("],\n  \"K_std\": ", f);
+    if (m->has_K_std) {
+        static const char *const names[5] = {"k_u", "k_v", "skew", "p_u", "p_v"};
+        fputc('{', f);
+        for (i = 0; i < 5; i++) {
+            fprintf(f, "%s\"%s\": ", i ? ", " : "", names[i]);
+            num(f, m->K_std[i]);
+        }
+        fputc('}', f);
+    } else {
+        fputs("null", f);
+    }
+    fputs(",\n  \"rms_px\": ", f);
+    num(f, m->rms_px);
+    fputs(",\n  \"warnings\": [", f);
+    for (i = 0; i < m->n_warnings; i++) {
+        if (i) fputs(", ", f);
+        jstr(f, m->warnings[i]);
+    }
+    fputs("],\n  \"views\": [", f);
+    for (i = 0; i < m->n_views; i++) {
+        const mvg_real *R = m->R + 9 * i, *t = m->t + 3 * i;
+        view_name(m, i, nm, sizeof nm);
+        fputs(i ? ",\n    {\"name\": " : "\n    {\"name\": ", f);
+        jstr(f, nm);
+        fputs(", \"R\": [", f);
+        for (j = 0; j < 3; j++) {
+            fputs(j ? ", [" : "[", f);
+            num(f, R[3 * j]); fputs(", ", f); num(f, R[3 * j + 1]); fputs(", ", f); num(f, R[3 * j + 2]);
+            fputc(']', f);
+        }
+        fputs("], \"t\": [", f);
+        num(f, t[0]); fputs(", ", f); num(f, t[1]); fputs(", ", f); num(f, t[2]);
+        fputs("], \"rms_px\": ", f);
+        num(f, m->view_rms ? m->view_rms[i] : (mvg_real)NAN);
+        fprintf(f, ", \"ok\": %s}", (!m->view_ok || m->view_ok[i]) ? "true" : "false");
+    }
+    fputs(m->n_views ? "\n  ],\n  \"points\": [" : "],\n  \"points\": [", f);
+    for (i = 0; i < m->n_points; i++) {
+        const mvg_real *X = m->X + 3 * i;
+        fputs(i ? ",\n    {\"X\": [" : "\n    {\"X\": [", f);
+        num(f, X[0]); fputs(", ", f); num(f, X[1]); fputs(", ", f); num(f, X[2]);
+        fprintf(f, "], \"track\": %d}", m->track[i]);
+    }
+    fputs(m->n_points ? "\n  ]\n}\n" : "]\n}\n", f);
+    return close_out(f, path, err, errlen);
+}
+
+/* camera centre C = -R^T t */
+static void centre(const mvg_real *R, const mvg_real *t, mvg_real C[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) C[k] = -(R[k] * t[0] + R[3 + k] * t[1] + R[6 + k] * t[2]);
+}
+
+mvg_status mvg_model_write_ply(const char *path, const mvg_model *m, char *err, size_t errlen)
+{
+    FILE *f;
+    int i;
+    if (!path || check_model(m) != MVG_OK) { MERR("invalid model"); return MVG_EINVAL; }
+    f = open_out(path, err, errlen);
+    if (!f) return MVG_EIO;
+    fprintf(f, "ply\nformat ascii 1.0\ncomment mvg model: %d points (grey), %d camera centres (red)\n"
+               "element vertex %d\nproperty double x\nproperty double y\nproperty double z\n"
+               "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n",
+            m->n_points, m->n_views, m->n_points + m->n_views);
+    for (i = 0; i < m->n_points; i++)
+        fprintf(f, "%.17g %.17g %.17g 200 200 200\n", (double)m->X[3 * i], (double)m->X[3 * i + 1],
+                (double)m->X[3 * i + 2]);
+    for (i = 0; i < m->n_views; i++) {
+        mvg_real C[3];
+        centre(m->R + 9 * i, m->t + 3 * i, C);
+        fprintf(f, "%.17g %.17g %.17g 255 0 0\n", (double)C[0], (double)C[1], (double)C[2]);
+    }
+    return close_out(f, path, err, errlen);
+}
+
+/* rotation matrix -> unit quaternion (w, x, y, z), w >= 0 */
+static void quat_from_R(const mvg_real *R, double q[4])
+{
+    double tr = (double)R[0] + (double)R[4] + (double)R[8], s;
+    if (tr > 0) {
+        s = sqrt(tr + 1.0) * 2;
+        q[0] = 0.25 * s;
+        q[1] = ((double)R[7] - (double)R[5]) / s;
+        q[2] = ((double)R[2] - (double)R[6]) / s;
+        q[3] = ((double)R[3] - (double)R[1]) / s;
+    } else if (R[0] > R[4] && R[0] > R[8]) {
+        s = sqrt(1.0 + (double)R[0] - (double)R[4] - (double)R[8]) * 2;
+        q[0] = ((double)R[7] - (double)R[5]) / s;
+        q[1] = 0.25 * s;
+        q[2] = ((double)R[1] + (double)R[3]) / s;
+        q[3] = ((double)R[2] + (double)R[6]) / s;
+    } else if (R[4] > R[8]) {
+        s = sqrt(1.0 + (double)R[4] - (double)R[0] - (double)R[8]) * 2;
+        q[0] = ((double)R[2] - (double)R[6]) / s;
+        q[1] = ((double)R[1] + (double)R[3]) / s;
+        q[2] = 0.25 * s;
+        q[3] = ((double)R[5] + (double)R[7]) / s;
+    } else {
+        s = sqrt(1.0 + (double)R[8] - (double)R[0] - (double)R[4]) * 2;
+        q[0] = ((double)R[3] - (double)R[1]) / s;
+        q[1] = ((double)R[2] + (double)R[6]) / s;
+        q[2] = ((double)R[5] + (double)R[7]) / s;
+        q[3] = 0.25 * s;
+    }
+    if (q[0] < 0) { q[0] = -q[0]; q[1] = -q[1]; q[2] = -q[2]; q[3] = -q[3]; }
+}
+
+mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg_tracks *t,
+                                  char *err, size_t errlen)
+{
+    char path[1024], nm[80];
+    FILE *f;
+    int i, k, *p3d = NULL, *p2d_idx = NULL, *obs_count = NULL, v;
+    double w = 1, h = 1;
+    mvg_status st;
+    if (!dir || !t || check_model(m) != MVG_OK || t->n_views != m->n_views || t->n_obs < 0 ||
+        (t->n_obs && !t->obs)) {
+        MERR("invalid model or tracks for the COLMAP writer");
+        return MVG_EINVAL;
+    }
+    /* track -> model point, observation -> its index in its image */
+    p3d = (int *)malloc(((size_t)t->n_tracks + 1) * sizeof *p3d);
+    p2d_idx = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *p2d_idx);
+    obs_count = (int *)calloc((size_t)t->n_views + 1, sizeof *obs_count);
+    if (!p3d || !p2d_idx || !obs_count) { st = MVG_ENOMEM; MERR("out of memory"); goto done; }
+    for (i = 0; i < t->n_tracks; i++) p3d[i] = -1;
+    for (i = 0; i < m->n_points; i++)
+        if (m->track[i] >= 0 && m->track[i] < t->n_tracks) p3d[m->track[i]] = i;
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *o = &t->obs[k];
+        if (o->view < 0 || o->view >= t->n_views || o->track < 0 || o->track >= t->n_tracks) {
+            st = MVG_EINVAL; MERR("observation %d out of range", k); goto done;
+        }
+        p2d_idx[k] = obs_count[o->view]++;
+        if ((double)o->x + 1 > w) w = (double)o->x + 1;
+        if ((double)o->y + 1 > h) h = (double)o->y + 1;
+    }
+
+    snprintf(path, sizeof path, "%s/cameras.txt", dir);
+    if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
+    fprintf(f, "# Camera list with one line of data per camera:\n"
+               "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
+               "# Number of cameras: 1\n"
+               "# written by mvg; COLMAP's PINHOLE model has no skew: the estimated skew %.6g px is dropped\n"
+               "1 PINHOLE %d %d %.17g %.17g %.17g %.17g\n",
+            (double)m->K[1], (int)ceil(w), (int)ceil(h), (double)m->K[0], (double)m->K[4],
+            (double)m->K[2], (double)m->K[5]);
+    if ((st = close_out(f, path, err, errlen)) != MVG_OK) goto done;
+
+    snprintf(path, sizeof path, "%s/images.txt", dir);
+    if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
+    fprintf(f, "# Image list with two lines of data per image:\n"
+               "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+               "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
+               "# Number of images: %d\n", m->n_views);
+    for (v = 0; v < m->n_views; v++) {
+        double q[4];
+        const mvg_real *tv = m->t + 3 * v;
+        int first = 1;
+        if (m->view_ok && !m->view_ok[v]) continue;
+        quat_from_R(m->R + 9 * v, q);
+        view_name(m, v, nm, sizeof nm);
+        fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g 1 %s\n", v + 1, q[0], q[1], q[2],
+                q[3], (double)tv[0], (double)tv[1], (double)tv[2], nm);
+        for (k = 0; k < t->n_obs; k++) {
+            const mvg_obs *o = &t->obs[k];
+            if (o->view != v) continue;
+            fprintf(f, "%s%.17g %.17g %d", first ? "" : " ", (double)o->x, (double)o->y,
+                    p3d[o->track] >= 0 ? p3d[o->track] + 1 : -1);
+            first = 0;
+        }
+        fputc('\n', f);
+    }
+    if ((st = close_out(f, path, err, errlen)) != MVG_OK) goto done;
+
+    snprintf(path, sizeof path, "%s/points3D.txt", dir);
+    if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
+    fprintf(f, "# 3D point list with one line of data per point:\n"
+               "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
+               "# Number of points: %d\n", m->n_points);
+    for (i = 0; i < m->n_points; i++) {
+        fprintf(f, "%d %.17g %.17g %.17g 200 200 200 -1", i + 1, (double)m->X[3 * i],
+                (double)m->X[3 * i + 1], (double)m->X[3 * i + 2]);
+        for (k = 0; k < t->n_obs; k++) {
+            const mvg_obs *o = &t->obs[k];
+            if (o->track == m->track[i] && (!m->view_ok || m->view_ok[o->view]))
+                fprintf(f, " %d %d", o->view + 1, p2d_idx[k]);
+        }
+        fputc('\n', f);
+    }
+    st = close_out(f, path, err, errlen);
+done:
+    free(p3d);
+    free(p2d_idx);
+    free(obs_count);
+    return st;
+}
+
+/* ---- SVG: three orthographic projections -------------------------------- */
+
+mvg_status mvg_model_write_svg(const char *path, const mvg_model *m, char *err, size_t errlen)
+{
+    static const int ax[3][2] = {{0, 1}, {0, 2}, {2, 1}};
+    static const char *const title[3] = {"front (x right, y down)", "top (x right, z down)",
+                                         "side (z right, y down)"};
+    const double S = 300, pad = 20;
+    double lo[3], hi[3], span = 0, cam = 0;
+    FILE *f;
+    int i, p, k;
+    if (!path || check_model(m) != MVG_OK) { MERR("invalid model"); return MVG_EINVAL; }
+    for (k = 0; k < 3; k++) { lo[k] = 1e300; hi[k] = -1e300; }
+    for (i = 0; i < m->n_points + m->n_views; i++) {
+        mvg_real C[3];
+        const mvg_real *X = C;
+        if (i < m->n_points) X = m->X + 3 * i;
+        else centre(m->R + 9 * (i - m->n_points), m->t + 3 * (i - m->n_points), C);
+        for (k = 0; k < 3; k++) {
+            if (!isfinite(X[k])) continue;
+            if ((double)X[k] < lo[k]) lo[k] = (double)X[k];
+            if ((double)X[k] > hi[k]) hi[k] = (double)X[k];
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        if (lo[k] > hi[k]) { lo[k] = -1; hi[k] = 1; }
+        if (hi[k] - lo[k] > span) span = hi[k] - lo[k];
+    }
+    if (span <= 0) span = 1;
+    cam = 0.06 * span; /* frustum depth */
+    f = open_out(path, err, errlen);
+    if (!f) return MVG_EIO;
+    fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
+               "font-family=\"sans-serif\" font-size=\"12\">\n"
+               "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+            (int)(3 * (S + 2 * pad)), (int)(S + 2 * pad + 20));
+    for (p = 0; p < 3; p++) {
+        double ox = p * (S + 2 * pad) + pad, oy = pad + 16;
+        int a = ax[p][0], b = ax[p][1];
+#define PX(v) (ox + ((v) - lo[a]) / span * S)
+#define PY(v) (oy + ((v) - lo[b]) / span * S)
+        fprintf(f, "<g><text x=\"%.1f\" y=\"%.1f\">%s</text>\n", ox, oy - 4, title[p]);
+        fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+                   "stroke=\"#ccc\"/>\n", ox, oy, S, S);
+        for (i = 0; i < m->n_points; i++) {
+            const mvg_real *X = m->X + 3 * i;
+            if (!isfinite(X[a]) || !isfinite(X[b])) continue;
+            fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"1.5\" fill=\"#246\"/>\n",
+                    PX((double)X[a]), PY((double)X[b]));
+        }
+        for (i = 0; i < m->n_views; i++) {
+            const mvg_real *R = m->R + 9 * i;
+            mvg_real C[3];
+            double corner[4][3];
+            int c;
+            if (m->view_ok && !m->view_ok[i]) continue;
+            centre(R, m->t + 3 * i, C);
+            /* frustum corners: C + cam * R^T (+-0.5, +-0.5, 1) */
+            for (c = 0; c < 4; c++) {
+                double d[3] = {(c == 0 || c == 3) ? -0.5 : 0.5, c < 2 ? -0.5 : 0.5, 1.0};
+                for (k = 0; k < 3; k++)
+                    corner[c][k] = (double)C[k] + cam * ((double)R[k] * d[0] + (double)R[3 + k] * d[1] +
+                                                         (double)R[6 + k] * d[2]);
+            }
+            fprintf(f, "<path fill=\"none\" stroke=\"#c22\" stroke-width=\"1\" d=\"");
+            for (c = 0; c < 4; c++)
+                fprintf(f, "M%.2f %.2fL%.2f %.2f", PX((double)C[a]), PY((double)C[b]),
+                        PX(corner[c][a]), PY(corner[c][b]));
+            fprintf(f, "M%.2f %.2f", PX(corner[0][a]), PY(corner[0][b]));
+            for (c = 1; c <= 4; c++) fprintf(f, "L%.2f %.2f", PX(corner[c % 4][a]), PY(corner[c % 4][b]));
+            fprintf(f, "\"/>\n");
+        }
+        fputs("</g>\n", f);
+#undef PX
+#undef PY
+    }
+    fputs("</svg>\n", f);
+    return close_out(f, path, err, errlen);
+}
+
+/* ---- reading ----------------------------------------------------------- */
+
+void mvg_model_free(mvg_model *m)
+{
+    int i;
+    if (!m) return;
+    if (m->owned_) {
+        for (i = 0; i < m->n_warnings; i++) free(m->warnings ? m->warnings[i] : NULL);
+        if (m->view_names)
+            for (i = 0; i < m->n_views; i++) free(m->view_names[i]);
+        free(m->warnings);
+        free(m->view_names);
+        free(m->R);
+        free(m->t);
+        free(m->view_rms);
+        free(m->view_ok);
+        free(m->X);
+        free(m->track);
+    }
+    memset(m, 0, sizeof *m);
+}
+
+mvg_status mvg_model_alloc(mvg_model *m, int n_views, int n_points, int n_warnings)
+{
+    size_t n = (size_t)(n_views > 0 ? n_views : 1), p = (size_t)(n_points > 0 ? n_points : 1);
+    size_t w = (size_t)(n_warnings > 0 ? n_warnings : 1);
+    if (!m || n_views < 0 || n_points < 0 || n_warnings < 0) return MVG_EINVAL;
+    memset(m, 0, sizeof *m);
+    m->owned_ = 1;
+    m->n_views = n_views;
+    m->n_points = n_points;
+    m->n_warnings = n_warnings;
+    m->rms_px = (mvg_real)NAN;
+    m->warnings = (char **)calloc(w, sizeof(char *));
+    m->view_names = (char **)calloc(n, sizeof(char *));
+    m->R = (mvg_real *)calloc(9 * n, sizeof(mvg_real));
+    m->t = (mvg_real *)calloc(3 * n, sizeof(mvg_real));
+    m->view_rms = (mvg_real *)calloc(n, sizeof(mvg_real));
+    m->view_ok = (unsigned char *)calloc(n, 1);
+    m->X = (mvg_real *)calloc(3 * p, sizeof(mvg_real));
+    m->track = (int *)calloc(p, sizeof(int));
+    if (!m->warnings || !m->view_names || !m->R || !m->t || !m->view_rms || !m->view_ok || !m->X ||
+        !m->track) {
+        m->n_warnings = 0;
+        m->n_views = 0;
+        mvg_model_free(m);
+        return MVG_ENOMEM;
+    }
+    return MVG_OK;
+}
+
+typedef struct {
+    const char *src;
+    char *err;
+    size_t errlen;
+} rd;
+
+static int rd_fail(rd *r, const mvg_js *v, const char *what)
+{
+    if (r->err && r->errlen) snprintf(r->err, r->errlen, "%s:%d: %s", r->src, v ? v->line : 1, what);
+    return 1;
+}
+
+/* a number (null -> NaN when allow_null) */
+static int rd_num(rd *r, const mvg_js *v, int allow_null, mvg_real *out, const char *what)
+{
+    if (v && v->type == MVG_JS_NUM) { *out = (mvg_real)v->num; return 0; }
+    if (v && allow_null && v->type == MVG_JS_NULL) { *out = (mvg_real)NAN; return 0; }
+    return rd_fail(r, v, what);
+}
+
+static int rd_vec(rd *r, const mvg_js *v, int n, mvg_real *out, const char *what)
+{
+    int i;
+    if (!v || v->type != MVG_JS_ARR || v->n != n) return rd_fail(r, v, what);
+    for (i = 0; i < n; i++)
+        if (rd_num(r, &v->items[i], 0, out + i, what)) return 1;
+    return 0;
+}
+
+static int rd_mat3(rd *r, const mvg_js *v, mvg_real *out, const char *what)
+{
+    int i;
+    if (!v || v->type != MVG_JS_ARR || v->n != 3) return rd_fail(r, v, what);
+    for (i = 0; i < 3; i++)
+        if (rd_vec(r, &v->items[i], 3, out + 3 * i, what)) return 1;
+    return 0;
+}
+
+static char *dupstr(const char *s)
+{
+    size_t n = strlen(s);
+    char *d = (char *)malloc(n + 1);
+    if (d) memcpy(d, s, n + 1);
+    return d;
+}
+
+mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, mvg_model *m,
+                                char *err, size_t errlen)
+{
+    mvg_js root;
+    const mvg_js *v, *views, *points, *warn;
+    char msg[200];
+    rd r;
+    int i, bad = 0;
+    mvg_status st;
+    if (!m) return MVG_EINVAL;
+    memset(m, 0, sizeof *m);
+    if (!text) return MVG_EINVAL;
+    r.src = src ? src : "<memory>";
+    r.err = err;
+    r.errlen = errlen;
+    if (mvg__js_parse(text, len, &root, msg, sizeof msg)) {
+        MERR("%s:%s", r.src, msg);
+        return MVG_EPARSE;
+    }
+    if (root.type != MVG_JS_OBJ) { rd_fail(&r, &root, "expected a JSON object"); mvg__js_free(&root); return MVG_EPARSE; }
+    v = mvg__js_get(&root, "format");
+    if (!v || v->type != MVG_JS_STR || strncmp(v->str, "mvg-model", 9) != 0) {
+        rd_fail(&r, v ? v : &root, "expected \"format\": \"mvg-model 1\"");
+        mvg__js_free(&root);
+        return MVG_EPARSE;
+    }
+    views = mvg__js_get(&root, "views");
+    points = mvg__js_get(&root, "points");
+    warn = mvg__js_get(&root, "warnings");
+    if (!views || views->type != MVG_JS_ARR) { rd_fail(&r, &root, "expected \"views\": [...]"); mvg__js_free(&root); return MVG_EPARSE; }
+    if (!points || points->type != MVG_JS_ARR) { rd_fail(&r, &root, "expected \"points\": [...]"); mvg__js_free(&root); return MVG_EPARSE; }
+    if (warn && warn->type != MVG_JS_ARR) { rd_fail(&r, warn, "\"warnings\" must be a list"); mvg__js_free(&root); return MVG_EPARSE; }
+    st = mvg_model_alloc(m, views->n, points->n, warn ? warn->n : 0);
+    if (st != MVG_OK) { MERR("%s: out of memory", r.src); mvg__js_free(&root); return st; }
+    v = mvg__js_get(&root, "status");
+    if (v && v->type == MVG_JS_STR) snprintf(m->status, sizeof m->status, "%s", v->str);
+    v = mvg__js_get(&root, "message");
+    if (v && v->type == MVG_JS_STR) snprintf(m->message, sizeof m->message, "%s", v->str);
+    bad = rd_mat3(&r, mvg__js_get(&root, "K"), m->K, "\"K\" must be a 3x3 list of numbers");
+    v = mvg__js_get(&root, "K_std");
+    if (!bad && v && v->type == MVG_JS_OBJ) {
+        static const char *const names[5] = {"k_u", "k_v", "skew", "p_u", "p_v"};
+        for (i = 0; i < 5 && !bad; i++)
+            bad = rd_num(&r, mvg__js_get(v, names[i]), 1, &m->K_std[i], "\"K_std\" needs k_u, k_v, skew, p_u, p_v");
+        m->has_K_std = 1;
+    }
+    v = mvg__js_get(&root, "rms_px");
+    if (!bad && v) bad = rd_num(&r, v, 1, &m->rms_px, "\"rms_px\" must be a number or null");
+    for (i = 0; !bad && warn && i < warn->n; i++) {
+        if (warn->items[i].type != MVG_JS_STR) bad = rd_fail(&r, &warn->items[i], "a warning must be a string");
+        else if (!(m->warnings[i] = dupstr(warn->items[i].str))) bad = rd_fail(&r, &warn->items[i], "out of memory");
+    }
+    for (i = 0; !bad && i < views->n; i++) {
+        const mvg_js *w = &views->items[i], *f;
+        if (w->type != MVG_JS_OBJ) { bad = rd_fail(&r, w, "a view must be an object"); break; }
+        f = mvg__js_get(w, "name");
+        if (f && f->type == MVG_JS_STR && !(m->view_names[i] = dupstr(f->str))) { bad = rd_fail(&r, f, "out of memory"); break; }
+        bad = rd_mat3(&r, mvg__js_get(w, "R"), m->R + 9 * i, "view \"R\" must be a 3x3 list of numbers") ||
+              rd_vec(&r, mvg__js_get(w, "t"), 3, m->t + 3 * i, "view \"t\" must be a list of 3 numbers");
+        f = mvg__js_get(w, "rms_px");
+        m->view_rms[i] = (mvg_real)NAN;
+        if (!bad && f) bad = rd_num(&r, f, 1, &m->view_rms[i], "view \"rms_px\" must be a number or null");
+        f = mvg__js_get(w, "ok");
+        m->view_ok[i] = (unsigned char)(!f || f->type != MVG_JS_BOOL || f->num != 0);
+    }
+    for (i = 0; !bad && i < points->n; i++) {
+        const mvg_js *w = &points->items[i], *f;
+        mvg_real tr;
+        if (w->type != MVG_JS_OBJ) { bad = rd_fail(&r, w, "a point must be an object"); break; }
+        bad = rd_vec(&r, mvg__js_get(w, "X"), 3, m->X + 3 * i, "point \"X\" must be a list of 3 numbers");
+        f = mvg__js_get(w, "track");
+        if (!bad) bad = rd_num(&r, f ? f : w, 0, &tr, "point \"track\" must be an integer");
+        if (!bad && (tr < 0 || tr > (mvg_real)2147483647 || tr != MVG_M(floor)(tr)))
+            bad = rd_fail(&r, f, "point \"track\" must be a non-negative integer");
+        if (!bad) m->track[i] = (int)tr;
+    }
+    mvg__js_free(&root);
+    if (bad) { mvg_model_free(m); return MVG_EPARSE; }
+    return MVG_OK;
+}
+
+mvg_status mvg_model_read_json(const char *path, mvg_model *m, char *err, size_t errlen)
+{
+    FILE *f;
+    char *buf = NULL;
+    size_t len = 0, cap = 0, got;
+    mvg_status st;
+    if (!m) return MVG_EINVAL;
+    memset(m, 0, sizeof *m);
+    if (!path) return MVG_EINVAL;
+    f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+    if (!f) { MERR("%s: cannot open", path); return MVG_EIO; }
+    do {
+        if (len + 4096 > cap) {
+            char *nb = (char *)realloc(buf, cap = 2 * cap + 8192);
+            if (!nb) { free(buf); if (f != stdin) fclose(f); MERR("%s: out of memory", path); return MVG_ENOMEM; }
+            buf = nb;
+        }
+        got = fread(buf + len, 1, cap - len, f);
+        len += got;
+    } while (got > 0);
+    if (ferror(f)) { free(buf); if (f != stdin) fclose(f); MERR("%s: read error", path); return MVG_EIO; }
+    if (f != stdin) fclose(f);
+    st = mvg_model_parse_json(buf, len, path, m, err, errlen);
+    free(buf);
+    return st;
+}

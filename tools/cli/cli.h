@@ -1,0 +1,39 @@
+/* tools/cli/cli.h - shared helpers of the `mvg` command-line program. */
+#ifndef MVG_CLI_H
+#define MVG_CLI_H
+#include <stdio.h>
+#include "mvg.h"
+#include "mvg/horn.h"
+#include "mvg/synth.h"
+#include "mvg/tracks.h"
+#include "mvg/tracks_io.h"
+#include "mvg/model_io.h"
+
+/* exit statuses */
+#define CLI_OK 0
+#define CLI_FAILED 1   /* the computation failed                */
+#define CLI_USAGE 2    /* unusable input or command-line usage   */
+
+int cmd_reconstruct(int argc, char **argv);
+int cmd_synth(int argc, char **argv);
+int cmd_eval(int argc, char **argv);
+int cmd_ba(int argc, char **argv);
+int cmd_lp(int argc, char **argv);
+int cmd_tables(int argc, char **argv);
+
+/* Progress on stderr only when it is a terminal and --quiet not given. */
+extern int cli_verbose;
+void cli_set_verbose(int quiet);
+double cli_now(void);
+/* An arena of `bytes` bytes over malloc'ed memory (exits 1 on failure). */
+void cli_arena(mvg_arena *a, size_t bytes, void **buf);
+/* Parse helpers; print "mvg CMD: bad value for OPT" and return nonzero. */
+int cli_int(const char *cmd, const char *opt, const char *s, long lo, long hi, int *out);
+int cli_real(const char *cmd, const char *opt, const char *s, double lo, double hi, double *out);
+/* mkdir -p of one directory path; 0 on success. */
+int cli_mkdir(const char *dir);
+/* 1 if argv[i] is -h or --help */
+int cli_is_help(const char *s);
+/* Print the status as "mvg CMD: what (MVG_...)" on stderr. */
+void cli_status_error(const char *cmd, const char *what, mvg_status st);
+#endif

@@ -1,0 +1,116 @@
+/* tools/cli/cmd_ba.c - `mvg ba PROBLEM.bal`: bundle adjustment of a BAL
+ * problem with the BAL camera model (tools/bal_model.h). */
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "mvg/ba.h"
+#include "mvg/bal_io.h"
+#include "bal_model.h"
+
+static void help(FILE *f)
+{
+    fputs("usage: mvg ba PROBLEM.bal [--solver dense|cholmod] [--max-iterations N]\n"
+          "                        [--loss none|huber|cauchy] [--out SOLVED.bal] [--quiet]\n"
+          "\n"
+          "Bundle adjustment of a 'Bundle Adjustment in the Large' problem (camera:\n"
+          "Rodrigues rotation, t, f, k1, k2; p = -P/P_z) by mvg's block-sparse\n"
+          "Levenberg-Marquardt.  Prints initial_cost and final_cost with\n"
+          "cost = 1/2 sum r^2 (Ceres's convention).  --out writes the solved\n"
+          "problem back in BAL format.  --solver cholmod needs a build with\n"
+          "WITH_CHOLMOD=1.\n", f);
+}
+
+static double clk(void *u) { (void)u; return cli_now(); }
+
+static int progress(void *user, const mvg_ba_iter *it)
+{
+    (void)user;
+    fprintf(stderr, "ba: iteration %3d  cost %.9g  lambda %.2g\n", it->iteration, (double)it->cost,
+            (double)it->lambda);
+    return 0;
+}
+
+static int write_bal(const char *path, const mvg_bal *b, const mvg_real *x)
+{
+    FILE *f = fopen(path, "w");
+    int i, j;
+    if (!f) return 1;
+    fprintf(f, "%d %d %d\n", b->n_cams, b->n_points, b->n_obs);
+    for (i = 0; i < b->n_obs; i++)
+        fprintf(f, "%d %d %.17g %.17g\n", b->obs[i].cam, b->obs[i].point, (double)b->obs[i].x[0],
+                (double)b->obs[i].x[1]);
+    for (i = 0; i < b->n_cams; i++)
+        for (j = 0; j < 9; j++) fprintf(f, "%.17g\n", (double)x[9 * i + j]);
+    for (i = 0; i < b->n_points; i++)
+        for (j = 0; j < 3; j++) fprintf(f, "%.17g\n", (double)x[9 * b->n_cams + 3 * i + j]);
+    return fclose(f) != 0;
+}
+
+int cmd_ba(int argc, char **argv)
+{
+    mvg_bal b;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    mvg_arena ws;
+    void *buf = NULL;
+    const char *file = NULL, *out = NULL;
+    int i, quiet = 0, maxit = 100;
+    mvg_status st;
+    size_t need;
+    mvg_ba_options_default(&o);
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (cli_is_help(a)) { help(stdout); return CLI_OK; }
+        else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (!strcmp(a, "--max-iterations")) { if (cli_int("ba", a, v, 0, 1000000, &maxit)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--solver") && v && (!strcmp(v, "dense") || !strcmp(v, "cholmod"))) {
+            o.solver = strcmp(v, "dense") ? MVG_BA_CHOLMOD : MVG_BA_DENSE; i++;
+        } else if (!strcmp(a, "--loss") && v && (!strcmp(v, "none") || !strcmp(v, "huber") || !strcmp(v, "cauchy"))) {
+            o.loss = !strcmp(v, "none") ? MVG_BA_LOSS_NONE : !strcmp(v, "huber") ? MVG_BA_LOSS_HUBER : MVG_BA_LOSS_CAUCHY;
+            o.loss_scale = 1; i++;
+        } else if (!strcmp(a, "--out") && v) { out = v; i++; }
+        else if (a[0] == '-' && a[1]) { fprintf(stderr, "mvg ba: bad option '%s'\n", a); help(stderr); return CLI_USAGE; }
+        else if (!file) file = a;
+        else { fprintf(stderr, "mvg ba: one BAL file expected\n"); return CLI_USAGE; }
+    }
+    if (!file) { help(stderr); return CLI_USAGE; }
+    cli_set_verbose(quiet);
+    o.max_iter = maxit;
+    o.clock = clk;
+    if (cli_verbose) o.progress = progress;
+    st = mvg_bal_read(file, &b);
+    if (st != MVG_OK) { cli_status_error("ba", file, st); return st == MVG_EIO ? CLI_FAILED : CLI_USAGE; }
+    memset(&pb, 0, sizeof pb);
+    pb.n_cams = b.n_cams;
+    pb.n_points = b.n_points;
+    pb.cam_dim = BAL_CAM_DIM;
+    pb.point_dim = BAL_POINT_DIM;
+    pb.n_obs = b.n_obs;
+    pb.obs = b.obs;
+    pb.project = bal_ba_project;
+    need = mvg_ba_workspace(&pb, &o);
+    if (need == 0) { fprintf(stderr, "mvg ba: %s: problem rejected (invalid sizes or options)\n", file); mvg_bal_free(&b); return CLI_USAGE; }
+    cli_arena(&ws, need, &buf);
+    printf("problem: %s: %d cameras, %d points, %d observations; workspace %.1f MB\n", file, b.n_cams,
+           b.n_points, b.n_obs, (double)need / 1e6);
+    st = mvg_ba_solve(&pb, &o, b.x, &rep, &ws);
+    if (st == MVG_EINVAL || st == MVG_ENOMEM || st == MVG_EUNSUPPORTED) {
+        cli_status_error("ba", "cannot solve", st);
+        free(buf);
+        mvg_bal_free(&b);
+        return st == MVG_EINVAL ? CLI_USAGE : CLI_FAILED;
+    }
+    printf("initial_cost: %.17g\nfinal_cost: %.17g\n", (double)rep.initial_cost, (double)rep.final_cost);
+    printf("termination: %s (%s)\niterations: %d (linear solves %d)\n", mvg_ba_termination_name(rep.termination),
+           mvg_status_name(st), rep.iterations, rep.n_solves);
+    printf("time: %.3f s (jacobian %.3f, schur %.3f, factor %.3f, back-substitution %.3f)\n", rep.time_total,
+           rep.time_jacobian, rep.time_schur, rep.time_factor, rep.time_backsub);
+    if (out) {
+        if (write_bal(out, &b, b.x)) { fprintf(stderr, "mvg ba: %s: cannot write\n", out); st = MVG_EIO; }
+        else printf("wrote %s\n", out);
+    }
+    free(buf);
+    mvg_bal_free(&b);
+    return (st == MVG_OK || st == MVG_ENOCONV) ? CLI_OK : CLI_FAILED;
+}

@@ -1,0 +1,230 @@
+/* tools/cli/cmd_reconstruct.c - `mvg reconstruct TRACKS`: the uncalibrated
+ * pipeline (Hartley §10) and its output files. */
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include "cli.h"
+#ifdef MVG_CLI_NO_RECON
+int cmd_reconstruct(int argc, char **argv)
+{
+    (void)argc; (void)argv;
+    fprintf(stderr, "mvg reconstruct: not built (the recon layer is not in this tree)\n");
+    return CLI_USAGE;
+}
+#else
+#include "mvg/recon.h"
+
+static void help(FILE *f)
+{
+    fputs("usage: mvg reconstruct TRACKS [--method hartley|factorization] [--zero-skew]\n"
+          "                       [--square-pixels] [--seed N] [--no-bundle] [--out DIR] [--quiet]\n"
+          "\n"
+          "Calibrates the camera and reconstructs the scene from point tracks alone\n"
+          "(Hartley, Euclidean reconstruction from uncalibrated views, §10).\n"
+          "TRACKS is an mvg track file (docs/formats.md) or an Oxford-layout\n"
+          "NAME.nview-corners file with its NAME.NNN.corners files beside it.\n"
+          "Prints K with standard deviations, per-view and overall RMS reprojection\n"
+          "error, each stage's figures and any warning.  With --out DIR writes\n"
+          "DIR/model.json, DIR/points.ply, DIR/cameras.txt, DIR/images.txt,\n"
+          "DIR/points3D.txt (COLMAP text model) and DIR/model.svg.\n"
+          "--zero-skew / --square-pixels constrain K in stages 5 and 6; --seed\n"
+          "seeds the search of §9 (default 1).\n"
+          "Exit status 0 on success, 1 when the reconstruction failed (model.json\n"
+          "is still written, with the reason), 2 for unusable input.\n", f);
+}
+
+static const char *const stage_name[7] = {
+    "input checks", "projective reconstruction (§6)", "quasi-affine reconstruction by LP (§9)",
+    "K from the plane at infinity (§8)", "search of the cheiral region (§9)",
+    "projective to Euclidean by LM (§7)", "Euclidean bundle adjustment (§5)"};
+
+static double t_start;
+
+static int progress(void *user, int stage)
+{
+    (void)user;
+    if (stage >= 0 && stage <= 6)
+        fprintf(stderr, "[%6.2f s] stage %d: %s\n", cli_now() - t_start, stage, stage_name[stage]);
+    return 0;
+}
+
+/* Oxford files: view names "NAME.000" ...; others "view000" ... */
+static void view_names(const char *path, int n, char **names)
+{
+    const char *base = strrchr(path, '/'), *suf = ".nview-corners";
+    size_t L, ls = strlen(suf);
+    int i;
+    base = base ? base + 1 : path;
+    L = strlen(base);
+    for (i = 0; i < n; i++) {
+        char buf[96];
+        if (L > ls && strcmp(base + L - ls, suf) == 0)
+            snprintf(buf, sizeof buf, "%.*s.%03d", (int)(L - ls > 80 ? 80 : L - ls), base, i);
+        else
+            snprintf(buf, sizeof buf, "view%03d", i);
+        names[i] = (char *)malloc(strlen(buf) + 1);
+        if (names[i]) strcpy(names[i], buf);
+    }
+}
+
+static int write_outputs(const char *dir, const mvg_model *m, const mvg_tracks *t, int all)
+{
+    char path[1100], err[512];
+    int bad = 0;
+    snprintf(path, sizeof path, "%s/model.json", dir);
+    if (mvg_model_write_json(path, m, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
+    if (!all) return bad;
+    snprintf(path, sizeof path, "%s/points.ply", dir);
+    if (mvg_model_write_ply(path, m, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
+    if (mvg_model_write_colmap(dir, m, t, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
+    snprintf(path, sizeof path, "%s/model.svg", dir);
+    if (mvg_model_write_svg(path, m, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
+    return bad;
+}
+
+int cmd_reconstruct(int argc, char **argv)
+{
+    mvg_tracks t;
+    mvg_reconstruct_options o;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_model m;
+    mvg_arena ws;
+    void *buf = NULL;
+    const char *file = NULL, *out = NULL, *method = "hartley";
+    char err[512];
+    int i, k, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, nw = 0;
+    mvg_status st;
+    size_t need;
+    unsigned bit;
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (cli_is_help(a)) { help(stdout); return CLI_OK; }
+        else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (!strcmp(a, "--zero-skew")) zero_skew = 1;
+        else if (!strcmp(a, "--square-pixels")) square = 1;
+        else if (!strcmp(a, "--no-bundle")) no_bundle = 1;
+        else if (!strcmp(a, "--seed")) { if (cli_int("reconstruct", a, v, 0, 2147483647, &seed)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--method") && v) { method = v; i++; }
+        else if (!strcmp(a, "--out") && v) { out = v; i++; }
+        else if (a[0] == '-' && a[1]) { fprintf(stderr, "mvg reconstruct: bad option '%s'\n", a); help(stderr); return CLI_USAGE; }
+        else if (!file) file = a;
+        else { fprintf(stderr, "mvg reconstruct: one track file expected\n"); return CLI_USAGE; }
+    }
+    if (!file) { help(stderr); return CLI_USAGE; }
+    if (strcmp(method, "hartley") != 0) {
+        fprintf(stderr, "mvg reconstruct: --method %s is not available in this version (only 'hartley')\n", method);
+        return CLI_USAGE;
+    }
+    cli_set_verbose(quiet);
+    t_start = cli_now();
+    st = mvg_tracks_load(file, &t, err, sizeof err);
+    if (st != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); return CLI_USAGE; }
+    printf("input: %s: %d views, %d tracks, %d observations\n", file, t.n_views, t.n_tracks, t.n_obs);
+
+    mvg_reconstruct_options_default(&o);
+    o.flags = (zero_skew ? MVG_RECON_ZERO_SKEW : 0) | (square ? MVG_RECON_SQUARE_PIXELS : 0);
+    o.run_bundle = !no_bundle;
+    o.search.seed = (uint64_t)seed;
+    if (cli_verbose) o.progress = progress;
+    need = mvg_reconstruct_workspace(&t, &o);
+    if (need == 0) { fprintf(stderr, "mvg reconstruct: %s: input rejected by the size query\n", file); mvg_tracks_free(&t); return CLI_USAGE; }
+
+    if (mvg_model_alloc(&m, t.n_views, t.n_tracks, 16) != MVG_OK) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_tracks_free(&t); return CLI_FAILED; }
+    memset(&res, 0, sizeof res);
+    memset(&rep, 0, sizeof rep);
+    res.R = m.R;
+    res.t = m.t;
+    res.X = m.X;
+    res.view_ok = m.view_ok;
+    res.view_rms = m.view_rms;
+    res.point_ok = (unsigned char *)calloc((size_t)t.n_tracks + 1, 1);
+    if (!res.point_ok) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_model_free(&m); mvg_tracks_free(&t); return CLI_FAILED; }
+    cli_arena(&ws, need, &buf);
+    st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
+    view_names(file, t.n_views, m.view_names);
+    snprintf(m.status, sizeof m.status, "%s", mvg_status_name(st));
+    for (bit = 1; bit && nw < 16; bit <<= 1)
+        if (rep.warnings & bit) {
+            const char *w = mvg_reconstruct_warning_text(bit);
+            m.warnings[nw] = (char *)malloc(strlen(w) + 1);
+            if (m.warnings[nw]) strcpy(m.warnings[nw++], w);
+        }
+    m.n_warnings = nw;
+
+    if (st != MVG_OK) {
+        snprintf(m.message, sizeof m.message, "reconstruction failed at stage %d (%s): %s", rep.stage,
+                 stage_name[rep.stage >= 0 && rep.stage <= 6 ? rep.stage : 0], mvg_strerror(st));
+        fprintf(stderr, "mvg reconstruct: %s\n", m.message);
+        for (i = 0; i < nw; i++) fprintf(stderr, "warning: %s\n", m.warnings[i]);
+        m.n_points = 0;
+        m.n_views = 0;
+        for (i = 0; i < 9; i++) m.K[i] = (mvg_real)NAN;
+        if (out && !cli_mkdir(out)) write_outputs(out, &m, &t, 0);
+        m.n_views = t.n_views;
+        rc = st == MVG_EINVAL ? CLI_USAGE : CLI_FAILED;
+        goto done;
+    }
+    /* the model: K, poses, points that were estimated */
+    memcpy(m.K, res.K, sizeof m.K);
+    m.has_K_std = 1;
+    /* library order (k_u, s, p_u, k_v, p_v) -> file order (k_u, k_v, skew, p_u, p_v) */
+    m.K_std[0] = res.K_sd[0];
+    m.K_std[1] = res.K_sd[3];
+    m.K_std[2] = res.K_sd[1];
+    m.K_std[3] = res.K_sd[2];
+    m.K_std[4] = res.K_sd[4];
+    m.rms_px = res.rms;
+    for (i = 0, k = 0; i < t.n_tracks; i++)
+        if (res.point_ok[i]) {
+            memmove(m.X + 3 * k, res.X + 3 * i, 3 * sizeof(mvg_real));
+            m.track[k++] = i;
+        }
+    m.n_points = k;
+    snprintf(m.message, sizeof m.message, "reconstructed %d of %d views and %d of %d tracks", rep.proj.n_views_ok,
+             t.n_views, k, t.n_tracks);
+
+    printf("K =\n");
+    for (i = 0; i < 3; i++) printf("  [%12.4f %12.4f %12.4f]\n", (double)m.K[3 * i], (double)m.K[3 * i + 1], (double)m.K[3 * i + 2]);
+    printf("  k_u %.3f +- %.3g   k_v %.3f +- %.3g   skew %.3f +- %.3g\n  p_u %.3f +- %.3g   p_v %.3f +- %.3g   (k_u/k_v %.5f)\n",
+           (double)m.K[0], (double)m.K_std[0], (double)m.K[4], (double)m.K_std[1], (double)m.K[1],
+           (double)m.K_std[2], (double)m.K[2], (double)m.K_std[3], (double)m.K[5], (double)m.K_std[4],
+           (double)(m.K[0] / m.K[4]));
+    printf("stage 1 projective: initial pair (%d, %d) sharing %d tracks; %d views, %d points; RMS %.4g -> %.4g px after bundle (%d iterations)\n",
+           rep.proj.pair[0], rep.proj.pair[1], rep.proj.pair_shared, rep.proj.n_views_ok, rep.proj.n_points_ok,
+           (double)rep.proj.rms_before, (double)rep.proj.rms_after, rep.proj.ba_iterations);
+    printf("stage 2 cheiral LP: %d inequalities; det>0 %s (margin %.3g), det<0 %s (margin %.3g); chose %d; %d sign conflicts\n",
+           rep.cheiral.n_rows, rep.cheiral.feasible[0] ? "feasible" : "infeasible", (double)rep.cheiral.margin[0],
+           rep.cheiral.feasible[1] ? "feasible" : "infeasible", (double)rep.cheiral.margin[1], rep.cheiral.chosen,
+           rep.cheiral.n_sign_conflicts);
+    printf("stage 3-4 K from the plane at infinity / search: %d planes tried, %d positive definite, %d refined%s\n",
+           rep.search.tried, rep.search.positive_definite, rep.search.refined,
+           rep.search.fallback ? " (fallback from a clipped C)" : "");
+    printf("stage 5 projective->Euclidean LM: cost %.4g, RMS %.4g px\n", (double)rep.p2e_cost, (double)rep.rms_stage5);
+    if (o.run_bundle)
+        printf("stage 6 Euclidean bundle: RMS %.4g -> %.4g px (%d iterations, %s)\n", (double)rep.ebundle.rms_before,
+               (double)rep.ebundle.rms_after, rep.ebundle.iterations, mvg_status_name(rep.ebundle.ba_status));
+    printf("per-view RMS (px):");
+    for (i = 0; i < t.n_views; i++) {
+        if (m.view_ok[i]) printf(" %.3f", (double)m.view_rms[i]);
+        else printf(" -");
+    }
+    printf("\noverall RMS reprojection error: %.4f px\n", (double)m.rms_px);
+    for (i = 0; i < nw; i++) printf("warning: %s\n", m.warnings[i]);
+    printf("time: %.3f s, workspace %.2f MB (peak %.2f MB)\n", cli_now() - t_start, (double)need / 1e6,
+           (double)mvg_arena_high_water(&ws) / 1e6);
+    rc = CLI_OK;
+    if (out) {
+        if (cli_mkdir(out)) { fprintf(stderr, "mvg reconstruct: cannot create %s\n", out); rc = CLI_FAILED; }
+        else if (write_outputs(out, &m, &t, 1)) rc = CLI_FAILED;
+        else printf("wrote %s/{model.json,points.ply,cameras.txt,images.txt,points3D.txt,model.svg}\n", out);
+    }
+done:
+    free(buf);
+    free(res.point_ok);
+    mvg_model_free(&m);
+    mvg_tracks_free(&t);
+    return rc;
+}
+#endif

@@ -1,0 +1,82 @@
+/* tools/cli/cmd_synth.c - `mvg synth`: a synthetic scene of Hartley §11. */
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+static void help(FILE *f)
+{
+    fputs("usage: mvg synth [--table1|--table2] [--views M] [--points N] [--noise SIGMA]\n"
+          "                 [--seed S] [--out DIR]\n"
+          "\n"
+          "Writes DIR/scene.tracks (mvg track format, docs/formats.md) and\n"
+          "DIR/truth.json (the true K, poses and points, in the model format that\n"
+          "'mvg eval' reads).  --table2 (default) is Hartley's Table 2 set-up: 15\n"
+          "views of 50 points, K with p_u 500, p_v 400, k_v 1000, skew -50,\n"
+          "k_u/k_v 0.9; --table1 his Table 1 set-up (3 views, p_u 300, p_v 350,\n"
+          "k_v 2500, skew 20).  --views/--points/--noise override the preset.\n"
+          "DIR defaults to the current directory.\n", f);
+}
+
+int cmd_synth(int argc, char **argv)
+{
+    mvg_synth_options o;
+    mvg_synth_scene sc;
+    mvg_rng rng;
+    mvg_model m;
+    mvg_status st;
+    const char *out = ".";
+    char path[1100], err[512];
+    int i, n, p, seed = 1, views = -1, points = -1, rc = CLI_OK;
+    double sigma = -1;
+    mvg_synth_options_table2(&o);
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (cli_is_help(a)) { help(stdout); return CLI_OK; }
+        else if (!strcmp(a, "--table1")) mvg_synth_options_table1(&o);
+        else if (!strcmp(a, "--table2")) mvg_synth_options_table2(&o);
+        else if (!strcmp(a, "--views")) { if (cli_int("synth", a, v, 1, 100000, &views)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--points")) { if (cli_int("synth", a, v, 1, 10000000, &points)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--noise")) { if (cli_real("synth", a, v, 0, 1e6, &sigma)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--seed")) { if (cli_int("synth", a, v, 0, 2147483647, &seed)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--out")) { if (!v) { fprintf(stderr, "mvg synth: --out needs a directory\n"); return CLI_USAGE; } out = v; i++; }
+        else { fprintf(stderr, "mvg synth: unknown option '%s'\n", a); help(stderr); return CLI_USAGE; }
+    }
+    if (views > 0) o.n_views = views;
+    if (points > 0) o.n_points = points;
+    if (sigma >= 0) o.sigma = (mvg_real)sigma;
+    st = mvg_synth_options_check(&o);
+    if (st != MVG_OK) { cli_status_error("synth", "invalid scene options", st); return CLI_USAGE; }
+    n = o.n_views;
+    p = o.n_points;
+    if (cli_mkdir(out)) { fprintf(stderr, "mvg synth: cannot create directory %s\n", out); return CLI_FAILED; }
+    memset(&sc, 0, sizeof sc);
+    if (mvg_model_alloc(&m, n, p, 0) != MVG_OK) { fprintf(stderr, "mvg synth: out of memory\n"); return CLI_FAILED; }
+    sc.R = m.R;
+    sc.t = m.t;
+    sc.X = m.X;
+    sc.obs = (mvg_obs *)malloc((size_t)n * (size_t)p * sizeof(mvg_obs));
+    if (!sc.obs) { fprintf(stderr, "mvg synth: out of memory\n"); mvg_model_free(&m); return CLI_FAILED; }
+    mvg_rng_seed(&rng, (uint64_t)seed);
+    st = mvg_synth_generate(&o, &rng, &sc);
+    if (st != MVG_OK) { cli_status_error("synth", "scene generation failed", st); rc = CLI_FAILED; goto done; }
+    memcpy(m.K, sc.K, sizeof m.K);
+    for (i = 0; i < p; i++) m.track[i] = i;
+    for (i = 0; i < n; i++) { m.view_ok[i] = 1; m.view_rms[i] = (mvg_real)NAN; }
+    snprintf(m.status, sizeof m.status, "truth");
+    snprintf(m.message, sizeof m.message, "synthetic scene: %d views, %d points, sigma %g px, seed %d",
+             n, p, (double)o.sigma, seed);
+    snprintf(path, sizeof path, "%s/scene.tracks", out);
+    if ((st = mvg_tracks_write(path, &sc.tracks, err, sizeof err)) != MVG_OK) {
+        fprintf(stderr, "mvg synth: %s\n", err); rc = CLI_FAILED; goto done;
+    }
+    printf("wrote %s (%d views, %d tracks, %d observations)\n", path, n, p, sc.tracks.n_obs);
+    snprintf(path, sizeof path, "%s/truth.json", out);
+    if ((st = mvg_model_write_json(path, &m, err, sizeof err)) != MVG_OK) {
+        fprintf(stderr, "mvg synth: %s\n", err); rc = CLI_FAILED; goto done;
+    }
+    printf("wrote %s\n", path);
+done:
+    free(sc.obs);
+    mvg_model_free(&m);
+    return rc;
+}
