@@ -1,0 +1,229 @@
+/* tests/test_model_io.c - model JSON round trip, malformed JSON messages,
+ * PLY / COLMAP / SVG writers. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <unistd.h>
+#include "testutil.h"
+#include "mvg/model_io.h"
+
+static char tmpdir[256];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/mvg_model_io_XXXXXX");
+    return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+static void fill(mvg_model *m, mvg_rng *r)
+{
+    int i;
+    for (i = 0; i < 9; i++) m->K[i] = mvg_rng_range(r, MVG_R(-1000.0), MVG_R(1000.0));
+    for (i = 0; i < 9 * m->n_views; i++) m->R[i] = mvg_rng_gauss(r);
+    for (i = 0; i < 3 * m->n_views; i++) m->t[i] = mvg_rng_gauss(r);
+    for (i = 0; i < m->n_views; i++) {
+        m->view_rms[i] = i == 1 ? (mvg_real)NAN : mvg_rng_uniform(r);
+        m->view_ok[i] = (unsigned char)(i != 2);
+    }
+    for (i = 0; i < 3 * m->n_points; i++) m->X[i] = mvg_rng_gauss(r) * MVG_R(1e-3);
+    for (i = 0; i < m->n_points; i++) m->track[i] = 3 * i + 1;
+    m->has_K_std = 1;
+    for (i = 0; i < 5; i++) m->K_std[i] = mvg_rng_uniform(r);
+    m->rms_px = MVG_R(0.625);
+    snprintf(m->status, sizeof m->status, "MVG_OK");
+    snprintf(m->message, sizeof m->message, "a \"quoted\" message\nwith a newline and \\ backslash");
+}
+
+static void test_json_round_trip(void **state)
+{
+    mvg_model a, b;
+    mvg_rng r;
+    char path[300], err[256];
+    int i;
+    (void)state;
+    mvg_rng_seed(&r, 5);
+    assert_ok(mvg_model_alloc(&a, 4, 7, 2));
+    fill(&a, &r);
+    a.warnings[0] = strdup("first warning");
+    a.warnings[1] = strdup("tab\there");
+    a.view_names[0] = strdup("house.000");
+    snprintf(path, sizeof path, "%s/m.json", tmpdir);
+    assert_ok(mvg_model_write_json(path, &a, err, sizeof err));
+    assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
+    assert_int_equal(b.n_views, 4);
+    assert_int_equal(b.n_points, 7);
+    assert_int_equal(b.n_warnings, 2);
+    assert_string_equal(b.warnings[1], "tab\there");
+    assert_string_equal(b.message, a.message);
+    assert_string_equal(b.status, "MVG_OK");
+    assert_string_equal(b.view_names[0], "house.000");
+    assert_string_equal(b.view_names[3], "view003");
+    /* 17 significant digits: exact in double, exact after float rounding too */
+    for (i = 0; i < 9; i++) assert_true(a.K[i] == b.K[i]);
+    for (i = 0; i < 36; i++) assert_true(a.R[i] == b.R[i]);
+    for (i = 0; i < 12; i++) assert_true(a.t[i] == b.t[i]);
+    for (i = 0; i < 21; i++) assert_true(a.X[i] == b.X[i]);
+    for (i = 0; i < 7; i++) assert_int_equal(a.track[i], b.track[i]);
+    for (i = 0; i < 5; i++) assert_true(a.K_std[i] == b.K_std[i]);
+    assert_true(isnan(b.view_rms[1]));
+    assert_true(b.view_rms[0] == a.view_rms[0]);
+    assert_int_equal(b.view_ok[2], 0);
+    assert_int_equal(b.view_ok[3], 1);
+    assert_true(b.rms_px == a.rms_px);
+    mvg_model_free(&a);
+    mvg_model_free(&b);
+    mvg_model_free(&b); /* idempotent */
+}
+
+/* Each malformed input gives MVG_EPARSE, names the source and the line, and
+ * leaves the model empty. */
+static void test_json_malformed(void **state)
+{
+    static const struct { const char *text; const char *msg; } cases[] = {
+        {"", "src:1: unexpected end of input"},
+        {"{\"format\": \"mvg-model 1\",\n \"views\": [\n 1 2]}", "src:3: expected ',' or ']'"},
+        {"[1, 2]", "src:1: expected a JSON object"},
+        {"{\"format\": \"other\", \"views\": [], \"points\": []}", "src:1: expected \"format\": \"mvg-model 1\""},
+        {"{\"format\": \"mvg-model 1\", \"points\": []}", "src:1: expected \"views\": [...]"},
+        {"{\"format\": \"mvg-model 1\", \"views\": [], \"points\": [],\n\"K\": [[1,2,3],[4,5,6]]}",
+         "src:2: \"K\" must be a 3x3 list of numbers"},
+        {"{\"format\": \"mvg-model 1\", \"views\": [], \"K\": [[1,0,0],[0,1,0],[0,0,1]],\n\"points\": [\n{\"X\": [1, 2, 3], \"track\": -4}]}",
+         "src:3: point \"track\" must be a non-negative integer"},
+        {"{\"format\": \"mvg-model 1\", \"views\": [], \"K\": [[1,0,0],[0,1,0],[0,0,1]], \"points\": [{\"X\": [1, \"a\", 3], \"track\": 0}]}",
+         "src:1: point \"X\" must be a list of 3 numbers"},
+        {"{\"format\": \"mvg-model 1\", \"views\": [{\"R\": [[1,0,0],[0,1,0],[0,0,1]], \"t\": [0,0]}], \"points\": [], \"K\": [[1,0,0],[0,1,0],[0,0,1]]}",
+         "src:1: view \"t\" must be a list of 3 numbers"},
+        {"{\"format\": \"mvg-model 1\"} trailing", "src:1: trailing characters after the JSON value"},
+        {"{\"a\": \"unterminated}", "src:1: unterminated string"},
+        {"{\"a\": 1e}", "src:1: malformed number"},
+        {"{\"a\": tru}", "src:1: expected a value"},
+    };
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        mvg_model m;
+        char err[256] = "";
+        mvg_status st = mvg_model_parse_json(cases[i].text, strlen(cases[i].text), "src", &m, err, sizeof err);
+        if (st != MVG_EPARSE || strcmp(err, cases[i].msg) != 0)
+            print_error("case %zu: got %s '%s', expected '%s'\n", i, mvg_status_name(st), err, cases[i].msg);
+        assert_int_equal(st, MVG_EPARSE);
+        assert_string_equal(err, cases[i].msg);
+        assert_int_equal(m.n_views, 0);
+        assert_null(m.R);
+    }
+    {
+        /* deep nesting is refused, not a stack overflow */
+        char deep[400];
+        mvg_model m;
+        char err[128];
+        memset(deep, '[', sizeof deep);
+        assert_int_equal(mvg_model_parse_json(deep, sizeof deep, "deep", &m, err, sizeof err), MVG_EPARSE);
+        assert_non_null(strstr(err, "nesting too deep"));
+    }
+}
+
+static void test_json_errors(void **state)
+{
+    mvg_model m;
+    char err[256];
+    (void)state;
+    assert_int_equal(mvg_model_read_json("/nonexistent/x.json", &m, err, sizeof err), MVG_EIO);
+    assert_string_equal(err, "/nonexistent/x.json: cannot open");
+    assert_int_equal(mvg_model_read_json(NULL, &m, err, sizeof err), MVG_EINVAL);
+    assert_int_equal(mvg_model_write_json("/nonexistent/x.json", NULL, err, sizeof err), MVG_EINVAL);
+    assert_ok(mvg_model_alloc(&m, 1, 1, 0));
+    assert_int_equal(mvg_model_write_json("/nonexistent/dir/x.json", &m, err, sizeof err), MVG_EIO);
+    mvg_model_free(&m);
+}
+
+static int count_lines(const char *path, const char *prefix)
+{
+    FILE *f = fopen(path, "r");
+    char line[65536];
+    int n = 0;
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f))
+        if (!prefix || strncmp(line, prefix, strlen(prefix)) == 0) n++;
+    fclose(f);
+    return n;
+}
+
+static void test_writers(void **state)
+{
+    mvg_model m;
+    mvg_rng r;
+    mvg_obs obs[4 * 7];
+    mvg_tracks t;
+    char path[300], err[256];
+    int v, k, n = 0;
+    FILE *f;
+    char buf[65536];
+    size_t len;
+    (void)state;
+    mvg_rng_seed(&r, 9);
+    assert_ok(mvg_model_alloc(&m, 4, 7, 0));
+    fill(&m, &r);
+    /* every track 1, 4, 7, ... seen in every view except view 1 misses track 4 */
+    for (v = 0; v < 4; v++)
+        for (k = 0; k < 7; k++) {
+            if (v == 1 && k == 1) continue;
+            obs[n].view = v;
+            obs[n].track = 3 * k + 1;
+            obs[n].x = (mvg_real)(10 * k + v);
+            obs[n].y = (mvg_real)(5 * k);
+            n++;
+        }
+    t.n_views = 4;
+    t.n_tracks = 22;
+    t.n_obs = n;
+    t.obs = obs;
+    snprintf(path, sizeof path, "%s/p.ply", tmpdir);
+    assert_ok(mvg_model_write_ply(path, &m, err, sizeof err));
+    assert_int_equal(count_lines(path, "element vertex 11"), 1);
+    assert_int_equal(count_lines(path, NULL), 11 + 11); /* 11 header lines */
+    assert_ok(mvg_model_write_colmap(tmpdir, &m, &t, err, sizeof err));
+    snprintf(path, sizeof path, "%s/points3D.txt", tmpdir);
+    assert_int_equal(count_lines(path, "#"), 3);
+    assert_int_equal(count_lines(path, NULL), 3 + 7);
+    snprintf(path, sizeof path, "%s/images.txt", tmpdir);
+    assert_int_equal(count_lines(path, NULL), 4 + 2 * 3); /* view 2 is not ok: left out */
+    snprintf(path, sizeof path, "%s/cameras.txt", tmpdir);
+    assert_int_equal(count_lines(path, "1 PINHOLE 64 31 "), 1);
+    snprintf(path, sizeof path, "%s/m.svg", tmpdir);
+    assert_ok(mvg_model_write_svg(path, &m, err, sizeof err));
+    f = fopen(path, "r");
+    assert_non_null(f);
+    len = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[len] = 0;
+    assert_true(strncmp(buf, "<svg ", 5) == 0);
+    assert_non_null(strstr(buf, "</svg>"));
+    {
+        int circles = 0, paths = 0;
+        const char *p = buf;
+        while ((p = strstr(p, "<circle")) != NULL) { circles++; p++; }
+        p = buf;
+        while ((p = strstr(p, "<path")) != NULL) { paths++; p++; }
+        assert_int_equal(circles, 3 * 7);
+        assert_int_equal(paths, 3 * 3);
+    }
+    /* inconsistent tracks are refused */
+    t.n_views = 3;
+    assert_int_equal(mvg_model_write_colmap(tmpdir, &m, &t, err, sizeof err), MVG_EINVAL);
+    mvg_model_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_json_round_trip),
+        cmocka_unit_test(test_json_malformed),
+        cmocka_unit_test(test_json_errors),
+        cmocka_unit_test(test_writers),
+    };
+    return cmocka_run_group_tests_name("model_io", tests, setup, NULL);
+}
