@@ -8,7 +8,7 @@
  * of one kind.  Schema (docs/formats.md):
  *
  *   { "format": "mvg-model 1", "status": "MVG_OK", "message": "...",
- *     "K": [[ku,s,pu],[0,kv,pv],[0,0,1]],
+ *     "K": [[ku,s,pu],[0,kv,pv],[0,0,1]]   (entries null after a failure),
  *     "K_std": {"k_u":..,"k_v":..,"skew":..,"p_u":..,"p_v":..} | null,
  *     "rms_px": x | null, "warnings": ["...", ...],
  *     "views": [{"name":"view000","R":[[..],[..],[..]],"t":[..],

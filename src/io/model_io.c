@@ -427,21 +427,22 @@ static int rd_num(rd *r, const mvg_js *v, int allow_null, mvg_real *out, const c
     return rd_fail(r, v, what);
 }
 
-static int rd_vec(rd *r, const mvg_js *v, int n, mvg_real *out, const char *what)
+/* a list of n numbers (null entries -> NaN when allow_null) */
+static int rd_vec(rd *r, const mvg_js *v, int n, int allow_null, mvg_real *out, const char *what)
 {
     int i;
     if (!v || v->type != MVG_JS_ARR || v->n != n) return rd_fail(r, v, what);
     for (i = 0; i < n; i++)
-        if (rd_num(r, &v->items[i], 0, out + i, what)) return 1;
+        if (rd_num(r, &v->items[i], allow_null, out + i, what)) return 1;
     return 0;
 }
 
-static int rd_mat3(rd *r, const mvg_js *v, mvg_real *out, const char *what)
+static int rd_mat3(rd *r, const mvg_js *v, int allow_null, mvg_real *out, const char *what)
 {
     int i;
     if (!v || v->type != MVG_JS_ARR || v->n != 3) return rd_fail(r, v, what);
     for (i = 0; i < 3; i++)
-        if (rd_vec(r, &v->items[i], 3, out + 3 * i, what)) return 1;
+        if (rd_vec(r, &v->items[i], 3, allow_null, out + 3 * i, what)) return 1;
     return 0;
 }
 
@@ -491,7 +492,8 @@ mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, m
     if (v && v->type == MVG_JS_STR) snprintf(m->status, sizeof m->status, "%s", v->str);
     v = mvg__js_get(&root, "message");
     if (v && v->type == MVG_JS_STR) snprintf(m->message, sizeof m->message, "%s", v->str);
-    bad = rd_mat3(&r, mvg__js_get(&root, "K"), m->K, "\"K\" must be a 3x3 list of numbers");
+    /* a failed reconstruction writes K as nulls */
+    bad = rd_mat3(&r, mvg__js_get(&root, "K"), 1, m->K, "\"K\" must be a 3x3 list of numbers");
     v = mvg__js_get(&root, "K_std");
     if (!bad && v && v->type == MVG_JS_OBJ) {
         static const char *const names[5] = {"k_u", "k_v", "skew", "p_u", "p_v"};
@@ -510,8 +512,8 @@ mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, m
         if (w->type != MVG_JS_OBJ) { bad = rd_fail(&r, w, "a view must be an object"); break; }
         f = mvg__js_get(w, "name");
         if (f && f->type == MVG_JS_STR && !(m->view_names[i] = dupstr(f->str))) { bad = rd_fail(&r, f, "out of memory"); break; }
-        bad = rd_mat3(&r, mvg__js_get(w, "R"), m->R + 9 * i, "view \"R\" must be a 3x3 list of numbers") ||
-              rd_vec(&r, mvg__js_get(w, "t"), 3, m->t + 3 * i, "view \"t\" must be a list of 3 numbers");
+        bad = rd_mat3(&r, mvg__js_get(w, "R"), 0, m->R + 9 * i, "view \"R\" must be a 3x3 list of numbers") ||
+              rd_vec(&r, mvg__js_get(w, "t"), 3, 0, m->t + 3 * i, "view \"t\" must be a list of 3 numbers");
         f = mvg__js_get(w, "rms_px");
         m->view_rms[i] = (mvg_real)NAN;
         if (!bad && f) bad = rd_num(&r, f, 1, &m->view_rms[i], "view \"rms_px\" must be a number or null");
@@ -522,7 +524,7 @@ mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, m
         const mvg_js *w = &points->items[i], *f;
         mvg_real tr;
         if (w->type != MVG_JS_OBJ) { bad = rd_fail(&r, w, "a point must be an object"); break; }
-        bad = rd_vec(&r, mvg__js_get(w, "X"), 3, m->X + 3 * i, "point \"X\" must be a list of 3 numbers");
+        bad = rd_vec(&r, mvg__js_get(w, "X"), 3, 0, m->X + 3 * i, "point \"X\" must be a list of 3 numbers");
         f = mvg__js_get(w, "track");
         if (!bad) bad = rd_num(&r, f ? f : w, 0, &tr, "point \"track\" must be an integer");
         if (!bad && (tr < 0 || tr > (mvg_real)2147483647 || tr != MVG_M(floor)(tr)))

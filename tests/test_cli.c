@@ -1,0 +1,170 @@
+/* tests/test_cli.c - end to end: the built `mvg` program on a synthetic
+ * scene, its JSON output checked against the ground truth; exit statuses
+ * and file:line messages for unusable input. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <unistd.h>
+#include <sys/wait.h>
+#include "testutil.h"
+#include "mvg/model_io.h"
+#include "mvg/horn.h"
+
+static char mvg_bin[1024], tmpdir[256];
+
+/* Run "mvg ARGS", stdout+stderr to tmpdir/out.txt; the exit status. */
+static int run(const char *args)
+{
+    char cmd[4096];
+    int rc;
+    snprintf(cmd, sizeof cmd, "%s %s > %s/out.txt 2>&1", mvg_bin, args, tmpdir);
+    rc = system(cmd);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static int output_has(const char *s)
+{
+    char path[300], buf[1 << 16];
+    size_t n;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/out.txt", tmpdir);
+    f = fopen(path, "r");
+    if (!f) return 0;
+    n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    if (!strstr(buf, s)) { print_error("output lacks '%s':\n%s\n", s, buf); return 0; }
+    return 1;
+}
+
+static void test_reconstruct_synthetic(void **state)
+{
+    char args[1024], path[300], err[256];
+    mvg_model m, tr;
+    mvg_real A[3 * 50], B[3 * 50], rms, sc;
+    unsigned char wsbuf[4096];
+    mvg_arena ws;
+    int i, j, n = 0;
+    (void)state;
+    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks --out %s/rec --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("overall RMS reprojection error"));
+    snprintf(path, sizeof path, "%s/rec/model.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
+    snprintf(path, sizeof path, "%s/scene/truth.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &tr, err, sizeof err));
+    assert_string_equal(m.status, "MVG_OK");
+    assert_int_equal(m.n_views, 15);
+    assert_int_equal(m.n_points, 50);
+    /* K within 1% of the truth (sigma 0.5 px: Hartley's Table 2 has errors
+     * of a few tenths of a pixel in p_u, p_v, k_v) */
+    assert_le(fabs((double)(m.K[0] - tr.K[0])), 0.01 * (double)tr.K[0]);
+    assert_le(fabs((double)(m.K[4] - tr.K[4])), 0.01 * (double)tr.K[4]);
+    assert_le(fabs((double)(m.K[2] - tr.K[2])), 0.01 * (double)tr.K[4]);
+    assert_le(fabs((double)(m.K[5] - tr.K[5])), 0.01 * (double)tr.K[4]);
+    assert_le(fabs((double)(m.K[1] - tr.K[1])), 0.01 * (double)tr.K[4]);
+    assert_true(m.has_K_std && m.K_std[0] > 0 && m.K_std[0] < 10);
+    /* residual near the noise: RMS of |dx, dy| ~ sigma sqrt(2) */
+    assert_true(m.rms_px > 0.5 * 0.5 && m.rms_px < 1.2 * 0.5 * 1.4143);
+    /* Delta_1: 3-D error after a similarity, below twice the paper's 8.36e-4 */
+    for (i = 0; i < m.n_points; i++) {
+        int k = m.track[i];
+        assert_true(k >= 0 && k < tr.n_points);
+        for (j = 0; j < 3; j++) { A[3 * n + j] = m.X[3 * i + j]; B[3 * n + j] = tr.X[3 * k + j]; }
+        n++;
+    }
+    mvg_arena_init(&ws, wsbuf, sizeof wsbuf);
+    assert_ok(mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, &sc, &rms, &ws));
+    assert_le(rms, 2 * 8.36e-4);
+    /* eval agrees */
+    snprintf(args, sizeof args, "eval %s/rec/model.json %s/scene/truth.json", tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("3-D RMS error after similarity alignment"));
+    /* the other files exist and are non-empty */
+    {
+        static const char *const files[] = {"points.ply", "cameras.txt", "images.txt", "points3D.txt", "model.svg"};
+        for (i = 0; i < 5; i++) {
+            FILE *f;
+            snprintf(path, sizeof path, "%s/rec/%s", tmpdir, files[i]);
+            f = fopen(path, "r");
+            assert_non_null(f);
+            fseek(f, 0, SEEK_END);
+            assert_true(ftell(f) > 100);
+            fclose(f);
+        }
+    }
+    mvg_model_free(&m);
+    mvg_model_free(&tr);
+}
+
+static void test_exit_statuses(void **state)
+{
+    char args[1024], path[300];
+    FILE *f;
+    (void)state;
+    assert_int_equal(run(""), 2);
+    assert_int_equal(run("--help"), 0);
+    assert_int_equal(run("frobnicate"), 2);
+    assert_int_equal(run("reconstruct --help"), 0);
+    assert_int_equal(run("synth --views 0"), 2);
+    assert_int_equal(run("reconstruct /nonexistent.tracks"), 2);
+    assert_true(output_has("/nonexistent.tracks"));
+    /* a malformed track file: the message names file and line */
+    snprintf(path, sizeof path, "%s/bad.tracks", tmpdir);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("mvg-tracks 1\nviews 3\ntracks 2\n0 0 1 2\n0 1 x 2\n", f);
+    fclose(f);
+    snprintf(args, sizeof args, "reconstruct %s", path);
+    assert_int_equal(run(args), 2);
+    assert_true(output_has("bad.tracks:5:"));
+    /* too few views: the reconstruction fails (1), model.json says why */
+    snprintf(args, sizeof args, "synth --views 2 --points 20 --seed 3 --out %s/two", tmpdir);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "reconstruct %s/two/scene.tracks --out %s/two --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args), 1);
+    {
+        mvg_model m;
+        char err[256];
+        snprintf(path, sizeof path, "%s/two/model.json", tmpdir);
+        assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
+        assert_true(strcmp(m.status, "MVG_OK") != 0);
+        assert_non_null(strstr(m.message, "failed"));
+        mvg_model_free(&m);
+    }
+}
+
+static void test_lp_command(void **state)
+{
+    char dir[512], args[1024];
+    (void)state;
+    if (!tu_data_dir("netlib-lp", dir, sizeof dir)) { skip(); return; }
+    snprintf(args, sizeof args, "lp %s/afiro.mps", dir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("status: optimal"));
+    assert_true(output_has("objective: -464.753142857"));
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reconstruct_synthetic),
+        cmocka_unit_test(test_exit_statuses),
+        cmocka_unit_test(test_lp_command),
+    };
+    char *slash;
+    (void)argc;
+    /* the program is built beside the tests: BUILD/tests/test_cli -> BUILD/tools/mvg */
+    snprintf(mvg_bin, sizeof mvg_bin, "%s", argv[0]);
+    slash = strrchr(mvg_bin, '/');
+    if (slash) snprintf(slash, sizeof mvg_bin - (size_t)(slash - mvg_bin), "/../tools/mvg");
+    else snprintf(mvg_bin, sizeof mvg_bin, "../tools/mvg");
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/mvg_cli_XXXXXX");
+    if (!mkdtemp(tmpdir)) return 1;
+    return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
+}
