@@ -57,8 +57,13 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
 	  mkdir -p $(FUZZ_DIR)/corpus_$$t; \
 	  cp -n tools/fuzz/seeds/$$t.* $(FUZZ_DIR)/corpus_$$t/ 2>/dev/null || true; \
 	  echo "== fuzz $$t for $(FUZZ_SECONDS) s"; \
-	  $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=0 \
-	      $(FUZZ_DIR)/corpus_$$t 2>&1 | tail -3 || exit 1; \
+	  if ! $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	      -artifact_prefix=$(FUZZ_DIR)/crash_$$t- $(FUZZ_DIR)/corpus_$$t > $(FUZZ_DIR)/$$t.log 2>&1; then \
+	    tail -40 $(FUZZ_DIR)/$$t.log; echo "fuzz $$t: FAILED (input saved as $(FUZZ_DIR)/crash_$$t-*)"; exit 1; \
+	  fi; \
+	  grep -E '^Done|^#[0-9]+ *DONE' $(FUZZ_DIR)/$$t.log | tail -1; \
 	done
 
+# CI: the demo must exit 0, and each reader is fuzzed for a bounded time
 ci-extra:: demo
+	$(MAKE) fuzz FUZZ_SECONDS=10
