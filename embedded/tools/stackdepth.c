@@ -6,9 +6,12 @@
  *
  * Prints "depth BYTES ROOT" and the chain (frame bytes per function).
  * Calls to functions without frame information (libc, libgcc) count 0 and
- * are listed; recursion makes the depth unbounded (reported, exit 2);
- * indirect calls (function pointers, e.g. user callbacks) are listed and
- * count 0: add the callee's depth yourself.  Host tool, not library code.
+ * are listed; recursion makes the depth unbounded (reported, exit 2).
+ * Indirect calls (function pointers: the LM/BA residual callbacks) are
+ * bounded by the deepest file-local (static) function that has no direct
+ * caller: such a function is only reachable through its address (else it
+ * would be unused), so it is a candidate target of every indirect call.
+ * Host tool, not library code.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,6 +33,7 @@ static node nodes[MAXN];
 static int nn;
 static int esrc[MAXE], edst[MAXE], ne;
 static int cycle_found;
+static int indirect = -1; /* the "__indirect_call" node */
 
 static int find(const char *name, int create)
 {
@@ -100,6 +104,18 @@ static long depth(int i)
     if (nodes[i].state == 2) return nodes[i].depth;
     if (nodes[i].state == 1) { cycle_found = 1; return 0; }
     nodes[i].state = 1;
+    if (i == indirect) {
+        int j;
+        for (j = 0; j < nn; j++) {
+            int called = 0;
+            if (nodes[j].bytes < 0 || !strchr(nodes[j].name, ':')) continue;
+            for (e = 0; e < ne && !called; e++) called = edst[e] == j;
+            if (!called) {
+                long d = depth(j);
+                if (d > best || nodes[i].next < 0) { best = d; nodes[i].next = j; }
+            }
+        }
+    }
     for (e = 0; e < ne; e++)
         if (esrc[e] == i) {
             long d = depth(edst[e]);
@@ -116,7 +132,8 @@ static void report(int root)
     printf("depth %ld %s\n", nodes[root].depth, nodes[root].name);
     for (i = root, k = 0; i >= 0 && k < 100; i = nodes[i].next, k++)
         printf("  %6ld  %s%s\n", nodes[i].bytes < 0 ? 0 : nodes[i].bytes, nodes[i].name,
-               nodes[i].bytes < 0 ? "  (no stack info: library/libc)" : "");
+               i == indirect ? "  (function pointer call)" :
+               nodes[i].bytes < 0 ? "  (no stack info: libc/libm/libgcc)" : "");
 }
 
 int main(int argc, char **argv)
@@ -128,6 +145,7 @@ int main(int argc, char **argv)
     }
     all = strcmp(argv[1], "-a") == 0;
     for (i = first; i < argc; i++) read_ci(argv[i]);
+    indirect = find("__indirect_call", 0);
     if (all) {
         long best = -1;
         for (i = 0; i < nn; i++)
@@ -140,14 +158,14 @@ int main(int argc, char **argv)
     if (root < 0) return 1;
     report(root);
     for (i = 0; i < nn; i++) {
-        if (nodes[i].state == 2 && nodes[i].bytes < 0 && strstr(nodes[i].name, "indirect"))
-            printf("indirect calls reached: add the deepest callback's stack\n");
+        if (i == indirect && nodes[i].state == 2)
+            printf("indirect calls reached: bounded by the deepest static function with no direct caller\n");
         if (nodes[i].state == 2 && nodes[i].dynamic)
             printf("dynamic (unbounded) frame: %s\n", nodes[i].name);
     }
     printf("external (no stack info, counted 0):");
     for (i = 0; i < nn; i++)
-        if (nodes[i].state == 2 && nodes[i].bytes < 0) printf(" %s", nodes[i].name);
+        if (nodes[i].state == 2 && nodes[i].bytes < 0 && i != indirect) printf(" %s", nodes[i].name);
     printf("\n");
     if (cycle_found) { printf("recursion found: depth unbounded\n"); return 2; }
     return 0;
