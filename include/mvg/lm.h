@@ -1,0 +1,268 @@
+/* mvg/lm.h - dense Levenberg-Marquardt least squares (Hartley §4).
+ *
+ * Finds x (n_params) minimising the weighted squared error
+ *
+ *     C(x) = eps^T W eps,   eps = yhat - f(x)              (Hartley §4.1)
+ *
+ * for a user function f: R^n_params -> R^n_resid, a goal vector yhat
+ * (NULL = zero) and a weight W (none = I, diagonal, or a full symmetric
+ * positive definite inverse covariance C^-1, Hartley §4.3).  The cost has no
+ * factor 1/2: it is the residual sum of squares (NIST's RSS, Hartley's
+ * ||eps||^2).
+ *
+ * ---------------------------------------------------------------- algorithm
+ * (the block-sparse LM of mvg/ba.h uses the same conventions)
+ *
+ * 1. Whitening.  W = S^T S with S = I, diag(sqrt(w_i)), or S = L^T from the
+ *    Cholesky factor W = L L^T.  The solver works on e = S eps and
+ *    A = S J (J = df/dx, n_resid x n_params), so N = A^T A = J^T W J and
+ *    g = A^T e = J^T W eps (Hartley §4.3: J^T C^-1 J delta = J^T C^-1 eps).
+ * 2. Damping (one "iteration" = one Jacobian, Hartley §4.2):
+ *      N' delta = g,   N' = N + lambda D,
+ *    with D = diag(N_ii) (Marquardt: N'_ii = (1 + lambda) N_ii) or D = I
+ *    (Levenberg, option MVG_LM_LEVENBERG).  A column of J that vanishes
+ *    (N_ii == 0, so g_i == 0 and delta_i == 0) gets D_ii = max_j N_jj to
+ *    keep N' positive definite.  The system is solved in the scaled
+ *    unknowns y_i = c_i delta_i, c_i = sqrt(that Marquardt D_ii) (Jacobi
+ *    scaling, exact in exact arithmetic), so the tests of step 3 do not
+ *    depend on the units of x; with Marquardt damping the iterates are
+ *    invariant under a rescaling x -> diag(s) x.
+ *    lambda starts at options.lambda0 (1e-3).  A trial x + delta whose cost
+ *    is strictly lower is accepted and lambda /= lambda_down (10), but never
+ *    below MVG_EPS (unless lambda0 was already below it).  Otherwise
+ *    lambda *= lambda_up (10; from 0 it jumps to MVG_EPS) and N' delta = g
+ *    is solved again with the same J, until a step lowers the cost, the
+ *    step is below the increment tolerance, or lambda exceeds lambda_max.
+ * 3. Linear solve: Cholesky of N' (mvg_chol_factor).  If N' is not
+ *    numerically positive definite, the same step is obtained from the
+ *    least-squares problem [A; sqrt(lambda D)] delta ~ [e; 0] by Householder
+ *    QR (mvg_qr_lstsq), which has half the condition number in digits.  If
+ *    that too is rank deficient the trial counts as a rejected step.
+ * 4. Finite differences (no Jacobian callback): column i of J is
+ *    (f(x + h_i e_i) - f(x)) / h_i with h_i = max(|diff_rel * x_i|,
+ *    diff_abs) = max(|1e-4 x_i|, 1e-6) by default (Hartley §4.3); the
+ *    central option uses (f(x + h_i e_i) - f(x - h_i e_i)) / (2 h_i).
+ *    h_i is rounded so that (x_i + h_i) - x_i is exact.
+ * 5. Stopping, tested in this order:
+ *      gradient:  max_j |g_j| / sqrt(N_jj * C) <= gtol (the cosine of the
+ *                 angle between e and a column of A, MINPACK's gtol), or
+ *                 g == 0, tested after each Jacobian;
+ *      increment: |delta_i| <= xtol * (|x_i| + xtol) for every i (Hartley
+ *                 §4.3's "minimum increment", per component so that
+ *                 parameters of different magnitudes count alike), tested
+ *                 on every trial step; an improving small step is still
+ *                 accepted first;
+ *      small cost: C <= ctol * C(x0) after an accepted step (a zero-residual
+ *                 problem solved to rounding level; default MVG_EPS^2);
+ *      cost:      (C_old - C_new) <= ftol * C_old after an accepted step;
+ *      lambda:    lambda > lambda_max without an improving step;
+ *      iterations: max_iter Jacobians.
+ * 6. After every accepted step the optional after_step callback may modify x
+ *    in place (Hartley §5 folds incremental rotations into base rotations).
+ *    If it changed any entry of x, f is evaluated again there.
+ *
+ * ---------------------------------------------------------------- statuses
+ * mvg_lm_solve returns
+ *   MVG_OK          converged (gradient, increment, cost) or no further
+ *                   reduction possible (lambda_max); x holds the solution;
+ *   MVG_ENOCONV     max_iter reached; x holds the best point found;
+ *   MVG_ECALLBACK   a callback (func, jac, after_step, progress) returned
+ *                   nonzero; x holds the last accepted point;
+ *   MVG_ENONFINITE  func or jac produced NaN/Inf (see nonfinite_retry);
+ *                   x holds the last accepted point (x0 if it was at x0);
+ *   MVG_ENOTPD      the full weight matrix is not positive definite
+ *                   (x untouched, report untouched);
+ *   MVG_EINVAL      NULL pointer, n_params < 1, n_resid < 0, a NaN/Inf in
+ *                   x0, yhat or the weights, negative diagonal weights, or
+ *                   invalid options (x and report untouched);
+ *   MVG_ENOMEM      arena smaller than mvg_lm_workspace (x and report
+ *                   untouched).
+ * In all cases except EINVAL/ENOMEM/ENOTPD the report is filled, and the
+ * arena is always restored to its entry mark.
+ */
+#ifndef MVG_LM_H
+#define MVG_LM_H
+#include "mvg/core.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* f = f(x): fill f[0..n_resid).  x must not be modified.  Return 0 to
+ * continue, nonzero to stop the solve (MVG_ECALLBACK). */
+typedef int (*mvg_lm_func)(void *user, const mvg_real *x, mvg_real *f);
+/* J = df/dx at x: J[i * n_params + j] = d f_i / d x_j (row-major,
+ * n_resid x n_params).  Return 0 to continue, nonzero to stop. */
+typedef int (*mvg_lm_jac)(void *user, const mvg_real *x, mvg_real *J);
+/* Called after every accepted step with the new x, which it may modify in
+ * place (Hartley §5).  Return 0 to continue, nonzero to stop. */
+typedef int (*mvg_lm_after_step)(void *user, mvg_real *x);
+
+typedef enum mvg_lm_weight {
+    MVG_LM_WEIGHT_NONE = 0,  /* W = I; weights ignored                       */
+    MVG_LM_WEIGHT_DIAG,      /* W = diag(weights[0..n_resid)), each >= 0     */
+    MVG_LM_WEIGHT_FULL       /* W = weights, n_resid x n_resid symmetric PD,
+                                row-major with leading dimension ldw; all
+                                entries must be finite, only the lower
+                                triangle is used                            */
+} mvg_lm_weight;
+
+typedef struct mvg_lm_problem {
+    int n_params;               /* m >= 1                                    */
+    int n_resid;                /* n >= 0 (usually >= n_params)              */
+    mvg_lm_func func;           /* required                                  */
+    mvg_lm_jac jac;             /* NULL: finite differences                  */
+    mvg_lm_after_step after_step; /* NULL: none                              */
+    void *user;                 /* passed to func, jac, after_step           */
+    const mvg_real *yhat;       /* goal vector (n_resid), NULL = zeros       */
+    mvg_lm_weight weight;
+    const mvg_real *weights;    /* see mvg_lm_weight; NULL with WEIGHT_NONE  */
+    int ldw;                    /* leading dimension for WEIGHT_FULL         */
+} mvg_lm_problem;
+
+typedef enum mvg_lm_damping {
+    MVG_LM_MARQUARDT = 0,       /* N'_ii = (1 + lambda) N_ii (Hartley §4.2)  */
+    MVG_LM_LEVENBERG            /* N' = N + lambda I                         */
+} mvg_lm_damping;
+
+typedef enum mvg_lm_diff {
+    MVG_LM_DIFF_FORWARD = 0,    /* n_params extra evaluations per Jacobian   */
+    MVG_LM_DIFF_CENTRAL         /* 2 n_params, error O(h^2) instead of O(h)  */
+} mvg_lm_diff;
+
+/* State passed to the progress callback after every accepted step. */
+typedef struct mvg_lm_iter {
+    int iteration;              /* 1, 2, ... (Jacobians evaluated so far)    */
+    mvg_real cost;              /* C at the accepted x                       */
+    mvg_real lambda;            /* damping for the next step                 */
+    mvg_real step_norm;         /* ||delta||_2 of the accepted step          */
+    mvg_real grad_cos;          /* gradient measure of the stop test 5       */
+    int n_fev;                  /* func calls so far                         */
+    const mvg_real *x;          /* current x (n_params), read-only           */
+} mvg_lm_iter;
+
+typedef int (*mvg_lm_progress)(void *user, const mvg_lm_iter *it);
+
+typedef struct mvg_lm_options {
+    int max_iter;               /* Jacobian evaluations                 100  */
+    mvg_real lambda0;           /* initial lambda                      1e-3  */
+    mvg_real lambda_up;         /* factor after a rejected step (> 1)    10  */
+    mvg_real lambda_down;       /* divisor after an accepted step (> 1)  10  */
+    mvg_real lambda_max;        /* give up above this                  1e16  */
+    mvg_real xtol;              /* increment tolerance  1e-2 sqrt(MVG_EPS)   */
+    mvg_real ftol;              /* relative cost reduction    100 MVG_EPS    */
+    mvg_real gtol;              /* gradient cosine                MVG_EPS    */
+    mvg_real ctol;              /* cost relative to C(x0)     MVG_EPS^2      */
+    mvg_lm_damping damping;     /*                           MVG_LM_MARQUARDT */
+    mvg_lm_diff diff;           /*                        MVG_LM_DIFF_FORWARD */
+    mvg_real diff_rel;          /* relative difference step           1e-4  */
+    mvg_real diff_abs;          /* absolute difference step           1e-6  */
+    int nonfinite_retry;        /* 0: a NaN/Inf f at a trial point ends the
+                                   solve (MVG_ENONFINITE); 1: the trial is
+                                   rejected and lambda raised, as a failed
+                                   step (NaN at x0 or in J still ends it).  0 */
+    mvg_lm_progress progress;   /* NULL: none                                */
+    void *progress_user;
+} mvg_lm_options;
+
+typedef enum mvg_lm_termination {
+    MVG_LM_NOT_RUN = 0,         /* never started (report of a failed check)  */
+    MVG_LM_CONV_GRAD,           /* gradient test 5; x is a stationary point  */
+    MVG_LM_CONV_STEP,           /* increment below xtol                      */
+    MVG_LM_CONV_COST,           /* relative cost reduction below ftol        */
+    MVG_LM_CONV_SMALL_COST,     /* C <= ctol C(x0)                           */
+    MVG_LM_NO_REDUCTION,        /* lambda > lambda_max: no step lowers C; x
+                                   is a minimum to working precision, or J
+                                   is wrong                                  */
+    MVG_LM_MAX_ITER,            /* MVG_ENOCONV; x is the best point found    */
+    MVG_LM_USER_STOP,           /* MVG_ECALLBACK; x = last accepted point    */
+    MVG_LM_NONFINITE            /* MVG_ENONFINITE; x = last accepted point   */
+} mvg_lm_termination;
+
+typedef struct mvg_lm_report {
+    mvg_lm_termination termination;
+    int iterations;             /* Jacobians evaluated                       */
+    int n_fev;                  /* func calls, finite differences included   */
+    int n_jev;                  /* Jacobians (analytic or differenced)       */
+    int n_solves;               /* damped systems solved                     */
+    int n_qr;                   /* ... of which by the QR fallback           */
+    int n_rejected;             /* trial steps that did not lower C          */
+    mvg_real initial_cost;      /* C(x0)                                     */
+    mvg_real final_cost;        /* C at the returned x                       */
+    mvg_real lambda;            /* final lambda                              */
+    mvg_real grad_cos;          /* last gradient measure (test 5)            */
+    mvg_real step_norm;         /* last accepted ||delta||_2                 */
+} mvg_lm_report;
+
+/* Fill o with the defaults listed in mvg_lm_options.  o NULL: no-op. */
+void mvg_lm_options_default(mvg_lm_options *o);
+/* MVG_OK if every option is in range (max_iter >= 1, lambda0 >= 0,
+ * ctol >= 0,
+ * lambda_up > 1, lambda_down > 1, lambda_max > lambda0, tolerances >= 0,
+ * diff_rel > 0 or diff_abs > 0, enums valid), MVG_EINVAL otherwise. */
+mvg_status mvg_lm_options_check(const mvg_lm_options *o);
+
+/* Static name of a termination reason ("converged: gradient", ...). */
+const char *mvg_lm_termination_name(mvg_lm_termination t);
+
+/* Bytes of arena mvg_lm_solve needs (SIZE_MAX on overflow or invalid
+ * dimensions).  Covers every weight kind, damping and difference scheme:
+ * O(n_resid * n_params + n_params^2), plus n_resid^2 for WEIGHT_FULL. */
+size_t mvg_lm_workspace(const mvg_lm_problem *p);
+
+/* Minimise C(x) from x (in: x0, out: solution; n_params).  o may be NULL
+ * (defaults).  report may be NULL.  See the status list above. */
+mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
+                        mvg_real *x, mvg_lm_report *report, mvg_arena *ws);
+
+/* ---------------------------------------------------------------- covariance */
+
+typedef enum mvg_lm_cov_scale {
+    MVG_LM_COV_RESIDUAL = 0,    /* (J^T W J)^-1 * C / (n_resid - n_params):
+                                   the residual variance estimates the
+                                   unknown noise level (NIST's convention)   */
+    MVG_LM_COV_UNSCALED         /* (J^T W J)^-1: W is the true C^-1          */
+} mvg_lm_cov_scale;
+
+/* Bytes of arena mvg_lm_covariance needs (SIZE_MAX on overflow). */
+size_t mvg_lm_covariance_workspace(const mvg_lm_problem *p);
+
+/* Covariance of the estimate at x (usually the solution of mvg_lm_solve):
+ * cov (n_params x n_params, leading dimension ldc) = (J^T W J)^-1, times
+ * C(x) / (n_resid - n_params) for MVG_LM_COV_RESIDUAL.  J is evaluated
+ * once (analytic, or differenced as options o say; o may be NULL).  The
+ * inverse is formed from the QR factor R of S J, (R^T R)^-1, never from the
+ * normal equations.  *sigma2 (may be NULL) gets C(x) / (n_resid - n_params)
+ * (0 when n_resid == n_params).
+ * Statuses: MVG_OK; MVG_EINVAL (as mvg_lm_solve, cov NULL, ldc < n_params,
+ * or n_resid <= n_params with COV_RESIDUAL); MVG_ESINGULAR (J^T W J
+ * numerically singular: the parameters are not all determined);
+ * MVG_ENONFINITE, MVG_ECALLBACK (from func/jac); MVG_ENOTPD (weights);
+ * MVG_ENOMEM.  cov and sigma2 are written only on MVG_OK. */
+mvg_status mvg_lm_covariance(const mvg_lm_problem *p, const mvg_lm_options *o,
+                             const mvg_real *x, mvg_lm_cov_scale scale,
+                             mvg_real *cov, int ldc, mvg_real *sigma2,
+                             mvg_arena *ws);
+
+/* ---------------------------------------------------------------- Jacobian check */
+
+/* Bytes of arena mvg_lm_check_jacobian needs (SIZE_MAX on overflow). */
+size_t mvg_lm_check_jacobian_workspace(const mvg_lm_problem *p);
+
+/* Compare p->jac at x with central differences D of p->func (step
+ * h_j = cbrt(MVG_EPS) * max(|x_j|, 1); weights and yhat are ignored).
+ * *max_err gets
+ *     max_ij |J_ij - D_ij| / (|J_ij| + |D_ij| + |f_i| / max(|x_j|, 1)),
+ * a number in [0, 1]: about MVG_EPS^(2/3) (1e-10 in double, 1e-5 in
+ * float) times the function's curvature for a correct Jacobian, 0.1 to 1
+ * for a wrong entry.  *row, *col (may be NULL) get the worst entry.
+ * Statuses: MVG_OK; MVG_EINVAL (NULL p/func/jac/x/max_err/ws, bad dims,
+ * NaN in x); MVG_ENONFINITE (f, J or a difference not finite);
+ * MVG_ECALLBACK; MVG_ENOMEM.  Outputs are written only on MVG_OK. */
+mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
+                                 mvg_real *max_err, int *row, int *col,
+                                 mvg_arena *ws);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MVG_LM_H */

@@ -1,0 +1,354 @@
+/* src/opt/lm.c - dense Levenberg-Marquardt, Hartley §4.2-4.3 (conventions
+ * in include/mvg/lm.h). */
+#include <string.h>
+#include "mvg/blas.h"
+#include "mvg/chol.h"
+#include "mvg/qr.h"
+#include "lm_priv.h"
+
+void mvg_lm_options_default(mvg_lm_options *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->max_iter = 100;
+    o->lambda0 = MVG_R(1e-3);               /* Hartley §4.2 */
+    o->lambda_up = MVG_R(10.0);
+    o->lambda_down = MVG_R(10.0);
+    o->lambda_max = MVG_R(1e16);
+    o->xtol = MVG_R(1e-2) * MVG_M(sqrt)(MVG_EPS);
+    o->ftol = MVG_R(100.0) * MVG_EPS;
+    o->gtol = MVG_EPS;
+    o->ctol = MVG_EPS * MVG_EPS;
+    o->damping = MVG_LM_MARQUARDT;
+    o->diff = MVG_LM_DIFF_FORWARD;
+    o->diff_rel = MVG_R(1e-4);              /* Hartley §4.3 */
+    o->diff_abs = MVG_R(1e-6);
+    o->nonfinite_retry = 0;
+    o->progress = NULL;
+    o->progress_user = NULL;
+}
+
+static int lm_nonneg(mvg_real v) { return isfinite(v) && v >= 0; }
+
+mvg_status mvg_lm_options_check(const mvg_lm_options *o)
+{
+    if (!o || o->max_iter < 1) return MVG_EINVAL;
+    if (!lm_nonneg(o->lambda0) || !lm_nonneg(o->xtol) || !lm_nonneg(o->ftol) ||
+        !lm_nonneg(o->gtol) || !lm_nonneg(o->ctol) || !lm_nonneg(o->diff_rel) || !lm_nonneg(o->diff_abs))
+        return MVG_EINVAL;
+    if (!(o->lambda_up > 1) || !isfinite(o->lambda_up) || !(o->lambda_down > 1) ||
+        !isfinite(o->lambda_down) || !isfinite(o->lambda_max) ||
+        !(o->lambda_max > o->lambda0))
+        return MVG_EINVAL;
+    if (o->diff_rel == 0 && o->diff_abs == 0) return MVG_EINVAL;
+    if (o->damping != MVG_LM_MARQUARDT && o->damping != MVG_LM_LEVENBERG) return MVG_EINVAL;
+    if (o->diff != MVG_LM_DIFF_FORWARD && o->diff != MVG_LM_DIFF_CENTRAL) return MVG_EINVAL;
+    if (o->nonfinite_retry != 0 && o->nonfinite_retry != 1) return MVG_EINVAL;
+    return MVG_OK;
+}
+
+const char *mvg_lm_termination_name(mvg_lm_termination t)
+{
+    switch (t) {
+    case MVG_LM_NOT_RUN: return "not run";
+    case MVG_LM_CONV_GRAD: return "converged: gradient";
+    case MVG_LM_CONV_STEP: return "converged: increment";
+    case MVG_LM_CONV_COST: return "converged: cost reduction";
+    case MVG_LM_CONV_SMALL_COST: return "converged: cost at rounding level";
+    case MVG_LM_NO_REDUCTION: return "no further reduction (lambda_max)";
+    case MVG_LM_MAX_ITER: return "iteration limit";
+    case MVG_LM_USER_STOP: return "stopped by a callback";
+    case MVG_LM_NONFINITE: return "non-finite function value or Jacobian";
+    }
+    return "unknown termination";
+}
+
+/* Arena layout of mvg_lm_solve beyond the shared scratch. */
+static size_t lm_own_workspace(int m, int n)
+{
+    size_t mm = mvg_size_mul((size_t)m, (size_t)m), nm = (size_t)n + (size_t)m;
+    size_t w = 0;
+    int k;
+    for (k = 0; k < 6; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)m)); /* x0 g D c delta xs */
+    for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)n)); /* ft et */
+    for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals(mm));        /* N Nf */
+    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(nm, (size_t)m)));       /* Aq */
+    w = mvg_size_add(w, mvg_ws_reals(nm));                                /* bq */
+    return mvg_size_add(w, mvg_qr_lstsq_workspace((int)nm, m, 1));
+}
+
+size_t mvg_lm_workspace(const mvg_lm_problem *p)
+{
+    size_t w;
+    if (!p || p->n_params < 1 || p->n_resid < 0) return SIZE_MAX;
+    if ((size_t)p->n_resid + (size_t)p->n_params > (size_t)INT32_MAX) return SIZE_MAX;
+    w = mvg__lm_ctx_workspace(p);
+    w = mvg_size_add(w, mvg__lm_scratch_workspace(p->n_params, p->n_resid));
+    return mvg_size_add(w, lm_own_workspace(p->n_params, p->n_resid));
+}
+
+/* Damped solve (mvg/lm.h steps 2-3) in the variables y = diag(c) delta,
+ * c_i = sqrt(D^M_ii) (Marquardt's D), so that the positive-definiteness and rank
+ * tests do not depend on the units of x:
+ *   (C^-1 N C^-1 + lambda C^-1 D C^-1) y = C^-1 g.
+ * Returns 0 (delta set), 1 (solved by QR), -1 (singular). */
+static int lm_solve_damped(int m, int n, const mvg_real *N, const mvg_real *A,
+                           const mvg_real *e, const mvg_real *g, const mvg_real *D,
+                           const mvg_real *c, mvg_real lambda, mvg_real *Nf,
+                           mvg_real *Aq, mvg_real *bq, mvg_real *delta, mvg_arena *ws)
+{
+    int i, j, nq = n + m;
+    for (i = 0; i < m; i++) {
+        for (j = 0; j < m; j++)
+            Nf[(size_t)i * m + j] = N[(size_t)i * m + j] / (c[i] * c[j]);
+        Nf[(size_t)i * m + i] += lambda * D[i] / (c[i] * c[i]);
+        delta[i] = g[i] / c[i];
+    }
+    if (mvg_chol_factor(m, Nf, m) == MVG_OK &&
+        mvg_chol_solve_factored(m, 1, Nf, m, delta, 1) == MVG_OK &&
+        mvg_all_finite(delta, (size_t)m)) {
+        for (i = 0; i < m; i++) delta[i] /= c[i];
+        return 0;
+    }
+    /* QR fallback: [A C^-1; sqrt(lambda D) C^-1] y ~ [e; 0] */
+    for (i = 0; i < n; i++)
+        for (j = 0; j < m; j++) Aq[(size_t)i * m + j] = A[(size_t)i * m + j] / c[j];
+    memset(Aq + (size_t)n * m, 0, (size_t)m * (size_t)m * sizeof *Aq);
+    for (i = 0; i < m; i++) Aq[(size_t)(n + i) * m + i] = MVG_M(sqrt)(lambda * D[i]) / c[i];
+    memcpy(bq, e, (size_t)n * sizeof *bq);
+    memset(bq + n, 0, (size_t)m * sizeof *bq);
+    if (mvg_qr_lstsq(nq, m, 1, Aq, m, bq, 1, delta, 1, NULL, ws) != MVG_OK ||
+        !mvg_all_finite(delta, (size_t)m))
+        return -1;
+    for (i = 0; i < m; i++) delta[i] /= c[i];
+    return 1;
+}
+
+/* Gradient measure of stop test 5: max_j |g_j| / sqrt(N_jj C). */
+static mvg_real lm_grad_cos(int m, const mvg_real *N, const mvg_real *g, mvg_real cost)
+{
+    mvg_real worst = 0, sc = MVG_M(sqrt)(cost);
+    int j;
+    for (j = 0; j < m; j++) {
+        mvg_real d = MVG_M(sqrt)(N[(size_t)j * m + j]) * sc, v;
+        if (g[j] == 0 || d == 0) continue;  /* zero column (to working precision) */
+        v = MVG_M(fabs)(g[j]) / d;
+        if (v > worst) worst = v;
+    }
+    return worst;
+}
+
+/* increment test of step 5: |delta_i| <= xtol (|x_i| + xtol) for all i */
+static int lm_small_step(int m, const mvg_real *x, const mvg_real *delta, mvg_real xtol)
+{
+    int i;
+    for (i = 0; i < m; i++)
+        if (!(MVG_M(fabs)(delta[i]) <= xtol * (MVG_M(fabs)(x[i]) + xtol))) return 0;
+    return 1;
+}
+
+static mvg_real lm_raise(mvg_real lambda, const mvg_lm_options *o)
+{
+    return lambda > 0 ? lambda * o->lambda_up : MVG_EPS;
+}
+
+static mvg_real lm_lower(mvg_real lambda, const mvg_lm_options *o)
+{
+    mvg_real l = lambda / o->lambda_down;
+    if (lambda > MVG_EPS && l < MVG_EPS) l = MVG_EPS;
+    return lambda > MVG_EPS ? l : lambda;
+}
+
+static mvg_lm_termination lm_term_of(mvg_status st)
+{
+    return st == MVG_ECALLBACK ? MVG_LM_USER_STOP : MVG_LM_NONFINITE;
+}
+
+mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
+                        mvg_real *x, mvg_lm_report *report, mvg_arena *ws)
+{
+    mvg_lm_options def;
+    mvg_lm_report r;
+    mvg__lm_ctx ctx;
+    mvg__lm_scratch s;
+    mvg_real *x0, *g, *D, *c, *delta, *xs, *ft, *et, *N, *Nf, *Aq, *bq;
+    mvg_real cost, cost_t = 0, lambda;
+    mvg_status st;
+    size_t mark, need;
+    int m, n, i, kind;
+
+    if (!o) {
+        mvg_lm_options_default(&def);
+        o = &def;
+    }
+    st = mvg__lm_check_problem(p);
+    if (st != MVG_OK) return st;
+    if (!x || !ws || mvg_lm_options_check(o) != MVG_OK) return MVG_EINVAL;
+    m = p->n_params;
+    n = p->n_resid;
+    if (!mvg_all_finite(x, (size_t)m)) return MVG_EINVAL;
+    need = mvg_lm_workspace(p);
+    if (need == SIZE_MAX || mvg_arena_remaining(ws) < need) return MVG_ENOMEM;
+
+    mark = mvg_arena_mark(ws);
+    st = mvg__lm_ctx_init(&ctx, p, ws);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    mvg__lm_scratch_alloc(&s, m, n, ws);
+    x0 = mvg_arena_reals(ws, (size_t)m);
+    g = mvg_arena_reals(ws, (size_t)m);
+    D = mvg_arena_reals(ws, (size_t)m);
+    c = mvg_arena_reals(ws, (size_t)m);
+    delta = mvg_arena_reals(ws, (size_t)m);
+    xs = mvg_arena_reals(ws, (size_t)m);
+    ft = mvg_arena_reals(ws, (size_t)n);
+    et = mvg_arena_reals(ws, (size_t)n);
+    N = mvg_arena_reals(ws, (size_t)m * (size_t)m);
+    Nf = mvg_arena_reals(ws, (size_t)m * (size_t)m);
+    Aq = mvg_arena_reals(ws, ((size_t)n + (size_t)m) * (size_t)m);
+    bq = mvg_arena_reals(ws, (size_t)n + (size_t)m);
+
+    memset(&r, 0, sizeof r);
+    r.termination = MVG_LM_NOT_RUN;
+    memcpy(x0, x, (size_t)m * sizeof *x);
+    lambda = o->lambda0;
+    r.initial_cost = r.final_cost = -1;
+
+    st = mvg__lm_resid(&ctx, x0, s.f, s.e, &cost);
+    if (st != MVG_OK) {
+        r.termination = lm_term_of(st);
+        goto done;
+    }
+    r.initial_cost = r.final_cost = cost;
+
+    for (;;) {
+        int accepted = 0, small = 0;
+        mvg_real dn = 0, old = cost, maxd = 0;
+        if (r.iterations >= o->max_iter) {
+            r.termination = MVG_LM_MAX_ITER;
+            st = MVG_ENOCONV;
+            break;
+        }
+        r.iterations++;
+        r.n_jev++;
+        st = mvg__lm_jacobian(&ctx, o, x0, s.f, s.A, s.xt, s.fp, s.fm);
+        if (st != MVG_OK) {
+            r.termination = lm_term_of(st);
+            break;
+        }
+        /* N = A^T A = J^T W J, g = A^T e = J^T W eps (Hartley §4.3) */
+        mvg_mat_ata(n, m, s.A, m, N, m);
+        mvg_mat_tvec(n, m, s.A, m, s.e, g);
+        r.grad_cos = lm_grad_cos(m, N, g, cost);
+        if (r.grad_cos <= o->gtol) {
+            r.termination = MVG_LM_CONV_GRAD;
+            break;
+        }
+        /* D_i = N_ii, or max_j N_jj for a vanishing column (g_i = 0 there) */
+        for (i = 0; i < m; i++)
+            if (N[(size_t)i * m + i] > maxd) maxd = N[(size_t)i * m + i];
+        for (i = 0; i < m; i++) {
+            mvg_real d = N[(size_t)i * m + i];
+            c[i] = MVG_M(sqrt)(d > 0 ? d : maxd);
+            D[i] = o->damping == MVG_LM_MARQUARDT ? c[i] * c[i] : MVG_R(1.0);
+        }
+        /* one LM iteration: raise lambda until a step lowers C (§4.2) */
+        while (!accepted) {
+            r.n_solves++;
+            kind = lm_solve_damped(m, n, N, s.A, s.e, g, D, c, lambda, Nf, Aq, bq,
+                                   delta, ws);
+            if (kind == 1) r.n_qr++;
+            small = 0;
+            if (kind >= 0) {
+                dn = mvg_vec_norm2(m, delta);
+                small = lm_small_step(m, x0, delta, o->xtol);
+                for (i = 0; i < m; i++) s.xt[i] = x0[i] + delta[i];
+                st = mvg__lm_resid(&ctx, s.xt, ft, et, &cost_t);
+                if (st == MVG_ECALLBACK || (st == MVG_ENONFINITE && !o->nonfinite_retry)) {
+                    r.termination = lm_term_of(st);
+                    goto done;
+                }
+                accepted = st == MVG_OK && cost_t < cost;
+            }
+            if (accepted) break;
+            r.n_rejected++;
+            if (small) {
+                r.termination = MVG_LM_CONV_STEP;
+                st = MVG_OK;
+                goto done;
+            }
+            lambda = lm_raise(lambda, o);
+            if (lambda > o->lambda_max) {
+                r.termination = MVG_LM_NO_REDUCTION;
+                st = MVG_OK;
+                goto done;
+            }
+        }
+        /* accepted step: x <- x + delta, lambda /= 10 (§4.2) */
+        memcpy(x0, s.xt, (size_t)m * sizeof *x0);
+        memcpy(s.f, ft, (size_t)n * sizeof *ft);
+        memcpy(s.e, et, (size_t)n * sizeof *et);
+        cost = cost_t;
+        lambda = lm_lower(lambda, o);
+        r.step_norm = dn;
+        if (p->after_step) {
+            /* Hartley §5: the callback may rewrite x (fold rotations) */
+            memcpy(xs, x0, (size_t)m * sizeof *xs);
+            if (p->after_step(p->user, x0) != 0) {
+                memcpy(x0, xs, (size_t)m * sizeof *xs);
+                r.termination = MVG_LM_USER_STOP;
+                st = MVG_ECALLBACK;
+                goto done;
+            }
+            if (memcmp(xs, x0, (size_t)m * sizeof *xs) != 0) {
+                st = mvg__lm_resid(&ctx, x0, s.f, s.e, &cost_t);
+                if (st != MVG_OK) {      /* keep the last good point */
+                    memcpy(x0, xs, (size_t)m * sizeof *xs);
+                    memcpy(s.f, ft, (size_t)n * sizeof *ft);
+                    memcpy(s.e, et, (size_t)n * sizeof *et);
+                    r.termination = lm_term_of(st);
+                    goto done;
+                }
+                cost = cost_t;
+            }
+        }
+        if (o->progress) {
+            mvg_lm_iter it;
+            it.iteration = r.iterations;
+            it.cost = cost;
+            it.lambda = lambda;
+            it.step_norm = dn;
+            it.grad_cos = r.grad_cos;
+            it.n_fev = ctx.n_fev;
+            it.x = x0;
+            if (o->progress(o->progress_user, &it) != 0) {
+                r.termination = MVG_LM_USER_STOP;
+                st = MVG_ECALLBACK;
+                goto done;
+            }
+        }
+        if (small) {
+            r.termination = MVG_LM_CONV_STEP;
+            break;
+        }
+        if (cost <= o->ctol * r.initial_cost) {
+            r.termination = MVG_LM_CONV_SMALL_COST;
+            break;
+        }
+        if (old - cost <= o->ftol * old) {
+            r.termination = MVG_LM_CONV_COST;
+            break;
+        }
+    }
+done:
+    r.final_cost = cost;
+    if (r.termination == MVG_LM_NOT_RUN || r.initial_cost < 0) r.final_cost = -1;
+    r.lambda = lambda;
+    r.n_fev = ctx.n_fev;
+    if (r.initial_cost >= 0) memcpy(x, x0, (size_t)m * sizeof *x);
+    if (report) *report = r;
+    mvg_arena_reset(ws, mark);
+    return st;
+}

@@ -1,0 +1,81 @@
+/* src/opt/lm_check.c - compare a user Jacobian with central differences
+ * (the role of MINPACK's chkder / levmar's dlevmar_chkjac). */
+#include <string.h>
+#include "lm_priv.h"
+
+size_t mvg_lm_check_jacobian_workspace(const mvg_lm_problem *p)
+{
+    size_t w;
+    if (!p || p->n_params < 1 || p->n_resid < 0) return SIZE_MAX;
+    w = mvg__lm_scratch_workspace(p->n_params, p->n_resid);
+    /* a second n x m block for the differenced Jacobian */
+    return mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)p->n_params,
+                                                     (size_t)p->n_resid)));
+}
+
+mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
+                                 mvg_real *max_err, int *row, int *col,
+                                 mvg_arena *ws)
+{
+    mvg__lm_scratch s;
+    mvg_real *Dj, worst = 0, h0 = MVG_M(cbrt)(MVG_EPS);
+    size_t mark, need;
+    int m, n, i, j, wi = 0, wj = 0;
+    mvg_status st = MVG_OK;
+
+    if (!p || !p->func || !p->jac || p->n_params < 1 || p->n_resid < 0 || !x ||
+        !max_err || !ws || !mvg_all_finite(x, (size_t)p->n_params))
+        return MVG_EINVAL;
+    m = p->n_params;
+    n = p->n_resid;
+    need = mvg_lm_check_jacobian_workspace(p);
+    if (need == SIZE_MAX || mvg_arena_remaining(ws) < need) return MVG_ENOMEM;
+    mark = mvg_arena_mark(ws);
+    mvg__lm_scratch_alloc(&s, m, n, ws);
+    Dj = mvg_arena_reals(ws, (size_t)n * (size_t)m);
+
+    if (p->func(p->user, x, s.f) != 0 || p->jac(p->user, x, s.A) != 0) {
+        st = MVG_ECALLBACK;
+        goto done;
+    }
+    if (!mvg_all_finite(s.f, (size_t)n) || !mvg_all_finite(s.A, (size_t)n * (size_t)m)) {
+        st = MVG_ENONFINITE;
+        goto done;
+    }
+    memcpy(s.xt, x, (size_t)m * sizeof *x);
+    for (j = 0; j < m; j++) {
+        mvg_real ax = MVG_M(fabs)(x[j]), h = h0 * (ax > 1 ? ax : 1);
+        s.xt[j] = x[j] + h;
+        h = s.xt[j] - x[j];
+        if (p->func(p->user, s.xt, s.fp) != 0) { st = MVG_ECALLBACK; goto done; }
+        s.xt[j] = x[j] - h;
+        if (p->func(p->user, s.xt, s.fm) != 0) { st = MVG_ECALLBACK; goto done; }
+        s.xt[j] = x[j];
+        for (i = 0; i < n; i++) Dj[(size_t)i * m + j] = (s.fp[i] - s.fm[i]) / (h + h);
+    }
+    if (!mvg_all_finite(Dj, (size_t)n * (size_t)m)) {
+        st = MVG_ENONFINITE;
+        goto done;
+    }
+    /* error relative to the entry, floored by the derivative's natural
+     * scale |f_i| / max(|x_j|, 1) so that exact zeros do not blow it up */
+    for (i = 0; i < n; i++)
+        for (j = 0; j < m; j++) {
+            mvg_real a = s.A[(size_t)i * m + j], d = Dj[(size_t)i * m + j];
+            mvg_real ax = MVG_M(fabs)(x[j]);
+            mvg_real den = MVG_M(fabs)(a) + MVG_M(fabs)(d) +
+                           MVG_M(fabs)(s.f[i]) / (ax > 1 ? ax : 1) + MVG_REAL_MIN;
+            mvg_real err = MVG_M(fabs)(a - d) / den;
+            if (err > worst) {
+                worst = err;
+                wi = i;
+                wj = j;
+            }
+        }
+    *max_err = worst;
+    if (row) *row = wi;
+    if (col) *col = wj;
+done:
+    mvg_arena_reset(ws, mark);
+    return st;
+}
