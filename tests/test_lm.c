@@ -104,6 +104,7 @@ static void test_rosenbrock(void **state)
     check_rosen(NULL, MVG_LM_DIFF_FORWARD, MVG_LM_MARQUARDT);
     check_rosen(NULL, MVG_LM_DIFF_CENTRAL, MVG_LM_MARQUARDT);
     check_rosen(rosen_j, MVG_LM_DIFF_FORWARD, MVG_LM_LEVENBERG);
+    check_rosen(rosen_j, MVG_LM_DIFF_FORWARD, MVG_LM_MARQUARDT_MAX);
 }
 
 /* ---------------------------------------------------------------- Powell singular */
@@ -370,16 +371,18 @@ static int scaled_j(void *u, const mvg_real *x, mvg_real *J)
     return 0;
 }
 
-static void test_marquardt_scaling(void **state)
+static void check_scaling(mvg_lm_damping damp)
 {
     exp_data d;
     scaled q1, q2;
     mvg_lm_report r1, r2;
     mvg_lm_problem p1, p2;
+    mvg_lm_options o;
     mvg_real x1[3] = {1, MVG_R(0.1), 0}, x2[3];
     int k;
-    (void)state;
     exp_make(&d, 0.05);
+    mvg_lm_options_default(&o);
+    o.damping = damp;
     q1.d = q2.d = &d;
     q1.s[0] = q1.s[1] = q1.s[2] = 1;
     /* powers of two: the rescaling itself is exact in floating point */
@@ -388,11 +391,18 @@ static void test_marquardt_scaling(void **state)
     p1 = make_problem(3, EXP_N, scaled_f, scaled_j, &q1);
     p2 = make_problem(3, EXP_N, scaled_f, scaled_j, &q2);
     p1.yhat = p2.yhat = d.y;
-    assert_ok(run(&p1, NULL, x1, &r1));
-    assert_ok(run(&p2, NULL, x2, &r2));
+    assert_ok(run(&p1, &o, x1, &r1));
+    assert_ok(run(&p2, &o, x2, &r2));
     assert_int_equal(r1.iterations, r2.iterations);
     assert_int_equal(r1.n_rejected, r2.n_rejected);
     for (k = 0; k < 3; k++) assert_near(x2[k] / q2.s[k], x1[k], TOL(1e4) * (1 + fabs((double)x1[k])));
+}
+
+static void test_marquardt_scaling(void **state)
+{
+    (void)state;
+    check_scaling(MVG_LM_MARQUARDT);
+    check_scaling(MVG_LM_MARQUARDT_MAX);
 }
 
 /* ---------------------------------------------------------------- rank deficiency */
@@ -918,7 +928,8 @@ static void test_check_jacobian(void **state)
     assert_le(err, 100 * pow(TOL(1), 2.0 / 3.0));
     p.jac = bad_j;
     assert_ok(mvg_lm_check_jacobian(&p, x, &err, &row, &col, &t.a));
-    assert_true(err > 0.01);
+    /* 5% off on an entry of 2.8 against the floor ||f|| / |x_1| = 11 */
+    assert_true(err > 0.005);
     assert_int_equal(row, 7);
     assert_int_equal(col, 1);
     p.jac = NULL;

@@ -121,7 +121,11 @@ typedef struct mvg_lm_problem {
 
 typedef enum mvg_lm_damping {
     MVG_LM_MARQUARDT = 0,       /* N'_ii = (1 + lambda) N_ii (Hartley §4.2)  */
-    MVG_LM_LEVENBERG            /* N' = N + lambda I                         */
+    MVG_LM_LEVENBERG,           /* N' = N + lambda I                         */
+    MVG_LM_MARQUARDT_MAX        /* N'_ii = N_ii + lambda max_k N_ii(x_k), the
+                                   largest N_ii met so far (Moré 1978, as in
+                                   MINPACK): a column that fades far from the
+                                   solution keeps its damping               */
 } mvg_lm_damping;
 
 typedef enum mvg_lm_diff {
@@ -248,13 +252,18 @@ mvg_status mvg_lm_covariance(const mvg_lm_problem *p, const mvg_lm_options *o,
 /* Bytes of arena mvg_lm_check_jacobian needs (SIZE_MAX on overflow). */
 size_t mvg_lm_check_jacobian_workspace(const mvg_lm_problem *p);
 
-/* Compare p->jac at x with central differences D of p->func (step
- * h_j = cbrt(MVG_EPS) * max(|x_j|, 1); weights and yhat are ignored).
- * *max_err gets
- *     max_ij |J_ij - D_ij| / (|J_ij| + |D_ij| + |f_i| / max(|x_j|, 1)),
- * a number in [0, 1]: about MVG_EPS^(2/3) (1e-10 in double, 1e-5 in
- * float) times the function's curvature for a correct Jacobian, 0.1 to 1
- * for a wrong entry.  *row, *col (may be NULL) get the worst entry.
+/* Compare p->jac at x with central differences D of p->func (relative
+ * step h_j = cbrt(MVG_EPS) * |x_j|, cbrt(MVG_EPS) at x_j = 0; weights and
+ * yhat are ignored).  *max_err gets
+ *     max_ij |J_ij - D_ij| / (|J_ij| + |D_ij| + ||f||_inf / |x_j|)
+ * (||f||_inf for x_j = 0), a number in [0, 1]: about MVG_EPS^(2/3) (4e-11
+ * in double, 2e-5 in float) times the function's relative curvature for a
+ * correct Jacobian; an entry off by a relative r scores about
+ * r |J_ij| / (2 |J_ij| + ||f||_inf / |x_j|).  The floor ||f|| / |x_j|
+ * is the derivative's natural scale (where the difference's rounding error
+ * lives), so entries far below it (rows where f is negligible) are not
+ * judged.  *row, *col (may be
+ * NULL) get the worst entry.
  * Statuses: MVG_OK; MVG_EINVAL (NULL p/func/jac/x/max_err/ws, bad dims,
  * NaN in x); MVG_ENONFINITE (f, J or a difference not finite);
  * MVG_ECALLBACK; MVG_ENOMEM.  Outputs are written only on MVG_OK. */

@@ -41,7 +41,9 @@ mvg_status mvg_lm_options_check(const mvg_lm_options *o)
         !(o->lambda_max > o->lambda0))
         return MVG_EINVAL;
     if (o->diff_rel == 0 && o->diff_abs == 0) return MVG_EINVAL;
-    if (o->damping != MVG_LM_MARQUARDT && o->damping != MVG_LM_LEVENBERG) return MVG_EINVAL;
+    if (o->damping != MVG_LM_MARQUARDT && o->damping != MVG_LM_LEVENBERG &&
+        o->damping != MVG_LM_MARQUARDT_MAX)
+        return MVG_EINVAL;
     if (o->diff != MVG_LM_DIFF_FORWARD && o->diff != MVG_LM_DIFF_CENTRAL) return MVG_EINVAL;
     if (o->nonfinite_retry != 0 && o->nonfinite_retry != 1) return MVG_EINVAL;
     return MVG_OK;
@@ -69,7 +71,7 @@ static size_t lm_own_workspace(int m, int n)
     size_t mm = mvg_size_mul((size_t)m, (size_t)m), nm = (size_t)n + (size_t)m;
     size_t w = 0;
     int k;
-    for (k = 0; k < 6; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)m)); /* x0 g D c delta xs */
+    for (k = 0; k < 7; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)m)); /* x0 g D c delta xs dhist */
     for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)n)); /* ft et */
     for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals(mm));        /* N Nf */
     w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(nm, (size_t)m)));       /* Aq */
@@ -171,7 +173,7 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
     mvg_lm_report r;
     mvg__lm_ctx ctx;
     mvg__lm_scratch s;
-    mvg_real *x0, *g, *D, *c, *delta, *xs, *ft, *et, *N, *Nf, *Aq, *bq;
+    mvg_real *x0, *g, *D, *c, *delta, *xs, *dhist, *ft, *et, *N, *Nf, *Aq, *bq;
     mvg_real cost, cost_t = 0, lambda;
     mvg_status st;
     size_t mark, need;
@@ -203,6 +205,7 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
     c = mvg_arena_reals(ws, (size_t)m);
     delta = mvg_arena_reals(ws, (size_t)m);
     xs = mvg_arena_reals(ws, (size_t)m);
+    dhist = mvg_arena_reals(ws, (size_t)m);
     ft = mvg_arena_reals(ws, (size_t)n);
     et = mvg_arena_reals(ws, (size_t)n);
     N = mvg_arena_reals(ws, (size_t)m * (size_t)m);
@@ -213,6 +216,7 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
     memset(&r, 0, sizeof r);
     r.termination = MVG_LM_NOT_RUN;
     memcpy(x0, x, (size_t)m * sizeof *x);
+    memset(dhist, 0, (size_t)m * sizeof *dhist);
     lambda = o->lambda0;
     r.initial_cost = r.final_cost = -1;
 
@@ -251,8 +255,12 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
             if (N[(size_t)i * m + i] > maxd) maxd = N[(size_t)i * m + i];
         for (i = 0; i < m; i++) {
             mvg_real d = N[(size_t)i * m + i];
+            if (o->damping == MVG_LM_MARQUARDT_MAX) {   /* Moré's running max */
+                if (d > dhist[i]) dhist[i] = d;
+                d = dhist[i];
+            }
             c[i] = MVG_M(sqrt)(d > 0 ? d : maxd);
-            D[i] = o->damping == MVG_LM_MARQUARDT ? c[i] * c[i] : MVG_R(1.0);
+            D[i] = o->damping == MVG_LM_LEVENBERG ? MVG_R(1.0) : c[i] * c[i];
         }
         /* one LM iteration: raise lambda until a step lowers C (§4.2) */
         while (!accepted) {

@@ -18,7 +18,7 @@ mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
                                  mvg_arena *ws)
 {
     mvg__lm_scratch s;
-    mvg_real *Dj, worst = 0, h0 = MVG_M(cbrt)(MVG_EPS);
+    mvg_real *Dj, worst = 0, fmax = 0, h0 = MVG_M(cbrt)(MVG_EPS);
     size_t mark, need;
     int m, n, i, j, wi = 0, wj = 0;
     mvg_status st = MVG_OK;
@@ -44,7 +44,7 @@ mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
     }
     memcpy(s.xt, x, (size_t)m * sizeof *x);
     for (j = 0; j < m; j++) {
-        mvg_real ax = MVG_M(fabs)(x[j]), h = h0 * (ax > 1 ? ax : 1);
+        mvg_real ax = MVG_M(fabs)(x[j]), h = h0 * (ax > 0 ? ax : 1);
         s.xt[j] = x[j] + h;
         h = s.xt[j] - x[j];
         if (p->func(p->user, s.xt, s.fp) != 0) { st = MVG_ECALLBACK; goto done; }
@@ -58,13 +58,16 @@ mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
         goto done;
     }
     /* error relative to the entry, floored by the derivative's natural
-     * scale |f_i| / max(|x_j|, 1) so that exact zeros do not blow it up */
+     * scale ||f||_inf / |x_j| (||f||_inf at x_j = 0), where the rounding
+     * error of the difference is MVG_EPS^(2/3) */
+    for (i = 0; i < n; i++)
+        if (MVG_M(fabs)(s.f[i]) > fmax) fmax = MVG_M(fabs)(s.f[i]);
     for (i = 0; i < n; i++)
         for (j = 0; j < m; j++) {
             mvg_real a = s.A[(size_t)i * m + j], d = Dj[(size_t)i * m + j];
             mvg_real ax = MVG_M(fabs)(x[j]);
             mvg_real den = MVG_M(fabs)(a) + MVG_M(fabs)(d) +
-                           MVG_M(fabs)(s.f[i]) / (ax > 1 ? ax : 1) + MVG_REAL_MIN;
+                           fmax / (ax > 0 ? ax : 1) + MVG_REAL_MIN;
             mvg_real err = MVG_M(fabs)(a - d) / den;
             if (err > worst) {
                 worst = err;
