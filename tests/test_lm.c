@@ -30,7 +30,8 @@ static mvg_lm_problem make_problem(int m, int n, mvg_lm_func f, mvg_lm_jac j, vo
 }
 
 /* every tolerance 0: the solve ends when no step lowers the cost any more
- * (lambda_max), i.e. at a minimum to working precision */
+ * and the rejected steps no longer change x, i.e. at a minimum to working
+ * precision */
 static mvg_lm_options tight_options(void)
 {
     mvg_lm_options o;
@@ -269,7 +270,8 @@ static void test_exp_fit(void **state)
         mvg_lm_options_default(&od);
         p.yhat = d.y;
         assert_ok(run(&p, &o, xt, &r));
-        assert_int_equal(r.termination, MVG_LM_NO_REDUCTION);
+        /* the steps shrink until x + delta == x */
+        assert_int_equal(r.termination, MVG_LM_CONV_STEP);
         assert_le(exp_optimality(&d, xt, NULL, 0), STAT_TOL);
         for (k = 0; k < 2; k++) {
             mvg_real *x = xs[k];
@@ -629,6 +631,14 @@ static void test_nan_retry(void **state)
     assert_ok(run(&p, &o, x, &r));
     assert_near(x[0], 0.5, TOL(100));
     assert_true(r.n_rejected > 0);
+    /* lambda may not grow past 2e-2 (from 1e-3: two rejections), and the
+     * step stays in the NaN region */
+    x[0] = 10;
+    o.lambda_max = MVG_R(2e-2);
+    assert_ok(run(&p, &o, x, &r));
+    assert_int_equal(r.termination, MVG_LM_NO_REDUCTION);
+    assert_true(x[0] == 10);
+    assert_int_equal(r.n_rejected, 2);
 }
 
 /* ---------------------------------------------------------------- callbacks, limits */

@@ -47,9 +47,11 @@
  *      gradient:  max_j |g_j| / sqrt(N_jj * C) <= gtol (the cosine of the
  *                 angle between e and a column of A, MINPACK's gtol), or
  *                 g == 0, tested after each Jacobian;
- *      increment: |delta_i| <= xtol * (|x_i| + xtol) for every i (Hartley
- *                 §4.3's "minimum increment", per component so that
- *                 parameters of different magnitudes count alike), tested
+ *      increment: |delta_i| <= xtol * (|x_i| + xtol) or x_i + delta_i ==
+ *                 x_i, for every i (Hartley §4.3's "minimum increment", per
+ *                 component so that parameters of different magnitudes
+ *                 count alike; the second form ends the solve even with
+ *                 xtol = 0 once no step can change x), tested
  *                 on every trial step; an improving small step is still
  *                 accepted first;
  *      small cost: C <= ctol * C(x0) after an accepted step (a zero-residual

@@ -140,12 +140,15 @@ static mvg_real lm_grad_cos(int m, const mvg_real *N, const mvg_real *g, mvg_rea
     return worst;
 }
 
-/* increment test of step 5: |delta_i| <= xtol (|x_i| + xtol) for all i */
+/* increment test of step 5: |delta_i| <= xtol (|x_i| + xtol), or
+ * x_i + delta_i == x_i (the step is below the resolution of x), for all i */
 static int lm_small_step(int m, const mvg_real *x, const mvg_real *delta, mvg_real xtol)
 {
     int i;
     for (i = 0; i < m; i++)
-        if (!(MVG_M(fabs)(delta[i]) <= xtol * (MVG_M(fabs)(x[i]) + xtol))) return 0;
+        if (!(MVG_M(fabs)(delta[i]) <= xtol * (MVG_M(fabs)(x[i]) + xtol)) &&
+            x[i] + delta[i] != x[i])
+            return 0;
     return 1;
 }
 
@@ -179,16 +182,10 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
     size_t mark, need;
     int m, n, i, kind;
 
-    if (!o) {
-        mvg_lm_options_default(&def);
-        o = &def;
-    }
-    st = mvg__lm_check_problem(p);
+    st = mvg__lm_check_entry(p, &o, &def, x, ws);
     if (st != MVG_OK) return st;
-    if (!x || !ws || mvg_lm_options_check(o) != MVG_OK) return MVG_EINVAL;
     m = p->n_params;
     n = p->n_resid;
-    if (!mvg_all_finite(x, (size_t)m)) return MVG_EINVAL;
     need = mvg_lm_workspace(p);
     if (need == SIZE_MAX || mvg_arena_remaining(ws) < need) return MVG_ENOMEM;
 

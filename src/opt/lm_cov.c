@@ -31,17 +31,11 @@ mvg_status mvg_lm_covariance(const mvg_lm_problem *p, const mvg_lm_options *o,
     size_t mark, need;
     int m, n, i, j;
 
-    if (!o) {
-        mvg_lm_options_default(&def);
-        o = &def;
-    }
-    st = mvg__lm_check_problem(p);
+    st = mvg__lm_check_entry(p, &o, &def, x, ws);
     if (st != MVG_OK) return st;
     m = p->n_params;
     n = p->n_resid;
-    if (!x || !cov || !ws || ldc < m || mvg_lm_options_check(o) != MVG_OK ||
-        (scale != MVG_LM_COV_RESIDUAL && scale != MVG_LM_COV_UNSCALED) ||
-        !mvg_all_finite(x, (size_t)m))
+    if (!cov || ldc < m || (scale != MVG_LM_COV_RESIDUAL && scale != MVG_LM_COV_UNSCALED))
         return MVG_EINVAL;
     if (scale == MVG_LM_COV_RESIDUAL && n <= m) return MVG_EINVAL;
     need = mvg_lm_covariance_workspace(p);

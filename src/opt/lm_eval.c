@@ -27,6 +27,23 @@ mvg_status mvg__lm_check_problem(const mvg_lm_problem *p)
     }
 }
 
+mvg_status mvg__lm_check_entry(const mvg_lm_problem *p, const mvg_lm_options **o,
+                               mvg_lm_options *def, const mvg_real *x,
+                               const mvg_arena *ws)
+{
+    mvg_status st;
+    if (!*o) {
+        mvg_lm_options_default(def);
+        *o = def;
+    }
+    st = mvg__lm_check_problem(p);
+    if (st != MVG_OK) return st;
+    if (!x || !ws || mvg_lm_options_check(*o) != MVG_OK ||
+        !mvg_all_finite(x, (size_t)p->n_params))
+        return MVG_EINVAL;
+    return MVG_OK;
+}
+
 size_t mvg__lm_ctx_workspace(const mvg_lm_problem *p)
 {
     size_t n = (size_t)p->n_resid;

@@ -16,6 +16,12 @@ typedef struct mvg__lm_ctx {
 /* MVG_OK if p is a well-formed problem (pointers, dims, finite yhat and
  * weights, diagonal weights >= 0), MVG_EINVAL otherwise. */
 mvg_status mvg__lm_check_problem(const mvg_lm_problem *p);
+/* Entry checks of mvg_lm_solve / mvg_lm_covariance: p well-formed, x
+ * (n_params) finite, ws not NULL, *o valid; *o == NULL is replaced by def
+ * filled with the defaults.  MVG_OK or MVG_EINVAL. */
+mvg_status mvg__lm_check_entry(const mvg_lm_problem *p, const mvg_lm_options **o,
+                               mvg_lm_options *def, const mvg_real *x,
+                               const mvg_arena *ws);
 /* Arena bytes mvg__lm_ctx_init takes. */
 size_t mvg__lm_ctx_workspace(const mvg_lm_problem *p);
 /* Set up c (takes mvg__lm_ctx_workspace bytes from ws, which the caller
