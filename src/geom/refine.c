@@ -32,15 +32,14 @@ mvg_status mvg__lm_small(int np, mvg_real *p, mvg__lm_eval eval, void *ctx,
 {
     mvg_real *JtJ = scratch, *A = JtJ + np * np, *Jtr = A + np * np;
     mvg_real *d = Jtr + np, *q = d + np;
-    mvg_real cost, cnew, mu = 0, pn, dn;
+    mvg_real cost, cnew, mu, pn, dn;
     mvg_refine_report r;
     int i;
     memset(&r, 0, sizeof r);
     if (eval(ctx, p, &cost, JtJ, Jtr) != 0) return MVG_EDEGENERATE;
     r.initial_cost = r.final_cost = cost;
     r.termination = MVG_REFINE_MAX_ITER;
-    for (i = 0; i < np; i++) mu = MVG_M(fmax)(mu, JtJ[i * np + i]);
-    mu *= MVG_R(1e-3);
+    mu = MVG_R(1e-3);    /* dimensionless: the damping is mu diag(J^T J) */
     if (cost == 0) r.termination = MVG_REFINE_ZERO_COST;
     while (cost > 0 && r.iterations < o->max_iter) {
         int ok;
@@ -55,7 +54,7 @@ mvg_status mvg__lm_small(int np, mvg_real *p, mvg__lm_eval eval, void *ctx,
         ok = mvg_chol_factor(np, A, np) == MVG_OK &&
              mvg_chol_solve_factored(np, 1, A, np, d, 1) == MVG_OK &&
              mvg_all_finite(d, (size_t)np);
-        if (!ok) { mu = mu > 0 ? mu * 10 : MVG_R(1e-3); continue; }
+        if (!ok) { mu *= 10; continue; }
         pn = 0; dn = 0;
         for (i = 0; i < np; i++) {
             q[i] = p[i] + d[i];
@@ -81,7 +80,7 @@ mvg_status mvg__lm_small(int np, mvg_real *p, mvg__lm_eval eval, void *ctx,
         } else {
             if (dn <= o->xtol * (pn + o->xtol)) { r.termination = MVG_REFINE_XTOL; break; }
             mu *= 10;
-            if (mu > MVG_R(1e16) || !isfinite(mu)) {
+            if (mu > MVG_R(1e12)) {
                 r.termination = MVG_REFINE_NO_DESCENT;
                 break;
             }

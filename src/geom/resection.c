@@ -182,6 +182,17 @@ static int res_eval(void *c, const mvg_real *p, mvg_real *cost, mvg_real *JtJ, m
             Jtr[a] += J[a] * r[0] + J[12 + a] * r[1];
         }
     }
+    if (JtJ) {
+        /* gauge: the cost is invariant to the scale of P, so J^T J is
+         * singular along p.  Adding tr(J^T J)/12 p p^T / |p|^2 makes the
+         * step prefer directions orthogonal to p (a soft constraint on the
+         * step only, the cost and gradient are unchanged). */
+        mvg_real tr = 0, pp = 0;
+        for (a = 0; a < 12; a++) { tr += JtJ[13 * a]; pp += p[a] * p[a]; }
+        if (pp > 0)
+            for (a = 0; a < 12; a++)
+                for (b = 0; b < 12; b++) JtJ[12 * a + b] += tr / 12 * p[a] * p[b] / pp;
+    }
     *cost = acc;
     return isfinite(acc) ? 0 : 1;
 }
