@@ -1,0 +1,245 @@
+/* mvg/recon.h - Euclidean reconstruction from uncalibrated views
+ * (R. Hartley, "Euclidean Reconstruction from Uncalibrated Views", §5-§10).
+ *
+ * The pipeline (§10) runs six stages, each its own function here:
+ *   1. mvg_recon_projective      projective reconstruction with missing data (§6)
+ *   2. mvg_recon_quasi_affine    cheiral inequalities by LP -> plane v (§9)
+ *   3. mvg_recon_k_from_plane    K from the plane at infinity (§8)
+ *   4. mvg_recon_search          candidate planes in the cheiral region (§9, §10.3)
+ *   5. mvg_recon_p2e             projective -> Euclidean LM over (K, v) (§7)
+ *   6. mvg_recon_euclidean_ba    Euclidean bundle adjustment, shared K (§5)
+ * and mvg_reconstruct_uncalibrated chains them.
+ *
+ * Conventions.
+ *  - Cameras are 3x4 row-major, P = (A | p).  A projective reconstruction
+ *    has its reference view's camera equal to (I | 0) (Hartley §6, M_0).
+ *  - The projective-to-Euclidean transform is, Hartley (2),
+ *        H^-1 = [K 0; -v^T K 1],   H = [K^-1 0; v^T 1],
+ *    Euclidean cameras P_i H^-1 = s_i K (R_i | t_i), points H X_j.  So a
+ *    plane v (3-vector) means the plane (v^T, 1) of the projective frame
+ *    that H sends to infinity (§8).
+ *  - Euclidean cameras: x ~ K (R X + t), K = [k_u s p_u; 0 k_v p_v; 0 0 1]
+ *    (Hartley (1)); the reference view has R = I, t = 0.
+ *  - K parameters are ordered (k_u, s, p_u, k_v, p_v) wherever a vector of
+ *    five is used.
+ * Scratch comes from the arena; every function gives it back.  Nothing is
+ * written to outputs on MVG_EINVAL or MVG_ENOMEM.
+ */
+#ifndef MVG_RECON_H
+#define MVG_RECON_H
+#include "mvg/core.h"
+#include "mvg/tracks.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Calibration constraints (Hartley §7 footnote 2), OR-ed into flags. */
+#define MVG_RECON_ZERO_SKEW     1   /* s = 0                         */
+#define MVG_RECON_SQUARE_PIXELS 2   /* k_u = k_v                     */
+
+/* ------------------------------------------------------- reconstructions */
+
+/* A projective reconstruction.  The caller owns the arrays. */
+typedef struct mvg_projective {
+    int n_views, n_points;
+    mvg_real *P;              /* [12 n_views] cameras                        */
+    mvg_real *X;              /* [4 n_points] homogeneous points             */
+    unsigned char *view_ok;   /* [n_views] 1 = camera estimated (NULL: all)  */
+    unsigned char *point_ok;  /* [n_points] 1 = point estimated (NULL: all)  */
+    int ref_view;             /* the view whose camera is (I | 0)            */
+} mvg_projective;
+
+/* A Euclidean reconstruction.  The caller owns the arrays. */
+typedef struct mvg_euclidean {
+    int n_views, n_points;
+    mvg_real K[9];            /* common calibration, K33 = 1                 */
+    mvg_real *R;              /* [9 n_views] rotations                       */
+    mvg_real *t;              /* [3 n_views] translations (x ~ K(RX + t))    */
+    mvg_real *X;              /* [3 n_points] points                         */
+    unsigned char *view_ok;   /* [n_views] (NULL: all)                       */
+    unsigned char *point_ok;  /* [n_points] (NULL: all)                      */
+} mvg_euclidean;
+
+/* ------------------------------------------------- stage 3: K from v (§8) */
+
+typedef struct mvg_recon_kinf_info {
+    mvg_real C[9];            /* the solved C = K K^T (scaled to C33 = 1)    */
+    mvg_real eig[6];          /* eigenvalues of X^T X, ascending             */
+    mvg_real null_ratio;      /* eig[0] / eig[1]: near 0 well determined,
+                                 near 1 (the second direction is as good)
+                                 C is not determined by the data            */
+    int n_used;               /* views i != ref that contributed             */
+} mvg_recon_kinf_info;
+
+size_t mvg_recon_k_from_plane_workspace(int n_views);
+
+/* K from the plane at infinity (Hartley §8).  For every estimated view
+ * i != ref, B_i = alpha_i A_i (I + t_i v^T) = alpha_i (A_i - p_i v^T) with
+ * det B_i = 1; the 9 equations C B_i^-T = B_i C (eq. (6)) in the six
+ * entries of the symmetric C are stacked into X (9(N-1) x 6); C is the
+ * eigenvector of X^T X of the least eigenvalue (Jacobi), K the upper
+ * triangular Cholesky factor C = K K^T scaled to K33 = 1.
+ * @param pr   projective reconstruction (only P, view_ok, ref_view read)
+ * @param v    the plane (v^T, 1) that goes to infinity
+ * @param K    out: calibration (written on MVG_OK only)
+ * @param info out (may be NULL): C, eigenvalues, conditioning; written on
+ *             MVG_OK, MVG_ENOTPD and MVG_ESINGULAR
+ * @return MVG_OK; MVG_EINVAL (NULL, bad sizes, NaN, ref camera not (I|0));
+ *   MVG_EDEGENERATE (fewer than two estimated views besides the reference:
+ *   three views are the minimum, §8); MVG_ESINGULAR (some A_i - p_i v^T is
+ *   singular: v passes through that camera's centre); MVG_ENOTPD (C is not
+ *   positive definite: no K for this v, try another, §9); MVG_ENOMEM. */
+mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
+                                  mvg_real K[9], mvg_recon_kinf_info *info,
+                                  mvg_arena *ws);
+
+/* §8.1 affine information in place of the cheiral LP.  Points are
+ * homogeneous 4-vectors of the projective frame. */
+
+size_t mvg_recon_affine_workspace(void);
+/* The vanishing point (on the plane at infinity) of two lines known to be
+ * parallel in the scene, the first through a0, a1, the second through b0,
+ * b1: their meeting point, in the least-squares sense when noise makes
+ * them skew.  X[4] out (unit norm).  MVG_EDEGENERATE: the lines coincide
+ * or a line's two points coincide.  Workspace mvg_recon_affine_workspace. */
+mvg_status mvg_recon_vanishing_parallel(const mvg_real a0[4], const mvg_real a1[4],
+                                        const mvg_real b0[4], const mvg_real b1[4],
+                                        mvg_real X[4], mvg_arena *ws);
+/* The point at infinity of the line through collinear points o, a, b whose
+ * scene distances satisfy |OA| / |OB| = ra / rb (a and b on the same side
+ * of o, ra != rb).  MVG_EDEGENERATE: a is not on the line o b, or the
+ * points coincide.  No workspace. */
+mvg_status mvg_recon_vanishing_ratio(const mvg_real o[4], const mvg_real a[4],
+                                     const mvg_real b[4], mvg_real ra, mvg_real rb,
+                                     mvg_real X[4]);
+/* The plane v through n >= 3 points at infinity (least squares for n > 3):
+ * (v^T, 1) Y_k = 0.  MVG_EDEGENERATE: n < 3, collinear points, or the
+ * plane passes through the origin of the frame (the reference camera
+ * centre).  Workspace: mvg_ws_reals(4 n) + mvg_null_vector_workspace(n, 4). */
+mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
+                                       mvg_arena *ws);
+
+/* ---------------------------------------- stage 2: quasi-affine LP (§9) */
+
+typedef struct mvg_recon_cheiral_report {
+    int feasible[2];          /* [0]: det A' > 0 for all views, [1]: < 0     */
+    mvg_real margin[2];       /* LP optimum delta for each (<= 0: infeasible) */
+    mvg_real v[2][3];         /* plane of each LP                             */
+    int lp_iterations[2];
+    int chosen;               /* which v was returned (0 or 1)                */
+    int n_sign_conflicts;     /* observations whose depth sign disagrees with
+                                 the eps_i eta_j chosen (noise or outliers)  */
+    int n_rows;               /* inequalities (7) + (8) in each LP            */
+} mvg_recon_cheiral_report;
+
+size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
+
+/* Signs, then the cheiral LP (Hartley §9).  eps_i, eta_j = +-1 are chosen
+ * so that every observed w_ij = (eps_i eta_j P_i X_j)_3 > 0 (by propagation
+ * from the reference view, majority vote); each point is scaled to unit
+ * norm; the inequalities (7) (v^T 1) X_j > 0 and (8) (1 + t_i^T v) det A_i
+ * > 0, written without A_i^-1 as det A_i - v^T adj(A_i) p_i > 0 and scaled
+ * to unit coefficient norm, get a margin delta (capped at 1; v boxed to
+ * |v_k| <= 1e6 so the LP is bounded); both signs of det A' are solved and
+ * the one with the larger margin is returned.
+ * @param t     the tracks (the visibility of each point)
+ * @param pr    in/out: cameras and points are multiplied by eps_i, eta_j and
+ *              the points normalized (the same projective reconstruction)
+ * @param v     out: the plane of the quasi-affine reconstruction
+ * @return MVG_OK; MVG_EINVAL; MVG_EINFEASIBLE (no sign has a positive
+ *   margin: the reconstruction is not of a real scene - outliers);
+ *   MVG_ENOMEM; an LP failure status (MVG_ENOCONV). */
+mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
+                                  mvg_real v[3], mvg_recon_cheiral_report *rep,
+                                  mvg_arena *ws);
+
+/* ------------------------------------- stage 5: projective -> Euclidean (§7) */
+
+typedef struct mvg_recon_p2e_options {
+    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
+    int max_iter;             /* LM iterations (default 200)                  */
+} mvg_recon_p2e_options;
+
+typedef struct mvg_recon_p2e_report {
+    mvg_real initial_cost;    /* sum_i>0 ||alpha_i X_i - I||^2, eq. (5)       */
+    mvg_real final_cost;
+    int iterations;
+    mvg_status lm_status;
+} mvg_recon_p2e_report;
+
+void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o);
+size_t mvg_recon_p2e_workspace(int n_views);
+
+/* Refine (K, v) by LM (Hartley §7): for each estimated view i != ref,
+ * (A_i - p_i v^T) K = K'_i R_i by RQ (eq. (4)), X_i = K^-1 K'_i scaled by
+ * alpha_i so that the squares of its diagonal sum to 3 and det > 0; the
+ * residuals are the six upper-triangular entries of alpha_i X_i - I, eq.
+ * (5).  8 parameters (fewer with the flags; a constrained entry of the
+ * input K is overwritten by its constraint).
+ * @param K, v  in: start (e.g. from stage 3); out: the refined values
+ * @return MVG_OK (also when the LM stopped at its iteration limit: see
+ *   rep->lm_status); MVG_EINVAL (NULL, bad sizes, NaN, K not upper
+ *   triangular with a positive diagonal and K33 = 1); MVG_EDEGENERATE
+ *   (fewer than 2 views besides the reference); MVG_ENOMEM; MVG_ENONFINITE
+ *   (a camera became singular). */
+mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *o,
+                         mvg_real K[9], mvg_real v[3], mvg_recon_p2e_report *rep,
+                         mvg_arena *ws);
+
+size_t mvg_recon_upgrade_workspace(void);
+/* Apply H = [K^-1 0; v^T 1] (Hartley (2)): each camera P_i H^-1 = s_i K'_i
+ * Q_i (RQ); R_i = sign(s_i) Q_i (det +1), t_i = K^-1 p_i / s_i with s_i the
+ * mean of diag(K^-1 K'_i) signed; points (H X_j) made inhomogeneous.  If
+ * most observed depths come out negative the scene is replaced by its point
+ * reflection (X -> -X, t -> -t), which has the same images.  eu->K = K.
+ * out->n_views/n_points must equal pr's; view_ok/point_ok copied (when
+ * both given).  A point on the plane v (at infinity) is marked not ok.
+ * @return MVG_OK; MVG_EINVAL; MVG_ESINGULAR (a camera singular under H);
+ *   MVG_ENOMEM. */
+mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
+                             const mvg_real K[9], const mvg_real v[3],
+                             mvg_euclidean *out, mvg_arena *ws);
+
+/* ------------------------------------ stage 4: search the cheiral region */
+
+typedef struct mvg_recon_search_options {
+    int n_candidates;         /* positive-definite candidates to refine (8)   */
+    int max_tries;            /* planes drawn at most (400)                   */
+    uint64_t seed;            /* PRNG seed (1)                                */
+    mvg_recon_p2e_options p2e;
+} mvg_recon_search_options;
+
+typedef struct mvg_recon_search_report {
+    int tried;                /* planes for which stage 3 was run             */
+    int positive_definite;    /* ... of which gave a positive definite C      */
+    int refined;              /* stage-5 runs                                 */
+    int best;                 /* index (in order of refinement) of the winner;
+                                 0 = the LP plane itself                     */
+    mvg_real best_cost;       /* eq. (5) of the winner                        */
+    mvg_real lp_cost;         /* eq. (5) from the LP plane (-1 if not PD)     */
+} mvg_recon_search_report;
+
+void mvg_recon_search_options_default(mvg_recon_search_options *o);
+size_t mvg_recon_search_workspace(int n_views, int n_points);
+
+/* Stage 3 + 5 from the LP plane v0 and from random planes of the region
+ * the cheiral inequalities define (Hartley §9, §10 step 3): the
+ * quasi-affine reconstruction (H0 from v0) is translated so the point
+ * centroid is the origin, where the region is convex and bounded; planes
+ * are drawn uniformly along random rays from its centre (the plane at
+ * infinity of the quasi-affine frame); those with a positive-definite C
+ * are refined by stage 5, and the lowest eq. (5) wins.  pr must satisfy
+ * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
+ * @param v0    the LP plane
+ * @param K, v  out: the winner
+ * @return MVG_OK; MVG_EINVAL; MVG_ENOTPD (no plane of max_tries gave a
+ *   positive-definite C); MVG_EDEGENERATE; MVG_ENOMEM. */
+mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
+                            const mvg_real v0[3], const mvg_recon_search_options *o,
+                            mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
+                            mvg_arena *ws);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

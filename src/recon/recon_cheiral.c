@@ -1,0 +1,395 @@
+/* src/recon/recon_cheiral.c - quasi-affine reconstruction from the cheiral
+ * inequalities by LP (Hartley §9, eqs. (7) (8)) and the search over the
+ * region they bound (§9, §10 step 3). */
+#include <string.h>
+#include "mvg/recon.h"
+#include "mvg/lp.h"
+#include "mvg/mat3.h"
+#include "recon_internal.h"
+
+/* Homogeneous centre of P = (A | p) with the sign convention of (8):
+ * C = (-adj(A) p, det A), so (v^T 1) C = det A - v^T adj(A) p = (1 + t^T v)
+ * det A = det A'.  No normalization. */
+static void cheiral_centre(const mvg_real P[12], mvg_real C[4])
+{
+    mvg_real A[9], adj[9], p[3];
+    int r, c;
+    for (r = 0; r < 3; r++) {
+        for (c = 0; c < 3; c++) A[3 * r + c] = P[4 * r + c];
+        p[r] = P[4 * r + 3];
+    }
+    /* adjugate = transpose of the cofactor matrix */
+    adj[0] = A[4] * A[8] - A[5] * A[7];
+    adj[1] = A[2] * A[7] - A[1] * A[8];
+    adj[2] = A[1] * A[5] - A[2] * A[4];
+    adj[3] = A[5] * A[6] - A[3] * A[8];
+    adj[4] = A[0] * A[8] - A[2] * A[6];
+    adj[5] = A[2] * A[3] - A[0] * A[5];
+    adj[6] = A[3] * A[7] - A[4] * A[6];
+    adj[7] = A[1] * A[6] - A[0] * A[7];
+    adj[8] = A[0] * A[4] - A[1] * A[3];
+    for (r = 0; r < 3; r++) C[r] = -(adj[3 * r] * p[0] + adj[3 * r + 1] * p[1] + adj[3 * r + 2] * p[2]);
+    C[3] = mvg_det3(A);
+}
+
+static mvg_real norm4(const mvg_real x[4])
+{
+    return MVG_M(sqrt)(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+}
+
+static int tracks_match(const mvg_tracks *t, const mvg_projective *pr)
+{
+    return t && t->n_views == pr->n_views && t->n_tracks == pr->n_points && t->n_obs >= 0 &&
+           (t->n_obs == 0 || t->obs);
+}
+
+size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs)
+{
+    size_t rows, s;
+    if (n_views < 1 || n_points < 0 || n_obs < 0) return SIZE_MAX;
+    rows = (size_t)n_views + (size_t)n_points;
+    if (rows > 0x3fffffff) return SIZE_MAX;
+    s = mvg_ws_ints(2 * ((size_t)n_views + (size_t)n_points)); /* signs, votes */
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 5))); /* A */
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 2))); /* lo, up */
+    s = mvg_size_add(s, mvg_ws_reals(4 * 5));
+    s = mvg_size_add(s, mvg_lp_workspace((int)rows, 5));
+    (void)n_obs;
+    return s;
+}
+
+/* w_ij = (P_i X_j)_3 of observation k, or 0 when it does not count */
+static mvg_real cheiral_w(const mvg_tracks *t, const mvg_projective *pr, int k)
+{
+    int vi = t->obs[k].view, pj = t->obs[k].track;
+    const mvg_real *P, *X;
+    if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) return 0;
+    if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) return 0;
+    P = pr->P + 12 * vi;
+    X = pr->X + 4 * pj;
+    return P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+}
+
+/* One vote round.  to_points: eta_j from the views (else eps_i from the
+ * points); only_unknown: assign only slots still 0.  Returns assignments. */
+static int cheiral_vote(const mvg_tracks *t, const mvg_projective *pr, int *eps, int *eta,
+                        int *vote, int to_points, int only_unknown)
+{
+    int n = to_points ? pr->n_points : pr->n_views, k, changed = 0;
+    int *dst = to_points ? eta : eps;
+    const int *src = to_points ? eps : eta;
+    for (k = 0; k < n; k++) vote[k] = 0;
+    for (k = 0; k < t->n_obs; k++) {
+        mvg_real w = cheiral_w(t, pr, k);
+        int a = to_points ? t->obs[k].track : t->obs[k].view;
+        int b = to_points ? t->obs[k].view : t->obs[k].track;
+        if (w == 0 || src[b] == 0) continue;
+        if (only_unknown && dst[a] != 0) continue;
+        vote[a] += w > 0 ? src[b] : -src[b];
+    }
+    for (k = 0; k < n; k++) {
+        int sgn = vote[k] > 0 ? 1 : (vote[k] < 0 ? -1 : 0);
+        if (sgn == 0 || dst[k] == sgn) continue;
+        if (!to_points && k == pr->ref_view) continue;   /* gauge: eps_ref = 1 */
+        dst[k] = sgn;
+        changed++;
+    }
+    return changed;
+}
+
+/* eps_i, eta_j with eps_i eta_j w_ij > 0 (Hartley §9): propagation from the
+ * reference view, then two majority rounds; returns the number of
+ * observations left with eps eta w <= 0 */
+static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps, int *eta,
+                         int *vote)
+{
+    int i, j, k, round, conflicts = 0;
+    for (i = 0; i < pr->n_views; i++) eps[i] = 0;
+    for (j = 0; j < pr->n_points; j++) eta[j] = 0;
+    eps[pr->ref_view] = 1;
+    for (round = 0; round < pr->n_views + pr->n_points + 1; round++) {
+        int c = cheiral_vote(t, pr, eps, eta, vote, 1, 1);
+        c += cheiral_vote(t, pr, eps, eta, vote, 0, 1);
+        if (c == 0) break;
+    }
+    for (round = 0; round < 2; round++) {
+        cheiral_vote(t, pr, eps, eta, vote, 1, 0);
+        cheiral_vote(t, pr, eps, eta, vote, 0, 0);
+    }
+    for (i = 0; i < pr->n_views; i++)
+        if (eps[i] == 0) eps[i] = 1;
+    for (j = 0; j < pr->n_points; j++)
+        if (eta[j] == 0) eta[j] = 1;
+    for (k = 0; k < t->n_obs; k++) {
+        mvg_real w = cheiral_w(t, pr, k);
+        int vi = t->obs[k].view, pj = t->obs[k].track;
+        if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
+        if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
+        if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) conflicts++;
+    }
+    return conflicts;
+}
+
+mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
+                                  mvg_real v[3], mvg_recon_cheiral_report *rep,
+                                  mvg_arena *ws)
+{
+    mvg_recon_cheiral_report r;
+    mvg_lp_problem lp;
+    mvg_lp_options lo;
+    mvg_lp_report lr;
+    mvg_real *A, *lo_b, *up_b, *cc, *clo, *cup, *x;
+    int *eps, *eta, *vote, nv, np, rows, i, j, k, sig, best;
+    size_t mark;
+    mvg_status st, lst[2];
+
+    if (!t || !pr || !v || !ws) return MVG_EINVAL;
+    st = mvg__proj_check(pr);
+    if (st != MVG_OK) return st;
+    if (!tracks_match(t, pr)) return MVG_EINVAL;
+    nv = pr->n_views;
+    np = pr->n_points;
+    memset(&r, 0, sizeof r);
+
+    mark = mvg_arena_mark(ws);
+    eps = mvg_arena_ints(ws, (size_t)nv);
+    eta = mvg_arena_ints(ws, (size_t)np);
+    vote = mvg_arena_ints(ws, (size_t)(nv + np));
+    A = mvg_arena_reals(ws, (size_t)(nv + np) * 5);
+    lo_b = mvg_arena_reals(ws, (size_t)(nv + np));
+    up_b = mvg_arena_reals(ws, (size_t)(nv + np));
+    cc = mvg_arena_reals(ws, 20);
+    if (!eps || !eta || !vote || !A || !lo_b || !up_b || !cc ||
+        mvg_arena_remaining(ws) < mvg_lp_workspace(nv + np, 5)) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    clo = cc + 5;
+    cup = cc + 10;
+    x = cc + 15;
+
+    r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote);
+    /* from here on pr is modified: same reconstruction, fixed signs */
+    for (i = 0; i < nv; i++)
+        if (MVG__VIEW_OK(pr, i) && eps[i] < 0)
+            for (k = 0; k < 12; k++) pr->P[12 * i + k] = -pr->P[12 * i + k];
+    for (j = 0; j < np; j++)
+        if (MVG__POINT_OK(pr, j)) {
+            mvg_real n = norm4(pr->X + 4 * j);
+            if (n > 0)
+                for (k = 0; k < 4; k++) pr->X[4 * j + k] *= (mvg_real)eta[j] / n;
+        }
+
+    /* variables (pi_0..pi_3, delta); pi = pi_3 (v^T, 1) boxed |pi_k| <= 1
+     * (the bound on the margin), maximize delta */
+    for (sig = 0; sig < 2; sig++) {
+        mvg_real s = sig == 0 ? MVG_R(1.0) : MVG_R(-1.0);
+        rows = 0;
+        for (j = 0; j < np; j++) {                        /* (7) */
+            if (!MVG__POINT_OK(pr, j)) continue;
+            for (k = 0; k < 4; k++) A[5 * rows + k] = pr->X[4 * j + k];
+            A[5 * rows + 4] = -1;
+            lo_b[rows] = 0;
+            up_b[rows] = MVG_LP_INF;
+            rows++;
+        }
+        for (i = 0; i < nv; i++) {                        /* (8) */
+            mvg_real C[4], n;
+            if (!MVG__VIEW_OK(pr, i)) continue;
+            cheiral_centre(pr->P + 12 * i, C);
+            n = norm4(C);
+            if (!(n > 0)) continue;
+            for (k = 0; k < 4; k++) A[5 * rows + k] = s * C[k] / n;
+            A[5 * rows + 4] = -1;
+            lo_b[rows] = 0;
+            up_b[rows] = MVG_LP_INF;
+            rows++;
+        }
+        for (k = 0; k < 4; k++) {
+            cc[k] = 0;
+            clo[k] = -1;
+            cup[k] = 1;
+        }
+        cc[4] = 1;
+        clo[4] = -MVG_LP_INF;
+        cup[4] = 1;
+        memset(&lp, 0, sizeof lp);
+        lp.rows = rows;
+        lp.cols = 5;
+        lp.A = A;
+        lp.lda = 5;
+        lp.c = cc;
+        lp.row_lo = lo_b;
+        lp.row_up = up_b;
+        lp.col_lo = clo;
+        lp.col_up = cup;
+        lp.maximize = 1;
+        mvg_lp_options_default(&lo);
+        lst[sig] = mvg_lp_solve(&lp, &lo, x, NULL, NULL, &lr, ws);
+        r.n_rows = rows;
+        r.lp_iterations[sig] = lr.iterations;
+        r.margin[sig] = lst[sig] == MVG_OK ? x[4] : 0;
+        r.feasible[sig] = lst[sig] == MVG_OK && x[4] > 0 && MVG_M(fabs)(x[3]) > 0;
+        for (k = 0; k < 3; k++) r.v[sig][k] = r.feasible[sig] ? x[k] / x[3] : 0;
+    }
+    mvg_arena_reset(ws, mark);
+    if (!r.feasible[0] && !r.feasible[1]) {
+        r.chosen = -1;
+        if (rep) *rep = r;
+        if (lst[0] == MVG_ENOMEM || lst[1] == MVG_ENOMEM) return MVG_ENOMEM;
+        if (lst[0] == MVG_ENOCONV && lst[1] == MVG_ENOCONV) return MVG_ENOCONV;
+        return MVG_EINFEASIBLE;
+    }
+    best = r.feasible[0] && (!r.feasible[1] || r.margin[0] >= r.margin[1]) ? 0 : 1;
+    r.chosen = best;
+    for (k = 0; k < 3; k++) v[k] = r.v[best][k];
+    if (rep) *rep = r;
+    return MVG_OK;
+}
+
+/* ------------------------------------------------------- stage 4 search */
+
+void mvg_recon_search_options_default(mvg_recon_search_options *o)
+{
+    if (!o) return;
+    o->n_candidates = 8;
+    o->max_tries = 400;
+    o->seed = 1;
+    mvg_recon_p2e_options_default(&o->p2e);
+}
+
+size_t mvg_recon_search_workspace(int n_views, int n_points)
+{
+    size_t s, a, b;
+    if (n_views < 1 || n_points < 0) return SIZE_MAX;
+    s = mvg_ws_reals(mvg_size_mul((size_t)n_views + (size_t)n_points, 3));
+    a = mvg_recon_k_from_plane_workspace(n_views);
+    b = mvg_recon_p2e_workspace(n_views);
+    return mvg_size_add(s, a > b ? a : b);
+}
+
+mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
+                            const mvg_real v0[3], const mvg_recon_search_options *o,
+                            mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
+                            mvg_arena *ws)
+{
+    mvg_recon_search_options od;
+    mvg_recon_search_report r;
+    mvg_rng rng;
+    mvg_real *Z, c[3] = {0, 0, 0}, bestK[9], bestv[3];
+    int nz = 0, np_ok = 0, i, j, k, tries;
+    size_t mark;
+    mvg_status st;
+
+    if (!pr || !v0 || !K || !v || !ws) return MVG_EINVAL;
+    st = mvg__proj_check(pr);
+    if (st != MVG_OK) return st;
+    if (t && !tracks_match(t, pr)) return MVG_EINVAL;
+    if (!mvg_all_finite(v0, 3)) return MVG_EINVAL;
+    if (!o) {
+        mvg_recon_search_options_default(&od);
+        o = &od;
+    }
+    if (o->n_candidates < 1 || o->max_tries < 0) return MVG_EINVAL;
+    if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
+    if (mvg_arena_remaining(ws) < mvg_recon_search_workspace(pr->n_views, pr->n_points))
+        return MVG_ENOMEM;
+
+    mark = mvg_arena_mark(ws);
+    Z = mvg_arena_reals(ws, (size_t)(pr->n_views + pr->n_points) * 3);
+    if (!Z) return MVG_ENOMEM;
+    /* quasi-affine inhomogeneous coordinates zbar = Y[0:3] / ((v0 1) Y) of
+     * the points and camera centres; every cheiral inequality then reads
+     * w . zbar + 1 > 0 for the relative plane (w, 1) */
+    for (j = 0; j < pr->n_points; j++) {
+        const mvg_real *X = pr->X + 4 * j;
+        mvg_real a;
+        if (!MVG__POINT_OK(pr, j)) continue;
+        a = v0[0] * X[0] + v0[1] * X[1] + v0[2] * X[2] + X[3];
+        if (!(MVG_M(fabs)(a) > 0)) continue;
+        for (k = 0; k < 3; k++) {
+            Z[3 * nz + k] = X[k] / a;
+            c[k] += Z[3 * nz + k];
+        }
+        nz++;
+    }
+    np_ok = nz;
+    for (i = 0; i < pr->n_views; i++) {
+        mvg_real C[4], b;
+        if (!MVG__VIEW_OK(pr, i)) continue;
+        cheiral_centre(pr->P + 12 * i, C);
+        b = v0[0] * C[0] + v0[1] * C[1] + v0[2] * C[2] + C[3];
+        if (!(MVG_M(fabs)(b) > 0)) continue;
+        for (k = 0; k < 3; k++) Z[3 * nz + k] = C[k] / b;
+        nz++;
+    }
+    if (np_ok < 1) {
+        mvg_arena_reset(ws, mark);
+        return MVG_EDEGENERATE;
+    }
+    for (k = 0; k < 3; k++) c[k] /= (mvg_real)np_ok;
+
+    memset(&r, 0, sizeof r);
+    r.best = -1;
+    r.lp_cost = -1;
+    r.best_cost = MVG_REAL_MAX;
+    mvg_rng_seed(&rng, o->seed);
+    for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates; tries++) {
+        mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9];
+        mvg_recon_p2e_report pre;
+        if (tries > 0) {
+            /* a uniform point of the star-shaped region along a random ray
+             * from its centre (the plane at infinity of the quasi-affine
+             * frame, translated to the point centroid) */
+            mvg_real d[3], tmax = MVG_REAL_MAX, nd, u;
+            do {
+                for (k = 0; k < 3; k++) d[k] = mvg_rng_gauss(&rng);
+                nd = MVG_M(sqrt)(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            } while (!(nd > 0));
+            for (k = 0; k < 3; k++) d[k] /= nd;
+            for (j = 0; j < nz; j++) {
+                mvg_real g = d[0] * (Z[3 * j] - c[0]) + d[1] * (Z[3 * j + 1] - c[1]) +
+                             d[2] * (Z[3 * j + 2] - c[2]);
+                if (g < 0 && -MVG_R(1.0) / g < tmax) tmax = -MVG_R(1.0) / g;
+            }
+            if (tmax == MVG_REAL_MAX) continue;       /* unbounded: skip */
+            u = MVG_M(cbrt)(mvg_rng_uniform(&rng));
+            for (k = 0; k < 3; k++) w[k] = tmax * u * d[k];
+            /* back to the untranslated frame: v_rel = w / (1 - w.c) */
+            {
+                mvg_real den = 1 - (w[0] * c[0] + w[1] * c[1] + w[2] * c[2]);
+                if (!(den > 0)) continue;
+                for (k = 0; k < 3; k++) w[k] /= den;
+            }
+        }
+        for (k = 0; k < 3; k++) vc[k] = v0[k] + w[k];
+        r.tried++;
+        st = mvg_recon_k_from_plane(pr, vc, Kc, NULL, ws);
+        if (st == MVG_ENOMEM) {
+            mvg_arena_reset(ws, mark);
+            return st;
+        }
+        if (st != MVG_OK) continue;
+        r.positive_definite++;
+        st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+        if (st == MVG_ENOMEM) {
+            mvg_arena_reset(ws, mark);
+            return st;
+        }
+        if (st != MVG_OK) continue;
+        if (tries == 0) r.lp_cost = pre.final_cost;
+        if (pre.final_cost < r.best_cost) {
+            r.best_cost = pre.final_cost;
+            r.best = r.refined;
+            for (k = 0; k < 9; k++) bestK[k] = Kc[k];
+            for (k = 0; k < 3; k++) bestv[k] = vc[k];
+        }
+        r.refined++;
+    }
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    if (r.best < 0) return MVG_ENOTPD;
+    for (k = 0; k < 9; k++) K[k] = bestK[k];
+    for (k = 0; k < 3; k++) v[k] = bestv[k];
+    return MVG_OK;
+}

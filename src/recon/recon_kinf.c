@@ -1,0 +1,293 @@
+/* src/recon/recon_kinf.c - K from the plane at infinity (Hartley §8) and
+ * the plane at infinity from affine information (§8.1). */
+#include "mvg/recon.h"
+#include "mvg/eig.h"
+#include "mvg/chol.h"
+#include "mvg/mat3.h"
+#include "mvg/svd.h"
+#include "recon_internal.h"
+
+mvg_status mvg__proj_check(const mvg_projective *pr)
+{
+    int i, j, k;
+    mvg_real nrm = 0, err = 0;
+    const mvg_real *P0;
+    if (!pr || pr->n_views < 1 || pr->n_points < 0 || !pr->P) return MVG_EINVAL;
+    if (pr->n_points > 0 && !pr->X) return MVG_EINVAL;
+    if (pr->ref_view < 0 || pr->ref_view >= pr->n_views) return MVG_EINVAL;
+    if (!MVG__VIEW_OK(pr, pr->ref_view)) return MVG_EINVAL;
+    for (i = 0; i < pr->n_views; i++)
+        if (MVG__VIEW_OK(pr, i) && !mvg_all_finite(pr->P + 12 * i, 12)) return MVG_EINVAL;
+    for (j = 0; j < pr->n_points; j++)
+        if (MVG__POINT_OK(pr, j) && !mvg_all_finite(pr->X + 4 * j, 4)) return MVG_EINVAL;
+    P0 = pr->P + 12 * pr->ref_view;
+    for (k = 0; k < 12; k++) nrm += P0[k] * P0[k];
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 4; k++) {
+            mvg_real d = P0[4 * i + k] - (i == k ? P0[0] : 0);
+            err += d * d;
+        }
+    /* (I | 0) up to scale */
+    if (!(nrm > 0) || err > MVG_R(1e6) * MVG_EPS * MVG_EPS * nrm) return MVG_EINVAL;
+    return MVG_OK;
+}
+
+void mvg__plane_left(const mvg_real P[12], const mvg_real v[3], mvg_real Ap[9])
+{
+    int r, c;
+    for (r = 0; r < 3; r++)
+        for (c = 0; c < 3; c++) Ap[3 * r + c] = P[4 * r + c] - P[4 * r + 3] * v[c];
+}
+
+int mvg__other_views(const mvg_projective *pr)
+{
+    int i, n = 0;
+    for (i = 0; i < pr->n_views; i++)
+        if (i != pr->ref_view && MVG__VIEW_OK(pr, i)) n++;
+    return n;
+}
+
+void mvg__k_from_params(const mvg_real q[5], mvg_real K[9])
+{
+    K[0] = q[0]; K[1] = q[1]; K[2] = q[2];
+    K[3] = 0; K[4] = q[3]; K[5] = q[4];
+    K[6] = 0; K[7] = 0; K[8] = 1;
+}
+
+void mvg__k_to_params(const mvg_real K[9], mvg_real q[5])
+{
+    q[0] = K[0]; q[1] = K[1]; q[2] = K[2]; q[3] = K[4]; q[4] = K[5];
+}
+
+size_t mvg_recon_k_from_plane_workspace(int n_views)
+{
+    (void)n_views;
+    return mvg_size_add(mvg_eig_workspace(6), mvg_ws_reals(36 + 36 + 6));
+}
+
+/* index pairs of the six independent entries (a b c d e f) of C */
+static const int kinf_r[6] = {0, 0, 0, 1, 1, 2};
+static const int kinf_c[6] = {0, 1, 2, 1, 2, 2};
+
+mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
+                                  mvg_real K[9], mvg_recon_kinf_info *info,
+                                  mvg_arena *ws)
+{
+    mvg_real *XtX, *V, *w;
+    mvg_recon_kinf_info inf;
+    mvg_real C[9], Kc[9];
+    size_t mark;
+    int i, k, l, r, c, n_used = 0;
+    mvg_status st;
+
+    if (!pr || !v || !K || !ws) return MVG_EINVAL;
+    st = mvg__proj_check(pr);
+    if (st != MVG_OK) return st;
+    if (!mvg_all_finite(v, 3)) return MVG_EINVAL;
+    if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
+
+    mark = mvg_arena_mark(ws);
+    XtX = mvg_arena_reals(ws, 36);
+    V = mvg_arena_reals(ws, 36);
+    w = mvg_arena_reals(ws, 6);
+    if (!XtX || !V || !w) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    for (k = 0; k < 36; k++) XtX[k] = 0;
+
+    for (i = 0; i < pr->n_views; i++) {
+        mvg_real B[9], G[9], Xi[54], d, alpha;
+        if (i == pr->ref_view || !MVG__VIEW_OK(pr, i)) continue;
+        mvg__plane_left(pr->P + 12 * i, v, B);   /* A_i (I + t_i v^T), §8 */
+        d = mvg_det3(B);
+        if (!isfinite(d) || d == 0) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ESINGULAR;
+        }
+        alpha = MVG_R(1.0) / MVG_M(cbrt)(d);     /* det B_i = 1 */
+        for (k = 0; k < 9; k++) B[k] *= alpha;
+        if (mvg_inv3(B, G) != MVG_OK) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ESINGULAR;
+        }
+        mvg_transpose3(G, G);                    /* B_i^-T */
+        /* column k of X_i = vec(E_k B^-T - B E_k), eq. (6) */
+        for (k = 0; k < 6; k++) {
+            mvg_real E[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, EG[9], BE[9];
+            E[3 * kinf_r[k] + kinf_c[k]] = 1;
+            E[3 * kinf_c[k] + kinf_r[k]] = 1;
+            mvg_mul3(E, G, EG);
+            mvg_mul3(B, E, BE);
+            for (r = 0; r < 9; r++) Xi[6 * r + k] = EG[r] - BE[r];
+        }
+        for (k = 0; k < 6; k++)
+            for (l = 0; l < 6; l++) {
+                mvg_real s = 0;
+                for (r = 0; r < 9; r++) s += Xi[6 * r + k] * Xi[6 * r + l];
+                XtX[6 * k + l] += s;
+            }
+        n_used++;
+    }
+
+    st = mvg_eig_jacobi(6, XtX, 6, w, V, 6, NULL, ws);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    /* least eigenvector (ascending order: column 0) */
+    for (k = 0; k < 6; k++) {
+        C[3 * kinf_r[k] + kinf_c[k]] = V[6 * k];
+        C[3 * kinf_c[k] + kinf_r[k]] = V[6 * k];
+    }
+    if (C[0] + C[4] + C[8] < 0)
+        for (k = 0; k < 9; k++) C[k] = -C[k];
+    for (k = 0; k < 6; k++) inf.eig[k] = w[k];
+    inf.null_ratio = w[1] > 0 ? w[0] / w[1] : MVG_R(1.0);
+    if (inf.null_ratio < 0) inf.null_ratio = 0;
+    inf.n_used = n_used;
+    for (k = 0; k < 9; k++) inf.C[k] = C[8] != 0 ? C[k] / C[8] : C[k];
+    mvg_arena_reset(ws, mark);
+
+    st = mvg_chol_upper(3, C, 3, Kc, 3);
+    if (st == MVG_ENOTPD || st == MVG_ESINGULAR) {
+        if (info) *info = inf;
+        return MVG_ENOTPD;
+    }
+    if (st != MVG_OK) return st;
+    if (!(Kc[8] > 0)) {
+        if (info) *info = inf;
+        return MVG_ENOTPD;
+    }
+    for (k = 0; k < 9; k++) Kc[k] /= Kc[8];
+    Kc[3] = Kc[6] = Kc[7] = 0;
+    Kc[8] = 1;
+    for (k = 0; k < 9; k++) K[k] = Kc[k];
+    if (info) *info = inf;
+    return MVG_OK;
+}
+
+/* ------------------------------------------------------------ §8.1 */
+
+size_t mvg_recon_affine_workspace(void)
+{
+    size_t a = mvg_svd_workspace(4, 4, 0), b = mvg_null_vector_workspace(3, 4);
+    return mvg_size_add(a > b ? a : b, mvg_ws_reals(32));
+}
+
+static mvg_real aff_norm4(const mvg_real x[4])
+{
+    return MVG_M(sqrt)(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+}
+
+mvg_status mvg_recon_vanishing_parallel(const mvg_real a0[4], const mvg_real a1[4],
+                                        const mvg_real b0[4], const mvg_real b1[4],
+                                        mvg_real X[4], mvg_arena *ws)
+{
+    mvg_real *M, *V, s[4], n[4], Y[4], ny;
+    const mvg_real *pts[4];
+    size_t mark;
+    int r, k;
+    mvg_status st;
+    if (!a0 || !a1 || !b0 || !b1 || !X || !ws) return MVG_EINVAL;
+    pts[0] = a0; pts[1] = a1; pts[2] = b0; pts[3] = b1;
+    for (k = 0; k < 4; k++) {
+        if (!mvg_all_finite(pts[k], 4)) return MVG_EINVAL;
+        n[k] = aff_norm4(pts[k]);
+        if (!(n[k] > 0)) return MVG_EDEGENERATE;
+    }
+    mark = mvg_arena_mark(ws);
+    M = mvg_arena_reals(ws, 16);
+    V = mvg_arena_reals(ws, 16);
+    if (!M || !V) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    /* alpha a0 + beta a1 = gamma b0 + delta b1: the columns are the unit
+     * points; the right singular vector of the least singular value gives
+     * the (least-squares) meeting point of the two lines */
+    for (r = 0; r < 4; r++)
+        for (k = 0; k < 4; k++) M[4 * r + k] = (k < 2 ? 1 : -1) * pts[k][r] / n[k];
+    st = mvg_svd(4, 4, M, 4, s, NULL, 4, V, 4, 0, ws);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    for (r = 0; r < 4; r++) Y[r] = V[4 * 0 + 3] * a0[r] / n[0] + V[4 * 1 + 3] * a1[r] / n[1];
+    mvg_arena_reset(ws, mark);
+    /* coincident lines (or a line given by one point twice): a second null
+     * direction */
+    if (s[2] <= MVG_R(1e3) * MVG_EPS * s[0]) return MVG_EDEGENERATE;
+    ny = aff_norm4(Y);
+    if (!(ny > 0)) return MVG_EDEGENERATE;
+    for (r = 0; r < 4; r++) X[r] = Y[r] / ny;
+    return MVG_OK;
+}
+
+mvg_status mvg_recon_vanishing_ratio(const mvg_real o[4], const mvg_real a[4],
+                                     const mvg_real b[4], mvg_real ra, mvg_real rb,
+                                     mvg_real X[4])
+{
+    /* a ~ alpha o + beta b (least squares in the 2-D span of o and b); the
+     * projective parameter mu = beta / alpha of A and the scene positions
+     * 0, ra, rb, infinity of O, A, B, I give (by the cross ratio)
+     * I ~ ra alpha o - beta (rb - ra) b. */
+    mvg_real oo = 0, ob = 0, bb = 0, ao = 0, ab = 0, det, alpha, beta, res = 0, an = 0, n;
+    mvg_real Y[4];
+    int k;
+    if (!o || !a || !b || !X) return MVG_EINVAL;
+    if (!mvg_all_finite(o, 4) || !mvg_all_finite(a, 4) || !mvg_all_finite(b, 4) ||
+        !isfinite(ra) || !isfinite(rb) || ra <= 0 || rb <= 0 || ra == rb)
+        return MVG_EINVAL;
+    for (k = 0; k < 4; k++) {
+        oo += o[k] * o[k]; ob += o[k] * b[k]; bb += b[k] * b[k];
+        ao += a[k] * o[k]; ab += a[k] * b[k]; an += a[k] * a[k];
+    }
+    det = oo * bb - ob * ob;
+    if (!(det > MVG_R(1e3) * MVG_EPS * oo * bb)) return MVG_EDEGENERATE;
+    alpha = (ao * bb - ab * ob) / det;
+    beta = (ab * oo - ao * ob) / det;
+    for (k = 0; k < 4; k++) {
+        mvg_real d = a[k] - alpha * o[k] - beta * b[k];
+        res += d * d;
+    }
+    if (res > MVG_R(1e-12) * an + MVG_EPS * an) return MVG_EDEGENERATE;   /* not collinear */
+    if (alpha == 0 || beta == 0) return MVG_EDEGENERATE;                  /* a = o or b */
+    for (k = 0; k < 4; k++) Y[k] = ra * alpha * o[k] - beta * (rb - ra) * b[k];
+    n = aff_norm4(Y);
+    if (!(n > 0)) return MVG_EDEGENERATE;
+    for (k = 0; k < 4; k++) X[k] = Y[k] / n;
+    return MVG_OK;
+}
+
+mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
+                                       mvg_arena *ws)
+{
+    mvg_real *M, pi[4], smin, ratio;
+    size_t mark;
+    int j, k;
+    mvg_status st;
+    if (n < 3 || !Y || !v || !ws) return n < 3 && n >= 0 && Y && v && ws ? MVG_EDEGENERATE
+                                                                          : MVG_EINVAL;
+    if (!mvg_all_finite(Y, (size_t)n * 4)) return MVG_EINVAL;
+    mark = mvg_arena_mark(ws);
+    M = mvg_arena_reals(ws, (size_t)n * 4);
+    if (!M) return MVG_ENOMEM;
+    for (j = 0; j < n; j++) {
+        mvg_real nn = aff_norm4(Y + 4 * j);
+        if (!(nn > 0)) {
+            mvg_arena_reset(ws, mark);
+            return MVG_EDEGENERATE;
+        }
+        for (k = 0; k < 4; k++) M[4 * j + k] = Y[4 * j + k] / nn;
+    }
+    st = mvg_null_vector(n, 4, M, 4, pi, &smin, &ratio, ws);
+    mvg_arena_reset(ws, mark);
+    if (st == MVG_ENOMEM) return st;
+    if (st != MVG_OK) return st;
+    /* two null directions: the points are collinear */
+    if (ratio > MVG_R(0.1)) return MVG_EDEGENERATE;
+    if (MVG_M(fabs)(pi[3]) <= MVG_R(1e3) * MVG_EPS) return MVG_EDEGENERATE;
+    for (k = 0; k < 3; k++) v[k] = pi[k] / pi[3];
+    return MVG_OK;
+}

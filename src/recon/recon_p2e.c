@@ -1,0 +1,289 @@
+/* src/recon/recon_p2e.c - projective -> Euclidean by LM over (K, v)
+ * (Hartley §7, eqs. (2)-(5)) and the upgrade H = [K^-1 0; v^T 1]. */
+#include <string.h>
+#include "mvg/recon.h"
+#include "mvg/lm.h"
+#include "mvg/qr.h"
+#include "mvg/mat3.h"
+#include "recon_internal.h"
+
+void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
+{
+    if (!o) return;
+    o->flags = 0;
+    o->max_iter = 200;
+}
+
+typedef struct p2e_ctx {
+    const mvg_projective *pr;
+    int flags;
+    int n_free;
+    mvg_arena *ws;
+} p2e_ctx;
+
+/* free parameters x -> (k_u, s, p_u, k_v, p_v, v) */
+static void p2e_unpack(const p2e_ctx *c, const mvg_real *x, mvg_real q[8])
+{
+    int k = 0;
+    if (c->flags & MVG_RECON_SQUARE_PIXELS) q[0] = 0;     /* set below */
+    else q[0] = x[k++];
+    if (c->flags & MVG_RECON_ZERO_SKEW) q[1] = 0;
+    else q[1] = x[k++];
+    q[2] = x[k++];
+    q[3] = x[k++];
+    q[4] = x[k++];
+    if (c->flags & MVG_RECON_SQUARE_PIXELS) q[0] = q[3];
+    q[5] = x[k++];
+    q[6] = x[k++];
+    q[7] = x[k];
+}
+
+static int p2e_pack(int flags, const mvg_real q[8], mvg_real *x)
+{
+    int k = 0, j;
+    if (!(flags & MVG_RECON_SQUARE_PIXELS)) x[k++] = q[0];
+    if (!(flags & MVG_RECON_ZERO_SKEW)) x[k++] = q[1];
+    for (j = 2; j < 8; j++) x[k++] = q[j];
+    return k;
+}
+
+/* residuals of eq. (5) at q; 0 on success, 1 when a camera is singular */
+static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
+                     mvg_arena *ws)
+{
+    mvg_real K[9], Ki[9];
+    int i, n = 0;
+    mvg__k_from_params(q, K);
+    if (mvg_inv3(K, Ki) != MVG_OK) return 1;
+    for (i = 0; i < pr->n_views; i++) {
+        mvg_real A[9], Y[9], Kp[9], X[9], ss, alpha;
+        size_t mark;
+        mvg_status st;
+        if (i == pr->ref_view || !MVG__VIEW_OK(pr, i)) continue;
+        mvg__plane_left(pr->P + 12 * i, q + 5, A);        /* A_i (I + t_i v^T) */
+        mvg_mul3(A, K, Y);
+        mark = mvg_arena_mark(ws);
+        st = mvg_rq(3, Y, 3, Kp, 3, NULL, 3, ws);         /* eq. (4): K'_i R_i */
+        mvg_arena_reset(ws, mark);
+        if (st != MVG_OK) return 1;
+        mvg_mul3(Ki, Kp, X);                               /* X_i = K^-1 K'_i */
+        ss = X[0] * X[0] + X[4] * X[4] + X[8] * X[8];
+        if (!(ss > 0) || !isfinite(ss)) return 1;
+        alpha = MVG_M(sqrt)(MVG_R(3.0) / ss);              /* sum diag^2 = 3 */
+        if (X[0] * X[4] * X[8] < 0) alpha = -alpha;        /* det > 0 */
+        f[n++] = alpha * X[0] - 1;
+        f[n++] = alpha * X[1];
+        f[n++] = alpha * X[2];
+        f[n++] = alpha * X[4] - 1;
+        f[n++] = alpha * X[5];
+        f[n++] = alpha * X[8] - 1;
+    }
+    return 0;
+}
+
+static int p2e_func(void *user, const mvg_real *x, mvg_real *f)
+{
+    const p2e_ctx *c = (const p2e_ctx *)user;
+    mvg_real q[8];
+    int k, n = 6 * mvg__other_views(c->pr);
+    p2e_unpack(c, x, q);
+    if (p2e_resid(c->pr, q, f, c->ws)) {
+        /* a singular camera at a trial point: reject the step */
+        for (k = 0; k < n; k++) f[k] = (mvg_real)NAN;
+    }
+    return 0;
+}
+
+static mvg_lm_problem p2e_problem(p2e_ctx *c, int n_views)
+{
+    mvg_lm_problem p;
+    memset(&p, 0, sizeof p);
+    p.n_params = c->n_free;
+    p.n_resid = 6 * (n_views - 1);
+    p.func = p2e_func;
+    p.user = c;
+    p.weight = MVG_LM_WEIGHT_NONE;
+    return p;
+}
+
+size_t mvg_recon_p2e_workspace(int n_views)
+{
+    p2e_ctx c;
+    mvg_lm_problem p;
+    if (n_views < 1) return SIZE_MAX;
+    c.pr = NULL;
+    c.flags = 0;
+    c.n_free = 8;
+    c.ws = NULL;
+    p = p2e_problem(&c, n_views);
+    return mvg_size_add(mvg_size_add(mvg_lm_workspace(&p), mvg_rq_workspace(3)),
+                        mvg_ws_reals(8 * 4));
+}
+
+static mvg_status p2e_check_k(const mvg_real K[9])
+{
+    if (!mvg_all_finite(K, 9)) return MVG_EINVAL;
+    if (K[3] != 0 || K[6] != 0 || K[7] != 0 || K[8] != 1) return MVG_EINVAL;
+    if (!(K[0] > 0) || !(K[4] > 0)) return MVG_EINVAL;
+    return MVG_OK;
+}
+
+mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *o,
+                         mvg_real K[9], mvg_real v[3], mvg_recon_p2e_report *rep,
+                         mvg_arena *ws)
+{
+    mvg_recon_p2e_options od;
+    mvg_lm_options lo;
+    mvg_lm_report lr;
+    mvg_lm_problem p;
+    p2e_ctx c;
+    mvg_real q[8], *x, *f;
+    size_t mark;
+    int nres, k;
+    mvg_status st, lst;
+
+    if (!pr || !K || !v || !ws) return MVG_EINVAL;
+    st = mvg__proj_check(pr);
+    if (st != MVG_OK) return st;
+    if (!o) {
+        mvg_recon_p2e_options_default(&od);
+        o = &od;
+    }
+    if (o->max_iter < 1 || (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS)))
+        return MVG_EINVAL;
+    if (p2e_check_k(K) != MVG_OK || !mvg_all_finite(v, 3)) return MVG_EINVAL;
+    if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
+
+    c.pr = pr;
+    c.flags = o->flags;
+    c.ws = ws;
+    mvg__k_to_params(K, q);
+    q[5] = v[0]; q[6] = v[1]; q[7] = v[2];
+    if (o->flags & MVG_RECON_ZERO_SKEW) q[1] = 0;
+    if (o->flags & MVG_RECON_SQUARE_PIXELS) q[0] = q[3];
+
+    mark = mvg_arena_mark(ws);
+    x = mvg_arena_reals(ws, 8);
+    nres = 6 * mvg__other_views(pr);
+    f = mvg_arena_reals(ws, (size_t)nres);
+    if (!x || !f) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    c.n_free = p2e_pack(o->flags, q, x);
+    p = p2e_problem(&c, 1 + mvg__other_views(pr));
+    if (mvg_arena_remaining(ws) < mvg_size_add(mvg_lm_workspace(&p), mvg_rq_workspace(3))) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    if (p2e_resid(pr, q, f, ws)) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ESINGULAR;
+    }
+    mvg_lm_options_default(&lo);
+    lo.max_iter = o->max_iter;
+    lo.nonfinite_retry = 1;
+    lst = mvg_lm_solve(&p, &lo, x, &lr, ws);
+    if (lst != MVG_OK && lst != MVG_ENOCONV) {
+        mvg_arena_reset(ws, mark);
+        return lst == MVG_ENOMEM ? MVG_ENOMEM : MVG_ENONFINITE;
+    }
+    p2e_unpack(&c, x, q);
+    mvg_arena_reset(ws, mark);
+    if (!(q[0] > 0) || !(q[3] > 0)) return MVG_ENONFINITE;
+    mvg__k_from_params(q, K);
+    for (k = 0; k < 3; k++) v[k] = q[5 + k];
+    if (rep) {
+        rep->initial_cost = lr.initial_cost;
+        rep->final_cost = lr.final_cost;
+        rep->iterations = lr.iterations;
+        rep->lm_status = lst;
+    }
+    return MVG_OK;
+}
+
+/* ---------------------------------------------------------- upgrade */
+
+size_t mvg_recon_upgrade_workspace(void)
+{
+    return mvg_rq_workspace(3);
+}
+
+mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
+                             const mvg_real K[9], const mvg_real v[3],
+                             mvg_euclidean *out, mvg_arena *ws)
+{
+    mvg_real Ki[9];
+    int i, j, k, n_pos = 0, n_neg = 0;
+    mvg_status st;
+    if (!pr || !K || !v || !out || !ws || !out->R || !out->t) return MVG_EINVAL;
+    if (pr->n_points > 0 && !out->X) return MVG_EINVAL;
+    st = mvg__proj_check(pr);
+    if (st != MVG_OK) return st;
+    if (out->n_views != pr->n_views || out->n_points != pr->n_points) return MVG_EINVAL;
+    if (p2e_check_k(K) != MVG_OK || !mvg_all_finite(v, 3)) return MVG_EINVAL;
+    if (t && (t->n_views != pr->n_views || t->n_tracks != pr->n_points || t->n_obs < 0 ||
+              (t->n_obs > 0 && !t->obs)))
+        return MVG_EINVAL;
+    if (mvg_inv3(K, Ki) != MVG_OK) return MVG_EINVAL;
+    if (mvg_arena_remaining(ws) < mvg_rq_workspace(3)) return MVG_ENOMEM;
+    /* all cameras first (they can fail), then write */
+    for (i = 0; i < pr->n_views; i++) {
+        mvg_real A[9], Y[9], Kp[9], Q[9], D[9], p[3], s;
+        size_t mark;
+        if (!MVG__VIEW_OK(pr, i)) continue;
+        mvg__plane_left(pr->P + 12 * i, v, A);
+        mvg_mul3(A, K, Y);                  /* P_i H^-1 = ((A - p v^T) K | p) */
+        mark = mvg_arena_mark(ws);
+        st = mvg_rq(3, Y, 3, Kp, 3, Q, 3, ws);
+        mvg_arena_reset(ws, mark);
+        if (st == MVG_ENOMEM) return st;
+        if (st != MVG_OK) return MVG_ESINGULAR;
+        mvg_mul3(Ki, Kp, D);
+        s = (D[0] + D[4] + D[8]) / 3;
+        if (mvg_det3(Q) < 0) {
+            for (k = 0; k < 9; k++) Q[k] = -Q[k];
+            s = -s;
+        }
+        if (!(MVG_M(fabs)(s) > 0)) return MVG_ESINGULAR;
+        for (k = 0; k < 3; k++) p[k] = pr->P[12 * i + 4 * k + 3];
+        mvg_mul3v(Ki, p, p);
+        for (k = 0; k < 9; k++) out->R[9 * i + k] = Q[k];
+        for (k = 0; k < 3; k++) out->t[3 * i + k] = p[k] / s;
+    }
+    for (j = 0; j < pr->n_points; j++) {
+        const mvg_real *X = pr->X + 4 * j;
+        mvg_real y[3], w;
+        int ok = MVG__POINT_OK(pr, j);
+        mvg_mul3v(Ki, X, y);
+        w = v[0] * X[0] + v[1] * X[1] + v[2] * X[2] + X[3];
+        if (ok && MVG_M(fabs)(w) <= MVG_R(1e3) * MVG_EPS * MVG_M(fabs)(mvg_norm3(y))) ok = 0;
+        for (k = 0; k < 3; k++) out->X[3 * j + k] = ok ? y[k] / w : 0;
+        if (out->point_ok) out->point_ok[j] = (unsigned char)ok;
+    }
+    for (i = 0; i < 9; i++) out->K[i] = K[i];
+    if (out->view_ok)
+        for (i = 0; i < pr->n_views; i++) out->view_ok[i] = (unsigned char)MVG__VIEW_OK(pr, i);
+    /* cheirality: the images do not tell a scene from its point reflection */
+    if (t) {
+        for (k = 0; k < t->n_obs; k++) {
+            int vi = t->obs[k].view, pj = t->obs[k].track;
+            const mvg_real *R, *X, *tt;
+            mvg_real d;
+            if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
+            if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
+            if (out->point_ok && !out->point_ok[pj]) continue;
+            R = out->R + 9 * vi;
+            X = out->X + 3 * pj;
+            tt = out->t + 3 * vi;
+            d = R[6] * X[0] + R[7] * X[1] + R[8] * X[2] + tt[2];
+            if (d > 0) n_pos++;
+            else if (d < 0) n_neg++;
+        }
+        if (n_neg > n_pos) {
+            for (j = 0; j < 3 * pr->n_points; j++) out->X[j] = -out->X[j];
+            for (i = 0; i < 3 * pr->n_views; i++) out->t[i] = -out->t[i];
+        }
+    }
+    return MVG_OK;
+}
