@@ -60,6 +60,68 @@ typedef struct mvg_euclidean {
     unsigned char *point_ok;  /* [n_points] (NULL: all)                      */
 } mvg_euclidean;
 
+/* ---------------------------------- stage 1: projective reconstruction (§6) */
+
+typedef struct mvg_recon_projective_options {
+    int min_shared;           /* tracks the initial pair must share (>= 8; 8)  */
+    int min_resection;        /* reconstructed points a view must see to be
+                                 added by DLT resection (>= 6; 6)             */
+    int pair_iter;            /* LM iterations refining the initial pair (30)  */
+    int step_iter;            /* LM iterations after each added view (10;
+                                 0 = none)                                   */
+    int final_iter;           /* LM iterations of the final bundle (100)       */
+    mvg_real max_ray_ratio;   /* a point is triangulated only when the
+                                 smallest/second singular value ratio of its
+                                 DLT system is below this (0.1): rays too
+                                 close to parallel are left for later        */
+} mvg_recon_projective_options;
+
+typedef struct mvg_recon_projective_report {
+    int pair[2];              /* the initial pair (pair[0] is the reference)   */
+    int pair_shared;          /* tracks the pair shares                        */
+    int n_views_ok;           /* views with a camera                           */
+    int n_points_ok;          /* tracks with a point                           */
+    int n_obs_used;           /* observations in the final bundle              */
+    int first_failed_view;    /* a view left out (-1: none)                    */
+    mvg_real rms_before;      /* RMS reprojection error before / after the   */
+    mvg_real rms_after;       /*   final bundle, in the input's units (px)     */
+    int ba_iterations;        /* of the final bundle                           */
+    mvg_status ba_status;
+} mvg_recon_projective_report;
+
+void mvg_recon_projective_options_default(mvg_recon_projective_options *o);
+/* An upper bound of the arena bytes mvg_recon_projective needs (SIZE_MAX on
+ * overflow, 0 for invalid tracks or options). */
+size_t mvg_recon_projective_workspace(const mvg_tracks *t,
+                                      const mvg_recon_projective_options *o);
+
+/* Projective reconstruction from tracks with missing data (Hartley §6,
+ * §10 step 1).  Image points are normalized (one similarity for all views:
+ * centroid 0, mean distance sqrt 2) for conditioning and the result is
+ * expressed back in the input's coordinates.  The initial pair is the one
+ * sharing the most tracks (among those within 90% of the most, the one with
+ * the largest mean image displacement); its F (normalized 8-point) is
+ * factored into (I | 0), (M | p') (§6), the shared points triangulated and
+ * the pair refined by LM; then views are added one at a time, always the
+ * one that sees the most reconstructed points, by DLT resection from >= 6
+ * of them; a track gets its point (DLT) as soon as two of its views have
+ * cameras; finally all cameras (12 parameters; the reference held at
+ * (I | 0)) and homogeneous points are refined by the block-sparse LM.
+ * Triangulation and resection are homogeneous (points may lie anywhere,
+ * including near the plane at infinity of the projective frame).
+ * @param out  n_views, n_points must equal the tracks'; P, X, view_ok and
+ *             point_ok must be given; ref_view is set.  Cameras are scaled
+ *             to unit norm (the reference is exactly (I | 0)), points to
+ *             unit norm.
+ * @return MVG_OK (some views may be left out: view_ok, report);
+ *   MVG_EINVAL (NULL, size mismatch, invalid tracks: see
+ *   mvg_tracks_validate); MVG_EDEGENERATE (no pair shares min_shared
+ *   tracks, or its F is degenerate); MVG_ENOMEM; an error of the final
+ *   bundle other than MVG_ENOCONV. */
+mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
+                                mvg_projective *out, mvg_recon_projective_report *rep,
+                                mvg_arena *ws);
+
 /* ------------------------------------------------- stage 3: K from v (§8) */
 
 typedef struct mvg_recon_kinf_info {
@@ -115,7 +177,8 @@ mvg_status mvg_recon_vanishing_ratio(const mvg_real o[4], const mvg_real a[4],
 /* The plane v through n >= 3 points at infinity (least squares for n > 3):
  * (v^T, 1) Y_k = 0.  MVG_EDEGENERATE: n < 3, collinear points, or the
  * plane passes through the origin of the frame (the reference camera
- * centre).  Workspace: mvg_ws_reals(4 n) + mvg_null_vector_workspace(n, 4). */
+ * centre). */
+size_t mvg_recon_plane_from_points_workspace(int n);
 mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
                                        mvg_arena *ws);
 
@@ -200,6 +263,52 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
                              const mvg_real K[9], const mvg_real v[3],
                              mvg_euclidean *out, mvg_arena *ws);
 
+/* ----------------------------------- stage 6: Euclidean bundle adjustment (§5) */
+
+typedef struct mvg_recon_ebundle_options {
+    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
+    int max_iter;             /* LM iterations (100)                           */
+    int covariance;           /* nonzero (default): K standard deviations      */
+} mvg_recon_ebundle_options;
+
+typedef struct mvg_recon_ebundle_report {
+    mvg_real rms_before;      /* RMS reprojection error (input units, px)      */
+    mvg_real rms_after;
+    int iterations;
+    mvg_status ba_status;     /* of the block-sparse LM (MVG_ENOCONV kept)     */
+    int n_obs_used;
+    int scale_view;           /* the view whose t coordinate fixes the scale   */
+    int cov_ok;               /* k_sd valid                                    */
+    mvg_real sigma;           /* residual standard deviation (px) used        */
+    mvg_real k_sd[5];         /* standard deviations of (k_u, s, p_u, k_v, p_v)
+                                 from the reduced normal equations (0 = fixed) */
+    mvg_real k_corr_min_eig;  /* least eigenvalue of the correlation matrix of
+                                 the free K parameters (near 0: a combination
+                                 of them is not determined)                  */
+    mvg_real k_weak_dir[5];   /* its eigenvector (over k_u, s, p_u, k_v, p_v)   */
+} mvg_recon_ebundle_report;
+
+void mvg_recon_ebundle_options_default(mvg_recon_ebundle_options *o);
+/* Upper bound of the arena bytes (0: invalid input, SIZE_MAX: overflow). */
+size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
+                                        const mvg_recon_ebundle_options *o);
+
+/* Euclidean bundle adjustment with one shared K (Hartley §5, §10 step 5):
+ * parameters K (k_u/k_v, s, p_u, k_v, p_v, with the flags' constraints
+ * held), each camera's R as incremental Euler angles about its current
+ * rotation (folded back after every step, §5) and t, and the points; the
+ * reference view (R = I, t = 0: the first view with R = I and t = 0 in
+ * io, else view 0) is held fixed, and the largest translation coordinate
+ * of the view farthest from it fixes the scale.  Works in normalized image
+ * coordinates internally; io keeps the input's units.
+ * @param io  in: the start (from mvg_recon_upgrade); out: refined
+ * @return MVG_OK (also on the iteration limit; rep->ba_status); MVG_EINVAL;
+ *   MVG_EDEGENERATE (fewer than 2 estimated views); MVG_ENOMEM; an LM
+ *   failure (MVG_ENONFINITE). */
+mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                                  mvg_euclidean *io, mvg_recon_ebundle_report *rep,
+                                  mvg_arena *ws);
+
 /* ------------------------------------ stage 4: search the cheiral region */
 
 typedef struct mvg_recon_search_options {
@@ -238,6 +347,100 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
                             const mvg_real v0[3], const mvg_recon_search_options *o,
                             mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
                             mvg_arena *ws);
+
+/* ----------------------------------------------------------- the pipeline */
+
+/* Warnings (bits of mvg_reconstruct_report.warnings). */
+#define MVG_RECON_W_FEW_VIEWS     0x001u  /* fewer than 3 views: K undetermined (§8)   */
+#define MVG_RECON_W_FEW_TRACKS    0x002u  /* fewer than 8 tracks in 2+ views           */
+#define MVG_RECON_W_SHORT_VIEW    0x004u  /* a view sees < 6 tracks: left out          */
+#define MVG_RECON_W_VIEW_LEFT_OUT 0x008u  /* a view could not be resected              */
+#define MVG_RECON_W_IDENTICAL     0x010u  /* two views show identical images           */
+#define MVG_RECON_W_COMMON_AXIS   0x020u  /* all relative rotations about one axis
+                                             (§11.3): the scale along it and the K
+                                             entries in k_weak are weakly determined */
+#define MVG_RECON_W_WEAK_K        0x040u  /* a combination of K entries is poorly
+                                             determined (k_weak, k_weak_dir)         */
+#define MVG_RECON_W_KINF_ILL      0x080u  /* the §8 system has a second near-null
+                                             direction at the final plane            */
+#define MVG_RECON_W_SIGN_CONFLICT 0x100u  /* observations disagree with cheirality
+                                             (outliers or heavy noise)               */
+#define MVG_RECON_W_NO_CONV       0x200u  /* a bundle adjustment hit its limit         */
+
+/* Static English text of one warning bit (never NULL). */
+const char *mvg_reconstruct_warning_text(unsigned bit);
+
+typedef struct mvg_reconstruct_options {
+    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS
+                                 for stages 5 and 6                         */
+    int run_bundle;           /* nonzero (default): stage 6                  */
+    mvg_recon_projective_options proj;
+    mvg_recon_search_options search;
+    mvg_recon_ebundle_options ebundle;
+    /* Optional: called at the start of each stage (1..6); nonzero return
+     * stops the run with MVG_ECALLBACK. */
+    int (*progress)(void *user, int stage);
+    void *progress_user;
+} mvg_reconstruct_options;
+
+/* Caller-owned arrays (n = n_views, m = n_tracks). */
+typedef struct mvg_reconstruct_result {
+    mvg_real K[9];            /* out: calibration                             */
+    mvg_real K_sd[5];         /* out: std. dev. of (k_u, s, p_u, k_v, p_v)     */
+    mvg_real *R;              /* [9 n] rotations                              */
+    mvg_real *t;              /* [3 n] translations, x ~ K (R X + t)          */
+    mvg_real *C;              /* [3 n] camera centres (may be NULL)           */
+    mvg_real *X;              /* [3 m] points                                 */
+    unsigned char *view_ok;   /* [n]                                          */
+    unsigned char *point_ok;  /* [m]                                          */
+    mvg_real *view_rms;       /* [n] RMS reprojection error per view (px; may
+                                 be NULL)                                    */
+    mvg_real rms;             /* out: overall RMS (px) of sqrt(dx^2 + dy^2)   */
+    int ref_view;             /* out: the view with R = I, t = 0 (the first
+                                 estimated view)                             */
+} mvg_reconstruct_result;
+
+typedef struct mvg_reconstruct_report {
+    int stage;                /* last stage entered (1..6; 0: input checks)    */
+    unsigned warnings;        /* MVG_RECON_W_* bits                            */
+    mvg_tracks_info tracks;   /* the input check                               */
+    int short_view;           /* a view with < 6 tracks (-1: none)             */
+    int identical[2];         /* two identical views (-1: none)                */
+    mvg_recon_projective_report proj;
+    mvg_recon_cheiral_report cheiral;
+    mvg_recon_search_report search;
+    mvg_recon_ebundle_report ebundle;
+    mvg_real p2e_cost;        /* eq. (5) at the stage-5 solution               */
+    mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) of the Euclidean
+                                 model after stage 5                         */
+    mvg_real rms_stage6;      /* Delta_3, after stage 6                        */
+    mvg_real kinf_null_ratio; /* of the §8 system at the final plane           */
+    mvg_real common_axis[3];  /* mean relative-rotation axis (world frame)     */
+    mvg_real axis_spread_deg; /* largest angle of an axis from it              */
+    unsigned k_weak;          /* bits 0..4: k_u, s, p_u, k_v, p_v weakly
+                                 determined (relative std. dev. > 5%, or the
+                                 weak correlation direction)                 */
+} mvg_reconstruct_report;
+
+void mvg_reconstruct_options_default(mvg_reconstruct_options *o);
+/* Upper bound of the arena bytes (0: invalid input, SIZE_MAX: overflow). */
+size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
+
+/* Hartley's Euclidean reconstruction from uncalibrated views (§10): stages
+ * 1-6 above.  The result is in the frame of its reference view (the first
+ * estimated view: R = I, t = 0), at the scale the projective frame gave.
+ * @return MVG_OK (read report->warnings); MVG_EINVAL (NULL, size mismatch,
+ *   NaN/Inf or out-of-range observation: report->tracks says which);
+ *   MVG_EDEGENERATE (fewer than 3 usable views, too few tracks, coplanar
+ *   points or identical views leaving the initial pair undetermined, ...;
+ *   report->warnings and report->stage say what); MVG_ENOTPD (no plane of
+ *   the search gave a positive definite C = K K^T); MVG_EINFEASIBLE (the
+ *   cheiral LP has no solution: not a real scene, outliers); MVG_ENOMEM;
+ *   MVG_ECALLBACK.  On any failure result is untouched except
+ *   view_ok/point_ok may not be. */
+mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                                        mvg_reconstruct_result *res,
+                                        mvg_reconstruct_report *rep, mvg_arena *ws);
 
 #ifdef __cplusplus
 }

@@ -276,7 +276,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     mvg_recon_search_options od;
     mvg_recon_search_report r;
     mvg_rng rng;
-    mvg_real *Z, c[3] = {0, 0, 0}, bestK[9], bestv[3];
+    mvg_real *Z, c[3] = {0, 0, 0}, bestK[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, bestv[3] = {0, 0, 0};
     int nz = 0, np_ok = 0, i, j, k, tries;
     size_t mark;
     mvg_status st;

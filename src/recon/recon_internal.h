@@ -23,4 +23,16 @@ int mvg__other_views(const mvg_projective *pr);
 void mvg__k_from_params(const mvg_real q[5], mvg_real K[9]);
 void mvg__k_to_params(const mvg_real K[9], mvg_real q[5]);
 
+/* Homogeneous DLT triangulation from k views (cameras Ps[v], points
+ * x[2v], x[2v+1]) and homogeneous DLT resection from n >= 6 points X (4
+ * each) and images x (2 each); *ratio = smallest / second smallest
+ * singular value of the system.  mvg_triangulate_dlt / mvg_resection_dlt
+ * (geom) take Euclidean points, which a projective frame cannot promise. */
+size_t mvg__tri_h_workspace(int nv);
+mvg_status mvg__tri_h(int k, const mvg_real *const *Ps, const mvg_real *x, mvg_real X[4],
+                      mvg_real *ratio, mvg_arena *ws);
+size_t mvg__resect_h_workspace(int n);
+mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P[12],
+                         mvg_real *ratio, mvg_arena *ws);
+
 #endif

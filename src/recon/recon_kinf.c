@@ -77,7 +77,7 @@ mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
     mvg_recon_kinf_info inf;
     mvg_real C[9], Kc[9];
     size_t mark;
-    int i, k, l, r, c, n_used = 0;
+    int i, k, l, r, n_used = 0;
     mvg_status st;
 
     if (!pr || !v || !K || !ws) return MVG_EINVAL;
@@ -260,10 +260,19 @@ mvg_status mvg_recon_vanishing_ratio(const mvg_real o[4], const mvg_real a[4],
     return MVG_OK;
 }
 
+size_t mvg_recon_plane_from_points_workspace(int n)
+{
+    size_t a, b;
+    if (n < 0) return SIZE_MAX;
+    a = mvg_null_vector_workspace(n, 4);
+    b = mvg_svd_workspace(n, 4, 0);
+    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)n, 4)), a > b ? a : b);
+}
+
 mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
                                        mvg_arena *ws)
 {
-    mvg_real *M, pi[4], smin, ratio;
+    mvg_real *M, pi[4], smin, ratio, sv[4];
     size_t mark;
     int j, k;
     mvg_status st;
@@ -282,11 +291,11 @@ mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
         for (k = 0; k < 4; k++) M[4 * j + k] = Y[4 * j + k] / nn;
     }
     st = mvg_null_vector(n, 4, M, 4, pi, &smin, &ratio, ws);
+    /* rank 3 needed: a second null direction means collinear points */
+    if (st == MVG_OK) st = mvg_svd(n, 4, M, 4, sv, NULL, 4, NULL, 4, 0, ws);
     mvg_arena_reset(ws, mark);
-    if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return st;
-    /* two null directions: the points are collinear */
-    if (ratio > MVG_R(0.1)) return MVG_EDEGENERATE;
+    if (!(sv[2] > MVG_R(1e3) * MVG_EPS * sv[0])) return MVG_EDEGENERATE;
     if (MVG_M(fabs)(pi[3]) <= MVG_R(1e3) * MVG_EPS) return MVG_EDEGENERATE;
     for (k = 0; k < 3; k++) v[k] = pi[k] / pi[3];
     return MVG_OK;

@@ -1,0 +1,541 @@
+/* src/recon/recon_ebundle.c - Euclidean bundle adjustment with one shared
+ * calibration (Hartley §5, §10 step 5) and the standard deviations of K
+ * from the reduced normal equations. */
+#include <string.h>
+#include "mvg/recon.h"
+#include "mvg/ba.h"
+#include "mvg/rotation.h"
+#include "mvg/normalize.h"
+#include "mvg/chol.h"
+#include "mvg/eig.h"
+#include "mvg/mat3.h"
+#include "recon_internal.h"
+
+void mvg_recon_ebundle_options_default(mvg_recon_ebundle_options *o)
+{
+    if (!o) return;
+    o->flags = 0;
+    o->max_iter = 100;
+    o->covariance = 1;
+}
+
+/* shared block q = (a, s, p_u, k_v, p_v), k_u = a k_v: square pixels is
+ * then "a fixed at 1" */
+static void eb_q_from_k(const mvg_real K[9], mvg_real q[5])
+{
+    q[0] = K[0] / K[4];
+    q[1] = K[1];
+    q[2] = K[2];
+    q[3] = K[4];
+    q[4] = K[5];
+}
+
+static void eb_k_from_q(const mvg_real q[5], mvg_real K[9])
+{
+    K[0] = q[0] * q[3]; K[1] = q[1]; K[2] = q[2];
+    K[3] = 0; K[4] = q[3]; K[5] = q[4];
+    K[6] = 0; K[7] = 0; K[8] = 1;
+}
+
+/* prediction and Jacobians (tangent: shared 5, camera [Euler 3, dt 3],
+ * point 3) of x ~ K (R X + t) */
+static int eb_project(void *user, int k, int cam, int pt, const mvg_real *q,
+                      const mvg_real *cx, const mvg_real *X, mvg_real pred[2],
+                      mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    const mvg_real *R = cx, *t = cx + 9;
+    mvg_real c[3], x, y, a = q[0], s = q[1], kv = q[3], du[3], dv[3], ex[3][3];
+    int r, l;
+    (void)user; (void)k; (void)cam; (void)pt;
+    for (r = 0; r < 3; r++) c[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + t[r];
+    if (c[2] == 0) {
+        pred[0] = pred[1] = (mvg_real)NAN;
+        return 0;
+    }
+    x = c[0] / c[2];
+    y = c[1] / c[2];
+    pred[0] = a * kv * x + s * y + q[2];
+    pred[1] = kv * y + q[4];
+    if (!Jc) return 0;
+    Js[0] = kv * x; Js[1] = y; Js[2] = 1; Js[3] = a * x; Js[4] = 0;
+    Js[5] = 0; Js[6] = 0; Js[7] = 0; Js[8] = y; Js[9] = 1;
+    du[0] = a * kv / c[2]; du[1] = s / c[2]; du[2] = -(a * kv * x + s * y) / c[2];
+    dv[0] = 0; dv[1] = kv / c[2]; dv[2] = -kv * y / c[2];
+    /* dc/dtheta_k = R (e_k x X) (incremental rotation R Delta, §5) */
+    {
+        mvg_real e[3][3];
+        e[0][0] = 0; e[0][1] = -X[2]; e[0][2] = X[1];
+        e[1][0] = X[2]; e[1][1] = 0; e[1][2] = -X[0];
+        e[2][0] = -X[1]; e[2][1] = X[0]; e[2][2] = 0;
+        for (l = 0; l < 3; l++)
+            for (r = 0; r < 3; r++)
+                ex[l][r] = R[3 * r] * e[l][0] + R[3 * r + 1] * e[l][1] + R[3 * r + 2] * e[l][2];
+    }
+    for (l = 0; l < 3; l++) {
+        Jc[l] = du[0] * ex[l][0] + du[1] * ex[l][1] + du[2] * ex[l][2];
+        Jc[6 + l] = dv[0] * ex[l][0] + dv[1] * ex[l][1] + dv[2] * ex[l][2];
+        Jc[3 + l] = du[l];
+        Jc[9 + l] = dv[l];
+        Jp[l] = du[0] * R[l] + du[1] * R[3 + l] + du[2] * R[6 + l];
+        Jp[3 + l] = dv[0] * R[l] + dv[1] * R[3 + l] + dv[2] * R[6 + l];
+    }
+    return 0;
+}
+
+static int eb_plus(void *user, mvg_ba_block kind, int index, const mvg_real *x,
+                   const mvg_real *d, mvg_real *xn)
+{
+    int i;
+    (void)user; (void)index;
+    if (kind == MVG_BA_CAMERA) {
+        /* R <- R Delta(theta, phi, kappa), folded into the base (§5) */
+        if (mvg_rot_incremental(x, d, xn) != MVG_OK) return 1;
+        for (i = 0; i < 3; i++) xn[9 + i] = x[9 + i] + d[3 + i];
+        return 0;
+    }
+    for (i = 0; i < (kind == MVG_BA_SHARED ? 5 : 3); i++) xn[i] = x[i] + d[i];
+    return 0;
+}
+
+typedef struct eb_ctx {
+    int nv, np, no, ref, scale_view, scale_coord;
+    mvg_real *x;             /* [5 | 12 nv | 3 np] */
+    mvg_ba_obs *bobs;
+    unsigned char *fcam, *fpt, *fpar;
+    const unsigned char *vok, *pok;
+} eb_ctx;
+
+static void eb_problem(const eb_ctx *c, int n, mvg_ba_problem *pb)
+{
+    memset(pb, 0, sizeof *pb);
+    pb->n_cams = c->nv;
+    pb->n_points = c->np;
+    pb->shared_dim = 5;
+    pb->cam_dim = 12;
+    pb->cam_tan = 6;
+    pb->point_dim = 3;
+    pb->n_obs = n;
+    pb->obs = c->bobs;
+    pb->project = eb_project;
+    pb->plus = eb_plus;
+    pb->fixed_cams = c->fcam;
+    pb->fixed_points = c->fpt;
+    pb->fixed_params = c->fpar;
+}
+
+static mvg_real eb_rms(const eb_ctx *c, int n)
+{
+    mvg_real ss = 0;
+    int k;
+    for (k = 0; k < n; k++) {
+        mvg_real pred[2], d0, d1;
+        const mvg_ba_obs *o = &c->bobs[k];
+        eb_project(NULL, k, o->cam, o->point, c->x, c->x + 5 + 12 * o->cam,
+                   c->x + 5 + 12 * c->nv + 3 * o->point, pred, NULL, NULL, NULL);
+        d0 = pred[0] - o->x[0];
+        d1 = pred[1] - o->x[1];
+        ss += d0 * d0 + d1 * d1;
+    }
+    return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
+}
+
+static size_t eb_ba_bytes(int nv, int np, int no)
+{
+    /* as in recon_projective.c: mvg_ba_workspace at 0 and 1 observation,
+     * extrapolated (its per-observation arrays are linear) */
+    mvg_ba_obs one;
+    mvg_ba_problem pb;
+    size_t w0, w1;
+    memset(&pb, 0, sizeof pb);
+    one.cam = 0;
+    one.point = 0;
+    one.x[0] = one.x[1] = 0;
+    pb.n_cams = nv;
+    pb.n_points = np;
+    pb.shared_dim = 5;
+    pb.cam_dim = 12;
+    pb.cam_tan = 6;
+    pb.point_dim = 3;
+    pb.project = eb_project;
+    pb.plus = eb_plus;
+    pb.obs = &one;
+    w0 = mvg_ba_workspace(&pb, NULL);
+    pb.n_obs = 1;
+    w1 = mvg_ba_workspace(&pb, NULL);
+    if (w0 == 0 || w1 == 0 || w0 == SIZE_MAX || w1 == SIZE_MAX || w1 < w0) return SIZE_MAX;
+    return mvg_size_add(mvg_size_add(w0, mvg_size_mul((size_t)no, w1 - w0)), 23 * 16);
+}
+
+/* reduced unknowns for the covariance: free shared + free camera tangent */
+static size_t eb_cov_bytes(int nv, int np)
+{
+    size_t nr = 5 + 6 * (size_t)nv, s;
+    (void)np;
+    s = mvg_ws_reals(mvg_size_mul(nr, nr));                 /* S */
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(nr, 3))); /* W of one point */
+    s = mvg_size_add(s, mvg_ws_reals(nr));                  /* rhs */
+    s = mvg_size_add(s, mvg_ws_ints(nr + 12 * (size_t)nv)); /* maps, touched */
+    s = mvg_size_add(s, mvg_eig_workspace(5));
+    return s;
+}
+
+size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
+                                        const mvg_recon_ebundle_options *o)
+{
+    size_t s, a, b;
+    int nv, np, no;
+    (void)o;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return 0;
+    nv = t->n_views;
+    np = t->n_tracks;
+    no = t->n_obs;
+    s = mvg_ws_reals(mvg_size_add(5 + mvg_size_mul(12, (size_t)nv), mvg_size_mul(3, (size_t)np)));
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
+    s = mvg_size_add(s, mvg_ws_bytes(5 + 6 * (size_t)nv + 3 * (size_t)np));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)no)));
+    s = mvg_size_add(s, mvg_ws_ints(mvg_size_add((size_t)np + 1, (size_t)no)));
+    a = eb_ba_bytes(nv, np, no);
+    b = eb_cov_bytes(nv, np);
+    return mvg_size_add(s, a > b ? a : b);
+}
+
+/* K standard deviations: Schur complement of the normal equations over the
+ * points, then the shared block of its inverse (Cholesky, 5 solves). */
+static mvg_status eb_covariance(const eb_ctx *c, int n, const mvg_real T0,
+                                const int *tptr, const int *tobs, mvg_real sigma2,
+                                mvg_recon_ebundle_report *rep, mvg_arena *ws)
+{
+    int nv = c->nv, k, j, a, b, ns = 0, nr, *map, *cam_off;
+    int sfree[5];
+    mvg_real *S, *W, *rhs, V[9], Vi[9];
+    size_t mark = mvg_arena_mark(ws);
+    mvg_status st;
+    for (k = 0; k < 5; k++) sfree[k] = c->fpar[k] ? -1 : ns++;
+    map = mvg_arena_ints(ws, 6 * (size_t)nv);
+    cam_off = mvg_arena_ints(ws, (size_t)nv);
+    if (!map || !cam_off) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    nr = ns;
+    for (a = 0; a < nv; a++) {
+        cam_off[a] = -1;
+        for (k = 0; k < 6; k++) map[6 * a + k] = -1;
+        if (c->fcam[a]) continue;
+        for (k = 0; k < 6; k++)
+            if (!c->fpar[5 + 6 * a + k]) map[6 * a + k] = nr++;
+    }
+    S = mvg_arena_reals(ws, (size_t)nr * (size_t)nr);
+    W = mvg_arena_reals(ws, (size_t)nr * 3);
+    rhs = mvg_arena_reals(ws, (size_t)nr);
+    if (!S || !W || !rhs) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    for (k = 0; k < nr * nr; k++) S[k] = 0;
+    for (j = 0; j < c->np; j++) {
+        int l;
+        if (c->fpt[j]) continue;
+        for (k = 0; k < 9; k++) V[k] = 0;
+        for (k = 0; k < nr * 3; k++) W[k] = 0;
+        for (l = tptr[j]; l < tptr[j + 1]; l++) {
+            const mvg_ba_obs *o = &c->bobs[tobs[l]];
+            mvg_real pred[2], Js[10], Jc[12], Jp[6], Ja[2][11];
+            int ia[11], na = 0, r, u, w;
+            eb_project(NULL, 0, o->cam, o->point, c->x, c->x + 5 + 12 * o->cam,
+                       c->x + 5 + 12 * nv + 3 * o->point, pred, Js, Jc, Jp);
+            for (k = 0; k < 5; k++)
+                if (sfree[k] >= 0) {
+                    ia[na] = sfree[k];
+                    Ja[0][na] = Js[k];
+                    Ja[1][na] = Js[5 + k];
+                    na++;
+                }
+            for (k = 0; k < 6; k++)
+                if (map[6 * o->cam + k] >= 0) {
+                    ia[na] = map[6 * o->cam + k];
+                    Ja[0][na] = Jc[k];
+                    Ja[1][na] = Jc[6 + k];
+                    na++;
+                }
+            for (u = 0; u < na; u++)
+                for (w = 0; w < na; w++)
+                    S[(size_t)ia[u] * nr + ia[w]] += Ja[0][u] * Ja[0][w] + Ja[1][u] * Ja[1][w];
+            for (r = 0; r < 3; r++)
+                for (u = 0; u < 3; u++) V[3 * r + u] += Jp[r] * Jp[u] + Jp[3 + r] * Jp[3 + u];
+            for (u = 0; u < na; u++)
+                for (r = 0; r < 3; r++) W[3 * ia[u] + r] += Ja[0][u] * Jp[r] + Ja[1][u] * Jp[3 + r];
+        }
+        if (mvg_inv3(V, Vi) != MVG_OK) continue;      /* an undetermined point */
+        /* S -= W V^-1 W^T over the rows of W that are nonzero */
+        for (a = 0; a < nr; a++) {
+            mvg_real wa[3];
+            if (W[3 * a] == 0 && W[3 * a + 1] == 0 && W[3 * a + 2] == 0) continue;
+            for (k = 0; k < 3; k++)
+                wa[k] = W[3 * a] * Vi[k] + W[3 * a + 1] * Vi[3 + k] + W[3 * a + 2] * Vi[6 + k];
+            for (b = 0; b < nr; b++) {
+                const mvg_real *wb = W + 3 * b;
+                if (wb[0] == 0 && wb[1] == 0 && wb[2] == 0) continue;
+                S[(size_t)a * nr + b] -= wa[0] * wb[0] + wa[1] * wb[1] + wa[2] * wb[2];
+            }
+        }
+    }
+    (void)n;
+    st = mvg_chol_factor(nr, S, nr);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    {
+        mvg_real cov[25], q[5], sdq[5], corr[25], w5[5], V5[25];
+        int u;
+        for (u = 0; u < 25; u++) cov[u] = 0;
+        for (u = 0; u < ns; u++) {
+            for (k = 0; k < nr; k++) rhs[k] = k == u ? 1 : 0;
+            st = mvg_chol_solve_factored(nr, 1, S, nr, rhs, 1);
+            if (st != MVG_OK) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
+            for (k = 0; k < ns; k++) cov[5 * u + k] = rhs[k] * sigma2;
+        }
+        /* map q = (a, s, p_u, k_v, p_v) standard deviations to
+         * (k_u, s, p_u, k_v, p_v) in the input's units: k_u = a k_v, first
+         * order; normalized units / T0 */
+        for (k = 0; k < 5; k++) {
+            int i = sfree[k];
+            sdq[k] = i >= 0 ? MVG_M(sqrt)(MVG_M(fabs)(cov[5 * i + i])) : 0;
+        }
+        for (k = 0; k < 5; k++) q[k] = c->x[k];
+        {
+            mvg_real va = sfree[0] >= 0 ? cov[5 * sfree[0] + sfree[0]] : 0;
+            mvg_real vk = sfree[3] >= 0 ? cov[5 * sfree[3] + sfree[3]] : 0;
+            mvg_real cak = sfree[0] >= 0 && sfree[3] >= 0 ? cov[5 * sfree[0] + sfree[3]] : 0;
+            mvg_real vku = q[3] * q[3] * va + q[0] * q[0] * vk + 2 * q[0] * q[3] * cak;
+            rep->k_sd[0] = MVG_M(sqrt)(MVG_M(fabs)(vku)) / T0;
+        }
+        rep->k_sd[1] = sdq[1] / T0;
+        rep->k_sd[2] = sdq[2] / T0;
+        rep->k_sd[3] = sdq[3] / T0;
+        rep->k_sd[4] = sdq[4] / T0;
+        /* correlation of the free parameters: its least eigenvalue and
+         * direction name what the data leave undetermined */
+        for (u = 0; u < ns; u++)
+            for (k = 0; k < ns; k++) {
+                mvg_real d = MVG_M(sqrt)(cov[5 * u + u] * cov[5 * k + k]);
+                corr[ns * u + k] = d > 0 ? cov[5 * u + k] / d : (u == k ? 1 : 0);
+            }
+        rep->k_corr_min_eig = 1;
+        for (k = 0; k < 5; k++) rep->k_weak_dir[k] = 0;
+        if (ns > 0 && mvg_eig_jacobi(ns, corr, ns, w5, V5, ns, NULL, ws) == MVG_OK) {
+            rep->k_corr_min_eig = w5[0];
+            for (k = 0; k < 5; k++)
+                if (sfree[k] >= 0) rep->k_weak_dir[k] = V5[ns * sfree[k]];
+        }
+    }
+    rep->cov_ok = 1;
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
+
+mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                                  mvg_euclidean *io, mvg_recon_ebundle_report *rep,
+                                  mvg_arena *ws)
+{
+    mvg_recon_ebundle_options od;
+    mvg_recon_ebundle_report r;
+    mvg_ba_problem pb;
+    mvg_ba_options bo;
+    mvg_ba_report br;
+    eb_ctx c;
+    mvg_real T[9], Ti[9], Kn[9], *xy, far = -1;
+    int *tptr, *tobs, k, j, n, nvo = 0;
+    size_t mark;
+    mvg_status st;
+
+    if (!t || !io || !ws || !io->R || !io->t || (t->n_tracks > 0 && !io->X)) return MVG_EINVAL;
+    if (!o) {
+        mvg_recon_ebundle_options_default(&od);
+        o = &od;
+    }
+    if (o->max_iter < 0 || (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS)))
+        return MVG_EINVAL;
+    if (t->n_views != io->n_views || t->n_tracks != io->n_points || t->n_obs < 0 ||
+        (t->n_obs > 0 && !t->obs) || t->n_views < 1)
+        return MVG_EINVAL;
+    if (!mvg_all_finite(io->K, 9) || !(io->K[0] > 0) || !(io->K[4] > 0)) return MVG_EINVAL;
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *ob = &t->obs[k];
+        if (ob->view < 0 || ob->view >= t->n_views || ob->track < 0 || ob->track >= t->n_tracks ||
+            !isfinite(ob->x) || !isfinite(ob->y))
+            return MVG_EINVAL;
+    }
+    if (mvg_arena_remaining(ws) < mvg_recon_euclidean_ba_workspace(t, o)) return MVG_ENOMEM;
+
+    memset(&c, 0, sizeof c);
+    memset(&r, 0, sizeof r);
+    c.nv = t->n_views;
+    c.np = t->n_tracks;
+    c.vok = io->view_ok;
+    c.pok = io->point_ok;
+    for (k = 0; k < c.nv; k++)
+        if (!c.vok || c.vok[k]) {
+            if (!mvg_all_finite(io->R + 9 * k, 9) || !mvg_all_finite(io->t + 3 * k, 3))
+                return MVG_EINVAL;
+            nvo++;
+        }
+    if (nvo < 2) return MVG_EDEGENERATE;
+
+    mark = mvg_arena_mark(ws);
+    c.x = mvg_arena_reals(ws, 5 + 12 * (size_t)c.nv + 3 * (size_t)c.np);
+    c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)t->n_obs * sizeof(mvg_ba_obs));
+    c.fcam = (unsigned char *)mvg_arena_alloc(ws, (size_t)c.nv + (size_t)c.np);
+    c.fpar = (unsigned char *)mvg_arena_alloc(ws, 5 + 6 * (size_t)c.nv + 3 * (size_t)c.np);
+    xy = mvg_arena_reals(ws, 2 * (size_t)t->n_obs);
+    tptr = mvg_arena_ints(ws, (size_t)c.np + 1);
+    tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
+    if (!c.x || !c.bobs || !c.fcam || !c.fpar || !xy || !tptr || !tobs) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    c.fpt = c.fcam + c.nv;
+
+    /* the reference: R = I, t = 0 (from mvg_recon_upgrade), else view 0 */
+    c.ref = -1;
+    for (k = 0; k < c.nv && c.ref < 0; k++) {
+        const mvg_real *R = io->R + 9 * k, *tt = io->t + 3 * k;
+        if (c.vok && !c.vok[k]) continue;
+        if (R[0] == 1 && R[4] == 1 && R[8] == 1 && R[1] == 0 && R[2] == 0 && R[3] == 0 &&
+            R[5] == 0 && R[6] == 0 && R[7] == 0 && tt[0] == 0 && tt[1] == 0 && tt[2] == 0)
+            c.ref = k;
+    }
+    if (c.ref < 0)
+        for (k = 0; k < c.nv && c.ref < 0; k++)
+            if (!c.vok || c.vok[k]) c.ref = k;
+
+    /* normalized image coordinates: x_n = T x, K_n = T K */
+    for (k = 0; k < t->n_obs; k++) {
+        xy[2 * k] = t->obs[k].x;
+        xy[2 * k + 1] = t->obs[k].y;
+    }
+    st = mvg_normalize_2d(t->n_obs, xy, 2, T);
+    if (st != MVG_OK || mvg_inv3(T, Ti) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st == MVG_OK ? MVG_EDEGENERATE : st;
+    }
+    mvg_normalize_apply_2d(T, t->n_obs, xy, 2, xy, 2);
+    mvg_mul3(T, io->K, Kn);
+    eb_q_from_k(Kn, c.x);
+    if (o->flags & MVG_RECON_SQUARE_PIXELS) c.x[0] = 1;
+    if (o->flags & MVG_RECON_ZERO_SKEW) c.x[1] = 0;
+    for (k = 0; k < c.nv; k++) {
+        int ok = !c.vok || c.vok[k];
+        for (j = 0; j < 9; j++) c.x[5 + 12 * k + j] = ok ? io->R[9 * k + j] : (j % 4 == 0);
+        for (j = 0; j < 3; j++) c.x[5 + 12 * k + 9 + j] = ok ? io->t[3 * k + j] : 0;
+        c.fcam[k] = (unsigned char)(!ok || k == c.ref);
+    }
+    for (j = 0; j < c.np; j++) {
+        int ok = !c.pok || c.pok[j];
+        if (ok && !mvg_all_finite(io->X + 3 * j, 3)) ok = 0;
+        for (k = 0; k < 3; k++) c.x[5 + 12 * c.nv + 3 * j + k] = ok ? io->X[3 * j + k] : 0;
+        c.fpt[j] = (unsigned char)!ok;
+    }
+    /* gauge: the scale by the largest |t| coordinate of the view farthest
+     * from the reference (relative to it) */
+    c.scale_view = -1;
+    for (k = 0; k < c.nv; k++) {
+        const mvg_real *tt = c.x + 5 + 12 * k + 9;
+        mvg_real d = tt[0] * tt[0] + tt[1] * tt[1] + tt[2] * tt[2];
+        if (c.fcam[k]) continue;
+        if (d > far) {
+            far = d;
+            c.scale_view = k;
+        }
+    }
+    for (k = 0; k < 5 + 6 * c.nv + 3 * c.np; k++) c.fpar[k] = 0;
+    if (o->flags & MVG_RECON_SQUARE_PIXELS) c.fpar[0] = 1;
+    if (o->flags & MVG_RECON_ZERO_SKEW) c.fpar[1] = 1;
+    if (c.scale_view >= 0) {
+        const mvg_real *tt = c.x + 5 + 12 * c.scale_view + 9;
+        int m = 0;
+        for (k = 1; k < 3; k++)
+            if (MVG_M(fabs)(tt[k]) > MVG_M(fabs)(tt[m])) m = k;
+        c.scale_coord = m;
+        c.fpar[5 + 6 * c.scale_view + 3 + m] = 1;
+    }
+    n = 0;
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *ob = &t->obs[k];
+        if (c.fcam[ob->view] && ob->view != c.ref) continue;
+        if (c.fpt[ob->track]) continue;
+        c.bobs[n].cam = ob->view;
+        c.bobs[n].point = ob->track;
+        c.bobs[n].x[0] = xy[2 * k];
+        c.bobs[n].x[1] = xy[2 * k + 1];
+        n++;
+    }
+    r.n_obs_used = n;
+    r.scale_view = c.scale_view;
+    r.rms_before = eb_rms(&c, n) / T[0];
+    eb_problem(&c, n, &pb);
+    mvg_ba_options_default(&bo);
+    bo.max_iter = o->max_iter;
+    bo.ftol = MVG_R(1e-12);
+    bo.xtol = MVG_R(1e-12);
+    st = MVG_OK;
+    br.iterations = 0;
+    if (o->max_iter > 0) st = mvg_ba_solve(&pb, &bo, c.x, &br, ws);
+    r.ba_status = st;
+    r.iterations = br.iterations;
+    if (st != MVG_OK && st != MVG_ENOCONV) {
+        mvg_arena_reset(ws, mark);
+        if (rep) *rep = r;
+        return st;
+    }
+    r.rms_after = eb_rms(&c, n) / T[0];
+    if (o->covariance && n > 0) {
+        int dof = 2 * n, u;
+        mvg_real ss = 0;
+        for (u = 0; u < 5; u++) dof -= !c.fpar[u];
+        for (u = 0; u < c.nv; u++)
+            if (!c.fcam[u]) dof -= 6;
+        if (c.scale_view >= 0) dof += 1;
+        for (u = 0; u < c.np; u++)
+            if (!c.fpt[u]) dof -= 3;
+        for (u = 0; u <= c.np; u++) tptr[u] = 0;
+        for (u = 0; u < n; u++) tptr[c.bobs[u].point + 1]++;
+        for (u = 0; u < c.np; u++) tptr[u + 1] += tptr[u];
+        for (u = 0; u < n; u++) tobs[tptr[c.bobs[u].point]++] = u;
+        for (u = c.np; u > 0; u--) tptr[u] = tptr[u - 1];
+        tptr[0] = 0;
+        ss = r.rms_after * T[0];
+        ss = ss * ss * (mvg_real)n;          /* sum of squares, normalized units */
+        r.sigma = dof > 0 ? MVG_M(sqrt)(ss / (mvg_real)dof) / T[0] : 0;
+        if (dof > 0) {
+            st = eb_covariance(&c, n, T[0], tptr, tobs, ss / (mvg_real)dof, &r, ws);
+            if (st == MVG_ENOMEM) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
+            if (st != MVG_OK) r.cov_ok = 0;
+        }
+    }
+    /* back: K = T^-1 K_n */
+    eb_k_from_q(c.x, Kn);
+    mvg_mul3(Ti, Kn, io->K);
+    io->K[3] = io->K[6] = io->K[7] = 0;
+    io->K[8] = 1;
+    for (k = 0; k < c.nv; k++) {
+        if (c.vok && !c.vok[k]) continue;
+        for (j = 0; j < 9; j++) io->R[9 * k + j] = c.x[5 + 12 * k + j];
+        for (j = 0; j < 3; j++) io->t[3 * k + j] = c.x[5 + 12 * k + 9 + j];
+    }
+    for (j = 0; j < c.np; j++)
+        if (!c.fpt[j])
+            for (k = 0; k < 3; k++) io->X[3 * j + k] = c.x[5 + 12 * c.nv + 3 * j + k];
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    return MVG_OK;
+}

@@ -1,0 +1,402 @@
+/* src/recon/recon_pipeline.c - Hartley's algorithm outline (§10): the six
+ * stages chained, with the checks and warnings for ill-posed input. */
+#include <string.h>
+#include "mvg/recon.h"
+#include "mvg/rotation.h"
+#include "mvg/mat3.h"
+#include "recon_internal.h"
+
+const char *mvg_reconstruct_warning_text(unsigned bit)
+{
+    switch (bit) {
+    case MVG_RECON_W_FEW_VIEWS: return "fewer than 3 views: the calibration K cannot be determined (Hartley §8 needs two motions)";
+    case MVG_RECON_W_FEW_TRACKS: return "fewer than 8 tracks are seen in two or more views";
+    case MVG_RECON_W_SHORT_VIEW: return "a view sees fewer than 6 tracks: it cannot be resected and is left out";
+    case MVG_RECON_W_VIEW_LEFT_OUT: return "a view could not be added (too few reconstructed points, or coplanar ones)";
+    case MVG_RECON_W_IDENTICAL: return "two views show identical images (no motion between them): they add no information";
+    case MVG_RECON_W_COMMON_AXIS: return "all camera rotations are about one common axis (Hartley §11.3): the scale along that axis and the calibration entries listed in k_weak are weakly determined";
+    case MVG_RECON_W_WEAK_K: return "a combination of calibration entries is poorly determined by the data (see k_weak, ebundle.k_weak_dir)";
+    case MVG_RECON_W_KINF_ILL: return "the K-from-plane system (Hartley §8) has a second near-null direction: K = C^(1/2) is not determined by the motions";
+    case MVG_RECON_W_SIGN_CONFLICT: return "some observations contradict the cheirality of the others (outliers or heavy noise)";
+    case MVG_RECON_W_NO_CONV: return "a bundle adjustment stopped at its iteration limit";
+    default: return "unknown warning";
+    }
+}
+
+void mvg_reconstruct_options_default(mvg_reconstruct_options *o)
+{
+    if (!o) return;
+    o->flags = 0;
+    o->run_bundle = 1;
+    mvg_recon_projective_options_default(&o->proj);
+    mvg_recon_search_options_default(&o->search);
+    mvg_recon_ebundle_options_default(&o->ebundle);
+    o->progress = NULL;
+    o->progress_user = NULL;
+}
+
+static size_t pl_arrays(int nv, int np)
+{
+    size_t s;
+    s = mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv), mvg_size_mul(4, (size_t)np)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv),
+                                                  mvg_size_mul(3, (size_t)np))));
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)nv + (size_t)np)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul((size_t)nv, (size_t)nv)));
+    s = mvg_size_add(s, mvg_ws_ints(mvg_size_add(mvg_size_mul((size_t)nv, 2), (size_t)np + 1)));
+    return s;
+}
+
+size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
+{
+    mvg_reconstruct_options od;
+    size_t s, a, b;
+    int nv, np, no;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return 0;
+    if (!o) {
+        mvg_reconstruct_options_default(&od);
+        o = &od;
+    }
+    nv = t->n_views;
+    np = t->n_tracks;
+    no = t->n_obs;
+    s = mvg_size_add(pl_arrays(nv, np), mvg_ws_ints((size_t)no));
+    a = mvg_recon_projective_workspace(t, &o->proj);
+    if (a == 0) return 0;
+    b = mvg_recon_quasi_affine_workspace(nv, np, no);
+    if (b > a) a = b;
+    b = mvg_recon_search_workspace(nv, np);
+    if (b > a) a = b;
+    b = mvg_recon_euclidean_ba_workspace(t, &o->ebundle);
+    if (b > a) a = b;
+    b = mvg_tracks_validate_workspace(nv, np, no);
+    if (b > a) a = b;
+    b = mvg_size_add(mvg_recon_upgrade_workspace(), mvg_recon_k_from_plane_workspace(nv));
+    if (b > a) a = b;
+    return mvg_size_add(s, a);
+}
+
+/* RMS of sqrt(dx^2 + dy^2) of the Euclidean model; per view into vr (may
+ * be NULL; nv) using cnt (nv ints) */
+static mvg_real pl_rms(const mvg_tracks *t, const mvg_euclidean *e, mvg_real *vr, int *cnt)
+{
+    mvg_real ss = 0;
+    int k, n = 0;
+    if (vr)
+        for (k = 0; k < t->n_views; k++) {
+            vr[k] = 0;
+            cnt[k] = 0;
+        }
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *o = &t->obs[k];
+        const mvg_real *R = e->R + 9 * o->view, *tt = e->t + 3 * o->view, *X = e->X + 3 * o->track;
+        mvg_real c[3], u, v, d;
+        int r;
+        if (!e->view_ok[o->view] || !e->point_ok[o->track]) continue;
+        for (r = 0; r < 3; r++) c[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + tt[r];
+        if (c[2] == 0) continue;
+        u = (e->K[0] * c[0] + e->K[1] * c[1] + e->K[2] * c[2]) / c[2];
+        v = (e->K[4] * c[1] + e->K[5] * c[2]) / c[2];
+        d = (u - o->x) * (u - o->x) + (v - o->y) * (v - o->y);
+        ss += d;
+        n++;
+        if (vr) {
+            vr[o->view] += d;
+            cnt[o->view]++;
+        }
+    }
+    if (vr)
+        for (k = 0; k < t->n_views; k++) vr[k] = cnt[k] ? MVG_M(sqrt)(vr[k] / (mvg_real)cnt[k]) : 0;
+    return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
+}
+
+/* views with identical images: shared tracks >= 8 and zero displacement */
+static int pl_identical(const mvg_tracks *t, const int *tptr, const int *tobs, mvg_real *dmax,
+                        int *ia, int *ib)
+{
+    int nv = t->n_views, j, k, l, a, b;
+    mvg_real scale = 0;
+    for (k = 0; k < nv * nv; k++) dmax[k] = -1;
+    for (k = 0; k < t->n_obs; k++) {
+        mvg_real m = MVG_M(fabs)(t->obs[k].x) + MVG_M(fabs)(t->obs[k].y);
+        if (m > scale) scale = m;
+    }
+    for (j = 0; j < t->n_tracks; j++)
+        for (k = tptr[j]; k < tptr[j + 1]; k++)
+            for (l = k + 1; l < tptr[j + 1]; l++) {
+                const mvg_obs *p = &t->obs[tobs[k]], *q = &t->obs[tobs[l]];
+                mvg_real d = MVG_M(fabs)(p->x - q->x) + MVG_M(fabs)(p->y - q->y);
+                int idx = p->view < q->view ? p->view * nv + q->view : q->view * nv + p->view;
+                if (d > dmax[idx]) dmax[idx] = d;
+            }
+    for (a = 0; a < nv; a++)
+        for (b = a + 1; b < nv; b++)
+            if (dmax[a * nv + b] >= 0 && dmax[a * nv + b] <= MVG_R(1e3) * MVG_EPS * scale) {
+                *ia = a;
+                *ib = b;
+                return 1;
+            }
+    return 0;
+}
+
+/* rotate/translate the scene so view `ref` has R = I, t = 0 */
+static void pl_reframe(mvg_euclidean *e, int ref)
+{
+    mvg_real R0[9], t0[3], RT[9];
+    int i, j, k;
+    for (k = 0; k < 9; k++) R0[k] = e->R[9 * ref + k];
+    for (k = 0; k < 3; k++) t0[k] = e->t[3 * ref + k];
+    mvg_transpose3(R0, RT);
+    for (j = 0; j < e->n_points; j++) {
+        mvg_real y[3];
+        if (!e->point_ok[j]) continue;
+        mvg_mul3v(R0, e->X + 3 * j, y);
+        for (k = 0; k < 3; k++) e->X[3 * j + k] = y[k] + t0[k];
+    }
+    for (i = 0; i < e->n_views; i++) {
+        mvg_real Rn[9], y[3];
+        if (!e->view_ok[i]) continue;
+        mvg_mul3(e->R + 9 * i, RT, Rn);
+        mvg_mul3v(Rn, t0, y);
+        for (k = 0; k < 9; k++) e->R[9 * i + k] = Rn[k];
+        for (k = 0; k < 3; k++) e->t[3 * i + k] -= y[k];
+    }
+    for (k = 0; k < 9; k++) e->R[9 * ref + k] = (k % 4 == 0) ? 1 : 0;
+    for (k = 0; k < 3; k++) e->t[3 * ref + k] = 0;
+}
+
+/* common rotation axis (§11.3): axes of R_i R_ref^T with angle > 2 deg */
+static void pl_axis(const mvg_euclidean *e, int ref, mvg_real axis[3], mvg_real *spread, int *n)
+{
+    mvg_real sum[3] = {0, 0, 0}, RT[9], first[3] = {0, 0, 0}, nn;
+    int i, k, m = 0;
+    mvg_transpose3(e->R + 9 * ref, RT);
+    *spread = 0;
+    for (k = 0; k < 3; k++) axis[k] = 0;
+    for (i = 0; i < e->n_views; i++) {
+        mvg_real Rr[9], w[3], ang;
+        if (i == ref || !e->view_ok[i]) continue;
+        mvg_mul3(e->R + 9 * i, RT, Rr);
+        if (mvg_rot_rodrigues_from(Rr, w) != MVG_OK) continue;
+        ang = mvg_norm3(w);
+        if (ang < MVG_R(2.0) * MVG_PI / 180) continue;
+        for (k = 0; k < 3; k++) w[k] /= ang;
+        if (m == 0)
+            for (k = 0; k < 3; k++) first[k] = w[k];
+        if (mvg_dot3(w, first) < 0)
+            for (k = 0; k < 3; k++) w[k] = -w[k];
+        for (k = 0; k < 3; k++) sum[k] += w[k];
+        m++;
+    }
+    *n = m;
+    nn = mvg_norm3(sum);
+    if (m == 0 || !(nn > 0)) return;
+    for (k = 0; k < 3; k++) axis[k] = sum[k] / nn;
+    for (i = 0; i < e->n_views; i++) {
+        mvg_real Rr[9], w[3], ang, c;
+        if (i == ref || !e->view_ok[i]) continue;
+        mvg_mul3(e->R + 9 * i, RT, Rr);
+        if (mvg_rot_rodrigues_from(Rr, w) != MVG_OK) continue;
+        ang = mvg_norm3(w);
+        if (ang < MVG_R(2.0) * MVG_PI / 180) continue;
+        c = MVG_M(fabs)(mvg_dot3(w, axis)) / ang;
+        if (c > 1) c = 1;
+        c = MVG_M(acos)(c) * 180 / MVG_PI;
+        if (c > *spread) *spread = c;
+    }
+}
+
+static int pl_stage(const mvg_reconstruct_options *o, mvg_reconstruct_report *r, int s)
+{
+    r->stage = s;
+    return o->progress ? o->progress(o->progress_user, s) : 0;
+}
+
+mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                                        mvg_reconstruct_result *res,
+                                        mvg_reconstruct_report *rep, mvg_arena *ws)
+{
+    mvg_reconstruct_options od;
+    mvg_reconstruct_report r;
+    mvg_projective pr;
+    mvg_euclidean eu;
+    mvg_recon_search_options so;
+    mvg_recon_ebundle_options eo;
+    mvg_recon_kinf_info kinf;
+    mvg_real v0[3], v[3], K[9], Kk[9], *dmax;
+    int *vc, *tptr, *tobs, nv, np, k, j, ref = -1, nax = 0;
+    size_t mark;
+    mvg_status st;
+
+    if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
+        (t->n_tracks > 0 && !res->X))
+        return MVG_EINVAL;
+    if (!o) {
+        mvg_reconstruct_options_default(&od);
+        o = &od;
+    }
+    memset(&r, 0, sizeof r);
+    r.short_view = -1;
+    r.identical[0] = r.identical[1] = -1;
+    r.cheiral.chosen = -1;
+    st = mvg_tracks_validate(t, &r.tracks, ws);
+    if (st != MVG_OK) {
+        if (rep) *rep = r;
+        return st;
+    }
+    nv = t->n_views;
+    np = t->n_tracks;
+    if (nv < 3) r.warnings |= MVG_RECON_W_FEW_VIEWS;
+    if (r.tracks.n_usable_tracks < 8) r.warnings |= MVG_RECON_W_FEW_TRACKS;
+    if (r.warnings) {
+        if (rep) *rep = r;
+        return MVG_EDEGENERATE;
+    }
+    if (mvg_arena_remaining(ws) < mvg_reconstruct_workspace(t, o)) {
+        if (rep) *rep = r;
+        return MVG_ENOMEM;
+    }
+    mark = mvg_arena_mark(ws);
+    pr.n_views = eu.n_views = nv;
+    pr.n_points = eu.n_points = np;
+    pr.P = mvg_arena_reals(ws, 12 * (size_t)nv);
+    pr.X = mvg_arena_reals(ws, 4 * (size_t)np);
+    eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
+    eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
+    pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
+    dmax = mvg_arena_reals(ws, (size_t)nv * (size_t)nv);
+    vc = mvg_arena_ints(ws, 2 * (size_t)nv);
+    tptr = mvg_arena_ints(ws, (size_t)np + 1);
+    tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
+    if (!pr.P || !pr.X || !eu.R || !eu.t || !eu.X || !pr.view_ok || !pr.point_ok || !dmax ||
+        !vc || !tptr || !tobs) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    eu.view_ok = pr.view_ok + nv;
+    eu.point_ok = pr.point_ok + np;
+
+    /* ---- input checks: short views, identical views */
+    mvg_tracks_counts(t, vc, NULL);
+    for (k = 0; k < nv; k++)
+        if (vc[k] < 6) {
+            r.warnings |= MVG_RECON_W_SHORT_VIEW;
+            if (r.short_view < 0) r.short_view = k;
+        }
+    for (j = 0; j <= np; j++) tptr[j] = 0;
+    for (k = 0; k < t->n_obs; k++) tptr[t->obs[k].track + 1]++;
+    for (j = 0; j < np; j++) tptr[j + 1] += tptr[j];
+    for (k = 0; k < t->n_obs; k++) tobs[tptr[t->obs[k].track]++] = k;
+    for (j = np; j > 0; j--) tptr[j] = tptr[j - 1];
+    tptr[0] = 0;
+    if (pl_identical(t, tptr, tobs, dmax, &r.identical[0], &r.identical[1]))
+        r.warnings |= MVG_RECON_W_IDENTICAL;
+    {
+        int usable = 0;
+        for (k = 0; k < nv; k++) usable += vc[k] >= 6;
+        if (r.warnings & MVG_RECON_W_IDENTICAL) usable--;
+        if (usable < 3) {
+            r.warnings |= MVG_RECON_W_FEW_VIEWS;
+            mvg_arena_reset(ws, mark);
+            if (rep) *rep = r;
+            return MVG_EDEGENERATE;
+        }
+    }
+
+    /* ---- stage 1 */
+    if (pl_stage(o, &r, 1)) { st = MVG_ECALLBACK; goto fail; }
+    st = mvg_recon_projective(t, &o->proj, &pr, &r.proj, ws);
+    if (st != MVG_OK) goto fail;
+    if (r.proj.n_views_ok < nv) r.warnings |= MVG_RECON_W_VIEW_LEFT_OUT;
+    if (r.proj.n_views_ok < 3) {
+        r.warnings |= MVG_RECON_W_FEW_VIEWS;
+        st = MVG_EDEGENERATE;
+        goto fail;
+    }
+    if (r.proj.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
+
+    /* ---- stage 2 */
+    if (pl_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
+    st = mvg_recon_quasi_affine(t, &pr, v0, &r.cheiral, ws);
+    if (st != MVG_OK) goto fail;
+    if (r.cheiral.n_sign_conflicts > 0) r.warnings |= MVG_RECON_W_SIGN_CONFLICT;
+
+    /* ---- stages 3, 4, 5 */
+    if (pl_stage(o, &r, 3)) { st = MVG_ECALLBACK; goto fail; }
+    so = o->search;
+    so.p2e.flags = o->flags;
+    st = mvg_recon_search(t, &pr, v0, &so, K, v, &r.search, ws);
+    if (st != MVG_OK) goto fail;
+    r.p2e_cost = r.search.best_cost;
+    if (pl_stage(o, &r, 5)) { st = MVG_ECALLBACK; goto fail; }
+    st = mvg_recon_k_from_plane(&pr, v, Kk, &kinf, ws);
+    r.kinf_null_ratio = (st == MVG_OK || st == MVG_ENOTPD) ? kinf.null_ratio : 1;
+    if (r.kinf_null_ratio > MVG_R(0.05)) r.warnings |= MVG_RECON_W_KINF_ILL;
+    st = mvg_recon_upgrade(t, &pr, K, v, &eu, ws);
+    if (st != MVG_OK) goto fail;
+    r.rms_stage5 = pl_rms(t, &eu, NULL, NULL);
+    r.rms_stage6 = r.rms_stage5;
+
+    /* ---- stage 6 */
+    if (o->run_bundle) {
+        if (pl_stage(o, &r, 6)) { st = MVG_ECALLBACK; goto fail; }
+        eo = o->ebundle;
+        eo.flags = o->flags;
+        st = mvg_recon_euclidean_ba(t, &eo, &eu, &r.ebundle, ws);
+        if (st != MVG_OK) goto fail;
+        if (r.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
+        r.rms_stage6 = pl_rms(t, &eu, NULL, NULL);
+    }
+
+    /* ---- frame of the first estimated view */
+    for (k = 0; k < nv && ref < 0; k++)
+        if (eu.view_ok[k]) ref = k;
+    pl_reframe(&eu, ref);
+
+    /* ---- warnings from the data: common axis, weak K */
+    pl_axis(&eu, ref, r.common_axis, &r.axis_spread_deg, &nax);
+    if (nax >= 2 && r.axis_spread_deg < MVG_R(10.0)) r.warnings |= MVG_RECON_W_COMMON_AXIS;
+    if (nax == 1) r.warnings |= MVG_RECON_W_COMMON_AXIS;   /* one motion: one axis */
+    if (r.ebundle.cov_ok) {
+        static const int kidx[5] = {0, 1, 2, 4, 5};
+        for (k = 0; k < 5; k++) {
+            mvg_real ref_scale = k == 1 ? eu.K[4] : (k == 2 || k == 4 ? eu.K[4] : MVG_M(fabs)(eu.K[kidx[k]]));
+            if (r.ebundle.k_sd[k] > MVG_R(0.05) * ref_scale) r.k_weak |= 1u << k;
+        }
+        if (r.ebundle.k_corr_min_eig < MVG_R(1e-3)) {
+            r.warnings |= MVG_RECON_W_WEAK_K;
+            for (k = 0; k < 5; k++)
+                if (MVG_M(fabs)(r.ebundle.k_weak_dir[k]) > MVG_R(0.3)) r.k_weak |= 1u << k;
+        }
+        if (r.k_weak) r.warnings |= MVG_RECON_W_WEAK_K;
+    }
+
+    /* ---- outputs */
+    for (k = 0; k < 9; k++) res->K[k] = eu.K[k];
+    for (k = 0; k < 5; k++) res->K_sd[k] = r.ebundle.cov_ok ? r.ebundle.k_sd[k] : 0;
+    for (k = 0; k < 9 * nv; k++) res->R[k] = eu.R[k];
+    for (k = 0; k < 3 * nv; k++) res->t[k] = eu.t[k];
+    for (k = 0; k < 3 * np; k++) res->X[k] = eu.X[k];
+    for (k = 0; k < nv; k++) res->view_ok[k] = eu.view_ok[k];
+    for (k = 0; k < np; k++) res->point_ok[k] = eu.point_ok[k];
+    if (res->C)
+        for (k = 0; k < nv; k++) {
+            const mvg_real *R = eu.R + 9 * k, *tt = eu.t + 3 * k;
+            int l;
+            for (l = 0; l < 3; l++)
+                res->C[3 * k + l] = eu.view_ok[k] ? -(R[l] * tt[0] + R[3 + l] * tt[1] + R[6 + l] * tt[2]) : 0;
+        }
+    res->rms = pl_rms(t, &eu, res->view_rms, vc);
+    res->ref_view = ref;
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    return MVG_OK;
+
+fail:
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    return st;
+}

@@ -1,0 +1,672 @@
+/* src/recon/recon_projective.c - projective reconstruction with missing
+ * data (Hartley §6, §10 step 1): initial pair from F, resection, homogeneous
+ * triangulation, projective bundle adjustment with (I | 0) held fixed. */
+#include <string.h>
+#include "mvg/recon.h"
+#include "mvg/ba.h"
+#include "mvg/fundamental.h"
+#include "mvg/normalize.h"
+#include "mvg/svd.h"
+#include "mvg/mat3.h"
+#include "recon_internal.h"
+
+void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
+{
+    if (!o) return;
+    o->min_shared = 8;
+    o->min_resection = 6;
+    o->pair_iter = 30;
+    o->step_iter = 10;
+    o->final_iter = 100;
+    o->max_ray_ratio = MVG_R(0.1);
+}
+
+static mvg_status proj_opts_check(const mvg_recon_projective_options *o)
+{
+    if (o->min_shared < 8 || o->min_resection < 6 || o->pair_iter < 0 || o->step_iter < 0 ||
+        o->final_iter < 0 || !isfinite(o->max_ray_ratio) || !(o->max_ray_ratio > 0))
+        return MVG_EINVAL;
+    return MVG_OK;
+}
+
+/* ----------------------------------------------- homogeneous DLT helpers
+ * (mvg_triangulate_dlt and mvg_resection_dlt of the geom layer work with
+ * Euclidean points; a projective frame needs homogeneous ones, so these two
+ * small variants live here.) */
+
+size_t mvg__tri_h_workspace(int nv)
+{
+    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)nv, 8)),
+                        mvg_null_vector_workspace(2 * nv, 4));
+}
+
+/* X (4, unit) from k views: cameras Ps[v] (12 each, pointers), points
+ * x[2v..2v+1].  *ratio = smallest / second singular value. */
+mvg_status mvg__tri_h(int k, const mvg_real *const *Ps, const mvg_real *x, mvg_real X[4],
+                      mvg_real *ratio, mvg_arena *ws)
+{
+    mvg_real *A, smin;
+    size_t mark = mvg_arena_mark(ws);
+    int v, c;
+    mvg_status st;
+    A = mvg_arena_reals(ws, (size_t)k * 8);
+    if (!A) return MVG_ENOMEM;
+    for (v = 0; v < k; v++) {
+        const mvg_real *P = Ps[v];
+        int r;
+        for (r = 0; r < 2; r++) {
+            mvg_real *row = A + 8 * v + 4 * r, n = 0;
+            for (c = 0; c < 4; c++) {
+                row[c] = x[2 * v + r] * P[8 + c] - P[4 * r + c];
+                n += row[c] * row[c];
+            }
+            n = MVG_M(sqrt)(n);
+            if (n > 0)
+                for (c = 0; c < 4; c++) row[c] /= n;
+        }
+    }
+    st = mvg_null_vector(2 * k, 4, A, 4, X, &smin, ratio, ws);
+    mvg_arena_reset(ws, mark);
+    return st;
+}
+
+size_t mvg__resect_h_workspace(int n)
+{
+    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)n, 24)),
+                        mvg_null_vector_workspace(2 * n, 12));
+}
+
+/* P (12) from n >= 6 homogeneous points X (4 each, unit) and images x.
+ * *ratio as above. */
+mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P[12],
+                         mvg_real *ratio, mvg_arena *ws)
+{
+    mvg_real *A, smin;
+    size_t mark = mvg_arena_mark(ws);
+    int i, c;
+    mvg_status st;
+    A = mvg_arena_reals(ws, (size_t)n * 24);
+    if (!A) return MVG_ENOMEM;
+    for (i = 0; i < n; i++) {
+        const mvg_real *Xi = X + 4 * i;
+        mvg_real u = x[2 * i], v = x[2 * i + 1];
+        mvg_real *r0 = A + 24 * i, *r1 = r0 + 12;
+        for (c = 0; c < 4; c++) {
+            /* u (p3 . X) - p1 . X = 0,  v (p3 . X) - p2 . X = 0 */
+            r0[c] = -Xi[c]; r0[4 + c] = 0; r0[8 + c] = u * Xi[c];
+            r1[c] = 0; r1[4 + c] = -Xi[c]; r1[8 + c] = v * Xi[c];
+        }
+    }
+    st = mvg_null_vector(2 * n, 12, A, 12, P, &smin, ratio, ws);
+    mvg_arena_reset(ws, mark);
+    return st;
+}
+
+/* --------------------------------------------------- projective bundle */
+
+/* u = (P X)_{1,2} / (P X)_3; NaN on the principal plane (a rejected step) */
+static int proj_project(void *user, int k, int cam, int pt, const mvg_real *shared,
+                        const mvg_real *P, const mvg_real *X, mvg_real pred[2],
+                        mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    mvg_real y[3];
+    int r, c;
+    (void)user; (void)k; (void)cam; (void)pt; (void)shared; (void)Js;
+    for (r = 0; r < 3; r++)
+        y[r] = P[4 * r] * X[0] + P[4 * r + 1] * X[1] + P[4 * r + 2] * X[2] + P[4 * r + 3] * X[3];
+    if (y[2] == 0) {
+        pred[0] = pred[1] = (mvg_real)NAN;
+        return 0;
+    }
+    pred[0] = y[0] / y[2];
+    pred[1] = y[1] / y[2];
+    if (!Jc) return 0;
+    for (r = 0; r < 2; r++) {
+        for (c = 0; c < 12; c++) Jc[12 * r + c] = 0;
+        for (c = 0; c < 4; c++) {
+            Jc[12 * r + 4 * r + c] = X[c] / y[2];
+            Jc[12 * r + 8 + c] = -pred[r] * X[c] / y[2];
+            Jp[4 * r + c] = (P[4 * r + c] - pred[r] * P[8 + c]) / y[2];
+        }
+    }
+    return 0;
+}
+
+typedef struct proj_ctx {
+    const mvg_tracks *t;
+    int nv, np, no;
+    mvg_real *xn;               /* [2 no] normalized observations */
+    int *vptr, *vobs;           /* observations by view (CSR)     */
+    int *tptr, *tobs;           /* observations by track (CSR)    */
+    mvg_real *x;                /* [12 nv | 4 np] BA parameters   */
+    unsigned char *vok, *pok, *vfail;
+    mvg_ba_obs *bobs;
+    unsigned char *fcam, *fpt;
+    mvg_real *tmp;              /* scratch: 2 max(view obs) x 6   */
+    const mvg_real **Ps;        /* [nv] camera pointers           */
+    int ref;
+    mvg_arena *ws;
+} proj_ctx;
+
+static void proj_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, int *idx)
+{
+    int k, j;
+    for (j = 0; j <= n; j++) ptr[j] = 0;
+    for (k = 0; k < no; k++) ptr[(by_view ? obs[k].view : obs[k].track) + 1]++;
+    for (j = 0; j < n; j++) ptr[j + 1] += ptr[j];
+    for (k = 0; k < no; k++) idx[ptr[by_view ? obs[k].view : obs[k].track]++] = k;
+    for (j = n; j > 0; j--) ptr[j] = ptr[j - 1];
+    ptr[0] = 0;
+}
+
+static int proj_max_count(const int *ptr, int n)
+{
+    int j, m = 0;
+    for (j = 0; j < n; j++)
+        if (ptr[j + 1] - ptr[j] > m) m = ptr[j + 1] - ptr[j];
+    return m;
+}
+
+static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
+{
+    memset(pb, 0, sizeof *pb);
+    pb->n_cams = c->nv;
+    pb->n_points = c->np;
+    pb->cam_dim = 12;
+    pb->point_dim = 4;
+    pb->n_obs = n_obs;
+    pb->obs = c->bobs;
+    pb->project = proj_project;
+    pb->fixed_cams = c->fcam;
+    pb->fixed_points = c->fpt;
+}
+
+/* observations between estimated cameras and points, fixed flags */
+static int proj_ba_fill(proj_ctx *c)
+{
+    int k, n = 0;
+    for (k = 0; k < c->nv; k++) c->fcam[k] = (unsigned char)(!c->vok[k] || k == c->ref);
+    for (k = 0; k < c->np; k++) c->fpt[k] = (unsigned char)!c->pok[k];
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *o = &c->t->obs[k];
+        if (!c->vok[o->view] || !c->pok[o->track]) continue;
+        c->bobs[n].cam = o->view;
+        c->bobs[n].point = o->track;
+        c->bobs[n].x[0] = c->xn[2 * k];
+        c->bobs[n].x[1] = c->xn[2 * k + 1];
+        n++;
+    }
+    return n;
+}
+
+/* RMS reprojection error (normalized units) over the active observations */
+static mvg_real proj_rms(const proj_ctx *c)
+{
+    mvg_real ss = 0;
+    int k, n = 0;
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *o = &c->t->obs[k];
+        mvg_real pred[2], d0, d1;
+        if (!c->vok[o->view] || !c->pok[o->track]) continue;
+        proj_project(NULL, k, 0, 0, NULL, c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track,
+                     pred, NULL, NULL, NULL);
+        d0 = pred[0] - c->xn[2 * k];
+        d1 = pred[1] - c->xn[2 * k + 1];
+        ss += d0 * d0 + d1 * d1;
+        n++;
+    }
+    return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
+}
+
+static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_report *rep)
+{
+    mvg_ba_problem pb;
+    mvg_ba_options bo;
+    mvg_ba_report r;
+    int n, k;
+    mvg_status st;
+    if (max_iter <= 0) return MVG_OK;
+    n = proj_ba_fill(c);
+    proj_ba_problem(c, &pb, n);
+    mvg_ba_options_default(&bo);
+    bo.max_iter = max_iter;
+    bo.ftol = ftol;
+    st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+    if (rep) *rep = r;
+    if (st == MVG_ENOCONV) st = MVG_OK;
+    /* unit scale for cameras (but the reference) and points */
+    for (k = 0; k < c->nv; k++) {
+        mvg_real *P = c->x + 12 * k, nn = 0;
+        int i;
+        if (!c->vok[k] || k == c->ref) continue;
+        for (i = 0; i < 12; i++) nn += P[i] * P[i];
+        nn = MVG_M(sqrt)(nn);
+        if (nn > 0)
+            for (i = 0; i < 12; i++) P[i] /= nn;
+    }
+    for (k = 0; k < c->np; k++) {
+        mvg_real *X = c->x + 12 * c->nv + 4 * k, nn;
+        if (!c->pok[k]) continue;
+        nn = MVG_M(sqrt)(X[0] * X[0] + X[1] * X[1] + X[2] * X[2] + X[3] * X[3]);
+        if (nn > 0)
+            for (n = 0; n < 4; n++) X[n] /= nn;
+    }
+    return st;
+}
+
+/* triangulate track j from its estimated views (>= 2) */
+static mvg_status proj_triangulate(proj_ctx *c, int j, mvg_real max_ratio)
+{
+    mvg_real *xs = c->tmp, X[4], ratio;
+    int k, n = 0;
+    mvg_status st;
+    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+        int o = c->tobs[k], v = c->t->obs[o].view;
+        if (!c->vok[v]) continue;
+        c->Ps[n] = c->x + 12 * v;
+        xs[2 * n] = c->xn[2 * o];
+        xs[2 * n + 1] = c->xn[2 * o + 1];
+        n++;
+    }
+    if (n < 2) return MVG_OK;
+    st = mvg__tri_h(n, c->Ps, xs, X, &ratio, c->ws);
+    if (st != MVG_OK) return st == MVG_ENOMEM ? st : MVG_OK;
+    if (!(ratio < max_ratio)) return MVG_OK;
+    for (k = 0; k < 4; k++) c->x[12 * c->nv + 4 * j + k] = X[k];
+    c->pok[j] = 1;
+    return MVG_OK;
+}
+
+/* initial pair: most shared tracks; among those within 90% of the most,
+ * the largest mean displacement.  Returns the shared count (0: none). */
+static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
+{
+    int a, b, k, j, best = 0, ba = -1, bb = -1;
+    mvg_real bd = -1;
+    for (k = 0; k < c->nv * c->nv; k++) cnt[k] = 0;
+    for (j = 0; j < c->np; j++)
+        for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+            int l, va = c->t->obs[c->tobs[k]].view;
+            for (l = k + 1; l < c->tptr[j + 1]; l++) {
+                int vb = c->t->obs[c->tobs[l]].view;
+                if (va < vb) cnt[va * c->nv + vb]++;
+                else cnt[vb * c->nv + va]++;
+            }
+        }
+    for (k = 0; k < c->nv * c->nv; k++)
+        if (cnt[k] > best) best = cnt[k];
+    if (best == 0) return 0;
+    for (a = 0; a < c->nv; a++)
+        for (b = a + 1; b < c->nv; b++) {
+            int s = cnt[a * c->nv + b], n = 0;
+            mvg_real d = 0;
+            if (10 * s < 9 * best) continue;
+            /* displacement: view b's coordinates per track into disp */
+            for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) {
+                int o = c->vobs[k];
+                disp[2 * c->t->obs[o].track] = c->xn[2 * o];
+                disp[2 * c->t->obs[o].track + 1] = c->xn[2 * o + 1];
+            }
+            for (j = 0; j < c->np; j++) c->fpt[j] = 0;
+            for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) c->fpt[c->t->obs[c->vobs[k]].track] = 1;
+            for (k = c->vptr[a]; k < c->vptr[a + 1]; k++) {
+                int o = c->vobs[k], tr = c->t->obs[o].track;
+                mvg_real dx, dy;
+                if (!c->fpt[tr]) continue;
+                dx = c->xn[2 * o] - disp[2 * tr];
+                dy = c->xn[2 * o + 1] - disp[2 * tr + 1];
+                d += MVG_M(sqrt)(dx * dx + dy * dy);
+                n++;
+            }
+            if (n) d /= (mvg_real)n;
+            if (d > bd) {
+                bd = d;
+                ba = a;
+                bb = b;
+            }
+        }
+    *pa = ba;
+    *pb = bb;
+    return cnt[ba * c->nv + bb];
+}
+
+static size_t proj_ba_bytes(int nv, int np, int no)
+{
+    /* mvg_ba_workspace needs an observation list; its arrays are linear in
+     * the number of observations, so measure with 0 and 1 observation and
+     * extrapolate (plus the per-block rounding, 23 blocks of <= 15 bytes). */
+    mvg_ba_obs one;
+    mvg_ba_problem pb;
+    size_t w0, w1;
+    memset(&pb, 0, sizeof pb);
+    one.cam = 0;
+    one.point = 0;
+    one.x[0] = one.x[1] = 0;
+    pb.n_cams = nv;
+    pb.n_points = np;
+    pb.cam_dim = 12;
+    pb.point_dim = 4;
+    pb.project = proj_project;
+    pb.obs = &one;
+    pb.n_obs = 0;
+    w0 = mvg_ba_workspace(&pb, NULL);
+    pb.n_obs = 1;
+    w1 = mvg_ba_workspace(&pb, NULL);
+    if (w0 == 0 || w1 == 0 || w0 == SIZE_MAX || w1 == SIZE_MAX || w1 < w0) return SIZE_MAX;
+    return mvg_size_add(mvg_size_add(w0, mvg_size_mul((size_t)no, w1 - w0)), 23 * 16);
+}
+
+size_t mvg_recon_projective_workspace(const mvg_tracks *t,
+                                      const mvg_recon_projective_options *o)
+{
+    mvg_recon_projective_options od;
+    size_t s, a, b, mv, mt;
+    int nv, np, no, k;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return 0;
+    if (!o) {
+        mvg_recon_projective_options_default(&od);
+        o = &od;
+    }
+    if (proj_opts_check(o) != MVG_OK) return 0;
+    nv = t->n_views;
+    np = t->n_tracks;
+    no = t->n_obs;
+    /* counts per view / track bound the scratch (at most n_obs each) */
+    mv = (size_t)no;
+    mt = (size_t)nv;
+    (void)k;
+    s = mvg_ws_reals(mvg_size_mul(2, (size_t)no));                       /* xn */
+    s = mvg_size_add(s, mvg_ws_ints((size_t)nv + 1));
+    s = mvg_size_add(s, mvg_ws_ints((size_t)no));
+    s = mvg_size_add(s, mvg_ws_ints((size_t)np + 1));
+    s = mvg_size_add(s, mvg_ws_ints((size_t)no));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv),
+                                                  mvg_size_mul(4, (size_t)np))));
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(3, (size_t)nv)));
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)np)));
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(12, mv > mt ? mv : mt)));  /* tmp */
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)nv, sizeof(mvg_real *))));
+    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));
+    s = mvg_size_add(s, mvg_tracks_validate_workspace(nv, np, no));
+    /* the largest of the steps' scratch */
+    a = proj_ba_bytes(nv, np, no);
+    b = mvg_size_add(mvg_fundamental_8pt_workspace(no), mvg_fundamental_cameras_workspace());
+    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, (size_t)no)));
+    if (b > a) a = b;
+    b = mvg__resect_h_workspace(no > 6 ? no : 6);
+    if (b > a) a = b;
+    b = mvg__tri_h_workspace(nv);
+    if (b > a) a = b;
+    return mvg_size_add(s, a);
+}
+
+mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
+                                mvg_projective *out, mvg_recon_projective_report *rep,
+                                mvg_arena *ws)
+{
+    mvg_recon_projective_options od;
+    mvg_recon_projective_report r;
+    mvg_tracks_info info;
+    proj_ctx c;
+    mvg_real T[9], Ti[9], *disp, *x1, *x2, F[9], P1[12], P2[12];
+    int *cnt, a, b, k, j, nshared;
+    size_t mark, m2;
+    mvg_status st;
+    mvg_ba_report br;
+
+    if (!t || !out || !ws) return MVG_EINVAL;
+    if (!o) {
+        mvg_recon_projective_options_default(&od);
+        o = &od;
+    }
+    if (proj_opts_check(o) != MVG_OK) return MVG_EINVAL;
+    if (t->n_views < 2 || out->n_views != t->n_views || out->n_points != t->n_tracks ||
+        !out->P || (t->n_tracks > 0 && !out->X) || !out->view_ok || !out->point_ok)
+        return t->n_views < 2 && t->n_views >= 0 && out->n_views == t->n_views ? MVG_EDEGENERATE
+                                                                              : MVG_EINVAL;
+    st = mvg_tracks_validate(t, &info, ws);
+    if (st != MVG_OK) return st;
+    if (mvg_arena_remaining(ws) < mvg_recon_projective_workspace(t, o)) return MVG_ENOMEM;
+
+    memset(&c, 0, sizeof c);
+    memset(&r, 0, sizeof r);
+    r.first_failed_view = -1;
+    c.t = t;
+    c.nv = t->n_views;
+    c.np = t->n_tracks;
+    c.no = t->n_obs;
+    c.ws = ws;
+    mark = mvg_arena_mark(ws);
+    c.xn = mvg_arena_reals(ws, 2 * (size_t)c.no);
+    c.vptr = mvg_arena_ints(ws, (size_t)c.nv + 1);
+    c.vobs = mvg_arena_ints(ws, (size_t)c.no);
+    c.tptr = mvg_arena_ints(ws, (size_t)c.np + 1);
+    c.tobs = mvg_arena_ints(ws, (size_t)c.no);
+    c.x = mvg_arena_reals(ws, 12 * (size_t)c.nv + 4 * (size_t)c.np);
+    c.vok = (unsigned char *)mvg_arena_alloc(ws, 3 * (size_t)c.nv);
+    c.pok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)c.np);
+    c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)c.no * sizeof(mvg_ba_obs));
+    c.tmp = mvg_arena_reals(ws, 12 * (size_t)(c.no > c.nv ? c.no : c.nv));
+    c.Ps = (const mvg_real **)mvg_arena_alloc(ws, (size_t)c.nv * sizeof(mvg_real *));
+    cnt = mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
+    disp = mvg_arena_reals(ws, 2 * (size_t)c.np);
+    if (!c.xn || !c.vptr || !c.vobs || !c.tptr || !c.tobs || !c.x || !c.vok || !c.pok ||
+        !c.bobs || !c.tmp || !c.Ps || !cnt || !disp) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    c.fcam = c.vok + c.nv;
+    c.vfail = c.vok + 2 * c.nv;
+    c.fpt = c.pok + c.np;
+    for (k = 0; k < c.nv; k++) c.vok[k] = c.vfail[k] = 0;
+    for (k = 0; k < c.np; k++) c.pok[k] = 0;
+    for (k = 0; k < 12 * c.nv + 4 * c.np; k++) c.x[k] = 0;
+
+    /* one normalizing similarity for all views (keeps a common K common) */
+    for (k = 0; k < c.no; k++) {
+        c.xn[2 * k] = t->obs[k].x;
+        c.xn[2 * k + 1] = t->obs[k].y;
+    }
+    st = mvg_normalize_2d(c.no, c.xn, 2, T);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st == MVG_EDEGENERATE ? MVG_EDEGENERATE : st;
+    }
+    mvg_normalize_apply_2d(T, c.no, c.xn, 2, c.xn, 2);
+    proj_csr(c.nv, c.no, t->obs, 1, c.vptr, c.vobs);
+    proj_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
+
+    /* ---- initial pair (§6) */
+    nshared = proj_pair(&c, &a, &b, cnt, disp);
+    r.pair[0] = a;
+    r.pair[1] = b;
+    r.pair_shared = nshared;
+    if (nshared < o->min_shared) {
+        mvg_arena_reset(ws, mark);
+        if (rep) *rep = r;
+        return MVG_EDEGENERATE;
+    }
+    c.ref = a;
+    m2 = mvg_arena_mark(ws);
+    x1 = mvg_arena_reals(ws, 2 * (size_t)nshared);
+    x2 = mvg_arena_reals(ws, 2 * (size_t)nshared);
+    if (!x1 || !x2) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    for (j = 0; j < c.np; j++) c.fpt[j] = 0;
+    for (k = c.vptr[b]; k < c.vptr[b + 1]; k++) {
+        int o2 = c.vobs[k], tr = t->obs[o2].track;
+        c.fpt[tr] = 1;
+        disp[2 * tr] = c.xn[2 * o2];
+        disp[2 * tr + 1] = c.xn[2 * o2 + 1];
+    }
+    j = 0;
+    for (k = c.vptr[a]; k < c.vptr[a + 1]; k++) {
+        int o2 = c.vobs[k], tr = t->obs[o2].track;
+        if (!c.fpt[tr]) continue;
+        x1[2 * j] = c.xn[2 * o2];
+        x1[2 * j + 1] = c.xn[2 * o2 + 1];
+        x2[2 * j] = disp[2 * tr];
+        x2[2 * j + 1] = disp[2 * tr + 1];
+        j++;
+    }
+    st = mvg_fundamental_8pt(j, x1, 2, x2, 2, F, ws);
+    if (st == MVG_OK) st = mvg_fundamental_cameras(F, P1, P2, ws);
+    mvg_arena_reset(ws, m2);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        if (rep) *rep = r;
+        return st == MVG_ENOMEM ? st : MVG_EDEGENERATE;
+    }
+    for (k = 0; k < 12; k++) {
+        c.x[12 * a + k] = (k == 0 || k == 5 || k == 10) ? 1 : 0;   /* M_0 = (I | 0) */
+        c.x[12 * b + k] = P2[k];
+    }
+    c.vok[a] = c.vok[b] = 1;
+    for (j = 0; j < c.np; j++) {
+        st = proj_triangulate(&c, j, o->max_ray_ratio);
+        if (st != MVG_OK) break;
+    }
+    if (st == MVG_OK) st = proj_bundle(&c, o->pair_iter, MVG_R(1e-8), NULL);
+    if (st != MVG_OK && st != MVG_ECALLBACK && st != MVG_ENONFINITE) {
+        mvg_arena_reset(ws, mark);
+        if (rep) *rep = r;
+        return st;
+    }
+
+    /* ---- resection, one view at a time (§6) */
+    for (;;) {
+        int best = -1, bestn = 0, v, n;
+        mvg_real P[12], ratio;
+        for (v = 0; v < c.nv; v++) {
+            if (c.vok[v] || c.vfail[v]) continue;
+            n = 0;
+            for (k = c.vptr[v]; k < c.vptr[v + 1]; k++)
+                if (c.pok[t->obs[c.vobs[k]].track]) n++;
+            if (n > bestn) {
+                bestn = n;
+                best = v;
+            }
+        }
+        if (best < 0 || bestn < o->min_resection) break;
+        /* gather X (4 each) and x into tmp: 4n + 2n reals */
+        n = 0;
+        for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
+            int o2 = c.vobs[k], tr = t->obs[o2].track;
+            if (!c.pok[tr]) continue;
+            for (j = 0; j < 4; j++) c.tmp[4 * n + j] = c.x[12 * c.nv + 4 * tr + j];
+            n++;
+        }
+        j = 0;
+        for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
+            int o2 = c.vobs[k], tr = t->obs[o2].track;
+            if (!c.pok[tr]) continue;
+            c.tmp[4 * n + 2 * j] = c.xn[2 * o2];
+            c.tmp[4 * n + 2 * j + 1] = c.xn[2 * o2 + 1];
+            j++;
+        }
+        st = mvg__resect_h(n, c.tmp, c.tmp + 4 * n, P, &ratio, ws);
+        if (st == MVG_ENOMEM) {
+            mvg_arena_reset(ws, mark);
+            return st;
+        }
+        if (st != MVG_OK || !(ratio < MVG_R(0.5))) {
+            c.vfail[best] = 1;            /* coplanar points seen, or worse */
+            if (r.first_failed_view < 0) r.first_failed_view = best;
+            continue;
+        }
+        for (k = 0; k < 12; k++) c.x[12 * best + k] = P[k];
+        c.vok[best] = 1;
+        for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
+            int tr = t->obs[c.vobs[k]].track;
+            if (c.pok[tr]) continue;
+            st = proj_triangulate(&c, tr, o->max_ray_ratio);
+            if (st != MVG_OK) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
+        }
+        st = proj_bundle(&c, o->step_iter, MVG_R(1e-6), NULL);
+        if (st == MVG_ENOMEM) {
+            mvg_arena_reset(ws, mark);
+            return st;
+        }
+    }
+    for (k = 0; k < c.nv; k++)
+        if (!c.vok[k] && r.first_failed_view < 0) r.first_failed_view = k;
+    /* late points: tracks whose views all arrived */
+    for (j = 0; j < c.np; j++)
+        if (!c.pok[j]) {
+            st = proj_triangulate(&c, j, o->max_ray_ratio);
+            if (st != MVG_OK) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
+        }
+
+    /* ---- final bundle (§6, §10 step 1d) */
+    r.rms_before = proj_rms(&c) / T[0];
+    st = proj_bundle(&c, o->final_iter, MVG_R(1e-12), &br);
+    r.ba_status = st;
+    r.ba_iterations = br.iterations;
+    if (st != MVG_OK && st != MVG_ECALLBACK && st != MVG_ENONFINITE) {
+        mvg_arena_reset(ws, mark);
+        if (rep) *rep = r;
+        return st;
+    }
+    r.rms_after = proj_rms(&c) / T[0];
+    r.n_obs_used = proj_ba_fill(&c);
+    for (k = 0; k < c.nv; k++) r.n_views_ok += c.vok[k];
+    for (k = 0; k < c.np; k++) r.n_points_ok += c.pok[k];
+
+    /* ---- back to the input's coordinates: P' = T^-1 P H, X' = H^-1 X
+     * with H = diag(T, 1), so (I | 0) stays (I | 0) */
+    if (mvg_inv3(T, Ti) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_EDEGENERATE;
+    }
+    for (k = 0; k < c.nv; k++) {
+        mvg_real *P = c.x + 12 * k, A[9], B[9], p[3], nn = 0;
+        int i, l;
+        out->view_ok[k] = c.vok[k];
+        if (!c.vok[k]) {
+            for (i = 0; i < 12; i++) out->P[12 * k + i] = 0;
+            continue;
+        }
+        for (i = 0; i < 3; i++) {
+            for (l = 0; l < 3; l++) A[3 * i + l] = P[4 * i + l];
+            p[i] = P[4 * i + 3];
+        }
+        mvg_mul3(Ti, A, B);
+        mvg_mul3(B, T, A);
+        mvg_mul3v(Ti, p, p);
+        for (i = 0; i < 3; i++) {
+            for (l = 0; l < 3; l++) out->P[12 * k + 4 * i + l] = A[3 * i + l];
+            out->P[12 * k + 4 * i + 3] = p[i];
+        }
+        for (i = 0; i < 12; i++) nn += out->P[12 * k + i] * out->P[12 * k + i];
+        nn = MVG_M(sqrt)(nn);
+        if (k == c.ref) {
+            for (i = 0; i < 12; i++) out->P[12 * k + i] = (i == 0 || i == 5 || i == 10) ? 1 : 0;
+        } else if (nn > 0) {
+            for (i = 0; i < 12; i++) out->P[12 * k + i] /= nn;
+        }
+    }
+    for (j = 0; j < c.np; j++) {
+        mvg_real *X = c.x + 12 * c.nv + 4 * j, y[3], nn;
+        out->point_ok[j] = c.pok[j];
+        mvg_mul3v(Ti, X, y);
+        nn = MVG_M(sqrt)(y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + X[3] * X[3]);
+        if (!(nn > 0)) nn = 1;
+        for (k = 0; k < 3; k++) out->X[4 * j + k] = c.pok[j] ? y[k] / nn : 0;
+        out->X[4 * j + 3] = c.pok[j] ? X[3] / nn : 0;
+    }
+    out->ref_view = c.ref;
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    return MVG_OK;
+}

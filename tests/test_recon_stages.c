@@ -1,0 +1,250 @@
+/* tests/test_recon_stages.c - the stages of Hartley's reconstruction, each
+ * on noise-free synthetic data (mvg/recon.h). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include "testutil.h"
+#include "recon_scene.h"
+
+/* tolerance for "recovers the truth": 1e-8 relative in double, scaled by
+ * the precision in float */
+#define REC_TOL (sizeof(mvg_real) == 8 ? 1e-8 : 1e-8 * (double)MVG_EPS / 2.22e-16 * 30)
+
+static rs_scene S;
+
+/* ------------------------------------------------------------ stage 3 */
+
+static void test_k_from_plane(void **state)
+{
+    mvg_synth_options o;
+    mvg_recon_kinf_info info;
+    mvg_real K[9], vbad[3];
+    tu_arena ta;
+    size_t need, high;
+    int k;
+    (void)state;
+    mvg_synth_options_table2(&o);
+    rs_make(&S, &o, 11, MVG_R(1e-3));
+    need = mvg_recon_k_from_plane_workspace(S.n);
+    tu_arena_open(&ta, need);
+    assert_ok(mvg_recon_k_from_plane(&S.pr, S.v, K, &info, &ta.a));
+    assert_le(rs_k_err(K, S.K), REC_TOL);
+    assert_near(K[3], 0, 0);
+    assert_near(K[8], 1, 0);
+    assert_int_equal(info.n_used, S.n - 1);
+    assert_le(info.null_ratio, 1e-6);
+    high = mvg_arena_high_water(&ta.a);
+    tu_arena_close(&ta, 0);
+
+    /* one byte short: ENOMEM, K untouched */
+    tu_arena_open(&ta, high - 1);
+    for (k = 0; k < 9; k++) K[k] = 7;
+    assert_status(mvg_recon_k_from_plane(&S.pr, S.v, K, &info, &ta.a), MVG_ENOMEM);
+    assert_near(K[0], 7, 0);
+    tu_arena_close(&ta, 0);
+
+    tu_arena_open(&ta, need);
+    /* a plane far from the true one: C is not K K^T; either not positive
+     * definite, or a K far from the truth */
+    vbad[0] = S.v[0] + MVG_R(3e-3);
+    vbad[1] = S.v[1] - MVG_R(2e-3);
+    vbad[2] = S.v[2] + MVG_R(1e-1);
+    {
+        mvg_status st = mvg_recon_k_from_plane(&S.pr, vbad, K, &info, &ta.a);
+        assert_true(st == MVG_ENOTPD || (st == MVG_OK && rs_k_err(K, S.K) > 1e-3));
+    }
+    /* two views only: degenerate (§8 needs three) */
+    S.pr.n_views = 2;
+    assert_status(mvg_recon_k_from_plane(&S.pr, S.v, K, &info, &ta.a), MVG_EDEGENERATE);
+    S.pr.n_views = S.n;
+    /* a view left out is simply not used */
+    {
+        unsigned char ok[RS_MAXV];
+        memset(ok, 1, sizeof ok);
+        ok[3] = 0;
+        S.P[12 * 3] = (mvg_real)NAN;      /* not read */
+        S.pr.view_ok = ok;
+        assert_ok(mvg_recon_k_from_plane(&S.pr, S.v, K, &info, &ta.a));
+        assert_int_equal(info.n_used, S.n - 2);
+        assert_le(rs_k_err(K, S.K), REC_TOL);
+        S.pr.view_ok = NULL;
+        assert_status(mvg_recon_k_from_plane(&S.pr, S.v, K, &info, &ta.a), MVG_EINVAL);
+    }
+    rs_make(&S, &o, 11, MVG_R(1e-3));
+    S.P[1] = MVG_R(0.5);                    /* reference not (I | 0) */
+    assert_status(mvg_recon_k_from_plane(&S.pr, S.v, K, &info, &ta.a), MVG_EINVAL);
+    assert_status(mvg_recon_k_from_plane(NULL, S.v, K, &info, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
+}
+
+/* Table 1 set-up: the minimum of three views */
+static void test_k_from_plane_three_views(void **state)
+{
+    mvg_synth_options o;
+    mvg_real K[9];
+    tu_arena ta;
+    (void)state;
+    mvg_synth_options_table1(&o);
+    rs_make(&S, &o, 5, MVG_R(2e-4));
+    tu_arena_open(&ta, mvg_recon_k_from_plane_workspace(S.n));
+    assert_ok(mvg_recon_k_from_plane(&S.pr, S.v, K, NULL, &ta.a));
+    assert_le(rs_k_err(K, S.K), REC_TOL * 10);
+    tu_arena_close(&ta, 0);
+}
+
+/* §8.1: the plane from parallel lines and from a distance ratio */
+static void test_affine_information(void **state)
+{
+    mvg_synth_options o;
+    mvg_real Y[12], v[3], K[9];
+    tu_arena ta;
+    int q, k;
+    (void)state;
+    mvg_synth_options_table2(&o);
+    rs_make(&S, &o, 12, MVG_R(1e-3));
+    tu_arena_open(&ta, mvg_size_add(mvg_size_add(mvg_recon_affine_workspace(),
+                                                 mvg_recon_plane_from_points_workspace(3)),
+                                    mvg_recon_k_from_plane_workspace(S.n)));
+    /* scene points Xa, Xa + d, Xb, Xb + 2 d (two parallel lines), mapped by
+     * H^-1 into the projective frame; three directions d */
+    for (q = 0; q < 3; q++) {
+        mvg_real E[4][3], Pp[4][4], d[3] = {0, 0, 0};
+        int e;
+        d[q] = 1;
+        d[(q + 1) % 3] = MVG_R(0.3);
+        for (k = 0; k < 3; k++) {
+            E[0][k] = S.X[k];
+            E[1][k] = S.X[k] + d[k];
+            E[2][k] = S.X[3 + k];
+            E[3][k] = S.X[3 + k] + 2 * d[k];
+        }
+        for (e = 0; e < 4; e++) {
+            mvg_real KX[3];
+            for (k = 0; k < 3; k++)
+                KX[k] = S.K[3 * k] * E[e][0] + S.K[3 * k + 1] * E[e][1] + S.K[3 * k + 2] * E[e][2];
+            for (k = 0; k < 3; k++) Pp[e][k] = KX[k];
+            Pp[e][3] = 1 - (S.v[0] * KX[0] + S.v[1] * KX[1] + S.v[2] * KX[2]);
+        }
+        if (q < 2) {
+            assert_ok(mvg_recon_vanishing_parallel(Pp[0], Pp[1], Pp[2], Pp[3], Y + 4 * q, &ta.a));
+        } else {
+            /* O = E0, A = E0 + d, B = E0 + 3 d: |OA| / |OB| = 1 / 3 */
+            mvg_real B[4];
+            {
+                mvg_real Eb[3], KX[3];
+                for (k = 0; k < 3; k++) Eb[k] = E[0][k] + 3 * d[k];
+                for (k = 0; k < 3; k++)
+                    KX[k] = S.K[3 * k] * Eb[0] + S.K[3 * k + 1] * Eb[1] + S.K[3 * k + 2] * Eb[2];
+                for (k = 0; k < 3; k++) B[k] = KX[k];
+                B[3] = 1 - (S.v[0] * KX[0] + S.v[1] * KX[1] + S.v[2] * KX[2]);
+            }
+            assert_ok(mvg_recon_vanishing_ratio(Pp[0], Pp[1], B, 1, 3, Y + 4 * q));
+        }
+    }
+    assert_ok(mvg_recon_plane_from_points(3, Y, v, &ta.a));
+    for (k = 0; k < 3; k++) assert_near(v[k], S.v[k], 1e-6 * fabs((double)S.v[k]) + TOL(1e4) * 1e-3);
+    assert_ok(mvg_recon_k_from_plane(&S.pr, v, K, NULL, &ta.a));
+    assert_le(rs_k_err(K, S.K), sizeof(mvg_real) == 8 ? 1e-6 : 5e-2);
+    /* degenerate input */
+    assert_status(mvg_recon_vanishing_parallel(Y, Y, Y + 4, Y + 8, Y + 8, &ta.a),
+                  MVG_EDEGENERATE);
+    assert_status(mvg_recon_plane_from_points(2, Y, v, &ta.a), MVG_EDEGENERATE);
+    {
+        mvg_real Z[12];
+        for (k = 0; k < 4; k++) {
+            Z[k] = Y[k];
+            Z[4 + k] = Y[4 + k];
+            Z[8 + k] = Y[k] + Y[4 + k];         /* collinear */
+        }
+        assert_status(mvg_recon_plane_from_points(3, Z, v, &ta.a), MVG_EDEGENERATE);
+    }
+    tu_arena_close(&ta, 0);
+}
+
+
+/* ------------------------------------------------------------ stage 2 */
+
+/* The LP plane, seen in the true Euclidean frame, must not cut the convex
+ * hull of the points (and of the cameras) - Hartley §9.  In the Euclidean
+ * frame the plane (v', 1) of the projective frame is (K^T (v' - v), 1). */
+static void check_quasi_affine(const rs_scene *s, const mvg_real vq[3], int chosen)
+{
+    mvg_real a[3], d[3];
+    int j, i, k, sp = 0, sc = 0;
+    for (k = 0; k < 3; k++) d[k] = vq[k] - s->v[k];
+    for (k = 0; k < 3; k++) a[k] = s->K[k] * d[0] + s->K[3 + k] * d[1] + s->K[6 + k] * d[2];
+    for (j = 0; j < s->m; j++) {
+        double g = (double)(a[0] * s->X[3 * j] + a[1] * s->X[3 * j + 1] + a[2] * s->X[3 * j + 2]) + 1;
+        int sg = g > 0 ? 1 : -1;
+        if (j == 0) sp = sg;
+        assert_int_equal(sg, sp);
+    }
+    for (i = 0; i < s->n; i++) {
+        const mvg_real *R = s->R + 9 * i, *t = s->t + 3 * i;
+        double C[3], g;
+        int sg;
+        for (k = 0; k < 3; k++)
+            C[k] = -((double)R[k] * t[0] + (double)R[3 + k] * t[1] + (double)R[6 + k] * t[2]);
+        g = a[0] * C[0] + a[1] * C[1] + a[2] * C[2] + 1;
+        sg = g > 0 ? 1 : -1;
+        if (i == 0) sc = sg;
+        assert_int_equal(sg, sc);
+    }
+    if (chosen == 0) assert_int_equal(sp, sc);
+    else assert_int_equal(sp, -sc);
+}
+
+static void test_quasi_affine(void **state)
+{
+    mvg_synth_options o;
+    mvg_recon_cheiral_report rep;
+    mvg_real v[3];
+    tu_arena ta;
+    size_t need;
+    uint64_t seed;
+    (void)state;
+    mvg_synth_options_table2(&o);
+    for (seed = 20; seed < 26; seed++) {
+        rs_make(&S, &o, seed, MVG_R(2e-3));
+        need = mvg_recon_quasi_affine_workspace(S.n, S.m, S.tracks.n_obs);
+        tu_arena_open(&ta, need);
+        assert_ok(mvg_recon_quasi_affine(&S.tracks, &S.pr, v, &rep, &ta.a));
+        tu_arena_close(&ta, 0);
+        assert_int_equal(rep.n_sign_conflicts, 0);
+        assert_true(rep.feasible[rep.chosen]);
+        assert_true(rep.margin[rep.chosen] > 0);
+        assert_int_equal(rep.n_rows, S.n + S.m);
+        check_quasi_affine(&S, v, rep.chosen);
+        /* the points were normalized and signed: all w_ij > 0 */
+        {
+            int k;
+            for (k = 0; k < S.tracks.n_obs; k++) {
+                const mvg_real *P = S.P + 12 * S.obs[k].view, *X = S.Xh + 4 * S.obs[k].track;
+                assert_true(P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3] > 0);
+            }
+        }
+    }
+    /* Table 1 set-up: three views */
+    mvg_synth_options_table1(&o);
+    rs_make(&S, &o, 3, MVG_R(2e-4));
+    tu_arena_open(&ta, mvg_recon_quasi_affine_workspace(S.n, S.m, S.tracks.n_obs));
+    assert_ok(mvg_recon_quasi_affine(&S.tracks, &S.pr, v, &rep, &ta.a));
+    check_quasi_affine(&S, v, rep.chosen);
+    /* bad input */
+    S.tracks.n_views = 2;
+    assert_status(mvg_recon_quasi_affine(&S.tracks, &S.pr, v, &rep, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_k_from_plane),
+        cmocka_unit_test(test_k_from_plane_three_views),
+        cmocka_unit_test(test_affine_information),
+        cmocka_unit_test(test_quasi_affine),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
