@@ -72,6 +72,9 @@ static inline void rs_make(rs_scene *s, const mvg_synth_options *o, uint64_t see
             s->t[3 * i + k] = t0[3 * i + k] - (Ri[3 * k] * tref[0] + Ri[3 * k + 1] * tref[1] +
                                                Ri[3 * k + 2] * tref[2]);
     }
+    /* view 0 exactly (I | 0) */
+    for (k = 0; k < 9; k++) s->R[k] = (k % 4 == 0) ? 1 : 0;
+    for (k = 0; k < 3; k++) s->t[k] = 0;
     for (k = 0; k < 3; k++) s->v[k] = vscale * mvg_rng_gauss(&rng);
     /* K^-1 of the upper triangular K */
     Ki[0] = 1 / s->K[0];

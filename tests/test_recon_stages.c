@@ -238,6 +238,118 @@ static void test_quasi_affine(void **state)
     tu_arena_close(&ta, 0);
 }
 
+/* ------------------------------------------------------ stages 5 and 4 */
+
+/* The Euclidean reconstruction must equal the truth up to one scale (both
+ * have view 0 at the origin with R = I). */
+static void check_euclidean(const rs_scene *s, const mvg_euclidean *e, double tol)
+{
+    double num = 0, den = 0, sc;
+    int i, j, k;
+    for (j = 0; j < s->m; j++)
+        for (k = 0; k < 3; k++) {
+            num += (double)e->X[3 * j + k] * (double)s->X[3 * j + k];
+            den += (double)s->X[3 * j + k] * (double)s->X[3 * j + k];
+        }
+    sc = num / den;
+    assert_true(sc > 0);
+    for (j = 0; j < s->m; j++)
+        for (k = 0; k < 3; k++)
+            assert_near(e->X[3 * j + k] / sc, s->X[3 * j + k], tol);
+    for (i = 0; i < s->n; i++) {
+        for (k = 0; k < 9; k++) assert_near(e->R[9 * i + k], s->R[9 * i + k], tol);
+        for (k = 0; k < 3; k++) assert_near(e->t[3 * i + k] / sc, s->t[3 * i + k], tol);
+    }
+    assert_le(rs_k_err(e->K, s->K), tol);
+}
+
+static void test_p2e(void **state)
+{
+    mvg_synth_options o;
+    mvg_recon_p2e_options po;
+    mvg_recon_p2e_report rep;
+    mvg_real K[9], v[3];
+    tu_arena ta;
+    int k, flags;
+    (void)state;
+    mvg_synth_options_table2(&o);
+    rs_make(&S, &o, 31, MVG_R(1e-3));
+    tu_arena_open(&ta, mvg_recon_p2e_workspace(S.n));
+    /* from a start 5% off in K and 10% off in v */
+    for (k = 0; k < 9; k++) K[k] = S.K[k];
+    K[0] *= MVG_R(1.05); K[1] += 20; K[2] -= 25; K[4] *= MVG_R(0.96); K[5] += 15;
+    for (k = 0; k < 3; k++) v[k] = S.v[k] * MVG_R(1.1);
+    mvg_recon_p2e_options_default(&po);
+    assert_ok(mvg_recon_p2e(&S.pr, &po, K, v, &rep, &ta.a));
+    assert_le(rs_k_err(K, S.K), REC_TOL);
+    for (k = 0; k < 3; k++) assert_near(v[k], S.v[k], REC_TOL * 1e-3);
+    assert_true(rep.final_cost < rep.initial_cost);
+    assert_le(rep.final_cost, TOL(1e3));
+    tu_arena_close(&ta, 0);
+
+    /* the constraints of footnote 2, on a camera that satisfies them */
+    for (flags = 1; flags <= 3; flags++) {
+        o.skew = (flags & MVG_RECON_ZERO_SKEW) ? 0 : MVG_R(-50.0);
+        o.aspect = (flags & MVG_RECON_SQUARE_PIXELS) ? 1 : MVG_R(0.9);
+        rs_make(&S, &o, 32, MVG_R(1e-3));
+        tu_arena_open(&ta, mvg_recon_p2e_workspace(S.n));
+        for (k = 0; k < 9; k++) K[k] = S.K[k];
+        K[0] *= MVG_R(1.03); K[1] += 7; K[2] += 10; K[4] *= MVG_R(0.98);
+        for (k = 0; k < 3; k++) v[k] = S.v[k] * MVG_R(0.95);
+        po.flags = flags;
+        assert_ok(mvg_recon_p2e(&S.pr, &po, K, v, &rep, &ta.a));
+        assert_le(rs_k_err(K, S.K), REC_TOL);
+        if (flags & MVG_RECON_ZERO_SKEW) assert_true(K[1] == 0);
+        if (flags & MVG_RECON_SQUARE_PIXELS) assert_true(K[0] == K[4]);
+        tu_arena_close(&ta, 0);
+    }
+    mvg_synth_options_table2(&o);
+    rs_make(&S, &o, 31, MVG_R(1e-3));
+    tu_arena_open(&ta, mvg_recon_p2e_workspace(S.n));
+    for (k = 0; k < 9; k++) K[k] = S.K[k];
+    K[3] = 1;                                  /* not upper triangular */
+    assert_status(mvg_recon_p2e(&S.pr, NULL, K, v, &rep, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
+}
+
+static void test_search_and_upgrade(void **state)
+{
+    static mvg_real R[9 * RS_MAXV], t[3 * RS_MAXV], X[3 * RS_MAXP];
+    mvg_synth_options o;
+    mvg_recon_cheiral_report crep;
+    mvg_recon_search_report srep;
+    mvg_recon_search_options so;
+    mvg_euclidean e;
+    mvg_real K[9], v[3], v0[3];
+    tu_arena ta;
+    size_t need;
+    (void)state;
+    mvg_synth_options_table2(&o);
+    rs_make(&S, &o, 41, MVG_R(1e-3));
+    need = mvg_recon_quasi_affine_workspace(S.n, S.m, S.tracks.n_obs);
+    if (mvg_recon_search_workspace(S.n, S.m) > need) need = mvg_recon_search_workspace(S.n, S.m);
+    tu_arena_open(&ta, need);
+    assert_ok(mvg_recon_quasi_affine(&S.tracks, &S.pr, v0, &crep, &ta.a));
+    mvg_recon_search_options_default(&so);
+    assert_ok(mvg_recon_search(&S.tracks, &S.pr, v0, &so, K, v, &srep, &ta.a));
+    assert_true(srep.refined >= 1);
+    assert_true(srep.positive_definite >= srep.refined);
+    assert_le(srep.best_cost, TOL(1e3));
+    assert_le(rs_k_err(K, S.K), REC_TOL);
+    tu_arena_close(&ta, 0);
+
+    memset(&e, 0, sizeof e);
+    e.n_views = S.n;
+    e.n_points = S.m;
+    e.R = R;
+    e.t = t;
+    e.X = X;
+    tu_arena_open(&ta, mvg_recon_upgrade_workspace());
+    assert_ok(mvg_recon_upgrade(&S.tracks, &S.pr, K, v, &e, &ta.a));
+    tu_arena_close(&ta, 0);
+    check_euclidean(&S, &e, REC_TOL * 10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -245,6 +357,8 @@ int main(void)
         cmocka_unit_test(test_k_from_plane_three_views),
         cmocka_unit_test(test_affine_information),
         cmocka_unit_test(test_quasi_affine),
+        cmocka_unit_test(test_p2e),
+        cmocka_unit_test(test_search_and_upgrade),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -117,7 +117,7 @@ size_t mvg_recon_p2e_workspace(int n_views)
     c.ws = NULL;
     p = p2e_problem(&c, n_views);
     return mvg_size_add(mvg_size_add(mvg_lm_workspace(&p), mvg_rq_workspace(3)),
-                        mvg_ws_reals(8 * 4));
+                        mvg_size_add(mvg_ws_reals(8), mvg_ws_reals(6 * (size_t)(n_views - 1))));
 }
 
 static mvg_status p2e_check_k(const mvg_real K[9])

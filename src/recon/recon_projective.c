@@ -159,14 +159,6 @@ static void proj_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, i
     ptr[0] = 0;
 }
 
-static int proj_max_count(const int *ptr, int n)
-{
-    int j, m = 0;
-    for (j = 0; j < n; j++)
-        if (ptr[j + 1] - ptr[j] > m) m = ptr[j + 1] - ptr[j];
-    return m;
-}
-
 static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
 {
     memset(pb, 0, sizeof *pb);
@@ -412,11 +404,12 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     mvg_tracks_info info;
     proj_ctx c;
     mvg_real T[9], Ti[9], *disp, *x1, *x2, F[9], P1[12], P2[12];
-    int *cnt, a, b, k, j, nshared;
+    int *cnt, a = -1, b = -1, k, j, nshared;
     size_t mark, m2;
     mvg_status st;
     mvg_ba_report br;
 
+    memset(&br, 0, sizeof br);
     if (!t || !out || !ws) return MVG_EINVAL;
     if (!o) {
         mvg_recon_projective_options_default(&od);

@@ -1,0 +1,437 @@
+/* tools/hartley_tables.c - reproduce Hartley's experiments (§11): Table 1
+ * (three views), Table 2 (15 views of 50 points) and the Oxford house, with
+ * the project's scene generator and mvg_reconstruct_uncalibrated.
+ *
+ *   hartley_tables [--table 1|2|house|all] [--runs N] [--seed S] [--data DIR]
+ *
+ * Columns as in the paper: estimated p_u, p_v, k_v, skew, k_u/k_v (medians),
+ * Delta_1 (RMS 3-D error after Horn alignment with scale), Delta_2 (RMS
+ * pixel residual after stage 5), Delta_3 (after stage 6), plus Delta_1* (the
+ * stage-6 bundle adjustment started from the ground truth: the maximum-
+ * likelihood optimum), each as median and 90th percentile over N scenes.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include <time.h>
+#include "mvg/recon.h"
+#include "mvg/synth.h"
+#include "mvg/tracks_io.h"
+#include "mvg/horn.h"
+#include "mvg/camera.h"
+
+#define MAXV 16
+#define MAXP 64
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* q-quantile (0..1) of n values (sorted copy) */
+static double quant(const double *v, int n, double q)
+{
+    double *s;
+    double r;
+    int i;
+    if (n <= 0) return NAN;
+    s = (double *)malloc((size_t)n * sizeof *s);
+    memcpy(s, v, (size_t)n * sizeof *s);
+    qsort(s, (size_t)n, sizeof *s, cmp_d);
+    i = (int)floor(q * (n - 1) + 0.5);
+    r = s[i];
+    free(s);
+    return r;
+}
+
+typedef struct arena_buf {
+    void *buf;
+    size_t cap;
+} arena_buf;
+
+static mvg_arena *get_arena(arena_buf *b, size_t need, mvg_arena *a)
+{
+    if (need > b->cap) {
+        free(b->buf);
+        b->buf = malloc(need);
+        b->cap = need;
+        if (!b->buf) {
+            fprintf(stderr, "out of memory (%zu bytes)\n", need);
+            exit(1);
+        }
+    }
+    mvg_arena_init(a, b->buf, b->cap);
+    return a;
+}
+
+/* Delta_1: RMS distance of the (reconstructed -> true) points after the
+ * least-squares similarity (Horn with scale) */
+static double delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned char *ok,
+                     int flags, arena_buf *ab)
+{
+    mvg_real *A = (mvg_real *)malloc((size_t)m * 3 * sizeof(mvg_real));
+    mvg_real *B = (mvg_real *)malloc((size_t)m * 3 * sizeof(mvg_real));
+    mvg_real rms = -1;
+    mvg_arena a;
+    int j, n = 0, k;
+    for (j = 0; j < m; j++) {
+        if (ok && !ok[j]) continue;
+        for (k = 0; k < 3; k++) {
+            A[3 * n + k] = Xe[3 * j + k];
+            B[3 * n + k] = Xt[3 * j + k];
+        }
+        n++;
+    }
+    get_arena(ab, mvg_horn_workspace(), &a);
+    if (mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE | flags, NULL, NULL, NULL, &rms, &a) != MVG_OK)
+        rms = -1;
+    free(A);
+    free(B);
+    return (double)rms;
+}
+
+typedef struct run_out {
+    int ok, optimum;
+    double pu, pv, kv, skew, ratio, d1, d2, d3, d1s, secs;
+} run_out;
+
+static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab, run_out *ro)
+{
+    static mvg_real R[9 * MAXV], t[3 * MAXV], X[3 * MAXP], Re[9 * MAXV], te[3 * MAXV],
+        Xe[3 * MAXP], Rg[9 * MAXV], tg[3 * MAXV], Xg[3 * MAXP];
+    static mvg_obs obs[MAXV * MAXP];
+    static unsigned char vok[MAXV], pok[MAXP], vokg[MAXV], pokg[MAXP];
+    mvg_synth_scene sc;
+    mvg_rng rng;
+    mvg_reconstruct_options o;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_arena a;
+    mvg_status st;
+    double t0;
+    int i, j, k;
+
+    memset(ro, 0, sizeof *ro);
+    memset(&sc, 0, sizeof sc);
+    sc.R = R;
+    sc.t = t;
+    sc.X = X;
+    sc.obs = obs;
+    mvg_rng_seed(&rng, seed);
+    if (mvg_synth_generate(so, &rng, &sc) != MVG_OK) return;
+    mvg_reconstruct_options_default(&o);
+    memset(&res, 0, sizeof res);
+    res.R = Re;
+    res.t = te;
+    res.X = Xe;
+    res.view_ok = vok;
+    res.point_ok = pok;
+    t0 = now();
+    st = mvg_reconstruct_uncalibrated(&sc.tracks, &o, &res, &rep,
+                                      get_arena(ab, mvg_reconstruct_workspace(&sc.tracks, &o), &a));
+    ro->secs = now() - t0;
+    if (st == MVG_OK) {
+        ro->ok = 1;
+        ro->pu = (double)res.K[2];
+        ro->pv = (double)res.K[5];
+        ro->kv = (double)res.K[4];
+        ro->skew = (double)res.K[1];
+        ro->ratio = (double)(res.K[0] / res.K[4]);
+        ro->d1 = delta1(so->n_points, Xe, X, pok, 0, ab);
+        ro->d2 = (double)rep.rms_stage5;
+        ro->d3 = (double)rep.rms_stage6;
+    }
+    /* Delta_1*: the stage-6 bundle from the ground truth (view 0 frame) */
+    {
+        mvg_euclidean e;
+        mvg_recon_ebundle_options eo;
+        mvg_recon_ebundle_report er;
+        mvg_real R0[9], t0v[3];
+        memset(&e, 0, sizeof e);
+        e.n_views = so->n_views;
+        e.n_points = so->n_points;
+        memcpy(e.K, sc.K, sizeof e.K);
+        e.R = Rg;
+        e.t = tg;
+        e.X = Xg;
+        e.view_ok = vokg;
+        e.point_ok = pokg;
+        memcpy(R0, R, sizeof R0);
+        memcpy(t0v, t, sizeof t0v);
+        for (j = 0; j < so->n_points; j++) {
+            pokg[j] = 1;
+            for (k = 0; k < 3; k++)
+                Xg[3 * j + k] = R0[3 * k] * X[3 * j] + R0[3 * k + 1] * X[3 * j + 1] +
+                                R0[3 * k + 2] * X[3 * j + 2] + t0v[k];
+        }
+        for (i = 0; i < so->n_views; i++) {
+            vokg[i] = 1;
+            for (j = 0; j < 3; j++)
+                for (k = 0; k < 3; k++) {
+                    mvg_real s = 0;
+                    int l;
+                    for (l = 0; l < 3; l++) s += R[9 * i + 3 * j + l] * R0[3 * k + l];
+                    Rg[9 * i + 3 * j + k] = s;
+                }
+            for (k = 0; k < 3; k++)
+                tg[3 * i + k] = t[3 * i + k] - (Rg[9 * i + 3 * k] * t0v[0] +
+                                                Rg[9 * i + 3 * k + 1] * t0v[1] +
+                                                Rg[9 * i + 3 * k + 2] * t0v[2]);
+        }
+        for (k = 0; k < 9; k++) Rg[k] = (k % 4 == 0) ? 1 : 0;
+        for (k = 0; k < 3; k++) tg[k] = 0;
+        mvg_recon_ebundle_options_default(&eo);
+        eo.covariance = 0;
+        if (mvg_recon_euclidean_ba(&sc.tracks, &eo, &e,
+                                   &er, get_arena(ab, mvg_recon_euclidean_ba_workspace(&sc.tracks, &eo), &a)) == MVG_OK)
+            ro->d1s = delta1(so->n_points, Xg, X, pokg, 0, ab);
+        else
+            ro->d1s = NAN;
+    }
+    if (ro->ok && ro->d1s == ro->d1s)
+        ro->optimum = fabs(ro->d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-12;
+}
+
+static void table(const char *title, const mvg_synth_options *base, const double *sig, int ns,
+                  const double *paper_d1, int runs, uint64_t seed, arena_buf *ab)
+{
+    run_out *ro = (run_out *)calloc((size_t)runs, sizeof *ro);
+    double *col = (double *)malloc((size_t)runs * sizeof(double));
+    int si, r;
+    printf("\n%s: %d views, %d points, %d scenes per noise level (seeds %llu..%llu)\n", title,
+           base->n_views, base->n_points, runs, (unsigned long long)seed,
+           (unsigned long long)(seed + (uint64_t)runs - 1));
+    printf("truth: p_u %.4e  p_v %.4e  k_v %.4e  skew %.4e  k_u/k_v %.4e\n", (double)base->p_u,
+           (double)base->p_v, (double)base->k_v, (double)base->skew, (double)base->aspect);
+    printf("%6s %7s %11s %11s %11s %11s %11s | %21s | %17s | %17s | %21s | %7s %7s\n", "sigma", "ok",
+           "p_u", "p_v", "k_v", "skew", "k_u/k_v", "Delta1 med / p90", "Delta2 med / p90",
+           "Delta3 med / p90", "Delta1* med / p90", "=opt", "s/run");
+    for (si = 0; si < ns; si++) {
+        mvg_synth_options o = *base;
+        int nok = 0, nopt = 0, n;
+        double tsum = 0, v[11];
+        o.sigma = (mvg_real)sig[si];
+        for (r = 0; r < runs; r++) {
+            run_scene(&o, seed + (uint64_t)r, ab, &ro[r]);
+            nok += ro[r].ok;
+            nopt += ro[r].optimum;
+            tsum += ro[r].secs;
+        }
+        {
+            int c;
+            double *dst = v;
+            for (c = 0; c < 11; c++) {
+                n = 0;
+                for (r = 0; r < runs; r++) {
+                    double x;
+                    if (!ro[r].ok && c != 9 && c != 10) continue;
+                    switch (c) {
+                    case 0: x = ro[r].pu; break;
+                    case 1: x = ro[r].pv; break;
+                    case 2: x = ro[r].kv; break;
+                    case 3: x = ro[r].skew; break;
+                    case 4: x = ro[r].ratio; break;
+                    case 5: case 6: x = ro[r].d1; break;
+                    case 7: x = ro[r].d2; break;
+                    case 8: x = ro[r].d3; break;
+                    default: x = ro[r].d1s; break;
+                    }
+                    if (x == x) col[n++] = x;
+                }
+                if (c == 6) dst[c] = quant(col, n, 0.9);
+                else if (c == 10) dst[c] = quant(col, n, 0.9);
+                else dst[c] = quant(col, n, 0.5);
+            }
+        }
+        {
+            double d2p90, d3p90;
+            n = 0;
+            for (r = 0; r < runs; r++)
+                if (ro[r].ok) col[n++] = ro[r].d2;
+            d2p90 = quant(col, n, 0.9);
+            n = 0;
+            for (r = 0; r < runs; r++)
+                if (ro[r].ok) col[n++] = ro[r].d3;
+            d3p90 = quant(col, n, 0.9);
+            printf("%6.2f %3d/%-3d %11.4e %11.4e %11.4e %11.4e %11.4e | %10.3e %10.3e | %8.3f %8.3f | %8.3f %8.3f | %10.3e %10.3e | %3d/%-3d %7.3f\n",
+                   sig[si], nok, runs, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], d2p90, v[8],
+                   d3p90, v[9], v[10], nopt, runs, tsum / runs);
+        }
+        if (paper_d1 && paper_d1[si] > 0) {
+            const char *cmp = v[5] <= paper_d1[si] ? "at or below" : "ABOVE";
+            printf("       paper Delta1 %.3e: median %s it", paper_d1[si], cmp);
+            if (v[9] > paper_d1[si]) printf(" (the optimum Delta1* %.3e is itself above the paper's value)", v[9]);
+            printf("\n");
+        }
+    }
+    free(ro);
+    free(col);
+}
+
+static int house(const char *dir, arena_buf *ab)
+{
+    char path[1024], err[512];
+    mvg_tracks t;
+    mvg_reconstruct_options o;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_arena a;
+    mvg_status st;
+    mvg_real *R, *tt, *X, *vr, *Xt;
+    unsigned char *vok, *pok;
+    double t0;
+    int k, j, nv, np;
+    unsigned b;
+    snprintf(path, sizeof path, "%s/house.nview-corners", dir);
+    if (mvg_tracks_load(path, &t, err, sizeof err) != MVG_OK) {
+        printf("\nOxford house: skipped (%s)\n", err);
+        return 0;
+    }
+    nv = t.n_views;
+    np = t.n_tracks;
+    R = (mvg_real *)malloc(sizeof(mvg_real) * 9 * (size_t)nv);
+    tt = (mvg_real *)malloc(sizeof(mvg_real) * 3 * (size_t)nv);
+    vr = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)nv);
+    X = (mvg_real *)malloc(sizeof(mvg_real) * 3 * (size_t)np);
+    Xt = (mvg_real *)malloc(sizeof(mvg_real) * 3 * (size_t)np);
+    vok = (unsigned char *)malloc((size_t)nv);
+    pok = (unsigned char *)malloc((size_t)np);
+    mvg_reconstruct_options_default(&o);
+    memset(&res, 0, sizeof res);
+    res.R = R;
+    res.t = tt;
+    res.X = X;
+    res.view_ok = vok;
+    res.point_ok = pok;
+    res.view_rms = vr;
+    t0 = now();
+    st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep,
+                                      get_arena(ab, mvg_reconstruct_workspace(&t, &o), &a));
+    printf("\nOxford house (%s): %d views, %d tracks, %d observations: %s (%.2f s)\n", dir, nv, np,
+           t.n_obs, mvg_status_name(st), now() - t0);
+    if (st == MVG_OK) {
+        FILE *f;
+        double gK[5] = {0, 0, 0, 0, 0};
+        int ng = 0;
+        printf("K: k_u %.2f +- %.2f  skew %.2f +- %.2f  p_u %.2f +- %.2f  k_v %.2f +- %.2f  p_v %.2f +- %.2f\n",
+               (double)res.K[0], (double)res.K_sd[0], (double)res.K[1], (double)res.K_sd[1],
+               (double)res.K[2], (double)res.K_sd[2], (double)res.K[4], (double)res.K_sd[3],
+               (double)res.K[5], (double)res.K_sd[4]);
+        printf("RMS reprojection error %.3f px (after stage 5: %.3f px); per view:", (double)res.rms,
+               (double)rep.rms_stage5);
+        for (k = 0; k < nv; k++) printf(" %.2f", (double)vr[k]);
+        printf("\n");
+        /* K of the given cameras */
+        for (k = 0; k < nv; k++) {
+            mvg_real P[12], Kg[9];
+            mvg_arena a2;
+            int ok = 1;
+            snprintf(path, sizeof path, "%s/house.%03d.P", dir, k);
+            f = fopen(path, "r");
+            if (!f) continue;
+            for (j = 0; j < 12; j++) {
+                double d;
+                if (fscanf(f, "%lf", &d) != 1) ok = 0;
+                P[j] = (mvg_real)d;
+            }
+            fclose(f);
+            if (!ok) continue;
+            if (mvg_camera_decompose(P, Kg, NULL, NULL, NULL, NULL,
+                                     get_arena(ab, mvg_camera_decompose_workspace(), &a2)) != MVG_OK)
+                continue;
+            gK[0] += (double)Kg[0]; gK[1] += (double)Kg[1]; gK[2] += (double)Kg[2];
+            gK[3] += (double)Kg[4]; gK[4] += (double)Kg[5];
+            ng++;
+        }
+        if (ng)
+            printf("K of the given cameras (mean of %d decompositions): k_u %.2f  skew %.2f  p_u %.2f  k_v %.2f  p_v %.2f\n",
+                   ng, gK[0] / ng, gK[1] / ng, gK[2] / ng, gK[3] / ng, gK[4] / ng);
+        snprintf(path, sizeof path, "%s/house.p3d", dir);
+        f = fopen(path, "r");
+        if (f) {
+            int n = 0;
+            double d1;
+            for (j = 0; j < np; j++) {
+                double x, y, z;
+                if (fscanf(f, "%lf %lf %lf", &x, &y, &z) != 3) break;
+                Xt[3 * j] = (mvg_real)x;
+                Xt[3 * j + 1] = (mvg_real)y;
+                Xt[3 * j + 2] = (mvg_real)z;
+                n++;
+            }
+            fclose(f);
+            if (n == np) {
+                /* the given frame is left-handed (data README): allow a reflection */
+                d1 = delta1(np, X, Xt, pok, MVG_HORN_REFLECT, ab);
+                printf("3-D error against house.p3d after Horn alignment with scale (reflection allowed): %.4f\n", d1);
+            }
+        }
+        printf("relative-rotation axis (%.3f, %.3f, %.3f), spread %.1f deg\n",
+               (double)rep.common_axis[0], (double)rep.common_axis[1], (double)rep.common_axis[2],
+               (double)rep.axis_spread_deg);
+    }
+    for (b = 1; b <= MVG_RECON_W_NO_CONV; b <<= 1)
+        if (rep.warnings & b) printf("warning: %s\n", mvg_reconstruct_warning_text(b));
+    if (rep.k_weak) {
+        static const char *nm[5] = {"k_u", "skew", "p_u", "k_v", "p_v"};
+        printf("weakly determined:");
+        for (k = 0; k < 5; k++)
+            if (rep.k_weak & (1u << k)) printf(" %s", nm[k]);
+        printf("\n");
+    }
+    mvg_tracks_free(&t);
+    free(R); free(tt); free(vr); free(X); free(Xt); free(vok); free(pok);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static const double sig2[7] = {0, 0.5, 1, 2, 4, 8, 16};
+    static const double paper2[7] = {0, 8.36e-4, 1.68e-3, 3.39e-3, 6.91e-3, 1.45e-2, 3.31e-2};
+    static const double sig1[5] = {0, 0.1, 0.5, 1, 2};
+    const char *which = "all", *data = getenv("MVG_DATA");
+    char hdir[1024];
+    int runs = 50, i;
+    uint64_t seed = 1;
+    arena_buf ab = {NULL, 0};
+    mvg_synth_options o;
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--table") && i + 1 < argc) which = argv[++i];
+        else if (!strcmp(argv[i], "--runs") && i + 1 < argc) runs = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--data") && i + 1 < argc) data = argv[++i];
+        else {
+            fprintf(stderr, "usage: %s [--table 1|2|house|all] [--runs N] [--seed S] [--data DIR]\n",
+                    argv[0]);
+            return 2;
+        }
+    }
+    if (runs < 1) runs = 1;
+    if (!data || !*data) data = "../shared/data";
+    printf("mvg hartley_tables (%s precision)\n", sizeof(mvg_real) == 8 ? "double" : "single");
+    if (!strcmp(which, "2") || !strcmp(which, "all")) {
+        mvg_synth_options_table2(&o);
+        table("Table 2 (Hartley §11.2)", &o, sig2, 7, paper2, runs, seed, &ab);
+    }
+    if (!strcmp(which, "1") || !strcmp(which, "all")) {
+        mvg_synth_options_table1(&o);
+        table("Table 1 (Hartley §11.1; paper: residual 5.67 / 5.22 px at sigma 1 / 2)", &o, sig1,
+              5, NULL, runs, seed, &ab);
+    }
+    if (!strcmp(which, "house") || !strcmp(which, "all")) {
+        snprintf(hdir, sizeof hdir, "%s/oxford-house", data);
+        house(hdir, &ab);
+    }
+    free(ab.buf);
+    return 0;
+}
