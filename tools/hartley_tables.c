@@ -199,7 +199,9 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
             ro->d1s = NAN;
     }
     if (ro->ok && ro->d1s == ro->d1s)
-        ro->optimum = fabs(ro->d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-12;
+        /* within 1% (with a floor for the noise-free rows, where both are
+         * rounding errors) */
+        ro->optimum = fabs(ro->d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-9;
 }
 
 static void table(const char *title, const mvg_synth_options *base, const double *sig, int ns,
@@ -278,7 +280,7 @@ static void table(const char *title, const mvg_synth_options *base, const double
     free(col);
 }
 
-static int house(const char *dir, arena_buf *ab)
+static int house(const char *dir, arena_buf *ab, int flags)
 {
     char path[1024], err[512];
     mvg_tracks t;
@@ -307,6 +309,7 @@ static int house(const char *dir, arena_buf *ab)
     vok = (unsigned char *)malloc((size_t)nv);
     pok = (unsigned char *)malloc((size_t)np);
     mvg_reconstruct_options_default(&o);
+    o.flags = flags;
     memset(&res, 0, sizeof res);
     res.R = R;
     res.t = tt;
@@ -317,8 +320,9 @@ static int house(const char *dir, arena_buf *ab)
     t0 = now();
     st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep,
                                       get_arena(ab, mvg_reconstruct_workspace(&t, &o), &a));
-    printf("\nOxford house (%s): %d views, %d tracks, %d observations: %s (%.2f s)\n", dir, nv, np,
-           t.n_obs, mvg_status_name(st), now() - t0);
+    printf("\nOxford house (%s), %s: %d views, %d tracks, %d observations: %s (%.2f s)\n", dir,
+           flags ? "zero skew and square pixels imposed (Hartley footnote 2)" : "K unconstrained",
+           nv, np, t.n_obs, mvg_status_name(st), now() - t0);
     if (st == MVG_OK) {
         FILE *f;
         double gK[5] = {0, 0, 0, 0, 0};
@@ -430,7 +434,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(which, "house") || !strcmp(which, "all")) {
         snprintf(hdir, sizeof hdir, "%s/oxford-house", data);
-        house(hdir, &ab);
+        house(hdir, &ab, 0);
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS);
     }
     free(ab.buf);
     return 0;

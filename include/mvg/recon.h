@@ -125,8 +125,10 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
 /* ------------------------------------------------- stage 3: K from v (§8) */
 
 typedef struct mvg_recon_kinf_info {
-    mvg_real C[9];            /* the solved C = K K^T (scaled to C33 = 1)    */
-    mvg_real eig[6];          /* eigenvalues of X^T X, ascending             */
+    mvg_real C[9];            /* C = K K^T of the result (on MVG_ENOTPD: the
+                                 solved C, scaled to C33 = 1)                */
+    mvg_real eig[6];          /* eigenvalues of X^T X, ascending (of the
+                                 second, K-conjugated pass on MVG_OK)        */
     mvg_real null_ratio;      /* eig[0] / eig[1]: near 0 well determined,
                                  near 1 (the second direction is as good)
                                  C is not determined by the data            */
@@ -140,7 +142,9 @@ size_t mvg_recon_k_from_plane_workspace(int n_views);
  * det B_i = 1; the 9 equations C B_i^-T = B_i C (eq. (6)) in the six
  * entries of the symmetric C are stacked into X (9(N-1) x 6); C is the
  * eigenvector of X^T X of the least eigenvalue (Jacobi), K the upper
- * triangular Cholesky factor C = K K^T scaled to K33 = 1.
+ * triangular Cholesky factor C = K K^T scaled to K33 = 1.  A second pass
+ * solves the same equations for B'' = K1^-1 B K1 (K1 from the first), in
+ * which C'' ~ I: the answer does not depend on the pixel units (float).
  * @param pr   projective reconstruction (only P, view_ok, ref_view read)
  * @param v    the plane (v^T, 1) that goes to infinity
  * @param K    out: calibration (written on MVG_OK only)
@@ -313,7 +317,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
 
 typedef struct mvg_recon_search_options {
     int n_candidates;         /* positive-definite candidates to refine (8)   */
-    int max_tries;            /* planes drawn at most (400)                   */
+    int max_tries;            /* planes drawn at most (5000)                  */
     uint64_t seed;            /* PRNG seed (1)                                */
     mvg_recon_p2e_options p2e;
 } mvg_recon_search_options;
@@ -321,7 +325,9 @@ typedef struct mvg_recon_search_options {
 typedef struct mvg_recon_search_report {
     int tried;                /* planes for which stage 3 was run             */
     int positive_definite;    /* ... of which gave a positive definite C      */
-    int refined;              /* stage-5 runs                                 */
+    int refined;              /* successful stage-5 runs                      */
+    int fallback;             /* stage-5 runs started from a clipped C (no
+                                 plane gave a positive definite one)         */
     int best;                 /* index (in order of refinement) of the winner;
                                  0 = the LP plane itself                     */
     mvg_real best_cost;       /* eq. (5) of the winner                        */
@@ -337,7 +343,10 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * centroid is the origin, where the region is convex and bounded; planes
  * are drawn uniformly along random rays from its centre (the plane at
  * infinity of the quasi-affine frame); those with a positive-definite C
- * are refined by stage 5, and the lowest eq. (5) wins.  pr must satisfy
+ * are refined by stage 5, and the lowest eq. (5) wins.  If none does
+ * (the positive-definite set can be tiny with three views), stage 5 starts
+ * from the 8 planes whose §8 system came closest to a solution, with K from
+ * their C made positive definite by clipping its eigenvalues.  pr must satisfy
  * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
  * @param v0    the LP plane
  * @param K, v  out: the winner
@@ -408,7 +417,8 @@ typedef struct mvg_reconstruct_report {
     int identical[2];         /* two identical views (-1: none)                */
     mvg_recon_projective_report proj;
     mvg_recon_cheiral_report cheiral;
-    mvg_recon_search_report search;
+    mvg_recon_search_report search;   /* of the winning region           */
+    int search_sign;          /* which LP region (cheiral.feasible index) won  */
     mvg_recon_ebundle_report ebundle;
     mvg_real p2e_cost;        /* eq. (5) at the stage-5 solution               */
     mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) of the Euclidean

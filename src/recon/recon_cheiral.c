@@ -5,6 +5,8 @@
 #include "mvg/recon.h"
 #include "mvg/lp.h"
 #include "mvg/mat3.h"
+#include "mvg/eig.h"
+#include "mvg/chol.h"
 #include "recon_internal.h"
 
 /* Homogeneous centre of P = (A | p) with the sign convention of (8):
@@ -249,11 +251,13 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
 
 /* ------------------------------------------------------- stage 4 search */
 
+#define SEARCH_FALLBACK 8
+
 void mvg_recon_search_options_default(mvg_recon_search_options *o)
 {
     if (!o) return;
     o->n_candidates = 8;
-    o->max_tries = 400;
+    o->max_tries = 5000;
     o->seed = 1;
     mvg_recon_p2e_options_default(&o->p2e);
 }
@@ -264,6 +268,7 @@ size_t mvg_recon_search_workspace(int n_views, int n_points)
     if (n_views < 1 || n_points < 0) return SIZE_MAX;
     s = mvg_ws_reals(mvg_size_mul((size_t)n_views + (size_t)n_points, 3));
     a = mvg_recon_k_from_plane_workspace(n_views);
+    if (mvg_eig_workspace(3) > a) a = mvg_eig_workspace(3);
     b = mvg_recon_p2e_workspace(n_views);
     return mvg_size_add(s, a > b ? a : b);
 }
@@ -275,6 +280,9 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
 {
     mvg_recon_search_options od;
     mvg_recon_search_report r;
+    mvg_recon_kinf_info kinf;
+    mvg_real fb_v[3 * SEARCH_FALLBACK], fb_C[9 * SEARCH_FALLBACK], fb_score[SEARCH_FALLBACK];
+    int nfb = 0;
     mvg_rng rng;
     mvg_real *Z, c[3] = {0, 0, 0}, bestK[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, bestv[3] = {0, 0, 0};
     int nz = 0, np_ok = 0, i, j, k, tries;
@@ -364,10 +372,28 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         }
         for (k = 0; k < 3; k++) vc[k] = v0[k] + w[k];
         r.tried++;
-        st = mvg_recon_k_from_plane(pr, vc, Kc, NULL, ws);
+        st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
             return st;
+        }
+        if (st == MVG_ENOTPD) {
+            /* keep the planes whose system comes closest to a solution
+             * (smallest null ratio) for the fallback below */
+            int worst = 0, take;
+            if (nfb < SEARCH_FALLBACK) {
+                worst = nfb++;
+                take = 1;
+            } else {
+                for (k = 1; k < SEARCH_FALLBACK; k++)
+                    if (fb_score[k] > fb_score[worst]) worst = k;
+                take = kinf.null_ratio < fb_score[worst];
+            }
+            if (take) {
+                fb_score[worst] = kinf.null_ratio;
+                for (k = 0; k < 3; k++) fb_v[3 * worst + k] = vc[k];
+                for (k = 0; k < 9; k++) fb_C[9 * worst + k] = kinf.C[k];
+            }
         }
         if (st != MVG_OK) continue;
         r.positive_definite++;
@@ -384,6 +410,40 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
             for (k = 0; k < 9; k++) bestK[k] = Kc[k];
             for (k = 0; k < 3; k++) bestv[k] = vc[k];
         }
+        r.refined++;
+    }
+    /* no positive-definite C anywhere (small PD region, e.g. three views):
+     * start stage 5 from the planes closest to a solution, with K from C
+     * made positive definite (eigenvalues clipped) */
+    for (j = 0; r.best < 0 && j < nfb; j++) {
+        mvg_real w3[3], V3[9], Cc[9], Kc[9], vc[3], wmax;
+        mvg_recon_p2e_report pre;
+        int a, b2;
+        if (mvg_eig_jacobi(3, fb_C + 9 * j, 3, w3, V3, 3, NULL, ws) != MVG_OK) continue;
+        wmax = w3[2];
+        if (!(wmax > 0)) continue;
+        for (k = 0; k < 3; k++)
+            if (w3[k] < MVG_R(1e-3) * wmax) w3[k] = MVG_R(1e-3) * wmax;
+        for (a = 0; a < 3; a++)
+            for (b2 = 0; b2 < 3; b2++)
+                Cc[3 * a + b2] = V3[3 * a] * w3[0] * V3[3 * b2] + V3[3 * a + 1] * w3[1] * V3[3 * b2 + 1] +
+                                 V3[3 * a + 2] * w3[2] * V3[3 * b2 + 2];
+        if (mvg_chol_upper(3, Cc, 3, Kc, 3) != MVG_OK || !(Kc[8] > 0)) continue;
+        for (k = 0; k < 9; k++) Kc[k] /= Kc[8];
+        Kc[3] = Kc[6] = Kc[7] = 0;
+        Kc[8] = 1;
+        for (k = 0; k < 3; k++) vc[k] = fb_v[3 * j + k];
+        r.fallback++;
+        st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+        if (st == MVG_ENOMEM) {
+            mvg_arena_reset(ws, mark);
+            return st;
+        }
+        if (st != MVG_OK) continue;
+        r.best_cost = pre.final_cost;
+        r.best = r.refined;
+        for (k = 0; k < 9; k++) bestK[k] = Kc[k];
+        for (k = 0; k < 3; k++) bestv[k] = vc[k];
         r.refined++;
     }
     mvg_arena_reset(ws, mark);

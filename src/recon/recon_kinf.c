@@ -69,22 +69,17 @@ size_t mvg_recon_k_from_plane_workspace(int n_views)
 static const int kinf_r[6] = {0, 0, 0, 1, 1, 2};
 static const int kinf_c[6] = {0, 1, 2, 1, 2, 2};
 
-mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
-                                  mvg_real K[9], mvg_recon_kinf_info *info,
-                                  mvg_arena *ws)
+/* One solve of eq. (6) in the frame conjugated by T (B'' = T B T^-1, so
+ * C'' = T C T^T; T = NULL: identity).  C (out) in that frame, scaled to
+ * unit norm with a positive trace. */
+static mvg_status kinf_pass(const mvg_projective *pr, const mvg_real v[3], const mvg_real *T,
+                            const mvg_real *Ti, mvg_real C[9], mvg_recon_kinf_info *inf,
+                            mvg_arena *ws)
 {
     mvg_real *XtX, *V, *w;
-    mvg_recon_kinf_info inf;
-    mvg_real C[9], Kc[9];
     size_t mark;
     int i, k, l, r, n_used = 0;
     mvg_status st;
-
-    if (!pr || !v || !K || !ws) return MVG_EINVAL;
-    st = mvg__proj_check(pr);
-    if (st != MVG_OK) return st;
-    if (!mvg_all_finite(v, 3)) return MVG_EINVAL;
-    if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
 
     mark = mvg_arena_mark(ws);
     XtX = mvg_arena_reals(ws, 36);
@@ -100,6 +95,10 @@ mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
         mvg_real B[9], G[9], Xi[54], d, alpha;
         if (i == pr->ref_view || !MVG__VIEW_OK(pr, i)) continue;
         mvg__plane_left(pr->P + 12 * i, v, B);   /* A_i (I + t_i v^T), §8 */
+        if (T) {
+            mvg_mul3(T, B, G);
+            mvg_mul3(G, Ti, B);
+        }
         d = mvg_det3(B);
         if (!isfinite(d) || d == 0) {
             mvg_arena_reset(ws, mark);
@@ -142,27 +141,111 @@ mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
     }
     if (C[0] + C[4] + C[8] < 0)
         for (k = 0; k < 9; k++) C[k] = -C[k];
-    for (k = 0; k < 6; k++) inf.eig[k] = w[k];
-    inf.null_ratio = w[1] > 0 ? w[0] / w[1] : MVG_R(1.0);
-    if (inf.null_ratio < 0) inf.null_ratio = 0;
-    inf.n_used = n_used;
-    for (k = 0; k < 9; k++) inf.C[k] = C[8] != 0 ? C[k] / C[8] : C[k];
+    for (k = 0; k < 6; k++) inf->eig[k] = w[k];
+    inf->null_ratio = w[1] > 0 ? w[0] / w[1] : MVG_R(1.0);
+    if (inf->null_ratio < 0) inf->null_ratio = 0;
+    inf->n_used = n_used;
     mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
 
-    st = mvg_chol_upper(3, C, 3, Kc, 3);
-    if (st == MVG_ENOTPD || st == MVG_ESINGULAR) {
-        if (info) *info = inf;
-        return MVG_ENOTPD;
-    }
+/* K (K33 = 1) with C = K K^T, or MVG_ENOTPD */
+static mvg_status kinf_chol(const mvg_real C[9], mvg_real K[9])
+{
+    mvg_real Kc[9];
+    int k;
+    mvg_status st = mvg_chol_upper(3, C, 3, Kc, 3);
+    if (st == MVG_ENOTPD || st == MVG_ESINGULAR) return MVG_ENOTPD;
     if (st != MVG_OK) return st;
-    if (!(Kc[8] > 0)) {
-        if (info) *info = inf;
-        return MVG_ENOTPD;
+    if (!(Kc[8] > 0)) return MVG_ENOTPD;
+    for (k = 0; k < 9; k++) K[k] = Kc[k] / Kc[8];
+    K[3] = K[6] = K[7] = 0;
+    K[8] = 1;
+    return MVG_OK;
+}
+
+mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
+                                  mvg_real K[9], mvg_recon_kinf_info *info,
+                                  mvg_arena *ws)
+{
+    mvg_recon_kinf_info inf;
+    mvg_real C[9], K1[9], K1i[9], K2[9], Kr[9];
+    int i, k;
+    mvg_status st;
+
+    if (!pr || !v || !K || !ws) return MVG_EINVAL;
+    st = mvg__proj_check(pr);
+    if (st != MVG_OK) return st;
+    if (!mvg_all_finite(v, 3)) return MVG_EINVAL;
+    if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
+    if (mvg_arena_remaining(ws) < mvg_recon_k_from_plane_workspace(pr->n_views)) return MVG_ENOMEM;
+
+    /* pass 1 in a balanced frame T0 = diag(1/s, 1/s, 1): s^2 is the ratio
+     * of the magnitudes of the (0..1, 2) and (2, 0..1) entries of the B_i
+     * (about k^2 in pixel units, where K B K^-1 is a rotation) */
+    {
+        mvg_real num = 0, den = 0, sc = 1, T0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, T0i[9], K1n[9];
+        for (i = 0; i < pr->n_views; i++) {
+            mvg_real B[9], d, al;
+            if (i == pr->ref_view || !MVG__VIEW_OK(pr, i)) continue;
+            mvg__plane_left(pr->P + 12 * i, v, B);
+            d = mvg_det3(B);
+            if (!isfinite(d) || d == 0) return MVG_ESINGULAR;
+            al = MVG_R(1.0) / MVG_M(cbrt)(d);
+            num += MVG_M(fabs)(al) * (MVG_M(fabs)(B[2]) + MVG_M(fabs)(B[5]));
+            den += MVG_M(fabs)(al) * (MVG_M(fabs)(B[6]) + MVG_M(fabs)(B[7]));
+        }
+        if (num > 0 && den > 0 && isfinite(num / den)) sc = MVG_M(sqrt)(MVG_M(sqrt)(num / den));
+        T0[0] = T0[4] = 1 / sc;
+        for (k = 0; k < 9; k++) T0i[k] = 0;
+        T0i[0] = T0i[4] = sc;
+        T0i[8] = 1;
+        st = kinf_pass(pr, v, T0, T0i, C, &inf, ws);
+        if (st != MVG_OK) return st;
+        st = kinf_chol(C, K1n);
+        if (st == MVG_ENOTPD && sc != 1) {
+            /* ill-conditioned systems (near-critical motions) answer
+             * differently in different frames: try the given one */
+            mvg_recon_kinf_info inf1;
+            mvg_real C1[9];
+            mvg_status s1 = kinf_pass(pr, v, NULL, NULL, C1, &inf1, ws);
+            if (s1 == MVG_OK && kinf_chol(C1, K1n) == MVG_OK) {
+                sc = 1;
+                T0i[0] = T0i[4] = 1;
+                inf = inf1;
+                st = MVG_OK;
+            }
+        }
+        if (st != MVG_OK) {
+            /* report C in the given frame: T0^-1 C T0^-T */
+            for (k = 0; k < 9; k++) {
+                int r = k / 3, c = k % 3;
+                inf.C[k] = C[k] * (r < 2 ? sc : 1) * (c < 2 ? sc : 1);
+            }
+            for (k = 0; k < 9; k++) inf.C[k] = C[8] != 0 ? inf.C[k] / C[8] : inf.C[k];
+            if (info && st == MVG_ENOTPD) *info = inf;
+            return st;
+        }
+        mvg_mul3(T0i, K1n, K1);
+        for (k = 0; k < 9; k++) K1[k] /= K1[8];
     }
-    for (k = 0; k < 9; k++) Kc[k] /= Kc[8];
-    Kc[3] = Kc[6] = Kc[7] = 0;
-    Kc[8] = 1;
-    for (k = 0; k < 9; k++) K[k] = Kc[k];
+    /* pass 2 conjugated by K1^-1, where B_i ~ R_i and C ~ I: the same
+     * equations, well scaled whatever the pixel units (matters in float) */
+    if (mvg_inv3(K1, K1i) == MVG_OK &&
+        kinf_pass(pr, v, K1i, K1, C, &inf, ws) == MVG_OK && kinf_chol(C, K2) == MVG_OK) {
+        mvg_mul3(K1, K2, Kr);
+        for (k = 0; k < 9; k++) Kr[k] /= Kr[8];
+        Kr[3] = Kr[6] = Kr[7] = 0;
+        Kr[8] = 1;
+    } else {
+        for (k = 0; k < 9; k++) Kr[k] = K1[k];
+    }
+    /* C = K K^T of the result, C33 = 1 */
+    for (k = 0; k < 9; k++) {
+        int r = k / 3, c = k % 3;
+        inf.C[k] = Kr[3 * r] * Kr[3 * c] + Kr[3 * r + 1] * Kr[3 * c + 1] + Kr[3 * r + 2] * Kr[3 * c + 2];
+    }
+    for (k = 0; k < 9; k++) K[k] = Kr[k];
     if (info) *info = inf;
     return MVG_OK;
 }

@@ -328,8 +328,32 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     if (pl_stage(o, &r, 3)) { st = MVG_ECALLBACK; goto fail; }
     so = o->search;
     so.p2e.flags = o->flags;
-    st = mvg_recon_search(t, &pr, v0, &so, K, v, &r.search, ws);
-    if (st != MVG_OK) goto fail;
+    /* both signs of det A' when both LPs are feasible (§9: "at least one
+     * of these problems has a solution, maybe both"): the true plane is in
+     * one of the two regions */
+    {
+        int sg, found = 0;
+        mvg_recon_search_report sr;
+        mvg_real Kc[9], vc[3];
+        for (sg = 0; sg < 2; sg++) {
+            mvg_status s2;
+            if (!r.cheiral.feasible[sg]) continue;
+            s2 = mvg_recon_search(t, &pr, r.cheiral.v[sg], &so, Kc, vc, &sr, ws);
+            if (s2 == MVG_ENOMEM) { st = s2; goto fail; }
+            if (s2 == MVG_OK && (!found || sr.best_cost < r.search.best_cost)) {
+                for (k = 0; k < 9; k++) K[k] = Kc[k];
+                for (k = 0; k < 3; k++) v[k] = vc[k];
+                r.search = sr;
+                r.search_sign = sg;
+                found = 1;
+            } else if (!found) {
+                r.search = sr;             /* what was tried, for the report */
+                r.search_sign = sg;
+            }
+        }
+        (void)v0;
+        if (!found) { st = MVG_ENOTPD; goto fail; }
+    }
     r.p2e_cost = r.search.best_cost;
     if (pl_stage(o, &r, 5)) { st = MVG_ECALLBACK; goto fail; }
     st = mvg_recon_k_from_plane(&pr, v, Kk, &kinf, ws);
