@@ -20,78 +20,57 @@
  * overflow) and the singular values are scaled back at the end.
  */
 #include "mvg/svd.h"
+#include "linalg_priv.h"   /* mvg__qr_house, mvg__qr_form_q, mvg__qr_apply_one (qr.c) */
 
 #define SVD_MAX_SWEEPS 60
 
-/* ------------------------------------------------------------ Householder */
-
-/* In place Householder QR of the m x n (m >= n) matrix A: R in the upper
- * triangle, v_k below the diagonal (implicit 1 at (k,k)), H_k = I - tau_k
- * v_k v_k^T, Q = H_0 ... H_{n-1}.  w: n scratch reals.  Same storage
- * convention as mvg_qr_factor (include/mvg/qr.h). */
-static void hh_qr(int m, int n, mvg_real *A, size_t lda, mvg_real *tau, mvg_real *w)
-{
-    int i, j, k;
-    for (k = 0; k < n; k++) {
-        mvg_real alpha = A[(size_t)k * lda + k], sigma = 0, nrm, beta, scal;
-        for (i = k + 1; i < m; i++) {
-            mvg_real x = A[(size_t)i * lda + k];
-            sigma += x * x;
-        }
-        if (sigma == 0) { tau[k] = 0; continue; }   /* H_k = I */
-        nrm = MVG_M(sqrt)(alpha * alpha + sigma);
-        beta = alpha >= 0 ? -nrm : nrm;
-        tau[k] = (beta - alpha) / beta;
-        scal = 1 / (alpha - beta);
-        for (i = k + 1; i < m; i++) A[(size_t)i * lda + k] *= scal;
-        A[(size_t)k * lda + k] = beta;
-        /* apply H_k to the trailing columns k+1..n-1, row by row */
-        for (j = k + 1; j < n; j++) w[j] = A[(size_t)k * lda + j];
-        for (i = k + 1; i < m; i++) {
-            const mvg_real *ai = A + (size_t)i * lda;
-            mvg_real v = ai[k];
-            for (j = k + 1; j < n; j++) w[j] += v * ai[j];
-        }
-        for (j = k + 1; j < n; j++) w[j] *= tau[k];
-        for (j = k + 1; j < n; j++) A[(size_t)k * lda + j] -= w[j];
-        for (i = k + 1; i < m; i++) {
-            mvg_real *ai = A + (size_t)i * lda;
-            mvg_real v = ai[k];
-            for (j = k + 1; j < n; j++) ai[j] -= v * w[j];
-        }
-    }
-}
-
-/* X (m x c) <- Q X = H_0 ... H_{nr-1} X with the reflectors of hh_qr.
- * w: c scratch reals. */
-static void hh_apply_q(int m, int nr, const mvg_real *H, size_t ldh, const mvg_real *tau,
-                       int c, mvg_real *X, size_t ldx, mvg_real *w)
-{
-    int i, j, k;
-    for (k = nr - 1; k >= 0; k--) {
-        mvg_real t = tau[k];
-        if (t == 0) continue;
-        for (j = 0; j < c; j++) w[j] = X[(size_t)k * ldx + j];
-        for (i = k + 1; i < m; i++) {
-            mvg_real v = H[(size_t)i * ldh + k];
-            const mvg_real *xi = X + (size_t)i * ldx;
-            if (v != 0)
-                for (j = 0; j < c; j++) w[j] += v * xi[j];
-        }
-        for (j = 0; j < c; j++) {
-            w[j] *= t;
-            X[(size_t)k * ldx + j] -= w[j];
-        }
-        for (i = k + 1; i < m; i++) {
-            mvg_real v = H[(size_t)i * ldh + k];
-            mvg_real *xi = X + (size_t)i * ldx;
-            if (v != 0)
-                for (j = 0; j < c; j++) xi[j] -= v * w[j];
-        }
-    }
-}
-
 /* ----------------------------------------------------------------- Jacobi */
+
+/* x <- c x - s y, y <- s x + c y over two disjoint rows (restrict, and
+ * unrolled by two so that -O2's straight-line vectoriser pairs them). */
+static void rot_rows(int len, mvg_real *restrict x, mvg_real *restrict y, mvg_real cs,
+                     mvg_real sn)
+{
+    int k;
+    for (k = 0; k + 1 < len; k += 2) {
+        mvg_real a0 = x[k], b0 = y[k], a1 = x[k + 1], b1 = y[k + 1];
+        x[k] = cs * a0 - sn * b0;
+        x[k + 1] = cs * a1 - sn * b1;
+        y[k] = sn * a0 + cs * b0;
+        y[k + 1] = sn * a1 + cs * b1;
+    }
+    for (; k < len; k++) {
+        mvg_real a = x[k], b = y[k];
+        x[k] = cs * a - sn * b;
+        y[k] = sn * a + cs * b;
+    }
+}
+
+/* *a = x.x, *b = y.y, *c = x.y in one pass, with two partial sums each
+ * (even/odd entries) so the pass vectorises. */
+static void dots(int len, const mvg_real *x, const mvg_real *y, mvg_real *a, mvg_real *b,
+                 mvg_real *c)
+{
+    mvg_real a0 = 0, a1 = 0, b0 = 0, b1 = 0, c0 = 0, c1 = 0;
+    int k;
+    for (k = 0; k + 1 < len; k += 2) {
+        mvg_real x0 = x[k], x1 = x[k + 1], y0 = y[k], y1 = y[k + 1];
+        a0 += x0 * x0;
+        a1 += x1 * x1;
+        b0 += y0 * y0;
+        b1 += y1 * y1;
+        c0 += x0 * y0;
+        c1 += x1 * y1;
+    }
+    if (k < len) {
+        a0 += x[k] * x[k];
+        b0 += y[k] * y[k];
+        c0 += x[k] * y[k];
+    }
+    *a = a0 + a1;
+    *b = b0 + b1;
+    *c = c0 + c1;
+}
 
 /* One-sided Jacobi on the n rows (length len, stride ldg) of G: rotates
  * pairs of rows until all are mutually orthogonal to tolerance
@@ -100,7 +79,7 @@ static void hh_apply_q(int m, int nr, const mvg_real *H, size_t ldh, const mvg_r
  * when the sweep limit is reached. */
 static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, size_t ldv)
 {
-    int sweep, i, j, k;
+    int sweep, i, j;
     mvg_real tol = MVG_EPS * MVG_M(sqrt)((mvg_real)(len > 1 ? len : 1));
     for (sweep = 1; sweep <= SVD_MAX_SWEEPS; sweep++) {
         int rotated = 0;
@@ -108,13 +87,8 @@ static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, si
             mvg_real *gi = G + (size_t)i * ldg;
             for (j = i + 1; j < n; j++) {
                 mvg_real *gj = G + (size_t)j * ldg;
-                mvg_real a = 0, b = 0, c = 0, zeta, t, cs, sn;
-                for (k = 0; k < len; k++) {
-                    mvg_real x = gi[k], y = gj[k];
-                    a += x * x;
-                    b += y * y;
-                    c += x * y;
-                }
+                mvg_real a, b, c, zeta, t, cs, sn;
+                dots(len, gi, gj, &a, &b, &c);
                 if (!(MVG_M(fabs)(c) > tol * MVG_M(sqrt)(a) * MVG_M(sqrt)(b)))
                     continue;
                 rotated = 1;
@@ -129,19 +103,8 @@ static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, si
                 if (zeta < 0) t = -t;
                 cs = 1 / MVG_M(sqrt)(1 + t * t);
                 sn = cs * t;
-                for (k = 0; k < len; k++) {
-                    mvg_real x = gi[k], y = gj[k];
-                    gi[k] = cs * x - sn * y;
-                    gj[k] = sn * x + cs * y;
-                }
-                if (Vt) {
-                    mvg_real *vi = Vt + (size_t)i * ldv, *vj = Vt + (size_t)j * ldv;
-                    for (k = 0; k < n; k++) {
-                        mvg_real x = vi[k], y = vj[k];
-                        vi[k] = cs * x - sn * y;
-                        vj[k] = sn * x + cs * y;
-                    }
-                }
+                rot_rows(len, gi, gj, cs, sn);
+                if (Vt) rot_rows(n, Vt + (size_t)i * ldv, Vt + (size_t)j * ldv, cs, sn);
             }
         }
         if (!rotated) return sweep;
@@ -266,36 +229,54 @@ static int svd_work_alloc(svd_work *s, int M, int N, int want_v, mvg_arena *ws)
 /* Scaled copy of B0 = (trans ? A^T : A), an M x N (M >= N >= 1) matrix,
  * reduced to the N x N matrix B (B = R of B0 = Q R when M > N, else B0);
  * G = B^T. */
-static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans)
+static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans, mvg_real amax)
 {
     int M = s->M, N = s->N, i, j;
     size_t ldn = (size_t)N;
-    mvg_real amax = 0, scale;
+    mvg_real scale, *dst = M > N ? s->H : s->G;
     /* exact power-of-two scaling of the working copy */
-    for (i = 0; i < (trans ? N : M); i++)
-        for (j = 0; j < (trans ? M : N); j++) {
-            mvg_real x = MVG_M(fabs)(A[(size_t)i * lda + j]);
-            if (x > amax) amax = x;
-        }
     s->expo = 0;
     if (amax > 0) (void)MVG_M(frexp)(amax, &s->expo);
     scale = MVG_M(ldexp)(MVG_R(1.0), -s->expo);
+    /* dst = scaled B0 when it is to be QR-factored (M > N), else G = B0^T
+     * (rows = columns of B0) */
+    if ((M > N) != (trans != 0)) {
+        /* dst[i][j] = A[i][j]: B0 = A to be factored, or G = A^T^T = A */
+        for (i = 0; i < (M > N ? M : N); i++) {
+            const mvg_real *a = A + (size_t)i * lda;
+            mvg_real *d = dst + (size_t)i * ldn;
+            for (j = 0; j < N; j++) d[j] = scale * a[j];
+        }
+    } else {
+        /* dst[i][j] = A[j][i] */
+        for (j = 0; j < N; j++) {
+            const mvg_real *a = A + (size_t)j * lda;
+            for (i = 0; i < (M > N ? M : N); i++) dst[(size_t)i * ldn + j] = scale * a[i];
+        }
+    }
     if (M > N) {
-        /* H = scaled B0, then B0 = Q R; G = R^T */
-        for (i = 0; i < M; i++)
-            for (j = 0; j < N; j++)
-                s->H[(size_t)i * ldn + j] =
-                    scale * (trans ? A[(size_t)j * lda + i] : A[(size_t)i * lda + j]);
-        hh_qr(M, N, s->H, ldn, s->tau, s->w);
-        for (j = 0; j < N; j++)
+        mvg__qr_house(M, N, s->H, N, s->tau);
+        for (j = 0; j < N; j++)         /* G = R^T */
             for (i = 0; i < N; i++)
                 s->G[(size_t)j * ldn + i] = i <= j ? s->H[(size_t)i * ldn + j] : 0;
-    } else {
-        for (j = 0; j < N; j++)
-            for (i = 0; i < N; i++)
-                s->G[(size_t)j * ldn + i] =
-                    scale * (trans ? A[(size_t)j * lda + i] : A[(size_t)i * lda + j]);
     }
+}
+
+/* max |a_ij| of the m x n matrix A, or -1 if an entry is NaN or infinite
+ * (the finiteness check and the scaling share one pass). */
+static mvg_real max_abs_finite(int m, int n, const mvg_real *A, size_t lda)
+{
+    mvg_real amax = 0;
+    int i, j;
+    for (i = 0; i < m; i++) {
+        const mvg_real *a = A + (size_t)i * lda;
+        for (j = 0; j < n; j++) {
+            mvg_real x = MVG_M(fabs)(a[j]);
+            if (!(x <= MVG_REAL_MAX)) return -1;
+            if (x > amax) amax = x;
+        }
+    }
+    return amax;
 }
 
 /* Jacobi on G: sv/perm, Vt (if allocated) and, if want_u, orthonormal left
@@ -323,22 +304,54 @@ static int svd_jacobi(svd_work *s, int want_u)
     return 0;
 }
 
-/* X (M x c, c = N or M with full) <- left singular vectors of B0 in
- * descending order: X = Q [U_B 0; 0 I]. */
+/* x (n) <- x B for the n x n matrix B (row-major, leading dimension n);
+ * t: n scratch. */
+static void row_times(int n, mvg_real *restrict x, const mvg_real *restrict B,
+                      mvg_real *restrict t)
+{
+    int j, k;
+    for (k = 0; k < n; k++) t[k] = 0;
+    for (j = 0; j < n; j++) {
+        const mvg_real *b = B + (size_t)j * (size_t)n;
+        mvg_real xj = x[j];
+        for (k = 0; k + 1 < n; k += 2) {
+            t[k] += xj * b[k];
+            t[k + 1] += xj * b[k + 1];
+        }
+        if (k < n) t[k] += xj * b[k];
+    }
+    for (k = 0; k < n; k++) x[k] = t[k];
+}
+
+/* X (M x c, c = N, or M with full) <- left singular vectors of B0 in
+ * descending order: X = Q [U_B 0; 0 I].  Q is formed explicitly first and
+ * then multiplied by U_B row by row (short dot products of length N), as
+ * LAPACK's dgesvd does for tall matrices: more accurate than applying the
+ * reflectors to U_B (long sums over M for every column). */
 static void svd_left(const svd_work *s, int full, mvg_real *X, size_t ldx)
 {
-    int M = s->M, N = s->N, c = full ? M : N, i, k;
+    int M = s->M, N = s->N, i, j, k;
     size_t ldn = (size_t)N;
-    for (i = 0; i < M; i++)
-        for (k = 0; k < c; k++) {
-            mvg_real v;
-            if (k < N)
-                v = i < N ? s->G[(size_t)s->perm[k] * ldn + i] : 0;
-            else
-                v = i == k ? 1 : 0;
-            X[(size_t)i * ldx + k] = v;
+    if (M > N) {
+        if (!full) {
+            mvg__qr_form_q(M, N, s->H, N, s->tau, X, (int)ldx);
+        } else {
+            /* all M columns: H_k leaves the columns j < k (e_j) alone */
+            for (i = 0; i < M; i++)
+                for (k = 0; k < M; k++) X[(size_t)i * ldx + k] = i == k ? 1 : 0;
+            for (k = N - 1; k >= 0; k--)
+                mvg__qr_apply_one(M, k, s->H, N, s->tau[k], M - k, X + k, (int)ldx);
         }
-    if (M > N) hh_apply_q(M, N, s->H, ldn, s->tau, c, X, ldx, s->w);
+        /* the reflectors are spent: H's first N*N entries take U_B in
+         * descending order, UB[j][k] = u_k(j), and each row of X becomes
+         * x_i U_B */
+        for (j = 0; j < N; j++)
+            for (k = 0; k < N; k++) s->H[(size_t)j * ldn + k] = s->G[(size_t)s->perm[k] * ldn + j];
+        for (i = 0; i < M; i++) row_times(N, X + (size_t)i * ldx, s->H, s->w);
+    } else {
+        for (i = 0; i < N; i++)
+            for (k = 0; k < N; k++) X[(size_t)i * ldx + k] = s->G[(size_t)s->perm[k] * ldn + i];
+    }
 }
 
 /* Y (N x N) <- right singular vectors of B0 (columns) in descending order. */
@@ -366,11 +379,12 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
     int M = tall ? m : n, N = tall ? n : m, i, k;
     size_t mark;
     svd_work w;
-    mvg_status st;
+    mvg_real amax;
 
     if ((flags & ~MVG_SVD_FULL_U) != 0 || !ws) return MVG_EINVAL;
-    st = mvg_check_mat_finite(m, n, A, lda);
-    if (st != MVG_OK) return st;
+    if (mvg_check_mat(m, n, A, lda) != MVG_OK) return MVG_EINVAL;
+    amax = max_abs_finite(m, n, A, (size_t)lda);
+    if (amax < 0) return MVG_EINVAL;
     ucols = full ? m : p;
     if (p > 0 && !s) return MVG_EINVAL;
     if (U && mvg_check_mat(m, ucols, U, ldu) != MVG_OK) return MVG_EINVAL;
@@ -388,7 +402,7 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
-    svd_reduce(&w, A, (size_t)lda, !tall);
+    svd_reduce(&w, A, (size_t)lda, !tall, amax);
     if (svd_jacobi(&w, tall ? U != NULL : V != NULL) != 0) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOCONV;
@@ -420,13 +434,12 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
 {
     size_t mark;
     svd_work w;
-    mvg_real r, big = 0, tmp;
+    mvg_real r, big = 0, amax;
     int i, ibig = 0;
-    mvg_status st;
 
-    if (n < 1 || !x || !ws) return MVG_EINVAL;
-    st = mvg_check_mat_finite(m, n, A, lda);
-    if (st != MVG_OK) return st;
+    if (n < 1 || !x || !ws || mvg_check_mat(m, n, A, lda) != MVG_OK) return MVG_EINVAL;
+    amax = max_abs_finite(m, n, A, (size_t)lda);
+    if (amax < 0) return MVG_EINVAL;
 
     mark = mvg_arena_mark(ws);
     if (m >= n) {
@@ -435,7 +448,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
             mvg_arena_reset(ws, mark);
             return MVG_ENOMEM;
         }
-        svd_reduce(&w, A, (size_t)lda, 0);
+        svd_reduce(&w, A, (size_t)lda, 0, amax);
         if (svd_jacobi(&w, 0) != 0) {
             mvg_arena_reset(ws, mark);
             return MVG_ENOCONV;
@@ -454,7 +467,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
         }
         r = 1;               /* n - m >= 2: at least two zero singular values */
         if (m > 0) {
-            svd_reduce(&w, A, (size_t)lda, 1);
+            svd_reduce(&w, A, (size_t)lda, 1, amax);
             if (n - m == 1) {
                 /* the second smallest singular value is s_m(A) */
                 if (svd_jacobi(&w, 0) != 0) {
@@ -465,7 +478,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
             }
         }
         for (i = 0; i < n; i++) x[i] = i == n - 1 ? 1 : 0;
-        if (m > 0) hh_apply_q(n, m, w.H, (size_t)m, w.tau, 1, x, 1, &tmp);
+        for (i = m - 1; i >= 0; i--) mvg__qr_apply_one(n, i, w.H, m, w.tau[i], 1, x, 1);
         if (smin) *smin = 0;
     }
     /* sign convention: the entry of largest magnitude is positive */
