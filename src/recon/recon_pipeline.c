@@ -334,15 +334,15 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     {
         int sg, found = 0;
         mvg_recon_search_report sr;
-        mvg_real Kc[9], vc[3];
+        mvg_real Kc[9], vcand[3];
         for (sg = 0; sg < 2; sg++) {
             mvg_status s2;
             if (!r.cheiral.feasible[sg]) continue;
-            s2 = mvg_recon_search(t, &pr, r.cheiral.v[sg], &so, Kc, vc, &sr, ws);
+            s2 = mvg_recon_search(t, &pr, r.cheiral.v[sg], &so, Kc, vcand, &sr, ws);
             if (s2 == MVG_ENOMEM) { st = s2; goto fail; }
             if (s2 == MVG_OK && (!found || sr.best_cost < r.search.best_cost)) {
                 for (k = 0; k < 9; k++) K[k] = Kc[k];
-                for (k = 0; k < 3; k++) v[k] = vc[k];
+                for (k = 0; k < 3; k++) v[k] = vcand[k];
                 r.search = sr;
                 r.search_sign = sg;
                 found = 1;
