@@ -322,6 +322,8 @@ typedef struct mvg_recon_search_options {
     mvg_recon_p2e_options p2e;
 } mvg_recon_search_options;
 
+#define MVG_RECON_SEARCH_KEEP 8   /* refined candidates kept in the report */
+
 typedef struct mvg_recon_search_report {
     int tried;                /* planes for which stage 3 was run             */
     int positive_definite;    /* ... of which gave a positive definite C      */
@@ -332,6 +334,10 @@ typedef struct mvg_recon_search_report {
                                  0 = the LP plane itself                     */
     mvg_real best_cost;       /* eq. (5) of the winner                        */
     mvg_real lp_cost;         /* eq. (5) from the LP plane (-1 if not PD)     */
+    int n_kept;               /* refined candidates below, by eq. (5) ascending */
+    mvg_real kept_K[MVG_RECON_SEARCH_KEEP][9];
+    mvg_real kept_v[MVG_RECON_SEARCH_KEEP][3];
+    mvg_real kept_cost[MVG_RECON_SEARCH_KEEP];
 } mvg_recon_search_report;
 
 void mvg_recon_search_options_default(mvg_recon_search_options *o);
@@ -383,6 +389,10 @@ typedef struct mvg_reconstruct_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS
                                  for stages 5 and 6                         */
     int run_bundle;           /* nonzero (default): stage 6                  */
+    int n_final;              /* distinct stage-5 solutions (by K) taken
+                                 through stage 6, the lowest reprojection
+                                 error wins (3; the eq. (5) minimum is not
+                                 always the maximum-likelihood basin)       */
     mvg_recon_projective_options proj;
     mvg_recon_search_options search;
     mvg_recon_ebundle_options ebundle;
@@ -419,6 +429,7 @@ typedef struct mvg_reconstruct_report {
     mvg_recon_cheiral_report cheiral;
     mvg_recon_search_report search;   /* of the winning region           */
     int search_sign;          /* which LP region (cheiral.feasible index) won  */
+    int n_final_tried;        /* distinct candidates taken through stage 6     */
     mvg_recon_ebundle_report ebundle;
     mvg_real p2e_cost;        /* eq. (5) at the stage-5 solution               */
     mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) of the Euclidean

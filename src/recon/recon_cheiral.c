@@ -253,6 +253,28 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
 
 #define SEARCH_FALLBACK 8
 
+/* insert a refined candidate into the report's list (sorted by cost) */
+static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const mvg_real v[3],
+                        mvg_real cost)
+{
+    int i = r->n_kept, k;
+    if (i == MVG_RECON_SEARCH_KEEP) {
+        if (cost >= r->kept_cost[i - 1]) return;
+        i--;
+    } else {
+        r->n_kept++;
+    }
+    while (i > 0 && r->kept_cost[i - 1] > cost) {
+        for (k = 0; k < 9; k++) r->kept_K[i][k] = r->kept_K[i - 1][k];
+        for (k = 0; k < 3; k++) r->kept_v[i][k] = r->kept_v[i - 1][k];
+        r->kept_cost[i] = r->kept_cost[i - 1];
+        i--;
+    }
+    for (k = 0; k < 9; k++) r->kept_K[i][k] = K[k];
+    for (k = 0; k < 3; k++) r->kept_v[i][k] = v[k];
+    r->kept_cost[i] = cost;
+}
+
 void mvg_recon_search_options_default(mvg_recon_search_options *o)
 {
     if (!o) return;
@@ -404,6 +426,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         }
         if (st != MVG_OK) continue;
         if (tries == 0) r.lp_cost = pre.final_cost;
+        search_keep(&r, Kc, vc, pre.final_cost);
         if (pre.final_cost < r.best_cost) {
             r.best_cost = pre.final_cost;
             r.best = r.refined;
@@ -440,6 +463,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
             return st;
         }
         if (st != MVG_OK) continue;
+        search_keep(&r, Kc, vc, pre.final_cost);
         r.best_cost = pre.final_cost;
         r.best = r.refined;
         for (k = 0; k < 9; k++) bestK[k] = Kc[k];

@@ -28,6 +28,7 @@ void mvg_reconstruct_options_default(mvg_reconstruct_options *o)
     if (!o) return;
     o->flags = 0;
     o->run_bundle = 1;
+    o->n_final = 3;
     mvg_recon_projective_options_default(&o->proj);
     mvg_recon_search_options_default(&o->search);
     mvg_recon_ebundle_options_default(&o->ebundle);
@@ -41,6 +42,10 @@ static size_t pl_arrays(int nv, int np)
     s = mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv), mvg_size_mul(4, (size_t)np)));
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv),
                                                   mvg_size_mul(3, (size_t)np))));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(9, (size_t)nv)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(3, (size_t)nv)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(3, (size_t)np)));
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)nv + (size_t)np)));
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul((size_t)nv, (size_t)nv)));
     s = mvg_size_add(s, mvg_ws_ints(mvg_size_add(mvg_size_mul((size_t)nv, 2), (size_t)np + 1)));
@@ -220,7 +225,10 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     mvg_reconstruct_options od;
     mvg_reconstruct_report r;
     mvg_projective pr;
-    mvg_euclidean eu;
+    mvg_euclidean eu, eb;
+    mvg_real cK[2 * MVG_RECON_SEARCH_KEEP][9], cv[2 * MVG_RECON_SEARCH_KEEP][3];
+    mvg_real cc[2 * MVG_RECON_SEARCH_KEEP];
+    int nc = 0;
     mvg_recon_search_options so;
     mvg_recon_ebundle_options eo;
     mvg_recon_kinf_info kinf;
@@ -265,13 +273,19 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
     eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
     eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    eb = eu;
+    eb.R = mvg_arena_reals(ws, 9 * (size_t)nv);
+    eb.t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    eb.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    eb.view_ok = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv + (size_t)np);
+    eb.point_ok = eb.view_ok ? eb.view_ok + nv : NULL;
     pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
     pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
     dmax = mvg_arena_reals(ws, (size_t)nv * (size_t)nv);
     vc = mvg_arena_ints(ws, 2 * (size_t)nv);
     tptr = mvg_arena_ints(ws, (size_t)np + 1);
     tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
-    if (!pr.P || !pr.X || !eu.R || !eu.t || !eu.X || !pr.view_ok || !pr.point_ok || !dmax ||
+    if (!pr.P || !pr.X || !eu.R || !eu.t || !eu.X || !eb.R || !eb.t || !eb.X || !eb.view_ok || !pr.view_ok || !pr.point_ok || !dmax ||
         !vc || !tptr || !tobs) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
@@ -330,19 +344,18 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     so.p2e.flags = o->flags;
     /* both signs of det A' when both LPs are feasible (§9: "at least one
      * of these problems has a solution, maybe both"): the true plane is in
-     * one of the two regions */
+     * one of the two regions.  The refined candidates of both are pooled. */
     {
         int sg, found = 0;
         mvg_recon_search_report sr;
         mvg_real Kc[9], vcand[3];
+        nc = 0;
         for (sg = 0; sg < 2; sg++) {
             mvg_status s2;
             if (!r.cheiral.feasible[sg]) continue;
             s2 = mvg_recon_search(t, &pr, r.cheiral.v[sg], &so, Kc, vcand, &sr, ws);
             if (s2 == MVG_ENOMEM) { st = s2; goto fail; }
             if (s2 == MVG_OK && (!found || sr.best_cost < r.search.best_cost)) {
-                for (k = 0; k < 9; k++) K[k] = Kc[k];
-                for (k = 0; k < 3; k++) v[k] = vcand[k];
                 r.search = sr;
                 r.search_sign = sg;
                 found = 1;
@@ -350,30 +363,92 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                 r.search = sr;             /* what was tried, for the report */
                 r.search_sign = sg;
             }
+            if (s2 == MVG_OK)
+                for (j = 0; j < sr.n_kept && nc < 2 * MVG_RECON_SEARCH_KEEP; j++, nc++) {
+                    for (k = 0; k < 9; k++) cK[nc][k] = sr.kept_K[j][k];
+                    for (k = 0; k < 3; k++) cv[nc][k] = sr.kept_v[j][k];
+                    cc[nc] = sr.kept_cost[j];
+                }
         }
         (void)v0;
         if (!found) { st = MVG_ENOTPD; goto fail; }
     }
-    r.p2e_cost = r.search.best_cost;
-    if (pl_stage(o, &r, 5)) { st = MVG_ECALLBACK; goto fail; }
+    /* sort the pool by eq. (5) (insertion sort, at most 16) */
+    for (j = 1; j < nc; j++) {
+        int i2 = j;
+        while (i2 > 0 && cc[i2 - 1] > cc[i2]) {
+            mvg_real tmp;
+            for (k = 0; k < 9; k++) { tmp = cK[i2][k]; cK[i2][k] = cK[i2 - 1][k]; cK[i2 - 1][k] = tmp; }
+            for (k = 0; k < 3; k++) { tmp = cv[i2][k]; cv[i2][k] = cv[i2 - 1][k]; cv[i2 - 1][k] = tmp; }
+            tmp = cc[i2]; cc[i2] = cc[i2 - 1]; cc[i2 - 1] = tmp;
+            i2--;
+        }
+    }
+
+    /* ---- stage 5 result -> Euclidean, stage 6, for the distinct
+     * candidates; the lowest reprojection error wins */
+    {
+        int used[2 * MVG_RECON_SEARCH_KEEP], nused = 0, ci, have = 0;
+        mvg_real best_rms = MVG_REAL_MAX;
+        int nfin = o->n_final < 1 ? 1 : o->n_final;
+        if (!o->run_bundle) nfin = 1;
+        for (ci = 0; ci < nc && nused < nfin; ci++) {
+            mvg_recon_ebundle_report er;
+            mvg_real rms5, rms6;
+            int u, dup = 0;
+            for (u = 0; u < nused && !dup; u++) {
+                mvg_real d = 0;
+                const mvg_real *Ka = cK[used[u]], *Kb = cK[ci];
+                for (k = 0; k < 9; k++)
+                    if (MVG_M(fabs)(Ka[k] - Kb[k]) > d) d = MVG_M(fabs)(Ka[k] - Kb[k]);
+                if (d <= MVG_R(1e-3) * Ka[4]) dup = 1;
+            }
+            if (dup) continue;
+            used[nused++] = ci;
+            if (pl_stage(o, &r, 5)) { st = MVG_ECALLBACK; goto fail; }
+            st = mvg_recon_upgrade(t, &pr, cK[ci], cv[ci], &eu, ws);
+            if (st == MVG_ENOMEM) goto fail;
+            if (st != MVG_OK) continue;
+            rms5 = pl_rms(t, &eu, NULL, NULL);
+            rms6 = rms5;
+            memset(&er, 0, sizeof er);
+            if (o->run_bundle) {
+                if (pl_stage(o, &r, 6)) { st = MVG_ECALLBACK; goto fail; }
+                eo = o->ebundle;
+                eo.flags = o->flags;
+                st = mvg_recon_euclidean_ba(t, &eo, &eu, &er, ws);
+                if (st == MVG_ENOMEM) goto fail;
+                if (st != MVG_OK) continue;
+                rms6 = pl_rms(t, &eu, NULL, NULL);
+            }
+            if (!have || rms6 < best_rms) {
+                best_rms = rms6;
+                have = 1;
+                r.rms_stage5 = rms5;
+                r.rms_stage6 = rms6;
+                r.ebundle = er;
+                r.p2e_cost = cc[ci];
+                for (k = 0; k < 3; k++) v[k] = cv[ci][k];
+                for (k = 0; k < 9; k++) eb.K[k] = eu.K[k];
+                for (k = 0; k < 9 * nv; k++) eb.R[k] = eu.R[k];
+                for (k = 0; k < 3 * nv; k++) eb.t[k] = eu.t[k];
+                for (k = 0; k < 3 * np; k++) eb.X[k] = eu.X[k];
+                for (k = 0; k < nv; k++) eb.view_ok[k] = eu.view_ok[k];
+                for (k = 0; k < np; k++) eb.point_ok[k] = eu.point_ok[k];
+            }
+        }
+        r.n_final_tried = nused;
+        if (!have) {
+            if (st == MVG_OK) st = MVG_ENOTPD;
+            goto fail;
+        }
+    }
+    if (r.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
     st = mvg_recon_k_from_plane(&pr, v, Kk, &kinf, ws);
     r.kinf_null_ratio = (st == MVG_OK || st == MVG_ENOTPD) ? kinf.null_ratio : 1;
     if (r.kinf_null_ratio > MVG_R(0.05)) r.warnings |= MVG_RECON_W_KINF_ILL;
-    st = mvg_recon_upgrade(t, &pr, K, v, &eu, ws);
-    if (st != MVG_OK) goto fail;
-    r.rms_stage5 = pl_rms(t, &eu, NULL, NULL);
-    r.rms_stage6 = r.rms_stage5;
-
-    /* ---- stage 6 */
-    if (o->run_bundle) {
-        if (pl_stage(o, &r, 6)) { st = MVG_ECALLBACK; goto fail; }
-        eo = o->ebundle;
-        eo.flags = o->flags;
-        st = mvg_recon_euclidean_ba(t, &eo, &eu, &r.ebundle, ws);
-        if (st != MVG_OK) goto fail;
-        if (r.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
-        r.rms_stage6 = pl_rms(t, &eu, NULL, NULL);
-    }
+    (void)K;
+    eu = eb;
 
     /* ---- frame of the first estimated view */
     for (k = 0; k < nv && ref < 0; k++)
