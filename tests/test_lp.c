@@ -77,6 +77,20 @@ static double check_kkt(const mvg_lp_problem *p, const mvg_real *x,
     return dobj;
 }
 
+/* Solve, then check the status, the objective, x against xexp (n values)
+ * and the KKT conditions. */
+static void expect_optimum(const mvg_lp_problem *p, const mvg_lp_options *o, double obj,
+                           const double *xexp, mvg_real *x, mvg_real *y, mvg_real *z,
+                           mvg_lp_report *rep)
+{
+    int j;
+    assert_ok(solve(p, o, x, y, z, rep));
+    assert_int_equal(rep->status, MVG_OK);
+    assert_near(rep->objective, obj, TOL(100) * (1 + fabs(obj)));
+    for (j = 0; j < p->cols; j++) assert_near(x[j], xexp[j], TOL(100));
+    check_kkt(p, x, y, z, (double)rep->objective);
+}
+
 /* ------------------------------------------------------------ textbook */
 
 /* max 3x + 5y, x <= 4, 2y <= 12, 3x + 2y <= 18: optimum 36 at (2, 6),
@@ -88,17 +102,13 @@ static void test_textbook_max(void **state)
     mvg_lp_problem p;
     mvg_real x[2], y[3], z[2];
     mvg_lp_report rep;
+    const double xs[] = {2, 6};
     (void)state;
     problem(&p, 3, 2, A, c, lo, up, NULL, NULL, 1);
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_int_equal(rep.status, MVG_OK);
-    assert_near(rep.objective, 36, TOL(100));
-    assert_near(x[0], 2, TOL(100));
-    assert_near(x[1], 6, TOL(100));
+    expect_optimum(&p, NULL, 36, xs, x, y, z, &rep);
     assert_near(y[0], 0, TOL(100));
     assert_near(y[1], 1.5, TOL(100));
     assert_near(y[2], 1, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
     assert_true(rep.iterations > 0);
 }
 
@@ -112,15 +122,19 @@ static void test_textbook_diet(void **state)
     mvg_real x[2], y[3], z[2];
     mvg_lp_report rep;
     (void)state;
+    mvg_lp_options o;
+    int dual;
     problem(&p, 3, 2, A, c, lo, up, NULL, NULL, 0);
     p.obj_offset = 10;
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_near(rep.objective, 12.25, TOL(100));
-    assert_near(x[0], 3.75, TOL(100));
-    assert_near(x[1], 0, TOL(100));
-    assert_near(y[1], 0.15, TOL(100));
-    assert_near(z[1], 0.05, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
+    for (dual = 0; dual < 2; dual++) {     /* c >= 0: the slack basis is dual feasible */
+        const double xs[] = {3.75, 0};
+        mvg_lp_options_default(&o);
+        o.dual = dual;
+        expect_optimum(&p, &o, 12.25, xs, x, y, z, &rep);
+        assert_near(y[1], 0.15, TOL(100));
+        assert_near(z[1], 0.05, TOL(100));
+        assert_true(dual ? rep.dual_iterations > 0 : rep.dual_iterations == 0);
+    }
 }
 
 /* Free and boxed variables, an equality and a range row:
@@ -134,13 +148,10 @@ static void test_textbook_free_range(void **state)
     mvg_lp_problem p;
     mvg_real x[2], y[2], z[2];
     mvg_lp_report rep;
+    const double xs[] = {0, 1};
     (void)state;
     problem(&p, 2, 2, A, c, lo, up, clo, cup, 0);
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_near(rep.objective, -1, TOL(100));
-    assert_near(x[0], 0, TOL(100));
-    assert_near(x[1], 1, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
+    expect_optimum(&p, NULL, -1, xs, x, y, z, &rep);
 }
 
 /* No rows: the bounds alone decide. No columns: feasible iff 0 is. */
@@ -179,10 +190,16 @@ static void test_infeasible(void **state)
     mvg_real x[2] = {-7, -7};
     mvg_lp_report rep;
     (void)state;
+    mvg_lp_options o;
     problem(&p, 2, 2, A, c, lo, up, NULL, NULL, 0);
-    assert_status(solve(&p, NULL, x, NULL, NULL, &rep), MVG_EINFEASIBLE);
+    assert_status(solve(&p, NULL, x, NULL, NULL, &rep), MVG_EINFEASIBLE);   /* dual path */
     assert_int_equal(rep.status, MVG_EINFEASIBLE);
+    assert_true(rep.dual_iterations > 0);
     assert_near(x[0], -7, 0);                      /* untouched */
+    mvg_lp_options_default(&o);
+    o.dual = 0;                                    /* primal phase 1 */
+    assert_status(solve(&p, &o, x, NULL, NULL, &rep), MVG_EINFEASIBLE);
+    assert_int_equal(rep.dual_iterations, 0);
     problem(&p, 1, 1, A2, c2, lo2, up2, clo2, cup2, 1);     /* x in [0,1], x >= 3 */
     assert_status(solve(&p, NULL, x, NULL, NULL, &rep), MVG_EINFEASIBLE);
 }
@@ -221,13 +238,8 @@ static void test_beale_cycling(void **state)
         if (mode == 1) o.bland = 1;                      /* Bland throughout */
         if (mode == 2) o.stall_limit = 1;                /* perturb at once  */
         if (mode == 3) { o.scale = 0; o.stall_limit = 1; }
-        assert_ok(solve(&p, &o, x, y, z, &rep));
-        assert_near(rep.objective, -1.25, TOL(100));
-        assert_near(x[0], 1, TOL(100));
-        assert_near(x[1], 0, TOL(100));
-        assert_near(x[2], 1, TOL(100));
-        assert_near(x[3], 0, TOL(100));
-        check_kkt(&p, x, y, z, (double)rep.objective);
+        const double xs[] = {1, 0, 1, 0};
+        expect_optimum(&p, &o, -1.25, xs, x, y, z, &rep);
         if (mode == 1) assert_int_equal(rep.bland_iterations, rep.iterations);
         assert_true(rep.iterations < 50);
     }
@@ -290,14 +302,10 @@ static void test_redundant_equalities(void **state)
     mvg_lp_problem p;
     mvg_real x[3], y[4], z[3];
     mvg_lp_report rep;
+    const double xs[] = {1.5, 1.5, 0};
     (void)state;
     problem(&p, 4, 3, A, c, lo, up, NULL, NULL, 0);
-    assert_ok(solve(&p, NULL, x, y, z, &rep));
-    assert_near(rep.objective, -1.5, TOL(100));
-    assert_near(x[0], 1.5, TOL(100));
-    assert_near(x[1], 1.5, TOL(100));
-    assert_near(x[2], 0, TOL(100));
-    check_kkt(&p, x, y, z, (double)rep.objective);
+    expect_optimum(&p, NULL, -1.5, xs, x, y, z, &rep);
 }
 
 /* ------------------------------------------------------------ random LPs */
@@ -357,6 +365,53 @@ static void test_random_duality(void **state)
     }
 }
 
+/* Random covering-type LPs min c^T x, c >= 0, x in [0, u] or [0, inf),
+ * rows >= b (or ranges) made feasible by a known x0: the slack basis is
+ * dual feasible, so the dual simplex runs; its optimum must satisfy the
+ * KKT conditions and equal the primal-only one. */
+static void test_random_dual(void **state)
+{
+    enum { MMAX = 40, NMAX = 25 };
+    mvg_real A[MMAX * NMAX], c[NMAX], rlo[MMAX], rup[MMAX], clo[NMAX], cup[NMAX];
+    mvg_real x[NMAX], y[MMAX], z[NMAX];
+    mvg_rng rng;
+    int trial;
+    (void)state;
+    int dual_runs = 0;
+    mvg_rng_seed(&rng, 77);
+    for (trial = 0; trial < 40; trial++) {
+        int m = 1 + (int)mvg_rng_below(&rng, MMAX), n = 1 + (int)mvg_rng_below(&rng, NMAX), i, j;
+        mvg_lp_problem p;
+        mvg_lp_options o;
+        mvg_lp_report rd, rp;
+        double od;
+        for (j = 0; j < n; j++) {
+            c[j] = mvg_rng_range(&rng, MVG_R(0.0), MVG_R(1.0));
+            clo[j] = 0;
+            cup[j] = j % 3 == 0 ? MVG_R(2.0) : INF;
+        }
+        for (i = 0; i < m; i++) {
+            mvg_real act = 0;
+            for (j = 0; j < n; j++) {
+                A[(size_t)i * n + j] = mvg_rng_uniform(&rng) < MVG_R(0.5) ? 0 : mvg_rng_range(&rng, MVG_R(-0.5), MVG_R(1.0));
+                act += A[(size_t)i * n + j] * MVG_R(1.5);      /* x0 = 1.5 */
+            }
+            rlo[i] = act - mvg_rng_range(&rng, MVG_R(0.0), MVG_R(0.5));
+            rup[i] = i % 4 == 0 ? act + 1 : INF;
+        }
+        problem(&p, m, n, A, c, rlo, rup, clo, cup, 0);
+        assert_ok(solve(&p, NULL, x, y, z, &rd));
+        od = check_kkt(&p, x, y, z, (double)rd.objective);
+        dual_runs += rd.dual_iterations > 0;
+        mvg_lp_options_default(&o);
+        o.dual = 0;
+        assert_ok(solve(&p, &o, x, y, z, &rp));
+        check_kkt(&p, x, y, z, (double)rp.objective);
+        assert_near(od, rp.objective, STOL * (1 + fabs((double)rp.objective)));
+    }
+    assert_true(dual_runs >= 20);
+}
+
 /* ------------------------------------------------------------ cheiral LP */
 
 /* Hartley §9 in the shape mvg's recon layer uses it: maximise delta
@@ -396,7 +451,18 @@ static void test_cheiral_margin(void **state)
             A[4 * i + 3] = -1;
         }
         problem(&p, N, 4, A, c, lo, up, clo, cup, 1);
-        assert_ok(solve(&p, NULL, x, y, z, &rep));
+        {
+            /* the primal simplex alone reaches the same margin */
+            mvg_lp_options o;
+            mvg_lp_report rp;
+            mvg_lp_options_default(&o);
+            o.dual = 0;
+            assert_ok(solve(&p, &o, x, y, z, &rp));
+            check_kkt(&p, x, y, z, (double)rp.objective);
+            assert_ok(solve(&p, NULL, x, y, z, &rep));
+            assert_true(rep.dual_iterations > 0);       /* delta at its cap: dual feasible */
+            assert_near(rep.objective, rp.objective, STOL * (1 + fabs((double)rp.objective)));
+        }
         check_kkt(&p, x, y, z, (double)rep.objective);
         assert_near(rep.objective, x[3], 0);
         assert_true((double)x[3] >= (double)smin - STOL);
@@ -451,6 +517,7 @@ static void test_workspace(void **state)
     assert_near(x[0], 2, TOL(100));
     assert_int_equal(mvg_lp_workspace(-1, 3), SIZE_MAX);
     assert_true(mvg_lp_workspace(5000, 4) < 2u * 1024 * 1024);   /* cheiral stays small */
+    assert_int_equal(mvg_lp_workspace(100000, 100000), SIZE_MAX);   /* index overflow */
 }
 
 static int stop_at_2(void *user, const mvg_lp_progress *pr)
@@ -547,6 +614,7 @@ int main(void)
         cmocka_unit_test(test_degenerate_assignment),
         cmocka_unit_test(test_redundant_equalities),
         cmocka_unit_test(test_random_duality),
+        cmocka_unit_test(test_random_dual),
         cmocka_unit_test(test_cheiral_margin),
         cmocka_unit_test(test_workspace),
         cmocka_unit_test(test_limits_and_callback),

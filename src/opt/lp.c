@@ -47,6 +47,7 @@ void mvg_lp_options_default(mvg_lp_options *o)
     o->scale = 1;
     o->bland = 0;
     o->stall_limit = 50;
+    o->dual = 1;
     o->progress = NULL;
     o->user = NULL;
 }
@@ -61,67 +62,73 @@ static int eta_cap(int m, int n)
     return k + (r < MVG_LP_REFACTOR ? r : MVG_LP_REFACTOR);
 }
 
-size_t mvg_lp_workspace(int rows, int cols)
+/* Sizes whose packed storage fits int indices (nnz(A), eta entries). */
+static int size_ok(int rows, int cols)
 {
-    size_t m, n, N, cap, s = 0;
-    if (rows < 0 || cols < 0 || rows > (1 << 28) || cols > (1 << 28)) return SIZE_MAX;
-    m = (size_t)rows; n = (size_t)cols; N = m + n;
-    cap = (size_t)eta_cap(rows, cols);
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(m, n)));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul(m, n)));
-    s = mvg_size_add(s, mvg_ws_ints(n + 1));
-    s = mvg_size_add(s, mvg_ws_reals(m));
-    s = mvg_size_add(s, mvg_ws_reals(n));
-    s = mvg_size_add(s, mvg_size_mul(6, mvg_ws_reals(N)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(cap, m)));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul(cap, m)));
-    s = mvg_size_add(s, mvg_ws_reals(cap));
-    s = mvg_size_add(s, mvg_ws_ints(cap + 1));
-    s = mvg_size_add(s, mvg_size_mul(3, mvg_ws_reals(m)));
-    s = mvg_size_add(s, mvg_ws_ints(m));
-    s = mvg_size_add(s, mvg_ws_ints(N));
-    s = mvg_size_add(s, mvg_ws_ints(cap));
-    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_ints(m)));
-    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_reals(mvg_size_mul(2, m))));
-    s = mvg_size_add(s, mvg_size_mul(2, mvg_ws_ints(mvg_size_mul(2, m))));
-    return s;
+    if (rows < 0 || cols < 0 || rows > (1 << 28) || cols > (1 << 28)) return 0;
+    return (double)rows * (double)cols <= (double)INT32_MAX &&
+           (double)eta_cap(rows, cols) * (double)rows <= (double)INT32_MAX;
 }
 
-/* Same order and sizes as mvg_lp_workspace. */
-static int lp_alloc(lp *L, mvg_arena *ws)
+/* One block of the layout: with an arena, allocate it; without, add its
+ * worst-case size to *bytes (and return a dummy non-NULL pointer). */
+static void *blk(mvg_arena *ws, size_t *bytes, size_t count, int is_int)
 {
-    size_t m = (size_t)L->m, n = (size_t)L->n, N = (size_t)L->N;
-    size_t cap = (size_t)L->cap;
-    L->Av = mvg_arena_reals(ws, m * n);
-    L->Ai = mvg_arena_ints(ws, m * n);
-    L->Ap = mvg_arena_ints(ws, n + 1);
-    L->rs = mvg_arena_reals(ws, m);
-    L->cs = mvg_arena_reals(ws, n);
-    L->lo = mvg_arena_reals(ws, N);
-    L->up = mvg_arena_reals(ws, N);
-    L->x = mvg_arena_reals(ws, N);
-    L->cost = mvg_arena_reals(ws, N);
-    L->olo = mvg_arena_reals(ws, N);
-    L->oup = mvg_arena_reals(ws, N);
-    L->ev = mvg_arena_reals(ws, cap * m);
-    L->ei = mvg_arena_ints(ws, cap * m);
-    L->epv = mvg_arena_reals(ws, cap);
-    L->ep = mvg_arena_ints(ws, cap + 1);
-    L->d = mvg_arena_reals(ws, m);
-    L->y = mvg_arena_reals(ws, m);
-    L->w = mvg_arena_reals(ws, m);
-    L->head = mvg_arena_ints(ws, m);
-    L->where = mvg_arena_ints(ws, N);
-    L->epiv = mvg_arena_ints(ws, cap);
-    L->flag = mvg_arena_ints(ws, m);
-    L->newhead = mvg_arena_ints(ws, m);
-    L->bt = mvg_arena_reals(ws, 2 * m);
-    L->bv = mvg_arena_reals(ws, 2 * m);
-    L->bi = mvg_arena_ints(ws, 2 * m);
-    L->bp = mvg_arena_ints(ws, 2 * m);
-    return L->Av && L->Ai && L->Ap && L->rs && L->cs && L->lo && L->up && L->x && L->cost && L->olo && L->oup &&
-           L->ev && L->ei && L->epv && L->ep && L->d && L->y && L->w && L->head && L->where &&
-           L->epiv && L->flag && L->newhead && L->bt && L->bv && L->bi && L->bp;
+    if (!ws) {
+        *bytes = mvg_size_add(*bytes, is_int ? mvg_ws_ints(count) : mvg_ws_reals(count));
+        return bytes;
+    }
+    return is_int ? (void *)mvg_arena_ints(ws, count) : (void *)mvg_arena_reals(ws, count);
+}
+
+/* The workspace layout, shared by the size query (ws NULL) and the
+ * allocation; returns 0 if a block did not fit. */
+static int lp_layout(lp *L, mvg_arena *ws, size_t *bytes)
+{
+    size_t m = (size_t)L->m, n = (size_t)L->n, N = (size_t)L->N, cap = (size_t)L->cap;
+    size_t mn = mvg_size_mul(m, n), capm = mvg_size_mul(cap, m);
+    L->Av = blk(ws, bytes, mn, 0);
+    L->Ai = blk(ws, bytes, mn, 1);
+    L->Ap = blk(ws, bytes, n + 1, 1);
+    L->rs = blk(ws, bytes, m, 0);
+    L->cs = blk(ws, bytes, n, 0);
+    L->lo = blk(ws, bytes, N, 0);
+    L->up = blk(ws, bytes, N, 0);
+    L->x = blk(ws, bytes, N, 0);
+    L->cost = blk(ws, bytes, N, 0);
+    L->olo = blk(ws, bytes, N, 0);
+    L->oup = blk(ws, bytes, N, 0);
+    L->ev = blk(ws, bytes, capm, 0);
+    L->ei = blk(ws, bytes, capm, 1);
+    L->epv = blk(ws, bytes, cap, 0);
+    L->ep = blk(ws, bytes, cap + 1, 1);
+    L->d = blk(ws, bytes, m, 0);
+    L->y = blk(ws, bytes, m, 0);
+    L->w = blk(ws, bytes, m, 0);
+    L->head = blk(ws, bytes, m, 1);
+    L->where = blk(ws, bytes, N, 1);
+    L->epiv = blk(ws, bytes, cap, 1);
+    L->flag = blk(ws, bytes, m, 1);
+    L->newhead = blk(ws, bytes, m, 1);
+    L->bt = blk(ws, bytes, 2 * m, 0);
+    L->bv = blk(ws, bytes, 2 * m, 0);
+    L->bi = blk(ws, bytes, 2 * m, 1);
+    L->bp = blk(ws, bytes, 2 * m, 1);
+    return L->Av && L->Ai && L->Ap && L->rs && L->cs && L->lo && L->up && L->x &&
+           L->cost && L->olo && L->oup && L->ev && L->ei && L->epv && L->ep && L->d &&
+           L->y && L->w && L->head && L->where && L->epiv && L->flag && L->newhead &&
+           L->bt && L->bv && L->bi && L->bp;
+}
+
+size_t mvg_lp_workspace(int rows, int cols)
+{
+    lp L;
+    size_t bytes = 0;
+    if (!size_ok(rows, cols)) return SIZE_MAX;
+    memset(&L, 0, sizeof L);
+    L.m = rows; L.n = cols; L.N = rows + cols; L.cap = eta_cap(rows, cols);
+    lp_layout(&L, NULL, &bytes);
+    return bytes;
 }
 
 static int finite_bound(mvg_real b)
@@ -551,13 +558,130 @@ static void unperturb(lp *L)
     reinvert(L);
 }
 
+/* ---------------------------------------------------------------- dual */
+
+/* 1 if the current basis is dual feasible for the cost (phase 2). */
+static int dual_feasible(lp *L)
+{
+    int j;
+    duals(L, 2);
+    for (j = 0; j < L->N; j++) {
+        int wj = L->where[j];
+        mvg_real dj;
+        if (wj >= 0 || L->lo[j] == L->up[j]) continue;
+        dj = reduced_cost(L, j, 2);
+        if ((wj == NB_LO && dj < -L->dtol) || (wj == NB_UP && dj > L->dtol) ||
+            (wj == NB_FREE && MVG_M(fabs)(dj) > L->dtol))
+            return 0;
+    }
+    return 1;
+}
+
+enum { DUAL_FEASIBLE, DUAL_INFEASIBLE, DUAL_GAVE_UP, DUAL_STOPPED, DUAL_LIMIT };
+
+/* Pivot-row entry alpha_j = rho^T a_j of nonbasic j, and whether moving
+ * x_j within its bounds (direction *s) pushes the leaving x_r toward its
+ * violated bound (x_r changes by -delta alpha_j). */
+static int dual_candidate(const lp *L, int j, const mvg_real *rho, int below,
+                          mvg_real *al, int *s)
+{
+    int wj = L->where[j];
+    if (wj >= 0 || L->lo[j] == L->up[j]) return 0;
+    if (j < L->n) {
+        int k;
+        *al = 0;
+        for (k = L->Ap[j]; k < L->Ap[j + 1]; k++) *al += L->Av[k] * rho[L->Ai[k]];
+    } else {
+        *al = -rho[j - L->n];
+    }
+    if (MVG_M(fabs)(*al) <= L->pivtol) return 0;
+    *s = below ? (*al < 0 ? 1 : -1) : (*al > 0 ? 1 : -1);
+    return !((wj == NB_LO && *s < 0) || (wj == NB_UP && *s > 0));
+}
+
+/* Dual simplex (Dantzig's rule on the largest bound violation, Harris
+ * two-pass dual ratio test) from a dual feasible basis, until the basis is
+ * primal feasible too.  On a run of degenerate steps it gives up and the
+ * caller continues with the primal simplex from the basis reached. */
+static int dual_simplex(lp *L, const mvg_lp_options *o, int max_iter, int stall)
+{
+    int m = L->m, fresh = 0, deg = 0;
+    mvg_real *rho = L->bt;                   /* row r of B^-1 (bt has 2m) */
+    for (;;) {
+        int i, j, rpos = -1, below = 0, q = -1, dir = 0;
+        mvg_real worst = 0, tmax = MVG_LP_INF, big = 0, tq = 0, delta, target;
+        for (i = 0; i < m; i++) {
+            int hj = L->head[i];
+            mvg_real v = L->x[hj];
+            if (v < L->lo[hj] - L->ptol && L->lo[hj] - v > worst) { worst = L->lo[hj] - v; rpos = i; below = 1; }
+            else if (v > L->up[hj] + L->ptol && v - L->up[hj] > worst) { worst = v - L->up[hj]; rpos = i; below = 0; }
+        }
+        if (rpos < 0) return DUAL_FEASIBLE;
+        if (L->rep->iterations >= max_iter) return DUAL_LIMIT;
+        if (o->progress) {
+            mvg_lp_progress pr;
+            pr.iteration = L->rep->iterations; pr.phase = 1;
+            pr.infeasibility = infeasibility(L); pr.objective = 0;
+            for (j = 0; j < L->N; j++) pr.objective += L->cost[j] * L->x[j];
+            if (o->progress(o->user, &pr)) return DUAL_STOPPED;
+        }
+        duals(L, 2);
+        for (i = 0; i < m; i++) L->w[i] = 0;
+        L->w[rpos] = 1;
+        btran(L, L->w, rho);
+        /* Harris pass 1: largest dual step with d_j relaxed by dtol;
+         * pass 2: within it, the largest |alpha_j| enters */
+        for (j = 0; j < L->N; j++) {
+            int s;
+            mvg_real al, t;
+            if (!dual_candidate(L, j, rho, below, &al, &s)) continue;
+            t = (MVG_M(fabs)(reduced_cost(L, j, 2)) + L->dtol) / MVG_M(fabs)(al);
+            if (t < tmax) tmax = t;
+        }
+        for (j = 0; j < L->N && finite_bound(tmax); j++) {
+            int s;
+            mvg_real al, t;
+            if (!dual_candidate(L, j, rho, below, &al, &s)) continue;
+            t = MVG_M(fabs)(reduced_cost(L, j, 2)) / MVG_M(fabs)(al);
+            if (t <= tmax && MVG_M(fabs)(al) > big) { big = MVG_M(fabs)(al); q = j; dir = s; tq = t; }
+        }
+        if (q < 0) {
+            if (!fresh) { reinvert(L); fresh = 1; continue; }
+            return DUAL_INFEASIBLE;            /* row rpos cannot be repaired */
+        }
+        ftran_col(L, q, L->d);
+        if (MVG_M(fabs)(L->d[rpos]) <= L->pivtol) {
+            if (!fresh) { reinvert(L); fresh = 1; continue; }
+            return DUAL_GAVE_UP;
+        }
+        {
+            int lv = L->head[rpos];
+            target = below ? L->lo[lv] : L->up[lv];
+            delta = (L->x[lv] - target) / L->d[rpos];
+            if ((mvg_real)dir * delta < 0) delta = 0;     /* rounding */
+            L->x[q] += delta;
+            for (i = 0; i < m; i++) L->x[L->head[i]] -= delta * L->d[i];
+            L->x[lv] = target;
+            L->where[lv] = below ? NB_LO : NB_UP;
+            L->head[rpos] = q;
+            L->where[q] = rpos;
+            push_eta(L, L->d, rpos);
+        }
+        fresh = 0;
+        L->rep->iterations++;
+        L->rep->dual_iterations++;
+        if (L->neta >= L->cap) { reinvert(L); fresh = 1; }
+        if (tq * big <= MVG_EPS) { if (++deg >= stall) return DUAL_GAVE_UP; }
+        else deg = 0;
+    }
+}
+
 /* ---------------------------------------------------------------- driver */
 
 static mvg_status check_problem(const mvg_lp_problem *p)
 {
     int i, j;
-    if (!p || p->rows < 0 || p->cols < 0 || p->rows > (1 << 28) || p->cols > (1 << 28))
-        return MVG_EINVAL;
+    if (!p || !size_ok(p->rows, p->cols)) return MVG_EINVAL;
     if (mvg_check_mat_finite(p->rows, p->cols, p->A, p->lda) != MVG_OK) return MVG_EINVAL;
     if (p->cols > 0 && (!p->c || !mvg_all_finite(p->c, (size_t)p->cols))) return MVG_EINVAL;
     if (p->rows > 0 && (!p->row_lo || !p->row_up)) return MVG_EINVAL;
@@ -680,13 +804,25 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
     L.ptol = o.primal_tol; L.dtol = o.dual_tol; L.pivtol = o.pivot_tol;
     L.rep = &r;
     mark = mvg_arena_mark(ws);
-    if (!lp_alloc(&L, ws)) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
-    max_iter = o.max_iter > 0 ? o.max_iter : 50 * (L.m + L.n) + 1000;
+    if (!lp_layout(&L, ws, NULL)) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    max_iter = o.max_iter > 0 ? o.max_iter :
+               L.m + L.n > (INT32_MAX - 1000) / 50 ? INT32_MAX : 50 * (L.m + L.n) + 1000;
     bland = o.bland != 0;
     mvg_rng_seed(&rng, 0x6c70u);
 
     lp_scale(&L, p, o.scale);
     sig = lp_setup(&L, p);
+
+    /* a dual feasible start (e.g. max delta in the cheiral LP, min c^T x
+     * with c >= 0, x >= 0) goes to the dual simplex first */
+    if (o.dual && !o.bland && infeasibility(&L) > 0 && dual_feasible(&L)) {
+        int d = dual_simplex(&L, &o, max_iter, o.stall_limit);
+        if (d == DUAL_INFEASIBLE) st = MVG_EINFEASIBLE;
+        else if (d == DUAL_STOPPED) st = MVG_ECALLBACK;
+        else if (d == DUAL_LIMIT) st = MVG_ENOCONV;
+        fresh = 0;
+        if (d == DUAL_INFEASIBLE || d == DUAL_STOPPED || d == DUAL_LIMIT) goto done;
+    }
 
     for (;;) {
         int q, dir = 0, rpos = -1, kind, phase;
@@ -765,6 +901,7 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
         }
     }
 
+done:
     r.status = st;
     if (st == MVG_OK) lp_finish(&L, p, sig, x, y, z, &r);
     mvg_arena_reset(ws, mark);
