@@ -147,7 +147,22 @@ static void test_lp_command(void **state)
     snprintf(args, sizeof args, "lp %s/afiro.mps", dir);
     assert_int_equal(run(args), 0);
     assert_true(output_has("status: optimal"));
-    assert_true(output_has("objective: -464.753142857"));
+    {
+        /* the published optimum of AFIRO, to 1e4 eps relative (1e-12 in
+         * double, 1e-3 in float) */
+        char path[300], line[256];
+        double obj = 0;
+        int found = 0;
+        FILE *f;
+        snprintf(path, sizeof path, "%s/out.txt", tmpdir);
+        f = fopen(path, "r");
+        assert_non_null(f);
+        while (fgets(line, sizeof line, f))
+            if (sscanf(line, "objective: %lf", &obj) == 1) found = 1;
+        fclose(f);
+        assert_true(found);
+        assert_near(obj, -464.7531428571428, 1e4 * (double)MVG_EPS * 464.75);
+    }
 }
 
 int main(int argc, char **argv)
