@@ -245,6 +245,58 @@ static void test_eig_graded(void **state)
     graded_case(12.0);   /* ... to 1e-24: an absolute stopping test would fail */
 }
 
+/* Entries near the overflow/underflow thresholds: the internal power-of-two
+ * scaling makes the result exactly the scaled result. */
+static void test_eig_extreme_scale(void **state)
+{
+    const int n = 6;
+#ifdef MVG_REAL_FLOAT
+    const int e[2] = {100, -100};
+#else
+    const int e[2] = {900, -900};
+#endif
+    mvg_real A[36], B[36], w[6], V[36], w2[6], V2[36];
+    tu_arena t;
+    mvg_rng r;
+    int c, i;
+    (void)state;
+    mvg_rng_seed(&r, 53);
+    rand_sym(&r, n, A);
+    check_eig(n, A, w, V, NULL);
+    for (c = 0; c < 2; c++) {
+        for (i = 0; i < n * n; i++) B[i] = MVG_M(ldexp)(A[i], e[c]);
+        tu_arena_open(&t, mvg_eig_workspace(n));
+        assert_ok(mvg_eig_jacobi(n, B, n, w2, V2, n, NULL, &t.a));
+        tu_arena_close(&t, 0);
+        for (i = 0; i < n; i++) assert_true(w2[i] == MVG_M(ldexp)(w[i], e[c]));
+        for (i = 0; i < n * n; i++) assert_true(V2[i] == V[i]);
+    }
+}
+
+/* Zero diagonal (theta = 0: 45-degree rotations) and Wilkinson's W21+,
+ * whose largest eigenvalues come in pairs agreeing to ~1e-13. */
+static void test_eig_zero_diag_and_wilkinson(void **state)
+{
+    const mvg_real X[9] = {0, 1, 0, 1, 0, 1, 0, 1, 0};   /* eigenvalues -sqrt2, 0, sqrt2 */
+    mvg_real W[21 * 21], w[21], V[21 * 21];
+    int i, k;
+    (void)state;
+    check_eig(3, X, w, V, NULL);
+    assert_near(w[0], -sqrt(2.0), TOL(8));
+    assert_near(w[1], 0, TOL(8));
+    assert_near(w[2], sqrt(2.0), TOL(8));
+    for (i = 0; i < 21 * 21; i++) W[i] = 0;
+    for (i = 0; i < 21; i++) {
+        W[i * 21 + i] = (mvg_real)abs(10 - i);
+        if (i > 0) W[i * 21 + i - 1] = W[(i - 1) * 21 + i] = 1;
+    }
+    check_eig(21, W, w, V, NULL);
+    /* lambda_max = 10.746194182903393 (Wilkinson), twice to ~1e-13 */
+    assert_near(w[20], 10.746194182903393, TOL(64) * 11);
+    assert_near(w[19], 10.746194182903322, TOL(64) * 11);
+    for (k = 1; k < 21; k++) assert_true(w[k] >= w[k - 1]);
+}
+
 /* --------------------------------------------------------------- errors */
 
 static void test_eig_invalid_and_lower_only(void **state)
@@ -312,6 +364,8 @@ int main(void)
         cmocka_unit_test(test_eig_planted_repeated),
         cmocka_unit_test(test_eig_hilbert),
         cmocka_unit_test(test_eig_graded),
+        cmocka_unit_test(test_eig_extreme_scale),
+        cmocka_unit_test(test_eig_zero_diag_and_wilkinson),
         cmocka_unit_test(test_eig_invalid_and_lower_only),
         cmocka_unit_test(test_eig_workspace_short),
     };

@@ -232,6 +232,125 @@ static void test_svd_hilbert_and_graded(void **state)
     out_close(&o);
 }
 
+
+/* Wide 4 x 3000 (the transpose route) and the vectors-optional variants:
+ * s alone, U alone, V alone all give the same singular values. */
+static void test_svd_wide_and_optional(void **state)
+{
+    const int m = 4, n = 3000;
+    mvg_real *A = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(m * n));
+    mvg_real s2[4], U2[16];
+    mvg_real *V2 = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n * m));
+    svd_out o;
+    tu_arena t;
+    mvg_rng r;
+    int k;
+    (void)state;
+    mvg_rng_seed(&r, 4000);
+    tu_rand_mat(&r, m, n, A, n);
+    check_svd(m, n, A, n, 0, &o);
+    tu_arena_open(&t, mvg_svd_workspace(m, n, 0));
+    assert_ok(mvg_svd(m, n, A, n, s2, NULL, 1, NULL, 1, 0, &t.a));
+    for (k = 0; k < m; k++) assert_near(s2[k], o.s[k], TOL(8 * n) * o.s[0]);
+    assert_ok(mvg_svd(m, n, A, n, s2, U2, m, NULL, 1, 0, &t.a));
+    for (k = 0; k < m; k++) assert_near(s2[k], o.s[k], TOL(8 * n) * o.s[0]);
+    assert_le(tu_orth_err(m, m, U2, m), TOL(4 * n));
+    assert_ok(mvg_svd(m, n, A, n, s2, NULL, 1, V2, m, 0, &t.a));
+    for (k = 0; k < m; k++) assert_near(s2[k], o.s[k], TOL(8 * n) * o.s[0]);
+    assert_le(tu_orth_err(n, m, V2, m), TOL(4 * n));
+    tu_arena_close(&t, 0);
+    out_close(&o);
+    free(A);
+    free(V2);
+}
+
+/* Entries near the overflow and underflow thresholds: the internal
+ * power-of-two scaling makes the result exactly the scaled result of the
+ * unscaled matrix. */
+static void test_svd_extreme_scale(void **state)
+{
+    const int m = 7, n = 5;
+#ifdef MVG_REAL_FLOAT
+    const int e[2] = {100, -100};
+#else
+    const int e[2] = {900, -900};
+#endif
+    mvg_real A[35], B[35];
+    svd_out o, q;
+    mvg_rng r;
+    int c, i;
+    (void)state;
+    mvg_rng_seed(&r, 41);
+    tu_rand_mat(&r, m, n, A, n);
+    check_svd(m, n, A, n, 0, &o);
+    for (c = 0; c < 2; c++) {
+        for (i = 0; i < m * n; i++) B[i] = MVG_M(ldexp)(A[i], e[c]);
+        out_open(&q, m, n, 0);
+        {
+            tu_arena t;
+            tu_arena_open(&t, mvg_svd_workspace(m, n, 0));
+            assert_ok(mvg_svd(m, n, B, n, q.s, q.U, n, q.V, n, 0, &t.a));
+            tu_arena_close(&t, 0);
+        }
+        for (i = 0; i < n; i++) assert_true(q.s[i] == MVG_M(ldexp)(o.s[i], e[c]));
+        for (i = 0; i < m * n; i++) assert_true(q.U[i] == o.U[i]);
+        for (i = 0; i < n * n; i++) assert_true(q.V[i] == o.V[i]);
+        out_close(&q);
+    }
+    out_close(&o);
+}
+
+/* A = B D with B well conditioned and D = diag(1 .. 1e-12): one-sided
+ * Jacobi (after the QR step for the tall case) finds every singular value
+ * to high RELATIVE accuracy, checked through prod s_k = sqrt(det(A^T A))
+ * computed in long double from D^-1 A^T A D^-1. */
+static void graded_svd_case(int m, int n)
+{
+    mvg_real A[20 * 7];
+    double d[7];
+    long double M[49], L[49], logdet = 0, logs = 0;
+    svd_out o;
+    mvg_rng r;
+    int i, j, k;
+    mvg_rng_seed(&r, 43);
+    for (j = 0; j < n; j++) d[j] = pow(10.0, -12.0 * j / (n - 1));
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++)
+            A[i * n + j] = (mvg_real)((double)mvg_rng_range(&r, -1, 1) * d[j]);
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) {
+            long double t = 0;
+            for (k = 0; k < m; k++)
+                t += (long double)A[k * n + i] * (long double)A[k * n + j];
+            M[i * n + j] = t / ((long double)d[i] * (long double)d[j]);
+        }
+    for (j = 0; j < n; j++) {
+        long double t = M[j * n + j];
+        for (k = 0; k < j; k++) t -= L[j * n + k] * L[j * n + k];
+        L[j * n + j] = sqrtl(t);
+        for (i = j + 1; i < n; i++) {
+            long double u = M[i * n + j];
+            for (k = 0; k < j; k++) u -= L[i * n + k] * L[j * n + k];
+            L[i * n + j] = u / L[j * n + j];
+        }
+        logdet += logl(L[j * n + j]) + logl((long double)d[j]);
+    }
+    check_svd(m, n, A, n, 0, &o);
+    for (k = 0; k < n; k++) {
+        assert_true(o.s[k] > 0);
+        logs += logl((long double)o.s[k]);
+    }
+    assert_near((double)logs, (double)logdet, TOL(50 * n));
+    out_close(&o);
+}
+
+static void test_svd_graded_relative(void **state)
+{
+    (void)state;
+    graded_svd_case(7, 7);
+    graded_svd_case(20, 7);
+}
+
 /* --------------------------------------------------------------- errors */
 
 static void test_svd_invalid(void **state)
@@ -328,7 +447,7 @@ static void test_null_vector_exact(void **state)
     assert_near(x[1], -2 / r14, TOL(16));
     assert_near(x[2], 3 / r14, TOL(16));
     assert_near(smin, 0, 0);
-    assert_near(ratio, 0, 0);
+    assert_le(ratio, TOL(16));                  /* rounding level / sigma_2 */
     check_null(1, 3, A, 3, x, &smin, &ratio);   /* two-dimensional null space */
     assert_near(ratio, 1, 0);
 }
@@ -383,6 +502,26 @@ static void test_null_vector_planted(void **state)
     assert_near((double)x[0] * x[0] + (double)x[1] * x[1], 1, TOL(8));
 }
 
+/* m < n with dependent rows: still an exact null vector; with n - m == 1
+ * and rank < m the null space is two-dimensional and the ratio says so. */
+static void test_null_vector_wide_dependent(void **state)
+{
+    mvg_real A[12], x[4], smin, ratio;
+    mvg_rng r;
+    int j;
+    (void)state;
+    mvg_rng_seed(&r, 47);
+    tu_rand_mat(&r, 1, 4, A, 4);
+    for (j = 0; j < 4; j++) A[4 + j] = 2 * A[j];            /* row 1 = 2 row 0 */
+    tu_rand_mat(&r, 1, 4, A + 8, 4);
+    check_null(3, 4, A, 4, x, &smin, &ratio);
+    assert_near(ratio, 1, 0);
+    assert_near(smin, 0, 0);
+    check_null(2, 4, A, 4, x, &smin, &ratio);               /* two rows, rank 1 */
+    assert_near(ratio, 1, 0);
+    assert_near(tu_matvec_norm(1, 4, A, 4, x), 0, TOL(16));
+}
+
 static void test_null_vector_invalid(void **state)
 {
     mvg_real A[6] = {1, 2, 3, 4, 5, 6}, x[3] = {9, 9, 9}, s, q;
@@ -426,11 +565,15 @@ int main(void)
         cmocka_unit_test(test_svd_known_values),
         cmocka_unit_test(test_svd_rank_deficient_and_zero),
         cmocka_unit_test(test_svd_hilbert_and_graded),
+        cmocka_unit_test(test_svd_wide_and_optional),
+        cmocka_unit_test(test_svd_extreme_scale),
+        cmocka_unit_test(test_svd_graded_relative),
         cmocka_unit_test(test_svd_invalid),
         cmocka_unit_test(test_svd_workspace_short),
         cmocka_unit_test(test_null_vector_exact),
         cmocka_unit_test(test_null_vector_random),
         cmocka_unit_test(test_null_vector_planted),
+        cmocka_unit_test(test_null_vector_wide_dependent),
         cmocka_unit_test(test_null_vector_invalid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -62,11 +62,16 @@ size_t mvg_null_vector_workspace(int m, int n);
  *                    largest magnitude (the first one on ties) is positive.
  * @param[out] smin   may be NULL; the smallest singular value sigma_n
  *                    (= ||A x||), 0 when m < n.
- * @param[out] ratio  may be NULL; sigma_n / sigma_{n-1} (singular values of
- *                    A padded with zero rows to n x n): near 0 when the
- *                    null direction is well determined, 1 when it is
- *                    ambiguous (sigma_{n-1} == 0, e.g. a two-dimensional
- *                    null space); 0 for n == 1.
+ * @param[out] ratio  may be NULL; the conditioning of the null direction,
+ *                    sigma_n / sigma_{n-1} (singular values of A padded
+ *                    with zero rows to n x n) with both raised to the
+ *                    rounding level tau = max(m, n) * MVG_EPS * sigma_1, so
+ *                    exact and rounding-level zeros count alike.  In [0, 1]:
+ *                    small when the direction is well determined (an exact
+ *                    null vector gives about tau / sigma_{n-1}), 1 when it
+ *                    is ambiguous (sigma_{n-1} <= tau: a null space of
+ *                    dimension >= 2, e.g. always when n - m >= 2, or A = 0);
+ *                    0 for n == 1.
  * @param      ws     arena, mvg_null_vector_workspace(m, n) bytes suffice.
  * @return MVG_OK; MVG_EINVAL (x or ws NULL, n < 1, m < 0, lda < n, A NULL
  * with m > 0, NaN/Inf in A); MVG_ENOMEM; MVG_ENOCONV (as mvg_svd). */

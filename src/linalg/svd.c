@@ -429,6 +429,18 @@ size_t mvg_null_vector_workspace(int m, int n)
     return svd_work_bytes(n, m, 0);
 }
 
+/* sigma_n / sigma_{n-1} with both raised to the rounding level
+ * tau = big * eps * sigma_1, so that exact and rounding-level zeros count
+ * alike: 1 when sigma_{n-1} <= tau (ambiguous null direction), else about
+ * max(sigma_n, tau) / sigma_{n-1}. */
+static mvg_real null_ratio(mvg_real sn, mvg_real sn1, mvg_real s1, int big)
+{
+    mvg_real tau = (mvg_real)big * MVG_EPS * s1;
+    if (sn < tau) sn = tau;
+    if (sn1 < tau) sn1 = tau;
+    return sn1 > 0 ? sn / sn1 : 1;
+}
+
 mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x,
                            mvg_real *smin, mvg_real *ratio, mvg_arena *ws)
 {
@@ -457,7 +469,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
         s2 = n > 1 ? w.sv[w.perm[n - 2]] : 0;
         for (i = 0; i < n; i++) x[i] = w.Vt[(size_t)w.perm[n - 1] * (size_t)n + i];
         if (smin) *smin = MVG_M(ldexp)(s1, w.expo);
-        r = n == 1 ? 0 : (s2 > 0 ? s1 / s2 : 1);
+        r = n == 1 ? 0 : null_ratio(s1, s2, w.sv[w.perm[0]], m);
     } else {
         /* m < n: the last column of the full Q of A^T = Q R is orthogonal to
          * every row of A, whatever the rank of A. */
@@ -474,7 +486,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
                     mvg_arena_reset(ws, mark);
                     return MVG_ENOCONV;
                 }
-                r = w.sv[w.perm[m - 1]] > 0 ? 0 : 1;
+                r = null_ratio(0, w.sv[w.perm[m - 1]], w.sv[w.perm[0]], n);
             }
         }
         for (i = 0; i < n; i++) x[i] = i == n - 1 ? 1 : 0;
