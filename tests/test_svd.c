@@ -128,21 +128,6 @@ static void test_svd_random_shapes(void **state)
     }
 }
 
-/* Kanatani §4.5 measurement matrices: 3M x N, very tall. */
-static void test_svd_tall_3000x4(void **state)
-{
-    const int m = 3000, n = 4;
-    mvg_real *A = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(m * n));
-    mvg_rng r;
-    svd_out o;
-    (void)state;
-    mvg_rng_seed(&r, 3000);
-    tu_rand_mat(&r, m, n, A, n);
-    check_svd(m, n, A, n, 0, &o);
-    out_close(&o);
-    free(A);
-}
-
 /* A V = U S: V columns equal the eigenvectors of A^T A; compare with a
  * matrix of known singular values U0 diag(s0) V0^T (orthogonal factors
  * from the SVD of random matrices). */
@@ -233,22 +218,29 @@ static void test_svd_hilbert_and_graded(void **state)
 }
 
 
-/* Wide 4 x 3000 (the transpose route) and the vectors-optional variants:
- * s alone, U alone, V alone all give the same singular values. */
-static void test_svd_wide_and_optional(void **state)
+/* Kanatani §4.5 measurement matrices, 3M x N, very tall: 3000 x 4 (QR
+ * step, then Jacobi on R), and its transpose 4 x 3000 (the wide route),
+ * with the same singular values; the vectors-optional variants (s alone,
+ * U alone, V alone) give the same singular values too. */
+static void test_svd_tall_and_wide(void **state)
 {
     const int m = 4, n = 3000;
     mvg_real *A = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(m * n));
-    mvg_real s2[4], U2[16];
+    mvg_real *At = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(m * n));
     mvg_real *V2 = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n * m));
-    svd_out o;
+    mvg_real s2[4], U2[16];
+    svd_out o, ot;
     tu_arena t;
     mvg_rng r;
-    int k;
+    int i, k;
     (void)state;
     mvg_rng_seed(&r, 4000);
     tu_rand_mat(&r, m, n, A, n);
+    for (i = 0; i < m; i++)
+        for (k = 0; k < n; k++) At[k * m + i] = A[i * n + k];
+    check_svd(n, m, At, m, 0, &ot);
     check_svd(m, n, A, n, 0, &o);
+    for (k = 0; k < m; k++) assert_near(ot.s[k], o.s[k], TOL(8 * n) * o.s[0]);
     tu_arena_open(&t, mvg_svd_workspace(m, n, 0));
     assert_ok(mvg_svd(m, n, A, n, s2, NULL, 1, NULL, 1, 0, &t.a));
     for (k = 0; k < m; k++) assert_near(s2[k], o.s[k], TOL(8 * n) * o.s[0]);
@@ -260,7 +252,9 @@ static void test_svd_wide_and_optional(void **state)
     assert_le(tu_orth_err(n, m, V2, m), TOL(4 * n));
     tu_arena_close(&t, 0);
     out_close(&o);
+    out_close(&ot);
     free(A);
+    free(At);
     free(V2);
 }
 
@@ -561,11 +555,10 @@ int main(void)
         cmocka_unit_test(test_svd_exact_small),
         cmocka_unit_test(test_svd_1x1_and_empty),
         cmocka_unit_test(test_svd_random_shapes),
-        cmocka_unit_test(test_svd_tall_3000x4),
         cmocka_unit_test(test_svd_known_values),
         cmocka_unit_test(test_svd_rank_deficient_and_zero),
         cmocka_unit_test(test_svd_hilbert_and_graded),
-        cmocka_unit_test(test_svd_wide_and_optional),
+        cmocka_unit_test(test_svd_tall_and_wide),
         cmocka_unit_test(test_svd_extreme_scale),
         cmocka_unit_test(test_svd_graded_relative),
         cmocka_unit_test(test_svd_invalid),

@@ -15,7 +15,8 @@
  *
  * Output: a Markdown table on stdout.  Double precision only.
  */
-#define _POSIX_C_SOURCE 199309L
+#define _GNU_SOURCE            /* dladdr: report which LAPACK/BLAS was loaded */
+#include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -45,6 +46,7 @@ void dgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n, do
 void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info, size_t);
 void dgeqrf_(const int *m, const int *n, double *a, const int *lda, double *tau,
              double *work, const int *lwork, int *info);
+double ddot_(const int *n, const double *x, const int *incx, const double *y, const int *incy);
 void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda,
              const double *tau, double *work, const int *lwork, int *info);
 
@@ -525,10 +527,22 @@ static void bench_qr(int n, mvg_rng *rng)
     fac_free(&e);
 }
 
+/* File the dynamic loader took symbol f from. */
+static const char *lib_of(void (*f)(void))
+{
+    Dl_info info;
+    union { void (*f)(void); void *p; } u;
+    u.f = f;
+    if (dladdr(u.p, &info) && info.dli_fname) return info.dli_fname;
+    return "(static or unknown)";
+}
+
 int main(void)
 {
     mvg_rng rng;
     mvg_rng_seed(&rng, 2026);
+    printf("LAPACK: %s\nBLAS:   %s\n\n", lib_of((void (*)(void))dsyev_),
+           lib_of((void (*)(void))ddot_));
     printf("| case                   | peer    |   mvg (us) | LAPACK (us)| ratio | mvg accuracy (units of eps)        "
            "| LAPACK accuracy (units of eps)     |\n");
     printf("|------------------------|---------|-----------:|-----------:|------:|------------------------------------"

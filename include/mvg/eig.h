@@ -3,8 +3,10 @@
  * Method (src/linalg/eig.c): row-cyclic Jacobi with a threshold for the
  * first sweeps and a relative negligibility test, so repeated eigenvalues,
  * zero and graded matrices are handled and V is orthogonal to working
- * precision.  Cost about 10 n^3 flops per sweep with vectors, 6 to 10
- * sweeps; meant for n up to a few hundred.
+ * precision; tiny eigenvalues of graded positive definite matrices keep
+ * high relative accuracy.  Cost about 12 n^3 flops per sweep with vectors
+ * (6 n^3 without), 5 sweeps at n = 4 to 9 at n = 100; meant for n up to a
+ * few hundred (docs/bench/linalg.md).
  */
 #ifndef MVG_EIG_H
 #define MVG_EIG_H
