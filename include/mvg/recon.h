@@ -1,0 +1,469 @@
+/* mvg/recon.h - Euclidean reconstruction from uncalibrated views
+ * (R. Hartley, "Euclidean Reconstruction from Uncalibrated Views", §5-§10).
+ *
+ * The pipeline (§10) runs six stages, each its own function here:
+ *   1. mvg_recon_projective      projective reconstruction with missing data (§6)
+ *   2. mvg_recon_quasi_affine    cheiral inequalities by LP -> plane v (§9)
+ *   3. mvg_recon_k_from_plane    K from the plane at infinity (§8)
+ *   4. mvg_recon_search          candidate planes in the cheiral region (§9, §10.3)
+ *   5. mvg_recon_p2e             projective -> Euclidean LM over (K, v) (§7)
+ *   6. mvg_recon_euclidean_ba    Euclidean bundle adjustment, shared K (§5)
+ * and mvg_reconstruct_uncalibrated chains them.
+ *
+ * Conventions.
+ *  - Cameras are 3x4 row-major, P = (A | p).  A projective reconstruction
+ *    has its reference view's camera equal to (I | 0) (Hartley §6, M_0).
+ *  - The projective-to-Euclidean transform is, Hartley (2),
+ *        H^-1 = [K 0; -v^T K 1],   H = [K^-1 0; v^T 1],
+ *    Euclidean cameras P_i H^-1 = s_i K (R_i | t_i), points H X_j.  So a
+ *    plane v (3-vector) means the plane (v^T, 1) of the projective frame
+ *    that H sends to infinity (§8).
+ *  - Euclidean cameras: x ~ K (R X + t), K = [k_u s p_u; 0 k_v p_v; 0 0 1]
+ *    (Hartley (1)); the reference view has R = I, t = 0.
+ *  - K parameters are ordered (k_u, s, p_u, k_v, p_v) wherever a vector of
+ *    five is used.
+ * Scratch comes from the arena; every function gives it back.  Nothing is
+ * written to outputs on MVG_EINVAL or MVG_ENOMEM.
+ */
+#ifndef MVG_RECON_H
+#define MVG_RECON_H
+#include "mvg/core.h"
+#include "mvg/tracks.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Calibration constraints (Hartley §7 footnote 2), OR-ed into flags. */
+#define MVG_RECON_ZERO_SKEW     1   /* s = 0                         */
+#define MVG_RECON_SQUARE_PIXELS 2   /* k_u = k_v                     */
+
+/* ------------------------------------------------------- reconstructions */
+
+/* A projective reconstruction.  The caller owns the arrays. */
+typedef struct mvg_projective {
+    int n_views, n_points;
+    mvg_real *P;              /* [12 n_views] cameras                        */
+    mvg_real *X;              /* [4 n_points] homogeneous points             */
+    unsigned char *view_ok;   /* [n_views] 1 = camera estimated (NULL: all)  */
+    unsigned char *point_ok;  /* [n_points] 1 = point estimated (NULL: all)  */
+    int ref_view;             /* the view whose camera is (I | 0)            */
+} mvg_projective;
+
+/* A Euclidean reconstruction.  The caller owns the arrays. */
+typedef struct mvg_euclidean {
+    int n_views, n_points;
+    mvg_real K[9];            /* common calibration, K33 = 1                 */
+    mvg_real *R;              /* [9 n_views] rotations                       */
+    mvg_real *t;              /* [3 n_views] translations (x ~ K(RX + t))    */
+    mvg_real *X;              /* [3 n_points] points                         */
+    unsigned char *view_ok;   /* [n_views] (NULL: all)                       */
+    unsigned char *point_ok;  /* [n_points] (NULL: all)                      */
+} mvg_euclidean;
+
+/* ---------------------------------- stage 1: projective reconstruction (§6) */
+
+typedef struct mvg_recon_projective_options {
+    int min_shared;           /* tracks the initial pair must share (>= 8; 8)  */
+    int min_resection;        /* reconstructed points a view must see to be
+                                 added by DLT resection (>= 6; 6)             */
+    int pair_iter;            /* LM iterations refining the initial pair (30)  */
+    int step_iter;            /* LM iterations after each added view (10;
+                                 0 = none)                                   */
+    int final_iter;           /* LM iterations of the final bundle (100)       */
+    mvg_real max_ray_ratio;   /* a point is triangulated only when the
+                                 smallest/second singular value ratio of its
+                                 DLT system is below this (0.1): rays too
+                                 close to parallel are left for later        */
+} mvg_recon_projective_options;
+
+typedef struct mvg_recon_projective_report {
+    int pair[2];              /* the initial pair (pair[0] is the reference)   */
+    int pair_shared;          /* tracks the pair shares                        */
+    int n_views_ok;           /* views with a camera                           */
+    int n_points_ok;          /* tracks with a point                           */
+    int n_obs_used;           /* observations in the final bundle              */
+    int first_failed_view;    /* a view left out (-1: none)                    */
+    mvg_real rms_before;      /* RMS reprojection error before / after the   */
+    mvg_real rms_after;       /*   final bundle, in the input's units (px)     */
+    int ba_iterations;        /* of the final bundle                           */
+    mvg_status ba_status;
+} mvg_recon_projective_report;
+
+void mvg_recon_projective_options_default(mvg_recon_projective_options *o);
+/* An upper bound of the arena bytes mvg_recon_projective needs (SIZE_MAX on
+ * overflow, 0 for invalid tracks or options). */
+size_t mvg_recon_projective_workspace(const mvg_tracks *t,
+                                      const mvg_recon_projective_options *o);
+
+/* Projective reconstruction from tracks with missing data (Hartley §6,
+ * §10 step 1).  Image points are normalized (one similarity for all views:
+ * centroid 0, mean distance sqrt 2) for conditioning and the result is
+ * expressed back in the input's coordinates.  The initial pair is the one
+ * sharing the most tracks (among those within 90% of the most, the one with
+ * the largest mean image displacement); its F (normalized 8-point) is
+ * factored into (I | 0), (M | p') (§6), the shared points triangulated and
+ * the pair refined by LM; then views are added one at a time, always the
+ * one that sees the most reconstructed points, by DLT resection from >= 6
+ * of them; a track gets its point (DLT) as soon as two of its views have
+ * cameras; finally all cameras (12 parameters; the reference held at
+ * (I | 0)) and homogeneous points are refined by the block-sparse LM.
+ * Triangulation and resection are homogeneous (points may lie anywhere,
+ * including near the plane at infinity of the projective frame).
+ * @param out  n_views, n_points must equal the tracks'; P, X, view_ok and
+ *             point_ok must be given; ref_view is set.  Cameras are scaled
+ *             to unit norm (the reference is exactly (I | 0)), points to
+ *             unit norm.
+ * @return MVG_OK (some views may be left out: view_ok, report);
+ *   MVG_EINVAL (NULL, size mismatch, invalid tracks: see
+ *   mvg_tracks_validate); MVG_EDEGENERATE (no pair shares min_shared
+ *   tracks, or its F is degenerate); MVG_ENOMEM; an error of the final
+ *   bundle other than MVG_ENOCONV. */
+mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
+                                mvg_projective *out, mvg_recon_projective_report *rep,
+                                mvg_arena *ws);
+
+/* ------------------------------------------------- stage 3: K from v (§8) */
+
+typedef struct mvg_recon_kinf_info {
+    mvg_real C[9];            /* C = K K^T of the result (on MVG_ENOTPD: the
+                                 solved C, scaled to C33 = 1)                */
+    mvg_real eig[6];          /* eigenvalues of X^T X, ascending (of the
+                                 second, K-conjugated pass on MVG_OK)        */
+    mvg_real null_ratio;      /* eig[0] / eig[1]: near 0 well determined,
+                                 near 1 (the second direction is as good)
+                                 C is not determined by the data            */
+    int n_used;               /* views i != ref that contributed             */
+} mvg_recon_kinf_info;
+
+size_t mvg_recon_k_from_plane_workspace(int n_views);
+
+/* K from the plane at infinity (Hartley §8).  For every estimated view
+ * i != ref, B_i = alpha_i A_i (I + t_i v^T) = alpha_i (A_i - p_i v^T) with
+ * det B_i = 1; the 9 equations C B_i^-T = B_i C (eq. (6)) in the six
+ * entries of the symmetric C are stacked into X (9(N-1) x 6); C is the
+ * eigenvector of X^T X of the least eigenvalue (Jacobi), K the upper
+ * triangular Cholesky factor C = K K^T scaled to K33 = 1.  A second pass
+ * solves the same equations for B'' = K1^-1 B K1 (K1 from the first), in
+ * which C'' ~ I: the answer does not depend on the pixel units (float).
+ * @param pr   projective reconstruction (only P, view_ok, ref_view read)
+ * @param v    the plane (v^T, 1) that goes to infinity
+ * @param K    out: calibration (written on MVG_OK only)
+ * @param info out (may be NULL): C, eigenvalues, conditioning; written on
+ *             MVG_OK, MVG_ENOTPD and MVG_ESINGULAR
+ * @return MVG_OK; MVG_EINVAL (NULL, bad sizes, NaN, ref camera not (I|0));
+ *   MVG_EDEGENERATE (fewer than two estimated views besides the reference:
+ *   three views are the minimum, §8); MVG_ESINGULAR (some A_i - p_i v^T is
+ *   singular: v passes through that camera's centre); MVG_ENOTPD (C is not
+ *   positive definite: no K for this v, try another, §9); MVG_ENOMEM. */
+mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
+                                  mvg_real K[9], mvg_recon_kinf_info *info,
+                                  mvg_arena *ws);
+
+/* §8.1 affine information in place of the cheiral LP.  Points are
+ * homogeneous 4-vectors of the projective frame. */
+
+size_t mvg_recon_affine_workspace(void);
+/* The vanishing point (on the plane at infinity) of two lines known to be
+ * parallel in the scene, the first through a0, a1, the second through b0,
+ * b1: their meeting point, in the least-squares sense when noise makes
+ * them skew.  X[4] out (unit norm).  MVG_EDEGENERATE: the lines coincide
+ * or a line's two points coincide.  Workspace mvg_recon_affine_workspace. */
+mvg_status mvg_recon_vanishing_parallel(const mvg_real a0[4], const mvg_real a1[4],
+                                        const mvg_real b0[4], const mvg_real b1[4],
+                                        mvg_real X[4], mvg_arena *ws);
+/* The point at infinity of the line through collinear points o, a, b whose
+ * scene distances satisfy |OA| / |OB| = ra / rb (a and b on the same side
+ * of o, ra != rb).  MVG_EDEGENERATE: a is not on the line o b, or the
+ * points coincide.  No workspace. */
+mvg_status mvg_recon_vanishing_ratio(const mvg_real o[4], const mvg_real a[4],
+                                     const mvg_real b[4], mvg_real ra, mvg_real rb,
+                                     mvg_real X[4]);
+/* The plane v through n >= 3 points at infinity (least squares for n > 3):
+ * (v^T, 1) Y_k = 0.  MVG_EDEGENERATE: n < 3, collinear points, or the
+ * plane passes through the origin of the frame (the reference camera
+ * centre). */
+size_t mvg_recon_plane_from_points_workspace(int n);
+mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
+                                       mvg_arena *ws);
+
+/* ---------------------------------------- stage 2: quasi-affine LP (§9) */
+
+typedef struct mvg_recon_cheiral_report {
+    int feasible[2];          /* [0]: det A' > 0 for all views, [1]: < 0     */
+    mvg_real margin[2];       /* LP optimum delta for each (<= 0: infeasible) */
+    mvg_real v[2][3];         /* plane of each LP                             */
+    int lp_iterations[2];
+    int chosen;               /* which v was returned (0 or 1)                */
+    int n_sign_conflicts;     /* observations whose depth sign disagrees with
+                                 the eps_i eta_j chosen (noise or outliers)  */
+    int n_rows;               /* inequalities (7) + (8) in each LP            */
+} mvg_recon_cheiral_report;
+
+size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
+
+/* Signs, then the cheiral LP (Hartley §9).  eps_i, eta_j = +-1 are chosen
+ * so that every observed w_ij = (eps_i eta_j P_i X_j)_3 > 0 (by propagation
+ * from the reference view, majority vote); each point is scaled to unit
+ * norm; the inequalities (7) (v^T 1) X_j > 0 and (8) (1 + t_i^T v) det A_i
+ * > 0, written without A_i^-1 as det A_i - v^T adj(A_i) p_i > 0 and scaled
+ * to unit coefficient norm, get a margin delta (capped at 1; v boxed to
+ * |v_k| <= 1e6 so the LP is bounded); both signs of det A' are solved and
+ * the one with the larger margin is returned.
+ * @param t     the tracks (the visibility of each point)
+ * @param pr    in/out: cameras and points are multiplied by eps_i, eta_j and
+ *              the points normalized (the same projective reconstruction)
+ * @param v     out: the plane of the quasi-affine reconstruction
+ * @return MVG_OK; MVG_EINVAL; MVG_EINFEASIBLE (no sign has a positive
+ *   margin: the reconstruction is not of a real scene - outliers);
+ *   MVG_ENOMEM; an LP failure status (MVG_ENOCONV). */
+mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
+                                  mvg_real v[3], mvg_recon_cheiral_report *rep,
+                                  mvg_arena *ws);
+
+/* ------------------------------------- stage 5: projective -> Euclidean (§7) */
+
+typedef struct mvg_recon_p2e_options {
+    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
+    int max_iter;             /* LM iterations (default 200)                  */
+} mvg_recon_p2e_options;
+
+typedef struct mvg_recon_p2e_report {
+    mvg_real initial_cost;    /* sum_i>0 ||alpha_i X_i - I||^2, eq. (5)       */
+    mvg_real final_cost;
+    int iterations;
+    mvg_status lm_status;
+} mvg_recon_p2e_report;
+
+void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o);
+size_t mvg_recon_p2e_workspace(int n_views);
+
+/* Refine (K, v) by LM (Hartley §7): for each estimated view i != ref,
+ * (A_i - p_i v^T) K = K'_i R_i by RQ (eq. (4)), X_i = K^-1 K'_i scaled by
+ * alpha_i so that the squares of its diagonal sum to 3 and det > 0; the
+ * residuals are the six upper-triangular entries of alpha_i X_i - I, eq.
+ * (5).  8 parameters (fewer with the flags; a constrained entry of the
+ * input K is overwritten by its constraint).
+ * @param K, v  in: start (e.g. from stage 3); out: the refined values
+ * @return MVG_OK (also when the LM stopped at its iteration limit: see
+ *   rep->lm_status); MVG_EINVAL (NULL, bad sizes, NaN, K not upper
+ *   triangular with a positive diagonal and K33 = 1); MVG_EDEGENERATE
+ *   (fewer than 2 views besides the reference); MVG_ENOMEM; MVG_ENONFINITE
+ *   (a camera became singular). */
+mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *o,
+                         mvg_real K[9], mvg_real v[3], mvg_recon_p2e_report *rep,
+                         mvg_arena *ws);
+
+size_t mvg_recon_upgrade_workspace(void);
+/* Apply H = [K^-1 0; v^T 1] (Hartley (2)): each camera P_i H^-1 = s_i K'_i
+ * Q_i (RQ); R_i = sign(s_i) Q_i (det +1), t_i = K^-1 p_i / s_i with s_i the
+ * mean of diag(K^-1 K'_i) signed; points (H X_j) made inhomogeneous.  If
+ * most observed depths come out negative the scene is replaced by its point
+ * reflection (X -> -X, t -> -t), which has the same images.  eu->K = K.
+ * out->n_views/n_points must equal pr's; view_ok/point_ok copied (when
+ * both given).  A point on the plane v (at infinity) is marked not ok.
+ * @return MVG_OK; MVG_EINVAL; MVG_ESINGULAR (a camera singular under H);
+ *   MVG_ENOMEM. */
+mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
+                             const mvg_real K[9], const mvg_real v[3],
+                             mvg_euclidean *out, mvg_arena *ws);
+
+/* ----------------------------------- stage 6: Euclidean bundle adjustment (§5) */
+
+typedef struct mvg_recon_ebundle_options {
+    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
+    int max_iter;             /* LM iterations (100)                           */
+    int covariance;           /* nonzero (default): K standard deviations      */
+} mvg_recon_ebundle_options;
+
+typedef struct mvg_recon_ebundle_report {
+    mvg_real rms_before;      /* RMS reprojection error (input units, px)      */
+    mvg_real rms_after;
+    int iterations;
+    mvg_status ba_status;     /* of the block-sparse LM (MVG_ENOCONV kept)     */
+    int n_obs_used;
+    int scale_view;           /* the view whose t coordinate fixes the scale   */
+    int cov_ok;               /* k_sd valid                                    */
+    mvg_real sigma;           /* residual standard deviation (px) used        */
+    mvg_real k_sd[5];         /* standard deviations of (k_u, s, p_u, k_v, p_v)
+                                 from the reduced normal equations (0 = fixed) */
+    mvg_real k_corr_min_eig;  /* least eigenvalue of the correlation matrix of
+                                 the free K parameters (near 0: a combination
+                                 of them is not determined)                  */
+    mvg_real k_weak_dir[5];   /* its eigenvector (over k_u, s, p_u, k_v, p_v)   */
+} mvg_recon_ebundle_report;
+
+void mvg_recon_ebundle_options_default(mvg_recon_ebundle_options *o);
+/* Upper bound of the arena bytes (0: invalid input, SIZE_MAX: overflow). */
+size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
+                                        const mvg_recon_ebundle_options *o);
+
+/* Euclidean bundle adjustment with one shared K (Hartley §5, §10 step 5):
+ * parameters K (k_u/k_v, s, p_u, k_v, p_v, with the flags' constraints
+ * held), each camera's R as incremental Euler angles about its current
+ * rotation (folded back after every step, §5) and t, and the points; the
+ * reference view (R = I, t = 0: the first view with R = I and t = 0 in
+ * io, else view 0) is held fixed, and the largest translation coordinate
+ * of the view farthest from it fixes the scale.  Works in normalized image
+ * coordinates internally; io keeps the input's units.
+ * @param io  in: the start (from mvg_recon_upgrade); out: refined
+ * @return MVG_OK (also on the iteration limit; rep->ba_status); MVG_EINVAL;
+ *   MVG_EDEGENERATE (fewer than 2 estimated views); MVG_ENOMEM; an LM
+ *   failure (MVG_ENONFINITE). */
+mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                                  mvg_euclidean *io, mvg_recon_ebundle_report *rep,
+                                  mvg_arena *ws);
+
+/* ------------------------------------ stage 4: search the cheiral region */
+
+typedef struct mvg_recon_search_options {
+    int n_candidates;         /* positive-definite candidates to refine (8)   */
+    int max_tries;            /* planes drawn at most (5000)                  */
+    uint64_t seed;            /* PRNG seed (1)                                */
+    mvg_recon_p2e_options p2e;
+} mvg_recon_search_options;
+
+#define MVG_RECON_SEARCH_KEEP 8   /* refined candidates kept in the report */
+
+typedef struct mvg_recon_search_report {
+    int tried;                /* planes for which stage 3 was run             */
+    int positive_definite;    /* ... of which gave a positive definite C      */
+    int refined;              /* successful stage-5 runs                      */
+    int fallback;             /* stage-5 runs started from a clipped C (no
+                                 plane gave a positive definite one)         */
+    int best;                 /* index (in order of refinement) of the winner;
+                                 0 = the LP plane itself                     */
+    mvg_real best_cost;       /* eq. (5) of the winner                        */
+    mvg_real lp_cost;         /* eq. (5) from the LP plane (-1 if not PD)     */
+    int n_kept;               /* refined candidates below, by eq. (5) ascending */
+    mvg_real kept_K[MVG_RECON_SEARCH_KEEP][9];
+    mvg_real kept_v[MVG_RECON_SEARCH_KEEP][3];
+    mvg_real kept_cost[MVG_RECON_SEARCH_KEEP];
+} mvg_recon_search_report;
+
+void mvg_recon_search_options_default(mvg_recon_search_options *o);
+size_t mvg_recon_search_workspace(int n_views, int n_points);
+
+/* Stage 3 + 5 from the LP plane v0 and from random planes of the region
+ * the cheiral inequalities define (Hartley §9, §10 step 3): the
+ * quasi-affine reconstruction (H0 from v0) is translated so the point
+ * centroid is the origin, where the region is convex and bounded; planes
+ * are drawn uniformly along random rays from its centre (the plane at
+ * infinity of the quasi-affine frame); those with a positive-definite C
+ * are refined by stage 5, and the lowest eq. (5) wins.  If none does
+ * (the positive-definite set can be tiny with three views), stage 5 starts
+ * from the 8 planes whose §8 system came closest to a solution, with K from
+ * their C made positive definite by clipping its eigenvalues.  pr must satisfy
+ * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
+ * @param v0    the LP plane
+ * @param K, v  out: the winner
+ * @return MVG_OK; MVG_EINVAL; MVG_ENOTPD (no plane of max_tries gave a
+ *   positive-definite C); MVG_EDEGENERATE; MVG_ENOMEM. */
+mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
+                            const mvg_real v0[3], const mvg_recon_search_options *o,
+                            mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
+                            mvg_arena *ws);
+
+/* ----------------------------------------------------------- the pipeline */
+
+/* Warnings (bits of mvg_reconstruct_report.warnings). */
+#define MVG_RECON_W_FEW_VIEWS     0x001u  /* fewer than 3 views: K undetermined (§8)   */
+#define MVG_RECON_W_FEW_TRACKS    0x002u  /* fewer than 8 tracks in 2+ views           */
+#define MVG_RECON_W_SHORT_VIEW    0x004u  /* a view sees < 6 tracks: left out          */
+#define MVG_RECON_W_VIEW_LEFT_OUT 0x008u  /* a view could not be resected              */
+#define MVG_RECON_W_IDENTICAL     0x010u  /* two views show identical images           */
+#define MVG_RECON_W_COMMON_AXIS   0x020u  /* all relative rotations about one axis
+                                             (§11.3): the scale along it and the K
+                                             entries in k_weak are weakly determined */
+#define MVG_RECON_W_WEAK_K        0x040u  /* a combination of K entries is poorly
+                                             determined (k_weak, k_weak_dir)         */
+#define MVG_RECON_W_KINF_ILL      0x080u  /* the §8 system has a second near-null
+                                             direction at the final plane            */
+#define MVG_RECON_W_SIGN_CONFLICT 0x100u  /* observations disagree with cheirality
+                                             (outliers or heavy noise)               */
+#define MVG_RECON_W_NO_CONV       0x200u  /* a bundle adjustment hit its limit         */
+
+/* Static English text of one warning bit (never NULL). */
+const char *mvg_reconstruct_warning_text(unsigned bit);
+
+typedef struct mvg_reconstruct_options {
+    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS
+                                 for stages 5 and 6                         */
+    int run_bundle;           /* nonzero (default): stage 6                  */
+    int n_final;              /* distinct stage-5 solutions (by K) taken
+                                 through stage 6, the lowest reprojection
+                                 error wins (3; the eq. (5) minimum is not
+                                 always the maximum-likelihood basin)       */
+    mvg_recon_projective_options proj;
+    mvg_recon_search_options search;
+    mvg_recon_ebundle_options ebundle;
+    /* Optional: called at the start of each stage (1..6); nonzero return
+     * stops the run with MVG_ECALLBACK. */
+    int (*progress)(void *user, int stage);
+    void *progress_user;
+} mvg_reconstruct_options;
+
+/* Caller-owned arrays (n = n_views, m = n_tracks). */
+typedef struct mvg_reconstruct_result {
+    mvg_real K[9];            /* out: calibration                             */
+    mvg_real K_sd[5];         /* out: std. dev. of (k_u, s, p_u, k_v, p_v)     */
+    mvg_real *R;              /* [9 n] rotations                              */
+    mvg_real *t;              /* [3 n] translations, x ~ K (R X + t)          */
+    mvg_real *C;              /* [3 n] camera centres (may be NULL)           */
+    mvg_real *X;              /* [3 m] points                                 */
+    unsigned char *view_ok;   /* [n]                                          */
+    unsigned char *point_ok;  /* [m]                                          */
+    mvg_real *view_rms;       /* [n] RMS reprojection error per view (px; may
+                                 be NULL)                                    */
+    mvg_real rms;             /* out: overall RMS (px) of sqrt(dx^2 + dy^2)   */
+    int ref_view;             /* out: the view with R = I, t = 0 (the first
+                                 estimated view)                             */
+} mvg_reconstruct_result;
+
+typedef struct mvg_reconstruct_report {
+    int stage;                /* last stage entered (1..6; 0: input checks)    */
+    unsigned warnings;        /* MVG_RECON_W_* bits                            */
+    mvg_tracks_info tracks;   /* the input check                               */
+    int short_view;           /* a view with < 6 tracks (-1: none)             */
+    int identical[2];         /* two identical views (-1: none)                */
+    mvg_recon_projective_report proj;
+    mvg_recon_cheiral_report cheiral;
+    mvg_recon_search_report search;   /* of the winning region           */
+    int search_sign;          /* which LP region (cheiral.feasible index) won  */
+    int n_final_tried;        /* distinct candidates taken through stage 6     */
+    mvg_recon_ebundle_report ebundle;
+    mvg_real p2e_cost;        /* eq. (5) at the stage-5 solution               */
+    mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) of the Euclidean
+                                 model after stage 5                         */
+    mvg_real rms_stage6;      /* Delta_3, after stage 6                        */
+    mvg_real kinf_null_ratio; /* of the §8 system at the final plane           */
+    mvg_real common_axis[3];  /* mean relative-rotation axis (world frame)     */
+    mvg_real axis_spread_deg; /* largest angle of an axis from it              */
+    unsigned k_weak;          /* bits 0..4: k_u, s, p_u, k_v, p_v weakly
+                                 determined (relative std. dev. > 5%, or the
+                                 weak correlation direction)                 */
+} mvg_reconstruct_report;
+
+void mvg_reconstruct_options_default(mvg_reconstruct_options *o);
+/* Upper bound of the arena bytes (0: invalid input, SIZE_MAX: overflow). */
+size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
+
+/* Hartley's Euclidean reconstruction from uncalibrated views (§10): stages
+ * 1-6 above.  The result is in the frame of its reference view (the first
+ * estimated view: R = I, t = 0), at the scale the projective frame gave.
+ * @return MVG_OK (read report->warnings); MVG_EINVAL (NULL, size mismatch,
+ *   NaN/Inf or out-of-range observation: report->tracks says which);
+ *   MVG_EDEGENERATE (fewer than 3 usable views, too few tracks, coplanar
+ *   points or identical views leaving the initial pair undetermined, ...;
+ *   report->warnings and report->stage say what); MVG_ENOTPD (no plane of
+ *   the search gave a positive definite C = K K^T); MVG_EINFEASIBLE (the
+ *   cheiral LP has no solution: not a real scene, outliers); MVG_ENOMEM;
+ *   MVG_ECALLBACK.  On any failure result is untouched except
+ *   view_ok/point_ok may not be. */
+mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                                        mvg_reconstruct_result *res,
+                                        mvg_reconstruct_report *rep, mvg_arena *ws);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
