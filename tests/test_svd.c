@@ -193,6 +193,34 @@ static void test_svd_rank_deficient_and_zero(void **state)
     out_close(&o);
 }
 
+/* Square matrices with an exact zero row or column (a rank-deficient
+ * square system: the 8-point matrix of 8 points padded with a zero row).
+ * Regression: the null direction used to shrink geometrically without
+ * ever passing the relative orthogonality test (MVG_ENOCONV). */
+static void test_svd_square_zero_row(void **state)
+{
+    mvg_real A[81], At[81];
+    svd_out o;
+    mvg_rng r;
+    int trial, i, j, n;
+    (void)state;
+    mvg_rng_seed(&r, 31);
+    for (trial = 0; trial < 40; trial++) {
+        n = 3 + trial % 7;
+        tu_rand_mat(&r, n, n, A, n);
+        for (j = 0; j < n; j++) A[(trial % n) * n + j] = 0;      /* zero row */
+        check_svd(n, n, A, n, 0, &o);
+        assert_le(o.s[n - 1], TOL(4 * n) * o.s[0]);
+        assert_true(o.s[n - 2] > TOL(1000 * n) * o.s[0]);      /* rank n-1 */
+        out_close(&o);
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++) At[j * n + i] = A[i * n + j];  /* zero column */
+        check_svd(n, n, At, n, 0, &o);
+        assert_le(o.s[n - 1], TOL(4 * n) * o.s[0]);
+        out_close(&o);
+    }
+}
+
 static void test_svd_hilbert_and_graded(void **state)
 {
     const int n = 8;
@@ -557,6 +585,7 @@ int main(void)
         cmocka_unit_test(test_svd_random_shapes),
         cmocka_unit_test(test_svd_known_values),
         cmocka_unit_test(test_svd_rank_deficient_and_zero),
+        cmocka_unit_test(test_svd_square_zero_row),
         cmocka_unit_test(test_svd_hilbert_and_graded),
         cmocka_unit_test(test_svd_tall_and_wide),
         cmocka_unit_test(test_svd_extreme_scale),

@@ -83,6 +83,22 @@ static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, si
     mvg_real tol = MVG_EPS * MVG_M(sqrt)((mvg_real)(len > 1 ? len : 1));
     for (sweep = 1; sweep <= SVD_MAX_SWEEPS; sweep++) {
         int rotated = 0;
+        /* Rows whose squared norm falls below eps^4 times the largest (a
+         * singular value below eps^2 sigma_max: zero to working precision)
+         * are left alone.  Without this floor a null direction (e.g. a
+         * square matrix with a zero row) never becomes relatively
+         * orthogonal: each rotation removes its component along a large row,
+         * the rounding of that component leaves a residue of the same
+         * relative size, and the row shrinks geometrically to underflow
+         * without the test below ever passing.  eps^2 (not eps) keeps the
+         * high relative accuracy of graded matrices down to ~1e-30. */
+        mvg_real big = 0, floor2;
+        for (i = 0; i < n; i++) {
+            mvg_real a, b, c;
+            dots(len, G + (size_t)i * ldg, G + (size_t)i * ldg, &a, &b, &c);
+            if (a > big) big = a;
+        }
+        floor2 = big * (MVG_EPS * MVG_EPS) * (MVG_EPS * MVG_EPS);
         for (i = 0; i < n - 1; i++) {
             mvg_real *gi = G + (size_t)i * ldg;
             for (j = i + 1; j < n; j++) {
@@ -91,6 +107,7 @@ static int jacobi_rows(int n, int len, mvg_real *G, size_t ldg, mvg_real *Vt, si
                 dots(len, gi, gj, &a, &b, &c);
                 if (!(MVG_M(fabs)(c) > tol * MVG_M(sqrt)(a) * MVG_M(sqrt)(b)))
                     continue;
+                if (a <= floor2 || b <= floor2) continue;
                 rotated = 1;
                 /* Rutishauser's rotation: cot 2theta = (b - a) / (2c),
                  * t = tan theta the smaller root (Golub & Van Loan 8.5.2) */
