@@ -180,7 +180,7 @@ mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
 
     if (!uv || !R || !t || !S || !ws || m < 1 || n < 1 || ld < 2 * m)
         return MVG_EINVAL;
-    if ((int)model < 0 || (int)model > (int)MVG_AFFINE_GENERIC) return MVG_EINVAL;
+    if ((unsigned)model > (unsigned)MVG_AFFINE_GENERIC) return MVG_EINVAL;
     need_f = model == MVG_AFFINE_WEAK_PERSPECTIVE || model == MVG_AFFINE_PARAPERSPECTIVE;
     if (need_f) {
         if (!f) return MVG_EINVAL;
