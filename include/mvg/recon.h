@@ -316,7 +316,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
 /* ------------------------------------ stage 4: search the cheiral region */
 
 typedef struct mvg_recon_search_options {
-    int n_candidates;         /* positive-definite candidates to refine (8)   */
+    int n_candidates;         /* positive-definite candidates to refine (32)  */
     int max_tries;            /* planes drawn at most (5000)                  */
     uint64_t seed;            /* PRNG seed (1)                                */
     mvg_recon_p2e_options p2e;

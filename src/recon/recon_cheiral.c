@@ -278,7 +278,7 @@ static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const m
 void mvg_recon_search_options_default(mvg_recon_search_options *o)
 {
     if (!o) return;
-    o->n_candidates = 8;
+    o->n_candidates = 32;
     o->max_tries = 5000;
     o->seed = 1;
     mvg_recon_p2e_options_default(&o->p2e);
