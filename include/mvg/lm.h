@@ -11,7 +11,7 @@
  * ||eps||^2).
  *
  * ---------------------------------------------------------------- algorithm
- * (the block-sparse LM of mvg/ba.h uses the same conventions)
+ * (these are the conventions the block-sparse LM is meant to follow)
  *
  * 1. Whitening.  W = S^T S with S = I, diag(sqrt(w_i)), or S = L^T from the
  *    Cholesky factor W = L L^T.  The solver works on e = S eps and
@@ -19,14 +19,16 @@
  *    g = A^T e = J^T W eps (Hartley §4.3: J^T C^-1 J delta = J^T C^-1 eps).
  * 2. Damping (one "iteration" = one Jacobian, Hartley §4.2):
  *      N' delta = g,   N' = N + lambda D,
- *    with D = diag(N_ii) (Marquardt: N'_ii = (1 + lambda) N_ii) or D = I
- *    (Levenberg, option MVG_LM_LEVENBERG).  A column of J that vanishes
- *    (N_ii == 0, so g_i == 0 and delta_i == 0) gets D_ii = max_j N_jj to
- *    keep N' positive definite.  The system is solved in the scaled
- *    unknowns y_i = c_i delta_i, c_i = sqrt(that Marquardt D_ii) (Jacobi
- *    scaling, exact in exact arithmetic), so the tests of step 3 do not
- *    depend on the units of x; with Marquardt damping the iterates are
- *    invariant under a rescaling x -> diag(s) x.
+ *    with D = diag(N_ii) (Marquardt, the default: N'_ii = (1 + lambda) N_ii),
+ *    D = I (Levenberg, MVG_LM_LEVENBERG), or D_ii = the largest N_ii met so
+ *    far (MVG_LM_MARQUARDT_MAX, Moré's scaling).  A column of J that
+ *    vanishes (N_ii == 0, so g_i == 0 and delta_i == 0) gets D_ii =
+ *    max_j N_jj to keep N' positive definite.  The system is solved in the
+ *    scaled unknowns y_i = c_i delta_i, c_i = sqrt(D_ii) of the Marquardt
+ *    kinds (sqrt(N_ii) for Levenberg): Jacobi scaling, exact in exact
+ *    arithmetic, so the tests of step 3 do not depend on the units of x;
+ *    with either Marquardt kind the iterates are invariant under a
+ *    rescaling x -> diag(s) x.
  *    lambda starts at options.lambda0 (1e-3).  A trial x + delta whose cost
  *    is strictly lower is accepted and lambda /= lambda_down (10), but never
  *    below MVG_EPS (unless lambda0 was already below it).  Otherwise
@@ -65,8 +67,9 @@
  *
  * ---------------------------------------------------------------- statuses
  * mvg_lm_solve returns
- *   MVG_OK          converged (gradient, increment, cost) or no further
- *                   reduction possible (lambda_max); x holds the solution;
+ *   MVG_OK          converged (gradient, increment, small cost, cost) or
+ *                   no further reduction possible (lambda_max); x holds the
+ *                   solution;
  *   MVG_ENOCONV     max_iter reached; x holds the best point found;
  *   MVG_ECALLBACK   a callback (func, jac, after_step, progress) returned
  *                   nonzero; x holds the last accepted point;
@@ -173,7 +176,8 @@ typedef struct mvg_lm_options {
 typedef enum mvg_lm_termination {
     MVG_LM_NOT_RUN = 0,         /* never started (report of a failed check)  */
     MVG_LM_CONV_GRAD,           /* gradient test 5; x is a stationary point  */
-    MVG_LM_CONV_STEP,           /* increment below xtol                      */
+    MVG_LM_CONV_STEP,           /* increment below xtol, or too small to
+                                   change x                                  */
     MVG_LM_CONV_COST,           /* relative cost reduction below ftol        */
     MVG_LM_CONV_SMALL_COST,     /* C <= ctol C(x0)                           */
     MVG_LM_NO_REDUCTION,        /* lambda > lambda_max: no step lowers C; x
@@ -202,9 +206,9 @@ typedef struct mvg_lm_report {
 /* Fill o with the defaults listed in mvg_lm_options.  o NULL: no-op. */
 void mvg_lm_options_default(mvg_lm_options *o);
 /* MVG_OK if every option is in range (max_iter >= 1, lambda0 >= 0,
- * ctol >= 0,
- * lambda_up > 1, lambda_down > 1, lambda_max > lambda0, tolerances >= 0,
- * diff_rel > 0 or diff_abs > 0, enums valid), MVG_EINVAL otherwise. */
+ * lambda_up > 1, lambda_down > 1, lambda_max > lambda0, xtol, ftol, gtol,
+ * ctol >= 0, diff_rel > 0 or diff_abs > 0, nonfinite_retry 0 or 1, enums
+ * valid, all finite), MVG_EINVAL otherwise. */
 mvg_status mvg_lm_options_check(const mvg_lm_options *o);
 
 /* Static name of a termination reason ("converged: gradient", ...). */
