@@ -1,0 +1,38 @@
+/* src/recon/recon_internal.h - private helpers shared by the recon stages
+ * (mvg__ prefix, not installed). */
+#ifndef MVG_RECON_INTERNAL_H
+#define MVG_RECON_INTERNAL_H
+#include "mvg/recon.h"
+
+/* 1 if view i of pr is estimated */
+#define MVG__VIEW_OK(pr, i) (!(pr)->view_ok || (pr)->view_ok[i])
+#define MVG__POINT_OK(pr, j) (!(pr)->point_ok || (pr)->point_ok[j])
+
+/* Validate the header of a projective reconstruction (sizes, pointers,
+ * ref_view in range and estimated, estimated cameras and points finite,
+ * reference camera (I | 0) to 1e3 MVG_EPS of its norm). */
+mvg_status mvg__proj_check(const mvg_projective *pr);
+
+/* A' = A - p v^T for camera P = (A | p) (Hartley §7: A (I + t v^T)). */
+void mvg__plane_left(const mvg_real P[12], const mvg_real v[3], mvg_real Ap[9]);
+
+/* Number of estimated views other than the reference. */
+int mvg__other_views(const mvg_projective *pr);
+
+/* Upper-triangular K from (k_u, s, p_u, k_v, p_v). */
+void mvg__k_from_params(const mvg_real q[5], mvg_real K[9]);
+void mvg__k_to_params(const mvg_real K[9], mvg_real q[5]);
+
+/* Homogeneous DLT triangulation from k views (cameras Ps[v], points
+ * x[2v], x[2v+1]) and homogeneous DLT resection from n >= 6 points X (4
+ * each) and images x (2 each); *ratio = smallest / second smallest
+ * singular value of the system.  mvg_triangulate_dlt / mvg_resection_dlt
+ * (geom) take Euclidean points, which a projective frame cannot promise. */
+size_t mvg__tri_h_workspace(int nv);
+mvg_status mvg__tri_h(int k, const mvg_real *const *Ps, const mvg_real *x, mvg_real X[4],
+                      mvg_real *ratio, mvg_arena *ws);
+size_t mvg__resect_h_workspace(int n);
+mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P[12],
+                         mvg_real *ratio, mvg_arena *ws);
+
+#endif
