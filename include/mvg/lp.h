@@ -1,4 +1,4 @@
-/* mvg/lp.h - dense bounded primal simplex for linear programs.
+/* mvg/lp.h - bounded revised simplex (primal and dual) for linear programs.
  *
  * Problem (all vectors in mvg_real, A row-major):
  *
@@ -16,23 +16,28 @@
  *
  * Method: revised simplex on [A  -I] (x, s) = 0 with one logical s_i = a_i^T x
  * per row carrying the row bounds; all variables bounded (bound flips in the
- * ratio test).  If the all-logical start is dual feasible (the cheiral LP;
- * min c^T x with c >= 0 at lower bounds) a dual simplex (largest violation
- * leaves, Harris dual ratio test) runs first.  Otherwise, or when the dual
- * stalls, composite primal phase 1 minimises the sum of bound violations
- * with a long-step (breakpoint-passing) ratio test; phase 2 the cost; the
- * primal simplex always makes the final optimality check.  Dantzig pricing with a Harris two-pass ratio test; after
- * opts.stall_limit consecutive degenerate steps the solver switches to
- * Bland's rule (smallest index enters, smallest index leaves among ties)
- * until the objective moves, so degenerate problems terminate.  The basis
- * inverse is kept in product form (eta file, dense vectors of length rows)
- * starting from B0 = -I, and reinverted with partial pivoting every
- * MVG_LP_REFACTOR updates (fewer, down to 8, when min(rows, cols) is
- * small); x_B is then recomputed from scratch.  Rows and
- * columns are scaled by powers of two (geometric mean passes, then
- * equilibration), so the tolerances in mvg_lp_options apply to data of
- * unit size; the cost is not rescaled (dual_tol is absolute on c_j times
- * the column scale).
+ * ratio test).
+ * - If the all-logical start is dual feasible (the cheiral LP; min c^T x
+ *   with c >= 0 at lower bounds) a dual simplex (largest violation leaves,
+ *   Harris dual ratio test) runs first.
+ * - Otherwise, or when the dual stalls, composite primal phase 1 minimises
+ *   the sum of bound violations with a long-step (breakpoint-passing) ratio
+ *   test; phase 2 minimises the cost.  The primal simplex always makes the
+ *   final optimality check, after a fresh reinversion.
+ * - Pricing: Dantzig (largest |d_j|); ratio test: Harris two-pass.
+ * - Anti-cycling: after opts.stall_limit consecutive degenerate steps the
+ *   bounds of the basic variables are widened by small random amounts
+ *   (removed again at the end, the primal then cleans up); if it stalls
+ *   again, Bland's rule (smallest index enters, smallest index leaves
+ *   among ties) until the objective moves.
+ * - Basis inverse in product form (eta file) from B0 = -I, reinverted with
+ *   partial pivoting every MVG_LP_REFACTOR updates (fewer, down to 8, when
+ *   min(rows, cols) is small); x_B is then recomputed from scratch;
+ *   dependent basic columns found there are replaced by logicals.
+ * - Rows and columns are scaled by powers of two (geometric mean passes,
+ *   then equilibration), so the tolerances in mvg_lp_options apply to data
+ *   of unit size; the cost is not rescaled (dual_tol is absolute on c_j
+ *   times the column scale).
  *
  * A and the etas are stored packed (nonzeros only), so an iteration costs
  * about nnz(A) + nnz(etas) + rows.  The workspace is sized for the dense
@@ -47,24 +52,35 @@
  *      c^T x - (sum_i y_i * b_i(active) + sum_j z_j * bound_j(active)) = 0.
  *
  * Example (Hartley §9: maximise the margin delta subject to
- * f_i^T v - delta >= g_i with v in R^3 free; delta capped at 1 so the LP is
- * never unbounded):
+ * f_i^T v - delta >= g_i, i < N, with v in R^3 free; delta is capped at 1 so
+ * the LP is never unbounded).  f is N x 3 row-major, g has N entries; A
+ * (4 N), lo, up (N) are the caller's storage, ws an arena with at least
+ * mvg_lp_workspace(N, 4) bytes free:
  *
- *      mvg_real A[N * 4], lo[N], up[N], c[4] = {0, 0, 0, 1}, x[4];
- *      mvg_real clo[4] = {-MVG_LP_INF, -MVG_LP_INF, -MVG_LP_INF, -MVG_LP_INF};
- *      mvg_real cup[4] = {MVG_LP_INF, MVG_LP_INF, MVG_LP_INF, 1};
- *      for (i = 0; i < N; i++) {         // row i: f_i^T v - delta >= g_i
- *          A[4*i+0..2] = f_i;  A[4*i+3] = -1;  lo[i] = g_i;  up[i] = MVG_LP_INF;
- *      }
+ *      static const mvg_real c[4] = {0, 0, 0, 1};
+ *      static const mvg_real clo[4] = {-MVG_LP_INF, -MVG_LP_INF, -MVG_LP_INF, -MVG_LP_INF};
+ *      static const mvg_real cup[4] = {MVG_LP_INF, MVG_LP_INF, MVG_LP_INF, 1};
  *      mvg_lp_problem p = {0};
+ *      mvg_lp_report rep;
+ *      mvg_real x[4];
+ *      for (i = 0; i < N; i++) {              // row i: f_i^T v - delta >= g_i
+ *          A[4 * i + 0] = f[3 * i + 0];
+ *          A[4 * i + 1] = f[3 * i + 1];
+ *          A[4 * i + 2] = f[3 * i + 2];
+ *          A[4 * i + 3] = -1;
+ *          lo[i] = g[i];
+ *          up[i] = MVG_LP_INF;
+ *      }
  *      p.rows = N; p.cols = 4; p.A = A; p.lda = 4; p.c = c;
  *      p.row_lo = lo; p.row_up = up; p.col_lo = clo; p.col_up = cup;
  *      p.maximize = 1;
- *      mvg_lp_report rep;
- *      // arena of at least mvg_lp_workspace(N, 4) bytes
- *      st = mvg_lp_solve(&p, NULL, x, NULL, NULL, &rep, &arena);
- *      // st == MVG_OK: v = x[0..2], delta = x[3] = rep.objective;
- *      // delta > 0 means the strict cheiral inequalities hold at v.
+ *      st = mvg_lp_solve(&p, NULL, x, NULL, NULL, &rep, &ws);
+ *      // MVG_OK: v = (x[0], x[1], x[2]), delta = x[3] = rep.objective.
+ *      // delta > 0: the strict inequalities hold at v; delta <= 0: they
+ *      // have no solution.  Hartley solves twice, with the camera rows (8)
+ *      // for det A' > 0 and negated for det A' < 0.
+ * This start is dual feasible (delta at its cap, v free with zero cost),
+ * so the dual simplex solves it in a few iterations of O(N) each.
  *
  * Reentrant; no allocation; scratch from the arena, given back on return.
  */
