@@ -178,8 +178,8 @@ static void test_synthetic_noise_level(void **state)
     c_true = cost_at(&pb, &o, s.x_true);
     assert_true(cost_at(&pb, &o, x) > 20 * c_true);
     assert_ok(solve(&pb, &o, x, &rep));
-    assert_true(rep.termination == MVG_BA_FTOL || rep.termination == MVG_BA_XTOL ||
-                rep.termination == MVG_BA_GTOL || rep.termination == MVG_BA_NO_DECREASE);
+    assert_true(rep.termination == MVG_BA_CONV_COST || rep.termination == MVG_BA_CONV_STEP ||
+                rep.termination == MVG_BA_CONV_GRAD || rep.termination == MVG_BA_NO_REDUCTION);
     assert_true(rep.iterations >= 2 && rep.iterations <= 50);
     assert_near(rep.final_cost, cost_at(&pb, &o, x), TOL(1));
     assert_le(rep.final_cost, c_true * (1 + 1e-6));
@@ -696,7 +696,12 @@ static void test_invalid(void **state)
     EXPECT(MVG_EINVAL);
     pb.weights = NULL;
     o.lambda0 = 0; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
-    o.lambda_factor = 1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.lambda_up = 1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.lambda_down = MVG_R(0.5); EXPECT(MVG_EINVAL);
+    assert_status(mvg_ba_options_check(&o), MVG_EINVAL);
+    mvg_ba_options_default(&o);
+    assert_ok(mvg_ba_options_check(&o));
+    assert_status(mvg_ba_options_check(NULL), MVG_EINVAL);
     o.max_iter = -1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
     o.ftol = -1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
     o.loss = MVG_BA_LOSS_HUBER; o.loss_scale = 0; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
@@ -708,7 +713,8 @@ static void test_invalid(void **state)
 #endif
 #undef EXPECT
     assert_int_equal(mvg_ba_n_params(NULL), 0);
-    assert_string_equal(mvg_ba_termination_name(MVG_BA_FTOL), "MVG_BA_FTOL");
+    assert_string_equal(mvg_ba_termination_name(MVG_BA_CONV_COST), "converged: cost");
+    assert_string_equal(mvg_ba_termination_name((mvg_ba_termination)99), "unknown termination");
 }
 
 /* Arena too small (0, a few sizes, and one byte below the peak a solve
@@ -799,7 +805,7 @@ static void test_callbacks(void **state)
     fail_at = 1;
     memcpy(x, s.x0, sizeof x);
     assert_status(solve(&pb, &o, x, &rep), MVG_ENONFINITE);
-    assert_int_equal(rep.termination, MVG_BA_NONFINITE_START);
+    assert_int_equal(rep.termination, MVG_BA_NONFINITE);
     assert_memory_equal(x, s.x0, sizeof x);
     fail_at = 2;
     assert_status(solve(&pb, &o, x, &rep), MVG_ECALLBACK);
@@ -845,7 +851,7 @@ static void test_zero_sizes(void **state)
     memset(&pb, 0, sizeof pb);
     pb.cam_dim = 9; pb.point_dim = 3; pb.project = bal_ba_project;
     assert_ok(solve(&pb, NULL, x, &rep));
-    assert_int_equal(rep.termination, MVG_BA_GTOL);
+    assert_int_equal(rep.termination, MVG_BA_CONV_GRAD);
     assert_near(rep.final_cost, 0, 0);
     pb.n_cams = 1; pb.n_points = 2; pb.n_obs = 1; pb.obs = ob;
     ob[0].cam = 0; ob[0].point = 0; ob[0].x[0] = 3; ob[0].x[1] = -2;

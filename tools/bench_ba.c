@@ -6,6 +6,9 @@
  *
  *   build/bench/bench_ba [DIR] [MAX_ITER]     (make bench-ba)
  *
+ * Times are process CPU seconds of the solve alone (reading the file and
+ * building Ceres's Problem excluded; the latter is printed separately).
+ *
  * Last line: "BA vs Ceres: worst time ratio X, worst final-cost ratio Y"
  * with mvg dense / Ceres DENSE_SCHUR and mvg CHOLMOD / Ceres SPARSE_SCHUR,
  * the worst over all problems and both pairings. */
@@ -27,12 +30,18 @@ static const char *solver_name[S_N] = {
     "(baseline)", "mvg dense", "mvg CHOLMOD", "Ceres SPARSE_SCHUR", "Ceres DENSE_SCHUR"
 };
 
-static double now(void *user)
+double bench_cpu_seconds(void)
 {
     struct timespec t;
-    (void)user;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* the mvg_ba_options.clock callback */
+static double now(void *user)
+{
+    (void)user;
+    return bench_cpu_seconds();
 }
 
 static int mvg_run(mvg_bal *b, int cholmod, const bench_opts *bo, bench_result *r)
@@ -157,7 +166,7 @@ int main(int argc, char **argv)
                b.n_cams, b.n_points, b.n_obs);
         mvg_bal_free(&b);
         printf("  %-19s %13s %13s %5s %6s %9s %9s %8s  %s\n", "solver", "initial cost",
-               "final cost", "iter", "solves", "time s", "s/solve", "peak MB", "termination");
+               "final cost", "iter", "solves", "cpu s", "s/solve", "peak MB", "termination");
         for (s = 0; s < S_N; s++) run_child(files[i], s, &bo, &r[s]);
         base = r[S_BASE].peak_kb;
         for (s = 1; s < S_N; s++) {
@@ -166,6 +175,8 @@ int main(int argc, char **argv)
                    r[s].initial_cost, r[s].final_cost, r[s].iterations, r[s].solves, r[s].time,
                    r[s].time / (r[s].solves > 0 ? r[s].solves : 1),
                    (double)(r[s].peak_kb - base) / 1024.0, r[s].term);
+            if (s >= S_CERES_SPARSE)
+                printf("  %-19s (Problem construction %.4f s, not counted)\n", "", r[s].build_time);
         }
         for (s = 0; s < 2; s++) {
             int m = s ? S_CHOLMOD : S_DENSE, c = s ? S_CERES_SPARSE : S_CERES_DENSE;

@@ -24,6 +24,11 @@ typedef struct bench_result {
     char term[64];
 } bench_result;
 
+/* Process CPU time in seconds (CLOCK_PROCESS_CPUTIME_ID): the solvers run
+ * on one thread, and CPU time is not inflated by other load on the
+ * machine the way wall time is. */
+double bench_cpu_seconds(void);
+
 /* Ceres SPARSE_SCHUR (sparse != 0) or DENSE_SCHUR on b (x updated). */
 int bench_ceres_solve(mvg_bal *b, int sparse, const bench_opts *bo, bench_result *res);
 

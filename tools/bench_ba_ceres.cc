@@ -3,7 +3,7 @@
 // SizedCostFunction<2, 9, 3>, points eliminated first (Schur ordering),
 // SPARSE_SCHUR (SuiteSparse) or DENSE_SCHUR, one thread.
 #include <cstring>
-#include <chrono>
+#include <ctime>
 #include <ceres/ceres.h>
 #include "bench_ba.h"
 
@@ -36,7 +36,7 @@ extern "C" int bench_ceres_solve(mvg_bal* b, int sparse, const bench_opts* bo,
   double* x = b->x;
   double* pts = x + 9 * static_cast<size_t>(b->n_cams);
   ceres::Problem problem;
-  const auto t_build = std::chrono::steady_clock::now();
+  const double t_build = bench_cpu_seconds();
   for (int k = 0; k < b->n_obs; k++) {
     problem.AddResidualBlock(new BalCost(b->obs[k].x[0], b->obs[k].x[1]), nullptr,
                              x + 9 * static_cast<size_t>(b->obs[k].cam),
@@ -63,11 +63,11 @@ extern "C" int bench_ceres_solve(mvg_bal* b, int sparse, const bench_opts* bo,
   o.minimizer_progress_to_stdout = false;
   o.logging_type = ceres::SILENT;
   ceres::Solver::Summary s;
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = bench_cpu_seconds();
   ceres::Solve(o, &problem, &s);
-  const auto t1 = std::chrono::steady_clock::now();
-  res->build_time = std::chrono::duration<double>(t0 - t_build).count();
-  res->time = std::chrono::duration<double>(t1 - t0).count();
+  const double t1 = bench_cpu_seconds();
+  res->build_time = t0 - t_build;
+  res->time = t1 - t0;
   res->initial_cost = s.initial_cost;
   res->final_cost = s.final_cost;
   res->iterations = s.num_successful_steps;

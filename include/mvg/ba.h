@@ -231,15 +231,17 @@ typedef enum mvg_ba_solver {
  * except MVG_BA_NOT_RUN (x untouched). */
 typedef enum mvg_ba_termination {
     MVG_BA_NOT_RUN = 0,      /* invalid input / no memory: nothing done      */
-    MVG_BA_GTOL,             /* max |gradient| <= gtol              (MVG_OK) */
-    MVG_BA_FTOL,             /* relative cost decrease <= ftol      (MVG_OK) */
-    MVG_BA_XTOL,             /* |delta| <= xtol (|x| + xtol)        (MVG_OK) */
-    MVG_BA_NO_DECREASE,      /* lambda > lambda_max without a decrease:
-                                a minimum to working precision      (MVG_OK) */
+    MVG_BA_CONV_GRAD,        /* max |J^T e| <= gtol                 (MVG_OK) */
+    MVG_BA_CONV_COST,        /* relative cost decrease <= ftol      (MVG_OK) */
+    MVG_BA_CONV_STEP,        /* |delta| <= xtol (|x| + xtol)        (MVG_OK) */
+    MVG_BA_NO_REDUCTION,     /* lambda > lambda_max without a decrease: a
+                                minimum to working precision, or a wrong
+                                Jacobian                            (MVG_OK) */
     MVG_BA_MAX_ITER,         /* max_iter iterations            (MVG_ENOCONV) */
     MVG_BA_USER_STOP,        /* progress returned nonzero     (MVG_ECALLBACK) */
     MVG_BA_CALLBACK_FAILED,  /* project/plus returned nonzero (MVG_ECALLBACK) */
-    MVG_BA_NONFINITE_START   /* NaN/Inf at the start         (MVG_ENONFINITE) */
+    MVG_BA_NONFINITE         /* NaN/Inf prediction or Jacobian at the start
+                                                              (MVG_ENONFINITE) */
 } mvg_ba_termination;
 
 /* Passed to the progress callback after every LM iteration (accepted step). */
@@ -252,20 +254,23 @@ typedef struct mvg_ba_iter {
     int n_solves;            /* linear systems solved so far                */
 } mvg_ba_iter;
 
+typedef int (*mvg_ba_progress)(void *user, const mvg_ba_iter *it);
+
 typedef struct mvg_ba_options {
     int max_iter;            /* LM iterations (accepted steps); default 100 */
     mvg_real ftol;           /* default 1e-6 (Ceres function_tolerance)     */
     mvg_real xtol;           /* default 1e-8 (Ceres parameter_tolerance)    */
     mvg_real gtol;           /* default 1e-10 (Ceres gradient_tolerance)    */
     mvg_real lambda0;        /* default 1e-3 (Hartley §4.2)                 */
-    mvg_real lambda_factor;  /* default 10: lambda *= / /= on fail/success  */
-    mvg_real lambda_max;     /* default 1e16: give up (MVG_BA_NO_DECREASE)  */
+    mvg_real lambda_up;      /* factor after a rejected step, > 1; 10       */
+    mvg_real lambda_down;    /* divisor after an accepted step, > 1; 10     */
+    mvg_real lambda_max;     /* default 1e16: give up (MVG_BA_NO_REDUCTION) */
     mvg_real min_diag;       /* default 1e-6: floor of D (zero columns)    */
     mvg_ba_loss loss;        /* default MVG_BA_LOSS_NONE                    */
     mvg_real loss_scale;     /* a > 0 in the loss, whitened residual units  */
     mvg_ba_solver solver;    /* default MVG_BA_DENSE                        */
     /* Optional progress callback; nonzero return stops (MVG_ECALLBACK). */
-    int (*progress)(void *user, const mvg_ba_iter *it);
+    mvg_ba_progress progress;
     void *progress_user;
     /* Optional clock in seconds (see "Timing" above); NULL: times are 0. */
     double (*clock)(void *user);
@@ -276,6 +281,8 @@ typedef struct mvg_ba_report {
     mvg_ba_termination termination;
     int iterations;          /* accepted LM steps                           */
     int n_solves;            /* reduced systems solved (incl. rejected)     */
+    int n_rejected;          /* trial steps that did not lower the cost
+                                (or whose system was not definite)          */
     int n_evals;             /* cost-only evaluations of all observations   */
     int n_jacobians;         /* Jacobian evaluations of all observations    */
     mvg_real initial_cost;
@@ -296,6 +303,11 @@ typedef struct mvg_ba_report {
 
 /* Defaults listed in mvg_ba_options.  o NULL: no-op. */
 void mvg_ba_options_default(mvg_ba_options *o);
+/* MVG_OK if every option is in range (max_iter >= 0, tolerances >= 0,
+ * lambda0 > 0, lambda_up > 1, lambda_down > 1, lambda_max >= lambda0,
+ * min_diag > 0, loss_scale > 0 with a loss, enums valid), MVG_EINVAL
+ * otherwise (also for NULL). */
+mvg_status mvg_ba_options_check(const mvg_ba_options *o);
 
 /* Ambient length of x, and length of the tangent layout (fixed_params).
  * 0 for a NULL problem or impossible sizes. */
@@ -331,7 +343,7 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
  *                   index out of range, NaN/Inf in x, obs or weights, a weight
  *                   not symmetric positive definite, a tangent size !=
  *                   ambient without plus, bad options (max_iter < 0,
- *                   negative tolerances, lambda0 <= 0, lambda_factor <= 1,
+ *                   negative tolerances, lambda0 <= 0, lambda_up or lambda_down <= 1,
  *                   loss_scale <= 0 with a loss); x and rep untouched;
  *   MVG_EUNSUPPORTED  MVG_BA_CHOLMOD in a build without CHOLMOD; untouched;
  *   MVG_ENOMEM      arena too small (or CHOLMOD out of memory); x and rep
@@ -340,7 +352,7 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
 mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
                         mvg_real *x, mvg_ba_report *rep, mvg_arena *ws);
 
-/* Static name of a termination reason ("MVG_BA_FTOL", ...). */
+/* Static description of a termination reason ("converged: cost", ...). */
 const char *mvg_ba_termination_name(mvg_ba_termination t);
 
 #ifdef __cplusplus

@@ -18,7 +18,8 @@ void mvg_ba_options_default(mvg_ba_options *o)
     o->xtol = MVG_R(1e-8);
     o->gtol = MVG_R(1e-10);
     o->lambda0 = MVG_R(1e-3);          /* Hartley §4.2 */
-    o->lambda_factor = MVG_R(10.0);    /* Hartley §4.2 */
+    o->lambda_up = MVG_R(10.0);        /* Hartley §4.2 */
+    o->lambda_down = MVG_R(10.0);
     o->lambda_max = MVG_R(1e16);
     o->min_diag = MVG_R(1e-6);
     o->loss = MVG_BA_LOSS_NONE;
@@ -29,15 +30,15 @@ void mvg_ba_options_default(mvg_ba_options *o)
 const char *mvg_ba_termination_name(mvg_ba_termination t)
 {
     switch (t) {
-    case MVG_BA_NOT_RUN: return "MVG_BA_NOT_RUN";
-    case MVG_BA_GTOL: return "MVG_BA_GTOL";
-    case MVG_BA_FTOL: return "MVG_BA_FTOL";
-    case MVG_BA_XTOL: return "MVG_BA_XTOL";
-    case MVG_BA_NO_DECREASE: return "MVG_BA_NO_DECREASE";
-    case MVG_BA_MAX_ITER: return "MVG_BA_MAX_ITER";
-    case MVG_BA_USER_STOP: return "MVG_BA_USER_STOP";
-    case MVG_BA_CALLBACK_FAILED: return "MVG_BA_CALLBACK_FAILED";
-    case MVG_BA_NONFINITE_START: return "MVG_BA_NONFINITE_START";
+    case MVG_BA_NOT_RUN: return "not run";
+    case MVG_BA_CONV_GRAD: return "converged: gradient";
+    case MVG_BA_CONV_COST: return "converged: cost";
+    case MVG_BA_CONV_STEP: return "converged: step";
+    case MVG_BA_NO_REDUCTION: return "no reduction (lambda > lambda_max)";
+    case MVG_BA_MAX_ITER: return "iteration limit";
+    case MVG_BA_USER_STOP: return "stopped by progress callback";
+    case MVG_BA_CALLBACK_FAILED: return "project/plus callback failed";
+    case MVG_BA_NONFINITE: return "NaN/Inf at the start";
     }
     return "unknown termination";
 }
@@ -51,7 +52,8 @@ static int ba_options_ok(const mvg_ba_options *o)
     if (!ba_finite(o->xtol) || o->xtol < 0) return 0;
     if (!ba_finite(o->gtol) || o->gtol < 0) return 0;
     if (!ba_finite(o->lambda0) || !(o->lambda0 > 0)) return 0;
-    if (!ba_finite(o->lambda_factor) || !(o->lambda_factor > 1)) return 0;
+    if (!ba_finite(o->lambda_up) || !(o->lambda_up > 1)) return 0;
+    if (!ba_finite(o->lambda_down) || !(o->lambda_down > 1)) return 0;
     if (!ba_finite(o->lambda_max) || !(o->lambda_max >= o->lambda0)) return 0;
     if (!ba_finite(o->min_diag) || !(o->min_diag > 0)) return 0;
     if (o->loss != MVG_BA_LOSS_NONE && o->loss != MVG_BA_LOSS_HUBER &&
@@ -60,6 +62,11 @@ static int ba_options_ok(const mvg_ba_options *o)
         (!ba_finite(o->loss_scale) || !(o->loss_scale > 0))) return 0;
     if (o->solver != MVG_BA_DENSE && o->solver != MVG_BA_CHOLMOD) return 0;
     return 1;
+}
+
+mvg_status mvg_ba_options_check(const mvg_ba_options *o)
+{
+    return o && ba_options_ok(o) ? MVG_OK : MVG_EINVAL;
 }
 
 /* ------------------------------------------------------------ validation */
@@ -156,7 +163,8 @@ typedef struct ba_work {
     mvg_real *delta;         /* tangent step (nt)                           */
     mvg_real *e;             /* whitened, loss-scaled residuals (2N)        */
     mvg_real *Js, *Jc, *Jp;  /* Jacobian blocks per observation             */
-    mvg_real *Y;             /* Jc^T Jp V*^-1 per observation (ct x pt)     */
+    mvg_real *Q;             /* Jp V*^-1 per observation (2 x pt)           */
+    mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *Uss, *Ucc, *Ucs; /* camera-side blocks of J^T J              */
     mvg_real *ga, *rhs;      /* -J_a^T e, reduced right-hand side (nr)      */
     mvg_real *V, *Vinv, *gb; /* point blocks of J^T J, damped inverses      */
@@ -185,7 +193,8 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     BA_REQ(Js, mvg_size_mul(2 * st, N), mvg_real);
     BA_REQ(Jc, mvg_size_mul(2 * ct, N), mvg_real);
     BA_REQ(Jp, mvg_size_mul(2 * pt, N), mvg_real);
-    BA_REQ(Y, mvg_size_mul(ct * pt, N), mvg_real);
+    BA_REQ(Q, mvg_size_mul(2 * pt, N), mvg_real);
+    BA_REQ(T, 2 * (ct > st ? ct : st), mvg_real);
     BA_REQ(Uss, st * st, mvg_real);
     BA_REQ(Ucc, mvg_size_mul(ct * ct, C), mvg_real);
     BA_REQ(Ucs, mvg_size_mul(mvg_size_mul(ct, st), C), mvg_real);
@@ -205,7 +214,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     return n;
 }
 
-#define BA_NREQ 23
+#define BA_NREQ 24
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
 {
@@ -407,6 +416,26 @@ static void ba_add_t2(int m, int n, const mvg_real *A, const mvg_real *B,
     }
 }
 
+/* C (m x n, leading dimension ldc) -= A^T T for 2-row A (2 x m) and T
+ * (2 x n): the rank-2 update at the heart of the Schur complement (every
+ * observation has two rows).  Unrolled by two columns for the compiler's
+ * SLP vectoriser. */
+static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
+                         const mvg_real *restrict T, mvg_real *restrict Cm, int ldc)
+{
+    const mvg_real *T0 = T, *T1 = T + n;
+    int i, j;
+    for (i = 0; i < m; i++) {
+        mvg_real a0 = A[i], a1 = A[m + i];
+        mvg_real *restrict c = Cm + (size_t)i * ldc;
+        for (j = 0; j + 1 < n; j += 2) {
+            c[j] -= a0 * T0[j] + a1 * T1[j];
+            c[j + 1] -= a0 * T0[j + 1] + a1 * T1[j + 1];
+        }
+        if (j < n) c[j] -= a0 * T0[j] + a1 * T1[j];
+    }
+}
+
 /* g (n) -= A^T e for 2-row A (2 x n). */
 static void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_real *g)
 {
@@ -521,7 +550,7 @@ static int ba_cam_fixed(const ba_ctx *c, int j)
 
 /* Reduced camera(+shared) system for damping lambda (Hartley §4.4):
  * M = A* - B C*^-1 B^T, rhs = r_a - B C*^-1 r_b; the damped point inverses
- * C*^-1 and Y = B C*^-1 are kept for back-substitution.  0 if a point
+ * C*^-1 are kept for back-substitution.  0 if a point
  * block is not positive definite. */
 static int ba_reduce(ba_ctx *c, mvg_real lambda)
 {
@@ -596,11 +625,11 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
             B = ba_block(c, 0, 0, &ld);
             ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld);
         }
-        for (a = k0; a < k1; a++) {                 /* Y_k = Jc^T (Jp Vi) */
+        for (a = k0; a < k1; a++) {                 /* Q_k = Jp_k C*^-1 */
             int k = w->pt_obs[a], jk = obs[k].cam;
             const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
             const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
-            mvg_real Q[2 * MVG_BA_MAX_POINT_TAN], *Y = w->Y + (size_t)k * ct * pt;
+            mvg_real *Q = w->Q + (size_t)k * 2 * pt, u0 = 0, u1 = 0;
             mvg_real *rc = w->rhs + st + (size_t)jk * ct;
             if (ba_cam_fixed(c, jk)) continue;
             for (q = 0; q < 2; q++)
@@ -610,39 +639,47 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
                     for (l = 0; l < pt; l++) s += Jp[q * pt + l] * Vi[l * pt + r];
                     Q[q * pt + r] = s;
                 }
-            memset(Y, 0, sizeof(mvg_real) * (size_t)ct * pt);
-            ba_add_t2(ct, pt, Jc, Q, Y, pt);
-            for (q = 0; q < ct; q++) {
-                mvg_real s = 0;
-                for (r = 0; r < pt; r++) s += Y[q * pt + r] * gb[r];
-                rc[q] -= s;
+            for (r = 0; r < pt; r++) {              /* r_a -= Jc^T Q r_b */
+                u0 += Q[r] * gb[r];
+                u1 += Q[pt + r] * gb[r];
             }
-            if (hs) {
+            for (q = 0; q < ct; q++) rc[q] -= Jc[q] * u0 + Jc[ct + q] * u1;
+            if (hs) {                               /* (cam, shared) -= Jc^T Q Ws^T */
+                mvg_real *T = w->T;
+                int m;
+                for (q = 0; q < 2; q++)
+                    for (m = 0; m < st; m++) {
+                        mvg_real s = 0;
+                        for (r = 0; r < pt; r++) s += Q[q * pt + r] * w->Ws[m * pt + r];
+                        T[q * st + m] = s;
+                    }
                 B = ba_block(c, hs + jk, 0, &ld);
-                ba_sub_abt(ct, st, pt, Y, w->Ws, B, ld);
+                ba_sub_rank2(ct, st, Jc, T, B, ld);
             }
         }
         for (a = k0; a < k1; a++) {                 /* camera-camera pairs */
             int k = w->pt_obs[a], jk = obs[k].cam;
-            const mvg_real *Y = w->Y + (size_t)k * ct * pt;
+            const mvg_real *Q = w->Q + (size_t)k * 2 * pt;
+            const mvg_real *Jck = w->Jc + (size_t)k * 2 * ct;
             if (ba_cam_fixed(c, jk)) continue;
             for (b = k0; b < k1; b++) {
-                int l = w->pt_obs[b], jl = obs[l].cam;
+                int l = w->pt_obs[b], jl = obs[l].cam, m;
                 const mvg_real *Jp = w->Jp + (size_t)l * 2 * pt;
                 const mvg_real *Jc = w->Jc + (size_t)l * 2 * ct;
-                mvg_real Z[2];
+                mvg_real M00 = 0, M01 = 0, M10 = 0, M11 = 0, *T = w->T;
                 if (jl > jk || ba_cam_fixed(c, jl)) continue;
-                B = ba_block(c, hs + jk, hs + jl, &ld);
-                for (q = 0; q < ct; q++) {          /* row q: (Y_k Jp_l^T) Jc_l */
-                    mvg_real *Bq = B + (size_t)q * ld;
-                    int m;
-                    Z[0] = 0; Z[1] = 0;
-                    for (r = 0; r < pt; r++) {
-                        Z[0] += Y[q * pt + r] * Jp[r];
-                        Z[1] += Y[q * pt + r] * Jp[pt + r];
-                    }
-                    for (m = 0; m < ct; m++) Bq[m] -= Z[0] * Jc[m] + Z[1] * Jc[ct + m];
+                for (r = 0; r < pt; r++) {          /* M = Q_k Jp_l^T (2 x 2) */
+                    M00 += Q[r] * Jp[r];
+                    M01 += Q[r] * Jp[pt + r];
+                    M10 += Q[pt + r] * Jp[r];
+                    M11 += Q[pt + r] * Jp[pt + r];
                 }
+                for (m = 0; m < ct; m++) {          /* T = M Jc_l (2 x ct) */
+                    T[m] = M00 * Jc[m] + M01 * Jc[ct + m];
+                    T[ct + m] = M10 * Jc[m] + M11 * Jc[ct + m];
+                }
+                B = ba_block(c, hs + jk, hs + jl, &ld);
+                ba_sub_rank2(ct, ct, Jck, T, B, ld);   /* -= Jc_k^T T */
             }
         }
     }
@@ -817,7 +854,7 @@ static mvg_status ba_run(ba_ctx *c)
     st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &cost);
     rep->n_jacobians++;
     rep->time_jacobian += ba_now(o) - t0;
-    if (st == MVG_ENONFINITE) { rep->termination = MVG_BA_NONFINITE_START; return st; }
+    if (st == MVG_ENONFINITE) { rep->termination = MVG_BA_NONFINITE; return st; }
     if (st != MVG_OK) { rep->termination = MVG_BA_CALLBACK_FAILED; return st; }
     rep->initial_cost = rep->final_cost = cost;
     t = ba_now(o);
@@ -828,7 +865,7 @@ static mvg_status ba_run(ba_ctx *c)
     for (it = 0;; it++) {
         mvg_real newcost = 0, snorm = 0, lam_used = lambda;
         int accepted = 0;
-        if (g <= o->gtol) { rep->termination = MVG_BA_GTOL; break; }
+        if (g <= o->gtol) { rep->termination = MVG_BA_CONV_GRAD; break; }
         if (it >= o->max_iter) { rep->termination = MVG_BA_MAX_ITER; break; }
         while (!accepted) {                         /* Hartley §4.2 */
             int ok;
@@ -855,7 +892,7 @@ static mvg_status ba_run(ba_ctx *c)
                 snorm = ba_norm(w->delta, c->d.nt);
                 if (snorm <= o->xtol * (ba_norm(w->xc, c->d.nx) + o->xtol)) {
                     rep->time_backsub += ba_now(o) - t;
-                    rep->termination = MVG_BA_XTOL;
+                    rep->termination = MVG_BA_CONV_STEP;
                     return MVG_OK;
                 }
                 if (ba_plus(c)) {
@@ -876,13 +913,14 @@ static mvg_status ba_run(ba_ctx *c)
             lam_used = lambda;
             if (ok) {
                 accepted = 1;
-                lambda /= o->lambda_factor;
+                lambda /= o->lambda_down;
             } else {
-                lambda *= o->lambda_factor;
+                rep->n_rejected++;
+                lambda *= o->lambda_up;
             }
         }
         rep->lambda = lambda;
-        if (!accepted) { rep->termination = MVG_BA_NO_DECREASE; break; }
+        if (!accepted) { rep->termination = MVG_BA_NO_REDUCTION; break; }
         {
             mvg_real *tmp = w->xc;                   /* accept the step */
             mvg_real old = cost;
@@ -905,7 +943,7 @@ static mvg_status ba_run(ba_ctx *c)
                     return MVG_ECALLBACK;
                 }
             }
-            if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_FTOL; break; }
+            if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_CONV_COST; break; }
         }
         t = ba_now(o);
         st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost);
