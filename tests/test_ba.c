@@ -442,7 +442,8 @@ static void test_shared_manifold(void **state)
     {   /* the sparse back end with a shared block: same path, same costs */
         mvg_ba_report rc;
         o.solver = MVG_BA_CHOLMOD;
-        o.max_iter = 8;
+        o.max_iter = 3;     /* the noise-free cost later tends to 0, where a
+                               relative comparison means nothing */
         memcpy(x, x0, sizeof x);
         (void)solve(&pb, &o, x, &rc);
         o.solver = MVG_BA_DENSE;
@@ -450,7 +451,7 @@ static void test_shared_manifold(void **state)
         (void)solve(&pb, &o, x, &rep);
         assert_int_equal(rep.n_solves, rc.n_solves);
         assert_near(rep.final_cost, rc.final_cost, 1e-9 * rep.final_cost);
-        assert_true(rep.final_cost < 1e-3 * rep.initial_cost);
+        assert_true(rep.final_cost < 0.1 * rep.initial_cost);
     }
 #endif
 }
