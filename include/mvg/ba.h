@@ -130,7 +130,9 @@
  *   }
  *
  *   The Jacobian of the camera block is then taken at Delta = I:
- *   d/dtheta (K R Delta X) with dDelta/dtheta = [e_x]_x etc.
+ *   d/dtheta (K R Delta X) with dDelta/dtheta = [e_x]_x etc.  A complete,
+ *   tested version of this model (K = (f, cx, cy)) is eu_project/eu_plus
+ *   in tests/test_ba.c; the BAL model (Rodrigues) is tools/bal_model.c.
  *
  * ------------------------------------------------------------------------
  * Timing: the library has no clock.  Give options.clock (a function
