@@ -162,6 +162,8 @@ static void check_model(mvg_affine_model gen, mvg_affine_model model, int fit_sc
     e1 = cam_frame_err(&s, o.R, o.S, fit_scale);
     e2 = cam_frame_err(&s, o.Rm, o.Sm, fit_scale);
     emir = e1 < e2 ? e2 : e1;
+    printf("affine model %d on data of model %d: shape/rotation error %.3g, mirror differs by %.3g\n",
+           (int)model, (int)gen, e1 < e2 ? e1 : e2, emir);
     assert_le(e1 < e2 ? e1 : e2, tol);
     assert_true(emir > 1e-3);         /* the mirror is a different shape */
     if (model == MVG_AFFINE_WEAK_PERSPECTIVE || model == MVG_AFFINE_PARAPERSPECTIVE) {
@@ -229,6 +231,8 @@ static void test_affine_noise_linear(void **state)
         e[i] = cam_frame_err(&s, o.R, o.S, 1);
         if (cam_frame_err(&s, o.Rm, o.Sm, 1) < e[i]) e[i] = cam_frame_err(&s, o.Rm, o.Sm, 1);
     }
+    printf("weak perspective: shape error %.3g at sigma 1e-4 px, %.3g at 1e-2 px (ratio %.1f)\n",
+           e[0], e[1], e[1] / e[0]);
     assert_true(e[0] > 0);
     assert_true(e[1] / e[0] > 20 && e[1] / e[0] < 500);   /* 100x sigma */
 }
