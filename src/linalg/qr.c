@@ -34,13 +34,39 @@ void mvg__qr_apply_one(int m, int k, const mvg_real *QR, int ldqr, mvg_real tauk
     }
 }
 
+/* As mvg__qr_apply_one, row by row (B and v are read along rows, which is
+ * what row-major storage wants), with w[nb] as scratch for w = tau B^T v;
+ * w must not overlap rows k..m-1 of B. */
+static void apply_rows(int m, int k, const mvg_real *QR, int ldqr, mvg_real tauk,
+                       int nb, mvg_real *B, int ldb, mvg_real *w)
+{
+    mvg_real *bk = B + (size_t)k * (size_t)ldb;
+    int i, j;
+    if (tauk == MVG_R(0.0)) return;
+    for (j = 0; j < nb; j++) w[j] = bk[j];
+    for (i = k + 1; i < m; i++) {
+        const mvg_real vi = MVG__AT(QR, ldqr, i, k), *bi = B + (size_t)i * (size_t)ldb;
+        for (j = 0; j < nb; j++) w[j] += vi * bi[j];
+    }
+    for (j = 0; j < nb; j++) {
+        w[j] *= tauk;
+        bk[j] -= w[j];
+    }
+    for (i = k + 1; i < m; i++) {
+        const mvg_real vi = MVG__AT(QR, ldqr, i, k);
+        mvg_real *bi = B + (size_t)i * (size_t)ldb;
+        for (j = 0; j < nb; j++) bi[j] -= vi * w[j];
+    }
+}
+
 void mvg__qr_house(int m, int n, mvg_real *A, int lda, mvg_real *tau)
 {
     int k;
     for (k = 0; k < n; k++) {
         tau[k] = house_gen(m, k, A, lda);
-        if (k + 1 < n)                            /* H_k to the trailing columns */
-            mvg__qr_apply_one(m, k, A, lda, tau[k], n - k - 1, A + k + 1, lda);
+        /* H_k to the trailing columns; tau[k+1..n-1] is not computed yet
+         * and serves as the scratch row */
+        if (k + 1 < n) apply_rows(m, k, A, lda, tau[k], n - k - 1, A + k + 1, lda, tau + k + 1);
     }
 }
 
@@ -50,9 +76,15 @@ void mvg__qr_form_q(int m, int n, const mvg_real *QR, int ldqr, const mvg_real *
     int i, j, k;
     for (i = 0; i < m; i++)
         for (j = 0; j < n; j++) MVG__AT(Q, ldq, i, j) = (i == j) ? MVG_R(1.0) : MVG_R(0.0);
-    /* Q = H_0 (H_1 (... H_{n-1} [I; 0])); H_k leaves columns < k alone */
-    for (k = n - 1; k >= 0; k--)
-        mvg__qr_apply_one(m, k, QR, ldqr, tau[k], n - k, Q + k, ldq);
+    /* Q = H_0 (H_1 (... H_{n-1} [I; 0])); H_k leaves columns < k alone.
+     * Before and after step k >= 1, row 0 of columns k..n-1 is zero (those
+     * columns started as e_j, j >= k, and H_j only touches rows >= j), so
+     * it is the scratch row; step 0 goes column by column. */
+    for (k = n - 1; k >= 1; k--) {
+        apply_rows(m, k, QR, ldqr, tau[k], n - k, Q + k, ldq, Q + k);
+        for (j = k; j < n; j++) Q[j] = MVG_R(0.0);
+    }
+    if (n > 0) mvg__qr_apply_one(m, 0, QR, ldqr, tau[0], n, Q, ldq);
 }
 
 mvg_status mvg_qr_factor(int m, int n, mvg_real *A, int lda, mvg_real *tau)
@@ -117,7 +149,7 @@ mvg_status mvg_qr(int m, int n, const mvg_real *A, int lda, mvg_real *Q, int ldq
 size_t mvg_qr_lstsq_workspace(int m, int n, int nrhs)
 {
     if (m < 0 || n < 0 || nrhs < 0) return 0;
-    return mvg_size_add(mvg_qr_workspace(m, n),
+    return mvg_size_add(mvg_size_add(mvg_qr_workspace(m, n), mvg_ws_reals((size_t)nrhs)),
                         mvg_ws_reals(mvg_size_mul((size_t)m, (size_t)nrhs)));
 }
 
@@ -138,7 +170,7 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
                         const mvg_real *B, int ldb, mvg_real *X, int ldx,
                         mvg_real *rcond, mvg_arena *ws)
 {
-    mvg_real *W, *tau, *C, mn, mx;
+    mvg_real *W, *tau, *C, *w, mn, mx;
     int i, j, k, ldw = n > 0 ? n : 1, ldc = nrhs > 0 ? nrhs : 1;
     size_t mark;
     mvg_status st = MVG_OK;
@@ -149,7 +181,8 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
     mark = mvg_arena_mark(ws);
     W = qr_scratch(m, n, A, lda, ws, &tau);
     C = mvg_arena_reals(ws, (size_t)m * (size_t)nrhs);
-    if (!W || !C) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    w = mvg_arena_reals(ws, (size_t)nrhs);
+    if (!W || !C || !w) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     diag_range(n, W, ldw, &mn, &mx);
     if (n == 0) mn = mx = MVG_R(1.0);
     if (mn <= (mvg_real)m * MVG_EPS * mx) st = MVG_ESINGULAR;  /* also mx == 0 */
@@ -157,7 +190,7 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
         for (i = 0; i < m; i++)
             for (j = 0; j < nrhs; j++) MVG__AT(C, ldc, i, j) = MVG__AT(B, ldb, i, j);
         for (k = 0; k < n; k++)                   /* C <- Q^T B */
-            mvg__qr_apply_one(m, k, W, ldw, tau[k], nrhs, C, ldc);
+            apply_rows(m, k, W, ldw, tau[k], nrhs, C, ldc, w);
         mvg__tri_solve(n, nrhs, W, ldw, 0, 0, 0, C, ldc);   /* R X = C(0:n) */
         for (i = 0; i < n; i++)
             for (j = 0; j < nrhs; j++) MVG__AT(X, ldx, i, j) = MVG__AT(C, ldc, i, j);
