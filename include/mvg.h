@@ -12,6 +12,7 @@
 #include "mvg/eig.h"
 #include "mvg/svd.h"
 #include "mvg/mat3.h"
+#include "mvg/affine.h"
 #include "mvg/ba.h"
 #include "mvg/camera.h"
 #include "mvg/fundamental.h"
