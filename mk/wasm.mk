@@ -1,0 +1,35 @@
+# mk/wasm.mk - mvg in the browser (issue 10): the library + wasm/mvg_wasm.c
+# built with Emscripten into wasm/build/mvg.wasm + ES module, the JS API
+# wasm/mvg.js, the demo wasm/demo/, and their tests.
+
+WASM_EMCC := NODE_PATH=/usr/share/nodejs emcc
+WASM_OUT := wasm/build
+WASM_LIB_SRC := $(foreach l,core linalg opt geom recon,$(sort $(wildcard src/$(l)/*.c))) src/io/tracks.c
+WASM_EXPORTS := _mvg_wasm_reconstruct,_mvg_wasm_synth,_mvg_wasm_parse,_mvg_wasm_error,_mvg_wasm_status_name,_mvg_wasm_warning_text,_mvg_wasm_free,_mvg_wasm_malloc,_mvg_wasm_heap_used,_malloc,_free
+WASM_FLAGS := -std=c99 -O3 -Wall -Wextra -Werror -Iinclude \
+   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker,node \
+   -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sFILESYSTEM=1 \
+   -sEXPORTED_FUNCTIONS=$(WASM_EXPORTS) \
+   -sEXPORTED_RUNTIME_METHODS=FS,UTF8ToString,stringToUTF8,lengthBytesUTF8
+
+$(WASM_OUT)/mvg_core.mjs: $(WASM_LIB_SRC) wasm/mvg_wasm.c $(wildcard include/mvg/*.h) mk/wasm.mk
+	@mkdir -p $(WASM_OUT)
+	$(WASM_EMCC) $(WASM_FLAGS) $(WASM_LIB_SRC) wasm/mvg_wasm.c -o $@
+	cp $(WASM_OUT)/mvg_core.wasm $(WASM_OUT)/mvg.wasm
+
+.PHONY: wasm wasm-check wasm-bench wasm-size
+wasm: $(WASM_OUT)/mvg_core.mjs
+	@raw=$$(stat -c %s $(WASM_OUT)/mvg_core.wasm); gz=$$(gzip -9 -c $(WASM_OUT)/mvg_core.wasm | wc -c); \
+	  echo "wasm: $(WASM_OUT)/mvg.wasm $$raw bytes raw, $$gz bytes gzip -9"
+
+WASM_NATIVE := build/double/tools/mvg
+wasm-check: wasm $(WASM_NATIVE)
+	node wasm/test/node_test.mjs $(WASM_NATIVE)
+	@if [ ! -f wasm/test/browser_test.mjs ]; then echo "wasm-check: no browser test yet"; \
+	elif [ -d wasm/node_modules/playwright-core ] && [ -x /usr/bin/chromium ]; then node wasm/test/browser_test.mjs; \
+	else echo "wasm-check: browser test needs 'npm ci' in wasm/ and /usr/bin/chromium"; exit 1; fi
+
+wasm-bench: wasm $(WASM_NATIVE)
+	node wasm/test/bench.mjs $(WASM_NATIVE)
+
+ci-extra:: wasm wasm-check

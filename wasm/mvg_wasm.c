@@ -1,0 +1,260 @@
+/* wasm/mvg_wasm.c - thin Emscripten entry layer behind wasm/mvg.js.
+ *
+ * Not part of the library: this glue owns memory (malloc) so that the
+ * library does not.  Each call sizes its arena from the library's size
+ * query (mvg_reconstruct_workspace), allocates it, runs, and frees it
+ * before returning; the results come back in one malloc'ed block of
+ * doubles whose layout wasm/mvg.js decodes, and which JS releases with
+ * mvg_wasm_free.  Single-threaded; no state survives a call.
+ */
+#include <stdlib.h>
+#include <string.h>
+#include <stdio.h>
+#include <malloc.h>
+#include <emscripten.h>
+#include "mvg/core.h"
+#include "mvg/recon.h"
+#include "mvg/synth.h"
+#include "mvg/tracks.h"
+#include "mvg/tracks_io.h"
+
+/* Progress: forwarded to Module.onProgress(stage) when it is set. */
+EM_JS(int, mvg_js_progress, (int stage), {
+    if (Module["onProgress"]) { return Module["onProgress"](stage) ? 1 : 0; }
+    return 0;
+});
+
+static int progress_cb(void *user, int stage)
+{
+    (void)user;
+    return mvg_js_progress(stage);
+}
+
+static char g_err[512];
+
+EMSCRIPTEN_KEEPALIVE const char *mvg_wasm_error(void) { return g_err; }
+EMSCRIPTEN_KEEPALIVE const char *mvg_wasm_status_name(int s) { return mvg_status_name((mvg_status)s); }
+EMSCRIPTEN_KEEPALIVE const char *mvg_wasm_warning_text(unsigned bit) { return mvg_reconstruct_warning_text(bit); }
+EMSCRIPTEN_KEEPALIVE void mvg_wasm_free(void *p) { free(p); }
+EMSCRIPTEN_KEEPALIVE void *mvg_wasm_malloc(int n) { return malloc(n > 0 ? (size_t)n : 1); }
+/* Bytes in use by malloc (for the leak check). */
+EMSCRIPTEN_KEEPALIVE int mvg_wasm_heap_used(void) { return (int)mallinfo().uordblks; }
+
+/* Observations as [view, track, x, y] quadruples of doubles -> tracks. */
+static mvg_obs *obs_from(const double *q, int n_obs)
+{
+    int i;
+    mvg_obs *o = (mvg_obs *)malloc((size_t)(n_obs > 0 ? n_obs : 1) * sizeof *o);
+    if (!o) return NULL;
+    for (i = 0; i < n_obs; i++) {
+        o[i].view = (int)q[4 * i];
+        o[i].track = (int)q[4 * i + 1];
+        o[i].x = (mvg_real)q[4 * i + 2];
+        o[i].y = (mvg_real)q[4 * i + 3];
+    }
+    return o;
+}
+
+/* Header of the reconstruct result block (doubles). */
+enum {
+    R_STATUS, R_STAGE, R_WARN, R_RMS, R_REF, R_K, R_KSD = R_K + 9,
+    R_PAIR0 = R_KSD + 5, R_PAIR1, R_PROJ_RMS0, R_PROJ_RMS1, R_PROJ_IT, R_VIEWS_OK, R_POINTS_OK,
+    R_LP_ROWS, R_LP_CHOSEN, R_LP_CONFLICTS, R_SEARCH_TRIED, R_SEARCH_PD, R_P2E_COST,
+    R_RMS5, R_RMS6, R_EB_IT, R_EB_STATUS, R_NULL_RATIO, R_KWEAK, R_NFINAL, R_WS,
+    R_HEADER = 48
+};
+
+/* Reconstruct.  Returns the block (NULL when out of memory): header, then
+ * view_ok[n], view_rms[n], R[9n], t[3n], C[3n], point_ok[m], X[3m]. */
+EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, int n_tracks,
+                                                  int n_obs, int flags, int run_bundle,
+                                                  int seed, int want_progress)
+{
+    mvg_tracks t;
+    mvg_reconstruct_options o;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_arena ws;
+    mvg_status st;
+    size_t need, n, m, total;
+    void *buf = NULL;
+    unsigned char *vok = NULL, *pok = NULL;
+    mvg_real *R = NULL, *tt = NULL, *C = NULL, *X = NULL, *vr = NULL;
+    double *out = NULL, *p;
+    size_t i;
+
+    g_err[0] = 0;
+    if (n_views < 0 || n_tracks < 0 || n_obs < 0) return NULL;
+    n = (size_t)n_views;
+    m = (size_t)n_tracks;
+    total = R_HEADER + 2 * n + 15 * n + m + 3 * m;
+    out = (double *)calloc(total, sizeof(double));
+    if (!out) return NULL;
+    t.n_views = n_views;
+    t.n_tracks = n_tracks;
+    t.n_obs = n_obs;
+    t.obs = obs_from(q, n_obs);
+    mvg_reconstruct_options_default(&o);
+    o.flags = flags;
+    o.run_bundle = run_bundle;
+    o.search.seed = (uint64_t)seed;
+    if (want_progress) o.progress = progress_cb;
+    memset(&rep, 0, sizeof rep);
+    need = t.obs ? mvg_reconstruct_workspace(&t, &o) : 0;
+    out[R_WS] = (double)need;
+    vok = (unsigned char *)calloc(n + 1, 1);
+    pok = (unsigned char *)calloc(m + 1, 1);
+    R = (mvg_real *)calloc(9 * n + 1, sizeof(mvg_real));
+    tt = (mvg_real *)calloc(3 * n + 1, sizeof(mvg_real));
+    C = (mvg_real *)calloc(3 * n + 1, sizeof(mvg_real));
+    vr = (mvg_real *)calloc(n + 1, sizeof(mvg_real));
+    X = (mvg_real *)calloc(3 * m + 1, sizeof(mvg_real));
+    buf = need && need != (size_t)-1 ? malloc(need) : NULL;
+    if (!t.obs || !vok || !pok || !R || !tt || !C || !vr || !X) {
+        st = MVG_ENOMEM;
+        snprintf(g_err, sizeof g_err, "out of memory");
+    } else if (need == 0) {
+        st = MVG_EINVAL;
+        snprintf(g_err, sizeof g_err, "input rejected by the size query (invalid tracks or options)");
+    } else if (!buf) {
+        st = MVG_ENOMEM;
+        snprintf(g_err, sizeof g_err, "cannot allocate a %lu-byte workspace", (unsigned long)need);
+    } else {
+        mvg_arena_init(&ws, buf, need);
+        memset(&res, 0, sizeof res);
+        res.R = R; res.t = tt; res.C = C; res.X = X;
+        res.view_ok = vok; res.point_ok = pok; res.view_rms = vr;
+        st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
+        if (st != MVG_OK)
+            snprintf(g_err, sizeof g_err, "reconstruction failed at stage %d: %s", rep.stage, mvg_strerror(st));
+        else {
+            out[R_RMS] = (double)res.rms;
+            out[R_REF] = res.ref_view;
+            for (i = 0; i < 9; i++) out[R_K + i] = (double)res.K[i];
+            for (i = 0; i < 5; i++) out[R_KSD + i] = (double)res.K_sd[i];
+            p = out + R_HEADER;
+            for (i = 0; i < n; i++) *p++ = vok[i];
+            for (i = 0; i < n; i++) *p++ = (double)vr[i];
+            for (i = 0; i < 9 * n; i++) *p++ = (double)R[i];
+            for (i = 0; i < 3 * n; i++) *p++ = (double)tt[i];
+            for (i = 0; i < 3 * n; i++) *p++ = (double)C[i];
+            for (i = 0; i < m; i++) *p++ = pok[i];
+            for (i = 0; i < 3 * m; i++) *p++ = (double)X[i];
+        }
+    }
+    out[R_STATUS] = (double)st;
+    out[R_STAGE] = rep.stage;
+    out[R_WARN] = (double)rep.warnings;
+    out[R_PAIR0] = rep.proj.pair[0];
+    out[R_PAIR1] = rep.proj.pair[1];
+    out[R_PROJ_RMS0] = (double)rep.proj.rms_before;
+    out[R_PROJ_RMS1] = (double)rep.proj.rms_after;
+    out[R_PROJ_IT] = rep.proj.ba_iterations;
+    out[R_VIEWS_OK] = rep.proj.n_views_ok;
+    out[R_POINTS_OK] = rep.proj.n_points_ok;
+    out[R_LP_ROWS] = rep.cheiral.n_rows;
+    out[R_LP_CHOSEN] = rep.cheiral.chosen;
+    out[R_LP_CONFLICTS] = rep.cheiral.n_sign_conflicts;
+    out[R_SEARCH_TRIED] = rep.search.tried;
+    out[R_SEARCH_PD] = rep.search.positive_definite;
+    out[R_P2E_COST] = (double)rep.p2e_cost;
+    out[R_RMS5] = (double)rep.rms_stage5;
+    out[R_RMS6] = (double)rep.rms_stage6;
+    out[R_EB_IT] = rep.ebundle.iterations;
+    out[R_EB_STATUS] = (double)rep.ebundle.ba_status;
+    out[R_NULL_RATIO] = (double)rep.kinf_null_ratio;
+    out[R_KWEAK] = (double)rep.k_weak;
+    out[R_NFINAL] = rep.n_final_tried;
+    free(buf); free(t.obs); free(vok); free(pok); free(R); free(tt); free(C); free(vr); free(X);
+    return out;
+}
+
+/* Synthetic scene.  preset 1 or 2 (Hartley Table 1 / 2); n_views, n_points
+ * <= 0 keep the preset's; sigma < 0 keeps it (NaN is rejected).  Block: status, n, m, K[9],
+ * then R[9n], t[3n], C[3n], X[3m], obs[4 n m] (view, track, x, y). */
+EMSCRIPTEN_KEEPALIVE double *mvg_wasm_synth(int preset, int n_views, int n_points, double sigma,
+                                            int seed)
+{
+    mvg_synth_options o;
+    mvg_synth_scene sc;
+    mvg_rng rng;
+    mvg_status st;
+    size_t n, m, i, total;
+    double *out, *p;
+    mvg_real *R, *t, *C, *X;
+
+    g_err[0] = 0;
+    if (preset == 1) mvg_synth_options_table1(&o);
+    else mvg_synth_options_table2(&o);
+    if (n_views > 0) o.n_views = n_views;
+    if (n_points > 0) o.n_points = n_points;
+    if (!(sigma < 0)) o.sigma = (mvg_real)sigma; /* NaN reaches the check */
+    st = mvg_synth_options_check(&o);
+    if (st != MVG_OK) {
+        snprintf(g_err, sizeof g_err, "invalid scene options");
+        out = (double *)calloc(12, sizeof(double));
+        if (out) out[0] = (double)st;
+        return out;
+    }
+    n = (size_t)o.n_views;
+    m = (size_t)o.n_points;
+    total = 12 + 9 * n + 9 * n + 3 * m + 4 * n * m;
+    out = (double *)calloc(total, sizeof(double));
+    R = (mvg_real *)malloc((15 * n + 3 * m) * sizeof(mvg_real));
+    memset(&sc, 0, sizeof sc);
+    sc.obs = (mvg_obs *)malloc(n * m * sizeof(mvg_obs));
+    if (!out || !R || !sc.obs) {
+        free(out); free(R); free(sc.obs);
+        return NULL;
+    }
+    t = R + 9 * n; C = t + 3 * n; X = C + 3 * n;
+    sc.R = R; sc.t = t; sc.C = C; sc.X = X;
+    mvg_rng_seed(&rng, (uint64_t)seed);
+    st = mvg_synth_generate(&o, &rng, &sc);
+    out[0] = (double)st;
+    out[1] = (double)n;
+    out[2] = (double)m;
+    if (st == MVG_OK) {
+        for (i = 0; i < 9; i++) out[3 + i] = (double)sc.K[i];
+        p = out + 12;
+        for (i = 0; i < 15 * n + 3 * m; i++) *p++ = (double)R[i];
+        for (i = 0; i < n * m; i++) {
+            *p++ = sc.obs[i].view;
+            *p++ = sc.obs[i].track;
+            *p++ = (double)sc.obs[i].x;
+            *p++ = (double)sc.obs[i].y;
+        }
+    } else snprintf(g_err, sizeof g_err, "scene generation failed: %s", mvg_strerror(st));
+    free(R); free(sc.obs);
+    return out;
+}
+
+/* Parse a track file already written into MEMFS (by mvg.js): format 0 the
+ * mvg format at path, 1 Oxford with path the .nview-corners file (its
+ * corner files beside it).  Block: status, n_views, n_tracks, n_obs, then
+ * obs[4 n_obs]; on failure mvg_wasm_error() has "FILE:LINE: what". */
+EMSCRIPTEN_KEEPALIVE double *mvg_wasm_parse(const char *path, int format)
+{
+    mvg_tracks t;
+    mvg_status st;
+    double *out;
+    int i;
+
+    g_err[0] = 0;
+    st = format == 1 ? mvg_tracks_read_oxford(path, &t, g_err, sizeof g_err)
+                     : mvg_tracks_read(path, &t, g_err, sizeof g_err);
+    out = (double *)calloc(4 + 4 * (size_t)(st == MVG_OK ? t.n_obs : 0), sizeof(double));
+    if (!out) { mvg_tracks_free(&t); return NULL; }
+    out[0] = (double)st;
+    if (st == MVG_OK) {
+        out[1] = t.n_views; out[2] = t.n_tracks; out[3] = t.n_obs;
+        for (i = 0; i < t.n_obs; i++) {
+            out[4 + 4 * i] = t.obs[i].view;
+            out[5 + 4 * i] = t.obs[i].track;
+            out[6 + 4 * i] = (double)t.obs[i].x;
+            out[7 + 4 * i] = (double)t.obs[i].y;
+        }
+    }
+    mvg_tracks_free(&t);
+    return out;
+}

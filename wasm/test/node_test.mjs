@@ -1,0 +1,109 @@
+// wasm/test/node_test.mjs - the WASM API against the native CLI on the
+// same scenes (1e-9 relative), error reporting, and a 1000-call leak check.
+// usage: node wasm/test/node_test.mjs build/double/tools/mvg
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import { MVG, MvgError } from '../mvg.js';
+
+const cli = process.argv[2] || 'build/double/tools/mvg';
+const work = 'build/wasm-test';
+let failures = 0;
+const check = (ok, what) => { console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`); if (!ok) failures++; };
+const rel = (a, b) => Math.abs(a - b) / Math.max(Math.abs(b), 1e-300);
+
+const mvg = await MVG.load();
+
+// Scenes: [name, synth args]
+const scenes = [
+  ['table2-s1', ['--table2', '--noise', '1', '--seed', '1']],
+  ['table2-s0', ['--table2', '--noise', '0', '--seed', '3']],
+  ['table1-s05', ['--table1', '--noise', '0.5', '--seed', '2']],
+  ['v20p80-s1', ['--table2', '--views', '20', '--points', '80', '--noise', '1', '--seed', '5']],
+];
+let allIdentical = true;
+for (const [name, args] of scenes) {
+  const dir = path.join(work, name);
+  fs.mkdirSync(dir, { recursive: true });
+  execFileSync(cli, ['synth', ...args, '--out', dir], { stdio: 'ignore' });
+  execFileSync(cli, ['reconstruct', path.join(dir, 'scene.tracks'), '--out', dir, '--quiet'], { stdio: 'ignore' });
+  const nat = JSON.parse(fs.readFileSync(path.join(dir, 'model.json'), 'utf8'));
+  const text = fs.readFileSync(path.join(dir, 'scene.tracks'), 'utf8');
+  const tr = mvg.parseTracks(text, 'mvg');
+  // the WASM synth gives the same observations as the native one
+  const preset = args.includes('--table1') ? 1 : 2;
+  const num = (k) => { const i = args.indexOf(k); return i >= 0 ? +args[i + 1] : undefined; };
+  const sc = mvg.synth({ preset, views: num('--views'), points: num('--points'), sigma: num('--noise'), seed: num('--seed') });
+  let smax = 0;
+  for (let i = 0; i < tr.obs.length; i++) smax = Math.max(smax, rel(sc.tracks.obs[i], tr.obs[i]) * (tr.obs[i] === 0 ? 0 : 1));
+  check(sc.tracks.obs.length === tr.obs.length && smax <= 1e-12, `${name}: wasm synth = native synth (libm may differ in the last bit) (max rel ${smax.toExponential(2)})`);
+  const r = mvg.reconstruct(tr, {});
+  const Kn = nat.K.flat();
+  let worst = 0, identical = true;
+  const cmp = (a, b) => { if (a !== b) identical = false; if (b !== 0 || a !== 0) worst = Math.max(worst, Math.abs(a - b) / Math.max(Math.abs(b), 1)); };
+  for (let i = 0; i < 9; i++) cmp(r.K[i], Kn[i]);
+  cmp(r.rms, nat.rms_px);
+  const sd = nat.K_std;
+  cmp(r.Kstd.ku, sd.k_u); cmp(r.Kstd.kv, sd.k_v); cmp(r.Kstd.s, sd.skew); cmp(r.Kstd.pu, sd.p_u); cmp(r.Kstd.pv, sd.p_v);
+  nat.views.forEach((v, i) => {
+    check(r.cameras[i].ok === v.ok, `${name}: view ${i} ok flag`);
+    if (!v.ok) return;
+    v.R.flat().forEach((x, k) => cmp(r.cameras[i].R[k], x));
+    v.t.forEach((x, k) => cmp(r.cameras[i].t[k], x));
+    cmp(r.cameras[i].rms, v.rms_px);
+  });
+  let npts = 0;
+  for (const p of nat.points) { npts++; p.X.forEach((x, k) => cmp(r.points.X[3 * p.track + k], x)); }
+  check(npts === r.points.ok.reduce((a, b) => a + b, 0), `${name}: same points estimated (${npts})`);
+  // relative to max(|x|, 1): pixel, rotation and unit-scale quantities
+  check(worst <= 1e-9, `${name}: K, Kstd, R, t, X, RMS agree with native to ${worst.toExponential(2)} (${identical ? 'bit-identical' : 'not bit-identical'})`);
+  if (!identical) allIdentical = false;
+  check(nat.status === r.report.status, `${name}: status ${r.report.status}`);
+}
+console.log(`bit-identical with native on all scenes: ${allIdentical ? 'yes' : 'no'}`);
+
+// Errors: readable, with the status name.
+const expectErr = (f, status, re, what) => {
+  try { f(); check(false, `${what}: no error thrown`); } catch (e) {
+    check(e instanceof MvgError && e instanceof Error && e.status === status && re.test(e.message), `${what}: ${e.message}`);
+  }
+};
+expectErr(() => mvg.parseTracks('mvg-tracks 1\nviews 3\ntracks 2\n0 0 1.0\n', 'mvg'), 'MVG_EPARSE', /:4:/, 'malformed track line');
+expectErr(() => mvg.parseTracks('hello\n', 'mvg'), 'MVG_EPARSE', /tracks/, 'bad magic');
+expectErr(() => mvg.parseTracks('0 1\n* 0\n', 'oxford', { corners: ['1 2\n'] }), 'MVG_EIO', /corners/, 'oxford: missing corner file');
+expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 3, obs: new Float64Array([0, 0, 1, 2, 5, 0, 1, 2]) }), 'MVG_EINVAL', /./, 'observation out of range');
+expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 8, obs: mvg.synth({ views: 2, points: 8 }).tracks.obs }), 'MVG_EDEGENERATE', /stage/, 'two views only');
+expectErr(() => mvg.synth({ preset: 2, sigma: NaN }), 'MVG_EINVAL', /invalid/, 'synth: negative sigma');
+
+// Oxford layout through MEMFS
+const ox = '/work/shared/data/oxford-house';
+if (fs.existsSync(ox)) {
+  const nv = fs.readdirSync(ox).find((f) => f.endsWith('.nview-corners'));
+  if (nv) {
+    const base = nv.replace(/\.nview-corners$/, '');
+    const corners = fs.readdirSync(ox).filter((f) => f.startsWith(base + '.') && f.endsWith('.corners')).sort()
+      .map((f) => fs.readFileSync(path.join(ox, f), 'utf8'));
+    const t = mvg.parseTracks(fs.readFileSync(path.join(ox, nv), 'utf8'), 'oxford', { name: nv, corners });
+    check(t.nViews === corners.length && t.nTracks > 0, `oxford house parsed: ${t.nViews} views, ${t.nTracks} tracks, ${t.obs.length / 4} observations`);
+  }
+} else console.log('skip oxford house (data absent)');
+
+// Progress reaches every stage, in order; stopping gives MVG_ECALLBACK.
+const small = mvg.synth({ preset: 1, sigma: 0.5, seed: 4 }).tracks;
+const tiny = mvg.synth({ preset: 1, points: 12, sigma: 0.5, seed: 4 }).tracks;
+const seen = [];
+mvg.reconstruct(small, { onProgress: (s) => { seen.push(s); return false; } });
+check(seen[0] === 1 && seen[1] === 2 && seen[seen.length - 1] === 6 && seen.every((x, i) => i === 0 || x >= seen[i - 1] || x === 5), `progress stages ${seen.join(',')}`);
+expectErr(() => mvg.reconstruct(small, { onProgress: (s) => s === 3 }), 'MVG_ECALLBACK', /stage 3/, 'progress stop');
+
+// Leak check: 1000 calls, heap in use and memory size flat.
+const before = mvg.heapUsed(), mem0 = mvg.memorySize();
+for (let i = 0; i < 1000; i++) {
+  mvg.reconstruct(tiny, { bundle: i % 2 === 0 });
+  if (i % 100 === 0) { try { mvg.parseTracks('bad', 'mvg'); } catch (e) { /* expected */ } mvg.synth({ preset: 1 }); }
+}
+const after = mvg.heapUsed(), mem1 = mvg.memorySize();
+check(after === before && mem1 === mem0, `1000 calls: malloc in use ${before} -> ${after} bytes, memory ${mem0} -> ${mem1} bytes`);
+
+if (failures) { console.log(`node_test: ${failures} FAILED`); process.exit(1); }
+console.log('node_test: all passed');
