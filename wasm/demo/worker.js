@@ -1,0 +1,29 @@
+// Runs mvg in a Web Worker: {cmd: 'synth'|'parse'|'reconstruct', ...} in,
+// {type: 'progress'|'result'|'error', ...} out.
+import { MVG, resultToJSON, resultToPLY } from './lib/mvg.js';
+
+const ready = MVG.load();
+self.onmessage = async (ev) => {
+  const msg = ev.data;
+  try {
+    const mvg = await ready;
+    let tracks, truth = null;
+    if (msg.cmd === 'synth') {
+      const s = mvg.synth(msg.options);
+      tracks = s.tracks;
+      truth = { K: Array.from(s.K) };
+    } else {
+      tracks = mvg.parseTracks(msg.text, msg.format, { name: msg.name, corners: msg.corners });
+    }
+    self.postMessage({ type: 'progress', stage: 0, name: `input: ${tracks.nViews} views, ${tracks.nTracks} tracks, ${tracks.obs.length / 4} observations` });
+    const t0 = performance.now();
+    const r = mvg.reconstruct(tracks, {
+      zeroSkew: msg.zeroSkew, squarePixels: msg.squarePixels,
+      onProgress: (stage, name) => { self.postMessage({ type: 'progress', stage, name }); return false; },
+    });
+    const ms = performance.now() - t0;
+    self.postMessage({ type: 'result', truth, ms, json: resultToJSON(r), ply: resultToPLY(r) });
+  } catch (e) {
+    self.postMessage({ type: 'error', status: e.status || 'Error', message: e.message });
+  }
+};
