@@ -1,0 +1,69 @@
+// wasm/test/browser_test.mjs - the demo in Debian's headless chromium via
+// playwright-core: Table-2 preset through the UI, K near the truth, the 3-D
+// view drew, a malformed track file gives a readable error; screenshot to
+// build/wasm-test/demo.png.  Serves wasm/demo on 127.0.0.1 itself.
+import http from 'node:http';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+
+const root = path.resolve('wasm/demo');
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm' };
+const server = http.createServer((req, res) => {
+  const p = path.join(root, decodeURIComponent(new URL(req.url, 'http://x').pathname));
+  const f = p.endsWith('/') ? p + 'index.html' : p;
+  if (!f.startsWith(root) || !fs.existsSync(f)) { res.writeHead(404); res.end(); return; }
+  res.writeHead(200, { 'content-type': types[path.extname(f)] || 'application/octet-stream' });
+  fs.createReadStream(f).pipe(res);
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const url = `http://127.0.0.1:${server.address().port}/`;
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'mvg-chromium-'));
+let failures = 0;
+const check = (ok, what) => { console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`); if (!ok) failures++; };
+// a fresh profile directory (playwright passes it as --user-data-dir)
+const browser = await chromium.launchPersistentContext(profile, {
+  executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1200, height: 800 },
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+try {
+  const page = await browser.newPage();
+  page.on('pageerror', (e) => { console.log('page error:', e.message); failures++; });
+  await page.goto(url);
+  await page.selectOption('#preset', '2');
+  await page.fill('#views', '15'); await page.fill('#points', '50'); await page.fill('#sigma', '1'); await page.fill('#seed', '1');
+  await page.click('#run');
+  await page.waitForFunction(() => window.mvgDemo.state().result || window.mvgDemo.state().error, null, { timeout: 120000 });
+  const st = await page.evaluate(() => window.mvgDemo.state());
+  check(!st.error, `Table-2 run: ${st.stage} ${st.error}`);
+  const K = st.result.K, T = st.truth.K, sd = st.result.Kstd;
+  // within 5 std devs (and 2%) of the truth
+  const near = (i, s) => Math.abs(K[i] - T[i]) <= 5 * s + 1e-9 && Math.abs(K[i] - T[i]) <= 0.02 * Math.abs(T[4]);
+  check(near(0, sd.ku) && near(4, sd.kv) && near(1, sd.s) && near(2, sd.pu) && near(5, sd.pv),
+    `K near truth: k_u ${K[0].toFixed(2)}/${T[0]} k_v ${K[4].toFixed(2)}/${T[4]} s ${K[1].toFixed(2)}/${T[1]} p_u ${K[2].toFixed(2)}/${T[2]} p_v ${K[5].toFixed(2)}/${T[5]}`);
+  check(st.drawn === 50 + 15, `3-D view drew ${st.drawn} items (50 points + 15 frusta)`);
+  // the canvas really has non-background pixels
+  const lit = await page.evaluate(() => {
+    const c = document.getElementById('view'); const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i] > 100) n++; return n;
+  });
+  check(lit > 100, `view canvas has ${lit} lit pixels`);
+  const ktext = await page.textContent('#k_k_u');
+  check(Math.abs(+ktext - K[0]) < 0.01, `K table shows k_u ${ktext}`);
+  fs.mkdirSync('build/wasm-test', { recursive: true });
+  await page.screenshot({ path: 'build/wasm-test/demo.png' });
+  // malformed track file
+  await page.setInputFiles('#file', { name: 'bad.tracks', mimeType: 'text/plain', buffer: Buffer.from('mvg-tracks 1\nviews 3\ntracks 2\n0 0 12.5\n') });
+  await page.waitForFunction(() => window.mvgDemo.state().error, null, { timeout: 30000 });
+  const err = await page.textContent('#error');
+  check(/MVG_EPARSE/.test(err) && /bad\.tracks:4:/.test(err), `malformed file error shown: ${err}`);
+  await page.screenshot({ path: 'build/wasm-test/demo-error.png' });
+} finally {
+  await browser.close();
+  server.close();
+  fs.rmSync(profile, { recursive: true, force: true });
+}
+if (failures) { console.log(`browser_test: ${failures} FAILED`); process.exit(1); }
+console.log('browser_test: all passed (screenshots in build/wasm-test/)');
