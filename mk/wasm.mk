@@ -33,3 +33,10 @@ wasm-bench: wasm $(WASM_NATIVE)
 	node wasm/test/bench.mjs $(WASM_NATIVE)
 
 ci-extra:: wasm wasm-check
+
+# the demo serves its own copy of the API and module (wasm/demo/lib, ignored)
+wasm: wasm/demo/lib/build/mvg_core.mjs
+wasm/demo/lib/build/mvg_core.mjs: $(WASM_OUT)/mvg_core.mjs wasm/mvg.js
+	@mkdir -p wasm/demo/lib/build
+	cp wasm/mvg.js wasm/demo/lib/mvg.js
+	cp $(WASM_OUT)/mvg_core.mjs $(WASM_OUT)/mvg_core.wasm wasm/demo/lib/build/

@@ -22,7 +22,19 @@
 EM_JS(int, mvg_js_progress, (int stage), {
     if (Module["onProgress"]) { return Module["onProgress"](stage) ? 1 : 0; }
     return 0;
-});
+})
+
+/* The exports (called from wasm/mvg.js only). */
+const char *mvg_wasm_error(void);
+const char *mvg_wasm_status_name(int s);
+const char *mvg_wasm_warning_text(unsigned bit);
+void mvg_wasm_free(void *p);
+void *mvg_wasm_malloc(int n);
+int mvg_wasm_heap_used(void);
+double *mvg_wasm_reconstruct(const double *q, int n_views, int n_tracks, int n_obs, int flags,
+                             int run_bundle, int seed, int want_progress);
+double *mvg_wasm_synth(int preset, int n_views, int n_points, double sigma, int seed);
+double *mvg_wasm_parse(const char *path, int format);
 
 static int progress_cb(void *user, int stage)
 {
