@@ -153,7 +153,7 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
     tio_empty(out);
     f = tio_open_read(path);
     if (!f) {
-        tio_msg(&e, path, 0, "cannot open: %s%ld", strerror(errno), 0);
+        tio_msg(&e, path, 0, "cannot open: %s", strerror(errno), 0);
         return MVG_EIO;
     }
     while ((r = tio_getline(f, line, sizeof line, &lineno)) == 1) {
@@ -281,7 +281,7 @@ static mvg_status tio_read_corners(const char *path, double **xy, long *count, t
     *xy = NULL;
     *count = 0;
     if (!f) {
-        tio_msg(e, path, 0, "cannot open corner file: %s%ld", strerror(errno), 0);
+        tio_msg(e, path, 0, "cannot open corner file: %s", strerror(errno), 0);
         return MVG_EIO;
     }
     while ((r = tio_getline(f, line, sizeof line, &lineno)) == 1) {
@@ -355,7 +355,7 @@ mvg_status mvg_tracks_read_oxford(const char *nview_path, mvg_tracks *out,
     }
     f = fopen(nview_path, "r");
     if (!f) {
-        tio_msg(&e, nview_path, 0, "cannot open: %s%ld", strerror(errno), 0);
+        tio_msg(&e, nview_path, 0, "cannot open: %s", strerror(errno), 0);
         return MVG_EIO;
     }
     while ((r = tio_getline(f, line, sizeof line, &lineno)) == 1) {
@@ -494,7 +494,7 @@ mvg_status mvg_tracks_write(const char *path, const mvg_tracks *t, char *err, si
     }
     f = strcmp(path, "-") == 0 ? stdout : fopen(path, "w");
     if (!f) {
-        tio_msg(&e, path, 0, "cannot open for writing: %s%ld", strerror(errno), 0);
+        tio_msg(&e, path, 0, "cannot open for writing: %s", strerror(errno), 0);
         return MVG_EIO;
     }
     ok = fprintf(f, "mvg-tracks 1\n# view track x y\nviews %d\ntracks %d\n",
