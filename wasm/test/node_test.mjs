@@ -76,7 +76,7 @@ expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 8, obs: mvg.synth({ views:
 expectErr(() => mvg.synth({ preset: 2, sigma: NaN }), 'MVG_EINVAL', /invalid/, 'synth: negative sigma');
 
 // Oxford layout through MEMFS
-const ox = '/work/shared/data/oxford-house';
+const ox = path.join(process.env.MVG_DATA || '../shared/data', 'oxford-house');
 if (fs.existsSync(ox)) {
   const nv = fs.readdirSync(ox).find((f) => f.endsWith('.nview-corners'));
   if (nv) {
