@@ -172,7 +172,7 @@ typedef struct ba_work {
     mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
     mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
     int *pt_ptr, *pt_obs;    /* observations grouped by point (CSR)         */
-    unsigned char *fr;       /* 1 = tangent coordinate free (nt)            */
+    unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
 } ba_work;
 
 typedef struct ba_req { void **p; size_t n; size_t elem; } ba_req;
