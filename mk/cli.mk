@@ -44,6 +44,8 @@ demo: $(MVG_CLI)
 
 # ---- fuzzing (clang + libFuzzer) -----------------------------------------
 FUZZ_SECONDS ?= 20
+# extra libFuzzer flags; CI passes a fixed -seed so a run can be replayed
+FUZZ_FLAGS ?=
 FUZZ_DIR := build/fuzz
 FUZZ_TARGETS := $(patsubst tools/fuzz/fuzz_%.c,%,$(wildcard tools/fuzz/fuzz_*.c))
 FUZZ_LIB_SRC := $(LIB_SRC) $(IO_SRC)
@@ -57,7 +59,7 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
 	  mkdir -p $(FUZZ_DIR)/corpus_$$t; \
 	  cp -n tools/fuzz/seeds/$$t.* $(FUZZ_DIR)/corpus_$$t/ 2>/dev/null || true; \
 	  echo "== fuzz $$t for $(FUZZ_SECONDS) s"; \
-	  if ! $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	  if ! $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(FUZZ_FLAGS) \
 	      -artifact_prefix=$(FUZZ_DIR)/crash_$$t- $(FUZZ_DIR)/corpus_$$t > $(FUZZ_DIR)/$$t.log 2>&1; then \
 	    tail -40 $(FUZZ_DIR)/$$t.log; echo "fuzz $$t: FAILED (input saved as $(FUZZ_DIR)/crash_$$t-*)"; exit 1; \
 	  fi; \
@@ -66,4 +68,4 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
 
 # CI: the demo must exit 0, and each reader is fuzzed for a bounded time
 ci-extra:: demo
-	$(MAKE) fuzz FUZZ_SECONDS=10
+	$(MAKE) fuzz FUZZ_SECONDS=10 FUZZ_FLAGS=-seed=1

@@ -83,6 +83,10 @@ static void test_bal_read_errors(void **state)
         "1 1 1\n0 1 1.0 2.0\n",                     /* point index out of range */
         "x 1 1\n",                                  /* bad header */
         "1 1 1\n0 0 1.0 nan 0 0 0 0 0 0 1 0 0 1 2 3\n",
+        /* found by the fuzzer: 300 million observations declared in a
+         * 38-byte file must be refused before anything is sized from them */
+        "2\n 2 300032807\n0.1\n0.1\n00.1\n0.1\n1\n",
+        "100000000 100000000 1000000000\n",
     };
     char tmpl[] = "/tmp/mvg_bal_XXXXXX";
     mvg_bal b;

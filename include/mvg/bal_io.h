@@ -22,7 +22,8 @@ typedef struct mvg_bal {
 
 /* Read a BAL file into *out (arrays allocated with malloc; release with
  * mvg_bal_free).  Returns MVG_OK; MVG_EINVAL (NULL argument); MVG_EIO
- * (cannot open/read); MVG_EPARSE (bad header, too few/non-numeric tokens,
+ * (cannot open/read); MVG_EPARSE (bad header, counts more than the file
+ * could hold, too few/non-numeric tokens,
  * index out of range, non-finite value); MVG_ENOMEM (malloc failed).
  * *out is zeroed on failure. */
 mvg_status mvg_bal_read(const char *path, mvg_bal *out);

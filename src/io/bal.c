@@ -13,7 +13,7 @@ void mvg_bal_free(mvg_bal *b)
 }
 
 /* Whole file into a NUL-terminated buffer, or NULL (*st set). */
-static char *bal_slurp(const char *path, mvg_status *st)
+static char *bal_slurp(const char *path, size_t *out_len, mvg_status *st)
 {
     FILE *f = fopen(path, "rb");
     char *buf = NULL;
@@ -35,6 +35,7 @@ static char *bal_slurp(const char *path, mvg_status *st)
     if (ferror(f)) { free(buf); fclose(f); *st = MVG_EIO; return NULL; }
     fclose(f);
     buf[len] = 0;
+    *out_len = len;
     return buf;
 }
 
@@ -62,12 +63,12 @@ mvg_status mvg_bal_read(const char *path, mvg_bal *out)
     mvg_status st = MVG_OK;
     char *buf, *p;
     mvg_bal b;
-    size_t nx, i;
+    size_t nx, i, len = 0;
     int k;
     if (!out) return MVG_EINVAL;
     memset(out, 0, sizeof *out);
     if (!path) return MVG_EINVAL;
-    buf = bal_slurp(path, &st);
+    buf = bal_slurp(path, &len, &st);
     if (!buf) return st;
     memset(&b, 0, sizeof b);
     p = buf;
@@ -77,6 +78,13 @@ mvg_status mvg_bal_read(const char *path, mvg_bal *out)
         return MVG_EPARSE;
     }
     nx = 9 * (size_t)b.n_cams + 3 * (size_t)b.n_points;
+    /* Every number takes at least one character and one separator, so a file
+     * of len bytes holds at most (len + 1) / 2 of them: reject declared counts
+     * the file cannot contain before sizing anything from them. */
+    if (4 * (size_t)b.n_obs + nx > (len + 1) / 2) {
+        free(buf);
+        return MVG_EPARSE;
+    }
     b.obs = (mvg_ba_obs *)malloc(sizeof(mvg_ba_obs) * (b.n_obs ? (size_t)b.n_obs : 1));
     b.x = (mvg_real *)malloc(sizeof(mvg_real) * (nx ? nx : 1));
     if (!b.obs || !b.x) { mvg_bal_free(&b); free(buf); return MVG_ENOMEM; }
