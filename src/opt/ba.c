@@ -4,7 +4,6 @@
  * (Hartley §4.4), dense reduced-system solve. */
 #include <string.h>
 #include "mvg/ba.h"
-#include "mvg/chol.h"
 #include "ba_internal.h"
 
 /* ------------------------------------------------------------ options */
@@ -163,12 +162,12 @@ typedef struct ba_work {
     mvg_real *delta;         /* tangent step (nt)                           */
     mvg_real *e;             /* whitened, loss-scaled residuals (2N)        */
     mvg_real *Js, *Jc, *Jp;  /* Jacobian blocks per observation             */
-    mvg_real *Q;             /* Jp V*^-1 per observation (2 x pt)           */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *Uss, *Ucc, *Ucs; /* camera-side blocks of J^T J              */
     mvg_real *ga, *rhs;      /* -J_a^T e, reduced right-hand side (nr)      */
     mvg_real *V, *Vinv, *gb; /* point blocks of J^T J, damped inverses      */
-    mvg_real *R;             /* dense reduced matrix (nr x nr), or NULL     */
+    mvg_real *R;             /* dense reduced matrix, lower triangle packed
+                                by rows (nr (nr + 1) / 2), or NULL          */
     mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
     mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
     int *pt_ptr, *pt_obs;    /* observations grouped by point (CSR)         */
@@ -193,7 +192,6 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     BA_REQ(Js, mvg_size_mul(2 * st, N), mvg_real);
     BA_REQ(Jc, mvg_size_mul(2 * ct, N), mvg_real);
     BA_REQ(Jp, mvg_size_mul(2 * pt, N), mvg_real);
-    BA_REQ(Q, mvg_size_mul(2 * pt, N), mvg_real);
     BA_REQ(T, 2 * (ct > st ? ct : st), mvg_real);
     BA_REQ(Uss, st * st, mvg_real);
     BA_REQ(Ucc, mvg_size_mul(ct * ct, C), mvg_real);
@@ -203,7 +201,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     BA_REQ(V, mvg_size_mul(pt * pt, P), mvg_real);
     BA_REQ(Vinv, mvg_size_mul(pt * pt, P), mvg_real);
     BA_REQ(gb, mvg_size_mul(pt, P), mvg_real);
-    BA_REQ(R, dense ? mvg_size_mul(nr, nr) : 0, mvg_real);
+    BA_REQ(R, dense ? mvg_size_mul(nr, nr + 1) / 2 : 0, mvg_real);
     BA_REQ(scale, dense ? nr : 0, mvg_real);
     BA_REQ(Ws, st * pt, mvg_real);
     BA_REQ(Ys, st * pt, mvg_real);
@@ -214,7 +212,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     return n;
 }
 
-#define BA_NREQ 24
+#define BA_NREQ 23
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
 {
@@ -387,15 +385,27 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
 
 /* ------------------------------------------------------------ small blocks */
 
-/* C (m x n) -= A (m x k) B^T (n x k), row-major, C leading dimension ldc. */
+/* Offset of row q of a block whose row 0 is at offset 0: q ldc in a plain
+ * row-major block (inc 0); in the packed lower triangle (inc 1) row r is
+ * r + 1 long, so a block starting at row r0 has ldc = r0 + 1 and row q
+ * starts q ldc + q (q - 1) / 2 further on. */
+static size_t ba_row(int q, int ldc, int inc)
+{
+    return (size_t)q * (size_t)ldc + (size_t)inc * ((size_t)q * (size_t)(q > 0 ? q - 1 : 0) / 2);
+}
+
+/* C (m x n) -= A (m x k) B^T (n x k), row-major; C's rows at ba_row(i,
+ * ldc, inc); lower: only j <= i (a diagonal block of the reduced matrix,
+ * whose upper triangle is never read). */
 static void ba_sub_abt(int m, int n, int k, const mvg_real *A, const mvg_real *B,
-                       mvg_real *Cm, int ldc)
+                       mvg_real *Cm, int ldc, int inc, int lower)
 {
     int i, j, l;
     for (i = 0; i < m; i++) {
         const mvg_real *a = A + (size_t)i * k;
-        mvg_real *c = Cm + (size_t)i * ldc;
-        for (j = 0; j < n; j++) {
+        mvg_real *c = Cm + ba_row(i, ldc, inc);
+        int nj = lower ? i + 1 : n;
+        for (j = 0; j < nj; j++) {
             const mvg_real *b = B + (size_t)j * k;
             mvg_real s = 0;
             for (l = 0; l < k; l++) s += a[l] * b[l];
@@ -416,23 +426,25 @@ static void ba_add_t2(int m, int n, const mvg_real *A, const mvg_real *B,
     }
 }
 
-/* C (m x n, leading dimension ldc) -= A^T T for 2-row A (2 x m) and T
- * (2 x n): the rank-2 update at the heart of the Schur complement (every
- * observation has two rows).  Unrolled by two columns for the compiler's
- * SLP vectoriser. */
+/* C (m x n, rows at ba_row(i, ldc, inc)) -= A^T T for 2-row A (2 x m) and
+ * T (2 x n): the rank-2 update at the heart of the Schur complement (every
+ * observation has two rows); lower: only j <= i (diagonal blocks).
+ * Unrolled by two columns for the compiler's SLP vectoriser. */
 static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
-                         const mvg_real *restrict T, mvg_real *restrict Cm, int ldc)
+                         const mvg_real *restrict T, mvg_real *restrict Cm, int ldc,
+                         int inc, int lower)
 {
     const mvg_real *T0 = T, *T1 = T + n;
     int i, j;
     for (i = 0; i < m; i++) {
         mvg_real a0 = A[i], a1 = A[m + i];
-        mvg_real *restrict c = Cm + (size_t)i * ldc;
-        for (j = 0; j + 1 < n; j += 2) {
+        mvg_real *restrict c = Cm + ba_row(i, ldc, inc);
+        int nj = lower ? i + 1 : n;
+        for (j = 0; j + 1 < nj; j += 2) {
             c[j] -= a0 * T0[j] + a1 * T1[j];
             c[j + 1] -= a0 * T0[j + 1] + a1 * T1[j + 1];
         }
-        if (j < n) c[j] -= a0 * T0[j] + a1 * T1[j];
+        if (j < nj) c[j] -= a0 * T0[j] + a1 * T1[j];
     }
 }
 
@@ -530,17 +542,23 @@ static mvg_real ba_normal(ba_ctx *c)
     return g;
 }
 
-/* Block (a, b), a >= b, of the reduced matrix and its leading dimension. */
-static mvg_real *ba_block(ba_ctx *c, int a, int b, int *ld)
+/* Block (a, b), a >= b, of the reduced matrix; its row q starts at
+ * ba_row(q, *ld, *inc).  Dense: the packed lower triangle (row r at
+ * r (r + 1) / 2), so ld = r0 + 1, inc = 1; CHOLMOD: a row-major block. */
+static mvg_real *ba_block(ba_ctx *c, int a, int b, int *ld, int *inc)
 {
+    size_t r0;
 #ifdef MVG_WITH_CHOLMOD
     if (c->sp) {
         *ld = mvg__ba_bsize(&c->d, b);
+        *inc = 0;
         return mvg__ba_sparse_block(c->sp, a, b);
     }
 #endif
-    *ld = c->d.nr;
-    return c->w.R + (size_t)mvg__ba_boff(&c->d, a) * c->d.nr + mvg__ba_boff(&c->d, b);
+    r0 = (size_t)mvg__ba_boff(&c->d, a);
+    *ld = (int)r0 + 1;
+    *inc = 1;
+    return c->w.R + r0 * (r0 + 1) / 2 + (size_t)mvg__ba_boff(&c->d, b);
 }
 
 static int ba_cam_fixed(const ba_ctx *c, int j)
@@ -559,7 +577,7 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
     const mvg_ba_obs *obs = c->pb->obs;
     const unsigned char *fr = w->fr;
     mvg_real md = c->o->min_diag;
-    int st = d->st, ct = d->ct, pt = d->pt, hs = d->hs, j, p, ld, q;
+    int st = d->st, ct = d->ct, pt = d->pt, hs = d->hs, j, p, ld, inc, q;
     mvg_real *B;
 
     if (c->sp) {
@@ -567,32 +585,35 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
         mvg__ba_sparse_zero(c->sp);
 #endif
     } else {
-        memset(w->R, 0, sizeof(mvg_real) * (size_t)d->nr * d->nr);
+        memset(w->R, 0, sizeof(mvg_real) * ((size_t)d->nr * ((size_t)d->nr + 1) / 2));
     }
     memcpy(w->rhs, w->ga, sizeof(mvg_real) * (size_t)d->nr);
     if (hs) {                                       /* A*: shared block */
-        B = ba_block(c, 0, 0, &ld);
+        B = ba_block(c, 0, 0, &ld, &inc);
         for (q = 0; q < st; q++) {
+            mvg_real *Bq = B + ba_row(q, ld, inc);
             int r;
-            for (r = 0; r < st; r++) B[q * ld + r] = w->Uss[q * st + r];
-            B[q * ld + q] = ba_damp(w->Uss[q * st + q], lambda, md, fr[q]);
+            for (r = 0; r < q; r++) Bq[r] = w->Uss[q * st + r];
+            Bq[q] = ba_damp(w->Uss[q * st + q], lambda, md, fr[q]);
         }
     }
     for (j = 0; j < d->C; j++) {                    /* A*: camera blocks */
         const mvg_real *U = w->Ucc + (size_t)j * ct * ct;
         const unsigned char *f = fr + st + (size_t)j * ct;
-        B = ba_block(c, hs + j, hs + j, &ld);
+        B = ba_block(c, hs + j, hs + j, &ld, &inc);
         for (q = 0; q < ct; q++) {
+            mvg_real *Bq = B + ba_row(q, ld, inc);
             int r;
-            for (r = 0; r < ct; r++) B[q * ld + r] = U[q * ct + r];
-            B[q * ld + q] = ba_damp(U[q * ct + q], lambda, md, f[q]);
+            for (r = 0; r < q; r++) Bq[r] = U[q * ct + r];
+            Bq[q] = ba_damp(U[q * ct + q], lambda, md, f[q]);
         }
         if (hs) {
             const mvg_real *Us = w->Ucs + (size_t)j * ct * st;
-            B = ba_block(c, hs + j, 0, &ld);
+            B = ba_block(c, hs + j, 0, &ld, &inc);
             for (q = 0; q < ct; q++) {
+                mvg_real *Bq = B + ba_row(q, ld, inc);
                 int r;
-                for (r = 0; r < st; r++) B[q * ld + r] = Us[q * st + r];
+                for (r = 0; r < st; r++) Bq[r] = Us[q * st + r];
             }
         }
     }
@@ -615,35 +636,38 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
                           w->Jp + (size_t)k * 2 * pt, w->Ws, pt);
             }
             memset(w->Ys, 0, sizeof(mvg_real) * (size_t)st * pt);
-            ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt);   /* Ys = -Ws Vi */
+            ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt, 0, 0);   /* Ys = -Ws Vi */
             for (q = 0; q < st * pt; q++) w->Ys[q] = -w->Ys[q];
             for (q = 0; q < st; q++) {
                 mvg_real s = 0;
                 for (r = 0; r < pt; r++) s += w->Ys[q * pt + r] * gb[r];
                 w->rhs[q] -= s;
             }
-            B = ba_block(c, 0, 0, &ld);
-            ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld);
+            B = ba_block(c, 0, 0, &ld, &inc);
+            ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld, inc, 1);
         }
-        for (a = k0; a < k1; a++) {                 /* Q_k = Jp_k C*^-1 */
+        /* Q_k = Jp_k C*^-1 (2 x pt) is formed once per observation k and
+         * used at once (right-hand side, camera-shared block, the pairs
+         * (k, l)), so it needs no per-observation storage. */
+        for (a = k0; a < k1; a++) {
             int k = w->pt_obs[a], jk = obs[k].cam;
-            const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
-            const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
-            mvg_real *Q = w->Q + (size_t)k * 2 * pt, u0 = 0, u1 = 0;
+            const mvg_real *Jck = w->Jc + (size_t)k * 2 * ct;
+            const mvg_real *Jpk = w->Jp + (size_t)k * 2 * pt;
+            mvg_real Q[2 * MVG_BA_MAX_POINT_TAN], u0 = 0, u1 = 0;
             mvg_real *rc = w->rhs + st + (size_t)jk * ct;
             if (ba_cam_fixed(c, jk)) continue;
             for (q = 0; q < 2; q++)
                 for (r = 0; r < pt; r++) {
                     mvg_real s = 0;
                     int l;
-                    for (l = 0; l < pt; l++) s += Jp[q * pt + l] * Vi[l * pt + r];
+                    for (l = 0; l < pt; l++) s += Jpk[q * pt + l] * Vi[l * pt + r];
                     Q[q * pt + r] = s;
                 }
             for (r = 0; r < pt; r++) {              /* r_a -= Jc^T Q r_b */
                 u0 += Q[r] * gb[r];
                 u1 += Q[pt + r] * gb[r];
             }
-            for (q = 0; q < ct; q++) rc[q] -= Jc[q] * u0 + Jc[ct + q] * u1;
+            for (q = 0; q < ct; q++) rc[q] -= Jck[q] * u0 + Jck[ct + q] * u1;
             if (hs) {                               /* (cam, shared) -= Jc^T Q Ws^T */
                 mvg_real *T = w->T;
                 int m;
@@ -653,16 +677,10 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
                         for (r = 0; r < pt; r++) s += Q[q * pt + r] * w->Ws[m * pt + r];
                         T[q * st + m] = s;
                     }
-                B = ba_block(c, hs + jk, 0, &ld);
-                ba_sub_rank2(ct, st, Jc, T, B, ld);
+                B = ba_block(c, hs + jk, 0, &ld, &inc);
+                ba_sub_rank2(ct, st, Jck, T, B, ld, inc, 0);
             }
-        }
-        for (a = k0; a < k1; a++) {                 /* camera-camera pairs */
-            int k = w->pt_obs[a], jk = obs[k].cam;
-            const mvg_real *Q = w->Q + (size_t)k * 2 * pt;
-            const mvg_real *Jck = w->Jc + (size_t)k * 2 * ct;
-            if (ba_cam_fixed(c, jk)) continue;
-            for (b = k0; b < k1; b++) {
+            for (b = k0; b < k1; b++) {             /* camera-camera pairs */
                 int l = w->pt_obs[b], jl = obs[l].cam, m;
                 const mvg_real *Jp = w->Jp + (size_t)l * 2 * pt;
                 const mvg_real *Jc = w->Jc + (size_t)l * 2 * ct;
@@ -678,37 +696,61 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
                     T[m] = M00 * Jc[m] + M01 * Jc[ct + m];
                     T[ct + m] = M10 * Jc[m] + M11 * Jc[ct + m];
                 }
-                B = ba_block(c, hs + jk, hs + jl, &ld);
-                ba_sub_rank2(ct, ct, Jck, T, B, ld);   /* -= Jc_k^T T */
+                B = ba_block(c, hs + jk, hs + jl, &ld, &inc);
+                ba_sub_rank2(ct, ct, Jck, T, B, ld, inc, jl == jk);   /* -= Jc_k^T T */
             }
         }
     }
     return 1;
 }
 
-/* Dense solve of the reduced system (lower triangle of R) with Jacobi
- * scaling, so that the Cholesky pivot test is relative to a unit diagonal
- * whatever the parameter scales (focal lengths vs distortion).  The
+/* Dense solve of the reduced system (the packed lower triangle R, row i
+ * at i (i + 1) / 2) with Jacobi scaling, so that the Cholesky pivot test is
+ * relative to a unit diagonal whatever the parameter scales (focal lengths
+ * vs distortion).  Cholesky by rows (Golub & Van Loan Alg. 4.2.1 in row
+ * order: l_ij = (a_ij - sum_k<j l_ik l_jk) / l_jj, the same sums in the same
+ * order as mvg_chol_factor, pivot threshold n MVG_EPS as chol.h gives for a
+ * unit diagonal); the packed rows halve the storage of the largest block of
+ * the workspace.  A non-finite entry fails a later pivot: MVG_ENOTPD.  The
  * solution replaces rhs. */
 static mvg_status ba_dense_solve(ba_ctx *c)
 {
-    int n = c->d.nr, i, j;
-    mvg_real *R = c->w.R, *s = c->w.scale, *b = c->w.rhs;
-    mvg_status st;
+    int n = c->d.nr, i, j, k;
+    mvg_real *R = c->w.R, *s = c->w.scale, *b = c->w.rhs, tol = (mvg_real)n * MVG_EPS;
     for (i = 0; i < n; i++) {
-        mvg_real dii = R[(size_t)i * n + i];
+        mvg_real dii = R[(size_t)i * (i + 1) / 2 + i];
         if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
         s[i] = 1 / MVG_M(sqrt)(dii);
     }
     for (i = 0; i < n; i++) {
-        mvg_real *Ri = R + (size_t)i * n;
+        mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
         for (j = 0; j <= i; j++) Ri[j] *= s[i] * s[j];
         b[i] *= s[i];
     }
-    st = mvg_chol_factor(n, R, n);
-    if (st != MVG_OK) return st;
-    st = mvg_chol_solve_factored(n, 1, R, n, b, 1);
-    if (st != MVG_OK) return st;
+    for (i = 0; i < n; i++) {                       /* R <- L, row by row */
+        mvg_real *Ri = R + (size_t)i * (i + 1) / 2, t;
+        for (j = 0; j < i; j++) {
+            const mvg_real *Rj = R + (size_t)j * (j + 1) / 2;
+            t = Ri[j];
+            for (k = 0; k < j; k++) t -= Ri[k] * Rj[k];
+            Ri[j] = t / Rj[j];
+        }
+        t = Ri[i];
+        for (k = 0; k < i; k++) t -= Ri[k] * Ri[k];
+        if (!(t > tol)) return MVG_ENOTPD;
+        Ri[i] = MVG_M(sqrt)(t);
+    }
+    for (i = 0; i < n; i++) {                       /* L y = b */
+        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+        mvg_real t = b[i];
+        for (k = 0; k < i; k++) t -= Ri[k] * b[k];
+        b[i] = t / Ri[i];
+    }
+    for (i = n - 1; i >= 0; i--) {                  /* L^T x = y */
+        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+        b[i] /= Ri[i];
+        for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
+    }
     for (i = 0; i < n; i++) b[i] *= s[i];
     return MVG_OK;
 }

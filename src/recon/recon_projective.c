@@ -322,6 +322,14 @@ static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
     return cnt[ba * c->nv + bb];
 }
 
+/* tmp: the resection gathers 4 + 2 reals per track of one view (at most
+ * min(np, no)), the triangulation 2 per view of one track */
+static size_t proj_tmp_reals(int nv, int np, int no)
+{
+    size_t v = (size_t)(np < no ? np : no), tr = (size_t)(nv < no ? nv : no);
+    return 6 * v > 2 * tr ? 6 * v : 2 * tr;
+}
+
 static size_t proj_ba_bytes(int nv, int np, int no)
 {
     /* mvg_ba_workspace needs an observation list; its arrays are linear in
@@ -352,7 +360,7 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
                                       const mvg_recon_projective_options *o)
 {
     mvg_recon_projective_options od;
-    size_t s, a, b, mv, mt;
+    size_t s, a, b, mv;
     int nv, np, no, k;
     if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
         return 0;
@@ -364,9 +372,11 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
     nv = t->n_views;
     np = t->n_tracks;
     no = t->n_obs;
-    /* counts per view / track bound the scratch (at most n_obs each) */
-    mv = (size_t)no;
-    mt = (size_t)nv;
+    /* a view sees each track at most once (mvg_tracks_validate rejects a
+     * repeated (view, track) pair), a track each view at most once: the
+     * per-view count (the pair's shared tracks, a resection) is at most
+     * min(np, no) */
+    mv = (size_t)(np < no ? np : no);
     (void)k;
     s = mvg_ws_reals(mvg_size_mul(2, (size_t)no));                       /* xn */
     s = mvg_size_add(s, mvg_ws_ints((size_t)nv + 1));
@@ -378,17 +388,17 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(3, (size_t)nv)));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)np)));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(12, mv > mt ? mv : mt)));  /* tmp */
+    s = mvg_size_add(s, mvg_ws_reals(proj_tmp_reals(nv, np, no)));       /* tmp */
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)nv, sizeof(mvg_real *))));
     s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv)));
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));
     s = mvg_size_add(s, mvg_tracks_validate_workspace(nv, np, no));
     /* the largest of the steps' scratch */
     a = proj_ba_bytes(nv, np, no);
-    b = mvg_size_add(mvg_fundamental_8pt_workspace(no), mvg_fundamental_cameras_workspace());
-    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, (size_t)no)));
+    b = mvg_size_add(mvg_fundamental_8pt_workspace((int)mv), mvg_fundamental_cameras_workspace());
+    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, mv)));
     if (b > a) a = b;
-    b = mvg__resect_h_workspace(no > 6 ? no : 6);
+    b = mvg__resect_h_workspace(mv > 6 ? (int)mv : 6);
     if (b > a) a = b;
     b = mvg__tri_h_workspace(nv);
     if (b > a) a = b;
@@ -442,7 +452,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.vok = (unsigned char *)mvg_arena_alloc(ws, 3 * (size_t)c.nv);
     c.pok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)c.np);
     c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)c.no * sizeof(mvg_ba_obs));
-    c.tmp = mvg_arena_reals(ws, 12 * (size_t)(c.no > c.nv ? c.no : c.nv));
+    c.tmp = mvg_arena_reals(ws, proj_tmp_reals(c.nv, c.np, c.no));
     c.Ps = (const mvg_real **)mvg_arena_alloc(ws, (size_t)c.nv * sizeof(mvg_real *));
     cnt = mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
     disp = mvg_arena_reals(ws, 2 * (size_t)c.np);
