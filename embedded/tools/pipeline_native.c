@@ -64,7 +64,7 @@ static void scene_free(mvg_synth_scene *s)
 /* run the pipeline; *kerr = ||K/K33 - K_true||_F / ||K_true||_F (-1 on
  * failure); the per-stage peaks into p when not NULL */
 static mvg_status run(const mvg_synth_scene *s, probe *p, double *rms, double *kerr,
-                      size_t *query, size_t *high)
+                      size_t *query, size_t *high, int *stage)
 {
     int n = s->tracks.n_views, m = s->tracks.n_tracks, i;
     mvg_arena a;
@@ -85,6 +85,7 @@ static mvg_status run(const mvg_synth_scene *s, probe *p, double *rms, double *k
         o.progress_user = p;
     }
     memset(&res, 0, sizeof res);
+    memset(&rep, 0, sizeof rep);
     res.R = malloc(sizeof(mvg_real) * 9 * (size_t)n);
     res.t = malloc(sizeof(mvg_real) * 3 * (size_t)n);
     res.X = malloc(sizeof(mvg_real) * 3 * (size_t)m);
@@ -106,6 +107,7 @@ static mvg_status run(const mvg_synth_scene *s, probe *p, double *rms, double *k
         *kerr = sqrt(num / den);
     }
     *query = q;
+    *stage = rep.stage;
     *high = mvg_arena_high_water(&a);
     free(res.R); free(res.t); free(res.X); free(res.view_ok); free(res.point_ok);
     free(buf);
@@ -127,9 +129,9 @@ static int stages(int n, int m, double sigma, unsigned seed)
     double rms, kerr;
     size_t q, high, peak = 0;
     mvg_status st;
-    int k;
+    int k, stage;
     if (!scene(n, m, sigma, seed, &s)) return 1;
-    st = run(&s, &p, &rms, &kerr, &q, &high);
+    st = run(&s, &p, &rms, &kerr, &q, &high, &stage);
     printf("%dx%d sigma=%g seed=%u real=%s status=%s rms=%.6g kerr=%.3g\n", n, m, sigma, seed,
            sizeof(mvg_real) == 4 ? "float" : "double", mvg_status_name(st), rms, kerr);
     printf("stage queries: projective %lu, quasi-affine %lu, search %lu, euclidean BA %lu, "
@@ -160,22 +162,24 @@ static int sweep(int seeds, int n, int m)
     printf("real=%s problem=%dx%d seeds=1..%d\n", sizeof(mvg_real) == 4 ? "float" : "double", n, m, seeds);
     for (i = 0; i < 5; i++) {
         int ok = 0;
-        char fails[256] = "";
+        char fails[512] = "";
         for (j = 0; j < seeds; j++) {
             mvg_synth_scene s;
             double rms, kerr;
             size_t q, high;
             mvg_status st;
+            int stage;
             if (!scene(n, m, sig[i], (unsigned)j + 1, &s)) return 1;
-            st = run(&s, NULL, &rms, &kerr, &q, &high);
-            printf("run sigma=%g seed=%d status=%s rms=%.6g kerr=%.4g\n", sig[i], j + 1,
-                   mvg_status_name(st), rms, kerr);
+            st = run(&s, NULL, &rms, &kerr, &q, &high, &stage);
+            printf("run sigma=%g seed=%d status=%s stage=%d rms=%.6g kerr=%.4g\n", sig[i], j + 1,
+                   mvg_status_name(st), stage, rms, kerr);
             if (st == MVG_OK) {
                 rr[ok] = rms;
                 kk[ok++] = kerr;
-            } else if (strlen(fails) < sizeof fails - 40) {
-                char b[40];
-                sprintf(b, "%sseed %d %s", fails[0] ? ", " : "", j + 1, mvg_status_name(st));
+            } else if (strlen(fails) < sizeof fails - 64) {
+                char b[64];
+                sprintf(b, "%sseed %d %s at stage %d", fails[0] ? ", " : "", j + 1,
+                        mvg_status_name(st), stage);
                 strcat(fails, b);
             }
             scene_free(&s);
