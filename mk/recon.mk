@@ -3,6 +3,7 @@
 #   make tables              build and run: Tables 1 and 2 (50 scenes per
 #                            noise level) and the Oxford house
 #   make tables RUNS=10      fewer scenes
+#                            (also writes the plot build/tables.svg)
 #   make bench               includes the tables
 #
 # The tool links libmvg.a and libmvgio.a of the current variant.
@@ -16,6 +17,6 @@ $(HARTLEY_TABLES): tools/hartley_tables.c $(LIB) $(IOLIB) $(wildcard include/mvg
 
 .PHONY: tables
 tables: $(HARTLEY_TABLES)
-	$(HARTLEY_TABLES) --runs $(RUNS) --data $(MVG_DATA)
+	$(HARTLEY_TABLES) --runs $(RUNS) --data $(MVG_DATA) --svg build/tables.svg
 
 bench:: tables

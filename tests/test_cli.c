@@ -165,9 +165,53 @@ static void test_lp_command(void **state)
     }
 }
 
+/* `mvg tables --svg`: the plot has the four Table 2 series (mvg median,
+ * 90th percentile, the optimum, the paper), each over the six noise levels
+ * sigma > 0, and the paper's curve rises with sigma as its values do. */
+static void test_tables_plot(void **state)
+{
+    char args[1024], path[300], buf[1 << 16], *p;
+    size_t n;
+    int lines = 0;
+    FILE *f;
+    (void)state;
+    snprintf(path, sizeof path, "%s/tables.svg", tmpdir);
+    snprintf(args, sizeof args, "tables --table 2 --runs 2 --svg %s", path);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("paper Delta1 8.360e-04"));
+    f = fopen(path, "r");
+    assert_non_null(f);
+    n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    assert_non_null(strstr(buf, "</svg>"));
+    assert_non_null(strstr(buf, "Hartley's paper"));
+    for (p = buf; (p = strstr(p, "<polyline")) != NULL; p++) {
+        double x, y, prev_y = 1e30;
+        int pts = 0, off;
+        char *q = strstr(p, "points='");
+        assert_non_null(q);
+        q += 8;
+        while (sscanf(q, "%lf,%lf%n", &x, &y, &off) == 2) {
+            /* the last polyline is the paper's (drawn on top): values rise
+             * with sigma, so SVG y (downwards) falls */
+            if (lines == 3) assert_true(y < prev_y);
+            prev_y = y;
+            pts++;
+            q += off;
+        }
+        assert_int_equal(pts, 6);
+        lines++;
+    }
+    assert_int_equal(lines, 4);
+    assert_int_equal(run("tables --help"), 0);
+    assert_int_equal(run("tables --bogus"), 2);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tables_plot),
         cmocka_unit_test(test_reconstruct_synthetic),
         cmocka_unit_test(test_exit_statuses),
         cmocka_unit_test(test_lp_command),

@@ -3,12 +3,16 @@
  * the project's scene generator and mvg_reconstruct_uncalibrated.
  *
  *   hartley_tables [--table 1|2|house|all] [--runs N] [--seed S] [--data DIR]
+ *                  [--svg FILE]
  *
  * Columns as in the paper: estimated p_u, p_v, k_v, skew, k_u/k_v (medians),
  * Delta_1 (RMS 3-D error after Horn alignment with scale), Delta_2 (RMS
  * pixel residual after stage 5), Delta_3 (after stage 6), plus Delta_1* (the
  * stage-6 bundle adjustment started from the ground truth: the maximum-
  * likelihood optimum), each as median and 90th percentile over N scenes.
+ * --svg FILE also draws Delta_1 against sigma (log-log) for the tables run:
+ * our median with its 90th percentile, the optimum Delta_1* and, for
+ * Table 2, the paper's values.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -209,8 +213,18 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         ro->optimum = fabs(ro->d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-9;
 }
 
+/* One table's figures per noise level, kept for the SVG plot. */
+#define PLOT_MAXS 8
+typedef struct plot_series {
+    int n;                    /* noise levels (0: table not run)          */
+    double sigma[PLOT_MAXS];
+    double d1_med[PLOT_MAXS], d1_p90[PLOT_MAXS], d1s_med[PLOT_MAXS];
+    double paper[PLOT_MAXS];  /* <= 0: the paper gives no value           */
+} plot_series;
+
 static void table(const char *title, const mvg_synth_options *base, const double *sig, int ns,
-                  const double *paper_d1, int runs, uint64_t seed, arena_buf *ab)
+                  const double *paper_d1, int runs, uint64_t seed, arena_buf *ab,
+                  plot_series *ps)
 {
     run_out *ro = (run_out *)calloc((size_t)runs, sizeof *ro);
     double *col = (double *)malloc((size_t)runs * sizeof(double));
@@ -273,6 +287,14 @@ static void table(const char *title, const mvg_synth_options *base, const double
             printf("%6.2f %3d/%-3d %11.4e %11.4e %11.4e %11.4e %11.4e | %10.3e %10.3e | %8.3f %8.3f | %8.3f %8.3f | %10.3e %10.3e | %3d/%-3d %7.3f\n",
                    sig[si], nok, runs, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], d2p90, v[8],
                    d3p90, v[9], v[10], nopt, runs, tsum / runs);
+        }
+        if (ps && si < PLOT_MAXS) {
+            ps->sigma[si] = sig[si];
+            ps->d1_med[si] = v[5];
+            ps->d1_p90[si] = v[6];
+            ps->d1s_med[si] = v[9];
+            ps->paper[si] = paper_d1 ? paper_d1[si] : 0;
+            ps->n = si + 1;
         }
         if (paper_d1 && paper_d1[si] > 0) {
             const char *cmp = v[5] <= paper_d1[si] ? "at or below" : "ABOVE";
@@ -403,12 +425,141 @@ static int house(const char *dir, arena_buf *ab, int flags)
     return 0;
 }
 
+/* Plot coordinates: log10 sigma on x, log10 Delta1 on y, over the ranges
+ * of the positive values (sigma = 0 rows are left out: log scale). */
+typedef struct plot_frame {
+    double x0, x1, y0, y1;    /* data ranges (log10)                     */
+    double L, T, W, H;        /* panel rectangle (px)                    */
+} plot_frame;
+
+static double px_x(const plot_frame *f, double s) { return f->L + (log10(s) - f->x0) / (f->x1 - f->x0) * f->W; }
+static double px_y(const plot_frame *f, double d) { return f->T + f->H - (log10(d) - f->y0) / (f->y1 - f->y0) * f->H; }
+
+static void svg_polyline(FILE *o, const plot_frame *f, const plot_series *ps, const double *y,
+                         const char *colour, int dashed)
+{
+    int i, first = 1;
+    for (i = 0; i < ps->n; i++) {
+        if (!(ps->sigma[i] > 0 && y[i] > 0)) continue;
+        if (first)
+            fprintf(o, "<polyline fill='none' stroke='%s'%s points='", colour,
+                    dashed ? " stroke-dasharray='4 3'" : "");
+        fprintf(o, "%s%.1f,%.1f", first ? "" : " ", px_x(f, ps->sigma[i]), px_y(f, y[i]));
+        first = 0;
+    }
+    if (!first) fprintf(o, "'/>\n");
+    for (i = 0; i < ps->n; i++)
+        if (ps->sigma[i] > 0 && y[i] > 0)
+            fprintf(o, "<circle cx='%.1f' cy='%.1f' r='3' fill='%s'/>\n", px_x(f, ps->sigma[i]),
+                    px_y(f, y[i]), colour);
+}
+
+static void svg_panel(FILE *o, const char *title, const plot_series *ps, double left, int runs)
+{
+    plot_frame f;
+    int i, e;
+    double lo = 1e300, hi = -1e300;
+    const double *ys[4];
+    ys[0] = ps->d1_med; ys[1] = ps->d1_p90; ys[2] = ps->d1s_med; ys[3] = ps->paper;
+    f.x0 = 1e300; f.x1 = -1e300;
+    for (i = 0; i < ps->n; i++) {
+        int k;
+        if (!(ps->sigma[i] > 0)) continue;
+        if (log10(ps->sigma[i]) < f.x0) f.x0 = log10(ps->sigma[i]);
+        if (log10(ps->sigma[i]) > f.x1) f.x1 = log10(ps->sigma[i]);
+        for (k = 0; k < 4; k++)
+            if (ys[k][i] > 0) {
+                if (log10(ys[k][i]) < lo) lo = log10(ys[k][i]);
+                if (log10(ys[k][i]) > hi) hi = log10(ys[k][i]);
+            }
+    }
+    if (!(f.x1 > f.x0) || !(hi >= lo)) return;
+    f.y0 = floor(lo); f.y1 = ceil(hi);
+    if (f.y1 <= f.y0) f.y1 = f.y0 + 1;
+    f.x0 -= 0.1; f.x1 += 0.1;
+    f.L = left + 70; f.T = 50; f.W = 360; f.H = 300;
+    fprintf(o, "<text x='%.0f' y='30' font-size='15' text-anchor='middle'>%s</text>\n",
+            f.L + f.W / 2, title);
+    fprintf(o, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='none' stroke='#444'/>\n",
+            f.L, f.T, f.W, f.H);
+    for (e = (int)f.y0; e <= (int)f.y1; e++) {
+        double y = px_y(&f, pow(10.0, e));
+        fprintf(o, "<line x1='%.0f' x2='%.0f' y1='%.1f' y2='%.1f' stroke='#ddd'/>\n", f.L, f.L + f.W, y, y);
+        fprintf(o, "<text x='%.0f' y='%.1f' font-size='11' text-anchor='end'>1e%d</text>\n", f.L - 5, y + 4, e);
+    }
+    for (i = 0; i < ps->n; i++) {
+        double x;
+        if (!(ps->sigma[i] > 0)) continue;
+        x = px_x(&f, ps->sigma[i]);
+        fprintf(o, "<line x1='%.1f' x2='%.1f' y1='%.0f' y2='%.0f' stroke='#eee'/>\n", x, x, f.T, f.T + f.H);
+        fprintf(o, "<text x='%.1f' y='%.0f' font-size='11' text-anchor='middle'>%g</text>\n", x,
+                f.T + f.H + 15, ps->sigma[i]);
+    }
+    fprintf(o, "<text x='%.0f' y='%.0f' font-size='12' text-anchor='middle'>noise sigma (px)</text>\n",
+            f.L + f.W / 2, f.T + f.H + 35);
+    fprintf(o, "<text x='%.0f' y='%.0f' font-size='12' text-anchor='middle' transform='rotate(-90 %.0f %.0f)'>"
+               "Delta1: RMS 3-D error after Horn alignment</text>\n",
+            left + 18, f.T + f.H / 2, left + 18, f.T + f.H / 2);
+    svg_polyline(o, &f, ps, ps->d1_p90, "#9ecae1", 1);
+    svg_polyline(o, &f, ps, ps->d1s_med, "#31a354", 0);
+    svg_polyline(o, &f, ps, ps->d1_med, "#08519c", 0);
+    svg_polyline(o, &f, ps, ps->paper, "#e6550d", 0);
+    {
+        static const char *lab[4] = {"mvg median", "mvg 90th percentile", "optimum Delta1* (median)",
+                                     "Hartley's paper"};
+        static const char *col[4] = {"#08519c", "#9ecae1", "#31a354", "#e6550d"};
+        int k, row = 0, nrow = 1, present[4];
+        double lx = f.L + f.W - 170, ly;
+        /* legend in the lower right corner, where Delta1 (growing with
+         * sigma) leaves room */
+        for (k = 0; k < 4; k++) {
+            present[k] = 0;
+            for (i = 0; i < ps->n; i++) present[k] |= ps->sigma[i] > 0 && ys[k][i] > 0;
+            nrow += present[k];
+        }
+        ly = f.T + f.H - 16 * nrow;
+        for (k = 0; k < 4; k++) {
+            if (!present[k]) continue;
+            fprintf(o, "<rect x='%.0f' y='%.0f' width='12' height='4' fill='%s'/>"
+                       "<text x='%.0f' y='%.0f' font-size='11'>%s</text>\n",
+                    lx, ly + 16 * row, col[k], lx + 18, ly + 5 + 16 * row, lab[k]);
+            row++;
+        }
+        fprintf(o, "<text x='%.0f' y='%.0f' font-size='11'>%d scenes per noise level</text>\n",
+                lx, ly + 5 + 16 * row, runs);
+    }
+}
+
+/* Returns 0, or -1 with a message on stderr. */
+static int write_svg(const char *path, const plot_series *t2, const plot_series *t1, int runs)
+{
+    FILE *o = fopen(path, "w");
+    int panels = (t2->n > 0) + (t1->n > 0), x = 0;
+    if (!o) {
+        fprintf(stderr, "hartley_tables: cannot write %s\n", path);
+        return -1;
+    }
+    if (!panels) panels = 1;
+    fprintf(o, "<svg xmlns='http://www.w3.org/2000/svg' width='%d' height='400' "
+               "font-family='sans-serif'>\n<rect width='100%%' height='100%%' fill='white'/>\n",
+            460 * panels);
+    if (t2->n > 0) { svg_panel(o, "Table 2: 15 views, 50 points", t2, 0, runs); x = 460; }
+    if (t1->n > 0) svg_panel(o, "Table 1: 3 views, 50 points", t1, x, runs);
+    fprintf(o, "</svg>\n");
+    if (fclose(o) != 0) {
+        fprintf(stderr, "hartley_tables: error writing %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     static const double sig2[7] = {0, 0.5, 1, 2, 4, 8, 16};
     static const double paper2[7] = {0, 8.36e-4, 1.68e-3, 3.39e-3, 6.91e-3, 1.45e-2, 3.31e-2};
     static const double sig1[5] = {0, 0.1, 0.5, 1, 2};
-    const char *which = "all", *data = getenv("MVG_DATA");
+    const char *which = "all", *data = getenv("MVG_DATA"), *svg = NULL;
+    plot_series ps1, ps2;
     char hdir[1024];
     int runs = 50, i;
     uint64_t seed = 1;
@@ -419,23 +570,31 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--runs") && i + 1 < argc) runs = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--data") && i + 1 < argc) data = argv[++i];
+        else if (!strcmp(argv[i], "--svg") && i + 1 < argc) svg = argv[++i];
         else {
-            fprintf(stderr, "usage: %s [--table 1|2|house|all] [--runs N] [--seed S] [--data DIR]\n",
+            int help = !strcmp(argv[i], "--help") || !strcmp(argv[i], "-h");
+            fprintf(help ? stdout : stderr,
+                    "usage: %s [--table 1|2|house|all] [--runs N] [--seed S] [--data DIR] [--svg FILE]\n"
+                    "  Hartley's §11 experiments: Tables 1 and 2 (N scenes per noise level,\n"
+                    "  default 50) and the Oxford house; --svg writes Delta1 against sigma\n"
+                    "  beside the paper's values.\n",
                     argv[0]);
-            return 2;
+            return help ? 0 : 2;
         }
     }
     if (runs < 1) runs = 1;
+    memset(&ps1, 0, sizeof ps1);
+    memset(&ps2, 0, sizeof ps2);
     if (!data || !*data) data = "../shared/data";
     printf("mvg hartley_tables (%s precision)\n", sizeof(mvg_real) == 8 ? "double" : "single");
     if (!strcmp(which, "2") || !strcmp(which, "all")) {
         mvg_synth_options_table2(&o);
-        table("Table 2 (Hartley §11.2)", &o, sig2, 7, paper2, runs, seed, &ab);
+        table("Table 2 (Hartley §11.2)", &o, sig2, 7, paper2, runs, seed, &ab, &ps2);
     }
     if (!strcmp(which, "1") || !strcmp(which, "all")) {
         mvg_synth_options_table1(&o);
         table("Table 1 (Hartley §11.1; paper: residual 5.67 / 5.22 px at sigma 1 / 2)", &o, sig1,
-              5, NULL, runs, seed, &ab);
+              5, NULL, runs, seed, &ab, &ps1);
     }
     if (!strcmp(which, "house") || !strcmp(which, "all")) {
         snprintf(hdir, sizeof hdir, "%s/oxford-house", data);
@@ -443,5 +602,9 @@ int main(int argc, char **argv)
         house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS);
     }
     free(ab.buf);
+    if (svg) {
+        if (write_svg(svg, &ps2, &ps1, runs) != 0) return 1;
+        printf("\nplot: %s\n", svg);
+    }
     return 0;
 }

@@ -99,6 +99,7 @@ static void usage(FILE *f)
           "  ba PROBLEM.bal       bundle-adjust a BAL problem\n"
           "  lp FILE.mps          solve a linear program\n"
           "  tables               reproduce Hartley's Tables 1 and 2 and the house\n"
+          "                       (--svg FILE: plot of Delta1 against sigma)\n"
           "\n"
           "'mvg <command> --help' describes each.  Exit status: 0 success,\n"
           "1 the computation failed, 2 unusable input or usage.\n", f);
