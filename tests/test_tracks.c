@@ -325,6 +325,14 @@ static void test_io_errors(void **state)
     expect_parse_error("mvg-tracks 1\nviews 2\ntracks 2\n0 1 nan 2\n", MVG_EPARSE,
                        ":4: non-finite");
     expect_parse_error("mvg-tracks 2\n", MVG_EPARSE, ":1: unsupported mvg-tracks version 2");
+    /* a view with no tracks; counts the observations cannot fill (refused
+     * before anything is sized from them) */
+    expect_parse_error("mvg-tracks 1\nviews 3\ntracks 2\n0 0 1 2\n2 1 3 4\n2 0 1 1\n", MVG_EPARSE,
+                       ": view 1 has no tracks");
+    expect_parse_error("mvg-tracks 1\nviews 1000000000\ntracks 2\n0 0 1 2\n", MVG_EPARSE,
+                       ": 1000000000 views declared but fewer observations");
+    expect_parse_error("mvg-tracks 1\nviews 1\ntracks 1000000000\n0 0 1 2\n", MVG_EPARSE,
+                       ": 1000000000 tracks declared but fewer observations");
     expect_parse_error("hello\n", MVG_EPARSE, ":1: expected \"mvg-tracks 1\"");
     expect_parse_error("mvg-tracks 1\ntracks 2\n", MVG_EPARSE, ":2: expected \"views N\"");
     expect_parse_error("mvg-tracks 1\nviews -3\n", MVG_EPARSE, ":2: bad count");

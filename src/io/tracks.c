@@ -134,6 +134,38 @@ static mvg_status tio_check_dups(const mvg_tracks *t, int *which)
     return st;
 }
 
+/* Every declared view must have an observation (a view with no tracks is
+ * malformed input), and more tracks than observations means tracks with
+ * none.  Both are refused here, before anything is sized from the header's
+ * counts (a two-line header may declare a billion of each). */
+static mvg_status tio_check_counts(tio_err *e, const char *path, long nv, long nt,
+                                   const mvg_obs *obs, int n)
+{
+    unsigned char *seen;
+    long v;
+    int k;
+    if (nv > n) {
+        tio_msg(e, path, 0, "%s%ld views declared but fewer observations (a view with no tracks)",
+                NULL, nv);
+        return MVG_EPARSE;
+    }
+    if (nt > n) {
+        tio_msg(e, path, 0, "%s%ld tracks declared but fewer observations (tracks without observations)",
+                NULL, nt);
+        return MVG_EPARSE;
+    }
+    seen = (unsigned char *)calloc((size_t)nv + 1, 1);
+    if (!seen) return MVG_ENOMEM;
+    for (k = 0; k < n; k++) seen[obs[k].view] = 1;
+    for (v = 0; v < nv && seen[v]; v++) {}
+    free(seen);
+    if (v < nv) {
+        tio_msg(e, path, 0, "view %s%ld has no tracks", NULL, v);
+        return MVG_EPARSE;
+    }
+    return MVG_OK;
+}
+
 mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t errlen)
 {
     tio_err e;
@@ -236,6 +268,7 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
         st = MVG_EPARSE;
     }
     tio_close(f);
+    if (st == MVG_OK) st = tio_check_counts(&e, path, nv, nt, obs, n);
     if (st == MVG_ENOMEM) tio_msg(&e, path, 0, "out of memory%s", NULL, 0);
     if (st == MVG_OK) {
         t.n_views = (int)nv;
