@@ -71,7 +71,7 @@ echo
 echo "| target | problem | stage | instructions |"
 echo "|---|---|---|---:|"
 for t in m7 m4f; do
-    awk -v t=$t '$1 == "stage" { split($5, kv, "="); name = $6; for (i = 7; i <= NF; i++) name = name " " $i
+    awk -v t=$t '$1 == "stage" { split($5, kv, "="); n0 = $6 ~ /^arena=/ ? 7 : 6; name = $n0; for (i = n0 + 1; i <= NF; i++) name = name " " $i
         printf "| %s | %sx%s | %s | %s |\n", t, $2, $3, name, kv[2] }' $D/$t/probe1.log
 done
 echo

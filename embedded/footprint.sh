@@ -94,10 +94,34 @@ echo "| m7 | $ptx | $pda | $pbs | $flash | $((pda + pbs)) |"
 arm-none-eabi-size $D/m4f/pipeline_min.elf | tail -1 | awk '{printf "| m4f | %d | %d | %d | %d | %d |\n", $1, $2, $3, $1 + $2, $2 + $3}'
 echo
 echo ".bss holds the program's own buffers: the ${arena_buf:-?}-byte arena, the 15 x 50 observations and the output arrays."
-echo "Largest contributors to .text (symbol sizes):"
+echo
+echo "Where the M7 program's flash goes (input sections kept by \`--gc-sections\`, from the link map"
+echo "$P.map; .text and .rodata):"
+echo
+echo "| from | bytes |"
+echo "|---|---:|"
+# input-section lines of the map: " .text.f  0xADDR  0xSIZE  object" (long
+# section names put address/size/object on the next line)
+awk '/^Linker script and memory map/ {on = 1} on && /^ \.(text|rodata)/ {
+        if (NF >= 4) { sz = $3; obj = $4 } else { getline nx; split(nx, a, " "); sz = a[2]; obj = a[3] }
+        if (sz !~ /^0x/) next; n = strtonum(sz); if (n == 0) next
+        if (obj ~ /libmvg\.a\(/) { o = obj; sub(/.*\(/, "", o); sub(/\.o\)$/, "", o); lay[o] += n; k = "libmvg.a (the library)" }
+        else if (obj ~ /libm\.a/) k = "libm.a (newlib: log, sin/cos, acos, atan2, hypot, cbrt, log1p, ...)"
+        else if (obj ~ /libc_nano/) k = "libc_nano.a (memcpy, memset, memmove, memcmp, errno)"
+        else if (obj ~ /libgcc/) k = "libgcc.a (64-bit integer division, uint64-to-double conversion)"
+        else k = "the program (startup, workload, main)"
+        tot[k] += n }
+     END { for (k in tot) printf "| %s | %d |\n", k, tot[k] }' $P.map | sort -t'|' -k3,3nr
+echo
+echo "Library objects by size in that program: $(awk '/^Linker script and memory map/ {on = 1} on && /^ \.(text|rodata)/ {
+        if (NF >= 4) { sz = $3; obj = $4 } else { getline nx; split(nx, a, " "); sz = a[2]; obj = a[3] }
+        if (sz !~ /^0x/ || obj !~ /libmvg\.a\(/) next; o = obj; sub(/.*\(/, "", o); sub(/\)$/, "", o); lay[o] += strtonum(sz) }
+     END { for (o in lay) printf "%d %s\n", lay[o], o }' $P.map | sort -nr | head -12 | awk '{printf "%s%s %d", (NR>1?", ":""), $2, $1}')."
+echo
+echo "Largest functions and tables in the program (\`arm-none-eabi-nm --size-sort\`, bytes):"
 echo
 echo '```'
-arm-none-eabi-nm -S --size-sort -t d $P | awk '$3 ~ /[tT]/' | tail -8 | awk '{printf "%8d  %s\n", $2, $4}'
+arm-none-eabi-nm -S --size-sort -t d $P | awk '$3 ~ /[tTrR]/' | tail -16 | awk '{printf "%8d  %s\n", $2, $4}'
 echo '```'
 echo
 echo "## Worst-case stack depth"
@@ -140,6 +164,41 @@ done
 arena=$(probe_field $D/m7/probe0.log query 15 50 ws)
 if [ "${arena:-0}" = 0 ]; then arena=$(probe_field $D/m7/probe0.log probe 15 50 high); fi
 echo
+echo "The query is mvg_reconstruct_workspace, an upper bound (every block counted with its"
+echo "worst-case alignment padding, the largest stage's need on top of the pipeline's own"
+echo "arrays); the high-water mark is what the run used. Per stage (the high-water mark"
+echo "during each stage, from the arena's start, so the pipeline's arrays held across stages"
+echo "are included) see the instruction table below; stage 1 (projective reconstruction and"
+echo "its bundle adjustment over all views) sets the peak, stage 6 (Euclidean bundle"
+echo "adjustment) is second."
+echo
+echo "What the stage-1 peak is made of, 15 x 50 (750 observations; projective cameras of"
+echo "12 parameters, homogeneous points of 4: the reduced camera system is 180 x 180). The"
+echo "bundle adjustment's rows are its allocation list (src/opt/ba.c, ba_requests) at these"
+echo "sizes; the last row is the measured M7/M4F stage-1 peak minus those rows."
+echo
+stage1() { awk '$1=="stage" && $2==15 && $7=="1" { split($6, ar, "="); print ar[2]; exit }' "$1"; }
+s1_m7=$(stage1 $D/m7/probe0.log); s1_m4f=$(stage1 $D/m4f/probe0.log)
+awk -v C=15 -v P=50 -v N=750 -v p8="${s1_m7:-0}" -v p4="${s1_m4f:-0}" 'BEGIN {
+    ct = 12; pt = 4; nr = ct * C; nx = nr + pt * P
+    n = 0
+    row[++n] = "reduced camera system R, lower triangle packed by rows"; re[n] = nr * (nr + 1) / 2
+    row[++n] = "camera Jacobians Jc, 2 x 12 per observation"; re[n] = 2 * ct * N
+    row[++n] = "point Jacobians Jp, 2 x 4 per observation"; re[n] = 2 * pt * N
+    row[++n] = "residuals e"; re[n] = 2 * N
+    row[++n] = "camera blocks U (12 x 12 per view)"; re[n] = ct * ct * C
+    row[++n] = "point blocks V and their damped inverses (4 x 4 per point)"; re[n] = 2 * pt * pt * P
+    row[++n] = "parameters, trial parameters, step, gradients, Jacobi scale"; re[n] = 3 * nx + 3 * nr + pt * P
+    printf "| stage-1 buffer | double (M7) bytes | float (M4F) bytes |\n|---|---:|---:|\n"
+    for (i = 1; i <= n; i++) { printf "| %s | %d | %d |\n", row[i], re[i] * 8, re[i] * 4; t8 += re[i] * 8; t4 += re[i] * 4 }
+    printf "| bundle adjustment total (plus %d ints: observations by point) | %d | %d |\n", P + 1 + N, t8 + 4 * (P + 1 + N), t4 + 4 * (P + 1 + N)
+    if (p8 > 0 && p4 > 0)
+        printf "| the rest: pipeline arrays, recon_projective (normalized observations, BA observation list, CSR), padding | %d | %d |\n", p8 - t8 - 4 * (P + 1 + N), p4 - t4 - 4 * (P + 1 + N)
+    printf "| measured stage-1 peak | %s | %s |\n", p8, p4
+}'
+echo
+cat embedded/arena_notes.md
+echo
 echo "## Emulated instruction counts (QEMU \`-icount shift=0\`, SysTick; embedded/probe.c)"
 echo
 echo "$(grep '^calibration' $D/m7/probe0.log || true) (m7)."
@@ -153,11 +212,11 @@ done
 echo
 echo "Per stage (the same runs; instructions between the workload's stage marks):"
 echo
-echo "| target | stage | instructions | ms at 216 MHz |"
-echo "|---|---|---:|---:|"
+echo "| target | stage | instructions | ms at 216 MHz | arena high-water during the stage (bytes) |"
+echo "|---|---|---:|---:|---:|"
 for t in m7 m4f; do
-    awk -v t=$t '$1=="stage" && $2==15 { split($5, kv, "="); name = $6; for (i = 7; i <= NF; i++) name = name " " $i
-        printf "| %s | %s | %s | %.1f |\n", t, name, kv[2], kv[2] / 216e3 }' $D/$t/probe0.log
+    awk -v t=$t '$1=="stage" && $2==15 { split($5, kv, "="); split($6, ar, "="); name = $7; for (i = 8; i <= NF; i++) name = name " " $i
+        printf "| %s | %s | %s | %.1f | %s |\n", t, name, kv[2], kv[2] / 216e3, ar[2] }' $D/$t/probe0.log
 done
 echo
 echo "Instructions, not cycles: on a real M7 at 216 MHz, flash wait states, cache misses and"
@@ -169,6 +228,39 @@ echo
 echo "## Single precision (M4F, float build)"
 echo
 cat embedded/single_precision.md
+echo
+NT=$D/native
+echo "The sweep: \`$NT/pipeline_native-float sweep ${EMB_SWEEP_SEEDS:-20}\` (embedded/tools/pipeline_native.c,"
+echo "linked with build/float/libmvg.a; the same for -double), Hartley §11 Table 2 scenes"
+echo "15 x 50, seeds 1-${EMB_SWEEP_SEEDS:-20} per σ, default options. quality = RMS reprojection error"
+echo "(px); K error as above. A scene is the same at every σ (the noise is drawn after the"
+echo "geometry), so a seed that fails at every σ is a geometry the build cannot handle,"
+echo "not a noise level."
+echo
+echo "| σ (px) | build | succeeded | median RMS | max RMS | median K error | max K error | failures |"
+echo "|---:|---|---:|---:|---:|---:|---:|---|"
+for sg in 0 0.5 1 2 4; do
+    for r in double float; do
+        awk -v s=$sg -v r=$r '$1=="summary" { split($2, a, "="); if (a[2] != s) next
+            for (i = 3; i <= NF; i++) { if ($i ~ /^failures=/) { f = substr($0, index($0, "failures=") + 9); break }
+                split($i, kv, "="); v[kv[1]] = kv[2] }
+            printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", s, r, v["ok"], v["median_rms"], v["max_rms"], v["median_kerr"], v["max_kerr"], f }' $NT/sweep-$r.log
+    done
+done
+echo
+for r in double float; do
+    awk -v r=$r '$1=="run" { n++; if ($4 != "status=MVG_OK") { f++; split($5, a, "="); st[a[2]]++; split($3, b, "="); sd[b[2]] = 1 } }
+        END { printf "- %s: %d of %d runs succeeded", r, n - f, n
+              if (f) { printf "; failures by stage:"; for (k in st) printf " stage %s: %d", k, st[k]
+                       printf "; failing seeds:"; for (k in sd) printf " %s", k }
+              printf "\n" }' $NT/sweep-$r.log
+done
+echo
+echo "Arena per stage natively (x86-64; \`$NT/pipeline_native-double stages\`, and -float):"
+echo
+echo '```'
+cat $NT/stages-double.log $NT/stages-float.log | grep -E '^(15x50|peak|arena)'
+echo '```'
 echo
 if [ -n "${PIPELINE_HDR:-}" ]; then note=""; else note=" (STAND-IN workload: pipeline not in main yet)"; fi
 echo "pipeline M7: $flash bytes flash, ${stack_static:-?} bytes stack, ${arena:-?} bytes arena for 15x50$note"

@@ -12,7 +12,8 @@
  * Output lines: "probe N M SIGMA SEED status=S quality=Q kerr=E ws=W high=H
  * stack=B insn=I" (kerr: ||K/K33 - K_true||_F / ||K_true||_F, -1 when the
  * workload gives no K), and for the runs with stage marks
- * "stage N M SIGMA insn=I NAME", and "query N M ws=W" (workspace query
+ * "stage N M SIGMA insn=I arena=A NAME" (A: the arena high-water mark
+ * during that stage, bytes from the arena's start), and "query N M ws=W" (workspace query
  * only).  EMB_PROBE_MODE (below) picks the runs.
  */
 #include <stdio.h>
@@ -57,10 +58,20 @@ static void systick_start(void)
 #define MAX_STAGES 16
 static const char *stage_name[MAX_STAGES];
 static uint64_t stage_t0[MAX_STAGES];
+static size_t stage_peak[MAX_STAGES];
 static int n_stages;
+/* The arena of the run: at each stage mark the peak of the stage that
+ * ended is recorded and the high-water mark restarted at the current use
+ * (a measuring probe writing mvg_arena.high, which callers of the library
+ * must not do); run() keeps the overall maximum. */
+static mvg_arena *probe_arena;
 
 void emb_stage(const char *name)
 {
+    if (probe_arena && n_stages > 0) {
+        stage_peak[n_stages - 1] = mvg_arena_high_water(probe_arena);
+        probe_arena->high = probe_arena->used;
+    }
     if (n_stages < MAX_STAGES) {
         stage_name[n_stages] = name;
         stage_t0[n_stages++] = ticks();
@@ -123,9 +134,17 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
     __asm__ volatile("mov %0, sp" : "=r"(sp));
     systick_start();
     n_stages = 0;
+    probe_arena = &a;
     t0 = ticks();
     st = emb_workload_run(&s.tracks, &a, &q);
     t1 = ticks();
+    probe_arena = NULL;
+    {
+        size_t hw = mvg_arena_high_water(&a);
+        for (i = 0; i < n_stages; i++)
+            if (stage_peak[i] > hw) hw = stage_peak[i];
+        a.high = hw;        /* the run's peak over all stages */
+    }
     if (st == MVG_OK && emb_workload_K(K) && K[8] != 0) {
         double num = 0, den = 0;
         for (i = 0; i < 9; i++) {
@@ -140,9 +159,9 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
            (unsigned long)mvg_arena_high_water(&a), (unsigned long)stack_used(sp),
            (unsigned long long)((t1 - t0) * INSN_PER_TICK));
     for (i = 0; show_stages && i + 1 < n_stages; i++)
-        printf("stage %d %d %g insn=%llu %s\n", n, m, sigma,
+        printf("stage %d %d %g insn=%llu arena=%lu %s\n", n, m, sigma,
                (unsigned long long)((stage_t0[i + 1] - stage_t0[i]) * INSN_PER_TICK),
-               stage_name[i] ? stage_name[i] : "?");
+               (unsigned long)stage_peak[i], stage_name[i] ? stage_name[i] : "?");
     free(buf);
     free(s.R); free(s.t); free(s.X); free(s.obs);
 }

@@ -149,8 +149,29 @@ $(EMB_DIR)/tools/stackdepth: embedded/tools/stackdepth.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $< -o $@
 
-footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log
-	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" \
+# Native runs of the pipeline in both real types (embedded/tools/
+# pipeline_native.c): the noise sweep that the single-precision statement of
+# docs/footprint.md rests on (float is the M4F's arithmetic; natively because
+# each emulated float run is 2-5 G instructions), and the per-stage arena
+# peaks.  The libraries are the native variants' own (build/double,
+# build/float), built by a recursive make.
+EMB_NATIVE := $(EMB_DIR)/native
+EMB_SWEEP_SEEDS ?= 20
+.PHONY: emb-native-libs
+emb-native-libs:
+	@$(MAKE) --no-print-directory REAL=double SAN=0 WITH_CHOLMOD=0 build/double/libmvg.a
+	@$(MAKE) --no-print-directory REAL=float SAN=0 WITH_CHOLMOD=0 build/float/libmvg.a
+$(EMB_NATIVE)/pipeline_native-%: embedded/tools/pipeline_native.c emb-native-libs
+	@mkdir -p $(dir $@)
+	$(CC) $(CSTD) -O2 -g -Wall -Wextra -Werror -Iinclude $(if $(filter float,$*),-DMVG_REAL_FLOAT) $< build/$*/libmvg.a -lm -o $@
+$(EMB_NATIVE)/sweep-%.log: $(EMB_NATIVE)/pipeline_native-%
+	$< sweep $(EMB_SWEEP_SEEDS) > $@.tmp && mv $@.tmp $@
+$(EMB_NATIVE)/stages-%.log: $(EMB_NATIVE)/pipeline_native-%
+	$< stages 15 50 1 1 > $@.tmp && mv $@.tmp $@
+EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_NATIVE)/stages-$(r).log)
+
+footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
+	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
 	  embedded/footprint.sh > docs/footprint.md.tmp && mv docs/footprint.md.tmp docs/footprint.md
 	@tail -1 docs/footprint.md

@@ -108,6 +108,12 @@ static mvg_status run(const mvg_synth_scene *s, probe *p, double *rms, double *k
     }
     *query = q;
     *stage = rep.stage;
+    if (p)   /* stages mode: what stages 2-4 saw */
+        printf("cheiral: feasible %d %d margin %.3g %.3g; search (sign %d): tried %d, positive "
+               "definite %d, refined %d, fallback %d\n", rep.cheiral.feasible[0],
+               rep.cheiral.feasible[1], (double)rep.cheiral.margin[0],
+               (double)rep.cheiral.margin[1], rep.search_sign, rep.search.tried,
+               rep.search.positive_definite, rep.search.refined, rep.search.fallback);
     *high = mvg_arena_high_water(&a);
     free(res.R); free(res.t); free(res.X); free(res.view_ok); free(res.point_ok);
     free(buf);
