@@ -35,15 +35,20 @@ echo "square root ~14, so the flop column is a lower bound of the FPU's share of
 echo "the emulated instruction counts below (all instructions: loads, stores, index"
 echo "arithmetic, branches) bound it from the other side."
 echo
-echo "## Noise sweep: float (M4F) against double (M7), Hartley §11 Table 2 scenes"
+tg="m7"
+if [ "${EMB_BENCH_M4F:-0}" = 1 ]; then tg="m7 m4f"; fi
+echo "## Noise sweep under QEMU, Hartley §11 Table 2 scenes"
 echo
-echo "Five scenes per σ (seeds 1-5) under QEMU; quality = RMS reprojection error (px),"
+echo "Five scenes per σ (seeds 1-5) under QEMU ($tg); quality = RMS reprojection error (px),"
 echo "K error = ‖K/K₃₃ − K_true‖_F / ‖K_true‖_F; instructions from \`-icount\`."
+echo "The float build's sweep (20 scenes per σ, run natively in single precision:"
+echo "\`make bench EMB_BENCH_M4F=1\` adds the emulated M4F here, 2-5 G instructions a run) is in"
+echo "docs/footprint.md, section Single precision."
 echo
 echo "| σ (px) | target | succeeded | median RMS | max RMS | median K error | max K error | median instructions | failures |"
 echo "|---:|---|---:|---:|---:|---:|---:|---:|---|"
 for s in 0 0.5 1 2 4; do
-  for t in m7 m4f; do
+  for t in $tg; do
     awk -v s=$s -v t=$t '
       function med(a, n,   i, j, x) { for (i = 2; i <= n; i++) { x = a[i]; for (j = i - 1; j >= 1 && a[j] > x; j--) a[j + 1] = a[j]; a[j + 1] = x }
           return n ? (n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2) : "-" }
@@ -61,18 +66,19 @@ echo "## 30 x 200 (σ = 1 px, seed 1)"
 echo
 echo "| target | status | quality | K error | arena query | arena high-water | stack (bytes) | instructions |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|"
-for t in m7 m4f; do
+for t in $tg; do
     awk -v t=$t '$1 == "probe" && $2 == 30 { for (i = 6; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
         printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", t, f["status"], f["quality"], f["kerr"], f["ws"], f["high"], f["stack"], f["insn"] }' $D/$t/probe1.log
 done
 echo
 echo "Per stage, instructions (σ = 1 px, seed 1):"
 echo
-echo "| target | problem | stage | instructions |"
-echo "|---|---|---|---:|"
-for t in m7 m4f; do
+echo "| target | problem | stage | instructions | arena high-water during the stage (bytes) |"
+echo "|---|---|---|---:|---:|"
+for t in $tg; do
     awk -v t=$t '$1 == "stage" { split($5, kv, "="); n0 = $6 ~ /^arena=/ ? 7 : 6; name = $n0; for (i = n0 + 1; i <= NF; i++) name = name " " $i
-        printf "| %s | %sx%s | %s | %s |\n", t, $2, $3, name, kv[2] }' $D/$t/probe1.log
+        ar = "-"; if ($6 ~ /^arena=/) { split($6, a2, "="); ar = a2[2] }
+        printf "| %s | %sx%s | %s | %s | %s |\n", t, $2, $3, name, kv[2], ar }' $D/$t/probe1.log
 done
 echo
 cat embedded/bench_notes.md 2>/dev/null || true

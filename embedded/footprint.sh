@@ -92,8 +92,24 @@ echo "| target | .text | .data | .bss | FLASH (.text + .data) | static RAM (.dat
 echo "|---|---:|---:|---:|---:|---:|"
 echo "| m7 | $ptx | $pda | $pbs | $flash | $((pda + pbs)) |"
 arm-none-eabi-size $D/m4f/pipeline_min.elf | tail -1 | awk '{printf "| m4f | %d | %d | %d | %d | %d |\n", $1, $2, $3, $1 + $2, $2 + $3}'
+if [ -f $D/m7-lto/pipeline_min.elf ]; then
+    arm-none-eabi-size $D/m7-lto/pipeline_min.elf | tail -1 | awk '{printf "| m7, built with -flto | %d | %d | %d | %d | %d |\n", $1, $2, $3, $1 + $2, $2 + $3}'
+fi
 echo
 echo ".bss holds the program's own buffers: the ${arena_buf:-?}-byte arena, the 15 x 50 observations and the output arrays."
+echo "The -flto row: library, workload and program compiled with \`-Os -flto\` and linked with"
+echo "\`-flto\` (what a firmware built with link-time optimisation links; cross-module inlining"
+echo "and constant propagation of the options structs). The summary line below is the"
+echo "plain build's."
+echo
+echo "The optimisation level is already the small one: the library objects at \`-O2\` make the"
+echo "M7 program ~10 KB larger; GCC 12's \`-Oz\` gives the same code as \`-Os\` here. No printf,"
+echo "no static tables of the library's own (the .rodata below is libm's), and the library's"
+echo "own code in the program (the libmvg.a row below) is about the 64 KB aim by itself, so the whole program"
+echo "is not brought under 64 KB by flags or by dropping dead code (--gc-sections already does): it would"
+echo "take smaller stages (the general LP solver is the largest object, for a 5-variable LP)"
+echo "or dropping libm users (sin/cos: the Euler-angle update of stage 6, Hartley §5; log:"
+echo "the search's Gaussian directions; libgcc's soft uint64-to-double: mvg_rng_uniform)."
 echo
 echo "Where the M7 program's flash goes (input sections kept by \`--gc-sections\`, from the link map"
 echo "$P.map; .text and .rodata):"
@@ -101,22 +117,29 @@ echo
 echo "| from | bytes |"
 echo "|---|---:|"
 # input-section lines of the map: " .text.f  0xADDR  0xSIZE  object" (long
-# section names put address/size/object on the next line)
-awk '/^Linker script and memory map/ {on = 1} on && /^ \.(text|rodata)/ {
-        if (NF >= 4) { sz = $3; obj = $4 } else { getline nx; split(nx, a, " "); sz = a[2]; obj = a[3] }
-        if (sz !~ /^0x/) next; n = strtonum(sz); if (n == 0) next
-        if (obj ~ /libmvg\.a\(/) { o = obj; sub(/.*\(/, "", o); sub(/\.o\)$/, "", o); lay[o] += n; k = "libmvg.a (the library)" }
-        else if (obj ~ /libm\.a/) k = "libm.a (newlib: log, sin/cos, acos, atan2, hypot, cbrt, log1p, ...)"
-        else if (obj ~ /libc_nano/) k = "libc_nano.a (memcpy, memset, memmove, memcmp, errno)"
-        else if (obj ~ /libgcc/) k = "libgcc.a (64-bit integer division, uint64-to-double conversion)"
+# section names put address/size/object on the next line); printed as
+# "SIZE OBJECT" (decimal; mawk has no strtonum)
+map_sections() {
+    awk 'function hex(h,   i, n, c) { n = 0; h = tolower(substr(h, 3))
+            for (i = 1; i <= length(h); i++) { c = index("0123456789abcdef", substr(h, i, 1)) - 1; n = n * 16 + c }
+            return n }
+         /^Linker script and memory map/ { on = 1 }
+         on && /^ \.(text|rodata)/ {
+            if (NF >= 4) { sz = $3; obj = $4 } else { if ((getline nx) <= 0) next; split(nx, a, " "); sz = a[2]; obj = a[3] }
+            if (sz !~ /^0x/) next; n = hex(sz); if (n > 0) print n, obj }' "$1"
+}
+map_sections $P.map | awk '{
+        if ($2 ~ /libmvg\.a\(/) k = "libmvg.a (the library)"
+        else if ($2 ~ /libm\.a/) k = "libm.a (newlib: log, sin/cos, acos, atan2, hypot, cbrt, log1p, ...)"
+        else if ($2 ~ /libc_nano/) k = "libc_nano.a (memcpy, memset, memmove, memcmp, errno)"
+        else if ($2 ~ /libgcc/) k = "libgcc.a (64-bit integer division, uint64-to-double conversion)"
         else k = "the program (startup, workload, main)"
-        tot[k] += n }
-     END { for (k in tot) printf "| %s | %d |\n", k, tot[k] }' $P.map | sort -t'|' -k3,3nr
+        tot[k] += $1 }
+     END { for (k in tot) printf "| %s | %d |\n", k, tot[k] }' | sort -t'|' -k3,3nr
 echo
-echo "Library objects by size in that program: $(awk '/^Linker script and memory map/ {on = 1} on && /^ \.(text|rodata)/ {
-        if (NF >= 4) { sz = $3; obj = $4 } else { getline nx; split(nx, a, " "); sz = a[2]; obj = a[3] }
-        if (sz !~ /^0x/ || obj !~ /libmvg\.a\(/) next; o = obj; sub(/.*\(/, "", o); sub(/\)$/, "", o); lay[o] += strtonum(sz) }
-     END { for (o in lay) printf "%d %s\n", lay[o], o }' $P.map | sort -nr | head -12 | awk '{printf "%s%s %d", (NR>1?", ":""), $2, $1}')."
+echo "Library objects by size in that program: $(map_sections $P.map | awk '$2 ~ /libmvg\.a\(/ {
+        o = $2; sub(/.*\(/, "", o); sub(/\)$/, "", o); lay[o] += $1 }
+     END { for (o in lay) printf "%d %s\n", lay[o], o }' | sort -nr | head -12 | awk '{printf "%s%s %d", (NR>1?", ":""), $2, $1}')."
 echo
 echo "Largest functions and tables in the program (\`arm-none-eabi-nm --size-sort\`, bytes):"
 echo

@@ -145,6 +145,18 @@ $(EMB_DIR)/$(1)/probe%.log: $(EMB_DIR)/$(1)/probe%.elf
 endef
 $(foreach t,m7 m4f,$(eval $(call EMB_fp_target,$(t))))
 
+# The same M7 program with link-time optimisation (library, workload and
+# program compiled with -flto, linked with -flto -Os): what a firmware built
+# with LTO links.  Flash only (the stack analysis is of the -fstack-usage
+# build above).
+EMB_LTO_DIR := $(EMB_DIR)/m7-lto
+EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections -fno-math-errno -flto
+$(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h embedded/*.h embedded/*.inc)
+	@mkdir -p $(dir $@)
+	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -c $< -o $@
+$(EMB_LTO_DIR)/pipeline_min.elf: $(LIB_SRC:%.c=$(EMB_LTO_DIR)/%.o) $(EMB_LTO_DIR)/embedded/pipeline_min.o $(EMB_LTO_DIR)/embedded/workload.o $(EMB_DIR)/m7/rt/startup.o embedded/mps2.ld
+	$(EMB_CC) $(EMB_ARCH_m7) -Os -flto=auto --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) $(filter %.o,$^) -lm -lc -lgcc -o $@
+
 $(EMB_DIR)/tools/stackdepth: embedded/tools/stackdepth.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $< -o $@
@@ -170,7 +182,7 @@ $(EMB_NATIVE)/stages-%.log: $(EMB_NATIVE)/pipeline_native-%
 	$< stages 15 50 1 1 > $@.tmp && mv $@.tmp $@
 EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_NATIVE)/stages-$(r).log)
 
-footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
+footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_LTO_DIR)/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
 	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
 	  embedded/footprint.sh > docs/footprint.md.tmp && mv docs/footprint.md.tmp docs/footprint.md
@@ -193,9 +205,12 @@ $(EMB_FLOP_DIR)/flops.log: $(EMB_FLOP_DIR)/flops
 	$< > $@
 
 .PHONY: bench-embedded
-bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_DIR)/m7/probe1.log $(EMB_DIR)/m4f/probe1.log
+# EMB_BENCH_M4F=1: the QEMU sweep on the M4F too (float; hours under load:
+# docs/footprint.md has the float sweep run natively)
+EMB_BENCH_M4F ?= 0
+bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_DIR)/m7/probe1.log $(if $(filter 1,$(EMB_BENCH_M4F)),$(EMB_DIR)/m4f/probe1.log)
 	@mkdir -p docs/bench
-	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" embedded/bench.sh > docs/bench/embedded.md.tmp && \
+	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" EMB_BENCH_M4F=$(EMB_BENCH_M4F) embedded/bench.sh > docs/bench/embedded.md.tmp && \
 	  mv docs/bench/embedded.md.tmp docs/bench/embedded.md
 	@echo "wrote docs/bench/embedded.md"
 bench:: bench-embedded

@@ -207,7 +207,10 @@ static void pl_axis(const mvg_euclidean *e, int ref, mvg_real axis[3], mvg_real 
         if (ang < MVG_R(2.0) * MVG_PI / 180) continue;
         c = MVG_M(fabs)(mvg_dot3(w, axis)) / ang;
         if (c > 1) c = 1;
-        c = MVG_M(acos)(c) * 180 / MVG_PI;
+        /* acos(c) as atan2(sqrt(1 - c^2), c): the same angle, and atan2 is
+         * linked anyway (mvg_rot_rodrigues_from), acos would add ~0.9 KB of
+         * libm to a firmware */
+        c = MVG_M(atan2)(MVG_M(sqrt)((1 - c) * (1 + c)), c) * 180 / MVG_PI;
         if (c > *spread) *spread = c;
     }
 }
