@@ -41,9 +41,9 @@ echo "## Noise sweep under QEMU, Hartley §11 Table 2 scenes"
 echo
 echo "Five scenes per σ (seeds 1-5) under QEMU ($tg); quality = RMS reprojection error (px),"
 echo "K error = ‖K/K₃₃ − K_true‖_F / ‖K_true‖_F; instructions from \`-icount\`."
-echo "The float build's sweep (20 scenes per σ, run natively in single precision:"
-echo "\`make bench EMB_BENCH_M4F=1\` adds the emulated M4F here, 2-5 G instructions a run) is in"
-echo "docs/footprint.md, section Single precision."
+echo "The emulated M4F (float build) rows come with \`make bench EMB_BENCH_M4F=1\` (1.3-3.6 G"
+echo "instructions a run, so not by default); the float build's larger sweep, run natively in"
+echo "single precision, is in docs/footprint.md, section Single precision."
 echo
 echo "| σ (px) | target | succeeded | median RMS | max RMS | median K error | max K error | median instructions | failures |"
 echo "|---:|---|---:|---:|---:|---:|---:|---:|---|"

@@ -104,7 +104,7 @@ echo "plain build's."
 echo
 echo "The optimisation level is already the small one: the library objects at \`-O2\` make the"
 echo "M7 program ~10 KB larger; GCC 12's \`-Oz\` gives the same code as \`-Os\` here. No printf,"
-echo "no static tables of the library's own (the .rodata below is libm's), and the library's"
+echo "no large static tables of the library's own (the largest, __log_data, is libm's), and the library's"
 echo "own code in the program (the libmvg.a row below) is about the 64 KB aim by itself, so the whole program"
 echo "is not brought under 64 KB by flags or by dropping dead code (--gc-sections already does): it would"
 echo "take smaller stages (the general LP solver is the largest object, for a 5-variable LP)"
@@ -128,9 +128,11 @@ map_sections() {
             if (NF >= 4) { sz = $3; obj = $4 } else { if ((getline nx) <= 0) next; split(nx, a, " "); sz = a[2]; obj = a[3] }
             if (sz !~ /^0x/) next; n = hex(sz); if (n > 0) print n, obj }' "$1"
 }
-map_sections $P.map | awk '{
+libm_members=$(map_sections $P.map | awk '$2 ~ /libm\.a\(/ { o = $2; sub(/.*\(lib_a-/, "", o); sub(/\.o\)$/, "", o); s[o] += $1 }
+     END { for (o in s) printf "%d %s\n", s[o], o }' | sort -nr | awk '{printf "%s%s %d", (NR>1?", ":""), $2, $1}')
+map_sections $P.map | awk -v libm="$libm_members" '{
         if ($2 ~ /libmvg\.a\(/) k = "libmvg.a (the library)"
-        else if ($2 ~ /libm\.a/) k = "libm.a (newlib: log, sin/cos, acos, atan2, hypot, cbrt, log1p, ...)"
+        else if ($2 ~ /libm\.a/) k = "libm.a (newlib; members: " libm ")"
         else if ($2 ~ /libc_nano/) k = "libc_nano.a (memcpy, memset, memmove, memcmp, errno)"
         else if ($2 ~ /libgcc/) k = "libgcc.a (64-bit integer division, uint64-to-double conversion)"
         else k = "the program (startup, workload, main)"
@@ -278,6 +280,10 @@ for r in double float; do
                        printf "; failing seeds:"; for (k in sd) printf " %s", k }
               printf "\n" }' $NT/sweep-$r.log
 done
+if [ -f $D/m4f/probe1.log ]; then   # make bench EMB_BENCH_M4F=1 ran the emulated sweep
+    awk '$1=="probe" { n++; if ($6 == "status=MVG_OK") ok++; else bad = bad " " $2 "x" $3 " σ=" $4 " seed " $5 }
+        END { printf "- emulated M4F (QEMU, float, \`make bench EMB_BENCH_M4F=1\`, docs/bench/embedded.md): %d of %d runs succeeded%s\n", ok, n, bad ? "; failed:" bad : "" }' $D/m4f/probe1.log
+fi
 echo
 echo "Arena per stage natively (x86-64; \`$NT/pipeline_native-double stages\`, and -float):"
 echo
