@@ -6,6 +6,8 @@
 #include <errno.h>
 #include <stdint.h>
 #include <sys/stat.h>
+#include <sys/times.h>
+#include <time.h>
 #include "semihost.h"
 
 extern unsigned char __heap_start[], __heap_end[];
@@ -21,6 +23,7 @@ void *_sbrk(ptrdiff_t incr);
 void _exit(int code);
 int _kill(int pid, int sig);
 int _getpid(void);
+clock_t _times(struct tms *t);
 
 static int sh_tty(int mode)
 {
@@ -59,6 +62,19 @@ int _fstat(int fd, struct stat *st) { (void)fd; st->st_mode = S_IFCHR; return 0;
 int _isatty(int fd) { return fd <= 2; }
 int _kill(int pid, int sig) { (void)pid; (void)sig; errno = EINVAL; return -1; }
 int _getpid(void) { return 1; }
+
+/* clock(): host time since the image started (semihosting SYS_CLOCK, in
+ * centiseconds) as user time in CLOCKS_PER_SEC units; tests only print it. */
+clock_t _times(struct tms *t)
+{
+    int cs = sh_call(SH_CLOCK, 0);
+    clock_t c = cs < 0 ? (clock_t)-1 : (clock_t)cs * (clock_t)(CLOCKS_PER_SEC / 100);
+    if (t) {
+        t->tms_utime = c;
+        t->tms_stime = t->tms_cutime = t->tms_cstime = 0;
+    }
+    return c;
+}
 
 void *_sbrk(ptrdiff_t incr)
 {
