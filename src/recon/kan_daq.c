@@ -7,6 +7,7 @@
 #include "mvg/lu.h"
 #include "mvg/mat3.h"
 #include <string.h>
+#include "kan_internal.h"
 
 #define SQRT2 MVG_R(1.41421356237309504880)
 
@@ -35,7 +36,7 @@ static mvg_status daq_check(const mvg_projective *pr, const mvg_tracks *t,
 {
     int k, j;
     if (!pr || !out || pr->n_views < 1 || pr->n_points < 0 || !pr->P ||
-        (pr->n_points > 0 && !pr->X) || pr->ref_view < 0 || pr->ref_view >= pr->n_views)
+        (pr->n_points > 0 && !pr->X) || pr->ref_view < -1 || pr->ref_view >= pr->n_views)
         return MVG_EINVAL;
     if (out->n_views != pr->n_views || out->n_points != pr->n_points || !out->K || !out->R ||
         !out->t || !out->view_ok || (pr->n_points > 0 && (!out->X || !out->point_ok)))
@@ -222,7 +223,7 @@ static mvg_status daq_motion_core(const mvg_projective *pr, const mvg_tracks *t,
     *sgnsum = (int)sum;
     /* frame of the reference view: X' = R0 X + t0, R' = R R0^T,
      * t' = t - R' t0; then unit RMS spread of the points */
-    ref = r->view_ok[pr->ref_view] ? pr->ref_view : -1;
+    ref = pr->ref_view >= 0 && r->view_ok[pr->ref_view] ? pr->ref_view : -1;
     for (k = 0; k < nv && ref < 0; k++)
         if (r->view_ok[k]) ref = k;
     {
@@ -305,6 +306,41 @@ mvg_status mvg_daq_motion(const mvg_projective *pr, const mvg_tracks *t,
     }
     mvg_arena_reset(ws, mark);
     return st;
+}
+
+/* RMS of sqrt(dx^2 + dy^2) over the observations of estimated views and
+ * points; per view into vr (with cnt, n_views ints) when vr != NULL. */
+mvg_real mvg__daq_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, const mvg_real *R,
+                      const mvg_real *tr, const mvg_real *X, const unsigned char *vok,
+                      const unsigned char *pok, mvg_real *vr, int *cnt)
+{
+    mvg_real ss = 0;
+    int l, i, n = 0;
+    if (vr)
+        for (l = 0; l < t->n_views; l++) {
+            vr[l] = 0;
+            cnt[l] = 0;
+        }
+    for (l = 0; l < t->n_obs; l++) {
+        const mvg_obs *ob = &t->obs[l];
+        const mvg_real *Rk = R + 9 * (size_t)ob->view, *tk = tr + 3 * (size_t)ob->view;
+        const mvg_real *Xj = X + 3 * (size_t)ob->track, *Kk = K + (size_t)k_stride * (size_t)ob->view;
+        mvg_real c[3], u, v;
+        if (!vok[ob->view] || !pok[ob->track]) continue;
+        for (i = 0; i < 3; i++) c[i] = Rk[3 * i] * Xj[0] + Rk[3 * i + 1] * Xj[1] + Rk[3 * i + 2] * Xj[2] + tk[i];
+        if (c[2] == 0) continue;
+        u = (Kk[0] * c[0] + Kk[1] * c[1] + Kk[2] * c[2]) / c[2] - ob->x;
+        v = (Kk[4] * c[1] + Kk[5] * c[2]) / c[2] - ob->y;
+        ss += u * u + v * v;
+        n++;
+        if (vr) {
+            vr[ob->view] += u * u + v * v;
+            cnt[ob->view]++;
+        }
+    }
+    if (vr)
+        for (l = 0; l < t->n_views; l++) vr[l] = cnt[l] ? MVG_M(sqrt)(vr[l] / (mvg_real)cnt[l]) : 0;
+    return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
 /* ------------------------------------------------------------ A.1-A.4 */
@@ -414,18 +450,27 @@ static mvg_status omega_h(const mvg_real w[10], mvg_real Hc[16], mvg_real sg[4],
     return MVG_OK;
 }
 
-/* C = Q Omega Q^T with Omega of (73) = H diag(1,1,1,0) H^T (74) */
-static void c_of(const mvg_real Q[12], const mvg_real Hc[16], mvg_real C[9])
+/* B = Q G (3x3) for the 4x3 G (row-major), C = B B^T */
+static void bc_of(const mvg_real Q[12], const mvg_real G[12], mvg_real B[9], mvg_real C[9])
 {
-    mvg_real B[9];
     int i, l;
     for (i = 0; i < 3; i++)
         for (l = 0; l < 3; l++)
-            B[3 * i + l] = Q[4 * i] * Hc[l] + Q[4 * i + 1] * Hc[4 + l] + Q[4 * i + 2] * Hc[8 + l] +
-                           Q[4 * i + 3] * Hc[12 + l];
+            B[3 * i + l] = Q[4 * i] * G[l] + Q[4 * i + 1] * G[3 + l] + Q[4 * i + 2] * G[6 + l] +
+                           Q[4 * i + 3] * G[9 + l];
     for (i = 0; i < 3; i++)
         for (l = 0; l < 3; l++)
             C[3 * i + l] = B[3 * i] * B[3 * l] + B[3 * i + 1] * B[3 * l + 1] + B[3 * i + 2] * B[3 * l + 2];
+}
+
+/* C = Q Omega Q^T with Omega of (73) = H diag(1,1,1,0) H^T (74) */
+static void c_of(const mvg_real Q[12], const mvg_real Hc[16], mvg_real C[9])
+{
+    mvg_real G[12], B[9];
+    int i, l;
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 3; l++) G[3 * i + l] = Hc[4 * i + l];
+    bc_of(Q, G, B, C);
 }
 
 /* Step 9 for every view: F (80), J (81) (MVG_REAL_MAX for step 9c), the
@@ -480,19 +525,6 @@ static int skew_aspect(const mvg_real C[9], const mvg_real *dC, mvg_real g[2], m
     dg[0] = dn1 / dd - n1 * ddd / (dd * dd);
     dg[1] = dn2 / dd - n2 * ddd / (dd * dd);
     return 1;
-}
-
-/* B = Q G (3x3) for the 4x3 G (row-major), C = B B^T */
-static void bc_of(const mvg_real Q[12], const mvg_real G[12], mvg_real B[9], mvg_real C[9])
-{
-    int i, l;
-    for (i = 0; i < 3; i++)
-        for (l = 0; l < 3; l++)
-            B[3 * i + l] = Q[4 * i] * G[l] + Q[4 * i + 1] * G[3 + l] + Q[4 * i + 2] * G[6 + l] +
-                           Q[4 * i + 3] * G[9 + l];
-    for (i = 0; i < 3; i++)
-        for (l = 0; l < 3; l++)
-            C[3 * i + l] = B[3 * i] * B[3 * l] + B[3 * i + 1] * B[3 * l + 1] + B[3 * i + 2] * B[3 * l + 2];
 }
 
 static mvg_real polish_cost(int m, const mvg_real *kf, const mvg_real *gam, const mvg_real *Pc,
@@ -804,24 +836,8 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
     }
     st = daq_motion_core(pr, t, &s, &r.mirrored, &r.depth_sign_sum, ws);
     if (st != MVG_OK) goto done;
-    if (t) {                                    /* RMS reprojection error */
-        mvg_real ss = 0;
-        int n = 0;
-        for (l = 0; l < t->n_obs; l++) {
-            const mvg_obs *ob = &t->obs[l];
-            const mvg_real *R = s.r.R + 9 * (size_t)ob->view, *tk = s.r.t + 3 * (size_t)ob->view;
-            const mvg_real *X = s.r.X + 3 * (size_t)ob->track, *K = s.r.K + 9 * (size_t)ob->view;
-            mvg_real c[3], u, v;
-            if (!s.r.view_ok[ob->view] || !s.r.point_ok[ob->track]) continue;
-            for (i = 0; i < 3; i++) c[i] = R[3 * i] * X[0] + R[3 * i + 1] * X[1] + R[3 * i + 2] * X[2] + tk[i];
-            if (c[2] == 0) continue;
-            u = (K[0] * c[0] + K[1] * c[1] + K[2] * c[2]) / c[2] - ob->x;
-            v = (K[4] * c[1] + K[5] * c[2]) / c[2] - ob->y;
-            ss += u * u + v * v;
-            n++;
-        }
-        r.rms = n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
-    }
+    if (t)
+        r.rms = mvg__daq_rms(t, s.r.K, 9, s.r.R, s.r.t, s.r.X, s.r.view_ok, s.r.point_ok, NULL, NULL);
     daq_copy_out(&s.r, out);
     st = r.termination == MVG_DAQ_MAX_ITER ? MVG_ENOCONV : MVG_OK;
 done:
