@@ -573,7 +573,7 @@ static mvg_status daq_polish(int m, const mvg_real *kf, const mvg_real *gam, con
             for (b = 0; b < 12 && ok; b++) {
                 /* dC / dG_rc = q_r b_c^T + b_c q_r^T (q_r: column r of Q) */
                 int r = b / 3, c = b % 3;
-                mvg_real dC[9], dg[2];
+                mvg_real dC[9], dg[2] = {0, 0};
                 for (i = 0; i < 3; i++)
                     for (l = 0; l < 3; l++)
                         dC[3 * i + l] = Q[4 * i + r] * B[3 * l + c] + B[3 * i + c] * Q[4 * l + r];
