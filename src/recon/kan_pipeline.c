@@ -1,0 +1,290 @@
+/* src/recon/kan_pipeline.c - Kanatani's route end to end: projective
+ * factorization (§4.5, Appendix B), DAQ upgrading (§4.3-4.4, Appendix A),
+ * then Hartley's Euclidean bundle adjustment with one shared K (§5). */
+#include <string.h>
+#include "mvg/kanatani.h"
+#include "mvg/lu.h"
+#include "mvg/blas.h"
+#include "kan_internal.h"
+
+void mvg_kanatani_options_default(mvg_kanatani_options *o)
+{
+    if (!o) return;
+    o->projective = MVG_KAN_PROJ_FACTORIZATION;
+    mvg_projfact_options_default(&o->fact);
+    mvg_recon_projective_options_default(&o->seq);
+    mvg_daq_options_default(&o->daq);
+    o->daq_auto_init = 1;
+    o->refine_p2e = 1;
+    mvg_recon_p2e_options_default(&o->p2e);
+    o->flags = 0;
+    o->run_bundle = 1;
+    mvg_recon_ebundle_options_default(&o->ebundle);
+    o->progress = NULL;
+    o->progress_user = NULL;
+}
+
+static size_t kp_max(size_t a, size_t b) { return a > b ? a : b; }
+
+/* scratch arrays: projective (P, X, flags), DAQ result (K, R, t, X,
+ * flags), Euclidean (R, t, X, flags), per-view f and counts */
+static size_t kp_arrays(int nv, int np)
+{
+    size_t v = (size_t)nv, p = (size_t)np, s;
+    s = mvg_ws_reals(mvg_size_add(mvg_size_mul(12, v), mvg_size_mul(4, p)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(21, v), mvg_size_mul(3, p))));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, v), mvg_size_mul(3, p))));
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(3, v + p)));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, v)));
+    s = mvg_size_add(s, mvg_ws_ints(v));
+    return s;
+}
+
+size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatani_options *o)
+{
+    mvg_kanatani_options od;
+    size_t a, b;
+    int nv, np;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs)) return 0;
+    if (!o) {
+        mvg_kanatani_options_default(&od);
+        o = &od;
+    }
+    nv = t->n_views;
+    np = t->n_tracks;
+    if (o->projective == MVG_KAN_PROJ_FACTORIZATION)
+        a = mvg_projfact_tracks_workspace(t, o->fact.method);
+    else
+        a = mvg_recon_projective_workspace(t, &o->seq);
+    if (a == 0) return 0;
+    b = mvg_daq_workspace(nv, np);
+    a = kp_max(a, b);
+    a = kp_max(a, mvg_daq_motion_workspace(nv, np));
+    a = kp_max(a, mvg_recon_p2e_workspace(nv));
+    a = kp_max(a, mvg_size_add(mvg_recon_upgrade_workspace(), mvg_lu_workspace(4)));
+    a = kp_max(a, mvg_recon_euclidean_ba_workspace(t, &o->ebundle));
+    a = kp_max(a, mvg_tracks_validate_workspace(nv, np, t->n_obs));
+    return mvg_size_add(kp_arrays(nv, np), a);
+}
+
+/* median of n values by insertion into buf (n >= 1) */
+static mvg_real kp_median(int n, const mvg_real *x, mvg_real *buf)
+{
+    int i, j;
+    for (i = 0; i < n; i++) {
+        for (j = i; j > 0 && buf[j - 1] > x[i]; j--) buf[j] = buf[j - 1];
+        buf[j] = x[i];
+    }
+    return n % 2 ? buf[n / 2] : MVG_R(0.5) * (buf[n / 2 - 1] + buf[n / 2]);
+}
+
+static int kp_stage(const mvg_kanatani_options *o, mvg_kanatani_report *r, int s)
+{
+    r->stage = s;
+    return o->progress ? o->progress(o->progress_user, s) : 0;
+}
+
+mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_options *o,
+                                    mvg_reconstruct_result *res, mvg_kanatani_report *rep,
+                                    mvg_arena *ws)
+{
+    mvg_kanatani_options od;
+    mvg_kanatani_report r;
+    mvg_projective pr;
+    mvg_daq_result dq, sh;
+    mvg_euclidean eu;
+    mvg_daq_options dopt;
+    mvg_real *fs, *buf, Ks[9], fmin = 0, fmax = 0;
+    unsigned char *flags;
+    int *cnt, nv, np, k, n, ref = -1;
+    size_t mark;
+    mvg_status st;
+
+    if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
+        (t->n_tracks > 0 && !res->X))
+        return MVG_EINVAL;
+    if (!o) {
+        mvg_kanatani_options_default(&od);
+        o = &od;
+    }
+    if (o->projective != MVG_KAN_PROJ_FACTORIZATION && o->projective != MVG_KAN_PROJ_SEQUENTIAL)
+        return MVG_EINVAL;
+    memset(&r, 0, sizeof r);
+    st = mvg_tracks_validate(t, &r.tracks, ws);
+    if (st != MVG_OK) {
+        if (rep) *rep = r;
+        return st;
+    }
+    nv = t->n_views;
+    np = t->n_tracks;
+    if (nv < 3) {
+        if (rep) *rep = r;
+        return MVG_EDEGENERATE;
+    }
+    if (mvg_arena_remaining(ws) < mvg_kanatani_reconstruct_workspace(t, o)) {
+        if (rep) *rep = r;
+        return MVG_ENOMEM;
+    }
+    mark = mvg_arena_mark(ws);
+    pr.n_views = dq.n_views = eu.n_views = nv;
+    pr.n_points = dq.n_points = eu.n_points = np;
+    pr.P = mvg_arena_reals(ws, 12 * (size_t)nv + 4 * (size_t)np);
+    dq.K = mvg_arena_reals(ws, 21 * (size_t)nv + 3 * (size_t)np);
+    eu.R = mvg_arena_reals(ws, 12 * (size_t)nv + 3 * (size_t)np);
+    flags = (unsigned char *)mvg_arena_alloc(ws, 3 * ((size_t)nv + (size_t)np));
+    fs = mvg_arena_reals(ws, 2 * (size_t)nv);
+    cnt = mvg_arena_ints(ws, (size_t)nv);
+    if (!pr.P || !dq.K || !eu.R || !flags || !fs || !cnt) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    pr.X = pr.P + 12 * nv;
+    pr.view_ok = flags;
+    pr.point_ok = flags + nv;
+    pr.ref_view = -1;
+    dq.R = dq.K + 9 * nv;
+    dq.t = dq.R + 9 * nv;
+    dq.X = dq.t + 3 * nv;
+    dq.view_ok = flags + nv + np;
+    dq.point_ok = dq.view_ok + nv;
+    eu.t = eu.R + 9 * nv;
+    eu.X = eu.t + 3 * nv;
+    eu.view_ok = dq.point_ok + np;
+    eu.point_ok = eu.view_ok + nv;
+    buf = fs + nv;
+
+    /* ---- stage 1: projective reconstruction */
+    if (kp_stage(o, &r, 1)) { st = MVG_ECALLBACK; goto fail; }
+    if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
+        mvg_projfact_options fo = o->fact;
+        if (fo.ref_view < 0) fo.ref_view = 0;     /* (I | 0) for §7 */
+        r.fact.history = NULL;
+        r.fact.history_cap = 0;
+        st = mvg_projfact(t, &fo, &pr, &r.fact, ws);
+    } else {
+        st = mvg_recon_projective(t, &o->seq, &pr, &r.seq, ws);
+    }
+    r.proj_status = st;
+    if (st != MVG_OK && st != MVG_ENOCONV) goto fail;
+
+    /* ---- stage 2: DAQ upgrading */
+    if (kp_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
+    dopt = o->daq;
+    if (o->daq_auto_init && t->n_obs > 0) {
+        mvg_real x0 = t->obs[0].x, x1 = x0, y0 = t->obs[0].y, y1 = y0;
+        for (k = 1; k < t->n_obs; k++) {
+            const mvg_obs *ob = &t->obs[k];
+            if (ob->x < x0) x0 = ob->x;
+            if (ob->x > x1) x1 = ob->x;
+            if (ob->y < y0) y0 = ob->y;
+            if (ob->y > y1) y1 = ob->y;
+        }
+        dopt.u0 = MVG_R(0.5) * (x0 + x1);
+        dopt.v0 = MVG_R(0.5) * (y0 + y1);
+        dopt.f0 = x1 - x0 > y1 - y0 ? x1 - x0 : y1 - y0;
+        if (!(dopt.f0 > 0)) dopt.f0 = 1;
+    }
+    st = mvg_daq_upgrade(&pr, t, &dopt, &dq, &r.daq, ws);
+    r.daq_status = st;
+    if (st != MVG_OK && st != MVG_ENOCONV) goto fail;
+    r.rms_daq = r.daq.rms;
+
+    /* one K: the medians of the per-view f, u0, v0 (Kanatani (61)) */
+    for (k = 0; k < 9; k++) Ks[k] = (k == 8) ? 1 : 0;
+    {
+        int i;
+        static const int idx[3] = {0, 2, 5};
+        for (i = 0; i < 3; i++) {
+            n = 0;
+            for (k = 0; k < nv; k++)
+                if (dq.view_ok[k]) fs[n++] = dq.K[9 * k + idx[i]];
+            if (n == 0) { st = MVG_EDEGENERATE; goto fail; }
+            Ks[idx[i]] = kp_median(n, fs, buf);
+            if (i == 0) {
+                fmin = buf[0];
+                fmax = buf[n - 1];
+            }
+        }
+        Ks[4] = Ks[0];
+        r.f_spread = Ks[0] > 0 ? (fmax - fmin) / Ks[0] : 0;
+    }
+    memcpy(r.K_start, Ks, sizeof Ks);
+    /* Hartley §7 from the DAQ's plane at infinity: X_bar = H^-1 X~ sends
+     * the plane (row 4 of H^-1) to infinity, so (v^T, 1) ~ that row in
+     * the frame whose reference camera is (I | 0) (Hartley (2)) */
+    if (o->refine_p2e && pr.ref_view >= 0) {
+        mvg_real Hi[16], v[3], Kr[9];
+        mvg_recon_p2e_options po = o->p2e;
+        size_t m2 = mvg_arena_mark(ws);
+        st = mvg_lu_inverse(4, dq.H, 4, Hi, 4, ws);
+        mvg_arena_reset(ws, m2);
+        if (st == MVG_ENOMEM) goto fail;
+        if (st == MVG_OK && MVG_M(fabs)(Hi[15]) > MVG_R(1e3) * MVG_EPS * mvg_vec_norm2(4, Hi + 12)) {
+            for (k = 0; k < 3; k++) v[k] = Hi[12 + k] / Hi[15];
+            memcpy(Kr, Ks, sizeof Kr);
+            po.flags = o->flags;
+            st = mvg_recon_p2e(&pr, &po, Kr, v, &r.p2e, ws);
+            r.p2e_status = st;
+            if (st == MVG_ENOMEM) goto fail;
+            if (st == MVG_OK) {
+                st = mvg_recon_upgrade(t, &pr, Kr, v, &eu, ws);
+                if (st == MVG_ENOMEM) goto fail;
+                r.refined = st == MVG_OK;
+            }
+        }
+    }
+    if (!r.refined) {
+        /* poses and points again with the shared K (A.5, A.6) */
+        sh = dq;
+        st = mvg_daq_motion(&pr, t, dq.H, Ks, 0, &sh, NULL, ws);
+        if (st != MVG_OK) goto fail;
+        memcpy(eu.K, Ks, sizeof Ks);
+        memcpy(eu.R, sh.R, 9 * (size_t)nv * sizeof(mvg_real));
+        memcpy(eu.t, sh.t, 3 * (size_t)nv * sizeof(mvg_real));
+        memcpy(eu.X, sh.X, 3 * (size_t)np * sizeof(mvg_real));
+        memcpy(eu.view_ok, sh.view_ok, (size_t)nv);
+        memcpy(eu.point_ok, sh.point_ok, (size_t)np);
+    }
+    r.rms_start = mvg__daq_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+    r.rms_final = r.rms_start;
+
+    /* ---- stage 3: Euclidean bundle adjustment, shared K (Hartley §5) */
+    if (o->run_bundle) {
+        mvg_recon_ebundle_options eo = o->ebundle;
+        if (kp_stage(o, &r, 3)) { st = MVG_ECALLBACK; goto fail; }
+        eo.flags = o->flags;
+        st = mvg_recon_euclidean_ba(t, &eo, &eu, &r.ebundle, ws);
+        if (st != MVG_OK) goto fail;
+        r.rms_final = mvg__daq_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+    }
+
+    /* ---- outputs (the reference view has R = I, t = 0 from A.5 and the
+     * bundle holds it) */
+    if (pr.ref_view >= 0 && eu.view_ok[pr.ref_view]) ref = pr.ref_view;
+    for (k = 0; k < nv && ref < 0; k++)
+        if (eu.view_ok[k]) ref = k;
+    memcpy(res->K, eu.K, sizeof res->K);
+    for (k = 0; k < 5; k++) res->K_sd[k] = r.ebundle.cov_ok ? r.ebundle.k_sd[k] : 0;
+    memcpy(res->R, eu.R, 9 * (size_t)nv * sizeof(mvg_real));
+    memcpy(res->t, eu.t, 3 * (size_t)nv * sizeof(mvg_real));
+    if (np) memcpy(res->X, eu.X, 3 * (size_t)np * sizeof(mvg_real));
+    memcpy(res->view_ok, eu.view_ok, (size_t)nv);
+    if (np) memcpy(res->point_ok, eu.point_ok, (size_t)np);
+    if (res->C)
+        for (k = 0; k < nv; k++) {
+            const mvg_real *R = eu.R + 9 * k, *tt = eu.t + 3 * k;
+            int l;
+            for (l = 0; l < 3; l++)
+                res->C[3 * k + l] = eu.view_ok[k] ? -(R[l] * tt[0] + R[3 + l] * tt[1] + R[6 + l] * tt[2]) : 0;
+        }
+    res->rms = mvg__daq_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, res->view_rms, cnt);
+    res->ref_view = ref;
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    return MVG_OK;
+
+fail:
+    mvg_arena_reset(ws, mark);
+    if (rep) *rep = r;
+    return st;
+}
