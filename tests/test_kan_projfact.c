@@ -7,6 +7,7 @@
 #include <time.h>
 #include <cmocka.h>
 #include "testutil.h"
+#include "support/oxford.h"
 #include "mvg/projfact.h"
 #include "mvg/synth.h"
 
@@ -536,6 +537,78 @@ static void test_workspace(void **state)
     scene_free(&s);
 }
 
+/* The Oxford house, its largest complete block (views 0-4, the 182
+ * points seen in all of them): both methods fit the corners about as well
+ * as the published cameras and points do (which are a Euclidean bundle
+ * over all 10 views). */
+static void test_oxford_house(void **state)
+{
+    char buf[512];
+    const char *d = tu_data_dir("oxford-house", buf, sizeof buf);
+    tu_oxford H;
+    enum { NV5 = 5 };
+    int np = 0, j, k, meth;
+    mvg_real *xy;
+    double gt = 0;
+    (void)state;
+    if (!d) return;
+    assert_int_equal(tu_oxford_load(d, &H), 0);
+    xy = malloc(sizeof(mvg_real) * 2 * NV5 * (size_t)H.np);
+    assert_non_null(xy);
+    for (j = 0; j < H.np; j++) {
+        int all = 1;
+        for (k = 0; k < NV5; k++) all &= H.vis[j * H.nv + k] != 0;
+        if (!all) continue;
+        /* ground truth residual of this point */
+        for (k = 0; k < NV5; k++) {
+            const mvg_real *P = H.P + 12 * k, *X = H.X + 3 * j;
+            double q[3], dx, dy;
+            int i;
+            for (i = 0; i < 3; i++)
+                q[i] = (double)P[4 * i] * X[0] + (double)P[4 * i + 1] * X[1] +
+                       (double)P[4 * i + 2] * X[2] + (double)P[4 * i + 3];
+            dx = q[0] / q[2] - (double)H.x[2 * (j * H.nv + k)];
+            dy = q[1] / q[2] - (double)H.x[2 * (j * H.nv + k) + 1];
+            gt += dx * dx + dy * dy;
+        }
+        np++;
+    }
+    gt = sqrt(gt / (NV5 * np));
+    /* xy is M x 2N: filled in a second pass, now that N is known */
+    for (j = 0, k = 0; j < H.np; j++) {
+        int all = 1, v;
+        for (v = 0; v < NV5; v++) all &= H.vis[j * H.nv + v] != 0;
+        if (!all) continue;
+        for (v = 0; v < NV5; v++) {
+            xy[(size_t)v * 2 * np + 2 * k] = H.x[2 * (j * H.nv + v)];
+            xy[(size_t)v * 2 * np + 2 * k + 1] = H.x[2 * (j * H.nv + v) + 1];
+        }
+        k++;
+    }
+    assert_int_equal(np, 182);
+    for (meth = 0; meth < 2; meth++) {
+        presult r;
+        mvg_projfact_options o;
+        tu_arena ta;
+        mvg_projfact_options_default(&o);
+        o.method = meth ? MVG_PROJFACT_DUAL : MVG_PROJFACT_PRIMAL;
+        result_open(&r, NV5, np);
+        tu_arena_open(&ta, mvg_projfact_workspace(NV5, np, o.method));
+        assert_ok(mvg_projfact_raw(NV5, np, xy, 2 * np, &o, &r.pr, &r.rep, &ta.a));
+        tu_arena_close(&ta, 0);
+        check_monotone(&r);
+        printf("  house views 0-4, %d points: %s rms %.4f px (max %.3f) after %d iterations; "
+               "published cameras/points %.4f px\n", np, meth ? "dual" : "primal",
+               (double)r.rep.rms, (double)r.rep.max_err, r.rep.iterations, gt);
+        assert_near(reproj_max(&r, NV5, np, xy), r.rep.max_err, TOL(1000) * (double)r.rep.max_err);
+        assert_le(r.rep.rms, gt);
+        assert_int_equal(r.rep.n_behind, 0);
+        result_close(&r);
+    }
+    free(xy);
+    tu_oxford_free(&H);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -548,6 +621,7 @@ int main(void)
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_degenerate),
         cmocka_unit_test(test_workspace),
+        cmocka_unit_test(test_oxford_house),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
