@@ -143,7 +143,7 @@ int main(int argc, char **argv)
                 st = mvg_projfact(&sc.tracks, &o, &pr, &rep, &a);
                 t1 = now();
                 if (st == MVG_OK || st == MVG_ENOCONV)
-                    printf(" %-7s %9.4f %5d %8.4f %8.4f %10zu |", st == MVG_OK ? "" : "noconv",
+                    printf(" %-7s %9.4f %5d %8.3g %8.3g %10zu |", st == MVG_OK ? "" : "noconv",
                            t1 - t0, rep.iterations, (double)rep.rms, rms_against(&pr, xt),
                            mvg_arena_high_water(&a));
                 else
@@ -167,7 +167,7 @@ int main(int argc, char **argv)
                 st = mvg_recon_projective(&sc.tracks, &o, &pr, &rep, &a);
                 t1 = now();
                 if (st == MVG_OK)
-                    printf(" %9.4f %8.4f %8.4f\n", t1 - t0, rms_against(&pr, xy), rms_against(&pr, xt));
+                    printf(" %9.4f %8.3g %8.3g\n", t1 - t0, rms_against(&pr, xy), rms_against(&pr, xt));
                 else
                     printf(" %9s\n", mvg_status_name(st));
                 free(buf);

@@ -26,13 +26,16 @@
  *
  * Output frame.  The factorization fixes its own projective frame: P (99)
  * resp. (109) and X (98) resp. (108) from the converged SVD, then every
- * camera (in input coordinates) and every point scaled to unit Frobenius
- * norm with the sign making the depths P_k3 . X_a mostly positive.  No
- * camera is (I | 0) there (ref_view = -1).  With options ref_view = r >= 0
- * the frame is changed by the 4x4 H with P_r H = (I | 0) (H^-1 = [P_r;
- * c_r^T], c_r the unit centre of P_r), so view r's camera is exactly
- * (I | 0) and ref_view = r, as mvg_recon_projective gives it.  Either way
- * x ~ P_k X_a in the input's pixel coordinates.
+ * camera (in input coordinates) and every point scaled by a positive
+ * factor to unit Frobenius norm.  The signs are those of (97)/(107), so
+ * P_k3 . X_a is the projective depth, positive for a real scene
+ * (report n_behind counts the exceptions).  No camera is (I | 0) there
+ * (ref_view = -1).  With options ref_view = r >= 0 the frame is changed by
+ * the 4x4 H with P_r H = (I | 0) (H^-1 = [P_r; c_r^T], c_r the unit centre
+ * of P_r; depths unchanged), so view r's camera is exactly (I | 0) and
+ * ref_view = r, as mvg_recon_projective gives it: use that to feed the
+ * Hartley stages of mvg/recon.h, which assume it.  Either way x ~ P_k X_a
+ * in the input's pixel coordinates.
  *
  * Every point must be seen in every view (no missing data).
  */
@@ -130,7 +133,8 @@ size_t mvg_projfact_tracks_workspace(const mvg_tracks *t, mvg_projfact_method me
  *   all coincide, or sigma_4 of W at the rounding level during the
  *   iteration, e.g. every view showing the same image); MVG_ENOCONV
  *   (max_iter reached before convergence: out and rep are written from the
- *   last fit, usable); MVG_ECALLBACK (progress stopped it: out and rep
+ *   last fit, usable; not expected: the SVD or eigen kernel's own sweep
+ *   limit, then out is untouched); MVG_ECALLBACK (progress stopped it: out and rep
  *   written from the last fit).  On MVG_EINVAL, MVG_ENOMEM and
  *   MVG_EDEGENERATE out is untouched (rep is written on MVG_EDEGENERATE). */
 mvg_status mvg_projfact_raw(int m, int n, const mvg_real *xy, int ld,

@@ -445,9 +445,9 @@ mvg_status mvg_projfact_raw(int m, int n, const mvg_real *xy, int ld,
         mvg_projfact_options_default(&def);
         o = &def;
     }
-    if (!ws || !out || !xy || m < 2 || n < 5 || ld < 2 * n) return MVG_EINVAL;
-    if ((size_t)m > (size_t)INT32_MAX / 3) return MVG_EINVAL;
-    if (check_options(o, m) != MVG_OK) return MVG_EINVAL;
+    if (!ws || !out || !xy || m < 2 || n < 5) return MVG_EINVAL;
+    if ((size_t)m > (size_t)INT32_MAX / 3 || (size_t)n > (size_t)INT32_MAX / 2) return MVG_EINVAL;
+    if (ld < 2 * n || check_options(o, m) != MVG_OK) return MVG_EINVAL;
     if (out->n_views != m || out->n_points != n || !out->P || !out->X) return MVG_EINVAL;
     if (!mvg_mat_finite(m, 2 * n, xy, ld)) return MVG_EINVAL;
 
