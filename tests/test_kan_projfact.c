@@ -4,7 +4,6 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
-#include <time.h>
 #include <cmocka.h>
 #include "testutil.h"
 #include "support/oxford.h"
@@ -285,33 +284,29 @@ static void test_primal_dual_agree(void **state)
 
 /* The dual method with N = 2000 points: the per-view N x N eigenproblem
  * goes through the 12 x 12 factor (a dense Jacobi on 2000 x 2000 would
- * take minutes). */
+ * take about a minute per view and iteration, and 64 MB; the whole suite
+ * would time out).  Timing is left to tools/bench_projfact. */
 static void test_dual_large(void **state)
 {
     pscene s;
     presult r, p;
     mvg_projfact_options o;
-    clock_t c0;
-    double td, tp, d, mx;
+    double d, mx;
     (void)state;
     scene_make(&s, 5, 2000, MVG_R(0.5), 3);
     result_open(&r, 5, 2000);
     result_open(&p, 5, 2000);
     mvg_projfact_options_default(&o);
     o.method = MVG_PROJFACT_DUAL;
-    c0 = clock();
     assert_ok(run(&s, &o, &r));
-    td = (double)(clock() - c0) / CLOCKS_PER_SEC;
     check_monotone(&r);
     o.method = MVG_PROJFACT_PRIMAL;
-    c0 = clock();
     assert_ok(run(&s, &o, &p));
-    tp = (double)(clock() - c0) / CLOCKS_PER_SEC;
     check_monotone(&p);
     reproj_diff(&r, &p, 5, 2000, &d, &mx);
-    printf("  M=5 N=2000 sigma 0.5: dual %d it %.3f s rms %.4f; primal %d it %.3f s rms %.4f; "
-           "difference %.4f px RMS, %.4f max\n", r.rep.iterations, td, (double)r.rep.rms,
-           p.rep.iterations, tp, (double)p.rep.rms, d, mx);
+    printf("  M=5 N=2000 sigma 0.5: dual %d it rms %.4f; primal %d it rms %.4f; "
+           "difference %.4f px RMS, %.4f max\n", r.rep.iterations, (double)r.rep.rms,
+           p.rep.iterations, (double)p.rep.rms, d, mx);
     assert_le(r.rep.rms, 0.5 * sqrt(2.0));
     assert_le(p.rep.rms, 0.5 * sqrt(2.0));
     assert_le(d, 0.1);
