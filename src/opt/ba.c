@@ -689,27 +689,49 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
 /* Dense solve of the reduced system (lower triangle of R) with Jacobi
  * scaling, so that the Cholesky pivot test is relative to a unit diagonal
  * whatever the parameter scales (focal lengths vs distortion).  The
- * solution replaces rhs. */
+ * solution replaces rhs.  Rows of fixed coordinates (whole fixed cameras,
+ * fixed_params) are unit rows of R with a zero right-hand side; they are
+ * squeezed out first, in place (row-major, each entry moves to an index no
+ * larger than its own), so the factorization costs m^3/3 for the m free
+ * coordinates rather than nr^3/3 - an incremental reconstruction that
+ * holds most cameras fixed pays for the free ones only.  The arithmetic on
+ * the free rows is the same either way (the unit rows only add zeros). */
 static mvg_status ba_dense_solve(ba_ctx *c)
 {
-    int n = c->d.nr, i, j;
+    int n = c->d.nr, m = 0, i, j, ic, jc;
     mvg_real *R = c->w.R, *s = c->w.scale, *b = c->w.rhs;
+    const unsigned char *fr = c->w.fr;
     mvg_status st;
-    for (i = 0; i < n; i++) {
-        mvg_real dii = R[(size_t)i * n + i];
+    for (i = 0; i < n; i++) m += fr[i] != 0;
+    if (m == 0) {
+        for (i = 0; i < n; i++) b[i] = 0;
+        return MVG_OK;
+    }
+    if (m < n) {
+        for (i = 0, ic = 0; i < n; i++) {
+            if (!fr[i]) continue;
+            for (j = 0, jc = 0; j <= i; j++)
+                if (fr[j]) R[(size_t)ic * m + jc++] = R[(size_t)i * n + j];
+            b[ic++] = b[i];
+        }
+    }
+    for (i = 0; i < m; i++) {
+        mvg_real dii = R[(size_t)i * m + i];
         if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
         s[i] = 1 / MVG_M(sqrt)(dii);
     }
-    for (i = 0; i < n; i++) {
-        mvg_real *Ri = R + (size_t)i * n;
+    for (i = 0; i < m; i++) {
+        mvg_real *Ri = R + (size_t)i * m;
         for (j = 0; j <= i; j++) Ri[j] *= s[i] * s[j];
         b[i] *= s[i];
     }
-    st = mvg_chol_factor(n, R, n);
+    st = mvg_chol_factor(m, R, m);
     if (st != MVG_OK) return st;
-    st = mvg_chol_solve_factored(n, 1, R, n, b, 1);
+    st = mvg_chol_solve_factored(m, 1, R, m, b, 1);
     if (st != MVG_OK) return st;
-    for (i = 0; i < n; i++) b[i] *= s[i];
+    for (i = 0; i < m; i++) b[i] *= s[i];
+    if (m < n)                                      /* scatter back */
+        for (i = n - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
     return MVG_OK;
 }
 
