@@ -118,6 +118,31 @@ static void test_projective(void **state)
     assert_int_equal(rep.n_views_ok, S.n);
     assert_int_equal(rep.n_points_ok, S.m);
     assert_le(proj_rms(&t, &pr), IS_DOUBLE ? 1e-8 : 1e-2);
+
+    /* intermediate bundles after every view (step_growth 0) and none
+     * beyond the sixth view (huge growth): the same exact reconstruction;
+     * a negative or NaN growth is refused */
+    {
+        mvg_recon_projective_options po;
+        static const double growth[2] = {0, 1e6};
+        int g;
+        mvg_recon_projective_options_default(&po);
+        for (g = 0; g < 2; g++) {
+            po.step_growth = (mvg_real)growth[g];
+            tu_arena_open(&ta, mvg_recon_projective_workspace(&t, &po));
+            assert_ok(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a));
+            tu_arena_close(&ta, 0);
+            assert_int_equal(rep.n_views_ok, S.n);
+            assert_le(proj_rms(&t, &pr), IS_DOUBLE ? 1e-8 : 1e-2);
+        }
+        po.step_growth = -1;
+        assert_int_equal(mvg_recon_projective_workspace(&t, &po), 0);
+        tu_arena_open(&ta, 1024);
+        assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
+        po.step_growth = (mvg_real)NAN;
+        assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
+        tu_arena_close(&ta, 0);
+    }
 }
 
 /* ------------------------------------------------------------ stage 6 */

@@ -18,13 +18,15 @@ void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
     o->pair_iter = 30;
     o->step_iter = 10;
     o->final_iter = 100;
+    o->step_growth = MVG_R(0.2);
     o->max_ray_ratio = MVG_R(0.1);
 }
 
 static mvg_status proj_opts_check(const mvg_recon_projective_options *o)
 {
     if (o->min_shared < 8 || o->min_resection < 6 || o->pair_iter < 0 || o->step_iter < 0 ||
-        o->final_iter < 0 || !isfinite(o->max_ray_ratio) || !(o->max_ray_ratio > 0))
+        o->final_iter < 0 || !isfinite(o->max_ray_ratio) || !(o->max_ray_ratio > 0) ||
+        !isfinite(o->step_growth) || o->step_growth < 0)
         return MVG_EINVAL;
     return MVG_OK;
 }
@@ -404,7 +406,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     mvg_tracks_info info;
     proj_ctx c;
     mvg_real T[9], Ti[9], *disp, *x1, *x2, F[9], P1[12], P2[12];
-    int *cnt, a = -1, b = -1, k, j, nshared;
+    int *cnt, a = -1, b = -1, k, j, nshared, n_est, n_bundled;
     size_t mark, m2;
     mvg_status st;
     mvg_ba_report br;
@@ -532,6 +534,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     }
 
     /* ---- resection, one view at a time (§6) */
+    n_est = n_bundled = 2;
     for (;;) {
         int best = -1, bestn = 0, v, n;
         mvg_real P[12], ratio;
@@ -583,10 +586,14 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
                 return st;
             }
         }
-        st = proj_bundle(&c, o->step_iter, MVG_R(1e-6), NULL);
-        if (st == MVG_ENOMEM) {
-            mvg_arena_reset(ws, mark);
-            return st;
+        n_est++;
+        if (n_est <= 6 || (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled) {
+            st = proj_bundle(&c, o->step_iter, MVG_R(1e-6), NULL);
+            if (st == MVG_ENOMEM) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
+            n_bundled = n_est;
         }
     }
     for (k = 0; k < c.nv; k++)
