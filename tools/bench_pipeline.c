@@ -301,8 +301,9 @@ static int run_size(method_fn fn, const char *mname, int nv, int np, int reps, d
         printf("  %-14s %10.4f %7d\n", bucket_name[k], median(col, reps), rr[0].calls[k]);
     }
     for (r = 0; r < reps; r++) col[r] = rr[r].total;
-    printf("  %-14s %10.4f   (min %.4f, max %.4f)\n", "total", median(col, reps),
-           (qsort(col, (size_t)reps, sizeof *col, cmp_d), col[0]), col[reps - 1]);
+    qsort(col, (size_t)reps, sizeof *col, cmp_d);
+    printf("  %-14s %10.4f   (min %.4f, max %.4f)\n", "total", median(col, reps), col[0],
+           col[reps - 1]);
     {
         size_t pk = 0;
         for (r = 0; r < reps; r++)
