@@ -712,11 +712,37 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
  * order as mvg_chol_factor, pivot threshold n MVG_EPS as chol.h gives for a
  * unit diagonal); the packed rows halve the storage of the largest block of
  * the workspace.  A non-finite entry fails a later pivot: MVG_ENOTPD.  The
- * solution replaces rhs. */
+ * solution replaces rhs.  Rows of fixed coordinates (whole fixed cameras,
+ * fixed_params) are unit rows with a zero right-hand side; they are
+ * squeezed out first, in place (each entry moves to a packed index no
+ * larger than its own), so the factorization costs m^3/6 for the m free
+ * coordinates rather than nr^3/6 - an incremental reconstruction that
+ * holds most cameras fixed pays for the free ones only.  The arithmetic on
+ * the free rows is the same either way (the unit rows only add zeros), but
+ * the pivot threshold is m MVG_EPS. */
 static mvg_status ba_dense_solve(ba_ctx *c)
 {
-    int n = c->d.nr, i, j, k;
-    mvg_real *R = c->w.R, *s = c->w.scale, *b = c->w.rhs, tol = (mvg_real)n * MVG_EPS;
+    int n = c->d.nr, nf, m = 0, i, j, k, ic, jc;
+    mvg_real *R = c->w.R, *s = c->w.scale, *b = c->w.rhs, tol;
+    const unsigned char *fr = c->w.fr;
+    for (i = 0; i < n; i++) m += fr[i] != 0;
+    if (m == 0) {
+        for (i = 0; i < n; i++) b[i] = 0;
+        return MVG_OK;
+    }
+    if (m < n) {                     /* squeeze out the fixed coordinates */
+        for (i = 0, ic = 0; i < n; i++) {
+            const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+            mvg_real *Rc = R + (size_t)ic * (ic + 1) / 2;
+            if (!fr[i]) continue;
+            for (j = 0, jc = 0; j <= i; j++)
+                if (fr[j]) Rc[jc++] = Ri[j];
+            b[ic++] = b[i];
+        }
+    }
+    nf = n;
+    n = m;
+    tol = (mvg_real)n * MVG_EPS;
     for (i = 0; i < n; i++) {
         mvg_real dii = R[(size_t)i * (i + 1) / 2 + i];
         if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
@@ -752,6 +778,8 @@ static mvg_status ba_dense_solve(ba_ctx *c)
         for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
     }
     for (i = 0; i < n; i++) b[i] *= s[i];
+    if (m < nf)                                     /* scatter back */
+        for (i = nf - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
     return MVG_OK;
 }
 
