@@ -4,9 +4,9 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
-#include <time.h>
 #include <cmocka.h>
 #include "testutil.h"
+#include "support/oxford.h"
 #include "mvg/projfact.h"
 #include "mvg/synth.h"
 
@@ -284,33 +284,29 @@ static void test_primal_dual_agree(void **state)
 
 /* The dual method with N = 2000 points: the per-view N x N eigenproblem
  * goes through the 12 x 12 factor (a dense Jacobi on 2000 x 2000 would
- * take minutes). */
+ * take about a minute per view and iteration, and 64 MB; the whole suite
+ * would time out).  Timing is left to tools/bench_projfact. */
 static void test_dual_large(void **state)
 {
     pscene s;
     presult r, p;
     mvg_projfact_options o;
-    clock_t c0;
-    double td, tp, d, mx;
+    double d, mx;
     (void)state;
     scene_make(&s, 5, 2000, MVG_R(0.5), 3);
     result_open(&r, 5, 2000);
     result_open(&p, 5, 2000);
     mvg_projfact_options_default(&o);
     o.method = MVG_PROJFACT_DUAL;
-    c0 = clock();
     assert_ok(run(&s, &o, &r));
-    td = (double)(clock() - c0) / CLOCKS_PER_SEC;
     check_monotone(&r);
     o.method = MVG_PROJFACT_PRIMAL;
-    c0 = clock();
     assert_ok(run(&s, &o, &p));
-    tp = (double)(clock() - c0) / CLOCKS_PER_SEC;
     check_monotone(&p);
     reproj_diff(&r, &p, 5, 2000, &d, &mx);
-    printf("  M=5 N=2000 sigma 0.5: dual %d it %.3f s rms %.4f; primal %d it %.3f s rms %.4f; "
-           "difference %.4f px RMS, %.4f max\n", r.rep.iterations, td, (double)r.rep.rms,
-           p.rep.iterations, tp, (double)p.rep.rms, d, mx);
+    printf("  M=5 N=2000 sigma 0.5: dual %d it rms %.4f; primal %d it rms %.4f; "
+           "difference %.4f px RMS, %.4f max\n", r.rep.iterations, (double)r.rep.rms,
+           p.rep.iterations, (double)p.rep.rms, d, mx);
     assert_le(r.rep.rms, 0.5 * sqrt(2.0));
     assert_le(p.rep.rms, 0.5 * sqrt(2.0));
     assert_le(d, 0.1);
@@ -536,6 +532,78 @@ static void test_workspace(void **state)
     scene_free(&s);
 }
 
+/* The Oxford house, its largest complete block (views 0-4, the 182
+ * points seen in all of them): both methods fit the corners about as well
+ * as the published cameras and points do (which are a Euclidean bundle
+ * over all 10 views). */
+static void test_oxford_house(void **state)
+{
+    char buf[512];
+    const char *d = tu_data_dir("oxford-house", buf, sizeof buf);
+    tu_oxford H;
+    enum { NV5 = 5 };
+    int np = 0, j, k, meth;
+    mvg_real *xy;
+    double gt = 0;
+    (void)state;
+    if (!d) return;
+    assert_int_equal(tu_oxford_load(d, &H), 0);
+    xy = malloc(sizeof(mvg_real) * 2 * NV5 * (size_t)H.np);
+    assert_non_null(xy);
+    for (j = 0; j < H.np; j++) {
+        int all = 1;
+        for (k = 0; k < NV5; k++) all &= H.vis[j * H.nv + k] != 0;
+        if (!all) continue;
+        /* ground truth residual of this point */
+        for (k = 0; k < NV5; k++) {
+            const mvg_real *P = H.P + 12 * k, *X = H.X + 3 * j;
+            double q[3], dx, dy;
+            int i;
+            for (i = 0; i < 3; i++)
+                q[i] = (double)P[4 * i] * X[0] + (double)P[4 * i + 1] * X[1] +
+                       (double)P[4 * i + 2] * X[2] + (double)P[4 * i + 3];
+            dx = q[0] / q[2] - (double)H.x[2 * (j * H.nv + k)];
+            dy = q[1] / q[2] - (double)H.x[2 * (j * H.nv + k) + 1];
+            gt += dx * dx + dy * dy;
+        }
+        np++;
+    }
+    gt = sqrt(gt / (NV5 * np));
+    /* xy is M x 2N: filled in a second pass, now that N is known */
+    for (j = 0, k = 0; j < H.np; j++) {
+        int all = 1, v;
+        for (v = 0; v < NV5; v++) all &= H.vis[j * H.nv + v] != 0;
+        if (!all) continue;
+        for (v = 0; v < NV5; v++) {
+            xy[(size_t)v * 2 * np + 2 * k] = H.x[2 * (j * H.nv + v)];
+            xy[(size_t)v * 2 * np + 2 * k + 1] = H.x[2 * (j * H.nv + v) + 1];
+        }
+        k++;
+    }
+    assert_int_equal(np, 182);
+    for (meth = 0; meth < 2; meth++) {
+        presult r;
+        mvg_projfact_options o;
+        tu_arena ta;
+        mvg_projfact_options_default(&o);
+        o.method = meth ? MVG_PROJFACT_DUAL : MVG_PROJFACT_PRIMAL;
+        result_open(&r, NV5, np);
+        tu_arena_open(&ta, mvg_projfact_workspace(NV5, np, o.method));
+        assert_ok(mvg_projfact_raw(NV5, np, xy, 2 * np, &o, &r.pr, &r.rep, &ta.a));
+        tu_arena_close(&ta, 0);
+        check_monotone(&r);
+        printf("  house views 0-4, %d points: %s rms %.4f px (max %.3f) after %d iterations; "
+               "published cameras/points %.4f px\n", np, meth ? "dual" : "primal",
+               (double)r.rep.rms, (double)r.rep.max_err, r.rep.iterations, gt);
+        assert_near(reproj_max(&r, NV5, np, xy), r.rep.max_err, TOL(1000) * (double)r.rep.max_err);
+        assert_le(r.rep.rms, gt);
+        assert_int_equal(r.rep.n_behind, 0);
+        result_close(&r);
+    }
+    free(xy);
+    tu_oxford_free(&H);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -548,6 +616,7 @@ int main(void)
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_degenerate),
         cmocka_unit_test(test_workspace),
+        cmocka_unit_test(test_oxford_house),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
