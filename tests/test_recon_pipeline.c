@@ -237,6 +237,7 @@ static void test_pipeline_noise_free(void **state)
     assert_le(rs_k_err(OUT.res.K, S.K), REC_TOL);
     assert_le(delta1(S.m, OUT.X, S.X, OUT.pok), IS_DOUBLE ? 1e-8 : 1e-3);
     assert_le(OUT.res.rms, IS_DOUBLE ? 1e-7 : 0.1);
+    assert_le(OUT.rep.rms_stage5, IS_DOUBLE ? 1e-6 : 0.5);   /* Delta_2 */
     assert_int_equal(OUT.res.ref_view, 0);
     assert_int_equal(OUT.rep.warnings & ~MVG_RECON_W_NO_CONV, 0);
     /* one byte short of the peak: ENOMEM, result untouched */
@@ -274,6 +275,36 @@ static void test_pipeline_table2_sigma1(void **state)
     assert_true(OUT.res.rms > 0.8 && OUT.res.rms < 1.6);    /* ~ sqrt(2) sigma */
     assert_true(OUT.res.K_sd[3] > 0 && OUT.res.K_sd[3] < 10);
     assert_le(OUT.rep.rms_stage6, OUT.rep.rms_stage5);
+}
+
+/* Hartley Table 1 set-up (three views), noise-free, on seeds where the
+ * search once ended beside the true plane (stage 4 found no positive-
+ * definite C and refined one fallback plane, or its candidates all lay in
+ * other eq. (5) basins; the pencil sweep of mvg_recon_search finds the
+ * true one): the exact reconstruction.  Double only: three views in float
+ * leave the §8 system too ill-conditioned to promise 1e-8 or even 1e-3. */
+static void test_pipeline_table1_noise_free(void **state)
+{
+    static const uint64_t seeds[4] = {5, 13, 16, 17};
+    mvg_synth_options o;
+    int k;
+    (void)state;
+    if (!IS_DOUBLE) {
+        print_message("[  SKIP    ] Table 1 noise-free seeds: double only\n");
+        return;
+    }
+    mvg_synth_options_table1(&o);
+    for (k = 0; k < 4; k++) {
+        double d1;
+        rs_make(&S, &o, seeds[k], 0);
+        assert_ok(run_pipeline(&S.tracks, &OUT, NULL));
+        d1 = delta1(S.m, OUT.X, S.X, OUT.pok);
+        print_message("Table 1, sigma 0, seed %d: Delta1 %.3e, RMS %.3e px, sweep runs %d\n",
+                      (int)seeds[k], d1, (double)OUT.res.rms, OUT.rep.search.swept);
+        assert_le(d1, 1e-8);
+        assert_le(rs_k_err(OUT.res.K, S.K), 1e-8);
+        assert_le(OUT.res.rms, 1e-6);
+    }
 }
 
 static void test_pipeline_bad_input(void **state)
@@ -416,6 +447,7 @@ int main(void)
         cmocka_unit_test(test_euclidean_ba),
         cmocka_unit_test(test_pipeline_noise_free),
         cmocka_unit_test(test_pipeline_table2_sigma1),
+        cmocka_unit_test(test_pipeline_table1_noise_free),
         cmocka_unit_test(test_pipeline_bad_input),
         cmocka_unit_test(test_pipeline_house),
     };

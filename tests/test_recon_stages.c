@@ -341,6 +341,10 @@ static void test_search_and_upgrade(void **state)
     assert_true(srep.positive_definite >= srep.refined);
     assert_le(srep.best_cost, TOL(1e3));
     assert_le(rs_k_err(K, S.K), REC_TOL);
+    so.n_sweep = -1;                      /* out of range: refused */
+    assert_status(mvg_recon_search(&S.tracks, &S.pr, v0, &so, K, v, &srep, &ta.a), MVG_EINVAL);
+    so.n_sweep = MVG_RECON_SEARCH_KEEP + 1;
+    assert_status(mvg_recon_search(&S.tracks, &S.pr, v0, &so, K, v, &srep, &ta.a), MVG_EINVAL);
     tu_arena_close(&ta, 0);
 
     memset(&e, 0, sizeof e);

@@ -40,6 +40,9 @@
 #include "mvg/synth.h"
 #include "mvg/horn.h"
 
+/* --step-growth: stage 1's intermediate-bundle schedule (negative: default) */
+static double step_growth = -1;
+
 /* default visibility cone of the two big scenes (degrees) */
 #define VIS_BIG 60
 
@@ -135,6 +138,7 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
     int nv = t->n_views, k;
 
     mvg_reconstruct_options_default(&o);
+    if (step_growth >= 0) o.proj.step_growth = (mvg_real)step_growth;
     memset(&c, 0, sizeof c);
     o.progress = on_stage;
     o.progress_user = &c;
@@ -159,6 +163,10 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
         rr->calls[k] = c.calls[k];
         rr->total += c.acc[k];
     }
+    if (rr->st != MVG_OK)
+        fprintf(stderr, "  failed in stage %d, warnings 0x%x, sign conflicts %d, LP margins %.3g %.3g\n",
+                rep.stage, rep.warnings, rep.cheiral.n_sign_conflicts,
+                (double)rep.cheiral.margin[0], (double)rep.cheiral.margin[1]);
     rr->peak = mvg_arena_high_water(&a);
     rr->rms = (double)res.rms;
     rr->rms5 = (double)rep.rms_stage5;
@@ -356,12 +364,14 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--sigma") && i + 1 < argc) sigma = atof(argv[++i]);
         else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--visible") && i + 1 < argc) vis = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--step-growth") && i + 1 < argc) step_growth = atof(argv[++i]);
         else if (!strcmp(argv[i], "--views") && i + 1 < argc) nv = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--points") && i + 1 < argc) np = atoi(argv[++i]);
         else {
             fprintf(stderr,
                     "usage: %s [--method NAME] [--scene small|medium|large|all] [--reps N]\n"
-                    "          [--sigma S] [--seed S] [--visible DEG] [--views V --points P]\n", argv[0]);
+                    "          [--sigma S] [--seed S] [--visible DEG] [--views V --points P]\n"
+                    "          [--step-growth G]\n", argv[0]);
             return 2;
         }
     }

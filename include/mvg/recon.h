@@ -324,6 +324,8 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
 typedef struct mvg_recon_search_options {
     int n_candidates;         /* positive-definite candidates to refine (32)  */
     int max_tries;            /* planes drawn at most (5000)                  */
+    int n_sweep;              /* best planes whose pencil f v is searched too
+                                 (0..MVG_RECON_SEARCH_KEEP; 3)               */
     uint64_t seed;            /* PRNG seed (1)                                */
     mvg_recon_p2e_options p2e;
 } mvg_recon_search_options;
@@ -336,6 +338,7 @@ typedef struct mvg_recon_search_report {
     int refined;              /* successful stage-5 runs                      */
     int fallback;             /* stage-5 runs started from a clipped C (no
                                  plane gave a positive definite one)         */
+    int swept;                /* stage-5 runs started on the pencils f v      */
     int best;                 /* index (in order of refinement) of the winner;
                                  0 = the LP plane itself                     */
     mvg_real best_cost;       /* eq. (5) of the winner                        */
@@ -358,7 +361,13 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * are refined by stage 5, and the lowest eq. (5) wins.  If none does
  * (the positive-definite set can be tiny with three views), stage 5 starts
  * from the 8 planes whose §8 system came closest to a solution, with K from
- * their C made positive definite by clipping its eigenvalues.  pr must satisfy
+ * their C made positive definite by clipping its eigenvalues (all 8 are
+ * refined).  With at most four views (three motions) the eq. (5) basin of
+ * the true plane is narrow and the draws often land beside it; then the
+ * n_sweep best refined planes v are also tried along two pencils, f v and
+ * (v_1, v_2, f v_3), f = 2^(k/2) for 1/8 <= f <= 16 (K from the §8 system
+ * at the new plane, the candidate's own K where that C is not positive
+ * definite).  pr must satisfy
  * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
  * @param v0    the LP plane
  * @param K, v  out: the winner
@@ -438,8 +447,10 @@ typedef struct mvg_reconstruct_report {
     int n_final_tried;        /* distinct candidates taken through stage 6     */
     mvg_recon_ebundle_report ebundle;
     mvg_real p2e_cost;        /* eq. (5) at the stage-5 solution               */
-    mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) of the Euclidean
-                                 model after stage 5                         */
+    mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) after stage 5 of
+                                 the cameras K (R_i | t_i) that (K, v) give,
+                                 with every point re-triangulated by them
+                                 (reprojection LM, cameras held)            */
     mvg_real rms_stage6;      /* Delta_3, after stage 6                        */
     mvg_real kinf_null_ratio; /* of the §8 system at the final plane           */
     mvg_real common_axis[3];  /* mean relative-rotation axis (world frame)     */

@@ -275,11 +275,34 @@ static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const m
     r->kept_cost[i] = cost;
 }
 
+/* K from C made positive definite (eigenvalues clipped at 1e-3 of the
+ * largest), K33 = 1; 0 if C has no positive eigenvalue */
+static int search_clip_k(const mvg_real C[9], mvg_real Kc[9], mvg_arena *ws)
+{
+    mvg_real w3[3], V3[9], Cc[9], wmax;
+    int a, b, k;
+    if (mvg_eig_jacobi(3, C, 3, w3, V3, 3, NULL, ws) != MVG_OK) return 0;
+    wmax = w3[2];
+    if (!(wmax > 0)) return 0;
+    for (k = 0; k < 3; k++)
+        if (w3[k] < MVG_R(1e-3) * wmax) w3[k] = MVG_R(1e-3) * wmax;
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            Cc[3 * a + b] = V3[3 * a] * w3[0] * V3[3 * b] + V3[3 * a + 1] * w3[1] * V3[3 * b + 1] +
+                            V3[3 * a + 2] * w3[2] * V3[3 * b + 2];
+    if (mvg_chol_upper(3, Cc, 3, Kc, 3) != MVG_OK || !(Kc[8] > 0)) return 0;
+    for (k = 0; k < 9; k++) Kc[k] /= Kc[8];
+    Kc[3] = Kc[6] = Kc[7] = 0;
+    Kc[8] = 1;
+    return 1;
+}
+
 void mvg_recon_search_options_default(mvg_recon_search_options *o)
 {
     if (!o) return;
     o->n_candidates = 32;
     o->max_tries = 5000;
+    o->n_sweep = 3;
     o->seed = 1;
     mvg_recon_p2e_options_default(&o->p2e);
 }
@@ -307,7 +330,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     int nfb = 0;
     mvg_rng rng;
     mvg_real *Z, c[3] = {0, 0, 0}, bestK[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, bestv[3] = {0, 0, 0};
-    int nz = 0, np_ok = 0, i, j, k, tries;
+    int nz = 0, np_ok = 0, i, j, k, tries, use_fb;
     size_t mark;
     mvg_status st;
 
@@ -320,7 +343,9 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         mvg_recon_search_options_default(&od);
         o = &od;
     }
-    if (o->n_candidates < 1 || o->max_tries < 0) return MVG_EINVAL;
+    if (o->n_candidates < 1 || o->max_tries < 0 || o->n_sweep < 0 ||
+        o->n_sweep > MVG_RECON_SEARCH_KEEP)
+        return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
     if (mvg_arena_remaining(ws) < mvg_recon_search_workspace(pr->n_views, pr->n_points))
         return MVG_ENOMEM;
@@ -438,23 +463,11 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     /* no positive-definite C anywhere (small PD region, e.g. three views):
      * start stage 5 from the planes closest to a solution, with K from C
      * made positive definite (eigenvalues clipped) */
-    for (j = 0; r.best < 0 && j < nfb; j++) {
-        mvg_real w3[3], V3[9], Cc[9], Kc[9], vc[3], wmax;
+    use_fb = r.best < 0;
+    for (j = 0; use_fb && j < nfb; j++) {
+        mvg_real Kc[9], vc[3];
         mvg_recon_p2e_report pre;
-        int a, b2;
-        if (mvg_eig_jacobi(3, fb_C + 9 * j, 3, w3, V3, 3, NULL, ws) != MVG_OK) continue;
-        wmax = w3[2];
-        if (!(wmax > 0)) continue;
-        for (k = 0; k < 3; k++)
-            if (w3[k] < MVG_R(1e-3) * wmax) w3[k] = MVG_R(1e-3) * wmax;
-        for (a = 0; a < 3; a++)
-            for (b2 = 0; b2 < 3; b2++)
-                Cc[3 * a + b2] = V3[3 * a] * w3[0] * V3[3 * b2] + V3[3 * a + 1] * w3[1] * V3[3 * b2 + 1] +
-                                 V3[3 * a + 2] * w3[2] * V3[3 * b2 + 2];
-        if (mvg_chol_upper(3, Cc, 3, Kc, 3) != MVG_OK || !(Kc[8] > 0)) continue;
-        for (k = 0; k < 9; k++) Kc[k] /= Kc[8];
-        Kc[3] = Kc[6] = Kc[7] = 0;
-        Kc[8] = 1;
+        if (!search_clip_k(fb_C + 9 * j, Kc, ws)) continue;
         for (k = 0; k < 3; k++) vc[k] = fb_v[3 * j + k];
         r.fallback++;
         st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
@@ -464,11 +477,60 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         }
         if (st != MVG_OK) continue;
         search_keep(&r, Kc, vc, pre.final_cost);
-        r.best_cost = pre.final_cost;
-        r.best = r.refined;
-        for (k = 0; k < 9; k++) bestK[k] = Kc[k];
-        for (k = 0; k < 3; k++) bestv[k] = vc[k];
+        if (pre.final_cost < r.best_cost) {
+            r.best_cost = pre.final_cost;
+            r.best = r.refined;
+            for (k = 0; k < 9; k++) bestK[k] = Kc[k];
+            for (k = 0; k < 3; k++) bestv[k] = vc[k];
+        }
         r.refined++;
+    }
+    /* the pencil f v of each of the n_sweep best planes (f = 2^(k/2),
+     * 1/8 .. 16): with three views the eq. (5) basin of the true plane is
+     * narrow along it, and the search above may land beside it (a local
+     * minimum with a wrong K); K from the §8 system at f v (clipped C if
+     * not positive definite) */
+    {
+        mvg_real swK[MVG_RECON_SEARCH_KEEP][9], swv[MVG_RECON_SEARCH_KEEP][3];
+        int nsw = r.n_kept < o->n_sweep ? r.n_kept : o->n_sweep, f, pencil;
+        if (mvg__other_views(pr) > 3) nsw = 0;
+        for (j = 0; j < nsw; j++) {
+            for (k = 0; k < 9; k++) swK[j][k] = r.kept_K[j][k];
+            for (k = 0; k < 3; k++) swv[j][k] = r.kept_v[j][k];
+        }
+        for (j = 0; j < nsw; j++)
+            for (f = -6; f <= 8; f++)
+            for (pencil = 0; pencil < 2; pencil++) {
+                mvg_real Kc[9], vc[3], sc = MVG_M(pow)(MVG_R(2.0), (mvg_real)f / 2);
+                mvg_recon_p2e_report pre;
+                if (f == 0) continue;
+                for (k = 0; k < 3; k++) vc[k] = (k == 2 || pencil) ? sc * swv[j][k] : swv[j][k];
+                st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
+                if (st == MVG_ENOMEM) {
+                    mvg_arena_reset(ws, mark);
+                    return st;
+                }
+                if (st == MVG_ENOTPD) {
+                    for (k = 0; k < 9; k++) Kc[k] = swK[j][k];
+                } else if (st != MVG_OK) {
+                    continue;
+                }
+                r.swept++;
+                st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+                if (st == MVG_ENOMEM) {
+                    mvg_arena_reset(ws, mark);
+                    return st;
+                }
+                if (st != MVG_OK) continue;
+                search_keep(&r, Kc, vc, pre.final_cost);
+                if (pre.final_cost < r.best_cost) {
+                    r.best_cost = pre.final_cost;
+                    r.best = r.refined;
+                    for (k = 0; k < 9; k++) bestK[k] = Kc[k];
+                    for (k = 0; k < 3; k++) bestv[k] = vc[k];
+                }
+                r.refined++;
+            }
     }
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;

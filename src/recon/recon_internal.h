@@ -35,4 +35,14 @@ size_t mvg__resect_h_workspace(int n);
 mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P[12],
                          mvg_real *ratio, mvg_arena *ws);
 
+/* Delta_2 of Hartley §11: X (3 n_points) = the points of e re-triangulated
+ * with its cameras K (R_i | t_i) held (LM on the reprojection error from
+ * e's point, from the DLT point if that fails; e's point where both fail
+ * or fewer than two estimated views see it).  tptr/tobs: the observations
+ * of t grouped by track (CSR).  Scratch mvg__recon_retri_workspace(nv);
+ * MVG_OK or MVG_ENOMEM (X untouched). */
+size_t mvg__recon_retri_workspace(int nv);
+mvg_status mvg__recon_retriangulate(const mvg_tracks *t, const int *tptr, const int *tobs,
+                                    const mvg_euclidean *e, mvg_real *X, mvg_arena *ws);
+
 #endif

@@ -79,6 +79,8 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     if (b > a) a = b;
     b = mvg_size_add(mvg_recon_upgrade_workspace(), mvg_recon_k_from_plane_workspace(nv));
     if (b > a) a = b;
+    b = mvg_size_add(mvg_ws_reals(mvg_size_mul(3, (size_t)np)), mvg__recon_retri_workspace(nv));
+    if (b > a) a = b;
     return mvg_size_add(s, a);
 }
 
@@ -409,8 +411,16 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
             st = mvg_recon_upgrade(t, &pr, cK[ci], cv[ci], &eu, ws);
             if (st == MVG_ENOMEM) goto fail;
             if (st != MVG_OK) continue;
-            rms5 = pl_rms(t, &eu, NULL, NULL);
-            rms6 = rms5;
+            {   /* Delta_2: the stage-5 cameras with re-triangulated points */
+                size_t m5 = mvg_arena_mark(ws);
+                mvg_euclidean e5 = eu;
+                e5.X = mvg_arena_reals(ws, 3 * (size_t)np);
+                if (!e5.X || mvg__recon_retriangulate(t, tptr, tobs, &eu, e5.X, ws) != MVG_OK)
+                    e5.X = eu.X;
+                rms5 = pl_rms(t, &e5, NULL, NULL);
+                mvg_arena_reset(ws, m5);
+            }
+            rms6 = pl_rms(t, &eu, NULL, NULL);
             memset(&er, 0, sizeof er);
             if (o->run_bundle) {
                 if (pl_stage(o, &r, 6)) { st = MVG_ECALLBACK; goto fail; }
