@@ -120,8 +120,8 @@ static void test_projective(void **state)
     assert_le(proj_rms(&t, &pr), IS_DOUBLE ? 1e-8 : 1e-2);
 
     /* intermediate bundles after every view (step_growth 0) and none
-     * beyond the sixth view (huge growth): the same exact reconstruction;
-     * a negative or NaN growth is refused */
+     * beyond the third view (step_first 3, huge growth): the same exact
+     * reconstruction; a negative or NaN growth, step_first < 2 refused */
     {
         mvg_recon_projective_options po;
         static const double growth[2] = {0, 1e6};
@@ -129,6 +129,7 @@ static void test_projective(void **state)
         mvg_recon_projective_options_default(&po);
         for (g = 0; g < 2; g++) {
             po.step_growth = (mvg_real)growth[g];
+            po.step_first = g ? 3 : 20;
             tu_arena_open(&ta, mvg_recon_projective_workspace(&t, &po));
             assert_ok(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a));
             tu_arena_close(&ta, 0);
@@ -140,6 +141,9 @@ static void test_projective(void **state)
         tu_arena_open(&ta, 1024);
         assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
         po.step_growth = (mvg_real)NAN;
+        assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
+        po.step_growth = 0;
+        po.step_first = 1;
         assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
         tu_arena_close(&ta, 0);
     }

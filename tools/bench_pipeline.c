@@ -164,9 +164,12 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
         rr->total += c.acc[k];
     }
     if (rr->st != MVG_OK)
-        fprintf(stderr, "  failed in stage %d, warnings 0x%x, sign conflicts %d, LP margins %.3g %.3g\n",
-                rep.stage, rep.warnings, rep.cheiral.n_sign_conflicts,
-                (double)rep.cheiral.margin[0], (double)rep.cheiral.margin[1]);
+        fprintf(stderr, "  failed in stage %d, warnings 0x%x; stage 1: %d views (view %d left out), "
+                "RMS %.3g -> %.3g px; sign conflicts %d, LP margins %.3g %.3g\n",
+                rep.stage, rep.warnings, rep.proj.n_views_ok, rep.proj.first_failed_view,
+                (double)rep.proj.rms_before, (double)rep.proj.rms_after,
+                rep.cheiral.n_sign_conflicts, (double)rep.cheiral.margin[0],
+                (double)rep.cheiral.margin[1]);
     rr->peak = mvg_arena_high_water(&a);
     rr->rms = (double)res.rms;
     rr->rms5 = (double)rep.rms_stage5;

@@ -69,12 +69,14 @@ typedef struct mvg_recon_projective_options {
     int pair_iter;            /* LM iterations refining the initial pair (30)  */
     int step_iter;            /* LM iterations of the intermediate bundles (10;
                                  0 = none)                                   */
-    mvg_real step_growth;     /* an intermediate bundle follows an added view
-                                 while at most 6 views are estimated, then
-                                 only once their number has grown by this
-                                 fraction since the last one (0.2; 0 = after
-                                 every view).  Keeps stage 1 at O(log n)
-                                 bundles instead of O(n) on long sequences */
+    int step_first;           /* an intermediate bundle follows every added
+                                 view while at most this many views are
+                                 estimated (20; >= 2) ...                    */
+    mvg_real step_growth;     /* ... then only once their number has grown
+                                 by this fraction since the last one (0.2;
+                                 0 = after every view).  Keeps stage 1 at
+                                 O(log n) bundles instead of O(n) on long
+                                 sequences                                  */
     int final_iter;           /* LM iterations of the final bundle (100)       */
     mvg_real max_ray_ratio;   /* a point is triangulated only when the
                                  smallest/second singular value ratio of its

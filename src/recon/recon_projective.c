@@ -18,6 +18,7 @@ void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
     o->pair_iter = 30;
     o->step_iter = 10;
     o->final_iter = 100;
+    o->step_first = 20;
     o->step_growth = MVG_R(0.2);
     o->max_ray_ratio = MVG_R(0.1);
 }
@@ -26,7 +27,7 @@ static mvg_status proj_opts_check(const mvg_recon_projective_options *o)
 {
     if (o->min_shared < 8 || o->min_resection < 6 || o->pair_iter < 0 || o->step_iter < 0 ||
         o->final_iter < 0 || !isfinite(o->max_ray_ratio) || !(o->max_ray_ratio > 0) ||
-        !isfinite(o->step_growth) || o->step_growth < 0)
+        o->step_first < 2 || !isfinite(o->step_growth) || o->step_growth < 0)
         return MVG_EINVAL;
     return MVG_OK;
 }
@@ -597,7 +598,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
             }
         }
         n_est++;
-        if (n_est <= 6 || (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled) {
+        if (n_est <= o->step_first || (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled) {
             st = proj_bundle(&c, o->step_iter, MVG_R(1e-6), NULL);
             if (st == MVG_ENOMEM) {
                 mvg_arena_reset(ws, mark);
