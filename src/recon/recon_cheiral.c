@@ -297,6 +297,30 @@ static int search_clip_k(const mvg_real C[9], mvg_real Kc[9], mvg_arena *ws)
     return 1;
 }
 
+/* Stage 5 from (Kc, vc) (both overwritten); a success is kept in the
+ * report's list and becomes the best if its eq. (5) is the lowest so far
+ * (cost out, may be NULL).  The status of mvg_recon_p2e. */
+static mvg_status search_refine(const mvg_projective *pr, const mvg_recon_search_options *o,
+                                mvg_real Kc[9], mvg_real vc[3], mvg_recon_search_report *r,
+                                mvg_real bestK[9], mvg_real bestv[3], mvg_real *cost,
+                                mvg_arena *ws)
+{
+    mvg_recon_p2e_report pre;
+    int k;
+    mvg_status st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+    if (st != MVG_OK) return st;
+    search_keep(r, Kc, vc, pre.final_cost);
+    if (pre.final_cost < r->best_cost) {
+        r->best_cost = pre.final_cost;
+        r->best = r->refined;
+        for (k = 0; k < 9; k++) bestK[k] = Kc[k];
+        for (k = 0; k < 3; k++) bestv[k] = vc[k];
+    }
+    r->refined++;
+    if (cost) *cost = pre.final_cost;
+    return MVG_OK;
+}
+
 void mvg_recon_search_options_default(mvg_recon_search_options *o)
 {
     if (!o) return;
@@ -390,8 +414,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     r.best_cost = MVG_REAL_MAX;
     mvg_rng_seed(&rng, o->seed);
     for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates; tries++) {
-        mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9];
-        mvg_recon_p2e_report pre;
+        mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9], cost = 0;
         if (tries > 0) {
             /* a uniform point of the star-shaped region along a random ray
              * from its centre (the plane at infinity of the quasi-affine
@@ -444,21 +467,13 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         }
         if (st != MVG_OK) continue;
         r.positive_definite++;
-        st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+        st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, &cost, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
             return st;
         }
         if (st != MVG_OK) continue;
-        if (tries == 0) r.lp_cost = pre.final_cost;
-        search_keep(&r, Kc, vc, pre.final_cost);
-        if (pre.final_cost < r.best_cost) {
-            r.best_cost = pre.final_cost;
-            r.best = r.refined;
-            for (k = 0; k < 9; k++) bestK[k] = Kc[k];
-            for (k = 0; k < 3; k++) bestv[k] = vc[k];
-        }
-        r.refined++;
+        if (tries == 0) r.lp_cost = cost;
     }
     /* no positive-definite C anywhere (small PD region, e.g. three views):
      * start stage 5 from the planes closest to a solution, with K from C
@@ -466,24 +481,14 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     use_fb = r.best < 0;
     for (j = 0; use_fb && j < nfb; j++) {
         mvg_real Kc[9], vc[3];
-        mvg_recon_p2e_report pre;
         if (!search_clip_k(fb_C + 9 * j, Kc, ws)) continue;
         for (k = 0; k < 3; k++) vc[k] = fb_v[3 * j + k];
         r.fallback++;
-        st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+        st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, NULL, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
             return st;
         }
-        if (st != MVG_OK) continue;
-        search_keep(&r, Kc, vc, pre.final_cost);
-        if (pre.final_cost < r.best_cost) {
-            r.best_cost = pre.final_cost;
-            r.best = r.refined;
-            for (k = 0; k < 9; k++) bestK[k] = Kc[k];
-            for (k = 0; k < 3; k++) bestv[k] = vc[k];
-        }
-        r.refined++;
     }
     /* the pencil f v of each of the n_sweep best planes (f = 2^(k/2),
      * 1/8 .. 16): with three views the eq. (5) basin of the true plane is
@@ -502,7 +507,6 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
             for (f = -6; f <= 8; f++)
             for (pencil = 0; pencil < 2; pencil++) {
                 mvg_real Kc[9], vc[3], sc = MVG_M(pow)(MVG_R(2.0), (mvg_real)f / 2);
-                mvg_recon_p2e_report pre;
                 if (f == 0) continue;
                 for (k = 0; k < 3; k++) vc[k] = (k == 2 || pencil) ? sc * swv[j][k] : swv[j][k];
                 st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
@@ -516,20 +520,11 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
                     continue;
                 }
                 r.swept++;
-                st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+                st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, NULL, ws);
                 if (st == MVG_ENOMEM) {
                     mvg_arena_reset(ws, mark);
                     return st;
                 }
-                if (st != MVG_OK) continue;
-                search_keep(&r, Kc, vc, pre.final_cost);
-                if (pre.final_cost < r.best_cost) {
-                    r.best_cost = pre.final_cost;
-                    r.best = r.refined;
-                    for (k = 0; k < 9; k++) bestK[k] = Kc[k];
-                    for (k = 0; k < 3; k++) bestv[k] = vc[k];
-                }
-                r.refined++;
             }
     }
     mvg_arena_reset(ws, mark);
