@@ -9,6 +9,7 @@
 #include "support/oxford.h"
 #include "mvg/projfact.h"
 #include "mvg/synth.h"
+#include "mvg/svd.h"
 
 #define MAXH 4000
 
@@ -142,12 +143,65 @@ static void check_monotone(const presult *r)
     assert_true(r->rep.residual_final < r->rep.residual_initial);
 }
 
+/* The projective ambiguity made explicit: H (4x4) with X_rec ~ H X_true
+ * from the points (X_rec_i (H X)_j - X_rec_j (H X)_i = 0, 6 rows per point,
+ * null vector of 16 unknowns), then every recovered camera must satisfy
+ * P_rec_k H ~ K (R_k | t_k).  Returns the largest distance between the two
+ * unit-norm 3x4 matrices (sign fixed). */
+static double camera_err(const pscene *s, const presult *r)
+{
+    int n = s->n, a, i, j, c, k, row = 0;
+    mvg_real *A = malloc(sizeof(mvg_real) * 6 * 16 * (size_t)n), H[16];
+    tu_arena ta;
+    double worst = 0;
+    assert_non_null(A);
+    memset(A, 0, sizeof(mvg_real) * 6 * 16 * (size_t)n);
+    for (a = 0; a < n; a++) {
+        const mvg_real *Y = r->X + 4 * a, *X3 = s->X + 3 * a;
+        mvg_real X[4];
+        X[0] = X3[0]; X[1] = X3[1]; X[2] = X3[2]; X[3] = 1;
+        for (i = 0; i < 4; i++)
+            for (j = i + 1; j < 4; j++, row++)
+                for (c = 0; c < 4; c++) {   /* Y_i H_j. X - Y_j H_i. X */
+                    A[row * 16 + 4 * j + c] += Y[i] * X[c];
+                    A[row * 16 + 4 * i + c] -= Y[j] * X[c];
+                }
+    }
+    tu_arena_open(&ta, mvg_null_vector_workspace(6 * n, 16));
+    assert_ok(mvg_null_vector(6 * n, 16, A, 16, H, NULL, NULL, &ta.a));
+    tu_arena_close(&ta, 0);
+    for (k = 0; k < s->m; k++) {
+        double Pt[12], Ph[12], nt = 0, nh = 0, dp = 0, dm = 0;
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 4; j++) {
+                double v = 0, w = 0;
+                for (c = 0; c < 4; c++) v += (double)r->P[12 * k + 4 * i + c] * H[4 * c + j];
+                for (c = 0; c < 3; c++)
+                    w += (double)s->K[3 * i + c] *
+                         (j < 3 ? (double)s->R[9 * k + 3 * c + j] : (double)s->t[3 * k + c]);
+                Ph[4 * i + j] = v;
+                Pt[4 * i + j] = w;
+                nh += v * v;
+                nt += w * w;
+            }
+        for (i = 0; i < 12; i++) {
+            double u = Ph[i] / sqrt(nh), v = Pt[i] / sqrt(nt);
+            dp += (u - v) * (u - v);
+            dm += (u + v) * (u + v);
+        }
+        dp = sqrt(dp < dm ? dp : dm);
+        if (dp > worst) worst = dp;
+    }
+    free(A);
+    return worst;
+}
+
 static void exact_case(mvg_projfact_method method, int m, int n, uint64_t seed, int ref)
 {
     pscene s;
     presult r;
     mvg_projfact_options o;
-    double err, tol;
+    double err, tol, cerr;
     scene_make(&s, m, n, 0, seed);
     result_open(&r, m, n);
     mvg_projfact_options_default(&o);
@@ -169,6 +223,9 @@ static void exact_case(mvg_projfact_method method, int m, int n, uint64_t seed, 
     assert_le(r.rep.rms, tol);
     assert_near(r.rep.max_err, err, tol);
     assert_int_equal(r.rep.n_behind, 0);
+    cerr = camera_err(&s, &r);
+    printf("  cameras up to the projective ambiguity: %.3g\n", cerr);
+    assert_le(cerr, TOL(5000));
     assert_int_equal(r.pr.ref_view, ref);
     if (ref >= 0) {
         int i;
