@@ -76,15 +76,15 @@ static mvg_status run_kanatani(const mvg_tracks *t, const mvg_kanatani_options *
 
 static void print_route(const char *what, const mvg_kanatani_report *kr, const kp_out *p)
 {
-    printf("%s: projective RMS %.4f px, DAQ %s (%d passes, polished %d) RMS %.3f px, f spread "
+    printf("%s: projective RMS %.4f px, DAQ %s (%d passes, polished %d) RMS %.3f px%s, f spread "
            "%.3f, start K f %.1f p (%.1f, %.1f), §7 cost %.3g -> %.3g, start RMS %.3f px, "
            "final RMS %.6f px, K k_u %.2f s %.2f p_u %.2f k_v %.2f p_v %.2f\n", what,
-           (double)kr->fact.rms, mvg_status_name(kr->daq_status), kr->daq.iterations,
-           kr->daq.polished, (double)kr->rms_daq, (double)kr->f_spread, (double)kr->K_start[0],
-           (double)kr->K_start[2], (double)kr->K_start[5], (double)kr->p2e.initial_cost,
-           (double)kr->p2e.final_cost, (double)kr->rms_start, (double)p->res.rms,
-           (double)p->res.K[0], (double)p->res.K[1], (double)p->res.K[2], (double)p->res.K[4],
-           (double)p->res.K[5]);
+           (double)kr->rms_proj, mvg_status_name(kr->daq_status), kr->daq.iterations,
+           kr->daq.polished, (double)kr->rms_daq, kr->daq_poor ? " (flagged poor)" : "",
+           (double)kr->f_spread, (double)kr->K_start[0], (double)kr->K_start[2],
+           (double)kr->K_start[5], (double)kr->p2e.initial_cost, (double)kr->p2e.final_cost,
+           (double)kr->rms_start, (double)p->res.rms, (double)p->res.K[0], (double)p->res.K[1],
+           (double)p->res.K[2], (double)p->res.K[4], (double)p->res.K[5]);
 }
 
 static void hartley_route(const mvg_tracks *t, kp_out *p)
@@ -133,6 +133,7 @@ static void test_table2_same_optimum(void **state)
     assert_le(dk, IS_DOUBLE ? 1e-6 : 1e-3);
     assert_le(fabs(d1k - d1h), 0.01 * d1h);
     assert_le(kr.f_spread, 0.1);
+    assert_int_equal(kr.daq_poor, 0);
     assert_le(KO.res.rms, kr.rms_start);
     assert_int_equal(KO.res.ref_view, 0);
     for (k = 0; k < 9; k++) assert_near(KO.R[k], k % 4 == 0 ? 1 : 0, 0);
@@ -146,6 +147,14 @@ static void test_table2_same_optimum(void **state)
            "Delta1 %.4e; factorization route Delta1 %.4e\n", (double)HO.res.rms,
            horn_rms(S.m, HO.X, S.X, HO.pok), horn_rms(S.m, KO.X, S.X, KO.pok));
     print_route("  factorization + DAQ + §7 + bundle", &kr, &KO);
+    /* the poor start is flagged */
+    assert_int_equal(kr.daq_poor, KO.res.rms > 2 * HO.res.rms);
+}
+
+static int stop_at_stage_2(void *u, int stage)
+{
+    (void)u;
+    return stage == 2;
 }
 
 /* missing data: the factorization refuses it (MVG_EINVAL), the
@@ -197,6 +206,12 @@ static void test_inputs(void **state)
     assert_status(mvg_kanatani_reconstruct(&S.tracks, NULL, &KO.res, &kr, &ta.a), MVG_ENOMEM);
     assert_near(KO.res.K[0], 42, 0);
     tu_arena_close(&ta, 0);
+    mvg_kanatani_options_default(&o);
+    o.progress = stop_at_stage_2;
+    out_init(&KO);
+    KO.res.K[0] = 42;
+    assert_status(run_kanatani(&S.tracks, &o, &KO, &kr), MVG_ECALLBACK);
+    assert_int_equal(kr.stage, 2);
     mvg_kanatani_options_default(&o);
     o.projective = 7;
     assert_status(run_kanatani(&S.tracks, &o, &KO, &kr), MVG_EINVAL);

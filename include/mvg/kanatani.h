@@ -2,7 +2,8 @@
  * Kanatani's route ("Latest progress of 3-D reconstruction from multiple
  * camera images", §4): projective reconstruction by factorization (§4.5,
  * Appendix B; mvg/projfact.h), Euclidean upgrading by the dual absolute
- * quadric (§4.3-4.4, Appendix A; mvg/daq.h), then the same Euclidean
+ * quadric (§4.3-4.4, Appendix A; mvg/daq.h), by default refined by
+ * Hartley's §7 LM over (K, plane at infinity), then the same Euclidean
  * bundle adjustment with one shared K as Hartley's route (Hartley §5,
  * mvg_recon_euclidean_ba in mvg/recon.h).  It fills the same
  * mvg_reconstruct_result as mvg_reconstruct_uncalibrated.
@@ -70,7 +71,13 @@ typedef struct mvg_kanatani_report {
     mvg_real K_start[9];            /* the shared K the bundle started from   */
     mvg_real f_spread;              /* (max - min) / median of the per-view f
                                        of the DAQ (0 for one camera)        */
+    mvg_real rms_proj;              /* RMS (px) of the projective stage       */
     mvg_real rms_daq;               /* RMS (px) of the DAQ model, per-view K  */
+    int daq_poor;                   /* 1: rms_daq > 3 rms_proj + 0.5 px: the
+                                       DAQ start is unreliable (a camera off
+                                       its model - skew, aspect ratio - or a
+                                       near-critical motion); compare with
+                                       mvg_reconstruct_uncalibrated          */
     int refined;                    /* 1: the §7 refinement was used          */
     mvg_status p2e_status;
     mvg_recon_p2e_report p2e;

@@ -188,6 +188,8 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     r.daq_status = st;
     if (st != MVG_OK && st != MVG_ENOCONV) goto fail;
     r.rms_daq = r.daq.rms;
+    r.rms_proj = o->projective == MVG_KAN_PROJ_FACTORIZATION ? r.fact.rms : r.seq.rms_after;
+    r.daq_poor = r.rms_daq > 3 * r.rms_proj + MVG_R(0.5);
 
     /* one K: the medians of the per-view f, u0, v0 (Kanatani (61)) */
     for (k = 0; k < 9; k++) Ks[k] = (k == 8) ? 1 : 0;
