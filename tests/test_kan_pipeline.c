@@ -138,17 +138,38 @@ static void test_table2_same_optimum(void **state)
     assert_int_equal(KO.res.ref_view, 0);
     for (k = 0; k < 9; k++) assert_near(KO.R[k], k % 4 == 0 ? 1 : 0, 0);
 
+    /* The Table 2 camera itself (skew -50, aspect 0.9): off the DAQ model,
+     * whose start is then far off and flagged; without the fallback the
+     * bundle ends in a wrong basin (and the flag says so), with it (the
+     * default: the plane at infinity from the cheiral search on the
+     * factorization's projective reconstruction) the route reaches the same
+     * optimum as Hartley's. */
     mvg_synth_options_table2(&so);
     so.sigma = 1;
     rs_make(&S, &so, 2, 0);
     hartley_route(&S.tracks, &HO);
+    {
+        mvg_kanatani_options ko;
+        mvg_kanatani_options_default(&ko);
+        ko.search_fallback = 0;
+        assert_ok(run_kanatani(&S.tracks, &ko, &KO, &kr));
+        print_route("Table 2 camera, no fallback", &kr, &KO);
+        assert_int_equal(kr.daq_poor, KO.res.rms > 2 * HO.res.rms);
+        assert_int_equal(kr.searched, 0);
+    }
     assert_ok(run_kanatani(&S.tracks, NULL, &KO, &kr));
+    d1h = horn_rms(S.m, HO.X, S.X, HO.pok);
+    d1k = horn_rms(S.m, KO.X, S.X, KO.pok);
     printf("Table 2 camera (skew -50, aspect 0.9), sigma 1, seed 2: Hartley route RMS %.6f px, "
-           "Delta1 %.4e; factorization route Delta1 %.4e\n", (double)HO.res.rms,
-           horn_rms(S.m, HO.X, S.X, HO.pok), horn_rms(S.m, KO.X, S.X, KO.pok));
-    print_route("  factorization + DAQ + §7 + bundle", &kr, &KO);
-    /* the poor start is flagged */
-    assert_int_equal(kr.daq_poor, KO.res.rms > 2 * HO.res.rms);
+           "Delta1 %.4e; factorization route (search fallback %d) RMS %.6f px, Delta1 %.4e\n",
+           (double)HO.res.rms, d1h, kr.searched, (double)KO.res.rms, d1k);
+    print_route("  factorization + DAQ (+ fallback) + bundle", &kr, &KO);
+    assert_int_equal(kr.daq_poor, 1);
+    assert_int_equal(kr.searched, 1);
+    assert_le(fabs((double)(KO.res.rms - HO.res.rms)), 1e-4 * (double)HO.res.rms);
+    assert_le(fabs(d1k - d1h), 0.01 * d1h);
+    assert_near(KO.res.K[1], -50, 2);            /* skew, and the aspect ratio */
+    assert_near(KO.res.K[0] / KO.res.K[4], 0.9, 0.01);
 }
 
 static int stop_at_stage_2(void *u, int stage)

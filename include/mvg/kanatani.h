@@ -50,6 +50,15 @@ typedef struct mvg_kanatani_options {
                                        mvg_recon_upgrade; else the DAQ's H
                                        with the median K (A.5)              */
     mvg_recon_p2e_options p2e;
+    int search_fallback;            /* nonzero (default): when the DAQ start
+                                       is poor (report daq_poor), the plane
+                                       at infinity from Hartley's cheiral LP
+                                       and search instead (§9, §10 step 3,
+                                       mvg_recon_quasi_affine and
+                                       mvg_recon_search on the same
+                                       projective reconstruction)           */
+    mvg_recon_search_options search;   /* for the fallback (p2e.flags are set
+                                       from flags)                          */
     int flags;                      /* MVG_RECON_ZERO_SKEW |
                                        MVG_RECON_SQUARE_PIXELS for the bundle */
     int run_bundle;                 /* nonzero (default): the bundle         */
@@ -78,6 +87,11 @@ typedef struct mvg_kanatani_report {
                                        its model - skew, aspect ratio - or a
                                        near-critical motion); compare with
                                        mvg_reconstruct_uncalibrated          */
+    int searched;                   /* 1: the fallback search gave the start
+                                       (then refined is 0)                  */
+    mvg_status search_status;       /* of the fallback (MVG_OK when unused)   */
+    mvg_recon_cheiral_report cheiral;  /* of the fallback                    */
+    mvg_recon_search_report search;    /* of the fallback                    */
     int refined;                    /* 1: the §7 refinement was used          */
     mvg_status p2e_status;
     mvg_recon_p2e_report p2e;

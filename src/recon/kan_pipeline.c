@@ -17,6 +17,8 @@ void mvg_kanatani_options_default(mvg_kanatani_options *o)
     o->daq_auto_init = 1;
     o->refine_p2e = 1;
     mvg_recon_p2e_options_default(&o->p2e);
+    o->search_fallback = 1;
+    mvg_recon_search_options_default(&o->search);
     o->flags = 0;
     o->run_bundle = 1;
     mvg_recon_ebundle_options_default(&o->ebundle);
@@ -61,6 +63,10 @@ size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatan
     a = kp_max(a, b);
     a = kp_max(a, mvg_daq_motion_workspace(nv, np));
     a = kp_max(a, mvg_recon_p2e_workspace(nv));
+    if (o->search_fallback) {
+        a = kp_max(a, mvg_recon_quasi_affine_workspace(nv, np, t->n_obs));
+        a = kp_max(a, mvg_recon_search_workspace(nv, np));
+    }
     a = kp_max(a, mvg_size_add(mvg_recon_upgrade_workspace(), mvg_lu_workspace(4)));
     a = kp_max(a, mvg_recon_euclidean_ba_workspace(t, &o->ebundle));
     a = kp_max(a, mvg_tracks_validate_workspace(nv, np, t->n_obs));
@@ -214,7 +220,27 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     /* Hartley §7 from the DAQ's plane at infinity: X_bar = H^-1 X~ sends
      * the plane (row 4 of H^-1) to infinity, so (v^T, 1) ~ that row in
      * the frame whose reference camera is (I | 0) (Hartley (2)) */
-    if (o->refine_p2e && pr.ref_view >= 0) {
+    /* A DAQ start far off (a camera off its model: skew, aspect ratio)
+     * leaves §7 in a wrong basin.  Then the plane at infinity comes from
+     * Hartley's route instead, on the same projective reconstruction: the
+     * cheiral LP (§9) and the search of the region it bounds, each
+     * candidate refined by §7 (mvg_recon_search). */
+    if (r.daq_poor && o->search_fallback && pr.ref_view >= 0) {
+        mvg_real v0[3], v[3], Kr[9];
+        mvg_recon_search_options so = o->search;
+        so.p2e.flags = o->flags;
+        st = mvg_recon_quasi_affine(t, &pr, v0, &r.cheiral, ws);
+        if (st == MVG_ENOMEM) goto fail;
+        if (st == MVG_OK) st = mvg_recon_search(t, &pr, v0, &so, Kr, v, &r.search, ws);
+        if (st == MVG_ENOMEM) goto fail;
+        if (st == MVG_OK) {
+            st = mvg_recon_upgrade(t, &pr, Kr, v, &eu, ws);
+            if (st == MVG_ENOMEM) goto fail;
+            r.searched = st == MVG_OK;
+        }
+        r.search_status = st;
+    }
+    if (!r.searched && o->refine_p2e && pr.ref_view >= 0) {
         mvg_real Hi[16], v[3], Kr[9];
         mvg_recon_p2e_options po = o->p2e;
         size_t m2 = mvg_arena_mark(ws);
@@ -235,7 +261,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
             }
         }
     }
-    if (!r.refined) {
+    if (!r.refined && !r.searched) {
         /* poses and points again with the shared K (A.5, A.6) */
         sh = dq;
         st = mvg_daq_motion(&pr, t, dq.H, Ks, 0, &sh, NULL, ws);
