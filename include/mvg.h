@@ -18,6 +18,7 @@
 #include "mvg/daq.h"
 #include "mvg/fundamental.h"
 #include "mvg/horn.h"
+#include "mvg/kanatani.h"
 #include "mvg/lm.h"
 #include "mvg/lp.h"
 #include "mvg/normalize.h"

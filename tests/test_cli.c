@@ -40,7 +40,10 @@ static int output_has(const char *s)
     return 1;
 }
 
-static void test_reconstruct_synthetic(void **state)
+/* `mvg reconstruct` with the given extra options on a Table 2 scene
+ * (sigma 0.5 px, written by `mvg synth` into tmpdir/scene), output into
+ * tmpdir/REC: the JSON model checked against the ground truth. */
+static void check_reconstruct(const char *opts, const char *rec, const char *say1, const char *say2)
 {
     char args[1024], path[300], err[256];
     mvg_model m, tr;
@@ -48,13 +51,15 @@ static void test_reconstruct_synthetic(void **state)
     unsigned char wsbuf[4096];
     mvg_arena ws;
     int i, j, n = 0;
-    (void)state;
     snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir);
     assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks --out %s/rec --quiet", tmpdir, tmpdir);
+    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks %s --out %s/%s --quiet", tmpdir, opts,
+             tmpdir, rec);
     assert_int_equal(run(args), 0);
     assert_true(output_has("overall RMS reprojection error"));
-    snprintf(path, sizeof path, "%s/rec/model.json", tmpdir);
+    assert_true(output_has(say1));
+    assert_true(output_has(say2));
+    snprintf(path, sizeof path, "%s/%s/model.json", tmpdir, rec);
     assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
     snprintf(path, sizeof path, "%s/scene/truth.json", tmpdir);
     assert_ok(mvg_model_read_json(path, &tr, err, sizeof err));
@@ -82,7 +87,7 @@ static void test_reconstruct_synthetic(void **state)
     assert_ok(mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, &sc, &rms, &ws));
     assert_le(rms, 2 * 8.36e-4);
     /* eval agrees */
-    snprintf(args, sizeof args, "eval %s/rec/model.json %s/scene/truth.json", tmpdir, tmpdir);
+    snprintf(args, sizeof args, "eval %s/%s/model.json %s/scene/truth.json", tmpdir, rec, tmpdir);
     assert_int_equal(run(args), 0);
     assert_true(output_has("3-D RMS error after similarity alignment"));
     /* the other files exist and are non-empty */
@@ -90,7 +95,7 @@ static void test_reconstruct_synthetic(void **state)
         static const char *const files[] = {"points.ply", "cameras.txt", "images.txt", "points3D.txt", "model.svg"};
         for (i = 0; i < 5; i++) {
             FILE *f;
-            snprintf(path, sizeof path, "%s/rec/%s", tmpdir, files[i]);
+            snprintf(path, sizeof path, "%s/%s/%s", tmpdir, rec, files[i]);
             f = fopen(path, "r");
             assert_non_null(f);
             fseek(f, 0, SEEK_END);
@@ -100,6 +105,24 @@ static void test_reconstruct_synthetic(void **state)
     }
     mvg_model_free(&m);
     mvg_model_free(&tr);
+}
+
+static void test_reconstruct_synthetic(void **state)
+{
+    (void)state;
+    check_reconstruct("", "rec", "stage 2 cheiral LP", "stage 5 projective->Euclidean LM");
+}
+
+/* Kanatani's route: complete tracks, so projective factorization; the
+ * Table 2 camera (skew -50, aspect 0.9) is off the DAQ model, so the
+ * plane at infinity comes from the cheiral search, and it is said */
+static void test_reconstruct_factorization(void **state)
+{
+    (void)state;
+    check_reconstruct("--method factorization", "rec_f", "stage 1 projective factorization",
+                      "stage 2 dual absolute quadric");
+    assert_int_equal(run("reconstruct x.tracks --method bogus"), 2);
+    assert_true(output_has("expected 'hartley' or 'factorization'"));
 }
 
 static void test_exit_statuses(void **state)
@@ -213,6 +236,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tables_plot),
         cmocka_unit_test(test_reconstruct_synthetic),
+        cmocka_unit_test(test_reconstruct_factorization),
         cmocka_unit_test(test_exit_statuses),
         cmocka_unit_test(test_lp_command),
     };

@@ -13,14 +13,19 @@ int cmd_reconstruct(int argc, char **argv)
 }
 #else
 #include "mvg/recon.h"
+#include "mvg/kanatani.h"
 
 static void help(FILE *f)
 {
     fputs("usage: mvg reconstruct TRACKS [--method hartley|factorization] [--zero-skew]\n"
           "                       [--square-pixels] [--seed N] [--no-bundle] [--out DIR] [--quiet]\n"
           "\n"
-          "Calibrates the camera and reconstructs the scene from point tracks alone\n"
-          "(Hartley, Euclidean reconstruction from uncalibrated views, §10).\n"
+          "Calibrates the camera and reconstructs the scene from point tracks alone.\n"
+          "--method hartley (default): Hartley's Euclidean reconstruction from\n"
+          "uncalibrated views, §10.  --method factorization: Kanatani's route,\n"
+          "projective factorization (needs every track in every view; with missing\n"
+          "data Hartley's sequential projective stage is used instead, and said),\n"
+          "dual-absolute-quadric upgrade, the same Euclidean bundle adjustment.\n"
           "TRACKS is an mvg track file (docs/formats.md) or an Oxford-layout\n"
           "NAME.nview-corners file with its NAME.NNN.corners files beside it.\n"
           "Prints K with standard deviations, per-view and overall RMS reprojection\n"
@@ -38,6 +43,11 @@ static const char *const stage_name[7] = {
     "K from the plane at infinity (§8)", "search of the cheiral region (§9)",
     "projective to Euclidean by LM (§7)", "Euclidean bundle adjustment (§5)"};
 
+static const char *const kan_stage_name[4] = {
+    "input checks", "projective reconstruction (factorization, Kanatani App. B)",
+    "Euclidean upgrade by the dual absolute quadric (Kanatani App. A)",
+    "Euclidean bundle adjustment (Hartley §5)"};
+
 static double t_start;
 
 static int progress(void *user, int stage)
@@ -46,6 +56,27 @@ static int progress(void *user, int stage)
     if (stage >= 0 && stage <= 6)
         fprintf(stderr, "[%6.2f s] stage %d: %s\n", cli_now() - t_start, stage, stage_name[stage]);
     return 0;
+}
+
+static int kan_progress(void *user, int stage)
+{
+    (void)user;
+    if (stage >= 0 && stage <= 3)
+        fprintf(stderr, "[%6.2f s] stage %d: %s\n", cli_now() - t_start, stage, kan_stage_name[stage]);
+    return 0;
+}
+
+/* 1 when every track is seen in every view (what factorization needs) */
+static int tracks_complete(const mvg_tracks *t)
+{
+    return t->n_obs == t->n_views * t->n_tracks;
+}
+
+static void add_warning(mvg_model *m, int *nw, const char *w)
+{
+    if (*nw >= 16) return;
+    m->warnings[*nw] = (char *)malloc(strlen(w) + 1);
+    if (m->warnings[*nw]) strcpy(m->warnings[(*nw)++], w);
 }
 
 /* Oxford files: view names "NAME.000" ...; others "view000" ... */
@@ -93,7 +124,9 @@ int cmd_reconstruct(int argc, char **argv)
     void *buf = NULL;
     const char *file = NULL, *out = NULL, *method = "hartley";
     char err[512];
-    int i, k, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, nw = 0;
+    int i, k, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, nw = 0, kan = 0;
+    mvg_kanatani_options ko;
+    mvg_kanatani_report kr;
     mvg_status st;
     size_t need;
     unsigned bit;
@@ -113,10 +146,11 @@ int cmd_reconstruct(int argc, char **argv)
         else { fprintf(stderr, "mvg reconstruct: one track file expected\n"); return CLI_USAGE; }
     }
     if (!file) { help(stderr); return CLI_USAGE; }
-    if (strcmp(method, "hartley") != 0) {
-        fprintf(stderr, "mvg reconstruct: --method %s is not available in this version (only 'hartley')\n", method);
+    if (strcmp(method, "hartley") != 0 && strcmp(method, "factorization") != 0) {
+        fprintf(stderr, "mvg reconstruct: --method %s: expected 'hartley' or 'factorization'\n", method);
         return CLI_USAGE;
     }
+    kan = !strcmp(method, "factorization");
     cli_set_verbose(quiet);
     t_start = cli_now();
     st = mvg_tracks_load(file, &t, err, sizeof err);
@@ -128,7 +162,18 @@ int cmd_reconstruct(int argc, char **argv)
     o.run_bundle = !no_bundle;
     o.search.seed = (uint64_t)seed;
     if (cli_verbose) o.progress = progress;
-    need = mvg_reconstruct_workspace(&t, &o);
+    mvg_kanatani_options_default(&ko);
+    ko.flags = o.flags;
+    ko.run_bundle = o.run_bundle;
+    ko.search.seed = o.search.seed;
+    if (cli_verbose) ko.progress = kan_progress;
+    if (kan && !tracks_complete(&t)) {
+        ko.projective = MVG_KAN_PROJ_SEQUENTIAL;
+        printf("method factorization: %d of %d observations missing, so the projective stage is "
+               "Hartley's sequential one (§6); factorization needs every track in every view\n",
+               t.n_views * t.n_tracks - t.n_obs, t.n_views * t.n_tracks);
+    }
+    need = kan ? mvg_kanatani_reconstruct_workspace(&t, &ko) : mvg_reconstruct_workspace(&t, &o);
     if (need == 0) { fprintf(stderr, "mvg reconstruct: %s: input rejected by the size query\n", file); mvg_tracks_free(&t); return CLI_USAGE; }
 
     if (mvg_model_alloc(&m, t.n_views, t.n_tracks, 16) != MVG_OK) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_tracks_free(&t); return CLI_FAILED; }
@@ -142,20 +187,29 @@ int cmd_reconstruct(int argc, char **argv)
     res.point_ok = (unsigned char *)calloc((size_t)t.n_tracks + 1, 1);
     if (!res.point_ok) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_model_free(&m); mvg_tracks_free(&t); return CLI_FAILED; }
     cli_arena(&ws, need, &buf);
-    st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
+    memset(&kr, 0, sizeof kr);
+    if (kan) st = mvg_kanatani_reconstruct(&t, &ko, &res, &kr, &ws);
+    else st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
     view_names(file, t.n_views, m.view_names);
     snprintf(m.status, sizeof m.status, "%s", mvg_status_name(st));
-    for (bit = 1; bit && nw < 16; bit <<= 1)
-        if (rep.warnings & bit) {
-            const char *w = mvg_reconstruct_warning_text(bit);
-            m.warnings[nw] = (char *)malloc(strlen(w) + 1);
-            if (m.warnings[nw]) strcpy(m.warnings[nw++], w);
-        }
+    for (bit = 1; bit && !kan; bit <<= 1)
+        if (rep.warnings & bit) add_warning(&m, &nw, mvg_reconstruct_warning_text(bit));
+    if (kan && ko.projective == MVG_KAN_PROJ_SEQUENTIAL)
+        add_warning(&m, &nw, "tracks incomplete: projective stage by Hartley's sequential method, not factorization");
+    if (kan && kr.daq_poor)
+        add_warning(&m, &nw, kr.searched
+                    ? "the dual-absolute-quadric start was poor (camera off its zero-skew, unit-aspect model, "
+                      "or near-critical motion): the plane at infinity came from the cheiral search (Hartley §9)"
+                    : "the dual-absolute-quadric start was poor (camera off its zero-skew, unit-aspect model, "
+                      "or near-critical motion): compare with --method hartley");
     m.n_warnings = nw;
 
     if (st != MVG_OK) {
-        snprintf(m.message, sizeof m.message, "reconstruction failed at stage %d (%s): %s", rep.stage,
-                 stage_name[rep.stage >= 0 && rep.stage <= 6 ? rep.stage : 0], mvg_strerror(st));
+        int sg = kan ? kr.stage : rep.stage;
+        const char *sn = kan ? kan_stage_name[sg >= 0 && sg <= 3 ? sg : 0]
+                             : stage_name[sg >= 0 && sg <= 6 ? sg : 0];
+        snprintf(m.message, sizeof m.message, "reconstruction failed at stage %d (%s): %s", sg, sn,
+                 mvg_strerror(st));
         fprintf(stderr, "mvg reconstruct: %s\n", m.message);
         for (i = 0; i < nw; i++) fprintf(stderr, "warning: %s\n", m.warnings[i]);
         m.n_points = 0;
@@ -182,8 +236,12 @@ int cmd_reconstruct(int argc, char **argv)
             m.track[k++] = i;
         }
     m.n_points = k;
-    snprintf(m.message, sizeof m.message, "reconstructed %d of %d views and %d of %d tracks", rep.proj.n_views_ok,
-             t.n_views, k, t.n_tracks);
+    {
+        int nvok = 0;
+        for (i = 0; i < t.n_views; i++) nvok += m.view_ok[i] != 0;
+        snprintf(m.message, sizeof m.message, "reconstructed %d of %d views and %d of %d tracks (%s)", nvok,
+                 t.n_views, k, t.n_tracks, kan ? "factorization route" : "Hartley route");
+    }
 
     printf("K =\n");
     for (i = 0; i < 3; i++) printf("  [%12.4f %12.4f %12.4f]\n", (double)m.K[3 * i], (double)m.K[3 * i + 1], (double)m.K[3 * i + 2]);
@@ -191,20 +249,42 @@ int cmd_reconstruct(int argc, char **argv)
            (double)m.K[0], (double)m.K_std[0], (double)m.K[4], (double)m.K_std[1], (double)m.K[1],
            (double)m.K_std[2], (double)m.K[2], (double)m.K_std[3], (double)m.K[5], (double)m.K_std[4],
            (double)(m.K[0] / m.K[4]));
-    printf("stage 1 projective: initial pair (%d, %d) sharing %d tracks; %d views, %d points; RMS %.4g -> %.4g px after bundle (%d iterations)\n",
-           rep.proj.pair[0], rep.proj.pair[1], rep.proj.pair_shared, rep.proj.n_views_ok, rep.proj.n_points_ok,
-           (double)rep.proj.rms_before, (double)rep.proj.rms_after, rep.proj.ba_iterations);
-    printf("stage 2 cheiral LP: %d inequalities; det>0 %s (margin %.3g), det<0 %s (margin %.3g); chose %d; %d sign conflicts\n",
-           rep.cheiral.n_rows, rep.cheiral.feasible[0] ? "feasible" : "infeasible", (double)rep.cheiral.margin[0],
-           rep.cheiral.feasible[1] ? "feasible" : "infeasible", (double)rep.cheiral.margin[1], rep.cheiral.chosen,
-           rep.cheiral.n_sign_conflicts);
-    printf("stage 3-4 K from the plane at infinity / search: %d planes tried, %d positive definite, %d refined%s\n",
-           rep.search.tried, rep.search.positive_definite, rep.search.refined,
-           rep.search.fallback ? " (fallback from a clipped C)" : "");
-    printf("stage 5 projective->Euclidean LM: cost %.4g, RMS %.4g px\n", (double)rep.p2e_cost, (double)rep.rms_stage5);
-    if (o.run_bundle)
-        printf("stage 6 Euclidean bundle: RMS %.4g -> %.4g px (%d iterations, %s)\n", (double)rep.ebundle.rms_before,
-               (double)rep.ebundle.rms_after, rep.ebundle.iterations, mvg_status_name(rep.ebundle.ba_status));
+    if (kan) {
+        if (ko.projective == MVG_KAN_PROJ_FACTORIZATION)
+            printf("stage 1 projective factorization (%s): %d iterations (%s), RMS %.4g px\n",
+                   ko.fact.method == MVG_PROJFACT_DUAL ? "dual" : "primal", kr.fact.iterations,
+                   kr.proj_status == MVG_OK ? "converged" : mvg_status_name(kr.proj_status), (double)kr.rms_proj);
+        else
+            printf("stage 1 projective (sequential, Hartley §6): %d views, %d points, RMS %.4g px\n",
+                   kr.seq.n_views_ok, kr.seq.n_points_ok, (double)kr.rms_proj);
+        printf("stage 2 dual absolute quadric: %d passes (%s), per-view K RMS %.4g px, focal spread %.3g%s\n",
+               kr.daq.iterations, mvg_status_name(kr.daq_status), (double)kr.rms_daq, (double)kr.f_spread,
+               kr.daq_poor ? " (poor start)" : "");
+        if (kr.searched)
+            printf("        plane at infinity from the cheiral search: %d planes tried, %d positive definite, %d refined\n",
+                   kr.search.tried, kr.search.positive_definite, kr.search.refined);
+        else if (kr.refined)
+            printf("        Hartley §7 refinement of (K, plane): cost %.4g -> %.4g\n", (double)kr.p2e.initial_cost,
+                   (double)kr.p2e.final_cost);
+        if (ko.run_bundle)
+            printf("stage 3 Euclidean bundle: RMS %.4g -> %.4g px (%d iterations, %s)\n", (double)kr.ebundle.rms_before,
+                   (double)kr.ebundle.rms_after, kr.ebundle.iterations, mvg_status_name(kr.ebundle.ba_status));
+    } else {
+        printf("stage 1 projective: initial pair (%d, %d) sharing %d tracks; %d views, %d points; RMS %.4g -> %.4g px after bundle (%d iterations)\n",
+               rep.proj.pair[0], rep.proj.pair[1], rep.proj.pair_shared, rep.proj.n_views_ok, rep.proj.n_points_ok,
+               (double)rep.proj.rms_before, (double)rep.proj.rms_after, rep.proj.ba_iterations);
+        printf("stage 2 cheiral LP: %d inequalities; det>0 %s (margin %.3g), det<0 %s (margin %.3g); chose %d; %d sign conflicts\n",
+               rep.cheiral.n_rows, rep.cheiral.feasible[0] ? "feasible" : "infeasible", (double)rep.cheiral.margin[0],
+               rep.cheiral.feasible[1] ? "feasible" : "infeasible", (double)rep.cheiral.margin[1], rep.cheiral.chosen,
+               rep.cheiral.n_sign_conflicts);
+        printf("stage 3-4 K from the plane at infinity / search: %d planes tried, %d positive definite, %d refined%s\n",
+               rep.search.tried, rep.search.positive_definite, rep.search.refined,
+               rep.search.fallback ? " (fallback from a clipped C)" : "");
+        printf("stage 5 projective->Euclidean LM: cost %.4g, RMS %.4g px\n", (double)rep.p2e_cost, (double)rep.rms_stage5);
+        if (o.run_bundle)
+            printf("stage 6 Euclidean bundle: RMS %.4g -> %.4g px (%d iterations, %s)\n", (double)rep.ebundle.rms_before,
+                   (double)rep.ebundle.rms_after, rep.ebundle.iterations, mvg_status_name(rep.ebundle.ba_status));
+    }
     printf("per-view RMS (px):");
     for (i = 0; i < t.n_views; i++) {
         if (m.view_ok[i]) printf(" %.3f", (double)m.view_rms[i]);
