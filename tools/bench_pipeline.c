@@ -26,9 +26,12 @@
  * similarity, in units of the ball radius) and the final RMS reprojection
  * error (px).
  *
- * --method selects the reconstruction routine; only "hartley"
- * (mvg_reconstruct_uncalibrated) is wired.  A second method is added by
- * one entry in the methods[] table below.
+ * --method selects the reconstruction routine: "hartley"
+ * (mvg_reconstruct_uncalibrated, stages as above) or "kanatani"
+ * (mvg_kanatani_reconstruct: 1 projective - factorization when every view
+ * sees every point, else sequential -, 2 DAQ with the §7 refinement, 3
+ * bundle; "after stage 5" reads its rms_start).  Another method is one
+ * entry in the methods[] table below.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -39,6 +42,7 @@
 #include "mvg/recon.h"
 #include "mvg/synth.h"
 #include "mvg/horn.h"
+#include "mvg/kanatani.h"
 
 /* --step-growth: stage 1's intermediate-bundle schedule (negative: default) */
 static double step_growth = -1;
@@ -86,8 +90,10 @@ static void *xmalloc(size_t n)
  * 4 upgrade (5), 5 Euclidean BA (6; with the short tail after the last
  * call: K-from-plane check, reframing, outputs) */
 #define NB 6
-static const char *bucket_name[NB] = {
+static const char *const hartley_names[NB] = {
     "checks", "1 projective", "2 cheiral LP", "3-5 search", "5 upgrade", "6 eucl. BA"};
+static const char *const kanatani_names[NB] = {
+    "checks", "1 projective", "2 DAQ (+p2e)", "3 eucl. BA", "-", "-"};
 
 typedef struct stage_clock {
     double t_last;
@@ -109,6 +115,13 @@ static int on_stage(void *user, int stage)
 {
     static const int map[7] = {0, 1, 2, 3, 3, 4, 5};
     clock_switch((stage_clock *)user, stage >= 1 && stage <= 6 ? map[stage] : 0);
+    return 0;
+}
+
+/* Kanatani's route: stages 1 projective, 2 DAQ, 3 bundle -> buckets 1-3 */
+static int on_stage_kan(void *user, int stage)
+{
+    clock_switch((stage_clock *)user, stage >= 1 && stage <= 3 ? stage : 0);
     return 0;
 }
 
@@ -180,12 +193,65 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
     free(res.view_ok);
 }
 
+/* mvg_kanatani_reconstruct (issue 8): projective factorization when every
+ * view sees every point, else the sequential projective stage */
+static void run_kanatani(const mvg_tracks *t, run_result *rr, mvg_real *X, unsigned char *ok)
+{
+    mvg_kanatani_options o;
+    mvg_reconstruct_result res;
+    mvg_kanatani_report rep;
+    mvg_arena a;
+    stage_clock c;
+    void *buf;
+    int nv = t->n_views, k;
+
+    mvg_kanatani_options_default(&o);
+    if (t->n_obs < t->n_views * t->n_tracks) o.projective = MVG_KAN_PROJ_SEQUENTIAL;
+    if (step_growth >= 0) o.seq.step_growth = (mvg_real)step_growth;
+    memset(&c, 0, sizeof c);
+    o.progress = on_stage_kan;
+    o.progress_user = &c;
+    memset(&res, 0, sizeof res);
+    res.R = (mvg_real *)xmalloc(sizeof(mvg_real) * 9 * (size_t)nv);
+    res.t = (mvg_real *)xmalloc(sizeof(mvg_real) * 3 * (size_t)nv);
+    res.view_ok = (unsigned char *)xmalloc((size_t)nv);
+    res.X = X;
+    res.point_ok = ok;
+    rr->bound = mvg_kanatani_reconstruct_workspace(t, &o);
+    buf = xmalloc(rr->bound);
+    mvg_arena_init(&a, buf, rr->bound);
+    c.t_last = now();
+    c.cur = 0;
+    c.calls[0] = 1;
+    rr->st = mvg_kanatani_reconstruct(t, &o, &res, &rep, &a);
+    clock_switch(&c, c.cur);
+    c.calls[c.cur]--;
+    if (rr->st != MVG_OK)
+        fprintf(stderr, "  failed in stage %d (projective %s, DAQ %s)\n", rep.stage,
+                mvg_status_name(rep.proj_status), mvg_status_name(rep.daq_status));
+    rr->total = 0;
+    for (k = 0; k < NB; k++) {
+        rr->acc[k] = c.acc[k];
+        rr->calls[k] = c.calls[k];
+        rr->total += c.acc[k];
+    }
+    rr->peak = mvg_arena_high_water(&a);
+    rr->rms = (double)res.rms;
+    rr->rms5 = (double)rep.rms_start;
+    for (k = 0; k < 9; k++) rr->K[k] = res.K[k];
+    free(buf);
+    free(res.R);
+    free(res.t);
+    free(res.view_ok);
+}
+
 static const struct {
     const char *name;
     method_fn fn;
+    const char *const *stages;
 } methods[] = {
-    {"hartley", run_hartley},
-    /* {"kanatani", run_kanatani},  mvg_kanatani_reconstruct, when it lands */
+    {"hartley", run_hartley, hartley_names},
+    {"kanatani", run_kanatani, kanatani_names},
 };
 
 /* ------------------------------------------------------------------ scenes */
@@ -253,7 +319,7 @@ static int apply_visibility(mvg_synth_scene *sc, int nv, int np, double vis_deg,
     return n;
 }
 
-static int run_size(method_fn fn, const char *mname, int nv, int np, int reps, double sigma,
+static int run_size(method_fn fn, const char *const *bucket_name, const char *mname, int nv, int np, int reps, double sigma,
                     double vis_deg, uint64_t seed)
 {
     mvg_synth_options so;
@@ -309,6 +375,7 @@ static int run_size(method_fn fn, const char *mname, int nv, int np, int reps, d
     printf("  %-14s %10s %7s\n", "stage", "median s", "calls");
     for (k = 0; k < NB; k++) {
         for (r = 0; r < reps; r++) col[r] = rr[r].acc[k];
+        if (bucket_name[k][0] == '-') continue;
         printf("  %-14s %10.4f %7d\n", bucket_name[k], median(col, reps), rr[0].calls[k]);
     }
     for (r = 0; r < reps; r++) col[r] = rr[r].total;
@@ -337,7 +404,7 @@ static int run_size(method_fn fn, const char *mname, int nv, int np, int reps, d
         for (r = 0; r < reps; r++)
             if (rr[r].st == MVG_OK) col[n++] = rr[r].rms5;
         m5 = median(col, n);
-        printf("  accuracy: %d/%d ok; median Delta1 %.3e, RMS reprojection %.3f px (after stage 5: %.3f px)\n",
+        printf("  accuracy: %d/%d ok; median Delta1 %.3e, RMS reprojection %.3f px (before the final bundle: %.3f px)\n",
                nok, reps, m1, m2, m5);
     }
     printf("  (scene generation %.3f s per run, not included)\n", tgen / reps);
@@ -357,6 +424,7 @@ int main(int argc, char **argv)
 {
     const char *scene = "all", *mname = "hartley";
     method_fn fn = NULL;
+    const char *const *names = NULL;
     double sigma = 1, vis = -1;
     uint64_t seed = 1;
     int reps = 0, nv = 0, np = 0, i, bad = 0;
@@ -379,7 +447,10 @@ int main(int argc, char **argv)
         }
     }
     for (i = 0; i < (int)(sizeof methods / sizeof methods[0]); i++)
-        if (!strcmp(methods[i].name, mname)) fn = methods[i].fn;
+        if (!strcmp(methods[i].name, mname)) {
+            fn = methods[i].fn;
+            names = methods[i].stages;
+        }
     if (!fn) {
         fprintf(stderr, "unknown method '%s' (available:", mname);
         for (i = 0; i < (int)(sizeof methods / sizeof methods[0]); i++)
@@ -390,15 +461,15 @@ int main(int argc, char **argv)
     printf("mvg bench_pipeline (%s precision), method %s\n",
            sizeof(mvg_real) == 8 ? "double" : "single", mname);
     if (nv > 0 && np > 0)
-        bad += run_size(fn, mname, nv, np, reps > 0 ? reps : 3, sigma, vis < 0 ? 180 : vis, seed);
+        bad += run_size(fn, names, mname, nv, np, reps > 0 ? reps : 3, sigma, vis < 0 ? 180 : vis, seed);
     else {
         if (!strcmp(scene, "small") || !strcmp(scene, "all"))
-            bad += run_size(fn, mname, 15, 50, reps > 0 ? reps : 9, sigma, vis < 0 ? 180 : vis, seed);
+            bad += run_size(fn, names, mname, 15, 50, reps > 0 ? reps : 9, sigma, vis < 0 ? 180 : vis, seed);
         if (!strcmp(scene, "medium") || !strcmp(scene, "all"))
-            bad += run_size(fn, mname, 30, 500, reps > 0 ? reps : 5, sigma, vis < 0 ? VIS_BIG : vis,
+            bad += run_size(fn, names, mname, 30, 500, reps > 0 ? reps : 5, sigma, vis < 0 ? VIS_BIG : vis,
                             seed);
         if (!strcmp(scene, "large") || !strcmp(scene, "all"))
-            bad += run_size(fn, mname, 100, 5000, reps > 0 ? reps : 3, sigma, vis < 0 ? VIS_BIG : vis,
+            bad += run_size(fn, names, mname, 100, 5000, reps > 0 ? reps : 3, sigma, vis < 0 ? VIS_BIG : vis,
                             seed);
     }
     return bad ? 1 : 0;
