@@ -51,7 +51,8 @@ typedef struct mvg_kanatani_options {
                                        with the median K (A.5)              */
     mvg_recon_p2e_options p2e;
     int search_fallback;            /* nonzero (default): when the DAQ start
-                                       is poor (report daq_poor), the plane
+                                       is poor or the DAQ fails (report
+                                       daq_poor, daq_status), the plane
                                        at infinity from Hartley's cheiral LP
                                        and search instead (§9, §10 step 3,
                                        mvg_recon_quasi_affine and

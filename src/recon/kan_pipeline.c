@@ -102,7 +102,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     mvg_daq_options dopt;
     mvg_real *fs, *buf, Ks[9], fmin = 0, fmax = 0;
     unsigned char *flags;
-    int *cnt, nv, np, k, n, ref = -1;
+    int *cnt, nv, np, k, n, ref = -1, daq_ok;
     size_t mark;
     mvg_status st;
 
@@ -192,16 +192,22 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     }
     st = mvg_daq_upgrade(&pr, t, &dopt, &dq, &r.daq, ws);
     r.daq_status = st;
-    if (st != MVG_OK && st != MVG_ENOCONV) goto fail;
-    r.rms_daq = r.daq.rms;
     r.rms_proj = o->projective == MVG_KAN_PROJ_FACTORIZATION ? r.fact.rms : r.seq.rms_after;
-    r.daq_poor = r.rms_daq > 3 * r.rms_proj + MVG_R(0.5);
-
-    /* one K: the medians of the per-view f, u0, v0 (Kanatani (61)) */
+    daq_ok = st == MVG_OK || st == MVG_ENOCONV;
+    /* a DAQ failure (MVG_EDEGENERATE: Omega not rank 3, ...) is a poor
+     * start too: the search below can still give the plane at infinity */
+    if (st == MVG_ENOMEM || st == MVG_ECALLBACK ||
+        (!daq_ok && !(o->search_fallback && pr.ref_view >= 0)))
+        goto fail;
     for (k = 0; k < 9; k++) Ks[k] = (k == 8) ? 1 : 0;
-    {
+    if (!daq_ok) {
+        r.daq_poor = 1;
+    } else {
         int i;
         static const int idx[3] = {0, 2, 5};
+        r.rms_daq = r.daq.rms;
+        r.daq_poor = r.rms_daq > 3 * r.rms_proj + MVG_R(0.5);
+        /* one K: the medians of the per-view f, u0, v0 (Kanatani (61)) */
         for (i = 0; i < 3; i++) {
             n = 0;
             for (k = 0; k < nv; k++)
@@ -239,6 +245,10 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
             r.searched = st == MVG_OK;
         }
         r.search_status = st;
+    }
+    if (!r.searched && !daq_ok) {
+        st = r.daq_status;              /* neither DAQ nor the search */
+        goto fail;
     }
     if (!r.searched && o->refine_p2e && pr.ref_view >= 0) {
         mvg_real Hi[16], v[3], Kr[9];
