@@ -243,6 +243,37 @@ static void test_quasi_affine(void **state)
     tu_arena_close(&ta, 0);
 }
 
+/* One point moved behind the reference camera (in front of the cameras
+ * across the scene): its depths disagree in sign whatever eps, eta, so
+ * no plane suits it.  It is left out of the inequalities (7), and the
+ * plane still bounds the other points and the cameras. */
+static void test_quasi_affine_conflict(void **state)
+{
+    static rs_scene T;
+    mvg_synth_options o;
+    mvg_recon_cheiral_report rep;
+    mvg_real v[3], Xb[3] = {MVG_R(0.1), MVG_R(0.05), MVG_R(-1.0)}, KX[3];
+    tu_arena ta;
+    int k;
+    (void)state;
+    mvg_synth_options_table2(&o);
+    rs_make(&S, &o, 21, MVG_R(2e-3));
+    for (k = 0; k < 3; k++) KX[k] = S.K[3 * k] * Xb[0] + S.K[3 * k + 1] * Xb[1] + S.K[3 * k + 2] * Xb[2];
+    for (k = 0; k < 3; k++) S.Xh[k] = KX[k];
+    S.Xh[3] = 1 - (S.v[0] * KX[0] + S.v[1] * KX[1] + S.v[2] * KX[2]);
+    tu_arena_open(&ta, mvg_recon_quasi_affine_workspace(S.n, S.m, S.tracks.n_obs));
+    assert_ok(mvg_recon_quasi_affine(&S.tracks, &S.pr, v, &rep, &ta.a));
+    tu_arena_close(&ta, 0);
+    assert_true(rep.n_sign_conflicts > 0);
+    assert_int_equal(rep.n_conflict_points, 1);
+    assert_int_equal(rep.n_rows, S.n + S.m - 1);
+    /* the other points and the cameras are on one side of the plane */
+    T = S;
+    memmove(T.X, T.X + 3, 3 * (size_t)(T.m - 1) * sizeof(mvg_real));
+    T.m--;
+    check_quasi_affine(&T, v, rep.chosen);
+}
+
 /* ------------------------------------------------------ stages 5 and 4 */
 
 /* The Euclidean reconstruction must equal the truth up to one scale (both
@@ -366,6 +397,7 @@ int main(void)
         cmocka_unit_test(test_k_from_plane_three_views),
         cmocka_unit_test(test_affine_information),
         cmocka_unit_test(test_quasi_affine),
+        cmocka_unit_test(test_quasi_affine_conflict),
         cmocka_unit_test(test_p2e),
         cmocka_unit_test(test_search_and_upgrade),
     };

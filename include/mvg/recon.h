@@ -204,6 +204,9 @@ typedef struct mvg_recon_cheiral_report {
     int chosen;               /* which v was returned (0 or 1)                */
     int n_sign_conflicts;     /* observations whose depth sign disagrees with
                                  the eps_i eta_j chosen (noise or outliers)  */
+    int n_conflict_points;    /* points with such an observation, left out of
+                                 the inequalities (7) (0 when they are more
+                                 than half the points: all kept)             */
     int n_rows;               /* inequalities (7) + (8) in each LP            */
 } mvg_recon_cheiral_report;
 
@@ -216,7 +219,10 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
  * > 0, written without A_i^-1 as det A_i - v^T adj(A_i) p_i > 0 and scaled
  * to unit coefficient norm, get a margin delta (capped at 1; v boxed to
  * |v_k| <= 1e6 so the LP is bounded); both signs of det A' are solved and
- * the one with the larger margin is returned.
+ * the one with the larger margin is returned.  A point with an observation
+ * that no sign choice makes positive (outlier, heavy noise) gets no
+ * inequality (7) (report n_conflict_points), unless such points are more
+ * than half of them.
  * @param t     the tracks (the visibility of each point)
  * @param pr    in/out: cameras and points are multiplied by eps_i, eta_j and
  *              the points normalized (the same projective reconstruction)

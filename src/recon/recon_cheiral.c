@@ -55,6 +55,7 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs)
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 5))); /* A */
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 2))); /* lo, up */
     s = mvg_size_add(s, mvg_ws_reals(4 * 5));
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)n_points + 1));  /* conflict flags */
     s = mvg_size_add(s, mvg_lp_workspace((int)rows, 5));
     (void)n_obs;
     return s;
@@ -103,7 +104,7 @@ static int cheiral_vote(const mvg_tracks *t, const mvg_projective *pr, int *eps,
  * reference view, then two majority rounds; returns the number of
  * observations left with eps eta w <= 0 */
 static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps, int *eta,
-                         int *vote)
+                         int *vote, unsigned char *bad)
 {
     int i, j, k, round, conflicts = 0;
     for (i = 0; i < pr->n_views; i++) eps[i] = 0;
@@ -120,14 +121,19 @@ static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps
     }
     for (i = 0; i < pr->n_views; i++)
         if (eps[i] == 0) eps[i] = 1;
-    for (j = 0; j < pr->n_points; j++)
+    for (j = 0; j < pr->n_points; j++) {
         if (eta[j] == 0) eta[j] = 1;
+        bad[j] = 0;
+    }
     for (k = 0; k < t->n_obs; k++) {
         mvg_real w = cheiral_w(t, pr, k);
         int vi = t->obs[k].view, pj = t->obs[k].track;
         if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
         if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
-        if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) conflicts++;
+        if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) {
+            conflicts++;
+            bad[pj] = 1;
+        }
     }
     return conflicts;
 }
@@ -141,7 +147,8 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     mvg_lp_options lo;
     mvg_lp_report lr;
     mvg_real *A, *lo_b, *up_b, *cc, *clo, *cup, *x;
-    int *eps, *eta, *vote, nv, np, rows, i, j, k, sig, best;
+    int *eps, *eta, *vote, nv, np, rows, i, j, k, sig, best, nbad = 0;
+    unsigned char *bad;
     size_t mark;
     mvg_status st, lst[2];
 
@@ -161,7 +168,8 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     lo_b = mvg_arena_reals(ws, (size_t)(nv + np));
     up_b = mvg_arena_reals(ws, (size_t)(nv + np));
     cc = mvg_arena_reals(ws, 20);
-    if (!eps || !eta || !vote || !A || !lo_b || !up_b || !cc ||
+    bad = (unsigned char *)mvg_arena_alloc(ws, (size_t)np + 1);
+    if (!eps || !eta || !vote || !A || !lo_b || !up_b || !cc || !bad ||
         mvg_arena_remaining(ws) < mvg_lp_workspace(nv + np, 5)) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
@@ -170,7 +178,16 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     cup = cc + 10;
     x = cc + 15;
 
-    r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote);
+    r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote, bad);
+    for (j = 0; j < np; j++)
+        if (MVG__POINT_OK(pr, j)) nbad += bad[j];
+    /* a point whose observed depths disagree in sign has no side of the
+     * plane that suits all its views (an outlier, or heavy noise near a
+     * camera's focal plane): its inequality (7) is left out rather than
+     * letting one such point make the LP infeasible - unless that would
+     * leave fewer than half the points */
+    if (2 * nbad > np) nbad = 0;
+    r.n_conflict_points = nbad;
     /* from here on pr is modified: same reconstruction, fixed signs */
     for (i = 0; i < nv; i++)
         if (MVG__VIEW_OK(pr, i) && eps[i] < 0)
@@ -188,7 +205,7 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
         mvg_real s = sig == 0 ? MVG_R(1.0) : MVG_R(-1.0);
         rows = 0;
         for (j = 0; j < np; j++) {                        /* (7) */
-            if (!MVG__POINT_OK(pr, j)) continue;
+            if (!MVG__POINT_OK(pr, j) || (nbad && bad[j])) continue;
             for (k = 0; k < 4; k++) A[5 * rows + k] = pr->X[4 * j + k];
             A[5 * rows + 4] = -1;
             lo_b[rows] = 0;
