@@ -69,12 +69,14 @@ typedef struct mvg_recon_projective_options {
     int pair_iter;            /* LM iterations refining the initial pair (30)  */
     int step_iter;            /* LM iterations of the intermediate bundles (10;
                                  0 = none)                                   */
-    mvg_real step_growth;     /* an intermediate bundle follows an added view
-                                 while at most 6 views are estimated, then
-                                 only once their number has grown by this
-                                 fraction since the last one (0.2; 0 = after
-                                 every view).  Keeps stage 1 at O(log n)
-                                 bundles instead of O(n) on long sequences */
+    int step_first;           /* an intermediate bundle follows every added
+                                 view while at most this many views are
+                                 estimated (20; >= 2) ...                    */
+    mvg_real step_growth;     /* ... then only once their number has grown
+                                 by this fraction since the last one (0.2;
+                                 0 = after every view).  Keeps stage 1 at
+                                 O(log n) bundles instead of O(n) on long
+                                 sequences                                  */
     int final_iter;           /* LM iterations of the final bundle (100)       */
     mvg_real max_ray_ratio;   /* a point is triangulated only when the
                                  smallest/second singular value ratio of its
@@ -202,6 +204,9 @@ typedef struct mvg_recon_cheiral_report {
     int chosen;               /* which v was returned (0 or 1)                */
     int n_sign_conflicts;     /* observations whose depth sign disagrees with
                                  the eps_i eta_j chosen (noise or outliers)  */
+    int n_conflict_points;    /* points with such an observation, left out of
+                                 the inequalities (7) (0 when they are more
+                                 than half the points: all kept)             */
     int n_rows;               /* inequalities (7) + (8) in each LP            */
 } mvg_recon_cheiral_report;
 
@@ -214,7 +219,10 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
  * > 0, written without A_i^-1 as det A_i - v^T adj(A_i) p_i > 0 and scaled
  * to unit coefficient norm, get a margin delta (capped at 1; v boxed to
  * |v_k| <= 1e6 so the LP is bounded); both signs of det A' are solved and
- * the one with the larger margin is returned.
+ * the one with the larger margin is returned.  A point with an observation
+ * that no sign choice makes positive (outlier, heavy noise) gets no
+ * inequality (7) (report n_conflict_points), unless such points are more
+ * than half of them.
  * @param t     the tracks (the visibility of each point)
  * @param pr    in/out: cameras and points are multiplied by eps_i, eta_j and
  *              the points normalized (the same projective reconstruction)
@@ -324,6 +332,8 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
 typedef struct mvg_recon_search_options {
     int n_candidates;         /* positive-definite candidates to refine (32)  */
     int max_tries;            /* planes drawn at most (5000)                  */
+    int n_sweep;              /* best planes whose pencil f v is searched too
+                                 (0..MVG_RECON_SEARCH_KEEP; 3)               */
     uint64_t seed;            /* PRNG seed (1)                                */
     mvg_recon_p2e_options p2e;
 } mvg_recon_search_options;
@@ -336,6 +346,7 @@ typedef struct mvg_recon_search_report {
     int refined;              /* successful stage-5 runs                      */
     int fallback;             /* stage-5 runs started from a clipped C (no
                                  plane gave a positive definite one)         */
+    int swept;                /* stage-5 runs started on the pencils f v      */
     int best;                 /* index (in order of refinement) of the winner;
                                  0 = the LP plane itself                     */
     mvg_real best_cost;       /* eq. (5) of the winner                        */
@@ -358,7 +369,13 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * are refined by stage 5, and the lowest eq. (5) wins.  If none does
  * (the positive-definite set can be tiny with three views), stage 5 starts
  * from the 8 planes whose §8 system came closest to a solution, with K from
- * their C made positive definite by clipping its eigenvalues.  pr must satisfy
+ * their C made positive definite by clipping its eigenvalues (all 8 are
+ * refined).  With at most four views (three motions) the eq. (5) basin of
+ * the true plane is narrow and the draws often land beside it; then the
+ * n_sweep best refined planes v are also tried along two pencils, f v and
+ * (v_1, v_2, f v_3), f = 2^(k/2) for 1/8 <= f <= 16 (K from the §8 system
+ * at the new plane, the candidate's own K where that C is not positive
+ * definite).  pr must satisfy
  * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
  * @param v0    the LP plane
  * @param K, v  out: the winner
@@ -438,8 +455,10 @@ typedef struct mvg_reconstruct_report {
     int n_final_tried;        /* distinct candidates taken through stage 6     */
     mvg_recon_ebundle_report ebundle;
     mvg_real p2e_cost;        /* eq. (5) at the stage-5 solution               */
-    mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) of the Euclidean
-                                 model after stage 5                         */
+    mvg_real rms_stage5;      /* Hartley's Delta_2: RMS (px) after stage 5 of
+                                 the cameras K (R_i | t_i) that (K, v) give,
+                                 with every point re-triangulated by them
+                                 (reprojection LM, cameras held)            */
     mvg_real rms_stage6;      /* Delta_3, after stage 6                        */
     mvg_real kinf_null_ratio; /* of the §8 system at the final plane           */
     mvg_real common_axis[3];  /* mean relative-rotation axis (world frame)     */

@@ -17,6 +17,8 @@ void mvg_kanatani_options_default(mvg_kanatani_options *o)
     o->daq_auto_init = 1;
     o->refine_p2e = 1;
     mvg_recon_p2e_options_default(&o->p2e);
+    o->search_fallback = 1;
+    mvg_recon_search_options_default(&o->search);
     o->flags = 0;
     o->run_bundle = 1;
     mvg_recon_ebundle_options_default(&o->ebundle);
@@ -61,6 +63,10 @@ size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatan
     a = kp_max(a, b);
     a = kp_max(a, mvg_daq_motion_workspace(nv, np));
     a = kp_max(a, mvg_recon_p2e_workspace(nv));
+    if (o->search_fallback) {
+        a = kp_max(a, mvg_recon_quasi_affine_workspace(nv, np, t->n_obs));
+        a = kp_max(a, mvg_recon_search_workspace(nv, np));
+    }
     a = kp_max(a, mvg_size_add(mvg_recon_upgrade_workspace(), mvg_lu_workspace(4)));
     a = kp_max(a, mvg_recon_euclidean_ba_workspace(t, &o->ebundle));
     a = kp_max(a, mvg_tracks_validate_workspace(nv, np, t->n_obs));
@@ -96,7 +102,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     mvg_daq_options dopt;
     mvg_real *fs, *buf, Ks[9], fmin = 0, fmax = 0;
     unsigned char *flags;
-    int *cnt, nv, np, k, n, ref = -1;
+    int *cnt, nv, np, k, n, ref = -1, daq_ok;
     size_t mark;
     mvg_status st;
 
@@ -186,14 +192,22 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     }
     st = mvg_daq_upgrade(&pr, t, &dopt, &dq, &r.daq, ws);
     r.daq_status = st;
-    if (st != MVG_OK && st != MVG_ENOCONV) goto fail;
-    r.rms_daq = r.daq.rms;
-
-    /* one K: the medians of the per-view f, u0, v0 (Kanatani (61)) */
+    r.rms_proj = o->projective == MVG_KAN_PROJ_FACTORIZATION ? r.fact.rms : r.seq.rms_after;
+    daq_ok = st == MVG_OK || st == MVG_ENOCONV;
+    /* a DAQ failure (MVG_EDEGENERATE: Omega not rank 3, ...) is a poor
+     * start too: the search below can still give the plane at infinity */
+    if (st == MVG_ENOMEM || st == MVG_ECALLBACK ||
+        (!daq_ok && !(o->search_fallback && pr.ref_view >= 0)))
+        goto fail;
     for (k = 0; k < 9; k++) Ks[k] = (k == 8) ? 1 : 0;
-    {
+    if (!daq_ok) {
+        r.daq_poor = 1;
+    } else {
         int i;
         static const int idx[3] = {0, 2, 5};
+        r.rms_daq = r.daq.rms;
+        r.daq_poor = r.rms_daq > 3 * r.rms_proj + MVG_R(0.5);
+        /* one K: the medians of the per-view f, u0, v0 (Kanatani (61)) */
         for (i = 0; i < 3; i++) {
             n = 0;
             for (k = 0; k < nv; k++)
@@ -212,7 +226,31 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     /* Hartley §7 from the DAQ's plane at infinity: X_bar = H^-1 X~ sends
      * the plane (row 4 of H^-1) to infinity, so (v^T, 1) ~ that row in
      * the frame whose reference camera is (I | 0) (Hartley (2)) */
-    if (o->refine_p2e && pr.ref_view >= 0) {
+    /* A DAQ start far off (a camera off its model: skew, aspect ratio)
+     * leaves §7 in a wrong basin.  Then the plane at infinity comes from
+     * Hartley's route instead, on the same projective reconstruction: the
+     * cheiral LP (§9) and the search of the region it bounds, each
+     * candidate refined by §7 (mvg_recon_search). */
+    if (r.daq_poor && o->search_fallback && pr.ref_view >= 0) {
+        mvg_real v0[3], v[3], Kr[9];
+        mvg_recon_search_options so = o->search;
+        so.p2e.flags = o->flags;
+        st = mvg_recon_quasi_affine(t, &pr, v0, &r.cheiral, ws);
+        if (st == MVG_ENOMEM) goto fail;
+        if (st == MVG_OK) st = mvg_recon_search(t, &pr, v0, &so, Kr, v, &r.search, ws);
+        if (st == MVG_ENOMEM) goto fail;
+        if (st == MVG_OK) {
+            st = mvg_recon_upgrade(t, &pr, Kr, v, &eu, ws);
+            if (st == MVG_ENOMEM) goto fail;
+            r.searched = st == MVG_OK;
+        }
+        r.search_status = st;
+    }
+    if (!r.searched && !daq_ok) {
+        st = r.daq_status;              /* neither DAQ nor the search */
+        goto fail;
+    }
+    if (!r.searched && o->refine_p2e && pr.ref_view >= 0) {
         mvg_real Hi[16], v[3], Kr[9];
         mvg_recon_p2e_options po = o->p2e;
         size_t m2 = mvg_arena_mark(ws);
@@ -233,7 +271,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
             }
         }
     }
-    if (!r.refined) {
+    if (!r.refined && !r.searched) {
         /* poses and points again with the shared K (A.5, A.6) */
         sh = dq;
         st = mvg_daq_motion(&pr, t, dq.H, Ks, 0, &sh, NULL, ws);
@@ -244,6 +282,24 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         memcpy(eu.X, sh.X, 3 * (size_t)np * sizeof(mvg_real));
         memcpy(eu.view_ok, sh.view_ok, (size_t)nv);
         memcpy(eu.point_ok, sh.point_ok, (size_t)np);
+    }
+    {
+        /* the scene to unit RMS point distance from the reference camera
+         * (images unchanged): the bundle's normal equations, and its
+         * covariance in float, depend on that scale */
+        mvg_real ss = 0;
+        int j, cnt_pts = 0;
+        for (j = 0; j < np; j++)
+            if (eu.point_ok[j]) {
+                ss += eu.X[3 * j] * eu.X[3 * j] + eu.X[3 * j + 1] * eu.X[3 * j + 1] +
+                      eu.X[3 * j + 2] * eu.X[3 * j + 2];
+                cnt_pts++;
+            }
+        if (cnt_pts > 0 && ss > 0) {
+            mvg_real sc = 1 / MVG_M(sqrt)(ss / (mvg_real)cnt_pts);
+            for (j = 0; j < 3 * np; j++) eu.X[j] *= sc;
+            for (j = 0; j < 3 * nv; j++) eu.t[j] *= sc;
+        }
     }
     r.rms_start = mvg__daq_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
     r.rms_final = r.rms_start;

@@ -55,6 +55,7 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs)
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 5))); /* A */
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 2))); /* lo, up */
     s = mvg_size_add(s, mvg_ws_reals(4 * 5));
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)n_points + 1));  /* conflict flags */
     s = mvg_size_add(s, mvg_lp_workspace((int)rows, 5));
     (void)n_obs;
     return s;
@@ -103,7 +104,7 @@ static int cheiral_vote(const mvg_tracks *t, const mvg_projective *pr, int *eps,
  * reference view, then two majority rounds; returns the number of
  * observations left with eps eta w <= 0 */
 static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps, int *eta,
-                         int *vote)
+                         int *vote, unsigned char *bad)
 {
     int i, j, k, round, conflicts = 0;
     for (i = 0; i < pr->n_views; i++) eps[i] = 0;
@@ -120,14 +121,19 @@ static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps
     }
     for (i = 0; i < pr->n_views; i++)
         if (eps[i] == 0) eps[i] = 1;
-    for (j = 0; j < pr->n_points; j++)
+    for (j = 0; j < pr->n_points; j++) {
         if (eta[j] == 0) eta[j] = 1;
+        bad[j] = 0;
+    }
     for (k = 0; k < t->n_obs; k++) {
         mvg_real w = cheiral_w(t, pr, k);
         int vi = t->obs[k].view, pj = t->obs[k].track;
         if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
         if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
-        if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) conflicts++;
+        if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) {
+            conflicts++;
+            bad[pj] = 1;
+        }
     }
     return conflicts;
 }
@@ -141,7 +147,8 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     mvg_lp_options lo;
     mvg_lp_report lr;
     mvg_real *A, *lo_b, *up_b, *cc, *clo, *cup, *x;
-    int *eps, *eta, *vote, nv, np, rows, i, j, k, sig, best;
+    int *eps, *eta, *vote, nv, np, rows, i, j, k, sig, best, nbad = 0;
+    unsigned char *bad;
     size_t mark;
     mvg_status st, lst[2];
 
@@ -161,7 +168,8 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     lo_b = mvg_arena_reals(ws, (size_t)(nv + np));
     up_b = mvg_arena_reals(ws, (size_t)(nv + np));
     cc = mvg_arena_reals(ws, 20);
-    if (!eps || !eta || !vote || !A || !lo_b || !up_b || !cc ||
+    bad = (unsigned char *)mvg_arena_alloc(ws, (size_t)np + 1);
+    if (!eps || !eta || !vote || !A || !lo_b || !up_b || !cc || !bad ||
         mvg_arena_remaining(ws) < mvg_lp_workspace(nv + np, 5)) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
@@ -170,7 +178,16 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     cup = cc + 10;
     x = cc + 15;
 
-    r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote);
+    r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote, bad);
+    for (j = 0; j < np; j++)
+        if (MVG__POINT_OK(pr, j)) nbad += bad[j];
+    /* a point whose observed depths disagree in sign has no side of the
+     * plane that suits all its views (an outlier, or heavy noise near a
+     * camera's focal plane): its inequality (7) is left out rather than
+     * letting one such point make the LP infeasible - unless that would
+     * leave fewer than half the points */
+    if (2 * nbad > np) nbad = 0;
+    r.n_conflict_points = nbad;
     /* from here on pr is modified: same reconstruction, fixed signs */
     for (i = 0; i < nv; i++)
         if (MVG__VIEW_OK(pr, i) && eps[i] < 0)
@@ -188,7 +205,7 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
         mvg_real s = sig == 0 ? MVG_R(1.0) : MVG_R(-1.0);
         rows = 0;
         for (j = 0; j < np; j++) {                        /* (7) */
-            if (!MVG__POINT_OK(pr, j)) continue;
+            if (!MVG__POINT_OK(pr, j) || (nbad && bad[j])) continue;
             for (k = 0; k < 4; k++) A[5 * rows + k] = pr->X[4 * j + k];
             A[5 * rows + 4] = -1;
             lo_b[rows] = 0;
@@ -275,11 +292,58 @@ static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const m
     r->kept_cost[i] = cost;
 }
 
+/* K from C made positive definite (eigenvalues clipped at 1e-3 of the
+ * largest), K33 = 1; 0 if C has no positive eigenvalue */
+static int search_clip_k(const mvg_real C[9], mvg_real Kc[9], mvg_arena *ws)
+{
+    mvg_real w3[3], V3[9], Cc[9], wmax;
+    int a, b, k;
+    if (mvg_eig_jacobi(3, C, 3, w3, V3, 3, NULL, ws) != MVG_OK) return 0;
+    wmax = w3[2];
+    if (!(wmax > 0)) return 0;
+    for (k = 0; k < 3; k++)
+        if (w3[k] < MVG_R(1e-3) * wmax) w3[k] = MVG_R(1e-3) * wmax;
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            Cc[3 * a + b] = V3[3 * a] * w3[0] * V3[3 * b] + V3[3 * a + 1] * w3[1] * V3[3 * b + 1] +
+                            V3[3 * a + 2] * w3[2] * V3[3 * b + 2];
+    if (mvg_chol_upper(3, Cc, 3, Kc, 3) != MVG_OK || !(Kc[8] > 0)) return 0;
+    for (k = 0; k < 9; k++) Kc[k] /= Kc[8];
+    Kc[3] = Kc[6] = Kc[7] = 0;
+    Kc[8] = 1;
+    return 1;
+}
+
+/* Stage 5 from (Kc, vc) (both overwritten); a success is kept in the
+ * report's list and becomes the best if its eq. (5) is the lowest so far
+ * (cost out, may be NULL).  The status of mvg_recon_p2e. */
+static mvg_status search_refine(const mvg_projective *pr, const mvg_recon_search_options *o,
+                                mvg_real Kc[9], mvg_real vc[3], mvg_recon_search_report *r,
+                                mvg_real bestK[9], mvg_real bestv[3], mvg_real *cost,
+                                mvg_arena *ws)
+{
+    mvg_recon_p2e_report pre;
+    int k;
+    mvg_status st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+    if (st != MVG_OK) return st;
+    search_keep(r, Kc, vc, pre.final_cost);
+    if (pre.final_cost < r->best_cost) {
+        r->best_cost = pre.final_cost;
+        r->best = r->refined;
+        for (k = 0; k < 9; k++) bestK[k] = Kc[k];
+        for (k = 0; k < 3; k++) bestv[k] = vc[k];
+    }
+    r->refined++;
+    if (cost) *cost = pre.final_cost;
+    return MVG_OK;
+}
+
 void mvg_recon_search_options_default(mvg_recon_search_options *o)
 {
     if (!o) return;
     o->n_candidates = 32;
     o->max_tries = 5000;
+    o->n_sweep = 3;
     o->seed = 1;
     mvg_recon_p2e_options_default(&o->p2e);
 }
@@ -307,7 +371,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     int nfb = 0;
     mvg_rng rng;
     mvg_real *Z, c[3] = {0, 0, 0}, bestK[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, bestv[3] = {0, 0, 0};
-    int nz = 0, np_ok = 0, i, j, k, tries;
+    int nz = 0, np_ok = 0, i, j, k, tries, use_fb;
     size_t mark;
     mvg_status st;
 
@@ -320,7 +384,9 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         mvg_recon_search_options_default(&od);
         o = &od;
     }
-    if (o->n_candidates < 1 || o->max_tries < 0) return MVG_EINVAL;
+    if (o->n_candidates < 1 || o->max_tries < 0 || o->n_sweep < 0 ||
+        o->n_sweep > MVG_RECON_SEARCH_KEEP)
+        return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
     if (mvg_arena_remaining(ws) < mvg_recon_search_workspace(pr->n_views, pr->n_points))
         return MVG_ENOMEM;
@@ -365,8 +431,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     r.best_cost = MVG_REAL_MAX;
     mvg_rng_seed(&rng, o->seed);
     for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates; tries++) {
-        mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9];
-        mvg_recon_p2e_report pre;
+        mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9], cost = 0;
         if (tries > 0) {
             /* a uniform point of the star-shaped region along a random ray
              * from its centre (the plane at infinity of the quasi-affine
@@ -419,56 +484,65 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         }
         if (st != MVG_OK) continue;
         r.positive_definite++;
-        st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+        st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, &cost, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
             return st;
         }
         if (st != MVG_OK) continue;
-        if (tries == 0) r.lp_cost = pre.final_cost;
-        search_keep(&r, Kc, vc, pre.final_cost);
-        if (pre.final_cost < r.best_cost) {
-            r.best_cost = pre.final_cost;
-            r.best = r.refined;
-            for (k = 0; k < 9; k++) bestK[k] = Kc[k];
-            for (k = 0; k < 3; k++) bestv[k] = vc[k];
-        }
-        r.refined++;
+        if (tries == 0) r.lp_cost = cost;
     }
     /* no positive-definite C anywhere (small PD region, e.g. three views):
      * start stage 5 from the planes closest to a solution, with K from C
      * made positive definite (eigenvalues clipped) */
-    for (j = 0; r.best < 0 && j < nfb; j++) {
-        mvg_real w3[3], V3[9], Cc[9], Kc[9], vc[3], wmax;
-        mvg_recon_p2e_report pre;
-        int a, b2;
-        if (mvg_eig_jacobi(3, fb_C + 9 * j, 3, w3, V3, 3, NULL, ws) != MVG_OK) continue;
-        wmax = w3[2];
-        if (!(wmax > 0)) continue;
-        for (k = 0; k < 3; k++)
-            if (w3[k] < MVG_R(1e-3) * wmax) w3[k] = MVG_R(1e-3) * wmax;
-        for (a = 0; a < 3; a++)
-            for (b2 = 0; b2 < 3; b2++)
-                Cc[3 * a + b2] = V3[3 * a] * w3[0] * V3[3 * b2] + V3[3 * a + 1] * w3[1] * V3[3 * b2 + 1] +
-                                 V3[3 * a + 2] * w3[2] * V3[3 * b2 + 2];
-        if (mvg_chol_upper(3, Cc, 3, Kc, 3) != MVG_OK || !(Kc[8] > 0)) continue;
-        for (k = 0; k < 9; k++) Kc[k] /= Kc[8];
-        Kc[3] = Kc[6] = Kc[7] = 0;
-        Kc[8] = 1;
+    use_fb = r.best < 0;
+    for (j = 0; use_fb && j < nfb; j++) {
+        mvg_real Kc[9], vc[3];
+        if (!search_clip_k(fb_C + 9 * j, Kc, ws)) continue;
         for (k = 0; k < 3; k++) vc[k] = fb_v[3 * j + k];
         r.fallback++;
-        st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
+        st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, NULL, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
             return st;
         }
-        if (st != MVG_OK) continue;
-        search_keep(&r, Kc, vc, pre.final_cost);
-        r.best_cost = pre.final_cost;
-        r.best = r.refined;
-        for (k = 0; k < 9; k++) bestK[k] = Kc[k];
-        for (k = 0; k < 3; k++) bestv[k] = vc[k];
-        r.refined++;
+    }
+    /* the pencil f v of each of the n_sweep best planes (f = 2^(k/2),
+     * 1/8 .. 16): with three views the eq. (5) basin of the true plane is
+     * narrow along it, and the search above may land beside it (a local
+     * minimum with a wrong K); K from the §8 system at f v (clipped C if
+     * not positive definite) */
+    {
+        mvg_real swK[MVG_RECON_SEARCH_KEEP][9], swv[MVG_RECON_SEARCH_KEEP][3];
+        int nsw = r.n_kept < o->n_sweep ? r.n_kept : o->n_sweep, f, pencil;
+        if (mvg__other_views(pr) > 3) nsw = 0;
+        for (j = 0; j < nsw; j++) {
+            for (k = 0; k < 9; k++) swK[j][k] = r.kept_K[j][k];
+            for (k = 0; k < 3; k++) swv[j][k] = r.kept_v[j][k];
+        }
+        for (j = 0; j < nsw; j++)
+            for (f = -6; f <= 8; f++)
+            for (pencil = 0; pencil < 2; pencil++) {
+                mvg_real Kc[9], vc[3], sc = MVG_M(pow)(MVG_R(2.0), (mvg_real)f / 2);
+                if (f == 0) continue;
+                for (k = 0; k < 3; k++) vc[k] = (k == 2 || pencil) ? sc * swv[j][k] : swv[j][k];
+                st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
+                if (st == MVG_ENOMEM) {
+                    mvg_arena_reset(ws, mark);
+                    return st;
+                }
+                if (st == MVG_ENOTPD) {
+                    for (k = 0; k < 9; k++) Kc[k] = swK[j][k];
+                } else if (st != MVG_OK) {
+                    continue;
+                }
+                r.swept++;
+                st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, NULL, ws);
+                if (st == MVG_ENOMEM) {
+                    mvg_arena_reset(ws, mark);
+                    return st;
+                }
+            }
     }
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
