@@ -118,7 +118,7 @@ ci-extra:: embedded footprint check-qemu
 # a header in include/mvg declares mvg_reconstruct_uncalibrated; until then
 # a stand-in (affine factorization by SVD).  docs/footprint.md says which.
 # (the header that declares it, not one that mentions it in a comment)
-EMB_PIPELINE_HDR := $(firstword $(shell grep -lE '^mvg_status mvg_reconstruct_uncalibrated *\(' include/mvg/*.h 2>/dev/null))
+EMB_PIPELINE_HDR := $(firstword $(shell grep -l '^mvg_status mvg_reconstruct_uncalibrated' include/mvg/*.h 2>/dev/null))
 EMB_WL_DEFS := $(if $(EMB_PIPELINE_HDR),-DMVG_EMB_PIPELINE -DMVG_EMB_PIPELINE_HDR='"$(EMB_PIPELINE_HDR:include/%=%)"')
 
 define EMB_fp_target
