@@ -176,10 +176,11 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
         rr->calls[k] = c.calls[k];
         rr->total += c.acc[k];
     }
-    if (rr->st != MVG_OK)
-        fprintf(stderr, "  failed in stage %d, warnings 0x%x; stage 1: %d views (view %d left out), "
+    if (rr->st != MVG_OK || rep.proj.n_views_ok < t->n_views)
+        fprintf(stderr, "  %s in stage %d, warnings 0x%x; stage 1: %d views (view %d left out), "
                 "RMS %.3g -> %.3g px; sign conflicts %d, LP margins %.3g %.3g\n",
-                rep.stage, rep.warnings, rep.proj.n_views_ok, rep.proj.first_failed_view,
+                rr->st != MVG_OK ? "failed" : "ended", rep.stage, rep.warnings, rep.proj.n_views_ok,
+                rep.proj.first_failed_view,
                 (double)rep.proj.rms_before, (double)rep.proj.rms_after,
                 rep.cheiral.n_sign_conflicts, (double)rep.cheiral.margin[0],
                 (double)rep.cheiral.margin[1]);
