@@ -7,7 +7,7 @@
 #include "mvg/lu.h"
 #include "mvg/mat3.h"
 #include <string.h>
-#include "kan_internal.h"
+#include "recon_internal.h"
 
 #define SQRT2 MVG_R(1.41421356237309504880)
 
@@ -306,41 +306,6 @@ mvg_status mvg_daq_motion(const mvg_projective *pr, const mvg_tracks *t,
     }
     mvg_arena_reset(ws, mark);
     return st;
-}
-
-/* RMS of sqrt(dx^2 + dy^2) over the observations of estimated views and
- * points; per view into vr (with cnt, n_views ints) when vr != NULL. */
-mvg_real mvg__daq_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, const mvg_real *R,
-                      const mvg_real *tr, const mvg_real *X, const unsigned char *vok,
-                      const unsigned char *pok, mvg_real *vr, int *cnt)
-{
-    mvg_real ss = 0;
-    int l, i, n = 0;
-    if (vr)
-        for (l = 0; l < t->n_views; l++) {
-            vr[l] = 0;
-            cnt[l] = 0;
-        }
-    for (l = 0; l < t->n_obs; l++) {
-        const mvg_obs *ob = &t->obs[l];
-        const mvg_real *Rk = R + 9 * (size_t)ob->view, *tk = tr + 3 * (size_t)ob->view;
-        const mvg_real *Xj = X + 3 * (size_t)ob->track, *Kk = K + (size_t)k_stride * (size_t)ob->view;
-        mvg_real c[3], u, v;
-        if (!vok[ob->view] || !pok[ob->track]) continue;
-        for (i = 0; i < 3; i++) c[i] = Rk[3 * i] * Xj[0] + Rk[3 * i + 1] * Xj[1] + Rk[3 * i + 2] * Xj[2] + tk[i];
-        if (c[2] == 0) continue;
-        u = (Kk[0] * c[0] + Kk[1] * c[1] + Kk[2] * c[2]) / c[2] - ob->x;
-        v = (Kk[4] * c[1] + Kk[5] * c[2]) / c[2] - ob->y;
-        ss += u * u + v * v;
-        n++;
-        if (vr) {
-            vr[ob->view] += u * u + v * v;
-            cnt[ob->view]++;
-        }
-    }
-    if (vr)
-        for (l = 0; l < t->n_views; l++) vr[l] = cnt[l] ? MVG_M(sqrt)(vr[l] / (mvg_real)cnt[l]) : 0;
-    return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
 /* ------------------------------------------------------------ A.1-A.4 */
@@ -837,7 +802,7 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
     st = daq_motion_core(pr, t, &s, &r.mirrored, &r.depth_sign_sum, ws);
     if (st != MVG_OK) goto done;
     if (t)
-        r.rms = mvg__daq_rms(t, s.r.K, 9, s.r.R, s.r.t, s.r.X, s.r.view_ok, s.r.point_ok, NULL, NULL);
+        r.rms = mvg__recon_rms(t, s.r.K, 9, s.r.R, s.r.t, s.r.X, s.r.view_ok, s.r.point_ok, NULL, NULL);
     daq_copy_out(&s.r, out);
     st = r.termination == MVG_DAQ_MAX_ITER ? MVG_ENOCONV : MVG_OK;
 done:

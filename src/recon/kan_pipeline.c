@@ -5,7 +5,7 @@
 #include "mvg/kanatani.h"
 #include "mvg/lu.h"
 #include "mvg/blas.h"
-#include "kan_internal.h"
+#include "recon_internal.h"
 
 void mvg_kanatani_options_default(mvg_kanatani_options *o)
 {
@@ -301,7 +301,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
             for (j = 0; j < 3 * nv; j++) eu.t[j] *= sc;
         }
     }
-    r.rms_start = mvg__daq_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+    r.rms_start = mvg__recon_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
     r.rms_final = r.rms_start;
 
     /* ---- stage 3: Euclidean bundle adjustment, shared K (Hartley §5) */
@@ -311,7 +311,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         eo.flags = o->flags;
         st = mvg_recon_euclidean_ba(t, &eo, &eu, &r.ebundle, ws);
         if (st != MVG_OK) goto fail;
-        r.rms_final = mvg__daq_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+        r.rms_final = mvg__recon_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
     }
 
     /* ---- outputs (the reference view has R = I, t = 0 from A.5 and the
@@ -319,22 +319,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     if (pr.ref_view >= 0 && eu.view_ok[pr.ref_view]) ref = pr.ref_view;
     for (k = 0; k < nv && ref < 0; k++)
         if (eu.view_ok[k]) ref = k;
-    memcpy(res->K, eu.K, sizeof res->K);
-    for (k = 0; k < 5; k++) res->K_sd[k] = r.ebundle.cov_ok ? r.ebundle.k_sd[k] : 0;
-    memcpy(res->R, eu.R, 9 * (size_t)nv * sizeof(mvg_real));
-    memcpy(res->t, eu.t, 3 * (size_t)nv * sizeof(mvg_real));
-    if (np) memcpy(res->X, eu.X, 3 * (size_t)np * sizeof(mvg_real));
-    memcpy(res->view_ok, eu.view_ok, (size_t)nv);
-    if (np) memcpy(res->point_ok, eu.point_ok, (size_t)np);
-    if (res->C)
-        for (k = 0; k < nv; k++) {
-            const mvg_real *R = eu.R + 9 * k, *tt = eu.t + 3 * k;
-            int l;
-            for (l = 0; l < 3; l++)
-                res->C[3 * k + l] = eu.view_ok[k] ? -(R[l] * tt[0] + R[3 + l] * tt[1] + R[6 + l] * tt[2]) : 0;
-        }
-    res->rms = mvg__daq_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, res->view_rms, cnt);
-    res->ref_view = ref;
+    mvg__recon_result_out(t, &eu, &r.ebundle, ref, res, cnt);
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;

@@ -45,4 +45,23 @@ size_t mvg__recon_retri_workspace(int nv);
 mvg_status mvg__recon_retriangulate(const mvg_tracks *t, const int *tptr, const int *tobs,
                                     const mvg_euclidean *e, mvg_real *X, mvg_arena *ws);
 
+
+/* RMS of sqrt(dx^2 + dy^2) of the model x ~ K_k (R_k X + t_k) over the
+ * observations of estimated views and points (K per view with k_stride 9,
+ * shared with 0); per-view RMS into vr[n_views] (cnt: n_views ints of
+ * scratch) when vr is not NULL.  Inputs assumed valid. */
+mvg_real mvg__recon_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, const mvg_real *R,
+                        const mvg_real *tr, const mvg_real *X, const unsigned char *vok,
+                        const unsigned char *pok, mvg_real *vr, int *cnt);
+
+
+/* Copy a finished Euclidean reconstruction into the caller's result of
+ * mvg_reconstruct_uncalibrated / mvg_kanatani_reconstruct: K, K_sd (from
+ * the bundle's covariance, 0 when it has none), R, t, X, flags, centres
+ * (when res->C), RMS and per-view RMS (cnt: n_views ints of scratch),
+ * ref_view. */
+void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
+                           const mvg_recon_ebundle_report *eb, int ref,
+                           mvg_reconstruct_result *res, int *cnt);
+
 #endif

@@ -84,38 +84,67 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     return mvg_size_add(s, a);
 }
 
-/* RMS of sqrt(dx^2 + dy^2) of the Euclidean model; per view into vr (may
- * be NULL; nv) using cnt (nv ints) */
-static mvg_real pl_rms(const mvg_tracks *t, const mvg_euclidean *e, mvg_real *vr, int *cnt)
+/* RMS of sqrt(dx^2 + dy^2) over the observations of estimated views and
+ * points; per view into vr (with cnt, n_views ints) when vr != NULL. */
+mvg_real mvg__recon_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, const mvg_real *R,
+                        const mvg_real *tr, const mvg_real *X, const unsigned char *vok,
+                        const unsigned char *pok, mvg_real *vr, int *cnt)
 {
     mvg_real ss = 0;
-    int k, n = 0;
+    int l, i, n = 0;
     if (vr)
-        for (k = 0; k < t->n_views; k++) {
-            vr[k] = 0;
-            cnt[k] = 0;
+        for (l = 0; l < t->n_views; l++) {
+            vr[l] = 0;
+            cnt[l] = 0;
         }
-    for (k = 0; k < t->n_obs; k++) {
-        const mvg_obs *o = &t->obs[k];
-        const mvg_real *R = e->R + 9 * o->view, *tt = e->t + 3 * o->view, *X = e->X + 3 * o->track;
-        mvg_real c[3], u, v, d;
-        int r;
-        if (!e->view_ok[o->view] || !e->point_ok[o->track]) continue;
-        for (r = 0; r < 3; r++) c[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + tt[r];
+    for (l = 0; l < t->n_obs; l++) {
+        const mvg_obs *ob = &t->obs[l];
+        const mvg_real *Rk = R + 9 * (size_t)ob->view, *tk = tr + 3 * (size_t)ob->view;
+        const mvg_real *Xj = X + 3 * (size_t)ob->track, *Kk = K + (size_t)k_stride * (size_t)ob->view;
+        mvg_real c[3], u, v;
+        if (!vok[ob->view] || !pok[ob->track]) continue;
+        for (i = 0; i < 3; i++) c[i] = Rk[3 * i] * Xj[0] + Rk[3 * i + 1] * Xj[1] + Rk[3 * i + 2] * Xj[2] + tk[i];
         if (c[2] == 0) continue;
-        u = (e->K[0] * c[0] + e->K[1] * c[1] + e->K[2] * c[2]) / c[2];
-        v = (e->K[4] * c[1] + e->K[5] * c[2]) / c[2];
-        d = (u - o->x) * (u - o->x) + (v - o->y) * (v - o->y);
-        ss += d;
+        u = (Kk[0] * c[0] + Kk[1] * c[1] + Kk[2] * c[2]) / c[2] - ob->x;
+        v = (Kk[4] * c[1] + Kk[5] * c[2]) / c[2] - ob->y;
+        ss += u * u + v * v;
         n++;
         if (vr) {
-            vr[o->view] += d;
-            cnt[o->view]++;
+            vr[ob->view] += u * u + v * v;
+            cnt[ob->view]++;
         }
     }
     if (vr)
-        for (k = 0; k < t->n_views; k++) vr[k] = cnt[k] ? MVG_M(sqrt)(vr[k] / (mvg_real)cnt[k]) : 0;
+        for (l = 0; l < t->n_views; l++) vr[l] = cnt[l] ? MVG_M(sqrt)(vr[l] / (mvg_real)cnt[l]) : 0;
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
+}
+
+void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
+                           const mvg_recon_ebundle_report *eb, int ref,
+                           mvg_reconstruct_result *res, int *cnt)
+{
+    int nv = t->n_views, np = t->n_tracks, k, l;
+    for (k = 0; k < 9; k++) res->K[k] = eu->K[k];
+    for (k = 0; k < 5; k++) res->K_sd[k] = eb->cov_ok ? eb->k_sd[k] : 0;
+    for (k = 0; k < 9 * nv; k++) res->R[k] = eu->R[k];
+    for (k = 0; k < 3 * nv; k++) res->t[k] = eu->t[k];
+    for (k = 0; k < 3 * np; k++) res->X[k] = eu->X[k];
+    for (k = 0; k < nv; k++) res->view_ok[k] = eu->view_ok[k];
+    for (k = 0; k < np; k++) res->point_ok[k] = eu->point_ok[k];
+    if (res->C)
+        for (k = 0; k < nv; k++) {
+            const mvg_real *R = eu->R + 9 * k, *tt = eu->t + 3 * k;
+            for (l = 0; l < 3; l++)
+                res->C[3 * k + l] = eu->view_ok[k] ? -(R[l] * tt[0] + R[3 + l] * tt[1] + R[6 + l] * tt[2]) : 0;
+        }
+    res->rms = mvg__recon_rms(t, eu->K, 0, eu->R, eu->t, eu->X, eu->view_ok, eu->point_ok, res->view_rms, cnt);
+    res->ref_view = ref;
+}
+
+/* the same for a Euclidean reconstruction with one K */
+static mvg_real pl_rms(const mvg_tracks *t, const mvg_euclidean *e, mvg_real *vr, int *cnt)
+{
+    return mvg__recon_rms(t, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, vr, cnt);
 }
 
 /* views with identical images: shared tracks >= 8 and zero displacement */
@@ -484,22 +513,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     }
 
     /* ---- outputs */
-    for (k = 0; k < 9; k++) res->K[k] = eu.K[k];
-    for (k = 0; k < 5; k++) res->K_sd[k] = r.ebundle.cov_ok ? r.ebundle.k_sd[k] : 0;
-    for (k = 0; k < 9 * nv; k++) res->R[k] = eu.R[k];
-    for (k = 0; k < 3 * nv; k++) res->t[k] = eu.t[k];
-    for (k = 0; k < 3 * np; k++) res->X[k] = eu.X[k];
-    for (k = 0; k < nv; k++) res->view_ok[k] = eu.view_ok[k];
-    for (k = 0; k < np; k++) res->point_ok[k] = eu.point_ok[k];
-    if (res->C)
-        for (k = 0; k < nv; k++) {
-            const mvg_real *R = eu.R + 9 * k, *tt = eu.t + 3 * k;
-            int l;
-            for (l = 0; l < 3; l++)
-                res->C[3 * k + l] = eu.view_ok[k] ? -(R[l] * tt[0] + R[3 + l] * tt[1] + R[6 + l] * tt[2]) : 0;
-        }
-    res->rms = pl_rms(t, &eu, res->view_rms, vc);
-    res->ref_view = ref;
+    mvg__recon_result_out(t, &eu, &r.ebundle, ref, res, vc);
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;
