@@ -17,6 +17,8 @@
 const STAGES = ['input checks', 'projective reconstruction', 'cheiral LP',
   'K from the plane at infinity', 'plane search', 'projective to Euclidean LM',
   'Euclidean bundle'];
+const KAN_STAGES = ['input checks', 'projective reconstruction (factorization)',
+  'dual absolute quadric', 'Euclidean bundle'];
 
 export class MvgError extends Error {
   constructor(status, code, message) {
@@ -54,7 +56,9 @@ export class MVG {
     return new MVG(mod);
   }
 
-  static stageName(i) { return STAGES[i] || `stage ${i}`; }
+  static stageName(i, method) {
+    return (method === 'factorization' ? KAN_STAGES : STAGES)[i] || `stage ${i}`;
+  }
 
   _statusName(code) { return this.m.UTF8ToString(this.m._mvg_wasm_status_name(code)); }
   _err(code, fallback) {
@@ -128,18 +132,25 @@ export class MVG {
     }
   }
 
-  /** Euclidean reconstruction from uncalibrated tracks (Hartley §10).
-   *  opts: zeroSkew, squarePixels, bundle (true), seed (1),
-   *  onProgress(stage, name) (return true to stop). */
+  /** Euclidean reconstruction from uncalibrated tracks.
+   *  opts: method ('hartley' (default): Hartley §10; 'factorization':
+   *  Kanatani's route - projective factorization, dual-absolute-quadric
+   *  upgrade, bundle adjustment; with missing tracks its projective stage is
+   *  Hartley's sequential one), zeroSkew, squarePixels, bundle (true),
+   *  seed (1), onProgress(stage, name) (return true to stop; the
+   *  factorization route has stages 1 projective, 2 DAQ, 3 bundle). */
   reconstruct(tracks, opts = {}) {
     const m = this.m;
     const nObs = tracks.obs.length / 4;
     if (!Number.isInteger(nObs)) throw new MvgError('MVG_EINVAL', 1, 'obs length is not a multiple of 4');
+    const method = opts.method === undefined ? 'hartley' : opts.method;
+    if (method !== 'hartley' && method !== 'factorization')
+      throw new MvgError('MVG_EINVAL', 1, `method '${method}': expected 'hartley' or 'factorization'`);
     const q = m._mvg_wasm_malloc(8 * tracks.obs.length);
     m.HEAPF64.set(tracks.obs, q >> 3);
     const cb = opts.onProgress || this.onProgress;
-    m.onProgress = cb ? (s) => !!cb(s, MVG.stageName(s)) : null;
-    const flags = (opts.zeroSkew ? 1 : 0) | (opts.squarePixels ? 2 : 0);
+    m.onProgress = cb ? (s) => !!cb(s, MVG.stageName(s, method)) : null;
+    const flags = (opts.zeroSkew ? 1 : 0) | (opts.squarePixels ? 2 : 0) | (method === 'factorization' ? 4 : 0);
     let ptr = 0;
     try {
       ptr = m._mvg_wasm_reconstruct(q, tracks.nViews | 0, tracks.nTracks | 0, nObs, flags,
@@ -156,7 +167,7 @@ export class MVG {
         if (bit === 0x80000000) break;
       }
       const report = {
-        status: this._statusName(st), stage: hp[b + 1], stageName: MVG.stageName(hp[b + 1]),
+        status: this._statusName(st), stage: hp[b + 1], stageName: MVG.stageName(hp[b + 1], method),
         warningBits: wbits, workspaceBytes: hp[b + 39],
         pair: [hp[b + 19], hp[b + 20]], projectiveRms: [hp[b + 21], hp[b + 22]],
         projectiveIterations: hp[b + 23], viewsOk: hp[b + 24], pointsOk: hp[b + 25],
@@ -164,8 +175,13 @@ export class MVG {
         planesTried: hp[b + 29], planesPositiveDefinite: hp[b + 30], p2eCost: hp[b + 31],
         rmsStage5: hp[b + 32], rmsStage6: hp[b + 33], bundleIterations: hp[b + 34],
         bundleStatus: this._statusName(hp[b + 35]), kinfNullRatio: hp[b + 36],
-        kWeakBits: hp[b + 37], finalCandidates: hp[b + 38],
+        kWeakBits: hp[b + 37], finalCandidates: hp[b + 38], method,
       };
+      if (method === 'factorization') {
+        report.daqPoor = hp[b + 40] !== 0;          // the DAQ start was poor (or failed)
+        report.searched = hp[b + 41] !== 0;         // ... so the plane came from the cheiral search
+        report.sequentialProjective = hp[b + 42] !== 0;  // missing tracks: Hartley's §6 stage
+      }
       if (st !== 0) {
         const e = this._err(st, 'reconstruction failed');
         e.report = report; e.warnings = warnings;

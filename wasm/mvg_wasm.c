@@ -14,6 +14,7 @@
 #include <emscripten.h>
 #include "mvg/core.h"
 #include "mvg/recon.h"
+#include "mvg/kanatani.h"
 #include "mvg/synth.h"
 #include "mvg/tracks.h"
 #include "mvg/tracks_io.h"
@@ -73,6 +74,7 @@ enum {
     R_PAIR0 = R_KSD + 5, R_PAIR1, R_PROJ_RMS0, R_PROJ_RMS1, R_PROJ_IT, R_VIEWS_OK, R_POINTS_OK,
     R_LP_ROWS, R_LP_CHOSEN, R_LP_CONFLICTS, R_SEARCH_TRIED, R_SEARCH_PD, R_P2E_COST,
     R_RMS5, R_RMS6, R_EB_IT, R_EB_STATUS, R_NULL_RATIO, R_KWEAK, R_NFINAL, R_WS,
+    R_KAN_DAQ_POOR, R_KAN_SEARCHED, R_KAN_SEQ,
     R_HEADER = 48
 };
 
@@ -86,6 +88,9 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     mvg_reconstruct_options o;
     mvg_reconstruct_result res;
     mvg_reconstruct_report rep;
+    mvg_kanatani_options ko;
+    mvg_kanatani_report kr;
+    int kan = (flags & 4) != 0;   /* bit 2: Kanatani's route (factorization) */
     mvg_arena ws;
     mvg_status st;
     size_t need, n, m, total;
@@ -107,12 +112,19 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     t.n_obs = n_obs;
     t.obs = obs_from(q, n_obs);
     mvg_reconstruct_options_default(&o);
-    o.flags = flags;
+    o.flags = flags & 3;
     o.run_bundle = run_bundle;
     o.search.seed = (uint64_t)seed;
     if (want_progress) o.progress = progress_cb;
+    mvg_kanatani_options_default(&ko);
+    ko.flags = o.flags;
+    ko.run_bundle = run_bundle;
+    ko.search.seed = o.search.seed;
+    if (want_progress) ko.progress = progress_cb;
+    if (kan && t.obs && (size_t)n_obs != n * m) ko.projective = MVG_KAN_PROJ_SEQUENTIAL;
     memset(&rep, 0, sizeof rep);
-    need = t.obs ? mvg_reconstruct_workspace(&t, &o) : 0;
+    memset(&kr, 0, sizeof kr);
+    need = !t.obs ? 0 : kan ? mvg_kanatani_reconstruct_workspace(&t, &ko) : mvg_reconstruct_workspace(&t, &o);
     out[R_WS] = (double)need;
     vok = (unsigned char *)calloc(n + 1, 1);
     pok = (unsigned char *)calloc(m + 1, 1);
@@ -136,7 +148,12 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         memset(&res, 0, sizeof res);
         res.R = R; res.t = tt; res.C = C; res.X = X;
         res.view_ok = vok; res.point_ok = pok; res.view_rms = vr;
-        st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
+        if (kan) {
+            st = mvg_kanatani_reconstruct(&t, &ko, &res, &kr, &ws);
+            rep.stage = kr.stage;
+        } else {
+            st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
+        }
         if (st != MVG_OK)
             snprintf(g_err, sizeof g_err, "reconstruction failed at stage %d: %s", rep.stage, mvg_strerror(st));
         else {
@@ -177,6 +194,16 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     out[R_NULL_RATIO] = (double)rep.kinf_null_ratio;
     out[R_KWEAK] = (double)rep.k_weak;
     out[R_NFINAL] = rep.n_final_tried;
+    if (kan) {   /* Kanatani's report, in the slots that have a counterpart */
+        out[R_PROJ_RMS1] = (double)kr.rms_proj;
+        out[R_VIEWS_OK] = ko.projective == MVG_KAN_PROJ_SEQUENTIAL ? kr.seq.n_views_ok : n_views;
+        out[R_RMS6] = (double)kr.rms_final;
+        out[R_EB_IT] = kr.ebundle.iterations;
+        out[R_EB_STATUS] = (double)kr.ebundle.ba_status;
+        out[R_KAN_DAQ_POOR] = kr.daq_poor;
+        out[R_KAN_SEARCHED] = kr.searched;
+        out[R_KAN_SEQ] = ko.projective == MVG_KAN_PROJ_SEQUENTIAL;
+    }
     free(buf); free(t.obs); free(vok); free(pok); free(R); free(tt); free(C); free(vr); free(X);
     return out;
 }

@@ -22,6 +22,7 @@ const scenes = [
   ['v20p80-s1', ['--table2', '--views', '20', '--points', '80', '--noise', '1', '--seed', '5']],
 ];
 let allIdentical = true;
+let expectErrLater = null;
 for (const [name, args] of scenes) {
   const dir = path.join(work, name);
   fs.mkdirSync(dir, { recursive: true });
@@ -62,6 +63,25 @@ for (const [name, args] of scenes) {
 }
 console.log(`bit-identical with native on all scenes: ${allIdentical ? 'yes' : 'no'}`);
 
+// Kanatani's route (method 'factorization') against `mvg reconstruct --method factorization`.
+{
+  const dir = path.join(work, 'table2-s1');
+  execFileSync(cli, ['reconstruct', path.join(dir, 'scene.tracks'), '--method', 'factorization', '--out',
+    path.join(dir, 'fact'), '--quiet'], { stdio: 'ignore' });
+  const nat = JSON.parse(fs.readFileSync(path.join(dir, 'fact', 'model.json'), 'utf8'));
+  const tr = mvg.parseTracks(fs.readFileSync(path.join(dir, 'scene.tracks'), 'utf8'), 'mvg');
+  const stages = [];
+  const r = mvg.reconstruct(tr, { method: 'factorization', onProgress: (s, name) => { stages.push(name); return false; } });
+  let worst = 0;
+  const cmp = (a, b) => { if (b !== 0 || a !== 0) worst = Math.max(worst, Math.abs(a - b) / Math.max(Math.abs(b), 1)); };
+  nat.K.flat().forEach((x, i) => cmp(r.K[i], x));
+  cmp(r.rms, nat.rms_px);
+  for (const p of nat.points) p.X.forEach((x, k) => cmp(r.points.X[3 * p.track + k], x));
+  check(worst <= 1e-9 && r.report.method === 'factorization', `factorization: K, RMS, X agree with native to ${worst.toExponential(2)} (daqPoor ${r.report.daqPoor}, searched ${r.report.searched})`);
+  check(stages.join('|') === 'projective reconstruction (factorization)|dual absolute quadric|Euclidean bundle', `factorization stages: ${stages.join(', ')}`);
+  expectErrLater = () => mvg.reconstruct(tr, { method: 'bogus' });
+}
+
 // Errors: readable, with the status name.
 const expectErr = (f, status, re, what) => {
   try { f(); check(false, `${what}: no error thrown`); } catch (e) {
@@ -74,6 +94,7 @@ expectErr(() => mvg.parseTracks('0 1\n* 0\n', 'oxford', { corners: ['1 2\n'] }),
 expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 3, obs: new Float64Array([0, 0, 1, 2, 5, 0, 1, 2]) }), 'MVG_EINVAL', /./, 'observation out of range');
 expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 8, obs: mvg.synth({ views: 2, points: 8 }).tracks.obs }), 'MVG_EDEGENERATE', /stage/, 'two views only');
 expectErr(() => mvg.synth({ preset: 2, sigma: NaN }), 'MVG_EINVAL', /invalid/, 'synth: negative sigma');
+expectErr(expectErrLater, 'MVG_EINVAL', /expected 'hartley' or 'factorization'/, 'unknown method');
 
 // Oxford layout through MEMFS
 const ox = path.join(process.env.MVG_DATA || '../shared/data', 'oxford-house');
