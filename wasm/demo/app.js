@@ -11,8 +11,10 @@ $('preset').onchange = () => {
 };
 function start(msg) {
   $('error').textContent = ''; $('warnings').textContent = ''; $('stage').textContent = 'starting';
+  $('prog').max = $('method').value === 'factorization' ? 3 : 6;
   $('prog').value = 0; result = null;
-  worker.postMessage(Object.assign({ zeroSkew: $('zeroSkew').checked, squarePixels: $('squarePixels').checked }, msg));
+  worker.postMessage(Object.assign({ method: $('method').value, zeroSkew: $('zeroSkew').checked,
+    squarePixels: $('squarePixels').checked }, msg));
 }
 $('run').onclick = () => start({ cmd: 'synth', options: {
   preset: +$('preset').value, views: +$('views').value, points: +$('points').value,
@@ -40,7 +42,7 @@ worker.onmessage = (ev) => {
   else if (m.type === 'error') { $('stage').textContent = 'failed'; $('error').textContent = `Error ${m.message}`; }
   else if (m.type === 'result') {
     result = JSON.parse(m.json); truth = m.truth; files = { json: m.json, ply: m.ply };
-    $('prog').value = 6; $('stage').textContent = `done in ${m.ms.toFixed(0)} ms`;
+    $('prog').value = $('prog').max; $('stage').textContent = `done in ${m.ms.toFixed(0)} ms`;
     showK(); showBars(); draw();
     $('warnings').textContent = result.warnings.length ? 'warnings:\n' + result.warnings.join('\n') : 'no warnings';
     $('dljson').disabled = $('dlply').disabled = false;

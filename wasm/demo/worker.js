@@ -18,7 +18,7 @@ self.onmessage = async (ev) => {
     self.postMessage({ type: 'progress', stage: 0, name: `input: ${tracks.nViews} views, ${tracks.nTracks} tracks, ${tracks.obs.length / 4} observations` });
     const t0 = performance.now();
     const r = mvg.reconstruct(tracks, {
-      zeroSkew: msg.zeroSkew, squarePixels: msg.squarePixels,
+      method: msg.method, zeroSkew: msg.zeroSkew, squarePixels: msg.squarePixels,
       onProgress: (stage, name) => { self.postMessage({ type: 'progress', stage, name }); return false; },
     });
     const ms = performance.now() - t0;

@@ -54,6 +54,18 @@ try {
   check(Math.abs(+ktext - K[0]) < 0.01, `K table shows k_u ${ktext}`);
   fs.mkdirSync('build/wasm-test', { recursive: true });
   await page.screenshot({ path: 'build/wasm-test/demo.png' });
+  // the same scene by Kanatani's route
+  await page.selectOption('#method', 'factorization');
+  await page.click('#run');
+  await page.waitForFunction(() => window.mvgDemo.state().result || window.mvgDemo.state().error, null, { timeout: 120000 });
+  const sf = await page.evaluate(() => window.mvgDemo.state());
+  check(!sf.error && sf.result.report.method === 'factorization', `factorization run: ${sf.stage} ${sf.error}`);
+  if (!sf.error) {
+    const Kf = sf.result.K;
+    check([0, 1, 2, 4, 5].every((i) => Math.abs(Kf[i] - K[i]) <= 1e-6 * Math.abs(K[4])),
+      `factorization K equals Hartley's on this scene: k_u ${Kf[0].toFixed(3)} k_v ${Kf[4].toFixed(3)} s ${Kf[1].toFixed(3)}`);
+  }
+  await page.selectOption('#method', 'hartley');
   // malformed track file
   await page.setInputFiles('#file', { name: 'bad.tracks', mimeType: 'text/plain', buffer: Buffer.from('mvg-tracks 1\nviews 3\ntracks 2\n0 0 12.5\n') });
   await page.waitForFunction(() => window.mvgDemo.state().error, null, { timeout: 30000 });
