@@ -523,7 +523,11 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         for (j = 0; j < nsw; j++)
             for (f = -6; f <= 8; f++)
             for (pencil = 0; pencil < 2; pencil++) {
-                mvg_real Kc[9], vc[3], sc = MVG_M(pow)(MVG_R(2.0), (mvg_real)f / 2);
+                /* sc = 2^(f/2) by ldexp (pow would pull 8 KB of libm
+                 * into an embedded image) */
+                mvg_real Kc[9], vc[3],
+                    sc = f % 2 == 0 ? MVG_M(ldexp)(MVG_R(1.0), f / 2)
+                                    : MVG_M(ldexp)(MVG_R(1.4142135623730951), (f - 1) / 2);
                 if (f == 0) continue;
                 for (k = 0; k < 3; k++) vc[k] = (k == 2 || pencil) ? sc * swv[j][k] : swv[j][k];
                 st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
