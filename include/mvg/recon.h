@@ -473,7 +473,10 @@ void mvg_reconstruct_options_default(mvg_reconstruct_options *o);
 size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
 
 /* Hartley's Euclidean reconstruction from uncalibrated views (§10): stages
- * 1-6 above.  The result is in the frame of its reference view (the first
+ * 1-6 above.  Stages 2-5 run on the projective reconstruction in
+ * normalized image coordinates (observations' centroid at 0, mean distance
+ * sqrt 2; the reference camera stays (I | 0)), where K is of order 1: the
+ * report's planes (cheiral, search) are in that frame, its K in pixels.  The result is in the frame of its reference view (the first
  * estimated view: R = I, t = 0), at the scale the projective frame gave.
  * @return MVG_OK (read report->warnings); MVG_EINVAL (NULL, size mismatch,
  *   NaN/Inf or out-of-range observation: report->tracks says which);

@@ -252,6 +252,81 @@ static int pl_stage(const mvg_reconstruct_options *o, mvg_reconstruct_report *r,
     return o->progress ? o->progress(o->progress_user, s) : 0;
 }
 
+/* Stages 2-5 run in normalized image coordinates, x' = N x with N the
+ * similarity taking the observations' centroid to 0 and their mean
+ * distance to sqrt 2 (Hartley's normalization), in the frame change
+ * P' = N P diag(N^-1, 1), X' = diag(N, 1) X that keeps the reference
+ * camera (I | 0).  Then K' = N K: the §8 system and the §7 LM see a K of
+ * order 1 instead of pixel units (cond(K R K^-1) ~ cond(K)^2, beyond float
+ * precision at 1000 px), and a K found there is K = N^-1 K'.  Ni = N^-1. */
+static void pl_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9])
+{
+    mvg_real cx = 0, cy = 0, d = 0, sc = 1, N[9], A[9], B[9], Nir[9];
+    int k, i, j, n = 0;
+    for (k = 0; k < t->n_obs; k++) {
+        cx += t->obs[k].x;
+        cy += t->obs[k].y;
+        n++;
+    }
+    if (n > 0) {
+        cx /= (mvg_real)n;
+        cy /= (mvg_real)n;
+        for (k = 0; k < t->n_obs; k++)
+            d += MVG_M(sqrt)((t->obs[k].x - cx) * (t->obs[k].x - cx) + (t->obs[k].y - cy) * (t->obs[k].y - cy));
+        d /= (mvg_real)n;
+    }
+    if (d > 0) sc = MVG_M(sqrt)(MVG_R(2.0)) / d;
+    for (k = 0; k < 9; k++) N[k] = Ni[k] = 0;
+    N[0] = N[4] = sc;
+    N[2] = -sc * cx;
+    N[5] = -sc * cy;
+    N[8] = 1;
+    Ni[0] = Ni[4] = 1 / sc;
+    Ni[2] = cx;
+    Ni[5] = cy;
+    Ni[8] = 1;
+    for (k = 0; k < 9; k++) Nir[k] = Ni[k];
+    for (i = 0; i < pr->n_views; i++) {
+        mvg_real *P = pr->P + 12 * i, p[3], nn = 0;
+        if (!MVG__VIEW_OK(pr, i)) continue;
+        if (i == pr->ref_view) continue;          /* (I | 0) stays (I | 0) */
+        for (j = 0; j < 3; j++) {
+            for (k = 0; k < 3; k++) A[3 * j + k] = P[4 * j + k];
+            p[j] = P[4 * j + 3];
+        }
+        mvg_mul3(N, A, B);
+        mvg_mul3(B, Nir, A);
+        for (j = 0; j < 3; j++) {
+            for (k = 0; k < 3; k++) P[4 * j + k] = A[3 * j + k];
+            P[4 * j + 3] = N[3 * j] * p[0] + N[3 * j + 1] * p[1] + N[3 * j + 2] * p[2];
+        }
+        for (k = 0; k < 12; k++) nn += P[k] * P[k];
+        nn = MVG_M(sqrt)(nn);
+        if (nn > 0)
+            for (k = 0; k < 12; k++) P[k] /= nn;
+    }
+    for (j = 0; j < pr->n_points; j++) {
+        mvg_real *X = pr->X + 4 * j, y[3], nn = 0;
+        if (!MVG__POINT_OK(pr, j)) continue;
+        for (k = 0; k < 3; k++) y[k] = N[3 * k] * X[0] + N[3 * k + 1] * X[1] + N[3 * k + 2] * X[2];
+        for (k = 0; k < 3; k++) X[k] = y[k];
+        for (k = 0; k < 4; k++) nn += X[k] * X[k];
+        nn = MVG_M(sqrt)(nn);
+        if (nn > 0)
+            for (k = 0; k < 4; k++) X[k] /= nn;
+    }
+}
+
+/* K = N^-1 K' (the normalized K back to pixels), K33 = 1 */
+static void pl_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
+{
+    mvg_real T[9];
+    int k;
+    mvg_mul3(Ni, K, T);
+    for (k = 0; k < 9; k++) K[k] = T[k] / T[8];
+    K[3] = K[6] = K[7] = 0;
+}
+
 mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstruct_options *o,
                                         mvg_reconstruct_result *res,
                                         mvg_reconstruct_report *rep, mvg_arena *ws)
@@ -266,7 +341,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     mvg_recon_search_options so;
     mvg_recon_ebundle_options eo;
     mvg_recon_kinf_info kinf;
-    mvg_real v0[3], v[3], K[9], Kk[9], *dmax;
+    mvg_real v0[3], v[3], K[9], Kk[9], Ni[9], *dmax;
     int *vc, *tptr, *tobs, nv, np, k, j, ref = -1, nax = 0;
     size_t mark;
     mvg_status st;
@@ -365,6 +440,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         goto fail;
     }
     if (r.proj.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
+    pl_normalize(t, &pr, Ni);
 
     /* ---- stage 2 */
     if (pl_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
@@ -406,6 +482,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         }
         (void)v0;
         if (!found) { st = MVG_ENOTPD; goto fail; }
+        for (j = 0; j < r.search.n_kept; j++) pl_denormalize_k(Ni, r.search.kept_K[j]);
     }
     /* sort the pool by eq. (5) (insertion sort, at most 16) */
     for (j = 1; j < nc; j++) {
@@ -443,6 +520,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
             st = mvg_recon_upgrade(t, &pr, cK[ci], cv[ci], &eu, ws);
             if (st == MVG_ENOMEM) goto fail;
             if (st != MVG_OK) continue;
+            pl_denormalize_k(Ni, eu.K);          /* R, t, X are the same */
             {   /* Delta_2: the stage-5 cameras with re-triangulated points */
                 size_t m5 = mvg_arena_mark(ws);
                 mvg_euclidean e5 = eu;
