@@ -59,7 +59,10 @@ typedef struct mvg_kanatani_options {
                                        mvg_recon_search on the same
                                        projective reconstruction)           */
     mvg_recon_search_options search;   /* for the fallback (p2e.flags are set
-                                       from flags)                          */
+                                       from flags); when the fallback runs
+                                       and finds no plane the route fails
+                                       with its status (report
+                                       search_status)                       */
     int flags;                      /* MVG_RECON_ZERO_SKEW |
                                        MVG_RECON_SQUARE_PIXELS for the bundle */
     int run_bundle;                 /* nonzero (default): the bundle         */

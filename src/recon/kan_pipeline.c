@@ -232,9 +232,12 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
      * cheiral LP (§9) and the search of the region it bounds, each
      * candidate refined by §7 (mvg_recon_search). */
     if (r.daq_poor && o->search_fallback && pr.ref_view >= 0) {
-        mvg_real v0[3], v[3], Kr[9];
+        mvg_real v0[3], v[3], Kr[9], Ni[9];
         mvg_recon_search_options so = o->search;
         so.p2e.flags = o->flags;
+        /* as in mvg_reconstruct_uncalibrated: stages 2-5 in normalized
+         * image coordinates (K of order 1), K back to pixels after */
+        mvg__recon_normalize(t, &pr, Ni);
         st = mvg_recon_quasi_affine(t, &pr, v0, &r.cheiral, ws);
         if (st == MVG_ENOMEM) goto fail;
         if (st == MVG_OK) st = mvg_recon_search(t, &pr, v0, &so, Kr, v, &r.search, ws);
@@ -243,8 +246,17 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
             st = mvg_recon_upgrade(t, &pr, Kr, v, &eu, ws);
             if (st == MVG_ENOMEM) goto fail;
             r.searched = st == MVG_OK;
+            if (r.searched) mvg__recon_denormalize_k(Ni, eu.K);
         }
+        for (k = 0; k < r.search.n_kept; k++) mvg__recon_denormalize_k(Ni, r.search.kept_K[k]);
         r.search_status = st;
+        if (!r.searched) {
+            /* pr is now in the search's frame, not the DAQ's, and a poor
+             * DAQ start would end in a wrong basin (docs/bench/daq.md):
+             * say that neither worked */
+            if (st == MVG_OK) st = MVG_ENOTPD;
+            goto fail;
+        }
     }
     if (!r.searched && !daq_ok) {
         st = r.daq_status;              /* neither DAQ nor the search */

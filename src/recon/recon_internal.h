@@ -64,4 +64,14 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
                            const mvg_recon_ebundle_report *eb, int ref,
                            mvg_reconstruct_result *res, int *cnt);
 
+
+/* The projective reconstruction moved to normalized image coordinates
+ * x' = N x (centroid 0, mean distance sqrt 2 over t's observations) by
+ * P' = N P diag(N^-1, 1), X' = diag(N, 1) X (the reference camera stays
+ * (I | 0), cameras and points rescaled to unit norm); Ni = N^-1.  A K found
+ * in that frame is K' = N K: mvg__recon_denormalize_k gives K = N^-1 K'
+ * (K33 = 1).  R, t and points of an upgrade are the same in both frames. */
+void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9]);
+void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
+
 #endif

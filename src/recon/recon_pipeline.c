@@ -259,7 +259,7 @@ static int pl_stage(const mvg_reconstruct_options *o, mvg_reconstruct_report *r,
  * camera (I | 0).  Then K' = N K: the §8 system and the §7 LM see a K of
  * order 1 instead of pixel units (cond(K R K^-1) ~ cond(K)^2, beyond float
  * precision at 1000 px), and a K found there is K = N^-1 K'.  Ni = N^-1. */
-static void pl_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9])
+void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9])
 {
     mvg_real cx = 0, cy = 0, d = 0, sc = 1, N[9], A[9], B[9], Nir[9];
     int k, i, j, n = 0;
@@ -318,7 +318,7 @@ static void pl_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9]
 }
 
 /* K = N^-1 K' (the normalized K back to pixels), K33 = 1 */
-static void pl_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
+void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
 {
     mvg_real T[9];
     int k;
@@ -440,7 +440,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         goto fail;
     }
     if (r.proj.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
-    pl_normalize(t, &pr, Ni);
+    mvg__recon_normalize(t, &pr, Ni);
 
     /* ---- stage 2 */
     if (pl_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
@@ -482,7 +482,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         }
         (void)v0;
         if (!found) { st = MVG_ENOTPD; goto fail; }
-        for (j = 0; j < r.search.n_kept; j++) pl_denormalize_k(Ni, r.search.kept_K[j]);
+        for (j = 0; j < r.search.n_kept; j++) mvg__recon_denormalize_k(Ni, r.search.kept_K[j]);
     }
     /* sort the pool by eq. (5) (insertion sort, at most 16) */
     for (j = 1; j < nc; j++) {
@@ -520,7 +520,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
             st = mvg_recon_upgrade(t, &pr, cK[ci], cv[ci], &eu, ws);
             if (st == MVG_ENOMEM) goto fail;
             if (st != MVG_OK) continue;
-            pl_denormalize_k(Ni, eu.K);          /* R, t, X are the same */
+            mvg__recon_denormalize_k(Ni, eu.K);          /* R, t, X are the same */
             {   /* Delta_2: the stage-5 cameras with re-triangulated points */
                 size_t m5 = mvg_arena_mark(ws);
                 mvg_euclidean e5 = eu;
