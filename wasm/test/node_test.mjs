@@ -40,24 +40,40 @@ for (const [name, args] of scenes) {
   check(sc.tracks.obs.length === tr.obs.length && smax <= 1e-12, `${name}: wasm synth = native synth (libm may differ in the last bit) (max rel ${smax.toExponential(2)})`);
   const r = mvg.reconstruct(tr, {});
   const Kn = nat.K.flat();
-  let worst = 0, identical = true;
-  const cmp = (a, b) => { if (a !== b) identical = false; if (b !== 0 || a !== 0) worst = Math.max(worst, Math.abs(a - b) / Math.max(Math.abs(b), 1)); };
-  for (let i = 0; i < 9; i++) cmp(r.K[i], Kn[i]);
-  cmp(r.rms, nat.rms_px);
+  let worst = 0, identical = true, worstWhat = '';
+  const cmp = (a, b, what) => {
+    if (a !== b) identical = false;
+    if (b !== 0 || a !== 0) {
+      const d = Math.abs(a - b) / Math.max(Math.abs(b), 1);
+      if (d > worst) { worst = d; worstWhat = what; }
+    }
+  };
+  for (let i = 0; i < 9; i++) cmp(r.K[i], Kn[i], 'K');
+  // The RMS is at a minimum of the bundle's cost: first-order insensitive to
+  // where, within its stopping rule, each build stopped - it must agree to
+  // rounding (libm differs in the last bit between the builds); noise-free
+  // the RMS is itself a rounding error (~1e-12 px), hence the absolute term.
+  check(Math.abs(r.rms - nat.rms_px) <= 1e-12 * nat.rms_px + 1e-10,
+    `${name}: RMS ${nat.rms_px.toExponential(3)} px agrees with native to ${Math.abs(r.rms - nat.rms_px).toExponential(2)} px`);
   const sd = nat.K_std;
-  cmp(r.Kstd.ku, sd.k_u); cmp(r.Kstd.kv, sd.k_v); cmp(r.Kstd.s, sd.skew); cmp(r.Kstd.pu, sd.p_u); cmp(r.Kstd.pv, sd.p_v);
+  cmp(r.Kstd.ku, sd.k_u, 'Kstd'); cmp(r.Kstd.kv, sd.k_v, 'Kstd'); cmp(r.Kstd.s, sd.skew, 'Kstd'); cmp(r.Kstd.pu, sd.p_u, 'Kstd'); cmp(r.Kstd.pv, sd.p_v, 'Kstd');
   nat.views.forEach((v, i) => {
     check(r.cameras[i].ok === v.ok, `${name}: view ${i} ok flag`);
     if (!v.ok) return;
-    v.R.flat().forEach((x, k) => cmp(r.cameras[i].R[k], x));
-    v.t.forEach((x, k) => cmp(r.cameras[i].t[k], x));
-    cmp(r.cameras[i].rms, v.rms_px);
+    v.R.flat().forEach((x, k) => cmp(r.cameras[i].R[k], x, 'R'));
+    v.t.forEach((x, k) => cmp(r.cameras[i].t[k], x, 't'));
+    cmp(r.cameras[i].rms, v.rms_px, 'view RMS');
   });
   let npts = 0;
-  for (const p of nat.points) { npts++; p.X.forEach((x, k) => cmp(r.points.X[3 * p.track + k], x)); }
+  for (const p of nat.points) { npts++; p.X.forEach((x, k) => cmp(r.points.X[3 * p.track + k], x, 'X')); }
   check(npts === r.points.ok.reduce((a, b) => a + b, 0), `${name}: same points estimated (${npts})`);
-  // relative to max(|x|, 1): pixel, rotation and unit-scale quantities
-  check(worst <= 1e-9, `${name}: K, Kstd, R, t, X, RMS agree with native to ${worst.toExponential(2)} (${identical ? 'bit-identical' : 'not bit-identical'})`);
+  // Relative to max(|x|, 1): pixel, rotation and unit-scale quantities.  The
+  // parameters themselves are only determined to the bundle's stopping rule
+  // (relative cost decrease ftol = 1e-12, src/recon/recon_ebundle.c): with
+  // n ~ 1600 residuals that leaves them ~sqrt(2 ftol n) ~ 6e-5 of their
+  // standard deviation, itself <= 1e-3 of their size here, so two builds whose
+  // libm differs in the last bit may stop ~1e-7 apart.
+  check(worst <= 1e-7, `${name}: K, Kstd, R, t, X agree with native to ${worst.toExponential(2)}, worst in ${worstWhat} (${identical ? 'bit-identical' : 'not bit-identical'})`);
   if (!identical) allIdentical = false;
   check(nat.status === r.report.status, `${name}: status ${r.report.status}`);
 }
