@@ -172,6 +172,56 @@ static void test_table2_same_optimum(void **state)
     assert_near(KO.res.K[0] / KO.res.K[4], 0.9, 0.01);
 }
 
+/* mvg_reconstruct with the method option runs the same route: the same K,
+ * RMS and points as mvg_kanatani_reconstruct; with HARTLEY the same as
+ * mvg_reconstruct_uncalibrated; an unknown method is refused, and
+ * mvg_reconstruct_uncalibrated refuses any method but HARTLEY. */
+static void test_pipeline_method_option(void **state)
+{
+    mvg_synth_options so;
+    mvg_kanatani_report kr;
+    mvg_reconstruct_options ro;
+    mvg_reconstruct_report rr;
+    tu_arena ta;
+    size_t need;
+    int k;
+    (void)state;
+    mvg_synth_options_table2(&so);
+    so.sigma = 1;
+    rs_make(&S, &so, 2, 0);
+    assert_ok(run_kanatani(&S.tracks, NULL, &KO, &kr));
+    mvg_reconstruct_options_default(&ro);
+    ro.method = MVG_RECON_METHOD_FACTORIZATION;
+    assert_int_equal(mvg_reconstruct_workspace(&S.tracks, &ro), 0);
+    need = mvg_reconstruct_method_workspace(&S.tracks, &ro);
+    assert_true(need > 0);
+    out_init(&HO);
+    tu_arena_open(&ta, need);
+    assert_status(mvg_reconstruct_uncalibrated(&S.tracks, &ro, &HO.res, &rr, &ta.a), MVG_EINVAL);
+    assert_ok(mvg_reconstruct(&S.tracks, &ro, &HO.res, &rr, &ta.a));
+    tu_arena_close(&ta, 0);
+    for (k = 0; k < 9; k++) assert_true(HO.res.K[k] == KO.res.K[k]);
+    for (k = 0; k < 3 * S.m; k++) assert_true(HO.X[k] == KO.X[k]);
+    assert_true(HO.res.rms == KO.res.rms);
+    assert_int_equal(rr.stage, 3);
+    assert_true(rr.rms_stage6 == kr.rms_final);
+    assert_int_equal(rr.ebundle.iterations, kr.ebundle.iterations);
+    /* HARTLEY through mvg_reconstruct = mvg_reconstruct_uncalibrated */
+    ro.method = MVG_RECON_METHOD_HARTLEY;
+    hartley_route(&S.tracks, &KO);
+    out_init(&HO);
+    tu_arena_open(&ta, mvg_reconstruct_method_workspace(&S.tracks, &ro));
+    assert_ok(mvg_reconstruct(&S.tracks, &ro, &HO.res, &rr, &ta.a));
+    tu_arena_close(&ta, 0);
+    for (k = 0; k < 9; k++) assert_true(HO.res.K[k] == KO.res.K[k]);
+    assert_int_equal(rr.stage, 6);
+    ro.method = 7;
+    assert_int_equal(mvg_reconstruct_method_workspace(&S.tracks, &ro), 0);
+    tu_arena_open(&ta, 1 << 16);
+    assert_status(mvg_reconstruct(&S.tracks, &ro, &HO.res, &rr, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
+}
+
 static int stop_at_stage_2(void *u, int stage)
 {
     (void)u;
@@ -333,6 +383,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table2_same_optimum),
+        cmocka_unit_test(test_pipeline_method_option),
         cmocka_unit_test(test_inputs),
         cmocka_unit_test(test_house),
     };

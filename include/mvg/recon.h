@@ -419,11 +419,30 @@ typedef struct mvg_reconstruct_options {
     mvg_recon_projective_options proj;
     mvg_recon_search_options search;
     mvg_recon_ebundle_options ebundle;
-    /* Optional: called at the start of each stage (1..6); nonzero return
+    /* Optional: called at the start of each stage (1..6; with the
+     * factorization method 1 projective, 2 DAQ, 3 bundle); nonzero return
      * stops the run with MVG_ECALLBACK. */
     int (*progress)(void *user, int stage);
     void *progress_user;
+    int method;               /* for mvg_reconstruct (below):
+                                 MVG_RECON_METHOD_HARTLEY (default): stages
+                                 1-6, mvg_reconstruct_uncalibrated.
+                                 MVG_RECON_METHOD_FACTORIZATION: Kanatani's
+                                 route, mvg_kanatani_reconstruct
+                                 (mvg/kanatani.h) with its defaults and this
+                                 struct's flags, run_bundle, proj (for
+                                 missing tracks: the sequential projective
+                                 stage replaces factorization), search and
+                                 ebundle; the report then holds stage,
+                                 tracks, cheiral and search (of its
+                                 fallback), ebundle and rms_stage6 - call
+                                 mvg_kanatani_reconstruct for its own report.
+                                 mvg_reconstruct_uncalibrated and its
+                                 workspace query accept only HARTLEY      */
 } mvg_reconstruct_options;
+
+#define MVG_RECON_METHOD_HARTLEY       0
+#define MVG_RECON_METHOD_FACTORIZATION 1
 
 /* Caller-owned arrays (n = n_views, m = n_tracks). */
 typedef struct mvg_reconstruct_result {
@@ -469,6 +488,16 @@ typedef struct mvg_reconstruct_report {
 } mvg_reconstruct_report;
 
 void mvg_reconstruct_options_default(mvg_reconstruct_options *o);
+
+/* The uncalibrated pipeline with the method options->method chooses:
+ * mvg_reconstruct_uncalibrated or Kanatani's route (see the method field).
+ * Same result, same statuses (MVG_EINVAL also for an unknown method).  In
+ * its own object file (src/recon/recon_method.c): a program that calls
+ * only mvg_reconstruct_uncalibrated does not link Kanatani's code. */
+size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
+mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                           mvg_reconstruct_result *res, mvg_reconstruct_report *rep,
+                           mvg_arena *ws);
 /* Upper bound of the arena bytes (0: invalid input, SIZE_MAX: overflow). */
 size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
 
@@ -479,7 +508,8 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
  * report's planes (cheiral, search) are in that frame, its K in pixels.  The result is in the frame of its reference view (the first
  * estimated view: R = I, t = 0), at the scale the projective frame gave.
  * @return MVG_OK (read report->warnings); MVG_EINVAL (NULL, size mismatch,
- *   NaN/Inf or out-of-range observation: report->tracks says which);
+ *   NaN/Inf or out-of-range observation: report->tracks says which;
+ *   options->method not MVG_RECON_METHOD_HARTLEY);
  *   MVG_EDEGENERATE (fewer than 3 usable views, too few tracks, coplanar
  *   points or identical views leaving the initial pair undetermined, ...;
  *   report->warnings and report->stage say what); MVG_ENOTPD (no plane of

@@ -34,6 +34,7 @@ void mvg_reconstruct_options_default(mvg_reconstruct_options *o)
     mvg_recon_ebundle_options_default(&o->ebundle);
     o->progress = NULL;
     o->progress_user = NULL;
+    o->method = MVG_RECON_METHOD_HARTLEY;
 }
 
 static size_t pl_arrays(int nv, int np)
@@ -63,6 +64,7 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
+    if (o->method != MVG_RECON_METHOD_HARTLEY) return 0;   /* mvg_reconstruct */
     nv = t->n_views;
     np = t->n_tracks;
     no = t->n_obs;
@@ -353,6 +355,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
+    if (o->method != MVG_RECON_METHOD_HARTLEY) return MVG_EINVAL;   /* mvg_reconstruct */
     memset(&r, 0, sizeof r);
     r.short_view = -1;
     r.identical[0] = r.identical[1] = -1;

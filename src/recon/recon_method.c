@@ -1,0 +1,83 @@
+/* src/recon/recon_method.c - mvg_reconstruct: the uncalibrated pipeline
+ * with the method chosen by mvg_reconstruct_options.method (Hartley's
+ * route, or Kanatani's factorization route).  A separate unit so that a
+ * program calling mvg_reconstruct_uncalibrated alone (a firmware) does not
+ * link Kanatani's code: the choice costs ~20 KB of flash on Cortex-M7. */
+#include <string.h>
+#include "mvg/recon.h"
+#include "mvg/kanatani.h"
+
+/* method FACTORIZATION: Kanatani's options from the pipeline's */
+static void rm_kan_options(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                           mvg_kanatani_options *ko)
+{
+    mvg_kanatani_options_default(ko);
+    if (t->n_obs != t->n_views * t->n_tracks) ko->projective = MVG_KAN_PROJ_SEQUENTIAL;
+    ko->seq = o->proj;
+    ko->search = o->search;
+    ko->flags = o->flags;
+    ko->run_bundle = o->run_bundle;
+    ko->ebundle = o->ebundle;
+    ko->progress = o->progress;
+    ko->progress_user = o->progress_user;
+}
+
+/* method FACTORIZATION: run mvg_kanatani_reconstruct and report what has
+ * a counterpart in the pipeline's report */
+static mvg_status rm_kanatani(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                              mvg_reconstruct_result *res, mvg_reconstruct_report *rep,
+                              mvg_arena *ws)
+{
+    mvg_kanatani_options ko;
+    mvg_kanatani_report kr;
+    mvg_reconstruct_report r;
+    mvg_status st;
+    rm_kan_options(t, o, &ko);
+    memset(&kr, 0, sizeof kr);
+    st = mvg_kanatani_reconstruct(t, &ko, res, &kr, ws);
+    memset(&r, 0, sizeof r);
+    r.short_view = -1;
+    r.identical[0] = r.identical[1] = -1;
+    r.cheiral = kr.cheiral;
+    r.search = kr.search;
+    r.stage = kr.stage;
+    r.tracks = kr.tracks;
+    r.ebundle = kr.ebundle;
+    r.rms_stage6 = kr.rms_final;
+    if (ko.projective == MVG_KAN_PROJ_SEQUENTIAL) r.proj = kr.seq;
+    if (t->n_views < 3) r.warnings |= MVG_RECON_W_FEW_VIEWS;
+    if (kr.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
+    if (rep) *rep = r;
+    return st;
+}
+
+size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
+{
+    mvg_reconstruct_options od;
+    mvg_kanatani_options ko;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return 0;
+    if (!o) {
+        mvg_reconstruct_options_default(&od);
+        o = &od;
+    }
+    if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_workspace(t, o);
+    if (o->method != MVG_RECON_METHOD_FACTORIZATION) return 0;
+    rm_kan_options(t, o, &ko);
+    return mvg_kanatani_reconstruct_workspace(t, &ko);
+}
+
+mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                           mvg_reconstruct_result *res, mvg_reconstruct_report *rep,
+                           mvg_arena *ws)
+{
+    mvg_reconstruct_options od;
+    if (!t || !res || !ws) return MVG_EINVAL;
+    if (!o) {
+        mvg_reconstruct_options_default(&od);
+        o = &od;
+    }
+    if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated(t, o, res, rep, ws);
+    if (o->method != MVG_RECON_METHOD_FACTORIZATION) return MVG_EINVAL;
+    return rm_kanatani(t, o, res, rep, ws);
+}
