@@ -82,6 +82,31 @@ static void test_inv_singular(void **state)
     assert_true(tu_all_equal(Ai, 9, 11));
 }
 
+/* A adj(A) = adj(A) A = det(A) I, also for a singular A (rank 2: adj has
+ * rank 1 and is not zero) */
+static void test_adj(void **state)
+{
+    mvg_rng r;
+    mvg_real A[9], C[9], P[9], Q[9], d;
+    int t, k;
+    (void)state;
+    mvg_rng_seed(&r, 5);
+    for (t = 0; t < 20; t++) {
+        tu_rand_mat(&r, 3, 3, A, 3);
+        if (t == 19)
+            for (k = 0; k < 3; k++) A[6 + k] = A[k] + 2 * A[3 + k];     /* singular */
+        mvg_adj3(A, C);
+        mvg_mul3(A, C, P);
+        mvg_mul3(C, A, Q);
+        d = mvg_det3(A);
+        for (k = 0; k < 9; k++) {
+            assert_near(P[k], k % 4 == 0 ? d : 0, 64 * MVG_EPS);
+            assert_near(Q[k], k % 4 == 0 ? d : 0, 64 * MVG_EPS);
+        }
+    }
+    assert_true(MVG_M(fabs)(C[0]) + MVG_M(fabs)(C[4]) + MVG_M(fabs)(C[8]) > 0);
+}
+
 static void test_vec_ops(void **state)
 {
     const mvg_real a[3] = {1, 2, 3}, b[3] = {-2, 0, 5};
@@ -141,6 +166,7 @@ int main(void)
         cmocka_unit_test(test_det_inv_exact),
         cmocka_unit_test(test_inv_random),
         cmocka_unit_test(test_inv_singular),
+        cmocka_unit_test(test_adj),
         cmocka_unit_test(test_vec_ops),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -111,8 +111,9 @@ size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatan
 /* Projective factorization (or the sequential stage), DAQ upgrading,
  * Euclidean bundle adjustment.  The result is in the frame of its
  * reference view (R = I, t = 0): the projective stage's reference, or the
- * first estimated view; the scale is that of mvg_daq_upgrade (unit RMS
- * spread of the points) before the bundle.  res arrays as in
+ * first estimated view; the scale is that of the start the bundle refines
+ * (mvg_daq_upgrade's unit RMS spread of the points, or the upgrade of the
+ * search fallback), the bundle holding it.  res arrays as in
  * mvg_reconstruct_result (C and view_rms may be NULL).
  * @return MVG_OK; MVG_EINVAL (NULL, size mismatch, invalid tracks, a
  *   track missing from a view with the factorization, bad options);

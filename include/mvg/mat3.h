@@ -8,6 +8,9 @@ extern "C" {
 
 /* det A by cofactors (may under/overflow for extreme scales). */
 mvg_real mvg_det3(const mvg_real A[9]);
+/* adj = adjugate of A (transposed cofactors), A adj = det(A) I; exact
+ * products, no scaling; adj must not alias A. */
+void mvg_adj3(const mvg_real A[9], mvg_real adj[9]);
 /* Ainv = A^-1 (may alias A).  MVG_ESINGULAR when |det| <= 8*MVG_EPS*
  * prod of row norms (scale invariant; A is first scaled by a power of two
  * so det cannot under/overflow); MVG_EINVAL on NULL or non-finite input;

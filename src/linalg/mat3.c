@@ -7,6 +7,20 @@ mvg_real mvg_det3(const mvg_real A[9])
            A[2] * (A[3] * A[7] - A[4] * A[6]);
 }
 
+void mvg_adj3(const mvg_real A[9], mvg_real c[9])
+{
+    /* c = cof(A)^T, so A c = c A = det(A) I */
+    c[0] = A[4] * A[8] - A[5] * A[7];
+    c[1] = A[2] * A[7] - A[1] * A[8];
+    c[2] = A[1] * A[5] - A[2] * A[4];
+    c[3] = A[5] * A[6] - A[3] * A[8];
+    c[4] = A[0] * A[8] - A[2] * A[6];
+    c[5] = A[2] * A[3] - A[0] * A[5];
+    c[6] = A[3] * A[7] - A[4] * A[6];
+    c[7] = A[1] * A[6] - A[0] * A[7];
+    c[8] = A[0] * A[4] - A[1] * A[3];
+}
+
 mvg_status mvg_inv3(const mvg_real A[9], mvg_real Ainv[9])
 {
     mvg_real c[9], B[9], det, scale = MVG_R(1.0), inv, mx = MVG_R(0.0), s;
@@ -20,16 +34,7 @@ mvg_status mvg_inv3(const mvg_real A[9], mvg_real Ainv[9])
     (void)MVG_M(frexp)(mx, &e);
     for (i = 0; i < 9; i++) B[i] = MVG_M(ldexp)(A[i], -e);
     A = B;
-    /* adjugate: c = cof(A)^T, so A c = det(A) I */
-    c[0] = A[4] * A[8] - A[5] * A[7];
-    c[1] = A[2] * A[7] - A[1] * A[8];
-    c[2] = A[1] * A[5] - A[2] * A[4];
-    c[3] = A[5] * A[6] - A[3] * A[8];
-    c[4] = A[0] * A[8] - A[2] * A[6];
-    c[5] = A[2] * A[3] - A[0] * A[5];
-    c[6] = A[3] * A[7] - A[4] * A[6];
-    c[7] = A[1] * A[6] - A[0] * A[7];
-    c[8] = A[0] * A[4] - A[1] * A[3];
+    mvg_adj3(A, c);
     det = A[0] * c[0] + A[1] * c[3] + A[2] * c[6];
     for (i = 0; i < 3; i++) scale *= mvg_norm3(A + 3 * i);    /* Hadamard bound */
     if (!(MVG_M(fabs)(det) > MVG_R(8.0) * MVG_EPS * scale)) return MVG_ESINGULAR;

@@ -146,9 +146,7 @@ static mvg_status rot_from(const mvg_real *X, int ncol, mvg_real R[9], mvg_arena
             for (k = 0; k < 3; k++) a += V[i * 3 + k] * U[j * 3 + k];
             D[i * 3 + j] = a;
         }
-    det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6])
-        + D[2] * (D[3] * D[7] - D[4] * D[6]);
-    det = det < 0 ? MVG_R(-1.0) : MVG_R(1.0);
+    det = mvg_det3(D) < 0 ? MVG_R(-1.0) : MVG_R(1.0);
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             R[i * 3 + j] = U[i * 3 + 0] * V[j * 3 + 0] + U[i * 3 + 1] * V[j * 3 + 1]
@@ -254,9 +252,7 @@ mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
     T[2] = T[6] = tau[4] / SQRT2;
     T[1] = T[3] = tau[5] / SQRT2;
     if (model != MVG_AFFINE_ORTHOGRAPHIC) {
-        mvg_real det = T[0] * (T[4] * T[8] - T[5] * T[7]) - T[1] * (T[3] * T[8] - T[5] * T[6])
-                     + T[2] * (T[3] * T[7] - T[4] * T[6]);
-        if (det < 0)
+        if (mvg_det3(T) < 0)
             for (i = 0; i < 9; i++) T[i] = -T[i];
     }
     /* Step 6: eigen-decomposition of T. */

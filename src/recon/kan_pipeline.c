@@ -295,24 +295,6 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         memcpy(eu.view_ok, sh.view_ok, (size_t)nv);
         memcpy(eu.point_ok, sh.point_ok, (size_t)np);
     }
-    {
-        /* the scene to unit RMS point distance from the reference camera
-         * (images unchanged): the bundle's normal equations, and its
-         * covariance in float, depend on that scale */
-        mvg_real ss = 0;
-        int j, cnt_pts = 0;
-        for (j = 0; j < np; j++)
-            if (eu.point_ok[j]) {
-                ss += eu.X[3 * j] * eu.X[3 * j] + eu.X[3 * j + 1] * eu.X[3 * j + 1] +
-                      eu.X[3 * j + 2] * eu.X[3 * j + 2];
-                cnt_pts++;
-            }
-        if (cnt_pts > 0 && ss > 0) {
-            mvg_real sc = 1 / MVG_M(sqrt)(ss / (mvg_real)cnt_pts);
-            for (j = 0; j < 3 * np; j++) eu.X[j] *= sc;
-            for (j = 0; j < 3 * nv; j++) eu.t[j] *= sc;
-        }
-    }
     r.rms_start = mvg__recon_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
     r.rms_final = r.rms_start;
 

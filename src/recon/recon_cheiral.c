@@ -20,16 +20,7 @@ static void cheiral_centre(const mvg_real P[12], mvg_real C[4])
         for (c = 0; c < 3; c++) A[3 * r + c] = P[4 * r + c];
         p[r] = P[4 * r + 3];
     }
-    /* adjugate = transpose of the cofactor matrix */
-    adj[0] = A[4] * A[8] - A[5] * A[7];
-    adj[1] = A[2] * A[7] - A[1] * A[8];
-    adj[2] = A[1] * A[5] - A[2] * A[4];
-    adj[3] = A[5] * A[6] - A[3] * A[8];
-    adj[4] = A[0] * A[8] - A[2] * A[6];
-    adj[5] = A[2] * A[3] - A[0] * A[5];
-    adj[6] = A[3] * A[7] - A[4] * A[6];
-    adj[7] = A[1] * A[6] - A[0] * A[7];
-    adj[8] = A[0] * A[4] - A[1] * A[3];
+    mvg_adj3(A, adj);
     for (r = 0; r < 3; r++) C[r] = -(adj[3 * r] * p[0] + adj[3 * r + 1] * p[1] + adj[3 * r + 2] * p[2]);
     C[3] = mvg_det3(A);
 }

@@ -141,15 +141,8 @@ static mvg_real eb_rms(const eb_ctx *c, int n)
 
 static size_t eb_ba_bytes(int nv, int np, int no)
 {
-    /* as in recon_projective.c: mvg_ba_workspace at 0 and 1 observation,
-     * extrapolated (its per-observation arrays are linear) */
-    mvg_ba_obs one;
     mvg_ba_problem pb;
-    size_t w0, w1;
     memset(&pb, 0, sizeof pb);
-    one.cam = 0;
-    one.point = 0;
-    one.x[0] = one.x[1] = 0;
     pb.n_cams = nv;
     pb.n_points = np;
     pb.shared_dim = 5;
@@ -158,12 +151,7 @@ static size_t eb_ba_bytes(int nv, int np, int no)
     pb.point_dim = 3;
     pb.project = eb_project;
     pb.plus = eb_plus;
-    pb.obs = &one;
-    w0 = mvg_ba_workspace(&pb, NULL);
-    pb.n_obs = 1;
-    w1 = mvg_ba_workspace(&pb, NULL);
-    if (w0 == 0 || w1 == 0 || w0 == SIZE_MAX || w1 == SIZE_MAX || w1 < w0) return SIZE_MAX;
-    return mvg_size_add(mvg_size_add(w0, mvg_size_mul((size_t)no, w1 - w0)), 23 * 16);
+    return mvg__ba_workspace_for(&pb, no);
 }
 
 /* reduced unknowns for the covariance: free shared + free camera tangent */
@@ -351,7 +339,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     mvg_ba_report br;
     eb_ctx c;
     mvg_real T[9], Ti[9], Kn[9], *xy, far = -1;
-    int *tptr, *tobs, k, j, n, nvo = 0;
+    int *tptr, *tobs, k, j, n, nvo = 0, escale = 0;
     size_t mark;
     mvg_status st;
 
@@ -442,6 +430,26 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         for (k = 0; k < 3; k++) c.x[5 + 12 * c.nv + 3 * j + k] = ok ? io->X[3 * j + k] : 0;
         c.fpt[j] = (unsigned char)!ok;
     }
+    {
+        /* the scene scaled by 2^-e so the RMS point distance from the
+         * reference camera is in [0.5, 1) (exact; undone on output): the
+         * normal equations and the covariance would otherwise depend on
+         * the frame's arbitrary scale, and in float fail for a far-off one */
+        mvg_real ss = 0;
+        int cntp = 0;
+        for (j = 0; j < c.np; j++)
+            if (!c.fpt[j]) {
+                const mvg_real *X = c.x + 5 + 12 * c.nv + 3 * j;
+                ss += X[0] * X[0] + X[1] * X[1] + X[2] * X[2];
+                cntp++;
+            }
+        escale = 0;
+        if (cntp > 0 && ss > 0 && mvg_all_finite(&ss, 1))
+            (void)MVG_M(frexp)(MVG_M(sqrt)(ss / (mvg_real)cntp), &escale);
+        for (k = 0; k < c.nv; k++)
+            for (j = 0; j < 3; j++) c.x[5 + 12 * k + 9 + j] = MVG_M(ldexp)(c.x[5 + 12 * k + 9 + j], -escale);
+        for (j = 0; j < 3 * c.np; j++) c.x[5 + 12 * c.nv + j] = MVG_M(ldexp)(c.x[5 + 12 * c.nv + j], -escale);
+    }
     /* gauge: the scale by the largest |t| coordinate of the view farthest
      * from the reference (relative to it) */
     c.scale_view = -1;
@@ -530,11 +538,11 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     for (k = 0; k < c.nv; k++) {
         if (c.vok && !c.vok[k]) continue;
         for (j = 0; j < 9; j++) io->R[9 * k + j] = c.x[5 + 12 * k + j];
-        for (j = 0; j < 3; j++) io->t[3 * k + j] = c.x[5 + 12 * k + 9 + j];
+        for (j = 0; j < 3; j++) io->t[3 * k + j] = MVG_M(ldexp)(c.x[5 + 12 * k + 9 + j], escale);
     }
     for (j = 0; j < c.np; j++)
         if (!c.fpt[j])
-            for (k = 0; k < 3; k++) io->X[3 * j + k] = c.x[5 + 12 * c.nv + 3 * j + k];
+            for (k = 0; k < 3; k++) io->X[3 * j + k] = MVG_M(ldexp)(c.x[5 + 12 * c.nv + 3 * j + k], escale);
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;

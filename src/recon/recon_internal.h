@@ -3,6 +3,7 @@
 #ifndef MVG_RECON_INTERNAL_H
 #define MVG_RECON_INTERNAL_H
 #include "mvg/recon.h"
+#include "mvg/ba.h"
 
 /* 1 if view i of pr is estimated */
 #define MVG__VIEW_OK(pr, i) (!(pr)->view_ok || (pr)->view_ok[i])
@@ -73,5 +74,13 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
  * (K33 = 1).  R, t and points of an upgrade are the same in both frames. */
 void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9]);
 void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
+
+
+/* Arena bytes of mvg_ba_solve for pb (dimensions and callbacks set; obs
+ * and n_obs are overwritten and left NULL / 0) with no observations:
+ * mvg_ba_workspace needs an observation list, so it is measured at 0 and
+ * 1 observation and extrapolated (its per-observation arrays are linear).
+ * SIZE_MAX when the query fails or overflows. */
+size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no);
 
 #endif

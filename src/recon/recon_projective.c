@@ -333,30 +333,37 @@ static size_t proj_tmp_reals(int nv, int np, int no)
     return 6 * v > 2 * tr ? 6 * v : 2 * tr;
 }
 
-static size_t proj_ba_bytes(int nv, int np, int no)
+size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no)
 {
     /* mvg_ba_workspace needs an observation list; its arrays are linear in
      * the number of observations, so measure with 0 and 1 observation and
      * extrapolate (plus the per-block rounding, 23 blocks of <= 15 bytes). */
     mvg_ba_obs one;
-    mvg_ba_problem pb;
     size_t w0, w1;
-    memset(&pb, 0, sizeof pb);
     one.cam = 0;
     one.point = 0;
     one.x[0] = one.x[1] = 0;
+    pb->obs = &one;
+    pb->n_obs = 0;
+    w0 = mvg_ba_workspace(pb, NULL);
+    pb->n_obs = 1;
+    w1 = mvg_ba_workspace(pb, NULL);
+    pb->obs = NULL;
+    pb->n_obs = 0;
+    if (w0 == 0 || w1 == 0 || w0 == SIZE_MAX || w1 == SIZE_MAX || w1 < w0) return SIZE_MAX;
+    return mvg_size_add(mvg_size_add(w0, mvg_size_mul((size_t)no, w1 - w0)), 23 * 16);
+}
+
+static size_t proj_ba_bytes(int nv, int np, int no)
+{
+    mvg_ba_problem pb;
+    memset(&pb, 0, sizeof pb);
     pb.n_cams = nv;
     pb.n_points = np;
     pb.cam_dim = 12;
     pb.point_dim = 4;
     pb.project = proj_project;
-    pb.obs = &one;
-    pb.n_obs = 0;
-    w0 = mvg_ba_workspace(&pb, NULL);
-    pb.n_obs = 1;
-    w1 = mvg_ba_workspace(&pb, NULL);
-    if (w0 == 0 || w1 == 0 || w0 == SIZE_MAX || w1 == SIZE_MAX || w1 < w0) return SIZE_MAX;
-    return mvg_size_add(mvg_size_add(w0, mvg_size_mul((size_t)no, w1 - w0)), 23 * 16);
+    return mvg__ba_workspace_for(&pb, no);
 }
 
 size_t mvg_recon_projective_workspace(const mvg_tracks *t,
