@@ -75,7 +75,7 @@ for t in $targets; do
     if [ -n "$bad" ]; then echo "- $t: **heap references**: $bad"; else echo "- $t: \`arm-none-eabi-nm -u libmvg.a\` lists none of: $HEAP_SYMS"; fi
 done
 echo "- the M7 minimal program below links with no syscall library (\`-nostartfiles\`, own"
-echo "  startup, newlib-nano libc/libm only for memcpy/memset/libm) and"
+echo "  startup, newlib-nano libc only for memcpy/memset; libm if a member is listed below) and"
 echo "  \`-Wl,--wrap=$(echo $HEAP_SYMS | tr ' ' ',')\` (\`--wrap=\` for each): any call to those"
 echo "  would leave \`__wrap_malloc\` & co. undefined and fail the link. It links."
 echo
@@ -102,20 +102,6 @@ echo "\`-flto\` (what a firmware built with link-time optimisation links; cross-
 echo "and constant propagation of the options structs). The summary line below is the"
 echo "plain build's."
 echo
-echo "The optimisation level is already the small one: the library objects at \`-O2\` make the"
-echo "M7 program ~10 KB larger; GCC 12's \`-Oz\` gives the same code as \`-Os\` here. No printf,"
-echo "no large static tables of the library's own (the largest, __log_data, is libm's), and the library's"
-echo "own code in the program (the libmvg.a row below) is about the 64 KB aim by itself, so the whole program"
-echo "is not brought under 64 KB by flags or by dropping dead code (--gc-sections already does): it would"
-echo "take smaller stages (the general LP solver is the largest object, for a 5-variable LP)"
-echo "or dropping libm users (sin/cos: the Euler-angle update of stage 6, Hartley §5; log:"
-echo "the search's Gaussian directions; libgcc's soft uint64-to-double: mvg_rng_uniform)."
-echo
-echo "Where the M7 program's flash goes (input sections kept by \`--gc-sections\`, from the link map"
-echo "$P.map; .text and .rodata):"
-echo
-echo "| from | bytes |"
-echo "|---|---:|"
 # input-section lines of the map: " .text.f  0xADDR  0xSIZE  object" (long
 # section names put address/size/object on the next line); printed as
 # "SIZE OBJECT" (decimal; mawk has no strtonum)
@@ -128,13 +114,52 @@ map_sections() {
             if (NF >= 4) { sz = $3; obj = $4 } else { if ((getline nx) <= 0) next; split(nx, a, " "); sz = a[2]; obj = a[3] }
             if (sz !~ /^0x/) next; n = hex(sz); if (n > 0) print n, obj }' "$1"
 }
-libm_members=$(map_sections $P.map | awk '$2 ~ /libm\.a\(/ { o = $2; sub(/.*\(lib_a-/, "", o); sub(/\.o\)$/, "", o); s[o] += $1 }
-     END { for (o in s) printf "%d %s\n", s[o], o }' | sort -nr | awk '{printf "%s%s %d", (NR>1?", ":""), $2, $1}')
-map_sections $P.map | awk -v libm="$libm_members" '{
+# members of a library archive kept in the program, "name bytes, ..." by size
+lib_members() { # map archive-regex
+    map_sections "$1" | awk -v re="$2" '$2 ~ re { o = $2; sub(/.*\(/, "", o); sub(/^lib_a-/, "", o); sub(/\.o\)$/, "", o); s[o] += $1 }
+        END { for (o in s) printf "%d %s\n", s[o], o }' | sort -nr | awk '{printf "%s%s %d", (NR>1?", ":""), $2, $1}'
+}
+libm_members=$(lib_members $P.map 'libm\.a\(')
+libgcc_members=$(lib_members $P.map 'libgcc\.a\(')
+libmvg_bytes=$(map_sections $P.map | awk '$2 ~ /libmvg\.a\(/ { t += $1 } END { print t + 0 }')
+read -r big_sz big_fn <<<"$(arm-none-eabi-nm -S --size-sort -t d $P | awk '$3 ~ /[tT]/' | tail -1 | awk '{print $2 + 0, $4}')"
+echo "The optimisation level is already the small one: the library objects at \`-O2\` make the"
+echo "M7 program ~10 KB larger; GCC 12's \`-Oz\` gives the same code as \`-Os\` here. No printf"
+echo "and no large static tables (the largest of the library's own is the 160 bytes of 2/pi that"
+echo "mvg_sincos reduces huge arguments with)."
+if [ -z "$libm_members" ]; then
+    echo "No libm: the library computes its elementary functions itself (src/core/mathfn.c, declared in"
+    echo "mvg/core.h: sin/cos for the Euler-angle update of stage 6, Hartley §5; log for the search's"
+    echo "Gaussian directions; log1p for the bundle's Cauchy loss; atan2, hypot, cbrt, frexp/ldexp),"
+    echo "about 1 ulp and tested against the C library (tests/test_mathfn.c); newlib's versions were 9.8 KB"
+    echo "of this program. sqrt is the FPU instruction (-fno-math-errno)."
+else
+    echo "libm members still linked: $libm_members."
+fi
+if [ -z "$libgcc_members" ]; then
+    echo "No libgcc either: mvg_rng_uniform builds its double from two 32-bit halves (the same value)"
+    echo "instead of a soft uint64-to-double conversion, and no 64-bit division is reached."
+else
+    echo "libgcc members linked: $libgcc_members."
+fi
+if [ $flash -le 65536 ]; then
+    echo "The program is under the 64 KB aim ($flash bytes, $((65536 - flash)) to spare)."
+else
+    echo "The program is $flash bytes, $((flash - 65536)) above the 64 KB aim; $libmvg_bytes of them are the"
+    echo "library's own code, so what remains is in the stages themselves (the largest function is"
+    echo "$big_fn, $big_sz bytes), not in flags, dead code (--gc-sections drops it) or runtime libraries."
+fi
+echo
+echo "Where the M7 program's flash goes (input sections kept by \`--gc-sections\`, from the link map"
+echo "$P.map; .text and .rodata):"
+echo
+echo "| from | bytes |"
+echo "|---|---:|"
+map_sections $P.map | awk -v libm="$libm_members" -v libgcc="$libgcc_members" -v libc="$(lib_members $P.map 'libc_nano\.a\(')" '{
         if ($2 ~ /libmvg\.a\(/) k = "libmvg.a (the library)"
         else if ($2 ~ /libm\.a/) k = "libm.a (newlib; members: " libm ")"
-        else if ($2 ~ /libc_nano/) k = "libc_nano.a (memcpy, memset, memmove, memcmp, errno)"
-        else if ($2 ~ /libgcc/) k = "libgcc.a (64-bit integer division, uint64-to-double conversion)"
+        else if ($2 ~ /libgcc/) k = "libgcc.a (" libgcc ")"
+        else if ($2 ~ /libc_nano/) k = "libc_nano.a (" libc ")"
         else k = "the program (startup, workload, main)"
         tot[k] += $1 }
      END { for (k in tot) printf "| %s | %d |\n", k, tot[k] }' | sort -t'|' -k3,3nr
@@ -162,7 +187,7 @@ echo '```'
 echo "$sdout"
 echo '```'
 if [ $sdrc -eq 2 ]; then echo "**Recursion in the call graph: the static bound does not hold.**"; fi
-echo "libc/libm leaves (memset, frexp, ...) have no stack information and count 0; the"
+echo "libc leaves (memset, memcpy, ...) have no stack information and count 0; the"
 echo "measured figures (painted stack on QEMU) include them."
 echo
 echo "| target | static worst case (bytes) | measured, 15x50 at 1 px (bytes) |"

@@ -1,4 +1,5 @@
-/* mvg/core.h - scalar type, status codes, workspace arena, PRNG, input checks.
+/* mvg/core.h - scalar type, status codes, workspace arena, elementary
+ * functions, PRNG, input checks.
  *
  * The core layer uses only <stddef.h>, <stdint.h>, <float.h>, <math.h> and
  * <string.h>.  Nothing here allocates, prints or keeps global state.
@@ -109,6 +110,36 @@ void mvg_arena_reset(mvg_arena *a, size_t mark);
 size_t mvg_arena_high_water(const mvg_arena *a);
 /* Bytes still free (ignoring alignment padding of the next block). */
 size_t mvg_arena_remaining(const mvg_arena *a);
+
+/* ------------------------------------------------- elementary functions */
+
+/* The elementary functions the library uses, in mvg_real (src/core/mathfn.c),
+ * so that a program linked with libmvg needs no libm: the library calls
+ * only these, sqrt and fabs (instructions on an FPU with -fno-math-errno).
+ * Same special values as C99's functions (NaN in, NaN out; signed zeros;
+ * Infs).  Accuracy against a correctly rounded result, over every finite
+ * argument: frexp, ldexp exact; hypot, cbrt, log, log1p, sin, cos about
+ * 1 ulp (argument reduction exact for any |x|); atan2 2 ulp.  No
+ * errno, no state. */
+/* x = m 2^*e, |m| in [0.5, 1); 0, Inf, NaN returned unchanged with *e = 0. */
+mvg_real mvg_frexp(mvg_real x, int *e);
+/* x 2^n (correctly rounded on underflow; Inf on overflow). */
+mvg_real mvg_ldexp(mvg_real x, int n);
+/* sqrt(x^2 + y^2) without overflow or underflow of the squares;
+ * Inf if either is infinite (even if the other is NaN). */
+mvg_real mvg_hypot(mvg_real x, mvg_real y);
+/* Real cube root (negative for negative x). */
+mvg_real mvg_cbrt(mvg_real x);
+/* Natural logarithm: NaN for x < 0, -Inf for +-0. */
+mvg_real mvg_log(mvg_real x);
+/* log(1 + x), accurate for tiny x: NaN for x < -1, -Inf for x = -1. */
+mvg_real mvg_log1p(mvg_real x);
+/* Angle of (x, y) in [-pi, pi], C99's quadrants and signed zeros. */
+mvg_real mvg_atan2(mvg_real y, mvg_real x);
+/* sin(x) and cos(x) together (NaN for Inf/NaN); s and c must not alias. */
+void mvg_sincos(mvg_real x, mvg_real *s, mvg_real *c);
+mvg_real mvg_sin(mvg_real x);
+mvg_real mvg_cos(mvg_real x);
 
 /* ---------------------------------------------------------------- PRNG */
 

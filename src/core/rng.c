@@ -48,9 +48,14 @@ mvg_real mvg_rng_uniform(mvg_rng *r)
 {
     /* 53 (or 24) high bits -> [0, 1) exactly representable */
 #ifdef MVG_REAL_FLOAT
-    return (mvg_real)(mvg_rng_u64(r) >> 40) * (mvg_real)(1.0f / 16777216.0f);
+    return (mvg_real)(uint32_t)(mvg_rng_u64(r) >> 40) * (mvg_real)(1.0f / 16777216.0f);
 #else
-    return (mvg_real)(mvg_rng_u64(r) >> 11) * (1.0 / 9007199254740992.0);
+    /* the 53-bit integer as 2^21 hi + lo, both converted exactly from 32
+     * bits and summed exactly: the same value as a 64-bit conversion,
+     * without libgcc's soft uint64-to-double on 32-bit targets */
+    uint64_t x = mvg_rng_u64(r) >> 11;
+    return ((mvg_real)(uint32_t)(x >> 21) * 2097152.0 + (mvg_real)(uint32_t)(x & 0x1fffffu))
+           * (1.0 / 9007199254740992.0);
 #endif
 }
 
@@ -71,7 +76,7 @@ mvg_real mvg_rng_gauss(mvg_rng *r)
         v = MVG_R(2.0) * mvg_rng_uniform(r) - MVG_R(1.0);
         s = u * u + v * v;
     } while (s >= MVG_R(1.0) || s == MVG_R(0.0));
-    f = MVG_M(sqrt)(MVG_R(-2.0) * MVG_M(log)(s) / s);
+    f = MVG_M(sqrt)(MVG_R(-2.0) * mvg_log(s) / s);
     r->spare = v * f;
     r->has_spare = 1;
     return u * f;

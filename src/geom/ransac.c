@@ -56,9 +56,9 @@ static int needed(int n_in, int n, int k, mvg_real conf, int cap)
     for (i = 0; i < k; i++) wk *= w;
     if (wk >= 1) return 1;
     if (wk <= 0) return cap;
-    den = MVG_M(log)(1 - wk);
+    den = mvg_log(1 - wk);
     if (!(den < 0)) return cap;
-    need = MVG_M(ceil)(MVG_M(log)(1 - conf) / den);
+    need = MVG_M(ceil)(mvg_log(1 - conf) / den);
     return need < (mvg_real)cap ? (int)need : cap;
 }
 

@@ -9,9 +9,9 @@ mvg_status mvg_rot_euler(const mvg_real a[3], mvg_real R[9])
 {
     mvg_real ct, st, cp, sp, ck, sk;
     if (!a || !R || !MVG__FINITE(a, 3)) return MVG_EINVAL;
-    ct = MVG_M(cos)(a[0]); st = MVG_M(sin)(a[0]);
-    cp = MVG_M(cos)(a[1]); sp = MVG_M(sin)(a[1]);
-    ck = MVG_M(cos)(a[2]); sk = MVG_M(sin)(a[2]);
+    mvg_sincos(a[0], &st, &ct);
+    mvg_sincos(a[1], &sp, &cp);
+    mvg_sincos(a[2], &sk, &ck);
     /* Rx(theta) Ry(phi) Rz(kappa), multiplied out */
     R[0] = cp * ck;                 R[1] = -cp * sk;                R[2] = sp;
     R[3] = ct * sk + st * sp * ck;  R[4] = ct * ck - st * sp * sk;  R[5] = -st * cp;
@@ -25,13 +25,13 @@ mvg_status mvg_rot_euler_angles(const mvg_real R[9], mvg_real a[3])
     if (!R || !a || !MVG__FINITE(R, 9)) return MVG_EINVAL;
     s = MVG_M(fmax)(MVG_R(-1.0), MVG_M(fmin)(MVG_R(1.0), R[2]));
     cphi = MVG_M(sqrt)(R[0] * R[0] + R[1] * R[1]);
-    out[1] = MVG_M(atan2)(s, cphi);
+    out[1] = mvg_atan2(s, cphi);
     if (cphi > 16 * MVG_EPS) {
-        out[0] = MVG_M(atan2)(-R[5], R[8]);
-        out[2] = MVG_M(atan2)(-R[1], R[0]);
+        out[0] = mvg_atan2(-R[5], R[8]);
+        out[2] = mvg_atan2(-R[1], R[0]);
     } else {  /* gimbal lock: theta := 0, row 2 of R = (sin k, cos k, 0) */
         out[0] = 0;
-        out[2] = MVG_M(atan2)(R[3], R[4]);
+        out[2] = mvg_atan2(R[3], R[4]);
     }
     memcpy(a, out, sizeof out);
     return MVG_OK;
@@ -59,8 +59,10 @@ mvg_status mvg_rot_rodrigues(const mvg_real w[3], mvg_real R[9])
         A = 1 - th2 / 6;
         B = MVG_R(0.5) - th2 / 24;
     } else {
-        A = MVG_M(sin)(th) / th;
-        B = (1 - MVG_M(cos)(th)) / th2;
+        mvg_real sn, cs;
+        mvg_sincos(th, &sn, &cs);
+        A = sn / th;
+        B = (1 - cs) / th2;
     }
     mvg_skew3(w, S);
     mvg_mul3(S, S, S2);
@@ -76,7 +78,7 @@ mvg_status mvg_rot_rodrigues_from(const mvg_real R[9], mvg_real w[3])
     if (st != MVG_OK || !w) return MVG_EINVAL;
     vn = MVG_M(sqrt)(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     /* angle = 2 atan2(|v|, w), w >= 0: angle in [0, pi] */
-    ang = 2 * MVG_M(atan2)(vn, q[0]);
+    ang = 2 * mvg_atan2(vn, q[0]);
     if (vn > 0) {
         w[0] = ang * q[1] / vn; w[1] = ang * q[2] / vn; w[2] = ang * q[3] / vn;
     } else {

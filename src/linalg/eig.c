@@ -167,8 +167,8 @@ mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
         return MVG_ENOMEM;
     }
     /* exact power-of-two scaling keeps every intermediate in range */
-    if (amax > 0) (void)MVG_M(frexp)(amax, &expo);
-    scale = MVG_M(ldexp)(MVG_R(1.0), -expo);
+    if (amax > 0) (void)mvg_frexp(amax, &expo);
+    scale = mvg_ldexp(MVG_R(1.0), -expo);
     for (i = 0; i < n; i++) {
         for (j = 0; j < i; j++) S[(size_t)j * ldn + i] = scale * A[(size_t)i * (size_t)lda + j];
         d[i] = scale * A[(size_t)i * (size_t)lda + i];
@@ -191,7 +191,7 @@ mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
         perm[k] = i;
     }
     for (k = 0; k < n; k++)
-        w[k] = MVG_M(ldexp)(d[perm[k]], expo);
+        w[k] = mvg_ldexp(d[perm[k]], expo);
     if (V)
         for (i = 0; i < n; i++)
             for (k = 0; k < n; k++)

@@ -31,15 +31,15 @@ mvg_status mvg_inv3(const mvg_real A[9], mvg_real Ainv[9])
     for (i = 0; i < 9; i++)
         if (MVG_M(fabs)(A[i]) > mx) mx = MVG_M(fabs)(A[i]);
     if (mx == MVG_R(0.0)) return MVG_ESINGULAR;
-    (void)MVG_M(frexp)(mx, &e);
-    for (i = 0; i < 9; i++) B[i] = MVG_M(ldexp)(A[i], -e);
+    (void)mvg_frexp(mx, &e);
+    for (i = 0; i < 9; i++) B[i] = mvg_ldexp(A[i], -e);
     A = B;
     mvg_adj3(A, c);
     det = A[0] * c[0] + A[1] * c[3] + A[2] * c[6];
     for (i = 0; i < 3; i++) scale *= mvg_norm3(A + 3 * i);    /* Hadamard bound */
     if (!(MVG_M(fabs)(det) > MVG_R(8.0) * MVG_EPS * scale)) return MVG_ESINGULAR;
     inv = MVG_R(1.0) / det;
-    s = MVG_M(ldexp)(MVG_R(1.0), -e);
+    s = mvg_ldexp(MVG_R(1.0), -e);
     for (i = 0; i < 9; i++) Ainv[i] = (c[i] * inv) * s;
     return MVG_OK;
 }

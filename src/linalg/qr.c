@@ -12,7 +12,7 @@ static mvg_real house_gen(int m, int k, mvg_real *A, int lda)
     if (k + 1 >= m) return MVG_R(0.0);
     xn = mvg__norm2_block(m - k - 1, 1, &MVG__AT(A, lda, k + 1, k), lda);
     if (xn == MVG_R(0.0)) return MVG_R(0.0);     /* H = I */
-    beta = MVG_M(hypot)(alpha, xn);
+    beta = mvg_hypot(alpha, xn);
     if (alpha > MVG_R(0.0)) beta = -beta;         /* no cancellation in alpha - beta */
     scal = MVG_R(1.0) / (alpha - beta);
     for (i = k + 1; i < m; i++) MVG__AT(A, lda, i, k) *= scal;

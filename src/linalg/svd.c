@@ -253,8 +253,8 @@ static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans, mv
     mvg_real scale, *dst = M > N ? s->H : s->G;
     /* exact power-of-two scaling of the working copy */
     s->expo = 0;
-    if (amax > 0) (void)MVG_M(frexp)(amax, &s->expo);
-    scale = MVG_M(ldexp)(MVG_R(1.0), -s->expo);
+    if (amax > 0) (void)mvg_frexp(amax, &s->expo);
+    scale = mvg_ldexp(MVG_R(1.0), -s->expo);
     /* dst = scaled B0 when it is to be QR-factored (M > N), else G = B0^T
      * (rows = columns of B0) */
     if ((M > N) != (trans != 0)) {
@@ -424,7 +424,7 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
         mvg_arena_reset(ws, mark);
         return MVG_ENOCONV;
     }
-    for (k = 0; k < p; k++) s[k] = MVG_M(ldexp)(w.sv[w.perm[k]], w.expo);
+    for (k = 0; k < p; k++) s[k] = mvg_ldexp(w.sv[w.perm[k]], w.expo);
     if (tall) {
         if (U) svd_left(&w, full, U, (size_t)ldu);
         if (V) svd_right(&w, V, (size_t)ldv);
@@ -485,7 +485,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
         s1 = w.sv[w.perm[n - 1]];
         s2 = n > 1 ? w.sv[w.perm[n - 2]] : 0;
         for (i = 0; i < n; i++) x[i] = w.Vt[(size_t)w.perm[n - 1] * (size_t)n + i];
-        if (smin) *smin = MVG_M(ldexp)(s1, w.expo);
+        if (smin) *smin = mvg_ldexp(s1, w.expo);
         r = n == 1 ? 0 : null_ratio(s1, s2, w.sv[w.perm[0]], m);
     } else {
         /* m < n: the last column of the full Q of A^T = Q R is orthogonal to

@@ -273,7 +273,7 @@ static mvg_real ba_loss(const mvg_ba_options *o, mvg_real s, mvg_real *drho)
         }
     case MVG_BA_LOSS_CAUCHY:
         *drho = 1 / (1 + s / a2);
-        return a2 * MVG_M(log1p)(s / a2);
+        return a2 * mvg_log1p(s / a2);
     case MVG_BA_LOSS_NONE:
     default:
         *drho = 1;

@@ -18,7 +18,7 @@ mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
                                  mvg_arena *ws)
 {
     mvg__lm_scratch s;
-    mvg_real *Dj, worst = 0, fmax = 0, h0 = MVG_M(cbrt)(MVG_EPS);
+    mvg_real *Dj, worst = 0, fmax = 0, h0 = mvg_cbrt(MVG_EPS);
     size_t mark, need;
     int m, n, i, j, wi = 0, wj = 0;
     mvg_status st = MVG_OK;

@@ -142,9 +142,9 @@ static mvg_real pow2_round(mvg_real v)
     int e;
     mvg_real f;
     if (!(v > 0) || !finite_bound(v)) return MVG_R(1.0);
-    f = MVG_M(frexp)(v, &e);            /* v = f 2^e, f in [0.5, 1) */
+    f = mvg_frexp(v, &e);            /* v = f 2^e, f in [0.5, 1) */
     if (f < MVG_R(0.70710678118654752)) e--;
-    return MVG_M(ldexp)(MVG_R(1.0), e);
+    return mvg_ldexp(MVG_R(1.0), e);
 }
 
 /* ---------------------------------------------------------------- scaling */

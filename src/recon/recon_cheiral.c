@@ -439,7 +439,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
                 if (g < 0 && -MVG_R(1.0) / g < tmax) tmax = -MVG_R(1.0) / g;
             }
             if (tmax == MVG_REAL_MAX) continue;       /* unbounded: skip */
-            u = MVG_M(cbrt)(mvg_rng_uniform(&rng));
+            u = mvg_cbrt(mvg_rng_uniform(&rng));
             for (k = 0; k < 3; k++) w[k] = tmax * u * d[k];
             /* back to the untranslated frame: v_rel = w / (1 - w.c) */
             {
@@ -517,8 +517,8 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
                 /* sc = 2^(f/2) by ldexp (pow would pull 8 KB of libm
                  * into an embedded image) */
                 mvg_real Kc[9], vc[3],
-                    sc = f % 2 == 0 ? MVG_M(ldexp)(MVG_R(1.0), f / 2)
-                                    : MVG_M(ldexp)(MVG_R(1.4142135623730951), (f - 1) / 2);
+                    sc = f % 2 == 0 ? mvg_ldexp(MVG_R(1.0), f / 2)
+                                    : mvg_ldexp(MVG_R(1.4142135623730951), (f - 1) / 2);
                 if (f == 0) continue;
                 for (k = 0; k < 3; k++) vc[k] = (k == 2 || pencil) ? sc * swv[j][k] : swv[j][k];
                 st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);

@@ -445,10 +445,10 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
             }
         escale = 0;
         if (cntp > 0 && ss > 0 && mvg_all_finite(&ss, 1))
-            (void)MVG_M(frexp)(MVG_M(sqrt)(ss / (mvg_real)cntp), &escale);
+            (void)mvg_frexp(MVG_M(sqrt)(ss / (mvg_real)cntp), &escale);
         for (k = 0; k < c.nv; k++)
-            for (j = 0; j < 3; j++) c.x[5 + 12 * k + 9 + j] = MVG_M(ldexp)(c.x[5 + 12 * k + 9 + j], -escale);
-        for (j = 0; j < 3 * c.np; j++) c.x[5 + 12 * c.nv + j] = MVG_M(ldexp)(c.x[5 + 12 * c.nv + j], -escale);
+            for (j = 0; j < 3; j++) c.x[5 + 12 * k + 9 + j] = mvg_ldexp(c.x[5 + 12 * k + 9 + j], -escale);
+        for (j = 0; j < 3 * c.np; j++) c.x[5 + 12 * c.nv + j] = mvg_ldexp(c.x[5 + 12 * c.nv + j], -escale);
     }
     /* gauge: the scale by the largest |t| coordinate of the view farthest
      * from the reference (relative to it) */
@@ -538,11 +538,11 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     for (k = 0; k < c.nv; k++) {
         if (c.vok && !c.vok[k]) continue;
         for (j = 0; j < 9; j++) io->R[9 * k + j] = c.x[5 + 12 * k + j];
-        for (j = 0; j < 3; j++) io->t[3 * k + j] = MVG_M(ldexp)(c.x[5 + 12 * k + 9 + j], escale);
+        for (j = 0; j < 3; j++) io->t[3 * k + j] = mvg_ldexp(c.x[5 + 12 * k + 9 + j], escale);
     }
     for (j = 0; j < c.np; j++)
         if (!c.fpt[j])
-            for (k = 0; k < 3; k++) io->X[3 * j + k] = MVG_M(ldexp)(c.x[5 + 12 * c.nv + 3 * j + k], escale);
+            for (k = 0; k < 3; k++) io->X[3 * j + k] = mvg_ldexp(c.x[5 + 12 * c.nv + 3 * j + k], escale);
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;

@@ -104,7 +104,7 @@ static mvg_status kinf_pass(const mvg_projective *pr, const mvg_real v[3], const
             mvg_arena_reset(ws, mark);
             return MVG_ESINGULAR;
         }
-        alpha = MVG_R(1.0) / MVG_M(cbrt)(d);     /* det B_i = 1 */
+        alpha = MVG_R(1.0) / mvg_cbrt(d);     /* det B_i = 1 */
         for (k = 0; k < 9; k++) B[k] *= alpha;
         if (mvg_inv3(B, G) != MVG_OK) {
             mvg_arena_reset(ws, mark);
@@ -191,7 +191,7 @@ mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
             mvg__plane_left(pr->P + 12 * i, v, B);
             d = mvg_det3(B);
             if (!isfinite(d) || d == 0) return MVG_ESINGULAR;
-            al = MVG_R(1.0) / MVG_M(cbrt)(d);
+            al = MVG_R(1.0) / mvg_cbrt(d);
             num += MVG_M(fabs)(al) * (MVG_M(fabs)(B[2]) + MVG_M(fabs)(B[5]));
             den += MVG_M(fabs)(al) * (MVG_M(fabs)(B[6]) + MVG_M(fabs)(B[7]));
         }

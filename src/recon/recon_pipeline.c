@@ -243,7 +243,7 @@ static void pl_axis(const mvg_euclidean *e, int ref, mvg_real axis[3], mvg_real 
         /* acos(c) as atan2(sqrt(1 - c^2), c): the same angle, and atan2 is
          * linked anyway (mvg_rot_rodrigues_from), acos would add ~0.9 KB of
          * libm to a firmware */
-        c = MVG_M(atan2)(MVG_M(sqrt)((1 - c) * (1 + c)), c) * 180 / MVG_PI;
+        c = mvg_atan2(MVG_M(sqrt)((1 - c) * (1 + c)), c) * 180 / MVG_PI;
         if (c > *spread) *spread = c;
     }
 }
