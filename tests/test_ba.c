@@ -109,6 +109,41 @@ static double cost_at(const mvg_ba_problem *pb, const mvg_ba_options *o, const m
     return (double)c;
 }
 
+/* CG's default residual target is sqrt(eps)/10: agreement with the dense
+ * solve is bounded by it, not by eps */
+#define CG_REL(dbl, flt) (MVG_EPS > 1e-10 ? (flt) : (dbl))
+
+/* The matrix-free solver (MVG_BA_CG) from the same start as the dense one:
+ * the same minimum (cost to rel_cost, every parameter to rel_x of its
+ * size), in a smaller arena when the problem has many observations per
+ * parameter.  Returns the CG report. */
+static mvg_ba_report cg_vs_dense(const mvg_ba_problem *pb, const mvg_ba_options *o0,
+                                 const mvg_real *x0, size_t nx, double rel_cost, double rel_x)
+{
+    mvg_real xd[3 + 12 * 8 + 4 * 80], xc[3 + 12 * 8 + 4 * 80];
+    mvg_ba_options o = *o0;
+    mvg_ba_report rd, rc;
+    size_t i;
+    double xmax = 0;
+    assert_true(nx <= sizeof xd / sizeof xd[0]);
+    memcpy(xd, x0, nx * sizeof(mvg_real));
+    memcpy(xc, x0, nx * sizeof(mvg_real));
+    o.solver = MVG_BA_DENSE;
+    (void)solve(pb, &o, xd, &rd);
+    o.solver = MVG_BA_CG;
+    (void)solve(pb, &o, xc, &rc);
+    assert_int_equal(mvg_ba_workspace_bound(pb, pb->n_obs, &o), mvg_ba_workspace(pb, &o));
+    assert_true(rc.cg_iterations > 0 && rd.cg_iterations == 0);
+    assert_true(rc.final_cost < rc.initial_cost);
+    assert_near(rc.final_cost, cost_at(pb, &o, xc), TOL(10) * rc.final_cost);
+    assert_near(rc.final_cost, rd.final_cost, rel_cost * rd.final_cost);
+    for (i = 0; i < nx; i++)
+        if (fabs((double)xd[i]) > xmax) xmax = fabs((double)xd[i]);
+    for (i = 0; i < nx; i++)
+        assert_near(xc[i], xd[i], rel_x * (fabs((double)xd[i]) + 1e-3 * xmax));
+    return rc;
+}
+
 /* ------------------------------------------------------------ tests */
 
 /* Analytic BAL Jacobians against central differences, at generic and at
@@ -438,6 +473,20 @@ static void test_shared_manifold(void **state)
             }
     }
     assert_le(err, TOL(1e5));
+    {   /* matrix-free: shared block, fixed camera, a fixed coordinate */
+        mvg_ba_report rc;
+        mvg_real xc[3 + 12 * EU_C + 3 * EU_P];
+        o.max_iter = 3;     /* as below: compare before the cost reaches 0 */
+        rc = cg_vs_dense(&pb, &o, x0, sizeof x / sizeof x[0], CG_REL(1e-6, 1e-2), CG_REL(1e-5, 1e-2));
+        assert_true(rc.final_cost < 0.1 * rc.initial_cost);
+        memcpy(xc, x0, sizeof xc);
+        o.solver = MVG_BA_CG;
+        (void)solve(&pb, &o, xc, &rc);
+        for (i = 0; i < 12; i++) assert_true(xc[3 + i] == xt[3 + i]);  /* camera 0 */
+        assert_true(xc[3 + 12 + 9] == x0[3 + 12 + 9]);                   /* t_x of 1 */
+        o.solver = MVG_BA_DENSE;
+        o.max_iter = 60;
+    }
 #ifdef MVG_WITH_CHOLMOD
     {   /* the sparse back end with a shared block: same path, same costs */
         mvg_ba_report rc;
@@ -535,6 +584,87 @@ static void test_projective_homogeneous(void **state)
     assert_le(rep.final_cost, c_true * (1 + 1e-5));
     assert_true(rep.final_cost > 0.2 * c_true);
     for (i = 0; i < 12; i++) assert_true(x[i] == xt[i]);
+    {   /* matrix-free, with a fixed point and a fixed coordinate of
+         * camera 1; the scale of each P and X is free, so only the cost
+         * (gauge-invariant) is compared */
+        unsigned char fixp[P] = {0}, fixt[12 * C + 4 * P] = {0};
+        mvg_real x0[12 * C + 4 * P], xc[12 * C + 4 * P];
+        mvg_ba_report rc;
+        memcpy(x0, xt, sizeof x0);
+        for (i = 12; i < 12 * C; i++) x0[i] *= 1 + mvg_rng_range(&r, MVG_R(-0.01), MVG_R(0.01));
+        for (i = 4; i < 4 * P; i++) x0[12 * C + i] += mvg_rng_range(&r, MVG_R(-0.03), MVG_R(0.03));
+        fixp[0] = 1;                              /* point 0 at the truth */
+        fixt[12 + 5] = 1;                         /* P_1[1][1] */
+        pb.fixed_points = fixp;
+        pb.fixed_params = fixt;
+        rc = cg_vs_dense(&pb, &o, x0, sizeof x0 / sizeof x0[0], CG_REL(1e-7, 1e-3), 1e30);
+        assert_le(rc.final_cost, c_true * (1 + 1e-5));
+        memcpy(xc, x0, sizeof xc);
+        o.solver = MVG_BA_CG;
+        (void)solve(&pb, &o, xc, &rc);
+        for (i = 0; i < 4; i++) assert_true(xc[12 * C + i] == x0[12 * C + i]);
+        assert_true(xc[12 + 5] == x0[12 + 5]);
+        for (i = 0; i < 12; i++) assert_true(xc[i] == xt[i]);
+        /* one CG iteration per solve: inexact steps, still descent */
+        o.cg_max_iter = 1;
+        memcpy(xc, x0, sizeof xc);
+        (void)solve(&pb, &o, xc, &rc);
+        assert_true(rc.final_cost < 0.5 * rc.initial_cost);
+        assert_true(rc.cg_iterations <= rc.n_solves && rc.cg_iterations >= rc.iterations);
+    }
+}
+
+/* A camera that sees a point twice (two observations of the same pair):
+ * the point has more observations than the matrix-free solver buffers
+ * (min(n_obs, n_cams)), so they are evaluated again at each use and the
+ * preconditioner leaves out the pair's cross term; the solve is still the
+ * dense one's. */
+static void test_cg_repeated_pair(void **state)
+{
+    enum { C = 3, P = 12 };
+    mvg_real xt[12 * C + 4 * P], x0[12 * C + 4 * P];
+    mvg_ba_obs obs[C * P + 4];
+    unsigned char fixc[C] = {1};
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rc;
+    mvg_rng r;
+    int i, j, N = 0;
+    (void)state;
+    mvg_rng_seed(&r, 5);
+    for (j = 0; j < C; j++) {
+        mvg_real R[9], *Pm = xt + 12 * j;
+        int a, b;
+        rot_axis(MVG_R(0.1), 1, MVG_R(0.2), MVG_R(0.25) * (mvg_real)j, R);
+        for (a = 0; a < 3; a++) {
+            for (b = 0; b < 3; b++) Pm[4 * a + b] = R[3 * a + b];
+            Pm[4 * a + 3] = a == 2 ? 5 : mvg_rng_range(&r, MVG_R(-0.2), MVG_R(0.2));
+        }
+    }
+    for (i = 0; i < P; i++) {
+        mvg_real *X = xt + 12 * C + 4 * i;
+        X[0] = mvg_rng_range(&r, -1, 1); X[1] = mvg_rng_range(&r, -1, 1);
+        X[2] = mvg_rng_range(&r, -1, 1); X[3] = 1;
+    }
+    for (i = 0; i < P; i++)
+        for (j = 0; j < C + (i < 4); j++) {       /* points 0-3: camera 1 twice */
+            int cam = j < C ? j : 1;
+            obs[N].cam = cam; obs[N].point = i;
+            pr_project(NULL, N, cam, i, NULL, xt + 12 * cam, xt + 12 * C + 4 * i, obs[N].x, NULL, NULL, NULL);
+            obs[N].x[0] += MVG_R(0.0005) * mvg_rng_gauss(&r);
+            obs[N].x[1] += MVG_R(0.0005) * mvg_rng_gauss(&r);
+            N++;
+        }
+    memcpy(x0, xt, sizeof x0);
+    for (i = 12; i < 12 * C; i++) x0[i] *= 1 + mvg_rng_range(&r, MVG_R(-0.01), MVG_R(0.01));
+    for (i = 0; i < 4 * P; i++) x0[12 * C + i] += mvg_rng_range(&r, MVG_R(-0.02), MVG_R(0.02));
+    memset(&pb, 0, sizeof pb);
+    pb.n_cams = C; pb.n_points = P; pb.cam_dim = 12; pb.point_dim = 4;
+    pb.n_obs = N; pb.obs = obs; pb.project = pr_project; pb.fixed_cams = fixc;
+    mvg_ba_options_default(&o);
+    rc = cg_vs_dense(&pb, &o, x0, sizeof x0 / sizeof x0[0], CG_REL(1e-7, 1e-3), 1e30);
+    assert_true(rc.initial_cost > 10 * cost_at(&pb, &o, xt));
+    assert_le(rc.final_cost, cost_at(&pb, &o, xt));   /* the ML point beats the truth */
 }
 
 /* ---- weights, robust losses ------------------------------------------ */
@@ -637,6 +767,19 @@ static void test_robust_outliers(void **state)
     (void)solve(&pb, &o, x, &rep);
     assert_near(rep.final_cost, cost_at(&pb, &o, x), TOL(10) * rep.final_cost);
     assert_true(rep.final_cost < rep.initial_cost);
+    {   /* matrix-free with a robust loss and 2x2 weights: two fixed
+         * cameras fix the gauge, so the parameters are compared too */
+        mvg_real W[4 * SC_MAXC * SC_MAXP];
+        for (k = 0; k < s.N; k++) {
+            W[4 * k] = 2; W[4 * k + 1] = W[4 * k + 2] = MVG_R(0.5); W[4 * k + 3] = 1;
+        }
+        pb.weights = W;
+        (void)cg_vs_dense(&pb, &o, s.x0, (size_t)(9 * s.C + 3 * s.P), CG_REL(1e-8, 1e-3),
+                          CG_REL(1e-5, 1e-2));
+        o.solver = MVG_BA_CG;          /* the arena: no Jacobian, no reduced matrix */
+        assert_true(mvg_ba_workspace(&pb, &o) < 0.25 * (double)mvg_ba_workspace_bound(&pb, s.N, NULL));
+        pb.weights = NULL;
+    }
 }
 
 /* ---- failures --------------------------------------------------------- */
@@ -707,6 +850,13 @@ static void test_invalid(void **state)
     o.ftol = -1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
     o.loss = MVG_BA_LOSS_HUBER; o.loss_scale = 0; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
     o.solver = (mvg_ba_solver)7; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.cg_tol = -1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.cg_tol = NAN; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.cg_max_iter = -1; EXPECT(MVG_EINVAL);
+    assert_int_equal(mvg_ba_workspace_bound(&pb, s.N, &o), 0);
+    mvg_ba_options_default(&o);
+    assert_int_equal(mvg_ba_workspace_bound(NULL, s.N, &o), 0);
+    assert_int_equal(mvg_ba_workspace_bound(&pb, -1, &o), 0);
 #ifndef MVG_WITH_CHOLMOD
     o.solver = MVG_BA_CHOLMOD; EXPECT(MVG_EUNSUPPORTED);
     assert_int_equal(mvg_ba_workspace(&pb, &o), 0);
@@ -730,11 +880,13 @@ static void test_nomem(void **state)
     size_t need, peak, sizes[6];
     unsigned char *buf;
     mvg_arena a;
-    int i;
+    int i, solver;
     (void)state;
     scene_make(&s, 4, 20, MVG_R(0.5), 4);
     scene_problem(&s, &pb);
+    for (solver = 0; solver < 2; solver++) {
     mvg_ba_options_default(&o);
+    if (solver) o.solver = MVG_BA_CG;
     need = mvg_ba_workspace(&pb, &o);
     buf = (unsigned char *)malloc(need);
     assert_non_null(buf);
@@ -756,6 +908,7 @@ static void test_nomem(void **state)
         assert_int_equal(a.used, 0);
     }
     free(buf);
+    }
 }
 
 static int fail_at;
@@ -869,6 +1022,7 @@ int main(void)
         cmocka_unit_test(test_fixed_exact),
         cmocka_unit_test(test_shared_manifold),
         cmocka_unit_test(test_projective_homogeneous),
+        cmocka_unit_test(test_cg_repeated_pair),
         cmocka_unit_test(test_weights_and_loss_values),
         cmocka_unit_test(test_robust_outliers),
         cmocka_unit_test(test_invalid),

@@ -25,11 +25,23 @@
  *     (A - B C^-1 B^T) delta_a = r_a - B C^-1 r_b,
  *     delta_b = C^-1 (r_b - B^T delta_a)          (back-substitution),
  * at a cost linear in the number of points.  The reduced system is solved
- * by dense Cholesky in the arena (MVG_BA_DENSE, the default and the only
- * solver in embedded and WASM builds) or, in a native build made with
- * `make WITH_CHOLMOD=1`, by SuiteSparse CHOLMOD (MVG_BA_CHOLMOD), which
- * exploits the sparsity between cameras and is the one place in the library
- * that allocates (CHOLMOD's own malloc).
+ * by dense Cholesky in the arena (MVG_BA_DENSE, the default), or, in a
+ * native build made with `make WITH_CHOLMOD=1`, by SuiteSparse CHOLMOD
+ * (MVG_BA_CHOLMOD), which exploits the sparsity between cameras and is the
+ * one place in the library that allocates (CHOLMOD's own malloc), or
+ * matrix-free (MVG_BA_CG, for small RAM): preconditioned conjugate
+ * gradients on the reduced system (Hestenes-Stiefel, Golub & Van Loan
+ * Alg. 11.5.1) with the block-Jacobi preconditioner of its camera (and
+ * shared) diagonal blocks.  MVG_BA_CG stores neither the Jacobian nor the
+ * reduced matrix: each product with the reduced matrix evaluates the
+ * observations again, point by point (project() with Jacobians: one pass
+ * over all observations per CG iteration, plus two per linear solve), so
+ * its arena is linear in the number of cameras and points and independent
+ * of the number of observations but for one int each - about 9 reals per
+ * camera parameter plus 2 per point parameter against (nr^2 / 2 + 2 (ct +
+ * pt) n_obs) reals for MVG_BA_DENSE - at several times the run time.  The
+ * solve is inexact: it stops at |r| <= cg_tol |rhs| or after cg_max_iter
+ * iterations, and LM's accept/reject test sees the step it gives.
  *
  * Parameter vector x (ambient sizes; the caller's in/out array):
  *     x = [ shared (shared_dim) | camera 0 .. n_cams-1 (cam_dim each)
@@ -226,7 +238,8 @@ typedef enum mvg_ba_loss {
 
 typedef enum mvg_ba_solver {
     MVG_BA_DENSE = 0,        /* dense Cholesky of the reduced system, arena  */
-    MVG_BA_CHOLMOD = 1       /* sparse CHOLMOD (WITH_CHOLMOD builds only)    */
+    MVG_BA_CHOLMOD = 1,      /* sparse CHOLMOD (WITH_CHOLMOD builds only)    */
+    MVG_BA_CG = 2            /* matrix-free preconditioned CG, small arena   */
 } mvg_ba_solver;
 
 /* How the solve ended.  x holds the lowest-cost point reached in every case
@@ -271,6 +284,11 @@ typedef struct mvg_ba_options {
     mvg_ba_loss loss;        /* default MVG_BA_LOSS_NONE                    */
     mvg_real loss_scale;     /* a > 0 in the loss, whitened residual units  */
     mvg_ba_solver solver;    /* default MVG_BA_DENSE                        */
+    /* MVG_BA_CG only: iteration cap per linear solve (0 = n_reduced, the
+     * exact-arithmetic bound; default 0) and relative residual target
+     * (default sqrt(MVG_EPS) / 10: 1.5e-9 in double, 3.5e-5 in float). */
+    int cg_max_iter;         /* >= 0 */
+    mvg_real cg_tol;         /* >= 0 */
     /* Optional progress callback; nonzero return stops (MVG_ECALLBACK). */
     mvg_ba_progress progress;
     void *progress_user;
@@ -293,6 +311,7 @@ typedef struct mvg_ba_report {
     mvg_real grad_inf;       /* max |J^T e| at the last Jacobian            */
     mvg_real step_norm;      /* |delta| of the last accepted step           */
     int n_reduced;           /* size of the reduced (camera+shared) system  */
+    int cg_iterations;       /* MVG_BA_CG: CG iterations, all solves (else 0) */
     /* Seconds from options.clock (0 without it).  Doubles because a clock
      * reading needs more digits than a float has. */
     double time_total;
@@ -317,12 +336,21 @@ size_t mvg_ba_n_params(const mvg_ba_problem *pb);
 size_t mvg_ba_n_tangent(const mvg_ba_problem *pb);
 
 /* Arena bytes mvg_ba_solve needs for this problem and options (o NULL:
- * defaults).  Depends on the sizes and on how many observations the
- * most-observed point has.  0 when the problem or options are invalid
+ * defaults).  Depends on the sizes and the number of observations only.
+ * 0 when the problem or options are invalid
  * (mvg_ba_solve would return MVG_EINVAL or MVG_EUNSUPPORTED); SIZE_MAX on
  * overflow.  With MVG_BA_CHOLMOD the reduced matrix is not in the arena
  * (CHOLMOD allocates it). */
 size_t mvg_ba_workspace(const mvg_ba_problem *pb, const mvg_ba_options *o);
+
+/* The same bound before the observation list exists: the arena
+ * mvg_ba_solve needs for any list of n_obs observations (pb->obs and
+ * pb->n_obs are ignored; the other fields as for mvg_ba_solve): equal to
+ * mvg_ba_workspace of every such list.  0 when the sizes or options are
+ * invalid, n_obs < 0 or project is NULL (or MVG_BA_CHOLMOD without
+ * CHOLMOD); SIZE_MAX on overflow. */
+size_t mvg_ba_workspace_bound(const mvg_ba_problem *pb, int n_obs,
+                              const mvg_ba_options *o);
 
 /* Cost at x (definition above; o NULL: defaults, only loss/loss_scale are
  * read).  No workspace.
@@ -346,7 +374,8 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
  *                   not symmetric positive definite, a tangent size !=
  *                   ambient without plus, bad options (max_iter < 0,
  *                   negative tolerances, lambda0 <= 0, lambda_up or lambda_down <= 1,
- *                   loss_scale <= 0 with a loss); x and rep untouched;
+ *                   loss_scale <= 0 with a loss, cg_max_iter < 0,
+ *                   cg_tol < 0); x and rep untouched;
  *   MVG_EUNSUPPORTED  MVG_BA_CHOLMOD in a build without CHOLMOD; untouched;
  *   MVG_ENOMEM      arena too small (or CHOLMOD out of memory); x and rep
  *                   untouched.

@@ -24,6 +24,8 @@ void mvg_ba_options_default(mvg_ba_options *o)
     o->loss = MVG_BA_LOSS_NONE;
     o->loss_scale = MVG_R(1.0);
     o->solver = MVG_BA_DENSE;
+    o->cg_max_iter = 0;
+    o->cg_tol = MVG_M(sqrt)(MVG_EPS) / 10;
 }
 
 const char *mvg_ba_termination_name(mvg_ba_termination t)
@@ -59,7 +61,9 @@ static int ba_options_ok(const mvg_ba_options *o)
         o->loss != MVG_BA_LOSS_CAUCHY) return 0;
     if (o->loss != MVG_BA_LOSS_NONE &&
         (!ba_finite(o->loss_scale) || !(o->loss_scale > 0))) return 0;
-    if (o->solver != MVG_BA_DENSE && o->solver != MVG_BA_CHOLMOD) return 0;
+    if (o->solver != MVG_BA_DENSE && o->solver != MVG_BA_CHOLMOD &&
+        o->solver != MVG_BA_CG) return 0;
+    if (o->cg_max_iter < 0 || !ba_finite(o->cg_tol) || o->cg_tol < 0) return 0;
     return 1;
 }
 
@@ -99,6 +103,8 @@ static int ba_dims(const mvg_ba_problem *pb, mvg__ba_dims *d)
     if ((size_t)d->C + (size_t)d->hs > (size_t)INT32_MAX) return 0;
     d->nb = d->hs + d->C;
     d->nr = (int)nr;
+    d->bc = d->N < d->C ? d->N : d->C;
+    if (d->bc < 1) d->bc = 1;
     d->nx = nx;
     d->nt = nt;
     return 1;
@@ -156,7 +162,9 @@ static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
 
 /* ------------------------------------------------------------ workspace */
 
-/* Everything mvg_ba_solve takes from the arena, in allocation order. */
+/* Everything mvg_ba_solve takes from the arena, in allocation order.
+ * MVG_BA_CG keeps one point's observations (bc of them) in e/Js/Jc/Jp,
+ * the factored block-Jacobi preconditioner in R, and has no U/V blocks. */
 typedef struct ba_work {
     mvg_real *xc, *xt;       /* current and trial point (nx)               */
     mvg_real *delta;         /* tangent step (nt)                           */
@@ -167,14 +175,20 @@ typedef struct ba_work {
     mvg_real *ga, *rhs;      /* -J_a^T e, reduced right-hand side (nr)      */
     mvg_real *V, *Vinv, *gb; /* point blocks of J^T J, damped inverses      */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed
-                                by rows (nr (nr + 1) / 2), or NULL          */
+                                by rows (nr (nr + 1) / 2), or NULL; CG:
+                                the diagonal blocks, packed, one after the
+                                other                                       */
     mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
     mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
+    mvg_real *dA, *cp, *cq;  /* CG: diag of J_a^T J_a; direction; A p / z  */
     int *pt_ptr, *pt_obs;    /* observations grouped by point (CSR)         */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
 } ba_work;
 
 typedef struct ba_req { void **p; size_t n; size_t elem; } ba_req;
+
+/* Packed lower triangle of an n x n block. */
+static size_t ba_tri(size_t n) { return n * (n + 1) / 2; }
 
 static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
                        ba_work *w, ba_req *q)
@@ -182,29 +196,35 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     size_t N = (size_t)d->N, P = (size_t)d->P, C = (size_t)d->C;
     size_t st = (size_t)d->st, ct = (size_t)d->ct, pt = (size_t)d->pt;
     size_t nr = (size_t)d->nr;
-    int dense = o->solver == MVG_BA_DENSE, n = 0;
+    int dense = o->solver == MVG_BA_DENSE, cg = o->solver == MVG_BA_CG, n = 0;
+    size_t nj = cg ? (size_t)d->bc : N;        /* Jacobian rows held */
+    size_t nu = cg ? 0 : 1, ncg = cg ? nr : 0;
 #define BA_REQ(ptr, count, type) do { q[n].p = (void **)(void *)&w->ptr; \
         q[n].n = (count); q[n].elem = sizeof(type); n++; } while (0)
     BA_REQ(xc, d->nx, mvg_real);
     BA_REQ(xt, d->nx, mvg_real);
     BA_REQ(delta, d->nt, mvg_real);
-    BA_REQ(e, mvg_size_mul(2, N), mvg_real);
-    BA_REQ(Js, mvg_size_mul(2 * st, N), mvg_real);
-    BA_REQ(Jc, mvg_size_mul(2 * ct, N), mvg_real);
-    BA_REQ(Jp, mvg_size_mul(2 * pt, N), mvg_real);
+    BA_REQ(e, mvg_size_mul(2, nj), mvg_real);
+    BA_REQ(Js, mvg_size_mul(2 * st, nj), mvg_real);
+    BA_REQ(Jc, mvg_size_mul(2 * ct, nj), mvg_real);
+    BA_REQ(Jp, mvg_size_mul(2 * pt, nj), mvg_real);
     BA_REQ(T, 2 * (ct > st ? ct : st), mvg_real);
-    BA_REQ(Uss, st * st, mvg_real);
-    BA_REQ(Ucc, mvg_size_mul(ct * ct, C), mvg_real);
-    BA_REQ(Ucs, mvg_size_mul(mvg_size_mul(ct, st), C), mvg_real);
+    BA_REQ(Uss, nu * st * st, mvg_real);
+    BA_REQ(Ucc, mvg_size_mul(nu * ct * ct, C), mvg_real);
+    BA_REQ(Ucs, mvg_size_mul(mvg_size_mul(nu * ct, st), C), mvg_real);
     BA_REQ(ga, nr, mvg_real);
     BA_REQ(rhs, nr, mvg_real);
-    BA_REQ(V, mvg_size_mul(pt * pt, P), mvg_real);
-    BA_REQ(Vinv, mvg_size_mul(pt * pt, P), mvg_real);
-    BA_REQ(gb, mvg_size_mul(pt, P), mvg_real);
-    BA_REQ(R, dense ? mvg_size_mul(nr, nr + 1) / 2 : 0, mvg_real);
-    BA_REQ(scale, dense ? nr : 0, mvg_real);
+    BA_REQ(V, mvg_size_mul(nu * pt * pt, P), mvg_real);
+    BA_REQ(Vinv, mvg_size_mul(nu * pt * pt, P), mvg_real);
+    BA_REQ(gb, mvg_size_mul(nu * pt, P), mvg_real);
+    BA_REQ(R, dense ? mvg_size_mul(nr, nr + 1) / 2
+              : cg ? mvg_size_add(ba_tri(st), mvg_size_mul(C, ba_tri(ct))) : 0, mvg_real);
+    BA_REQ(scale, dense || cg ? nr : 0, mvg_real);
     BA_REQ(Ws, st * pt, mvg_real);
     BA_REQ(Ys, st * pt, mvg_real);
+    BA_REQ(dA, ncg, mvg_real);
+    BA_REQ(cp, ncg, mvg_real);
+    BA_REQ(cq, ncg, mvg_real);
     BA_REQ(pt_ptr, mvg_size_add(P, 1), int);
     BA_REQ(pt_obs, N, int);
     BA_REQ(fr, d->nt, unsigned char);
@@ -212,7 +232,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     return n;
 }
 
-#define BA_NREQ 23
+#define BA_NREQ 26
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
 {
@@ -231,6 +251,22 @@ size_t mvg_ba_workspace(const mvg_ba_problem *pb, const mvg_ba_options *o)
     mvg__ba_dims d;
     if (!o) { mvg_ba_options_default(&def); o = &def; }
     if (ba_check(pb, o, &d) != MVG_OK) return 0;
+    return ba_ws_size(&d, o);
+}
+
+size_t mvg_ba_workspace_bound(const mvg_ba_problem *pb, int n_obs, const mvg_ba_options *o)
+{
+    mvg_ba_options def;
+    mvg_ba_problem q;
+    mvg__ba_dims d;
+    if (!pb || n_obs < 0) return 0;
+    if (!o) { mvg_ba_options_default(&def); o = &def; }
+    q = *pb;
+    q.n_obs = n_obs;
+    if (!pb->project || !ba_dims(&q, &d) || !ba_options_ok(o)) return 0;
+#ifndef MVG_WITH_CHOLMOD
+    if (o->solver == MVG_BA_CHOLMOD) return 0;
+#endif
     return ba_ws_size(&d, o);
 }
 
@@ -304,61 +340,72 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
     }
 }
 
+/* Observation k at x: its loss term *rho; with Jc (and Jp, Js when st)
+ * non-NULL also the whitened, loss-scaled residual e[2] and Jacobian
+ * blocks, fixed columns zeroed (fr: the tangent free mask).  MVG_OK,
+ * MVG_ECALLBACK, MVG_ENONFINITE. */
+static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                              const mvg__ba_dims *d, const mvg_real *x, int k,
+                              const unsigned char *fr, mvg_real *Js, mvg_real *Jc,
+                              mvg_real *Jp, mvg_real *e, mvg_real *rho)
+{
+    const mvg_ba_obs *ob = &pb->obs[k];
+    const mvg_real *xcam = x + d->sa;
+    const mvg_real *xpt = xcam + (size_t)d->C * d->ca;
+    mvg_real pred[2], r0, r1, s, drho, u[3], *up = NULL;
+    if (pb->project(pb->user, k, ob->cam, ob->point, d->sa ? x : NULL,
+                    xcam + (size_t)ob->cam * d->ca, xpt + (size_t)ob->point * d->pa,
+                    pred, Jc ? Js : NULL, Jc, Jc ? Jp : NULL))
+        return MVG_ECALLBACK;
+    r0 = pred[0] - ob->x[0];
+    r1 = pred[1] - ob->x[1];
+    if (pb->weights) {
+        ba_weight_factor(pb->weights + 4 * (size_t)k, u);   /* checked */
+        up = u;
+        r0 = u[0] * r0 + u[1] * r1;
+        r1 = u[2] * r1;
+    }
+    s = r0 * r0 + r1 * r1;
+    if (!ba_finite(s)) return MVG_ENONFINITE;
+    *rho = ba_loss(o, s, &drho);
+    if (Jc) {
+        mvg_real sc = o->loss == MVG_BA_LOSS_NONE ? 1 : MVG_M(sqrt)(drho);
+        if (!ba_all_finite(Jc, 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
+            (Js && !ba_all_finite(Js, 2 * d->st)))
+            return MVG_ENONFINITE;
+        if (Js) ba_scale_rows(Js, d->st, up, sc, fr);
+        ba_scale_rows(Jc, d->ct, up, sc, fr + d->st + (size_t)ob->cam * d->ct);
+        ba_scale_rows(Jp, d->pt, up, sc, fr + d->nr + (size_t)ob->point * d->pt);
+        e[0] = sc * r0;
+        e[1] = sc * r1;
+    }
+    return MVG_OK;
+}
+
 /* Cost at x; with jac (ctx must have its workspace) also the whitened,
- * loss-scaled residuals and Jacobian blocks.  MVG_OK, MVG_ECALLBACK,
- * MVG_ENONFINITE. */
+ * loss-scaled residuals and Jacobian blocks of every observation.
+ * MVG_OK, MVG_ECALLBACK, MVG_ENONFINITE. */
 static mvg_status ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
                           const mvg__ba_dims *d, const mvg_real *x, int jac,
                           ba_work *w, mvg_real *cost)
 {
-    const mvg_real *xs = d->sa ? x : NULL;
-    const mvg_real *xcam = x + d->sa;
-    const mvg_real *xpt = xcam + (size_t)d->C * d->ca;
     mvg_real sum = 0, comp = 0;   /* Neumaier-compensated sum: float builds
                                      add 10^4..10^6 terms */
     int k;
     for (k = 0; k < d->N; k++) {
-        const mvg_ba_obs *ob = &pb->obs[k];
-        mvg_real pred[2], r0, r1, s, drho, rho, u[3], *up = NULL;
-        mvg_real *Js = NULL, *Jc = NULL, *Jp = NULL;
-        if (jac) {
-            Js = d->st ? w->Js + (size_t)k * 2 * d->st : NULL;
-            Jc = w->Jc + (size_t)k * 2 * d->ct;
-            Jp = w->Jp + (size_t)k * 2 * d->pt;
-        }
-        if (pb->project(pb->user, k, ob->cam, ob->point, xs,
-                        xcam + (size_t)ob->cam * d->ca, xpt + (size_t)ob->point * d->pa,
-                        pred, Js, Jc, Jp))
-            return MVG_ECALLBACK;
-        r0 = pred[0] - ob->x[0];
-        r1 = pred[1] - ob->x[1];
-        if (pb->weights) {
-            ba_weight_factor(pb->weights + 4 * (size_t)k, u);   /* checked */
-            up = u;
-            r0 = u[0] * r0 + u[1] * r1;
-            r1 = u[2] * r1;
-        }
-        s = r0 * r0 + r1 * r1;
-        if (!ba_finite(s)) return MVG_ENONFINITE;
-        rho = ba_loss(o, s, &drho);
-        {
-            mvg_real t = sum + rho;
-            comp += MVG_M(fabs)(sum) >= MVG_M(fabs)(rho) ? (sum - t) + rho : (rho - t) + sum;
-            sum = t;
-        }
-        if (jac) {
-            mvg_real sc = o->loss == MVG_BA_LOSS_NONE ? 1 : MVG_M(sqrt)(drho);
-            const unsigned char *fr = w->fr;
-            if (!ba_all_finite(Jc, 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
-                (Js && !ba_all_finite(Js, 2 * d->st)))
-                return MVG_ENONFINITE;
-            if (Js) ba_scale_rows(Js, d->st, up, sc, fr);
-            ba_scale_rows(Jc, d->ct, up, sc, fr + d->st + (size_t)ob->cam * d->ct);
-            ba_scale_rows(Jp, d->pt, up, sc,
-                          fr + d->nr + (size_t)ob->point * d->pt);
-            w->e[2 * k] = sc * r0;
-            w->e[2 * k + 1] = sc * r1;
-        }
+        mvg_real rho, t;
+        mvg_status st;
+        if (jac)
+            st = ba_eval_one(pb, o, d, x, k, w->fr,
+                             d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
+                             w->Jc + (size_t)k * 2 * d->ct, w->Jp + (size_t)k * 2 * d->pt,
+                             w->e + 2 * (size_t)k, &rho);
+        else
+            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho);
+        if (st != MVG_OK) return st;
+        t = sum + rho;
+        comp += MVG_M(fabs)(sum) >= MVG_M(fabs)(rho) ? (sum - t) + rho : (rho - t) + sum;
+        sum = t;
     }
     sum += comp;
     if (!ba_finite(sum)) return MVG_ENONFINITE;
@@ -720,11 +767,62 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
  * holds most cameras fixed pays for the free ones only.  The arithmetic on
  * the free rows is the same either way (the unit rows only add zeros), but
  * the pivot threshold is m MVG_EPS. */
+/* Jacobi-scale (s = diag^-1/2) and factor the packed n x n lower triangle
+ * R in place, R <- L with L L^T = S R S (row Cholesky as above, pivot
+ * threshold n MVG_EPS).  MVG_OK or MVG_ENOTPD. */
+static mvg_status ba_pchol(int n, mvg_real *R, mvg_real *s)
+{
+    mvg_real tol = (mvg_real)n * MVG_EPS;
+    int i, j, k;
+    for (i = 0; i < n; i++) {
+        mvg_real dii = R[(size_t)i * (i + 1) / 2 + i];
+        if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
+        s[i] = 1 / MVG_M(sqrt)(dii);
+    }
+    for (i = 0; i < n; i++) {
+        mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+        for (j = 0; j <= i; j++) Ri[j] *= s[i] * s[j];
+    }
+    for (i = 0; i < n; i++) {                       /* R <- L, row by row */
+        mvg_real *Ri = R + (size_t)i * (i + 1) / 2, t;
+        for (j = 0; j < i; j++) {
+            const mvg_real *Rj = R + (size_t)j * (j + 1) / 2;
+            t = Ri[j];
+            for (k = 0; k < j; k++) t -= Ri[k] * Rj[k];
+            Ri[j] = t / Rj[j];
+        }
+        t = Ri[i];
+        for (k = 0; k < i; k++) t -= Ri[k] * Ri[k];
+        if (!(t > tol)) return MVG_ENOTPD;
+        Ri[i] = MVG_M(sqrt)(t);
+    }
+    return MVG_OK;
+}
+
+/* b <- R^-1 b with R, s from ba_pchol. */
+static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
+{
+    int i, k;
+    for (i = 0; i < n; i++) {                       /* L y = S b */
+        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+        mvg_real t = b[i] * s[i];
+        for (k = 0; k < i; k++) t -= Ri[k] * b[k];
+        b[i] = t / Ri[i];
+    }
+    for (i = n - 1; i >= 0; i--) {                  /* L^T x = y */
+        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+        b[i] /= Ri[i];
+        for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
+    }
+    for (i = 0; i < n; i++) b[i] *= s[i];
+}
+
 static mvg_status ba_dense_solve(ba_ctx *c)
 {
-    int n = c->d.nr, nf, m = 0, i, j, k, ic, jc;
-    mvg_real *R = c->w.R, *s = c->w.scale, *b = c->w.rhs, tol;
+    int n = c->d.nr, m = 0, i, j, ic, jc;
+    mvg_real *R = c->w.R, *b = c->w.rhs;
     const unsigned char *fr = c->w.fr;
+    mvg_status st;
     for (i = 0; i < n; i++) m += fr[i] != 0;
     if (m == 0) {
         for (i = 0; i < n; i++) b[i] = 0;
@@ -740,46 +838,11 @@ static mvg_status ba_dense_solve(ba_ctx *c)
             b[ic++] = b[i];
         }
     }
-    nf = n;
-    n = m;
-    tol = (mvg_real)n * MVG_EPS;
-    for (i = 0; i < n; i++) {
-        mvg_real dii = R[(size_t)i * (i + 1) / 2 + i];
-        if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
-        s[i] = 1 / MVG_M(sqrt)(dii);
-    }
-    for (i = 0; i < n; i++) {
-        mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        for (j = 0; j <= i; j++) Ri[j] *= s[i] * s[j];
-        b[i] *= s[i];
-    }
-    for (i = 0; i < n; i++) {                       /* R <- L, row by row */
-        mvg_real *Ri = R + (size_t)i * (i + 1) / 2, t;
-        for (j = 0; j < i; j++) {
-            const mvg_real *Rj = R + (size_t)j * (j + 1) / 2;
-            t = Ri[j];
-            for (k = 0; k < j; k++) t -= Ri[k] * Rj[k];
-            Ri[j] = t / Rj[j];
-        }
-        t = Ri[i];
-        for (k = 0; k < i; k++) t -= Ri[k] * Ri[k];
-        if (!(t > tol)) return MVG_ENOTPD;
-        Ri[i] = MVG_M(sqrt)(t);
-    }
-    for (i = 0; i < n; i++) {                       /* L y = b */
-        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        mvg_real t = b[i];
-        for (k = 0; k < i; k++) t -= Ri[k] * b[k];
-        b[i] = t / Ri[i];
-    }
-    for (i = n - 1; i >= 0; i--) {                  /* L^T x = y */
-        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        b[i] /= Ri[i];
-        for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
-    }
-    for (i = 0; i < n; i++) b[i] *= s[i];
-    if (m < nf)                                     /* scatter back */
-        for (i = nf - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
+    st = ba_pchol(m, R, c->w.scale);
+    if (st != MVG_OK) return st;
+    ba_psolve(m, R, c->w.scale, b);
+    if (m < n)                                      /* scatter back */
+        for (i = n - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
     return MVG_OK;
 }
 
@@ -907,7 +970,426 @@ static mvg_real ba_norm(const mvg_real *v, size_t n)
     return MVG_M(sqrt)(s);
 }
 
+/* ------------------------------------------------------------ matrix-free */
+
+/* MVG_BA_CG.  Nothing of size n_obs but the grouping by point is stored:
+ * every pass visits the points one by one, evaluates the point's
+ * observations at xc (project() with Jacobians, whitened and loss-scaled
+ * exactly as ba_eval does) into the one-point buffer, forms the point's
+ * damped block C*_p = V_p + lambda D_p and gradient r_b,p from it, and
+ * uses them at once (Hartley §4.4 with the Schur complement applied, not
+ * formed).  A point with more than bc observations (only possible when a
+ * camera sees it twice) does not fit the buffer: its observations are
+ * evaluated again at each use (row 0 of the buffer). */
+
+/* Rows of one observation of the current point. */
+typedef struct ba_orow {
+    const mvg_real *Js, *Jc, *Jp, *e;
+    int cam;
+} ba_orow;
+
+/* Observation a (0-based) of point p: from the buffer when the point fits
+ * (buffered), else evaluated now into row 0. */
+static mvg_status ba_pt_row(ba_ctx *c, int p, int a, int buffered, int fill, ba_orow *r)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    int k = w->pt_obs[w->pt_ptr[p] + a], row = buffered ? a : 0;
+    mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
+    mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
+    mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
+    mvg_real *e = w->e + 2 * (size_t)row, rho;
+    r->Js = Js;
+    r->Jc = Jc;
+    r->Jp = Jp;
+    r->e = e;
+    r->cam = c->pb->obs[k].cam;
+    if (buffered && !fill) return MVG_OK;
+    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
+}
+
+/* Evaluate point p's observations into the buffer if they fit.  *n: how
+ * many; *buffered: 1 if held. */
+static mvg_status ba_pt_fill(ba_ctx *c, int p, int *n, int *buffered)
+{
+    ba_orow r;
+    int a;
+    mvg_status st;
+    *n = c->w.pt_ptr[p + 1] - c->w.pt_ptr[p];
+    *buffered = *n <= c->d.bc;
+    if (!*buffered) return MVG_OK;
+    for (a = 0; a < *n; a++) {
+        st = ba_pt_row(c, p, a, 1, 1, &r);
+        if (st != MVG_OK) return st;
+    }
+    return MVG_OK;
+}
+
+/* y (n) += A^T v for 2-row A (2 x n) and v (2). */
+static void ba_add_t2v(int n, const mvg_real *A, const mvg_real *v, mvg_real *y)
+{
+    int i;
+    for (i = 0; i < n; i++) y[i] += A[i] * v[0] + A[n + i] * v[1];
+}
+
+/* u (2) = J_a v_a for observation r: camera block and shared block. */
+static void ba_ja_times(const ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
+{
+    int st = c->d.st, ct = c->d.ct, l;
+    const mvg_real *vc = v + st + (size_t)r->cam * ct;
+    u[0] = u[1] = 0;
+    for (l = 0; l < ct; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[ct + l] * vc[l]; }
+    for (l = 0; l < st; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[st + l] * v[l]; }
+}
+
+/* y (nr) += s J_a^T u for observation r. */
+static void ba_ja_t_add(const ba_ctx *c, const ba_orow *r, const mvg_real u[2],
+                        mvg_real s, mvg_real *y)
+{
+    int st = c->d.st, ct = c->d.ct;
+    mvg_real su[2];
+    su[0] = s * u[0];
+    su[1] = s * u[1];
+    ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
+    if (st) ba_add_t2v(st, r->Js, su, y);
+}
+
+/* Damped inverse point block Vi = (V_p + lambda D_p)^-1 from accumulated
+ * V (pt x pt, undamped).  0 if not positive definite. */
+static int ba_pt_inv(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_real *Vi)
+{
+    const unsigned char *f = c->w.fr + c->d.nr + (size_t)p * c->d.pt;
+    int pt = c->d.pt, q;
+    for (q = 0; q < pt; q++) V[q * pt + q] = ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
+    return ba_small_inv(pt, V, Vi);
+}
+
+/* Gradient pass at xc: ga = -J_a^T e, dA = diag(J_a^T J_a); *g = max
+ * |J^T e| over all (free) coordinates. */
+static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    int st = d->st, ct = d->ct, pt = d->pt, p, a, n, buf, q;
+    mvg_real gm = 0;
+    mvg_status s;
+    memset(w->ga, 0, sizeof(mvg_real) * (size_t)d->nr);
+    memset(w->dA, 0, sizeof(mvg_real) * (size_t)d->nr);
+    for (p = 0; p < d->P; p++) {
+        mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0};
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        for (a = 0; a < n; a++) {
+            ba_orow r;
+            mvg_real *dc;
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            ba_ja_t_add(c, &r, r.e, -1, w->ga);
+            dc = w->dA + st + (size_t)r.cam * ct;
+            for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
+            for (q = 0; q < st; q++) w->dA[q] += r.Js[q] * r.Js[q] + r.Js[st + q] * r.Js[st + q];
+            ba_sub_t2v(pt, r.Jp, r.e, gb);
+        }
+        for (q = 0; q < pt; q++)
+            if (MVG_M(fabs)(gb[q]) > gm) gm = MVG_M(fabs)(gb[q]);
+    }
+    for (q = 0; q < d->nr; q++)
+        if (MVG_M(fabs)(w->ga[q]) > gm) gm = MVG_M(fabs)(w->ga[q]);
+    *g = gm;
+    return MVG_OK;
+}
+
+/* Block a of the preconditioner (packed, in R) and its offset in nr. */
+static mvg_real *ba_cg_block(const ba_ctx *c, int a)
+{
+    const mvg__ba_dims *d = &c->d;
+    size_t off = 0;
+    if (d->hs) {
+        if (a == 0) return c->w.R;
+        off = ba_tri((size_t)d->st);
+        a -= 1;
+    }
+    return c->w.R + off + (size_t)a * ba_tri((size_t)d->ct);
+}
+
+/* Lower triangle of the packed n x n block B += s A^T M A for 2-row A
+ * (2 x n) and a 2 x 2 M. */
+static void ba_tri_add(int n, const mvg_real *A, const mvg_real M[4], mvg_real s, mvg_real *B)
+{
+    int i, j;
+    for (i = 0; i < n; i++) {
+        mvg_real t0 = s * (M[0] * A[i] + M[2] * A[n + i]);
+        mvg_real t1 = s * (M[1] * A[i] + M[3] * A[n + i]);
+        mvg_real *Bi = B + (size_t)i * (i + 1) / 2;
+        for (j = 0; j <= i; j++) Bi[j] += t0 * A[j] + t1 * A[n + j];
+    }
+}
+
+/* Per-linear-solve pass: the reduced right-hand side rhs = r_a - B C*^-1
+ * r_b and the block-Jacobi preconditioner: the diagonal blocks of the
+ * reduced matrix, A*_jj - sum_p B_jp C*_p^-1 B_jp^T, Jacobi-scaled and
+ * factored.  *ok = 0 when a point block or a diagonal block is not
+ * positive definite (the caller raises lambda, as for the dense solve). */
+static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    const mvg_real one[4] = {1, 0, 0, 1};
+    int st = d->st, ct = d->ct, pt = d->pt, p, a, b, n, buf, q, i;
+    mvg_status s;
+    *ok = 0;
+    memset(w->R, 0, sizeof(mvg_real) * (ba_tri((size_t)st) + (size_t)d->C * ba_tri((size_t)ct)));
+    memcpy(w->rhs, w->ga, sizeof(mvg_real) * (size_t)d->nr);
+    for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
+        int bs = mvg__ba_bsize(d, i), bo = mvg__ba_boff(d, i);
+        mvg_real *B = ba_cg_block(c, i);
+        for (q = 0; q < bs; q++) {
+            mvg_real dii = w->dA[bo + q];
+            B[(size_t)q * (q + 1) / 2 + q] = ba_damp(dii, lambda, c->o->min_diag, w->fr[bo + q]) - dii;
+        }
+    }
+    for (p = 0; p < d->P; p++) {
+        mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+        mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
+        int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
+        for (a = 0; a < n; a++) {                  /* U, V, r_b, W_s */
+            ba_orow r;
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            ba_tri_add(ct, r.Jc, one, 1, ba_cg_block(c, d->hs + r.cam));
+            if (st) {
+                ba_tri_add(st, r.Js, one, 1, ba_cg_block(c, 0));
+                ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
+            }
+            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            ba_sub_t2v(pt, r.Jp, r.e, gb);
+        }
+        if (fixed) continue;
+        if (!ba_pt_inv(c, p, V, lambda, Vi)) return MVG_OK;
+        for (q = 0; q < pt; q++) {                 /* z = C*^-1 r_b */
+            z[q] = 0;
+            for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * gb[i];
+        }
+        for (a = 0; a < n; a++) {
+            ba_orow r;
+            mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            u[0] = u[1] = 0;                       /* rhs -= J_a^T Jp z */
+            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
+            ba_ja_t_add(c, &r, u, -1, w->rhs);
+            for (q = 0; q < 2; q++)                /* Q = Jp_a C*^-1 */
+                for (i = 0; i < pt; i++) {
+                    int l;
+                    Q[q * pt + i] = 0;
+                    for (l = 0; l < pt; l++) Q[q * pt + i] += r.Jp[q * pt + l] * Vi[l * pt + i];
+                }
+            /* camera block -= Jc_a^T (Q Jp_b^T) Jc_b over the point's
+             * observations b in the same camera: b == a when every
+             * (camera, point) pair is unique; an unbuffered point uses
+             * b == a only (the preconditioner is then approximate) */
+            for (b = buf ? 0 : a; b < (buf ? n : a + 1); b++) {
+                ba_orow rb;
+                mvg_real M[4];
+                if (buf) ba_pt_row(c, p, b, 1, 0, &rb);
+                else rb = r;
+                if (rb.cam != r.cam) continue;
+                for (q = 0; q < 4; q++) M[q] = 0;
+                for (i = 0; i < pt; i++) {
+                    M[0] += Q[i] * rb.Jp[i];
+                    M[1] += Q[i] * rb.Jp[pt + i];
+                    M[2] += Q[pt + i] * rb.Jp[i];
+                    M[3] += Q[pt + i] * rb.Jp[pt + i];
+                }
+                if (b == a) {
+                    ba_tri_add(ct, r.Jc, M, -1, ba_cg_block(c, d->hs + r.cam));
+                } else {                           /* lower part of Jc_a^T M Jc_b */
+                    mvg_real *B = ba_cg_block(c, d->hs + r.cam);
+                    int j;
+                    for (q = 0; q < ct; q++) {
+                        mvg_real t0 = M[0] * r.Jc[q] + M[2] * r.Jc[ct + q];
+                        mvg_real t1 = M[1] * r.Jc[q] + M[3] * r.Jc[ct + q];
+                        mvg_real *Bq = B + (size_t)q * (q + 1) / 2;
+                        for (j = 0; j <= q; j++) Bq[j] -= t0 * rb.Jc[j] + t1 * rb.Jc[ct + j];
+                    }
+                }
+            }
+        }
+        if (st) {                                  /* shared -= Ws Vi Ws^T */
+            memset(w->Ys, 0, sizeof(mvg_real) * (size_t)st * pt);
+            ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt, 0, 0);   /* Ys = -Ws Vi */
+            {
+                mvg_real *B = ba_cg_block(c, 0);
+                int j, l;
+                for (q = 0; q < st; q++)
+                    for (j = 0; j <= q; j++) {
+                        mvg_real t = 0;
+                        for (l = 0; l < pt; l++) t += w->Ys[q * pt + l] * w->Ws[j * pt + l];
+                        B[(size_t)q * (q + 1) / 2 + j] += t;
+                    }
+            }
+        }
+    }
+    for (i = 0; i < d->nb; i++)
+        if (ba_pchol(mvg__ba_bsize(d, i), ba_cg_block(c, i),
+                     w->scale + mvg__ba_boff(d, i)) != MVG_OK)
+            return MVG_OK;
+    *ok = 1;
+    return MVG_OK;
+}
+
+/* out = M* v, M* = A* - B C*^-1 B^T the damped reduced matrix, one pass
+ * over the observations (Hartley §4.4 applied to a vector). */
+static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg_real *out)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    int pt = d->pt, p, a, n, buf, q, i;
+    mvg_status s;
+    for (i = 0; i < d->nr; i++)                    /* lambda D v, v on fixed */
+        out[i] = (ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
+    for (p = 0; p < d->P; p++) {
+        mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+        mvg_real y[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
+        int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        for (a = 0; a < n; a++) {                  /* A v; y = B^T v */
+            ba_orow r;
+            mvg_real u[2];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            ba_ja_times(c, &r, v, u);
+            ba_ja_t_add(c, &r, u, 1, out);
+            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            ba_add_t2v(pt, r.Jp, u, y);
+        }
+        if (fixed) continue;
+        if (!ba_pt_inv(c, p, V, lambda, Vi)) return MVG_ENOTPD;   /* prepare passed */
+        for (q = 0; q < pt; q++) {
+            z[q] = 0;
+            for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * y[i];
+        }
+        for (a = 0; a < n; a++) {                  /* -= B C*^-1 y */
+            ba_orow r;
+            mvg_real u[2] = {0, 0};
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
+            ba_ja_t_add(c, &r, u, -1, out);
+        }
+    }
+    return MVG_OK;
+}
+
+/* z = P^-1 r, the block-Jacobi preconditioner from ba_cg_prepare. */
+static void ba_cg_precond(const ba_ctx *c, const mvg_real *r, mvg_real *z)
+{
+    const mvg__ba_dims *d = &c->d;
+    int i;
+    memcpy(z, r, sizeof(mvg_real) * (size_t)d->nr);
+    for (i = 0; i < d->nb; i++) {
+        int o = mvg__ba_boff(d, i);
+        ba_psolve(mvg__ba_bsize(d, i), ba_cg_block(c, i), c->w.scale + o, z + o);
+    }
+}
+
+static mvg_real ba_dot(const mvg_real *a, const mvg_real *b, int n)
+{
+    mvg_real s = 0;
+    int i;
+    for (i = 0; i < n; i++) s += a[i] * b[i];
+    return s;
+}
+
+/* Preconditioned conjugate gradients (Golub & Van Loan Alg. 11.5.1) on
+ * M* delta_a = rhs from delta_a = 0; delta_a goes to rhs (as the dense
+ * solve leaves it).  Stops at |r| <= cg_tol |rhs|, at cg_max_iter
+ * iterations (0: nr), or when p^T M* p <= 0 (rounding); *ok = 0 if that
+ * happens at the first iteration (no descent step: raise lambda). */
+static mvg_status ba_cg_solve(ba_ctx *c, mvg_real lambda, int *ok)
+{
+    ba_work *w = &c->w;
+    int n = c->d.nr, it, i;
+    int maxit = c->o->cg_max_iter > 0 ? c->o->cg_max_iter : n;
+    mvg_real *x = w->delta, *r = w->rhs, *pv = w->cp, *q = w->cq;
+    mvg_real rz, r0, tol;
+    mvg_status s;
+    *ok = 1;
+    for (i = 0; i < n; i++) x[i] = 0;
+    r0 = ba_norm(r, (size_t)n);
+    tol = c->o->cg_tol * r0;
+    ba_cg_precond(c, r, pv);
+    rz = ba_dot(r, pv, n);
+    for (it = 0; it < maxit && ba_norm(r, (size_t)n) > tol && r0 > 0; it++) {
+        mvg_real pq, al, rz1, be;
+        s = ba_cg_apply(c, lambda, pv, q);
+        if (s != MVG_OK) {
+            if (s == MVG_ENOTPD) { *ok = 0; return MVG_OK; }
+            return s;
+        }
+        c->rep.cg_iterations++;
+        pq = ba_dot(pv, q, n);
+        if (!(pq > 0) || !ba_finite(pq)) {
+            if (it == 0) *ok = 0;
+            break;
+        }
+        al = rz / pq;
+        for (i = 0; i < n; i++) {
+            x[i] += al * pv[i];
+            r[i] -= al * q[i];
+        }
+        ba_cg_precond(c, r, q);                    /* z, in q's place */
+        rz1 = ba_dot(r, q, n);
+        be = rz1 / rz;
+        rz = rz1;
+        for (i = 0; i < n; i++) pv[i] = q[i] + be * pv[i];
+    }
+    memcpy(r, x, sizeof(mvg_real) * (size_t)n);
+    return MVG_OK;
+}
+
+/* delta = [delta_a | C*^-1 (r_b - B^T delta_a) per free point]: the
+ * back-substitution (Hartley §4.4) in one pass. */
+static mvg_status ba_cg_backsub(ba_ctx *c, mvg_real lambda)
+{
+    const mvg__ba_dims *d = &c->d;
+    ba_work *w = &c->w;
+    int pt = d->pt, p, a, n, buf, q, i;
+    mvg_status s;
+    memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
+    for (p = 0; p < d->P; p++) {
+        mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+        mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real *db = w->delta + d->nr + (size_t)p * pt;
+        for (q = 0; q < pt; q++) db[q] = 0;
+        if (c->pb->fixed_points && c->pb->fixed_points[p]) continue;
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        for (a = 0; a < n; a++) {
+            ba_orow r;
+            mvg_real u[2];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            ba_ja_times(c, &r, w->delta, u);
+            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            ba_sub_t2v(pt, r.Jp, r.e, y);          /* r_b */
+            u[0] = -u[0];
+            u[1] = -u[1];
+            ba_add_t2v(pt, r.Jp, u, y);            /* - Jp^T J_a delta_a */
+        }
+        if (!ba_pt_inv(c, p, V, lambda, Vi)) return MVG_ENOTPD;
+        for (q = 0; q < pt; q++)
+            for (i = 0; i < pt; i++) db[q] += Vi[q * pt + i] * y[i];
+    }
+    return MVG_OK;
+}
+
 /* ------------------------------------------------------------ solve */
+
+/* A callback failure after the start (project/plus stopped, or a NaN
+ * where the start was finite). */
+static mvg_status ba_failed(mvg_ba_report *rep, mvg_status st)
+{
+    rep->termination = MVG_BA_CALLBACK_FAILED;
+    return st == MVG_ECALLBACK ? st : MVG_ENONFINITE;
+}
 
 /* The LM loop on a set-up context.  Returns the final status; c->rep and
  * c->w.xc (best point) are filled. */
@@ -916,20 +1398,23 @@ static mvg_status ba_run(ba_ctx *c)
     const mvg_ba_options *o = c->o;
     mvg_ba_report *rep = &c->rep;
     ba_work *w = &c->w;
-    mvg_real cost, lambda = o->lambda0, g;
+    mvg_real cost, lambda = o->lambda0, g = 0;
     mvg_status st;
     double t0 = ba_now(o), t;
-    int it;
+    int it, cg = o->solver == MVG_BA_CG;
 
-    st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &cost);
+    st = ba_eval(c->pb, o, &c->d, w->xc, !cg, w, &cost);
+    if (cg && st == MVG_OK) st = ba_cg_normal(c, &g);
     rep->n_jacobians++;
     rep->time_jacobian += ba_now(o) - t0;
     if (st == MVG_ENONFINITE) { rep->termination = MVG_BA_NONFINITE; return st; }
     if (st != MVG_OK) { rep->termination = MVG_BA_CALLBACK_FAILED; return st; }
     rep->initial_cost = rep->final_cost = cost;
-    t = ba_now(o);
-    g = ba_normal(c);
-    rep->time_schur += ba_now(o) - t;
+    if (!cg) {
+        t = ba_now(o);
+        g = ba_normal(c);
+        rep->time_schur += ba_now(o) - t;
+    }
     rep->grad_inf = g;
 
     for (it = 0;; it++) {
@@ -942,9 +1427,25 @@ static mvg_status ba_run(ba_ctx *c)
             if (lambda > o->lambda_max) break;
             rep->n_solves++;
             t = ba_now(o);
-            ok = ba_reduce(c, lambda);
-            rep->time_schur += ba_now(o) - t;
-            if (ok) {
+            if (cg) {
+                st = ba_cg_prepare(c, lambda, &ok);
+                rep->time_schur += ba_now(o) - t;
+                if (st == MVG_OK && ok) {
+                    t = ba_now(o);
+                    st = ba_cg_solve(c, lambda, &ok);
+                    rep->time_factor += ba_now(o) - t;
+                }
+                if (st == MVG_OK && ok) {
+                    t = ba_now(o);
+                    st = ba_cg_backsub(c, lambda);
+                    rep->time_backsub += ba_now(o) - t;
+                }
+                if (st != MVG_OK) return ba_failed(rep, st);
+            } else {
+                ok = ba_reduce(c, lambda);
+                rep->time_schur += ba_now(o) - t;
+            }
+            if (ok && !cg) {
                 t = ba_now(o);
 #ifdef MVG_WITH_CHOLMOD
                 if (c->sp) {
@@ -955,10 +1456,14 @@ static mvg_status ba_run(ba_ctx *c)
                     st = ba_dense_solve(c);
                 rep->time_factor += ba_now(o) - t;
                 ok = st == MVG_OK;
+                if (ok) {
+                    t = ba_now(o);
+                    ba_backsub(c);
+                    rep->time_backsub += ba_now(o) - t;
+                }
             }
             if (ok) {
                 t = ba_now(o);
-                ba_backsub(c);
                 snorm = ba_norm(w->delta, c->d.nt);
                 if (snorm <= o->xtol * (ba_norm(w->xc, c->d.nx) + o->xtol)) {
                     rep->time_backsub += ba_now(o) - t;
@@ -1016,16 +1521,17 @@ static mvg_status ba_run(ba_ctx *c)
             if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_CONV_COST; break; }
         }
         t = ba_now(o);
-        st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost);
+        if (cg) st = ba_cg_normal(c, &g);
+        else st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost);
         rep->n_jacobians++;
         rep->time_jacobian += ba_now(o) - t;
-        if (st != MVG_OK) {       /* the cost evaluated fine a moment ago */
-            rep->termination = MVG_BA_CALLBACK_FAILED;
-            return st == MVG_ECALLBACK ? st : MVG_ENONFINITE;
+        if (st != MVG_OK)         /* the cost evaluated fine a moment ago */
+            return ba_failed(rep, st);
+        if (!cg) {
+            t = ba_now(o);
+            g = ba_normal(c);
+            rep->time_schur += ba_now(o) - t;
         }
-        t = ba_now(o);
-        g = ba_normal(c);
-        rep->time_schur += ba_now(o) - t;
         rep->grad_inf = g;
     }
     return rep->termination == MVG_BA_MAX_ITER ? MVG_ENOCONV : MVG_OK;

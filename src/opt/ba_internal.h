@@ -14,6 +14,9 @@ typedef struct mvg__ba_dims {
     int nb;                  /* blocks of the reduced system: hs + C        */
     int nr;                  /* scalar size of the reduced system           */
     size_t nx, nt;           /* ambient and tangent lengths                 */
+    int bc;                  /* MVG_BA_CG: observations of one point held at
+                                once (min(N, C), >= 1); a point with more is
+                                evaluated again per use                    */
 } mvg__ba_dims;
 
 /* Reduced-system block a (0..nb-1): shared (a == 0 when hs) or camera
