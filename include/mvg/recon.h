@@ -29,6 +29,7 @@
 #define MVG_RECON_H
 #include "mvg/core.h"
 #include "mvg/tracks.h"
+#include "mvg/ba.h"
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -82,6 +83,11 @@ typedef struct mvg_recon_projective_options {
                                  smallest/second singular value ratio of its
                                  DLT system is below this (0.1): rays too
                                  close to parallel are left for later        */
+    mvg_ba_solver solver;     /* linear solver of the bundles (mvg/ba.h):
+                                 MVG_BA_DENSE (default); MVG_BA_CG for a
+                                 small arena (no stored Jacobian or reduced
+                                 matrix: O(views + points), several times
+                                 slower); MVG_BA_CHOLMOD in CHOLMOD builds  */
 } mvg_recon_projective_options;
 
 typedef struct mvg_recon_projective_report {
@@ -286,7 +292,11 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
 typedef struct mvg_recon_ebundle_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
     int max_iter;             /* LM iterations (100)                           */
-    int covariance;           /* nonzero (default): K standard deviations      */
+    int covariance;           /* nonzero (default): K standard deviations (a
+                                 dense (5 + 6 views)^2 system in the arena,
+                                 whatever the solver)                        */
+    mvg_ba_solver solver;     /* the bundle's linear solver, as in
+                                 mvg_recon_projective_options (DENSE)        */
 } mvg_recon_ebundle_options;
 
 typedef struct mvg_recon_ebundle_report {

@@ -17,6 +17,7 @@ void mvg_recon_ebundle_options_default(mvg_recon_ebundle_options *o)
     o->flags = 0;
     o->max_iter = 100;
     o->covariance = 1;
+    o->solver = MVG_BA_DENSE;
 }
 
 /* shared block q = (a, s, p_u, k_v, p_v), k_u = a k_v: square pixels is
@@ -139,7 +140,7 @@ static mvg_real eb_rms(const eb_ctx *c, int n)
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
-static size_t eb_ba_bytes(int nv, int np, int no)
+static size_t eb_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
 {
     mvg_ba_problem pb;
     memset(&pb, 0, sizeof pb);
@@ -151,7 +152,7 @@ static size_t eb_ba_bytes(int nv, int np, int no)
     pb.point_dim = 3;
     pb.project = eb_project;
     pb.plus = eb_plus;
-    return mvg__ba_workspace_for(&pb, no);
+    return mvg__ba_workspace_for(&pb, no, solver);
 }
 
 /* reduced unknowns for the covariance: free shared + free camera tangent */
@@ -172,7 +173,12 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
 {
     size_t s, a, b;
     int nv, np, no;
-    (void)o;
+    mvg_recon_ebundle_options od;
+    if (!o) {
+        mvg_recon_ebundle_options_default(&od);
+        o = &od;
+    }
+    if (!mvg__ba_solver_ok(o->solver)) return 0;
     if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
         return 0;
     nv = t->n_views;
@@ -184,8 +190,8 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_bytes(5 + 6 * (size_t)nv + 3 * (size_t)np));
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)no)));
     s = mvg_size_add(s, mvg_ws_ints(mvg_size_add((size_t)np + 1, (size_t)no)));
-    a = eb_ba_bytes(nv, np, no);
-    b = eb_cov_bytes(nv, np);
+    a = eb_ba_bytes(nv, np, no, o->solver);
+    b = o->covariance ? eb_cov_bytes(nv, np) : 0;
     return mvg_size_add(s, a > b ? a : b);
 }
 
@@ -348,7 +354,8 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         mvg_recon_ebundle_options_default(&od);
         o = &od;
     }
-    if (o->max_iter < 0 || (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS)))
+    if (o->max_iter < 0 || (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS)) ||
+        !mvg__ba_solver_ok(o->solver))
         return MVG_EINVAL;
     if (t->n_views != io->n_views || t->n_tracks != io->n_points || t->n_obs < 0 ||
         (t->n_obs > 0 && !t->obs) || t->n_views < 1)
@@ -489,6 +496,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     r.rms_before = eb_rms(&c, n) / T[0];
     eb_problem(&c, n, &pb);
     mvg_ba_options_default(&bo);
+    bo.solver = o->solver;
     bo.max_iter = o->max_iter;
     bo.ftol = MVG_R(1e-12);
     bo.xtol = MVG_R(1e-12);

@@ -76,11 +76,12 @@ void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9
 void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
 
 
-/* Arena bytes of mvg_ba_solve for pb (dimensions and callbacks set; obs
- * and n_obs are overwritten and left NULL / 0) with no observations:
- * mvg_ba_workspace needs an observation list, so it is measured at 0 and
- * 1 observation and extrapolated (its per-observation arrays are linear).
- * SIZE_MAX when the query fails or overflows. */
-size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no);
+/* Arena bytes of mvg_ba_solve with the given solver for pb (dimensions
+ * and callbacks set; obs and n_obs ignored) and any list of no
+ * observations (mvg_ba_workspace_bound).  SIZE_MAX when the query fails
+ * or overflows. */
+size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver);
+/* 1 if s is one of the mvg_ba_solver values. */
+int mvg__ba_solver_ok(mvg_ba_solver s);
 
 #endif

@@ -21,13 +21,15 @@ void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
     o->step_first = 20;
     o->step_growth = MVG_R(0.2);
     o->max_ray_ratio = MVG_R(0.1);
+    o->solver = MVG_BA_DENSE;
 }
 
 static mvg_status proj_opts_check(const mvg_recon_projective_options *o)
 {
     if (o->min_shared < 8 || o->min_resection < 6 || o->pair_iter < 0 || o->step_iter < 0 ||
         o->final_iter < 0 || !isfinite(o->max_ray_ratio) || !(o->max_ray_ratio > 0) ||
-        o->step_first < 2 || !isfinite(o->step_growth) || o->step_growth < 0)
+        o->step_first < 2 || !isfinite(o->step_growth) || o->step_growth < 0 ||
+        !mvg__ba_solver_ok(o->solver))
         return MVG_EINVAL;
     return MVG_OK;
 }
@@ -148,6 +150,7 @@ typedef struct proj_ctx {
     mvg_real *tmp;              /* scratch: 2 max(view obs) x 6   */
     const mvg_real **Ps;        /* [nv] camera pointers           */
     int ref;
+    mvg_ba_solver solver;       /* of the bundles                 */
     mvg_arena *ws;
 } proj_ctx;
 
@@ -224,6 +227,7 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     n = proj_ba_fill(c);
     proj_ba_problem(c, &pb, n);
     mvg_ba_options_default(&bo);
+    bo.solver = c->solver;
     bo.max_iter = max_iter;
     bo.ftol = ftol;
     st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
@@ -333,28 +337,22 @@ static size_t proj_tmp_reals(int nv, int np, int no)
     return 6 * v > 2 * tr ? 6 * v : 2 * tr;
 }
 
-size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no)
+size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
 {
-    /* mvg_ba_workspace needs an observation list; its arrays are linear in
-     * the number of observations, so measure with 0 and 1 observation and
-     * extrapolate (plus the per-block rounding, 23 blocks of <= 15 bytes). */
-    mvg_ba_obs one;
-    size_t w0, w1;
-    one.cam = 0;
-    one.point = 0;
-    one.x[0] = one.x[1] = 0;
-    pb->obs = &one;
-    pb->n_obs = 0;
-    w0 = mvg_ba_workspace(pb, NULL);
-    pb->n_obs = 1;
-    w1 = mvg_ba_workspace(pb, NULL);
-    pb->obs = NULL;
-    pb->n_obs = 0;
-    if (w0 == 0 || w1 == 0 || w0 == SIZE_MAX || w1 == SIZE_MAX || w1 < w0) return SIZE_MAX;
-    return mvg_size_add(mvg_size_add(w0, mvg_size_mul((size_t)no, w1 - w0)), 23 * 16);
+    mvg_ba_options bo;
+    size_t w;
+    mvg_ba_options_default(&bo);
+    bo.solver = solver;
+    w = mvg_ba_workspace_bound(pb, no, &bo);
+    return w == 0 ? SIZE_MAX : w;
 }
 
-static size_t proj_ba_bytes(int nv, int np, int no)
+int mvg__ba_solver_ok(mvg_ba_solver s)
+{
+    return s == MVG_BA_DENSE || s == MVG_BA_CHOLMOD || s == MVG_BA_CG;
+}
+
+static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
 {
     mvg_ba_problem pb;
     memset(&pb, 0, sizeof pb);
@@ -363,7 +361,7 @@ static size_t proj_ba_bytes(int nv, int np, int no)
     pb.cam_dim = 12;
     pb.point_dim = 4;
     pb.project = proj_project;
-    return mvg__ba_workspace_for(&pb, no);
+    return mvg__ba_workspace_for(&pb, no, solver);
 }
 
 size_t mvg_recon_projective_workspace(const mvg_tracks *t,
@@ -404,7 +402,7 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));
     s = mvg_size_add(s, mvg_tracks_validate_workspace(nv, np, no));
     /* the largest of the steps' scratch */
-    a = proj_ba_bytes(nv, np, no);
+    a = proj_ba_bytes(nv, np, no, o->solver);
     b = mvg_size_add(mvg_fundamental_8pt_workspace((int)mv), mvg_fundamental_cameras_workspace());
     b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, mv)));
     if (b > a) a = b;
@@ -452,6 +450,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.np = t->n_tracks;
     c.no = t->n_obs;
     c.ws = ws;
+    c.solver = o->solver;
     mark = mvg_arena_mark(ws);
     c.xn = mvg_arena_reals(ws, 2 * (size_t)c.no);
     c.vptr = mvg_arena_ints(ws, (size_t)c.nv + 1);
