@@ -362,7 +362,10 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
                        const mvg_real *x, mvg_real *cost);
 
 /* Minimise the cost over x (in/out, length mvg_ba_n_params) from the given
- * start.  o NULL: defaults.  rep may be NULL.
+ * start.  o NULL: defaults.  rep may be NULL.  Once the arena is taken, x
+ * serves as one of the solver's two point buffers (except with
+ * MVG_BA_CHOLMOD): do not read it from a callback; at return it holds
+ * what is listed below.
  * Returns:
  *   MVG_OK          converged (termination GTOL, FTOL, XTOL or NO_DECREASE);
  *   MVG_ENOCONV     max_iter reached (x = best point reached);

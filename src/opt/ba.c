@@ -201,7 +201,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     size_t nu = cg ? 0 : 1, ncg = cg ? nr : 0;
 #define BA_REQ(ptr, count, type) do { q[n].p = (void **)(void *)&w->ptr; \
         q[n].n = (count); q[n].elem = sizeof(type); n++; } while (0)
-    BA_REQ(xc, d->nx, mvg_real);
+    BA_REQ(xc, o->solver == MVG_BA_CHOLMOD ? d->nx : 0, mvg_real);   /* else x */
     BA_REQ(xt, d->nx, mvg_real);
     BA_REQ(delta, d->nt, mvg_real);
     BA_REQ(e, mvg_size_mul(2, nj), mvg_real);
@@ -932,7 +932,7 @@ static void ba_setup(ba_ctx *c, const mvg_real *x)
     ba_work *w = &c->w;
     size_t i;
     int k, j, q;
-    memcpy(w->xc, x, sizeof(mvg_real) * d->nx);
+    if (w->xc != x) memcpy(w->xc, x, sizeof(mvg_real) * d->nx);
     memcpy(w->xt, x, sizeof(mvg_real) * d->nx);
     memset(w->delta, 0, sizeof(mvg_real) * d->nt);
     /* free mask over the tangent layout */
@@ -1560,6 +1560,10 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
+    /* the caller's x is the current-point buffer (one nx array less),
+     * except with CHOLMOD, whose out-of-memory mid-run must leave x as
+     * it was */
+    if (o->solver != MVG_BA_CHOLMOD) c.w.xc = x;
     ba_setup(&c, x);
 #ifdef MVG_WITH_CHOLMOD
     if (o->solver == MVG_BA_CHOLMOD &&
@@ -1577,7 +1581,7 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
         return st;
     }
     /* the best point (equal to the input when nothing was accepted) */
-    memcpy(x, c.w.xc, sizeof(mvg_real) * c.d.nx);
+    if (c.w.xc != x) memcpy(x, c.w.xc, sizeof(mvg_real) * c.d.nx);
     c.rep.time_total = ba_now(o) - t0;
     if (rep) *rep = c.rep;
     mvg_arena_reset(ws, mark);

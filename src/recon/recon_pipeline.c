@@ -48,9 +48,26 @@ static size_t pl_arrays(int nv, int np)
     s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(3, (size_t)np)));
     s = mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)nv + (size_t)np)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul((size_t)nv, (size_t)nv)));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_add(mvg_size_mul((size_t)nv, 2), (size_t)np + 1)));
+    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul((size_t)nv, 2)));
     return s;
+}
+
+/* observations grouped by track (CSR): np + 1 and no ints, taken where
+ * they are used (the input checks, the re-triangulation) */
+static size_t pl_by_track_bytes(int np, int no)
+{
+    return mvg_size_add(mvg_ws_ints((size_t)np + 1), mvg_ws_ints((size_t)no));
+}
+
+static void pl_by_track(const mvg_tracks *t, int *tptr, int *tobs)
+{
+    int j, k, np = t->n_tracks;
+    for (j = 0; j <= np; j++) tptr[j] = 0;
+    for (k = 0; k < t->n_obs; k++) tptr[t->obs[k].track + 1]++;
+    for (j = 0; j < np; j++) tptr[j + 1] += tptr[j];
+    for (k = 0; k < t->n_obs; k++) tobs[tptr[t->obs[k].track]++] = k;
+    for (j = np; j > 0; j--) tptr[j] = tptr[j - 1];
+    tptr[0] = 0;
 }
 
 size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
@@ -68,7 +85,7 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     nv = t->n_views;
     np = t->n_tracks;
     no = t->n_obs;
-    s = mvg_size_add(pl_arrays(nv, np), mvg_ws_ints((size_t)no));
+    s = pl_arrays(nv, np);
     a = mvg_recon_projective_workspace(t, &o->proj);
     if (a == 0) return 0;
     b = mvg_recon_quasi_affine_workspace(nv, np, no);
@@ -81,7 +98,11 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     if (b > a) a = b;
     b = mvg_size_add(mvg_recon_upgrade_workspace(), mvg_recon_k_from_plane_workspace(nv));
     if (b > a) a = b;
-    b = mvg_size_add(mvg_ws_reals(mvg_size_mul(3, (size_t)np)), mvg__recon_retri_workspace(nv));
+    b = mvg_size_add(mvg_size_add(mvg_ws_reals(mvg_size_mul(3, (size_t)np)),
+                                  mvg__recon_retri_workspace(nv)), pl_by_track_bytes(np, no));
+    if (b > a) a = b;
+    b = mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)nv, (size_t)nv)),   /* input checks */
+                     pl_by_track_bytes(np, no));
     if (b > a) a = b;
     return mvg_size_add(s, a);
 }
@@ -393,12 +414,9 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     eb.point_ok = eb.view_ok ? eb.view_ok + nv : NULL;
     pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
     pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
-    dmax = mvg_arena_reals(ws, (size_t)nv * (size_t)nv);
     vc = mvg_arena_ints(ws, 2 * (size_t)nv);
-    tptr = mvg_arena_ints(ws, (size_t)np + 1);
-    tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
-    if (!pr.P || !pr.X || !eu.R || !eu.t || !eu.X || !eb.R || !eb.t || !eb.X || !eb.view_ok || !pr.view_ok || !pr.point_ok || !dmax ||
-        !vc || !tptr || !tobs) {
+    if (!pr.P || !pr.X || !eu.R || !eu.t || !eu.X || !eb.R || !eb.t || !eb.X || !eb.view_ok ||
+        !pr.view_ok || !pr.point_ok || !vc) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -412,14 +430,20 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
             r.warnings |= MVG_RECON_W_SHORT_VIEW;
             if (r.short_view < 0) r.short_view = k;
         }
-    for (j = 0; j <= np; j++) tptr[j] = 0;
-    for (k = 0; k < t->n_obs; k++) tptr[t->obs[k].track + 1]++;
-    for (j = 0; j < np; j++) tptr[j + 1] += tptr[j];
-    for (k = 0; k < t->n_obs; k++) tobs[tptr[t->obs[k].track]++] = k;
-    for (j = np; j > 0; j--) tptr[j] = tptr[j - 1];
-    tptr[0] = 0;
-    if (pl_identical(t, tptr, tobs, dmax, &r.identical[0], &r.identical[1]))
-        r.warnings |= MVG_RECON_W_IDENTICAL;
+    {
+        size_t mi = mvg_arena_mark(ws);
+        dmax = mvg_arena_reals(ws, (size_t)nv * (size_t)nv);
+        tptr = mvg_arena_ints(ws, (size_t)np + 1);
+        tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
+        if (!dmax || !tptr || !tobs) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOMEM;
+        }
+        pl_by_track(t, tptr, tobs);
+        if (pl_identical(t, tptr, tobs, dmax, &r.identical[0], &r.identical[1]))
+            r.warnings |= MVG_RECON_W_IDENTICAL;
+        mvg_arena_reset(ws, mi);
+    }
     {
         int usable = 0;
         for (k = 0; k < nv; k++) usable += vc[k] >= 6;
@@ -528,7 +552,11 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                 size_t m5 = mvg_arena_mark(ws);
                 mvg_euclidean e5 = eu;
                 e5.X = mvg_arena_reals(ws, 3 * (size_t)np);
-                if (!e5.X || mvg__recon_retriangulate(t, tptr, tobs, &eu, e5.X, ws) != MVG_OK)
+                tptr = mvg_arena_ints(ws, (size_t)np + 1);
+                tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
+                if (tptr && tobs) pl_by_track(t, tptr, tobs);
+                if (!e5.X || !tptr || !tobs ||
+                    mvg__recon_retriangulate(t, tptr, tobs, &eu, e5.X, ws) != MVG_OK)
                     e5.X = eu.X;
                 rms5 = pl_rms(t, &e5, NULL, NULL);
                 mvg_arena_reset(ws, m5);

@@ -109,6 +109,24 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
 
 /* --------------------------------------------------- projective bundle */
 
+typedef struct proj_ctx {
+    const mvg_tracks *t;
+    int nv, np, no;
+    int *vptr, *vobs;           /* observations by view (CSR)     */
+    int *tptr, *tobs;           /* observations by track (CSR)    */
+    mvg_real *x;                /* [12 nv | 4 np] BA parameters   */
+    unsigned char *vok, *pok, *vfail;
+    mvg_ba_obs *bobs;           /* [no] observation k, normalized (the
+                                   bundles' list: inactive ones predict
+                                   themselves, see proj_project)  */
+    unsigned char *fcam, *fpt;
+    mvg_real *tmp;              /* scratch: 2 max(view obs) x 6   */
+    const mvg_real **Ps;        /* [nv] camera pointers           */
+    int ref;
+    mvg_ba_solver solver;       /* of the bundles                 */
+    mvg_arena *ws;
+} proj_ctx;
+
 /* u = (P X)_{1,2} / (P X)_3; NaN on the principal plane (a rejected step) */
 static int proj_project(void *user, int k, int cam, int pt, const mvg_real *shared,
                         const mvg_real *P, const mvg_real *X, mvg_real pred[2],
@@ -116,7 +134,21 @@ static int proj_project(void *user, int k, int cam, int pt, const mvg_real *shar
 {
     mvg_real y[3];
     int r, c;
-    (void)user; (void)k; (void)cam; (void)pt; (void)shared; (void)Js;
+    const proj_ctx *ctx = (const proj_ctx *)user;
+    (void)shared; (void)Js;
+    if (ctx && (!ctx->vok[cam] || !ctx->pok[pt])) {
+        /* an observation of a view or track not (yet) estimated: zero
+         * residual, zero Jacobian - it adds exactly nothing to the bundle,
+         * so the bundles take the whole list and no copy of the active
+         * part is made */
+        pred[0] = ctx->bobs[k].x[0];
+        pred[1] = ctx->bobs[k].x[1];
+        if (Jc)
+            for (r = 0; r < 24; r++) Jc[r] = 0;
+        if (Jp)
+            for (r = 0; r < 8; r++) Jp[r] = 0;
+        return 0;
+    }
     for (r = 0; r < 3; r++)
         y[r] = P[4 * r] * X[0] + P[4 * r + 1] * X[1] + P[4 * r + 2] * X[2] + P[4 * r + 3] * X[3];
     if (y[2] == 0) {
@@ -137,22 +169,6 @@ static int proj_project(void *user, int k, int cam, int pt, const mvg_real *shar
     return 0;
 }
 
-typedef struct proj_ctx {
-    const mvg_tracks *t;
-    int nv, np, no;
-    mvg_real *xn;               /* [2 no] normalized observations */
-    int *vptr, *vobs;           /* observations by view (CSR)     */
-    int *tptr, *tobs;           /* observations by track (CSR)    */
-    mvg_real *x;                /* [12 nv | 4 np] BA parameters   */
-    unsigned char *vok, *pok, *vfail;
-    mvg_ba_obs *bobs;
-    unsigned char *fcam, *fpt;
-    mvg_real *tmp;              /* scratch: 2 max(view obs) x 6   */
-    const mvg_real **Ps;        /* [nv] camera pointers           */
-    int ref;
-    mvg_ba_solver solver;       /* of the bundles                 */
-    mvg_arena *ws;
-} proj_ctx;
 
 static void proj_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, int *idx)
 {
@@ -175,25 +191,19 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->n_obs = n_obs;
     pb->obs = c->bobs;
     pb->project = proj_project;
+    pb->user = c;
     pb->fixed_cams = c->fcam;
     pb->fixed_points = c->fpt;
 }
 
-/* observations between estimated cameras and points, fixed flags */
+/* fixed flags of the bundle; returns the active observations (between
+ * estimated cameras and points) */
 static int proj_ba_fill(proj_ctx *c)
 {
     int k, n = 0;
     for (k = 0; k < c->nv; k++) c->fcam[k] = (unsigned char)(!c->vok[k] || k == c->ref);
     for (k = 0; k < c->np; k++) c->fpt[k] = (unsigned char)!c->pok[k];
-    for (k = 0; k < c->no; k++) {
-        const mvg_obs *o = &c->t->obs[k];
-        if (!c->vok[o->view] || !c->pok[o->track]) continue;
-        c->bobs[n].cam = o->view;
-        c->bobs[n].point = o->track;
-        c->bobs[n].x[0] = c->xn[2 * k];
-        c->bobs[n].x[1] = c->xn[2 * k + 1];
-        n++;
-    }
+    for (k = 0; k < c->no; k++) n += c->vok[c->t->obs[k].view] && c->pok[c->t->obs[k].track];
     return n;
 }
 
@@ -208,8 +218,8 @@ static mvg_real proj_rms(const proj_ctx *c)
         if (!c->vok[o->view] || !c->pok[o->track]) continue;
         proj_project(NULL, k, 0, 0, NULL, c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track,
                      pred, NULL, NULL, NULL);
-        d0 = pred[0] - c->xn[2 * k];
-        d1 = pred[1] - c->xn[2 * k + 1];
+        d0 = pred[0] - c->bobs[k].x[0];
+        d1 = pred[1] - c->bobs[k].x[1];
         ss += d0 * d0 + d1 * d1;
         n++;
     }
@@ -224,8 +234,8 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     int n, k;
     mvg_status st;
     if (max_iter <= 0) return MVG_OK;
-    n = proj_ba_fill(c);
-    proj_ba_problem(c, &pb, n);
+    (void)proj_ba_fill(c);
+    proj_ba_problem(c, &pb, c->no);
     mvg_ba_options_default(&bo);
     bo.solver = c->solver;
     bo.max_iter = max_iter;
@@ -263,8 +273,8 @@ static mvg_status proj_triangulate(proj_ctx *c, int j, mvg_real max_ratio)
         int o = c->tobs[k], v = c->t->obs[o].view;
         if (!c->vok[v]) continue;
         c->Ps[n] = c->x + 12 * v;
-        xs[2 * n] = c->xn[2 * o];
-        xs[2 * n + 1] = c->xn[2 * o + 1];
+        xs[2 * n] = c->bobs[o].x[0];
+        xs[2 * n + 1] = c->bobs[o].x[1];
         n++;
     }
     if (n < 2) return MVG_OK;
@@ -303,8 +313,8 @@ static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
             /* displacement: view b's coordinates per track into disp */
             for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) {
                 int o = c->vobs[k];
-                disp[2 * c->t->obs[o].track] = c->xn[2 * o];
-                disp[2 * c->t->obs[o].track + 1] = c->xn[2 * o + 1];
+                disp[2 * c->t->obs[o].track] = c->bobs[o].x[0];
+                disp[2 * c->t->obs[o].track + 1] = c->bobs[o].x[1];
             }
             for (j = 0; j < c->np; j++) c->fpt[j] = 0;
             for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) c->fpt[c->t->obs[c->vobs[k]].track] = 1;
@@ -312,8 +322,8 @@ static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
                 int o = c->vobs[k], tr = c->t->obs[o].track;
                 mvg_real dx, dy;
                 if (!c->fpt[tr]) continue;
-                dx = c->xn[2 * o] - disp[2 * tr];
-                dy = c->xn[2 * o + 1] - disp[2 * tr + 1];
+                dx = c->bobs[o].x[0] - disp[2 * tr];
+                dy = c->bobs[o].x[1] - disp[2 * tr + 1];
                 d += MVG_M(sqrt)(dx * dx + dy * dy);
                 n++;
             }
@@ -386,8 +396,7 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
      * min(np, no) */
     mv = (size_t)(np < no ? np : no);
     (void)k;
-    s = mvg_ws_reals(mvg_size_mul(2, (size_t)no));                       /* xn */
-    s = mvg_size_add(s, mvg_ws_ints((size_t)nv + 1));
+    s = mvg_ws_ints((size_t)nv + 1);
     s = mvg_size_add(s, mvg_ws_ints((size_t)no));
     s = mvg_size_add(s, mvg_ws_ints((size_t)np + 1));
     s = mvg_size_add(s, mvg_ws_ints((size_t)no));
@@ -452,7 +461,6 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.ws = ws;
     c.solver = o->solver;
     mark = mvg_arena_mark(ws);
-    c.xn = mvg_arena_reals(ws, 2 * (size_t)c.no);
     c.vptr = mvg_arena_ints(ws, (size_t)c.nv + 1);
     c.vobs = mvg_arena_ints(ws, (size_t)c.no);
     c.tptr = mvg_arena_ints(ws, (size_t)c.np + 1);
@@ -465,7 +473,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.Ps = (const mvg_real **)mvg_arena_alloc(ws, (size_t)c.nv * sizeof(mvg_real *));
     cnt = mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
     disp = mvg_arena_reals(ws, 2 * (size_t)c.np);
-    if (!c.xn || !c.vptr || !c.vobs || !c.tptr || !c.tobs || !c.x || !c.vok || !c.pok ||
+    if (!c.vptr || !c.vobs || !c.tptr || !c.tobs || !c.x || !c.vok || !c.pok ||
         !c.bobs || !c.tmp || !c.Ps || !cnt || !disp) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
@@ -477,17 +485,27 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     for (k = 0; k < c.np; k++) c.pok[k] = 0;
     for (k = 0; k < 12 * c.nv + 4 * c.np; k++) c.x[k] = 0;
 
-    /* one normalizing similarity for all views (keeps a common K common) */
+    /* one normalizing similarity for all views (keeps a common K common),
+     * applied in the bundles' observation list (x at a stride of whole
+     * mvg_ba_obs records) */
     for (k = 0; k < c.no; k++) {
-        c.xn[2 * k] = t->obs[k].x;
-        c.xn[2 * k + 1] = t->obs[k].y;
+        c.bobs[k].cam = t->obs[k].view;
+        c.bobs[k].point = t->obs[k].track;
+        c.bobs[k].x[0] = t->obs[k].x;
+        c.bobs[k].x[1] = t->obs[k].y;
     }
-    st = mvg_normalize_2d(c.no, c.xn, 2, T);
-    if (st != MVG_OK) {
-        mvg_arena_reset(ws, mark);
-        return st == MVG_EDEGENERATE ? MVG_EDEGENERATE : st;
+    {
+        typedef char obs_stride_is_whole_reals[sizeof(mvg_ba_obs) % sizeof(mvg_real) == 0 ? 1 : -1];
+        const int ld = (int)(sizeof(mvg_ba_obs) / sizeof(mvg_real));
+        mvg_real *x0 = c.no ? c.bobs[0].x : NULL;
+        st = mvg_normalize_2d(c.no, x0, ld, T);
+        if (st != MVG_OK) {
+            mvg_arena_reset(ws, mark);
+            return st == MVG_EDEGENERATE ? MVG_EDEGENERATE : st;
+        }
+        mvg_normalize_apply_2d(T, c.no, x0, ld, x0, ld);
+        (void)sizeof(obs_stride_is_whole_reals);
     }
-    mvg_normalize_apply_2d(T, c.no, c.xn, 2, c.xn, 2);
     proj_csr(c.nv, c.no, t->obs, 1, c.vptr, c.vobs);
     proj_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
 
@@ -513,15 +531,15 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     for (k = c.vptr[b]; k < c.vptr[b + 1]; k++) {
         int o2 = c.vobs[k], tr = t->obs[o2].track;
         c.fpt[tr] = 1;
-        disp[2 * tr] = c.xn[2 * o2];
-        disp[2 * tr + 1] = c.xn[2 * o2 + 1];
+        disp[2 * tr] = c.bobs[o2].x[0];
+        disp[2 * tr + 1] = c.bobs[o2].x[1];
     }
     j = 0;
     for (k = c.vptr[a]; k < c.vptr[a + 1]; k++) {
         int o2 = c.vobs[k], tr = t->obs[o2].track;
         if (!c.fpt[tr]) continue;
-        x1[2 * j] = c.xn[2 * o2];
-        x1[2 * j + 1] = c.xn[2 * o2 + 1];
+        x1[2 * j] = c.bobs[o2].x[0];
+        x1[2 * j + 1] = c.bobs[o2].x[1];
         x2[2 * j] = disp[2 * tr];
         x2[2 * j + 1] = disp[2 * tr + 1];
         j++;
@@ -578,8 +596,8 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
             int o2 = c.vobs[k], tr = t->obs[o2].track;
             if (!c.pok[tr]) continue;
-            c.tmp[4 * n + 2 * j] = c.xn[2 * o2];
-            c.tmp[4 * n + 2 * j + 1] = c.xn[2 * o2 + 1];
+            c.tmp[4 * n + 2 * j] = c.bobs[o2].x[0];
+            c.tmp[4 * n + 2 * j + 1] = c.bobs[o2].x[1];
             j++;
         }
         st = mvg__resect_h(n, c.tmp, c.tmp + 4 * n, P, &ratio, ws);
