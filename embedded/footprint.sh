@@ -186,9 +186,30 @@ for t in m7 m4f; do
     L=$D/$t/probe0.log
     echo "| $t | $(probe_field $L query 15 50 ws) | $(probe_field $L probe 15 50 high) | $(probe_field $L query 30 200 ws) |"
 done
-arena=$(probe_field $D/m7/probe0.log query 15 50 ws)
-if [ "${arena:-0}" = 0 ]; then arena=$(probe_field $D/m7/probe0.log probe 15 50 high); fi
+arena_dense=$(probe_field $D/m7/probe0.log query 15 50 ws)
+if [ "${arena_dense:-0}" = 0 ]; then arena_dense=$(probe_field $D/m7/probe0.log probe 15 50 high); fi
+arena=$(probe_field $D/m7/probe0.log query-cg 15 50 ws)
+if [ -z "$arena" ]; then arena=$arena_dense; fi
 echo
+echo "**Small-RAM options** (the minimal program's configuration): both bundle adjustments"
+echo "with the matrix-free solver (\`proj.solver = ebundle.solver = MVG_BA_CG\`, include/mvg/ba.h:"
+echo "conjugate gradients on the reduced camera system, Jacobians evaluated again point by"
+echo "point instead of stored, no reduced matrix) and \`ebundle.covariance = 0\` (the K"
+echo "standard deviations need a dense (5 + 6 views)^2 system). Run on QEMU in an arena of"
+echo "exactly the query (probe-cg lines of the probe logs):"
+echo
+echo "| target | 15x50 query | 15x50 high-water | 30x200 query | status | quality | K error | instructions (x default) |"
+echo "|---|---:|---:|---:|---|---:|---:|---:|"
+for t in m7 m4f; do
+    L=$D/$t/probe0.log
+    i0=$(probe_field $L probe 15 50 insn); i1=$(probe_field $L probe-cg 15 50 insn)
+    ratio=$(awk -v a="${i0:-0}" -v b="${i1:-0}" 'BEGIN { if (a > 0) printf "%.1f", b / a; else printf "?" }')
+    echo "| $t | $(probe_field $L query-cg 15 50 ws) | $(probe_field $L probe-cg 15 50 high) | $(probe_field $L query-cg 30 200 ws) | $(probe_field $L probe-cg 15 50 status) | $(probe_field $L probe-cg 15 50 quality) | $(probe_field $L probe-cg 15 50 kerr) | ${i1:-?} ($ratio) |"
+done
+echo
+echo "Same status, RMS and K error as the default options (the CG solve stops at a relative"
+echo "residual of sqrt(eps)/10, so the bundles reach the same minimum), at the cost of the"
+echo "instruction ratio in the last column: each CG iteration evaluates every observation again."
 echo "The query is mvg_reconstruct_workspace, an upper bound (every block counted with its"
 echo "worst-case alignment padding, the largest stage's need on top of the pipeline's own"
 echo "arrays); the high-water mark is what the run used. Per stage (the high-water mark"
@@ -292,4 +313,6 @@ cat $NT/stages-double.log $NT/stages-float.log | grep -E '^(15x50|peak|arena)'
 echo '```'
 echo
 if [ -n "${PIPELINE_HDR:-}" ]; then note=""; else note=" (STAND-IN workload: pipeline not in main yet)"; fi
+echo "With the default (dense) bundle solver the M7 15x50 arena is ${arena_dense:-?} bytes; the line below is the small-RAM options' (the minimal program's)."
+echo
 echo "pipeline M7: $flash bytes flash, ${stack_static:-?} bytes stack, ${arena:-?} bytes arena for 15x50$note"

@@ -4,7 +4,8 @@
  * -Wl,--wrap=malloc,... so any heap use fails the link (the footprint's
  * no-heap proof).  The tracks come from the application (here a .bss
  * buffer; the sensor pipeline would fill it); the arena is a static buffer
- * of EMB_ARENA_BYTES.  Linked, measured, not run (probe.c runs it). */
+ * of EMB_ARENA_BYTES, run with the small-RAM options (emb_small_ram).
+ * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
 #ifndef EMB_ARENA_BYTES
@@ -24,5 +25,6 @@ int main(void)
     t.n_obs = 15 * 50;
     t.obs = obs;
     if (mvg_arena_init(&a, arena_buf, sizeof arena_buf) != MVG_OK) return 1;
+    emb_small_ram = 1;      /* matrix-free bundles: what fits a 64 KB arena */
     return (int)emb_workload_run(&t, &a, &q);
 }

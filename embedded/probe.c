@@ -154,8 +154,8 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
         }
         kerr = sqrt(num / den);
     }
-    printf("probe %d %d %g %u status=%s quality=%.3g kerr=%.3g ws=%lu high=%lu stack=%lu insn=%llu\n",
-           n, m, sigma, seed, mvg_status_name(st), q, kerr, (unsigned long)ws,
+    printf("%s %d %d %g %u status=%s quality=%.3g kerr=%.3g ws=%lu high=%lu stack=%lu insn=%llu\n",
+           emb_small_ram ? "probe-cg" : "probe", n, m, sigma, seed, mvg_status_name(st), q, kerr, (unsigned long)ws,
            (unsigned long)mvg_arena_high_water(&a), (unsigned long)stack_used(sp),
            (unsigned long long)((t1 - t0) * INSN_PER_TICK));
     for (i = 0; show_stages && i + 1 < n_stages; i++)
@@ -188,12 +188,14 @@ static void query(int n, int m)
     s.obs = malloc(sizeof(mvg_obs) * (size_t)n * (size_t)m);
     mvg_rng_seed(&rng, 1u);
     if (s.R && s.t && s.X && s.obs && mvg_synth_generate(&o, &rng, &s) == MVG_OK)
-        printf("query %d %d ws=%lu\n", n, m, (unsigned long)emb_workload_workspace(&s.tracks));
+        printf("%s %d %d ws=%lu\n", emb_small_ram ? "query-cg" : "query", n, m,
+               (unsigned long)emb_workload_workspace(&s.tracks));
     free(s.R); free(s.t); free(s.X); free(s.obs);
 }
 
 /* EMB_PROBE_MODE 0 (make footprint, CI): one 15 x 50 run at 1 px with the
- * stage breakdown, the 30 x 200 workspace query.  1 (make bench): noise
+ * stage breakdown, the 30 x 200 workspace query, then the same with the
+ * small-RAM options (lines probe-cg, query-cg).  1 (make bench): noise
  * sweep over EMB_PROBE_SEEDS scenes per sigma and a 30 x 200 run.  2: one
  * 15 x 50 run only (for fpcount). */
 #ifndef EMB_PROBE_MODE
@@ -229,6 +231,13 @@ int main(void)
 #endif
     query(15, 50);
     query(30, 200);
+    if (emb_workload_is_pipeline) {   /* the small-RAM options, an arena of exactly the query */
+        emb_small_ram = 1;
+        run(15, 50, 1.0, 1u, 0);
+        query(15, 50);
+        query(30, 200);
+        emb_small_ram = 0;
+    }
 #endif
     /* a failed reconstruction is a measurement, not a probe failure */
     return 0;

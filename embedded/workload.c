@@ -9,6 +9,8 @@
 #include "mvg/svd.h"
 #endif
 
+int emb_small_ram;
+
 __attribute__((weak, noinline)) void emb_stage(const char *name)
 {
     __asm__ volatile("" : : "r"(name) : "memory"); /* keep the call */

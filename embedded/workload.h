@@ -26,6 +26,11 @@ extern const char emb_workload_name[];
  * query: then measure the high-water mark). */
 size_t emb_workload_workspace(const mvg_tracks *t);
 
+/* Nonzero: the small-RAM options (the pipeline's bundles with the
+ * matrix-free MVG_BA_CG solver, no K covariance; docs/footprint.md).  Read
+ * by emb_workload_workspace and emb_workload_run; 0 by default. */
+extern int emb_small_ram;
+
 /* K (row-major) from the last successful run; 0 if the workload does not
  * estimate K (stand-in). */
 int emb_workload_K(mvg_real K[9]);

@@ -1,6 +1,6 @@
 /* embedded/workload_pipeline.inc - the workload when the pipeline exists:
  * mvg_reconstruct_uncalibrated (Hartley §10, stages 1-6) with default
- * options; the progress callback (called at the start of each stage)
+ * options (or the small-RAM ones, emb_small_ram); the progress callback (called at the start of each stage)
  * marks the stages.  Included by workload.c. */
 static mvg_real emb_R[9 * EMB_MAX_VIEWS], emb_t[3 * EMB_MAX_VIEWS];
 static mvg_real emb_X[3 * EMB_MAX_POINTS], emb_view_rms[EMB_MAX_VIEWS];
@@ -28,10 +28,20 @@ static int emb_progress(void *user, int stage)
     return 0;
 }
 
+static void emb_options(mvg_reconstruct_options *o)
+{
+    mvg_reconstruct_options_default(o);
+    if (emb_small_ram) {
+        o->proj.solver = MVG_BA_CG;
+        o->ebundle.solver = MVG_BA_CG;
+        o->ebundle.covariance = 0;
+    }
+}
+
 size_t emb_workload_workspace(const mvg_tracks *t)
 {
     mvg_reconstruct_options o;
-    mvg_reconstruct_options_default(&o);
+    emb_options(&o);
     return mvg_reconstruct_workspace(t, &o);
 }
 
@@ -41,7 +51,7 @@ mvg_status emb_workload_run(const mvg_tracks *t, mvg_arena *a, double *quality)
     mvg_reconstruct_result res;
     mvg_status st;
     if (t->n_views > EMB_MAX_VIEWS || t->n_tracks > EMB_MAX_POINTS) return MVG_EINVAL;
-    mvg_reconstruct_options_default(&o);
+    emb_options(&o);
     o.progress = emb_progress;
     memset(&res, 0, sizeof res);
     res.R = emb_R;
