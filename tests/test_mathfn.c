@@ -101,7 +101,13 @@ static void test_frexp_ldexp(void **state)
         n *= 7;                                       /* +-2450: every regime */
 #endif
         /* overflow to Inf, gradual underflow with one rounding */
+#ifdef MVG_REAL_FLOAT
+        /* the exact product in double, rounded once (some libms' ldexpf
+         * round a subnormal result twice) */
+        assert_true(mvg_ldexp(x, n) == (float)((double)x * ldexp(1.0, n)));
+#else
         assert_true(mvg_ldexp(x, n) == MVG_M(ldexp)(x, n));
+#endif
     }
     m = mvg_frexp(MVG_R(0.0), &e);
     assert_true(m == 0 && e == 0 && !sign_of(m));
@@ -131,9 +137,9 @@ static void test_hypot(void **state)
     for (i = 0; i < NRAND; i++) {
         x = rand_any(&r);
         y = i % 2 ? rand_any(&r) : x * mvg_rng_range(&r, MVG_R(-4.0), MVG_R(4.0));
-        assert_ulps(mvg_hypot(x, y), RF(hypot)((ref_t)x, (ref_t)y), 1.5, x);
+        assert_ulps(mvg_hypot(x, y), RF(hypot)((ref_t)x, (ref_t)y), 0.51, x);
     }
-    assert_ulps(mvg_hypot(big, big), RF(hypot)((ref_t)big, (ref_t)big), 1.5, big);
+    assert_ulps(mvg_hypot(big, big), RF(hypot)((ref_t)big, (ref_t)big), 0.51, big);
     assert_true(mvg_hypot(MVG_REAL_MAX, MVG_REAL_MAX) == (mvg_real)INFINITY);
     assert_true(mvg_hypot(MVG_R(3.0), MVG_R(-4.0)) == 5);
     assert_true(mvg_hypot(-MVG_R(0.0), MVG_R(0.0)) == 0 && !sign_of(mvg_hypot(-MVG_R(0.0), MVG_R(0.0))));
@@ -142,7 +148,7 @@ static void test_hypot(void **state)
     x = mvg_hypot((mvg_real)NAN, MVG_R(1.0));
     assert_true(x != x);
     x = MVG_REAL_MIN / 4096;                          /* subnormal */
-    assert_ulps(mvg_hypot(x, x), RF(hypot)((ref_t)x, (ref_t)x), 1.5, x);
+    assert_ulps(mvg_hypot(x, x), RF(hypot)((ref_t)x, (ref_t)x), 0.51, x);
 }
 
 static void test_cbrt(void **state)

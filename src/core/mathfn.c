@@ -8,7 +8,7 @@
  * range, in double and in float):
  *   mvg_frexp, mvg_ldexp     exact (ldexp: correctly rounded when the
  *                            result is subnormal)
- *   mvg_hypot                ~1 ulp, no overflow/underflow of the square
+ *   mvg_hypot                ~0.5 ulp, no overflow/underflow of the squares
  *   mvg_cbrt                 ~1 ulp
  *   mvg_log, mvg_log1p       ~1 ulp
  *   mvg_atan2                2 ulp
@@ -93,6 +93,23 @@ mvg_real mvg_ldexp(mvg_real x, int n)
     return x * mf_pow2(n);
 }
 
+/* s + e = a + b exactly (Knuth's two-sum) */
+static void mf_two_sum(mvg_real a, mvg_real b, mvg_real *s, mvg_real *e)
+{
+    mvg_real t = a + b, bb = t - a;
+    *s = t;
+    *e = (a - (t - bb)) + (b - bb);
+}
+
+/* p + e = a b exactly (Dekker, Veltkamp's split) */
+static void mf_two_prod(mvg_real a, mvg_real b, mvg_real *p, mvg_real *e)
+{
+    mvg_real ca = MF_HALF_SPLIT * a, cb = MF_HALF_SPLIT * b;
+    mvg_real ah = ca - (ca - a), al = a - ah, bh = cb - (cb - b), bl = b - bh;
+    *p = a * b;
+    *e = ((ah * bh - *p) + ah * bl + al * bh) + al * bl;
+}
+
 /* ---------------------------------------------------------------- hypot */
 
 mvg_real mvg_hypot(mvg_real x, mvg_real y)
@@ -102,13 +119,22 @@ mvg_real mvg_hypot(mvg_real x, mvg_real y)
 #else
     const int big = 500, sc = 600;
 #endif
-    mvg_real ax = MVG_M(fabs)(x), ay = MVG_M(fabs)(y), m = ax > ay ? ax : ay, s = 1;
+    mvg_real ax = MVG_M(fabs)(x), ay = MVG_M(fabs)(y), s = 1, h, p1, e1, p2, e2, p3, e3;
     if (ax == mf_inf() || ay == mf_inf()) return mf_inf();   /* even with a NaN */
     if (x != x || y != y) return x + y;
+    if (ay > ax) { h = ax; ax = ay; ay = h; }
+    if (ax == 0) return 0;
     /* power-of-two scaling (exact) keeps the larger square normal and finite */
-    if (m > mf_pow2(big)) { ax *= mf_pow2(-sc); ay *= mf_pow2(-sc); s = mf_pow2(sc); }
-    else if (m < mf_pow2(-big)) { ax *= mf_pow2(sc); ay *= mf_pow2(sc); s = mf_pow2(-sc); }
-    return MVG_M(sqrt)(ax * ax + ay * ay) * s;
+    if (ax > mf_pow2(big)) { ax *= mf_pow2(-sc); ay *= mf_pow2(-sc); s = mf_pow2(sc); }
+    else if (ax < mf_pow2(-big)) { ax *= mf_pow2(sc); ay *= mf_pow2(sc); s = mf_pow2(-sc); }
+    h = MVG_M(sqrt)(ax * ax + ay * ay);
+    /* one correction by the exact residual ax^2 + ay^2 - h^2 (p1 - p3 is
+     * exact: ax^2 >= h^2 / 2): within about half an ulp */
+    mf_two_prod(ax, ax, &p1, &e1);
+    mf_two_prod(ay, ay, &p2, &e2);
+    mf_two_prod(h, h, &p3, &e3);
+    h += (((p1 - p3) + p2) + ((e1 - e3) + e2)) / (2 * h);
+    return h * s;
 }
 
 /* ----------------------------------------------------------------- cbrt */
@@ -289,23 +315,6 @@ mvg_real mvg_atan2(mvg_real y, mvg_real x)
 #define MF_NCOS 8
 #define MF_NTAB 40
 #endif
-
-/* s + e = a + b exactly (Knuth's two-sum) */
-static void mf_two_sum(mvg_real a, mvg_real b, mvg_real *s, mvg_real *e)
-{
-    mvg_real t = a + b, bb = t - a;
-    *s = t;
-    *e = (a - (t - bb)) + (b - bb);
-}
-
-/* p + e = a b exactly (Dekker, Veltkamp's split) */
-static void mf_two_prod(mvg_real a, mvg_real b, mvg_real *p, mvg_real *e)
-{
-    mvg_real ca = MF_HALF_SPLIT * a, cb = MF_HALF_SPLIT * b;
-    mvg_real ah = ca - (ca - a), al = a - ah, bh = cb - (cb - b), bl = b - bh;
-    *p = a * b;
-    *e = ((ah * bh - *p) + ah * bl + al * bh) + al * bl;
-}
 
 /* Payne-Hanek: for a finite a >= 2^k pi/2 (k as MF_CW_K), returns n mod 4
  * and r = rh + rl = a - n pi/2, |r| <= pi/4 (to ~2^-100 relative).  The
