@@ -43,6 +43,10 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
  * of t grouped by track (CSR).  Scratch mvg__recon_retri_workspace(nv);
  * MVG_OK or MVG_ENOMEM (X untouched). */
 size_t mvg__recon_retri_workspace(int nv);
+
+/* Observations of t grouped by track (CSR, stable counting sort): tptr
+ * [n_tracks + 1], tobs [n_obs]; every obs[k].track in range. */
+void mvg__recon_by_track(const mvg_tracks *t, int *tptr, int *tobs);
 mvg_status mvg__recon_retriangulate(const mvg_tracks *t, const int *tptr, const int *tobs,
                                     const mvg_euclidean *e, mvg_real *X, mvg_arena *ws);
 

@@ -59,16 +59,6 @@ static size_t pl_by_track_bytes(int np, int no)
     return mvg_size_add(mvg_ws_ints((size_t)np + 1), mvg_ws_ints((size_t)no));
 }
 
-static void pl_by_track(const mvg_tracks *t, int *tptr, int *tobs)
-{
-    int j, k, np = t->n_tracks;
-    for (j = 0; j <= np; j++) tptr[j] = 0;
-    for (k = 0; k < t->n_obs; k++) tptr[t->obs[k].track + 1]++;
-    for (j = 0; j < np; j++) tptr[j + 1] += tptr[j];
-    for (k = 0; k < t->n_obs; k++) tobs[tptr[t->obs[k].track]++] = k;
-    for (j = np; j > 0; j--) tptr[j] = tptr[j - 1];
-    tptr[0] = 0;
-}
 
 size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
 {
@@ -439,7 +429,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
             mvg_arena_reset(ws, mark);
             return MVG_ENOMEM;
         }
-        pl_by_track(t, tptr, tobs);
+        mvg__recon_by_track(t, tptr, tobs);
         if (pl_identical(t, tptr, tobs, dmax, &r.identical[0], &r.identical[1]))
             r.warnings |= MVG_RECON_W_IDENTICAL;
         mvg_arena_reset(ws, mi);
@@ -554,7 +544,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                 e5.X = mvg_arena_reals(ws, 3 * (size_t)np);
                 tptr = mvg_arena_ints(ws, (size_t)np + 1);
                 tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
-                if (tptr && tobs) pl_by_track(t, tptr, tobs);
+                if (tptr && tobs) mvg__recon_by_track(t, tptr, tobs);
                 if (!e5.X || !tptr || !tobs ||
                     mvg__recon_retriangulate(t, tptr, tobs, &eu, e5.X, ws) != MVG_OK)
                     e5.X = eu.X;

@@ -1,5 +1,6 @@
 /* src/recon/tracks.c - validation and counts of track sets (mvg/tracks.h). */
 #include "mvg/tracks.h"
+#include "recon_internal.h"
 
 static int tracks_header_ok(const mvg_tracks *t)
 {
@@ -82,12 +83,7 @@ mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
     if (r.bad_obs < 0) {
         /* counting sort of the observations by track, then one pass per
          * track marking the views seen (duplicate = view marked twice) */
-        for (j = 0; j <= nt; j++) off[j] = 0;
-        for (k = 0; k < t->n_obs; k++) off[t->obs[k].track + 1]++;
-        for (j = 0; j < nt; j++) off[j + 1] += off[j];
-        for (k = 0; k < t->n_obs; k++) perm[off[t->obs[k].track]++] = k;
-        for (j = nt; j > 0; j--) off[j] = off[j - 1];
-        off[0] = 0;
+        mvg__recon_by_track(t, off, perm);
         for (k = 0; k < nv; k++) vmark[k] = -1;
         for (j = 0; j < nt && r.dup_obs < 0; j++) {
             int len = off[j + 1] - off[j];
@@ -118,4 +114,15 @@ mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
     mvg_arena_reset(ws, mark);
     if (info) *info = r;
     return (r.bad_obs >= 0 || r.dup_obs >= 0) ? MVG_EINVAL : MVG_OK;
+}
+
+void mvg__recon_by_track(const mvg_tracks *t, int *tptr, int *tobs)
+{
+    int j, k, np = t->n_tracks;
+    for (j = 0; j <= np; j++) tptr[j] = 0;
+    for (k = 0; k < t->n_obs; k++) tptr[t->obs[k].track + 1]++;
+    for (j = 0; j < np; j++) tptr[j + 1] += tptr[j];
+    for (k = 0; k < t->n_obs; k++) tobs[tptr[t->obs[k].track]++] = k;
+    for (j = np; j > 0; j--) tptr[j] = tptr[j - 1];
+    tptr[0] = 0;
 }
