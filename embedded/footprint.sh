@@ -207,9 +207,14 @@ for t in m7 m4f; do
     echo "| $t | $(probe_field $L query-cg 15 50 ws) | $(probe_field $L probe-cg 15 50 high) | $(probe_field $L query-cg 30 200 ws) | $(probe_field $L probe-cg 15 50 status) | $(probe_field $L probe-cg 15 50 quality) | $(probe_field $L probe-cg 15 50 kerr) | ${i1:-?} ($ratio) |"
 done
 echo
-echo "Same status, RMS and K error as the default options (the CG solve stops at a relative"
-echo "residual of sqrt(eps)/10, so the bundles reach the same minimum), at the cost of the"
-echo "instruction ratio in the last column: each CG iteration evaluates every observation again."
+echo "Same status, RMS and K error as the default options, at the cost of the instruction"
+echo "ratio in the last column: each CG iteration evaluates every observation again. The"
+echo "pipeline stops its CG solves at a relative residual of 1e-3 (inexact LM steps; the"
+echo "library's default is sqrt(eps)/10): on the 100-scene sweep (\`EMB_LOWMEM=1"
+echo "$NT/pipeline_native-double sweep 20\` against the same without EMB_LOWMEM) every"
+echo "status, RMS and K error is the dense solve's to the printed digits in double, and to"
+echo "rounding in float (100 of 100 succeed in both); natively the sweep takes ~2.5x the"
+echo "dense time."
 echo "The query is mvg_reconstruct_workspace, an upper bound (every block counted with its"
 echo "worst-case alignment padding, the largest stage's need on top of the pipeline's own"
 echo "arrays); the high-water mark is what the run used. Per stage (the high-water mark"

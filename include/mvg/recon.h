@@ -87,7 +87,9 @@ typedef struct mvg_recon_projective_options {
                                  MVG_BA_DENSE (default); MVG_BA_CG for a
                                  small arena (no stored Jacobian or reduced
                                  matrix: O(views + points), several times
-                                 slower); MVG_BA_CHOLMOD in CHOLMOD builds  */
+                                 slower; its CG stops at a relative residual
+                                 of 1e-3, inexact LM steps); MVG_BA_CHOLMOD
+                                 in CHOLMOD builds                          */
 } mvg_recon_projective_options;
 
 typedef struct mvg_recon_projective_report {

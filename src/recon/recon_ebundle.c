@@ -497,6 +497,8 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     eb_problem(&c, n, &pb);
     mvg_ba_options_default(&bo);
     bo.solver = o->solver;
+    bo.cg_tol = MVG_R(1e-3);   /* MVG_BA_CG: inexact LM steps; the same results as the
+                                  dense solve on the 100-scene sweep (footprint.md) */
     bo.max_iter = o->max_iter;
     bo.ftol = MVG_R(1e-12);
     bo.xtol = MVG_R(1e-12);

@@ -238,6 +238,8 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     proj_ba_problem(c, &pb, c->no);
     mvg_ba_options_default(&bo);
     bo.solver = c->solver;
+    bo.cg_tol = MVG_R(1e-3);   /* MVG_BA_CG: inexact LM steps; the same results as the
+                                  dense solve on the 100-scene sweep (footprint.md) */
     bo.max_iter = max_iter;
     bo.ftol = ftol;
     st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
