@@ -211,7 +211,7 @@ echo "Same status, RMS and K error as the default options, at the cost of the in
 echo "ratio in the last column: each CG iteration evaluates every observation again. The"
 echo "pipeline stops its CG solves at a relative residual of 1e-3 (inexact LM steps; the"
 echo "library's default is sqrt(eps)/10): on the 100-scene sweep (\`EMB_LOWMEM=1"
-echo "$NT/pipeline_native-double sweep 20\` against the same without EMB_LOWMEM) every"
+echo "build/embedded/native/pipeline_native-double sweep 20\` against the same without EMB_LOWMEM) every"
 echo "status, RMS and K error is the dense solve's to the printed digits in double, and to"
 echo "rounding in float (100 of 100 succeed in both); natively the sweep takes ~2.5x the"
 echo "dense time."
