@@ -782,6 +782,59 @@ static void test_robust_outliers(void **state)
     }
 }
 
+/* A caller's by-point grouping (point_ptr/point_obs): the same solve bit
+ * for bit, n_obs + n_points + 1 ints less arena; a wrong one refused. */
+static void test_point_grouping(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report r0, r1;
+    mvg_real x0[sizeof s.x0 / sizeof s.x0[0]], x1[sizeof s.x0 / sizeof s.x0[0]];
+    int ptr[SC_MAXP + 1], idx[SC_MAXC * SC_MAXP], k, j, solver;
+    size_t w0, w1;
+    (void)state;
+    scene_make(&s, 4, 20, MVG_R(0.5), 9);
+    scene_problem(&s, &pb);
+    for (j = 0; j <= s.P; j++) ptr[j] = 0;
+    for (k = 0; k < s.N; k++) ptr[s.obs[k].point + 1]++;
+    for (j = 0; j < s.P; j++) ptr[j + 1] += ptr[j];
+    for (k = 0; k < s.N; k++) idx[ptr[s.obs[k].point]++] = k;
+    for (j = s.P; j > 0; j--) ptr[j] = ptr[j - 1];
+    ptr[0] = 0;
+    for (solver = 0; solver < 2; solver++) {
+        mvg_ba_options_default(&o);
+        o.solver = solver ? MVG_BA_CG : MVG_BA_DENSE;
+        pb.point_ptr = NULL; pb.point_obs = NULL;
+        w0 = mvg_ba_workspace(&pb, &o);
+        memcpy(x0, s.x0, sizeof x0);
+        assert_ok(solve(&pb, &o, x0, &r0));
+        pb.point_ptr = ptr; pb.point_obs = idx;
+        w1 = mvg_ba_workspace(&pb, &o);
+        assert_true(w1 < w0 && w0 - w1 >= sizeof(int) * (size_t)(s.N + s.P + 1));
+        memcpy(x1, s.x0, sizeof x1);
+        assert_ok(solve(&pb, &o, x1, &r1));
+        assert_memory_equal(x0, x1, sizeof x0);
+        assert_true(r0.final_cost == r1.final_cost && r0.n_solves == r1.n_solves);
+    }
+    memcpy(x1, s.x0, sizeof x1);
+    pb.point_obs = NULL;                                   /* one of two */
+    assert_status(mvg_ba_cost(&pb, &o, x1, &r1.final_cost), MVG_EINVAL);
+    assert_int_equal(mvg_ba_workspace(&pb, &o), 0);
+    pb.point_obs = idx;
+    k = idx[0]; idx[0] = idx[1]; idx[1] = k;               /* not increasing */
+    assert_int_equal(mvg_ba_workspace(&pb, &o), 0);
+    idx[1] = idx[0]; idx[0] = k;
+    assert_true(mvg_ba_workspace(&pb, &o) > 0);
+    k = idx[ptr[1]]; idx[ptr[1]] = idx[0]; idx[0] = k;     /* wrong point */
+    assert_int_equal(mvg_ba_workspace(&pb, &o), 0);
+    idx[0] = idx[ptr[1]]; idx[ptr[1]] = k;
+    ptr[s.P]--;                                            /* not n_obs */
+    assert_int_equal(mvg_ba_workspace(&pb, &o), 0);
+    ptr[s.P]++;
+    assert_true(mvg_ba_workspace(&pb, &o) > 0);
+}
+
 /* ---- failures --------------------------------------------------------- */
 
 static void test_invalid(void **state)
@@ -1023,6 +1076,7 @@ int main(void)
         cmocka_unit_test(test_shared_manifold),
         cmocka_unit_test(test_projective_homogeneous),
         cmocka_unit_test(test_cg_repeated_pair),
+        cmocka_unit_test(test_point_grouping),
         cmocka_unit_test(test_weights_and_loss_values),
         cmocka_unit_test(test_robust_outliers),
         cmocka_unit_test(test_invalid),

@@ -228,6 +228,14 @@ typedef struct mvg_ba_problem {
     /* n_tangent flags over the tangent layout
      * [shared_tan | n_cams x cam_tan | n_points x point_tan], or NULL. */
     const unsigned char *fixed_params;
+    /* Optional: the observations grouped by point (CSR), when the caller
+     * has them: point p's are point_obs[point_ptr[p]] ..
+     * point_obs[point_ptr[p + 1] - 1], increasing (point_ptr: n_points + 1
+     * entries from 0 to n_obs; point_obs: n_obs).  Given, they replace the
+     * solver's own copy (n_obs + n_points + 1 ints less arena); both NULL:
+     * built in the arena. */
+    const int *point_ptr;
+    const int *point_obs;
 } mvg_ba_problem;
 
 typedef enum mvg_ba_loss {
@@ -373,7 +381,8 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
  *                   point reached, termination USER_STOP/CALLBACK_FAILED);
  *   MVG_ENONFINITE  NaN/Inf prediction or Jacobian at the start (x untouched);
  *   MVG_EINVAL      NULL problem/x/arena/callback, bad sizes, an observation
- *                   index out of range, NaN/Inf in x, obs or weights, a weight
+ *                   index out of range, point_ptr/point_obs given but not
+ *                   the grouping described above (or only one given), NaN/Inf in x, obs or weights, a weight
  *                   not symmetric positive definite, a tangent size !=
  *                   ambient without plus, bad options (max_iter < 0,
  *                   negative tolerances, lambda0 <= 0, lambda_up or lambda_down <= 1,

@@ -103,6 +103,7 @@ static int ba_dims(const mvg_ba_problem *pb, mvg__ba_dims *d)
     if ((size_t)d->C + (size_t)d->hs > (size_t)INT32_MAX) return 0;
     d->nb = d->hs + d->C;
     d->nr = (int)nr;
+    d->hg = pb->point_ptr != NULL || pb->point_obs != NULL;
     d->bc = d->N < d->C ? d->N : d->C;
     if (d->bc < 1) d->bc = 1;
     d->nx = nx;
@@ -154,6 +155,18 @@ static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
         if (pb->weights && !ba_weight_factor(pb->weights + 4 * (size_t)k, u))
             return MVG_EINVAL;
     }
+    if (d->hg) {                       /* a caller's grouping: exactly the CSR */
+        const int *pp = pb->point_ptr, *po = pb->point_obs;
+        int p, a;
+        if (!pp || !po || pp[0] != 0 || pp[d->P] != d->N) return MVG_EINVAL;
+        for (p = 0; p < d->P; p++) {
+            if (pp[p + 1] < pp[p] || pp[p + 1] > d->N) return MVG_EINVAL;
+            for (a = pp[p]; a < pp[p + 1]; a++)
+                if (po[a] < 0 || po[a] >= d->N || pb->obs[po[a]].point != p ||
+                    (a > pp[p] && po[a] <= po[a - 1]))
+                    return MVG_EINVAL;
+        }
+    }
 #ifndef MVG_WITH_CHOLMOD
     if (o->solver == MVG_BA_CHOLMOD) return MVG_EUNSUPPORTED;
 #endif
@@ -181,7 +194,8 @@ typedef struct ba_work {
     mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
     mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
     mvg_real *dA, *cp, *cq;  /* CG: diag of J_a^T J_a; direction; A p / z  */
-    int *pt_ptr, *pt_obs;    /* observations grouped by point (CSR)         */
+    const int *pt_ptr, *pt_obs; /* observations grouped by point (CSR): the
+                                problem's, or built in the arena            */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
 } ba_work;
 
@@ -212,7 +226,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     BA_REQ(Uss, nu * st * st, mvg_real);
     BA_REQ(Ucc, mvg_size_mul(nu * ct * ct, C), mvg_real);
     BA_REQ(Ucs, mvg_size_mul(mvg_size_mul(nu * ct, st), C), mvg_real);
-    BA_REQ(ga, nr, mvg_real);
+    BA_REQ(ga, nu * nr, mvg_real);               /* CG: formed in rhs */
     BA_REQ(rhs, nr, mvg_real);
     BA_REQ(V, mvg_size_mul(nu * pt * pt, P), mvg_real);
     BA_REQ(Vinv, mvg_size_mul(nu * pt * pt, P), mvg_real);
@@ -225,8 +239,8 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     BA_REQ(dA, ncg, mvg_real);
     BA_REQ(cp, ncg, mvg_real);
     BA_REQ(cq, ncg, mvg_real);
-    BA_REQ(pt_ptr, mvg_size_add(P, 1), int);
-    BA_REQ(pt_obs, N, int);
+    BA_REQ(pt_ptr, d->hg ? 0 : mvg_size_add(P, 1), int);
+    BA_REQ(pt_obs, d->hg ? 0 : N, int);
     BA_REQ(fr, d->nt, unsigned char);
 #undef BA_REQ
     return n;
@@ -946,15 +960,18 @@ static void ba_setup(ba_ctx *c, const mvg_real *x)
         if (pb->fixed_points && pb->fixed_points[j])
             for (q = 0; q < d->pt; q++) w->fr[d->nr + (size_t)j * d->pt + q] = 0;
     /* observations grouped by point (counting sort, stable) */
-    for (j = 0; j <= d->P; j++) w->pt_ptr[j] = 0;
-    for (k = 0; k < d->N; k++) w->pt_ptr[pb->obs[k].point + 1]++;
-    for (j = 0; j < d->P; j++) w->pt_ptr[j + 1] += w->pt_ptr[j];
-    for (k = 0; k < d->N; k++) {
-        int p = pb->obs[k].point;
-        w->pt_obs[w->pt_ptr[p]++] = k;
+    if (d->hg) {
+        w->pt_ptr = pb->point_ptr;
+        w->pt_obs = pb->point_obs;
+    } else {
+        int *pp = (int *)(void *)w->pt_ptr, *po = (int *)(void *)w->pt_obs;  /* ours */
+        for (j = 0; j <= d->P; j++) pp[j] = 0;
+        for (k = 0; k < d->N; k++) pp[pb->obs[k].point + 1]++;
+        for (j = 0; j < d->P; j++) pp[j + 1] += pp[j];
+        for (k = 0; k < d->N; k++) po[pp[pb->obs[k].point]++] = k;
+        for (j = d->P; j > 0; j--) pp[j] = pp[j - 1];
+        pp[0] = 0;
     }
-    for (j = d->P; j > 0; j--) w->pt_ptr[j] = w->pt_ptr[j - 1];
-    w->pt_ptr[0] = 0;
 }
 
 static double ba_now(const mvg_ba_options *o)
@@ -1064,8 +1081,9 @@ static int ba_pt_inv(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_r
     return ba_small_inv(pt, V, Vi);
 }
 
-/* Gradient pass at xc: ga = -J_a^T e, dA = diag(J_a^T J_a); *g = max
- * |J^T e| over all (free) coordinates. */
+/* Gradient pass at xc: dA = diag(J_a^T J_a); *g = max |J^T e| over all
+ * (free) coordinates (-J_a^T e is formed in rhs, which ba_cg_prepare
+ * forms again: no gradient array is kept). */
 static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
 {
     const mvg__ba_dims *d = &c->d;
@@ -1073,7 +1091,7 @@ static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
     int st = d->st, ct = d->ct, pt = d->pt, p, a, n, buf, q;
     mvg_real gm = 0;
     mvg_status s;
-    memset(w->ga, 0, sizeof(mvg_real) * (size_t)d->nr);
+    memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     memset(w->dA, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (p = 0; p < d->P; p++) {
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0};
@@ -1082,7 +1100,7 @@ static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
             ba_orow r;
             mvg_real *dc;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
-            ba_ja_t_add(c, &r, r.e, -1, w->ga);
+            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
             for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
             for (q = 0; q < st; q++) w->dA[q] += r.Js[q] * r.Js[q] + r.Js[st + q] * r.Js[st + q];
@@ -1092,7 +1110,7 @@ static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
             if (MVG_M(fabs)(gb[q]) > gm) gm = MVG_M(fabs)(gb[q]);
     }
     for (q = 0; q < d->nr; q++)
-        if (MVG_M(fabs)(w->ga[q]) > gm) gm = MVG_M(fabs)(w->ga[q]);
+        if (MVG_M(fabs)(w->rhs[q]) > gm) gm = MVG_M(fabs)(w->rhs[q]);
     *g = gm;
     return MVG_OK;
 }
@@ -1137,7 +1155,7 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
     mvg_status s;
     *ok = 0;
     memset(w->R, 0, sizeof(mvg_real) * (ba_tri((size_t)st) + (size_t)d->C * ba_tri((size_t)ct)));
-    memcpy(w->rhs, w->ga, sizeof(mvg_real) * (size_t)d->nr);
+    memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
         int bs = mvg__ba_bsize(d, i), bo = mvg__ba_boff(d, i);
         mvg_real *B = ba_cg_block(c, i);
@@ -1153,9 +1171,10 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
         int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
-        for (a = 0; a < n; a++) {                  /* U, V, r_b, W_s */
+        for (a = 0; a < n; a++) {                  /* r_a, U, V, r_b, W_s */
             ba_orow r;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             ba_tri_add(ct, r.Jc, one, 1, ba_cg_block(c, d->hs + r.cam));
             if (st) {
                 ba_tri_add(st, r.Js, one, 1, ba_cg_block(c, 0));

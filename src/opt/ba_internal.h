@@ -14,6 +14,7 @@ typedef struct mvg__ba_dims {
     int nb;                  /* blocks of the reduced system: hs + C        */
     int nr;                  /* scalar size of the reduced system           */
     size_t nx, nt;           /* ambient and tangent lengths                 */
+    int hg;                  /* 1: the problem gives the by-point grouping  */
     int bc;                  /* MVG_BA_CG: observations of one point held at
                                 once (min(N, C), >= 1); a point with more is
                                 evaluated again per use                    */

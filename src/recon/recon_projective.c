@@ -120,7 +120,6 @@ typedef struct proj_ctx {
                                    bundles' list: inactive ones predict
                                    themselves, see proj_project)  */
     unsigned char *fcam, *fpt;
-    mvg_real *tmp;              /* scratch: 2 max(view obs) x 6   */
     const mvg_real **Ps;        /* [nv] camera pointers           */
     int ref;
     mvg_ba_solver solver;       /* of the bundles                 */
@@ -194,6 +193,8 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->user = c;
     pb->fixed_cams = c->fcam;
     pb->fixed_points = c->fpt;
+    pb->point_ptr = c->tptr;    /* bobs is in observation order: the */
+    pb->point_obs = c->tobs;    /* by-track index is the by-point one */
 }
 
 /* fixed flags of the bundle; returns the active observations (between
@@ -268,9 +269,12 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
 /* triangulate track j from its estimated views (>= 2) */
 static mvg_status proj_triangulate(proj_ctx *c, int j, mvg_real max_ratio)
 {
-    mvg_real *xs = c->tmp, X[4], ratio;
+    mvg_real *xs, X[4], ratio;
     int k, n = 0;
     mvg_status st;
+    size_t mark = mvg_arena_mark(c->ws);
+    xs = mvg_arena_reals(c->ws, 2 * (size_t)(c->tptr[j + 1] - c->tptr[j]));
+    if (!xs) return MVG_ENOMEM;
     for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
         int o = c->tobs[k], v = c->t->obs[o].view;
         if (!c->vok[v]) continue;
@@ -279,8 +283,8 @@ static mvg_status proj_triangulate(proj_ctx *c, int j, mvg_real max_ratio)
         xs[2 * n + 1] = c->bobs[o].x[1];
         n++;
     }
-    if (n < 2) return MVG_OK;
-    st = mvg__tri_h(n, c->Ps, xs, X, &ratio, c->ws);
+    st = n < 2 ? MVG_EDEGENERATE : mvg__tri_h(n, c->Ps, xs, X, &ratio, c->ws);
+    mvg_arena_reset(c->ws, mark);
     if (st != MVG_OK) return st == MVG_ENOMEM ? st : MVG_OK;
     if (!(ratio < max_ratio)) return MVG_OK;
     for (k = 0; k < 4; k++) c->x[12 * c->nv + 4 * j + k] = X[k];
@@ -341,14 +345,6 @@ static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
     return cnt[ba * c->nv + bb];
 }
 
-/* tmp: the resection gathers 4 + 2 reals per track of one view (at most
- * min(np, no)), the triangulation 2 per view of one track */
-static size_t proj_tmp_reals(int nv, int np, int no)
-{
-    size_t v = (size_t)(np < no ? np : no), tr = (size_t)(nv < no ? nv : no);
-    return 6 * v > 2 * tr ? 6 * v : 2 * tr;
-}
-
 size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
 {
     mvg_ba_options bo;
@@ -373,6 +369,7 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.cam_dim = 12;
     pb.point_dim = 4;
     pb.project = proj_project;
+    pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
     return mvg__ba_workspace_for(&pb, no, solver);
 }
 
@@ -407,21 +404,23 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(3, (size_t)nv)));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)np)));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
-    s = mvg_size_add(s, mvg_ws_reals(proj_tmp_reals(nv, np, no)));       /* tmp */
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)nv, sizeof(mvg_real *))));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));
-    s = mvg_size_add(s, mvg_tracks_validate_workspace(nv, np, no));
     /* the largest of the steps' scratch */
     a = proj_ba_bytes(nv, np, no, o->solver);
     b = mvg_size_add(mvg_fundamental_8pt_workspace((int)mv), mvg_fundamental_cameras_workspace());
-    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, mv)));
+    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, mv)));                /* x1, x2 */
+    b = mvg_size_add(b, mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv)));  /* cnt */
+    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));           /* disp */
     if (b > a) a = b;
-    b = mvg__resect_h_workspace(mv > 6 ? (int)mv : 6);
+    b = mvg_size_add(mvg__resect_h_workspace(mv > 6 ? (int)mv : 6),
+                     mvg_ws_reals(mvg_size_mul(6, mv)));                      /* gather */
     if (b > a) a = b;
-    b = mvg__tri_h_workspace(nv);
+    b = mvg_size_add(mvg__tri_h_workspace(nv),
+                     mvg_ws_reals(mvg_size_mul(2, (size_t)(nv < no ? nv : no))));
     if (b > a) a = b;
-    return mvg_size_add(s, a);
+    s = mvg_size_add(s, a);
+    b = mvg_tracks_validate_workspace(nv, np, no);   /* released before the rest */
+    return b > s ? b : s;
 }
 
 mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
@@ -432,9 +431,9 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     mvg_recon_projective_report r;
     mvg_tracks_info info;
     proj_ctx c;
-    mvg_real T[9], Ti[9], *disp, *x1, *x2, F[9], P1[12], P2[12];
+    mvg_real T[9], Ti[9], *disp, *x1, *x2, *tmp, F[9], P1[12], P2[12];
     int *cnt, a = -1, b = -1, k, j, nshared, n_est, n_bundled;
-    size_t mark, m2;
+    size_t mark, m2, mpair;
     mvg_status st;
     mvg_ba_report br;
 
@@ -471,12 +470,12 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.vok = (unsigned char *)mvg_arena_alloc(ws, 3 * (size_t)c.nv);
     c.pok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)c.np);
     c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)c.no * sizeof(mvg_ba_obs));
-    c.tmp = mvg_arena_reals(ws, proj_tmp_reals(c.nv, c.np, c.no));
     c.Ps = (const mvg_real **)mvg_arena_alloc(ws, (size_t)c.nv * sizeof(mvg_real *));
+    mpair = mvg_arena_mark(ws);       /* the pair's tables, released after it */
     cnt = mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
     disp = mvg_arena_reals(ws, 2 * (size_t)c.np);
     if (!c.vptr || !c.vobs || !c.tptr || !c.tobs || !c.x || !c.vok || !c.pok ||
-        !c.bobs || !c.tmp || !c.Ps || !cnt || !disp) {
+        !c.bobs || !c.Ps || !cnt || !disp) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -549,6 +548,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     st = mvg_fundamental_8pt(j, x1, 2, x2, 2, F, ws);
     if (st == MVG_OK) st = mvg_fundamental_cameras(F, P1, P2, ws);
     mvg_arena_reset(ws, m2);
+    mvg_arena_reset(ws, mpair);       /* cnt, disp: not used again */
     if (st != MVG_OK) {
         mvg_arena_reset(ws, mark);
         if (rep) *rep = r;
@@ -587,22 +587,29 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         }
         if (best < 0 || bestn < o->min_resection) break;
         /* gather X (4 each) and x into tmp: 4n + 2n reals */
+        m2 = mvg_arena_mark(ws);
+        tmp = mvg_arena_reals(ws, 6 * (size_t)bestn);
+        if (!tmp) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOMEM;
+        }
         n = 0;
         for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
             int o2 = c.vobs[k], tr = t->obs[o2].track;
             if (!c.pok[tr]) continue;
-            for (j = 0; j < 4; j++) c.tmp[4 * n + j] = c.x[12 * c.nv + 4 * tr + j];
+            for (j = 0; j < 4; j++) tmp[4 * n + j] = c.x[12 * c.nv + 4 * tr + j];
             n++;
         }
         j = 0;
         for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
             int o2 = c.vobs[k], tr = t->obs[o2].track;
             if (!c.pok[tr]) continue;
-            c.tmp[4 * n + 2 * j] = c.bobs[o2].x[0];
-            c.tmp[4 * n + 2 * j + 1] = c.bobs[o2].x[1];
+            tmp[4 * n + 2 * j] = c.bobs[o2].x[0];
+            tmp[4 * n + 2 * j + 1] = c.bobs[o2].x[1];
             j++;
         }
-        st = mvg__resect_h(n, c.tmp, c.tmp + 4 * n, P, &ratio, ws);
+        st = mvg__resect_h(n, tmp, tmp + 4 * n, P, &ratio, ws);
+        mvg_arena_reset(ws, m2);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
             return st;
