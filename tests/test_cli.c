@@ -125,6 +125,36 @@ static void test_reconstruct_factorization(void **state)
     assert_true(output_has("expected 'hartley' or 'factorization'"));
 }
 
+/* --small-ram (matrix-free bundles, no K covariance): the same model as
+ * the default run, in a smaller workspace, and no K standard deviations */
+static void test_reconstruct_small_ram(void **state)
+{
+    char args[1024], path[300], err[256];
+    mvg_model a, b;
+    int i;
+    (void)state;
+    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks --out %s/rec_d --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks --small-ram --out %s/rec_s --quiet",
+             tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    snprintf(path, sizeof path, "%s/rec_d/model.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &a, err, sizeof err));
+    snprintf(path, sizeof path, "%s/rec_s/model.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
+    assert_string_equal(b.status, "MVG_OK");
+    assert_true(a.has_K_std && !b.has_K_std);
+    /* the same minimum: the CG solves are inexact (1e-3), the bundles'
+     * stopping rule is a relative cost decrease of 1e-12 */
+    for (i = 0; i < 9; i++)
+        assert_near(b.K[i], a.K[i], 1e-6 * (double)a.K[0]);
+    assert_near(b.rms_px, a.rms_px, 1e-6 * (double)a.rms_px);
+    mvg_model_free(&a);
+    mvg_model_free(&b);
+}
+
 static void test_exit_statuses(void **state)
 {
     char args[1024], path[300];
@@ -237,6 +267,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_tables_plot),
         cmocka_unit_test(test_reconstruct_synthetic),
         cmocka_unit_test(test_reconstruct_factorization),
+        cmocka_unit_test(test_reconstruct_small_ram),
         cmocka_unit_test(test_exit_statuses),
         cmocka_unit_test(test_lp_command),
     };

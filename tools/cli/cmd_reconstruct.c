@@ -18,7 +18,8 @@ int cmd_reconstruct(int argc, char **argv)
 static void help(FILE *f)
 {
     fputs("usage: mvg reconstruct TRACKS [--method hartley|factorization] [--zero-skew]\n"
-          "                       [--square-pixels] [--seed N] [--no-bundle] [--out DIR] [--quiet]\n"
+          "                       [--square-pixels] [--seed N] [--no-bundle] [--small-ram]\n"
+          "                       [--out DIR] [--quiet]\n"
           "\n"
           "Calibrates the camera and reconstructs the scene from point tracks alone.\n"
           "--method hartley (default): Hartley's Euclidean reconstruction from\n"
@@ -33,7 +34,10 @@ static void help(FILE *f)
           "DIR/model.json, DIR/points.ply, DIR/cameras.txt, DIR/images.txt,\n"
           "DIR/points3D.txt (COLMAP text model) and DIR/model.svg.\n"
           "--zero-skew / --square-pixels constrain K in stages 5 and 6; --seed\n"
-          "seeds the search of §9 (default 1).\n"
+          "seeds the search of §9 (default 1).  --small-ram: the bundle adjustments\n"
+          "matrix-free (conjugate gradients, no stored Jacobian or reduced matrix)\n"
+          "and no K standard deviations - the arena a microcontroller would need\n"
+          "(printed at the end), at a few times the time.\n"
           "Exit status 0 on success, 1 when the reconstruction failed (model.json\n"
           "is still written, with the reason), 2 for unusable input.\n", f);
 }
@@ -125,6 +129,7 @@ int cmd_reconstruct(int argc, char **argv)
     const char *file = NULL, *out = NULL, *method = "hartley";
     char err[512];
     int i, k, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, nw = 0, kan = 0;
+    int small_ram = 0;
     mvg_kanatani_options ko;
     mvg_kanatani_report kr;
     mvg_status st;
@@ -138,6 +143,7 @@ int cmd_reconstruct(int argc, char **argv)
         else if (!strcmp(a, "--zero-skew")) zero_skew = 1;
         else if (!strcmp(a, "--square-pixels")) square = 1;
         else if (!strcmp(a, "--no-bundle")) no_bundle = 1;
+        else if (!strcmp(a, "--small-ram")) small_ram = 1;
         else if (!strcmp(a, "--seed")) { if (cli_int("reconstruct", a, v, 0, 2147483647, &seed)) return CLI_USAGE; i++; }
         else if (!strcmp(a, "--method") && v) { method = v; i++; }
         else if (!strcmp(a, "--out") && v) { out = v; i++; }
@@ -162,7 +168,17 @@ int cmd_reconstruct(int argc, char **argv)
     o.run_bundle = !no_bundle;
     o.search.seed = (uint64_t)seed;
     if (cli_verbose) o.progress = progress;
+    if (small_ram) {
+        o.proj.solver = MVG_BA_CG;
+        o.ebundle.solver = MVG_BA_CG;
+        o.ebundle.covariance = 0;
+    }
     mvg_kanatani_options_default(&ko);
+    if (small_ram) {
+        ko.seq.solver = MVG_BA_CG;
+        ko.ebundle.solver = MVG_BA_CG;
+        ko.ebundle.covariance = 0;
+    }
     ko.flags = o.flags;
     ko.run_bundle = o.run_bundle;
     ko.search.seed = o.search.seed;
@@ -222,7 +238,9 @@ int cmd_reconstruct(int argc, char **argv)
     }
     /* the model: K, poses, points that were estimated */
     memcpy(m.K, res.K, sizeof m.K);
-    m.has_K_std = 1;
+    /* the K standard deviations exist only when stage 6 computed them
+     * (not with --no-bundle, --small-ram or a singular system) */
+    m.has_K_std = kan ? kr.ebundle.cov_ok : rep.ebundle.cov_ok;
     /* library order (k_u, s, p_u, k_v, p_v) -> file order (k_u, k_v, skew, p_u, p_v) */
     m.K_std[0] = res.K_sd[0];
     m.K_std[1] = res.K_sd[3];
@@ -245,10 +263,15 @@ int cmd_reconstruct(int argc, char **argv)
 
     printf("K =\n");
     for (i = 0; i < 3; i++) printf("  [%12.4f %12.4f %12.4f]\n", (double)m.K[3 * i], (double)m.K[3 * i + 1], (double)m.K[3 * i + 2]);
-    printf("  k_u %.3f +- %.3g   k_v %.3f +- %.3g   skew %.3f +- %.3g\n  p_u %.3f +- %.3g   p_v %.3f +- %.3g   (k_u/k_v %.5f)\n",
-           (double)m.K[0], (double)m.K_std[0], (double)m.K[4], (double)m.K_std[1], (double)m.K[1],
-           (double)m.K_std[2], (double)m.K[2], (double)m.K_std[3], (double)m.K[5], (double)m.K_std[4],
-           (double)(m.K[0] / m.K[4]));
+    if (m.has_K_std)
+        printf("  k_u %.3f +- %.3g   k_v %.3f +- %.3g   skew %.3f +- %.3g\n  p_u %.3f +- %.3g   p_v %.3f +- %.3g   (k_u/k_v %.5f)\n",
+               (double)m.K[0], (double)m.K_std[0], (double)m.K[4], (double)m.K_std[1], (double)m.K[1],
+               (double)m.K_std[2], (double)m.K[2], (double)m.K_std[3], (double)m.K[5], (double)m.K_std[4],
+               (double)(m.K[0] / m.K[4]));
+    else
+        printf("  k_u %.3f   k_v %.3f   skew %.3f   p_u %.3f   p_v %.3f   (k_u/k_v %.5f; no standard deviations)\n",
+               (double)m.K[0], (double)m.K[4], (double)m.K[1], (double)m.K[2], (double)m.K[5],
+               (double)(m.K[0] / m.K[4]));
     if (kan) {
         if (ko.projective == MVG_KAN_PROJ_FACTORIZATION)
             printf("stage 1 projective factorization (%s): %d iterations (%s), RMS %.4g px\n",
