@@ -1,6 +1,6 @@
 /* tools/bench_ba.c - bundle adjustment on every BAL problem in a folder:
- * mvg (dense and CHOLMOD reduced solvers) vs Ceres (SPARSE_SCHUR and
- * DENSE_SCHUR), one thread, same start, same iteration cap and tolerances.
+ * mvg (dense, CHOLMOD and matrix-free CG reduced solvers) vs Ceres
+ * (SPARSE_SCHUR, DENSE_SCHUR, ITERATIVE_SCHUR + SCHUR_JACOBI), one thread, same start, same iteration cap and tolerances.
  * Each run is a forked child, so that its peak RSS (above a child that
  * only reads the problem) is its memory.
  *
@@ -11,7 +11,8 @@
  *
  * Last line: "BA vs Ceres: worst time ratio X, worst final-cost ratio Y"
  * with mvg dense / Ceres DENSE_SCHUR and mvg CHOLMOD / Ceres SPARSE_SCHUR,
- * the worst over all problems and both pairings. */
+ * the worst over all problems and both pairings; the line before it the
+ * same for mvg CG / Ceres ITERATIVE_SCHUR, with the peak-memory ratio. */
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,9 +26,10 @@
 #include "mvg/ba.h"
 #include "bench_ba.h"
 
-enum { S_BASE, S_DENSE, S_CHOLMOD, S_CERES_SPARSE, S_CERES_DENSE, S_N };
+enum { S_BASE, S_DENSE, S_CHOLMOD, S_CG, S_CERES_SPARSE, S_CERES_DENSE, S_CERES_ITER, S_N };
 static const char *solver_name[S_N] = {
-    "(baseline)", "mvg dense", "mvg CHOLMOD", "Ceres SPARSE_SCHUR", "Ceres DENSE_SCHUR"
+    "(baseline)", "mvg dense", "mvg CHOLMOD", "mvg CG", "Ceres SPARSE_SCHUR", "Ceres DENSE_SCHUR",
+    "Ceres ITER_SCHUR"
 };
 
 double bench_cpu_seconds(void)
@@ -44,7 +46,7 @@ static double now(void *user)
     return bench_cpu_seconds();
 }
 
-static int mvg_run(mvg_bal *b, int cholmod, const bench_opts *bo, bench_result *r)
+static int mvg_run(mvg_bal *b, mvg_ba_solver solver, const bench_opts *bo, bench_result *r)
 {
     mvg_ba_problem pb;
     mvg_ba_options o;
@@ -66,7 +68,8 @@ static int mvg_run(mvg_bal *b, int cholmod, const bench_opts *bo, bench_result *
     o.ftol = bo->ftol;
     o.xtol = bo->xtol;
     o.gtol = bo->gtol;
-    o.solver = cholmod ? MVG_BA_CHOLMOD : MVG_BA_DENSE;
+    o.solver = solver;
+    o.cg_tol = bo->cg_tol;
     o.clock = now;
     need = mvg_ba_workspace(&pb, &o);
     buf = malloc(need);
@@ -105,10 +108,12 @@ static int run_child(const char *path, int solver, const bench_opts *bo, bench_r
         close(fd[0]);
         if (mvg_bal_read(path, &b) != MVG_OK) _exit(2);
         switch (solver) {
-        case S_DENSE: cr.status = mvg_run(&b, 0, bo, &cr); break;
-        case S_CHOLMOD: cr.status = mvg_run(&b, 1, bo, &cr); break;
+        case S_DENSE: cr.status = mvg_run(&b, MVG_BA_DENSE, bo, &cr); break;
+        case S_CHOLMOD: cr.status = mvg_run(&b, MVG_BA_CHOLMOD, bo, &cr); break;
+        case S_CG: cr.status = mvg_run(&b, MVG_BA_CG, bo, &cr); break;
         case S_CERES_SPARSE: cr.status = bench_ceres_solve(&b, 1, bo, &cr); break;
         case S_CERES_DENSE: cr.status = bench_ceres_solve(&b, 0, bo, &cr); break;
+        case S_CERES_ITER: cr.status = bench_ceres_solve(&b, 2, bo, &cr); break;
         default: break;
         }
         if (write(fd[1], &cr, sizeof cr) != (ssize_t)sizeof cr) _exit(3);
@@ -136,11 +141,12 @@ int main(int argc, char **argv)
     struct dirent *e;
     char *files[256];
     int nf = 0, i, s;
-    double worst_t = 0, worst_c = 0;
+    double worst_t = 0, worst_c = 0, cg_t = 0, cg_c = 0, cg_m = 0;
     bo.max_iter = argc > 2 ? atoi(argv[2]) : 50;
     bo.ftol = 1e-6;
     bo.xtol = 1e-8;
     bo.gtol = 1e-10;
+    bo.cg_tol = 0.1;        /* Ceres's default eta for both inexact solvers */
     d = opendir(dir);
     if (!d) { fprintf(stderr, "bench_ba: cannot open %s\n", dir); return 1; }
     while ((e = readdir(d)) && nf < 256) {
@@ -154,7 +160,8 @@ int main(int argc, char **argv)
     closedir(d);
     qsort(files, (size_t)nf, sizeof files[0], cmp_str);
     printf("BA benchmark: %d BAL problems in %s; max %d iterations, ftol %g, xtol %g, "
-           "gtol %g; one thread\n", nf, dir, bo.max_iter, bo.ftol, bo.xtol, bo.gtol);
+           "gtol %g; CG relative residual (mvg cg_tol, Ceres eta) %g; one thread\n", nf, dir,
+           bo.max_iter, bo.ftol, bo.xtol, bo.gtol, bo.cg_tol);
     printf("mvg: Hartley LM (lambda 1e-3, x/÷10), iterations = accepted steps; "
            "Ceres: trust-region LM, iterations = successful steps; solves = linear systems\n");
     for (i = 0; i < nf; i++) {
@@ -178,19 +185,29 @@ int main(int argc, char **argv)
             if (s >= S_CERES_SPARSE)
                 printf("  %-19s (Problem construction %.4f s, not counted)\n", "", r[s].build_time);
         }
-        for (s = 0; s < 2; s++) {
-            int m = s ? S_CHOLMOD : S_DENSE, c = s ? S_CERES_SPARSE : S_CERES_DENSE;
+        for (s = 0; s < 3; s++) {
+            int m = s == 2 ? S_CG : s ? S_CHOLMOD : S_DENSE;
+            int c = s == 2 ? S_CERES_ITER : s ? S_CERES_SPARSE : S_CERES_DENSE;
             double tr, cr;
             if (r[m].status < 0 || r[c].status < 0) continue;
             tr = r[m].time / r[c].time;
             cr = r[m].final_cost / r[c].final_cost;
             printf("  %s / %s: time ratio %.3f, final-cost ratio %.6f\n", solver_name[m],
                    solver_name[c], tr, cr);
+            if (s == 2) {          /* the matrix-free pair: its own summary */
+                double mr = (double)(r[m].peak_kb - base) / (double)(r[c].peak_kb - base);
+                if (tr > cg_t) cg_t = tr;
+                if (cr > cg_c) cg_c = cr;
+                if (mr > cg_m) cg_m = mr;
+                continue;
+            }
             if (tr > worst_t) worst_t = tr;
             if (cr > worst_c) worst_c = cr;
         }
         free(files[i]);
     }
-    printf("\nBA vs Ceres: worst time ratio %.3f, worst final-cost ratio %.6f\n", worst_t, worst_c);
+    printf("\nmatrix-free (mvg CG / Ceres ITERATIVE_SCHUR): worst time ratio %.3f, worst "
+           "final-cost ratio %.6f, worst peak-memory ratio %.3f\n", cg_t, cg_c, cg_m);
+    printf("BA vs Ceres: worst time ratio %.3f, worst final-cost ratio %.6f\n", worst_t, worst_c);
     return 0;
 }

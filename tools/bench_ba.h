@@ -10,6 +10,7 @@ extern "C" {
 typedef struct bench_opts {
     int max_iter;
     double ftol, xtol, gtol;
+    double cg_tol;          /* mvg MVG_BA_CG cg_tol = Ceres eta        */
 } bench_opts;
 
 typedef struct bench_result {
@@ -29,8 +30,9 @@ typedef struct bench_result {
  * machine the way wall time is. */
 double bench_cpu_seconds(void);
 
-/* Ceres SPARSE_SCHUR (sparse != 0) or DENSE_SCHUR on b (x updated). */
-int bench_ceres_solve(mvg_bal *b, int sparse, const bench_opts *bo, bench_result *res);
+/* Ceres on b (x updated): kind 0 DENSE_SCHUR, 1 SPARSE_SCHUR, 2
+ * ITERATIVE_SCHUR with the SCHUR_JACOBI preconditioner (eta = cg_tol). */
+int bench_ceres_solve(mvg_bal *b, int kind, const bench_opts *bo, bench_result *res);
 
 #ifdef __cplusplus
 }

@@ -31,7 +31,7 @@ class BalCost final : public ceres::SizedCostFunction<2, 9, 3> {
 
 }  // namespace
 
-extern "C" int bench_ceres_solve(mvg_bal* b, int sparse, const bench_opts* bo,
+extern "C" int bench_ceres_solve(mvg_bal* b, int kind, const bench_opts* bo,
                                  bench_result* res) {
   double* x = b->x;
   double* pts = x + 9 * static_cast<size_t>(b->n_cams);
@@ -52,7 +52,12 @@ extern "C" int bench_ceres_solve(mvg_bal* b, int sparse, const bench_opts* bo,
       ordering->AddElementToGroup(x + 9 * static_cast<size_t>(c), 1);
   }
   ceres::Solver::Options o;
-  o.linear_solver_type = sparse ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+  o.linear_solver_type = kind == 2 ? ceres::ITERATIVE_SCHUR
+                         : kind == 1 ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+  if (kind == 2) {
+    o.preconditioner_type = ceres::SCHUR_JACOBI;
+    o.eta = bo->cg_tol;
+  }
   o.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   o.linear_solver_ordering.reset(ordering);
   o.num_threads = 1;
