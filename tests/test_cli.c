@@ -131,6 +131,7 @@ static void test_reconstruct_small_ram(void **state)
 {
     char args[1024], path[300], err[256];
     mvg_model a, b;
+    double rel;
     int i;
     (void)state;
     snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir);
@@ -147,10 +148,14 @@ static void test_reconstruct_small_ram(void **state)
     assert_string_equal(b.status, "MVG_OK");
     assert_true(a.has_K_std && !b.has_K_std);
     /* the same minimum: the CG solves are inexact (1e-3), the bundles'
-     * stopping rule is a relative cost decrease of 1e-12 */
+     * stopping rule is a relative cost decrease of 1e-12 - in float, where
+     * that is below rounding, the two solvers' minima agree to some tens
+     * of MVG_EPS, moved by last-bit differences upstream (8 eps in rms_px
+     * here; 19 with a cbrt one ulp off) */
+    rel = 1e-6 > TOL(64) ? 1e-6 : TOL(64);
     for (i = 0; i < 9; i++)
-        assert_near(b.K[i], a.K[i], 1e-6 * (double)a.K[0]);
-    assert_near(b.rms_px, a.rms_px, 1e-6 * (double)a.rms_px);
+        assert_near(b.K[i], a.K[i], rel * (double)a.K[0]);
+    assert_near(b.rms_px, a.rms_px, rel * (double)a.rms_px);
     mvg_model_free(&a);
     mvg_model_free(&b);
 }

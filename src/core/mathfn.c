@@ -9,7 +9,7 @@
  *   mvg_frexp, mvg_ldexp     exact (ldexp: correctly rounded when the
  *                            result is subnormal)
  *   mvg_hypot                ~0.5 ulp, no overflow/underflow of the squares
- *   mvg_cbrt                 ~1 ulp
+ *   mvg_cbrt                 about half an ulp
  *   mvg_log, mvg_log1p       ~1 ulp
  *   mvg_atan2                2 ulp
  *   mvg_sincos               ~1 ulp for every finite argument (exact
@@ -162,8 +162,14 @@ mvg_real mvg_cbrt(mvg_real x)
             y3 = y * y * y;
             y = y * (y3 + 2 * t) / (2 * y3 + t);
         }
-        /* one Newton step written as a correction: the last rounding */
-        y = y + (t / (y * y) - y) / 3;
+        /* one Newton step with the residual t - y^3 computed exactly
+         * (Dekker products; t - q is exact, q ~ t): about half an ulp */
+        {
+            mvg_real y2, y2e, y3e;
+            mf_two_prod(y, y, &y2, &y2e);
+            mf_two_prod(y2, y, &y3, &y3e);
+            y += ((t - y3) - (y3e + y2e * y)) / (3 * y * y);
+        }
     }
     y *= mf_pow2(q) * post;
     return mf_neg(x) ? -y : y;
