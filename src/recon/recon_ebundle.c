@@ -152,6 +152,7 @@ static size_t eb_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.point_dim = 3;
     pb.project = eb_project;
     pb.plus = eb_plus;
+    pb.point_ptr = pb.point_obs = &no;      /* given (mvg_recon_euclidean_ba) */
     return mvg__ba_workspace_for(&pb, no, solver);
 }
 
@@ -188,7 +189,6 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
     s = mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
     s = mvg_size_add(s, mvg_ws_bytes(5 + 6 * (size_t)nv + 3 * (size_t)np));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)no)));
     s = mvg_size_add(s, mvg_ws_ints(mvg_size_add((size_t)np + 1, (size_t)no)));
     a = eb_ba_bytes(nv, np, no, o->solver);
     b = o->covariance ? eb_cov_bytes(nv, np) : 0;
@@ -344,7 +344,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     mvg_ba_options bo;
     mvg_ba_report br;
     eb_ctx c;
-    mvg_real T[9], Ti[9], Kn[9], *xy, far = -1;
+    mvg_real T[9], Ti[9], Kn[9], far = -1;
     int *tptr, *tobs, k, j, n, nvo = 0, escale = 0;
     size_t mark;
     mvg_status st;
@@ -388,10 +388,9 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)t->n_obs * sizeof(mvg_ba_obs));
     c.fcam = (unsigned char *)mvg_arena_alloc(ws, (size_t)c.nv + (size_t)c.np);
     c.fpar = (unsigned char *)mvg_arena_alloc(ws, 5 + 6 * (size_t)c.nv + 3 * (size_t)c.np);
-    xy = mvg_arena_reals(ws, 2 * (size_t)t->n_obs);
     tptr = mvg_arena_ints(ws, (size_t)c.np + 1);
     tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
-    if (!c.x || !c.bobs || !c.fcam || !c.fpar || !xy || !tptr || !tobs) {
+    if (!c.x || !c.bobs || !c.fcam || !c.fpar || !tptr || !tobs) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -410,17 +409,19 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         for (k = 0; k < c.nv && c.ref < 0; k++)
             if (!c.vok || c.vok[k]) c.ref = k;
 
-    /* normalized image coordinates: x_n = T x, K_n = T K */
+    /* normalized image coordinates: x_n = T x, K_n = T K, in the bundle's
+     * observation list (all observations here, compacted below) */
     for (k = 0; k < t->n_obs; k++) {
-        xy[2 * k] = t->obs[k].x;
-        xy[2 * k + 1] = t->obs[k].y;
+        c.bobs[k].cam = t->obs[k].view;
+        c.bobs[k].point = t->obs[k].track;
+        c.bobs[k].x[0] = t->obs[k].x;
+        c.bobs[k].x[1] = t->obs[k].y;
     }
-    st = mvg_normalize_2d(t->n_obs, xy, 2, T);
+    st = mvg__recon_normalize_obs(c.bobs, t->n_obs, T);
     if (st != MVG_OK || mvg_inv3(T, Ti) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st == MVG_OK ? MVG_EDEGENERATE : st;
     }
-    mvg_normalize_apply_2d(T, t->n_obs, xy, 2, xy, 2);
     mvg_mul3(T, io->K, Kn);
     eb_q_from_k(Kn, c.x);
     if (o->flags & MVG_RECON_SQUARE_PIXELS) c.x[0] = 1;
@@ -481,20 +482,24 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         c.fpar[5 + 6 * c.scale_view + 3 + m] = 1;
     }
     n = 0;
-    for (k = 0; k < t->n_obs; k++) {
-        const mvg_obs *ob = &t->obs[k];
-        if (c.fcam[ob->view] && ob->view != c.ref) continue;
-        if (c.fpt[ob->track]) continue;
-        c.bobs[n].cam = ob->view;
-        c.bobs[n].point = ob->track;
-        c.bobs[n].x[0] = xy[2 * k];
-        c.bobs[n].x[1] = xy[2 * k + 1];
-        n++;
+    for (k = 0; k < t->n_obs; k++) {          /* compact in place (n <= k) */
+        const mvg_ba_obs *ob = &c.bobs[k];
+        if (c.fcam[ob->cam] && ob->cam != c.ref) continue;
+        if (c.fpt[ob->point]) continue;
+        c.bobs[n++] = *ob;
     }
     r.n_obs_used = n;
     r.scale_view = c.scale_view;
     r.rms_before = eb_rms(&c, n) / T[0];
+    for (k = 0; k <= c.np; k++) tptr[k] = 0;     /* by point: the bundle's */
+    for (k = 0; k < n; k++) tptr[c.bobs[k].point + 1]++;   /* grouping and the */
+    for (k = 0; k < c.np; k++) tptr[k + 1] += tptr[k];     /* covariance's     */
+    for (k = 0; k < n; k++) tobs[tptr[c.bobs[k].point]++] = k;
+    for (k = c.np; k > 0; k--) tptr[k] = tptr[k - 1];
+    tptr[0] = 0;
     eb_problem(&c, n, &pb);
+    pb.point_ptr = tptr;
+    pb.point_obs = tobs;
     mvg_ba_options_default(&bo);
     bo.solver = o->solver;
     bo.cg_tol = MVG_R(1e-3);   /* MVG_BA_CG: inexact LM steps; the same results as the
@@ -522,12 +527,6 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         if (c.scale_view >= 0) dof += 1;
         for (u = 0; u < c.np; u++)
             if (!c.fpt[u]) dof -= 3;
-        for (u = 0; u <= c.np; u++) tptr[u] = 0;
-        for (u = 0; u < n; u++) tptr[c.bobs[u].point + 1]++;
-        for (u = 0; u < c.np; u++) tptr[u + 1] += tptr[u];
-        for (u = 0; u < n; u++) tobs[tptr[c.bobs[u].point]++] = u;
-        for (u = c.np; u > 0; u--) tptr[u] = tptr[u - 1];
-        tptr[0] = 0;
         ss = r.rms_after * T[0];
         ss = ss * ss * (mvg_real)n;          /* sum of squares, normalized units */
         r.sigma = dof > 0 ? MVG_M(sqrt)(ss / (mvg_real)dof) / T[0] : 0;

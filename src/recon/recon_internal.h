@@ -85,6 +85,9 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
  * observations (mvg_ba_workspace_bound).  SIZE_MAX when the query fails
  * or overflows. */
 size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver);
+/* Hartley's normalizing similarity T of the n observations' x, applied to
+ * them in place (MVG_OK; MVG_EDEGENERATE: all coincide; MVG_EINVAL). */
+mvg_status mvg__recon_normalize_obs(mvg_ba_obs *obs, int n, mvg_real T[9]);
 /* 1 if s is one of the mvg_ba_solver values. */
 int mvg__ba_solver_ok(mvg_ba_solver s);
 

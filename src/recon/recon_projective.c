@@ -345,6 +345,19 @@ static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
     return cnt[ba * c->nv + bb];
 }
 
+mvg_status mvg__recon_normalize_obs(mvg_ba_obs *obs, int n, mvg_real T[9])
+{
+    /* the x of whole mvg_ba_obs records at a stride of sizeof(mvg_ba_obs)
+     * reals: a whole number (checked at compile time) */
+    typedef char obs_stride_is_whole_reals[sizeof(mvg_ba_obs) % sizeof(mvg_real) == 0 ? 1 : -1];
+    const int ld = (int)(sizeof(mvg_ba_obs) / sizeof(mvg_real));
+    mvg_real *x0 = n > 0 ? obs[0].x : NULL;
+    mvg_status st = mvg_normalize_2d(n, x0, ld, T);
+    (void)sizeof(obs_stride_is_whole_reals);
+    if (st != MVG_OK) return st == MVG_EDEGENERATE ? MVG_EDEGENERATE : st;
+    return mvg_normalize_apply_2d(T, n, x0, ld, x0, ld);
+}
+
 size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
 {
     mvg_ba_options bo;
@@ -495,17 +508,10 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         c.bobs[k].x[0] = t->obs[k].x;
         c.bobs[k].x[1] = t->obs[k].y;
     }
-    {
-        typedef char obs_stride_is_whole_reals[sizeof(mvg_ba_obs) % sizeof(mvg_real) == 0 ? 1 : -1];
-        const int ld = (int)(sizeof(mvg_ba_obs) / sizeof(mvg_real));
-        mvg_real *x0 = c.no ? c.bobs[0].x : NULL;
-        st = mvg_normalize_2d(c.no, x0, ld, T);
-        if (st != MVG_OK) {
-            mvg_arena_reset(ws, mark);
-            return st == MVG_EDEGENERATE ? MVG_EDEGENERATE : st;
-        }
-        mvg_normalize_apply_2d(T, c.no, x0, ld, x0, ld);
-        (void)sizeof(obs_stride_is_whole_reals);
+    st = mvg__recon_normalize_obs(c.bobs, c.no, T);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
     }
     proj_csr(c.nv, c.no, t->obs, 1, c.vptr, c.vobs);
     proj_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
