@@ -160,7 +160,7 @@ static void test_cbrt(void **state)
     mvg_rng_seed(&r, 3);
     for (i = 0; i < NRAND; i++) {
         x = i % 2 ? rand_any(&r) : mvg_rng_range(&r, MVG_R(-10.0), MVG_R(10.0));
-        assert_ulps(mvg_cbrt(x), RF(cbrt)((ref_t)x), 1.0, x);
+        assert_ulps(mvg_cbrt(x), RF(cbrt)((ref_t)x), 0.51, x);
     }
     for (i = -40; i <= 40; i++) {                     /* exact cubes */
         x = (mvg_real)i;
@@ -171,7 +171,7 @@ static void test_cbrt(void **state)
     x = mvg_cbrt((mvg_real)NAN);
     assert_true(x != x);
     x = MVG_REAL_MIN / 3;
-    assert_ulps(mvg_cbrt(x), RF(cbrt)((ref_t)x), 1.0, x);
+    assert_ulps(mvg_cbrt(x), RF(cbrt)((ref_t)x), 0.51, x);
 }
 
 static void test_log(void **state)
@@ -270,27 +270,28 @@ static void test_sincos(void **state)
     (void)state;
     mvg_rng_seed(&r, 6);
     for (i = 0; i < NRAND; i++) {
-        check_sincos(mvg_rng_range(&r, MVG_R(-4.0), MVG_R(4.0)), 1.5);
-        check_sincos(mvg_rng_range(&r, MVG_R(-1e4), MVG_R(1e4)), 1.5);
-        check_sincos(rand_any(&r), 1.5);              /* up to the largest */
+        check_sincos(mvg_rng_range(&r, MVG_R(-4.0), MVG_R(4.0)), 1.0);
+        check_sincos(mvg_rng_range(&r, MVG_R(-1e4), MVG_R(1e4)), 1.0);
+        check_sincos(rand_any(&r), 1.0);              /* up to the largest */
         /* next to multiples of pi/2, where the reduction cancels */
         k = (mvg_real)(mvg_rng_u64(&r) >> (64 - (1 + (int)mvg_rng_below(&r, 40))));
         x = k * (MVG_PI / 2);
-        check_sincos(x, 1.5);
-        check_sincos(MVG_M(nextafter)(x, MVG_REAL_MAX), 1.5);
+        check_sincos(x, 1.0);
+        check_sincos(MVG_M(nextafter)(x, MVG_REAL_MAX), 1.0);
     }
 #ifndef MVG_REAL_FLOAT
-    check_sincos(0x1.6ac5b262ca1ffp+849, 1.5);        /* nearest to a multiple */
-    check_sincos(6381956970095103.0 * 0x1p797, 1.5);  /* of pi/2 among doubles */
-    check_sincos(0x1.921fb54442d18p+20, 1.5);         /* either side of the */
-    check_sincos(0x1.921fb54442d17p+19, 1.5);         /* reduction's switch */
+    check_sincos(0x1.6ac5b262ca1ffp+849, 1.0);        /* nearest to a multiple */
+    check_sincos(6381956970095103.0 * 0x1p797, 1.0);  /* of pi/2 among doubles */
+    check_sincos(0x1.921fb54442d18p+20, 1.0);         /* (the bound of a Cody-Waite */
+    check_sincos(0x1.921fb54442d17p+19, 1.0);         /* reduction, not used) */
+    check_sincos(0x1.921fb54442d19p-1, 1.0);          /* just above pi/4 */
 #else
-    check_sincos(0x1.921fb6p+12f, 1.5);
-    check_sincos(0x1.921fb4p+11f, 1.5);
-    check_sincos(0x1.4a2066p+101f, 1.5);
+    check_sincos(0x1.921fb6p+12f, 1.0);
+    check_sincos(0x1.921fb4p+11f, 1.0);
+    check_sincos(0x1.4a2066p+101f, 1.0);
 #endif
-    check_sincos(MVG_REAL_MAX, 1.5);
-    check_sincos(-MVG_REAL_MAX, 1.5);
+    check_sincos(MVG_REAL_MAX, 1.0);
+    check_sincos(-MVG_REAL_MAX, 1.0);
     mvg_sincos(-MVG_R(0.0), &s, &c);
     assert_true(s == 0 && sign_of(s) && c == 1);
     x = MVG_REAL_MIN / 64;                            /* sin(x) = x */

@@ -118,7 +118,7 @@ size_t mvg_arena_remaining(const mvg_arena *a);
  * only these, sqrt and fabs (instructions on an FPU with -fno-math-errno).
  * Same special values as C99's functions (NaN in, NaN out; signed zeros;
  * Infs).  Accuracy against a correctly rounded result, over every finite
- * argument: frexp, ldexp exact; hypot half an ulp; cbrt, log, log1p, sin, cos about
+ * argument: frexp, ldexp exact; hypot, cbrt half an ulp; log, log1p, sin, cos about
  * 1 ulp (argument reduction exact for any |x|); atan2 2 ulp.  No
  * errno, no state. */
 /* x = m 2^*e, |m| in [0.5, 1); 0, Inf, NaN returned unchanged with *e = 0. */

@@ -13,8 +13,9 @@
  *   mvg_log, mvg_log1p       ~1 ulp
  *   mvg_atan2                2 ulp
  *   mvg_sincos               ~1 ulp for every finite argument (exact
- *                            argument reduction: Cody-Waite for moderate
- *                            |x|, Payne-Hanek with 2/pi to 1280 bits beyond)
+ *                            argument reduction, Payne-Hanek with 2/pi to
+ *                            1280 bits, for every |x| > pi/4: one path, no
+ *                            Cody-Waite shortcut, to keep the code small)
  * Series are Taylor series on reduced intervals, truncated where the next
  * term falls below half an ulp; no tables but the bits of 2/pi.
  */
@@ -299,35 +300,21 @@ mvg_real mvg_atan2(mvg_real y, mvg_real x)
 /* --------------------------------------------------------------- sincos */
 
 #ifdef MVG_REAL_FLOAT
-/* pi/2 in 12-bit pieces (k * piece exact for k < 2^12) and a 24-bit tail */
-#define MF_CW_K 4096
-#define MF_PIO2_1 MVG_R(0x1.92p+0)
-#define MF_PIO2_2 MVG_R(0x1.fb4p-12)
-#define MF_PIO2_3 MVG_R(0x1.444p-24)
-#define MF_PIO2_4 MVG_R(0x1.68c234p-39)
-#define MF_TWOBYPI MVG_R(0x1.45f306p-1)
 #define MF_NSIN 4
 #define MF_NCOS 5
 #define MF_NTAB 11
 #else
-/* pi/2 in 33-bit pieces (k * piece exact for k < 2^20) and a 53-bit tail */
-#define MF_CW_K 1048576
-#define MF_PIO2_1 MVG_R(0x1.921fb544p+0)
-#define MF_PIO2_2 MVG_R(0x1.0b4611a6p-34)
-#define MF_PIO2_3 MVG_R(0x1.3198a2ep-69)
-#define MF_PIO2_4 MVG_R(0x1.b839a252049c1p-104)
-#define MF_TWOBYPI MVG_R(0x1.45f306dc9c883p-1)
 #define MF_NSIN 8
 #define MF_NCOS 8
 #define MF_NTAB 40
 #endif
 
-/* Payne-Hanek: for a finite a >= 2^k pi/2 (k as MF_CW_K), returns n mod 4
+/* Payne-Hanek: for a finite a > pi/4, returns n mod 4
  * and r = rh + rl = a - n pi/2, |r| <= pi/4 (to ~2^-100 relative).  The
  * product of a's integer mantissa M with a 192-bit window of the bits of
  * 2/pi is exact; the window starts two bits above a's units so the integer
  * part mod 4 and 190 bits of fraction remain. */
-static int mf_reduce_large(mvg_real a, mvg_real *rh, mvg_real *rl)
+static int mf_reduce(mvg_real a, mvg_real *rh, mvg_real *rl)
 {
     static const uint32_t twobypi[MF_NTAB] = {   /* 2/pi, 32 bits a word */
         0xa2f9836e, 0x4e441529, 0xfc2757d1, 0xf534ddc0, 0xdb629599, 0x3c439041,
@@ -379,13 +366,11 @@ static int mf_reduce_large(mvg_real a, mvg_real *rh, mvg_real *rl)
         n = (n + 1) & 3;
     }
     /* fraction = sum p[j] 2^(32 j - 190), summed exactly into hi + lo */
-    sc = mf_pow2(-14);                           /* 2^(32 j - 174), j = 5 */
-    for (j = 5; j >= 0; j--, sc *= mf_pow2(-32)) {  /* (may underflow in float: */
-        mvg_real term = (mvg_real)(p[j] >> 16) * sc   /* those bits do not count) */
-                        + (mvg_real)(p[j] & 0xffffu) * (sc * mf_pow2(-16));
-        mf_two_sum(hi, term, &hi, &e);
-        lo += e;
-    }
+    sc = mf_pow2(-14);                  /* 2^(32 j - 174): j = 5, high half */
+    for (j = 11; j >= 0; j--, sc *= mf_pow2(-16)) {   /* 16-bit halves: exact */
+        mf_two_sum(hi, (mvg_real)((p[j / 2] >> (16 * (j % 2))) & 0xffffu) * sc, &hi, &e);
+        lo += e;                        /* (sc may underflow in float: those */
+    }                                   /* bits do not count) */
     mf_two_sum(hi, lo, &f, &e);
     /* r = fraction pi/2 */
     mf_two_prod(f, MF_PIO2_HI, &ph, &pe);
@@ -419,20 +404,8 @@ void mvg_sincos(mvg_real x, mvg_real *s_out, mvg_real *c_out)
     if (a != a || a == mf_inf()) { *s_out = *c_out = mf_nan(); return; }
     if (a <= MVG_R(0.78539816339744830962)) {
         rh = a;
-    } else if (a < (mvg_real)MF_CW_K * MF_PIO2_1) {
-        /* Cody-Waite: a - k p1 is exact, each k p_i is exact, the sums are
-         * carried as hi + lo */
-        mvg_real k, e;
-        n = (int)(a * MF_TWOBYPI + MVG_R(0.5));
-        k = (mvg_real)n;
-        rh = a - k * MF_PIO2_1;
-        mf_two_sum(rh, -k * MF_PIO2_2, &rh, &rl);
-        mf_two_sum(rh, -k * MF_PIO2_3, &rh, &e);
-        rl += e - k * MF_PIO2_4;
-        mf_two_sum(rh, rl, &rh, &rl);
-        n &= 3;
     } else {
-        n = mf_reduce_large(a, &rh, &rl);
+        n = mf_reduce(a, &rh, &rl);
     }
     z = rh * rh;
     /* sin(rh + rl) = sin(rh) + rl cos(rh); cos(rh + rl) = cos(rh) - rl sin(rh) */

@@ -53,14 +53,16 @@ static int negligible(mvg_real x, mvg_real d1, mvg_real d2)
 static void rot_rows(int len, mvg_real *restrict x, mvg_real *restrict y, mvg_real s,
                      mvg_real tau)
 {
-    int k;
-    for (k = 0; k + 1 < len; k += 2) {
+    int k = 0;
+#ifndef __OPTIMIZE_SIZE__     /* -Os: the plain loop, the same arithmetic */
+    for (; k + 1 < len; k += 2) {
         mvg_real g0 = x[k], h0 = y[k], g1 = x[k + 1], h1 = y[k + 1];
         x[k] = g0 - s * (h0 + tau * g0);
         x[k + 1] = g1 - s * (h1 + tau * g1);
         y[k] = h0 + s * (g0 - tau * h0);
         y[k + 1] = h1 + s * (g1 - tau * h1);
     }
+#endif
     for (; k < len; k++) {
         mvg_real g = x[k], h = y[k];
         x[k] = g - s * (h + tau * g);

@@ -31,14 +31,16 @@
 static void rot_rows(int len, mvg_real *restrict x, mvg_real *restrict y, mvg_real cs,
                      mvg_real sn)
 {
-    int k;
-    for (k = 0; k + 1 < len; k += 2) {
+    int k = 0;
+#ifndef __OPTIMIZE_SIZE__     /* -Os: the plain loop, the same arithmetic */
+    for (; k + 1 < len; k += 2) {
         mvg_real a0 = x[k], b0 = y[k], a1 = x[k + 1], b1 = y[k + 1];
         x[k] = cs * a0 - sn * b0;
         x[k + 1] = cs * a1 - sn * b1;
         y[k] = sn * a0 + cs * b0;
         y[k + 1] = sn * a1 + cs * b1;
     }
+#endif
     for (; k < len; k++) {
         mvg_real a = x[k], b = y[k];
         x[k] = cs * a - sn * b;

@@ -9,6 +9,7 @@
  * of nonzeros, not m n.
  */
 #include "mvg/lp.h"
+#include <stddef.h>
 #include <string.h>
 
 #define NB_LO (-1)     /* nonbasic at lower bound (also fixed variables) */
@@ -70,54 +71,49 @@ static int size_ok(int rows, int cols)
            (double)eta_cap(rows, cols) * (double)rows <= (double)INT32_MAX;
 }
 
-/* One block of the layout: with an arena, allocate it; without, add its
- * worst-case size to *bytes (and return a dummy non-NULL pointer). */
-static void *blk(mvg_arena *ws, size_t *bytes, size_t count, int is_int)
-{
-    if (!ws) {
-        *bytes = mvg_size_add(*bytes, is_int ? mvg_ws_ints(count) : mvg_ws_reals(count));
-        return bytes;
-    }
-    return is_int ? (void *)mvg_arena_ints(ws, count) : (void *)mvg_arena_reals(ws, count);
-}
-
-/* The workspace layout, shared by the size query (ws NULL) and the
- * allocation; returns 0 if a block did not fit. */
+/* The workspace layout, shared by the size query (ws NULL: add each
+ * block's worst-case size to *bytes) and the allocation; returns 0 if a
+ * block did not fit.  One table row per block, in allocation order: the
+ * member, its count (a multiple of m, n, N or cap) and whether it holds
+ * ints. */
+enum { LP_MN, LP_CAPM, LP_N1, LP_M, LP_N, LP_NN, LP_CAP, LP_CAP1, LP_2M };
 static int lp_layout(lp *L, mvg_arena *ws, size_t *bytes)
 {
-    size_t m = (size_t)L->m, n = (size_t)L->n, N = (size_t)L->N, cap = (size_t)L->cap;
-    size_t mn = mvg_size_mul(m, n), capm = mvg_size_mul(cap, m);
-    L->Av = blk(ws, bytes, mn, 0);
-    L->Ai = blk(ws, bytes, mn, 1);
-    L->Ap = blk(ws, bytes, n + 1, 1);
-    L->rs = blk(ws, bytes, m, 0);
-    L->cs = blk(ws, bytes, n, 0);
-    L->lo = blk(ws, bytes, N, 0);
-    L->up = blk(ws, bytes, N, 0);
-    L->x = blk(ws, bytes, N, 0);
-    L->cost = blk(ws, bytes, N, 0);
-    L->olo = blk(ws, bytes, N, 0);
-    L->oup = blk(ws, bytes, N, 0);
-    L->ev = blk(ws, bytes, capm, 0);
-    L->ei = blk(ws, bytes, capm, 1);
-    L->epv = blk(ws, bytes, cap, 0);
-    L->ep = blk(ws, bytes, cap + 1, 1);
-    L->d = blk(ws, bytes, m, 0);
-    L->y = blk(ws, bytes, m, 0);
-    L->w = blk(ws, bytes, m, 0);
-    L->head = blk(ws, bytes, m, 1);
-    L->where = blk(ws, bytes, N, 1);
-    L->epiv = blk(ws, bytes, cap, 1);
-    L->flag = blk(ws, bytes, m, 1);
-    L->newhead = blk(ws, bytes, m, 1);
-    L->bt = blk(ws, bytes, 2 * m, 0);
-    L->bv = blk(ws, bytes, 2 * m, 0);
-    L->bi = blk(ws, bytes, 2 * m, 1);
-    L->bp = blk(ws, bytes, 2 * m, 1);
-    return L->Av && L->Ai && L->Ap && L->rs && L->cs && L->lo && L->up && L->x &&
-           L->cost && L->olo && L->oup && L->ev && L->ei && L->epv && L->ep && L->d &&
-           L->y && L->w && L->head && L->where && L->epiv && L->flag && L->newhead &&
-           L->bt && L->bv && L->bi && L->bp;
+#define LP_BLK(f, cnt, isint) { offsetof(lp, f), cnt, isint }
+    static const struct { unsigned short off; unsigned char cnt, is_int; } tab[] = {
+        LP_BLK(Av, LP_MN, 0), LP_BLK(Ai, LP_MN, 1), LP_BLK(Ap, LP_N1, 1),
+        LP_BLK(rs, LP_M, 0), LP_BLK(cs, LP_N, 0), LP_BLK(lo, LP_NN, 0), LP_BLK(up, LP_NN, 0),
+        LP_BLK(x, LP_NN, 0), LP_BLK(cost, LP_NN, 0), LP_BLK(olo, LP_NN, 0),
+        LP_BLK(oup, LP_NN, 0), LP_BLK(ev, LP_CAPM, 0), LP_BLK(ei, LP_CAPM, 1),
+        LP_BLK(epv, LP_CAP, 0), LP_BLK(ep, LP_CAP1, 1), LP_BLK(d, LP_M, 0), LP_BLK(y, LP_M, 0),
+        LP_BLK(w, LP_M, 0), LP_BLK(head, LP_M, 1), LP_BLK(where, LP_NN, 1),
+        LP_BLK(epiv, LP_CAP, 1), LP_BLK(flag, LP_M, 1), LP_BLK(newhead, LP_M, 1),
+        LP_BLK(bt, LP_2M, 0), LP_BLK(bv, LP_2M, 0), LP_BLK(bi, LP_2M, 1), LP_BLK(bp, LP_2M, 1),
+    };
+#undef LP_BLK
+    size_t m = (size_t)L->m, n = (size_t)L->n, cap = (size_t)L->cap, cnt[9];
+    unsigned k;
+    cnt[LP_MN] = mvg_size_mul(m, n);
+    cnt[LP_CAPM] = mvg_size_mul(cap, m);
+    cnt[LP_N1] = n + 1;
+    cnt[LP_M] = m;
+    cnt[LP_N] = n;
+    cnt[LP_NN] = (size_t)L->N;
+    cnt[LP_CAP] = cap;
+    cnt[LP_CAP1] = cap + 1;
+    cnt[LP_2M] = 2 * m;
+    for (k = 0; k < sizeof tab / sizeof tab[0]; k++) {
+        size_t c = cnt[tab[k].cnt];
+        void *p;
+        if (!ws) {
+            *bytes = mvg_size_add(*bytes, tab[k].is_int ? mvg_ws_ints(c) : mvg_ws_reals(c));
+            continue;
+        }
+        p = tab[k].is_int ? (void *)mvg_arena_ints(ws, c) : (void *)mvg_arena_reals(ws, c);
+        if (!p) return 0;
+        memcpy((char *)L + tab[k].off, &p, sizeof p);
+    }
+    return 1;
 }
 
 size_t mvg_lp_workspace(int rows, int cols)
@@ -394,6 +390,19 @@ static int price(const lp *L, int phase, int bland, int *dir, mvg_real *djq)
     return q;
 }
 
+/* Basis position i in the ratio test of an entering column moving in
+ * direction dir: its rate alpha = -dir d_i and the (effective) bound it
+ * moves toward; 0 if it does not block (|alpha| <= pivtol, bound infinite). */
+static int ratio_bound(const lp *L, int i, int dir, int phase, mvg_real *al, mvg_real *bnd)
+{
+    mvg_real lb, ub;
+    *al = -(mvg_real)dir * L->d[i];
+    if (MVG_M(fabs)(*al) <= L->pivtol) return 0;
+    eff_bounds(L, L->head[i], phase, &lb, &ub);
+    *bnd = *al > 0 ? ub : lb;
+    return finite_bound(*bnd);
+}
+
 /* Ratio test for entering q moving in direction dir (d = B^-1 a_q).
  * Returns 0 (pivot: leaving position *r, hitting value *hit), 1 (bound
  * flip of q), 2 (no block: unbounded ray). */
@@ -401,18 +410,15 @@ static int ratio_test(const lp *L, int q, int dir, int phase, int bland,
                       mvg_real *theta, int *r, mvg_real *hit)
 {
     int m = L->m, i, best = -1;
-    mvg_real tmax = MVG_LP_INF, range = L->up[q] - L->lo[q], big = 0;
+    mvg_real tmax = MVG_LP_INF, range = L->up[q] - L->lo[q], big = 0, al, bnd, t;
     if (!finite_bound(L->lo[q]) || !finite_bound(L->up[q])) range = MVG_LP_INF;
     if (bland) {
         /* textbook minimum ratio, ties to the smallest variable index */
         mvg_real tmin = MVG_LP_INF;
         for (i = 0; i < m; i++) {
             int j = L->head[i];
-            mvg_real al = -(mvg_real)dir * L->d[i], lb, ub, t;
-            if (MVG_M(fabs)(al) <= L->pivtol) continue;
-            eff_bounds(L, j, phase, &lb, &ub);
-            if (al > 0) { if (!finite_bound(ub)) continue; t = (ub - L->x[j]) / al; }
-            else { if (!finite_bound(lb)) continue; t = (lb - L->x[j]) / al; }
+            if (!ratio_bound(L, i, dir, phase, &al, &bnd)) continue;
+            t = (bnd - L->x[j]) / al;
             if (t < 0) t = 0;
             if (best < 0 || t < tmin - MVG_EPS * (1 + tmin) ||
                 (t <= tmin + MVG_EPS * (1 + tmin) && j < L->head[best])) {
@@ -426,35 +432,23 @@ static int ratio_test(const lp *L, int q, int dir, int phase, int bland,
     } else {
         /* Harris pass 1: largest step with bounds relaxed by ptol */
         for (i = 0; i < m; i++) {
-            int j = L->head[i];
-            mvg_real al = -(mvg_real)dir * L->d[i], lb, ub, t;
-            if (MVG_M(fabs)(al) <= L->pivtol) continue;
-            eff_bounds(L, j, phase, &lb, &ub);
-            if (al > 0) { if (!finite_bound(ub)) continue; t = (ub - L->x[j] + L->ptol) / al; }
-            else { if (!finite_bound(lb)) continue; t = (lb - L->x[j] - L->ptol) / al; }
+            if (!ratio_bound(L, i, dir, phase, &al, &bnd)) continue;
+            t = al > 0 ? (bnd - L->x[L->head[i]] + L->ptol) / al
+                       : (bnd - L->x[L->head[i]] - L->ptol) / al;
             if (t < tmax) tmax = t;
         }
         if (finite_bound(range) && range <= tmax) { *theta = range; return 1; }
         if (!finite_bound(tmax)) return 2;
         /* pass 2: among steps within tmax, the largest pivot */
         for (i = 0; i < m; i++) {
-            int j = L->head[i];
-            mvg_real al = -(mvg_real)dir * L->d[i], lb, ub, t;
-            if (MVG_M(fabs)(al) <= L->pivtol) continue;
-            eff_bounds(L, j, phase, &lb, &ub);
-            if (al > 0) { if (!finite_bound(ub)) continue; t = (ub - L->x[j]) / al; }
-            else { if (!finite_bound(lb)) continue; t = (lb - L->x[j]) / al; }
+            if (!ratio_bound(L, i, dir, phase, &al, &bnd)) continue;
+            t = (bnd - L->x[L->head[i]]) / al;
             if (t <= tmax && MVG_M(fabs)(al) > big) { big = MVG_M(fabs)(al); best = i; *theta = t; }
         }
         if (best < 0) return 2;
         if (*theta < 0) *theta = 0;
     }
-    {
-        int j = L->head[best];
-        mvg_real al = -(mvg_real)dir * L->d[best], lb, ub;
-        eff_bounds(L, j, phase, &lb, &ub);
-        *hit = al > 0 ? ub : lb;
-    }
+    (void)ratio_bound(L, best, dir, phase, &al, hit);
     *r = best;
     return 0;
 }
