@@ -131,8 +131,10 @@ if [ -z "$libm_members" ]; then
     echo "No libm: the library computes its elementary functions itself (src/core/mathfn.c, declared in"
     echo "mvg/core.h: sin/cos for the Euler-angle update of stage 6, Hartley §5; log for the search's"
     echo "Gaussian directions; log1p for the bundle's Cauchy loss; atan2, hypot, cbrt, frexp/ldexp),"
-    echo "about 1 ulp and tested against the C library (tests/test_mathfn.c); newlib's versions were 9.8 KB"
-    echo "of this program. sqrt is the FPU instruction (-fno-math-errno)."
+    echo "hypot and cbrt within half an ulp, log, log1p, sin and cos about 1 ulp (exact argument reduction"
+    echo "for every |x|), atan2 2 ulp, in double and float, tested against the C library over the whole"
+    echo "range (tests/test_mathfn.c); newlib's versions were 9.8 KB of this program, ours are about 3.3 KB."
+    echo "sqrt is the FPU instruction (-fno-math-errno)."
 else
     echo "libm members still linked: $libm_members."
 fi
