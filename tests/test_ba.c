@@ -133,6 +133,30 @@ static mvg_ba_report cg_vs_dense(const mvg_ba_problem *pb, const mvg_ba_options 
     o.solver = MVG_BA_CG;
     (void)solve(pb, &o, xc, &rc);
     assert_int_equal(mvg_ba_workspace_bound(pb, pb->n_obs, &o), mvg_ba_workspace(pb, &o));
+    {   /* with the Jacobian kept: the same arithmetic, so the same x bit
+         * for bit, and fewer project() calls than matrix-free */
+        mvg_real xs[3 + 12 * 8 + 4 * 80];
+        mvg_ba_report rs;
+        size_t w_free = mvg_ba_workspace(pb, &o), w_store;
+        int cnt[80] = {0}, most = 0, k;
+        for (k = 0; k < pb->n_obs; k++)
+            if (++cnt[pb->obs[k].point] > most) most = cnt[pb->obs[k].point];
+        memcpy(xs, x0, nx * sizeof(mvg_real));
+        o.cg_store_jacobian = 1;
+        (void)solve(pb, &o, xs, &rs);
+        if (most <= pb->n_cams) {      /* every point fit the one-point buffer */
+            assert_memory_equal(xs, xc, nx * sizeof(mvg_real));
+            assert_true(rs.cg_iterations == rc.cg_iterations && rs.n_solves == rc.n_solves);
+        } else {                       /* there, only the preconditioner differs */
+            assert_near(rs.final_cost, rd.final_cost, rel_cost * rd.final_cost);
+        }
+        w_store = mvg_ba_workspace(pb, &o);
+        assert_true(w_store > w_free);
+        o.solver = MVG_BA_DENSE;
+        assert_true(w_store < mvg_ba_workspace(pb, &o));    /* no reduced matrix */
+        o.solver = MVG_BA_CG;
+        o.cg_store_jacobian = 0;
+    }
     assert_true(rc.cg_iterations > 0 && rd.cg_iterations == 0);
     assert_true(rc.final_cost < rc.initial_cost);
     assert_near(rc.final_cost, cost_at(pb, &o, xc), TOL(10) * rc.final_cost);
@@ -905,6 +929,7 @@ static void test_invalid(void **state)
     o.solver = (mvg_ba_solver)7; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
     o.cg_tol = -1; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
     o.cg_tol = NAN; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
+    o.cg_store_jacobian = 2; EXPECT(MVG_EINVAL); mvg_ba_options_default(&o);
     o.cg_max_iter = -1; EXPECT(MVG_EINVAL);
     assert_int_equal(mvg_ba_workspace_bound(&pb, s.N, &o), 0);
     mvg_ba_options_default(&o);

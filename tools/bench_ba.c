@@ -26,10 +26,10 @@
 #include "mvg/ba.h"
 #include "bench_ba.h"
 
-enum { S_BASE, S_DENSE, S_CHOLMOD, S_CG, S_CERES_SPARSE, S_CERES_DENSE, S_CERES_ITER, S_N };
+enum { S_BASE, S_DENSE, S_CHOLMOD, S_CG, S_CGJ, S_CERES_SPARSE, S_CERES_DENSE, S_CERES_ITER, S_N };
 static const char *solver_name[S_N] = {
-    "(baseline)", "mvg dense", "mvg CHOLMOD", "mvg CG", "Ceres SPARSE_SCHUR", "Ceres DENSE_SCHUR",
-    "Ceres ITER_SCHUR"
+    "(baseline)", "mvg dense", "mvg CHOLMOD", "mvg CG", "mvg CG stored J", "Ceres SPARSE_SCHUR",
+    "Ceres DENSE_SCHUR", "Ceres ITER_SCHUR"
 };
 
 double bench_cpu_seconds(void)
@@ -46,7 +46,8 @@ static double now(void *user)
     return bench_cpu_seconds();
 }
 
-static int mvg_run(mvg_bal *b, mvg_ba_solver solver, const bench_opts *bo, bench_result *r)
+static int mvg_run(mvg_bal *b, mvg_ba_solver solver, int store_j, const bench_opts *bo,
+                   bench_result *r)
 {
     mvg_ba_problem pb;
     mvg_ba_options o;
@@ -70,6 +71,7 @@ static int mvg_run(mvg_bal *b, mvg_ba_solver solver, const bench_opts *bo, bench
     o.gtol = bo->gtol;
     o.solver = solver;
     o.cg_tol = bo->cg_tol;
+    o.cg_store_jacobian = store_j;
     o.clock = now;
     need = mvg_ba_workspace(&pb, &o);
     buf = malloc(need);
@@ -108,9 +110,10 @@ static int run_child(const char *path, int solver, const bench_opts *bo, bench_r
         close(fd[0]);
         if (mvg_bal_read(path, &b) != MVG_OK) _exit(2);
         switch (solver) {
-        case S_DENSE: cr.status = mvg_run(&b, MVG_BA_DENSE, bo, &cr); break;
-        case S_CHOLMOD: cr.status = mvg_run(&b, MVG_BA_CHOLMOD, bo, &cr); break;
-        case S_CG: cr.status = mvg_run(&b, MVG_BA_CG, bo, &cr); break;
+        case S_DENSE: cr.status = mvg_run(&b, MVG_BA_DENSE, 0, bo, &cr); break;
+        case S_CHOLMOD: cr.status = mvg_run(&b, MVG_BA_CHOLMOD, 0, bo, &cr); break;
+        case S_CG: cr.status = mvg_run(&b, MVG_BA_CG, 0, bo, &cr); break;
+        case S_CGJ: cr.status = mvg_run(&b, MVG_BA_CG, 1, bo, &cr); break;
         case S_CERES_SPARSE: cr.status = bench_ceres_solve(&b, 1, bo, &cr); break;
         case S_CERES_DENSE: cr.status = bench_ceres_solve(&b, 0, bo, &cr); break;
         case S_CERES_ITER: cr.status = bench_ceres_solve(&b, 2, bo, &cr); break;
@@ -141,7 +144,7 @@ int main(int argc, char **argv)
     struct dirent *e;
     char *files[256];
     int nf = 0, i, s;
-    double worst_t = 0, worst_c = 0, cg_t = 0, cg_c = 0, cg_m = 0;
+    double worst_t = 0, worst_c = 0, cg_t[2] = {0, 0}, cg_c[2] = {0, 0}, cg_m[2] = {0, 0};
     bo.max_iter = argc > 2 ? atoi(argv[2]) : 50;
     bo.ftol = 1e-6;
     bo.xtol = 1e-8;
@@ -185,20 +188,20 @@ int main(int argc, char **argv)
             if (s >= S_CERES_SPARSE)
                 printf("  %-19s (Problem construction %.4f s, not counted)\n", "", r[s].build_time);
         }
-        for (s = 0; s < 3; s++) {
-            int m = s == 2 ? S_CG : s ? S_CHOLMOD : S_DENSE;
-            int c = s == 2 ? S_CERES_ITER : s ? S_CERES_SPARSE : S_CERES_DENSE;
+        for (s = 0; s < 4; s++) {
+            int m = s == 3 ? S_CGJ : s == 2 ? S_CG : s ? S_CHOLMOD : S_DENSE;
+            int c = s >= 2 ? S_CERES_ITER : s ? S_CERES_SPARSE : S_CERES_DENSE;
             double tr, cr;
             if (r[m].status < 0 || r[c].status < 0) continue;
             tr = r[m].time / r[c].time;
             cr = r[m].final_cost / r[c].final_cost;
             printf("  %s / %s: time ratio %.3f, final-cost ratio %.6f\n", solver_name[m],
                    solver_name[c], tr, cr);
-            if (s == 2) {          /* the matrix-free pair: its own summary */
+            if (s >= 2) {          /* the CG pairs: their own summaries */
                 double mr = (double)(r[m].peak_kb - base) / (double)(r[c].peak_kb - base);
-                if (tr > cg_t) cg_t = tr;
-                if (cr > cg_c) cg_c = cr;
-                if (mr > cg_m) cg_m = mr;
+                if (tr > cg_t[s - 2]) cg_t[s - 2] = tr;
+                if (cr > cg_c[s - 2]) cg_c[s - 2] = cr;
+                if (mr > cg_m[s - 2]) cg_m[s - 2] = mr;
                 continue;
             }
             if (tr > worst_t) worst_t = tr;
@@ -206,8 +209,10 @@ int main(int argc, char **argv)
         }
         free(files[i]);
     }
-    printf("\nmatrix-free (mvg CG / Ceres ITERATIVE_SCHUR): worst time ratio %.3f, worst "
-           "final-cost ratio %.6f, worst peak-memory ratio %.3f\n", cg_t, cg_c, cg_m);
+    for (s = 0; s < 2; s++)
+        printf("%s%s / Ceres ITERATIVE_SCHUR: worst time ratio %.3f, worst final-cost ratio %.6f, "
+               "worst peak-memory ratio %.3f\n", s ? "" : "\n", solver_name[S_CG + s], cg_t[s],
+               cg_c[s], cg_m[s]);
     printf("BA vs Ceres: worst time ratio %.3f, worst final-cost ratio %.6f\n", worst_t, worst_c);
     return 0;
 }

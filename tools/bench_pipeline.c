@@ -4,6 +4,7 @@
  *
  *   bench_pipeline [--method hartley] [--scene small|medium|large|all]
  *                  [--reps N] [--sigma S] [--seed S] [--views V --points P]
+ *                  [--small-ram]   (bundles with MVG_BA_CG, no K covariance)
  *
  * Scenes (mvg_synth_generate, the Table 2 geometry of Hartley §11.2: points
  * in the unit ball, cameras at 2.5 +- 0.25 aimed through a sphere of radius
@@ -46,6 +47,8 @@
 
 /* --step-growth: stage 1's intermediate-bundle schedule (negative: default) */
 static double step_growth = -1;
+/* --small-ram: the bundles matrix-free (MVG_BA_CG), no K covariance */
+static int small_ram;
 
 /* default visibility cone of the two big scenes (degrees) */
 #define VIS_BIG 60
@@ -152,6 +155,10 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
 
     mvg_reconstruct_options_default(&o);
     if (step_growth >= 0) o.proj.step_growth = (mvg_real)step_growth;
+    if (small_ram) {
+        o.proj.solver = o.ebundle.solver = MVG_BA_CG;
+        o.ebundle.covariance = 0;
+    }
     memset(&c, 0, sizeof c);
     o.progress = on_stage;
     o.progress_user = &c;
@@ -209,6 +216,10 @@ static void run_kanatani(const mvg_tracks *t, run_result *rr, mvg_real *X, unsig
     mvg_kanatani_options_default(&o);
     if (t->n_obs < t->n_views * t->n_tracks) o.projective = MVG_KAN_PROJ_SEQUENTIAL;
     if (step_growth >= 0) o.seq.step_growth = (mvg_real)step_growth;
+    if (small_ram) {
+        o.seq.solver = o.ebundle.solver = MVG_BA_CG;
+        o.ebundle.covariance = 0;
+    }
     memset(&c, 0, sizeof c);
     o.progress = on_stage_kan;
     o.progress_user = &c;
@@ -437,13 +448,14 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--visible") && i + 1 < argc) vis = atof(argv[++i]);
         else if (!strcmp(argv[i], "--step-growth") && i + 1 < argc) step_growth = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--small-ram")) small_ram = 1;
         else if (!strcmp(argv[i], "--views") && i + 1 < argc) nv = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--points") && i + 1 < argc) np = atoi(argv[++i]);
         else {
             fprintf(stderr,
                     "usage: %s [--method NAME] [--scene small|medium|large|all] [--reps N]\n"
                     "          [--sigma S] [--seed S] [--visible DEG] [--views V --points P]\n"
-                    "          [--step-growth G]\n", argv[0]);
+                    "          [--step-growth G] [--small-ram]\n", argv[0]);
             return 2;
         }
     }

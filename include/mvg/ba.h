@@ -297,6 +297,12 @@ typedef struct mvg_ba_options {
      * (default sqrt(MVG_EPS) / 10: 1.5e-9 in double, 3.5e-5 in float). */
     int cg_max_iter;         /* >= 0 */
     mvg_real cg_tol;         /* >= 0 */
+    /* MVG_BA_CG only: 1 keeps every observation's Jacobian blocks (as
+     * MVG_BA_DENSE does) so that a CG iteration multiplies by stored
+     * blocks instead of calling project() again: far faster with a costly
+     * camera model, arena of MVG_BA_DENSE minus its reduced matrix.  0
+     * (default): matrix-free, the small arena. */
+    int cg_store_jacobian;   /* 0 or 1 */
     /* Optional progress callback; nonzero return stops (MVG_ECALLBACK). */
     mvg_ba_progress progress;
     void *progress_user;
@@ -387,7 +393,8 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
  *                   ambient without plus, bad options (max_iter < 0,
  *                   negative tolerances, lambda0 <= 0, lambda_up or lambda_down <= 1,
  *                   loss_scale <= 0 with a loss, cg_max_iter < 0,
- *                   cg_tol < 0); x and rep untouched;
+ *                   cg_tol < 0, cg_store_jacobian not 0 or 1); x and rep
+ *                   untouched;
  *   MVG_EUNSUPPORTED  MVG_BA_CHOLMOD in a build without CHOLMOD; untouched;
  *   MVG_ENOMEM      arena too small (or CHOLMOD out of memory); x and rep
  *                   untouched.

@@ -26,6 +26,7 @@ void mvg_ba_options_default(mvg_ba_options *o)
     o->solver = MVG_BA_DENSE;
     o->cg_max_iter = 0;
     o->cg_tol = MVG_M(sqrt)(MVG_EPS) / 10;
+    o->cg_store_jacobian = 0;
 }
 
 const char *mvg_ba_termination_name(mvg_ba_termination t)
@@ -64,6 +65,7 @@ static int ba_options_ok(const mvg_ba_options *o)
     if (o->solver != MVG_BA_DENSE && o->solver != MVG_BA_CHOLMOD &&
         o->solver != MVG_BA_CG) return 0;
     if (o->cg_max_iter < 0 || !ba_finite(o->cg_tol) || o->cg_tol < 0) return 0;
+    if (o->cg_store_jacobian != 0 && o->cg_store_jacobian != 1) return 0;
     return 1;
 }
 
@@ -211,7 +213,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     size_t st = (size_t)d->st, ct = (size_t)d->ct, pt = (size_t)d->pt;
     size_t nr = (size_t)d->nr;
     int dense = o->solver == MVG_BA_DENSE, cg = o->solver == MVG_BA_CG, n = 0;
-    size_t nj = cg ? (size_t)d->bc : N;        /* Jacobian rows held */
+    size_t nj = cg && !o->cg_store_jacobian ? (size_t)d->bc : N;   /* Jacobian rows held */
     size_t nu = cg ? 0 : 1, ncg = cg ? nr : 0;
 #define BA_REQ(ptr, count, type) do { q[n].p = (void **)(void *)&w->ptr; \
         q[n].n = (count); q[n].elem = sizeof(type); n++; } while (0)
@@ -1011,7 +1013,8 @@ static mvg_status ba_pt_row(ba_ctx *c, int p, int a, int buffered, int fill, ba_
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
-    int k = w->pt_obs[w->pt_ptr[p] + a], row = buffered ? a : 0;
+    int k = w->pt_obs[w->pt_ptr[p] + a];
+    int row = c->o->cg_store_jacobian ? k : buffered ? a : 0;
     mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
     mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
     mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
@@ -1021,7 +1024,7 @@ static mvg_status ba_pt_row(ba_ctx *c, int p, int a, int buffered, int fill, ba_
     r->Jp = Jp;
     r->e = e;
     r->cam = c->pb->obs[k].cam;
-    if (buffered && !fill) return MVG_OK;
+    if (c->o->cg_store_jacobian || (buffered && !fill)) return MVG_OK;   /* held */
     return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
 }
 
@@ -1033,8 +1036,8 @@ static mvg_status ba_pt_fill(ba_ctx *c, int p, int *n, int *buffered)
     int a;
     mvg_status st;
     *n = c->w.pt_ptr[p + 1] - c->w.pt_ptr[p];
-    *buffered = *n <= c->d.bc;
-    if (!*buffered) return MVG_OK;
+    *buffered = *n <= c->d.bc || c->o->cg_store_jacobian;
+    if (!*buffered || c->o->cg_store_jacobian) return MVG_OK;
     for (a = 0; a < *n; a++) {
         st = ba_pt_row(c, p, a, 1, 1, &r);
         if (st != MVG_OK) return st;
@@ -1422,7 +1425,7 @@ static mvg_status ba_run(ba_ctx *c)
     double t0 = ba_now(o), t;
     int it, cg = o->solver == MVG_BA_CG;
 
-    st = ba_eval(c->pb, o, &c->d, w->xc, !cg, w, &cost);
+    st = ba_eval(c->pb, o, &c->d, w->xc, !cg || o->cg_store_jacobian, w, &cost);
     if (cg && st == MVG_OK) st = ba_cg_normal(c, &g);
     rep->n_jacobians++;
     rep->time_jacobian += ba_now(o) - t0;
@@ -1540,8 +1543,9 @@ static mvg_status ba_run(ba_ctx *c)
             if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_CONV_COST; break; }
         }
         t = ba_now(o);
-        if (cg) st = ba_cg_normal(c, &g);
-        else st = ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost);
+        st = cg && !o->cg_store_jacobian ? MVG_OK
+                                         : ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost);
+        if (cg && st == MVG_OK) st = ba_cg_normal(c, &g);
         rep->n_jacobians++;
         rep->time_jacobian += ba_now(o) - t;
         if (st != MVG_OK)         /* the cost evaluated fine a moment ago */
