@@ -206,9 +206,9 @@ typedef struct pl_out {
 
 static pl_out OUT;
 
-static mvg_status run_pipeline(const mvg_tracks *t, pl_out *p, size_t *high)
+static mvg_status run_pipeline_opts(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                                    pl_out *p, size_t *high)
 {
-    mvg_reconstruct_options o;
     tu_arena ta;
     size_t need;
     mvg_status st;
@@ -220,14 +220,20 @@ static mvg_status run_pipeline(const mvg_tracks *t, pl_out *p, size_t *high)
     p->res.view_ok = p->vok;
     p->res.point_ok = p->pok;
     p->res.view_rms = p->vr;
-    mvg_reconstruct_options_default(&o);
-    need = mvg_reconstruct_workspace(t, &o);
+    need = mvg_reconstruct_workspace(t, o);
     assert_true(need > 0);
     tu_arena_open(&ta, need);
-    st = mvg_reconstruct_uncalibrated(t, &o, &p->res, &p->rep, &ta.a);
+    st = mvg_reconstruct_uncalibrated(t, o, &p->res, &p->rep, &ta.a);
     if (high) *high = mvg_arena_high_water(&ta.a);
     tu_arena_close(&ta, 0);
     return st;
+}
+
+static mvg_status run_pipeline(const mvg_tracks *t, pl_out *p, size_t *high)
+{
+    mvg_reconstruct_options o;
+    mvg_reconstruct_options_default(&o);
+    return run_pipeline_opts(t, &o, p, high);
 }
 
 static void test_pipeline_noise_free(void **state)
@@ -279,6 +285,48 @@ static void test_pipeline_table2_sigma1(void **state)
     assert_true(OUT.res.rms > 0.8 && OUT.res.rms < 1.6);    /* ~ sqrt(2) sigma */
     assert_true(OUT.res.K_sd[3] > 0 && OUT.res.K_sd[3] < 10);
     assert_le(OUT.rep.rms_stage6, OUT.rep.rms_stage5);
+}
+
+/* The small-RAM options (matrix-free bundles, no K covariance) on the
+ * Table 2 scene at sigma 1: the default run's K and RMS, a fraction of its
+ * arena, no standard deviations, and one byte short of the peak refused */
+static void test_pipeline_small_ram(void **state)
+{
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    mvg_real K[9], rms;
+    size_t high, w_dense, w_small;
+    int k;
+    (void)state;
+    mvg_synth_options_table2(&so);
+    so.sigma = 1;
+    rs_make(&S, &so, 2, 0);
+    assert_ok(run_pipeline(&S.tracks, &OUT, NULL));
+    memcpy(K, OUT.res.K, sizeof K);
+    rms = OUT.res.rms;
+    mvg_reconstruct_options_default(&o);
+    w_dense = mvg_reconstruct_workspace(&S.tracks, &o);
+    o.proj.solver = MVG_BA_CG;
+    o.ebundle.solver = MVG_BA_CG;
+    o.ebundle.covariance = 0;
+    w_small = mvg_reconstruct_workspace(&S.tracks, &o);
+    assert_true(w_small > 0 && 4 * w_small < w_dense);
+    assert_ok(run_pipeline_opts(&S.tracks, &o, &OUT, &high));
+    assert_true(high <= w_small);
+    for (k = 0; k < 9; k++) assert_near(OUT.res.K[k], K[k], (IS_DOUBLE ? 1e-6 : 1e-3) * (double)K[0]);
+    assert_near(OUT.res.rms, rms, (IS_DOUBLE ? 1e-6 : 1e-3) * (double)rms);
+    for (k = 0; k < 5; k++) assert_true(OUT.res.K_sd[k] == 0);
+    {
+        tu_arena ta;
+        tu_arena_open(&ta, high - 1);
+        OUT.res.K[0] = 42;
+        assert_status(mvg_reconstruct_uncalibrated(&S.tracks, &o, &OUT.res, &OUT.rep, &ta.a),
+                      MVG_ENOMEM);
+        assert_near(OUT.res.K[0], 42, 0);
+        tu_arena_close(&ta, 0);
+    }
+    o.proj.solver = (mvg_ba_solver)9;                /* not a solver */
+    assert_int_equal(mvg_reconstruct_workspace(&S.tracks, &o), 0);
 }
 
 /* Hartley Table 1 set-up (three views), noise-free, on seeds where the
@@ -451,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_euclidean_ba),
         cmocka_unit_test(test_pipeline_noise_free),
         cmocka_unit_test(test_pipeline_table2_sigma1),
+        cmocka_unit_test(test_pipeline_small_ram),
         cmocka_unit_test(test_pipeline_table1_noise_free),
         cmocka_unit_test(test_pipeline_bad_input),
         cmocka_unit_test(test_pipeline_house),
