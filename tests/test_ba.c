@@ -147,6 +147,11 @@ static mvg_ba_report cg_vs_dense(const mvg_ba_problem *pb, const mvg_ba_options 
         if (most <= pb->n_cams) {      /* every point fit the one-point buffer */
             assert_memory_equal(xs, xc, nx * sizeof(mvg_real));
             assert_true(rs.cg_iterations == rc.cg_iterations && rs.n_solves == rc.n_solves);
+            /* matrix-free: one pass of project() per CG iteration and up
+             * to two more per solve (right-hand side; back-substitution
+             * when the solve succeeded) on top of the stored run's */
+            assert_true(rc.n_jacobians > rs.n_jacobians + rc.cg_iterations + rc.n_solves - 1);
+            assert_true(rc.n_jacobians <= rs.n_jacobians + rc.cg_iterations + 2 * rc.n_solves);
         } else {                       /* there, only the preconditioner differs */
             assert_near(rs.final_cost, rd.final_cost, rel_cost * rd.final_cost);
         }

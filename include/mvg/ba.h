@@ -318,7 +318,10 @@ typedef struct mvg_ba_report {
     int n_rejected;          /* trial steps that did not lower the cost
                                 (or whose system was not definite)          */
     int n_evals;             /* cost-only evaluations of all observations   */
-    int n_jacobians;         /* Jacobian evaluations of all observations    */
+    int n_jacobians;         /* Jacobian evaluations of all observations
+                                (matrix-free MVG_BA_CG: every pass, i.e.
+                                per solve 2 + its CG iterations, + 1 per
+                                accepted step)                              */
     mvg_real initial_cost;
     mvg_real final_cost;
     mvg_real lambda;         /* damping at the end                          */

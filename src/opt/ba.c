@@ -1157,6 +1157,7 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
     int st = d->st, ct = d->ct, pt = d->pt, p, a, b, n, buf, q, i;
     mvg_status s;
     *ok = 0;
+    if (!c->o->cg_store_jacobian) c->rep.n_jacobians++;   /* a pass of project() */
     memset(w->R, 0, sizeof(mvg_real) * (ba_tri((size_t)st) + (size_t)d->C * ba_tri((size_t)ct)));
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
@@ -1267,6 +1268,7 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
     ba_work *w = &c->w;
     int pt = d->pt, p, a, n, buf, q, i;
     mvg_status s;
+    if (!c->o->cg_store_jacobian) c->rep.n_jacobians++;
     for (i = 0; i < d->nr; i++)                    /* lambda D v, v on fixed */
         out[i] = (ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
     for (p = 0; p < d->P; p++) {
@@ -1377,6 +1379,7 @@ static mvg_status ba_cg_backsub(ba_ctx *c, mvg_real lambda)
     int pt = d->pt, p, a, n, buf, q, i;
     mvg_status s;
     memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
+    if (!c->o->cg_store_jacobian) c->rep.n_jacobians++;
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
