@@ -130,11 +130,17 @@ echo "mvg_sincos reduces huge arguments with)."
 if [ -z "$libm_members" ]; then
     echo "No libm: the library computes its elementary functions itself (src/core/mathfn.c, declared in"
     echo "mvg/core.h: sin/cos for the Euler-angle update of stage 6, Hartley §5; log for the search's"
-    echo "Gaussian directions; log1p for the bundle's Cauchy loss; atan2, hypot, cbrt, frexp/ldexp),"
-    echo "hypot and cbrt within half an ulp, log, log1p, sin and cos about 1 ulp (exact argument reduction"
+    echo "Gaussian directions; log1p for the bundle's Cauchy loss; atan2, hypot, cbrt, exp, frexp/ldexp),"
+    echo "hypot and cbrt within half an ulp, log, log1p, exp, sin and cos about 1 ulp (exact argument reduction"
     echo "for every |x|), atan2 2 ulp, in double and float, tested against the C library over the whole"
     echo "range (tests/test_mathfn.c); newlib's versions were 9.8 KB of this program, ours are about 3.3 KB."
-    echo "sqrt is the FPU instruction (-fno-math-errno)."
+    echo "sqrt is the FPU instruction (-fno-math-errno). What each target's libmvg.a needs from outside"
+    echo "(\`arm-none-eabi-nm -u\`, the library's own symbols left out):"
+    for t in $targets; do
+        echo "- $t: $(arm-none-eabi-nm -u $D/$t/libmvg.a | awk '$1 == "U" && $2 !~ /^mvg/ {print $2}' | sort -u | tr '\n' ' ')"
+    done
+    echo "(on M4F and M3 fmax/fminf are libm's (one instruction on the M7); on M3 sqrt too, no FPU;"
+    echo "__aeabi_uldivmod is mvg_rng_below's 64-bit modulo, __aeabi_d* the float build's soft double.)"
 else
     echo "libm members still linked: $libm_members."
 fi

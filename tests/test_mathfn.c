@@ -214,6 +214,34 @@ static void test_log(void **state)
     assert_true(mvg_log1p(x) == x);
 }
 
+static void test_exp(void **state)
+{
+    mvg_rng r;
+    int i;
+    mvg_real x, big = (mvg_real)RF(log)((ref_t)MVG_REAL_MAX);
+    (void)state;
+    mvg_rng_seed(&r, 7);
+    for (i = 0; i < NRAND; i++) {
+        x = mvg_rng_range(&r, -big, big);                 /* normal results */
+        assert_ulps(mvg_exp(x), RF(exp)((ref_t)x), 1.0, x);
+        x = mvg_rng_range(&r, MVG_R(-1.0), MVG_R(1.0)) * MVG_M(ldexp)(MVG_R(1.0), -(int)mvg_rng_below(&r, 60));
+        assert_ulps(mvg_exp(x), RF(exp)((ref_t)x), 1.0, x);
+        /* subnormal results: rounded twice, at most one more unit */
+        x = mvg_rng_range(&r, MVG_R(1.1), MVG_R(1.2)) * -big;
+        assert_ulps(mvg_exp(x), RF(exp)((ref_t)x), 2.0, x);
+    }
+    assert_true(mvg_exp(MVG_R(0.0)) == 1 && mvg_exp(-MVG_R(0.0)) == 1);
+    assert_true(mvg_exp((mvg_real)INFINITY) == (mvg_real)INFINITY);
+    assert_true(mvg_exp(-(mvg_real)INFINITY) == 0);
+    assert_true(mvg_exp(MVG_R(1000.0)) == (mvg_real)INFINITY);
+    assert_true(mvg_exp(MVG_R(-1000.0)) == 0);
+    x = mvg_exp((mvg_real)NAN);
+    assert_true(x != x);
+    assert_ulps(mvg_exp(big), RF(exp)((ref_t)big), 1.0, big);
+    x = MVG_REAL_MIN * MVG_EPS;                            /* exp(tiny) = 1 */
+    assert_true(mvg_exp(x) == 1 && mvg_exp(-x) == 1);
+}
+
 static void test_atan2(void **state)
 {
     static const struct { double y, x, a; } sp[] = {   /* C99 F.9.1.4 */
@@ -312,6 +340,7 @@ int main(void)
         cmocka_unit_test(test_hypot),
         cmocka_unit_test(test_cbrt),
         cmocka_unit_test(test_log),
+        cmocka_unit_test(test_exp),
         cmocka_unit_test(test_atan2),
         cmocka_unit_test(test_sincos),
     };

@@ -118,7 +118,7 @@ size_t mvg_arena_remaining(const mvg_arena *a);
  * only these, sqrt and fabs (instructions on an FPU with -fno-math-errno).
  * Same special values as C99's functions (NaN in, NaN out; signed zeros;
  * Infs).  Accuracy against a correctly rounded result, over every finite
- * argument: frexp, ldexp exact; hypot, cbrt half an ulp; log, log1p, sin, cos about
+ * argument: frexp, ldexp exact; hypot, cbrt half an ulp; log, log1p, exp, sin, cos about
  * 1 ulp (argument reduction exact for any |x|); atan2 2 ulp.  No
  * errno, no state. */
 /* x = m 2^*e, |m| in [0.5, 1); 0, Inf, NaN returned unchanged with *e = 0. */
@@ -134,6 +134,8 @@ mvg_real mvg_cbrt(mvg_real x);
 mvg_real mvg_log(mvg_real x);
 /* log(1 + x), accurate for tiny x: NaN for x < -1, -Inf for x = -1. */
 mvg_real mvg_log1p(mvg_real x);
+/* e^x: Inf above the overflow threshold, 0 below the underflow one. */
+mvg_real mvg_exp(mvg_real x);
 /* Angle of (x, y) in [-pi, pi], C99's quadrants and signed zeros. */
 mvg_real mvg_atan2(mvg_real y, mvg_real x);
 /* sin(x) and cos(x) together (NaN for Inf/NaN); s and c must not alias. */

@@ -10,7 +10,7 @@
  *                            result is subnormal)
  *   mvg_hypot                ~0.5 ulp, no overflow/underflow of the squares
  *   mvg_cbrt                 about half an ulp
- *   mvg_log, mvg_log1p       ~1 ulp
+ *   mvg_log, mvg_log1p, mvg_exp  ~1 ulp
  *   mvg_atan2                2 ulp
  *   mvg_sincos               ~1 ulp for every finite argument (exact
  *                            argument reduction, Payne-Hanek with 2/pi to
@@ -234,6 +234,43 @@ mvg_real mvg_log1p(mvg_real x)
     if (x < -1) return mf_nan();
     if (x == -1) return -mf_inf();
     return mf_log(u, (x - (u - 1)) / u);
+}
+
+/* ------------------------------------------------------------------ exp */
+
+#ifdef MVG_REAL_FLOAT
+#define MF_NEXP 6
+#define MF_EXP_HI MVG_R(88.72283935546875)       /* above: Inf */
+#define MF_EXP_LO MVG_R(-103.97208404541015625)  /* below: 0 */
+#else
+#define MF_NEXP 12
+#define MF_EXP_HI MVG_R(709.782712893383973096)
+#define MF_EXP_LO MVG_R(-745.133219101941108420)
+#endif
+
+mvg_real mvg_exp(mvg_real x)
+{
+    /* exp(x) = 2^k exp(r), r = x - k ln2 = hi + lo (|r| <= ln2 / 2, hi
+     * exact), exp(r) = 1 + r + r^2 sum r^(j-2) / j!  (j = 2..) */
+    static const mvg_real c[MF_NEXP] = {
+        MVG_R(1.0) / 2, MVG_R(1.0) / 6, MVG_R(1.0) / 24, MVG_R(1.0) / 120, MVG_R(1.0) / 720,
+        MVG_R(1.0) / 5040
+#ifndef MVG_REAL_FLOAT
+        , MVG_R(1.0) / 40320, MVG_R(1.0) / 362880, MVG_R(1.0) / 3628800,
+        MVG_R(1.0) / 39916800, MVG_R(1.0) / 479001600, MVG_R(1.0) / 6227020800.0
+#endif
+    };
+    mvg_real dk, hi, r, rr, sm;
+    int k;
+    if (x != x) return x;
+    if (x > MF_EXP_HI) return mf_inf();
+    if (x < MF_EXP_LO) return 0;
+    k = (int)(x * MVG_R(1.44269504088896340736) + (x < 0 ? MVG_R(-0.5) : MVG_R(0.5)));
+    dk = (mvg_real)k;
+    hi = x - dk * MF_LN2_HI;                    /* exact: k ln2_hi has spare bits */
+    mf_two_sum(hi, -dk * MF_LN2_LO, &r, &rr);   /* r + rr = hi - k ln2_lo */
+    sm = r + r * r * mf_poly(r, c, MF_NEXP);    /* exp(r) - 1 */
+    return mvg_ldexp(1 + (sm + rr * (1 + sm)), k);
 }
 
 /* ---------------------------------------------------------------- atan2 */

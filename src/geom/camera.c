@@ -9,13 +9,14 @@
 mvg_status mvg_camera_k_kanatani(mvg_real f, mvg_real gamma, mvg_real theta,
                                  mvg_real u0, mvg_real v0, mvg_real K[9])
 {
-    mvg_real in[5];
+    mvg_real in[5], st, ct;
     in[0] = f; in[1] = gamma; in[2] = theta; in[3] = u0; in[4] = v0;
     if (!K || !MVG__FINITE(in, 5) || f == 0 || gamma == 0 ||
         !(MVG_M(fabs)(theta) < MVG_PI / 2))
         return MVG_EINVAL;
     /* Kanatani (4) */
-    K[0] = f * gamma; K[1] = f * gamma * MVG_M(tan)(theta); K[2] = u0;
+    mvg_sincos(theta, &st, &ct);
+    K[0] = f * gamma; K[1] = f * gamma * (st / ct);        K[2] = u0;
     K[3] = 0;         K[4] = f;                             K[5] = v0;
     K[6] = 0;         K[7] = 0;                             K[8] = 1;
     return MVG_OK;
@@ -30,7 +31,7 @@ mvg_status mvg_camera_k_kanatani_params(const mvg_real K[9], mvg_real p[5])
         return MVG_EINVAL;
     p[0] = K[4];                      /* f     */
     p[1] = K[0] / K[4];               /* gamma */
-    p[2] = MVG_M(atan)(K[1] / K[0]);  /* theta: K12 = f gamma tan(theta) */
+    p[2] = mvg_atan2(K[1] / K[0], 1); /* theta: K12 = f gamma tan(theta) */
     p[3] = K[2];
     p[4] = K[5];
     return MVG_OK;

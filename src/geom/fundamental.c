@@ -134,14 +134,15 @@ static int cubic_roots(mvg_real c3, mvg_real c2, mvg_real c1, mvg_real c0, mvg_r
         mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
         mvg_real Q3 = Q * Q * Q;
         if (R * R < Q3) {                            /* three real roots */
-            mvg_real th = MVG_M(acos)(R / MVG_M(sqrt)(Q3)), sq = -2 * MVG_M(sqrt)(Q);
-            r[0] = sq * MVG_M(cos)(th / 3) - a / 3;
-            r[1] = sq * MVG_M(cos)((th + 2 * MVG_PI) / 3) - a / 3;
-            r[2] = sq * MVG_M(cos)((th - 2 * MVG_PI) / 3) - a / 3;
+            mvg_real cth = R / MVG_M(sqrt)(Q3), sq = -2 * MVG_M(sqrt)(Q);
+            mvg_real th = mvg_atan2(MVG_M(sqrt)((1 - cth) * (1 + cth)), cth);  /* acos */
+            r[0] = sq * mvg_cos(th / 3) - a / 3;
+            r[1] = sq * mvg_cos((th + 2 * MVG_PI) / 3) - a / 3;
+            r[2] = sq * mvg_cos((th - 2 * MVG_PI) / 3) - a / 3;
             nr = 3;
         } else {
             mvg_real A = (R >= 0 ? MVG_R(-1.0) : MVG_R(1.0)) *
-                         MVG_M(cbrt)(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
+                         mvg_cbrt(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
             mvg_real B = (A != 0) ? Q / A : 0;
             r[0] = (A + B) - a / 3;
             nr = 1;

@@ -58,8 +58,10 @@ static int needed(int n_in, int n, int k, mvg_real conf, int cap)
     if (wk <= 0) return cap;
     den = mvg_log(1 - wk);
     if (!(den < 0)) return cap;
-    need = MVG_M(ceil)(mvg_log(1 - conf) / den);
-    return need < (mvg_real)cap ? (int)need : cap;
+    need = mvg_log(1 - conf) / den;
+    if (!(need < (mvg_real)cap)) return cap;    /* (and NaN) */
+    i = (int)need;                              /* ceil, need in [0, cap) */
+    return (mvg_real)i < need ? i + 1 : i;
 }
 
 mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_real *x2,

@@ -67,7 +67,7 @@ mvg_status mvg__lm_small(int np, mvg_real *p, mvg__lm_eval eval, void *ctx,
             memcpy(p, q, (size_t)np * sizeof *p);
             if (eval(ctx, p, &cost, JtJ, Jtr) != 0) break;
             r.accepted++;
-            mu = MVG_M(fmax)(mu / 10, MVG_EPS);
+            mu = mu / 10 > MVG_EPS ? mu / 10 : MVG_EPS;      /* fmax, mu finite */
             r.final_cost = cost;
             if (o->progress && o->progress(o->user, r.iterations, cost)) {
                 r.termination = MVG_REFINE_USER_STOP;

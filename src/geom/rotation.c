@@ -23,7 +23,7 @@ mvg_status mvg_rot_euler_angles(const mvg_real R[9], mvg_real a[3])
 {
     mvg_real s, cphi, out[3];
     if (!R || !a || !MVG__FINITE(R, 9)) return MVG_EINVAL;
-    s = MVG_M(fmax)(MVG_R(-1.0), MVG_M(fmin)(MVG_R(1.0), R[2]));
+    s = R[2] > 1 ? MVG_R(1.0) : R[2] < -1 ? MVG_R(-1.0) : R[2];   /* R finite */
     cphi = MVG_M(sqrt)(R[0] * R[0] + R[1] * R[1]);
     out[1] = mvg_atan2(s, cphi);
     if (cphi > 16 * MVG_EPS) {

@@ -67,8 +67,9 @@ static int eta_cap(int m, int n)
 static int size_ok(int rows, int cols)
 {
     if (rows < 0 || cols < 0 || rows > (1 << 28) || cols > (1 << 28)) return 0;
-    return (double)rows * (double)cols <= (double)INT32_MAX &&
-           (double)eta_cap(rows, cols) * (double)rows <= (double)INT32_MAX;
+    /* 64-bit integer products: exact, and no soft double on a float FPU */
+    return (uint64_t)rows * (uint64_t)cols <= (uint64_t)INT32_MAX &&
+           (uint64_t)eta_cap(rows, cols) * (uint64_t)rows <= (uint64_t)INT32_MAX;
 }
 
 /* The workspace layout, shared by the size query (ws NULL: add each

@@ -737,7 +737,7 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
             break;
         }
         for (a = 0; a < m; a++)                                         /* (84) */
-            W[a] = J[a] < MVG_REAL_MAX ? MVG_M(exp)(-J[a] / jmed) : 0;
+            W[a] = J[a] < MVG_REAL_MAX ? mvg_exp(-J[a] / jmed) : 0;
     }
     if (!r.termination) r.termination = MVG_DAQ_MAX_ITER;
     r.a4_criterion = Jhat;

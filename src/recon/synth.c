@@ -138,8 +138,7 @@ mvg_status mvg_synth_generate(const mvg_synth_options *o, mvg_rng *rng,
         synth_normalize(x);
         synth_cross(z, x, y);
         ang = mvg_rng_range(rng, MVG_R(0.0), 2 * MVG_PI);
-        ca = MVG_M(cos)(ang);
-        sa = MVG_M(sin)(ang);
+        mvg_sincos(ang, &sa, &ca);
         for (k = 0; k < 3; k++) {
             mvg_real xr = ca * x[k] + sa * y[k];
             mvg_real yr = -sa * x[k] + ca * y[k];
