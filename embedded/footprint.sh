@@ -139,7 +139,7 @@ if [ -z "$libm_members" ]; then
     for t in $targets; do
         echo "- $t: $(arm-none-eabi-nm -u $D/$t/libmvg.a | awk '$1 == "U" && $2 !~ /^mvg/ {print $2}' | sort -u | tr '\n' ' ')"
     done
-    echo "(on M4F and M3 fmax/fminf are libm's (one instruction on the M7); on M3 sqrt too, no FPU;"
+    echo "(fmaxf/fminf on M4F and fmax/fmin on M3 are libm's, one instruction on the M7; sqrt on M3, no FPU;"
     echo "__aeabi_uldivmod is mvg_rng_below's 64-bit modulo, __aeabi_d* the float build's soft double.)"
 else
     echo "libm members still linked: $libm_members."
