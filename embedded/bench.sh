@@ -28,6 +28,18 @@ awk -F'|' '/^flops / { name = substr($1, 7); n = split($2, kv, " "); for (i = 1;
     if (f["total"] > 0) printf "| %s | %s | %s | %s | %s | %s | %s | %.2f |\n", name, f["add"], f["mul"], f["div"], f["sqrt"], f["fun"], f["total"], f["total"] / 216e3 }' $D/native-flops/flops.log
 echo
 grep '^workload' $D/native-flops/flops.log | sed 's/^/Native run: /'
+if [ -f $D/native-flops/flops-small.log ]; then
+    echo
+    echo "The same with the small-RAM options (bundles by matrix-free CG, no K covariance;"
+    echo "docs/footprint.md), \`EMB_LOWMEM=1 $D/native-flops/flops\`:"
+    echo
+    echo "| stage | add/sub | mul | div | sqrt | fun | total | ms at 216 MHz, 1 flop/cycle |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+    awk -F'|' '/^flops / { name = substr($1, 7); n = split($2, kv, " "); for (i = 1; i <= n; i++) { split(kv[i], p, "="); f[p[1]] = p[2] }
+        if (f["total"] > 0) printf "| %s | %s | %s | %s | %s | %s | %s | %.2f |\n", name, f["add"], f["mul"], f["div"], f["sqrt"], f["fun"], f["total"], f["total"] / 216e3 }' $D/native-flops/flops-small.log
+    echo
+    grep '^workload' $D/native-flops/flops-small.log | sed 's/^/Native run: /'
+fi
 echo
 echo "On the M7 (fpv5-d16) a double add or multiply issues in one cycle (fused"
 echo "multiply-add counts two flops in one instruction), a divide takes ~14 cycles and a"

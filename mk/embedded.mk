@@ -205,12 +205,14 @@ $(EMB_FLOP_DIR)/flops: $(EMB_FLOP_OBJ)
 	g++ $^ -o $@ -lm
 $(EMB_FLOP_DIR)/flops.log: $(EMB_FLOP_DIR)/flops
 	$< > $@
+$(EMB_FLOP_DIR)/flops-small.log: $(EMB_FLOP_DIR)/flops
+	EMB_LOWMEM=1 $< > $@
 
 .PHONY: bench-embedded
 # EMB_BENCH_M4F=1: the QEMU sweep on the M4F too (float; hours under load:
 # docs/footprint.md has the float sweep run natively)
 EMB_BENCH_M4F ?= 0
-bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_DIR)/m7/probe1.log $(if $(filter 1,$(EMB_BENCH_M4F)),$(EMB_DIR)/m4f/probe1.log)
+bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_FLOP_DIR)/flops-small.log $(EMB_DIR)/m7/probe1.log $(if $(filter 1,$(EMB_BENCH_M4F)),$(EMB_DIR)/m4f/probe1.log)
 	@mkdir -p docs/bench
 	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" EMB_BENCH_M4F=$(EMB_BENCH_M4F) embedded/bench.sh > docs/bench/embedded.md.tmp && \
 	  mv docs/bench/embedded.md.tmp docs/bench/embedded.md

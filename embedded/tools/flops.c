@@ -4,6 +4,7 @@
  * (embedded/workload.c) and prints the floating-point operations between
  * the workload's stage marks:
  *   "flops STAGE add=A mul=M div=D sqrt=S fun=F total=T"
+ * EMB_LOWMEM=1 in the environment: the small-RAM options (emb_small_ram).
  * Compiled as C++ together with the library (see mk/embedded.mk). */
 #include <stdio.h>
 #include <stdlib.h>
@@ -45,6 +46,7 @@ int main(int argc, char **argv)
     double q = -1;
     mvg_status st;
     int n = argc > 2 ? atoi(argv[1]) : 15, m = argc > 2 ? atoi(argv[2]) : 50;
+    if (getenv("EMB_LOWMEM") && atoi(getenv("EMB_LOWMEM"))) emb_small_ram = 1;
     mvg_synth_options_table2(&o);
     o.n_views = n;
     o.n_points = m;
