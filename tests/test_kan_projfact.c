@@ -387,8 +387,8 @@ static void test_stops(void **state)
     pscene s;
     presult r;
     mvg_projfact_options o;
-    int calls = 0, meth;
-    double rms3;
+    int calls = 0, meth, i;
+    double rms3, umax;
     (void)state;
     scene_make(&s, 6, 20, 1, 9);
     result_open(&r, 6, 20);
@@ -405,8 +405,14 @@ static void test_stops(void **state)
         assert_int_equal(r.rep.n_history, 4);
         assert_true(r.hist[2] == 42);
         assert_true(r.hist[1] <= r.hist[0]);
-        /* the outputs are the reconstruction the report describes */
-        assert_near(reproj_max(&r, 6, 20, s.xy), r.rep.max_err, TOL(100) * (double)r.rep.max_err);
+        /* the outputs are the reconstruction the report describes: to
+         * rounding, i.e. relative to the error and a few ulps of the image
+         * coordinates it is a difference of (in float the latter dominates) */
+        umax = 0;
+        for (i = 0; i < 6 * 20 * 2; i++)
+            if (fabs((double)s.xy[i]) > umax) umax = fabs((double)s.xy[i]);
+        assert_near(reproj_max(&r, 6, 20, s.xy), r.rep.max_err,
+                    TOL(100) * (double)r.rep.max_err + TOL(8) * umax);
         rms3 = (double)r.rep.rms;
         r.rep.history_cap = MAXH;
         o.max_iter = 0;                     /* the z = 1 start only */
