@@ -140,12 +140,13 @@ if [ -z "$libm_members" ]; then
         echo "- $t: $(arm-none-eabi-nm -u $D/$t/libmvg.a | awk '$1 == "U" && $2 !~ /^mvg/ {print $2}' | sort -u | tr '\n' ' ')"
     done
     echo "(fmaxf/fminf on M4F and fmax/fmin on M3 are libm's, one instruction on the M7; sqrt on M3, no FPU;"
-    echo "__aeabi_uldivmod is mvg_rng_below's 64-bit modulo, __aeabi_d* the float build's soft double.)"
+    echo "__aeabi_uldivmod is mvg_rng_below's 64-bit modulo, not reached by the pipeline; __aeabi_d* are"
+    echo "soft double: all of the M3's arithmetic, on the M4F the bundle's time bookkeeping in src/opt/ba.c.)"
 else
     echo "libm members still linked: $libm_members."
 fi
 if [ -z "$libgcc_members" ]; then
-    echo "No libgcc either: mvg_rng_uniform builds its double from two 32-bit halves (the same value)"
+    echo "No libgcc in the M7 program either: mvg_rng_uniform builds its double from two 32-bit halves (the same value)"
     echo "instead of a soft uint64-to-double conversion, and no 64-bit division is reached."
 else
     echo "libgcc members linked: $libgcc_members."
