@@ -327,6 +327,18 @@ static void test_pipeline_small_ram(void **state)
     }
     o.proj.solver = (mvg_ba_solver)9;                /* not a solver */
     assert_int_equal(mvg_reconstruct_workspace(&S.tracks, &o), 0);
+    o.proj.solver = MVG_BA_CG;
+    o.ebundle.solver = (mvg_ba_solver)9;             /* stage 6's: refused up front */
+    assert_int_equal(mvg_reconstruct_workspace(&S.tracks, &o), 0);
+    {
+        tu_arena ta;
+        tu_arena_open(&ta, w_dense);
+        OUT.res.K[0] = 42;
+        assert_status(mvg_reconstruct_uncalibrated(&S.tracks, &o, &OUT.res, &OUT.rep, &ta.a),
+                      MVG_EINVAL);
+        assert_near(OUT.res.K[0], 42, 0);
+        tu_arena_close(&ta, 0);
+    }
 }
 
 /* Hartley Table 1 set-up (three views), noise-free, on seeds where the

@@ -89,7 +89,8 @@ typedef struct mvg_recon_projective_options {
                                  matrix: O(views + points), several times
                                  slower; its CG stops at a relative residual
                                  of 1e-3, inexact LM steps); MVG_BA_CHOLMOD
-                                 in CHOLMOD builds                          */
+                                 in CHOLMOD builds (else MVG_EINVAL and a
+                                 workspace query of 0)                      */
 } mvg_recon_projective_options;
 
 typedef struct mvg_recon_projective_report {
@@ -521,7 +522,8 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
  * estimated view: R = I, t = 0), at the scale the projective frame gave.
  * @return MVG_OK (read report->warnings); MVG_EINVAL (NULL, size mismatch,
  *   NaN/Inf or out-of-range observation: report->tracks says which;
- *   options->method not MVG_RECON_METHOD_HARTLEY);
+ *   options->method not MVG_RECON_METHOD_HARTLEY, a stage's options out of
+ *   range, e.g. a bundle solver this build lacks);
  *   MVG_EDEGENERATE (fewer than 3 usable views, too few tracks, coplanar
  *   points or identical views leaving the initial pair undetermined, ...;
  *   report->warnings and report->stage say what); MVG_ENOTPD (no plane of

@@ -68,7 +68,9 @@ size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatan
         a = kp_max(a, mvg_recon_search_workspace(nv, np));
     }
     a = kp_max(a, mvg_size_add(mvg_recon_upgrade_workspace(), mvg_lu_workspace(4)));
-    a = kp_max(a, mvg_recon_euclidean_ba_workspace(t, &o->ebundle));
+    b = mvg_recon_euclidean_ba_workspace(t, &o->ebundle);
+    if (b == 0) return 0;                                  /* invalid options */
+    a = kp_max(a, b);
     a = kp_max(a, mvg_tracks_validate_workspace(nv, np, t->n_obs));
     return mvg_size_add(kp_arrays(nv, np), a);
 }
@@ -127,9 +129,16 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         if (rep) *rep = r;
         return MVG_EDEGENERATE;
     }
-    if (mvg_arena_remaining(ws) < mvg_kanatani_reconstruct_workspace(t, o)) {
-        if (rep) *rep = r;
-        return MVG_ENOMEM;
+    {
+        size_t need = mvg_kanatani_reconstruct_workspace(t, o);
+        if (need == 0) {          /* the tracks are valid: the options are not */
+            if (rep) *rep = r;
+            return MVG_EINVAL;
+        }
+        if (mvg_arena_remaining(ws) < need) {
+            if (rep) *rep = r;
+            return MVG_ENOMEM;
+        }
     }
     mark = mvg_arena_mark(ws);
     pr.n_views = dq.n_views = eu.n_views = nv;

@@ -88,7 +88,8 @@ size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver);
 /* Hartley's normalizing similarity T of the n observations' x, applied to
  * them in place (MVG_OK; MVG_EDEGENERATE: all coincide; MVG_EINVAL). */
 mvg_status mvg__recon_normalize_obs(mvg_ba_obs *obs, int n, mvg_real T[9]);
-/* 1 if s is one of the mvg_ba_solver values. */
+/* 1 if s is one of the mvg_ba_solver values this build has (CHOLMOD only
+ * in MVG_WITH_CHOLMOD builds). */
 int mvg__ba_solver_ok(mvg_ba_solver s);
 
 #endif

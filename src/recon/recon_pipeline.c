@@ -83,6 +83,7 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     b = mvg_recon_search_workspace(nv, np);
     if (b > a) a = b;
     b = mvg_recon_euclidean_ba_workspace(t, &o->ebundle);
+    if (b == 0) return 0;                                 /* invalid options */
     if (b > a) a = b;
     b = mvg_tracks_validate_workspace(nv, np, no);
     if (b > a) a = b;
@@ -384,9 +385,16 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         if (rep) *rep = r;
         return MVG_EDEGENERATE;
     }
-    if (mvg_arena_remaining(ws) < mvg_reconstruct_workspace(t, o)) {
-        if (rep) *rep = r;
-        return MVG_ENOMEM;
+    {
+        size_t need = mvg_reconstruct_workspace(t, o);
+        if (need == 0) {          /* the tracks are valid: the options are not */
+            if (rep) *rep = r;
+            return MVG_EINVAL;
+        }
+        if (mvg_arena_remaining(ws) < need) {
+            if (rep) *rep = r;
+            return MVG_ENOMEM;
+        }
     }
     mark = mvg_arena_mark(ws);
     pr.n_views = eu.n_views = nv;

@@ -370,7 +370,10 @@ size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
 
 int mvg__ba_solver_ok(mvg_ba_solver s)
 {
-    return s == MVG_BA_DENSE || s == MVG_BA_CHOLMOD || s == MVG_BA_CG;
+#ifdef MVG_WITH_CHOLMOD
+    if (s == MVG_BA_CHOLMOD) return 1;
+#endif
+    return s == MVG_BA_DENSE || s == MVG_BA_CG;
 }
 
 static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
