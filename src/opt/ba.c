@@ -999,7 +999,10 @@ static mvg_real ba_norm(const mvg_real *v, size_t n)
  * uses them at once (Hartley §4.4 with the Schur complement applied, not
  * formed).  A point with more than bc observations (only possible when a
  * camera sees it twice) does not fit the buffer: its observations are
- * evaluated again at each use (row 0 of the buffer). */
+ * evaluated again at each use (row 0 of the buffer).  With
+ * cg_store_jacobian the rows are instead those ba_eval stored for every
+ * observation (row k for observation k) at each new xc, and the passes
+ * only read them. */
 
 /* Rows of one observation of the current point. */
 typedef struct ba_orow {
@@ -1008,7 +1011,8 @@ typedef struct ba_orow {
 } ba_orow;
 
 /* Observation a (0-based) of point p: from the buffer when the point fits
- * (buffered), else evaluated now into row 0. */
+ * (buffered; fill: evaluate it into its row now), else evaluated now into
+ * row 0; with cg_store_jacobian, the stored row. */
 static mvg_status ba_pt_row(ba_ctx *c, int p, int a, int buffered, int fill, ba_orow *r)
 {
     const mvg__ba_dims *d = &c->d;
@@ -1118,7 +1122,7 @@ static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
     return MVG_OK;
 }
 
-/* Block a of the preconditioner (packed, in R) and its offset in nr. */
+/* Block a (0..nb-1) of the preconditioner: packed lower triangle in R. */
 static mvg_real *ba_cg_block(const ba_ctx *c, int a)
 {
     const mvg__ba_dims *d = &c->d;
