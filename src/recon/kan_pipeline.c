@@ -129,16 +129,10 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         if (rep) *rep = r;
         return MVG_EDEGENERATE;
     }
-    {
-        size_t need = mvg_kanatani_reconstruct_workspace(t, o);
-        if (need == 0) {          /* the tracks are valid: the options are not */
-            if (rep) *rep = r;
-            return MVG_EINVAL;
-        }
-        if (mvg_arena_remaining(ws) < need) {
-            if (rep) *rep = r;
-            return MVG_ENOMEM;
-        }
+    st = mvg__recon_arena_check(mvg_kanatani_reconstruct_workspace(t, o), ws);
+    if (st != MVG_OK) {
+        if (rep) *rep = r;
+        return st;
     }
     mark = mvg_arena_mark(ws);
     pr.n_views = dq.n_views = eu.n_views = nv;

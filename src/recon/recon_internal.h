@@ -88,6 +88,10 @@ size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver);
 /* Hartley's normalizing similarity T of the n observations' x, applied to
  * them in place (MVG_OK; MVG_EDEGENERATE: all coincide; MVG_EINVAL). */
 mvg_status mvg__recon_normalize_obs(mvg_ba_obs *obs, int n, mvg_real T[9]);
+/* A pipeline's workspace query against the arena, once the tracks are
+ * validated: MVG_EINVAL for a query of 0 (then the options are invalid),
+ * MVG_ENOMEM when the arena has less, else MVG_OK. */
+mvg_status mvg__recon_arena_check(size_t need, const mvg_arena *ws);
 /* 1 if s is one of the mvg_ba_solver values this build has (CHOLMOD only
  * in MVG_WITH_CHOLMOD builds). */
 int mvg__ba_solver_ok(mvg_ba_solver s);

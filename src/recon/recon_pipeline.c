@@ -60,6 +60,12 @@ static size_t pl_by_track_bytes(int np, int no)
 }
 
 
+mvg_status mvg__recon_arena_check(size_t need, const mvg_arena *ws)
+{
+    if (need == 0) return MVG_EINVAL;
+    return mvg_arena_remaining(ws) < need ? MVG_ENOMEM : MVG_OK;
+}
+
 size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
 {
     mvg_reconstruct_options od;
@@ -385,16 +391,10 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         if (rep) *rep = r;
         return MVG_EDEGENERATE;
     }
-    {
-        size_t need = mvg_reconstruct_workspace(t, o);
-        if (need == 0) {          /* the tracks are valid: the options are not */
-            if (rep) *rep = r;
-            return MVG_EINVAL;
-        }
-        if (mvg_arena_remaining(ws) < need) {
-            if (rep) *rep = r;
-            return MVG_ENOMEM;
-        }
+    st = mvg__recon_arena_check(mvg_reconstruct_workspace(t, o), ws);
+    if (st != MVG_OK) {
+        if (rep) *rep = r;
+        return st;
     }
     mark = mvg_arena_mark(ws);
     pr.n_views = eu.n_views = nv;
