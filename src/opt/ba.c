@@ -398,8 +398,22 @@ static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
     return MVG_OK;
 }
 
+/* 1 if observation k can change nothing but the cost: its camera and its
+ * point are held fixed as wholes and there is no free shared block, so its
+ * Jacobian is zero after fixing.  Its Jacobian is neither evaluated nor
+ * stored (its rows are left as they are) and every pass skips it - an
+ * incremental reconstruction that holds most of the scene fixed pays for
+ * the rest only. */
+static int ba_inert(const mvg_ba_problem *pb, const mvg__ba_dims *d, int k)
+{
+    const mvg_ba_obs *ob = &pb->obs[k];
+    return pb->fixed_cams && pb->fixed_cams[ob->cam] && pb->fixed_points &&
+           pb->fixed_points[ob->point] && (d->st == 0 || pb->fixed_shared);
+}
+
 /* Cost at x; with jac (ctx must have its workspace) also the whitened,
- * loss-scaled residuals and Jacobian blocks of every observation.
+ * loss-scaled residuals and Jacobian blocks of every observation (but the
+ * inert ones).
  * MVG_OK, MVG_ECALLBACK, MVG_ENONFINITE. */
 static mvg_status ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
                           const mvg__ba_dims *d, const mvg_real *x, int jac,
@@ -411,7 +425,7 @@ static mvg_status ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
     for (k = 0; k < d->N; k++) {
         mvg_real rho, t;
         mvg_status st;
-        if (jac)
+        if (jac && !ba_inert(pb, d, k))
             st = ba_eval_one(pb, o, d, x, k, w->fr,
                              d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
                              w->Jc + (size_t)k * 2 * d->ct, w->Jp + (size_t)k * 2 * d->pt,
@@ -567,6 +581,11 @@ static mvg_real ba_damp(mvg_real dii, mvg_real lambda, mvg_real min_diag, int fr
 
 /* ------------------------------------------------------------ normal eq. */
 
+static int ba_cam_fixed(const ba_ctx *c, int j)
+{
+    return c->pb->fixed_cams && c->pb->fixed_cams[j];
+}
+
 /* Undamped camera-side blocks, point blocks and gradients from the stored
  * Jacobian; returns max |J^T e| over free coordinates. */
 static mvg_real ba_normal(ba_ctx *c)
@@ -587,16 +606,25 @@ static mvg_real ba_normal(ba_ctx *c)
         const mvg_real *e = w->e + 2 * (size_t)k;
         const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
         const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
+        /* a fixed camera's or point's block is zero after fixing: its
+         * sums are skipped (adding zeros; the results are the same) */
+        int cfree = !ba_cam_fixed(c, j);
+        int pfree = !(c->pb->fixed_points && c->pb->fixed_points[p]);
+        if (ba_inert(c->pb, d, k)) continue;
         if (st) {
             const mvg_real *Js = w->Js + (size_t)k * 2 * st;
             ba_add_t2(st, st, Js, Js, w->Uss, st);
-            ba_add_t2(ct, st, Jc, Js, w->Ucs + (size_t)j * ct * st, st);
+            if (cfree) ba_add_t2(ct, st, Jc, Js, w->Ucs + (size_t)j * ct * st, st);
             ba_sub_t2v(st, Js, e, w->ga);
         }
-        ba_add_t2(ct, ct, Jc, Jc, w->Ucc + (size_t)j * ct * ct, ct);
-        ba_sub_t2v(ct, Jc, e, w->ga + st + (size_t)j * ct);
-        ba_add_t2(pt, pt, Jp, Jp, w->V + (size_t)p * pt * pt, pt);
-        ba_sub_t2v(pt, Jp, e, w->gb + (size_t)p * pt);
+        if (cfree) {
+            ba_add_t2(ct, ct, Jc, Jc, w->Ucc + (size_t)j * ct * ct, ct);
+            ba_sub_t2v(ct, Jc, e, w->ga + st + (size_t)j * ct);
+        }
+        if (pfree) {
+            ba_add_t2(pt, pt, Jp, Jp, w->V + (size_t)p * pt * pt, pt);
+            ba_sub_t2v(pt, Jp, e, w->gb + (size_t)p * pt);
+        }
     }
     for (i = 0; i < (size_t)d->nr; i++)
         if (MVG_M(fabs)(w->ga[i]) > g) g = MVG_M(fabs)(w->ga[i]);
@@ -622,11 +650,6 @@ static mvg_real *ba_block(ba_ctx *c, int a, int b, int *ld, int *inc)
     *ld = (int)r0 + 1;
     *inc = 1;
     return c->w.R + r0 * (r0 + 1) / 2 + (size_t)mvg__ba_boff(&c->d, b);
-}
-
-static int ba_cam_fixed(const ba_ctx *c, int j)
-{
-    return c->pb->fixed_cams && c->pb->fixed_cams[j];
 }
 
 /* Reduced camera(+shared) system for damping lambda (Hartley §4.4):
@@ -1008,6 +1031,9 @@ static mvg_real ba_norm(const mvg_real *v, size_t n)
 typedef struct ba_orow {
     const mvg_real *Js, *Jc, *Jp, *e;
     int cam;
+    int cfree;               /* the camera is not fixed as a whole (else its
+                                Jc is zero: its sums are skipped)          */
+    int inert;               /* ba_inert: no rows; skip it */
 } ba_orow;
 
 /* Observation a (0-based) of point p: from the buffer when the point fits
@@ -1028,7 +1054,9 @@ static mvg_status ba_pt_row(ba_ctx *c, int p, int a, int buffered, int fill, ba_
     r->Jp = Jp;
     r->e = e;
     r->cam = c->pb->obs[k].cam;
-    if (c->o->cg_store_jacobian || (buffered && !fill)) return MVG_OK;   /* held */
+    r->cfree = !ba_cam_fixed(c, r->cam);
+    r->inert = !r->cfree && ba_inert(c->pb, d, k);
+    if (r->inert || c->o->cg_store_jacobian || (buffered && !fill)) return MVG_OK;   /* held */
     return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
 }
 
@@ -1062,7 +1090,8 @@ static void ba_ja_times(const ba_ctx *c, const ba_orow *r, const mvg_real *v, mv
     int st = c->d.st, ct = c->d.ct, l;
     const mvg_real *vc = v + st + (size_t)r->cam * ct;
     u[0] = u[1] = 0;
-    for (l = 0; l < ct; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[ct + l] * vc[l]; }
+    if (r->cfree)
+        for (l = 0; l < ct; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[ct + l] * vc[l]; }
     for (l = 0; l < st; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[st + l] * v[l]; }
 }
 
@@ -1074,7 +1103,7 @@ static void ba_ja_t_add(const ba_ctx *c, const ba_orow *r, const mvg_real u[2],
     mvg_real su[2];
     su[0] = s * u[0];
     su[1] = s * u[1];
-    ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
+    if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
     if (st) ba_add_t2v(st, r->Js, su, y);
 }
 
@@ -1107,9 +1136,11 @@ static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
             ba_orow r;
             mvg_real *dc;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
-            for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
+            if (r.cfree)
+                for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
             for (q = 0; q < st; q++) w->dA[q] += r.Js[q] * r.Js[q] + r.Js[st + q] * r.Js[st + q];
             ba_sub_t2v(pt, r.Jp, r.e, gb);
         }
@@ -1182,8 +1213,9 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
         for (a = 0; a < n; a++) {                  /* r_a, U, V, r_b, W_s */
             ba_orow r;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
-            ba_tri_add(ct, r.Jc, one, 1, ba_cg_block(c, d->hs + r.cam));
+            if (r.cfree) ba_tri_add(ct, r.Jc, one, 1, ba_cg_block(c, d->hs + r.cam));
             if (st) {
                 ba_tri_add(st, r.Js, one, 1, ba_cg_block(c, 0));
                 ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
@@ -1201,9 +1233,11 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
             ba_orow r;
             mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN];
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
             u[0] = u[1] = 0;                       /* rhs -= J_a^T Jp z */
             for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
             ba_ja_t_add(c, &r, u, -1, w->rhs);
+            if (!r.cfree) continue;                /* a unit block */
             for (q = 0; q < 2; q++)                /* Q = Jp_a C*^-1 */
                 for (i = 0; i < pt; i++) {
                     int l;
@@ -1285,6 +1319,7 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
             ba_orow r;
             mvg_real u[2];
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
             ba_ja_times(c, &r, v, u);
             ba_ja_t_add(c, &r, u, 1, out);
             ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
@@ -1300,6 +1335,7 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
             ba_orow r;
             mvg_real u[2] = {0, 0};
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
             for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
             ba_ja_t_add(c, &r, u, -1, out);
         }
@@ -1396,6 +1432,7 @@ static mvg_status ba_cg_backsub(ba_ctx *c, mvg_real lambda)
             ba_orow r;
             mvg_real u[2];
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
             ba_ja_times(c, &r, w->delta, u);
             ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, r.e, y);          /* r_b */
