@@ -37,11 +37,17 @@
  * observations again, point by point (project() with Jacobians: one pass
  * over all observations per CG iteration, plus two per linear solve), so
  * its arena is linear in the number of cameras and points and independent
- * of the number of observations but for one int each - about 9 reals per
- * camera parameter plus 2 per point parameter against (nr^2 / 2 + 2 (ct +
- * pt) n_obs) reals for MVG_BA_DENSE - at several times the run time.  The
- * solve is inexact: it stops at |r| <= cg_tol |rhs| or after cg_max_iter
- * iterations, and LM's accept/reject test sees the step it gives.
+ * of the number of observations but for one int each (none when the caller
+ * gives point_ptr/point_obs) - about 7 + ct/2 reals per camera tangent
+ * parameter (13 for 12-parameter cameras) plus 2 per point parameter,
+ * against nr^2 / 2 + 2 (st + ct + pt + 1) n_obs reals for MVG_BA_DENSE -
+ * at several times the run time.  The solve is inexact: it stops at
+ * |r| <= cg_tol |rhs| or after cg_max_iter iterations, and LM's
+ * accept/reject test sees the step it gives.
+ *
+ * Every solver skips what fixing makes zero: an observation whose camera
+ * and point are both fixed (and no free shared block) is evaluated for the
+ * cost only, and a fixed camera's or point's sums are not formed.
  *
  * Parameter vector x (ambient sizes; the caller's in/out array):
  *     x = [ shared (shared_dim) | camera 0 .. n_cams-1 (cam_dim each)
@@ -391,7 +397,8 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
  *   MVG_ENONFINITE  NaN/Inf prediction or Jacobian at the start (x untouched);
  *   MVG_EINVAL      NULL problem/x/arena/callback, bad sizes, an observation
  *                   index out of range, point_ptr/point_obs given but not
- *                   the grouping described above (or only one given), NaN/Inf in x, obs or weights, a weight
+ *                   the grouping described above (or only one given),
+ *                   NaN/Inf in x, obs or weights, a weight
  *                   not symmetric positive definite, a tangent size !=
  *                   ambient without plus, bad options (max_iter < 0,
  *                   negative tolerances, lambda0 <= 0, lambda_up or lambda_down <= 1,
