@@ -8,6 +8,7 @@
 #include <cmocka.h>
 #include "testutil.h"
 #include "mvg/ba.h"
+#include "mvg/chol.h"
 #include "../tools/bal_model.c"
 
 /* ------------------------------------------------------------ scene */
@@ -422,6 +423,72 @@ static void rot_axis(mvg_real ax, mvg_real ay, mvg_real az, mvg_real ang, mvg_re
 /* Shared K converges, cameras move on the manifold (R stays a rotation),
  * camera 0 and the scale (t_x of camera 1) held fixed.  Noise-free: the
  * cost goes to ~0 and K is recovered. */
+
+/* Reference covariance of the shared block for the shared-K manifold
+ * problem: the dense normal matrix J^T J over the free tangent
+ * coordinates, inverted by a Cholesky in double whatever mvg_real is (a
+ * float Cholesky of this 97 x 97 system fails); its shared rows x
+ * sigma2. */
+static void eu_cov_reference(const mvg_ba_problem *pb, const mvg_real *x, double sigma2,
+                             double cov[9])
+{
+    enum { NT = 3 + 6 * EU_C + 3 * EU_P };
+    static double N[NT * NT], L[NT * NT], y[NT];
+    int map[NT], nf = 0, k, i, j, l;
+    const unsigned char *fc = pb->fixed_cams, *ft = pb->fixed_params;
+    for (i = 0; i < NT; i++) {
+        int cam = i >= 3 && i < 3 + 6 * EU_C ? (i - 3) / 6 : -1;
+        int fixed = (ft && ft[i]) || (cam >= 0 && fc && fc[cam]);
+        map[i] = fixed ? -1 : nf++;
+    }
+    memset(N, 0, sizeof N);
+    for (k = 0; k < pb->n_obs; k++) {
+        const mvg_ba_obs *ob = &pb->obs[k];
+        mvg_real pred[2], Js[6], Jc[12], Jp[6];
+        double row[2][NT];
+        int r;
+        assert_int_equal(eu_project(NULL, k, ob->cam, ob->point, x, x + 3 + 12 * ob->cam,
+                                    x + 3 + 12 * EU_C + 3 * ob->point, pred, Js, Jc, Jp), 0);
+        memset(row, 0, sizeof row);
+        for (r = 0; r < 2; r++) {
+            for (i = 0; i < 3; i++) row[r][i] = (double)Js[3 * r + i];
+            for (i = 0; i < 6; i++) row[r][3 + 6 * ob->cam + i] = (double)Jc[6 * r + i];
+            for (i = 0; i < 3; i++) row[r][3 + 6 * EU_C + 3 * ob->point + i] = (double)Jp[3 * r + i];
+        }
+        for (i = 0; i < NT; i++)
+            for (j = 0; j < NT; j++)
+                if (map[i] >= 0 && map[j] >= 0)
+                    N[map[i] * nf + map[j]] += row[0][i] * row[0][j] + row[1][i] * row[1][j];
+    }
+    for (j = 0; j < nf; j++) {                  /* L L^T = N */
+        double t = N[j * nf + j];
+        for (l = 0; l < j; l++) t -= L[j * nf + l] * L[j * nf + l];
+        assert_true(t > 0);
+        L[j * nf + j] = sqrt(t);
+        for (i = j + 1; i < nf; i++) {
+            double u = N[i * nf + j];
+            for (l = 0; l < j; l++) u -= L[i * nf + l] * L[j * nf + l];
+            L[i * nf + j] = u / L[j * nf + j];
+        }
+    }
+    for (i = 0; i < 9; i++) cov[i] = 0;
+    for (i = 0; i < 3; i++) {
+        if (map[i] < 0) continue;
+        for (j = 0; j < nf; j++) {              /* L y = e */
+            double t = j == map[i] ? 1 : 0;
+            for (l = 0; l < j; l++) t -= L[j * nf + l] * y[l];
+            y[j] = t / L[j * nf + j];
+        }
+        for (j = nf - 1; j >= 0; j--) {         /* L^T z = y */
+            double t = y[j];
+            for (l = j + 1; l < nf; l++) t -= L[l * nf + j] * y[l];
+            y[j] = t / L[j * nf + j];
+        }
+        for (j = 0; j < 3; j++)
+            if (map[j] >= 0) cov[3 * j + i] = sigma2 * y[map[j]];
+    }
+}
+
 static void test_shared_manifold(void **state)
 {
     mvg_real x[3 + 12 * EU_C + 3 * EU_P], xt[3 + 12 * EU_C + 3 * EU_P];
@@ -502,6 +569,37 @@ static void test_shared_manifold(void **state)
             }
     }
     assert_le(err, TOL(1e5));
+    {   /* the shared block's covariance, matrix-free, against the dense
+         * inverse of J^T J; one byte short refused, cov untouched */
+        mvg_real cc[9];
+        double cref[9], cmax = 0;
+        tu_arena ta;
+        size_t need;
+        mvg_ba_options oc;
+        mvg_ba_options_default(&oc);
+        eu_cov_reference(&pb, x, 0.25, cref);
+        need = mvg_ba_shared_covariance_workspace(&pb, pb.n_obs, &oc);
+        assert_true(need > 0 && need < mvg_ba_workspace(&pb, &o) + 4096);
+        tu_arena_open(&ta, need);
+        assert_ok(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(0.25), cc, &ta.a));
+        need = mvg_arena_high_water(&ta.a);
+        tu_arena_close(&ta, 0);
+        {   /* one byte short of what it used: ENOMEM, cov untouched */
+            mvg_real c7[9];
+            tu_arena_open(&ta, need - 1);
+            for (i = 0; i < 9; i++) c7[i] = 7;
+            assert_status(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(0.25), c7, &ta.a),
+                          MVG_ENOMEM);
+            for (i = 0; i < 9; i++) assert_true(c7[i] == 7);
+            tu_arena_close(&ta, 0);
+        }
+        for (i = 0; i < 9; i++)
+            if (fabs(cref[i]) > cmax) cmax = fabs(cref[i]);
+        assert_true(cmax > 0);
+        for (i = 0; i < 9; i++) assert_near(cc[i], cref[i], CG_REL(1e-6, 1e-2) * cmax);
+        for (i = 0; i < 3; i++) assert_true(cc[4 * i] > 0);
+        assert_status(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(-1), cc, &ta.a), MVG_EINVAL);
+    }
     {   /* matrix-free: shared block, fixed camera, a fixed coordinate */
         mvg_ba_report rc;
         mvg_real xc[3 + 12 * EU_C + 3 * EU_P];

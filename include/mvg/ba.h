@@ -412,6 +412,29 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
 mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
                         mvg_real *x, mvg_ba_report *rep, mvg_arena *ws);
 
+/* Covariance of the shared block at x: sigma2 times the shared rows and
+ * columns of (J^T J)^-1, i.e. the inverse of the reduced system with the
+ * cameras and points eliminated (Hartley §4.4, no damping), written to cov
+ * (shared_tan x shared_tan, row-major, tangent layout; rows and columns of
+ * fixed coordinates 0).  Matrix-free: one MVG_BA_CG solve per free shared
+ * coordinate, to o->cg_tol (o NULL: defaults; o->solver is ignored, its
+ * other CG options are used), so its arena is the CG solver's plus the
+ * output: mvg_ba_shared_covariance_workspace(pb, n_obs, o).  x is only
+ * read.  The result is symmetrized ((C + C^T) / 2; the CG solves are
+ * inexact).
+ * Returns MVG_OK; MVG_EINVAL (as mvg_ba_solve, no shared block, NULL cov,
+ * sigma2 < 0 or not finite); MVG_ENOMEM; MVG_ENOTPD (a point block or
+ * the reduced system is not positive definite: the data leave a
+ * direction undetermined); MVG_ECALLBACK; MVG_ENONFINITE (NaN/Inf
+ * prediction or Jacobian).  cov is untouched on failure. */
+mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                                    const mvg_real *x, mvg_real sigma2, mvg_real *cov,
+                                    mvg_arena *ws);
+/* Its arena for any list of n_obs observations (0: invalid; SIZE_MAX:
+ * overflow). */
+size_t mvg_ba_shared_covariance_workspace(const mvg_ba_problem *pb, int n_obs,
+                                          const mvg_ba_options *o);
+
 /* Static description of a termination reason ("converged: cost", ...). */
 const char *mvg_ba_termination_name(mvg_ba_termination t);
 

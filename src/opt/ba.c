@@ -1654,3 +1654,80 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
     mvg_arena_reset(ws, mark);
     return st;
 }
+
+/* ------------------------------------------------------------ covariance */
+
+mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                                    const mvg_real *x, mvg_real sigma2, mvg_real *cov,
+                                    mvg_arena *ws)
+{
+    mvg_ba_options def, oc;
+    ba_ctx c;
+    size_t mark;
+    mvg_status st;
+    mvg_real g, cost, *out;
+    int i, j, ok, stn;
+    if (!o) { mvg_ba_options_default(&def); o = &def; }
+    oc = *o;
+    oc.solver = MVG_BA_CG;
+    st = ba_check(pb, &oc, &c.d);
+    if (st != MVG_OK) return st;
+    if (!x || !cov || !ws || c.d.st == 0 || !mvg_all_finite(x, c.d.nx) ||
+        !ba_finite(sigma2) || sigma2 < 0)
+        return MVG_EINVAL;
+    stn = c.d.st;
+    c.pb = pb;
+    c.o = &oc;
+    c.sp = NULL;
+    memset(&c.rep, 0, sizeof c.rep);
+    mark = mvg_arena_mark(ws);
+    if (!ba_alloc(ws, &c.d, &oc, &c.w)) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    out = mvg_arena_reals(ws, (size_t)stn * (size_t)stn);
+    if (!out) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    c.w.xc = (mvg_real *)(void *)x;   /* read only: no step is taken */
+    ba_setup(&c, x);
+    st = oc.cg_store_jacobian ? ba_eval(pb, &oc, &c.d, x, 1, &c.w, &cost) : MVG_OK;
+    if (st == MVG_OK) st = ba_cg_normal(&c, &g);
+    if (st == MVG_OK) st = ba_cg_prepare(&c, 0, &ok);      /* undamped */
+    if (st == MVG_OK && !ok) st = MVG_ENOTPD;
+    for (i = 0; i < stn && st == MVG_OK; i++) {             /* column i */
+        for (j = 0; j < stn; j++) out[j * stn + i] = 0;
+        if (!c.w.fr[i]) continue;                           /* fixed: 0 */
+        memset(c.w.rhs, 0, sizeof(mvg_real) * (size_t)c.d.nr);
+        c.w.rhs[i] = 1;
+        st = ba_cg_solve(&c, 0, &ok);
+        if (st == MVG_OK && !ok) st = MVG_ENOTPD;
+        for (j = 0; j < stn && st == MVG_OK; j++)
+            out[j * stn + i] = c.w.fr[j] ? sigma2 * c.w.rhs[j] : 0;
+    }
+    if (st == MVG_OK) {
+        for (i = 0; i < stn; i++)                           /* symmetric part */
+            for (j = 0; j < stn; j++)
+                cov[i * stn + j] = (out[i * stn + j] + out[j * stn + i]) / 2;
+    } else if (st != MVG_ECALLBACK && st != MVG_ENOTPD) {
+        st = MVG_ENONFINITE;
+    }
+    mvg_arena_reset(ws, mark);
+    return st;
+}
+
+size_t mvg_ba_shared_covariance_workspace(const mvg_ba_problem *pb, int n_obs,
+                                          const mvg_ba_options *o)
+{
+    mvg_ba_options def, oc;
+    size_t w;
+    int st;
+    if (!o) { mvg_ba_options_default(&def); o = &def; }
+    oc = *o;
+    oc.solver = MVG_BA_CG;
+    w = mvg_ba_workspace_bound(pb, n_obs, &oc);
+    st = pb ? (pb->shared_tan ? pb->shared_tan : pb->shared_dim) : 0;
+    if (w == 0 || w == SIZE_MAX || st <= 0) return w == SIZE_MAX ? w : 0;
+    return mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)st, (size_t)st)));
+}
