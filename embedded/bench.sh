@@ -30,7 +30,7 @@ echo
 grep '^workload' $D/native-flops/flops.log | sed 's/^/Native run: /'
 if [ -f $D/native-flops/flops-small.log ]; then
     echo
-    echo "The same with the small-RAM options (bundles by matrix-free CG, no K covariance;"
+    echo "The same with the small-RAM options (bundles and K covariance by matrix-free CG;"
     echo "docs/footprint.md), \`EMB_LOWMEM=1 $D/native-flops/flops\`:"
     echo
     echo "| stage | add/sub | mul | div | sqrt | fun | total | ms at 216 MHz, 1 flop/cycle |"

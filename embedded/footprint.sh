@@ -228,9 +228,9 @@ echo
 echo "**Small-RAM options** (the minimal program's configuration): both bundle adjustments"
 echo "with the matrix-free solver (\`proj.solver = ebundle.solver = MVG_BA_CG\`, include/mvg/ba.h:"
 echo "conjugate gradients on the reduced camera system, Jacobians evaluated again point by"
-echo "point instead of stored, no reduced matrix) and \`ebundle.covariance = 0\` (the K"
-echo "standard deviations need a dense (5 + 6 views)^2 system). Run on QEMU in an arena of"
-echo "exactly the query (probe-cg lines of the probe logs):"
+echo "point instead of stored, no reduced matrix), K's standard deviations by five CG solves in"
+echo "the same arena (mvg_ba_shared_covariance) instead of a dense (5 + 6 views)^2 system. Run"
+echo "on QEMU in an arena of exactly the query (probe-cg lines of the probe logs):"
 echo
 echo "| target | 15x50 query | 15x50 high-water | 30x200 query | status | quality | K error | instructions (x default) |"
 echo "|---|---:|---:|---:|---|---:|---:|---:|"

@@ -27,7 +27,7 @@ extern const char emb_workload_name[];
 size_t emb_workload_workspace(const mvg_tracks *t);
 
 /* Nonzero: the small-RAM options (the pipeline's bundles with the
- * matrix-free MVG_BA_CG solver, no K covariance; docs/footprint.md).  Read
+ * matrix-free MVG_BA_CG solver, K covariance by CG; docs/footprint.md).  Read
  * by emb_workload_workspace and emb_workload_run; 0 by default. */
 extern int emb_small_ram;
 

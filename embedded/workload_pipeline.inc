@@ -34,7 +34,6 @@ static void emb_options(mvg_reconstruct_options *o)
     if (emb_small_ram) {
         o->proj.solver = MVG_BA_CG;
         o->ebundle.solver = MVG_BA_CG;
-        o->ebundle.covariance = 0;
     }
 }
 

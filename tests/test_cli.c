@@ -125,8 +125,8 @@ static void test_reconstruct_factorization(void **state)
     assert_true(output_has("expected 'hartley' or 'factorization'"));
 }
 
-/* --small-ram (matrix-free bundles, no K covariance): the same model as
- * the default run, in a smaller workspace, and no K standard deviations */
+/* --small-ram (matrix-free bundles, the K covariance by CG solves): the
+ * same model as the default run, standard deviations included */
 static void test_reconstruct_small_ram(void **state)
 {
     char args[1024], path[300], err[256];
@@ -146,7 +146,7 @@ static void test_reconstruct_small_ram(void **state)
     snprintf(path, sizeof path, "%s/rec_s/model.json", tmpdir);
     assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
     assert_string_equal(b.status, "MVG_OK");
-    assert_true(a.has_K_std && !b.has_K_std);
+    assert_true(a.has_K_std && b.has_K_std);
     /* the same minimum: the CG solves are inexact (1e-3), the bundles'
      * stopping rule is a relative cost decrease of 1e-12 - in float, where
      * that is below rounding, the two solvers' minima agree to some tens
@@ -156,6 +156,10 @@ static void test_reconstruct_small_ram(void **state)
     for (i = 0; i < 9; i++)
         assert_near(b.K[i], a.K[i], rel * (double)a.K[0]);
     assert_near(b.rms_px, a.rms_px, rel * (double)a.rms_px);
+    for (i = 0; i < 5; i++) {          /* CG to sqrt(eps) / 10 vs Cholesky */
+        assert_true(a.K_std[i] > 0);
+        assert_near(b.K_std[i], a.K_std[i], (MVG_EPS > 1e-10 ? 1e-2 : 1e-5) * (double)a.K_std[i]);
+    }
     mvg_model_free(&a);
     mvg_model_free(&b);
 }

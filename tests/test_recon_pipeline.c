@@ -316,6 +316,23 @@ static void test_pipeline_small_ram(void **state)
     for (k = 0; k < 9; k++) assert_near(OUT.res.K[k], K[k], (IS_DOUBLE ? 1e-6 : 1e-3) * (double)K[0]);
     assert_near(OUT.res.rms, rms, (IS_DOUBLE ? 1e-6 : 1e-3) * (double)rms);
     for (k = 0; k < 5; k++) assert_true(OUT.res.K_sd[k] == 0);
+    {   /* with the covariance: five CG solves in the same small arena give
+         * the dense run's standard deviations */
+        mvg_reconstruct_options oc = o;
+        mvg_real sd[5];
+        size_t w_cov;
+        oc.ebundle.covariance = 1;
+        w_cov = mvg_reconstruct_workspace(&S.tracks, &oc);
+        assert_true(w_cov > 0 && w_cov < w_small + 1024);
+        memcpy(sd, OUT.res.K_sd, sizeof sd);
+        assert_ok(run_pipeline(&S.tracks, &OUT, NULL));           /* dense: K_sd */
+        memcpy(sd, OUT.res.K_sd, sizeof sd);
+        assert_ok(run_pipeline_opts(&S.tracks, &oc, &OUT, NULL));
+        for (k = 0; k < 5; k++) {
+            assert_true(sd[k] > 0);
+            assert_near(OUT.res.K_sd[k], sd[k], (IS_DOUBLE ? 1e-5 : 1e-2) * (double)sd[k]);
+        }
+    }
     {
         tu_arena ta;
         tu_arena_open(&ta, high - 1);

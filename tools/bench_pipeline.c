@@ -4,7 +4,7 @@
  *
  *   bench_pipeline [--method hartley] [--scene small|medium|large|all]
  *                  [--reps N] [--sigma S] [--seed S] [--views V --points P]
- *                  [--small-ram]   (bundles with MVG_BA_CG, no K covariance)
+ *                  [--small-ram]   (bundles and K covariance by MVG_BA_CG)
  *
  * Scenes (mvg_synth_generate, the Table 2 geometry of Hartley §11.2: points
  * in the unit ball, cameras at 2.5 +- 0.25 aimed through a sphere of radius
@@ -47,7 +47,7 @@
 
 /* --step-growth: stage 1's intermediate-bundle schedule (negative: default) */
 static double step_growth = -1;
-/* --small-ram: the bundles matrix-free (MVG_BA_CG), no K covariance */
+/* --small-ram: the bundles and K covariance matrix-free (MVG_BA_CG) */
 static int small_ram;
 
 /* default visibility cone of the two big scenes (degrees) */
@@ -157,7 +157,6 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
     if (step_growth >= 0) o.proj.step_growth = (mvg_real)step_growth;
     if (small_ram) {
         o.proj.solver = o.ebundle.solver = MVG_BA_CG;
-        o.ebundle.covariance = 0;
     }
     memset(&c, 0, sizeof c);
     o.progress = on_stage;
@@ -218,7 +217,6 @@ static void run_kanatani(const mvg_tracks *t, run_result *rr, mvg_real *X, unsig
     if (step_growth >= 0) o.seq.step_growth = (mvg_real)step_growth;
     if (small_ram) {
         o.seq.solver = o.ebundle.solver = MVG_BA_CG;
-        o.ebundle.covariance = 0;
     }
     memset(&c, 0, sizeof c);
     o.progress = on_stage_kan;

@@ -12,7 +12,7 @@
  *     sigma in {0, 0.5, 1, 2, 4} px x seeds 1..seeds: status, RMS
  *     reprojection error, K error, per run and a summary per sigma.
  * EMB_LOWMEM=1 in the environment: the small-RAM options (bundles with
- * MVG_BA_CG, no K covariance). */
+ * MVG_BA_CG, K covariance by CG). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -79,10 +79,9 @@ static mvg_status run(const mvg_synth_scene *s, probe *p, double *rms, double *k
     mvg_reconstruct_options_default(&o);
     if (getenv("EMB_LOWMEM") && atoi(getenv("EMB_LOWMEM"))) {
         /* the small-RAM configuration (docs/footprint.md): matrix-free
-         * bundles, no K covariance */
+         * bundles and K covariance */
         o.proj.solver = MVG_BA_CG;
         o.ebundle.solver = MVG_BA_CG;
-        o.ebundle.covariance = 0;
     }
     q = mvg_reconstruct_workspace(&s->tracks, &o);
     buf = malloc(q);

@@ -296,8 +296,9 @@ typedef struct mvg_recon_ebundle_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
     int max_iter;             /* LM iterations (100)                           */
     int covariance;           /* nonzero (default): K standard deviations (a
-                                 dense (5 + 6 views)^2 system in the arena,
-                                 whatever the solver)                        */
+                                 dense (5 + 6 views)^2 system in the arena;
+                                 with MVG_BA_CG five CG solves in its own
+                                 arena instead, mvg_ba_shared_covariance)    */
     mvg_ba_solver solver;     /* the bundle's linear solver, as in
                                  mvg_recon_projective_options (DENSE)        */
 } mvg_recon_ebundle_options;

@@ -140,19 +140,26 @@ static mvg_real eb_rms(const eb_ctx *c, int n)
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
+/* The bundle's problem for the workspace queries: sizes and callbacks,
+ * the by-point grouping marked as given (mvg_recon_euclidean_ba gives it) */
+static void eb_size_problem(mvg_ba_problem *pb, int nv, int np, const int *no)
+{
+    memset(pb, 0, sizeof *pb);
+    pb->n_cams = nv;
+    pb->n_points = np;
+    pb->shared_dim = 5;
+    pb->cam_dim = 12;
+    pb->cam_tan = 6;
+    pb->point_dim = 3;
+    pb->project = eb_project;
+    pb->plus = eb_plus;
+    pb->point_ptr = pb->point_obs = no;
+}
+
 static size_t eb_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
 {
     mvg_ba_problem pb;
-    memset(&pb, 0, sizeof pb);
-    pb.n_cams = nv;
-    pb.n_points = np;
-    pb.shared_dim = 5;
-    pb.cam_dim = 12;
-    pb.cam_tan = 6;
-    pb.point_dim = 3;
-    pb.project = eb_project;
-    pb.plus = eb_plus;
-    pb.point_ptr = pb.point_obs = &no;      /* given (mvg_recon_euclidean_ba) */
+    eb_size_problem(&pb, nv, np, &no);
     return mvg__ba_workspace_for(&pb, no, solver);
 }
 
@@ -191,8 +198,88 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_bytes(5 + 6 * (size_t)nv + 3 * (size_t)np));
     s = mvg_size_add(s, mvg_ws_ints(mvg_size_add((size_t)np + 1, (size_t)no)));
     a = eb_ba_bytes(nv, np, no, o->solver);
-    b = o->covariance ? eb_cov_bytes(nv, np) : 0;
+    b = 0;
+    if (o->covariance && o->solver == MVG_BA_CG) {
+        mvg_ba_problem pb;
+        mvg_ba_options bo;
+        eb_size_problem(&pb, nv, np, &no);
+        mvg_ba_options_default(&bo);
+        b = mvg_ba_shared_covariance_workspace(&pb, no, &bo);
+        if (b == 0) b = SIZE_MAX;
+        if (mvg_eig_workspace(5) > b) b = mvg_eig_workspace(5);
+    } else if (o->covariance) {
+        b = eb_cov_bytes(nv, np);
+    }
     return mvg_size_add(s, a > b ? a : b);
+}
+
+/* K's standard deviations, the least eigenvalue of the free parameters'
+ * correlation matrix and its direction into rep, from the covariance cov
+ * of the free shared parameters (ns x ns at a stride of 5, in the order of
+ * sfree) */
+static void eb_cov_report(const eb_ctx *c, const mvg_real cov[25], const int sfree[5], int ns,
+                          mvg_real T0, mvg_recon_ebundle_report *rep, mvg_arena *ws)
+{
+    mvg_real q[5], sdq[5], corr[25], w5[5], V5[25];
+    int k, u;
+    /* map q = (a, s, p_u, k_v, p_v) standard deviations to
+     * (k_u, s, p_u, k_v, p_v) in the input's units: k_u = a k_v, first
+     * order; normalized units / T0 */
+    for (k = 0; k < 5; k++) {
+        int i = sfree[k];
+        sdq[k] = i >= 0 ? MVG_M(sqrt)(MVG_M(fabs)(cov[5 * i + i])) : 0;
+    }
+    for (k = 0; k < 5; k++) q[k] = c->x[k];
+    {
+        mvg_real va = sfree[0] >= 0 ? cov[5 * sfree[0] + sfree[0]] : 0;
+        mvg_real vk = sfree[3] >= 0 ? cov[5 * sfree[3] + sfree[3]] : 0;
+        mvg_real cak = sfree[0] >= 0 && sfree[3] >= 0 ? cov[5 * sfree[0] + sfree[3]] : 0;
+        mvg_real vku = q[3] * q[3] * va + q[0] * q[0] * vk + 2 * q[0] * q[3] * cak;
+        rep->k_sd[0] = MVG_M(sqrt)(MVG_M(fabs)(vku)) / T0;
+    }
+    rep->k_sd[1] = sdq[1] / T0;
+    rep->k_sd[2] = sdq[2] / T0;
+    rep->k_sd[3] = sdq[3] / T0;
+    rep->k_sd[4] = sdq[4] / T0;
+    /* correlation of the free parameters: its least eigenvalue and
+     * direction name what the data leave undetermined */
+    for (u = 0; u < ns; u++)
+        for (k = 0; k < ns; k++) {
+            mvg_real d = MVG_M(sqrt)(cov[5 * u + u] * cov[5 * k + k]);
+            corr[ns * u + k] = d > 0 ? cov[5 * u + k] / d : (u == k ? 1 : 0);
+        }
+    rep->k_corr_min_eig = 1;
+    for (k = 0; k < 5; k++) rep->k_weak_dir[k] = 0;
+    if (ns > 0 && mvg_eig_jacobi(ns, corr, ns, w5, V5, ns, NULL, ws) == MVG_OK) {
+        rep->k_corr_min_eig = w5[0];
+        for (k = 0; k < 5; k++)
+            if (sfree[k] >= 0) rep->k_weak_dir[k] = V5[ns * sfree[k]];
+    }
+    rep->cov_ok = 1;
+}
+
+/* The same from the bundle's own problem, matrix-free (MVG_BA_CG: five CG
+ * solves on the undamped reduced system, mvg_ba_shared_covariance), in
+ * the CG solver's arena. */
+static mvg_status eb_covariance_cg(const eb_ctx *c, const mvg_ba_problem *pb, mvg_real T0,
+                                   mvg_real sigma2, mvg_recon_ebundle_report *rep,
+                                   mvg_arena *ws)
+{
+    mvg_ba_options bo;
+    mvg_real full[25], cov[25];
+    int sfree[5], ns = 0, k, u;
+    mvg_status st;
+    for (k = 0; k < 5; k++) sfree[k] = c->fpar[k] ? -1 : ns++;
+    mvg_ba_options_default(&bo);            /* CG to sqrt(eps) / 10 */
+    bo.solver = MVG_BA_CG;
+    st = mvg_ba_shared_covariance(pb, &bo, c->x, sigma2, full, ws);
+    if (st != MVG_OK) return st;
+    for (u = 0; u < 25; u++) cov[u] = 0;
+    for (u = 0; u < 5; u++)
+        for (k = 0; k < 5; k++)
+            if (sfree[u] >= 0 && sfree[k] >= 0) cov[5 * sfree[u] + sfree[k]] = full[5 * u + k];
+    eb_cov_report(c, cov, sfree, ns, T0, rep, ws);
+    return MVG_OK;
 }
 
 /* K standard deviations: Schur complement of the normal equations over the
@@ -283,7 +370,7 @@ static mvg_status eb_covariance(const eb_ctx *c, int n, const mvg_real T0,
         return st;
     }
     {
-        mvg_real cov[25], q[5], sdq[5], corr[25], w5[5], V5[25];
+        mvg_real cov[25];
         int u;
         for (u = 0; u < 25; u++) cov[u] = 0;
         for (u = 0; u < ns; u++) {
@@ -295,41 +382,8 @@ static mvg_status eb_covariance(const eb_ctx *c, int n, const mvg_real T0,
             }
             for (k = 0; k < ns; k++) cov[5 * u + k] = rhs[k] * sigma2;
         }
-        /* map q = (a, s, p_u, k_v, p_v) standard deviations to
-         * (k_u, s, p_u, k_v, p_v) in the input's units: k_u = a k_v, first
-         * order; normalized units / T0 */
-        for (k = 0; k < 5; k++) {
-            int i = sfree[k];
-            sdq[k] = i >= 0 ? MVG_M(sqrt)(MVG_M(fabs)(cov[5 * i + i])) : 0;
-        }
-        for (k = 0; k < 5; k++) q[k] = c->x[k];
-        {
-            mvg_real va = sfree[0] >= 0 ? cov[5 * sfree[0] + sfree[0]] : 0;
-            mvg_real vk = sfree[3] >= 0 ? cov[5 * sfree[3] + sfree[3]] : 0;
-            mvg_real cak = sfree[0] >= 0 && sfree[3] >= 0 ? cov[5 * sfree[0] + sfree[3]] : 0;
-            mvg_real vku = q[3] * q[3] * va + q[0] * q[0] * vk + 2 * q[0] * q[3] * cak;
-            rep->k_sd[0] = MVG_M(sqrt)(MVG_M(fabs)(vku)) / T0;
-        }
-        rep->k_sd[1] = sdq[1] / T0;
-        rep->k_sd[2] = sdq[2] / T0;
-        rep->k_sd[3] = sdq[3] / T0;
-        rep->k_sd[4] = sdq[4] / T0;
-        /* correlation of the free parameters: its least eigenvalue and
-         * direction name what the data leave undetermined */
-        for (u = 0; u < ns; u++)
-            for (k = 0; k < ns; k++) {
-                mvg_real d = MVG_M(sqrt)(cov[5 * u + u] * cov[5 * k + k]);
-                corr[ns * u + k] = d > 0 ? cov[5 * u + k] / d : (u == k ? 1 : 0);
-            }
-        rep->k_corr_min_eig = 1;
-        for (k = 0; k < 5; k++) rep->k_weak_dir[k] = 0;
-        if (ns > 0 && mvg_eig_jacobi(ns, corr, ns, w5, V5, ns, NULL, ws) == MVG_OK) {
-            rep->k_corr_min_eig = w5[0];
-            for (k = 0; k < 5; k++)
-                if (sfree[k] >= 0) rep->k_weak_dir[k] = V5[ns * sfree[k]];
-        }
+        eb_cov_report(c, cov, sfree, ns, T0, rep, ws);
     }
-    rep->cov_ok = 1;
     mvg_arena_reset(ws, mark);
     return MVG_OK;
 }
@@ -531,7 +585,10 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         ss = ss * ss * (mvg_real)n;          /* sum of squares, normalized units */
         r.sigma = dof > 0 ? MVG_M(sqrt)(ss / (mvg_real)dof) / T[0] : 0;
         if (dof > 0) {
-            st = eb_covariance(&c, n, T[0], tptr, tobs, ss / (mvg_real)dof, &r, ws);
+            if (o->solver == MVG_BA_CG)
+                st = eb_covariance_cg(&c, &pb, T[0], ss / (mvg_real)dof, &r, ws);
+            else
+                st = eb_covariance(&c, n, T[0], tptr, tobs, ss / (mvg_real)dof, &r, ws);
             if (st == MVG_ENOMEM) {
                 mvg_arena_reset(ws, mark);
                 return st;

@@ -35,8 +35,8 @@ static void help(FILE *f)
           "DIR/points3D.txt (COLMAP text model) and DIR/model.svg.\n"
           "--zero-skew / --square-pixels constrain K in stages 5 and 6; --seed\n"
           "seeds the search of §9 (default 1).  --small-ram: the bundle adjustments\n"
-          "matrix-free (conjugate gradients, no stored Jacobian or reduced matrix)\n"
-          "and no K standard deviations - the arena a microcontroller would need\n"
+          "and K's standard deviations matrix-free (conjugate gradients, no stored\n"
+          "Jacobian or reduced matrix) - the arena a microcontroller would need\n"
           "(printed at the end), at a few times the time.\n"
           "Exit status 0 on success, 1 when the reconstruction failed (model.json\n"
           "is still written, with the reason), 2 for unusable input.\n", f);
@@ -171,13 +171,11 @@ int cmd_reconstruct(int argc, char **argv)
     if (small_ram) {
         o.proj.solver = MVG_BA_CG;
         o.ebundle.solver = MVG_BA_CG;
-        o.ebundle.covariance = 0;
     }
     mvg_kanatani_options_default(&ko);
     if (small_ram) {
         ko.seq.solver = MVG_BA_CG;
         ko.ebundle.solver = MVG_BA_CG;
-        ko.ebundle.covariance = 0;
     }
     ko.flags = o.flags;
     ko.run_bundle = o.run_bundle;
@@ -239,7 +237,7 @@ int cmd_reconstruct(int argc, char **argv)
     /* the model: K, poses, points that were estimated */
     memcpy(m.K, res.K, sizeof m.K);
     /* the K standard deviations exist only when stage 6 computed them
-     * (not with --no-bundle, --small-ram or a singular system) */
+     * (not with --no-bundle or a singular system) */
     m.has_K_std = kan ? kr.ebundle.cov_ok : rep.ebundle.cov_ok;
     /* library order (k_u, s, p_u, k_v, p_v) -> file order (k_u, k_v, skew, p_u, p_v) */
     m.K_std[0] = res.K_sd[0];
