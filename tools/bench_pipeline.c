@@ -155,9 +155,7 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
 
     mvg_reconstruct_options_default(&o);
     if (step_growth >= 0) o.proj.step_growth = (mvg_real)step_growth;
-    if (small_ram) {
-        o.proj.solver = o.ebundle.solver = MVG_BA_CG;
-    }
+    if (small_ram) o.proj.solver = o.ebundle.solver = MVG_BA_CG;
     memset(&c, 0, sizeof c);
     o.progress = on_stage;
     o.progress_user = &c;
@@ -215,9 +213,7 @@ static void run_kanatani(const mvg_tracks *t, run_result *rr, mvg_real *X, unsig
     mvg_kanatani_options_default(&o);
     if (t->n_obs < t->n_views * t->n_tracks) o.projective = MVG_KAN_PROJ_SEQUENTIAL;
     if (step_growth >= 0) o.seq.step_growth = (mvg_real)step_growth;
-    if (small_ram) {
-        o.seq.solver = o.ebundle.solver = MVG_BA_CG;
-    }
+    if (small_ram) o.seq.solver = o.ebundle.solver = MVG_BA_CG;
     memset(&c, 0, sizeof c);
     o.progress = on_stage_kan;
     o.progress_user = &c;

@@ -581,6 +581,21 @@ static mvg_real ba_damp(mvg_real dii, mvg_real lambda, mvg_real min_diag, int fr
 
 /* ------------------------------------------------------------ normal eq. */
 
+/* Ys = W_s C*^-1 (st x pt) for the point whose W_s = sum Js^T Jp is in
+ * w->Ws, and the lower triangle of the shared block B (rows at ba_row(q,
+ * ld, inc)) -= Ys W_s^T: the point's term of the Schur complement's shared
+ * block (Hartley §4.4), for the dense/CHOLMOD reduction and the CG
+ * preconditioner alike.  Ys stays in w->Ys. */
+static void ba_shared_schur(ba_work *w, int st, int pt, const mvg_real *Vi, mvg_real *B,
+                            int ld, int inc)
+{
+    int q;
+    memset(w->Ys, 0, sizeof(mvg_real) * (size_t)st * pt);
+    ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt, 0, 0);   /* Ys = -Ws Vi */
+    for (q = 0; q < st * pt; q++) w->Ys[q] = -w->Ys[q];
+    ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld, inc, 1);
+}
+
 static int ba_cam_fixed(const ba_ctx *c, int j)
 {
     return c->pb->fixed_cams && c->pb->fixed_cams[j];
@@ -721,16 +736,13 @@ static int ba_reduce(ba_ctx *c, mvg_real lambda)
                 ba_add_t2(st, pt, w->Js + (size_t)k * 2 * st,
                           w->Jp + (size_t)k * 2 * pt, w->Ws, pt);
             }
-            memset(w->Ys, 0, sizeof(mvg_real) * (size_t)st * pt);
-            ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt, 0, 0);   /* Ys = -Ws Vi */
-            for (q = 0; q < st * pt; q++) w->Ys[q] = -w->Ys[q];
+            B = ba_block(c, 0, 0, &ld, &inc);
+            ba_shared_schur(w, st, pt, Vi, B, ld, inc);
             for (q = 0; q < st; q++) {
                 mvg_real s = 0;
                 for (r = 0; r < pt; r++) s += w->Ys[q * pt + r] * gb[r];
                 w->rhs[q] -= s;
             }
-            B = ba_block(c, 0, 0, &ld, &inc);
-            ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld, inc, 1);
         }
         /* Q_k = Jp_k C*^-1 (2 x pt) is formed once per observation k and
          * used at once (right-hand side, camera-shared block, the pairs
@@ -1275,20 +1287,8 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
                 }
             }
         }
-        if (st) {                                  /* shared -= Ws Vi Ws^T */
-            memset(w->Ys, 0, sizeof(mvg_real) * (size_t)st * pt);
-            ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt, 0, 0);   /* Ys = -Ws Vi */
-            {
-                mvg_real *B = ba_cg_block(c, 0);
-                int j, l;
-                for (q = 0; q < st; q++)
-                    for (j = 0; j <= q; j++) {
-                        mvg_real t = 0;
-                        for (l = 0; l < pt; l++) t += w->Ys[q * pt + l] * w->Ws[j * pt + l];
-                        B[(size_t)q * (q + 1) / 2 + j] += t;
-                    }
-            }
-        }
+        if (st)                                    /* shared -= Ws Vi Ws^T */
+            ba_shared_schur(w, st, pt, Vi, ba_cg_block(c, 0), 1, 1);
     }
     for (i = 0; i < d->nb; i++)
         if (ba_pchol(mvg__ba_bsize(d, i), ba_cg_block(c, i),

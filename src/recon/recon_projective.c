@@ -197,15 +197,13 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->point_obs = c->tobs;    /* by-track index is the by-point one */
 }
 
-/* fixed flags of the bundle; returns the active observations (between
- * estimated cameras and points) */
-static int proj_ba_fill(proj_ctx *c)
+/* fixed flags of the bundle: views and tracks not (yet) estimated, and
+ * the reference view */
+static void proj_ba_fill(proj_ctx *c)
 {
-    int k, n = 0;
+    int k;
     for (k = 0; k < c->nv; k++) c->fcam[k] = (unsigned char)(!c->vok[k] || k == c->ref);
     for (k = 0; k < c->np; k++) c->fpt[k] = (unsigned char)!c->pok[k];
-    for (k = 0; k < c->no; k++) n += c->vok[c->t->obs[k].view] && c->pok[c->t->obs[k].track];
-    return n;
 }
 
 /* RMS reprojection error (normalized units) over the active observations */
@@ -235,7 +233,7 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     int n, k;
     mvg_status st;
     if (max_iter <= 0) return MVG_OK;
-    (void)proj_ba_fill(c);
+    proj_ba_fill(c);
     proj_ba_problem(c, &pb, c->no);
     mvg_ba_options_default(&bo);
     bo.solver = c->solver;
@@ -672,7 +670,8 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         return st;
     }
     r.rms_after = proj_rms(&c) / T[0];
-    r.n_obs_used = proj_ba_fill(&c);
+    for (k = 0; k < c.no; k++)                 /* observations between estimated */
+        r.n_obs_used += c.vok[t->obs[k].view] && c.pok[t->obs[k].track];   /* views, tracks */
     for (k = 0; k < c.nv; k++) r.n_views_ok += c.vok[k];
     for (k = 0; k < c.np; k++) r.n_points_ok += c.pok[k];
 
