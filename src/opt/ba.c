@@ -178,24 +178,26 @@ static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
 /* ------------------------------------------------------------ workspace */
 
 /* Everything mvg_ba_solve takes from the arena, in allocation order.
- * MVG_BA_CG keeps one point's observations (bc of them) in e/Js/Jc/Jp,
- * the factored block-Jacobi preconditioner in R, and has no U/V blocks. */
+ * Every solver runs the same point passes (one point at a time: its
+ * observations' rows, its block C*_p and its inverse, used at once), so no
+ * per-point or camera-side normal-equation blocks are kept.  MVG_BA_CG
+ * without cg_store_jacobian holds one point's observations (bc of them)
+ * in e/Js/Jc/Jp, and the factored block-Jacobi preconditioner in R. */
 typedef struct ba_work {
     mvg_real *xc, *xt;       /* current and trial point (nx)               */
     mvg_real *delta;         /* tangent step (nt)                           */
     mvg_real *e;             /* whitened, loss-scaled residuals (2N)        */
     mvg_real *Js, *Jc, *Jp;  /* Jacobian blocks per observation             */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
-    mvg_real *Uss, *Ucc, *Ucs; /* camera-side blocks of J^T J              */
-    mvg_real *ga, *rhs;      /* -J_a^T e, reduced right-hand side (nr)      */
-    mvg_real *V, *Vinv, *gb; /* point blocks of J^T J, damped inverses      */
+    mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed
                                 by rows (nr (nr + 1) / 2), or NULL; CG:
                                 the diagonal blocks, packed, one after the
                                 other                                       */
     mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
     mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
-    mvg_real *dA, *cp, *cq;  /* CG: diag of J_a^T J_a; direction; A p / z  */
+    mvg_real *dA;            /* diag of J_a^T J_a (nr)                      */
+    mvg_real *cp, *cq;       /* CG: direction; A p / z                      */
     const int *pt_ptr, *pt_obs; /* observations grouped by point (CSR): the
                                 problem's, or built in the arena            */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
@@ -206,6 +208,13 @@ typedef struct ba_req { void **p; size_t n; size_t elem; } ba_req;
 /* Packed lower triangle of an n x n block. */
 static size_t ba_tri(size_t n) { return n * (n + 1) / 2; }
 
+/* 1 if the solver keeps every observation's Jacobian rows (the dense and
+ * CHOLMOD reductions, CG with cg_store_jacobian). */
+static int ba_stored(const mvg_ba_options *o)
+{
+    return o->solver != MVG_BA_CG || o->cg_store_jacobian;
+}
+
 static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
                        ba_work *w, ba_req *q)
 {
@@ -213,8 +222,8 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     size_t st = (size_t)d->st, ct = (size_t)d->ct, pt = (size_t)d->pt;
     size_t nr = (size_t)d->nr;
     int dense = o->solver == MVG_BA_DENSE, cg = o->solver == MVG_BA_CG, n = 0;
-    size_t nj = cg && !o->cg_store_jacobian ? (size_t)d->bc : N;   /* Jacobian rows held */
-    size_t nu = cg ? 0 : 1, ncg = cg ? nr : 0;
+    size_t nj = ba_stored(o) ? N : (size_t)d->bc;   /* Jacobian rows held */
+    size_t ncg = cg ? nr : 0;
 #define BA_REQ(ptr, count, type) do { q[n].p = (void **)(void *)&w->ptr; \
         q[n].n = (count); q[n].elem = sizeof(type); n++; } while (0)
     BA_REQ(xc, o->solver == MVG_BA_CHOLMOD ? d->nx : 0, mvg_real);   /* else x */
@@ -225,20 +234,13 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     BA_REQ(Jc, mvg_size_mul(2 * ct, nj), mvg_real);
     BA_REQ(Jp, mvg_size_mul(2 * pt, nj), mvg_real);
     BA_REQ(T, 2 * (ct > st ? ct : st), mvg_real);
-    BA_REQ(Uss, nu * st * st, mvg_real);
-    BA_REQ(Ucc, mvg_size_mul(nu * ct * ct, C), mvg_real);
-    BA_REQ(Ucs, mvg_size_mul(mvg_size_mul(nu * ct, st), C), mvg_real);
-    BA_REQ(ga, nu * nr, mvg_real);               /* CG: formed in rhs */
     BA_REQ(rhs, nr, mvg_real);
-    BA_REQ(V, mvg_size_mul(nu * pt * pt, P), mvg_real);
-    BA_REQ(Vinv, mvg_size_mul(nu * pt * pt, P), mvg_real);
-    BA_REQ(gb, mvg_size_mul(nu * pt, P), mvg_real);
     BA_REQ(R, dense ? mvg_size_mul(nr, nr + 1) / 2
               : cg ? mvg_size_add(ba_tri(st), mvg_size_mul(C, ba_tri(ct))) : 0, mvg_real);
     BA_REQ(scale, dense || cg ? nr : 0, mvg_real);
     BA_REQ(Ws, st * pt, mvg_real);
     BA_REQ(Ys, st * pt, mvg_real);
-    BA_REQ(dA, ncg, mvg_real);
+    BA_REQ(dA, nr, mvg_real);
     BA_REQ(cp, ncg, mvg_real);
     BA_REQ(cq, ncg, mvg_real);
     BA_REQ(pt_ptr, d->hg ? 0 : mvg_size_add(P, 1), int);
@@ -248,7 +250,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     return n;
 }
 
-#define BA_NREQ 26
+#define BA_NREQ 19
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
 {
@@ -309,6 +311,9 @@ typedef struct ba_ctx {
     ba_work w;
     mvg__ba_sparse *sp;
     mvg_ba_report rep;
+    int stored;              /* ba_stored(o) */
+    int full;                /* the whole reduced matrix is formed (dense,
+                                CHOLMOD), not only its diagonal blocks (CG) */
 } ba_ctx;
 
 /* Loss rho(s) and its derivative rho'(s) (s = squared whitened norm). */
@@ -601,207 +606,6 @@ static int ba_cam_fixed(const ba_ctx *c, int j)
     return c->pb->fixed_cams && c->pb->fixed_cams[j];
 }
 
-/* Undamped camera-side blocks, point blocks and gradients from the stored
- * Jacobian; returns max |J^T e| over free coordinates. */
-static mvg_real ba_normal(ba_ctx *c)
-{
-    const mvg__ba_dims *d = &c->d;
-    ba_work *w = &c->w;
-    int st = d->st, ct = d->ct, pt = d->pt, k;
-    mvg_real g = 0;
-    size_t i;
-    memset(w->Uss, 0, sizeof(mvg_real) * (size_t)st * st);
-    memset(w->Ucc, 0, sizeof(mvg_real) * (size_t)d->C * ct * ct);
-    memset(w->Ucs, 0, sizeof(mvg_real) * (size_t)d->C * ct * st);
-    memset(w->ga, 0, sizeof(mvg_real) * (size_t)d->nr);
-    memset(w->V, 0, sizeof(mvg_real) * (size_t)d->P * pt * pt);
-    memset(w->gb, 0, sizeof(mvg_real) * (size_t)d->P * pt);
-    for (k = 0; k < d->N; k++) {
-        int j = c->pb->obs[k].cam, p = c->pb->obs[k].point;
-        const mvg_real *e = w->e + 2 * (size_t)k;
-        const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
-        const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
-        /* a fixed camera's or point's block is zero after fixing: its
-         * sums are skipped (adding zeros; the results are the same) */
-        int cfree = !ba_cam_fixed(c, j);
-        int pfree = !(c->pb->fixed_points && c->pb->fixed_points[p]);
-        if (ba_inert(c->pb, d, k)) continue;
-        if (st) {
-            const mvg_real *Js = w->Js + (size_t)k * 2 * st;
-            ba_add_t2(st, st, Js, Js, w->Uss, st);
-            if (cfree) ba_add_t2(ct, st, Jc, Js, w->Ucs + (size_t)j * ct * st, st);
-            ba_sub_t2v(st, Js, e, w->ga);
-        }
-        if (cfree) {
-            ba_add_t2(ct, ct, Jc, Jc, w->Ucc + (size_t)j * ct * ct, ct);
-            ba_sub_t2v(ct, Jc, e, w->ga + st + (size_t)j * ct);
-        }
-        if (pfree) {
-            ba_add_t2(pt, pt, Jp, Jp, w->V + (size_t)p * pt * pt, pt);
-            ba_sub_t2v(pt, Jp, e, w->gb + (size_t)p * pt);
-        }
-    }
-    for (i = 0; i < (size_t)d->nr; i++)
-        if (MVG_M(fabs)(w->ga[i]) > g) g = MVG_M(fabs)(w->ga[i]);
-    for (i = 0; i < (size_t)d->P * pt; i++)
-        if (MVG_M(fabs)(w->gb[i]) > g) g = MVG_M(fabs)(w->gb[i]);
-    return g;
-}
-
-/* Block (a, b), a >= b, of the reduced matrix; its row q starts at
- * ba_row(q, *ld, *inc).  Dense: the packed lower triangle (row r at
- * r (r + 1) / 2), so ld = r0 + 1, inc = 1; CHOLMOD: a row-major block. */
-static mvg_real *ba_block(ba_ctx *c, int a, int b, int *ld, int *inc)
-{
-    size_t r0;
-#ifdef MVG_WITH_CHOLMOD
-    if (c->sp) {
-        *ld = mvg__ba_bsize(&c->d, b);
-        *inc = 0;
-        return mvg__ba_sparse_block(c->sp, a, b);
-    }
-#endif
-    r0 = (size_t)mvg__ba_boff(&c->d, a);
-    *ld = (int)r0 + 1;
-    *inc = 1;
-    return c->w.R + r0 * (r0 + 1) / 2 + (size_t)mvg__ba_boff(&c->d, b);
-}
-
-/* Reduced camera(+shared) system for damping lambda (Hartley §4.4):
- * M = A* - B C*^-1 B^T, rhs = r_a - B C*^-1 r_b; the damped point inverses
- * C*^-1 are kept for back-substitution.  0 if a point
- * block is not positive definite. */
-static int ba_reduce(ba_ctx *c, mvg_real lambda)
-{
-    const mvg__ba_dims *d = &c->d;
-    ba_work *w = &c->w;
-    const mvg_ba_obs *obs = c->pb->obs;
-    const unsigned char *fr = w->fr;
-    mvg_real md = c->o->min_diag;
-    int st = d->st, ct = d->ct, pt = d->pt, hs = d->hs, j, p, ld, inc, q;
-    mvg_real *B;
-
-    if (c->sp) {
-#ifdef MVG_WITH_CHOLMOD
-        mvg__ba_sparse_zero(c->sp);
-#endif
-    } else {
-        memset(w->R, 0, sizeof(mvg_real) * ((size_t)d->nr * ((size_t)d->nr + 1) / 2));
-    }
-    memcpy(w->rhs, w->ga, sizeof(mvg_real) * (size_t)d->nr);
-    if (hs) {                                       /* A*: shared block */
-        B = ba_block(c, 0, 0, &ld, &inc);
-        for (q = 0; q < st; q++) {
-            mvg_real *Bq = B + ba_row(q, ld, inc);
-            int r;
-            for (r = 0; r < q; r++) Bq[r] = w->Uss[q * st + r];
-            Bq[q] = ba_damp(w->Uss[q * st + q], lambda, md, fr[q]);
-        }
-    }
-    for (j = 0; j < d->C; j++) {                    /* A*: camera blocks */
-        const mvg_real *U = w->Ucc + (size_t)j * ct * ct;
-        const unsigned char *f = fr + st + (size_t)j * ct;
-        B = ba_block(c, hs + j, hs + j, &ld, &inc);
-        for (q = 0; q < ct; q++) {
-            mvg_real *Bq = B + ba_row(q, ld, inc);
-            int r;
-            for (r = 0; r < q; r++) Bq[r] = U[q * ct + r];
-            Bq[q] = ba_damp(U[q * ct + q], lambda, md, f[q]);
-        }
-        if (hs) {
-            const mvg_real *Us = w->Ucs + (size_t)j * ct * st;
-            B = ba_block(c, hs + j, 0, &ld, &inc);
-            for (q = 0; q < ct; q++) {
-                mvg_real *Bq = B + ba_row(q, ld, inc);
-                int r;
-                for (r = 0; r < st; r++) Bq[r] = Us[q * st + r];
-            }
-        }
-    }
-    for (p = 0; p < d->P; p++) {                    /* - B C*^-1 B^T */
-        mvg_real Vd[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
-        const mvg_real *V = w->V + (size_t)p * pt * pt;
-        mvg_real *Vi = w->Vinv + (size_t)p * pt * pt;
-        const mvg_real *gb = w->gb + (size_t)p * pt;
-        const unsigned char *f = fr + d->nr + (size_t)p * pt;
-        int k0 = w->pt_ptr[p], k1 = w->pt_ptr[p + 1], a, b, r;
-        if (c->pb->fixed_points && c->pb->fixed_points[p]) continue;
-        for (q = 0; q < pt * pt; q++) Vd[q] = V[q];
-        for (q = 0; q < pt; q++) Vd[q * pt + q] = ba_damp(V[q * pt + q], lambda, md, f[q]);
-        if (!ba_small_inv(pt, Vd, Vi)) return 0;
-        if (hs) {                                   /* W_s = sum Js^T Jp */
-            memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
-            for (a = k0; a < k1; a++) {
-                int k = w->pt_obs[a];
-                ba_add_t2(st, pt, w->Js + (size_t)k * 2 * st,
-                          w->Jp + (size_t)k * 2 * pt, w->Ws, pt);
-            }
-            B = ba_block(c, 0, 0, &ld, &inc);
-            ba_shared_schur(w, st, pt, Vi, B, ld, inc);
-            for (q = 0; q < st; q++) {
-                mvg_real s = 0;
-                for (r = 0; r < pt; r++) s += w->Ys[q * pt + r] * gb[r];
-                w->rhs[q] -= s;
-            }
-        }
-        /* Q_k = Jp_k C*^-1 (2 x pt) is formed once per observation k and
-         * used at once (right-hand side, camera-shared block, the pairs
-         * (k, l)), so it needs no per-observation storage. */
-        for (a = k0; a < k1; a++) {
-            int k = w->pt_obs[a], jk = obs[k].cam;
-            const mvg_real *Jck = w->Jc + (size_t)k * 2 * ct;
-            const mvg_real *Jpk = w->Jp + (size_t)k * 2 * pt;
-            mvg_real Q[2 * MVG_BA_MAX_POINT_TAN], u0 = 0, u1 = 0;
-            mvg_real *rc = w->rhs + st + (size_t)jk * ct;
-            if (ba_cam_fixed(c, jk)) continue;
-            for (q = 0; q < 2; q++)
-                for (r = 0; r < pt; r++) {
-                    mvg_real s = 0;
-                    int l;
-                    for (l = 0; l < pt; l++) s += Jpk[q * pt + l] * Vi[l * pt + r];
-                    Q[q * pt + r] = s;
-                }
-            for (r = 0; r < pt; r++) {              /* r_a -= Jc^T Q r_b */
-                u0 += Q[r] * gb[r];
-                u1 += Q[pt + r] * gb[r];
-            }
-            for (q = 0; q < ct; q++) rc[q] -= Jck[q] * u0 + Jck[ct + q] * u1;
-            if (hs) {                               /* (cam, shared) -= Jc^T Q Ws^T */
-                mvg_real *T = w->T;
-                int m;
-                for (q = 0; q < 2; q++)
-                    for (m = 0; m < st; m++) {
-                        mvg_real s = 0;
-                        for (r = 0; r < pt; r++) s += Q[q * pt + r] * w->Ws[m * pt + r];
-                        T[q * st + m] = s;
-                    }
-                B = ba_block(c, hs + jk, 0, &ld, &inc);
-                ba_sub_rank2(ct, st, Jck, T, B, ld, inc, 0);
-            }
-            for (b = k0; b < k1; b++) {             /* camera-camera pairs */
-                int l = w->pt_obs[b], jl = obs[l].cam, m;
-                const mvg_real *Jp = w->Jp + (size_t)l * 2 * pt;
-                const mvg_real *Jc = w->Jc + (size_t)l * 2 * ct;
-                mvg_real M00 = 0, M01 = 0, M10 = 0, M11 = 0, *T = w->T;
-                if (jl > jk || ba_cam_fixed(c, jl)) continue;
-                for (r = 0; r < pt; r++) {          /* M = Q_k Jp_l^T (2 x 2) */
-                    M00 += Q[r] * Jp[r];
-                    M01 += Q[r] * Jp[pt + r];
-                    M10 += Q[pt + r] * Jp[r];
-                    M11 += Q[pt + r] * Jp[pt + r];
-                }
-                for (m = 0; m < ct; m++) {          /* T = M Jc_l (2 x ct) */
-                    T[m] = M00 * Jc[m] + M01 * Jc[ct + m];
-                    T[ct + m] = M10 * Jc[m] + M11 * Jc[ct + m];
-                }
-                B = ba_block(c, hs + jk, hs + jl, &ld, &inc);
-                ba_sub_rank2(ct, ct, Jck, T, B, ld, inc, jl == jk);   /* -= Jc_k^T T */
-            }
-        }
-    }
-    return 1;
-}
-
 /* Dense solve of the reduced system (the packed lower triangle R, row i
  * at i (i + 1) / 2) with Jacobi scaling, so that the Cholesky pivot test is
  * relative to a unit diagonal whatever the parameter scales (focal lengths
@@ -897,46 +701,6 @@ static mvg_status ba_dense_solve(ba_ctx *c)
     return MVG_OK;
 }
 
-/* delta_b = C*^-1 (r_b - B^T delta_a) for every free point (Hartley §4.4);
- * delta_a = rhs is copied to delta first. */
-static void ba_backsub(ba_ctx *c)
-{
-    const mvg__ba_dims *d = &c->d;
-    ba_work *w = &c->w;
-    int st = d->st, ct = d->ct, pt = d->pt, p, q;
-    memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
-    for (p = 0; p < d->P; p++) {
-        mvg_real r[MVG_BA_MAX_POINT_TAN];
-        mvg_real *db = w->delta + d->nr + (size_t)p * pt;
-        const mvg_real *Vi = w->Vinv + (size_t)p * pt * pt;
-        int a;
-        if (c->pb->fixed_points && c->pb->fixed_points[p]) {
-            for (q = 0; q < pt; q++) db[q] = 0;
-            continue;
-        }
-        for (q = 0; q < pt; q++) r[q] = w->gb[(size_t)p * pt + q];
-        for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++) {
-            int k = w->pt_obs[a], jk = c->pb->obs[k].cam, l;
-            const mvg_real *Jc = w->Jc + (size_t)k * 2 * ct;
-            const mvg_real *Jp = w->Jp + (size_t)k * 2 * pt;
-            const mvg_real *da = w->delta + st + (size_t)jk * ct;
-            mvg_real t0 = 0, t1 = 0;
-            for (l = 0; l < ct; l++) { t0 += Jc[l] * da[l]; t1 += Jc[ct + l] * da[l]; }
-            if (st) {
-                const mvg_real *Js = w->Js + (size_t)k * 2 * st;
-                for (l = 0; l < st; l++) { t0 += Js[l] * w->delta[l]; t1 += Js[st + l] * w->delta[l]; }
-            }
-            for (q = 0; q < pt; q++) r[q] -= Jp[q] * t0 + Jp[pt + q] * t1;
-        }
-        for (q = 0; q < pt; q++) {
-            mvg_real s = 0;
-            int l;
-            for (l = 0; l < pt; l++) s += Vi[q * pt + l] * r[l];
-            db[q] = s;
-        }
-    }
-}
-
 /* One block update x_new = x (+) delta. */
 static int ba_plus_block(const ba_ctx *c, mvg_ba_block kind, int idx, int fixed,
                          const mvg_real *x, const mvg_real *dl, mvg_real *xn,
@@ -1024,20 +788,23 @@ static mvg_real ba_norm(const mvg_real *v, size_t n)
     return MVG_M(sqrt)(s);
 }
 
-/* ------------------------------------------------------------ matrix-free */
+/* ------------------------------------------------------------ point passes */
 
-/* MVG_BA_CG.  Nothing of size n_obs but the grouping by point is stored:
- * every pass visits the points one by one, evaluates the point's
- * observations at xc (project() with Jacobians, whitened and loss-scaled
- * exactly as ba_eval does) into the one-point buffer, forms the point's
- * damped block C*_p = V_p + lambda D_p and gradient r_b,p from it, and
- * uses them at once (Hartley §4.4 with the Schur complement applied, not
- * formed).  A point with more than bc observations (only possible when a
- * camera sees it twice) does not fit the buffer: its observations are
- * evaluated again at each use (row 0 of the buffer).  With
- * cg_store_jacobian the rows are instead those ba_eval stored for every
- * observation (row k for observation k) at each new xc, and the passes
- * only read them. */
+/* Every solver visits the points one by one: the point's observations'
+ * rows, its damped block C*_p = V_p + lambda D_p, gradient r_b,p and
+ * inverse are formed from them and used at once (Hartley §4.4), so nothing
+ * per point is kept between passes.  The dense and CHOLMOD solvers (and CG
+ * with cg_store_jacobian) read the rows ba_eval stored for every
+ * observation (row k for observation k) at each new xc; ba_prepare
+ * accumulates the reduced matrix M* = A* - B C*^-1 B^T.  Matrix-free CG
+ * stores nothing of size n_obs but the grouping by point: every pass
+ * evaluates the point's observations at xc (project() with Jacobians,
+ * whitened and loss-scaled exactly as ba_eval does) into the one-point
+ * buffer; ba_prepare forms only the diagonal blocks of M* (the
+ * preconditioner) and ba_cg_apply applies M* to a vector.  A point with
+ * more than bc observations (only possible when a camera sees it twice)
+ * does not fit the buffer: its observations are evaluated again at each
+ * use (row 0 of the buffer). */
 
 /* Rows of one observation of the current point. */
 typedef struct ba_orow {
@@ -1050,13 +817,13 @@ typedef struct ba_orow {
 
 /* Observation a (0-based) of point p: from the buffer when the point fits
  * (buffered; fill: evaluate it into its row now), else evaluated now into
- * row 0; with cg_store_jacobian, the stored row. */
+ * row 0; with a stored Jacobian, the stored row. */
 static mvg_status ba_pt_row(ba_ctx *c, int p, int a, int buffered, int fill, ba_orow *r)
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
     int k = w->pt_obs[w->pt_ptr[p] + a];
-    int row = c->o->cg_store_jacobian ? k : buffered ? a : 0;
+    int row = c->stored ? k : buffered ? a : 0;
     mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
     mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
     mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
@@ -1068,7 +835,7 @@ static mvg_status ba_pt_row(ba_ctx *c, int p, int a, int buffered, int fill, ba_
     r->cam = c->pb->obs[k].cam;
     r->cfree = !ba_cam_fixed(c, r->cam);
     r->inert = !r->cfree && ba_inert(c->pb, d, k);
-    if (r->inert || c->o->cg_store_jacobian || (buffered && !fill)) return MVG_OK;   /* held */
+    if (r->inert || c->stored || (buffered && !fill)) return MVG_OK;   /* held */
     return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
 }
 
@@ -1080,8 +847,8 @@ static mvg_status ba_pt_fill(ba_ctx *c, int p, int *n, int *buffered)
     int a;
     mvg_status st;
     *n = c->w.pt_ptr[p + 1] - c->w.pt_ptr[p];
-    *buffered = *n <= c->d.bc || c->o->cg_store_jacobian;
-    if (!*buffered || c->o->cg_store_jacobian) return MVG_OK;
+    *buffered = *n <= c->d.bc || c->stored;
+    if (!*buffered || c->stored) return MVG_OK;
     for (a = 0; a < *n; a++) {
         st = ba_pt_row(c, p, a, 1, 1, &r);
         if (st != MVG_OK) return st;
@@ -1120,19 +887,25 @@ static void ba_ja_t_add(const ba_ctx *c, const ba_orow *r, const mvg_real u[2],
 }
 
 /* Damped inverse point block Vi = (V_p + lambda D_p)^-1 from accumulated
- * V (pt x pt, undamped).  0 if not positive definite. */
-static int ba_pt_inv(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_real *Vi)
+ * V (pt x pt, undamped), and z = Vi y.  0 if not positive definite. */
+static int ba_pt_inv(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_real *Vi,
+                     const mvg_real *y, mvg_real *z)
 {
     const unsigned char *f = c->w.fr + c->d.nr + (size_t)p * c->d.pt;
-    int pt = c->d.pt, q;
+    int pt = c->d.pt, q, i;
     for (q = 0; q < pt; q++) V[q * pt + q] = ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
-    return ba_small_inv(pt, V, Vi);
+    if (!ba_small_inv(pt, V, Vi)) return 0;
+    for (q = 0; q < pt; q++) {
+        z[q] = 0;
+        for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * y[i];
+    }
+    return 1;
 }
 
 /* Gradient pass at xc: dA = diag(J_a^T J_a); *g = max |J^T e| over all
- * (free) coordinates (-J_a^T e is formed in rhs, which ba_cg_prepare
- * forms again: no gradient array is kept). */
-static mvg_status ba_cg_normal(ba_ctx *c, mvg_real *g)
+ * (free) coordinates (-J_a^T e is formed in rhs, which ba_prepare forms
+ * again: no gradient array is kept). */
+static mvg_status ba_grad(ba_ctx *c, mvg_real *g)
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
@@ -1178,69 +951,108 @@ static mvg_real *ba_cg_block(const ba_ctx *c, int a)
     return c->w.R + off + (size_t)a * ba_tri((size_t)d->ct);
 }
 
-/* Lower triangle of the packed n x n block B += s A^T M A for 2-row A
- * (2 x n) and a 2 x 2 M. */
-static void ba_tri_add(int n, const mvg_real *A, const mvg_real M[4], mvg_real s, mvg_real *B)
+/* Block (a, b), a >= b, of the matrix ba_prepare forms; its row q starts
+ * at ba_row(q, *ld, *inc).  Dense: the packed lower triangle (row r at
+ * r (r + 1) / 2), so ld = r0 + 1, inc = 1; CHOLMOD: a row-major block;
+ * CG (a == b only): the packed diagonal block, ld = 1, inc = 1. */
+static mvg_real *ba_block(ba_ctx *c, int a, int b, int *ld, int *inc)
 {
-    int i, j;
-    for (i = 0; i < n; i++) {
-        mvg_real t0 = s * (M[0] * A[i] + M[2] * A[n + i]);
-        mvg_real t1 = s * (M[1] * A[i] + M[3] * A[n + i]);
-        mvg_real *Bi = B + (size_t)i * (i + 1) / 2;
-        for (j = 0; j <= i; j++) Bi[j] += t0 * A[j] + t1 * A[n + j];
+    size_t r0;
+    *inc = 1;
+    if (!c->full) {
+        *ld = 1;
+        return ba_cg_block(c, a);
     }
+#ifdef MVG_WITH_CHOLMOD
+    if (c->sp) {
+        *ld = mvg__ba_bsize(&c->d, b);
+        *inc = 0;
+        return mvg__ba_sparse_block(c->sp, a, b);
+    }
+#endif
+    r0 = (size_t)mvg__ba_boff(&c->d, a);
+    *ld = (int)r0 + 1;
+    return c->w.R + r0 * (r0 + 1) / 2 + (size_t)mvg__ba_boff(&c->d, b);
+}
+
+/* Block (a, b) -= Ja^T T for 2-row Ja (2 x bsize(a)) and T = w->T (2 x
+ * bsize(b)); lower when a == b (a diagonal block). */
+static void ba_sub_t(ba_ctx *c, int a, int b, const mvg_real *Ja)
+{
+    int ld, inc;
+    mvg_real *B = ba_block(c, a, b, &ld, &inc);
+    ba_sub_rank2(mvg__ba_bsize(&c->d, a), mvg__ba_bsize(&c->d, b), Ja, c->w.T, B, ld, inc,
+                 a == b);
+}
+
+/* Block (a, b) -= Ja^T M Jb for a 2 x 2 M and 2-row Jb (2 x bsize(b)). */
+static void ba_sub_blk(ba_ctx *c, int a, int b, const mvg_real *Ja, const mvg_real M[4],
+                       const mvg_real *Jb)
+{
+    int n = mvg__ba_bsize(&c->d, b), j;
+    mvg_real *T = c->w.T;
+    for (j = 0; j < n; j++) {                       /* T = M Jb (2 x n) */
+        T[j] = M[0] * Jb[j] + M[1] * Jb[n + j];
+        T[n + j] = M[2] * Jb[j] + M[3] * Jb[n + j];
+    }
+    ba_sub_t(c, a, b, Ja);
 }
 
 /* Per-linear-solve pass: the reduced right-hand side rhs = r_a - B C*^-1
- * r_b and the block-Jacobi preconditioner: the diagonal blocks of the
- * reduced matrix, A*_jj - sum_p B_jp C*_p^-1 B_jp^T, Jacobi-scaled and
- * factored.  *ok = 0 when a point block or a diagonal block is not
- * positive definite (the caller raises lambda, as for the dense solve). */
-static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
+ * r_b and the reduced matrix M* = A* - B C*^-1 B^T (Hartley §4.4), for the
+ * dense and CHOLMOD solvers whole (lower block triangle), for CG only its
+ * diagonal blocks, A*_jj - sum_p B_jp C*_p^-1 B_jp^T, then Jacobi-scaled
+ * and factored (the block-Jacobi preconditioner).  *ok = 0 when a point
+ * block or a preconditioner block is not positive definite (the caller
+ * raises lambda). */
+static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
-    const mvg_real one[4] = {1, 0, 0, 1};
-    int st = d->st, ct = d->ct, pt = d->pt, p, a, b, n, buf, q, i;
+    const mvg_real neg[4] = {-1, 0, 0, -1};
+    int st = d->st, hs = d->hs, pt = d->pt, p, a, b, n, buf, q, i, ld, inc;
     mvg_status s;
     *ok = 0;
-    if (!c->o->cg_store_jacobian) c->rep.n_jacobians++;   /* a pass of project() */
-    memset(w->R, 0, sizeof(mvg_real) * (ba_tri((size_t)st) + (size_t)d->C * ba_tri((size_t)ct)));
+    if (!c->stored) c->rep.n_jacobians++;   /* a pass of project() */
+    if (c->sp) {
+#ifdef MVG_WITH_CHOLMOD
+        mvg__ba_sparse_zero(c->sp);
+#endif
+    } else {
+        memset(w->R, 0, sizeof(mvg_real) * (c->full ? ba_tri((size_t)d->nr)
+                 : ba_tri((size_t)st) + (size_t)d->C * ba_tri((size_t)d->ct)));
+    }
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
-        int bs = mvg__ba_bsize(d, i), bo = mvg__ba_boff(d, i);
-        mvg_real *B = ba_cg_block(c, i);
-        for (q = 0; q < bs; q++) {
+        int bo = mvg__ba_boff(d, i);
+        mvg_real *B = ba_block(c, i, i, &ld, &inc);
+        for (q = 0; q < mvg__ba_bsize(d, i); q++) {
             mvg_real dii = w->dA[bo + q];
-            B[(size_t)q * (q + 1) / 2 + q] = ba_damp(dii, lambda, c->o->min_diag, w->fr[bo + q]) - dii;
+            B[ba_row(q, ld, inc) + q] = ba_damp(dii, lambda, c->o->min_diag, w->fr[bo + q]) - dii;
         }
     }
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
-        int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
-        for (a = 0; a < n; a++) {                  /* r_a, U, V, r_b, W_s */
+        for (a = 0; a < n; a++) {                  /* r_a, A*, V, r_b, W_s */
             ba_orow r;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
-            if (r.cfree) ba_tri_add(ct, r.Jc, one, 1, ba_cg_block(c, d->hs + r.cam));
+            if (r.cfree) ba_sub_blk(c, hs + r.cam, hs + r.cam, r.Jc, neg, r.Jc);
             if (st) {
-                ba_tri_add(st, r.Js, one, 1, ba_cg_block(c, 0));
+                ba_sub_blk(c, 0, 0, r.Js, neg, r.Js);
+                if (r.cfree && c->full) ba_sub_blk(c, hs + r.cam, 0, r.Jc, neg, r.Js);
                 ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
             }
             ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, r.e, gb);
         }
-        if (fixed) continue;
-        if (!ba_pt_inv(c, p, V, lambda, Vi)) return MVG_OK;
-        for (q = 0; q < pt; q++) {                 /* z = C*^-1 r_b */
-            z[q] = 0;
-            for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * gb[i];
-        }
+        if (c->pb->fixed_points && c->pb->fixed_points[p]) continue;
+        if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;   /* z = C*^-1 r_b */
         for (a = 0; a < n; a++) {
             ba_orow r;
             mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN];
@@ -1256,16 +1068,27 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
                     Q[q * pt + i] = 0;
                     for (l = 0; l < pt; l++) Q[q * pt + i] += r.Jp[q * pt + l] * Vi[l * pt + i];
                 }
-            /* camera block -= Jc_a^T (Q Jp_b^T) Jc_b over the point's
-             * observations b in the same camera: b == a when every
-             * (camera, point) pair is unique; an unbuffered point uses
-             * b == a only (the preconditioner is then approximate) */
+            if (st && c->full) {                   /* (cam, shared) -= Jc^T Q Ws^T */
+                int m;
+                for (q = 0; q < 2; q++)
+                    for (m = 0; m < st; m++) {
+                        mvg_real t = 0;
+                        for (i = 0; i < pt; i++) t += Q[q * pt + i] * w->Ws[m * pt + i];
+                        w->T[q * st + m] = t;
+                    }
+                ba_sub_t(c, hs + r.cam, 0, r.Jc);
+            }
+            /* camera blocks -= Jc_a^T (Q Jp_b^T) Jc_b over the point's
+             * observations b in a camera not after a's (CG: in the same
+             * camera: b == a when every (camera, point) pair is unique; an
+             * unbuffered point uses b == a only, the preconditioner is
+             * then approximate) */
             for (b = buf ? 0 : a; b < (buf ? n : a + 1); b++) {
                 ba_orow rb;
                 mvg_real M[4];
                 if (buf) ba_pt_row(c, p, b, 1, 0, &rb);
                 else rb = r;
-                if (rb.cam != r.cam) continue;
+                if (!rb.cfree || rb.cam > r.cam || (!c->full && rb.cam != r.cam)) continue;
                 for (q = 0; q < 4; q++) M[q] = 0;
                 for (i = 0; i < pt; i++) {
                     M[0] += Q[i] * rb.Jp[i];
@@ -1273,27 +1096,19 @@ static mvg_status ba_cg_prepare(ba_ctx *c, mvg_real lambda, int *ok)
                     M[2] += Q[pt + i] * rb.Jp[i];
                     M[3] += Q[pt + i] * rb.Jp[pt + i];
                 }
-                if (b == a) {
-                    ba_tri_add(ct, r.Jc, M, -1, ba_cg_block(c, d->hs + r.cam));
-                } else {                           /* lower part of Jc_a^T M Jc_b */
-                    mvg_real *B = ba_cg_block(c, d->hs + r.cam);
-                    int j;
-                    for (q = 0; q < ct; q++) {
-                        mvg_real t0 = M[0] * r.Jc[q] + M[2] * r.Jc[ct + q];
-                        mvg_real t1 = M[1] * r.Jc[q] + M[3] * r.Jc[ct + q];
-                        mvg_real *Bq = B + (size_t)q * (q + 1) / 2;
-                        for (j = 0; j <= q; j++) Bq[j] -= t0 * rb.Jc[j] + t1 * rb.Jc[ct + j];
-                    }
-                }
+                ba_sub_blk(c, hs + r.cam, hs + rb.cam, r.Jc, M, rb.Jc);
             }
         }
-        if (st)                                    /* shared -= Ws Vi Ws^T */
-            ba_shared_schur(w, st, pt, Vi, ba_cg_block(c, 0), 1, 1);
+        if (st) {                                  /* shared -= Ws Vi Ws^T */
+            mvg_real *B = ba_block(c, 0, 0, &ld, &inc);
+            ba_shared_schur(w, st, pt, Vi, B, ld, inc);
+        }
     }
-    for (i = 0; i < d->nb; i++)
-        if (ba_pchol(mvg__ba_bsize(d, i), ba_cg_block(c, i),
-                     w->scale + mvg__ba_boff(d, i)) != MVG_OK)
-            return MVG_OK;
+    if (!c->full)
+        for (i = 0; i < d->nb; i++)
+            if (ba_pchol(mvg__ba_bsize(d, i), ba_cg_block(c, i),
+                         w->scale + mvg__ba_boff(d, i)) != MVG_OK)
+                return MVG_OK;
     *ok = 1;
     return MVG_OK;
 }
@@ -1306,7 +1121,7 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
     ba_work *w = &c->w;
     int pt = d->pt, p, a, n, buf, q, i;
     mvg_status s;
-    if (!c->o->cg_store_jacobian) c->rep.n_jacobians++;
+    if (!c->stored) c->rep.n_jacobians++;
     for (i = 0; i < d->nr; i++)                    /* lambda D v, v on fixed */
         out[i] = (ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
     for (p = 0; p < d->P; p++) {
@@ -1326,11 +1141,7 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
             ba_add_t2v(pt, r.Jp, u, y);
         }
         if (fixed) continue;
-        if (!ba_pt_inv(c, p, V, lambda, Vi)) return MVG_ENOTPD;   /* prepare passed */
-        for (q = 0; q < pt; q++) {
-            z[q] = 0;
-            for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * y[i];
-        }
+        if (!ba_pt_inv(c, p, V, lambda, Vi, y, z)) return MVG_ENOTPD;   /* prepare passed */
         for (a = 0; a < n; a++) {                  /* -= B C*^-1 y */
             ba_orow r;
             mvg_real u[2] = {0, 0};
@@ -1343,7 +1154,7 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
     return MVG_OK;
 }
 
-/* z = P^-1 r, the block-Jacobi preconditioner from ba_cg_prepare. */
+/* z = P^-1 r, the block-Jacobi preconditioner from ba_prepare. */
 static void ba_cg_precond(const ba_ctx *c, const mvg_real *r, mvg_real *z)
 {
     const mvg__ba_dims *d = &c->d;
@@ -1412,14 +1223,14 @@ static mvg_status ba_cg_solve(ba_ctx *c, mvg_real lambda, int *ok)
 
 /* delta = [delta_a | C*^-1 (r_b - B^T delta_a) per free point]: the
  * back-substitution (Hartley §4.4) in one pass. */
-static mvg_status ba_cg_backsub(ba_ctx *c, mvg_real lambda)
+static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
-    int pt = d->pt, p, a, n, buf, q, i;
+    int pt = d->pt, p, a, n, buf, q;
     mvg_status s;
     memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
-    if (!c->o->cg_store_jacobian) c->rep.n_jacobians++;
+    if (!c->stored) c->rep.n_jacobians++;
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
@@ -1433,16 +1244,13 @@ static mvg_status ba_cg_backsub(ba_ctx *c, mvg_real lambda)
             mvg_real u[2];
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
-            ba_ja_times(c, &r, w->delta, u);
+            ba_ja_times(c, &r, w->delta, u);       /* y = r_b - Jp^T J_a delta_a */
+            u[0] += r.e[0];
+            u[1] += r.e[1];
             ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
-            ba_sub_t2v(pt, r.Jp, r.e, y);          /* r_b */
-            u[0] = -u[0];
-            u[1] = -u[1];
-            ba_add_t2v(pt, r.Jp, u, y);            /* - Jp^T J_a delta_a */
+            ba_sub_t2v(pt, r.Jp, u, y);
         }
-        if (!ba_pt_inv(c, p, V, lambda, Vi)) return MVG_ENOTPD;
-        for (q = 0; q < pt; q++)
-            for (i = 0; i < pt; i++) db[q] += Vi[q * pt + i] * y[i];
+        if (!ba_pt_inv(c, p, V, lambda, Vi, y, db)) return MVG_ENOTPD;
     }
     return MVG_OK;
 }
@@ -1469,18 +1277,13 @@ static mvg_status ba_run(ba_ctx *c)
     double t0 = ba_now(o), t;
     int it, cg = o->solver == MVG_BA_CG;
 
-    st = ba_eval(c->pb, o, &c->d, w->xc, !cg || o->cg_store_jacobian, w, &cost);
-    if (cg && st == MVG_OK) st = ba_cg_normal(c, &g);
+    st = ba_eval(c->pb, o, &c->d, w->xc, c->stored, w, &cost);
+    if (st == MVG_OK) st = ba_grad(c, &g);
     rep->n_jacobians++;
     rep->time_jacobian += ba_now(o) - t0;
     if (st == MVG_ENONFINITE) { rep->termination = MVG_BA_NONFINITE; return st; }
     if (st != MVG_OK) { rep->termination = MVG_BA_CALLBACK_FAILED; return st; }
     rep->initial_cost = rep->final_cost = cost;
-    if (!cg) {
-        t = ba_now(o);
-        g = ba_normal(c);
-        rep->time_schur += ba_now(o) - t;
-    }
     rep->grad_inf = g;
 
     for (it = 0;; it++) {
@@ -1493,41 +1296,31 @@ static mvg_status ba_run(ba_ctx *c)
             if (lambda > o->lambda_max) break;
             rep->n_solves++;
             t = ba_now(o);
-            if (cg) {
-                st = ba_cg_prepare(c, lambda, &ok);
-                rep->time_schur += ba_now(o) - t;
-                if (st == MVG_OK && ok) {
-                    t = ba_now(o);
-                    st = ba_cg_solve(c, lambda, &ok);
-                    rep->time_factor += ba_now(o) - t;
-                }
-                if (st == MVG_OK && ok) {
-                    t = ba_now(o);
-                    st = ba_cg_backsub(c, lambda);
-                    rep->time_backsub += ba_now(o) - t;
-                }
-                if (st != MVG_OK) return ba_failed(rep, st);
-            } else {
-                ok = ba_reduce(c, lambda);
-                rep->time_schur += ba_now(o) - t;
-            }
-            if (ok && !cg) {
+            st = ba_prepare(c, lambda, &ok);
+            rep->time_schur += ba_now(o) - t;
+            if (st == MVG_OK && ok) {
                 t = ba_now(o);
+                if (cg) {
+                    st = ba_cg_solve(c, lambda, &ok);
+                } else {
 #ifdef MVG_WITH_CHOLMOD
-                if (c->sp) {
-                    st = mvg__ba_sparse_solve(c->sp, w->rhs, w->rhs);
-                    if (st == MVG_ENOMEM) { rep->termination = MVG_BA_NOT_RUN; return st; }
-                } else
+                    if (c->sp) {
+                        st = mvg__ba_sparse_solve(c->sp, w->rhs, w->rhs);
+                        if (st == MVG_ENOMEM) { rep->termination = MVG_BA_NOT_RUN; return st; }
+                    } else
 #endif
-                    st = ba_dense_solve(c);
-                rep->time_factor += ba_now(o) - t;
-                ok = st == MVG_OK;
-                if (ok) {
-                    t = ba_now(o);
-                    ba_backsub(c);
-                    rep->time_backsub += ba_now(o) - t;
+                        st = ba_dense_solve(c);
+                    ok = st == MVG_OK;
+                    st = MVG_OK;
                 }
+                rep->time_factor += ba_now(o) - t;
             }
+            if (st == MVG_OK && ok) {
+                t = ba_now(o);
+                st = ba_backsub(c, lambda);
+                rep->time_backsub += ba_now(o) - t;
+            }
+            if (st != MVG_OK) return ba_failed(rep, st);
             if (ok) {
                 t = ba_now(o);
                 snorm = ba_norm(w->delta, c->d.nt);
@@ -1587,18 +1380,12 @@ static mvg_status ba_run(ba_ctx *c)
             if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_CONV_COST; break; }
         }
         t = ba_now(o);
-        st = cg && !o->cg_store_jacobian ? MVG_OK
-                                         : ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost);
-        if (cg && st == MVG_OK) st = ba_cg_normal(c, &g);
+        st = c->stored ? ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost) : MVG_OK;
+        if (st == MVG_OK) st = ba_grad(c, &g);
         rep->n_jacobians++;
         rep->time_jacobian += ba_now(o) - t;
         if (st != MVG_OK)         /* the cost evaluated fine a moment ago */
             return ba_failed(rep, st);
-        if (!cg) {
-            t = ba_now(o);
-            g = ba_normal(c);
-            rep->time_schur += ba_now(o) - t;
-        }
         rep->grad_inf = g;
     }
     return rep->termination == MVG_BA_MAX_ITER ? MVG_ENOCONV : MVG_OK;
@@ -1620,6 +1407,8 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
     c.pb = pb;
     c.o = o;
     c.sp = NULL;
+    c.stored = ba_stored(o);
+    c.full = o->solver != MVG_BA_CG;
     memset(&c.rep, 0, sizeof c.rep);
     c.rep.n_reduced = c.d.nr;
     mark = mvg_arena_mark(ws);
@@ -1679,6 +1468,8 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     c.pb = pb;
     c.o = &oc;
     c.sp = NULL;
+    c.stored = ba_stored(&oc);
+    c.full = 0;
     memset(&c.rep, 0, sizeof c.rep);
     mark = mvg_arena_mark(ws);
     if (!ba_alloc(ws, &c.d, &oc, &c.w)) {
@@ -1692,9 +1483,9 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     }
     c.w.xc = (mvg_real *)(void *)x;   /* read only: no step is taken */
     ba_setup(&c, x);
-    st = oc.cg_store_jacobian ? ba_eval(pb, &oc, &c.d, x, 1, &c.w, &cost) : MVG_OK;
-    if (st == MVG_OK) st = ba_cg_normal(&c, &g);
-    if (st == MVG_OK) st = ba_cg_prepare(&c, 0, &ok);      /* undamped */
+    st = c.stored ? ba_eval(pb, &oc, &c.d, x, 1, &c.w, &cost) : MVG_OK;
+    if (st == MVG_OK) st = ba_grad(&c, &g);
+    if (st == MVG_OK) st = ba_prepare(&c, 0, &ok);         /* undamped */
     if (st == MVG_OK && !ok) st = MVG_ENOTPD;
     for (i = 0; i < stn && st == MVG_OK; i++) {             /* column i */
         for (j = 0; j < stn; j++) out[j * stn + i] = 0;
