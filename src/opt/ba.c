@@ -197,6 +197,10 @@ typedef struct ba_work {
     mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
     mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
     mvg_real *dA;            /* diag of J_a^T J_a (nr)                      */
+    mvg_real *Lp;            /* stored Jacobian: each point's factored C*_p
+                                from ba_prepare (ba_tri(pt) + pt: L, then
+                                its scale), for ba_cg_apply / ba_backsub;
+                                else NULL                                   */
     mvg_real *cp, *cq;       /* CG: direction; A p / z                      */
     const int *pt_ptr, *pt_obs; /* observations grouped by point (CSR): the
                                 problem's, or built in the arena            */
@@ -241,6 +245,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     BA_REQ(Ws, st * pt, mvg_real);
     BA_REQ(Ys, st * pt, mvg_real);
     BA_REQ(dA, nr, mvg_real);
+    BA_REQ(Lp, ba_stored(o) ? mvg_size_mul(P, ba_tri(pt) + pt) : 0, mvg_real);
     BA_REQ(cp, ncg, mvg_real);
     BA_REQ(cq, ncg, mvg_real);
     BA_REQ(pt_ptr, d->hg ? 0 : mvg_size_add(P, 1), int);
@@ -250,7 +255,7 @@ static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
     return n;
 }
 
-#define BA_NREQ 19
+#define BA_NREQ 20
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
 {
@@ -537,45 +542,6 @@ static void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_real *g)
     for (i = 0; i < n; i++) g[i] -= A[i] * e[0] + A[n + i] * e[1];
 }
 
-/* Inverse of a small symmetric positive definite n x n block (n <=
- * MVG_BA_MAX_POINT_TAN) by Cholesky: the fixed-size point-block inverse of
- * the Schur complement (Hartley §4.4).  0 if not positive definite. */
-static int ba_small_inv(int n, const mvg_real *A, mvg_real *Ainv)
-{
-    mvg_real L[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
-    mvg_real maxd = 0, thr;
-    int i, j, l, c;
-    for (i = 0; i < n; i++)
-        if (A[i * n + i] > maxd) maxd = A[i * n + i];
-    thr = (mvg_real)n * MVG_EPS * maxd;
-    for (j = 0; j < n; j++) {
-        mvg_real s = A[j * n + j];
-        for (l = 0; l < j; l++) s -= L[j * n + l] * L[j * n + l];
-        if (!(s > thr) || !ba_finite(s)) return 0;
-        L[j * n + j] = MVG_M(sqrt)(s);
-        for (i = j + 1; i < n; i++) {
-            mvg_real t = A[i * n + j];
-            for (l = 0; l < j; l++) t -= L[i * n + l] * L[j * n + l];
-            L[i * n + j] = t / L[j * n + j];
-        }
-    }
-    for (c = 0; c < n; c++) {          /* column c of the inverse */
-        mvg_real y[MVG_BA_MAX_POINT_TAN];
-        for (i = 0; i < n; i++) {
-            mvg_real t = i == c ? 1 : 0;
-            for (l = 0; l < i; l++) t -= L[i * n + l] * y[l];
-            y[i] = t / L[i * n + i];
-        }
-        for (i = n - 1; i >= 0; i--) {
-            mvg_real t = y[i];
-            for (l = i + 1; l < n; l++) t -= L[l * n + i] * y[l];
-            y[i] = t / L[i * n + i];
-        }
-        for (i = 0; i < n; i++) Ainv[i * n + c] = y[i];
-    }
-    return 1;
-}
-
 /* Augmented diagonal (Hartley §4.2): N_ii (1 + lambda), with the floor
  * min_diag for (near-)zero columns; fixed coordinates get 1. */
 static mvg_real ba_damp(mvg_real dii, mvg_real lambda, mvg_real min_diag, int free_)
@@ -585,21 +551,6 @@ static mvg_real ba_damp(mvg_real dii, mvg_real lambda, mvg_real min_diag, int fr
 }
 
 /* ------------------------------------------------------------ normal eq. */
-
-/* Ys = W_s C*^-1 (st x pt) for the point whose W_s = sum Js^T Jp is in
- * w->Ws, and the lower triangle of the shared block B (rows at ba_row(q,
- * ld, inc)) -= Ys W_s^T: the point's term of the Schur complement's shared
- * block (Hartley §4.4), for the dense/CHOLMOD reduction and the CG
- * preconditioner alike.  Ys stays in w->Ys. */
-static void ba_shared_schur(ba_work *w, int st, int pt, const mvg_real *Vi, mvg_real *B,
-                            int ld, int inc)
-{
-    int q;
-    memset(w->Ys, 0, sizeof(mvg_real) * (size_t)st * pt);
-    ba_sub_abt(st, pt, pt, w->Ws, Vi, w->Ys, pt, 0, 0);   /* Ys = -Ws Vi */
-    for (q = 0; q < st * pt; q++) w->Ys[q] = -w->Ys[q];
-    ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld, inc, 1);
-}
 
 static int ba_cam_fixed(const ba_ctx *c, int j)
 {
@@ -886,20 +837,46 @@ static void ba_ja_t_add(const ba_ctx *c, const ba_orow *r, const mvg_real u[2],
     if (st) ba_add_t2v(st, r->Js, su, y);
 }
 
-/* Damped inverse point block Vi = (V_p + lambda D_p)^-1 from accumulated
- * V (pt x pt, undamped), and z = Vi y.  0 if not positive definite. */
-static int ba_pt_inv(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_real *Vi,
-                     const mvg_real *y, mvg_real *z)
+/* The damped point block C*_p = V_p + lambda D_p (V: pt x pt, undamped)
+ * factored by ba_pchol (the dense solve's Cholesky) into the packed L with
+ * its Jacobi scale sc, z = C*_p^-1 y, and with Vi non-NULL the inverse Vi =
+ * C*_p^-1 (pt x pt, column by column).  0 if not positive definite. */
+static int ba_pt_fact(const ba_ctx *c, int p, const mvg_real *V, mvg_real lambda,
+                      mvg_real *L, mvg_real *sc, const mvg_real *y, mvg_real *z,
+                      mvg_real *Vi)
 {
     const unsigned char *f = c->w.fr + c->d.nr + (size_t)p * c->d.pt;
     int pt = c->d.pt, q, i;
-    for (q = 0; q < pt; q++) V[q * pt + q] = ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
-    if (!ba_small_inv(pt, V, Vi)) return 0;
     for (q = 0; q < pt; q++) {
-        z[q] = 0;
-        for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * y[i];
+        for (i = 0; i < q; i++) L[ba_tri((size_t)q) + i] = V[q * pt + i];
+        L[ba_tri((size_t)q) + q] = ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
+    }
+    if (ba_pchol(pt, L, sc) != MVG_OK) return 0;
+    memcpy(z, y, sizeof(mvg_real) * (size_t)pt);
+    ba_psolve(pt, L, sc, z);
+    for (q = 0; Vi && q < pt; q++) {              /* row q = column q */
+        mvg_real *v = Vi + q * pt;
+        for (i = 0; i < pt; i++) v[i] = i == q ? 1 : 0;
+        ba_psolve(pt, L, sc, v);
     }
     return 1;
+}
+
+/* z = C*_p^-1 y for the damped point block: by the factor ba_prepare
+ * kept (stored Jacobian), else by factoring V (accumulated, undamped)
+ * now.  0 if not positive definite. */
+static int ba_pt_solve(const ba_ctx *c, int p, const mvg_real *V, mvg_real lambda,
+                       const mvg_real *y, mvg_real *z)
+{
+    mvg_real L[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN], sc[MVG_BA_MAX_POINT_TAN];
+    int pt = c->d.pt;
+    if (c->stored) {
+        const mvg_real *Lk = c->w.Lp + (size_t)p * (ba_tri((size_t)pt) + (size_t)pt);
+        memcpy(z, y, sizeof(mvg_real) * (size_t)pt);
+        ba_psolve(pt, Lk, Lk + ba_tri((size_t)pt), z);
+        return 1;
+    }
+    return ba_pt_fact(c, p, V, lambda, L, sc, y, z, NULL);
 }
 
 /* Gradient pass at xc: dA = diag(J_a^T J_a); *g = max |J^T e| over all
@@ -1010,7 +987,7 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
     const mvg_real neg[4] = {-1, 0, 0, -1};
-    int st = d->st, hs = d->hs, pt = d->pt, p, a, b, n, buf, q, i, ld, inc;
+    int st = d->st, ct = d->ct, hs = d->hs, pt = d->pt, p, a, b, n, buf, q, i, ld, inc;
     mvg_status s;
     *ok = 0;
     if (!c->stored) c->rep.n_jacobians++;   /* a pass of project() */
@@ -1033,75 +1010,86 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
     }
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real Lb[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN + MVG_BA_MAX_POINT_TAN];
         mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
+        mvg_real *L = c->stored ? w->Lp + (size_t)p * (ba_tri((size_t)pt) + (size_t)pt) : Lb;
+        mvg_real *sc = L + ba_tri((size_t)pt);
+        int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
-        for (a = 0; a < n; a++) {                  /* r_a, A*, V, r_b, W_s */
+        for (a = 0; a < n; a++) {                  /* V, r_b, W_s */
             ba_orow r;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
-            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
-            if (r.cfree) ba_sub_blk(c, hs + r.cam, hs + r.cam, r.Jc, neg, r.Jc);
-            if (st) {
-                ba_sub_blk(c, 0, 0, r.Js, neg, r.Js);
-                if (r.cfree && c->full) ba_sub_blk(c, hs + r.cam, 0, r.Jc, neg, r.Js);
-                ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
-            }
+            if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
             ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, r.e, gb);
         }
-        if (c->pb->fixed_points && c->pb->fixed_points[p]) continue;
-        if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;   /* z = C*^-1 r_b */
+        if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
+        else if (!ba_pt_fact(c, p, V, lambda, L, sc, gb, z, Vi)) return MVG_OK;
+        /* Observation a's terms of A* and of - B C*^-1 B^T together: the
+         * camera blocks -= Jc_a^T (Q_a Jp_b^T - [a == b] I) Jc_b with Q_a =
+         * Jp_a C*^-1 (zero for a fixed point), over the point's
+         * observations b in a camera not after a's (CG: in the same
+         * camera: b == a when every (camera, point) pair is unique; an
+         * unbuffered point uses b == a only, the preconditioner is then
+         * approximate); the shared blocks likewise. */
         for (a = 0; a < n; a++) {
             ba_orow r;
-            mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN];
+            mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN] = {0};
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
-            u[0] = u[1] = 0;                       /* rhs -= J_a^T Jp z */
+            u[0] = r.e[0];                         /* rhs -= J_a^T (e + Jp z) */
+            u[1] = r.e[1];
             for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
             ba_ja_t_add(c, &r, u, -1, w->rhs);
+            if (st) ba_sub_blk(c, 0, 0, r.Js, neg, r.Js);
             if (!r.cfree) continue;                /* a unit block */
-            for (q = 0; q < 2; q++)                /* Q = Jp_a C*^-1 */
+            for (q = 0; q < 2 && !fixed; q++)      /* Q = Jp_a C*^-1 */
                 for (i = 0; i < pt; i++) {
                     int l;
-                    Q[q * pt + i] = 0;
                     for (l = 0; l < pt; l++) Q[q * pt + i] += r.Jp[q * pt + l] * Vi[l * pt + i];
                 }
-            if (st && c->full) {                   /* (cam, shared) -= Jc^T Q Ws^T */
+            if (st && c->full) {                   /* (cam, shared): Q Ws^T - Js */
                 int m;
                 for (q = 0; q < 2; q++)
                     for (m = 0; m < st; m++) {
-                        mvg_real t = 0;
+                        mvg_real t = -r.Js[q * st + m];
                         for (i = 0; i < pt; i++) t += Q[q * pt + i] * w->Ws[m * pt + i];
                         w->T[q * st + m] = t;
                     }
                 ba_sub_t(c, hs + r.cam, 0, r.Jc);
             }
-            /* camera blocks -= Jc_a^T (Q Jp_b^T) Jc_b over the point's
-             * observations b in a camera not after a's (CG: in the same
-             * camera: b == a when every (camera, point) pair is unique; an
-             * unbuffered point uses b == a only, the preconditioner is
-             * then approximate) */
             for (b = buf ? 0 : a; b < (buf ? n : a + 1); b++) {
-                ba_orow rb;
-                mvg_real M[4];
-                if (buf) ba_pt_row(c, p, b, 1, 0, &rb);
-                else rb = r;
-                if (!rb.cfree || rb.cam > r.cam || (!c->full && rb.cam != r.cam)) continue;
-                for (q = 0; q < 4; q++) M[q] = 0;
-                for (i = 0; i < pt; i++) {
-                    M[0] += Q[i] * rb.Jp[i];
-                    M[1] += Q[i] * rb.Jp[pt + i];
-                    M[2] += Q[pt + i] * rb.Jp[i];
-                    M[3] += Q[pt + i] * rb.Jp[pt + i];
+                int l = w->pt_obs[w->pt_ptr[p] + b], jl = c->pb->obs[l].cam, m;
+                size_t row = (size_t)(c->stored ? l : b);
+                const mvg_real *Jp = buf ? w->Jp + row * 2 * pt : r.Jp;
+                const mvg_real *Jc = buf ? w->Jc + row * 2 * ct : r.Jc;
+                mvg_real M00 = b == a ? MVG_R(-1.0) : 0, M01 = 0, M10 = 0, M11 = M00;
+                mvg_real *T = w->T, *B;
+                if (jl > r.cam || ba_cam_fixed(c, jl) || (!c->full && jl != r.cam) ||
+                    (fixed && b != a))
+                    continue;
+                for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T - [a == b] I */
+                    M00 += Q[i] * Jp[i];
+                    M01 += Q[i] * Jp[pt + i];
+                    M10 += Q[pt + i] * Jp[i];
+                    M11 += Q[pt + i] * Jp[pt + i];
                 }
-                ba_sub_blk(c, hs + r.cam, hs + rb.cam, r.Jc, M, rb.Jc);
+                for (m = 0; m < ct; m++) {          /* T = M Jc_b (2 x ct) */
+                    T[m] = M00 * Jc[m] + M01 * Jc[ct + m];
+                    T[ct + m] = M10 * Jc[m] + M11 * Jc[ct + m];
+                }
+                B = ba_block(c, hs + r.cam, hs + jl, &ld, &inc);
+                ba_sub_rank2(ct, ct, r.Jc, T, B, ld, inc, jl == r.cam);   /* -= Jc_a^T T */
             }
         }
-        if (st) {                                  /* shared -= Ws Vi Ws^T */
+        if (st && !fixed) {                        /* shared -= Ws C*^-1 Ws^T */
             mvg_real *B = ba_block(c, 0, 0, &ld, &inc);
-            ba_shared_schur(w, st, pt, Vi, B, ld, inc);
+            memcpy(w->Ys, w->Ws, sizeof(mvg_real) * (size_t)st * pt);
+            for (q = 0; q < st; q++) ba_psolve(pt, L, sc, w->Ys + (size_t)q * pt);
+            ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld, inc, 1);
         }
     }
     if (!c->full)
@@ -1126,7 +1114,6 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
         out[i] = (ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
-        mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
         int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
@@ -1137,11 +1124,11 @@ static mvg_status ba_cg_apply(ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
             if (r.inert) continue;
             ba_ja_times(c, &r, v, u);
             ba_ja_t_add(c, &r, u, 1, out);
-            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            if (!c->stored) ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_add_t2v(pt, r.Jp, u, y);
         }
         if (fixed) continue;
-        if (!ba_pt_inv(c, p, V, lambda, Vi, y, z)) return MVG_ENOTPD;   /* prepare passed */
+        if (!ba_pt_solve(c, p, V, lambda, y, z)) return MVG_ENOTPD;   /* prepare passed */
         for (a = 0; a < n; a++) {                  /* -= B C*^-1 y */
             ba_orow r;
             mvg_real u[2] = {0, 0};
@@ -1233,7 +1220,6 @@ static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
     if (!c->stored) c->rep.n_jacobians++;
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
-        mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real *db = w->delta + d->nr + (size_t)p * pt;
         for (q = 0; q < pt; q++) db[q] = 0;
@@ -1247,10 +1233,10 @@ static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
             ba_ja_times(c, &r, w->delta, u);       /* y = r_b - Jp^T J_a delta_a */
             u[0] += r.e[0];
             u[1] += r.e[1];
-            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            if (!c->stored) ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, u, y);
         }
-        if (!ba_pt_inv(c, p, V, lambda, Vi, y, db)) return MVG_ENOTPD;
+        if (!ba_pt_solve(c, p, V, lambda, y, db)) return MVG_ENOTPD;
     }
     return MVG_OK;
 }
