@@ -49,24 +49,18 @@ static int ba_finite(mvg_real v) { return v - v == 0; }
 
 static int ba_options_ok(const mvg_ba_options *o)
 {
-    if (o->max_iter < 0) return 0;
-    if (!ba_finite(o->ftol) || o->ftol < 0) return 0;
-    if (!ba_finite(o->xtol) || o->xtol < 0) return 0;
-    if (!ba_finite(o->gtol) || o->gtol < 0) return 0;
-    if (!ba_finite(o->lambda0) || !(o->lambda0 > 0)) return 0;
-    if (!ba_finite(o->lambda_up) || !(o->lambda_up > 1)) return 0;
-    if (!ba_finite(o->lambda_down) || !(o->lambda_down > 1)) return 0;
-    if (!ba_finite(o->lambda_max) || !(o->lambda_max >= o->lambda0)) return 0;
-    if (!ba_finite(o->min_diag) || !(o->min_diag > 0)) return 0;
-    if (o->loss != MVG_BA_LOSS_NONE && o->loss != MVG_BA_LOSS_HUBER &&
-        o->loss != MVG_BA_LOSS_CAUCHY) return 0;
-    if (o->loss != MVG_BA_LOSS_NONE &&
-        (!ba_finite(o->loss_scale) || !(o->loss_scale > 0))) return 0;
-    if (o->solver != MVG_BA_DENSE && o->solver != MVG_BA_CHOLMOD &&
-        o->solver != MVG_BA_CG) return 0;
-    if (o->cg_max_iter < 0 || !ba_finite(o->cg_tol) || o->cg_tol < 0) return 0;
-    if (o->cg_store_jacobian != 0 && o->cg_store_jacobian != 1) return 0;
-    return 1;
+    /* each v[i] finite and >= lo[i] (i < 5) or > lo[i] */
+    const mvg_real v[10] = {o->ftol, o->xtol, o->gtol, o->cg_tol, o->lambda_max,
+                            o->lambda0, o->min_diag, o->lambda_up, o->lambda_down,
+                            o->loss != MVG_BA_LOSS_NONE ? o->loss_scale : 1};
+    const mvg_real lo[10] = {0, 0, 0, 0, o->lambda0, 0, 0, 1, 1, 0};
+    int i;
+    for (i = 0; i < 10; i++)
+        if (!ba_finite(v[i]) || !(i < 5 ? v[i] >= lo[i] : v[i] > lo[i])) return 0;
+    return o->max_iter >= 0 && o->cg_max_iter >= 0 &&
+           (unsigned)o->loss <= (unsigned)MVG_BA_LOSS_CAUCHY &&
+           (unsigned)o->solver <= (unsigned)MVG_BA_CG &&
+           (o->cg_store_jacobian == 0 || o->cg_store_jacobian == 1);
 }
 
 mvg_status mvg_ba_options_check(const mvg_ba_options *o)
@@ -207,8 +201,6 @@ typedef struct ba_work {
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
 } ba_work;
 
-typedef struct ba_req { void **p; size_t n; size_t elem; } ba_req;
-
 /* Packed lower triangle of an n x n block. */
 static size_t ba_tri(size_t n) { return n * (n + 1) / 2; }
 
@@ -219,52 +211,60 @@ static int ba_stored(const mvg_ba_options *o)
     return o->solver != MVG_BA_CG || o->cg_store_jacobian;
 }
 
-static int ba_requests(const mvg__ba_dims *d, const mvg_ba_options *o,
-                       ba_work *w, ba_req *q)
+/* The arrays of ba_work in allocation order: where each pointer is and
+ * its element size; ba_counts gives the element counts in the same order. */
+#define BA_NREQ 20
+#define BA_W(f) (unsigned short)offsetof(ba_work, f)
+static const unsigned short ba_req_off[BA_NREQ] = {
+    BA_W(xc), BA_W(xt), BA_W(delta), BA_W(e), BA_W(Js), BA_W(Jc), BA_W(Jp), BA_W(T),
+    BA_W(rhs), BA_W(R), BA_W(scale), BA_W(Ws), BA_W(Ys), BA_W(dA), BA_W(Lp), BA_W(cp),
+    BA_W(cq), BA_W(pt_ptr), BA_W(pt_obs), BA_W(fr)
+};
+#undef BA_W
+static const unsigned char ba_req_elem[BA_NREQ] = {
+    sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
+    sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
+    sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
+    sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
+    sizeof(mvg_real), sizeof(int), sizeof(int), 1
+};
+
+static void ba_counts(const mvg__ba_dims *d, const mvg_ba_options *o, size_t *q)
 {
     size_t N = (size_t)d->N, P = (size_t)d->P, C = (size_t)d->C;
     size_t st = (size_t)d->st, ct = (size_t)d->ct, pt = (size_t)d->pt;
     size_t nr = (size_t)d->nr;
-    int dense = o->solver == MVG_BA_DENSE, cg = o->solver == MVG_BA_CG, n = 0;
+    int dense = o->solver == MVG_BA_DENSE, cg = o->solver == MVG_BA_CG;
     size_t nj = ba_stored(o) ? N : (size_t)d->bc;   /* Jacobian rows held */
     size_t ncg = cg ? nr : 0;
-#define BA_REQ(ptr, count, type) do { q[n].p = (void **)(void *)&w->ptr; \
-        q[n].n = (count); q[n].elem = sizeof(type); n++; } while (0)
-    BA_REQ(xc, o->solver == MVG_BA_CHOLMOD ? d->nx : 0, mvg_real);   /* else x */
-    BA_REQ(xt, d->nx, mvg_real);
-    BA_REQ(delta, d->nt, mvg_real);
-    BA_REQ(e, mvg_size_mul(2, nj), mvg_real);
-    BA_REQ(Js, mvg_size_mul(2 * st, nj), mvg_real);
-    BA_REQ(Jc, mvg_size_mul(2 * ct, nj), mvg_real);
-    BA_REQ(Jp, mvg_size_mul(2 * pt, nj), mvg_real);
-    BA_REQ(T, 2 * (ct > st ? ct : st), mvg_real);
-    BA_REQ(rhs, nr, mvg_real);
-    BA_REQ(R, dense ? mvg_size_mul(nr, nr + 1) / 2
-              : cg ? mvg_size_add(ba_tri(st), mvg_size_mul(C, ba_tri(ct))) : 0, mvg_real);
-    BA_REQ(scale, dense || cg ? nr : 0, mvg_real);
-    BA_REQ(Ws, st * pt, mvg_real);
-    BA_REQ(Ys, st * pt, mvg_real);
-    BA_REQ(dA, nr, mvg_real);
-    BA_REQ(Lp, ba_stored(o) ? mvg_size_mul(P, ba_tri(pt) + pt) : 0, mvg_real);
-    BA_REQ(cp, ncg, mvg_real);
-    BA_REQ(cq, ncg, mvg_real);
-    BA_REQ(pt_ptr, d->hg ? 0 : mvg_size_add(P, 1), int);
-    BA_REQ(pt_obs, d->hg ? 0 : N, int);
-    BA_REQ(fr, d->nt, unsigned char);
-#undef BA_REQ
-    return n;
+    q[0] = o->solver == MVG_BA_CHOLMOD ? d->nx : 0;  /* xc; else the caller's x */
+    q[1] = d->nx;
+    q[2] = d->nt;
+    q[3] = mvg_size_mul(2, nj);
+    q[4] = mvg_size_mul(2 * st, nj);
+    q[5] = mvg_size_mul(2 * ct, nj);
+    q[6] = mvg_size_mul(2 * pt, nj);
+    q[7] = 2 * (ct > st ? ct : st);
+    q[8] = nr;
+    q[9] = dense ? mvg_size_mul(nr, nr + 1) / 2
+         : cg ? mvg_size_add(ba_tri(st), mvg_size_mul(C, ba_tri(ct))) : 0;
+    q[10] = dense || cg ? nr : 0;
+    q[11] = q[12] = st * pt;
+    q[13] = nr;
+    q[14] = ba_stored(o) ? mvg_size_mul(P, ba_tri(pt) + pt) : 0;
+    q[15] = q[16] = ncg;
+    q[17] = d->hg ? 0 : mvg_size_add(P, 1);
+    q[18] = d->hg ? 0 : N;
+    q[19] = d->nt;
 }
-
-#define BA_NREQ 20
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
 {
-    ba_work w;
-    ba_req q[BA_NREQ];
-    size_t total = 0;
-    int i, n = ba_requests(d, o, &w, q);
-    for (i = 0; i < n; i++)
-        total = mvg_size_add(total, mvg_ws_bytes(mvg_size_mul(q[i].n, q[i].elem)));
+    size_t q[BA_NREQ], total = 0;
+    int i;
+    ba_counts(d, o, q);
+    for (i = 0; i < BA_NREQ; i++)
+        total = mvg_size_add(total, mvg_ws_bytes(mvg_size_mul(q[i], ba_req_elem[i])));
     return total;
 }
 
@@ -296,13 +296,14 @@ size_t mvg_ba_workspace_bound(const mvg_ba_problem *pb, int n_obs, const mvg_ba_
 static int ba_alloc(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_options *o,
                     ba_work *w)
 {
-    ba_req q[BA_NREQ];
-    int i, n = ba_requests(d, o, w, q);
-    for (i = 0; i < n; i++) {
-        size_t b = mvg_size_mul(q[i].n, q[i].elem);
+    size_t q[BA_NREQ];
+    int i;
+    ba_counts(d, o, q);
+    for (i = 0; i < BA_NREQ; i++) {
+        size_t b = mvg_size_mul(q[i], ba_req_elem[i]);
         void *p = b == SIZE_MAX ? NULL : mvg_arena_alloc(a, b);
         if (!p) return 0;
-        *q[i].p = p;
+        *(void **)(void *)((char *)w + ba_req_off[i]) = p;
     }
     return 1;
 }
@@ -962,19 +963,6 @@ static void ba_sub_t(ba_ctx *c, int a, int b, const mvg_real *Ja)
                  a == b);
 }
 
-/* Block (a, b) -= Ja^T M Jb for a 2 x 2 M and 2-row Jb (2 x bsize(b)). */
-static void ba_sub_blk(ba_ctx *c, int a, int b, const mvg_real *Ja, const mvg_real M[4],
-                       const mvg_real *Jb)
-{
-    int n = mvg__ba_bsize(&c->d, b), j;
-    mvg_real *T = c->w.T;
-    for (j = 0; j < n; j++) {                       /* T = M Jb (2 x n) */
-        T[j] = M[0] * Jb[j] + M[1] * Jb[n + j];
-        T[n + j] = M[2] * Jb[j] + M[3] * Jb[n + j];
-    }
-    ba_sub_t(c, a, b, Ja);
-}
-
 /* Per-linear-solve pass: the reduced right-hand side rhs = r_a - B C*^-1
  * r_b and the reduced matrix M* = A* - B C*^-1 B^T (Hartley §4.4), for the
  * dense and CHOLMOD solvers whole (lower block triangle), for CG only its
@@ -986,7 +974,6 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
-    const mvg_real neg[4] = {-1, 0, 0, -1};
     int st = d->st, ct = d->ct, hs = d->hs, pt = d->pt, p, a, b, n, buf, q, i, ld, inc;
     mvg_status s;
     *ok = 0;
@@ -1044,7 +1031,10 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
             u[1] = r.e[1];
             for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
             ba_ja_t_add(c, &r, u, -1, w->rhs);
-            if (st) ba_sub_blk(c, 0, 0, r.Js, neg, r.Js);
+            if (st) {                              /* shared -= Js^T (-Js) */
+                for (q = 0; q < 2 * st; q++) w->T[q] = -r.Js[q];
+                ba_sub_t(c, 0, 0, r.Js);
+            }
             if (!r.cfree) continue;                /* a unit block */
             for (q = 0; q < 2 && !fixed; q++)      /* Q = Jp_a C*^-1 */
                 for (i = 0; i < pt; i++) {
@@ -1377,6 +1367,38 @@ static mvg_status ba_run(ba_ctx *c)
     return rep->termination == MVG_BA_MAX_ITER ? MVG_ENOCONV : MVG_OK;
 }
 
+/* Validate (MVG_EINVAL also for a NULL x or ws, a non-finite x, and for
+ * the covariance, nst, no shared block), fill c, take the workspace (and
+ * for the covariance st^2 more reals, *extra) and set up.  MVG_OK or the
+ * status to return, the arena as it was. */
+static mvg_status ba_begin(ba_ctx *c, const mvg_ba_problem *pb, const mvg_ba_options *o,
+                           const mvg_real *x, mvg_arena *ws, mvg_real **extra, size_t *mark)
+{
+    mvg_status st = ba_check(pb, o, &c->d);
+    if (st != MVG_OK) return st;
+    if (!x || !ws || (extra && c->d.st == 0) || !mvg_all_finite(x, c->d.nx))
+        return MVG_EINVAL;
+    c->pb = pb;
+    c->o = o;
+    c->sp = NULL;
+    c->stored = ba_stored(o);
+    c->full = o->solver != MVG_BA_CG;
+    memset(&c->rep, 0, sizeof c->rep);
+    c->rep.n_reduced = c->d.nr;
+    *mark = mvg_arena_mark(ws);
+    if (!ba_alloc(ws, &c->d, o, &c->w) ||
+        (extra && !(*extra = mvg_arena_reals(ws, (size_t)c->d.st * (size_t)c->d.st)))) {
+        mvg_arena_reset(ws, *mark);
+        return MVG_ENOMEM;
+    }
+    /* the caller's x is the current-point buffer (one nx array less; only
+     * read by the covariance, which takes no step), except with CHOLMOD,
+     * whose out-of-memory mid-run must leave x as it was */
+    if (o->solver != MVG_BA_CHOLMOD) c->w.xc = (mvg_real *)(void *)x;
+    ba_setup(c, x);
+    return MVG_OK;
+}
+
 mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
                         mvg_real *x, mvg_ba_report *rep, mvg_arena *ws)
 {
@@ -1386,27 +1408,9 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
     mvg_status st;
     double t0;
     if (!o) { mvg_ba_options_default(&def); o = &def; }
-    st = ba_check(pb, o, &c.d);
+    st = ba_begin(&c, pb, o, x, ws, NULL, &mark);
     if (st != MVG_OK) return st;
-    if (!x || !ws || !mvg_all_finite(x, c.d.nx)) return MVG_EINVAL;
     t0 = ba_now(o);
-    c.pb = pb;
-    c.o = o;
-    c.sp = NULL;
-    c.stored = ba_stored(o);
-    c.full = o->solver != MVG_BA_CG;
-    memset(&c.rep, 0, sizeof c.rep);
-    c.rep.n_reduced = c.d.nr;
-    mark = mvg_arena_mark(ws);
-    if (!ba_alloc(ws, &c.d, o, &c.w)) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    /* the caller's x is the current-point buffer (one nx array less),
-     * except with CHOLMOD, whose out-of-memory mid-run must leave x as
-     * it was */
-    if (o->solver != MVG_BA_CHOLMOD) c.w.xc = x;
-    ba_setup(&c, x);
 #ifdef MVG_WITH_CHOLMOD
     if (o->solver == MVG_BA_CHOLMOD &&
         mvg__ba_sparse_create(&c.sp, &c.d, c.w.pt_ptr, c.w.pt_obs, pb->obs) != MVG_OK) {
@@ -1445,30 +1449,10 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     if (!o) { mvg_ba_options_default(&def); o = &def; }
     oc = *o;
     oc.solver = MVG_BA_CG;
-    st = ba_check(pb, &oc, &c.d);
+    if (!cov || !ba_finite(sigma2) || sigma2 < 0) return MVG_EINVAL;
+    st = ba_begin(&c, pb, &oc, x, ws, &out, &mark);
     if (st != MVG_OK) return st;
-    if (!x || !cov || !ws || c.d.st == 0 || !mvg_all_finite(x, c.d.nx) ||
-        !ba_finite(sigma2) || sigma2 < 0)
-        return MVG_EINVAL;
     stn = c.d.st;
-    c.pb = pb;
-    c.o = &oc;
-    c.sp = NULL;
-    c.stored = ba_stored(&oc);
-    c.full = 0;
-    memset(&c.rep, 0, sizeof c.rep);
-    mark = mvg_arena_mark(ws);
-    if (!ba_alloc(ws, &c.d, &oc, &c.w)) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    out = mvg_arena_reals(ws, (size_t)stn * (size_t)stn);
-    if (!out) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    c.w.xc = (mvg_real *)(void *)x;   /* read only: no step is taken */
-    ba_setup(&c, x);
     st = c.stored ? ba_eval(pb, &oc, &c.d, x, 1, &c.w, &cost) : MVG_OK;
     if (st == MVG_OK) st = ba_grad(&c, &g);
     if (st == MVG_OK) st = ba_prepare(&c, 0, &ok);         /* undamped */
