@@ -1248,23 +1248,29 @@ static mvg_status ba_run(ba_ctx *c)
     const mvg_ba_options *o = c->o;
     mvg_ba_report *rep = &c->rep;
     ba_work *w = &c->w;
-    mvg_real cost, lambda = o->lambda0, g = 0;
+    mvg_real cost = 0, lambda = o->lambda0, g = 0;
     mvg_status st;
-    double t0 = ba_now(o), t;
+    double t;
     int it, cg = o->solver == MVG_BA_CG;
-
-    st = ba_eval(c->pb, o, &c->d, w->xc, c->stored, w, &cost);
-    if (st == MVG_OK) st = ba_grad(c, &g);
-    rep->n_jacobians++;
-    rep->time_jacobian += ba_now(o) - t0;
-    if (st == MVG_ENONFINITE) { rep->termination = MVG_BA_NONFINITE; return st; }
-    if (st != MVG_OK) { rep->termination = MVG_BA_CALLBACK_FAILED; return st; }
-    rep->initial_cost = rep->final_cost = cost;
-    rep->grad_inf = g;
 
     for (it = 0;; it++) {
         mvg_real newcost = 0, snorm = 0, lam_used = lambda;
         int accepted = 0;
+        /* Jacobian (the cost too at the start; matrix-free CG evaluates
+         * it point by point in each pass) and gradient at xc */
+        t = ba_now(o);
+        st = it == 0 || c->stored ? ba_eval(c->pb, o, &c->d, w->xc, c->stored, w, &newcost)
+                                  : MVG_OK;
+        if (st == MVG_OK) st = ba_grad(c, &g);
+        rep->n_jacobians++;
+        rep->time_jacobian += ba_now(o) - t;
+        if (st != MVG_OK) {       /* after the start, the cost evaluated fine a moment ago */
+            if (it > 0 || st == MVG_ECALLBACK) return ba_failed(rep, st);
+            rep->termination = MVG_BA_NONFINITE;
+            return st;
+        }
+        if (it == 0) rep->initial_cost = rep->final_cost = cost = newcost;
+        rep->grad_inf = g;
         if (g <= o->gtol) { rep->termination = MVG_BA_CONV_GRAD; break; }
         if (it >= o->max_iter) { rep->termination = MVG_BA_MAX_ITER; break; }
         while (!accepted) {                         /* Hartley §4.2 */
@@ -1355,14 +1361,6 @@ static mvg_status ba_run(ba_ctx *c)
             }
             if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_CONV_COST; break; }
         }
-        t = ba_now(o);
-        st = c->stored ? ba_eval(c->pb, o, &c->d, w->xc, 1, w, &newcost) : MVG_OK;
-        if (st == MVG_OK) st = ba_grad(c, &g);
-        rep->n_jacobians++;
-        rep->time_jacobian += ba_now(o) - t;
-        if (st != MVG_OK)         /* the cost evaluated fine a moment ago */
-            return ba_failed(rep, st);
-        rep->grad_inf = g;
     }
     return rep->termination == MVG_BA_MAX_ITER ? MVG_ENOCONV : MVG_OK;
 }
