@@ -45,6 +45,13 @@
  * |r| <= cg_tol |rhs| or after cg_max_iter iterations, and LM's
  * accept/reject test sees the step it gives.
  *
+ * The three solvers share one set of point passes: each forms a point's
+ * block C_p (damped) from its observations' rows, factors it and uses it at
+ * once - accumulated into the reduced matrix (dense, CHOLMOD) or its
+ * diagonal blocks (the CG preconditioner), applied to a vector (CG), or in
+ * the back-substitution - so nothing per point is kept but, when the
+ * Jacobian is stored, the factor of its block.
+ *
  * Every solver skips what fixing makes zero: an observation whose camera
  * and point are both fixed (and no free shared block) is evaluated for the
  * cost only, and a fixed camera's or point's sums are not formed.

@@ -134,15 +134,16 @@ static int ba_weight_factor(const mvg_real *w, mvg_real u[3])
     return 1;
 }
 
-/* Full validation of problem and options (scans the observations). */
+/* Validation of problem and options; with scan also of the observations
+ * and the grouping (else only the sizes: a workspace bound). */
 static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
-                           mvg__ba_dims *d)
+                           mvg__ba_dims *d, int scan)
 {
     int k;
     if (!pb || !o || !ba_dims(pb, d) || !ba_options_ok(o)) return MVG_EINVAL;
     if (!pb->project) return MVG_EINVAL;
-    if (d->N > 0 && !pb->obs) return MVG_EINVAL;
-    for (k = 0; k < d->N; k++) {
+    if (scan && d->N > 0 && !pb->obs) return MVG_EINVAL;
+    for (k = 0; scan && k < d->N; k++) {
         const mvg_ba_obs *ob = &pb->obs[k];
         mvg_real u[3];
         if (ob->cam < 0 || ob->cam >= d->C || ob->point < 0 || ob->point >= d->P)
@@ -151,7 +152,7 @@ static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
         if (pb->weights && !ba_weight_factor(pb->weights + 4 * (size_t)k, u))
             return MVG_EINVAL;
     }
-    if (d->hg) {                       /* a caller's grouping: exactly the CSR */
+    if (scan && d->hg) {               /* a caller's grouping: exactly the CSR */
         const int *pp = pb->point_ptr, *po = pb->point_obs;
         int p, a;
         if (!pp || !po || pp[0] != 0 || pp[d->P] != d->N) return MVG_EINVAL;
@@ -273,7 +274,7 @@ size_t mvg_ba_workspace(const mvg_ba_problem *pb, const mvg_ba_options *o)
     mvg_ba_options def;
     mvg__ba_dims d;
     if (!o) { mvg_ba_options_default(&def); o = &def; }
-    if (ba_check(pb, o, &d) != MVG_OK) return 0;
+    if (ba_check(pb, o, &d, 1) != MVG_OK) return 0;
     return ba_ws_size(&d, o);
 }
 
@@ -286,11 +287,7 @@ size_t mvg_ba_workspace_bound(const mvg_ba_problem *pb, int n_obs, const mvg_ba_
     if (!o) { mvg_ba_options_default(&def); o = &def; }
     q = *pb;
     q.n_obs = n_obs;
-    if (!pb->project || !ba_dims(&q, &d) || !ba_options_ok(o)) return 0;
-#ifndef MVG_WITH_CHOLMOD
-    if (o->solver == MVG_BA_CHOLMOD) return 0;
-#endif
-    return ba_ws_size(&d, o);
+    return ba_check(&q, o, &d, 0) == MVG_OK ? ba_ws_size(&d, o) : 0;
 }
 
 static int ba_alloc(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_options *o,
@@ -462,7 +459,7 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
     mvg_real c;
     mvg_status st;
     if (!o) { mvg_ba_options_default(&def); o = &def; }
-    st = ba_check(pb, o, &d);
+    st = ba_check(pb, o, &d, 1);
     if (st == MVG_EUNSUPPORTED) st = MVG_OK;     /* the solver is not used */
     if (st != MVG_OK) return st;
     if (!x || !cost || !mvg_all_finite(x, d.nx)) return MVG_EINVAL;
@@ -1372,7 +1369,7 @@ static mvg_status ba_run(ba_ctx *c)
 static mvg_status ba_begin(ba_ctx *c, const mvg_ba_problem *pb, const mvg_ba_options *o,
                            const mvg_real *x, mvg_arena *ws, mvg_real **extra, size_t *mark)
 {
-    mvg_status st = ba_check(pb, o, &c->d);
+    mvg_status st = ba_check(pb, o, &c->d, 1);
     if (st != MVG_OK) return st;
     if (!x || !ws || (extra && c->d.st == 0) || !mvg_all_finite(x, c->d.nx))
         return MVG_EINVAL;
