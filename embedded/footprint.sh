@@ -259,7 +259,7 @@ echo "adjustment) is second."
 echo
 echo "What the stage-1 peak is made of, 15 x 50 (750 observations; projective cameras of"
 echo "12 parameters, homogeneous points of 4: the reduced camera system is 180 x 180). The"
-echo "bundle adjustment's rows are its allocation list (src/opt/ba.c, ba_requests) at these"
+echo "bundle adjustment's rows are its allocation list (src/opt/ba.c, ba_counts) at these"
 echo "sizes; the last row is the measured M7/M4F stage-1 peak minus those rows."
 echo
 stage1() { awk '$1=="stage" && $2==15 && $7=="1" { split($6, ar, "="); print ar[2]; exit }' "$1"; }
@@ -271,9 +271,8 @@ awk -v C=15 -v P=50 -v N=750 -v p8="${s1_m7:-0}" -v p4="${s1_m4f:-0}" 'BEGIN {
     row[++n] = "camera Jacobians Jc, 2 x 12 per observation"; re[n] = 2 * ct * N
     row[++n] = "point Jacobians Jp, 2 x 4 per observation"; re[n] = 2 * pt * N
     row[++n] = "residuals e"; re[n] = 2 * N
-    row[++n] = "camera blocks U (12 x 12 per view)"; re[n] = ct * ct * C
-    row[++n] = "point blocks V and their damped inverses (4 x 4 per point)"; re[n] = 2 * pt * pt * P
-    row[++n] = "parameters, trial parameters, step, gradients, Jacobi scale"; re[n] = 3 * nx + 3 * nr + pt * P
+    row[++n] = "point blocks factored (packed 4 x 4 and scale per point)"; re[n] = (pt * (pt + 1) / 2 + pt) * P
+    row[++n] = "parameters, trial parameters, step, right-hand side, Jacobi scale, diag J^T J"; re[n] = 3 * nx + 3 * nr
     printf "| stage-1 buffer | double (M7) bytes | float (M4F) bytes |\n|---|---:|---:|\n"
     for (i = 1; i <= n; i++) { printf "| %s | %d | %d |\n", row[i], re[i] * 8, re[i] * 4; t8 += re[i] * 8; t4 += re[i] * 4 }
     printf "| bundle adjustment total (plus %d ints: observations by point) | %d | %d |\n", P + 1 + N, t8 + 4 * (P + 1 + N), t4 + 4 * (P + 1 + N)

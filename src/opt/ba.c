@@ -573,7 +573,10 @@ static int ba_cam_fixed(const ba_ctx *c, int j)
  * the pivot threshold is m MVG_EPS. */
 /* Jacobi-scale (s = diag^-1/2) and factor the packed n x n lower triangle
  * R in place, R <- L with L L^T = S R S (row Cholesky as above, pivot
- * threshold n MVG_EPS).  MVG_OK or MVG_ENOTPD. */
+ * threshold n MVG_EPS), L's diagonal stored as its reciprocals 1 / l_jj so
+ * that the factorization and ba_psolve multiply instead of divide (the
+ * point blocks are factored once per point and pass).  MVG_OK or
+ * MVG_ENOTPD. */
 static mvg_status ba_pchol(int n, mvg_real *R, mvg_real *s)
 {
     mvg_real tol = (mvg_real)n * MVG_EPS;
@@ -593,17 +596,17 @@ static mvg_status ba_pchol(int n, mvg_real *R, mvg_real *s)
             const mvg_real *Rj = R + (size_t)j * (j + 1) / 2;
             t = Ri[j];
             for (k = 0; k < j; k++) t -= Ri[k] * Rj[k];
-            Ri[j] = t / Rj[j];
+            Ri[j] = t * Rj[j];
         }
         t = Ri[i];
         for (k = 0; k < i; k++) t -= Ri[k] * Ri[k];
         if (!(t > tol)) return MVG_ENOTPD;
-        Ri[i] = MVG_M(sqrt)(t);
+        Ri[i] = 1 / MVG_M(sqrt)(t);
     }
     return MVG_OK;
 }
 
-/* b <- R^-1 b with R, s from ba_pchol. */
+/* b <- R^-1 b with R, s from ba_pchol (L's diagonal reciprocal). */
 static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
 {
     int i, k;
@@ -611,11 +614,11 @@ static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
         const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
         mvg_real t = b[i] * s[i];
         for (k = 0; k < i; k++) t -= Ri[k] * b[k];
-        b[i] = t / Ri[i];
+        b[i] = t * Ri[i];
     }
     for (i = n - 1; i >= 0; i--) {                  /* L^T x = y */
         const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        b[i] /= Ri[i];
+        b[i] *= Ri[i];
         for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
     }
     for (i = 0; i < n; i++) b[i] *= s[i];
