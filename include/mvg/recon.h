@@ -209,7 +209,7 @@ typedef struct mvg_recon_cheiral_report {
     int feasible[2];          /* [0]: det A' > 0 for all views, [1]: < 0     */
     mvg_real margin[2];       /* LP optimum delta for each (<= 0: infeasible) */
     mvg_real v[2][3];         /* plane of each LP                             */
-    int lp_iterations[2];
+    int lp_iterations[2];     /* mvg_lp_margin iterations of each           */
     int chosen;               /* which v was returned (0 or 1)                */
     int n_sign_conflicts;     /* observations whose depth sign disagrees with
                                  the eps_i eta_j chosen (noise or outliers)  */
@@ -226,8 +226,10 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
  * from the reference view, majority vote); each point is scaled to unit
  * norm; the inequalities (7) (v^T 1) X_j > 0 and (8) (1 + t_i^T v) det A_i
  * > 0, written without A_i^-1 as det A_i - v^T adj(A_i) p_i > 0 and scaled
- * to unit coefficient norm, get a margin delta (capped at 1; v boxed to
- * |v_k| <= 1e6 so the LP is bounded); both signs of det A' are solved and
+ * to unit coefficient norm, get a margin delta: maximize delta subject to
+ * a_r . pi >= delta over pi = pi_3 (v^T, 1) boxed to |pi_k| <= 1 and
+ * delta <= 1, solved by mvg_lp_margin (mvg/lp_margin.h; a margin within
+ * its tolerance counts as infeasible); both signs of det A' are solved and
  * the one with the larger margin is returned.  A point with an observation
  * that no sign choice makes positive (outlier, heavy noise) gets no
  * inequality (7) (report n_conflict_points), unless such points are more
@@ -238,7 +240,7 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
  * @param v     out: the plane of the quasi-affine reconstruction
  * @return MVG_OK; MVG_EINVAL; MVG_EINFEASIBLE (no sign has a positive
  *   margin: the reconstruction is not of a real scene - outliers);
- *   MVG_ENOMEM; an LP failure status (MVG_ENOCONV). */
+ *   MVG_ENOMEM; MVG_ENOCONV (both LPs hit mvg_lp_margin's iteration cap). */
 mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
                                   mvg_real v[3], mvg_recon_cheiral_report *rep,
                                   mvg_arena *ws);

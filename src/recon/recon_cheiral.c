@@ -1,9 +1,9 @@
 /* src/recon/recon_cheiral.c - quasi-affine reconstruction from the cheiral
- * inequalities by LP (Hartley §9, eqs. (7) (8)) and the search over the
- * region they bound (§9, §10 step 3). */
+ * inequalities by the margin LP (Hartley §9, eqs. (7) (8); mvg_lp_margin)
+ * and the search over the region they bound (§9, §10 step 3). */
 #include <string.h>
 #include "mvg/recon.h"
-#include "mvg/lp.h"
+#include "mvg/lp_margin.h"
 #include "mvg/mat3.h"
 #include "mvg/eig.h"
 #include "mvg/chol.h"
@@ -43,11 +43,9 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs)
     rows = (size_t)n_views + (size_t)n_points;
     if (rows > 0x3fffffff) return SIZE_MAX;
     s = mvg_ws_ints(2 * ((size_t)n_views + (size_t)n_points)); /* signs, votes */
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 5))); /* A */
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 2))); /* lo, up */
-    s = mvg_size_add(s, mvg_ws_reals(4 * 5));
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 4))); /* A */
     s = mvg_size_add(s, mvg_ws_bytes((size_t)n_points + 1));  /* conflict flags */
-    s = mvg_size_add(s, mvg_lp_workspace((int)rows, 5));
+    s = mvg_size_add(s, mvg_lp_margin_workspace((int)rows, 4));
     (void)n_obs;
     return s;
 }
@@ -134,10 +132,8 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
                                   mvg_arena *ws)
 {
     mvg_recon_cheiral_report r;
-    mvg_lp_problem lp;
-    mvg_lp_options lo;
-    mvg_lp_report lr;
-    mvg_real *A, *lo_b, *up_b, *cc, *clo, *cup, *x;
+    mvg_lp_margin_report lr;
+    mvg_real *A, x[4], dl;
     int *eps, *eta, *vote, nv, np, rows, i, j, k, sig, best, nbad = 0;
     unsigned char *bad;
     size_t mark;
@@ -155,19 +151,13 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     eps = mvg_arena_ints(ws, (size_t)nv);
     eta = mvg_arena_ints(ws, (size_t)np);
     vote = mvg_arena_ints(ws, (size_t)(nv + np));
-    A = mvg_arena_reals(ws, (size_t)(nv + np) * 5);
-    lo_b = mvg_arena_reals(ws, (size_t)(nv + np));
-    up_b = mvg_arena_reals(ws, (size_t)(nv + np));
-    cc = mvg_arena_reals(ws, 20);
+    A = mvg_arena_reals(ws, (size_t)(nv + np) * 4);
     bad = (unsigned char *)mvg_arena_alloc(ws, (size_t)np + 1);
-    if (!eps || !eta || !vote || !A || !lo_b || !up_b || !cc || !bad ||
-        mvg_arena_remaining(ws) < mvg_lp_workspace(nv + np, 5)) {
+    if (!eps || !eta || !vote || !A || !bad ||
+        mvg_arena_remaining(ws) < mvg_lp_margin_workspace(nv + np, 4)) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
-    clo = cc + 5;
-    cup = cc + 10;
-    x = cc + 15;
 
     r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote, bad);
     for (j = 0; j < np; j++)
@@ -190,17 +180,14 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
                 for (k = 0; k < 4; k++) pr->X[4 * j + k] *= (mvg_real)eta[j] / n;
         }
 
-    /* variables (pi_0..pi_3, delta); pi = pi_3 (v^T, 1) boxed |pi_k| <= 1
-     * (the bound on the margin), maximize delta */
+    /* the margin LP: maximize delta over (pi, delta) with a_r . pi >= delta,
+     * |pi_k| <= 1, delta <= 1, a_r the rows below; pi = pi_3 (v^T, 1) */
     for (sig = 0; sig < 2; sig++) {
         mvg_real s = sig == 0 ? MVG_R(1.0) : MVG_R(-1.0);
         rows = 0;
         for (j = 0; j < np; j++) {                        /* (7) */
             if (!MVG__POINT_OK(pr, j) || (nbad && bad[j])) continue;
-            for (k = 0; k < 4; k++) A[5 * rows + k] = pr->X[4 * j + k];
-            A[5 * rows + 4] = -1;
-            lo_b[rows] = 0;
-            up_b[rows] = MVG_LP_INF;
+            for (k = 0; k < 4; k++) A[4 * rows + k] = pr->X[4 * j + k];
             rows++;
         }
         for (i = 0; i < nv; i++) {                        /* (8) */
@@ -209,37 +196,16 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
             cheiral_centre(pr->P + 12 * i, C);
             n = norm4(C);
             if (!(n > 0)) continue;
-            for (k = 0; k < 4; k++) A[5 * rows + k] = s * C[k] / n;
-            A[5 * rows + 4] = -1;
-            lo_b[rows] = 0;
-            up_b[rows] = MVG_LP_INF;
+            for (k = 0; k < 4; k++) A[4 * rows + k] = s * C[k] / n;
             rows++;
         }
-        for (k = 0; k < 4; k++) {
-            cc[k] = 0;
-            clo[k] = -1;
-            cup[k] = 1;
-        }
-        cc[4] = 1;
-        clo[4] = -MVG_LP_INF;
-        cup[4] = 1;
-        memset(&lp, 0, sizeof lp);
-        lp.rows = rows;
-        lp.cols = 5;
-        lp.A = A;
-        lp.lda = 5;
-        lp.c = cc;
-        lp.row_lo = lo_b;
-        lp.row_up = up_b;
-        lp.col_lo = clo;
-        lp.col_up = cup;
-        lp.maximize = 1;
-        mvg_lp_options_default(&lo);
-        lst[sig] = mvg_lp_solve(&lp, &lo, x, NULL, NULL, &lr, ws);
+        memset(&lr, 0, sizeof lr);
+        lst[sig] = mvg_lp_margin(rows, 4, A, 4, NULL, x, &dl, &lr, ws);
         r.n_rows = rows;
         r.lp_iterations[sig] = lr.iterations;
-        r.margin[sig] = lst[sig] == MVG_OK ? x[4] : 0;
-        r.feasible[sig] = lst[sig] == MVG_OK && x[4] > 0 && MVG_M(fabs)(x[3]) > 0;
+        r.margin[sig] = lst[sig] == MVG_OK ? dl : 0;
+        /* a margin within the solver's tolerance proves nothing */
+        r.feasible[sig] = lst[sig] == MVG_OK && dl > lr.tol && MVG_M(fabs)(x[3]) > 0;
         for (k = 0; k < 3; k++) r.v[sig][k] = r.feasible[sig] ? x[k] / x[3] : 0;
     }
     mvg_arena_reset(ws, mark);
