@@ -32,9 +32,10 @@
  * alpha = M^-T n_q; Harris' two passes: among the ratios within a
  * tolerance of the smallest, the largest pivot alpha_i), so lambda stays
  * >= 0 and delta never increases.  At this size no update is worth its
- * code: M^-1 is formed afresh by Gauss-Jordan with partial pivoting every
- * iteration, (d + 1)^3 flops against the n (d + 1) of the scan, and x and
- * lambda are recomputed from it, so there is no drift.  Why not the
+ * code: M^-1 is formed afresh every iteration by Gauss-Jordan with partial
+ * pivoting (from one bound per coordinate, each active row pivoted in on
+ * the largest entry), (d + 1)^3 flops against the n (d + 1) of the scan,
+ * and x and lambda are recomputed from it, so there is no drift.  Why not the
  * general mvg_lp_solve: the same dual simplex, but its Netlib machinery
  * (scaling, eta file, long step, perturbation) costs ~9 KB of Cortex-M7
  * code and an n x (d+1) packed copy of A plus an eta file in the arena;
@@ -55,8 +56,8 @@
  * returned pi (clipped to the box), so (pi, delta) satisfies every row to
  * rounding and delta is attained; it is within about tol of the optimum.
  *
- * Workspace: 2 (d + 1)^2 + 5 (d + 1) reals and d + 1 ints (independent of
- * n; 0.7 KB at d = 4 in double).  An iteration costs n (d + 1) + (d + 1)^3
+ * Workspace: (d + 1)^2 + 5 (d + 1) reals and d + 1 ints (independent of
+ * n; 464 bytes at d = 4 in double).  An iteration costs n (d + 1) + (d + 1)^3
  * flops; from the start the method typically takes a few times d
  * iterations.
  *
