@@ -388,6 +388,27 @@ static void test_search_and_upgrade(void **state)
     assert_ok(mvg_recon_upgrade(&S.tracks, &S.pr, K, v, &e, &ta.a));
     tu_arena_close(&ta, 0);
     check_euclidean(&S, &e, REC_TOL * 10);
+
+    /* the last view singular under H (left block p v^T: P H^-1 = (0 | p)):
+     * MVG_ESINGULAR with nothing written, not the views before it */
+    {
+        static mvg_real P2[12 * RS_MAXV];
+        mvg_projective p2 = S.pr;
+        int i = S.n - 1, r, c, k;
+        for (k = 0; k < 12 * S.n; k++) P2[k] = S.pr.P[k];
+        for (r = 0; r < 3; r++)
+            for (c = 0; c < 3; c++) P2[12 * i + 4 * r + c] = P2[12 * i + 4 * r + 3] * v[c];
+        p2.P = P2;
+        for (k = 0; k < 9 * S.n; k++) R[k] = 7;
+        for (k = 0; k < 3 * S.n; k++) t[k] = 7;
+        for (k = 0; k < 3 * S.m; k++) X[k] = 7;
+        tu_arena_open(&ta, mvg_recon_upgrade_workspace());
+        assert_status(mvg_recon_upgrade(&S.tracks, &p2, K, v, &e, &ta.a), MVG_ESINGULAR);
+        tu_arena_close(&ta, 0);
+        for (k = 0; k < 9 * S.n; k++) assert_true(R[k] == 7);
+        for (k = 0; k < 3 * S.n; k++) assert_true(t[k] == 7);
+        for (k = 0; k < 3 * S.m; k++) assert_true(X[k] == 7);
+    }
 }
 
 int main(void)

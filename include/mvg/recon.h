@@ -284,8 +284,8 @@ size_t mvg_recon_upgrade_workspace(void);
  * reflection (X -> -X, t -> -t), which has the same images.  eu->K = K.
  * out->n_views/n_points must equal pr's; view_ok/point_ok copied (when
  * both given).  A point on the plane v (at infinity) is marked not ok.
- * @return MVG_OK; MVG_EINVAL; MVG_ESINGULAR (a camera singular under H);
- *   MVG_ENOMEM. */
+ * @return MVG_OK; MVG_EINVAL; MVG_ESINGULAR (a camera singular under H;
+ *   out untouched); MVG_ENOMEM. */
 mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
                              const mvg_real K[9], const mvg_real v[3],
                              mvg_euclidean *out, mvg_arena *ws);

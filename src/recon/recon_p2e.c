@@ -214,7 +214,7 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
                              mvg_euclidean *out, mvg_arena *ws)
 {
     mvg_real Ki[9];
-    int i, j, k, n_pos = 0, n_neg = 0;
+    int i, j, k, pass, n_pos = 0, n_neg = 0;
     mvg_status st;
     if (!pr || !K || !v || !out || !ws || !out->R || !out->t) return MVG_EINVAL;
     if (pr->n_points > 0 && !out->X) return MVG_EINVAL;
@@ -227,7 +227,9 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
         return MVG_EINVAL;
     if (mvg_inv3(K, Ki) != MVG_OK) return MVG_EINVAL;
     if (mvg_arena_remaining(ws) < mvg_rq_workspace(3)) return MVG_ENOMEM;
-    /* all cameras first (they can fail), then write */
+    /* all cameras first (they can fail: pass 0 writes nothing), then the
+     * same computation again, writing (pass 1) */
+    for (pass = 0; pass < 2; pass++)
     for (i = 0; i < pr->n_views; i++) {
         mvg_real A[9], Y[9], Kp[9], Q[9], D[9], p[3], s;
         size_t mark;
@@ -246,6 +248,7 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
             s = -s;
         }
         if (!(MVG_M(fabs)(s) > 0)) return MVG_ESINGULAR;
+        if (!pass) continue;
         for (k = 0; k < 3; k++) p[k] = pr->P[12 * i + 4 * k + 3];
         mvg_mul3v(Ki, p, p);
         for (k = 0; k < 9; k++) out->R[9 * i + k] = Q[k];
