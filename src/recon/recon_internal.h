@@ -44,6 +44,10 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
  * MVG_OK or MVG_ENOMEM (X untouched). */
 size_t mvg__recon_retri_workspace(int nv);
 
+/* observation indices grouped by view (by_view) or by track (CSR: ptr
+ * n + 1, idx no), in input order within a group (stable
+ * counting sort; every index in range) */
+void mvg__recon_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, int *idx);
 /* Observations of t grouped by track (CSR, stable counting sort): tptr
  * [n_tracks + 1], tobs [n_obs]; every obs[k].track in range. */
 void mvg__recon_by_track(const mvg_tracks *t, int *tptr, int *tobs);
@@ -77,6 +81,9 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
  * in that frame is K' = N K: mvg__recon_denormalize_k gives K = N^-1 K'
  * (K33 = 1).  R, t and points of an upgrade are the same in both frames. */
 void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9]);
+/* P' = N P diag(N^-1, 1), X' = diag(N, 1) X in place, unit norms, the
+ * reference camera kept (I | 0); views/points not ok untouched. */
+void mvg__proj_similarity(mvg_projective *pr, const mvg_real N[9], const mvg_real Ni[9]);
 void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
 
 

@@ -222,6 +222,22 @@ static void pl_reframe(mvg_euclidean *e, int ref)
     for (k = 0; k < 3; k++) e->t[3 * ref + k] = 0;
 }
 
+/* rotation axis w (unit) and angle of R_i R_ref^T (RT = R_ref^T); 0 for
+ * the reference, a view not estimated, or an angle under 2 degrees */
+static mvg_real pl_rel_axis(const mvg_euclidean *e, const mvg_real RT[9], int ref, int i,
+                            mvg_real w[3])
+{
+    mvg_real Rr[9], ang;
+    int k;
+    if (i == ref || !e->view_ok[i]) return 0;
+    mvg_mul3(e->R + 9 * i, RT, Rr);
+    if (mvg_rot_rodrigues_from(Rr, w) != MVG_OK) return 0;
+    ang = mvg_norm3(w);
+    if (ang < MVG_R(2.0) * MVG_PI / 180) return 0;
+    for (k = 0; k < 3; k++) w[k] /= ang;
+    return ang;
+}
+
 /* common rotation axis (§11.3): axes of R_i R_ref^T with angle > 2 deg */
 static void pl_axis(const mvg_euclidean *e, int ref, mvg_real axis[3], mvg_real *spread, int *n)
 {
@@ -231,13 +247,8 @@ static void pl_axis(const mvg_euclidean *e, int ref, mvg_real axis[3], mvg_real 
     *spread = 0;
     for (k = 0; k < 3; k++) axis[k] = 0;
     for (i = 0; i < e->n_views; i++) {
-        mvg_real Rr[9], w[3], ang;
-        if (i == ref || !e->view_ok[i]) continue;
-        mvg_mul3(e->R + 9 * i, RT, Rr);
-        if (mvg_rot_rodrigues_from(Rr, w) != MVG_OK) continue;
-        ang = mvg_norm3(w);
-        if (ang < MVG_R(2.0) * MVG_PI / 180) continue;
-        for (k = 0; k < 3; k++) w[k] /= ang;
+        mvg_real w[3];
+        if (pl_rel_axis(e, RT, ref, i, w) == 0) continue;
         if (m == 0)
             for (k = 0; k < 3; k++) first[k] = w[k];
         if (mvg_dot3(w, first) < 0)
@@ -250,13 +261,9 @@ static void pl_axis(const mvg_euclidean *e, int ref, mvg_real axis[3], mvg_real 
     if (m == 0 || !(nn > 0)) return;
     for (k = 0; k < 3; k++) axis[k] = sum[k] / nn;
     for (i = 0; i < e->n_views; i++) {
-        mvg_real Rr[9], w[3], ang, c;
-        if (i == ref || !e->view_ok[i]) continue;
-        mvg_mul3(e->R + 9 * i, RT, Rr);
-        if (mvg_rot_rodrigues_from(Rr, w) != MVG_OK) continue;
-        ang = mvg_norm3(w);
-        if (ang < MVG_R(2.0) * MVG_PI / 180) continue;
-        c = MVG_M(fabs)(mvg_dot3(w, axis)) / ang;
+        mvg_real w[3], c;
+        if (pl_rel_axis(e, RT, ref, i, w) == 0) continue;
+        c = MVG_M(fabs)(mvg_dot3(w, axis));
         if (c > 1) c = 1;
         /* acos(c) as atan2(sqrt(1 - c^2), c): the same angle, and atan2 is
          * linked anyway (mvg_rot_rodrigues_from), acos would add ~0.9 KB of
@@ -281,8 +288,8 @@ static int pl_stage(const mvg_reconstruct_options *o, mvg_reconstruct_report *r,
  * precision at 1000 px), and a K found there is K = N^-1 K'.  Ni = N^-1. */
 void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9])
 {
-    mvg_real cx = 0, cy = 0, d = 0, sc = 1, N[9], A[9], B[9], Nir[9];
-    int k, i, j, n = 0;
+    mvg_real cx = 0, cy = 0, d = 0, sc = 1, N[9];
+    int k, n = 0;
     for (k = 0; k < t->n_obs; k++) {
         cx += t->obs[k].x;
         cy += t->obs[k].y;
@@ -305,7 +312,17 @@ void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9
     Ni[2] = cx;
     Ni[5] = cy;
     Ni[8] = 1;
-    for (k = 0; k < 9; k++) Nir[k] = Ni[k];
+    mvg__proj_similarity(pr, N, Ni);
+}
+
+/* The image similarity N (inverse Ni) applied to a projective
+ * reconstruction in place: P' = N P diag(N^-1, 1) = (N A N^-1 | N p),
+ * X' = diag(N, 1) X, each camera and point scaled to unit norm; the
+ * reference camera stays (I | 0); views and points not ok are left alone. */
+void mvg__proj_similarity(mvg_projective *pr, const mvg_real N[9], const mvg_real Ni[9])
+{
+    mvg_real A[9], B[9];
+    int k, i, j;
     for (i = 0; i < pr->n_views; i++) {
         mvg_real *P = pr->P + 12 * i, p[3], nn = 0;
         if (!MVG__VIEW_OK(pr, i)) continue;
@@ -315,7 +332,7 @@ void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9
             p[j] = P[4 * j + 3];
         }
         mvg_mul3(N, A, B);
-        mvg_mul3(B, Nir, A);
+        mvg_mul3(B, Ni, A);
         for (j = 0; j < 3; j++) {
             for (k = 0; k < 3; k++) P[4 * j + k] = A[3 * j + k];
             P[4 * j + 3] = N[3 * j] * p[0] + N[3 * j + 1] * p[1] + N[3 * j + 2] * p[2];
@@ -357,7 +374,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     mvg_euclidean eu, eb;
     mvg_real cK[2 * MVG_RECON_SEARCH_KEEP][9], cv[2 * MVG_RECON_SEARCH_KEEP][3];
     mvg_real cc[2 * MVG_RECON_SEARCH_KEEP];
-    int nc = 0;
+    int nc = 0, ord[2 * MVG_RECON_SEARCH_KEEP];
     mvg_recon_search_options so;
     mvg_recon_ebundle_options eo;
     mvg_recon_kinf_info kinf;
@@ -509,29 +526,27 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         if (!found) { st = MVG_ENOTPD; goto fail; }
         for (j = 0; j < r.search.n_kept; j++) mvg__recon_denormalize_k(Ni, r.search.kept_K[j]);
     }
-    /* sort the pool by eq. (5) (insertion sort, at most 16) */
-    for (j = 1; j < nc; j++) {
+    /* the pool in order of eq. (5) (insertion sort of indices, at most 16) */
+    for (j = 0; j < nc; j++) {
         int i2 = j;
-        while (i2 > 0 && cc[i2 - 1] > cc[i2]) {
-            mvg_real tmp;
-            for (k = 0; k < 9; k++) { tmp = cK[i2][k]; cK[i2][k] = cK[i2 - 1][k]; cK[i2 - 1][k] = tmp; }
-            for (k = 0; k < 3; k++) { tmp = cv[i2][k]; cv[i2][k] = cv[i2 - 1][k]; cv[i2 - 1][k] = tmp; }
-            tmp = cc[i2]; cc[i2] = cc[i2 - 1]; cc[i2 - 1] = tmp;
+        while (i2 > 0 && cc[ord[i2 - 1]] > cc[j]) {
+            ord[i2] = ord[i2 - 1];
             i2--;
         }
+        ord[i2] = j;
     }
 
     /* ---- stage 5 result -> Euclidean, stage 6, for the distinct
      * candidates; the lowest reprojection error wins */
     {
-        int used[2 * MVG_RECON_SEARCH_KEEP], nused = 0, ci, have = 0;
+        int used[2 * MVG_RECON_SEARCH_KEEP], nused = 0, oi, have = 0;
         mvg_real best_rms = MVG_REAL_MAX;
         int nfin = o->n_final < 1 ? 1 : o->n_final;
         if (!o->run_bundle) nfin = 1;
-        for (ci = 0; ci < nc && nused < nfin; ci++) {
+        for (oi = 0; oi < nc && nused < nfin; oi++) {
             mvg_recon_ebundle_report er;
             mvg_real rms5, rms6;
-            int u, dup = 0;
+            int u, dup = 0, ci = ord[oi];
             for (u = 0; u < nused && !dup; u++) {
                 mvg_real d = 0;
                 const mvg_real *Ka = cK[used[u]], *Kb = cK[ci];

@@ -169,17 +169,6 @@ static int proj_project(void *user, int k, int cam, int pt, const mvg_real *shar
 }
 
 
-static void proj_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, int *idx)
-{
-    int k, j;
-    for (j = 0; j <= n; j++) ptr[j] = 0;
-    for (k = 0; k < no; k++) ptr[(by_view ? obs[k].view : obs[k].track) + 1]++;
-    for (j = 0; j < n; j++) ptr[j + 1] += ptr[j];
-    for (k = 0; k < no; k++) idx[ptr[by_view ? obs[k].view : obs[k].track]++] = k;
-    for (j = n; j > 0; j--) ptr[j] = ptr[j - 1];
-    ptr[0] = 0;
-}
-
 static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
 {
     memset(pb, 0, sizeof *pb);
@@ -514,8 +503,8 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         mvg_arena_reset(ws, mark);
         return st;
     }
-    proj_csr(c.nv, c.no, t->obs, 1, c.vptr, c.vobs);
-    proj_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
+    mvg__recon_csr(c.nv, c.no, t->obs, 1, c.vptr, c.vobs);
+    mvg__recon_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
 
     /* ---- initial pair (§6) */
     nshared = proj_pair(&c, &a, &b, cnt, disp);
@@ -682,42 +671,16 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         return MVG_EDEGENERATE;
     }
     for (k = 0; k < c.nv; k++) {
-        mvg_real *P = c.x + 12 * k, A[9], B[9], p[3], nn = 0;
-        int i, l;
         out->view_ok[k] = c.vok[k];
-        if (!c.vok[k]) {
-            for (i = 0; i < 12; i++) out->P[12 * k + i] = 0;
-            continue;
-        }
-        for (i = 0; i < 3; i++) {
-            for (l = 0; l < 3; l++) A[3 * i + l] = P[4 * i + l];
-            p[i] = P[4 * i + 3];
-        }
-        mvg_mul3(Ti, A, B);
-        mvg_mul3(B, T, A);
-        mvg_mul3v(Ti, p, p);
-        for (i = 0; i < 3; i++) {
-            for (l = 0; l < 3; l++) out->P[12 * k + 4 * i + l] = A[3 * i + l];
-            out->P[12 * k + 4 * i + 3] = p[i];
-        }
-        for (i = 0; i < 12; i++) nn += out->P[12 * k + i] * out->P[12 * k + i];
-        nn = MVG_M(sqrt)(nn);
-        if (k == c.ref) {
-            for (i = 0; i < 12; i++) out->P[12 * k + i] = (i == 0 || i == 5 || i == 10) ? 1 : 0;
-        } else if (nn > 0) {
-            for (i = 0; i < 12; i++) out->P[12 * k + i] /= nn;
-        }
+        for (j = 0; j < 12; j++)
+            out->P[12 * k + j] = k == c.ref ? (mvg_real)(j == 0 || j == 5 || j == 10) : c.vok[k] ? c.x[12 * k + j] : 0;
     }
     for (j = 0; j < c.np; j++) {
-        mvg_real *X = c.x + 12 * c.nv + 4 * j, y[3], nn;
         out->point_ok[j] = c.pok[j];
-        mvg_mul3v(Ti, X, y);
-        nn = MVG_M(sqrt)(y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + X[3] * X[3]);
-        if (!(nn > 0)) nn = 1;
-        for (k = 0; k < 3; k++) out->X[4 * j + k] = c.pok[j] ? y[k] / nn : 0;
-        out->X[4 * j + 3] = c.pok[j] ? X[3] / nn : 0;
+        for (k = 0; k < 4; k++) out->X[4 * j + k] = c.pok[j] ? c.x[12 * c.nv + 4 * j + k] : 0;
     }
     out->ref_view = c.ref;
+    mvg__proj_similarity(out, Ti, T);
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;

@@ -116,13 +116,18 @@ mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
     return (r.bad_obs >= 0 || r.dup_obs >= 0) ? MVG_EINVAL : MVG_OK;
 }
 
+void mvg__recon_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, int *idx)
+{
+    int k, j;
+    for (j = 0; j <= n; j++) ptr[j] = 0;
+    for (k = 0; k < no; k++) ptr[(by_view ? obs[k].view : obs[k].track) + 1]++;
+    for (j = 0; j < n; j++) ptr[j + 1] += ptr[j];
+    for (k = 0; k < no; k++) idx[ptr[by_view ? obs[k].view : obs[k].track]++] = k;
+    for (j = n; j > 0; j--) ptr[j] = ptr[j - 1];
+    ptr[0] = 0;
+}
+
 void mvg__recon_by_track(const mvg_tracks *t, int *tptr, int *tobs)
 {
-    int j, k, np = t->n_tracks;
-    for (j = 0; j <= np; j++) tptr[j] = 0;
-    for (k = 0; k < t->n_obs; k++) tptr[t->obs[k].track + 1]++;
-    for (j = 0; j < np; j++) tptr[j + 1] += tptr[j];
-    for (k = 0; k < t->n_obs; k++) tobs[tptr[t->obs[k].track]++] = k;
-    for (j = np; j > 0; j--) tptr[j] = tptr[j - 1];
-    tptr[0] = 0;
+    mvg__recon_csr(t->n_tracks, t->n_obs, t->obs, 0, tptr, tobs);
 }
