@@ -316,7 +316,8 @@ static void test_cheiral(void **state)
                         for (k = 0; k < 3; k++) Am[3 * j + k] = P[4 * j + k];
                     mvg_adj3(Am, adj);
                     for (j = 0; j < 3; j++)
-                        C[j] = -(adj[3 * j] * P[3] + adj[3 * j + 1] * P[7] + adj[3 * j + 2] * P[11]);
+                        C[j] = -(adj[3 * j] * P[3] + adj[3 * j + 1] * P[7] +
+                                 adj[3 * j + 2] * P[11]);
                     C[3] = mvg_det3(Am);
                     for (k = 0; k < 4; k++) nc += C[k] * C[k];
                     nc = MVG_M(sqrt)(nc);

@@ -26,20 +26,21 @@
  * delta = 1, pi_k = +-1 (the sign of column k's sum, so most rows start
  * near satisfied) has lambda = (1 on delta's cap, 0 on the box): dual
  * feasible.  Each iteration adds the most violated constraint q
- * (violation relative to 1 + sum_k |n_qk x_k|, the size of the terms) and
- * drops the active one that
- * the dual ratio test picks (lambda_i - t alpha_i >= 0 with
- * alpha = M^-T n_q; Harris' two passes: among the ratios within a
- * tolerance of the smallest, the largest pivot alpha_i), so lambda stays
- * >= 0 and delta never increases.  At this size no update is worth its
- * code: M^-1 is formed afresh every iteration by Gauss-Jordan with partial
- * pivoting (from one bound per coordinate, each active row pivoted in on
- * the largest entry), (d + 1)^3 flops against the n (d + 1) of the scan,
- * and x and lambda are recomputed from it, so there is no drift.  Why not the
- * general mvg_lp_solve: the same dual simplex, but its Netlib machinery
- * (scaling, eta file, long step, perturbation) costs ~9 KB of Cortex-M7
- * code and an n x (d+1) packed copy of A plus an eta file in the arena;
- * this needs none of it.
+ * (violation relative to 1 + sum_k |n_qk x_k|, the size of its terms) and
+ * drops the active one that the dual ratio test picks (lambda_i - t
+ * alpha_i >= 0 with alpha = M^-T n_q; Harris' two passes: among the
+ * ratios within a tolerance of the smallest, the largest pivot alpha_i),
+ * so lambda stays >= 0 (to tol) and delta never increases.  At this size
+ * no update is worth its code: M^-1 is formed afresh every iteration by
+ * Gauss-Jordan with partial pivoting (from one bound per coordinate, each
+ * active row pivoted in on its largest entry), (d + 1)^3 flops against
+ * the n (d + 1) of the scan, and x and lambda are recomputed from it, so
+ * there is no drift.  Why not the general mvg_lp_solve: the same dual
+ * simplex, but its Netlib machinery (scaling, eta file, long step,
+ * perturbation) costs ~9 KB of Cortex-M7 code and an n x (d + 1) packed
+ * copy of A plus an eta file in the arena; this is ~2 KB and needs
+ * neither.  On the cheiral LPs of the test scenes and the Oxford house it
+ * takes 5-10 iterations where mvg_lp_solve takes 5-19.
  *
  * Degeneracy: at the start every box multiplier is 0, so the first steps
  * are degenerate (t = 0: a box constraint is released, delta stays); ties
@@ -49,12 +50,16 @@
  * delta decreases again: the dual simplex with Bland's rule cannot cycle.
  *
  * Tolerances: a constraint counts as violated when n_j . x - b_j <
- * -tol (1 + sum_k |n_jk x_k|) (tol default 0.1 sqrt(MVG_EPS), as the general
- * LP's primal_tol), a pivot is accepted above sqrt(MVG_EPS) times the
- * largest |alpha_i|, the dual ratio slack is tol.  The returned delta is
- * not the vertex's: it is recomputed as min(1, min_r a_r . pi) at the
- * returned pi (clipped to the box), so (pi, delta) satisfies every row to
- * rounding and delta is attained; it is within about tol of the optimum.
+ * -tol (1 + sum_k |n_jk x_k|) (tol default 0.1 sqrt(MVG_EPS), as the
+ * general LP's primal_tol).  The ratio test works on multipliers and
+ * pivots scaled by the 1-norm of their constraint's normal (as if every
+ * row had unit size, so a huge row's multiplier is not held to an absolute
+ * slack): Harris' slack is tol, a pivot must exceed 256 MVG_EPS times the
+ * largest |alpha_i|; an active set whose pivot in M^-1 falls below 16
+ * MVG_EPS of its column is singular.  The returned delta is not the
+ * vertex's: it is recomputed as min(1, min_r a_r . pi) at the returned pi
+ * (clipped to the box), so (pi, delta) satisfies every row to rounding and
+ * delta is attained; it is within about tol of the optimum.
  *
  * Workspace: (d + 1)^2 + 5 (d + 1) reals and d + 1 ints (independent of
  * n; 464 bytes at d = 4 in double).  An iteration costs n (d + 1) + (d + 1)^3
