@@ -192,10 +192,9 @@ typedef struct ba_work {
     mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
     mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
     mvg_real *dA;            /* diag of J_a^T J_a (nr)                      */
-    mvg_real *Lp;            /* stored Jacobian: each point's factored C*_p
-                                from ba_prepare (ba_tri(pt) + pt: L, then
-                                its scale), for ba_cg_apply / ba_backsub;
-                                else NULL                                   */
+    mvg_real *Vp;            /* stored Jacobian: each point's C*_p^-1 (pt x
+                                pt) from ba_prepare, for ba_cg_apply and
+                                ba_backsub                                  */
     mvg_real *cp, *cq;       /* CG: direction; A p / z                      */
     const int *pt_ptr, *pt_obs; /* observations grouped by point (CSR): the
                                 problem's, or built in the arena            */
@@ -218,7 +217,7 @@ static int ba_stored(const mvg_ba_options *o)
 #define BA_W(f) (unsigned short)offsetof(ba_work, f)
 static const unsigned short ba_req_off[BA_NREQ] = {
     BA_W(xc), BA_W(xt), BA_W(delta), BA_W(e), BA_W(Js), BA_W(Jc), BA_W(Jp), BA_W(T),
-    BA_W(rhs), BA_W(R), BA_W(scale), BA_W(Ws), BA_W(Ys), BA_W(dA), BA_W(Lp), BA_W(cp),
+    BA_W(rhs), BA_W(R), BA_W(scale), BA_W(Ws), BA_W(Ys), BA_W(dA), BA_W(Vp), BA_W(cp),
     BA_W(cq), BA_W(pt_ptr), BA_W(pt_obs), BA_W(fr)
 };
 #undef BA_W
@@ -252,7 +251,7 @@ static void ba_counts(const mvg__ba_dims *d, const mvg_ba_options *o, size_t *q)
     q[10] = dense || cg ? nr : 0;
     q[11] = q[12] = st * pt;
     q[13] = nr;
-    q[14] = ba_stored(o) ? mvg_size_mul(P, ba_tri(pt) + pt) : 0;
+    q[14] = ba_stored(o) ? mvg_size_mul(P, pt * pt) : 0;
     q[15] = q[16] = ncg;
     q[17] = d->hg ? 0 : mvg_size_add(P, 1);
     q[18] = d->hg ? 0 : N;
@@ -540,6 +539,45 @@ static void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_real *g)
     for (i = 0; i < n; i++) g[i] -= A[i] * e[0] + A[n + i] * e[1];
 }
 
+/* Inverse of a small symmetric positive definite n x n block (n <=
+ * MVG_BA_MAX_POINT_TAN) by Cholesky: the fixed-size point-block inverse of
+ * the Schur complement (Hartley §4.4).  0 if not positive definite. */
+static int ba_small_inv(int n, const mvg_real *A, mvg_real *Ainv)
+{
+    mvg_real L[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+    mvg_real maxd = 0, thr;
+    int i, j, l, c;
+    for (i = 0; i < n; i++)
+        if (A[i * n + i] > maxd) maxd = A[i * n + i];
+    thr = (mvg_real)n * MVG_EPS * maxd;
+    for (j = 0; j < n; j++) {
+        mvg_real s = A[j * n + j];
+        for (l = 0; l < j; l++) s -= L[j * n + l] * L[j * n + l];
+        if (!(s > thr) || !ba_finite(s)) return 0;
+        L[j * n + j] = MVG_M(sqrt)(s);
+        for (i = j + 1; i < n; i++) {
+            mvg_real t = A[i * n + j];
+            for (l = 0; l < j; l++) t -= L[i * n + l] * L[j * n + l];
+            L[i * n + j] = t / L[j * n + j];
+        }
+    }
+    for (c = 0; c < n; c++) {          /* column c of the inverse */
+        mvg_real y[MVG_BA_MAX_POINT_TAN];
+        for (i = 0; i < n; i++) {
+            mvg_real t = i == c ? 1 : 0;
+            for (l = 0; l < i; l++) t -= L[i * n + l] * y[l];
+            y[i] = t / L[i * n + i];
+        }
+        for (i = n - 1; i >= 0; i--) {
+            mvg_real t = y[i];
+            for (l = i + 1; l < n; l++) t -= L[l * n + i] * y[l];
+            y[i] = t / L[i * n + i];
+        }
+        for (i = 0; i < n; i++) Ainv[i * n + c] = y[i];
+    }
+    return 1;
+}
+
 /* Augmented diagonal (Hartley §4.2): N_ii (1 + lambda), with the floor
  * min_diag for (near-)zero columns; fixed coordinates get 1. */
 static mvg_real ba_damp(mvg_real dii, mvg_real lambda, mvg_real min_diag, int free_)
@@ -573,10 +611,7 @@ static int ba_cam_fixed(const ba_ctx *c, int j)
  * the pivot threshold is m MVG_EPS. */
 /* Jacobi-scale (s = diag^-1/2) and factor the packed n x n lower triangle
  * R in place, R <- L with L L^T = S R S (row Cholesky as above, pivot
- * threshold n MVG_EPS), L's diagonal stored as its reciprocals 1 / l_jj so
- * that the factorization and ba_psolve multiply instead of divide (the
- * point blocks are factored once per point and pass).  MVG_OK or
- * MVG_ENOTPD. */
+ * threshold n MVG_EPS).  MVG_OK or MVG_ENOTPD. */
 static mvg_status ba_pchol(int n, mvg_real *R, mvg_real *s)
 {
     mvg_real tol = (mvg_real)n * MVG_EPS;
@@ -596,17 +631,17 @@ static mvg_status ba_pchol(int n, mvg_real *R, mvg_real *s)
             const mvg_real *Rj = R + (size_t)j * (j + 1) / 2;
             t = Ri[j];
             for (k = 0; k < j; k++) t -= Ri[k] * Rj[k];
-            Ri[j] = t * Rj[j];
+            Ri[j] = t / Rj[j];
         }
         t = Ri[i];
         for (k = 0; k < i; k++) t -= Ri[k] * Ri[k];
         if (!(t > tol)) return MVG_ENOTPD;
-        Ri[i] = 1 / MVG_M(sqrt)(t);
+        Ri[i] = MVG_M(sqrt)(t);
     }
     return MVG_OK;
 }
 
-/* b <- R^-1 b with R, s from ba_pchol (L's diagonal reciprocal). */
+/* b <- R^-1 b with R, s from ba_pchol. */
 static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
 {
     int i, k;
@@ -614,11 +649,11 @@ static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
         const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
         mvg_real t = b[i] * s[i];
         for (k = 0; k < i; k++) t -= Ri[k] * b[k];
-        b[i] = t * Ri[i];
+        b[i] = t / Ri[i];
     }
     for (i = n - 1; i >= 0; i--) {                  /* L^T x = y */
         const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        b[i] *= Ri[i];
+        b[i] /= Ri[i];
         for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
     }
     for (i = 0; i < n; i++) b[i] *= s[i];
@@ -838,46 +873,40 @@ static void ba_ja_t_add(const ba_ctx *c, const ba_orow *r, const mvg_real u[2],
     if (st) ba_add_t2v(st, r->Js, su, y);
 }
 
-/* The damped point block C*_p = V_p + lambda D_p (V: pt x pt, undamped)
- * factored by ba_pchol (the dense solve's Cholesky) into the packed L with
- * its Jacobi scale sc, z = C*_p^-1 y, and with Vi non-NULL the inverse Vi =
- * C*_p^-1 (pt x pt, column by column).  0 if not positive definite. */
-static int ba_pt_fact(const ba_ctx *c, int p, const mvg_real *V, mvg_real lambda,
-                      mvg_real *L, mvg_real *sc, const mvg_real *y, mvg_real *z,
-                      mvg_real *Vi)
+/* Damped inverse point block Vi = C*_p^-1 = (V_p + lambda D_p)^-1 from
+ * accumulated V (pt x pt, undamped; its diagonal is damped in place), and
+ * z = Vi y.  0 if not positive definite. */
+static int ba_pt_inv(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_real *Vi,
+                     const mvg_real *y, mvg_real *z)
 {
     const unsigned char *f = c->w.fr + c->d.nr + (size_t)p * c->d.pt;
     int pt = c->d.pt, q, i;
+    for (q = 0; q < pt; q++) V[q * pt + q] = ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
+    if (!ba_small_inv(pt, V, Vi)) return 0;
     for (q = 0; q < pt; q++) {
-        for (i = 0; i < q; i++) L[ba_tri((size_t)q) + i] = V[q * pt + i];
-        L[ba_tri((size_t)q) + q] = ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
-    }
-    if (ba_pchol(pt, L, sc) != MVG_OK) return 0;
-    memcpy(z, y, sizeof(mvg_real) * (size_t)pt);
-    ba_psolve(pt, L, sc, z);
-    for (q = 0; Vi && q < pt; q++) {              /* row q = column q */
-        mvg_real *v = Vi + q * pt;
-        for (i = 0; i < pt; i++) v[i] = i == q ? 1 : 0;
-        ba_psolve(pt, L, sc, v);
+        z[q] = 0;
+        for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * y[i];
     }
     return 1;
 }
 
-/* z = C*_p^-1 y for the damped point block: by the factor ba_prepare
- * kept (stored Jacobian), else by factoring V (accumulated, undamped)
- * now.  0 if not positive definite. */
-static int ba_pt_solve(const ba_ctx *c, int p, const mvg_real *V, mvg_real lambda,
+/* z = C*_p^-1 y for the damped point block: by the inverse ba_prepare
+ * kept (stored Jacobian), else from V (accumulated, undamped) now.  0 if
+ * not positive definite. */
+static int ba_pt_solve(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda,
                        const mvg_real *y, mvg_real *z)
 {
-    mvg_real L[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN], sc[MVG_BA_MAX_POINT_TAN];
-    int pt = c->d.pt;
+    mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+    int pt = c->d.pt, q, i;
     if (c->stored) {
-        const mvg_real *Lk = c->w.Lp + (size_t)p * (ba_tri((size_t)pt) + (size_t)pt);
-        memcpy(z, y, sizeof(mvg_real) * (size_t)pt);
-        ba_psolve(pt, Lk, Lk + ba_tri((size_t)pt), z);
+        const mvg_real *Vk = c->w.Vp + (size_t)p * pt * pt;
+        for (q = 0; q < pt; q++) {
+            z[q] = 0;
+            for (i = 0; i < pt; i++) z[q] += Vk[q * pt + i] * y[i];
+        }
         return 1;
     }
-    return ba_pt_fact(c, p, V, lambda, L, sc, y, z, NULL);
+    return ba_pt_inv(c, p, V, lambda, Vi, y, z);
 }
 
 /* Gradient pass at xc: dA = diag(J_a^T J_a); *g = max |J^T e| over all
@@ -997,38 +1026,42 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
     }
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
-        mvg_real Lb[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN + MVG_BA_MAX_POINT_TAN];
-        mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+        mvg_real Vb[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
-        mvg_real *L = c->stored ? w->Lp + (size_t)p * (ba_tri((size_t)pt) + (size_t)pt) : Lb;
-        mvg_real *sc = L + ba_tri((size_t)pt);
+        mvg_real *Vi = c->stored ? w->Vp + (size_t)p * pt * pt : Vb;
         int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
-        for (a = 0; a < n; a++) {                  /* V, r_b, W_s */
+        for (a = 0; a < n; a++) {                  /* r_a, A*_jj, V, r_b, W_s */
             ba_orow r;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
+            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+            if (r.cfree) {                         /* A*: camera -= Jc^T (-Jc) */
+                for (q = 0; q < 2 * ct; q++) w->T[q] = -r.Jc[q];
+                ba_sub_t(c, hs + r.cam, hs + r.cam, r.Jc);
+            }
             if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
             ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, r.e, gb);
         }
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
-        else if (!ba_pt_fact(c, p, V, lambda, L, sc, gb, z, Vi)) return MVG_OK;
-        /* Observation a's terms of A* and of - B C*^-1 B^T together: the
-         * camera blocks -= Jc_a^T (Q_a Jp_b^T - [a == b] I) Jc_b with Q_a =
-         * Jp_a C*^-1 (zero for a fixed point), over the point's
-         * observations b in a camera not after a's (CG: in the same
-         * camera: b == a when every (camera, point) pair is unique; an
-         * unbuffered point uses b == a only, the preconditioner is then
-         * approximate); the shared blocks likewise. */
+        else if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;
+        /* Observation a's shared terms of A* and its terms of - B C*^-1
+         * B^T: the camera blocks -= Jc_a^T (Q_a Jp_b^T) Jc_b with Q_a =
+         * Jp_a C*^-1, over the point's observations b in a camera not
+         * after a's (CG: in the same camera: b == a when every (camera,
+         * point) pair is unique; an unbuffered point uses b == a only, the
+         * preconditioner is then approximate); a fixed point has none
+         * (Q_a = 0).  (Folding A*_jj in as Q_a Jp_a^T - I would save a
+         * rank-2 update per observation, but moves float results far
+         * enough to cost the covariance test its margin.) */
         for (a = 0; a < n; a++) {
             ba_orow r;
             mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN] = {0};
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
-            u[0] = r.e[0];                         /* rhs -= J_a^T (e + Jp z) */
-            u[1] = r.e[1];
+            u[0] = u[1] = 0;                       /* rhs -= J_a^T Jp z */
             for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
             ba_ja_t_add(c, &r, u, -1, w->rhs);
             if (st) {                              /* shared -= Js^T (-Js) */
@@ -1056,12 +1089,11 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
                 size_t row = (size_t)(c->stored ? l : b);
                 const mvg_real *Jp = buf ? w->Jp + row * 2 * pt : r.Jp;
                 const mvg_real *Jc = buf ? w->Jc + row * 2 * ct : r.Jc;
-                mvg_real M00 = b == a ? MVG_R(-1.0) : 0, M01 = 0, M10 = 0, M11 = M00;
+                mvg_real M00 = 0, M01 = 0, M10 = 0, M11 = 0;
                 mvg_real *T = w->T, *B;
-                if (jl > r.cam || ba_cam_fixed(c, jl) || (!c->full && jl != r.cam) ||
-                    (fixed && b != a))
+                if (fixed || jl > r.cam || ba_cam_fixed(c, jl) || (!c->full && jl != r.cam))
                     continue;
-                for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T - [a == b] I */
+                for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T */
                     M00 += Q[i] * Jp[i];
                     M01 += Q[i] * Jp[pt + i];
                     M10 += Q[pt + i] * Jp[i];
@@ -1077,8 +1109,11 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
         }
         if (st && !fixed) {                        /* shared -= Ws C*^-1 Ws^T */
             mvg_real *B = ba_block(c, 0, 0, &ld, &inc);
-            memcpy(w->Ys, w->Ws, sizeof(mvg_real) * (size_t)st * pt);
-            for (q = 0; q < st; q++) ba_psolve(pt, L, sc, w->Ys + (size_t)q * pt);
+            for (q = 0; q < st * pt; q++) {         /* Ys = Ws C*^-1 */
+                int l;
+                w->Ys[q] = 0;
+                for (l = 0; l < pt; l++) w->Ys[q] += w->Ws[q - q % pt + l] * Vi[l * pt + q % pt];
+            }
             ba_sub_abt(st, st, pt, w->Ys, w->Ws, B, ld, inc, 1);
         }
     }
