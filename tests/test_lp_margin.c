@@ -88,20 +88,29 @@ static double general_delta(int n, int d, const mvg_real *A, int lda, int *iters
  * checked, the optimum compared with the general LP's; returns delta */
 static double solve_check(int n, int d, const mvg_real *A, int lda, mvg_lp_margin_report *rep)
 {
-    mvg_lp_margin_report r;
+    mvg_lp_margin_options o;
+    mvg_lp_margin_report r, rb;
     mvg_real pi[MAXD], delta;
     tu_arena t;
     double ref;
     tu_arena_open(&t, mvg_lp_margin_workspace(n, d));
     assert_ok(mvg_lp_margin(n, d, A, lda, NULL, pi, &delta, &r, &t.a));
-    tu_arena_close(&t, 0);
     assert_int_equal(r.status, MVG_OK);
     assert_true(r.delta == delta);
+    assert_true(r.bland <= r.degenerate && r.degenerate <= r.iterations);
     check_point(n, d, A, lda, pi, delta);
     ref = general_delta(n, d, A, lda, NULL);
     assert_near(delta, ref, STOL * term_scale(n, d, A, lda, pi));
+    /* Bland's rule throughout: the same optimum */
+    mvg_lp_margin_options_default(&o);
+    o.bland = 1;
+    assert_ok(mvg_lp_margin(n, d, A, lda, &o, pi, &delta, &rb, &t.a));
+    tu_arena_close(&t, 0);
+    assert_int_equal(rb.bland, rb.iterations);
+    check_point(n, d, A, lda, pi, delta);
+    assert_near(delta, ref, STOL * term_scale(n, d, A, lda, pi));
     if (rep) *rep = r;
-    return (double)delta;
+    return (double)r.delta;
 }
 
 /* rows u + spread * noise around a random unit u: feasible with delta > 0
@@ -247,6 +256,7 @@ static void test_degenerate(void **state)
             Abuf[3 * r + 2] = MVG_R(0.5);
         }
         assert_near(solve_check(n, 3, Abuf, 3, &rep), 0.5, STOL);
+        assert_true(rep.degenerate > 0);
     }
     mvg_rng_seed(&g, 17);
     for (r = 0; r < 200; r++)

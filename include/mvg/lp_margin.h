@@ -32,8 +32,8 @@
  * ratios within a tolerance of the smallest, the largest pivot alpha_i),
  * so lambda stays >= 0 (to tol) and delta never increases.  At this size
  * no update is worth its code: M^-1 is formed afresh every iteration by
- * Gauss-Jordan with partial pivoting (from one bound per coordinate, each
- * active row pivoted in on its largest entry), (d + 1)^3 flops against
+ * Gauss-Jordan with partial pivoting (from the identity, each active
+ * constraint pivoted in on its largest entry), (d + 1)^3 flops against
  * the n (d + 1) of the scan, and x and lambda are recomputed from it, so
  * there is no drift.  Why not the general mvg_lp_solve: the same dual
  * simplex, but its Netlib machinery (scaling, eta file, long step,
@@ -83,6 +83,7 @@ typedef struct mvg_lp_margin_options {
     int max_iter;            /* 0: automatic, 10 (n + 2 d + 2) + 100         */
     mvg_real tol;            /* violation tolerance relative to the
                                 constraint's size; 0: 0.1 sqrt(MVG_EPS)      */
+    int bland;               /* nonzero: Bland's rule from the start         */
     /* Called once per iteration with the vertex's delta (may be NULL);
      * nonzero return stops the solve with MVG_ECALLBACK. */
     int (*progress)(void *user, int iteration, mvg_real delta);

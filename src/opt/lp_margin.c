@@ -45,11 +45,11 @@ static void lpm_alpha(const lpm *c, int j)
 }
 
 /* B := M^-1 for the active set act, x = M^-1 b.  Gauss-Jordan with
- * partial pivoting, written as pivots: from one bound per coordinate
- * (act's own, or +e_k standing in: sc[k] = 0), each active row replaces
- * the stand-in with the largest |al_l| (B_l := B_l / al_l, B_k := B_k -
- * al_k B_l / al_l); act is reordered so.  Returns 0 (x untouched) when M
- * is singular to working precision. */
+ * partial pivoting, written as pivots: from B = I (the stand-ins +e_k,
+ * sc[k] = 0), each active constraint replaces the stand-in with the
+ * largest |al_l| (B_l := B_l / al_l, B_k := B_k - al_k B_l / al_l); act
+ * is reordered so.  Returns 0 (x untouched) when M is singular to working
+ * precision. */
 static int lpm_vertex(const lpm *c)
 {
     int rw[MVG_LP_MARGIN_DMAX + 1], m1 = c->m1, i, j, k, l;
@@ -61,15 +61,7 @@ static int lpm_vertex(const lpm *c)
         B[k * m1 + k] = 1;
     }
     for (i = 0; i < m1; i++) {
-        j = rw[i] - c->n;
-        if (j < 0) continue;
-        c->act[j >> 1] = rw[i];
-        c->sc[j >> 1] = 1;
-        if (j & 1) B[(j >> 1) * (m1 + 1)] = -1;
-    }
-    for (i = 0; i < m1; i++) {
         mvg_real amax = 0, s = 0;
-        if (rw[i] >= c->n) continue;
         lpm_alpha(c, rw[i]);
         l = -1;
         for (k = 0; k < m1; k++) {
@@ -78,7 +70,7 @@ static int lpm_vertex(const lpm *c)
             if (a > amax) amax = a;
             if (c->sc[k] == 0 && (l < 0 || a > MVG_M(fabs)(c->al[l]))) l = k;
         }
-        if (l < 0 || !(MVG_M(fabs)(c->al[l]) > MVG_R(16.0) * MVG_EPS * amax)) return 0;
+        if (!(MVG_M(fabs)(c->al[l]) > MVG_R(16.0) * MVG_EPS * amax)) return 0;
         for (j = 0; j < m1; j++) {
             mvg_real p = B[j * m1 + l] / c->al[l];
             for (k = 0; k < m1; k++) B[j * m1 + k] -= c->al[k] * p;
@@ -127,6 +119,7 @@ void mvg_lp_margin_options_default(mvg_lp_margin_options *o)
     if (!o) return;
     o->max_iter = 0;
     o->tol = 0;
+    o->bland = 0;
     o->progress = 0;
     o->user = 0;
 }
@@ -190,7 +183,7 @@ mvg_status mvg_lp_margin(int n, int d, const mvg_real *A, int lda,
 
     for (;;) {
         mvg_real tmax = MVG_REAL_MAX, amax = 0, t;
-        int bland = stall >= 4 * m1;
+        int bland = o.bland || stall >= 4 * m1;
         q = lpm_scan(&c, bland, &worst, &dl);
         if (q < 0) break;
         if (r->iterations >= max_iter) {
