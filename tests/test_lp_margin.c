@@ -412,6 +412,8 @@ static void test_bad_input(void **state)
     assert_status(mvg_lp_margin(1, MAXD + 1, A, MAXD + 1, NULL, pi, &delta, &rep, &t.a),
                   MVG_EINVAL);
     assert_status(mvg_lp_margin(2, 4, A, 3, NULL, pi, &delta, &rep, &t.a), MVG_EINVAL);
+    assert_status(mvg_lp_margin(MVG_LP_MARGIN_NMAX + 1, 4, A, 4, NULL, pi, &delta, &rep, &t.a),
+                  MVG_EINVAL);
     mvg_lp_margin_options_default(&o);
     o.max_iter = -1;
     assert_status(mvg_lp_margin(2, 4, A, 4, &o, pi, &delta, &rep, &t.a), MVG_EINVAL);
@@ -435,6 +437,7 @@ static void test_bad_input(void **state)
     assert_true(mvg_lp_margin_workspace(-1, 4) == SIZE_MAX);
     assert_true(mvg_lp_margin_workspace(4, 0) == SIZE_MAX);
     assert_true(mvg_lp_margin_workspace(4, MAXD + 1) == SIZE_MAX);
+    assert_true(mvg_lp_margin_workspace(MVG_LP_MARGIN_NMAX + 1, 4) == SIZE_MAX);
     /* independent of n, small */
     assert_true(mvg_lp_margin_workspace(5000, 4) == mvg_lp_margin_workspace(0, 4));
     assert_true(mvg_lp_margin_workspace(5000, 4) < 1024);

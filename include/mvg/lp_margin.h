@@ -78,6 +78,8 @@ extern "C" {
 
 /* @@ MVG_LP_MARGIN_DMAX: largest d accepted. */
 #define MVG_LP_MARGIN_DMAX 8
+/* Largest n accepted (the automatic iteration cap stays an int). */
+#define MVG_LP_MARGIN_NMAX 200000000
 
 typedef struct mvg_lp_margin_options {
     int max_iter;            /* 0: automatic, 10 (n + 2 d + 2) + 100         */
@@ -101,12 +103,14 @@ typedef struct mvg_lp_margin_report {
 
 void mvg_lp_margin_options_default(mvg_lp_margin_options *o);
 
-/* Workspace bytes for n rows in dimension d (SIZE_MAX for n < 0, d < 1 or
- * d > MVG_LP_MARGIN_DMAX).  Does not grow with n. */
+/* Workspace bytes for n rows in dimension d (SIZE_MAX for n < 0,
+ * n > MVG_LP_MARGIN_NMAX, d < 1 or d > MVG_LP_MARGIN_DMAX).  Does not grow
+ * with n. */
 size_t mvg_lp_margin_workspace(int n, int d);
 
 /* Solve the margin LP.
- * @param[in]  n     rows, >= 0 (n = 0: pi at the start vertex, delta = 1)
+ * @param[in]  n     rows, 0 <= n <= MVG_LP_MARGIN_NMAX (n = 0: pi at the
+ *                   start vertex, delta = 1)
  * @param[in]  d     dimension of pi, 1 <= d <= MVG_LP_MARGIN_DMAX
  * @param[in]  A     n x d, row-major, finite (may be NULL when n = 0)
  * @param[in]  lda   >= d

@@ -127,7 +127,7 @@ void mvg_lp_margin_options_default(mvg_lp_margin_options *o)
 size_t mvg_lp_margin_workspace(int n, int d)
 {
     size_t m1 = (size_t)d + 1;
-    if (n < 0 || d < 1 || d > MVG_LP_MARGIN_DMAX) return SIZE_MAX;
+    if (n < 0 || n > MVG_LP_MARGIN_NMAX || d < 1 || d > MVG_LP_MARGIN_DMAX) return SIZE_MAX;
     return mvg_size_add(mvg_ws_reals(m1 * m1 + 5 * m1), mvg_ws_ints(m1));
 }
 
@@ -146,7 +146,7 @@ mvg_status mvg_lp_margin(int n, int d, const mvg_real *A, int lda,
     if (opt) o = *opt;
     else mvg_lp_margin_options_default(&o);
     if (!pi || !delta || !ws || n < 0 || d < 1 || d > MVG_LP_MARGIN_DMAX ||
-        (n > 0 && (!A || lda < d)) || n > 0x3fffffff || o.max_iter < 0 ||
+        (n > 0 && (!A || lda < d)) || n > MVG_LP_MARGIN_NMAX || o.max_iter < 0 ||
         !(o.tol >= 0 && o.tol < MVG_REAL_MAX))
         return MVG_EINVAL;
     for (j = 0; j < n; j++)
