@@ -21,6 +21,7 @@
 #include "mvg/kanatani.h"
 #include "mvg/lm.h"
 #include "mvg/lp.h"
+#include "mvg/lp_margin.h"
 #include "mvg/normalize.h"
 #include "mvg/projfact.h"
 #include "mvg/recon.h"
