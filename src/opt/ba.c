@@ -1032,30 +1032,25 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
         int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
-        for (a = 0; a < n; a++) {                  /* r_a, A*_jj, V, r_b, W_s */
+        for (a = 0; a < n; a++) {                  /* r_a, V, r_b, W_s */
             ba_orow r;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
-            if (r.cfree) {                         /* A*: camera -= Jc^T (-Jc) */
-                for (q = 0; q < 2 * ct; q++) w->T[q] = -r.Jc[q];
-                ba_sub_t(c, hs + r.cam, hs + r.cam, r.Jc);
-            }
             if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
             ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, r.e, gb);
         }
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
         else if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;
-        /* Observation a's shared terms of A* and its terms of - B C*^-1
-         * B^T: the camera blocks -= Jc_a^T (Q_a Jp_b^T) Jc_b with Q_a =
-         * Jp_a C*^-1, over the point's observations b in a camera not
-         * after a's (CG: in the same camera: b == a when every (camera,
-         * point) pair is unique; an unbuffered point uses b == a only, the
-         * preconditioner is then approximate); a fixed point has none
-         * (Q_a = 0).  (Folding A*_jj in as Q_a Jp_a^T - I would save a
-         * rank-2 update per observation, but moves float results far
-         * enough to cost the covariance test its margin.) */
+        /* Observation a's terms of A* and of - B C*^-1 B^T together: the
+         * camera blocks -= Jc_a^T (Q_a Jp_b^T - [a == b] I) Jc_b with Q_a =
+         * Jp_a C*^-1 (zero for a fixed point), over the point's
+         * observations b in a camera not after a's (CG: in the same
+         * camera: b == a when every (camera, point) pair is unique; an
+         * unbuffered point uses b == a only, the preconditioner is then
+         * approximate); the shared blocks likewise.  A*_jj costs no
+         * rank-2 update of its own. */
         for (a = 0; a < n; a++) {
             ba_orow r;
             mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN] = {0};
@@ -1089,11 +1084,11 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
                 size_t row = (size_t)(c->stored ? l : b);
                 const mvg_real *Jp = buf ? w->Jp + row * 2 * pt : r.Jp;
                 const mvg_real *Jc = buf ? w->Jc + row * 2 * ct : r.Jc;
-                mvg_real M00 = 0, M01 = 0, M10 = 0, M11 = 0;
+                mvg_real M00 = b == a ? MVG_R(-1.0) : 0, M01 = 0, M10 = 0, M11 = M00;
                 mvg_real *T = w->T, *B;
-                if (fixed || jl > r.cam || ba_cam_fixed(c, jl) || (!c->full && jl != r.cam))
+                if ((fixed && b != a) || jl > r.cam || ba_cam_fixed(c, jl) || (!c->full && jl != r.cam))
                     continue;
-                for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T */
+                for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T - [a == b] I */
                     M00 += Q[i] * Jp[i];
                     M01 += Q[i] * Jp[pt + i];
                     M10 += Q[pt + i] * Jp[i];
