@@ -271,7 +271,7 @@ awk -v C=15 -v P=50 -v N=750 -v p8="${s1_m7:-0}" -v p4="${s1_m4f:-0}" 'BEGIN {
     row[++n] = "camera Jacobians Jc, 2 x 12 per observation"; re[n] = 2 * ct * N
     row[++n] = "point Jacobians Jp, 2 x 4 per observation"; re[n] = 2 * pt * N
     row[++n] = "residuals e"; re[n] = 2 * N
-    row[++n] = "point blocks' damped inverses (4 x 4 per point)"; re[n] = pt * pt * P
+    row[++n] = "damped point-block inverses (4 x 4 per point)"; re[n] = pt * pt * P
     row[++n] = "parameters, trial parameters, step, right-hand side, Jacobi scale, diag J^T J"; re[n] = 3 * nx + 3 * nr
     printf "| stage-1 buffer | double (M7) bytes | float (M4F) bytes |\n|---|---:|---:|\n"
     for (i = 1; i <= n; i++) { printf "| %s | %d | %d |\n", row[i], re[i] * 8, re[i] * 4; t8 += re[i] * 8; t4 += re[i] * 4 }
