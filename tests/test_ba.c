@@ -569,36 +569,53 @@ static void test_shared_manifold(void **state)
             }
     }
     assert_le(err, TOL(1e5));
-    {   /* the shared block's covariance, matrix-free, against the dense
-         * inverse of J^T J; one byte short refused, cov untouched */
+    {   /* the shared block's covariance, dense and matrix-free, against a
+         * double-precision inverse of J^T J; one byte short refused, cov
+         * untouched */
         mvg_real cc[9];
-        double cref[9], cmax = 0;
+        double cref[9], cmax = 0, dmax = 0;
         tu_arena ta;
         size_t need;
         mvg_ba_options oc;
-        mvg_ba_options_default(&oc);
+        int sv;
         eu_cov_reference(&pb, x, 0.25, cref);
-        need = mvg_ba_shared_covariance_workspace(&pb, pb.n_obs, &oc);
-        assert_true(need > 0 && need < mvg_ba_workspace(&pb, &o) + 4096);
-        tu_arena_open(&ta, need);
-        assert_ok(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(0.25), cc, &ta.a));
-        need = mvg_arena_high_water(&ta.a);
-        tu_arena_close(&ta, 0);
-        {   /* one byte short of what it used: ENOMEM, cov untouched */
-            mvg_real c7[9];
-            tu_arena_open(&ta, need - 1);
-            for (i = 0; i < 9; i++) c7[i] = 7;
-            assert_status(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(0.25), c7, &ta.a),
-                          MVG_ENOMEM);
-            for (i = 0; i < 9; i++) assert_true(c7[i] == 7);
-            tu_arena_close(&ta, 0);
-        }
         for (i = 0; i < 9; i++)
             if (fabs(cref[i]) > cmax) cmax = fabs(cref[i]);
         assert_true(cmax > 0);
-        for (i = 0; i < 9; i++) assert_near(cc[i], cref[i], CG_REL(1e-6, 1e-2) * cmax);
-        for (i = 0; i < 3; i++) assert_true(cc[4 * i] > 0);
-        assert_status(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(-1), cc, &ta.a), MVG_EINVAL);
+        for (sv = 0; sv < 2; sv++) {
+            mvg_ba_options_default(&oc);
+            oc.solver = sv ? MVG_BA_CG : MVG_BA_DENSE;
+            need = mvg_ba_shared_covariance_workspace(&pb, pb.n_obs, &oc);
+            assert_true(need > 0 && need < mvg_ba_workspace(&pb, &oc) + 4096);
+            tu_arena_open(&ta, need);
+            assert_ok(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(0.25), cc, &ta.a));
+            need = mvg_arena_high_water(&ta.a);
+            tu_arena_close(&ta, 0);
+            {   /* one byte short of what it used: ENOMEM, cov untouched */
+                mvg_real c7[9];
+                tu_arena_open(&ta, need - 1);
+                for (i = 0; i < 9; i++) c7[i] = 7;
+                assert_status(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(0.25), c7, &ta.a),
+                              MVG_ENOMEM);
+                for (i = 0; i < 9; i++) assert_true(c7[i] == 7);
+                tu_arena_close(&ta, 0);
+            }
+            for (i = 0; i < 9; i++)
+                if (fabs(cc[i] - cref[i]) > dmax) dmax = fabs(cc[i] - cref[i]);
+            printf("covariance (%s): max error %.3g of the largest entry %.3g\n",
+                   sv ? "CG" : "dense", dmax, cmax);
+            /* dense: a direct solve, only rounding: 2.5e-12 of the largest
+             * entry measured in double; in float 1.6% (CG 0.23%): the
+             * explicit Schur complement cancels in single precision on
+             * this problem in pixel units (K = 800, 320, 240; the pipeline
+             * normalizes its coordinates first), hence 3e-2.  CG: to
+             * cg_tol. */
+            for (i = 0; i < 9; i++)
+                assert_near(cc[i], cref[i], (sv ? CG_REL(1e-6, 1e-2) : CG_REL(1e-9, 3e-2)) * cmax);
+            for (i = 0; i < 3; i++) assert_true(cc[4 * i] > 0);
+            assert_status(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(-1), cc, &ta.a), MVG_EINVAL);
+            dmax = 0;
+        }
     }
     {   /* matrix-free: shared block, fixed camera, a fixed coordinate */
         mvg_ba_report rc;

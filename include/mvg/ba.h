@@ -423,12 +423,14 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
  * columns of (J^T J)^-1, i.e. the inverse of the reduced system with the
  * cameras and points eliminated (Hartley §4.4, no damping), written to cov
  * (shared_tan x shared_tan, row-major, tangent layout; rows and columns of
- * fixed coordinates 0).  Matrix-free: one MVG_BA_CG solve per free shared
- * coordinate, to o->cg_tol (o NULL: defaults; o->solver is ignored, its
- * other CG options are used), so its arena is the CG solver's plus the
- * output: mvg_ba_shared_covariance_workspace(pb, n_obs, o).  x is only
- * read.  The result is symmetrized ((C + C^T) / 2; the CG solves are
- * inexact).
+ * fixed coordinates 0).  With o->solver == MVG_BA_DENSE (also o NULL, the
+ * defaults): the dense reduced matrix, one Cholesky factorization and a
+ * back-substitution per free shared coordinate, in the dense solver's
+ * arena.  Otherwise (MVG_BA_CG, MVG_BA_CHOLMOD) matrix-free: one CG solve
+ * per free shared coordinate to o->cg_tol, with o's other CG options, in
+ * the CG solver's arena.  Arena: that solver's plus the output,
+ * mvg_ba_shared_covariance_workspace(pb, n_obs, o).  x is only read.  The
+ * result is symmetrized ((C + C^T) / 2; the CG solves are inexact).
  * Returns MVG_OK; MVG_EINVAL (as mvg_ba_solve, no shared block, NULL cov,
  * sigma2 < 0 or not finite); MVG_ENOMEM; MVG_ENOTPD (a point block or
  * the reduced system is not positive definite: the data leave a

@@ -659,33 +659,44 @@ static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
     for (i = 0; i < n; i++) b[i] *= s[i];
 }
 
+/* The reduced matrix (packed, in w.R) with the fixed coordinates squeezed
+ * out, factored in place (ba_pchol); *m: the free coordinates. */
+static mvg_status ba_dense_factor(ba_ctx *c, int *m)
+{
+    int n = c->d.nr, i, j, ic, jc;
+    mvg_real *R = c->w.R;
+    const unsigned char *fr = c->w.fr;
+    for (i = 0, ic = 0; i < n; i++) {
+        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+        mvg_real *Rc = R + (size_t)ic * (ic + 1) / 2;
+        if (!fr[i]) continue;
+        for (j = 0, jc = 0; j <= i; j++)
+            if (fr[j]) Rc[jc++] = Ri[j];
+        ic++;
+    }
+    *m = ic;
+    return ic ? ba_pchol(ic, R, c->w.scale) : MVG_OK;
+}
+
+/* w.rhs := M^-1 w.rhs with the factor of ba_dense_factor (0 on the fixed
+ * coordinates). */
+static void ba_dense_back(ba_ctx *c, int m)
+{
+    int n = c->d.nr, i, ic;
+    mvg_real *b = c->w.rhs;
+    const unsigned char *fr = c->w.fr;
+    for (i = 0, ic = 0; i < n; i++)
+        if (fr[i]) b[ic++] = b[i];
+    if (m) ba_psolve(m, c->w.R, c->w.scale, b);
+    for (i = n - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
+}
+
 static mvg_status ba_dense_solve(ba_ctx *c)
 {
-    int n = c->d.nr, m = 0, i, j, ic, jc;
-    mvg_real *R = c->w.R, *b = c->w.rhs;
-    const unsigned char *fr = c->w.fr;
-    mvg_status st;
-    for (i = 0; i < n; i++) m += fr[i] != 0;
-    if (m == 0) {
-        for (i = 0; i < n; i++) b[i] = 0;
-        return MVG_OK;
-    }
-    if (m < n) {                     /* squeeze out the fixed coordinates */
-        for (i = 0, ic = 0; i < n; i++) {
-            const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-            mvg_real *Rc = R + (size_t)ic * (ic + 1) / 2;
-            if (!fr[i]) continue;
-            for (j = 0, jc = 0; j <= i; j++)
-                if (fr[j]) Rc[jc++] = Ri[j];
-            b[ic++] = b[i];
-        }
-    }
-    st = ba_pchol(m, R, c->w.scale);
-    if (st != MVG_OK) return st;
-    ba_psolve(m, R, c->w.scale, b);
-    if (m < n)                                      /* scatter back */
-        for (i = n - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
-    return MVG_OK;
+    int m;
+    mvg_status st = ba_dense_factor(c, &m);
+    if (st == MVG_OK) ba_dense_back(c, m);
+    return st;
 }
 
 /* One block update x_new = x (+) delta. */
@@ -1469,19 +1480,27 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
 
 /* ------------------------------------------------------------ covariance */
 
+/* The covariance's solver: the dense reduction for MVG_BA_DENSE, CG
+ * otherwise. */
+static void ba_cov_options(const mvg_ba_options *o, mvg_ba_options *oc)
+{
+    mvg_ba_options def;
+    if (!o) { mvg_ba_options_default(&def); o = &def; }
+    *oc = *o;
+    if (oc->solver != MVG_BA_DENSE) oc->solver = MVG_BA_CG;
+}
+
 mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_options *o,
                                     const mvg_real *x, mvg_real sigma2, mvg_real *cov,
                                     mvg_arena *ws)
 {
-    mvg_ba_options def, oc;
+    mvg_ba_options oc;
     ba_ctx c;
     size_t mark;
     mvg_status st;
     mvg_real g, cost, *out;
-    int i, j, ok, stn;
-    if (!o) { mvg_ba_options_default(&def); o = &def; }
-    oc = *o;
-    oc.solver = MVG_BA_CG;
+    int i, j, ok, stn, m = 0;
+    ba_cov_options(o, &oc);
     if (!cov || !ba_finite(sigma2) || sigma2 < 0) return MVG_EINVAL;
     st = ba_begin(&c, pb, &oc, x, ws, &out, &mark);
     if (st != MVG_OK) return st;
@@ -1490,13 +1509,17 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     if (st == MVG_OK) st = ba_grad(&c, &g);
     if (st == MVG_OK) st = ba_prepare(&c, 0, &ok);         /* undamped */
     if (st == MVG_OK && !ok) st = MVG_ENOTPD;
+    if (st == MVG_OK && c.full) st = ba_dense_factor(&c, &m);
     for (i = 0; i < stn && st == MVG_OK; i++) {             /* column i */
         for (j = 0; j < stn; j++) out[j * stn + i] = 0;
         if (!c.w.fr[i]) continue;                           /* fixed: 0 */
         memset(c.w.rhs, 0, sizeof(mvg_real) * (size_t)c.d.nr);
         c.w.rhs[i] = 1;
-        st = ba_cg_solve(&c, 0, &ok);
-        if (st == MVG_OK && !ok) st = MVG_ENOTPD;
+        if (c.full) ba_dense_back(&c, m);
+        else {
+            st = ba_cg_solve(&c, 0, &ok);
+            if (st == MVG_OK && !ok) st = MVG_ENOTPD;
+        }
         for (j = 0; j < stn && st == MVG_OK; j++)
             out[j * stn + i] = c.w.fr[j] ? sigma2 * c.w.rhs[j] : 0;
     }
@@ -1514,12 +1537,10 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
 size_t mvg_ba_shared_covariance_workspace(const mvg_ba_problem *pb, int n_obs,
                                           const mvg_ba_options *o)
 {
-    mvg_ba_options def, oc;
+    mvg_ba_options oc;
     size_t w;
     int st;
-    if (!o) { mvg_ba_options_default(&def); o = &def; }
-    oc = *o;
-    oc.solver = MVG_BA_CG;
+    ba_cov_options(o, &oc);
     w = mvg_ba_workspace_bound(pb, n_obs, &oc);
     st = pb ? (pb->shared_tan ? pb->shared_tan : pb->shared_dim) : 0;
     if (w == 0 || w == SIZE_MAX || st <= 0) return w == SIZE_MAX ? w : 0;

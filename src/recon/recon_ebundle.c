@@ -163,17 +163,14 @@ static size_t eb_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     return mvg__ba_workspace_for(&pb, no, solver);
 }
 
-/* reduced unknowns for the covariance: free shared + free camera tangent */
-static size_t eb_cov_bytes(int nv, int np)
+/* the covariance's solver options: the dense reduction after a dense (or
+ * CHOLMOD) bundle, matrix-free CG after a CG one (mvg_ba_shared_covariance
+ * takes CHOLMOD as CG; the dense reduced matrix here is 5 + 6 n_views
+ * square, what the dense bundle holds anyway) */
+static void eb_cov_options(const mvg_recon_ebundle_options *o, mvg_ba_options *bo)
 {
-    size_t nr = 5 + 6 * (size_t)nv, s;
-    (void)np;
-    s = mvg_ws_reals(mvg_size_mul(nr, nr));                 /* S */
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(nr, 3))); /* W of one point */
-    s = mvg_size_add(s, mvg_ws_reals(nr));                  /* rhs */
-    s = mvg_size_add(s, mvg_ws_ints(nr + 12 * (size_t)nv)); /* maps, touched */
-    s = mvg_size_add(s, mvg_eig_workspace(5));
-    return s;
+    mvg_ba_options_default(bo);             /* CG to sqrt(eps) / 10 */
+    bo->solver = o->solver == MVG_BA_CG ? MVG_BA_CG : MVG_BA_DENSE;
 }
 
 size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
@@ -199,16 +196,14 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_ints(mvg_size_add((size_t)np + 1, (size_t)no)));
     a = eb_ba_bytes(nv, np, no, o->solver);
     b = 0;
-    if (o->covariance && o->solver == MVG_BA_CG) {
+    if (o->covariance) {
         mvg_ba_problem pb;
         mvg_ba_options bo;
         eb_size_problem(&pb, nv, np, &no);
-        mvg_ba_options_default(&bo);
+        eb_cov_options(o, &bo);
         b = mvg_ba_shared_covariance_workspace(&pb, no, &bo);
         if (b == 0) b = SIZE_MAX;
         if (mvg_eig_workspace(5) > b) b = mvg_eig_workspace(5);
-    } else if (o->covariance) {
-        b = eb_cov_bytes(nv, np);
     }
     return mvg_size_add(s, a > b ? a : b);
 }
@@ -258,20 +253,19 @@ static void eb_cov_report(const eb_ctx *c, const mvg_real cov[25], const int sfr
     rep->cov_ok = 1;
 }
 
-/* The same from the bundle's own problem, matrix-free (MVG_BA_CG: five CG
- * solves on the undamped reduced system, mvg_ba_shared_covariance), in
- * the CG solver's arena. */
-static mvg_status eb_covariance_cg(const eb_ctx *c, const mvg_ba_problem *pb, mvg_real T0,
-                                   mvg_real sigma2, mvg_recon_ebundle_report *rep,
-                                   mvg_arena *ws)
+/* The same from the bundle's own problem (mvg_ba_shared_covariance: the
+ * undamped reduced system, dense or by five CG solves, eb_cov_options). */
+static mvg_status eb_covariance(const eb_ctx *c, const mvg_ba_problem *pb,
+                                const mvg_recon_ebundle_options *o, mvg_real T0,
+                                mvg_real sigma2, mvg_recon_ebundle_report *rep,
+                                mvg_arena *ws)
 {
     mvg_ba_options bo;
     mvg_real full[25], cov[25];
     int sfree[5], ns = 0, k, u;
     mvg_status st;
     for (k = 0; k < 5; k++) sfree[k] = c->fpar[k] ? -1 : ns++;
-    mvg_ba_options_default(&bo);            /* CG to sqrt(eps) / 10 */
-    bo.solver = MVG_BA_CG;
+    eb_cov_options(o, &bo);
     st = mvg_ba_shared_covariance(pb, &bo, c->x, sigma2, full, ws);
     if (st != MVG_OK) return st;
     for (u = 0; u < 25; u++) cov[u] = 0;
@@ -279,112 +273,6 @@ static mvg_status eb_covariance_cg(const eb_ctx *c, const mvg_ba_problem *pb, mv
         for (k = 0; k < 5; k++)
             if (sfree[u] >= 0 && sfree[k] >= 0) cov[5 * sfree[u] + sfree[k]] = full[5 * u + k];
     eb_cov_report(c, cov, sfree, ns, T0, rep, ws);
-    return MVG_OK;
-}
-
-/* K standard deviations: Schur complement of the normal equations over the
- * points, then the shared block of its inverse (Cholesky, 5 solves). */
-static mvg_status eb_covariance(const eb_ctx *c, int n, const mvg_real T0,
-                                const int *tptr, const int *tobs, mvg_real sigma2,
-                                mvg_recon_ebundle_report *rep, mvg_arena *ws)
-{
-    int nv = c->nv, k, j, a, b, ns = 0, nr, *map, *cam_off;
-    int sfree[5];
-    mvg_real *S, *W, *rhs, V[9], Vi[9];
-    size_t mark = mvg_arena_mark(ws);
-    mvg_status st;
-    for (k = 0; k < 5; k++) sfree[k] = c->fpar[k] ? -1 : ns++;
-    map = mvg_arena_ints(ws, 6 * (size_t)nv);
-    cam_off = mvg_arena_ints(ws, (size_t)nv);
-    if (!map || !cam_off) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    nr = ns;
-    for (a = 0; a < nv; a++) {
-        cam_off[a] = -1;
-        for (k = 0; k < 6; k++) map[6 * a + k] = -1;
-        if (c->fcam[a]) continue;
-        for (k = 0; k < 6; k++)
-            if (!c->fpar[5 + 6 * a + k]) map[6 * a + k] = nr++;
-    }
-    S = mvg_arena_reals(ws, (size_t)nr * (size_t)nr);
-    W = mvg_arena_reals(ws, (size_t)nr * 3);
-    rhs = mvg_arena_reals(ws, (size_t)nr);
-    if (!S || !W || !rhs) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    for (k = 0; k < nr * nr; k++) S[k] = 0;
-    for (j = 0; j < c->np; j++) {
-        int l;
-        if (c->fpt[j]) continue;
-        for (k = 0; k < 9; k++) V[k] = 0;
-        for (k = 0; k < nr * 3; k++) W[k] = 0;
-        for (l = tptr[j]; l < tptr[j + 1]; l++) {
-            const mvg_ba_obs *o = &c->bobs[tobs[l]];
-            mvg_real pred[2], Js[10], Jc[12], Jp[6], Ja[2][11];
-            int ia[11], na = 0, r, u, w;
-            eb_project(NULL, 0, o->cam, o->point, c->x, c->x + 5 + 12 * o->cam,
-                       c->x + 5 + 12 * nv + 3 * o->point, pred, Js, Jc, Jp);
-            for (k = 0; k < 5; k++)
-                if (sfree[k] >= 0) {
-                    ia[na] = sfree[k];
-                    Ja[0][na] = Js[k];
-                    Ja[1][na] = Js[5 + k];
-                    na++;
-                }
-            for (k = 0; k < 6; k++)
-                if (map[6 * o->cam + k] >= 0) {
-                    ia[na] = map[6 * o->cam + k];
-                    Ja[0][na] = Jc[k];
-                    Ja[1][na] = Jc[6 + k];
-                    na++;
-                }
-            for (u = 0; u < na; u++)
-                for (w = 0; w < na; w++)
-                    S[(size_t)ia[u] * nr + ia[w]] += Ja[0][u] * Ja[0][w] + Ja[1][u] * Ja[1][w];
-            for (r = 0; r < 3; r++)
-                for (u = 0; u < 3; u++) V[3 * r + u] += Jp[r] * Jp[u] + Jp[3 + r] * Jp[3 + u];
-            for (u = 0; u < na; u++)
-                for (r = 0; r < 3; r++) W[3 * ia[u] + r] += Ja[0][u] * Jp[r] + Ja[1][u] * Jp[3 + r];
-        }
-        if (mvg_inv3(V, Vi) != MVG_OK) continue;      /* an undetermined point */
-        /* S -= W V^-1 W^T over the rows of W that are nonzero */
-        for (a = 0; a < nr; a++) {
-            mvg_real wa[3];
-            if (W[3 * a] == 0 && W[3 * a + 1] == 0 && W[3 * a + 2] == 0) continue;
-            for (k = 0; k < 3; k++)
-                wa[k] = W[3 * a] * Vi[k] + W[3 * a + 1] * Vi[3 + k] + W[3 * a + 2] * Vi[6 + k];
-            for (b = 0; b < nr; b++) {
-                const mvg_real *wb = W + 3 * b;
-                if (wb[0] == 0 && wb[1] == 0 && wb[2] == 0) continue;
-                S[(size_t)a * nr + b] -= wa[0] * wb[0] + wa[1] * wb[1] + wa[2] * wb[2];
-            }
-        }
-    }
-    (void)n;
-    st = mvg_chol_factor(nr, S, nr);
-    if (st != MVG_OK) {
-        mvg_arena_reset(ws, mark);
-        return st;
-    }
-    {
-        mvg_real cov[25];
-        int u;
-        for (u = 0; u < 25; u++) cov[u] = 0;
-        for (u = 0; u < ns; u++) {
-            for (k = 0; k < nr; k++) rhs[k] = k == u ? 1 : 0;
-            st = mvg_chol_solve_factored(nr, 1, S, nr, rhs, 1);
-            if (st != MVG_OK) {
-                mvg_arena_reset(ws, mark);
-                return st;
-            }
-            for (k = 0; k < ns; k++) cov[5 * u + k] = rhs[k] * sigma2;
-        }
-        eb_cov_report(c, cov, sfree, ns, T0, rep, ws);
-    }
-    mvg_arena_reset(ws, mark);
     return MVG_OK;
 }
 
@@ -585,10 +473,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         ss = ss * ss * (mvg_real)n;          /* sum of squares, normalized units */
         r.sigma = dof > 0 ? MVG_M(sqrt)(ss / (mvg_real)dof) / T[0] : 0;
         if (dof > 0) {
-            if (o->solver == MVG_BA_CG)
-                st = eb_covariance_cg(&c, &pb, T[0], ss / (mvg_real)dof, &r, ws);
-            else
-                st = eb_covariance(&c, n, T[0], tptr, tobs, ss / (mvg_real)dof, &r, ws);
+            st = eb_covariance(&c, &pb, o, T[0], ss / (mvg_real)dof, &r, ws);
             if (st == MVG_ENOMEM) {
                 mvg_arena_reset(ws, mark);
                 return st;
