@@ -605,11 +605,12 @@ static void test_shared_manifold(void **state)
             printf("covariance (%s): max error %.3g of the largest entry %.3g\n",
                    sv ? "CG" : "dense", dmax, cmax);
             /* dense: a direct solve, only rounding: 2.5e-12 of the largest
-             * entry measured in double; in float 1.6% (CG 0.23%): the
-             * explicit Schur complement cancels in single precision on
-             * this problem in pixel units (K = 800, 320, 240; the pipeline
-             * normalizes its coordinates first), hence 3e-2.  CG: to
-             * cg_tol. */
+             * entry measured in double; in float 0.16-1.6% (CG 0.23-0.56%),
+             * moving with rounding-level rearrangements of the point
+             * passes: the explicit Schur complement cancels in single
+             * precision on this problem in pixel units (K = 800, 320, 240;
+             * the pipeline normalizes its coordinates first), hence 3e-2.
+             * CG: to cg_tol. */
             for (i = 0; i < 9; i++)
                 assert_near(cc[i], cref[i], (sv ? CG_REL(1e-6, 1e-2) : CG_REL(1e-9, 3e-2)) * cmax);
             for (i = 0; i < 3; i++) assert_true(cc[4 * i] > 0);
