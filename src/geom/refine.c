@@ -44,16 +44,24 @@ mvg_status mvg__lm_small(int np, mvg_real *p, mvg__lm_eval eval, void *ctx,
     while (cost > 0 && r.iterations < o->max_iter) {
         int ok;
         r.iterations++;
-        /* (J^T J + mu diag(J^T J)) d = -J^T r   (Marquardt scaling) */
-        memcpy(A, JtJ, (size_t)(np * np) * sizeof *A);
+        /* (J^T J + mu diag(J^T J)) d = -J^T r   (Marquardt scaling), solved
+         * as (C^-1 J^T J C^-1 + mu I) C d = -C^-1 J^T r with c_i^2 = (J^T J)_ii
+         * (1 for a zero column) so that the factorization's singularity test
+         * does not depend on the units of p (columns of J 1e8 apart in
+         * mvg_recon_p2e) */
         for (i = 0; i < np; i++) {
             mvg_real di = JtJ[i * np + i];
-            A[i * np + i] += mu * (di > 0 ? di : 1) + MVG_REAL_MIN;
-            d[i] = -Jtr[i];
+            q[i] = MVG_M(sqrt)(di > 0 ? di : 1);
+        }
+        for (i = 0; i < np * np; i++) A[i] = JtJ[i] / (q[i / np] * q[i % np]);
+        for (i = 0; i < np; i++) {
+            A[i * np + i] += mu + MVG_REAL_MIN;
+            d[i] = -Jtr[i] / q[i];
         }
         ok = mvg_chol_factor(np, A, np) == MVG_OK &&
              mvg_chol_solve_factored(np, 1, A, np, d, 1) == MVG_OK &&
              mvg_all_finite(d, (size_t)np);
+        for (i = 0; i < np; i++) d[i] /= q[i];
         if (!ok) { mu *= 10; continue; }
         pn = 0; dn = 0;
         for (i = 0; i < np; i++) {

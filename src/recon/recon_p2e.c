@@ -2,8 +2,8 @@
  * (Hartley §7, eqs. (2)-(5)) and the upgrade H = [K^-1 0; v^T 1]. */
 #include <string.h>
 #include "mvg/recon.h"
-#include "mvg/lm.h"
 #include "mvg/qr.h"
+#include "../geom/refine_internal.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
 
@@ -14,10 +14,27 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
     o->max_iter = 200;
 }
 
+/* Eq. (5) by the small dense LM of the geom layer (mvg__lm_small: normal
+ * equations J^T J + mu diag(J^T J), Cholesky; Hartley §4.2).  Its eval
+ * gets the cost and, on request, J^T J and J^T r from a forward-difference
+ * Jacobian (Hartley §4.3: delta_k = max(1e-4 |x_k|, 1e-6), mvg_lm's
+ * defaults).  At most 8 parameters: J is 6(n-1) x 8 in the arena.
+ *
+ * Why the normal equations are adequate here: they square cond(J), but
+ * Cholesky of J^T J (and the Marquardt scaling) is invariant to a diagonal
+ * scaling of the columns in the sense of van der Sluis, so what counts is
+ * the condition of the column-equilibrated J.  At the solution of the test
+ * scenes (tests/recon_scene.h Table 1/2 scenes, the Oxford house) that is
+ * ~1e1..1e3 (docs/bench/p2esmall.md), so cond(J^T J) <= ~1e6 leaves
+ * about 10 digits in double and 1 in float for the step - and the step only
+ * has to descend: the cost is evaluated exactly and a bad step is rejected.
+ * The forward difference itself limits J to ~sqrt(eps) relative accuracy in
+ * any solver. */
 typedef struct p2e_ctx {
     const mvg_projective *pr;
     int flags;
-    int n_free;
+    int n_free, nres;
+    mvg_real *f, *fp, *J;     /* [nres], [nres], [nres x n_free] */
     mvg_arena *ws;
 } p2e_ctx;
 
@@ -81,43 +98,64 @@ static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
     return 0;
 }
 
-static int p2e_func(void *user, const mvg_real *x, mvg_real *f)
+static int p2e_func(const p2e_ctx *c, const mvg_real *x, mvg_real *f)
 {
-    const p2e_ctx *c = (const p2e_ctx *)user;
     mvg_real q[8];
-    int k, n = 6 * mvg__other_views(c->pr);
     p2e_unpack(c, x, q);
-    if (p2e_resid(c->pr, q, f, c->ws)) {
-        /* a singular camera at a trial point: reject the step */
-        for (k = 0; k < n; k++) f[k] = (mvg_real)NAN;
+    return p2e_resid(c->pr, q, f, c->ws);
+}
+
+/* mvg__lm_eval: cost = sum f^2 at x; 1 if a camera is singular there (the
+ * trial step is rejected).  A forward-difference point where a camera is
+ * singular is retried backwards. */
+static int p2e_eval(void *user, const mvg_real *x, mvg_real *cost, mvg_real *JtJ,
+                    mvg_real *Jtr)
+{
+    p2e_ctx *c = (p2e_ctx *)user;
+    mvg_real xt[8], s = 0;
+    int i, j, k, m = c->n_free, n = c->nres;
+    if (p2e_func(c, x, c->f)) return 1;
+    for (i = 0; i < n; i++) s += c->f[i] * c->f[i];
+    if (!isfinite(s)) return 1;
+    *cost = s;
+    if (!JtJ) return 0;
+    memcpy(xt, x, (size_t)m * sizeof *xt);
+    for (j = 0; j < m; j++) {
+        mvg_real h = MVG_M(fabs)(MVG_R(1e-4) * x[j]);
+        if (h < MVG_R(1e-6)) h = MVG_R(1e-6);
+        xt[j] = x[j] + h;
+        if (p2e_func(c, xt, c->fp)) {
+            xt[j] = x[j] - h;
+            if (p2e_func(c, xt, c->fp)) return 1;
+        }
+        h = xt[j] - x[j];                  /* the step actually taken */
+        xt[j] = x[j];
+        for (i = 0; i < n; i++) c->J[i * m + j] = (c->fp[i] - c->f[i]) / h;
+    }
+    if (!mvg_all_finite(c->J, (size_t)n * (size_t)m)) return 1;
+    for (j = 0; j < m; j++) {
+        mvg_real g = 0;
+        for (k = j; k < m; k++) {
+            mvg_real a = 0;
+            for (i = 0; i < n; i++) a += c->J[i * m + j] * c->J[i * m + k];
+            JtJ[j * m + k] = JtJ[k * m + j] = a;
+        }
+        for (i = 0; i < n; i++) g += c->J[i * m + j] * c->f[i];
+        Jtr[j] = g;
     }
     return 0;
 }
 
-static mvg_lm_problem p2e_problem(p2e_ctx *c, int n_views)
+/* arena reals of mvg_recon_p2e besides mvg_rq's scratch: f, fp, J, the LM's */
+static size_t p2e_reals(int nres)
 {
-    mvg_lm_problem p;
-    memset(&p, 0, sizeof p);
-    p.n_params = c->n_free;
-    p.n_resid = 6 * (n_views - 1);
-    p.func = p2e_func;
-    p.user = c;
-    p.weight = MVG_LM_WEIGHT_NONE;
-    return p;
+    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG__LM_SCRATCH(8));
 }
 
 size_t mvg_recon_p2e_workspace(int n_views)
 {
-    p2e_ctx c;
-    mvg_lm_problem p;
     if (n_views < 1) return SIZE_MAX;
-    c.pr = NULL;
-    c.flags = 0;
-    c.n_free = 8;
-    c.ws = NULL;
-    p = p2e_problem(&c, n_views);
-    return mvg_size_add(mvg_size_add(mvg_lm_workspace(&p), mvg_rq_workspace(3)),
-                        mvg_size_add(mvg_ws_reals(8), mvg_ws_reals(6 * (size_t)(n_views - 1))));
+    return mvg_size_add(mvg_ws_reals(p2e_reals(6 * (n_views - 1))), mvg_rq_workspace(3));
 }
 
 static mvg_status p2e_check_k(const mvg_real K[9])
@@ -133,14 +171,13 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
                          mvg_arena *ws)
 {
     mvg_recon_p2e_options od;
-    mvg_lm_options lo;
-    mvg_lm_report lr;
-    mvg_lm_problem p;
+    mvg_refine_options lo;
+    mvg_refine_report lr;
     p2e_ctx c;
-    mvg_real q[8], *x, *f;
+    mvg_real q[8], x[8], *buf;
     size_t mark;
-    int nres, k;
-    mvg_status st, lst;
+    int k;
+    mvg_status st;
 
     if (!pr || !K || !v || !ws) return MVG_EINVAL;
     st = mvg__proj_check(pr);
@@ -157,39 +194,33 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     c.pr = pr;
     c.flags = o->flags;
     c.ws = ws;
+    c.nres = 6 * mvg__other_views(pr);
     mvg__k_to_params(K, q);
     q[5] = v[0]; q[6] = v[1]; q[7] = v[2];
     if (o->flags & MVG_RECON_ZERO_SKEW) q[1] = 0;
     if (o->flags & MVG_RECON_SQUARE_PIXELS) q[0] = q[3];
+    c.n_free = p2e_pack(o->flags, q, x);
 
     mark = mvg_arena_mark(ws);
-    x = mvg_arena_reals(ws, 8);
-    nres = 6 * mvg__other_views(pr);
-    f = mvg_arena_reals(ws, (size_t)nres);
-    if (!x || !f) {
+    buf = mvg_arena_reals(ws, p2e_reals(c.nres));
+    if (!buf || mvg_arena_remaining(ws) < mvg_rq_workspace(3)) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
-    c.n_free = p2e_pack(o->flags, q, x);
-    p = p2e_problem(&c, 1 + mvg__other_views(pr));
-    if (mvg_arena_remaining(ws) < mvg_size_add(mvg_lm_workspace(&p), mvg_rq_workspace(3))) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    if (p2e_resid(pr, q, f, ws)) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ESINGULAR;
-    }
-    mvg_lm_options_default(&lo);
+    c.f = buf;
+    c.fp = c.f + c.nres;
+    c.J = c.fp + c.nres;
+    /* stop at a relative cost drop of 100 eps (mvg_lm's default, Hartley
+     * §4.2); the step test of mvg__lm_small is on the whole |step| against
+     * |x|, dominated by K (~1e3 px) while v may be ~1e-3, hence 100 eps */
+    mvg_refine_options_default(&lo);
     lo.max_iter = o->max_iter;
-    lo.nonfinite_retry = 1;
-    lst = mvg_lm_solve(&p, &lo, x, &lr, ws);
-    if (lst != MVG_OK && lst != MVG_ENOCONV) {
-        mvg_arena_reset(ws, mark);
-        return lst == MVG_ENOMEM ? MVG_ENOMEM : MVG_ENONFINITE;
-    }
-    p2e_unpack(&c, x, q);
+    lo.ftol = MVG_R(100.0) * MVG_EPS;
+    lo.xtol = MVG_R(100.0) * MVG_EPS;
+    st = mvg__lm_small(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
     mvg_arena_reset(ws, mark);
+    if (st != MVG_OK) return MVG_ESINGULAR;   /* singular at the start */
+    p2e_unpack(&c, x, q);
     if (!(q[0] > 0) || !(q[3] > 0)) return MVG_ENONFINITE;
     mvg__k_from_params(q, K);
     for (k = 0; k < 3; k++) v[k] = q[5 + k];
@@ -197,7 +228,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
         rep->initial_cost = lr.initial_cost;
         rep->final_cost = lr.final_cost;
         rep->iterations = lr.iterations;
-        rep->lm_status = lst;
+        rep->lm_status = lr.termination == MVG_REFINE_MAX_ITER ? MVG_ENOCONV : MVG_OK;
     }
     return MVG_OK;
 }
