@@ -5,12 +5,13 @@
 
 P2E_COND := $(BUILD)/tools/p2e_cond
 
-$(P2E_COND): tools/p2e_cond.c src/recon/recon_p2e.c tests/recon_scene.h $(LIB) $(wildcard include/mvg/*.h) | cmocka
+$(P2E_COND): tools/p2e_cond.c src/recon/recon_p2e.c tests/recon_scene.h $(LIB) $(IOLIB) $(wildcard include/mvg/*.h) | cmocka
 	@mkdir -p $(dir $@)
-	$(CC) $(CSTD) -O2 -Wall -Wextra $(SANFLAGS) $(CPPFLAGS) $< $(LIB) -o $@ -lcmocka -lm
+	$(CC) $(CSTD) -O2 -Wall -Wextra $(SANFLAGS) $(CPPFLAGS) $< $(IOLIB) $(LIB) -o $@ -lcmocka -lm
 
 .PHONY: bench-p2e-cond
 bench-p2e-cond: $(P2E_COND)
 	$(P2E_COND)
+	$(P2E_COND) ../shared/data/oxford-house
 
 bench:: bench-p2e-cond

@@ -15,26 +15,32 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
 }
 
 /* Eq. (5) by the small dense LM of the geom layer (mvg__lm_small: normal
- * equations J^T J + mu diag(J^T J), Cholesky; Hartley §4.2).  Its eval
- * gets the cost and, on request, J^T J and J^T r from a forward-difference
- * Jacobian (Hartley §4.3: delta_k = max(1e-4 |x_k|, 1e-6), mvg_lm's
- * defaults).  At most 8 parameters: J is 6(n-1) x 8 in the arena.
+ * equations J^T J + mu diag(J^T J), Jacobi-scaled Cholesky; Hartley §4.2).
+ * Its eval gets the cost and, on request, J^T J and J^T r from a
+ * forward-difference Jacobian (Hartley §4.3: delta_k = max(1e-4 |x_k|,
+ * 1e-6), mvg_lm's defaults).  At most 8 parameters: J is 6(n-1) x 8 in the
+ * arena.  The LM works in y = x / sc (K in units of the start's k_v, v in
+ * units of 1/k_v, sc a power of 2) so that its |step| test weighs every
+ * parameter alike.
  *
- * Why the normal equations are adequate here: they square cond(J), but
- * Cholesky of J^T J (and the Marquardt scaling) is invariant to a diagonal
- * scaling of the columns in the sense of van der Sluis, so what counts is
- * the condition of the column-equilibrated J.  At the solution of the test
- * scenes (tests/recon_scene.h Table 1/2 scenes, the Oxford house) that is
- * ~1e1..1e3 (docs/bench/p2esmall.md), so cond(J^T J) <= ~1e6 leaves
- * about 10 digits in double and 1 in float for the step - and the step only
- * has to descend: the cost is evaluated exactly and a bad step is rejected.
- * The forward difference itself limits J to ~sqrt(eps) relative accuracy in
- * any solver. */
+ * Why the normal equations are adequate here.  They square cond(J), but
+ * the Cholesky of the column-scaled J^T J (what mvg__lm_small factors) is
+ * governed by the condition of the column-equilibrated J (van der Sluis),
+ * not of J.  Measured at the solution (tools/p2e_cond.c, `make
+ * bench-p2e-cond`, docs/bench/p2esmall.md): Table 1 scenes cond(J)
+ * 3e8..3e9 but equilibrated 13..93; Table 2 5e6 and 3..4; the Oxford house
+ * (all 64 calls of the pipeline) 2.4e3 and at most 675.  So the scaled
+ * J^T J has cond <= 5e5: ~1e-10 relative error in the step in double,
+ * <= ~0.05 in float, where the step stays a descent direction and every
+ * step is checked on the exactly evaluated cost (a bad one is rejected).
+ * mvg_lm_solve, used here before, factored the same scaled normal
+ * equations first and fell back to QR only when that Cholesky failed. */
 typedef struct p2e_ctx {
     const mvg_projective *pr;
     int flags;
     int n_free, nres;
     mvg_real *f, *fp, *J;     /* [nres], [nres], [nres x n_free] */
+    mvg_real sc[8];           /* units of the free parameters: x = sc y */
     mvg_arena *ws;
 } p2e_ctx;
 
@@ -105,15 +111,17 @@ static int p2e_func(const p2e_ctx *c, const mvg_real *x, mvg_real *f)
     return p2e_resid(c->pr, q, f, c->ws);
 }
 
-/* mvg__lm_eval: cost = sum f^2 at x; 1 if a camera is singular there (the
- * trial step is rejected).  A forward-difference point where a camera is
- * singular is retried backwards. */
-static int p2e_eval(void *user, const mvg_real *x, mvg_real *cost, mvg_real *JtJ,
+/* mvg__lm_eval in the scaled variables y (x = sc y): cost = sum f^2;
+ * 1 if a camera is singular there (the trial step is rejected).  The
+ * Jacobian is differenced in x with mvg_lm's step rule; a forward point
+ * where a camera is singular is retried backwards. */
+static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ,
                     mvg_real *Jtr)
 {
     p2e_ctx *c = (p2e_ctx *)user;
-    mvg_real xt[8], s = 0;
+    mvg_real x[8], xt[8], s = 0;
     int i, j, k, m = c->n_free, n = c->nres;
+    for (j = 0; j < m; j++) x[j] = c->sc[j] * y[j];
     if (p2e_func(c, x, c->f)) return 1;
     for (i = 0; i < n; i++) s += c->f[i] * c->f[i];
     if (!isfinite(s)) return 1;
@@ -128,7 +136,7 @@ static int p2e_eval(void *user, const mvg_real *x, mvg_real *cost, mvg_real *JtJ
             xt[j] = x[j] - h;
             if (p2e_func(c, xt, c->fp)) return 1;
         }
-        h = xt[j] - x[j];                  /* the step actually taken */
+        h = (xt[j] - x[j]) / c->sc[j];     /* the step actually taken, in y */
         xt[j] = x[j];
         for (i = 0; i < n; i++) c->J[i * m + j] = (c->fp[i] - c->f[i]) / h;
     }
@@ -174,7 +182,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     mvg_refine_options lo;
     mvg_refine_report lr;
     p2e_ctx c;
-    mvg_real q[8], x[8], *buf;
+    mvg_real q[8], x[8], *buf, u;
     size_t mark;
     int k;
     mvg_status st;
@@ -200,6 +208,14 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     if (o->flags & MVG_RECON_ZERO_SKEW) q[1] = 0;
     if (o->flags & MVG_RECON_SQUARE_PIXELS) q[0] = q[3];
     c.n_free = p2e_pack(o->flags, q, x);
+    /* LM in y = x / sc: K's entries in units of the start's k_v, v in
+     * units of 1 / k_v (v^T K X is dimensionless), so that the step test
+     * below weighs every parameter alike; sc a power of 2 (exact) */
+    for (u = 1; u < K[4] && u < MVG_R(1e30); u *= 2) {}
+    for (; u > K[4] && u > MVG_R(1e-30); u /= 2) {}
+    for (k = 0; k < 8; k++) q[k] = k < 5 ? u : 1 / u;
+    p2e_pack(o->flags, q, c.sc);
+    for (k = 0; k < c.n_free; k++) x[k] /= c.sc[k];
 
     mark = mvg_arena_mark(ws);
     buf = mvg_arena_reals(ws, p2e_reals(c.nres));
@@ -210,16 +226,16 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     c.f = buf;
     c.fp = c.f + c.nres;
     c.J = c.fp + c.nres;
-    /* stop at a relative cost drop of 100 eps (mvg_lm's default, Hartley
-     * §4.2); the step test of mvg__lm_small is on the whole |step| against
-     * |x|, dominated by K (~1e3 px) while v may be ~1e-3, hence 100 eps */
+    /* the stop tests of mvg_lm's defaults (Hartley §4.2): relative cost
+     * drop 100 eps, relative step 1e-2 sqrt(eps) (here on |y|) */
     mvg_refine_options_default(&lo);
     lo.max_iter = o->max_iter;
     lo.ftol = MVG_R(100.0) * MVG_EPS;
-    lo.xtol = MVG_R(100.0) * MVG_EPS;
+    lo.xtol = MVG_EPS;
     st = mvg__lm_small(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK) return MVG_ESINGULAR;   /* singular at the start */
+    for (k = 0; k < c.n_free; k++) x[k] *= c.sc[k];
     p2e_unpack(&c, x, q);
     if (!(q[0] > 0) || !(q[3] > 0)) return MVG_ENONFINITE;
     mvg__k_from_params(q, K);
