@@ -226,8 +226,10 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     c.f = buf;
     c.fp = c.f + c.nres;
     c.J = c.fp + c.nres;
-    /* the stop tests of mvg_lm's defaults (Hartley §4.2): relative cost
-     * drop 100 eps, relative step 1e-2 sqrt(eps) (here on |y|) */
+    /* stop at a relative cost drop of 100 eps (mvg_lm's default, Hartley
+     * §4.2) or a step below eps |y|: mvg_lm's 1e-2 sqrt(eps) was per
+     * component, on the whole |y| it stops float runs early (the 100-scene
+     * sweep's K errors grew), so the tail runs until the damping gives up */
     mvg_refine_options_default(&lo);
     lo.max_iter = o->max_iter;
     lo.ftol = MVG_R(100.0) * MVG_EPS;
