@@ -249,14 +249,14 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
 
 typedef struct mvg_recon_p2e_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
-    int max_iter;             /* LM iterations (default 200)                  */
+    int max_iter;             /* LM trial steps, accepted or not (default 200) */
 } mvg_recon_p2e_options;
 
 typedef struct mvg_recon_p2e_report {
     mvg_real initial_cost;    /* sum_i>0 ||alpha_i X_i - I||^2, eq. (5)       */
     mvg_real final_cost;
-    int iterations;
-    mvg_status lm_status;
+    int iterations;           /* trial steps taken (accepted or rejected)     */
+    mvg_status lm_status;     /* MVG_ENOCONV: stopped at max_iter             */
 } mvg_recon_p2e_report;
 
 void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o);
@@ -267,13 +267,17 @@ size_t mvg_recon_p2e_workspace(int n_views);
  * alpha_i so that the squares of its diagonal sum to 3 and det > 0; the
  * residuals are the six upper-triangular entries of alpha_i X_i - I, eq.
  * (5).  8 parameters (fewer with the flags; a constrained entry of the
- * input K is overwritten by its constraint).
+ * input K is overwritten by its constraint).  The LM is the library's small
+ * dense one (normal equations with Jacobi-scaled Cholesky, forward-difference
+ * Jacobian; src/recon/recon_p2e.c says why the normal equations suffice);
+ * a trial step where a camera becomes singular is rejected.
  * @param K, v  in: start (e.g. from stage 3); out: the refined values
  * @return MVG_OK (also when the LM stopped at its iteration limit: see
  *   rep->lm_status); MVG_EINVAL (NULL, bad sizes, NaN, K not upper
- *   triangular with a positive diagonal and K33 = 1); MVG_EDEGENERATE
- *   (fewer than 2 views besides the reference); MVG_ENOMEM; MVG_ENONFINITE
- *   (a camera became singular). */
+ *   triangular with a positive diagonal and K33 = 1, max_iter < 1);
+ *   MVG_EDEGENERATE (fewer than 2 views besides the reference); MVG_ENOMEM;
+ *   MVG_ESINGULAR (a camera singular at the start); MVG_ENONFINITE (the
+ *   result has k_u or k_v <= 0).  K, v untouched unless MVG_OK. */
 mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *o,
                          mvg_real K[9], mvg_real v[3], mvg_recon_p2e_report *rep,
                          mvg_arena *ws);
