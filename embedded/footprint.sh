@@ -153,6 +153,14 @@ else
 fi
 if [ $flash -le 65536 ]; then
     echo "The program is under the 64 KB aim ($flash bytes, $((65536 - flash)) to spare)."
+    gen=$(arm-none-eabi-nm $P | awk '$3 == "mvg_lp_solve" || $3 == "mvg_lm_solve" {print $3}' | tr '\n' ' ')
+    if [ -z "$gen" ]; then
+        echo "It links neither of the library's general solvers: stage 2's two margin LPs go"
+        echo "through the small dual active-set solver mvg_lp_margin (include/mvg/lp_margin.h) instead of"
+        echo "the bounded revised simplex mvg_lp_solve (8.9 KB here), stage 5's LM over (K, v) through"
+        echo "the small normal-equation LM of the geom layer instead of the QR-based mvg_lm_solve"
+        echo "(with its QR least squares, ~4.5 KB); both general solvers stay in the library."
+    fi
 else
     echo "The program is $flash bytes, $((flash - 65536)) above the 64 KB aim; $libmvg_bytes of them are the"
     echo "library's own code, so what remains is in the stages themselves (the largest function is"
@@ -229,7 +237,7 @@ echo "**Small-RAM options** (the minimal program's configuration): both bundle a
 echo "with the matrix-free solver (\`proj.solver = ebundle.solver = MVG_BA_CG\`, include/mvg/ba.h:"
 echo "conjugate gradients on the reduced camera system, Jacobians evaluated again point by"
 echo "point instead of stored, no reduced matrix), K's standard deviations by five CG solves in"
-echo "the same arena (mvg_ba_shared_covariance) instead of a dense (5 + 6 views)^2 system. Run"
+echo "the same arena (mvg_ba_shared_covariance) instead of the dense reduced matrix. Run"
 echo "on QEMU in an arena of exactly the query (probe-cg lines of the probe logs):"
 echo
 echo "| target | 15x50 query | 15x50 high-water | 30x200 query | status | quality | K error | instructions (x default) |"
