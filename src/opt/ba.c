@@ -884,6 +884,16 @@ static void ba_ja_t_add(const ba_ctx *c, const ba_orow *r, const mvg_real u[2],
     if (st) ba_add_t2v(st, r->Js, su, y);
 }
 
+/* z (n) = A y for A n x n. */
+static void ba_matvec(int n, const mvg_real *A, const mvg_real *y, mvg_real *z)
+{
+    int q, i;
+    for (q = 0; q < n; q++) {
+        z[q] = 0;
+        for (i = 0; i < n; i++) z[q] += A[q * n + i] * y[i];
+    }
+}
+
 /* Damped inverse point block Vi = C*_p^-1 = (V_p + lambda D_p)^-1 from
  * accumulated V (pt x pt, undamped; its diagonal is damped in place), and
  * z = Vi y.  0 if not positive definite. */
@@ -891,13 +901,10 @@ static int ba_pt_inv(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_r
                      const mvg_real *y, mvg_real *z)
 {
     const unsigned char *f = c->w.fr + c->d.nr + (size_t)p * c->d.pt;
-    int pt = c->d.pt, q, i;
+    int pt = c->d.pt, q;
     for (q = 0; q < pt; q++) V[q * pt + q] = ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
     if (!ba_small_inv(pt, V, Vi)) return 0;
-    for (q = 0; q < pt; q++) {
-        z[q] = 0;
-        for (i = 0; i < pt; i++) z[q] += Vi[q * pt + i] * y[i];
-    }
+    ba_matvec(pt, Vi, y, z);
     return 1;
 }
 
@@ -908,13 +915,9 @@ static int ba_pt_solve(const ba_ctx *c, int p, mvg_real *V, mvg_real lambda,
                        const mvg_real *y, mvg_real *z)
 {
     mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
-    int pt = c->d.pt, q, i;
+    int pt = c->d.pt;
     if (c->stored) {
-        const mvg_real *Vk = c->w.Vp + (size_t)p * pt * pt;
-        for (q = 0; q < pt; q++) {
-            z[q] = 0;
-            for (i = 0; i < pt; i++) z[q] += Vk[q * pt + i] * y[i];
-        }
+        ba_matvec(pt, c->w.Vp + (size_t)p * pt * pt, y, z);
         return 1;
     }
     return ba_pt_inv(c, p, V, lambda, Vi, y, z);

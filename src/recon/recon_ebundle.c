@@ -140,9 +140,9 @@ static mvg_real eb_rms(const eb_ctx *c, int n)
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
-/* The bundle's problem for the workspace queries: sizes and callbacks,
- * the by-point grouping marked as given (mvg_recon_euclidean_ba gives it) */
-static void eb_size_problem(mvg_ba_problem *pb, int nv, int np, const int *no)
+/* The bundle's problem for the workspace queries: sizes and callbacks
+ * (mvg_ba_solve groups the observations by point itself) */
+static void eb_size_problem(mvg_ba_problem *pb, int nv, int np)
 {
     memset(pb, 0, sizeof *pb);
     pb->n_cams = nv;
@@ -153,13 +153,12 @@ static void eb_size_problem(mvg_ba_problem *pb, int nv, int np, const int *no)
     pb->point_dim = 3;
     pb->project = eb_project;
     pb->plus = eb_plus;
-    pb->point_ptr = pb->point_obs = no;
 }
 
 static size_t eb_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
 {
     mvg_ba_problem pb;
-    eb_size_problem(&pb, nv, np, &no);
+    eb_size_problem(&pb, nv, np);
     return mvg__ba_workspace_for(&pb, no, solver);
 }
 
@@ -193,13 +192,12 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
     s = mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
     s = mvg_size_add(s, mvg_ws_bytes(5 + 6 * (size_t)nv + 3 * (size_t)np));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_add((size_t)np + 1, (size_t)no)));
     a = eb_ba_bytes(nv, np, no, o->solver);
     b = 0;
     if (o->covariance) {
         mvg_ba_problem pb;
         mvg_ba_options bo;
-        eb_size_problem(&pb, nv, np, &no);
+        eb_size_problem(&pb, nv, np);
         eb_cov_options(o, &bo);
         b = mvg_ba_shared_covariance_workspace(&pb, no, &bo);
         if (b == 0) b = SIZE_MAX;
@@ -287,7 +285,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     mvg_ba_report br;
     eb_ctx c;
     mvg_real T[9], Ti[9], Kn[9], far = -1;
-    int *tptr, *tobs, k, j, n, nvo = 0, escale = 0;
+    int k, j, n, nvo = 0, escale = 0;
     size_t mark;
     mvg_status st;
 
@@ -330,9 +328,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)t->n_obs * sizeof(mvg_ba_obs));
     c.fcam = (unsigned char *)mvg_arena_alloc(ws, (size_t)c.nv + (size_t)c.np);
     c.fpar = (unsigned char *)mvg_arena_alloc(ws, 5 + 6 * (size_t)c.nv + 3 * (size_t)c.np);
-    tptr = mvg_arena_ints(ws, (size_t)c.np + 1);
-    tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
-    if (!c.x || !c.bobs || !c.fcam || !c.fpar || !tptr || !tobs) {
+    if (!c.x || !c.bobs || !c.fcam || !c.fpar) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -353,13 +349,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
 
     /* normalized image coordinates: x_n = T x, K_n = T K, in the bundle's
      * observation list (all observations here, compacted below) */
-    for (k = 0; k < t->n_obs; k++) {
-        c.bobs[k].cam = t->obs[k].view;
-        c.bobs[k].point = t->obs[k].track;
-        c.bobs[k].x[0] = t->obs[k].x;
-        c.bobs[k].x[1] = t->obs[k].y;
-    }
-    st = mvg__recon_normalize_obs(c.bobs, t->n_obs, T);
+    st = mvg__recon_normalize_obs(t, c.bobs, T);
     if (st != MVG_OK || mvg_inv3(T, Ti) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st == MVG_OK ? MVG_EDEGENERATE : st;
@@ -433,15 +423,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     r.n_obs_used = n;
     r.scale_view = c.scale_view;
     r.rms_before = eb_rms(&c, n) / T[0];
-    for (k = 0; k <= c.np; k++) tptr[k] = 0;     /* by point: the bundle's */
-    for (k = 0; k < n; k++) tptr[c.bobs[k].point + 1]++;   /* grouping and the */
-    for (k = 0; k < c.np; k++) tptr[k + 1] += tptr[k];     /* covariance's     */
-    for (k = 0; k < n; k++) tobs[tptr[c.bobs[k].point]++] = k;
-    for (k = c.np; k > 0; k--) tptr[k] = tptr[k - 1];
-    tptr[0] = 0;
     eb_problem(&c, n, &pb);
-    pb.point_ptr = tptr;
-    pb.point_obs = tobs;
     mvg_ba_options_default(&bo);
     bo.solver = o->solver;
     bo.cg_tol = MVG_R(1e-3);   /* MVG_BA_CG: inexact LM steps; the same results as the

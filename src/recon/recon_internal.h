@@ -92,9 +92,10 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
  * observations (mvg_ba_workspace_bound).  SIZE_MAX when the query fails
  * or overflows. */
 size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver);
-/* Hartley's normalizing similarity T of the n observations' x, applied to
- * them in place (MVG_OK; MVG_EDEGENERATE: all coincide; MVG_EINVAL). */
-mvg_status mvg__recon_normalize_obs(mvg_ba_obs *obs, int n, mvg_real T[9]);
+/* t's observations as a bundle's list obs [t->n_obs] (cam = view, point =
+ * track), their x normalized by Hartley's similarity T of them all
+ * (MVG_OK; MVG_EDEGENERATE: all coincide; MVG_EINVAL). */
+mvg_status mvg__recon_normalize_obs(const mvg_tracks *t, mvg_ba_obs *obs, mvg_real T[9]);
 /* A pipeline's workspace query against the arena, once the tracks are
  * validated: MVG_EINVAL for a query of 0 (then the options are invalid),
  * MVG_ENOMEM when the arena has less, else MVG_OK. */

@@ -332,16 +332,24 @@ static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
     return cnt[ba * c->nv + bb];
 }
 
-mvg_status mvg__recon_normalize_obs(mvg_ba_obs *obs, int n, mvg_real T[9])
+mvg_status mvg__recon_normalize_obs(const mvg_tracks *t, mvg_ba_obs *obs, mvg_real T[9])
 {
     /* the x of whole mvg_ba_obs records at a stride of sizeof(mvg_ba_obs)
      * reals: a whole number (checked at compile time) */
     typedef char obs_stride_is_whole_reals[sizeof(mvg_ba_obs) % sizeof(mvg_real) == 0 ? 1 : -1];
     const int ld = (int)(sizeof(mvg_ba_obs) / sizeof(mvg_real));
+    int k, n = t->n_obs;
     mvg_real *x0 = n > 0 ? obs[0].x : NULL;
-    mvg_status st = mvg_normalize_2d(n, x0, ld, T);
+    mvg_status st;
     (void)sizeof(obs_stride_is_whole_reals);
-    if (st != MVG_OK) return st == MVG_EDEGENERATE ? MVG_EDEGENERATE : st;
+    for (k = 0; k < n; k++) {
+        obs[k].cam = t->obs[k].view;
+        obs[k].point = t->obs[k].track;
+        obs[k].x[0] = t->obs[k].x;
+        obs[k].x[1] = t->obs[k].y;
+    }
+    st = mvg_normalize_2d(n, x0, ld, T);
+    if (st != MVG_OK) return st;
     return mvg_normalize_apply_2d(T, n, x0, ld, x0, ld);
 }
 
@@ -490,15 +498,8 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     for (k = 0; k < 12 * c.nv + 4 * c.np; k++) c.x[k] = 0;
 
     /* one normalizing similarity for all views (keeps a common K common),
-     * applied in the bundles' observation list (x at a stride of whole
-     * mvg_ba_obs records) */
-    for (k = 0; k < c.no; k++) {
-        c.bobs[k].cam = t->obs[k].view;
-        c.bobs[k].point = t->obs[k].track;
-        c.bobs[k].x[0] = t->obs[k].x;
-        c.bobs[k].x[1] = t->obs[k].y;
-    }
-    st = mvg__recon_normalize_obs(c.bobs, c.no, T);
+     * applied in the bundles' observation list */
+    st = mvg__recon_normalize_obs(t, c.bobs, T);
     if (st != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
