@@ -304,7 +304,7 @@ static void test_noise_linear(void **state)
             need = mvg_recon_projective_workspace(&S.tracks, NULL);
             if (mvg_daq_workspace(MV, MP) > need) need = mvg_daq_workspace(MV, MP);
             tu_arena_open(&ta, need);
-            assert_ok(mvg_recon_projective(&S.tracks, NULL, &pr, &prep, &ta.a));
+            assert_ok(mvg_recon_projective(&S.tracks, NULL, &pr, NULL, &prep, &ta.a));
             out_init(&d, MV, MP);
             assert_ok(mvg_daq_upgrade(&pr, &S.tracks, NULL, &d.r, &rep, &ta.a));
             tu_arena_close(&ta, 0);

@@ -87,7 +87,7 @@ static void test_projective(void **state)
     pr.point_ok = pok;
     need = mvg_recon_projective_workspace(&S.tracks, NULL);
     tu_arena_open(&ta, need);
-    assert_ok(mvg_recon_projective(&S.tracks, NULL, &pr, &rep, &ta.a));
+    assert_ok(mvg_recon_projective(&S.tracks, NULL, &pr, NULL, &rep, &ta.a));
     high = mvg_arena_high_water(&ta.a);
     tu_arena_close(&ta, 0);
     assert_int_equal(rep.n_views_ok, S.n);
@@ -100,7 +100,7 @@ static void test_projective(void **state)
     /* one byte short of what it used: ENOMEM, nothing written */
     tu_arena_open(&ta, high - 1);
     P[0] = 42;
-    assert_status(mvg_recon_projective(&S.tracks, NULL, &pr, &rep, &ta.a), MVG_ENOMEM);
+    assert_status(mvg_recon_projective(&S.tracks, NULL, &pr, NULL, &rep, &ta.a), MVG_ENOMEM);
     assert_near(P[0], 42, 0);
     tu_arena_close(&ta, 0);
 
@@ -113,7 +113,7 @@ static void test_projective(void **state)
     t.obs = sub;
     t.n_obs = n;
     tu_arena_open(&ta, mvg_recon_projective_workspace(&t, NULL));
-    assert_ok(mvg_recon_projective(&t, NULL, &pr, &rep, &ta.a));
+    assert_ok(mvg_recon_projective(&t, NULL, &pr, NULL, &rep, &ta.a));
     tu_arena_close(&ta, 0);
     assert_int_equal(rep.n_views_ok, S.n);
     assert_int_equal(rep.n_points_ok, S.m);
@@ -131,7 +131,7 @@ static void test_projective(void **state)
             po.step_growth = (mvg_real)growth[g];
             po.step_first = g ? 3 : 20;
             tu_arena_open(&ta, mvg_recon_projective_workspace(&t, &po));
-            assert_ok(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a));
+            assert_ok(mvg_recon_projective(&t, &po, &pr, NULL, &rep, &ta.a));
             tu_arena_close(&ta, 0);
             assert_int_equal(rep.n_views_ok, S.n);
             assert_le(proj_rms(&t, &pr), IS_DOUBLE ? 1e-8 : 1e-2);
@@ -139,12 +139,12 @@ static void test_projective(void **state)
         po.step_growth = -1;
         assert_int_equal(mvg_recon_projective_workspace(&t, &po), 0);
         tu_arena_open(&ta, 1024);
-        assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
+        assert_status(mvg_recon_projective(&t, &po, &pr, NULL, &rep, &ta.a), MVG_EINVAL);
         po.step_growth = (mvg_real)NAN;
-        assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
+        assert_status(mvg_recon_projective(&t, &po, &pr, NULL, &rep, &ta.a), MVG_EINVAL);
         po.step_growth = 0;
         po.step_first = 1;
-        assert_status(mvg_recon_projective(&t, &po, &pr, &rep, &ta.a), MVG_EINVAL);
+        assert_status(mvg_recon_projective(&t, &po, &pr, NULL, &rep, &ta.a), MVG_EINVAL);
         tu_arena_close(&ta, 0);
     }
 }

@@ -164,7 +164,7 @@ int main(int argc, char **argv)
                 if (!buf) return 1;
                 mvg_arena_init(&a, buf, need);
                 t0 = now();
-                st = mvg_recon_projective(&sc.tracks, &o, &pr, &rep, &a);
+                st = mvg_recon_projective(&sc.tracks, &o, &pr, NULL, &rep, &a);
                 t1 = now();
                 if (st == MVG_OK)
                     printf(" %9.4f %8.3g %8.3g\n", t1 - t0, rms_against(&pr, xy), rms_against(&pr, xt));

@@ -91,6 +91,25 @@ typedef struct mvg_recon_projective_options {
                                  of 1e-3, inexact LM steps); MVG_BA_CHOLMOD
                                  in CHOLMOD builds (else MVG_EINVAL and a
                                  workspace query of 0)                      */
+    /* Robustness to gross mismatches (a real tracker's tracks). */
+    int robust;               /* nonzero (default): the initial pair by RANSAC
+                                 on F, each new view by RANSAC resection,
+                                 every triangulated point tested, bundles
+                                 with a Cauchy loss, outliers re-tested, a
+                                 last least-squares bundle on the inliers;
+                                 pure rotation and planar scenes named.  0:
+                                 every observation is trusted (the plain
+                                 Hartley §6 stage, as before)               */
+    mvg_real inlier_threshold;/* px: an observation is an inlier when its
+                                 reprojection error is at most this; 0
+                                 (default): automatic, 3.5 times the robust
+                                 noise estimate (noise_px in the report)     */
+    uint64_t seed;            /* of the RANSAC samples (1)                     */
+    int ransac_iter;          /* sample limit of each RANSAC (1000; >= 1)      */
+    mvg_real min_inlier_ratio;/* a view is added only when more than this
+                                 fraction of its observations of
+                                 reconstructed tracks are inliers (0.5: a
+                                 view whose majority disagrees is left out) */
 } mvg_recon_projective_options;
 
 typedef struct mvg_recon_projective_report {
@@ -104,7 +123,27 @@ typedef struct mvg_recon_projective_report {
     mvg_real rms_after;       /*   final bundle, in the input's units (px)     */
     int ba_iterations;        /* of the final bundle                           */
     mvg_status ba_status;
+    /* robust mode (zero otherwise) */
+    int n_outliers;           /* observations marked outliers (of estimated
+                                 views; a left-out view's are not counted)  */
+    mvg_real noise_px;        /* robust estimate of the image noise sigma (px) */
+    mvg_real threshold_px;    /* inlier threshold used (px)                    */
+    int pair_inliers;         /* tracks of the initial pair consistent with F  */
+    int n_views_few_inliers;  /* views left out for too few inliers            */
+    int few_inlier_view;      /* the first of them (-1: none)                  */
+    unsigned degeneracy;      /* MVG_RECON_DEGEN_* bits (then MVG_EDEGENERATE) */
+    mvg_real pair_gric[2];    /* GRIC of F and of H on the initial pair       */
 } mvg_recon_projective_report;
+
+/* Geometry from which no Euclidean reconstruction can be had
+ * (mvg_recon_projective_report.degeneracy, with MVG_EDEGENERATE). */
+#define MVG_RECON_DEGEN_NO_PARALLAX 1u   /* every pair is explained by a
+                                            homography conjugate to a rotation:
+                                            a camera turning about its centre */
+#define MVG_RECON_DEGEN_PLANAR      2u   /* every pair is explained by a
+                                            homography: a planar scene (F, and
+                                            so the projective frame, is not
+                                            determined by the points)         */
 
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o);
 /* An upper bound of the arena bytes mvg_recon_projective needs (SIZE_MAX on
@@ -136,8 +175,8 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
  *   tracks, or its F is degenerate); MVG_ENOMEM; an error of the final
  *   bundle other than MVG_ENOCONV. */
 mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
-                                mvg_projective *out, mvg_recon_projective_report *rep,
-                                mvg_arena *ws);
+                                mvg_projective *out, unsigned char *inlier,
+                                mvg_recon_projective_report *rep, mvg_arena *ws);
 
 /* ------------------------------------------------- stage 3: K from v (§8) */
 
@@ -424,6 +463,17 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
 #define MVG_RECON_W_SIGN_CONFLICT 0x100u  /* observations disagree with cheirality
                                              (outliers or heavy noise)               */
 #define MVG_RECON_W_NO_CONV       0x200u  /* a bundle adjustment hit its limit         */
+#define MVG_RECON_W_OUTLIERS      0x400u  /* observations rejected as mismatches
+                                             (n_outliers, obs_inlier)              */
+#define MVG_RECON_W_FEW_INLIERS   0x800u  /* a view left out: too few of its
+                                             observations are inliers              */
+#define MVG_RECON_W_NO_PARALLAX  0x1000u  /* pure rotation: no depth in any pair
+                                             (returned with MVG_EDEGENERATE)       */
+#define MVG_RECON_W_PLANAR       0x2000u  /* planar scene: F undetermined
+                                             (returned with MVG_EDEGENERATE)       */
+#define MVG_RECON_W_COLLINEAR    0x4000u  /* the camera centres lie on one line:
+                                             the translation direction is common,
+                                             depth along it and K weakly fixed     */
 
 /* Static English text of one warning bit (never NULL). */
 const char *mvg_reconstruct_warning_text(unsigned bit);
@@ -479,6 +529,16 @@ typedef struct mvg_reconstruct_result {
     mvg_real rms;             /* out: overall RMS (px) of sqrt(dx^2 + dy^2)   */
     int ref_view;             /* out: the view with R = I, t = 0 (the first
                                  estimated view)                             */
+    /* Robust mode's verdicts (options.proj.robust). */
+    unsigned char *obs_inlier;/* [n_obs] 1 = the observation is an inlier of
+                                 the final model, 0 = an outlier or one of a
+                                 view or track not estimated (may be NULL)   */
+    int *view_inliers;        /* [n] inlier observations per view (may be
+                                 NULL); outliers = the view's count - this  */
+    int n_outliers;           /* out: observations of estimated views and
+                                 points that are outliers                    */
+    mvg_real noise_px;        /* out: robust noise estimate (px)             */
+    mvg_real threshold_px;    /* out: inlier threshold used (px)             */
 } mvg_reconstruct_result;
 
 typedef struct mvg_reconstruct_report {
@@ -505,6 +565,18 @@ typedef struct mvg_reconstruct_report {
     unsigned k_weak;          /* bits 0..4: k_u, s, p_u, k_v, p_v weakly
                                  determined (relative std. dev. > 5%, or the
                                  weak correlation direction)                 */
+    int n_outliers;           /* observations marked outliers in the result   */
+    int n_readmitted;         /* outliers of stage 1 that fitted the final
+                                 model and were taken back                   */
+    mvg_real noise_px;        /* robust noise estimate (px)                    */
+    mvg_real threshold_px;    /* inlier threshold used (px)                    */
+    mvg_real centre_line_ratio;/* second / first singular value of the
+                                 centred camera centres (W_COLLINEAR below
+                                 0.02)                                        */
+    int outliers_as_missing;  /* factorization route: outliers were removed
+                                 as missing data and the sequential stage-1
+                                 reconstruction used instead of
+                                 factorization                               */
 } mvg_reconstruct_report;
 
 void mvg_reconstruct_options_default(mvg_reconstruct_options *o);

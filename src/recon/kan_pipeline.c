@@ -171,7 +171,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         r.fact.history_cap = 0;
         st = mvg_projfact(t, &fo, &pr, &r.fact, ws);
     } else {
-        st = mvg_recon_projective(t, &o->seq, &pr, &r.seq, ws);
+        st = mvg_recon_projective(t, &o->seq, &pr, NULL, &r.seq, ws);
     }
     r.proj_status = st;
     if (st != MVG_OK && st != MVG_ENOCONV) goto fail;

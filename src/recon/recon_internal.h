@@ -104,4 +104,29 @@ mvg_status mvg__recon_arena_check(size_t need, const mvg_arena *ws);
  * in MVG_WITH_CHOLMOD builds). */
 int mvg__ba_solver_ok(mvg_ba_solver s);
 
+
+/* The robust verdicts through the later stages (recon_inliers.c).
+ * mvg__recon_filter: ti = the observations of t with inl[k] (buf: n_obs
+ * mvg_obs; same views and tracks).  mvg__recon_readmit: inl[k] = view and
+ * point estimated, the point in front of the camera and reprojected within
+ * *thr_px (unless fixed raised to 3.5 sigma of the current inliers'
+ * residuals under e, written back); points left with fewer than two
+ * inliers lose point_ok (cnt: n_tracks ints of scratch); *changed = the
+ * number of changes; scratch mvg__recon_readmit_workspace(n_obs) bytes;
+ * MVG_OK or MVG_ENOMEM (nothing changed).
+ * mvg__recon_inlier_out: res->obs_inlier, view_inliers (when given) and
+ * n_outliers (observations of an estimated view and point that are not
+ * inliers; inl NULL: all are).  mvg__recon_centre_line_ratio: second /
+ * first singular value of the centred camera centres of the estimated
+ * views (0 for fewer than 3), scratch mvg__recon_centre_line_workspace(). */
+void mvg__recon_filter(const mvg_tracks *t, const unsigned char *inl, mvg_obs *buf,
+                       mvg_tracks *ti);
+size_t mvg__recon_readmit_workspace(int n_obs);
+mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *thr_px, int fixed,
+                              int *cnt, unsigned char *inl, int *changed, mvg_arena *ws);
+void mvg__recon_inlier_out(const mvg_tracks *t, const mvg_euclidean *e, const unsigned char *inl,
+                           mvg_reconstruct_result *res);
+size_t mvg__recon_centre_line_workspace(void);
+mvg_real mvg__recon_centre_line_ratio(const mvg_euclidean *e, mvg_arena *ws);
+
 #endif

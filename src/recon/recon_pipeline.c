@@ -19,6 +19,11 @@ const char *mvg_reconstruct_warning_text(unsigned bit)
     case MVG_RECON_W_KINF_ILL: return "the K-from-plane system (Hartley §8) has a second near-null direction: K = C^(1/2) is not determined by the motions";
     case MVG_RECON_W_SIGN_CONFLICT: return "some observations contradict the cheirality of the others (outliers or heavy noise)";
     case MVG_RECON_W_NO_CONV: return "a bundle adjustment stopped at its iteration limit";
+    case MVG_RECON_W_OUTLIERS: return "some observations are gross mismatches: they were rejected as outliers (n_outliers, obs_inlier)";
+    case MVG_RECON_W_FEW_INLIERS: return "a view was left out: too few of its observations agree with the reconstruction";
+    case MVG_RECON_W_NO_PARALLAX: return "no parallax: a homography conjugate to a rotation explains every pair of views (a camera turning about its centre), so no depth and no Euclidean reconstruction can be had";
+    case MVG_RECON_W_PLANAR: return "planar scene: a homography explains every pair of views, so F and the projective reconstruction are not determined by the points";
+    case MVG_RECON_W_COLLINEAR: return "the camera centres lie on one line: depth along it and the calibration are weakly determined";
     default: return "unknown warning";
     }
 }
@@ -82,6 +87,10 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     np = t->n_tracks;
     no = t->n_obs;
     s = pl_arrays(nv, np);
+    if (o->proj.robust)                   /* inl, cnt, the inliers' list */
+        s = mvg_size_add(s, mvg_size_add(mvg_ws_bytes((size_t)no),
+                         mvg_size_add(mvg_ws_ints((size_t)np),
+                                      mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_obs))))));
     a = mvg_recon_projective_workspace(t, &o->proj);
     if (a == 0) return 0;
     b = mvg_recon_quasi_affine_workspace(nv, np, no);
@@ -95,6 +104,12 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     if (b > a) a = b;
     b = mvg_size_add(mvg_recon_upgrade_workspace(), mvg_recon_k_from_plane_workspace(nv));
     if (b > a) a = b;
+    b = mvg__recon_centre_line_workspace();
+    if (b > a) a = b;
+    if (o->proj.robust) {
+        b = mvg__recon_readmit_workspace(no);
+        if (b > a) a = b;
+    }
     b = mvg_size_add(mvg_size_add(mvg_ws_reals(mvg_size_mul(3, (size_t)np)),
                                   mvg__recon_retri_workspace(nv)), pl_by_track_bytes(np, no));
     if (b > a) a = b;
@@ -379,7 +394,11 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     mvg_recon_ebundle_options eo;
     mvg_recon_kinf_info kinf;
     mvg_real v0[3], v[3], K[9], Kk[9], Ni[9], *dmax;
-    int *vc, *tptr, *tobs, nv, np, k, j, ref = -1, nax = 0;
+    int *vc, *tptr, *tobs, nv, np, k, j, ref = -1, nax = 0, *icnt = NULL;
+    const mvg_tracks *tu = t;     /* the observations stages 2-6 see */
+    mvg_tracks ti;
+    unsigned char *inl = NULL;    /* robust: stage 1's verdicts, then the final ones */
+    mvg_obs *iobs = NULL;
     size_t mark;
     mvg_status st;
 
@@ -430,8 +449,13 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
     pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
     vc = mvg_arena_ints(ws, 2 * (size_t)nv);
+    if (o->proj.robust) {
+        inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)t->n_obs + 1);
+        icnt = mvg_arena_ints(ws, (size_t)np + 1);
+        iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)t->n_obs + 1) * sizeof(mvg_obs));
+    }
     if (!pr.P || !pr.X || !eu.R || !eu.t || !eu.X || !eb.R || !eb.t || !eb.X || !eb.view_ok ||
-        !pr.view_ok || !pr.point_ok || !vc) {
+        !pr.view_ok || !pr.point_ok || !vc || (o->proj.robust && (!inl || !icnt || !iobs))) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -473,20 +497,31 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
 
     /* ---- stage 1 */
     if (pl_stage(o, &r, 1)) { st = MVG_ECALLBACK; goto fail; }
-    st = mvg_recon_projective(t, &o->proj, &pr, &r.proj, ws);
+    st = mvg_recon_projective(t, &o->proj, &pr, inl, &r.proj, ws);
+    if (r.proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r.warnings |= MVG_RECON_W_NO_PARALLAX;
+    if (r.proj.degeneracy & MVG_RECON_DEGEN_PLANAR) r.warnings |= MVG_RECON_W_PLANAR;
     if (st != MVG_OK) goto fail;
     if (r.proj.n_views_ok < nv) r.warnings |= MVG_RECON_W_VIEW_LEFT_OUT;
+    if (r.proj.n_views_few_inliers > 0) r.warnings |= MVG_RECON_W_FEW_INLIERS;
+    r.noise_px = r.proj.noise_px;
+    r.threshold_px = r.proj.threshold_px;
+    if (inl && r.proj.n_outliers > 0) {
+        /* stages 2-6 on the inliers only (Hartley's stages assume every
+         * observation true) */
+        mvg__recon_filter(t, inl, iobs, &ti);
+        tu = &ti;
+    }
     if (r.proj.n_views_ok < 3) {
         r.warnings |= MVG_RECON_W_FEW_VIEWS;
         st = MVG_EDEGENERATE;
         goto fail;
     }
     if (r.proj.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
-    mvg__recon_normalize(t, &pr, Ni);
+    mvg__recon_normalize(tu, &pr, Ni);
 
     /* ---- stage 2 */
     if (pl_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
-    st = mvg_recon_quasi_affine(t, &pr, v0, &r.cheiral, ws);
+    st = mvg_recon_quasi_affine(tu, &pr, v0, &r.cheiral, ws);
     if (st != MVG_OK) goto fail;
     if (r.cheiral.n_sign_conflicts > 0) r.warnings |= MVG_RECON_W_SIGN_CONFLICT;
 
@@ -505,7 +540,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         for (sg = 0; sg < 2; sg++) {
             mvg_status s2;
             if (!r.cheiral.feasible[sg]) continue;
-            s2 = mvg_recon_search(t, &pr, r.cheiral.v[sg], &so, Kc, vcand, &sr, ws);
+            s2 = mvg_recon_search(tu, &pr, r.cheiral.v[sg], &so, Kc, vcand, &sr, ws);
             if (s2 == MVG_ENOMEM) { st = s2; goto fail; }
             if (s2 == MVG_OK && (!found || sr.best_cost < r.search.best_cost)) {
                 r.search = sr;
@@ -557,7 +592,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
             if (dup) continue;
             used[nused++] = ci;
             if (pl_stage(o, &r, 5)) { st = MVG_ECALLBACK; goto fail; }
-            st = mvg_recon_upgrade(t, &pr, cK[ci], cv[ci], &eu, ws);
+            st = mvg_recon_upgrade(tu, &pr, cK[ci], cv[ci], &eu, ws);
             if (st == MVG_ENOMEM) goto fail;
             if (st != MVG_OK) continue;
             mvg__recon_denormalize_k(Ni, eu.K);          /* R, t, X are the same */
@@ -566,24 +601,24 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                 mvg_euclidean e5 = eu;
                 e5.X = mvg_arena_reals(ws, 3 * (size_t)np);
                 tptr = mvg_arena_ints(ws, (size_t)np + 1);
-                tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
-                if (tptr && tobs) mvg__recon_by_track(t, tptr, tobs);
+                tobs = mvg_arena_ints(ws, (size_t)tu->n_obs);
+                if (tptr && tobs) mvg__recon_by_track(tu, tptr, tobs);
                 if (!e5.X || !tptr || !tobs ||
-                    mvg__recon_retriangulate(t, tptr, tobs, &eu, e5.X, ws) != MVG_OK)
+                    mvg__recon_retriangulate(tu, tptr, tobs, &eu, e5.X, ws) != MVG_OK)
                     e5.X = eu.X;
-                rms5 = pl_rms(t, &e5, NULL, NULL);
+                rms5 = pl_rms(tu, &e5, NULL, NULL);
                 mvg_arena_reset(ws, m5);
             }
-            rms6 = pl_rms(t, &eu, NULL, NULL);
+            rms6 = pl_rms(tu, &eu, NULL, NULL);
             memset(&er, 0, sizeof er);
             if (o->run_bundle) {
                 if (pl_stage(o, &r, 6)) { st = MVG_ECALLBACK; goto fail; }
                 eo = o->ebundle;
                 eo.flags = o->flags;
-                st = mvg_recon_euclidean_ba(t, &eo, &eu, &er, ws);
+                st = mvg_recon_euclidean_ba(tu, &eo, &eu, &er, ws);
                 if (st == MVG_ENOMEM) goto fail;
                 if (st != MVG_OK) continue;
-                rms6 = pl_rms(t, &eu, NULL, NULL);
+                rms6 = pl_rms(tu, &eu, NULL, NULL);
             }
             if (!have || rms6 < best_rms) {
                 best_rms = rms6;
@@ -606,6 +641,35 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
             if (st == MVG_OK) st = MVG_ENOTPD;
             goto fail;
         }
+    }
+    if (inl) {
+        /* outliers of stage 1 that fit the final model come back, points
+         * behind a camera go; the bundle again on the new set (twice at
+         * most): the result is the ML estimate of the inliers it lists */
+        int round;
+        int n1 = 0;
+        for (k = 0; k < t->n_obs; k++) n1 += inl[k];
+        for (round = 0; round < 2; round++) {
+            mvg_recon_ebundle_report er;
+            int ch;
+            st = mvg__recon_readmit(t, &eb, &r.threshold_px, o->proj.inlier_threshold > 0, icnt, inl,
+                                    &ch, ws);
+            if (st != MVG_OK) goto fail;
+            if (!ch || !o->run_bundle) break;
+            mvg__recon_filter(t, inl, iobs, &ti);
+            tu = &ti;
+            eo = o->ebundle;
+            eo.flags = o->flags;
+            memset(&er, 0, sizeof er);
+            st = mvg_recon_euclidean_ba(tu, &eo, &eb, &er, ws);
+            if (st == MVG_ENOMEM) goto fail;
+            if (st != MVG_OK) break;
+            r.ebundle = er;
+            r.rms_stage6 = pl_rms(tu, &eb, NULL, NULL);
+        }
+        st = MVG_OK;
+        for (k = 0; k < t->n_obs; k++) r.n_readmitted += inl[k];
+        r.n_readmitted = r.n_readmitted > n1 ? r.n_readmitted - n1 : 0;
     }
     if (r.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
     st = mvg_recon_k_from_plane(&pr, v, Kk, &kinf, ws);
@@ -637,8 +701,16 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         if (r.k_weak) r.warnings |= MVG_RECON_W_WEAK_K;
     }
 
+    r.centre_line_ratio = mvg__recon_centre_line_ratio(&eu, ws);
+    if (r.centre_line_ratio < MVG_R(0.02)) r.warnings |= MVG_RECON_W_COLLINEAR;
+
     /* ---- outputs */
-    mvg__recon_result_out(t, &eu, &r.ebundle, ref, res, vc);
+    mvg__recon_result_out(tu, &eu, &r.ebundle, ref, res, vc);
+    mvg__recon_inlier_out(t, &eu, inl, res);
+    res->noise_px = r.noise_px;
+    res->threshold_px = r.threshold_px;
+    r.n_outliers = res->n_outliers;
+    if (r.n_outliers > 0) r.warnings |= MVG_RECON_W_OUTLIERS;
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;

@@ -9,6 +9,7 @@
 #include "mvg/svd.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
+#include "recon_proj.h"
 
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
 {
@@ -22,6 +23,11 @@ void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
     o->step_growth = MVG_R(0.2);
     o->max_ray_ratio = MVG_R(0.1);
     o->solver = MVG_BA_DENSE;
+    o->robust = 1;
+    o->inlier_threshold = 0;
+    o->seed = 1;
+    o->ransac_iter = 1000;
+    o->min_inlier_ratio = MVG_R(0.5);
 }
 
 static mvg_status proj_opts_check(const mvg_recon_projective_options *o)
@@ -29,7 +35,9 @@ static mvg_status proj_opts_check(const mvg_recon_projective_options *o)
     if (o->min_shared < 8 || o->min_resection < 6 || o->pair_iter < 0 || o->step_iter < 0 ||
         o->final_iter < 0 || !isfinite(o->max_ray_ratio) || !(o->max_ray_ratio > 0) ||
         o->step_first < 2 || !isfinite(o->step_growth) || o->step_growth < 0 ||
-        !mvg__ba_solver_ok(o->solver))
+        !mvg__ba_solver_ok(o->solver) || !isfinite(o->inlier_threshold) ||
+        o->inlier_threshold < 0 || o->ransac_iter < 1 || !isfinite(o->min_inlier_ratio) ||
+        o->min_inlier_ratio < 0 || o->min_inlier_ratio >= 1)
         return MVG_EINVAL;
     return MVG_OK;
 }
@@ -109,34 +117,18 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
 
 /* --------------------------------------------------- projective bundle */
 
-typedef struct proj_ctx {
-    const mvg_tracks *t;
-    int nv, np, no;
-    int *vptr, *vobs;           /* observations by view (CSR)     */
-    int *tptr, *tobs;           /* observations by track (CSR)    */
-    mvg_real *x;                /* [12 nv | 4 np] BA parameters   */
-    unsigned char *vok, *pok, *vfail;
-    mvg_ba_obs *bobs;           /* [no] observation k, normalized (the
-                                   bundles' list: inactive ones predict
-                                   themselves, see proj_project)  */
-    unsigned char *fcam, *fpt;
-    const mvg_real **Ps;        /* [nv] camera pointers           */
-    int ref;
-    mvg_ba_solver solver;       /* of the bundles                 */
-    mvg_arena *ws;
-} proj_ctx;
-
 /* u = (P X)_{1,2} / (P X)_3; NaN on the principal plane (a rejected step) */
-static int proj_project(void *user, int k, int cam, int pt, const mvg_real *shared,
-                        const mvg_real *P, const mvg_real *X, mvg_real pred[2],
-                        mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+int mvg__proj_project(void *user, int k, int cam, int pt, const mvg_real *shared,
+                      const mvg_real *P, const mvg_real *X, mvg_real pred[2],
+                      mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
 {
     mvg_real y[3];
     int r, c;
     const proj_ctx *ctx = (const proj_ctx *)user;
     (void)shared; (void)Js;
-    if (ctx && (!ctx->vok[cam] || !ctx->pok[pt])) {
-        /* an observation of a view or track not (yet) estimated: zero
+    if (ctx && (!ctx->vok[cam] || !ctx->pok[pt] || (ctx->act && !ctx->act[k]))) {
+        /* an observation of a view or track not (yet) estimated, or one
+         * rejected as an outlier: zero
          * residual, zero Jacobian - it adds exactly nothing to the bundle,
          * so the bundles take the whole list and no copy of the active
          * part is made */
@@ -178,7 +170,7 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->point_dim = 4;
     pb->n_obs = n_obs;
     pb->obs = c->bobs;
-    pb->project = proj_project;
+    pb->project = mvg__proj_project;
     pb->user = c;
     pb->fixed_cams = c->fcam;
     pb->fixed_points = c->fpt;
@@ -203,8 +195,8 @@ static mvg_real proj_rms(const proj_ctx *c)
     for (k = 0; k < c->no; k++) {
         const mvg_obs *o = &c->t->obs[k];
         mvg_real pred[2], d0, d1;
-        if (!c->vok[o->view] || !c->pok[o->track]) continue;
-        proj_project(NULL, k, 0, 0, NULL, c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track,
+        if (!c->vok[o->view] || !c->pok[o->track] || (c->act && !c->act[k])) continue;
+        mvg__proj_project(NULL, k, 0, 0, NULL, c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track,
                      pred, NULL, NULL, NULL);
         d0 = pred[0] - c->bobs[k].x[0];
         d1 = pred[1] - c->bobs[k].x[1];
@@ -230,6 +222,11 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
                                   dense solve on the 100-scene sweep (footprint.md) */
     bo.max_iter = max_iter;
     bo.ftol = ftol;
+    if (c->act && c->loss != MVG_BA_LOSS_NONE) {
+        /* Cauchy at a = 2.385 sigma (95% efficiency at the Gaussian) */
+        bo.loss = c->loss;
+        bo.loss_scale = c->thr * (MVG_R(2.385) / MVG_R(3.5));
+    }
     st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
     if (rep) *rep = r;
     if (st == MVG_ENOCONV) st = MVG_OK;
@@ -379,7 +376,7 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.n_points = np;
     pb.cam_dim = 12;
     pb.point_dim = 4;
-    pb.project = proj_project;
+    pb.project = mvg__proj_project;
     pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
     return mvg__ba_workspace_for(&pb, no, solver);
 }
@@ -416,6 +413,7 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)np)));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)nv, sizeof(mvg_real *))));
+    if (o->robust) s = mvg_size_add(s, mvg_ws_bytes((size_t)no));          /* act */
     /* the largest of the steps' scratch */
     a = proj_ba_bytes(nv, np, no, o->solver);
     b = mvg_size_add(mvg_fundamental_8pt_workspace((int)mv), mvg_fundamental_cameras_workspace());
@@ -429,14 +427,59 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
     b = mvg_size_add(mvg__tri_h_workspace(nv),
                      mvg_ws_reals(mvg_size_mul(2, (size_t)(nv < no ? nv : no))));
     if (b > a) a = b;
+    if (o->robust) {
+        b = mvg__proj_pair_robust_workspace(nv, np, no);
+        if (b > a) a = b;
+        b = mvg__proj_resect_robust_workspace(nv, np, no);
+        if (b > a) a = b;
+        b = mvg__proj_tri_robust_workspace(nv);
+        if (b > a) a = b;
+        b = mvg_ws_reals((size_t)(no > 0 ? no : 1));                       /* scale */
+        if (b > a) a = b;
+        b = mvg_size_add(mvg_ws_bytes((size_t)nv + (size_t)np), mvg__proj_tri_robust_workspace(nv));
+        if (b > a) a = b;                                                /* signs */
+    }
     s = mvg_size_add(s, a);
     b = mvg_tracks_validate_workspace(nv, np, no);   /* released before the rest */
     return b > s ? b : s;
 }
 
+/* the robust bundle, then noise, threshold and every observation again */
+static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_real max_ratio,
+                                     int sign, mvg_ba_report *rep, int *changed)
+{
+    mvg_status st = proj_bundle(c, iter, ftol, rep);
+    *changed = 0;
+    if (st != MVG_OK) return st;
+    st = mvg__proj_scale(c);
+    if (st == MVG_OK) st = mvg__proj_retest(c, max_ratio, sign, changed);
+    return st;
+}
+
+/* the last bundles of the robust route: robust, outliers re-tested (the
+ * cheirality signs too), then least squares on the inliers until their set
+ * stops changing (at most three rounds): the ML estimate of the inliers */
+static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_options *o,
+                                    mvg_ba_report *br)
+{
+    int changed, round;
+    mvg_status st;
+    c->loss = MVG_BA_LOSS_CAUCHY;
+    st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-8), o->max_ray_ratio, 1, br, &changed);
+    if (st != MVG_OK) return st;
+    c->loss = MVG_BA_LOSS_NONE;
+    for (round = 0; round < 3; round++) {
+        st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-12), o->max_ray_ratio, round == 0, br,
+                                &changed);
+        if (st != MVG_OK || !changed) break;
+    }
+    if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, MVG_R(1e-12), br);
+    return st;
+}
+
 mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
-                                mvg_projective *out, mvg_recon_projective_report *rep,
-                                mvg_arena *ws)
+                                mvg_projective *out, unsigned char *inlier,
+                                mvg_recon_projective_report *rep, mvg_arena *ws)
 {
     mvg_recon_projective_options od;
     mvg_recon_projective_report r;
@@ -466,6 +509,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
     r.first_failed_view = -1;
+    r.few_inlier_view = -1;
     c.t = t;
     c.nv = t->n_views;
     c.np = t->n_tracks;
@@ -482,11 +526,12 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.pok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)c.np);
     c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)c.no * sizeof(mvg_ba_obs));
     c.Ps = (const mvg_real **)mvg_arena_alloc(ws, (size_t)c.nv * sizeof(mvg_real *));
+    if (o->robust) c.act = (unsigned char *)mvg_arena_alloc(ws, (size_t)(c.no > 0 ? c.no : 1));
     mpair = mvg_arena_mark(ws);       /* the pair's tables, released after it */
-    cnt = mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
-    disp = mvg_arena_reals(ws, 2 * (size_t)c.np);
+    cnt = o->robust ? NULL : mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
+    disp = o->robust ? NULL : mvg_arena_reals(ws, 2 * (size_t)c.np);
     if (!c.vptr || !c.vobs || !c.tptr || !c.tobs || !c.x || !c.vok || !c.pok ||
-        !c.bobs || !c.Ps || !cnt || !disp) {
+        !c.bobs || !c.Ps || (o->robust ? !c.act : (!cnt || !disp))) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -508,43 +553,71 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     mvg__recon_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
 
     /* ---- initial pair (§6) */
-    nshared = proj_pair(&c, &a, &b, cnt, disp);
-    r.pair[0] = a;
-    r.pair[1] = b;
-    r.pair_shared = nshared;
-    if (nshared < o->min_shared) {
-        mvg_arena_reset(ws, mark);
-        if (rep) *rep = r;
-        return MVG_EDEGENERATE;
+    if (o->robust) {
+        unsigned degen = 0;
+        for (k = 0; k < c.no; k++) c.act[k] = 1;
+        mvg_rng_seed(&c.rng, o->seed);
+        c.ransac_iter = o->ransac_iter;
+        c.min_inlier_ratio = o->min_inlier_ratio;
+        c.floor = MVG_R(1e4) * MVG_EPS;
+        c.loss = MVG_BA_LOSS_CAUCHY;
+        c.thr_fixed = o->inlier_threshold > 0;
+        c.thr = c.thr_fixed ? o->inlier_threshold * T[0] : MVG_R(0.01);
+        st = mvg__proj_pair_robust(&c, o->min_shared, &a, &b, F, &r, &degen);
+        if (st != MVG_OK) {
+            mvg_arena_reset(ws, mark);
+            return st;
+        }
+        r.pair[0] = a;
+        r.pair[1] = b;
+        r.degeneracy = degen;
+        nshared = a < 0 ? 0 : r.pair_inliers;
+        if (a < 0) {
+            mvg_arena_reset(ws, mark);
+            if (rep) *rep = r;
+            return MVG_EDEGENERATE;
+        }
+        c.ref = a;
+        st = mvg_fundamental_cameras(F, P1, P2, ws);
+    } else {
+        nshared = proj_pair(&c, &a, &b, cnt, disp);
+        r.pair[0] = a;
+        r.pair[1] = b;
+        r.pair_shared = nshared;
+        if (nshared < o->min_shared) {
+            mvg_arena_reset(ws, mark);
+            if (rep) *rep = r;
+            return MVG_EDEGENERATE;
+        }
+        c.ref = a;
+        m2 = mvg_arena_mark(ws);
+        x1 = mvg_arena_reals(ws, 2 * (size_t)nshared);
+        x2 = mvg_arena_reals(ws, 2 * (size_t)nshared);
+        if (!x1 || !x2) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOMEM;
+        }
+        for (j = 0; j < c.np; j++) c.fpt[j] = 0;
+        for (k = c.vptr[b]; k < c.vptr[b + 1]; k++) {
+            int o2 = c.vobs[k], tr = t->obs[o2].track;
+            c.fpt[tr] = 1;
+            disp[2 * tr] = c.bobs[o2].x[0];
+            disp[2 * tr + 1] = c.bobs[o2].x[1];
+        }
+        j = 0;
+        for (k = c.vptr[a]; k < c.vptr[a + 1]; k++) {
+            int o2 = c.vobs[k], tr = t->obs[o2].track;
+            if (!c.fpt[tr]) continue;
+            x1[2 * j] = c.bobs[o2].x[0];
+            x1[2 * j + 1] = c.bobs[o2].x[1];
+            x2[2 * j] = disp[2 * tr];
+            x2[2 * j + 1] = disp[2 * tr + 1];
+            j++;
+        }
+        st = mvg_fundamental_8pt(j, x1, 2, x2, 2, F, ws);
+        if (st == MVG_OK) st = mvg_fundamental_cameras(F, P1, P2, ws);
+        mvg_arena_reset(ws, m2);
     }
-    c.ref = a;
-    m2 = mvg_arena_mark(ws);
-    x1 = mvg_arena_reals(ws, 2 * (size_t)nshared);
-    x2 = mvg_arena_reals(ws, 2 * (size_t)nshared);
-    if (!x1 || !x2) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    for (j = 0; j < c.np; j++) c.fpt[j] = 0;
-    for (k = c.vptr[b]; k < c.vptr[b + 1]; k++) {
-        int o2 = c.vobs[k], tr = t->obs[o2].track;
-        c.fpt[tr] = 1;
-        disp[2 * tr] = c.bobs[o2].x[0];
-        disp[2 * tr + 1] = c.bobs[o2].x[1];
-    }
-    j = 0;
-    for (k = c.vptr[a]; k < c.vptr[a + 1]; k++) {
-        int o2 = c.vobs[k], tr = t->obs[o2].track;
-        if (!c.fpt[tr]) continue;
-        x1[2 * j] = c.bobs[o2].x[0];
-        x1[2 * j + 1] = c.bobs[o2].x[1];
-        x2[2 * j] = disp[2 * tr];
-        x2[2 * j + 1] = disp[2 * tr + 1];
-        j++;
-    }
-    st = mvg_fundamental_8pt(j, x1, 2, x2, 2, F, ws);
-    if (st == MVG_OK) st = mvg_fundamental_cameras(F, P1, P2, ws);
-    mvg_arena_reset(ws, m2);
     mvg_arena_reset(ws, mpair);       /* cnt, disp: not used again */
     if (st != MVG_OK) {
         mvg_arena_reset(ws, mark);
@@ -556,11 +629,26 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         c.x[12 * b + k] = P2[k];
     }
     c.vok[a] = c.vok[b] = 1;
-    for (j = 0; j < c.np; j++) {
-        st = proj_triangulate(&c, j, o->max_ray_ratio);
-        if (st != MVG_OK) break;
+    if (o->robust) {
+        /* the pair's consensus tracks (in fpt); the other shared ones wait
+         * for a third view */
+        for (j = 0; j < c.np; j++) {
+            if (!c.fpt[j]) continue;
+            st = mvg__proj_tri_robust(&c, j, o->max_ray_ratio);
+            if (st != MVG_OK) break;
+        }
+        if (st == MVG_OK) {
+            int changed;
+            st = proj_robust_bundle(&c, o->pair_iter, MVG_R(1e-8), o->max_ray_ratio, 0, NULL,
+                                    &changed);
+        }
+    } else {
+        for (j = 0; j < c.np; j++) {
+            st = proj_triangulate(&c, j, o->max_ray_ratio);
+            if (st != MVG_OK) break;
+        }
+        if (st == MVG_OK) st = proj_bundle(&c, o->pair_iter, MVG_R(1e-8), NULL);
     }
-    if (st == MVG_OK) st = proj_bundle(&c, o->pair_iter, MVG_R(1e-8), NULL);
     if (st != MVG_OK && st != MVG_ECALLBACK && st != MVG_ENONFINITE) {
         mvg_arena_reset(ws, mark);
         if (rep) *rep = r;
@@ -583,45 +671,64 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
             }
         }
         if (best < 0 || bestn < o->min_resection) break;
-        /* gather X (4 each) and x into tmp: 4n + 2n reals */
-        m2 = mvg_arena_mark(ws);
-        tmp = mvg_arena_reals(ws, 6 * (size_t)bestn);
-        if (!tmp) {
-            mvg_arena_reset(ws, mark);
-            return MVG_ENOMEM;
-        }
-        n = 0;
-        for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
-            int o2 = c.vobs[k], tr = t->obs[o2].track;
-            if (!c.pok[tr]) continue;
-            for (j = 0; j < 4; j++) tmp[4 * n + j] = c.x[12 * c.nv + 4 * tr + j];
-            n++;
-        }
-        j = 0;
-        for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
-            int o2 = c.vobs[k], tr = t->obs[o2].track;
-            if (!c.pok[tr]) continue;
-            tmp[4 * n + 2 * j] = c.bobs[o2].x[0];
-            tmp[4 * n + 2 * j + 1] = c.bobs[o2].x[1];
-            j++;
-        }
-        st = mvg__resect_h(n, tmp, tmp + 4 * n, P, &ratio, ws);
-        mvg_arena_reset(ws, m2);
-        if (st == MVG_ENOMEM) {
-            mvg_arena_reset(ws, mark);
-            return st;
-        }
-        if (st != MVG_OK || !(ratio < MVG_R(0.5))) {
-            c.vfail[best] = 1;            /* coplanar points seen, or worse */
-            if (r.first_failed_view < 0) r.first_failed_view = best;
-            continue;
+        if (o->robust) {
+            int ok, few;
+            st = mvg__proj_resect_robust(&c, best, o->min_resection, P, &ok, &few);
+            if (st != MVG_OK) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
+            if (!ok) {
+                c.vfail[best] = 1;
+                if (r.first_failed_view < 0) r.first_failed_view = best;
+                if (few) {
+                    r.n_views_few_inliers++;
+                    if (r.few_inlier_view < 0) r.few_inlier_view = best;
+                }
+                continue;
+            }
+        } else {
+            /* gather X (4 each) and x into tmp: 4n + 2n reals */
+            m2 = mvg_arena_mark(ws);
+            tmp = mvg_arena_reals(ws, 6 * (size_t)bestn);
+            if (!tmp) {
+                mvg_arena_reset(ws, mark);
+                return MVG_ENOMEM;
+            }
+            n = 0;
+            for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
+                int o2 = c.vobs[k], tr = t->obs[o2].track;
+                if (!c.pok[tr]) continue;
+                for (j = 0; j < 4; j++) tmp[4 * n + j] = c.x[12 * c.nv + 4 * tr + j];
+                n++;
+            }
+            j = 0;
+            for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
+                int o2 = c.vobs[k], tr = t->obs[o2].track;
+                if (!c.pok[tr]) continue;
+                tmp[4 * n + 2 * j] = c.bobs[o2].x[0];
+                tmp[4 * n + 2 * j + 1] = c.bobs[o2].x[1];
+                j++;
+            }
+            st = mvg__resect_h(n, tmp, tmp + 4 * n, P, &ratio, ws);
+            mvg_arena_reset(ws, m2);
+            if (st == MVG_ENOMEM) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
+            if (st != MVG_OK || !(ratio < MVG_R(0.5))) {
+                c.vfail[best] = 1;            /* coplanar points seen, or worse */
+                if (r.first_failed_view < 0) r.first_failed_view = best;
+                continue;
+            }
         }
         for (k = 0; k < 12; k++) c.x[12 * best + k] = P[k];
         c.vok[best] = 1;
         for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
             int tr = t->obs[c.vobs[k]].track;
             if (c.pok[tr]) continue;
-            st = proj_triangulate(&c, tr, o->max_ray_ratio);
+            st = o->robust ? mvg__proj_tri_robust(&c, tr, o->max_ray_ratio)
+                           : proj_triangulate(&c, tr, o->max_ray_ratio);
             if (st != MVG_OK) {
                 mvg_arena_reset(ws, mark);
                 return st;
@@ -629,7 +736,13 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         }
         n_est++;
         if (n_est <= o->step_first || (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled) {
-            st = proj_bundle(&c, o->step_iter, MVG_R(1e-6), NULL);
+            if (o->robust) {
+                int changed;
+                st = proj_robust_bundle(&c, o->step_iter, MVG_R(1e-6), o->max_ray_ratio, 0, NULL,
+                                        &changed);
+            } else {
+                st = proj_bundle(&c, o->step_iter, MVG_R(1e-6), NULL);
+            }
             if (st == MVG_ENOMEM) {
                 mvg_arena_reset(ws, mark);
                 return st;
@@ -642,7 +755,8 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     /* late points: tracks whose views all arrived */
     for (j = 0; j < c.np; j++)
         if (!c.pok[j]) {
-            st = proj_triangulate(&c, j, o->max_ray_ratio);
+            st = o->robust ? mvg__proj_tri_robust(&c, j, o->max_ray_ratio)
+                           : proj_triangulate(&c, j, o->max_ray_ratio);
             if (st != MVG_OK) {
                 mvg_arena_reset(ws, mark);
                 return st;
@@ -651,7 +765,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
 
     /* ---- final bundle (§6, §10 step 1d) */
     r.rms_before = proj_rms(&c) / T[0];
-    st = proj_bundle(&c, o->final_iter, MVG_R(1e-12), &br);
+    st = o->robust ? proj_robust_final(&c, o, &br) : proj_bundle(&c, o->final_iter, MVG_R(1e-12), &br);
     r.ba_status = st;
     r.ba_iterations = br.iterations;
     if (st != MVG_OK && st != MVG_ECALLBACK && st != MVG_ENONFINITE) {
@@ -660,10 +774,22 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         return st;
     }
     r.rms_after = proj_rms(&c) / T[0];
-    for (k = 0; k < c.no; k++)                 /* observations between estimated */
-        r.n_obs_used += c.vok[t->obs[k].view] && c.pok[t->obs[k].track];   /* views, tracks */
+    for (k = 0; k < c.no; k++) {               /* observations between estimated */
+        int used = c.vok[t->obs[k].view] && c.pok[t->obs[k].track];   /* views, tracks */
+        r.n_obs_used += used && (!c.act || c.act[k]);
+        r.n_outliers += used && c.act && !c.act[k];
+    }
     for (k = 0; k < c.nv; k++) r.n_views_ok += c.vok[k];
     for (k = 0; k < c.np; k++) r.n_points_ok += c.pok[k];
+    if (o->robust) {
+        /* the residuals' sigma to the noise's: p of the 2 n_obs_used
+         * coordinates' degrees of freedom are fitted (11 per camera but
+         * the reference, 3 per point) */
+        mvg_real p = (mvg_real)(11 * (r.n_views_ok - 1) + 3 * r.n_points_ok);
+        mvg_real m = 2 * (mvg_real)r.n_obs_used;
+        r.noise_px = (m > p ? c.sigma / MVG_M(sqrt)(1 - p / m) : c.sigma) / T[0];
+        r.threshold_px = c.thr / T[0];
+    }
 
     /* ---- back to the input's coordinates: P' = T^-1 P H, X' = H^-1 X
      * with H = diag(T, 1), so (I | 0) stays (I | 0) */
@@ -680,6 +806,10 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         out->point_ok[j] = c.pok[j];
         for (k = 0; k < 4; k++) out->X[4 * j + k] = c.pok[j] ? c.x[12 * c.nv + 4 * j + k] : 0;
     }
+    if (inlier)
+        for (k = 0; k < c.no; k++)
+            inlier[k] = (unsigned char)(c.vok[t->obs[k].view] && c.pok[t->obs[k].track] &&
+                                        (!c.act || c.act[k]));
     out->ref_view = c.ref;
     mvg__proj_similarity(out, Ti, T);
     mvg_arena_reset(ws, mark);

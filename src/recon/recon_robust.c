@@ -1,0 +1,815 @@
+/* src/recon/recon_robust.c - the robust steps of stage 1 (Hartley §6 made
+ * robust to gross mismatches): the initial pair by RANSAC on F, each new
+ * view by RANSAC over 6-point DLT resections, points from the two-view
+ * pair whose triangulation the most observations agree with, the noise
+ * scale from the residuals, and the re-test of every observation against
+ * the current model (reprojection error and Hartley's cheirality signs).
+ *
+ * Thresholds.  Everything here is in the normalized image coordinates of
+ * stage 1.  An observation is an inlier when its reprojection error is at
+ * most thr = 3.5 sigma (a 2-D Gaussian keeps 99.78% of its mass there),
+ * sigma estimated from the residuals within the current threshold by
+ * their median (a Rayleigh distribution's median is sigma sqrt(2 ln 2)),
+ * iterated to its fixed point; a Sampson distance (a 1-D distance to the
+ * epipolar variety, half-normal, median 0.6745 sigma) is tested against
+ * the same thr.  Before any model exists the threshold is 0.01 (about 2
+ * px for a 700-px image), enough for RANSAC to find the consensus from
+ * which sigma is then estimated. */
+#include <string.h>
+#include "mvg/fundamental.h"
+#ifdef MVG__PAIR_DEGENERACY
+#include "mvg/homography.h"
+#else  /* until the homography module lands */
+#define MVG_PAIR_GENERAL 0
+#define MVG_PAIR_HOMOGRAPHY_ROTATION 1
+#endif
+#include "recon_internal.h"
+#include "recon_proj.h"
+
+#define RB_NCAND 8                           /* initial pairs tried by RANSAC */
+#define RB_NDEGEN 20                         /* ... at most, when degenerate   */
+#define RB_THR_MULT MVG_R(3.5)               /* thr = 3.5 sigma                */
+#define RB_RAYLEIGH_MED MVG_R(1.1774100225154747)  /* sqrt(2 ln 2)            */
+#define RB_HALFNORMAL_MED MVG_R(0.6744897501960817)
+#define RB_TRI_MAXPAIR 12                    /* views of a track paired        */
+
+/* ------------------------------------------------------------ helpers */
+
+/* k-th smallest (0-based) of n values, reordering a (Hoare's selection) */
+static mvg_real rb_select(int n, mvg_real *a, int k)
+{
+    int lo = 0, hi = n - 1;
+    while (lo < hi) {
+        mvg_real p = a[(lo + hi) / 2];
+        int i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < p) i++;
+            while (a[j] > p) j--;
+            if (i <= j) {
+                mvg_real tmp = a[i];
+                a[i] = a[j];
+                a[j] = tmp;
+                i++;
+                j--;
+            }
+        }
+        if (k <= j) hi = j;
+        else if (k >= i) lo = i;
+        else break;
+    }
+    return a[k];
+}
+
+/* median of n >= 1 values (the upper one for even n), reordering a */
+static mvg_real rb_median(int n, mvg_real *a)
+{
+    return rb_select(n, a, n / 2);
+}
+
+/* moves the values <= thr to the front; returns their count */
+static int rb_partition(int n, mvg_real *a, mvg_real thr)
+{
+    int i, m = 0;
+    for (i = 0; i < n; i++)
+        if (a[i] <= thr) {
+            mvg_real tmp = a[m];
+            a[m++] = a[i];
+            a[i] = tmp;
+        }
+    return m;
+}
+
+/* samples needed for an all-inlier sample of size s with probability
+ * 0.999 at inlier fraction w, capped */
+static int rb_needed(mvg_real w, int s, int cap)
+{
+    mvg_real ws = 1, den, need;
+    int i;
+    for (i = 0; i < s; i++) ws *= w;
+    if (ws >= 1) return 1;
+    if (ws <= 0) return cap;
+    den = mvg_log1p(-ws);
+    if (!(den < 0)) return cap;
+    need = mvg_log(MVG_R(0.001)) / den;
+    if (!(need < (mvg_real)cap)) return cap;
+    i = (int)need;
+    return (mvg_real)i < need ? i + 1 : i;
+}
+
+/* reprojection error of homogeneous X (4) by camera P (12) at x (2) */
+static mvg_real rb_err(const mvg_real *P, const mvg_real *X, const mvg_real *x)
+{
+    mvg_real y[3], du, dv;
+    int r;
+    for (r = 0; r < 3; r++)
+        y[r] = P[4 * r] * X[0] + P[4 * r + 1] * X[1] + P[4 * r + 2] * X[2] + P[4 * r + 3] * X[3];
+    if (y[2] == 0) return MVG_REAL_MAX;
+    du = y[0] / y[2] - x[0];
+    dv = y[1] / y[2] - x[1];
+    du = MVG_M(sqrt)(du * du + dv * dv);
+    return isfinite(du) ? du : MVG_REAL_MAX;
+}
+
+mvg_real mvg__proj_err(const proj_ctx *c, int k)
+{
+    const mvg_obs *o = &c->t->obs[k];
+    return rb_err(c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track, c->bobs[k].x);
+}
+
+/* sigma from the values within thr (all of them when fewer than half
+ * are), iterated with thr = max(3.5 sigma, floor) to its fixed point;
+ * med_to_sigma converts the median.  a (n) is reordered. */
+static mvg_real rb_scale_iter(int n, mvg_real *a, mvg_real thr, mvg_real floor,
+                              mvg_real med_to_sigma, mvg_real *sigma)
+{
+    int it;
+    *sigma = 0;
+    for (it = 0; it < 20 && n > 0; it++) {
+        int m = rb_partition(n, a, thr);
+        mvg_real med = 2 * m < n ? rb_median(n, a) : rb_median(m, a), tn;
+        *sigma = med * med_to_sigma;
+        tn = RB_THR_MULT * *sigma;
+        if (tn < floor) tn = floor;
+        if (MVG_M(fabs)(tn - thr) <= MVG_R(0.01) * thr) {
+            thr = tn;
+            break;
+        }
+        thr = tn;
+    }
+    return thr;
+}
+
+/* ------------------------------------------------------- the initial pair */
+
+size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
+{
+    size_t mv = (size_t)(np < no ? np : no), s;
+    s = mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv));      /* cnt      */
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));  /* disp */
+    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(6, mv)));      /* x1 x2 d  */
+    s = mvg_size_add(s, mvg_ws_ints(mv));                        /* trk      */
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, mv)));      /* masks    */
+    {
+        size_t a = mvg_fundamental_ransac_workspace((int)mv), b;
+        b = mvg_fundamental_8pt_workspace((int)mv);
+        if (b > a) a = b;
+#ifdef MVG__PAIR_DEGENERACY
+        b = mvg_pair_degeneracy_workspace((int)mv);
+        if (b > a) a = b;
+#endif
+        s = mvg_size_add(s, a);
+    }
+    return s;
+}
+
+typedef struct rb_pair {
+    mvg_real *x1, *x2, *d, *disp;
+    int *trk;
+    unsigned char *mask, *mbest;
+} rb_pair;
+
+/* the matches of views a, b (normalized) into p->x1, x2, tracks into
+ * p->trk; returns their count */
+static int rb_gather_pair(const proj_ctx *c, int a, int b, rb_pair *p)
+{
+    int k, n = 0;
+    for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) {
+        int o = c->vobs[k], tr = c->t->obs[o].track;
+        p->disp[2 * tr] = c->bobs[o].x[0];
+        p->disp[2 * tr + 1] = c->bobs[o].x[1];
+        c->fpt[tr] = 1;
+    }
+    for (k = c->vptr[a]; k < c->vptr[a + 1]; k++) {
+        int o = c->vobs[k], tr = c->t->obs[o].track;
+        if (!c->fpt[tr]) continue;
+        p->x1[2 * n] = c->bobs[o].x[0];
+        p->x1[2 * n + 1] = c->bobs[o].x[1];
+        p->x2[2 * n] = p->disp[2 * tr];
+        p->x2[2 * n + 1] = p->disp[2 * tr + 1];
+        p->trk[n++] = tr;
+    }
+    for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) c->fpt[c->t->obs[c->vobs[k]].track] = 0;
+    return n;
+}
+
+/* RANSAC F on n matches, then the consensus and (unless fixed) the scale
+ * iterated: F refit on the matches within thr, thr from their Sampson
+ * distances.  *n_in (0 when F fails), mask, *thr, *sigma out. */
+static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int *n_in,
+                              mvg_real *thr, mvg_real *sigma)
+{
+    mvg_ransac_options ro;
+    mvg_ransac_report rr;
+    mvg_real t0 = *thr;
+    int it, i, m = 0;
+    mvg_status st;
+    mvg_ransac_options_default(&ro);
+    ro.threshold = t0;
+    ro.seed = mvg_rng_u64(&c->rng);
+    ro.max_iter = c->ransac_iter;
+    *n_in = 0;
+    st = mvg_fundamental_ransac(n, p->x1, 2, p->x2, 2, &ro, F, p->mask, &rr, c->ws);
+    if (st == MVG_ENOMEM) return st;
+    if (st != MVG_OK) return MVG_OK;
+    for (it = 0; it < 8; it++) {
+        mvg_real tn = t0;
+        int changed = 0;
+        st = mvg_fundamental_sampson(F, n, p->x1, 2, p->x2, 2, p->d);
+        if (st != MVG_OK) return MVG_OK;
+        for (i = 0; i < n; i++) p->d[i] = MVG_M(fabs)(p->d[i]);
+        if (!c->thr_fixed) {
+            /* the Sampson distances reordered by the scale estimate: a copy */
+            mvg_real *cp = p->disp;      /* 2 np >= n reals, free here */
+            for (i = 0; i < n; i++) cp[i] = p->d[i];
+            tn = rb_scale_iter(n, cp, t0, c->floor, 1 / RB_HALFNORMAL_MED, sigma);
+        }
+        m = 0;
+        for (i = 0; i < n; i++) {
+            unsigned char in = (unsigned char)(p->d[i] <= tn);
+            changed |= in != p->mask[i];
+            p->mask[i] = in;
+            m += in;
+        }
+        t0 = tn;
+        if (m < 8) return MVG_OK;
+        if (!changed && it > 0) break;
+        {   /* refit on the consensus (compacted into d's space: 4 m <= 6 n) */
+            size_t mk = mvg_arena_mark(c->ws);
+            mvg_real *y1 = mvg_arena_reals(c->ws, 4 * (size_t)m), *y2;
+            int j = 0;
+            if (!y1) return MVG_ENOMEM;
+            y2 = y1 + 2 * m;
+            for (i = 0; i < n; i++)
+                if (p->mask[i]) {
+                    y1[2 * j] = p->x1[2 * i];
+                    y1[2 * j + 1] = p->x1[2 * i + 1];
+                    y2[2 * j] = p->x2[2 * i];
+                    y2[2 * j + 1] = p->x2[2 * i + 1];
+                    j++;
+                }
+            st = mvg_fundamental_8pt(m, y1, 2, y2, 2, F, c->ws);
+            mvg_arena_reset(c->ws, mk);
+            if (st == MVG_ENOMEM) return st;
+            if (st != MVG_OK) return MVG_OK;
+        }
+    }
+    *n_in = m;
+    *thr = t0;
+    return MVG_OK;
+}
+
+/* F or a homography for the n matches of p (GRIC, mvg/homography.h):
+ * *verdict MVG_PAIR_*, g = (GRIC of F, GRIC of H) */
+static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real thr,
+                                  mvg_real sig, int *verdict, mvg_real g[2])
+{
+#ifdef MVG__PAIR_DEGENERACY
+    mvg_pair_degeneracy_options dopt;
+    mvg_pair_degeneracy_report drep;
+    mvg_status st;
+#endif
+    *verdict = MVG_PAIR_GENERAL;
+    g[0] = g[1] = 0;
+#ifndef MVG__PAIR_DEGENERACY
+    (void)c; (void)n; (void)p; (void)thr; (void)sig;
+    return MVG_OK;
+#else
+    mvg_pair_degeneracy_options_default(&dopt);
+    dopt.threshold = thr;
+    dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
+    dopt.seed = mvg_rng_u64(&c->rng);
+    dopt.max_iter = c->ransac_iter;
+    st = mvg_pair_degeneracy(n, p->x1, 2, p->x2, 2, &dopt, &drep, c->ws);
+    if (st == MVG_ENOMEM) return st;
+    if (st != MVG_OK) return MVG_OK;
+    *verdict = (int)drep.verdict;
+    g[0] = drep.gric_f;
+    g[1] = drep.gric_h;
+    return MVG_OK;
+#endif
+}
+
+mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, int *pa, int *pb, mvg_real F[9],
+                                 mvg_recon_projective_report *r, unsigned *degen)
+{
+    size_t mark = mvg_arena_mark(c->ws);
+    int nv = c->nv, np = c->np, mv = np < c->no ? np : c->no;
+    int *cnt, a, b, k, j, best = 0, nc = 0, ca[RB_NDEGEN], cb[RB_NDEGEN], ci, nbest = 0;
+    int n_rot = 0, n_plane = 0;
+    mvg_real cd[RB_NDEGEN];
+    rb_pair p;
+    mvg_status st = MVG_OK;
+    *pa = *pb = -1;
+    *degen = 0;
+    cnt = mvg_arena_ints(c->ws, (size_t)nv * (size_t)nv);
+    p.disp = mvg_arena_reals(c->ws, 2 * (size_t)np);
+    p.x1 = mvg_arena_reals(c->ws, 6 * (size_t)mv);
+    p.trk = mvg_arena_ints(c->ws, (size_t)mv);
+    p.mask = (unsigned char *)mvg_arena_alloc(c->ws, 2 * (size_t)mv);
+    if (!cnt || !p.disp || !p.x1 || !p.trk || !p.mask) {
+        mvg_arena_reset(c->ws, mark);
+        return MVG_ENOMEM;
+    }
+    p.x2 = p.x1 + 2 * mv;
+    p.d = p.x2 + 2 * mv;
+    p.mbest = p.mask + mv;
+    for (k = 0; k < np; k++) c->fpt[k] = 0;
+    for (k = 0; k < nv * nv; k++) cnt[k] = 0;
+    for (j = 0; j < np; j++)
+        for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+            int l, va = c->t->obs[c->tobs[k]].view;
+            for (l = k + 1; l < c->tptr[j + 1]; l++) {
+                int vb = c->t->obs[c->tobs[l]].view;
+                cnt[va < vb ? va * nv + vb : vb * nv + va]++;
+            }
+        }
+    for (k = 0; k < nv * nv; k++)
+        if (cnt[k] > best) best = cnt[k];
+    r->pair_shared = 0;
+    if (best < min_shared) {
+        mvg_arena_reset(c->ws, mark);
+        return MVG_OK;
+    }
+    /* candidates: >= 90% of the most shared tracks, by median displacement
+     * (robust to the mismatches' random displacements) */
+    for (a = 0; a < nv; a++)
+        for (b = a + 1; b < nv; b++) {
+            int n, i;
+            mvg_real med;
+            if (cnt[a * nv + b] < min_shared || 10 * cnt[a * nv + b] < 9 * best) continue;
+            n = rb_gather_pair(c, a, b, &p);
+            for (i = 0; i < n; i++) {
+                mvg_real dx = p.x1[2 * i] - p.x2[2 * i], dy = p.x1[2 * i + 1] - p.x2[2 * i + 1];
+                p.d[i] = dx * dx + dy * dy;
+            }
+            med = n > 0 ? rb_median(n, p.d) : 0;
+            /* kept: the RB_NDEGEN widest, widest first (ties: first found) */
+            if (nc < RB_NDEGEN) i = nc++;
+            else if (!(med > cd[RB_NDEGEN - 1])) continue;
+            else i = RB_NDEGEN - 1;
+            for (; i > 0 && cd[i - 1] < med; i--) {
+                cd[i] = cd[i - 1];
+                ca[i] = ca[i - 1];
+                cb[i] = cb[i - 1];
+            }
+            cd[i] = med;
+            ca[i] = a;
+            cb[i] = b;
+        }
+    /* RANSAC on the candidates: the most inliers wins, the widest of those
+     * within 90% of it; pairs a homography explains as well are skipped
+     * (after RB_NCAND general ones, or RB_NDEGEN in all, stop) */
+    {
+        int win = -1, n_general = 0, ne, n, i;
+        int nin[RB_NDEGEN];
+        mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9];
+        for (ci = 0; ci < nc && n_general < RB_NCAND; ci++) {
+            int ni, verdict;
+            mvg_real thr = c->thr, sig = 0, g[2];
+            n = rb_gather_pair(c, ca[ci], cb[ci], &p);
+            nin[ci] = 0;
+            st = rb_pair_fit(c, n, &p, Fs[ci], &ni, &thr, &sig);
+            if (st != MVG_OK) goto done;
+            if (ni < min_shared) continue;
+            st = rb_pair_verdict(c, n, &p, thr, sig, &verdict, g);
+            if (st != MVG_OK) goto done;
+            if (ci == 0 || verdict == MVG_PAIR_GENERAL) {
+                if (win < 0) {
+                    r->pair_gric[0] = g[0];
+                    r->pair_gric[1] = g[1];
+                }
+            }
+            if (verdict == MVG_PAIR_HOMOGRAPHY_ROTATION) { n_rot++; continue; }
+            if (verdict != MVG_PAIR_GENERAL) { n_plane++; continue; }
+            n_general++;
+            nin[ci] = ni;
+            thr_c[ci] = thr;
+            sig_c[ci] = sig;
+            if (ni > nbest) nbest = ni;
+            if (win < 0) win = ci;
+        }
+        ne = ci;
+        if (win < 0) {
+            if (n_rot + n_plane > 0)
+                *degen = n_rot >= n_plane ? MVG_RECON_DEGEN_NO_PARALLAX : MVG_RECON_DEGEN_PLANAR;
+            goto done;
+        }
+        for (ci = 0; ci < ne; ci++)          /* the widest within 90% of the most */
+            if (nin[ci] > 0 && 10 * nin[ci] >= 9 * nbest) break;
+        win = ci;
+        n = rb_gather_pair(c, ca[win], cb[win], &p);
+        for (i = 0; i < 9; i++) F[i] = Fs[win][i];
+        st = mvg_fundamental_sampson(F, n, p.x1, 2, p.x2, 2, p.d);
+        if (st != MVG_OK) { st = MVG_OK; goto done; }
+        for (i = 0; i < n; i++) c->fpt[p.trk[i]] = (unsigned char)(MVG_M(fabs)(p.d[i]) <= thr_c[win]);
+        *pa = ca[win];
+        *pb = cb[win];
+        r->pair_shared = cnt[ca[win] * nv + cb[win]];
+        r->pair_inliers = nin[win];
+        if (!c->thr_fixed) {
+            c->thr = thr_c[win];
+            c->sigma = sig_c[win];
+        }
+    }
+done:
+    mvg_arena_reset(c->ws, mark);
+    if (st == MVG_OK && *pa < 0) r->pair_shared = best;
+    return st;
+}
+
+/* --------------------------------------------------------- resection */
+
+size_t mvg__proj_resect_robust_workspace(int nv, int np, int no)
+{
+    size_t mv = (size_t)(np < no ? np : no), s;
+    (void)nv;
+    s = mvg_ws_reals(mvg_size_mul(12, mv));               /* X x, compacted */
+    s = mvg_size_add(s, mvg_ws_ints(mv));                  /* obs index      */
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, mv))); /* masks         */
+    return mvg_size_add(s, mvg__resect_h_workspace(mv > 6 ? (int)mv : 6));
+}
+
+/* The resection's consensus: its points come from few views yet, so a
+ * true observation misses its prediction by the point's error as well as
+ * the noise: the test is at twice the threshold (the re-test after the
+ * next bundle applies the threshold itself). */
+#define RB_RESECT_MULT MVG_R(2.0)
+
+static int rb_count(const mvg_real P[12], int n, const mvg_real *X, const mvg_real *x,
+                    mvg_real thr, unsigned char *mask)
+{
+    int i, m = 0;
+    for (i = 0; i < n; i++) {
+        unsigned char in = (unsigned char)(rb_err(P, X + 4 * i, x + 2 * i) <= thr);
+        mask[i] = in;
+        m += in;
+    }
+    return m;
+}
+
+mvg_status mvg__proj_resect_robust(proj_ctx *c, int v, int min_resection, mvg_real P[12],
+                                   int *ok, int *few)
+{
+    size_t mark = mvg_arena_mark(c->ws);
+    int n = 0, k, i, it, lim, best = -1, *oi;
+    mvg_real *X, *x, *Xc, *xc, Pc[12], ratio;
+    unsigned char *mask, *mbest;
+    mvg_status st = MVG_OK;
+    *ok = *few = 0;
+    for (k = c->vptr[v]; k < c->vptr[v + 1]; k++) n += c->pok[c->t->obs[c->vobs[k]].track];
+    if (n < min_resection) return MVG_OK;
+    X = mvg_arena_reals(c->ws, 12 * (size_t)n);
+    oi = mvg_arena_ints(c->ws, (size_t)n);
+    mask = (unsigned char *)mvg_arena_alloc(c->ws, 2 * (size_t)n);
+    if (!X || !oi || !mask) {
+        mvg_arena_reset(c->ws, mark);
+        return MVG_ENOMEM;
+    }
+    x = X + 4 * n;
+    Xc = x + 2 * n;
+    xc = Xc + 4 * n;
+    mbest = mask + n;
+    i = 0;
+    for (k = c->vptr[v]; k < c->vptr[v + 1]; k++) {
+        int o = c->vobs[k], tr = c->t->obs[o].track, l;
+        if (!c->pok[tr]) continue;
+        for (l = 0; l < 4; l++) X[4 * i + l] = c->x[12 * c->nv + 4 * tr + l];
+        x[2 * i] = c->bobs[o].x[0];
+        x[2 * i + 1] = c->bobs[o].x[1];
+        oi[i++] = o;
+    }
+    /* all of them first: clean views need no sampling */
+    st = mvg__resect_h(n, X, x, Pc, &ratio, c->ws);
+    if (st == MVG_ENOMEM) goto done;
+    if (st == MVG_OK && ratio < MVG_R(0.5)) {
+        best = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mbest);
+        for (k = 0; k < 12; k++) P[k] = Pc[k];
+    }
+    lim = best == n ? 0 : rb_needed((mvg_real)(best > 0 ? best : 0) / (mvg_real)n, 6, c->ransac_iter);
+    for (it = 0; it < lim; it++) {
+        int s[6], a, m;
+        for (a = 0; a < 6; a++) {
+            int b, dup;
+            do {
+                s[a] = (int)mvg_rng_below(&c->rng, (uint32_t)n);
+                dup = 0;
+                for (b = 0; b < a; b++) dup |= s[b] == s[a];
+            } while (dup);
+            for (b = 0; b < 4; b++) Xc[4 * a + b] = X[4 * s[a] + b];
+            xc[2 * a] = x[2 * s[a]];
+            xc[2 * a + 1] = x[2 * s[a] + 1];
+        }
+        st = mvg__resect_h(6, Xc, xc, Pc, &ratio, c->ws);
+        if (st == MVG_ENOMEM) goto done;
+        if (st != MVG_OK || !(ratio < MVG_R(0.5))) continue;
+        m = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mask);
+        if (m > best) {
+            best = m;
+            for (k = 0; k < 12; k++) P[k] = Pc[k];
+            for (k = 0; k < n; k++) mbest[k] = mask[k];
+            lim = rb_needed((mvg_real)best / (mvg_real)n, 6, c->ransac_iter);
+        }
+    }
+    /* refit on the consensus until it stops changing */
+    for (it = 0; it < 4 && best >= 6; it++) {
+        int m = 0, l, same = 1;
+        for (k = 0; k < n; k++) {
+            if (!mbest[k]) continue;
+            for (l = 0; l < 4; l++) Xc[4 * m + l] = X[4 * k + l];
+            xc[2 * m] = x[2 * k];
+            xc[2 * m + 1] = x[2 * k + 1];
+            m++;
+        }
+        st = mvg__resect_h(m, Xc, xc, Pc, &ratio, c->ws);
+        if (st == MVG_ENOMEM) goto done;
+        if (st != MVG_OK || !(ratio < MVG_R(0.5))) break;
+        m = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mask);
+        if (m < best) break;
+        for (k = 0; k < n; k++) same &= mask[k] == mbest[k];
+        best = m;
+        for (k = 0; k < 12; k++) P[k] = Pc[k];
+        for (k = 0; k < n; k++) mbest[k] = mask[k];
+        if (same) break;
+    }
+    st = MVG_OK;
+    if (best < min_resection || !((mvg_real)best > c->min_inlier_ratio * (mvg_real)n)) {
+        *few = best >= 0;
+        goto done;
+    }
+    *ok = 1;
+    for (k = 0; k < n; k++) c->act[oi[k]] = mbest[k];
+done:
+    mvg_arena_reset(c->ws, mark);
+    return st;
+}
+
+/* ------------------------------------------------------ triangulation */
+
+size_t mvg__proj_tri_robust_workspace(int nv)
+{
+    size_t s = mvg_ws_reals(mvg_size_mul(4, (size_t)nv));     /* x, xs */
+    s = mvg_size_add(s, mvg_ws_ints((size_t)nv));              /* obs   */
+    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)nv)));
+    return mvg_size_add(s, mvg__tri_h_workspace(nv));
+}
+
+mvg_status mvg__proj_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
+{
+    size_t mark = mvg_arena_mark(c->ws);
+    int len = c->tptr[j + 1] - c->tptr[j], n = 0, k, a, b, best = 0, m;
+    mvg_real *x, *xs, X[4], Xb[4], ratio, bss = MVG_REAL_MAX;
+    const mvg_real *Pp[2];
+    int *oi;
+    unsigned char *mask, *mbest;
+    mvg_status st = MVG_OK;
+    c->pok[j] = 0;
+    x = mvg_arena_reals(c->ws, 4 * (size_t)(len > 0 ? len : 1));
+    oi = mvg_arena_ints(c->ws, (size_t)(len > 0 ? len : 1));
+    mask = (unsigned char *)mvg_arena_alloc(c->ws, 2 * (size_t)(len > 0 ? len : 1));
+    if (!x || !oi || !mask) {
+        mvg_arena_reset(c->ws, mark);
+        return MVG_ENOMEM;
+    }
+    xs = x + 2 * len;
+    mbest = mask + len;
+    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+        int o = c->tobs[k], v = c->t->obs[o].view;
+        if (!c->vok[v]) continue;
+        x[2 * n] = c->bobs[o].x[0];
+        x[2 * n + 1] = c->bobs[o].x[1];
+        oi[n++] = o;
+    }
+    if (n < 2) goto done;
+#define RB_CAM(i) (c->x + 12 * c->t->obs[oi[i]].view)
+    for (k = 0; k < n; k++) c->Ps[k] = RB_CAM(k);
+    st = mvg__tri_h(n, c->Ps, x, X, &ratio, c->ws);
+    if (st == MVG_ENOMEM) goto done;
+    if (st == MVG_OK && ratio < max_ratio) {
+        m = 0;
+        for (k = 0; k < n; k++) {
+            mbest[k] = (unsigned char)(rb_err(RB_CAM(k), X, x + 2 * k) <= c->thr);
+            m += mbest[k];
+        }
+        if (m == n) {
+            best = n;
+            for (k = 0; k < 4; k++) Xb[k] = X[k];
+        }
+    }
+    if (best < n && n >= 3) {
+        /* the two-view triangulation most observations agree with */
+        int lim = n < RB_TRI_MAXPAIR ? n : RB_TRI_MAXPAIR;
+        best = 0;
+        for (a = 0; a < lim; a++)
+            for (b = a + 1; b < lim; b++) {
+                mvg_real ss = 0, e;
+                Pp[0] = RB_CAM(a);
+                Pp[1] = RB_CAM(b);
+                xs[0] = x[2 * a];
+                xs[1] = x[2 * a + 1];
+                xs[2] = x[2 * b];
+                xs[3] = x[2 * b + 1];
+                st = mvg__tri_h(2, Pp, xs, X, &ratio, c->ws);
+                if (st == MVG_ENOMEM) goto done;
+                if (st != MVG_OK || !(ratio < max_ratio)) continue;
+                m = 0;
+                for (k = 0; k < n; k++) {
+                    e = rb_err(RB_CAM(k), X, x + 2 * k);
+                    mask[k] = (unsigned char)(e <= c->thr);
+                    if (mask[k]) {
+                        m++;
+                        ss += e * e;
+                    }
+                }
+                if (m > best || (m == best && ss < bss)) {
+                    best = m;
+                    bss = ss;
+                    for (k = 0; k < n; k++) mbest[k] = mask[k];
+                }
+            }
+        if (best >= 2) {       /* the DLT of the consensus */
+            m = 0;
+            for (k = 0; k < n; k++)
+                if (mbest[k]) {
+                    c->Ps[m] = RB_CAM(k);
+                    xs[2 * m] = x[2 * k];
+                    xs[2 * m + 1] = x[2 * k + 1];
+                    m++;
+                }
+            /* xs has room for len >= m points only from its own start: x's
+             * second half; m <= n <= len */
+            st = mvg__tri_h(m, c->Ps, xs, Xb, &ratio, c->ws);
+            if (st == MVG_ENOMEM) goto done;
+            if (st != MVG_OK || !(ratio < max_ratio)) best = 0;
+            else {
+                best = 0;
+                for (k = 0; k < n; k++) {
+                    mbest[k] = (unsigned char)(rb_err(RB_CAM(k), Xb, x + 2 * k) <= c->thr);
+                    best += mbest[k];
+                }
+            }
+        }
+    }
+#undef RB_CAM
+    st = MVG_OK;
+    if (best < 2) goto done;
+    for (k = 0; k < 4; k++) c->x[12 * c->nv + 4 * j + k] = Xb[k];
+    for (k = 0; k < n; k++) c->act[oi[k]] = mbest[k];
+    c->pok[j] = 1;
+done:
+    mvg_arena_reset(c->ws, mark);
+    return st;
+}
+
+/* ------------------------------------------------------- scale, re-test */
+
+/* active observations per view (of estimated points) and per track (in
+ * estimated views): cnt [nv + np] */
+static void rb_counts(const proj_ctx *c, int *cnt)
+{
+    int k;
+    for (k = 0; k < c->nv + c->np; k++) cnt[k] = 0;
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *o = &c->t->obs[k];
+        if (!c->vok[o->view] || !c->pok[o->track] || !c->act[k]) continue;
+        cnt[o->view]++;
+        cnt[c->nv + o->track]++;
+    }
+}
+
+/* The reprojection error of observation k standardized to the noise: a
+ * least-squares residual is smaller than the noise by its leverage h (the
+ * share of the observation's two coordinates the fit absorbs: about 3/2
+ * per point observation plus 11/2 per camera observation,
+ * h = 3 / (2 n_point) + 11 / (2 n_view)), so e / sqrt(1 - h) for an
+ * observation in the fit; one outside it (rejected) is a prediction, e /
+ * sqrt(1 + h) with the counts it would add to.  A point seen in two views
+ * keeps a quarter of the noise power in its residuals (h = 3/4): without
+ * this the noise would be taken as half of what it is. */
+static mvg_real rb_std_err(const proj_ctx *c, int k, const int *cnt)
+{
+    const mvg_obs *o = &c->t->obs[k];
+    int in = c->act[k] != 0, nv = cnt[o->view] + !in, np = cnt[c->nv + o->track] + !in;
+    mvg_real h = 0, e = mvg__proj_err(c, k);
+    if (np > 0) h += MVG_R(1.5) / (mvg_real)np;
+    if (nv > 0 && o->view != c->ref) h += MVG_R(5.5) / (mvg_real)nv;
+    if (h > MVG_R(0.9)) h = MVG_R(0.9);
+    if (e == MVG_REAL_MAX) return e;
+    return in ? e / MVG_M(sqrt)(1 - h) : e / MVG_M(sqrt)(1 + h);
+}
+
+mvg_status mvg__proj_scale(proj_ctx *c)
+{
+    size_t mark = mvg_arena_mark(c->ws);
+    mvg_real *e = mvg_arena_reals(c->ws, (size_t)(c->no > 0 ? c->no : 1)), sig;
+    int *cnt = mvg_arena_ints(c->ws, (size_t)c->nv + (size_t)c->np);
+    int k, n = 0;
+    if (!e || !cnt) {
+        mvg_arena_reset(c->ws, mark);
+        return MVG_ENOMEM;
+    }
+    rb_counts(c, cnt);
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *o = &c->t->obs[k];
+        if (c->vok[o->view] && c->pok[o->track]) e[n++] = rb_std_err(c, k, cnt);
+    }
+    if (n > 0) {
+        if (c->thr_fixed) {
+            int m = rb_partition(n, e, c->thr);
+            c->sigma = m > 0 ? rb_median(m, e) / RB_RAYLEIGH_MED : 0;
+        } else {
+            c->thr = rb_scale_iter(n, e, c->thr, c->floor, 1 / RB_RAYLEIGH_MED, &sig);
+            c->sigma = sig;
+        }
+    }
+    mvg_arena_reset(c->ws, mark);
+    return MVG_OK;
+}
+
+/* signs s_v of the cameras and t_j of the points that most observations
+ * agree with (Hartley §9: for a real scene sign(P_v X_j)_3 = s_v t_j for
+ * every observation); sg: nv + np signed chars */
+static void rb_signs(const proj_ctx *c, signed char *sg)
+{
+    int it, k;
+    signed char *sv = sg, *tp = sg + c->nv;
+    for (k = 0; k < c->nv; k++) sv[k] = 1;
+    for (it = 0; it < 3; it++) {
+        int j, l;
+        for (j = 0; j < c->np; j++) {
+            int s = 0;
+            if (!c->pok[j]) continue;
+            for (l = c->tptr[j]; l < c->tptr[j + 1]; l++) {
+                int o = c->tobs[l], v = c->t->obs[o].view;
+                const mvg_real *P = c->x + 12 * v, *X = c->x + 12 * c->nv + 4 * j;
+                mvg_real w;
+                if (!c->vok[v] || !c->act[o]) continue;
+                w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+                s += (w > 0 ? 1 : w < 0 ? -1 : 0) * sv[v];
+            }
+            tp[j] = (signed char)(s >= 0 ? 1 : -1);
+        }
+        for (l = 0; l < c->nv; l++) {
+            int s = 0;
+            if (!c->vok[l]) continue;
+            for (k = c->vptr[l]; k < c->vptr[l + 1]; k++) {
+                int o = c->vobs[k], j2 = c->t->obs[o].track;
+                const mvg_real *P = c->x + 12 * l, *X = c->x + 12 * c->nv + 4 * j2;
+                mvg_real w;
+                if (!c->pok[j2] || !c->act[o]) continue;
+                w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+                s += (w > 0 ? 1 : w < 0 ? -1 : 0) * tp[j2];
+            }
+            sv[l] = (signed char)(s >= 0 ? 1 : -1);
+        }
+    }
+}
+
+mvg_status mvg__proj_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *changed)
+{
+    size_t mark = mvg_arena_mark(c->ws);
+    signed char *sg = NULL;
+    int k, j, ch = 0, *cnt;
+    mvg_status st;
+    cnt = mvg_arena_ints(c->ws, (size_t)c->nv + (size_t)c->np);
+    if (!cnt) return MVG_ENOMEM;
+    rb_counts(c, cnt);
+    if (sign) {
+        sg = (signed char *)mvg_arena_alloc(c->ws, (size_t)c->nv + (size_t)c->np);
+        if (!sg) {
+            mvg_arena_reset(c->ws, mark);
+            return MVG_ENOMEM;
+        }
+        rb_signs(c, sg);
+    }
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *o = &c->t->obs[k];
+        unsigned char in;
+        if (!c->vok[o->view] || !c->pok[o->track]) continue;
+        in = (unsigned char)(rb_std_err(c, k, cnt) <= c->thr);
+        if (in && sg) {
+            const mvg_real *P = c->x + 12 * o->view, *X = c->x + 12 * c->nv + 4 * o->track;
+            mvg_real w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+            if (w * (mvg_real)(sg[o->view] * sg[c->nv + o->track]) <= 0) in = 0;
+        }
+        ch += in != c->act[k];
+        c->act[k] = in;
+    }
+    mvg_arena_reset(c->ws, mark);
+    /* points with fewer than two inliers, or a minority of them */
+    for (j = 0; j < c->np; j++) {
+        int n = 0, na = 0;
+        if (!c->pok[j]) continue;
+        for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+            int o = c->tobs[k];
+            if (!c->vok[c->t->obs[o].view]) continue;
+            n++;
+            na += c->act[o];
+        }
+        if (na >= 2 && 2 * na > n) continue;
+        st = mvg__proj_tri_robust(c, j, max_ratio);
+        if (st != MVG_OK) return st;
+        ch++;
+    }
+    *changed = ch;
+    return MVG_OK;
+}
