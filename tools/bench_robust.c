@@ -223,6 +223,7 @@ static void run_one(const scene *sc, int method, run *ro)
     memset(ro, 0, sizeof *ro);
     mvg_reconstruct_options_default(&o);
     o.method = method;
+    if (getenv("BR_NOROBUST")) o.proj.robust = 0;
     memset(&res, 0, sizeof res);
     res.R = R;
     res.t = t;

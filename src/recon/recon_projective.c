@@ -2,6 +2,9 @@
  * data (Hartley §6, §10 step 1): initial pair from F, resection, homogeneous
  * triangulation, projective bundle adjustment with (I | 0) held fixed. */
 #include <string.h>
+#ifdef MVG_DEBUG_BUNDLES
+#include <stdio.h>
+#endif
 #include "mvg/recon.h"
 #include "mvg/ba.h"
 #include "mvg/fundamental.h"
@@ -228,6 +231,9 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
         bo.loss_scale = c->thr * (MVG_R(2.385) / MVG_R(3.5));
     }
     st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+#ifdef MVG_DEBUG_BUNDLES
+    fprintf(stderr, "bundle loss %d max %d: %d iterations %s\n", (int)bo.loss, max_iter, r.iterations, mvg_status_name(st));
+#endif
     if (rep) *rep = r;
     if (st == MVG_ENOCONV) st = MVG_OK;
     /* unit scale for cameras (but the reference) and points */
@@ -462,17 +468,18 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
 static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_options *o,
                                     mvg_ba_report *br)
 {
-    int changed, round;
+    int changed;
     mvg_status st;
+    /* Cauchy (a few steps: only the verdicts are wanted from it), then
+     * every observation re-tested with the cheirality signs */
     c->loss = MVG_BA_LOSS_CAUCHY;
-    st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-8), o->max_ray_ratio, 1, br, &changed);
-    if (st != MVG_OK) return st;
+    st = proj_robust_bundle(c, o->final_iter < 10 ? o->final_iter : 10, MVG_R(1e-6),
+                            o->max_ray_ratio, 1, br, &changed);
     c->loss = MVG_BA_LOSS_NONE;
-    for (round = 0; round < 3; round++) {
-        st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-12), o->max_ray_ratio, round == 0, br,
-                                &changed);
-        if (st != MVG_OK || !changed) break;
-    }
+    if (st != MVG_OK) return st;
+    /* least squares on the inliers, re-tested once more: the answer is the
+     * least-squares (ML) estimate of the inliers it reports */
+    st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-12), o->max_ray_ratio, 0, br, &changed);
     if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, MVG_R(1e-12), br);
     return st;
 }
@@ -560,7 +567,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
         c.ransac_iter = o->ransac_iter;
         c.min_inlier_ratio = o->min_inlier_ratio;
         c.floor = MVG_R(1e4) * MVG_EPS;
-        c.loss = MVG_BA_LOSS_CAUCHY;
+        c.loss = MVG_BA_LOSS_NONE;     /* the re-tests keep outliers out; Cauchy in the final bundle */
         c.thr_fixed = o->inlier_threshold > 0;
         c.thr = c.thr_fixed ? o->inlier_threshold * T[0] : MVG_R(0.01);
         st = mvg__proj_pair_robust(&c, o->min_shared, &a, &b, F, &r, &degen);

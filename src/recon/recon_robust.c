@@ -116,18 +116,26 @@ mvg_real mvg__proj_err(const proj_ctx *c, int k)
     return rb_err(c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track, c->bobs[k].x);
 }
 
-/* sigma from the values within thr (all of them when fewer than half
- * are), iterated with thr = max(3.5 sigma, floor) to its fixed point;
- * med_to_sigma converts the median.  a (n) is reordered. */
+/* sigma from the median of the values within thr, iterated with thr =
+ * max(3.5 sigma, floor) to its fixed point (med_to_sigma converts the
+ * median).  From a threshold below the noise the truncated median grows
+ * the threshold by about half each round; from one above, outliers
+ * beyond 3.5 sigma drop out.  Never the median of all: with more than
+ * half of the values outliers (a pair at 30% mismatches) it would be an
+ * outlier.  Fewer than 5 within thr: thr doubles.  a (n) is reordered. */
 static mvg_real rb_scale_iter(int n, mvg_real *a, mvg_real thr, mvg_real floor,
                               mvg_real med_to_sigma, mvg_real *sigma)
 {
-    int it;
-    *sigma = 0;
-    for (it = 0; it < 20 && n > 0; it++) {
+    int it, need = n < 5 ? n : 5;
+    *sigma = thr / RB_THR_MULT;
+    for (it = 0; it < 40 && n > 0; it++) {
         int m = rb_partition(n, a, thr);
-        mvg_real med = 2 * m < n ? rb_median(n, a) : rb_median(m, a), tn;
-        *sigma = med * med_to_sigma;
+        mvg_real tn;
+        if (m < need) {
+            thr *= 2;
+            continue;
+        }
+        *sigma = rb_median(m, a) * med_to_sigma;
         tn = RB_THR_MULT * *sigma;
         if (tn < floor) tn = floor;
         if (MVG_M(fabs)(tn - thr) <= MVG_R(0.01) * thr) {
