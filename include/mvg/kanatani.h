@@ -102,6 +102,13 @@ typedef struct mvg_kanatani_report {
     mvg_real rms_start;             /* RMS (px) with the shared K_start       */
     mvg_recon_ebundle_report ebundle;
     mvg_real rms_final;             /* RMS (px) of the result                 */
+    int outliers_as_missing;        /* robust (seq.robust, the default): the
+                                       robust sequential stage found outliers,
+                                       so they were removed as missing data
+                                       and its reconstruction used instead of
+                                       factorization (which needs complete,
+                                       clean tracks); seq holds its report   */
+    int n_readmitted;               /* outliers that fit the final model      */
 } mvg_kanatani_report;
 
 void mvg_kanatani_options_default(mvg_kanatani_options *o);

@@ -54,11 +54,18 @@ size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatan
     }
     nv = t->n_views;
     np = t->n_tracks;
-    if (o->projective == MVG_KAN_PROJ_FACTORIZATION)
+    if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
         a = mvg_projfact_tracks_workspace(t, o->fact.method);
-    else
-        a = mvg_recon_projective_workspace(t, &o->seq);
-    if (a == 0) return 0;
+        if (a == 0) return 0;
+    } else {
+        a = 0;
+    }
+    if (o->projective != MVG_KAN_PROJ_FACTORIZATION || o->seq.robust) {
+        b = mvg_recon_projective_workspace(t, &o->seq);
+        if (b == 0) return 0;
+        a = kp_max(a, b);
+    }
+    if (o->seq.robust) a = kp_max(a, mvg__recon_readmit_workspace(t->n_obs));
     b = mvg_daq_workspace(nv, np);
     a = kp_max(a, b);
     a = kp_max(a, mvg_daq_motion_workspace(nv, np));
@@ -72,7 +79,12 @@ size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatan
     if (b == 0) return 0;                                  /* invalid options */
     a = kp_max(a, b);
     a = kp_max(a, mvg_tracks_validate_workspace(nv, np, t->n_obs));
-    return mvg_size_add(kp_arrays(nv, np), a);
+    b = kp_arrays(nv, np);
+    if (o->seq.robust)                    /* inl, cnt, the inliers' list */
+        b = mvg_size_add(b, mvg_size_add(mvg_ws_bytes((size_t)t->n_obs + 1),
+                         mvg_size_add(mvg_ws_ints((size_t)np + 1),
+                                      mvg_ws_bytes(mvg_size_mul((size_t)t->n_obs + 1, sizeof(mvg_obs))))));
+    return mvg_size_add(b, a);
 }
 
 /* median of n values by insertion into buf (n >= 1) */
@@ -103,8 +115,11 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     mvg_euclidean eu;
     mvg_daq_options dopt;
     mvg_real *fs, *buf, Ks[9], fmin = 0, fmax = 0;
-    unsigned char *flags;
-    int *cnt, nv, np, k, n, ref = -1, daq_ok;
+    unsigned char *flags, *inl = NULL;
+    int *cnt, nv, np, k, n, ref = -1, daq_ok, *icnt = NULL;
+    const mvg_tracks *tu = t;     /* the observations the stages use */
+    mvg_tracks ti;
+    mvg_obs *iobs = NULL;
     size_t mark;
     mvg_status st;
 
@@ -143,7 +158,13 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     flags = (unsigned char *)mvg_arena_alloc(ws, 3 * ((size_t)nv + (size_t)np));
     fs = mvg_arena_reals(ws, 2 * (size_t)nv);
     cnt = mvg_arena_ints(ws, (size_t)nv);
-    if (!pr.P || !dq.K || !eu.R || !flags || !fs || !cnt) {
+    if (o->seq.robust) {
+        inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)t->n_obs + 1);
+        icnt = mvg_arena_ints(ws, (size_t)np + 1);
+        iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)t->n_obs + 1) * sizeof(mvg_obs));
+    }
+    if (!pr.P || !dq.K || !eu.R || !flags || !fs || !cnt ||
+        (o->seq.robust && (!inl || !icnt || !iobs))) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -164,7 +185,25 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
 
     /* ---- stage 1: projective reconstruction */
     if (kp_stage(o, &r, 1)) { st = MVG_ECALLBACK; goto fail; }
-    if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
+    if (o->seq.robust) {
+        /* factorization needs complete, clean tracks: the robust sequential
+         * stage first, for its verdicts.  With more than 1% of the
+         * observations outliers it is the projective reconstruction
+         * (outliers as missing data); with fewer (the Gaussian tail beyond
+         * the 3.5-sigma threshold is 0.2%) factorization runs on all of
+         * them as without mismatches, and the final bundle on the inliers */
+        st = mvg_recon_projective(t, &o->seq, &pr, inl, &r.seq, ws);
+        r.proj_status = st;
+        if (st != MVG_OK) goto fail;
+        if (r.seq.n_outliers > t->n_obs / 100 || o->projective != MVG_KAN_PROJ_FACTORIZATION) {
+            r.outliers_as_missing = r.seq.n_outliers > 0;
+            mvg__recon_filter(t, inl, iobs, &ti);
+            tu = &ti;
+        }
+    }
+    if (tu != t || (o->seq.robust && o->projective != MVG_KAN_PROJ_FACTORIZATION)) {
+        /* the robust stage's reconstruction is the projective stage */
+    } else if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
         mvg_projfact_options fo = o->fact;
         if (fo.ref_view < 0) fo.ref_view = 0;     /* (I | 0) for §7 */
         r.fact.history = NULL;
@@ -174,15 +213,16 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         st = mvg_recon_projective(t, &o->seq, &pr, NULL, &r.seq, ws);
     }
     r.proj_status = st;
+    if (tu != t || (o->seq.robust && o->projective != MVG_KAN_PROJ_FACTORIZATION)) st = MVG_OK;
     if (st != MVG_OK && st != MVG_ENOCONV) goto fail;
 
     /* ---- stage 2: DAQ upgrading */
     if (kp_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
     dopt = o->daq;
-    if (o->daq_auto_init && t->n_obs > 0) {
-        mvg_real x0 = t->obs[0].x, x1 = x0, y0 = t->obs[0].y, y1 = y0;
-        for (k = 1; k < t->n_obs; k++) {
-            const mvg_obs *ob = &t->obs[k];
+    if (o->daq_auto_init && tu->n_obs > 0) {
+        mvg_real x0 = tu->obs[0].x, x1 = x0, y0 = tu->obs[0].y, y1 = y0;
+        for (k = 1; k < tu->n_obs; k++) {
+            const mvg_obs *ob = &tu->obs[k];
             if (ob->x < x0) x0 = ob->x;
             if (ob->x > x1) x1 = ob->x;
             if (ob->y < y0) y0 = ob->y;
@@ -193,7 +233,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         dopt.f0 = x1 - x0 > y1 - y0 ? x1 - x0 : y1 - y0;
         if (!(dopt.f0 > 0)) dopt.f0 = 1;
     }
-    st = mvg_daq_upgrade(&pr, t, &dopt, &dq, &r.daq, ws);
+    st = mvg_daq_upgrade(&pr, tu, &dopt, &dq, &r.daq, ws);
     r.daq_status = st;
     r.rms_proj = o->projective == MVG_KAN_PROJ_FACTORIZATION ? r.fact.rms : r.seq.rms_after;
     daq_ok = st == MVG_OK || st == MVG_ENOCONV;
@@ -240,13 +280,13 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         so.p2e.flags = o->flags;
         /* as in mvg_reconstruct_uncalibrated: stages 2-5 in normalized
          * image coordinates (K of order 1), K back to pixels after */
-        mvg__recon_normalize(t, &pr, Ni);
-        st = mvg_recon_quasi_affine(t, &pr, v0, &r.cheiral, ws);
+        mvg__recon_normalize(tu, &pr, Ni);
+        st = mvg_recon_quasi_affine(tu, &pr, v0, &r.cheiral, ws);
         if (st == MVG_ENOMEM) goto fail;
-        if (st == MVG_OK) st = mvg_recon_search(t, &pr, v0, &so, Kr, v, &r.search, ws);
+        if (st == MVG_OK) st = mvg_recon_search(tu, &pr, v0, &so, Kr, v, &r.search, ws);
         if (st == MVG_ENOMEM) goto fail;
         if (st == MVG_OK) {
-            st = mvg_recon_upgrade(t, &pr, Kr, v, &eu, ws);
+            st = mvg_recon_upgrade(tu, &pr, Kr, v, &eu, ws);
             if (st == MVG_ENOMEM) goto fail;
             r.searched = st == MVG_OK;
             if (r.searched) mvg__recon_denormalize_k(Ni, eu.K);
@@ -280,7 +320,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
             r.p2e_status = st;
             if (st == MVG_ENOMEM) goto fail;
             if (st == MVG_OK) {
-                st = mvg_recon_upgrade(t, &pr, Kr, v, &eu, ws);
+                st = mvg_recon_upgrade(tu, &pr, Kr, v, &eu, ws);
                 if (st == MVG_ENOMEM) goto fail;
                 r.refined = st == MVG_OK;
             }
@@ -289,7 +329,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     if (!r.refined && !r.searched) {
         /* poses and points again with the shared K (A.5, A.6) */
         sh = dq;
-        st = mvg_daq_motion(&pr, t, dq.H, Ks, 0, &sh, NULL, ws);
+        st = mvg_daq_motion(&pr, tu, dq.H, Ks, 0, &sh, NULL, ws);
         if (st != MVG_OK) goto fail;
         memcpy(eu.K, Ks, sizeof Ks);
         memcpy(eu.R, sh.R, 9 * (size_t)nv * sizeof(mvg_real));
@@ -298,7 +338,7 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         memcpy(eu.view_ok, sh.view_ok, (size_t)nv);
         memcpy(eu.point_ok, sh.point_ok, (size_t)np);
     }
-    r.rms_start = mvg__recon_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+    r.rms_start = mvg__recon_rms(tu, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
     r.rms_final = r.rms_start;
 
     /* ---- stage 3: Euclidean bundle adjustment, shared K (Hartley §5) */
@@ -306,9 +346,34 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         mvg_recon_ebundle_options eo = o->ebundle;
         if (kp_stage(o, &r, 3)) { st = MVG_ECALLBACK; goto fail; }
         eo.flags = o->flags;
-        st = mvg_recon_euclidean_ba(t, &eo, &eu, &r.ebundle, ws);
+        st = mvg_recon_euclidean_ba(tu, &eo, &eu, &r.ebundle, ws);
         if (st != MVG_OK) goto fail;
-        r.rms_final = mvg__recon_rms(t, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+        r.rms_final = mvg__recon_rms(tu, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+    }
+    if (inl) {
+        /* outliers that fit the final model come back, points behind a
+         * camera go; the bundle again on the new set (twice at most) */
+        mvg_real thr = r.seq.threshold_px;
+        int round, n1 = 0, n2 = 0, force = tu == t && r.seq.n_outliers > 0;
+        for (k = 0; k < t->n_obs; k++) n1 += inl[k];
+        for (round = 0; round < 2; round++) {
+            mvg_recon_ebundle_options eo = o->ebundle;
+            int ch;
+            st = mvg__recon_readmit(t, &eu, &thr, o->seq.inlier_threshold > 0, icnt, inl, &ch, ws);
+            if (st != MVG_OK) goto fail;
+            if (!ch && !force) break;
+            force = 0;
+            mvg__recon_filter(t, inl, iobs, &ti);
+            tu = &ti;
+            if (!o->run_bundle) break;
+            eo.flags = o->flags;
+            st = mvg_recon_euclidean_ba(tu, &eo, &eu, &r.ebundle, ws);
+            if (st != MVG_OK) goto fail;
+            r.rms_final = mvg__recon_rms(tu, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
+        }
+        for (k = 0; k < t->n_obs; k++) n2 += inl[k];
+        r.n_readmitted = n2 > n1 ? n2 - n1 : 0;
+        r.seq.threshold_px = thr;
     }
 
     /* ---- outputs (the reference view has R = I, t = 0 from A.5 and the
@@ -316,7 +381,10 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     if (pr.ref_view >= 0 && eu.view_ok[pr.ref_view]) ref = pr.ref_view;
     for (k = 0; k < nv && ref < 0; k++)
         if (eu.view_ok[k]) ref = k;
-    mvg__recon_result_out(t, &eu, &r.ebundle, ref, res, cnt);
+    mvg__recon_result_out(tu, &eu, &r.ebundle, ref, res, cnt);
+    mvg__recon_inlier_out(t, &eu, inl, res);
+    res->noise_px = r.seq.noise_px;
+    res->threshold_px = r.seq.threshold_px;
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;

@@ -44,7 +44,18 @@ static mvg_status rm_kanatani(const mvg_tracks *t, const mvg_reconstruct_options
     r.tracks = kr.tracks;
     r.ebundle = kr.ebundle;
     r.rms_stage6 = kr.rms_final;
-    if (ko.projective == MVG_KAN_PROJ_SEQUENTIAL) r.proj = kr.seq;
+    if (ko.projective == MVG_KAN_PROJ_SEQUENTIAL || o->proj.robust) r.proj = kr.seq;
+    r.outliers_as_missing = kr.outliers_as_missing;
+    r.n_readmitted = kr.n_readmitted;
+    r.noise_px = kr.seq.noise_px;
+    r.threshold_px = kr.seq.threshold_px;
+    if (kr.seq.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r.warnings |= MVG_RECON_W_NO_PARALLAX;
+    if (kr.seq.degeneracy & MVG_RECON_DEGEN_PLANAR) r.warnings |= MVG_RECON_W_PLANAR;
+    if (kr.seq.n_views_few_inliers > 0) r.warnings |= MVG_RECON_W_FEW_INLIERS;
+    if (st == MVG_OK) {
+        r.n_outliers = res->n_outliers;
+        if (r.n_outliers > 0) r.warnings |= MVG_RECON_W_OUTLIERS;
+    }
     if (t->n_views < 3) r.warnings |= MVG_RECON_W_FEW_VIEWS;
     if (kr.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
     if (rep) *rep = r;
