@@ -32,6 +32,7 @@
 #include <math.h>
 #include <time.h>
 #include "mvg.h"
+#include "mvg/tracks_io.h"
 
 #define MAXV 64
 #define MAXP 2048
@@ -283,10 +284,132 @@ static double median(int n, double *v)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/* The Oxford house ($MVG_DATA/oxford-house) with fraction f of its
+ * corners moved to a uniform point of the view's image box, zero skew and
+ * square pixels imposed; Delta1 against house.p3d (reflection allowed:
+ * the given frame is left-handed) */
+static void house(const char *data, double f, uint64_t seed, int method)
+{
+    char path[1024], err[512];
+    mvg_tracks t;
+    mvg_rng rm;
+    mvg_reconstruct_options o;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_real *R, *tt, *X, *Xt, *A, *B, rms = -1;
+    unsigned char *vok, *pok, *inl, *bad;
+    mvg_arena a;
+    void *buf;
+    size_t need;
+    int k, v, j, n = 0, tp = 0, fp = 0, fn = 0;
+    FILE *fh;
+    double t0;
+    snprintf(path, sizeof path, "%s/oxford-house/house.nview-corners", data);
+    if (mvg_tracks_load(path, &t, err, sizeof err) != MVG_OK) {
+        printf("house %2.0f%%: skipped (%s)\n", 100 * f, err);
+        return;
+    }
+    bad = xmalloc((size_t)t.n_obs);
+    mvg_rng_seed(&rm, seed ^ 0x5851f42d4c957f2dull);
+    for (v = 0; v < t.n_views; v++) {
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+        for (k = 0; k < t.n_obs; k++) {
+            const mvg_obs *ob = &t.obs[k];
+            if (ob->view != v) continue;
+            if (ob->x < x0) x0 = ob->x;
+            if (ob->x > x1) x1 = ob->x;
+            if (ob->y < y0) y0 = ob->y;
+            if (ob->y > y1) y1 = ob->y;
+        }
+        for (k = 0; k < t.n_obs; k++) {
+            mvg_obs *ob = (mvg_obs *)&t.obs[k];
+            mvg_real ux, uy;
+            if (ob->view != v) continue;
+            bad[k] = (double)mvg_rng_uniform(&rm) < f;
+            ux = mvg_rng_uniform(&rm);
+            uy = mvg_rng_uniform(&rm);
+            if (bad[k]) {
+                ob->x = (mvg_real)(x0 + (x1 - x0) * (double)ux);
+                ob->y = (mvg_real)(y0 + (y1 - y0) * (double)uy);
+            }
+        }
+    }
+    R = xmalloc(9 * (size_t)t.n_views * sizeof(mvg_real));
+    tt = xmalloc(3 * (size_t)t.n_views * sizeof(mvg_real));
+    X = xmalloc(3 * (size_t)t.n_tracks * sizeof(mvg_real));
+    Xt = xmalloc(3 * (size_t)t.n_tracks * sizeof(mvg_real));
+    A = xmalloc(3 * (size_t)t.n_tracks * sizeof(mvg_real));
+    B = xmalloc(3 * (size_t)t.n_tracks * sizeof(mvg_real));
+    vok = xmalloc((size_t)t.n_views);
+    pok = xmalloc((size_t)t.n_tracks);
+    inl = xmalloc((size_t)t.n_obs);
+    mvg_reconstruct_options_default(&o);
+    o.method = method;
+    o.flags = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS;
+    memset(&res, 0, sizeof res);
+    res.R = R;
+    res.t = tt;
+    res.X = X;
+    res.view_ok = vok;
+    res.point_ok = pok;
+    res.obs_inlier = inl;
+    need = mvg_reconstruct_method_workspace(&t, &o);
+    buf = xmalloc(need);
+    mvg_arena_init(&a, buf, need);
+    t0 = now();
+    {
+        mvg_status st = mvg_reconstruct(&t, &o, &res, &rep, &a);
+        double secs = now() - t0;
+        snprintf(path, sizeof path, "%s/oxford-house/house.p3d", data);
+        fh = fopen(path, "r");
+        if (st == MVG_OK && fh) {
+            for (j = 0; j < t.n_tracks; j++) {
+                double x, y, z;
+                if (fscanf(fh, "%lf %lf %lf", &x, &y, &z) != 3) break;
+                Xt[3 * j] = (mvg_real)x;
+                Xt[3 * j + 1] = (mvg_real)y;
+                Xt[3 * j + 2] = (mvg_real)z;
+            }
+            for (j = 0; j < t.n_tracks; j++) {
+                if (!pok[j]) continue;
+                for (k = 0; k < 3; k++) {
+                    A[3 * n + k] = X[3 * j + k];
+                    B[3 * n + k] = Xt[3 * j + k];
+                }
+                n++;
+            }
+            {
+                void *hb = xmalloc(mvg_horn_workspace());
+                mvg_arena ha;
+                mvg_arena_init(&ha, hb, mvg_horn_workspace());
+                if (mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE | MVG_HORN_REFLECT, NULL, NULL, NULL, &rms, &ha) != MVG_OK)
+                    rms = -1;
+                free(hb);
+            }
+            for (k = 0; k < t.n_obs; k++) {
+                int flagged = !inl[k] || !vok[t.obs[k].view];
+                tp += flagged && bad[k];
+                fp += flagged && !bad[k];
+                fn += !flagged && bad[k];
+            }
+        }
+        if (fh) fclose(fh);
+        printf("house %2.0f%% moved: %s, Delta1 %.4f (clean, these flags: 0.080), k_u %.1f k_v %.1f, "
+               "outliers %d (precision %.3f recall %.3f), noise %.2f px, threshold %.2f px, %.2f s\n",
+               100 * f, mvg_status_name(st), (double)rms, (double)res.K[0], (double)res.K[4], res.n_outliers,
+               tp + fp ? (double)tp / (tp + fp) : 1.0, tp + fn ? (double)tp / (tp + fn) : 1.0,
+               (double)res.noise_px, (double)res.threshold_px, secs);
+    }
+    free(buf); free(R); free(tt); free(X); free(Xt); free(A); free(B);
+    free(vok); free(pok); free(inl); free(bad);
+    mvg_tracks_free(&t);
+}
+
 int main(int argc, char **argv)
 {
     double fr[MAXF] = {0, 0.05, 0.10, 0.20, 0.30, 0.40};
-    int nf = 6, runs = 20, i, mi, verbose = 0, views = 0, points = 0;
+    int nf = 6, runs = 20, i, mi, verbose = 0, views = 0, points = 0, do_house = 1;
+    const char *data = getenv("MVG_DATA") ? getenv("MVG_DATA") : "../shared/data";
     int methods[2] = {MVG_RECON_METHOD_HARTLEY, MVG_RECON_METHOD_FACTORIZATION}, nm = 2, m0 = 0;
     double sigma = 1;
     uint64_t seed = 1;
@@ -298,6 +421,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--views") && i + 1 < argc) views = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--points") && i + 1 < argc) points = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--verbose")) verbose = 1;
+        else if (!strcmp(argv[i], "--no-house")) do_house = 0;
         else if (!strcmp(argv[i], "--method") && i + 1 < argc) {
             const char *m = argv[++i];
             if (!strcmp(m, "hartley")) nm = 1, m0 = 0;
@@ -376,6 +500,11 @@ int main(int argc, char **argv)
             free(pr);
             free(rc);
             free(no);
+        }
+        if (do_house) {
+            house(data, 0, seed, methods[mi]);
+            house(data, 0.10, seed, methods[mi]);
+            house(data, 0.20, seed, methods[mi]);
         }
     }
     return 0;

@@ -88,7 +88,7 @@ mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *t
         for (k = 0; k < t->n_obs; k++)
             if (inl[k] && er[k] < MVG_REAL_MAX) m[n++] = er[k];
         if (n > 0) {
-            s = MVG_R(3.5) * ri_select(n, m, n / 2) / MVG_R(1.1774100225154747);
+            s = MVG__RECON_THR_MULT * ri_select(n, m, n / 2) / MVG_R(1.1774100225154747);
             if (s > thr) thr = s;
         }
     }

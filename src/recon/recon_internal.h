@@ -105,6 +105,14 @@ mvg_status mvg__recon_arena_check(size_t need, const mvg_arena *ws);
 int mvg__ba_solver_ok(mvg_ba_solver s);
 
 
+/* The inlier threshold in units of the robust noise estimate sigma (the
+ * median of the residual norms over sqrt(2 ln 2)): 3.5 for ideal
+ * Gaussian noise would keep 99.8% of the inliers, but real corner noise
+ * has heavier tails (the Oxford house loses 15% of its clean observations
+ * at 3.5); at MVG__RECON_THR_MULT the Gaussian loses 4e-6 of them and a
+ * gross mismatch (anywhere in the image) is still far beyond. */
+#define MVG__RECON_THR_MULT MVG_R(5.0)
+
 /* The robust verdicts through the later stages (recon_inliers.c).
  * mvg__recon_filter: ti = the observations of t with inl[k] (buf: n_obs
  * mvg_obs; same views and tracks).  mvg__recon_readmit: inl[k] = view and

@@ -228,7 +228,7 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     if (c->act && c->loss != MVG_BA_LOSS_NONE) {
         /* Cauchy at a = 2.385 sigma (95% efficiency at the Gaussian) */
         bo.loss = c->loss;
-        bo.loss_scale = c->thr * (MVG_R(2.385) / MVG_R(3.5));
+        bo.loss_scale = c->thr * (MVG_R(2.385) / MVG__RECON_THR_MULT);
     }
     st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
 #ifdef MVG_DEBUG_BUNDLES

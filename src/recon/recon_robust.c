@@ -28,7 +28,7 @@
 
 #define RB_NCAND 8                           /* initial pairs tried by RANSAC */
 #define RB_NDEGEN 20                         /* ... at most, when degenerate   */
-#define RB_THR_MULT MVG_R(3.5)               /* thr = 3.5 sigma                */
+#define RB_THR_MULT MVG__RECON_THR_MULT      /* thr = 5 sigma (recon_internal.h) */
 #define RB_RAYLEIGH_MED MVG_R(1.1774100225154747)  /* sqrt(2 ln 2)            */
 #define RB_HALFNORMAL_MED MVG_R(0.6744897501960817)
 #define RB_TRI_MAXPAIR 12                    /* views of a track paired        */
