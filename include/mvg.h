@@ -17,6 +17,7 @@
 #include "mvg/camera.h"
 #include "mvg/daq.h"
 #include "mvg/fundamental.h"
+#include "mvg/homography.h"
 #include "mvg/horn.h"
 #include "mvg/kanatani.h"
 #include "mvg/lm.h"

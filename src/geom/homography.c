@@ -1,0 +1,305 @@
+/* src/geom/homography.c - homography of two views: normalized DLT (HZ 4.1,
+ * 4.4), Sampson and transfer distances (HZ 4.2), RANSAC over 4-point
+ * samples (HZ 4.7). */
+#include "mvg/homography.h"
+#include "mvg/normalize.h"
+#include "mvg/svd.h"
+#include "mvg/mat3.h"
+#include "geom_internal.h"
+#include "homography_internal.h"
+#include <string.h>
+
+#define SYS_TOL (64 * MVG_EPS)      /* 8th singular value floor (relative) */
+#define SING_TOL (1024 * MVG_EPS)   /* |det Hn| floor for unit |Hn|_F      */
+#define SAMPLE_COLLINEAR_TOL MVG_R(1e-3)
+
+static mvg_status check_pairs(int n, const mvg_real *x1, int ld1, const mvg_real *x2, int ld2)
+{
+    if (mvg__check_pts(n, 2, x1, ld1) != MVG_OK || mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+        return MVG_EINVAL;
+    return MVG_OK;
+}
+
+size_t mvg_homography_dlt_workspace(int n)
+{
+    size_t rows, s;
+    if (n < 0) return 0;
+    rows = (size_t)(2 * n > 9 ? 2 * n : 9);
+    s = mvg_ws_reals(mvg_size_mul(rows, 9));        /* the system          */
+    s = mvg_size_add(s, mvg_ws_reals(81));          /* V                   */
+    return mvg_size_add(s, mvg_svd_workspace((int)rows, 9, 0));
+}
+
+/* Two rows of x2 x (H x1) = 0 in the entries of H (row-major), for the
+ * normalized points p = (a, b, 1) -> q = (c, d, 1):
+ *   h1 . p - c h3 . p = 0,  h2 . p - d h3 . p = 0. */
+static void dlt_rows(const mvg_real p[2], const mvg_real q[2], mvg_real *r)
+{
+    memset(r, 0, 18 * sizeof(mvg_real));
+    r[0] = p[0]; r[1] = p[1]; r[2] = 1;
+    r[6] = -q[0] * p[0]; r[7] = -q[0] * p[1]; r[8] = -q[0];
+    r[9 + 3] = p[0]; r[9 + 4] = p[1]; r[9 + 5] = 1;
+    r[9 + 6] = -q[1] * p[0]; r[9 + 7] = -q[1] * p[1]; r[9 + 8] = -q[1];
+}
+
+mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
+                              int ld2, mvg_real H[9], mvg_arena *ws)
+{
+    mvg_real T1[9], T2[9], T2i[9], Hn[9], A9[9], s[9], *A, *V;
+    size_t mark;
+    mvg_status st;
+    int rows, i;
+    if (!H || !ws || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK) return MVG_EINVAL;
+    if (n < 4) return MVG_EDEGENERATE;
+    if ((st = mvg_normalize_2d(n, x1, ld1, T1)) != MVG_OK) return st;
+    if ((st = mvg_normalize_2d(n, x2, ld2, T2)) != MVG_OK) return st;
+    rows = 2 * n > 9 ? 2 * n : 9;
+    mark = mvg_arena_mark(ws);
+    A = mvg_arena_reals(ws, (size_t)rows * 9);
+    V = mvg_arena_reals(ws, 81);
+    if (!A || !V) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    memset(A, 0, (size_t)rows * 9 * sizeof(mvg_real));  /* zero pad row (n = 4) */
+    for (i = 0; i < n; i++) {
+        const mvg_real *a = x1 + (size_t)i * ld1, *b = x2 + (size_t)i * ld2;
+        mvg_real p[2], q[2];
+        p[0] = T1[0] * a[0] + T1[2]; p[1] = T1[4] * a[1] + T1[5];
+        q[0] = T2[0] * b[0] + T2[2]; q[1] = T2[4] * b[1] + T2[5];
+        dlt_rows(p, q, A + (size_t)i * 18);
+    }
+    st = mvg_svd(rows, 9, A, 9, s, NULL, 9, V, 9, 0, ws);
+    if (st == MVG_OK && !(s[7] > SYS_TOL * s[0])) st = MVG_EDEGENERATE;
+    if (st == MVG_OK) {
+        for (i = 0; i < 9; i++) Hn[i] = V[i * 9 + 8];
+        mvg__unit(9, Hn);
+        if (!(MVG_M(fabs)(mvg_det3(Hn)) > SING_TOL)) st = MVG_EDEGENERATE;
+    }
+    if (st == MVG_OK) {
+        /* H = T2^-1 Hn T1, T2^-1 = [1/s 0 -tx/s; 0 1/s -ty/s; 0 0 1] */
+        memset(T2i, 0, sizeof T2i);
+        T2i[0] = 1 / T2[0]; T2i[2] = -T2[2] / T2[0];
+        T2i[4] = 1 / T2[4]; T2i[5] = -T2[5] / T2[4];
+        T2i[8] = 1;
+        mvg_mul3(T2i, Hn, A9);
+        mvg_mul3(A9, T1, H);
+        mvg__sign_unit(9, H);
+    }
+    mvg_arena_reset(ws, mark);
+    return st;
+}
+
+/* ------------------------------------------------------------ distances */
+
+mvg_real mvg__hsampson2(const mvg_real H[9], const mvg_real x1[2], const mvg_real x2[2])
+{
+    mvg_real y0 = H[0] * x1[0] + H[1] * x1[1] + H[2];
+    mvg_real y1 = H[3] * x1[0] + H[4] * x1[1] + H[5];
+    mvg_real y2 = H[6] * x1[0] + H[7] * x1[1] + H[8];
+    mvg_real r0 = y0 - x2[0] * y2, r1 = y1 - x2[1] * y2;
+    /* J = [a b -y2 0; c d 0 -y2] */
+    mvg_real a = H[0] - x2[0] * H[6], b = H[1] - x2[0] * H[7];
+    mvg_real c = H[3] - x2[1] * H[6], d = H[4] - x2[1] * H[7];
+    mvg_real w = y2 * y2;
+    mvg_real m00 = a * a + b * b + w, m01 = a * c + b * d, m11 = c * c + d * d + w;
+    mvg_real det = m00 * m11 - m01 * m01, q;
+    if (!(det > 0)) return (r0 == 0 && r1 == 0) ? 0 : MVG_REAL_MAX;
+    /* r^T M^-1 r with M^-1 = [m11 -m01; -m01 m00] / det */
+    q = (m11 * r0 * r0 - 2 * m01 * r0 * r1 + m00 * r1 * r1) / det;
+    return q > 0 ? q : 0;
+}
+
+mvg_status mvg_homography_sampson(const mvg_real H[9], int n, const mvg_real *x1, int ld1,
+                                  const mvg_real *x2, int ld2, mvg_real *d)
+{
+    int i;
+    if (!H || !MVG__FINITE(H, 9) || (n > 0 && !d) || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK)
+        return MVG_EINVAL;
+    for (i = 0; i < n; i++) {
+        mvg_real e = mvg__hsampson2(H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+        d[i] = e < MVG_REAL_MAX ? MVG_M(sqrt)(e) : MVG_REAL_MAX;
+    }
+    return MVG_OK;
+}
+
+/* |x - pi(M p)|^2, or -1 when M p is at infinity. */
+static mvg_real transfer2(const mvg_real M[9], const mvg_real *p, const mvg_real *x)
+{
+    mvg_real y0 = M[0] * p[0] + M[1] * p[1] + M[2];
+    mvg_real y1 = M[3] * p[0] + M[4] * p[1] + M[5];
+    mvg_real y2 = M[6] * p[0] + M[7] * p[1] + M[8], du, dv;
+    if (!(MVG_M(fabs)(y2) > 0)) return -1;
+    du = y0 / y2 - x[0];
+    dv = y1 / y2 - x[1];
+    return du * du + dv * dv;
+}
+
+mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x1, int ld1,
+                                   const mvg_real *x2, int ld2, mvg_real *d)
+{
+    mvg_real Hi[9];
+    int i;
+    if (!H || !MVG__FINITE(H, 9) || (n > 0 && !d) || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK)
+        return MVG_EINVAL;
+    if (mvg_inv3(H, Hi) != MVG_OK) return MVG_EDEGENERATE;
+    for (i = 0; i < n; i++) {
+        const mvg_real *a = x1 + (size_t)i * ld1, *b = x2 + (size_t)i * ld2;
+        mvg_real f = transfer2(H, a, b), g = transfer2(Hi, b, a), s;
+        s = f + g;
+        d[i] = (f < 0 || g < 0 || !(s < MVG_REAL_MAX)) ? MVG_REAL_MAX : MVG_M(sqrt)(s);
+    }
+    return MVG_OK;
+}
+
+/* --------------------------------------------------------------- RANSAC */
+
+size_t mvg_homography_ransac_workspace(int n)
+{
+    size_t s, d4, dn;
+    if (n < 0) return 0;
+    s = mvg_ws_reals((size_t)n * 4);                 /* inlier copies x1, x2 */
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)n));    /* current mask         */
+    s = mvg_size_add(s, mvg_ws_bytes((size_t)n));    /* refit mask           */
+    d4 = mvg_homography_dlt_workspace(4);
+    dn = mvg_homography_dlt_workspace(n);
+    return mvg_size_add(s, d4 > dn ? d4 : dn);
+}
+
+/* Matches with squared H Sampson distance <= thr2; mask and the sum of the
+ * inliers' squared distances optional. */
+static int h_inliers(const mvg_real H[9], int n, const mvg_real *x1, int ld1,
+                     const mvg_real *x2, int ld2, mvg_real thr2, unsigned char *mask,
+                     mvg_real *ss)
+{
+    mvg_real acc = 0;
+    int i, c = 0;
+    for (i = 0; i < n; i++) {
+        mvg_real e = mvg__hsampson2(H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+        int in = e <= thr2;
+        if (mask) mask[i] = (unsigned char)in;
+        if (in) { c++; acc += e; }
+    }
+    if (ss) *ss = acc;
+    return c;
+}
+
+int mvg__ransac_trials(int n_in, int n, int k, mvg_real conf, int cap)
+{
+    /* N = log(1 - conf) / log(1 - w^k), w the inlier fraction (HZ 4.7.1) */
+    mvg_real w = (mvg_real)n_in / (mvg_real)n, p = 1, lden, t;
+    int j;
+    for (j = 0; j < k; j++) p *= w;
+    if (!(p < 1)) return 1;
+    if (!(p > 0)) return cap;
+    lden = mvg_log1p(-p);
+    t = mvg_log(1 - conf) / lden;
+    if (!(t < (mvg_real)cap)) return cap;
+    j = (int)t;
+    return (mvg_real)j < t ? j + 1 : (j < 1 ? 1 : j);
+}
+
+/* Three of the 2-D points a, b, c (nearly) on a line. */
+static int collinear3(const mvg_real *a, const mvg_real *b, const mvg_real *c)
+{
+    mvg_real ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - a[0], vy = c[1] - a[1];
+    mvg_real cr = ux * vy - uy * vx;
+    return MVG_M(fabs)(cr) <= SAMPLE_COLLINEAR_TOL * MVG_M(sqrt)(ux * ux + uy * uy) *
+                                  MVG_M(sqrt)(vx * vx + vy * vy);
+}
+
+static int bad_sample(const mvg_real *s)
+{
+    return collinear3(s, s + 2, s + 4) || collinear3(s, s + 2, s + 6) ||
+           collinear3(s, s + 4, s + 6) || collinear3(s + 2, s + 4, s + 6);
+}
+
+mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
+                                 int ld2, const mvg_ransac_options *opt, mvg_real H[9],
+                                 unsigned char *inlier, mvg_ransac_report *report,
+                                 mvg_arena *ws)
+{
+    mvg_ransac_options o;
+    mvg_ransac_report rep;
+    mvg_real best[9], cand[9], s1[8], s2[8], *c1, *c2, thr2, ss;
+    unsigned char *mask, *mnew;
+    mvg_rng rng;
+    size_t mark;
+    mvg_status st = MVG_OK;
+    int it, lim, i, j, nbest = -1, idx[4];
+    if (opt) o = *opt; else mvg_ransac_options_default(&o);
+    if (!H || !ws || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK || !(o.threshold > 0) ||
+        !(o.threshold < MVG_REAL_MAX) || o.max_iter < 1 ||
+        !(o.confidence > 0 && o.confidence < 1) || o.max_refits < 0)
+        return MVG_EINVAL;
+    if (n < 4) return MVG_EDEGENERATE;
+    thr2 = o.threshold * o.threshold;
+    mark = mvg_arena_mark(ws);
+    c1 = mvg_arena_reals(ws, (size_t)n * 2);
+    c2 = mvg_arena_reals(ws, (size_t)n * 2);
+    mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    if (!c1 || !c2 || !mask || !mnew) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    memset(&rep, 0, sizeof rep);
+    rep.termination = MVG_RANSAC_MAX_ITER;
+    mvg_rng_seed(&rng, o.seed);
+    lim = o.max_iter;
+    for (it = 0; it < lim; it++) {
+        for (i = 0; i < 4; i++) {            /* 4 distinct indices */
+            int dup;
+            do {
+                idx[i] = (int)mvg_rng_below(&rng, (uint32_t)n);
+                for (dup = 0, j = 0; j < i; j++) dup |= idx[j] == idx[i];
+            } while (dup);
+            memcpy(s1 + 2 * i, x1 + (size_t)idx[i] * ld1, 2 * sizeof(mvg_real));
+            memcpy(s2 + 2 * i, x2 + (size_t)idx[i] * ld2, 2 * sizeof(mvg_real));
+        }
+        rep.iterations = it + 1;
+        st = (bad_sample(s1) || bad_sample(s2)) ? MVG_EDEGENERATE
+                                                : mvg_homography_dlt(4, s1, 2, s2, 2, cand, ws);
+        if (st == MVG_ENOMEM) goto done;
+        if (st == MVG_OK) {
+            int c = h_inliers(cand, n, x1, ld1, x2, ld2, thr2, NULL, NULL);
+            if (c > nbest) {
+                nbest = c;
+                memcpy(best, cand, sizeof best);
+                lim = mvg__ransac_trials(nbest, n, 4, o.confidence, o.max_iter);
+                if (lim <= it + 1) lim = it + 1;
+            }
+        }
+        if (it + 1 >= lim && lim < o.max_iter) rep.termination = MVG_RANSAC_CONFIDENCE;
+        if (o.progress && o.progress(o.user, it + 1, nbest < 0 ? 0 : nbest)) {
+            rep.termination = MVG_RANSAC_USER_STOP;
+            break;
+        }
+    }
+    st = MVG_OK;
+    if (nbest < 4) { st = MVG_EDEGENERATE; goto done; }
+    /* refit on the inliers until the set stops changing (HZ 4.7.1) */
+    nbest = h_inliers(best, n, x1, ld1, x2, ld2, thr2, mask, NULL);
+    for (rep.refits = 0; rep.refits < o.max_refits; rep.refits++) {
+        int m = 0, cnew;
+        for (i = 0; i < n; i++)
+            if (mask[i]) {
+                memcpy(c1 + 2 * m, x1 + (size_t)i * ld1, 2 * sizeof(mvg_real));
+                memcpy(c2 + 2 * m, x2 + (size_t)i * ld2, 2 * sizeof(mvg_real));
+                m++;
+            }
+        st = mvg_homography_dlt(m, c1, 2, c2, 2, cand, ws);
+        if (st == MVG_ENOMEM) goto done;
+        if (st != MVG_OK) { st = MVG_OK; break; }     /* keep the sample model */
+        cnew = h_inliers(cand, n, x1, ld1, x2, ld2, thr2, mnew, NULL);
+        if (cnew < 4 || cnew < nbest) break;          /* refit lost support: keep */
+        memcpy(best, cand, sizeof best);
+        nbest = cnew;
+        if (memcmp(mask, mnew, (size_t)n) == 0) { rep.refits++; break; }
+        memcpy(mask, mnew, (size_t)n);
+    }
+    nbest = h_inliers(best, n, x1, ld1, x2, ld2, thr2, mask, &ss);
+    if (nbest < 4) { st = MVG_EDEGENERATE; goto done; }
+    rep.n_inliers = nbest;
+    rep.inlier_rms = MVG_M(sqrt)(ss / (mvg_real)nbest);
+    memcpy(H, best, sizeof best);
+    if (inlier) memcpy(inlier, mask, (size_t)n);
+    if (report) *report = rep;
+done:
+    mvg_arena_reset(ws, mark);
+    return st;
+}
