@@ -107,32 +107,41 @@ mvg_status mvg_gric_fh(const mvg_real F[9], const mvg_real H[9], int n, const mv
 
 /* Whether H is conjugate to a rotation (H ~ K R K^-1, the infinite
  * homography of two views with one centre).  With Hs = H / cbrt(det H)
- * (det Hs = 1) the eigenvalues of a rotation are {1, e^{+-i theta}}, so
- * tr(Hs) = tr(Hs^-1) = 1 + 2 cos theta.  *trace_gap (may be NULL) gets
- * tr(Hs) - tr(Hs^-1), *theta (may be NULL) the angle acos((tr Hs - 1) / 2)
- * (clamped; radians).  *is_rotation = 1 when
- *   |trace_gap| <= tol and -1 - tol <= tr Hs <= 3 + tol,
- * and H is not an elation: an elation I + t n^T (n.t = 0: a translation
- * parallel to a scene plane with no rotation, e.g. level flight over the
- * ground) also has tr = tr^-1 = 3, but (Hs - I)^2 = 0.  The elation test,
- * on Hn = T Hs T^-1 (T: Hartley normalization of both views' points
- * together, which is a similarity and keeps the conjugacy), calls H an
- * elation when |Hn - I|_F > 8 sqrt(eps) and
- *   |(Hn - I)^2|_F <= elation_tol |Hn - I|_F^2.
- * (A rotation by theta about an axis of the normalized camera has
- * |(Hn - I)^2| / |Hn - I|^2 about 1/2 for a roll and about
- * a^2 / (a^4 + 1) for a pan, a = focal length / mean point distance from
- * the image centre: 0.3 for a 90-degree field of view, 0.02 for 16 degrees.)
- * x1, x2 (n >= 1 matches) only give T; pass n = 0 for T = I.
- * Suggested: tol = MVG_HOMOGRAPHY_ROTATION_TOL, elation_tol =
- * MVG_HOMOGRAPHY_ELATION_TOL.  MVG_EINVAL: NULL, non-finite, tol < 0.
- * MVG_EDEGENERATE: H singular (det Hs undefined). */
-#define MVG_HOMOGRAPHY_ROTATION_TOL MVG_R(0.02)
+ * (det Hs = 1) a rotation's eigenvalues are {1, e^{+-i theta}}, so
+ * tr(Hs) = tr(Hs^-1) = 1 + 2 cos theta.  That trace identity only says that
+ * 1 is an eigenvalue, and it is weak: for a plane-induced
+ * H = K (R + t n^T / d) K^-1 the gap tr(Hs) - tr(Hs^-1) is about
+ * -2 delta theta^2 (delta the first-order change of the eigenvalue moduli,
+ * O(|t| / d)), and cubic in n.t / d when R = I.  So the test is on the
+ * eigenvalues themselves (roots of l^3 - tr l^2 + tr^-1 l - 1):
+ *   eig_dev = max_k | |lambda_k| - 1 | <= tol,
+ * first order in the translation; and H is not an elation: an elation
+ * I + t n^T (n.t = 0: a translation parallel to a scene plane with no
+ * rotation, e.g. level flight over the ground) has every eigenvalue 1 but
+ * (Hs - I)^2 = 0.  The elation test, on Hn = T Hs T^-1 (T: Hartley
+ * normalization of both views' points together, a similarity, so Hn is
+ * still conjugate to R), calls H an elation when
+ * |Hn - I|_F > 8 sqrt(eps) and |(Hn - I)^2|_F <= elation_tol |Hn - I|_F^2.
+ * (A rotation by theta of a normalized camera has that ratio about 1/2 for
+ * a roll and sqrt(2) / (a^2 + a^-2) for a pan, a = focal length / mean
+ * point distance from the image centre: 0.5 at a = 1.4 (90-degree field),
+ * 0.007 at a = 14 (telephoto, where pan and elation are hard to tell
+ * apart).)  x1, x2 (n >= 1 matches) only give T; pass n = 0 for T = I.
+ * Outputs (each may be NULL but is_rotation): trace_gap = tr Hs - tr Hs^-1,
+ * eig_dev as above, theta the rotation angle (radians) from the complex
+ * pair (acos((tr Hs - 1) / 2), clamped, when all three are real).
+ * Tolerances (documented in docs and tested): MVG_HOMOGRAPHY_ROTATION_TOL
+ * = 0.01 (1-px noise on 100 matches gives eig_dev below 0.002; a plane
+ * with |n.t| / d >= 0.03 exceeds it), MVG_HOMOGRAPHY_ELATION_TOL = 0.005.
+ * MVG_EINVAL: NULL, non-finite, tolerances < 0.  MVG_EDEGENERATE: H
+ * singular (det Hs undefined). */
+#define MVG_HOMOGRAPHY_ROTATION_TOL MVG_R(0.01)
 #define MVG_HOMOGRAPHY_ELATION_TOL MVG_R(0.005)
 mvg_status mvg_homography_is_rotation(const mvg_real H[9], int n, const mvg_real *x1,
                                       int ld1, const mvg_real *x2, int ld2, mvg_real tol,
                                       mvg_real elation_tol, int *is_rotation,
-                                      mvg_real *trace_gap, mvg_real *theta);
+                                      mvg_real *trace_gap, mvg_real *eig_dev,
+                                      mvg_real *theta);
 
 /* ------------------------------------------------- pair classification */
 
@@ -148,8 +157,8 @@ typedef struct mvg_pair_degeneracy_options {
                                Sampson distance), matches' units; 3        */
     mvg_real sigma;         /* noise standard deviation (same units) in the
                                GRIC; 1                                     */
-    mvg_real rotation_tol;  /* trace test of mvg_homography_is_rotation;
-                               MVG_HOMOGRAPHY_ROTATION_TOL (0.02)          */
+    mvg_real rotation_tol;  /* eigenvalue test of mvg_homography_is_rotation;
+                               MVG_HOMOGRAPHY_ROTATION_TOL (0.01)          */
     mvg_real elation_tol;   /* MVG_HOMOGRAPHY_ELATION_TOL (0.005)          */
     mvg_ransac_options ransac;  /* sample limit, confidence, seed, refits,
                                progress of both RANSACs (defaults of
@@ -174,6 +183,7 @@ typedef struct mvg_pair_degeneracy_report {
                                (matches' units; 0 if F failed, MVG_REAL_MAX
                                if only H failed)                            */
     mvg_real trace_gap;     /* of H (mvg_homography_is_rotation; 0 if none) */
+    mvg_real eig_dev;       /* of H (ditto)                                 */
     mvg_real theta;         /* rotation angle from tr H, radians (ditto)    */
     mvg_real F[9];          /* the F found (zeros if none)                  */
     mvg_real H[9];          /* the H found (zeros if none)                  */

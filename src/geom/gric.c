@@ -104,13 +104,63 @@ static mvg_real frob(const mvg_real A[9])
     return MVG_M(sqrt)(s);
 }
 
+/* Real roots of the monic cubic l^3 + a l^2 + b l + c (Numerical Recipes
+ * 5.6), each polished by two Newton steps; returns their count, 1 or 3. */
+static int cubic_real_roots(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3])
+{
+    mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
+    mvg_real Q3 = Q * Q * Q;
+    int nr, i, k;
+    if (R * R < Q3) {
+        mvg_real ct = R / MVG_M(sqrt)(Q3), sq = -2 * MVG_M(sqrt)(Q);
+        mvg_real th = mvg_atan2(MVG_M(sqrt)((1 - ct) * (1 + ct)), ct);
+        z[0] = sq * mvg_cos(th / 3) - a / 3;
+        z[1] = sq * mvg_cos((th + 2 * MVG_PI) / 3) - a / 3;
+        z[2] = sq * mvg_cos((th - 2 * MVG_PI) / 3) - a / 3;
+        nr = 3;
+    } else {
+        mvg_real A = -(R >= 0 ? MVG_R(1.0) : MVG_R(-1.0)) *
+                     mvg_cbrt(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
+        z[0] = A + (A != 0 ? Q / A : 0) - a / 3;
+        nr = 1;
+    }
+    for (i = 0; i < nr; i++)
+        for (k = 0; k < 2; k++) {
+            mvg_real l = z[i], f = ((l + a) * l + b) * l + c, g = (3 * l + 2 * a) * l + b;
+            if (g != 0) z[i] = l - f / g;
+        }
+    return nr;
+}
+
+/* Hn = T Hs T^-1 - I for the pooled normalization T; returns
+ * |(Hn - I)^2|_F / |Hn - I|_F^2 through *ratio and |Hn - I|_F. */
+static mvg_real elation_measure(const mvg_real Hs[9], int n, const mvg_real *x1, int ld1,
+                                const mvg_real *x2, int ld2, mvg_real *ratio)
+{
+    mvg_real T[9], Ti[9], A[9], D[9], D2[9], nd;
+    pooled_similarity(n, x1, ld1, x2, ld2, T);
+    memset(Ti, 0, sizeof Ti);
+    Ti[0] = Ti[4] = 1 / T[0];
+    Ti[2] = -T[2] / T[0];
+    Ti[5] = -T[5] / T[4];
+    Ti[8] = 1;
+    mvg_mul3(T, Hs, A);
+    mvg_mul3(A, Ti, D);
+    D[0] -= 1; D[4] -= 1; D[8] -= 1;
+    mvg_mul3(D, D, D2);
+    nd = frob(D);
+    *ratio = nd > 0 ? frob(D2) / (nd * nd) : 0;
+    return nd;
+}
+
 mvg_status mvg_homography_is_rotation(const mvg_real H[9], int n, const mvg_real *x1,
                                       int ld1, const mvg_real *x2, int ld2, mvg_real tol,
                                       mvg_real elation_tol, int *is_rotation,
-                                      mvg_real *trace_gap, mvg_real *theta)
+                                      mvg_real *trace_gap, mvg_real *eig_dev,
+                                      mvg_real *theta)
 {
-    mvg_real Hs[9], T[9], Ti[9], A[9], D[9], D2[9], det, c, t, s, gap, ct, nd;
-    int i, rot;
+    mvg_real Hs[9], z[3], det, c, t, s, dev = 0, ct, er;
+    int i, nr, rot;
     if (!H || !is_rotation || !MVG__FINITE(H, 9) || !(tol >= 0) || !(elation_tol >= 0) ||
         !(tol < MVG_REAL_MAX) || mvg__check_pts(n, 2, x1, ld1) != MVG_OK ||
         mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
@@ -125,28 +175,26 @@ mvg_status mvg_homography_is_rotation(const mvg_real H[9], int n, const mvg_real
     /* tr Hs^-1 = tr adj Hs: the sum of the principal 2x2 minors */
     s = (Hs[4] * Hs[8] - Hs[5] * Hs[7]) + (Hs[0] * Hs[8] - Hs[2] * Hs[6]) +
         (Hs[0] * Hs[4] - Hs[1] * Hs[3]);
-    gap = t - s;
+    /* eigenvalues: roots of l^3 - t l^2 + s l - 1 (det Hs = 1) */
+    nr = cubic_real_roots(-t, s, -1, z);
     ct = (t - 1) / 2;
+    if (nr == 1) {
+        /* z[0] > 0 (p(0) = -1); the complex pair has modulus 1/sqrt(z0) */
+        mvg_real rho = z[0] > 0 ? 1 / MVG_M(sqrt)(z[0]) : MVG_REAL_MAX;
+        dev = MVG_M(fmax)(MVG_M(fabs)(z[0] - 1), MVG_M(fabs)(rho - 1));
+        if (rho < MVG_REAL_MAX) ct = (t - z[0]) / (2 * rho);
+    } else {
+        for (i = 0; i < 3; i++) dev = MVG_M(fmax)(dev, MVG_M(fabs)(MVG_M(fabs)(z[i]) - 1));
+    }
     if (ct > 1) ct = 1;
     if (ct < -1) ct = -1;
-    rot = MVG_M(fabs)(gap) <= tol && t >= -1 - tol && t <= 3 + tol;
-    if (rot) {
-        /* elation test on Hn = T Hs T^-1 */
-        pooled_similarity(n, x1, ld1, x2, ld2, T);
-        memset(Ti, 0, sizeof Ti);
-        Ti[0] = Ti[4] = 1 / T[0];
-        Ti[2] = -T[2] / T[0];
-        Ti[5] = -T[5] / T[4];
-        Ti[8] = 1;
-        mvg_mul3(T, Hs, A);
-        mvg_mul3(A, Ti, D);
-        D[0] -= 1; D[4] -= 1; D[8] -= 1;
-        mvg_mul3(D, D, D2);
-        nd = frob(D);
-        if (nd > 8 * MVG_M(sqrt)(MVG_EPS) && frob(D2) <= elation_tol * nd * nd) rot = 0;
-    }
+    rot = dev <= tol;
+    if (rot && elation_measure(Hs, n, x1, ld1, x2, ld2, &er) > 8 * MVG_M(sqrt)(MVG_EPS) &&
+        er <= elation_tol)
+        rot = 0;
     *is_rotation = rot;
-    if (trace_gap) *trace_gap = gap;
+    if (trace_gap) *trace_gap = t - s;
+    if (eig_dev) *eig_dev = dev;
     if (theta) *theta = mvg_atan2(MVG_M(sqrt)((1 - ct) * (1 + ct)), ct);
     return MVG_OK;
 }
@@ -297,7 +345,7 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
         int rot = 0;
         mvg_status sr = mvg_homography_is_rotation(rep.H, n, x1, ld1, x2, ld2, o.rotation_tol,
                                                    o.elation_tol, &rot, &rep.trace_gap,
-                                                   &rep.theta);
+                                                   &rep.eig_dev, &rep.theta);
         if (sr != MVG_OK) rot = 0;   /* singular H: not a rotation */
         if (rep.gric_h <= rep.gric_f)
             rep.verdict = rot ? MVG_PAIR_HOMOGRAPHY_ROTATION : MVG_PAIR_HOMOGRAPHY_PLANE;
