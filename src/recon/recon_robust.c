@@ -17,12 +17,7 @@
  * which sigma is then estimated. */
 #include <string.h>
 #include "mvg/fundamental.h"
-#ifdef MVG__PAIR_DEGENERACY
 #include "mvg/homography.h"
-#else  /* until the homography module lands */
-#define MVG_PAIR_GENERAL 0
-#define MVG_PAIR_HOMOGRAPHY_ROTATION 1
-#endif
 #include "recon_internal.h"
 #include "recon_proj.h"
 
@@ -161,10 +156,8 @@ size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
         size_t a = mvg_fundamental_ransac_workspace((int)mv), b;
         b = mvg_fundamental_8pt_workspace((int)mv);
         if (b > a) a = b;
-#ifdef MVG__PAIR_DEGENERACY
         b = mvg_pair_degeneracy_workspace((int)mv);
         if (b > a) a = b;
-#endif
         s = mvg_size_add(s, a);
     }
     return s;
@@ -271,30 +264,23 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
 static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real thr,
                                   mvg_real sig, int *verdict, mvg_real g[2])
 {
-#ifdef MVG__PAIR_DEGENERACY
     mvg_pair_degeneracy_options dopt;
     mvg_pair_degeneracy_report drep;
     mvg_status st;
-#endif
     *verdict = MVG_PAIR_GENERAL;
     g[0] = g[1] = 0;
-#ifndef MVG__PAIR_DEGENERACY
-    (void)c; (void)n; (void)p; (void)thr; (void)sig;
-    return MVG_OK;
-#else
     mvg_pair_degeneracy_options_default(&dopt);
     dopt.threshold = thr;
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
-    dopt.seed = mvg_rng_u64(&c->rng);
-    dopt.max_iter = c->ransac_iter;
-    st = mvg_pair_degeneracy(n, p->x1, 2, p->x2, 2, &dopt, &drep, c->ws);
+    dopt.ransac.seed = mvg_rng_u64(&c->rng);
+    dopt.ransac.max_iter = c->ransac_iter;
+    st = mvg_pair_degeneracy(n, p->x1, 2, p->x2, 2, &dopt, NULL, NULL, &drep, c->ws);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return MVG_OK;
     *verdict = (int)drep.verdict;
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
     return MVG_OK;
-#endif
 }
 
 mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, int *pa, int *pb, mvg_real F[9],
