@@ -165,15 +165,43 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
  * (I | 0)) and homogeneous points are refined by the block-sparse LM.
  * Triangulation and resection are homogeneous (points may lie anywhere,
  * including near the plane at infinity of the projective frame).
+ * Robust mode (o->robust, the default; src/recon/recon_robust.c): among
+ * the pairs sharing >= 90% of the most tracks, up to 8 of the widest
+ * median displacement get RANSAC on F (7-point samples, seeded by
+ * o->seed) with the noise scale iterated from the consensus's Sampson
+ * distances, and mvg_pair_degeneracy (mvg/homography.h: GRIC of F
+ * against a homography); the pair with the most consistent tracks wins
+ * (the widest within 90% of it), pairs a homography explains are skipped,
+ * and if every tried pair is one the result is MVG_EDEGENERATE with
+ * report->degeneracy NO_PARALLAX (the homographies are rotations) or
+ * PLANAR.  Each new view: RANSAC over 6-point DLT resections (consensus
+ * at twice the threshold: its points come from few views yet), refit on
+ * the consensus; it is added only when more than min_inlier_ratio of its
+ * observations of reconstructed tracks agree (else left out and counted
+ * in n_views_few_inliers).  A track's point: the DLT of all its views
+ * when every observation fits, else the two-view triangulation the most
+ * observations agree with, refit on them.  After every bundle the noise
+ * sigma is re-estimated (median of the leverage-standardized residual
+ * norms over sqrt(2 ln 2), iterated within the threshold) and every
+ * observation re-tested: inlier when its standardized error is at most
+ * thr = 5 sigma (or the caller's inlier_threshold).  The final bundle
+ * runs a few steps with a Cauchy loss (a = 2.385 sigma), re-tests with
+ * Hartley's cheirality signs too (an observation whose depth sign
+ * disagrees with its camera's and point's is an outlier), then least
+ * squares on the inliers, re-tested once more.  inlier (n_obs, may be
+ * NULL) gets 1 for the observations used (estimated view and point,
+ * inlier).  Without robust mode every observation is trusted (the plain
+ * §6 stage).
  * @param out  n_views, n_points must equal the tracks'; P, X, view_ok and
  *             point_ok must be given; ref_view is set.  Cameras are scaled
  *             to unit norm (the reference is exactly (I | 0)), points to
  *             unit norm.
  * @return MVG_OK (some views may be left out: view_ok, report);
  *   MVG_EINVAL (NULL, size mismatch, invalid tracks: see
- *   mvg_tracks_validate); MVG_EDEGENERATE (no pair shares min_shared
- *   tracks, or its F is degenerate); MVG_ENOMEM; an error of the final
- *   bundle other than MVG_ENOCONV. */
+ *   mvg_tracks_validate; invalid options); MVG_EDEGENERATE (no pair
+ *   shares min_shared tracks (robust: consistent with F), its F is
+ *   degenerate, or every pair tried is a homography: report->degeneracy);
+ *   MVG_ENOMEM; an error of the final bundle other than MVG_ENOCONV. */
 mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
                                 mvg_projective *out, unsigned char *inlier,
                                 mvg_recon_projective_report *rep, mvg_arena *ws);
@@ -599,12 +627,24 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
  * sqrt 2; the reference camera stays (I | 0)), where K is of order 1: the
  * report's planes (cheiral, search) are in that frame, its K in pixels.  The result is in the frame of its reference view (the first
  * estimated view: R = I, t = 0), at the scale the projective frame gave.
+ * With o->proj.robust (the default) stage 1 also gives its verdicts on
+ * every observation (mvg_recon_projective); stages 2-6 then see the
+ * inliers only; after stage 6 every observation is tested against the
+ * final model (in front of its camera, reprojection error within the
+ * threshold, raised to 5 sigma of the final model's own residuals when
+ * it fits less closely, unless the caller fixed it) and the bundle runs
+ * again on the new set when it changed (twice at most): the result is the
+ * least-squares estimate of the inliers res->obs_inlier lists, and no
+ * point is behind a camera that sees it as an inlier.  Camera centres on
+ * one line (second / first singular value < 0.02) are warned about.
  * @return MVG_OK (read report->warnings); MVG_EINVAL (NULL, size mismatch,
  *   NaN/Inf or out-of-range observation: report->tracks says which;
  *   options->method not MVG_RECON_METHOD_HARTLEY, a stage's options out of
  *   range, e.g. a bundle solver this build lacks);
  *   MVG_EDEGENERATE (fewer than 3 usable views, too few tracks, coplanar
- *   points or identical views leaving the initial pair undetermined, ...;
+ *   points or identical views leaving the initial pair undetermined, pure
+ *   rotation (MVG_RECON_W_NO_PARALLAX) or a planar scene
+ *   (MVG_RECON_W_PLANAR), ...;
  *   report->warnings and report->stage say what); MVG_ENOTPD (no plane of
  *   the search gave a positive definite C = K K^T); MVG_EINFEASIBLE (the
  *   cheiral LP has no solution: not a real scene, outliers); MVG_ENOMEM;
