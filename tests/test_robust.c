@@ -37,20 +37,18 @@
 #define PRECISION_MIN 0.90
 #define OPT_RATIO 1.5        /* Delta1 / Delta1* */
 
-/* Noise-free: the observations are exact up to rounding, so the answer is
- * the truth up to the rounding the chain of solvers amplifies.  The
- * stages end on LM convergence tests on the cost, which leave the
- * parameters at about sqrt(eps) relative (a cost change of eps is a
- * parameter change of sqrt(eps)); with the conditioning of the Table-2
- * scene (image coordinates ~1e3, K ~1e3) a factor 64 covers it:
- * 64 sqrt(eps) = 9.5e-7 in double (the brief's 1e-6 of the unit-ball
- * scene), 2.2e-2 in float ... */
-#define EXACT_D1 (IS_DOUBLE ? 64.0 * sqrt((double)MVG_EPS) : 8.0 * sqrt((double)MVG_EPS))
-/* ... in float 8 sqrt(eps) = 2.8e-3 (the clean pipeline's float test asks
- * 1e-3 of Delta1; this allows for the larger, less balanced systems of
- * the robust runs).  A mismatch is "displaced" when it is farther than
- * EXACT_DISP px from its true image: 3 px, far above float's threshold
- * floor (1e4 eps of the normalized coordinates, ~0.4 px). */
+/* Noise-free: the observations are exact up to the rounding of ~1e3-px
+ * coordinates (relative MVG_EPS), so the answer is the truth up to that
+ * rounding times the conditioning of the chain (normalizations, SVDs, LM
+ * solves; K and the image coordinates ~1e3 against the unit scene, so
+ * ~1e3), times 10 for what accumulates over 15 views and 50 points:
+ * 1e4 MVG_EPS = 2.2e-12 of the scene (unit ball) in double, well below
+ * the brief's 1e-6; 1.2e-3 in float, the clean pipeline's float bound
+ * (tests/test_recon_pipeline.c).  (Measured on main 8afdc77: ~4 MVG_EPS
+ * in both.)  A mismatch is "displaced" when it is farther than
+ * EXACT_DISP px from its true image: 3 px, far above the threshold floor
+ * (1e4 MVG_EPS of the normalized coordinates: ~0.2 px in float). */
+#define EXACT_D1 TOL(1e4)
 #define EXACT_DISP 3.0
 
 /* ------------------------------------------------------------ scenes */
