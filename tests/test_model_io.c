@@ -79,6 +79,52 @@ static void test_json_round_trip(void **state)
     mvg_model_free(&b); /* idempotent */
 }
 
+/* The robust verdicts: written only when has_inliers, read back exactly;
+ * a file without them (ground truth) reads as has_inliers 0. */
+static void test_json_verdicts(void **state)
+{
+    mvg_model a, b;
+    mvg_rng r;
+    char path[300], err[256];
+    int i;
+    (void)state;
+    mvg_rng_seed(&r, 6);
+    assert_ok(mvg_model_alloc(&a, 4, 7, 0));
+    fill(&a, &r);
+    snprintf(path, sizeof path, "%s/v.json", tmpdir);
+    assert_ok(mvg_model_write_json(path, &a, err, sizeof err));
+    assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
+    assert_int_equal(b.has_inliers, 0);
+    assert_null(b.outliers);
+    assert_true(isnan(b.noise_px) && isnan(b.threshold_px));
+    mvg_model_free(&b);
+    /* 23 outliers: more than one line of ten pairs */
+    assert_ok(mvg_model_alloc_outliers(&a, 23));
+    for (i = 0; i < 23; i++) { a.outliers[2 * i] = i % 4; a.outliers[2 * i + 1] = 3 * (i % 7) + 1; }
+    a.noise_px = MVG_R(0.7071);
+    a.threshold_px = (mvg_real)NAN;   /* --no-robust: none */
+    for (i = 0; i < 4; i++) a.view_inliers[i] = i == 2 ? -1 : 40 + i;
+    for (i = 0; i < 7; i++) a.point_inliers[i] = i;
+    assert_ok(mvg_model_write_json(path, &a, err, sizeof err));
+    assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
+    assert_int_equal(b.has_inliers, 1);
+    assert_int_equal(b.n_outliers, 23);
+    for (i = 0; i < 46; i++) assert_int_equal(b.outliers[i], a.outliers[i]);
+    assert_true(b.noise_px == a.noise_px);
+    assert_true(isnan(b.threshold_px));
+    for (i = 0; i < 4; i++) assert_int_equal(b.view_inliers[i], a.view_inliers[i]);
+    for (i = 0; i < 7; i++) assert_int_equal(b.point_inliers[i], a.point_inliers[i]);
+    mvg_model_free(&b);
+    /* none flagged: an empty list, still has_inliers */
+    assert_ok(mvg_model_alloc_outliers(&a, 0));
+    assert_ok(mvg_model_write_json(path, &a, err, sizeof err));
+    assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
+    assert_int_equal(b.has_inliers, 1);
+    assert_int_equal(b.n_outliers, 0);
+    mvg_model_free(&b);
+    mvg_model_free(&a);
+}
+
 /* Each malformed input gives MVG_EPARSE, names the source and the line, and
  * leaves the model empty. */
 static void test_json_malformed(void **state)
@@ -101,6 +147,14 @@ static void test_json_malformed(void **state)
         {"{\"a\": \"unterminated}", "src:1: unterminated string"},
         {"{\"a\": 1e}", "src:1: malformed number"},
         {"{\"a\": tru}", "src:1: expected a value"},
+        {"{\"format\": \"mvg-model 1\", \"views\": [{\"R\": [[1,0,0],[0,1,0],[0,0,1]], \"t\": [0,0,0]}], \"points\": [], \"K\": [[1,0,0],[0,1,0],[0,0,1]],\n\"outliers\": [[0, 1], [1, 2]]}",
+         "src:2: an outlier must be [view, track] of a view of the model"},
+        {"{\"format\": \"mvg-model 1\", \"views\": [], \"points\": [], \"K\": [[1,0,0],[0,1,0],[0,0,1]], \"n_outliers\": 2, \"outliers\": []}",
+         "src:1: \"n_outliers\" must equal the length of \"outliers\""},
+        {"{\"format\": \"mvg-model 1\", \"views\": [], \"points\": [], \"K\": [[1,0,0],[0,1,0],[0,0,1]], \"outliers\": {}}",
+         "src:1: \"outliers\" must be a list of [view, track]"},
+        {"{\"format\": \"mvg-model 1\", \"views\": [], \"K\": [[1,0,0],[0,1,0],[0,0,1]], \"points\": [{\"X\": [1, 2, 3], \"track\": 0, \"inliers\": 1.5}]}",
+         "src:1: point \"inliers\" must be a non-negative integer"},
     };
     size_t i;
     (void)state;
@@ -211,6 +265,83 @@ static void test_writers(void **state)
         assert_int_equal(circles, 3 * 7);
         assert_int_equal(paths, 3 * 3);
     }
+    /* the robust verdicts: track 1 (point 0) loses its observation in view
+     * 3, track 4 (point 1, seen in views 0 and 3: view 2 is not ok) its
+     * observation in view 0 and so its place; the PLY and SVG writers go
+     * by point_inliers */
+    assert_ok(mvg_model_alloc_outliers(&m, 2));
+    m.outliers[0] = 3; m.outliers[1] = 1;
+    m.outliers[2] = 0; m.outliers[3] = 4;
+    for (k = 0; k < 7; k++) m.point_inliers[k] = k == 1 ? 1 : 2;
+    assert_ok(mvg_model_write_colmap(tmpdir, &m, &t, err, sizeof err));
+    snprintf(path, sizeof path, "%s/points3D.txt", tmpdir);
+    assert_int_equal(count_lines(path, NULL), 3 + 6);
+    assert_int_equal(count_lines(path, "1 "), 1);
+    assert_int_equal(count_lines(path, "2 "), 0);
+    {
+        char line[65536];
+        int id, img, idx, off, nobs, seen3;
+        const char *q;
+        f = fopen(path, "r");
+        assert_non_null(f);
+        while (fgets(line, sizeof line, f)) {
+            double x, y, z;
+            if (line[0] == '#') continue;
+            assert_int_equal(sscanf(line, "%d %lf %lf %lf 200 200 200 -1%n", &id, &x, &y, &z, &off), 4);
+            nobs = 0; seen3 = 0;
+            for (q = line + off; sscanf(q, "%d %d%n", &img, &idx, &off) == 2; q += off) {
+                nobs++;
+                seen3 |= img == 4;
+                assert_true(img != 3);   /* view 2 not ok */
+            }
+            /* point 1 (id 1): views 0, 1 (view 3 outlier); others 0, 1, 3 (1 misses track 4) */
+            assert_int_equal(nobs, id == 1 ? 2 : 3);
+            assert_true(id == 1 ? !seen3 : seen3);
+        }
+        fclose(f);
+    }
+    snprintf(path, sizeof path, "%s/images.txt", tmpdir);
+    {
+        /* the outliers' 2-D points stay with POINT3D_ID -1: view 0 has one
+         * (track 4's, now unexported), view 3 two (track 1's outlier and
+         * track 4's), view 1 none */
+        char line[65536];
+        int img = -1, minus = 0, per[5] = {0, 0, 0, 0, 0};
+        f = fopen(path, "r");
+        assert_non_null(f);
+        while (fgets(line, sizeof line, f)) {
+            const char *q;
+            double x, y;
+            int id, off;
+            if (line[0] == '#') continue;
+            if (img < 0) { assert_int_equal(sscanf(line, "%d", &img), 1); continue; }
+            for (q = line; sscanf(q, "%lf %lf %d%n", &x, &y, &id, &off) == 3; q += off)
+                if (id == -1) { per[img]++; minus++; }
+            img = -1;
+        }
+        fclose(f);
+        assert_int_equal(per[1], 1);
+        assert_int_equal(per[2], 0);
+        assert_int_equal(per[4], 2);
+        assert_int_equal(minus, 3);
+    }
+    snprintf(path, sizeof path, "%s/p.ply", tmpdir);
+    assert_ok(mvg_model_write_ply(path, &m, err, sizeof err));
+    assert_int_equal(count_lines(path, "element vertex 10"), 1);
+    assert_int_equal(count_lines(path, NULL), 12 + 10); /* one more comment line */
+    snprintf(path, sizeof path, "%s/m.svg", tmpdir);
+    assert_ok(mvg_model_write_svg(path, &m, err, sizeof err));
+    f = fopen(path, "r");
+    assert_non_null(f);
+    len = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[len] = 0;
+    {
+        int circles = 0;
+        const char *p = buf;
+        while ((p = strstr(p, "<circle")) != NULL) { circles++; p++; }
+        assert_int_equal(circles, 3 * 6);
+    }
     /* inconsistent tracks are refused */
     t.n_views = 3;
     assert_int_equal(mvg_model_write_colmap(tmpdir, &m, &t, err, sizeof err), MVG_EINVAL);
@@ -221,6 +352,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json_round_trip),
+        cmocka_unit_test(test_json_verdicts),
         cmocka_unit_test(test_json_malformed),
         cmocka_unit_test(test_json_errors),
         cmocka_unit_test(test_writers),

@@ -12,8 +12,13 @@
  *     "K_std": {"k_u":..,"k_v":..,"skew":..,"p_u":..,"p_v":..} | null,
  *     "rms_px": x | null, "warnings": ["...", ...],
  *     "views": [{"name":"view000","R":[[..],[..],[..]],"t":[..],
- *                "rms_px":x|null,"ok":true}, ...],
- *     "points": [{"X":[x,y,z],"track":k}, ...] }
+ *                "rms_px":x|null,"ok":true,"inliers":n}, ...],
+ *     "points": [{"X":[x,y,z],"track":k,"inliers":n}, ...],
+ *     "noise_px": x|null, "threshold_px": x|null, "n_outliers": n,
+ *     "outliers": [[view, track], ...] }
+ * The robust verdicts (the per-view and per-point "inliers", noise_px,
+ * threshold_px, n_outliers, outliers) are written only when has_inliers is
+ * set; a file with "outliers" has them (each "inliers" optional).
  *
  * Errors: MVG_OK, MVG_EINVAL (NULL argument or an inconsistent model),
  * MVG_EIO (cannot open/write), MVG_EPARSE (malformed JSON, or a field of
@@ -46,6 +51,19 @@ typedef struct mvg_model {
     unsigned char *view_ok;   /* [n_views] or NULL (all ok)                 */
     mvg_real *X;              /* [3 n_points]                                */
     int *track;               /* [n_points] input track of each point       */
+    /* The robust verdicts of the reconstruction (none in ground truth). */
+    int has_inliers;          /* the fields below are valid                 */
+    mvg_real noise_px;        /* robust noise estimate (px), NaN: none      */
+    mvg_real threshold_px;    /* inlier threshold used (px), NaN: none      */
+    int *view_inliers;        /* [n_views] inlier observations per view
+                                 (-1: unknown)                              */
+    int *point_inliers;       /* [n_points] inlier observations per point
+                                 (-1: unknown); the PLY, SVG and COLMAP
+                                 writers leave out points with fewer than 2 */
+    int n_outliers;           /* observations of estimated views and points
+                                 flagged outliers ...                       */
+    int *outliers;            /* ... [2 n_outliers] their (view, track), or
+                                 NULL when n_outliers is 0                  */
     int owned_;               /* set by the reader: mvg_model_free releases */
 } mvg_model;
 
@@ -53,7 +71,11 @@ typedef struct mvg_model {
  * and DIR/points3D.txt (one PINHOLE camera - COLMAP has no skew, so the
  * skew is dropped and said so in a comment; image size from the extent of
  * the observations), with the image points taken from t (the input
- * tracks, input coordinates) and POINT3D_IDs = model point index + 1. */
+ * tracks, input coordinates) and POINT3D_IDs = model point index + 1.
+ * With has_inliers, only inlier observations are exported: an outlier
+ * (m->outliers) keeps its 2-D point in images.txt with POINT3D_ID -1 and
+ * is not in its point's track; a point left with fewer than two inlier
+ * observations is not exported (nor by the PLY and SVG writers). */
 mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err, size_t errlen);
 mvg_status mvg_model_write_ply(const char *path, const mvg_model *m, char *err, size_t errlen);
 mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg_tracks *t,
@@ -70,6 +92,9 @@ mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, m
 /* Allocate the arrays of an empty model for n views and m points (all
  * zero, rms NaN); release with mvg_model_free. */
 mvg_status mvg_model_alloc(mvg_model *m, int n_views, int n_points, int n_warnings);
+/* Set has_inliers and n_outliers and allocate outliers[2 n_outliers] of a
+ * model from mvg_model_alloc (a previous list is released). */
+mvg_status mvg_model_alloc_outliers(mvg_model *m, int n_outliers);
 void mvg_model_free(mvg_model *m);
 
 #ifdef __cplusplus

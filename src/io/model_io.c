@@ -33,7 +33,16 @@ static mvg_status check_model(const mvg_model *m)
     if (m->n_views && (!m->R || !m->t)) return MVG_EINVAL;
     if (m->n_points && (!m->X || !m->track)) return MVG_EINVAL;
     if (m->n_warnings && !m->warnings) return MVG_EINVAL;
+    if (m->has_inliers && (m->n_outliers < 0 || (m->n_outliers && !m->outliers)))
+        return MVG_EINVAL;
     return MVG_OK;
+}
+
+/* 0 when the robust verdicts leave point i with fewer than two inlier
+ * observations: the PLY, SVG and COLMAP writers leave it out */
+static int point_exported(const mvg_model *m, int i)
+{
+    return !m->has_inliers || !m->point_inliers || m->point_inliers[i] < 0 || m->point_inliers[i] >= 2;
 }
 
 static void view_name(const mvg_model *m, int i, char *buf, size_t len)
@@ -95,7 +104,15 @@ mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err,
         if (i) fputs(", ", f);
         jstr(f, m->warnings[i]);
     }
-    fputs("],\n  \"views\": [", f);
+    fputc(']', f);
+    if (m->has_inliers) {
+        fputs(",\n  \"noise_px\": ", f);
+        num(f, m->noise_px);
+        fputs(", \"threshold_px\": ", f);
+        num(f, m->threshold_px);
+        fprintf(f, ", \"n_outliers\": %d", m->n_outliers);
+    }
+    fputs(",\n  \"views\": [", f);
     for (i = 0; i < m->n_views; i++) {
         const mvg_real *R = m->R + 9 * i, *t = m->t + 3 * i;
         view_name(m, i, nm, sizeof nm);
@@ -111,16 +128,31 @@ mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err,
         num(f, t[0]); fputs(", ", f); num(f, t[1]); fputs(", ", f); num(f, t[2]);
         fputs("], \"rms_px\": ", f);
         num(f, m->view_rms ? m->view_rms[i] : (mvg_real)NAN);
-        fprintf(f, ", \"ok\": %s}", (!m->view_ok || m->view_ok[i]) ? "true" : "false");
+        fprintf(f, ", \"ok\": %s", (!m->view_ok || m->view_ok[i]) ? "true" : "false");
+        if (m->has_inliers && m->view_inliers && m->view_inliers[i] >= 0)
+            fprintf(f, ", \"inliers\": %d", m->view_inliers[i]);
+        fputc('}', f);
     }
     fputs(m->n_views ? "\n  ],\n  \"points\": [" : "],\n  \"points\": [", f);
     for (i = 0; i < m->n_points; i++) {
         const mvg_real *X = m->X + 3 * i;
         fputs(i ? ",\n    {\"X\": [" : "\n    {\"X\": [", f);
         num(f, X[0]); fputs(", ", f); num(f, X[1]); fputs(", ", f); num(f, X[2]);
-        fprintf(f, "], \"track\": %d}", m->track[i]);
+        fprintf(f, "], \"track\": %d", m->track[i]);
+        if (m->has_inliers && m->point_inliers && m->point_inliers[i] >= 0)
+            fprintf(f, ", \"inliers\": %d", m->point_inliers[i]);
+        fputc('}', f);
     }
-    fputs(m->n_points ? "\n  ]\n}\n" : "]\n}\n", f);
+    fputs(m->n_points ? "\n  ]" : "]", f);
+    if (m->has_inliers) {
+        /* ten pairs a line */
+        fputs(",\n  \"outliers\": [", f);
+        for (i = 0; i < m->n_outliers; i++)
+            fprintf(f, "%s[%d, %d]", i == 0 ? "" : i % 10 ? ", " : ",\n    ", m->outliers[2 * i],
+                    m->outliers[2 * i + 1]);
+        fputc(']', f);
+    }
+    fputs("\n}\n", f);
     return close_out(f, path, err, errlen);
 }
 
@@ -134,16 +166,20 @@ static void centre(const mvg_real *R, const mvg_real *t, mvg_real C[3])
 mvg_status mvg_model_write_ply(const char *path, const mvg_model *m, char *err, size_t errlen)
 {
     FILE *f;
-    int i;
+    int i, np = 0;
     if (!path || check_model(m) != MVG_OK) { MERR("invalid model"); return MVG_EINVAL; }
+    for (i = 0; i < m->n_points; i++) np += point_exported(m, i);
     f = open_out(path, err, errlen);
     if (!f) return MVG_EIO;
-    fprintf(f, "ply\nformat ascii 1.0\ncomment mvg model: %d points (grey), %d camera centres (red)\n"
-               "element vertex %d\nproperty double x\nproperty double y\nproperty double z\n"
+    fprintf(f, "ply\nformat ascii 1.0\ncomment mvg model: %d points (grey), %d camera centres (red)\n",
+            np, m->n_views);
+    if (np < m->n_points)
+        fprintf(f, "comment %d points with fewer than two inlier observations left out\n", m->n_points - np);
+    fprintf(f, "element vertex %d\nproperty double x\nproperty double y\nproperty double z\n"
                "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n",
-            m->n_points, m->n_views, m->n_points + m->n_views);
+            np + m->n_views);
     for (i = 0; i < m->n_points; i++)
-        fprintf(f, "%.17g %.17g %.17g 200 200 200\n", (double)m->X[3 * i], (double)m->X[3 * i + 1],
+        if (point_exported(m, i)) fprintf(f, "%.17g %.17g %.17g 200 200 200\n", (double)m->X[3 * i], (double)m->X[3 * i + 1],
                 (double)m->X[3 * i + 2]);
     for (i = 0; i < m->n_views; i++) {
         mvg_real C[3];
@@ -185,24 +221,46 @@ static void quat_from_R(const mvg_real *R, double q[4])
     if (q[0] < 0) { q[0] = -q[0]; q[1] = -q[1]; q[2] = -q[2]; q[3] = -q[3]; }
 }
 
+/* The observations grouped by key (a stable counting sort): group g's
+ * observations are ord[start[g] .. start[g + 1] - 1]. */
+static void group_obs(const mvg_tracks *t, int by_view, int n_groups, int *start, int *ord)
+{
+    int g, k;
+    for (g = 0; g <= n_groups; g++) start[g] = 0;
+    for (k = 0; k < t->n_obs; k++) start[1 + (by_view ? t->obs[k].view : t->obs[k].track)]++;
+    for (g = 0; g < n_groups; g++) start[g + 1] += start[g];
+    for (k = 0; k < t->n_obs; k++) ord[start[by_view ? t->obs[k].view : t->obs[k].track]++] = k;
+    for (g = n_groups; g > 0; g--) start[g] = start[g - 1];
+    start[0] = 0;
+}
+
 mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg_tracks *t,
                                   char *err, size_t errlen)
 {
     char path[1024], nm[80];
     FILE *f;
-    int i, k, *p3d = NULL, *p2d_idx = NULL, *obs_count = NULL, v;
+    int i, k, j, v, np = 0;
+    int *p3d = NULL, *p2d_idx = NULL, *tstart = NULL, *tord = NULL, *vstart = NULL, *vord = NULL;
+    unsigned char *inl = NULL;
     double w = 1, h = 1;
     mvg_status st;
     if (!dir || !t || check_model(m) != MVG_OK || t->n_views != m->n_views || t->n_obs < 0 ||
-        (t->n_obs && !t->obs)) {
+        t->n_tracks < 0 || (t->n_obs && !t->obs)) {
         MERR("invalid model or tracks for the COLMAP writer");
         return MVG_EINVAL;
     }
-    /* track -> model point, observation -> its index in its image */
+    /* track -> model point, observation -> its index in its image, the
+     * observations by track and by view, inlier flag of each */
     p3d = (int *)malloc(((size_t)t->n_tracks + 1) * sizeof *p3d);
     p2d_idx = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *p2d_idx);
-    obs_count = (int *)calloc((size_t)t->n_views + 1, sizeof *obs_count);
-    if (!p3d || !p2d_idx || !obs_count) { st = MVG_ENOMEM; MERR("out of memory"); goto done; }
+    tstart = (int *)malloc(((size_t)t->n_tracks + 1) * sizeof *tstart);
+    tord = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *tord);
+    vstart = (int *)malloc(((size_t)t->n_views + 1) * sizeof *vstart);
+    vord = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *vord);
+    inl = (unsigned char *)malloc((size_t)t->n_obs + 1);
+    if (!p3d || !p2d_idx || !tstart || !tord || !vstart || !vord || !inl) {
+        st = MVG_ENOMEM; MERR("out of memory"); goto done;
+    }
     for (i = 0; i < t->n_tracks; i++) p3d[i] = -1;
     for (i = 0; i < m->n_points; i++)
         if (m->track[i] >= 0 && m->track[i] < t->n_tracks) p3d[m->track[i]] = i;
@@ -211,10 +269,32 @@ mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg
         if (o->view < 0 || o->view >= t->n_views || o->track < 0 || o->track >= t->n_tracks) {
             st = MVG_EINVAL; MERR("observation %d out of range", k); goto done;
         }
-        p2d_idx[k] = obs_count[o->view]++;
         if ((double)o->x + 1 > w) w = (double)o->x + 1;
         if ((double)o->y + 1 > h) h = (double)o->y + 1;
+        inl[k] = (unsigned char)((!m->view_ok || m->view_ok[o->view]) && p3d[o->track] >= 0);
     }
+    group_obs(t, 0, t->n_tracks, tstart, tord);
+    group_obs(t, 1, t->n_views, vstart, vord);
+    for (v = 0; v < t->n_views; v++)
+        for (j = vstart[v]; j < vstart[v + 1]; j++) p2d_idx[vord[j]] = j - vstart[v];
+    if (m->has_inliers) {
+        /* the outliers leave their points' tracks; a point keeps its
+         * place only with two inlier observations */
+        for (i = 0; i < m->n_outliers; i++) {
+            int ov = m->outliers[2 * i], ot = m->outliers[2 * i + 1];
+            if (ot < 0 || ot >= t->n_tracks) continue;
+            for (j = tstart[ot]; j < tstart[ot + 1]; j++)
+                if (t->obs[tord[j]].view == ov) inl[tord[j]] = 0;
+        }
+        for (i = 0; i < t->n_tracks; i++) {
+            int n_in = 0;
+            for (j = tstart[i]; j < tstart[i + 1]; j++) n_in += inl[tord[j]];
+            if (n_in >= 2) continue;
+            p3d[i] = -1;
+            for (j = tstart[i]; j < tstart[i + 1]; j++) inl[tord[j]] = 0;
+        }
+    }
+    for (i = 0; i < m->n_points; i++) np += m->track[i] >= 0 && m->track[i] < t->n_tracks && p3d[m->track[i]] == i;
 
     snprintf(path, sizeof path, "%s/cameras.txt", dir);
     if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
@@ -232,22 +312,20 @@ mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg
     fprintf(f, "# Image list with two lines of data per image:\n"
                "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
                "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
-               "# Number of images: %d\n", m->n_views);
+               "# Number of images: %d%s\n", m->n_views,
+            m->has_inliers ? "; outlier observations have POINT3D_ID -1" : "");
     for (v = 0; v < m->n_views; v++) {
         double q[4];
         const mvg_real *tv = m->t + 3 * v;
-        int first = 1;
         if (m->view_ok && !m->view_ok[v]) continue;
         quat_from_R(m->R + 9 * v, q);
         view_name(m, v, nm, sizeof nm);
         fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g 1 %s\n", v + 1, q[0], q[1], q[2],
                 q[3], (double)tv[0], (double)tv[1], (double)tv[2], nm);
-        for (k = 0; k < t->n_obs; k++) {
-            const mvg_obs *o = &t->obs[k];
-            if (o->view != v) continue;
-            fprintf(f, "%s%.17g %.17g %d", first ? "" : " ", (double)o->x, (double)o->y,
-                    p3d[o->track] >= 0 ? p3d[o->track] + 1 : -1);
-            first = 0;
+        for (j = vstart[v]; j < vstart[v + 1]; j++) {
+            const mvg_obs *o = &t->obs[vord[j]];
+            fprintf(f, "%s%.17g %.17g %d", j == vstart[v] ? "" : " ", (double)o->x, (double)o->y,
+                    inl[vord[j]] ? p3d[o->track] + 1 : -1);
         }
         fputc('\n', f);
     }
@@ -257,22 +335,26 @@ mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg
     if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
     fprintf(f, "# 3D point list with one line of data per point:\n"
                "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
-               "# Number of points: %d\n", m->n_points);
+               "# Number of points: %d%s\n", np,
+            m->has_inliers ? " (inlier observations only)" : "");
     for (i = 0; i < m->n_points; i++) {
+        int tr = m->track[i];
+        if (tr < 0 || tr >= t->n_tracks || p3d[tr] != i) continue;
         fprintf(f, "%d %.17g %.17g %.17g 200 200 200 -1", i + 1, (double)m->X[3 * i],
                 (double)m->X[3 * i + 1], (double)m->X[3 * i + 2]);
-        for (k = 0; k < t->n_obs; k++) {
-            const mvg_obs *o = &t->obs[k];
-            if (o->track == m->track[i] && (!m->view_ok || m->view_ok[o->view]))
-                fprintf(f, " %d %d", o->view + 1, p2d_idx[k]);
-        }
+        for (j = tstart[tr]; j < tstart[tr + 1]; j++)
+            if (inl[tord[j]]) fprintf(f, " %d %d", t->obs[tord[j]].view + 1, p2d_idx[tord[j]]);
         fputc('\n', f);
     }
     st = close_out(f, path, err, errlen);
 done:
     free(p3d);
     free(p2d_idx);
-    free(obs_count);
+    free(tstart);
+    free(tord);
+    free(vstart);
+    free(vord);
+    free(inl);
     return st;
 }
 
@@ -322,7 +404,7 @@ mvg_status mvg_model_write_svg(const char *path, const mvg_model *m, char *err, 
                    "stroke=\"#ccc\"/>\n", ox, oy, S, S);
         for (i = 0; i < m->n_points; i++) {
             const mvg_real *X = m->X + 3 * i;
-            if (!isfinite(X[a]) || !isfinite(X[b])) continue;
+            if (!isfinite(X[a]) || !isfinite(X[b]) || !point_exported(m, i)) continue;
             fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"1.5\" fill=\"#246\"/>\n",
                     PX((double)X[a]), PY((double)X[b]));
         }
@@ -374,6 +456,9 @@ void mvg_model_free(mvg_model *m)
         free(m->view_ok);
         free(m->X);
         free(m->track);
+        free(m->view_inliers);
+        free(m->point_inliers);
+        free(m->outliers);
     }
     memset(m, 0, sizeof *m);
 }
@@ -381,7 +466,7 @@ void mvg_model_free(mvg_model *m)
 mvg_status mvg_model_alloc(mvg_model *m, int n_views, int n_points, int n_warnings)
 {
     size_t n = (size_t)(n_views > 0 ? n_views : 1), p = (size_t)(n_points > 0 ? n_points : 1);
-    size_t w = (size_t)(n_warnings > 0 ? n_warnings : 1);
+    size_t w = (size_t)(n_warnings > 0 ? n_warnings : 1), i;
     if (!m || n_views < 0 || n_points < 0 || n_warnings < 0) return MVG_EINVAL;
     memset(m, 0, sizeof *m);
     m->owned_ = 1;
@@ -389,6 +474,8 @@ mvg_status mvg_model_alloc(mvg_model *m, int n_views, int n_points, int n_warnin
     m->n_points = n_points;
     m->n_warnings = n_warnings;
     m->rms_px = (mvg_real)NAN;
+    m->noise_px = (mvg_real)NAN;
+    m->threshold_px = (mvg_real)NAN;
     m->warnings = (char **)calloc(w, sizeof(char *));
     m->view_names = (char **)calloc(n, sizeof(char *));
     m->R = (mvg_real *)calloc(9 * n, sizeof(mvg_real));
@@ -397,13 +484,30 @@ mvg_status mvg_model_alloc(mvg_model *m, int n_views, int n_points, int n_warnin
     m->view_ok = (unsigned char *)calloc(n, 1);
     m->X = (mvg_real *)calloc(3 * p, sizeof(mvg_real));
     m->track = (int *)calloc(p, sizeof(int));
+    m->view_inliers = (int *)malloc(n * sizeof(int));
+    m->point_inliers = (int *)malloc(p * sizeof(int));
     if (!m->warnings || !m->view_names || !m->R || !m->t || !m->view_rms || !m->view_ok || !m->X ||
-        !m->track) {
+        !m->track || !m->view_inliers || !m->point_inliers) {
         m->n_warnings = 0;
         m->n_views = 0;
         mvg_model_free(m);
         return MVG_ENOMEM;
     }
+    for (i = 0; i < n; i++) m->view_inliers[i] = -1;
+    for (i = 0; i < p; i++) m->point_inliers[i] = -1;
+    return MVG_OK;
+}
+
+mvg_status mvg_model_alloc_outliers(mvg_model *m, int n_outliers)
+{
+    int *o;
+    if (!m || !m->owned_ || n_outliers < 0) return MVG_EINVAL;
+    o = (int *)calloc(2 * (size_t)n_outliers + 2, sizeof(int));
+    if (!o) return MVG_ENOMEM;
+    free(m->outliers);
+    m->outliers = o;
+    m->n_outliers = n_outliers;
+    m->has_inliers = 1;
     return MVG_OK;
 }
 
@@ -443,6 +547,42 @@ static int rd_mat3(rd *r, const mvg_js *v, int allow_null, mvg_real *out, const 
     if (!v || v->type != MVG_JS_ARR || v->n != 3) return rd_fail(r, v, what);
     for (i = 0; i < 3; i++)
         if (rd_vec(r, &v->items[i], 3, allow_null, out + 3 * i, what)) return 1;
+    return 0;
+}
+
+/* an integer in [lo, hi] */
+static int rd_int(rd *r, const mvg_js *v, double lo, double hi, int *out, const char *what)
+{
+    if (!v || v->type != MVG_JS_NUM || !(v->num >= lo && v->num <= hi) || v->num != floor(v->num))
+        return rd_fail(r, v, what);
+    *out = (int)v->num;
+    return 0;
+}
+
+/* the robust verdicts: "noise_px", "threshold_px", "n_outliers",
+ * "outliers" (present: has_inliers) */
+static int rd_verdicts(rd *r, const mvg_js *root, mvg_model *m)
+{
+    const mvg_js *ol = mvg__js_get(root, "outliers"), *v;
+    int i, n;
+    if (!ol) return 0;
+    if (ol->type != MVG_JS_ARR) return rd_fail(r, ol, "\"outliers\" must be a list of [view, track]");
+    if (mvg_model_alloc_outliers(m, ol->n) != MVG_OK) return rd_fail(r, ol, "out of memory");
+    for (i = 0; i < ol->n; i++) {
+        const mvg_js *p = &ol->items[i];
+        if (p->type != MVG_JS_ARR || p->n != 2 ||
+            rd_int(r, &p->items[0], 0, m->n_views - 1, &m->outliers[2 * i], "an outlier must be [view, track] of a view of the model") ||
+            rd_int(r, &p->items[1], 0, 2147483647.0, &m->outliers[2 * i + 1], "an outlier must be [view, track] of a view of the model"))
+            return rd_fail(r, p, "an outlier must be [view, track] of a view of the model");
+    }
+    v = mvg__js_get(root, "n_outliers");
+    if (v && (rd_int(r, v, 0, 2147483647.0, &n, "\"n_outliers\" must be a non-negative integer") ||
+              n != ol->n))
+        return rd_fail(r, v, "\"n_outliers\" must equal the length of \"outliers\"");
+    v = mvg__js_get(root, "noise_px");
+    if (v && rd_num(r, v, 1, &m->noise_px, "\"noise_px\" must be a number or null")) return 1;
+    v = mvg__js_get(root, "threshold_px");
+    if (v && rd_num(r, v, 1, &m->threshold_px, "\"threshold_px\" must be a number or null")) return 1;
     return 0;
 }
 
@@ -519,6 +659,8 @@ mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, m
         if (!bad && f) bad = rd_num(&r, f, 1, &m->view_rms[i], "view \"rms_px\" must be a number or null");
         f = mvg__js_get(w, "ok");
         m->view_ok[i] = (unsigned char)(!f || f->type != MVG_JS_BOOL || f->num != 0);
+        f = mvg__js_get(w, "inliers");
+        if (!bad && f) bad = rd_int(&r, f, 0, 2147483647.0, &m->view_inliers[i], "view \"inliers\" must be a non-negative integer");
     }
     for (i = 0; !bad && i < points->n; i++) {
         const mvg_js *w = &points->items[i], *f;
@@ -530,7 +672,10 @@ mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, m
         if (!bad && (tr < 0 || tr > (mvg_real)2147483647 || tr != MVG_M(floor)(tr)))
             bad = rd_fail(&r, f, "point \"track\" must be a non-negative integer");
         if (!bad) m->track[i] = (int)tr;
+        f = mvg__js_get(w, "inliers");
+        if (!bad && f) bad = rd_int(&r, f, 0, 2147483647.0, &m->point_inliers[i], "point \"inliers\" must be a non-negative integer");
     }
+    if (!bad) bad = rd_verdicts(&r, &root, m);
     mvg__js_free(&root);
     if (bad) { mvg_model_free(m); return MVG_EPARSE; }
     return MVG_OK;
