@@ -164,6 +164,125 @@ static void test_reconstruct_small_ram(void **state)
     mvg_model_free(&b);
 }
 
+/* A Table 2 scene with 10% of its observations replaced by gross
+ * mismatches (`mvg synth --mismatches`): the outliers are printed, listed
+ * in model.json and found (precision and recall against the injected set),
+ * the COLMAP track lists hold inliers only, `mvg eval` scores them;
+ * --inlier-threshold and --no-robust reach the pipeline; a bad threshold is
+ * a usage error. */
+static void test_reconstruct_mismatches(void **state)
+{
+    char args[1024], path[300], err[256];
+    mvg_model m, tr;
+    int i, j, both = 0, sum = 0, used = 0;
+    (void)state;
+    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --mismatches 0.1 --out %s/mm", tmpdir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("of them mismatches"));
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --out %s/mm/rec --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("outliers: "));
+    assert_true(output_has("inlier threshold"));
+    assert_true(output_has("automatic, 3.5 x noise"));
+    assert_true(output_has("per-view inliers / observations:"));
+    assert_true(output_has("warning: some observations are gross mismatches"));
+    snprintf(path, sizeof path, "%s/mm/rec/model.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
+    snprintf(path, sizeof path, "%s/mm/truth.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &tr, err, sizeof err));
+    assert_string_equal(m.status, "MVG_OK");
+    assert_true(m.has_inliers && tr.has_inliers);
+    assert_true(tr.n_outliers > 50 && tr.n_outliers < 100);   /* ~75 of 750 */
+    assert_true(m.n_outliers > 0);
+    /* sigma 0.5 px per coordinate */
+    assert_true(m.noise_px > 0.25 && m.noise_px < 1.0);
+    assert_true(m.threshold_px > 2 * m.noise_px && m.threshold_px < 6 * m.noise_px);
+    for (i = 0; i < m.n_outliers; i++)
+        for (j = 0; j < tr.n_outliers; j++)
+            if (m.outliers[2 * i] == tr.outliers[2 * j] && m.outliers[2 * i + 1] == tr.outliers[2 * j + 1]) both++;
+    /* a mismatch that lands near its true image is an inlier, so recall
+     * is a little below 1; flagged clean ones are rare at 3.5 sigma */
+    assert_true(both >= 0.9 * tr.n_outliers);
+    assert_true(both >= 0.9 * m.n_outliers);
+    /* the counts add up: every observation of an estimated view is an
+     * inlier or a listed outlier (all 50 points estimated) */
+    assert_int_equal(m.n_points, 50);
+    for (i = 0; i < m.n_views; i++) {
+        assert_true(m.view_inliers[i] >= 0);
+        if (m.view_ok[i]) { sum += m.view_inliers[i]; used += 50; }
+    }
+    assert_int_equal(sum + m.n_outliers, used);
+    for (i = 0, j = 0; i < m.n_points; i++) { assert_true(m.point_inliers[i] >= 2); j += m.point_inliers[i]; }
+    assert_int_equal(j, sum);
+    /* COLMAP: the points' tracks hold the inliers only; each outlier's 2-D
+     * point is there with POINT3D_ID -1 */
+    snprintf(path, sizeof path, "%s/mm/rec/points3D.txt", tmpdir);
+    {
+        FILE *f = fopen(path, "r");
+        char line[1 << 14];
+        int entries = 0;
+        assert_non_null(f);
+        while (fgets(line, sizeof line, f)) {
+            int k = 0;
+            char *tok;
+            if (line[0] == '#') continue;
+            for (tok = strtok(line, " \n"); tok; tok = strtok(NULL, " \n")) k++;
+            /* POINT3D_ID X Y Z R G B ERROR, then pairs */
+            entries += (k - 8) / 2;
+        }
+        fclose(f);
+        assert_int_equal(entries, sum);
+    }
+    snprintf(path, sizeof path, "%s/mm/rec/images.txt", tmpdir);
+    {
+        FILE *f = fopen(path, "r");
+        char line[1 << 14];
+        int n_line = 0, minus = 0;
+        assert_non_null(f);
+        while (fgets(line, sizeof line, f)) {
+            char *tok;
+            int k = 0;
+            if (line[0] == '#' || n_line++ % 2 == 0) continue;   /* comments, image lines */
+            for (tok = strtok(line, " \n"); tok; tok = strtok(NULL, " \n"))
+                if (k++ % 3 == 2) minus += strcmp(tok, "-1") == 0;
+        }
+        fclose(f);
+        assert_int_equal(minus, m.n_outliers);
+    }
+    snprintf(args, sizeof args, "eval %s/mm/rec/model.json %s/mm/truth.json", tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("precision"));
+    mvg_model_free(&m);
+    /* deterministic: the same run gives the same file */
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --out %s/mm/rec2 --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "cmp -s %s/mm/rec/model.json %s/mm/rec2/model.json", tmpdir, tmpdir);
+    assert_int_equal(system(args), 0);
+    /* a set threshold */
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4 --quiet",
+             tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("inlier threshold 4 px (--inlier-threshold)"));
+    snprintf(path, sizeof path, "%s/mm/rec4/model.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
+    assert_true(m.threshold_px == 4);
+    mvg_model_free(&m);
+    /* robust off: said, and no outliers listed */
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --no-robust --out %s/mm/recn --quiet", tmpdir, tmpdir);
+    run(args);
+    assert_true(output_has("outliers: not tested (--no-robust"));
+    /* bad thresholds */
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold -1", tmpdir);
+    assert_int_equal(run(args), 2);
+    assert_true(output_has("--inlier-threshold expects a distance in pixels >= 0"));
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold nan", tmpdir);
+    assert_int_equal(run(args), 2);
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold", tmpdir);
+    assert_int_equal(run(args), 2);
+    assert_int_equal(run("synth --mismatches 1.5"), 2);
+    mvg_model_free(&tr);
+}
+
 static void test_exit_statuses(void **state)
 {
     char args[1024], path[300];
@@ -277,6 +396,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_reconstruct_synthetic),
         cmocka_unit_test(test_reconstruct_factorization),
         cmocka_unit_test(test_reconstruct_small_ram),
+        cmocka_unit_test(test_reconstruct_mismatches),
         cmocka_unit_test(test_exit_statuses),
         cmocka_unit_test(test_lp_command),
     };

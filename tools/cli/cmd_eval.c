@@ -12,7 +12,39 @@ static void help(FILE *f)
           "Aligns the model's points to the truth's (matched by track) with\n"
           "Horn's similarity and prints the RMS 3-D error (Hartley's Delta_1), the\n"
           "error of each entry of K, and per-view rotation (degrees) and\n"
-          "centre errors after the same alignment.\n", f);
+          "centre errors after the same alignment.  When both files list\n"
+          "\"outliers\" (a model's verdicts; the mismatches 'mvg synth --mismatches'\n"
+          "injected) it prints the precision and recall of the model's.\n", f);
+}
+
+static int cmp_pair(const void *a, const void *b)
+{
+    const int *p = (const int *)a, *q = (const int *)b;
+    return p[0] != q[0] ? (p[0] > q[0]) - (p[0] < q[0]) : (p[1] > q[1]) - (p[1] < q[1]);
+}
+
+/* precision and recall of the model's outliers against the truth's */
+static void eval_outliers(mvg_model *m, mvg_model *tr)
+{
+    int i = 0, j = 0, both = 0, out_of_model = 0, k;
+    qsort(m->outliers, (size_t)m->n_outliers, 2 * sizeof(int), cmp_pair);
+    qsort(tr->outliers, (size_t)tr->n_outliers, 2 * sizeof(int), cmp_pair);
+    while (i < m->n_outliers && j < tr->n_outliers) {
+        int c = cmp_pair(m->outliers + 2 * i, tr->outliers + 2 * j);
+        if (c == 0) { both++; i++; j++; }
+        else if (c < 0) i++;
+        else j++;
+    }
+    /* the truth's mismatches in views the model left out: not flagged
+     * there (a left-out view has no verdicts) */
+    for (k = 0; k < tr->n_outliers; k++) {
+        int v = tr->outliers[2 * k];
+        out_of_model += v < 0 || v >= m->n_views || !m->view_ok[v];
+    }
+    printf("outliers: model flags %d, truth has %d (%d in views the model left out); %d in both: "
+           "precision %.3f, recall %.3f\n", m->n_outliers, tr->n_outliers, out_of_model, both,
+           m->n_outliers ? (double)both / m->n_outliers : 1.0,
+           tr->n_outliers ? (double)both / tr->n_outliers : 1.0);
 }
 
 static void centre(const mvg_real *R, const mvg_real *t, double C[3])
@@ -76,6 +108,7 @@ int cmd_eval(int argc, char **argv)
             putchar('\n');
         }
     }
+    if (m.has_inliers && tr.has_inliers) eval_outliers(&m, &tr);
     if (m.n_views == tr.n_views) {
         double worst_r = 0, worst_c = 0;
         printf("views:  %6s %14s %14s\n", "view", "rot err (deg)", "centre err");

@@ -18,8 +18,9 @@ int cmd_reconstruct(int argc, char **argv)
 static void help(FILE *f)
 {
     fputs("usage: mvg reconstruct TRACKS [--method hartley|factorization] [--zero-skew]\n"
-          "                       [--square-pixels] [--seed N] [--no-bundle] [--small-ram]\n"
-          "                       [--out DIR] [--quiet]\n"
+          "                       [--square-pixels] [--seed N] [--inlier-threshold PX]\n"
+          "                       [--no-robust] [--no-bundle] [--small-ram] [--out DIR]\n"
+          "                       [--quiet]\n"
           "\n"
           "Calibrates the camera and reconstructs the scene from point tracks alone.\n"
           "--method hartley (default): Hartley's Euclidean reconstruction from\n"
@@ -30,11 +31,19 @@ static void help(FILE *f)
           "TRACKS is an mvg track file (docs/formats.md) or an Oxford-layout\n"
           "NAME.nview-corners file with its NAME.NNN.corners files beside it.\n"
           "Prints K with standard deviations, per-view and overall RMS reprojection\n"
-          "error, each stage's figures and any warning.  With --out DIR writes\n"
+          "error, each stage's figures, the observations rejected as gross\n"
+          "mismatches (outliers) with the noise estimate and the inlier threshold,\n"
+          "per-view inlier counts, and any warning.  With --out DIR writes\n"
           "DIR/model.json, DIR/points.ply, DIR/cameras.txt, DIR/images.txt,\n"
           "DIR/points3D.txt (COLMAP text model) and DIR/model.svg.\n"
+          "The outliers are listed in model.json; the PLY and COLMAP files hold\n"
+          "inlier observations only.\n"
           "--zero-skew / --square-pixels constrain K in stages 5 and 6; --seed\n"
-          "seeds the search of §9 (default 1).  --small-ram: the bundle adjustments\n"
+          "seeds the RANSAC samples of stage 1 and the search of §9 (default 1).\n"
+          "--inlier-threshold PX: an observation is an inlier when its reprojection\n"
+          "error is at most PX pixels (default 0: automatic, 3.5 times the robust\n"
+          "noise estimate).  --no-robust: trust every observation (no RANSAC, no\n"
+          "robust loss; the plain Hartley §6 stage 1).  --small-ram: the bundle adjustments\n"
           "and K's standard deviations matrix-free (conjugate gradients, no stored\n"
           "Jacobian or reduced matrix) - the arena a microcontroller would need\n"
           "(printed at the end), at a few times the time.\n"
@@ -102,6 +111,64 @@ static void view_names(const char *path, int n, char **names)
     }
 }
 
+/* The model's verdicts from the result's per-observation flags: the
+ * outliers (observations of estimated views and points flagged 0) and each
+ * track's inlier count in point_inliers[track] (the caller compacts it
+ * with the points). */
+static mvg_status fill_verdicts(mvg_model *m, const mvg_tracks *t, const unsigned char *point_ok,
+                                const unsigned char *inl)
+{
+    int k, n = 0;
+    mvg_status st;
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *o = &t->obs[k];
+        n += m->view_ok[o->view] && point_ok[o->track] && !inl[k];
+    }
+    if ((st = mvg_model_alloc_outliers(m, n)) != MVG_OK) return st;
+    for (k = 0; k < t->n_tracks; k++) m->point_inliers[k] = 0;
+    for (k = 0, n = 0; k < t->n_obs; k++) {
+        const mvg_obs *o = &t->obs[k];
+        if (!m->view_ok[o->view] || !point_ok[o->track]) continue;
+        if (inl[k]) {
+            m->point_inliers[o->track]++;
+        } else {
+            m->outliers[2 * n] = o->view;
+            m->outliers[2 * n++ + 1] = o->track;
+        }
+    }
+    return MVG_OK;
+}
+
+/* "outliers: ..." and "per-view inliers: ..." */
+static void print_verdicts(const mvg_model *m, const mvg_tracks *t, const mvg_reconstruct_report *rep,
+                           int have_verdicts, int robust, int thr_set)
+{
+    int i, k, used = 0, *seen;
+    for (k = 0; k < m->n_views; k++) used += m->view_ok[k] ? m->view_inliers[k] : 0;
+    used += m->n_outliers;
+    if (!have_verdicts)
+        printf("outliers: not tested (this route trusts every observation)\n");
+    else if (!robust)
+        printf("outliers: not tested (--no-robust: every observation trusted)\n");
+    else {
+        printf("outliers: %d of %d observations (%.1f%%); noise %.3g px, inlier threshold %.3g px (%s)",
+               m->n_outliers, used, used ? 100.0 * m->n_outliers / used : 0.0, (double)m->noise_px,
+               (double)m->threshold_px, thr_set ? "--inlier-threshold" : "automatic, 3.5 x noise");
+        if (rep && rep->n_readmitted > 0) printf("; %d re-admitted by the final model", rep->n_readmitted);
+        putchar('\n');
+    }
+    seen = (int *)calloc((size_t)m->n_views + 1, sizeof *seen);
+    if (!seen) return;
+    for (k = 0; k < t->n_obs; k++) seen[t->obs[k].view]++;
+    printf("per-view inliers / observations:");
+    for (i = 0; i < m->n_views; i++) {
+        if (m->view_ok[i]) printf(" %d/%d", m->view_inliers[i], seen[i]);
+        else printf(" -/%d", seen[i]);
+    }
+    putchar('\n');
+    free(seen);
+}
+
 static int write_outputs(const char *dir, const mvg_model *m, const mvg_tracks *t, int all)
 {
     char path[1100], err[512];
@@ -129,7 +196,9 @@ int cmd_reconstruct(int argc, char **argv)
     const char *file = NULL, *out = NULL, *method = "hartley";
     char err[512];
     int i, k, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, nw = 0, kan = 0;
-    int small_ram = 0;
+    int small_ram = 0, robust = 1, have_verdicts;
+    double inlier_thr = 0;
+    unsigned char *inl = NULL;
     mvg_kanatani_options ko;
     mvg_kanatani_report kr;
     mvg_status st;
@@ -145,6 +214,17 @@ int cmd_reconstruct(int argc, char **argv)
         else if (!strcmp(a, "--no-bundle")) no_bundle = 1;
         else if (!strcmp(a, "--small-ram")) small_ram = 1;
         else if (!strcmp(a, "--seed")) { if (cli_int("reconstruct", a, v, 0, 2147483647, &seed)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--no-robust")) robust = 0;
+        else if (!strcmp(a, "--inlier-threshold")) {
+            char *end = NULL;
+            inlier_thr = v ? strtod(v, &end) : -1;
+            if (!v || end == v || *end || !isfinite(inlier_thr) || inlier_thr < 0 || inlier_thr > 1e30) {
+                fprintf(stderr, "mvg reconstruct: --inlier-threshold expects a distance in pixels >= 0 "
+                                "(0: automatic), got '%s'\n", v ? v : "");
+                return CLI_USAGE;
+            }
+            i++;
+        }
         else if (!strcmp(a, "--method") && v) { method = v; i++; }
         else if (!strcmp(a, "--out") && v) { out = v; i++; }
         else if (a[0] == '-' && a[1]) { fprintf(stderr, "mvg reconstruct: bad option '%s'\n", a); help(stderr); return CLI_USAGE; }
@@ -167,6 +247,9 @@ int cmd_reconstruct(int argc, char **argv)
     o.flags = (zero_skew ? MVG_RECON_ZERO_SKEW : 0) | (square ? MVG_RECON_SQUARE_PIXELS : 0);
     o.run_bundle = !no_bundle;
     o.search.seed = (uint64_t)seed;
+    o.proj.seed = (uint64_t)seed;
+    o.proj.robust = robust;
+    o.proj.inlier_threshold = (mvg_real)inlier_thr;
     if (cli_verbose) o.progress = progress;
     if (small_ram) {
         o.proj.solver = MVG_BA_CG;
@@ -180,6 +263,9 @@ int cmd_reconstruct(int argc, char **argv)
     ko.flags = o.flags;
     ko.run_bundle = o.run_bundle;
     ko.search.seed = o.search.seed;
+    ko.seq.seed = o.proj.seed;
+    ko.seq.robust = o.proj.robust;
+    ko.seq.inlier_threshold = o.proj.inlier_threshold;
     if (cli_verbose) ko.progress = kan_progress;
     if (kan && !tracks_complete(&t)) {
         ko.projective = MVG_KAN_PROJ_SEQUENTIAL;
@@ -199,7 +285,10 @@ int cmd_reconstruct(int argc, char **argv)
     res.view_ok = m.view_ok;
     res.view_rms = m.view_rms;
     res.point_ok = (unsigned char *)calloc((size_t)t.n_tracks + 1, 1);
-    if (!res.point_ok) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_model_free(&m); mvg_tracks_free(&t); return CLI_FAILED; }
+    res.obs_inlier = inl = (unsigned char *)calloc((size_t)t.n_obs + 1, 1);
+    res.view_inliers = m.view_inliers;
+    res.n_outliers = -1;   /* stays so when the route gives no verdicts */
+    if (!res.point_ok || !inl) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_model_free(&m); mvg_tracks_free(&t); return CLI_FAILED; }
     cli_arena(&ws, need, &buf);
     memset(&kr, 0, sizeof kr);
     if (kan) st = mvg_kanatani_reconstruct(&t, &ko, &res, &kr, &ws);
@@ -246,9 +335,27 @@ int cmd_reconstruct(int argc, char **argv)
     m.K_std[3] = res.K_sd[2];
     m.K_std[4] = res.K_sd[4];
     m.rms_px = res.rms;
+    have_verdicts = res.n_outliers >= 0;
+    if (!have_verdicts) {
+        /* a route without the robust stage's verdicts: every observation
+         * of an estimated view and point was used */
+        for (i = 0; i < t.n_views; i++) m.view_inliers[i] = 0;
+        for (k = 0; k < t.n_obs; k++) {
+            inl[k] = (unsigned char)(m.view_ok[t.obs[k].view] && res.point_ok[t.obs[k].track]);
+            m.view_inliers[t.obs[k].view] += inl[k];
+        }
+    }
+    if (fill_verdicts(&m, &t, res.point_ok, inl) != MVG_OK) {
+        fprintf(stderr, "mvg reconstruct: out of memory\n");
+        rc = CLI_FAILED;
+        goto done;
+    }
+    m.noise_px = have_verdicts && robust ? res.noise_px : (mvg_real)NAN;
+    m.threshold_px = have_verdicts && robust ? res.threshold_px : (mvg_real)NAN;
     for (i = 0, k = 0; i < t.n_tracks; i++)
         if (res.point_ok[i]) {
             memmove(m.X + 3 * k, res.X + 3 * i, 3 * sizeof(mvg_real));
+            m.point_inliers[k] = m.point_inliers[i];
             m.track[k++] = i;
         }
     m.n_points = k;
@@ -312,6 +419,7 @@ int cmd_reconstruct(int argc, char **argv)
         else printf(" -");
     }
     printf("\noverall RMS reprojection error: %.4f px\n", (double)m.rms_px);
+    print_verdicts(&m, &t, kan ? NULL : &rep, have_verdicts, robust, inlier_thr > 0);
     for (i = 0; i < nw; i++) printf("warning: %s\n", m.warnings[i]);
     printf("time: %.3f s, workspace %.2f MB (peak %.2f MB)\n", cli_now() - t_start, (double)need / 1e6,
            (double)mvg_arena_high_water(&ws) / 1e6);
@@ -324,6 +432,7 @@ int cmd_reconstruct(int argc, char **argv)
 done:
     free(buf);
     free(res.point_ok);
+    free(inl);
     mvg_model_free(&m);
     mvg_tracks_free(&t);
     return rc;
