@@ -5,8 +5,12 @@
 //   const scene = mvg.synth({ preset: 2, sigma: 1, seed: 1 });
 //   const r = mvg.reconstruct(scene.tracks, { zeroSkew: false });
 //   // r.K (Float64Array 9, row-major), r.Kstd {ku, s, pu, kv, pv}, r.cameras
-//   // [{ok, R, t, C, rms}], r.points {ok: Uint8Array, X: Float64Array 3m},
-//   // r.rms, r.report {...}, r.warnings [string]
+//   // [{ok, R, t, C, rms, inliers}], r.points {ok: Uint8Array, X: Float64Array
+//   // 3m, inliers: Int32Array m}, r.rms, r.report {...}, r.warnings [string],
+//   // the robust verdicts r.inliers (Uint8Array, 1 per inlier observation),
+//   // r.outliers [[view, track]], r.nOutliers, r.noisePx, r.thresholdPx,
+//   // r.viewInliers (Int32Array)
+//   const bad = injectMismatches(scene.tracks, 0.1, 7);  // test data
 //   const t = mvg.parseTracks(text, 'mvg');      // or 'oxford' with files
 //
 // Tracks are {nViews, nTracks, obs: Float64Array of (view, track, x, y)
@@ -137,8 +141,17 @@ export class MVG {
    *  Kanatani's route - projective factorization, dual-absolute-quadric
    *  upgrade, bundle adjustment; with missing tracks its projective stage is
    *  Hartley's sequential one), zeroSkew, squarePixels, bundle (true),
-   *  seed (1), onProgress(stage, name) (return true to stop; the
-   *  factorization route has stages 1 projective, 2 DAQ, 3 bundle). */
+   *  seed (1; also of stage 1's RANSAC), robust (true: gross mismatches are
+   *  found and left out; false: every observation trusted),
+   *  inlierThreshold (px, 0 = automatic: 3.5 times the robust noise
+   *  estimate), onProgress(stage, name) (return true to stop; the
+   *  factorization route has stages 1 projective, 2 DAQ, 3 bundle).
+   *  The result's verdicts: inliers[k] is 1 when observation k (of
+   *  tracks.obs) is an inlier of the final model, 0 for an outlier or an
+   *  observation of a view or track not estimated; outliers lists the
+   *  [view, track] of the outliers (of estimated views and points);
+   *  noisePx, thresholdPx are null when nothing was tested (robust false,
+   *  or report.verdicts false: a route that trusts every observation). */
   reconstruct(tracks, opts = {}) {
     const m = this.m;
     const nObs = tracks.obs.length / 4;
@@ -150,11 +163,16 @@ export class MVG {
     m.HEAPF64.set(tracks.obs, q >> 3);
     const cb = opts.onProgress || this.onProgress;
     m.onProgress = cb ? (s) => !!cb(s, MVG.stageName(s, method)) : null;
+    const thr = opts.inlierThreshold === undefined ? 0 : +opts.inlierThreshold;
+    if (!(thr >= 0 && thr <= 1e30))
+      throw new MvgError('MVG_EINVAL', 1, `inlierThreshold ${opts.inlierThreshold}: expected a distance in pixels >= 0 (0: automatic)`);
+    const robust = opts.robust !== false;
     const flags = (opts.zeroSkew ? 1 : 0) | (opts.squarePixels ? 2 : 0) | (method === 'factorization' ? 4 : 0);
     let ptr = 0;
     try {
       ptr = m._mvg_wasm_reconstruct(q, tracks.nViews | 0, tracks.nTracks | 0, nObs, flags,
-        opts.bundle === false ? 0 : 1, opts.seed === undefined ? 1 : opts.seed | 0, cb ? 1 : 0);
+        opts.bundle === false ? 0 : 1, opts.seed === undefined ? 1 : opts.seed | 0, cb ? 1 : 0,
+        robust ? 1 : 0, thr);
     } finally { m._mvg_wasm_free(q); m.onProgress = null; }
     const b = this._block(ptr);
     try {
@@ -176,6 +194,7 @@ export class MVG {
         rmsStage5: hp[b + 32], rmsStage6: hp[b + 33], bundleIterations: hp[b + 34],
         bundleStatus: this._statusName(hp[b + 35]), kinfNullRatio: hp[b + 36],
         kWeakBits: hp[b + 37], finalCandidates: hp[b + 38], method,
+        readmitted: hp[b + 46], verdicts: hp[b + 47] !== 0,
       };
       if (method === 'factorization') {
         report.daqPoor = hp[b + 40] !== 0;          // the DAQ start was poor (or failed)
@@ -194,15 +213,25 @@ export class MVG {
       const take = (k) => { const a = hp.slice(o, o + k); o += k; return a; };
       const vok = take(n), vrms = take(n), R = take(9 * n), t = take(3 * n), C = take(3 * n);
       const pok = take(p), X = take(3 * p);
+      const viewInliers = Int32Array.from(take(n)), inliers = Uint8Array.from(take(nObs));
       const cameras = [];
       for (let i = 0; i < n; i++) {
         cameras.push({ ok: vok[i] !== 0, rms: vrms[i], R: R.slice(9 * i, 9 * i + 9),
-          t: t.slice(3 * i, 3 * i + 3), C: C.slice(3 * i, 3 * i + 3) });
+          t: t.slice(3 * i, 3 * i + 3), C: C.slice(3 * i, 3 * i + 3), inliers: viewInliers[i] });
       }
+      const outliers = [], pin = new Int32Array(p);
+      for (let k = 0; k < nObs; k++) {
+        const v = tracks.obs[4 * k], j = tracks.obs[4 * k + 1];
+        if (inliers[k]) pin[j]++;
+        else if (vok[v] && pok[j]) outliers.push([v, j]);
+      }
+      const tested = report.verdicts && robust;
       return {
         K, Kstd: { ku: sd[0], s: sd[1], pu: sd[2], kv: sd[3], pv: sd[4] },
-        cameras, points: { ok: Uint8Array.from(pok), X },
+        cameras, points: { ok: Uint8Array.from(pok), X, inliers: pin },
         rms: hp[b + 3], refView: hp[b + 4], report, warnings,
+        inliers, outliers, nOutliers: outliers.length, viewInliers,
+        noisePx: tested ? hp[b + 44] : null, thresholdPx: tested ? hp[b + 45] : null,
       };
     } finally { m._mvg_wasm_free(ptr); }
   }
@@ -212,20 +241,56 @@ export class MVG {
 export function resultToJSON(r) {
   return JSON.stringify({
     K: Array.from(r.K), Kstd: r.Kstd, rms: r.rms, refView: r.refView,
-    cameras: r.cameras.map((c) => ({ ok: c.ok, rms: c.rms, R: Array.from(c.R), t: Array.from(c.t), C: Array.from(c.C) })),
+    cameras: r.cameras.map((c) => ({ ok: c.ok, rms: c.rms, R: Array.from(c.R), t: Array.from(c.t), C: Array.from(c.C), inliers: c.inliers })),
     points: Array.from({ length: r.points.ok.length }, (_, j) => (r.points.ok[j]
       ? [r.points.X[3 * j], r.points.X[3 * j + 1], r.points.X[3 * j + 2]] : null)),
+    nOutliers: r.nOutliers, noisePx: r.noisePx, thresholdPx: r.thresholdPx, outliers: r.outliers,
     report: r.report, warnings: r.warnings,
   }, null, 1);
 }
 
-/** The estimated points and camera centres as ASCII PLY. */
+/** The estimated points (those with two inlier observations or more) and
+ *  the camera centres as ASCII PLY. */
 export function resultToPLY(r) {
   const v = [];
   for (let j = 0; j < r.points.ok.length; j++) {
-    if (r.points.ok[j]) v.push(`${r.points.X[3 * j]} ${r.points.X[3 * j + 1]} ${r.points.X[3 * j + 2]} 200 200 200`);
+    if (r.points.ok[j] && r.points.inliers[j] >= 2) v.push(`${r.points.X[3 * j]} ${r.points.X[3 * j + 1]} ${r.points.X[3 * j + 2]} 200 200 200`);
   }
   for (const c of r.cameras) if (c.ok) v.push(`${c.C[0]} ${c.C[1]} ${c.C[2]} 255 0 0`);
   return `ply\nformat ascii 1.0\nelement vertex ${v.length}\nproperty float x\nproperty float y\n` +
     `property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n${v.join('\n')}\n`;
+}
+
+/** Test data: a copy of the tracks with each observation replaced, with
+ *  probability `fraction`, by a uniform random point of its view's image
+ *  box (the extent of the view's observations), as a tracker's gross
+ *  mismatches.  Seeded (a 32-bit xorshift-multiply generator).  Returns
+ *  {tracks, bad: Uint8Array (1 = replaced), n}. */
+export function injectMismatches(tracks, fraction, seed = 1) {
+  let s = (seed >>> 0) ^ 0x9e3779b9;
+  const rnd = () => {
+    s = (s + 0x6d2b79f5) >>> 0;
+    let z = Math.imul(s ^ (s >>> 15), 1 | s);
+    z = (z + Math.imul(z ^ (z >>> 7), 61 | z)) ^ z;
+    return ((z ^ (z >>> 14)) >>> 0) / 4294967296;
+  };
+  const obs = Float64Array.from(tracks.obs), nObs = obs.length / 4;
+  const lo = new Float64Array(2 * tracks.nViews).fill(Infinity), hi = new Float64Array(2 * tracks.nViews).fill(-Infinity);
+  for (let k = 0; k < nObs; k++) {
+    const v = obs[4 * k];
+    for (let c = 0; c < 2; c++) {
+      lo[2 * v + c] = Math.min(lo[2 * v + c], obs[4 * k + 2 + c]);
+      hi[2 * v + c] = Math.max(hi[2 * v + c], obs[4 * k + 2 + c]);
+    }
+  }
+  const bad = new Uint8Array(nObs);
+  let n = 0;
+  for (let k = 0; k < nObs; k++) {
+    const v = obs[4 * k], u = rnd(), x = rnd(), y = rnd();
+    if (u >= fraction) continue;
+    obs[4 * k + 2] = lo[2 * v] + (hi[2 * v] - lo[2 * v]) * x;
+    obs[4 * k + 3] = lo[2 * v + 1] + (hi[2 * v + 1] - lo[2 * v + 1]) * y;
+    bad[k] = 1; n++;
+  }
+  return { tracks: { nViews: tracks.nViews, nTracks: tracks.nTracks, obs }, bad, n };
 }

@@ -33,7 +33,8 @@ void mvg_wasm_free(void *p);
 void *mvg_wasm_malloc(int n);
 int mvg_wasm_heap_used(void);
 double *mvg_wasm_reconstruct(const double *q, int n_views, int n_tracks, int n_obs, int flags,
-                             int run_bundle, int seed, int want_progress);
+                             int run_bundle, int seed, int want_progress, int robust,
+                             double inlier_threshold);
 double *mvg_wasm_synth(int preset, int n_views, int n_points, double sigma, int seed);
 double *mvg_wasm_parse(const char *path, int format);
 
@@ -75,14 +76,18 @@ enum {
     R_LP_ROWS, R_LP_CHOSEN, R_LP_CONFLICTS, R_SEARCH_TRIED, R_SEARCH_PD, R_P2E_COST,
     R_RMS5, R_RMS6, R_EB_IT, R_EB_STATUS, R_NULL_RATIO, R_KWEAK, R_NFINAL, R_WS,
     R_KAN_DAQ_POOR, R_KAN_SEARCHED, R_KAN_SEQ,
+    R_NOUT, R_NOISE, R_THR, R_READMIT, R_VERDICTS,
     R_HEADER = 48
 };
 
 /* Reconstruct.  Returns the block (NULL when out of memory): header, then
- * view_ok[n], view_rms[n], R[9n], t[3n], C[3n], point_ok[m], X[3m]. */
+ * view_ok[n], view_rms[n], R[9n], t[3n], C[3n], point_ok[m], X[3m],
+ * view_inliers[n], obs_inlier[n_obs].  R_VERDICTS 0: the route gave no
+ * robust verdicts (every observation of an estimated view and point used). */
 EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, int n_tracks,
                                                   int n_obs, int flags, int run_bundle,
-                                                  int seed, int want_progress)
+                                                  int seed, int want_progress, int robust,
+                                                  double inlier_threshold)
 {
     mvg_tracks t;
     mvg_reconstruct_options o;
@@ -97,6 +102,8 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     void *buf = NULL;
     unsigned char *vok = NULL, *pok = NULL;
     mvg_real *R = NULL, *tt = NULL, *C = NULL, *X = NULL, *vr = NULL;
+    unsigned char *inl = NULL;
+    int *vin = NULL;
     double *out = NULL, *p;
     size_t i;
 
@@ -104,7 +111,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     if (n_views < 0 || n_tracks < 0 || n_obs < 0) return NULL;
     n = (size_t)n_views;
     m = (size_t)n_tracks;
-    total = R_HEADER + 2 * n + 15 * n + m + 3 * m;
+    total = R_HEADER + 2 * n + 15 * n + m + 3 * m + n + (size_t)n_obs;
     out = (double *)calloc(total, sizeof(double));
     if (!out) return NULL;
     t.n_views = n_views;
@@ -115,11 +122,17 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     o.flags = flags & 3;
     o.run_bundle = run_bundle;
     o.search.seed = (uint64_t)seed;
+    o.proj.seed = (uint64_t)seed;
+    o.proj.robust = robust;
+    o.proj.inlier_threshold = (mvg_real)inlier_threshold;
     if (want_progress) o.progress = progress_cb;
     mvg_kanatani_options_default(&ko);
     ko.flags = o.flags;
     ko.run_bundle = run_bundle;
     ko.search.seed = o.search.seed;
+    ko.seq.seed = o.proj.seed;
+    ko.seq.robust = robust;
+    ko.seq.inlier_threshold = o.proj.inlier_threshold;
     if (want_progress) ko.progress = progress_cb;
     if (kan && t.obs && (size_t)n_obs != n * m) ko.projective = MVG_KAN_PROJ_SEQUENTIAL;
     memset(&rep, 0, sizeof rep);
@@ -133,8 +146,10 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     C = (mvg_real *)calloc(3 * n + 1, sizeof(mvg_real));
     vr = (mvg_real *)calloc(n + 1, sizeof(mvg_real));
     X = (mvg_real *)calloc(3 * m + 1, sizeof(mvg_real));
+    inl = (unsigned char *)calloc((size_t)n_obs + 1, 1);
+    vin = (int *)calloc(n + 1, sizeof(int));
     buf = need && need != (size_t)-1 ? malloc(need) : NULL;
-    if (!t.obs || !vok || !pok || !R || !tt || !C || !vr || !X) {
+    if (!t.obs || !vok || !pok || !R || !tt || !C || !vr || !X || !inl || !vin) {
         st = MVG_ENOMEM;
         snprintf(g_err, sizeof g_err, "out of memory");
     } else if (need == 0) {
@@ -148,6 +163,8 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         memset(&res, 0, sizeof res);
         res.R = R; res.t = tt; res.C = C; res.X = X;
         res.view_ok = vok; res.point_ok = pok; res.view_rms = vr;
+        res.obs_inlier = inl; res.view_inliers = vin;
+        res.n_outliers = -1;   /* stays so when the route gives no verdicts */
         if (kan) {
             st = mvg_kanatani_reconstruct(&t, &ko, &res, &kr, &ws);
             rep.stage = kr.stage;
@@ -169,6 +186,21 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
             for (i = 0; i < 3 * n; i++) *p++ = (double)C[i];
             for (i = 0; i < m; i++) *p++ = pok[i];
             for (i = 0; i < 3 * m; i++) *p++ = (double)X[i];
+            out[R_VERDICTS] = res.n_outliers >= 0;
+            if (res.n_outliers < 0) {   /* every used observation an inlier */
+                memset(vin, 0, n * sizeof *vin);
+                for (i = 0; i < (size_t)n_obs; i++) {
+                    inl[i] = (unsigned char)(vok[t.obs[i].view] && pok[t.obs[i].track]);
+                    vin[t.obs[i].view] += inl[i];
+                }
+                res.n_outliers = 0;
+            }
+            for (i = 0; i < n; i++) *p++ = vin[i];
+            for (i = 0; i < (size_t)n_obs; i++) *p++ = inl[i];
+            out[R_NOUT] = res.n_outliers;
+            out[R_NOISE] = (double)res.noise_px;
+            out[R_THR] = (double)res.threshold_px;
+            out[R_READMIT] = rep.n_readmitted;
         }
     }
     out[R_STATUS] = (double)st;
@@ -205,6 +237,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         out[R_KAN_SEQ] = ko.projective == MVG_KAN_PROJ_SEQUENTIAL;
     }
     free(buf); free(t.obs); free(vok); free(pok); free(R); free(tt); free(C); free(vr); free(X);
+    free(inl); free(vin);
     return out;
 }
 

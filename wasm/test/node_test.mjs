@@ -4,7 +4,7 @@
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { MVG, MvgError } from '../mvg.js';
+import { MVG, MvgError, injectMismatches, resultToPLY } from '../mvg.js';
 
 const cli = process.argv[2] || 'build/double/tools/mvg';
 const work = 'build/wasm-test';
@@ -22,7 +22,7 @@ const scenes = [
   ['v20p80-s1', ['--table2', '--views', '20', '--points', '80', '--noise', '1', '--seed', '5']],
 ];
 let allIdentical = true;
-let expectErrLater = null;
+let expectErrLater = null, expectErrLater2 = null;
 for (const [name, args] of scenes) {
   const dir = path.join(work, name);
   fs.mkdirSync(dir, { recursive: true });
@@ -98,6 +98,63 @@ console.log(`bit-identical with native on all scenes: ${allIdentical ? 'yes' : '
   expectErrLater = () => mvg.reconstruct(tr, { method: 'bogus' });
 }
 
+// Gross mismatches.  (a) `mvg synth --mismatches 0.1`: the same verdicts as
+// the native CLI (outliers, counts, noise, threshold) and they are the
+// injected ones (truth.json lists them).
+{
+  const dir = path.join(work, 'mism-native');
+  fs.mkdirSync(dir, { recursive: true });
+  execFileSync(cli, ['synth', '--table2', '--noise', '1', '--seed', '4', '--mismatches', '0.1', '--out', dir], { stdio: 'ignore' });
+  execFileSync(cli, ['reconstruct', path.join(dir, 'scene.tracks'), '--out', dir, '--quiet'], { stdio: 'ignore' });
+  const nat = JSON.parse(fs.readFileSync(path.join(dir, 'model.json'), 'utf8'));
+  const truth = JSON.parse(fs.readFileSync(path.join(dir, 'truth.json'), 'utf8'));
+  const tr = mvg.parseTracks(fs.readFileSync(path.join(dir, 'scene.tracks'), 'utf8'), 'mvg');
+  const r = mvg.reconstruct(tr, {});
+  const key = (o) => o.map(([v, j]) => `${v},${j}`).sort().join(' ');
+  check(r.nOutliers === nat.n_outliers && key(r.outliers) === key(nat.outliers),
+    `native mismatches: ${r.nOutliers} outliers, the same [view, track] list as the CLI's model.json (${nat.n_outliers})`);
+  check(rel(r.noisePx, nat.noise_px) <= 1e-7 && rel(r.thresholdPx, nat.threshold_px) <= 1e-7,
+    `native mismatches: noise ${r.noisePx.toFixed(4)} px, threshold ${r.thresholdPx.toFixed(4)} px as native (${nat.noise_px.toFixed(4)}, ${nat.threshold_px.toFixed(4)})`);
+  check(nat.views.every((v, i) => v.inliers === r.viewInliers[i] && r.cameras[i].inliers === v.inliers),
+    `native mismatches: per-view inliers ${Array.from(r.viewInliers).join(' ')}`);
+  const inj = new Set(truth.outliers.map(([v, j]) => `${v},${j}`));
+  const hit = r.outliers.filter(([v, j]) => inj.has(`${v},${j}`)).length;
+  check(hit >= 0.9 * r.nOutliers && hit >= 0.9 * truth.n_outliers,
+    `native mismatches: precision ${(hit / r.nOutliers).toFixed(3)}, recall ${(hit / truth.n_outliers).toFixed(3)} (${truth.n_outliers} injected)`);
+}
+
+// (b) injected on the JS side into a WASM synth scene (seeded): found;
+// flags per observation agree with the outlier list and the counts.
+{
+  const sc = mvg.synth({ preset: 2, sigma: 1, seed: 9 });
+  const { tracks, bad, n } = injectMismatches(sc.tracks, 0.1, 9);
+  const again = injectMismatches(sc.tracks, 0.1, 9);
+  check(n > 40 && n < 110 && again.n === n && again.tracks.obs.every((x, i) => x === tracks.obs[i]),
+    `injectMismatches: ${n} of ${bad.length} observations replaced, reproducibly`);
+  const r = mvg.reconstruct(tracks, {});
+  let tp = 0, flagged = 0;
+  const perView = new Int32Array(tracks.nViews);
+  for (let k = 0; k < bad.length; k++) {
+    const v = tracks.obs[4 * k], used = r.cameras[v].ok && r.points.ok[tracks.obs[4 * k + 1]];
+    if (r.inliers[k]) perView[v]++;
+    if (used && !r.inliers[k]) { flagged++; tp += bad[k]; }
+  }
+  check(r.nOutliers > 0 && flagged === r.nOutliers && perView.every((c, i) => c === r.viewInliers[i]),
+    `JS mismatches: nOutliers ${r.nOutliers} = flags set to 0; per-view inliers agree`);
+  check(tp >= 0.9 * flagged && tp >= 0.9 * n, `JS mismatches: ${tp} of ${flagged} flagged are injected (precision ${(tp / flagged).toFixed(3)}, recall ${(tp / n).toFixed(3)})`);
+  check(r.noisePx > 0.7 && r.noisePx < 1.6 && r.thresholdPx > 2 * r.noisePx && r.warnings.some((w) => /mismatch/.test(w)),
+    `JS mismatches: noise ${r.noisePx.toFixed(3)} px (sigma 1), threshold ${r.thresholdPx.toFixed(3)} px, warning said`);
+  const plyPts = resultToPLY(r).split('\n').filter((l) => / 200 200 200$/.test(l)).length;
+  check(plyPts === Array.from(r.points.inliers).filter((c, j) => r.points.ok[j] && c >= 2).length, `JS mismatches: PLY has the ${plyPts} points with two inliers`);
+  const r4 = mvg.reconstruct(tracks, { inlierThreshold: 4 });
+  check(r4.thresholdPx === 4 && r4.nOutliers > 0, `inlierThreshold 4: threshold ${r4.thresholdPx} px, ${r4.nOutliers} outliers`);
+  const rn = mvg.reconstruct(sc.tracks, { robust: false });
+  check(rn.nOutliers === 0 && rn.noisePx === null && rn.thresholdPx === null, `robust false: nothing tested (nOutliers ${rn.nOutliers}, noisePx ${rn.noisePx})`);
+  const rc = mvg.reconstruct(sc.tracks, {});
+  check(rc.nOutliers <= 3, `clean scene: ${rc.nOutliers} outliers flagged`);
+  expectErrLater2 = () => mvg.reconstruct(tracks, { inlierThreshold: -1 });
+}
+
 // Errors: readable, with the status name.
 const expectErr = (f, status, re, what) => {
   try { f(); check(false, `${what}: no error thrown`); } catch (e) {
@@ -111,6 +168,7 @@ expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 3, obs: new Float64Array([
 expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 8, obs: mvg.synth({ views: 2, points: 8 }).tracks.obs }), 'MVG_EDEGENERATE', /stage/, 'two views only');
 expectErr(() => mvg.synth({ preset: 2, sigma: NaN }), 'MVG_EINVAL', /invalid/, 'synth: negative sigma');
 expectErr(expectErrLater, 'MVG_EINVAL', /expected 'hartley' or 'factorization'/, 'unknown method');
+expectErr(expectErrLater2, 'MVG_EINVAL', /inlierThreshold -1/, 'negative inlier threshold');
 
 // Oxford layout through MEMFS
 const ox = path.join(process.env.MVG_DATA || '../shared/data', 'oxford-house');
