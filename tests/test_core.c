@@ -84,6 +84,59 @@ static void test_arena_zero(void **state)
     assert_int_equal(mvg_arena_remaining(&a), 0);
 }
 
+/* A measuring arena counts what a real one takes, block for block, and the
+ * query it gives is the least buffer of any alignment that holds the plan. */
+static void test_arena_measure(void **state)
+{
+    static const size_t sizes[] = { 5, 0, 100, 16, 17, 1, 33 };
+    unsigned char buf[512 + MVG_ALIGN];
+    mvg_arena m, a;
+    size_t k, q, off, mark = 0;
+    (void)state;
+    assert_status(mvg_arena_init_measure(NULL), MVG_EINVAL);
+    assert_ok(mvg_arena_init_measure(&m));
+    assert_true(mvg_arena_measuring(&m));
+    assert_ok(mvg_arena_init(&a, NULL, 0));
+    assert_false(mvg_arena_measuring(&a));
+    assert_false(mvg_arena_measuring(NULL));
+    for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        assert_non_null(mvg_arena_alloc(&m, sizes[k]));
+        if (k == 2) { mark = mvg_arena_mark(&m); assert_ok(mvg_arena_need(&m, 15 + 64)); }
+    }
+    mvg_arena_reset(&m, mark);
+    q = mvg_arena_query(&m, MVG_OK);
+    assert_int_equal(mvg_arena_query(&m, MVG_EINVAL), 0);
+    assert_int_equal(mvg_arena_query(&m, MVG_ENOMEM), SIZE_MAX);
+    /* every base alignment: q bytes hold the same sequence, and q - 1 fail
+     * for the worst one (1 past a multiple of MVG_ALIGN) */
+    for (off = 0; off < MVG_ALIGN; off++) {
+        size_t bytes;
+        for (bytes = q - 1; bytes <= q; bytes++) {
+            int ok = 1;
+            assert_ok(mvg_arena_init(&a, buf + ((MVG_ALIGN - ((uintptr_t)buf % MVG_ALIGN)) +
+                                                 off) % MVG_ALIGN, bytes));
+            for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+                if (!mvg_arena_alloc(&a, sizes[k])) ok = 0;
+                if (k == 2 && mvg_arena_need(&a, 15 + 64) != MVG_OK) ok = 0;
+            }
+            if (bytes == q || off != 1) assert_true(ok || (bytes < q && off == 1));
+            if (bytes == q) assert_true(ok);
+            if (bytes < q && off == 1) assert_false(ok);
+            if (bytes == q) assert_int_equal(mvg_arena_high_water(&a), m.high);
+        }
+    }
+    /* need: the rule for 0 and SIZE_MAX, and a callee too big for a real arena */
+    assert_status(mvg_arena_need(&m, 0), MVG_EINVAL);
+    assert_status(mvg_arena_need(NULL, 100), MVG_EINVAL);
+    assert_status(mvg_arena_need(&m, SIZE_MAX), MVG_ENOMEM);
+    assert_ok(mvg_arena_init(&a, buf, 64));
+    assert_status(mvg_arena_need(&a, 15 + 128), MVG_ENOMEM);
+    /* overflow of the count */
+    assert_null(mvg_arena_alloc(&m, SIZE_MAX - 8));
+    assert_null(mvg_arena_reals(&m, SIZE_MAX / 2));
+    assert_int_equal(mvg_arena_query(&m, MVG_ENOMEM), SIZE_MAX);
+}
+
 static void test_rng(void **state)
 {
     mvg_rng r1, r2;
@@ -154,6 +207,7 @@ int main(void)
         cmocka_unit_test(test_arena_basic),
         cmocka_unit_test(test_arena_ws_bytes),
         cmocka_unit_test(test_arena_zero),
+        cmocka_unit_test(test_arena_measure),
         cmocka_unit_test(test_rng),
         cmocka_unit_test(test_checks),
     };

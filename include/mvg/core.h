@@ -77,16 +77,43 @@ const char *mvg_status_name(mvg_status s);
 
 /* Caller-owned bump allocator.  The library takes scratch from it and gives
  * it back (mvg_arena_reset to a mark) before returning.  Initialise with
- * mvg_arena_init; the fields may be read but should not be written. */
+ * mvg_arena_init (a real arena over a buffer) or mvg_arena_init_measure
+ * (a measuring arena, below); the fields may be read but should not be
+ * written.  A real arena's base is the first MVG_ALIGN-aligned byte of the
+ * buffer, so every block starts at a multiple of MVG_ALIGN from base and
+ * takes its size rounded up to MVG_ALIGN: the same arithmetic a measuring
+ * arena does, which is what makes the size queries exact. */
 typedef struct mvg_arena {
-    unsigned char *base;   /* start of the caller's buffer        */
-    size_t cap;            /* bytes in the buffer                 */
+    unsigned char *base;   /* aligned start of the caller's buffer; NULL:
+                              an empty arena (cap 0) or a measuring one   */
+    size_t cap;            /* bytes usable from base (SIZE_MAX: measuring) */
     size_t used;           /* bytes handed out (incl. padding)    */
     size_t high;           /* high-water mark of used             */
 } mvg_arena;
 
+/* Size queries.  Every routine that takes an arena has a size query
+ * mvg_xxx_workspace(dims) that runs the routine's own allocation plan (one
+ * static function per routine, dims in, block pointers out) on a measuring
+ * arena.  One rule for all of them:
+ *   0         invalid input: the routine would return MVG_EINVAL for these
+ *             dims or options (no valid query returns 0);
+ *   SIZE_MAX  the size does not fit in a size_t (overflow);
+ *   q         otherwise: an arena over a buffer of q bytes, of any
+ *             alignment, suffices, and q is the least such size (the
+ *             routine returns MVG_ENOMEM, writing no output, with q - 1
+ *             bytes when the buffer starts 1 byte past a multiple of
+ *             MVG_ALIGN).  A buffer aligned to MVG_ALIGN needs
+ *             q - (MVG_ALIGN - 1) bytes.  Where a routine's scratch depends
+ *             on the data, q covers the worst case and the header says so.
+ * Callers test both 0 and SIZE_MAX.  Several routines run one after another
+ * on the same arena need the largest of their queries; a routine that calls
+ * another on its arena includes the callee's query in its own. */
+#define MVG_WS_INVALID ((size_t)0)
+#define MVG_WS_OVERFLOW SIZE_MAX
+
 /* Bytes an arena block of n bytes may consume, including worst-case
- * alignment padding.  Workspace queries sum these.  Saturates at SIZE_MAX. */
+ * alignment padding (an upper bound; the size queries of the converted
+ * routines are exact and do not use these).  Saturates at SIZE_MAX. */
 size_t mvg_ws_bytes(size_t n);
 /* Same for n mvg_real / n int values. */
 size_t mvg_ws_reals(size_t n);
@@ -96,8 +123,28 @@ size_t mvg_size_add(size_t a, size_t b);
 size_t mvg_size_mul(size_t a, size_t b);
 
 /* Make an arena over buf[0..bytes).  buf may be NULL only if bytes == 0.
+ * The arena starts at the first MVG_ALIGN-aligned byte of buf (cap is
+ * bytes less that padding; 0 if the buffer is shorter than it).
  * Returns MVG_EINVAL on a NULL arena or (NULL, nonzero) buffer. */
 mvg_status mvg_arena_init(mvg_arena *a, void *buf, size_t bytes);
+/* Make a measuring arena: no buffer, unlimited capacity; allocations only
+ * advance used and high, with the alignment arithmetic of a real arena,
+ * and return a non-NULL pointer that must not be read or written.  NULL
+ * only when the count would pass SIZE_MAX.  Returns MVG_EINVAL on NULL. */
+mvg_status mvg_arena_init_measure(mvg_arena *a);
+/* 1 if a is a measuring arena, 0 otherwise (NULL included). */
+int mvg_arena_measuring(const mvg_arena *a);
+/* The size query's value for a plan run on the measuring arena m that
+ * returned plan_status: 0 for MVG_EINVAL, SIZE_MAX for any other failure
+ * (the count overflowed), else high water + (MVG_ALIGN - 1) (saturating). */
+size_t mvg_arena_query(const mvg_arena *m, mvg_status plan_status);
+/* Make room in a plan for a callee that runs later on the same arena and
+ * whose size query returned q (at the callee's position in the plan):
+ * on a measuring arena raises the high-water mark to used + what the
+ * callee takes; on a real arena checks that it will fit.  used does not
+ * move.  Returns MVG_OK, MVG_EINVAL (a NULL arena or q == 0) or
+ * MVG_ENOMEM (q == SIZE_MAX, or the callee would not fit). */
+mvg_status mvg_arena_need(mvg_arena *a, size_t q);
 /* MVG_ALIGN-aligned block of n bytes, or NULL when the arena is full (or a
  * is NULL).  n == 0 returns a valid non-NULL pointer to zero bytes. */
 void *mvg_arena_alloc(mvg_arena *a, size_t n);

@@ -28,29 +28,92 @@ size_t mvg_ws_bytes(size_t n)
 size_t mvg_ws_reals(size_t n) { return mvg_ws_bytes(mvg_size_mul(n, sizeof(mvg_real))); }
 size_t mvg_ws_ints(size_t n) { return mvg_ws_bytes(mvg_size_mul(n, sizeof(int))); }
 
+/* Bytes a block of n bytes takes from an aligned position: n rounded up to
+ * MVG_ALIGN (SIZE_MAX on overflow).  The only rounding rule of the arena,
+ * shared by the real and the measuring one. */
+static size_t block_bytes(size_t n)
+{
+    size_t r = mvg_size_add(n, (size_t)(MVG_ALIGN - 1));
+    return r == SIZE_MAX ? SIZE_MAX : r & ~(size_t)(MVG_ALIGN - 1);
+}
+
 mvg_status mvg_arena_init(mvg_arena *a, void *buf, size_t bytes)
 {
+    size_t pad;
     if (!a || (!buf && bytes)) return MVG_EINVAL;
-    a->base = (unsigned char *)buf;
-    a->cap = bytes;
+    /* start at the first aligned byte, so that blocks are laid out from an
+     * aligned base exactly as a measuring arena counts them */
+    pad = (size_t)((MVG_ALIGN - ((uintptr_t)buf & (uintptr_t)(MVG_ALIGN - 1))) &
+                   (uintptr_t)(MVG_ALIGN - 1));
+    if (buf && bytes >= pad) {
+        a->base = (unsigned char *)buf + pad;
+        a->cap = bytes - pad;
+    } else {                  /* shorter than the padding: unaligned, and */
+        a->base = (unsigned char *)buf;   /* mvg_arena_alloc pads (fails) */
+        a->cap = bytes;
+    }
     a->used = 0;
     a->high = 0;
     return MVG_OK;
 }
 
+mvg_status mvg_arena_init_measure(mvg_arena *a)
+{
+    if (!a) return MVG_EINVAL;
+    a->base = NULL;
+    a->cap = SIZE_MAX;
+    a->used = 0;
+    a->high = 0;
+    return MVG_OK;
+}
+
+int mvg_arena_measuring(const mvg_arena *a)
+{
+    return a && !a->base && a->cap != 0;
+}
+
+size_t mvg_arena_query(const mvg_arena *m, mvg_status plan_status)
+{
+    if (plan_status == MVG_EINVAL || !m) return MVG_WS_INVALID;
+    if (plan_status != MVG_OK) return MVG_WS_OVERFLOW;
+    /* the base of a buffer of any alignment is at most MVG_ALIGN-1 bytes in */
+    return mvg_size_add(m->high, (size_t)(MVG_ALIGN - 1));
+}
+
+mvg_status mvg_arena_need(mvg_arena *a, size_t q)
+{
+    size_t take;
+    if (!a || q == MVG_WS_INVALID) return MVG_EINVAL;
+    if (q == MVG_WS_OVERFLOW) return MVG_ENOMEM;
+    /* what the callee takes from an aligned position (its query less the
+     * base padding it allows for) */
+    take = q > (size_t)(MVG_ALIGN - 1) ? q - (size_t)(MVG_ALIGN - 1) : 0;
+    if (take > a->cap - a->used) return MVG_ENOMEM;
+    if (mvg_arena_measuring(a) && a->used + take > a->high) a->high = a->used + take;
+    return MVG_OK;
+}
+
 void *mvg_arena_alloc(mvg_arena *a, size_t n)
 {
+    /* non-NULL stand-in for a measuring arena's blocks (never accessed) */
+    static const union { long double ld; void *p; mvg_real r; } measured = { 0 };
     uintptr_t p, q;
     size_t pad, need;
-    if (!a || (!a->base && a->cap)) return NULL;
-    if (!a->base) return NULL;
+    if (!a) return NULL;
+    if (!a->base) {
+        if (!a->cap) return NULL;             /* empty arena */
+        need = block_bytes(n);                /* measuring: count only */
+        if (need == SIZE_MAX || need > a->cap - a->used) return NULL;
+        a->used += need;
+        if (a->used > a->high) a->high = a->used;
+        return (void *)&measured;
+    }
     p = (uintptr_t)(a->base + a->used);
     q = (p + (uintptr_t)(MVG_ALIGN - 1)) & ~(uintptr_t)(MVG_ALIGN - 1);
-    pad = (size_t)(q - p);
+    pad = (size_t)(q - p);    /* 0 unless the buffer was shorter than its padding */
     /* round the block itself so that blocks stay aligned */
-    need = mvg_size_add(n, (size_t)(MVG_ALIGN - 1));
+    need = block_bytes(n);
     if (need == SIZE_MAX) return NULL;
-    need &= ~(size_t)(MVG_ALIGN - 1);
     need = mvg_size_add(need, pad);
     if (need == SIZE_MAX || need > a->cap - a->used) return NULL;
     a->used += need;
