@@ -21,6 +21,8 @@ mvg_status mvg_chol_factor(int n, mvg_real *A, int lda);
  * l_ii <= 0.  No workspace. */
 mvg_status mvg_chol_solve_factored(int n, int nrhs, const mvg_real *L, int ldl,
                                    mvg_real *B, int ldb);
+/* Workspace bytes of mvg_chol_solve (exact, the rule of core.h); 0 for
+ * n < 0.  With less it returns MVG_ENOMEM, B untouched. */
 size_t mvg_chol_workspace(int n);
 /* A X = B, A symmetric positive definite untouched (lower triangle read),
  * B overwritten by X.  Workspace mvg_chol_workspace(n). */

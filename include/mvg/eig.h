@@ -15,8 +15,8 @@
 extern "C" {
 #endif
 
-/* Arena bytes mvg_eig_jacobi(n, ...) may take (upper bound for any base
- * alignment, with or without V).  0 for n < 0. */
+/* Arena bytes mvg_eig_jacobi(n, ...) takes (the rule of core.h: exact with
+ * V, an upper bound without).  0 for n < 0. */
 size_t mvg_eig_workspace(int n);
 
 /* A = V diag(w) V^T for the symmetric n x n matrix A (n >= 0).

@@ -30,7 +30,9 @@ mvg_status mvg_lu_factor(int n, mvg_real *A, int lda, int *piv, int *sign);
 mvg_status mvg_lu_solve_factored(int n, int nrhs, const mvg_real *LU, int lda,
                                  const int *piv, mvg_real *B, int ldb);
 
-/* Workspace bytes for mvg_lu_solve / mvg_lu_inverse / mvg_lu_det. */
+/* Workspace bytes for mvg_lu_solve / mvg_lu_inverse / mvg_lu_det (exact,
+ * the rule of core.h); 0 for n < 0.  Each returns MVG_ENOMEM (outputs
+ * untouched) with less. */
 size_t mvg_lu_workspace(int n);
 /* A X = B; A (n x n) untouched; B (n x nrhs) overwritten by X. */
 mvg_status mvg_lu_solve(int n, int nrhs, const mvg_real *A, int lda,

@@ -17,6 +17,9 @@ extern "C" {
  * No workspace.  Never returns MVG_ESINGULAR. */
 mvg_status mvg_qr_factor(int m, int n, mvg_real *A, int lda, mvg_real *tau);
 
+/* Workspace bytes of mvg_qr, mvg_qr_lstsq and mvg_rq (exact, the rule of
+ * core.h; 0 for a negative dimension).  With less each returns MVG_ENOMEM,
+ * outputs untouched. */
 size_t mvg_qr_workspace(int m, int n);
 /* Thin QR of A (m x n, m >= n, untouched): Q (m x n, orthonormal columns;
  * may be NULL) and R (n x n upper triangular, zeros below, nonnegative

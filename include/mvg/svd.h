@@ -21,9 +21,10 @@ extern "C" {
 /* flags for mvg_svd */
 #define MVG_SVD_FULL_U 1   /* U is m x m (completed orthonormal basis) */
 
-/* Arena bytes mvg_svd(m, n, ..., flags, ws) may take (an upper bound for
- * any base alignment; the same for every flags value).  0 for negative
- * dimensions. */
+/* Arena bytes mvg_svd(m, n, ..., flags, ws) takes (the rule of core.h:
+ * exact for the right vectors of the tall form wanted, i.e. V for m >= n,
+ * U for m < n, and an upper bound without them; the same for every valid
+ * flags value).  0 for negative dimensions or unknown flag bits. */
 size_t mvg_svd_workspace(int m, int n, int flags);
 
 /* A = U diag(s) V^T for A m x n (any shape, m, n >= 0; untouched).
@@ -52,7 +53,8 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
                    mvg_real *U, int ldu, mvg_real *V, int ldv, int flags,
                    mvg_arena *ws);
 
-/* Arena bytes mvg_null_vector(m, n, ...) may take; 0 for m < 0 or n < 1. */
+/* Arena bytes mvg_null_vector(m, n, ...) takes (exact, the rule of
+ * core.h); 0 for m < 0 or n < 1. */
 size_t mvg_null_vector_workspace(int m, int n);
 
 /* Unit x (n) minimizing ||A x||_2, A m x n (m >= 0, n >= 1; untouched).

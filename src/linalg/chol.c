@@ -71,10 +71,21 @@ mvg_status mvg_chol_solve_factored(int n, int nrhs, const mvg_real *L, int ldl,
     return MVG_OK;
 }
 
+/* The allocation plan of mvg_chol_solve (and of its size query): the
+ * n x n factor. */
+static mvg_status chol_plan(int n, mvg_arena *ws, mvg_real **L)
+{
+    *L = mvg_arena_reals(ws, mvg_size_mul((size_t)n, (size_t)n));
+    return *L ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_chol_workspace(int n)
 {
-    if (n < 0) return 0;
-    return mvg_ws_reals(mvg_size_mul((size_t)n, (size_t)n));
+    mvg_arena m;
+    mvg_real *L;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, chol_plan(n, &m, &L));
 }
 
 mvg_status mvg_chol_solve(int n, int nrhs, const mvg_real *A, int lda,
@@ -88,8 +99,10 @@ mvg_status mvg_chol_solve(int n, int nrhs, const mvg_real *A, int lda,
         !tri_finite(n, A, lda, 0) || mvg_check_mat_finite(n, nrhs, B, ldb) != MVG_OK)
         return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    L = mvg_arena_reals(ws, (size_t)n * (size_t)n);
-    if (!L) return MVG_ENOMEM;
+    if (chol_plan(n, ws, &L) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
     for (i = 0; i < n; i++)
         for (j = 0; j <= i; j++) MVG__AT(L, ldl, i, j) = MVG__AT(A, lda, i, j);
     st = chol_raw(n, L, ldl, pd_tol(n, A, lda));

@@ -24,13 +24,28 @@
 /* sqrt(smallest normal) / eps: above it, squares are normal to full precision */
 #define EIG_TINY (MVG_M(sqrt)(MVG_REAL_MIN) / MVG_EPS)
 
+/* The allocation plan of mvg_eig_jacobi (and of its size query, which
+ * takes want_v = 1): the strict upper triangle S, the transposed
+ * eigenvectors Vt (only when wanted), the diagonal d and the order perm. */
+static mvg_status eig_plan(int n, int want_v, mvg_arena *ws, mvg_real **S, mvg_real **Vt,
+                           mvg_real **d, int **perm)
+{
+    size_t nn = mvg_size_mul((size_t)n, (size_t)n);
+    *S = mvg_arena_reals(ws, nn);
+    *Vt = want_v ? mvg_arena_reals(ws, nn) : NULL;
+    *d = mvg_arena_reals(ws, (size_t)n);
+    *perm = mvg_arena_ints(ws, (size_t)n);
+    return *S && (*Vt || !want_v) && *d && *perm ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_eig_workspace(int n)
 {
-    size_t nn;
-    if (n < 0) return 0;
-    nn = mvg_size_mul((size_t)n, (size_t)n);
-    return mvg_size_add(mvg_size_add(mvg_ws_reals(nn), mvg_ws_reals(nn)),
-                        mvg_size_add(mvg_ws_reals((size_t)n), mvg_ws_ints((size_t)n)));
+    mvg_arena m;
+    mvg_real *S, *Vt, *d;
+    int *perm;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, eig_plan(n, 1, &m, &S, &Vt, &d, &perm));
 }
 
 /* |x| negligible next to the diagonal pair (d1, d2), or below the range
@@ -142,7 +157,7 @@ static int jacobi_sweeps(int n, mvg_real *S, mvg_real *d, mvg_real *Vt)
 mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
                           mvg_real *V, int ldv, int *sweeps, mvg_arena *ws)
 {
-    size_t mark, nn, ldn = (size_t)n;
+    size_t mark, ldn = (size_t)n;
     mvg_real *S, *Vt, *d, amax = 0, scale;
     int *perm, i, j, k, nsw, expo = 0;
     mvg_status st;
@@ -158,13 +173,8 @@ mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
             if (MVG_M(fabs)(x) > amax) amax = MVG_M(fabs)(x);
         }
     st = MVG_OK;
-    nn = ldn * ldn;
     mark = mvg_arena_mark(ws);
-    S = mvg_arena_reals(ws, nn);
-    Vt = V ? mvg_arena_reals(ws, nn) : NULL;
-    d = mvg_arena_reals(ws, ldn);
-    perm = mvg_arena_ints(ws, ldn);
-    if (!S || (V && !Vt) || !d || !perm) {
+    if (eig_plan(n, V != NULL, ws, &S, &Vt, &d, &perm) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }

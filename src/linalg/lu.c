@@ -80,12 +80,23 @@ mvg_status mvg_lu_solve_factored(int n, int nrhs, const mvg_real *LU, int lda,
     return MVG_OK;
 }
 
+/* The allocation plan of the LU routines (and of mvg_lu_workspace): the
+ * n x n factors and the n pivots. */
+static mvg_status lu_plan(int n, mvg_arena *ws, mvg_real **LU, int **piv)
+{
+    *LU = mvg_arena_reals(ws, mvg_size_mul((size_t)n, (size_t)n));
+    *piv = mvg_arena_ints(ws, (size_t)n);
+    return *LU && *piv ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_lu_workspace(int n)
 {
-    size_t nn;
-    if (n < 0) return 0;
-    nn = mvg_size_mul((size_t)n, (size_t)n);
-    return mvg_size_add(mvg_ws_reals(nn), mvg_ws_ints((size_t)n));
+    mvg_arena m;
+    mvg_real *LU;
+    int *piv;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, lu_plan(n, &m, &LU, &piv));
 }
 
 /* Copies A into arena scratch and factors it.  On MVG_OK *LU and *piv
@@ -96,9 +107,7 @@ static mvg_status lu_scratch(int n, const mvg_real *A, int lda, mvg_arena *ws,
                              mvg_real *amax)
 {
     int i, j;
-    *LU = mvg_arena_reals(ws, (size_t)n * (size_t)n);
-    *piv = mvg_arena_ints(ws, (size_t)n);
-    if (!*LU || !*piv) return MVG_ENOMEM;
+    if (lu_plan(n, ws, LU, piv) != MVG_OK) return MVG_ENOMEM;
     for (i = 0; i < n; i++)
         for (j = 0; j < n; j++) (*LU)[(size_t)i * (size_t)n + j] = MVG__AT(A, lda, i, j);
     *amax = mvg__max_abs(n, n, A, lda);

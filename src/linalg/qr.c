@@ -95,32 +95,60 @@ mvg_status mvg_qr_factor(int m, int n, mvg_real *A, int lda, mvg_real *tau)
     return MVG_OK;
 }
 
-size_t mvg_qr_workspace(int m, int n)
+/* The allocation plan of the QR routines (and of their size queries): the
+ * m x n factored copy W and the n reflector scalars tau; with nrhs >= 0
+ * (mvg_qr_lstsq) also the m x nrhs right-hand sides C and the nrhs row w;
+ * with m == n and rq (mvg_rq) the n x n orthogonal factor Q0. */
+static mvg_status qr_plan(int m, int n, int nrhs, int rq, mvg_arena *ws, mvg_real **W,
+                          mvg_real **tau, mvg_real **C, mvg_real **w, mvg_real **Q0)
 {
-    if (m < 0 || n < 0) return 0;
-    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)m, (size_t)n)),
-                        mvg_ws_reals((size_t)n));
+    int ok;
+    *W = mvg_arena_reals(ws, mvg_size_mul((size_t)m, (size_t)n));
+    *tau = mvg_arena_reals(ws, (size_t)n);
+    ok = *W && *tau;
+    *C = *w = *Q0 = NULL;
+    if (nrhs >= 0) {
+        *C = mvg_arena_reals(ws, mvg_size_mul((size_t)m, (size_t)nrhs));
+        *w = mvg_arena_reals(ws, (size_t)nrhs);
+        ok = ok && *C && *w;
+    }
+    if (rq) {
+        *Q0 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, (size_t)n));
+        ok = ok && *Q0;
+    }
+    return ok ? MVG_OK : MVG_ENOMEM;
 }
 
-/* Copies A (m x n) to arena scratch (leading dimension max(n,1)) and
- * factors it; NULL when the arena is full. */
-static mvg_real *qr_scratch(int m, int n, const mvg_real *A, int lda, mvg_arena *ws,
-                            mvg_real **tau)
+/* The size query of qr_plan. */
+static size_t qr_query(int m, int n, int nrhs, int rq)
 {
-    mvg_real *W = mvg_arena_reals(ws, (size_t)m * (size_t)n);
+    mvg_arena a;
+    mvg_real *W, *tau, *C, *w, *Q0;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, qr_plan(m, n, nrhs, rq, &a, &W, &tau, &C, &w, &Q0));
+}
+
+size_t mvg_qr_workspace(int m, int n)
+{
+    if (m < 0 || n < 0) return MVG_WS_INVALID;
+    return qr_query(m, n, -1, 0);
+}
+
+/* Copies A (m x n) to the plan's W (leading dimension max(n,1)) and
+ * factors it. */
+static void qr_scratch(int m, int n, const mvg_real *A, int lda, mvg_real *W,
+                       mvg_real *tau)
+{
     int i, j, ldw = n > 0 ? n : 1;
-    *tau = mvg_arena_reals(ws, (size_t)n);
-    if (!W || !*tau) return NULL;
     for (i = 0; i < m; i++)
         for (j = 0; j < n; j++) MVG__AT(W, ldw, i, j) = MVG__AT(A, lda, i, j);
-    mvg__qr_house(m, n, W, ldw, *tau);
-    return W;
+    mvg__qr_house(m, n, W, ldw, tau);
 }
 
 mvg_status mvg_qr(int m, int n, const mvg_real *A, int lda, mvg_real *Q, int ldq,
                   mvg_real *R, int ldr, mvg_arena *ws)
 {
-    mvg_real *W, *tau;
+    mvg_real *W, *tau, *C, *w, *Q0;
     int i, j, ldw = n > 0 ? n : 1;
     size_t mark;
     if (!ws || m < n || mvg_check_mat_finite(m, n, A, lda) != MVG_OK ||
@@ -128,8 +156,11 @@ mvg_status mvg_qr(int m, int n, const mvg_real *A, int lda, mvg_real *Q, int ldq
         (R && mvg_check_mat(n, n, R, ldr) != MVG_OK))
         return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    W = qr_scratch(m, n, A, lda, ws, &tau);
-    if (!W) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if (qr_plan(m, n, -1, 0, ws, &W, &tau, &C, &w, &Q0) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    qr_scratch(m, n, A, lda, W, tau);
     if (Q) {
         mvg__qr_form_q(m, n, W, ldw, tau, Q, ldq);
         for (j = 0; j < n; j++)                   /* sign so that r_jj >= 0 */
@@ -148,9 +179,8 @@ mvg_status mvg_qr(int m, int n, const mvg_real *A, int lda, mvg_real *Q, int ldq
 
 size_t mvg_qr_lstsq_workspace(int m, int n, int nrhs)
 {
-    if (m < 0 || n < 0 || nrhs < 0) return 0;
-    return mvg_size_add(mvg_size_add(mvg_qr_workspace(m, n), mvg_ws_reals((size_t)nrhs)),
-                        mvg_ws_reals(mvg_size_mul((size_t)m, (size_t)nrhs)));
+    if (m < 0 || n < 0 || nrhs < 0) return MVG_WS_INVALID;
+    return qr_query(m, n, nrhs, 0);
 }
 
 /* min |r_kk| and max |r_kk| of a factored QR. */
@@ -170,7 +200,7 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
                         const mvg_real *B, int ldb, mvg_real *X, int ldx,
                         mvg_real *rcond, mvg_arena *ws)
 {
-    mvg_real *W, *tau, *C, *w, mn, mx;
+    mvg_real *W, *tau, *C, *w, *Q0, mn, mx;
     int i, j, k, ldw = n > 0 ? n : 1, ldc = nrhs > 0 ? nrhs : 1;
     size_t mark;
     mvg_status st = MVG_OK;
@@ -179,10 +209,11 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
         mvg_check_mat(n, nrhs, X, ldx) != MVG_OK)
         return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    W = qr_scratch(m, n, A, lda, ws, &tau);
-    C = mvg_arena_reals(ws, (size_t)m * (size_t)nrhs);
-    w = mvg_arena_reals(ws, (size_t)nrhs);
-    if (!W || !C || !w) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if (qr_plan(m, n, nrhs, 0, ws, &W, &tau, &C, &w, &Q0) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    qr_scratch(m, n, A, lda, W, tau);
     diag_range(n, W, ldw, &mn, &mx);
     if (n == 0) mn = mx = MVG_R(1.0);
     if (mn <= (mvg_real)m * MVG_EPS * mx) st = MVG_ESINGULAR;  /* also mx == 0 */
@@ -202,15 +233,14 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
 
 size_t mvg_rq_workspace(int n)
 {
-    if (n < 0) return 0;
-    return mvg_size_add(mvg_qr_workspace(n, n),
-                        mvg_ws_reals(mvg_size_mul((size_t)n, (size_t)n)));
+    if (n < 0) return MVG_WS_INVALID;
+    return qr_query(n, n, -1, 1);
 }
 
 mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
                   mvg_real *Q, int ldq, mvg_arena *ws)
 {
-    mvg_real *W, *tau, *Q0, amax, mn, mx;
+    mvg_real *W, *tau, *C, *w, *Q0, amax, mn, mx;
     int i, j, ldw = n > 0 ? n : 1;
     size_t mark;
     if (!ws || mvg_check_mat_finite(n, n, A, lda) != MVG_OK ||
@@ -218,10 +248,10 @@ mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
         (Q && mvg_check_mat(n, n, Q, ldq) != MVG_OK))
         return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    W = mvg_arena_reals(ws, (size_t)n * (size_t)n);
-    tau = mvg_arena_reals(ws, (size_t)n);
-    Q0 = mvg_arena_reals(ws, (size_t)n * (size_t)n);
-    if (!W || !tau || !Q0) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if (qr_plan(n, n, -1, 1, ws, &W, &tau, &C, &w, &Q0) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
     /* With the exchange matrix E: A^T E = Q0 R0 gives
      * A = (E R0^T E)(E Q0^T), and E R0^T E is upper triangular. */
     for (i = 0; i < n; i++)

@@ -214,35 +214,33 @@ typedef struct svd_work {
     int expo;        /* B0 = 2^expo * (scaled copy) */
 } svd_work;
 
-static size_t svd_work_bytes(int M, int N, int want_v)
+/* The allocation plan of mvg_svd and mvg_null_vector (and of their size
+ * queries): takes all scratch of an M x N (M >= N) decomposition from ws,
+ * in the order of the struct; Vt only with want_v. */
+static mvg_status svd_plan(svd_work *s, int M, int N, int want_v, mvg_arena *ws)
 {
-    size_t mn = (size_t)M * (size_t)N, nn = (size_t)N * (size_t)N, b;
-    if (M > 0 && mn / (size_t)M != (size_t)N) return SIZE_MAX;
-    b = mvg_ws_reals(M > N ? mn : 0);
-    b = mvg_size_add(b, mvg_ws_reals((size_t)N));
-    b = mvg_size_add(b, mvg_ws_reals(nn));
-    if (want_v) b = mvg_size_add(b, mvg_ws_reals(nn));
-    b = mvg_size_add(b, mvg_ws_reals((size_t)N));
-    b = mvg_size_add(b, mvg_ws_reals((size_t)(M > N ? M : N)));
-    b = mvg_size_add(b, mvg_ws_ints((size_t)N));
-    return b;
-}
-
-/* Takes all scratch from ws; 0 on success, -1 when the arena is too small. */
-static int svd_work_alloc(svd_work *s, int M, int N, int want_v, mvg_arena *ws)
-{
+    size_t nn = mvg_size_mul((size_t)N, (size_t)N);
     s->M = M;
     s->N = N;
-    s->H = mvg_arena_reals(ws, M > N ? (size_t)M * (size_t)N : 0);
+    s->H = mvg_arena_reals(ws, M > N ? mvg_size_mul((size_t)M, (size_t)N) : 0);
     s->tau = mvg_arena_reals(ws, (size_t)N);
-    s->G = mvg_arena_reals(ws, (size_t)N * (size_t)N);
-    s->Vt = want_v ? mvg_arena_reals(ws, (size_t)N * (size_t)N) : NULL;
+    s->G = mvg_arena_reals(ws, nn);
+    s->Vt = want_v ? mvg_arena_reals(ws, nn) : NULL;
     s->sv = mvg_arena_reals(ws, (size_t)N);
     s->w = mvg_arena_reals(ws, (size_t)(M > N ? M : N));
     s->perm = mvg_arena_ints(ws, (size_t)N);
     if (!s->H || !s->tau || !s->G || (want_v && !s->Vt) || !s->sv || !s->w || !s->perm)
-        return -1;
-    return 0;
+        return MVG_ENOMEM;
+    return MVG_OK;
+}
+
+/* The size query of svd_plan. */
+static size_t svd_query(int M, int N, int want_v)
+{
+    mvg_arena a;
+    svd_work w;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, svd_plan(&w, M, N, want_v, &a));
 }
 
 /* Scaled copy of B0 = (trans ? A^T : A), an M x N (M >= N >= 1) matrix,
@@ -384,10 +382,9 @@ static void svd_right(const svd_work *s, mvg_real *Y, size_t ldy)
 
 size_t mvg_svd_workspace(int m, int n, int flags)
 {
-    (void)flags;
-    if (m < 0 || n < 0) return 0;
-    if (m >= n) return svd_work_bytes(m, n, 1);
-    return svd_work_bytes(n, m, 1);
+    if (m < 0 || n < 0 || (flags & ~MVG_SVD_FULL_U) != 0) return MVG_WS_INVALID;
+    /* the right vectors of the tall form are always counted (the worst case) */
+    return m >= n ? svd_query(m, n, 1) : svd_query(n, m, 1);
 }
 
 mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
@@ -417,7 +414,7 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
 
     mark = mvg_arena_mark(ws);
     /* right vectors of B0 are needed for V (tall) or U (wide) */
-    if (svd_work_alloc(&w, M, N, tall ? V != NULL : U != NULL, ws) != 0) {
+    if (svd_plan(&w, M, N, tall ? V != NULL : U != NULL, ws) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -442,10 +439,10 @@ mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
 
 size_t mvg_null_vector_workspace(int m, int n)
 {
-    if (m < 0 || n < 1) return 0;
-    if (m >= n) return svd_work_bytes(m, n, 1);
+    if (m < 0 || n < 1) return MVG_WS_INVALID;
+    if (m >= n) return svd_query(m, n, 1);
     /* QR of A^T (n x m), then singular values of R (values only) */
-    return svd_work_bytes(n, m, 0);
+    return svd_query(n, m, 0);
 }
 
 /* sigma_n / sigma_{n-1} with both raised to the rounding level
@@ -475,7 +472,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
     mark = mvg_arena_mark(ws);
     if (m >= n) {
         mvg_real s1, s2;
-        if (svd_work_alloc(&w, m, n, 1, ws) != 0) {
+        if (svd_plan(&w, m, n, 1, ws) != MVG_OK) {
             mvg_arena_reset(ws, mark);
             return MVG_ENOMEM;
         }
@@ -492,7 +489,7 @@ mvg_status mvg_null_vector(int m, int n, const mvg_real *A, int lda, mvg_real *x
     } else {
         /* m < n: the last column of the full Q of A^T = Q R is orthogonal to
          * every row of A, whatever the rank of A. */
-        if (svd_work_alloc(&w, n, m, 0, ws) != 0) {
+        if (svd_plan(&w, n, m, 0, ws) != MVG_OK) {
             mvg_arena_reset(ws, mark);
             return MVG_ENOMEM;
         }
