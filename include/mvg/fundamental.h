@@ -15,6 +15,13 @@
  * (too few points, or a configuration that does not determine the answer:
  * coincident points, all points of a view collinear, coincident centres).
  * Outputs are untouched on any non-OK status; the arena is restored.
+ *
+ * Workspace: each mvg_xxx_workspace follows the rule of core.h (0 invalid,
+ * SIZE_MAX overflow, else the bytes the routine takes, counting what its
+ * SVDs, null vectors and minimal solvers take after it).  A routine checks
+ * the whole amount before writing anything: with less it returns
+ * MVG_ENOMEM.  The 8-point query is exact for n >= 9; the RANSAC query
+ * covers both minimal solvers, whichever the options pick.
  */
 #ifndef MVG_FUNDAMENTAL_H
 #define MVG_FUNDAMENTAL_H
@@ -23,6 +30,8 @@
 extern "C" {
 #endif
 
+/* Bytes of arena mvg_fundamental_8pt(n, ...) takes (n < 8 counts as 8;
+ * 0 for n < 0). */
 size_t mvg_fundamental_8pt_workspace(int n);
 /* Normalized 8-point algorithm (Hartley normalization, linear solve by SVD,
  * rank 2 enforced by zeroing the smallest singular value, de-normalized).
@@ -137,6 +146,8 @@ typedef struct mvg_ransac_report {
 } mvg_ransac_report;
 
 void mvg_ransac_options_default(mvg_ransac_options *o);
+/* Bytes of arena mvg_fundamental_ransac(n, ...) takes, for either
+ * minimal solver (0 for n < 0). */
 size_t mvg_fundamental_ransac_workspace(int n);
 /* Robust F: RANSAC over minimal samples (7- or 8-point), inliers by Sampson
  * distance, then the normalized 8-point refit on the inliers, repeated until

@@ -16,6 +16,9 @@
 extern "C" {
 #endif
 
+/* Bytes of arena mvg_resection_dlt(n, ...) takes (the rule of core.h;
+ * n < 6 counts as 6; 0 for n < 0 or 2 n > INT_MAX).  With less it returns
+ * MVG_ENOMEM, P untouched. */
 size_t mvg_resection_dlt_workspace(int n);
 /* P (3x4) with x_i ~ P (X_i, 1), minimizing the algebraic error of the
  * normalized DLT (SVD), de-normalized.  Scaled to unit Frobenius norm and
@@ -27,6 +30,7 @@ size_t mvg_resection_dlt_workspace(int n);
 mvg_status mvg_resection_dlt(int n, const mvg_real *X, int ldX, const mvg_real *x, int ldx,
                              mvg_real P[12], mvg_arena *ws);
 
+/* Bytes of arena mvg_resection_refine takes (exact, the rule of core.h). */
 size_t mvg_resection_refine_workspace(void);
 /* Refine P (in/out) by LM over its 12 entries minimizing the reprojection
  * error sum |proj(P X_i) - x_i|^2 (px^2; computed in Hartley-normalized

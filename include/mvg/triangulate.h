@@ -19,6 +19,10 @@
 extern "C" {
 #endif
 
+/* Bytes of arena mvg_triangulate_dlt(nv, ...) takes with every view
+ * visible (an upper bound with fewer; the rule of core.h: 0 for nv < 0 or
+ * 2 nv > INT_MAX).  The routine checks what its visible views need before
+ * writing anything (MVG_ENOMEM, X untouched). */
 size_t mvg_triangulate_dlt_workspace(int nv);
 /* Linear triangulation: the homogeneous X minimizing |A X| where each
  * visible view adds the rows u p3 - p1, v p3 - p2 (scaled to unit norm),

@@ -39,15 +39,29 @@ static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_re
     mvg__sign_unit(9, F);
 }
 
+/* The allocation plan of mvg_fundamental_8pt (and of its size query): the
+ * n x 9 system A, its right vectors VA, then room for the SVD of A, the
+ * null vector of A (n < 9) and the rank-2 SVD, which run one after
+ * another on what is left. */
+static mvg_status f8_plan(int n, mvg_arena *ws, mvg_real **A, mvg_real **VA)
+{
+    mvg_status st;
+    *A = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 9));
+    *VA = mvg_arena_reals(ws, 81);
+    if (!*A || !*VA) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_svd_workspace(n, 9, 0))) != MVG_OK) return st;
+    if (n < 9 && (st = mvg_arena_need(ws, mvg_null_vector_workspace(n, 9))) != MVG_OK)
+        return st;
+    return mvg_arena_need(ws, mvg_svd_workspace(3, 3, 0));
+}
+
 size_t mvg_fundamental_8pt_workspace(int n)
 {
-    size_t s;
-    if (n < 8) n = 8;
-    s = mvg_ws_reals((size_t)n * 9);
-    s = mvg_size_add(s, mvg_ws_reals(81));
-    s = mvg_size_add(s, mvg_svd_workspace(n, 9, 0));
-    s = mvg_size_add(s, mvg_null_vector_workspace(n, 9));
-    return s;
+    mvg_arena m;
+    mvg_real *A, *VA;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, f8_plan(n < 8 ? 8 : n, &m, &A, &VA));
 }
 
 /* Singular values s[min(m,9)] of the m x 9 system A (m >= 7) and its
@@ -83,9 +97,7 @@ mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_rea
     if ((st = mvg_normalize_2d(n, x2, ld2, T2)) != MVG_OK) return st;
     mark = mvg_arena_mark(ws);
     m = n;
-    A = mvg_arena_reals(ws, (size_t)m * 9);
-    VA = mvg_arena_reals(ws, 81);
-    if (!A || !VA) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if ((st = f8_plan(m, ws, &A, &VA)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
     for (i = 0; i < n; i++)
         epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
     st = null9(m, A, s, VA, Fn, ws);
@@ -166,11 +178,25 @@ static mvg_real det_comb(mvg_real a, const mvg_real F1[9], const mvg_real F2[9])
     return mvg_det3(G);
 }
 
+/* The allocation plan of mvg_fundamental_7pt (and of its size query): the
+ * 8 x 9 system A (7 rows, then the appended null vector), then room for
+ * the SVD and the two null vectors, run one after another. */
+static mvg_status f7_plan(mvg_arena *ws, mvg_real **A)
+{
+    mvg_status st;
+    *A = mvg_arena_reals(ws, 72);
+    if (!*A) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_svd_workspace(7, 9, 0))) != MVG_OK) return st;
+    if ((st = mvg_arena_need(ws, mvg_null_vector_workspace(7, 9))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_null_vector_workspace(8, 9));
+}
+
 size_t mvg_fundamental_7pt_workspace(void)
 {
-    size_t s = mvg_ws_reals(72);
-    s = mvg_size_add(s, mvg_svd_workspace(7, 9, 0));
-    return mvg_size_add(s, mvg_null_vector_workspace(8, 9));
+    mvg_arena m;
+    mvg_real *A;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, f7_plan(&m, &A));
 }
 
 mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, int ld2,
@@ -185,8 +211,7 @@ mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, 
     if ((st = mvg_normalize_2d(7, x1, ld1, T1)) != MVG_OK) return st;
     if ((st = mvg_normalize_2d(7, x2, ld2, T2)) != MVG_OK) return st;
     mark = mvg_arena_mark(ws);
-    A = mvg_arena_reals(ws, 72);
-    if (!A) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if ((st = f7_plan(ws, &A)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
     for (i = 0; i < 7; i++)
         epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
     /* two-dimensional null space: F2 = null vector of A, F1 = null vector

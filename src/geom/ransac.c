@@ -17,19 +17,32 @@ void mvg_ransac_options_default(mvg_ransac_options *o)
     o->user = NULL;
 }
 
-static size_t max_size(size_t a, size_t b) { return a > b ? a : b; }
+/* The allocation plan of mvg_fundamental_ransac (and of its size query):
+ * the inlier copies c1, c2 (n x 2 each), the current and the new mask,
+ * then room for the minimal solvers (7- and 8-point, whichever the options
+ * pick) and the refit on up to n points, run one after another. */
+static mvg_status ransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
+                              unsigned char **mask, unsigned char **mnew)
+{
+    mvg_status st;
+    *c1 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
+    *c2 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
+    *mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    *mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    if (!*c1 || !*c2 || !*mask || !*mnew) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(n))) != MVG_OK) return st;
+    if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(8))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_fundamental_7pt_workspace());
+}
 
 size_t mvg_fundamental_ransac_workspace(int n)
 {
-    size_t s;
-    if (n < 0) n = 0;
-    s = mvg_ws_reals((size_t)n * 4);            /* inlier copies x1, x2 */
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)n)); /* current mask */
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)n)); /* new mask */
-    s = mvg_size_add(s, max_size(mvg_fundamental_8pt_workspace(n),
-                                 max_size(mvg_fundamental_8pt_workspace(8),
-                                          mvg_fundamental_7pt_workspace())));
-    return s;
+    mvg_arena m;
+    mvg_real *c1, *c2;
+    unsigned char *mask, *mnew;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, ransac_plan(n, &m, &c1, &c2, &mask, &mnew));
 }
 
 static int count_inliers(const mvg_real F[9], int n, const mvg_real *x1, int ld1,
@@ -84,11 +97,10 @@ mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_
         return MVG_EINVAL;
     if (n < 8) return MVG_EDEGENERATE;
     mark = mvg_arena_mark(ws);
-    c1 = mvg_arena_reals(ws, (size_t)n * 2);
-    c2 = mvg_arena_reals(ws, (size_t)n * 2);
-    mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    if (!c1 || !c2 || !mask || !mnew) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if ((st = ransac_plan(n, ws, &c1, &c2, &mask, &mnew)) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
     memset(&rep, 0, sizeof rep);
     rep.termination = MVG_RANSAC_MAX_ITER;
     mvg_rng_seed(&rng, o.seed);

@@ -6,6 +6,7 @@
 #include "mvg/eig.h"
 #include "geom_internal.h"
 #include "refine_internal.h"
+#include <limits.h>
 #include <string.h>
 
 static mvg_status check_in(int n, const mvg_real *X, int ldX, const mvg_real *x, int ldx)
@@ -81,16 +82,27 @@ static void fix_sign(int n, const mvg_real *X, int ldX, mvg_real P[12])
         for (i = 0; i < 12; i++) P[i] = -P[i];
 }
 
+/* The allocation plan of mvg_resection_dlt (and of its size query) for
+ * m = max(12, 2 n) rows: the m x 12 system A and its right vectors V, then
+ * room for the scatter's eigenvalues and the SVD of A, run one after the
+ * other. */
+static mvg_status dlt_plan(int m, mvg_arena *ws, mvg_real **A, mvg_real **V)
+{
+    mvg_status st;
+    *A = mvg_arena_reals(ws, mvg_size_mul((size_t)m, 12));
+    *V = mvg_arena_reals(ws, 144);
+    if (!*A || !*V) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_eig_workspace(3))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_svd_workspace(m, 12, 0));
+}
+
 size_t mvg_resection_dlt_workspace(int n)
 {
-    int m = n < 6 ? 12 : 2 * n;
-    size_t s;
-    if (m < 12) m = 12;
-    s = mvg_ws_reals((size_t)m * 12);
-    s = mvg_size_add(s, mvg_ws_reals(144));
-    s = mvg_size_add(s, mvg_svd_workspace(m, 12, 0));
-    s = mvg_size_add(s, mvg_eig_workspace(3));
-    return s;
+    mvg_arena a;
+    mvg_real *A, *V;
+    if (n < 0 || n > INT_MAX / 2) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, dlt_plan(2 * n < 12 ? 12 : 2 * n, &a, &A, &V));
 }
 
 mvg_status mvg_resection_dlt(int n, const mvg_real *X, int ldX, const mvg_real *x, int ldx,
@@ -107,9 +119,7 @@ mvg_status mvg_resection_dlt(int n, const mvg_real *X, int ldX, const mvg_real *
     if (mvg__collinear2(n, x, ldx, MVG_M(sqrt)(MVG_EPS))) return MVG_EDEGENERATE;
     m = 2 * n < 12 ? 12 : 2 * n;
     mark = mvg_arena_mark(ws);
-    A = mvg_arena_reals(ws, (size_t)m * 12);
-    V = mvg_arena_reals(ws, 144);
-    if (!A || !V) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if ((st = dlt_plan(m, ws, &A, &V)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
     /* scatter of the normalized world points: coplanar if thin */
     memset(S, 0, sizeof S);
     for (i = 0; i < n; i++) {
@@ -197,9 +207,20 @@ static int res_eval(void *c, const mvg_real *p, mvg_real *cost, mvg_real *JtJ, m
     return isfinite(acc) ? 0 : 1;
 }
 
+/* The allocation plan of mvg_resection_refine (and of its size query):
+ * the small LM's scratch for 12 parameters. */
+static mvg_status refine_plan(mvg_arena *ws, mvg_real **scratch)
+{
+    *scratch = mvg_arena_reals(ws, MVG__LM_SCRATCH(12));
+    return *scratch ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_resection_refine_workspace(void)
 {
-    return mvg_ws_reals(MVG__LM_SCRATCH(12));
+    mvg_arena a;
+    mvg_real *scratch;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, refine_plan(&a, &scratch));
 }
 
 mvg_status mvg_resection_refine(int n, const mvg_real *X, int ldX, const mvg_real *x,
@@ -221,8 +242,7 @@ mvg_status mvg_resection_refine(int n, const mvg_real *X, int ldX, const mvg_rea
     if ((st = mvg_normalize_3d(n, X, ldX, c.T3)) != MVG_OK) return st;
     c.n = n; c.ldX = ldX; c.ldx = ldx; c.X = X; c.x = x;
     mark = mvg_arena_mark(ws);
-    scratch = mvg_arena_reals(ws, MVG__LM_SCRATCH(12));
-    if (!scratch) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if (refine_plan(ws, &scratch) != MVG_OK) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     norm_P(c.T2, c.T3, P, p);
     mvg__unit(12, p);
     st = mvg__lm_small(12, p, res_eval, &c, &o, rep, scratch);

@@ -5,6 +5,7 @@
 #include "mvg/svd.h"
 #include "geom_internal.h"
 #include "refine_internal.h"
+#include <limits.h>
 #include <string.h>
 
 #define VIS(v) (!vis || vis[v])
@@ -25,11 +26,23 @@ static mvg_status check_views(int nv, const mvg_real *P, const mvg_real *x, int 
     return MVG_OK;
 }
 
+/* The allocation plan of mvg_triangulate_dlt (and of its size query) for
+ * m rows (two per visible view): the m x 4 system A, then room for its
+ * SVD.  The query takes every view as visible. */
+static mvg_status tri_plan(int m, mvg_arena *ws, mvg_real **A)
+{
+    *A = mvg_arena_reals(ws, mvg_size_mul((size_t)m, 4));
+    if (!*A) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_svd_workspace(m, 4, 0));
+}
+
 size_t mvg_triangulate_dlt_workspace(int nv)
 {
-    int m = nv < 2 ? 4 : 2 * nv;
-    if (m < 4) m = 4;
-    return mvg_size_add(mvg_ws_reals((size_t)m * 4), mvg_svd_workspace(m, 4, 0));
+    mvg_arena a;
+    mvg_real *A;
+    if (nv < 0 || nv > INT_MAX / 2) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, tri_plan(nv < 2 ? 4 : 2 * nv, &a, &A));
 }
 
 /* 1 if all visible camera centres coincide (or some centre is undefined). */
@@ -65,8 +78,7 @@ mvg_status mvg_triangulate_dlt(int nv, const mvg_real *P, const mvg_real *x, int
     if (nvis < 2 || centres_coincide(nv, P, vis)) return MVG_EDEGENERATE;
     m = 2 * nvis;
     mark = mvg_arena_mark(ws);
-    A = mvg_arena_reals(ws, (size_t)m * 4);
-    if (!A) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if ((st = tri_plan(m, ws, &A)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
     for (v = 0; v < nv; v++) {
         const mvg_real *Pv = P + 12 * v, *xv = x + (size_t)v * ldx;
         int c;
