@@ -122,7 +122,7 @@ static void test_arena_measure(void **state)
             if (bytes == q || off != 1) assert_true(ok || (bytes < q && off == 1));
             if (bytes == q) assert_true(ok);
             if (bytes < q && off == 1) assert_false(ok);
-            if (bytes == q) assert_int_equal(mvg_arena_high_water(&a), m.high);
+            if (bytes == q && off == 0) assert_int_equal(mvg_arena_high_water(&a), m.high);
         }
     }
     /* need: the rule for 0 and SIZE_MAX, and a callee too big for a real arena */

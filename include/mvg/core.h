@@ -79,14 +79,15 @@ const char *mvg_status_name(mvg_status s);
  * it back (mvg_arena_reset to a mark) before returning.  Initialise with
  * mvg_arena_init (a real arena over a buffer) or mvg_arena_init_measure
  * (a measuring arena, below); the fields may be read but should not be
- * written.  A real arena's base is the first MVG_ALIGN-aligned byte of the
- * buffer, so every block starts at a multiple of MVG_ALIGN from base and
- * takes its size rounded up to MVG_ALIGN: the same arithmetic a measuring
- * arena does, which is what makes the size queries exact. */
+ * written.  Every block takes its size rounded up to MVG_ALIGN, and the
+ * first block after an unaligned position (only the buffer's start can be
+ * one) takes the padding to the next multiple of MVG_ALIGN: a measuring
+ * arena does the same arithmetic from an aligned start, which is what
+ * makes the size queries exact. */
 typedef struct mvg_arena {
-    unsigned char *base;   /* aligned start of the caller's buffer; NULL:
-                              an empty arena (cap 0) or a measuring one   */
-    size_t cap;            /* bytes usable from base (SIZE_MAX: measuring) */
+    unsigned char *base;   /* start of the caller's buffer; NULL: an empty
+                              arena (cap 0) or a measuring one            */
+    size_t cap;            /* bytes in the buffer (SIZE_MAX: measuring)   */
     size_t used;           /* bytes handed out (incl. padding)    */
     size_t high;           /* high-water mark of used             */
 } mvg_arena;
@@ -123,8 +124,6 @@ size_t mvg_size_add(size_t a, size_t b);
 size_t mvg_size_mul(size_t a, size_t b);
 
 /* Make an arena over buf[0..bytes).  buf may be NULL only if bytes == 0.
- * The arena starts at the first MVG_ALIGN-aligned byte of buf (cap is
- * bytes less that padding; 0 if the buffer is shorter than it).
  * Returns MVG_EINVAL on a NULL arena or (NULL, nonzero) buffer. */
 mvg_status mvg_arena_init(mvg_arena *a, void *buf, size_t bytes);
 /* Make a measuring arena: no buffer, unlimited capacity; allocations only
@@ -155,7 +154,9 @@ size_t mvg_arena_mark(const mvg_arena *a);
 void mvg_arena_reset(mvg_arena *a, size_t mark);
 /* Highest value `used` has reached since init (peak workspace). */
 size_t mvg_arena_high_water(const mvg_arena *a);
-/* Bytes still free (ignoring alignment padding of the next block). */
+/* Bytes still free (ignoring alignment padding of the next block).  To
+ * ask whether a routine with size query q fits, use mvg_arena_need(a, q):
+ * q counts base padding that a position past the first block never needs. */
 size_t mvg_arena_remaining(const mvg_arena *a);
 
 /* ------------------------------------------------- elementary functions */

@@ -37,21 +37,20 @@ static size_t block_bytes(size_t n)
     return r == SIZE_MAX ? SIZE_MAX : r & ~(size_t)(MVG_ALIGN - 1);
 }
 
+/* Padding before the next block of a real arena: 0 once a block has been
+ * taken (blocks keep the position aligned), up to MVG_ALIGN - 1 at an
+ * unaligned base. */
+static size_t next_pad(const mvg_arena *a)
+{
+    uintptr_t p = (uintptr_t)(a->base + a->used);
+    return (size_t)((((p + (uintptr_t)(MVG_ALIGN - 1)) & ~(uintptr_t)(MVG_ALIGN - 1))) - p);
+}
+
 mvg_status mvg_arena_init(mvg_arena *a, void *buf, size_t bytes)
 {
-    size_t pad;
     if (!a || (!buf && bytes)) return MVG_EINVAL;
-    /* start at the first aligned byte, so that blocks are laid out from an
-     * aligned base exactly as a measuring arena counts them */
-    pad = (size_t)((MVG_ALIGN - ((uintptr_t)buf & (uintptr_t)(MVG_ALIGN - 1))) &
-                   (uintptr_t)(MVG_ALIGN - 1));
-    if (buf && bytes >= pad) {
-        a->base = (unsigned char *)buf + pad;
-        a->cap = bytes - pad;
-    } else {                  /* shorter than the padding: unaligned, and */
-        a->base = (unsigned char *)buf;   /* mvg_arena_alloc pads (fails) */
-        a->cap = bytes;
-    }
+    a->base = (unsigned char *)buf;
+    a->cap = bytes;
     a->used = 0;
     a->high = 0;
     return MVG_OK;
@@ -88,9 +87,14 @@ mvg_status mvg_arena_need(mvg_arena *a, size_t q)
     /* what the callee takes from an aligned position (its query less the
      * base padding it allows for) */
     take = q > (size_t)(MVG_ALIGN - 1) ? q - (size_t)(MVG_ALIGN - 1) : 0;
-    if (take > a->cap - a->used) return MVG_ENOMEM;
-    if (mvg_arena_measuring(a) && a->used + take > a->high) a->high = a->used + take;
-    return MVG_OK;
+    if (mvg_arena_measuring(a)) {
+        if (take > a->cap - a->used) return MVG_ENOMEM;
+        if (a->used + take > a->high) a->high = a->used + take;
+        return MVG_OK;
+    }
+    if (!a->base) return take ? MVG_ENOMEM : MVG_OK;    /* empty arena */
+    take = mvg_size_add(take, next_pad(a));
+    return take > a->cap - a->used ? MVG_ENOMEM : MVG_OK;
 }
 
 void *mvg_arena_alloc(mvg_arena *a, size_t n)
@@ -109,8 +113,8 @@ void *mvg_arena_alloc(mvg_arena *a, size_t n)
         return (void *)&measured;
     }
     p = (uintptr_t)(a->base + a->used);
-    q = (p + (uintptr_t)(MVG_ALIGN - 1)) & ~(uintptr_t)(MVG_ALIGN - 1);
-    pad = (size_t)(q - p);    /* 0 unless the buffer was shorter than its padding */
+    pad = next_pad(a);
+    q = p + (uintptr_t)pad;
     /* round the block itself so that blocks stay aligned */
     need = block_bytes(n);
     if (need == SIZE_MAX) return NULL;
