@@ -101,28 +101,26 @@ static void test_arena_measure(void **state)
     assert_false(mvg_arena_measuring(NULL));
     for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
         assert_non_null(mvg_arena_alloc(&m, sizes[k]));
-        if (k == 2) { mark = mvg_arena_mark(&m); assert_ok(mvg_arena_need(&m, 15 + 64)); }
+        if (k == 2) { mark = mvg_arena_mark(&m); assert_ok(mvg_arena_need(&m, 64)); }
     }
     mvg_arena_reset(&m, mark);
     q = mvg_arena_query(&m, MVG_OK);
     assert_int_equal(mvg_arena_query(&m, MVG_EINVAL), 0);
     assert_int_equal(mvg_arena_query(&m, MVG_ENOMEM), SIZE_MAX);
-    /* every base alignment: q bytes hold the same sequence, and q - 1 fail
-     * for the worst one (1 past a multiple of MVG_ALIGN) */
+    /* an aligned buffer of q bytes holds the same sequence (same high water)
+     * and one of q - 1 does not; any alignment: q + MVG_ALIGN - 1 bytes do */
     for (off = 0; off < MVG_ALIGN; off++) {
-        size_t bytes;
-        for (bytes = q - 1; bytes <= q; bytes++) {
+        size_t bytes, lo = off ? q + MVG_ALIGN - 1 : q - 1, hi = off ? lo : q;
+        for (bytes = lo; bytes <= hi; bytes++) {
             int ok = 1;
             assert_ok(mvg_arena_init(&a, buf + ((MVG_ALIGN - ((uintptr_t)buf % MVG_ALIGN)) +
                                                  off) % MVG_ALIGN, bytes));
             for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
                 if (!mvg_arena_alloc(&a, sizes[k])) ok = 0;
-                if (k == 2 && mvg_arena_need(&a, 15 + 64) != MVG_OK) ok = 0;
+                if (k == 2 && mvg_arena_need(&a, 64) != MVG_OK) ok = 0;
             }
-            if (bytes == q || off != 1) assert_true(ok || (bytes < q && off == 1));
-            if (bytes == q) assert_true(ok);
-            if (bytes < q && off == 1) assert_false(ok);
-            if (bytes == q && off == 0) assert_int_equal(mvg_arena_high_water(&a), m.high);
+            assert_int_equal(ok, bytes >= q);
+            if (ok && off == 0) assert_int_equal(mvg_arena_high_water(&a), m.high);
         }
     }
     /* need: the rule for 0 and SIZE_MAX, and a callee too big for a real arena */
@@ -130,7 +128,8 @@ static void test_arena_measure(void **state)
     assert_status(mvg_arena_need(NULL, 100), MVG_EINVAL);
     assert_status(mvg_arena_need(&m, SIZE_MAX), MVG_ENOMEM);
     assert_ok(mvg_arena_init(&a, buf, 64));
-    assert_status(mvg_arena_need(&a, 15 + 128), MVG_ENOMEM);
+    assert_status(mvg_arena_need(&a, 65), MVG_ENOMEM);
+    assert_ok(mvg_arena_need(&a, 64));
     /* overflow of the count */
     assert_null(mvg_arena_alloc(&m, SIZE_MAX - 8));
     assert_null(mvg_arena_reals(&m, SIZE_MAX / 2));

@@ -515,9 +515,9 @@ static void test_workspace(void **state)
     }
     tu_arena_close(&t, 0);
     assert_near(x[0], 2, TOL(100));
-    assert_int_equal(mvg_lp_workspace(-1, 3), SIZE_MAX);
+    assert_int_equal(mvg_lp_workspace(-1, 3), 0);                   /* invalid */
     assert_true(mvg_lp_workspace(5000, 4) < 2u * 1024 * 1024);   /* cheiral stays small */
-    assert_int_equal(mvg_lp_workspace(100000, 100000), SIZE_MAX);   /* index overflow */
+    assert_int_equal(mvg_lp_workspace(100000, 100000), 0);   /* int indices: rejected */
 }
 
 static int stop_at_2(void *user, const mvg_lp_progress *pr)

@@ -434,10 +434,10 @@ static void test_bad_input(void **state)
     assert_ok(mvg_lp_margin(2, 3, A, 4, NULL, pi, &delta, &rep, &t.a));
     for (k = 0; k < 3; k++) assert_true(pi[k] >= -1 && pi[k] <= 1);
     tu_arena_close(&t, 0);
-    assert_true(mvg_lp_margin_workspace(-1, 4) == SIZE_MAX);
-    assert_true(mvg_lp_margin_workspace(4, 0) == SIZE_MAX);
-    assert_true(mvg_lp_margin_workspace(4, MAXD + 1) == SIZE_MAX);
-    assert_true(mvg_lp_margin_workspace(MVG_LP_MARGIN_NMAX + 1, 4) == SIZE_MAX);
+    assert_true(mvg_lp_margin_workspace(-1, 4) == 0);
+    assert_true(mvg_lp_margin_workspace(4, 0) == 0);
+    assert_true(mvg_lp_margin_workspace(4, MAXD + 1) == 0);
+    assert_true(mvg_lp_margin_workspace(MVG_LP_MARGIN_NMAX + 1, 4) == 0);
     /* independent of n, small */
     assert_true(mvg_lp_margin_workspace(5000, 4) == mvg_lp_margin_workspace(0, 4));
     assert_true(mvg_lp_margin_workspace(5000, 4) < 1024);

@@ -99,13 +99,15 @@ typedef struct mvg_arena {
  *   0         invalid input: the routine would return MVG_EINVAL for these
  *             dims or options (no valid query returns 0);
  *   SIZE_MAX  the size does not fit in a size_t (overflow);
- *   q         otherwise: an arena over a buffer of q bytes, of any
- *             alignment, suffices, and q is the least such size (the
- *             routine returns MVG_ENOMEM, writing no output, with q - 1
- *             bytes when the buffer starts 1 byte past a multiple of
- *             MVG_ALIGN).  A buffer aligned to MVG_ALIGN needs
- *             q - (MVG_ALIGN - 1) bytes.  Where a routine's scratch depends
- *             on the data, q covers the worst case and the header says so.
+ *   q         otherwise, exact: q free bytes at an MVG_ALIGN-aligned
+ *             position (an arena over a buffer aligned to MVG_ALIGN, as
+ *             malloc's is on the native and WASM targets) suffice, and with
+ *             q - 1 the routine returns MVG_ENOMEM having written no output.
+ *             A buffer of unknown alignment needs q + MVG_ALIGN - 1 bytes
+ *             (the first block pads to the next multiple of MVG_ALIGN).
+ *             Where a routine's scratch depends on the data, q covers the
+ *             worst case, the routine checks for it before writing, and
+ *             the header says so.
  * Callers test both 0 and SIZE_MAX.  Several routines run one after another
  * on the same arena need the largest of their queries; a routine that calls
  * another on its arena includes the callee's query in its own. */
@@ -135,13 +137,13 @@ mvg_status mvg_arena_init_measure(mvg_arena *a);
 int mvg_arena_measuring(const mvg_arena *a);
 /* The size query's value for a plan run on the measuring arena m that
  * returned plan_status: 0 for MVG_EINVAL, SIZE_MAX for any other failure
- * (the count overflowed), else high water + (MVG_ALIGN - 1) (saturating). */
+ * (the count overflowed), else m's high-water mark. */
 size_t mvg_arena_query(const mvg_arena *m, mvg_status plan_status);
 /* Make room in a plan for a callee that runs later on the same arena and
  * whose size query returned q (at the callee's position in the plan):
  * on a measuring arena raises the high-water mark to used + what the
- * callee takes; on a real arena checks that it will fit.  used does not
- * move.  Returns MVG_OK, MVG_EINVAL (a NULL arena or q == 0) or
+ * callee takes; on a real arena checks that it will fit (with the padding
+ * at an unaligned position).  used does not move.  Returns MVG_OK, MVG_EINVAL (a NULL arena or q == 0) or
  * MVG_ENOMEM (q == SIZE_MAX, or the callee would not fit). */
 mvg_status mvg_arena_need(mvg_arena *a, size_t q);
 /* MVG_ALIGN-aligned block of n bytes, or NULL when the arena is full (or a
@@ -155,8 +157,8 @@ void mvg_arena_reset(mvg_arena *a, size_t mark);
 /* Highest value `used` has reached since init (peak workspace). */
 size_t mvg_arena_high_water(const mvg_arena *a);
 /* Bytes still free (ignoring alignment padding of the next block).  To
- * ask whether a routine with size query q fits, use mvg_arena_need(a, q):
- * q counts base padding that a position past the first block never needs. */
+ * ask whether a routine with size query q fits, use mvg_arena_need(a, q),
+ * which also counts that padding. */
 size_t mvg_arena_remaining(const mvg_arena *a);
 
 /* ------------------------------------------------- elementary functions */

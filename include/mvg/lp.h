@@ -157,8 +157,10 @@ typedef struct mvg_lp_report {
 
 void mvg_lp_options_default(mvg_lp_options *o);
 
-/* Workspace bytes for a problem of the given size (SIZE_MAX on overflow,
- * negative sizes or sizes mvg_lp_solve rejects). */
+/* Workspace bytes for a problem of the given size (exact, the rule of
+ * core.h; independent of the data): 0 for negative sizes or sizes
+ * mvg_lp_solve rejects (rows x cols or the eta file beyond int indices),
+ * SIZE_MAX on overflow. */
 size_t mvg_lp_workspace(int rows, int cols);
 
 /* Solve the LP.

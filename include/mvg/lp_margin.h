@@ -103,9 +103,9 @@ typedef struct mvg_lp_margin_report {
 
 void mvg_lp_margin_options_default(mvg_lp_margin_options *o);
 
-/* Workspace bytes for n rows in dimension d (SIZE_MAX for n < 0,
- * n > MVG_LP_MARGIN_NMAX, d < 1 or d > MVG_LP_MARGIN_DMAX).  Does not grow
- * with n. */
+/* Workspace bytes for n rows in dimension d (exact, the rule of core.h:
+ * 0 for n < 0, n > MVG_LP_MARGIN_NMAX, d < 1 or d > MVG_LP_MARGIN_DMAX).
+ * Does not grow with n. */
 size_t mvg_lp_margin_workspace(int n, int d);
 
 /* Solve the margin LP.

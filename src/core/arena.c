@@ -74,9 +74,8 @@ int mvg_arena_measuring(const mvg_arena *a)
 size_t mvg_arena_query(const mvg_arena *m, mvg_status plan_status)
 {
     if (plan_status == MVG_EINVAL || !m) return MVG_WS_INVALID;
-    if (plan_status != MVG_OK) return MVG_WS_OVERFLOW;
-    /* the base of a buffer of any alignment is at most MVG_ALIGN-1 bytes in */
-    return mvg_size_add(m->high, (size_t)(MVG_ALIGN - 1));
+    if (plan_status != MVG_OK || m->high == SIZE_MAX) return MVG_WS_OVERFLOW;
+    return m->high;
 }
 
 mvg_status mvg_arena_need(mvg_arena *a, size_t q)
@@ -84,9 +83,7 @@ mvg_status mvg_arena_need(mvg_arena *a, size_t q)
     size_t take;
     if (!a || q == MVG_WS_INVALID) return MVG_EINVAL;
     if (q == MVG_WS_OVERFLOW) return MVG_ENOMEM;
-    /* what the callee takes from an aligned position (its query less the
-     * base padding it allows for) */
-    take = q > (size_t)(MVG_ALIGN - 1) ? q - (size_t)(MVG_ALIGN - 1) : 0;
+    take = q;                 /* what the callee takes from an aligned position */
     if (mvg_arena_measuring(a)) {
         if (take > a->cap - a->used) return MVG_ENOMEM;
         if (a->used + take > a->high) a->high = a->used + take;

@@ -72,13 +72,13 @@ static int size_ok(int rows, int cols)
            (uint64_t)eta_cap(rows, cols) * (uint64_t)rows <= (uint64_t)INT32_MAX;
 }
 
-/* The workspace layout, shared by the size query (ws NULL: add each
- * block's worst-case size to *bytes) and the allocation; returns 0 if a
- * block did not fit.  One table row per block, in allocation order: the
+/* The allocation plan of mvg_lp_solve, run by the routine on its arena and
+ * by mvg_lp_workspace on a measuring one (L->m, n, N, cap set; the block
+ * pointers of L out).  One table row per block, in allocation order: the
  * member, its count (a multiple of m, n, N or cap) and whether it holds
  * ints. */
 enum { LP_MN, LP_CAPM, LP_N1, LP_M, LP_N, LP_NN, LP_CAP, LP_CAP1, LP_2M };
-static int lp_layout(lp *L, mvg_arena *ws, size_t *bytes)
+static mvg_status lp_plan(lp *L, mvg_arena *ws)
 {
 #define LP_BLK(f, cnt, isint) { offsetof(lp, f), cnt, isint }
     static const struct { unsigned short off; unsigned char cnt, is_int; } tab[] = {
@@ -105,27 +105,22 @@ static int lp_layout(lp *L, mvg_arena *ws, size_t *bytes)
     cnt[LP_2M] = 2 * m;
     for (k = 0; k < sizeof tab / sizeof tab[0]; k++) {
         size_t c = cnt[tab[k].cnt];
-        void *p;
-        if (!ws) {
-            *bytes = mvg_size_add(*bytes, tab[k].is_int ? mvg_ws_ints(c) : mvg_ws_reals(c));
-            continue;
-        }
-        p = tab[k].is_int ? (void *)mvg_arena_ints(ws, c) : (void *)mvg_arena_reals(ws, c);
-        if (!p) return 0;
+        void *p = tab[k].is_int ? (void *)mvg_arena_ints(ws, c) : (void *)mvg_arena_reals(ws, c);
+        if (!p) return MVG_ENOMEM;
         memcpy((char *)L + tab[k].off, &p, sizeof p);
     }
-    return 1;
+    return MVG_OK;
 }
 
 size_t mvg_lp_workspace(int rows, int cols)
 {
     lp L;
-    size_t bytes = 0;
-    if (!size_ok(rows, cols)) return SIZE_MAX;
+    mvg_arena a;
+    if (!size_ok(rows, cols)) return MVG_WS_INVALID;
     memset(&L, 0, sizeof L);
     L.m = rows; L.n = cols; L.N = rows + cols; L.cap = eta_cap(rows, cols);
-    lp_layout(&L, NULL, &bytes);
-    return bytes;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, lp_plan(&L, &a));
 }
 
 static int finite_bound(mvg_real b)
@@ -790,7 +785,6 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
     if (opt) o = *opt; else mvg_lp_options_default(&o);
     if (!(o.primal_tol > 0) || !(o.dual_tol > 0) || !(o.pivot_tol > 0) || o.max_iter < 0)
         return MVG_EINVAL;
-    if (mvg_lp_workspace(p->rows, p->cols) > mvg_arena_remaining(ws)) return MVG_ENOMEM;
 
     memset(&L, 0, sizeof L);
     memset(&r, 0, sizeof r);
@@ -799,7 +793,7 @@ mvg_status mvg_lp_solve(const mvg_lp_problem *p, const mvg_lp_options *opt,
     L.ptol = o.primal_tol; L.dtol = o.dual_tol; L.pivtol = o.pivot_tol;
     L.rep = &r;
     mark = mvg_arena_mark(ws);
-    if (!lp_layout(&L, ws, NULL)) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if (lp_plan(&L, ws) != MVG_OK) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     max_iter = o.max_iter > 0 ? o.max_iter :
                L.m + L.n > (INT32_MAX - 1000) / 50 ? INT32_MAX : 50 * (L.m + L.n) + 1000;
     bland = o.bland != 0;

@@ -124,11 +124,31 @@ void mvg_lp_margin_options_default(mvg_lp_margin_options *o)
     o->user = 0;
 }
 
+/* The allocation plan of mvg_lp_margin (and of its size query) for m1 =
+ * d + 1: one block holding B (m1 x m1) and the five m1-vectors x, al, nv,
+ * sc, lam, then the active set act (m1). */
+static mvg_status lpm_plan(lpm *c, int m1, mvg_arena *ws)
+{
+    size_t m = (size_t)m1;
+    c->B = mvg_arena_reals(ws, m * m + 5 * m);
+    c->act = mvg_arena_ints(ws, m);
+    if (!c->B || !c->act) return MVG_ENOMEM;
+    c->x = c->B + m * m;
+    c->al = c->x + m;
+    c->nv = c->al + m;
+    c->sc = c->nv + m;
+    c->lam = c->sc + m;
+    return MVG_OK;
+}
+
 size_t mvg_lp_margin_workspace(int n, int d)
 {
-    size_t m1 = (size_t)d + 1;
-    if (n < 0 || n > MVG_LP_MARGIN_NMAX || d < 1 || d > MVG_LP_MARGIN_DMAX) return SIZE_MAX;
-    return mvg_size_add(mvg_ws_reals(m1 * m1 + 5 * m1), mvg_ws_ints(m1));
+    mvg_arena a;
+    lpm c;
+    if (n < 0 || n > MVG_LP_MARGIN_NMAX || d < 1 || d > MVG_LP_MARGIN_DMAX)
+        return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, lpm_plan(&c, d + 1, &a));
 }
 
 mvg_status mvg_lp_margin(int n, int d, const mvg_real *A, int lda,
@@ -151,24 +171,20 @@ mvg_status mvg_lp_margin(int n, int d, const mvg_real *A, int lda,
         return MVG_EINVAL;
     for (j = 0; j < n; j++)
         if (!mvg_all_finite(A + (size_t)j * (size_t)lda, (size_t)d)) return MVG_EINVAL;
-    if (mvg_arena_remaining(ws) < mvg_lp_margin_workspace(n, d)) return MVG_ENOMEM;
+    mark = mvg_arena_mark(ws);
+    if (lpm_plan(&c, m1, ws) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
     if (o.tol == 0) o.tol = MVG_R(0.1) * MVG_M(sqrt)(MVG_EPS);
     max_iter = o.max_iter > 0 ? o.max_iter : 10 * (n + 2 * m1) + 100;
 
-    mark = mvg_arena_mark(ws);
     c.n = n;
     c.d = d;
     c.m1 = m1;
     c.lda = lda;
     c.A = A;
     c.tol = o.tol;
-    c.B = mvg_arena_reals(ws, (size_t)(m1 * m1 + 5 * m1));
-    c.act = mvg_arena_ints(ws, (size_t)m1);
-    c.x = c.B + m1 * m1;
-    c.al = c.x + m1;
-    c.nv = c.al + m1;
-    c.sc = c.nv + m1;
-    c.lam = c.sc + m1;
     memset(r, 0, sizeof *r);
     r->tol = o.tol;
 
