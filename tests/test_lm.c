@@ -748,7 +748,7 @@ static void test_invalid(void **state)
     p.func = rosen_f;
     p.n_params = 0;
     assert_status(mvg_lm_solve(&p, NULL, x, &r, &a), MVG_EINVAL);
-    assert_int_equal(mvg_lm_workspace(&p), SIZE_MAX);
+    assert_int_equal(mvg_lm_workspace(&p), 0);
     p.n_params = 2;
     p.n_resid = -1;
     assert_status(mvg_lm_solve(&p, NULL, x, &r, &a), MVG_EINVAL);

@@ -77,7 +77,8 @@
  *                   x holds the last accepted point (x0 if it was at x0);
  *   MVG_ENOTPD      the full weight matrix is not positive definite
  *                   (x untouched, report untouched);
- *   MVG_EINVAL      NULL pointer, n_params < 1, n_resid < 0, a NaN/Inf in
+ *   MVG_EINVAL      NULL pointer, n_params < 1, n_resid < 0 (or n_params +
+ *                   n_resid > INT32_MAX), a NaN/Inf in
  *                   x0, yhat or the weights, negative diagonal weights, or
  *                   invalid options (x and report untouched);
  *   MVG_ENOMEM      arena smaller than mvg_lm_workspace (x and report
@@ -214,9 +215,12 @@ mvg_status mvg_lm_options_check(const mvg_lm_options *o);
 /* Static name of a termination reason ("converged: gradient", ...). */
 const char *mvg_lm_termination_name(mvg_lm_termination t);
 
-/* Bytes of arena mvg_lm_solve needs (SIZE_MAX on overflow or invalid
- * dimensions).  Covers every weight kind, damping and difference scheme:
- * O(n_resid * n_params + n_params^2), plus n_resid^2 for WEIGHT_FULL. */
+/* Bytes of arena mvg_lm_solve needs (exact, the rule of core.h: 0 for p
+ * NULL, n_params < 1, n_resid < 0 or n_params + n_resid > INT32_MAX, for
+ * which mvg_lm_solve returns MVG_EINVAL; SIZE_MAX on overflow).  Depends
+ * on the dims and the weight kind, and covers every damping and difference
+ * scheme: O(n_resid * n_params + n_params^2), plus n_resid^2 for
+ * WEIGHT_FULL. */
 size_t mvg_lm_workspace(const mvg_lm_problem *p);
 
 /* Minimise C(x) from x (in: x0, out: solution; n_params).  o may be NULL
@@ -233,7 +237,8 @@ typedef enum mvg_lm_cov_scale {
     MVG_LM_COV_UNSCALED         /* (J^T W J)^-1: W is the true C^-1          */
 } mvg_lm_cov_scale;
 
-/* Bytes of arena mvg_lm_covariance needs (SIZE_MAX on overflow). */
+/* Bytes of arena mvg_lm_covariance needs (exact; 0 for invalid dims as
+ * mvg_lm_workspace, SIZE_MAX on overflow). */
 size_t mvg_lm_covariance_workspace(const mvg_lm_problem *p);
 
 /* Covariance of the estimate at x (usually the solution of mvg_lm_solve):
@@ -255,7 +260,8 @@ mvg_status mvg_lm_covariance(const mvg_lm_problem *p, const mvg_lm_options *o,
 
 /* ---------------------------------------------------------------- Jacobian check */
 
-/* Bytes of arena mvg_lm_check_jacobian needs (SIZE_MAX on overflow). */
+/* Bytes of arena mvg_lm_check_jacobian needs (exact; 0 for invalid dims
+ * as mvg_lm_workspace, SIZE_MAX on overflow). */
 size_t mvg_lm_check_jacobian_workspace(const mvg_lm_problem *p);
 
 /* Compare p->jac at x with central differences D of p->func (relative

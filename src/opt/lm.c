@@ -65,28 +65,48 @@ const char *mvg_lm_termination_name(mvg_lm_termination t)
     return "unknown termination";
 }
 
-/* Arena layout of mvg_lm_solve beyond the shared scratch. */
-static size_t lm_own_workspace(int m, int n)
+/* The blocks of mvg_lm_solve. */
+typedef struct lm_work {
+    mvg__lm_ctx ctx;
+    mvg__lm_scratch s;
+    mvg_real *x0, *g, *D, *c, *delta, *xs, *dhist;   /* m each        */
+    mvg_real *ft, *et;                               /* n each        */
+    mvg_real *N, *Nf;                                /* m x m each    */
+    mvg_real *Aq, *bq;                               /* (n + m) x m, n + m */
+} lm_work;
+
+/* The allocation plan of mvg_lm_solve (and of mvg_lm_workspace): the
+ * whitening, the shared scratch, the blocks above, then room for the QR
+ * least-squares fallback of the damped solve. */
+static mvg_status lm_plan(const mvg_lm_problem *p, mvg_arena *ws, lm_work *w)
 {
-    size_t mm = mvg_size_mul((size_t)m, (size_t)m), nm = (size_t)n + (size_t)m;
-    size_t w = 0;
-    int k;
-    for (k = 0; k < 7; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)m)); /* x0 g D c delta xs dhist */
-    for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)n)); /* ft et */
-    for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals(mm));        /* N Nf */
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(nm, (size_t)m)));       /* Aq */
-    w = mvg_size_add(w, mvg_ws_reals(nm));                                /* bq */
-    return mvg_size_add(w, mvg_qr_lstsq_workspace((int)nm, m, 1));
+    mvg_real **mv[7];
+    size_t m = (size_t)p->n_params, n = (size_t)p->n_resid, mm = mvg_size_mul(m, m);
+    size_t nm = n + m;
+    int k, ok;
+    if (mvg__lm_ctx_plan(&w->ctx, p, ws) != MVG_OK ||
+        mvg__lm_scratch_plan(&w->s, p->n_params, p->n_resid, ws) != MVG_OK)
+        return MVG_ENOMEM;
+    mv[0] = &w->x0; mv[1] = &w->g; mv[2] = &w->D; mv[3] = &w->c;
+    mv[4] = &w->delta; mv[5] = &w->xs; mv[6] = &w->dhist;
+    for (ok = 1, k = 0; k < 7; k++) ok = (*mv[k] = mvg_arena_reals(ws, m)) != NULL && ok;
+    w->ft = mvg_arena_reals(ws, n);
+    w->et = mvg_arena_reals(ws, n);
+    w->N = mvg_arena_reals(ws, mm);
+    w->Nf = mvg_arena_reals(ws, mm);
+    w->Aq = mvg_arena_reals(ws, mvg_size_mul(nm, m));
+    w->bq = mvg_arena_reals(ws, nm);
+    if (!ok || !w->ft || !w->et || !w->N || !w->Nf || !w->Aq || !w->bq) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_qr_lstsq_workspace((int)nm, p->n_params, 1));
 }
 
 size_t mvg_lm_workspace(const mvg_lm_problem *p)
 {
-    size_t w;
-    if (!p || p->n_params < 1 || p->n_resid < 0) return SIZE_MAX;
-    if ((size_t)p->n_resid + (size_t)p->n_params > (size_t)INT32_MAX) return SIZE_MAX;
-    w = mvg__lm_ctx_workspace(p);
-    w = mvg_size_add(w, mvg__lm_scratch_workspace(p->n_params, p->n_resid));
-    return mvg_size_add(w, lm_own_workspace(p->n_params, p->n_resid));
+    mvg_arena a;
+    lm_work w;
+    if (!mvg__lm_dims_ok(p)) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, lm_plan(p, &a, &w));
 }
 
 /* Damped solve (mvg/lm.h steps 2-3) in the variables y = diag(c) delta,
@@ -174,41 +194,34 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
 {
     mvg_lm_options def;
     mvg_lm_report r;
+    lm_work w;
     mvg__lm_ctx ctx;
     mvg__lm_scratch s;
     mvg_real *x0, *g, *D, *c, *delta, *xs, *dhist, *ft, *et, *N, *Nf, *Aq, *bq;
     mvg_real cost, cost_t = 0, lambda;
     mvg_status st;
-    size_t mark, need;
+    size_t mark;
     int m, n, i, kind;
 
     st = mvg__lm_check_entry(p, &o, &def, x, ws);
     if (st != MVG_OK) return st;
     m = p->n_params;
     n = p->n_resid;
-    need = mvg_lm_workspace(p);
-    if (need == SIZE_MAX || mvg_arena_remaining(ws) < need) return MVG_ENOMEM;
+    if (!mvg__lm_dims_ok(p)) return MVG_EINVAL;
 
     mark = mvg_arena_mark(ws);
-    st = mvg__lm_ctx_init(&ctx, p, ws);
+    if (lm_plan(p, ws, &w) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    st = mvg__lm_ctx_init(&w.ctx);
     if (st != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
     }
-    mvg__lm_scratch_alloc(&s, m, n, ws);
-    x0 = mvg_arena_reals(ws, (size_t)m);
-    g = mvg_arena_reals(ws, (size_t)m);
-    D = mvg_arena_reals(ws, (size_t)m);
-    c = mvg_arena_reals(ws, (size_t)m);
-    delta = mvg_arena_reals(ws, (size_t)m);
-    xs = mvg_arena_reals(ws, (size_t)m);
-    dhist = mvg_arena_reals(ws, (size_t)m);
-    ft = mvg_arena_reals(ws, (size_t)n);
-    et = mvg_arena_reals(ws, (size_t)n);
-    N = mvg_arena_reals(ws, (size_t)m * (size_t)m);
-    Nf = mvg_arena_reals(ws, (size_t)m * (size_t)m);
-    Aq = mvg_arena_reals(ws, ((size_t)n + (size_t)m) * (size_t)m);
-    bq = mvg_arena_reals(ws, (size_t)n + (size_t)m);
+    ctx = w.ctx; s = w.s;
+    x0 = w.x0; g = w.g; D = w.D; c = w.c; delta = w.delta; xs = w.xs; dhist = w.dhist;
+    ft = w.ft; et = w.et; N = w.N; Nf = w.Nf; Aq = w.Aq; bq = w.bq;
 
     memset(&r, 0, sizeof r);
     r.termination = MVG_LM_NOT_RUN;

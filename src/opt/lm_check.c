@@ -3,14 +3,25 @@
 #include <string.h>
 #include "lm_priv.h"
 
+/* The allocation plan of mvg_lm_check_jacobian (and of its size query):
+ * the shared scratch and a second n x m block Dj for the differenced
+ * Jacobian. */
+static mvg_status chk_plan(const mvg_lm_problem *p, mvg_arena *ws, mvg__lm_scratch *s,
+                           mvg_real **Dj)
+{
+    if (mvg__lm_scratch_plan(s, p->n_params, p->n_resid, ws) != MVG_OK) return MVG_ENOMEM;
+    *Dj = mvg_arena_reals(ws, mvg_size_mul((size_t)p->n_resid, (size_t)p->n_params));
+    return *Dj ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_lm_check_jacobian_workspace(const mvg_lm_problem *p)
 {
-    size_t w;
-    if (!p || p->n_params < 1 || p->n_resid < 0) return SIZE_MAX;
-    w = mvg__lm_scratch_workspace(p->n_params, p->n_resid);
-    /* a second n x m block for the differenced Jacobian */
-    return mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)p->n_params,
-                                                     (size_t)p->n_resid)));
+    mvg_arena a;
+    mvg__lm_scratch s;
+    mvg_real *Dj;
+    if (!mvg__lm_dims_ok(p)) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, chk_plan(p, &a, &s, &Dj));
 }
 
 mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
@@ -19,7 +30,7 @@ mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
 {
     mvg__lm_scratch s;
     mvg_real *Dj, worst = 0, fmax = 0, h0 = mvg_cbrt(MVG_EPS);
-    size_t mark, need;
+    size_t mark;
     int m, n, i, j, wi = 0, wj = 0;
     mvg_status st = MVG_OK;
 
@@ -28,11 +39,12 @@ mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
         return MVG_EINVAL;
     m = p->n_params;
     n = p->n_resid;
-    need = mvg_lm_check_jacobian_workspace(p);
-    if (need == SIZE_MAX || mvg_arena_remaining(ws) < need) return MVG_ENOMEM;
+    if (!mvg__lm_dims_ok(p)) return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    mvg__lm_scratch_alloc(&s, m, n, ws);
-    Dj = mvg_arena_reals(ws, (size_t)n * (size_t)m);
+    if (chk_plan(p, ws, &s, &Dj) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
 
     if (p->func(p->user, x, s.f) != 0 || p->jac(p->user, x, s.A) != 0) {
         st = MVG_ECALLBACK;

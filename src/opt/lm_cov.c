@@ -5,17 +5,32 @@
 #include "mvg/qr.h"
 #include "lm_priv.h"
 
+/* The allocation plan of mvg_lm_covariance (and of its size query): the
+ * whitening, the shared scratch, tau and cs (m each), Lt and B (m x m). */
+static mvg_status cov_plan(const mvg_lm_problem *p, mvg_arena *ws, mvg__lm_ctx *ctx,
+                           mvg__lm_scratch *s, mvg_real **tau, mvg_real **cs, mvg_real **Lt,
+                           mvg_real **B)
+{
+    size_t m = (size_t)p->n_params, mm = mvg_size_mul(m, m);
+    if (mvg__lm_ctx_plan(ctx, p, ws) != MVG_OK ||
+        mvg__lm_scratch_plan(s, p->n_params, p->n_resid, ws) != MVG_OK)
+        return MVG_ENOMEM;
+    *tau = mvg_arena_reals(ws, m);
+    *cs = mvg_arena_reals(ws, m);
+    *Lt = mvg_arena_reals(ws, mm);
+    *B = mvg_arena_reals(ws, mm);
+    return *tau && *cs && *Lt && *B ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_lm_covariance_workspace(const mvg_lm_problem *p)
 {
-    size_t w, mm;
-    int k;
-    if (!p || p->n_params < 1 || p->n_resid < 0) return SIZE_MAX;
-    mm = mvg_size_mul((size_t)p->n_params, (size_t)p->n_params);
-    w = mvg__lm_ctx_workspace(p);
-    w = mvg_size_add(w, mvg__lm_scratch_workspace(p->n_params, p->n_resid));
-    for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)p->n_params));
-    for (k = 0; k < 2; k++) w = mvg_size_add(w, mvg_ws_reals(mm));
-    return w;
+    mvg_arena a;
+    mvg__lm_ctx ctx;
+    mvg__lm_scratch s;
+    mvg_real *tau, *cs, *Lt, *B;
+    if (!mvg__lm_dims_ok(p)) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, cov_plan(p, &a, &ctx, &s, &tau, &cs, &Lt, &B));
 }
 
 mvg_status mvg_lm_covariance(const mvg_lm_problem *p, const mvg_lm_options *o,
@@ -28,7 +43,7 @@ mvg_status mvg_lm_covariance(const mvg_lm_problem *p, const mvg_lm_options *o,
     mvg__lm_scratch s;
     mvg_real *tau, *cs, *Lt, *B, cost, s2 = 1, rmax = 0;
     mvg_status st;
-    size_t mark, need;
+    size_t mark;
     int m, n, i, j;
 
     st = mvg__lm_check_entry(p, &o, &def, x, ws);
@@ -38,18 +53,18 @@ mvg_status mvg_lm_covariance(const mvg_lm_problem *p, const mvg_lm_options *o,
     if (!cov || ldc < m || (scale != MVG_LM_COV_RESIDUAL && scale != MVG_LM_COV_UNSCALED))
         return MVG_EINVAL;
     if (scale == MVG_LM_COV_RESIDUAL && n <= m) return MVG_EINVAL;
-    need = mvg_lm_covariance_workspace(p);
-    if (need == SIZE_MAX || mvg_arena_remaining(ws) < need) return MVG_ENOMEM;
-    if (n < m) return MVG_ESINGULAR;
-
+    if (!mvg__lm_dims_ok(p)) return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    st = mvg__lm_ctx_init(&ctx, p, ws);
+    if (cov_plan(p, ws, &ctx, &s, &tau, &cs, &Lt, &B) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    if (n < m) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ESINGULAR;
+    }
+    st = mvg__lm_ctx_init(&ctx);
     if (st != MVG_OK) goto done;
-    mvg__lm_scratch_alloc(&s, m, n, ws);
-    tau = mvg_arena_reals(ws, (size_t)m);
-    cs = mvg_arena_reals(ws, (size_t)m);
-    Lt = mvg_arena_reals(ws, (size_t)m * (size_t)m);
-    B = mvg_arena_reals(ws, (size_t)m * (size_t)m);
 
     st = mvg__lm_resid(&ctx, x, s.f, s.e, &cost);
     if (st != MVG_OK) goto done;

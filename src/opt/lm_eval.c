@@ -44,28 +44,36 @@ mvg_status mvg__lm_check_entry(const mvg_lm_problem *p, const mvg_lm_options **o
     return MVG_OK;
 }
 
-size_t mvg__lm_ctx_workspace(const mvg_lm_problem *p)
+int mvg__lm_dims_ok(const mvg_lm_problem *p)
 {
-    size_t n = (size_t)p->n_resid;
-    if (p->weight == MVG_LM_WEIGHT_DIAG) return mvg_ws_reals(n);
-    if (p->weight == MVG_LM_WEIGHT_FULL) return mvg_ws_reals(mvg_size_mul(n, n));
-    return 0;
+    return p && p->n_params >= 1 && p->n_resid >= 0 &&
+           (size_t)p->n_resid + (size_t)p->n_params <= (size_t)INT32_MAX;
 }
 
-mvg_status mvg__lm_ctx_init(mvg__lm_ctx *c, const mvg_lm_problem *p, mvg_arena *ws)
+mvg_status mvg__lm_ctx_plan(mvg__lm_ctx *c, const mvg_lm_problem *p, mvg_arena *ws)
 {
-    int i, j, n = p->n_resid;
+    size_t n = (size_t)p->n_resid;
     c->p = p;
     c->m = p->n_params;
-    c->n = n;
+    c->n = p->n_resid;
     c->sw = NULL;
     c->L = NULL;
     c->n_fev = 0;
     if (p->weight == MVG_LM_WEIGHT_DIAG) {
-        c->sw = mvg_arena_reals(ws, (size_t)n);
-        for (i = 0; i < n; i++) c->sw[i] = MVG_M(sqrt)(p->weights[i]);
+        if (!(c->sw = mvg_arena_reals(ws, n))) return MVG_ENOMEM;
     } else if (p->weight == MVG_LM_WEIGHT_FULL) {
-        c->L = mvg_arena_reals(ws, (size_t)n * (size_t)n);
+        if (!(c->L = mvg_arena_reals(ws, mvg_size_mul(n, n)))) return MVG_ENOMEM;
+    }
+    return MVG_OK;
+}
+
+mvg_status mvg__lm_ctx_init(mvg__lm_ctx *c)
+{
+    const mvg_lm_problem *p = c->p;
+    int i, j, n = c->n;
+    if (c->sw) {
+        for (i = 0; i < n; i++) c->sw[i] = MVG_M(sqrt)(p->weights[i]);
+    } else if (c->L) {
         for (i = 0; i < n; i++)
             for (j = 0; j <= i; j++)
                 c->L[(size_t)i * n + j] = p->weights[(size_t)i * p->ldw + j];
@@ -146,20 +154,13 @@ mvg_status mvg__lm_jacobian(mvg__lm_ctx *c, const mvg_lm_options *o,
     return MVG_OK;
 }
 
-size_t mvg__lm_scratch_workspace(int m, int n)
-{
-    size_t w = mvg_ws_reals((size_t)m);
-    int k;
-    for (k = 0; k < 4; k++) w = mvg_size_add(w, mvg_ws_reals((size_t)n));
-    return mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)n, (size_t)m)));
-}
-
-void mvg__lm_scratch_alloc(mvg__lm_scratch *s, int m, int n, mvg_arena *ws)
+mvg_status mvg__lm_scratch_plan(mvg__lm_scratch *s, int m, int n, mvg_arena *ws)
 {
     s->xt = mvg_arena_reals(ws, (size_t)m);
     s->f = mvg_arena_reals(ws, (size_t)n);
     s->e = mvg_arena_reals(ws, (size_t)n);
     s->fp = mvg_arena_reals(ws, (size_t)n);
     s->fm = mvg_arena_reals(ws, (size_t)n);
-    s->A = mvg_arena_reals(ws, (size_t)n * (size_t)m);
+    s->A = mvg_arena_reals(ws, mvg_size_mul((size_t)n, (size_t)m));
+    return s->xt && s->f && s->e && s->fp && s->fm && s->A ? MVG_OK : MVG_ENOMEM;
 }

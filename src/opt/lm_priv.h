@@ -22,11 +22,13 @@ mvg_status mvg__lm_check_problem(const mvg_lm_problem *p);
 mvg_status mvg__lm_check_entry(const mvg_lm_problem *p, const mvg_lm_options **o,
                                mvg_lm_options *def, const mvg_real *x,
                                const mvg_arena *ws);
-/* Arena bytes mvg__lm_ctx_init takes. */
-size_t mvg__lm_ctx_workspace(const mvg_lm_problem *p);
-/* Set up c (takes mvg__lm_ctx_workspace bytes from ws, which the caller
- * has checked).  MVG_ENOTPD if a full weight matrix is not PD. */
-mvg_status mvg__lm_ctx_init(mvg__lm_ctx *c, const mvg_lm_problem *p, mvg_arena *ws);
+/* Part of every LM entry point's allocation plan: set c's dims and take the
+ * whitening block (sqrt(w) or L) from ws (real or measuring).  MVG_OK or
+ * MVG_ENOMEM. */
+mvg_status mvg__lm_ctx_plan(mvg__lm_ctx *c, const mvg_lm_problem *p, mvg_arena *ws);
+/* Fill c's whitening after mvg__lm_ctx_plan on a real arena.  MVG_ENOTPD
+ * if a full weight matrix is not PD. */
+mvg_status mvg__lm_ctx_init(mvg__lm_ctx *c);
 /* f = f(x) (n), e = S (yhat - f) (n), *cost = e^T e.  MVG_ECALLBACK or
  * MVG_ENONFINITE (f or the cost not finite). */
 mvg_status mvg__lm_resid(mvg__lm_ctx *c, const mvg_real *x, mvg_real *f,
@@ -37,14 +39,17 @@ mvg_status mvg__lm_resid(mvg__lm_ctx *c, const mvg_real *x, mvg_real *f,
 mvg_status mvg__lm_jacobian(mvg__lm_ctx *c, const mvg_lm_options *o,
                             const mvg_real *x, const mvg_real *f, mvg_real *A,
                             mvg_real *xt, mvg_real *fp, mvg_real *fm);
-/* Arena bytes of the x/f/e/J/difference scratch (m + 4n + n m reals)
- * every LM entry point allocates with mvg__lm_scratch. */
-size_t mvg__lm_scratch_workspace(int m, int n);
-
+/* The x/f/e/J/difference scratch (m + 4n + n m reals) every LM entry
+ * point takes. */
 typedef struct mvg__lm_scratch {
     mvg_real *xt, *f, *e, *A, *fp, *fm;
 } mvg__lm_scratch;
-/* Allocate the scratch above (caller has checked the arena). */
-void mvg__lm_scratch_alloc(mvg__lm_scratch *s, int m, int n, mvg_arena *ws);
+/* Part of every LM entry point's allocation plan: take the scratch above
+ * from ws (real or measuring).  MVG_OK or MVG_ENOMEM. */
+mvg_status mvg__lm_scratch_plan(mvg__lm_scratch *s, int m, int n, mvg_arena *ws);
+/* 1 if p's dims are ones an LM entry point accepts (p not NULL,
+ * n_params >= 1, n_resid >= 0, n_params + n_resid <= INT32_MAX): the size
+ * queries return 0 otherwise. */
+int mvg__lm_dims_ok(const mvg_lm_problem *p);
 
 #endif
