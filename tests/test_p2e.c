@@ -65,7 +65,7 @@ static void test_p2e_workspace(void **state)
     rs_make(&S, &o, 41, MVG_R(1e-3));
     need = mvg_recon_p2e_workspace(S.n);
     assert_true(need > 0 && need != SIZE_MAX);
-    assert_true(mvg_recon_p2e_workspace(0) == SIZE_MAX);
+    assert_true(mvg_recon_p2e_workspace(0) == 0);
     p2e_start(K, v);
     tu_arena_open(&ta, need);
     assert_ok(mvg_recon_p2e(&S.pr, NULL, K, v, &rep, &ta.a));

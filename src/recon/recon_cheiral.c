@@ -36,18 +36,33 @@ static int tracks_match(const mvg_tracks *t, const mvg_projective *pr)
            (t->n_obs == 0 || t->obs);
 }
 
+/* The allocation plan of mvg_recon_quasi_affine (and of its size query):
+ * the view and point signs eps (nv), eta (np), their votes (nv + np), the
+ * LP rows A ((nv + np) x 4) and the conflict flags (np + 1), then room for
+ * the margin LP on up to nv + np rows (MVG_EINVAL past its row limit). */
+static mvg_status qa_plan(int nv, int np, mvg_arena *ws, int **eps, int **eta, int **vote,
+                          mvg_real **A, unsigned char **bad)
+{
+    size_t rows = (size_t)nv + (size_t)np;
+    if (rows > (size_t)MVG_LP_MARGIN_NMAX) return MVG_EINVAL;
+    *eps = mvg_arena_ints(ws, (size_t)nv);
+    *eta = mvg_arena_ints(ws, (size_t)np);
+    *vote = mvg_arena_ints(ws, rows);
+    *A = mvg_arena_reals(ws, mvg_size_mul(rows, 4));
+    *bad = (unsigned char *)mvg_arena_alloc(ws, (size_t)np + 1);
+    if (!*eps || !*eta || !*vote || !*A || !*bad) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_lp_margin_workspace((int)rows, 4));
+}
+
 size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs)
 {
-    size_t rows, s;
-    if (n_views < 1 || n_points < 0 || n_obs < 0) return SIZE_MAX;
-    rows = (size_t)n_views + (size_t)n_points;
-    if (rows > 0x3fffffff) return SIZE_MAX;
-    s = mvg_ws_ints(2 * ((size_t)n_views + (size_t)n_points)); /* signs, votes */
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(rows, 4))); /* A */
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)n_points + 1));  /* conflict flags */
-    s = mvg_size_add(s, mvg_lp_margin_workspace((int)rows, 4));
-    (void)n_obs;
-    return s;
+    mvg_arena a;
+    mvg_real *A;
+    int *eps, *eta, *vote;
+    unsigned char *bad;
+    if (n_views < 1 || n_points < 0 || n_obs < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, qa_plan(n_views, n_points, &a, &eps, &eta, &vote, &A, &bad));
 }
 
 /* w_ij = (P_i X_j)_3 of observation k, or 0 when it does not count */
@@ -148,15 +163,9 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     memset(&r, 0, sizeof r);
 
     mark = mvg_arena_mark(ws);
-    eps = mvg_arena_ints(ws, (size_t)nv);
-    eta = mvg_arena_ints(ws, (size_t)np);
-    vote = mvg_arena_ints(ws, (size_t)(nv + np));
-    A = mvg_arena_reals(ws, (size_t)(nv + np) * 4);
-    bad = (unsigned char *)mvg_arena_alloc(ws, (size_t)np + 1);
-    if (!eps || !eta || !vote || !A || !bad ||
-        mvg_arena_remaining(ws) < mvg_lp_margin_workspace(nv + np, 4)) {
+    if ((st = qa_plan(nv, np, ws, &eps, &eta, &vote, &A, &bad)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
 
     r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote, bad);
@@ -305,15 +314,28 @@ void mvg_recon_search_options_default(mvg_recon_search_options *o)
     mvg_recon_p2e_options_default(&o->p2e);
 }
 
+/* The allocation plan of mvg_recon_search (and of its size query): the
+ * quasi-affine coordinates Z ((nv + np) x 3), then room for K from the
+ * plane, the clipping eigen-decomposition and stage 5, run one after
+ * another. */
+static mvg_status search_plan(int nv, int np, mvg_arena *ws, mvg_real **Z)
+{
+    mvg_status st;
+    *Z = mvg_arena_reals(ws, mvg_size_mul((size_t)nv + (size_t)np, 3));
+    if (!*Z) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_recon_k_from_plane_workspace(nv))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_eig_workspace(3))) != MVG_OK)
+        return st;
+    return mvg_arena_need(ws, mvg_recon_p2e_workspace(nv));
+}
+
 size_t mvg_recon_search_workspace(int n_views, int n_points)
 {
-    size_t s, a, b;
-    if (n_views < 1 || n_points < 0) return SIZE_MAX;
-    s = mvg_ws_reals(mvg_size_mul((size_t)n_views + (size_t)n_points, 3));
-    a = mvg_recon_k_from_plane_workspace(n_views);
-    if (mvg_eig_workspace(3) > a) a = mvg_eig_workspace(3);
-    b = mvg_recon_p2e_workspace(n_views);
-    return mvg_size_add(s, a > b ? a : b);
+    mvg_arena a;
+    mvg_real *Z;
+    if (n_views < 1 || n_points < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, search_plan(n_views, n_points, &a, &Z));
 }
 
 mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
@@ -345,12 +367,11 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         o->n_sweep > MVG_RECON_SEARCH_KEEP)
         return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
-    if (mvg_arena_remaining(ws) < mvg_recon_search_workspace(pr->n_views, pr->n_points))
-        return MVG_ENOMEM;
-
     mark = mvg_arena_mark(ws);
-    Z = mvg_arena_reals(ws, (size_t)(pr->n_views + pr->n_points) * 3);
-    if (!Z) return MVG_ENOMEM;
+    if ((st = search_plan(pr->n_views, pr->n_points, ws, &Z)) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
     /* quasi-affine inhomogeneous coordinates zbar = Y[0:3] / ((v0 1) Y) of
      * the points and camera centres; every cheiral inequality then reads
      * w . zbar + 1 > 0 for the relative plane (w, 1) */

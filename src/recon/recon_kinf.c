@@ -59,10 +59,26 @@ void mvg__k_to_params(const mvg_real K[9], mvg_real q[5])
     q[0] = K[0]; q[1] = K[1]; q[2] = K[2]; q[3] = K[4]; q[4] = K[5];
 }
 
+/* The allocation plan of one solve of eq. (6) (kinf_pass, three per
+ * mvg_recon_k_from_plane, one after another, so also the plan of the
+ * routine and of its size query): X^T X and its eigenvectors V (6 x 6),
+ * the eigenvalues w (6), then room for the Jacobi eigen-decomposition. */
+static mvg_status kinf_plan(mvg_arena *ws, mvg_real **XtX, mvg_real **V, mvg_real **w)
+{
+    *XtX = mvg_arena_reals(ws, 36);
+    *V = mvg_arena_reals(ws, 36);
+    *w = mvg_arena_reals(ws, 6);
+    if (!*XtX || !*V || !*w) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_eig_workspace(6));
+}
+
 size_t mvg_recon_k_from_plane_workspace(int n_views)
 {
-    (void)n_views;
-    return mvg_size_add(mvg_eig_workspace(6), mvg_ws_reals(36 + 36 + 6));
+    mvg_arena a;
+    mvg_real *XtX, *V, *w;
+    if (n_views < 1) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, kinf_plan(&a, &XtX, &V, &w));
 }
 
 /* index pairs of the six independent entries (a b c d e f) of C */
@@ -82,12 +98,9 @@ static mvg_status kinf_pass(const mvg_projective *pr, const mvg_real v[3], const
     mvg_status st;
 
     mark = mvg_arena_mark(ws);
-    XtX = mvg_arena_reals(ws, 36);
-    V = mvg_arena_reals(ws, 36);
-    w = mvg_arena_reals(ws, 6);
-    if (!XtX || !V || !w) {
+    if ((st = kinf_plan(ws, &XtX, &V, &w)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
     for (k = 0; k < 36; k++) XtX[k] = 0;
 
@@ -178,7 +191,9 @@ mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
     if (st != MVG_OK) return st;
     if (!mvg_all_finite(v, 3)) return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
-    if (mvg_arena_remaining(ws) < mvg_recon_k_from_plane_workspace(pr->n_views)) return MVG_ENOMEM;
+    /* the plan of the passes, checked before anything is written */
+    st = mvg_arena_need(ws, mvg_recon_k_from_plane_workspace(pr->n_views));
+    if (st != MVG_OK) return st;
 
     /* pass 1 in a balanced frame T0 = diag(1/s, 1/s, 1): s^2 is the ratio
      * of the magnitudes of the (0..1, 2) and (2, 0..1) entries of the B_i
@@ -252,10 +267,23 @@ mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
 
 /* ------------------------------------------------------------ §8.1 */
 
+/* The allocation plan of mvg_recon_vanishing_parallel (and of
+ * mvg_recon_affine_workspace): the 4 x 4 system M and its right vectors V,
+ * then room for the SVD. */
+static mvg_status vp_plan(mvg_arena *ws, mvg_real **M, mvg_real **V)
+{
+    *M = mvg_arena_reals(ws, 16);
+    *V = mvg_arena_reals(ws, 16);
+    if (!*M || !*V) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_svd_workspace(4, 4, 0));
+}
+
 size_t mvg_recon_affine_workspace(void)
 {
-    size_t a = mvg_svd_workspace(4, 4, 0), b = mvg_null_vector_workspace(3, 4);
-    return mvg_size_add(a > b ? a : b, mvg_ws_reals(32));
+    mvg_arena a;
+    mvg_real *M, *V;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, vp_plan(&a, &M, &V));
 }
 
 static mvg_real aff_norm4(const mvg_real x[4])
@@ -280,11 +308,9 @@ mvg_status mvg_recon_vanishing_parallel(const mvg_real a0[4], const mvg_real a1[
         if (!(n[k] > 0)) return MVG_EDEGENERATE;
     }
     mark = mvg_arena_mark(ws);
-    M = mvg_arena_reals(ws, 16);
-    V = mvg_arena_reals(ws, 16);
-    if (!M || !V) {
+    if ((st = vp_plan(ws, &M, &V)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
     /* alpha a0 + beta a1 = gamma b0 + delta b1: the columns are the unit
      * points; the right singular vector of the least singular value gives
@@ -343,13 +369,25 @@ mvg_status mvg_recon_vanishing_ratio(const mvg_real o[4], const mvg_real a[4],
     return MVG_OK;
 }
 
+/* The allocation plan of mvg_recon_plane_from_points (and of its size
+ * query): the unit points M (n x 4), then room for the null vector and the
+ * rank test's SVD, one after the other. */
+static mvg_status pfp_plan(int n, mvg_arena *ws, mvg_real **M)
+{
+    mvg_status st;
+    *M = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 4));
+    if (!*M) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_null_vector_workspace(n, 4))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_svd_workspace(n, 4, 0));
+}
+
 size_t mvg_recon_plane_from_points_workspace(int n)
 {
-    size_t a, b;
-    if (n < 0) return SIZE_MAX;
-    a = mvg_null_vector_workspace(n, 4);
-    b = mvg_svd_workspace(n, 4, 0);
-    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)n, 4)), a > b ? a : b);
+    mvg_arena a;
+    mvg_real *M;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, pfp_plan(n, &a, &M));
 }
 
 mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
@@ -363,8 +401,10 @@ mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
                                                                           : MVG_EINVAL;
     if (!mvg_all_finite(Y, (size_t)n * 4)) return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    M = mvg_arena_reals(ws, (size_t)n * 4);
-    if (!M) return MVG_ENOMEM;
+    if ((st = pfp_plan(n, ws, &M)) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
     for (j = 0; j < n; j++) {
         mvg_real nn = aff_norm4(Y + 4 * j);
         if (!(nn > 0)) {

@@ -1,5 +1,6 @@
 /* src/recon/recon_p2e.c - projective -> Euclidean by LM over (K, v)
  * (Hartley §7, eqs. (2)-(5)) and the upgrade H = [K^-1 0; v^T 1]. */
+#include <limits.h>
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/qr.h"
@@ -160,10 +161,24 @@ static size_t p2e_reals(int nres)
     return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG__LM_SCRATCH(8));
 }
 
+/* The allocation plan of mvg_recon_p2e (and of its size query) for nres
+ * residuals (6 per estimated view besides the reference; the query takes
+ * every view as estimated): one block for f, fp, J and the small LM's
+ * scratch, then room for the RQ of the evaluations. */
+static mvg_status p2e_plan(int nres, mvg_arena *ws, mvg_real **buf)
+{
+    *buf = mvg_arena_reals(ws, p2e_reals(nres));
+    if (!*buf) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_rq_workspace(3));
+}
+
 size_t mvg_recon_p2e_workspace(int n_views)
 {
-    if (n_views < 1) return SIZE_MAX;
-    return mvg_size_add(mvg_ws_reals(p2e_reals(6 * (n_views - 1))), mvg_rq_workspace(3));
+    mvg_arena a;
+    mvg_real *buf;
+    if (n_views < 1 || n_views > INT_MAX / 6) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, p2e_plan(6 * (n_views - 1), &a, &buf));
 }
 
 static mvg_status p2e_check_k(const mvg_real K[9])
@@ -218,10 +233,9 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     for (k = 0; k < c.n_free; k++) x[k] /= c.sc[k];
 
     mark = mvg_arena_mark(ws);
-    buf = mvg_arena_reals(ws, p2e_reals(c.nres));
-    if (!buf || mvg_arena_remaining(ws) < mvg_rq_workspace(3)) {
+    if ((st = p2e_plan(c.nres, ws, &buf)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
     c.f = buf;
     c.fp = c.f + c.nres;
@@ -253,9 +267,18 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
 
 /* ---------------------------------------------------------- upgrade */
 
+/* The allocation plan of mvg_recon_upgrade (and of its size query): no
+ * block of its own, room for the RQ of each camera. */
+static mvg_status upgrade_plan(mvg_arena *ws)
+{
+    return mvg_arena_need(ws, mvg_rq_workspace(3));
+}
+
 size_t mvg_recon_upgrade_workspace(void)
 {
-    return mvg_rq_workspace(3);
+    mvg_arena a;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, upgrade_plan(&a));
 }
 
 mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
@@ -275,7 +298,7 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
               (t->n_obs > 0 && !t->obs)))
         return MVG_EINVAL;
     if (mvg_inv3(K, Ki) != MVG_OK) return MVG_EINVAL;
-    if (mvg_arena_remaining(ws) < mvg_rq_workspace(3)) return MVG_ENOMEM;
+    if ((st = upgrade_plan(ws)) != MVG_OK) return st;
     /* all cameras first (they can fail: pass 0 writes nothing), then the
      * same computation again, writing (pass 1) */
     for (pass = 0; pass < 2; pass++)
