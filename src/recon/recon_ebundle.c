@@ -172,38 +172,54 @@ static void eb_cov_options(const mvg_recon_ebundle_options *o, mvg_ba_options *b
     bo->solver = o->solver == MVG_BA_CG ? MVG_BA_CG : MVG_BA_DENSE;
 }
 
-size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
-                                        const mvg_recon_ebundle_options *o)
+/* The allocation plan of mvg_recon_euclidean_ba (and of its size query)
+ * for nv views, np points, no observations: the parameters x
+ * (5 + 12 nv + 3 np), the bundle's observations, the fixed flags of the
+ * cameras and points (nv + np) and of the parameters (5 + 6 nv + 3 np),
+ * then room for the bundle adjustment and, with the covariance, for the
+ * shared covariance and its 5 x 5 eigen-decomposition, one after another.
+ * The bundle's own queries (ba.c) are upper bounds. */
+static mvg_status eb_plan(int nv, int np, int no, const mvg_recon_ebundle_options *o,
+                          mvg_arena *ws, eb_ctx *c)
 {
-    size_t s, a, b;
-    int nv, np, no;
-    mvg_recon_ebundle_options od;
-    if (!o) {
-        mvg_recon_ebundle_options_default(&od);
-        o = &od;
-    }
-    if (!mvg__ba_solver_ok(o->solver)) return 0;
-    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
-        return 0;
-    nv = t->n_views;
-    np = t->n_tracks;
-    no = t->n_obs;
-    s = mvg_ws_reals(mvg_size_add(5 + mvg_size_mul(12, (size_t)nv), mvg_size_mul(3, (size_t)np)));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
-    s = mvg_size_add(s, mvg_ws_bytes(5 + 6 * (size_t)nv + 3 * (size_t)np));
-    a = eb_ba_bytes(nv, np, no, o->solver);
-    b = 0;
+    size_t nvs = (size_t)nv, nps = (size_t)np;
+    mvg_status st;
+    c->x = mvg_arena_reals(ws, mvg_size_add(5 + mvg_size_mul(12, nvs), mvg_size_mul(3, nps)));
+    c->bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
+    c->fcam = (unsigned char *)mvg_arena_alloc(ws, nvs + nps);
+    c->fpar = (unsigned char *)mvg_arena_alloc(ws, mvg_size_add(5 + mvg_size_mul(6, nvs),
+                                                                mvg_size_mul(3, nps)));
+    if (!c->x || !c->bobs || !c->fcam || !c->fpar) return MVG_ENOMEM;
+    c->fpt = c->fcam + nv;
+    if ((st = mvg_arena_need(ws, eb_ba_bytes(nv, np, no, o->solver))) != MVG_OK) return st;
     if (o->covariance) {
         mvg_ba_problem pb;
         mvg_ba_options bo;
         eb_size_problem(&pb, nv, np);
         eb_cov_options(o, &bo);
-        b = mvg_ba_shared_covariance_workspace(&pb, no, &bo);
-        if (b == 0) b = SIZE_MAX;
-        if (mvg_eig_workspace(5) > b) b = mvg_eig_workspace(5);
+        if ((st = mvg_arena_need(ws, mvg_ba_shared_covariance_workspace(&pb, no, &bo))) !=
+                MVG_OK ||
+            (st = mvg_arena_need(ws, mvg_eig_workspace(5))) != MVG_OK)
+            return st;
     }
-    return mvg_size_add(s, a > b ? a : b);
+    return MVG_OK;
+}
+
+size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
+                                        const mvg_recon_ebundle_options *o)
+{
+    mvg_recon_ebundle_options od;
+    mvg_arena a;
+    eb_ctx c;
+    if (!o) {
+        mvg_recon_ebundle_options_default(&od);
+        o = &od;
+    }
+    if (!mvg__ba_solver_ok(o->solver)) return MVG_WS_INVALID;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, eb_plan(t->n_views, t->n_tracks, t->n_obs, o, &a, &c));
 }
 
 /* K's standard deviations, the least eigenvalue of the free parameters'
@@ -307,32 +323,29 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
             !isfinite(ob->x) || !isfinite(ob->y))
             return MVG_EINVAL;
     }
-    if (mvg_arena_remaining(ws) < mvg_recon_euclidean_ba_workspace(t, o)) return MVG_ENOMEM;
-
     memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
+    mark = mvg_arena_mark(ws);
+    if ((st = eb_plan(t->n_views, t->n_tracks, t->n_obs, o, ws, &c)) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
     c.nv = t->n_views;
     c.np = t->n_tracks;
     c.vok = io->view_ok;
     c.pok = io->point_ok;
     for (k = 0; k < c.nv; k++)
         if (!c.vok || c.vok[k]) {
-            if (!mvg_all_finite(io->R + 9 * k, 9) || !mvg_all_finite(io->t + 3 * k, 3))
+            if (!mvg_all_finite(io->R + 9 * k, 9) || !mvg_all_finite(io->t + 3 * k, 3)) {
+                mvg_arena_reset(ws, mark);
                 return MVG_EINVAL;
+            }
             nvo++;
         }
-    if (nvo < 2) return MVG_EDEGENERATE;
-
-    mark = mvg_arena_mark(ws);
-    c.x = mvg_arena_reals(ws, 5 + 12 * (size_t)c.nv + 3 * (size_t)c.np);
-    c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)t->n_obs * sizeof(mvg_ba_obs));
-    c.fcam = (unsigned char *)mvg_arena_alloc(ws, (size_t)c.nv + (size_t)c.np);
-    c.fpar = (unsigned char *)mvg_arena_alloc(ws, 5 + 6 * (size_t)c.nv + 3 * (size_t)c.np);
-    if (!c.x || !c.bobs || !c.fcam || !c.fpar) {
+    if (nvo < 2) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return MVG_EDEGENERATE;
     }
-    c.fpt = c.fcam + c.nv;
 
     /* the reference: R = I, t = 0 (from mvg_recon_upgrade), else view 0 */
     c.ref = -1;

@@ -5,11 +5,27 @@
 #include "mvg/triangulate.h"
 #include "recon_internal.h"
 
+/* The allocation plan of mvg__recon_retriangulate (and of its size
+ * query): the cameras P (12 nv), one point's observations x (2 nv) and
+ * their visibility (nv), then room for the triangulation. */
+static mvg_status retri_plan(int nv, mvg_arena *ws, mvg_real **P, mvg_real **x,
+                             unsigned char **vis)
+{
+    *P = mvg_arena_reals(ws, mvg_size_mul(12, (size_t)nv));
+    *x = mvg_arena_reals(ws, mvg_size_mul(2, (size_t)nv));
+    *vis = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv);
+    if (!*P || !*x || !*vis) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_triangulate_dlt_workspace(nv));
+}
+
 size_t mvg__recon_retri_workspace(int nv)
 {
-    size_t s = mvg_ws_reals(mvg_size_mul(14, (size_t)nv));   /* P, x */
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)nv));             /* vis  */
-    return mvg_size_add(s, mvg_triangulate_dlt_workspace(nv));
+    mvg_arena a;
+    mvg_real *P, *x;
+    unsigned char *vis;
+    if (nv < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, retri_plan(nv, &a, &P, &x, &vis));
 }
 
 mvg_status mvg__recon_retriangulate(const mvg_tracks *t, const int *tptr, const int *tobs,
@@ -17,12 +33,12 @@ mvg_status mvg__recon_retriangulate(const mvg_tracks *t, const int *tptr, const 
 {
     size_t mark = mvg_arena_mark(ws);
     int nv = e->n_views, i, j, k, l;
-    mvg_real *P = mvg_arena_reals(ws, 12 * (size_t)nv);
-    mvg_real *x = mvg_arena_reals(ws, 2 * (size_t)nv);
-    unsigned char *vis = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv);
-    if (!P || !x || !vis) {
+    mvg_real *P, *x;
+    unsigned char *vis;
+    mvg_status st = retri_plan(nv, ws, &P, &x, &vis);
+    if (st != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
     for (i = 0; i < nv; i++) {          /* P_i = K (R_i | t_i), pixels */
         const mvg_real *R = e->R + 9 * i, *tt = e->t + 3 * i, *K = e->K;
