@@ -6,12 +6,12 @@
 #include "mvg/svd.h"
 #include "mvg/lu.h"
 #include "mvg/mat3.h"
+#include <limits.h>
 #include <string.h>
 #include "recon_internal.h"
 
 #define SQRT2 MVG_R(1.41421356237309504880)
 
-static size_t max2(size_t a, size_t b) { return a > b ? a : b; }
 
 void mvg_daq_options_default(mvg_daq_options *o)
 {
@@ -69,30 +69,28 @@ typedef struct daq_scratch {
     unsigned char *vin;       /* [n] views to estimate */
 } daq_scratch;
 
-static size_t daq_scratch_ws(int nv, int np)
+/* The motion step's part of the plans of mvg_daq_motion and mvg_daq: the
+ * scratch above (K, R: 9 nv; t: 3 nv; X: 3 np; H^-1; the view, point and
+ * estimate masks in one block), then room for the LU inverse of H and the
+ * 3 x 3 SVDs of the rotations (daq_motion_core), one after another. */
+static mvg_status daq_scratch_plan(daq_scratch *s, int nv, int np, mvg_arena *ws)
 {
-    size_t w;
-    w = mvg_ws_reals(mvg_size_mul(9 + 9 + 3, (size_t)nv));
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(3, (size_t)np)));
-    w = mvg_size_add(w, mvg_ws_reals(16));
-    w = mvg_size_add(w, mvg_ws_bytes(mvg_size_add(mvg_size_mul(2, (size_t)nv), (size_t)np)));
-    return w;
-}
-
-static int daq_scratch_alloc(daq_scratch *s, int nv, int np, mvg_arena *ws)
-{
+    size_t nvs = (size_t)nv, nps = (size_t)np;
+    mvg_status st;
     s->r.n_views = nv;
     s->r.n_points = np;
-    s->r.K = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->r.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->r.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    s->r.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    s->r.K = mvg_arena_reals(ws, mvg_size_mul(9, nvs));
+    s->r.R = mvg_arena_reals(ws, mvg_size_mul(9, nvs));
+    s->r.t = mvg_arena_reals(ws, mvg_size_mul(3, nvs));
+    s->r.X = mvg_arena_reals(ws, mvg_size_mul(3, nps));
     s->Hinv = mvg_arena_reals(ws, 16);
-    s->r.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv + (size_t)np);
-    if (!s->r.K || !s->r.R || !s->r.t || !s->r.X || !s->Hinv || !s->r.view_ok) return 0;
+    s->r.view_ok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_add(mvg_size_mul(2, nvs), nps));
+    if (!s->r.K || !s->r.R || !s->r.t || !s->r.X || !s->Hinv || !s->r.view_ok)
+        return MVG_ENOMEM;
     s->r.point_ok = s->r.view_ok + nv;
     s->vin = s->r.point_ok + np;
-    return 1;
+    if ((st = mvg_arena_need(ws, mvg_lu_workspace(4))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_svd_workspace(3, 3, 0));
 }
 
 static void daq_copy_out(const mvg_daq_result *s, mvg_daq_result *out)
@@ -266,11 +264,15 @@ static mvg_status daq_motion_core(const mvg_projective *pr, const mvg_tracks *t,
     return MVG_OK;
 }
 
+/* The allocation plan of mvg_daq_motion (and of its size query) is
+ * daq_scratch_plan. */
 size_t mvg_daq_motion_workspace(int n_views, int n_points)
 {
-    if (n_views < 1 || n_points < 0) return 0;
-    return mvg_size_add(daq_scratch_ws(n_views, n_points),
-                        max2(mvg_lu_workspace(4), mvg_svd_workspace(3, 3, 0)));
+    mvg_arena a;
+    daq_scratch s;
+    if (n_views < 1 || n_points < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, daq_scratch_plan(&s, n_views, n_points, &a));
 }
 
 mvg_status mvg_daq_motion(const mvg_projective *pr, const mvg_tracks *t,
@@ -287,12 +289,10 @@ mvg_status mvg_daq_motion(const mvg_projective *pr, const mvg_tracks *t,
     if (!mvg_all_finite(H, 16)) return MVG_EINVAL;
     for (k = 0; k < (k_stride ? pr->n_views : 1); k++)
         if (!k_valid(K + (size_t)k_stride * (size_t)k)) return MVG_EINVAL;
-    if (mvg_arena_remaining(ws) < mvg_daq_motion_workspace(pr->n_views, pr->n_points))
-        return MVG_ENOMEM;
     mark = mvg_arena_mark(ws);
-    if (!daq_scratch_alloc(&s, pr->n_views, pr->n_points, ws)) {
+    if ((st = daq_scratch_plan(&s, pr->n_views, pr->n_points, ws)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
     memcpy(s.r.H, H, sizeof s.r.H);
     for (k = 0; k < pr->n_views; k++) {
@@ -310,23 +310,42 @@ mvg_status mvg_daq_motion(const mvg_projective *pr, const mvg_tracks *t,
 
 /* ------------------------------------------------------------ A.1-A.4 */
 
+/* The allocation plan of mvg_daq (and of its size query): the conditioned
+ * cameras Pc and the stacked Q (12 nv each), one block kf for K, K^
+ * (3 nv each), gamma, W, J, J^, the sort buffer and gamma^ (nv each), one
+ * block A for A, A-dagger, V, w (256 + 100 + 100 + 10), the used views
+ * idx (nv), the motion step's scratch and room (daq_scratch_plan), then
+ * room for the SVD of Q (3 nv x 4 at most), the eigen-decompositions
+ * (10 x 10, 4 x 4) and the polish's 12 x 12 solves, one after another. */
+static mvg_status daq_plan(int nv, int np, mvg_arena *ws, mvg_real **Pc, mvg_real **Qs,
+                           mvg_real **kf, mvg_real **A, int **idx, daq_scratch *s)
+{
+    size_t m = (size_t)nv;
+    mvg_status st;
+    *Pc = mvg_arena_reals(ws, mvg_size_mul(12, m));
+    *Qs = mvg_arena_reals(ws, mvg_size_mul(12, m));
+    *kf = mvg_arena_reals(ws, mvg_size_mul(12, m));
+    *A = mvg_arena_reals(ws, 466);
+    *idx = mvg_arena_ints(ws, m);
+    if (!*Pc || !*Qs || !*kf || !*A || !*idx) return MVG_ENOMEM;
+    if ((st = daq_scratch_plan(s, nv, np, ws)) != MVG_OK) return st;
+    if (nv > INT_MAX / 3) return MVG_EINVAL;
+    if ((st = mvg_arena_need(ws, mvg_svd_workspace(3 * nv, 4, 0))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_eig_workspace(10))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_eig_workspace(4))) != MVG_OK)
+        return st;
+    return mvg_arena_need(ws, mvg_lu_workspace(12));
+}
+
 size_t mvg_daq_workspace(int n_views, int n_points)
 {
-    size_t w, sub, m;
-    if (n_views < 1 || n_points < 0) return 0;
-    m = (size_t)n_views;
-    w = daq_scratch_ws(n_views, n_points);
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(12, m)));      /* conditioned P */
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(12, m)));      /* stacked Q */
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(3 + 3 + 6, m))); /* K, K^, gamma, W, J, J^, sort, gamma^ */
-    w = mvg_size_add(w, mvg_ws_reals(256 + 100 + 100 + 10));      /* A, A-dagger, V, w */
-    w = mvg_size_add(w, mvg_ws_ints(m));                          /* ok views */
-    sub = mvg_svd_workspace(3 * n_views, 4, 0);
-    sub = max2(sub, mvg_eig_workspace(10));
-    sub = max2(sub, mvg_eig_workspace(4));
-    sub = max2(sub, mvg_lu_workspace(12));
-    sub = max2(sub, max2(mvg_lu_workspace(4), mvg_svd_workspace(3, 3, 0)));
-    return mvg_size_add(w, sub);
+    mvg_arena a;
+    daq_scratch s;
+    mvg_real *Pc, *Qs, *kf, *A;
+    int *idx;
+    if (n_views < 1 || n_points < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, daq_plan(n_views, n_points, &a, &Pc, &Qs, &kf, &A, &idx, &s));
 }
 
 /* Lower median of n values (sorted copy in buf) (83). */
@@ -617,17 +636,11 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
         return MVG_EINVAL;
     nv = pr->n_views;
     np = pr->n_points;
-    if (mvg_arena_remaining(ws) < mvg_daq_workspace(nv, np)) return MVG_ENOMEM;
     memset(&r, 0, sizeof r);
     mark = mvg_arena_mark(ws);
-    Pc = mvg_arena_reals(ws, 12 * (size_t)nv);
-    Qs = mvg_arena_reals(ws, 12 * (size_t)nv);
-    kf = mvg_arena_reals(ws, 12 * (size_t)nv);
-    A = mvg_arena_reals(ws, 466);
-    idx = mvg_arena_ints(ws, (size_t)nv);
-    if (!Pc || !Qs || !kf || !A || !idx || !daq_scratch_alloc(&s, nv, np, ws)) {
+    if ((st = daq_plan(nv, np, ws, &Pc, &Qs, &kf, &A, &idx, &s)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
     kb = kf + 3 * nv;
     gam = kb + 3 * nv;
