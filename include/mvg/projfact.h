@@ -107,12 +107,16 @@ typedef struct mvg_projfact_report {
 
 void mvg_projfact_options_default(mvg_projfact_options *o);
 
-/* Arena bytes mvg_projfact_raw(m, n, ...) with this method may take (an
- * upper bound for any base alignment); mvg_projfact adds 2 m n reals for
- * its dense copy of the tracks (mvg_projfact_tracks_workspace).  0 for
- * m < 2, n < 5 or an unknown method; SIZE_MAX on overflow. */
+/* Arena bytes mvg_projfact_raw(m, n, ...) with this method takes (the rule
+ * of core.h; the routine checks it all, the SVD's and the eigen kernel's
+ * room included, before writing anything); mvg_projfact adds 2 m n reals
+ * for its dense copy of the tracks (mvg_projfact_tracks_workspace).  0 for
+ * m < 2, n < 5, 3m or 2n beyond INT32_MAX, or an unknown method; SIZE_MAX
+ * on overflow. */
 size_t mvg_projfact_workspace(int m, int n, mvg_projfact_method method);
-/* Arena bytes mvg_projfact needs for t (0 for NULL t or bad sizes). */
+/* Arena bytes mvg_projfact needs for t with this method (the options'
+ * method; the defaults' is MVG_PROJFACT_PRIMAL); 0 for NULL t or bad
+ * sizes. */
 size_t mvg_projfact_tracks_workspace(const mvg_tracks *t, mvg_projfact_method method);
 
 /* Projective factorization of N points seen in all of M views.

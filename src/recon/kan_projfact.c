@@ -8,7 +8,6 @@
 #include "mvg/normalize.h"
 #include <string.h>
 
-static size_t max2(size_t a, size_t b) { return a > b ? a : b; }
 
 void mvg_projfact_options_default(mvg_projfact_options *o)
 {
@@ -42,52 +41,46 @@ typedef struct pf_work {
     mvg_real *Xw;             /* [4 n] points                                 */
 } pf_work;
 
-static size_t pf_reals(int m, int n)
+/* The allocation plan of mvg_projfact_raw (and of mvg_projfact_workspace):
+ * the blocks of pf_work in its order, then room for the SVD of W (42) and
+ * the eigenvector of the update ((94): 4 x 4 primal, 12 x 12 dual), one
+ * after the other. */
+static mvg_status pf_plan(pf_work *w, int m, int n, mvg_projfact_method method,
+                          mvg_arena *ws)
 {
-    size_t mn = (size_t)m * (size_t)n, p = (size_t)(3 * m < n ? 3 * m : n), w;
-    w = mvg_ws_reals(mvg_size_mul(mn, 3));                 /* xh */
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(mn, 3))); /* W */
-    w = mvg_size_add(w, mvg_ws_reals((size_t)3 * (size_t)m));
-    w = mvg_size_add(w, mvg_ws_reals(p));
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)3 * (size_t)m, p)));
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)n, 4)));
-    w = mvg_size_add(w, mvg_ws_reals(max2((size_t)m, (size_t)n)));
-    w = mvg_size_add(w, mvg_ws_reals((size_t)4 * (size_t)m));
-    w = mvg_size_add(w, mvg_ws_reals((size_t)12 * (size_t)m));
-    w = mvg_size_add(w, mvg_ws_reals((size_t)4 * (size_t)n));
-    return w;
-}
-
-size_t mvg_projfact_workspace(int m, int n, mvg_projfact_method method)
-{
-    size_t sub;
-    if (m < 2 || n < 5) return 0;
-    if (method != MVG_PROJFACT_PRIMAL && method != MVG_PROJFACT_DUAL) return 0;
-    if ((size_t)m > (size_t)INT32_MAX / 3) return SIZE_MAX;
-    sub = mvg_svd_workspace(3 * m, n, 0);
-    sub = max2(sub, mvg_eig_workspace(method == MVG_PROJFACT_PRIMAL ? 4 : 12));
-    return mvg_size_add(pf_reals(m, n), sub);
-}
-
-static int pf_alloc(pf_work *w, int m, int n, mvg_arena *ws)
-{
-    size_t mn = (size_t)m * (size_t)n;
+    size_t mn = mvg_size_mul((size_t)m, (size_t)n), m3 = 3 * (size_t)m;
+    mvg_status st;
     w->m = m;
     w->n = n;
     w->ld = n;
     w->p = 3 * m < n ? 3 * m : n;
-    w->xh = mvg_arena_reals(ws, 3 * mn);
-    w->W = mvg_arena_reals(ws, 3 * mn);
-    w->tn = mvg_arena_reals(ws, (size_t)3 * (size_t)m);
+    w->xh = mvg_arena_reals(ws, mvg_size_mul(3, mn));
+    w->W = mvg_arena_reals(ws, mvg_size_mul(3, mn));
+    w->tn = mvg_arena_reals(ws, m3);
     w->sv = mvg_arena_reals(ws, (size_t)w->p);
-    w->U = mvg_arena_reals(ws, (size_t)3 * (size_t)m * (size_t)w->p);
-    w->V4 = mvg_arena_reals(ws, (size_t)4 * (size_t)n);
+    w->U = mvg_arena_reals(ws, mvg_size_mul(m3, (size_t)w->p));
+    w->V4 = mvg_arena_reals(ws, mvg_size_mul(4, (size_t)n));
     w->xi = mvg_arena_reals(ws, (size_t)(m > n ? m : n));
-    w->G = mvg_arena_reals(ws, (size_t)4 * (size_t)m);
-    w->Pw = mvg_arena_reals(ws, (size_t)12 * (size_t)m);
-    w->Xw = mvg_arena_reals(ws, (size_t)4 * (size_t)n);
-    return w->xh && w->W && w->tn && w->sv && w->U && w->V4 && w->xi && w->G && w->Pw &&
-           w->Xw;
+    w->G = mvg_arena_reals(ws, mvg_size_mul(4, (size_t)m));
+    w->Pw = mvg_arena_reals(ws, mvg_size_mul(12, (size_t)m));
+    w->Xw = mvg_arena_reals(ws, mvg_size_mul(4, (size_t)n));
+    if (!w->xh || !w->W || !w->tn || !w->sv || !w->U || !w->V4 || !w->xi || !w->G || !w->Pw ||
+        !w->Xw)
+        return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_svd_workspace(3 * m, n, 0))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_eig_workspace(method == MVG_PROJFACT_PRIMAL ? 4 : 12));
+}
+
+size_t mvg_projfact_workspace(int m, int n, mvg_projfact_method method)
+{
+    mvg_arena a;
+    pf_work w;
+    if (m < 2 || n < 5) return MVG_WS_INVALID;
+    if (method != MVG_PROJFACT_PRIMAL && method != MVG_PROJFACT_DUAL) return MVG_WS_INVALID;
+    if ((size_t)m > (size_t)INT32_MAX / 3 || (size_t)n > (size_t)INT32_MAX / 2)
+        return MVG_WS_INVALID;                    /* as mvg_projfact_raw */
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, pf_plan(&w, m, n, method, &a));
 }
 
 /* Normalize each view (centroid 0, mean distance sqrt 2: the f0 scaling of
@@ -452,19 +445,10 @@ mvg_status mvg_projfact_raw(int m, int n, const mvg_real *xy, int ld,
     if (!mvg_mat_finite(m, 2 * n, xy, ld)) return MVG_EINVAL;
 
     mark = mvg_arena_mark(ws);
-    if (!pf_alloc(&w, m, n, ws)) {
+    /* the plan checks the kernels' room too, before anything is written */
+    if ((st = pf_plan(&w, m, n, o->method, ws)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    {   /* the eigen kernel's scratch must fit too before anything is
-         * written (the SVD is the first call of the loop) */
-        size_t m2 = mvg_arena_mark(ws);
-        void *probe = mvg_arena_alloc(ws, mvg_eig_workspace(o->method == MVG_PROJFACT_PRIMAL ? 4 : 12));
-        mvg_arena_reset(ws, m2);
-        if (!probe) {
-            mvg_arena_reset(ws, mark);
-            return MVG_ENOMEM;
-        }
+        return st;
     }
     memset(&r, 0, sizeof r);
     st = pf_init(&w, xy, ld, o->method);
@@ -534,21 +518,40 @@ done:
     return st != MVG_OK ? st : ret;
 }
 
+/* The allocation plan of mvg_projfact (and of its size query): the dense
+ * copy xy (m x 2n) and, above it, the seen flags (m n), which are given
+ * back before mvg_projfact_raw runs in the same place: the plan releases
+ * them at once (the routine allocates nothing while it uses them), then
+ * makes room for mvg_projfact_raw. */
+static mvg_status pft_plan(int m, int n, mvg_projfact_method method, mvg_arena *ws,
+                           mvg_real **xy, unsigned char **seen)
+{
+    size_t mn = mvg_size_mul((size_t)m, (size_t)n), above;
+    *xy = mvg_arena_reals(ws, mvg_size_mul(2, mn));
+    if (!*xy) return MVG_ENOMEM;
+    above = mvg_arena_mark(ws);
+    *seen = (unsigned char *)mvg_arena_alloc(ws, mn);
+    mvg_arena_reset(ws, above);
+    if (!*seen) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_projfact_workspace(m, n, method));
+}
+
 size_t mvg_projfact_tracks_workspace(const mvg_tracks *t, mvg_projfact_method method)
 {
-    size_t raw, mn;
-    if (!t) return 0;
-    raw = mvg_projfact_workspace(t->n_views, t->n_tracks, method);
-    if (raw == 0) return 0;
-    mn = mvg_size_mul((size_t)t->n_views, (size_t)t->n_tracks);
-    return mvg_size_add(mvg_ws_reals(mvg_size_mul(mn, 2)), max2(raw, mvg_ws_bytes(mn)));
+    mvg_arena a;
+    mvg_real *xy;
+    unsigned char *seen;
+    if (!t) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, pft_plan(t->n_views, t->n_tracks, method, &a, &xy, &seen));
 }
 
 mvg_status mvg_projfact(const mvg_tracks *t, const mvg_projfact_options *o,
                         mvg_projective *out, mvg_projfact_report *rep, mvg_arena *ws)
 {
     int m, n, i;
-    size_t mark, mark2, mn;
+    size_t mark, mn;
+    mvg_projfact_options def;
     mvg_real *xy;
     unsigned char *seen;
     mvg_status st;
@@ -561,12 +564,13 @@ mvg_status mvg_projfact(const mvg_tracks *t, const mvg_projfact_options *o,
     /* every point in every view, each once */
     if ((size_t)t->n_obs != mn) return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    xy = mvg_arena_reals(ws, 2 * mn);
-    mark2 = mvg_arena_mark(ws);
-    seen = (unsigned char *)mvg_arena_alloc(ws, mn);
-    if (!xy || !seen) {
+    if (!o) {
+        mvg_projfact_options_default(&def);
+        o = &def;
+    }
+    if ((st = pft_plan(m, n, o->method, ws, &xy, &seen)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+        return st;
     }
     memset(seen, 0, mn);
     for (i = 0; i < t->n_obs; i++) {
@@ -583,7 +587,6 @@ mvg_status mvg_projfact(const mvg_tracks *t, const mvg_projfact_options *o,
         mvg_arena_reset(ws, mark);
         return MVG_EINVAL;
     }
-    mvg_arena_reset(ws, mark2);
     st = mvg_projfact_raw(m, n, xy, 2 * n, o, out, rep, ws);
     mvg_arena_reset(ws, mark);
     return st;
