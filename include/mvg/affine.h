@@ -41,8 +41,9 @@ typedef struct mvg_affine_report {
                               sqrt(sum |u - (Pi_k R_k s + u_C)|^2 / (N M)) */
 } mvg_affine_report;
 
-/* Arena bytes mvg_affine_factorize(m, n, ...) may take; 0 for m < 1 or
- * n < 1. */
+/* Arena bytes mvg_affine_factorize(m, n, ...) takes (exact, the rule of
+ * core.h; the routine checks it all before writing anything); 0 for m < 1,
+ * n < 1 or 2m > INT_MAX. */
 size_t mvg_affine_factorize_workspace(int m, int n);
 
 /* Affine factorization of N point trajectories over M views.

@@ -5,30 +5,47 @@
 #include "mvg/svd.h"
 #include "mvg/lu.h"
 #include "mvg/mat3.h"
+#include <limits.h>
 #include <string.h>
 
 #define SQRT2 MVG_R(1.41421356237309504880)
 
-static size_t max2(size_t a, size_t b) { return a > b ? a : b; }
+/* The allocation plan of mvg_affine_factorize (and of its size query), for
+ * d = 2m: C (57) and its eigenvectors E (d x d), the eigenvalues ev and
+ * the centroid uc (d), the motion Mot (d x 3), one block Rk for R, R', t
+ * and P per view (9 + 9 + 3 + 8 per view), the shape Sk (n x 3), then room
+ * for the kernels run one after another: the d x d, 6 x 6 and 3 x 3
+ * eigen-decompositions, the 6 x 6 solve and the rotations' full-U SVDs. */
+static mvg_status aff_plan(int m, int n, mvg_arena *ws, mvg_real **C, mvg_real **E,
+                           mvg_real **ev, mvg_real **uc, mvg_real **Mot, mvg_real **Rk,
+                           mvg_real **Sk)
+{
+    size_t d = 2 * (size_t)m, dd = mvg_size_mul(d, d);
+    mvg_status st;
+    *C = mvg_arena_reals(ws, dd);
+    *E = mvg_arena_reals(ws, dd);
+    *ev = mvg_arena_reals(ws, d);
+    *uc = mvg_arena_reals(ws, d);
+    *Mot = mvg_arena_reals(ws, mvg_size_mul(d, 3));
+    *Rk = mvg_arena_reals(ws, mvg_size_mul((size_t)m, 9 + 9 + 3 + 8));
+    *Sk = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 3));
+    if (!*C || !*E || !*ev || !*uc || !*Mot || !*Rk || !*Sk) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_eig_workspace(2 * m))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_eig_workspace(6))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_eig_workspace(3))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_lu_workspace(6))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_svd_workspace(3, 3, MVG_SVD_FULL_U))) != MVG_OK)
+        return st;
+    return mvg_arena_need(ws, mvg_svd_workspace(3, 2, MVG_SVD_FULL_U));
+}
 
 size_t mvg_affine_factorize_workspace(int m, int n)
 {
-    size_t d, w, sub;
-    if (m < 1 || n < 1) return 0;
-    d = (size_t)2 * (size_t)m;
-    w = mvg_ws_reals(mvg_size_mul(d, d));         /* C (57) */
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(d, d))); /* eigenvectors */
-    w = mvg_size_add(w, mvg_ws_reals(d));         /* eigenvalues */
-    w = mvg_size_add(w, mvg_ws_reals(d));         /* centroid u_C */
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul(d, 3)));  /* motion M */
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)m, 9 + 9 + 3 + 8)));
-    w = mvg_size_add(w, mvg_ws_reals(mvg_size_mul((size_t)n, 3)));
-    sub = mvg_eig_workspace(2 * m);
-    sub = max2(sub, mvg_eig_workspace(6));
-    sub = max2(sub, mvg_lu_workspace(6));
-    sub = max2(sub, mvg_svd_workspace(3, 3, MVG_SVD_FULL_U));
-    sub = max2(sub, mvg_svd_workspace(3, 2, MVG_SVD_FULL_U));
-    return mvg_size_add(w, sub);
+    mvg_arena a;
+    mvg_real *C, *E, *ev, *uc, *Mot, *Rk, *Sk;
+    if (m < 1 || n < 1 || m > INT_MAX / 2) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, aff_plan(m, n, &a, &C, &E, &ev, &uc, &Mot, &Rk, &Sk));
 }
 
 /* Row w(a, b) with (a, T b) = w . tau for T of (124), symmetrised. */
@@ -190,14 +207,7 @@ mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
 
     d = 2 * m;
     mark = mvg_arena_mark(ws);
-    C = mvg_arena_reals(ws, (size_t)d * (size_t)d);
-    E = mvg_arena_reals(ws, (size_t)d * (size_t)d);
-    ev = mvg_arena_reals(ws, (size_t)d);
-    uc = mvg_arena_reals(ws, (size_t)d);
-    Mot = mvg_arena_reals(ws, (size_t)d * 3);
-    Rk = mvg_arena_reals(ws, (size_t)m * 29);
-    Sk = mvg_arena_reals(ws, (size_t)n * 3);
-    if (!C || !E || !ev || !uc || !Mot || !Rk || !Sk) { st = MVG_ENOMEM; goto out; }
+    if ((st = aff_plan(m, n, ws, &C, &E, &ev, &uc, &Mot, &Rk, &Sk)) != MVG_OK) goto out;
     tk = Rk + (size_t)m * 18;     /* Rk: R (9m) then R' (9m) */
     Pk = tk + (size_t)m * 3;
 
