@@ -47,7 +47,9 @@ typedef struct mvg_tracks_info {
 #define MVG_TRACKS_BAD_TRACK  2   /* track index out of range */
 #define MVG_TRACKS_BAD_COORD  3   /* x or y NaN or infinite   */
 
-/* Workspace bytes for mvg_tracks_validate. */
+/* Workspace bytes for mvg_tracks_validate (exact, the rule of core.h: 0
+ * for a negative count, SIZE_MAX on overflow).  With less it returns
+ * MVG_ENOMEM, info untouched. */
 size_t mvg_tracks_validate_workspace(int n_views, int n_tracks, int n_obs);
 
 /* Check a track set and summarise it in *info (may be NULL).

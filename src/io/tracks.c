@@ -124,6 +124,7 @@ static mvg_status tio_check_dups(const mvg_tracks *t, int *which)
     mvg_tracks_info info;
     mvg_status st;
     *which = -1;
+    if (need == 0) return MVG_EINVAL;            /* negative counts */
     if (need == SIZE_MAX) return MVG_ENOMEM;
     buf = malloc(need ? need : 1);
     if (!buf) return MVG_ENOMEM;

@@ -28,14 +28,25 @@ mvg_status mvg_tracks_counts(const mvg_tracks *t, int *view_count, int *track_le
     return MVG_OK;
 }
 
+/* The allocation plan of mvg_tracks_validate (and of its size query): the
+ * CSR offsets by track (n_tracks + 1), the observations by track (n_obs)
+ * and a per-view stamp/count (n_views). */
+static mvg_status validate_plan(int nv, int nt, int no, mvg_arena *ws, int **off, int **perm,
+                                int **vmark)
+{
+    *off = mvg_arena_ints(ws, (size_t)nt + 1);
+    *perm = mvg_arena_ints(ws, (size_t)no);
+    *vmark = mvg_arena_ints(ws, (size_t)nv);
+    return *off && *perm && *vmark ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_tracks_validate_workspace(int n_views, int n_tracks, int n_obs)
 {
-    size_t s;
-    if (n_views < 0 || n_tracks < 0 || n_obs < 0) return SIZE_MAX;
-    s = mvg_ws_ints((size_t)n_tracks + 1);          /* CSR offsets by track */
-    s = mvg_size_add(s, mvg_ws_ints((size_t)n_obs)); /* observations by track */
-    s = mvg_size_add(s, mvg_ws_ints((size_t)n_views)); /* per-view stamp/count */
-    return s;
+    mvg_arena a;
+    int *off, *perm, *vmark;
+    if (n_views < 0 || n_tracks < 0 || n_obs < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, validate_plan(n_views, n_tracks, n_obs, &a, &off, &perm, &vmark));
 }
 
 mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
@@ -50,10 +61,7 @@ mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
     nv = t->n_views;
     nt = t->n_tracks;
     mark = mvg_arena_mark(ws);
-    off = mvg_arena_ints(ws, (size_t)nt + 1);
-    perm = mvg_arena_ints(ws, (size_t)t->n_obs);
-    vmark = mvg_arena_ints(ws, (size_t)nv);
-    if (!off || !perm || !vmark) {
+    if (validate_plan(nv, nt, t->n_obs, ws, &off, &perm, &vmark) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
