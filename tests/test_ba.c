@@ -176,6 +176,50 @@ static mvg_ba_report cg_vs_dense(const mvg_ba_problem *pb, const mvg_ba_options 
 
 /* ------------------------------------------------------------ tests */
 
+/* The gain-ratio damping (Nielsen) against Hartley's factors on the
+ * synthetic scene, plain and with a Cauchy loss, dense and CG: the same
+ * minimum (cost, every parameter), the cost at the returned x, the step
+ * counts adding up. */
+static void test_damping_gain_ratio(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    unsigned char fixc[SC_MAXC] = {1, 1};     /* no gauge freedom left */
+    int v;
+    (void)state;
+    scene_make(&s, 6, 60, MVG_R(0.5), 11);
+    memcpy(s.x0, s.x_true, 18 * sizeof(mvg_real));
+    scene_problem(&s, &pb);
+    pb.fixed_cams = fixc;
+    for (v = 0; v < 4; v++) {
+        mvg_real x[2][sizeof s.x0 / sizeof s.x0[0]];
+        mvg_ba_options o;
+        mvg_ba_report r[2];
+        size_t nx = mvg_ba_n_params(&pb), i;
+        int m;
+        for (m = 0; m < 2; m++) {
+            mvg_ba_options_default(&o);
+            o.damping = m ? MVG_BA_DAMP_GAIN_RATIO : MVG_BA_DAMP_HARTLEY;
+            o.solver = v & 1 ? MVG_BA_CG : MVG_BA_DENSE;
+            o.cg_tol = MVG_EPS > 1e-10 ? MVG_R(1e-5) : MVG_R(1e-12);
+            if (v & 2) { o.loss = MVG_BA_LOSS_CAUCHY; o.loss_scale = 1; }
+            o.ftol = MVG_EPS > 1e-10 ? MVG_R(1e-6) : MVG_R(1e-12);
+            o.max_iter = 200;
+            memcpy(x[m], s.x0, sizeof x[m]);
+            assert_ok(solve(&pb, &o, x[m], &r[m]));
+            assert_near(r[m].final_cost, cost_at(&pb, &o, x[m]), TOL(10) * r[m].final_cost);
+            assert_int_equal(r[m].n_solves, r[m].iterations + r[m].n_rejected +
+                             (r[m].termination == MVG_BA_CONV_STEP));
+            assert_true(r[m].n_linear_solves <= r[m].n_solves);
+            assert_true(r[m].final_cost < 0.1 * r[m].initial_cost);
+        }
+        assert_near(r[1].final_cost, r[0].final_cost, CG_REL(1e-9, 1e-4) * r[0].final_cost);
+        for (i = 0; i < nx; i++)
+            assert_near(x[1][i], x[0][i], CG_REL(1e-5, 3e-2) * (fabs((double)x[0][i]) + 1));
+    }
+}
+
+
 /* Analytic BAL Jacobians against central differences, at generic and at
  * zero / tiny rotations (the series branch). */
 static void test_bal_jacobian_fd(void **state)
@@ -1218,6 +1262,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bal_jacobian_fd),
         cmocka_unit_test(test_synthetic_noise_level),
+        cmocka_unit_test(test_damping_gain_ratio),
         cmocka_unit_test(test_fixed_exact),
         cmocka_unit_test(test_shared_manifold),
         cmocka_unit_test(test_projective_homogeneous),

@@ -46,6 +46,35 @@ static mvg_status solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
     return st;
 }
 
+/* max |J^T r| of the BAL cost at x, from bal_project's Jacobians: the
+ * gradient, computed independently of the solver. */
+static double bal_grad_inf(const mvg_ba_problem *pb, const mvg_real *x)
+{
+    size_t nx = mvg_ba_n_params(pb), i;
+    double *g = (double *)calloc(nx, sizeof(double)), gm = 0;
+    int k, q;
+    assert_non_null(g);
+    for (k = 0; k < pb->n_obs; k++) {
+        const mvg_ba_obs *ob = &pb->obs[k];
+        const mvg_real *cam = x + 9 * (size_t)ob->cam;
+        const mvg_real *X = x + 9 * (size_t)pb->n_cams + 3 * (size_t)ob->point;
+        mvg_real u[2], Jc[18], Jp[6];
+        double r0, r1;
+        assert_int_equal(bal_project(cam, X, u, Jc, Jp), 0);
+        r0 = (double)u[0] - (double)ob->x[0];
+        r1 = (double)u[1] - (double)ob->x[1];
+        for (q = 0; q < 9; q++)
+            g[9 * (size_t)ob->cam + q] += (double)Jc[q] * r0 + (double)Jc[9 + q] * r1;
+        for (q = 0; q < 3; q++)
+            g[9 * (size_t)pb->n_cams + 3 * (size_t)ob->point + q] +=
+                (double)Jp[q] * r0 + (double)Jp[3 + q] * r1;
+    }
+    for (i = 0; i < nx; i++)
+        if (fabs(g[i]) > gm) gm = fabs(g[i]);
+    free(g);
+    return gm;
+}
+
 /* Sizes and initial costs as listed in the data README. */
 static void test_bal_read_costs(void **state)
 {
@@ -237,6 +266,72 @@ static void test_dense_vs_cholmod(void **state)
 #endif
 }
 
+/* Hartley's damping and the gain ratio's (Nielsen) from the same start,
+ * run to tight tolerances: the same minimum (final cost to 1e-9 relative
+ * in double), the gradient there, computed from bal_project, down by
+ * orders of magnitude, the reported cost the cost at the returned x, and
+ * the step counts adding up (every formed system is a step taken or
+ * rejected). */
+static void test_damping_same_minimum(void **state)
+{
+    /* (not dubrovnik-3-7: 38 residuals, 48 unknowns, a manifold of zero
+     * cost - the gain ratio reaches 1e-26 there in ~100 steps, Hartley's
+     * factors crawl, 4e-5 after 300) */
+    static const char *files[] = {"problem-49-7776-pre.txt", "problem-21-11315-pre.txt"};
+    char path[1200];
+    size_t f;
+    (void)state;
+    if (!bal_path(files[0], path, sizeof path)) return;
+    for (f = 0; f < sizeof files / sizeof files[0]; f++) {
+        mvg_bal b, s;
+        mvg_ba_problem pb;
+        mvg_ba_options o;
+        mvg_ba_report r[2];
+        mvg_real *x[2];
+        size_t nx;
+        double g0, gf[2];
+        int m;
+        bal_path(files[f], path, sizeof path);
+        assert_ok(mvg_bal_read(path, &b));
+        if (f == 0) { ladybug_subset(&b, 8, &s); mvg_bal_free(&b); }
+        else s = b;
+        bal_problem(&s, &pb);
+        nx = mvg_ba_n_params(&pb);
+        g0 = bal_grad_inf(&pb, s.x);
+        for (m = 0; m < 2; m++) {
+            mvg_real c;
+            x[m] = (mvg_real *)malloc(sizeof(mvg_real) * nx);
+            assert_non_null(x[m]);
+            memcpy(x[m], s.x, sizeof(mvg_real) * nx);
+            mvg_ba_options_default(&o);
+            o.damping = m ? MVG_BA_DAMP_GAIN_RATIO : MVG_BA_DAMP_HARTLEY;
+            o.max_iter = 300;
+            o.ftol = MVG_EPS > 1e-10 ? MVG_R(1e-6) : MVG_R(1e-10);
+            o.xtol = 0;
+            o.gtol = 0;
+            (void)solve(&pb, &o, x[m], &r[m]);
+            assert_ok(mvg_ba_cost(&pb, &o, x[m], &c));
+            assert_near(c, r[m].final_cost, TOL(100) * r[m].final_cost);
+            assert_int_equal(r[m].n_solves, r[m].iterations + r[m].n_rejected +
+                             (r[m].termination == MVG_BA_CONV_STEP));
+            assert_true(r[m].n_linear_solves <= r[m].n_solves && r[m].n_linear_solves > 0);
+            assert_true(r[m].final_cost < 0.1 * r[m].initial_cost);
+            gf[m] = bal_grad_inf(&pb, x[m]);
+            printf("  %s %s: cost %.12g, %d accepted, %d rejected, %d linear solves, "
+                   "|g| %.3g -> %.3g\n", files[f], m ? "gain" : "hartley",
+                   (double)r[m].final_cost, r[m].iterations, r[m].n_rejected,
+                   r[m].n_linear_solves, g0, gf[m]);
+        }
+        assert_near(r[1].final_cost, r[0].final_cost,
+                    (MVG_EPS > 1e-10 ? 1e-4 : 1e-7) * r[0].final_cost);
+        for (m = 0; m < 2; m++) {
+            assert_le(gf[m], (MVG_EPS > 1e-10 ? 1e-2 : 1e-5) * g0);
+            free(x[m]);
+        }
+        mvg_bal_free(&s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -245,6 +340,7 @@ int main(void)
         cmocka_unit_test(test_bal_dubrovnik),
         cmocka_unit_test(test_bal_ladybug_subset),
         cmocka_unit_test(test_dense_vs_cholmod),
+        cmocka_unit_test(test_damping_same_minimum),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -257,6 +257,21 @@ typedef enum mvg_ba_loss {
     MVG_BA_LOSS_CAUCHY       /* rho(s) = a^2 log(1 + s / a^2)                */
 } mvg_ba_loss;
 
+/* How lambda moves between LM iterations. */
+typedef enum mvg_ba_damping {
+    /* Hartley §4.2: lambda /= lambda_down after a step that lowers the
+     * cost, lambda *= lambda_up after one that does not (the default). */
+    MVG_BA_DAMP_HARTLEY = 0,
+    /* Trust-region LM by the gain ratio (Nielsen; Madsen, Nielsen &
+     * Tingleff 2004, eq. 3.16): rho = (cost - cost(x + delta)) / (L(0) -
+     * L(delta)), with L the Gauss-Newton model 1/2 |e + J delta|^2.  A step
+     * is taken when rho > min_gain; then lambda *= max(1/3, 1 - (2 rho -
+     * 1)^3) and nu = 2; otherwise lambda *= nu, nu *= 2.  lambda_up and
+     * lambda_down are not used.  Fewer linear solves than the fixed
+     * factors where the cost is far from quadratic (the BAL problems). */
+    MVG_BA_DAMP_GAIN_RATIO = 1
+} mvg_ba_damping;
+
 typedef enum mvg_ba_solver {
     MVG_BA_DENSE = 0,        /* dense Cholesky of the reduced system, arena  */
     MVG_BA_CHOLMOD = 1,      /* sparse CHOLMOD (WITH_CHOLMOD builds only)    */
@@ -322,14 +337,27 @@ typedef struct mvg_ba_options {
     /* Optional clock in seconds (see "Timing" above); NULL: times are 0. */
     double (*clock)(void *user);
     void *clock_user;
+    mvg_ba_damping damping;  /* default MVG_BA_DAMP_HARTLEY                 */
+    /* MVG_BA_DAMP_GAIN_RATIO only: a step is taken when its gain ratio
+     * exceeds min_gain, in [0, 1); default 1e-3 (Ceres's
+     * min_relative_decrease). */
+    mvg_real min_gain;
 } mvg_ba_options;
 
 typedef struct mvg_ba_report {
     mvg_ba_termination termination;
     int iterations;          /* accepted LM steps                           */
-    int n_solves;            /* reduced systems solved (incl. rejected)     */
-    int n_rejected;          /* trial steps that did not lower the cost
-                                (or whose system was not definite)          */
+    int n_solves;            /* reduced systems formed (incl. rejected):
+                                iterations + n_rejected, + 1 when the last
+                                step was too short to take (CONV_STEP)      */
+    int n_rejected;          /* trial steps not taken: the cost did not go
+                                down (gain ratio: rho <= min_gain), or the
+                                system was not definite                     */
+    int n_linear_solves;     /* of n_solves, those whose reduced system was
+                                factored (dense, CHOLMOD) or iterated (CG):
+                                not those stopped at a point block that was
+                                not positive definite                       */
+    mvg_real gain_ratio;     /* rho of the last step taken (both dampings) */
     int n_evals;             /* cost-only evaluations of all observations   */
     int n_jacobians;         /* Jacobian evaluations of all observations
                                 (matrix-free MVG_BA_CG: every pass, i.e.
@@ -356,6 +384,7 @@ typedef struct mvg_ba_report {
 void mvg_ba_options_default(mvg_ba_options *o);
 /* MVG_OK if every option is in range (max_iter >= 0, tolerances >= 0,
  * lambda0 > 0, lambda_up > 1, lambda_down > 1, lambda_max >= lambda0,
+ * 0 <= min_gain < 1,
  * min_diag > 0, loss_scale > 0 with a loss, enums valid), MVG_EINVAL
  * otherwise (also for NULL). */
 mvg_status mvg_ba_options_check(const mvg_ba_options *o);

@@ -27,6 +27,8 @@ void mvg_ba_options_default(mvg_ba_options *o)
     o->cg_max_iter = 0;
     o->cg_tol = MVG_M(sqrt)(MVG_EPS) / 10;
     o->cg_store_jacobian = 0;
+    o->damping = MVG_BA_DAMP_HARTLEY;
+    o->min_gain = MVG_R(1e-3);
 }
 
 const char *mvg_ba_termination_name(mvg_ba_termination t)
@@ -57,7 +59,9 @@ static int ba_options_ok(const mvg_ba_options *o)
     int i;
     for (i = 0; i < 10; i++)
         if (!ba_finite(v[i]) || !(i < 5 ? v[i] >= lo[i] : v[i] > lo[i])) return 0;
+    if (!ba_finite(o->min_gain) || !(o->min_gain >= 0) || !(o->min_gain < 1)) return 0;
     return o->max_iter >= 0 && o->cg_max_iter >= 0 &&
+           (unsigned)o->damping <= (unsigned)MVG_BA_DAMP_GAIN_RATIO &&
            (unsigned)o->loss <= (unsigned)MVG_BA_LOSS_CAUCHY &&
            (unsigned)o->solver <= (unsigned)MVG_BA_CG &&
            (o->cg_store_jacobian == 0 || o->cg_store_jacobian == 1);
@@ -316,6 +320,8 @@ typedef struct ba_ctx {
     int stored;              /* ba_stored(o) */
     int full;                /* the whole reduced matrix is formed (dense,
                                 CHOLMOD), not only its diagonal blocks (CG) */
+    mvg_real model;          /* decrease of the Gauss-Newton model by the
+                                last step, L(0) - L(delta) (ba_backsub)     */
 } ba_ctx;
 
 /* Loss rho(s) and its derivative rho'(s) (s = squared whitened norm). */
@@ -1243,12 +1249,17 @@ static mvg_status ba_cg_solve(ba_ctx *c, mvg_real lambda, int *ok)
 }
 
 /* delta = [delta_a | C*^-1 (r_b - B^T delta_a) per free point]: the
- * back-substitution (Hartley §4.4) in one pass. */
+ * back-substitution (Hartley §4.4) in one pass; with it c->model, the
+ * decrease of the Gauss-Newton model L(delta) = 1/2 |e + J delta|^2,
+ * L(0) - L(delta) = - sum_k (e_k . u_k + |u_k|^2 / 2) with u_k = J_k delta
+ * (exact whatever the accuracy of the reduced solve, unlike
+ * 1/2 delta^T (g + lambda D delta)): the gain ratio's denominator. */
 static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
     int pt = d->pt, p, a, n, buf, q;
+    mvg_real model = 0;
     mvg_status s;
     memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
     if (!c->stored) c->rep.n_jacobians++;
@@ -1256,10 +1267,10 @@ static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real *db = w->delta + d->nr + (size_t)p * pt;
+        int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         for (q = 0; q < pt; q++) db[q] = 0;
-        if (c->pb->fixed_points && c->pb->fixed_points[p]) continue;
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
-        for (a = 0; a < n; a++) {
+        for (a = 0; a < n && !fixed; a++) {
             ba_orow r;
             mvg_real u[2];
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
@@ -1270,8 +1281,18 @@ static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
             if (!c->stored) ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, u, y);
         }
-        if (!ba_pt_solve(c, p, V, lambda, y, db)) return MVG_ENOTPD;
+        if (!fixed && !ba_pt_solve(c, p, V, lambda, y, db)) return MVG_ENOTPD;
+        for (a = 0; a < n; a++) {                  /* u = J_a delta_a + Jp delta_b */
+            ba_orow r;
+            mvg_real u[2];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            ba_ja_times(c, &r, w->delta, u);
+            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * db[q]; u[1] += r.Jp[pt + q] * db[q]; }
+            model -= r.e[0] * u[0] + r.e[1] * u[1] + (u[0] * u[0] + u[1] * u[1]) / 2;
+        }
     }
+    c->model = model;
     return MVG_OK;
 }
 
@@ -1292,13 +1313,13 @@ static mvg_status ba_run(ba_ctx *c)
     const mvg_ba_options *o = c->o;
     mvg_ba_report *rep = &c->rep;
     ba_work *w = &c->w;
-    mvg_real cost = 0, lambda = o->lambda0, g = 0;
+    mvg_real cost = 0, lambda = o->lambda0, g = 0, nu = 2;
     mvg_status st;
     double t;
-    int it, cg = o->solver == MVG_BA_CG;
+    int it, cg = o->solver == MVG_BA_CG, gain = o->damping == MVG_BA_DAMP_GAIN_RATIO;
 
     for (it = 0;; it++) {
-        mvg_real newcost = 0, snorm = 0, lam_used = lambda;
+        mvg_real newcost = 0, snorm = 0, lam_used = lambda, rho = 0;
         int accepted = 0;
         /* Jacobian (the cost too at the start; matrix-free CG evaluates
          * it point by point in each pass) and gradient at xc */
@@ -1317,7 +1338,7 @@ static mvg_status ba_run(ba_ctx *c)
         rep->grad_inf = g;
         if (g <= o->gtol) { rep->termination = MVG_BA_CONV_GRAD; break; }
         if (it >= o->max_iter) { rep->termination = MVG_BA_MAX_ITER; break; }
-        while (!accepted) {                         /* Hartley §4.2 */
+        while (!accepted) {                         /* Hartley §4.2; Nielsen */
             int ok;
             if (lambda > o->lambda_max) break;
             rep->n_solves++;
@@ -1325,6 +1346,7 @@ static mvg_status ba_run(ba_ctx *c)
             st = ba_prepare(c, lambda, &ok);
             rep->time_schur += ba_now(o) - t;
             if (st == MVG_OK && ok) {
+                rep->n_linear_solves++;
                 t = ba_now(o);
                 if (cg) {
                     st = ba_cg_solve(c, lambda, &ok);
@@ -1368,15 +1390,30 @@ static mvg_status ba_run(ba_ctx *c)
                     rep->termination = MVG_BA_CALLBACK_FAILED;
                     return st;
                 }
-                ok = st == MVG_OK && newcost < cost;
+                /* gain ratio: actual over predicted decrease (a model
+                 * decrease <= 0 is rounding: the sign of the actual one) */
+                if (st == MVG_OK)
+                    rho = c->model > 0 ? (cost - newcost) / c->model : newcost < cost ? 1 : -1;
+                ok = st == MVG_OK && newcost < cost && (!gain || rho > o->min_gain);
             }
             lam_used = lambda;
             if (ok) {
                 accepted = 1;
-                lambda /= o->lambda_down;
+                if (gain) {                         /* Nielsen's rule */
+                    mvg_real q = 2 * rho - 1, f = 1 - q * q * q;
+                    lambda *= f > MVG_R(1.0) / 3 ? f : MVG_R(1.0) / 3;
+                    nu = 2;
+                } else {
+                    lambda /= o->lambda_down;
+                }
             } else {
                 rep->n_rejected++;
-                lambda *= o->lambda_up;
+                if (gain) {
+                    lambda *= nu;
+                    nu *= 2;
+                } else {
+                    lambda *= o->lambda_up;
+                }
             }
         }
         rep->lambda = lambda;
@@ -1390,6 +1427,7 @@ static mvg_status ba_run(ba_ctx *c)
             rep->iterations++;
             rep->final_cost = cost;
             rep->step_norm = snorm;
+            rep->gain_ratio = rho;
             if (o->progress) {
                 mvg_ba_iter iv;
                 iv.iteration = rep->iterations;

@@ -10,14 +10,18 @@
 static void help(FILE *f)
 {
     fputs("usage: mvg ba PROBLEM.bal [--solver dense|cholmod] [--max-iterations N]\n"
-          "                        [--loss none|huber|cauchy] [--out SOLVED.bal] [--quiet]\n"
+          "                        [--damping gain|hartley] [--lambda0 L]\n"
+          "                        [--loss none|huber|cauchy]\n"
+          "                        [--out SOLVED.bal] [--quiet]\n"
           "\n"
           "Bundle adjustment of a 'Bundle Adjustment in the Large' problem (camera:\n"
           "Rodrigues rotation, t, f, k1, k2; p = -P/P_z) by mvg's block-sparse\n"
           "Levenberg-Marquardt.  Prints initial_cost and final_cost with\n"
           "cost = 1/2 sum r^2 (Ceres's convention).  --out writes the solved\n"
           "problem back in BAL format.  --solver cholmod needs a build with\n"
-          "WITH_CHOLMOD=1.\n", f);
+          "WITH_CHOLMOD=1.  --damping: gain (default) moves lambda by the gain ratio\n"
+          "(Nielsen's rule, as Ceres's trust region); hartley by /10 and x10\n"
+          "(Hartley's paper, the library's default).\n", f);
 }
 
 static double clk(void *u) { (void)u; return cli_now(); }
@@ -59,6 +63,7 @@ int cmd_ba(int argc, char **argv)
     mvg_status st;
     size_t need;
     mvg_ba_options_default(&o);
+    o.damping = MVG_BA_DAMP_GAIN_RATIO;      /* fewer solves on BAL (docs/bench/ba.md) */
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (cli_is_help(a)) { help(stdout); return CLI_OK; }
@@ -66,6 +71,10 @@ int cmd_ba(int argc, char **argv)
         else if (!strcmp(a, "--max-iterations")) { if (cli_int("ba", a, v, 0, 1000000, &maxit)) return CLI_USAGE; i++; }
         else if (!strcmp(a, "--solver") && v && (!strcmp(v, "dense") || !strcmp(v, "cholmod"))) {
             o.solver = strcmp(v, "dense") ? MVG_BA_CHOLMOD : MVG_BA_DENSE; i++;
+        } else if (!strcmp(a, "--lambda0") && v && atof(v) > 0) {
+            o.lambda0 = (mvg_real)atof(v); i++;
+        } else if (!strcmp(a, "--damping") && v && (!strcmp(v, "gain") || !strcmp(v, "hartley"))) {
+            o.damping = strcmp(v, "gain") ? MVG_BA_DAMP_HARTLEY : MVG_BA_DAMP_GAIN_RATIO; i++;
         } else if (!strcmp(a, "--loss") && v && (!strcmp(v, "none") || !strcmp(v, "huber") || !strcmp(v, "cauchy"))) {
             o.loss = !strcmp(v, "none") ? MVG_BA_LOSS_NONE : !strcmp(v, "huber") ? MVG_BA_LOSS_HUBER : MVG_BA_LOSS_CAUCHY;
             o.loss_scale = 1; i++;
@@ -102,8 +111,9 @@ int cmd_ba(int argc, char **argv)
         return st == MVG_EINVAL ? CLI_USAGE : CLI_FAILED;
     }
     printf("initial_cost: %.17g\nfinal_cost: %.17g\n", (double)rep.initial_cost, (double)rep.final_cost);
-    printf("termination: %s (%s)\niterations: %d (linear solves %d)\n", mvg_ba_termination_name(rep.termination),
-           mvg_status_name(st), rep.iterations, rep.n_solves);
+    printf("termination: %s (%s)\niterations: %d (steps: %d accepted, %d rejected; linear solves %d)\n",
+           mvg_ba_termination_name(rep.termination), mvg_status_name(st), rep.iterations,
+           rep.iterations, rep.n_rejected, rep.n_linear_solves);
     printf("time: %.3f s (jacobian %.3f, schur %.3f, factor %.3f, back-substitution %.3f)\n", rep.time_total,
            rep.time_jacobian, rep.time_schur, rep.time_factor, rep.time_backsub);
     if (out) {
