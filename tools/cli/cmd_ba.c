@@ -21,7 +21,9 @@ static void help(FILE *f)
           "problem back in BAL format.  --solver cholmod needs a build with\n"
           "WITH_CHOLMOD=1.  --damping: gain (default) moves lambda by the gain ratio\n"
           "(Nielsen's rule, as Ceres's trust region); hartley by /10 and x10\n"
-          "(Hartley's paper, the library's default).\n", f);
+          "(Hartley's paper, the library's default).  --lambda0: the starting\n"
+          "damping (default 1e-4 with gain, as Ceres's trust region; 1e-3 with\n"
+          "hartley, as the paper).\n", f);
 }
 
 static double clk(void *u) { (void)u; return cli_now(); }
@@ -59,7 +61,7 @@ int cmd_ba(int argc, char **argv)
     mvg_arena ws;
     void *buf = NULL;
     const char *file = NULL, *out = NULL;
-    int i, quiet = 0, maxit = 100;
+    int i, quiet = 0, maxit = 100, lambda_set = 0;
     mvg_status st;
     size_t need;
     mvg_ba_options_default(&o);
@@ -72,7 +74,7 @@ int cmd_ba(int argc, char **argv)
         else if (!strcmp(a, "--solver") && v && (!strcmp(v, "dense") || !strcmp(v, "cholmod"))) {
             o.solver = strcmp(v, "dense") ? MVG_BA_CHOLMOD : MVG_BA_DENSE; i++;
         } else if (!strcmp(a, "--lambda0") && v && atof(v) > 0) {
-            o.lambda0 = (mvg_real)atof(v); i++;
+            o.lambda0 = (mvg_real)atof(v); lambda_set = 1; i++;
         } else if (!strcmp(a, "--damping") && v && (!strcmp(v, "gain") || !strcmp(v, "hartley"))) {
             o.damping = strcmp(v, "gain") ? MVG_BA_DAMP_HARTLEY : MVG_BA_DAMP_GAIN_RATIO; i++;
         } else if (!strcmp(a, "--loss") && v && (!strcmp(v, "none") || !strcmp(v, "huber") || !strcmp(v, "cauchy"))) {
@@ -86,6 +88,8 @@ int cmd_ba(int argc, char **argv)
     if (!file) { help(stderr); return CLI_USAGE; }
     cli_set_verbose(quiet);
     o.max_iter = maxit;
+    /* the gain ratio starts where Ceres's trust region does (radius 1e4) */
+    if (o.damping == MVG_BA_DAMP_GAIN_RATIO && !lambda_set) o.lambda0 = MVG_R(1e-4);
     o.clock = clk;
     if (cli_verbose) o.progress = progress;
     st = mvg_bal_read(file, &b);
