@@ -15,7 +15,8 @@ BENCH_LAPACK_LIBS := $(foreach d,$(BENCH_LAPACK_DIRS),-L$(d) -Wl,-rpath,$(d)) -l
 
 BENCH_LINALG := $(BUILD)/tools/bench_linalg
 BENCH_LINALG_DEFS := $(if $(wildcard src/linalg/chol.c),-DBENCH_HAVE_CHOL) \
-                     $(if $(wildcard src/linalg/qr.c),-DBENCH_HAVE_QR)
+                     $(if $(wildcard src/linalg/qr.c),-DBENCH_HAVE_QR) \
+                     $(if $(wildcard src/linalg/chol_packed.c),-DBENCH_HAVE_CHOL_PACKED)
 
 $(BENCH_LINALG): tools/bench_linalg.c tests/tu_linalg.h $(LIB) mk/bench_linalg.mk
 	@mkdir -p $(dir $@)

@@ -527,6 +527,66 @@ static void bench_qr(int n, mvg_rng *rng)
     fac_free(&e);
 }
 
+#ifdef BENCH_HAVE_CHOL_PACKED
+/* The bundle adjustment's reduced-system Cholesky (mvg_chol_packed_factor:
+ * packed rows, Jacobi-scaled, blocked) against dpotrf on the same matrix
+ * in full storage: best of 3 (one call is milliseconds to a second),
+ * GFLOP/s at n^3 / 3 flops.  A = diagonally dominant (off-diagonal
+ * uniform in [-1, 1), diagonal n + 1), so its setup is O(n^2). */
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void bench_chol_packed(int n, mvg_rng *rng)
+{
+    size_t np = (size_t)n * (size_t)(n + 1) / 2, nn = (size_t)n * (size_t)n;
+    double *R0 = (double *)xmalloc(sizeof(double) * np), *R = (double *)xmalloc(sizeof(double) * np);
+    double *F0 = (double *)xmalloc(sizeof(double) * nn), *F = (double *)xmalloc(sizeof(double) * nn);
+    double *s = (double *)xmalloc(sizeof(double) * (size_t)n);
+    size_t need = mvg_chol_packed_workspace(n);
+    void *buf = xmalloc(need ? need : 1);
+    double tm = 1e30, tl = 1e30, flops = (double)n * n * n / 3, err = 0;
+    mvg_arena a;
+    int i, j, k, r, info;
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++) {
+            double v = i == j ? n + 1.0 : (double)mvg_rng_range(rng, -1, 1);
+            R0[(size_t)i * (i + 1) / 2 + j] = v;
+            F0[(size_t)i * n + j] = F0[(size_t)j * n + i] = v;
+        }
+    for (r = 0; r < 3; r++) {
+        double t0;
+        memcpy(R, R0, sizeof(double) * np);
+        mvg_arena_init(&a, buf, need);
+        t0 = now_s();
+        if (mvg_chol_packed_factor(n, R, s, &a) != MVG_OK) {
+            fprintf(stderr, "mvg_chol_packed_factor failed\n");
+            exit(1);
+        }
+        tm = fmin(tm, now_s() - t0);
+        memcpy(F, F0, sizeof(double) * nn);
+        t0 = now_s();
+        dpotrf_("L", &n, F, &n, &info, 1);
+        tl = fmin(tl, now_s() - t0);
+        if (info != 0) { fprintf(stderr, "dpotrf info %d\n", info); exit(1); }
+    }
+    for (i = 0; i < n; i += 1 + n / 37)              /* sampled |S^-1 L L^T S^-1 - A| */
+        for (j = 0; j <= i; j += 1 + n / 41) {
+            double d = 0;
+            for (k = 0; k <= j; k++) d += R[(size_t)i * (i + 1) / 2 + k] * R[(size_t)j * (j + 1) / 2 + k];
+            d = d / (s[i] * s[j]) - R0[(size_t)i * (i + 1) / 2 + j];
+            err = fmax(err, fabs(d) / (EPS * (n + 1.0)));
+        }
+    printf("| chol_packed %4dx%-4d   | dpotrf  | %10.0f | %10.0f | %5.2f | %5.2f GFLOP/s, max err %-7.2f    "
+           "| %5.2f GFLOP/s                      |\n", n, n, tm * 1e6, tl * 1e6, tm / tl,
+           flops / tm * 1e-9, err, flops / tl * 1e-9);
+    free(R0); free(R); free(F0); free(F); free(s); free(buf);
+}
+#endif
+
 /* File the dynamic loader took symbol f from. */
 static const char *lib_of(void (*f)(void))
 {
@@ -555,5 +615,11 @@ int main(void)
     bench_svd(3000, 4, &rng);
     bench_chol(10, &rng);
     bench_qr(10, &rng);
+#ifdef BENCH_HAVE_CHOL_PACKED
+    /* the reduced camera systems of Ladybug-49 (441), ~110 and 400 BAL cameras */
+    bench_chol_packed(441, &rng);
+    bench_chol_packed(1000, &rng);
+    bench_chol_packed(3600, &rng);
+#endif
     return 0;
 }

@@ -34,6 +34,38 @@ mvg_status mvg_chol_solve(int n, int nrhs, const mvg_real *A, int lda,
  * MVG_EINVAL: K untouched. */
 mvg_status mvg_chol_upper(int n, const mvg_real *C, int ldc, mvg_real *K, int ldk);
 
+/* ---- packed rows, blocked (src/linalg/chol_packed.c) ----
+ * A symmetric n x n matrix as its lower triangle packed by rows: entry
+ * (i, j), j <= i, at R[i (i + 1) / 2 + j], n (n + 1) / 2 reals (half of
+ * the full storage; the bundle adjustment's reduced camera system).
+ * n >= MVG_CHOL_PACKED_BLOCK_MIN: right-looking blocked factorization in
+ * panels of MVG_CHOL_PACKED_NB columns with a scratch of
+ * mvg_chol_packed_scratch(n) reals (about NB n); below: the unblocked row
+ * algorithm, no scratch.  Both are plain C99. */
+#ifndef MVG_CHOL_PACKED_NB
+#define MVG_CHOL_PACKED_NB 64
+#endif
+#ifndef MVG_CHOL_PACKED_BLOCK_MIN
+#define MVG_CHOL_PACKED_BLOCK_MIN 384
+#endif
+/* Scratch reals for size n (0 for n < MVG_CHOL_PACKED_BLOCK_MIN). */
+size_t mvg_chol_packed_scratch(int n);
+/* Arena bytes of mvg_chol_packed_factor (0 also when none are needed;
+ * 0 for n < 0). */
+size_t mvg_chol_packed_workspace(int n);
+/* In place: R (packed rows) <- L with L L^T = S R S, S = diag(scale).
+ * scale non-NULL (n reals, out): Jacobi scaling s_i = a_ii^-1/2 first, and
+ * a pivot <= n MVG_EPS (relative to the unit diagonal) fails; scale NULL:
+ * S = I and the pivot test is chol.h's, n MVG_EPS max_i a_ii.  A NaN/Inf
+ * entry fails a later pivot.  MVG_OK; MVG_ENOTPD (R destroyed);
+ * MVG_EINVAL (n < 0, NULL R or scratch; R untouched); MVG_ENOMEM (arena
+ * too small; R untouched).  _work: the scratch given directly (NULL when
+ * mvg_chol_packed_scratch(n) == 0). */
+mvg_status mvg_chol_packed_factor(int n, mvg_real *R, mvg_real *scale, mvg_arena *ws);
+mvg_status mvg_chol_packed_factor_work(int n, mvg_real *R, mvg_real *scale, mvg_real *work);
+/* b (n) <- A^-1 b with L and scale (or NULL) from mvg_chol_packed_factor. */
+void mvg_chol_packed_solve(int n, const mvg_real *L, const mvg_real *scale, mvg_real *b);
+
 #ifdef __cplusplus
 }
 #endif

@@ -4,6 +4,7 @@
  * (Hartley §4.4), dense reduced-system solve. */
 #include <string.h>
 #include "mvg/ba.h"
+#include "mvg/chol.h"
 #include "ba_internal.h"
 
 /* ------------------------------------------------------------ options */
@@ -203,6 +204,8 @@ typedef struct ba_work {
     const int *pt_ptr, *pt_obs; /* observations grouped by point (CSR): the
                                 problem's, or built in the arena            */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
+    mvg_real *cw;            /* dense: the blocked Cholesky's panel scratch
+                                (mvg_chol_packed_scratch(nr), 0 when small) */
 } ba_work;
 
 /* Packed lower triangle of an n x n block. */
@@ -217,12 +220,12 @@ static int ba_stored(const mvg_ba_options *o)
 
 /* The arrays of ba_work in allocation order: where each pointer is and
  * its element size; ba_counts gives the element counts in the same order. */
-#define BA_NREQ 20
+#define BA_NREQ 21
 #define BA_W(f) (unsigned short)offsetof(ba_work, f)
 static const unsigned short ba_req_off[BA_NREQ] = {
     BA_W(xc), BA_W(xt), BA_W(delta), BA_W(e), BA_W(Js), BA_W(Jc), BA_W(Jp), BA_W(T),
     BA_W(rhs), BA_W(R), BA_W(scale), BA_W(Ws), BA_W(Ys), BA_W(dA), BA_W(Vp), BA_W(cp),
-    BA_W(cq), BA_W(pt_ptr), BA_W(pt_obs), BA_W(fr)
+    BA_W(cq), BA_W(pt_ptr), BA_W(pt_obs), BA_W(fr), BA_W(cw)
 };
 #undef BA_W
 static const unsigned char ba_req_elem[BA_NREQ] = {
@@ -230,7 +233,7 @@ static const unsigned char ba_req_elem[BA_NREQ] = {
     sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
     sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
     sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
-    sizeof(mvg_real), sizeof(int), sizeof(int), 1
+    sizeof(mvg_real), sizeof(int), sizeof(int), 1, sizeof(mvg_real)
 };
 
 static void ba_counts(const mvg__ba_dims *d, const mvg_ba_options *o, size_t *q)
@@ -260,6 +263,7 @@ static void ba_counts(const mvg__ba_dims *d, const mvg_ba_options *o, size_t *q)
     q[17] = d->hg ? 0 : mvg_size_add(P, 1);
     q[18] = d->hg ? 0 : N;
     q[19] = d->nt;
+    q[20] = dense ? mvg_chol_packed_scratch(d->nr) : 0;
 }
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
@@ -602,71 +606,20 @@ static int ba_cam_fixed(const ba_ctx *c, int j)
 /* Dense solve of the reduced system (the packed lower triangle R, row i
  * at i (i + 1) / 2) with Jacobi scaling, so that the Cholesky pivot test is
  * relative to a unit diagonal whatever the parameter scales (focal lengths
- * vs distortion).  Cholesky by rows (Golub & Van Loan Alg. 4.2.1 in row
- * order: l_ij = (a_ij - sum_k<j l_ik l_jk) / l_jj, the same sums in the same
- * order as mvg_chol_factor, pivot threshold n MVG_EPS as chol.h gives for a
- * unit diagonal); the packed rows halve the storage of the largest block of
- * the workspace.  A non-finite entry fails a later pivot: MVG_ENOTPD.  The
- * solution replaces rhs.  Rows of fixed coordinates (whole fixed cameras,
- * fixed_params) are unit rows with a zero right-hand side; they are
- * squeezed out first, in place (each entry moves to a packed index no
- * larger than its own), so the factorization costs m^3/6 for the m free
- * coordinates rather than nr^3/6 - an incremental reconstruction that
- * holds most cameras fixed pays for the free ones only.  The arithmetic on
- * the free rows is the same either way (the unit rows only add zeros), but
- * the pivot threshold is m MVG_EPS. */
-/* Jacobi-scale (s = diag^-1/2) and factor the packed n x n lower triangle
- * R in place, R <- L with L L^T = S R S (row Cholesky as above, pivot
- * threshold n MVG_EPS).  MVG_OK or MVG_ENOTPD. */
-static mvg_status ba_pchol(int n, mvg_real *R, mvg_real *s)
-{
-    mvg_real tol = (mvg_real)n * MVG_EPS;
-    int i, j, k;
-    for (i = 0; i < n; i++) {
-        mvg_real dii = R[(size_t)i * (i + 1) / 2 + i];
-        if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
-        s[i] = 1 / MVG_M(sqrt)(dii);
-    }
-    for (i = 0; i < n; i++) {
-        mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        for (j = 0; j <= i; j++) Ri[j] *= s[i] * s[j];
-    }
-    for (i = 0; i < n; i++) {                       /* R <- L, row by row */
-        mvg_real *Ri = R + (size_t)i * (i + 1) / 2, t;
-        for (j = 0; j < i; j++) {
-            const mvg_real *Rj = R + (size_t)j * (j + 1) / 2;
-            t = Ri[j];
-            for (k = 0; k < j; k++) t -= Ri[k] * Rj[k];
-            Ri[j] = t / Rj[j];
-        }
-        t = Ri[i];
-        for (k = 0; k < i; k++) t -= Ri[k] * Ri[k];
-        if (!(t > tol)) return MVG_ENOTPD;
-        Ri[i] = MVG_M(sqrt)(t);
-    }
-    return MVG_OK;
-}
-
-/* b <- R^-1 b with R, s from ba_pchol. */
-static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
-{
-    int i, k;
-    for (i = 0; i < n; i++) {                       /* L y = S b */
-        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        mvg_real t = b[i] * s[i];
-        for (k = 0; k < i; k++) t -= Ri[k] * b[k];
-        b[i] = t / Ri[i];
-    }
-    for (i = n - 1; i >= 0; i--) {                  /* L^T x = y */
-        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        b[i] /= Ri[i];
-        for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
-    }
-    for (i = 0; i < n; i++) b[i] *= s[i];
-}
-
+ * vs distortion): mvg_chol_packed_factor (src/linalg/chol_packed.c, blocked
+ * for the cache from MVG_CHOL_PACKED_BLOCK_MIN free coordinates on, pivot
+ * threshold m MVG_EPS).  The packed rows halve the storage of the largest
+ * block of the workspace.  A non-finite entry fails a later pivot:
+ * MVG_ENOTPD.  The solution replaces rhs.  Rows of fixed coordinates
+ * (whole fixed cameras, fixed_params) are unit rows with a zero
+ * right-hand side; they are squeezed out first, in place (each entry
+ * moves to a packed index no larger than its own), so the factorization
+ * costs m^3/6 for the m free coordinates rather than nr^3/6 - an
+ * incremental reconstruction that holds most cameras fixed pays for the
+ * free ones only. */
 /* The reduced matrix (packed, in w.R) with the fixed coordinates squeezed
- * out, factored in place (ba_pchol); *m: the free coordinates. */
+ * out, factored in place (mvg_chol_packed_factor); *m: the free
+ * coordinates. */
 static mvg_status ba_dense_factor(ba_ctx *c, int *m)
 {
     int n = c->d.nr, i, j, ic, jc;
@@ -681,7 +634,7 @@ static mvg_status ba_dense_factor(ba_ctx *c, int *m)
         ic++;
     }
     *m = ic;
-    return ic ? ba_pchol(ic, R, c->w.scale) : MVG_OK;
+    return ic ? mvg_chol_packed_factor_work(ic, R, c->w.scale, c->w.cw) : MVG_OK;
 }
 
 /* w.rhs := M^-1 w.rhs with the factor of ba_dense_factor (0 on the fixed
@@ -693,7 +646,7 @@ static void ba_dense_back(ba_ctx *c, int m)
     const unsigned char *fr = c->w.fr;
     for (i = 0, ic = 0; i < n; i++)
         if (fr[i]) b[ic++] = b[i];
-    if (m) ba_psolve(m, c->w.R, c->w.scale, b);
+    if (m) mvg_chol_packed_solve(m, c->w.R, c->w.scale, b);
     for (i = n - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
 }
 
@@ -1134,8 +1087,8 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
     }
     if (!c->full)
         for (i = 0; i < d->nb; i++)
-            if (ba_pchol(mvg__ba_bsize(d, i), ba_cg_block(c, i),
-                         w->scale + mvg__ba_boff(d, i)) != MVG_OK)
+            if (mvg_chol_packed_factor_work(mvg__ba_bsize(d, i), ba_cg_block(c, i),
+                                            w->scale + mvg__ba_boff(d, i), NULL) != MVG_OK)
                 return MVG_OK;
     *ok = 1;
     return MVG_OK;
@@ -1189,7 +1142,7 @@ static void ba_cg_precond(const ba_ctx *c, const mvg_real *r, mvg_real *z)
     memcpy(z, r, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {
         int o = mvg__ba_boff(d, i);
-        ba_psolve(mvg__ba_bsize(d, i), ba_cg_block(c, i), c->w.scale + o, z + o);
+        mvg_chol_packed_solve(mvg__ba_bsize(d, i), ba_cg_block(c, i), c->w.scale + o, z + o);
     }
 }
 

@@ -1,0 +1,220 @@
+/* src/linalg/chol_packed.c - Cholesky L L^T of a symmetric positive definite
+ * matrix stored as its packed lower triangle by rows (row i: entries
+ * (i, 0..i) at i (i + 1) / 2), blocked for the cache: the reduced camera
+ * system of the bundle adjustment (Hartley §4.4) at the machine's speed.
+ *
+ * Right-looking blocked Cholesky (Golub & Van Loan Alg. 4.2.4 in block
+ * form): for each panel of NB columns K..K+kb-1,
+ *   1. L11 L11^T = A11          (row Cholesky of the diagonal block),
+ *   2. L21 = A21 L11^-T         (the panel below it),
+ *   3. A22 <- A22 - L21 L21^T   (the trailing lower triangle: ~all flops).
+ * L21 is copied, transposed, into the scratch in groups of MR rows
+ * (group g holds rows 4g..4g+3 of L21 as kb x MR, row-major), so that step 2
+ * is axpy's over a group and step 3 a 4 x 4 outer-product kernel over two
+ * contiguous kb x 4 slices: plain C that the compiler's SLP vectoriser
+ * turns into vector code (no reductions, which C's floating-point rules
+ * keep scalar).  Small systems (n < MVG_CHOL_PACKED_BLOCK_MIN) take the
+ * unblocked row algorithm and no scratch at all, so embedded programs pay
+ * nothing for the blocked path. */
+#include "mvg/chol.h"
+#include "linalg_priv.h"
+
+#define NB MVG_CHOL_PACKED_NB
+#define MR 4
+
+static size_t ptri(size_t i) { return i * (i + 1) / 2; }
+
+size_t mvg_chol_packed_scratch(int n)
+{
+    size_t groups;
+    if (n < MVG_CHOL_PACKED_BLOCK_MIN) return 0;
+    groups = ((size_t)n + MR - 1) / MR;
+    return mvg_size_mul(groups, (size_t)NB * MR);
+}
+
+size_t mvg_chol_packed_workspace(int n)
+{
+    size_t r = n < 0 ? 0 : mvg_chol_packed_scratch(n);
+    return r ? mvg_ws_reals(r) : 0;
+}
+
+/* Jacobi scaling s_i = 1 / sqrt(a_ii), R <- S R S.  0 if a diagonal entry
+ * is not positive and finite. */
+static int packed_scale(int n, mvg_real *R, mvg_real *s)
+{
+    int i, j;
+    for (i = 0; i < n; i++) {
+        mvg_real dii = R[ptri((size_t)i) + (size_t)i];
+        if (!(dii > 0) || !isfinite(dii)) return 0;
+        s[i] = 1 / MVG_M(sqrt)(dii);
+    }
+    for (i = 0; i < n; i++) {
+        mvg_real *Ri = R + ptri((size_t)i), si = s[i];
+        for (j = 0; j <= i; j++) Ri[j] *= si * s[j];
+    }
+    return 1;
+}
+
+/* Unblocked row Cholesky of rows r0..r1-1 restricted to columns c0..: for
+ * each row i, l_ij = (a_ij - sum_{c0<=k<j} l_ik l_jk) / l_jj for c0 <= j <
+ * min(i, c1), and for i < c1 also the pivot.  Rows < c1 of the columns
+ * c0..c1-1 must already be final when a row >= c1 is processed. */
+static mvg_status rows_factor(mvg_real *R, int r0, int r1, int c0, int c1, mvg_real tol)
+{
+    int i, j, k;
+    for (i = r0; i < r1; i++) {
+        mvg_real *Ri = R + ptri((size_t)i), t;
+        int je = i < c1 ? i : c1;
+        for (j = c0; j < je; j++) {
+            const mvg_real *Rj = R + ptri((size_t)j);
+            t = Ri[j];
+            for (k = c0; k < j; k++) t -= Ri[k] * Rj[k];
+            Ri[j] = t / Rj[j];
+        }
+        if (i < c1) {
+            t = Ri[i];
+            for (k = c0; k < i; k++) t -= Ri[k] * Ri[k];
+            if (!(t > tol)) return MVG_ENOTPD;       /* also NaN */
+            Ri[i] = MVG_M(sqrt)(t);
+        }
+    }
+    return MVG_OK;
+}
+
+/* acc (4 x 4, row-major) = sum_k a[k][0..3] (x) b[k][0..3], a and b two
+ * kb x 4 slices of the packed panel: 16 independent accumulators, 8 loads
+ * per 16 multiply-adds. */
+static void kernel_4x4(int kb, const mvg_real *restrict a, const mvg_real *restrict b,
+                       mvg_real acc[MR * MR])
+{
+    mvg_real c00 = 0, c01 = 0, c02 = 0, c03 = 0, c10 = 0, c11 = 0, c12 = 0, c13 = 0;
+    mvg_real c20 = 0, c21 = 0, c22 = 0, c23 = 0, c30 = 0, c31 = 0, c32 = 0, c33 = 0;
+    int k;
+    for (k = 0; k < kb; k++, a += MR, b += MR) {
+        mvg_real a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+        mvg_real b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
+        c00 += a0 * b0; c01 += a0 * b1; c02 += a0 * b2; c03 += a0 * b3;
+        c10 += a1 * b0; c11 += a1 * b1; c12 += a1 * b2; c13 += a1 * b3;
+        c20 += a2 * b0; c21 += a2 * b1; c22 += a2 * b2; c23 += a2 * b3;
+        c30 += a3 * b0; c31 += a3 * b1; c32 += a3 * b2; c33 += a3 * b3;
+    }
+    acc[0] = c00; acc[1] = c01; acc[2] = c02; acc[3] = c03;
+    acc[4] = c10; acc[5] = c11; acc[6] = c12; acc[7] = c13;
+    acc[8] = c20; acc[9] = c21; acc[10] = c22; acc[11] = c23;
+    acc[12] = c30; acc[13] = c31; acc[14] = c32; acc[15] = c33;
+}
+
+/* One panel K..K+kb-1 of the blocked factorization (steps 2 and 3; step 1
+ * done): rows K+kb..n-1. */
+static void panel_update(int n, mvg_real *R, int K, int kb, mvg_real *W)
+{
+    int r0 = K + kb, m = n - r0, ng = (m + MR - 1) / MR, g, h, k, l, q;
+    size_t gs = (size_t)kb * MR;                     /* one group's reals */
+    /* pack A21^T by groups: W_g[k][q] = a(r0 + MR g + q, K + k), 0 past n */
+    for (g = 0; g < ng; g++) {
+        mvg_real *Wg = W + (size_t)g * gs;
+        for (q = 0; q < MR; q++) {
+            int i = r0 + MR * g + q;
+            const mvg_real *Ri = i < n ? R + ptri((size_t)i) + K : NULL;
+            for (k = 0; k < kb; k++) Wg[(size_t)k * MR + q] = Ri ? Ri[k] : 0;
+        }
+    }
+    /* L21 = A21 L11^-T: forward substitution along k, four rows at once */
+    for (g = 0; g < ng; g++) {
+        mvg_real *Wg = W + (size_t)g * gs;
+        for (k = 0; k < kb; k++) {
+            const mvg_real *Lk = R + ptri((size_t)(K + k)) + K;
+            mvg_real *wk = Wg + (size_t)k * MR, inv = 1 / Lk[k];
+            for (l = 0; l < k; l++) {
+                const mvg_real *wl = Wg + (size_t)l * MR;
+                mvg_real f = Lk[l];
+                for (q = 0; q < MR; q++) wk[q] -= f * wl[q];
+            }
+            for (q = 0; q < MR; q++) wk[q] *= inv;
+        }
+        for (q = 0; q < MR; q++) {                   /* back into R */
+            int i = r0 + MR * g + q;
+            mvg_real *Ri;
+            if (i >= n) break;
+            Ri = R + ptri((size_t)i) + K;
+            for (k = 0; k < kb; k++) Ri[k] = Wg[(size_t)k * MR + q];
+        }
+    }
+    /* A22 -= L21 L21^T, lower triangle, 4 x 4 blocks */
+    for (g = 0; g < ng; g++) {
+        const mvg_real *Wg = W + (size_t)g * gs;
+        for (h = 0; h <= g; h++) {
+            mvg_real acc[MR * MR];
+            int r, j0 = r0 + MR * h;
+            kernel_4x4(kb, Wg, W + (size_t)h * gs, acc);
+            for (r = 0; r < MR; r++) {
+                int i = r0 + MR * g + r, qe;
+                mvg_real *Ri;
+                if (i >= n) break;
+                Ri = R + ptri((size_t)i) + j0;
+                qe = h < g ? MR : r + 1;             /* j <= i on the diagonal */
+                for (q = 0; q < qe; q++) Ri[q] -= acc[r * MR + q];
+            }
+        }
+    }
+}
+
+mvg_status mvg_chol_packed_factor_work(int n, mvg_real *R, mvg_real *scale, mvg_real *work)
+{
+    mvg_real tol, mx = 0;
+    int K, i;
+    if (n < 0 || (n > 0 && !R) || (mvg_chol_packed_scratch(n) > 0 && !work)) return MVG_EINVAL;
+    if (scale) {
+        if (!packed_scale(n, R, scale)) return MVG_ENOTPD;
+        tol = (mvg_real)n * MVG_EPS;                 /* unit diagonal */
+    } else {
+        for (i = 0; i < n; i++)
+            if (R[ptri((size_t)i) + (size_t)i] > mx) mx = R[ptri((size_t)i) + (size_t)i];
+        tol = (mvg_real)n * MVG_EPS * mx;
+    }
+    if (mvg_chol_packed_scratch(n) == 0) return rows_factor(R, 0, n, 0, n, tol);
+    for (K = 0; K < n; K += NB) {
+        int kb = n - K < NB ? n - K : NB;
+        mvg_status st = rows_factor(R, K, K + kb, K, K + kb, tol);
+        if (st != MVG_OK) return st;
+        if (K + kb < n) panel_update(n, R, K, kb, work);
+    }
+    return MVG_OK;
+}
+
+mvg_status mvg_chol_packed_factor(int n, mvg_real *R, mvg_real *scale, mvg_arena *ws)
+{
+    size_t need = mvg_chol_packed_scratch(n), mark;
+    mvg_real *W = NULL;
+    mvg_status st;
+    if (n < 0 || (n > 0 && !R) || (need > 0 && !ws)) return MVG_EINVAL;
+    if (need) {
+        mark = mvg_arena_mark(ws);
+        W = mvg_arena_reals(ws, need);
+        if (!W) return MVG_ENOMEM;
+        st = mvg_chol_packed_factor_work(n, R, scale, W);
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    return mvg_chol_packed_factor_work(n, R, scale, NULL);
+}
+
+void mvg_chol_packed_solve(int n, const mvg_real *L, const mvg_real *scale, mvg_real *b)
+{
+    int i, k;
+    if (n <= 0 || !L || !b) return;
+    for (i = 0; i < n; i++) {                        /* L y = S b */
+        const mvg_real *Li = L + ptri((size_t)i);
+        mvg_real t = scale ? b[i] * scale[i] : b[i];
+        for (k = 0; k < i; k++) t -= Li[k] * b[k];
+        b[i] = t / Li[i];
+    }
+    for (i = n - 1; i >= 0; i--) {                   /* L^T x = y */
+        const mvg_real *Li = L + ptri((size_t)i);
+        mvg_real bi = b[i] / Li[i];
+        b[i] = bi;
+        for (k = 0; k < i; k++) b[k] -= Li[k] * bi;
+    }
+    if (scale)
+        for (i = 0; i < n; i++) b[i] *= scale[i];
+}

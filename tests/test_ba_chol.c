@@ -1,0 +1,164 @@
+/* tests/test_ba_chol.c - the packed-rows Cholesky of the bundle
+ * adjustment's reduced system (mvg_chol_packed_*, src/linalg/chol_packed.c):
+ * L L^T = S A S on both sides of the blocking threshold and across panel
+ * edges, solves, the pivot test, arena one byte short, invalid input. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include "testutil.h"
+#include "mvg/chol.h"
+
+static size_t pk(int i, int j) { return (size_t)i * (size_t)(i + 1) / 2 + (size_t)j; }
+
+/* A = S (G G^T / n + I) S, S = I or (spread) with entries over 1e-4 ..
+ * 1e4 (the scales of a camera system: focal length vs distortion), packed
+ * rows. */
+static void spd_packed(int n, uint64_t seed, int spread, mvg_real *A)
+{
+    mvg_real *G = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)n * (size_t)(n ? n : 1));
+    mvg_real *sc = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n ? n : 1));
+    mvg_rng r;
+    int i, j, k;
+    assert_non_null(G);
+    assert_non_null(sc);
+    mvg_rng_seed(&r, seed);
+    tu_rand_mat(&r, n, n, G, n);
+    for (i = 0; i < n; i++) sc[i] = spread ? (mvg_real)pow(10.0, (double)(i % 9) - 4) : 1;
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++) {
+            double t = 0;
+            for (k = 0; k < n; k++) t += (double)G[(size_t)i * n + k] * (double)G[(size_t)j * n + k];
+            t = t / n + (i == j ? 1.0 : 0.0);
+            A[pk(i, j)] = (mvg_real)(t * (double)sc[i] * (double)sc[j]);
+        }
+    free(G);
+    free(sc);
+}
+
+/* max |(S^-1 L L^T S^-1 - A)_ij| / sqrt(a_ii a_jj) */
+static double resid(int n, const mvg_real *A, const mvg_real *L, const mvg_real *s)
+{
+    double worst = 0;
+    int i, j, k;
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++) {
+            double t = 0;
+            for (k = 0; k <= j; k++) t += (double)L[pk(i, k)] * (double)L[pk(j, k)];
+            if (s) t /= (double)s[i] * (double)s[j];
+            t = fabs(t - (double)A[pk(i, j)]) / sqrt((double)A[pk(i, i)] * (double)A[pk(j, j)]);
+            if (t > worst) worst = t;
+        }
+    return worst;
+}
+
+static void test_packed_factor_solve(void **state)
+{
+    static const int sizes[] = {0, 1, 2, 7, 63, MVG_CHOL_PACKED_BLOCK_MIN - 1,
+                                MVG_CHOL_PACKED_BLOCK_MIN, MVG_CHOL_PACKED_BLOCK_MIN + 3,
+                                MVG_CHOL_PACKED_BLOCK_MIN + MVG_CHOL_PACKED_NB + 1};
+    size_t t;
+    (void)state;
+    for (t = 0; t < sizeof sizes / sizeof sizes[0]; t++) {
+        int n = sizes[t], i, k, sc;
+        size_t np = pk(n, 0), need = mvg_chol_packed_workspace(n);
+        mvg_real *A = (mvg_real *)malloc(sizeof(mvg_real) * (np + 1));
+        mvg_real *L = (mvg_real *)malloc(sizeof(mvg_real) * (np + 1));
+        mvg_real *s = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n + 1));
+        mvg_real *x = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n + 1));
+        mvg_real *b = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n + 1));
+        assert_true(A && L && s && x && b);
+        assert_int_equal(need > 0, n >= MVG_CHOL_PACKED_BLOCK_MIN);
+        for (sc = 0; sc < 2; sc++) {
+            tu_arena ta;
+            double err = 0;
+            spd_packed(n, 7 + (uint64_t)n, sc, A);
+            memcpy(L, A, sizeof(mvg_real) * np);
+            tu_arena_open(&ta, need);
+            assert_ok(mvg_chol_packed_factor(n, L, sc ? s : NULL, &ta.a));
+            tu_arena_close(&ta, 0);
+            /* scaled (the spread matrix): relative to the diagonal,
+             * the error is that of the unit-diagonal matrix */
+            assert_le(resid(n, A, L, sc ? s : NULL), TOL(50 * (n + 1)));
+            for (i = 0; i < n; i++) x[i] = (mvg_real)sin(1.0 + i) / MVG_M(sqrt)(A[pk(i, i)]);
+            for (i = 0; i < n; i++) {                 /* b = A x */
+                double u = 0;
+                for (k = 0; k < n; k++)
+                    u += (double)A[i >= k ? pk(i, k) : pk(k, i)] * (double)x[k];
+                b[i] = (mvg_real)u;
+            }
+            if (!sc) continue;
+            mvg_chol_packed_solve(n, L, s, b);
+            for (i = 0; i < n; i++) {                 /* in units of 1/sqrt(a_ii) */
+                double e = fabs((double)b[i] - (double)x[i]) * sqrt((double)A[pk(i, i)]);
+                if (e > err) err = e;
+            }
+            assert_le(err, MVG_EPS > 1e-10 ? 2e-2 : 1e-8);
+        }
+        free(A); free(L); free(s); free(x); free(b);
+    }
+}
+
+/* Indefinite (a negative pivot after the first panel), a NaN entry, a
+ * non-positive diagonal: MVG_ENOTPD.  Arena one byte short: MVG_ENOMEM with
+ * R untouched.  Invalid arguments: MVG_EINVAL, R untouched. */
+static void test_packed_failures(void **state)
+{
+    int n = MVG_CHOL_PACKED_BLOCK_MIN + 10;
+    size_t np = pk(n, 0), need = mvg_chol_packed_workspace(n);
+    mvg_real *A = (mvg_real *)malloc(sizeof(mvg_real) * np);
+    mvg_real *L = (mvg_real *)malloc(sizeof(mvg_real) * np);
+    mvg_real s[MVG_CHOL_PACKED_BLOCK_MIN + 10];
+    mvg_real *W = (mvg_real *)malloc(need);
+    tu_arena ta;
+    (void)state;
+    assert_true(A && L && W);
+    spd_packed(n, 3, 1, A);
+    memcpy(L, A, sizeof(mvg_real) * np);
+    L[pk(n - 5, n - 7)] = L[pk(n - 5, n - 5)] * 100;   /* no longer definite */
+    L[pk(n - 7, n - 5)] = 0;
+    assert_status(mvg_chol_packed_factor_work(n, L, s, W), MVG_ENOTPD);
+    memcpy(L, A, sizeof(mvg_real) * np);
+    L[pk(100, 3)] = NAN;
+    tu_arena_open(&ta, need);
+    assert_status(mvg_chol_packed_factor(n, L, s, &ta.a), MVG_ENOTPD);
+    tu_arena_close(&ta, 0);
+    memcpy(L, A, sizeof(mvg_real) * np);
+    L[pk(9, 9)] = 0;
+    assert_status(mvg_chol_packed_factor(3, L, s, NULL), MVG_OK);   /* small: no arena */
+    memcpy(L, A, sizeof(mvg_real) * np);
+    L[pk(9, 9)] = -1;
+    tu_arena_open(&ta, need);
+    assert_status(mvg_chol_packed_factor(n, L, s, &ta.a), MVG_ENOTPD);
+    tu_arena_close(&ta, 0);
+    memcpy(L, A, sizeof(mvg_real) * np);             /* the exact use, then one byte less */
+    tu_arena_open(&ta, need);
+    assert_ok(mvg_chol_packed_factor(n, L, s, &ta.a));
+    need = mvg_arena_high_water(&ta.a);
+    tu_arena_close(&ta, 0);
+    memcpy(L, A, sizeof(mvg_real) * np);
+    tu_arena_open(&ta, need - 1);
+    assert_status(mvg_chol_packed_factor(n, L, s, &ta.a), MVG_ENOMEM);
+    tu_arena_close(&ta, 0);
+    assert_memory_equal(L, A, sizeof(mvg_real) * np);
+    assert_status(mvg_chol_packed_factor(-1, L, s, NULL), MVG_EINVAL);
+    assert_status(mvg_chol_packed_factor(n, NULL, s, NULL), MVG_EINVAL);
+    assert_status(mvg_chol_packed_factor(n, L, s, NULL), MVG_EINVAL);
+    assert_status(mvg_chol_packed_factor_work(n, L, s, NULL), MVG_EINVAL);
+    assert_memory_equal(L, A, sizeof(mvg_real) * np);
+    assert_int_equal(mvg_chol_packed_workspace(-1), 0);
+    assert_int_equal(mvg_chol_packed_workspace(10), 0);
+    free(A);
+    free(L);
+    free(W);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_packed_factor_solve),
+        cmocka_unit_test(test_packed_failures),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
