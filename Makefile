@@ -28,7 +28,9 @@ WARN := -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion \
 ifeq ($(WERROR),1)
 WARN += -Werror
 endif
-CSTD := -std=c99
+# ISO C99 and no contraction of a*b + c into a fused multiply-add: the same
+# answer to the last bit on every target (README; mk/ident.mk checks it).
+CSTD := -std=c99 -ffp-contract=off
 CPPFLAGS += -Iinclude
 ifeq ($(REAL),float)
 CPPFLAGS += -DMVG_REAL_FLOAT

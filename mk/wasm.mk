@@ -6,7 +6,7 @@ WASM_EMCC := NODE_PATH=/usr/share/nodejs emcc
 WASM_OUT := wasm/build
 WASM_LIB_SRC := $(foreach l,core linalg opt geom recon,$(sort $(wildcard src/$(l)/*.c))) src/io/tracks.c
 WASM_EXPORTS := _mvg_wasm_reconstruct,_mvg_wasm_synth,_mvg_wasm_parse,_mvg_wasm_error,_mvg_wasm_status_name,_mvg_wasm_warning_text,_mvg_wasm_free,_mvg_wasm_malloc,_mvg_wasm_heap_used,_malloc,_free
-WASM_FLAGS := -std=c99 -O3 -Wall -Wextra -Werror -Iinclude \
+WASM_FLAGS := -std=c99 -ffp-contract=off -O3 -Wall -Wextra -Werror -Iinclude \
    -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker,node \
    -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sFILESYSTEM=1 \
    -sEXPORTED_FUNCTIONS=$(WASM_EXPORTS) \
