@@ -15,9 +15,8 @@
  * same draws), so a scene here is `bench_robust --seed S --runs 1
  * --fractions F` there.
  *
- * Tests that fail because the library does not (yet) do what recon.h
- * promises are built only with -DMVG_TEST_KNOWN_FAILING (see the list at
- * the bottom); each says what it expects. */
+ * Each test says what it expects from recon.h; those at the bottom of the
+ * list failed on main 8afdc77 and were fixed in the library since. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -463,15 +462,12 @@ static void test_outliers_recovered(void **state)
     outliers_cases(MVG_RECON_METHOD_HARTLEY, CASES1, (int)(sizeof CASES1 / sizeof *CASES1), 0);
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 static void test_outliers_recovered_known_failing(void **state)
 {
     (void)state;
     outliers_cases(MVG_RECON_METHOD_HARTLEY, CASES1, (int)(sizeof CASES1 / sizeof *CASES1), 1);
 }
-#endif
 
-#ifdef MVG_TEST_KNOWN_FAILING
 /* The noise estimate and the automatic threshold (recon.h: noise_px "robust
  * estimate of the image noise sigma"; the threshold "automatic, 3.5 times
  * the robust noise estimate", raised only by the final re-test).  A
@@ -512,7 +508,6 @@ static void test_noise_estimate(void **state)
     }
     assert_int_equal(bad, 0);
 }
-#endif
 
 /* --------------------------- 2. noise-free, 30% mismatches: exact */
 
@@ -576,13 +571,11 @@ static void test_exact_30(void **state)
     exact_cases(MVG_RECON_METHOD_HARTLEY, 0);
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 static void test_exact_30_known_failing(void **state)
 {
     (void)state;
     exact_cases(MVG_RECON_METHOD_HARTLEY, 1);
 }
-#endif
 
 /* ------------------------------------------- hand-made geometries */
 
@@ -657,7 +650,6 @@ static void rand_ball(mvg_rng *rng, double r, double X[3])
 #define H_VIEWS 10
 #define H_POINTS 50
 
-#ifdef MVG_TEST_KNOWN_FAILING  /* used by the known-failing tests only */
 /* a camera panning on a tripod: every centre at the origin, random
  * rotations up to 0.3 rad, 50 points in the ball of radius 1 about
  * (0, 0, 4), sigma 0.5 px */
@@ -688,7 +680,6 @@ static mvg_tracks panning_scene(uint64_t seed)
     t.obs = HOBS;
     return t;
 }
-#endif
 
 /* a camera looking at the world origin from centre C, aim point jittered
  * by up to aim, rolled by `roll` about its principal ray: R, t = -R C */
@@ -724,7 +715,6 @@ static void look_at(const double C[3], mvg_rng *rng, double aim, double roll, do
     for (k = 0; k < 3; k++) t[k] = -(R[3 * k] * C[0] + R[3 * k + 1] * C[1] + R[3 * k + 2] * C[2]);
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 /* a planar scene: 50 points on the plane z = 0 (the unit disc), cameras
  * moving generally (random directions at 2.5 +- 0.25 from the origin,
  * never within 30 degrees of the plane, random rolls), sigma 0.5 px */
@@ -759,7 +749,6 @@ static mvg_tracks planar_scene(uint64_t seed)
     t.obs = HOBS;
     return t;
 }
-#endif
 
 /* collinear camera centres: on the line y = 0, z = -3, x from -1.5 to
  * 1.5, each aimed at a jittered point near the origin and rolled at
@@ -790,7 +779,6 @@ static mvg_tracks collinear_scene(uint64_t seed)
     return t;
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 /* the degenerate geometry is refused and named, with the projective
  * report's reason */
 static void expect_degenerate(const mvg_tracks *t, int method, unsigned warn, unsigned degen,
@@ -814,11 +802,9 @@ static void expect_degenerate(const mvg_tracks *t, int method, unsigned warn, un
     assert_true(OUT.rep.warnings & warn);
     assert_true(OUT.rep.proj.degeneracy & degen);
 }
-#endif
 
 /* ------------------------------------------------------ 3. panning */
 
-#ifdef MVG_TEST_KNOWN_FAILING
 static void test_panning_hartley(void **state)
 {
     mvg_tracks t;
@@ -856,7 +842,6 @@ static void test_planar_factorization(void **state)
     expect_degenerate(&t, MVG_RECON_METHOD_FACTORIZATION, MVG_RECON_W_PLANAR,
                       MVG_RECON_DEGEN_PLANAR, "planar scene, seed 41");
 }
-#endif
 
 /* ------------------------------------------ 5. collinear centres */
 
@@ -878,13 +863,11 @@ static void test_collinear_hartley(void **state)
     collinear(MVG_RECON_METHOD_HARTLEY);
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 static void test_collinear_factorization(void **state)
 {
     (void)state;
     collinear(MVG_RECON_METHOD_FACTORIZATION);
 }
-#endif
 
 /* the general scenes are not named degenerate (the tests above are not
  * passed by a detector that names everything) */
@@ -1118,7 +1101,6 @@ static void test_not_robust_clean(void **state)
 }
 
 /* ------------------------------------ 8. the factorization route */
-#ifdef MVG_TEST_KNOWN_FAILING
 
 /* recon.h: on the factorization route "outliers were removed as missing
  * data and the sequential stage-1 reconstruction used instead of
@@ -1177,7 +1159,6 @@ static void test_factorization_bad_threshold(void **state)
     }
     tu_arena_close(&ta, 0);
 }
-#endif
 
 /* --------------------------------------------------- 9. workspace */
 
@@ -1273,8 +1254,7 @@ int main(void)
         cmocka_unit_test(test_not_robust_clean),
         cmocka_unit_test(test_workspace_hartley),
         cmocka_unit_test(test_workspace_factorization),
-#ifdef MVG_TEST_KNOWN_FAILING
-        /* library defects of main 8afdc77, each reported to the lead */
+        /* written against main 8afdc77, where these failed; fixed since */
         cmocka_unit_test(test_outliers_recovered_known_failing),
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_exact_30_known_failing),
@@ -1287,7 +1267,6 @@ int main(void)
         cmocka_unit_test(test_factorization_mismatches),
         cmocka_unit_test(test_factorization_exact_30),
         cmocka_unit_test(test_factorization_bad_threshold),
-#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/kanatani.h"
+#include "recon_internal.h"
 
 /* method FACTORIZATION: Kanatani's options from the pipeline's */
 static void rm_kan_options(const mvg_tracks *t, const mvg_reconstruct_options *o,
@@ -53,8 +54,19 @@ static mvg_status rm_kanatani(const mvg_tracks *t, const mvg_reconstruct_options
     if (kr.seq.degeneracy & MVG_RECON_DEGEN_PLANAR) r.warnings |= MVG_RECON_W_PLANAR;
     if (kr.seq.n_views_few_inliers > 0) r.warnings |= MVG_RECON_W_FEW_INLIERS;
     if (st == MVG_OK) {
+        mvg_euclidean e;
         r.n_outliers = res->n_outliers;
         if (r.n_outliers > 0) r.warnings |= MVG_RECON_W_OUTLIERS;
+        memset(&e, 0, sizeof e);
+        e.n_views = t->n_views;
+        e.n_points = t->n_tracks;
+        e.R = res->R;
+        e.t = res->t;
+        e.X = res->X;
+        e.view_ok = res->view_ok;
+        e.point_ok = res->point_ok;
+        r.centre_line_ratio = mvg__recon_centre_line_ratio(&e, ws);
+        if (r.centre_line_ratio < MVG_R(0.02)) r.warnings |= MVG_RECON_W_COLLINEAR;
     }
     if (t->n_views < 3) r.warnings |= MVG_RECON_W_FEW_VIEWS;
     if (kr.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;

@@ -789,12 +789,9 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     for (k = 0; k < c.nv; k++) r.n_views_ok += c.vok[k];
     for (k = 0; k < c.np; k++) r.n_points_ok += c.pok[k];
     if (o->robust) {
-        /* the residuals' sigma to the noise's: p of the 2 n_obs_used
-         * coordinates' degrees of freedom are fitted (11 per camera but
-         * the reference, 3 per point) */
-        mvg_real p = (mvg_real)(11 * (r.n_views_ok - 1) + 3 * r.n_points_ok);
-        mvg_real m = 2 * (mvg_real)r.n_obs_used;
-        r.noise_px = (m > p ? c.sigma / MVG_M(sqrt)(1 - p / m) : c.sigma) / T[0];
+        /* c.sigma is of the leverage-standardized residuals (recon_robust.c):
+         * the noise's, not the fitted residuals' */
+        r.noise_px = c.sigma / T[0];
         r.threshold_px = c.thr / T[0];
     }
 
