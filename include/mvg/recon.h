@@ -102,7 +102,7 @@ typedef struct mvg_recon_projective_options {
                                  Hartley §6 stage, as before)               */
     mvg_real inlier_threshold;/* px: an observation is an inlier when its
                                  reprojection error is at most this; 0
-                                 (default): automatic, 3.5 times the robust
+                                 (default): automatic, 5 times the robust
                                  noise estimate (noise_px in the report)     */
     uint64_t seed;            /* of the RANSAC samples (1)                     */
     int ransac_iter;          /* sample limit of each RANSAC (1000; >= 1)      */

@@ -7,7 +7,7 @@
  *
  * Thresholds.  Everything here is in the normalized image coordinates of
  * stage 1.  An observation is an inlier when its reprojection error is at
- * most thr = 3.5 sigma (a 2-D Gaussian keeps 99.78% of its mass there),
+ * most thr = 5 sigma (MVG__RECON_THR_MULT; see recon_internal.h),
  * sigma estimated from the residuals within the current threshold by
  * their median (a Rayleigh distribution's median is sigma sqrt(2 ln 2)),
  * iterated to its fixed point; a Sampson distance (a 1-D distance to the
