@@ -480,13 +480,14 @@ static void classify(int n, const mvg_real *x1, const mvg_real *x2, mvg_real sig
     tu_arena_close(&ta, 0);
 }
 
-static void scene_verdict(int kind, int n, double frac, mvg_pair_verdict want, int trials,
-                          uint64_t seed)
+/* Returns how many verdicts the parallax guard gave (GRIC preferred F). */
+static int scene_verdict(int kind, int n, double frac, mvg_pair_verdict want, int trials,
+                         uint64_t seed)
 {
     mvg_rng r;
     mvg_real x1[2 * NMAX], x2[2 * NMAX];
     mvg_pair_degeneracy_report rep;
-    int trial;
+    int trial, guard = 0;
     mvg_rng_seed(&r, seed);
     for (trial = 0; trial < trials; trial++) {
         mvg_real ang = mvg_rng_range(&r, MVG_R(0.05), MVG_R(0.4)), Ht[9], dev;
@@ -511,7 +512,9 @@ static void scene_verdict(int kind, int n, double frac, mvg_pair_verdict want, i
                         (double)rep.gric_h, rep.n_inliers_f, rep.n_inliers_h, rep.n_scored,
                         (double)rep.parallax, (double)rep.trace_gap, (double)rep.theta);
         assert_int_equal(rep.verdict, want);
+        guard += rep.by_parallax;
     }
+    return guard;
 }
 
 static void test_pair_rotation(void **state)
@@ -520,6 +523,9 @@ static void test_pair_rotation(void **state)
     scene_verdict(ROT, 100, 0, MVG_PAIR_HOMOGRAPHY_ROTATION, 10, 110);
     scene_verdict(ROT, 100, 0.3, MVG_PAIR_HOMOGRAPHY_ROTATION, 10, 111);
     scene_verdict(ROT, 150, 0.4, MVG_PAIR_HOMOGRAPHY_ROTATION, 10, 112);
+    /* pair-sized: 50 matches, 40% mismatches (GRIC alone misses about one
+     * in four here; the parallax guard does not) */
+    assert_true(scene_verdict(ROT, 50, 0.4, MVG_PAIR_HOMOGRAPHY_ROTATION, 30, 113) > 0);
 }
 
 static void test_pair_plane(void **state)
@@ -529,6 +535,8 @@ static void test_pair_plane(void **state)
     scene_verdict(PLANE, 100, 0.3, MVG_PAIR_HOMOGRAPHY_PLANE, 10, 121);
     scene_verdict(ELATION, 100, 0, MVG_PAIR_HOMOGRAPHY_PLANE, 10, 122);
     scene_verdict(ELATION, 150, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, 10, 123);
+    scene_verdict(ELATION, 50, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, 20, 124);
+    scene_verdict(PLANE, 50, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, 20, 125);
 }
 
 static void test_pair_general(void **state)
@@ -537,11 +545,13 @@ static void test_pair_general(void **state)
     scene_verdict(GENERAL, 100, 0, MVG_PAIR_GENERAL, 10, 130);
     scene_verdict(GENERAL, 100, 0.3, MVG_PAIR_GENERAL, 10, 131);
     scene_verdict(GENERAL, 150, 0.4, MVG_PAIR_GENERAL, 10, 132);
+    scene_verdict(GENERAL, 50, 0.4, MVG_PAIR_GENERAL, 20, 133);
+    assert_int_equal(scene_verdict(GENERAL, 100, 0, MVG_PAIR_GENERAL, 5, 134), 0);
 }
 
 /* Hartley Table 2 (15 views x 50 points, sigma 1 px): every one of the
- * 105 pairs has parallax and must come out GENERAL, clean and with 30%
- * mismatches in the second view. */
+ * 105 pairs has parallax and must come out GENERAL, clean and with 30% and
+ * 40% mismatches in the second view. */
 static void test_pair_table2(void **state)
 {
     enum { V = 15, M = 50 };
@@ -560,14 +570,14 @@ static void test_pair_table2(void **state)
     sc.R = R; sc.t = t; sc.C = NULL; sc.X = X; sc.obs = obs; sc.x_true = NULL;
     mvg_rng_seed(&r, 140);
     assert_ok(mvg_synth_generate(&so, &r, &sc));
-    for (pass = 0; pass < 2; pass++)
+    for (pass = 0; pass < 3; pass++)
         for (a = 0; a < V; a++)
             for (b = a + 1; b < V; b++) {
                 for (j = 0; j < M; j++) {
                     const mvg_obs *p = &obs[a * M + j], *q = &obs[b * M + j];
                     x1[2 * j] = p->x; x1[2 * j + 1] = p->y;
                     x2[2 * j] = q->x; x2[2 * j + 1] = q->y;
-                    if (pass == 1 && mvg_rng_uniform(&r) < 0.3) {
+                    if (pass > 0 && mvg_rng_uniform(&r) < (pass == 1 ? 0.3 : 0.4)) {
                         x2[2 * j] = mvg_rng_range(&r, 0, 1000);
                         x2[2 * j + 1] = mvg_rng_range(&r, 0, 800);
                     }

@@ -130,13 +130,20 @@ mvg_status mvg_gric_fh(const mvg_real F[9], const mvg_real H[9], int n, const mv
  * Outputs (each may be NULL but is_rotation): trace_gap = tr Hs - tr Hs^-1,
  * eig_dev as above, theta the rotation angle (radians) from the complex
  * pair (acos((tr Hs - 1) / 2), clamped, when all three are real).
- * Tolerances (documented in docs and tested): MVG_HOMOGRAPHY_ROTATION_TOL
- * = 0.01 (1-px noise on 100 matches gives eig_dev below 0.002; a plane
- * with |n.t| / d >= 0.03 exceeds it), MVG_HOMOGRAPHY_ELATION_TOL = 0.005.
+ * Tolerances (tested in tests/test_homography.c):
+ * MVG_HOMOGRAPHY_ROTATION_TOL = 0.01: homographies estimated from rotation
+ * scenes with 1-px noise (100 matches, 0.05-0.5 rad) have eig_dev below
+ * 0.004; plane-induced ones off the ambiguous set are O(|t| / d) (0.26 in
+ * the tests: about 19 in 20 exceed the tolerance).
+ * MVG_HOMOGRAPHY_ELATION_TOL = 0.02: noisy elations (50 matches, 1 px,
+ * 40% mismatches) reach 0.01 at most; pans of the Table-2 camera (a about
+ * 4) are at 0.08.  A camera with a diagonal field of view under about 25
+ * degrees (a > 8.4) panning without roll falls below 0.02 and is called
+ * an elation (not a rotation).
  * MVG_EINVAL: NULL, non-finite, tolerances < 0.  MVG_EDEGENERATE: H
  * singular (det Hs undefined). */
 #define MVG_HOMOGRAPHY_ROTATION_TOL MVG_R(0.01)
-#define MVG_HOMOGRAPHY_ELATION_TOL MVG_R(0.005)
+#define MVG_HOMOGRAPHY_ELATION_TOL MVG_R(0.02)
 mvg_status mvg_homography_is_rotation(const mvg_real H[9], int n, const mvg_real *x1,
                                       int ld1, const mvg_real *x2, int ld2, mvg_real tol,
                                       mvg_real elation_tol, int *is_rotation,
@@ -159,7 +166,10 @@ typedef struct mvg_pair_degeneracy_options {
                                GRIC; 1                                     */
     mvg_real rotation_tol;  /* eigenvalue test of mvg_homography_is_rotation;
                                MVG_HOMOGRAPHY_ROTATION_TOL (0.01)          */
-    mvg_real elation_tol;   /* MVG_HOMOGRAPHY_ELATION_TOL (0.005)          */
+    mvg_real elation_tol;   /* MVG_HOMOGRAPHY_ELATION_TOL (0.02)           */
+    mvg_real parallax_tol;  /* H also wins when the parallax (median H
+                               residual of F's inliers) <= parallax_tol *
+                               sigma; 2 (0: GRIC alone)                   */
     mvg_ransac_options ransac;  /* sample limit, confidence, seed, refits,
                                progress of both RANSACs (defaults of
                                mvg_ransac_options_default: 2000, 0.999, 1,
@@ -184,6 +194,8 @@ typedef struct mvg_pair_degeneracy_report {
                                if only H failed)                            */
     mvg_real trace_gap;     /* of H (mvg_homography_is_rotation; 0 if none) */
     mvg_real eig_dev;       /* of H (ditto)                                 */
+    int by_parallax;        /* 1: GRIC preferred F, the parallax guard
+                               gave H                                       */
     mvg_real theta;         /* rotation angle from tr H, radians (ditto)    */
     mvg_real F[9];          /* the F found (zeros if none)                  */
     mvg_real H[9];          /* the H found (zeros if none)                  */
@@ -199,20 +211,37 @@ size_t mvg_pair_degeneracy_workspace(int n);
  * under both hypotheses and say nothing about which is right; with rho
  * capped at 2 (F) and 4 (H) each would add 0.61 in favour of F, so 40%
  * mismatches would cancel the 0.46 per match by which a homography scene
- * favours H.  Verdict: GENERAL when gric_f < gric_h; otherwise
- * HOMOGRAPHY_ROTATION when mvg_homography_is_rotation(H) (with the options'
- * tolerances), HOMOGRAPHY_PLANE when not.  If only one RANSAC succeeds that
- * model wins.
- * Regime: GRIC prefers H when the parallax (the residual of F's inliers
- * under H) is below the noise: the mean per-match difference is about
- * e_H^2/sigma^2 - e_F^2/sigma^2 against log 4 = 1.39, so a scene whose
- * parallax is under about sigma comes out a homography, on purpose: at that
- * noise the data cannot fix F.  Noise-free data with sigma set to 1 px and
- * 0.1 px parallax is a homography; with sigma 0.01 px, GENERAL.
+ * favours H.
+ * Verdict: H wins when gric_h <= gric_f, or when the parallax (median H
+ * Sampson distance of F's inliers) is <= parallax_tol * sigma.  The guard
+ * is there because GRIC is a loose test at the sizes of a pair: with data
+ * from a homography, sum(e_H^2 - e_F^2) / sigma^2 has mean ~n and sd
+ * ~sqrt(2n) against GRIC's threshold ~1.39 n, so with 30 inliers F wins
+ * about 15% of the time, and mismatches that the undetermined F of such a
+ * scene absorbs push it further (measured on 50-match rotation scenes:
+ * 4% at 0%, 23% at 40% mismatches).  The median is robust: under a
+ * homography it is sigma sqrt(2 ln 2) = 1.18 sigma (measured at most
+ * 1.64 sigma over 400 rotation scenes with up to 50% mismatches), while
+ * Hartley's Table-2 pairs (sigma 1 px) have at least 8 sigma.
+ * Then HOMOGRAPHY_ROTATION when mvg_homography_is_rotation(H) (the options'
+ * tolerances), HOMOGRAPHY_PLANE when not; GENERAL otherwise.  If only one
+ * RANSAC succeeds that model wins.
+ * What ROTATION means: H is conjugate to a rotation for SOME calibration.
+ * From one pair with K unknown a plane seen from a translated centre gives
+ * the same data whenever its H has unimodular eigenvalues (a codimension-1
+ * set of motions: about 1 in 20 random motions towards a plane at
+ * |t| / d = 0.26); PLANE is certain (no rotation explains H: the centre
+ * moved).  Constant K is assumed (no zoom).
+ * Regime: H wins when the parallax is below the noise: the GRIC's mean
+ * per-match difference is e_H^2/sigma^2 - e_F^2/sigma^2 against
+ * log 4 = 1.39, so a scene whose parallax is under about sigma comes out a
+ * homography, on purpose: at that noise the data cannot fix F.  Noise-free
+ * data with sigma set to 1 px and 0.06 px of parallax is a homography; with
+ * sigma 0.001 px, GENERAL.
  * F_inliers, H_inliers (n, may be NULL) get each model's inlier flags;
  * report (required) is filled on MVG_OK and on MVG_EDEGENERATE.
  * Returns MVG_OK with the verdict in the report (a degenerate verdict is not
- * an error of this function: the caller decides); MVG_EDEGENERATE when no
+ * an error of this function: the caller names it); MVG_EDEGENERATE when no
  * verdict can be given: n < 8 matches, or neither RANSAC finds a model
  * (verdict GENERAL, counts 0); MVG_EINVAL (NULL, bad points, invalid
  * options: threshold, sigma not finite > 0, tolerances < 0, ransac options

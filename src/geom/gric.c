@@ -208,6 +208,7 @@ void mvg_pair_degeneracy_options_default(mvg_pair_degeneracy_options *o)
     o->sigma = 1;
     o->rotation_tol = MVG_HOMOGRAPHY_ROTATION_TOL;
     o->elation_tol = MVG_HOMOGRAPHY_ELATION_TOL;
+    o->parallax_tol = 2;
     mvg_ransac_options_default(&o->ransac);
 }
 
@@ -262,7 +263,8 @@ static int options_ok(const mvg_pair_degeneracy_options *o)
     const mvg_ransac_options *r = &o->ransac;
     return o->threshold > 0 && o->threshold < MVG_REAL_MAX && sigma_ok(o->sigma) &&
            o->rotation_tol >= 0 && o->rotation_tol < MVG_REAL_MAX && o->elation_tol >= 0 &&
-           o->elation_tol < MVG_REAL_MAX && r->max_iter >= 1 && r->confidence > 0 &&
+           o->elation_tol < MVG_REAL_MAX && o->parallax_tol >= 0 &&
+           o->parallax_tol < MVG_REAL_MAX && r->max_iter >= 1 && r->confidence > 0 &&
            r->confidence < 1 && r->max_refits >= 0;
 }
 
@@ -342,12 +344,18 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
         rep.parallax = MVG_REAL_MAX;
     }
     if (rep.status_h == MVG_OK) {
-        int rot = 0;
+        int rot = 0, h_wins;
         mvg_status sr = mvg_homography_is_rotation(rep.H, n, x1, ld1, x2, ld2, o.rotation_tol,
                                                    o.elation_tol, &rot, &rep.trace_gap,
                                                    &rep.eig_dev, &rep.theta);
         if (sr != MVG_OK) rot = 0;   /* singular H: not a rotation */
-        if (rep.gric_h <= rep.gric_f)
+        /* GRIC, and the median-parallax guard for its small-sample misses */
+        h_wins = rep.gric_h <= rep.gric_f;
+        if (!h_wins && rep.status_f == MVG_OK && rep.parallax <= o.parallax_tol * o.sigma) {
+            h_wins = 1;
+            rep.by_parallax = 1;
+        }
+        if (h_wins)
             rep.verdict = rot ? MVG_PAIR_HOMOGRAPHY_ROTATION : MVG_PAIR_HOMOGRAPHY_PLANE;
     }
 done:
