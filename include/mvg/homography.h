@@ -50,7 +50,7 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
  * comparable with the F Sampson distance (one constraint) in a GRIC.
  * Invariant to the scale and sign of H.  d_i = MVG_REAL_MAX where J J^T is
  * singular (only if H x1 is at infinity and H's upper-left block is
- * singular there).  d (n) no workspace. */
+ * singular there).  d (n) must not alias the points; no workspace. */
 mvg_status mvg_homography_sampson(const mvg_real H[9], int n, const mvg_real *x1, int ld1,
                                   const mvg_real *x2, int ld2, mvg_real *d);
 /* Symmetric transfer distance d_i = sqrt(|x2 - H x1|^2 + |x1 - H^-1 x2|^2)
@@ -83,7 +83,7 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
 
 /* ----------------------------------------------------------------- GRIC */
 
-/* Torr's geometric robust information criterion (Torr 1998, eq. of §5):
+/* Torr's geometric robust information criterion (Torr 1998):
  *   GRIC = sum_i rho(e2_i / sigma^2) + lambda1 d n + lambda2 k,
  *   rho(x) = min(x, lambda3 (r - d)),
  *   lambda1 = log r, lambda2 = log(r n), lambda3 = 2,
