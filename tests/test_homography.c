@@ -15,7 +15,7 @@
 
 #define NMAX 400
 
-enum { ROT, PLANE, ELATION, GENERAL, TINY };
+enum { ROT, PLANE, ELATION, GENERAL, TINY, PLANE_PARALLAX };
 
 /* Table-2 style calibration: k_v 1000, k_u 900, skew -50, (500, 400). */
 static void make_K(mvg_real K[9])
@@ -39,7 +39,8 @@ static void project(const mvg_real K[9], const mvg_real R[9], const mvg_real t[3
 /* Two views of n points.  View 1: K (I | 0).  View 2: K (R | t) with
  * R = Rodrigues(w) and t = -R C.  kind: ROT (C = 0, points anywhere in
  * front), PLANE (points on a tilted plane 5 ahead, C = (0.8, 0.2, 1): towards it),
- * ELATION (fronto-parallel plane, C = (0.5, 0.2, 0), R = I), GENERAL (points
+ * ELATION (fronto-parallel plane, C = (0.5, 0.2, 0), R = I), PLANE_PARALLAX
+ * (PLANE with every i % 10 < 4 point 20% deeper), GENERAL (points
  * in a box at depth 4..6, C = (0.8, 0, 0.1)), TINY (GENERAL with
  * C = (base, 0, 0)).  Gaussian noise sigma on both views; a fraction
  * frac_out of the matches get x2 replaced by a uniform point of the
@@ -59,7 +60,9 @@ static void two_view(mvg_rng *r, int kind, int n, mvg_real angle, mvg_real base,
     for (k = 0; k < 3; k++) w[k] = (mvg_real)((double)w[k] * (double)angle / sqrt(nw));
     assert_ok(mvg_rot_rodrigues(w, R));
     if (kind == ELATION) memcpy(R, I3, sizeof R);
-    if (kind == PLANE) { C[0] = MVG_R(0.8); C[1] = MVG_R(0.2); C[2] = MVG_R(1.0); }
+    if (kind == PLANE || kind == PLANE_PARALLAX) {
+        C[0] = MVG_R(0.8); C[1] = MVG_R(0.2); C[2] = MVG_R(1.0);
+    }
     if (kind == ELATION) { C[0] = MVG_R(0.5); C[1] = MVG_R(0.2); }
     if (kind == GENERAL) { C[0] = MVG_R(0.8); C[2] = MVG_R(0.1); }
     if (kind == TINY) C[0] = base;
@@ -74,10 +77,12 @@ static void two_view(mvg_rng *r, int kind, int n, mvg_real angle, mvg_real base,
         if (kind == ROT) {
             mvg_real depth = mvg_rng_range(r, 2, 20);
             for (k = 0; k < 3; k++) X[k] = d[k] / d[2] * depth;
-        } else if (kind == PLANE || kind == ELATION) {
+        } else if (kind == PLANE || kind == ELATION || kind == PLANE_PARALLAX) {
             /* plane Z = 5 + a X + b Y along the ray */
-            mvg_real a = kind == PLANE ? MVG_R(0.3) : 0, b = kind == PLANE ? MVG_R(0.2) : 0;
+            mvg_real a = kind != ELATION ? MVG_R(0.3) : 0, b = kind != ELATION ? MVG_R(0.2) : 0;
             mvg_real s = 5 / (d[2] - a * d[0] - b * d[1]);
+            /* PLANE_PARALLAX: 40% of the points 20% deeper than the plane */
+            if (kind == PLANE_PARALLAX && i % 10 < 4) s *= MVG_R(1.2);
             for (k = 0; k < 3; k++) X[k] = s * d[k];
         } else {
             mvg_real depth = mvg_rng_range(r, 4, 6);
@@ -547,6 +552,11 @@ static void test_pair_general(void **state)
     scene_verdict(GENERAL, 150, 0.4, MVG_PAIR_GENERAL, 10, 132);
     scene_verdict(GENERAL, 50, 0.4, MVG_PAIR_GENERAL, 20, 133);
     assert_int_equal(scene_verdict(GENERAL, 100, 0, MVG_PAIR_GENERAL, 5, 134), 0);
+    /* a dominant plane (70%) and 30% of the points off it: F is determined
+     * (plane plus parallax); the median parallax is the plane's, the guard
+     * must not fire */
+    scene_verdict(PLANE_PARALLAX, 100, 0, MVG_PAIR_GENERAL, 10, 135);
+    scene_verdict(PLANE_PARALLAX, 100, 0.3, MVG_PAIR_GENERAL, 10, 136);
 }
 
 /* Hartley Table 2 (15 views x 50 points, sigma 1 px): every one of the

@@ -213,7 +213,8 @@ size_t mvg_pair_degeneracy_workspace(int n);
  * mismatches would cancel the 0.46 per match by which a homography scene
  * favours H.
  * Verdict: H wins when gric_h <= gric_f, or when the parallax (median H
- * Sampson distance of F's inliers) is <= parallax_tol * sigma.  The guard
+ * Sampson distance of F's inliers) is <= parallax_tol * sigma and at most a
+ * quarter of F's inliers are not inliers of H.  The guard
  * is there because GRIC is a loose test at the sizes of a pair: with data
  * from a homography, sum(e_H^2 - e_F^2) / sigma^2 has mean ~n and sd
  * ~sqrt(2n) against GRIC's threshold ~1.39 n, so with 30 inliers F wins
@@ -222,7 +223,12 @@ size_t mvg_pair_degeneracy_workspace(int n);
  * 4% at 0%, 23% at 40% mismatches).  The median is robust: under a
  * homography it is sigma sqrt(2 ln 2) = 1.18 sigma (measured at most
  * 1.64 sigma over 400 rotation scenes with up to 50% mismatches), while
- * Hartley's Table-2 pairs (sigma 1 px) have at least 8 sigma.
+ * Hartley's Table-2 pairs (sigma 1 px) have at least 7 sigma.  The quarter
+ * keeps it off a dominant plane with parallax elsewhere (F determined; its
+ * median is the plane's): the mismatches an undetermined F absorbs are
+ * 10% of its inliers at a 3-sigma threshold, 17-20% at 5 sigma, with
+ * 40-50% mismatches.  (GRIC itself needs about a fifth of the matches off
+ * the plane: each favours F by about 1.8, each on it H by 0.46.)
  * Then HOMOGRAPHY_ROTATION when mvg_homography_is_rotation(H) (the options'
  * tolerances), HOMOGRAPHY_PLANE when not; GENERAL otherwise.  If only one
  * RANSAC succeeds that model wins.

@@ -351,7 +351,8 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
         if (sr != MVG_OK) rot = 0;   /* singular H: not a rotation */
         /* GRIC, and the median-parallax guard for its small-sample misses */
         h_wins = rep.gric_h <= rep.gric_f;
-        if (!h_wins && rep.status_f == MVG_OK && rep.parallax <= o.parallax_tol * o.sigma) {
+        if (!h_wins && rep.status_f == MVG_OK && rep.parallax <= o.parallax_tol * o.sigma &&
+            4 * (rep.n_scored - rep.n_inliers_h) <= rep.n_inliers_f) {
             h_wins = 1;
             rep.by_parallax = 1;
         }
