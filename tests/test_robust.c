@@ -432,44 +432,28 @@ static int outliers_scene(int method, double f, uint64_t seed)
 typedef struct rb_case {
     double f;
     uint64_t seed;
-    int known_failing;        /* 1: fails on main 8afdc77 (see the report) */
 } rb_case;
 
-/* Hartley's route: 5, 10, 20, 30% mismatches, seeds 1-3 (chosen before
- * any run; the ones the first cut fails are run by the known-failing
- * test below, not dropped) */
+/* 5, 10, 20, 30% mismatches, seeds 1-3 (chosen before any run) */
 static const rb_case CASES1[] = {
-    {0.05, 1, 0}, {0.05, 2, 0}, {0.05, 3, 0},
-    {0.10, 1, 0}, {0.10, 2, 0}, {0.10, 3, 1},
-    {0.20, 1, 0}, {0.20, 2, 1}, {0.20, 3, 0},
-    {0.30, 1, 1}, {0.30, 2, 1}, {0.30, 3, 1},
+    {0.05, 1}, {0.05, 2}, {0.05, 3},
+    {0.10, 1}, {0.10, 2}, {0.10, 3},
+    {0.20, 1}, {0.20, 2}, {0.20, 3},
+    {0.30, 1}, {0.30, 2}, {0.30, 3},
 };
 
-static void outliers_cases(int method, const rb_case *c, int n, int known_failing)
+static void outliers_cases(int method, const rb_case *c, int n)
 {
-    int i, bad = 0, ran = 0;
-    for (i = 0; i < n; i++)
-        if (c[i].known_failing == known_failing) {
-            bad += outliers_scene(method, c[i].f, c[i].seed);
-            ran++;
-        }
-    assert_true(ran > 0);
+    int i, bad = 0;
+    for (i = 0; i < n; i++) bad += outliers_scene(method, c[i].f, c[i].seed);
     assert_int_equal(bad, 0);
 }
 
 static void test_outliers_recovered(void **state)
 {
     (void)state;
-    outliers_cases(MVG_RECON_METHOD_HARTLEY, CASES1, (int)(sizeof CASES1 / sizeof *CASES1), 0);
+    outliers_cases(MVG_RECON_METHOD_HARTLEY, CASES1, (int)(sizeof CASES1 / sizeof *CASES1));
 }
-
-#ifdef MVG_TEST_KNOWN_FAILING
-static void test_outliers_recovered_known_failing(void **state)
-{
-    (void)state;
-    outliers_cases(MVG_RECON_METHOD_HARTLEY, CASES1, (int)(sizeof CASES1 / sizeof *CASES1), 1);
-}
-#endif
 
 #ifdef MVG_TEST_KNOWN_FAILING
 /* The noise estimate and the automatic threshold (recon.h: noise_px "robust
@@ -477,11 +461,13 @@ static void test_outliers_recovered_known_failing(void **state)
  * the robust noise estimate", raised only by the final re-test).  A
  * median-based estimate of sigma from n Rayleigh residuals has a relative
  * standard error of 0.72 / sqrt(n) (the median's 1 / (2 sqrt(n) f(med))
- * over sqrt(2 ln 2)); allowed: 4 of them.  Scenes the first cut
- * reconstructs well (test 1's passing cases and a clean one). */
+ * over sqrt(2 ln 2)); allowed: 4 of them.  (recon.h is of two minds
+ * about the factor: the option's comment says 3.5, mvg_recon_projective's
+ * 5 sigma; the weaker 3.5 is asserted.)  Some of test 1's scenes and a
+ * clean one. */
 static void test_noise_estimate(void **state)
 {
-    static const rb_case c[4] = {{0, 1, 0}, {0.05, 1, 0}, {0.10, 2, 0}, {0.20, 1, 0}};
+    static const rb_case c[4] = {{0, 1}, {0.05, 1}, {0.10, 2}, {0.20, 1}};
     int i, bad = 0;
     (void)state;
     for (i = 0; i < 4; i++) {
@@ -556,33 +542,19 @@ static int exact_scene(int method, uint64_t seed)
 }
 
 /* seeds 4, 5 chosen before any run */
-static const rb_case CASES2[] = {{0.30, 4, 0}, {0.30, 5, 1}};
-
-static void exact_cases(int method, int known_failing)
+static void exact_cases(int method)
 {
-    int i, bad = 0, ran = 0;
-    for (i = 0; i < (int)(sizeof CASES2 / sizeof *CASES2); i++)
-        if (CASES2[i].known_failing == known_failing || known_failing < 0) {
-            bad += exact_scene(method, CASES2[i].seed);
-            ran++;
-        }
-    assert_true(ran > 0);
+    static const uint64_t seeds[2] = {4, 5};
+    int i, bad = 0;
+    for (i = 0; i < 2; i++) bad += exact_scene(method, seeds[i]);
     assert_int_equal(bad, 0);
 }
 
 static void test_exact_30(void **state)
 {
     (void)state;
-    exact_cases(MVG_RECON_METHOD_HARTLEY, 0);
+    exact_cases(MVG_RECON_METHOD_HARTLEY);
 }
-
-#ifdef MVG_TEST_KNOWN_FAILING
-static void test_exact_30_known_failing(void **state)
-{
-    (void)state;
-    exact_cases(MVG_RECON_METHOD_HARTLEY, 1);
-}
-#endif
 
 /* ------------------------------------------- hand-made geometries */
 
@@ -974,7 +946,7 @@ static void test_determinism(void **state)
         run(&SC.s.tracks, &o, &OUT2);
         /* the same seed: bit-identical (whatever the status) */
         same_result(&OUT, &OUT2, &SC.s.tracks, SC.s.n, SC.s.m);
-        if (method == MVG_RECON_METHOD_HARTLEY) assert_ok(st);
+        assert_ok(st);
     }
 }
 
@@ -1118,7 +1090,6 @@ static void test_not_robust_clean(void **state)
 }
 
 /* ------------------------------------ 8. the factorization route */
-#ifdef MVG_TEST_KNOWN_FAILING
 
 /* recon.h: on the factorization route "outliers were removed as missing
  * data and the sequential stage-1 reconstruction used instead of
@@ -1127,9 +1098,9 @@ static void test_not_robust_clean(void **state)
  * inlier-only optimum. */
 static void test_factorization_mismatches(void **state)
 {
-    static const rb_case c[] = {{0.10, 1, 1}, {0.10, 2, 1}};
+    static const rb_case c[] = {{0.10, 1}, {0.10, 2}};
     (void)state;
-    outliers_cases(MVG_RECON_METHOD_FACTORIZATION, c, 2, 1);
+    outliers_cases(MVG_RECON_METHOD_FACTORIZATION, c, 2);
 }
 
 /* the route fills the robust outputs (recon.h: obs_inlier, view_inliers,
@@ -1149,7 +1120,7 @@ static void test_factorization_verdicts_clean(void **state)
 static void test_factorization_exact_30(void **state)
 {
     (void)state;
-    exact_cases(MVG_RECON_METHOD_FACTORIZATION, -1);
+    exact_cases(MVG_RECON_METHOD_FACTORIZATION);
 }
 
 /* an invalid inlier threshold is refused by this route too (it takes
@@ -1177,7 +1148,6 @@ static void test_factorization_bad_threshold(void **state)
     }
     tu_arena_close(&ta, 0);
 }
-#endif
 
 /* --------------------------------------------------- 9. workspace */
 
@@ -1254,9 +1224,7 @@ static void test_workspace_hartley(void **state)
 static void test_workspace_factorization(void **state)
 {
     (void)state;
-    /* clean tracks: the route does not reconstruct mismatched ones yet
-     * (test_factorization_mismatches) */
-    workspace(MVG_RECON_METHOD_FACTORIZATION, 0.0);
+    workspace(MVG_RECON_METHOD_FACTORIZATION, 0.10);
 }
 
 int main(void)
@@ -1271,22 +1239,20 @@ int main(void)
         cmocka_unit_test(test_other_seed),
         cmocka_unit_test(test_user_threshold),
         cmocka_unit_test(test_not_robust_clean),
+        cmocka_unit_test(test_factorization_verdicts_clean),
+        cmocka_unit_test(test_factorization_mismatches),
+        cmocka_unit_test(test_factorization_exact_30),
+        cmocka_unit_test(test_factorization_bad_threshold),
         cmocka_unit_test(test_workspace_hartley),
         cmocka_unit_test(test_workspace_factorization),
 #ifdef MVG_TEST_KNOWN_FAILING
-        /* library defects of main 8afdc77, each reported to the lead */
-        cmocka_unit_test(test_outliers_recovered_known_failing),
+        /* library defects, each reported to the lead with its reproducer */
         cmocka_unit_test(test_noise_estimate),
-        cmocka_unit_test(test_exact_30_known_failing),
         cmocka_unit_test(test_panning_hartley),
         cmocka_unit_test(test_panning_factorization),
         cmocka_unit_test(test_planar_hartley),
         cmocka_unit_test(test_planar_factorization),
         cmocka_unit_test(test_collinear_factorization),
-        cmocka_unit_test(test_factorization_verdicts_clean),
-        cmocka_unit_test(test_factorization_mismatches),
-        cmocka_unit_test(test_factorization_exact_30),
-        cmocka_unit_test(test_factorization_bad_threshold),
 #endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
