@@ -790,6 +790,15 @@ static void expect_degenerate(const mvg_tracks *t, int method, unsigned warn, un
 
 /* ------------------------------------------------------ 3. panning */
 
+/* Known failing on main 1067f91: both scenes come back as general (the
+ * panning one MVG_OK with observed points behind their cameras, the
+ * planar one MVG_EINFEASIBLE from stage 2), report pair_gric F ~ H.
+ * mvg_pair_degeneracy itself, given the true sigma (0.5 px, threshold
+ * 2.5 px), names every pair (0,1)..(1,3) of both scenes right, GRIC H
+ * below F by 10-30, but says GENERAL for both once sigma is given as
+ * 0.35 px (pair (0,1): GRIC F 294.6, H 300.0): the verdict hangs on the
+ * sigma stage 1 hands it (its own estimate from F's Sampson distances,
+ * which an F fitted to a homography scene can drive below the noise). */
 #ifdef MVG_TEST_KNOWN_FAILING
 static void test_panning_hartley(void **state)
 {
