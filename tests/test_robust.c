@@ -15,9 +15,11 @@
  * same draws), so a scene here is `bench_robust --seed S --runs 1
  * --fractions F` there.
  *
- * Tests that fail because the library does not (yet) do what recon.h
- * promises are built only with -DMVG_TEST_KNOWN_FAILING (see the list at
- * the bottom); each says what it expects. */
+ * Each test says what it expects from recon.h.  A test that fails because
+ * the library does not (yet) do what recon.h promises goes in an
+ * #ifdef MVG_TEST_KNOWN_FAILING block, named in the report to the lead;
+ * none is there now (those at the bottom of the list failed on main
+ * 8afdc77 and were fixed in the library since). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -455,7 +457,6 @@ static void test_outliers_recovered(void **state)
     outliers_cases(MVG_RECON_METHOD_HARTLEY, CASES1, (int)(sizeof CASES1 / sizeof *CASES1));
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 /* The noise estimate and the automatic threshold (recon.h: noise_px "robust
  * estimate of the image noise sigma"; the threshold "automatic, 3.5 times
  * the robust noise estimate", raised only by the final re-test).  A
@@ -498,7 +499,6 @@ static void test_noise_estimate(void **state)
     }
     assert_int_equal(bad, 0);
 }
-#endif
 
 /* --------------------------- 2. noise-free, 30% mismatches: exact */
 
@@ -629,7 +629,6 @@ static void rand_ball(mvg_rng *rng, double r, double X[3])
 #define H_VIEWS 10
 #define H_POINTS 50
 
-#ifdef MVG_TEST_KNOWN_FAILING  /* used by the known-failing tests only */
 /* a camera panning on a tripod: every centre at the origin, random
  * rotations up to 0.3 rad, 50 points in the ball of radius 1 about
  * (0, 0, 4), sigma 0.5 px */
@@ -660,7 +659,6 @@ static mvg_tracks panning_scene(uint64_t seed)
     t.obs = HOBS;
     return t;
 }
-#endif
 
 /* a camera looking at the world origin from centre C, aim point jittered
  * by up to aim, rolled by `roll` about its principal ray: R, t = -R C */
@@ -696,7 +694,6 @@ static void look_at(const double C[3], mvg_rng *rng, double aim, double roll, do
     for (k = 0; k < 3; k++) t[k] = -(R[3 * k] * C[0] + R[3 * k + 1] * C[1] + R[3 * k + 2] * C[2]);
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 /* a planar scene: 50 points on the plane z = 0 (the unit disc), cameras
  * moving generally (random directions at 2.5 +- 0.25 from the origin,
  * never within 30 degrees of the plane, random rolls), sigma 0.5 px */
@@ -731,7 +728,6 @@ static mvg_tracks planar_scene(uint64_t seed)
     t.obs = HOBS;
     return t;
 }
-#endif
 
 /* collinear camera centres: on the line y = 0, z = -3, x from -1.5 to
  * 1.5, each aimed at a jittered point near the origin and rolled at
@@ -762,7 +758,6 @@ static mvg_tracks collinear_scene(uint64_t seed)
     return t;
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 /* the degenerate geometry is refused and named, with the projective
  * report's reason */
 static void expect_degenerate(const mvg_tracks *t, int method, unsigned warn, unsigned degen,
@@ -786,20 +781,16 @@ static void expect_degenerate(const mvg_tracks *t, int method, unsigned warn, un
     assert_true(OUT.rep.warnings & warn);
     assert_true(OUT.rep.proj.degeneracy & degen);
 }
-#endif
 
 /* ------------------------------------------------------ 3. panning */
 
-/* Known failing on main 1067f91: both scenes come back as general (the
- * panning one MVG_OK with observed points behind their cameras, the
- * planar one MVG_EINFEASIBLE from stage 2), report pair_gric F ~ H.
- * mvg_pair_degeneracy itself, given the true sigma (0.5 px, threshold
- * 2.5 px), names every pair (0,1)..(1,3) of both scenes right, GRIC H
- * below F by 10-30, but says GENERAL for both once sigma is given as
- * 0.35 px (pair (0,1): GRIC F 294.6, H 300.0): the verdict hangs on the
- * sigma stage 1 hands it (its own estimate from F's Sampson distances,
- * which an F fitted to a homography scene can drive below the noise). */
-#ifdef MVG_TEST_KNOWN_FAILING
+/* Failed on main 1067f91, fixed by 9dd1402 (degeneracy by parallax too):
+ * both scenes came back as general (the panning one MVG_OK with observed
+ * points behind their cameras, the planar one MVG_EINFEASIBLE from stage
+ * 2), pair_gric F ~ H.  GRIC alone is fragile here: mvg_pair_degeneracy
+ * names every pair (0,1)..(1,3) of both scenes right with the true sigma
+ * (0.5 px), GRIC H below F by 10-30, but says GENERAL for both at 0.35 px
+ * (pair (0,1): GRIC F 294.6, H 300.0). */
 static void test_panning_hartley(void **state)
 {
     mvg_tracks t;
@@ -837,7 +828,6 @@ static void test_planar_factorization(void **state)
     expect_degenerate(&t, MVG_RECON_METHOD_FACTORIZATION, MVG_RECON_W_PLANAR,
                       MVG_RECON_DEGEN_PLANAR, "planar scene, seed 41");
 }
-#endif
 
 /* ------------------------------------------ 5. collinear centres */
 
@@ -859,13 +849,11 @@ static void test_collinear_hartley(void **state)
     collinear(MVG_RECON_METHOD_HARTLEY);
 }
 
-#ifdef MVG_TEST_KNOWN_FAILING
 static void test_collinear_factorization(void **state)
 {
     (void)state;
     collinear(MVG_RECON_METHOD_FACTORIZATION);
 }
-#endif
 
 /* the general scenes are not named degenerate (the tests above are not
  * passed by a detector that names everything) */
@@ -1254,15 +1242,13 @@ int main(void)
         cmocka_unit_test(test_factorization_bad_threshold),
         cmocka_unit_test(test_workspace_hartley),
         cmocka_unit_test(test_workspace_factorization),
-#ifdef MVG_TEST_KNOWN_FAILING
-        /* library defects, each reported to the lead with its reproducer */
+        /* failed on main 8afdc77 / 1067f91, fixed by 9dd1402 */
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_panning_hartley),
         cmocka_unit_test(test_panning_factorization),
         cmocka_unit_test(test_planar_hartley),
         cmocka_unit_test(test_planar_factorization),
         cmocka_unit_test(test_collinear_factorization),
-#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
