@@ -27,7 +27,6 @@
 #define RB_RAYLEIGH_MED MVG_R(1.1774100225154747)  /* sqrt(2 ln 2)            */
 #define RB_HALFNORMAL_MED MVG_R(0.6744897501960817)
 #define RB_TRI_MAXPAIR 12                    /* views of a track paired        */
-#define RB_PARALLAX_MULT MVG_R(3.0)          /* see rb_pair_verdict            */
 
 /* ------------------------------------------------------------ helpers */
 
@@ -281,19 +280,9 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     *verdict = (int)drep.verdict;
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
-    /* GRIC's margin for H over F is only about 0.4 n - log(4 n) (n
-     * matches): at n ~ 30-50 the noise decides it.  A pair whose F
-     * inliers all sit within RB_PARALLAX_MULT sigma of a homography (the
-     * median H Sampson distance of a true homography's matches is 1.18
-     * sigma) has no parallax the data can measure: degenerate too, and
-     * the rotation test on H says which kind */
-    if (*verdict == MVG_PAIR_GENERAL && drep.status_h == MVG_OK && drep.status_f == MVG_OK &&
-        drep.parallax <= RB_PARALLAX_MULT * dopt.sigma) {
-        int rot = 0;
-        st = mvg_homography_is_rotation(drep.H, n, p->x1, 2, p->x2, 2, dopt.rotation_tol,
-                                        dopt.elation_tol, &rot, NULL, NULL, NULL);
-        *verdict = st == MVG_OK && rot ? MVG_PAIR_HOMOGRAPHY_ROTATION : MVG_PAIR_HOMOGRAPHY_PLANE;
-    }
+    /* (mvg_pair_degeneracy decides by GRIC and, where GRIC's margin is
+     * within the noise at 30-50 matches, by the parallax of F's inliers
+     * with respect to H: rep.by_parallax) */
     return MVG_OK;
 }
 
