@@ -334,6 +334,13 @@ static void house(const char *data, double f, uint64_t seed, int method)
             }
         }
     }
+    if (getenv("BR_ORACLE")) {        /* experiment: the mismatched corners dropped */
+        int m = 0;
+        mvg_obs *ob = (mvg_obs *)t.obs;
+        for (k = 0; k < t.n_obs; k++)
+            if (!bad[k]) { ob[m] = ob[k]; bad[m++] = 0; }
+        t.n_obs = m;
+    }
     R = xmalloc(9 * (size_t)t.n_views * sizeof(mvg_real));
     tt = xmalloc(3 * (size_t)t.n_views * sizeof(mvg_real));
     X = xmalloc(3 * (size_t)t.n_tracks * sizeof(mvg_real));
@@ -394,6 +401,13 @@ static void house(const char *data, double f, uint64_t seed, int method)
             }
         }
         if (fh) fclose(fh);
+        if (getenv("BR_DEBUG")) {
+            int nvok = 0;
+            for (k = 0; k < t.n_views; k++) nvok += vok[k];
+            fprintf(stderr, "    house: views %d rms6 %.3f rms5 %.3f p2e %.3g warn 0x%x readmitted %d proj outl %d pair %d %d kinf %.3g\n", nvok,
+                    (double)rep.rms_stage6, (double)rep.rms_stage5, (double)rep.p2e_cost, rep.warnings, rep.n_readmitted,
+                    rep.proj.n_outliers, rep.proj.pair[0], rep.proj.pair[1], (double)rep.kinf_null_ratio);
+        }
         printf("house %2.0f%% moved: %s, Delta1 %.4f (clean, these flags: 0.080), k_u %.1f k_v %.1f, "
                "outliers %d (precision %.3f recall %.3f), noise %.2f px, threshold %.2f px, %.2f s\n",
                100 * f, mvg_status_name(st), (double)rms, (double)res.K[0], (double)res.K[4], res.n_outliers,

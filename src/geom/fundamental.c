@@ -179,16 +179,70 @@ static mvg_real det_comb(mvg_real a, const mvg_real F1[9], const mvg_real F2[9])
 }
 
 /* The allocation plan of mvg_fundamental_7pt (and of its size query): the
- * 8 x 9 system A (7 rows, then the appended null vector), then room for
- * the SVD and the two null vectors, run one after another. */
+ * 7 x 9 system A; its null space is found in place. */
 static mvg_status f7_plan(mvg_arena *ws, mvg_real **A)
 {
-    mvg_status st;
-    *A = mvg_arena_reals(ws, 72);
-    if (!*A) return MVG_ENOMEM;
-    if ((st = mvg_arena_need(ws, mvg_svd_workspace(7, 9, 0))) != MVG_OK) return st;
-    if ((st = mvg_arena_need(ws, mvg_null_vector_workspace(7, 9))) != MVG_OK) return st;
-    return mvg_arena_need(ws, mvg_null_vector_workspace(8, 9));
+    *A = mvg_arena_reals(ws, 63);
+    return *A ? MVG_OK : MVG_ENOMEM;
+}
+
+/* The two-dimensional null space of the 7 x 9 system A (row-major,
+ * destroyed) by Gauss-Jordan elimination with complete pivoting: A becomes
+ * [I | B] in permuted columns and the null vectors are (-B e_k ; e_k),
+ * k = 1, 2, scaled to unit norm.  MVG_EDEGENERATE when a pivot falls
+ * below DEG_TOL of the first (rank < 7: the seven matches do not fix a
+ * pencil of F).  About 1.5 k flops against three SVDs before (the 7-point
+ * solver is the inner loop of RANSAC). */
+static mvg_status f7_null2(mvg_real *A, mvg_real N1[9], mvg_real N2[9])
+{
+    int perm[9], r, i, j;
+    mvg_real p0 = 0;
+    for (j = 0; j < 9; j++) perm[j] = j;
+    for (r = 0; r < 7; r++) {
+        int bi = r, bj = r, tmpi;
+        mvg_real b = 0, piv, t;
+        for (i = r; i < 7; i++)
+            for (j = r; j < 9; j++) {
+                mvg_real v = MVG_M(fabs)(A[9 * i + j]);
+                if (v > b) {
+                    b = v;
+                    bi = i;
+                    bj = j;
+                }
+            }
+        if (r == 0) p0 = b;
+        if (!(p0 > 0) || !(b > DEG_TOL * p0)) return MVG_EDEGENERATE;
+        for (j = 0; j < 9; j++) {                 /* rows r <-> bi */
+            t = A[9 * r + j];
+            A[9 * r + j] = A[9 * bi + j];
+            A[9 * bi + j] = t;
+        }
+        for (i = 0; i < 7; i++) {                 /* columns r <-> bj */
+            t = A[9 * i + r];
+            A[9 * i + r] = A[9 * i + bj];
+            A[9 * i + bj] = t;
+        }
+        tmpi = perm[r];
+        perm[r] = perm[bj];
+        perm[bj] = tmpi;
+        piv = A[9 * r + r];
+        for (j = r; j < 9; j++) A[9 * r + j] /= piv;
+        for (i = 0; i < 7; i++) {
+            mvg_real f = A[9 * i + r];
+            if (i == r || f == 0) continue;
+            for (j = r; j < 9; j++) A[9 * i + j] -= f * A[9 * r + j];
+        }
+    }
+    for (r = 0; r < 2; r++) {
+        mvg_real *N = r == 0 ? N1 : N2, nn = 0;
+        N[perm[7 + r]] = 1;
+        N[perm[8 - r]] = 0;
+        for (i = 0; i < 7; i++) N[perm[i]] = -A[9 * i + 7 + r];
+        for (j = 0; j < 9; j++) nn += N[j] * N[j];
+        nn = MVG_M(sqrt)(nn);
+        for (j = 0; j < 9; j++) N[j] /= nn;
+    }
+    return MVG_OK;
 }
 
 size_t mvg_fundamental_7pt_workspace(void)
@@ -202,7 +256,7 @@ size_t mvg_fundamental_7pt_workspace(void)
 mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, int ld2,
                                mvg_real F[27], int *nsol, mvg_arena *ws)
 {
-    mvg_real T1[9], T2[9], s[9], F1[9], F2[9], G[9], out[27], roots[3];
+    mvg_real T1[9], T2[9], F1[9], F2[9], G[9], out[27], roots[3];
     mvg_real d0, d1, dm, d2, c0, c1, c2, c3, p, *A;
     size_t mark;
     mvg_status st;
@@ -214,15 +268,8 @@ mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, 
     if ((st = f7_plan(ws, &A)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
     for (i = 0; i < 7; i++)
         epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
-    /* two-dimensional null space: F2 = null vector of A, F1 = null vector
-     * of A with the row F2^T appended (orthogonal to F2) */
-    st = mvg_svd(7, 9, A, 9, s, NULL, 9, NULL, 9, 0, ws);
-    if (st == MVG_OK && !(s[6] > DEG_TOL * s[0])) st = MVG_EDEGENERATE;
-    if (st == MVG_OK) st = mvg_null_vector(7, 9, A, 9, F2, NULL, NULL, ws);
-    if (st == MVG_OK) {
-        memcpy(A + 63, F2, 9 * sizeof *A);
-        st = mvg_null_vector(8, 9, A, 9, F1, NULL, NULL, ws);
-    }
+    /* the two-dimensional null space (the pencil F1, F2) */
+    st = f7_null2(A, F1, F2);
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK) return st;
     /* det(a F1 + (1 - a) F2) is a cubic in a: interpolate at a = 0, 1, -1, 2 */

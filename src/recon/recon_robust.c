@@ -27,6 +27,7 @@
 #define RB_RAYLEIGH_MED MVG_R(1.1774100225154747)  /* sqrt(2 ln 2)            */
 #define RB_HALFNORMAL_MED MVG_R(0.6744897501960817)
 #define RB_TRI_MAXPAIR 12                    /* views of a track paired        */
+#define RB_VERDICT_ITER 100                  /* samples of the pair verdict    */
 
 /* ------------------------------------------------------------ helpers */
 
@@ -156,7 +157,7 @@ size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
         size_t a = mvg_fundamental_ransac_workspace((int)mv), b;
         b = mvg_fundamental_8pt_workspace((int)mv);
         if (b > a) a = b;
-        b = mvg_pair_degeneracy_workspace((int)mv);
+        b = mvg_size_add(mvg_pair_degeneracy_workspace((int)mv), mvg_ws_reals(mvg_size_mul(4, mv)));
         if (b > a) a = b;
         s = mvg_size_add(s, a);
     }
@@ -208,6 +209,10 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
     ro.threshold = t0;
     ro.seed = mvg_rng_u64(&c->rng);
     ro.max_iter = c->ransac_iter;
+    /* 99%: a candidate's RANSAC needs only a good start, the consensus
+     * is then grown by the scale iteration and refit (and a missed
+     * candidate has others beside it); 99.9% cost a third more samples */
+    ro.confidence = MVG_R(0.99);
     *n_in = 0;
     st = mvg_fundamental_ransac(n, p->x1, 2, p->x2, 2, &ro, F, p->mask, &rr, c->ws);
     if (st == MVG_ENOMEM) return st;
@@ -267,22 +272,43 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     mvg_pair_degeneracy_options dopt;
     mvg_pair_degeneracy_report drep;
     mvg_status st;
+    size_t mark = mvg_arena_mark(c->ws);
+    mvg_real *y1;
+    int i, m = 0;
     *verdict = MVG_PAIR_GENERAL;
     g[0] = g[1] = 0;
+    /* judged on F's consensus (p->mask): its own F RANSAC then ends at
+     * once and the H RANSAC needs few samples where H is true (the
+     * consensus is then mostly H's); where it is not, a short H RANSAC
+     * finds no homography either.  Without this the two RANSACs ran to
+     * their sample limit on every general pair: half of a clean run */
+    for (i = 0; i < n; i++) m += p->mask[i];
+    y1 = mvg_arena_reals(c->ws, 4 * (size_t)(m > 0 ? m : 1));
+    if (!y1) return MVG_ENOMEM;
+    m = 0;
+    for (i = 0; i < n; i++)
+        if (p->mask[i]) {
+            y1[4 * m] = p->x1[2 * i];
+            y1[4 * m + 1] = p->x1[2 * i + 1];
+            y1[4 * m + 2] = p->x2[2 * i];
+            y1[4 * m + 3] = p->x2[2 * i + 1];
+            m++;
+        }
     mvg_pair_degeneracy_options_default(&dopt);
     dopt.threshold = thr;
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
     dopt.ransac.seed = mvg_rng_u64(&c->rng);
-    dopt.ransac.max_iter = c->ransac_iter;
-    st = mvg_pair_degeneracy(n, p->x1, 2, p->x2, 2, &dopt, NULL, NULL, &drep, c->ws);
+    dopt.ransac.max_iter = c->ransac_iter < RB_VERDICT_ITER ? c->ransac_iter : RB_VERDICT_ITER;
+    st = mvg_pair_degeneracy(m, y1, 4, y1 + 2, 4, &dopt, NULL, NULL, &drep, c->ws);
+    mvg_arena_reset(c->ws, mark);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return MVG_OK;
+    /* (decided by GRIC and, where GRIC's margin is within the noise at
+     * 30-50 matches, by the parallax of F's inliers with respect to H:
+     * drep.by_parallax) */
     *verdict = (int)drep.verdict;
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
-    /* (mvg_pair_degeneracy decides by GRIC and, where GRIC's margin is
-     * within the noise at 30-50 matches, by the parallax of F's inliers
-     * with respect to H: rep.by_parallax) */
     return MVG_OK;
 }
 
