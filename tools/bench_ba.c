@@ -15,7 +15,8 @@
  * mvg dense with Hartley's damping.
  *
  * Last line: "BA vs Ceres: worst time ratio X, worst final-cost ratio Y":
- * `mvg ba`'s defaults (dense, gain ratio, lambda0 1e-4) against the faster
+ * `mvg ba`'s defaults (gain ratio from lambda0 1e-4; dense up to 600
+ * reduced unknowns, CHOLMOD above, as --solver auto) against the faster
  * of Ceres SPARSE_SCHUR and DENSE_SCHUR (its final cost), the worst over
  * Ladybug-49, Trafalgar-21 and the synthetic 400-camera problem (names
  * problem-49-*, problem-21-*, synth-400-*); the lines before it give
@@ -238,7 +239,9 @@ int main(int argc, char **argv)
             (ceres_best < 0 || r[S_CERES_DENSE].time < r[ceres_best].time))
             ceres_best = S_CERES_DENSE;
         for (s = 0; s < 4; s++) {
-            int m = s == 3 ? S_CGJ : s == 2 ? S_CG : s ? S_CHOLMOD : S_DENSE;
+            /* s == 0: mvg ba's default solver (tools/cli/cmd_ba.c: CHOLMOD
+             * above 600 reduced unknowns) */
+            int m = s == 3 ? S_CGJ : s == 2 ? S_CG : s || nc * 9 > 600 ? S_CHOLMOD : S_DENSE;
             int c = s >= 2 ? S_CERES_ITER : s ? S_CERES_SPARSE : ceres_best;
             double tr, cr;
             if (c < 0 || r[m].status < 0 || r[c].status < 0) continue;

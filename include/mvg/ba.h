@@ -18,14 +18,19 @@
  *     (N + lambda D) delta = -J^T e,  D = diag(max(N_ii, min_diag)),
  * i.e. N'_ii = N_ii (1 + lambda) for every non-tiny N_ii; a step that lowers
  * the cost is taken and lambda /= 10, otherwise lambda *= 10 and the system
- * is solved again.  lambda starts at 1e-3.  The system is reduced to the
+ * is solved again.  lambda starts at 1e-3.  (options.damping =
+ * MVG_BA_DAMP_GAIN_RATIO moves lambda instead by the ratio of the actual to
+ * the predicted decrease, Nielsen's rule - a trust-region LM as Ceres's -,
+ * and takes a step only when that ratio exceeds min_gain: fewer solves on
+ * the BAL problems, see mvg_ba_damping.)  The system is reduced to the
  * camera(+shared) unknowns by the Schur complement over the point blocks
  * (Hartley §4.4): with N = [A B; B^T C], C block diagonal (one small block
  * per point),
  *     (A - B C^-1 B^T) delta_a = r_a - B C^-1 r_b,
  *     delta_b = C^-1 (r_b - B^T delta_a)          (back-substitution),
  * at a cost linear in the number of points.  The reduced system is solved
- * by dense Cholesky in the arena (MVG_BA_DENSE, the default), or, in a
+ * by dense Cholesky in the arena (MVG_BA_DENSE, the default; the packed
+ * blocked factorization of mvg/chol.h, mvg_chol_packed_factor), or, in a
  * native build made with `make WITH_CHOLMOD=1`, by SuiteSparse CHOLMOD
  * (MVG_BA_CHOLMOD), which exploits the sparsity between cameras and is the
  * one place in the library that allocates (CHOLMOD's own malloc), or

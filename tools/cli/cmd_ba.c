@@ -9,7 +9,7 @@
 
 static void help(FILE *f)
 {
-    fputs("usage: mvg ba PROBLEM.bal [--solver dense|cholmod] [--max-iterations N]\n"
+    fputs("usage: mvg ba PROBLEM.bal [--solver auto|dense|cholmod] [--max-iterations N]\n"
           "                        [--damping gain|hartley] [--lambda0 L]\n"
           "                        [--loss none|huber|cauchy]\n"
           "                        [--out SOLVED.bal] [--quiet]\n"
@@ -19,7 +19,10 @@ static void help(FILE *f)
           "Levenberg-Marquardt.  Prints initial_cost and final_cost with\n"
           "cost = 1/2 sum r^2 (Ceres's convention).  --out writes the solved\n"
           "problem back in BAL format.  --solver cholmod needs a build with\n"
-          "WITH_CHOLMOD=1.  --damping: gain (default) moves lambda by the gain ratio\n"
+          "WITH_CHOLMOD=1; auto (default) takes CHOLMOD in such a build when the\n"
+          "reduced camera system has more than 600 unknowns (67 BAL cameras), else\n"
+          "dense (docs/bench/ba.md: dense wins on Ladybug-49's 441, CHOLMOD from\n"
+          "100 cameras on).  --damping: gain (default) moves lambda by the gain ratio\n"
           "(Nielsen's rule, as Ceres's trust region); hartley by /10 and x10\n"
           "(Hartley's paper, the library's default).  --lambda0: the starting\n"
           "damping (default 1e-4 with gain, as Ceres's trust region; 1e-3 with\n"
@@ -61,7 +64,7 @@ int cmd_ba(int argc, char **argv)
     mvg_arena ws;
     void *buf = NULL;
     const char *file = NULL, *out = NULL;
-    int i, quiet = 0, maxit = 100, lambda_set = 0;
+    int i, quiet = 0, maxit = 100, lambda_set = 0, solver_auto = 1;
     mvg_status st;
     size_t need;
     mvg_ba_options_default(&o);
@@ -71,8 +74,10 @@ int cmd_ba(int argc, char **argv)
         if (cli_is_help(a)) { help(stdout); return CLI_OK; }
         else if (!strcmp(a, "--quiet")) quiet = 1;
         else if (!strcmp(a, "--max-iterations")) { if (cli_int("ba", a, v, 0, 1000000, &maxit)) return CLI_USAGE; i++; }
-        else if (!strcmp(a, "--solver") && v && (!strcmp(v, "dense") || !strcmp(v, "cholmod"))) {
-            o.solver = strcmp(v, "dense") ? MVG_BA_CHOLMOD : MVG_BA_DENSE; i++;
+        else if (!strcmp(a, "--solver") && v && (!strcmp(v, "dense") || !strcmp(v, "cholmod") ||
+                                                  !strcmp(v, "auto"))) {
+            solver_auto = !strcmp(v, "auto");
+            o.solver = strcmp(v, "cholmod") ? MVG_BA_DENSE : MVG_BA_CHOLMOD; i++;
         } else if (!strcmp(a, "--lambda0") && v && atof(v) > 0) {
             o.lambda0 = (mvg_real)atof(v); lambda_set = 1; i++;
         } else if (!strcmp(a, "--damping") && v && (!strcmp(v, "gain") || !strcmp(v, "hartley"))) {
@@ -102,11 +107,17 @@ int cmd_ba(int argc, char **argv)
     pb.n_obs = b.n_obs;
     pb.obs = b.obs;
     pb.project = bal_ba_project;
+#ifdef MVG_WITH_CHOLMOD
+    if (solver_auto && (size_t)b.n_cams * BAL_CAM_DIM > 600) o.solver = MVG_BA_CHOLMOD;
+#else
+    (void)solver_auto;
+#endif
     need = mvg_ba_workspace(&pb, &o);
     if (need == 0) { fprintf(stderr, "mvg ba: %s: problem rejected (invalid sizes or options)\n", file); mvg_bal_free(&b); return CLI_USAGE; }
     cli_arena(&ws, need, &buf);
-    printf("problem: %s: %d cameras, %d points, %d observations; workspace %.1f MB\n", file, b.n_cams,
-           b.n_points, b.n_obs, (double)need / 1e6);
+    printf("problem: %s: %d cameras, %d points, %d observations; %s solver, workspace %.1f MB\n",
+           file, b.n_cams, b.n_points, b.n_obs, o.solver == MVG_BA_CHOLMOD ? "CHOLMOD" : "dense",
+           (double)need / 1e6);
     st = mvg_ba_solve(&pb, &o, b.x, &rep, &ws);
     if (st == MVG_EINVAL || st == MVG_ENOMEM || st == MVG_EUNSUPPORTED) {
         cli_status_error("ba", "cannot solve", st);
