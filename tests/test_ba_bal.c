@@ -199,6 +199,22 @@ static void ladybug_subset(const mvg_bal *b, int ncam, mvg_bal *s)
     free(newid);
 }
 
+/* The BAL file in the data folder, or (ncam > 0) its first ncam cameras'
+ * subset. */
+static void bal_load(const char *file, int ncam, mvg_bal *s)
+{
+    char path[1200];
+    mvg_bal b;
+    assert_true(bal_path(file, path, sizeof path));
+    assert_ok(mvg_bal_read(path, &b));
+    if (ncam > 0) {
+        ladybug_subset(&b, ncam, s);
+        mvg_bal_free(&b);
+    } else {
+        *s = b;
+    }
+}
+
 static void test_bal_ladybug_subset(void **state)
 {
     char path[1200];
@@ -232,16 +248,13 @@ static void test_dense_vs_cholmod(void **state)
     (void)state;
     if (!bal_path(files[0], path, sizeof path)) return;
     for (f = 0; f < 2; f++) {
-        mvg_bal b, s;
+        mvg_bal s;
         mvg_ba_problem pb;
         mvg_ba_options o;
         mvg_ba_report rd, rc;
         mvg_real *x2;
         size_t nx;
-        bal_path(files[f], path, sizeof path);
-        assert_ok(mvg_bal_read(path, &b));
-        if (f == 0) { ladybug_subset(&b, 6, &s); mvg_bal_free(&b); }
-        else s = b;
+        bal_load(files[f], f == 0 ? 6 : 0, &s);
         bal_problem(&s, &pb);
         nx = mvg_ba_n_params(&pb);
         x2 = (mvg_real *)malloc(sizeof(mvg_real) * nx);
@@ -283,7 +296,7 @@ static void test_damping_same_minimum(void **state)
     (void)state;
     if (!bal_path(files[0], path, sizeof path)) return;
     for (f = 0; f < sizeof files / sizeof files[0]; f++) {
-        mvg_bal b, s;
+        mvg_bal s;
         mvg_ba_problem pb;
         mvg_ba_options o;
         mvg_ba_report r[2];
@@ -291,10 +304,7 @@ static void test_damping_same_minimum(void **state)
         size_t nx;
         double g0, gf[2];
         int m;
-        bal_path(files[f], path, sizeof path);
-        assert_ok(mvg_bal_read(path, &b));
-        if (f == 0) { ladybug_subset(&b, 8, &s); mvg_bal_free(&b); }
-        else s = b;
+        bal_load(files[f], f == 0 ? 8 : 0, &s);
         bal_problem(&s, &pb);
         nx = mvg_ba_n_params(&pb);
         g0 = bal_grad_inf(&pb, s.x);
