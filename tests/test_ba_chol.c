@@ -69,7 +69,9 @@ static void test_packed_factor_solve(void **state)
         mvg_real *x = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n + 1));
         mvg_real *b = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n + 1));
         assert_true(A && L && s && x && b);
+#ifndef MVG_CHOL_PACKED_UNBLOCKED
         assert_int_equal(need > 0, n >= MVG_CHOL_PACKED_BLOCK_MIN);
+#endif
         for (sc = 0; sc < 2; sc++) {
             tu_arena ta;
             double err = 0;

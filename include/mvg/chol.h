@@ -41,7 +41,10 @@ mvg_status mvg_chol_upper(int n, const mvg_real *C, int ldc, mvg_real *K, int ld
  * n >= MVG_CHOL_PACKED_BLOCK_MIN: right-looking blocked factorization in
  * panels of MVG_CHOL_PACKED_NB columns with a scratch of
  * mvg_chol_packed_scratch(n) reals (about NB n); below: the unblocked row
- * algorithm, no scratch.  Both are plain C99. */
+ * algorithm, no scratch.  Both are plain C99.  -DMVG_CHOL_PACKED_UNBLOCKED
+ * compiles the blocked path out (scratch always 0; the same results below
+ * the threshold): ~1.7 KB of Cortex-M7 flash for programs whose systems
+ * never reach it. */
 #ifndef MVG_CHOL_PACKED_NB
 #define MVG_CHOL_PACKED_NB 64
 #endif

@@ -27,6 +27,11 @@ static size_t ptri(size_t i) { return i * (i + 1) / 2; }
 size_t mvg_chol_packed_scratch(int n)
 {
     size_t groups;
+#ifdef MVG_CHOL_PACKED_UNBLOCKED
+    (void)groups;
+    (void)n;
+    return 0;
+#endif
     if (n < MVG_CHOL_PACKED_BLOCK_MIN) return 0;
     groups = ((size_t)n + MR - 1) / MR;
     return mvg_size_mul(groups, (size_t)NB * MR);
@@ -81,6 +86,7 @@ static mvg_status rows_factor(mvg_real *R, int r0, int r1, int c0, int c1, mvg_r
     return MVG_OK;
 }
 
+#ifndef MVG_CHOL_PACKED_UNBLOCKED
 /* acc (4 x 4, row-major) = sum_k a[k][0..3] (x) b[k][0..3], a and b two
  * kb x 4 slices of the packed panel: 16 independent accumulators, 8 loads
  * per 16 multiply-adds. */
@@ -159,6 +165,8 @@ static void panel_update(int n, mvg_real *R, int K, int kb, mvg_real *W)
     }
 }
 
+#endif
+
 mvg_status mvg_chol_packed_factor_work(int n, mvg_real *R, mvg_real *scale, mvg_real *work)
 {
     mvg_real tol, mx = 0;
@@ -173,12 +181,16 @@ mvg_status mvg_chol_packed_factor_work(int n, mvg_real *R, mvg_real *scale, mvg_
         tol = (mvg_real)n * MVG_EPS * mx;
     }
     if (mvg_chol_packed_scratch(n) == 0) return rows_factor(R, 0, n, 0, n, tol);
+#ifndef MVG_CHOL_PACKED_UNBLOCKED
     for (K = 0; K < n; K += NB) {
         int kb = n - K < NB ? n - K : NB;
         mvg_status st = rows_factor(R, K, K + kb, K, K + kb, tol);
         if (st != MVG_OK) return st;
         if (K + kb < n) panel_update(n, R, K, kb, work);
     }
+#else
+    (void)K;
+#endif
     return MVG_OK;
 }
 
