@@ -3,7 +3,10 @@ const $ = (id) => document.getElementById(id);
 const worker = new Worker('worker.js', { type: 'module' });
 let result = null, truth = null, files = { json: '', ply: '' };
 let yaw = 0.6, pitch = 0.3, zoom = 1, drawn = 0;
-window.mvgDemo = { state: () => ({ result, truth, drawn, error: $('error').textContent, stage: $('stage').textContent }) };
+// the observations, the result's inlier flags, the injected mismatches
+let obs = null, inl = null, bad = null, sel = 0, obsDrawn = { inliers: 0, outliers: 0, view: -1 };
+window.mvgDemo = { state: () => ({ result, truth, drawn, obsDrawn, error: $('error').textContent,
+  stage: $('stage').textContent, outliers: $('outl').textContent }), selectView: (v) => { sel = v; drawObs(); } };
 
 $('preset').onchange = () => {
   const t1 = $('preset').value === '1';
@@ -11,14 +14,16 @@ $('preset').onchange = () => {
 };
 function start(msg) {
   $('error').textContent = ''; $('warnings').textContent = ''; $('stage').textContent = 'starting';
+  $('outl').textContent = '';
   $('prog').max = $('method').value === 'factorization' ? 3 : 6;
   $('prog').value = 0; result = null;
   worker.postMessage(Object.assign({ method: $('method').value, zeroSkew: $('zeroSkew').checked,
-    squarePixels: $('squarePixels').checked }, msg));
+    squarePixels: $('squarePixels').checked, robust: $('robust').checked,
+    inlierThreshold: Math.max(0, +$('thr').value || 0) }, msg));
 }
 $('run').onclick = () => start({ cmd: 'synth', options: {
   preset: +$('preset').value, views: +$('views').value, points: +$('points').value,
-  sigma: +$('sigma').value, seed: +$('seed').value } });
+  sigma: +$('sigma').value, seed: +$('seed').value, mismatches: +$('mism').value } });
 
 async function loadFiles(list) {
   const arr = Array.from(list);
@@ -42,8 +47,12 @@ worker.onmessage = (ev) => {
   else if (m.type === 'error') { $('stage').textContent = 'failed'; $('error').textContent = `Error ${m.message}`; }
   else if (m.type === 'result') {
     result = JSON.parse(m.json); truth = m.truth; files = { json: m.json, ply: m.ply };
+    obs = m.obs; inl = m.inliers; bad = m.bad;
+    // show the view with the most outliers first
+    const nout = outliersPerView();
+    sel = nout.reduce((b, c, i) => (c > nout[b] ? i : b), 0);
     $('prog').value = $('prog').max; $('stage').textContent = `done in ${m.ms.toFixed(0)} ms`;
-    showK(); showBars(); draw();
+    showK(); showOutliers(); showBars(); draw(); drawObs();
     $('warnings').textContent = result.warnings.length ? 'warnings:\n' + result.warnings.join('\n') : 'no warnings';
     $('dljson').disabled = $('dlply').disabled = false;
   }
@@ -57,6 +66,31 @@ function showK() {
   $('rms').textContent = `RMS reprojection error ${result.rms.toFixed(4)} px; ${result.report.viewsOk} views, ${result.report.pointsOk} points`;
 }
 
+function outliersPerView() {
+  const n = new Array(result.cameras.length).fill(0);
+  for (const [v] of result.outliers) n[v]++;
+  return n;
+}
+
+function showOutliers() {
+  const r = result, nObs = obs.length / 4;
+  let used = r.nOutliers;
+  r.cameras.forEach((c) => { if (c.ok) used += c.inliers; });
+  let s;
+  if (r.noisePx === null) s = `outliers: not tested (${$('robust').checked ? 'this route trusts every observation' : 'rejection off'})`;
+  else {
+    s = `outliers: ${r.nOutliers} of ${used} observations (${(100 * r.nOutliers / Math.max(1, used)).toFixed(1)}%); ` +
+      `noise ${r.noisePx.toFixed(3)} px, inlier threshold ${r.thresholdPx.toFixed(3)} px`;
+    if (bad) {
+      let hit = 0;
+      const set = new Set(r.outliers.map(([v, j]) => `${v},${j}`));
+      for (let k = 0; k < nObs; k++) if (bad[k] && set.has(`${obs[4 * k]},${obs[4 * k + 1]}`)) hit++;
+      s += `; ${truth.injected} injected, ${hit} of them found`;
+    }
+  }
+  $('outl').textContent = s;
+}
+
 function fit(c) { const r = c.getBoundingClientRect(); c.width = r.width * devicePixelRatio; c.height = r.height * devicePixelRatio; }
 
 function showBars() {
@@ -64,16 +98,60 @@ function showBars() {
   g.clearRect(0, 0, c.width, c.height);
   const cams = result.cameras, n = cams.length;
   const mx = Math.max(1e-9, ...cams.map((q) => (q.ok ? q.rms : 0)));
-  const w = c.width / n;
-  g.font = `${11 * devicePixelRatio}px sans-serif`;
+  const w = c.width / n, dp = devicePixelRatio, nout = outliersPerView();
+  g.font = `${11 * dp}px sans-serif`;
   cams.forEach((q, i) => {
-    const h = q.ok ? (q.rms / mx) * (c.height - 30 * devicePixelRatio) : 0;
+    const h = q.ok ? (q.rms / mx) * (c.height - 44 * dp) : 0;
+    if (i === sel) { g.fillStyle = '#eef'; g.fillRect(i * w, 14 * dp, w, c.height - 14 * dp); }
     g.fillStyle = q.ok ? '#4a7' : '#c44';
-    g.fillRect(i * w + 2, c.height - 15 * devicePixelRatio - h, w - 4, h);
-    g.fillStyle = '#000'; g.fillText(q.ok ? q.rms.toFixed(2) : '-', i * w + 3, c.height - 2 * devicePixelRatio);
+    g.fillRect(i * w + 2, c.height - 28 * dp - h, w - 4, h);
+    g.fillStyle = '#000'; g.fillText(q.ok ? q.rms.toFixed(2) : '-', i * w + 3, c.height - 15 * dp);
+    // outliers of the view, in the outlier colour
+    g.fillStyle = '#d22'; g.fillText(q.ok && nout[i] ? `${nout[i]} \u2717` : '', i * w + 3, c.height - 2 * dp);
   });
-  g.fillText(`per-view RMS (px), max ${mx.toFixed(3)}`, 4, 12 * devicePixelRatio);
+  g.fillStyle = '#000';
+  g.fillText(`per-view RMS (px), max ${mx.toFixed(3)}; outliers per view in red (click a view)`, 4, 12 * dp);
 }
+
+// The selected view's observations in image coordinates: inliers green,
+// outliers red crosses, observations not used (view or track not
+// estimated) grey; injected mismatches the rejection missed ringed.
+function drawObs() {
+  const c = $('obs'); fit(c); const g = c.getContext('2d'), dp = devicePixelRatio;
+  g.fillStyle = '#fff'; g.fillRect(0, 0, c.width, c.height);
+  obsDrawn = { inliers: 0, outliers: 0, view: sel };
+  if (!result || !obs) return;
+  const cam = result.cameras[sel], ptsOk = result.points;
+  const ks = [];
+  for (let k = 0; k < obs.length / 4; k++) if (obs[4 * k] === sel) ks.push(k);
+  if (!ks.length) return;
+  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+  for (const k of ks) { x0 = Math.min(x0, obs[4 * k + 2]); x1 = Math.max(x1, obs[4 * k + 2]); y0 = Math.min(y0, obs[4 * k + 3]); y1 = Math.max(y1, obs[4 * k + 3]); }
+  const top = 16 * dp, pad = 8 * dp;
+  const s = Math.min((c.width - 2 * pad) / Math.max(1e-9, x1 - x0), (c.height - top - pad) / Math.max(1e-9, y1 - y0));
+  const P = (k) => [pad + (obs[4 * k + 2] - x0) * s, top + (obs[4 * k + 3] - y0) * s];
+  const r = 2.5 * dp;
+  for (const k of ks) {
+    const [u, v] = P(k), used = cam.ok && ptsOk[obs[4 * k + 1]] !== null;
+    if (inl[k]) {
+      g.fillStyle = '#2a6'; g.fillRect(u - r / 2, v - r / 2, r, r); obsDrawn.inliers++;
+      if (bad && bad[k]) { g.strokeStyle = '#d80'; g.beginPath(); g.arc(u, v, 2 * r, 0, 7); g.stroke(); }
+    } else if (used) {
+      g.strokeStyle = '#d22'; g.lineWidth = 1.5 * dp; g.beginPath();
+      g.moveTo(u - r, v - r); g.lineTo(u + r, v + r); g.moveTo(u - r, v + r); g.lineTo(u + r, v - r); g.stroke();
+      g.lineWidth = 1; obsDrawn.outliers++;
+    } else { g.fillStyle = '#bbb'; g.fillRect(u - r / 2, v - r / 2, r, r); }
+  }
+  g.fillStyle = '#000'; g.font = `${11 * dp}px sans-serif`;
+  g.fillText(`view ${sel}: ${obsDrawn.inliers} inliers (green), ${obsDrawn.outliers} outliers (red)` +
+    (cam.ok ? '' : ', not estimated (grey)') + (bad ? '; ring: injected, kept' : ''), 4, 12 * dp);
+}
+$('bars').onclick = (e) => {
+  if (!result) return;
+  const rc = $('bars').getBoundingClientRect();
+  sel = Math.min(result.cameras.length - 1, Math.max(0, Math.floor((e.clientX - rc.left) / rc.width * result.cameras.length)));
+  showBars(); drawObs();
+};
 
 function draw() {
   const c = $('view'); fit(c); const g = c.getContext('2d');
@@ -120,7 +198,7 @@ window.onmousemove = (e) => {
   yaw += (e.clientX - drag[0]) * 0.01; pitch += (e.clientY - drag[1]) * 0.01; drag = [e.clientX, e.clientY]; draw();
 };
 $('view').onwheel = (e) => { e.preventDefault(); zoom *= e.deltaY < 0 ? 1.1 : 1 / 1.1; draw(); };
-window.onresize = () => { if (result) { draw(); showBars(); } };
+window.onresize = () => { if (result) { draw(); showBars(); drawObs(); } };
 
 const download = (name, text, type) => {
   const a = document.createElement('a');

@@ -54,7 +54,16 @@ try {
   check(Math.abs(+ktext - K[0]) < 0.01, `K table shows k_u ${ktext}`);
   fs.mkdirSync('build/wasm-test', { recursive: true });
   await page.screenshot({ path: 'build/wasm-test/demo.png' });
-  // the same scene by Kanatani's route
+  // the same scene by Kanatani's route, against Hartley's with every
+  // observation trusted (on this clean scene the robust stage rejects one
+  // observation at its 3.5-sigma threshold, which moves K a little)
+  await page.uncheck('#robust');
+  await page.click('#run');
+  await page.waitForFunction(() => window.mvgDemo.state().result || window.mvgDemo.state().error, null, { timeout: 120000 });
+  const sp = await page.evaluate(() => window.mvgDemo.state());
+  check(!sp.error && /not tested/.test(sp.outliers), `robust off: ${sp.outliers}`);
+  const Kp = sp.result.K;
+  await page.check('#robust');
   await page.selectOption('#method', 'factorization');
   await page.click('#run');
   await page.waitForFunction(() => window.mvgDemo.state().result || window.mvgDemo.state().error, null, { timeout: 120000 });
@@ -62,10 +71,30 @@ try {
   check(!sf.error && sf.result.report.method === 'factorization', `factorization run: ${sf.stage} ${sf.error}`);
   if (!sf.error) {
     const Kf = sf.result.K;
-    check([0, 1, 2, 4, 5].every((i) => Math.abs(Kf[i] - K[i]) <= 1e-6 * Math.abs(K[4])),
+    check([0, 1, 2, 4, 5].every((i) => Math.abs(Kf[i] - Kp[i]) <= 1e-6 * Math.abs(Kp[4])),
       `factorization K equals Hartley's on this scene: k_u ${Kf[0].toFixed(3)} k_v ${Kf[4].toFixed(3)} s ${Kf[1].toFixed(3)}`);
   }
   await page.selectOption('#method', 'hartley');
+  // 10% gross mismatches: found, counted, drawn in the outlier colour
+  await page.fill('#mism', '10');
+  await page.click('#run');
+  await page.waitForFunction(() => window.mvgDemo.state().result || window.mvgDemo.state().error, null, { timeout: 120000 });
+  const sm = await page.evaluate(() => window.mvgDemo.state());
+  check(!sm.error && sm.result.nOutliers > 0 && /injected/.test(sm.outliers), `mismatches run: ${sm.outliers}`);
+  if (!sm.error) {
+    const perView = sm.result.outliers.filter(([v]) => v === sm.obsDrawn.view).length;
+    check(sm.obsDrawn.outliers === perView && perView > 0 && sm.obsDrawn.inliers === sm.result.cameras[sm.obsDrawn.view].inliers,
+      `observation view ${sm.obsDrawn.view}: ${sm.obsDrawn.inliers} inliers, ${sm.obsDrawn.outliers} outliers drawn`);
+    const red = await page.evaluate(() => {
+      const c = document.getElementById('obs'); const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i] > 180 && d[i + 1] < 80 && d[i + 2] < 80) n++; return n;
+    });
+    check(red > 20, `observation canvas has ${red} outlier-red pixels`);
+    const k = await page.evaluate(() => window.mvgDemo.state().result.K);
+    check(Math.abs(k[0] - 900) < 0.02 * 1000 && Math.abs(k[4] - 1000) < 0.02 * 1000, `K with mismatches: k_u ${k[0].toFixed(2)}, k_v ${k[4].toFixed(2)}`);
+    await page.screenshot({ path: 'build/wasm-test/demo-outliers.png' });
+  }
+  await page.fill('#mism', '0');
   // malformed track file
   await page.setInputFiles('#file', { name: 'bad.tracks', mimeType: 'text/plain', buffer: Buffer.from('mvg-tracks 1\nviews 3\ntracks 2\n0 0 12.5\n') });
   await page.waitForFunction(() => window.mvgDemo.state().error, null, { timeout: 30000 });
