@@ -17,18 +17,13 @@
  * which sigma is then estimated. */
 #include <string.h>
 #include "mvg/fundamental.h"
-#ifdef MVG__PAIR_DEGENERACY
 #include "mvg/homography.h"
-#else  /* until the homography module lands */
-#define MVG_PAIR_GENERAL 0
-#define MVG_PAIR_HOMOGRAPHY_ROTATION 1
-#endif
 #include "recon_internal.h"
 #include "recon_proj.h"
 
 #define RB_NCAND 8                           /* initial pairs tried by RANSAC */
 #define RB_NDEGEN 20                         /* ... at most, when degenerate   */
-#define RB_THR_MULT MVG_R(3.5)               /* thr = 3.5 sigma                */
+#define RB_THR_MULT MVG__RECON_THR_MULT      /* thr = 5 sigma (recon_internal.h) */
 #define RB_RAYLEIGH_MED MVG_R(1.1774100225154747)  /* sqrt(2 ln 2)            */
 #define RB_HALFNORMAL_MED MVG_R(0.6744897501960817)
 #define RB_TRI_MAXPAIR 12                    /* views of a track paired        */
@@ -116,18 +111,26 @@ mvg_real mvg__proj_err(const proj_ctx *c, int k)
     return rb_err(c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track, c->bobs[k].x);
 }
 
-/* sigma from the values within thr (all of them when fewer than half
- * are), iterated with thr = max(3.5 sigma, floor) to its fixed point;
- * med_to_sigma converts the median.  a (n) is reordered. */
+/* sigma from the median of the values within thr, iterated with thr =
+ * max(3.5 sigma, floor) to its fixed point (med_to_sigma converts the
+ * median).  From a threshold below the noise the truncated median grows
+ * the threshold by about half each round; from one above, outliers
+ * beyond 3.5 sigma drop out.  Never the median of all: with more than
+ * half of the values outliers (a pair at 30% mismatches) it would be an
+ * outlier.  Fewer than 5 within thr: thr doubles.  a (n) is reordered. */
 static mvg_real rb_scale_iter(int n, mvg_real *a, mvg_real thr, mvg_real floor,
                               mvg_real med_to_sigma, mvg_real *sigma)
 {
-    int it;
-    *sigma = 0;
-    for (it = 0; it < 20 && n > 0; it++) {
+    int it, need = n < 5 ? n : 5;
+    *sigma = thr / RB_THR_MULT;
+    for (it = 0; it < 40 && n > 0; it++) {
         int m = rb_partition(n, a, thr);
-        mvg_real med = 2 * m < n ? rb_median(n, a) : rb_median(m, a), tn;
-        *sigma = med * med_to_sigma;
+        mvg_real tn;
+        if (m < need) {
+            thr *= 2;
+            continue;
+        }
+        *sigma = rb_median(m, a) * med_to_sigma;
         tn = RB_THR_MULT * *sigma;
         if (tn < floor) tn = floor;
         if (MVG_M(fabs)(tn - thr) <= MVG_R(0.01) * thr) {
@@ -153,10 +156,8 @@ size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
         size_t a = mvg_fundamental_ransac_workspace((int)mv), b;
         b = mvg_fundamental_8pt_workspace((int)mv);
         if (b > a) a = b;
-#ifdef MVG__PAIR_DEGENERACY
         b = mvg_pair_degeneracy_workspace((int)mv);
         if (b > a) a = b;
-#endif
         s = mvg_size_add(s, a);
     }
     return s;
@@ -263,30 +264,23 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
 static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real thr,
                                   mvg_real sig, int *verdict, mvg_real g[2])
 {
-#ifdef MVG__PAIR_DEGENERACY
     mvg_pair_degeneracy_options dopt;
     mvg_pair_degeneracy_report drep;
     mvg_status st;
-#endif
     *verdict = MVG_PAIR_GENERAL;
     g[0] = g[1] = 0;
-#ifndef MVG__PAIR_DEGENERACY
-    (void)c; (void)n; (void)p; (void)thr; (void)sig;
-    return MVG_OK;
-#else
     mvg_pair_degeneracy_options_default(&dopt);
     dopt.threshold = thr;
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
-    dopt.seed = mvg_rng_u64(&c->rng);
-    dopt.max_iter = c->ransac_iter;
-    st = mvg_pair_degeneracy(n, p->x1, 2, p->x2, 2, &dopt, &drep, c->ws);
+    dopt.ransac.seed = mvg_rng_u64(&c->rng);
+    dopt.ransac.max_iter = c->ransac_iter;
+    st = mvg_pair_degeneracy(n, p->x1, 2, p->x2, 2, &dopt, NULL, NULL, &drep, c->ws);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return MVG_OK;
     *verdict = (int)drep.verdict;
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
     return MVG_OK;
-#endif
 }
 
 mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, int *pa, int *pb, mvg_real F[9],
