@@ -183,7 +183,7 @@ static void test_reconstruct_mismatches(void **state)
     assert_int_equal(run(args), 0);
     assert_true(output_has("outliers: "));
     assert_true(output_has("inlier threshold"));
-    assert_true(output_has("automatic, 3.5 x noise"));
+    assert_true(output_has("px (automatic)"));
     assert_true(output_has("per-view inliers / observations:"));
     assert_true(output_has("warning: some observations are gross mismatches"));
     snprintf(path, sizeof path, "%s/mm/rec/model.json", tmpdir);
@@ -258,6 +258,17 @@ static void test_reconstruct_mismatches(void **state)
     assert_int_equal(run(args), 0);
     snprintf(args, sizeof args, "cmp -s %s/mm/rec/model.json %s/mm/rec2/model.json", tmpdir, tmpdir);
     assert_int_equal(system(args), 0);
+    /* Kanatani's route: the robust sequential stage's verdicts, outliers
+     * as missing data, and said */
+    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --method factorization --out %s/mm/recf --quiet",
+             tmpdir, tmpdir);
+    assert_int_equal(run(args), 0);
+    assert_true(output_has("removed as missing data"));
+    assert_true(output_has("outliers: "));
+    snprintf(path, sizeof path, "%s/mm/recf/model.json", tmpdir);
+    assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
+    assert_true(m.has_inliers && m.n_outliers > 0.9 * tr.n_outliers && m.threshold_px > 0);
+    mvg_model_free(&m);
     /* a set threshold */
     snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4 --quiet",
              tmpdir, tmpdir);

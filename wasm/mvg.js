@@ -143,7 +143,7 @@ export class MVG {
    *  Hartley's sequential one), zeroSkew, squarePixels, bundle (true),
    *  seed (1; also of stage 1's RANSAC), robust (true: gross mismatches are
    *  found and left out; false: every observation trusted),
-   *  inlierThreshold (px, 0 = automatic: 3.5 times the robust noise
+   *  inlierThreshold (px, 0 = automatic: a multiple of the robust noise
    *  estimate), onProgress(stage, name) (return true to stop; the
    *  factorization route has stages 1 projective, 2 DAQ, 3 bundle).
    *  The result's verdicts: inliers[k] is 1 when observation k (of
@@ -199,7 +199,7 @@ export class MVG {
       if (method === 'factorization') {
         report.daqPoor = hp[b + 40] !== 0;          // the DAQ start was poor (or failed)
         report.searched = hp[b + 41] !== 0;         // ... so the plane came from the cheiral search
-        report.sequentialProjective = hp[b + 42] !== 0;  // missing tracks: Hartley's §6 stage
+        report.sequentialProjective = hp[b + 42] !== 0;  // missing tracks, or outliers removed as missing: Hartley's §6 stage
       }
       if (st !== 0) {
         const e = this._err(st, 'reconstruction failed');

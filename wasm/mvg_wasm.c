@@ -148,7 +148,9 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     X = (mvg_real *)calloc(3 * m + 1, sizeof(mvg_real));
     inl = (unsigned char *)calloc((size_t)n_obs + 1, 1);
     vin = (int *)calloc(n + 1, sizeof(int));
-    buf = need && need != (size_t)-1 ? malloc(need) : NULL;
+    /* the size queries are exact at an MVG_ALIGN-aligned start; this
+     * malloc aligns to 8 only, so room for the padding (core.h) */
+    buf = need && need < (size_t)-1 - MVG_ALIGN ? malloc(need + MVG_ALIGN - 1) : NULL;
     if (!t.obs || !vok || !pok || !R || !tt || !C || !vr || !X || !inl || !vin) {
         st = MVG_ENOMEM;
         snprintf(g_err, sizeof g_err, "out of memory");
@@ -159,7 +161,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         st = MVG_ENOMEM;
         snprintf(g_err, sizeof g_err, "cannot allocate a %lu-byte workspace", (unsigned long)need);
     } else {
-        mvg_arena_init(&ws, buf, need);
+        mvg_arena_init(&ws, buf, need + MVG_ALIGN - 1);
         memset(&res, 0, sizeof res);
         res.R = R; res.t = tt; res.C = C; res.X = X;
         res.view_ok = vok; res.point_ok = pok; res.view_rms = vr;
@@ -228,13 +230,23 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     out[R_NFINAL] = rep.n_final_tried;
     if (kan) {   /* Kanatani's report, in the slots that have a counterpart */
         out[R_PROJ_RMS1] = (double)kr.rms_proj;
-        out[R_VIEWS_OK] = ko.projective == MVG_KAN_PROJ_SEQUENTIAL ? kr.seq.n_views_ok : n_views;
+        int seq = ko.projective == MVG_KAN_PROJ_SEQUENTIAL || kr.outliers_as_missing;
+        unsigned w = 0;
+        out[R_VIEWS_OK] = seq ? kr.seq.n_views_ok : n_views;
         out[R_RMS6] = (double)kr.rms_final;
         out[R_EB_IT] = kr.ebundle.iterations;
         out[R_EB_STATUS] = (double)kr.ebundle.ba_status;
         out[R_KAN_DAQ_POOR] = kr.daq_poor;
         out[R_KAN_SEARCHED] = kr.searched;
-        out[R_KAN_SEQ] = ko.projective == MVG_KAN_PROJ_SEQUENTIAL;
+        out[R_KAN_SEQ] = seq;
+        out[R_READMIT] = kr.n_readmitted;
+        /* the warning bits mvg_reconstruct gives this route */
+        if (kr.seq.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) w |= MVG_RECON_W_NO_PARALLAX;
+        if (kr.seq.degeneracy & MVG_RECON_DEGEN_PLANAR) w |= MVG_RECON_W_PLANAR;
+        if (kr.seq.n_views_few_inliers > 0) w |= MVG_RECON_W_FEW_INLIERS;
+        if (st == MVG_OK && out[R_NOUT] > 0) w |= MVG_RECON_W_OUTLIERS;
+        if (kr.ebundle.ba_status == MVG_ENOCONV) w |= MVG_RECON_W_NO_CONV;
+        out[R_WARN] = (double)w;
     }
     free(buf); free(t.obs); free(vok); free(pok); free(R); free(tt); free(C); free(vr); free(X);
     free(inl); free(vin);

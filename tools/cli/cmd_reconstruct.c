@@ -41,8 +41,8 @@ static void help(FILE *f)
           "--zero-skew / --square-pixels constrain K in stages 5 and 6; --seed\n"
           "seeds the RANSAC samples of stage 1 and the search of §9 (default 1).\n"
           "--inlier-threshold PX: an observation is an inlier when its reprojection\n"
-          "error is at most PX pixels (default 0: automatic, 3.5 times the robust\n"
-          "noise estimate).  --no-robust: trust every observation (no RANSAC, no\n"
+          "error is at most PX pixels (default 0: automatic, a multiple of the\n"
+          "robust noise estimate).  --no-robust: trust every observation (no RANSAC, no\n"
           "robust loss; the plain Hartley §6 stage 1).  --small-ram: the bundle adjustments\n"
           "and K's standard deviations matrix-free (conjugate gradients, no stored\n"
           "Jacobian or reduced matrix) - the arena a microcontroller would need\n"
@@ -153,7 +153,7 @@ static void print_verdicts(const mvg_model *m, const mvg_tracks *t, const mvg_re
     else {
         printf("outliers: %d of %d observations (%.1f%%); noise %.3g px, inlier threshold %.3g px (%s)",
                m->n_outliers, used, used ? 100.0 * m->n_outliers / used : 0.0, (double)m->noise_px,
-               (double)m->threshold_px, thr_set ? "--inlier-threshold" : "automatic, 3.5 x noise");
+               (double)m->threshold_px, thr_set ? "--inlier-threshold" : "automatic");
         if (rep && rep->n_readmitted > 0) printf("; %d re-admitted by the final model", rep->n_readmitted);
         putchar('\n');
     }
@@ -295,8 +295,21 @@ int cmd_reconstruct(int argc, char **argv)
     else st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
     view_names(file, t.n_views, m.view_names);
     snprintf(m.status, sizeof m.status, "%s", mvg_status_name(st));
-    for (bit = 1; bit && !kan; bit <<= 1)
+    if (kan) {
+        /* Kanatani's report in the pipeline's warning bits (as
+         * mvg_reconstruct does) */
+        if (kr.seq.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) rep.warnings |= MVG_RECON_W_NO_PARALLAX;
+        if (kr.seq.degeneracy & MVG_RECON_DEGEN_PLANAR) rep.warnings |= MVG_RECON_W_PLANAR;
+        if (kr.seq.n_views_few_inliers > 0) rep.warnings |= MVG_RECON_W_FEW_INLIERS;
+        if (st == MVG_OK && res.n_outliers > 0) rep.warnings |= MVG_RECON_W_OUTLIERS;
+        if (kr.ebundle.ba_status == MVG_ENOCONV) rep.warnings |= MVG_RECON_W_NO_CONV;
+        rep.n_readmitted = kr.n_readmitted;
+    }
+    for (bit = 1; bit; bit <<= 1)
         if (rep.warnings & bit) add_warning(&m, &nw, mvg_reconstruct_warning_text(bit));
+    if (kan && kr.outliers_as_missing)
+        add_warning(&m, &nw, "outliers found: removed as missing data, so the projective stage is Hartley's "
+                             "robust sequential one, not factorization (which needs complete, clean tracks)");
     if (kan && ko.projective == MVG_KAN_PROJ_SEQUENTIAL)
         add_warning(&m, &nw, "tracks incomplete: projective stage by Hartley's sequential method, not factorization");
     if (kan && kr.daq_poor)
@@ -378,13 +391,13 @@ int cmd_reconstruct(int argc, char **argv)
                (double)m.K[0], (double)m.K[4], (double)m.K[1], (double)m.K[2], (double)m.K[5],
                (double)(m.K[0] / m.K[4]));
     if (kan) {
-        if (ko.projective == MVG_KAN_PROJ_FACTORIZATION)
+        if (ko.projective == MVG_KAN_PROJ_FACTORIZATION && !kr.outliers_as_missing)
             printf("stage 1 projective factorization (%s): %d iterations (%s), RMS %.4g px\n",
                    ko.fact.method == MVG_PROJFACT_DUAL ? "dual" : "primal", kr.fact.iterations,
                    kr.proj_status == MVG_OK ? "converged" : mvg_status_name(kr.proj_status), (double)kr.rms_proj);
         else
             printf("stage 1 projective (sequential, Hartley §6): %d views, %d points, RMS %.4g px\n",
-                   kr.seq.n_views_ok, kr.seq.n_points_ok, (double)kr.rms_proj);
+                   kr.seq.n_views_ok, kr.seq.n_points_ok, (double)kr.seq.rms_after);
         printf("stage 2 dual absolute quadric: %d passes (%s), per-view K RMS %.4g px, focal spread %.3g%s\n",
                kr.daq.iterations, mvg_status_name(kr.daq_status), (double)kr.rms_daq, (double)kr.f_spread,
                kr.daq_poor ? " (poor start)" : "");
@@ -419,7 +432,7 @@ int cmd_reconstruct(int argc, char **argv)
         else printf(" -");
     }
     printf("\noverall RMS reprojection error: %.4f px\n", (double)m.rms_px);
-    print_verdicts(&m, &t, kan ? NULL : &rep, have_verdicts, robust, inlier_thr > 0);
+    print_verdicts(&m, &t, &rep, have_verdicts, robust, inlier_thr > 0);
     for (i = 0; i < nw; i++) printf("warning: %s\n", m.warnings[i]);
     printf("time: %.3f s, workspace %.2f MB (peak %.2f MB)\n", cli_now() - t_start, (double)need / 1e6,
            (double)mvg_arena_high_water(&ws) / 1e6);

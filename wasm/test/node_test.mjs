@@ -117,6 +117,12 @@ console.log(`bit-identical with native on all scenes: ${allIdentical ? 'yes' : '
     `native mismatches: noise ${r.noisePx.toFixed(4)} px, threshold ${r.thresholdPx.toFixed(4)} px as native (${nat.noise_px.toFixed(4)}, ${nat.threshold_px.toFixed(4)})`);
   check(nat.views.every((v, i) => v.inliers === r.viewInliers[i] && r.cameras[i].inliers === v.inliers),
     `native mismatches: per-view inliers ${Array.from(r.viewInliers).join(' ')}`);
+  execFileSync(cli, ['reconstruct', path.join(dir, 'scene.tracks'), '--method', 'factorization', '--out', path.join(dir, 'fact'), '--quiet'], { stdio: 'ignore' });
+  const natf = JSON.parse(fs.readFileSync(path.join(dir, 'fact', 'model.json'), 'utf8'));
+  const rf = mvg.reconstruct(tr, { method: 'factorization' });
+  check(rf.nOutliers === natf.n_outliers && key(rf.outliers) === key(natf.outliers) && rf.report.sequentialProjective &&
+    rf.warnings.some((w) => /mismatch/.test(w)),
+    `native mismatches, factorization route: ${rf.nOutliers} outliers as the CLI's, outliers as missing data (sequential stage)`);
   const inj = new Set(truth.outliers.map(([v, j]) => `${v},${j}`));
   const hit = r.outliers.filter(([v, j]) => inj.has(`${v},${j}`)).length;
   check(hit >= 0.9 * r.nOutliers && hit >= 0.9 * truth.n_outliers,
