@@ -25,6 +25,17 @@ static int run(const char *args)
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+/* run() with printf-style arguments */
+static int runf(const char *fmt, ...)
+{
+    char args[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    return run(args);
+}
+
 static int output_has(const char *s)
 {
     char path[300], buf[1 << 16];
@@ -176,11 +187,9 @@ static void test_reconstruct_mismatches(void **state)
     mvg_model m, tr;
     int i, j, both = 0, sum = 0, used = 0;
     (void)state;
-    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --mismatches 0.1 --out %s/mm", tmpdir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(runf("synth --table2 --noise 0.5 --seed 11 --mismatches 0.1 --out %s/mm", tmpdir), 0);
     assert_true(output_has("of them mismatches"));
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --out %s/mm/rec --quiet", tmpdir, tmpdir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec --quiet", tmpdir, tmpdir), 0);
     assert_true(output_has("outliers: "));
     assert_true(output_has("inlier threshold"));
     assert_true(output_has("px (automatic)"));
@@ -249,20 +258,17 @@ static void test_reconstruct_mismatches(void **state)
         fclose(f);
         assert_int_equal(minus, m.n_outliers);
     }
-    snprintf(args, sizeof args, "eval %s/mm/rec/model.json %s/mm/truth.json", tmpdir, tmpdir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(runf("eval %s/mm/rec/model.json %s/mm/truth.json", tmpdir, tmpdir), 0);
     assert_true(output_has("precision"));
     mvg_model_free(&m);
     /* deterministic: the same run gives the same file */
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --out %s/mm/rec2 --quiet", tmpdir, tmpdir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec2 --quiet", tmpdir, tmpdir), 0);
     snprintf(args, sizeof args, "cmp -s %s/mm/rec/model.json %s/mm/rec2/model.json", tmpdir, tmpdir);
     assert_int_equal(system(args), 0);
     /* Kanatani's route: the robust sequential stage's verdicts, outliers
      * as missing data, and said */
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --method factorization --out %s/mm/recf --quiet",
-             tmpdir, tmpdir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --method factorization --out %s/mm/recf --quiet",
+                          tmpdir, tmpdir), 0);
     assert_true(output_has("removed as missing data"));
     assert_true(output_has("outliers: "));
     snprintf(path, sizeof path, "%s/mm/recf/model.json", tmpdir);
@@ -270,26 +276,29 @@ static void test_reconstruct_mismatches(void **state)
     assert_true(m.has_inliers && m.n_outliers > 0.9 * tr.n_outliers && m.threshold_px > 0);
     mvg_model_free(&m);
     /* a set threshold */
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4 --quiet",
-             tmpdir, tmpdir);
-    assert_int_equal(run(args), 0);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4 --quiet",
+                          tmpdir, tmpdir), 0);
     assert_true(output_has("inlier threshold 4 px (--inlier-threshold)"));
     snprintf(path, sizeof path, "%s/mm/rec4/model.json", tmpdir);
     assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
     assert_true(m.threshold_px == 4);
     mvg_model_free(&m);
-    /* robust off: said, and no outliers listed */
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --no-robust --out %s/mm/recn --quiet", tmpdir, tmpdir);
-    run(args);
-    assert_true(output_has("outliers: not tested (--no-robust"));
+    /* robust off: said, and no outliers listed (the mismatches then spoil
+     * the model, which may fail: exit 1, and no verdicts) */
+    i = runf("reconstruct %s/mm/scene.tracks --no-robust --out %s/mm/recn --quiet", tmpdir, tmpdir);
+    assert_true(i == 0 || i == 1);
+    if (i == 0) {
+        assert_true(output_has("outliers: not tested (--no-robust"));
+        snprintf(path, sizeof path, "%s/mm/recn/model.json", tmpdir);
+        assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
+        assert_true(m.has_inliers && m.n_outliers == 0 && isnan(m.noise_px) && isnan(m.threshold_px));
+        mvg_model_free(&m);
+    }
     /* bad thresholds */
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold -1", tmpdir);
-    assert_int_equal(run(args), 2);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold -1", tmpdir), 2);
     assert_true(output_has("--inlier-threshold expects a distance in pixels >= 0"));
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold nan", tmpdir);
-    assert_int_equal(run(args), 2);
-    snprintf(args, sizeof args, "reconstruct %s/mm/scene.tracks --inlier-threshold", tmpdir);
-    assert_int_equal(run(args), 2);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold nan", tmpdir), 2);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold", tmpdir), 2);
     assert_int_equal(run("synth --mismatches 1.5"), 2);
     mvg_model_free(&tr);
 }
