@@ -7,7 +7,7 @@
  *
  * Thresholds.  Everything here is in the normalized image coordinates of
  * stage 1.  An observation is an inlier when its reprojection error is at
- * most thr = 3.5 sigma (a 2-D Gaussian keeps 99.78% of its mass there),
+ * most thr = 5 sigma (MVG__RECON_THR_MULT; see recon_internal.h),
  * sigma estimated from the residuals within the current threshold by
  * their median (a Rayleigh distribution's median is sigma sqrt(2 ln 2)),
  * iterated to its fixed point; a Sampson distance (a 1-D distance to the
@@ -280,6 +280,9 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     *verdict = (int)drep.verdict;
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
+    /* (mvg_pair_degeneracy decides by GRIC and, where GRIC's margin is
+     * within the noise at 30-50 matches, by the parallax of F's inliers
+     * with respect to H: rep.by_parallax) */
     return MVG_OK;
 }
 
