@@ -51,7 +51,7 @@ static void test_arena_basic(void **state)
     assert_null(mvg_arena_reals(&a, SIZE_MAX / 2));
     assert_null(mvg_arena_alloc(NULL, 1));
     mvg_arena_reset(&a, 1u << 30);                   /* bogus mark ignored */
-    assert_int_equal(mvg_arena_mark(&a), m + 112);
+    assert_int_equal(mvg_arena_mark(&a), m + ((100 + MVG_ALIGN - 1) & ~(size_t)(MVG_ALIGN - 1)));
 }
 
 /* The workspace-size helpers must cover what alloc consumes for any base

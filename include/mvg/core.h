@@ -70,9 +70,13 @@ const char *mvg_status_name(mvg_status s);
 
 /* ---------------------------------------------------------------- arena */
 
-/* @@ MVG_ALIGN: alignment in bytes of every arena block (power of two). */
+/* @@ MVG_ALIGN: alignment in bytes of every arena block (power of two).
+ * 8: what double, int64 and pointers need, and no more than malloc gives on
+ * every supported target (glibc 16, Emscripten and newlib/picolibc 8), so
+ * that a malloc'ed buffer of a size query's bytes always suffices (with 16,
+ * WASM's and Cortex-M's malloc'ed buffers fell short by the padding). */
 #ifndef MVG_ALIGN
-#define MVG_ALIGN 16
+#define MVG_ALIGN 8
 #endif
 
 /* Caller-owned bump allocator.  The library takes scratch from it and gives
@@ -101,7 +105,7 @@ typedef struct mvg_arena {
  *   SIZE_MAX  the size does not fit in a size_t (overflow);
  *   q         otherwise, exact: q free bytes at an MVG_ALIGN-aligned
  *             position (an arena over a buffer aligned to MVG_ALIGN, as
- *             malloc's is on the native and WASM targets) suffice, and with
+ *             malloc's is on the native, WASM and Cortex-M targets) suffice, and with
  *             q - 1 the routine returns MVG_ENOMEM having written no output.
  *             A buffer of unknown alignment needs q + MVG_ALIGN - 1 bytes
  *             (the first block pads to the next multiple of MVG_ALIGN).
