@@ -379,27 +379,364 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
     K[3] = K[6] = K[7] = 0;
 }
 
+/* ------------------------------------------------ the route, stage by stage
+ *
+ * mvg_reconstruct_uncalibrated is the list of stage functions below, run
+ * in order over one state; each returns MVG_OK to go on, or the status
+ * the run ends with (the report says where). */
+
+#define PL_NCAND (2 * MVG_RECON_SEARCH_KEEP)
+
+typedef struct pl_state {
+    const mvg_tracks *t;          /* the input                              */
+    const mvg_tracks *tu;         /* the observations stages 2-6 see        */
+    mvg_tracks ti;                /* the inliers' list (robust)             */
+    const mvg_reconstruct_options *o;
+    mvg_reconstruct_report r;
+    mvg_projective pr;            /* stage 1 (normalized after it)          */
+    mvg_euclidean eu;             /* a candidate's upgrade and bundle       */
+    mvg_euclidean eb;             /* the best so far, then the result       */
+    mvg_real Ni[9];               /* the normalization's inverse            */
+    mvg_real cK[PL_NCAND][9], cv[PL_NCAND][3], cc[PL_NCAND];   /* the pool */
+    int nc, ord[PL_NCAND];
+    mvg_real v[3];                /* the winner's plane                     */
+    int *vc;                      /* [2 n_views] counts                      */
+    unsigned char *inl;           /* [n_obs] robust verdicts (NULL: none)   */
+    int *icnt;                    /* [n_tracks] scratch of the re-admission */
+    mvg_obs *iobs;                /* [n_obs] the inliers' list              */
+    int ref;                      /* the result's reference view            */
+    mvg_arena *ws;
+} pl_state;
+
+/* the state's arrays from the arena (released by the caller's mark) */
+static mvg_status pl_alloc(pl_state *s)
+{
+    mvg_arena *ws = s->ws;
+    int nv = s->t->n_views, np = s->t->n_tracks;
+    s->pr.n_views = s->eu.n_views = nv;
+    s->pr.n_points = s->eu.n_points = np;
+    s->pr.P = mvg_arena_reals(ws, 12 * (size_t)nv);
+    s->pr.X = mvg_arena_reals(ws, 4 * (size_t)np);
+    s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
+    s->eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    s->eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    s->eb = s->eu;
+    s->eb.R = mvg_arena_reals(ws, 9 * (size_t)nv);
+    s->eb.t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    s->eb.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    s->eb.view_ok = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv + (size_t)np);
+    s->eb.point_ok = s->eb.view_ok ? s->eb.view_ok + nv : NULL;
+    s->pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
+    s->pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
+    s->vc = mvg_arena_ints(ws, 2 * (size_t)nv);
+    if (s->o->proj.robust) {
+        s->inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)s->t->n_obs + 1);
+        s->icnt = mvg_arena_ints(ws, (size_t)np + 1);
+        s->iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
+    }
+    if (!s->pr.P || !s->pr.X || !s->eu.R || !s->eu.t || !s->eu.X || !s->eb.R || !s->eb.t ||
+        !s->eb.X || !s->eb.view_ok || !s->pr.view_ok || !s->pr.point_ok || !s->vc ||
+        (s->o->proj.robust && (!s->inl || !s->icnt || !s->iobs)))
+        return MVG_ENOMEM;
+    s->eu.view_ok = s->pr.view_ok + nv;
+    s->eu.point_ok = s->pr.point_ok + np;
+    return MVG_OK;
+}
+
+/* input checks: views with fewer than 6 tracks, identical views, fewer
+ * than 3 usable views */
+static mvg_status pl_checks(pl_state *s)
+{
+    const mvg_tracks *t = s->t;
+    int nv = t->n_views, np = t->n_tracks, k, usable = 0, *tptr, *tobs;
+    size_t mi = mvg_arena_mark(s->ws);
+    mvg_real *dmax;
+    mvg_tracks_counts(t, s->vc, NULL);
+    for (k = 0; k < nv; k++)
+        if (s->vc[k] < 6) {
+            s->r.warnings |= MVG_RECON_W_SHORT_VIEW;
+            if (s->r.short_view < 0) s->r.short_view = k;
+        }
+    dmax = mvg_arena_reals(s->ws, (size_t)nv * (size_t)nv);
+    tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
+    tobs = mvg_arena_ints(s->ws, (size_t)t->n_obs);
+    if (!dmax || !tptr || !tobs) return MVG_ENOMEM;
+    mvg__recon_by_track(t, tptr, tobs);
+    if (pl_identical(t, tptr, tobs, dmax, &s->r.identical[0], &s->r.identical[1]))
+        s->r.warnings |= MVG_RECON_W_IDENTICAL;
+    mvg_arena_reset(s->ws, mi);
+    for (k = 0; k < nv; k++) usable += s->vc[k] >= 6;
+    if (s->r.warnings & MVG_RECON_W_IDENTICAL) usable--;
+    if (usable < 3) {
+        s->r.warnings |= MVG_RECON_W_FEW_VIEWS;
+        return MVG_EDEGENERATE;
+    }
+    return MVG_OK;
+}
+
+/* stage 1 (§6; robust: the verdicts, the later stages on the inliers),
+ * then the normalization of stages 2-5 */
+static mvg_status pl_projective(pl_state *s)
+{
+    mvg_reconstruct_report *r = &s->r;
+    mvg_status st;
+    if (pl_stage(s->o, r, 1)) return MVG_ECALLBACK;
+    st = mvg_recon_projective(s->t, &s->o->proj, &s->pr, s->inl, &r->proj, s->ws);
+    if (r->proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r->warnings |= MVG_RECON_W_NO_PARALLAX;
+    if (r->proj.degeneracy & MVG_RECON_DEGEN_PLANAR) r->warnings |= MVG_RECON_W_PLANAR;
+    if (st != MVG_OK) return st;
+    if (r->proj.n_views_ok < s->t->n_views) r->warnings |= MVG_RECON_W_VIEW_LEFT_OUT;
+    if (r->proj.n_views_few_inliers > 0) r->warnings |= MVG_RECON_W_FEW_INLIERS;
+    r->noise_px = r->proj.noise_px;
+    r->threshold_px = r->proj.threshold_px;
+    if (s->inl && r->proj.n_outliers > 0) {
+        /* stages 2-6 on the inliers only (Hartley's stages assume every
+         * observation true) */
+        mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
+        s->tu = &s->ti;
+    }
+    if (r->proj.n_views_ok < 3) {
+        r->warnings |= MVG_RECON_W_FEW_VIEWS;
+        return MVG_EDEGENERATE;
+    }
+    if (r->proj.ba_status == MVG_ENOCONV) r->warnings |= MVG_RECON_W_NO_CONV;
+    mvg__recon_normalize(s->tu, &s->pr, s->Ni);
+    return MVG_OK;
+}
+
+/* stage 2 (§9): the cheiral LPs */
+static mvg_status pl_quasi_affine(pl_state *s)
+{
+    mvg_real v0[3];
+    mvg_status st;
+    if (pl_stage(s->o, &s->r, 2)) return MVG_ECALLBACK;
+    st = mvg_recon_quasi_affine(s->tu, &s->pr, v0, &s->r.cheiral, s->ws);
+    if (st != MVG_OK) return st;
+    if (s->r.cheiral.n_sign_conflicts > 0) s->r.warnings |= MVG_RECON_W_SIGN_CONFLICT;
+    return MVG_OK;
+}
+
+/* stages 3, 4, 5 (§8-§10.3): the search of both regions when both LPs are
+ * feasible (§9: "at least one of these problems has a solution, maybe
+ * both": the true plane is in one of the two), the refined candidates of
+ * both pooled in the order of eq. (5) */
+static mvg_status pl_search(pl_state *s)
+{
+    mvg_reconstruct_report *r = &s->r;
+    mvg_recon_search_options so;
+    mvg_recon_search_report sr;
+    mvg_real Kc[9], vcand[3];
+    int sg, found = 0, j, k;
+    if (pl_stage(s->o, r, 3)) return MVG_ECALLBACK;
+    so = s->o->search;
+    so.p2e.flags = s->o->flags;
+    s->nc = 0;
+    for (sg = 0; sg < 2; sg++) {
+        mvg_status s2;
+        if (!r->cheiral.feasible[sg]) continue;
+        s2 = mvg_recon_search(s->tu, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, &sr, s->ws);
+        if (s2 == MVG_ENOMEM) return s2;
+        if (s2 == MVG_OK && (!found || sr.best_cost < r->search.best_cost)) {
+            r->search = sr;
+            r->search_sign = sg;
+            found = 1;
+        } else if (!found) {
+            r->search = sr;             /* what was tried, for the report */
+            r->search_sign = sg;
+        }
+        if (s2 == MVG_OK)
+            for (j = 0; j < sr.n_kept && s->nc < PL_NCAND; j++, s->nc++) {
+                for (k = 0; k < 9; k++) s->cK[s->nc][k] = sr.kept_K[j][k];
+                for (k = 0; k < 3; k++) s->cv[s->nc][k] = sr.kept_v[j][k];
+                s->cc[s->nc] = sr.kept_cost[j];
+            }
+    }
+    if (!found) return MVG_ENOTPD;
+    for (j = 0; j < r->search.n_kept; j++) mvg__recon_denormalize_k(s->Ni, r->search.kept_K[j]);
+    /* the pool in order of eq. (5) (insertion sort of indices, at most 16) */
+    for (j = 0; j < s->nc; j++) {
+        int i2 = j;
+        while (i2 > 0 && s->cc[s->ord[i2 - 1]] > s->cc[j]) {
+            s->ord[i2] = s->ord[i2 - 1];
+            i2--;
+        }
+        s->ord[i2] = j;
+    }
+    return MVG_OK;
+}
+
+/* Delta_2 of candidate eu: the stage-5 cameras with re-triangulated points */
+static mvg_real pl_delta2(pl_state *s)
+{
+    size_t m5 = mvg_arena_mark(s->ws);
+    mvg_euclidean e5 = s->eu;
+    int np = s->t->n_tracks, *tptr, *tobs;
+    mvg_real rms5;
+    e5.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
+    tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
+    tobs = mvg_arena_ints(s->ws, (size_t)s->tu->n_obs);
+    if (tptr && tobs) mvg__recon_by_track(s->tu, tptr, tobs);
+    if (!e5.X || !tptr || !tobs || mvg__recon_retriangulate(s->tu, tptr, tobs, &s->eu, e5.X, s->ws) != MVG_OK)
+        e5.X = s->eu.X;
+    rms5 = pl_rms(s->tu, &e5, NULL, NULL);
+    mvg_arena_reset(s->ws, m5);
+    return rms5;
+}
+
+/* the candidate in eu becomes the best (eb) */
+static void pl_keep(pl_state *s)
+{
+    int nv = s->t->n_views, np = s->t->n_tracks, k;
+    for (k = 0; k < 9; k++) s->eb.K[k] = s->eu.K[k];
+    for (k = 0; k < 9 * nv; k++) s->eb.R[k] = s->eu.R[k];
+    for (k = 0; k < 3 * nv; k++) s->eb.t[k] = s->eu.t[k];
+    for (k = 0; k < 3 * np; k++) s->eb.X[k] = s->eu.X[k];
+    for (k = 0; k < nv; k++) s->eb.view_ok[k] = s->eu.view_ok[k];
+    for (k = 0; k < np; k++) s->eb.point_ok[k] = s->eu.point_ok[k];
+}
+
+/* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
+ * candidates (by K) of the pool; the lowest reprojection error wins */
+static mvg_status pl_finals(pl_state *s)
+{
+    const mvg_reconstruct_options *o = s->o;
+    mvg_reconstruct_report *r = &s->r;
+    mvg_recon_ebundle_options eo;
+    int used[PL_NCAND], nused = 0, oi, have = 0, k;
+    int nfin = o->n_final < 1 ? 1 : o->n_final;
+    mvg_real best_rms = MVG_REAL_MAX;
+    mvg_status st = MVG_OK;
+    if (!o->run_bundle) nfin = 1;
+    for (oi = 0; oi < s->nc && nused < nfin; oi++) {
+        mvg_recon_ebundle_report er;
+        mvg_real rms5, rms6;
+        int u, dup = 0, ci = s->ord[oi];
+        for (u = 0; u < nused && !dup; u++) {
+            mvg_real d = 0;
+            const mvg_real *Ka = s->cK[used[u]], *Kb = s->cK[ci];
+            for (k = 0; k < 9; k++)
+                if (MVG_M(fabs)(Ka[k] - Kb[k]) > d) d = MVG_M(fabs)(Ka[k] - Kb[k]);
+            if (d <= MVG_R(1e-3) * Ka[4]) dup = 1;
+        }
+        if (dup) continue;
+        used[nused++] = ci;
+        if (pl_stage(o, r, 5)) return MVG_ECALLBACK;
+        st = mvg_recon_upgrade(s->tu, &s->pr, s->cK[ci], s->cv[ci], &s->eu, s->ws);
+        if (st == MVG_ENOMEM) return st;
+        if (st != MVG_OK) continue;
+        mvg__recon_denormalize_k(s->Ni, s->eu.K);          /* R, t, X are the same */
+        rms5 = pl_delta2(s);
+        rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
+        memset(&er, 0, sizeof er);
+        if (o->run_bundle) {
+            if (pl_stage(o, r, 6)) return MVG_ECALLBACK;
+            eo = o->ebundle;
+            eo.flags = o->flags;
+            st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eu, &er, s->ws);
+            if (st == MVG_ENOMEM) return st;
+            if (st != MVG_OK) continue;
+            rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
+        }
+        if (!have || rms6 < best_rms) {
+            best_rms = rms6;
+            have = 1;
+            r->rms_stage5 = rms5;
+            r->rms_stage6 = rms6;
+            r->ebundle = er;
+            r->p2e_cost = s->cc[ci];
+            for (k = 0; k < 3; k++) s->v[k] = s->cv[ci][k];
+            pl_keep(s);
+        }
+    }
+    r->n_final_tried = nused;
+    if (!have) return st == MVG_OK ? MVG_ENOTPD : st;
+    return MVG_OK;
+}
+
+/* robust: stage 1's outliers that fit the final model come back, points
+ * behind a camera go; the bundle again on the new set (twice at most):
+ * the result is the ML estimate of the inliers it lists */
+static mvg_status pl_readmit(pl_state *s)
+{
+    const mvg_reconstruct_options *o = s->o;
+    mvg_reconstruct_report *r = &s->r;
+    int round, n1 = 0, n2 = 0, k;
+    mvg_status st;
+    if (!s->inl) return MVG_OK;
+    for (k = 0; k < s->t->n_obs; k++) n1 += s->inl[k];
+    for (round = 0; round < 2; round++) {
+        mvg_recon_ebundle_options eo;
+        mvg_recon_ebundle_report er;
+        int ch;
+        st = mvg__recon_readmit(s->t, &s->eb, &r->threshold_px, o->proj.inlier_threshold > 0,
+                                s->icnt, s->inl, &ch, s->ws);
+        if (st != MVG_OK) return st;
+        if (!ch || !o->run_bundle) break;
+        mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
+        s->tu = &s->ti;
+        eo = o->ebundle;
+        eo.flags = o->flags;
+        memset(&er, 0, sizeof er);
+        st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eb, &er, s->ws);
+        if (st == MVG_ENOMEM) return st;
+        if (st != MVG_OK) break;
+        r->ebundle = er;
+        r->rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    }
+    for (k = 0; k < s->t->n_obs; k++) n2 += s->inl[k];
+    r->n_readmitted = n2 > n1 ? n2 - n1 : 0;
+    return MVG_OK;
+}
+
+/* the result's frame and the warnings from the data: the §8 system at the
+ * final plane, common rotation axis (§11.3), weak K, collinear centres */
+static mvg_status pl_warnings(pl_state *s)
+{
+    mvg_reconstruct_report *r = &s->r;
+    mvg_euclidean *eu = &s->eb;
+    mvg_recon_kinf_info kinf;
+    mvg_real Kk[9];
+    int k, nax = 0;
+    mvg_status st;
+    if (r->ebundle.ba_status == MVG_ENOCONV) r->warnings |= MVG_RECON_W_NO_CONV;
+    st = mvg_recon_k_from_plane(&s->pr, s->v, Kk, &kinf, s->ws);
+    r->kinf_null_ratio = (st == MVG_OK || st == MVG_ENOTPD) ? kinf.null_ratio : 1;
+    if (r->kinf_null_ratio > MVG_R(0.05)) r->warnings |= MVG_RECON_W_KINF_ILL;
+    s->ref = -1;
+    for (k = 0; k < s->t->n_views && s->ref < 0; k++)
+        if (eu->view_ok[k]) s->ref = k;
+    pl_reframe(eu, s->ref);
+    pl_axis(eu, s->ref, r->common_axis, &r->axis_spread_deg, &nax);
+    if (nax >= 2 && r->axis_spread_deg < MVG_R(10.0)) r->warnings |= MVG_RECON_W_COMMON_AXIS;
+    if (nax == 1) r->warnings |= MVG_RECON_W_COMMON_AXIS;   /* one motion: one axis */
+    if (r->ebundle.cov_ok) {
+        static const int kidx[5] = {0, 1, 2, 4, 5};
+        for (k = 0; k < 5; k++) {
+            mvg_real ref_scale = k == 1 ? eu->K[4] : (k == 2 || k == 4 ? eu->K[4] : MVG_M(fabs)(eu->K[kidx[k]]));
+            if (r->ebundle.k_sd[k] > MVG_R(0.05) * ref_scale) r->k_weak |= 1u << k;
+        }
+        if (r->ebundle.k_corr_min_eig < MVG_R(1e-3)) {
+            r->warnings |= MVG_RECON_W_WEAK_K;
+            for (k = 0; k < 5; k++)
+                if (MVG_M(fabs)(r->ebundle.k_weak_dir[k]) > MVG_R(0.3)) r->k_weak |= 1u << k;
+        }
+        if (r->k_weak) r->warnings |= MVG_RECON_W_WEAK_K;
+    }
+    r->centre_line_ratio = mvg__recon_centre_line_ratio(eu, s->ws);
+    if (r->centre_line_ratio < MVG_R(0.02)) r->warnings |= MVG_RECON_W_COLLINEAR;
+    return MVG_OK;
+}
+
 mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstruct_options *o,
                                         mvg_reconstruct_result *res,
                                         mvg_reconstruct_report *rep, mvg_arena *ws)
 {
+    static mvg_status (*const stages[])(pl_state *) = {
+        pl_checks, pl_projective, pl_quasi_affine, pl_search, pl_finals, pl_readmit, pl_warnings
+    };
     mvg_reconstruct_options od;
-    mvg_reconstruct_report r;
-    mvg_projective pr;
-    mvg_euclidean eu, eb;
-    mvg_real cK[2 * MVG_RECON_SEARCH_KEEP][9], cv[2 * MVG_RECON_SEARCH_KEEP][3];
-    mvg_real cc[2 * MVG_RECON_SEARCH_KEEP];
-    int nc = 0, ord[2 * MVG_RECON_SEARCH_KEEP];
-    mvg_recon_search_options so;
-    mvg_recon_ebundle_options eo;
-    mvg_recon_kinf_info kinf;
-    mvg_real v0[3], v[3], K[9], Kk[9], Ni[9], *dmax;
-    int *vc, *tptr, *tobs, nv, np, k, j, ref = -1, nax = 0, *icnt = NULL;
-    const mvg_tracks *tu = t;     /* the observations stages 2-6 see */
-    mvg_tracks ti;
-    unsigned char *inl = NULL;    /* robust: stage 1's verdicts, then the final ones */
-    mvg_obs *iobs = NULL;
-    size_t mark;
+    pl_state s;
+    size_t mark, k;
     mvg_status st;
 
     if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
@@ -410,313 +747,36 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         o = &od;
     }
     if (o->method != MVG_RECON_METHOD_HARTLEY) return MVG_EINVAL;   /* mvg_reconstruct */
-    memset(&r, 0, sizeof r);
-    r.short_view = -1;
-    r.identical[0] = r.identical[1] = -1;
-    r.cheiral.chosen = -1;
-    st = mvg_tracks_validate(t, &r.tracks, ws);
-    if (st != MVG_OK) {
-        if (rep) *rep = r;
-        return st;
+    memset(&s, 0, sizeof s);
+    s.t = s.tu = t;
+    s.o = o;
+    s.ws = ws;
+    s.r.short_view = -1;
+    s.r.identical[0] = s.r.identical[1] = -1;
+    s.r.cheiral.chosen = -1;
+    st = mvg_tracks_validate(t, &s.r.tracks, ws);
+    if (st == MVG_OK) {
+        if (t->n_views < 3) s.r.warnings |= MVG_RECON_W_FEW_VIEWS;
+        if (s.r.tracks.n_usable_tracks < 8) s.r.warnings |= MVG_RECON_W_FEW_TRACKS;
+        if (s.r.warnings) st = MVG_EDEGENERATE;
     }
-    nv = t->n_views;
-    np = t->n_tracks;
-    if (nv < 3) r.warnings |= MVG_RECON_W_FEW_VIEWS;
-    if (r.tracks.n_usable_tracks < 8) r.warnings |= MVG_RECON_W_FEW_TRACKS;
-    if (r.warnings) {
-        if (rep) *rep = r;
-        return MVG_EDEGENERATE;
-    }
-    st = mvg__recon_arena_check(mvg_reconstruct_workspace(t, o), ws);
+    if (st == MVG_OK) st = mvg__recon_arena_check(mvg_reconstruct_workspace(t, o), ws);
     if (st != MVG_OK) {
-        if (rep) *rep = r;
+        if (rep) *rep = s.r;
         return st;
     }
     mark = mvg_arena_mark(ws);
-    pr.n_views = eu.n_views = nv;
-    pr.n_points = eu.n_points = np;
-    pr.P = mvg_arena_reals(ws, 12 * (size_t)nv);
-    pr.X = mvg_arena_reals(ws, 4 * (size_t)np);
-    eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
-    eb = eu;
-    eb.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    eb.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    eb.X = mvg_arena_reals(ws, 3 * (size_t)np);
-    eb.view_ok = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv + (size_t)np);
-    eb.point_ok = eb.view_ok ? eb.view_ok + nv : NULL;
-    pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
-    pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
-    vc = mvg_arena_ints(ws, 2 * (size_t)nv);
-    if (o->proj.robust) {
-        inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)t->n_obs + 1);
-        icnt = mvg_arena_ints(ws, (size_t)np + 1);
-        iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)t->n_obs + 1) * sizeof(mvg_obs));
+    st = pl_alloc(&s);
+    for (k = 0; k < sizeof stages / sizeof *stages && st == MVG_OK; k++) st = stages[k](&s);
+    if (st == MVG_OK) {
+        mvg__recon_result_out(s.tu, &s.eb, &s.r.ebundle, s.ref, res, s.vc);
+        mvg__recon_inlier_out(t, &s.eb, s.inl, res);
+        res->noise_px = s.r.noise_px;
+        res->threshold_px = s.r.threshold_px;
+        s.r.n_outliers = res->n_outliers;
+        if (s.r.n_outliers > 0) s.r.warnings |= MVG_RECON_W_OUTLIERS;
     }
-    if (!pr.P || !pr.X || !eu.R || !eu.t || !eu.X || !eb.R || !eb.t || !eb.X || !eb.view_ok ||
-        !pr.view_ok || !pr.point_ok || !vc || (o->proj.robust && (!inl || !icnt || !iobs))) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    eu.view_ok = pr.view_ok + nv;
-    eu.point_ok = pr.point_ok + np;
-
-    /* ---- input checks: short views, identical views */
-    mvg_tracks_counts(t, vc, NULL);
-    for (k = 0; k < nv; k++)
-        if (vc[k] < 6) {
-            r.warnings |= MVG_RECON_W_SHORT_VIEW;
-            if (r.short_view < 0) r.short_view = k;
-        }
-    {
-        size_t mi = mvg_arena_mark(ws);
-        dmax = mvg_arena_reals(ws, (size_t)nv * (size_t)nv);
-        tptr = mvg_arena_ints(ws, (size_t)np + 1);
-        tobs = mvg_arena_ints(ws, (size_t)t->n_obs);
-        if (!dmax || !tptr || !tobs) {
-            mvg_arena_reset(ws, mark);
-            return MVG_ENOMEM;
-        }
-        mvg__recon_by_track(t, tptr, tobs);
-        if (pl_identical(t, tptr, tobs, dmax, &r.identical[0], &r.identical[1]))
-            r.warnings |= MVG_RECON_W_IDENTICAL;
-        mvg_arena_reset(ws, mi);
-    }
-    {
-        int usable = 0;
-        for (k = 0; k < nv; k++) usable += vc[k] >= 6;
-        if (r.warnings & MVG_RECON_W_IDENTICAL) usable--;
-        if (usable < 3) {
-            r.warnings |= MVG_RECON_W_FEW_VIEWS;
-            mvg_arena_reset(ws, mark);
-            if (rep) *rep = r;
-            return MVG_EDEGENERATE;
-        }
-    }
-
-    /* ---- stage 1 */
-    if (pl_stage(o, &r, 1)) { st = MVG_ECALLBACK; goto fail; }
-    st = mvg_recon_projective(t, &o->proj, &pr, inl, &r.proj, ws);
-    if (r.proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r.warnings |= MVG_RECON_W_NO_PARALLAX;
-    if (r.proj.degeneracy & MVG_RECON_DEGEN_PLANAR) r.warnings |= MVG_RECON_W_PLANAR;
-    if (st != MVG_OK) goto fail;
-    if (r.proj.n_views_ok < nv) r.warnings |= MVG_RECON_W_VIEW_LEFT_OUT;
-    if (r.proj.n_views_few_inliers > 0) r.warnings |= MVG_RECON_W_FEW_INLIERS;
-    r.noise_px = r.proj.noise_px;
-    r.threshold_px = r.proj.threshold_px;
-    if (inl && r.proj.n_outliers > 0) {
-        /* stages 2-6 on the inliers only (Hartley's stages assume every
-         * observation true) */
-        mvg__recon_filter(t, inl, iobs, &ti);
-        tu = &ti;
-    }
-    if (r.proj.n_views_ok < 3) {
-        r.warnings |= MVG_RECON_W_FEW_VIEWS;
-        st = MVG_EDEGENERATE;
-        goto fail;
-    }
-    if (r.proj.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
-    mvg__recon_normalize(tu, &pr, Ni);
-
-    /* ---- stage 2 */
-    if (pl_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
-    st = mvg_recon_quasi_affine(tu, &pr, v0, &r.cheiral, ws);
-    if (st != MVG_OK) goto fail;
-    if (r.cheiral.n_sign_conflicts > 0) r.warnings |= MVG_RECON_W_SIGN_CONFLICT;
-
-    /* ---- stages 3, 4, 5 */
-    if (pl_stage(o, &r, 3)) { st = MVG_ECALLBACK; goto fail; }
-    so = o->search;
-    so.p2e.flags = o->flags;
-    /* both signs of det A' when both LPs are feasible (§9: "at least one
-     * of these problems has a solution, maybe both"): the true plane is in
-     * one of the two regions.  The refined candidates of both are pooled. */
-    {
-        int sg, found = 0;
-        mvg_recon_search_report sr;
-        mvg_real Kc[9], vcand[3];
-        nc = 0;
-        for (sg = 0; sg < 2; sg++) {
-            mvg_status s2;
-            if (!r.cheiral.feasible[sg]) continue;
-            s2 = mvg_recon_search(tu, &pr, r.cheiral.v[sg], &so, Kc, vcand, &sr, ws);
-            if (s2 == MVG_ENOMEM) { st = s2; goto fail; }
-            if (s2 == MVG_OK && (!found || sr.best_cost < r.search.best_cost)) {
-                r.search = sr;
-                r.search_sign = sg;
-                found = 1;
-            } else if (!found) {
-                r.search = sr;             /* what was tried, for the report */
-                r.search_sign = sg;
-            }
-            if (s2 == MVG_OK)
-                for (j = 0; j < sr.n_kept && nc < 2 * MVG_RECON_SEARCH_KEEP; j++, nc++) {
-                    for (k = 0; k < 9; k++) cK[nc][k] = sr.kept_K[j][k];
-                    for (k = 0; k < 3; k++) cv[nc][k] = sr.kept_v[j][k];
-                    cc[nc] = sr.kept_cost[j];
-                }
-        }
-        (void)v0;
-        if (!found) { st = MVG_ENOTPD; goto fail; }
-        for (j = 0; j < r.search.n_kept; j++) mvg__recon_denormalize_k(Ni, r.search.kept_K[j]);
-    }
-    /* the pool in order of eq. (5) (insertion sort of indices, at most 16) */
-    for (j = 0; j < nc; j++) {
-        int i2 = j;
-        while (i2 > 0 && cc[ord[i2 - 1]] > cc[j]) {
-            ord[i2] = ord[i2 - 1];
-            i2--;
-        }
-        ord[i2] = j;
-    }
-
-    /* ---- stage 5 result -> Euclidean, stage 6, for the distinct
-     * candidates; the lowest reprojection error wins */
-    {
-        int used[2 * MVG_RECON_SEARCH_KEEP], nused = 0, oi, have = 0;
-        mvg_real best_rms = MVG_REAL_MAX;
-        int nfin = o->n_final < 1 ? 1 : o->n_final;
-        if (!o->run_bundle) nfin = 1;
-        for (oi = 0; oi < nc && nused < nfin; oi++) {
-            mvg_recon_ebundle_report er;
-            mvg_real rms5, rms6;
-            int u, dup = 0, ci = ord[oi];
-            for (u = 0; u < nused && !dup; u++) {
-                mvg_real d = 0;
-                const mvg_real *Ka = cK[used[u]], *Kb = cK[ci];
-                for (k = 0; k < 9; k++)
-                    if (MVG_M(fabs)(Ka[k] - Kb[k]) > d) d = MVG_M(fabs)(Ka[k] - Kb[k]);
-                if (d <= MVG_R(1e-3) * Ka[4]) dup = 1;
-            }
-            if (dup) continue;
-            used[nused++] = ci;
-            if (pl_stage(o, &r, 5)) { st = MVG_ECALLBACK; goto fail; }
-            st = mvg_recon_upgrade(tu, &pr, cK[ci], cv[ci], &eu, ws);
-            if (st == MVG_ENOMEM) goto fail;
-            if (st != MVG_OK) continue;
-            mvg__recon_denormalize_k(Ni, eu.K);          /* R, t, X are the same */
-            {   /* Delta_2: the stage-5 cameras with re-triangulated points */
-                size_t m5 = mvg_arena_mark(ws);
-                mvg_euclidean e5 = eu;
-                e5.X = mvg_arena_reals(ws, 3 * (size_t)np);
-                tptr = mvg_arena_ints(ws, (size_t)np + 1);
-                tobs = mvg_arena_ints(ws, (size_t)tu->n_obs);
-                if (tptr && tobs) mvg__recon_by_track(tu, tptr, tobs);
-                if (!e5.X || !tptr || !tobs ||
-                    mvg__recon_retriangulate(tu, tptr, tobs, &eu, e5.X, ws) != MVG_OK)
-                    e5.X = eu.X;
-                rms5 = pl_rms(tu, &e5, NULL, NULL);
-                mvg_arena_reset(ws, m5);
-            }
-            rms6 = pl_rms(tu, &eu, NULL, NULL);
-            memset(&er, 0, sizeof er);
-            if (o->run_bundle) {
-                if (pl_stage(o, &r, 6)) { st = MVG_ECALLBACK; goto fail; }
-                eo = o->ebundle;
-                eo.flags = o->flags;
-                st = mvg_recon_euclidean_ba(tu, &eo, &eu, &er, ws);
-                if (st == MVG_ENOMEM) goto fail;
-                if (st != MVG_OK) continue;
-                rms6 = pl_rms(tu, &eu, NULL, NULL);
-            }
-            if (!have || rms6 < best_rms) {
-                best_rms = rms6;
-                have = 1;
-                r.rms_stage5 = rms5;
-                r.rms_stage6 = rms6;
-                r.ebundle = er;
-                r.p2e_cost = cc[ci];
-                for (k = 0; k < 3; k++) v[k] = cv[ci][k];
-                for (k = 0; k < 9; k++) eb.K[k] = eu.K[k];
-                for (k = 0; k < 9 * nv; k++) eb.R[k] = eu.R[k];
-                for (k = 0; k < 3 * nv; k++) eb.t[k] = eu.t[k];
-                for (k = 0; k < 3 * np; k++) eb.X[k] = eu.X[k];
-                for (k = 0; k < nv; k++) eb.view_ok[k] = eu.view_ok[k];
-                for (k = 0; k < np; k++) eb.point_ok[k] = eu.point_ok[k];
-            }
-        }
-        r.n_final_tried = nused;
-        if (!have) {
-            if (st == MVG_OK) st = MVG_ENOTPD;
-            goto fail;
-        }
-    }
-    if (inl) {
-        /* outliers of stage 1 that fit the final model come back, points
-         * behind a camera go; the bundle again on the new set (twice at
-         * most): the result is the ML estimate of the inliers it lists */
-        int round;
-        int n1 = 0;
-        for (k = 0; k < t->n_obs; k++) n1 += inl[k];
-        for (round = 0; round < 2; round++) {
-            mvg_recon_ebundle_report er;
-            int ch;
-            st = mvg__recon_readmit(t, &eb, &r.threshold_px, o->proj.inlier_threshold > 0, icnt, inl,
-                                    &ch, ws);
-            if (st != MVG_OK) goto fail;
-            if (!ch || !o->run_bundle) break;
-            mvg__recon_filter(t, inl, iobs, &ti);
-            tu = &ti;
-            eo = o->ebundle;
-            eo.flags = o->flags;
-            memset(&er, 0, sizeof er);
-            st = mvg_recon_euclidean_ba(tu, &eo, &eb, &er, ws);
-            if (st == MVG_ENOMEM) goto fail;
-            if (st != MVG_OK) break;
-            r.ebundle = er;
-            r.rms_stage6 = pl_rms(tu, &eb, NULL, NULL);
-        }
-        st = MVG_OK;
-        for (k = 0; k < t->n_obs; k++) r.n_readmitted += inl[k];
-        r.n_readmitted = r.n_readmitted > n1 ? r.n_readmitted - n1 : 0;
-    }
-    if (r.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
-    st = mvg_recon_k_from_plane(&pr, v, Kk, &kinf, ws);
-    r.kinf_null_ratio = (st == MVG_OK || st == MVG_ENOTPD) ? kinf.null_ratio : 1;
-    if (r.kinf_null_ratio > MVG_R(0.05)) r.warnings |= MVG_RECON_W_KINF_ILL;
-    (void)K;
-    eu = eb;
-
-    /* ---- frame of the first estimated view */
-    for (k = 0; k < nv && ref < 0; k++)
-        if (eu.view_ok[k]) ref = k;
-    pl_reframe(&eu, ref);
-
-    /* ---- warnings from the data: common axis, weak K */
-    pl_axis(&eu, ref, r.common_axis, &r.axis_spread_deg, &nax);
-    if (nax >= 2 && r.axis_spread_deg < MVG_R(10.0)) r.warnings |= MVG_RECON_W_COMMON_AXIS;
-    if (nax == 1) r.warnings |= MVG_RECON_W_COMMON_AXIS;   /* one motion: one axis */
-    if (r.ebundle.cov_ok) {
-        static const int kidx[5] = {0, 1, 2, 4, 5};
-        for (k = 0; k < 5; k++) {
-            mvg_real ref_scale = k == 1 ? eu.K[4] : (k == 2 || k == 4 ? eu.K[4] : MVG_M(fabs)(eu.K[kidx[k]]));
-            if (r.ebundle.k_sd[k] > MVG_R(0.05) * ref_scale) r.k_weak |= 1u << k;
-        }
-        if (r.ebundle.k_corr_min_eig < MVG_R(1e-3)) {
-            r.warnings |= MVG_RECON_W_WEAK_K;
-            for (k = 0; k < 5; k++)
-                if (MVG_M(fabs)(r.ebundle.k_weak_dir[k]) > MVG_R(0.3)) r.k_weak |= 1u << k;
-        }
-        if (r.k_weak) r.warnings |= MVG_RECON_W_WEAK_K;
-    }
-
-    r.centre_line_ratio = mvg__recon_centre_line_ratio(&eu, ws);
-    if (r.centre_line_ratio < MVG_R(0.02)) r.warnings |= MVG_RECON_W_COLLINEAR;
-
-    /* ---- outputs */
-    mvg__recon_result_out(tu, &eu, &r.ebundle, ref, res, vc);
-    mvg__recon_inlier_out(t, &eu, inl, res);
-    res->noise_px = r.noise_px;
-    res->threshold_px = r.threshold_px;
-    r.n_outliers = res->n_outliers;
-    if (r.n_outliers > 0) r.warnings |= MVG_RECON_W_OUTLIERS;
     mvg_arena_reset(ws, mark);
-    if (rep) *rep = r;
-    return MVG_OK;
-
-fail:
-    mvg_arena_reset(ws, mark);
-    if (rep) *rep = r;
+    if (rep) *rep = s.r;
     return st;
 }
