@@ -126,18 +126,15 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     o.proj.robust = robust;
     o.proj.inlier_threshold = (mvg_real)inlier_threshold;
     if (want_progress) o.progress = progress_cb;
+    /* one entry for both routes (mvg_reconstruct); ko only says what the
+     * factorization route does with these tracks */
+    o.method = kan ? MVG_RECON_METHOD_FACTORIZATION : MVG_RECON_METHOD_HARTLEY;
+    o.kanatani_report = &kr;
     mvg_kanatani_options_default(&ko);
-    ko.flags = o.flags;
-    ko.run_bundle = run_bundle;
-    ko.search.seed = o.search.seed;
-    ko.seq.seed = o.proj.seed;
-    ko.seq.robust = robust;
-    ko.seq.inlier_threshold = o.proj.inlier_threshold;
-    if (want_progress) ko.progress = progress_cb;
     if (kan && t.obs && (size_t)n_obs != n * m) ko.projective = MVG_KAN_PROJ_SEQUENTIAL;
     memset(&rep, 0, sizeof rep);
     memset(&kr, 0, sizeof kr);
-    need = !t.obs ? 0 : kan ? mvg_kanatani_reconstruct_workspace(&t, &ko) : mvg_reconstruct_workspace(&t, &o);
+    need = !t.obs ? 0 : mvg_reconstruct_method_workspace(&t, &o);
     out[R_WS] = (double)need;
     vok = (unsigned char *)calloc(n + 1, 1);
     pok = (unsigned char *)calloc(m + 1, 1);
@@ -167,12 +164,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         res.view_ok = vok; res.point_ok = pok; res.view_rms = vr;
         res.obs_inlier = inl; res.view_inliers = vin;
         res.n_outliers = -1;   /* stays so when the route gives no verdicts */
-        if (kan) {
-            st = mvg_kanatani_reconstruct(&t, &ko, &res, &kr, &ws);
-            rep.stage = kr.stage;
-        } else {
-            st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
-        }
+        st = mvg_reconstruct(&t, &o, &res, &rep, &ws);
         if (st != MVG_OK)
             snprintf(g_err, sizeof g_err, "reconstruction failed at stage %d: %s", rep.stage, mvg_strerror(st));
         else {
@@ -231,7 +223,6 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     if (kan) {   /* Kanatani's report, in the slots that have a counterpart */
         out[R_PROJ_RMS1] = (double)kr.rms_proj;
         int seq = ko.projective == MVG_KAN_PROJ_SEQUENTIAL || kr.outliers_as_missing;
-        unsigned w = 0;
         out[R_VIEWS_OK] = seq ? kr.seq.n_views_ok : n_views;
         out[R_RMS6] = (double)kr.rms_final;
         out[R_EB_IT] = kr.ebundle.iterations;
@@ -240,13 +231,6 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         out[R_KAN_SEARCHED] = kr.searched;
         out[R_KAN_SEQ] = seq;
         out[R_READMIT] = kr.n_readmitted;
-        /* the warning bits mvg_reconstruct gives this route */
-        if (kr.seq.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) w |= MVG_RECON_W_NO_PARALLAX;
-        if (kr.seq.degeneracy & MVG_RECON_DEGEN_PLANAR) w |= MVG_RECON_W_PLANAR;
-        if (kr.seq.n_views_few_inliers > 0) w |= MVG_RECON_W_FEW_INLIERS;
-        if (st == MVG_OK && out[R_NOUT] > 0) w |= MVG_RECON_W_OUTLIERS;
-        if (kr.ebundle.ba_status == MVG_ENOCONV) w |= MVG_RECON_W_NO_CONV;
-        out[R_WARN] = (double)w;
     }
     free(buf); free(t.obs); free(vok); free(pok); free(R); free(tt); free(C); free(vr); free(X);
     free(inl); free(vin);

@@ -34,6 +34,8 @@
 extern "C" {
 #endif
 
+struct mvg_kanatani_report;   /* mvg/kanatani.h */
+
 /* Calibration constraints (Hartley §7 footnote 2), OR-ed into flags. */
 #define MVG_RECON_ZERO_SKEW     1   /* s = 0                         */
 #define MVG_RECON_SQUARE_PIXELS 2   /* k_u = k_v                     */
@@ -537,6 +539,12 @@ typedef struct mvg_reconstruct_options {
                                  mvg_kanatani_reconstruct for its own report.
                                  mvg_reconstruct_uncalibrated and its
                                  workspace query accept only HARTLEY      */
+    struct mvg_kanatani_report *kanatani_report;
+                              /* optional out (NULL by default): with the
+                                 factorization method, mvg_reconstruct also
+                                 copies the route's own report
+                                 (mvg/kanatani.h) here, written whenever
+                                 the report is                             */
 } mvg_reconstruct_options;
 
 #define MVG_RECON_METHOD_HARTLEY       0

@@ -36,6 +36,7 @@ static mvg_status rm_kanatani(const mvg_tracks *t, const mvg_reconstruct_options
     rm_kan_options(t, o, &ko);
     memset(&kr, 0, sizeof kr);
     st = mvg_kanatani_reconstruct(t, &ko, res, &kr, ws);
+    if (o->kanatani_report) *o->kanatani_report = kr;
     memset(&r, 0, sizeof r);
     r.short_view = -1;
     r.identical[0] = r.identical[1] = -1;
@@ -70,6 +71,7 @@ static mvg_status rm_kanatani(const mvg_tracks *t, const mvg_reconstruct_options
     }
     if (t->n_views < 3) r.warnings |= MVG_RECON_W_FEW_VIEWS;
     if (kr.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
+    r.rms_stage5 = kr.rms_start;
     if (rep) *rep = r;
     return st;
 }

@@ -40,6 +40,7 @@ void mvg_reconstruct_options_default(mvg_reconstruct_options *o)
     o->progress = NULL;
     o->progress_user = NULL;
     o->method = MVG_RECON_METHOD_HARTLEY;
+    o->kanatani_report = NULL;
 }
 
 static size_t pl_arrays(int nv, int np)

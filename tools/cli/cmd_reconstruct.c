@@ -250,30 +250,23 @@ int cmd_reconstruct(int argc, char **argv)
     o.proj.seed = (uint64_t)seed;
     o.proj.robust = robust;
     o.proj.inlier_threshold = (mvg_real)inlier_thr;
-    if (cli_verbose) o.progress = progress;
     if (small_ram) {
         o.proj.solver = MVG_BA_CG;
         o.ebundle.solver = MVG_BA_CG;
     }
+    /* one entry for both routes (mvg_reconstruct); ko only says what the
+     * factorization route does with these tracks (for the printout) */
+    o.method = kan ? MVG_RECON_METHOD_FACTORIZATION : MVG_RECON_METHOD_HARTLEY;
+    o.kanatani_report = &kr;
+    if (cli_verbose) o.progress = kan ? kan_progress : progress;
     mvg_kanatani_options_default(&ko);
-    if (small_ram) {
-        ko.seq.solver = MVG_BA_CG;
-        ko.ebundle.solver = MVG_BA_CG;
-    }
-    ko.flags = o.flags;
-    ko.run_bundle = o.run_bundle;
-    ko.search.seed = o.search.seed;
-    ko.seq.seed = o.proj.seed;
-    ko.seq.robust = o.proj.robust;
-    ko.seq.inlier_threshold = o.proj.inlier_threshold;
-    if (cli_verbose) ko.progress = kan_progress;
     if (kan && !tracks_complete(&t)) {
         ko.projective = MVG_KAN_PROJ_SEQUENTIAL;
         printf("method factorization: %d of %d observations missing, so the projective stage is "
                "Hartley's sequential one (§6); factorization needs every track in every view\n",
                t.n_views * t.n_tracks - t.n_obs, t.n_views * t.n_tracks);
     }
-    need = kan ? mvg_kanatani_reconstruct_workspace(&t, &ko) : mvg_reconstruct_workspace(&t, &o);
+    need = mvg_reconstruct_method_workspace(&t, &o);
     if (need == 0) { fprintf(stderr, "mvg reconstruct: %s: input rejected by the size query\n", file); mvg_tracks_free(&t); return CLI_USAGE; }
 
     if (mvg_model_alloc(&m, t.n_views, t.n_tracks, 16) != MVG_OK) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_tracks_free(&t); return CLI_FAILED; }
@@ -291,20 +284,9 @@ int cmd_reconstruct(int argc, char **argv)
     if (!res.point_ok || !inl) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_model_free(&m); mvg_tracks_free(&t); return CLI_FAILED; }
     cli_arena(&ws, need, &buf);
     memset(&kr, 0, sizeof kr);
-    if (kan) st = mvg_kanatani_reconstruct(&t, &ko, &res, &kr, &ws);
-    else st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ws);
+    st = mvg_reconstruct(&t, &o, &res, &rep, &ws);
     view_names(file, t.n_views, m.view_names);
     snprintf(m.status, sizeof m.status, "%s", mvg_status_name(st));
-    if (kan) {
-        /* Kanatani's report in the pipeline's warning bits (as
-         * mvg_reconstruct does) */
-        if (kr.seq.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) rep.warnings |= MVG_RECON_W_NO_PARALLAX;
-        if (kr.seq.degeneracy & MVG_RECON_DEGEN_PLANAR) rep.warnings |= MVG_RECON_W_PLANAR;
-        if (kr.seq.n_views_few_inliers > 0) rep.warnings |= MVG_RECON_W_FEW_INLIERS;
-        if (st == MVG_OK && res.n_outliers > 0) rep.warnings |= MVG_RECON_W_OUTLIERS;
-        if (kr.ebundle.ba_status == MVG_ENOCONV) rep.warnings |= MVG_RECON_W_NO_CONV;
-        rep.n_readmitted = kr.n_readmitted;
-    }
     for (bit = 1; bit; bit <<= 1)
         if (rep.warnings & bit) add_warning(&m, &nw, mvg_reconstruct_warning_text(bit));
     if (kan && kr.outliers_as_missing)
