@@ -107,7 +107,10 @@ typedef struct mvg_recon_projective_options {
                                  (default): automatic, 5 times the robust
                                  noise estimate (noise_px in the report)     */
     uint64_t seed;            /* of the RANSAC samples (1)                     */
-    int ransac_iter;          /* sample limit of each RANSAC (1000; >= 1)      */
+    int ransac_iter;          /* sample limit of each RANSAC (4000; >= 1: a pair
+                                 at 40% mismatches has 36% consistent
+                                 tracks, and 7-point samples need ~6000
+                                 draws for 99% there)                      */
     mvg_real min_inlier_ratio;/* a view is added only when more than this
                                  fraction of its observations of
                                  reconstructed tracks are inliers (0.5: a
@@ -177,7 +180,7 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
  * and if every tried pair is one the result is MVG_EDEGENERATE with
  * report->degeneracy NO_PARALLAX (the homographies are rotations) or
  * PLANAR.  Each new view: RANSAC over 6-point DLT resections (consensus
- * at twice the threshold: its points come from few views yet), refit on
+ * at four times the threshold: its points come from few views yet), refit on
  * the consensus; it is added only when more than min_inlier_ratio of its
  * observations of reconstructed tracks agree (else left out and counted
  * in n_views_few_inliers).  A track's point: the DLT of all its views
@@ -638,7 +641,8 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
  * With o->proj.robust (the default) stage 1 also gives its verdicts on
  * every observation (mvg_recon_projective); stages 2-6 then see the
  * inliers only; after stage 6 every observation is tested against the
- * final model (in front of its camera, reprojection error within the
+ * final model (an inlier stays one while its point is in front of the
+ * camera; an outlier comes back when it also reprojects within the
  * threshold, raised to 5 sigma of the final model's own residuals when
  * it fits less closely, unless the caller fixed it) and the bundle runs
  * again on the new set when it changed (twice at most): the result is the

@@ -59,6 +59,16 @@ static mvg_real ri_select(int n, mvg_real *a, int k)
     return a[k];
 }
 
+int mvg__recon_behind(const mvg_tracks *t, const mvg_euclidean *e)
+{
+    int k, n = 0;
+    for (k = 0; k < t->n_obs; k++) {
+        const mvg_obs *ob = &t->obs[k];
+        if (e->view_ok[ob->view] && e->point_ok[ob->track] && ri_err(e, ob) == MVG_REAL_MAX) n++;
+    }
+    return n;
+}
+
 size_t mvg__recon_readmit_workspace(int n_obs)
 {
     return mvg_ws_reals((size_t)(n_obs > 0 ? n_obs : 1));
@@ -92,8 +102,13 @@ mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *t
             if (s > thr) thr = s;
         }
     }
+    /* an inlier stays one while its point is in front of the camera (a
+     * final model that fits some view less closely - a wrong basin of a
+     * weakly determined K, a calibration constraint the camera does not
+     * meet - must not shed that view's observations); an outlier comes
+     * back when it fits */
     for (k = 0; k < t->n_obs; k++) {
-        unsigned char in = (unsigned char)(er[k] <= thr);
+        unsigned char in = (unsigned char)(inl[k] ? er[k] < MVG_REAL_MAX : er[k] <= thr);
         ch += in != inl[k];
         inl[k] = in;
     }

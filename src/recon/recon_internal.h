@@ -115,9 +115,10 @@ int mvg__ba_solver_ok(mvg_ba_solver s);
 
 /* The robust verdicts through the later stages (recon_inliers.c).
  * mvg__recon_filter: ti = the observations of t with inl[k] (buf: n_obs
- * mvg_obs; same views and tracks).  mvg__recon_readmit: inl[k] = view and
- * point estimated, the point in front of the camera and reprojected within
- * *thr_px (unless fixed raised to 3.5 sigma of the current inliers'
+ * mvg_obs; same views and tracks).  mvg__recon_readmit: an inlier stays
+ * one while its view and point are estimated and the point is in front of
+ * the camera; an outlier becomes one when it also reprojects within
+ * *thr_px (unless fixed raised to 5 sigma of the current inliers'
  * residuals under e, written back); points left with fewer than two
  * inliers lose point_ok (cnt: n_tracks ints of scratch); *changed = the
  * number of changes; scratch mvg__recon_readmit_workspace(n_obs) bytes;
@@ -129,6 +130,9 @@ int mvg__ba_solver_ok(mvg_ba_solver s);
  * views (0 for fewer than 3), scratch mvg__recon_centre_line_workspace(). */
 void mvg__recon_filter(const mvg_tracks *t, const unsigned char *inl, mvg_obs *buf,
                        mvg_tracks *ti);
+/* observations of estimated views and points whose point is not in
+ * front of the camera (or does not project to a finite point) under e */
+int mvg__recon_behind(const mvg_tracks *t, const mvg_euclidean *e);
 size_t mvg__recon_readmit_workspace(int n_obs);
 mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *thr_px, int fixed,
                               int *cnt, unsigned char *inl, int *changed, mvg_arena *ws);

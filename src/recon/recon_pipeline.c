@@ -597,13 +597,14 @@ static void pl_keep(pl_state *s)
 }
 
 /* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
- * candidates (by K) of the pool; the lowest reprojection error wins */
+ * candidates (by K) of the pool; the fewest observations behind their
+ * camera win, then the lowest reprojection error */
 static mvg_status pl_finals(pl_state *s)
 {
     const mvg_reconstruct_options *o = s->o;
     mvg_reconstruct_report *r = &s->r;
     mvg_recon_ebundle_options eo;
-    int used[PL_NCAND], nused = 0, oi, have = 0, k;
+    int used[PL_NCAND], nused = 0, oi, have = 0, k, behind, best_behind = 0;
     int nfin = o->n_final < 1 ? 1 : o->n_final;
     mvg_real best_rms = MVG_REAL_MAX;
     mvg_status st = MVG_OK;
@@ -638,8 +639,14 @@ static mvg_status pl_finals(pl_state *s)
             if (st != MVG_OK) continue;
             rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
         }
-        if (!have || rms6 < best_rms) {
+        /* cheirality first (Hartley §9: a true reconstruction has every
+         * point in front of the cameras that see it; reprojection alone
+         * cannot tell a view turned through the point cloud), then the
+         * reprojection error */
+        behind = mvg__recon_behind(s->tu, &s->eu);
+        if (!have || behind < best_behind || (behind == best_behind && rms6 < best_rms)) {
             best_rms = rms6;
+            best_behind = behind;
             have = 1;
             r->rms_stage5 = rms5;
             r->rms_stage6 = rms6;

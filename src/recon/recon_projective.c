@@ -29,7 +29,7 @@ void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
     o->robust = 1;
     o->inlier_threshold = 0;
     o->seed = 1;
-    o->ransac_iter = 1000;
+    o->ransac_iter = 4000;
     o->min_inlier_ratio = MVG_R(0.5);
 }
 

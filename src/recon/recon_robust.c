@@ -113,10 +113,10 @@ mvg_real mvg__proj_err(const proj_ctx *c, int k)
 }
 
 /* sigma from the median of the values within thr, iterated with thr =
- * max(3.5 sigma, floor) to its fixed point (med_to_sigma converts the
+ * max(5 sigma, floor) to its fixed point (med_to_sigma converts the
  * median).  From a threshold below the noise the truncated median grows
  * the threshold by about half each round; from one above, outliers
- * beyond 3.5 sigma drop out.  Never the median of all: with more than
+ * beyond 5 sigma drop out.  Never the median of all: with more than
  * half of the values outliers (a pair at 30% mismatches) it would be an
  * outlier.  Fewer than 5 within thr: thr doubles.  a (n) is reordered. */
 static mvg_real rb_scale_iter(int n, mvg_real *a, mvg_real thr, mvg_real floor,
@@ -454,9 +454,9 @@ size_t mvg__proj_resect_robust_workspace(int nv, int np, int no)
 
 /* The resection's consensus: its points come from few views yet, so a
  * true observation misses its prediction by the point's error as well as
- * the noise: the test is at twice the threshold (the re-test after the
+ * the noise: the test is at four times the threshold (the re-test after the
  * next bundle applies the threshold itself). */
-#define RB_RESECT_MULT MVG_R(2.0)
+#define RB_RESECT_MULT MVG_R(4.0)
 
 static int rb_count(const mvg_real P[12], int n, const mvg_real *X, const mvg_real *x,
                     mvg_real thr, unsigned char *mask)
