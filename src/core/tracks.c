@@ -1,6 +1,7 @@
-/* src/recon/tracks.c - validation and counts of track sets (mvg/tracks.h). */
+/* src/core/tracks.c - validation and counts of track sets (mvg/tracks.h):
+ * the observation list is data that src/io (the file formats) and
+ * src/recon (the algorithms) share, so it lives in the core layer. */
 #include "mvg/tracks.h"
-#include "recon_internal.h"
 
 static int tracks_header_ok(const mvg_tracks *t)
 {
@@ -26,6 +27,20 @@ mvg_status mvg_tracks_counts(const mvg_tracks *t, int *view_count, int *track_le
         if (track_len) track_len[o->track]++;
     }
     return MVG_OK;
+}
+
+/* The observations of track j in perm[off[j] .. off[j + 1]), in input order
+ * (a stable counting sort; every track index in range). */
+static void group_by_track(const mvg_tracks *t, int *off, int *perm)
+{
+    int j, k, nt = t->n_tracks;
+    for (j = 0; j <= nt; j++) off[j] = 0;
+    for (k = 0; k < t->n_obs; k++) off[t->obs[k].track + 1]++;
+    for (j = 0; j < nt; j++) off[j + 1] += off[j];
+    /* place, then shift the advanced starts back one track */
+    for (k = 0; k < t->n_obs; k++) perm[off[t->obs[k].track]++] = k;
+    for (j = nt; j > 0; j--) off[j] = off[j - 1];
+    off[0] = 0;
 }
 
 /* The allocation plan of mvg_tracks_validate (and of its size query): the
@@ -91,7 +106,7 @@ mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
     if (r.bad_obs < 0) {
         /* counting sort of the observations by track, then one pass per
          * track marking the views seen (duplicate = view marked twice) */
-        mvg__recon_by_track(t, off, perm);
+        group_by_track(t, off, perm);
         for (k = 0; k < nv; k++) vmark[k] = -1;
         for (j = 0; j < nt && r.dup_obs < 0; j++) {
             int len = off[j + 1] - off[j];
@@ -122,20 +137,4 @@ mvg_status mvg_tracks_validate(const mvg_tracks *t, mvg_tracks_info *info,
     mvg_arena_reset(ws, mark);
     if (info) *info = r;
     return (r.bad_obs >= 0 || r.dup_obs >= 0) ? MVG_EINVAL : MVG_OK;
-}
-
-void mvg__recon_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, int *idx)
-{
-    int k, j;
-    for (j = 0; j <= n; j++) ptr[j] = 0;
-    for (k = 0; k < no; k++) ptr[(by_view ? obs[k].view : obs[k].track) + 1]++;
-    for (j = 0; j < n; j++) ptr[j + 1] += ptr[j];
-    for (k = 0; k < no; k++) idx[ptr[by_view ? obs[k].view : obs[k].track]++] = k;
-    for (j = n; j > 0; j--) ptr[j] = ptr[j - 1];
-    ptr[0] = 0;
-}
-
-void mvg__recon_by_track(const mvg_tracks *t, int *tptr, int *tobs)
-{
-    mvg__recon_csr(t->n_tracks, t->n_obs, t->obs, 0, tptr, tobs);
 }
