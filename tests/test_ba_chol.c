@@ -69,7 +69,7 @@ static void test_packed_factor_solve(void **state)
         mvg_real *x = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n + 1));
         mvg_real *b = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)(n + 1));
         assert_true(A && L && s && x && b);
-        assert_int_equal(need > 0, n >= MVG_CHOL_PACKED_BLOCK_MIN);
+        assert_int_equal(need > 1, n >= MVG_CHOL_PACKED_BLOCK_MIN);   /* 1: none */
         for (sc = 0; sc < 2; sc++) {
             tu_arena ta;
             double err = 0;
@@ -148,7 +148,7 @@ static void test_packed_failures(void **state)
     assert_status(mvg_chol_packed_factor_work(n, L, s, NULL), MVG_EINVAL);
     assert_memory_equal(L, A, sizeof(mvg_real) * np);
     assert_int_equal(mvg_chol_packed_workspace(-1), 0);
-    assert_int_equal(mvg_chol_packed_workspace(10), 0);
+    assert_int_equal(mvg_chol_packed_workspace(10), 1);       /* takes none (core.h) */
     free(A);
     free(L);
     free(W);

@@ -96,6 +96,7 @@ static void test_arena_measure(void **state)
     assert_status(mvg_arena_init_measure(NULL), MVG_EINVAL);
     assert_ok(mvg_arena_init_measure(&m));
     assert_true(mvg_arena_measuring(&m));
+    assert_int_equal(mvg_arena_query(&m, MVG_OK), 1);        /* an empty plan */
     assert_ok(mvg_arena_init(&a, NULL, 0));
     assert_false(mvg_arena_measuring(&a));
     assert_false(mvg_arena_measuring(NULL));

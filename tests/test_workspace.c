@@ -10,6 +10,8 @@
  *   - an arena with a block already taken (mark > 0) is given back to that
  *     mark, and a buffer 1 byte past an aligned address works with the
  *     query + MVG_ALIGN - 1 bytes.
+ * (mvg_chol_packed_factor's canary is in test_ba_chol.c: its input is
+ * larger than the out buffer.)
  * An entry's run function calls the routine on fixed inputs (built once,
  * in setup) and writes every output into the out buffer it is handed. */
 #include <stdarg.h>
@@ -35,6 +37,7 @@
 #include "mvg/projfact.h"
 #include "mvg/affine.h"
 #include "mvg/tracks.h"
+#include "mvg/homography.h"
 
 /* ------------------------------------------------------------ fixtures */
 
@@ -50,6 +53,7 @@ static struct {
     rs_scene rs;                                   /* projective scene */
     mvg_real uv[GP * 2 * GV];                      /* orthographic tracks */
     mvg_real lpA[6];
+    mvg_real hx2[2 * GP];                          /* view 0's points by a homography */
 } F;
 
 /* The out buffer: outputs and in/out arguments of one run. */
@@ -89,6 +93,12 @@ static void make_fixtures(void)
                 F.uv[(size_t)j * 2 * GV + 2 * v + k] =
                     Rv[0] * F.X[3 * j] + Rv[1] * F.X[3 * j + 1] + Rv[2] * F.X[3 * j + 2];
             }
+    for (j = 0; j < GP; j++) {               /* x2 ~ H x1, H = [1 .1 5; -.2 .9 3; 1e-4 0 1] */
+        const mvg_real *p = F.x + 2 * j;
+        mvg_real w = MVG_R(1e-4) * p[0] + 1;
+        F.hx2[2 * j] = (p[0] + MVG_R(0.1) * p[1] + 5) / w;
+        F.hx2[2 * j + 1] = (MVG_R(-0.2) * p[0] + MVG_R(0.9) * p[1] + 3) / w;
+    }
     for (i = 0; i < 6; i++) F.lpA[i] = (mvg_real)(i == 0 ? 1 : i == 3 ? 2 : i == 4 ? 3 :
                                                   i == 5 ? 2 : 0);
 }
@@ -178,6 +188,24 @@ static size_t q_tri(void) { return mvg_triangulate_dlt_workspace(GV); }
 static mvg_status r_tri(mvg_arena *ws)
 {
     return mvg_triangulate_dlt(GV, F.P, F.xv, 2, NULL, OUTR(0), ws);
+}
+
+static size_t q_hdlt(void) { return mvg_homography_dlt_workspace(GP); }
+static mvg_status r_hdlt(mvg_arena *ws)
+{
+    return mvg_homography_dlt(GP, X1, 2, F.hx2, 2, OUTR(0), ws);
+}
+static size_t q_hran(void) { return mvg_homography_ransac_workspace(GP); }
+static mvg_status r_hran(mvg_arena *ws)
+{
+    return mvg_homography_ransac(GP, X1, 2, F.hx2, 2, NULL, OUTR(0), O.b + 100 * sizeof(mvg_real),
+                                 (mvg_ransac_report *)(void *)OUTR(200), ws);
+}
+static size_t q_pdeg(void) { return mvg_pair_degeneracy_workspace(GP); }
+static mvg_status r_pdeg(mvg_arena *ws)
+{
+    return mvg_pair_degeneracy(GP, X1, 2, X2, 2, NULL, O.b, O.b + GP,
+                               (mvg_pair_degeneracy_report *)(void *)OUTR(100), ws);
 }
 
 /* opt */
@@ -510,6 +538,9 @@ static const ws_entry table[] = {
     {"mvg_resection_dlt", q_dlt, NULL, r_dlt},
     {"mvg_resection_refine", q_rref, p_rref, r_rref},
     {"mvg_triangulate_dlt", q_tri, NULL, r_tri},
+    {"mvg_homography_dlt", q_hdlt, NULL, r_hdlt},
+    {"mvg_homography_ransac", q_hran, NULL, r_hran},
+    {"mvg_pair_degeneracy", q_pdeg, NULL, r_pdeg},
     {"mvg_lp_solve", q_lp, NULL, r_lp},
     {"mvg_lp_margin", q_lpm, NULL, r_lpm},
     {"mvg_lm_solve", q_lm, p_lm, r_lm},
@@ -644,6 +675,11 @@ static void test_invalid(void **state)
     assert_int_equal(mvg_projfact_tracks_workspace(NULL, MVG_PROJFACT_PRIMAL), 0);
     assert_int_equal(mvg_affine_factorize_workspace(0, 5), 0);
     assert_int_equal(mvg_tracks_validate_workspace(-1, 3, 3), 0);
+    assert_int_equal(mvg_homography_dlt_workspace(-1), 0);
+    assert_int_equal(mvg_homography_ransac_workspace(-1), 0);
+    assert_int_equal(mvg_pair_degeneracy_workspace(-1), 0);
+    assert_int_equal(mvg_chol_packed_workspace(-1), 0);
+    assert_int_equal(mvg_chol_packed_workspace(10), 1);          /* takes nothing */
     /* overflow */
     assert_int_equal(mvg_svd_workspace(INT32_MAX, INT32_MAX, 0), SIZE_MAX);
 }

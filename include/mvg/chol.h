@@ -52,8 +52,8 @@ mvg_status mvg_chol_upper(int n, const mvg_real *C, int ldc, mvg_real *K, int ld
 #endif
 /* Scratch reals for size n (0 for n < MVG_CHOL_PACKED_BLOCK_MIN). */
 size_t mvg_chol_packed_scratch(int n);
-/* Arena bytes of mvg_chol_packed_factor (0 also when none are needed;
- * 0 for n < 0). */
+/* Arena bytes of mvg_chol_packed_factor (exact, the rule of core.h: 1 when
+ * it takes none, n < MVG_CHOL_PACKED_BLOCK_MIN; 0 for n < 0). */
 size_t mvg_chol_packed_workspace(int n);
 /* In place: R (packed rows) <- L with L L^T = S R S, S = diag(scale).
  * scale non-NULL (n reals, out): Jacobi scaling s_i = a_ii^-1/2 first, and

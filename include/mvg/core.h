@@ -107,7 +107,8 @@ typedef struct mvg_arena {
  *             (the first block pads to the next multiple of MVG_ALIGN).
  *             Where a routine's scratch depends on the data, q covers the
  *             worst case, the routine checks for it before writing, and
- *             the header says so.
+ *             the header says so.  A routine that takes no scratch for
+ *             these dims reports 1 (any arena, even an empty one, works).
  * Callers test both 0 and SIZE_MAX.  Several routines run one after another
  * on the same arena need the largest of their queries; a routine that calls
  * another on its arena includes the callee's query in its own. */
@@ -137,7 +138,7 @@ mvg_status mvg_arena_init_measure(mvg_arena *a);
 int mvg_arena_measuring(const mvg_arena *a);
 /* The size query's value for a plan run on the measuring arena m that
  * returned plan_status: 0 for MVG_EINVAL, SIZE_MAX for any other failure
- * (the count overflowed), else m's high-water mark. */
+ * (the count overflowed), else m's high-water mark (1 if it is 0). */
 size_t mvg_arena_query(const mvg_arena *m, mvg_status plan_status);
 /* Make room in a plan for a callee that runs later on the same arena and
  * whose size query returned q (at the callee's position in the plan):

@@ -27,7 +27,8 @@ extern "C" {
 
 /* ------------------------------------------------------------------ DLT */
 
-/* Arena bytes mvg_homography_dlt(n, ...) may take; 0 for n < 0. */
+/* Arena bytes mvg_homography_dlt(n, ...) takes (exact, the rule of
+ * core.h; the system has max(2n, 9) rows); 0 for n < 0 or 2n > INT_MAX. */
 size_t mvg_homography_dlt_workspace(int n);
 /* Normalized DLT (Hartley normalization of each view, mvg_normalize_2d;
  * the 2n x 9 system of x2 x (H x1) = 0, two rows per match; unit null
@@ -61,6 +62,9 @@ mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x
 
 /* --------------------------------------------------------------- RANSAC */
 
+/* Arena bytes mvg_homography_ransac(n, ...) takes (the rule of core.h; the
+ * refit on all n counted, and checked before anything is written); 0 for
+ * n < 0. */
 size_t mvg_homography_ransac_workspace(int n);
 /* Robust H: RANSAC over 4-point samples (a sample with three points
  * collinear in either view, |cross| <= 1e-3 |b - a| |c - a|, is skipped
@@ -191,6 +195,8 @@ typedef struct mvg_pair_degeneracy_report {
 } mvg_pair_degeneracy_report;
 
 void mvg_pair_degeneracy_options_default(mvg_pair_degeneracy_options *o);
+/* Arena bytes mvg_pair_degeneracy(n, ...) takes (the rule of core.h; both
+ * RANSACs' room checked before anything is written); 0 for n < 0. */
 size_t mvg_pair_degeneracy_workspace(int n);
 /* Classify a pair of views from its n matches.  Runs mvg_fundamental_ransac
  * and mvg_homography_ransac on the same matches with the same threshold and

@@ -75,7 +75,7 @@ size_t mvg_arena_query(const mvg_arena *m, mvg_status plan_status)
 {
     if (plan_status == MVG_EINVAL || !m) return MVG_WS_INVALID;
     if (plan_status != MVG_OK || m->high == SIZE_MAX) return MVG_WS_OVERFLOW;
-    return m->high;
+    return m->high ? m->high : 1;         /* never 0 for valid input */
 }
 
 mvg_status mvg_arena_need(mvg_arena *a, size_t q)
@@ -83,7 +83,8 @@ mvg_status mvg_arena_need(mvg_arena *a, size_t q)
     size_t take;
     if (!a || q == MVG_WS_INVALID) return MVG_EINVAL;
     if (q == MVG_WS_OVERFLOW) return MVG_ENOMEM;
-    take = q;                 /* what the callee takes from an aligned position */
+    /* what the callee takes from an aligned position (1: nothing) */
+    take = q == 1 ? 0 : q;
     if (mvg_arena_measuring(a)) {
         if (take > a->cap - a->used) return MVG_ENOMEM;
         if (a->used + take > a->high) a->high = a->used + take;

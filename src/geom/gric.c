@@ -211,15 +211,30 @@ void mvg_pair_degeneracy_options_default(mvg_pair_degeneracy_options *o)
     mvg_ransac_options_default(&o->ransac);
 }
 
+/* The allocation plan of mvg_pair_degeneracy (and of its size query): the
+ * F, H and union inlier masks (n each), the residuals e (n), then room for
+ * the two RANSACs, run one after the other. */
+static mvg_status pd_plan(int n, mvg_arena *ws, unsigned char **mf, unsigned char **mh,
+                          unsigned char **mu, mvg_real **e)
+{
+    mvg_status st;
+    *mf = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    *mh = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    *mu = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    *e = mvg_arena_reals(ws, (size_t)n);
+    if (!*mf || !*mh || !*mu || !*e) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_fundamental_ransac_workspace(n))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_homography_ransac_workspace(n));
+}
+
 size_t mvg_pair_degeneracy_workspace(int n)
 {
-    size_t s, f, h;
-    if (n < 0) return 0;
-    s = mvg_size_mul(mvg_ws_bytes((size_t)n), 3);                         /* masks */
-    s = mvg_size_add(s, mvg_ws_reals((size_t)n));                         /* residuals */
-    f = mvg_fundamental_ransac_workspace(n);
-    h = mvg_homography_ransac_workspace(n);
-    return mvg_size_add(s, f > h ? f : h);
+    mvg_arena a;
+    unsigned char *mf, *mh, *mu;
+    mvg_real *e;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, pd_plan(n, &a, &mf, &mh, &mu, &e));
 }
 
 /* k-th smallest of v[0..m) (0 <= k < m), v reordered (Hoare's FIND). */
@@ -295,11 +310,7 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
     report_clear(&rep, n);
     if (n < 8) { *report = rep; return MVG_EDEGENERATE; }
     mark = mvg_arena_mark(ws);
-    mf = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    mh = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    mu = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    e = mvg_arena_reals(ws, (size_t)n);
-    if (!mf || !mh || !mu || !e) { st = MVG_ENOMEM; goto done; }
+    if ((st = pd_plan(n, ws, &mf, &mh, &mu, &e)) != MVG_OK) goto done;
     memset(mf, 0, (size_t)n);
     memset(mh, 0, (size_t)n);
     ro = o.ransac;

@@ -7,6 +7,7 @@
 #include "mvg/mat3.h"
 #include "geom_internal.h"
 #include "homography_internal.h"
+#include <limits.h>
 #include <string.h>
 
 #define SYS_TOL (64 * MVG_EPS)      /* 8th singular value floor (relative) */
@@ -20,14 +21,24 @@ static mvg_status check_pairs(int n, const mvg_real *x1, int ld1, const mvg_real
     return MVG_OK;
 }
 
+/* The allocation plan of mvg_homography_dlt (and of its size query) for
+ * rows = max(2 n, 9): the system A (rows x 9), its right vectors V, then
+ * room for the SVD. */
+static mvg_status hdlt_plan(int rows, mvg_arena *ws, mvg_real **A, mvg_real **V)
+{
+    *A = mvg_arena_reals(ws, mvg_size_mul((size_t)rows, 9));
+    *V = mvg_arena_reals(ws, 81);
+    if (!*A || !*V) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_svd_workspace(rows, 9, 0));
+}
+
 size_t mvg_homography_dlt_workspace(int n)
 {
-    size_t rows, s;
-    if (n < 0) return 0;
-    rows = (size_t)(2 * n > 9 ? 2 * n : 9);
-    s = mvg_ws_reals(mvg_size_mul(rows, 9));        /* the system          */
-    s = mvg_size_add(s, mvg_ws_reals(81));          /* V                   */
-    return mvg_size_add(s, mvg_svd_workspace((int)rows, 9, 0));
+    mvg_arena a;
+    mvg_real *A, *V;
+    if (n < 0 || n > INT_MAX / 2) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, hdlt_plan(2 * n > 9 ? 2 * n : 9, &a, &A, &V));
 }
 
 /* Two rows of x2 x (H x1) = 0 in the entries of H (row-major), for the
@@ -55,9 +66,7 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
     if ((st = mvg_normalize_2d(n, x2, ld2, T2)) != MVG_OK) return st;
     rows = 2 * n > 9 ? 2 * n : 9;
     mark = mvg_arena_mark(ws);
-    A = mvg_arena_reals(ws, (size_t)rows * 9);
-    V = mvg_arena_reals(ws, 81);
-    if (!A || !V) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if ((st = hdlt_plan(rows, ws, &A, &V)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
     memset(A, 0, (size_t)rows * 9 * sizeof(mvg_real));  /* zero pad row (n = 4) */
     for (i = 0; i < n; i++) {
         const mvg_real *a = x1 + (size_t)i * ld1, *b = x2 + (size_t)i * ld2;
@@ -151,16 +160,30 @@ mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x
 
 /* --------------------------------------------------------------- RANSAC */
 
+/* The allocation plan of mvg_homography_ransac (and of its size query):
+ * the inlier copies c1, c2 (n x 2 each), the current and the refit mask,
+ * then room for the 4-point fits and the refit on up to n points. */
+static mvg_status hransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
+                               unsigned char **mask, unsigned char **mnew)
+{
+    mvg_status st;
+    *c1 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
+    *c2 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
+    *mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    *mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
+    if (!*c1 || !*c2 || !*mask || !*mnew) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_homography_dlt_workspace(4))) != MVG_OK) return st;
+    return mvg_arena_need(ws, mvg_homography_dlt_workspace(n));
+}
+
 size_t mvg_homography_ransac_workspace(int n)
 {
-    size_t s, d4, dn;
-    if (n < 0) return 0;
-    s = mvg_ws_reals((size_t)n * 4);                 /* inlier copies x1, x2 */
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)n));    /* current mask         */
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)n));    /* refit mask           */
-    d4 = mvg_homography_dlt_workspace(4);
-    dn = mvg_homography_dlt_workspace(n);
-    return mvg_size_add(s, d4 > dn ? d4 : dn);
+    mvg_arena a;
+    mvg_real *c1, *c2;
+    unsigned char *mask, *mnew;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, hransac_plan(n, &a, &c1, &c2, &mask, &mnew));
 }
 
 /* Matches with squared H Sampson distance <= thr2; mask and the sum of the
@@ -232,11 +255,10 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
     if (n < 4) return MVG_EDEGENERATE;
     thr2 = o.threshold * o.threshold;
     mark = mvg_arena_mark(ws);
-    c1 = mvg_arena_reals(ws, (size_t)n * 2);
-    c2 = mvg_arena_reals(ws, (size_t)n * 2);
-    mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    if (!c1 || !c2 || !mask || !mnew) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
+    if ((st = hransac_plan(n, ws, &c1, &c2, &mask, &mnew)) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
     memset(&rep, 0, sizeof rep);
     rep.termination = MVG_RANSAC_MAX_ITER;
     mvg_rng_seed(&rng, o.seed);

@@ -32,10 +32,23 @@ size_t mvg_chol_packed_scratch(int n)
     return mvg_size_mul(groups, (size_t)NB * MR);
 }
 
+/* The allocation plan of mvg_chol_packed_factor (and of its size query):
+ * the panel scratch W of mvg_chol_packed_scratch(n) reals, none (W NULL)
+ * below MVG_CHOL_PACKED_BLOCK_MIN. */
+static mvg_status packed_plan(int n, mvg_arena *ws, mvg_real **W)
+{
+    size_t need = mvg_chol_packed_scratch(n);
+    *W = need ? mvg_arena_reals(ws, need) : NULL;
+    return *W || !need ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg_chol_packed_workspace(int n)
 {
-    size_t r = n < 0 ? 0 : mvg_chol_packed_scratch(n);
-    return r ? mvg_ws_reals(r) : 0;
+    mvg_arena a;
+    mvg_real *W;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, packed_plan(n, &a, &W));
 }
 
 /* Jacobi scaling s_i = 1 / sqrt(a_ii), R <- S R S.  0 if a diagonal entry
@@ -190,8 +203,10 @@ mvg_status mvg_chol_packed_factor(int n, mvg_real *R, mvg_real *scale, mvg_arena
     if (n < 0 || (n > 0 && !R) || (need > 0 && !ws)) return MVG_EINVAL;
     if (need) {
         mark = mvg_arena_mark(ws);
-        W = mvg_arena_reals(ws, need);
-        if (!W) return MVG_ENOMEM;
+        if (packed_plan(n, ws, &W) != MVG_OK) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOMEM;
+        }
         st = mvg_chol_packed_factor_work(n, R, scale, W);
         mvg_arena_reset(ws, mark);
         return st;
