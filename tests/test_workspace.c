@@ -379,32 +379,18 @@ static void p_eb(void)
     memcpy(OUTR(12 * RS_MAXV), RS.X, 3 * (size_t)RS.m * sizeof(mvg_real));
     memcpy(OUTR(12 * RS_MAXV + 3 * RS_MAXP), RS.K, 9 * sizeof(mvg_real));
 }
-static size_t q_eb(void) { return mvg_recon_euclidean_ba_workspace(&RS.tracks, NULL); }
-static mvg_status r_eb(mvg_arena *ws)
-{
-    mvg_euclidean e = eu_out();
-    mvg_status st;
-    memcpy(e.K, OUTR(12 * RS_MAXV + 3 * RS_MAXP), sizeof e.K);
-    st = mvg_recon_euclidean_ba(&RS.tracks, NULL, &e,
-                                (mvg_recon_ebundle_report *)(void *)
-                                    OUTR(12 * RS_MAXV + 3 * RS_MAXP + 9), ws);
-    if (st == MVG_OK) memcpy(OUTR(12 * RS_MAXV + 3 * RS_MAXP), e.K, sizeof e.K);
-    return st;
-}
-static size_t q_ebcov(void)
+static mvg_recon_ebundle_options eb_options(int covariance)
 {
     mvg_recon_ebundle_options o;
     mvg_recon_ebundle_options_default(&o);
-    o.covariance = 1;
-    return mvg_recon_euclidean_ba_workspace(&RS.tracks, &o);
+    o.covariance = covariance;
+    return o;
 }
-static mvg_status r_ebcov(mvg_arena *ws)
+static mvg_status eb_run(mvg_arena *ws, int covariance)
 {
-    mvg_recon_ebundle_options o;
+    mvg_recon_ebundle_options o = eb_options(covariance);
     mvg_euclidean e = eu_out();
     mvg_status st;
-    mvg_recon_ebundle_options_default(&o);
-    o.covariance = 1;
     memcpy(e.K, OUTR(12 * RS_MAXV + 3 * RS_MAXP), sizeof e.K);
     st = mvg_recon_euclidean_ba(&RS.tracks, &o, &e,
                                 (mvg_recon_ebundle_report *)(void *)
@@ -412,6 +398,18 @@ static mvg_status r_ebcov(mvg_arena *ws)
     if (st == MVG_OK) memcpy(OUTR(12 * RS_MAXV + 3 * RS_MAXP), e.K, sizeof e.K);
     return st;
 }
+static size_t q_eb(void)
+{
+    mvg_recon_ebundle_options o = eb_options(0);
+    return mvg_recon_euclidean_ba_workspace(&RS.tracks, &o);
+}
+static mvg_status r_eb(mvg_arena *ws) { return eb_run(ws, 0); }
+static size_t q_ebcov(void)
+{
+    mvg_recon_ebundle_options o = eb_options(1);
+    return mvg_recon_euclidean_ba_workspace(&RS.tracks, &o);
+}
+static mvg_status r_ebcov(mvg_arena *ws) { return eb_run(ws, 1); }
 static mvg_daq_result daq_out(void)
 {
     mvg_daq_result d;

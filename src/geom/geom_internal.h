@@ -27,6 +27,12 @@ int mvg__reproj(const mvg_real P[12], const mvg_real X[3], const mvg_real x[2],
 /* 2-D points lie on one line (or coincide) at relative tolerance tol:
  * the smallest singular value of the centred n x 2 set <= tol * largest. */
 int mvg__collinear2(int n, const mvg_real *x, int ld, mvg_real tol);
+/* The blocks the geom RANSACs take first, part of the allocation plans of
+ * mvg_fundamental_ransac and mvg_homography_ransac (real or measuring ws):
+ * the inlier copies c1, c2 (n x 2 each), the current and the new mask (n
+ * each).  MVG_OK or MVG_ENOMEM. */
+mvg_status mvg__ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
+                              unsigned char **mask, unsigned char **mnew);
 
 /* Scale v (n) to unit norm with its entry of largest magnitude positive;
  * returns the old norm (0: v unchanged). */

@@ -161,17 +161,13 @@ mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x
 /* --------------------------------------------------------------- RANSAC */
 
 /* The allocation plan of mvg_homography_ransac (and of its size query):
- * the inlier copies c1, c2 (n x 2 each), the current and the refit mask,
- * then room for the 4-point fits and the refit on up to n points. */
+ * mvg__ransac_blocks (c1, c2, the current and the refit mask), then room
+ * for the 4-point fits and the refit on up to n points. */
 static mvg_status hransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
                                unsigned char **mask, unsigned char **mnew)
 {
     mvg_status st;
-    *c1 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
-    *c2 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
-    *mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    *mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    if (!*c1 || !*c2 || !*mask || !*mnew) return MVG_ENOMEM;
+    if (mvg__ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_homography_dlt_workspace(4))) != MVG_OK) return st;
     return mvg_arena_need(ws, mvg_homography_dlt_workspace(n));
 }

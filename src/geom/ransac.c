@@ -17,19 +17,25 @@ void mvg_ransac_options_default(mvg_ransac_options *o)
     o->user = NULL;
 }
 
-/* The allocation plan of mvg_fundamental_ransac (and of its size query):
- * the inlier copies c1, c2 (n x 2 each), the current and the new mask,
- * then room for the minimal solvers (7- and 8-point, whichever the options
- * pick) and the refit on up to n points, run one after another. */
-static mvg_status ransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
+mvg_status mvg__ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
                               unsigned char **mask, unsigned char **mnew)
 {
-    mvg_status st;
     *c1 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
     *c2 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
     *mask = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
     *mnew = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
-    if (!*c1 || !*c2 || !*mask || !*mnew) return MVG_ENOMEM;
+    return *c1 && *c2 && *mask && *mnew ? MVG_OK : MVG_ENOMEM;
+}
+
+/* The allocation plan of mvg_fundamental_ransac (and of its size query):
+ * mvg__ransac_blocks, then room for the minimal solvers (7- and 8-point,
+ * whichever the options pick) and the refit on up to n points, run one
+ * after another. */
+static mvg_status ransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
+                              unsigned char **mask, unsigned char **mnew)
+{
+    mvg_status st;
+    if (mvg__ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(n))) != MVG_OK) return st;
     if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(8))) != MVG_OK) return st;
     return mvg_arena_need(ws, mvg_fundamental_7pt_workspace());
