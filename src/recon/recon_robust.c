@@ -7,7 +7,7 @@
  *
  * Thresholds.  Everything here is in the normalized image coordinates of
  * stage 1.  An observation is an inlier when its reprojection error is at
- * most thr = 3.5 sigma (a 2-D Gaussian keeps 99.78% of its mass there),
+ * most thr = 5 sigma (MVG__RECON_THR_MULT; see recon_internal.h),
  * sigma estimated from the residuals within the current threshold by
  * their median (a Rayleigh distribution's median is sigma sqrt(2 ln 2)),
  * iterated to its fixed point; a Sampson distance (a 1-D distance to the
@@ -27,7 +27,7 @@
 #define RB_RAYLEIGH_MED MVG_R(1.1774100225154747)  /* sqrt(2 ln 2)            */
 #define RB_HALFNORMAL_MED MVG_R(0.6744897501960817)
 #define RB_TRI_MAXPAIR 12                    /* views of a track paired        */
-#define RB_PARALLAX_MULT MVG_R(3.0)          /* see rb_pair_verdict            */
+#define RB_VERDICT_ITER 100                  /* samples of the pair verdict    */
 
 /* ------------------------------------------------------------ helpers */
 
@@ -157,7 +157,7 @@ size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
         size_t a = mvg_fundamental_ransac_workspace((int)mv), b;
         b = mvg_fundamental_8pt_workspace((int)mv);
         if (b > a) a = b;
-        b = mvg_pair_degeneracy_workspace((int)mv);
+        b = mvg_size_add(mvg_pair_degeneracy_workspace((int)mv), mvg_ws_reals(mvg_size_mul(4, mv)));
         if (b > a) a = b;
         s = mvg_size_add(s, a);
     }
@@ -209,6 +209,10 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
     ro.threshold = t0;
     ro.seed = mvg_rng_u64(&c->rng);
     ro.max_iter = c->ransac_iter;
+    /* 99%: a candidate's RANSAC needs only a good start, the consensus
+     * is then grown by the scale iteration and refit (and a missed
+     * candidate has others beside it); 99.9% cost a third more samples */
+    ro.confidence = MVG_R(0.99);
     *n_in = 0;
     st = mvg_fundamental_ransac(n, p->x1, 2, p->x2, 2, &ro, F, p->mask, &rr, c->ws);
     if (st == MVG_ENOMEM) return st;
@@ -268,32 +272,43 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     mvg_pair_degeneracy_options dopt;
     mvg_pair_degeneracy_report drep;
     mvg_status st;
+    size_t mark = mvg_arena_mark(c->ws);
+    mvg_real *y1;
+    int i, m = 0;
     *verdict = MVG_PAIR_GENERAL;
     g[0] = g[1] = 0;
+    /* judged on F's consensus (p->mask): its own F RANSAC then ends at
+     * once and the H RANSAC needs few samples where H is true (the
+     * consensus is then mostly H's); where it is not, a short H RANSAC
+     * finds no homography either.  Without this the two RANSACs ran to
+     * their sample limit on every general pair: half of a clean run */
+    for (i = 0; i < n; i++) m += p->mask[i];
+    y1 = mvg_arena_reals(c->ws, 4 * (size_t)(m > 0 ? m : 1));
+    if (!y1) return MVG_ENOMEM;
+    m = 0;
+    for (i = 0; i < n; i++)
+        if (p->mask[i]) {
+            y1[4 * m] = p->x1[2 * i];
+            y1[4 * m + 1] = p->x1[2 * i + 1];
+            y1[4 * m + 2] = p->x2[2 * i];
+            y1[4 * m + 3] = p->x2[2 * i + 1];
+            m++;
+        }
     mvg_pair_degeneracy_options_default(&dopt);
     dopt.threshold = thr;
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
     dopt.ransac.seed = mvg_rng_u64(&c->rng);
-    dopt.ransac.max_iter = c->ransac_iter;
-    st = mvg_pair_degeneracy(n, p->x1, 2, p->x2, 2, &dopt, NULL, NULL, &drep, c->ws);
+    dopt.ransac.max_iter = c->ransac_iter < RB_VERDICT_ITER ? c->ransac_iter : RB_VERDICT_ITER;
+    st = mvg_pair_degeneracy(m, y1, 4, y1 + 2, 4, &dopt, NULL, NULL, &drep, c->ws);
+    mvg_arena_reset(c->ws, mark);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return MVG_OK;
+    /* (decided by GRIC and, where GRIC's margin is within the noise at
+     * 30-50 matches, by the parallax of F's inliers with respect to H:
+     * drep.by_parallax) */
     *verdict = (int)drep.verdict;
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
-    /* GRIC's margin for H over F is only about 0.4 n - log(4 n) (n
-     * matches): at n ~ 30-50 the noise decides it.  A pair whose F
-     * inliers all sit within RB_PARALLAX_MULT sigma of a homography (the
-     * median H Sampson distance of a true homography's matches is 1.18
-     * sigma) has no parallax the data can measure: degenerate too, and
-     * the rotation test on H says which kind */
-    if (*verdict == MVG_PAIR_GENERAL && drep.status_h == MVG_OK && drep.status_f == MVG_OK &&
-        drep.parallax <= RB_PARALLAX_MULT * dopt.sigma) {
-        int rot = 0;
-        st = mvg_homography_is_rotation(drep.H, n, p->x1, 2, p->x2, 2, dopt.rotation_tol,
-                                        dopt.elation_tol, &rot, NULL, NULL, NULL);
-        *verdict = st == MVG_OK && rot ? MVG_PAIR_HOMOGRAPHY_ROTATION : MVG_PAIR_HOMOGRAPHY_PLANE;
-    }
     return MVG_OK;
 }
 
