@@ -122,3 +122,35 @@ check-identical: check-fp-flags $(IDENT_RUNS:%=$(IDENT_DIR)/%.txt)
 	exit $$s
 
 ci-extra:: check-identical
+
+# ---- other compilers and -march (make check-identical-compilers; not in
+# CI: each rebuilds the library).  Double only, against native-double:
+#   clang-x86     clang, -O2
+#   gcc-march     gcc -O3 -march=native (FMA hardware where the host has it)
+#   clang-march   clang -O2 -march=native
+#   clang-m7      clang for the Cortex-M7 (-fshort-enums: the AAPCS enum
+#                 size arm-none-eabi-gcc uses), linked and run as m7
+# Each with $(CSTD); IDENT_ALT_EXTRA="-std=gnu99" (or -ffp-contract=on) shows
+# the check failing on the fused builds.
+IDENT_ALT := clang-x86 gcc-march clang-march clang-m7
+IDENT_ALT_EXTRA ?=
+IDENT_ALT_CC_clang-x86 := clang -O2
+IDENT_ALT_CC_gcc-march := gcc -O3 -march=native
+IDENT_ALT_CC_clang-march := clang -O2 -march=native
+IDENT_ALT_CC_clang-m7 := clang --target=arm-none-eabi $(EMB_ARCH_m7) -fshort-enums --sysroot=/usr/lib/arm-none-eabi -Os -fno-math-errno
+IDENT_LIB_SRC := $(foreach l,core linalg opt geom recon,$(sort $(wildcard src/$(l)/*.c)))
+.PHONY: check-identical-compilers $(IDENT_ALT:%=ident-alt-%)
+$(IDENT_ALT:%=ident-alt-%): ident-alt-%: $(IDENT_DIR)/native-double.txt $(EMB_DIR)/m7/rt/startup.o $(EMB_DIR)/m7/rt/syscalls.o
+	@d=$(IDENT_DIR)/alt-$*; rm -rf $$d; mkdir -p $$d/o; \
+	for s in $(IDENT_LIB_SRC); do \
+	  $(IDENT_ALT_CC_$*) $(CSTD) $(IDENT_ALT_EXTRA) -Iinclude -c $$s -o $$d/o/$$(echo $$s | tr / _).o || exit 1; \
+	done; \
+	$(if $(filter %-m7,$*),$(EMB_AR),$(AR)) rcs $$d/libmvg.a $$d/o/*.o && \
+	$(if $(filter %-m7,$*),\
+	  $(EMB_CC) $(EMB_ARCH_m7) $(IDENT_CFLAGS) -Iembedded $(EMB_LDFLAGS) $(EMB_LD_m7) $(IDENT_SRC) \
+	    $(EMB_DIR)/m7/rt/startup.o $(EMB_DIR)/m7/rt/syscalls.o $$d/libmvg.a -lm -lc -lgcc -o $$d/ident.elf && \
+	  { timeout $(IDENT_TIMEOUT) $(EMB_QEMU) $(EMB_QEMU_m7) $(IDENT_QEMU_IO) -kernel $$d/ident.elf > $$d/out.txt 2>&1 </dev/null || true; },\
+	  $(CC) $(IDENT_CFLAGS) $(IDENT_SRC) $$d/libmvg.a -lm -o $$d/ident && { $$d/ident > $$d/out.txt 2>&1 || true; }) && \
+	tests/ident/compare.sh "double, $(IDENT_ALT_CC_$*) $(CSTD) $(IDENT_ALT_EXTRA)" \
+	  native-double=$(IDENT_DIR)/native-double.txt $*=$$d/out.txt
+check-identical-compilers: $(IDENT_ALT:%=ident-alt-%)
