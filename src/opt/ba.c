@@ -4,6 +4,7 @@
  * (Hartley §4.4), dense reduced-system solve. */
 #include <string.h>
 #include "mvg/ba.h"
+#include "mvg/chol.h"
 #include "ba_internal.h"
 
 /* ------------------------------------------------------------ options */
@@ -27,6 +28,8 @@ void mvg_ba_options_default(mvg_ba_options *o)
     o->cg_max_iter = 0;
     o->cg_tol = MVG_M(sqrt)(MVG_EPS) / 10;
     o->cg_store_jacobian = 0;
+    o->damping = MVG_BA_DAMP_HARTLEY;
+    o->min_gain = MVG_R(1e-3);
 }
 
 const char *mvg_ba_termination_name(mvg_ba_termination t)
@@ -57,7 +60,9 @@ static int ba_options_ok(const mvg_ba_options *o)
     int i;
     for (i = 0; i < 10; i++)
         if (!ba_finite(v[i]) || !(i < 5 ? v[i] >= lo[i] : v[i] > lo[i])) return 0;
+    if (!ba_finite(o->min_gain) || !(o->min_gain >= 0) || !(o->min_gain < 1)) return 0;
     return o->max_iter >= 0 && o->cg_max_iter >= 0 &&
+           (unsigned)o->damping <= (unsigned)MVG_BA_DAMP_GAIN_RATIO &&
            (unsigned)o->loss <= (unsigned)MVG_BA_LOSS_CAUCHY &&
            (unsigned)o->solver <= (unsigned)MVG_BA_CG &&
            (o->cg_store_jacobian == 0 || o->cg_store_jacobian == 1);
@@ -199,6 +204,8 @@ typedef struct ba_work {
     const int *pt_ptr, *pt_obs; /* observations grouped by point (CSR): the
                                 problem's, or built in the arena            */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
+    mvg_real *cw;            /* dense: the blocked Cholesky's panel scratch
+                                (mvg_chol_packed_scratch(nr), 0 when small) */
 } ba_work;
 
 /* Packed lower triangle of an n x n block. */
@@ -213,12 +220,12 @@ static int ba_stored(const mvg_ba_options *o)
 
 /* The arrays of ba_work in allocation order: where each pointer is and
  * its element size; ba_counts gives the element counts in the same order. */
-#define BA_NREQ 20
+#define BA_NREQ 21
 #define BA_W(f) (unsigned short)offsetof(ba_work, f)
 static const unsigned short ba_req_off[BA_NREQ] = {
     BA_W(xc), BA_W(xt), BA_W(delta), BA_W(e), BA_W(Js), BA_W(Jc), BA_W(Jp), BA_W(T),
     BA_W(rhs), BA_W(R), BA_W(scale), BA_W(Ws), BA_W(Ys), BA_W(dA), BA_W(Vp), BA_W(cp),
-    BA_W(cq), BA_W(pt_ptr), BA_W(pt_obs), BA_W(fr)
+    BA_W(cq), BA_W(pt_ptr), BA_W(pt_obs), BA_W(fr), BA_W(cw)
 };
 #undef BA_W
 static const unsigned char ba_req_elem[BA_NREQ] = {
@@ -226,7 +233,7 @@ static const unsigned char ba_req_elem[BA_NREQ] = {
     sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
     sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
     sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real), sizeof(mvg_real),
-    sizeof(mvg_real), sizeof(int), sizeof(int), 1
+    sizeof(mvg_real), sizeof(int), sizeof(int), 1, sizeof(mvg_real)
 };
 
 static void ba_counts(const mvg__ba_dims *d, const mvg_ba_options *o, size_t *q)
@@ -256,6 +263,7 @@ static void ba_counts(const mvg__ba_dims *d, const mvg_ba_options *o, size_t *q)
     q[17] = d->hg ? 0 : mvg_size_add(P, 1);
     q[18] = d->hg ? 0 : N;
     q[19] = d->nt;
+    q[20] = dense ? mvg_chol_packed_scratch(d->nr) : 0;
 }
 
 static size_t ba_ws_size(const mvg__ba_dims *d, const mvg_ba_options *o)
@@ -316,6 +324,8 @@ typedef struct ba_ctx {
     int stored;              /* ba_stored(o) */
     int full;                /* the whole reduced matrix is formed (dense,
                                 CHOLMOD), not only its diagonal blocks (CG) */
+    mvg_real model;          /* decrease of the Gauss-Newton model by the
+                                last step, L(0) - L(delta) (ba_backsub)     */
 } ba_ctx;
 
 /* Loss rho(s) and its derivative rho'(s) (s = squared whitened norm). */
@@ -596,71 +606,20 @@ static int ba_cam_fixed(const ba_ctx *c, int j)
 /* Dense solve of the reduced system (the packed lower triangle R, row i
  * at i (i + 1) / 2) with Jacobi scaling, so that the Cholesky pivot test is
  * relative to a unit diagonal whatever the parameter scales (focal lengths
- * vs distortion).  Cholesky by rows (Golub & Van Loan Alg. 4.2.1 in row
- * order: l_ij = (a_ij - sum_k<j l_ik l_jk) / l_jj, the same sums in the same
- * order as mvg_chol_factor, pivot threshold n MVG_EPS as chol.h gives for a
- * unit diagonal); the packed rows halve the storage of the largest block of
- * the workspace.  A non-finite entry fails a later pivot: MVG_ENOTPD.  The
- * solution replaces rhs.  Rows of fixed coordinates (whole fixed cameras,
- * fixed_params) are unit rows with a zero right-hand side; they are
- * squeezed out first, in place (each entry moves to a packed index no
- * larger than its own), so the factorization costs m^3/6 for the m free
- * coordinates rather than nr^3/6 - an incremental reconstruction that
- * holds most cameras fixed pays for the free ones only.  The arithmetic on
- * the free rows is the same either way (the unit rows only add zeros), but
- * the pivot threshold is m MVG_EPS. */
-/* Jacobi-scale (s = diag^-1/2) and factor the packed n x n lower triangle
- * R in place, R <- L with L L^T = S R S (row Cholesky as above, pivot
- * threshold n MVG_EPS).  MVG_OK or MVG_ENOTPD. */
-static mvg_status ba_pchol(int n, mvg_real *R, mvg_real *s)
-{
-    mvg_real tol = (mvg_real)n * MVG_EPS;
-    int i, j, k;
-    for (i = 0; i < n; i++) {
-        mvg_real dii = R[(size_t)i * (i + 1) / 2 + i];
-        if (!(dii > 0) || !ba_finite(dii)) return MVG_ENOTPD;
-        s[i] = 1 / MVG_M(sqrt)(dii);
-    }
-    for (i = 0; i < n; i++) {
-        mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        for (j = 0; j <= i; j++) Ri[j] *= s[i] * s[j];
-    }
-    for (i = 0; i < n; i++) {                       /* R <- L, row by row */
-        mvg_real *Ri = R + (size_t)i * (i + 1) / 2, t;
-        for (j = 0; j < i; j++) {
-            const mvg_real *Rj = R + (size_t)j * (j + 1) / 2;
-            t = Ri[j];
-            for (k = 0; k < j; k++) t -= Ri[k] * Rj[k];
-            Ri[j] = t / Rj[j];
-        }
-        t = Ri[i];
-        for (k = 0; k < i; k++) t -= Ri[k] * Ri[k];
-        if (!(t > tol)) return MVG_ENOTPD;
-        Ri[i] = MVG_M(sqrt)(t);
-    }
-    return MVG_OK;
-}
-
-/* b <- R^-1 b with R, s from ba_pchol. */
-static void ba_psolve(int n, const mvg_real *R, const mvg_real *s, mvg_real *b)
-{
-    int i, k;
-    for (i = 0; i < n; i++) {                       /* L y = S b */
-        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        mvg_real t = b[i] * s[i];
-        for (k = 0; k < i; k++) t -= Ri[k] * b[k];
-        b[i] = t / Ri[i];
-    }
-    for (i = n - 1; i >= 0; i--) {                  /* L^T x = y */
-        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
-        b[i] /= Ri[i];
-        for (k = 0; k < i; k++) b[k] -= Ri[k] * b[i];
-    }
-    for (i = 0; i < n; i++) b[i] *= s[i];
-}
-
+ * vs distortion): mvg_chol_packed_factor (src/linalg/chol_packed.c, blocked
+ * for the cache from MVG_CHOL_PACKED_BLOCK_MIN free coordinates on, pivot
+ * threshold m MVG_EPS).  The packed rows halve the storage of the largest
+ * block of the workspace.  A non-finite entry fails a later pivot:
+ * MVG_ENOTPD.  The solution replaces rhs.  Rows of fixed coordinates
+ * (whole fixed cameras, fixed_params) are unit rows with a zero
+ * right-hand side; they are squeezed out first, in place (each entry
+ * moves to a packed index no larger than its own), so the factorization
+ * costs m^3/6 for the m free coordinates rather than nr^3/6 - an
+ * incremental reconstruction that holds most cameras fixed pays for the
+ * free ones only. */
 /* The reduced matrix (packed, in w.R) with the fixed coordinates squeezed
- * out, factored in place (ba_pchol); *m: the free coordinates. */
+ * out, factored in place (mvg_chol_packed_factor); *m: the free
+ * coordinates. */
 static mvg_status ba_dense_factor(ba_ctx *c, int *m)
 {
     int n = c->d.nr, i, j, ic, jc;
@@ -675,7 +634,7 @@ static mvg_status ba_dense_factor(ba_ctx *c, int *m)
         ic++;
     }
     *m = ic;
-    return ic ? ba_pchol(ic, R, c->w.scale) : MVG_OK;
+    return ic ? mvg_chol_packed_factor_work(ic, R, c->w.scale, c->w.cw) : MVG_OK;
 }
 
 /* w.rhs := M^-1 w.rhs with the factor of ba_dense_factor (0 on the fixed
@@ -687,7 +646,7 @@ static void ba_dense_back(ba_ctx *c, int m)
     const unsigned char *fr = c->w.fr;
     for (i = 0, ic = 0; i < n; i++)
         if (fr[i]) b[ic++] = b[i];
-    if (m) ba_psolve(m, c->w.R, c->w.scale, b);
+    if (m) mvg_chol_packed_solve(m, c->w.R, c->w.scale, b);
     for (i = n - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
 }
 
@@ -1128,8 +1087,8 @@ static mvg_status ba_prepare(ba_ctx *c, mvg_real lambda, int *ok)
     }
     if (!c->full)
         for (i = 0; i < d->nb; i++)
-            if (ba_pchol(mvg__ba_bsize(d, i), ba_cg_block(c, i),
-                         w->scale + mvg__ba_boff(d, i)) != MVG_OK)
+            if (mvg_chol_packed_factor_work(mvg__ba_bsize(d, i), ba_cg_block(c, i),
+                                            w->scale + mvg__ba_boff(d, i), NULL) != MVG_OK)
                 return MVG_OK;
     *ok = 1;
     return MVG_OK;
@@ -1183,7 +1142,7 @@ static void ba_cg_precond(const ba_ctx *c, const mvg_real *r, mvg_real *z)
     memcpy(z, r, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {
         int o = mvg__ba_boff(d, i);
-        ba_psolve(mvg__ba_bsize(d, i), ba_cg_block(c, i), c->w.scale + o, z + o);
+        mvg_chol_packed_solve(mvg__ba_bsize(d, i), ba_cg_block(c, i), c->w.scale + o, z + o);
     }
 }
 
@@ -1243,12 +1202,17 @@ static mvg_status ba_cg_solve(ba_ctx *c, mvg_real lambda, int *ok)
 }
 
 /* delta = [delta_a | C*^-1 (r_b - B^T delta_a) per free point]: the
- * back-substitution (Hartley §4.4) in one pass. */
+ * back-substitution (Hartley §4.4) in one pass; with it c->model, the
+ * decrease of the Gauss-Newton model L(delta) = 1/2 |e + J delta|^2,
+ * L(0) - L(delta) = - sum_k (e_k . u_k + |u_k|^2 / 2) with u_k = J_k delta
+ * (exact whatever the accuracy of the reduced solve, unlike
+ * 1/2 delta^T (g + lambda D delta)): the gain ratio's denominator. */
 static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
 {
     const mvg__ba_dims *d = &c->d;
     ba_work *w = &c->w;
     int pt = d->pt, p, a, n, buf, q;
+    mvg_real model = 0;
     mvg_status s;
     memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
     if (!c->stored) c->rep.n_jacobians++;
@@ -1256,10 +1220,10 @@ static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real *db = w->delta + d->nr + (size_t)p * pt;
+        int fixed = c->pb->fixed_points && c->pb->fixed_points[p];
         for (q = 0; q < pt; q++) db[q] = 0;
-        if (c->pb->fixed_points && c->pb->fixed_points[p]) continue;
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
-        for (a = 0; a < n; a++) {
+        for (a = 0; a < n && !fixed; a++) {
             ba_orow r;
             mvg_real u[2];
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
@@ -1270,8 +1234,18 @@ static mvg_status ba_backsub(ba_ctx *c, mvg_real lambda)
             if (!c->stored) ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
             ba_sub_t2v(pt, r.Jp, u, y);
         }
-        if (!ba_pt_solve(c, p, V, lambda, y, db)) return MVG_ENOTPD;
+        if (!fixed && !ba_pt_solve(c, p, V, lambda, y, db)) return MVG_ENOTPD;
+        for (a = 0; a < n; a++) {                  /* u = J_a delta_a + Jp delta_b */
+            ba_orow r;
+            mvg_real u[2];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            ba_ja_times(c, &r, w->delta, u);
+            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * db[q]; u[1] += r.Jp[pt + q] * db[q]; }
+            model -= r.e[0] * u[0] + r.e[1] * u[1] + (u[0] * u[0] + u[1] * u[1]) / 2;
+        }
     }
+    c->model = model;
     return MVG_OK;
 }
 
@@ -1292,13 +1266,13 @@ static mvg_status ba_run(ba_ctx *c)
     const mvg_ba_options *o = c->o;
     mvg_ba_report *rep = &c->rep;
     ba_work *w = &c->w;
-    mvg_real cost = 0, lambda = o->lambda0, g = 0;
+    mvg_real cost = 0, lambda = o->lambda0, g = 0, nu = 2;
     mvg_status st;
     double t;
-    int it, cg = o->solver == MVG_BA_CG;
+    int it, cg = o->solver == MVG_BA_CG, gain = o->damping == MVG_BA_DAMP_GAIN_RATIO;
 
     for (it = 0;; it++) {
-        mvg_real newcost = 0, snorm = 0, lam_used = lambda;
+        mvg_real newcost = 0, snorm = 0, lam_used = lambda, rho = 0;
         int accepted = 0;
         /* Jacobian (the cost too at the start; matrix-free CG evaluates
          * it point by point in each pass) and gradient at xc */
@@ -1317,7 +1291,7 @@ static mvg_status ba_run(ba_ctx *c)
         rep->grad_inf = g;
         if (g <= o->gtol) { rep->termination = MVG_BA_CONV_GRAD; break; }
         if (it >= o->max_iter) { rep->termination = MVG_BA_MAX_ITER; break; }
-        while (!accepted) {                         /* Hartley §4.2 */
+        while (!accepted) {                         /* Hartley §4.2; Nielsen */
             int ok;
             if (lambda > o->lambda_max) break;
             rep->n_solves++;
@@ -1325,6 +1299,7 @@ static mvg_status ba_run(ba_ctx *c)
             st = ba_prepare(c, lambda, &ok);
             rep->time_schur += ba_now(o) - t;
             if (st == MVG_OK && ok) {
+                rep->n_linear_solves++;
                 t = ba_now(o);
                 if (cg) {
                     st = ba_cg_solve(c, lambda, &ok);
@@ -1368,15 +1343,30 @@ static mvg_status ba_run(ba_ctx *c)
                     rep->termination = MVG_BA_CALLBACK_FAILED;
                     return st;
                 }
-                ok = st == MVG_OK && newcost < cost;
+                /* gain ratio: actual over predicted decrease (a model
+                 * decrease <= 0 is rounding: the sign of the actual one) */
+                if (st == MVG_OK)
+                    rho = c->model > 0 ? (cost - newcost) / c->model : newcost < cost ? 1 : -1;
+                ok = st == MVG_OK && newcost < cost && (!gain || rho > o->min_gain);
             }
             lam_used = lambda;
             if (ok) {
                 accepted = 1;
-                lambda /= o->lambda_down;
+                if (gain) {                         /* Nielsen's rule */
+                    mvg_real q = 2 * rho - 1, f = 1 - q * q * q;
+                    lambda *= f > MVG_R(1.0) / 3 ? f : MVG_R(1.0) / 3;
+                    nu = 2;
+                } else {
+                    lambda /= o->lambda_down;
+                }
             } else {
                 rep->n_rejected++;
-                lambda *= o->lambda_up;
+                if (gain) {
+                    lambda *= nu;
+                    nu *= 2;
+                } else {
+                    lambda *= o->lambda_up;
+                }
             }
         }
         rep->lambda = lambda;
@@ -1390,6 +1380,7 @@ static mvg_status ba_run(ba_ctx *c)
             rep->iterations++;
             rep->final_cost = cost;
             rep->step_norm = snorm;
+            rep->gain_ratio = rho;
             if (o->progress) {
                 mvg_ba_iter iv;
                 iv.iteration = rep->iterations;
