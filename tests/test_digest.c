@@ -125,7 +125,8 @@ static void test_format(void **state)
 static mvg_real sR[9 * NV], st_[3 * NV], sX[3 * NP];
 static mvg_obs sobs[NV * NP];
 static mvg_real rR[9 * NV], rt[3 * NV], rC[3 * NV], rX[3 * NP], rrms[NV];
-static unsigned char vok[NV], pok[NP];
+static unsigned char vok[NV], pok[NP], oin[NV * NP];
+static int vin[NV];
 static mvg_reconstruct_result res;
 static mvg_reconstruct_report rep;
 static mvg_status status;
@@ -146,7 +147,7 @@ static uint64_t digest_now(int which)
     static int w[2] = {0, 1};
     if (which >= 0) nlines[which] = 0;
     dg_init(&d, "t1", which >= 0 ? collect : NULL, which >= 0 ? &w[which] : NULL);
-    return dg_reconstruction(&d, status, &res, &rep, NV, NP);
+    return dg_reconstruction(&d, status, &res, &rep, NV, NP, NV * NP);
 }
 
 static int setup_scene(void **state)
@@ -177,6 +178,8 @@ static int setup_scene(void **state)
     res.view_ok = vok;
     res.point_ok = pok;
     res.view_rms = rrms;
+    res.obs_inlier = oin;
+    res.view_inliers = vin;
     tu_arena_open(&ta, mvg_reconstruct_method_workspace(&s.tracks, &ro));
     status = mvg_reconstruct(&s.tracks, &ro, &res, &rep, &ta.a);
     tu_arena_close(&ta, 0);
@@ -275,6 +278,10 @@ static void test_perturb_result(void **state)
     for (i = 0; i < NP; i++)
         for (k = 0; k < 3; k++) { sprintf(name, "X[%d]", i); check_real(&rX[3 * i + k], i % 10 == 7 ? name : NULL); }
     check_int(&res.ref_view, "ref_view");
+    check_int(&res.n_outliers, "n_outliers");
+    check_int(&vin[NV - 1], "view_inliers");
+    check_real(&res.noise_px, "noise_px");
+    check_real(&res.threshold_px, "threshold_px");
     /* the flags */
     vok[1] ^= 1u;
     assert_true(digest_now(-1) != base_digest);
@@ -283,6 +290,10 @@ static void test_perturb_result(void **state)
     digest_now(1);
     only_line_differs("point_ok");
     pok[NP - 1] ^= 1u;
+    oin[17] ^= 1u;
+    digest_now(1);
+    only_line_differs("obs_inlier");
+    oin[17] ^= 1u;
     assert_true(digest_now(-1) == base_digest);
     /* the status */
     status = MVG_ENOCONV;
@@ -327,6 +338,24 @@ static void test_perturb_report(void **state)
     check_int(&rep.n_final_tried, "rep.n_final_tried");
     check_int(&rep.ebundle.iterations, "rep.ebundle.iterations");
     check_int(&rep.ebundle.cov_ok, "rep.ebundle.cov_ok");
+    check_int(&rep.proj.n_outliers, "rep.proj.n_outliers");
+    check_real(&rep.proj.noise_px, "rep.proj.noise_px");
+    check_real(&rep.proj.threshold_px, "rep.proj.threshold_px");
+    check_int(&rep.proj.pair_inliers, "rep.proj.pair_inliers");
+    check_int(&rep.proj.n_views_few_inliers, "rep.proj.n_views_few_inliers");
+    check_int(&rep.proj.few_inlier_view, "rep.proj.few_inlier_view");
+    check_real(&rep.proj.pair_gric[1], "rep.proj.pair_gric");
+    check_int(&rep.n_outliers, "rep.n_outliers");
+    check_int(&rep.n_readmitted, "rep.n_readmitted");
+    check_real(&rep.noise_px, "rep.noise_px");
+    check_real(&rep.threshold_px, "rep.threshold_px");
+    check_real(&rep.centre_line_ratio, "rep.centre_line_ratio");
+    check_int(&rep.outliers_as_missing, "rep.outliers_as_missing");
+    ukeep = rep.proj.degeneracy;
+    rep.proj.degeneracy ^= MVG_RECON_DEGEN_PLANAR;
+    digest_now(1);
+    only_line_differs("rep.proj.degeneracy");
+    rep.proj.degeneracy = ukeep;
     ukeep = rep.warnings;
     rep.warnings ^= MVG_RECON_W_NO_CONV;
     digest_now(1);
@@ -360,6 +389,31 @@ static void test_order_matters(void **state)
     assert_true(digest_now(-1) == base_digest);
 }
 
+/* A tripwire: dg_reconstruction hashes the result and the report field by
+ * field, so a field added to either must be added there (and perturbed
+ * above).  The sizes as of that list, for the ABIs built here (LP64 x86-64;
+ * ILP32 Cortex-M and wasm32, both with 8-byte aligned double). */
+struct dg_align { char c; double d; };
+static void test_layout(void **state)
+{
+    size_t rep_sz = IS_FLOAT ? 796 : 1400, res_sz;
+    (void)state;
+    if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
+        printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");
+        skip();
+        return;
+    }
+    res_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 152 : 112) : (sizeof(void *) == 8 ? 224 : 184);
+    if (sizeof(mvg_reconstruct_report) != rep_sz || sizeof(mvg_reconstruct_result) != res_sz)
+        print_error("mvg_reconstruct_report %u bytes (recorded %u), mvg_reconstruct_result %u "
+                    "(recorded %u): a field changed - add it to dg_reconstruction "
+                    "(tests/support/digest.c) and to the perturbations here, then record the sizes\n",
+                    (unsigned)sizeof(mvg_reconstruct_report), (unsigned)rep_sz,
+                    (unsigned)sizeof(mvg_reconstruct_result), (unsigned)res_sz);
+    assert_int_equal(sizeof(mvg_reconstruct_report), rep_sz);
+    assert_int_equal(sizeof(mvg_reconstruct_result), res_sz);
+}
+
 int main(void)
 {
     const struct CMUnitTest hash[] = {
@@ -368,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_byte_order),
         cmocka_unit_test(test_canonical),
         cmocka_unit_test(test_format),
+        cmocka_unit_test(test_layout),
     };
     const struct CMUnitTest recon[] = {
         cmocka_unit_test(test_perturb_result),

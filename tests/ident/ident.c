@@ -9,8 +9,10 @@
  * Scenes: Hartley §11 Tables 1 and 2 (mvg_synth_options_table1/2) at
  * sigma = 0, 1, 4 px; Table 2 with about 30% of the observations removed
  * (missing data, Hartley §6); Table 2 through Kanatani's factorization
- * route (mvg_reconstruct, MVG_RECON_METHOD_FACTORIZATION).  Add a scene to
- * the table below and every target runs it. */
+ * route (mvg_reconstruct, MVG_RECON_METHOD_FACTORIZATION); Table 2 with
+ * 10% of the observations replaced by gross mismatches, through both
+ * routes (the robust stage).  Every scene runs with the default options
+ * (robust on).  Add a scene to the table below and every target runs it. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,17 +31,20 @@ typedef struct scene {
     unsigned seed;
     int missing;        /* remove observations (view, track) by a fixed rule */
     int method;         /* MVG_RECON_METHOD_* */
+    double mismatch;    /* fraction of observations made gross mismatches */
 } scene;
 
 static const scene scenes[] = {
-    {"t1-s0", 1, 0.0, 1, 0, MVG_RECON_METHOD_HARTLEY},
-    {"t1-s1", 1, 1.0, 2, 0, MVG_RECON_METHOD_HARTLEY},
-    {"t1-s4", 1, 4.0, 3, 0, MVG_RECON_METHOD_HARTLEY},
-    {"t2-s0", 2, 0.0, 1, 0, MVG_RECON_METHOD_HARTLEY},
-    {"t2-s1", 2, 1.0, 2, 0, MVG_RECON_METHOD_HARTLEY},
-    {"t2-s4", 2, 4.0, 3, 0, MVG_RECON_METHOD_HARTLEY},
-    {"t2-missing", 2, 1.0, 4, 1, MVG_RECON_METHOD_HARTLEY},
-    {"t2-fact", 2, 1.0, 5, 0, MVG_RECON_METHOD_FACTORIZATION},
+    {"t1-s0", 1, 0.0, 1, 0, MVG_RECON_METHOD_HARTLEY, 0},
+    {"t1-s1", 1, 1.0, 2, 0, MVG_RECON_METHOD_HARTLEY, 0},
+    {"t1-s4", 1, 4.0, 3, 0, MVG_RECON_METHOD_HARTLEY, 0},
+    {"t2-s0", 2, 0.0, 1, 0, MVG_RECON_METHOD_HARTLEY, 0},
+    {"t2-s1", 2, 1.0, 2, 0, MVG_RECON_METHOD_HARTLEY, 0},
+    {"t2-s4", 2, 4.0, 3, 0, MVG_RECON_METHOD_HARTLEY, 0},
+    {"t2-missing", 2, 1.0, 4, 1, MVG_RECON_METHOD_HARTLEY, 0},
+    {"t2-fact", 2, 1.0, 5, 0, MVG_RECON_METHOD_FACTORIZATION, 0},
+    {"t2-mismatch", 2, 1.0, 6, 0, MVG_RECON_METHOD_HARTLEY, 0.1},
+    {"t2-mismatch-fact", 2, 1.0, 7, 0, MVG_RECON_METHOD_FACTORIZATION, 0.1},
 };
 #define NSCENES ((int)(sizeof scenes / sizeof scenes[0]))
 
@@ -47,7 +52,8 @@ static const scene scenes[] = {
 static mvg_real sR[9 * MAXV], st[3 * MAXV], sX[3 * MAXP];
 static mvg_obs sobs[MAXV * MAXP];
 static mvg_real rR[9 * MAXV], rt[3 * MAXV], rC[3 * MAXV], rX[3 * MAXP], rrms[MAXV];
-static unsigned char vok[MAXV], pok[MAXP];
+static unsigned char vok[MAXV], pok[MAXP], oin[MAXV * MAXP];
+static int vin[MAXV];
 static mvg_reconstruct_report rep;
 
 static void out_line(void *user, const char *line)
@@ -61,6 +67,38 @@ static void out_line(void *user, const char *line)
  * spread so that every track keeps at least 10 of its 15 views and every
  * view 35 of its 50 points */
 static int dropped(int v, int j) { return (7 * v + 3 * j) % 10 < 3; }
+
+/* Each observation, with probability f, moved to a uniform point of its
+ * view's box (the extent of that view's observations): a tracker's gross
+ * mismatch.  Its own PRNG stream, after the scene's. */
+static void add_mismatches(mvg_tracks *t, double f, unsigned seed)
+{
+    mvg_rng r;
+    int v, k;
+    mvg_rng_seed(&r, (uint64_t)seed * 0x9e3779b97f4a7c15u + 23u);
+    for (v = 0; v < t->n_views; v++) {
+        mvg_real x0 = MVG_REAL_MAX, x1 = -MVG_REAL_MAX, y0 = MVG_REAL_MAX, y1 = -MVG_REAL_MAX;
+        for (k = 0; k < t->n_obs; k++) {
+            const mvg_obs *o = &t->obs[k];
+            if (o->view != v) continue;
+            if (o->x < x0) x0 = o->x;
+            if (o->x > x1) x1 = o->x;
+            if (o->y < y0) y0 = o->y;
+            if (o->y > y1) y1 = o->y;
+        }
+        for (k = 0; k < t->n_obs; k++) {
+            mvg_obs *o = &t->obs[k];
+            mvg_real p, u, w;
+            if (o->view != v) continue;
+            p = mvg_rng_uniform(&r);
+            u = mvg_rng_uniform(&r);
+            w = mvg_rng_uniform(&r);
+            if (!(p < (mvg_real)f)) continue;
+            o->x = x0 + (x1 - x0) * u;
+            o->y = y0 + (y1 - y0) * w;
+        }
+    }
+}
 
 static int run_scene(const scene *sc, uint64_t *digest)
 {
@@ -100,6 +138,7 @@ static int run_scene(const scene *sc, uint64_t *digest)
             if (!dropped(sobs[i].view, sobs[i].track)) sobs[k++] = sobs[i];
         s.tracks.n_obs = k;
     }
+    if (sc->mismatch > 0) add_mismatches(&s.tracks, sc->mismatch, sc->seed);
 
     /* the input, as one hash (a difference here is the generator's) */
     dg_init(&in, sc->name, NULL, NULL);
@@ -130,6 +169,8 @@ static int run_scene(const scene *sc, uint64_t *digest)
     memset(rrms, 0, sizeof rrms);
     memset(vok, 0, sizeof vok);
     memset(pok, 0, sizeof pok);
+    memset(oin, 0, sizeof oin);
+    memset(vin, 0, sizeof vin);
     memset(&rep, 0, sizeof rep);
     res.R = rR;
     res.t = rt;
@@ -138,6 +179,8 @@ static int run_scene(const scene *sc, uint64_t *digest)
     res.view_ok = vok;
     res.point_ok = pok;
     res.view_rms = rrms;
+    res.obs_inlier = oin;
+    res.view_inliers = vin;
     ws = mvg_reconstruct_method_workspace(&s.tracks, &ro);
     if (ws == 0 || ws == (size_t)-1 || !(buf = malloc(ws))) {
         printf("%s: no workspace (%lu bytes)\n", sc->name, (unsigned long)ws);
@@ -146,7 +189,7 @@ static int run_scene(const scene *sc, uint64_t *digest)
     mvg_arena_init(&a, buf, ws);
     st_ = mvg_reconstruct(&s.tracks, &ro, &res, &rep, &a);
     free(buf);
-    dg_reconstruction(&d, st_, &res, &rep, s.tracks.n_views, s.tracks.n_tracks);
+    dg_reconstruction(&d, st_, &res, &rep, s.tracks.n_views, s.tracks.n_tracks, s.tracks.n_obs);
     dg_hex64(d.h, hex);
     printf("%s digest %s\n", sc->name, hex);
     fflush(stdout);

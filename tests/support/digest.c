@@ -227,7 +227,8 @@ void dg_note(dg_state *d, const char *text)
 #define DG_R(name, v) do { mvg_real v_ = (v); dg_reals(d, name, -1, &v_, 1); } while (0)
 
 uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_result *res,
-                           const mvg_reconstruct_report *rep, int n_views, int n_points)
+                           const mvg_reconstruct_report *rep, int n_views, int n_points,
+                           int n_obs)
 {
     const mvg_recon_projective_report *pj = &rep->proj;
     const mvg_recon_cheiral_report *ch = &rep->cheiral;
@@ -251,6 +252,12 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
     if (res->view_ok) dg_flags(d, "view_ok", res->view_ok, n_views);
     if (res->point_ok) dg_flags(d, "point_ok", res->point_ok, n_points);
     for (i = 0; i < n_points; i++) dg_reals(d, "X", i, res->X + 3 * (size_t)i, 3);
+    /* the robust verdicts */
+    if (res->obs_inlier) dg_flags(d, "obs_inlier", res->obs_inlier, n_obs);
+    if (res->view_inliers) dg_ints(d, "view_inliers", -1, res->view_inliers, n_views);
+    DG_I("n_outliers", res->n_outliers);
+    DG_R("noise_px", res->noise_px);
+    DG_R("threshold_px", res->threshold_px);
 
     /* the report, in declaration order */
     DG_I("rep.stage", rep->stage);
@@ -272,6 +279,14 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
     DG_R("rep.proj.rms_after", pj->rms_after);
     DG_I("rep.proj.ba_iterations", pj->ba_iterations);
     dg_status(d, "rep.proj.ba_status", pj->ba_status);
+    DG_I("rep.proj.n_outliers", pj->n_outliers);
+    DG_R("rep.proj.noise_px", pj->noise_px);
+    DG_R("rep.proj.threshold_px", pj->threshold_px);
+    DG_I("rep.proj.pair_inliers", pj->pair_inliers);
+    DG_I("rep.proj.n_views_few_inliers", pj->n_views_few_inliers);
+    DG_I("rep.proj.few_inlier_view", pj->few_inlier_view);
+    dg_uint(d, "rep.proj.degeneracy", pj->degeneracy);
+    dg_reals(d, "rep.proj.pair_gric", -1, pj->pair_gric, 2);
 
     dg_ints(d, "rep.cheiral.feasible", -1, ch->feasible, 2);
     dg_reals(d, "rep.cheiral.margin", -1, ch->margin, 2);
@@ -319,5 +334,11 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
     dg_reals(d, "rep.common_axis", -1, rep->common_axis, 3);
     DG_R("rep.axis_spread_deg", rep->axis_spread_deg);
     dg_uint(d, "rep.k_weak", rep->k_weak);
+    DG_I("rep.n_outliers", rep->n_outliers);
+    DG_I("rep.n_readmitted", rep->n_readmitted);
+    DG_R("rep.noise_px", rep->noise_px);
+    DG_R("rep.threshold_px", rep->threshold_px);
+    DG_R("rep.centre_line_ratio", rep->centre_line_ratio);
+    DG_I("rep.outliers_as_missing", rep->outliers_as_missing);
     return d->h;
 }

@@ -66,15 +66,20 @@ void dg_note(dg_state *d, const char *text);
 
 /* Every output of a reconstruction, in this order: the status; K, K_sd,
  * rms, ref_view; per view R, t, C (when res->C), view_rms (when
- * res->view_rms); view_ok, point_ok (when given); per point X; then every
- * field of the report (stage, warnings, tracks info, short view, identical
- * views, the projective, cheiral, search and bundle reports in their
- * declaration order, search_sign, n_final_tried, p2e_cost, rms_stage5/6,
- * kinf_null_ratio, common_axis, axis_spread_deg, k_weak).  Arrays the
- * caller did not give are skipped; what the library left untouched is
- * hashed as the caller left it (zero it first).  n_views, n_points: the
- * sizes of res's arrays.  Returns the hash so far (d->h). */
+ * res->view_rms); view_ok, point_ok (when given); per point X; the robust
+ * verdicts (obs_inlier, view_inliers when given; n_outliers, noise_px,
+ * threshold_px); then every field of the report (stage, warnings, tracks
+ * info, short view, identical views, the projective, cheiral, search and
+ * bundle reports in their declaration order, search_sign, n_final_tried,
+ * p2e_cost, rms_stage5/6, kinf_null_ratio, common_axis, axis_spread_deg,
+ * k_weak, n_outliers, n_readmitted, noise_px, threshold_px,
+ * centre_line_ratio, outliers_as_missing).  A field added to the result or
+ * the report must be added here (tests/test_digest.c lists them).  Arrays
+ * the caller did not give are skipped; what the library left untouched is
+ * hashed as the caller left it (zero it first).  n_views, n_points, n_obs:
+ * the sizes of res's arrays.  Returns the hash so far (d->h). */
 uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_result *res,
-                           const mvg_reconstruct_report *rep, int n_views, int n_points);
+                           const mvg_reconstruct_report *rep, int n_views, int n_points,
+                           int n_obs);
 
 #endif
