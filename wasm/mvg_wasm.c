@@ -148,7 +148,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     X = (mvg_real *)calloc(3 * m + 1, sizeof(mvg_real));
     inl = (unsigned char *)calloc((size_t)n_obs + 1, 1);
     vin = (int *)calloc(n + 1, sizeof(int));
-    buf = need && need != (size_t)-1 ? malloc(need) : NULL;
+    buf = need && need != (size_t)-1 ? malloc(need + MVG_ALIGN - 1) : NULL; /* malloc: 8-aligned here */
     if (!t.obs || !vok || !pok || !R || !tt || !C || !vr || !X || !inl || !vin) {
         st = MVG_ENOMEM;
         snprintf(g_err, sizeof g_err, "out of memory");
@@ -159,7 +159,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         st = MVG_ENOMEM;
         snprintf(g_err, sizeof g_err, "cannot allocate a %lu-byte workspace", (unsigned long)need);
     } else {
-        mvg_arena_init(&ws, buf, need);
+        mvg_arena_init(&ws, buf, need + MVG_ALIGN - 1);
         memset(&res, 0, sizeof res);
         res.R = R; res.t = tt; res.C = C; res.X = X;
         res.view_ok = vok; res.point_ok = pok; res.view_rms = vr;

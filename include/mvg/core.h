@@ -101,7 +101,8 @@ typedef struct mvg_arena {
  *   SIZE_MAX  the size does not fit in a size_t (overflow);
  *   q         otherwise, exact: q free bytes at an MVG_ALIGN-aligned
  *             position (an arena over a buffer aligned to MVG_ALIGN, as
- *             malloc's is on the native and WASM targets) suffice, and with
+ *             glibc's malloc is on x86-64; Emscripten's and newlib's are
+ *             8-aligned) suffice, and with
  *             q - 1 the routine returns MVG_ENOMEM having written no output.
  *             A buffer of unknown alignment needs q + MVG_ALIGN - 1 bytes
  *             (the first block pads to the next multiple of MVG_ALIGN).

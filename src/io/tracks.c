@@ -126,9 +126,11 @@ static mvg_status tio_check_dups(const mvg_tracks *t, int *which)
     *which = -1;
     if (need == 0) return MVG_EINVAL;            /* negative counts */
     if (need == SIZE_MAX) return MVG_ENOMEM;
-    buf = malloc(need ? need : 1);
+    /* malloc's alignment is not MVG_ALIGN everywhere (8 on wasm32): the
+     * query's room for a buffer of unknown alignment (mvg/core.h) */
+    buf = malloc(need + MVG_ALIGN - 1);
     if (!buf) return MVG_ENOMEM;
-    mvg_arena_init(&a, buf, need);
+    mvg_arena_init(&a, buf, need + MVG_ALIGN - 1);
     st = mvg_tracks_validate(t, &info, &a);
     free(buf);
     if (st == MVG_EINVAL) *which = info.dup_obs >= 0 ? info.dup_obs : info.bad_obs;

@@ -182,11 +182,12 @@ static int run_scene(const scene *sc, uint64_t *digest)
     res.obs_inlier = oin;
     res.view_inliers = vin;
     ws = mvg_reconstruct_method_workspace(&s.tracks, &ro);
-    if (ws == 0 || ws == (size_t)-1 || !(buf = malloc(ws))) {
+    /* malloc is 8-aligned on wasm32 and newlib: room for the padding */
+    if (ws == 0 || ws == (size_t)-1 || !(buf = malloc(ws + MVG_ALIGN - 1))) {
         printf("%s: no workspace (%lu bytes)\n", sc->name, (unsigned long)ws);
         return 1;
     }
-    mvg_arena_init(&a, buf, ws);
+    mvg_arena_init(&a, buf, ws + MVG_ALIGN - 1);
     st_ = mvg_reconstruct(&s.tracks, &ro, &res, &rep, &a);
     free(buf);
     dg_reconstruction(&d, st_, &res, &rep, s.tracks.n_views, s.tracks.n_tracks, s.tracks.n_obs);
