@@ -8,8 +8,11 @@
  * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
+/* the small-RAM query for 15 x 50 with the robust stage 1 (83728 bytes on
+ * M7, docs/footprint.md; it was 64128 before the robust stage, issue 22
+ * has the way back under 64 KB) */
 #ifndef EMB_ARENA_BYTES
-#define EMB_ARENA_BYTES 65536
+#define EMB_ARENA_BYTES 86016
 #endif
 
 static mvg_obs obs[15 * 50];
@@ -25,6 +28,6 @@ int main(void)
     t.n_obs = 15 * 50;
     t.obs = obs;
     if (mvg_arena_init(&a, arena_buf, sizeof arena_buf) != MVG_OK) return 1;
-    emb_small_ram = 1;      /* matrix-free bundles: what fits a 64 KB arena */
+    emb_small_ram = 1;      /* matrix-free bundles: the smallest arena */
     return (int)emb_workload_run(&t, &a, &q);
 }
