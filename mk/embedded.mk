@@ -33,7 +33,7 @@ EMB_NM   ?= arm-none-eabi-nm
 EMB_QEMU ?= qemu-system-arm
 EMB_OPT  ?= -Os -g
 EMB_STACK_MAX ?= 6144
-EMB_TIMEOUT ?= 120
+EMB_TIMEOUT ?= 400
 EMB_DIR  := build/embedded
 EMB_TARGETS := m7 m4f m3
 

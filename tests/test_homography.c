@@ -525,9 +525,9 @@ static int scene_verdict(int kind, int n, double frac, mvg_pair_verdict want, in
 static void test_pair_rotation(void **state)
 {
     (void)state;
-    scene_verdict(ROT, 100, 0, MVG_PAIR_HOMOGRAPHY_ROTATION, 10, 110);
-    scene_verdict(ROT, 100, 0.3, MVG_PAIR_HOMOGRAPHY_ROTATION, 10, 111);
-    scene_verdict(ROT, 150, 0.4, MVG_PAIR_HOMOGRAPHY_ROTATION, 10, 112);
+    scene_verdict(ROT, 100, 0, MVG_PAIR_HOMOGRAPHY_ROTATION, TU_REPS(10), 110);
+    scene_verdict(ROT, 100, 0.3, MVG_PAIR_HOMOGRAPHY_ROTATION, TU_REPS(10), 111);
+    scene_verdict(ROT, 150, 0.4, MVG_PAIR_HOMOGRAPHY_ROTATION, TU_REPS(10), 112);
     /* pair-sized: 50 matches, 40% mismatches (GRIC alone misses about one
      * in four here; the parallax guard does not) */
     assert_true(scene_verdict(ROT, 50, 0.4, MVG_PAIR_HOMOGRAPHY_ROTATION, 30, 113) > 0);
@@ -536,27 +536,27 @@ static void test_pair_rotation(void **state)
 static void test_pair_plane(void **state)
 {
     (void)state;
-    scene_verdict(PLANE, 100, 0, MVG_PAIR_HOMOGRAPHY_PLANE, 10, 120);
-    scene_verdict(PLANE, 100, 0.3, MVG_PAIR_HOMOGRAPHY_PLANE, 10, 121);
-    scene_verdict(ELATION, 100, 0, MVG_PAIR_HOMOGRAPHY_PLANE, 10, 122);
-    scene_verdict(ELATION, 150, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, 10, 123);
-    scene_verdict(ELATION, 50, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, 20, 124);
-    scene_verdict(PLANE, 50, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, 20, 125);
+    scene_verdict(PLANE, 100, 0, MVG_PAIR_HOMOGRAPHY_PLANE, TU_REPS(10), 120);
+    scene_verdict(PLANE, 100, 0.3, MVG_PAIR_HOMOGRAPHY_PLANE, TU_REPS(10), 121);
+    scene_verdict(ELATION, 100, 0, MVG_PAIR_HOMOGRAPHY_PLANE, TU_REPS(10), 122);
+    scene_verdict(ELATION, 150, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, TU_REPS(10), 123);
+    scene_verdict(ELATION, 50, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, TU_REPS(20), 124);
+    scene_verdict(PLANE, 50, 0.4, MVG_PAIR_HOMOGRAPHY_PLANE, TU_REPS(20), 125);
 }
 
 static void test_pair_general(void **state)
 {
     (void)state;
-    scene_verdict(GENERAL, 100, 0, MVG_PAIR_GENERAL, 10, 130);
-    scene_verdict(GENERAL, 100, 0.3, MVG_PAIR_GENERAL, 10, 131);
-    scene_verdict(GENERAL, 150, 0.4, MVG_PAIR_GENERAL, 10, 132);
-    scene_verdict(GENERAL, 50, 0.4, MVG_PAIR_GENERAL, 20, 133);
-    assert_int_equal(scene_verdict(GENERAL, 100, 0, MVG_PAIR_GENERAL, 5, 134), 0);
+    scene_verdict(GENERAL, 100, 0, MVG_PAIR_GENERAL, TU_REPS(10), 130);
+    scene_verdict(GENERAL, 100, 0.3, MVG_PAIR_GENERAL, TU_REPS(10), 131);
+    scene_verdict(GENERAL, 150, 0.4, MVG_PAIR_GENERAL, TU_REPS(10), 132);
+    scene_verdict(GENERAL, 50, 0.4, MVG_PAIR_GENERAL, TU_REPS(20), 133);
+    assert_int_equal(scene_verdict(GENERAL, 100, 0, MVG_PAIR_GENERAL, TU_REPS(5), 134), 0);
     /* a dominant plane (70%) and 30% of the points off it: F is determined
      * (plane plus parallax); the median parallax is the plane's, the guard
      * must not fire */
-    scene_verdict(PLANE_PARALLAX, 100, 0, MVG_PAIR_GENERAL, 10, 135);
-    scene_verdict(PLANE_PARALLAX, 100, 0.3, MVG_PAIR_GENERAL, 10, 136);
+    scene_verdict(PLANE_PARALLAX, 100, 0, MVG_PAIR_GENERAL, TU_REPS(10), 135);
+    scene_verdict(PLANE_PARALLAX, 100, 0.3, MVG_PAIR_GENERAL, TU_REPS(10), 136);
 }
 
 /* Hartley Table 2 (15 views x 50 points, sigma 1 px): every one of the
@@ -582,7 +582,7 @@ static void test_pair_table2(void **state)
     assert_ok(mvg_synth_generate(&so, &r, &sc));
     for (pass = 0; pass < 3; pass++)
         for (a = 0; a < V; a++)
-            for (b = a + 1; b < V; b++) {
+            for (b = a + 1; b < V; b += TU_REPS(V) == V ? 1 : V) {   /* targets: the next view */
                 for (j = 0; j < M; j++) {
                     const mvg_obs *p = &obs[a * M + j], *q = &obs[b * M + j];
                     x1[2 * j] = p->x; x1[2 * j + 1] = p->y;

@@ -13,6 +13,15 @@
 /* Tolerance c * MVG_EPS as a double (scales with the build's precision). */
 #define TOL(c) ((double)(c) * (double)MVG_EPS)
 
+/* Repetitions of a statistical test: a fifth (at least one) on the
+ * emulated Cortex-M targets, where QEMU runs some 30x slower than native
+ * and each suite has EMB_TIMEOUT (400 s); the native run keeps them all */
+#if defined(__arm__)
+#define TU_REPS(n) (((n) + 4) / 5)
+#else
+#define TU_REPS(n) (n)
+#endif
+
 /* Assert |a - b| <= tol, printing both values on failure. */
 #define assert_near(a, b, tol) do { \
     double a_ = (double)(a), b_ = (double)(b), t_ = (double)(tol); \
