@@ -787,6 +787,59 @@ static void rb_signs(const proj_ctx *c, signed char *sg)
     }
 }
 
+/* A rejected observation of a point seen by few views is tested against
+ * that point as the others alone fix it: with two views along a short
+ * baseline the point's depth is loose and the prediction in a third view
+ * misses by more than the noise, so the observation would stay out for
+ * good (Hartley's Table 1: three views).  Here the point is triangulated
+ * from all its observations in estimated views; when every one of them
+ * fits it (reprojection error within twice the threshold) the point is taken and
+ * every observation is an inlier again.  Only for points that two inliers
+ * fix: beside more the point is well determined and the rejection stands
+ * (on the Oxford house, real corners with heavy-tailed errors, taking
+ * those back moved Delta1 from 0.076 to 0.095).  *back = the observations
+ * taken back. */
+static mvg_status rb_refit_all(proj_ctx *c, int j, mvg_real max_ratio, int *back)
+{
+    size_t mark = mvg_arena_mark(c->ws);
+    int len = c->tptr[j + 1] - c->tptr[j], n = 0, k, ok = 1;
+    mvg_real *x = mvg_arena_reals(c->ws, 2 * (size_t)(len > 0 ? len : 1)), X[4], ratio;
+    int *oi = mvg_arena_ints(c->ws, (size_t)(len > 0 ? len : 1));
+    mvg_status st;
+    *back = 0;
+    if (!x || !oi) {
+        mvg_arena_reset(c->ws, mark);
+        return MVG_ENOMEM;
+    }
+    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+        int o = c->tobs[k], v = c->t->obs[o].view;
+        if (!c->vok[v]) continue;
+        c->Ps[n] = c->x + 12 * v;
+        x[2 * n] = c->bobs[o].x[0];
+        x[2 * n + 1] = c->bobs[o].x[1];
+        oi[n++] = o;
+    }
+    st = n >= 2 ? mvg__tri_h(n, c->Ps, x, X, &ratio, c->ws) : MVG_EDEGENERATE;
+    if (st == MVG_ENOMEM) {
+        mvg_arena_reset(c->ws, mark);
+        return st;
+    }
+    if (st != MVG_OK || !(ratio < max_ratio)) ok = 0;
+    /* twice the threshold: the DLT's point is algebraic, and the next
+     * bundle with these observations in, then its re-test, decide */
+    for (k = 0; k < n && ok; k++)
+        ok = rb_err(c->Ps[k], X, x + 2 * k) <= 2 * c->thr;
+    if (ok) {
+        for (k = 0; k < 4; k++) c->x[12 * c->nv + 4 * j + k] = X[k];
+        for (k = 0; k < n; k++) {
+            *back += !c->act[oi[k]];
+            c->act[oi[k]] = 1;
+        }
+    }
+    mvg_arena_reset(c->ws, mark);
+    return MVG_OK;
+}
+
 mvg_status mvg__proj_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *changed)
 {
     size_t mark = mvg_arena_mark(c->ws);
@@ -828,7 +881,15 @@ mvg_status mvg__proj_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *chan
             n++;
             na += c->act[o];
         }
-        if (na >= 2 && 2 * na > n) continue;
+        if (na >= 2 && 2 * na > n) {
+            if (na < n && na <= 2) {   /* rejected beside a two-view point: */
+                int back;
+                st = rb_refit_all(c, j, max_ratio, &back);
+                if (st != MVG_OK) return st;
+                ch += back;
+            }
+            continue;
+        }
         st = mvg__proj_tri_robust(c, j, max_ratio);
         if (st != MVG_OK) return st;
         ch++;
