@@ -154,7 +154,10 @@ static void test_table2_same_optimum(void **state)
         ko.search_fallback = 0;
         assert_ok(run_kanatani(&S.tracks, &ko, &KO, &kr));
         print_route("Table 2 camera, no fallback", &kr, &KO);
-        assert_int_equal(kr.daq_poor, KO.res.rms > 2 * HO.res.rms);
+        /* a wrong basin is always flagged; a flagged start may still be
+         * rescued (in float the robust route's last bundle on the inliers
+         * reaches the optimum from it) */
+        if (KO.res.rms > 2 * HO.res.rms) assert_int_equal(kr.daq_poor, 1);
         assert_int_equal(kr.searched, 0);
     }
     assert_ok(run_kanatani(&S.tracks, NULL, &KO, &kr));
