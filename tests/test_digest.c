@@ -345,6 +345,7 @@ static void test_perturb_report(void **state)
     check_int(&rep.proj.n_views_few_inliers, "rep.proj.n_views_few_inliers");
     check_int(&rep.proj.few_inlier_view, "rep.proj.few_inlier_view");
     check_real(&rep.proj.pair_gric[1], "rep.proj.pair_gric");
+    check_int(&rep.proj.n_restarts, "rep.proj.n_restarts");
     check_int(&rep.n_outliers, "rep.n_outliers");
     check_int(&rep.n_readmitted, "rep.n_readmitted");
     check_real(&rep.noise_px, "rep.noise_px");
@@ -396,7 +397,7 @@ static void test_order_matters(void **state)
 struct dg_align { char c; double d; };
 static void test_layout(void **state)
 {
-    size_t rep_sz = IS_FLOAT ? 796 : 1400, res_sz;
+    size_t rep_sz = IS_FLOAT ? 800 : 1408, res_sz;
     (void)state;
     if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
         printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");

@@ -138,6 +138,10 @@ typedef struct mvg_recon_projective_report {
     int few_inlier_view;      /* the first of them (-1: none)                  */
     unsigned degeneracy;      /* MVG_RECON_DEGEN_* bits (then MVG_EDEGENERATE) */
     mvg_real pair_gric[2];    /* GRIC of F and of H on the initial pair       */
+    int n_restarts;           /* robust: starts from another initial pair (a
+                                 start that left a third of the views out
+                                 for too few inliers is tried again from the
+                                 next candidate, up to 3 starts)             */
 } mvg_recon_projective_report;
 
 /* Geometry from which no Euclidean reconstruction can be had

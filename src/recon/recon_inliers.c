@@ -36,8 +36,7 @@ static mvg_real ri_err(const mvg_euclidean *e, const mvg_obs *ob)
     return isfinite(u) ? u : MVG_REAL_MAX;
 }
 
-/* k-th smallest of n values (0-based), reordering a */
-static mvg_real ri_select(int n, mvg_real *a, int k)
+mvg_real mvg__recon_select(int n, mvg_real *a, int k)
 {
     int lo = 0, hi = n - 1;
     while (lo < hi) {
@@ -98,7 +97,7 @@ mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *t
         for (k = 0; k < t->n_obs; k++)
             if (inl[k] && er[k] < MVG_REAL_MAX) m[n++] = er[k];
         if (n > 0) {
-            s = MVG__RECON_THR_MULT * ri_select(n, m, n / 2) / MVG_R(1.1774100225154747);
+            s = MVG__RECON_THR_MULT * mvg__recon_select(n, m, n / 2) / MVG_R(1.1774100225154747);
             if (s > thr) thr = s;
         }
     }

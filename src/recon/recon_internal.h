@@ -130,6 +130,9 @@ int mvg__ba_solver_ok(mvg_ba_solver s);
  * views (0 for fewer than 3), scratch mvg__recon_centre_line_workspace(). */
 void mvg__recon_filter(const mvg_tracks *t, const unsigned char *inl, mvg_obs *buf,
                        mvg_tracks *ti);
+/* k-th smallest (0-based) of n >= 1 values, reordering a (Hoare's
+ * selection, expected O(n)) */
+mvg_real mvg__recon_select(int n, mvg_real *a, int k);
 /* observations of estimated views and points whose point is not in
  * front of the camera (or does not project to a finite point) under e */
 int mvg__recon_behind(const mvg_tracks *t, const mvg_euclidean *e);

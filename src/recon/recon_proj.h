@@ -53,9 +53,11 @@ mvg_real mvg__proj_err(const proj_ctx *c, int k);
  * the most tracks consistent with F (the widest within 90% of it).
  * Sets *a, *b (-1: none), the consensus in c->fpt (1 per track), F, the
  * threshold and noise, report fields.  *degen: MVG_RECON_DEGEN_* when
- * every candidate pair is better explained by a homography. */
-mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, int *a, int *b, mvg_real F[9],
-                                 mvg_recon_projective_report *r, unsigned *degen);
+ * every candidate pair is better explained by a homography.  The n_excl
+ * pairs a * nv + b of excl (a < b) are not candidates. */
+mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
+                                 int *a, int *b, mvg_real F[9], mvg_recon_projective_report *r,
+                                 unsigned *degen);
 size_t mvg__proj_pair_robust_workspace(int nv, int np, int no);
 /* View v by RANSAC over 6-point DLT resections from its observations of
  * reconstructed tracks, refit on the consensus.  *ok = 0 when the

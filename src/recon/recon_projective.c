@@ -14,6 +14,8 @@
 #include "recon_internal.h"
 #include "recon_proj.h"
 
+#define PROJ_ATTEMPTS 3   /* robust starts from different initial pairs */
+
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
 {
     if (!o) return;
@@ -494,6 +496,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     proj_ctx c;
     mvg_real T[9], Ti[9], *disp, *x1, *x2, *tmp, F[9], P1[12], P2[12];
     int *cnt, a = -1, b = -1, k, j, nshared, n_est, n_bundled;
+    int excl[PROJ_ATTEMPTS], n_excl = 0, best_views = -1, best_attempt = 0, rerun = 0;
     size_t mark, m2, mpair;
     mvg_status st;
     mvg_ba_report br;
@@ -560,24 +563,38 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     mvg__recon_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
 
     /* ---- initial pair (§6) */
+attempt:
     if (o->robust) {
         unsigned degen = 0;
+        /* a fresh start (a restart from another pair: below) */
         for (k = 0; k < c.no; k++) c.act[k] = 1;
-        mvg_rng_seed(&c.rng, o->seed);
+        for (k = 0; k < c.nv; k++) c.vok[k] = c.vfail[k] = 0;
+        for (k = 0; k < c.np; k++) c.pok[k] = 0;
+        for (k = 0; k < 12 * c.nv + 4 * c.np; k++) c.x[k] = 0;
+        r.first_failed_view = r.few_inlier_view = -1;
+        r.n_views_few_inliers = 0;
+        c.sigma = 0;
+        mvg_rng_seed(&c.rng, o->seed + (uint64_t)n_excl * 0x9e3779b97f4a7c15ull);
         c.ransac_iter = o->ransac_iter;
         c.min_inlier_ratio = o->min_inlier_ratio;
         c.floor = MVG_R(1e4) * MVG_EPS;
         c.loss = MVG_BA_LOSS_NONE;     /* the re-tests keep outliers out; Cauchy in the final bundle */
         c.thr_fixed = o->inlier_threshold > 0;
         c.thr = c.thr_fixed ? o->inlier_threshold * T[0] : MVG_R(0.01);
-        st = mvg__proj_pair_robust(&c, o->min_shared, &a, &b, F, &r, &degen);
+        st = mvg__proj_pair_robust(&c, o->min_shared, excl, n_excl, &a, &b, F, &r, &degen);
         if (st != MVG_OK) {
             mvg_arena_reset(ws, mark);
             return st;
         }
+        if (a < 0 && n_excl > 0 && !rerun) {
+            /* no other pair: the best attempt again */
+            n_excl = best_attempt;
+            rerun = 1;
+            goto attempt;
+        }
         r.pair[0] = a;
         r.pair[1] = b;
-        r.degeneracy = degen;
+        if (n_excl == 0) r.degeneracy = degen;
         nshared = a < 0 ? 0 : r.pair_inliers;
         if (a < 0) {
             mvg_arena_reset(ws, mark);
@@ -769,6 +786,31 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
                 return st;
             }
         }
+
+    /* Robust: a start that leaves a third of the views out for too few
+     * inliers (at high mismatch rates a wrong initial pair can be
+     * self-consistent) is tried again from the next candidate pair, up to
+     * PROJ_ATTEMPTS starts; if none does better the one with the most
+     * views is run again (each start's RANSAC is seeded by its number, so
+     * the rerun is the same) */
+    if (o->robust && !rerun) {
+        int nvok = 0, bad = r.n_views_few_inliers >= (c.nv + 2) / 3 && r.n_views_few_inliers >= 2;
+        for (k = 0; k < c.nv; k++) nvok += c.vok[k];
+        if (nvok > best_views) {
+            best_views = nvok;
+            best_attempt = n_excl;
+        }
+        if (bad && n_excl + 1 < PROJ_ATTEMPTS) {
+            excl[n_excl++] = a * c.nv + b;
+            goto attempt;
+        }
+        if (bad && best_attempt != n_excl) {
+            n_excl = best_attempt;
+            rerun = 1;
+            goto attempt;
+        }
+    }
+    r.n_restarts = n_excl;
 
     /* ---- final bundle (§6, §10 step 1d) */
     r.rms_before = proj_rms(&c) / T[0];

@@ -31,35 +31,10 @@
 
 /* ------------------------------------------------------------ helpers */
 
-/* k-th smallest (0-based) of n values, reordering a (Hoare's selection) */
-static mvg_real rb_select(int n, mvg_real *a, int k)
-{
-    int lo = 0, hi = n - 1;
-    while (lo < hi) {
-        mvg_real p = a[(lo + hi) / 2];
-        int i = lo, j = hi;
-        while (i <= j) {
-            while (a[i] < p) i++;
-            while (a[j] > p) j--;
-            if (i <= j) {
-                mvg_real tmp = a[i];
-                a[i] = a[j];
-                a[j] = tmp;
-                i++;
-                j--;
-            }
-        }
-        if (k <= j) hi = j;
-        else if (k >= i) lo = i;
-        else break;
-    }
-    return a[k];
-}
-
 /* median of n >= 1 values (the upper one for even n), reordering a */
 static mvg_real rb_median(int n, mvg_real *a)
 {
-    return rb_select(n, a, n / 2);
+    return mvg__recon_select(n, a, n / 2);
 }
 
 /* moves the values <= thr to the front; returns their count */
@@ -312,8 +287,9 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     return MVG_OK;
 }
 
-mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, int *pa, int *pb, mvg_real F[9],
-                                 mvg_recon_projective_report *r, unsigned *degen)
+mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
+                                 int *pa, int *pb, mvg_real F[9], mvg_recon_projective_report *r,
+                                 unsigned *degen)
 {
     size_t mark = mvg_arena_mark(c->ws);
     int nv = c->nv, np = c->np, mv = np < c->no ? np : c->no;
@@ -357,9 +333,11 @@ mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, int *pa, int *pb, 
      * (robust to the mismatches' random displacements) */
     for (a = 0; a < nv; a++)
         for (b = a + 1; b < nv; b++) {
-            int n, i;
+            int n, i, skip = 0;
             mvg_real med;
             if (cnt[a * nv + b] < min_shared || 10 * cnt[a * nv + b] < 9 * best) continue;
+            for (i = 0; i < n_excl; i++) skip |= excl[i] == a * nv + b;
+            if (skip) continue;
             n = rb_gather_pair(c, a, b, &p);
             for (i = 0; i < n; i++) {
                 mvg_real dx = p.x1[2 * i] - p.x2[2 * i], dy = p.x1[2 * i + 1] - p.x2[2 * i + 1];

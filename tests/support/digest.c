@@ -287,6 +287,7 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
     DG_I("rep.proj.few_inlier_view", pj->few_inlier_view);
     dg_uint(d, "rep.proj.degeneracy", pj->degeneracy);
     dg_reals(d, "rep.proj.pair_gric", -1, pj->pair_gric, 2);
+    DG_I("rep.proj.n_restarts", pj->n_restarts);
 
     dg_ints(d, "rep.cheiral.feasible", -1, ch->feasible, 2);
     dg_reals(d, "rep.cheiral.margin", -1, ch->margin, 2);
