@@ -104,120 +104,130 @@ static int kp_stage(const mvg_kanatani_options *o, mvg_kanatani_report *r, int s
     return o->progress ? o->progress(o->progress_user, s) : 0;
 }
 
-mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_options *o,
-                                    mvg_reconstruct_result *res, mvg_kanatani_report *rep,
-                                    mvg_arena *ws)
-{
-    mvg_kanatani_options od;
+struct kp_state;
+static mvg_real kp_rms(const struct kp_state *s);
+
+/* ------------------------------------------------ the route, stage by stage
+ *
+ * mvg_kanatani_reconstruct is the list of stage functions below, run in
+ * order over one state; each returns MVG_OK to go on, or the status the
+ * run ends with (the report says where). */
+
+typedef struct kp_state {
+    const mvg_tracks *t;          /* the input                              */
+    const mvg_tracks *tu;         /* the observations the stages use        */
+    mvg_tracks ti;                /* the inliers' list (robust)             */
+    const mvg_kanatani_options *o;
     mvg_kanatani_report r;
     mvg_projective pr;
-    mvg_daq_result dq, sh;
+    mvg_daq_result dq;
     mvg_euclidean eu;
-    mvg_daq_options dopt;
-    mvg_real *fs, *buf, Ks[9], fmin = 0, fmax = 0;
-    unsigned char *flags, *inl = NULL;
-    int *cnt, nv, np, k, n, ref = -1, daq_ok, *icnt = NULL;
-    const mvg_tracks *tu = t;     /* the observations the stages use */
-    mvg_tracks ti;
-    mvg_obs *iobs = NULL;
-    size_t mark;
-    mvg_status st;
+    mvg_real Ks[9];               /* the shared K of the DAQ start          */
+    mvg_real *fs, *buf;           /* [nv] each: per-view values, sort room  */
+    unsigned char *flags;
+    int *cnt;                     /* [nv] scratch of the result's RMS       */
+    unsigned char *inl;           /* [n_obs] robust verdicts (NULL: none)   */
+    int *icnt;                    /* [n_tracks] scratch of the re-admission */
+    mvg_obs *iobs;                /* [n_obs] the inliers' list              */
+    int daq_ok;
+    mvg_arena *ws;
+} kp_state;
 
-    if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
-        (t->n_tracks > 0 && !res->X))
-        return MVG_EINVAL;
-    if (!o) {
-        mvg_kanatani_options_default(&od);
-        o = &od;
+/* RMS (px) of the model over the observations the stages use */
+static mvg_real kp_rms(const kp_state *s)
+{
+    const mvg_euclidean *e = &s->eu;
+    return mvg__recon_rms(s->tu, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, NULL, NULL);
+}
+
+static mvg_status kp_alloc(kp_state *s)
+{
+    mvg_arena *ws = s->ws;
+    int nv = s->t->n_views, np = s->t->n_tracks;
+    s->pr.n_views = s->dq.n_views = s->eu.n_views = nv;
+    s->pr.n_points = s->dq.n_points = s->eu.n_points = np;
+    s->pr.P = mvg_arena_reals(ws, 12 * (size_t)nv + 4 * (size_t)np);
+    s->dq.K = mvg_arena_reals(ws, 21 * (size_t)nv + 3 * (size_t)np);
+    s->eu.R = mvg_arena_reals(ws, 12 * (size_t)nv + 3 * (size_t)np);
+    s->flags = (unsigned char *)mvg_arena_alloc(ws, 3 * ((size_t)nv + (size_t)np));
+    s->fs = mvg_arena_reals(ws, 2 * (size_t)nv);
+    s->cnt = mvg_arena_ints(ws, (size_t)nv);
+    if (s->o->seq.robust) {
+        s->inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)s->t->n_obs + 1);
+        s->icnt = mvg_arena_ints(ws, (size_t)np + 1);
+        s->iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
     }
-    if (o->projective != MVG_KAN_PROJ_FACTORIZATION && o->projective != MVG_KAN_PROJ_SEQUENTIAL)
-        return MVG_EINVAL;
-    memset(&r, 0, sizeof r);
-    st = mvg_tracks_validate(t, &r.tracks, ws);
-    if (st != MVG_OK) {
-        if (rep) *rep = r;
-        return st;
-    }
-    nv = t->n_views;
-    np = t->n_tracks;
-    if (nv < 3) {
-        if (rep) *rep = r;
-        return MVG_EDEGENERATE;
-    }
-    st = mvg__recon_arena_check(mvg_kanatani_reconstruct_workspace(t, o), ws);
-    if (st != MVG_OK) {
-        if (rep) *rep = r;
-        return st;
-    }
-    mark = mvg_arena_mark(ws);
-    pr.n_views = dq.n_views = eu.n_views = nv;
-    pr.n_points = dq.n_points = eu.n_points = np;
-    pr.P = mvg_arena_reals(ws, 12 * (size_t)nv + 4 * (size_t)np);
-    dq.K = mvg_arena_reals(ws, 21 * (size_t)nv + 3 * (size_t)np);
-    eu.R = mvg_arena_reals(ws, 12 * (size_t)nv + 3 * (size_t)np);
-    flags = (unsigned char *)mvg_arena_alloc(ws, 3 * ((size_t)nv + (size_t)np));
-    fs = mvg_arena_reals(ws, 2 * (size_t)nv);
-    cnt = mvg_arena_ints(ws, (size_t)nv);
-    if (o->seq.robust) {
-        inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)t->n_obs + 1);
-        icnt = mvg_arena_ints(ws, (size_t)np + 1);
-        iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)t->n_obs + 1) * sizeof(mvg_obs));
-    }
-    if (!pr.P || !dq.K || !eu.R || !flags || !fs || !cnt ||
-        (o->seq.robust && (!inl || !icnt || !iobs))) {
-        mvg_arena_reset(ws, mark);
+    if (!s->pr.P || !s->dq.K || !s->eu.R || !s->flags || !s->fs || !s->cnt ||
+        (s->o->seq.robust && (!s->inl || !s->icnt || !s->iobs)))
         return MVG_ENOMEM;
-    }
-    pr.X = pr.P + 12 * nv;
-    pr.view_ok = flags;
-    pr.point_ok = flags + nv;
-    pr.ref_view = -1;
-    dq.R = dq.K + 9 * nv;
-    dq.t = dq.R + 9 * nv;
-    dq.X = dq.t + 3 * nv;
-    dq.view_ok = flags + nv + np;
-    dq.point_ok = dq.view_ok + nv;
-    eu.t = eu.R + 9 * nv;
-    eu.X = eu.t + 3 * nv;
-    eu.view_ok = dq.point_ok + np;
-    eu.point_ok = eu.view_ok + nv;
-    buf = fs + nv;
+    s->pr.X = s->pr.P + 12 * nv;
+    s->pr.view_ok = s->flags;
+    s->pr.point_ok = s->flags + nv;
+    s->pr.ref_view = -1;
+    s->dq.R = s->dq.K + 9 * nv;
+    s->dq.t = s->dq.R + 9 * nv;
+    s->dq.X = s->dq.t + 3 * nv;
+    s->dq.view_ok = s->flags + nv + np;
+    s->dq.point_ok = s->dq.view_ok + nv;
+    s->eu.t = s->eu.R + 9 * nv;
+    s->eu.X = s->eu.t + 3 * nv;
+    s->eu.view_ok = s->dq.point_ok + np;
+    s->eu.point_ok = s->eu.view_ok + nv;
+    s->buf = s->fs + nv;
+    return MVG_OK;
+}
 
-    /* ---- stage 1: projective reconstruction */
-    if (kp_stage(o, &r, 1)) { st = MVG_ECALLBACK; goto fail; }
+/* stage 1: projective reconstruction.  Robust (seq.robust, the default):
+ * factorization needs complete, clean tracks, so the robust sequential
+ * stage runs first for its verdicts.  With more than 1% of the
+ * observations outliers its reconstruction is the projective stage
+ * (outliers as missing data); with fewer (the Gaussian tail beyond the
+ * 5-sigma threshold is far below that) factorization runs on all of them
+ * as without mismatches, and the final bundle on the inliers. */
+static mvg_status kp_projective(kp_state *s)
+{
+    const mvg_kanatani_options *o = s->o;
+    mvg_kanatani_report *r = &s->r;
+    int seq_done = 0;
+    mvg_status st;
+    if (kp_stage(o, r, 1)) return MVG_ECALLBACK;
     if (o->seq.robust) {
-        /* factorization needs complete, clean tracks: the robust sequential
-         * stage first, for its verdicts.  With more than 1% of the
-         * observations outliers it is the projective reconstruction
-         * (outliers as missing data); with fewer (the Gaussian tail beyond
-         * the 3.5-sigma threshold is 0.2%) factorization runs on all of
-         * them as without mismatches, and the final bundle on the inliers */
-        st = mvg_recon_projective(t, &o->seq, &pr, inl, &r.seq, ws);
-        r.proj_status = st;
-        if (st != MVG_OK) goto fail;
-        if (r.seq.n_outliers > t->n_obs / 100 || o->projective != MVG_KAN_PROJ_FACTORIZATION) {
-            r.outliers_as_missing = r.seq.n_outliers > 0;
-            mvg__recon_filter(t, inl, iobs, &ti);
-            tu = &ti;
+        st = mvg_recon_projective(s->t, &o->seq, &s->pr, s->inl, &r->seq, s->ws);
+        r->proj_status = st;
+        if (st != MVG_OK) return st;
+        if (r->seq.n_outliers > s->t->n_obs / 100 || o->projective != MVG_KAN_PROJ_FACTORIZATION) {
+            r->outliers_as_missing = r->seq.n_outliers > 0;
+            mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
+            s->tu = &s->ti;
+            seq_done = 1;
         }
     }
-    if (tu != t || (o->seq.robust && o->projective != MVG_KAN_PROJ_FACTORIZATION)) {
-        /* the robust stage's reconstruction is the projective stage */
-    } else if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
+    if (seq_done) return MVG_OK;
+    if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
         mvg_projfact_options fo = o->fact;
         if (fo.ref_view < 0) fo.ref_view = 0;     /* (I | 0) for §7 */
-        r.fact.history = NULL;
-        r.fact.history_cap = 0;
-        st = mvg_projfact(t, &fo, &pr, &r.fact, ws);
+        r->fact.history = NULL;
+        r->fact.history_cap = 0;
+        st = mvg_projfact(s->t, &fo, &s->pr, &r->fact, s->ws);
     } else {
-        st = mvg_recon_projective(t, &o->seq, &pr, NULL, &r.seq, ws);
+        st = mvg_recon_projective(s->t, &o->seq, &s->pr, NULL, &r->seq, s->ws);
     }
-    r.proj_status = st;
-    if (tu != t || (o->seq.robust && o->projective != MVG_KAN_PROJ_FACTORIZATION)) st = MVG_OK;
-    if (st != MVG_OK && st != MVG_ENOCONV) goto fail;
+    r->proj_status = st;
+    return st == MVG_ENOCONV ? MVG_OK : st;
+}
 
-    /* ---- stage 2: DAQ upgrading */
-    if (kp_stage(o, &r, 2)) { st = MVG_ECALLBACK; goto fail; }
+/* stage 2: DAQ upgrading (Kanatani §4.3-4.4, Appendix A) and one K from
+ * the per-view ones (the medians of f, u0, v0, Kanatani (61)) */
+static mvg_status kp_daq(kp_state *s)
+{
+    const mvg_kanatani_options *o = s->o;
+    mvg_kanatani_report *r = &s->r;
+    const mvg_tracks *tu = s->tu;
+    mvg_daq_options dopt;
+    mvg_real fmin = 0, fmax = 0;
+    int k, n, nv = s->t->n_views;
+    mvg_status st;
+    if (kp_stage(o, r, 2)) return MVG_ECALLBACK;
     dopt = o->daq;
     if (o->daq_auto_init && tu->n_obs > 0) {
         mvg_real x0 = tu->obs[0].x, x1 = x0, y0 = tu->obs[0].y, y1 = y0;
@@ -233,164 +243,211 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         dopt.f0 = x1 - x0 > y1 - y0 ? x1 - x0 : y1 - y0;
         if (!(dopt.f0 > 0)) dopt.f0 = 1;
     }
-    st = mvg_daq_upgrade(&pr, tu, &dopt, &dq, &r.daq, ws);
-    r.daq_status = st;
-    r.rms_proj = o->projective == MVG_KAN_PROJ_FACTORIZATION ? r.fact.rms : r.seq.rms_after;
-    daq_ok = st == MVG_OK || st == MVG_ENOCONV;
+    st = mvg_daq_upgrade(&s->pr, tu, &dopt, &s->dq, &r->daq, s->ws);
+    r->daq_status = st;
+    r->rms_proj = o->projective == MVG_KAN_PROJ_FACTORIZATION ? r->fact.rms : r->seq.rms_after;
+    s->daq_ok = st == MVG_OK || st == MVG_ENOCONV;
     /* a DAQ failure (MVG_EDEGENERATE: Omega not rank 3, ...) is a poor
      * start too: the search below can still give the plane at infinity */
     if (st == MVG_ENOMEM || st == MVG_ECALLBACK ||
-        (!daq_ok && !(o->search_fallback && pr.ref_view >= 0)))
-        goto fail;
-    for (k = 0; k < 9; k++) Ks[k] = (k == 8) ? 1 : 0;
-    if (!daq_ok) {
-        r.daq_poor = 1;
+        (!s->daq_ok && !(o->search_fallback && s->pr.ref_view >= 0)))
+        return st;
+    for (k = 0; k < 9; k++) s->Ks[k] = (k == 8) ? 1 : 0;
+    if (!s->daq_ok) {
+        r->daq_poor = 1;
     } else {
         int i;
         static const int idx[3] = {0, 2, 5};
-        r.rms_daq = r.daq.rms;
-        r.daq_poor = r.rms_daq > 3 * r.rms_proj + MVG_R(0.5);
-        /* one K: the medians of the per-view f, u0, v0 (Kanatani (61)) */
+        r->rms_daq = r->daq.rms;
+        r->daq_poor = r->rms_daq > 3 * r->rms_proj + MVG_R(0.5);
         for (i = 0; i < 3; i++) {
             n = 0;
             for (k = 0; k < nv; k++)
-                if (dq.view_ok[k]) fs[n++] = dq.K[9 * k + idx[i]];
-            if (n == 0) { st = MVG_EDEGENERATE; goto fail; }
-            Ks[idx[i]] = kp_median(n, fs, buf);
+                if (s->dq.view_ok[k]) s->fs[n++] = s->dq.K[9 * k + idx[i]];
+            if (n == 0) return MVG_EDEGENERATE;
+            s->Ks[idx[i]] = kp_median(n, s->fs, s->buf);
             if (i == 0) {
-                fmin = buf[0];
-                fmax = buf[n - 1];
+                fmin = s->buf[0];
+                fmax = s->buf[n - 1];
             }
         }
-        Ks[4] = Ks[0];
-        r.f_spread = Ks[0] > 0 ? (fmax - fmin) / Ks[0] : 0;
+        s->Ks[4] = s->Ks[0];
+        r->f_spread = s->Ks[0] > 0 ? (fmax - fmin) / s->Ks[0] : 0;
     }
-    memcpy(r.K_start, Ks, sizeof Ks);
-    /* Hartley §7 from the DAQ's plane at infinity: X_bar = H^-1 X~ sends
-     * the plane (row 4 of H^-1) to infinity, so (v^T, 1) ~ that row in
-     * the frame whose reference camera is (I | 0) (Hartley (2)) */
-    /* A DAQ start far off (a camera off its model: skew, aspect ratio)
-     * leaves §7 in a wrong basin.  Then the plane at infinity comes from
-     * Hartley's route instead, on the same projective reconstruction: the
-     * cheiral LP (§9) and the search of the region it bounds, each
-     * candidate refined by §7 (mvg_recon_search). */
-    if (r.daq_poor && o->search_fallback && pr.ref_view >= 0) {
-        mvg_real v0[3], v[3], Kr[9], Ni[9];
-        mvg_recon_search_options so = o->search;
-        so.p2e.flags = o->flags;
-        /* as in mvg_reconstruct_uncalibrated: stages 2-5 in normalized
-         * image coordinates (K of order 1), K back to pixels after */
-        mvg__recon_normalize(tu, &pr, Ni);
-        st = mvg_recon_quasi_affine(tu, &pr, v0, &r.cheiral, ws);
-        if (st == MVG_ENOMEM) goto fail;
-        if (st == MVG_OK) st = mvg_recon_search(tu, &pr, v0, &so, Kr, v, &r.search, ws);
-        if (st == MVG_ENOMEM) goto fail;
-        if (st == MVG_OK) {
-            st = mvg_recon_upgrade(tu, &pr, Kr, v, &eu, ws);
-            if (st == MVG_ENOMEM) goto fail;
-            r.searched = st == MVG_OK;
-            if (r.searched) mvg__recon_denormalize_k(Ni, eu.K);
-        }
-        for (k = 0; k < r.search.n_kept; k++) mvg__recon_denormalize_k(Ni, r.search.kept_K[k]);
-        r.search_status = st;
-        if (!r.searched) {
-            /* pr is now in the search's frame, not the DAQ's, and a poor
-             * DAQ start would end in a wrong basin (docs/bench/daq.md):
-             * say that neither worked */
-            if (st == MVG_OK) st = MVG_ENOTPD;
-            goto fail;
-        }
+    memcpy(r->K_start, s->Ks, sizeof s->Ks);
+    return MVG_OK;
+}
+
+/* A DAQ start far off (a camera off its model: skew, aspect ratio) leaves
+ * §7 in a wrong basin.  Then the plane at infinity comes from Hartley's
+ * route instead, on the same projective reconstruction: the cheiral LP
+ * (§9) and the search of the region it bounds, each candidate refined by
+ * §7 (mvg_recon_search), in normalized image coordinates as in
+ * mvg_reconstruct_uncalibrated (K of order 1), K back to pixels after. */
+static mvg_status kp_fallback(kp_state *s)
+{
+    const mvg_kanatani_options *o = s->o;
+    mvg_kanatani_report *r = &s->r;
+    mvg_real v0[3], v[3], Kr[9], Ni[9];
+    mvg_recon_search_options so;
+    int k;
+    mvg_status st;
+    if (!(r->daq_poor && o->search_fallback && s->pr.ref_view >= 0)) {
+        return s->daq_ok ? MVG_OK : r->daq_status;   /* neither DAQ nor the search */
     }
-    if (!r.searched && !daq_ok) {
-        st = r.daq_status;              /* neither DAQ nor the search */
-        goto fail;
+    so = o->search;
+    so.p2e.flags = o->flags;
+    mvg__recon_normalize(s->tu, &s->pr, Ni);
+    st = mvg_recon_quasi_affine(s->tu, &s->pr, v0, &r->cheiral, s->ws);
+    if (st == MVG_ENOMEM) return st;
+    if (st == MVG_OK) st = mvg_recon_search(s->tu, &s->pr, v0, &so, Kr, v, &r->search, s->ws);
+    if (st == MVG_ENOMEM) return st;
+    if (st == MVG_OK) {
+        st = mvg_recon_upgrade(s->tu, &s->pr, Kr, v, &s->eu, s->ws);
+        if (st == MVG_ENOMEM) return st;
+        r->searched = st == MVG_OK;
+        if (r->searched) mvg__recon_denormalize_k(Ni, s->eu.K);
     }
-    if (!r.searched && o->refine_p2e && pr.ref_view >= 0) {
+    for (k = 0; k < r->search.n_kept; k++) mvg__recon_denormalize_k(Ni, r->search.kept_K[k]);
+    r->search_status = st;
+    if (!r->searched)
+        /* pr is now in the search's frame, not the DAQ's, and a poor DAQ
+         * start would end in a wrong basin (docs/bench/daq.md): say that
+         * neither worked */
+        return st == MVG_OK ? MVG_ENOTPD : st;
+    return MVG_OK;
+}
+
+/* Without the fallback: Hartley §7 from the DAQ's plane at infinity (X_bar
+ * = H^-1 X~ sends the plane (row 4 of H^-1) to infinity, so (v^T, 1) ~
+ * that row in the frame whose reference camera is (I | 0), Hartley (2));
+ * if that is off, poses and points again with the shared K (A.5, A.6) */
+static mvg_status kp_start(kp_state *s)
+{
+    const mvg_kanatani_options *o = s->o;
+    mvg_kanatani_report *r = &s->r;
+    int k, nv = s->t->n_views, np = s->t->n_tracks;
+    mvg_status st;
+    if (!r->searched && o->refine_p2e && s->pr.ref_view >= 0) {
         mvg_real Hi[16], v[3], Kr[9];
         mvg_recon_p2e_options po = o->p2e;
-        size_t m2 = mvg_arena_mark(ws);
-        st = mvg_lu_inverse(4, dq.H, 4, Hi, 4, ws);
-        mvg_arena_reset(ws, m2);
-        if (st == MVG_ENOMEM) goto fail;
+        size_t m2 = mvg_arena_mark(s->ws);
+        st = mvg_lu_inverse(4, s->dq.H, 4, Hi, 4, s->ws);
+        mvg_arena_reset(s->ws, m2);
+        if (st == MVG_ENOMEM) return st;
         if (st == MVG_OK && MVG_M(fabs)(Hi[15]) > MVG_R(1e3) * MVG_EPS * mvg_vec_norm2(4, Hi + 12)) {
             for (k = 0; k < 3; k++) v[k] = Hi[12 + k] / Hi[15];
-            memcpy(Kr, Ks, sizeof Kr);
+            memcpy(Kr, s->Ks, sizeof Kr);
             po.flags = o->flags;
-            st = mvg_recon_p2e(&pr, &po, Kr, v, &r.p2e, ws);
-            r.p2e_status = st;
-            if (st == MVG_ENOMEM) goto fail;
+            st = mvg_recon_p2e(&s->pr, &po, Kr, v, &r->p2e, s->ws);
+            r->p2e_status = st;
+            if (st == MVG_ENOMEM) return st;
             if (st == MVG_OK) {
-                st = mvg_recon_upgrade(tu, &pr, Kr, v, &eu, ws);
-                if (st == MVG_ENOMEM) goto fail;
-                r.refined = st == MVG_OK;
+                st = mvg_recon_upgrade(s->tu, &s->pr, Kr, v, &s->eu, s->ws);
+                if (st == MVG_ENOMEM) return st;
+                r->refined = st == MVG_OK;
             }
         }
     }
-    if (!r.refined && !r.searched) {
-        /* poses and points again with the shared K (A.5, A.6) */
-        sh = dq;
-        st = mvg_daq_motion(&pr, tu, dq.H, Ks, 0, &sh, NULL, ws);
-        if (st != MVG_OK) goto fail;
-        memcpy(eu.K, Ks, sizeof Ks);
-        memcpy(eu.R, sh.R, 9 * (size_t)nv * sizeof(mvg_real));
-        memcpy(eu.t, sh.t, 3 * (size_t)nv * sizeof(mvg_real));
-        memcpy(eu.X, sh.X, 3 * (size_t)np * sizeof(mvg_real));
-        memcpy(eu.view_ok, sh.view_ok, (size_t)nv);
-        memcpy(eu.point_ok, sh.point_ok, (size_t)np);
+    if (!r->refined && !r->searched) {
+        mvg_daq_result sh = s->dq;
+        st = mvg_daq_motion(&s->pr, s->tu, s->dq.H, s->Ks, 0, &sh, NULL, s->ws);
+        if (st != MVG_OK) return st;
+        memcpy(s->eu.K, s->Ks, sizeof s->Ks);
+        memcpy(s->eu.R, sh.R, 9 * (size_t)nv * sizeof(mvg_real));
+        memcpy(s->eu.t, sh.t, 3 * (size_t)nv * sizeof(mvg_real));
+        memcpy(s->eu.X, sh.X, 3 * (size_t)np * sizeof(mvg_real));
+        memcpy(s->eu.view_ok, sh.view_ok, (size_t)nv);
+        memcpy(s->eu.point_ok, sh.point_ok, (size_t)np);
     }
-    r.rms_start = mvg__recon_rms(tu, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
-    r.rms_final = r.rms_start;
-
-    /* ---- stage 3: Euclidean bundle adjustment, shared K (Hartley §5) */
-    if (o->run_bundle) {
-        mvg_recon_ebundle_options eo = o->ebundle;
-        if (kp_stage(o, &r, 3)) { st = MVG_ECALLBACK; goto fail; }
-        eo.flags = o->flags;
-        st = mvg_recon_euclidean_ba(tu, &eo, &eu, &r.ebundle, ws);
-        if (st != MVG_OK) goto fail;
-        r.rms_final = mvg__recon_rms(tu, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
-    }
-    if (inl) {
-        /* outliers that fit the final model come back, points behind a
-         * camera go; the bundle again on the new set (twice at most) */
-        mvg_real thr = r.seq.threshold_px;
-        int round, n1 = 0, n2 = 0, force = tu == t && r.seq.n_outliers > 0;
-        for (k = 0; k < t->n_obs; k++) n1 += inl[k];
-        for (round = 0; round < 2; round++) {
-            mvg_recon_ebundle_options eo = o->ebundle;
-            int ch;
-            st = mvg__recon_readmit(t, &eu, &thr, o->seq.inlier_threshold > 0, icnt, inl, &ch, ws);
-            if (st != MVG_OK) goto fail;
-            if (!ch && !force) break;
-            force = 0;
-            mvg__recon_filter(t, inl, iobs, &ti);
-            tu = &ti;
-            if (!o->run_bundle) break;
-            eo.flags = o->flags;
-            st = mvg_recon_euclidean_ba(tu, &eo, &eu, &r.ebundle, ws);
-            if (st != MVG_OK) goto fail;
-            r.rms_final = mvg__recon_rms(tu, eu.K, 0, eu.R, eu.t, eu.X, eu.view_ok, eu.point_ok, NULL, NULL);
-        }
-        for (k = 0; k < t->n_obs; k++) n2 += inl[k];
-        r.n_readmitted = n2 > n1 ? n2 - n1 : 0;
-        r.seq.threshold_px = thr;
-    }
-
-    /* ---- outputs (the reference view has R = I, t = 0 from A.5 and the
-     * bundle holds it) */
-    if (pr.ref_view >= 0 && eu.view_ok[pr.ref_view]) ref = pr.ref_view;
-    for (k = 0; k < nv && ref < 0; k++)
-        if (eu.view_ok[k]) ref = k;
-    mvg__recon_result_out(tu, &eu, &r.ebundle, ref, res, cnt);
-    mvg__recon_inlier_out(t, &eu, inl, res);
-    res->noise_px = r.seq.noise_px;
-    res->threshold_px = r.seq.threshold_px;
-    mvg_arena_reset(ws, mark);
-    if (rep) *rep = r;
+    r->rms_start = kp_rms(s);
+    r->rms_final = r->rms_start;
     return MVG_OK;
+}
 
-fail:
+/* stage 3: Euclidean bundle adjustment, shared K (Hartley §5) */
+static mvg_status kp_bundle(kp_state *s)
+{
+    mvg_recon_ebundle_options eo = s->o->ebundle;
+    mvg_status st;
+    if (!s->o->run_bundle) return MVG_OK;
+    if (kp_stage(s->o, &s->r, 3)) return MVG_ECALLBACK;
+    eo.flags = s->o->flags;
+    st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eu, &s->r.ebundle, s->ws);
+    if (st != MVG_OK) return st;
+    s->r.rms_final = kp_rms(s);
+    return MVG_OK;
+}
+
+/* robust: outliers that fit the final model come back, points behind a
+ * camera go; the bundle again on the new set (twice at most; the first
+ * time whenever factorization ran on all observations with a few flagged) */
+static mvg_status kp_readmit(kp_state *s)
+{
+    mvg_recon_ebundle_options eo;
+    mvg_real thr = s->r.seq.threshold_px;
+    const mvg_tracks *tu0 = s->tu;
+    mvg_status st;
+    if (!s->inl) return MVG_OK;
+    eo = s->o->ebundle;
+    eo.flags = s->o->flags;
+    st = mvg__recon_readmit_rounds(s->t, &s->eu, &eo, s->o->run_bundle,
+                                   s->o->seq.inlier_threshold > 0,
+                                   s->tu == s->t && s->r.seq.n_outliers > 0, &thr, s->icnt, s->inl,
+                                   s->iobs, &s->ti, &s->tu, &s->r.ebundle, &s->r.n_readmitted, s->ws);
+    if (st != MVG_OK) return st;
+    if (s->tu != tu0) s->r.rms_final = kp_rms(s);
+    s->r.seq.threshold_px = thr;
+    return MVG_OK;
+}
+
+mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_options *o,
+                                    mvg_reconstruct_result *res, mvg_kanatani_report *rep,
+                                    mvg_arena *ws)
+{
+    static mvg_status (*const stages[])(kp_state *) = {
+        kp_projective, kp_daq, kp_fallback, kp_start, kp_bundle, kp_readmit
+    };
+    mvg_kanatani_options od;
+    kp_state s;
+    size_t mark, k;
+    int ref = -1, v;
+    mvg_status st;
+
+    if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
+        (t->n_tracks > 0 && !res->X))
+        return MVG_EINVAL;
+    if (!o) {
+        mvg_kanatani_options_default(&od);
+        o = &od;
+    }
+    if (o->projective != MVG_KAN_PROJ_FACTORIZATION && o->projective != MVG_KAN_PROJ_SEQUENTIAL)
+        return MVG_EINVAL;
+    memset(&s, 0, sizeof s);
+    s.t = s.tu = t;
+    s.o = o;
+    s.ws = ws;
+    st = mvg_tracks_validate(t, &s.r.tracks, ws);
+    if (st == MVG_OK && t->n_views < 3) st = MVG_EDEGENERATE;
+    if (st == MVG_OK) st = mvg__recon_arena_check(mvg_kanatani_reconstruct_workspace(t, o), ws);
+    if (st != MVG_OK) {
+        if (rep) *rep = s.r;
+        return st;
+    }
+    mark = mvg_arena_mark(ws);
+    st = kp_alloc(&s);
+    for (k = 0; k < sizeof stages / sizeof *stages && st == MVG_OK; k++) st = stages[k](&s);
+    if (st == MVG_OK) {
+        /* the reference view has R = I, t = 0 from A.5 and the bundle holds it */
+        if (s.pr.ref_view >= 0 && s.eu.view_ok[s.pr.ref_view]) ref = s.pr.ref_view;
+        for (v = 0; v < t->n_views && ref < 0; v++)
+            if (s.eu.view_ok[v]) ref = v;
+        mvg__recon_result_out(s.tu, &s.eu, &s.r.ebundle, ref, res, s.cnt);
+        mvg__recon_inlier_out(t, &s.eu, s.inl, res);
+        res->noise_px = s.r.seq.noise_px;
+        res->threshold_px = s.r.seq.threshold_px;
+    }
     mvg_arena_reset(ws, mark);
-    if (rep) *rep = r;
+    if (rep) *rep = s.r;
     return st;
 }

@@ -4,6 +4,7 @@
  * final Euclidean model (reprojection error within the threshold and the
  * point in front of the camera), the verdicts copied into the result, and
  * the collinearity of the camera centres. */
+#include <string.h>
 #include "mvg/recon.h"
 #include "mvg/eig.h"
 #include "recon_internal.h"
@@ -172,4 +173,35 @@ mvg_real mvg__recon_centre_line_ratio(const mvg_euclidean *e, mvg_arena *ws)
     }
     if (mvg_eig_jacobi(3, S, 3, w, NULL, 3, NULL, ws) != MVG_OK || !(w[2] > 0)) return 0;
     return MVG_M(sqrt)((w[1] > 0 ? w[1] : 0) / w[2]);
+}
+
+mvg_status mvg__recon_readmit_rounds(const mvg_tracks *t, mvg_euclidean *e,
+                                     const mvg_recon_ebundle_options *eo, int run_bundle,
+                                     int fixed, int force, mvg_real *thr, int *icnt,
+                                     unsigned char *inl, mvg_obs *iobs, mvg_tracks *ti,
+                                     const mvg_tracks **tu, mvg_recon_ebundle_report *er,
+                                     int *n_readmitted, mvg_arena *ws)
+{
+    int round, k, n1 = 0, n2 = 0;
+    mvg_status st;
+    for (k = 0; k < t->n_obs; k++) n1 += inl[k];
+    for (round = 0; round < 2; round++) {
+        mvg_recon_ebundle_report r2;
+        int ch;
+        st = mvg__recon_readmit(t, e, thr, fixed, icnt, inl, &ch, ws);
+        if (st != MVG_OK) return st;
+        if (!ch && !force) break;
+        force = 0;
+        mvg__recon_filter(t, inl, iobs, ti);
+        *tu = ti;
+        if (!run_bundle) break;
+        memset(&r2, 0, sizeof r2);
+        st = mvg_recon_euclidean_ba(*tu, eo, e, &r2, ws);
+        if (st == MVG_ENOMEM) return st;
+        if (st != MVG_OK) break;
+        *er = r2;
+    }
+    for (k = 0; k < t->n_obs; k++) n2 += inl[k];
+    *n_readmitted = n2 > n1 ? n2 - n1 : 0;
+    return MVG_OK;
 }

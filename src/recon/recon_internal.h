@@ -141,6 +141,18 @@ mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *t
                               int *cnt, unsigned char *inl, int *changed, mvg_arena *ws);
 void mvg__recon_inlier_out(const mvg_tracks *t, const mvg_euclidean *e, const unsigned char *inl,
                            mvg_reconstruct_result *res);
+/* Both routes' re-admission after their final bundle: at most two rounds
+ * of mvg__recon_readmit (the first always bundles when force), each
+ * followed, when it changed something and run_bundle, by the bundle eo on
+ * the new inliers (ti from iobs; *tu then points at it; *er its report; a
+ * bundle that fails other than MVG_ENOMEM ends the rounds with the model
+ * before it).  *n_readmitted: inliers gained.  MVG_OK or MVG_ENOMEM. */
+mvg_status mvg__recon_readmit_rounds(const mvg_tracks *t, mvg_euclidean *e,
+                                     const mvg_recon_ebundle_options *eo, int run_bundle,
+                                     int fixed, int force, mvg_real *thr, int *icnt,
+                                     unsigned char *inl, mvg_obs *iobs, mvg_tracks *ti,
+                                     const mvg_tracks **tu, mvg_recon_ebundle_report *er,
+                                     int *n_readmitted, mvg_arena *ws);
 size_t mvg__recon_centre_line_workspace(void);
 mvg_real mvg__recon_centre_line_ratio(const mvg_euclidean *e, mvg_arena *ws);
 

@@ -666,33 +666,21 @@ static mvg_status pl_finals(pl_state *s)
  * the result is the ML estimate of the inliers it lists */
 static mvg_status pl_readmit(pl_state *s)
 {
-    const mvg_reconstruct_options *o = s->o;
-    mvg_reconstruct_report *r = &s->r;
-    int round, n1 = 0, n2 = 0, k;
+    mvg_recon_ebundle_options eo;
+    mvg_recon_ebundle_report er = s->r.ebundle;
+    const mvg_tracks *tu0 = s->tu;
     mvg_status st;
     if (!s->inl) return MVG_OK;
-    for (k = 0; k < s->t->n_obs; k++) n1 += s->inl[k];
-    for (round = 0; round < 2; round++) {
-        mvg_recon_ebundle_options eo;
-        mvg_recon_ebundle_report er;
-        int ch;
-        st = mvg__recon_readmit(s->t, &s->eb, &r->threshold_px, o->proj.inlier_threshold > 0,
-                                s->icnt, s->inl, &ch, s->ws);
-        if (st != MVG_OK) return st;
-        if (!ch || !o->run_bundle) break;
-        mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
-        s->tu = &s->ti;
-        eo = o->ebundle;
-        eo.flags = o->flags;
-        memset(&er, 0, sizeof er);
-        st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eb, &er, s->ws);
-        if (st == MVG_ENOMEM) return st;
-        if (st != MVG_OK) break;
-        r->ebundle = er;
-        r->rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    eo = s->o->ebundle;
+    eo.flags = s->o->flags;
+    st = mvg__recon_readmit_rounds(s->t, &s->eb, &eo, s->o->run_bundle,
+                                   s->o->proj.inlier_threshold > 0, 0, &s->r.threshold_px, s->icnt,
+                                   s->inl, s->iobs, &s->ti, &s->tu, &er, &s->r.n_readmitted, s->ws);
+    if (st != MVG_OK) return st;
+    if (s->tu != tu0 || memcmp(&er, &s->r.ebundle, sizeof er) != 0) {
+        s->r.ebundle = er;
+        s->r.rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
     }
-    for (k = 0; k < s->t->n_obs; k++) n2 += s->inl[k];
-    r->n_readmitted = n2 > n1 ? n2 - n1 : 0;
     return MVG_OK;
 }
 
