@@ -215,6 +215,48 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
                                 mvg_projective *out, unsigned char *inlier,
                                 mvg_recon_projective_report *rep, mvg_arena *ws);
 
+/* ---------------------------------------- stage 2: quasi-affine LP (§9) */
+
+typedef struct mvg_recon_cheiral_report {
+    int feasible[2];          /* [0]: det A' > 0 for all views, [1]: < 0     */
+    mvg_real margin[2];       /* LP optimum delta for each (<= 0: infeasible) */
+    mvg_real v[2][3];         /* plane of each LP                             */
+    int lp_iterations[2];     /* mvg_lp_margin iterations of each           */
+    int chosen;               /* which v was returned (0 or 1)                */
+    int n_sign_conflicts;     /* observations whose depth sign disagrees with
+                                 the eps_i eta_j chosen (noise or outliers)  */
+    int n_conflict_points;    /* points with such an observation, left out of
+                                 the inequalities (7) (0 when they are more
+                                 than half the points: all kept)             */
+    int n_rows;               /* inequalities (7) + (8) in each LP            */
+} mvg_recon_cheiral_report;
+
+size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
+
+/* Signs, then the cheiral LP (Hartley §9).  eps_i, eta_j = +-1 are chosen
+ * so that every observed w_ij = (eps_i eta_j P_i X_j)_3 > 0 (by propagation
+ * from the reference view, majority vote); each point is scaled to unit
+ * norm; the inequalities (7) (v^T 1) X_j > 0 and (8) (1 + t_i^T v) det A_i
+ * > 0, written without A_i^-1 as det A_i - v^T adj(A_i) p_i > 0 and scaled
+ * to unit coefficient norm, get a margin delta: maximize delta subject to
+ * a_r . pi >= delta over pi = pi_3 (v^T, 1) boxed to |pi_k| <= 1 and
+ * delta <= 1, solved by mvg_lp_margin (mvg/lp_margin.h; a margin within
+ * its tolerance counts as infeasible); both signs of det A' are solved and
+ * the one with the larger margin is returned.  A point with an observation
+ * that no sign choice makes positive (outlier, heavy noise) gets no
+ * inequality (7) (report n_conflict_points), unless such points are more
+ * than half of them.
+ * @param t     the tracks (the visibility of each point)
+ * @param pr    in/out: cameras and points are multiplied by eps_i, eta_j and
+ *              the points normalized (the same projective reconstruction)
+ * @param v     out: the plane of the quasi-affine reconstruction
+ * @return MVG_OK; MVG_EINVAL; MVG_EINFEASIBLE (no sign has a positive
+ *   margin: the reconstruction is not of a real scene - outliers);
+ *   MVG_ENOMEM; MVG_ENOCONV (both LPs hit mvg_lp_margin's iteration cap). */
+mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
+                                  mvg_real v[3], mvg_recon_cheiral_report *rep,
+                                  mvg_arena *ws);
+
 /* ------------------------------------------------- stage 3: K from v (§8) */
 
 typedef struct mvg_recon_kinf_info {
@@ -279,49 +321,7 @@ size_t mvg_recon_plane_from_points_workspace(int n);
 mvg_status mvg_recon_plane_from_points(int n, const mvg_real *Y, mvg_real v[3],
                                        mvg_arena *ws);
 
-/* ---------------------------------------- stage 2: quasi-affine LP (§9) */
-
-typedef struct mvg_recon_cheiral_report {
-    int feasible[2];          /* [0]: det A' > 0 for all views, [1]: < 0     */
-    mvg_real margin[2];       /* LP optimum delta for each (<= 0: infeasible) */
-    mvg_real v[2][3];         /* plane of each LP                             */
-    int lp_iterations[2];     /* mvg_lp_margin iterations of each           */
-    int chosen;               /* which v was returned (0 or 1)                */
-    int n_sign_conflicts;     /* observations whose depth sign disagrees with
-                                 the eps_i eta_j chosen (noise or outliers)  */
-    int n_conflict_points;    /* points with such an observation, left out of
-                                 the inequalities (7) (0 when they are more
-                                 than half the points: all kept)             */
-    int n_rows;               /* inequalities (7) + (8) in each LP            */
-} mvg_recon_cheiral_report;
-
-size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs);
-
-/* Signs, then the cheiral LP (Hartley §9).  eps_i, eta_j = +-1 are chosen
- * so that every observed w_ij = (eps_i eta_j P_i X_j)_3 > 0 (by propagation
- * from the reference view, majority vote); each point is scaled to unit
- * norm; the inequalities (7) (v^T 1) X_j > 0 and (8) (1 + t_i^T v) det A_i
- * > 0, written without A_i^-1 as det A_i - v^T adj(A_i) p_i > 0 and scaled
- * to unit coefficient norm, get a margin delta: maximize delta subject to
- * a_r . pi >= delta over pi = pi_3 (v^T, 1) boxed to |pi_k| <= 1 and
- * delta <= 1, solved by mvg_lp_margin (mvg/lp_margin.h; a margin within
- * its tolerance counts as infeasible); both signs of det A' are solved and
- * the one with the larger margin is returned.  A point with an observation
- * that no sign choice makes positive (outlier, heavy noise) gets no
- * inequality (7) (report n_conflict_points), unless such points are more
- * than half of them.
- * @param t     the tracks (the visibility of each point)
- * @param pr    in/out: cameras and points are multiplied by eps_i, eta_j and
- *              the points normalized (the same projective reconstruction)
- * @param v     out: the plane of the quasi-affine reconstruction
- * @return MVG_OK; MVG_EINVAL; MVG_EINFEASIBLE (no sign has a positive
- *   margin: the reconstruction is not of a real scene - outliers);
- *   MVG_ENOMEM; MVG_ENOCONV (both LPs hit mvg_lp_margin's iteration cap). */
-mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
-                                  mvg_real v[3], mvg_recon_cheiral_report *rep,
-                                  mvg_arena *ws);
-
-/* ------------------------------------- stage 5: projective -> Euclidean (§7) */
+/* ------------- stage 5's options and report (stage 4's search takes them) */
 
 typedef struct mvg_recon_p2e_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
@@ -337,6 +337,67 @@ typedef struct mvg_recon_p2e_report {
 
 void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o);
 size_t mvg_recon_p2e_workspace(int n_views);
+
+/* ------------------------------------ stage 4: search the cheiral region */
+
+typedef struct mvg_recon_search_options {
+    int n_candidates;         /* positive-definite candidates to refine (32)  */
+    int max_tries;            /* planes drawn at most (5000)                  */
+    int n_sweep;              /* best planes whose pencil f v is searched too
+                                 (0..MVG_RECON_SEARCH_KEEP; 3)               */
+    uint64_t seed;            /* PRNG seed (1)                                */
+    mvg_recon_p2e_options p2e;
+} mvg_recon_search_options;
+
+#define MVG_RECON_SEARCH_KEEP 8   /* refined candidates kept in the report */
+
+typedef struct mvg_recon_search_report {
+    int tried;                /* planes for which stage 3 was run             */
+    int positive_definite;    /* ... of which gave a positive definite C      */
+    int refined;              /* successful stage-5 runs                      */
+    int fallback;             /* stage-5 runs started from a clipped C (no
+                                 plane gave a positive definite one)         */
+    int swept;                /* stage-5 runs started on the pencils f v      */
+    int best;                 /* index (in order of refinement) of the winner;
+                                 0 = the LP plane itself                     */
+    mvg_real best_cost;       /* eq. (5) of the winner                        */
+    mvg_real lp_cost;         /* eq. (5) from the LP plane (-1 if not PD)     */
+    int n_kept;               /* refined candidates below, by eq. (5) ascending */
+    mvg_real kept_K[MVG_RECON_SEARCH_KEEP][9];
+    mvg_real kept_v[MVG_RECON_SEARCH_KEEP][3];
+    mvg_real kept_cost[MVG_RECON_SEARCH_KEEP];
+} mvg_recon_search_report;
+
+void mvg_recon_search_options_default(mvg_recon_search_options *o);
+size_t mvg_recon_search_workspace(int n_views, int n_points);
+
+/* Stage 3 + 5 from the LP plane v0 and from random planes of the region
+ * the cheiral inequalities define (Hartley §9, §10 step 3): the
+ * quasi-affine reconstruction (H0 from v0) is translated so the point
+ * centroid is the origin, where the region is convex and bounded; planes
+ * are drawn uniformly along random rays from its centre (the plane at
+ * infinity of the quasi-affine frame); those with a positive-definite C
+ * are refined by stage 5, and the lowest eq. (5) wins.  If none does
+ * (the positive-definite set can be tiny with three views), stage 5 starts
+ * from the 8 planes whose §8 system came closest to a solution, with K from
+ * their C made positive definite by clipping its eigenvalues (all 8 are
+ * refined).  With at most four views (three motions) the eq. (5) basin of
+ * the true plane is narrow and the draws often land beside it; then the
+ * n_sweep best refined planes v are also tried along two pencils, f v and
+ * (v_1, v_2, f v_3), f = 2^(k/2) for 1/8 <= f <= 16 (K from the §8 system
+ * at the new plane, the candidate's own K where that C is not positive
+ * definite).  pr must satisfy
+ * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
+ * @param v0    the LP plane
+ * @param K, v  out: the winner
+ * @return MVG_OK; MVG_EINVAL; MVG_ENOTPD (no plane of max_tries gave a
+ *   positive-definite C); MVG_EDEGENERATE; MVG_ENOMEM. */
+mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
+                            const mvg_real v0[3], const mvg_recon_search_options *o,
+                            mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
+                            mvg_arena *ws);
+
+/* ------------------------------------- stage 5: projective -> Euclidean (§7) */
 
 /* Refine (K, v) by LM (Hartley §7): for each estimated view i != ref,
  * (A_i - p_i v^T) K = K'_i R_i by RQ (eq. (4)), X_i = K^-1 K'_i scaled by
@@ -422,65 +483,6 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
 mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
                                   mvg_euclidean *io, mvg_recon_ebundle_report *rep,
                                   mvg_arena *ws);
-
-/* ------------------------------------ stage 4: search the cheiral region */
-
-typedef struct mvg_recon_search_options {
-    int n_candidates;         /* positive-definite candidates to refine (32)  */
-    int max_tries;            /* planes drawn at most (5000)                  */
-    int n_sweep;              /* best planes whose pencil f v is searched too
-                                 (0..MVG_RECON_SEARCH_KEEP; 3)               */
-    uint64_t seed;            /* PRNG seed (1)                                */
-    mvg_recon_p2e_options p2e;
-} mvg_recon_search_options;
-
-#define MVG_RECON_SEARCH_KEEP 8   /* refined candidates kept in the report */
-
-typedef struct mvg_recon_search_report {
-    int tried;                /* planes for which stage 3 was run             */
-    int positive_definite;    /* ... of which gave a positive definite C      */
-    int refined;              /* successful stage-5 runs                      */
-    int fallback;             /* stage-5 runs started from a clipped C (no
-                                 plane gave a positive definite one)         */
-    int swept;                /* stage-5 runs started on the pencils f v      */
-    int best;                 /* index (in order of refinement) of the winner;
-                                 0 = the LP plane itself                     */
-    mvg_real best_cost;       /* eq. (5) of the winner                        */
-    mvg_real lp_cost;         /* eq. (5) from the LP plane (-1 if not PD)     */
-    int n_kept;               /* refined candidates below, by eq. (5) ascending */
-    mvg_real kept_K[MVG_RECON_SEARCH_KEEP][9];
-    mvg_real kept_v[MVG_RECON_SEARCH_KEEP][3];
-    mvg_real kept_cost[MVG_RECON_SEARCH_KEEP];
-} mvg_recon_search_report;
-
-void mvg_recon_search_options_default(mvg_recon_search_options *o);
-size_t mvg_recon_search_workspace(int n_views, int n_points);
-
-/* Stage 3 + 5 from the LP plane v0 and from random planes of the region
- * the cheiral inequalities define (Hartley §9, §10 step 3): the
- * quasi-affine reconstruction (H0 from v0) is translated so the point
- * centroid is the origin, where the region is convex and bounded; planes
- * are drawn uniformly along random rays from its centre (the plane at
- * infinity of the quasi-affine frame); those with a positive-definite C
- * are refined by stage 5, and the lowest eq. (5) wins.  If none does
- * (the positive-definite set can be tiny with three views), stage 5 starts
- * from the 8 planes whose §8 system came closest to a solution, with K from
- * their C made positive definite by clipping its eigenvalues (all 8 are
- * refined).  With at most four views (three motions) the eq. (5) basin of
- * the true plane is narrow and the draws often land beside it; then the
- * n_sweep best refined planes v are also tried along two pencils, f v and
- * (v_1, v_2, f v_3), f = 2^(k/2) for 1/8 <= f <= 16 (K from the §8 system
- * at the new plane, the candidate's own K where that C is not positive
- * definite).  pr must satisfy
- * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
- * @param v0    the LP plane
- * @param K, v  out: the winner
- * @return MVG_OK; MVG_EINVAL; MVG_ENOTPD (no plane of max_tries gave a
- *   positive-definite C); MVG_EDEGENERATE; MVG_ENOMEM. */
-mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
-                            const mvg_real v0[3], const mvg_recon_search_options *o,
-                            mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
-                            mvg_arena *ws);
 
 /* ----------------------------------------------------------- the pipeline */
 
