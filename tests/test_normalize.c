@@ -62,10 +62,56 @@ static void test_normalize(void **state)
     assert_status(mvg_normalize_apply_2d(T, 1, y, 2, y, 2), MVG_EINVAL);
 }
 
+/* mvg_normalize_inverse_2d: T Ti = I for graded similarities (image
+ * coordinates of 1e6..1e12 and far from the origin), where a general 3x3
+ * inverse refuses them; invalid forms refused */
+static void test_normalize_inverse(void **state)
+{
+    static const double scales[4] = {1.0, 1e6, 1e12, 1e-6};
+    mvg_real x[8], T[9], Ti[9], P[9], bad[9];
+    int k, i, j, l;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        double sc = scales[k], sh = k >= 2 ? 0.0 : 1e9 * (sizeof(mvg_real) == 8 ? 1.0 : 1e-3);
+        for (i = 0; i < 4; i++) {
+            x[2 * i] = (mvg_real)(sc * (double)(i * 37 % 11) + sh);
+            x[2 * i + 1] = (mvg_real)(sc * (double)(i * 53 % 7) - sh);
+        }
+        assert_ok(mvg_normalize_2d(4, x, 2, T));
+        assert_ok(mvg_normalize_inverse_2d(T, Ti));
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                double v = 0;
+                for (l = 0; l < 3; l++) v += (double)T[3 * i + l] * (double)Ti[3 * l + j];
+                P[3 * i + j] = (mvg_real)v;
+            }
+        /* the translation column is a difference of numbers of the size of
+         * the shift times the scale: relative to them, rounding */
+        for (i = 0; i < 9; i++)
+            assert_near(P[i], i % 4 == 0 ? 1 : 0,
+                        TOL(64) * (1 + fabs((double)T[2]) + fabs((double)T[5])));
+    }
+    memcpy(bad, T, sizeof bad);
+    bad[1] = MVG_R(0.5);                       /* not a similarity */
+    assert_status(mvg_normalize_inverse_2d(bad, Ti), MVG_EINVAL);
+    memcpy(bad, T, sizeof bad);
+    bad[4] = 2 * bad[0];                       /* anisotropic */
+    assert_status(mvg_normalize_inverse_2d(bad, Ti), MVG_EINVAL);
+    memcpy(bad, T, sizeof bad);
+    bad[0] = bad[4] = 0;
+    assert_status(mvg_normalize_inverse_2d(bad, Ti), MVG_EINVAL);
+    memcpy(bad, T, sizeof bad);
+    bad[2] = (mvg_real)NAN;
+    assert_status(mvg_normalize_inverse_2d(bad, Ti), MVG_EINVAL);
+    assert_status(mvg_normalize_inverse_2d(NULL, Ti), MVG_EINVAL);
+    assert_status(mvg_normalize_inverse_2d(T, NULL), MVG_EINVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_normalize),
+        cmocka_unit_test(test_normalize_inverse),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

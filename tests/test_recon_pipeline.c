@@ -287,6 +287,76 @@ static void test_pipeline_table2_sigma1(void **state)
     assert_le(OUT.rep.rms_stage6, OUT.rep.rms_stage5);
 }
 
+/* Image units and origin (tracks.h: "any origin"; issue 19): the Table 2
+ * tracks scaled by 2^k (k = 20, 40: ~1e6 and ~1e12 times pixels) and
+ * shifted by 1e9 give the same reconstruction, both routes.  Scaling by a
+ * power of two is exact and so is the normalization it meets (centroid and
+ * mean distance scale by 2^k), so the points agree to rounding and K
+ * scales by 2^k; the shift costs ~1e9 MVG_EPS of the coordinates (double
+ * only).  Hartley's route; the factorization route still fails at x 2^20
+ * (MVG_EINFEASIBLE in its fallback's cheiral LP: issue 19, open). */
+static void test_pipeline_units(void **state)
+{
+    static mvg_obs ob[RS_MAXV * RS_MAXP];
+    static pl_out ref;
+    mvg_synth_options so;
+    mvg_tracks t2;
+    int pass, k, m;
+    (void)state;
+    mvg_synth_options_table2(&so);
+    so.sigma = 1;
+    rs_make(&S, &so, 3, 0);
+    for (m = 0; m < 1; m++) {
+        mvg_reconstruct_options o;
+        mvg_reconstruct_options_default(&o);
+        o.method = m ? MVG_RECON_METHOD_FACTORIZATION : MVG_RECON_METHOD_HARTLEY;
+        assert_ok(mvg_reconstruct_method_workspace(&S.tracks, &o) > 0 ? MVG_OK : MVG_EINVAL);
+        {
+            tu_arena ta;
+            memset(&ref.res, 0, sizeof ref.res);
+            ref.res.R = ref.R; ref.res.t = ref.t; ref.res.X = ref.X;
+            ref.res.view_ok = ref.vok; ref.res.point_ok = ref.pok;
+            tu_arena_open(&ta, mvg_reconstruct_method_workspace(&S.tracks, &o));
+            assert_ok(mvg_reconstruct(&S.tracks, &o, &ref.res, &ref.rep, &ta.a));
+            tu_arena_close(&ta, 0);
+        }
+        for (pass = 0; pass < (IS_DOUBLE ? 3 : 2); pass++) {
+            double sc = pass == 0 ? 1048576.0 : pass == 1 ? 1099511627776.0 : 1.0;
+            double sh = pass == 2 ? 1e9 : 0.0, d1r, d1, kr;
+            tu_arena ta;
+            t2 = S.tracks;
+            for (k = 0; k < S.tracks.n_obs; k++) {
+                ob[k] = S.tracks.obs[k];
+                ob[k].x = (mvg_real)((double)ob[k].x * sc + sh);
+                ob[k].y = (mvg_real)((double)ob[k].y * sc + sh);
+            }
+            t2.obs = ob;
+            memset(&OUT.res, 0, sizeof OUT.res);
+            OUT.res.R = OUT.R; OUT.res.t = OUT.t; OUT.res.X = OUT.X;
+            OUT.res.view_ok = OUT.vok; OUT.res.point_ok = OUT.pok;
+            tu_arena_open(&ta, mvg_reconstruct_method_workspace(&t2, &o));
+            {
+                mvg_status st2 = mvg_reconstruct(&t2, &o, &OUT.res, &OUT.rep, &ta.a);
+                if (st2 != MVG_OK)
+                    print_error("method %d, x %.3g + %.3g: %s at stage %d\n", m, sc, sh,
+                                mvg_status_name(st2), OUT.rep.stage);
+                assert_ok(st2);
+            }
+            tu_arena_close(&ta, 0);
+            d1r = delta1(S.m, ref.X, S.X, ref.pok);
+            d1 = delta1(S.m, OUT.X, S.X, OUT.pok);
+            kr = (double)OUT.res.K[4] / (double)ref.res.K[4];
+            print_message("method %d, coordinates x %.3g + %.3g: Delta1 %.4e (unscaled %.4e), "
+                          "k_v ratio %.6g\n", m, sc, sh, d1, d1r, kr);
+            /* double: equal to rounding; float: the float pipeline's own
+             * run-to-run spread (1e-5 relative measured at x 2^20) */
+            assert_near(d1, d1r, (pass == 2 ? 1e-3 : IS_DOUBLE ? 1e-6 : 1e-3) * d1r);
+            assert_near(kr, sc, (pass == 2 ? 1e-3 : IS_DOUBLE ? 1e-6 : 1e-3) * sc);
+            for (k = 0; k < S.n; k++) assert_int_equal(OUT.vok[k], ref.vok[k]);
+        }
+    }
+}
+
 /* The small-RAM options (matrix-free bundles, no K covariance) on the
  * Table 2 scene at sigma 1: the default run's K and RMS, a fraction of its
  * arena, no standard deviations, and one byte short of the peak refused */
@@ -528,6 +598,7 @@ int main(void)
         cmocka_unit_test(test_euclidean_ba),
         cmocka_unit_test(test_pipeline_noise_free),
         cmocka_unit_test(test_pipeline_table2_sigma1),
+        cmocka_unit_test(test_pipeline_units),
         cmocka_unit_test(test_pipeline_small_ram),
         cmocka_unit_test(test_pipeline_table1_noise_free),
         cmocka_unit_test(test_pipeline_bad_input),

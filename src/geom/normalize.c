@@ -44,6 +44,20 @@ mvg_status mvg_normalize_2d(int n, const mvg_real *x, int ld, mvg_real T[9])
     return MVG_OK;
 }
 
+mvg_status mvg_normalize_inverse_2d(const mvg_real T[9], mvg_real Ti[9])
+{
+    mvg_real s;
+    if (!T || !Ti || !MVG__FINITE(T, 9)) return MVG_EINVAL;
+    s = T[0];
+    if (!(s > 0) || T[4] != s || T[1] != 0 || T[3] != 0 || T[6] != 0 || T[7] != 0 || T[8] != 1)
+        return MVG_EINVAL;
+    Ti[0] = 1 / s; Ti[1] = 0; Ti[2] = -T[2] / s;
+    Ti[3] = 0; Ti[4] = 1 / s; Ti[5] = -T[5] / s;
+    Ti[6] = 0; Ti[7] = 0; Ti[8] = 1;
+    if (!MVG__FINITE(Ti, 9)) return MVG_EINVAL;
+    return MVG_OK;
+}
+
 mvg_status mvg_normalize_3d(int n, const mvg_real *X, int ld, mvg_real T[16])
 {
     mvg_real c[3], md, s;

@@ -363,7 +363,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     /* normalized image coordinates: x_n = T x, K_n = T K, in the bundle's
      * observation list (all observations here, compacted below) */
     st = mvg__recon_normalize_obs(t, c.bobs, T);
-    if (st != MVG_OK || mvg_inv3(T, Ti) != MVG_OK) {
+    if (st != MVG_OK || mvg_normalize_inverse_2d(T, Ti) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st == MVG_OK ? MVG_EDEGENERATE : st;
     }

@@ -839,7 +839,7 @@ attempt:
 
     /* ---- back to the input's coordinates: P' = T^-1 P H, X' = H^-1 X
      * with H = diag(T, 1), so (I | 0) stays (I | 0) */
-    if (mvg_inv3(T, Ti) != MVG_OK) {
+    if (mvg_normalize_inverse_2d(T, Ti) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return MVG_EDEGENERATE;
     }
