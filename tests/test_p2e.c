@@ -1,6 +1,6 @@
 /* tests/test_p2e.c - mvg_recon_p2e (Hartley §7, eq. (5)) on the small
- * dense LM of the geom layer (mvg__lm_small, Hartley §4.2): badly scaled
- * parameters, the workspace bound, the iteration limit; and mvg__lm_small
+ * dense LM of the geom layer (mvg_refine_lm_small, Hartley §4.2): badly scaled
+ * parameters, the workspace bound, the iteration limit; and mvg_refine_lm_small
  * itself on a problem whose columns are 1/eps apart. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,7 +9,7 @@
 #include <cmocka.h>
 #include "testutil.h"
 #include "recon_scene.h"
-#include "../src/geom/refine_internal.h"
+#include "mvg/refine.h"
 
 /* as tests/test_recon_stages.c: 1e-8 relative in double, scaled in float */
 #define REC_TOL (sizeof(mvg_real) == 8 ? 1e-8 : 1e-8 * (double)MVG_EPS / 2.22e-16 * 30)
@@ -143,10 +143,10 @@ static void test_lm_small_scaled_columns(void **state)
 {
     mvg_refine_options o;
     mvg_refine_report rep;
-    mvg_real a = 1 / MVG_M(sqrt)(MVG_EPS), p[2] = {0, 0}, scratch[MVG__LM_SCRATCH(2)];
+    mvg_real a = 1 / MVG_M(sqrt)(MVG_EPS), p[2] = {0, 0}, scratch[MVG_REFINE_LM_SCRATCH(2)];
     (void)state;
     mvg_refine_options_default(&o);
-    assert_ok(mvg__lm_small(2, p, scaled_eval, &a, &o, &rep, scratch));
+    assert_ok(mvg_refine_lm_small(2, p, scaled_eval, &a, &o, &rep, scratch));
     assert_near(a * p[0], 3.5 / 3, TOL(20));
     assert_near(p[1] / a, 6.5 / 3, TOL(20));
     assert_near(rep.final_cost, 1.0 / 12, TOL(20));  /* 3 (1/6)^2 */

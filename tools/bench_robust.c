@@ -24,6 +24,10 @@
  * Per fraction: success rate, median and worst ratio, precision, recall,
  * median time ratio.  Success: MVG_OK with every view but those left out
  * for too few inliers.  Not a timed test: the machine is shared.
+ * Diagnostics from the environment: BR_DEBUG=1 prints the stage-1 report
+ * of each run, BR_NOROBUST=1 runs with o.proj.robust = 0, BR_ORACLE=1
+ * drops the moved corners of the house before the run (the inlier-only
+ * comparison of docs/bench/robust.md).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>

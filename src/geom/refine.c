@@ -26,15 +26,20 @@ int mvg__refine_options_ok(const mvg_refine_options *o)
            isfinite(o->ftol) && isfinite(o->xtol);
 }
 
-mvg_status mvg__lm_small(int np, mvg_real *p, mvg__lm_eval eval, void *ctx,
-                         const mvg_refine_options *o, mvg_refine_report *rep,
-                         mvg_real *scratch)
+mvg_status mvg_refine_lm_small(int np, mvg_real *p, mvg_refine_lm_eval eval, void *ctx,
+                               const mvg_refine_options *o, mvg_refine_report *rep,
+                               mvg_real *scratch)
 {
-    mvg_real *JtJ = scratch, *A = JtJ + np * np, *Jtr = A + np * np;
-    mvg_real *d = Jtr + np, *q = d + np;
+    mvg_real *JtJ, *A, *Jtr, *d, *q;
     mvg_real cost, cnew, mu, pn, dn;
     mvg_refine_report r;
     int i;
+    if (np < 1 || !p || !eval || !o || !scratch || !mvg__refine_options_ok(o)) return MVG_EINVAL;
+    JtJ = scratch;
+    A = JtJ + np * np;
+    Jtr = A + np * np;
+    d = Jtr + np;
+    q = d + np;
     memset(&r, 0, sizeof r);
     if (eval(ctx, p, &cost, JtJ, Jtr) != 0) return MVG_EDEGENERATE;
     r.initial_cost = r.final_cost = cost;

@@ -211,7 +211,7 @@ static int res_eval(void *c, const mvg_real *p, mvg_real *cost, mvg_real *JtJ, m
  * the small LM's scratch for 12 parameters. */
 static mvg_status refine_plan(mvg_arena *ws, mvg_real **scratch)
 {
-    *scratch = mvg_arena_reals(ws, MVG__LM_SCRATCH(12));
+    *scratch = mvg_arena_reals(ws, MVG_REFINE_LM_SCRATCH(12));
     return *scratch ? MVG_OK : MVG_ENOMEM;
 }
 
@@ -245,7 +245,7 @@ mvg_status mvg_resection_refine(int n, const mvg_real *X, int ldX, const mvg_rea
     if (refine_plan(ws, &scratch) != MVG_OK) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     norm_P(c.T2, c.T3, P, p);
     mvg__unit(12, p);
-    st = mvg__lm_small(12, p, res_eval, &c, &o, rep, scratch);
+    st = mvg_refine_lm_small(12, p, res_eval, &c, &o, rep, scratch);
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK && st != MVG_ECALLBACK) return st;
     denorm_P(c.T2, c.T3, p, out);

@@ -132,7 +132,7 @@ mvg_status mvg_triangulate_refine(int nv, const mvg_real *P, const mvg_real *x, 
 {
     mvg_refine_options o;
     tri_ctx c;
-    mvg_real p[3], scratch[MVG__LM_SCRATCH(3)];
+    mvg_real p[3], scratch[MVG_REFINE_LM_SCRATCH(3)];
     mvg_status st;
     int nvis;
     if (opt) o = *opt; else mvg_refine_options_default(&o);
@@ -142,7 +142,7 @@ mvg_status mvg_triangulate_refine(int nv, const mvg_real *P, const mvg_real *x, 
     if (nvis < 2) return MVG_EDEGENERATE;
     c.nv = nv; c.ldx = ldx; c.P = P; c.x = x; c.vis = vis;
     memcpy(p, X, sizeof p);
-    st = mvg__lm_small(3, p, tri_eval, &c, &o, rep, scratch);
+    st = mvg_refine_lm_small(3, p, tri_eval, &c, &o, rep, scratch);
     if (st == MVG_OK || st == MVG_ECALLBACK) memcpy(X, p, sizeof p);
     return st;
 }

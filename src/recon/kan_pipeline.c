@@ -386,17 +386,18 @@ static mvg_status kp_readmit(kp_state *s)
 {
     mvg_recon_ebundle_options eo;
     mvg_real thr = s->r.seq.threshold_px;
-    const mvg_tracks *tu0 = s->tu;
     mvg_status st;
+    int rounds;
     if (!s->inl) return MVG_OK;
     eo = s->o->ebundle;
     eo.flags = s->o->flags;
     st = mvg__recon_readmit_rounds(s->t, &s->eu, &eo, s->o->run_bundle,
                                    s->o->seq.inlier_threshold > 0,
                                    s->tu == s->t && s->r.seq.n_outliers > 0, &thr, s->icnt, s->inl,
-                                   s->iobs, &s->ti, &s->tu, &s->r.ebundle, &s->r.n_readmitted, s->ws);
+                                   s->iobs, &s->ti, &s->tu, &s->r.ebundle, &s->r.n_readmitted,
+                                   &rounds, s->ws);
     if (st != MVG_OK) return st;
-    if (s->tu != tu0) s->r.rms_final = kp_rms(s);
+    if (rounds > 0) s->r.rms_final = kp_rms(s);
     s->r.seq.threshold_px = thr;
     return MVG_OK;
 }

@@ -74,8 +74,14 @@ size_t mvg__recon_readmit_workspace(int n_obs)
     return mvg_ws_reals((size_t)(n_obs > 0 ? n_obs : 1));
 }
 
-mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *thr_px, int fixed,
-                              int *cnt, unsigned char *inl, int *changed, mvg_arena *ws)
+/* inl[k] re-tested against e (recon_internal.h, mvg__recon_readmit_rounds):
+ * an inlier stays one while its point is in front of the camera, an
+ * outlier comes back when it reprojects within *thr_px (unless fixed
+ * raised to 5 sigma of the current inliers' residuals under e, written
+ * back); points left with fewer than two inliers lose point_ok (cnt:
+ * n_tracks ints); *changed = the changes.  MVG_OK or MVG_ENOMEM. */
+static mvg_status ri_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *thr_px, int fixed,
+                             int *cnt, unsigned char *inl, int *changed, mvg_arena *ws)
 {
     int k, j, ch = 0, n = 0;
     size_t mark = mvg_arena_mark(ws);
@@ -180,20 +186,22 @@ mvg_status mvg__recon_readmit_rounds(const mvg_tracks *t, mvg_euclidean *e,
                                      int fixed, int force, mvg_real *thr, int *icnt,
                                      unsigned char *inl, mvg_obs *iobs, mvg_tracks *ti,
                                      const mvg_tracks **tu, mvg_recon_ebundle_report *er,
-                                     int *n_readmitted, mvg_arena *ws)
+                                     int *n_readmitted, int *n_rounds, mvg_arena *ws)
 {
     int round, k, n1 = 0, n2 = 0;
     mvg_status st;
+    *n_rounds = 0;
     for (k = 0; k < t->n_obs; k++) n1 += inl[k];
     for (round = 0; round < 2; round++) {
         mvg_recon_ebundle_report r2;
         int ch;
-        st = mvg__recon_readmit(t, e, thr, fixed, icnt, inl, &ch, ws);
+        st = ri_readmit(t, e, thr, fixed, icnt, inl, &ch, ws);
         if (st != MVG_OK) return st;
         if (!ch && !force) break;
         force = 0;
         mvg__recon_filter(t, inl, iobs, ti);
         *tu = ti;
+        ++*n_rounds;
         if (!run_bundle) break;
         memset(&r2, 0, sizeof r2);
         st = mvg_recon_euclidean_ba(*tu, eo, e, &r2, ws);

@@ -115,14 +115,8 @@ int mvg__ba_solver_ok(mvg_ba_solver s);
 
 /* The robust verdicts through the later stages (recon_inliers.c).
  * mvg__recon_filter: ti = the observations of t with inl[k] (buf: n_obs
- * mvg_obs; same views and tracks).  mvg__recon_readmit: an inlier stays
- * one while its view and point are estimated and the point is in front of
- * the camera; an outlier becomes one when it also reprojects within
- * *thr_px (unless fixed raised to 5 sigma of the current inliers'
- * residuals under e, written back); points left with fewer than two
- * inliers lose point_ok (cnt: n_tracks ints of scratch); *changed = the
- * number of changes; scratch mvg__recon_readmit_workspace(n_obs) bytes;
- * MVG_OK or MVG_ENOMEM (nothing changed).
+ * mvg_obs; same views and tracks).  mvg__recon_readmit_workspace: the
+ * scratch of mvg__recon_readmit_rounds beside its bundle's.
  * mvg__recon_inlier_out: res->obs_inlier, view_inliers (when given) and
  * n_outliers (observations of an estimated view and point that are not
  * inliers; inl NULL: all are).  mvg__recon_centre_line_ratio: second /
@@ -137,22 +131,26 @@ mvg_real mvg__recon_select(int n, mvg_real *a, int k);
  * front of the camera (or does not project to a finite point) under e */
 int mvg__recon_behind(const mvg_tracks *t, const mvg_euclidean *e);
 size_t mvg__recon_readmit_workspace(int n_obs);
-mvg_status mvg__recon_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *thr_px, int fixed,
-                              int *cnt, unsigned char *inl, int *changed, mvg_arena *ws);
 void mvg__recon_inlier_out(const mvg_tracks *t, const mvg_euclidean *e, const unsigned char *inl,
                            mvg_reconstruct_result *res);
 /* Both routes' re-admission after their final bundle: at most two rounds
- * of mvg__recon_readmit (the first always bundles when force), each
+ * of re-testing every observation against e (an inlier stays one while its
+ * view and point are estimated and the point is in front of the camera; an
+ * outlier comes back when it also reprojects within *thr, raised unless
+ * fixed to 5 sigma of the inliers' residuals under e and written back;
+ * points left with fewer than two inliers lose point_ok; icnt: n_tracks
+ * ints of scratch), the first always bundling when force, each
  * followed, when it changed something and run_bundle, by the bundle eo on
  * the new inliers (ti from iobs; *tu then points at it; *er its report; a
  * bundle that fails other than MVG_ENOMEM ends the rounds with the model
- * before it).  *n_readmitted: inliers gained.  MVG_OK or MVG_ENOMEM. */
+ * before it).  *n_readmitted: inliers gained; *n_rounds: re-filterings of
+ * ti.  MVG_OK or MVG_ENOMEM. */
 mvg_status mvg__recon_readmit_rounds(const mvg_tracks *t, mvg_euclidean *e,
                                      const mvg_recon_ebundle_options *eo, int run_bundle,
                                      int fixed, int force, mvg_real *thr, int *icnt,
                                      unsigned char *inl, mvg_obs *iobs, mvg_tracks *ti,
                                      const mvg_tracks **tu, mvg_recon_ebundle_report *er,
-                                     int *n_readmitted, mvg_arena *ws);
+                                     int *n_readmitted, int *n_rounds, mvg_arena *ws);
 size_t mvg__recon_centre_line_workspace(void);
 mvg_real mvg__recon_centre_line_ratio(const mvg_euclidean *e, mvg_arena *ws);
 

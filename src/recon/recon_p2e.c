@@ -4,7 +4,7 @@
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/qr.h"
-#include "../geom/refine_internal.h"
+#include "mvg/refine.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
 
@@ -15,7 +15,7 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
     o->max_iter = 200;
 }
 
-/* Eq. (5) by the small dense LM of the geom layer (mvg__lm_small: normal
+/* Eq. (5) by the small dense LM of the geom layer (mvg_refine_lm_small: normal
  * equations J^T J + mu diag(J^T J), Jacobi-scaled Cholesky; Hartley §4.2).
  * Its eval gets the cost and, on request, J^T J and J^T r from a
  * forward-difference Jacobian (Hartley §4.3: delta_k = max(1e-4 |x_k|,
@@ -25,7 +25,7 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
  * parameter alike.
  *
  * Why the normal equations are adequate here.  They square cond(J), but
- * the Cholesky of the column-scaled J^T J (what mvg__lm_small factors) is
+ * the Cholesky of the column-scaled J^T J (what mvg_refine_lm_small factors) is
  * governed by the condition of the column-equilibrated J (van der Sluis),
  * not of J.  Measured at the solution (tools/p2e_cond.c, `make
  * bench-p2e-cond`, docs/bench/p2esmall.md): Table 1 scenes cond(J)
@@ -112,7 +112,7 @@ static int p2e_func(const p2e_ctx *c, const mvg_real *x, mvg_real *f)
     return p2e_resid(c->pr, q, f, c->ws);
 }
 
-/* mvg__lm_eval in the scaled variables y (x = sc y): cost = sum f^2;
+/* mvg_refine_lm_eval in the scaled variables y (x = sc y): cost = sum f^2;
  * 1 if a camera is singular there (the trial step is rejected).  The
  * Jacobian is differenced in x with mvg_lm's step rule; a forward point
  * where a camera is singular is retried backwards. */
@@ -158,7 +158,7 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
 /* arena reals of mvg_recon_p2e besides mvg_rq's scratch: f, fp, J, the LM's */
 static size_t p2e_reals(int nres)
 {
-    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG__LM_SCRATCH(8));
+    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG_REFINE_LM_SCRATCH(8));
 }
 
 /* The allocation plan of mvg_recon_p2e (and of its size query) for nres
@@ -248,7 +248,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     lo.max_iter = o->max_iter;
     lo.ftol = MVG_R(100.0) * MVG_EPS;
     lo.xtol = MVG_EPS;
-    st = mvg__lm_small(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
+    st = mvg_refine_lm_small(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK) return MVG_ESINGULAR;   /* singular at the start */
     for (k = 0; k < c.n_free; k++) x[k] *= c.sc[k];

@@ -667,21 +667,17 @@ static mvg_status pl_finals(pl_state *s)
 static mvg_status pl_readmit(pl_state *s)
 {
     mvg_recon_ebundle_options eo;
-    mvg_recon_ebundle_report er = s->r.ebundle;
-    const mvg_tracks *tu0 = s->tu;
     mvg_status st;
+    int rounds;
     if (!s->inl) return MVG_OK;
     eo = s->o->ebundle;
     eo.flags = s->o->flags;
     st = mvg__recon_readmit_rounds(s->t, &s->eb, &eo, s->o->run_bundle,
                                    s->o->proj.inlier_threshold > 0, 0, &s->r.threshold_px, s->icnt,
-                                   s->inl, s->iobs, &s->ti, &s->tu, &er, &s->r.n_readmitted, s->ws);
-    if (st != MVG_OK) return st;
-    if (s->tu != tu0 || memcmp(&er, &s->r.ebundle, sizeof er) != 0) {
-        s->r.ebundle = er;
-        s->r.rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
-    }
-    return MVG_OK;
+                                   s->inl, s->iobs, &s->ti, &s->tu, &s->r.ebundle,
+                                   &s->r.n_readmitted, &rounds, s->ws);
+    if (st == MVG_OK && rounds > 0) s->r.rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    return st;
 }
 
 /* the result's frame and the warnings from the data: the §8 system at the

@@ -2,9 +2,6 @@
  * data (Hartley §6, §10 step 1): initial pair from F, resection, homogeneous
  * triangulation, projective bundle adjustment with (I | 0) held fixed. */
 #include <string.h>
-#ifdef MVG_DEBUG_BUNDLES
-#include <stdio.h>
-#endif
 #include "mvg/recon.h"
 #include "mvg/ba.h"
 #include "mvg/fundamental.h"
@@ -233,9 +230,6 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
         bo.loss_scale = c->thr * (MVG_R(2.385) / MVG__RECON_THR_MULT);
     }
     st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
-#ifdef MVG_DEBUG_BUNDLES
-    fprintf(stderr, "bundle loss %d max %d: %d iterations %s\n", (int)bo.loss, max_iter, r.iterations, mvg_status_name(st));
-#endif
     if (rep) *rep = r;
     if (st == MVG_ENOCONV) st = MVG_OK;
     /* unit scale for cameras (but the reference) and points */
