@@ -7,7 +7,7 @@ WASM_OUT := wasm/build
 WASM_LIB_SRC := $(foreach l,core linalg opt geom recon,$(sort $(wildcard src/$(l)/*.c))) src/io/tracks.c
 WASM_EXPORTS := _mvg_wasm_reconstruct,_mvg_wasm_synth,_mvg_wasm_parse,_mvg_wasm_error,_mvg_wasm_status_name,_mvg_wasm_warning_text,_mvg_wasm_free,_mvg_wasm_malloc,_mvg_wasm_heap_used,_malloc,_free
 WASM_FLAGS := -std=c99 -ffp-contract=off -O3 -Wall -Wextra -Werror -Iinclude \
-   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker,node \
+   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker \
    -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sFILESYSTEM=1 \
    -sEXPORTED_FUNCTIONS=$(WASM_EXPORTS) \
    -sEXPORTED_RUNTIME_METHODS=FS,UTF8ToString,stringToUTF8,lengthBytesUTF8
@@ -34,9 +34,23 @@ wasm-bench: wasm $(WASM_NATIVE)
 
 ci-extra:: wasm wasm-check
 
-# the demo serves its own copy of the API and module (wasm/demo/lib, ignored)
+# the demo serves its own copy of the package (wasm/demo/lib, ignored)
+WASM_PKG_JS := wasm/mvg.js wasm/worker.js
 wasm: wasm/demo/lib/build/mvg_core.mjs
-wasm/demo/lib/build/mvg_core.mjs: $(WASM_OUT)/mvg_core.mjs wasm/mvg.js
+wasm/demo/lib/build/mvg_core.mjs: $(WASM_OUT)/mvg_core.mjs $(WASM_PKG_JS)
 	@mkdir -p wasm/demo/lib/build
-	cp wasm/mvg.js wasm/demo/lib/mvg.js
+	cp $(WASM_PKG_JS) wasm/demo/lib/
 	cp $(WASM_OUT)/mvg_core.mjs $(WASM_OUT)/mvg_core.wasm wasm/demo/lib/build/
+
+# The npm package (issue 20): `npm pack` in wasm/, the tarball installed
+# into a scratch app (build/wasm-pkg/app, offline: no dependency to fetch)
+# and bundled there by esbuild for the browser (esbuild: wasm/'s
+# devDependency, from `npm ci`); wasm/test/package_test.mjs checks the
+# tarball's files, the bundle (no node: import, no require, nothing of
+# node's) and runs the package from the scratch app in node (both entries).
+.PHONY: wasm-package
+wasm-package: wasm
+	@if [ ! -x wasm/node_modules/.bin/esbuild ]; then echo "wasm-package: needs 'npm ci' in wasm/"; exit 1; fi
+	node wasm/test/package_test.mjs
+
+ci-extra:: wasm-package

@@ -1,16 +1,22 @@
-// wasm/mvg.js - ES-module API of mvg in the browser (and node).
+// wasm/mvg.js - the mvg-wasm package's environment-neutral entry (the
+// browser's; node's is node.js, which adds the file loading and
+// worker_threads).  No node: import is reachable from here and nothing is
+// written to globalThis.  Types: mvg.d.ts.
 //
-//   import { MVG } from './mvg.js';
-//   const mvg = await MVG.load();                 // loads build/mvg_core.{mjs,wasm}
+//   import { MVG, createWorker, resultToJSON } from 'mvg-wasm';
+//   const mvg = await MVG.load();                 // build/mvg_core.wasm beside the glue
 //   const scene = mvg.synth({ preset: 2, sigma: 1, seed: 1 });
-//   const r = mvg.reconstruct(scene.tracks, { zeroSkew: false });
-//   // r.K (Float64Array 9, row-major), r.Kstd {ku, s, pu, kv, pv}, r.cameras
-//   // [{ok, R, t, C, rms, inliers}], r.points {ok: Uint8Array, X: Float64Array
-//   // 3m, inliers: Int32Array m}, r.rms, r.report {...}, r.warnings [string],
-//   // the robust verdicts r.inliers (Uint8Array, 1 per inlier observation),
-//   // r.outliers [[view, track]], r.nOutliers, r.noisePx, r.thresholdPx,
-//   // r.viewInliers (Int32Array)
-//   const bad = injectMismatches(scene.tracks, 0.1, 7);  // test data
+//   const r = mvg.reconstruct(scene.tracks, { zeroSkew: false });   // blocks
+//   // r.K (Float64Array 9, row-major), r.Kstd {ku, s, pu, kv, pv} (null
+//   // when the bundle gave none), r.cameras [{ok, R, t, C, rms, inliers}],
+//   // r.points {ok: Uint8Array, X: Float64Array 3m, inliers: Int32Array m},
+//   // r.rms, r.report {...}, r.warnings [string], the robust verdicts
+//   // r.inliers (Uint8Array, 1 per inlier observation), r.outliers
+//   // [[view, track]], r.nOutliers, r.noisePx, r.thresholdPx, r.viewInliers
+//   const w = createWorker();                     // the same calls, async, in a Worker
+//   const r2 = await w.reconstruct(scene.tracks, { onProgress: (s, name) => ... });
+//   w.addEventListener('progress', (e) => e.detail.stage);
+//   const json = resultToJSON(r2);                // docs/model.schema.json, as `mvg reconstruct`
 //   const t = mvg.parseTracks(text, 'mvg');      // or 'oxford' with files
 //
 // Tracks are {nViews, nTracks, obs: Float64Array of (view, track, x, y)
@@ -18,11 +24,18 @@
 // mvg status name, e.g. "MVG_EPARSE"), .code (its number) and a message.
 // No pointer ever escapes: every call frees what it allocated.
 
+import createMvgModule from './build/mvg_core.mjs';
+
 const STAGES = ['input checks', 'projective reconstruction', 'cheiral LP',
   'K from the plane at infinity', 'plane search', 'projective to Euclidean LM',
   'Euclidean bundle'];
 const KAN_STAGES = ['input checks', 'projective reconstruction (factorization)',
   'dual absolute quadric', 'Euclidean bundle'];
+
+/** The mvg status codes (include/mvg/core.h), name -> number. */
+export const STATUS = Object.freeze({ MVG_OK: 0, MVG_EINVAL: 1, MVG_ENOMEM: 2, MVG_ESINGULAR: 3,
+  MVG_ENOTPD: 4, MVG_EDEGENERATE: 5, MVG_ENOCONV: 6, MVG_EINFEASIBLE: 7, MVG_EUNBOUNDED: 8,
+  MVG_ECALLBACK: 9, MVG_ENONFINITE: 10, MVG_EIO: 11, MVG_EPARSE: 12, MVG_EUNSUPPORTED: 13 });
 
 export class MvgError extends Error {
   constructor(status, code, message) {
@@ -30,34 +43,31 @@ export class MvgError extends Error {
     this.name = 'MvgError';
     this.status = status;
     this.code = code;
+    this.detail = message;   // the message without the status prefix
   }
 }
 
-const H = 48; // header doubles of the reconstruct block (wasm/mvg_wasm.c)
+const H = 49; // header doubles of the reconstruct block (wasm/mvg_wasm.c)
 
 export class MVG {
   constructor(mod) { this.m = mod; this.onProgress = null; }
 
-  /** Load the module.  opts.moduleUrl overrides the glue location. */
+  /** Load the module (one instance per call; calls on it are synchronous).
+   *  opts.wasmBinary: the module's bytes (ArrayBuffer or typed array), or
+   *  opts.wasmUrl: where to fetch them (default: mvg_core.wasm beside the
+   *  glue build/mvg_core.mjs, i.e. new URL('mvg_core.wasm', its
+   *  import.meta.url) - after bundling, beside the bundle).  In node, import
+   *  the package's node entry (node.js), which reads the file itself.
+   *  opts.moduleArgs: passed to the Emscripten factory as they are. */
   static async load(opts = {}) {
-    const url = opts.moduleUrl || new URL('./build/mvg_core.mjs', import.meta.url).href;
-    if (typeof process === 'object' && process.versions && process.versions.node) {
-      // Emscripten 3.1.6's ES-module glue still uses require/__dirname in node.
-      const { createRequire } = await import('node:module');
-      const { fileURLToPath } = await import('node:url');
-      const path = await import('node:path');
-      if (typeof globalThis.require === 'undefined') globalThis.require = createRequire(url);
-      if (typeof globalThis.__dirname === 'undefined') globalThis.__dirname = path.dirname(fileURLToPath(url));
-    }
     const args = Object.assign({}, opts.moduleArgs || {});
-    if (typeof process === 'object' && process.versions && process.versions.node && !args.wasmBinary) {
-      const fs = await import('node:fs');
-      const { fileURLToPath } = await import('node:url');
-      args.wasmBinary = fs.readFileSync(fileURLToPath(new URL('./mvg_core.wasm', url)));
+    if (opts.wasmBinary) args.wasmBinary = opts.wasmBinary;
+    if (opts.wasmUrl && !args.wasmBinary && !args.locateFile) {
+      const u = String(opts.wasmUrl);
+      args.locateFile = (p, dir) => (p.endsWith('.wasm') ? u : dir + p);
     }
-    const create = (await import(url)).default;
-    const mod = await create(args);
-    return new MVG(mod);
+    const mod = await createMvgModule(args);
+    return new this(mod);
   }
 
   static stageName(i, method) {
@@ -103,19 +113,25 @@ export class MVG {
    *  files' texts, view order). */
   parseTracks(text, format = 'mvg', opts = {}) {
     const m = this.m, FS = m.FS;
+    if (format !== 'mvg' && format !== 'oxford')
+      throw new MvgError('MVG_EINVAL', STATUS.MVG_EINVAL, `format '${format}': expected 'mvg' or 'oxford'`);
+    if (typeof text !== 'string') throw new MvgError('MVG_EINVAL', STATUS.MVG_EINVAL, 'text: expected a string');
     const dir = '/mvgparse';
     try { FS.mkdir(dir); } catch (e) { /* exists */ }
-    const name = opts.name || (format === 'oxford' ? 'tracks' : 'tracks.tracks');
+    // the user's file name in messages; a safe one inside MEMFS
+    const name = String(opts.name || (format === 'oxford' ? 'tracks.nview-corners' : 'tracks.tracks')).replace(/^.*[\\/]/, '');
     const written = [];
     const put = (p, s) => { FS.writeFile(p, s); written.push(p); };
-    let path;
+    let path, shown, inner;
     if (format === 'oxford') {
-      const base = name.replace(/\.nview-corners$/, '');
-      path = `${dir}/${base}.nview-corners`;
+      shown = name.replace(/\.nview-corners$/, '');
+      inner = `${dir}/${shown.replace(/[^A-Za-z0-9._-]/g, '_') || 'tracks'}`;
+      path = `${inner}.nview-corners`;
       put(path, text);
-      (opts.corners || []).forEach((c, i) => put(`${dir}/${base}.${String(i).padStart(3, '0')}.corners`, c));
+      (opts.corners || []).forEach((c, i) => put(`${inner}.${String(i).padStart(3, '0')}.corners`, String(c)));
     } else {
-      path = `${dir}/${name}`;
+      shown = name;
+      inner = path = `${dir}/${name.replace(/[^A-Za-z0-9._-]/g, '_') || 'tracks'}`;
       put(path, text);
     }
     const len = m.lengthBytesUTF8(path) + 1;
@@ -127,7 +143,10 @@ export class MVG {
       const b = this._block(ptr);
       const hp = m.HEAPF64;
       const st = hp[b];
-      if (st !== 0) throw this._err(st, 'parse error');
+      if (st !== 0) {
+        const e = this._err(st, 'parse error');
+        throw new MvgError(e.status, e.code, e.detail.split(inner).join(shown));
+      }
       const nObs = hp[b + 3];
       return { nViews: hp[b + 1], nTracks: hp[b + 2], obs: hp.slice(b + 4, b + 4 + 4 * nObs) };
     } finally {
@@ -154,18 +173,21 @@ export class MVG {
    *  or report.verdicts false: a route that trusts every observation). */
   reconstruct(tracks, opts = {}) {
     const m = this.m;
+    if (!tracks || !tracks.obs || typeof tracks.obs.length !== 'number')
+      throw new MvgError('MVG_EINVAL', 1, 'tracks: expected {nViews, nTracks, obs}');
     const nObs = tracks.obs.length / 4;
     if (!Number.isInteger(nObs)) throw new MvgError('MVG_EINVAL', 1, 'obs length is not a multiple of 4');
     const method = opts.method === undefined ? 'hartley' : opts.method;
     if (method !== 'hartley' && method !== 'factorization')
       throw new MvgError('MVG_EINVAL', 1, `method '${method}': expected 'hartley' or 'factorization'`);
-    const q = m._mvg_wasm_malloc(8 * tracks.obs.length);
-    m.HEAPF64.set(tracks.obs, q >> 3);
-    const cb = opts.onProgress || this.onProgress;
-    m.onProgress = cb ? (s) => !!cb(s, MVG.stageName(s, method)) : null;
     const thr = opts.inlierThreshold === undefined ? 0 : +opts.inlierThreshold;
     if (!(thr >= 0 && thr <= 1e30))
       throw new MvgError('MVG_EINVAL', 1, `inlierThreshold ${opts.inlierThreshold}: expected a distance in pixels >= 0 (0: automatic)`);
+    const q = m._mvg_wasm_malloc(8 * tracks.obs.length);
+    if (!q) throw new MvgError('MVG_ENOMEM', 2, 'out of memory');
+    m.HEAPF64.set(tracks.obs, q >> 3);
+    const cb = opts.onProgress || this.onProgress;
+    m.onProgress = cb ? (s) => !!cb(s, MVG.stageName(s, method)) : null;
     const robust = opts.robust !== false;
     const flags = (opts.zeroSkew ? 1 : 0) | (opts.squarePixels ? 2 : 0) | (method === 'factorization' ? 4 : 0);
     let ptr = 0;
@@ -194,7 +216,7 @@ export class MVG {
         rmsStage5: hp[b + 32], rmsStage6: hp[b + 33], bundleIterations: hp[b + 34],
         bundleStatus: this._statusName(hp[b + 35]), kinfNullRatio: hp[b + 36],
         kWeakBits: hp[b + 37], finalCandidates: hp[b + 38], method,
-        readmitted: hp[b + 46], verdicts: hp[b + 47] !== 0,
+        readmitted: hp[b + 46], verdicts: hp[b + 47] !== 0, covarianceOk: hp[b + 48] !== 0,
       };
       if (method === 'factorization') {
         report.daqPoor = hp[b + 40] !== 0;          // the DAQ start was poor (or failed)
@@ -227,7 +249,7 @@ export class MVG {
       }
       const tested = report.verdicts && robust;
       return {
-        K, Kstd: { ku: sd[0], s: sd[1], pu: sd[2], kv: sd[3], pv: sd[4] },
+        K, Kstd: report.covarianceOk ? { ku: sd[0], s: sd[1], pu: sd[2], kv: sd[3], pv: sd[4] } : null,
         cameras, points: { ok: Uint8Array.from(pok), X, inliers: pin },
         rms: hp[b + 3], refView: hp[b + 4], report, warnings,
         inliers, outliers, nOutliers: outliers.length, viewInliers,
@@ -237,16 +259,69 @@ export class MVG {
   }
 }
 
-/** The result as JSON text (plain arrays). */
-export function resultToJSON(r) {
-  return JSON.stringify({
-    K: Array.from(r.K), Kstd: r.Kstd, rms: r.rms, refView: r.refView,
-    cameras: r.cameras.map((c) => ({ ok: c.ok, rms: c.rms, R: Array.from(c.R), t: Array.from(c.t), C: Array.from(c.C), inliers: c.inliers })),
-    points: Array.from({ length: r.points.ok.length }, (_, j) => (r.points.ok[j]
-      ? [r.points.X[3 * j], r.points.X[3 * j + 1], r.points.X[3 * j + 2]] : null)),
-    nOutliers: r.nOutliers, noisePx: r.noisePx, thresholdPx: r.thresholdPx, outliers: r.outliers,
-    report: r.report, warnings: r.warnings,
-  }, null, 1);
+const rows3 = (a) => [[a[0], a[1], a[2]], [a[3], a[4], a[5]], [a[6], a[7], a[8]]];
+const numOrNull = (x) => (typeof x === 'number' && Number.isFinite(x) ? x : null);
+
+/** The model (docs/model.schema.json: the document `mvg reconstruct`
+ *  writes to model.json) of a result of reconstruct(), or of the MvgError
+ *  it threw (then status and message say why, K is null entries, views and
+ *  points are empty, as the CLI writes).  opts.viewNames: the views' names
+ *  (default view000, view001, ...).  Beside the CLI's fields it has
+ *  "report" (the result's report object, camelCase) and "ref_view". */
+export function resultToModel(r, opts = {}) {
+  const names = opts.viewNames || [];
+  const vname = (i) => (names[i] !== undefined ? String(names[i]) : `view${String(i).padStart(3, '0')}`);
+  if (r instanceof Error) {
+    const rep = r.report;
+    const stage = rep ? `reconstruction failed at stage ${rep.stage} (${rep.stageName}): ` : '';
+    return {
+      format: 'mvg-model 1', status: r.status || 'MVG_EINVAL', message: stage + String(r.detail !== undefined ? r.detail : r.message).replace(/^reconstruction failed at stage \d+: /, ''),
+      K: rows3(new Array(9).fill(null)), K_std: null, rms_px: null, warnings: Array.from(r.warnings || []),
+      views: [], points: [], ...(rep ? { report: rep } : {}),
+    };
+  }
+  const nv = r.cameras.length, np = r.points.ok.length;
+  let nvok = 0, npok = 0;
+  for (const c of r.cameras) nvok += c.ok ? 1 : 0;
+  for (let j = 0; j < np; j++) npok += r.points.ok[j] ? 1 : 0;
+  const route = r.report.method === 'factorization' ? 'factorization route' : 'Hartley route';
+  const sd = r.Kstd;
+  const points = [];
+  for (let j = 0; j < np; j++) {
+    if (!r.points.ok[j]) continue;
+    points.push({ X: [r.points.X[3 * j], r.points.X[3 * j + 1], r.points.X[3 * j + 2]].map(numOrNull), track: j, inliers: r.points.inliers[j] });
+  }
+  return {
+    format: 'mvg-model 1', status: r.report.status,
+    message: `reconstructed ${nvok} of ${nv} views and ${npok} of ${np} tracks (${route})`,
+    K: rows3(Array.from(r.K, numOrNull)),
+    K_std: sd ? { k_u: numOrNull(sd.ku), k_v: numOrNull(sd.kv), skew: numOrNull(sd.s), p_u: numOrNull(sd.pu), p_v: numOrNull(sd.pv) } : null,
+    rms_px: numOrNull(r.rms), warnings: Array.from(r.warnings),
+    noise_px: numOrNull(r.noisePx), threshold_px: numOrNull(r.thresholdPx), n_outliers: r.nOutliers,
+    views: r.cameras.map((c, i) => ({ name: vname(i), R: rows3(Array.from(c.R, numOrNull)), t: Array.from(c.t, numOrNull),
+      rms_px: c.ok ? numOrNull(c.rms) : null, ok: !!c.ok, inliers: c.inliers })),
+    points,
+    outliers: r.outliers.map(([v, j]) => [v, j]),
+    ref_view: r.refView, report: r.report,
+  };
+}
+
+/** resultToModel(r, opts) as JSON text, laid out as the CLI's model.json
+ *  (one view, point or ten outlier pairs a line). */
+export function resultToJSON(r, opts = {}) {
+  const mo = resultToModel(r, opts);
+  const J = (v) => JSON.stringify(v);
+  const lines = Object.keys(mo).map((k) => {
+    const v = mo[k];
+    if ((k === 'views' || k === 'points') && v.length) return `  ${J(k)}: [\n    ${v.map(J).join(',\n    ')}\n  ]`;
+    if (k === 'outliers' && v.length > 10) {
+      const rows = [];
+      for (let i = 0; i < v.length; i += 10) rows.push(v.slice(i, i + 10).map(J).join(', '));
+      return `  ${J(k)}: [${rows.join(',\n    ')}]`;
+    }
+    return `  ${J(k)}: ${J(v)}`;
+  });
+  return `{\n${lines.join(',\n')}\n}\n`;
 }
 
 /** The estimated points (those with two inlier observations or more) and
@@ -293,4 +368,140 @@ export function injectMismatches(tracks, fraction, seed = 1) {
     bad[k] = 1; n++;
   }
   return { tracks: { nViews: tracks.nViews, nTracks: tracks.nTracks, obs }, bad, n };
+}
+
+// ---------------------------------------------------------------- Worker
+//
+// createWorker() runs the same calls in a Worker (a Web Worker here; a
+// worker_threads Worker from the node entry) and returns promises.  The
+// protocol (internal): {id, cmd, args} in; {id, type: 'progress', stage,
+// name} | {id, type: 'result', value} | {id, type: 'error', error} out.
+
+/** The worker's side: answers the messages of an MvgWorker.  listen(fn)
+ *  registers fn(message); post(message) answers; load() gives the MVG. */
+export function serveWorker(listen, post, load) {
+  let ready = null;
+  listen(async (msg) => {
+    const { id, cmd, args } = msg || {};
+    try {
+      if (!ready) ready = load();
+      const mvg = await ready;
+      let value;
+      if (cmd === 'synth') value = mvg.synth(args[0] || {});
+      else if (cmd === 'parseTracks') value = mvg.parseTracks(args[0], args[1], args[2] || {});
+      else if (cmd === 'reconstruct') {
+        const opts = Object.assign({}, args[1] || {});
+        opts.onProgress = (stage, name) => { post({ id, type: 'progress', stage, name }); return false; };
+        value = mvg.reconstruct(args[0], opts);
+      } else if (cmd === 'ping') value = 'pong';
+      else throw new MvgError('MVG_EINVAL', STATUS.MVG_EINVAL, `unknown worker command '${cmd}'`);
+      post({ id, type: 'result', value });
+    } catch (e) {
+      post({ id, type: 'error', error: { status: e.status || 'Error', code: e.code === undefined ? -1 : e.code,
+        detail: e.detail !== undefined ? e.detail : String(e.message || e), report: e.report, warnings: e.warnings } });
+    }
+  });
+}
+
+function errorFrom(x) {
+  const e = new MvgError(x.status, x.code, x.detail);
+  if (x.report) e.report = x.report;
+  if (x.warnings) e.warnings = x.warnings;
+  return e;
+}
+
+/** Client of a worker running serveWorker.  spawn() gives {post(msg),
+ *  listen(onMessage, onError), terminate()}; it is called again after a
+ *  terminate or an abort (the next call starts a fresh worker). */
+export class MvgWorker extends EventTarget {
+  constructor(spawn) {
+    super();
+    this._spawn = spawn; this._w = null; this._next = 1; this._pending = new Map();
+  }
+
+  _worker() {
+    if (!this._w) {
+      const w = this._spawn();
+      this._w = w;
+      w.listen((m) => this._onMessage(m), (err) => { if (this._w === w) this._stop(err); });
+    }
+    return this._w;
+  }
+
+  _onMessage(m) {
+    const p = this._pending.get(m.id);
+    if (!p) return;
+    if (m.type === 'progress') {
+      if (p.onProgress) p.onProgress(m.stage, m.name);
+      this.dispatchEvent(new CustomEvent('progress', { detail: { id: m.id, cmd: p.cmd, stage: m.stage, name: m.name } }));
+      return;
+    }
+    this._pending.delete(m.id);
+    if (p.unlisten) p.unlisten();
+    if (m.type === 'result') p.resolve(m.value); else p.reject(errorFrom(m.error));
+  }
+
+  // end the worker; every call still running rejects with err
+  _stop(err) {
+    const w = this._w;
+    this._w = null;
+    if (w) w.terminate();
+    const all = Array.from(this._pending.values());
+    this._pending.clear();
+    for (const p of all) { if (p.unlisten) p.unlisten(); p.reject(err); }
+  }
+
+  _call(cmd, args, opts = {}) {
+    return new Promise((resolve, reject) => {
+      const signal = opts.signal;
+      const stopped = () => new MvgError('MVG_ECALLBACK', STATUS.MVG_ECALLBACK, `${cmd} stopped: the worker was terminated`);
+      if (signal && signal.aborted) { reject(stopped()); return; }
+      const id = this._next++;
+      const p = { cmd, resolve, reject, onProgress: opts.onProgress, unlisten: null };
+      if (signal) {
+        const onAbort = () => { if (this._pending.has(id)) this._stop(stopped()); };
+        signal.addEventListener('abort', onAbort);
+        p.unlisten = () => signal.removeEventListener('abort', onAbort);
+      }
+      this._pending.set(id, p);
+      this._worker().post({ id, cmd, args });
+    });
+  }
+
+  /** As MVG.synth, in the worker. */
+  synth(opts = {}) { return this._call('synth', [opts]); }
+  /** As MVG.parseTracks, in the worker. */
+  parseTracks(text, format = 'mvg', opts = {}) { return this._call('parseTracks', [text, format, opts]); }
+  /** As MVG.reconstruct, in the worker: resolves to the same result, or
+   *  rejects with the MvgError (with .report and .warnings).  Progress:
+   *  opts.onProgress(stage, name) (its return value is ignored) and a
+   *  'progress' event (detail {id, cmd, stage, name}) per stage.
+   *  opts.signal (AbortSignal): aborting terminates the worker - every call
+   *  in flight rejects with MVG_ECALLBACK - and the next call starts a new one. */
+  reconstruct(tracks, opts = {}) {
+    const { onProgress, signal, ...rest } = opts;
+    return this._call('reconstruct', [tracks, rest], { onProgress, signal });
+  }
+  /** End the worker (calls in flight reject with MVG_ECALLBACK). */
+  terminate() {
+    this._stop(new MvgError('MVG_ECALLBACK', STATUS.MVG_ECALLBACK, 'the worker was terminated'));
+  }
+}
+
+/** A Web Worker running the package's worker.js (module worker).
+ *  opts.workerUrl: where worker.js is served (default: beside this file;
+ *  a bundler that does not copy it needs this). */
+export function createWorker(opts = {}) {
+  const url = opts.workerUrl || new URL('./worker.js', import.meta.url);
+  return new MvgWorker(() => {
+    const w = new Worker(url, { type: 'module' });
+    return {
+      post: (m) => w.postMessage(m),
+      listen: (onMessage, onError) => {
+        w.onmessage = (e) => onMessage(e.data);
+        w.onerror = (e) => { e.preventDefault(); onError(new MvgError('MVG_EIO', STATUS.MVG_EIO, `worker failed: ${e.message || 'cannot load it'}`)); };
+      },
+      terminate: () => w.terminate(),
+    };
+  });
 }

@@ -76,14 +76,15 @@ enum {
     R_LP_ROWS, R_LP_CHOSEN, R_LP_CONFLICTS, R_SEARCH_TRIED, R_SEARCH_PD, R_P2E_COST,
     R_RMS5, R_RMS6, R_EB_IT, R_EB_STATUS, R_NULL_RATIO, R_KWEAK, R_NFINAL, R_WS,
     R_KAN_DAQ_POOR, R_KAN_SEARCHED, R_KAN_SEQ,
-    R_NOUT, R_NOISE, R_THR, R_READMIT, R_VERDICTS,
-    R_HEADER = 48
+    R_NOUT, R_NOISE, R_THR, R_READMIT, R_VERDICTS, R_COV_OK,
+    R_HEADER = 49
 };
 
 /* Reconstruct.  Returns the block (NULL when out of memory): header, then
  * view_ok[n], view_rms[n], R[9n], t[3n], C[3n], point_ok[m], X[3m],
  * view_inliers[n], obs_inlier[n_obs].  R_VERDICTS 0: the route gave no
- * robust verdicts (every observation of an estimated view and point used). */
+ * robust verdicts (every observation of an estimated view and point used).
+ * R_COV_OK 0: no K standard deviations (no bundle, or a singular system). */
 EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, int n_tracks,
                                                   int n_obs, int flags, int run_bundle,
                                                   int seed, int want_progress, int robust,
@@ -220,6 +221,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     out[R_NULL_RATIO] = (double)rep.kinf_null_ratio;
     out[R_KWEAK] = (double)rep.k_weak;
     out[R_NFINAL] = rep.n_final_tried;
+    out[R_COV_OK] = rep.ebundle.cov_ok;   /* the K standard deviations exist */
     if (kan) {   /* Kanatani's report, in the slots that have a counterpart */
         out[R_PROJ_RMS1] = (double)kr.rms_proj;
         int seq = ko.projective == MVG_KAN_PROJ_SEQUENTIAL || kr.outliers_as_missing;
@@ -231,6 +233,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         out[R_KAN_SEARCHED] = kr.searched;
         out[R_KAN_SEQ] = seq;
         out[R_READMIT] = kr.n_readmitted;
+        out[R_COV_OK] = kr.ebundle.cov_ok;
     }
     free(buf); free(t.obs); free(vok); free(pok); free(R); free(tt); free(C); free(vr); free(X);
     free(inl); free(vin);

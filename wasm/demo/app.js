@@ -1,68 +1,126 @@
-// The demo page: UI, Web Worker driving, canvas orbit view, RMS bars.
+// The demo page: UI, the package's Worker API (createWorker), canvas orbit
+// view, RMS bars, observations.
+import { createWorker, injectMismatches, resultToJSON, resultToPLY } from './lib/mvg.js';
+
 const $ = (id) => document.getElementById(id);
-const worker = new Worker('worker.js', { type: 'module' });
+const mvg = createWorker();            // lib/worker.js: the reconstruction runs off the page's thread
 let result = null, truth = null, files = { json: '', ply: '' };
 let yaw = 0.6, pitch = 0.3, zoom = 1, drawn = 0;
 // the observations, the result's inlier flags, the injected mismatches
 let obs = null, inl = null, bad = null, sel = 0, obsDrawn = { inliers: 0, outliers: 0, view: -1 };
-window.mvgDemo = { state: () => ({ result, truth, drawn, obsDrawn, error: $('error').textContent,
-  stage: $('stage').textContent, outliers: $('outl').textContent }), selectView: (v) => { sel = v; drawObs(); } };
+let running = null;                    // AbortController of the run in flight
+const plain = (v) => JSON.parse(JSON.stringify(v, (k, x) => (ArrayBuffer.isView(x) ? Array.from(x) : x)));
+window.mvgDemo = { state: () => ({ result: result && plain(result), truth, drawn, obsDrawn, error: $('error').textContent,
+  stage: $('stage').textContent, outliers: $('outl').textContent, hint: $('hint').style.display !== 'none',
+  warnings: Array.from(document.querySelectorAll('#warnings li'), (li) => li.textContent),
+  ktable: $('ktable').rows.length, json: files.json }), selectView: (v) => { sel = v; drawObs(); } };
 
 $('preset').onchange = () => {
   const t1 = $('preset').value === '1';
   $('views').value = t1 ? 3 : 15; $('points').value = 50;
 };
-function start(msg) {
-  $('error').textContent = ''; $('warnings').textContent = ''; $('stage').textContent = 'starting';
-  $('outl').textContent = '';
-  $('prog').max = $('method').value === 'factorization' ? 3 : 6;
-  $('prog').value = 0; result = null;
-  worker.postMessage(Object.assign({ method: $('method').value, zeroSkew: $('zeroSkew').checked,
-    squarePixels: $('squarePixels').checked, robust: $('robust').checked,
-    inlierThreshold: Math.max(0, +$('thr').value || 0) }, msg));
+
+// Forget the shown result: tables, lists, canvases, downloads.
+function clearResult() {
+  result = null; obs = inl = bad = null; files = { json: '', ply: '' };
+  $('ktable').innerHTML = ''; $('rms').textContent = ''; $('outl').textContent = '';
+  $('warnings').replaceChildren(); $('dljson').disabled = $('dlply').disabled = true;
+  draw(); showBars(); drawObs();
 }
-$('run').onclick = () => start({ cmd: 'synth', options: {
-  preset: +$('preset').value, views: +$('views').value, points: +$('points').value,
-  sigma: +$('sigma').value, seed: +$('seed').value, mismatches: +$('mism').value } });
+
+function showWarnings(list) {
+  $('warnings').replaceChildren(...list.map((w) => { const li = document.createElement('li'); li.textContent = w; return li; }));
+}
+
+// One run: tracks from getTracks() (in the worker), then the reconstruction.
+async function run(getTracks) {
+  if (running) running.abort();        // a new run stops the one in flight (its worker is replaced)
+  const ctl = new AbortController();
+  running = ctl;
+  $('hint').style.display = 'none';
+  $('error').textContent = ''; $('stage').textContent = 'starting';
+  clearResult();
+  const method = $('method').value;
+  $('prog').max = method === 'factorization' ? 3 : 6;
+  $('prog').value = 0;
+  try {
+    const tracks = await getTracks();
+    if (ctl.signal.aborted) return;
+    $('stage').textContent = `input: ${tracks.nViews} views, ${tracks.nTracks} tracks, ${tracks.obs.length / 4} observations`;
+    const t0 = performance.now();
+    const r = await mvg.reconstruct(tracks, {
+      method, zeroSkew: $('zeroSkew').checked, squarePixels: $('squarePixels').checked,
+      robust: $('robust').checked, inlierThreshold: Math.max(0, +$('thr').value || 0), signal: ctl.signal,
+      onProgress: (stage, name) => { $('prog').value = stage; $('stage').textContent = `stage ${stage}: ${name}`; },
+    });
+    if (ctl.signal.aborted) return;
+    const ms = performance.now() - t0;
+    result = r; obs = tracks.obs; inl = r.inliers;
+    files = { json: resultToJSON(r, { viewNames: tracks.viewNames }), ply: resultToPLY(r) };
+    // show the view with the most outliers first
+    const nout = outliersPerView();
+    sel = nout.reduce((b, c, i) => (c > nout[b] ? i : b), 0);
+    $('prog').value = $('prog').max; $('stage').textContent = `done in ${ms.toFixed(0)} ms`;
+    showK(); showOutliers(); showBars(); draw(); drawObs();
+    showWarnings(r.warnings.length ? r.warnings : ['no warnings']);
+    $('dljson').disabled = $('dlply').disabled = false;
+  } catch (e) {
+    if (ctl.signal.aborted) return;    // replaced by a newer run
+    clearResult();
+    $('stage').textContent = 'failed';
+    $('error').textContent = `Error ${e.message}`;
+    if (e.warnings && e.warnings.length) showWarnings(e.warnings);
+  } finally {
+    if (running === ctl) running = null;
+  }
+}
+
+function runSynth(opts) {
+  truth = null;
+  return run(async () => {
+    const s = await mvg.synth(opts);
+    truth = { K: Array.from(s.K) };
+    if (!(opts.mismatches > 0)) return s.tracks;
+    const j = injectMismatches(s.tracks, opts.mismatches / 100, opts.seed);   // a tracker's gross mismatches
+    truth.injected = j.n; bad = j.bad;
+    return j.tracks;
+  });
+}
+const synthOpts = () => ({ preset: +$('preset').value, views: +$('views').value, points: +$('points').value,
+  sigma: +$('sigma').value, seed: +$('seed').value, mismatches: +$('mism').value });
+$('run').onclick = () => runSynth(synthOpts());
+// the one-click sample: Table 2, 1 px noise, 10% mismatches
+$('sample').onclick = () => {
+  $('preset').value = '2'; $('views').value = 15; $('points').value = 50; $('sigma').value = 1; $('seed').value = 1;
+  $('mism').value = 10; $('method').value = 'hartley'; $('robust').checked = true;
+  runSynth(synthOpts());
+};
 
 async function loadFiles(list) {
   const arr = Array.from(list);
   const nv = arr.find((f) => f.name.endsWith('.nview-corners'));
+  truth = null;
   if (nv) {
     const base = nv.name.replace(/\.nview-corners$/, '');
     const cs = arr.filter((f) => f.name.startsWith(base + '.') && f.name.endsWith('.corners')).sort((a, b) => (a.name < b.name ? -1 : 1));
-    start({ cmd: 'parse', format: 'oxford', name: nv.name, text: await nv.text(), corners: await Promise.all(cs.map((f) => f.text())) });
+    const text = await nv.text(), corners = await Promise.all(cs.map((f) => f.text()));
+    const names = cs.map((f) => f.name.replace(/\.corners$/, ''));
+    run(async () => Object.assign(await mvg.parseTracks(text, 'oxford', { name: nv.name, corners }), { viewNames: names }));
   } else if (arr.length) {
-    truth = null;
-    start({ cmd: 'parse', format: 'mvg', name: arr[0].name.replace(/[^A-Za-z0-9._-]/g, '_'), text: await arr[0].text() });
+    const f = arr[0], text = await f.text();
+    run(() => mvg.parseTracks(text, 'mvg', { name: f.name }));
   }
 }
 $('file').onchange = (e) => loadFiles(e.target.files);
-$('drop').ondragover = (e) => e.preventDefault();
-$('drop').ondrop = (e) => { e.preventDefault(); loadFiles(e.dataTransfer.files); };
-
-worker.onmessage = (ev) => {
-  const m = ev.data;
-  if (m.type === 'progress') { $('prog').value = m.stage; $('stage').textContent = `stage ${m.stage}: ${m.name}`; }
-  else if (m.type === 'error') { $('stage').textContent = 'failed'; $('error').textContent = `Error ${m.message}`; }
-  else if (m.type === 'result') {
-    result = JSON.parse(m.json); truth = m.truth; files = { json: m.json, ply: m.ply };
-    obs = m.obs; inl = m.inliers; bad = m.bad;
-    // show the view with the most outliers first
-    const nout = outliersPerView();
-    sel = nout.reduce((b, c, i) => (c > nout[b] ? i : b), 0);
-    $('prog').value = $('prog').max; $('stage').textContent = `done in ${m.ms.toFixed(0)} ms`;
-    showK(); showOutliers(); showBars(); draw(); drawObs();
-    $('warnings').textContent = result.warnings.length ? 'warnings:\n' + result.warnings.join('\n') : 'no warnings';
-    $('dljson').disabled = $('dlply').disabled = false;
-  }
-};
+$('drop').ondragover = (e) => { e.preventDefault(); $('drop').classList.add('over'); };
+$('drop').ondragleave = () => $('drop').classList.remove('over');
+$('drop').ondrop = (e) => { e.preventDefault(); $('drop').classList.remove('over'); loadFiles(e.dataTransfer.files); };
 
 function showK() {
   const K = result.K, sd = result.Kstd;
-  const rows = [['k_u', 0, sd.ku], ['k_v', 4, sd.kv], ['skew', 1, sd.s], ['p_u', 2, sd.pu], ['p_v', 5, sd.pv]];
+  const rows = [['k_u', 0, sd && sd.ku], ['k_v', 4, sd && sd.kv], ['skew', 1, sd && sd.s], ['p_u', 2, sd && sd.pu], ['p_v', 5, sd && sd.pv]];
   $('ktable').innerHTML = '<tr><th></th><th>true</th><th>estimated</th><th>&plusmn;</th></tr>' + rows.map(([n, i, s]) =>
-    `<tr><td>${n}</td><td>${truth ? truth.K[i].toFixed(2) : '-'}</td><td id="k_${n}">${K[i].toFixed(2)}</td><td>${s.toFixed(2)}</td></tr>`).join('');
+    `<tr><td>${n}</td><td>${truth ? truth.K[i].toFixed(2) : '-'}</td><td id="k_${n}">${K[i].toFixed(2)}</td><td>${typeof s === 'number' ? s.toFixed(2) : '-'}</td></tr>`).join('');
   $('rms').textContent = `RMS reprojection error ${result.rms.toFixed(4)} px; ${result.report.viewsOk} views, ${result.report.pointsOk} points`;
 }
 
@@ -96,6 +154,7 @@ function fit(c) { const r = c.getBoundingClientRect(); c.width = r.width * devic
 function showBars() {
   const c = $('bars'); fit(c); const g = c.getContext('2d');
   g.clearRect(0, 0, c.width, c.height);
+  if (!result) return;
   const cams = result.cameras, n = cams.length;
   const mx = Math.max(1e-9, ...cams.map((q) => (q.ok ? q.rms : 0)));
   const w = c.width / n, dp = devicePixelRatio, nout = outliersPerView();
@@ -121,7 +180,7 @@ function drawObs() {
   g.fillStyle = '#fff'; g.fillRect(0, 0, c.width, c.height);
   obsDrawn = { inliers: 0, outliers: 0, view: sel };
   if (!result || !obs) return;
-  const cam = result.cameras[sel], ptsOk = result.points;
+  const cam = result.cameras[sel], ptsOk = result.points.ok;
   const ks = [];
   for (let k = 0; k < obs.length / 4; k++) if (obs[4 * k] === sel) ks.push(k);
   if (!ks.length) return;
@@ -132,7 +191,7 @@ function drawObs() {
   const P = (k) => [pad + (obs[4 * k + 2] - x0) * s, top + (obs[4 * k + 3] - y0) * s];
   const r = 2.5 * dp;
   for (const k of ks) {
-    const [u, v] = P(k), used = cam.ok && ptsOk[obs[4 * k + 1]] !== null;
+    const [u, v] = P(k), used = cam.ok && ptsOk[obs[4 * k + 1]] !== 0;
     if (inl[k]) {
       g.fillStyle = '#2a6'; g.fillRect(u - r / 2, v - r / 2, r, r); obsDrawn.inliers++;
       if (bad && bad[k]) { g.strokeStyle = '#d80'; g.beginPath(); g.arc(u, v, 2 * r, 0, 7); g.stroke(); }
@@ -157,7 +216,9 @@ function draw() {
   const c = $('view'); fit(c); const g = c.getContext('2d');
   g.fillStyle = '#111'; g.fillRect(0, 0, c.width, c.height);
   if (!result) return;
-  const pts = result.points.filter((p) => p);
+  const pts = [];
+  for (let j = 0; j < result.points.ok.length; j++)
+    if (result.points.ok[j]) pts.push([result.points.X[3 * j], result.points.X[3 * j + 1], result.points.X[3 * j + 2]]);
   const cams = result.cameras.filter((q) => q.ok);
   const all = pts.concat(cams.map((q) => Array.from(q.C)));
   const ctr = [0, 1, 2].map((k) => all.reduce((a, p) => a + p[k], 0) / all.length);
@@ -198,12 +259,12 @@ window.onmousemove = (e) => {
   yaw += (e.clientX - drag[0]) * 0.01; pitch += (e.clientY - drag[1]) * 0.01; drag = [e.clientX, e.clientY]; draw();
 };
 $('view').onwheel = (e) => { e.preventDefault(); zoom *= e.deltaY < 0 ? 1.1 : 1 / 1.1; draw(); };
-window.onresize = () => { if (result) { draw(); showBars(); drawObs(); } };
+window.onresize = () => { draw(); showBars(); drawObs(); };
 
 const download = (name, text, type) => {
   const a = document.createElement('a');
   a.href = URL.createObjectURL(new Blob([text], { type })); a.download = name; a.click();
 };
-$('dljson').onclick = () => download('mvg-result.json', files.json, 'application/json');
-$('dlply').onclick = () => download('mvg-points.ply', files.ply, 'text/plain');
+$('dljson').onclick = () => download('model.json', files.json, 'application/json');
+$('dlply').onclick = () => download('points.ply', files.ply, 'text/plain');
 draw();

@@ -3,7 +3,7 @@
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { MVG } from '../mvg.js';
+import { MVG } from '../node.js';
 
 const cli = process.argv[2] || 'build/double/tools/mvg';
 const reps = +(process.env.REPS || 5);

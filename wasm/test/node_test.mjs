@@ -4,7 +4,7 @@
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { MVG, MvgError, injectMismatches, resultToPLY } from '../mvg.js';
+import { MVG, MvgError, injectMismatches, resultToPLY } from '../node.js';
 
 const cli = process.argv[2] || 'build/double/tools/mvg';
 const work = 'build/wasm-test';

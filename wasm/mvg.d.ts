@@ -1,0 +1,235 @@
+// wasm/mvg.d.ts - types of the mvg-wasm package (both entries: mvg.js for
+// the browser, node.js for node; node's adds wasmPath and worker_threads).
+//
+// Arrays: R is row-major 3x3 (x ~ K (R X + t)), K row-major 3x3; obs is
+// (view, track, x, y) quadruples; every typed array is the caller's copy.
+
+/** mvg status names and numbers (include/mvg/core.h). */
+export type StatusName =
+  | 'MVG_OK' | 'MVG_EINVAL' | 'MVG_ENOMEM' | 'MVG_ESINGULAR' | 'MVG_ENOTPD'
+  | 'MVG_EDEGENERATE' | 'MVG_ENOCONV' | 'MVG_EINFEASIBLE' | 'MVG_EUNBOUNDED'
+  | 'MVG_ECALLBACK' | 'MVG_ENONFINITE' | 'MVG_EIO' | 'MVG_EPARSE' | 'MVG_EUNSUPPORTED';
+export declare const STATUS: Readonly<Record<StatusName, number>>;
+
+/** Point tracks: observation k is obs[4k..4k+3] = view, track, x, y (pixels). */
+export interface Tracks {
+  nViews: number;
+  nTracks: number;
+  obs: Float64Array;
+}
+
+export interface SynthOptions {
+  /** Hartley's Table 1 (3 views) or Table 2 (15 views) scene (default 2). */
+  preset?: 1 | 2;
+  /** Views, points (default: the preset's). */
+  views?: number;
+  points?: number;
+  /** Image noise in pixels (default: the preset's); NaN is rejected. */
+  sigma?: number;
+  /** Seed (default 1). */
+  seed?: number;
+}
+
+export interface SynthScene {
+  K: Float64Array;        // 9
+  R: Float64Array;        // 9 nViews
+  t: Float64Array;        // 3 nViews
+  C: Float64Array;        // 3 nViews (camera centres)
+  X: Float64Array;        // 3 nTracks
+  tracks: Tracks;         // every point in every view
+}
+
+export interface ParseOptions {
+  /** The file's name, used in error messages ("NAME:LINE: what"); for
+   *  'oxford' the .nview-corners file's name. */
+  name?: string;
+  /** 'oxford': the corner files' texts, in view order. */
+  corners?: string[];
+}
+
+export type Method = 'hartley' | 'factorization';
+
+export interface ReconstructOptions {
+  /** 'hartley' (default): Hartley's route; 'factorization': Kanatani's. */
+  method?: Method;
+  zeroSkew?: boolean;
+  squarePixels?: boolean;
+  /** Run the final Euclidean bundle (default true). */
+  bundle?: boolean;
+  /** Seed of the random choices (default 1). */
+  seed?: number;
+  /** Find and leave out gross mismatches (default true). */
+  robust?: boolean;
+  /** Inlier threshold in pixels, 0 (default): automatic. Must be >= 0. */
+  inlierThreshold?: number;
+  /** Called at each stage.  Synchronous call: return true to stop
+   *  (MVG_ECALLBACK).  Worker call: the return value is ignored. */
+  onProgress?: (stage: number, name: string) => boolean | void;
+}
+
+export interface WorkerReconstructOptions extends ReconstructOptions {
+  /** Aborting terminates the worker: every call in flight rejects with
+   *  MVG_ECALLBACK; the next call starts a fresh worker. */
+  signal?: AbortSignal;
+}
+
+export interface Report {
+  status: StatusName;
+  stage: number;
+  stageName: string;
+  method: Method;
+  warningBits: number;
+  workspaceBytes: number;
+  pair: [number, number];
+  projectiveRms: [number, number];
+  projectiveIterations: number;
+  viewsOk: number;
+  pointsOk: number;
+  lpRows: number;
+  lpChosen: number;
+  signConflicts: number;
+  planesTried: number;
+  planesPositiveDefinite: number;
+  p2eCost: number;
+  rmsStage5: number;
+  rmsStage6: number;
+  bundleIterations: number;
+  bundleStatus: StatusName;
+  kinfNullRatio: number;
+  kWeakBits: number;
+  finalCandidates: number;
+  readmitted: number;
+  /** The route gave robust verdicts. */
+  verdicts: boolean;
+  /** The K standard deviations exist (Kstd not null). */
+  covarianceOk: boolean;
+  /** Factorization route only. */
+  daqPoor?: boolean;
+  searched?: boolean;
+  sequentialProjective?: boolean;
+}
+
+export interface Camera {
+  ok: boolean;
+  /** RMS reprojection error of the view's inliers (px). */
+  rms: number;
+  R: Float64Array;        // 9
+  t: Float64Array;        // 3
+  C: Float64Array;        // 3 (centre, -R^T t)
+  inliers: number;
+}
+
+/** Standard deviations of the K entries (px): k_u, skew, p_u, k_v, p_v. */
+export interface KStd { ku: number; s: number; pu: number; kv: number; pv: number; }
+
+export interface Result {
+  K: Float64Array;
+  /** null when the bundle computed none (bundle false, singular system). */
+  Kstd: KStd | null;
+  rms: number;
+  refView: number;
+  cameras: Camera[];
+  points: { ok: Uint8Array; X: Float64Array; inliers: Int32Array };
+  report: Report;
+  warnings: string[];
+  /** 1 per observation of tracks.obs that is an inlier of the final model. */
+  inliers: Uint8Array;
+  /** [view, track] of the outliers (of estimated views and points). */
+  outliers: Array<[number, number]>;
+  nOutliers: number;
+  viewInliers: Int32Array;
+  /** null when nothing was tested (robust false, or a route without verdicts). */
+  noisePx: number | null;
+  thresholdPx: number | null;
+}
+
+export declare class MvgError extends Error {
+  constructor(status: StatusName | string, code: number, message: string);
+  name: 'MvgError';
+  status: StatusName | string;
+  code: number;
+  /** The message without the "STATUS: " prefix. */
+  detail: string;
+  /** reconstruct failures: the report and warnings of the failed run. */
+  report?: Report;
+  warnings?: string[];
+}
+
+export interface LoadOptions {
+  /** The module's bytes. */
+  wasmBinary?: ArrayBuffer | Uint8Array;
+  /** Browser: where to fetch mvg_core.wasm (default: beside the glue, or
+   *  after bundling beside the bundle). */
+  wasmUrl?: string | URL;
+  /** Node entry only: the file to read (path or file: URL; default the package's). */
+  wasmPath?: string | URL;
+  /** Passed to the Emscripten factory. */
+  moduleArgs?: Record<string, unknown>;
+}
+
+/** One module instance; every call is synchronous (blocks its thread). */
+export declare class MVG {
+  static load(opts?: LoadOptions): Promise<MVG>;
+  static stageName(stage: number, method?: Method): string;
+  /** Default progress callback, used when a call gives none. */
+  onProgress: ((stage: number, name: string) => boolean | void) | null;
+  synth(opts?: SynthOptions): SynthScene;
+  parseTracks(text: string, format?: 'mvg' | 'oxford', opts?: ParseOptions): Tracks;
+  /** Throws MvgError (with .report and .warnings when the run failed). */
+  reconstruct(tracks: Tracks, opts?: ReconstructOptions): Result;
+  heapUsed(): number;
+  memorySize(): number;
+}
+
+export interface ProgressDetail { id: number; cmd: string; stage: number; name: string; }
+
+/** The calls of MVG, run in a Worker; 'progress' events carry ProgressDetail. */
+export declare class MvgWorker extends EventTarget {
+  synth(opts?: SynthOptions): Promise<SynthScene>;
+  parseTracks(text: string, format?: 'mvg' | 'oxford', opts?: ParseOptions): Promise<Tracks>;
+  reconstruct(tracks: Tracks, opts?: WorkerReconstructOptions): Promise<Result>;
+  /** End the worker; calls in flight reject with MVG_ECALLBACK. */
+  terminate(): void;
+}
+
+export interface WorkerOptions {
+  /** Browser: the URL of the package's worker.js (default: beside mvg.js). */
+  workerUrl?: string | URL;
+  /** Node entry: as LoadOptions.wasmPath. */
+  wasmPath?: string | URL;
+}
+/** Browser: a module Web Worker; node entry: a worker_threads Worker
+ *  (terminate() it when done). */
+export declare function createWorker(opts?: WorkerOptions): MvgWorker;
+
+/** The worker side of the protocol (used by worker.js / worker-node.js). */
+export declare function serveWorker(listen: (fn: (msg: unknown) => void) => void,
+  post: (msg: unknown) => void, load: () => Promise<MVG>): void;
+
+/** A model.json document (docs/model.schema.json). */
+export interface Model {
+  format: 'mvg-model 1';
+  status: string;
+  message: string;
+  K: Array<Array<number | null>>;
+  K_std: { k_u: number | null; k_v: number | null; skew: number | null; p_u: number | null; p_v: number | null } | null;
+  rms_px: number | null;
+  warnings: string[];
+  noise_px?: number | null;
+  threshold_px?: number | null;
+  n_outliers?: number;
+  views: Array<{ name: string; R: number[][]; t: number[]; rms_px: number | null; ok: boolean; inliers?: number }>;
+  points: Array<{ X: number[]; track: number; inliers?: number }>;
+  outliers?: Array<[number, number]>;
+  [extra: string]: unknown;
+}
+export interface ModelOptions { viewNames?: string[]; }
+/** The model of a result, or of the MvgError reconstruct threw. */
+export declare function resultToModel(r: Result | MvgError, opts?: ModelOptions): Model;
+/** resultToModel as JSON text, laid out as `mvg reconstruct`'s model.json. */
+export declare function resultToJSON(r: Result | MvgError, opts?: ModelOptions): string;
+/** ASCII PLY: the points with two inliers or more (grey), the camera centres (red). */
+export declare function resultToPLY(r: Result): string;
+/** Test data: gross mismatches injected into a copy of the tracks. */
+export declare function injectMismatches(tracks: Tracks, fraction: number, seed?: number):
+  { tracks: Tracks; bad: Uint8Array; n: number };
