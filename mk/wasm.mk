@@ -25,6 +25,8 @@ wasm: $(WASM_OUT)/mvg_core.mjs
 WASM_NATIVE := build/double/tools/mvg
 wasm-check: wasm $(WASM_NATIVE)
 	node wasm/test/node_test.mjs $(WASM_NATIVE)
+	@if [ -d wasm/node_modules/ajv ]; then node wasm/test/schema_test.mjs $(WASM_NATIVE); \
+	else echo "wasm-check: the schema test needs 'npm ci' in wasm/"; exit 1; fi
 	@if [ ! -f wasm/test/browser_test.mjs ]; then echo "wasm-check: no browser test yet"; \
 	elif [ -d wasm/node_modules/playwright-core ] && [ -x /usr/bin/chromium ]; then node wasm/test/browser_test.mjs; \
 	else echo "wasm-check: browser test needs 'npm ci' in wasm/ and /usr/bin/chromium"; exit 1; fi

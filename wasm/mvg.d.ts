@@ -107,6 +107,7 @@ export interface Report {
   daqPoor?: boolean;
   searched?: boolean;
   sequentialProjective?: boolean;
+  outliersAsMissing?: boolean;
 }
 
 export interface Camera {

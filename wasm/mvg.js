@@ -47,7 +47,7 @@ export class MvgError extends Error {
   }
 }
 
-const H = 49; // header doubles of the reconstruct block (wasm/mvg_wasm.c)
+const H = 50; // header doubles of the reconstruct block (wasm/mvg_wasm.c)
 
 export class MVG {
   constructor(mod) { this.m = mod; this.onProgress = null; }
@@ -222,6 +222,17 @@ export class MVG {
         report.daqPoor = hp[b + 40] !== 0;          // the DAQ start was poor (or failed)
         report.searched = hp[b + 41] !== 0;         // ... so the plane came from the cheiral search
         report.sequentialProjective = hp[b + 42] !== 0;  // missing tracks, or outliers removed as missing: Hartley's §6 stage
+        report.outliersAsMissing = hp[b + 49] !== 0;     // ... the latter
+        // the route's own warnings, as `mvg reconstruct --method factorization` words them
+        if (report.outliersAsMissing)
+          warnings.push("outliers found: removed as missing data, so the projective stage is Hartley's " +
+            'robust sequential one, not factorization (which needs complete, clean tracks)');
+        if (nObs !== (tracks.nViews | 0) * (tracks.nTracks | 0))
+          warnings.push("tracks incomplete: projective stage by Hartley's sequential method, not factorization");
+        if (report.daqPoor)
+          warnings.push('the dual-absolute-quadric start was poor (camera off its zero-skew, unit-aspect model, ' +
+            (report.searched ? 'or near-critical motion): the plane at infinity came from the cheiral search (Hartley §9)'
+              : 'or near-critical motion): compare with --method hartley'));
       }
       if (st !== 0) {
         const e = this._err(st, 'reconstruction failed');

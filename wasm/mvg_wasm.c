@@ -76,8 +76,8 @@ enum {
     R_LP_ROWS, R_LP_CHOSEN, R_LP_CONFLICTS, R_SEARCH_TRIED, R_SEARCH_PD, R_P2E_COST,
     R_RMS5, R_RMS6, R_EB_IT, R_EB_STATUS, R_NULL_RATIO, R_KWEAK, R_NFINAL, R_WS,
     R_KAN_DAQ_POOR, R_KAN_SEARCHED, R_KAN_SEQ,
-    R_NOUT, R_NOISE, R_THR, R_READMIT, R_VERDICTS, R_COV_OK,
-    R_HEADER = 49
+    R_NOUT, R_NOISE, R_THR, R_READMIT, R_VERDICTS, R_COV_OK, R_KAN_OUT_MISSING,
+    R_HEADER = 50
 };
 
 /* Reconstruct.  Returns the block (NULL when out of memory): header, then
@@ -234,6 +234,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
         out[R_KAN_SEQ] = seq;
         out[R_READMIT] = kr.n_readmitted;
         out[R_COV_OK] = kr.ebundle.cov_ok;
+        out[R_KAN_OUT_MISSING] = kr.outliers_as_missing;   /* R_KAN_SEQ: this, or incomplete tracks */
     }
     free(buf); free(t.obs); free(vok); free(pok); free(R); free(tt); free(C); free(vr); free(X);
     free(inl); free(vin);

@@ -1,7 +1,11 @@
 // wasm/test/browser_test.mjs - the demo in Debian's headless chromium via
-// playwright-core: Table-2 preset through the UI, K near the truth, the 3-D
-// view drew, a malformed track file gives a readable error; screenshot to
-// build/wasm-test/demo.png.  Serves wasm/demo on 127.0.0.1 itself.
+// playwright-core (the package's Web Worker API underneath): the first-run
+// hint and the one-click sample, Table-2 preset through the UI, K near the
+// truth, the 3-D view drew, warnings as a list, a malformed track file
+// gives a readable error naming the file and clears the old result; at
+// 1280 and 400 px wide no control leaves the viewport or is clipped, and
+// the canvas stays usable; screenshots in build/wasm-test/ (CI artefacts).
+// Serves wasm/demo on 127.0.0.1 itself.
 import http from 'node:http';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -24,14 +28,61 @@ let failures = 0;
 const check = (ok, what) => { console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`); if (!ok) failures++; };
 // a fresh profile directory (playwright passes it as --user-data-dir)
 const browser = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1200, height: 800 },
+  executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 800 },
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
     '--disable-background-networking', '--disable-component-update', '--disable-sync'],
 });
 try {
   const page = await browser.newPage();
   page.on('pageerror', (e) => { console.log('page error:', e.message); failures++; });
+  fs.mkdirSync('build/wasm-test', { recursive: true });
+  // every control inside the viewport, none clipped by a container, no sideways scrolling
+  const layout = (w) => page.evaluate(() => {
+    const W = document.documentElement.clientWidth, bad = [];
+    const name = (el) => `${el.tagName.toLowerCase()}${el.id ? '#' + el.id : ''}`;
+    for (const el of document.querySelectorAll('button, input, select, label, fieldset, legend, progress, table, canvas, #drop, #hint > div, h3, h4, ul, #error, #stage, #rms, #outl')) {
+      const r = el.getBoundingClientRect();
+      if (r.width === 0 && r.height === 0) continue;   // not shown
+      if (r.left < -0.5 || r.right > W + 0.5) bad.push(`${name(el)} at ${r.left.toFixed(0)}..${r.right.toFixed(0)} of ${W}`);
+      for (let a = el.parentElement; a && a !== document.body; a = a.parentElement) {
+        if (getComputedStyle(a).overflowX === 'visible') continue;
+        const ar = a.getBoundingClientRect();
+        if (r.right > ar.right + 0.5 || r.left < ar.left - 0.5) bad.push(`${name(el)} clipped by ${name(a)}`);
+        break;
+      }
+    }
+    for (const el of document.querySelectorAll('#side, fieldset, #drop'))
+      if (el.scrollWidth > el.clientWidth + 1) bad.push(`${name(el)} content ${el.scrollWidth} px wide in ${el.clientWidth}`);
+    if (document.documentElement.scrollWidth > W) bad.push(`page scrolls sideways (${document.documentElement.scrollWidth} > ${W})`);
+    const v = document.getElementById('view').getBoundingClientRect();
+    return { bad, canvas: [Math.round(v.width), Math.round(v.height)], W };
+  });
+  const waitRun = async () => {
+    await page.waitForFunction(() => window.mvgDemo.state().result || window.mvgDemo.state().error, null, { timeout: 120000 });
+    return page.evaluate(() => window.mvgDemo.state());
+  };
+
   await page.goto(url);
+  // before any run: the hint and its one-click sample over the canvas
+  await page.waitForSelector('#sample');
+  const s0 = await page.evaluate(() => window.mvgDemo.state());
+  const hintText = await page.textContent('#hint');
+  check(s0.hint && s0.ktable === 0 && /sample/i.test(hintText) && await page.isVisible('#sample'), `first run: hint shown ("${hintText.trim().slice(0, 60)}...")`);
+  const l0 = await layout();
+  check(l0.bad.length === 0, `1280 px, first run: nothing overflows (${l0.bad.join('; ') || 'ok'}), canvas ${l0.canvas.join(' x ')}`);
+  await page.screenshot({ path: 'build/wasm-test/demo-1280-first-run.png' });
+  // the sample in one click: Table 2 with 10% mismatches; warnings as a list
+  await page.click('#sample');
+  const ss = await waitRun();
+  check(!ss.error && !ss.hint && ss.result.nOutliers > 0 && /injected/.test(ss.outliers), `one-click sample: ${ss.stage}; ${ss.outliers}`);
+  const lis = await page.$$eval('#warnings li', (l) => l.map((x) => x.textContent));
+  check(lis.length === ss.result.warnings.length && lis.length > 0 && lis.every((t, i) => t === ss.result.warnings[i]),
+    `warnings as a list: ${lis.length} items (${lis.map((t) => t.slice(0, 30)).join(' | ')})`);
+  const l1 = await layout();
+  check(l1.bad.length === 0, `1280 px, result: nothing overflows (${l1.bad.join('; ') || 'ok'}), canvas ${l1.canvas.join(' x ')}`);
+  await page.screenshot({ path: 'build/wasm-test/demo-1280.png' });
+  await page.fill('#mism', '0');
+
   await page.selectOption('#preset', '2');
   await page.fill('#views', '15'); await page.fill('#points', '50'); await page.fill('#sigma', '1'); await page.fill('#seed', '1');
   await page.click('#run');
@@ -52,7 +103,6 @@ try {
   check(lit > 100, `view canvas has ${lit} lit pixels`);
   const ktext = await page.textContent('#k_k_u');
   check(Math.abs(+ktext - K[0]) < 0.01, `K table shows k_u ${ktext}`);
-  fs.mkdirSync('build/wasm-test', { recursive: true });
   await page.screenshot({ path: 'build/wasm-test/demo.png' });
   // the same scene by Kanatani's route, against Hartley's with every
   // observation trusted (on this clean scene the robust stage rejects one
@@ -95,12 +145,43 @@ try {
     await page.screenshot({ path: 'build/wasm-test/demo-outliers.png' });
   }
   await page.fill('#mism', '0');
-  // malformed track file
-  await page.setInputFiles('#file', { name: 'bad.tracks', mimeType: 'text/plain', buffer: Buffer.from('mvg-tracks 1\nviews 3\ntracks 2\n0 0 12.5\n') });
+  // malformed track file, after a good result: the error names the file as
+  // given and the old result is gone
+  await page.click('#run');
+  const pre = await waitRun();
+  check(!pre.error && pre.ktable > 0, 'a result on screen before the bad file');
+  await page.setInputFiles('#file', { name: 'my bad (1).tracks', mimeType: 'text/plain', buffer: Buffer.from('mvg-tracks 1\nviews 3\ntracks 2\n0 0 12.5\n') });
   await page.waitForFunction(() => window.mvgDemo.state().error, null, { timeout: 30000 });
   const err = await page.textContent('#error');
-  check(/MVG_EPARSE/.test(err) && /bad\.tracks:4:/.test(err), `malformed file error shown: ${err}`);
+  check(/MVG_EPARSE/.test(err) && /my bad \(1\)\.tracks:4:/.test(err) && !/mvgparse/.test(err), `malformed file error shown: ${err}`);
+  const se = await page.evaluate(() => window.mvgDemo.state());
+  const dl = await page.isDisabled('#dljson');
+  const lit2 = await page.evaluate(() => {
+    const c = document.getElementById('view'); const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i] > 100) n++; return n;
+  });
+  check(se.result === null && se.ktable === 0 && se.warnings.length === 0 && dl && lit2 === 0 && se.outliers === '',
+    `error cleared the old result (K table rows ${se.ktable}, warnings ${se.warnings.length}, download disabled ${dl}, lit pixels ${lit2})`);
   await page.screenshot({ path: 'build/wasm-test/demo-error.png' });
+
+  // 400 px wide (a phone): stacked layout, the canvas usable, nothing overflows
+  await page.setViewportSize({ width: 400, height: 800 });
+  await page.click('#run');
+  const sn = await waitRun();
+  check(!sn.error, `400 px: run ${sn.stage}`);
+  const l4 = await layout();
+  check(l4.bad.length === 0, `400 px: nothing overflows (${l4.bad.join('; ') || 'ok'})`);
+  check(l4.canvas[0] >= 360 && l4.canvas[1] >= 280, `400 px: 3-D canvas ${l4.canvas.join(' x ')} px (>= 360 x 280)`);
+  const lit4 = await page.evaluate(() => {
+    const c = document.getElementById('view'); const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i] > 100) n++; return n;
+  });
+  check(lit4 > 100 && sn.drawn === 65, `400 px: view drew ${sn.drawn} items, ${lit4} lit pixels`);
+  await page.screenshot({ path: 'build/wasm-test/demo-400.png', fullPage: true });
+  await page.goto(url);
+  const l4f = await layout();
+  check(l4f.bad.length === 0 && await page.isVisible('#sample'), `400 px, first run: hint and sample button shown, nothing overflows (${l4f.bad.join('; ') || 'ok'})`);
+  await page.screenshot({ path: 'build/wasm-test/demo-400-first-run.png', fullPage: true });
 } finally {
   await browser.close();
   server.close();

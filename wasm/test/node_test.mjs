@@ -4,7 +4,7 @@
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { MVG, MvgError, injectMismatches, resultToPLY } from '../node.js';
+import { MVG, MvgError, STATUS, createWorker, injectMismatches, resultToJSON, resultToPLY } from '../node.js';
 
 const cli = process.argv[2] || 'build/double/tools/mvg';
 const work = 'build/wasm-test';
@@ -205,6 +205,64 @@ for (let i = 0; i < 1000; i++) {
 }
 const after = mvg.heapUsed(), mem1 = mvg.memorySize();
 check(after === before && mem1 === mem0, `1000 calls: malloc in use ${before} -> ${after} bytes, memory ${mem0} -> ${mem1} bytes`);
+
+// Parse errors name the file the caller gave, never the MEMFS path.
+expectErr(() => mvg.parseTracks('mvg-tracks 1\nviews 3\ntracks 2\n0 0 1.0\n', 'mvg', { name: 'my scan (2).tracks' }),
+  'MVG_EPARSE', /^MVG_EPARSE: my scan \(2\)\.tracks:4: /, 'parse error names the given file');
+try { mvg.parseTracks('bad', 'mvg', { name: 'x.tracks' }); } catch (e) { check(!/mvgparse/.test(e.message), `no internal path in "${e.message}"`); }
+expectErr(() => mvg.parseTracks('0 1\n0 *\n', 'oxford', { name: 'scan.nview-corners', corners: ['1 2\n', 'oops\n'] }),
+  'MVG_EPARSE', /scan\.001\.corners/, 'oxford: the corner file named as the caller would');
+expectErr(() => mvg.parseTracks('x', 'bogus'), 'MVG_EINVAL', /format 'bogus'/, 'unknown format');
+expectErr(() => mvg.reconstruct(null), 'MVG_EINVAL', /tracks/, 'reconstruct(null)');
+{
+  const r = mvg.reconstruct(small, { bundle: false });
+  check(r.Kstd === null && r.report.covarianceOk === false, 'no bundle: Kstd null (no covariance)');
+  const r2 = mvg.reconstruct(small, {});
+  check(r2.Kstd !== null && r2.Kstd.ku > 0 && r2.report.covarianceOk, `bundle: Kstd k_u ${r2.Kstd.ku.toFixed(3)}`);
+}
+
+// The Worker API (worker_threads here; a Web Worker in browser_test.mjs):
+// the same results as the synchronous calls, progress as callbacks and
+// events, failures as MvgError with the report, abort and terminate.
+{
+  const before = new Set(Object.getOwnPropertyNames(globalThis));
+  const w = createWorker();
+  const sc = await w.synth({ preset: 2, sigma: 1, seed: 1 });
+  const ref = mvg.synth({ preset: 2, sigma: 1, seed: 1 });
+  check(sc.tracks.obs instanceof Float64Array && sc.tracks.obs.every((x, i) => x === ref.tracks.obs[i]), 'worker synth = synchronous synth');
+  const cbs = [], evs = [];
+  const onEv = (e) => evs.push(e.detail.stage);
+  w.addEventListener('progress', onEv);
+  const rw = await w.reconstruct(sc.tracks, { onProgress: (st, name) => cbs.push(`${st}:${name}`) });
+  w.removeEventListener('progress', onEv);
+  const rs = mvg.reconstruct(ref.tracks, {});
+  check(rw.K.every((x, i) => x === rs.K[i]) && rw.rms === rs.rms && rw.nOutliers === rs.nOutliers &&
+    rw.inliers instanceof Uint8Array && rw.points.X.every((x, i) => x === rs.points.X[i]),
+  `worker reconstruct = synchronous reconstruct bit for bit (k_u ${rw.K[0].toFixed(4)}, ${rw.nOutliers} outliers)`);
+  check(cbs.length >= 5 && cbs[0] === '1:projective reconstruction' && evs.join() === cbs.map((c) => c.split(':')[0]).join(),
+    `worker progress: ${cbs.length} callbacks = events (${evs.join(',')})`);
+  check(resultToJSON(rw) === resultToJSON(rs), 'resultToJSON of the worker result = of the synchronous one');
+  try { await w.reconstruct({ nViews: 2, nTracks: 8, obs: mvg.synth({ views: 2, points: 8 }).tracks.obs }); check(false, 'worker: two views accepted'); }
+  catch (e) { check(e instanceof MvgError && e.status === 'MVG_EDEGENERATE' && e.report && e.report.stage === 0 && e.warnings.length > 0, `worker failure: ${e.message} (report stage ${e.report && e.report.stage}, ${e.warnings && e.warnings.length} warnings)`); }
+  try { await w.parseTracks('hello\n', 'mvg', { name: 'w.tracks' }); check(false, 'worker: bad file parsed'); }
+  catch (e) { check(e instanceof MvgError && e.status === 'MVG_EPARSE' && /w\.tracks/.test(e.message), `worker parse error: ${e.message}`); }
+  // abort: the running call rejects with MVG_ECALLBACK (the code the synchronous stop gives); the next call starts a fresh worker
+  const big = mvg.synth({ preset: 2, views: 30, points: 300, sigma: 1, seed: 2 }).tracks;
+  const ctl = new AbortController();
+  let stageAtAbort = -1;
+  const pr = w.reconstruct(big, { signal: ctl.signal, onProgress: (st) => { if (stageAtAbort < 0) { stageAtAbort = st; ctl.abort(); } } });
+  let code = null;
+  try { await pr; } catch (e) { code = e.code; check(e instanceof MvgError && e.status === 'MVG_ECALLBACK', `abort at stage ${stageAtAbort}: ${e.message}`); }
+  check(code === STATUS.MVG_ECALLBACK && code === 9, `abort code ${code} = MVG_ECALLBACK`);
+  const again = await w.reconstruct(small);
+  check(again.report.status === 'MVG_OK', 'after abort the next call runs in a fresh worker');
+  const pending = w.reconstruct(big);
+  w.terminate();
+  try { await pending; check(false, 'terminate: call resolved'); } catch (e) { check(e.status === 'MVG_ECALLBACK', `terminate rejects the call in flight: ${e.message}`); }
+  const added = Object.getOwnPropertyNames(globalThis).filter((k) => !before.has(k));
+  check(added.length === 0 && typeof globalThis.require === 'undefined' && typeof globalThis.__dirname === 'undefined',
+    `nothing written to globalThis (${added.join(', ') || 'none'}; require, __dirname undefined)`);
+}
 
 if (failures) { console.log(`node_test: ${failures} FAILED`); process.exit(1); }
 console.log('node_test: all passed');
