@@ -49,7 +49,9 @@ wasm/demo/lib/build/mvg_core.mjs: $(WASM_OUT)/mvg_core.mjs $(WASM_PKG_JS)
 # and bundled there by esbuild for the browser (esbuild: wasm/'s
 # devDependency, from `npm ci`); wasm/test/package_test.mjs checks the
 # tarball's files, the bundle (no node: import, no require, nothing of
-# node's) and runs the package from the scratch app in node (both entries).
+# node's), runs the package from the scratch app in node (both entries) and
+# the bundle in headless Chromium, and type-checks wasm/test/types_check.ts
+# against mvg.d.ts with tsc (devDependency typescript).
 .PHONY: wasm-package
 wasm-package: wasm
 	@if [ ! -x wasm/node_modules/.bin/esbuild ]; then echo "wasm-package: needs 'npm ci' in wasm/"; exit 1; fi

@@ -116,5 +116,72 @@ check(ran.added.length === 0, `nothing written to globalThis by load, reconstruc
     `mvg.d.ts declares what both entries export: ${declared.join(' ')}`);
 }
 
+// mvg.d.ts through the package's exports: a user's program type-checks
+// (tsc --strict, node16 and bundler resolution), and its misuses do not
+{
+  const tsc = path.join(wasm, 'node_modules/.bin/tsc');
+  fs.copyFileSync(path.join(wasm, 'test/types_check.ts'), path.join(app, 'types_check.ts'));
+  for (const [mod, res] of [['nodenext', 'nodenext'], ['esnext', 'bundler']]) {
+    let outp = '', rc = 0;
+    try {
+      outp = execFileSync(tsc, ['--noEmit', '--strict', '--target', 'es2022', '--module', mod, '--moduleResolution', res,
+        '--lib', 'es2022,dom', '--types', '', 'types_check.ts'], { cwd: app, encoding: 'utf8' });
+    } catch (e) { rc = e.status; outp = String(e.stdout || '') + String(e.stderr || ''); }
+    check(rc === 0, `tsc --strict --moduleResolution ${res}: types_check.ts type-checks${rc ? ': ' + outp.trim().split('\n').slice(0, 3).join(' | ') : ''}`);
+  }
+}
+
+// the browser bundle in a browser: dist/app.js fetches the module by
+// wasmUrl, and the package's worker.js (served from the installed package)
+// runs as a Web Worker
+const chromiumPath = '/usr/bin/chromium';
+if (fs.existsSync(path.join(wasm, 'node_modules/playwright-core')) && fs.existsSync(chromiumPath)) {
+  const { chromium } = await import('playwright-core');
+  const http = await import('node:http');
+  const os = await import('node:os');
+  fs.writeFileSync(path.join(app, 'index.html'), `<!doctype html><meta charset="utf-8"><script type="module">
+import { main } from './dist/app.js';
+import { createWorker } from './dist/lib.js';
+window.run = async () => {
+  const a = await main(new URL('./node_modules/${pkg.name}/build/mvg_core.wasm', location.href).href);
+  const w = createWorker({ workerUrl: new URL('./node_modules/${pkg.name}/worker.js', location.href) });
+  const stages = [];
+  const s = await w.synth({ preset: 2, sigma: 1, seed: 1 });
+  const r = await w.reconstruct(s.tracks, { onProgress: (st) => stages.push(st) });
+  w.terminate();
+  return { k: a.k, kw: r.K[0], stages, model: JSON.parse(a.json).format };
+};
+window.ready = true;
+</script>`);
+  const types = { '.html': 'text/html', '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm' };
+  const server = http.createServer((req, res) => {
+    const f = path.join(app, decodeURIComponent(new URL(req.url, 'http://x').pathname));
+    if (!f.startsWith(app) || !fs.existsSync(f) || fs.statSync(f).isDirectory()) { res.writeHead(404); res.end(); return; }
+    res.writeHead(200, { 'content-type': types[path.extname(f)] || 'application/octet-stream' });
+    fs.createReadStream(f).pipe(res);
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'mvg-pkg-chromium-'));
+  const browser = await chromium.launchPersistentContext(profile, {
+    executablePath: chromiumPath, headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  try {
+    const page = await browser.newPage();
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(`http://127.0.0.1:${server.address().port}/index.html`);
+    await page.waitForFunction(() => window.ready, null, { timeout: 30000 });
+    const got = await page.evaluate(() => window.run());
+    check(errors.length === 0 && got.k === got.kw && got.model === 'mvg-model 1' && got.stages.length >= 5,
+      `bundle in chromium: K k_u ${got.k.toFixed(4)} on the page = in the package's Web Worker; progress ${got.stages.join(',')}${errors.length ? '; ' + errors.join('; ') : ''}`);
+  } finally {
+    await browser.close();
+    server.close();
+    fs.rmSync(profile, { recursive: true, force: true });
+  }
+} else console.log('skip the bundle in chromium (needs npm ci in wasm/ and /usr/bin/chromium)');
+
 if (failures) { console.log(`package_test: ${failures} FAILED`); process.exit(1); }
 console.log('package_test: all passed');
