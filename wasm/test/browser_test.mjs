@@ -11,6 +11,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
+import Ajv2020 from 'ajv/dist/2020.js';
 
 const root = path.resolve('wasm/demo');
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm' };
@@ -78,6 +79,11 @@ try {
   const lis = await page.$$eval('#warnings li', (l) => l.map((x) => x.textContent));
   check(lis.length === ss.result.warnings.length && lis.length > 0 && lis.every((t, i) => t === ss.result.warnings[i]),
     `warnings as a list: ${lis.length} items (${lis.map((t) => t.slice(0, 30)).join(' | ')})`);
+  // the model.json the page offers for download validates against docs/model.schema.json
+  const validate = new Ajv2020({ allErrors: true, strict: true, allowUnionTypes: true })
+    .compile(JSON.parse(fs.readFileSync('docs/model.schema.json', 'utf8')));
+  const dlModel = JSON.parse(ss.json);
+  check(validate(dlModel) && dlModel.n_outliers === ss.result.nOutliers, `the page's model.json validates (${dlModel.message})${validate.errors ? ': ' + JSON.stringify(validate.errors[0]) : ''}`);
   const l1 = await layout();
   check(l1.bad.length === 0, `1280 px, result: nothing overflows (${l1.bad.join('; ') || 'ok'}), canvas ${l1.canvas.join(' x ')}`);
   await page.screenshot({ path: 'build/wasm-test/demo-1280.png' });
@@ -180,7 +186,9 @@ try {
   await page.screenshot({ path: 'build/wasm-test/demo-400.png', fullPage: true });
   await page.goto(url);
   const l4f = await layout();
-  check(l4f.bad.length === 0 && await page.isVisible('#sample'), `400 px, first run: hint and sample button shown, nothing overflows (${l4f.bad.join('; ') || 'ok'})`);
+  const sb = await page.evaluate(() => { const r = document.getElementById('sample').getBoundingClientRect(); return [r.top, r.bottom, innerHeight]; });
+  check(l4f.bad.length === 0 && await page.isVisible('#sample') && sb[0] >= 0 && sb[1] <= sb[2],
+    `400 px, first run: hint and sample button in the first screen (button at ${sb[0].toFixed(0)}..${sb[1].toFixed(0)} of ${sb[2]} px), nothing overflows (${l4f.bad.join('; ') || 'ok'})`);
   await page.screenshot({ path: 'build/wasm-test/demo-400-first-run.png', fullPage: true });
 } finally {
   await browser.close();
