@@ -469,13 +469,14 @@ export class MvgWorker extends EventTarget {
       if (signal && signal.aborted) { reject(stopped()); return; }
       const id = this._next++;
       const p = { cmd, resolve, reject, onProgress: opts.onProgress, unlisten: null };
+      const w = this._worker();   // throws (rejecting this call) when no worker can start
+      this._pending.set(id, p);
       if (signal) {
         const onAbort = () => { if (this._pending.has(id)) this._stop(stopped()); };
         signal.addEventListener('abort', onAbort);
         p.unlisten = () => signal.removeEventListener('abort', onAbort);
       }
-      this._pending.set(id, p);
-      this._worker().post({ id, cmd, args });
+      w.post({ id, cmd, args });
     });
   }
 
