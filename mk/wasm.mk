@@ -7,7 +7,7 @@ WASM_OUT := wasm/build
 WASM_LIB_SRC := $(foreach l,core linalg opt geom recon,$(sort $(wildcard src/$(l)/*.c))) src/io/tracks.c
 WASM_EXPORTS := _mvg_wasm_reconstruct,_mvg_wasm_synth,_mvg_wasm_parse,_mvg_wasm_error,_mvg_wasm_status_name,_mvg_wasm_warning_text,_mvg_wasm_free,_mvg_wasm_malloc,_mvg_wasm_heap_used,_malloc,_free
 WASM_FLAGS := -std=c99 -ffp-contract=off -O3 -Wall -Wextra -Werror -Iinclude \
-   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker,node \
+   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker \
    -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sFILESYSTEM=1 \
    -sEXPORTED_FUNCTIONS=$(WASM_EXPORTS) \
    -sEXPORTED_RUNTIME_METHODS=FS,UTF8ToString,stringToUTF8,lengthBytesUTF8
@@ -25,6 +25,8 @@ wasm: $(WASM_OUT)/mvg_core.mjs
 WASM_NATIVE := build/double/tools/mvg
 wasm-check: wasm $(WASM_NATIVE)
 	node wasm/test/node_test.mjs $(WASM_NATIVE)
+	@if [ -d wasm/node_modules/ajv ]; then node wasm/test/schema_test.mjs $(WASM_NATIVE); \
+	else echo "wasm-check: the schema test needs 'npm ci' in wasm/"; exit 1; fi
 	@if [ ! -f wasm/test/browser_test.mjs ]; then echo "wasm-check: no browser test yet"; \
 	elif [ -d wasm/node_modules/playwright-core ] && [ -x /usr/bin/chromium ]; then node wasm/test/browser_test.mjs; \
 	else echo "wasm-check: browser test needs 'npm ci' in wasm/ and /usr/bin/chromium"; exit 1; fi
@@ -34,9 +36,25 @@ wasm-bench: wasm $(WASM_NATIVE)
 
 ci-extra:: wasm wasm-check
 
-# the demo serves its own copy of the API and module (wasm/demo/lib, ignored)
+# the demo serves its own copy of the package (wasm/demo/lib, ignored)
+WASM_PKG_JS := wasm/mvg.js wasm/worker.js
 wasm: wasm/demo/lib/build/mvg_core.mjs
-wasm/demo/lib/build/mvg_core.mjs: $(WASM_OUT)/mvg_core.mjs wasm/mvg.js
+wasm/demo/lib/build/mvg_core.mjs: $(WASM_OUT)/mvg_core.mjs $(WASM_PKG_JS)
 	@mkdir -p wasm/demo/lib/build
-	cp wasm/mvg.js wasm/demo/lib/mvg.js
+	cp $(WASM_PKG_JS) wasm/demo/lib/
 	cp $(WASM_OUT)/mvg_core.mjs $(WASM_OUT)/mvg_core.wasm wasm/demo/lib/build/
+
+# The npm package (issue 20): `npm pack` in wasm/, the tarball installed
+# into a scratch app (build/wasm-pkg/app, offline: no dependency to fetch)
+# and bundled there by esbuild for the browser (esbuild: wasm/'s
+# devDependency, from `npm ci`); wasm/test/package_test.mjs checks the
+# tarball's files, the bundle (no node: import, no require, nothing of
+# node's), runs the package from the scratch app in node (both entries) and
+# the bundle in headless Chromium, and type-checks wasm/test/types_check.ts
+# against mvg.d.ts with tsc (devDependency typescript).
+.PHONY: wasm-package
+wasm-package: wasm
+	@if [ ! -x wasm/node_modules/.bin/esbuild ]; then echo "wasm-package: needs 'npm ci' in wasm/"; exit 1; fi
+	node wasm/test/package_test.mjs
+
+ci-extra:: wasm-package
