@@ -41,7 +41,7 @@ size_t emb_workload_workspace(const mvg_tracks *t)
 {
     mvg_reconstruct_options o;
     emb_options(&o);
-    return mvg_reconstruct_workspace(t, &o);
+    return mvg_reconstruct_uncalibrated_workspace(t, &o);
 }
 
 mvg_status emb_workload_run(const mvg_tracks *t, mvg_arena *a, double *quality)

@@ -64,7 +64,7 @@ static void check_reconstruct(const char *opts, const char *rec, const char *say
     int i, j, n = 0;
     snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir);
     assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks %s --out %s/%s --quiet", tmpdir, opts,
+    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks %s --out %s/%s", tmpdir, opts,
              tmpdir, rec);
     assert_int_equal(run(args), 0);
     assert_true(output_has("overall RMS reprojection error"));
@@ -183,13 +183,13 @@ static void test_reconstruct_small_ram(void **state)
  * a usage error. */
 static void test_reconstruct_mismatches(void **state)
 {
-    char args[1024], path[300], err[256];
+    char path[300], err[256];
     mvg_model m, tr;
     int i, j, both = 0, sum = 0, used = 0;
     (void)state;
     assert_int_equal(runf("synth --table2 --noise 0.5 --seed 11 --mismatches 0.1 --out %s/mm", tmpdir), 0);
     assert_true(output_has("of them mismatches"));
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec --quiet", tmpdir, tmpdir), 0);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec", tmpdir, tmpdir), 0);
     assert_true(output_has("outliers: "));
     assert_true(output_has("inlier threshold"));
     assert_true(output_has("px (automatic)"));
@@ -262,12 +262,19 @@ static void test_reconstruct_mismatches(void **state)
     assert_true(output_has("precision"));
     mvg_model_free(&m);
     /* deterministic: the same run gives the same file */
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec2 --quiet", tmpdir, tmpdir), 0);
-    snprintf(args, sizeof args, "cmp -s %s/mm/rec/model.json %s/mm/rec2/model.json", tmpdir, tmpdir);
-    assert_int_equal(system(args), 0);
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec2", tmpdir, tmpdir), 0);
+    /* (but for the wall times, on their own line) */
+    {
+    static char cmd[4096];
+    snprintf(cmd, sizeof cmd, "grep -v '\"time_s\"' %s/mm/rec/model.json > %s/a.json && "
+             "grep -v '\"time_s\"' %s/mm/rec2/model.json > %s/b.json && cmp -s %s/a.json %s/b.json && "
+             "cmp -s %s/mm/rec/points3D.txt %s/mm/rec2/points3D.txt", tmpdir, tmpdir, tmpdir, tmpdir, tmpdir,
+             tmpdir, tmpdir, tmpdir);
+    assert_int_equal(system(cmd), 0);
+    }
     /* Kanatani's route: the robust sequential stage's verdicts, outliers
      * as missing data, and said */
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --method factorization --out %s/mm/recf --quiet",
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --method factorization --out %s/mm/recf",
                           tmpdir, tmpdir), 0);
     assert_true(output_has("removed as missing data"));
     assert_true(output_has("outliers: "));
@@ -276,7 +283,7 @@ static void test_reconstruct_mismatches(void **state)
     assert_true(m.has_inliers && m.n_outliers > 0.9 * tr.n_outliers && m.threshold_px > 0);
     mvg_model_free(&m);
     /* a set threshold */
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4 --quiet",
+    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4",
                           tmpdir, tmpdir), 0);
     assert_true(output_has("inlier threshold 4 px (--inlier-threshold)"));
     snprintf(path, sizeof path, "%s/mm/rec4/model.json", tmpdir);
@@ -285,7 +292,7 @@ static void test_reconstruct_mismatches(void **state)
     mvg_model_free(&m);
     /* robust off: said, and no outliers listed (the mismatches then spoil
      * the model, which may fail: exit 1, and no verdicts) */
-    i = runf("reconstruct %s/mm/scene.tracks --no-robust --out %s/mm/recn --quiet", tmpdir, tmpdir);
+    i = runf("reconstruct %s/mm/scene.tracks --no-robust --out %s/mm/recn", tmpdir, tmpdir);
     assert_true(i == 0 || i == 1);
     if (i == 0) {
         assert_true(output_has("outliers: not tested (--no-robust"));

@@ -195,9 +195,12 @@ static void test_pipeline_method_option(void **state)
     assert_ok(run_kanatani(&S.tracks, NULL, &KO, &kr));
     mvg_reconstruct_options_default(&ro);
     ro.method = MVG_RECON_METHOD_FACTORIZATION;
-    assert_int_equal(mvg_reconstruct_workspace(&S.tracks, &ro), 0);
-    need = mvg_reconstruct_method_workspace(&S.tracks, &ro);
+    /* the Hartley-only query refuses the method; mvg_reconstruct's own
+     * query (and its former name) follows it */
+    assert_int_equal(mvg_reconstruct_uncalibrated_workspace(&S.tracks, &ro), 0);
+    need = mvg_reconstruct_workspace(&S.tracks, &ro);
     assert_true(need > 0);
+    assert_int_equal(mvg_reconstruct_method_workspace(&S.tracks, &ro), need);
     out_init(&HO);
     tu_arena_open(&ta, need);
     assert_status(mvg_reconstruct_uncalibrated(&S.tracks, &ro, &HO.res, &rr, &ta.a), MVG_EINVAL);

@@ -206,6 +206,24 @@ static int count_lines(const char *path, const char *prefix)
     return n;
 }
 
+/* distance between the observation of model point p in view v and its
+ * projection by the PINHOLE camera (fx, fy, cx, cy) = K[0], K[4], K[2],
+ * K[5] over K[8]: the test's own arithmetic */
+static double pinhole_error(const mvg_model *m, const mvg_tracks *t, int p, int v)
+{
+    const mvg_real *R = m->R + 9 * v, *tv = m->t + 3 * v, *X = m->X + 3 * p;
+    double c[3], k8 = (double)m->K[8];
+    int k;
+    for (k = 0; k < t->n_obs; k++)
+        if (t->obs[k].view == v && t->obs[k].track == m->track[p]) break;
+    assert_true(k < t->n_obs);
+    for (int i = 0; i < 3; i++)
+        c[i] = (double)R[3 * i] * (double)X[0] + (double)R[3 * i + 1] * (double)X[1] +
+               (double)R[3 * i + 2] * (double)X[2] + (double)tv[i];
+    return hypot((double)m->K[0] / k8 * c[0] / c[2] + (double)m->K[2] / k8 - (double)t->obs[k].x,
+                 (double)m->K[4] / k8 * c[1] / c[2] + (double)m->K[5] / k8 - (double)t->obs[k].y);
+}
+
 static void test_writers(void **state)
 {
     mvg_model m;
@@ -287,13 +305,19 @@ static void test_writers(void **state)
         while (fgets(line, sizeof line, f)) {
             double x, y, z;
             if (line[0] == '#') continue;
-            assert_int_equal(sscanf(line, "%d %lf %lf %lf 200 200 200 -1%n", &id, &x, &y, &z, &off), 4);
+            double e, esum = 0;
+            assert_int_equal(sscanf(line, "%d %lf %lf %lf 200 200 200 %lf%n", &id, &x, &y, &z, &e, &off), 5);
             nobs = 0; seen3 = 0;
             for (q = line + off; sscanf(q, "%d %d%n", &img, &idx, &off) == 2; q += off) {
                 nobs++;
                 seen3 |= img == 4;
                 assert_true(img != 3);   /* view 2 not ok */
+                esum += pinhole_error(&m, &t, id - 1, img - 1);
             }
+            /* ERROR: the mean distance (px) of the track's observations
+             * from the projections by the exported (skew-free) camera */
+            assert_true(nobs > 0 && e >= 0);
+            assert_true(fabs(e - esum / nobs) <= 1e-9 * (1 + fabs(e)));
             /* point 1 (id 1): views 0, 1 (view 3 outlier); others 0, 1, 3 (1 misses track 4) */
             assert_int_equal(nobs, id == 1 ? 2 : 3);
             assert_true(id == 1 ? !seen3 : seen3);

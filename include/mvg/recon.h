@@ -546,8 +546,10 @@ typedef struct mvg_reconstruct_options {
                                  tracks, cheiral and search (of its
                                  fallback), ebundle and rms_stage6 - call
                                  mvg_kanatani_reconstruct for its own report.
-                                 mvg_reconstruct_uncalibrated and its
-                                 workspace query accept only HARTLEY      */
+                                 mvg_reconstruct_workspace follows this
+                                 field; mvg_reconstruct_uncalibrated and
+                                 its query mvg_reconstruct_uncalibrated_
+                                 workspace accept only HARTLEY            */
     struct mvg_kanatani_report *kanatani_report;
                               /* optional out (NULL by default): with the
                                  factorization method, mvg_reconstruct also
@@ -562,13 +564,20 @@ typedef struct mvg_reconstruct_options {
 /* Caller-owned arrays (n = n_views, m = n_tracks). */
 typedef struct mvg_reconstruct_result {
     mvg_real K[9];            /* out: calibration                             */
-    mvg_real K_sd[5];         /* out: std. dev. of (k_u, s, p_u, k_v, p_v)     */
+    mvg_real K_sd[5];         /* out: std. dev. of (k_u, s, p_u, k_v, p_v):
+                                 K's upper-triangle entries K[0], K[1],
+                                 K[2], K[4], K[5] in row-major order - the
+                                 one order of every K standard deviation
+                                 of the library (mvg_model.K_std too; in
+                                 model.json the names k_u, skew, p_u, k_v,
+                                 p_v).  0 when stage 6 gave none
+                                 (report ebundle.cov_ok 0)                   */
     mvg_real *R;              /* [9 n] rotations                              */
     mvg_real *t;              /* [3 n] translations, x ~ K (R X + t)          */
     mvg_real *C;              /* [3 n] camera centres (may be NULL)           */
     mvg_real *X;              /* [3 m] points                                 */
-    unsigned char *view_ok;   /* [n]                                          */
-    unsigned char *point_ok;  /* [m]                                          */
+    unsigned char *view_ok;   /* [n] required (NULL: MVG_EINVAL)              */
+    unsigned char *point_ok;  /* [m] required (NULL: MVG_EINVAL)              */
     mvg_real *view_rms;       /* [n] RMS reprojection error per view (px; may
                                  be NULL)                                    */
     mvg_real rms;             /* out: overall RMS (px) of sqrt(dx^2 + dy^2)   */
@@ -630,13 +639,36 @@ void mvg_reconstruct_options_default(mvg_reconstruct_options *o);
  * mvg_reconstruct_uncalibrated or Kanatani's route (see the method field).
  * Same result, same statuses (MVG_EINVAL also for an unknown method).  In
  * its own object file (src/recon/recon_method.c): a program that calls
- * only mvg_reconstruct_uncalibrated does not link Kanatani's code. */
+ * only mvg_reconstruct_uncalibrated (and its query) does not link
+ * Kanatani's code.
+ *
+ * One size query per entry point:
+ *   mvg_reconstruct               <- mvg_reconstruct_workspace (follows
+ *                                    o->method; NULL o: the defaults)
+ *   mvg_reconstruct_uncalibrated  <- mvg_reconstruct_uncalibrated_workspace
+ *                                    (HARTLEY only: 0 for another method)
+ *   mvg_kanatani_reconstruct      <- mvg_kanatani_reconstruct_workspace
+ * Each returns an upper bound of the arena bytes its entry takes with the
+ * same tracks and options (0: invalid input or method, SIZE_MAX:
+ * overflow).  mvg_reconstruct_method_workspace is the former name of
+ * mvg_reconstruct_workspace, kept (same value).  Until this change
+ * mvg_reconstruct_workspace was Hartley's only and gave 0 for the
+ * factorization method.
+ *
+ * The report: whenever rep is not NULL, every return of the three entries
+ * writes all of *rep - also MVG_EINVAL for a NULL or missing argument
+ * (t, res, ws, res->R, res->t, res->view_ok, res->point_ok, res->X) or
+ * an unknown method: then stage 0, warnings 0, short_view and identical
+ * -1 (and o->kanatani_report, when given with the factorization method,
+ * zeroed). */
+size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
 size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
 mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o,
                            mvg_reconstruct_result *res, mvg_reconstruct_report *rep,
                            mvg_arena *ws);
-/* Upper bound of the arena bytes (0: invalid input, SIZE_MAX: overflow). */
-size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
+/* Upper bound of the arena bytes of mvg_reconstruct_uncalibrated (0:
+ * invalid input or a method other than HARTLEY, SIZE_MAX: overflow). */
+size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
 
 /* Hartley's Euclidean reconstruction from uncalibrated views (§10): stages
  * 1-6 above.  Stages 2-5 run on the projective reconstruction in

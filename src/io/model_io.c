@@ -87,7 +87,7 @@ mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err,
     }
     fputs("],\n  \"K_std\": ", f);
     if (m->has_K_std) {
-        static const char *const names[5] = {"k_u", "k_v", "skew", "p_u", "p_v"};
+        static const char *const names[5] = {"k_u", "skew", "p_u", "k_v", "p_v"};
         fputc('{', f);
         for (i = 0; i < 5; i++) {
             fprintf(f, "%s\"%s\": ", i ? ", " : "", names[i]);
@@ -111,6 +111,29 @@ mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err,
         fputs(", \"threshold_px\": ", f);
         num(f, m->threshold_px);
         fprintf(f, ", \"n_outliers\": %d", m->n_outliers);
+    }
+    if (isfinite(m->total_seconds)) {
+        fprintf(f, ",\n  \"time_s\": %.6f, \"stage_times\": [", m->total_seconds);
+        for (i = 0; i < m->n_stage_times && i < MVG_MODEL_MAX_STAGES; i++) {
+            fprintf(f, "%s{\"stage\": %d, \"name\": ", i ? ", " : "", m->stage_id[i]);
+            jstr(f, m->stage_label[i]);
+            fprintf(f, ", \"seconds\": %.6f}", m->stage_seconds[i]);
+        }
+        fputc(']', f);
+    }
+    if (m->has_colmap) {
+        fprintf(f, ",\n  \"colmap\": {\"model\": \"PINHOLE\", \"width\": %d, \"height\": %d, \"size_from\": ",
+                m->image_size[0], m->image_size[1]);
+        jstr(f, m->image_size_from[0] ? m->image_size_from : "observations");
+        fputs(", \"skew_dropped_px\": ", f);
+        num(f, m->colmap_skew_px);
+        fputs(", \"rms_px\": ", f);
+        num(f, m->colmap_rms_px);
+        fputs(", \"rms_with_skew_px\": ", f);
+        num(f, m->colmap_rms_skew_px);
+        fputs(", \"mean_error_px\": ", f);
+        num(f, m->colmap_mean_px);
+        fputc('}', f);
     }
     fputs(",\n  \"views\": [", f);
     for (i = 0; i < m->n_views; i++) {
@@ -234,81 +257,205 @@ static void group_obs(const mvg_tracks *t, int by_view, int n_groups, int *start
     start[0] = 0;
 }
 
-mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg_tracks *t,
-                                  char *err, size_t errlen)
+/* The COLMAP export's plan: track -> model point (p3d, -1: not
+ * exported), each observation's index in its image (p2d_idx) and export
+ * flag (inl), the observations grouped by track and by view, the image
+ * size, and the exported model's errors. */
+typedef struct {
+    int *p3d, *p2d_idx, *tstart, *tord, *vstart, *vord;
+    unsigned char *inl;
+    double *perr;         /* [n_tracks] mean error of each exported point */
+    int np, width, height;
+    double fx, fy, cx, cy, skew, rms, rms_skew, mean;
+} cm_plan;
+
+static void cm_release(cm_plan *c)
 {
-    char path[1024], nm[80];
-    FILE *f;
-    int i, k, j, v, np = 0;
-    int *p3d = NULL, *p2d_idx = NULL, *tstart = NULL, *tord = NULL, *vstart = NULL, *vord = NULL;
-    unsigned char *inl = NULL;
-    double w = 1, h = 1;
-    mvg_status st;
-    if (!dir || !t || check_model(m) != MVG_OK || t->n_views != m->n_views || t->n_obs < 0 ||
-        t->n_tracks < 0 || (t->n_obs && !t->obs)) {
+    free(c->p3d);
+    free(c->p2d_idx);
+    free(c->tstart);
+    free(c->tord);
+    free(c->vstart);
+    free(c->vord);
+    free(c->inl);
+    free(c->perr);
+    memset(c, 0, sizeof *c);
+}
+
+/* distance (px) between observation o and the projection of X by view v
+ * of the exported PINHOLE camera (no skew) */
+static double cm_error(const cm_plan *c, const mvg_model *m, int v, const mvg_real *X, const mvg_obs *o,
+                       double skew)
+{
+    const mvg_real *R = m->R + 9 * v, *tv = m->t + 3 * v;
+    double x[3], u, w;
+    int k;
+    for (k = 0; k < 3; k++)
+        x[k] = (double)R[3 * k] * (double)X[0] + (double)R[3 * k + 1] * (double)X[1] +
+               (double)R[3 * k + 2] * (double)X[2] + (double)tv[k];
+    u = (c->fx * x[0] + skew * x[1]) / x[2] + c->cx - (double)o->x;
+    w = c->fy * x[1] / x[2] + c->cy - (double)o->y;
+    return sqrt(u * u + w * w);
+}
+
+static mvg_status cm_prepare(cm_plan *c, const mvg_model *m, const mvg_tracks *t, char *err, size_t errlen)
+{
+    int i, j, k, v;
+    double w = 1, h = 1, sum2 = 0, sum2s = 0, sum = 0, k8;
+    long n2 = 0, nm = 0;
+    memset(c, 0, sizeof *c);
+    if (!t || check_model(m) != MVG_OK || t->n_views != m->n_views || t->n_obs < 0 ||
+        t->n_tracks < 0 || (t->n_obs && !t->obs) || m->image_size[0] < 0 || m->image_size[1] < 0) {
         MERR("invalid model or tracks for the COLMAP writer");
         return MVG_EINVAL;
     }
-    /* track -> model point, observation -> its index in its image, the
-     * observations by track and by view, inlier flag of each */
-    p3d = (int *)malloc(((size_t)t->n_tracks + 1) * sizeof *p3d);
-    p2d_idx = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *p2d_idx);
-    tstart = (int *)malloc(((size_t)t->n_tracks + 1) * sizeof *tstart);
-    tord = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *tord);
-    vstart = (int *)malloc(((size_t)t->n_views + 1) * sizeof *vstart);
-    vord = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *vord);
-    inl = (unsigned char *)malloc((size_t)t->n_obs + 1);
-    if (!p3d || !p2d_idx || !tstart || !tord || !vstart || !vord || !inl) {
-        st = MVG_ENOMEM; MERR("out of memory"); goto done;
+    c->p3d = (int *)malloc(((size_t)t->n_tracks + 1) * sizeof *c->p3d);
+    c->p2d_idx = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *c->p2d_idx);
+    c->tstart = (int *)malloc(((size_t)t->n_tracks + 1) * sizeof *c->tstart);
+    c->tord = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *c->tord);
+    c->vstart = (int *)malloc(((size_t)t->n_views + 1) * sizeof *c->vstart);
+    c->vord = (int *)malloc(((size_t)t->n_obs + 1) * sizeof *c->vord);
+    c->inl = (unsigned char *)malloc((size_t)t->n_obs + 1);
+    c->perr = (double *)malloc(((size_t)t->n_tracks + 1) * sizeof *c->perr);
+    if (!c->p3d || !c->p2d_idx || !c->tstart || !c->tord || !c->vstart || !c->vord || !c->inl || !c->perr) {
+        cm_release(c);
+        MERR("out of memory");
+        return MVG_ENOMEM;
     }
-    for (i = 0; i < t->n_tracks; i++) p3d[i] = -1;
+    for (i = 0; i < t->n_tracks; i++) c->p3d[i] = -1;
     for (i = 0; i < m->n_points; i++)
-        if (m->track[i] >= 0 && m->track[i] < t->n_tracks) p3d[m->track[i]] = i;
+        if (m->track[i] >= 0 && m->track[i] < t->n_tracks) c->p3d[m->track[i]] = i;
     for (k = 0; k < t->n_obs; k++) {
         const mvg_obs *o = &t->obs[k];
         if (o->view < 0 || o->view >= t->n_views || o->track < 0 || o->track >= t->n_tracks) {
-            st = MVG_EINVAL; MERR("observation %d out of range", k); goto done;
+            cm_release(c);
+            MERR("observation %d out of range", k);
+            return MVG_EINVAL;
         }
         if ((double)o->x + 1 > w) w = (double)o->x + 1;
         if ((double)o->y + 1 > h) h = (double)o->y + 1;
-        inl[k] = (unsigned char)((!m->view_ok || m->view_ok[o->view]) && p3d[o->track] >= 0);
+        c->inl[k] = (unsigned char)((!m->view_ok || m->view_ok[o->view]) && c->p3d[o->track] >= 0);
     }
-    group_obs(t, 0, t->n_tracks, tstart, tord);
-    group_obs(t, 1, t->n_views, vstart, vord);
+    group_obs(t, 0, t->n_tracks, c->tstart, c->tord);
+    group_obs(t, 1, t->n_views, c->vstart, c->vord);
     for (v = 0; v < t->n_views; v++)
-        for (j = vstart[v]; j < vstart[v + 1]; j++) p2d_idx[vord[j]] = j - vstart[v];
+        for (j = c->vstart[v]; j < c->vstart[v + 1]; j++) c->p2d_idx[c->vord[j]] = j - c->vstart[v];
     if (m->has_inliers) {
         /* the outliers leave their points' tracks; a point keeps its
          * place only with two inlier observations */
         for (i = 0; i < m->n_outliers; i++) {
             int ov = m->outliers[2 * i], ot = m->outliers[2 * i + 1];
             if (ot < 0 || ot >= t->n_tracks) continue;
-            for (j = tstart[ot]; j < tstart[ot + 1]; j++)
-                if (t->obs[tord[j]].view == ov) inl[tord[j]] = 0;
+            for (j = c->tstart[ot]; j < c->tstart[ot + 1]; j++)
+                if (t->obs[c->tord[j]].view == ov) c->inl[c->tord[j]] = 0;
         }
         for (i = 0; i < t->n_tracks; i++) {
             int n_in = 0;
-            for (j = tstart[i]; j < tstart[i + 1]; j++) n_in += inl[tord[j]];
+            for (j = c->tstart[i]; j < c->tstart[i + 1]; j++) n_in += c->inl[c->tord[j]];
             if (n_in >= 2) continue;
-            p3d[i] = -1;
-            for (j = tstart[i]; j < tstart[i + 1]; j++) inl[tord[j]] = 0;
+            c->p3d[i] = -1;
+            for (j = c->tstart[i]; j < c->tstart[i + 1]; j++) c->inl[c->tord[j]] = 0;
         }
     }
-    for (i = 0; i < m->n_points; i++) np += m->track[i] >= 0 && m->track[i] < t->n_tracks && p3d[m->track[i]] == i;
+    for (i = 0; i < m->n_points; i++)
+        c->np += m->track[i] >= 0 && m->track[i] < t->n_tracks && c->p3d[m->track[i]] == i;
+    /* the image size: the caller's, or the observations' extent */
+    c->width = m->image_size[0] > 0 ? m->image_size[0] : (int)ceil(w);
+    c->height = m->image_size[1] > 0 ? m->image_size[1] : (int)ceil(h);
+    /* the exported camera: K scaled to K[8] = 1, skew dropped */
+    k8 = isfinite(m->K[8]) && m->K[8] != 0 ? (double)m->K[8] : 1.0;
+    c->fx = (double)m->K[0] / k8;
+    c->fy = (double)m->K[4] / k8;
+    c->cx = (double)m->K[2] / k8;
+    c->cy = (double)m->K[5] / k8;
+    c->skew = (double)m->K[1] / k8;
+    /* each exported point's mean error over its exported observations,
+     * their mean (COLMAP's mean reprojection error) and the RMS */
+    for (i = 0; i < t->n_tracks; i++) {
+        double se = 0;
+        int n = 0;
+        c->perr[i] = -1;
+        if (c->p3d[i] < 0) continue;
+        for (j = c->tstart[i]; j < c->tstart[i + 1]; j++) {
+            const mvg_obs *o = &t->obs[c->tord[j]];
+            double e, es;
+            if (!c->inl[c->tord[j]]) continue;
+            e = cm_error(c, m, o->view, m->X + 3 * c->p3d[i], o, 0.0);
+            es = cm_error(c, m, o->view, m->X + 3 * c->p3d[i], o, c->skew);
+            if (!isfinite(e)) continue;
+            sum2s += es * es;
+            se += e;
+            sum2 += e * e;
+            n++;
+            n2++;
+        }
+        if (n > 0) {
+            c->perr[i] = se / n;
+            sum += c->perr[i];
+            nm++;
+        }
+    }
+    c->rms = n2 ? sqrt(sum2 / (double)n2) : (double)NAN;
+    c->rms_skew = n2 ? sqrt(sum2s / (double)n2) : (double)NAN;
+    c->mean = nm ? sum / (double)nm : (double)NAN;
+    return MVG_OK;
+}
 
-    snprintf(path, sizeof path, "%s/cameras.txt", dir);
-    if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
+mvg_status mvg_model_colmap_info(mvg_model *m, const mvg_tracks *t, int *width, int *height)
+{
+    cm_plan c;
+    mvg_status st;
+    if (!m) return MVG_EINVAL;
+    if ((st = cm_prepare(&c, m, t, NULL, 0)) != MVG_OK) return st;
+    m->has_colmap = 1;
+    m->colmap_skew_px = (mvg_real)c.skew;
+    m->colmap_rms_px = (mvg_real)c.rms;
+    m->colmap_rms_skew_px = (mvg_real)c.rms_skew;
+    m->colmap_mean_px = (mvg_real)c.mean;
+    if (width) *width = c.width;
+    if (height) *height = c.height;
+    cm_release(&c);
+    return MVG_OK;
+}
+
+/* "DIR/NAME" into buf; 0 when it does not fit */
+static int dir_path(char *buf, size_t len, const char *dir, const char *name)
+{
+    int n = snprintf(buf, len, "%s/%s", dir, name);
+    return n >= 0 && (size_t)n < len;
+}
+
+mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg_tracks *t,
+                                  char *err, size_t errlen)
+{
+    static const char *const names[3] = {"cameras.txt", "images.txt", "points3D.txt"};
+    char path[3][4096], nm[80];
+    FILE *f;
+    int i, j, v;
+    cm_plan c;
+    mvg_status st;
+    if (!dir || !t || check_model(m) != MVG_OK) {
+        MERR("invalid model or tracks for the COLMAP writer");
+        return MVG_EINVAL;
+    }
+    for (i = 0; i < 3; i++)
+        if (!dir_path(path[i], sizeof path[i], dir, names[i])) {
+            MERR("%s: path too long for the COLMAP files", dir);
+            return MVG_EINVAL;
+        }
+    if ((st = cm_prepare(&c, m, t, err, errlen)) != MVG_OK) return st;
+
+    if (!(f = open_out(path[0], err, errlen))) { st = MVG_EIO; goto done; }
     fprintf(f, "# Camera list with one line of data per camera:\n"
                "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
                "# Number of cameras: 1\n"
-               "# written by mvg; COLMAP's PINHOLE model has no skew: the estimated skew %.6g px is dropped\n"
+               "# written by mvg; COLMAP's PINHOLE model has no skew: the estimated skew %.6g px is dropped;\n"
+               "# RMS reprojection error of this exported model %.6g px, mean of the points' errors %.6g px\n"
                "1 PINHOLE %d %d %.17g %.17g %.17g %.17g\n",
-            (double)m->K[1], (int)ceil(w), (int)ceil(h), (double)m->K[0], (double)m->K[4],
-            (double)m->K[2], (double)m->K[5]);
-    if ((st = close_out(f, path, err, errlen)) != MVG_OK) goto done;
+            c.skew, c.rms, c.mean, c.width, c.height, c.fx, c.fy, c.cx, c.cy);
+    if ((st = close_out(f, path[0], err, errlen)) != MVG_OK) goto done;
 
-    snprintf(path, sizeof path, "%s/images.txt", dir);
-    if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
+    if (!(f = open_out(path[1], err, errlen))) { st = MVG_EIO; goto done; }
     fprintf(f, "# Image list with two lines of data per image:\n"
                "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
                "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
@@ -322,39 +469,32 @@ mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg
         view_name(m, v, nm, sizeof nm);
         fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g 1 %s\n", v + 1, q[0], q[1], q[2],
                 q[3], (double)tv[0], (double)tv[1], (double)tv[2], nm);
-        for (j = vstart[v]; j < vstart[v + 1]; j++) {
-            const mvg_obs *o = &t->obs[vord[j]];
-            fprintf(f, "%s%.17g %.17g %d", j == vstart[v] ? "" : " ", (double)o->x, (double)o->y,
-                    inl[vord[j]] ? p3d[o->track] + 1 : -1);
+        for (j = c.vstart[v]; j < c.vstart[v + 1]; j++) {
+            const mvg_obs *o = &t->obs[c.vord[j]];
+            fprintf(f, "%s%.17g %.17g %d", j == c.vstart[v] ? "" : " ", (double)o->x, (double)o->y,
+                    c.inl[c.vord[j]] ? c.p3d[o->track] + 1 : -1);
         }
         fputc('\n', f);
     }
-    if ((st = close_out(f, path, err, errlen)) != MVG_OK) goto done;
+    if ((st = close_out(f, path[1], err, errlen)) != MVG_OK) goto done;
 
-    snprintf(path, sizeof path, "%s/points3D.txt", dir);
-    if (!(f = open_out(path, err, errlen))) { st = MVG_EIO; goto done; }
+    if (!(f = open_out(path[2], err, errlen))) { st = MVG_EIO; goto done; }
     fprintf(f, "# 3D point list with one line of data per point:\n"
                "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
-               "# Number of points: %d%s\n", np,
+               "# Number of points: %d%s\n", c.np,
             m->has_inliers ? " (inlier observations only)" : "");
     for (i = 0; i < m->n_points; i++) {
         int tr = m->track[i];
-        if (tr < 0 || tr >= t->n_tracks || p3d[tr] != i) continue;
-        fprintf(f, "%d %.17g %.17g %.17g 200 200 200 -1", i + 1, (double)m->X[3 * i],
-                (double)m->X[3 * i + 1], (double)m->X[3 * i + 2]);
-        for (j = tstart[tr]; j < tstart[tr + 1]; j++)
-            if (inl[tord[j]]) fprintf(f, " %d %d", t->obs[tord[j]].view + 1, p2d_idx[tord[j]]);
+        if (tr < 0 || tr >= t->n_tracks || c.p3d[tr] != i) continue;
+        fprintf(f, "%d %.17g %.17g %.17g 200 200 200 %.17g", i + 1, (double)m->X[3 * i],
+                (double)m->X[3 * i + 1], (double)m->X[3 * i + 2], c.perr[tr]);
+        for (j = c.tstart[tr]; j < c.tstart[tr + 1]; j++)
+            if (c.inl[c.tord[j]]) fprintf(f, " %d %d", t->obs[c.tord[j]].view + 1, c.p2d_idx[c.tord[j]]);
         fputc('\n', f);
     }
-    st = close_out(f, path, err, errlen);
+    st = close_out(f, path[2], err, errlen);
 done:
-    free(p3d);
-    free(p2d_idx);
-    free(tstart);
-    free(tord);
-    free(vstart);
-    free(vord);
-    free(inl);
+    cm_release(&c);
     return st;
 }
 
@@ -476,6 +616,8 @@ mvg_status mvg_model_alloc(mvg_model *m, int n_views, int n_points, int n_warnin
     m->rms_px = (mvg_real)NAN;
     m->noise_px = (mvg_real)NAN;
     m->threshold_px = (mvg_real)NAN;
+    m->total_seconds = (double)NAN;
+    m->colmap_skew_px = m->colmap_rms_px = m->colmap_rms_skew_px = m->colmap_mean_px = (mvg_real)NAN;
     m->warnings = (char **)calloc(w, sizeof(char *));
     m->view_names = (char **)calloc(n, sizeof(char *));
     m->R = (mvg_real *)calloc(9 * n, sizeof(mvg_real));
@@ -636,9 +778,9 @@ mvg_status mvg_model_parse_json(const char *text, size_t len, const char *src, m
     bad = rd_mat3(&r, mvg__js_get(&root, "K"), 1, m->K, "\"K\" must be a 3x3 list of numbers");
     v = mvg__js_get(&root, "K_std");
     if (!bad && v && v->type == MVG_JS_OBJ) {
-        static const char *const names[5] = {"k_u", "k_v", "skew", "p_u", "p_v"};
+        static const char *const names[5] = {"k_u", "skew", "p_u", "k_v", "p_v"};
         for (i = 0; i < 5 && !bad; i++)
-            bad = rd_num(&r, mvg__js_get(v, names[i]), 1, &m->K_std[i], "\"K_std\" needs k_u, k_v, skew, p_u, p_v");
+            bad = rd_num(&r, mvg__js_get(v, names[i]), 1, &m->K_std[i], "\"K_std\" needs k_u, skew, p_u, k_v, p_v");
         m->has_K_std = 1;
     }
     v = mvg__js_get(&root, "rms_px");
@@ -706,4 +848,131 @@ mvg_status mvg_model_read_json(const char *path, mvg_model *m, char *err, size_t
     st = mvg_model_parse_json(buf, len, path, m, err, errlen);
     free(buf);
     return st;
+}
+
+/* ---- from a reconstruction ---------------------------------------------- */
+
+const char *mvg_model_stage_name(int method, int stage)
+{
+    static const char *const hartley[7] = {
+        "input checks", "projective reconstruction (§6)", "quasi-affine reconstruction by LP (§9)",
+        "K from the plane at infinity (§8)", "search of the cheiral region (§9)",
+        "projective to Euclidean by LM (§7)", "Euclidean bundle adjustment (§5)"};
+    static const char *const kanatani[4] = {
+        "input checks", "projective reconstruction (factorization, Kanatani App. B)",
+        "Euclidean upgrade by the dual absolute quadric (Kanatani App. A)",
+        "Euclidean bundle adjustment (Hartley §5)"};
+    if (method == MVG_RECON_METHOD_FACTORIZATION) return stage >= 0 && stage <= 3 ? kanatani[stage] : "unknown stage";
+    return stage >= 0 && stage <= 6 ? hartley[stage] : "unknown stage";
+}
+
+mvg_status mvg_model_add_warning(mvg_model *m, const char *text)
+{
+    char **w, *d;
+    if (!m || !text || !m->owned_ || m->n_warnings < 0) return MVG_EINVAL;
+    if (!(d = dupstr(text))) return MVG_ENOMEM;
+    w = (char **)realloc(m->warnings, ((size_t)m->n_warnings + 1) * sizeof *w);
+    if (!w) { free(d); return MVG_ENOMEM; }
+    m->warnings = w;
+    w[m->n_warnings++] = d;
+    return MVG_OK;
+}
+
+mvg_status mvg_model_from_result(mvg_model *m, const mvg_tracks *t,
+                                 const mvg_reconstruct_options *o, mvg_status st,
+                                 const mvg_reconstruct_result *res,
+                                 const mvg_reconstruct_report *rep)
+{
+    mvg_reconstruct_options od;
+    mvg_status s;
+    int i, k, n, ok = st == MVG_OK, nv, np, nvok = 0;
+    unsigned bit;
+    if (!m) return MVG_EINVAL;
+    memset(m, 0, sizeof *m);
+    if (!t || !res || t->n_views < 0 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return MVG_EINVAL;
+    if (ok && (!res->R || !res->t || !res->view_ok || !res->point_ok || (t->n_tracks && !res->X)))
+        return MVG_EINVAL;
+    if (!o) {
+        mvg_reconstruct_options_default(&od);
+        o = &od;
+    }
+    for (k = 0; ok && k < t->n_obs; k++)
+        if (t->obs[k].view < 0 || t->obs[k].view >= t->n_views || t->obs[k].track < 0 ||
+            t->obs[k].track >= t->n_tracks)
+            return MVG_EINVAL;
+    nv = ok ? t->n_views : 0;
+    for (i = 0, np = 0; ok && i < t->n_tracks; i++) np += res->point_ok[i] != 0;
+    if ((s = mvg_model_alloc(m, nv, np, 0)) != MVG_OK) return s;
+    snprintf(m->status, sizeof m->status, "%s", mvg_status_name(st));
+    for (bit = 1; rep && bit; bit <<= 1)
+        if ((rep->warnings & bit) && mvg_model_add_warning(m, mvg_reconstruct_warning_text(bit)) != MVG_OK)
+            goto nomem;
+    if (rep && rep->outliers_as_missing &&
+        mvg_model_add_warning(m, "outliers found: removed as missing data, so the projective stage is Hartley's "
+                                 "robust sequential one, not factorization (which needs complete, clean tracks)") != MVG_OK)
+        goto nomem;
+    if (o->method == MVG_RECON_METHOD_FACTORIZATION && t->n_obs != t->n_views * t->n_tracks &&
+        mvg_model_add_warning(m, "tracks incomplete: projective stage by Hartley's sequential method, "
+                                 "not factorization") != MVG_OK)
+        goto nomem;
+    if (!ok) {
+        int sg = rep ? rep->stage : 0;
+        snprintf(m->message, sizeof m->message, "reconstruction failed at stage %d (%s): %s", sg,
+                 mvg_model_stage_name(o->method, sg), mvg_strerror(st));
+        for (i = 0; i < 9; i++) m->K[i] = (mvg_real)NAN;
+        return MVG_OK;
+    }
+    memcpy(m->K, res->K, sizeof m->K);
+    /* one order: (k_u, s, p_u, k_v, p_v), as the result's */
+    memcpy(m->K_std, res->K_sd, sizeof m->K_std);
+    if (rep) m->has_K_std = rep->ebundle.cov_ok != 0;
+    else for (m->has_K_std = 1, i = 0; i < 5; i++) m->has_K_std &= res->K_sd[i] > 0;
+    m->rms_px = res->rms;
+    memcpy(m->R, res->R, 9 * (size_t)nv * sizeof(mvg_real));
+    memcpy(m->t, res->t, 3 * (size_t)nv * sizeof(mvg_real));
+    for (i = 0; i < nv; i++) {
+        m->view_ok[i] = (unsigned char)(res->view_ok[i] != 0);
+        m->view_rms[i] = res->view_rms ? res->view_rms[i] : (mvg_real)NAN;
+        m->view_inliers[i] = 0;
+        nvok += m->view_ok[i];
+    }
+    /* the verdicts: every observation of an estimated view and point is
+     * an inlier unless res->obs_inlier says otherwise */
+    for (k = 0, n = 0; k < t->n_obs; k++) {
+        const mvg_obs *ob = &t->obs[k];
+        n += m->view_ok[ob->view] && res->point_ok[ob->track] && res->obs_inlier && !res->obs_inlier[k];
+    }
+    if (mvg_model_alloc_outliers(m, n) != MVG_OK) goto nomem;
+    {
+        int *cnt = (int *)calloc((size_t)t->n_tracks + 1, sizeof *cnt);
+        if (!cnt) goto nomem;
+        for (k = 0, n = 0; k < t->n_obs; k++) {
+            const mvg_obs *ob = &t->obs[k];
+            if (!m->view_ok[ob->view] || !res->point_ok[ob->track]) continue;
+            if (!res->obs_inlier || res->obs_inlier[k]) {
+                cnt[ob->track]++;
+                m->view_inliers[ob->view]++;
+            } else {
+                m->outliers[2 * n] = ob->view;
+                m->outliers[2 * n++ + 1] = ob->track;
+            }
+        }
+        for (i = 0, k = 0; i < t->n_tracks; i++)
+            if (res->point_ok[i]) {
+                memcpy(m->X + 3 * k, res->X + 3 * i, 3 * sizeof(mvg_real));
+                m->point_inliers[k] = cnt[i];
+                m->track[k++] = i;
+            }
+        free(cnt);
+    }
+    m->noise_px = o->proj.robust ? res->noise_px : (mvg_real)NAN;
+    m->threshold_px = o->proj.robust ? res->threshold_px : (mvg_real)NAN;
+    snprintf(m->message, sizeof m->message, "reconstructed %d of %d views and %d of %d tracks (%s)", nvok,
+             t->n_views, np, t->n_tracks,
+             o->method == MVG_RECON_METHOD_FACTORIZATION ? "factorization route" : "Hartley route");
+    return MVG_OK;
+nomem:
+    mvg_model_free(m);
+    return MVG_ENOMEM;
 }

@@ -415,16 +415,21 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
     int ref = -1, v;
     mvg_status st;
 
+    memset(&s, 0, sizeof s);
+    /* every early failure still writes the report (stage 0) */
     if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
-        (t->n_tracks > 0 && !res->X))
+        (t->n_tracks > 0 && !res->X)) {
+        if (rep) *rep = s.r;
         return MVG_EINVAL;
+    }
     if (!o) {
         mvg_kanatani_options_default(&od);
         o = &od;
     }
-    if (o->projective != MVG_KAN_PROJ_FACTORIZATION && o->projective != MVG_KAN_PROJ_SEQUENTIAL)
+    if (o->projective != MVG_KAN_PROJ_FACTORIZATION && o->projective != MVG_KAN_PROJ_SEQUENTIAL) {
+        if (rep) *rep = s.r;
         return MVG_EINVAL;
-    memset(&s, 0, sizeof s);
+    }
     s.t = s.tu = t;
     s.o = o;
     s.ws = ws;

@@ -76,7 +76,20 @@ static mvg_status rm_kanatani(const mvg_tracks *t, const mvg_reconstruct_options
     return st;
 }
 
-size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
+/* The report of a call refused before any stage ran (stage 0). */
+static void rm_blank_report(const mvg_reconstruct_options *o, mvg_reconstruct_report *rep)
+{
+    if (rep) {
+        memset(rep, 0, sizeof *rep);
+        rep->short_view = -1;
+        rep->identical[0] = rep->identical[1] = -1;
+        rep->cheiral.chosen = -1;
+    }
+    if (o && o->method == MVG_RECON_METHOD_FACTORIZATION && o->kanatani_report)
+        memset(o->kanatani_report, 0, sizeof *o->kanatani_report);
+}
+
+size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
 {
     mvg_reconstruct_options od;
     mvg_kanatani_options ko;
@@ -86,10 +99,16 @@ size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstru
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
-    if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_workspace(t, o);
+    if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated_workspace(t, o);
     if (o->method != MVG_RECON_METHOD_FACTORIZATION) return 0;
     rm_kan_options(t, o, &ko);
     return mvg_kanatani_reconstruct_workspace(t, &ko);
+}
+
+/* the name before mvg_reconstruct_workspace followed the method */
+size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
+{
+    return mvg_reconstruct_workspace(t, o);
 }
 
 mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o,
@@ -97,12 +116,15 @@ mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o
                            mvg_arena *ws)
 {
     mvg_reconstruct_options od;
-    if (!t || !res || !ws) return MVG_EINVAL;
     if (!o) {
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
+    if (!t || !res || !ws ||
+        (o->method != MVG_RECON_METHOD_HARTLEY && o->method != MVG_RECON_METHOD_FACTORIZATION)) {
+        rm_blank_report(o, rep);
+        return MVG_EINVAL;
+    }
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated(t, o, res, rep, ws);
-    if (o->method != MVG_RECON_METHOD_FACTORIZATION) return MVG_EINVAL;
     return rm_kanatani(t, o, res, rep, ws);
 }

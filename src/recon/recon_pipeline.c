@@ -72,7 +72,7 @@ mvg_status mvg__recon_arena_check(size_t need, const mvg_arena *ws)
     return mvg_arena_remaining(ws) < need ? MVG_ENOMEM : MVG_OK;
 }
 
-size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
+size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
 {
     mvg_reconstruct_options od;
     size_t s, a, b;
@@ -731,28 +731,34 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     size_t mark, k;
     mvg_status st;
 
+    memset(&s, 0, sizeof s);
+    s.r.short_view = -1;
+    s.r.identical[0] = s.r.identical[1] = -1;
+    s.r.cheiral.chosen = -1;
+    /* every early failure still writes the report (stage 0) */
     if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
-        (t->n_tracks > 0 && !res->X))
+        (t->n_tracks > 0 && !res->X)) {
+        if (rep) *rep = s.r;
         return MVG_EINVAL;
+    }
     if (!o) {
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
-    if (o->method != MVG_RECON_METHOD_HARTLEY) return MVG_EINVAL;   /* mvg_reconstruct */
-    memset(&s, 0, sizeof s);
+    if (o->method != MVG_RECON_METHOD_HARTLEY) {   /* mvg_reconstruct */
+        if (rep) *rep = s.r;
+        return MVG_EINVAL;
+    }
     s.t = s.tu = t;
     s.o = o;
     s.ws = ws;
-    s.r.short_view = -1;
-    s.r.identical[0] = s.r.identical[1] = -1;
-    s.r.cheiral.chosen = -1;
     st = mvg_tracks_validate(t, &s.r.tracks, ws);
     if (st == MVG_OK) {
         if (t->n_views < 3) s.r.warnings |= MVG_RECON_W_FEW_VIEWS;
         if (s.r.tracks.n_usable_tracks < 8) s.r.warnings |= MVG_RECON_W_FEW_TRACKS;
         if (s.r.warnings) st = MVG_EDEGENERATE;
     }
-    if (st == MVG_OK) st = mvg__recon_arena_check(mvg_reconstruct_workspace(t, o), ws);
+    if (st == MVG_OK) st = mvg__recon_arena_check(mvg_reconstruct_uncalibrated_workspace(t, o), ws);
     if (st != MVG_OK) {
         if (rep) *rep = s.r;
         return st;

@@ -99,12 +99,13 @@ int cmd_eval(int argc, char **argv)
     {
         static const char *const nm[5] = {"k_u", "k_v", "skew", "p_u", "p_v"};
         static const int idx[5] = {0, 4, 1, 2, 5};
+        static const int sdx[5] = {0, 3, 1, 2, 4};   /* K_std is (k_u, skew, p_u, k_v, p_v) */
         double km = (double)m.K[8], kt = (double)tr.K[8];
         printf("K:      %12s %12s %12s\n", "estimated", "true", "error");
         for (i = 0; i < 5; i++) {
             double e = (double)m.K[idx[i]] / km, t = (double)tr.K[idx[i]] / kt;
             printf("  %-5s %12.4f %12.4f %12.4g", nm[i], e, t, e - t);
-            if (m.has_K_std && isfinite(m.K_std[i])) printf("   (std %.3g)", (double)m.K_std[i]);
+            if (m.has_K_std && isfinite(m.K_std[sdx[i]])) printf("   (std %.3g)", (double)m.K_std[sdx[i]]);
             putchar('\n');
         }
     }

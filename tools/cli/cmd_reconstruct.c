@@ -3,6 +3,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#include <errno.h>
+#include <unistd.h>
+#include <sys/stat.h>
 #include "cli.h"
 #ifdef MVG_CLI_NO_RECON
 int cmd_reconstruct(int argc, char **argv)
@@ -20,7 +23,7 @@ static void help(FILE *f)
     fputs("usage: mvg reconstruct TRACKS [--method hartley|factorization] [--zero-skew]\n"
           "                       [--square-pixels] [--seed N] [--inlier-threshold PX]\n"
           "                       [--no-robust] [--no-bundle] [--small-ram] [--out DIR]\n"
-          "                       [--quiet]\n"
+          "                       [--image-size W H] [--progress=text|json] [--quiet]\n"
           "\n"
           "Calibrates the camera and reconstructs the scene from point tracks alone.\n"
           "--method hartley (default): Hartley's Euclidean reconstruction from\n"
@@ -35,61 +38,204 @@ static void help(FILE *f)
           "mismatches (outliers) with the noise estimate and the inlier threshold,\n"
           "per-view inlier counts, and any warning.  With --out DIR writes\n"
           "DIR/model.json, DIR/points.ply, DIR/cameras.txt, DIR/images.txt,\n"
-          "DIR/points3D.txt (COLMAP text model) and DIR/model.svg.\n"
+          "DIR/points3D.txt (COLMAP text model) and DIR/model.svg (default: no\n"
+          "files).  The files are written under temporary names and renamed into\n"
+          "DIR only when all are written: a failed run leaves no mixed model (a\n"
+          "failed reconstruction leaves DIR/model.json with the reason and removes\n"
+          "the other five).\n"
           "The outliers are listed in model.json; the PLY and COLMAP files hold\n"
-          "inlier observations only.\n"
-          "--zero-skew / --square-pixels constrain K in stages 5 and 6; --seed\n"
-          "seeds the RANSAC samples of stage 1 and the search of §9 (default 1).\n"
+          "inlier observations only.  COLMAP's PINHOLE camera has no skew: the\n"
+          "export drops K's skew, and model.json (\"colmap\") states the RMS of the\n"
+          "exported model; a warning is given when dropping the skew raises the\n"
+          "RMS by more than 1% (and 0.01 px).  --image-size W H: the image size\n"
+          "written in cameras.txt (default: the size in the headers of NAME.000.pgm\n"
+          "or .ppm beside an Oxford file, else the extent of the observations).\n"
+          "--zero-skew / --square-pixels constrain K in stages 5 and 6 (default:\n"
+          "neither); --seed N seeds the RANSAC samples of stage 1 and the search of\n"
+          "§9 (default 1).\n"
           "--inlier-threshold PX: an observation is an inlier when its reprojection\n"
           "error is at most PX pixels (default 0: automatic, a multiple of the\n"
           "robust noise estimate).  --no-robust: trust every observation (no RANSAC, no\n"
-          "robust loss; the plain Hartley §6 stage 1).  --small-ram: the bundle adjustments\n"
+          "robust loss; the plain Hartley §6 stage 1; default: robust).\n"
+          "--no-bundle: skip the final Euclidean bundle adjustment (default: run it).\n"
+          "--small-ram: the bundle adjustments\n"
           "and K's standard deviations matrix-free (conjugate gradients, no stored\n"
           "Jacobian or reduced matrix) - the arena a microcontroller would need\n"
-          "(printed at the end), at a few times the time.\n"
+          "(printed at the end), at a few times the time (default: dense).\n"
+          "Progress goes to stderr, one line per stage with the elapsed time and\n"
+          "the previous stage's time, whatever stderr is connected to\n"
+          "(--progress=text, the default); --progress=json writes one JSON object\n"
+          "a line instead ({\"event\": \"input\"|\"stage\"|\"end\", ...}).  Each\n"
+          "stage's time is also in model.json (\"stage_times\").  --quiet silences\n"
+          "everything but errors (stdout and progress).\n"
           "Exit status 0 on success, 1 when the reconstruction failed (model.json\n"
-          "is still written, with the reason), 2 for unusable input.\n", f);
+          "is still written, with the reason) or an output file could not be\n"
+          "written, 2 for unusable input (also an --out path too long).\n", f);
 }
 
-static const char *const stage_name[7] = {
-    "input checks", "projective reconstruction (§6)", "quasi-affine reconstruction by LP (§9)",
-    "K from the plane at infinity (§8)", "search of the cheiral region (§9)",
-    "projective to Euclidean by LM (§7)", "Euclidean bundle adjustment (§5)"};
+/* ---- progress: one line per stage on stderr, the stage times kept ------- */
 
-static const char *const kan_stage_name[4] = {
-    "input checks", "projective reconstruction (factorization, Kanatani App. B)",
-    "Euclidean upgrade by the dual absolute quadric (Kanatani App. A)",
-    "Euclidean bundle adjustment (Hartley §5)"};
+typedef struct {
+    int mode;                 /* 0 off, 1 text, 2 JSON                      */
+    int method;
+    double t0, t_run, t_stage;
+    int cur;                  /* stage running (-1: none yet)                */
+    int n;                    /* stages timed                                */
+    int id[MVG_MODEL_MAX_STAGES];
+    double sec[MVG_MODEL_MAX_STAGES];
+} cli_prog;
 
-static double t_start;
+static void prog_json_str(const char *s)
+{
+    fputc('"', stderr);
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\') fputc('\\', stderr);
+        fputc(*s, stderr);
+    }
+    fputc('"', stderr);
+}
+
+/* close the running stage at time now */
+static void prog_close(cli_prog *p, double now)
+{
+    if (p->cur >= 0 && p->n < MVG_MODEL_MAX_STAGES) {
+        p->id[p->n] = p->cur;
+        p->sec[p->n++] = now - p->t_stage;
+    }
+}
 
 static int progress(void *user, int stage)
 {
-    (void)user;
-    if (stage >= 0 && stage <= 6)
-        fprintf(stderr, "[%6.2f s] stage %d: %s\n", cli_now() - t_start, stage, stage_name[stage]);
+    cli_prog *p = (cli_prog *)user;
+    double now = cli_now();
+    int prev = p->cur;
+    prog_close(p, now);
+    p->cur = stage;
+    p->t_stage = now;
+    if (p->mode == 1) {
+        fprintf(stderr, "[%8.2f s] stage %d: %s", now - p->t0, stage, mvg_model_stage_name(p->method, stage));
+        if (prev >= 0) fprintf(stderr, " (stage %d took %.2f s)", prev, p->sec[p->n - 1]);
+        fputc('\n', stderr);
+    } else if (p->mode == 2) {
+        fprintf(stderr, "{\"event\": \"stage\", \"stage\": %d, \"name\": ", stage);
+        prog_json_str(mvg_model_stage_name(p->method, stage));
+        fprintf(stderr, ", \"elapsed_s\": %.6f", now - p->t0);
+        if (prev >= 0) fprintf(stderr, ", \"previous_stage\": %d, \"previous_stage_s\": %.6f", prev, p->sec[p->n - 1]);
+        fputs("}\n", stderr);
+    }
+    fflush(stderr);
     return 0;
 }
 
-static int kan_progress(void *user, int stage)
+static void prog_end(cli_prog *p, mvg_status st)
 {
-    (void)user;
-    if (stage >= 0 && stage <= 3)
-        fprintf(stderr, "[%6.2f s] stage %d: %s\n", cli_now() - t_start, stage, kan_stage_name[stage]);
+    double now = cli_now();
+    int last = p->cur;
+    prog_close(p, now);
+    p->cur = -1;
+    if (p->mode == 1) {
+        fprintf(stderr, "[%8.2f s] %s: %s", now - p->t0, st == MVG_OK ? "done" : "failed", mvg_status_name(st));
+        if (last >= 0) fprintf(stderr, " (stage %d took %.2f s)", last, p->sec[p->n - 1]);
+        fputc('\n', stderr);
+    } else if (p->mode == 2) {
+        fprintf(stderr, "{\"event\": \"end\", \"status\": \"%s\", \"elapsed_s\": %.6f", mvg_status_name(st), now - p->t0);
+        if (last >= 0) fprintf(stderr, ", \"previous_stage\": %d, \"previous_stage_s\": %.6f", last, p->sec[p->n - 1]);
+        fputs("}\n", stderr);
+    }
+    fflush(stderr);
+}
+
+/* ---- the output files: written into DIR/.mvg-tmp-XXXXXX, then renamed -- */
+
+#define N_OUT 6
+static const char *const out_name[N_OUT] = {"model.json", "points.ply", "cameras.txt",
+                                            "images.txt", "points3D.txt", "model.svg"};
+#define TMP_TEMPLATE ".mvg-tmp-XXXXXX"
+
+/* 0 when every path the writer builds under dir fits (checked before
+ * anything is computed or written) */
+static int out_paths_fit(const char *dir)
+{
+    char buf[CLI_PATH_MAX], tmp[CLI_PATH_MAX];
+    int i;
+    if (cli_path(tmp, sizeof tmp, dir, TMP_TEMPLATE)) return 1;
+    for (i = 0; i < N_OUT; i++)
+        if (cli_path(buf, sizeof buf, tmp, out_name[i]) || cli_path(buf, sizeof buf, dir, out_name[i])) return 1;
     return 0;
 }
+
+static void rm_tmp(const char *tmp)
+{
+    char p[CLI_PATH_MAX];
+    int i;
+    for (i = 0; i < N_OUT; i++)
+        if (!cli_path(p, sizeof p, tmp, out_name[i])) unlink(p);
+    rmdir(tmp);
+}
+
+/* Write model.json (all = 0: a failed reconstruction) or every file (all
+ * = 1) into a temporary directory inside dir, then rename them into dir;
+ * with all = 0 the other five names are removed from dir.  0 on success;
+ * on failure dir is as it was. */
+static int write_outputs(const char *dir, const mvg_model *m, const mvg_tracks *t, int all)
+{
+    char tmp[CLI_PATH_MAX], src[CLI_PATH_MAX], dst[CLI_PATH_MAX], err[CLI_PATH_MAX + 256];
+    int i, n = all ? N_OUT : 1;
+    struct stat sb;
+    mvg_status st = MVG_OK;
+    if (cli_mkdir(dir)) { fprintf(stderr, "mvg reconstruct: cannot create %s: %s\n", dir, strerror(errno)); return 1; }
+    if (cli_path(tmp, sizeof tmp, dir, TMP_TEMPLATE) || !mkdtemp(tmp)) {
+        fprintf(stderr, "mvg reconstruct: cannot create a temporary directory in %s: %s\n", dir, strerror(errno));
+        return 1;
+    }
+    /* the paths fit: out_paths_fit was checked first */
+    cli_path(src, sizeof src, tmp, out_name[0]);
+    st = mvg_model_write_json(src, m, err, sizeof err);
+    if (st == MVG_OK && all) {
+        cli_path(src, sizeof src, tmp, out_name[1]);
+        st = mvg_model_write_ply(src, m, err, sizeof err);
+        if (st == MVG_OK) st = mvg_model_write_colmap(tmp, m, t, err, sizeof err);
+        cli_path(src, sizeof src, tmp, out_name[5]);
+        if (st == MVG_OK) st = mvg_model_write_svg(src, m, err, sizeof err);
+    }
+    if (st != MVG_OK) {
+        fprintf(stderr, "mvg reconstruct: %s (nothing written to %s)\n", err, dir);
+        rm_tmp(tmp);
+        return 1;
+    }
+    /* every target must be a file (or absent) before the first rename */
+    for (i = 0; i < n; i++) {
+        cli_path(dst, sizeof dst, dir, out_name[i]);
+        if (lstat(dst, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+            fprintf(stderr, "mvg reconstruct: %s exists and is not a regular file (nothing written to %s)\n", dst, dir);
+            rm_tmp(tmp);
+            return 1;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        cli_path(src, sizeof src, tmp, out_name[i]);
+        cli_path(dst, sizeof dst, dir, out_name[i]);
+        if (rename(src, dst) != 0) {
+            fprintf(stderr, "mvg reconstruct: cannot rename %s to %s: %s\n", src, dst, strerror(errno));
+            rm_tmp(tmp);
+            return 1;
+        }
+    }
+    /* a failed run: no earlier model's files stay beside its model.json */
+    for (i = n; i < N_OUT; i++) {
+        cli_path(dst, sizeof dst, dir, out_name[i]);
+        if (lstat(dst, &sb) == 0 && S_ISREG(sb.st_mode)) unlink(dst);
+    }
+    rm_tmp(tmp);
+    return 0;
+}
+
+/* ---- helpers ------------------------------------------------------------ */
 
 /* 1 when every track is seen in every view (what factorization needs) */
 static int tracks_complete(const mvg_tracks *t)
 {
     return t->n_obs == t->n_views * t->n_tracks;
-}
-
-static void add_warning(mvg_model *m, int *nw, const char *w)
-{
-    if (*nw >= 16) return;
-    m->warnings[*nw] = (char *)malloc(strlen(w) + 1);
-    if (m->warnings[*nw]) strcpy(m->warnings[(*nw)++], w);
 }
 
 /* Oxford files: view names "NAME.000" ...; others "view000" ... */
@@ -111,44 +257,59 @@ static void view_names(const char *path, int n, char **names)
     }
 }
 
-/* The model's verdicts from the result's per-observation flags: the
- * outliers (observations of estimated views and points flagged 0) and each
- * track's inlier count in point_inliers[track] (the caller compacts it
- * with the points). */
-static mvg_status fill_verdicts(mvg_model *m, const mvg_tracks *t, const unsigned char *point_ok,
-                                const unsigned char *inl)
+/* Width and height from a binary or ASCII PGM/PPM header; 0 on success. */
+static int pnm_size(const char *path, int *w, int *h)
 {
-    int k, n = 0;
-    mvg_status st;
-    for (k = 0; k < t->n_obs; k++) {
-        const mvg_obs *o = &t->obs[k];
-        n += m->view_ok[o->view] && point_ok[o->track] && !inl[k];
+    FILE *f = fopen(path, "rb");
+    int c, k, v[2] = {0, 0};
+    if (!f) return 1;
+    if (fgetc(f) != 'P' || ((c = fgetc(f)) != '2' && c != '3' && c != '5' && c != '6')) { fclose(f); return 1; }
+    for (k = 0; k < 2; k++) {
+        c = fgetc(f);
+        for (;;) {      /* white space and comments */
+            if (c == '#') while (c != EOF && c != '\n') c = fgetc(f);
+            else if (c == ' ' || c == '\t' || c == '\r' || c == '\n') c = fgetc(f);
+            else break;
+        }
+        if (c < '0' || c > '9') { fclose(f); return 1; }
+        while (c >= '0' && c <= '9' && v[k] < 1000000) { v[k] = 10 * v[k] + (c - '0'); c = fgetc(f); }
     }
-    if ((st = mvg_model_alloc_outliers(m, n)) != MVG_OK) return st;
-    for (k = 0; k < t->n_tracks; k++) m->point_inliers[k] = 0;
-    for (k = 0, n = 0; k < t->n_obs; k++) {
-        const mvg_obs *o = &t->obs[k];
-        if (!m->view_ok[o->view] || !point_ok[o->track]) continue;
-        if (inl[k]) {
-            m->point_inliers[o->track]++;
-        } else {
-            m->outliers[2 * n] = o->view;
-            m->outliers[2 * n++ + 1] = o->track;
+    fclose(f);
+    if (v[0] <= 0 || v[1] <= 0 || v[0] >= 1000000 || v[1] >= 1000000) return 1;
+    *w = v[0];
+    *h = v[1];
+    return 0;
+}
+
+/* The image size of an Oxford NAME.nview-corners from NAME.000.pgm/.ppm. */
+static int oxford_image_size(const char *tracks, int *w, int *h, char *from, size_t len)
+{
+    static const char *const ext[2] = {".000.pgm", ".000.ppm"};
+    const char *suf = ".nview-corners";
+    size_t L = strlen(tracks), ls = strlen(suf);
+    char p[CLI_PATH_MAX];
+    int i;
+    if (L <= ls || strcmp(tracks + L - ls, suf) != 0) return 1;
+    for (i = 0; i < 2; i++) {
+        int n = snprintf(p, sizeof p, "%.*s%s", (int)(L - ls), tracks, ext[i]);
+        if (n < 0 || (size_t)n >= sizeof p) return 1;
+        if (pnm_size(p, w, h) == 0) {
+            const char *b = strrchr(p, '/');
+            snprintf(from, len, "%.60s", b ? b + 1 : p);
+            return 0;
         }
     }
-    return MVG_OK;
+    return 1;
 }
 
 /* "outliers: ..." and "per-view inliers: ..." */
 static void print_verdicts(const mvg_model *m, const mvg_tracks *t, const mvg_reconstruct_report *rep,
-                           int have_verdicts, int robust, int thr_set)
+                           int robust, int thr_set)
 {
     int i, k, used = 0, *seen;
     for (k = 0; k < m->n_views; k++) used += m->view_ok[k] ? m->view_inliers[k] : 0;
     used += m->n_outliers;
-    if (!have_verdicts)
-        printf("outliers: not tested (this route trusts every observation)\n");
-    else if (!robust)
+    if (!robust)
         printf("outliers: not tested (--no-robust: every observation trusted)\n");
     else {
         printf("outliers: %d of %d observations (%.1f%%); noise %.3g px, inlier threshold %.3g px (%s)",
@@ -169,21 +330,6 @@ static void print_verdicts(const mvg_model *m, const mvg_tracks *t, const mvg_re
     free(seen);
 }
 
-static int write_outputs(const char *dir, const mvg_model *m, const mvg_tracks *t, int all)
-{
-    char path[1100], err[512];
-    int bad = 0;
-    snprintf(path, sizeof path, "%s/model.json", dir);
-    if (mvg_model_write_json(path, m, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
-    if (!all) return bad;
-    snprintf(path, sizeof path, "%s/points.ply", dir);
-    if (mvg_model_write_ply(path, m, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
-    if (mvg_model_write_colmap(dir, m, t, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
-    snprintf(path, sizeof path, "%s/model.svg", dir);
-    if (mvg_model_write_svg(path, m, err, sizeof err) != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); bad = 1; }
-    return bad;
-}
-
 int cmd_reconstruct(int argc, char **argv)
 {
     mvg_tracks t;
@@ -194,26 +340,38 @@ int cmd_reconstruct(int argc, char **argv)
     mvg_arena ws;
     void *buf = NULL;
     const char *file = NULL, *out = NULL, *method = "hartley";
-    char err[512];
-    int i, k, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, nw = 0, kan = 0;
-    int small_ram = 0, robust = 1, have_verdicts;
+    char err[CLI_PATH_MAX + 256];
+    int i, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, kan = 0;
+    int small_ram = 0, robust = 1, img_w = 0, img_h = 0, pmode = 1;
     double inlier_thr = 0;
-    unsigned char *inl = NULL;
     mvg_kanatani_options ko;
     mvg_kanatani_report kr;
     mvg_status st;
     size_t need;
-    unsigned bit;
+    cli_prog prog;
 
+    memset(&prog, 0, sizeof prog);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (cli_is_help(a)) { help(stdout); return CLI_OK; }
         else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (!strcmp(a, "--progress=text")) pmode = 1;
+        else if (!strcmp(a, "--progress=json")) pmode = 2;
+        else if (!strncmp(a, "--progress", 10)) {
+            fprintf(stderr, "mvg reconstruct: %s: expected --progress=text or --progress=json\n", a);
+            return CLI_USAGE;
+        }
         else if (!strcmp(a, "--zero-skew")) zero_skew = 1;
         else if (!strcmp(a, "--square-pixels")) square = 1;
         else if (!strcmp(a, "--no-bundle")) no_bundle = 1;
         else if (!strcmp(a, "--small-ram")) small_ram = 1;
         else if (!strcmp(a, "--seed")) { if (cli_int("reconstruct", a, v, 0, 2147483647, &seed)) return CLI_USAGE; i++; }
+        else if (!strcmp(a, "--image-size")) {
+            if (cli_int("reconstruct", "--image-size W", v, 1, 999999, &img_w) ||
+                cli_int("reconstruct", "--image-size H", i + 2 < argc ? argv[i + 2] : NULL, 1, 999999, &img_h))
+                return CLI_USAGE;
+            i += 2;
+        }
         else if (!strcmp(a, "--no-robust")) robust = 0;
         else if (!strcmp(a, "--inlier-threshold")) {
             char *end = NULL;
@@ -236,12 +394,32 @@ int cmd_reconstruct(int argc, char **argv)
         fprintf(stderr, "mvg reconstruct: --method %s: expected 'hartley' or 'factorization'\n", method);
         return CLI_USAGE;
     }
+    if (out && (!*out || out_paths_fit(out))) {
+        fprintf(stderr, "mvg reconstruct: --out %s: path %s (the files need at most %d characters "
+                        "with their names)\n", *out ? "..." : "''", *out ? "too long" : "empty", CLI_PATH_MAX - 1);
+        return CLI_USAGE;
+    }
     kan = !strcmp(method, "factorization");
-    cli_set_verbose(quiet);
-    t_start = cli_now();
+    if (quiet) {
+        cli_silence_stdout();
+        pmode = 0;
+    }
+    prog.mode = pmode;
+    prog.method = kan ? MVG_RECON_METHOD_FACTORIZATION : MVG_RECON_METHOD_HARTLEY;
+    prog.cur = -1;
+    prog.t0 = cli_now();
     st = mvg_tracks_load(file, &t, err, sizeof err);
     if (st != MVG_OK) { fprintf(stderr, "mvg reconstruct: %s\n", err); return CLI_USAGE; }
     printf("input: %s: %d views, %d tracks, %d observations\n", file, t.n_views, t.n_tracks, t.n_obs);
+    if (pmode == 1)
+        fprintf(stderr, "[%8.2f s] read %s: %d views, %d tracks, %d observations\n", cli_now() - prog.t0, file,
+                t.n_views, t.n_tracks, t.n_obs);
+    else if (pmode == 2) {
+        fprintf(stderr, "{\"event\": \"input\", \"file\": ");
+        prog_json_str(file);
+        fprintf(stderr, ", \"views\": %d, \"tracks\": %d, \"observations\": %d, \"elapsed_s\": %.6f}\n", t.n_views,
+                t.n_tracks, t.n_obs, cli_now() - prog.t0);
+    }
 
     mvg_reconstruct_options_default(&o);
     o.flags = (zero_skew ? MVG_RECON_ZERO_SKEW : 0) | (square ? MVG_RECON_SQUARE_PIXELS : 0);
@@ -256,9 +434,10 @@ int cmd_reconstruct(int argc, char **argv)
     }
     /* one entry for both routes (mvg_reconstruct); ko only says what the
      * factorization route does with these tracks (for the printout) */
-    o.method = kan ? MVG_RECON_METHOD_FACTORIZATION : MVG_RECON_METHOD_HARTLEY;
+    o.method = prog.method;
     o.kanatani_report = &kr;
-    if (cli_verbose) o.progress = kan ? kan_progress : progress;
+    o.progress = progress;
+    o.progress_user = &prog;
     mvg_kanatani_options_default(&ko);
     if (kan && !tracks_complete(&t)) {
         ko.projective = MVG_KAN_PROJ_SEQUENTIAL;
@@ -266,107 +445,90 @@ int cmd_reconstruct(int argc, char **argv)
                "Hartley's sequential one (§6); factorization needs every track in every view\n",
                t.n_views * t.n_tracks - t.n_obs, t.n_views * t.n_tracks);
     }
-    need = mvg_reconstruct_method_workspace(&t, &o);
+    need = mvg_reconstruct_workspace(&t, &o);
     if (need == 0) { fprintf(stderr, "mvg reconstruct: %s: input rejected by the size query\n", file); mvg_tracks_free(&t); return CLI_USAGE; }
 
-    if (mvg_model_alloc(&m, t.n_views, t.n_tracks, 16) != MVG_OK) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_tracks_free(&t); return CLI_FAILED; }
     memset(&res, 0, sizeof res);
     memset(&rep, 0, sizeof rep);
-    res.R = m.R;
-    res.t = m.t;
-    res.X = m.X;
-    res.view_ok = m.view_ok;
-    res.view_rms = m.view_rms;
-    res.point_ok = (unsigned char *)calloc((size_t)t.n_tracks + 1, 1);
-    res.obs_inlier = inl = (unsigned char *)calloc((size_t)t.n_obs + 1, 1);
-    res.view_inliers = m.view_inliers;
-    res.n_outliers = -1;   /* stays so when the route gives no verdicts */
-    if (!res.point_ok || !inl) { fprintf(stderr, "mvg reconstruct: out of memory\n"); mvg_model_free(&m); mvg_tracks_free(&t); return CLI_FAILED; }
-    cli_arena(&ws, need, &buf);
     memset(&kr, 0, sizeof kr);
-    st = mvg_reconstruct(&t, &o, &res, &rep, &ws);
-    view_names(file, t.n_views, m.view_names);
-    snprintf(m.status, sizeof m.status, "%s", mvg_status_name(st));
-    for (bit = 1; bit; bit <<= 1)
-        if (rep.warnings & bit) add_warning(&m, &nw, mvg_reconstruct_warning_text(bit));
-    if (kan && kr.outliers_as_missing)
-        add_warning(&m, &nw, "outliers found: removed as missing data, so the projective stage is Hartley's "
-                             "robust sequential one, not factorization (which needs complete, clean tracks)");
-    if (kan && ko.projective == MVG_KAN_PROJ_SEQUENTIAL)
-        add_warning(&m, &nw, "tracks incomplete: projective stage by Hartley's sequential method, not factorization");
-    if (kan && kr.daq_poor)
-        add_warning(&m, &nw, kr.searched
-                    ? "the dual-absolute-quadric start was poor (camera off its zero-skew, unit-aspect model, "
-                      "or near-critical motion): the plane at infinity came from the cheiral search (Hartley §9)"
-                    : "the dual-absolute-quadric start was poor (camera off its zero-skew, unit-aspect model, "
-                      "or near-critical motion): compare with --method hartley");
-    m.n_warnings = nw;
-
-    if (st != MVG_OK) {
-        int sg = kan ? kr.stage : rep.stage;
-        const char *sn = kan ? kan_stage_name[sg >= 0 && sg <= 3 ? sg : 0]
-                             : stage_name[sg >= 0 && sg <= 6 ? sg : 0];
-        snprintf(m.message, sizeof m.message, "reconstruction failed at stage %d (%s): %s", sg, sn,
-                 mvg_strerror(st));
-        fprintf(stderr, "mvg reconstruct: %s\n", m.message);
-        for (i = 0; i < nw; i++) fprintf(stderr, "warning: %s\n", m.warnings[i]);
-        m.n_points = 0;
-        m.n_views = 0;
-        for (i = 0; i < 9; i++) m.K[i] = (mvg_real)NAN;
-        if (out && !cli_mkdir(out)) write_outputs(out, &m, &t, 0);
-        m.n_views = t.n_views;
-        rc = st == MVG_EINVAL ? CLI_USAGE : CLI_FAILED;
-        goto done;
-    }
-    /* the model: K, poses, points that were estimated */
-    memcpy(m.K, res.K, sizeof m.K);
-    /* the K standard deviations exist only when stage 6 computed them
-     * (not with --no-bundle or a singular system) */
-    m.has_K_std = kan ? kr.ebundle.cov_ok : rep.ebundle.cov_ok;
-    /* library order (k_u, s, p_u, k_v, p_v) -> file order (k_u, k_v, skew, p_u, p_v) */
-    m.K_std[0] = res.K_sd[0];
-    m.K_std[1] = res.K_sd[3];
-    m.K_std[2] = res.K_sd[1];
-    m.K_std[3] = res.K_sd[2];
-    m.K_std[4] = res.K_sd[4];
-    m.rms_px = res.rms;
-    have_verdicts = res.n_outliers >= 0;
-    if (!have_verdicts) {
-        /* a route without the robust stage's verdicts: every observation
-         * of an estimated view and point was used */
-        for (i = 0; i < t.n_views; i++) m.view_inliers[i] = 0;
-        for (k = 0; k < t.n_obs; k++) {
-            inl[k] = (unsigned char)(m.view_ok[t.obs[k].view] && res.point_ok[t.obs[k].track]);
-            m.view_inliers[t.obs[k].view] += inl[k];
-        }
-    }
-    if (fill_verdicts(&m, &t, res.point_ok, inl) != MVG_OK) {
+    res.R = (mvg_real *)calloc(9 * (size_t)t.n_views + 1, sizeof(mvg_real));
+    res.t = (mvg_real *)calloc(3 * (size_t)t.n_views + 1, sizeof(mvg_real));
+    res.X = (mvg_real *)calloc(3 * (size_t)t.n_tracks + 1, sizeof(mvg_real));
+    res.view_ok = (unsigned char *)calloc((size_t)t.n_views + 1, 1);
+    res.view_rms = (mvg_real *)calloc((size_t)t.n_views + 1, sizeof(mvg_real));
+    res.view_inliers = (int *)calloc((size_t)t.n_views + 1, sizeof(int));
+    res.point_ok = (unsigned char *)calloc((size_t)t.n_tracks + 1, 1);
+    res.obs_inlier = (unsigned char *)calloc((size_t)t.n_obs + 1, 1);
+    memset(&m, 0, sizeof m);
+    if (!res.R || !res.t || !res.X || !res.view_ok || !res.view_rms || !res.view_inliers || !res.point_ok ||
+        !res.obs_inlier) {
         fprintf(stderr, "mvg reconstruct: out of memory\n");
         rc = CLI_FAILED;
         goto done;
     }
-    m.noise_px = have_verdicts && robust ? res.noise_px : (mvg_real)NAN;
-    m.threshold_px = have_verdicts && robust ? res.threshold_px : (mvg_real)NAN;
-    for (i = 0, k = 0; i < t.n_tracks; i++)
-        if (res.point_ok[i]) {
-            memmove(m.X + 3 * k, res.X + 3 * i, 3 * sizeof(mvg_real));
-            m.point_inliers[k] = m.point_inliers[i];
-            m.track[k++] = i;
-        }
-    m.n_points = k;
-    {
-        int nvok = 0;
-        for (i = 0; i < t.n_views; i++) nvok += m.view_ok[i] != 0;
-        snprintf(m.message, sizeof m.message, "reconstructed %d of %d views and %d of %d tracks (%s)", nvok,
-                 t.n_views, k, t.n_tracks, kan ? "factorization route" : "Hartley route");
+    cli_arena(&ws, need, &buf);
+    prog.t_run = prog.t_stage = cli_now();
+    prog.cur = 0;   /* the input checks, until stage 1 starts */
+    st = mvg_reconstruct(&t, &o, &res, &rep, &ws);
+    prog_end(&prog, st);
+
+    /* the model the writers take, from the library */
+    if (mvg_model_from_result(&m, &t, &o, st, &res, &rep) != MVG_OK) {
+        fprintf(stderr, "mvg reconstruct: out of memory\n");
+        rc = CLI_FAILED;
+        goto done;
+    }
+    if (m.n_views) view_names(file, m.n_views, m.view_names);
+    if (kan && kr.daq_poor)
+        mvg_model_add_warning(&m, kr.searched
+                    ? "the dual-absolute-quadric start was poor (camera off its zero-skew, unit-aspect model, "
+                      "or near-critical motion): the plane at infinity came from the cheiral search (Hartley §9)"
+                    : "the dual-absolute-quadric start was poor (camera off its zero-skew, unit-aspect model, "
+                      "or near-critical motion): compare with --method hartley");
+    m.total_seconds = cli_now() - prog.t0;
+    for (i = 0; i < prog.n; i++) {
+        m.stage_id[i] = prog.id[i];
+        m.stage_seconds[i] = prog.sec[i];
+        snprintf(m.stage_label[i], sizeof m.stage_label[i], "%s", mvg_model_stage_name(prog.method, prog.id[i]));
+    }
+    m.n_stage_times = prog.n;
+
+    if (st != MVG_OK) {
+        fprintf(stderr, "mvg reconstruct: %s\n", m.message);
+        for (i = 0; i < m.n_warnings; i++) fprintf(stderr, "warning: %s\n", m.warnings[i]);
+        if (out && write_outputs(out, &m, &t, 0) == 0)
+            fprintf(stderr, "mvg reconstruct: wrote %s/model.json (the failure)\n", out);
+        rc = st == MVG_EINVAL ? CLI_USAGE : CLI_FAILED;
+        goto done;
+    }
+    /* the COLMAP export: image size, the exported model's errors, skew */
+    if (img_w > 0) {
+        m.image_size[0] = img_w;
+        m.image_size[1] = img_h;
+        snprintf(m.image_size_from, sizeof m.image_size_from, "--image-size");
+    } else if (oxford_image_size(file, &m.image_size[0], &m.image_size[1], m.image_size_from,
+                                 sizeof m.image_size_from) != 0) {
+        m.image_size[0] = m.image_size[1] = 0;
+        snprintf(m.image_size_from, sizeof m.image_size_from, "observations");
+    }
+    if (mvg_model_colmap_info(&m, &t, &m.image_size[0], &m.image_size[1]) == MVG_OK &&
+        isfinite(m.colmap_rms_px) && isfinite(m.colmap_rms_skew_px) && m.colmap_skew_px != 0 &&
+        m.colmap_rms_px > (mvg_real)1.01 * m.colmap_rms_skew_px &&
+        m.colmap_rms_px > m.colmap_rms_skew_px + (mvg_real)0.01) {
+        char w[300];
+        snprintf(w, sizeof w, "COLMAP export: K's skew %.4g px is dropped (the PINHOLE model has none): the "
+                              "exported model's RMS reprojection error is %.4g px against %.4g px with the skew",
+                 (double)m.colmap_skew_px, (double)m.colmap_rms_px, (double)m.colmap_rms_skew_px);
+        mvg_model_add_warning(&m, w);
+        if (!quiet) fprintf(stderr, "mvg reconstruct: warning: %s\n", w);
     }
 
     printf("K =\n");
     for (i = 0; i < 3; i++) printf("  [%12.4f %12.4f %12.4f]\n", (double)m.K[3 * i], (double)m.K[3 * i + 1], (double)m.K[3 * i + 2]);
     if (m.has_K_std)
         printf("  k_u %.3f +- %.3g   k_v %.3f +- %.3g   skew %.3f +- %.3g\n  p_u %.3f +- %.3g   p_v %.3f +- %.3g   (k_u/k_v %.5f)\n",
-               (double)m.K[0], (double)m.K_std[0], (double)m.K[4], (double)m.K_std[1], (double)m.K[1],
-               (double)m.K_std[2], (double)m.K[2], (double)m.K_std[3], (double)m.K[5], (double)m.K_std[4],
+               (double)m.K[0], (double)m.K_std[0], (double)m.K[4], (double)m.K_std[3], (double)m.K[1],
+               (double)m.K_std[1], (double)m.K[2], (double)m.K_std[2], (double)m.K[5], (double)m.K_std[4],
                (double)(m.K[0] / m.K[4]));
     else
         printf("  k_u %.3f   k_v %.3f   skew %.3f   p_u %.3f   p_v %.3f   (k_u/k_v %.5f; no standard deviations)\n",
@@ -414,20 +576,25 @@ int cmd_reconstruct(int argc, char **argv)
         else printf(" -");
     }
     printf("\noverall RMS reprojection error: %.4f px\n", (double)m.rms_px);
-    print_verdicts(&m, &t, &rep, have_verdicts, robust, inlier_thr > 0);
-    for (i = 0; i < nw; i++) printf("warning: %s\n", m.warnings[i]);
-    printf("time: %.3f s, workspace %.2f MB (peak %.2f MB)\n", cli_now() - t_start, (double)need / 1e6,
+    print_verdicts(&m, &t, &rep, robust, inlier_thr > 0);
+    for (i = 0; i < m.n_warnings; i++) printf("warning: %s\n", m.warnings[i]);
+    printf("time: %.3f s, workspace %.2f MB (peak %.2f MB)\n", cli_now() - prog.t0, (double)need / 1e6,
            (double)mvg_arena_high_water(&ws) / 1e6);
     rc = CLI_OK;
     if (out) {
-        if (cli_mkdir(out)) { fprintf(stderr, "mvg reconstruct: cannot create %s\n", out); rc = CLI_FAILED; }
-        else if (write_outputs(out, &m, &t, 1)) rc = CLI_FAILED;
+        if (write_outputs(out, &m, &t, 1)) rc = CLI_FAILED;
         else printf("wrote %s/{model.json,points.ply,cameras.txt,images.txt,points3D.txt,model.svg}\n", out);
     }
 done:
     free(buf);
+    free(res.R);
+    free(res.t);
+    free(res.X);
+    free(res.view_ok);
+    free(res.view_rms);
+    free(res.view_inliers);
     free(res.point_ok);
-    free(inl);
+    free(res.obs_inlier);
     mvg_model_free(&m);
     mvg_tracks_free(&t);
     return rc;

@@ -64,7 +64,7 @@ int cli_real(const char *cmd, const char *opt, const char *s, double lo, double 
 
 int cli_mkdir(const char *dir)
 {
-    char buf[1024];
+    char buf[CLI_PATH_MAX];
     size_t i, n = strlen(dir);
     if (n == 0 || n >= sizeof buf) return 1;
     memcpy(buf, dir, n + 1);
@@ -79,6 +79,22 @@ int cli_mkdir(const char *dir)
     return 0;
 }
 
+int cli_path(char *buf, size_t len, const char *dir, const char *name)
+{
+    int n = snprintf(buf, len, "%s/%s", dir, name);
+    if (n < 0 || (size_t)n >= len) {
+        if (len) buf[0] = 0;
+        return 1;
+    }
+    return 0;
+}
+
+void cli_silence_stdout(void)
+{
+    fflush(stdout);
+    if (!freopen("/dev/null", "w", stdout)) fclose(stdout);
+}
+
 int cli_is_help(const char *s) { return strcmp(s, "-h") == 0 || strcmp(s, "--help") == 0; }
 
 void cli_status_error(const char *cmd, const char *what, mvg_status st)
@@ -89,6 +105,7 @@ void cli_status_error(const char *cmd, const char *what, mvg_status st)
 static void usage(FILE *f)
 {
     fputs("usage: mvg <command> [options]\n"
+          "       mvg help [COMMAND] | mvg --version\n"
           "\n"
           "Euclidean reconstruction from uncalibrated views (Hartley's method).\n"
           "\n"
@@ -104,25 +121,56 @@ static void usage(FILE *f)
           "  tables               reproduce Hartley's Tables 1 and 2 and the house\n"
           "                       (--svg FILE: plot of Delta1 against sigma)\n"
           "\n"
-          "'mvg <command> --help' describes each.  Exit status: 0 success,\n"
-          "1 the computation failed, 2 unusable input or usage.\n", f);
+          "'mvg help COMMAND' or 'mvg COMMAND --help' describes each; --version\n"
+          "prints the version.  Exit status: 0 success, 1 the computation failed,\n"
+          "2 unusable input or usage.\n", f);
+}
+
+typedef struct { const char *name; int (*fn)(int, char **); } cli_cmd;
+static const cli_cmd cmds[] = {
+    {"reconstruct", cmd_reconstruct}, {"synth", cmd_synth}, {"eval", cmd_eval},
+    {"ba", cmd_ba}, {"lp", cmd_lp}, {"tables", cmd_tables},
+};
+
+static const cli_cmd *find_cmd(const char *name)
+{
+    size_t i;
+    for (i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+        if (strcmp(name, cmds[i].name) == 0) return &cmds[i];
+    return NULL;
 }
 
 int main(int argc, char **argv)
 {
-    static const struct { const char *name; int (*fn)(int, char **); } cmds[] = {
-        {"reconstruct", cmd_reconstruct}, {"synth", cmd_synth}, {"eval", cmd_eval},
-        {"ba", cmd_ba}, {"lp", cmd_lp}, {"tables", cmd_tables},
-    };
-    size_t i;
+    const cli_cmd *c;
     if (mvg_build_real_size() != sizeof(mvg_real)) {
         fprintf(stderr, "mvg: library and headers disagree on mvg_real\n");
         return CLI_USAGE;
     }
     if (argc < 2) { usage(stderr); return CLI_USAGE; }
-    if (cli_is_help(argv[1]) || strcmp(argv[1], "help") == 0) { usage(stdout); return CLI_OK; }
-    for (i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
-        if (strcmp(argv[1], cmds[i].name) == 0) return cmds[i].fn(argc - 1, argv + 1);
+    if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
+        printf("mvg %s (%s mvg_real)\n", mvg_version(), sizeof(mvg_real) == sizeof(double) ? "double" : "float");
+        return CLI_OK;
+    }
+    if (cli_is_help(argv[1]) || strcmp(argv[1], "help") == 0) {
+        /* mvg help CMD: that command's own --help */
+        if (strcmp(argv[1], "help") == 0 && argc >= 3) {
+            char *sub[3];
+            char help_opt[] = "--help";
+            if (!(c = find_cmd(argv[2]))) {
+                fprintf(stderr, "mvg help: unknown command '%s'\n", argv[2]);
+                usage(stderr);
+                return CLI_USAGE;
+            }
+            sub[0] = argv[2];
+            sub[1] = help_opt;
+            sub[2] = NULL;
+            return c->fn(2, sub);
+        }
+        usage(stdout);
+        return CLI_OK;
+    }
+    if ((c = find_cmd(argv[1]))) return c->fn(argc - 1, argv + 1);
     fprintf(stderr, "mvg: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_USAGE;
