@@ -69,3 +69,6 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
 # CI: the demo must exit 0, and each reader is fuzzed for a bounded time
 ci-extra:: demo
 	$(MAKE) fuzz FUZZ_SECONDS=10 FUZZ_FLAGS=-seed=1
+
+# the output tests (tests/test_cli_out.c) run the built program too
+$(BUILD)/tests/test_cli_out: $(MVG_CLI)

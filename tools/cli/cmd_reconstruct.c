@@ -65,7 +65,8 @@ static void help(FILE *f)
           "Progress goes to stderr, one line per stage with the elapsed time and\n"
           "the previous stage's time, whatever stderr is connected to\n"
           "(--progress=text, the default); --progress=json writes one JSON object\n"
-          "a line instead ({\"event\": \"input\"|\"stage\"|\"end\", ...}).  Each\n"
+          "a line instead ({\"event\": \"input\"|\"stage\"|\"end\"|\"warning\", ...};\n"
+          "errors stay plain text lines, the exit status says).  Each\n"
           "stage's time is also in model.json (\"stage_times\").  --quiet silences\n"
           "everything but errors (stdout and progress).\n"
           "Exit status 0 on success, 1 when the reconstruction failed (model.json\n"
@@ -511,7 +512,7 @@ int cmd_reconstruct(int argc, char **argv)
         m.image_size[0] = m.image_size[1] = 0;
         snprintf(m.image_size_from, sizeof m.image_size_from, "observations");
     }
-    if (mvg_model_colmap_info(&m, &t, &m.image_size[0], &m.image_size[1]) == MVG_OK &&
+    if (out && mvg_model_colmap_info(&m, &t, &m.image_size[0], &m.image_size[1]) == MVG_OK &&
         isfinite(m.colmap_rms_px) && isfinite(m.colmap_rms_skew_px) && m.colmap_skew_px != 0 &&
         m.colmap_rms_px > (mvg_real)1.01 * m.colmap_rms_skew_px &&
         m.colmap_rms_px > m.colmap_rms_skew_px + (mvg_real)0.01) {
@@ -520,7 +521,12 @@ int cmd_reconstruct(int argc, char **argv)
                               "exported model's RMS reprojection error is %.4g px against %.4g px with the skew",
                  (double)m.colmap_skew_px, (double)m.colmap_rms_px, (double)m.colmap_rms_skew_px);
         mvg_model_add_warning(&m, w);
-        if (!quiet) fprintf(stderr, "mvg reconstruct: warning: %s\n", w);
+        if (pmode == 1) fprintf(stderr, "mvg reconstruct: warning: %s\n", w);
+        else if (pmode == 2) {
+            fputs("{\"event\": \"warning\", \"text\": ", stderr);
+            prog_json_str(w);
+            fputs("}\n", stderr);
+        }
     }
 
     printf("K =\n");

@@ -13,7 +13,10 @@ static void help(FILE *f)
           "'mvg eval' reads).  --table2 (default) is Hartley's Table 2 set-up: 15\n"
           "views of 50 points, K with p_u 500, p_v 400, k_v 1000, skew -50,\n"
           "k_u/k_v 0.9; --table1 his Table 1 set-up (3 views, p_u 300, p_v 350,\n"
-          "k_v 2500, skew 20).  --views/--points/--noise override the preset.\n"
+          "k_v 2500, skew 20).  --views/--points/--noise override the preset\n"
+          "(defaults: --table2; the preset's 15 or 3 views and 50 points;\n"
+          "--noise 0, i.e. noise-free images unless given; --seed 1;\n"
+          "--mismatches 0; --out .).\n"
           "--mismatches F (0 <= F < 1) replaces each observation with probability F\n"
           "by a uniform random point of its view's image box (the extent of the\n"
           "view's observations), as a tracker's gross mismatches; truth.json then\n"
@@ -79,7 +82,7 @@ int cmd_synth(int argc, char **argv)
     mvg_model m;
     mvg_status st;
     const char *out = ".";
-    char path[1100], err[512];
+    char path[CLI_PATH_MAX], path2[CLI_PATH_MAX], err[CLI_PATH_MAX + 256];
     int i, n, p, seed = 1, views = -1, points = -1, rc = CLI_OK;
     double sigma = -1, mism = 0;
     mvg_synth_options_table2(&o);
@@ -103,6 +106,11 @@ int cmd_synth(int argc, char **argv)
     if (st != MVG_OK) { cli_status_error("synth", "invalid scene options", st); return CLI_USAGE; }
     n = o.n_views;
     p = o.n_points;
+    if (cli_path(path, sizeof path, out, "scene.tracks") || cli_path(path2, sizeof path2, out, "truth.json")) {
+        fprintf(stderr, "mvg synth: --out: path too long (at most %d characters with the file names)\n",
+                CLI_PATH_MAX - 1);
+        return CLI_USAGE;
+    }
     if (cli_mkdir(out)) { fprintf(stderr, "mvg synth: cannot create directory %s\n", out); return CLI_FAILED; }
     memset(&sc, 0, sizeof sc);
     if (mvg_model_alloc(&m, n, p, 0) != MVG_OK) { fprintf(stderr, "mvg synth: out of memory\n"); return CLI_FAILED; }
@@ -129,18 +137,16 @@ int cmd_synth(int argc, char **argv)
         snprintf(m.message + L, sizeof m.message - L, ", %d of %d observations replaced by mismatches",
                  m.n_outliers, sc.tracks.n_obs);
     }
-    snprintf(path, sizeof path, "%s/scene.tracks", out);
     if ((st = mvg_tracks_write(path, &sc.tracks, err, sizeof err)) != MVG_OK) {
         fprintf(stderr, "mvg synth: %s\n", err); rc = CLI_FAILED; goto done;
     }
     printf("wrote %s (%d views, %d tracks, %d observations", path, n, p, sc.tracks.n_obs);
     if (m.has_inliers) printf(", %d of them mismatches", m.n_outliers);
     printf(")\n");
-    snprintf(path, sizeof path, "%s/truth.json", out);
-    if ((st = mvg_model_write_json(path, &m, err, sizeof err)) != MVG_OK) {
+    if ((st = mvg_model_write_json(path2, &m, err, sizeof err)) != MVG_OK) {
         fprintf(stderr, "mvg synth: %s\n", err); rc = CLI_FAILED; goto done;
     }
-    printf("wrote %s\n", path);
+    printf("wrote %s\n", path2);
 done:
     free(sc.obs);
     mvg_model_free(&m);
