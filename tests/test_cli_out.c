@@ -250,7 +250,8 @@ static void test_colmap_export(void **state)
     /* with the skew kept the export's RMS is the model's (same
      * observations: every point has its 15); the scene's skew is -50 px,
      * so dropping it costs pixels, and is warned about */
-    assert_true(fabs(rms_skew - full) <= 1e-6 * full);
+    /* (the library's RMS is summed in mvg_real, the writer's in double) */
+    assert_true(fabs(rms_skew - full) <= 1000 * (double)MVG_EPS * full);
     assert_true(skew < -40 && skew > -60);
     assert_true(rms > 2 * rms_skew);
     w = mvg__js_get(&root, "warnings");

@@ -89,12 +89,12 @@ typedef struct mvg_model {
     int image_size[2];        /* width, height (px)                         */
     char image_size_from[64]; /* where image_size came from (for model.json) */
     int has_colmap;
-    mvg_real colmap_skew_px;  /* K's skew (px) the PINHOLE model drops       */
-    mvg_real colmap_rms_px;   /* RMS reprojection error of the exported
+    double colmap_skew_px;  /* K's skew (px) the PINHOLE model drops       */
+    double colmap_rms_px;   /* RMS reprojection error of the exported
                                  model (skew dropped) over the exported
                                  observations                             */
-    mvg_real colmap_rms_skew_px; /* the same RMS with K's skew kept          */
-    mvg_real colmap_mean_px;  /* mean over exported points of each point's
+    double colmap_rms_skew_px; /* the same RMS with K's skew kept          */
+    double colmap_mean_px;  /* mean over exported points of each point's
                                  mean reprojection error (points3D.txt
                                  ERROR; what COLMAP's model_analyzer
                                  reports as mean reprojection error)      */

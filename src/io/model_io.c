@@ -14,6 +14,12 @@ static void num(FILE *f, mvg_real x)
     else fputs("null", f);
 }
 
+static void num_d(FILE *f, double x)
+{
+    if (isfinite(x)) fprintf(f, "%.17g", x);
+    else fputs("null", f);
+}
+
 static void jstr(FILE *f, const char *s)
 {
     fputc('"', f);
@@ -126,13 +132,13 @@ mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err,
                 m->image_size[0], m->image_size[1]);
         jstr(f, m->image_size_from[0] ? m->image_size_from : "observations");
         fputs(", \"skew_dropped_px\": ", f);
-        num(f, m->colmap_skew_px);
+        num_d(f, m->colmap_skew_px);
         fputs(", \"rms_px\": ", f);
-        num(f, m->colmap_rms_px);
+        num_d(f, m->colmap_rms_px);
         fputs(", \"rms_with_skew_px\": ", f);
-        num(f, m->colmap_rms_skew_px);
+        num_d(f, m->colmap_rms_skew_px);
         fputs(", \"mean_error_px\": ", f);
-        num(f, m->colmap_mean_px);
+        num_d(f, m->colmap_mean_px);
         fputc('}', f);
     }
     fputs(",\n  \"views\": [", f);
@@ -408,10 +414,10 @@ mvg_status mvg_model_colmap_info(mvg_model *m, const mvg_tracks *t, int *width, 
     if (!m) return MVG_EINVAL;
     if ((st = cm_prepare(&c, m, t, NULL, 0)) != MVG_OK) return st;
     m->has_colmap = 1;
-    m->colmap_skew_px = (mvg_real)c.skew;
-    m->colmap_rms_px = (mvg_real)c.rms;
-    m->colmap_rms_skew_px = (mvg_real)c.rms_skew;
-    m->colmap_mean_px = (mvg_real)c.mean;
+    m->colmap_skew_px = c.skew;
+    m->colmap_rms_px = c.rms;
+    m->colmap_rms_skew_px = c.rms_skew;
+    m->colmap_mean_px = c.mean;
     if (width) *width = c.width;
     if (height) *height = c.height;
     cm_release(&c);
@@ -617,7 +623,7 @@ mvg_status mvg_model_alloc(mvg_model *m, int n_views, int n_points, int n_warnin
     m->noise_px = (mvg_real)NAN;
     m->threshold_px = (mvg_real)NAN;
     m->total_seconds = (double)NAN;
-    m->colmap_skew_px = m->colmap_rms_px = m->colmap_rms_skew_px = m->colmap_mean_px = (mvg_real)NAN;
+    m->colmap_skew_px = m->colmap_rms_px = m->colmap_rms_skew_px = m->colmap_mean_px = (double)NAN;
     m->warnings = (char **)calloc(w, sizeof(char *));
     m->view_names = (char **)calloc(n, sizeof(char *));
     m->R = (mvg_real *)calloc(9 * n, sizeof(mvg_real));

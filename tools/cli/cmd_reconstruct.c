@@ -514,12 +514,11 @@ int cmd_reconstruct(int argc, char **argv)
     }
     if (out && mvg_model_colmap_info(&m, &t, &m.image_size[0], &m.image_size[1]) == MVG_OK &&
         isfinite(m.colmap_rms_px) && isfinite(m.colmap_rms_skew_px) && m.colmap_skew_px != 0 &&
-        m.colmap_rms_px > (mvg_real)1.01 * m.colmap_rms_skew_px &&
-        m.colmap_rms_px > m.colmap_rms_skew_px + (mvg_real)0.01) {
+        m.colmap_rms_px > 1.01 * m.colmap_rms_skew_px && m.colmap_rms_px > m.colmap_rms_skew_px + 0.01) {
         char w[300];
         snprintf(w, sizeof w, "COLMAP export: K's skew %.4g px is dropped (the PINHOLE model has none): the "
                               "exported model's RMS reprojection error is %.4g px against %.4g px with the skew",
-                 (double)m.colmap_skew_px, (double)m.colmap_rms_px, (double)m.colmap_rms_skew_px);
+                 m.colmap_skew_px, m.colmap_rms_px, m.colmap_rms_skew_px);
         mvg_model_add_warning(&m, w);
         if (pmode == 1) fprintf(stderr, "mvg reconstruct: warning: %s\n", w);
         else if (pmode == 2) {
