@@ -4,7 +4,7 @@
  * model.json, the COLMAP export (per-point errors, --image-size, the
  * skew-dropped RMS; checked by COLMAP's model_analyzer when `colmap` is
  * on the PATH), --out written atomically, --out paths too long. */
-#define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -288,6 +288,41 @@ static void test_colmap_export(void **state)
     }
 }
 
+/* The image size from an Oxford image header beside the tracks: the
+ * house (symbolic links to the data set) with a NAME.000.pgm header of
+ * 768 x 576, the size of the house's images. */
+static void test_colmap_oxford_size(void **state)
+{
+    static char data[1024], cmd[16384];
+    FILE *f;
+    mvg_js root;
+    const mvg_js *c, *from;
+    (void)state;
+    static char abs_data[4096];
+    if (!tu_data_dir("oxford-house", data, sizeof data)) return;
+    assert_non_null(realpath(data, abs_data));
+    snprintf(cmd, sizeof cmd, "mkdir -p %s/ox && for f in %s/house.*; do ln -sf \"$f\" %s/ox/; done", tmpdir,
+             abs_data, tmpdir);
+    assert_int_equal(system(cmd), 0);
+    f = fopen(tpath("ox/house.000.pgm"), "wb");
+    assert_non_null(f);
+    fputs("P5\n# a header only\n768 576\n255\n", f);
+    fclose(f);
+    assert_int_equal(runf("reconstruct %s/ox/house.nview-corners --out %s/oxr --quiet", tmpdir, tmpdir), 0);
+    assert_true(file_has(tpath("oxr/cameras.txt"), "\n1 PINHOLE 768 576 "));
+    parse_json(tpath("oxr/model.json"), &root);
+    c = mvg__js_get(&root, "colmap");
+    assert_non_null(c);
+    from = mvg__js_get(c, "size_from");
+    assert_true(from && from->type == MVG_JS_STR);
+    assert_string_equal(from->str, "house.000.pgm");
+    mvg__js_free(&root);
+    /* --image-size wins over the header */
+    assert_int_equal(runf("reconstruct %s/ox/house.nview-corners --image-size 800 600 --out %s/oxr --quiet",
+                          tmpdir, tmpdir), 0);
+    assert_true(file_has(tpath("oxr/cameras.txt"), "\n1 PINHOLE 800 600 "));
+}
+
 /* a regular file, or absent */
 static int is_dir(const char *p)
 {
@@ -390,6 +425,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_version_and_help),
         cmocka_unit_test(test_progress_and_quiet),
         cmocka_unit_test(test_colmap_export),
+        cmocka_unit_test(test_colmap_oxford_size),
         cmocka_unit_test(test_out_atomic),
         cmocka_unit_test(test_out_long_paths),
     };
