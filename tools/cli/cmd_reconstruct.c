@@ -498,7 +498,7 @@ int cmd_reconstruct(int argc, char **argv)
         fprintf(stderr, "mvg reconstruct: %s\n", m.message);
         for (i = 0; i < m.n_warnings; i++) fprintf(stderr, "warning: %s\n", m.warnings[i]);
         if (out && write_outputs(out, &m, &t, 0) == 0)
-            fprintf(stderr, "mvg reconstruct: wrote %s/model.json (the failure)\n", out);
+            printf("wrote %s/model.json (the failure; the other files of an earlier model removed)\n", out);
         rc = st == MVG_EINVAL ? CLI_USAGE : CLI_FAILED;
         goto done;
     }
