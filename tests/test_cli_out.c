@@ -323,7 +323,6 @@ static void test_colmap_oxford_size(void **state)
     assert_true(file_has(tpath("oxr/cameras.txt"), "\n1 PINHOLE 800 600 "));
 }
 
-/* a regular file, or absent */
 static int is_dir(const char *p)
 {
     struct stat sb;
@@ -371,7 +370,7 @@ static void test_out_atomic(void **state)
     assert_string_equal(keep, slurp(tpath("b/model.json")));
     assert_true(is_dir(tpath("b/points.ply")));
     assert_true(no_tmp_left(tpath("b")));
-    /* a failed run cannot remove a directory either, but says nothing wrong */
+    /* the obstacle gone, the next run replaces the model */
     assert_int_equal(rmdir(tpath("b/points.ply")), 0);
     assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s/b", tmpdir, tmpdir), 0);
     assert_ok(mvg_model_read_json(tpath("b/model.json"), &m, err, sizeof err));
@@ -397,12 +396,7 @@ static void test_out_long_paths(void **state)
     dir[n] = 0;
     assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s", tmpdir, dir), 2);
     assert_true(file_has(err_txt, "too long"));
-    assert_false(exists(tpath("long")));
-    {
-        /* the first component only is short: the check comes before mkdir */
-        struct stat sb;
-        assert_true(stat(tmpdir, &sb) == 0);
-    }
+    assert_false(exists(tpath("long")));   /* refused before any mkdir */
     /* ~1018 characters in components of 200 */
     n = (size_t)snprintf(rel, sizeof rel, "%s", tmpdir);
     while (n < 1000) {
