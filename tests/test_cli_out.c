@@ -397,6 +397,13 @@ static void test_out_long_paths(void **state)
     assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s", tmpdir, dir), 2);
     assert_true(file_has(err_txt, "too long"));
     assert_false(exists(tpath("long")));   /* refused before any mkdir */
+    /* a name longer than the file system takes (300 > NAME_MAX 255) */
+    n = (size_t)snprintf(dir, sizeof dir, "%s/", tmpdir);
+    for (i = 0; i < 300; i++) dir[n++] = 'n';
+    dir[n] = 0;
+    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s", tmpdir, dir), 2);
+    assert_true(file_has(err_txt, "cannot create"));
+    assert_false(exists(dir));
     /* ~1018 characters in components of 200 */
     n = (size_t)snprintf(rel, sizeof rel, "%s", tmpdir);
     while (n < 1000) {

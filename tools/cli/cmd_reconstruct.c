@@ -177,17 +177,23 @@ static void rm_tmp(const char *tmp)
 /* Write model.json (all = 0: a failed reconstruction) or every file (all
  * = 1) into a temporary directory inside dir, then rename them into dir;
  * with all = 0 the other five names are removed from dir.  0 on success;
- * on failure dir is as it was. */
+ * on failure the exit status (CLI_USAGE for a name the system finds too
+ * long, else CLI_FAILED) and dir is as it was. */
 static int write_outputs(const char *dir, const mvg_model *m, const mvg_tracks *t, int all)
 {
     char tmp[CLI_PATH_MAX], src[CLI_PATH_MAX], dst[CLI_PATH_MAX], err[CLI_PATH_MAX + 256];
     int i, n = all ? N_OUT : 1;
     struct stat sb;
     mvg_status st = MVG_OK;
-    if (cli_mkdir(dir)) { fprintf(stderr, "mvg reconstruct: cannot create %s: %s\n", dir, strerror(errno)); return 1; }
+    if (cli_mkdir(dir)) {
+        int e = errno;
+        fprintf(stderr, "mvg reconstruct: cannot create %s: %s\n", dir, strerror(e));
+        return e == ENAMETOOLONG ? CLI_USAGE : CLI_FAILED;   /* a name too long: unusable input */
+    }
     if (cli_path(tmp, sizeof tmp, dir, TMP_TEMPLATE) || !mkdtemp(tmp)) {
-        fprintf(stderr, "mvg reconstruct: cannot create a temporary directory in %s: %s\n", dir, strerror(errno));
-        return 1;
+        int e = errno;
+        fprintf(stderr, "mvg reconstruct: cannot create a temporary directory in %s: %s\n", dir, strerror(e));
+        return e == ENAMETOOLONG ? CLI_USAGE : CLI_FAILED;
     }
     /* the paths fit: out_paths_fit was checked first */
     cli_path(src, sizeof src, tmp, out_name[0]);
@@ -587,7 +593,8 @@ int cmd_reconstruct(int argc, char **argv)
            (double)mvg_arena_high_water(&ws) / 1e6);
     rc = CLI_OK;
     if (out) {
-        if (write_outputs(out, &m, &t, 1)) rc = CLI_FAILED;
+        int w = write_outputs(out, &m, &t, 1);
+        if (w != 0) rc = w;
         else printf("wrote %s/{model.json,points.ply,cameras.txt,images.txt,points3D.txt,model.svg}\n", out);
     }
 done:
