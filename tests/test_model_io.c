@@ -366,6 +366,51 @@ static void test_writers(void **state)
         while ((p = strstr(p, "<circle")) != NULL) { circles++; p++; }
         assert_int_equal(circles, 3 * 6);
     }
+    /* the image size the caller gives; mvg_model_colmap_info states what
+     * the files hold: the mean of the ERRORs, the size */
+    {
+        int w = 0, h = 0, np = 0;
+        double esum = 0;
+        char line[65536];
+        m.image_size[0] = 640;
+        m.image_size[1] = 480;
+        assert_ok(mvg_model_write_colmap(tmpdir, &m, &t, err, sizeof err));
+        snprintf(path, sizeof path, "%s/cameras.txt", tmpdir);
+        assert_int_equal(count_lines(path, "1 PINHOLE 640 480 "), 1);
+        assert_ok(mvg_model_colmap_info(&m, &t, &w, &h));
+        assert_int_equal(w, 640);
+        assert_int_equal(h, 480);
+        assert_true(m.has_colmap);
+        assert_true(m.colmap_skew_px == (double)m.K[1] / (double)m.K[8]);
+        snprintf(path, sizeof path, "%s/points3D.txt", tmpdir);
+        f = fopen(path, "r");
+        assert_non_null(f);
+        while (fgets(line, sizeof line, f)) {
+            int id;
+            double x, y, z, e;
+            if (line[0] == '#') continue;
+            assert_int_equal(sscanf(line, "%d %lf %lf %lf 200 200 200 %lf", &id, &x, &y, &z, &e), 5);
+            esum += e;
+            np++;
+        }
+        fclose(f);
+        assert_int_equal(np, 6);
+        assert_true(fabs(m.colmap_mean_px - esum / np) <= 1e-12 * (1 + fabs(m.colmap_mean_px)));
+        assert_true(m.colmap_rms_px >= 0 && m.colmap_rms_skew_px >= 0);
+        /* a negative size is refused, as is a directory path too long for
+         * the file names (nothing written) */
+        m.image_size[0] = -1;
+        assert_int_equal(mvg_model_write_colmap(tmpdir, &m, &t, err, sizeof err), MVG_EINVAL);
+        assert_int_equal(mvg_model_colmap_info(&m, &t, NULL, NULL), MVG_EINVAL);
+        m.image_size[0] = 0;
+        {
+            static char longdir[5000];
+            memset(longdir, 'x', sizeof longdir - 1);
+            longdir[sizeof longdir - 1] = 0;
+            assert_int_equal(mvg_model_write_colmap(longdir, &m, &t, err, sizeof err), MVG_EINVAL);
+            assert_non_null(strstr(err, "path too long"));
+        }
+    }
     /* inconsistent tracks are refused */
     t.n_views = 3;
     assert_int_equal(mvg_model_write_colmap(tmpdir, &m, &t, err, sizeof err), MVG_EINVAL);

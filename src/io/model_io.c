@@ -446,7 +446,7 @@ mvg_status mvg_model_write_colmap(const char *dir, const mvg_model *m, const mvg
     }
     for (i = 0; i < 3; i++)
         if (!dir_path(path[i], sizeof path[i], dir, names[i])) {
-            MERR("%s: path too long for the COLMAP files", dir);
+            MERR("path too long for the COLMAP files (%zu characters): %.64s...", strlen(dir), dir);
             return MVG_EINVAL;
         }
     if ((st = cm_prepare(&c, m, t, err, errlen)) != MVG_OK) return st;
