@@ -23,7 +23,7 @@ for (const [name, args, opts] of [
   for (let i = 0; i < reps; i++) {
     let t0 = process.hrtime.bigint(); mvg.reconstruct(tracks); tw.push(Number(process.hrtime.bigint() - t0) / 1e6);
     // native: the CLI's own timer of load + reconstruction ("time: X s")
-    const out = execFileSync(cli, ['reconstruct', path.join(dir, 'scene.tracks'), '--quiet'], { encoding: 'utf8' });
+    const out = execFileSync(cli, ['reconstruct', path.join(dir, 'scene.tracks')], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] });
     tn.push(1000 * +/time: ([0-9.]+) s/.exec(out)[1]);
   }
   const w = median(tw), n = median(tn);
