@@ -8,20 +8,9 @@
 MVG_CLI := $(BUILD)/tools/mvg
 CLI_SRC := $(sort $(wildcard tools/cli/*.c)) tools/bal_model.c
 CLI_OBJ := $(CLI_SRC:tools/%.c=$(BUILD)/cli-obj/%.o)
-CFLAGS_TOOL = $(CSTD) $(OPT) -Wall -Wextra -Wno-unused-parameter $(SANFLAGS) $(CPPFLAGS) -Itools
-# the pipeline and the table tool come from the recon layer; until they are
-# in the tree the program says so instead of failing to build
-ifneq ($(wildcard include/mvg/recon.h),)
-ifneq ($(wildcard tools/hartley_tables.c),)
 CLI_OBJ += $(BUILD)/cli-obj/cli/hartley_tables.o
-else
-CFLAGS_TOOL += -DMVG_CLI_NO_TABLES
-endif
-else
-CFLAGS_TOOL += -DMVG_CLI_NO_RECON -DMVG_CLI_NO_TABLES
-endif
 
-$(BUILD)/cli-obj/%.o: tools/%.c $(wildcard include/mvg/*.h) $(wildcard tools/*.h) $(wildcard tools/cli/*.h)
+$(BUILD)/cli-obj/%.o: tools/%.c $(HDRS) $(wildcard tools/*.h) $(wildcard tools/cli/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -D_POSIX_C_SOURCE=200809L -c $< -o $@
 

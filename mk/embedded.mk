@@ -45,10 +45,15 @@ EMB_QEMU_m4f := -M mps2-an386 -cpu cortex-m4
 EMB_QEMU_m3  := -M mps2-an385 -cpu cortex-m3
 EMB_LD_m7    := -Wl,--defsym=__psram_base=0x60000000
 
-# -fno-math-errno: the library never reads errno, so sqrt becomes vsqrt on
-# the FPU targets instead of a libm call with an errno path.
+# $(MVG_LIB_FLAGS) (the Makefile): -fno-math-errno, so sqrt becomes vsqrt
+# on the FPU targets instead of a libm call with an errno path, and the
+# library's own fmin/fmax; on the M3 (no FPU) its own sqrt too
+# (MVG__SOFT_SQRT, src/core/libc_only.h).  tools/check_nm.sh checks that
+# each library references nothing but memcpy/memmove/memset/memcmp and
+# libgcc's helpers (make embedded).
+EMB_LIBDEFS_m3 := -DMVG__SOFT_SQRT
 EMB_LIBFLAGS := $(CSTD) $(EMB_OPT) $(WARN) -Werror -Iinclude \
-   -ffunction-sections -fdata-sections -fno-math-errno \
+   -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) \
    -fstack-usage -fcallgraph-info=su -Wstack-usage=$(EMB_STACK_MAX)
 # test images: the suites' own flags plus the shim ahead of any cmocka.h
 EMB_TESTFLAGS := $(CSTD) -O2 -g -Wall -Wextra -Wno-unused-parameter -Werror \
@@ -74,15 +79,16 @@ EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim
 
 define EMB_target
 EMB_OBJ_$(1) := $$(LIB_SRC:%.c=$(EMB_DIR)/$(1)/%.o)
-$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h)
+$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h) src/core/libc_only.h
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -c $$< -o $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) $(EMB_LIBDEFS_$(1)) -c $$< -o $$@
 $(EMB_DIR)/$(1)/libmvg.a: $$(EMB_OBJ_$(1))
 	@rm -f $$@
 	$(EMB_AR) rcs $$@ $$^
 embedded-$(1): $(EMB_DIR)/$(1)/libmvg.a
 	@bad=$$$$($(EMB_NM) -u $$< | grep -wE '$(subst $(space),|,$(EMB_HEAP_SYMS))' || true); \
 	if [ -n "$$$$bad" ]; then echo "heap references in $$<:"; echo "$$$$bad"; exit 1; fi
+	@tools/check_nm.sh $(EMB_NM) $$<
 	@$(EMB_SIZE) -t $$< | tail -1 | awk '{printf "embedded $(1): text %s data %s bss %s bytes, no heap references\n", $$$$1, $$$$2, $$$$3}'
 
 # runtime + test images (same tests/test_*.c as natively)
@@ -96,7 +102,12 @@ EMB_RT_$(1) := $$(EMB_RT_SRC:embedded/%.c=$(EMB_DIR)/$(1)/rt/%.o) $$(EMB_SUPPORT
 EMB_IMG_$(1) := $$(EMB_TEST_SRC:tests/%.c=$(EMB_DIR)/$(1)/tests/%.elf)
 $(EMB_DIR)/$(1)/tests/%.elf: tests/%.c $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a $$(wildcard tests/*.h embedded/cmocka/*.h) embedded/mps2.ld
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a -lm -lc -lgcc -o $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $$(filter %.o,$$^) $(EMB_DIR)/$(1)/libmvg.a -lm -lc -lgcc -o $$@
+# suites that link a tool's object (as natively: the Makefile's test rules)
+$(EMB_DIR)/$(1)/tests/test_ba.elf $(EMB_DIR)/$(1)/tests/test_ba_bal.elf: $(EMB_DIR)/$(1)/tools/bal_model.o
+$(EMB_DIR)/$(1)/tools/%.o: tools/%.c $$(wildcard tools/*.h include/mvg/*.h)
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) -Itools -c $$< -o $$@
 check-qemu-$(1): $$(EMB_IMG_$(1))
 	@$(if $(strip $(EMB_NATIVE_ONLY)),echo "$(1): native-only suites (src/io or POSIX files) not run on the target: $(notdir $(basename $(EMB_NATIVE_ONLY)))")
 	@embedded/run-qemu.sh "$(EMB_QEMU) $(EMB_QEMU_$(1))" $(EMB_TIMEOUT) $(1) $$^
@@ -151,7 +162,7 @@ $(foreach t,m7 m4f,$(eval $(call EMB_fp_target,$(t))))
 # with LTO links.  Flash only (the stack analysis is of the -fstack-usage
 # build above).
 EMB_LTO_DIR := $(EMB_DIR)/m7-lto
-EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections -fno-math-errno -flto
+EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) -flto
 $(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h embedded/*.h embedded/*.inc)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -c $< -o $@

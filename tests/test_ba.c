@@ -9,7 +9,7 @@
 #include "testutil.h"
 #include "mvg/ba.h"
 #include "mvg/chol.h"
-#include "../tools/bal_model.c"
+#include "../tools/bal_model.h"
 
 /* ------------------------------------------------------------ scene */
 

@@ -11,7 +11,7 @@
 #include "testutil.h"
 #include "mvg/ba.h"
 #include "mvg/bal_io.h"
-#include "../tools/bal_model.c"
+#include "../tools/bal_model.h"
 
 static int bal_path(const char *file, char *buf, size_t len)
 {

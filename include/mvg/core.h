@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <float.h>
 #include <math.h>
+#include "mvg/version.h"
 
 #ifdef __cplusplus
 extern "C" {

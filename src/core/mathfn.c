@@ -19,6 +19,9 @@
  * Series are Taylor series on reduced intervals, truncated where the next
  * term falls below half an ulp; no tables but the bits of 2/pi.
  */
+/* the prototypes of the mvg__ copies of C99 functions (at the end); also
+ * forced into every library object by the Makefile */
+#include "libc_only.h"
 #include "mvg/core.h"
 #include <string.h>
 
@@ -473,4 +476,90 @@ mvg_real mvg_cos(mvg_real x)
     mvg_real s, c;
     mvg_sincos(x, &s, &c);
     return c;
+}
+
+/* ------------------------------------------- C99 functions, own copies
+ * src/core/libc_only.h renames the library's fmin/fmax (and, on cores
+ * without a square-root instruction, sqrt) to these, so that libmvg needs
+ * no libm.  Built in both precisions whatever mvg_real is: the sources
+ * name fmin or fminf through MVG_M. */
+
+/* C99 F.9.9.2: a NaN argument loses to a number; of two zeros fmin gives
+ * -0 and fmax +0 (as musl and newlib do). */
+double mvg__fmin(double x, double y)
+{
+    if (x != x) return y;
+    if (y != y) return x;
+    if (signbit(x) != signbit(y)) return signbit(x) ? x : y;
+    return x < y ? x : y;
+}
+
+double mvg__fmax(double x, double y)
+{
+    if (x != x) return y;
+    if (y != y) return x;
+    if (signbit(x) != signbit(y)) return signbit(x) ? y : x;
+    return x > y ? x : y;
+}
+
+float mvg__fminf(float x, float y)
+{
+    if (x != x) return y;
+    if (y != y) return x;
+    if (signbit(x) != signbit(y)) return signbit(x) ? x : y;
+    return x < y ? x : y;
+}
+
+float mvg__fmaxf(float x, float y)
+{
+    if (x != x) return y;
+    if (y != y) return x;
+    if (signbit(x) != signbit(y)) return signbit(x) ? y : x;
+    return x > y ? x : y;
+}
+
+/* Correctly rounded square root in integer arithmetic, for cores with no
+ * square-root instruction (the FPU targets use theirs: -fno-math-errno).
+ * x = m 2^E with m an integer, E even (m in [2^52, 2^54)); the root digits
+ * q = floor(sqrt(m 2^54)) (54 bits: 53 and a rounding bit) come from the
+ * restoring digit-by-digit method, two bits of m 2^54 per step, remainder
+ * r < 2q + 1.  Round to nearest: add the rounding bit (a tie cannot occur:
+ * q odd with r = 0 would make q^2 = m 2^54 odd).  Special values as C99:
+ * sqrt(-0) = -0, sqrt(x < 0) = NaN, sqrt(+Inf) = +Inf, NaN in, NaN out. */
+double mvg__sqrt(double x)
+{
+    uint64_t b, m, q = 0, r = 0, t;
+    int E, i, be;
+    double out;
+    memcpy(&b, &x, sizeof b);
+    be = (int)((b >> 52) & 0x7ff);
+    if (be == 0x7ff) return (b >> 63) && (b << 12) == 0 ? (x - x) / (x - x) : x + x;
+    if ((b << 1) == 0) return x;                       /* +-0 */
+    if (b >> 63) return (x - x) / (x - x);             /* x < 0: NaN */
+    m = b & (((uint64_t)1 << 52) - 1);
+    if (be == 0) {                                     /* subnormal */
+        E = 1 - 1075;
+        while (m < ((uint64_t)1 << 52)) { m <<= 1; E--; }
+    } else {
+        m |= (uint64_t)1 << 52;
+        E = be - 1075;
+    }
+    if (E & 1) { m <<= 1; E--; }
+    for (i = 0; i < 54; i++) {
+        r = (r << 2) | (i < 27 ? (m >> (52 - 2 * i)) & 3 : 0);
+        t = (q << 2) | 1;
+        q <<= 1;
+        if (r >= t) { r -= t; q |= 1; }
+    }
+    /* result (q >> 1) + round in [2^52, 2^53], times 2^(E/2 - 26) */
+    b = ((uint64_t)(E / 2 + 1049) << 52) + ((q >> 1) + (q & 1)) - ((uint64_t)1 << 52);
+    memcpy(&out, &b, sizeof out);
+    return out;
+}
+
+/* A double has more than 2 x 24 + 2 bits, so the float rounding of the
+ * correctly rounded double root is the correctly rounded float root. */
+float mvg__sqrtf(float x)
+{
+    return (float)mvg__sqrt((double)x);
 }
