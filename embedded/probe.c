@@ -231,13 +231,12 @@ int main(void)
 #endif
     query(15, 50);
     query(30, 200);
-    if (emb_workload_is_pipeline) {   /* the small-RAM options, an arena of exactly the query */
-        emb_small_ram = 1;
-        run(15, 50, 1.0, 1u, 0);
-        query(15, 50);
-        query(30, 200);
-        emb_small_ram = 0;
-    }
+    /* the small-RAM options, an arena of exactly the query */
+    emb_small_ram = 1;
+    run(15, 50, 1.0, 1u, 0);
+    query(15, 50);
+    query(30, 200);
+    emb_small_ram = 0;
 #endif
     /* a failed reconstruction is a measurement, not a probe failure */
     return 0;

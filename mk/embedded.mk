@@ -7,7 +7,8 @@
 #                       m3   Cortex-M3, no FPU, double (soft float)
 #                     with -fstack-usage and the stack gate below; checks
 #                     that no object references the heap (arm-none-eabi-nm -u)
-#   make footprint    docs/footprint.md (sizes, stack depth, arena bytes)
+#   make footprint    build/footprint.md (sizes, stack depth, arena bytes);
+#                     make footprint-publish copies it to docs/footprint.md
 #   make check-qemu   tests/test_*.c through the CMocka shim under QEMU:
 #                     M7 on mps2-an500 (double), M4F on mps2-an386 (float)
 #   make check-qemu-m3  the same on mps2-an385 (Cortex-M3, soft double)
@@ -120,32 +121,25 @@ check-qemu: check-qemu-m7 check-qemu-m4f
 
 # keep the objects and images (pattern-rule intermediates)
 .PRECIOUS: $(foreach t,$(EMB_TARGETS),$(EMB_DIR)/$(t)/rt/%.o $(EMB_DIR)/$(t)/tests/support/%.o \
-    $(EMB_DIR)/$(t)/fp/probe-mode%.o $(EMB_DIR)/$(t)/fp/%.o $(EMB_DIR)/$(t)/probe%.elf $(EMB_DIR)/$(t)/.wl-%)
+    $(EMB_DIR)/$(t)/fp/probe-mode%.o $(EMB_DIR)/$(t)/fp/%.o $(EMB_DIR)/$(t)/probe%.elf)
 
 ci-extra:: embedded footprint check-qemu
 
 # ---- footprint -------------------------------------------------------------
-# The workload (embedded/workload.h) is the uncalibrated pipeline as soon as
-# a header in include/mvg declares mvg_reconstruct_uncalibrated; until then
-# a stand-in (affine factorization by SVD).  docs/footprint.md says which.
-# (the header that declares it, not one that mentions it in a comment)
-EMB_PIPELINE_HDR := $(firstword $(shell grep -l '^mvg_status mvg_reconstruct_uncalibrated' include/mvg/*.h 2>/dev/null))
-EMB_WL_DEFS := $(if $(EMB_PIPELINE_HDR),-DMVG_EMB_PIPELINE -DMVG_EMB_PIPELINE_HDR='"$(EMB_PIPELINE_HDR:include/%=%)"')
+# The workload (embedded/workload.h): the uncalibrated pipeline of
+# include/mvg/recon.h.
+EMB_PIPELINE_HDR := include/mvg/recon.h
 
 define EMB_fp_target
-$(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h) $(EMB_DIR)/$(1)/.wl-$$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+$(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h)
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -c $$< -o $$@
-$(EMB_DIR)/$(1)/.wl-%:
-	@mkdir -p $$(dir $$@)
-	@rm -f $(EMB_DIR)/$(1)/.wl-*
-	@touch $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded  -c $$< -o $$@
 # the no-heap link: no syscall library, every heap entry point wrapped
 $(EMB_DIR)/$(1)/pipeline_min.elf: $(EMB_DIR)/$(1)/fp/pipeline_min.o $(EMB_DIR)/$(1)/fp/workload.o $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld mk/embedded.mk
 	$(EMB_CC) $(EMB_ARCH_$(1)) --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) -Wl,-Map=$$@.map $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
-$(EMB_DIR)/$(1)/fp/probe-mode%.o: embedded/probe.c embedded/workload.h $$(wildcard include/mvg/*.h) $(EMB_DIR)/$(1)/.wl-$$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+$(EMB_DIR)/$(1)/fp/probe-mode%.o: embedded/probe.c embedded/workload.h $$(wildcard include/mvg/*.h)
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -DEMB_PROBE_MODE=$$* -c $$< -o $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded  -DEMB_PROBE_MODE=$$* -c $$< -o $$@
 $(EMB_DIR)/$(1)/probe%.elf: $(EMB_DIR)/$(1)/fp/probe-mode%.o $(EMB_DIR)/$(1)/fp/workload.o $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
 # probe0: make footprint (CI); probe1: noise sweep (make bench)
@@ -165,7 +159,7 @@ EMB_LTO_DIR := $(EMB_DIR)/m7-lto
 EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) -flto
 $(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h embedded/*.h embedded/*.inc)
 	@mkdir -p $(dir $@)
-	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -c $< -o $@
+	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded  -c $< -o $@
 $(EMB_LTO_DIR)/pipeline_min.elf: $(LIB_SRC:%.c=$(EMB_LTO_DIR)/%.o) $(EMB_LTO_DIR)/embedded/pipeline_min.o $(EMB_LTO_DIR)/embedded/workload.o $(EMB_DIR)/m7/rt/startup.o embedded/mps2.ld
 	$(EMB_CC) $(EMB_ARCH_m7) -Os -flto=auto --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) $(filter %.o,$^) -lm -lc -lgcc -o $@
 
@@ -198,8 +192,13 @@ EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_N
 footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_LTO_DIR)/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
 	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
-	  embedded/footprint.sh > docs/footprint.md.tmp && mv docs/footprint.md.tmp docs/footprint.md
-	@tail -1 docs/footprint.md
+	  embedded/footprint.sh > $(EMB_DIR)/footprint.md.tmp && mv $(EMB_DIR)/footprint.md.tmp build/footprint.md
+	@tail -1 build/footprint.md
+	@echo "wrote build/footprint.md (docs/footprint.md is the published copy: make footprint-publish)"
+# the published report: copied on purpose, never rewritten by make footprint
+.PHONY: footprint-publish
+footprint-publish: footprint
+	cp build/footprint.md docs/footprint.md
 
 # ---- benchmark (make bench; not in CI) ----------------------------------------
 # docs/bench/embedded.md: floating-point operations per stage from the
@@ -209,9 +208,9 @@ footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $
 EMB_FLOP_DIR := $(EMB_DIR)/native-flops
 EMB_FLOP_SRC := $(filter-out %cholmod.c,$(LIB_SRC)) embedded/workload.c embedded/tools/flops.c
 EMB_FLOP_OBJ := $(EMB_FLOP_SRC:%.c=$(EMB_FLOP_DIR)/%.o)
-$(EMB_FLOP_DIR)/%.o: %.c embedded/tools/flopcount.hpp embedded/workload.h $(wildcard include/mvg/*.h embedded/*.inc) $(EMB_DIR)/m7/.wl-$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+$(EMB_FLOP_DIR)/%.o: %.c embedded/tools/flopcount.hpp embedded/workload.h $(wildcard include/mvg/*.h embedded/*.inc)
 	@mkdir -p $(dir $@)
-	g++ -std=gnu++17 -fpermissive -w -O2 -Iinclude -Iembedded -include embedded/tools/flopcount.hpp $(EMB_WL_DEFS) -x c++ -c $< -o $@
+	g++ -std=gnu++17 -fpermissive -w -O2 -Iinclude -Iembedded -include embedded/tools/flopcount.hpp  -x c++ -c $< -o $@
 $(EMB_FLOP_DIR)/flops: $(EMB_FLOP_OBJ)
 	g++ $^ -o $@ -lm
 $(EMB_FLOP_DIR)/flops.log: $(EMB_FLOP_DIR)/flops
@@ -224,8 +223,8 @@ $(EMB_FLOP_DIR)/flops-small.log: $(EMB_FLOP_DIR)/flops
 # docs/footprint.md has the float sweep run natively)
 EMB_BENCH_M4F ?= 0
 bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_FLOP_DIR)/flops-small.log $(EMB_DIR)/m7/probe1.log $(if $(filter 1,$(EMB_BENCH_M4F)),$(EMB_DIR)/m4f/probe1.log)
-	@mkdir -p docs/bench
-	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" EMB_BENCH_M4F=$(EMB_BENCH_M4F) embedded/bench.sh > docs/bench/embedded.md.tmp && \
-	  mv docs/bench/embedded.md.tmp docs/bench/embedded.md
-	@echo "wrote docs/bench/embedded.md"
+	@mkdir -p build/bench
+	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" EMB_BENCH_M4F=$(EMB_BENCH_M4F) embedded/bench.sh > build/bench/embedded.md.tmp && \
+	  mv build/bench/embedded.md.tmp build/bench/embedded.md
+	@echo "wrote build/bench/embedded.md (the published copy is docs/bench/embedded.md: copy it there on purpose)"
 bench:: bench-embedded
