@@ -142,6 +142,13 @@ $(BUILD)/tools-obj/%.o: tools/%.c $(HDRS) $(wildcard tools/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TEST) -Itools -c $< -o $@
 
+# a change of CMOCKA rebuilds the support objects (and so the suites)
+CMOCKA_STAMP := $(BUILD)/tests/.cmocka-$(CMOCKA)
+$(CMOCKA_STAMP):
+	@mkdir -p $(dir $@)
+	@rm -f $(BUILD)/tests/.cmocka-*
+	@touch $@
+
 cmocka-check:
 ifeq ($(CMOCKA),shim)
 	@echo "note: /usr/include/cmocka.h not found: the tests build with the in-tree shim embedded/cmocka (libcmocka-dev gives the real CMocka)"
@@ -149,11 +156,11 @@ else
 	@[ -f /usr/include/cmocka.h ] || { echo "error: CMOCKA=system but /usr/include/cmocka.h is missing: apt-get install libcmocka-dev, or make CMOCKA=shim" >&2; exit 1; }
 endif
 
-$(BUILD)/tests/cmocka_shim.o: embedded/cmocka/cmocka_shim.c embedded/cmocka/cmocka.h
+$(BUILD)/tests/cmocka_shim.o: embedded/cmocka/cmocka_shim.c embedded/cmocka/cmocka.h $(CMOCKA_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TEST) $(CMOCKA_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
 
-$(BUILD)/tests/support/%.o: tests/support/%.c $(wildcard tests/*.h) $(HDRS) | cmocka-check
+$(BUILD)/tests/support/%.o: tests/support/%.c $(wildcard tests/*.h) $(HDRS) $(CMOCKA_STAMP) | cmocka-check
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TEST) $(CMOCKA_CFLAGS) -c $< -o $@
 
