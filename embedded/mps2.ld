@@ -36,6 +36,13 @@ SECTIONS
         . = ALIGN(4);
         __bss_end = .;
     } > RAM
+    /* the workspace arena of a firmware (embedded/firmware_example.c):
+       not cleared at reset (NOLOAD, outside .bss), 8-byte aligned (MVG_ALIGN);
+       on a part with several RAMs, put it in the one the arena should use
+       (e.g. > DTCM) */
+    .mvg_arena (NOLOAD) : ALIGN(8) {
+        *(.mvg_arena)
+    } > RAM
     __heap_start = DEFINED(__psram_base) ? __psram_base : 0x21000000;
     __heap_end = __heap_start + 16M;
     __stack_top = ORIGIN(RAM) + LENGTH(RAM);

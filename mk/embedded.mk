@@ -115,7 +115,18 @@ check-qemu-$(1): $$(EMB_IMG_$(1))
 endef
 $(foreach t,$(EMB_TARGETS),$(eval $(call EMB_target,$(t))))
 
-embedded: $(EMB_TARGETS:%=embedded-%)
+# embedded/firmware_example.c, compiled as a user's firmware would be
+# (the user's flags: no libc_only.h) and linked with -lc -lgcc only (no
+# -lm), no syscall library and every heap entry point wrapped
+define EMB_fw
+$(EMB_DIR)/$(1)/firmware_example.elf: embedded/firmware_example.c $(EMB_DIR)/$(1)/libmvg.a $(EMB_DIR)/$(1)/rt/startup.o embedded/mps2.ld $$(wildcard include/mvg/*.h)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(CSTD) -Os -Wall -Wextra -Werror -Iinclude -ffunction-sections -fdata-sections \
+	  --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) $$< $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a -lc -lgcc -o $$@
+	@$(EMB_SIZE) -A $$@ | awk '$$$$1==".mvg_arena"{a=$$$$2} $$$$1==".text"{t=$$$$2} END{printf "firmware_example $(1): .text %d bytes, .mvg_arena %d bytes, linked without libm or heap\n", t, a}'
+endef
+$(foreach t,m7 m4f,$(eval $(call EMB_fw,$(t))))
+
+embedded: $(EMB_TARGETS:%=embedded-%) $(EMB_DIR)/m7/firmware_example.elf $(EMB_DIR)/m4f/firmware_example.elf
 
 check-qemu: check-qemu-m7 check-qemu-m4f
 
@@ -228,3 +239,27 @@ bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_FLOP_DIR)/flops-small.
 	  mv build/bench/embedded.md.tmp build/bench/embedded.md
 	@echo "wrote build/bench/embedded.md (the published copy is docs/bench/embedded.md: copy it there on purpose)"
 bench:: bench-embedded
+
+# ---- the arena table (embedded/README.md): the pipeline's size queries over
+# a grid of views x tracks x visibility, natively (double, float) and on the
+# emulated M7 (double) and M4F (float).  Queries only: seconds.
+#   make arena-table   -> build/embedded/arena-<target>.txt
+ARENA_TARGETS := native-double native-float m7 m4f
+$(EMB_DIR)/arena/native-%: embedded/tools/arena_table.c emb-native-libs
+	@mkdir -p $(dir $@)
+	$(CC) $(CSTD) -O2 -Wall -Wextra -Werror -Iinclude $(if $(filter float,$*),-DMVG_REAL_FLOAT) $< build/$*/libmvg.a -o $@
+define EMB_arena
+$(EMB_DIR)/arena/$(1).elf: embedded/tools/arena_table.c $(EMB_DIR)/$(1)/libmvg.a $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/rt/syscalls.o embedded/mps2.ld
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(CSTD) -O2 -Wall -Wextra -Werror -Iinclude -Iembedded -ffunction-sections -fdata-sections \
+	  $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/rt/syscalls.o $(EMB_DIR)/$(1)/libmvg.a -lc -lgcc -o $$@
+$(EMB_DIR)/arena-$(1).txt: $(EMB_DIR)/arena/$(1).elf
+	timeout 300 $(EMB_QEMU) $(EMB_QEMU_$(1)) -nographic -monitor none -serial none -chardev stdio,id=sh0 \
+	  -semihosting-config enable=on,target=native,chardev=sh0 -kernel $$< > $$@.tmp 2>&1 </dev/null; mv $$@.tmp $$@
+endef
+$(foreach t,m7 m4f,$(eval $(call EMB_arena,$(t))))
+$(EMB_DIR)/arena-native-%.txt: $(EMB_DIR)/arena/native-%
+	$< > $@.tmp && mv $@.tmp $@
+.PHONY: arena-table
+arena-table: $(ARENA_TARGETS:%=$(EMB_DIR)/arena-%.txt)
+	@for t in $(ARENA_TARGETS); do echo "== $$t: $$(head -1 $(EMB_DIR)/arena-$$t.txt)"; grep -c '^arena ' $(EMB_DIR)/arena-$$t.txt; done
