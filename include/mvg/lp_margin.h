@@ -41,7 +41,7 @@
  * copy of A plus an eta file in the arena; this is ~2 KB and needs
  * neither.  On the cheiral LPs of synthetic scenes and the Oxford house it
  * takes 2-10 iterations where mvg_lp_solve takes 5-19
- * (docs/bench/lpsmall.md).
+ * (docs/bench/lp.md).
  *
  * Degeneracy: at the start every box multiplier is 0, so the first steps
  * are degenerate (t = 0: a box constraint is released, delta stays); ties
