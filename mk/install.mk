@@ -104,7 +104,7 @@ uninstall:
 	-rmdir $(DESTDIR)$(INCLUDEDIR)/mvg $(DESTDIR)$(CMAKEDIR) $(DESTDIR)$(DOCDIR) 2>/dev/null
 
 check-install:
-	@MAKE="$(MAKE)" tools/check_install.sh
+	@tools/check_install.sh
 
 ci-extra:: check-install
 
