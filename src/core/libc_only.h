@@ -29,9 +29,11 @@ double mvg__fmin(double x, double y);
 double mvg__fmax(double x, double y);
 float mvg__fminf(float x, float y);
 float mvg__fmaxf(float x, float y);
-/* ARMv8-style FPUs (the Cortex-M7's fpv5) have vminnm/vmaxnm, which are
- * C99's fmin/fmax; gcc emits them inline there, so keep the names. */
-#ifndef __ARM_FEATURE_NUMERIC_MAXMIN
+/* The Cortex-M7's FPv5 (the M-profile FPU with double precision,
+ * __ARM_FP bit 3) has vminnm/vmaxnm, which are C99's fmin/fmax (a NaN
+ * loses, -0 < +0); gcc emits them inline there, so keep the names (gcc
+ * does not define __ARM_FEATURE_NUMERIC_MAXMIN for it). */
+#if !(defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FP) && (__ARM_FP & 8))
 #define fmin mvg__fmin
 #define fmax mvg__fmax
 #define fminf mvg__fminf
