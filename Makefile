@@ -168,6 +168,10 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB) $(IOLIB) $(wildcard tests
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TEST) $(CMOCKA_CFLAGS) $< $(filter %.o,$^) $(IOLIB) $(LIB) -o $@ $(CMOCKA_LIBS) $(LDLIBS_EXTRA) -lm
 
+# the support objects are built by a pattern rule for the suites' pattern
+# rule: keep them (make would delete them as intermediates)
+.SECONDARY: $(TEST_SUPPORT_OBJ) $(BAL_MODEL_OBJ)
+
 check: $(TEST_BIN)
 	@pass=0; fail=0; failed=""; \
 	for t in $(TEST_BIN); do \

@@ -1,5 +1,5 @@
 #!/bin/bash
-# embedded/footprint.sh - writes docs/footprint.md (to stdout) from the
+# embedded/footprint.sh - writes the footprint report (to stdout; make footprint puts it in build/footprint.md) from the
 # artefacts `make footprint` builds: build/embedded/<target>/ objects, .su
 # and .ci files, the M7 minimal program and the QEMU probe logs.
 # Environment: EMB_DIR, EMB_STACK_MAX, LAYERS, PIPELINE_HDR, HEAP_SYMS.
