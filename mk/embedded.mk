@@ -7,7 +7,8 @@
 #                       m3   Cortex-M3, no FPU, double (soft float)
 #                     with -fstack-usage and the stack gate below; checks
 #                     that no object references the heap (arm-none-eabi-nm -u)
-#   make footprint    docs/footprint.md (sizes, stack depth, arena bytes)
+#   make footprint    build/footprint.md (sizes, stack depth, arena bytes);
+#                     make footprint-publish copies it to docs/footprint.md
 #   make check-qemu   tests/test_*.c through the CMocka shim under QEMU:
 #                     M7 on mps2-an500 (double), M4F on mps2-an386 (float)
 #   make check-qemu-m3  the same on mps2-an385 (Cortex-M3, soft double)
@@ -45,10 +46,15 @@ EMB_QEMU_m4f := -M mps2-an386 -cpu cortex-m4
 EMB_QEMU_m3  := -M mps2-an385 -cpu cortex-m3
 EMB_LD_m7    := -Wl,--defsym=__psram_base=0x60000000
 
-# -fno-math-errno: the library never reads errno, so sqrt becomes vsqrt on
-# the FPU targets instead of a libm call with an errno path.
+# $(MVG_LIB_FLAGS) (the Makefile): -fno-math-errno, so sqrt becomes vsqrt
+# on the FPU targets instead of a libm call with an errno path, and the
+# library's own fmin/fmax; on the M3 (no FPU) its own sqrt too
+# (MVG__SOFT_SQRT, src/core/libc_only.h).  tools/check_nm.sh checks that
+# each library references nothing but memcpy/memmove/memset/memcmp and
+# libgcc's helpers (make embedded).
+EMB_LIBDEFS_m3 := -DMVG__SOFT_SQRT
 EMB_LIBFLAGS := $(CSTD) $(EMB_OPT) $(WARN) -Werror -Iinclude \
-   -ffunction-sections -fdata-sections -fno-math-errno \
+   -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) \
    -fstack-usage -fcallgraph-info=su -Wstack-usage=$(EMB_STACK_MAX)
 # test images: the suites' own flags plus the shim ahead of any cmocka.h
 EMB_TESTFLAGS := $(CSTD) -O2 -g -Wall -Wextra -Wno-unused-parameter -Werror \
@@ -74,15 +80,16 @@ EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim
 
 define EMB_target
 EMB_OBJ_$(1) := $$(LIB_SRC:%.c=$(EMB_DIR)/$(1)/%.o)
-$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h)
+$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h) src/core/libc_only.h
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -c $$< -o $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) $(EMB_LIBDEFS_$(1)) -c $$< -o $$@
 $(EMB_DIR)/$(1)/libmvg.a: $$(EMB_OBJ_$(1))
 	@rm -f $$@
 	$(EMB_AR) rcs $$@ $$^
 embedded-$(1): $(EMB_DIR)/$(1)/libmvg.a
 	@bad=$$$$($(EMB_NM) -u $$< | grep -wE '$(subst $(space),|,$(EMB_HEAP_SYMS))' || true); \
 	if [ -n "$$$$bad" ]; then echo "heap references in $$<:"; echo "$$$$bad"; exit 1; fi
+	@tools/check_nm.sh $(EMB_NM) $$<
 	@$(EMB_SIZE) -t $$< | tail -1 | awk '{printf "embedded $(1): text %s data %s bss %s bytes, no heap references\n", $$$$1, $$$$2, $$$$3}'
 
 # runtime + test images (same tests/test_*.c as natively)
@@ -96,45 +103,54 @@ EMB_RT_$(1) := $$(EMB_RT_SRC:embedded/%.c=$(EMB_DIR)/$(1)/rt/%.o) $$(EMB_SUPPORT
 EMB_IMG_$(1) := $$(EMB_TEST_SRC:tests/%.c=$(EMB_DIR)/$(1)/tests/%.elf)
 $(EMB_DIR)/$(1)/tests/%.elf: tests/%.c $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a $$(wildcard tests/*.h embedded/cmocka/*.h) embedded/mps2.ld
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a -lm -lc -lgcc -o $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $$(filter %.o,$$^) $(EMB_DIR)/$(1)/libmvg.a -lm -lc -lgcc -o $$@
+# suites that link a tool's object (as natively: the Makefile's test rules)
+$(EMB_DIR)/$(1)/tests/test_ba.elf $(EMB_DIR)/$(1)/tests/test_ba_bal.elf: $(EMB_DIR)/$(1)/tools/bal_model.o
+$(EMB_DIR)/$(1)/tools/%.o: tools/%.c $$(wildcard tools/*.h include/mvg/*.h)
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_TESTFLAGS) -Itools -c $$< -o $$@
 check-qemu-$(1): $$(EMB_IMG_$(1))
 	@$(if $(strip $(EMB_NATIVE_ONLY)),echo "$(1): native-only suites (src/io or POSIX files) not run on the target: $(notdir $(basename $(EMB_NATIVE_ONLY)))")
 	@embedded/run-qemu.sh "$(EMB_QEMU) $(EMB_QEMU_$(1))" $(EMB_TIMEOUT) $(1) $$^
 endef
 $(foreach t,$(EMB_TARGETS),$(eval $(call EMB_target,$(t))))
 
-embedded: $(EMB_TARGETS:%=embedded-%)
+# embedded/firmware_example.c, compiled as a user's firmware would be
+# (the user's flags: no libc_only.h) and linked with -lc -lgcc only (no
+# -lm), no syscall library and every heap entry point wrapped
+define EMB_fw
+$(EMB_DIR)/$(1)/firmware_example.elf: embedded/firmware_example.c $(EMB_DIR)/$(1)/libmvg.a $(EMB_DIR)/$(1)/rt/startup.o embedded/mps2.ld $$(wildcard include/mvg/*.h)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(CSTD) -Os -Wall -Wextra -Werror -Iinclude -ffunction-sections -fdata-sections \
+	  --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) $$< $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a -lc -lgcc -o $$@
+	@$(EMB_SIZE) -A $$@ | awk '$$$$1==".mvg_arena"{a=$$$$2} $$$$1==".text"{t=$$$$2} END{printf "firmware_example $(1): .text %d bytes, .mvg_arena %d bytes, linked without libm or heap\n", t, a}'
+endef
+$(foreach t,m7 m4f,$(eval $(call EMB_fw,$(t))))
+
+embedded: $(EMB_TARGETS:%=embedded-%) $(EMB_DIR)/m7/firmware_example.elf $(EMB_DIR)/m4f/firmware_example.elf
 
 check-qemu: check-qemu-m7 check-qemu-m4f
 
 # keep the objects and images (pattern-rule intermediates)
 .PRECIOUS: $(foreach t,$(EMB_TARGETS),$(EMB_DIR)/$(t)/rt/%.o $(EMB_DIR)/$(t)/tests/support/%.o \
-    $(EMB_DIR)/$(t)/fp/probe-mode%.o $(EMB_DIR)/$(t)/fp/%.o $(EMB_DIR)/$(t)/probe%.elf $(EMB_DIR)/$(t)/.wl-%)
+    $(EMB_DIR)/$(t)/fp/probe-mode%.o $(EMB_DIR)/$(t)/fp/%.o $(EMB_DIR)/$(t)/probe%.elf)
 
 ci-extra:: embedded footprint check-qemu
 
 # ---- footprint -------------------------------------------------------------
-# The workload (embedded/workload.h) is the uncalibrated pipeline as soon as
-# a header in include/mvg declares mvg_reconstruct_uncalibrated; until then
-# a stand-in (affine factorization by SVD).  docs/footprint.md says which.
-# (the header that declares it, not one that mentions it in a comment)
-EMB_PIPELINE_HDR := $(firstword $(shell grep -l '^mvg_status mvg_reconstruct_uncalibrated' include/mvg/*.h 2>/dev/null))
-EMB_WL_DEFS := $(if $(EMB_PIPELINE_HDR),-DMVG_EMB_PIPELINE -DMVG_EMB_PIPELINE_HDR='"$(EMB_PIPELINE_HDR:include/%=%)"')
+# The workload (embedded/workload.h): the uncalibrated pipeline of
+# include/mvg/recon.h.
+EMB_PIPELINE_HDR := include/mvg/recon.h
 
 define EMB_fp_target
-$(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h) $(EMB_DIR)/$(1)/.wl-$$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+$(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h)
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -c $$< -o $$@
-$(EMB_DIR)/$(1)/.wl-%:
-	@mkdir -p $$(dir $$@)
-	@rm -f $(EMB_DIR)/$(1)/.wl-*
-	@touch $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded  -c $$< -o $$@
 # the no-heap link: no syscall library, every heap entry point wrapped
 $(EMB_DIR)/$(1)/pipeline_min.elf: $(EMB_DIR)/$(1)/fp/pipeline_min.o $(EMB_DIR)/$(1)/fp/workload.o $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld mk/embedded.mk
 	$(EMB_CC) $(EMB_ARCH_$(1)) --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) -Wl,-Map=$$@.map $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
-$(EMB_DIR)/$(1)/fp/probe-mode%.o: embedded/probe.c embedded/workload.h $$(wildcard include/mvg/*.h) $(EMB_DIR)/$(1)/.wl-$$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+$(EMB_DIR)/$(1)/fp/probe-mode%.o: embedded/probe.c embedded/workload.h $$(wildcard include/mvg/*.h)
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -DEMB_PROBE_MODE=$$* -c $$< -o $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded  -DEMB_PROBE_MODE=$$* -c $$< -o $$@
 $(EMB_DIR)/$(1)/probe%.elf: $(EMB_DIR)/$(1)/fp/probe-mode%.o $(EMB_DIR)/$(1)/fp/workload.o $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
 # probe0: make footprint (CI); probe1: noise sweep (make bench)
@@ -151,10 +167,10 @@ $(foreach t,m7 m4f,$(eval $(call EMB_fp_target,$(t))))
 # with LTO links.  Flash only (the stack analysis is of the -fstack-usage
 # build above).
 EMB_LTO_DIR := $(EMB_DIR)/m7-lto
-EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections -fno-math-errno -flto
+EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) -flto
 $(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h embedded/*.h embedded/*.inc)
 	@mkdir -p $(dir $@)
-	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded $(EMB_WL_DEFS) -c $< -o $@
+	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded  -c $< -o $@
 $(EMB_LTO_DIR)/pipeline_min.elf: $(LIB_SRC:%.c=$(EMB_LTO_DIR)/%.o) $(EMB_LTO_DIR)/embedded/pipeline_min.o $(EMB_LTO_DIR)/embedded/workload.o $(EMB_DIR)/m7/rt/startup.o embedded/mps2.ld
 	$(EMB_CC) $(EMB_ARCH_m7) -Os -flto=auto --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) $(filter %.o,$^) -lm -lc -lgcc -o $@
 
@@ -187,8 +203,13 @@ EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_N
 footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_LTO_DIR)/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
 	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
-	  embedded/footprint.sh > docs/footprint.md.tmp && mv docs/footprint.md.tmp docs/footprint.md
-	@tail -1 docs/footprint.md
+	  embedded/footprint.sh > $(EMB_DIR)/footprint.md.tmp && mv $(EMB_DIR)/footprint.md.tmp build/footprint.md
+	@tail -1 build/footprint.md
+	@echo "wrote build/footprint.md (docs/footprint.md is the published copy: make footprint-publish)"
+# the published report: copied on purpose, never rewritten by make footprint
+.PHONY: footprint-publish
+footprint-publish: footprint
+	cp build/footprint.md docs/footprint.md
 
 # ---- benchmark (make bench; not in CI) ----------------------------------------
 # docs/bench/embedded.md: floating-point operations per stage from the
@@ -198,9 +219,9 @@ footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $
 EMB_FLOP_DIR := $(EMB_DIR)/native-flops
 EMB_FLOP_SRC := $(filter-out %cholmod.c,$(LIB_SRC)) embedded/workload.c embedded/tools/flops.c
 EMB_FLOP_OBJ := $(EMB_FLOP_SRC:%.c=$(EMB_FLOP_DIR)/%.o)
-$(EMB_FLOP_DIR)/%.o: %.c embedded/tools/flopcount.hpp embedded/workload.h $(wildcard include/mvg/*.h embedded/*.inc) $(EMB_DIR)/m7/.wl-$(if $(EMB_PIPELINE_HDR),pipeline,standin)
+$(EMB_FLOP_DIR)/%.o: %.c embedded/tools/flopcount.hpp embedded/workload.h $(wildcard include/mvg/*.h embedded/*.inc)
 	@mkdir -p $(dir $@)
-	g++ -std=gnu++17 -fpermissive -w -O2 -Iinclude -Iembedded -include embedded/tools/flopcount.hpp $(EMB_WL_DEFS) -x c++ -c $< -o $@
+	g++ -std=gnu++17 -fpermissive -w -O2 -Iinclude -Iembedded -include embedded/tools/flopcount.hpp  -x c++ -c $< -o $@
 $(EMB_FLOP_DIR)/flops: $(EMB_FLOP_OBJ)
 	g++ $^ -o $@ -lm
 $(EMB_FLOP_DIR)/flops.log: $(EMB_FLOP_DIR)/flops
@@ -213,8 +234,32 @@ $(EMB_FLOP_DIR)/flops-small.log: $(EMB_FLOP_DIR)/flops
 # docs/footprint.md has the float sweep run natively)
 EMB_BENCH_M4F ?= 0
 bench-embedded: footprint $(EMB_FLOP_DIR)/flops.log $(EMB_FLOP_DIR)/flops-small.log $(EMB_DIR)/m7/probe1.log $(if $(filter 1,$(EMB_BENCH_M4F)),$(EMB_DIR)/m4f/probe1.log)
-	@mkdir -p docs/bench
-	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" EMB_BENCH_M4F=$(EMB_BENCH_M4F) embedded/bench.sh > docs/bench/embedded.md.tmp && \
-	  mv docs/bench/embedded.md.tmp docs/bench/embedded.md
-	@echo "wrote docs/bench/embedded.md"
+	@mkdir -p build/bench
+	@EMB_DIR=$(EMB_DIR) PIPELINE_HDR="$(EMB_PIPELINE_HDR)" EMB_BENCH_M4F=$(EMB_BENCH_M4F) embedded/bench.sh > build/bench/embedded.md.tmp && \
+	  mv build/bench/embedded.md.tmp build/bench/embedded.md
+	@echo "wrote build/bench/embedded.md (the published copy is docs/bench/embedded.md: copy it there on purpose)"
 bench:: bench-embedded
+
+# ---- the arena table (embedded/README.md): the pipeline's size queries over
+# a grid of views x tracks x visibility, natively (double, float) and on the
+# emulated M7 (double) and M4F (float).  Queries only: seconds.
+#   make arena-table   -> build/embedded/arena-<target>.txt
+ARENA_TARGETS := native-double native-float m7 m4f
+$(EMB_DIR)/arena/native-%: embedded/tools/arena_table.c emb-native-libs
+	@mkdir -p $(dir $@)
+	$(CC) $(CSTD) -O2 -Wall -Wextra -Werror -Iinclude $(if $(filter float,$*),-DMVG_REAL_FLOAT) $< build/$*/libmvg.a -o $@
+define EMB_arena
+$(EMB_DIR)/arena/$(1).elf: embedded/tools/arena_table.c $(EMB_DIR)/$(1)/libmvg.a $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/rt/syscalls.o embedded/mps2.ld
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(CSTD) -O2 -Wall -Wextra -Werror -Iinclude -Iembedded -ffunction-sections -fdata-sections \
+	  $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$< $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/rt/syscalls.o $(EMB_DIR)/$(1)/libmvg.a -lc -lgcc -o $$@
+$(EMB_DIR)/arena-$(1).txt: $(EMB_DIR)/arena/$(1).elf
+	timeout 300 $(EMB_QEMU) $(EMB_QEMU_$(1)) -nographic -monitor none -serial none -chardev stdio,id=sh0 \
+	  -semihosting-config enable=on,target=native,chardev=sh0 -kernel $$< > $$@.tmp 2>&1 </dev/null; mv $$@.tmp $$@
+endef
+$(foreach t,m7 m4f,$(eval $(call EMB_arena,$(t))))
+$(EMB_DIR)/arena-native-%.txt: $(EMB_DIR)/arena/native-%
+	$< > $@.tmp && mv $@.tmp $@
+.PHONY: arena-table
+arena-table: $(ARENA_TARGETS:%=$(EMB_DIR)/arena-%.txt)
+	@for t in $(ARENA_TARGETS); do echo "== $$t: $$(head -1 $(EMB_DIR)/arena-$$t.txt)"; grep -c '^arena ' $(EMB_DIR)/arena-$$t.txt; done

@@ -99,7 +99,7 @@ static void test_version_and_help(void **state)
     assert_int_equal(runf("--version"), 0);
     snprintf(want, sizeof want, "mvg %d.%d.%d", MVG_VERSION_MAJOR, MVG_VERSION_MINOR, MVG_VERSION_PATCH);
     assert_true(file_has(out_txt, want));
-    assert_true(file_has(out_txt, mvg_version()));
+    assert_true(file_has(out_txt, mvg_version(NULL, NULL, NULL)));
     for (i = 0; i < 6; i++) {
         char usage[64];
         snprintf(usage, sizeof usage, "%s", cmds[i]);

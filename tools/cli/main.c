@@ -149,7 +149,7 @@ int main(int argc, char **argv)
     }
     if (argc < 2) { usage(stderr); return CLI_USAGE; }
     if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
-        printf("mvg %s (%s mvg_real)\n", mvg_version(), sizeof(mvg_real) == sizeof(double) ? "double" : "float");
+        printf("mvg %s (%s mvg_real)\n", mvg_version(NULL, NULL, NULL), mvg_version_real());
         return CLI_OK;
     }
     if (cli_is_help(argv[1]) || strcmp(argv[1], "help") == 0) {
