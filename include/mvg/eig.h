@@ -38,7 +38,10 @@ size_t mvg_eig_workspace(int n);
  * @return MVG_OK; MVG_EINVAL (ws NULL, n < 0, lda or ldv too small, A or w
  * NULL with n > 0, NaN/Inf in the lower triangle); MVG_ENOMEM (arena too
  * small); MVG_ENOCONV (sweep limit of 60 reached; not expected for finite
- * input). */
+ * input).
+ * Range: any finite A, from subnormal entries to MVG_REAL_MAX: the working
+ * copy is scaled by an exact power of two to max |a_ij| in [0.5, 1) and w
+ * scaled back (eigenvalues below the subnormal range round to 0). */
 mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
                           mvg_real *V, int ldv, int *sweeps, mvg_arena *ws);
 

@@ -37,7 +37,12 @@ size_t mvg_fundamental_8pt_workspace(int n);
  * rank 2 enforced by zeroing the smallest singular value, de-normalized).
  * n >= 8 matches.  MVG_EDEGENERATE: n < 8, or the linear system has a null
  * space of dimension > 1 (second-smallest singular value <= 64 eps * largest),
- * which includes all-collinear points in a view and coincident points. */
+ * which includes all-collinear points in a view and coincident points.
+ * Range: any finite coordinates from the normal range's low end
+ * (MVG_REAL_MIN / MVG_EPS spread) to MVG_REAL_MAX / 4, the two images
+ * independently: the matches are read scaled by exact powers of two and
+ * the powers folded into the unit-norm F at the end.
+ * MVG_EINVAL: F, ws NULL, n < 0, ld < 2, x1/x2 NULL with n > 0, NaN/Inf. */
 mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
                                int ld2, mvg_real F[9], mvg_arena *ws);
 

@@ -6,8 +6,15 @@
  * A, B (n x 3, ldA, ldB >= 3), row i of A matching row i of B.
  * Statuses: MVG_OK; MVG_EINVAL (NULL, n < 0, bad ld, NaN/Inf, unknown
  * flags); MVG_ENOMEM; MVG_EDEGENERATE (n < 3, A or B coincident or
- * collinear, so the rotation is not determined).  Outputs untouched on
+ * collinear, so the rotation is not determined); MVG_ENONFINITE (only
+ * mvg_horn_align: s, t or the rms is not representable, e.g. A near
+ * 2^-1000 and B near 2^1000 with MVG_HORN_SCALE).  Outputs untouched on
  * failure.
+ * Range of mvg_horn_align: any finite A and B, subnormal to MVG_REAL_MAX;
+ * the sums run on copies scaled by exact powers of two (2^-ea A, 2^-eb B,
+ * one common power without MVG_HORN_SCALE), so no square overflows or
+ * underflows.  mvg_horn_rms squares the residuals as given: it needs
+ * |B - (s R A + t)| below sqrt(MVG_REAL_MAX / n).
  */
 #ifndef MVG_HORN_H
 #define MVG_HORN_H

@@ -43,7 +43,16 @@ mvg_status mvg_lu_inverse(int n, const mvg_real *A, int lda, mvg_real *Ainv,
                           int ldi, mvg_arena *ws);
 /* *det = det(A).  A singular matrix gives MVG_OK with *det = 0 exactly
  * when an exact zero pivot occurs, otherwise the (tiny) product; this
- * function never returns MVG_ESINGULAR.  n == 0 gives 1. */
+ * function never returns MVG_ESINGULAR.  n == 0 gives 1.
+ * Range: any finite A.  The pivots' product is formed with its exponent
+ * apart, so *det is the correctly scaled value whenever |det| is
+ * representable, even where partial products are not (diag(2^1000,
+ * 2^1000, 2^-1000, 2^-1000) gives 1); |det| below the smallest subnormal
+ * gives +-0 with MVG_OK; |det| above MVG_REAL_MAX gives MVG_ENONFINITE
+ * (det untouched), never Inf.
+ * @return MVG_OK; MVG_EINVAL (ws or det NULL, n < 0, lda < max(1, n), A
+ * NULL with n > 0, NaN/Inf in A); MVG_ENOMEM (arena too small);
+ * MVG_ENONFINITE (|det(A)| beyond MVG_REAL_MAX). */
 mvg_status mvg_lu_det(int n, const mvg_real *A, int lda, mvg_real *det, mvg_arena *ws);
 
 #ifdef __cplusplus

@@ -48,7 +48,9 @@ size_t mvg_svd_workspace(int m, int n, int flags);
  * @return MVG_OK; MVG_EINVAL (ws NULL, negative dimension, lda/ldu/ldv too
  * small, A NULL with m*n > 0, s NULL with p > 0, unknown flag bits, NaN/Inf
  * in A); MVG_ENOMEM (arena too small); MVG_ENOCONV (Jacobi sweep limit
- * reached; not expected for finite input). */
+ * reached; not expected for finite input).
+ * Range: any finite A, from subnormal entries to MVG_REAL_MAX (the working
+ * copy is scaled by an exact power of two, s scaled back). */
 mvg_status mvg_svd(int m, int n, const mvg_real *A, int lda, mvg_real *s,
                    mvg_real *U, int ldu, mvg_real *V, int ldv, int flags,
                    mvg_arena *ws);

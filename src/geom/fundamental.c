@@ -39,6 +39,76 @@ static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_re
     mvg__sign_unit(9, F);
 }
 
+/* The supported range of the 8-point routine (issue 19 item 5): the
+ * matches are read as y = 2^-e x with 2^e near max |x|, so the centroid,
+ * the spread and the normalizing similarity Tt of y stay in range for any
+ * finite x; T = Tt diag(2^-e, 2^-e, 1) is never formed.  Powers of two
+ * scale every rounding exactly, so in the normal range this is the same
+ * arithmetic as mvg_normalize_2d on x.  *sc = 2^-e (finite: e is clamped
+ * where max |x| is subnormal). */
+static mvg_status f8_normalize(int n, const mvg_real *x, int ld, mvg_real Tt[9],
+                               mvg_real *sc, int *e)
+{
+    mvg_real c[2] = {0, 0}, md = 0, big = 0, sg, s;
+    int i, k;
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 2; k++) big = MVG_M(fmax)(big, MVG_M(fabs)(x[(size_t)i * ld + k]));
+    *e = 0;
+    if (big > 0) (void)mvg_frexp(big, e);
+    while (!(mvg_ldexp(MVG_R(1.0), -*e) <= MVG_REAL_MAX)) (*e)++;
+    sg = *sc = mvg_ldexp(MVG_R(1.0), -*e);
+    big = 0;
+    /* centroid and mean distance of y (the arithmetic of normalize.c) */
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 2; k++) {
+            mvg_real y = sg * x[(size_t)i * ld + k];
+            c[k] += y;
+            big = MVG_M(fmax)(big, MVG_M(fabs)(y));
+        }
+    for (k = 0; k < 2; k++) c[k] /= (mvg_real)n;
+    for (i = 0; i < n; i++) {
+        mvg_real q = 0;
+        for (k = 0; k < 2; k++) {
+            mvg_real d = sg * x[(size_t)i * ld + k] - c[k];
+            q += d * d;
+        }
+        md += MVG_M(sqrt)(q);
+    }
+    md /= (mvg_real)n;
+    if (!(md > 4 * MVG_EPS * big) || !(md > MVG_REAL_MIN)) return MVG_EDEGENERATE;
+    s = MVG_M(sqrt)(MVG_R(2.0)) / md;
+    Tt[0] = s; Tt[1] = 0; Tt[2] = -s * c[0];
+    Tt[3] = 0; Tt[4] = s; Tt[5] = -s * c[1];
+    Tt[6] = 0; Tt[7] = 0; Tt[8] = 1;
+    return MVG_OK;
+}
+
+/* F = diag(2^-e2, 2^-e2, 1) G diag(2^-e1, 2^-e1, 1) / norm for G = Tt2^T
+ * Fn Tt1 (of order one), the powers folded in with a common shift so that
+ * no entry overflows and the largest stays normal; then unit norm / sign
+ * as denormalize. */
+static void f8_denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_real Fn[9],
+                           int e1, int e2, mvg_real F[9])
+{
+    mvg_real A[9], T2t[9];
+    int ex[9], i, k, top = 0, any = 0;
+    mvg_transpose3(T2, T2t);
+    mvg_mul3(T2t, Fn, A);
+    mvg_mul3(A, T1, F);
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 3; k++) {
+            int j = 3 * i + k, fe = 0;
+            ex[j] = -(i < 2 ? e2 : 0) - (k < 2 ? e1 : 0);
+            if (F[j] != 0) {
+                (void)mvg_frexp(F[j], &fe);
+                if (!any || ex[j] + fe > top) top = ex[j] + fe;
+                any = 1;
+            }
+        }
+    for (k = 0; k < 9; k++) F[k] = mvg_ldexp(F[k], ex[k] - top);
+    mvg__sign_unit(9, F);
+}
+
 /* The allocation plan of mvg_fundamental_8pt (and of its size query): the
  * n x 9 system A, its right vectors VA, then room for the SVD of A, the
  * null vector of A (n < 9) and the rank-2 SVD, which run one after
@@ -87,19 +157,24 @@ static mvg_status null9(int m, const mvg_real *A, mvg_real *s, mvg_real *VA, mvg
 mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
                                int ld2, mvg_real F[9], mvg_arena *ws)
 {
-    mvg_real T1[9], T2[9], s[9], Fn[9], U[9], V[9], sv[3], *A, *VA;
+    mvg_real T1[9], T2[9], s[9], Fn[9], U[9], V[9], sv[3], *A, *VA, sc1, sc2;
     size_t mark;
     mvg_status st;
-    int m, i, j, k;
+    int m, i, j, k, e1, e2;
     if (!F || !ws || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK) return MVG_EINVAL;
     if (n < 8) return MVG_EDEGENERATE;
-    if ((st = mvg_normalize_2d(n, x1, ld1, T1)) != MVG_OK) return st;
-    if ((st = mvg_normalize_2d(n, x2, ld2, T2)) != MVG_OK) return st;
+    if ((st = f8_normalize(n, x1, ld1, T1, &sc1, &e1)) != MVG_OK) return st;
+    if ((st = f8_normalize(n, x2, ld2, T2, &sc2, &e2)) != MVG_OK) return st;
     mark = mvg_arena_mark(ws);
     m = n;
     if ((st = f8_plan(m, ws, &A, &VA)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
-    for (i = 0; i < n; i++)
-        epi_row(T1, T2, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2, A + (size_t)i * 9);
+    for (i = 0; i < n; i++) {
+        const mvg_real *p1 = x1 + (size_t)i * ld1, *p2 = x2 + (size_t)i * ld2;
+        mvg_real y1[2], y2[2];
+        y1[0] = sc1 * p1[0]; y1[1] = sc1 * p1[1];
+        y2[0] = sc2 * p2[0]; y2[1] = sc2 * p2[1];
+        epi_row(T1, T2, y1, y2, A + (size_t)i * 9);
+    }
     st = null9(m, A, s, VA, Fn, ws);
     if (st == MVG_OK && !(s[7] > DEG_TOL * s[0])) st = MVG_EDEGENERATE;
     if (st == MVG_OK) {
@@ -113,7 +188,7 @@ mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_rea
                 for (k = 0; k < 2; k++) acc += U[3 * i + k] * sv[k] * V[3 * j + k];
                 Fn[3 * i + j] = acc;
             }
-        denormalize(T1, T2, Fn, F);
+        f8_denormalize(T1, T2, Fn, e1, e2, F);
     }
     mvg_arena_reset(ws, mark);
     return st;

@@ -19,6 +19,7 @@
  * transposed (Vt rows = eigenvectors) so its update is contiguous.
  */
 #include "mvg/eig.h"
+#include "linalg_priv.h"
 
 #define EIG_MAX_SWEEPS 60
 /* sqrt(smallest normal) / eps: above it, squares are normal to full precision */
@@ -178,12 +179,14 @@ mvg_status mvg_eig_jacobi(int n, const mvg_real *A, int lda, mvg_real *w,
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
-    /* exact power-of-two scaling keeps every intermediate in range */
+    /* exact power-of-two scaling keeps every intermediate in range (for a
+     * subnormal amax, 2^-expo is past MVG_REAL_MAX: mvg__scale_pow2) */
     if (amax > 0) (void)mvg_frexp(amax, &expo);
     scale = mvg_ldexp(MVG_R(1.0), -expo);
     for (i = 0; i < n; i++) {
-        for (j = 0; j < i; j++) S[(size_t)j * ldn + i] = scale * A[(size_t)i * (size_t)lda + j];
-        d[i] = scale * A[(size_t)i * (size_t)lda + i];
+        for (j = 0; j < i; j++) S[(size_t)j * ldn + i] =
+                mvg__scale_pow2(A[(size_t)i * (size_t)lda + j], scale, expo);
+        d[i] = mvg__scale_pow2(A[(size_t)i * (size_t)lda + i], scale, expo);
     }
     if (Vt)
         for (i = 0; i < n; i++)

@@ -11,6 +11,15 @@
  * +Inf if any is infinite (and none is NaN), 0 for an empty block. */
 mvg_real mvg__norm2_block(int m, int n, const mvg_real *A, int ld);
 
+/* x * 2^-e, exactly where the result is normal: the one multiply by
+ * scale = mvg_ldexp(1, -e) when that power of two is finite, else (a
+ * matrix whose largest entry is subnormal needs 2^-e beyond MVG_REAL_MAX)
+ * mvg_ldexp itself.  The pre-scaling of eig.c and svd.c (issue 19 item 1). */
+static inline mvg_real mvg__scale_pow2(mvg_real x, mvg_real scale, int e)
+{
+    return scale <= MVG_REAL_MAX ? scale * x : mvg_ldexp(x, -e);
+}
+
 /* max |a_ij| over an m x n block (NaN-propagating). */
 mvg_real mvg__max_abs(int m, int n, const mvg_real *A, int ld);
 

@@ -159,16 +159,28 @@ mvg_status mvg_lu_inverse(int n, const mvg_real *A, int lda, mvg_real *Ainv,
 mvg_status mvg_lu_det(int n, const mvg_real *A, int lda, mvg_real *det, mvg_arena *ws)
 {
     mvg_real *LU, minp, amax, d;
-    int *piv, sign, k;
+    int *piv, sign, k, ex;
     size_t mark;
     mvg_status st;
     if (!ws || !det || mvg_check_mat_finite(n, n, A, lda) != MVG_OK) return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
     st = lu_scratch(n, A, lda, ws, &LU, &piv, &sign, &minp, &amax);
     if (st == MVG_OK) {
+        /* the product of the pivots with its exponent kept apart (issue 19
+         * item 5): d = m 2^e, m in [0.5, 1), so partial products never
+         * overflow or underflow; the same rounding as the plain product
+         * wherever that stays in range */
+        int e = 0, ek, emax;
         d = (mvg_real)sign;
-        for (k = 0; k < n; k++) d *= LU[(size_t)k * (size_t)n + k];
-        *det = d;
+        for (k = 0; k < n && d != 0; k++) {
+            d = mvg_frexp(d * mvg_frexp(LU[(size_t)k * (size_t)n + k], &ek), &ex);
+            e += ek + ex;
+        }
+        (void)mvg_frexp(MVG_REAL_MAX, &emax);
+        if (d != 0 && e > emax) st = MVG_ENONFINITE;
+        else if (d != 0 && e < -3 * emax) d = d < 0 ? -MVG_R(0.0) : MVG_R(0.0);
+        else d = mvg_ldexp(d, e);
+        if (st == MVG_OK) *det = d;
     }
     mvg_arena_reset(ws, mark);
     return st;

@@ -251,7 +251,8 @@ static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans, mv
     int M = s->M, N = s->N, i, j;
     size_t ldn = (size_t)N;
     mvg_real scale, *dst = M > N ? s->H : s->G;
-    /* exact power-of-two scaling of the working copy */
+    /* exact power-of-two scaling of the working copy (2^-expo past
+     * MVG_REAL_MAX for a subnormal amax: mvg__scale_pow2) */
     s->expo = 0;
     if (amax > 0) (void)mvg_frexp(amax, &s->expo);
     scale = mvg_ldexp(MVG_R(1.0), -s->expo);
@@ -262,13 +263,14 @@ static void svd_reduce(svd_work *s, const mvg_real *A, size_t lda, int trans, mv
         for (i = 0; i < (M > N ? M : N); i++) {
             const mvg_real *a = A + (size_t)i * lda;
             mvg_real *d = dst + (size_t)i * ldn;
-            for (j = 0; j < N; j++) d[j] = scale * a[j];
+            for (j = 0; j < N; j++) d[j] = mvg__scale_pow2(a[j], scale, s->expo);
         }
     } else {
         /* dst[i][j] = A[j][i] */
         for (j = 0; j < N; j++) {
             const mvg_real *a = A + (size_t)j * lda;
-            for (i = 0; i < (M > N ? M : N); i++) dst[(size_t)i * ldn + j] = scale * a[i];
+            for (i = 0; i < (M > N ? M : N); i++)
+                dst[(size_t)i * ldn + j] = mvg__scale_pow2(a[i], scale, s->expo);
         }
     }
     if (M > N) {
