@@ -24,9 +24,18 @@ typedef struct mvg_bal {
  * mvg_bal_free).  Returns MVG_OK; MVG_EINVAL (NULL argument); MVG_EIO
  * (cannot open/read); MVG_EPARSE (bad header, counts more than the file
  * could hold, too few/non-numeric tokens,
- * index out of range, non-finite value); MVG_ENOMEM (malloc failed).
+ * index out of range, non-finite value, a token that runs into other
+ * characters such as "1x", text after the last parameter, a NUL byte);
+ * MVG_ENOMEM (malloc failed).
  * *out is zeroed on failure. */
 mvg_status mvg_bal_read(const char *path, mvg_bal *out);
+
+/* mvg_bal_read with a message: when err is not NULL, err[0..errlen) gets
+ * a NUL-terminated "PATH:LINE: what is wrong" naming the token that
+ * failed (the observation or parameter and what was expected there, a
+ * NUL byte, the end of the file), or "PATH: ..." when no line applies
+ * (cannot open or read, out of memory); "" on success.  Same statuses. */
+mvg_status mvg_bal_read_msg(const char *path, mvg_bal *out, char *err, size_t errlen);
 
 /* Free the arrays of a problem read by mvg_bal_read and zero it (NULL or a
  * zeroed struct: no-op). */

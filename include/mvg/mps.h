@@ -33,8 +33,12 @@
  *   on whitespace (also reads fixed files whose names have no blanks).
  * Errors: MVG_EINVAL (NULL arguments), MVG_EIO (cannot open/read),
  * MVG_EPARSE (malformed file; err gets "<file>:<line>: <reason>"),
- * MVG_ENOMEM is not used: out-of-memory is reported as MVG_EIO with a
- * message.  On error *out is left empty (safe to mvg_mps_free).
+ * MVG_ENOMEM only for a problem larger than mvg_lp_solve's dense simplex
+ * can hold (mvg_lp_workspace(rows, cols) is 0 or SIZE_MAX: rows x columns
+ * over 2^31 - 1), refused before the dense matrix is allocated, err
+ * giving the sizes and the bytes; any other out-of-memory is reported as
+ * MVG_EIO with a message.  On error *out is left empty (safe to
+ * mvg_mps_free).
  */
 #ifndef MVG_MPS_H
 #define MVG_MPS_H

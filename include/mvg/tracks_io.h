@@ -18,7 +18,10 @@
  *    order.  A track with no observation is allowed (it is simply unused).
  *    The writer emits observations in the order given, with 17 significant
  *    digits in double builds (9 in float), so a write-read round trip is
- *    exact.
+ *    exact (subnormal coordinates included: the reader keeps strtod's
+ *    correctly rounded underflow and refuses only overflow).  The first
+ *    line is exactly "mvg-tracks 1" (nothing after the version but a
+ *    comment).
  *
  * 2. The Oxford VGG multi-view layout: NAME.nview-corners holds one row per
  *    track and one column per view, each entry a 0-based line index into
@@ -33,6 +36,11 @@
  * empty ({0, 0, 0, NULL}) and, when err is not NULL, err[0..errlen) gets a
  * NUL-terminated message "FILE:LINE: what is wrong" (or "FILE: ..." when no
  * line applies).  The path "-" reads stdin / writes stdout.
+ * Lines (both formats, and each corner file): at most 8191 characters
+ * before any comment, the last line with or without its newline; a
+ * comment may be of any length.  A longer line, or a NUL byte outside a
+ * comment, is MVG_EPARSE naming that line; a read error (a directory, an
+ * unreadable file) is MVG_EIO "FILE: read error: <reason>".
  */
 #ifndef MVG_TRACKS_IO_H
 #define MVG_TRACKS_IO_H

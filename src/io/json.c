@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <errno.h>
+#include <math.h>
 #include "json_priv.h"
 
 typedef struct {
@@ -88,13 +89,20 @@ static int jnumber(jp *s, mvg_js *v)
     size_t n = 0;
     char *endp;
     const char *q = s->p;
-    while (q < s->end && (strchr("+-0123456789.eE", *q) != NULL) && n < sizeof tmp - 1)
+    /* (*q != 0: strchr would match the set's terminator, and a NUL byte
+     * would read as the number 0) */
+    while (q < s->end && *q != 0 && strchr("+-0123456789.eE", *q) != NULL && n < sizeof tmp - 1)
         tmp[n++] = *q++;
     tmp[n] = 0;
     if (n == 0) return jfail(s, "expected a value");
+    if (q < s->end && *q != 0 && strchr("+-0123456789.eE", *q) != NULL)
+        return jfail(s, "number longer than 63 characters");
     errno = 0;
     v->num = strtod(tmp, &endp);
     if (*endp != 0) return jfail(s, "malformed number");
+    /* beyond the double range (1e999): refused, never read as Inf; an
+     * underflow keeps strtod's correctly rounded value */
+    if (errno == ERANGE && !(fabs(v->num) < HUGE_VAL)) return jfail(s, "number out of range");
     v->type = MVG_JS_NUM;
     s->p = q;
     return 0;

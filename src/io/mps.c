@@ -2,6 +2,7 @@
 #include "mvg/mps.h"
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 #include <stdarg.h>
 #include <ctype.h>
@@ -335,6 +336,24 @@ static mvg_status build(parser *P, mvg_mps *out)
     size_t k, poolsz;
     char *q;
     if (P->obj < 0) return fail(P, MVG_EPARSE, "no objective (N) row");
+    for (i = 0; i < nall; i++) m += rt[i] != 'N';
+    /* The problem is read dense (m x n) for mvg_lp_solve's dense simplex:
+     * say what it would take and refuse it before allocating when the
+     * solver cannot hold it (issue 19 item 16: 50 000 x 50 000 asked for
+     * 20 GB) */
+    {
+        size_t need = mvg_lp_workspace(m, n);
+        if (need == MVG_WS_INVALID || need == SIZE_MAX) {
+            if (P->err && P->errlen)
+                snprintf(P->err, P->errlen,
+                         "%s: %d rows x %d columns: the dense matrix alone is %.3g GB, beyond what "
+                         "mvg_lp_solve's dense simplex holds (rows x columns at most 2^31 - 1); "
+                         "refused before allocating (MVG_ENOMEM)",
+                         P->src, m, n, (double)m * (double)n * (double)sizeof(mvg_real) / 1e9);
+            return MVG_ENOMEM;
+        }
+    }
+    m = 0;
     map = malloc(((size_t)nall + 1) * sizeof *map);
     if (!map) return MVG_EIO;
     for (i = 0; i < nall; i++) map[i] = rt[i] == 'N' ? -1 : m++;

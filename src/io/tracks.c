@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <errno.h>
+#include <math.h>
 #include "mvg/tracks_io.h"
 
 #define TIO_LINE 8192
@@ -34,19 +35,52 @@ static void tio_close(FILE *f)
     if (f && f != stdin && f != stdout) fclose(f);
 }
 
-/* next line into buf (comment stripped); 1 = got one, 0 = EOF, -1 = too long
- * or read error.  *lineno counts physical lines. */
+/* Next physical line into buf, its comment ('#' to the end) stripped and
+ * skipped whatever its length; *lineno counts physical lines, so a failure
+ * names the line it is on.  Returns 1 = got one, 0 = end of file,
+ * TIO_ERR_READ (the stream's error: a directory, an unreadable file),
+ * TIO_ERR_LONG (more than len - 1 characters before any comment),
+ * TIO_ERR_NUL (a NUL byte outside a comment).  A last line without its
+ * newline is a line like any other, whatever its length up to len - 1. */
+#define TIO_ERR_READ (-1)
+#define TIO_ERR_LONG (-2)
+#define TIO_ERR_NUL (-3)
 static int tio_getline(FILE *f, char *buf, size_t len, long *lineno)
 {
-    size_t n;
-    char *hash;
-    if (!fgets(buf, (int)len, f)) return ferror(f) ? -1 : 0;
+    size_t n = 0;
+    int c, got = 0, comment = 0, over = 0, nul = 0;
+    while ((c = getc(f)) != EOF) {
+        got = 1;
+        if (c == '\n') break;
+        if (comment) continue;
+        if (c == '#') { comment = 1; continue; }
+        if (c == '\0') nul = 1;
+        if (n + 1 < len) buf[n++] = (char)c;
+        else over = 1;
+    }
+    if (c == EOF && ferror(f)) return TIO_ERR_READ;
+    if (!got) return 0;
+    buf[n] = '\0';
     (*lineno)++;
-    n = strlen(buf);
-    if (n == len - 1 && buf[n - 1] != '\n' && !feof(f)) return -1;
-    hash = strchr(buf, '#');
-    if (hash) *hash = '\0';
+    if (nul) return TIO_ERR_NUL;
+    if (over) return TIO_ERR_LONG;
     return 1;
+}
+
+/* The message and status for a failed tio_getline (r < 0) at line lineno. */
+static mvg_status tio_line_error(tio_err *e, const char *path, long lineno, int r)
+{
+    if (r == TIO_ERR_LONG) {
+        tio_msg(e, path, lineno, "line longer than %s%ld characters (a comment may be longer)",
+                NULL, (long)(TIO_LINE - 1));
+        return MVG_EPARSE;
+    }
+    if (r == TIO_ERR_NUL) {
+        tio_msg(e, path, lineno, "NUL byte in line%s", NULL, 0);
+        return MVG_EPARSE;
+    }
+    tio_msg(e, path, 0, "read error: %s", strerror(errno), 0);
+    return MVG_EIO;
 }
 
 static int tio_blank(const char *s)
@@ -67,12 +101,16 @@ static int tio_long(char **p, long *v)
     return 1;
 }
 
+/* parse a double; an underflow (a subnormal or a value below them, such as
+ * the 4.9e-324 the writer emits for the smallest subnormal) is the
+ * correctly rounded value strtod returns, so it is kept: the round trip of
+ * mvg_tracks_write is exact.  Overflow (+-HUGE_VAL) is refused. */
 static int tio_double(char **p, double *v)
 {
     char *end;
     errno = 0;
     *v = strtod(*p, &end);
-    if (end == *p || errno == ERANGE) return 0;
+    if (end == *p || (errno == ERANGE && !(fabs(*v) < HUGE_VAL))) return 0;
     if (*end && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n') return 0;
     *p = end;
     return 1;
@@ -191,11 +229,13 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
     }
     while ((r = tio_getline(f, line, sizeof line, &lineno)) == 1) {
         char *p = line, key[32];
-        long a, b;
+        long a = 0, b;
         double x, y;
         if (tio_blank(line)) continue;
         if (state == 0) {
-            if (sscanf(line, "%31s %ld", key, &a) != 2 || strcmp(key, "mvg-tracks") != 0) {
+            while (*p == ' ' || *p == '\t') p++;
+            if (strncmp(p, "mvg-tracks", 10) != 0 || (p[10] != ' ' && p[10] != '\t') ||
+                (p += 10, !tio_long(&p, &a)) || !tio_blank(p)) {
                 tio_msg(&e, path, lineno, "expected \"mvg-tracks 1\" (not an mvg track file)%s", NULL, 0);
                 st = MVG_EPARSE;
                 break;
@@ -258,10 +298,7 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
         lines[n] = lineno;
         if (!tio_push(&obs, &n, &cap, (int)a, (int)b, x, y)) { st = MVG_ENOMEM; break; }
     }
-    if (st == MVG_OK && r < 0) {
-        tio_msg(&e, path, lineno + 1, "line too long or read error%s", NULL, 0);
-        st = MVG_EIO;
-    }
+    if (st == MVG_OK && r < 0) st = tio_line_error(&e, path, lineno, r);
     if (st == MVG_OK && state < 3) {
         tio_msg(&e, path, 0, state == 0 ? "empty file (no \"mvg-tracks 1\" header)%s"
                                           : "truncated header (missing views/tracks)%s",
@@ -354,8 +391,7 @@ static mvg_status tio_read_corners(const char *path, double **xy, long *count, t
     fclose(f);
     if (r < 0) {
         free(v);
-        tio_msg(e, path, lineno + 1, "line too long or read error%s", NULL, 0);
-        return MVG_EIO;
+        return tio_line_error(e, path, lineno, r);
     }
     *xy = v;
     *count = n;
@@ -442,10 +478,7 @@ mvg_status mvg_tracks_read_oxford(const char *nview_path, mvg_tracks *out,
         nt++;
     }
     fclose(f);
-    if (st == MVG_OK && r < 0) {
-        tio_msg(&e, nview_path, lineno + 1, "line too long or read error%s", NULL, 0);
-        st = MVG_EIO;
-    }
+    if (st == MVG_OK && r < 0) st = tio_line_error(&e, nview_path, lineno, r);
     if (st == MVG_OK && nv <= 0) {
         tio_msg(&e, nview_path, 0, "no tracks in file%s", NULL, 0);
         st = MVG_EPARSE;

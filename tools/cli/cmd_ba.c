@@ -64,6 +64,7 @@ int cmd_ba(int argc, char **argv)
     mvg_arena ws;
     void *buf = NULL;
     const char *file = NULL, *out = NULL;
+    char err[512];
     int i, quiet = 0, maxit = 100, lambda_set = 0, solver_auto = 1;
     mvg_status st;
     size_t need;
@@ -97,8 +98,13 @@ int cmd_ba(int argc, char **argv)
     if (o.damping == MVG_BA_DAMP_GAIN_RATIO && !lambda_set) o.lambda0 = MVG_R(1e-4);
     o.clock = clk;
     if (cli_verbose) o.progress = progress;
-    st = mvg_bal_read(file, &b);
-    if (st != MVG_OK) { cli_status_error("ba", file, st); return st == MVG_EIO ? CLI_FAILED : CLI_USAGE; }
+    st = mvg_bal_read_msg(file, &b, err, sizeof err);
+    if (st != MVG_OK) {
+        /* unusable input (missing, unreadable, a directory, malformed) exits
+         * 2 as the README says; only running out of memory is a failure */
+        fprintf(stderr, "mvg ba: %s (%s)\n", err[0] ? err : file, mvg_status_name(st));
+        return st == MVG_ENOMEM ? CLI_FAILED : CLI_USAGE;
+    }
     memset(&pb, 0, sizeof pb);
     pb.n_cams = b.n_cams;
     pb.n_points = b.n_points;
@@ -131,7 +137,11 @@ int cmd_ba(int argc, char **argv)
            rep.iterations, rep.n_rejected, rep.n_linear_solves);
     printf("time: %.3f s (jacobian %.3f, schur %.3f, factor %.3f, back-substitution %.3f)\n", rep.time_total,
            rep.time_jacobian, rep.time_schur, rep.time_factor, rep.time_backsub);
-    if (out) {
+    if (out && st != MVG_OK && st != MVG_ENOCONV) {
+        /* a failed solve leaves b.x at the problem as read, or wherever the
+         * solver stopped: nothing to write as "solved" */
+        fprintf(stderr, "mvg ba: %s not written: the solve failed (%s)\n", out, mvg_status_name(st));
+    } else if (out) {
         if (write_bal(out, &b, b.x)) { fprintf(stderr, "mvg ba: %s: cannot write\n", out); st = MVG_EIO; }
         else printf("wrote %s\n", out);
     }

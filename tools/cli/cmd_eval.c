@@ -69,18 +69,25 @@ int cmd_eval(int argc, char **argv)
     A = (mvg_real *)malloc(((size_t)m.n_points + 1) * 3 * sizeof *A);
     B = (mvg_real *)malloc(((size_t)m.n_points + 1) * 3 * sizeof *B);
     if (!A || !B) { fprintf(stderr, "mvg eval: out of memory\n"); rc = CLI_FAILED; goto done; }
-    /* match points by track */
+    /* match points by track: the truth's (track, index) pairs sorted, so
+     * the memory follows the number of points, never a track number read
+     * from the file (issue 19 item 10: one "track": 2147483647 asked for
+     * 8 GB); a track listed twice in the truth matches its last point */
     {
-        int maxtr = -1;
-        for (i = 0; i < tr.n_points; i++) if (tr.track[i] > maxtr) maxtr = tr.track[i];
-        where = (int *)malloc(((size_t)maxtr + 2) * sizeof *where);
-        if (!where) { fprintf(stderr, "mvg eval: out of memory\n"); rc = CLI_FAILED; goto done; }
-        for (i = 0; i <= maxtr; i++) where[i] = -1;
-        for (i = 0; i < tr.n_points; i++) where[tr.track[i]] = i;
+        int *pr = (int *)malloc(((size_t)tr.n_points + 1) * 2 * sizeof *pr);
+        where = pr;
+        if (!pr) { fprintf(stderr, "mvg eval: out of memory\n"); rc = CLI_FAILED; goto done; }
+        for (i = 0; i < tr.n_points; i++) { pr[2 * i] = tr.track[i]; pr[2 * i + 1] = i; }
+        qsort(pr, (size_t)tr.n_points, 2 * sizeof *pr, cmp_pair);
         for (i = 0; i < m.n_points; i++) {
-            int k = m.track[i];
-            if (k < 0 || k > maxtr || where[k] < 0) continue;
-            for (j = 0; j < 3; j++) { A[3 * n + j] = m.X[3 * i + j]; B[3 * n + j] = tr.X[3 * where[k] + j]; }
+            int k = m.track[i], lo = 0, hi = tr.n_points, w;
+            while (lo < hi) {           /* first pair with track > k */
+                int mid = lo + (hi - lo) / 2;
+                if (pr[2 * mid] <= k) lo = mid + 1; else hi = mid;
+            }
+            if (lo == 0 || pr[2 * (lo - 1)] != k) continue;
+            w = pr[2 * (lo - 1) + 1];
+            for (j = 0; j < 3; j++) { A[3 * n + j] = m.X[3 * i + j]; B[3 * n + j] = tr.X[3 * w + j]; }
             n++;
         }
     }

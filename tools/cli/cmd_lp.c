@@ -52,7 +52,11 @@ int cmd_lp(int argc, char **argv)
     if (!file) { help(stderr); return CLI_USAGE; }
     cli_set_verbose(quiet);
     st = mvg_mps_read(file, fixed ? MVG_MPS_FIXED : MVG_MPS_FREE, &m, err, sizeof err);
-    if (st != MVG_OK) { fprintf(stderr, "mvg lp: %s\n", err); return st == MVG_EIO ? CLI_FAILED : CLI_USAGE; }
+    if (st != MVG_OK) {
+        /* unusable input (missing, unreadable, a directory, malformed): 2 */
+        fprintf(stderr, "mvg lp: %s\n", err[0] ? err : file);
+        return st == MVG_ENOMEM ? CLI_FAILED : CLI_USAGE;
+    }
     mvg_lp_options_default(&o);
     o.max_iter = maxit;
     if (cli_verbose) o.progress = progress;
