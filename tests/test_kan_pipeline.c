@@ -288,7 +288,12 @@ static void test_inputs(void **state)
     assert_int_equal(kr.stage, 2);
     mvg_kanatani_options_default(&o);
     o.projective = 7;
-    assert_status(run_kanatani(&S.tracks, &o, &KO, &kr), MVG_EINVAL);
+    /* invalid options: the size query says 0, the run MVG_EINVAL */
+    assert_true(mvg_kanatani_reconstruct_workspace(&S.tracks, &o) == 0);
+    out_init(&KO);
+    tu_arena_open(&ta, need);
+    assert_status(mvg_kanatani_reconstruct(&S.tracks, &o, &KO.res, &kr, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
 }
 
 /* The Oxford house, complete tracks only: the tracks seen in all 10 views

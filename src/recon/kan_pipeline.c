@@ -6,6 +6,7 @@
 #include "mvg/lu.h"
 #include "mvg/blas.h"
 #include "recon_internal.h"
+#include "recon_optcheck.h"
 
 void mvg_kanatani_options_default(mvg_kanatani_options *o)
 {
@@ -52,11 +53,17 @@ size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatan
         mvg_kanatani_options_default(&od);
         o = &od;
     }
+    if (mvg__kan_options_check(t, o) != MVG_OK) return 0;   /* every stage's options */
     nv = t->n_views;
     np = t->n_tracks;
-    if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
+    if (o->projective == MVG_KAN_PROJ_FACTORIZATION && nv >= 3 && np >= 8) {
         a = mvg_projfact_tracks_workspace(t, o->fact.method);
         if (a == 0) return 0;
+    } else if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
+        /* fewer than 3 views or 8 tracks: the run stops at its input
+         * checks with MVG_EDEGENERATE (as Hartley's route), so the query
+         * must not refuse the input (issue 19 item 3) */
+        a = 0;
     } else {
         a = 0;
     }
@@ -422,14 +429,16 @@ mvg_status mvg_kanatani_reconstruct(const mvg_tracks *t, const mvg_kanatani_opti
         mvg_kanatani_options_default(&od);
         o = &od;
     }
-    if (o->projective != MVG_KAN_PROJ_FACTORIZATION && o->projective != MVG_KAN_PROJ_SEQUENTIAL)
-        return MVG_EINVAL;
+    /* every stage's options, before any work (issue 19 item 4) */
+    if (mvg__kan_options_check(t, o) != MVG_OK) return MVG_EINVAL;
     memset(&s, 0, sizeof s);
     s.t = s.tu = t;
     s.o = o;
     s.ws = ws;
     st = mvg_tracks_validate(t, &s.r.tracks, ws);
-    if (st == MVG_OK && t->n_views < 3) st = MVG_EDEGENERATE;
+    /* too few views or usable tracks: MVG_EDEGENERATE, the rule of
+     * Hartley's route, so both methods agree (issue 19 item 3) */
+    if (st == MVG_OK && (t->n_views < 3 || s.r.tracks.n_usable_tracks < 8)) st = MVG_EDEGENERATE;
     if (st == MVG_OK) st = mvg__recon_arena_check(mvg_kanatani_reconstruct_workspace(t, o), ws);
     if (st != MVG_OK) {
         if (rep) *rep = s.r;

@@ -269,21 +269,28 @@ static mvg_status dual_update(pf_work *w, mvg_arena *ws)
 
 static void scale_unit(int len, mvg_real *v)
 {
-    mvg_real s2 = 0;
-    int i;
+    mvg_real s2 = 0, amax = 0;
+    int i, e = 0;
+    /* by the largest entry first (an exact power of two), so the sum of
+     * squares neither overflows nor underflows for any finite v */
+    for (i = 0; i < len; i++)
+        if (MVG_M(fabs)(v[i]) > amax) amax = MVG_M(fabs)(v[i]);
+    if (!(amax > 0) || !(amax <= MVG_REAL_MAX)) return;
+    (void)mvg_frexp(amax, &e);
+    for (i = 0; i < len; i++) v[i] = mvg_ldexp(v[i], -e);
     for (i = 0; i < len; i++) s2 += v[i] * v[i];
-    if (!(s2 > 0)) return;
     s2 = MVG_M(sqrt)(s2);
     for (i = 0; i < len; i++) v[i] /= s2;
 }
 
 /* Steps 6-7: P, X from the last fit ((98)-(99) primal, (108)-(109) dual),
- * cameras back to input coordinates P_k = T_k^-1 P'_k, unit norms. */
+ * in the normalized image coordinates of each view (P'_k; pf_denormalize
+ * takes them to input coordinates after the reframe). */
 static void pf_extract(pf_work *w, mvg_projfact_method method)
 {
     int m = w->m, n = w->n, p = w->p, k, a, c, i, r;
     for (k = 0; k < m; k++) {
-        mvg_real *P = w->Pw + 12 * k, s, cx, cy;
+        mvg_real *P = w->Pw + 12 * k;
         for (c = 0; c < 3; c++)
             for (i = 0; i < 4; i++) {
                 const mvg_real *row = w->W + (size_t)(3 * k + c) * (size_t)n;
@@ -295,13 +302,6 @@ static void pf_extract(pf_work *w, mvg_projfact_method method)
                 }
                 P[4 * c + i] = v;
             }
-        s = w->tn[3 * k];
-        cx = w->tn[3 * k + 1];
-        cy = w->tn[3 * k + 2];
-        for (i = 0; i < 4; i++) {   /* T^-1 = [1/s 0 cx; 0 1/s cy; 0 0 1] */
-            P[i] = P[i] / s + cx * P[8 + i];
-            P[4 + i] = P[4 + i] / s + cy * P[8 + i];
-        }
         scale_unit(12, P);
     }
     for (a = 0; a < n; a++) {
@@ -318,6 +318,45 @@ static void pf_extract(pf_work *w, mvg_projfact_method method)
         }
         scale_unit(4, X);
     }
+}
+
+/* Cameras back to input coordinates, P_k = T_k^-1 P'_k D, unit norms; with
+ * a reference view r (ref >= 0) the frame is changed once more by
+ * D = diag(T_r, 1), X <- D^-1 X, so that P_r = T_r^-1 (I | 0) D = (I | 0)
+ * exactly.  The reframe itself (pf_reframe) ran on the normalized P'_r,
+ * which is balanced whatever the image units or origin; a pixel-unit
+ * camera of images ~2^40 or shifted by 1e9 has rows some 2^40 apart, and
+ * its (P P^T)^-1 is singular to working precision (issue 19 item 2). */
+static void pf_denormalize(pf_work *w, int ref)
+{
+    int m = w->m, n = w->n, k, i, a;
+    mvg_real sr = ref >= 0 ? w->tn[3 * ref] : 1, cxr = ref >= 0 ? w->tn[3 * ref + 1] : 0;
+    mvg_real cyr = ref >= 0 ? w->tn[3 * ref + 2] : 0;
+    for (k = 0; k < m; k++) {
+        mvg_real *P = w->Pw + 12 * k, s = w->tn[3 * k], cx = w->tn[3 * k + 1];
+        mvg_real cy = w->tn[3 * k + 2];
+        for (i = 0; i < 4; i++) {   /* T^-1 = [1/s 0 cx; 0 1/s cy; 0 0 1] */
+            P[i] = P[i] / s + cx * P[8 + i];
+            P[4 + i] = P[4 + i] / s + cy * P[8 + i];
+        }
+        if (ref >= 0)
+            for (i = 0; i < 3; i++) {   /* P D: D = diag(T_r, 1), T_r = [sr 0 -sr cxr; ...] */
+                mvg_real *row = P + 4 * i, p0 = row[0], p1 = row[1];
+                row[2] = row[2] - sr * (cxr * p0 + cyr * p1);
+                row[0] = sr * p0;
+                row[1] = sr * p1;
+            }
+        scale_unit(12, P);
+        if (k == ref)
+            for (i = 0; i < 12; i++) P[i] = (i % 5 == 0) ? 1 : 0;   /* exactly (I | 0) */
+    }
+    if (ref >= 0)
+        for (a = 0; a < n; a++) {   /* X <- D^-1 X, T_r^-1 on the first three */
+            mvg_real *X = w->Xw + 4 * (size_t)a, x0 = X[0], x1 = X[1];
+            X[0] = x0 / sr + cxr * X[2];
+            X[1] = x1 / sr + cyr * X[2];
+            scale_unit(4, X);
+        }
 }
 
 /* Change the frame so view r's camera is (I | 0): H = [P_r^+ | c] with c
@@ -502,6 +541,7 @@ mvg_status mvg_projfact_raw(int m, int n, const mvg_real *xy, int ld,
         st = MVG_EDEGENERATE;
         goto done;
     }
+    pf_denormalize(&w, o->ref_view);
     pf_reproj(&w, xy, ld, &r);
     memcpy(out->P, w.Pw, (size_t)12 * (size_t)m * sizeof(mvg_real));
     memcpy(out->X, w.Xw, (size_t)4 * (size_t)n * sizeof(mvg_real));

@@ -7,6 +7,7 @@
 #include "mvg/recon.h"
 #include "mvg/kanatani.h"
 #include "recon_internal.h"
+#include "recon_optcheck.h"
 
 /* method FACTORIZATION: Kanatani's options from the pipeline's */
 static void rm_kan_options(const mvg_tracks *t, const mvg_reconstruct_options *o,
@@ -86,6 +87,7 @@ size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstru
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
+    if (mvg__recon_options_check(o) != MVG_OK) return 0;   /* both methods alike */
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_workspace(t, o);
     if (o->method != MVG_RECON_METHOD_FACTORIZATION) return 0;
     rm_kan_options(t, o, &ko);
@@ -102,6 +104,8 @@ mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
+    /* the options both methods share are checked alike (issue 19 item 4) */
+    if (mvg__recon_options_check(o) != MVG_OK) return MVG_EINVAL;
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated(t, o, res, rep, ws);
     if (o->method != MVG_RECON_METHOD_FACTORIZATION) return MVG_EINVAL;
     return rm_kanatani(t, o, res, rep, ws);

@@ -5,6 +5,7 @@
 #include "mvg/rotation.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
+#include "recon_optcheck.h"
 
 const char *mvg_reconstruct_warning_text(unsigned bit)
 {
@@ -84,6 +85,7 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
         o = &od;
     }
     if (o->method != MVG_RECON_METHOD_HARTLEY) return 0;   /* mvg_reconstruct */
+    if (mvg__recon_options_check(o) != MVG_OK) return 0;  /* every stage's options */
     nv = t->n_views;
     np = t->n_tracks;
     no = t->n_obs;
@@ -739,6 +741,8 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         o = &od;
     }
     if (o->method != MVG_RECON_METHOD_HARTLEY) return MVG_EINVAL;   /* mvg_reconstruct */
+    /* every stage's options, before any work (issue 19 item 4) */
+    if (mvg__recon_options_check(o) != MVG_OK) return MVG_EINVAL;
     memset(&s, 0, sizeof s);
     s.t = s.tu = t;
     s.o = o;
