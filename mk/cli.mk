@@ -36,8 +36,9 @@ $(MVG_CLI): $(CLI_OBJ) $(LIB) $(IOLIB)
 .PHONY: mvg demo fuzz
 mvg: $(MVG_CLI)
 
-# the end-to-end CLI test runs the built program
+# the end-to-end CLI tests run the built program
 $(BUILD)/tests/test_cli: $(MVG_CLI)
+$(BUILD)/tests/test_cli_input: $(MVG_CLI)
 
 demo: $(MVG_CLI)
 	@MVG_DATA="$(MVG_DATA)" sh tools/demo.sh $(MVG_CLI) build/demo
