@@ -16,7 +16,18 @@
 
 static char mvg_bin[1024], tmpdir[256];
 
-/* Run "mvg ARGS" (printf-style) under ulimit -v 1 GB, stdout+stderr to
+/* The memory bound of every run: an address-space limit of 1 GB, or in a
+ * sanitizer build (whose shadow memory needs terabytes of address space)
+ * the allocator's own limit of 1 GB, past which malloc returns NULL. */
+#if defined(__SANITIZE_ADDRESS__)
+#define MEM_LIMIT "ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=1024 "
+#define ULIMIT ""
+#else
+#define MEM_LIMIT ""
+#define ULIMIT "ulimit -v 1048576; "
+#endif
+
+/* Run "mvg ARGS" (printf-style) under that bound, stdout+stderr to
  * tmpdir/out.txt; the exit status. */
 static int runf(const char *fmt, ...)
 {
@@ -26,7 +37,7 @@ static int runf(const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(args, sizeof args, fmt, ap);
     va_end(ap);
-    snprintf(cmd, sizeof cmd, "(ulimit -v 1048576; %s %s) > %s/out.txt 2>&1 < /dev/null", mvg_bin,
+    snprintf(cmd, sizeof cmd, "(" ULIMIT MEM_LIMIT "%s %s) > %s/out.txt 2>&1 < /dev/null", mvg_bin,
              args, tmpdir);
     rc = system(cmd);
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;

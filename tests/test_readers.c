@@ -234,10 +234,11 @@ static void expect_bal(const char *text, size_t len, mvg_status want, const char
                     mvg_status_name(want), where ? where : "");
         fail();
     }
+    if (st == MVG_OK) mvg_bal_free(&b);
+    else assert_true(b.obs == NULL && b.x == NULL);
     /* the plain reader gives the same status */
     assert_status(mvg_bal_read(tmp_path("p.bal"), &b), want);
     if (st == MVG_OK) mvg_bal_free(&b);
-    else assert_true(b.obs == NULL && b.x == NULL);
 }
 
 static void test_bal_messages(void **state)
