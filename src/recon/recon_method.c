@@ -7,6 +7,7 @@
 #include "mvg/recon.h"
 #include "mvg/kanatani.h"
 #include "recon_internal.h"
+#include "recon_optcheck.h"
 
 /* method FACTORIZATION: Kanatani's options from the pipeline's */
 static void rm_kan_options(const mvg_tracks *t, const mvg_reconstruct_options *o,
@@ -99,6 +100,7 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
+    if (mvg__recon_options_check(o) != MVG_OK) return 0;   /* both methods alike */
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated_workspace(t, o);
     if (o->method != MVG_RECON_METHOD_FACTORIZATION) return 0;
     rm_kan_options(t, o, &ko);
@@ -120,8 +122,10 @@ mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
+    /* the options both methods share are checked alike (issue 19 item 4) */
     if (!t || !res || !ws ||
-        (o->method != MVG_RECON_METHOD_HARTLEY && o->method != MVG_RECON_METHOD_FACTORIZATION)) {
+        (o->method != MVG_RECON_METHOD_HARTLEY && o->method != MVG_RECON_METHOD_FACTORIZATION) ||
+        mvg__recon_options_check(o) != MVG_OK) {
         rm_blank_report(o, rep);
         return MVG_EINVAL;
     }

@@ -5,6 +5,7 @@
 #include "mvg/rotation.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
+#include "recon_optcheck.h"
 
 const char *mvg_reconstruct_warning_text(unsigned bit)
 {
@@ -84,6 +85,7 @@ size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_rec
         o = &od;
     }
     if (o->method != MVG_RECON_METHOD_HARTLEY) return 0;   /* mvg_reconstruct */
+    if (mvg__recon_options_check(o) != MVG_OK) return 0;  /* every stage's options */
     nv = t->n_views;
     np = t->n_tracks;
     no = t->n_obs;
@@ -745,7 +747,9 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         mvg_reconstruct_options_default(&od);
         o = &od;
     }
-    if (o->method != MVG_RECON_METHOD_HARTLEY) {   /* mvg_reconstruct */
+    /* mvg_reconstruct's method, then every stage's options, before any
+     * work (issue 19 item 4) */
+    if (o->method != MVG_RECON_METHOD_HARTLEY || mvg__recon_options_check(o) != MVG_OK) {
         if (rep) *rep = s.r;
         return MVG_EINVAL;
     }
