@@ -352,6 +352,18 @@ static void test_perturb_report(void **state)
     check_real(&rep.threshold_px, "rep.threshold_px");
     check_real(&rep.centre_line_ratio, "rep.centre_line_ratio");
     check_int(&rep.outliers_as_missing, "rep.outliers_as_missing");
+    check_int(&rep.calib_model, "rep.calib_model");
+    check_int(&rep.calib_index, "rep.calib_index");
+    check_int(&rep.calib_reason, "rep.calib_reason");
+    check_real(&rep.calib_pp[1], "rep.calib_pp");
+    check_int(&rep.calib_pp_source, "rep.calib_pp_source");
+    check_int(&rep.calib[3].determined, "rep.calib.ints[3]");
+    check_int(&rep.calib[0].n_obs, "rep.calib.ints[0]");
+    check_real(&rep.calib[2].chi2, "rep.calib.reals[2]");
+    check_real(&rep.calib[0].cost, "rep.calib.reals[0]");
+    check_real(&rep.calib[1].k_weak_dir[4], "rep.calib.k_weak_dir[1]");
+    check_real(&rep.calib[3].K[8], "rep.calib.K[3]");
+    check_real(&rep.calib[0].k_sd[0], "rep.calib.k_sd[0]");
     ukeep = rep.proj.degeneracy;
     rep.proj.degeneracy ^= MVG_RECON_DEGEN_PLANAR;
     digest_now(1);
@@ -397,7 +409,7 @@ static void test_order_matters(void **state)
 struct dg_align { char c; double d; };
 static void test_layout(void **state)
 {
-    size_t rep_sz = IS_FLOAT ? 800 : 1408, res_sz;
+    size_t rep_sz = IS_FLOAT ? 1352 : 2400, res_sz;
     (void)state;
     if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
         printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");

@@ -307,7 +307,34 @@ static void table(const char *title, const mvg_synth_options *base, const double
     free(col);
 }
 
-static int house(const char *dir, arena_buf *ab, int flags)
+/* the calibration model's figures of a report (recon.h) */
+static void print_calib(const mvg_reconstruct_report *rep)
+{
+    static const char *why[5] = {"forced", "determined", "the next model rejected by chi^2",
+                                 "last of the ladder, still weak", "the next model failed"};
+    int m;
+    printf("calibration model: %s (%s)", mvg_recon_calib_model_name(rep->calib_model),
+           rep->calib_reason >= 0 && rep->calib_reason < 5 ? why[rep->calib_reason] : "?");
+    if (rep->calib_model & MVG_RECON_FIXED_PP)
+        printf(", principal point held at (%.1f, %.1f)%s", (double)rep->calib_pp[0],
+               (double)rep->calib_pp[1],
+               rep->calib_pp_source == MVG_RECON_PP_OBS_BOX ? " (observations' bounding-box centre)"
+               : rep->calib_pp_source == MVG_RECON_PP_IMAGE ? " (image centre)" : " (given)");
+    printf("\n");
+    for (m = 0; m < MVG_RECON_CALIB_MODELS; m++) {
+        const mvg_recon_calib_figures *f = &rep->calib[m];
+        if (!f->tried) continue;
+        printf("  %-34s %s: C %.2f px^2 over %d obs, RMS %.4f, chi2 %.2f (limit %.2f), max rel sd %.3f, "
+               "min corr eig %.2e, %s; weak: %s\n",
+               mvg_recon_calib_model_name(f->flags), mvg_status_name(f->status), (double)f->cost,
+               f->n_obs, (double)f->rms, (double)f->chi2, (double)f->chi2_limit,
+               (double)f->k_rel_sd_max, (double)f->k_corr_min_eig,
+               f->determined ? "determined" : "not determined",
+               f->determined ? "-" : mvg_recon_k_weak_text(f->k_weak_dir));
+    }
+}
+
+static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
 {
     char path[1024], err[512];
     mvg_tracks t;
@@ -337,6 +364,7 @@ static int house(const char *dir, arena_buf *ab, int flags)
     pok = (unsigned char *)malloc((size_t)np);
     mvg_reconstruct_options_default(&o);
     o.flags = flags;
+    o.calib_auto = auto_sel;
     memset(&res, 0, sizeof res);
     res.R = R;
     res.t = tt;
@@ -348,7 +376,7 @@ static int house(const char *dir, arena_buf *ab, int flags)
     st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep,
                                       get_arena(ab, mvg_reconstruct_workspace(&t, &o), &a));
     printf("\nOxford house (%s), %s: %d views, %d tracks, %d observations: %s (%.2f s)\n", dir,
-           flags ? "zero skew and square pixels imposed (Hartley footnote 2)" : "K unconstrained",
+           auto_sel && !flags ? "calibration model chosen (default)" : mvg_recon_calib_model_name(flags),
            nv, np, t.n_obs, mvg_status_name(st), now() - t0);
     if (st == MVG_OK) {
         FILE *f;
@@ -407,6 +435,7 @@ static int house(const char *dir, arena_buf *ab, int flags)
                 printf("3-D error against house.p3d after Horn alignment with scale (reflection allowed): %.4f\n", d1);
             }
         }
+        print_calib(&rep);
         printf("relative-rotation axis (%.3f, %.3f, %.3f), spread %.1f deg\n",
                (double)rep.common_axis[0], (double)rep.common_axis[1], (double)rep.common_axis[2],
                (double)rep.axis_spread_deg);
@@ -598,8 +627,11 @@ int main(int argc, char **argv)
     }
     if (!strcmp(which, "house") || !strcmp(which, "all")) {
         snprintf(hdir, sizeof hdir, "%s/oxford-house", data);
-        house(hdir, &ab, 0);
-        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS);
+        house(hdir, &ab, 0, 1);                /* the default: the model chosen */
+        house(hdir, &ab, 0, 0);                /* each model forced */
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW, 0);
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS, 0);
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP, 0);
     }
     free(ab.buf);
     if (svg) {

@@ -39,6 +39,9 @@ struct mvg_kanatani_report;   /* mvg/kanatani.h */
 /* Calibration constraints (Hartley §7 footnote 2), OR-ed into flags. */
 #define MVG_RECON_ZERO_SKEW     1   /* s = 0                         */
 #define MVG_RECON_SQUARE_PIXELS 2   /* k_u = k_v                     */
+#define MVG_RECON_FIXED_PP      4   /* (p_u, p_v) held at a given point
+                                       (stage 6 only: stage 5 leaves it
+                                       free)                          */
 
 /* ------------------------------------------------------- reconstructions */
 
@@ -436,7 +439,10 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
 /* ----------------------------------- stage 6: Euclidean bundle adjustment (§5) */
 
 typedef struct mvg_recon_ebundle_options {
-    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS */
+    int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS
+                                 | MVG_RECON_FIXED_PP                        */
+    mvg_real pp[2];           /* the principal point (px, finite) held with
+                                 MVG_RECON_FIXED_PP (0, 0; unused without) */
     int max_iter;             /* LM iterations (100)                           */
     int covariance;           /* nonzero (default): K standard deviations (a
                                  dense (5 + 6 views)^2 system in the arena;
@@ -470,14 +476,15 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
 
 /* Euclidean bundle adjustment with one shared K (Hartley §5, §10 step 5):
  * parameters K (k_u/k_v, s, p_u, k_v, p_v, with the flags' constraints
- * held), each camera's R as incremental Euler angles about its current
+ * held: MVG_RECON_FIXED_PP holds (p_u, p_v) = o->pp), each camera's R as incremental Euler angles about its current
  * rotation (folded back after every step, §5) and t, and the points; the
  * reference view (R = I, t = 0: the first view with R = I and t = 0 in
  * io, else view 0) is held fixed, and the largest translation coordinate
  * of the view farthest from it fixes the scale.  Works in normalized image
  * coordinates internally; io keeps the input's units.
  * @param io  in: the start (from mvg_recon_upgrade); out: refined
- * @return MVG_OK (also on the iteration limit; rep->ba_status); MVG_EINVAL;
+ * @return MVG_OK (also on the iteration limit; rep->ba_status); MVG_EINVAL
+ *   (also an unknown flag, or MVG_RECON_FIXED_PP with a non-finite pp);
  *   MVG_EDEGENERATE (fewer than 2 estimated views); MVG_ENOMEM; an LM
  *   failure (MVG_ENONFINITE). */
 mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
@@ -517,9 +524,90 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
 /* Static English text of one warning bit (never NULL). */
 const char *mvg_reconstruct_warning_text(unsigned bit);
 
+/* ------------------------------------------- the calibration model chosen
+ *
+ * With options.flags == 0 and options.calib_auto (the default) the
+ * pipeline chooses the calibration model itself, from the nested ladder
+ *   0 full K (5 parameters)  ->  1 zero skew (ZERO_SKEW)  ->
+ *   2 zero skew, unit aspect (ZERO_SKEW | SQUARE_PIXELS)  ->
+ *   3 the same with the principal point fixed (... | FIXED_PP),
+ * the richest model the data determine:
+ *  - a model is "determined" when its final bundle (stage 6) converged
+ *    and its K covariance (mvg_recon_ebundle_report) has no weak
+ *    direction: every free K entry's standard deviation is at most 5% of
+ *    its scale (k_u, k_v: themselves; s, p_u, p_v: k_v) and the least
+ *    eigenvalue of the free entries' correlation matrix is at least 1e-3
+ *    (the k_weak rules of the warnings);
+ *  - starting at the full model, while the current model is not
+ *    determined, the next one is run (stages 3-6 under its constraints,
+ *    as a forced model would be) and accepted when its cost increase over
+ *    the full model is within the noise:
+ *        chi2 = (C_m - C_0) / sigma_0^2 <= chi^2_0.99(d_m),
+ *    C the sum of squared reprojection residuals (px^2) of the final
+ *    bundle, sigma_0^2 = C_0 / dof_0 the full model's noise estimate, d_m
+ *    the K parameters model m fixes (1, 2, 4); a model the data reject
+ *    (chi2 above the limit) stops the descent at the one before.
+ * The fixed principal point of model 3 is options.principal_point when
+ * principal_point_set, else the image centre ((w - 1) / 2, (h - 1) / 2,
+ * pixel centres at integer coordinates) when image_size is given, else
+ * the centre of the observations' bounding box (report calib_pp_source).
+ * Nonzero options.flags force that model (no selection). */
+#define MVG_RECON_CALIB_MODELS 4
+
+#define MVG_RECON_CALIB_FORCED     0  /* options.flags (or calib_auto 0)     */
+#define MVG_RECON_CALIB_DETERMINED 1  /* the chosen model is determined      */
+#define MVG_RECON_CALIB_REJECTED   2  /* weak, but the next model's chi2 is
+                                         above its limit: the data reject it */
+#define MVG_RECON_CALIB_LAST       3  /* the last model of the ladder, still
+                                         weak (warnings say so)              */
+#define MVG_RECON_CALIB_NEXT_FAILED 4 /* weak, and the next model's run failed */
+
+#define MVG_RECON_PP_NONE     0       /* no model held the principal point   */
+#define MVG_RECON_PP_GIVEN    1       /* options.principal_point             */
+#define MVG_RECON_PP_IMAGE    2       /* the centre of options.image_size    */
+#define MVG_RECON_PP_OBS_BOX  3       /* the observations' bounding box centre */
+
+/* One model's figures (report calib[m], m the ladder index above). */
+typedef struct mvg_recon_calib_figures {
+    int flags;                /* the model's MVG_RECON_* constraints           */
+    int tried;                /* 1: its stages 3-6 ran; 0: not needed        */
+    mvg_status status;        /* of its run (MVG_OK, or why it gave nothing)  */
+    mvg_status ba_status;     /* of its final bundle (MVG_ENOCONV: the limit) */
+    int n_fixed;              /* K parameters fixed against the full model    */
+    int n_obs;                /* observations of its final bundle             */
+    mvg_real cost;            /* C_m: sum of squared residuals (px^2)         */
+    mvg_real rms;             /* px                                           */
+    mvg_real sigma;           /* residual standard deviation (px)            */
+    mvg_real chi2;            /* (C_m - C_0) / sigma_0^2 (0 for the full)     */
+    mvg_real chi2_limit;      /* chi^2_0.99(n_fixed) (0 for the full)         */
+    mvg_real k_rel_sd_max;    /* largest relative std. dev. of a free K entry */
+    mvg_real k_corr_min_eig;  /* as in mvg_recon_ebundle_report               */
+    mvg_real k_weak_dir[5];   /* its direction over (k_u, s, p_u, k_v, p_v)   */
+    int determined;           /* 1: by the rule above                         */
+    mvg_real K[9];            /* its calibration (px)                         */
+    mvg_real k_sd[5];
+} mvg_recon_calib_figures;
+
+/* Static English words for a weak direction over (k_u, s, p_u, k_v, p_v):
+ * its one or two largest components, e.g. "p_v and k_v trade off" (never
+ * NULL; "none" for a zero vector or NULL). */
+const char *mvg_recon_k_weak_text(const mvg_real dir[5]);
+/* Static name of a model's flags: "full", "zero-skew",
+ * "zero-skew+square-pixels", "zero-skew+square-pixels+fixed-pp", or for
+ * other combinations the constraints joined with '+' ("fixed-pp", ...). */
+const char *mvg_recon_calib_model_name(int flags);
+
 typedef struct mvg_reconstruct_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS
-                                 for stages 5 and 6                         */
+                                 | MVG_RECON_FIXED_PP for stages 5 and 6
+                                 (FIXED_PP: stage 6): nonzero forces the
+                                 model; 0 with calib_auto: chosen (above)  */
+    int calib_auto;           /* nonzero (default): choose the model when
+                                 flags == 0; 0: the full K, no selection    */
+    mvg_real image_size[2];   /* width, height (px; 0, 0 = unknown: the
+                                 default)                                    */
+    mvg_real principal_point[2]; /* used by FIXED_PP when principal_point_set */
+    int principal_point_set;  /* 0 (default)                                */
     int run_bundle;           /* nonzero (default): stage 6                  */
     int n_final;              /* distinct stage-5 solutions (by K) taken
                                  through stage 6, the lowest reprojection
@@ -622,6 +710,15 @@ typedef struct mvg_reconstruct_report {
                                  as missing data and the sequential stage-1
                                  reconstruction used instead of
                                  factorization                               */
+    /* The calibration model (above); Hartley's route only. */
+    int calib_model;          /* MVG_RECON_* flags of the model returned      */
+    int calib_index;          /* its ladder index (0..3; -1: forced off it)   */
+    int calib_reason;         /* MVG_RECON_CALIB_*                            */
+    mvg_real calib_pp[2];     /* the principal point FIXED_PP holds (px)      */
+    int calib_pp_source;      /* MVG_RECON_PP_*                               */
+    mvg_recon_calib_figures calib[MVG_RECON_CALIB_MODELS];
+                              /* each ladder model's figures (forced: [0]
+                                 holds the forced model's)                 */
 } mvg_reconstruct_report;
 
 void mvg_reconstruct_options_default(mvg_reconstruct_options *o);

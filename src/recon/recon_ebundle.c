@@ -15,6 +15,7 @@ void mvg_recon_ebundle_options_default(mvg_recon_ebundle_options *o)
 {
     if (!o) return;
     o->flags = 0;
+    o->pp[0] = o->pp[1] = 0;
     o->max_iter = 100;
     o->covariance = 1;
     o->solver = MVG_BA_DENSE;
@@ -310,8 +311,10 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
         mvg_recon_ebundle_options_default(&od);
         o = &od;
     }
-    if (o->max_iter < 0 || (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS)) ||
-        !mvg__ba_solver_ok(o->solver))
+    if (o->max_iter < 0 ||
+        (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP)) ||
+        !mvg__ba_solver_ok(o->solver) ||
+        ((o->flags & MVG_RECON_FIXED_PP) && !mvg_all_finite(o->pp, 2)))
         return MVG_EINVAL;
     if (t->n_views != io->n_views || t->n_tracks != io->n_points || t->n_obs < 0 ||
         (t->n_obs > 0 && !t->obs) || t->n_views < 1)
@@ -371,6 +374,11 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     eb_q_from_k(Kn, c.x);
     if (o->flags & MVG_RECON_SQUARE_PIXELS) c.x[0] = 1;
     if (o->flags & MVG_RECON_ZERO_SKEW) c.x[1] = 0;
+    if (o->flags & MVG_RECON_FIXED_PP) {
+        /* the principal point in normalized coordinates: T (p_u, p_v, 1) */
+        c.x[2] = T[0] * o->pp[0] + T[1] * o->pp[1] + T[2];
+        c.x[4] = T[3] * o->pp[0] + T[4] * o->pp[1] + T[5];
+    }
     for (k = 0; k < c.nv; k++) {
         int ok = !c.vok || c.vok[k];
         for (j = 0; j < 9; j++) c.x[5 + 12 * k + j] = ok ? io->R[9 * k + j] : (j % 4 == 0);
@@ -418,6 +426,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     for (k = 0; k < 5 + 6 * c.nv + 3 * c.np; k++) c.fpar[k] = 0;
     if (o->flags & MVG_RECON_SQUARE_PIXELS) c.fpar[0] = 1;
     if (o->flags & MVG_RECON_ZERO_SKEW) c.fpar[1] = 1;
+    if (o->flags & MVG_RECON_FIXED_PP) c.fpar[2] = c.fpar[4] = 1;
     if (c.scale_view >= 0) {
         const mvg_real *tt = c.x + 5 + 12 * c.scale_view + 9;
         int m = 0;

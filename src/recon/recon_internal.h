@@ -154,4 +154,12 @@ mvg_status mvg__recon_readmit_rounds(const mvg_tracks *t, mvg_euclidean *e,
 size_t mvg__recon_centre_line_workspace(void);
 mvg_real mvg__recon_centre_line_ratio(const mvg_euclidean *e, mvg_arena *ws);
 
+/* The calibration model's figures (recon_select.c): chi^2_0.99(d) for
+ * d = 1..5 (0 for d < 1; d > 5 as 5), the K parameters a model's flags
+ * fix, and a model's figures from its final bundle's report. */
+mvg_real mvg__recon_chi2_99(int d);
+int mvg__recon_calib_n_fixed(int flags);
+void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[9], int flags,
+                           mvg_recon_calib_figures *f);
+
 #endif

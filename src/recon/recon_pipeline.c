@@ -32,6 +32,10 @@ void mvg_reconstruct_options_default(mvg_reconstruct_options *o)
 {
     if (!o) return;
     o->flags = 0;
+    o->calib_auto = 1;
+    o->image_size[0] = o->image_size[1] = 0;
+    o->principal_point[0] = o->principal_point[1] = 0;
+    o->principal_point_set = 0;
     o->run_bundle = 1;
     o->n_final = 3;
     mvg_recon_projective_options_default(&o->proj);
@@ -56,6 +60,13 @@ static size_t pl_arrays(int nv, int np)
     s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)nv + (size_t)np)));
     s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul((size_t)nv, 2)));
     return s;
+}
+
+/* the calibration ladder's copy of the accepted model (pl_select) */
+static size_t pl_select_bytes(int nv, int np)
+{
+    size_t s = mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv), mvg_size_mul(3, (size_t)np)));
+    return mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
 }
 
 /* observations grouped by track (CSR): np + 1 and no ints, taken where
@@ -88,6 +99,7 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     np = t->n_tracks;
     no = t->n_obs;
     s = pl_arrays(nv, np);
+    s = mvg_size_add(s, pl_select_bytes(nv, np));
     if (o->proj.robust)                   /* inl, cnt, the inliers' list */
         s = mvg_size_add(s, mvg_size_add(mvg_ws_bytes((size_t)no),
                          mvg_size_add(mvg_ws_ints((size_t)np),
@@ -401,6 +413,8 @@ typedef struct pl_state {
     mvg_real cK[PL_NCAND][9], cv[PL_NCAND][3], cc[PL_NCAND];   /* the pool */
     int nc, ord[PL_NCAND];
     mvg_real v[3];                /* the winner's plane                     */
+    int flags;                    /* the calibration model being run        */
+    mvg_real pp[2];               /* the principal point FIXED_PP holds     */
     int *vc;                      /* [2 n_views] counts                      */
     unsigned char *inl;           /* [n_obs] robust verdicts (NULL: none)   */
     int *icnt;                    /* [n_tracks] scratch of the re-admission */
@@ -530,7 +544,7 @@ static mvg_status pl_search(pl_state *s)
     int sg, found = 0, j, k;
     if (pl_stage(s->o, r, 3)) return MVG_ECALLBACK;
     so = s->o->search;
-    so.p2e.flags = s->o->flags;
+    so.p2e.flags = s->flags & (MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS);
     s->nc = 0;
     for (sg = 0; sg < 2; sg++) {
         mvg_status s2;
@@ -584,16 +598,22 @@ static mvg_real pl_delta2(pl_state *s)
     return rms5;
 }
 
+/* d = a (same sizes) */
+static void pl_copy_eu(mvg_euclidean *d, const mvg_euclidean *a)
+{
+    int nv = a->n_views, np = a->n_points, k;
+    for (k = 0; k < 9; k++) d->K[k] = a->K[k];
+    for (k = 0; k < 9 * nv; k++) d->R[k] = a->R[k];
+    for (k = 0; k < 3 * nv; k++) d->t[k] = a->t[k];
+    for (k = 0; k < 3 * np; k++) d->X[k] = a->X[k];
+    for (k = 0; k < nv; k++) d->view_ok[k] = a->view_ok[k];
+    for (k = 0; k < np; k++) d->point_ok[k] = a->point_ok[k];
+}
+
 /* the candidate in eu becomes the best (eb) */
 static void pl_keep(pl_state *s)
 {
-    int nv = s->t->n_views, np = s->t->n_tracks, k;
-    for (k = 0; k < 9; k++) s->eb.K[k] = s->eu.K[k];
-    for (k = 0; k < 9 * nv; k++) s->eb.R[k] = s->eu.R[k];
-    for (k = 0; k < 3 * nv; k++) s->eb.t[k] = s->eu.t[k];
-    for (k = 0; k < 3 * np; k++) s->eb.X[k] = s->eu.X[k];
-    for (k = 0; k < nv; k++) s->eb.view_ok[k] = s->eu.view_ok[k];
-    for (k = 0; k < np; k++) s->eb.point_ok[k] = s->eu.point_ok[k];
+    pl_copy_eu(&s->eb, &s->eu);
 }
 
 /* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
@@ -633,7 +653,9 @@ static mvg_status pl_finals(pl_state *s)
         if (o->run_bundle) {
             if (pl_stage(o, r, 6)) return MVG_ECALLBACK;
             eo = o->ebundle;
-            eo.flags = o->flags;
+            eo.flags = s->flags;
+            eo.pp[0] = s->pp[0];
+            eo.pp[1] = s->pp[1];
             st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eu, &er, s->ws);
             if (st == MVG_ENOMEM) return st;
             if (st != MVG_OK) continue;
@@ -661,6 +683,175 @@ static mvg_status pl_finals(pl_state *s)
     return MVG_OK;
 }
 
+/* the calibration model to start with (options.flags) and the principal
+ * point a FIXED_PP model holds (recon.h: given, image centre, else the
+ * centre of the observations' bounding box) */
+static mvg_status pl_calib_init(pl_state *s)
+{
+    const mvg_reconstruct_options *o = s->o;
+    const mvg_tracks *t = s->t;
+    int k;
+    if (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP))
+        return MVG_EINVAL;
+    s->flags = o->flags;
+    if (o->principal_point_set) {
+        if (!mvg_all_finite(o->principal_point, 2)) return MVG_EINVAL;
+        s->pp[0] = o->principal_point[0];
+        s->pp[1] = o->principal_point[1];
+        s->r.calib_pp_source = MVG_RECON_PP_GIVEN;
+    } else if (mvg_all_finite(o->image_size, 2) && o->image_size[0] > 0 && o->image_size[1] > 0) {
+        s->pp[0] = (o->image_size[0] - 1) / 2;
+        s->pp[1] = (o->image_size[1] - 1) / 2;
+        s->r.calib_pp_source = MVG_RECON_PP_IMAGE;
+    } else {
+        mvg_real lo[2] = {0, 0}, hi[2] = {0, 0};
+        for (k = 0; k < t->n_obs; k++) {
+            mvg_real x = t->obs[k].x, y = t->obs[k].y;
+            if (k == 0 || x < lo[0]) lo[0] = x;
+            if (k == 0 || x > hi[0]) hi[0] = x;
+            if (k == 0 || y < lo[1]) lo[1] = y;
+            if (k == 0 || y > hi[1]) hi[1] = y;
+        }
+        s->pp[0] = (lo[0] + hi[0]) / 2;
+        s->pp[1] = (lo[1] + hi[1]) / 2;
+        s->r.calib_pp_source = MVG_RECON_PP_OBS_BOX;
+    }
+    return MVG_OK;
+}
+
+/* The next model's bundle also from the accepted model's result (sv, its
+ * plane vkeep) with the new constraints imposed: the reduced model's
+ * minimum next to the richer one, which its own search (pl_search,
+ * pl_finals) can miss for another basin.  Kept when no point goes behind
+ * a camera more than in the search's best (in eb when st_search is
+ * MVG_OK) and its reprojection error is lower; returns MVG_OK when either
+ * gave a result. */
+static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_real vkeep[3],
+                              mvg_status st_search)
+{
+    mvg_reconstruct_report *r = &s->r;
+    mvg_recon_ebundle_options eo;
+    mvg_recon_ebundle_report er;
+    mvg_real rms6;
+    int k, behind;
+    mvg_status st;
+    pl_copy_eu(&s->eu, sv);
+    if (pl_stage(s->o, r, 6)) return MVG_ECALLBACK;
+    eo = s->o->ebundle;
+    eo.flags = s->flags;
+    eo.pp[0] = s->pp[0];
+    eo.pp[1] = s->pp[1];
+    memset(&er, 0, sizeof er);
+    st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eu, &er, s->ws);
+    if (st == MVG_ENOMEM) return st;
+    if (st != MVG_OK) return st_search;
+    rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
+    behind = mvg__recon_behind(s->tu, &s->eu);
+    if (st_search == MVG_OK) {
+        int bb = mvg__recon_behind(s->tu, &s->eb);
+        if (behind > bb || (behind == bb && !(rms6 < r->rms_stage6))) return MVG_OK;
+    }
+    r->rms_stage6 = rms6;
+    r->ebundle = er;
+    for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
+    pl_keep(s);
+    return MVG_OK;
+}
+
+/* The calibration model (include/mvg/recon.h, "the calibration model
+ * chosen"): from the full model's result (pl_finals), while the current
+ * model is not determined, the next of the ladder through stages 3-6
+ * (pl_search, pl_finals under its constraints, the same route a forced
+ * model takes) and its chi-square test against the full model; a model
+ * the data reject, or whose run fails, leaves the one before (saved in
+ * sv, with the report) as the answer. */
+static mvg_status pl_select(pl_state *s)
+{
+    static const int ladder[MVG_RECON_CALIB_MODELS] = {
+        0, MVG_RECON_ZERO_SKEW, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS,
+        MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
+    mvg_reconstruct_report *r = &s->r;
+    mvg_reconstruct_report keep;
+    mvg_recon_calib_figures fig;
+    mvg_euclidean sv;
+    mvg_real s0sq, vkeep[3];
+    int m, k, nv = s->t->n_views, np = s->t->n_tracks, pp_used = 0;
+    size_t mark;
+    mvg_status st = MVG_OK;
+
+    r->calib_index = -1;
+    for (m = 0; m < MVG_RECON_CALIB_MODELS; m++)
+        if (ladder[m] == s->flags) r->calib_index = m;
+    r->calib_model = s->flags;
+    mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, &r->calib[0]);
+    if (s->flags || !s->o->calib_auto || !s->o->run_bundle) {
+        r->calib_reason = MVG_RECON_CALIB_FORCED;
+        if (!(s->flags & MVG_RECON_FIXED_PP)) r->calib_pp_source = MVG_RECON_PP_NONE;
+        else r->calib_pp[0] = s->pp[0], r->calib_pp[1] = s->pp[1];
+        return MVG_OK;
+    }
+    s0sq = r->calib[0].sigma * r->calib[0].sigma;
+    mark = mvg_arena_mark(s->ws);
+    sv = s->eb;
+    sv.R = mvg_arena_reals(s->ws, 9 * (size_t)nv);
+    sv.t = mvg_arena_reals(s->ws, 3 * (size_t)nv);
+    sv.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
+    sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
+    if (!sv.R || !sv.t || !sv.X || !sv.view_ok) return MVG_ENOMEM;
+    sv.point_ok = sv.view_ok + nv;
+    r->calib_reason = MVG_RECON_CALIB_DETERMINED;
+    for (m = 0; !r->calib[m].determined; m++) {
+        if (m + 1 >= MVG_RECON_CALIB_MODELS || !(s0sq > 0)) {
+            r->calib_reason = MVG_RECON_CALIB_LAST;
+            break;
+        }
+        pl_copy_eu(&sv, &s->eb);
+        keep = *r;
+        for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
+        s->flags = ladder[m + 1];
+        pp_used |= (s->flags & MVG_RECON_FIXED_PP) != 0;
+        st = pl_search(s);
+        if (st == MVG_OK) st = pl_finals(s);
+        if (st == MVG_ENOMEM || st == MVG_ECALLBACK) break;
+        st = pl_continue(s, &sv, vkeep, st);
+        if (st == MVG_ENOMEM || st == MVG_ECALLBACK) break;
+        memset(&fig, 0, sizeof fig);
+        if (st == MVG_OK) {
+            mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, &fig);
+            fig.chi2 = (fig.cost - r->calib[0].cost) / s0sq;
+            fig.chi2_limit = mvg__recon_chi2_99(fig.n_fixed);
+        } else {
+            fig.flags = s->flags;
+            fig.tried = 1;
+            fig.status = st;
+            fig.n_fixed = mvg__recon_calib_n_fixed(s->flags);
+        }
+        if (st != MVG_OK || fig.chi2 > fig.chi2_limit) {
+            /* back to model m */
+            pl_copy_eu(&s->eb, &sv);
+            *r = keep;
+            for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
+            r->calib[m + 1] = fig;
+            s->flags = ladder[m];
+            r->calib_reason = st == MVG_OK ? MVG_RECON_CALIB_REJECTED : MVG_RECON_CALIB_NEXT_FAILED;
+            st = MVG_OK;
+            break;
+        }
+        r->calib[m + 1] = fig;
+    }
+    mvg_arena_reset(s->ws, mark);
+    if (st != MVG_OK) return st;
+    r->calib_model = s->flags;
+    r->calib_index = m;
+    if (pp_used) {
+        r->calib_pp[0] = s->pp[0];
+        r->calib_pp[1] = s->pp[1];
+    } else {
+        r->calib_pp_source = MVG_RECON_PP_NONE;
+    }
+    return MVG_OK;
+}
+
 /* robust: stage 1's outliers that fit the final model come back, points
  * behind a camera go; the bundle again on the new set (twice at most):
  * the result is the ML estimate of the inliers it lists */
@@ -671,7 +862,9 @@ static mvg_status pl_readmit(pl_state *s)
     int rounds;
     if (!s->inl) return MVG_OK;
     eo = s->o->ebundle;
-    eo.flags = s->o->flags;
+    eo.flags = s->flags;
+    eo.pp[0] = s->pp[0];
+    eo.pp[1] = s->pp[1];
     st = mvg__recon_readmit_rounds(s->t, &s->eb, &eo, s->o->run_bundle,
                                    s->o->proj.inlier_threshold > 0, 0, &s->r.threshold_px, s->icnt,
                                    s->inl, s->iobs, &s->ti, &s->tu, &s->r.ebundle,
@@ -724,7 +917,8 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                                         mvg_reconstruct_report *rep, mvg_arena *ws)
 {
     static mvg_status (*const stages[])(pl_state *) = {
-        pl_checks, pl_projective, pl_quasi_affine, pl_search, pl_finals, pl_readmit, pl_warnings
+        pl_checks, pl_projective, pl_quasi_affine, pl_calib_init, pl_search, pl_finals,
+        pl_select, pl_readmit, pl_warnings
     };
     mvg_reconstruct_options od;
     pl_state s;

@@ -341,5 +341,34 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
     DG_R("rep.threshold_px", rep->threshold_px);
     DG_R("rep.centre_line_ratio", rep->centre_line_ratio);
     DG_I("rep.outliers_as_missing", rep->outliers_as_missing);
+    DG_I("rep.calib_model", rep->calib_model);
+    DG_I("rep.calib_index", rep->calib_index);
+    DG_I("rep.calib_reason", rep->calib_reason);
+    dg_reals(d, "rep.calib_pp", -1, rep->calib_pp, 2);
+    DG_I("rep.calib_pp_source", rep->calib_pp_source);
+    for (i = 0; i < MVG_RECON_CALIB_MODELS; i++) {
+        const mvg_recon_calib_figures *f = &rep->calib[i];
+        int iv[7];
+        mvg_real rv[8];
+        iv[0] = f->flags;
+        iv[1] = f->tried;
+        iv[2] = f->n_fixed;
+        iv[3] = f->n_obs;
+        iv[4] = f->determined;
+        iv[5] = (int)f->status;
+        iv[6] = (int)f->ba_status;
+        dg_ints(d, "rep.calib.ints", i, iv, 7);
+        rv[0] = f->cost;
+        rv[1] = f->rms;
+        rv[2] = f->sigma;
+        rv[3] = f->chi2;
+        rv[4] = f->chi2_limit;
+        rv[5] = f->k_rel_sd_max;
+        rv[6] = f->k_corr_min_eig;
+        dg_reals(d, "rep.calib.reals", i, rv, 7);
+        dg_reals(d, "rep.calib.k_weak_dir", i, f->k_weak_dir, 5);
+        dg_reals(d, "rep.calib.K", i, f->K, 9);
+        dg_reals(d, "rep.calib.k_sd", i, f->k_sd, 5);
+    }
     return d->h;
 }
