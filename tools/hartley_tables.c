@@ -105,7 +105,7 @@ static double delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsign
 }
 
 typedef struct run_out {
-    int ok, optimum;
+    int ok, optimum, model;   /* model: the calibration model chosen (flags) */
     double pu, pv, kv, skew, ratio, d1, d2, d3, d1s, secs;
 } run_out;
 
@@ -154,6 +154,7 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         ro->d1 = delta1(so->n_points, Xe, X, pok, 0, ab);
         ro->d2 = (double)rep.rms_stage5;
         ro->d3 = (double)rep.rms_stage6;
+        ro->model = rep.calib_model;
     }
     /* Delta_1*: the stage-6 bundle from the ground truth (view 0 frame) */
     {
@@ -196,6 +197,13 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         for (k = 0; k < 3; k++) tg[k] = 0;
         mvg_recon_ebundle_options_default(&eo);
         eo.covariance = 0;
+        /* the optimum of the model the run chose (the full K unless the
+         * selection reduced it) */
+        if (ro->ok) {
+            eo.flags = rep.calib_model;
+            eo.pp[0] = rep.calib_pp[0];
+            eo.pp[1] = rep.calib_pp[1];
+        }
         if (mvg_recon_euclidean_ba(&sc.tracks, &eo, &e,
                                    &er, get_arena(ab, mvg_recon_euclidean_ba_workspace(&sc.tracks, &eo), &a)) == MVG_OK)
             ro->d1s = delta1(so->n_points, Xg, X, pokg, 0, ab);
@@ -203,10 +211,10 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
             ro->d1s = NAN;
     }
     if (getenv("HT_VERBOSE") && ro->ok)
-        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f iters %d %s warn 0x%x cand %d fb %d\n",
+        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f iters %d %s warn 0x%x cand %d fb %d model %s\n",
                 (unsigned long long)seed, (double)so->sigma, ro->d1, ro->d1s, ro->d3,
                 rep.ebundle.iterations, mvg_status_name(rep.ebundle.ba_status), rep.warnings,
-                rep.search.refined, rep.search.fallback);
+                rep.search.refined, rep.search.fallback, mvg_recon_calib_model_name(rep.calib_model));
     if (ro->ok && ro->d1s == ro->d1s)
         /* within 1% (with a floor for the noise-free rows, where both are
          * rounding errors) */
@@ -239,13 +247,14 @@ static void table(const char *title, const mvg_synth_options *base, const double
            "Delta3 med / p90", "Delta1* med / p90", "=opt", "s/run");
     for (si = 0; si < ns; si++) {
         mvg_synth_options o = *base;
-        int nok = 0, nopt = 0, n;
+        int nok = 0, nopt = 0, n, nred = 0;
         double tsum = 0, v[11];
         o.sigma = (mvg_real)sig[si];
         for (r = 0; r < runs; r++) {
             run_scene(&o, seed + (uint64_t)r, ab, &ro[r]);
             nok += ro[r].ok;
             nopt += ro[r].optimum;
+            nred += ro[r].ok && ro[r].model != 0;
             tsum += ro[r].secs;
         }
         {
@@ -287,6 +296,9 @@ static void table(const char *title, const mvg_synth_options *base, const double
             printf("%6.2f %3d/%-3d %11.4e %11.4e %11.4e %11.4e %11.4e | %10.3e %10.3e | %8.3f %8.3f | %8.3f %8.3f | %10.3e %10.3e | %3d/%-3d %7.3f\n",
                    sig[si], nok, runs, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], d2p90, v[8],
                    d3p90, v[9], v[10], nopt, runs, tsum / runs);
+            if (nred)
+                printf("       calibration model reduced from the full K in %d of %d runs (Delta1* and =opt: the chosen model's optimum)\n",
+                       nred, nok);
         }
         if (ps && si < PLOT_MAXS) {
             ps->sigma[si] = sig[si];

@@ -64,6 +64,12 @@ typedef struct mvg_model {
                                  flagged outliers ...                       */
     int *outliers;            /* ... [2 n_outliers] their (view, track), or
                                  NULL when n_outliers is 0                  */
+    /* The calibration model chosen (issue 21; written, not read back). */
+    const struct mvg_reconstruct_report *calib;
+                              /* optional (NULL: none): a reconstruction's
+                                 report, whose calib_* fields give the
+                                 "calibration_model" and "calibration"
+                                 entries (docs/formats.md)                */
     int owned_;               /* set by the reader: mvg_model_free releases */
 } mvg_model;
 

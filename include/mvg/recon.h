@@ -537,7 +537,9 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  *    direction: every free K entry's standard deviation is at most 5% of
  *    its scale (k_u, k_v: themselves; s, p_u, p_v: k_v) and the least
  *    eigenvalue of the free entries' correlation matrix is at least 1e-3
- *    (the k_weak rules of the warnings);
+ *    (the k_weak rules of the warnings); a covariance that cannot be had
+ *    (its system singular) means not determined, and with
+ *    ebundle.covariance 0 only the convergence is judged;
  *  - starting at the full model, while the current model is not
  *    determined, the next one is run (stages 3-6 under its constraints,
  *    as a forced model would be) and accepted when its cost increase over

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <math.h>
 #include "mvg/model_io.h"
+#include "mvg/recon.h"
 #include "json_priv.h"
 
 #define MERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
@@ -67,6 +68,74 @@ static mvg_status close_out(FILE *f, const char *path, char *err, size_t errlen)
     return MVG_OK;
 }
 
+/* The calibration model's block (mvg/recon.h, "the calibration model
+ * chosen"): "calibration_model" (its name), then "calibration" with the
+ * free K entries, why it was chosen, the principal point held (if any)
+ * and every ladder model's criterion figures. */
+static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
+{
+    static const char *const why[5] = {
+        "forced by the options", "the richest model whose K the data determine",
+        "K weakly determined, but the next model's cost increase exceeds chi^2_0.99",
+        "the last model of the ladder (K still weakly determined)",
+        "K weakly determined, and the next model's run failed"};
+    static const char *const src[4] = {"none", "given", "image centre",
+                                       "centre of the observations' bounding box"};
+    static const char *const kn[5] = {"k_u", "skew", "p_u", "k_v", "p_v"};
+    int i, k, nf = 0, fl = r->calib_model;
+    fputs(",\n  \"calibration_model\": ", f);
+    jstr(f, mvg_recon_calib_model_name(fl));
+    fputs(",\n  \"calibration\": {\"free\": [", f);
+    for (k = 0; k < 5; k++) {
+        int fixed = (k == 1 && (fl & MVG_RECON_ZERO_SKEW)) ||
+                    (k == 0 && (fl & MVG_RECON_SQUARE_PIXELS)) ||
+                    ((k == 2 || k == 4) && (fl & MVG_RECON_FIXED_PP));
+        if (fixed) continue;
+        fputs(nf++ ? ", " : "", f);
+        jstr(f, kn[k]);
+    }
+    fputs("], \"reason\": ", f);
+    jstr(f, r->calib_reason >= 0 && r->calib_reason < 5 ? why[r->calib_reason] : "unknown");
+    fputs(", \"principal_point_held\": ", f);
+    if (fl & MVG_RECON_FIXED_PP) {
+        fputc('[', f); num(f, r->calib_pp[0]); fputs(", ", f); num(f, r->calib_pp[1]); fputc(']', f);
+    } else {
+        fputs("null", f);
+    }
+    fputs(", \"principal_point_source\": ", f);
+    jstr(f, r->calib_pp_source >= 0 && r->calib_pp_source < 4 ? src[r->calib_pp_source] : "unknown");
+    fputs(",\n    \"candidates\": [", f);
+    for (i = 0, nf = 0; i < MVG_RECON_CALIB_MODELS; i++) {
+        const mvg_recon_calib_figures *c = &r->calib[i];
+        if (!c->tried) continue;
+        fputs(nf++ ? ",\n      {\"model\": " : "\n      {\"model\": ", f);
+        jstr(f, mvg_recon_calib_model_name(c->flags));
+        fputs(", \"status\": ", f);
+        jstr(f, mvg_status_name(c->status));
+        fputs(", \"bundle_status\": ", f);
+        jstr(f, mvg_status_name(c->ba_status));
+        fprintf(f, ", \"n_fixed\": %d, \"n_obs\": %d, \"cost_px2\": ", c->n_fixed, c->n_obs);
+        num(f, c->cost);
+        fputs(", \"rms_px\": ", f); num(f, c->rms);
+        fputs(", \"sigma_px\": ", f); num(f, c->sigma);
+        fputs(", \"chi2\": ", f); num(f, c->chi2);
+        fputs(", \"chi2_limit\": ", f); num(f, c->chi2_limit);
+        fputs(", \"max_rel_sd\": ", f); num(f, c->k_rel_sd_max);
+        fputs(", \"min_corr_eig\": ", f); num(f, c->k_corr_min_eig);
+        fprintf(f, ", \"determined\": %s, \"weak\": ", c->determined ? "true" : "false");
+        jstr(f, c->determined ? "none" : mvg_recon_k_weak_text(c->k_weak_dir));
+        fputs(", \"K\": [", f);
+        for (k = 0; k < 9; k++) { if (k) fputs(", ", f); num(f, c->K[k]); }
+        fputs("], \"K_std\": {", f);
+        for (k = 0; k < 5; k++) {
+            fprintf(f, "%s\"%s\": ", k ? ", " : "", kn[k]);
+            num(f, c->k_sd[k]);
+        }
+        fputs("}}", f);
+    }
+    fputs("]}", f);
+}
+
 mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err, size_t errlen)
 {
     FILE *f;
@@ -105,6 +174,7 @@ mvg_status mvg_model_write_json(const char *path, const mvg_model *m, char *err,
         jstr(f, m->warnings[i]);
     }
     fputc(']', f);
+    if (m->calib) write_calib_block(f, m->calib);
     if (m->has_inliers) {
         fputs(",\n  \"noise_px\": ", f);
         num(f, m->noise_px);

@@ -160,6 +160,6 @@ mvg_real mvg__recon_centre_line_ratio(const mvg_euclidean *e, mvg_arena *ws);
 mvg_real mvg__recon_chi2_99(int d);
 int mvg__recon_calib_n_fixed(int flags);
 void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[9], int flags,
-                           mvg_recon_calib_figures *f);
+                           int cov_wanted, mvg_recon_calib_figures *f);
 
 #endif

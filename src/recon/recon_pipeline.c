@@ -783,7 +783,7 @@ static mvg_status pl_select(pl_state *s)
     for (m = 0; m < MVG_RECON_CALIB_MODELS; m++)
         if (ladder[m] == s->flags) r->calib_index = m;
     r->calib_model = s->flags;
-    mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, &r->calib[0]);
+    mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &r->calib[0]);
     if (s->flags || !s->o->calib_auto || !s->o->run_bundle) {
         r->calib_reason = MVG_RECON_CALIB_FORCED;
         if (!(s->flags & MVG_RECON_FIXED_PP)) r->calib_pp_source = MVG_RECON_PP_NONE;
@@ -817,7 +817,7 @@ static mvg_status pl_select(pl_state *s)
         if (st == MVG_ENOMEM || st == MVG_ECALLBACK) break;
         memset(&fig, 0, sizeof fig);
         if (st == MVG_OK) {
-            mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, &fig);
+            mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &fig);
             fig.chi2 = (fig.cost - r->calib[0].cost) / s0sq;
             fig.chi2_limit = mvg__recon_chi2_99(fig.n_fixed);
         } else {

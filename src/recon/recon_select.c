@@ -27,9 +27,11 @@ int mvg__recon_calib_n_fixed(int flags)
  * k_weak warnings: k_u and k_v themselves, s, p_u, p_v against k_v), the
  * correlation's least eigenvalue and the verdict "determined" (converged,
  * and with the covariance: relative sd <= 5%, least eigenvalue >= 1e-3;
- * without a covariance only the convergence is known) */
+ * a covariance asked for (cov_wanted) but not had - its system singular -
+ * means not determined; without one asked for only the convergence is
+ * known) */
 void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[9], int flags,
-                           mvg_recon_calib_figures *f)
+                           int cov_wanted, mvg_recon_calib_figures *f)
 {
     static const int kidx[5] = {0, 1, 2, 4, 5};
     int k;
@@ -53,7 +55,7 @@ void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[
         if (rel > f->k_rel_sd_max) f->k_rel_sd_max = rel;
     }
     f->k_corr_min_eig = eb->cov_ok ? eb->k_corr_min_eig : 1;
-    f->determined = eb->ba_status == MVG_OK;
+    f->determined = eb->ba_status == MVG_OK && (eb->cov_ok || !cov_wanted);
     if (eb->cov_ok && (f->k_rel_sd_max > MVG_R(0.05) || f->k_corr_min_eig < MVG_R(1e-3)))
         f->determined = 0;
 }

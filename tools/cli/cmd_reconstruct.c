@@ -18,7 +18,8 @@ int cmd_reconstruct(int argc, char **argv)
 static void help(FILE *f)
 {
     fputs("usage: mvg reconstruct TRACKS [--method hartley|factorization] [--zero-skew]\n"
-          "                       [--square-pixels] [--seed N] [--inlier-threshold PX]\n"
+          "                       [--square-pixels] [--principal-point X Y] [--full-k]\n"
+          "                       [--seed N] [--inlier-threshold PX]\n"
           "                       [--no-robust] [--no-bundle] [--small-ram] [--out DIR]\n"
           "                       [--quiet]\n"
           "\n"
@@ -38,7 +39,10 @@ static void help(FILE *f)
           "DIR/points3D.txt (COLMAP text model) and DIR/model.svg.\n"
           "The outliers are listed in model.json; the PLY and COLMAP files hold\n"
           "inlier observations only.\n"
-          "--zero-skew / --square-pixels constrain K in stages 5 and 6; --seed\n"
+          "--zero-skew / --square-pixels constrain K in stages 5 and 6, --principal-point\n"
+          "X Y holds (p_u, p_v) in stage 6, --full-k keeps all five K entries free;\n"
+          "without any of them the calibration model is chosen from the data (the\n"
+          "richest one they determine; model.json's \"calibration\" says why).  --seed\n"
           "seeds the RANSAC samples of stage 1 and the search of §9 (default 1).\n"
           "--inlier-threshold PX: an observation is an inlier when its reprojection\n"
           "error is at most PX pixels (default 0: automatic, a multiple of the\n"
@@ -196,7 +200,8 @@ int cmd_reconstruct(int argc, char **argv)
     const char *file = NULL, *out = NULL, *method = "hartley";
     char err[512];
     int i, k, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, nw = 0, kan = 0;
-    int small_ram = 0, robust = 1, have_verdicts;
+    int small_ram = 0, robust = 1, have_verdicts, full_k = 0, pp_set = 0;
+    double ppx = 0, ppy = 0;
     double inlier_thr = 0;
     unsigned char *inl = NULL;
     mvg_kanatani_options ko;
@@ -211,6 +216,17 @@ int cmd_reconstruct(int argc, char **argv)
         else if (!strcmp(a, "--quiet")) quiet = 1;
         else if (!strcmp(a, "--zero-skew")) zero_skew = 1;
         else if (!strcmp(a, "--square-pixels")) square = 1;
+        else if (!strcmp(a, "--full-k")) full_k = 1;
+        else if (!strcmp(a, "--principal-point")) {
+            char *e1 = NULL, *e2 = NULL;
+            if (v && i + 2 < argc) { ppx = strtod(v, &e1); ppy = strtod(argv[i + 2], &e2); }
+            if (!v || i + 2 >= argc || e1 == v || *e1 || e2 == argv[i + 2] || *e2 || !isfinite(ppx) || !isfinite(ppy)) {
+                fprintf(stderr, "mvg reconstruct: --principal-point expects two coordinates X Y in pixels\n");
+                return CLI_USAGE;
+            }
+            pp_set = 1;
+            i += 2;
+        }
         else if (!strcmp(a, "--no-bundle")) no_bundle = 1;
         else if (!strcmp(a, "--small-ram")) small_ram = 1;
         else if (!strcmp(a, "--seed")) { if (cli_int("reconstruct", a, v, 0, 2147483647, &seed)) return CLI_USAGE; i++; }
@@ -244,7 +260,12 @@ int cmd_reconstruct(int argc, char **argv)
     printf("input: %s: %d views, %d tracks, %d observations\n", file, t.n_views, t.n_tracks, t.n_obs);
 
     mvg_reconstruct_options_default(&o);
-    o.flags = (zero_skew ? MVG_RECON_ZERO_SKEW : 0) | (square ? MVG_RECON_SQUARE_PIXELS : 0);
+    o.flags = (zero_skew ? MVG_RECON_ZERO_SKEW : 0) | (square ? MVG_RECON_SQUARE_PIXELS : 0) |
+              (pp_set ? MVG_RECON_FIXED_PP : 0);
+    o.calib_auto = !full_k;      /* no flag: the calibration model is chosen (mvg/recon.h) */
+    o.principal_point[0] = (mvg_real)ppx;
+    o.principal_point[1] = (mvg_real)ppy;
+    o.principal_point_set = pp_set;
     o.run_bundle = !no_bundle;
     o.search.seed = (uint64_t)seed;
     o.proj.seed = (uint64_t)seed;
@@ -330,6 +351,8 @@ int cmd_reconstruct(int argc, char **argv)
     m.K_std[3] = res.K_sd[2];
     m.K_std[4] = res.K_sd[4];
     m.rms_px = res.rms;
+    m.calib = kan ? NULL : &rep;     /* model.json's calibration block */
+    if (!kan) printf("calibration model: %s\n", mvg_recon_calib_model_name(rep.calib_model));
     have_verdicts = res.n_outliers >= 0;
     if (!have_verdicts) {
         /* a route without the robust stage's verdicts: every observation

@@ -1,0 +1,357 @@
+/* tests/test_calib_select.c - the calibration model's choice (issue 21,
+ * include/mvg/recon.h "the calibration model chosen"): a scene whose
+ * rotations share one axis picks a reduced model and recovers its K; a
+ * general scene keeps the full K as determined; a reduced model the data
+ * contradict (a large skew) is rejected by its chi^2; forced models and
+ * the held principal point; bad options; the words of a weak direction. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include "testutil.h"
+#include "recon_scene.h"
+#include "mvg/rotation.h"
+
+#define AX_N 6
+#define AX_M 60
+
+static rs_scene S;
+
+typedef struct ax_scene {
+    mvg_real K[9];
+    mvg_real X[3 * AX_M];
+    mvg_obs obs[AX_N * AX_M];
+    mvg_tracks tracks;
+} ax_scene;
+
+static ax_scene A;
+
+/* A camera K = [f s pu; 0 f pv; 0 0 1] 4 units from an object (points in
+ * the unit ball) that turns about one tilted axis through its centre by
+ * -30 .. 30 degrees over AX_N views (an arc, not a full turntable): every
+ * relative rotation is about that one axis (Hartley §11.3's critical
+ * case for K).  Images x ~ K (Rot_i X + (0, 0, 4)), Gaussian noise sigma. */
+static void ax_make(mvg_real f, mvg_real skew, mvg_real sigma, uint64_t seed)
+{
+    mvg_rng rng;
+    mvg_real ax[3] = {MVG_R(0.25), MVG_R(1.0), MVG_R(0.45)}, nn;
+    int i, j, k;
+    mvg_rng_seed(&rng, seed);
+    nn = MVG_M(sqrt)(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+    for (k = 0; k < 3; k++) ax[k] /= nn;
+    memset(A.K, 0, sizeof A.K);
+    A.K[0] = f; A.K[1] = skew; A.K[2] = MVG_R(330.0);
+    A.K[4] = f; A.K[5] = MVG_R(250.0); A.K[8] = 1;
+    for (j = 0; j < AX_M; j++) {
+        mvg_real p[3], r2;
+        do {
+            for (k = 0; k < 3; k++) p[k] = mvg_rng_range(&rng, MVG_R(-1.0), MVG_R(1.0));
+            r2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+        } while (r2 > 1);
+        for (k = 0; k < 3; k++) A.X[3 * j + k] = p[k];
+    }
+    for (i = 0; i < AX_N; i++) {
+        mvg_real w[3], R[9], ang = (MVG_R(-30.0) + MVG_R(12.0) * (mvg_real)i) * MVG_PI / 180;
+        for (k = 0; k < 3; k++) w[k] = ang * ax[k];
+        assert_ok(mvg_rot_rodrigues(w, R));
+        for (j = 0; j < AX_M; j++) {
+            const mvg_real *X = A.X + 3 * j;
+            mvg_real c[3];
+            mvg_obs *o = &A.obs[i * AX_M + j];
+            for (k = 0; k < 3; k++) c[k] = R[3 * k] * X[0] + R[3 * k + 1] * X[1] + R[3 * k + 2] * X[2];
+            c[2] += 4;
+            o->view = i;
+            o->track = j;
+            o->x = (A.K[0] * c[0] + A.K[1] * c[1] + A.K[2] * c[2]) / c[2] + sigma * mvg_rng_gauss(&rng);
+            o->y = (A.K[4] * c[1] + A.K[5] * c[2]) / c[2] + sigma * mvg_rng_gauss(&rng);
+        }
+    }
+    memset(&A.tracks, 0, sizeof A.tracks);
+    A.tracks.n_views = AX_N;
+    A.tracks.n_tracks = AX_M;
+    A.tracks.n_obs = AX_N * AX_M;
+    A.tracks.obs = A.obs;
+}
+
+typedef struct run_out {
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_real R[9 * RS_MAXV], t[3 * RS_MAXV], X[3 * AX_M];
+    unsigned char vok[RS_MAXV], pok[AX_M];
+} run_out;
+
+static run_out OUT;
+
+static mvg_status run(const mvg_tracks *t, const mvg_reconstruct_options *o)
+{
+    tu_arena ta;
+    mvg_status st;
+    memset(&OUT, 0, sizeof OUT);
+    OUT.res.R = OUT.R;
+    OUT.res.t = OUT.t;
+    OUT.res.X = OUT.X;
+    OUT.res.view_ok = OUT.vok;
+    OUT.res.point_ok = OUT.pok;
+    tu_arena_open(&ta, mvg_reconstruct_workspace(t, o));
+    st = mvg_reconstruct_uncalibrated(t, o, &OUT.res, &OUT.rep, &ta.a);
+    tu_arena_close(&ta, 0);
+    return st;
+}
+
+static void print_calib(const char *what)
+{
+    int m;
+    print_message("%s: model %s (reason %d), K k_u %.2f s %.2f p_u %.2f k_v %.2f p_v %.2f, rms %.3f\n",
+                  what, mvg_recon_calib_model_name(OUT.rep.calib_model), OUT.rep.calib_reason,
+                  (double)OUT.res.K[0], (double)OUT.res.K[1], (double)OUT.res.K[2],
+                  (double)OUT.res.K[4], (double)OUT.res.K[5], (double)OUT.res.rms);
+    for (m = 0; m < MVG_RECON_CALIB_MODELS; m++) {
+        const mvg_recon_calib_figures *f = &OUT.rep.calib[m];
+        if (!f->tried) continue;
+        print_message("  %s: cost %.4g chi2 %.3g (limit %.3g) rel sd %.3g min eig %.3g determined %d: %s\n",
+                      mvg_recon_calib_model_name(f->flags), (double)f->cost, (double)f->chi2,
+                      (double)f->chi2_limit, (double)f->k_rel_sd_max, (double)f->k_corr_min_eig,
+                      f->determined, mvg_recon_k_weak_text(f->k_weak_dir));
+    }
+}
+
+/* rotations about one axis, zero skew and square pixels: the full K is
+ * not determined (its figures say so), a reduced model is chosen, and it
+ * holds the true K within its noise */
+static void test_common_axis_reduced(void **state)
+{
+    mvg_reconstruct_options o;
+    const mvg_recon_calib_figures *f0 = &OUT.rep.calib[0];
+    int m;
+    (void)state;
+    ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
+    mvg_reconstruct_options_default(&o);
+    assert_ok(run(&A.tracks, &o));
+    print_calib("common axis");
+    assert_true(OUT.rep.warnings & MVG_RECON_W_COMMON_AXIS);
+    assert_int_equal(f0->tried, 1);
+    assert_int_equal(f0->flags, 0);
+    assert_int_equal(f0->determined, 0);
+    assert_true(OUT.rep.calib_model & MVG_RECON_ZERO_SKEW);
+    assert_true(OUT.rep.calib_index >= 1);
+    m = OUT.rep.calib_index;
+    assert_int_equal(OUT.rep.calib[m].flags, OUT.rep.calib_model);
+    assert_true(OUT.rep.calib[m].chi2 <= OUT.rep.calib[m].chi2_limit);
+    assert_true(OUT.rep.calib_reason == MVG_RECON_CALIB_DETERMINED ||
+                OUT.rep.calib_reason == MVG_RECON_CALIB_REJECTED ||
+                OUT.rep.calib_reason == MVG_RECON_CALIB_LAST);
+    assert_true(OUT.res.K[1] == 0);
+    /* the chosen K within 3 of its standard deviations (and 5%) of the truth */
+    {
+        static const int kidx[5] = {0, 1, 2, 4, 5};
+        int k;
+        for (k = 0; k < 5; k++) {
+            double e = fabs((double)OUT.res.K[kidx[k]] - (double)A.K[kidx[k]]);
+            if (OUT.res.K_sd[k] == 0) continue;           /* held by the model */
+            assert_true(e <= 3 * (double)OUT.res.K_sd[k] + 1e-6 * 800);
+            assert_true(e <= 0.05 * 800);
+        }
+    }
+}
+
+/* the same motion with a large skew: the zero-skew model's cost increase
+ * is far beyond chi^2_0.99(1), so the (weak) full K is kept and said to be */
+static void test_common_axis_skew_rejected(void **state)
+{
+    mvg_reconstruct_options o;
+    (void)state;
+    ax_make(MVG_R(800.0), MVG_R(120.0), MVG_R(0.3), 8);
+    mvg_reconstruct_options_default(&o);
+    assert_ok(run(&A.tracks, &o));
+    print_calib("common axis, skew 120");
+    assert_int_equal(OUT.rep.calib[0].determined, 0);
+    assert_int_equal(OUT.rep.calib[1].tried, 1);
+    assert_int_equal(OUT.rep.calib[1].flags, MVG_RECON_ZERO_SKEW);
+    assert_true(OUT.rep.calib[1].chi2 > OUT.rep.calib[1].chi2_limit);
+    assert_int_equal(OUT.rep.calib_model, 0);
+    assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_REJECTED);
+    assert_int_equal(OUT.rep.calib[2].tried, 0);
+}
+
+/* Table 2 (skew -50, aspect 0.9, general motion): the full K is determined
+ * and chosen without trying the reductions */
+static void test_general_full(void **state)
+{
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    (void)state;
+    mvg_synth_options_table2(&so);
+    so.sigma = MVG_R(1.0);
+    rs_make(&S, &so, 3, MVG_R(0.1));
+    mvg_reconstruct_options_default(&o);
+    assert_ok(run(&S.tracks, &o));
+    print_calib("table 2");
+    assert_int_equal(OUT.rep.calib_model, 0);
+    assert_int_equal(OUT.rep.calib_index, 0);
+    assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_DETERMINED);
+    assert_int_equal(OUT.rep.calib[0].determined, 1);
+    assert_int_equal(OUT.rep.calib[1].tried, 0);
+    assert_true(OUT.rep.calib[0].k_rel_sd_max <= 0.05);
+    assert_true(fabs((double)OUT.res.K[1] - (double)S.K[1]) < 5);
+}
+
+/* forced models: flags give that model (reason forced); FIXED_PP holds the
+ * principal point given; calib_auto 0 keeps the full K */
+static void test_forced(void **state)
+{
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    double tol = sizeof(mvg_real) == 8 ? 1e-9 : 1e-3;
+    (void)state;
+    ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
+    mvg_reconstruct_options_default(&o);
+    o.calib_auto = 0;
+    assert_ok(run(&A.tracks, &o));
+    assert_int_equal(OUT.rep.calib_model, 0);
+    assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_FORCED);
+    assert_int_equal(OUT.rep.calib[1].tried, 0);
+    o.calib_auto = 1;
+    o.flags = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP;
+    o.principal_point_set = 1;
+    o.principal_point[0] = MVG_R(331.5);
+    o.principal_point[1] = MVG_R(249.25);
+    assert_ok(run(&A.tracks, &o));
+    assert_int_equal(OUT.rep.calib_model, o.flags);
+    assert_int_equal(OUT.rep.calib_index, 3);
+    assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_FORCED);
+    assert_int_equal(OUT.rep.calib_pp_source, MVG_RECON_PP_GIVEN);
+    assert_true(fabs((double)OUT.res.K[2] - 331.5) <= tol * 331.5);
+    assert_true(fabs((double)OUT.res.K[5] - 249.25) <= tol * 249.25);
+    assert_true(OUT.res.K[0] == OUT.res.K[4]);
+    assert_true(OUT.res.K[1] == 0);
+    assert_true(OUT.res.K_sd[2] == 0 && OUT.res.K_sd[4] == 0);
+    /* without a given point: the image centre, else the observations' box */
+    o.principal_point_set = 0;
+    o.image_size[0] = 641;
+    o.image_size[1] = 481;
+    assert_ok(run(&A.tracks, &o));
+    assert_int_equal(OUT.rep.calib_pp_source, MVG_RECON_PP_IMAGE);
+    assert_true(fabs((double)OUT.res.K[2] - 320) <= tol * 320);
+    assert_true(fabs((double)OUT.res.K[5] - 240) <= tol * 240);
+    o.image_size[0] = o.image_size[1] = 0;
+    assert_ok(run(&A.tracks, &o));
+    assert_int_equal(OUT.rep.calib_pp_source, MVG_RECON_PP_OBS_BOX);
+    {
+        mvg_real lo[2] = {A.obs[0].x, A.obs[0].y}, hi[2] = {A.obs[0].x, A.obs[0].y};
+        int k;
+        for (k = 1; k < A.tracks.n_obs; k++) {
+            if (A.obs[k].x < lo[0]) lo[0] = A.obs[k].x;
+            if (A.obs[k].x > hi[0]) hi[0] = A.obs[k].x;
+            if (A.obs[k].y < lo[1]) lo[1] = A.obs[k].y;
+            if (A.obs[k].y > hi[1]) hi[1] = A.obs[k].y;
+        }
+        assert_true(fabs((double)OUT.rep.calib_pp[0] - (double)(lo[0] + hi[0]) / 2) <= tol * 400);
+        assert_true(fabs((double)OUT.res.K[5] - (double)(lo[1] + hi[1]) / 2) <= tol * 400);
+    }
+    (void)so;
+}
+
+/* bad options: an unknown flag, a non-finite principal point; the bundle's
+ * own check of its pp */
+static void test_bad_options(void **state)
+{
+    mvg_reconstruct_options o;
+    mvg_recon_ebundle_options eo;
+    mvg_synth_options so;
+    mvg_euclidean e;
+    mvg_real Kkeep[9];
+    tu_arena ta;
+    (void)state;
+    ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
+    mvg_reconstruct_options_default(&o);
+    o.flags = 8;
+    assert_status(run(&A.tracks, &o), MVG_EINVAL);
+    o.flags = MVG_RECON_FIXED_PP;
+    o.principal_point_set = 1;
+    o.principal_point[0] = (mvg_real)NAN;
+    assert_status(run(&A.tracks, &o), MVG_EINVAL);
+    /* stage 6 alone: FIXED_PP with an infinite pp, the scene untouched */
+    mvg_synth_options_table2(&so);
+    so.n_views = 4;
+    rs_make(&S, &so, 2, MVG_R(0.1));
+    memset(&e, 0, sizeof e);
+    e.n_views = S.n;
+    e.n_points = S.m;
+    memcpy(e.K, S.K, sizeof e.K);
+    memcpy(Kkeep, S.K, sizeof Kkeep);
+    e.R = S.R;
+    e.t = S.t;
+    e.X = S.X;
+    mvg_recon_ebundle_options_default(&eo);
+    eo.flags = MVG_RECON_FIXED_PP;
+    eo.pp[1] = (mvg_real)INFINITY;
+    tu_arena_open(&ta, mvg_recon_euclidean_ba_workspace(&S.tracks, &eo));
+    assert_status(mvg_recon_euclidean_ba(&S.tracks, &eo, &e, NULL, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
+    assert_memory_equal(e.K, Kkeep, sizeof Kkeep);
+    eo.flags = 16;
+    eo.pp[1] = 0;
+    tu_arena_open(&ta, mvg_recon_euclidean_ba_workspace(&S.tracks, &eo));
+    assert_status(mvg_recon_euclidean_ba(&S.tracks, &eo, &e, NULL, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
+}
+
+/* one byte short of the workspace: MVG_ENOMEM, the result untouched */
+static void test_workspace_short(void **state)
+{
+    mvg_reconstruct_options o;
+    mvg_reconstruct_result res;
+    static mvg_real R[9 * AX_N], t[3 * AX_N], X[3 * AX_M];
+    static unsigned char vok[AX_N], pok[AX_M];
+    tu_arena ta;
+    size_t need;
+    (void)state;
+    ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
+    mvg_reconstruct_options_default(&o);
+    memset(&res, 0, sizeof res);
+    memset(R, 0x5a, sizeof R);
+    res.R = R;
+    res.t = t;
+    res.X = X;
+    res.view_ok = vok;
+    res.point_ok = pok;
+    need = mvg_reconstruct_workspace(&A.tracks, &o);
+    assert_true(need > 0);
+    tu_arena_open(&ta, need - 1);
+    assert_status(mvg_reconstruct_uncalibrated(&A.tracks, &o, &res, NULL, &ta.a), MVG_ENOMEM);
+    tu_arena_close(&ta, 0);
+    assert_true(R[0] != 0 && R[0] == R[1]);
+}
+
+static void test_words(void **state)
+{
+    const mvg_real pv_kv[5] = {0, 0, 0, MVG_R(0.7), MVG_R(-0.7)};
+    const mvg_real ku[5] = {MVG_R(0.98), 0, MVG_R(0.1), MVG_R(0.1), 0};
+    const mvg_real su[5] = {0, MVG_R(0.5), MVG_R(-0.8), 0, MVG_R(0.2)};
+    const mvg_real zero[5] = {0, 0, 0, 0, 0};
+    (void)state;
+    assert_string_equal(mvg_recon_k_weak_text(pv_kv), "p_v and k_v trade off");
+    assert_string_equal(mvg_recon_k_weak_text(ku), "k_u alone is weakly determined");
+    assert_string_equal(mvg_recon_k_weak_text(su), "the skew s and p_u trade off");
+    assert_string_equal(mvg_recon_k_weak_text(zero), "none");
+    assert_string_equal(mvg_recon_k_weak_text(NULL), "none");
+    assert_string_equal(mvg_recon_calib_model_name(0), "full");
+    assert_string_equal(mvg_recon_calib_model_name(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS),
+                        "zero-skew+square-pixels");
+    assert_string_equal(mvg_recon_calib_model_name(99), "unknown");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_words),
+        cmocka_unit_test(test_common_axis_reduced),
+        cmocka_unit_test(test_common_axis_skew_rejected),
+        cmocka_unit_test(test_general_full),
+        cmocka_unit_test(test_forced),
+        cmocka_unit_test(test_bad_options),
+        cmocka_unit_test(test_workspace_short),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
