@@ -18,6 +18,13 @@
 
 static rs_scene S;
 
+/* chi^2 upper 1% points, 1..5 degrees of freedom (A&S Table 26.8) */
+static double mvg__test_chi2(int d)
+{
+    static const double q[5] = {6.635, 9.210, 11.345, 13.277, 15.086};
+    return d >= 1 && d <= 5 ? q[d - 1] : 0;
+}
+
 typedef struct ax_scene {
     mvg_real K[9];
     mvg_real X[3 * AX_M];
@@ -324,6 +331,66 @@ static void test_workspace_short(void **state)
     assert_true(R[0] != 0 && R[0] == R[1]);
 }
 
+/* Ambiguity among the stage-6 results (report alt_*): Table 1 seed 44 at
+ * sigma 2 (three views, two motions) ends with another K at a cost within
+ * chi^2_0.99 sigma^2 of the answer's, both in front of the cameras: flagged,
+ * with the alternative's K and cost.  The full K forced on the common-axis
+ * arc has other K too, but with points behind a camera: not ambiguous.
+ * Table 2 is not ambiguous. */
+static void test_ambiguous(void **state)
+{
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    int a, n_close = 0, k;
+    double lim;
+    (void)state;
+    mvg_synth_options_table1(&so);
+    so.sigma = MVG_R(2.0);
+    rs_make(&S, &so, 44, MVG_R(0.1));
+    mvg_reconstruct_options_default(&o);
+    assert_ok(run(&S.tracks, &o));
+    print_message("table 1 seed 44: model %s, best cost %.4f sigma %.3f, K k_u %.1f k_v %.1f; %d alternatives\n",
+                  mvg_recon_calib_model_name(OUT.rep.calib_model), (double)OUT.rep.best_cost,
+                  (double)OUT.rep.ebundle.sigma, (double)OUT.rep.calib[OUT.rep.calib_index].K[0],
+                  (double)OUT.rep.calib[OUT.rep.calib_index].K[4], OUT.rep.n_alt);
+    lim = (double)mvg__test_chi2(5 - ((OUT.rep.calib_model & 1) + ((OUT.rep.calib_model >> 1) & 1) +
+                                      2 * ((OUT.rep.calib_model >> 2) & 1))) *
+          (double)OUT.rep.ebundle.sigma * (double)OUT.rep.ebundle.sigma;
+    for (a = 0; a < OUT.rep.n_alt; a++) {
+        double dk = 0;
+        const mvg_real *Kb = OUT.rep.calib[OUT.rep.calib_index].K;
+        print_message("  alt %d: cost %.4f rms %.4f behind %d K k_u %.1f s %.1f p_u %.1f k_v %.1f p_v %.1f\n", a,
+                      (double)OUT.rep.alt_cost[a], (double)OUT.rep.alt_rms[a], OUT.rep.alt_behind[a],
+                      (double)OUT.rep.alt_K[a][0], (double)OUT.rep.alt_K[a][1],
+                      (double)OUT.rep.alt_K[a][2], (double)OUT.rep.alt_K[a][4],
+                      (double)OUT.rep.alt_K[a][5]);
+        for (k = 0; k < 9; k++)
+            if (fabs((double)(OUT.rep.alt_K[a][k] - Kb[k])) > dk) dk = fabs((double)(OUT.rep.alt_K[a][k] - Kb[k]));
+        assert_true(dk > 0.01 * (double)Kb[4]);          /* another K */
+        if (a > 0) assert_true(OUT.rep.alt_cost[a] >= OUT.rep.alt_cost[a - 1]);
+        if (OUT.rep.alt_behind[a] == 0 && (double)(OUT.rep.alt_cost[a] - OUT.rep.best_cost) <= lim) n_close++;
+    }
+    assert_true(n_close >= 1);
+    assert_int_equal(OUT.rep.ambiguous, 1);
+    assert_true(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
+
+    ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
+    mvg_reconstruct_options_default(&o);
+    o.calib_auto = 0;
+    assert_ok(run(&A.tracks, &o));
+    assert_true(OUT.rep.n_alt >= 1);
+    for (a = 0; a < OUT.rep.n_alt; a++) assert_true(OUT.rep.alt_behind[a] > 0);
+    assert_int_equal(OUT.rep.ambiguous, 0);
+
+    mvg_synth_options_table2(&so);
+    so.sigma = MVG_R(1.0);
+    rs_make(&S, &so, 3, MVG_R(0.1));
+    mvg_reconstruct_options_default(&o);
+    assert_ok(run(&S.tracks, &o));
+    assert_int_equal(OUT.rep.ambiguous, 0);
+    assert_false(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
+}
+
 static void test_words(void **state)
 {
     const mvg_real pv_kv[5] = {0, 0, 0, MVG_R(0.7), MVG_R(-0.7)};
@@ -350,6 +417,7 @@ int main(void)
         cmocka_unit_test(test_common_axis_skew_rejected),
         cmocka_unit_test(test_general_full),
         cmocka_unit_test(test_forced),
+        cmocka_unit_test(test_ambiguous),
         cmocka_unit_test(test_bad_options),
         cmocka_unit_test(test_workspace_short),
     };

@@ -119,7 +119,7 @@ static void test_format(void **state)
 
 #define NV 3
 #define NP 50
-#define MAXL 200
+#define MAXL 260
 #define LW 320
 
 static mvg_real sR[9 * NV], st_[3 * NV], sX[3 * NP];
@@ -364,6 +364,13 @@ static void test_perturb_report(void **state)
     check_real(&rep.calib[1].k_weak_dir[4], "rep.calib.k_weak_dir[1]");
     check_real(&rep.calib[3].K[8], "rep.calib.K[3]");
     check_real(&rep.calib[0].k_sd[0], "rep.calib.k_sd[0]");
+    check_int(&rep.ambiguous, "rep.ambiguous");
+    check_real(&rep.best_cost, "rep.best_cost");
+    check_int(&rep.n_alt, "rep.n_alt");
+    check_real(&rep.alt_K[2][4], "rep.alt_K[2]");
+    check_real(&rep.alt_cost[1], "rep.alt_cost[1]");
+    check_real(&rep.alt_rms[0], "rep.alt_rms[0]");
+    check_int(&rep.alt_behind[2], "rep.alt_behind[2]");
     ukeep = rep.proj.degeneracy;
     rep.proj.degeneracy ^= MVG_RECON_DEGEN_PLANAR;
     digest_now(1);
@@ -409,7 +416,7 @@ static void test_order_matters(void **state)
 struct dg_align { char c; double d; };
 static void test_layout(void **state)
 {
-    size_t rep_sz = IS_FLOAT ? 1352 : 2400, res_sz;
+    size_t rep_sz = IS_FLOAT ? 1508 : 2704, res_sz;
     (void)state;
     if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
         printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");

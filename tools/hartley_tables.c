@@ -211,10 +211,11 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
             ro->d1s = NAN;
     }
     if (getenv("HT_VERBOSE") && ro->ok)
-        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f iters %d %s warn 0x%x cand %d fb %d model %s\n",
+        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f iters %d %s warn 0x%x cand %d fb %d model %s amb %d alts %d\n",
                 (unsigned long long)seed, (double)so->sigma, ro->d1, ro->d1s, ro->d3,
                 rep.ebundle.iterations, mvg_status_name(rep.ebundle.ba_status), rep.warnings,
-                rep.search.refined, rep.search.fallback, mvg_recon_calib_model_name(rep.calib_model));
+                rep.search.refined, rep.search.fallback, mvg_recon_calib_model_name(rep.calib_model),
+                rep.ambiguous, rep.n_alt);
     if (ro->ok && ro->d1s == ro->d1s)
         /* within 1% (with a floor for the noise-free rows, where both are
          * rounding errors) */

@@ -517,6 +517,9 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
                                              (returned with MVG_EDEGENERATE)       */
 #define MVG_RECON_W_PLANAR       0x2000u  /* planar scene: F undetermined
                                              (returned with MVG_EDEGENERATE)       */
+#define MVG_RECON_W_AMBIGUOUS    0x8000u  /* another stage-6 result with a different
+                                             K fits within the noise (alt_*):
+                                             the calibration is ambiguous          */
 #define MVG_RECON_W_COLLINEAR    0x4000u  /* the camera centres lie on one line:
                                              the translation direction is common,
                                              depth along it and K weakly fixed     */
@@ -555,6 +558,7 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  * the centre of the observations' bounding box (report calib_pp_source).
  * Nonzero options.flags force that model (no selection). */
 #define MVG_RECON_CALIB_MODELS 4
+#define MVG_RECON_ALT_MAX 3           /* alternative calibrations reported   */
 
 #define MVG_RECON_CALIB_FORCED     0  /* options.flags (or calib_auto 0)     */
 #define MVG_RECON_CALIB_DETERMINED 1  /* the chosen model is determined      */
@@ -721,6 +725,22 @@ typedef struct mvg_reconstruct_report {
     mvg_recon_calib_figures calib[MVG_RECON_CALIB_MODELS];
                               /* each ladder model's figures (forced: [0]
                                  holds the forced model's)                 */
+    /* The other candidates of the returned model's stage 6 (pl_finals: up
+     * to n_final distinct stage-5 solutions): those whose K differs from
+     * the answer's (some entry by more than 1% of k_v), by cost.  The
+     * calibration is ambiguous (MVG_RECON_W_AMBIGUOUS) when one of them
+     * has no more points behind a camera and a cost within the noise:
+     *     C_alt - C_best <= chi^2_0.99(free K entries) sigma^2,
+     * C the bundle's sum of squared residuals (px^2), sigma the answer's
+     * residual standard deviation.  Hartley's route only. */
+    int ambiguous;            /* 1: MVG_RECON_W_AMBIGUOUS                     */
+    mvg_real best_cost;       /* C of the answer's stage 6 (before the
+                                 re-admission of outliers)                  */
+    int n_alt;                /* alternatives below (0..MVG_RECON_ALT_MAX)    */
+    mvg_real alt_K[MVG_RECON_ALT_MAX][9];
+    mvg_real alt_cost[MVG_RECON_ALT_MAX];   /* C (px^2)                       */
+    mvg_real alt_rms[MVG_RECON_ALT_MAX];    /* px                             */
+    int alt_behind[MVG_RECON_ALT_MAX];      /* observations behind a camera   */
 } mvg_reconstruct_report;
 
 void mvg_reconstruct_options_default(mvg_reconstruct_options *o);

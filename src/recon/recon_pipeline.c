@@ -23,6 +23,7 @@ const char *mvg_reconstruct_warning_text(unsigned bit)
     case MVG_RECON_W_FEW_INLIERS: return "a view was left out: too few of its observations agree with the reconstruction";
     case MVG_RECON_W_NO_PARALLAX: return "no parallax: a homography conjugate to a rotation explains every pair of views (a camera turning about its centre), so no depth and no Euclidean reconstruction can be had";
     case MVG_RECON_W_PLANAR: return "planar scene: a homography explains every pair of views, so F and the projective reconstruction are not determined by the points";
+    case MVG_RECON_W_AMBIGUOUS: return "the calibration is ambiguous: another K fits the images within the noise (see alt_K, alt_cost)";
     case MVG_RECON_W_COLLINEAR: return "the camera centres lie on one line: depth along it and the calibration are weakly determined";
     default: return "unknown warning";
     }
@@ -624,7 +625,9 @@ static mvg_status pl_finals(pl_state *s)
     const mvg_reconstruct_options *o = s->o;
     mvg_reconstruct_report *r = &s->r;
     mvg_recon_ebundle_options eo;
-    int used[PL_NCAND], nused = 0, oi, have = 0, k, behind, best_behind = 0;
+    int used[PL_NCAND], nused = 0, oi, have = 0, k, behind, best_behind = 0, na = 0, a;
+    mvg_real aK[PL_NCAND][9], acost[PL_NCAND], arms[PL_NCAND];
+    int abehind[PL_NCAND];
     int nfin = o->n_final < 1 ? 1 : o->n_final;
     mvg_real best_rms = MVG_REAL_MAX;
     mvg_status st = MVG_OK;
@@ -666,6 +669,13 @@ static mvg_status pl_finals(pl_state *s)
          * cannot tell a view turned through the point cloud), then the
          * reprojection error */
         behind = mvg__recon_behind(s->tu, &s->eu);
+        if (o->run_bundle) {                   /* every result, for the ambiguity */
+            for (k = 0; k < 9; k++) aK[na][k] = s->eu.K[k];
+            acost[na] = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
+            arms[na] = rms6;
+            abehind[na] = behind;
+            na++;
+        }
         if (!have || behind < best_behind || (behind == best_behind && rms6 < best_rms)) {
             best_rms = rms6;
             best_behind = behind;
@@ -680,6 +690,38 @@ static mvg_status pl_finals(pl_state *s)
     }
     r->n_final_tried = nused;
     if (!have) return st == MVG_OK ? MVG_ENOTPD : st;
+    /* the other results with another K, by cost; ambiguous when one fits
+     * within chi^2_0.99(free K) sigma^2 with no more points behind */
+    r->n_alt = 0;
+    r->ambiguous = 0;
+    r->best_cost = r->ebundle.rms_after * r->ebundle.rms_after * (mvg_real)r->ebundle.n_obs_used;
+    r->warnings &= ~MVG_RECON_W_AMBIGUOUS;
+    for (;;) {
+        int bi = -1;
+        mvg_real lim;
+        for (a = 0; a < na; a++) {
+            mvg_real d = 0;
+            if (abehind[a] < 0) continue;                 /* taken */
+            for (k = 0; k < 9; k++)
+                if (MVG_M(fabs)(aK[a][k] - s->eb.K[k]) > d) d = MVG_M(fabs)(aK[a][k] - s->eb.K[k]);
+            if (!(d > MVG_R(0.01) * s->eb.K[4])) {
+                abehind[a] = -1;                          /* the answer's K */
+                continue;
+            }
+            if (bi < 0 || acost[a] < acost[bi]) bi = a;
+        }
+        if (bi < 0 || r->n_alt >= MVG_RECON_ALT_MAX) break;
+        for (k = 0; k < 9; k++) r->alt_K[r->n_alt][k] = aK[bi][k];
+        r->alt_cost[r->n_alt] = acost[bi];
+        r->alt_rms[r->n_alt] = arms[bi];
+        r->alt_behind[r->n_alt] = abehind[bi];
+        lim = mvg__recon_chi2_99(5 - mvg__recon_calib_n_fixed(s->flags)) * r->ebundle.sigma *
+              r->ebundle.sigma;
+        if (abehind[bi] <= best_behind && acost[bi] - r->best_cost <= lim) r->ambiguous = 1;
+        abehind[bi] = -1;
+        r->n_alt++;
+    }
+    if (r->ambiguous) r->warnings |= MVG_RECON_W_AMBIGUOUS;
     return MVG_OK;
 }
 

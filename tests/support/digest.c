@@ -370,5 +370,14 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
         dg_reals(d, "rep.calib.K", i, f->K, 9);
         dg_reals(d, "rep.calib.k_sd", i, f->k_sd, 5);
     }
+    DG_I("rep.ambiguous", rep->ambiguous);
+    DG_R("rep.best_cost", rep->best_cost);
+    DG_I("rep.n_alt", rep->n_alt);
+    for (i = 0; i < MVG_RECON_ALT_MAX; i++) {
+        dg_reals(d, "rep.alt_K", i, rep->alt_K[i], 9);
+        dg_reals(d, "rep.alt_cost", i, &rep->alt_cost[i], 1);
+        dg_reals(d, "rep.alt_rms", i, &rep->alt_rms[i], 1);
+        dg_ints(d, "rep.alt_behind", i, &rep->alt_behind[i], 1);
+    }
     return d->h;
 }
