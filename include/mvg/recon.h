@@ -758,7 +758,10 @@ mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o
 size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o);
 
 /* Hartley's Euclidean reconstruction from uncalibrated views (§10): stages
- * 1-6 above.  Stages 2-5 run on the projective reconstruction in
+ * 1-6 above, with the calibration model chosen as "the calibration model
+ * chosen" above says (stages 3-6 again for each reduced model tried; the
+ * workspace holds one more copy of the cameras and points for it).
+ * Stages 2-5 run on the projective reconstruction in
  * normalized image coordinates (observations' centroid at 0, mean distance
  * sqrt 2; the reference camera stays (I | 0)), where K is of order 1: the
  * report's planes (cheiral, search) are in that frame, its K in pixels.  The result is in the frame of its reference view (the first
@@ -777,7 +780,9 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
  * @return MVG_OK (read report->warnings); MVG_EINVAL (NULL, size mismatch,
  *   NaN/Inf or out-of-range observation: report->tracks says which;
  *   options->method not MVG_RECON_METHOD_HARTLEY, a stage's options out of
- *   range, e.g. a bundle solver this build lacks);
+ *   range, e.g. a bundle solver this build lacks; a flag other than
+ *   ZERO_SKEW | SQUARE_PIXELS | FIXED_PP, or principal_point_set with a
+ *   non-finite principal_point);
  *   MVG_EDEGENERATE (fewer than 3 usable views, too few tracks, coplanar
  *   points or identical views leaving the initial pair undetermined, pure
  *   rotation (MVG_RECON_W_NO_PARALLAX) or a planar scene

@@ -790,8 +790,45 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
     rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
     behind = mvg__recon_behind(s->tu, &s->eu);
     if (st_search == MVG_OK) {
-        int bb = mvg__recon_behind(s->tu, &s->eb);
+        int bb = mvg__recon_behind(s->tu, &s->eb), a, j, at = 0;
+        mvg_real lim, cost;
         if (behind > bb || (behind == bb && !(rms6 < r->rms_stage6))) return MVG_OK;
+        /* the search's answer becomes an alternative (in cost order, the
+         * costliest dropped when full), and the ambiguity is judged again
+         * against this answer */
+        while (at < r->n_alt && r->alt_cost[at] <= r->best_cost) at++;
+        if (at >= MVG_RECON_ALT_MAX) at = MVG_RECON_ALT_MAX - 1;
+        if (r->n_alt >= MVG_RECON_ALT_MAX) r->n_alt = MVG_RECON_ALT_MAX - 1;
+        for (a = r->n_alt; a > at; a--) {
+            for (j = 0; j < 9; j++) r->alt_K[a][j] = r->alt_K[a - 1][j];
+            r->alt_cost[a] = r->alt_cost[a - 1];
+            r->alt_rms[a] = r->alt_rms[a - 1];
+            r->alt_behind[a] = r->alt_behind[a - 1];
+        }
+        for (j = 0; j < 9; j++) r->alt_K[at][j] = s->eb.K[j];
+        r->alt_cost[at] = r->best_cost;
+        r->alt_rms[at] = r->rms_stage6;
+        r->alt_behind[at] = bb;
+        r->n_alt++;
+        cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
+        lim = mvg__recon_chi2_99(5 - mvg__recon_calib_n_fixed(s->flags)) * er.sigma * er.sigma;
+        r->best_cost = cost;
+        r->ambiguous = 0;
+        for (a = 0; a < r->n_alt; a++) {
+            mvg_real d = 0;
+            for (j = 0; j < 9; j++)
+                if (MVG_M(fabs)(r->alt_K[a][j] - s->eu.K[j]) > d) d = MVG_M(fabs)(r->alt_K[a][j] - s->eu.K[j]);
+            if (d > MVG_R(0.01) * s->eu.K[4] && r->alt_behind[a] <= behind &&
+                r->alt_cost[a] - cost <= lim)
+                r->ambiguous = 1;
+        }
+        if (r->ambiguous) r->warnings |= MVG_RECON_W_AMBIGUOUS;
+        else r->warnings &= ~MVG_RECON_W_AMBIGUOUS;
+    } else {
+        r->n_alt = 0;                 /* no search result: no alternative */
+        r->ambiguous = 0;
+        r->warnings &= ~MVG_RECON_W_AMBIGUOUS;
+        r->best_cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
     }
     r->rms_stage6 = rms6;
     r->ebundle = er;
