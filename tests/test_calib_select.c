@@ -297,6 +297,23 @@ static void test_bad_options(void **state)
     assert_status(mvg_recon_euclidean_ba(&S.tracks, &eo, &e, NULL, &ta.a), MVG_EINVAL);
     tu_arena_close(&ta, 0);
     assert_memory_equal(e.K, Kkeep, sizeof Kkeep);
+    /* the factorization route takes no held principal point */
+    mvg_reconstruct_options_default(&o);
+    o.method = MVG_RECON_METHOD_FACTORIZATION;
+    o.flags = MVG_RECON_FIXED_PP;
+    o.principal_point_set = 1;
+    assert_int_equal(mvg_reconstruct_method_workspace(&A.tracks, &o), 0);
+    {
+        tu_arena tb;
+        mvg_reconstruct_result rr;
+        static mvg_real R2[9 * AX_N], t2[3 * AX_N], X2[3 * AX_M];
+        static unsigned char v2[AX_N], p2[AX_M];
+        memset(&rr, 0, sizeof rr);
+        rr.R = R2; rr.t = t2; rr.X = X2; rr.view_ok = v2; rr.point_ok = p2;
+        tu_arena_open(&tb, 1024);
+        assert_status(mvg_reconstruct(&A.tracks, &o, &rr, NULL, &tb.a), MVG_EINVAL);
+        tu_arena_close(&tb, 0);
+    }
     eo.flags = 16;
     eo.pp[1] = 0;
     tu_arena_open(&ta, mvg_recon_euclidean_ba_workspace(&S.tracks, &eo));

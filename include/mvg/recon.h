@@ -641,7 +641,10 @@ typedef struct mvg_reconstruct_options {
                                  fallback), ebundle and rms_stage6 - call
                                  mvg_kanatani_reconstruct for its own report.
                                  mvg_reconstruct_uncalibrated and its
-                                 workspace query accept only HARTLEY      */
+                                 workspace query accept only HARTLEY; the
+                                 factorization route takes no FIXED_PP
+                                 (MVG_EINVAL, workspace 0) and no model
+                                 selection (calib_* fields stay 0)        */
     struct mvg_kanatani_report *kanatani_report;
                               /* optional out (NULL by default): with the
                                  factorization method, mvg_reconstruct also

@@ -88,6 +88,7 @@ size_t mvg_reconstruct_method_workspace(const mvg_tracks *t, const mvg_reconstru
     }
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_workspace(t, o);
     if (o->method != MVG_RECON_METHOD_FACTORIZATION) return 0;
+    if (o->flags & MVG_RECON_FIXED_PP) return 0;          /* Hartley's route only */
     rm_kan_options(t, o, &ko);
     return mvg_kanatani_reconstruct_workspace(t, &ko);
 }
@@ -104,5 +105,6 @@ mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o
     }
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated(t, o, res, rep, ws);
     if (o->method != MVG_RECON_METHOD_FACTORIZATION) return MVG_EINVAL;
+    if (o->flags & MVG_RECON_FIXED_PP) return MVG_EINVAL;  /* Hartley's route only */
     return rm_kanatani(t, o, res, rep, ws);
 }
