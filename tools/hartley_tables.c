@@ -105,7 +105,7 @@ static double delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsign
 }
 
 typedef struct run_out {
-    int ok, optimum;
+    int ok, optimum, model;   /* model: the calibration model chosen (flags) */
     double pu, pv, kv, skew, ratio, d1, d2, d3, d1s, secs;
 } run_out;
 
@@ -154,6 +154,7 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         ro->d1 = delta1(so->n_points, Xe, X, pok, 0, ab);
         ro->d2 = (double)rep.rms_stage5;
         ro->d3 = (double)rep.rms_stage6;
+        ro->model = rep.calib_model;
     }
     /* Delta_1*: the stage-6 bundle from the ground truth (view 0 frame) */
     {
@@ -196,6 +197,13 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         for (k = 0; k < 3; k++) tg[k] = 0;
         mvg_recon_ebundle_options_default(&eo);
         eo.covariance = 0;
+        /* the optimum of the model the run chose (the full K unless the
+         * selection reduced it) */
+        if (ro->ok) {
+            eo.flags = rep.calib_model;
+            eo.pp[0] = rep.calib_pp[0];
+            eo.pp[1] = rep.calib_pp[1];
+        }
         if (mvg_recon_euclidean_ba(&sc.tracks, &eo, &e,
                                    &er, get_arena(ab, mvg_recon_euclidean_ba_workspace(&sc.tracks, &eo), &a)) == MVG_OK)
             ro->d1s = delta1(so->n_points, Xg, X, pokg, 0, ab);
@@ -203,10 +211,11 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
             ro->d1s = NAN;
     }
     if (getenv("HT_VERBOSE") && ro->ok)
-        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f iters %d %s warn 0x%x cand %d fb %d\n",
+        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f iters %d %s warn 0x%x cand %d fb %d model %s amb %d alts %d\n",
                 (unsigned long long)seed, (double)so->sigma, ro->d1, ro->d1s, ro->d3,
                 rep.ebundle.iterations, mvg_status_name(rep.ebundle.ba_status), rep.warnings,
-                rep.search.refined, rep.search.fallback);
+                rep.search.refined, rep.search.fallback, mvg_recon_calib_model_name(rep.calib_model),
+                rep.ambiguous, rep.n_alt);
     if (ro->ok && ro->d1s == ro->d1s)
         /* within 1% (with a floor for the noise-free rows, where both are
          * rounding errors) */
@@ -239,13 +248,14 @@ static void table(const char *title, const mvg_synth_options *base, const double
            "Delta3 med / p90", "Delta1* med / p90", "=opt", "s/run");
     for (si = 0; si < ns; si++) {
         mvg_synth_options o = *base;
-        int nok = 0, nopt = 0, n;
+        int nok = 0, nopt = 0, n, nred = 0;
         double tsum = 0, v[11];
         o.sigma = (mvg_real)sig[si];
         for (r = 0; r < runs; r++) {
             run_scene(&o, seed + (uint64_t)r, ab, &ro[r]);
             nok += ro[r].ok;
             nopt += ro[r].optimum;
+            nred += ro[r].ok && ro[r].model != 0;
             tsum += ro[r].secs;
         }
         {
@@ -287,6 +297,9 @@ static void table(const char *title, const mvg_synth_options *base, const double
             printf("%6.2f %3d/%-3d %11.4e %11.4e %11.4e %11.4e %11.4e | %10.3e %10.3e | %8.3f %8.3f | %8.3f %8.3f | %10.3e %10.3e | %3d/%-3d %7.3f\n",
                    sig[si], nok, runs, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], d2p90, v[8],
                    d3p90, v[9], v[10], nopt, runs, tsum / runs);
+            if (nred)
+                printf("       calibration model reduced from the full K in %d of %d runs (Delta1* and =opt: the chosen model's optimum)\n",
+                       nred, nok);
         }
         if (ps && si < PLOT_MAXS) {
             ps->sigma[si] = sig[si];
@@ -307,7 +320,34 @@ static void table(const char *title, const mvg_synth_options *base, const double
     free(col);
 }
 
-static int house(const char *dir, arena_buf *ab, int flags)
+/* the calibration model's figures of a report (recon.h) */
+static void print_calib(const mvg_reconstruct_report *rep)
+{
+    static const char *why[5] = {"forced", "determined", "the next model rejected by chi^2",
+                                 "last of the ladder, still weak", "the next model failed"};
+    int m;
+    printf("calibration model: %s (%s)", mvg_recon_calib_model_name(rep->calib_model),
+           rep->calib_reason >= 0 && rep->calib_reason < 5 ? why[rep->calib_reason] : "?");
+    if (rep->calib_model & MVG_RECON_FIXED_PP)
+        printf(", principal point held at (%.1f, %.1f)%s", (double)rep->calib_pp[0],
+               (double)rep->calib_pp[1],
+               rep->calib_pp_source == MVG_RECON_PP_OBS_BOX ? " (observations' bounding-box centre)"
+               : rep->calib_pp_source == MVG_RECON_PP_IMAGE ? " (image centre)" : " (given)");
+    printf("\n");
+    for (m = 0; m < MVG_RECON_CALIB_MODELS; m++) {
+        const mvg_recon_calib_figures *f = &rep->calib[m];
+        if (!f->tried) continue;
+        printf("  %-34s %s: C %.2f px^2 over %d obs, RMS %.4f, chi2 %.2f (limit %.2f), max rel sd %.3f, "
+               "min corr eig %.2e, %s; weak: %s\n",
+               mvg_recon_calib_model_name(f->flags), mvg_status_name(f->status), (double)f->cost,
+               f->n_obs, (double)f->rms, (double)f->chi2, (double)f->chi2_limit,
+               (double)f->k_rel_sd_max, (double)f->k_corr_min_eig,
+               f->determined ? "determined" : "not determined",
+               f->determined ? "-" : mvg_recon_k_weak_text(f->k_weak_dir));
+    }
+}
+
+static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
 {
     char path[1024], err[512];
     mvg_tracks t;
@@ -337,6 +377,7 @@ static int house(const char *dir, arena_buf *ab, int flags)
     pok = (unsigned char *)malloc((size_t)np);
     mvg_reconstruct_options_default(&o);
     o.flags = flags;
+    o.calib_auto = auto_sel;
     memset(&res, 0, sizeof res);
     res.R = R;
     res.t = tt;
@@ -348,7 +389,7 @@ static int house(const char *dir, arena_buf *ab, int flags)
     st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep,
                                       get_arena(ab, mvg_reconstruct_workspace(&t, &o), &a));
     printf("\nOxford house (%s), %s: %d views, %d tracks, %d observations: %s (%.2f s)\n", dir,
-           flags ? "zero skew and square pixels imposed (Hartley footnote 2)" : "K unconstrained",
+           auto_sel && !flags ? "calibration model chosen (default)" : mvg_recon_calib_model_name(flags),
            nv, np, t.n_obs, mvg_status_name(st), now() - t0);
     if (st == MVG_OK) {
         FILE *f;
@@ -407,6 +448,7 @@ static int house(const char *dir, arena_buf *ab, int flags)
                 printf("3-D error against house.p3d after Horn alignment with scale (reflection allowed): %.4f\n", d1);
             }
         }
+        print_calib(&rep);
         printf("relative-rotation axis (%.3f, %.3f, %.3f), spread %.1f deg\n",
                (double)rep.common_axis[0], (double)rep.common_axis[1], (double)rep.common_axis[2],
                (double)rep.axis_spread_deg);
@@ -598,8 +640,11 @@ int main(int argc, char **argv)
     }
     if (!strcmp(which, "house") || !strcmp(which, "all")) {
         snprintf(hdir, sizeof hdir, "%s/oxford-house", data);
-        house(hdir, &ab, 0);
-        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS);
+        house(hdir, &ab, 0, 1);                /* the default: the model chosen */
+        house(hdir, &ab, 0, 0);                /* each model forced */
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW, 0);
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS, 0);
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP, 0);
     }
     free(ab.buf);
     if (svg) {

@@ -98,6 +98,12 @@ typedef struct mvg_model {
                                  mean reprojection error (points3D.txt
                                  ERROR; what COLMAP's model_analyzer
                                  reports as mean reprojection error)      */
+    /* The calibration model chosen (issue 21; written, not read back). */
+    const struct mvg_reconstruct_report *calib;
+                              /* optional (NULL: none): a reconstruction's
+                                 report, whose calib_* fields give the
+                                 "calibration_model" and "calibration"
+                                 entries (docs/formats.md)                */
     int owned_;               /* set by the reader: mvg_model_free releases */
 } mvg_model;
 
@@ -145,7 +151,9 @@ mvg_status mvg_model_colmap_info(mvg_model *m, const mvg_tracks *t, int *width, 
  *   on failure (st != MVG_OK) no views, no points, K NaN and the message
  *   "reconstruction failed at stage S (NAME): TEXT" (stage from rep);
  *   warnings: the text of every rep->warnings bit, and with
- *   rep->outliers_as_missing the factorization route's fallback.
+ *   rep->outliers_as_missing the factorization route's fallback;
+ *   calib = rep on Hartley's route when it succeeded (the model then
+ *   points into *rep: keep it alive until the model is written), else NULL.
  * view_names stay NULL ("view000", ...: set them before writing, each a
  * malloc'ed string mvg_model_free releases).  rep may be NULL (no stage,
  * no warnings).  t, res and (on success) res->R, t, X, view_ok, point_ok

@@ -103,6 +103,7 @@ size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_opti
     if (mvg__recon_options_check(o) != MVG_OK) return 0;   /* both methods alike */
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated_workspace(t, o);
     if (o->method != MVG_RECON_METHOD_FACTORIZATION) return 0;
+    if (o->flags & MVG_RECON_FIXED_PP) return 0;          /* Hartley's route only */
     rm_kan_options(t, o, &ko);
     return mvg_kanatani_reconstruct_workspace(t, &ko);
 }
@@ -130,5 +131,9 @@ mvg_status mvg_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o
         return MVG_EINVAL;
     }
     if (o->method == MVG_RECON_METHOD_HARTLEY) return mvg_reconstruct_uncalibrated(t, o, res, rep, ws);
+    if (o->flags & MVG_RECON_FIXED_PP) {                   /* Hartley's route only */
+        rm_blank_report(o, rep);
+        return MVG_EINVAL;
+    }
     return rm_kanatani(t, o, res, rep, ws);
 }

@@ -21,7 +21,8 @@ int cmd_reconstruct(int argc, char **argv)
 static void help(FILE *f)
 {
     fputs("usage: mvg reconstruct TRACKS [--method hartley|factorization] [--zero-skew]\n"
-          "                       [--square-pixels] [--seed N] [--inlier-threshold PX]\n"
+          "                       [--square-pixels] [--principal-point X Y] [--full-k]\n"
+          "                       [--seed N] [--inlier-threshold PX]\n"
           "                       [--no-robust] [--no-bundle] [--small-ram] [--out DIR]\n"
           "                       [--image-size W H] [--progress=text|json] [--quiet]\n"
           "\n"
@@ -50,9 +51,11 @@ static void help(FILE *f)
           "RMS by more than 1% (and 0.01 px).  --image-size W H: the image size\n"
           "written in cameras.txt (default: the size in the headers of NAME.000.pgm\n"
           "or .ppm beside an Oxford file, else the extent of the observations).\n"
-          "--zero-skew / --square-pixels constrain K in stages 5 and 6 (default:\n"
-          "neither); --seed N seeds the RANSAC samples of stage 1 and the search of\n"
-          "§9 (default 1).\n"
+          "--zero-skew / --square-pixels constrain K in stages 5 and 6, --principal-point\n"
+          "X Y holds (p_u, p_v) in stage 6, --full-k keeps all five K entries free;\n"
+          "without any of them the calibration model is chosen from the data (the\n"
+          "richest one they determine; model.json's \"calibration\" says why).  --seed\n"
+          "N seeds the RANSAC samples of stage 1 and the search of §9 (default 1).\n"
           "--inlier-threshold PX: an observation is an inlier when its reprojection\n"
           "error is at most PX pixels (default 0: automatic, a multiple of the\n"
           "robust noise estimate).  --no-robust: trust every observation (no RANSAC, no\n"
@@ -349,7 +352,8 @@ int cmd_reconstruct(int argc, char **argv)
     const char *file = NULL, *out = NULL, *method = "hartley";
     char err[CLI_PATH_MAX + 256];
     int i, quiet = 0, seed = 1, zero_skew = 0, square = 0, no_bundle = 0, rc, kan = 0;
-    int small_ram = 0, robust = 1, img_w = 0, img_h = 0, pmode = 1;
+    int small_ram = 0, robust = 1, img_w = 0, img_h = 0, pmode = 1, full_k = 0, pp_set = 0;
+    double ppx = 0, ppy = 0;
     double inlier_thr = 0;
     mvg_kanatani_options ko;
     mvg_kanatani_report kr;
@@ -370,6 +374,17 @@ int cmd_reconstruct(int argc, char **argv)
         }
         else if (!strcmp(a, "--zero-skew")) zero_skew = 1;
         else if (!strcmp(a, "--square-pixels")) square = 1;
+        else if (!strcmp(a, "--full-k")) full_k = 1;
+        else if (!strcmp(a, "--principal-point")) {
+            char *e1 = NULL, *e2 = NULL;
+            if (v && i + 2 < argc) { ppx = strtod(v, &e1); ppy = strtod(argv[i + 2], &e2); }
+            if (!v || i + 2 >= argc || e1 == v || *e1 || e2 == argv[i + 2] || *e2 || !isfinite(ppx) || !isfinite(ppy)) {
+                fprintf(stderr, "mvg reconstruct: --principal-point expects two coordinates X Y in pixels\n");
+                return CLI_USAGE;
+            }
+            pp_set = 1;
+            i += 2;
+        }
         else if (!strcmp(a, "--no-bundle")) no_bundle = 1;
         else if (!strcmp(a, "--small-ram")) small_ram = 1;
         else if (!strcmp(a, "--seed")) { if (cli_int("reconstruct", a, v, 0, 2147483647, &seed)) return CLI_USAGE; i++; }
@@ -429,7 +444,12 @@ int cmd_reconstruct(int argc, char **argv)
     }
 
     mvg_reconstruct_options_default(&o);
-    o.flags = (zero_skew ? MVG_RECON_ZERO_SKEW : 0) | (square ? MVG_RECON_SQUARE_PIXELS : 0);
+    o.flags = (zero_skew ? MVG_RECON_ZERO_SKEW : 0) | (square ? MVG_RECON_SQUARE_PIXELS : 0) |
+              (pp_set ? MVG_RECON_FIXED_PP : 0);
+    o.calib_auto = !full_k;      /* no flag: the calibration model is chosen (mvg/recon.h) */
+    o.principal_point[0] = (mvg_real)ppx;
+    o.principal_point[1] = (mvg_real)ppy;
+    o.principal_point_set = pp_set;
     o.run_bundle = !no_bundle;
     o.search.seed = (uint64_t)seed;
     o.proj.seed = (uint64_t)seed;
@@ -534,6 +554,7 @@ int cmd_reconstruct(int argc, char **argv)
         }
     }
 
+    if (!kan) printf("calibration model: %s\n", mvg_recon_calib_model_name(rep.calib_model));
     printf("K =\n");
     for (i = 0; i < 3; i++) printf("  [%12.4f %12.4f %12.4f]\n", (double)m.K[3 * i], (double)m.K[3 * i + 1], (double)m.K[3 * i + 2]);
     if (m.has_K_std)
