@@ -96,6 +96,56 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
     return st;
 }
 
+/* The homography of a minimal sample of 4 matches in closed form (the
+ * RANSAC's samples; HZ 4.1 gives the same H by the 8 x 9 DLT, whose null
+ * space is one-dimensional for 4 points in general position).  In the
+ * normalized coordinates p_i -> q_i (homogeneous, third coordinate 1),
+ * M_p = [l0 p0, l1 p1, l2 p2] with (l0, l1, l2) = adj[p0 p1 p2] p3 maps
+ * the canonical frame e0, e1, e2, (1, 1, 1) to p0..p3 (up to the common
+ * factor det[p0 p1 p2]); likewise M_q, and Hn = M_q adj(M_p).  No division
+ * but the normalization's: MVG_EDEGENERATE when the sample's triples are
+ * (numerically) collinear, i.e. |det Hn| of the unit Hn is below SING_TOL,
+ * as for the DLT. */
+static mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9])
+{
+    mvg_real T1[9], T2[9], T2i[9], p[12], q[12], Mp[9], Mq[9], Ap[9], Hn[9], A9[9], l[3];
+    mvg_status st;
+    int i, r, k;
+    if ((st = mvg_normalize_2d(4, s1, 2, T1)) != MVG_OK) return st;
+    if ((st = mvg_normalize_2d(4, s2, 2, T2)) != MVG_OK) return st;
+    for (i = 0; i < 4; i++) {
+        p[3 * i] = T1[0] * s1[2 * i] + T1[2];
+        p[3 * i + 1] = T1[4] * s1[2 * i + 1] + T1[5];
+        p[3 * i + 2] = 1;
+        q[3 * i] = T2[0] * s2[2 * i] + T2[2];
+        q[3 * i + 1] = T2[4] * s2[2 * i + 1] + T2[5];
+        q[3 * i + 2] = 1;
+    }
+    for (k = 0; k < 2; k++) {
+        const mvg_real *x = k ? q : p;
+        mvg_real *M = k ? Mq : Mp, B[9], Bi[9];
+        for (r = 0; r < 3; r++)                 /* B = [x0 x1 x2] (columns) */
+            for (i = 0; i < 3; i++) B[3 * r + i] = x[3 * i + r];
+        mvg_adj3(B, Bi);
+        for (r = 0; r < 3; r++)
+            l[r] = Bi[3 * r] * x[9] + Bi[3 * r + 1] * x[10] + Bi[3 * r + 2] * x[11];
+        for (r = 0; r < 3; r++)
+            for (i = 0; i < 3; i++) M[3 * r + i] = B[3 * r + i] * l[i];
+    }
+    mvg_adj3(Mp, Ap);
+    mvg_mul3(Mq, Ap, Hn);
+    if (!MVG__FINITE(Hn, 9) || !(mvg__unit(9, Hn) > 0)) return MVG_EDEGENERATE;
+    if (!(MVG_M(fabs)(mvg_det3(Hn)) > SING_TOL)) return MVG_EDEGENERATE;
+    memset(T2i, 0, sizeof T2i);
+    T2i[0] = 1 / T2[0]; T2i[2] = -T2[2] / T2[0];
+    T2i[4] = 1 / T2[4]; T2i[5] = -T2[5] / T2[4];
+    T2i[8] = 1;
+    mvg_mul3(T2i, Hn, A9);
+    mvg_mul3(A9, T1, H);
+    mvg__sign_unit(9, H);
+    return MVG_OK;
+}
+
 /* ------------------------------------------------------------ distances */
 
 mvg_real mvg__hsampson2(const mvg_real H[9], const mvg_real x1[2], const mvg_real x2[2])
@@ -271,7 +321,7 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
         }
         rep.iterations = it + 1;
         st = (bad_sample(s1) || bad_sample(s2)) ? MVG_EDEGENERATE
-                                                : mvg_homography_dlt(4, s1, 2, s2, 2, cand, ws);
+                                                : h_minimal(s1, s2, cand);
         if (st == MVG_ENOMEM) goto done;
         if (st == MVG_OK) {
             int c = h_inliers(cand, n, x1, ld1, x2, ld2, thr2, NULL, NULL);
