@@ -70,16 +70,20 @@ typedef struct mvg_recon_projective_options {
     int min_resection;        /* reconstructed points a view must see to be
                                  added by DLT resection (>= 6; 6)             */
     int pair_iter;            /* LM iterations refining the initial pair (30)  */
-    int step_iter;            /* LM iterations of the intermediate bundles (10;
-                                 0 = none)                                   */
-    int step_first;           /* an intermediate bundle follows every added
-                                 view while at most this many views are
-                                 estimated (20; >= 2) ...                    */
+    int step_iter;            /* LM iterations of the intermediate bundles,
+                                 whole-scene and local (10; 0 = none)        */
+    int step_first;           /* an intermediate bundle of the whole scene
+                                 follows every added view while at most this
+                                 many views are estimated (10; >= 2) ...     */
     mvg_real step_growth;     /* ... then only once their number has grown
-                                 by this fraction since the last one (0.2;
-                                 0 = after every view).  Keeps stage 1 at
-                                 O(log n) bundles instead of O(n) on long
-                                 sequences                                  */
+                                 by this fraction since the last one (0.5;
+                                 0 = after every view), and not after the
+                                 last view (the final bundles follow).  Each
+                                 other added view gets a local bundle: its
+                                 camera and the points it sees, the rest
+                                 fixed (a 12-parameter reduced system).
+                                 Keeps stage 1 at O(log n) whole-scene
+                                 bundles instead of O(n) on long sequences  */
     int final_iter;           /* LM iterations of the final bundle (100)       */
     mvg_real max_ray_ratio;   /* a point is triangulated only when the
                                  smallest/second singular value ratio of its

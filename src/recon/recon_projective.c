@@ -21,8 +21,8 @@ void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
     o->pair_iter = 30;
     o->step_iter = 10;
     o->final_iter = 100;
-    o->step_first = 20;
-    o->step_growth = MVG_R(0.2);
+    o->step_first = 10;     /* Table 1, Table 2 to 10 views, the house: as before */
+    o->step_growth = MVG_R(0.5);
     o->max_ray_ratio = MVG_R(0.1);
     o->solver = MVG_BA_DENSE;
     o->robust = 1;
@@ -208,7 +208,13 @@ static mvg_real proj_rms(const proj_ctx *c)
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
-static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_report *rep)
+/* The bundle over the whole scene (local < 0), or a local one over view
+ * `local` alone: that camera and the points it sees free, every other
+ * camera and point fixed (so the reduced system is that camera's 12 x 12
+ * block and the other observations of its points only fill the point
+ * blocks). */
+static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int local,
+                                 mvg_ba_report *rep)
 {
     mvg_ba_problem pb;
     mvg_ba_options bo;
@@ -217,6 +223,14 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     mvg_status st;
     if (max_iter <= 0) return MVG_OK;
     proj_ba_fill(c);
+    if (local >= 0) {
+        for (k = 0; k < c->nv; k++) c->fcam[k] = (unsigned char)(k != local || k == c->ref);
+        for (k = 0; k < c->np; k++) c->fpt[k] = 1;
+        for (k = c->vptr[local]; k < c->vptr[local + 1]; k++) {
+            int o = c->vobs[k], tr = c->t->obs[o].track;
+            if (c->pok[tr] && (!c->act || c->act[o])) c->fpt[tr] = 0;
+        }
+    }
     proj_ba_problem(c, &pb, c->no);
     mvg_ba_options_default(&bo);
     bo.solver = c->solver;
@@ -236,7 +250,7 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     for (k = 0; k < c->nv; k++) {
         mvg_real *P = c->x + 12 * k, nn = 0;
         int i;
-        if (!c->vok[k] || k == c->ref) continue;
+        if (c->fcam[k]) continue;            /* estimated, free views only */
         for (i = 0; i < 12; i++) nn += P[i] * P[i];
         nn = MVG_M(sqrt)(nn);
         if (nn > 0)
@@ -244,12 +258,17 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     }
     for (k = 0; k < c->np; k++) {
         mvg_real *X = c->x + 12 * c->nv + 4 * k, nn;
-        if (!c->pok[k]) continue;
+        if (c->fpt[k]) continue;
         nn = MVG_M(sqrt)(X[0] * X[0] + X[1] * X[1] + X[2] * X[2] + X[3] * X[3]);
         if (nn > 0)
             for (n = 0; n < 4; n++) X[n] /= nn;
     }
     return st;
+}
+
+static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_report *rep)
+{
+    return proj_bundle_in(c, max_iter, ftol, -1, rep);
 }
 
 /* triangulate track j from its estimated views (>= 2) */
@@ -490,7 +509,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     proj_ctx c;
     mvg_real T[9], Ti[9], *disp, *x1, *x2, *tmp, F[9], P1[12], P2[12];
     int *cnt, a = -1, b = -1, k, j, nshared, n_est, n_bundled;
-    int excl[PROJ_ATTEMPTS], n_excl = 0, best_views = -1, best_attempt = 0, rerun = 0;
+    int left, excl[PROJ_ATTEMPTS], n_excl = 0, best_views = -1, best_attempt = 0, rerun = 0;
     size_t mark, m2, mpair;
     mvg_status st;
     mvg_ba_report br;
@@ -753,7 +772,18 @@ attempt:
             }
         }
         n_est++;
-        if (n_est <= o->step_first || (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled) {
+        /* A bundle over the whole scene only when the schedule says it
+         * pays (while at most step_first views are estimated, then once
+         * their number has grown by step_growth since the last one, but
+         * not after the last view: the final bundles follow at once).
+         * Between them a local bundle over the new view (its camera and
+         * the points it sees; every other camera and point fixed) takes
+         * up most of the new view's excess residual - on Table 2 it
+         * lowers the cost by ~95% of what the whole-scene bundle would -
+         * at the price of a 12-parameter reduced system. */
+        for (v = 0, left = 0; v < c.nv; v++) left += !c.vok[v] && !c.vfail[v];
+        if (n_est <= o->step_first ||
+            (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled)) {
             if (o->robust) {
                 int changed;
                 st = proj_robust_bundle(&c, o->step_iter, MVG_R(1e-6), o->max_ray_ratio, 0, NULL,
@@ -766,6 +796,19 @@ attempt:
                 return st;
             }
             n_bundled = n_est;
+        } else if (o->step_iter > 0) {
+            st = proj_bundle_in(&c, o->step_iter, MVG_R(1e-6), best, NULL);
+            if (st == MVG_OK && o->robust) {
+                /* the verdicts as after a whole bundle: noise, threshold
+                 * and every observation again (cheap: one pass) */
+                int changed;
+                st = mvg__proj_scale(&c);
+                if (st == MVG_OK) st = mvg__proj_retest(&c, o->max_ray_ratio, 0, &changed);
+            }
+            if (st == MVG_ENOMEM) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
         }
     }
     for (k = 0; k < c.nv; k++)
