@@ -780,7 +780,13 @@ attempt:
          * the points it sees; every other camera and point fixed) takes
          * up most of the new view's excess residual - on Table 2 it
          * lowers the cost by ~95% of what the whole-scene bundle would -
-         * at the price of a 12-parameter reduced system. */
+         * at the price of a 12-parameter reduced system.  Only up to
+         * 2 step_first views: each local bundle still passes over every
+         * observation and clears the reduced matrix of all the cameras
+         * (O(n_obs + views^2) per step), so beyond that, where the whole
+         * bundles come at growing intervals, O(n) of them cost more than
+         * they save (100 x 5000: 18.0 s CPU with them after every view
+         * against 13.3 s before this schedule). */
         for (v = 0, left = 0; v < c.nv; v++) left += !c.vok[v] && !c.vfail[v];
         if (n_est <= o->step_first ||
             (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled)) {
@@ -796,7 +802,7 @@ attempt:
                 return st;
             }
             n_bundled = n_est;
-        } else if (o->step_iter > 0) {
+        } else if (o->step_iter > 0 && n_est <= 2 * o->step_first) {
             st = proj_bundle_in(&c, o->step_iter, MVG_R(1e-6), best, NULL);
             if (st == MVG_OK && o->robust) {
                 /* the verdicts as after a whole bundle: noise, threshold
