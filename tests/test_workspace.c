@@ -499,6 +499,31 @@ static mvg_status r_pfd(mvg_arena *ws)
     if (st == MVG_OK) memcpy(OUTR(2999), &p.ref_view, sizeof p.ref_view);
     return st == MVG_ENOCONV ? MVG_OK : st;
 }
+/* stage 1, robust (the default) and plain (every observation trusted) */
+static mvg_recon_projective_options proj_options(int robust)
+{
+    mvg_recon_projective_options o;
+    mvg_recon_projective_options_default(&o);
+    o.robust = robust;
+    return o;
+}
+static size_t q_proj_in(int robust)
+{
+    mvg_recon_projective_options o = proj_options(robust);
+    return mvg_recon_projective_workspace(&RS.tracks, &o);
+}
+static mvg_status r_proj_in(mvg_arena *ws, int robust)
+{
+    mvg_recon_projective_options o = proj_options(robust);
+    mvg_projective p = pf_out();
+    return mvg_recon_projective(&RS.tracks, &o, &p,
+                                (unsigned char *)(void *)OUTR(2400),
+                                (mvg_recon_projective_report *)(void *)OUTR(3000), ws);
+}
+static size_t q_proj(void) { return q_proj_in(1); }
+static mvg_status r_proj(mvg_arena *ws) { return r_proj_in(ws, 1); }
+static size_t q_projp(void) { return q_proj_in(0); }
+static mvg_status r_projp(mvg_arena *ws) { return r_proj_in(ws, 0); }
 static size_t q_aff(void) { return mvg_affine_factorize_workspace(GV, GP); }
 static mvg_status r_aff(mvg_arena *ws)
 {
@@ -557,6 +582,8 @@ static const ws_entry table[] = {
     {"mvg_daq_motion", q_daqm, NULL, r_daqm},
     {"mvg_projfact", q_pf, NULL, r_pf},
     {"mvg_projfact_raw (dual)", q_pfd, NULL, r_pfd},
+    {"mvg_recon_projective", q_proj, NULL, r_proj},
+    {"mvg_recon_projective (plain)", q_projp, NULL, r_projp},
     {"mvg_affine_factorize", q_aff, NULL, r_aff},
     {"mvg_tracks_validate", q_tv, NULL, r_tv},
 };

@@ -402,67 +402,92 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     return mvg__ba_workspace_for(&pb, no, solver);
 }
 
+/* The allocation plan of mvg_recon_projective (and of its size query):
+ * room for the input's validation (released before the rest), the state's
+ * blocks, kept to the end (pointers into c), then room for the largest of
+ * the steps, which run one after another at that position.  A view sees
+ * each track at most once and a track each view at most once
+ * (mvg_tracks_validate rejects a repeated (view, track) pair), so the
+ * per-view count (a pair's shared tracks, a resection's points) is at most
+ * mv = min(np, no) and a track's at most min(nv, no). */
+static mvg_status proj_plan(int nv, int np, int no, const mvg_recon_projective_options *o,
+                            proj_ctx *c, mvg_arena *ws)
+{
+    size_t mv = (size_t)(np < no ? np : no), mt = (size_t)(nv < no ? nv : no), mark;
+    mvg_status st;
+    if ((st = mvg_arena_need(ws, mvg_tracks_validate_workspace(nv, np, no))) != MVG_OK) return st;
+    c->vptr = mvg_arena_ints(ws, (size_t)nv + 1);
+    c->vobs = mvg_arena_ints(ws, (size_t)no);
+    c->tptr = mvg_arena_ints(ws, (size_t)np + 1);
+    c->tobs = mvg_arena_ints(ws, (size_t)no);
+    c->x = mvg_arena_reals(ws, mvg_size_add(mvg_size_mul(12, (size_t)nv),
+                                            mvg_size_mul(4, (size_t)np)));
+    c->vok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(3, (size_t)nv));
+    c->pok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, (size_t)np));
+    c->bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
+    c->Ps = (const mvg_real **)mvg_arena_alloc(ws, mvg_size_mul((size_t)nv, sizeof(mvg_real *)));
+    c->act = o->robust ? (unsigned char *)mvg_arena_alloc(ws, (size_t)(no > 0 ? no : 1)) : NULL;
+    if (!c->vptr || !c->vobs || !c->tptr || !c->tobs || !c->x || !c->vok || !c->pok ||
+        !c->bobs || !c->Ps || (o->robust && !c->act))
+        return MVG_ENOMEM;
+    mark = mvg_arena_mark(ws);
+    /* the bundles (whole and local: the same problem) */
+    if ((st = mvg_arena_need(ws, proj_ba_bytes(nv, np, no, o->solver))) != MVG_OK) return st;
+    /* the pair's cameras from F */
+    if ((st = mvg_arena_need(ws, mvg_fundamental_cameras_workspace())) != MVG_OK) return st;
+    if (!o->robust) {
+        /* the plain pair: cnt, disp, then x1, x2 and the 8-point F */
+        if (!mvg_arena_ints(ws, mvg_size_mul((size_t)nv, (size_t)nv)) ||
+            !mvg_arena_reals(ws, mvg_size_mul(2, (size_t)np)) ||
+            !mvg_arena_reals(ws, mvg_size_mul(2, mv)) || !mvg_arena_reals(ws, mvg_size_mul(2, mv)))
+            return MVG_ENOMEM;
+        if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace((int)mv))) != MVG_OK) return st;
+        mvg_arena_reset(ws, mark);
+        /* a resection: X and x gathered (6 reals a point), the DLT */
+        if (!mvg_arena_reals(ws, mvg_size_mul(6, mv))) return MVG_ENOMEM;
+        if ((st = mvg_arena_need(ws, mvg__resect_h_workspace(mv > 6 ? (int)mv : 6))) != MVG_OK)
+            return st;
+        mvg_arena_reset(ws, mark);
+        /* a track's triangulation: its images (2 reals a view), the DLT */
+        if (!mvg_arena_reals(ws, mvg_size_mul(2, mt))) return MVG_ENOMEM;
+        if ((st = mvg_arena_need(ws, mvg__tri_h_workspace(nv))) != MVG_OK) return st;
+        mvg_arena_reset(ws, mark);
+        return MVG_OK;
+    }
+    /* robust steps (recon_robust.c) */
+    if ((st = mvg_arena_need(ws, mvg__proj_pair_robust_workspace(nv, np, no))) != MVG_OK) return st;
+    if ((st = mvg_arena_need(ws, mvg__proj_resect_robust_workspace(nv, np, no))) != MVG_OK)
+        return st;
+    if ((st = mvg_arena_need(ws, mvg__proj_tri_robust_workspace(nv))) != MVG_OK) return st;
+    /* mvg__proj_scale: the residuals, the counts */
+    if (!mvg_arena_reals(ws, (size_t)(no > 0 ? no : 1)) ||
+        !mvg_arena_ints(ws, mvg_size_add((size_t)nv, (size_t)np)))
+        return MVG_ENOMEM;
+    mvg_arena_reset(ws, mark);
+    /* mvg__proj_retest: the counts and the signs (then released before
+     * its re-triangulations, covered above) */
+    if (!mvg_arena_ints(ws, mvg_size_add((size_t)nv, (size_t)np)) ||
+        !mvg_arena_alloc(ws, mvg_size_add((size_t)nv, (size_t)np)))
+        return MVG_ENOMEM;
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
+
 size_t mvg_recon_projective_workspace(const mvg_tracks *t,
                                       const mvg_recon_projective_options *o)
 {
     mvg_recon_projective_options od;
-    size_t s, a, b, mv;
-    int nv, np, no, k;
+    mvg_arena m;
+    proj_ctx c;
     if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
-        return 0;
+        return MVG_WS_INVALID;
     if (!o) {
         mvg_recon_projective_options_default(&od);
         o = &od;
     }
-    if (proj_opts_check(o) != MVG_OK) return 0;
-    nv = t->n_views;
-    np = t->n_tracks;
-    no = t->n_obs;
-    /* a view sees each track at most once (mvg_tracks_validate rejects a
-     * repeated (view, track) pair), a track each view at most once: the
-     * per-view count (the pair's shared tracks, a resection) is at most
-     * min(np, no) */
-    mv = (size_t)(np < no ? np : no);
-    (void)k;
-    s = mvg_ws_ints((size_t)nv + 1);
-    s = mvg_size_add(s, mvg_ws_ints((size_t)no));
-    s = mvg_size_add(s, mvg_ws_ints((size_t)np + 1));
-    s = mvg_size_add(s, mvg_ws_ints((size_t)no));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv),
-                                                  mvg_size_mul(4, (size_t)np))));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(3, (size_t)nv)));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)np)));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)nv, sizeof(mvg_real *))));
-    if (o->robust) s = mvg_size_add(s, mvg_ws_bytes((size_t)no));          /* act */
-    /* the largest of the steps' scratch */
-    a = proj_ba_bytes(nv, np, no, o->solver);
-    b = mvg_size_add(mvg_fundamental_8pt_workspace((int)mv), mvg_fundamental_cameras_workspace());
-    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, mv)));                /* x1, x2 */
-    b = mvg_size_add(b, mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv)));  /* cnt */
-    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));           /* disp */
-    if (b > a) a = b;
-    b = mvg_size_add(mvg__resect_h_workspace(mv > 6 ? (int)mv : 6),
-                     mvg_ws_reals(mvg_size_mul(6, mv)));                      /* gather */
-    if (b > a) a = b;
-    b = mvg_size_add(mvg__tri_h_workspace(nv),
-                     mvg_ws_reals(mvg_size_mul(2, (size_t)(nv < no ? nv : no))));
-    if (b > a) a = b;
-    if (o->robust) {
-        b = mvg__proj_pair_robust_workspace(nv, np, no);
-        if (b > a) a = b;
-        b = mvg__proj_resect_robust_workspace(nv, np, no);
-        if (b > a) a = b;
-        b = mvg__proj_tri_robust_workspace(nv);
-        if (b > a) a = b;
-        b = mvg_ws_reals((size_t)(no > 0 ? no : 1));                       /* scale */
-        if (b > a) a = b;
-        b = mvg_size_add(mvg_ws_bytes((size_t)nv + (size_t)np), mvg__proj_tri_robust_workspace(nv));
-        if (b > a) a = b;                                                /* signs */
-    }
-    s = mvg_size_add(s, a);
-    b = mvg_tracks_validate_workspace(nv, np, no);   /* released before the rest */
-    return b > s ? b : s;
+    if (proj_opts_check(o) != MVG_OK) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, proj_plan(t->n_views, t->n_tracks, t->n_obs, o, &c, &m));
 }
 
 /* the robust bundle, then noise, threshold and every observation again */
@@ -527,7 +552,6 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
                                                                               : MVG_EINVAL;
     st = mvg_tracks_validate(t, &info, ws);
     if (st != MVG_OK) return st;
-    if (mvg_arena_remaining(ws) < mvg_recon_projective_workspace(t, o)) return MVG_ENOMEM;
 
     memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
@@ -540,21 +564,17 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.ws = ws;
     c.solver = o->solver;
     mark = mvg_arena_mark(ws);
-    c.vptr = mvg_arena_ints(ws, (size_t)c.nv + 1);
-    c.vobs = mvg_arena_ints(ws, (size_t)c.no);
-    c.tptr = mvg_arena_ints(ws, (size_t)c.np + 1);
-    c.tobs = mvg_arena_ints(ws, (size_t)c.no);
-    c.x = mvg_arena_reals(ws, 12 * (size_t)c.nv + 4 * (size_t)c.np);
-    c.vok = (unsigned char *)mvg_arena_alloc(ws, 3 * (size_t)c.nv);
-    c.pok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)c.np);
-    c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)c.no * sizeof(mvg_ba_obs));
-    c.Ps = (const mvg_real **)mvg_arena_alloc(ws, (size_t)c.nv * sizeof(mvg_real *));
-    if (o->robust) c.act = (unsigned char *)mvg_arena_alloc(ws, (size_t)(c.no > 0 ? c.no : 1));
+    /* the state's blocks, and the check that every step's scratch fits:
+     * MVG_ENOMEM here, before anything is written */
+    st = proj_plan(c.nv, c.np, c.no, o, &c, ws);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
     mpair = mvg_arena_mark(ws);       /* the pair's tables, released after it */
     cnt = o->robust ? NULL : mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
     disp = o->robust ? NULL : mvg_arena_reals(ws, 2 * (size_t)c.np);
-    if (!c.vptr || !c.vobs || !c.tptr || !c.tobs || !c.x || !c.vok || !c.pok ||
-        !c.bobs || !c.Ps || (o->robust ? !c.act : (!cnt || !disp))) {
+    if (!o->robust && (!cnt || !disp)) {     /* (in the plan: not reached) */
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
