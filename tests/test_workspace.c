@@ -524,6 +524,24 @@ static size_t q_proj(void) { return q_proj_in(1); }
 static mvg_status r_proj(mvg_arena *ws) { return r_proj_in(ws, 1); }
 static size_t q_projp(void) { return q_proj_in(0); }
 static mvg_status r_projp(mvg_arena *ws) { return r_proj_in(ws, 0); }
+/* the whole pipeline (Hartley's route, robust): outputs into O */
+static size_t q_recon(void) { return mvg_reconstruct_workspace(&RS.tracks, NULL); }
+static mvg_status r_recon(mvg_arena *ws)
+{
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_status st;
+    memset(&res, 0, sizeof res);
+    res.R = OUTR(0);
+    res.t = OUTR(9 * RS_MAXV);
+    res.X = OUTR(12 * RS_MAXV);
+    res.view_ok = (unsigned char *)(void *)OUTR(12 * RS_MAXV + 3 * RS_MAXP);
+    res.point_ok = res.view_ok + RS_MAXV;
+    res.obs_inlier = (unsigned char *)(void *)OUTR(2400);
+    st = mvg_reconstruct_uncalibrated(&RS.tracks, NULL, &res, &rep, ws);
+    if (st == MVG_OK) memcpy(OUTR(3000), res.K, sizeof res.K);
+    return st;
+}
 static size_t q_aff(void) { return mvg_affine_factorize_workspace(GV, GP); }
 static mvg_status r_aff(mvg_arena *ws)
 {
@@ -584,6 +602,7 @@ static const ws_entry table[] = {
     {"mvg_projfact_raw (dual)", q_pfd, NULL, r_pfd},
     {"mvg_recon_projective", q_proj, NULL, r_proj},
     {"mvg_recon_projective (plain)", q_projp, NULL, r_projp},
+    {"mvg_reconstruct_uncalibrated", q_recon, NULL, r_recon},
     {"mvg_affine_factorize", q_aff, NULL, r_aff},
     {"mvg_tracks_validate", q_tv, NULL, r_tv},
 };

@@ -43,81 +43,10 @@ void mvg_reconstruct_options_default(mvg_reconstruct_options *o)
     o->kanatani_report = NULL;
 }
 
-static size_t pl_arrays(int nv, int np)
-{
-    size_t s;
-    s = mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv), mvg_size_mul(4, (size_t)np)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv),
-                                                  mvg_size_mul(3, (size_t)np))));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(9, (size_t)nv)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(3, (size_t)nv)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(3, (size_t)np)));
-    s = mvg_size_add(s, mvg_ws_bytes((size_t)nv + (size_t)np));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)nv + (size_t)np)));
-    s = mvg_size_add(s, mvg_ws_ints(mvg_size_mul((size_t)nv, 2)));
-    return s;
-}
-
-/* observations grouped by track (CSR): np + 1 and no ints, taken where
- * they are used (the input checks, the re-triangulation) */
-static size_t pl_by_track_bytes(int np, int no)
-{
-    return mvg_size_add(mvg_ws_ints((size_t)np + 1), mvg_ws_ints((size_t)no));
-}
-
-
 mvg_status mvg__recon_arena_check(size_t need, const mvg_arena *ws)
 {
     if (need == 0) return MVG_EINVAL;
     return mvg_arena_remaining(ws) < need ? MVG_ENOMEM : MVG_OK;
-}
-
-size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
-{
-    mvg_reconstruct_options od;
-    size_t s, a, b;
-    int nv, np, no;
-    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
-        return 0;
-    if (!o) {
-        mvg_reconstruct_options_default(&od);
-        o = &od;
-    }
-    if (o->method != MVG_RECON_METHOD_HARTLEY) return 0;   /* mvg_reconstruct */
-    nv = t->n_views;
-    np = t->n_tracks;
-    no = t->n_obs;
-    s = pl_arrays(nv, np);
-    if (o->proj.robust)                   /* inl, cnt, the inliers' list */
-        s = mvg_size_add(s, mvg_size_add(mvg_ws_bytes((size_t)no),
-                         mvg_size_add(mvg_ws_ints((size_t)np),
-                                      mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_obs))))));
-    a = mvg_recon_projective_workspace(t, &o->proj);
-    if (a == 0) return 0;
-    b = mvg_recon_quasi_affine_workspace(nv, np, no);
-    if (b > a) a = b;
-    b = mvg_recon_search_workspace(nv, np);
-    if (b > a) a = b;
-    b = mvg_recon_euclidean_ba_workspace(t, &o->ebundle);
-    if (b == 0) return 0;                                 /* invalid options */
-    if (b > a) a = b;
-    b = mvg_tracks_validate_workspace(nv, np, no);
-    if (b > a) a = b;
-    b = mvg_size_add(mvg_recon_upgrade_workspace(), mvg_recon_k_from_plane_workspace(nv));
-    if (b > a) a = b;
-    b = mvg__recon_centre_line_workspace();
-    if (b > a) a = b;
-    if (o->proj.robust) {
-        b = mvg__recon_readmit_workspace(no);
-        if (b > a) a = b;
-    }
-    b = mvg_size_add(mvg_size_add(mvg_ws_reals(mvg_size_mul(3, (size_t)np)),
-                                  mvg__recon_retri_workspace(nv)), pl_by_track_bytes(np, no));
-    if (b > a) a = b;
-    b = mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)nv, (size_t)nv)),   /* input checks */
-                     pl_by_track_bytes(np, no));
-    if (b > a) a = b;
-    return mvg_size_add(s, a);
 }
 
 /* RMS of sqrt(dx^2 + dy^2) over the observations of estimated views and
@@ -409,11 +338,18 @@ typedef struct pl_state {
     mvg_arena *ws;
 } pl_state;
 
-/* the state's arrays from the arena (released by the caller's mark) */
+/* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
+ * query, on a measuring arena): the state's arrays (released by the
+ * caller's mark), then room for the largest of the stages, which run one
+ * after another at that position.  Every block is a multiple of MVG_ALIGN,
+ * so the sums do not depend on the order. */
 static mvg_status pl_alloc(pl_state *s)
 {
     mvg_arena *ws = s->ws;
-    int nv = s->t->n_views, np = s->t->n_tracks;
+    const mvg_reconstruct_options *o = s->o;
+    int nv = s->t->n_views, np = s->t->n_tracks, no = s->t->n_obs;
+    size_t mark;
+    mvg_status st;
     s->pr.n_views = s->eu.n_views = nv;
     s->pr.n_points = s->eu.n_points = np;
     s->pr.P = mvg_arena_reals(ws, 12 * (size_t)nv);
@@ -441,7 +377,56 @@ static mvg_status pl_alloc(pl_state *s)
         return MVG_ENOMEM;
     s->eu.view_ok = s->pr.view_ok + nv;
     s->eu.point_ok = s->pr.point_ok + np;
+    /* the stages (a query of 0, invalid options, fails the plan with
+     * MVG_EINVAL) */
+    if ((st = mvg_arena_need(ws, mvg_recon_projective_workspace(s->t, &o->proj))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_recon_search_workspace(nv, np))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_recon_euclidean_ba_workspace(s->t, &o->ebundle))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_tracks_validate_workspace(nv, np, no))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_size_add(mvg_recon_upgrade_workspace(),
+                                              mvg_recon_k_from_plane_workspace(nv)))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg__recon_centre_line_workspace())) != MVG_OK ||
+        (o->proj.robust && (st = mvg_arena_need(ws, mvg__recon_readmit_workspace(no))) != MVG_OK))
+        return st;
+    /* the re-triangulation: 3 reals a point, the by-track index (np + 1
+     * and no ints), its own scratch */
+    mark = mvg_arena_mark(ws);
+    if (!mvg_arena_reals(ws, mvg_size_mul(3, (size_t)np)) ||
+        !mvg_arena_ints(ws, (size_t)np + 1) || !mvg_arena_ints(ws, (size_t)no))
+        return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg__recon_retri_workspace(nv))) != MVG_OK) return st;
+    mvg_arena_reset(ws, mark);
+    /* the input checks: an nv x nv table and the by-track index */
+    if (!mvg_arena_reals(ws, mvg_size_mul((size_t)nv, (size_t)nv)) ||
+        !mvg_arena_ints(ws, (size_t)np + 1) || !mvg_arena_ints(ws, (size_t)no))
+        return MVG_ENOMEM;
+    mvg_arena_reset(ws, mark);
     return MVG_OK;
+}
+
+size_t mvg_reconstruct_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
+{
+    mvg_reconstruct_options od;
+    mvg_arena m;
+    pl_state s;
+    mvg_status st;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return MVG_WS_INVALID;
+    if (!o) {
+        mvg_reconstruct_options_default(&od);
+        o = &od;
+    }
+    if (o->method != MVG_RECON_METHOD_HARTLEY) return MVG_WS_INVALID;   /* mvg_reconstruct */
+    memset(&s, 0, sizeof s);
+    s.t = s.tu = t;
+    s.o = o;
+    mvg_arena_init_measure(&m);
+    s.ws = &m;
+    /* the input's validation runs first and gives its scratch back */
+    st = mvg_arena_need(&m, mvg_tracks_validate_workspace(t->n_views, t->n_tracks, t->n_obs));
+    if (st == MVG_OK) st = pl_alloc(&s);
+    return mvg_arena_query(&m, st);
 }
 
 /* input checks: views with fewer than 6 tracks, identical views, fewer
