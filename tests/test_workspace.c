@@ -38,6 +38,7 @@
 #include "mvg/affine.h"
 #include "mvg/tracks.h"
 #include "mvg/homography.h"
+#include "mvg/kanatani.h"
 
 /* ------------------------------------------------------------ fixtures */
 
@@ -526,11 +527,9 @@ static size_t q_projp(void) { return q_proj_in(0); }
 static mvg_status r_projp(mvg_arena *ws) { return r_proj_in(ws, 0); }
 /* the whole pipeline (Hartley's route, robust): outputs into O */
 static size_t q_recon(void) { return mvg_reconstruct_workspace(&RS.tracks, NULL); }
-static mvg_status r_recon(mvg_arena *ws)
+static mvg_reconstruct_result recon_out(void)
 {
     mvg_reconstruct_result res;
-    mvg_reconstruct_report rep;
-    mvg_status st;
     memset(&res, 0, sizeof res);
     res.R = OUTR(0);
     res.t = OUTR(9 * RS_MAXV);
@@ -538,6 +537,24 @@ static mvg_status r_recon(mvg_arena *ws)
     res.view_ok = (unsigned char *)(void *)OUTR(12 * RS_MAXV + 3 * RS_MAXP);
     res.point_ok = res.view_ok + RS_MAXV;
     res.obs_inlier = (unsigned char *)(void *)OUTR(2400);
+    return res;
+}
+/* Kanatani's route (robust, factorization), the same outputs */
+static size_t q_kan(void) { return mvg_kanatani_reconstruct_workspace(&RS.tracks, NULL); }
+static mvg_status r_kan(mvg_arena *ws)
+{
+    mvg_reconstruct_result res = recon_out();
+    mvg_kanatani_report rep;
+    mvg_status st = mvg_kanatani_reconstruct(&RS.tracks, NULL, &res, &rep, ws);
+    if (st == MVG_OK) memcpy(OUTR(3000), res.K, sizeof res.K);
+    return st;
+}
+static mvg_status r_recon(mvg_arena *ws)
+{
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_status st;
+    res = recon_out();
     st = mvg_reconstruct_uncalibrated(&RS.tracks, NULL, &res, &rep, ws);
     if (st == MVG_OK) memcpy(OUTR(3000), res.K, sizeof res.K);
     return st;
@@ -603,6 +620,7 @@ static const ws_entry table[] = {
     {"mvg_recon_projective", q_proj, NULL, r_proj},
     {"mvg_recon_projective (plain)", q_projp, NULL, r_projp},
     {"mvg_reconstruct_uncalibrated", q_recon, NULL, r_recon},
+    {"mvg_kanatani_reconstruct", q_kan, NULL, r_kan},
     {"mvg_affine_factorize", q_aff, NULL, r_aff},
     {"mvg_tracks_validate", q_tv, NULL, r_tv},
 };

@@ -26,67 +26,6 @@ void mvg_kanatani_options_default(mvg_kanatani_options *o)
     o->progress_user = NULL;
 }
 
-static size_t kp_max(size_t a, size_t b) { return a > b ? a : b; }
-
-/* scratch arrays: projective (P, X, flags), DAQ result (K, R, t, X,
- * flags), Euclidean (R, t, X, flags), per-view f and counts */
-static size_t kp_arrays(int nv, int np)
-{
-    size_t v = (size_t)nv, p = (size_t)np, s;
-    s = mvg_ws_reals(mvg_size_add(mvg_size_mul(12, v), mvg_size_mul(4, p)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(21, v), mvg_size_mul(3, p))));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, v), mvg_size_mul(3, p))));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(3, v + p)));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, v)));
-    s = mvg_size_add(s, mvg_ws_ints(v));
-    return s;
-}
-
-size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatani_options *o)
-{
-    mvg_kanatani_options od;
-    size_t a, b;
-    int nv, np;
-    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs)) return 0;
-    if (!o) {
-        mvg_kanatani_options_default(&od);
-        o = &od;
-    }
-    nv = t->n_views;
-    np = t->n_tracks;
-    if (o->projective == MVG_KAN_PROJ_FACTORIZATION) {
-        a = mvg_projfact_tracks_workspace(t, o->fact.method);
-        if (a == 0) return 0;
-    } else {
-        a = 0;
-    }
-    if (o->projective != MVG_KAN_PROJ_FACTORIZATION || o->seq.robust) {
-        b = mvg_recon_projective_workspace(t, &o->seq);
-        if (b == 0) return 0;
-        a = kp_max(a, b);
-    }
-    if (o->seq.robust) a = kp_max(a, mvg__recon_readmit_workspace(t->n_obs));
-    b = mvg_daq_workspace(nv, np);
-    a = kp_max(a, b);
-    a = kp_max(a, mvg_daq_motion_workspace(nv, np));
-    a = kp_max(a, mvg_recon_p2e_workspace(nv));
-    if (o->search_fallback) {
-        a = kp_max(a, mvg_recon_quasi_affine_workspace(nv, np, t->n_obs));
-        a = kp_max(a, mvg_recon_search_workspace(nv, np));
-    }
-    a = kp_max(a, mvg_size_add(mvg_recon_upgrade_workspace(), mvg_lu_workspace(4)));
-    b = mvg_recon_euclidean_ba_workspace(t, &o->ebundle);
-    if (b == 0) return 0;                                  /* invalid options */
-    a = kp_max(a, b);
-    a = kp_max(a, mvg_tracks_validate_workspace(nv, np, t->n_obs));
-    b = kp_arrays(nv, np);
-    if (o->seq.robust)                    /* inl, cnt, the inliers' list */
-        b = mvg_size_add(b, mvg_size_add(mvg_ws_bytes((size_t)t->n_obs + 1),
-                         mvg_size_add(mvg_ws_ints((size_t)np + 1),
-                                      mvg_ws_bytes(mvg_size_mul((size_t)t->n_obs + 1, sizeof(mvg_obs))))));
-    return mvg_size_add(b, a);
-}
-
 /* median of n values by insertion into buf (n >= 1) */
 static mvg_real kp_median(int n, const mvg_real *x, mvg_real *buf)
 {
@@ -140,10 +79,19 @@ static mvg_real kp_rms(const kp_state *s)
     return mvg__recon_rms(s->tu, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, NULL, NULL);
 }
 
+/* The allocation plan of mvg_kanatani_reconstruct (and of its size query,
+ * on a measuring arena): the state's arrays - projective (P, X, flags),
+ * DAQ result (K, R, t, X, flags), Euclidean (R, t, X, flags), per-view f
+ * and counts, the robust route's verdicts and inliers' list - released by
+ * the caller's mark, then room for the largest of the stages, which run
+ * one after another at that position. */
 static mvg_status kp_alloc(kp_state *s)
 {
     mvg_arena *ws = s->ws;
+    const mvg_kanatani_options *o = s->o;
+    const mvg_tracks *t = s->t;
     int nv = s->t->n_views, np = s->t->n_tracks;
+    mvg_status st;
     s->pr.n_views = s->dq.n_views = s->eu.n_views = nv;
     s->pr.n_points = s->dq.n_points = s->eu.n_points = np;
     s->pr.P = mvg_arena_reals(ws, 12 * (size_t)nv + 4 * (size_t)np);
@@ -174,7 +122,53 @@ static mvg_status kp_alloc(kp_state *s)
     s->eu.view_ok = s->dq.point_ok + np;
     s->eu.point_ok = s->eu.view_ok + nv;
     s->buf = s->fs + nv;
+    /* the stages (a sub-query of 0, invalid options, fails the plan with
+     * MVG_EINVAL) */
+    if (o->projective == MVG_KAN_PROJ_FACTORIZATION &&
+        (st = mvg_arena_need(ws, mvg_projfact_tracks_workspace(t, o->fact.method))) != MVG_OK)
+        return st;
+    if ((o->projective != MVG_KAN_PROJ_FACTORIZATION || o->seq.robust) &&
+        (st = mvg_arena_need(ws, mvg_recon_projective_workspace(t, &o->seq))) != MVG_OK)
+        return st;
+    if (o->seq.robust && (st = mvg_arena_need(ws, mvg__recon_readmit_workspace(t->n_obs))) != MVG_OK)
+        return st;
+    if ((st = mvg_arena_need(ws, mvg_daq_workspace(nv, np))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_daq_motion_workspace(nv, np))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_recon_p2e_workspace(nv))) != MVG_OK)
+        return st;
+    if (o->search_fallback &&
+        ((st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, t->n_obs))) != MVG_OK ||
+         (st = mvg_arena_need(ws, mvg_recon_search_workspace(nv, np))) != MVG_OK))
+        return st;
+    if ((st = mvg_arena_need(ws, mvg_size_add(mvg_recon_upgrade_workspace(),
+                                              mvg_lu_workspace(4)))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_recon_euclidean_ba_workspace(t, &o->ebundle))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_tracks_validate_workspace(nv, np, t->n_obs))) != MVG_OK)
+        return st;
     return MVG_OK;
+}
+
+size_t mvg_kanatani_reconstruct_workspace(const mvg_tracks *t, const mvg_kanatani_options *o)
+{
+    mvg_kanatani_options od;
+    mvg_arena m;
+    kp_state s;
+    mvg_status st;
+    if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
+        return MVG_WS_INVALID;
+    if (!o) {
+        mvg_kanatani_options_default(&od);
+        o = &od;
+    }
+    memset(&s, 0, sizeof s);
+    s.t = s.tu = t;
+    s.o = o;
+    mvg_arena_init_measure(&m);
+    s.ws = &m;
+    /* the input's validation runs first and gives its scratch back */
+    st = mvg_arena_need(&m, mvg_tracks_validate_workspace(t->n_views, t->n_tracks, t->n_obs));
+    if (st == MVG_OK) st = kp_alloc(&s);
+    return mvg_arena_query(&m, st);
 }
 
 /* stage 1: projective reconstruction.  Robust (seq.robust, the default):
