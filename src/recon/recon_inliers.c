@@ -69,9 +69,24 @@ int mvg__recon_behind(const mvg_tracks *t, const mvg_euclidean *e)
     return n;
 }
 
+/* The allocation plan of ri_readmit (and of mvg__recon_readmit_workspace):
+ * the residuals er and, unless the threshold is fixed, the inliers' copy
+ * m of them, both live at once (n_obs reals each, at least 1). */
+static mvg_status ri_plan(int n_obs, int fixed, mvg_arena *ws, mvg_real **er, mvg_real **m)
+{
+    size_t n = (size_t)(n_obs > 0 ? n_obs : 1);
+    *er = mvg_arena_reals(ws, n);
+    *m = fixed ? NULL : mvg_arena_reals(ws, n);
+    return *er && (fixed || *m) ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg__recon_readmit_workspace(int n_obs)
 {
-    return mvg_ws_reals((size_t)(n_obs > 0 ? n_obs : 1));
+    mvg_arena a;
+    mvg_real *er, *m;
+    if (n_obs < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, ri_plan(n_obs, 0, &a, &er, &m));
 }
 
 /* inl[k] re-tested against e (recon_internal.h, mvg__recon_readmit_rounds):
@@ -85,8 +100,11 @@ static mvg_status ri_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *th
 {
     int k, j, ch = 0, n = 0;
     size_t mark = mvg_arena_mark(ws);
-    mvg_real *er = mvg_arena_reals(ws, (size_t)(t->n_obs > 0 ? t->n_obs : 1)), thr = *thr_px;
-    if (!er) return MVG_ENOMEM;
+    mvg_real *er, *m, thr = *thr_px;
+    if (ri_plan(t->n_obs, fixed, ws, &er, &m) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
     for (k = 0; k < t->n_obs; k++) {
         const mvg_obs *ob = &t->obs[k];
         er[k] = e->view_ok[ob->view] && e->point_ok[ob->track] ? ri_err(e, ob) : MVG_REAL_MAX;
@@ -96,11 +114,7 @@ static mvg_status ri_readmit(const mvg_tracks *t, mvg_euclidean *e, mvg_real *th
          * constraint the cameras do not meet): its own noise level, from the
          * current inliers' median (Rayleigh: sigma sqrt(2 ln 2)), raises the
          * threshold where it is higher */
-        mvg_real *m = mvg_arena_reals(ws, (size_t)(t->n_obs > 0 ? t->n_obs : 1)), s;
-        if (!m) {
-            mvg_arena_reset(ws, mark);
-            return MVG_ENOMEM;
-        }
+        mvg_real s;
         for (k = 0; k < t->n_obs; k++)
             if (inl[k] && er[k] < MVG_REAL_MAX) m[n++] = er[k];
         if (n > 0) {
