@@ -53,10 +53,25 @@ static void dlt_rows(const mvg_real p[2], const mvg_real q[2], mvg_real *r)
     r[9 + 6] = -q[1] * p[0]; r[9 + 7] = -q[1] * p[1]; r[9 + 8] = -q[1];
 }
 
+/* H = T2^-1 Hn T1 with T2^-1 = [1/s 0 -tx/s; 0 1/s -ty/s; 0 0 1], unit
+ * norm, sign fixed */
+static void h_denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_real Hn[9],
+                          mvg_real H[9])
+{
+    mvg_real T2i[9], A9[9];
+    memset(T2i, 0, sizeof T2i);
+    T2i[0] = 1 / T2[0]; T2i[2] = -T2[2] / T2[0];
+    T2i[4] = 1 / T2[4]; T2i[5] = -T2[5] / T2[4];
+    T2i[8] = 1;
+    mvg_mul3(T2i, Hn, A9);
+    mvg_mul3(A9, T1, H);
+    mvg__sign_unit(9, H);
+}
+
 mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
                               int ld2, mvg_real H[9], mvg_arena *ws)
 {
-    mvg_real T1[9], T2[9], T2i[9], Hn[9], A9[9], s[9], *A, *V;
+    mvg_real T1[9], T2[9], Hn[9], s[9], *A, *V;
     size_t mark;
     mvg_status st;
     int rows, i;
@@ -82,16 +97,7 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
         mvg__unit(9, Hn);
         if (!(MVG_M(fabs)(mvg_det3(Hn)) > SING_TOL)) st = MVG_EDEGENERATE;
     }
-    if (st == MVG_OK) {
-        /* H = T2^-1 Hn T1, T2^-1 = [1/s 0 -tx/s; 0 1/s -ty/s; 0 0 1] */
-        memset(T2i, 0, sizeof T2i);
-        T2i[0] = 1 / T2[0]; T2i[2] = -T2[2] / T2[0];
-        T2i[4] = 1 / T2[4]; T2i[5] = -T2[5] / T2[4];
-        T2i[8] = 1;
-        mvg_mul3(T2i, Hn, A9);
-        mvg_mul3(A9, T1, H);
-        mvg__sign_unit(9, H);
-    }
+    if (st == MVG_OK) h_denormalize(T1, T2, Hn, H);
     mvg_arena_reset(ws, mark);
     return st;
 }
@@ -108,7 +114,7 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
  * as for the DLT. */
 static mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9])
 {
-    mvg_real T1[9], T2[9], T2i[9], p[12], q[12], Mp[9], Mq[9], Ap[9], Hn[9], A9[9], l[3];
+    mvg_real T1[9], T2[9], p[12], q[12], Mp[9], Mq[9], Ap[9], Hn[9], l[3];
     mvg_status st;
     int i, r, k;
     if ((st = mvg_normalize_2d(4, s1, 2, T1)) != MVG_OK) return st;
@@ -136,13 +142,7 @@ static mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9
     mvg_mul3(Mq, Ap, Hn);
     if (!MVG__FINITE(Hn, 9) || !(mvg__unit(9, Hn) > 0)) return MVG_EDEGENERATE;
     if (!(MVG_M(fabs)(mvg_det3(Hn)) > SING_TOL)) return MVG_EDEGENERATE;
-    memset(T2i, 0, sizeof T2i);
-    T2i[0] = 1 / T2[0]; T2i[2] = -T2[2] / T2[0];
-    T2i[4] = 1 / T2[4]; T2i[5] = -T2[5] / T2[4];
-    T2i[8] = 1;
-    mvg_mul3(T2i, Hn, A9);
-    mvg_mul3(A9, T1, H);
-    mvg__sign_unit(9, H);
+    h_denormalize(T1, T2, Hn, H);
     return MVG_OK;
 }
 
