@@ -120,30 +120,51 @@ static mvg_real rb_scale_iter(int n, mvg_real *a, mvg_real thr, mvg_real floor,
 
 /* ------------------------------------------------------- the initial pair */
 
-size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
-{
-    size_t mv = (size_t)(np < no ? np : no), s;
-    s = mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv));      /* cnt      */
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));  /* disp */
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_mul(6, mv)));      /* x1 x2 d  */
-    s = mvg_size_add(s, mvg_ws_ints(mv));                        /* trk      */
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, mv)));      /* masks    */
-    {
-        size_t a = mvg_fundamental_ransac_workspace((int)mv), b;
-        b = mvg_fundamental_8pt_workspace((int)mv);
-        if (b > a) a = b;
-        b = mvg_size_add(mvg_pair_degeneracy_workspace((int)mv), mvg_ws_reals(mvg_size_mul(4, mv)));
-        if (b > a) a = b;
-        s = mvg_size_add(s, a);
-    }
-    return s;
-}
-
 typedef struct rb_pair {
     mvg_real *x1, *x2, *d, *disp;
     int *trk;
     unsigned char *mask, *mbest;
 } rb_pair;
+
+/* The allocation plan of mvg__proj_pair_robust (and of its size query):
+ * the pair counts cnt (nv^2 ints), the matches' table p (disp: 2 np reals;
+ * x1 | x2 | d: 6 mv reals; trk: mv ints; mask | mbest: 2 mv bytes, mv =
+ * min(np, no) the most tracks two views share), then room for the steps
+ * on a candidate's m <= mv matches, one after another: F's RANSAC, the
+ * refit (4 m reals, then the 8-point F), the verdict (4 m reals, then
+ * mvg_pair_degeneracy). */
+static mvg_status rb_pair_plan(int nv, int np, int no, mvg_arena *ws, int **cnt, rb_pair *p)
+{
+    size_t mv = (size_t)(np < no ? np : no), mark;
+    mvg_status st;
+    *cnt = mvg_arena_ints(ws, mvg_size_mul((size_t)nv, (size_t)nv));
+    p->disp = mvg_arena_reals(ws, mvg_size_mul(2, (size_t)np));
+    p->x1 = mvg_arena_reals(ws, mvg_size_mul(6, mv));
+    p->trk = mvg_arena_ints(ws, mv);
+    p->mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, mv));
+    if (!*cnt || !p->disp || !p->x1 || !p->trk || !p->mask) return MVG_ENOMEM;
+    p->x2 = p->x1 + 2 * mv;
+    p->d = p->x2 + 2 * mv;
+    p->mbest = p->mask + mv;
+    if ((st = mvg_arena_need(ws, mvg_fundamental_ransac_workspace((int)mv))) != MVG_OK) return st;
+    mark = mvg_arena_mark(ws);
+    if (!mvg_arena_reals(ws, mvg_size_mul(4, mv > 0 ? mv : 1))) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace((int)mv))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_pair_degeneracy_workspace((int)mv))) != MVG_OK)
+        return st;
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
+
+size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
+{
+    mvg_arena a;
+    int *cnt;
+    rb_pair p;
+    if (nv < 0 || np < 0 || no < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, rb_pair_plan(nv, np, no, &a, &cnt, &p));
+}
 
 /* the matches of views a, b (normalized) into p->x1, x2, tracks into
  * p->trk; returns their count */
@@ -292,7 +313,7 @@ mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, const int *excl, i
                                  unsigned *degen)
 {
     size_t mark = mvg_arena_mark(c->ws);
-    int nv = c->nv, np = c->np, mv = np < c->no ? np : c->no;
+    int nv = c->nv, np = c->np;
     int *cnt, a, b, k, j, best = 0, nc = 0, ca[RB_NDEGEN], cb[RB_NDEGEN], ci, nbest = 0;
     int n_rot = 0, n_plane = 0;
     mvg_real cd[RB_NDEGEN];
@@ -300,18 +321,10 @@ mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, const int *excl, i
     mvg_status st = MVG_OK;
     *pa = *pb = -1;
     *degen = 0;
-    cnt = mvg_arena_ints(c->ws, (size_t)nv * (size_t)nv);
-    p.disp = mvg_arena_reals(c->ws, 2 * (size_t)np);
-    p.x1 = mvg_arena_reals(c->ws, 6 * (size_t)mv);
-    p.trk = mvg_arena_ints(c->ws, (size_t)mv);
-    p.mask = (unsigned char *)mvg_arena_alloc(c->ws, 2 * (size_t)mv);
-    if (!cnt || !p.disp || !p.x1 || !p.trk || !p.mask) {
+    if (rb_pair_plan(nv, np, c->no, c->ws, &cnt, &p) != MVG_OK) {
         mvg_arena_reset(c->ws, mark);
         return MVG_ENOMEM;
     }
-    p.x2 = p.x1 + 2 * mv;
-    p.d = p.x2 + 2 * mv;
-    p.mbest = p.mask + mv;
     for (k = 0; k < np; k++) c->fpt[k] = 0;
     for (k = 0; k < nv * nv; k++) cnt[k] = 0;
     for (j = 0; j < np; j++)
@@ -420,14 +433,30 @@ done:
 
 /* --------------------------------------------------------- resection */
 
+/* The allocation plan of mvg__proj_resect_robust (and of its size query,
+ * for n = min(np, no), the most reconstructed tracks a view sees): X | x |
+ * Xc | xc (12 n reals), the observations' index (n ints), mask | mbest
+ * (2 n bytes), then room for the DLT resections (of n points at most). */
+static mvg_status rb_resect_plan(int n, mvg_arena *ws, mvg_real **X, int **oi,
+                                 unsigned char **mask)
+{
+    *X = mvg_arena_reals(ws, mvg_size_mul(12, (size_t)n));
+    *oi = mvg_arena_ints(ws, (size_t)n);
+    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, (size_t)n));
+    if (!*X || !*oi || !*mask) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg__resect_h_workspace(n > 6 ? n : 6));
+}
+
 size_t mvg__proj_resect_robust_workspace(int nv, int np, int no)
 {
-    size_t mv = (size_t)(np < no ? np : no), s;
+    mvg_arena a;
+    mvg_real *X;
+    int *oi;
+    unsigned char *mask;
     (void)nv;
-    s = mvg_ws_reals(mvg_size_mul(12, mv));               /* X x, compacted */
-    s = mvg_size_add(s, mvg_ws_ints(mv));                  /* obs index      */
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, mv))); /* masks         */
-    return mvg_size_add(s, mvg__resect_h_workspace(mv > 6 ? (int)mv : 6));
+    if (np < 0 || no < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, rb_resect_plan(np < no ? np : no, &a, &X, &oi, &mask));
 }
 
 /* The resection's consensus: its points come from few views yet, so a
@@ -459,10 +488,7 @@ mvg_status mvg__proj_resect_robust(proj_ctx *c, int v, int min_resection, mvg_re
     *ok = *few = 0;
     for (k = c->vptr[v]; k < c->vptr[v + 1]; k++) n += c->pok[c->t->obs[c->vobs[k]].track];
     if (n < min_resection) return MVG_OK;
-    X = mvg_arena_reals(c->ws, 12 * (size_t)n);
-    oi = mvg_arena_ints(c->ws, (size_t)n);
-    mask = (unsigned char *)mvg_arena_alloc(c->ws, 2 * (size_t)n);
-    if (!X || !oi || !mask) {
+    if (rb_resect_plan(n, c->ws, &X, &oi, &mask) != MVG_OK) {
         mvg_arena_reset(c->ws, mark);
         return MVG_ENOMEM;
     }
@@ -546,12 +572,30 @@ done:
 
 /* ------------------------------------------------------ triangulation */
 
+/* The allocation plan of mvg__proj_tri_robust (and of its size query,
+ * for len = n_views, the most observations a track has): x | xs (4 len
+ * reals), the observations' index (len ints), mask | mbest (2 len bytes),
+ * then room for the DLT triangulations (of 2..len views). */
+static mvg_status rb_tri_plan(int len, mvg_arena *ws, mvg_real **x, int **oi,
+                              unsigned char **mask)
+{
+    size_t l = (size_t)(len > 0 ? len : 1);
+    *x = mvg_arena_reals(ws, mvg_size_mul(4, l));
+    *oi = mvg_arena_ints(ws, l);
+    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, l));
+    if (!*x || !*oi || !*mask) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg__tri_h_workspace(len > 2 ? len : 2));   /* n >= 2 views */
+}
+
 size_t mvg__proj_tri_robust_workspace(int nv)
 {
-    size_t s = mvg_ws_reals(mvg_size_mul(4, (size_t)nv));     /* x, xs */
-    s = mvg_size_add(s, mvg_ws_ints((size_t)nv));              /* obs   */
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)nv)));
-    return mvg_size_add(s, mvg__tri_h_workspace(nv));
+    mvg_arena a;
+    mvg_real *x;
+    int *oi;
+    unsigned char *mask;
+    if (nv < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, rb_tri_plan(nv, &a, &x, &oi, &mask));
 }
 
 mvg_status mvg__proj_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
@@ -564,10 +608,7 @@ mvg_status mvg__proj_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
     unsigned char *mask, *mbest;
     mvg_status st = MVG_OK;
     c->pok[j] = 0;
-    x = mvg_arena_reals(c->ws, 4 * (size_t)(len > 0 ? len : 1));
-    oi = mvg_arena_ints(c->ws, (size_t)(len > 0 ? len : 1));
-    mask = (unsigned char *)mvg_arena_alloc(c->ws, 2 * (size_t)(len > 0 ? len : 1));
-    if (!x || !oi || !mask) {
+    if (rb_tri_plan(len, c->ws, &x, &oi, &mask) != MVG_OK) {
         mvg_arena_reset(c->ws, mark);
         return MVG_ENOMEM;
     }
