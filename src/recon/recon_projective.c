@@ -21,8 +21,8 @@ void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
     o->pair_iter = 30;
     o->step_iter = 10;
     o->final_iter = 100;
-    o->step_first = 20;
-    o->step_growth = MVG_R(0.2);
+    o->step_first = 10;     /* Table 1, Table 2 to 10 views, the house: as before */
+    o->step_growth = MVG_R(0.5);
     o->max_ray_ratio = MVG_R(0.1);
     o->solver = MVG_BA_DENSE;
     o->robust = 1;
@@ -208,7 +208,13 @@ static mvg_real proj_rms(const proj_ctx *c)
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
-static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_report *rep)
+/* The bundle over the whole scene (local < 0), or a local one over view
+ * `local` alone: that camera and the points it sees free, every other
+ * camera and point fixed (so the reduced system is that camera's 12 x 12
+ * block and the other observations of its points only fill the point
+ * blocks). */
+static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int local,
+                                 mvg_ba_report *rep)
 {
     mvg_ba_problem pb;
     mvg_ba_options bo;
@@ -217,6 +223,14 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     mvg_status st;
     if (max_iter <= 0) return MVG_OK;
     proj_ba_fill(c);
+    if (local >= 0) {
+        for (k = 0; k < c->nv; k++) c->fcam[k] = (unsigned char)(k != local || k == c->ref);
+        for (k = 0; k < c->np; k++) c->fpt[k] = 1;
+        for (k = c->vptr[local]; k < c->vptr[local + 1]; k++) {
+            int o = c->vobs[k], tr = c->t->obs[o].track;
+            if (c->pok[tr] && (!c->act || c->act[o])) c->fpt[tr] = 0;
+        }
+    }
     proj_ba_problem(c, &pb, c->no);
     mvg_ba_options_default(&bo);
     bo.solver = c->solver;
@@ -236,7 +250,7 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     for (k = 0; k < c->nv; k++) {
         mvg_real *P = c->x + 12 * k, nn = 0;
         int i;
-        if (!c->vok[k] || k == c->ref) continue;
+        if (c->fcam[k]) continue;            /* estimated, free views only */
         for (i = 0; i < 12; i++) nn += P[i] * P[i];
         nn = MVG_M(sqrt)(nn);
         if (nn > 0)
@@ -244,12 +258,17 @@ static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_r
     }
     for (k = 0; k < c->np; k++) {
         mvg_real *X = c->x + 12 * c->nv + 4 * k, nn;
-        if (!c->pok[k]) continue;
+        if (c->fpt[k]) continue;
         nn = MVG_M(sqrt)(X[0] * X[0] + X[1] * X[1] + X[2] * X[2] + X[3] * X[3]);
         if (nn > 0)
             for (n = 0; n < 4; n++) X[n] /= nn;
     }
     return st;
+}
+
+static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_report *rep)
+{
+    return proj_bundle_in(c, max_iter, ftol, -1, rep);
 }
 
 /* triangulate track j from its estimated views (>= 2) */
@@ -383,67 +402,92 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     return mvg__ba_workspace_for(&pb, no, solver);
 }
 
+/* The allocation plan of mvg_recon_projective (and of its size query):
+ * room for the input's validation (released before the rest), the state's
+ * blocks, kept to the end (pointers into c), then room for the largest of
+ * the steps, which run one after another at that position.  A view sees
+ * each track at most once and a track each view at most once
+ * (mvg_tracks_validate rejects a repeated (view, track) pair), so the
+ * per-view count (a pair's shared tracks, a resection's points) is at most
+ * mv = min(np, no) and a track's at most min(nv, no). */
+static mvg_status proj_plan(int nv, int np, int no, const mvg_recon_projective_options *o,
+                            proj_ctx *c, mvg_arena *ws)
+{
+    size_t mv = (size_t)(np < no ? np : no), mt = (size_t)(nv < no ? nv : no), mark;
+    mvg_status st;
+    if ((st = mvg_arena_need(ws, mvg_tracks_validate_workspace(nv, np, no))) != MVG_OK) return st;
+    c->vptr = mvg_arena_ints(ws, (size_t)nv + 1);
+    c->vobs = mvg_arena_ints(ws, (size_t)no);
+    c->tptr = mvg_arena_ints(ws, (size_t)np + 1);
+    c->tobs = mvg_arena_ints(ws, (size_t)no);
+    c->x = mvg_arena_reals(ws, mvg_size_add(mvg_size_mul(12, (size_t)nv),
+                                            mvg_size_mul(4, (size_t)np)));
+    c->vok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(3, (size_t)nv));
+    c->pok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, (size_t)np));
+    c->bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
+    c->Ps = (const mvg_real **)mvg_arena_alloc(ws, mvg_size_mul((size_t)nv, sizeof(mvg_real *)));
+    c->act = o->robust ? (unsigned char *)mvg_arena_alloc(ws, (size_t)(no > 0 ? no : 1)) : NULL;
+    if (!c->vptr || !c->vobs || !c->tptr || !c->tobs || !c->x || !c->vok || !c->pok ||
+        !c->bobs || !c->Ps || (o->robust && !c->act))
+        return MVG_ENOMEM;
+    mark = mvg_arena_mark(ws);
+    /* the bundles (whole and local: the same problem) */
+    if ((st = mvg_arena_need(ws, proj_ba_bytes(nv, np, no, o->solver))) != MVG_OK) return st;
+    /* the pair's cameras from F */
+    if ((st = mvg_arena_need(ws, mvg_fundamental_cameras_workspace())) != MVG_OK) return st;
+    if (!o->robust) {
+        /* the plain pair: cnt, disp, then x1, x2 and the 8-point F */
+        if (!mvg_arena_ints(ws, mvg_size_mul((size_t)nv, (size_t)nv)) ||
+            !mvg_arena_reals(ws, mvg_size_mul(2, (size_t)np)) ||
+            !mvg_arena_reals(ws, mvg_size_mul(2, mv)) || !mvg_arena_reals(ws, mvg_size_mul(2, mv)))
+            return MVG_ENOMEM;
+        if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace((int)mv))) != MVG_OK) return st;
+        mvg_arena_reset(ws, mark);
+        /* a resection: X and x gathered (6 reals a point), the DLT */
+        if (!mvg_arena_reals(ws, mvg_size_mul(6, mv))) return MVG_ENOMEM;
+        if ((st = mvg_arena_need(ws, mvg__resect_h_workspace(mv > 6 ? (int)mv : 6))) != MVG_OK)
+            return st;
+        mvg_arena_reset(ws, mark);
+        /* a track's triangulation: its images (2 reals a view), the DLT */
+        if (!mvg_arena_reals(ws, mvg_size_mul(2, mt))) return MVG_ENOMEM;
+        if ((st = mvg_arena_need(ws, mvg__tri_h_workspace(nv))) != MVG_OK) return st;
+        mvg_arena_reset(ws, mark);
+        return MVG_OK;
+    }
+    /* robust steps (recon_robust.c) */
+    if ((st = mvg_arena_need(ws, mvg__proj_pair_robust_workspace(nv, np, no))) != MVG_OK) return st;
+    if ((st = mvg_arena_need(ws, mvg__proj_resect_robust_workspace(nv, np, no))) != MVG_OK)
+        return st;
+    if ((st = mvg_arena_need(ws, mvg__proj_tri_robust_workspace(nv))) != MVG_OK) return st;
+    /* mvg__proj_scale: the residuals, the counts */
+    if (!mvg_arena_reals(ws, (size_t)(no > 0 ? no : 1)) ||
+        !mvg_arena_ints(ws, mvg_size_add((size_t)nv, (size_t)np)))
+        return MVG_ENOMEM;
+    mvg_arena_reset(ws, mark);
+    /* mvg__proj_retest: the counts and the signs (then released before
+     * its re-triangulations, covered above) */
+    if (!mvg_arena_ints(ws, mvg_size_add((size_t)nv, (size_t)np)) ||
+        !mvg_arena_alloc(ws, mvg_size_add((size_t)nv, (size_t)np)))
+        return MVG_ENOMEM;
+    mvg_arena_reset(ws, mark);
+    return MVG_OK;
+}
+
 size_t mvg_recon_projective_workspace(const mvg_tracks *t,
                                       const mvg_recon_projective_options *o)
 {
     mvg_recon_projective_options od;
-    size_t s, a, b, mv;
-    int nv, np, no, k;
+    mvg_arena m;
+    proj_ctx c;
     if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
-        return 0;
+        return MVG_WS_INVALID;
     if (!o) {
         mvg_recon_projective_options_default(&od);
         o = &od;
     }
-    if (proj_opts_check(o) != MVG_OK) return 0;
-    nv = t->n_views;
-    np = t->n_tracks;
-    no = t->n_obs;
-    /* a view sees each track at most once (mvg_tracks_validate rejects a
-     * repeated (view, track) pair), a track each view at most once: the
-     * per-view count (the pair's shared tracks, a resection) is at most
-     * min(np, no) */
-    mv = (size_t)(np < no ? np : no);
-    (void)k;
-    s = mvg_ws_ints((size_t)nv + 1);
-    s = mvg_size_add(s, mvg_ws_ints((size_t)no));
-    s = mvg_size_add(s, mvg_ws_ints((size_t)np + 1));
-    s = mvg_size_add(s, mvg_ws_ints((size_t)no));
-    s = mvg_size_add(s, mvg_ws_reals(mvg_size_add(mvg_size_mul(12, (size_t)nv),
-                                                  mvg_size_mul(4, (size_t)np))));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(3, (size_t)nv)));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul(2, (size_t)np)));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)no, sizeof(mvg_ba_obs))));
-    s = mvg_size_add(s, mvg_ws_bytes(mvg_size_mul((size_t)nv, sizeof(mvg_real *))));
-    if (o->robust) s = mvg_size_add(s, mvg_ws_bytes((size_t)no));          /* act */
-    /* the largest of the steps' scratch */
-    a = proj_ba_bytes(nv, np, no, o->solver);
-    b = mvg_size_add(mvg_fundamental_8pt_workspace((int)mv), mvg_fundamental_cameras_workspace());
-    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(4, mv)));                /* x1, x2 */
-    b = mvg_size_add(b, mvg_ws_ints(mvg_size_mul((size_t)nv, (size_t)nv)));  /* cnt */
-    b = mvg_size_add(b, mvg_ws_reals(mvg_size_mul(2, (size_t)np)));           /* disp */
-    if (b > a) a = b;
-    b = mvg_size_add(mvg__resect_h_workspace(mv > 6 ? (int)mv : 6),
-                     mvg_ws_reals(mvg_size_mul(6, mv)));                      /* gather */
-    if (b > a) a = b;
-    b = mvg_size_add(mvg__tri_h_workspace(nv),
-                     mvg_ws_reals(mvg_size_mul(2, (size_t)(nv < no ? nv : no))));
-    if (b > a) a = b;
-    if (o->robust) {
-        b = mvg__proj_pair_robust_workspace(nv, np, no);
-        if (b > a) a = b;
-        b = mvg__proj_resect_robust_workspace(nv, np, no);
-        if (b > a) a = b;
-        b = mvg__proj_tri_robust_workspace(nv);
-        if (b > a) a = b;
-        b = mvg_ws_reals((size_t)(no > 0 ? no : 1));                       /* scale */
-        if (b > a) a = b;
-        b = mvg_size_add(mvg_ws_bytes((size_t)nv + (size_t)np), mvg__proj_tri_robust_workspace(nv));
-        if (b > a) a = b;                                                /* signs */
-    }
-    s = mvg_size_add(s, a);
-    b = mvg_tracks_validate_workspace(nv, np, no);   /* released before the rest */
-    return b > s ? b : s;
+    if (proj_opts_check(o) != MVG_OK) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&m);
+    return mvg_arena_query(&m, proj_plan(t->n_views, t->n_tracks, t->n_obs, o, &c, &m));
 }
 
 /* the robust bundle, then noise, threshold and every observation again */
@@ -490,7 +534,7 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     proj_ctx c;
     mvg_real T[9], Ti[9], *disp, *x1, *x2, *tmp, F[9], P1[12], P2[12];
     int *cnt, a = -1, b = -1, k, j, nshared, n_est, n_bundled;
-    int excl[PROJ_ATTEMPTS], n_excl = 0, best_views = -1, best_attempt = 0, rerun = 0;
+    int left, excl[PROJ_ATTEMPTS], n_excl = 0, best_views = -1, best_attempt = 0, rerun = 0;
     size_t mark, m2, mpair;
     mvg_status st;
     mvg_ba_report br;
@@ -508,7 +552,6 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
                                                                               : MVG_EINVAL;
     st = mvg_tracks_validate(t, &info, ws);
     if (st != MVG_OK) return st;
-    if (mvg_arena_remaining(ws) < mvg_recon_projective_workspace(t, o)) return MVG_ENOMEM;
 
     memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
@@ -521,21 +564,17 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     c.ws = ws;
     c.solver = o->solver;
     mark = mvg_arena_mark(ws);
-    c.vptr = mvg_arena_ints(ws, (size_t)c.nv + 1);
-    c.vobs = mvg_arena_ints(ws, (size_t)c.no);
-    c.tptr = mvg_arena_ints(ws, (size_t)c.np + 1);
-    c.tobs = mvg_arena_ints(ws, (size_t)c.no);
-    c.x = mvg_arena_reals(ws, 12 * (size_t)c.nv + 4 * (size_t)c.np);
-    c.vok = (unsigned char *)mvg_arena_alloc(ws, 3 * (size_t)c.nv);
-    c.pok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)c.np);
-    c.bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, (size_t)c.no * sizeof(mvg_ba_obs));
-    c.Ps = (const mvg_real **)mvg_arena_alloc(ws, (size_t)c.nv * sizeof(mvg_real *));
-    if (o->robust) c.act = (unsigned char *)mvg_arena_alloc(ws, (size_t)(c.no > 0 ? c.no : 1));
+    /* the state's blocks, and the check that every step's scratch fits:
+     * MVG_ENOMEM here, before anything is written */
+    st = proj_plan(c.nv, c.np, c.no, o, &c, ws);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
     mpair = mvg_arena_mark(ws);       /* the pair's tables, released after it */
     cnt = o->robust ? NULL : mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
     disp = o->robust ? NULL : mvg_arena_reals(ws, 2 * (size_t)c.np);
-    if (!c.vptr || !c.vobs || !c.tptr || !c.tobs || !c.x || !c.vok || !c.pok ||
-        !c.bobs || !c.Ps || (o->robust ? !c.act : (!cnt || !disp))) {
+    if (!o->robust && (!cnt || !disp)) {     /* (in the plan: not reached) */
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
@@ -753,7 +792,24 @@ attempt:
             }
         }
         n_est++;
-        if (n_est <= o->step_first || (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled) {
+        /* A bundle over the whole scene only when the schedule says it
+         * pays (while at most step_first views are estimated, then once
+         * their number has grown by step_growth since the last one, but
+         * not after the last view: the final bundles follow at once).
+         * Between them a local bundle over the new view (its camera and
+         * the points it sees; every other camera and point fixed) takes
+         * up most of the new view's excess residual - on Table 2 it
+         * lowers the cost by ~95% of what the whole-scene bundle would -
+         * at the price of a 12-parameter reduced system.  Only up to
+         * 2 step_first views: each local bundle still passes over every
+         * observation and clears the reduced matrix of all the cameras
+         * (O(n_obs + views^2) per step), so beyond that, where the whole
+         * bundles come at growing intervals, O(n) of them cost more than
+         * they save (100 x 5000: 18.0 s CPU with them after every view
+         * against 13.3 s before this schedule). */
+        for (v = 0, left = 0; v < c.nv; v++) left += !c.vok[v] && !c.vfail[v];
+        if (n_est <= o->step_first ||
+            (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled)) {
             if (o->robust) {
                 int changed;
                 st = proj_robust_bundle(&c, o->step_iter, MVG_R(1e-6), o->max_ray_ratio, 0, NULL,
@@ -766,6 +822,19 @@ attempt:
                 return st;
             }
             n_bundled = n_est;
+        } else if (o->step_iter > 0 && n_est <= 2 * o->step_first) {
+            st = proj_bundle_in(&c, o->step_iter, MVG_R(1e-6), best, NULL);
+            if (st == MVG_OK && o->robust) {
+                /* the verdicts as after a whole bundle: noise, threshold
+                 * and every observation again (cheap: one pass) */
+                int changed;
+                st = mvg__proj_scale(&c);
+                if (st == MVG_OK) st = mvg__proj_retest(&c, o->max_ray_ratio, 0, &changed);
+            }
+            if (st == MVG_ENOMEM) {
+                mvg_arena_reset(ws, mark);
+                return st;
+            }
         }
     }
     for (k = 0; k < c.nv; k++)
