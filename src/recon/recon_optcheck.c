@@ -27,7 +27,10 @@ mvg_status mvg__recon_search_options_check(const mvg_recon_search_options *o)
 
 mvg_status mvg__recon_options_check(const mvg_reconstruct_options *o)
 {
-    if ((o->flags & ~OC_FLAGS) || o->n_final < 1) return MVG_EINVAL;
+    /* Hartley's route also holds a principal point (stage 6; issue 21) */
+    if ((o->flags & ~(OC_FLAGS | MVG_RECON_FIXED_PP)) || o->n_final < 1) return MVG_EINVAL;
+    if (o->principal_point_set && (!oc_finite(o->principal_point[0]) || !oc_finite(o->principal_point[1])))
+        return MVG_EINVAL;
     if (o->method != MVG_RECON_METHOD_HARTLEY && o->method != MVG_RECON_METHOD_FACTORIZATION)
         return MVG_EINVAL;
     return mvg__recon_search_options_check(&o->search);
