@@ -633,6 +633,7 @@ static void test_shared_manifold(void **state)
             assert_true(need > 0 && need < mvg_ba_workspace(&pb, &oc) + 4096);
             tu_arena_open(&ta, need);
             assert_ok(mvg_ba_shared_covariance(&pb, &oc, x, MVG_R(0.25), cc, &ta.a));
+            assert_int_equal(mvg_arena_high_water(&ta.a), need);   /* the query is exact */
             need = mvg_arena_high_water(&ta.a);
             tu_arena_close(&ta, 0);
             {   /* one byte short of what it used: ENOMEM, cov untouched */
@@ -1112,7 +1113,9 @@ static void test_invalid(void **state)
 }
 
 /* Arena too small (0, a few sizes, and one byte below the peak a solve
- * used): MVG_ENOMEM, x and the report untouched, the arena given back. */
+ * used): MVG_ENOMEM, x and the report untouched, the arena given back;
+ * the size query is that peak exactly (dense, CG, CG with the stored
+ * Jacobian, and CHOLMOD, whose factor is outside the arena). */
 static void test_nomem(void **state)
 {
     scene s;
@@ -1127,9 +1130,17 @@ static void test_nomem(void **state)
     (void)state;
     scene_make(&s, 4, 20, MVG_R(0.5), 4);
     scene_problem(&s, &pb);
-    for (solver = 0; solver < 2; solver++) {
+    for (solver = 0; solver < 4; solver++) {
     mvg_ba_options_default(&o);
-    if (solver) o.solver = MVG_BA_CG;
+    if (solver == 1 || solver == 2) o.solver = MVG_BA_CG;
+    if (solver == 2) o.cg_store_jacobian = 1;
+    if (solver == 3) {
+#ifdef MVG_WITH_CHOLMOD
+        o.solver = MVG_BA_CHOLMOD;
+#else
+        continue;
+#endif
+    }
     need = mvg_ba_workspace(&pb, &o);
     buf = (unsigned char *)malloc(need);
     assert_non_null(buf);
@@ -1137,7 +1148,7 @@ static void test_nomem(void **state)
     memcpy(x, s.x0, sizeof x);
     assert_ok(mvg_ba_solve(&pb, &o, x, &rep, &a));
     peak = mvg_arena_high_water(&a);
-    assert_true(peak <= need && a.used == 0);
+    assert_true(peak == need && a.used == 0);
     sizes[0] = 0; sizes[1] = 1; sizes[2] = peak / 3; sizes[3] = peak / 2;
     sizes[4] = peak - 64; sizes[5] = peak - 1;
     memset(&rep, 0x33, sizeof rep);

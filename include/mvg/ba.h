@@ -80,9 +80,11 @@
  * along zero components for that coordinate to stay exact - true for
  * additive and for the Euler updates below).
  *
- * Workspace: mvg_ba_workspace(problem, options) bytes; everything is taken
- * from the arena before anything is computed, so a too-small arena returns
- * MVG_ENOMEM with x and the report untouched.  The arena is restored on
+ * Workspace: mvg_ba_workspace(problem, options) bytes, exact (core.h's
+ * rule: the query runs the solver's own allocation plan on a measuring
+ * arena); everything is taken from the arena before anything is computed,
+ * so a too-small arena (one byte short included) returns MVG_ENOMEM with x
+ * and the report untouched.  The arena is restored on
  * every path.  Reentrant: no globals; the callbacks receive `user`.
  *
  * ------------------------------------------------------------------------
@@ -400,7 +402,9 @@ size_t mvg_ba_n_params(const mvg_ba_problem *pb);
 size_t mvg_ba_n_tangent(const mvg_ba_problem *pb);
 
 /* Arena bytes mvg_ba_solve needs for this problem and options (o NULL:
- * defaults).  Depends on the sizes and the number of observations only.
+ * defaults), exact at an MVG_ALIGN-aligned position (core.h: with one byte
+ * less it returns MVG_ENOMEM).  Depends on the sizes and the number of
+ * observations only.
  * 0 when the problem or options are invalid
  * (mvg_ba_solve would return MVG_EINVAL or MVG_EUNSUPPORTED); SIZE_MAX on
  * overflow.  With MVG_BA_CHOLMOD the reduced matrix is not in the arena

@@ -1,15 +1,33 @@
-/* src/opt/ba_internal.h - private interface between the bundle-adjustment
- * driver (ba.c, ba_schur.c) and the sparse reduced-system back end
- * (ba_cholmod.c, built only with -DMVG_WITH_CHOLMOD).  Not installed. */
+/* src/opt/ba_internal.h - private interface of the bundle adjuster, in
+ * three parts and a sparse back end.  Not installed.
+ *
+ *   ba.c          the driver: options, validation, the allocation plan
+ *                 (one function for the size query and the solve), the
+ *                 Levenberg-Marquardt loop (damping, stopping, report),
+ *                 the covariance;
+ *   ba_points.c   the per-point passes (Hartley §4.4): cost and Jacobians,
+ *                 the gradient, the Schur complement over the point blocks
+ *                 (written through the back end's zero / subtract-block
+ *                 calls), M* v for CG, the back-substitution;
+ *   ba_reduced.c  the reduced camera(+shared) system's back ends behind
+ *                 zero, subtract-block and solve: dense packed Cholesky in
+ *                 the arena, CHOLMOD (ba_cholmod.c, allocates), and
+ *                 preconditioned CG, which asks the point passes for M* v.
+ *
+ * The context mvg__ba_ctx is the state the three share; each part writes
+ * only what its comments give it. */
 #ifndef MVG_BA_INTERNAL_H
 #define MVG_BA_INTERNAL_H
+#include <stddef.h>
 #include "mvg/ba.h"
 
 /* Sizes of one solve, all validated by mvg__ba_check. */
 typedef struct mvg__ba_dims {
     int C, P, N;             /* cameras, points, observations               */
-    int sa, ca, pa;          /* ambient block sizes                         */
-    int st, ct, pt;          /* tangent block sizes                         */
+    int sa, ca, pa;          /* ambient sizes of the shared, camera and
+                                point blocks (the parameters' lengths)      */
+    int st, ct, pt;          /* tangent sizes of the same blocks (what a
+                                step moves; = ambient without plus)         */
     int hs;                  /* 1 if the shared block is in the system      */
     int nb;                  /* blocks of the reduced system: hs + C        */
     int nr;                  /* scalar size of the reduced system           */
@@ -19,6 +37,105 @@ typedef struct mvg__ba_dims {
                                 once (min(N, C), >= 1); a point with more is
                                 evaluated again per use                    */
 } mvg__ba_dims;
+
+/* The arrays mvg_ba_solve takes from the arena (ba.c's plan, ba_plan, is
+ * the one list of them).  Every solver runs the same point passes (one
+ * point at a time: its observations' rows, its block C*_p and its inverse,
+ * used at once), so no per-point or camera-side normal-equation blocks are
+ * kept.  MVG_BA_CG without cg_store_jacobian holds one point's
+ * observations (bc of them) in e/Js/Jc/Jp, and the factored block-Jacobi
+ * preconditioner in R. */
+typedef struct mvg__ba_work {
+    mvg_real *xc, *xt;       /* current and trial point (nx)               */
+    mvg_real *delta;         /* tangent step (nt)                           */
+    mvg_real *e;             /* whitened, loss-scaled residuals (2 per held
+                                observation)                                */
+    mvg_real *Js, *Jc, *Jp;  /* Jacobian blocks per held observation        */
+    mvg_real *T;             /* 2 x max(ct, st) scratch                     */
+    mvg_real *rhs;           /* reduced right-hand side (nr)                */
+    mvg_real *R;             /* dense reduced matrix, lower triangle packed
+                                by rows (nr (nr + 1) / 2), or NULL; CG:
+                                the diagonal blocks, packed, one after the
+                                other                                       */
+    mvg_real *scale;         /* Jacobi scaling of R (nr), or NULL           */
+    mvg_real *Ws, *Ys;       /* per-point shared coupling (st x pt)        */
+    mvg_real *dA;            /* diag of J_a^T J_a (nr)                      */
+    mvg_real *Vp;            /* stored Jacobian: each point's C*_p^-1 (pt x
+                                pt) from the Schur pass, for M* v and the
+                                back-substitution                           */
+    mvg_real *cp, *cq;       /* CG: direction; A p / z                      */
+    const int *pt_ptr, *pt_obs; /* observations grouped by point (CSR): the
+                                problem's, or own_ptr / own_obs            */
+    int *own_ptr, *own_obs;  /* the grouping built in the arena (P + 1, N),
+                                NULL when the problem gives one             */
+    unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
+    mvg_real *cw;            /* dense: the blocked Cholesky's panel scratch
+                                (mvg_chol_packed_scratch(nr), 0 when small) */
+} mvg__ba_work;
+
+/* The sparse back end's handle (below). */
+typedef struct mvg__ba_sparse mvg__ba_sparse;
+
+/* The state of one solve (or covariance). */
+typedef struct mvg__ba_ctx {
+    const mvg_ba_problem *pb;
+    const mvg_ba_options *o;
+    mvg__ba_dims d;
+    mvg__ba_work w;
+    mvg__ba_sparse *sp;      /* CHOLMOD back end, or NULL                   */
+    mvg_ba_report rep;       /* the counters the passes add to (n_jacobians,
+                                cg_iterations) and the driver's             */
+    int stored;              /* the Jacobian rows of every observation are
+                                held (dense, CHOLMOD, CG with
+                                cg_store_jacobian)                          */
+    int full;                /* the whole reduced matrix is formed (dense,
+                                CHOLMOD), not only its diagonal blocks (CG) */
+    mvg_real model;          /* decrease of the Gauss-Newton model by the
+                                last step, L(0) - L(delta) (backsub)        */
+} mvg__ba_ctx;
+
+/* ---------------------------------------------------------- small helpers */
+
+static inline int mvg__ba_finite(mvg_real v) { return v - v == 0; }
+
+/* Packed lower triangle of an n x n block. */
+static inline size_t mvg__ba_tri(size_t n) { return n * (n + 1) / 2; }
+
+/* Offset of row q of a block whose row 0 is at offset 0: q ldc in a plain
+ * row-major block (inc 0); in the packed lower triangle (inc 1) row r is
+ * r + 1 long, so a block starting at row r0 has ldc = r0 + 1 and row q
+ * starts q ldc + q (q - 1) / 2 further on. */
+static inline size_t mvg__ba_row(int q, int ldc, int inc)
+{
+    return (size_t)q * (size_t)ldc + (size_t)inc * ((size_t)q * (size_t)(q > 0 ? q - 1 : 0) / 2);
+}
+
+/* Augmented diagonal (Hartley §4.2): N_ii (1 + lambda), with the floor
+ * min_diag for (near-)zero columns; fixed coordinates get 1. */
+static inline mvg_real mvg__ba_damp(mvg_real dii, mvg_real lambda, mvg_real min_diag, int free_)
+{
+    if (!free_) return 1;
+    return dii + lambda * (dii > min_diag ? dii : min_diag);
+}
+
+/* Euclidean norm of v (n). */
+static inline mvg_real mvg__ba_norm(const mvg_real *v, size_t n)
+{
+    mvg_real s = 0;
+    size_t i;
+    for (i = 0; i < n; i++) s += v[i] * v[i];
+    return MVG_M(sqrt)(s);
+}
+
+static inline int mvg__ba_cam_fixed(const mvg__ba_ctx *c, int j)
+{
+    return c->pb->fixed_cams && c->pb->fixed_cams[j];
+}
+
+static inline int mvg__ba_point_fixed(const mvg__ba_ctx *c, int p)
+{
+    return c->pb->fixed_points && c->pb->fixed_points[p];
+}
 
 /* Reduced-system block a (0..nb-1): shared (a == 0 when hs) or camera
  * a - hs.  Size and scalar offset. */
@@ -31,12 +148,78 @@ static inline int mvg__ba_boff(const mvg__ba_dims *d, int a)
     return (d->hs && a == 0) ? 0 : d->hs * d->st + (a - d->hs) * d->ct;
 }
 
-/* Sparse back end (CHOLMOD).  The lower block triangle of the reduced
+/* ------------------------------------------------ per-point passes
+ * (ba_points.c).  Every pass visits the points one by one (the grouping
+ * w.pt_ptr / w.pt_obs); the statuses are MVG_OK, MVG_ECALLBACK (project
+ * returned nonzero) and MVG_ENONFINITE (a NaN/Inf prediction or Jacobian)
+ * unless said otherwise. */
+
+/* Upper factor U of observation k's 2x2 weight w (U^T U = W): u[0] = U00,
+ * u[1] = U01, u[2] = U11.  0 if W is not symmetric positive definite. */
+int mvg__ba_weight_factor(const mvg_real *w, mvg_real u[3]);
+
+/* Cost (1/2 sum rho) at x; with jac also the whitened, loss-scaled
+ * residuals and Jacobian rows of every observation (but the inert ones)
+ * into w (row k for observation k), fixed columns zeroed.  w may be NULL
+ * without jac. */
+mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                        const mvg__ba_dims *d, const mvg_real *x, int jac,
+                        mvg__ba_work *w, mvg_real *cost);
+
+/* At w.xc: dA = diag(J_a^T J_a), *g = max |J^T e| over the free
+ * coordinates (rhs is used as scratch). */
+mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g);
+
+/* The Schur complement for damping lambda (Hartley §4.4): the reduced
+ * right-hand side rhs = r_a - B C*^-1 r_b and the reduced matrix M* = A* -
+ * B C*^-1 B^T, written through mvg__ba_red_zero / _sub_rank2 / _sub_abt
+ * (whole lower block triangle when c->full, else only the diagonal
+ * blocks), then mvg__ba_red_finish.  *ok = 0 when a point block or a
+ * preconditioner block is not positive definite (raise lambda). */
+mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok);
+
+/* out (nr) = M* v, one pass over the observations (CG).  Also
+ * MVG_ENOTPD (a point block that passed mvg__ba_schur no longer does). */
+mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg_real *out);
+
+/* delta = [rhs | C*^-1 (r_b - B^T delta_a) per free point] (rhs holds the
+ * reduced solution) and c->model, the decrease of the Gauss-Newton model.
+ * Also MVG_ENOTPD as mvg__ba_apply. */
+mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda);
+
+/* ------------------------------------------ reduced-system back ends
+ * (ba_reduced.c).  Blocks a, b in 0..nb-1 (mvg__ba_bsize/boff above). */
+
+/* Zero M* and rhs, and put lambda D (the damping's part of the augmented
+ * diagonal, Hartley §4.2; 1 on fixed coordinates) on M*'s diagonal. */
+void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda);
+/* Block (a, b) of M*, a >= b, -= Ja^T T for 2-row Ja (2 x bsize(a)) and T
+ * (2 x bsize(b)); only its lower triangle when a == b.  With !c->full only
+ * a == b is held (CG's diagonal blocks); the pair must be in the pattern
+ * (CHOLMOD: the cameras share a point). */
+void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
+                           const mvg_real *T);
+/* Block (a, a) of M* -= A B^T for A, B bsize(a) x k (lower triangle). */
+void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B);
+/* After the last block: CG factors its diagonal blocks (the block-Jacobi
+ * preconditioner).  1, or 0 if one is not positive definite. */
+int mvg__ba_red_finish(mvg__ba_ctx *c);
+/* rhs := M*^-1 rhs (CG: to cg_tol, counting c->rep.cg_iterations).
+ * MVG_OK with *ok = 0 when M* is not positive definite (dense, CHOLMOD) or
+ * CG found no descent direction at its first iteration; MVG_ENOMEM
+ * (CHOLMOD out of memory); CG also the point passes' statuses. */
+mvg_status mvg__ba_red_solve(mvg__ba_ctx *c, mvg_real lambda, int *ok);
+/* Dense back end only, for one factorization and several right-hand
+ * sides (the covariance): factor M* in place (*m: free coordinates;
+ * MVG_OK or MVG_ENOTPD), then rhs := M*^-1 rhs as often as needed. */
+mvg_status mvg__ba_red_factor(mvg__ba_ctx *c, int *m);
+void mvg__ba_red_back(mvg__ba_ctx *c, int m);
+
+/* ------------------------------------------- sparse back end (CHOLMOD,
+ * ba_cholmod.c).  The lower block triangle of the reduced
  * matrix: block (a, b), a >= b, is present when a == b, when b is the
  * shared block, or when cameras a and b see a common point.  Blocks are
  * row-major bsize(a) x bsize(b). */
-typedef struct mvg__ba_sparse mvg__ba_sparse;
-
 /* Build the pattern and analyse it (allocates through CHOLMOD / malloc).
  * pt_ptr/pt_obs: observations grouped by point (CSR).  MVG_OK or
  * MVG_ENOMEM (*out NULL). */

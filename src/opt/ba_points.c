@@ -1,0 +1,586 @@
+/* src/opt/ba_points.c - the bundle adjuster's per-point passes (Hartley
+ * §4.4): cost and Jacobian rows of the observations, the gradient, the
+ * Schur complement over the point blocks (written through the reduced
+ * system's back end, ba_reduced.c), M* v for CG and the back-substitution.
+ * The interface is in ba_internal.h. */
+#include <string.h>
+#include "mvg/ba.h"
+#include "ba_internal.h"
+
+/* Upper factor U of a 2x2 weight (U^T U = W): u[0] = U00, u[1] = U01,
+ * u[2] = U11.  0 if W is not symmetric positive definite. */
+int mvg__ba_weight_factor(const mvg_real *w, mvg_real u[3])
+{
+    mvg_real a = w[0], b = w[1], c = w[3], r;
+    if (!(a > 0) || b != w[2] || !mvg__ba_finite(a) || !mvg__ba_finite(b) || !mvg__ba_finite(c))
+        return 0;
+    u[0] = MVG_M(sqrt)(a);
+    u[1] = b / u[0];
+    r = c - u[1] * u[1];
+    if (!(r > MVG_EPS * c)) return 0;
+    u[2] = MVG_M(sqrt)(r);
+    return 1;
+}
+
+/* Loss rho(s) and its derivative rho'(s) (s = squared whitened norm). */
+static mvg_real ba_loss(const mvg_ba_options *o, mvg_real s, mvg_real *drho)
+{
+    mvg_real a = o->loss_scale, a2 = a * a;
+    switch (o->loss) {
+    case MVG_BA_LOSS_HUBER:
+        if (s <= a2) { *drho = 1; return s; }
+        {
+            mvg_real r = MVG_M(sqrt)(s);
+            *drho = a / r;
+            return 2 * a * r - a2;
+        }
+    case MVG_BA_LOSS_CAUCHY:
+        *drho = 1 / (1 + s / a2);
+        return a2 * mvg_log1p(s / a2);
+    case MVG_BA_LOSS_NONE:
+    default:
+        *drho = 1;
+        return s;
+    }
+}
+
+static int ba_all_finite(const mvg_real *v, int n)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        if (!mvg__ba_finite(v[i])) return 0;
+    return 1;
+}
+
+/* Whiten and loss-scale one 2-row Jacobian block in place:
+ * J <- sc * U J, then zero the columns of fixed coordinates. */
+static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
+                          const unsigned char *fr)
+{
+    int c;
+    for (c = 0; c < n; c++) {
+        mvg_real j0 = J[c], j1 = J[n + c];
+        if (u) { j0 = u[0] * j0 + u[1] * j1; j1 = u[2] * j1; }
+        if (fr && !fr[c]) { j0 = 0; j1 = 0; }
+        J[c] = sc * j0;
+        J[n + c] = sc * j1;
+    }
+}
+
+/* Observation k at x: its loss term *rho; with Jc (and Jp, Js when st)
+ * non-NULL also the whitened, loss-scaled residual e[2] and Jacobian
+ * blocks, fixed columns zeroed (fr: the tangent free mask).  MVG_OK,
+ * MVG_ECALLBACK, MVG_ENONFINITE. */
+static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                              const mvg__ba_dims *d, const mvg_real *x, int k,
+                              const unsigned char *fr, mvg_real *Js, mvg_real *Jc,
+                              mvg_real *Jp, mvg_real *e, mvg_real *rho)
+{
+    const mvg_ba_obs *ob = &pb->obs[k];
+    const mvg_real *xcam = x + d->sa;
+    const mvg_real *xpt = xcam + (size_t)d->C * d->ca;
+    mvg_real pred[2], r0, r1, s, drho, u[3], *up = NULL;
+    if (pb->project(pb->user, k, ob->cam, ob->point, d->sa ? x : NULL,
+                    xcam + (size_t)ob->cam * d->ca, xpt + (size_t)ob->point * d->pa,
+                    pred, Jc ? Js : NULL, Jc, Jc ? Jp : NULL))
+        return MVG_ECALLBACK;
+    r0 = pred[0] - ob->x[0];
+    r1 = pred[1] - ob->x[1];
+    if (pb->weights) {
+        mvg__ba_weight_factor(pb->weights + 4 * (size_t)k, u);   /* checked */
+        up = u;
+        r0 = u[0] * r0 + u[1] * r1;
+        r1 = u[2] * r1;
+    }
+    s = r0 * r0 + r1 * r1;
+    if (!mvg__ba_finite(s)) return MVG_ENONFINITE;
+    *rho = ba_loss(o, s, &drho);
+    if (Jc) {
+        mvg_real sc = o->loss == MVG_BA_LOSS_NONE ? 1 : MVG_M(sqrt)(drho);
+        if (!ba_all_finite(Jc, 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
+            (Js && !ba_all_finite(Js, 2 * d->st)))
+            return MVG_ENONFINITE;
+        if (Js) ba_scale_rows(Js, d->st, up, sc, fr);
+        ba_scale_rows(Jc, d->ct, up, sc, fr + d->st + (size_t)ob->cam * d->ct);
+        ba_scale_rows(Jp, d->pt, up, sc, fr + d->nr + (size_t)ob->point * d->pt);
+        e[0] = sc * r0;
+        e[1] = sc * r1;
+    }
+    return MVG_OK;
+}
+
+/* 1 if observation k can change nothing but the cost: its camera and its
+ * point are held fixed as wholes and there is no free shared block, so its
+ * Jacobian is zero after fixing.  Its Jacobian is neither evaluated nor
+ * stored (its rows are left as they are) and every pass skips it - an
+ * incremental reconstruction that holds most of the scene fixed pays for
+ * the rest only. */
+static int ba_inert(const mvg_ba_problem *pb, const mvg__ba_dims *d, int k)
+{
+    const mvg_ba_obs *ob = &pb->obs[k];
+    return pb->fixed_cams && pb->fixed_cams[ob->cam] && pb->fixed_points &&
+           pb->fixed_points[ob->point] && (d->st == 0 || pb->fixed_shared);
+}
+
+/* Cost at x; with jac (ctx must have its workspace) also the whitened,
+ * loss-scaled residuals and Jacobian blocks of every observation (but the
+ * inert ones).
+ * MVG_OK, MVG_ECALLBACK, MVG_ENONFINITE. */
+mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                          const mvg__ba_dims *d, const mvg_real *x, int jac,
+                          mvg__ba_work *w, mvg_real *cost)
+{
+    mvg_real sum = 0, comp = 0;   /* Neumaier-compensated sum: float builds
+                                     add 10^4..10^6 terms */
+    int k;
+    for (k = 0; k < d->N; k++) {
+        mvg_real rho, t;
+        mvg_status st;
+        if (jac && !ba_inert(pb, d, k))
+            st = ba_eval_one(pb, o, d, x, k, w->fr,
+                             d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
+                             w->Jc + (size_t)k * 2 * d->ct, w->Jp + (size_t)k * 2 * d->pt,
+                             w->e + 2 * (size_t)k, &rho);
+        else
+            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho);
+        if (st != MVG_OK) return st;
+        t = sum + rho;
+        comp += MVG_M(fabs)(sum) >= MVG_M(fabs)(rho) ? (sum - t) + rho : (rho - t) + sum;
+        sum = t;
+    }
+    sum += comp;
+    if (!mvg__ba_finite(sum)) return MVG_ENONFINITE;
+    *cost = sum / 2;
+    return MVG_OK;
+}
+
+/* ------------------------------------------------------------ small blocks */
+
+/* C (m x n) += A^T B for 2-row A (2 x m) and B (2 x n). */
+static void ba_add_t2(int m, int n, const mvg_real *A, const mvg_real *B,
+                      mvg_real *Cm, int ldc)
+{
+    int i, j;
+    for (i = 0; i < m; i++) {
+        mvg_real a0 = A[i], a1 = A[m + i];
+        mvg_real *c = Cm + (size_t)i * ldc;
+        for (j = 0; j < n; j++) c[j] += a0 * B[j] + a1 * B[n + j];
+    }
+}
+
+
+/* g (n) -= A^T e for 2-row A (2 x n). */
+static void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_real *g)
+{
+    int i;
+    for (i = 0; i < n; i++) g[i] -= A[i] * e[0] + A[n + i] * e[1];
+}
+
+/* Inverse of a small symmetric positive definite n x n block (n <=
+ * MVG_BA_MAX_POINT_TAN) by Cholesky: the fixed-size point-block inverse of
+ * the Schur complement (Hartley §4.4).  0 if not positive definite. */
+static int ba_small_inv(int n, const mvg_real *A, mvg_real *Ainv)
+{
+    mvg_real L[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+    mvg_real maxd = 0, thr;
+    int i, j, l, c;
+    for (i = 0; i < n; i++)
+        if (A[i * n + i] > maxd) maxd = A[i * n + i];
+    thr = (mvg_real)n * MVG_EPS * maxd;
+    for (j = 0; j < n; j++) {
+        mvg_real s = A[j * n + j];
+        for (l = 0; l < j; l++) s -= L[j * n + l] * L[j * n + l];
+        if (!(s > thr) || !mvg__ba_finite(s)) return 0;
+        L[j * n + j] = MVG_M(sqrt)(s);
+        for (i = j + 1; i < n; i++) {
+            mvg_real t = A[i * n + j];
+            for (l = 0; l < j; l++) t -= L[i * n + l] * L[j * n + l];
+            L[i * n + j] = t / L[j * n + j];
+        }
+    }
+    for (c = 0; c < n; c++) {          /* column c of the inverse */
+        mvg_real y[MVG_BA_MAX_POINT_TAN];
+        for (i = 0; i < n; i++) {
+            mvg_real t = i == c ? 1 : 0;
+            for (l = 0; l < i; l++) t -= L[i * n + l] * y[l];
+            y[i] = t / L[i * n + i];
+        }
+        for (i = n - 1; i >= 0; i--) {
+            mvg_real t = y[i];
+            for (l = i + 1; l < n; l++) t -= L[l * n + i] * y[l];
+            y[i] = t / L[i * n + i];
+        }
+        for (i = 0; i < n; i++) Ainv[i * n + c] = y[i];
+    }
+    return 1;
+}
+
+
+/* ------------------------------------------------------------ point passes */
+
+/* Every solver visits the points one by one: the point's observations'
+ * rows, its damped block C*_p = V_p + lambda D_p, gradient r_b,p and
+ * inverse are formed from them and used at once (Hartley §4.4), so nothing
+ * per point is kept between passes.  The dense and CHOLMOD solvers (and CG
+ * with cg_store_jacobian) read the rows mvg__ba_eval stored for every
+ * observation (row k for observation k) at each new xc; mvg__ba_schur
+ * accumulates the reduced matrix M* = A* - B C*^-1 B^T.  Matrix-free CG
+ * stores nothing of size n_obs but the grouping by point: every pass
+ * evaluates the point's observations at xc (project() with Jacobians,
+ * whitened and loss-scaled exactly as mvg__ba_eval does) into the one-point
+ * buffer; mvg__ba_schur forms only the diagonal blocks of M* (the
+ * preconditioner) and mvg__ba_apply applies M* to a vector.  A point with
+ * more than bc observations (only possible when a camera sees it twice)
+ * does not fit the buffer: its observations are evaluated again at each
+ * use (row 0 of the buffer). */
+
+/* Rows of one observation of the current point. */
+typedef struct ba_orow {
+    const mvg_real *Js, *Jc, *Jp, *e;
+    int cam;
+    int cfree;               /* the camera is not fixed as a whole (else its
+                                Jc is zero: its sums are skipped)          */
+    int inert;               /* ba_inert: no rows; skip it */
+} ba_orow;
+
+/* Observation a (0-based) of point p: from the buffer when the point fits
+ * (buffered; fill: evaluate it into its row now), else evaluated now into
+ * row 0; with a stored Jacobian, the stored row. */
+static mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, int fill, ba_orow *r)
+{
+    const mvg__ba_dims *d = &c->d;
+    mvg__ba_work *w = &c->w;
+    int k = w->pt_obs[w->pt_ptr[p] + a];
+    int row = c->stored ? k : buffered ? a : 0;
+    mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
+    mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
+    mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
+    mvg_real *e = w->e + 2 * (size_t)row, rho;
+    r->Js = Js;
+    r->Jc = Jc;
+    r->Jp = Jp;
+    r->e = e;
+    r->cam = c->pb->obs[k].cam;
+    r->cfree = !mvg__ba_cam_fixed(c, r->cam);
+    r->inert = !r->cfree && ba_inert(c->pb, d, k);
+    if (r->inert || c->stored || (buffered && !fill)) return MVG_OK;   /* held */
+    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
+}
+
+/* Evaluate point p's observations into the buffer if they fit.  *n: how
+ * many; *buffered: 1 if held. */
+static mvg_status ba_pt_fill(mvg__ba_ctx *c, int p, int *n, int *buffered)
+{
+    ba_orow r;
+    int a;
+    mvg_status st;
+    *n = c->w.pt_ptr[p + 1] - c->w.pt_ptr[p];
+    *buffered = *n <= c->d.bc || c->stored;
+    if (!*buffered || c->stored) return MVG_OK;
+    for (a = 0; a < *n; a++) {
+        st = ba_pt_row(c, p, a, 1, 1, &r);
+        if (st != MVG_OK) return st;
+    }
+    return MVG_OK;
+}
+
+/* y (n) += A^T v for 2-row A (2 x n) and v (2). */
+static void ba_add_t2v(int n, const mvg_real *A, const mvg_real *v, mvg_real *y)
+{
+    int i;
+    for (i = 0; i < n; i++) y[i] += A[i] * v[0] + A[n + i] * v[1];
+}
+
+/* u (2) = J_a v_a for observation r: camera block and shared block. */
+static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
+{
+    int st = c->d.st, ct = c->d.ct, l;
+    const mvg_real *vc = v + st + (size_t)r->cam * ct;
+    u[0] = u[1] = 0;
+    if (r->cfree)
+        for (l = 0; l < ct; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[ct + l] * vc[l]; }
+    for (l = 0; l < st; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[st + l] * v[l]; }
+}
+
+/* y (nr) += s J_a^T u for observation r. */
+static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u[2],
+                        mvg_real s, mvg_real *y)
+{
+    int st = c->d.st, ct = c->d.ct;
+    mvg_real su[2];
+    su[0] = s * u[0];
+    su[1] = s * u[1];
+    if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
+    if (st) ba_add_t2v(st, r->Js, su, y);
+}
+
+/* z (n) = A y for A n x n. */
+static void ba_matvec(int n, const mvg_real *A, const mvg_real *y, mvg_real *z)
+{
+    int q, i;
+    for (q = 0; q < n; q++) {
+        z[q] = 0;
+        for (i = 0; i < n; i++) z[q] += A[q * n + i] * y[i];
+    }
+}
+
+/* Damped inverse point block Vi = C*_p^-1 = (V_p + lambda D_p)^-1 from
+ * accumulated V (pt x pt, undamped; its diagonal is damped in place), and
+ * z = Vi y.  0 if not positive definite. */
+static int ba_pt_inv(const mvg__ba_ctx *c, int p, mvg_real *V, mvg_real lambda, mvg_real *Vi,
+                     const mvg_real *y, mvg_real *z)
+{
+    const unsigned char *f = c->w.fr + c->d.nr + (size_t)p * c->d.pt;
+    int pt = c->d.pt, q;
+    for (q = 0; q < pt; q++) V[q * pt + q] = mvg__ba_damp(V[q * pt + q], lambda, c->o->min_diag, f[q]);
+    if (!ba_small_inv(pt, V, Vi)) return 0;
+    ba_matvec(pt, Vi, y, z);
+    return 1;
+}
+
+/* z = C*_p^-1 y for the damped point block: by the inverse mvg__ba_schur
+ * kept (stored Jacobian), else from V (accumulated, undamped) now.  0 if
+ * not positive definite. */
+static int ba_pt_solve(const mvg__ba_ctx *c, int p, mvg_real *V, mvg_real lambda,
+                       const mvg_real *y, mvg_real *z)
+{
+    mvg_real Vi[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+    int pt = c->d.pt;
+    if (c->stored) {
+        ba_matvec(pt, c->w.Vp + (size_t)p * pt * pt, y, z);
+        return 1;
+    }
+    return ba_pt_inv(c, p, V, lambda, Vi, y, z);
+}
+
+/* Gradient pass at xc: dA = diag(J_a^T J_a); *g = max |J^T e| over all
+ * (free) coordinates (-J_a^T e is formed in rhs, which mvg__ba_schur forms
+ * again: no gradient array is kept). */
+mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
+{
+    const mvg__ba_dims *d = &c->d;
+    mvg__ba_work *w = &c->w;
+    int st = d->st, ct = d->ct, pt = d->pt, p, a, n, buf, q;
+    mvg_real gm = 0;
+    mvg_status s;
+    memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
+    memset(w->dA, 0, sizeof(mvg_real) * (size_t)d->nr);
+    for (p = 0; p < d->P; p++) {
+        mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0};
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        for (a = 0; a < n; a++) {
+            ba_orow r;
+            mvg_real *dc;
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+            dc = w->dA + st + (size_t)r.cam * ct;
+            if (r.cfree)
+                for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
+            for (q = 0; q < st; q++) w->dA[q] += r.Js[q] * r.Js[q] + r.Js[st + q] * r.Js[st + q];
+            ba_sub_t2v(pt, r.Jp, r.e, gb);
+        }
+        for (q = 0; q < pt; q++)
+            if (MVG_M(fabs)(gb[q]) > gm) gm = MVG_M(fabs)(gb[q]);
+    }
+    for (q = 0; q < d->nr; q++)
+        if (MVG_M(fabs)(w->rhs[q]) > gm) gm = MVG_M(fabs)(w->rhs[q]);
+    *g = gm;
+    return MVG_OK;
+}
+
+/* Per-linear-solve pass: the reduced right-hand side rhs = r_a - B C*^-1
+ * r_b and the reduced matrix M* = A* - B C*^-1 B^T (Hartley §4.4), for the
+ * dense and CHOLMOD solvers whole (lower block triangle), for CG only its
+ * diagonal blocks, A*_jj - sum_p B_jp C*_p^-1 B_jp^T, then Jacobi-scaled
+ * and factored (the block-Jacobi preconditioner, mvg__ba_red_finish).
+ * *ok = 0 when a point block or a preconditioner block is not positive
+ * definite (the caller raises lambda).  Only blocks (a, b) with a >= b
+ * are written, and a camera pair only when the two see this point: the
+ * lower block triangle of the pairs that share a point. */
+mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
+{
+    const mvg__ba_dims *d = &c->d;
+    mvg__ba_work *w = &c->w;
+    int st = d->st, ct = d->ct, hs = d->hs, pt = d->pt, p, a, b, n, buf, q, i;
+    mvg_status s;
+    *ok = 0;
+    if (!c->stored) c->rep.n_jacobians++;   /* a pass of project() */
+    mvg__ba_red_zero(c, lambda);
+    for (p = 0; p < d->P; p++) {
+        mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real Vb[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
+        mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
+        mvg_real *Vi = c->stored ? w->Vp + (size_t)p * pt * pt : Vb;
+        int fixed = mvg__ba_point_fixed(c, p);
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
+        for (a = 0; a < n; a++) {                  /* r_a, V, r_b, W_s */
+            ba_orow r;
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+            if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
+            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            ba_sub_t2v(pt, r.Jp, r.e, gb);
+        }
+        if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
+        else if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;
+        /* Observation a's terms of A* and of - B C*^-1 B^T together: the
+         * camera blocks -= Jc_a^T (Q_a Jp_b^T - [a == b] I) Jc_b with Q_a =
+         * Jp_a C*^-1 (zero for a fixed point), over the point's
+         * observations b in a camera not after a's (CG: in the same
+         * camera: b == a when every (camera, point) pair is unique; an
+         * unbuffered point uses b == a only, the preconditioner is then
+         * approximate); the shared blocks likewise.  A*_jj costs no
+         * rank-2 update of its own. */
+        for (a = 0; a < n; a++) {
+            ba_orow r;
+            mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN] = {0};
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            u[0] = u[1] = 0;                       /* rhs -= J_a^T Jp z */
+            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
+            ba_ja_t_add(c, &r, u, -1, w->rhs);
+            if (st) {                              /* shared -= Js^T (-Js) */
+                for (q = 0; q < 2 * st; q++) w->T[q] = -r.Js[q];
+                mvg__ba_red_sub_rank2(c, 0, 0, r.Js, w->T);
+            }
+            if (!r.cfree) continue;                /* a unit block */
+            for (q = 0; q < 2 && !fixed; q++)      /* Q = Jp_a C*^-1 */
+                for (i = 0; i < pt; i++) {
+                    int l;
+                    for (l = 0; l < pt; l++) Q[q * pt + i] += r.Jp[q * pt + l] * Vi[l * pt + i];
+                }
+            if (st && c->full) {                   /* (cam, shared): Q Ws^T - Js */
+                int m;
+                for (q = 0; q < 2; q++)
+                    for (m = 0; m < st; m++) {
+                        mvg_real t = -r.Js[q * st + m];
+                        for (i = 0; i < pt; i++) t += Q[q * pt + i] * w->Ws[m * pt + i];
+                        w->T[q * st + m] = t;
+                    }
+                mvg__ba_red_sub_rank2(c, hs + r.cam, 0, r.Jc, w->T);
+            }
+            for (b = buf ? 0 : a; b < (buf ? n : a + 1); b++) {
+                int l = w->pt_obs[w->pt_ptr[p] + b], jl = c->pb->obs[l].cam, m;
+                size_t row = (size_t)(c->stored ? l : b);
+                const mvg_real *Jp = buf ? w->Jp + row * 2 * pt : r.Jp;
+                const mvg_real *Jc = buf ? w->Jc + row * 2 * ct : r.Jc;
+                mvg_real M00 = b == a ? MVG_R(-1.0) : 0, M01 = 0, M10 = 0, M11 = M00;
+                mvg_real *T = w->T;
+                if ((fixed && b != a) || jl > r.cam || mvg__ba_cam_fixed(c, jl) || (!c->full && jl != r.cam))
+                    continue;
+                for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T - [a == b] I */
+                    M00 += Q[i] * Jp[i];
+                    M01 += Q[i] * Jp[pt + i];
+                    M10 += Q[pt + i] * Jp[i];
+                    M11 += Q[pt + i] * Jp[pt + i];
+                }
+                for (m = 0; m < ct; m++) {          /* T = M Jc_b (2 x ct) */
+                    T[m] = M00 * Jc[m] + M01 * Jc[ct + m];
+                    T[ct + m] = M10 * Jc[m] + M11 * Jc[ct + m];
+                }
+                mvg__ba_red_sub_rank2(c, hs + r.cam, hs + jl, r.Jc, T);   /* -= Jc_a^T T */
+            }
+        }
+        if (st && !fixed) {                        /* shared -= Ws C*^-1 Ws^T */
+            for (q = 0; q < st * pt; q++) {         /* Ys = Ws C*^-1 */
+                int l;
+                w->Ys[q] = 0;
+                for (l = 0; l < pt; l++) w->Ys[q] += w->Ws[q - q % pt + l] * Vi[l * pt + q % pt];
+            }
+            mvg__ba_red_sub_abt(c, 0, pt, w->Ys, w->Ws);
+        }
+    }
+    *ok = mvg__ba_red_finish(c);
+    return MVG_OK;
+}
+
+/* out = M* v, M* = A* - B C*^-1 B^T the damped reduced matrix, one pass
+ * over the observations (Hartley §4.4 applied to a vector). */
+mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg_real *out)
+{
+    const mvg__ba_dims *d = &c->d;
+    mvg__ba_work *w = &c->w;
+    int pt = d->pt, p, a, n, buf, q, i;
+    mvg_status s;
+    if (!c->stored) c->rep.n_jacobians++;
+    for (i = 0; i < d->nr; i++)                    /* lambda D v, v on fixed */
+        out[i] = (mvg__ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
+    for (p = 0; p < d->P; p++) {
+        mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real y[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
+        int fixed = mvg__ba_point_fixed(c, p);
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        for (a = 0; a < n; a++) {                  /* A v; y = B^T v */
+            ba_orow r;
+            mvg_real u[2];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            ba_ja_times(c, &r, v, u);
+            ba_ja_t_add(c, &r, u, 1, out);
+            if (!c->stored) ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            ba_add_t2v(pt, r.Jp, u, y);
+        }
+        if (fixed) continue;
+        if (!ba_pt_solve(c, p, V, lambda, y, z)) return MVG_ENOTPD;   /* prepare passed */
+        for (a = 0; a < n; a++) {                  /* -= B C*^-1 y */
+            ba_orow r;
+            mvg_real u[2] = {0, 0};
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
+            ba_ja_t_add(c, &r, u, -1, out);
+        }
+    }
+    return MVG_OK;
+}
+
+/* delta = [delta_a | C*^-1 (r_b - B^T delta_a) per free point]: the
+ * back-substitution (Hartley §4.4) in one pass; with it c->model, the
+ * decrease of the Gauss-Newton model L(delta) = 1/2 |e + J delta|^2,
+ * L(0) - L(delta) = - sum_k (e_k . u_k + |u_k|^2 / 2) with u_k = J_k delta
+ * (exact whatever the accuracy of the reduced solve, unlike
+ * 1/2 delta^T (g + lambda D delta)): the gain ratio's denominator. */
+mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda)
+{
+    const mvg__ba_dims *d = &c->d;
+    mvg__ba_work *w = &c->w;
+    int pt = d->pt, p, a, n, buf, q;
+    mvg_real model = 0;
+    mvg_status s;
+    memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
+    if (!c->stored) c->rep.n_jacobians++;
+    for (p = 0; p < d->P; p++) {
+        mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
+        mvg_real *db = w->delta + d->nr + (size_t)p * pt;
+        int fixed = mvg__ba_point_fixed(c, p);
+        for (q = 0; q < pt; q++) db[q] = 0;
+        if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
+        for (a = 0; a < n && !fixed; a++) {
+            ba_orow r;
+            mvg_real u[2];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            ba_ja_times(c, &r, w->delta, u);       /* y = r_b - Jp^T J_a delta_a */
+            u[0] += r.e[0];
+            u[1] += r.e[1];
+            if (!c->stored) ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            ba_sub_t2v(pt, r.Jp, u, y);
+        }
+        if (!fixed && !ba_pt_solve(c, p, V, lambda, y, db)) return MVG_ENOTPD;
+        for (a = 0; a < n; a++) {                  /* u = J_a delta_a + Jp delta_b */
+            ba_orow r;
+            mvg_real u[2];
+            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+            if (r.inert) continue;
+            ba_ja_times(c, &r, w->delta, u);
+            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * db[q]; u[1] += r.Jp[pt + q] * db[q]; }
+            model -= r.e[0] * u[0] + r.e[1] * u[1] + (u[0] * u[0] + u[1] * u[1]) / 2;
+        }
+    }
+    c->model = model;
+    return MVG_OK;
+}

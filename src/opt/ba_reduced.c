@@ -1,0 +1,284 @@
+/* src/opt/ba_reduced.c - the bundle adjuster's reduced camera(+shared)
+ * system (Hartley §4.4) behind zero / subtract-block / solve: the dense
+ * packed lower triangle in the arena factored by mvg_chol_packed_factor,
+ * the CHOLMOD pattern (ba_cholmod.c), and preconditioned conjugate
+ * gradients on the operator the point passes apply (mvg__ba_apply) with
+ * the diagonal blocks as block-Jacobi preconditioner.  The interface is in
+ * ba_internal.h. */
+#include <string.h>
+#include "mvg/ba.h"
+#include "mvg/chol.h"
+#include "ba_internal.h"
+
+/* ------------------------------------------------------------ kernels */
+
+/* C (m x n) -= A (m x k) B^T (n x k), row-major; C's rows at mvg__ba_row(i,
+ * ldc, inc); lower: only j <= i (a diagonal block of the reduced matrix,
+ * whose upper triangle is never read). */
+static void ba_sub_abt(int m, int n, int k, const mvg_real *A, const mvg_real *B,
+                       mvg_real *Cm, int ldc, int inc, int lower)
+{
+    int i, j, l;
+    for (i = 0; i < m; i++) {
+        const mvg_real *a = A + (size_t)i * k;
+        mvg_real *c = Cm + mvg__ba_row(i, ldc, inc);
+        int nj = lower ? i + 1 : n;
+        for (j = 0; j < nj; j++) {
+            const mvg_real *b = B + (size_t)j * k;
+            mvg_real s = 0;
+            for (l = 0; l < k; l++) s += a[l] * b[l];
+            c[j] -= s;
+        }
+    }
+}
+
+/* C (m x n, rows at mvg__ba_row(i, ldc, inc)) -= A^T T for 2-row A (2 x m)
+ * and T (2 x n): the rank-2 update at the heart of the Schur complement
+ * (every observation has two rows); lower: only j <= i (diagonal blocks).
+ * Unrolled by two columns for the compiler's SLP vectoriser. */
+static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
+                         const mvg_real *restrict T, mvg_real *restrict Cm, int ldc,
+                         int inc, int lower)
+{
+    const mvg_real *T0 = T, *T1 = T + n;
+    int i, j;
+    for (i = 0; i < m; i++) {
+        mvg_real a0 = A[i], a1 = A[m + i];
+        mvg_real *restrict c = Cm + mvg__ba_row(i, ldc, inc);
+        int nj = lower ? i + 1 : n;
+        for (j = 0; j + 1 < nj; j += 2) {
+            c[j] -= a0 * T0[j] + a1 * T1[j];
+            c[j + 1] -= a0 * T0[j + 1] + a1 * T1[j + 1];
+        }
+        if (j < nj) c[j] -= a0 * T0[j] + a1 * T1[j];
+    }
+}
+
+/* ------------------------------------------------------------ dense */
+
+/* Dense solve of the reduced system (the packed lower triangle R, row i
+ * at i (i + 1) / 2) with Jacobi scaling, so that the Cholesky pivot test is
+ * relative to a unit diagonal whatever the parameter scales (focal lengths
+ * vs distortion): mvg_chol_packed_factor (src/linalg/chol_packed.c, blocked
+ * for the cache from MVG_CHOL_PACKED_BLOCK_MIN free coordinates on, pivot
+ * threshold m MVG_EPS).  The packed rows halve the storage of the largest
+ * block of the workspace.  A non-finite entry fails a later pivot:
+ * MVG_ENOTPD.  The solution replaces rhs.  Rows of fixed coordinates
+ * (whole fixed cameras, fixed_params) are unit rows with a zero
+ * right-hand side; they are squeezed out first, in place (each entry
+ * moves to a packed index no larger than its own), so the factorization
+ * costs m^3/6 for the m free coordinates rather than nr^3/6 - an
+ * incremental reconstruction that holds most cameras fixed pays for the
+ * free ones only. */
+/* The reduced matrix (packed, in w.R) with the fixed coordinates squeezed
+ * out, factored in place (mvg_chol_packed_factor); *m: the free
+ * coordinates. */
+mvg_status mvg__ba_red_factor(mvg__ba_ctx *c, int *m)
+{
+    int n = c->d.nr, i, j, ic, jc;
+    mvg_real *R = c->w.R;
+    const unsigned char *fr = c->w.fr;
+    for (i = 0, ic = 0; i < n; i++) {
+        const mvg_real *Ri = R + (size_t)i * (i + 1) / 2;
+        mvg_real *Rc = R + (size_t)ic * (ic + 1) / 2;
+        if (!fr[i]) continue;
+        for (j = 0, jc = 0; j <= i; j++)
+            if (fr[j]) Rc[jc++] = Ri[j];
+        ic++;
+    }
+    *m = ic;
+    return ic ? mvg_chol_packed_factor_work(ic, R, c->w.scale, c->w.cw) : MVG_OK;
+}
+
+/* w.rhs := M^-1 w.rhs with the factor of mvg__ba_red_factor (0 on the
+ * fixed coordinates). */
+void mvg__ba_red_back(mvg__ba_ctx *c, int m)
+{
+    int n = c->d.nr, i, ic;
+    mvg_real *b = c->w.rhs;
+    const unsigned char *fr = c->w.fr;
+    for (i = 0, ic = 0; i < n; i++)
+        if (fr[i]) b[ic++] = b[i];
+    if (m) mvg_chol_packed_solve(m, c->w.R, c->w.scale, b);
+    for (i = n - 1, ic = m - 1; i >= 0; i--) b[i] = fr[i] ? b[ic--] : 0;
+}
+
+static mvg_status ba_dense_solve(mvg__ba_ctx *c)
+{
+    int m;
+    mvg_status st = mvg__ba_red_factor(c, &m);
+    if (st == MVG_OK) mvg__ba_red_back(c, m);
+    return st;
+}
+
+/* Block a (0..nb-1) of the preconditioner: packed lower triangle in R. */
+static mvg_real *ba_cg_block(const mvg__ba_ctx *c, int a)
+{
+    const mvg__ba_dims *d = &c->d;
+    size_t off = 0;
+    if (d->hs) {
+        if (a == 0) return c->w.R;
+        off = mvg__ba_tri((size_t)d->st);
+        a -= 1;
+    }
+    return c->w.R + off + (size_t)a * mvg__ba_tri((size_t)d->ct);
+}
+
+/* Block (a, b), a >= b, of the matrix the Schur pass forms; its row q starts
+ * at mvg__ba_row(q, *ld, *inc).  Dense: the packed lower triangle (row r at
+ * r (r + 1) / 2), so ld = r0 + 1, inc = 1; CHOLMOD: a row-major block;
+ * CG (a == b only): the packed diagonal block, ld = 1, inc = 1. */
+static mvg_real *ba_block(mvg__ba_ctx *c, int a, int b, int *ld, int *inc)
+{
+    size_t r0;
+    *inc = 1;
+    if (!c->full) {
+        *ld = 1;
+        return ba_cg_block(c, a);
+    }
+#ifdef MVG_WITH_CHOLMOD
+    if (c->sp) {
+        *ld = mvg__ba_bsize(&c->d, b);
+        *inc = 0;
+        return mvg__ba_sparse_block(c->sp, a, b);
+    }
+#endif
+    r0 = (size_t)mvg__ba_boff(&c->d, a);
+    *ld = (int)r0 + 1;
+    return c->w.R + r0 * (r0 + 1) / 2 + (size_t)mvg__ba_boff(&c->d, b);
+}
+
+/* z = P^-1 r, the block-Jacobi preconditioner from mvg__ba_red_finish. */
+static void ba_cg_precond(const mvg__ba_ctx *c, const mvg_real *r, mvg_real *z)
+{
+    const mvg__ba_dims *d = &c->d;
+    int i;
+    memcpy(z, r, sizeof(mvg_real) * (size_t)d->nr);
+    for (i = 0; i < d->nb; i++) {
+        int o = mvg__ba_boff(d, i);
+        mvg_chol_packed_solve(mvg__ba_bsize(d, i), ba_cg_block(c, i), c->w.scale + o, z + o);
+    }
+}
+
+static mvg_real ba_dot(const mvg_real *a, const mvg_real *b, int n)
+{
+    mvg_real s = 0;
+    int i;
+    for (i = 0; i < n; i++) s += a[i] * b[i];
+    return s;
+}
+
+/* Preconditioned conjugate gradients (Golub & Van Loan Alg. 11.5.1) on
+ * M* delta_a = rhs from delta_a = 0; delta_a goes to rhs (as the dense
+ * solve leaves it).  Stops at |r| <= cg_tol |rhs|, at cg_max_iter
+ * iterations (0: nr), or when p^T M* p <= 0 (rounding); *ok = 0 if that
+ * happens at the first iteration (no descent step: raise lambda). */
+static mvg_status ba_cg_solve(mvg__ba_ctx *c, mvg_real lambda, int *ok)
+{
+    mvg__ba_work *w = &c->w;
+    int n = c->d.nr, it, i;
+    int maxit = c->o->cg_max_iter > 0 ? c->o->cg_max_iter : n;
+    mvg_real *x = w->delta, *r = w->rhs, *pv = w->cp, *q = w->cq;
+    mvg_real rz, r0, tol;
+    mvg_status s;
+    *ok = 1;
+    for (i = 0; i < n; i++) x[i] = 0;
+    r0 = mvg__ba_norm(r, (size_t)n);
+    tol = c->o->cg_tol * r0;
+    ba_cg_precond(c, r, pv);
+    rz = ba_dot(r, pv, n);
+    for (it = 0; it < maxit && mvg__ba_norm(r, (size_t)n) > tol && r0 > 0; it++) {
+        mvg_real pq, al, rz1, be;
+        s = mvg__ba_apply(c, lambda, pv, q);
+        if (s != MVG_OK) {
+            if (s == MVG_ENOTPD) { *ok = 0; return MVG_OK; }
+            return s;
+        }
+        c->rep.cg_iterations++;
+        pq = ba_dot(pv, q, n);
+        if (!(pq > 0) || !mvg__ba_finite(pq)) {
+            if (it == 0) *ok = 0;
+            break;
+        }
+        al = rz / pq;
+        for (i = 0; i < n; i++) {
+            x[i] += al * pv[i];
+            r[i] -= al * q[i];
+        }
+        ba_cg_precond(c, r, q);                    /* z, in q's place */
+        rz1 = ba_dot(r, q, n);
+        be = rz1 / rz;
+        rz = rz1;
+        for (i = 0; i < n; i++) pv[i] = q[i] + be * pv[i];
+    }
+    memcpy(r, x, sizeof(mvg_real) * (size_t)n);
+    return MVG_OK;
+}
+
+/* ------------------------------------------------------------ interface */
+
+void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda)
+{
+    const mvg__ba_dims *d = &c->d;
+    mvg__ba_work *w = &c->w;
+    int i, q, ld, inc;
+    if (c->sp) {
+#ifdef MVG_WITH_CHOLMOD
+        mvg__ba_sparse_zero(c->sp);
+#endif
+    } else {
+        memset(w->R, 0, sizeof(mvg_real) * (c->full ? mvg__ba_tri((size_t)d->nr)
+                 : mvg__ba_tri((size_t)d->st) + (size_t)d->C * mvg__ba_tri((size_t)d->ct)));
+    }
+    memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
+    for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
+        int bo = mvg__ba_boff(d, i);
+        mvg_real *B = ba_block(c, i, i, &ld, &inc);
+        for (q = 0; q < mvg__ba_bsize(d, i); q++) {
+            mvg_real dii = w->dA[bo + q];
+            B[mvg__ba_row(q, ld, inc) + q] = mvg__ba_damp(dii, lambda, c->o->min_diag, w->fr[bo + q]) - dii;
+        }
+    }
+}
+
+void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
+                           const mvg_real *T)
+{
+    int ld, inc;
+    mvg_real *B = ba_block(c, a, b, &ld, &inc);
+    ba_sub_rank2(mvg__ba_bsize(&c->d, a), mvg__ba_bsize(&c->d, b), Ja, T, B, ld, inc, a == b);
+}
+
+void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B)
+{
+    int ld, inc, n = mvg__ba_bsize(&c->d, a);
+    mvg_real *M = ba_block(c, a, a, &ld, &inc);
+    ba_sub_abt(n, n, k, A, B, M, ld, inc, 1);
+}
+
+int mvg__ba_red_finish(mvg__ba_ctx *c)
+{
+    const mvg__ba_dims *d = &c->d;
+    int i;
+    if (!c->full)
+        for (i = 0; i < d->nb; i++)
+            if (mvg_chol_packed_factor_work(mvg__ba_bsize(d, i), ba_cg_block(c, i),
+                                            c->w.scale + mvg__ba_boff(d, i), NULL) != MVG_OK)
+                return 0;
+    return 1;
+}
+
+mvg_status mvg__ba_red_solve(mvg__ba_ctx *c, mvg_real lambda, int *ok)
+{
+    mvg_status st;
+    if (!c->full) return ba_cg_solve(c, lambda, ok);
+#ifdef MVG_WITH_CHOLMOD
+    if (c->sp) {
+        st = mvg__ba_sparse_solve(c->sp, c->w.rhs, c->w.rhs);
+        if (st == MVG_ENOMEM) return st;
+    } else
+#endif
+        st = ba_dense_solve(c);
+    *ok = st == MVG_OK;
+    return MVG_OK;
+}
