@@ -48,13 +48,13 @@ static const ceres_row *find_ceres(const ceres_row *rows, int n, const char *nam
 }
 
 typedef struct suite { mvg_nist_problem p[MVG_NIST_COUNT]; } suite;
-typedef struct tally { int good, solved; } tally;
+typedef struct tally { int good, solved; long iters; } tally;
 
 /* Run every problem from both starts; print a row each when rows != 0. */
 static tally run_suite(suite *s, const mvg_lm_options *o, int analytic, int rows,
                        const ceres_row *crow, int nc, mvg_arena *a)
 {
-    tally t = {0, 0};
+    tally t = {0, 0, 0};
     int i, k, j;
     for (i = 0; i < MVG_NIST_COUNT; i++) {
         const mvg_nist_problem *p = &s->p[i];
@@ -75,6 +75,7 @@ static tally run_suite(suite *s, const mvg_lm_options *o, int analytic, int rows
                 reps++;
             } while (rows && now_us() - t0 < 2e4 && reps < 1000);
             us = (now_us() - t0) / reps;
+            t.iters += r.iterations;
             lre = st == MVG_OK ? mvg_nist_min_lre(p, b) : 0;
             if (lre >= 6) {
                 t.good++;
@@ -133,7 +134,7 @@ int main(int argc, char **argv)
     if (nc >= 0) printf(" | %5s %5s %9s", "ceres", "iter", "time_us");
     printf("\n");
     t = run_suite(&s, &o, 1, 1, crow, nc, &a);
-    printf("\n");
+    printf("main configuration: %ld iterations over the 54 starts\n\n", t.iters);
     for (i = 0; i < (int)(sizeof var / sizeof var[0]); i++) {
         mvg_lm_options ov = o;
         ov.damping = var[i].damp;
@@ -141,6 +142,17 @@ int main(int argc, char **argv)
         tv = run_suite(&s, &ov, var[i].analytic, 0, crow, nc, &a);
         printf("variant %-40s %2d/%d starts >= 6 digits; %2d/%d problems\n", var[i].what, tv.good,
                2 * MVG_NIST_COUNT, tv.solved, MVG_NIST_COUNT);
+    }
+    for (i = 0; i < 2; i++) {   /* mvg/lm.h steps 7 (and 8) on the main configuration */
+        mvg_lm_options ov = o;
+        double t0 = now_us();
+        ov.accel = 1;
+        ov.restart = i;
+        tv = run_suite(&s, &ov, 1, 0, crow, nc, &a);
+        printf("variant %-40s %2d/%d starts >= 6 digits; %2d/%d problems; %ld iterations, %.0f ms\n",
+               i ? "geodesic acceleration + restart rule" : "Marquardt + geodesic acceleration",
+               tv.good, 2 * MVG_NIST_COUNT, tv.solved, MVG_NIST_COUNT, tv.iters,
+               (now_us() - t0) / 1000);
     }
     mvg_lm_options_default(&od);
     od.max_iter = 10000;

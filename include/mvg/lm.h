@@ -64,6 +64,33 @@
  * 6. After every accepted step the optional after_step callback may modify x
  *    in place (Hartley §5 folds incremental rotations into base rotations).
  *    If it changed any entry of x, f is evaluated again there.
+ * 7. Geodesic acceleration (options.accel = 1; Transtrum & Sethna,
+ *    "Improvements to the Levenberg-Marquardt algorithm for nonlinear
+ *    least-squares minimization", 2012, eqs. 14-16 and 21): with v the
+ *    damped step of 2, the second directional derivative of the residual
+ *    along v is differenced, r_vv ~ (2/h) ((r(x + h v) - r(x)) / h - J v)
+ *    (h = accel_h, one more f evaluation per trial), the acceleration a
+ *    solves N' a = -A^T S r_vv with the same N', and the trial step is
+ *    v + a/2.  A trial with 2 |a| / |v| > accel_alpha (norms in the scaled
+ *    unknowns y_i = c_i delta_i of 2, so unit-free) is rejected as a step
+ *    that does not lower C.  It keeps a step from following a straight line
+ *    off the curved valley of the cost - the "parameter evaporation" of
+ *    exponential models, where a rate constant runs to where exp(-b x)
+ *    underflows and the model loses a term.  If f is not finite at
+ *    x + h v, or if the difference
+ *    e(x + h v) - e(x) + h A v is within 1000 MVG_EPS of the norms of e and
+ *    f at the two points (the residual is linear along v to working
+ *    precision: what is left is rounding, which near the minimum, where v
+ *    is small, would otherwise stall the solve), the trial goes on without
+ *    acceleration.
+ * 8. Restart rule (options.restart = 1): if the last Jacobian of the run
+ *    has a zero column (N_jj == 0: the model no longer depends on that
+ *    parameter, as when a rate constant has run to where its exponential
+ *    underflows) and the run ended with MVG_OK or MVG_ENOCONV, the solve
+ *    is run again from x0 with damping MVG_LM_MARQUARDT_MAX (Moré's
+ *    running-max diagonal keeps the damping of a column that vanishes);
+ *    the run with the lower final cost is returned (its termination,
+ *    status and x), the counters of the report add both runs.
  *
  * ---------------------------------------------------------------- statuses
  * mvg_lm_solve returns
@@ -170,6 +197,10 @@ typedef struct mvg_lm_options {
                                    solve (MVG_ENONFINITE); 1: the trial is
                                    rejected and lambda raised, as a failed
                                    step (NaN at x0 or in J still ends it).  0 */
+    int accel;                  /* 1: geodesic acceleration (step 7 below)  0 */
+    mvg_real accel_alpha;       /* its acceptance bound 2|a|/|v| <= alpha 0.75 */
+    mvg_real accel_h;           /* its difference step along v           0.1 */
+    int restart;                /* 1: the restart rule (step 8 below)      0 */
     mvg_lm_progress progress;   /* NULL: none                                */
     void *progress_user;
 } mvg_lm_options;
@@ -208,7 +239,9 @@ typedef struct mvg_lm_report {
 void mvg_lm_options_default(mvg_lm_options *o);
 /* MVG_OK if every option is in range (max_iter >= 1, lambda0 >= 0,
  * lambda_up > 1, lambda_down > 1, lambda_max > lambda0, xtol, ftol, gtol,
- * ctol >= 0, diff_rel > 0 or diff_abs > 0, nonfinite_retry 0 or 1, enums
+ * ctol >= 0, diff_rel > 0 or diff_abs > 0, nonfinite_retry 0 or 1, accel 0
+ * or 1 (with 1: accel_alpha > 0 and accel_h > 0, finite), restart 0 or 1,
+ * enums
  * valid, all finite), MVG_EINVAL otherwise. */
 mvg_status mvg_lm_options_check(const mvg_lm_options *o);
 

@@ -24,6 +24,10 @@ void mvg_lm_options_default(mvg_lm_options *o)
     o->diff_rel = MVG_R(1e-4);              /* Hartley §4.3 */
     o->diff_abs = MVG_R(1e-6);
     o->nonfinite_retry = 0;
+    o->accel = 0;
+    o->accel_alpha = MVG_R(0.75);           /* Transtrum & Sethna (2012) */
+    o->accel_h = MVG_R(0.1);
+    o->restart = 0;
     o->progress = NULL;
     o->progress_user = NULL;
 }
@@ -46,6 +50,11 @@ mvg_status mvg_lm_options_check(const mvg_lm_options *o)
         return MVG_EINVAL;
     if (o->diff != MVG_LM_DIFF_FORWARD && o->diff != MVG_LM_DIFF_CENTRAL) return MVG_EINVAL;
     if (o->nonfinite_retry != 0 && o->nonfinite_retry != 1) return MVG_EINVAL;
+    if (o->accel != 0 && o->accel != 1) return MVG_EINVAL;
+    if (o->restart != 0 && o->restart != 1) return MVG_EINVAL;
+    if (o->accel && (!(o->accel_alpha > 0) || !isfinite(o->accel_alpha) ||
+                     !(o->accel_h > 0) || !isfinite(o->accel_h)))
+        return MVG_EINVAL;
     return MVG_OK;
 }
 
@@ -69,8 +78,11 @@ const char *mvg_lm_termination_name(mvg_lm_termination t)
 typedef struct lm_work {
     mvg__lm_ctx ctx;
     mvg__lm_scratch s;
-    mvg_real *x0, *g, *D, *c, *delta, *xs, *dhist;   /* m each        */
-    mvg_real *ft, *et;                               /* n each        */
+    mvg_real *x0, *g, *D, *c, *delta, *xs, *dhist, *xbest; /* m each  */
+    mvg_real *ft, *et, *kv;                          /* n each        */
+    mvg_real *ga, *av;                               /* m each: geodesic
+                                                        acceleration's
+                                                        A^T k and a      */
     mvg_real *N, *Nf;                                /* m x m each    */
     mvg_real *Aq, *bq;                               /* (n + m) x m, n + m */
 } lm_work;
@@ -80,7 +92,7 @@ typedef struct lm_work {
  * least-squares fallback of the damped solve. */
 static mvg_status lm_plan(const mvg_lm_problem *p, mvg_arena *ws, lm_work *w)
 {
-    mvg_real **mv[7];
+    mvg_real **mv[8];
     size_t m = (size_t)p->n_params, n = (size_t)p->n_resid, mm = mvg_size_mul(m, m);
     size_t nm = n + m;
     int k, ok;
@@ -88,15 +100,18 @@ static mvg_status lm_plan(const mvg_lm_problem *p, mvg_arena *ws, lm_work *w)
         mvg__lm_scratch_plan(&w->s, p->n_params, p->n_resid, ws) != MVG_OK)
         return MVG_ENOMEM;
     mv[0] = &w->x0; mv[1] = &w->g; mv[2] = &w->D; mv[3] = &w->c;
-    mv[4] = &w->delta; mv[5] = &w->xs; mv[6] = &w->dhist;
-    for (ok = 1, k = 0; k < 7; k++) ok = (*mv[k] = mvg_arena_reals(ws, m)) != NULL && ok;
+    mv[4] = &w->delta; mv[5] = &w->xs; mv[6] = &w->dhist; mv[7] = &w->xbest;
+    for (ok = 1, k = 0; k < 8; k++) ok = (*mv[k] = mvg_arena_reals(ws, m)) != NULL && ok;
     w->ft = mvg_arena_reals(ws, n);
     w->et = mvg_arena_reals(ws, n);
+    w->kv = mvg_arena_reals(ws, n);
+    w->ga = mvg_arena_reals(ws, m);
+    w->av = mvg_arena_reals(ws, m);
     w->N = mvg_arena_reals(ws, mm);
     w->Nf = mvg_arena_reals(ws, mm);
     w->Aq = mvg_arena_reals(ws, mvg_size_mul(nm, m));
     w->bq = mvg_arena_reals(ws, nm);
-    if (!ok || !w->ft || !w->et || !w->N || !w->Nf || !w->Aq || !w->bq) return MVG_ENOMEM;
+    if (!ok || !w->ft || !w->et || !w->kv || !w->ga || !w->av || !w->N || !w->Nf || !w->Aq || !w->bq) return MVG_ENOMEM;
     return mvg_arena_need(ws, mvg_qr_lstsq_workspace((int)nm, p->n_params, 1));
 }
 
@@ -189,43 +204,78 @@ static mvg_lm_termination lm_term_of(mvg_status st)
     return st == MVG_ECALLBACK ? MVG_LM_USER_STOP : MVG_LM_NONFINITE;
 }
 
-mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
-                        mvg_real *x, mvg_lm_report *report, mvg_arena *ws)
+/* Geodesic acceleration (mvg/lm.h step 7) of the damped step v (delta)
+ * at x0 (residuals e, whitened Jacobian A): a from N' a = A^T k with
+ * k = (2/h) ((e(x0 + h v) - e) / h + A v), which is -S r_vv in the
+ * whitened residual e = S (yhat - f).  Replaces delta by v + a/2 and
+ * returns 0; 1 when 2 |a| / |v| > alpha in the scaled unknowns (reject
+ * the trial); 2 when f is not finite at x0 + h v, the solve fails, or
+ * |e(x0 + h v) - e + h A v| is within 1000 MVG_EPS of the norms of e and
+ * f at both points (rounding: the residual is linear along v to working
+ * precision) - delta kept, no acceleration; or the callback status as a negative
+ * value -1 (MVG_ECALLBACK). */
+static int lm_accel(mvg__lm_ctx *ctx, const mvg_lm_options *o, int m, int n,
+                    const mvg_real *x0, const mvg_real *f, const mvg_real *e, const mvg_real *A,
+                    const mvg_real *N, const mvg_real *D, const mvg_real *c,
+                    mvg_real lambda, mvg_real *delta, mvg_real *xt, mvg_real *ft,
+                    mvg_real *et, mvg_real *k, mvg_real *ga, mvg_real *av,
+                    mvg_real *Nf, mvg_real *Aq, mvg_real *bq, mvg_arena *ws)
 {
-    mvg_lm_options def;
-    mvg_lm_report r;
-    lm_work w;
-    mvg__lm_ctx ctx;
-    mvg__lm_scratch s;
-    mvg_real *x0, *g, *D, *c, *delta, *xs, *dhist, *ft, *et, *N, *Nf, *Aq, *bq;
-    mvg_real cost, cost_t = 0, lambda;
+    mvg_real h = o->accel_h, cost_h, na = 0, nv = 0;
     mvg_status st;
-    size_t mark;
-    int m, n, i, kind;
-
-    st = mvg__lm_check_entry(p, &o, &def, x, ws);
-    if (st != MVG_OK) return st;
-    m = p->n_params;
-    n = p->n_resid;
-    if (!mvg__lm_dims_ok(p)) return MVG_EINVAL;
-
-    mark = mvg_arena_mark(ws);
-    if (lm_plan(p, ws, &w) != MVG_OK) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
+    int i, j;
+    for (i = 0; i < m; i++) xt[i] = x0[i] + h * delta[i];
+    st = mvg__lm_resid(ctx, xt, ft, et, &cost_h);
+    if (st == MVG_ECALLBACK) return -1;
+    if (st != MVG_OK) return 2;
+    for (i = 0; i < n; i++) {
+        mvg_real av_i = 0;                            /* (A v)_i */
+        for (j = 0; j < m; j++) av_i += A[(size_t)i * m + j] * delta[j];
+        k[i] = (et[i] - e[i]) + h * av_i;             /* h^2 / 2 times k, below */
     }
-    st = mvg__lm_ctx_init(&w.ctx);
-    if (st != MVG_OK) {
-        mvg_arena_reset(ws, mark);
-        return st;
+    /* below the rounding of e and f the difference is noise, not
+     * curvature: the residual is linear along v to working precision and
+     * the step stays v (without this, the noise's a would stall the
+     * solve near the minimum, where v is small) */
+    if (mvg_vec_norm2(n, k) <= MVG_R(1e3) * MVG_EPS *
+                                  (mvg_vec_norm2(n, et) + mvg_vec_norm2(n, e) +
+                                   mvg_vec_norm2(n, ft) + mvg_vec_norm2(n, f)))
+        return 2;
+    for (i = 0; i < n; i++) k[i] *= 2 / (h * h);
+    mvg_mat_tvec(n, m, A, m, k, ga);
+    if (lm_solve_damped(m, n, N, A, k, ga, D, c, lambda, Nf, Aq, bq, av, ws) < 0) return 2;
+    for (i = 0; i < m; i++) {
+        na += (c[i] * av[i]) * (c[i] * av[i]);
+        nv += (c[i] * delta[i]) * (c[i] * delta[i]);
     }
-    ctx = w.ctx; s = w.s;
-    x0 = w.x0; g = w.g; D = w.D; c = w.c; delta = w.delta; xs = w.xs; dhist = w.dhist;
-    ft = w.ft; et = w.et; N = w.N; Nf = w.Nf; Aq = w.Aq; bq = w.bq;
+    if (!(4 * na <= o->accel_alpha * o->accel_alpha * nv)) return 1;
+    for (i = 0; i < m; i++) delta[i] += av[i] / 2;
+    return 0;
+}
+
+/* One run of the LM loop (mvg/lm.h steps 2-6) from xstart on the planned
+ * work w: the result in w->x0 and *rep (final_cost -1 when f failed at
+ * xstart), *pctx's counters carried on.  *vanished: 1 if the last Jacobian
+ * evaluated had a zero column (N_jj == 0: a parameter the model no longer
+ * depends on, the restart rule of step 8). */
+static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_work *w,
+                         mvg__lm_ctx *pctx, const mvg_real *xstart, mvg_lm_report *rep,
+                         int *vanished, mvg_arena *ws)
+{
+    mvg_lm_report r;
+    mvg__lm_ctx ctx = *pctx;
+    mvg__lm_scratch s = w->s;
+    mvg_real *x0 = w->x0, *g = w->g, *D = w->D, *c = w->c, *delta = w->delta, *xs = w->xs;
+    mvg_real *dhist = w->dhist, *ft = w->ft, *et = w->et, *N = w->N, *Nf = w->Nf;
+    mvg_real *Aq = w->Aq, *bq = w->bq;
+    mvg_real cost = 0, cost_t = 0, lambda;
+    mvg_status st;
+    int m = p->n_params, n = p->n_resid, i, kind;
+    *vanished = 0;
 
     memset(&r, 0, sizeof r);
     r.termination = MVG_LM_NOT_RUN;
-    memcpy(x0, x, (size_t)m * sizeof *x);
+    memcpy(x0, xstart, (size_t)m * sizeof *x0);
     memset(dhist, 0, (size_t)m * sizeof *dhist);
     lambda = o->lambda0;
     r.initial_cost = r.final_cost = -1;
@@ -263,6 +313,8 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
         /* D_i = N_ii, or max_j N_jj for a vanishing column (g_i = 0 there) */
         for (i = 0; i < m; i++)
             if (N[(size_t)i * m + i] > maxd) maxd = N[(size_t)i * m + i];
+        for (*vanished = 0, i = 0; i < m; i++)
+            if (N[(size_t)i * m + i] == 0) *vanished = 1;
         for (i = 0; i < m; i++) {
             mvg_real d = N[(size_t)i * m + i];
             if (o->damping == MVG_LM_MARQUARDT_MAX) {   /* Moré's running max */
@@ -279,6 +331,16 @@ mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
                                    delta, ws);
             if (kind == 1) r.n_qr++;
             small = 0;
+            if (kind >= 0 && o->accel) {
+                int ac = lm_accel(&ctx, o, m, n, x0, s.f, s.e, s.A, N, D, c, lambda, delta, s.xt,
+                                  ft, et, w->kv, w->ga, w->av, Nf, Aq, bq, ws);
+                if (ac < 0) {
+                    r.termination = MVG_LM_USER_STOP;
+                    st = MVG_ECALLBACK;
+                    goto done;
+                }
+                if (ac == 1) kind = -1;               /* rejected: raise lambda */
+            }
             if (kind >= 0) {
                 dn = mvg_vec_norm2(m, delta);
                 small = lm_small_step(m, x0, delta, o->xtol);
@@ -365,7 +427,74 @@ done:
     if (r.termination == MVG_LM_NOT_RUN || r.initial_cost < 0) r.final_cost = -1;
     r.lambda = lambda;
     r.n_fev = ctx.n_fev;
-    if (r.initial_cost >= 0) memcpy(x, x0, (size_t)m * sizeof *x);
+    *rep = r;
+    *pctx = ctx;
+    return st;
+}
+
+mvg_status mvg_lm_solve(const mvg_lm_problem *p, const mvg_lm_options *o,
+                        mvg_real *x, mvg_lm_report *report, mvg_arena *ws)
+{
+    mvg_lm_options def;
+    mvg_lm_report r;
+    lm_work w;
+    mvg_status st;
+    size_t mark;
+    int m, vanished;
+
+    st = mvg__lm_check_entry(p, &o, &def, x, ws);
+    if (st != MVG_OK) return st;
+    m = p->n_params;
+    if (!mvg__lm_dims_ok(p)) return MVG_EINVAL;
+
+    mark = mvg_arena_mark(ws);
+    if (lm_plan(p, ws, &w) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    st = mvg__lm_ctx_init(&w.ctx);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    st = lm_run(p, o, &w, &w.ctx, x, &r, &vanished, ws);
+    if (o->restart && vanished && r.initial_cost >= 0 && (st == MVG_OK || st == MVG_ENOCONV)) {
+        /* step 8: again from x0 with Moré's running-max diagonal; the
+         * lower final cost wins, the counters add up */
+        mvg_lm_options o2 = *o;
+        mvg_lm_report r2;
+        mvg_status st2;
+        int v2;
+        o2.damping = MVG_LM_MARQUARDT_MAX;
+        memcpy(w.xbest, w.x0, (size_t)m * sizeof *x);
+        st2 = lm_run(p, &o2, &w, &w.ctx, x, &r2, &v2, ws);
+        r2.iterations += r.iterations;
+        r2.n_jev += r.n_jev;
+        r2.n_solves += r.n_solves;
+        r2.n_qr += r.n_qr;
+        r2.n_rejected += r.n_rejected;
+        if (st2 == MVG_ECALLBACK) {            /* a callback stopped the rerun */
+            memcpy(w.x0, w.xbest, (size_t)m * sizeof *x);
+            st = st2;
+            r2.final_cost = r.final_cost;
+            r2.initial_cost = r.initial_cost;
+            r = r2;
+        } else if ((st2 == MVG_OK || st2 == MVG_ENOCONV) && r2.final_cost >= 0 &&
+            r2.final_cost < r.final_cost) {
+            st = st2;
+            r = r2;
+        } else {
+            memcpy(w.x0, w.xbest, (size_t)m * sizeof *x);
+            r2.termination = r.termination;
+            r2.final_cost = r.final_cost;
+            r2.lambda = r.lambda;
+            r2.grad_cos = r.grad_cos;
+            r2.step_norm = r.step_norm;
+            r2.initial_cost = r.initial_cost;
+            r = r2;
+        }
+    }
+    if (r.initial_cost >= 0) memcpy(x, w.x0, (size_t)m * sizeof *x);
     if (report) *report = r;
     mvg_arena_reset(ws, mark);
     return st;
