@@ -345,6 +345,63 @@ static void test_damping_same_minimum(void **state)
     }
 }
 
+/* The three reduced-system back ends (dense, CG with the stored Jacobian
+ * and a tight residual target, CHOLMOD when built) from the same start on
+ * Trafalgar-21, the gain ratio run to tight tolerances: the same minimum,
+ * final costs within 1e-9 relative in double (1e-4 in float, whose CG
+ * target is 1e-4), each the cost at its returned x.  (Not the Ladybug
+ * subsets: their flat gauge/distortion valley ends the runs 3e-8 apart at
+ * ftol 1e-10.) */
+static void test_backends_same_minimum(void **state)
+{
+    char path[1200];
+    (void)state;
+    if (!bal_path("problem-21-11315-pre.txt", path, sizeof path)) return;
+    {
+        mvg_bal s;
+        mvg_ba_problem pb;
+        mvg_ba_report r[3];
+        mvg_real *x;
+        size_t nx;
+        int m, nm = 2;
+#ifdef MVG_WITH_CHOLMOD
+        nm = 3;
+#endif
+        bal_load("problem-21-11315-pre.txt", 0, &s);
+        bal_problem(&s, &pb);
+        nx = mvg_ba_n_params(&pb);
+        x = (mvg_real *)malloc(sizeof(mvg_real) * nx);
+        assert_non_null(x);
+        for (m = 0; m < nm; m++) {
+            mvg_ba_options o;
+            mvg_real c;
+            memcpy(x, s.x, sizeof(mvg_real) * nx);
+            mvg_ba_options_default(&o);
+            o.damping = MVG_BA_DAMP_GAIN_RATIO;
+            o.max_iter = 300;
+            o.ftol = MVG_EPS > 1e-10 ? MVG_R(1e-6) : MVG_R(1e-10);
+            o.xtol = 0;
+            o.gtol = 0;
+            o.solver = m == 0 ? MVG_BA_DENSE : m == 1 ? MVG_BA_CG : MVG_BA_CHOLMOD;
+            o.cg_store_jacobian = 1;
+            o.cg_tol = MVG_EPS > 1e-10 ? MVG_R(1e-4) : MVG_R(1e-12);
+            (void)solve(&pb, &o, x, &r[m]);
+            assert_ok(mvg_ba_cost(&pb, &o, x, &c));
+            assert_near(c, r[m].final_cost, TOL(100) * r[m].final_cost);
+            assert_true(r[m].final_cost < 0.1 * r[m].initial_cost);
+            printf("  trafalgar-21, %s: cost %.15g, %d iterations, %d linear solves, %d CG iterations\n",
+                   m == 0 ? "dense" : m == 1 ? "CG" : "CHOLMOD",
+                   (double)r[m].final_cost, r[m].iterations, r[m].n_linear_solves,
+                   r[m].cg_iterations);
+            if (m > 0)
+                assert_near(r[m].final_cost, r[0].final_cost,
+                            (MVG_EPS > 1e-10 ? 1e-4 : 1e-9) * r[0].final_cost);
+        }
+        free(x);
+        mvg_bal_free(&s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -354,6 +411,7 @@ int main(void)
         cmocka_unit_test(test_bal_ladybug_subset),
         cmocka_unit_test(test_dense_vs_cholmod),
         cmocka_unit_test(test_damping_same_minimum),
+        cmocka_unit_test(test_backends_same_minimum),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
