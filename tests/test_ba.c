@@ -1165,6 +1165,77 @@ static void test_nomem(void **state)
     }
 }
 
+/* MVG_BA_AUTO: dense up to MVG_BA_AUTO_DENSE_MAX reduced unknowns
+ * (the same workspace and bit-identical results as MVG_BA_DENSE on a small
+ * scene), CHOLMOD above it when built (its workspace), dense always
+ * without CHOLMOD; the covariance's query follows (dense, or CG). */
+static void test_auto_solver(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o, od;
+    mvg_ba_report ra, rd;
+    mvg_real xa[sizeof s.x0 / sizeof s.x0[0]], xd[sizeof s.x0 / sizeof s.x0[0]];
+    int c;
+    (void)state;
+    mvg_ba_options_default(&o);
+    o.solver = MVG_BA_AUTO;
+    assert_ok(mvg_ba_options_check(&o));
+    o.solver = (mvg_ba_solver)4;
+    assert_status(mvg_ba_options_check(&o), MVG_EINVAL);
+    scene_make(&s, 4, 20, MVG_R(0.5), 4);
+    scene_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    od = o;
+    o.solver = MVG_BA_AUTO;
+    assert_int_equal(mvg_ba_workspace(&pb, &o), mvg_ba_workspace(&pb, &od));
+    memcpy(xa, s.x0, sizeof xa);
+    memcpy(xd, s.x0, sizeof xd);
+    assert_ok(solve(&pb, &o, xa, &ra));
+    assert_ok(solve(&pb, &od, xd, &rd));
+    assert_memory_equal(xa, xd, sizeof xa);
+    assert_memory_equal(&ra, &rd, sizeof ra);
+    /* sizes only (workspace_bound): 6-dim camera tangents, so 100 cameras
+     * are 600 reduced unknowns (dense) and 101 are 606 */
+    for (c = 100; c <= 101; c++) {
+        mvg_ba_problem q;
+        mvg_ba_options ch, cg;
+        size_t wa, wd, wc;
+        memset(&q, 0, sizeof q);
+        q.n_cams = c;
+        q.n_points = 50;
+        q.cam_dim = 6;
+        q.point_dim = 3;
+        q.project = bal_ba_project;        /* not called by the queries */
+        mvg_ba_options_default(&ch);
+        ch.solver = MVG_BA_CHOLMOD;
+        cg = ch;
+        cg.solver = MVG_BA_CG;
+        wa = mvg_ba_workspace_bound(&q, 400, &o);
+        wd = mvg_ba_workspace_bound(&q, 400, &od);
+        wc = mvg_ba_workspace_bound(&q, 400, &ch);
+        assert_true(wa > 1 && wa < SIZE_MAX && wd > 1);
+#ifdef MVG_WITH_CHOLMOD
+        assert_int_equal(wa, c == 100 ? wd : wc);
+        assert_true(wc < wd);                  /* no reduced matrix in the arena */
+#else
+        assert_int_equal(wc, 0);               /* CHOLMOD unsupported */
+        assert_int_equal(wa, wd);
+#endif
+        q.shared_dim = 2;                      /* covariance: dense or CG */
+        wa = mvg_ba_shared_covariance_workspace(&q, 400, &o);
+        wd = mvg_ba_shared_covariance_workspace(&q, 400, &od);
+        wc = mvg_ba_shared_covariance_workspace(&q, 400, &cg);
+        assert_true(wa > 1 && wa < SIZE_MAX);
+#ifdef MVG_WITH_CHOLMOD
+        /* 602 / 608 with the shared block: both above the limit */
+        assert_int_equal(wa, wc);
+#else
+        assert_int_equal(wa, wd);
+#endif
+    }
+}
+
 static int fail_at;
 static int nan_project(void *user, int k, int cam, int pt, const mvg_real *sh,
                        const mvg_real *c, const mvg_real *X, mvg_real pred[2],
@@ -1283,6 +1354,7 @@ int main(void)
         cmocka_unit_test(test_robust_outliers),
         cmocka_unit_test(test_invalid),
         cmocka_unit_test(test_nomem),
+        cmocka_unit_test(test_auto_solver),
         cmocka_unit_test(test_callbacks),
         cmocka_unit_test(test_zero_sizes),
     };

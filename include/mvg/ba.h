@@ -282,8 +282,24 @@ typedef enum mvg_ba_damping {
 typedef enum mvg_ba_solver {
     MVG_BA_DENSE = 0,        /* dense Cholesky of the reduced system, arena  */
     MVG_BA_CHOLMOD = 1,      /* sparse CHOLMOD (WITH_CHOLMOD builds only)    */
-    MVG_BA_CG = 2            /* matrix-free preconditioned CG, small arena   */
+    MVG_BA_CG = 2,           /* matrix-free preconditioned CG, small arena   */
+    MVG_BA_AUTO = 3          /* by size: MVG_BA_DENSE up to
+                                MVG_BA_AUTO_DENSE_MAX reduced unknowns
+                                (n_reduced: shared_tan + n_cams cam_tan),
+                                MVG_BA_CHOLMOD above it in a WITH_CHOLMOD
+                                build, MVG_BA_DENSE always without CHOLMOD.
+                                The choice depends on the sizes only, so the
+                                size queries make it too; the covariance
+                                runs its dense path or, where AUTO picks
+                                CHOLMOD, CG.                                */
 } mvg_ba_solver;
+
+/* @@ MVG_BA_AUTO_DENSE_MAX: largest reduced system MVG_BA_AUTO solves
+ * densely.  600: measured in `make bench-ba` (docs/bench/ba.md): dense
+ * wins on Trafalgar-21 (189 unknowns) and Ladybug-49 (441: 0.645 s against
+ * CHOLMOD's 0.691), CHOLMOD on the synthetic 100-camera problem (900:
+ * 0.32 s against 0.39) and beyond (400 cameras: 2.3 s against 6.9). */
+#define MVG_BA_AUTO_DENSE_MAX 600
 
 /* How the solve ended.  x holds the lowest-cost point reached in every case
  * except MVG_BA_NOT_RUN (x untouched). */

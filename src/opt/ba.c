@@ -65,7 +65,7 @@ static int ba_options_ok(const mvg_ba_options *o)
     return o->max_iter >= 0 && o->cg_max_iter >= 0 &&
            (unsigned)o->damping <= (unsigned)MVG_BA_DAMP_GAIN_RATIO &&
            (unsigned)o->loss <= (unsigned)MVG_BA_LOSS_CAUCHY &&
-           (unsigned)o->solver <= (unsigned)MVG_BA_CG &&
+           (unsigned)o->solver <= (unsigned)MVG_BA_AUTO &&
            (o->cg_store_jacobian == 0 || o->cg_store_jacobian == 1);
 }
 
@@ -238,6 +238,21 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     return ok ? MVG_OK : MVG_ENOMEM;
 }
 
+/* MVG_BA_AUTO resolved by the size of the reduced system (ba.h); for
+ * the covariance (cov) every solver but the dense one becomes CG. */
+static void ba_resolve(mvg_ba_options *o, const mvg__ba_dims *d, int cov)
+{
+    if (o->solver == MVG_BA_AUTO) {
+#ifdef MVG_WITH_CHOLMOD
+        o->solver = d->nr > MVG_BA_AUTO_DENSE_MAX ? MVG_BA_CHOLMOD : MVG_BA_DENSE;
+#else
+        (void)d;
+        o->solver = MVG_BA_DENSE;
+#endif
+    }
+    if (cov && o->solver != MVG_BA_DENSE) o->solver = MVG_BA_CG;
+}
+
 /* The size query of the plan for valid dims d. */
 static size_t ba_query(const mvg__ba_dims *d, const mvg_ba_options *o, int cov)
 {
@@ -251,11 +266,13 @@ static size_t ba_query(const mvg__ba_dims *d, const mvg_ba_options *o, int cov)
 
 size_t mvg_ba_workspace(const mvg_ba_problem *pb, const mvg_ba_options *o)
 {
-    mvg_ba_options def;
+    mvg_ba_options oc;
     mvg__ba_dims d;
-    if (!o) { mvg_ba_options_default(&def); o = &def; }
-    if (ba_check(pb, o, &d, 1) != MVG_OK) return MVG_WS_INVALID;
-    return ba_query(&d, o, 0);
+    if (o) oc = *o;
+    else mvg_ba_options_default(&oc);
+    if (ba_check(pb, &oc, &d, 1) != MVG_OK) return MVG_WS_INVALID;
+    ba_resolve(&oc, &d, 0);
+    return ba_query(&d, &oc, 0);
 }
 
 /* The problem's sizes with n_obs observations validated into d (no data
@@ -272,10 +289,13 @@ static int ba_bound_dims(const mvg_ba_problem *pb, int n_obs, const mvg_ba_optio
 
 size_t mvg_ba_workspace_bound(const mvg_ba_problem *pb, int n_obs, const mvg_ba_options *o)
 {
-    mvg_ba_options def;
+    mvg_ba_options oc;
     mvg__ba_dims d;
-    if (!o) { mvg_ba_options_default(&def); o = &def; }
-    return ba_bound_dims(pb, n_obs, o, &d) ? ba_query(&d, o, 0) : MVG_WS_INVALID;
+    if (o) oc = *o;
+    else mvg_ba_options_default(&oc);
+    if (!ba_bound_dims(pb, n_obs, &oc, &d)) return MVG_WS_INVALID;
+    ba_resolve(&oc, &d, 0);
+    return ba_query(&d, &oc, 0);
 }
 
 mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
@@ -518,14 +538,16 @@ static mvg_status ba_run(mvg__ba_ctx *c)
 }
 
 /* Validate (MVG_EINVAL also for a NULL x or ws, a non-finite x, and for
- * the covariance, nst, no shared block), fill c, take the workspace (and
- * for the covariance st^2 more reals, *extra) and set up.  MVG_OK or the
- * status to return, the arena as it was. */
-static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, const mvg_ba_options *o,
+ * the covariance, nst, no shared block), resolve the solver in o (the
+ * caller's copy, which c keeps), fill c, take the workspace (and for the
+ * covariance, extra non-NULL, st^2 more reals, *extra) and set up.  MVG_OK
+ * or the status to return, the arena as it was. */
+static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, mvg_ba_options *o,
                            const mvg_real *x, mvg_arena *ws, mvg_real **extra, size_t *mark)
 {
     mvg_status st = ba_check(pb, o, &c->d, 1);
     if (st != MVG_OK) return st;
+    ba_resolve(o, &c->d, extra != NULL);
     if (!x || !ws || (extra && c->d.st == 0) || !mvg_all_finite(x, c->d.nx))
         return MVG_EINVAL;
     c->pb = pb;
@@ -551,13 +573,15 @@ static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, const mvg_b
 mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
                         mvg_real *x, mvg_ba_report *rep, mvg_arena *ws)
 {
-    mvg_ba_options def;
+    mvg_ba_options oc;
     mvg__ba_ctx c;
     size_t mark;
     mvg_status st;
     double t0;
-    if (!o) { mvg_ba_options_default(&def); o = &def; }
-    st = ba_begin(&c, pb, o, x, ws, NULL, &mark);
+    if (o) oc = *o;
+    else mvg_ba_options_default(&oc);
+    o = &oc;
+    st = ba_begin(&c, pb, &oc, x, ws, NULL, &mark);
     if (st != MVG_OK) return st;
     t0 = ba_now(o);
 #ifdef MVG_WITH_CHOLMOD
@@ -585,14 +609,13 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
 
 /* ------------------------------------------------------------ covariance */
 
-/* The covariance's solver: the dense reduction for MVG_BA_DENSE, CG
- * otherwise. */
+/* The covariance's options: o's (NULL: defaults); its solver is resolved
+ * with the sizes (ba_resolve: the dense reduction for MVG_BA_DENSE and
+ * where MVG_BA_AUTO picks it, CG otherwise). */
 static void ba_cov_options(const mvg_ba_options *o, mvg_ba_options *oc)
 {
-    mvg_ba_options def;
-    if (!o) { mvg_ba_options_default(&def); o = &def; }
-    *oc = *o;
-    if (oc->solver != MVG_BA_DENSE) oc->solver = MVG_BA_CG;
+    if (o) *oc = *o;
+    else mvg_ba_options_default(oc);
 }
 
 mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_options *o,
@@ -646,6 +669,7 @@ size_t mvg_ba_shared_covariance_workspace(const mvg_ba_problem *pb, int n_obs,
     mvg__ba_dims d;
     ba_cov_options(o, &oc);
     if (!ba_bound_dims(pb, n_obs, &oc, &d) || d.st == 0) return MVG_WS_INVALID;
+    ba_resolve(&oc, &d, 1);
     return ba_query(&d, &oc, 1);
 }
 
