@@ -239,9 +239,10 @@ int main(int argc, char **argv)
             (ceres_best < 0 || r[S_CERES_DENSE].time < r[ceres_best].time))
             ceres_best = S_CERES_DENSE;
         for (s = 0; s < 4; s++) {
-            /* s == 0: mvg ba's default solver (tools/cli/cmd_ba.c: CHOLMOD
-             * above 600 reduced unknowns) */
-            int m = s == 3 ? S_CGJ : s == 2 ? S_CG : s || nc * 9 > 600 ? S_CHOLMOD : S_DENSE;
+            /* s == 0: mvg ba's default solver, the rule of MVG_BA_AUTO
+             * (CHOLMOD above MVG_BA_AUTO_DENSE_MAX reduced unknowns) */
+            int m = s == 3 ? S_CGJ : s == 2 ? S_CG
+                  : s || nc * 9 > MVG_BA_AUTO_DENSE_MAX ? S_CHOLMOD : S_DENSE;
             int c = s >= 2 ? S_CERES_ITER : s ? S_CERES_SPARSE : ceres_best;
             double tr, cr;
             if (c < 0 || r[m].status < 0 || r[c].status < 0) continue;
