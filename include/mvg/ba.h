@@ -80,9 +80,11 @@
  * along zero components for that coordinate to stay exact - true for
  * additive and for the Euler updates below).
  *
- * Workspace: mvg_ba_workspace(problem, options) bytes; everything is taken
- * from the arena before anything is computed, so a too-small arena returns
- * MVG_ENOMEM with x and the report untouched.  The arena is restored on
+ * Workspace: mvg_ba_workspace(problem, options) bytes, exact (core.h's
+ * rule: the query runs the solver's own allocation plan on a measuring
+ * arena); everything is taken from the arena before anything is computed,
+ * so a too-small arena (one byte short included) returns MVG_ENOMEM with x
+ * and the report untouched.  The arena is restored on
  * every path.  Reentrant: no globals; the callbacks receive `user`.
  *
  * ------------------------------------------------------------------------
@@ -280,8 +282,24 @@ typedef enum mvg_ba_damping {
 typedef enum mvg_ba_solver {
     MVG_BA_DENSE = 0,        /* dense Cholesky of the reduced system, arena  */
     MVG_BA_CHOLMOD = 1,      /* sparse CHOLMOD (WITH_CHOLMOD builds only)    */
-    MVG_BA_CG = 2            /* matrix-free preconditioned CG, small arena   */
+    MVG_BA_CG = 2,           /* matrix-free preconditioned CG, small arena   */
+    MVG_BA_AUTO = 3          /* by size: MVG_BA_DENSE up to
+                                MVG_BA_AUTO_DENSE_MAX reduced unknowns
+                                (n_reduced: shared_tan + n_cams cam_tan),
+                                MVG_BA_CHOLMOD above it in a WITH_CHOLMOD
+                                build, MVG_BA_DENSE always without CHOLMOD.
+                                The choice depends on the sizes only, so the
+                                size queries make it too; the covariance
+                                runs its dense path or, where AUTO picks
+                                CHOLMOD, CG.                                */
 } mvg_ba_solver;
+
+/* @@ MVG_BA_AUTO_DENSE_MAX: largest reduced system MVG_BA_AUTO solves
+ * densely.  600: measured in `make bench-ba` (docs/bench/ba.md): dense
+ * wins on Trafalgar-21 (189 unknowns) and Ladybug-49 (441: 0.645 s against
+ * CHOLMOD's 0.691), CHOLMOD on the synthetic 100-camera problem (900:
+ * 0.32 s against 0.39) and beyond (400 cameras: 2.3 s against 6.9). */
+#define MVG_BA_AUTO_DENSE_MAX 600
 
 /* How the solve ended.  x holds the lowest-cost point reached in every case
  * except MVG_BA_NOT_RUN (x untouched). */
@@ -400,7 +418,9 @@ size_t mvg_ba_n_params(const mvg_ba_problem *pb);
 size_t mvg_ba_n_tangent(const mvg_ba_problem *pb);
 
 /* Arena bytes mvg_ba_solve needs for this problem and options (o NULL:
- * defaults).  Depends on the sizes and the number of observations only.
+ * defaults), exact at an MVG_ALIGN-aligned position (core.h: with one byte
+ * less it returns MVG_ENOMEM).  Depends on the sizes and the number of
+ * observations only.
  * 0 when the problem or options are invalid
  * (mvg_ba_solve would return MVG_EINVAL or MVG_EUNSUPPORTED); SIZE_MAX on
  * overflow.  With MVG_BA_CHOLMOD the reduced matrix is not in the arena
