@@ -346,11 +346,26 @@ typedef struct pl_state {
     mvg_arena *ws;
 } pl_state;
 
+/* Robust: the inliers' list and the re-admission's counts, allocated when
+ * stage 1 has returned (pl_projective), at the top of the state, where
+ * stage 1's scratch was: stage 1 never sees them, so they do not sit
+ * under its peak (the list, n_obs observations, is the state's largest
+ * block).  Kept to the end of the run. */
+static mvg_status pl_alloc_inliers(pl_state *s)
+{
+    if (!s->o->proj.robust) return MVG_OK;
+    s->icnt = mvg_arena_ints(s->ws, (size_t)s->t->n_tracks + 1);
+    s->iobs = (mvg_obs *)mvg_arena_alloc(s->ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
+    return s->icnt && s->iobs ? MVG_OK : MVG_ENOMEM;
+}
+
 /* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
  * query, on a measuring arena): the state's arrays (released by the
- * caller's mark), then room for the largest of the stages, which run one
- * after another at that position.  Every block is a multiple of MVG_ALIGN,
- * so the sums do not depend on the order. */
+ * caller's mark), then room for the larger of stage 1 with the input
+ * checks, and the inliers' list (pl_alloc_inliers) with the largest of the
+ * stages after stage 1, which run one after another above it.  Every
+ * block is a multiple of MVG_ALIGN, so the sums do not depend on the
+ * order. */
 static mvg_status pl_alloc(pl_state *s)
 {
     mvg_arena *ws = s->ws;
@@ -374,28 +389,34 @@ static mvg_status pl_alloc(pl_state *s)
     s->pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
     s->pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
     s->vc = mvg_arena_ints(ws, 2 * (size_t)nv);
-    if (s->o->proj.robust) {
-        s->inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)s->t->n_obs + 1);
-        s->icnt = mvg_arena_ints(ws, (size_t)np + 1);
-        s->iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
-    }
+    if (s->o->proj.robust) s->inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)s->t->n_obs + 1);
     if (!s->pr.P || !s->pr.X || !s->eu.R || !s->eu.t || !s->eu.X || !s->eb.R || !s->eb.t ||
         !s->eb.X || !s->eb.view_ok || !s->pr.view_ok || !s->pr.point_ok || !s->vc ||
-        (s->o->proj.robust && (!s->inl || !s->icnt || !s->iobs)))
+        (s->o->proj.robust && !s->inl))
         return MVG_ENOMEM;
     s->eu.view_ok = s->pr.view_ok + nv;
     s->eu.point_ok = s->pr.point_ok + np;
+    mark = mvg_arena_mark(ws);
+    /* stage 1 (a query of 0, invalid options, fails the plan with
+     * MVG_EINVAL) and the input checks run before the inliers' list
+     * exists; the input checks: an nv x nv table and the by-track index */
+    if ((st = mvg_arena_need(ws, mvg_recon_projective_workspace(s->t, &o->proj))) != MVG_OK)
+        return st;
+    if (!mvg_arena_reals(ws, mvg_size_mul((size_t)nv, (size_t)nv)) ||
+        !mvg_arena_ints(ws, (size_t)np + 1) || !mvg_arena_ints(ws, (size_t)no))
+        return MVG_ENOMEM;
+    mvg_arena_reset(ws, mark);
+    /* after stage 1, where its scratch was: the inliers' list (kept to
+     * the end), then stages 2-6 and what follows them */
+    if ((st = pl_alloc_inliers(s)) != MVG_OK) return st;
     /* the calibration ladder's copy of the accepted model (pl_select),
      * under the stages that run again above it (an upper bound for the
      * stages that run before it) */
-    mark = mvg_arena_mark(ws);
     if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
         !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np))
         return MVG_ENOMEM;
-    /* the stages (a query of 0, invalid options, fails the plan with
-     * MVG_EINVAL) */
-    if ((st = mvg_arena_need(ws, mvg_recon_projective_workspace(s->t, &o->proj))) != MVG_OK ||
-        (st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
+    /* the stages */
+    if ((st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_recon_search_workspace(nv, np))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_recon_euclidean_ba_workspace(s->t, &o->ebundle))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_tracks_validate_workspace(nv, np, no))) != MVG_OK ||
@@ -410,11 +431,6 @@ static mvg_status pl_alloc(pl_state *s)
         !mvg_arena_ints(ws, (size_t)np + 1) || !mvg_arena_ints(ws, (size_t)no))
         return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg__recon_retri_workspace(nv))) != MVG_OK) return st;
-    mvg_arena_reset(ws, mark);
-    /* the input checks: an nv x nv table and the by-track index */
-    if (!mvg_arena_reals(ws, mvg_size_mul((size_t)nv, (size_t)nv)) ||
-        !mvg_arena_ints(ws, (size_t)np + 1) || !mvg_arena_ints(ws, (size_t)no))
-        return MVG_ENOMEM;
     mvg_arena_reset(ws, mark);
     return MVG_OK;
 }
@@ -483,6 +499,7 @@ static mvg_status pl_projective(pl_state *s)
     mvg_status st;
     if (pl_stage(s->o, r, 1)) return MVG_ECALLBACK;
     st = mvg_recon_projective(s->t, &s->o->proj, &s->pr, s->inl, &r->proj, s->ws);
+    if (st == MVG_OK) st = pl_alloc_inliers(s);
     if (r->proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r->warnings |= MVG_RECON_W_NO_PARALLAX;
     if (r->proj.degeneracy & MVG_RECON_DEGEN_PLANAR) r->warnings |= MVG_RECON_W_PLANAR;
     if (st != MVG_OK) return st;
