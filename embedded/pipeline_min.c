@@ -8,11 +8,14 @@
  * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
-/* the small-RAM query for 15 x 50 with the robust stage 1 (83728 bytes on
- * M7, docs/footprint.md; it was 64128 before the robust stage, issue 22
- * has the way back under 64 KB) */
+/* the small-RAM query for 15 x 50 with the robust stage 1: 70016 bytes on
+ * M7 (probe0.log, line query-cg 15 50; 86280 before the inliers' list left
+ * stage 1's peak, more than the 86016 this buffer had; 64128 before the
+ * robust stage).  The peak is now stage 6 (the Euclidean bundle); issue 22
+ * has the way under 64 KB of whole RAM.  MVG_ALIGN - 1 bytes more: a char
+ * array's start is not promised aligned (include/mvg/core.h). */
 #ifndef EMB_ARENA_BYTES
-#define EMB_ARENA_BYTES 86016
+#define EMB_ARENA_BYTES (70016 + MVG_ALIGN - 1)
 #endif
 
 static mvg_obs obs[15 * 50];
