@@ -80,18 +80,32 @@ static mvg_real kp_rms(const kp_state *s)
     return mvg__recon_rms(s->tu, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, NULL, NULL);
 }
 
+/* Robust: the inliers' list and the re-admission's counts, allocated when
+ * the robust sequential stage has returned (kp_projective), at the top of
+ * the state, where its scratch was: that stage never sees them, so they
+ * do not sit under its peak.  Kept to the end of the run. */
+static mvg_status kp_alloc_inliers(kp_state *s)
+{
+    if (!s->o->seq.robust) return MVG_OK;
+    s->icnt = mvg_arena_ints(s->ws, (size_t)s->t->n_tracks + 1);
+    s->iobs = (mvg_obs *)mvg_arena_alloc(s->ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
+    return s->icnt && s->iobs ? MVG_OK : MVG_ENOMEM;
+}
+
 /* The allocation plan of mvg_kanatani_reconstruct (and of its size query,
  * on a measuring arena): the state's arrays - projective (P, X, flags),
  * DAQ result (K, R, t, X, flags), Euclidean (R, t, X, flags), per-view f
- * and counts, the robust route's verdicts and inliers' list - released by
- * the caller's mark, then room for the largest of the stages, which run
- * one after another at that position. */
+ * and counts, the robust route's verdicts - released by the caller's
+ * mark, then room for the larger of the robust sequential stage, and the
+ * inliers' list (kp_alloc_inliers) with the largest of the other stages,
+ * which run one after another above it. */
 static mvg_status kp_alloc(kp_state *s)
 {
     mvg_arena *ws = s->ws;
     const mvg_kanatani_options *o = s->o;
     const mvg_tracks *t = s->t;
     int nv = s->t->n_views, np = s->t->n_tracks;
+    size_t mark;
     mvg_status st;
     s->pr.n_views = s->dq.n_views = s->eu.n_views = nv;
     s->pr.n_points = s->dq.n_points = s->eu.n_points = np;
@@ -101,13 +115,9 @@ static mvg_status kp_alloc(kp_state *s)
     s->flags = (unsigned char *)mvg_arena_alloc(ws, 3 * ((size_t)nv + (size_t)np));
     s->fs = mvg_arena_reals(ws, 2 * (size_t)nv);
     s->cnt = mvg_arena_ints(ws, (size_t)nv);
-    if (s->o->seq.robust) {
-        s->inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)s->t->n_obs + 1);
-        s->icnt = mvg_arena_ints(ws, (size_t)np + 1);
-        s->iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
-    }
+    if (s->o->seq.robust) s->inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)s->t->n_obs + 1);
     if (!s->pr.P || !s->dq.K || !s->eu.R || !s->flags || !s->fs || !s->cnt ||
-        (s->o->seq.robust && (!s->inl || !s->icnt || !s->iobs)))
+        (s->o->seq.robust && !s->inl))
         return MVG_ENOMEM;
     s->pr.X = s->pr.P + 12 * nv;
     s->pr.view_ok = s->flags;
@@ -131,7 +141,14 @@ static mvg_status kp_alloc(kp_state *s)
     if (o->projective == MVG_KAN_PROJ_FACTORIZATION && nv >= 3 && np >= 8 &&
         (st = mvg_arena_need(ws, mvg_projfact_tracks_workspace(t, o->fact.method))) != MVG_OK)
         return st;
-    if ((o->projective != MVG_KAN_PROJ_FACTORIZATION || o->seq.robust) &&
+    /* robust: the sequential stage's verdicts come first, below the
+     * inliers' list (kp_alloc_inliers); everything else runs above it */
+    mark = mvg_arena_mark(ws);
+    if (o->seq.robust &&
+        (st = mvg_arena_need(ws, mvg_recon_projective_workspace(t, &o->seq))) != MVG_OK)
+        return st;
+    if ((st = kp_alloc_inliers(s)) != MVG_OK) return st;
+    if (o->projective != MVG_KAN_PROJ_FACTORIZATION && !o->seq.robust &&
         (st = mvg_arena_need(ws, mvg_recon_projective_workspace(t, &o->seq))) != MVG_OK)
         return st;
     if (o->seq.robust && (st = mvg_arena_need(ws, mvg__recon_readmit_workspace(t->n_obs))) != MVG_OK)
@@ -149,6 +166,7 @@ static mvg_status kp_alloc(kp_state *s)
         (st = mvg_arena_need(ws, mvg_recon_euclidean_ba_workspace(t, &o->ebundle))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_tracks_validate_workspace(nv, np, t->n_obs))) != MVG_OK)
         return st;
+    mvg_arena_reset(ws, mark);
     return MVG_OK;
 }
 
@@ -194,6 +212,7 @@ static mvg_status kp_projective(kp_state *s)
         st = mvg_recon_projective(s->t, &o->seq, &s->pr, s->inl, &r->seq, s->ws);
         r->proj_status = st;
         if (st != MVG_OK) return st;
+        if ((st = kp_alloc_inliers(s)) != MVG_OK) return st;
         if (r->seq.n_outliers > s->t->n_obs / 100 || o->projective != MVG_KAN_PROJ_FACTORIZATION) {
             r->outliers_as_missing = r->seq.n_outliers > 0;
             mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
