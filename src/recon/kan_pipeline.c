@@ -134,20 +134,20 @@ static mvg_status kp_alloc(kp_state *s)
     s->eu.point_ok = s->eu.view_ok + nv;
     s->buf = s->fs + nv;
     /* the stages (a sub-query of 0, invalid options, fails the plan with
-     * MVG_EINVAL) */
+     * MVG_EINVAL).  Robust: the sequential stage's verdicts come first,
+     * below the inliers' list (kp_alloc_inliers); everything else, the
+     * factorization too, runs above it */
+    mark = mvg_arena_mark(ws);
+    if (o->seq.robust &&
+        (st = mvg_arena_need(ws, mvg_recon_projective_workspace(t, &o->seq))) != MVG_OK)
+        return st;
+    if ((st = kp_alloc_inliers(s)) != MVG_OK) return st;
     /* (with fewer than 3 views or 8 tracks the run stops at its input
      * checks with MVG_EDEGENERATE, as Hartley's route: no factorization
      * to plan, and the query must not refuse the input; issue 19 item 3) */
     if (o->projective == MVG_KAN_PROJ_FACTORIZATION && nv >= 3 && np >= 8 &&
         (st = mvg_arena_need(ws, mvg_projfact_tracks_workspace(t, o->fact.method))) != MVG_OK)
         return st;
-    /* robust: the sequential stage's verdicts come first, below the
-     * inliers' list (kp_alloc_inliers); everything else runs above it */
-    mark = mvg_arena_mark(ws);
-    if (o->seq.robust &&
-        (st = mvg_arena_need(ws, mvg_recon_projective_workspace(t, &o->seq))) != MVG_OK)
-        return st;
-    if ((st = kp_alloc_inliers(s)) != MVG_OK) return st;
     if (o->projective != MVG_KAN_PROJ_FACTORIZATION && !o->seq.robust &&
         (st = mvg_arena_need(ws, mvg_recon_projective_workspace(t, &o->seq))) != MVG_OK)
         return st;
