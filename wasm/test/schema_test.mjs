@@ -49,6 +49,10 @@ const parity = (js, nat, name) => {
     } else if (k === 'outliers') {
       const key = (l) => l.map(([v, j]) => `${v},${j}`).sort().join(' ');
       if (key(js[k]) !== key(nat[k])) bad.push('outliers differ');
+    } else if (k === 'warnings') {
+      // the CLI's COLMAP export (which JS does not write) adds its own
+      // warning, e.g. K's skew dropped: every other warning must agree
+      same(js[k], nat[k].filter((w) => !w.startsWith('COLMAP export:')), k, bad);
     } else if (k !== 'message' || nat.status === 'MVG_OK') same(js[k], nat[k], k, bad);
   }
   check(bad.length === 0, `${name}: JS document has the CLI's fields and values${bad.length ? ': ' + bad.slice(0, 4).join('; ') : ''}`);
