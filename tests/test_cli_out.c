@@ -1,9 +1,10 @@
 /* tests/test_cli_out.c - the built `mvg` program's outputs (issue 20 and
  * issue 19 items 13-14): --version, `mvg help CMD`, progress on stderr
  * when redirected (text and JSON lines), --quiet, per-stage times in
- * model.json, the COLMAP export (per-point errors, --image-size, the
- * skew-dropped RMS; checked by COLMAP's model_analyzer when `colmap` is
- * on the PATH), --out written atomically, --out paths too long. */
+ * model.json, the same progress rule for `mvg ba` and `mvg lp`, the
+ * COLMAP export (per-point errors, --image-size, the skew-dropped RMS;
+ * checked by COLMAP's model_analyzer when `colmap` is on the PATH), --out
+ * written atomically, --out paths too long. */
 #define _XOPEN_SOURCE 700
 #include <stdarg.h>
 #include <stddef.h>
@@ -121,6 +122,19 @@ static void test_version_and_help(void **state)
     assert_int_equal(runf("help reconstruct"), 0);
     assert_true(file_has(out_txt, "(default 1)"));
     assert_true(file_has(out_txt, "--progress=text, the default"));
+    assert_int_equal(runf("help ba"), 0);
+    assert_true(file_has(out_txt, "auto (default)"));
+    assert_true(file_has(out_txt, "(default 100)"));
+    assert_true(file_has(out_txt, "(default none"));
+    assert_true(file_has(out_txt, "whatever stderr is connected to"));
+    assert_int_equal(runf("help lp"), 0);
+    assert_true(file_has(out_txt, "(default 0: automatic"));
+    assert_true(file_has(out_txt, "whatever it is connected to"));
+    assert_int_equal(runf("help tables"), 0);
+    assert_true(file_has(out_txt, "(default all)"));
+    assert_true(file_has(out_txt, "(default 1)"));
+    assert_int_equal(runf("help eval"), 0);
+    assert_true(file_has(out_txt, "No options"));
 }
 
 /* Progress on stderr though it is a file, one line per stage with the
@@ -193,6 +207,70 @@ static void test_progress_and_quiet(void **state)
     assert_int_equal(runf("reconstruct %s/nonexistent.tracks --quiet", tmpdir), 2);
     assert_string_equal(slurp(out_txt), "");
     assert_true(file_has(err_txt, "nonexistent.tracks"));
+}
+
+/* lines of a text (a trailing line without newline counts) */
+static int count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s; s++) n += *s == '\n' || (s[1] == 0);
+    return n;
+}
+
+/* `mvg ba` and `mvg lp` follow reconstruct's rule: progress on stderr
+ * though it is a file (ba one line per iteration, lp a bounded number),
+ * --quiet silences everything but errors. */
+static void test_ba_lp_progress(void **state)
+{
+    FILE *f;
+    const char *e;
+    int i, n = 2100;
+    (void)state;
+    f = fopen(tpath("g.bal"), "w");
+    assert_non_null(f);
+    fputs("1 1 1\n0 0 1 2\n0 0 0 0 0 0 1 0 0\n1 2 3\n", f);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(runf("ba %s", tpath("g.bal")), 0);
+    assert_true(file_has(err_txt, " s] ba: iteration   1  cost "));
+    assert_true(file_has(out_txt, "final_cost: "));
+    {
+        /* one progress line per iteration the report counts */
+        const char *it = strstr(slurp(out_txt), "iterations: ");
+        int iters;
+        assert_non_null(it);
+        assert_int_equal(sscanf(it, "iterations: %d", &iters), 1);
+        assert_true(iters > 1);
+        assert_int_equal(count_lines(slurp(err_txt)), iters);
+    }
+    assert_int_equal(runf("ba %s --quiet", tpath("g.bal")), 0);
+    assert_string_equal(slurp(out_txt), "");
+    assert_string_equal(slurp(err_txt), "");
+    assert_int_equal(runf("ba %s --quiet", tpath("nonexistent.bal")), 2);
+    assert_string_equal(slurp(out_txt), "");
+    assert_true(file_has(err_txt, "nonexistent.bal"));
+
+    /* min sum x_i subject to x_i >= 1: one pivot per row, 2100 iterations */
+    f = fopen(tpath("g.mps"), "w");
+    assert_non_null(f);
+    fputs("NAME G\nROWS\n N obj\n", f);
+    for (i = 0; i < n; i++) fprintf(f, " G r%d\n", i);
+    fputs("COLUMNS\n", f);
+    for (i = 0; i < n; i++) fprintf(f, " c%d obj 1 r%d 1\n", i, i);
+    fputs("RHS\n", f);
+    for (i = 0; i < n; i++) fprintf(f, " rhs r%d 1\n", i);
+    fputs("ENDATA\n", f);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(runf("lp %s", tpath("g.mps")), 0);
+    assert_true(file_has(out_txt, "objective: 2100\n"));
+    e = slurp(err_txt);
+    /* iterations 1000 and 2000, and the start of phase 2: no more */
+    assert_true(file_has(err_txt, " s] lp: iteration 1000, phase 1"));
+    assert_true(file_has(err_txt, " s] lp: iteration 2000, phase 1"));
+    assert_true(file_has(err_txt, ", phase 2, infeasibility 0\n"));
+    assert_int_equal(count_lines(e), 3);
+    assert_int_equal(runf("lp %s --quiet", tpath("g.mps")), 0);
+    assert_string_equal(slurp(out_txt), "");
+    assert_string_equal(slurp(err_txt), "");
 }
 
 /* mean of the ERROR column of points3D.txt, and the number of points */
@@ -425,6 +503,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_version_and_help),
         cmocka_unit_test(test_progress_and_quiet),
+        cmocka_unit_test(test_ba_lp_progress),
         cmocka_unit_test(test_colmap_export),
         cmocka_unit_test(test_colmap_oxford_size),
         cmocka_unit_test(test_out_atomic),

@@ -618,8 +618,10 @@ int main(int argc, char **argv)
             fprintf(help ? stdout : stderr,
                     "usage: %s [--table 1|2|house|all] [--runs N] [--seed S] [--data DIR] [--svg FILE]\n"
                     "  Hartley's §11 experiments: Tables 1 and 2 (N scenes per noise level,\n"
-                    "  default 50) and the Oxford house; --svg writes Delta1 against sigma\n"
-                    "  beside the paper's values.\n",
+                    "  default 50) and the Oxford house; --table (default all) picks one;\n"
+                    "  --seed S seeds the scenes (default 1); --data DIR holds the Oxford\n"
+                    "  house (default $MVG_DATA, else ../shared/data); --svg writes Delta1\n"
+                    "  against sigma beside the paper's values (default: no plot).\n",
                     argv[0]);
             return help ? 0 : 2;
         }

@@ -22,9 +22,7 @@ int cmd_ba(int argc, char **argv);
 int cmd_lp(int argc, char **argv);
 int cmd_tables(int argc, char **argv);
 
-/* Progress on stderr only when it is a terminal and --quiet not given. */
-extern int cli_verbose;
-void cli_set_verbose(int quiet);
+/* Monotonic clock in seconds (progress lines and timings). */
 double cli_now(void);
 /* An arena of `bytes` bytes over malloc'ed memory (exits 1 on failure). */
 void cli_arena(mvg_arena *a, size_t bytes, void **buf);

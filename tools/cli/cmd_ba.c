@@ -18,24 +18,30 @@ static void help(FILE *f)
           "Rodrigues rotation, t, f, k1, k2; p = -P/P_z) by mvg's block-sparse\n"
           "Levenberg-Marquardt.  Prints initial_cost and final_cost with\n"
           "cost = 1/2 sum r^2 (Ceres's convention).  --out writes the solved\n"
-          "problem back in BAL format.  --solver cholmod needs a build with\n"
-          "WITH_CHOLMOD=1; auto (default) takes CHOLMOD in such a build when the\n"
-          "reduced camera system has more than 600 unknowns (67 BAL cameras), else\n"
-          "dense (docs/bench/ba.md: dense wins on Ladybug-49's 441, CHOLMOD from\n"
-          "100 cameras on).  --damping: gain (default) moves lambda by the gain ratio\n"
-          "(Nielsen's rule, as Ceres's trust region); hartley by /10 and x10\n"
-          "(Hartley's paper, the library's default).  --lambda0: the starting\n"
-          "damping (default 1e-4 with gain, as Ceres's trust region; 1e-3 with\n"
-          "hartley, as the paper).\n", f);
+          "problem back in BAL format (default: no file).  --solver cholmod needs a\n"
+          "build with WITH_CHOLMOD=1; auto (default) is the library's MVG_BA_AUTO:\n"
+          "CHOLMOD in such a build when the reduced camera system has more than\n"
+          "600 unknowns (67 BAL cameras), else dense (docs/bench/ba.md: dense wins\n"
+          "on Ladybug-49's 441, CHOLMOD from 100 cameras on).  --max-iterations N:\n"
+          "accepted LM steps at most (default 100).  --damping: gain (default)\n"
+          "moves lambda by the gain ratio (Nielsen's rule, as Ceres's trust region);\n"
+          "hartley by /10 and x10 (Hartley's paper, the library's default).\n"
+          "--lambda0: the starting damping (default 1e-4 with gain, as Ceres's\n"
+          "trust region; 1e-3 with hartley, as the paper).  --loss: a robust loss\n"
+          "of scale 1 px (default none: plain least squares).\n"
+          "Progress goes to stderr, one line per iteration with the elapsed time,\n"
+          "whatever stderr is connected to; --quiet silences everything but errors\n"
+          "(stdout and progress).\n", f);
 }
 
 static double clk(void *u) { (void)u; return cli_now(); }
 
+/* one line per iteration; user: the start time (cli_now) */
 static int progress(void *user, const mvg_ba_iter *it)
 {
-    (void)user;
-    fprintf(stderr, "ba: iteration %3d  cost %.9g  lambda %.2g\n", it->iteration, (double)it->cost,
-            (double)it->lambda);
+    fprintf(stderr, "[%8.2f s] ba: iteration %3d  cost %.9g  lambda %.2g\n", cli_now() - *(const double *)user,
+            it->iteration, (double)it->cost, (double)it->lambda);
+    fflush(stderr);
     return 0;
 }
 
@@ -68,6 +74,7 @@ int cmd_ba(int argc, char **argv)
     int i, quiet = 0, maxit = 100, lambda_set = 0, solver_auto = 1;
     mvg_status st;
     size_t need;
+    double t0;
     mvg_ba_options_default(&o);
     o.damping = MVG_BA_DAMP_GAIN_RATIO;      /* fewer solves on BAL (docs/bench/ba.md) */
     for (i = 1; i < argc; i++) {
@@ -92,12 +99,16 @@ int cmd_ba(int argc, char **argv)
         else { fprintf(stderr, "mvg ba: one BAL file expected\n"); return CLI_USAGE; }
     }
     if (!file) { help(stderr); return CLI_USAGE; }
-    cli_set_verbose(quiet);
+    if (quiet) cli_silence_stdout();
     o.max_iter = maxit;
     /* the gain ratio starts where Ceres's trust region does (radius 1e4) */
     if (o.damping == MVG_BA_DAMP_GAIN_RATIO && !lambda_set) o.lambda0 = MVG_R(1e-4);
     o.clock = clk;
-    if (cli_verbose) o.progress = progress;
+    t0 = cli_now();
+    if (!quiet) {
+        o.progress = progress;
+        o.progress_user = &t0;
+    }
     st = mvg_bal_read_msg(file, &b, err, sizeof err);
     if (st != MVG_OK) {
         /* unusable input (missing, unreadable, a directory, malformed) exits

@@ -14,7 +14,8 @@ static void help(FILE *f)
           "error of each entry of K, and per-view rotation (degrees) and\n"
           "centre errors after the same alignment.  When both files list\n"
           "\"outliers\" (a model's verdicts; the mismatches 'mvg synth --mismatches'\n"
-          "injected) it prints the precision and recall of the model's.\n", f);
+          "injected) it prints the precision and recall of the model's.\n"
+          "No options (nothing to default).\n", f);
 }
 
 static int cmp_pair(const void *a, const void *b)

@@ -3,13 +3,8 @@
 #include <string.h>
 #include <errno.h>
 #include <time.h>
-#include <unistd.h>
 #include <sys/stat.h>
 #include "cli.h"
-
-int cli_verbose = 0;
-
-void cli_set_verbose(int quiet) { cli_verbose = !quiet && isatty(2); }
 
 double cli_now(void)
 {
