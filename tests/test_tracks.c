@@ -343,6 +343,23 @@ static void test_io_errors(void **state)
     assert_status(mvg_tracks_read(NULL, &t, err, sizeof err), MVG_EINVAL);
     assert_status(mvg_tracks_read_oxford("foo.txt", &t, err, sizeof err), MVG_EINVAL);
     assert_non_null(strstr(err, "nview-corners"));
+    /* names too long for the corner files' NAME.NNN.corners (4096 with
+     * the NUL): refused as such, before any file is opened; a name of
+     * 5000 is too long, not "must end in .nview-corners" */
+    {
+        static const size_t base[3] = {4083, 4084, 5000};   /* 4083 + 12 = 4095: fits, not there */
+        static char lp[5100];
+        int k;
+        for (k = 0; k < 3; k++) {
+            memset(lp, 'a', base[k]);
+            memcpy(lp + base[k], ".nview-corners", 15);
+            memset(err, 'x', sizeof err);
+            assert_status(mvg_tracks_read_oxford(lp, &t, err, sizeof err), k == 0 ? MVG_EIO : MVG_EINVAL);
+            if (k > 0) assert_non_null(strstr(err, "...: path too long"));
+            assert_int_equal(t.n_obs, 0);
+            assert_null(t.obs);
+        }
+    }
     /* the writer refuses an invalid set */
     {
         mvg_obs o = {3, 0, 1, 2};

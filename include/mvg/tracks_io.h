@@ -30,7 +30,9 @@
  *    each corner file has one "x y" per line.  All rows must have the same
  *    number of columns.
  *
- * Errors: every reader returns MVG_OK, MVG_EINVAL (NULL argument),
+ * Errors: every reader returns MVG_OK, MVG_EINVAL (NULL argument; for the
+ * Oxford reader also a name not ending in ".nview-corners", or one whose
+ * corner files' names, NAME.NNN.corners, would be 4096 characters or more),
  * MVG_EIO (a file could not be opened or read), MVG_EPARSE (malformed
  * contents) or MVG_ENOMEM (malloc failed).  On failure *out is left
  * empty ({0, 0, 0, NULL}) and, when err is not NULL, err[0..errlen) gets a

@@ -331,14 +331,34 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
 }
 
 /* NAME from NAME.nview-corners, into buf; 0 if the suffix is absent */
+/* NAME of NAME.nview-corners into buf[len]: 1; 0 when the suffix is
+ * missing; -1 when NAME does not fit */
 static int tio_oxford_base(const char *path, char *buf, size_t len)
 {
     static const char suf[] = ".nview-corners";
     size_t n = strlen(path), s = sizeof suf - 1;
-    if (n <= s || strcmp(path + n - s, suf) != 0 || n - s + 1 > len) return 0;
+    if (n <= s || strcmp(path + n - s, suf) != 0) return 0;
+    if (n - s + 1 > len) return -1;
     memcpy(buf, path, n - s);
     buf[n - s] = '\0';
     return 1;
+}
+
+/* NAME.NNN.corners, view j's corner file, into buf[len]; 0 when it does
+ * not fit (j < 1000: every view's name has the same length) */
+static int tio_corner_path(char *buf, size_t len, const char *base, int j)
+{
+    int n = snprintf(buf, len, "%s.%03d.corners", base, j);
+    return n >= 0 && (size_t)n < len;
+}
+
+/* the message for a path too long for its corner files' names: the path
+ * itself cut to its first 60 characters, so the reason fits the buffer */
+static void tio_too_long(tio_err *e, const char *path, size_t max)
+{
+    if (!e->buf || e->len == 0) return;
+    snprintf(e->buf, e->len, "%.60s...: path too long (the corner files' names must be under %lu characters)",
+             path, (unsigned long)max);
 }
 
 /* read "x y" lines of a corner file; *xy malloc'ed (2 per corner) */
@@ -403,7 +423,7 @@ mvg_status mvg_tracks_read_oxford(const char *nview_path, mvg_tracks *out,
 {
     tio_err e;
     FILE *f;
-    char base[4096], line[TIO_LINE];
+    char base[4096], cpath[4096], line[TIO_LINE];
     long lineno = 0;
     int r, nv = -1, nt = 0, n = 0, cap = 0, j, rcap = 0;
     int row[1000];            /* one row of corner indices, -1 missing */
@@ -419,8 +439,13 @@ mvg_status mvg_tracks_read_oxford(const char *nview_path, mvg_tracks *out,
     if (err && errlen) err[0] = '\0';
     if (!nview_path || !out) return MVG_EINVAL;
     tio_empty(out);
-    if (!tio_oxford_base(nview_path, base, sizeof base)) {
+    r = tio_oxford_base(nview_path, base, sizeof base);
+    if (r == 0) {
         tio_msg(&e, nview_path, 0, "name must end in \".nview-corners\"%s", NULL, 0);
+        return MVG_EINVAL;
+    }
+    if (r < 0 || !tio_corner_path(cpath, sizeof cpath, base, 0)) {
+        tio_too_long(&e, nview_path, sizeof cpath);
         return MVG_EINVAL;
     }
     f = fopen(nview_path, "r");
@@ -489,8 +514,11 @@ mvg_status mvg_tracks_read_oxford(const char *nview_path, mvg_tracks *out,
         if (!xy || !ncorner) st = MVG_ENOMEM;
     }
     for (j = 0; st == MVG_OK && j < nv; j++) {
-        char cpath[4200];
-        snprintf(cpath, sizeof cpath, "%s.%03d.corners", base, j);
+        if (!tio_corner_path(cpath, sizeof cpath, base, j)) {
+            tio_too_long(&e, nview_path, sizeof cpath);
+            st = MVG_EINVAL;
+            break;
+        }
         st = tio_read_corners(cpath, &xy[j], &ncorner[j], &e);
     }
     if (st == MVG_OK) {
