@@ -7,14 +7,6 @@
 #include <unistd.h>
 #include <sys/stat.h>
 #include "cli.h"
-#ifdef MVG_CLI_NO_RECON
-int cmd_reconstruct(int argc, char **argv)
-{
-    (void)argc; (void)argv;
-    fprintf(stderr, "mvg reconstruct: not built (the recon layer is not in this tree)\n");
-    return CLI_USAGE;
-}
-#else
 #include "mvg/recon.h"
 #include "mvg/kanatani.h"
 
@@ -632,4 +624,3 @@ done:
     mvg_tracks_free(&t);
     return rc;
 }
-#endif
