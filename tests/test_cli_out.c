@@ -242,6 +242,21 @@ static void test_ba_lp_progress(void **state)
         assert_true(iters > 1);
         assert_int_equal(count_lines(slurp(err_txt)), iters);
     }
+    /* the default solver is the library's MVG_BA_AUTO (dense at one
+     * camera, CHOLMOD build or not): the bits of --solver dense */
+    assert_true(file_has(out_txt, "; dense solver (auto), workspace "));
+    {
+        static char fc[200];
+        const char *c = strstr(slurp(out_txt), "final_cost: ");
+        assert_non_null(c);
+        snprintf(fc, sizeof fc, "%.*s", (int)(strchr(c, '\n') - c), c);
+        assert_int_equal(runf("ba %s --solver auto", tpath("g.bal")), 0);
+        assert_true(file_has(out_txt, fc));
+        assert_true(file_has(out_txt, "; dense solver (auto), workspace "));
+        assert_int_equal(runf("ba %s --solver dense", tpath("g.bal")), 0);
+        assert_true(file_has(out_txt, fc));
+        assert_true(file_has(out_txt, "; dense solver, workspace "));
+    }
     assert_int_equal(runf("ba %s --quiet", tpath("g.bal")), 0);
     assert_string_equal(slurp(out_txt), "");
     assert_string_equal(slurp(err_txt), "");

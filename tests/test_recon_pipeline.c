@@ -428,6 +428,39 @@ static void test_pipeline_small_ram(void **state)
     }
 }
 
+/* MVG_BA_AUTO in both stages' bundles (issue 17): at 15 views ba.h's rule
+ * picks the dense solver (12 x 15 and 5 + 6 x 15 reduced unknowns, under
+ * MVG_BA_AUTO_DENSE_MAX, CHOLMOD build or not), so the arena and the bits
+ * of MVG_BA_DENSE, which stays the default */
+static void test_pipeline_solver_auto(void **state)
+{
+    static pl_out ref;
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    size_t w_dense;
+    (void)state;
+    mvg_synth_options_table2(&so);
+    so.sigma = 1;
+    rs_make(&S, &so, 2, 0);
+    mvg_reconstruct_options_default(&o);
+    assert_int_equal(o.proj.solver, MVG_BA_DENSE);
+    assert_int_equal(o.ebundle.solver, MVG_BA_DENSE);
+    w_dense = mvg_reconstruct_workspace(&S.tracks, &o);
+    assert_true(w_dense > 0 && w_dense < SIZE_MAX);
+    assert_ok(run_pipeline_opts(&S.tracks, &o, &ref, NULL));
+    o.proj.solver = MVG_BA_AUTO;
+    o.ebundle.solver = MVG_BA_AUTO;
+    assert_int_equal(mvg_reconstruct_workspace(&S.tracks, &o), w_dense);
+    assert_ok(run_pipeline_opts(&S.tracks, &o, &OUT, NULL));
+    assert_memory_equal(OUT.res.K, ref.res.K, sizeof ref.res.K);
+    assert_memory_equal(OUT.res.K_sd, ref.res.K_sd, sizeof ref.res.K_sd);
+    assert_memory_equal(OUT.R, ref.R, sizeof ref.R);
+    assert_memory_equal(OUT.X, ref.X, sizeof ref.X);
+    assert_memory_equal(OUT.pok, ref.pok, sizeof ref.pok);
+    assert_true(OUT.res.rms == ref.res.rms);
+    assert_true(ref.res.K_sd[0] > 0);
+}
+
 /* Hartley Table 1 set-up (three views), noise-free, on seeds where the
  * search once ended beside the true plane (stage 4 found no positive-
  * definite C and refined one fallback plane, or its candidates all lay in
@@ -600,6 +633,7 @@ int main(void)
         cmocka_unit_test(test_pipeline_table2_sigma1),
         cmocka_unit_test(test_pipeline_units),
         cmocka_unit_test(test_pipeline_small_ram),
+        cmocka_unit_test(test_pipeline_solver_auto),
         cmocka_unit_test(test_pipeline_table1_noise_free),
         cmocka_unit_test(test_pipeline_bad_input),
         cmocka_unit_test(test_pipeline_house),

@@ -99,7 +99,8 @@ typedef struct mvg_recon_projective_options {
                                  slower; its CG stops at a relative residual
                                  of 1e-3, inexact LM steps); MVG_BA_CHOLMOD
                                  in CHOLMOD builds (else MVG_EINVAL and a
-                                 workspace query of 0)                      */
+                                 workspace query of 0); MVG_BA_AUTO, ba.h's
+                                 rule by the number of views              */
     /* Robustness to gross mismatches (a real tracker's tracks). */
     int robust;               /* nonzero (default): the initial pair by RANSAC
                                  on F, each new view by RANSAC resection,

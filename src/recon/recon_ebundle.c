@@ -160,7 +160,7 @@ static size_t eb_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
 {
     mvg_ba_problem pb;
     eb_size_problem(&pb, nv, np);
-    return mvg__ba_workspace_for(&pb, no, solver);
+    return mvg__recon_ba_workspace(&pb, no, solver);
 }
 
 /* the covariance's solver options: the dense reduction after a dense (or
@@ -216,7 +216,7 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
         mvg_recon_ebundle_options_default(&od);
         o = &od;
     }
-    if (!mvg__ba_solver_ok(o->solver)) return MVG_WS_INVALID;
+    if (!mvg__recon_solver_ok(o->solver)) return MVG_WS_INVALID;
     if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
         return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
@@ -313,7 +313,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     }
     if (o->max_iter < 0 ||
         (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP)) ||
-        !mvg__ba_solver_ok(o->solver) ||
+        !mvg__recon_solver_ok(o->solver) ||
         ((o->flags & MVG_RECON_FIXED_PP) && !mvg_all_finite(o->pp, 2)))
         return MVG_EINVAL;
     if (t->n_views != io->n_views || t->n_tracks != io->n_points || t->n_obs < 0 ||

@@ -91,7 +91,7 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
  * and callbacks set; obs and n_obs ignored) and any list of no
  * observations (mvg_ba_workspace_bound).  SIZE_MAX when the query fails
  * or overflows. */
-size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver);
+size_t mvg__recon_ba_workspace(mvg_ba_problem *pb, int no, mvg_ba_solver solver);
 /* t's observations as a bundle's list obs [t->n_obs] (cam = view, point =
  * track), their x normalized by Hartley's similarity T of them all
  * (MVG_OK; MVG_EDEGENERATE: all coincide; MVG_EINVAL). */
@@ -101,8 +101,8 @@ mvg_status mvg__recon_normalize_obs(const mvg_tracks *t, mvg_ba_obs *obs, mvg_re
  * MVG_ENOMEM when the arena has less, else MVG_OK. */
 mvg_status mvg__recon_arena_check(size_t need, const mvg_arena *ws);
 /* 1 if s is one of the mvg_ba_solver values this build has (CHOLMOD only
- * in MVG_WITH_CHOLMOD builds). */
-int mvg__ba_solver_ok(mvg_ba_solver s);
+ * in MVG_WITH_CHOLMOD builds; MVG_BA_AUTO in every build). */
+int mvg__recon_solver_ok(mvg_ba_solver s);
 
 
 /* The inlier threshold in units of the robust noise estimate sigma (the

@@ -37,7 +37,7 @@ static mvg_status proj_opts_check(const mvg_recon_projective_options *o)
     if (o->min_shared < 8 || o->min_resection < 6 || o->pair_iter < 0 || o->step_iter < 0 ||
         o->final_iter < 0 || !isfinite(o->max_ray_ratio) || !(o->max_ray_ratio > 0) ||
         o->step_first < 2 || !isfinite(o->step_growth) || o->step_growth < 0 ||
-        !mvg__ba_solver_ok(o->solver) || !isfinite(o->inlier_threshold) ||
+        !mvg__recon_solver_ok(o->solver) || !isfinite(o->inlier_threshold) ||
         o->inlier_threshold < 0 || o->ransac_iter < 1 || !isfinite(o->min_inlier_ratio) ||
         o->min_inlier_ratio < 0 || o->min_inlier_ratio >= 1)
         return MVG_EINVAL;
@@ -371,7 +371,7 @@ mvg_status mvg__recon_normalize_obs(const mvg_tracks *t, mvg_ba_obs *obs, mvg_re
     return mvg_normalize_apply_2d(T, n, x0, ld, x0, ld);
 }
 
-size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
+size_t mvg__recon_ba_workspace(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
 {
     mvg_ba_options bo;
     size_t w;
@@ -381,12 +381,15 @@ size_t mvg__ba_workspace_for(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
     return w == 0 ? SIZE_MAX : w;
 }
 
-int mvg__ba_solver_ok(mvg_ba_solver s)
+int mvg__recon_solver_ok(mvg_ba_solver s)
 {
 #ifdef MVG_WITH_CHOLMOD
     if (s == MVG_BA_CHOLMOD) return 1;
 #endif
-    return s == MVG_BA_DENSE || s == MVG_BA_CG;
+    /* MVG_BA_AUTO: every bundle here has the problem's full n_cams (fixed
+     * flags, not fewer cameras), so mvg_ba_solve and the size queries
+     * resolve it alike */
+    return s == MVG_BA_DENSE || s == MVG_BA_CG || s == MVG_BA_AUTO;
 }
 
 static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
@@ -399,7 +402,7 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.point_dim = 4;
     pb.project = mvg__proj_project;
     pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
-    return mvg__ba_workspace_for(&pb, no, solver);
+    return mvg__recon_ba_workspace(&pb, no, solver);
 }
 
 /* The allocation plan of mvg_recon_projective (and of its size query):

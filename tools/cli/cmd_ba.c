@@ -45,6 +45,21 @@ static int progress(void *user, const mvg_ba_iter *it)
     return 0;
 }
 
+/* The solver MVG_BA_AUTO takes, for the problem line.  The rule is ba.h's
+ * alone; its size query says which one it took (the dense solver holds the
+ * reduced matrix in the arena, CHOLMOD does not). */
+static const char *auto_name(const mvg_ba_problem *pb, const mvg_ba_options *o, size_t need)
+{
+#ifdef MVG_WITH_CHOLMOD
+    mvg_ba_options od = *o;
+    od.solver = MVG_BA_DENSE;
+    return mvg_ba_workspace(pb, &od) == need ? "dense" : "CHOLMOD";
+#else
+    (void)pb; (void)o; (void)need;
+    return "dense";           /* ba.h: MVG_BA_DENSE always without CHOLMOD */
+#endif
+}
+
 static int write_bal(const char *path, const mvg_bal *b, const mvg_real *x)
 {
     FILE *f = fopen(path, "w");
@@ -71,11 +86,12 @@ int cmd_ba(int argc, char **argv)
     void *buf = NULL;
     const char *file = NULL, *out = NULL;
     char err[512];
-    int i, quiet = 0, maxit = 100, lambda_set = 0, solver_auto = 1;
+    int i, quiet = 0, maxit = 100, lambda_set = 0;
     mvg_status st;
     size_t need;
     double t0;
     mvg_ba_options_default(&o);
+    o.solver = MVG_BA_AUTO;                  /* ba.h's rule by the problem's size */
     o.damping = MVG_BA_DAMP_GAIN_RATIO;      /* fewer solves on BAL (docs/bench/ba.md) */
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -84,8 +100,8 @@ int cmd_ba(int argc, char **argv)
         else if (!strcmp(a, "--max-iterations")) { if (cli_int("ba", a, v, 0, 1000000, &maxit)) return CLI_USAGE; i++; }
         else if (!strcmp(a, "--solver") && v && (!strcmp(v, "dense") || !strcmp(v, "cholmod") ||
                                                   !strcmp(v, "auto"))) {
-            solver_auto = !strcmp(v, "auto");
-            o.solver = strcmp(v, "cholmod") ? MVG_BA_DENSE : MVG_BA_CHOLMOD; i++;
+            o.solver = !strcmp(v, "auto") ? MVG_BA_AUTO : !strcmp(v, "cholmod") ? MVG_BA_CHOLMOD : MVG_BA_DENSE;
+            i++;
         } else if (!strcmp(a, "--lambda0") && v && atof(v) > 0) {
             o.lambda0 = (mvg_real)atof(v); lambda_set = 1; i++;
         } else if (!strcmp(a, "--damping") && v && (!strcmp(v, "gain") || !strcmp(v, "hartley"))) {
@@ -124,17 +140,14 @@ int cmd_ba(int argc, char **argv)
     pb.n_obs = b.n_obs;
     pb.obs = b.obs;
     pb.project = bal_ba_project;
-#ifdef MVG_WITH_CHOLMOD
-    if (solver_auto && (size_t)b.n_cams * BAL_CAM_DIM > 600) o.solver = MVG_BA_CHOLMOD;
-#else
-    (void)solver_auto;
-#endif
     need = mvg_ba_workspace(&pb, &o);
     if (need == 0) { fprintf(stderr, "mvg ba: %s: problem rejected (invalid sizes or options)\n", file); mvg_bal_free(&b); return CLI_USAGE; }
     cli_arena(&ws, need, &buf);
-    printf("problem: %s: %d cameras, %d points, %d observations; %s solver, workspace %.1f MB\n",
-           file, b.n_cams, b.n_points, b.n_obs, o.solver == MVG_BA_CHOLMOD ? "CHOLMOD" : "dense",
-           (double)need / 1e6);
+    printf("problem: %s: %d cameras, %d points, %d observations; %s solver%s, workspace %.1f MB\n",
+           file, b.n_cams, b.n_points, b.n_obs,
+           o.solver == MVG_BA_AUTO ? auto_name(&pb, &o, need) : o.solver == MVG_BA_CHOLMOD ? "CHOLMOD"
+                                                                                        : "dense",
+           o.solver == MVG_BA_AUTO ? " (auto)" : "", (double)need / 1e6);
     st = mvg_ba_solve(&pb, &o, b.x, &rep, &ws);
     if (st == MVG_EINVAL || st == MVG_ENOMEM || st == MVG_EUNSUPPORTED) {
         cli_status_error("ba", "cannot solve", st);
