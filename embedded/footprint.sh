@@ -249,7 +249,9 @@ echo "build/embedded/native/pipeline_native-double sweep 20\` against the same w
 echo "status, RMS and K error is the dense solve's to the printed digits in double, and to"
 echo "rounding in float (100 of 100 succeed in both); natively the sweep takes ~2.5x the"
 echo "dense time."
-echo "The query is mvg_reconstruct_workspace, an upper bound (every block counted with its"
+echo "The query is mvg_reconstruct_uncalibrated_workspace (the firmware's: Hartley's route"
+echo "only; mvg_reconstruct_workspace sizes mvg_reconstruct by o->method), an upper bound"
+echo "(every block counted with its"
 echo "worst-case alignment padding, the largest stage's need on top of the pipeline's own"
 echo "arrays); the high-water mark is what the run used. Per stage (the high-water mark"
 echo "during each stage, from the arena's start, so the pipeline's arrays held across stages"
@@ -259,8 +261,9 @@ echo "adjustment) is second."
 echo
 echo "What the stage-1 peak is made of, 15 x 50 (750 observations; projective cameras of"
 echo "12 parameters, homogeneous points of 4: the reduced camera system is 180 x 180). The"
-echo "bundle adjustment's rows are its allocation list (src/opt/ba.c, ba_counts) at these"
-echo "sizes; the last row is the measured M7/M4F stage-1 peak minus those rows."
+echo "bundle adjustment's rows are its allocation plan (ba_plan in src/opt/ba.c; the passes"
+echo "that use the buffers are in src/opt/ba_points.c and ba_reduced.c) at these sizes; the"
+echo "last row is the measured M7/M4F stage-1 peak minus those rows."
 echo
 stage1() { awk '$1=="stage" && $2==15 && $7=="1" { split($6, ar, "="); print ar[2]; exit }' "$1"; }
 s1_m7=$(stage1 $D/m7/probe0.log); s1_m4f=$(stage1 $D/m4f/probe0.log)

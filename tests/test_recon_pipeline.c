@@ -289,12 +289,12 @@ static void test_pipeline_table2_sigma1(void **state)
 
 /* Image units and origin (tracks.h: "any origin"; issue 19): the Table 2
  * tracks scaled by 2^k (k = 20, 40: ~1e6 and ~1e12 times pixels) and
- * shifted by 1e9 give the same reconstruction, both routes.  Scaling by a
+ * shifted by 1e9 give the same reconstruction.  Scaling by a
  * power of two is exact and so is the normalization it meets (centroid and
  * mean distance scale by 2^k), so the points agree to rounding and K
  * scales by 2^k; the shift costs ~1e9 MVG_EPS of the coordinates (double
- * only).  Hartley's route; the factorization route still fails at x 2^20
- * (MVG_EINFEASIBLE in its fallback's cheiral LP: issue 19, open). */
+ * only).  Hartley's route here; tests/test_invariance.c runs both routes
+ * (2^k for k in -40..40, shifts up to 1e9). */
 static void test_pipeline_units(void **state)
 {
     static mvg_obs ob[RS_MAXV * RS_MAXP];

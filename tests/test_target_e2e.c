@@ -76,7 +76,7 @@ static mvg_status run(double sigma, uint64_t seed)
     E.res.view_ok = E.view_ok;
     E.res.point_ok = E.point_ok;
     E.res.view_rms = E.view_rms;
-    tu_arena_open(&ta, mvg_reconstruct_workspace(&E.s.tracks, &ro));
+    tu_arena_open(&ta, mvg_reconstruct_uncalibrated_workspace(&E.s.tracks, &ro));
     st = mvg_reconstruct_uncalibrated(&E.s.tracks, &ro, &E.res, &E.rep, &ta.a);
     tu_arena_close(&ta, 0);
     return st;

@@ -165,7 +165,7 @@ static void run_hartley(const mvg_tracks *t, run_result *rr, mvg_real *X, unsign
     res.view_ok = (unsigned char *)xmalloc((size_t)nv);
     res.X = X;
     res.point_ok = ok;
-    rr->bound = mvg_reconstruct_workspace(t, &o);
+    rr->bound = mvg_reconstruct_uncalibrated_workspace(t, &o);
     buf = xmalloc(rr->bound);
     mvg_arena_init(&a, buf, rr->bound);
     c.t_last = now();

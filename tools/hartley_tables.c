@@ -142,7 +142,7 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
     res.point_ok = pok;
     t0 = now();
     st = mvg_reconstruct_uncalibrated(&sc.tracks, &o, &res, &rep,
-                                      get_arena(ab, mvg_reconstruct_workspace(&sc.tracks, &o), &a));
+                                      get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&sc.tracks, &o), &a));
     ro->secs = now() - t0;
     if (st == MVG_OK) {
         ro->ok = 1;
@@ -387,7 +387,7 @@ static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
     res.view_rms = vr;
     t0 = now();
     st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep,
-                                      get_arena(ab, mvg_reconstruct_workspace(&t, &o), &a));
+                                      get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&t, &o), &a));
     printf("\nOxford house (%s), %s: %d views, %d tracks, %d observations: %s (%.2f s)\n", dir,
            auto_sel && !flags ? "calibration model chosen (default)" : mvg_recon_calib_model_name(flags),
            nv, np, t.n_obs, mvg_status_name(st), now() - t0);

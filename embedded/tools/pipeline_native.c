@@ -83,7 +83,7 @@ static mvg_status run(const mvg_synth_scene *s, probe *p, double *rms, double *k
         o.proj.solver = MVG_BA_CG;
         o.ebundle.solver = MVG_BA_CG;
     }
-    q = mvg_reconstruct_workspace(&s->tracks, &o);
+    q = mvg_reconstruct_uncalibrated_workspace(&s->tracks, &o);
     buf = malloc(q);
     if (!buf || mvg_arena_init(&a, buf, q) != MVG_OK) return MVG_ENOMEM;
     if (p) {

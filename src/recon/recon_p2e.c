@@ -27,8 +27,9 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
  * Why the normal equations are adequate here.  They square cond(J), but
  * the Cholesky of the column-scaled J^T J (what mvg_refine_lm_small factors) is
  * governed by the condition of the column-equilibrated J (van der Sluis),
- * not of J.  Measured at the solution (tools/p2e_cond.c, `make
- * bench-p2e-cond`, docs/bench/p2esmall.md): Table 1 scenes cond(J)
+ * not of J.  Measured at the solution (docs/benchmarks.md, "Stage 5's LM
+ * on the small dense LM"; the tool, tools/p2e_cond.c, is in the tree only
+ * up to the commits named there): Table 1 scenes cond(J)
  * 3e8..3e9 but equilibrated 13..93; Table 2 5e6 and 3..4; the Oxford house
  * (all 64 calls of the pipeline) 2.4e3 and at most 675.  So the scaled
  * J^T J has cond <= 5e5: ~1e-10 relative error in the step in double,
