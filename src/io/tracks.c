@@ -330,7 +330,6 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
     return MVG_OK;
 }
 
-/* NAME from NAME.nview-corners, into buf; 0 if the suffix is absent */
 /* NAME of NAME.nview-corners into buf[len]: 1; 0 when the suffix is
  * missing; -1 when NAME does not fit */
 static int tio_oxford_base(const char *path, char *buf, size_t len)
