@@ -142,7 +142,7 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
     res.point_ok = pok;
     t0 = now();
     st = mvg_reconstruct_uncalibrated(&sc.tracks, &o, &res, &rep,
-                                      get_arena(ab, mvg_reconstruct_workspace(&sc.tracks, &o), &a));
+                                      get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&sc.tracks, &o), &a));
     ro->secs = now() - t0;
     if (st == MVG_OK) {
         ro->ok = 1;
@@ -387,7 +387,7 @@ static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
     res.view_rms = vr;
     t0 = now();
     st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep,
-                                      get_arena(ab, mvg_reconstruct_workspace(&t, &o), &a));
+                                      get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&t, &o), &a));
     printf("\nOxford house (%s), %s: %d views, %d tracks, %d observations: %s (%.2f s)\n", dir,
            auto_sel && !flags ? "calibration model chosen (default)" : mvg_recon_calib_model_name(flags),
            nv, np, t.n_obs, mvg_status_name(st), now() - t0);
@@ -618,8 +618,10 @@ int main(int argc, char **argv)
             fprintf(help ? stdout : stderr,
                     "usage: %s [--table 1|2|house|all] [--runs N] [--seed S] [--data DIR] [--svg FILE]\n"
                     "  Hartley's §11 experiments: Tables 1 and 2 (N scenes per noise level,\n"
-                    "  default 50) and the Oxford house; --svg writes Delta1 against sigma\n"
-                    "  beside the paper's values.\n",
+                    "  default 50) and the Oxford house; --table (default all) picks one;\n"
+                    "  --seed S seeds the scenes (default 1); --data DIR holds the Oxford\n"
+                    "  house (default $MVG_DATA, else ../shared/data); --svg writes Delta1\n"
+                    "  against sigma beside the paper's values (default: no plot).\n",
                     argv[0]);
             return help ? 0 : 2;
         }
