@@ -41,7 +41,7 @@ static mvg_status calibrate(int n_views, int n_tracks, int n_obs, mvg_real K[9])
     mvg_reconstruct_options_default(&o);
     o.proj.solver = MVG_BA_CG;                          /* small-RAM options */
     o.ebundle.solver = MVG_BA_CG;
-    if (mvg_reconstruct_workspace(&tr, &o) > sizeof arena_buf) return MVG_ENOMEM;
+    if (mvg_reconstruct_uncalibrated_workspace(&tr, &o) > sizeof arena_buf) return MVG_ENOMEM;
     st = mvg_arena_init(&ws, arena_buf, sizeof arena_buf);
     if (st != MVG_OK) return st;
     res.R = R; res.t = t; res.X = X; res.view_rms = view_rms;

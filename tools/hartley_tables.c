@@ -197,6 +197,10 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         for (k = 0; k < 3; k++) tg[k] = 0;
         mvg_recon_ebundle_options_default(&eo);
         eo.covariance = 0;
+        /* the reference runs to convergence: at the pipeline's 100 steps
+         * some references stopped short of the optimum the pipeline had
+         * reached, and "=opt" counted them as misses (docs/bench/recon.md) */
+        eo.max_iter = 2000;
         /* the optimum of the model the run chose (the full K unless the
          * selection reduced it) */
         if (ro->ok) {
