@@ -231,6 +231,104 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
     return st;
 }
 
+/* The 2-norm of the (at most 2-) vector x[0..c) as mvg__norm2_block(c, 1, x,
+ * 1) computes it (its fast path inline, the same operations in the same
+ * order; the slow, scaled path by the call itself). */
+static mvg_real norm2_short(int c, const mvg_real *x)
+{
+    mvg_real s = x[0] * x[0];
+    if (c == 2) s += x[1] * x[1];
+    if (s != s) return s;
+    if (s <= MVG_REAL_MAX && s >= MVG_REAL_MIN / MVG_EPS) return MVG_M(sqrt)(s);
+    return mvg__norm2_block(c, 1, x, 1);
+}
+
+/* house_gen for the 3 x 3 W (row-major, k = 0 or 1) with the vector part
+ * x = W[k+1..2][k] gathered in xv (same arithmetic, same order). */
+static mvg_real house3(mvg_real W[9], int k)
+{
+    mvg_real xv[2], alpha = W[4 * k], xn, beta, scal;
+    int c = 2 - k, i;
+    for (i = 0; i < c; i++) xv[i] = W[3 * (k + 1 + i) + k];
+    xn = norm2_short(c, xv);
+    if (xn == MVG_R(0.0)) return MVG_R(0.0);
+    beta = mvg_hypot(alpha, xn);
+    if (alpha > MVG_R(0.0)) beta = -beta;
+    scal = MVG_R(1.0) / (alpha - beta);
+    for (i = 0; i < c; i++) W[3 * (k + 1 + i) + k] *= scal;
+    W[4 * k] = beta;
+    return (beta - alpha) / beta;
+}
+
+/* mvg__qr_house(3, 3, W, 3, tau) unrolled: the same floating-point
+ * operations in the same order (so the same bits), without the general
+ * loops; tau[2] = 0 (the last reflector of a square QR is I). */
+static void qr_house3(mvg_real W[9], mvg_real tau[3])
+{
+    mvg_real t, w1, w2, v1, v2;
+    t = tau[0] = house3(W, 0);
+    if (t != MVG_R(0.0)) {                   /* apply_rows(3, 0, ..., 2, W + 1) */
+        v1 = W[3];
+        v2 = W[6];
+        w1 = W[1];
+        w2 = W[2];
+        w1 += v1 * W[4];
+        w2 += v1 * W[5];
+        w1 += v2 * W[7];
+        w2 += v2 * W[8];
+        w1 *= t;
+        w2 *= t;
+        W[1] -= w1;
+        W[2] -= w2;
+        W[4] -= v1 * w1;
+        W[5] -= v1 * w2;
+        W[7] -= v2 * w1;
+        W[8] -= v2 * w2;
+    }
+    t = tau[1] = house3(W, 1);
+    if (t != MVG_R(0.0)) {                   /* apply_rows(3, 1, ..., 1, W + 2) */
+        v2 = W[7];
+        w2 = W[5];
+        w2 += v2 * W[8];
+        w2 *= t;
+        W[5] -= w2;
+        W[8] -= v2 * w2;
+    }
+    tau[2] = MVG_R(0.0);
+}
+
+/* mvg_rq for n == 3 after the argument checks and the arena check: the
+ * general path's arithmetic (identical bits) on local storage, and Q0 only
+ * when Q is wanted.  Outputs untouched on MVG_ESINGULAR. */
+static mvg_status rq3(const mvg_real *A, int lda, mvg_real *R, int ldr, mvg_real *Q,
+                      int ldq)
+{
+    mvg_real W[9], tau[3], Q0[9], amax = MVG_R(0.0), mn, mx, sg[3];
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            mvg_real a = MVG__AT(A, lda, 2 - j, i);
+            mvg_real v = MVG_M(fabs)(a);
+            W[3 * i + j] = a;
+            if (v > amax) amax = v;          /* A is finite: mvg__max_abs */
+        }
+    qr_house3(W, tau);
+    diag_range(3, W, 3, &mn, &mx);
+    if (mn <= (mvg_real)3 * MVG_EPS * amax) return MVG_ESINGULAR;
+    for (i = 0; i < 3; i++) sg[i] = W[4 * (2 - i)] < MVG_R(0.0) ? MVG_R(-1.0) : MVG_R(1.0);
+    if (Q) {
+        mvg__qr_form_q(3, 3, W, 3, tau, Q0, 3);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) MVG__AT(Q, ldq, i, j) = sg[i] * Q0[3 * j + 2 - i];
+    }
+    if (R)
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                MVG__AT(R, ldr, i, j) =
+                    j < i ? MVG_R(0.0) : sg[j] * W[3 * (2 - j) + 2 - i];
+    return MVG_OK;
+}
+
 size_t mvg_rq_workspace(int n)
 {
     if (n < 0) return MVG_WS_INVALID;
@@ -251,6 +349,10 @@ mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
     if (qr_plan(n, n, -1, 1, ws, &W, &tau, &C, &w, &Q0) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
+    }
+    if (n == 3) {          /* the workspace rule is kept; rq3 runs on the stack */
+        mvg_arena_reset(ws, mark);
+        return rq3(A, lda, R, ldr, Q, ldq);
     }
     /* With the exchange matrix E: A^T E = Q0 R0 gives
      * A = (E R0^T E)(E Q0^T), and E R0^T E is upper triangular. */
