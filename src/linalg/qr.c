@@ -297,21 +297,40 @@ static void qr_house3(mvg_real W[9], mvg_real tau[3])
     tau[2] = MVG_R(0.0);
 }
 
-/* mvg_rq for n == 3 after the argument checks and the arena check: the
- * general path's arithmetic (identical bits) on local storage, and Q0 only
- * when Q is wanted.  Outputs untouched on MVG_ESINGULAR. */
+/* Bytes of a block of the arena rounded as the arena rounds it (MVG_ALIGN
+ * is a power of two): blocks stay aligned, so one block of the rounded sum
+ * takes exactly what qr_plan's three blocks take. */
+#define RQ3_BLOCK(b) (((b) + (size_t)MVG_ALIGN - 1) & ~((size_t)MVG_ALIGN - 1))
+#define RQ3_BYTES                                                              \
+    (2 * RQ3_BLOCK(9 * sizeof(mvg_real)) + RQ3_BLOCK(3 * sizeof(mvg_real)))
+
+/* mvg_rq for n == 3: the same checks in the same order (EINVAL, then
+ * ENOMEM by the workspace rule: the arena must hold qr_plan's W, tau and
+ * Q0, taken as one block of the same size and given back at once), then
+ * the general path's arithmetic (identical bits) on local storage, and Q0
+ * only when Q is wanted.  Outputs untouched unless MVG_OK. */
 static mvg_status rq3(const mvg_real *A, int lda, mvg_real *R, int ldr, mvg_real *Q,
-                      int ldq)
+                      int ldq, mvg_arena *ws)
 {
-    mvg_real W[9], tau[3], Q0[9], amax = MVG_R(0.0), mn, mx, sg[3];
+    mvg_real W[9], tau[3], Q0[9], amax = MVG_R(0.0), z = MVG_R(0.0), mn, mx, sg[3];
     int i, j;
+    size_t mark;
+    if (!ws || !A || lda < 3 || (R && ldr < 3) || (Q && ldq < 3)) return MVG_EINVAL;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             mvg_real a = MVG__AT(A, lda, 2 - j, i);
             mvg_real v = MVG_M(fabs)(a);
             W[3 * i + j] = a;
-            if (v > amax) amax = v;          /* A is finite: mvg__max_abs */
+            z += a - a;                      /* NaN unless a is finite */
+            if (v > amax) amax = v;          /* mvg__max_abs of a finite A */
         }
+    if (z != MVG_R(0.0)) return MVG_EINVAL;
+    mark = mvg_arena_mark(ws);
+    if (!mvg_arena_alloc(ws, RQ3_BYTES)) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    mvg_arena_reset(ws, mark);
     qr_house3(W, tau);
     diag_range(3, W, 3, &mn, &mx);
     if (mn <= (mvg_real)3 * MVG_EPS * amax) return MVG_ESINGULAR;
@@ -341,6 +360,7 @@ mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
     mvg_real *W, *tau, *C, *w, *Q0, amax, mn, mx;
     int i, j, ldw = n > 0 ? n : 1;
     size_t mark;
+    if (n == 3) return rq3(A, lda, R, ldr, Q, ldq, ws);
     if (!ws || mvg_check_mat_finite(n, n, A, lda) != MVG_OK ||
         (R && mvg_check_mat(n, n, R, ldr) != MVG_OK) ||
         (Q && mvg_check_mat(n, n, Q, ldq) != MVG_OK))
@@ -349,10 +369,6 @@ mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
     if (qr_plan(n, n, -1, 1, ws, &W, &tau, &C, &w, &Q0) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
-    }
-    if (n == 3) {          /* the workspace rule is kept; rq3 runs on the stack */
-        mvg_arena_reset(ws, mark);
-        return rq3(A, lda, R, ldr, Q, ldq);
     }
     /* With the exchange matrix E: A^T E = Q0 R0 gives
      * A = (E R0^T E)(E Q0^T), and E R0^T E is upper triangular. */
