@@ -43,7 +43,11 @@ size_t mvg_rq_workspace(int n);
  * orthogonal (det Q = sign det A).  R or Q may be NULL; either may be A's
  * storage, not each other's.  MVG_ESINGULAR (outputs untouched) when some
  * |r_kk| <= n * MVG_EPS * max|a_ij|.  Computed as the QR of A^T E
- * (E = exchange matrix): A = (E R0^T E)(E Q0^T), then signs fixed. */
+ * (E = exchange matrix): A = (E R0^T E)(E Q0^T), then signs fixed.
+ * n == 3 (every camera's K R) takes an unrolled path on the stack with
+ * the same operations in the same order (the same bits, tests/test_rq3.c),
+ * the same statuses and the same workspace rule, and forms Q0 only when Q
+ * is wanted. */
 mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
                   mvg_real *Q, int ldq, mvg_arena *ws);
 
