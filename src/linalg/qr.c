@@ -231,6 +231,123 @@ mvg_status mvg_qr_lstsq(int m, int n, int nrhs, const mvg_real *A, int lda,
     return st;
 }
 
+/* The 2-norm of the (at most 2-) vector x[0..c) as mvg__norm2_block(c, 1, x,
+ * 1) computes it (its fast path inline, the same operations in the same
+ * order; the slow, scaled path by the call itself). */
+static mvg_real norm2_short(int c, const mvg_real *x)
+{
+    mvg_real s = x[0] * x[0];
+    if (c == 2) s += x[1] * x[1];
+    if (s != s) return s;
+    if (s <= MVG_REAL_MAX && s >= MVG_REAL_MIN / MVG_EPS) return MVG_M(sqrt)(s);
+    return mvg__norm2_block(c, 1, x, 1);
+}
+
+/* house_gen for the 3 x 3 W (row-major, k = 0 or 1) with the vector part
+ * x = W[k+1..2][k] gathered in xv (same arithmetic, same order). */
+static mvg_real house3(mvg_real W[9], int k)
+{
+    mvg_real xv[2], alpha = W[4 * k], xn, beta, scal;
+    int c = 2 - k, i;
+    for (i = 0; i < c; i++) xv[i] = W[3 * (k + 1 + i) + k];
+    xn = norm2_short(c, xv);
+    if (xn == MVG_R(0.0)) return MVG_R(0.0);
+    beta = mvg_hypot(alpha, xn);
+    if (alpha > MVG_R(0.0)) beta = -beta;
+    scal = MVG_R(1.0) / (alpha - beta);
+    for (i = 0; i < c; i++) W[3 * (k + 1 + i) + k] *= scal;
+    W[4 * k] = beta;
+    return (beta - alpha) / beta;
+}
+
+/* mvg__qr_house(3, 3, W, 3, tau) unrolled: the same floating-point
+ * operations in the same order (so the same bits), without the general
+ * loops; tau[2] = 0 (the last reflector of a square QR is I). */
+static void qr_house3(mvg_real W[9], mvg_real tau[3])
+{
+    mvg_real t, w1, w2, v1, v2;
+    t = tau[0] = house3(W, 0);
+    if (t != MVG_R(0.0)) {                   /* apply_rows(3, 0, ..., 2, W + 1) */
+        v1 = W[3];
+        v2 = W[6];
+        w1 = W[1];
+        w2 = W[2];
+        w1 += v1 * W[4];
+        w2 += v1 * W[5];
+        w1 += v2 * W[7];
+        w2 += v2 * W[8];
+        w1 *= t;
+        w2 *= t;
+        W[1] -= w1;
+        W[2] -= w2;
+        W[4] -= v1 * w1;
+        W[5] -= v1 * w2;
+        W[7] -= v2 * w1;
+        W[8] -= v2 * w2;
+    }
+    t = tau[1] = house3(W, 1);
+    if (t != MVG_R(0.0)) {                   /* apply_rows(3, 1, ..., 1, W + 2) */
+        v2 = W[7];
+        w2 = W[5];
+        w2 += v2 * W[8];
+        w2 *= t;
+        W[5] -= w2;
+        W[8] -= v2 * w2;
+    }
+    tau[2] = MVG_R(0.0);
+}
+
+/* Bytes of a block of the arena rounded as the arena rounds it (MVG_ALIGN
+ * is a power of two): blocks stay aligned, so one block of the rounded sum
+ * takes exactly what qr_plan's three blocks take. */
+#define RQ3_BLOCK(b) (((b) + (size_t)MVG_ALIGN - 1) & ~((size_t)MVG_ALIGN - 1))
+#define RQ3_BYTES                                                              \
+    (2 * RQ3_BLOCK(9 * sizeof(mvg_real)) + RQ3_BLOCK(3 * sizeof(mvg_real)))
+
+/* mvg_rq for n == 3: the same checks in the same order (EINVAL, then
+ * ENOMEM by the workspace rule: the arena must hold qr_plan's W, tau and
+ * Q0, taken as one block of the same size and given back at once), then
+ * the general path's arithmetic (identical bits) on local storage, and Q0
+ * only when Q is wanted.  Outputs untouched unless MVG_OK. */
+static mvg_status rq3(const mvg_real *A, int lda, mvg_real *R, int ldr, mvg_real *Q,
+                      int ldq, mvg_arena *ws)
+{
+    mvg_real W[9], tau[3], Q0[9], amax = MVG_R(0.0), z = MVG_R(0.0), mn, mx, sg[3];
+    int i, j;
+    size_t mark;
+    if (!ws || !A || lda < 3 || (R && ldr < 3) || (Q && ldq < 3)) return MVG_EINVAL;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            mvg_real a = MVG__AT(A, lda, 2 - j, i);
+            mvg_real v = MVG_M(fabs)(a);
+            W[3 * i + j] = a;
+            z += a - a;                      /* NaN unless a is finite */
+            if (v > amax) amax = v;          /* mvg__max_abs of a finite A */
+        }
+    if (z != MVG_R(0.0)) return MVG_EINVAL;
+    mark = mvg_arena_mark(ws);
+    if (!mvg_arena_alloc(ws, RQ3_BYTES)) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    mvg_arena_reset(ws, mark);
+    qr_house3(W, tau);
+    diag_range(3, W, 3, &mn, &mx);
+    if (mn <= (mvg_real)3 * MVG_EPS * amax) return MVG_ESINGULAR;
+    for (i = 0; i < 3; i++) sg[i] = W[4 * (2 - i)] < MVG_R(0.0) ? MVG_R(-1.0) : MVG_R(1.0);
+    if (Q) {
+        mvg__qr_form_q(3, 3, W, 3, tau, Q0, 3);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) MVG__AT(Q, ldq, i, j) = sg[i] * Q0[3 * j + 2 - i];
+    }
+    if (R)
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                MVG__AT(R, ldr, i, j) =
+                    j < i ? MVG_R(0.0) : sg[j] * W[3 * (2 - j) + 2 - i];
+    return MVG_OK;
+}
+
 size_t mvg_rq_workspace(int n)
 {
     if (n < 0) return MVG_WS_INVALID;
@@ -243,6 +360,7 @@ mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
     mvg_real *W, *tau, *C, *w, *Q0, amax, mn, mx;
     int i, j, ldw = n > 0 ? n : 1;
     size_t mark;
+    if (n == 3) return rq3(A, lda, R, ldr, Q, ldq, ws);
     if (!ws || mvg_check_mat_finite(n, n, A, lda) != MVG_OK ||
         (R && mvg_check_mat(n, n, R, ldr) != MVG_OK) ||
         (Q && mvg_check_mat(n, n, Q, ldq) != MVG_OK))
