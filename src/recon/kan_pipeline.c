@@ -86,10 +86,7 @@ static mvg_real kp_rms(const kp_state *s)
  * do not sit under its peak.  Kept to the end of the run. */
 static mvg_status kp_alloc_inliers(kp_state *s)
 {
-    if (!s->o->seq.robust) return MVG_OK;
-    s->icnt = mvg_arena_ints(s->ws, (size_t)s->t->n_tracks + 1);
-    s->iobs = (mvg_obs *)mvg_arena_alloc(s->ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
-    return s->icnt && s->iobs ? MVG_OK : MVG_ENOMEM;
+    return s->o->seq.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, s->ws) : MVG_OK;
 }
 
 /* The allocation plan of mvg_kanatani_reconstruct (and of its size query,

@@ -80,6 +80,13 @@ static mvg_status ri_plan(int n_obs, int fixed, mvg_arena *ws, mvg_real **er, mv
     return *er && (fixed || *m) ? MVG_OK : MVG_ENOMEM;
 }
 
+mvg_status mvg__recon_alloc_inliers(const mvg_tracks *t, int **icnt, mvg_obs **iobs, mvg_arena *ws)
+{
+    *icnt = mvg_arena_ints(ws, (size_t)t->n_tracks + 1);
+    *iobs = (mvg_obs *)mvg_arena_alloc(ws, ((size_t)t->n_obs + 1) * sizeof(mvg_obs));
+    return *icnt && *iobs ? MVG_OK : MVG_ENOMEM;
+}
+
 size_t mvg__recon_readmit_workspace(int n_obs)
 {
     mvg_arena a;

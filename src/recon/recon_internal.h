@@ -124,6 +124,10 @@ int mvg__recon_solver_ok(mvg_ba_solver s);
  * views (0 for fewer than 3), scratch mvg__recon_centre_line_workspace(). */
 void mvg__recon_filter(const mvg_tracks *t, const unsigned char *inl, mvg_obs *buf,
                        mvg_tracks *ti);
+/* The inliers' list's arrays from ws, for a robust run of either route:
+ * *icnt [n_tracks + 1] ints (the re-admission's counts), *iobs [n_obs + 1]
+ * mvg_obs (mvg__recon_filter's buf).  MVG_OK, MVG_ENOMEM. */
+mvg_status mvg__recon_alloc_inliers(const mvg_tracks *t, int **icnt, mvg_obs **iobs, mvg_arena *ws);
 /* k-th smallest (0-based) of n >= 1 values, reordering a (Hoare's
  * selection, expected O(n)) */
 mvg_real mvg__recon_select(int n, mvg_real *a, int k);

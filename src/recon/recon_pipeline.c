@@ -353,10 +353,7 @@ typedef struct pl_state {
  * block).  Kept to the end of the run. */
 static mvg_status pl_alloc_inliers(pl_state *s)
 {
-    if (!s->o->proj.robust) return MVG_OK;
-    s->icnt = mvg_arena_ints(s->ws, (size_t)s->t->n_tracks + 1);
-    s->iobs = (mvg_obs *)mvg_arena_alloc(s->ws, ((size_t)s->t->n_obs + 1) * sizeof(mvg_obs));
-    return s->icnt && s->iobs ? MVG_OK : MVG_ENOMEM;
+    return s->o->proj.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, s->ws) : MVG_OK;
 }
 
 /* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
@@ -735,11 +732,10 @@ static mvg_status pl_calib_init(pl_state *s)
     const mvg_reconstruct_options *o = s->o;
     const mvg_tracks *t = s->t;
     int k;
-    if (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP))
-        return MVG_EINVAL;
+    /* (the flags and a given principal point were checked at the entry,
+     * mvg__recon_options_check) */
     s->flags = o->flags;
     if (o->principal_point_set) {
-        if (!mvg_all_finite(o->principal_point, 2)) return MVG_EINVAL;
         s->pp[0] = o->principal_point[0];
         s->pp[1] = o->principal_point[1];
         s->r.calib_pp_source = MVG_RECON_PP_GIVEN;
