@@ -10,50 +10,13 @@
 #include <unistd.h>
 #include <sys/wait.h>
 #include "testutil.h"
+#include "clitest.h"
 #include "mvg/model_io.h"
 #include "mvg/horn.h"
 
-static char mvg_bin[1024], tmpdir[256];
-
-/* Run "mvg ARGS", stdout+stderr to tmpdir/out.txt; the exit status. */
-static int run(const char *args)
-{
-    char cmd[4096];
-    int rc;
-    snprintf(cmd, sizeof cmd, "%s %s > %s/out.txt 2>&1", mvg_bin, args, tmpdir);
-    rc = system(cmd);
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-/* run() with printf-style arguments */
-static int runf(const char *fmt, ...)
-{
-    char args[2048];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    return run(args);
-}
-
-static int output_has(const char *s)
-{
-    char path[300], buf[1 << 16];
-    size_t n;
-    FILE *f;
-    snprintf(path, sizeof path, "%s/out.txt", tmpdir);
-    f = fopen(path, "r");
-    if (!f) return 0;
-    n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = 0;
-    if (!strstr(buf, s)) { print_error("output lacks '%s':\n%s\n", s, buf); return 0; }
-    return 1;
-}
-
 /* `mvg reconstruct` with the given extra options on a Table 2 scene
- * (sigma 0.5 px, written by `mvg synth` into tmpdir/scene), output into
- * tmpdir/REC: the JSON model checked against the ground truth. */
+ * (sigma 0.5 px, written by `mvg synth` into cli_tmp/scene), output into
+ * cli_tmp/REC: the JSON model checked against the ground truth. */
 static void check_reconstruct(const char *opts, const char *rec, const char *say1, const char *say2)
 {
     char args[1024], path[300], err[256];
@@ -62,17 +25,17 @@ static void check_reconstruct(const char *opts, const char *rec, const char *say
     unsigned char wsbuf[4096];
     mvg_arena ws;
     int i, j, n = 0;
-    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir);
-    assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks %s --out %s/%s", tmpdir, opts,
-             tmpdir, rec);
-    assert_int_equal(run(args), 0);
-    assert_true(output_has("overall RMS reprojection error"));
-    assert_true(output_has(say1));
-    assert_true(output_has(say2));
-    snprintf(path, sizeof path, "%s/%s/model.json", tmpdir, rec);
+    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", cli_tmp);
+    assert_int_equal(cli_runf("%s", args), 0);
+    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks %s --out %s/%s", cli_tmp, opts,
+             cli_tmp, rec);
+    assert_int_equal(cli_runf("%s", args), 0);
+    assert_true(cli_output_has("overall RMS reprojection error"));
+    assert_true(cli_output_has(say1));
+    assert_true(cli_output_has(say2));
+    snprintf(path, sizeof path, "%s/%s/model.json", cli_tmp, rec);
     assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
-    snprintf(path, sizeof path, "%s/scene/truth.json", tmpdir);
+    snprintf(path, sizeof path, "%s/scene/truth.json", cli_tmp);
     assert_ok(mvg_model_read_json(path, &tr, err, sizeof err));
     assert_string_equal(m.status, "MVG_OK");
     assert_int_equal(m.n_views, 15);
@@ -98,15 +61,15 @@ static void check_reconstruct(const char *opts, const char *rec, const char *say
     assert_ok(mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, &sc, &rms, &ws));
     assert_le(rms, 2 * 8.36e-4);
     /* eval agrees */
-    snprintf(args, sizeof args, "eval %s/%s/model.json %s/scene/truth.json", tmpdir, rec, tmpdir);
-    assert_int_equal(run(args), 0);
-    assert_true(output_has("3-D RMS error after similarity alignment"));
+    snprintf(args, sizeof args, "eval %s/%s/model.json %s/scene/truth.json", cli_tmp, rec, cli_tmp);
+    assert_int_equal(cli_runf("%s", args), 0);
+    assert_true(cli_output_has("3-D RMS error after similarity alignment"));
     /* the other files exist and are non-empty */
     {
         static const char *const files[] = {"points.ply", "cameras.txt", "images.txt", "points3D.txt", "model.svg"};
         for (i = 0; i < 5; i++) {
             FILE *f;
-            snprintf(path, sizeof path, "%s/%s/%s", tmpdir, rec, files[i]);
+            snprintf(path, sizeof path, "%s/%s/%s", cli_tmp, rec, files[i]);
             f = fopen(path, "r");
             assert_non_null(f);
             fseek(f, 0, SEEK_END);
@@ -132,8 +95,8 @@ static void test_reconstruct_factorization(void **state)
     (void)state;
     check_reconstruct("--method factorization", "rec_f", "stage 1 projective factorization",
                       "stage 2 dual absolute quadric");
-    assert_int_equal(run("reconstruct x.tracks --method bogus"), 2);
-    assert_true(output_has("expected 'hartley' or 'factorization'"));
+    assert_int_equal(cli_runf("%s", "reconstruct x.tracks --method bogus"), 2);
+    assert_true(cli_output_has("expected 'hartley' or 'factorization'"));
 }
 
 /* --small-ram (matrix-free bundles, the K covariance by CG solves): the
@@ -145,16 +108,16 @@ static void test_reconstruct_small_ram(void **state)
     double rel;
     int i;
     (void)state;
-    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir);
-    assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks --out %s/rec_d --quiet", tmpdir, tmpdir);
-    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "synth --table2 --noise 0.5 --seed 11 --out %s/scene", cli_tmp);
+    assert_int_equal(cli_runf("%s", args), 0);
+    snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks --out %s/rec_d --quiet", cli_tmp, cli_tmp);
+    assert_int_equal(cli_runf("%s", args), 0);
     snprintf(args, sizeof args, "reconstruct %s/scene/scene.tracks --small-ram --out %s/rec_s --quiet",
-             tmpdir, tmpdir);
-    assert_int_equal(run(args), 0);
-    snprintf(path, sizeof path, "%s/rec_d/model.json", tmpdir);
+             cli_tmp, cli_tmp);
+    assert_int_equal(cli_runf("%s", args), 0);
+    snprintf(path, sizeof path, "%s/rec_d/model.json", cli_tmp);
     assert_ok(mvg_model_read_json(path, &a, err, sizeof err));
-    snprintf(path, sizeof path, "%s/rec_s/model.json", tmpdir);
+    snprintf(path, sizeof path, "%s/rec_s/model.json", cli_tmp);
     assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
     assert_string_equal(b.status, "MVG_OK");
     assert_true(a.has_K_std && b.has_K_std);
@@ -187,17 +150,17 @@ static void test_reconstruct_mismatches(void **state)
     mvg_model m, tr;
     int i, j, both = 0, sum = 0, used = 0;
     (void)state;
-    assert_int_equal(runf("synth --table2 --noise 0.5 --seed 11 --mismatches 0.1 --out %s/mm", tmpdir), 0);
-    assert_true(output_has("of them mismatches"));
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec", tmpdir, tmpdir), 0);
-    assert_true(output_has("outliers: "));
-    assert_true(output_has("inlier threshold"));
-    assert_true(output_has("px (automatic)"));
-    assert_true(output_has("per-view inliers / observations:"));
-    assert_true(output_has("warning: some observations are gross mismatches"));
-    snprintf(path, sizeof path, "%s/mm/rec/model.json", tmpdir);
+    assert_int_equal(cli_runf("synth --table2 --noise 0.5 --seed 11 --mismatches 0.1 --out %s/mm", cli_tmp), 0);
+    assert_true(cli_output_has("of them mismatches"));
+    assert_int_equal(cli_runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec", cli_tmp, cli_tmp), 0);
+    assert_true(cli_output_has("outliers: "));
+    assert_true(cli_output_has("inlier threshold"));
+    assert_true(cli_output_has("px (automatic)"));
+    assert_true(cli_output_has("per-view inliers / observations:"));
+    assert_true(cli_output_has("warning: some observations are gross mismatches"));
+    snprintf(path, sizeof path, "%s/mm/rec/model.json", cli_tmp);
     assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
-    snprintf(path, sizeof path, "%s/mm/truth.json", tmpdir);
+    snprintf(path, sizeof path, "%s/mm/truth.json", cli_tmp);
     assert_ok(mvg_model_read_json(path, &tr, err, sizeof err));
     assert_string_equal(m.status, "MVG_OK");
     assert_true(m.has_inliers && tr.has_inliers);
@@ -225,7 +188,7 @@ static void test_reconstruct_mismatches(void **state)
     assert_int_equal(j, sum);
     /* COLMAP: the points' tracks hold the inliers only; each outlier's 2-D
      * point is there with POINT3D_ID -1 */
-    snprintf(path, sizeof path, "%s/mm/rec/points3D.txt", tmpdir);
+    snprintf(path, sizeof path, "%s/mm/rec/points3D.txt", cli_tmp);
     {
         FILE *f = fopen(path, "r");
         char line[1 << 14];
@@ -242,7 +205,7 @@ static void test_reconstruct_mismatches(void **state)
         fclose(f);
         assert_int_equal(entries, sum);
     }
-    snprintf(path, sizeof path, "%s/mm/rec/images.txt", tmpdir);
+    snprintf(path, sizeof path, "%s/mm/rec/images.txt", cli_tmp);
     {
         FILE *f = fopen(path, "r");
         char line[1 << 14];
@@ -258,55 +221,55 @@ static void test_reconstruct_mismatches(void **state)
         fclose(f);
         assert_int_equal(minus, m.n_outliers);
     }
-    assert_int_equal(runf("eval %s/mm/rec/model.json %s/mm/truth.json", tmpdir, tmpdir), 0);
-    assert_true(output_has("precision"));
+    assert_int_equal(cli_runf("eval %s/mm/rec/model.json %s/mm/truth.json", cli_tmp, cli_tmp), 0);
+    assert_true(cli_output_has("precision"));
     mvg_model_free(&m);
     /* deterministic: the same run gives the same file */
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec2", tmpdir, tmpdir), 0);
+    assert_int_equal(cli_runf("reconstruct %s/mm/scene.tracks --out %s/mm/rec2", cli_tmp, cli_tmp), 0);
     /* (but for the wall times, on their own line) */
     {
     static char cmd[4096];
     snprintf(cmd, sizeof cmd, "grep -v '\"time_s\"' %s/mm/rec/model.json > %s/a.json && "
              "grep -v '\"time_s\"' %s/mm/rec2/model.json > %s/b.json && cmp -s %s/a.json %s/b.json && "
-             "cmp -s %s/mm/rec/points3D.txt %s/mm/rec2/points3D.txt", tmpdir, tmpdir, tmpdir, tmpdir, tmpdir,
-             tmpdir, tmpdir, tmpdir);
+             "cmp -s %s/mm/rec/points3D.txt %s/mm/rec2/points3D.txt", cli_tmp, cli_tmp, cli_tmp, cli_tmp, cli_tmp,
+             cli_tmp, cli_tmp, cli_tmp);
     assert_int_equal(system(cmd), 0);
     }
     /* Kanatani's route: the robust sequential stage's verdicts, outliers
      * as missing data, and said */
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --method factorization --out %s/mm/recf",
-                          tmpdir, tmpdir), 0);
-    assert_true(output_has("removed as missing data"));
-    assert_true(output_has("outliers: "));
-    snprintf(path, sizeof path, "%s/mm/recf/model.json", tmpdir);
+    assert_int_equal(cli_runf("reconstruct %s/mm/scene.tracks --method factorization --out %s/mm/recf",
+                          cli_tmp, cli_tmp), 0);
+    assert_true(cli_output_has("removed as missing data"));
+    assert_true(cli_output_has("outliers: "));
+    snprintf(path, sizeof path, "%s/mm/recf/model.json", cli_tmp);
     assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
     assert_true(m.has_inliers && m.n_outliers > 0.9 * tr.n_outliers && m.threshold_px > 0);
     mvg_model_free(&m);
     /* a set threshold */
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4",
-                          tmpdir, tmpdir), 0);
-    assert_true(output_has("inlier threshold 4 px (--inlier-threshold)"));
-    snprintf(path, sizeof path, "%s/mm/rec4/model.json", tmpdir);
+    assert_int_equal(cli_runf("reconstruct %s/mm/scene.tracks --inlier-threshold 4 --seed 3 --out %s/mm/rec4",
+                          cli_tmp, cli_tmp), 0);
+    assert_true(cli_output_has("inlier threshold 4 px (--inlier-threshold)"));
+    snprintf(path, sizeof path, "%s/mm/rec4/model.json", cli_tmp);
     assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
     assert_true(m.threshold_px == 4);
     mvg_model_free(&m);
     /* robust off: said, and no outliers listed (the mismatches then spoil
      * the model, which may fail: exit 1, and no verdicts) */
-    i = runf("reconstruct %s/mm/scene.tracks --no-robust --out %s/mm/recn", tmpdir, tmpdir);
+    i = cli_runf("reconstruct %s/mm/scene.tracks --no-robust --out %s/mm/recn", cli_tmp, cli_tmp);
     assert_true(i == 0 || i == 1);
     if (i == 0) {
-        assert_true(output_has("outliers: not tested (--no-robust"));
-        snprintf(path, sizeof path, "%s/mm/recn/model.json", tmpdir);
+        assert_true(cli_output_has("outliers: not tested (--no-robust"));
+        snprintf(path, sizeof path, "%s/mm/recn/model.json", cli_tmp);
         assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
         assert_true(m.has_inliers && m.n_outliers == 0 && isnan(m.noise_px) && isnan(m.threshold_px));
         mvg_model_free(&m);
     }
     /* bad thresholds */
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold -1", tmpdir), 2);
-    assert_true(output_has("--inlier-threshold expects a distance in pixels >= 0"));
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold nan", tmpdir), 2);
-    assert_int_equal(runf("reconstruct %s/mm/scene.tracks --inlier-threshold", tmpdir), 2);
-    assert_int_equal(run("synth --mismatches 1.5"), 2);
+    assert_int_equal(cli_runf("reconstruct %s/mm/scene.tracks --inlier-threshold -1", cli_tmp), 2);
+    assert_true(cli_output_has("--inlier-threshold expects a distance in pixels >= 0"));
+    assert_int_equal(cli_runf("reconstruct %s/mm/scene.tracks --inlier-threshold nan", cli_tmp), 2);
+    assert_int_equal(cli_runf("reconstruct %s/mm/scene.tracks --inlier-threshold", cli_tmp), 2);
+    assert_int_equal(cli_runf("%s", "synth --mismatches 1.5"), 2);
     mvg_model_free(&tr);
 }
 
@@ -315,31 +278,31 @@ static void test_exit_statuses(void **state)
     char args[1024], path[300];
     FILE *f;
     (void)state;
-    assert_int_equal(run(""), 2);
-    assert_int_equal(run("--help"), 0);
-    assert_int_equal(run("frobnicate"), 2);
-    assert_int_equal(run("reconstruct --help"), 0);
-    assert_int_equal(run("synth --views 0"), 2);
-    assert_int_equal(run("reconstruct /nonexistent.tracks"), 2);
-    assert_true(output_has("/nonexistent.tracks"));
+    assert_int_equal(cli_runf("%s", ""), 2);
+    assert_int_equal(cli_runf("%s", "--help"), 0);
+    assert_int_equal(cli_runf("%s", "frobnicate"), 2);
+    assert_int_equal(cli_runf("%s", "reconstruct --help"), 0);
+    assert_int_equal(cli_runf("%s", "synth --views 0"), 2);
+    assert_int_equal(cli_runf("%s", "reconstruct /nonexistent.tracks"), 2);
+    assert_true(cli_output_has("/nonexistent.tracks"));
     /* a malformed track file: the message names file and line */
-    snprintf(path, sizeof path, "%s/bad.tracks", tmpdir);
+    snprintf(path, sizeof path, "%s/bad.tracks", cli_tmp);
     f = fopen(path, "w");
     assert_non_null(f);
     fputs("mvg-tracks 1\nviews 3\ntracks 2\n0 0 1 2\n0 1 x 2\n", f);
     fclose(f);
     snprintf(args, sizeof args, "reconstruct %s", path);
-    assert_int_equal(run(args), 2);
-    assert_true(output_has("bad.tracks:5:"));
+    assert_int_equal(cli_runf("%s", args), 2);
+    assert_true(cli_output_has("bad.tracks:5:"));
     /* too few views: the reconstruction fails (1), model.json says why */
-    snprintf(args, sizeof args, "synth --views 2 --points 20 --seed 3 --out %s/two", tmpdir);
-    assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "reconstruct %s/two/scene.tracks --out %s/two --quiet", tmpdir, tmpdir);
-    assert_int_equal(run(args), 1);
+    snprintf(args, sizeof args, "synth --views 2 --points 20 --seed 3 --out %s/two", cli_tmp);
+    assert_int_equal(cli_runf("%s", args), 0);
+    snprintf(args, sizeof args, "reconstruct %s/two/scene.tracks --out %s/two --quiet", cli_tmp, cli_tmp);
+    assert_int_equal(cli_runf("%s", args), 1);
     {
         mvg_model m;
         char err[256];
-        snprintf(path, sizeof path, "%s/two/model.json", tmpdir);
+        snprintf(path, sizeof path, "%s/two/model.json", cli_tmp);
         assert_ok(mvg_model_read_json(path, &m, err, sizeof err));
         assert_true(strcmp(m.status, "MVG_OK") != 0);
         assert_non_null(strstr(m.message, "failed"));
@@ -353,8 +316,8 @@ static void test_lp_command(void **state)
     (void)state;
     if (!tu_data_dir("netlib-lp", dir, sizeof dir)) { skip(); return; }
     snprintf(args, sizeof args, "lp %s/afiro.mps", dir);
-    assert_int_equal(run(args), 0);
-    assert_true(output_has("status: optimal"));
+    assert_int_equal(cli_runf("%s", args), 0);
+    assert_true(cli_output_has("status: optimal"));
     {
         /* the published optimum of AFIRO, to 1e4 eps relative (1e-12 in
          * double, 1e-3 in float) */
@@ -362,7 +325,7 @@ static void test_lp_command(void **state)
         double obj = 0;
         int found = 0;
         FILE *f;
-        snprintf(path, sizeof path, "%s/out.txt", tmpdir);
+        snprintf(path, sizeof path, "%s/out.txt", cli_tmp);
         f = fopen(path, "r");
         assert_non_null(f);
         while (fgets(line, sizeof line, f))
@@ -383,10 +346,10 @@ static void test_tables_plot(void **state)
     int lines = 0;
     FILE *f;
     (void)state;
-    snprintf(path, sizeof path, "%s/tables.svg", tmpdir);
+    snprintf(path, sizeof path, "%s/tables.svg", cli_tmp);
     snprintf(args, sizeof args, "tables --table 2 --runs 2 --svg %s", path);
-    assert_int_equal(run(args), 0);
-    assert_true(output_has("paper Delta1 8.360e-04"));
+    assert_int_equal(cli_runf("%s", args), 0);
+    assert_true(cli_output_has("paper Delta1 8.360e-04"));
     f = fopen(path, "r");
     assert_non_null(f);
     n = fread(buf, 1, sizeof buf - 1, f);
@@ -412,8 +375,8 @@ static void test_tables_plot(void **state)
         lines++;
     }
     assert_int_equal(lines, 4);
-    assert_int_equal(run("tables --help"), 0);
-    assert_int_equal(run("tables --bogus"), 2);
+    assert_int_equal(cli_runf("%s", "tables --help"), 0);
+    assert_int_equal(cli_runf("%s", "tables --bogus"), 2);
 }
 
 int main(int argc, char **argv)
@@ -427,14 +390,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_exit_statuses),
         cmocka_unit_test(test_lp_command),
     };
-    char *slash;
     (void)argc;
-    /* the program is built beside the tests: BUILD/tests/test_cli -> BUILD/tools/mvg */
-    snprintf(mvg_bin, sizeof mvg_bin, "%s", argv[0]);
-    slash = strrchr(mvg_bin, '/');
-    if (slash) snprintf(slash, sizeof mvg_bin - (size_t)(slash - mvg_bin), "/../tools/mvg");
-    else snprintf(mvg_bin, sizeof mvg_bin, "../tools/mvg");
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/mvg_cli_XXXXXX");
-    if (!mkdtemp(tmpdir)) return 1;
+    if (cli_init(argv[0], "cli") != 0) return 1;
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

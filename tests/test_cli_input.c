@@ -13,8 +13,7 @@
 #include <unistd.h>
 #include <sys/wait.h>
 #include "testutil.h"
-
-static char mvg_bin[1024], tmpdir[256];
+#include "clitest.h"
 
 /* The memory bound of every run: an address-space limit of 1 GB, or in a
  * sanitizer build (whose shadow memory needs terabytes of address space)
@@ -27,70 +26,17 @@ static char mvg_bin[1024], tmpdir[256];
 #define ULIMIT "ulimit -v 1048576; "
 #endif
 
-/* Run "mvg ARGS" (printf-style) under that bound, stdout+stderr to
- * tmpdir/out.txt; the exit status. */
-static int runf(const char *fmt, ...)
-{
-    char args[2048], cmd[4096];
-    va_list ap;
-    int rc;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    snprintf(cmd, sizeof cmd, "(" ULIMIT MEM_LIMIT "%s %s) > %s/out.txt 2>&1 < /dev/null", mvg_bin,
-             args, tmpdir);
-    rc = system(cmd);
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-static int output_has(const char *s)
-{
-    char path[300], buf[1 << 16];
-    size_t n;
-    FILE *f;
-    snprintf(path, sizeof path, "%s/out.txt", tmpdir);
-    f = fopen(path, "r");
-    if (!f) return 0;
-    n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = 0;
-    if (!strstr(buf, s)) { print_error("output lacks '%s':\n%s\n", s, buf); return 0; }
-    return 1;
-}
-
-static const char *tp(const char *name)
-{
-    static char b[4][512];
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(b[k], sizeof b[k], "%s/%s", tmpdir, name);
-    return b[k];
-}
-
-static void write_bytes(const char *path, const char *text, size_t len)
-{
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(text, 1, len, f), len);
-    assert_int_equal(fclose(f), 0);
-}
-
-static void write_text(const char *path, const char *text)
-{
-    write_bytes(path, text, strlen(text));
-}
-
 /* the classes every file-reading command must exit 2 on */
 static void common_classes(const char *cmd, const char *more)
 {
-    assert_int_equal(runf("%s %s/nonexistent %s", cmd, tmpdir, more), 2);
-    assert_true(output_has("nonexistent"));
-    assert_int_equal(runf("%s %s %s", cmd, tmpdir, more), 2);     /* a directory */
-    assert_true(output_has(tmpdir));
-    write_text(tp("empty"), "");
-    assert_int_equal(runf("%s %s %s", cmd, tp("empty"), more), 2);
-    write_bytes(tp("nul"), "\0\0\0\n", 4);
-    assert_int_equal(runf("%s %s %s", cmd, tp("nul"), more), 2);
+    assert_int_equal(cli_runf("%s %s/nonexistent %s", cmd, cli_tmp, more), 2);
+    assert_true(cli_output_has("nonexistent"));
+    assert_int_equal(cli_runf("%s %s %s", cmd, cli_tmp, more), 2);     /* a directory */
+    assert_true(cli_output_has(cli_tmp));
+    cli_write_text(cli_tp("empty"), "");
+    assert_int_equal(cli_runf("%s %s %s", cmd, cli_tp("empty"), more), 2);
+    cli_write_bytes(cli_tp("nul"), "\0\0\0\n", 4);
+    assert_int_equal(cli_runf("%s %s %s", cmd, cli_tp("nul"), more), 2);
 }
 
 static void test_reconstruct_input(void **state)
@@ -103,16 +49,16 @@ static void test_reconstruct_input(void **state)
     k = sprintf(s, "mvg-tracks 1\nviews 1\ntracks 1\n0 0 1 ");
     while (k < 10040) s[k++] = '0';
     strcpy(s + k, "1\n");
-    write_text(tp("l.tracks"), s);
-    assert_int_equal(runf("reconstruct %s --quiet", tp("l.tracks")), 2);
-    assert_true(output_has("l.tracks:4: line longer than 8191"));
-    write_text(tp("g.tracks"), "mvg-tracks 1 garbage\nviews 1\ntracks 1\n0 0 1 2\n");
-    assert_int_equal(runf("reconstruct %s --quiet", tp("g.tracks")), 2);
-    assert_true(output_has("g.tracks:1:"));
+    cli_write_text(cli_tp("l.tracks"), s);
+    assert_int_equal(cli_runf("reconstruct %s --quiet", cli_tp("l.tracks")), 2);
+    assert_true(cli_output_has("l.tracks:4: line longer than 8191"));
+    cli_write_text(cli_tp("g.tracks"), "mvg-tracks 1 garbage\nviews 1\ntracks 1\n0 0 1 2\n");
+    assert_int_equal(cli_runf("reconstruct %s --quiet", cli_tp("g.tracks")), 2);
+    assert_true(cli_output_has("g.tracks:1:"));
     /* one track in three views: the computation fails (1), both methods */
-    write_text(tp("one.tracks"), "mvg-tracks 1\nviews 3\ntracks 1\n0 0 1 2\n1 0 3 4\n2 0 5 7\n");
-    assert_int_equal(runf("reconstruct %s --quiet", tp("one.tracks")), 1);
-    assert_int_equal(runf("reconstruct %s --method factorization --quiet", tp("one.tracks")), 1);
+    cli_write_text(cli_tp("one.tracks"), "mvg-tracks 1\nviews 3\ntracks 1\n0 0 1 2\n1 0 3 4\n2 0 5 7\n");
+    assert_int_equal(cli_runf("reconstruct %s --quiet", cli_tp("one.tracks")), 1);
+    assert_int_equal(cli_runf("reconstruct %s --method factorization --quiet", cli_tp("one.tracks")), 1);
     free(s);
 }
 
@@ -141,10 +87,10 @@ static void test_eval_input(void **state)
     FILE *f;
     size_t n, len;
     (void)state;
-    assert_int_equal(runf("synth --views 5 --points 20 --seed 3 --out %s/syn", tmpdir), 0);
-    common_classes("eval", tp("syn/truth.json"));
-    assert_int_equal(runf("eval %s %s", tp("syn/truth.json"), tp("syn/truth.json")), 0);
-    f = fopen(tp("syn/truth.json"), "rb");
+    assert_int_equal(cli_runf("synth --views 5 --points 20 --seed 3 --out %s/syn", cli_tmp), 0);
+    common_classes("eval", cli_tp("syn/truth.json"));
+    assert_int_equal(cli_runf("eval %s %s", cli_tp("syn/truth.json"), cli_tp("syn/truth.json")), 0);
+    f = fopen(cli_tp("syn/truth.json"), "rb");
     assert_non_null(f);
     text = (char *)malloc(1 << 20);
     n = fread(text, 1, (1 << 20) - 1, f);
@@ -152,24 +98,24 @@ static void test_eval_input(void **state)
     text[n] = 0;
     /* a NUL byte where a value is expected (item 9: was read as 0, exit 0) */
     t2 = replace_once(text, "\"track\": 2}", "\"track\": \0}", 11, &len);
-    write_bytes(tp("nul.json"), t2, len);
+    cli_write_bytes(cli_tp("nul.json"), t2, len);
     free(t2);
-    assert_int_equal(runf("eval %s %s", tp("nul.json"), tp("syn/truth.json")), 2);
-    assert_true(output_has("nul.json:"));
+    assert_int_equal(cli_runf("eval %s %s", cli_tp("nul.json"), cli_tp("syn/truth.json")), 2);
+    assert_true(cli_output_has("nul.json:"));
     /* 1e999 (item 9: was +Inf, then a failure naming no file) */
     t2 = replace_once(text, "\"track\": 2}", "\"track\": 1e999}", 15, &len);
-    write_bytes(tp("inf.json"), t2, len);
+    cli_write_bytes(cli_tp("inf.json"), t2, len);
     free(t2);
-    assert_int_equal(runf("eval %s %s", tp("inf.json"), tp("syn/truth.json")), 2);
-    assert_true(output_has("inf.json:"));
-    assert_true(output_has("out of range"));
+    assert_int_equal(cli_runf("eval %s %s", cli_tp("inf.json"), cli_tp("syn/truth.json")), 2);
+    assert_true(cli_output_has("inf.json:"));
+    assert_true(cli_output_has("out of range"));
     /* one huge track number in the truth (item 10: was 8 GB): under the
      * 1 GB limit the command runs; that point just matches nothing */
     t2 = replace_once(text, "\"track\": 2}", "\"track\": 2147483647}", 20, &len);
-    write_bytes(tp("big.json"), t2, len);
+    cli_write_bytes(cli_tp("big.json"), t2, len);
     free(t2);
-    assert_int_equal(runf("eval %s %s", tp("syn/truth.json"), tp("big.json")), 0);
-    assert_true(output_has("points matched: 19 of 20"));
+    assert_int_equal(cli_runf("eval %s %s", cli_tp("syn/truth.json"), cli_tp("big.json")), 0);
+    assert_true(cli_output_has("points matched: 19 of 20"));
     free(text);
 }
 
@@ -178,19 +124,19 @@ static void test_ba_input(void **state)
     (void)state;
     common_classes("ba", "--quiet");
     /* a message naming the line (item 11) */
-    write_text(tp("bad.bal"), "1 1 1\n0 0 1 2\n0 0 0 0 0 x 1 0 0\n1 2 3\n");
-    assert_int_equal(runf("ba %s --quiet", tp("bad.bal")), 2);
-    assert_true(output_has("bad.bal:3: parameter 5 of 12"));
+    cli_write_text(cli_tp("bad.bal"), "1 1 1\n0 0 1 2\n0 0 0 0 0 x 1 0 0\n1 2 3\n");
+    assert_int_equal(cli_runf("ba %s --quiet", cli_tp("bad.bal")), 2);
+    assert_true(cli_output_has("bad.bal:3: parameter 5 of 12"));
     /* a failed solve (a point on the camera's plane: the projection fails)
      * writes no --out file (item 15) */
-    write_text(tp("f.bal"), "1 1 1\n0 0 1 2\n0 0 0 0 0 0 1 0 0\n1 2 0\n");
-    assert_int_equal(runf("ba %s --out %s --quiet", tp("f.bal"), tp("solved.bal")), 1);
-    assert_true(output_has("not written"));
-    assert_int_equal(access(tp("solved.bal"), F_OK), -1);
+    cli_write_text(cli_tp("f.bal"), "1 1 1\n0 0 1 2\n0 0 0 0 0 0 1 0 0\n1 2 0\n");
+    assert_int_equal(cli_runf("ba %s --out %s --quiet", cli_tp("f.bal"), cli_tp("solved.bal")), 1);
+    assert_true(cli_output_has("not written"));
+    assert_int_equal(access(cli_tp("solved.bal"), F_OK), -1);
     /* a good one writes it */
-    write_text(tp("g.bal"), "1 1 1\n0 0 1 2\n0 0 0 0 0 0 1 0 0\n1 2 3\n");
-    assert_int_equal(runf("ba %s --out %s --quiet", tp("g.bal"), tp("solved.bal")), 0);
-    assert_int_equal(access(tp("solved.bal"), F_OK), 0);
+    cli_write_text(cli_tp("g.bal"), "1 1 1\n0 0 1 2\n0 0 0 0 0 0 1 0 0\n1 2 3\n");
+    assert_int_equal(cli_runf("ba %s --out %s --quiet", cli_tp("g.bal"), cli_tp("solved.bal")), 0);
+    assert_int_equal(access(cli_tp("solved.bal"), F_OK), 0);
 }
 
 static void test_lp_input(void **state)
@@ -199,12 +145,12 @@ static void test_lp_input(void **state)
     int i;
     (void)state;
     common_classes("lp", "--quiet");
-    write_text(tp("bad.mps"), "NAME X\nROWS\n N obj\n L r1\nCOLUMNS\n x r1 abc\nENDATA\n");
-    assert_int_equal(runf("lp %s --quiet", tp("bad.mps")), 2);
-    assert_true(output_has("bad.mps:6:"));
+    cli_write_text(cli_tp("bad.mps"), "NAME X\nROWS\n N obj\n L r1\nCOLUMNS\n x r1 abc\nENDATA\n");
+    assert_int_equal(cli_runf("lp %s --quiet", cli_tp("bad.mps")), 2);
+    assert_true(cli_output_has("bad.mps:6:"));
     /* 50 000 rows and columns (item 16: a dense 20 GB matrix): refused
      * before allocating, with the sizes; under the 1 GB limit */
-    f = fopen(tp("big.mps"), "w");
+    f = fopen(cli_tp("big.mps"), "w");
     assert_non_null(f);
     fputs("NAME BIG\nROWS\n N obj\n", f);
     for (i = 0; i < 50000; i++) fprintf(f, " L r%d\n", i);
@@ -212,28 +158,26 @@ static void test_lp_input(void **state)
     for (i = 0; i < 50000; i++) fprintf(f, " c%d r%d 1\n", i, i);
     fputs("RHS\n rhs r0 1\nENDATA\n", f);
     assert_int_equal(fclose(f), 0);
-    assert_int_equal(runf("lp %s --quiet", tp("big.mps")), 1);
-    assert_true(output_has("50000 rows x 50000 columns"));
-    assert_true(output_has("MVG_ENOMEM"));
+    assert_int_equal(cli_runf("lp %s --quiet", cli_tp("big.mps")), 1);
+    assert_true(cli_output_has("50000 rows x 50000 columns"));
+    assert_true(cli_output_has("MVG_ENOMEM"));
 }
 
 static void test_usage(void **state)
 {
     (void)state;
-    assert_int_equal(runf("synth --views -3"), 2);
-    assert_int_equal(runf("tables --bogus"), 2);
-    assert_int_equal(runf("eval onlyone"), 2);
-    assert_int_equal(runf("ba"), 2);
-    assert_int_equal(runf("lp"), 2);
-    assert_int_equal(runf("reconstruct"), 2);
+    assert_int_equal(cli_runf("synth --views -3"), 2);
+    assert_int_equal(cli_runf("tables --bogus"), 2);
+    assert_int_equal(cli_runf("eval onlyone"), 2);
+    assert_int_equal(cli_runf("ba"), 2);
+    assert_int_equal(cli_runf("lp"), 2);
+    assert_int_equal(cli_runf("reconstruct"), 2);
 }
 
 static int cleanup(void **state)
 {
-    char cmd[512];
     (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
-    if (system(cmd) != 0) return 0;
+    (void)cli_remove_tmp();
     return 0;
 }
 
@@ -246,18 +190,13 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_ba_input),
         cmocka_unit_test(test_lp_input),
     };
-    char *slash;
     (void)argc;
-    /* the program is built beside the tests: BUILD/tests/X -> BUILD/tools/mvg */
-    snprintf(mvg_bin, sizeof mvg_bin, "%s", argv[0]);
-    slash = strrchr(mvg_bin, '/');
-    if (slash) snprintf(slash, sizeof mvg_bin - (size_t)(slash - mvg_bin), "/../tools/mvg");
-    else snprintf(mvg_bin, sizeof mvg_bin, "../tools/mvg");
-    if (access(mvg_bin, X_OK) != 0) {
-        printf("test_cli_input: %s not built: skipped\n", mvg_bin);
+    if (cli_init(argv[0], "cli_input") != 0) return 1;
+    if (!cli_built()) {
+        printf("test_cli_input: %s not built: skipped\n", cli_bin);
+        (void)cli_remove_tmp();
         return 0;
     }
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/mvg_cli_input_XXXXXX");
-    if (!mkdtemp(tmpdir)) return 1;
+    cli_prefix = ULIMIT MEM_LIMIT;
     return cmocka_run_group_tests_name("cli_input", tests, NULL, cleanup);
 }

@@ -15,70 +15,17 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include "testutil.h"
+#include "clitest.h"
 #include "mvg/model_io.h"
 #include "mvg/version.h"
 #include "../src/io/json_priv.h"
 
-static char mvg_bin[1024], tmpdir[256];
-static char out_txt[320], err_txt[320];
-
-/* Run "mvg ARGS" (printf-style), stdout to out.txt, stderr to err.txt;
- * the exit status. */
-static int runf(const char *fmt, ...)
-{
-    static char args[16384], cmd[20000];
-    va_list ap;
-    int rc;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    snprintf(cmd, sizeof cmd, "%s %s > %s 2> %s", mvg_bin, args, out_txt, err_txt);
-    rc = system(cmd);
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-/* the whole file (static buffer, NUL-terminated; "" when absent) */
-static const char *slurp(const char *path)
-{
-    static char buf[1 << 20];
-    size_t n = 0;
-    FILE *f = fopen(path, "rb");
-    buf[0] = 0;
-    if (!f) return buf;
-    n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = 0;
-    return buf;
-}
-
-static int file_has(const char *path, const char *s)
-{
-    const char *b = slurp(path);
-    if (!strstr(b, s)) { print_error("%s lacks '%s':\n%s\n", path, s, b); return 0; }
-    return 1;
-}
-
-static int exists(const char *path)
-{
-    struct stat sb;
-    return stat(path, &sb) == 0;
-}
-
-static const char *tpath(const char *rel)
-{
-    static char p[8][600];
-    static int k;
-    k = (k + 1) % 8;
-    snprintf(p[k], sizeof p[k], "%s/%s", tmpdir, rel);
-    return p[k];
-}
-
-/* a Table 2 scene (sigma 0.5 px, skew -50) in tmpdir/scene */
+/* a Table 2 scene (sigma 0.5 px, skew -50) in cli_tmp/scene */
 static void scene(void)
 {
     static int made;
     if (made) return;
-    assert_int_equal(runf("synth --table2 --noise 0.5 --seed 11 --out %s/scene", tmpdir), 0);
+    assert_int_equal(cli_runf("synth --table2 --noise 0.5 --seed 11 --out %s/scene", cli_tmp), 0);
     made = 1;
 }
 
@@ -86,7 +33,7 @@ static void scene(void)
 static void parse_json(const char *path, mvg_js *root)
 {
     char msg[200];
-    const char *b = slurp(path);
+    const char *b = cli_slurp(path);
     assert_int_equal(mvg__js_parse(b, strlen(b), root, msg, sizeof msg), 0);
     assert_int_equal(root->type, MVG_JS_OBJ);
 }
@@ -97,44 +44,44 @@ static void test_version_and_help(void **state)
     char want[64];
     int i;
     (void)state;
-    assert_int_equal(runf("--version"), 0);
+    assert_int_equal(cli_runf("--version"), 0);
     snprintf(want, sizeof want, "mvg %d.%d.%d", MVG_VERSION_MAJOR, MVG_VERSION_MINOR, MVG_VERSION_PATCH);
-    assert_true(file_has(out_txt, want));
-    assert_true(file_has(out_txt, mvg_version(NULL, NULL, NULL)));
+    assert_true(cli_file_has(cli_out_txt, want));
+    assert_true(cli_file_has(cli_out_txt, mvg_version(NULL, NULL, NULL)));
     for (i = 0; i < 6; i++) {
         char usage[64];
         snprintf(usage, sizeof usage, "%s", cmds[i]);
         /* mvg help CMD prints the command's help, as mvg CMD --help */
-        assert_int_equal(runf("help %s", cmds[i]), 0);
-        assert_true(file_has(out_txt, usage));
+        assert_int_equal(cli_runf("help %s", cmds[i]), 0);
+        assert_true(cli_file_has(cli_out_txt, usage));
         {
             static char a[1 << 16];
-            snprintf(a, sizeof a, "%s", slurp(out_txt));
-            assert_int_equal(runf("%s --help", cmds[i]), 0);
-            assert_string_equal(a, slurp(out_txt));
+            snprintf(a, sizeof a, "%s", cli_slurp(cli_out_txt));
+            assert_int_equal(cli_runf("%s --help", cmds[i]), 0);
+            assert_string_equal(a, cli_slurp(cli_out_txt));
         }
     }
-    assert_int_equal(runf("help nosuch"), 2);
-    assert_true(file_has(err_txt, "unknown command 'nosuch'"));
+    assert_int_equal(cli_runf("help nosuch"), 2);
+    assert_true(cli_file_has(cli_err_txt, "unknown command 'nosuch'"));
     /* defaults stated */
-    assert_int_equal(runf("help synth"), 0);
-    assert_true(file_has(out_txt, "--noise 0"));
-    assert_int_equal(runf("help reconstruct"), 0);
-    assert_true(file_has(out_txt, "(default 1)"));
-    assert_true(file_has(out_txt, "--progress=text, the default"));
-    assert_int_equal(runf("help ba"), 0);
-    assert_true(file_has(out_txt, "auto (default)"));
-    assert_true(file_has(out_txt, "(default 100)"));
-    assert_true(file_has(out_txt, "(default none"));
-    assert_true(file_has(out_txt, "whatever stderr is connected to"));
-    assert_int_equal(runf("help lp"), 0);
-    assert_true(file_has(out_txt, "(default 0: automatic"));
-    assert_true(file_has(out_txt, "whatever it is connected to"));
-    assert_int_equal(runf("help tables"), 0);
-    assert_true(file_has(out_txt, "(default all)"));
-    assert_true(file_has(out_txt, "(default 1)"));
-    assert_int_equal(runf("help eval"), 0);
-    assert_true(file_has(out_txt, "No options"));
+    assert_int_equal(cli_runf("help synth"), 0);
+    assert_true(cli_file_has(cli_out_txt, "--noise 0"));
+    assert_int_equal(cli_runf("help reconstruct"), 0);
+    assert_true(cli_file_has(cli_out_txt, "(default 1)"));
+    assert_true(cli_file_has(cli_out_txt, "--progress=text, the default"));
+    assert_int_equal(cli_runf("help ba"), 0);
+    assert_true(cli_file_has(cli_out_txt, "auto (default)"));
+    assert_true(cli_file_has(cli_out_txt, "(default 100)"));
+    assert_true(cli_file_has(cli_out_txt, "(default none"));
+    assert_true(cli_file_has(cli_out_txt, "whatever stderr is connected to"));
+    assert_int_equal(cli_runf("help lp"), 0);
+    assert_true(cli_file_has(cli_out_txt, "(default 0: automatic"));
+    assert_true(cli_file_has(cli_out_txt, "whatever it is connected to"));
+    assert_int_equal(cli_runf("help tables"), 0);
+    assert_true(cli_file_has(cli_out_txt, "(default all)"));
+    assert_true(cli_file_has(cli_out_txt, "(default 1)"));
+    assert_int_equal(cli_runf("help eval"), 0);
+    assert_true(cli_file_has(cli_out_txt, "No options"));
 }
 
 /* Progress on stderr though it is a file, one line per stage with the
@@ -149,12 +96,12 @@ static void test_progress_and_quiet(void **state)
     int i, lines = 0, stages = 0, ends = 0, warns = 0;
     (void)state;
     scene();
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s/p1", tmpdir, tmpdir), 0);
-    assert_true(file_has(err_txt, "] stage 1: projective reconstruction"));
-    assert_true(file_has(err_txt, "(stage 1 took "));
-    assert_true(file_has(err_txt, "] done: MVG_OK (stage 6 took "));
-    assert_true(file_has(out_txt, "overall RMS reprojection error"));
-    parse_json(tpath("p1/model.json"), &root);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s/p1", cli_tmp, cli_tmp), 0);
+    assert_true(cli_file_has(cli_err_txt, "] stage 1: projective reconstruction"));
+    assert_true(cli_file_has(cli_err_txt, "(stage 1 took "));
+    assert_true(cli_file_has(cli_err_txt, "] done: MVG_OK (stage 6 took "));
+    assert_true(cli_file_has(cli_out_txt, "overall RMS reprojection error"));
+    parse_json(cli_tp("p1/model.json"), &root);
     tot = mvg__js_get(&root, "time_s");
     st = mvg__js_get(&root, "stage_times");
     assert_true(tot && tot->type == MVG_JS_NUM && tot->num > 0);
@@ -171,8 +118,8 @@ static void test_progress_and_quiet(void **state)
     mvg__js_free(&root);
 
     /* JSON lines: every stderr line an object with an "event" */
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --progress=json --out %s/pj", tmpdir, tmpdir), 0);
-    e = slurp(err_txt);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --progress=json --out %s/pj", cli_tmp, cli_tmp), 0);
+    e = cli_slurp(cli_err_txt);
     while (*e) {
         const char *nl = strchr(e, '\n');
         char msg[200];
@@ -197,16 +144,16 @@ static void test_progress_and_quiet(void **state)
     assert_int_equal(ends, 1);
     assert_int_equal(warns, 1);   /* the skew COLMAP's model drops */
     assert_int_equal(lines, stages + 3);
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --progress=xml", tmpdir), 2);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --progress=xml", cli_tmp), 2);
 
     /* --quiet: nothing at all on success, the error on failure */
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --quiet --out %s/q", tmpdir, tmpdir), 0);
-    assert_string_equal(slurp(out_txt), "");
-    assert_string_equal(slurp(err_txt), "");
-    assert_true(exists(tpath("q/model.json")));
-    assert_int_equal(runf("reconstruct %s/nonexistent.tracks --quiet", tmpdir), 2);
-    assert_string_equal(slurp(out_txt), "");
-    assert_true(file_has(err_txt, "nonexistent.tracks"));
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --quiet --out %s/q", cli_tmp, cli_tmp), 0);
+    assert_string_equal(cli_slurp(cli_out_txt), "");
+    assert_string_equal(cli_slurp(cli_err_txt), "");
+    assert_true(cli_exists(cli_tp("q/model.json")));
+    assert_int_equal(cli_runf("reconstruct %s/nonexistent.tracks --quiet", cli_tmp), 2);
+    assert_string_equal(cli_slurp(cli_out_txt), "");
+    assert_true(cli_file_has(cli_err_txt, "nonexistent.tracks"));
 }
 
 /* lines of a text (a trailing line without newline counts) */
@@ -226,46 +173,46 @@ static void test_ba_lp_progress(void **state)
     const char *e;
     int i, n = 2100;
     (void)state;
-    f = fopen(tpath("g.bal"), "w");
+    f = fopen(cli_tp("g.bal"), "w");
     assert_non_null(f);
     fputs("1 1 1\n0 0 1 2\n0 0 0 0 0 0 1 0 0\n1 2 3\n", f);
     assert_int_equal(fclose(f), 0);
-    assert_int_equal(runf("ba %s", tpath("g.bal")), 0);
-    assert_true(file_has(err_txt, " s] ba: iteration   1  cost "));
-    assert_true(file_has(out_txt, "final_cost: "));
+    assert_int_equal(cli_runf("ba %s", cli_tp("g.bal")), 0);
+    assert_true(cli_file_has(cli_err_txt, " s] ba: iteration   1  cost "));
+    assert_true(cli_file_has(cli_out_txt, "final_cost: "));
     {
         /* one progress line per iteration the report counts */
-        const char *it = strstr(slurp(out_txt), "iterations: ");
+        const char *it = strstr(cli_slurp(cli_out_txt), "iterations: ");
         int iters;
         assert_non_null(it);
         assert_int_equal(sscanf(it, "iterations: %d", &iters), 1);
         assert_true(iters > 1);
-        assert_int_equal(count_lines(slurp(err_txt)), iters);
+        assert_int_equal(count_lines(cli_slurp(cli_err_txt)), iters);
     }
     /* the default solver is the library's MVG_BA_AUTO (dense at one
      * camera, CHOLMOD build or not): the bits of --solver dense */
-    assert_true(file_has(out_txt, "; dense solver (auto), workspace "));
+    assert_true(cli_file_has(cli_out_txt, "; dense solver (auto), workspace "));
     {
         static char fc[200];
-        const char *c = strstr(slurp(out_txt), "final_cost: ");
+        const char *c = strstr(cli_slurp(cli_out_txt), "final_cost: ");
         assert_non_null(c);
         snprintf(fc, sizeof fc, "%.*s", (int)(strchr(c, '\n') - c), c);
-        assert_int_equal(runf("ba %s --solver auto", tpath("g.bal")), 0);
-        assert_true(file_has(out_txt, fc));
-        assert_true(file_has(out_txt, "; dense solver (auto), workspace "));
-        assert_int_equal(runf("ba %s --solver dense", tpath("g.bal")), 0);
-        assert_true(file_has(out_txt, fc));
-        assert_true(file_has(out_txt, "; dense solver, workspace "));
+        assert_int_equal(cli_runf("ba %s --solver auto", cli_tp("g.bal")), 0);
+        assert_true(cli_file_has(cli_out_txt, fc));
+        assert_true(cli_file_has(cli_out_txt, "; dense solver (auto), workspace "));
+        assert_int_equal(cli_runf("ba %s --solver dense", cli_tp("g.bal")), 0);
+        assert_true(cli_file_has(cli_out_txt, fc));
+        assert_true(cli_file_has(cli_out_txt, "; dense solver, workspace "));
     }
-    assert_int_equal(runf("ba %s --quiet", tpath("g.bal")), 0);
-    assert_string_equal(slurp(out_txt), "");
-    assert_string_equal(slurp(err_txt), "");
-    assert_int_equal(runf("ba %s --quiet", tpath("nonexistent.bal")), 2);
-    assert_string_equal(slurp(out_txt), "");
-    assert_true(file_has(err_txt, "nonexistent.bal"));
+    assert_int_equal(cli_runf("ba %s --quiet", cli_tp("g.bal")), 0);
+    assert_string_equal(cli_slurp(cli_out_txt), "");
+    assert_string_equal(cli_slurp(cli_err_txt), "");
+    assert_int_equal(cli_runf("ba %s --quiet", cli_tp("nonexistent.bal")), 2);
+    assert_string_equal(cli_slurp(cli_out_txt), "");
+    assert_true(cli_file_has(cli_err_txt, "nonexistent.bal"));
 
     /* min sum x_i subject to x_i >= 1: one pivot per row, 2100 iterations */
-    f = fopen(tpath("g.mps"), "w");
+    f = fopen(cli_tp("g.mps"), "w");
     assert_non_null(f);
     fputs("NAME G\nROWS\n N obj\n", f);
     for (i = 0; i < n; i++) fprintf(f, " G r%d\n", i);
@@ -275,17 +222,17 @@ static void test_ba_lp_progress(void **state)
     for (i = 0; i < n; i++) fprintf(f, " rhs r%d 1\n", i);
     fputs("ENDATA\n", f);
     assert_int_equal(fclose(f), 0);
-    assert_int_equal(runf("lp %s", tpath("g.mps")), 0);
-    assert_true(file_has(out_txt, "objective: 2100\n"));
-    e = slurp(err_txt);
+    assert_int_equal(cli_runf("lp %s", cli_tp("g.mps")), 0);
+    assert_true(cli_file_has(cli_out_txt, "objective: 2100\n"));
+    e = cli_slurp(cli_err_txt);
     /* iterations 1000 and 2000, and the start of phase 2: no more */
-    assert_true(file_has(err_txt, " s] lp: iteration 1000, phase 1"));
-    assert_true(file_has(err_txt, " s] lp: iteration 2000, phase 1"));
-    assert_true(file_has(err_txt, ", phase 2, infeasibility 0\n"));
+    assert_true(cli_file_has(cli_err_txt, " s] lp: iteration 1000, phase 1"));
+    assert_true(cli_file_has(cli_err_txt, " s] lp: iteration 2000, phase 1"));
+    assert_true(cli_file_has(cli_err_txt, ", phase 2, infeasibility 0\n"));
     assert_int_equal(count_lines(e), 3);
-    assert_int_equal(runf("lp %s --quiet", tpath("g.mps")), 0);
-    assert_string_equal(slurp(out_txt), "");
-    assert_string_equal(slurp(err_txt), "");
+    assert_int_equal(cli_runf("lp %s --quiet", cli_tp("g.mps")), 0);
+    assert_string_equal(cli_slurp(cli_out_txt), "");
+    assert_string_equal(cli_slurp(cli_err_txt), "");
 }
 
 /* mean of the ERROR column of points3D.txt, and the number of points */
@@ -325,11 +272,11 @@ static void test_colmap_export(void **state)
     int n, i, warned = 0;
     (void)state;
     scene();
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s/c1 --image-size 1100 950", tmpdir, tmpdir), 0);
-    assert_true(file_has(tpath("c1/cameras.txt"), "\n1 PINHOLE 1100 950 "));
-    mean = mean_point_error(tpath("c1/points3D.txt"), &n);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s/c1 --image-size 1100 950", cli_tmp, cli_tmp), 0);
+    assert_true(cli_file_has(cli_tp("c1/cameras.txt"), "\n1 PINHOLE 1100 950 "));
+    mean = mean_point_error(cli_tp("c1/points3D.txt"), &n);
     assert_int_equal(n, 50);
-    parse_json(tpath("c1/model.json"), &root);
+    parse_json(cli_tp("c1/model.json"), &root);
     c = mvg__js_get(&root, "colmap");
     assert_true(c && c->type == MVG_JS_OBJ);
     assert_int_equal((int)colmap_num(c, "width"), 1100);
@@ -350,16 +297,16 @@ static void test_colmap_export(void **state)
     w = mvg__js_get(&root, "warnings");
     for (i = 0; i < w->n; i++) warned += strstr(w->items[i].str, "COLMAP export: K's skew") != NULL;
     assert_int_equal(warned, 1);
-    assert_true(file_has(err_txt, "warning: COLMAP export: K's skew"));
+    assert_true(cli_file_has(cli_err_txt, "warning: COLMAP export: K's skew"));
     mvg__js_free(&root);
 
     /* K without skew (--zero-skew): nothing dropped, no warning */
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --zero-skew --out %s/c0", tmpdir, tmpdir), 0);
-    parse_json(tpath("c0/model.json"), &root);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --zero-skew --out %s/c0", cli_tmp, cli_tmp), 0);
+    parse_json(cli_tp("c0/model.json"), &root);
     c = mvg__js_get(&root, "colmap");
     assert_true(colmap_num(c, "skew_dropped_px") == 0);
     assert_true(colmap_num(c, "rms_px") == colmap_num(c, "rms_with_skew_px"));
-    assert_null(strstr(slurp(err_txt), "COLMAP export"));
+    assert_null(strstr(cli_slurp(cli_err_txt), "COLMAP export"));
     mvg__js_free(&root);
 
     /* COLMAP 3.8 itself, when installed: its mean reprojection error is
@@ -368,9 +315,9 @@ static void test_colmap_export(void **state)
         static char cmd[2048];
         const char *b, *p;
         double cm;
-        snprintf(cmd, sizeof cmd, "colmap model_analyzer --path %s/c1 > %s/ma.txt 2>&1", tmpdir, tmpdir);
+        snprintf(cmd, sizeof cmd, "colmap model_analyzer --path %s/c1 > %s/ma.txt 2>&1", cli_tmp, cli_tmp);
         assert_int_equal(system(cmd), 0);
-        b = slurp(tpath("ma.txt"));
+        b = cli_slurp(cli_tp("ma.txt"));
         p = strstr(b, "Mean reprojection error:");
         assert_non_null(p);
         assert_int_equal(sscanf(p, "Mean reprojection error: %lfpx", &cm), 1);
@@ -394,16 +341,16 @@ static void test_colmap_oxford_size(void **state)
     static char abs_data[4096];
     if (!tu_data_dir("oxford-house", data, sizeof data)) return;
     assert_non_null(realpath(data, abs_data));
-    snprintf(cmd, sizeof cmd, "mkdir -p %s/ox && for f in %s/house.*; do ln -sf \"$f\" %s/ox/; done", tmpdir,
-             abs_data, tmpdir);
+    snprintf(cmd, sizeof cmd, "mkdir -p %s/ox && for f in %s/house.*; do ln -sf \"$f\" %s/ox/; done", cli_tmp,
+             abs_data, cli_tmp);
     assert_int_equal(system(cmd), 0);
-    f = fopen(tpath("ox/house.000.pgm"), "wb");
+    f = fopen(cli_tp("ox/house.000.pgm"), "wb");
     assert_non_null(f);
     fputs("P5\n# a header only\n768 576\n255\n", f);
     fclose(f);
-    assert_int_equal(runf("reconstruct %s/ox/house.nview-corners --out %s/oxr --quiet", tmpdir, tmpdir), 0);
-    assert_true(file_has(tpath("oxr/cameras.txt"), "\n1 PINHOLE 768 576 "));
-    parse_json(tpath("oxr/model.json"), &root);
+    assert_int_equal(cli_runf("reconstruct %s/ox/house.nview-corners --out %s/oxr --quiet", cli_tmp, cli_tmp), 0);
+    assert_true(cli_file_has(cli_tp("oxr/cameras.txt"), "\n1 PINHOLE 768 576 "));
+    parse_json(cli_tp("oxr/model.json"), &root);
     c = mvg__js_get(&root, "colmap");
     assert_non_null(c);
     from = mvg__js_get(c, "size_from");
@@ -411,9 +358,9 @@ static void test_colmap_oxford_size(void **state)
     assert_string_equal(from->str, "house.000.pgm");
     mvg__js_free(&root);
     /* --image-size wins over the header */
-    assert_int_equal(runf("reconstruct %s/ox/house.nview-corners --image-size 800 600 --out %s/oxr --quiet",
-                          tmpdir, tmpdir), 0);
-    assert_true(file_has(tpath("oxr/cameras.txt"), "\n1 PINHOLE 800 600 "));
+    assert_int_equal(cli_runf("reconstruct %s/ox/house.nview-corners --image-size 800 600 --out %s/oxr --quiet",
+                          cli_tmp, cli_tmp), 0);
+    assert_true(cli_file_has(cli_tp("oxr/cameras.txt"), "\n1 PINHOLE 800 600 "));
 }
 
 static int is_dir(const char *p)
@@ -439,34 +386,34 @@ static void test_out_atomic(void **state)
     int i;
     (void)state;
     scene();
-    assert_int_equal(runf("synth --views 2 --points 20 --seed 3 --out %s/two", tmpdir), 0);
+    assert_int_equal(cli_runf("synth --views 2 --points 20 --seed 3 --out %s/two", cli_tmp), 0);
     /* a model, then a failed run into the same directory: model.json
      * says why and no earlier file stays beside it */
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s/a", tmpdir, tmpdir), 0);
-    for (i = 0; i < 6; i++) assert_true(exists(tpath("a") ) && exists(strcat(strcpy(err, tpath("a/")), files[i])));
-    assert_int_equal(runf("reconstruct %s/two/scene.tracks --out %s/a", tmpdir, tmpdir), 1);
-    assert_ok(mvg_model_read_json(tpath("a/model.json"), &m, err, sizeof err));
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s/a", cli_tmp, cli_tmp), 0);
+    for (i = 0; i < 6; i++) assert_true(cli_exists(cli_tp("a") ) && cli_exists(strcat(strcpy(err, cli_tp("a/")), files[i])));
+    assert_int_equal(cli_runf("reconstruct %s/two/scene.tracks --out %s/a", cli_tmp, cli_tmp), 1);
+    assert_ok(mvg_model_read_json(cli_tp("a/model.json"), &m, err, sizeof err));
     assert_string_not_equal(m.status, "MVG_OK");
     assert_non_null(strstr(m.message, "failed"));
     mvg_model_free(&m);
-    for (i = 1; i < 6; i++) assert_false(exists(strcat(strcpy(err, tpath("a/")), files[i])));
-    assert_true(no_tmp_left(tpath("a")));
+    for (i = 1; i < 6; i++) assert_false(cli_exists(strcat(strcpy(err, cli_tp("a/")), files[i])));
+    assert_true(no_tmp_left(cli_tp("a")));
 
     /* a writer that cannot write (points.ply a directory): exit 1 and the
      * earlier model untouched, model.json included */
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --zero-skew --out %s/b", tmpdir, tmpdir), 0);
-    snprintf(keep, sizeof keep, "%s", slurp(tpath("b/model.json")));
-    assert_int_equal(unlink(tpath("b/points.ply")), 0);
-    assert_int_equal(mkdir(tpath("b/points.ply"), 0777), 0);
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s/b", tmpdir, tmpdir), 1);
-    assert_true(file_has(err_txt, "points.ply exists and is not a regular file"));
-    assert_string_equal(keep, slurp(tpath("b/model.json")));
-    assert_true(is_dir(tpath("b/points.ply")));
-    assert_true(no_tmp_left(tpath("b")));
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --zero-skew --out %s/b", cli_tmp, cli_tmp), 0);
+    snprintf(keep, sizeof keep, "%s", cli_slurp(cli_tp("b/model.json")));
+    assert_int_equal(unlink(cli_tp("b/points.ply")), 0);
+    assert_int_equal(mkdir(cli_tp("b/points.ply"), 0777), 0);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s/b", cli_tmp, cli_tmp), 1);
+    assert_true(cli_file_has(cli_err_txt, "points.ply exists and is not a regular file"));
+    assert_string_equal(keep, cli_slurp(cli_tp("b/model.json")));
+    assert_true(is_dir(cli_tp("b/points.ply")));
+    assert_true(no_tmp_left(cli_tp("b")));
     /* the obstacle gone, the next run replaces the model */
-    assert_int_equal(rmdir(tpath("b/points.ply")), 0);
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s/b", tmpdir, tmpdir), 0);
-    assert_ok(mvg_model_read_json(tpath("b/model.json"), &m, err, sizeof err));
+    assert_int_equal(rmdir(cli_tp("b/points.ply")), 0);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s/b", cli_tmp, cli_tmp), 0);
+    assert_ok(mvg_model_read_json(cli_tp("b/model.json"), &m, err, sizeof err));
     assert_string_equal(m.status, "MVG_OK");
     mvg_model_free(&m);
 }
@@ -484,31 +431,31 @@ static void test_out_long_paths(void **state)
     (void)state;
     scene();
     /* 4100 characters */
-    n = (size_t)snprintf(dir, sizeof dir, "%s/long", tmpdir);
+    n = (size_t)snprintf(dir, sizeof dir, "%s/long", cli_tmp);
     while (n < 4100) dir[n++] = 'x';
     dir[n] = 0;
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s", tmpdir, dir), 2);
-    assert_true(file_has(err_txt, "too long"));
-    assert_false(exists(tpath("long")));   /* refused before any mkdir */
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s", cli_tmp, dir), 2);
+    assert_true(cli_file_has(cli_err_txt, "too long"));
+    assert_false(cli_exists(cli_tp("long")));   /* refused before any mkdir */
     /* a name longer than the file system takes (300 > NAME_MAX 255) */
-    n = (size_t)snprintf(dir, sizeof dir, "%s/", tmpdir);
+    n = (size_t)snprintf(dir, sizeof dir, "%s/", cli_tmp);
     for (i = 0; i < 300; i++) dir[n++] = 'n';
     dir[n] = 0;
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s", tmpdir, dir), 2);
-    assert_true(file_has(err_txt, "cannot create"));
-    assert_false(exists(dir));
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s", cli_tmp, dir), 2);
+    assert_true(cli_file_has(cli_err_txt, "cannot create"));
+    assert_false(cli_exists(dir));
     /* ~1018 characters in components of 200 */
-    n = (size_t)snprintf(rel, sizeof rel, "%s", tmpdir);
+    n = (size_t)snprintf(rel, sizeof rel, "%s", cli_tmp);
     while (n < 1000) {
         rel[n++] = '/';
         for (i = 0; i < 200 && n < 1018; i++) rel[n++] = 'd';
     }
     rel[n] = 0;
-    assert_int_equal(runf("reconstruct %s/scene/scene.tracks --out %s", tmpdir, rel), 0);
+    assert_int_equal(cli_runf("reconstruct %s/scene/scene.tracks --out %s", cli_tmp, rel), 0);
     for (i = 0; i < 6; i++) {
         static char p[8000];
         snprintf(p, sizeof p, "%s/%s", rel, files[i]);
-        assert_true(exists(p));
+        assert_true(cli_exists(p));
     }
     assert_true(no_tmp_left(rel));
 }
@@ -524,23 +471,11 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_out_atomic),
         cmocka_unit_test(test_out_long_paths),
     };
-    char *slash;
     int rc;
     (void)argc;
-    /* the program is built beside the tests: BUILD/tests/X -> BUILD/tools/mvg */
-    snprintf(mvg_bin, sizeof mvg_bin, "%s", argv[0]);
-    slash = strrchr(mvg_bin, '/');
-    if (slash) snprintf(slash, sizeof mvg_bin - (size_t)(slash - mvg_bin), "/../tools/mvg");
-    else snprintf(mvg_bin, sizeof mvg_bin, "../tools/mvg");
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/mvg_cliout_XXXXXX");
-    if (!mkdtemp(tmpdir)) return 1;
-    snprintf(out_txt, sizeof out_txt, "%s/out.txt", tmpdir);
-    snprintf(err_txt, sizeof err_txt, "%s/err.txt", tmpdir);
+    if (cli_init(argv[0], "cliout") != 0) return 1;
+    cli_split_stderr = 1;
     rc = cmocka_run_group_tests_name("cli_out", tests, NULL, NULL);
-    if (rc == 0) {
-        static char cmd[600];
-        snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
-        if (system(cmd) != 0) rc = 1;
-    }
+    if (rc == 0 && cli_remove_tmp() != 0) rc = 1;
     return rc;
 }

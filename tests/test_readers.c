@@ -12,6 +12,7 @@
 #include <cmocka.h>
 #include <unistd.h>
 #include "testutil.h"
+#include "clitest.h"
 #include "mvg/tracks_io.h"
 #include "mvg/model_io.h"
 #include "mvg/bal_io.h"
@@ -24,20 +25,6 @@ static const char *tmp_path(const char *name)
     static char buf[512];
     snprintf(buf, sizeof buf, "%s/%s", tmpdir, name);
     return buf;
-}
-
-/* write len bytes (text may hold NULs) */
-static void write_bytes(const char *path, const char *text, size_t len)
-{
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(text, 1, len, f), len);
-    assert_int_equal(fclose(f), 0);
-}
-
-static void write_text(const char *path, const char *text)
-{
-    write_bytes(path, text, strlen(text));
 }
 
 /* read the track file at path: the status, and err must contain where */
@@ -79,14 +66,14 @@ static void test_tracks_long_lines(void **state)
     for (k = strlen(body); k < 10006; k++) body[k] = '0';
     strcpy(body + k, "1\n");
     s = tracks_with(body);
-    write_text(p, s);
+    cli_write_text(p, s);
     free(s);
     expect_tracks(p, MVG_EPARSE, "l.tracks:4:");
     /* a comment over 8191 characters: fine */
     body[0] = '#';
     s = tracks_with(body);
     strcat(s, "0 0 1 2\n");
-    write_text(p, s);
+    cli_write_text(p, s);
     free(s);
     expect_tracks(p, MVG_OK, NULL);
     /* an observation with a long comment after it */
@@ -94,7 +81,7 @@ static void test_tracks_long_lines(void **state)
     for (k = strlen(body); k < 9000; k++) body[k] = 'c';
     body[k] = '\0';
     s = tracks_with(body);
-    write_text(p, s);
+    cli_write_text(p, s);
     free(s);
     expect_tracks(p, MVG_OK, NULL);
     /* a valid last line of exactly 8191 characters without a newline */
@@ -104,13 +91,13 @@ static void test_tracks_long_lines(void **state)
     body[k] = '\0';
     assert_int_equal(strlen(body), 8191);
     s = tracks_with(body);
-    write_text(p, s);
+    cli_write_text(p, s);
     free(s);
     expect_tracks(p, MVG_OK, NULL);
     /* 8192: too long, on line 4 */
     strcat(body, "5");
     s = tracks_with(body);
-    write_text(p, s);
+    cli_write_text(p, s);
     free(s);
     expect_tracks(p, MVG_EPARSE, "l.tracks:4:");
     /* a directory: a read error naming no line */
@@ -133,17 +120,17 @@ static void test_tracks_header_nul_subnormal(void **state)
     mvg_obs o[2];
     char err[256];
     (void)state;
-    write_text(p, "mvg-tracks 1 garbage\nviews 1\ntracks 1\n0 0 1 2\n");
+    cli_write_text(p, "mvg-tracks 1 garbage\nviews 1\ntracks 1\n0 0 1 2\n");
     expect_tracks(p, MVG_EPARSE, "h.tracks:1:");
-    write_text(p, "mvg-tracks 1 2\nviews 1\ntracks 1\n0 0 1 2\n");
+    cli_write_text(p, "mvg-tracks 1 2\nviews 1\ntracks 1\n0 0 1 2\n");
     expect_tracks(p, MVG_EPARSE, "h.tracks:1:");
-    write_text(p, "mvg-tracks1\nviews 1\ntracks 1\n0 0 1 2\n");
+    cli_write_text(p, "mvg-tracks1\nviews 1\ntracks 1\n0 0 1 2\n");
     expect_tracks(p, MVG_EPARSE, "h.tracks:1:");
-    write_text(p, "  mvg-tracks 1   # comment\nviews 1\ntracks 1\n0 0 1 2\n");
+    cli_write_text(p, "  mvg-tracks 1   # comment\nviews 1\ntracks 1\n0 0 1 2\n");
     expect_tracks(p, MVG_OK, NULL);
-    write_bytes(p, nul_obs, sizeof nul_obs - 1);
+    cli_write_bytes(p, nul_obs, sizeof nul_obs - 1);
     expect_tracks(p, MVG_EPARSE, "h.tracks:4: NUL");
-    write_bytes(p, nul_comment, sizeof nul_comment - 1);
+    cli_write_bytes(p, nul_comment, sizeof nul_comment - 1);
     expect_tracks(p, MVG_OK, NULL);
     /* the round trip keeps subnormal coordinates (the writer emits
      * 4.9e-324 for the smallest double subnormal) */
@@ -160,7 +147,7 @@ static void test_tracks_header_nul_subnormal(void **state)
     assert_true(u.obs[1].x == o[1].x && u.obs[1].y == o[1].y);
     mvg_tracks_free(&u);
     /* overflow stays refused */
-    write_text(p, "mvg-tracks 1\nviews 1\ntracks 1\n0 0 1e999 2\n");
+    cli_write_text(p, "mvg-tracks 1\nviews 1\ntracks 1\n0 0 1e999 2\n");
     expect_tracks(p, MVG_EPARSE, "h.tracks:4:");
 }
 
@@ -171,16 +158,16 @@ static void test_oxford_long_line(void **state)
     char err[512];
     size_t k;
     (void)state;
-    write_text(tmp_path("ox.000.corners"), "1 2\n3 4\n");
-    write_text(tmp_path("ox.001.corners"), "5 6\n7 8\n");
+    cli_write_text(tmp_path("ox.000.corners"), "1 2\n3 4\n");
+    cli_write_text(tmp_path("ox.001.corners"), "5 6\n7 8\n");
     strcpy(body, "0 0\n");
     for (k = 4; k < 9000; k++) body[k] = ' ';
     strcpy(body + k, "1 1\n");
-    write_text(tmp_path("ox.nview-corners"), body);
+    cli_write_text(tmp_path("ox.nview-corners"), body);
     assert_status(mvg_tracks_read_oxford(tmp_path("ox.nview-corners"), &t, err, sizeof err),
                   MVG_EPARSE);
     assert_non_null(strstr(err, "ox.nview-corners:2:"));
-    write_text(tmp_path("ox.nview-corners"), "0 0\n1 1");     /* no final newline */
+    cli_write_text(tmp_path("ox.nview-corners"), "0 0\n1 1");     /* no final newline */
     assert_ok(mvg_tracks_read_oxford(tmp_path("ox.nview-corners"), &t, err, sizeof err));
     assert_int_equal(t.n_obs, 4);
     mvg_tracks_free(&t);
@@ -200,7 +187,7 @@ static void expect_model(const char *value, size_t vlen, mvg_status want, const 
     memcpy(buf, head, sizeof head - 1); n += sizeof head - 1;
     memcpy(buf + n, value, vlen); n += vlen;
     memcpy(buf + n, tail, sizeof tail - 1); n += sizeof tail - 1;
-    write_bytes(tmp_path("m.json"), buf, n);
+    cli_write_bytes(tmp_path("m.json"), buf, n);
     st = mvg_model_read_json(tmp_path("m.json"), &m, err, sizeof err);
     if (st != want || (where && !strstr(err, where))) {
         print_error("model with K22 = '%.*s': %s \"%s\", expected %s with \"%s\"\n", (int)vlen,
@@ -227,7 +214,7 @@ static void expect_bal(const char *text, size_t len, mvg_status want, const char
     mvg_bal b;
     char err[512];
     mvg_status st;
-    write_bytes(tmp_path("p.bal"), text, len);
+    cli_write_bytes(tmp_path("p.bal"), text, len);
     st = mvg_bal_read_msg(tmp_path("p.bal"), &b, err, sizeof err);
     if (st != want || (where && !strstr(err, where))) {
         print_error("%s \"%s\", expected %s with \"%s\"\n", mvg_status_name(st), err,

@@ -108,7 +108,7 @@ static inline const char *tu_data_dir(const char *sub, char *buf, size_t len)
 {
     const char *d = getenv("MVG_DATA");
     FILE *f;
-    char probe[1024];
+    char probe[1100];   /* buf (callers: 1024) + "/README.md" */
     if (!d || !*d) d = "../shared/data";
     snprintf(buf, len, "%s/%s", d, sub);
     snprintf(probe, sizeof probe, "%s/README.md", buf);
