@@ -152,8 +152,9 @@ mvg_status mvg_model_colmap_info(mvg_model *m, const mvg_tracks *t, int *width, 
  *   "reconstruction failed at stage S (NAME): TEXT" (stage from rep);
  *   warnings: the text of every rep->warnings bit, and with
  *   rep->outliers_as_missing the factorization route's fallback;
- *   calib = rep on Hartley's route when it succeeded (the model then
- *   points into *rep: keep it alive until the model is written), else NULL.
+ *   calib = rep when it succeeded, either route (the model then points
+ *   into *rep: keep it alive until the model is written; the factorization
+ *   route's block says it ran no selection), else NULL.
  * view_names stay NULL ("view000", ...: set them before writing, each a
  * malloc'ed string mvg_model_free releases).  rep may be NULL (no stage,
  * no warnings).  t, res and (on success) res->R, t, X, view_ok, point_ok

@@ -650,8 +650,9 @@ typedef struct mvg_reconstruct_options {
                                  its query mvg_reconstruct_uncalibrated_
                                  workspace accept only HARTLEY; the
                                  factorization route takes no FIXED_PP
-                                 (MVG_EINVAL, workspace 0) and no model
-                                 selection (calib_* fields stay 0)        */
+                                 (MVG_EINVAL, workspace 0) and runs no model
+                                 selection (the report's calib_no_selection
+                                 says so)                                 */
     struct mvg_kanatani_report *kanatani_report;
                               /* optional out (NULL by default): with the
                                  factorization method, mvg_reconstruct also
@@ -733,7 +734,8 @@ typedef struct mvg_reconstruct_report {
                                  as missing data and the sequential stage-1
                                  reconstruction used instead of
                                  factorization                               */
-    /* The calibration model (above); Hartley's route only. */
+    /* The calibration model (above); chosen on Hartley's route only (the
+     * factorization route: calib_no_selection at the end). */
     int calib_model;          /* MVG_RECON_* flags of the model returned      */
     int calib_index;          /* its ladder index (0..3; -1: forced off it)   */
     int calib_reason;         /* MVG_RECON_CALIB_*                            */
@@ -758,6 +760,21 @@ typedef struct mvg_reconstruct_report {
     mvg_real alt_cost[MVG_RECON_ALT_MAX];   /* C (px^2)                       */
     mvg_real alt_rms[MVG_RECON_ALT_MAX];    /* px                             */
     int alt_behind[MVG_RECON_ALT_MAX];      /* observations behind a camera   */
+    int calib_no_selection;   /* 1: the route has no model selection - the
+                                 factorization route (mvg_reconstruct with
+                                 MVG_RECON_METHOD_FACTORIZATION), which
+                                 estimates the K of options.flags (the full
+                                 K when 0): calib_model those flags,
+                                 calib_index their ladder index (-1: off the
+                                 ladder), calib_reason MVG_RECON_CALIB_FORCED,
+                                 calib_pp_source MVG_RECON_PP_NONE, and no
+                                 figures: every calib[m].tried 0, ambiguous
+                                 0, n_alt 0, best_cost 0 (absent, not
+                                 measured zeros).  Written on every return of
+                                 that route, failures too (not on the stage-0
+                                 refusals of mvg_reconstruct: all zero).
+                                 0: Hartley's route (calib_reason says whether
+                                 the model was chosen or forced)           */
 } mvg_reconstruct_report;
 
 void mvg_reconstruct_options_default(mvg_reconstruct_options *o);

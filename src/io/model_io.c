@@ -101,7 +101,11 @@ static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
         jstr(f, kn[k]);
     }
     fputs("], \"reason\": ", f);
-    jstr(f, r->calib_reason >= 0 && r->calib_reason < 5 ? why[r->calib_reason] : "unknown");
+    if (r->calib_no_selection)   /* the factorization route: no selection, no figures */
+        jstr(f, "no selection: the factorization route estimates the K its options give "
+                "(the full K unless constrained)");
+    else
+        jstr(f, r->calib_reason >= 0 && r->calib_reason < 5 ? why[r->calib_reason] : "unknown");
     fputs(", \"principal_point_held\": ", f);
     if (fl & MVG_RECON_FIXED_PP) {
         fputc('[', f); num(f, r->calib_pp[0]); fputs(", ", f); num(f, r->calib_pp[1]); fputc(']', f);
@@ -1000,8 +1004,9 @@ mvg_status mvg_model_from_result(mvg_model *m, const mvg_tracks *t,
         return MVG_OK;
     }
     memcpy(m->K, res->K, sizeof m->K);
-    /* the calibration model chosen (Hartley's route only; mvg/recon.h) */
-    m->calib = o->method == MVG_RECON_METHOD_HARTLEY ? rep : NULL;
+    /* the calibration model (chosen on Hartley's route; the factorization
+     * route's says it ran no selection: mvg/recon.h calib_no_selection) */
+    m->calib = rep;
     /* one order: (k_u, s, p_u, k_v, p_v), as the result's */
     memcpy(m->K_std, res->K_sd, sizeof m->K_std);
     if (rep) m->has_K_std = rep->ebundle.cov_ok != 0;

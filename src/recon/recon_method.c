@@ -73,6 +73,14 @@ static mvg_status rm_kanatani(const mvg_tracks *t, const mvg_reconstruct_options
     if (t->n_views < 3) r.warnings |= MVG_RECON_W_FEW_VIEWS;
     if (kr.ebundle.ba_status == MVG_ENOCONV) r.warnings |= MVG_RECON_W_NO_CONV;
     r.rms_stage5 = kr.rms_start;
+    /* the calibration model: no selection here, the K of the flags (the
+     * full K without any), and no figures (mvg/recon.h calib_no_selection) */
+    r.calib_no_selection = 1;
+    r.calib_model = ko.flags;
+    r.calib_index = ko.flags == 0 ? 0 : ko.flags == MVG_RECON_ZERO_SKEW ? 1
+                  : ko.flags == (MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS) ? 2 : -1;
+    r.calib_reason = MVG_RECON_CALIB_FORCED;
+    r.calib_pp_source = MVG_RECON_PP_NONE;
     if (rep) *rep = r;
     return st;
 }

@@ -546,7 +546,8 @@ int cmd_reconstruct(int argc, char **argv)
         }
     }
 
-    if (!kan) printf("calibration model: %s\n", mvg_recon_calib_model_name(rep.calib_model));
+    printf("calibration model: %s%s\n", mvg_recon_calib_model_name(rep.calib_model),
+           rep.calib_no_selection ? " (no selection: the factorization route estimates the K its options give)" : "");
     printf("K =\n");
     for (i = 0; i < 3; i++) printf("  [%12.4f %12.4f %12.4f]\n", (double)m.K[3 * i], (double)m.K[3 * i + 1], (double)m.K[3 * i + 2]);
     if (m.has_K_std)
