@@ -6,11 +6,13 @@
 //   import { MVG, createWorker, resultToJSON } from 'mvg-wasm';
 //   const mvg = await MVG.load();                 // build/mvg_core.wasm beside the glue
 //   const scene = mvg.synth({ preset: 2, sigma: 1, seed: 1 });
-//   const r = mvg.reconstruct(scene.tracks, { zeroSkew: false });   // blocks
+//   const r = mvg.reconstruct(scene.tracks, { squarePixels: true });   // blocks
 //   // r.K (Float64Array 9, row-major), r.Kstd {ku, s, pu, kv, pv} (null
 //   // when the bundle gave none), r.cameras [{ok, R, t, C, rms, inliers}],
 //   // r.points {ok: Uint8Array, X: Float64Array 3m, inliers: Int32Array m},
-//   // r.rms, r.report {...}, r.warnings [string], the robust verdicts
+//   // r.rms, r.report {...}, r.warnings [string], r.calibration (the
+//   // model chosen or forced, why, each candidate's figures, ambiguity),
+//   // the robust verdicts
 //   // r.inliers (Uint8Array, 1 per inlier observation), r.outliers
 //   // [[view, track]], r.nOutliers, r.noisePx, r.thresholdPx, r.viewInliers
 //   const w = createWorker();                     // the same calls, async, in a Worker
@@ -47,7 +49,36 @@ export class MvgError extends Error {
   }
 }
 
-const H = 50; // header doubles of the reconstruct block (wasm/mvg_wasm.c)
+// The reconstruct block (wasm/mvg_wasm.c): 50 header doubles, then the
+// calibration section at CAL (its first slot: where the arrays start).
+const CAL = 50;
+const C = { NMODELS: 1, ALTMAX: 2, MODEL: 3, INDEX: 4, REASON: 5, PP0: 6, PP1: 7, PP_SRC: 8,
+  NO_SELECTION: 9, NAME: 10, AMBIGUOUS: 11, BEST_COST: 12, NALT: 13, N: 16 };
+const KC = { FLAGS: 0, TRIED: 1, STATUS: 2, BA_STATUS: 3, NFIXED: 4, NOBS: 5, COST: 6, RMS: 7, SIGMA: 8,
+  CHI2: 9, CHI2_LIMIT: 10, REL_SD: 11, CORR_EIG: 12, DETERMINED: 13, NAME: 14, WEAK_TEXT: 15,
+  WEAK_DIR: 16, K: 21, SD: 30, N: 35 };
+const AC = { K: 0, COST: 9, RMS: 10, BEHIND: 11, N: 12 };
+// option bits of mvg_wasm_reconstruct's flags
+const F_ZERO_SKEW = 1, F_SQUARE_PIXELS = 2, F_FACTORIZATION = 4, F_FULL_K = 8, F_FIXED_PP = 16;
+// the words of model.json's "calibration" block (src/io/model_io.c,
+// write_calib_block): why the model, where the held principal point came from
+const CALIB_REASONS = ['forced by the options', 'the richest model whose K the data determine',
+  "K weakly determined, but the next model's cost increase exceeds chi^2_0.99",
+  'the last model of the ladder (K still weakly determined)',
+  "K weakly determined, and the next model's run failed"];
+const CALIB_NO_SELECTION = 'no selection: the factorization route estimates the K its options give ' +
+  '(the full K unless constrained)';
+const PP_SOURCES = ['none', 'given', 'image centre', "centre of the observations' bounding box"];
+const K_NAMES = ['k_u', 'skew', 'p_u', 'k_v', 'p_v'];
+const RECONSTRUCT_OPTIONS = ['method', 'zeroSkew', 'squarePixels', 'fullK', 'principalPoint', 'bundle',
+  'seed', 'robust', 'inlierThreshold', 'onProgress'];
+const invalid = (msg) => new MvgError('MVG_EINVAL', STATUS.MVG_EINVAL, msg);
+
+// a model's constraints (MVG_RECON_ZERO_SKEW, SQUARE_PIXELS, FIXED_PP of
+// mvg/recon.h) and the K entries (k_u, s, p_u, k_v, p_v) they leave free
+const M_ZERO_SKEW = 1, M_SQUARE_PIXELS = 2, M_FIXED_PP = 4;
+const freeEntries = (fl) => K_NAMES.filter((_, k) => !((k === 1 && (fl & M_ZERO_SKEW)) ||
+  (k === 0 && (fl & M_SQUARE_PIXELS)) || ((k === 2 || k === 4) && (fl & M_FIXED_PP))));
 
 export class MVG {
   constructor(mod) { this.m = mod; this.onProgress = null; }
@@ -81,6 +112,47 @@ export class MVG {
   }
   _f64(ptr, n) { return new Float64Array(this.m.HEAPF64.buffer, ptr, n).slice(); }
   _block(ptr) { if (!ptr) throw new MvgError('MVG_ENOMEM', 2, 'out of memory'); return ptr >> 3; }
+
+  // the calibration section of a reconstruct block (mvg/recon.h, "the
+  // calibration model chosen"; mvg.d.ts Calibration)
+  _calibration(hp, b) {
+    const c = b + CAL, str = (a) => this.m.UTF8ToString(a);
+    const kstd = (a) => ({ ku: a[0], s: a[1], pu: a[2], kv: a[3], pv: a[4] });
+    const fl = hp[c + C.MODEL], noSel = hp[c + C.NO_SELECTION] !== 0, reason = hp[c + C.REASON];
+    const candidates = [];
+    for (let i = 0; i < hp[c + C.NMODELS]; i++) {
+      const d = c + C.N + i * KC.N;
+      if (!hp[d + KC.TRIED]) continue;   // not run: no figures
+      const determined = hp[d + KC.DETERMINED] !== 0;
+      candidates.push({
+        model: str(hp[d + KC.NAME]), flags: hp[d + KC.FLAGS], ladderIndex: i,
+        free: freeEntries(hp[d + KC.FLAGS]),
+        status: this._statusName(hp[d + KC.STATUS]), bundleStatus: this._statusName(hp[d + KC.BA_STATUS]),
+        nFixed: hp[d + KC.NFIXED], nObs: hp[d + KC.NOBS], cost: hp[d + KC.COST], rms: hp[d + KC.RMS],
+        sigma: hp[d + KC.SIGMA], chi2: hp[d + KC.CHI2], chi2Limit: hp[d + KC.CHI2_LIMIT],
+        maxRelSd: hp[d + KC.REL_SD], minCorrEig: hp[d + KC.CORR_EIG], determined,
+        weak: determined ? 'none' : str(hp[d + KC.WEAK_TEXT]),
+        weakDirection: hp.slice(d + KC.WEAK_DIR, d + KC.WEAK_DIR + 5),
+        K: hp.slice(d + KC.K, d + KC.K + 9), Kstd: kstd(hp.subarray(d + KC.SD, d + KC.SD + 5)),
+      });
+    }
+    const alternatives = [];
+    const a0 = c + C.N + hp[c + C.NMODELS] * KC.N;
+    for (let i = 0; i < hp[c + C.NALT] && i < hp[c + C.ALTMAX]; i++) {
+      const d = a0 + i * AC.N;
+      alternatives.push({ K: hp.slice(d + AC.K, d + AC.K + 9), cost: hp[d + AC.COST], rms: hp[d + AC.RMS],
+        behind: hp[d + AC.BEHIND] });
+    }
+    return {
+      model: str(hp[c + C.NAME]), flags: fl, free: freeEntries(fl), ladderIndex: hp[c + C.INDEX],
+      selection: noSel ? 'none' : reason === 0 ? 'forced' : 'chosen',
+      reasonCode: reason, reason: noSel ? CALIB_NO_SELECTION : CALIB_REASONS[reason] || 'unknown',
+      principalPoint: fl & M_FIXED_PP ? [hp[c + C.PP0], hp[c + C.PP1]] : null,
+      principalPointSource: PP_SOURCES[hp[c + C.PP_SRC]] || 'unknown',
+      candidates, ambiguous: hp[c + C.AMBIGUOUS] !== 0,
+      bestCost: noSel ? null : hp[c + C.BEST_COST], alternatives,
+    };
+  }
 
   /** Heap bytes in use by malloc (for leak checks). */
   heapUsed() { return this.m._mvg_wasm_heap_used(); }
@@ -159,7 +231,14 @@ export class MVG {
    *  opts: method ('hartley' (default): Hartley §10; 'factorization':
    *  Kanatani's route - projective factorization, dual-absolute-quadric
    *  upgrade, bundle adjustment; with missing tracks its projective stage is
-   *  Hartley's sequential one), zeroSkew, squarePixels, bundle (true),
+   *  Hartley's sequential one); the calibration model, mapped as `mvg
+   *  reconstruct` maps its flags: zeroSkew (--zero-skew), squarePixels
+   *  (--square-pixels), principalPoint [x, y] (px; --principal-point X Y,
+   *  Hartley's route only) force the model they make (any constraint wins
+   *  over fullK), fullK (--full-k) keeps all five K entries free without
+   *  selection, none of them: the model is chosen from the data (the
+   *  richest one they determine; result.calibration says which and why);
+   *  bundle (true),
    *  seed (1; also of stage 1's RANSAC), robust (true: gross mismatches are
    *  found and left out; false: every observation trusted),
    *  inlierThreshold (px, 0 = automatic: a multiple of the robust noise
@@ -170,9 +249,13 @@ export class MVG {
    *  observation of a view or track not estimated; outliers lists the
    *  [view, track] of the outliers (of estimated views and points);
    *  noisePx, thresholdPx are null when nothing was tested (robust false,
-   *  or report.verdicts false: a route that trusts every observation). */
+   *  or report.verdicts false: a route that trusts every observation).
+   *  Options of the wrong type, unknown options, a principalPoint that is
+   *  not two finite numbers throw MvgError MVG_EINVAL before any work. */
   reconstruct(tracks, opts = {}) {
     const m = this.m;
+    if (opts === null) opts = {};
+    if (typeof opts !== 'object') throw invalid(`options: expected an object, got ${typeof opts}`);
     if (!tracks || !tracks.obs || typeof tracks.obs.length !== 'number')
       throw new MvgError('MVG_EINVAL', 1, 'tracks: expected {nViews, nTracks, obs}');
     const nObs = tracks.obs.length / 4;
@@ -183,18 +266,37 @@ export class MVG {
     const thr = opts.inlierThreshold === undefined ? 0 : +opts.inlierThreshold;
     if (!(thr >= 0 && thr <= 1e30))
       throw new MvgError('MVG_EINVAL', 1, `inlierThreshold ${opts.inlierThreshold}: expected a distance in pixels >= 0 (0: automatic)`);
+    for (const k of Object.keys(opts)) {
+      if (!RECONSTRUCT_OPTIONS.includes(k))
+        throw invalid(`option '${k}' unknown (expected one of ${RECONSTRUCT_OPTIONS.join(', ')})`);
+    }
+    for (const k of ['zeroSkew', 'squarePixels', 'fullK', 'bundle', 'robust']) {
+      if (opts[k] !== undefined && typeof opts[k] !== 'boolean')
+        throw invalid(`${k}: expected true or false, got ${typeof opts[k] === 'string' ? `'${opts[k]}'` : String(opts[k])}`);
+    }
+    // the calibration model, as `mvg reconstruct` maps its flags: a
+    // constraint forces its model (--zero-skew, --square-pixels,
+    // --principal-point X Y), fullK keeps the five entries free without
+    // selection (--full-k), none of them: the model is chosen from the data
+    const pp = opts.principalPoint;
+    const ppSet = pp !== undefined && pp !== null;
+    if (ppSet && !(Array.isArray(pp) && pp.length === 2 && pp.every((x) => typeof x === 'number' && Number.isFinite(x))))
+      throw invalid(`principalPoint: expected [x, y], two finite numbers in pixels, got ${JSON.stringify(pp)}`);
+    if (ppSet && method === 'factorization')
+      throw invalid("principalPoint: the factorization route holds no principal point (Hartley's route only)");
     const q = m._mvg_wasm_malloc(8 * tracks.obs.length);
     if (!q) throw new MvgError('MVG_ENOMEM', 2, 'out of memory');
     m.HEAPF64.set(tracks.obs, q >> 3);
     const cb = opts.onProgress || this.onProgress;
     m.onProgress = cb ? (s) => !!cb(s, MVG.stageName(s, method)) : null;
     const robust = opts.robust !== false;
-    const flags = (opts.zeroSkew ? 1 : 0) | (opts.squarePixels ? 2 : 0) | (method === 'factorization' ? 4 : 0);
+    const flags = (opts.zeroSkew ? F_ZERO_SKEW : 0) | (opts.squarePixels ? F_SQUARE_PIXELS : 0) |
+      (method === 'factorization' ? F_FACTORIZATION : 0) | (opts.fullK ? F_FULL_K : 0) | (ppSet ? F_FIXED_PP : 0);
     let ptr = 0;
     try {
       ptr = m._mvg_wasm_reconstruct(q, tracks.nViews | 0, tracks.nTracks | 0, nObs, flags,
         opts.bundle === false ? 0 : 1, opts.seed === undefined ? 1 : opts.seed | 0, cb ? 1 : 0,
-        robust ? 1 : 0, thr);
+        robust ? 1 : 0, thr, ppSet ? pp[0] : 0, ppSet ? pp[1] : 0);
     } finally { m._mvg_wasm_free(q); m.onProgress = null; }
     const b = this._block(ptr);
     try {
@@ -242,7 +344,7 @@ export class MVG {
       const n = tracks.nViews | 0, p = tracks.nTracks | 0;
       const K = hp.slice(b + 5, b + 14);
       const sd = hp.slice(b + 14, b + 19);
-      let o = b + H;
+      let o = b + hp[b + CAL];
       const take = (k) => { const a = hp.slice(o, o + k); o += k; return a; };
       const vok = take(n), vrms = take(n), R = take(9 * n), t = take(3 * n), C = take(3 * n);
       const pok = take(p), X = take(3 * p);
@@ -261,6 +363,7 @@ export class MVG {
       const tested = report.verdicts && robust;
       return {
         K, Kstd: report.covarianceOk ? { ku: sd[0], s: sd[1], pu: sd[2], kv: sd[3], pv: sd[4] } : null,
+        calibration: this._calibration(hp, b),
         cameras, points: { ok: Uint8Array.from(pok), X, inliers: pin },
         rms: hp[b + 3], refView: hp[b + 4], report, warnings,
         inliers, outliers, nOutliers: outliers.length, viewInliers,
@@ -308,12 +411,32 @@ export function resultToModel(r, opts = {}) {
     K: rows3(Array.from(r.K, numOrNull)),
     K_std: sd ? { k_u: numOrNull(sd.ku), k_v: numOrNull(sd.kv), skew: numOrNull(sd.s), p_u: numOrNull(sd.pu), p_v: numOrNull(sd.pv) } : null,
     rms_px: numOrNull(r.rms), warnings: Array.from(r.warnings),
+    ...(r.calibration ? calibrationBlock(r.calibration) : {}),
     noise_px: numOrNull(r.noisePx), threshold_px: numOrNull(r.thresholdPx), n_outliers: r.nOutliers,
     views: r.cameras.map((c, i) => ({ name: vname(i), R: rows3(Array.from(c.R, numOrNull)), t: Array.from(c.t, numOrNull),
       rms_px: c.ok ? numOrNull(c.rms) : null, ok: !!c.ok, inliers: c.inliers })),
     points,
     outliers: r.outliers.map(([v, j]) => [v, j]),
     ref_view: r.refView, report: r.report,
+  };
+}
+
+// model.json's "calibration_model" and "calibration" (src/io/model_io.c)
+function calibrationBlock(c) {
+  const sdo = (s) => ({ k_u: numOrNull(s.ku), skew: numOrNull(s.s), p_u: numOrNull(s.pu), k_v: numOrNull(s.kv), p_v: numOrNull(s.pv) });
+  return {
+    calibration_model: c.model,
+    calibration: {
+      free: c.free.slice(), reason: c.reason,
+      principal_point_held: c.principalPoint ? c.principalPoint.map(numOrNull) : null,
+      principal_point_source: c.principalPointSource,
+      candidates: c.candidates.map((k) => ({
+        model: k.model, status: k.status, bundle_status: k.bundleStatus, n_fixed: k.nFixed, n_obs: k.nObs,
+        cost_px2: numOrNull(k.cost), rms_px: numOrNull(k.rms), sigma_px: numOrNull(k.sigma), chi2: numOrNull(k.chi2),
+        chi2_limit: numOrNull(k.chi2Limit), max_rel_sd: numOrNull(k.maxRelSd), min_corr_eig: numOrNull(k.minCorrEig),
+        determined: k.determined, weak: k.weak, K: Array.from(k.K, numOrNull), K_std: sdo(k.Kstd),
+      })),
+    },
   };
 }
 

@@ -8,6 +8,7 @@
  * mvg_wasm_free.  Single-threaded; no state survives a call.
  */
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 #include <stdio.h>
 #include <malloc.h>
@@ -34,7 +35,7 @@ void *mvg_wasm_malloc(int n);
 int mvg_wasm_heap_used(void);
 double *mvg_wasm_reconstruct(const double *q, int n_views, int n_tracks, int n_obs, int flags,
                              int run_bundle, int seed, int want_progress, int robust,
-                             double inlier_threshold);
+                             double inlier_threshold, double pp_x, double pp_y);
 double *mvg_wasm_synth(int preset, int n_views, int n_points, double sigma, int seed);
 double *mvg_wasm_parse(const char *path, int format);
 
@@ -77,10 +78,81 @@ enum {
     R_RMS5, R_RMS6, R_EB_IT, R_EB_STATUS, R_NULL_RATIO, R_KWEAK, R_NFINAL, R_WS,
     R_KAN_DAQ_POOR, R_KAN_SEARCHED, R_KAN_SEQ,
     R_NOUT, R_NOISE, R_THR, R_READMIT, R_VERDICTS, R_COV_OK, R_KAN_OUT_MISSING,
-    R_HEADER = 50
+    /* the calibration model (mvg/recon.h "the calibration model chosen"):
+     * at R_CAL, then MVG_RECON_CALIB_MODELS candidates of R_CAND_N slots,
+     * then MVG_RECON_ALT_MAX alternatives of R_ALT_N; static strings as
+     * their addresses (wasm32 pointers, exact in a double) */
+    R_CAL = 50,
+    C_HEADER = 0, C_NMODELS, C_ALTMAX, C_MODEL, C_INDEX, C_REASON, C_PP0, C_PP1, C_PP_SRC,
+    C_NO_SELECTION, C_NAME, C_AMBIGUOUS, C_BEST_COST, C_NALT, C_N = 16,
+    K_FLAGS = 0, K_TRIED, K_STATUS, K_BA_STATUS, K_NFIXED, K_NOBS, K_COST, K_RMS, K_SIGMA,
+    K_CHI2, K_CHI2_LIMIT, K_REL_SD, K_CORR_EIG, K_DETERMINED, K_NAME, K_WEAK_TEXT,
+    K_WEAK_DIR, K_K = K_WEAK_DIR + 5, K_SD = K_K + 9, R_CAND_N = K_SD + 5,
+    A_K = 0, A_COST = 9, A_RMS, A_BEHIND, R_ALT_N,
+    R_CAND = R_CAL + C_N,
+    R_ALT = R_CAND + MVG_RECON_CALIB_MODELS * R_CAND_N,
+    R_HEADER = R_ALT + MVG_RECON_ALT_MAX * R_ALT_N
 };
 
-/* Reconstruct.  Returns the block (NULL when out of memory): header, then
+static double str_addr(const char *s) { return (double)(uintptr_t)s; }
+
+/* The calibration section of the block (any status: the report is written
+ * on every return). */
+static void put_calib(double *out, const mvg_reconstruct_report *r)
+{
+    double *c = out + R_CAL;
+    int i, k;
+    c[C_HEADER] = R_HEADER;
+    c[C_NMODELS] = MVG_RECON_CALIB_MODELS;
+    c[C_ALTMAX] = MVG_RECON_ALT_MAX;
+    c[C_MODEL] = r->calib_model;
+    c[C_INDEX] = r->calib_index;
+    c[C_REASON] = r->calib_reason;
+    c[C_PP0] = (double)r->calib_pp[0];
+    c[C_PP1] = (double)r->calib_pp[1];
+    c[C_PP_SRC] = r->calib_pp_source;
+    c[C_NO_SELECTION] = r->calib_no_selection;
+    c[C_NAME] = str_addr(mvg_recon_calib_model_name(r->calib_model));
+    c[C_AMBIGUOUS] = r->ambiguous;
+    c[C_BEST_COST] = (double)r->best_cost;
+    c[C_NALT] = r->n_alt;
+    for (i = 0; i < MVG_RECON_CALIB_MODELS; i++) {
+        const mvg_recon_calib_figures *f = &r->calib[i];
+        double *d = out + R_CAND + i * R_CAND_N;
+        d[K_FLAGS] = f->flags;
+        d[K_TRIED] = f->tried;
+        d[K_STATUS] = (double)f->status;
+        d[K_BA_STATUS] = (double)f->ba_status;
+        d[K_NFIXED] = f->n_fixed;
+        d[K_NOBS] = f->n_obs;
+        d[K_COST] = (double)f->cost;
+        d[K_RMS] = (double)f->rms;
+        d[K_SIGMA] = (double)f->sigma;
+        d[K_CHI2] = (double)f->chi2;
+        d[K_CHI2_LIMIT] = (double)f->chi2_limit;
+        d[K_REL_SD] = (double)f->k_rel_sd_max;
+        d[K_CORR_EIG] = (double)f->k_corr_min_eig;
+        d[K_DETERMINED] = f->determined;
+        d[K_NAME] = str_addr(mvg_recon_calib_model_name(f->flags));
+        d[K_WEAK_TEXT] = str_addr(mvg_recon_k_weak_text(f->k_weak_dir));
+        for (k = 0; k < 5; k++) d[K_WEAK_DIR + k] = (double)f->k_weak_dir[k];
+        for (k = 0; k < 9; k++) d[K_K + k] = (double)f->K[k];
+        for (k = 0; k < 5; k++) d[K_SD + k] = (double)f->k_sd[k];
+    }
+    for (i = 0; i < MVG_RECON_ALT_MAX; i++) {
+        double *d = out + R_ALT + i * R_ALT_N;
+        for (k = 0; k < 9; k++) d[A_K + k] = (double)r->alt_K[i][k];
+        d[A_COST] = (double)r->alt_cost[i];
+        d[A_RMS] = (double)r->alt_rms[i];
+        d[A_BEHIND] = r->alt_behind[i];
+    }
+}
+
+/* Reconstruct.  flags: bits 0, 1 MVG_RECON_ZERO_SKEW, SQUARE_PIXELS; bit 2
+ * Kanatani's route; bit 3 the full K without selection (calib_auto 0, as
+ * `mvg reconstruct --full-k`); bit 4 FIXED_PP at (pp_x, pp_y)
+ * (principal_point_set, as --principal-point X Y).  Returns the block (NULL
+ * when out of memory): header (with the calibration section), then
  * view_ok[n], view_rms[n], R[9n], t[3n], C[3n], point_ok[m], X[3m],
  * view_inliers[n], obs_inlier[n_obs].  R_VERDICTS 0: the route gave no
  * robust verdicts (every observation of an estimated view and point used).
@@ -88,7 +160,7 @@ enum {
 EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, int n_tracks,
                                                   int n_obs, int flags, int run_bundle,
                                                   int seed, int want_progress, int robust,
-                                                  double inlier_threshold)
+                                                  double inlier_threshold, double pp_x, double pp_y)
 {
     mvg_tracks t;
     mvg_reconstruct_options o;
@@ -120,7 +192,12 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     t.n_obs = n_obs;
     t.obs = obs_from(q, n_obs);
     mvg_reconstruct_options_default(&o);
-    o.flags = flags & 3;
+    /* the calibration options as the CLI sets them (tools/cli/cmd_reconstruct.c) */
+    o.flags = (flags & 3) | (flags & 16 ? MVG_RECON_FIXED_PP : 0);
+    o.calib_auto = !(flags & 8);
+    o.principal_point[0] = (mvg_real)pp_x;
+    o.principal_point[1] = (mvg_real)pp_y;
+    o.principal_point_set = (flags & 16) != 0;
     o.run_bundle = run_bundle;
     o.search.seed = (uint64_t)seed;
     o.proj.seed = (uint64_t)seed;
@@ -222,6 +299,7 @@ EMSCRIPTEN_KEEPALIVE double *mvg_wasm_reconstruct(const double *q, int n_views, 
     out[R_KWEAK] = (double)rep.k_weak;
     out[R_NFINAL] = rep.n_final_tried;
     out[R_COV_OK] = rep.ebundle.cov_ok;   /* the K standard deviations exist */
+    put_calib(out, &rep);
     if (kan) {   /* Kanatani's report, in the slots that have a counterpart */
         out[R_PROJ_RMS1] = (double)kr.rms_proj;
         int seq = ko.projective == MVG_KAN_PROJ_SEQUENTIAL || kr.outliers_as_missing;

@@ -161,6 +161,91 @@ console.log(`bit-identical with native on all scenes: ${allIdentical ? 'yes' : '
   expectErrLater2 = () => mvg.reconstruct(tracks, { inlierThreshold: -1 });
 }
 
+// The calibration model (mvg/recon.h "the calibration model chosen"):
+// chosen by default, forced by the options exactly as the CLI's flags
+// (the same K and figures as its model.json), the factorization route's
+// "no selection", an ambiguous three-view scene with its alternative.
+const calibErrs = [];
+{
+  const sc = mvg.synth({ preset: 2, sigma: 1, seed: 2 });
+  const dir = path.join(work, 'calib');
+  fs.mkdirSync(dir, { recursive: true });
+  execFileSync(cli, ['synth', '--table2', '--noise', '1', '--seed', '2', '--out', dir], { stdio: 'ignore' });
+  const tr = mvg.parseTracks(fs.readFileSync(path.join(dir, 'scene.tracks'), 'utf8'), 'mvg');
+  const cases = [
+    ['default', [], {}],
+    ['full K', ['--full-k'], { fullK: true }],
+    ['square pixels', ['--square-pixels'], { squarePixels: true }],
+    ['zero skew', ['--zero-skew'], { zeroSkew: true }],
+    ['principal point', ['--principal-point', '500.5', '402'], { principalPoint: [500.5, 402] }],
+    ['zero skew + square pixels + principal point', ['--zero-skew', '--square-pixels', '--principal-point', '500.5', '402'],
+      { zeroSkew: true, squarePixels: true, principalPoint: [500.5, 402] }],
+    ['factorization', ['--method', 'factorization'], { method: 'factorization' }],
+    ['factorization, square pixels', ['--method', 'factorization', '--square-pixels'], { method: 'factorization', squarePixels: true }],
+  ];
+  for (const [name, flags, opts] of cases) {
+    const out = path.join(dir, name.replace(/[^a-z]+/g, '-'));
+    execFileSync(cli, ['reconstruct', path.join(dir, 'scene.tracks'), ...flags, '--out', out, '--quiet'], { stdio: 'ignore' });
+    const nat = JSON.parse(fs.readFileSync(path.join(out, 'model.json'), 'utf8'));
+    const r = mvg.reconstruct(tr, opts), c = r.calibration, Kn = nat.K.flat();
+    const fact = opts.method === 'factorization';
+    const kSame = Kn.every((x, i) => Math.abs(r.K[i] - x) <= 1e-7 * Math.abs(Kn[4]));
+    const forced = flags.some((f) => f !== '--method' && f !== 'factorization');
+    check(c.model === nat.calibration_model && kSame && c.reason === nat.calibration.reason &&
+      c.candidates.length === nat.calibration.candidates.length &&
+      c.selection === (fact ? 'none' : forced ? 'forced' : 'chosen'),
+    `calibration, ${name}: ${c.model} (${c.selection}: ${c.reason}), ${c.candidates.length} candidates, K as the CLI's ${flags.join(' ') || '(no flag)'}`);
+    // the K obeys the model named
+    const fl = c.flags;
+    const obeys = (!(fl & 1) || r.K[1] === 0) && (!(fl & 2) || r.K[0] === r.K[4]) &&
+      (!(fl & 4) || (Math.abs(r.K[2] - opts.principalPoint[0]) <= 1e-9 * r.K[4] &&
+        Math.abs(r.K[5] - opts.principalPoint[1]) <= 1e-9 * r.K[4])) &&
+      ((fl & 1) || r.K[1] !== 0) && ((fl & 2) || r.K[0] !== r.K[4]);
+    check(obeys && c.free.length === 5 - ((fl & 1) ? 1 : 0) - ((fl & 2) ? 1 : 0) - ((fl & 4) ? 2 : 0),
+      `calibration, ${name}: K obeys ${c.model} (k_u ${r.K[0].toFixed(2)} k_v ${r.K[4].toFixed(2)} s ${r.K[1].toFixed(3)} p ${r.K[2].toFixed(2)}, ${r.K[5].toFixed(2)}), free ${c.free.join(' ')}`);
+    if (fact) {
+      check(c.candidates.length === 0 && c.bestCost === null && !c.ambiguous && c.alternatives.length === 0 && /^no selection/.test(c.reason),
+        `calibration, ${name}: no figures (candidates [], bestCost null)`);
+    } else {
+      // the figures: C = n_obs RMS^2 (the RMS over the bundle's observations), sigma^2 = C / dof < C / (n_obs - params)
+      const k = c.candidates[c.candidates.length - 1];
+      check(k.model === c.model && Math.abs(k.cost - k.nObs * k.rms * k.rms) <= 1e-9 * k.cost && k.sigma > 0 &&
+        k.K.every((x, i) => Math.abs(x - r.K[i]) <= 0.01 * r.K[4]) && k.Kstd.kv > 0 && (fl & 4 ? k.Kstd.pu === 0 : k.Kstd.pu > 0),
+      `calibration, ${name}: candidate ${k.model} cost ${k.cost.toFixed(2)} px^2 = ${k.nObs} x RMS^2 (${k.rms.toFixed(4)} px), sigma ${k.sigma.toFixed(4)}, sd(k_v) ${k.Kstd.kv.toFixed(3)}`);
+      check(c.principalPointSource === (fl & 4 ? 'given' : 'none') &&
+        (fl & 4 ? c.principalPoint[0] === 500.5 && c.principalPoint[1] === 402 : c.principalPoint === null),
+      `calibration, ${name}: principal point held ${JSON.stringify(c.principalPoint)} (${c.principalPointSource})`);
+    }
+  }
+  // Table 1, sigma 1, seed 3: the full K is weak, a reduced model is taken;
+  // every candidate before the chosen one was weakly determined (why the
+  // descent went on) and names its weak direction
+  const t1 = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 1, seed: 3 }).tracks).calibration;
+  const iChosen = t1.candidates.findIndex((k) => k.model === t1.model);
+  check(t1.selection === 'chosen' && t1.model !== 'full' && iChosen > 0 &&
+    t1.candidates.slice(0, iChosen).every((k) => !k.determined && k.weak !== 'none' && k.weak.length > 0) &&
+    t1.candidates.slice(1).every((k) => k.chi2Limit > 0 && k.nFixed > 0),
+  `calibration, Table 1 sigma 1 seed 3: ${t1.model} chosen after ${t1.candidates.slice(0, iChosen).map((k) => `${k.model} (weak: ${k.weak})`).join(', ')}; chi2 ${t1.candidates.slice(1).map((k) => `${k.chi2.toFixed(2)}/${k.chi2Limit}`).join(', ')}`);
+  // Table 1, sigma 2, seed 10: ambiguous - another K within the noise
+  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 2, seed: 10 }).tracks), ca = ra.calibration;
+  const kc = ca.candidates.find((k) => k.model === ca.model), a = ca.alternatives[0];
+  const chi2_99_4 = 13.2767;   // chi^2_0.99 with 4 dof (the zero-skew model's free entries)
+  check(ca.ambiguous && (ra.report.warningBits & 0x8000) !== 0 && ra.warnings.some((w) => /ambiguous/.test(w)) && a &&
+    a.cost >= ca.bestCost && a.cost - ca.bestCost <= chi2_99_4 * kc.sigma * kc.sigma && a.behind === 0 &&
+    [0, 1, 2, 4, 5].some((i) => Math.abs(a.K[i] - ra.K[i]) > 0.01 * ra.K[4]),
+  `calibration ambiguous (Table 1 sigma 2 seed 10, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
+    `(p_v ${a && a.K[5].toFixed(1)} against ${ra.K[5].toFixed(1)})`);
+  // bad options: a clear MVG_EINVAL before any work (kept for expectErr below)
+  calibErrs.push(
+    [() => mvg.reconstruct(tr, { fullk: true }), /option 'fullk' unknown/, 'unknown option'],
+    [() => mvg.reconstruct(tr, { squarePixels: 'yes' }), /squarePixels: expected true or false, got 'yes'/, 'squarePixels a string'],
+    [() => mvg.reconstruct(tr, { principalPoint: [320] }), /principalPoint: expected \[x, y\]/, 'principalPoint of one number'],
+    [() => mvg.reconstruct(tr, { principalPoint: [NaN, 240] }), /principalPoint: expected \[x, y\]/, 'principalPoint NaN'],
+    [() => mvg.reconstruct(tr, { principalPoint: '320,240' }), /principalPoint: expected \[x, y\]/, 'principalPoint a string'],
+    [() => mvg.reconstruct(tr, { method: 'factorization', principalPoint: [320, 240] }), /Hartley's route only/, 'principalPoint on the factorization route'],
+    [() => mvg.reconstruct(tr, 'fast'), /options: expected an object/, 'options a string']);
+}
+
 // Errors: readable, with the status name.
 const expectErr = (f, status, re, what) => {
   try { f(); check(false, `${what}: no error thrown`); } catch (e) {
@@ -175,6 +260,7 @@ expectErr(() => mvg.reconstruct({ nViews: 2, nTracks: 8, obs: mvg.synth({ views:
 expectErr(() => mvg.synth({ preset: 2, sigma: NaN }), 'MVG_EINVAL', /invalid/, 'synth: negative sigma');
 expectErr(expectErrLater, 'MVG_EINVAL', /expected 'hartley' or 'factorization'/, 'unknown method');
 expectErr(expectErrLater2, 'MVG_EINVAL', /inlierThreshold -1/, 'negative inlier threshold');
+for (const [f, re, what] of calibErrs) expectErr(f, 'MVG_EINVAL', re, what);
 
 // Oxford layout through MEMFS
 const ox = path.join(process.env.MVG_DATA || '../shared/data', 'oxford-house');

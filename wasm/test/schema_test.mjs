@@ -1,6 +1,8 @@
 // wasm/test/schema_test.mjs - docs/model.schema.json against both writers:
 // the CLI's model.json (`mvg reconstruct`: synthetic scenes clean, with
-// mismatches, by both routes, without rejection, a failure; the Oxford
+// mismatches, by both routes, without rejection, a failure, the
+// calibration model chosen and forced each way (CLI flags against the JS
+// options); the Oxford
 // house when the data are there; `mvg synth`'s truth.json) and the JS
 // resultToJSON of the same inputs (results and a failure's MvgError).  Both
 // must validate (ajv, draft 2020-12); every field of the schema the CLI
@@ -53,6 +55,16 @@ const parity = (js, nat, name) => {
       // the CLI's COLMAP export (which JS does not write) adds its own
       // warning, e.g. K's skew dropped: every other warning must agree
       same(js[k], nat[k].filter((w) => !w.startsWith('COLMAP export:')), k, bad);
+    } else if (k === 'calibration') {
+      // the schema's fields of the block and of each candidate (a writer
+      // may add more: compared only when the schema lists them)
+      const cs = schema.properties.calibration.properties, ks = cs.candidates.items.properties;
+      for (const f of Object.keys(cs)) {
+        if (!(f in nat[k])) continue;
+        if (f !== 'candidates') { same(js[k][f], nat[k][f], `${k}.${f}`, bad); continue; }
+        if (js[k][f].length !== nat[k][f].length) { bad.push(`${k}.${f}: ${js[k][f].length} vs ${nat[k][f].length}`); continue; }
+        nat[k][f].forEach((o, i) => { for (const g of Object.keys(ks)) if (g in o) same(js[k][f][i][g], o[g], `${k}.${f}[${i}].${g}`, bad); });
+      }
     } else if (k !== 'message' || nat.status === 'MVG_OK') same(js[k], nat[k], k, bad);
   }
   check(bad.length === 0, `${name}: JS document has the CLI's fields and values${bad.length ? ': ' + bad.slice(0, 4).join('; ') : ''}`);
@@ -66,6 +78,15 @@ const cases = [
   ['table2-fact', ['--table2', '--noise', '1', '--seed', '1'], ['--method', 'factorization'], { method: 'factorization' }],
   ['no-robust', ['--table1', '--noise', '0.5', '--seed', '2'], ['--no-robust'], { robust: false }],
   ['two-views', ['--table2', '--views', '2', '--points', '8', '--seed', '1'], [], {}],
+  // the calibration model: chosen (Table 1: a reduced model after the
+  // full one), and each way of forcing one, the CLI's flags against the
+  // JS options
+  ['table1-select', ['--table1', '--noise', '1', '--seed', '3'], [], {}],
+  ['full-k', ['--table2', '--noise', '1', '--seed', '2'], ['--full-k'], { fullK: true }],
+  ['square-pixels', ['--table2', '--noise', '1', '--seed', '2'], ['--square-pixels'], { squarePixels: true }],
+  ['zero-skew-fact', ['--table2', '--noise', '1', '--seed', '2'], ['--zero-skew', '--method', 'factorization'], { zeroSkew: true, method: 'factorization' }],
+  ['principal-point', ['--table2', '--noise', '1', '--seed', '2'], ['--zero-skew', '--square-pixels', '--principal-point', '500.5', '402'],
+    { zeroSkew: true, squarePixels: true, principalPoint: [500.5, 402] }],
 ];
 for (const [name, sargs, rargs, opts] of cases) {
   const dir = path.join(work, name);
@@ -82,6 +103,9 @@ for (const [name, sargs, rargs, opts] of cases) {
   docs.push([`${name}: CLI model.json (${nat.status})`, nat], [`${name}: mvg synth truth.json`, truth],
     [`${name}: resultToJSON (${js.status})`, js]);
   check(js.status === nat.status, `${name}: status ${js.status} as the CLI's`);
+  if (nat.status === 'MVG_OK')
+    check(typeof nat.calibration_model === 'string' && js.calibration_model === nat.calibration_model,
+      `${name}: calibration model ${js.calibration_model} as the CLI's (${nat.calibration_model})`);
   parity(js, nat, name);
 }
 const ox = path.join(process.env.MVG_DATA || '../shared/data', 'oxford-house', 'house.nview-corners');
@@ -117,6 +141,17 @@ const broken = [
   ['outliers without n_outliers', (d) => { delete d.n_outliers; }],
   ['status lower case', (d) => { d.status = 'ok'; }],
   ['failure with views', (d) => { d.status = 'MVG_EDEGENERATE'; }],
+  ['calibration_model without calibration', (d) => { delete d.calibration; }],
+  ['calibration without calibration_model', (d) => { delete d.calibration_model; }],
+  ['calibration_model unknown', (d) => { d.calibration_model = 'pinhole'; }],
+  ['free entry unknown', (d) => { d.calibration.free.push('f'); }],
+  ['free entry twice', (d) => { d.calibration.free.push(d.calibration.free[0]); }],
+  ['principal point of 3', (d) => { d.calibration.principal_point_held = [1, 2, 3]; }],
+  ['candidate without chi2', (d) => { delete d.calibration.candidates[0].chi2; }],
+  ['candidate K of 8', (d) => { d.calibration.candidates[0].K.pop(); }],
+  ['candidate determined a string', (d) => { d.calibration.candidates[0].determined = 'yes'; }],
+  ['candidate negative cost', (d) => { d.calibration.candidates[0].cost_px2 = -1; }],
+  ['failure with a calibration', (d) => { d.status = 'MVG_ENOCONV'; d.views = []; d.points = []; }],
 ];
 for (const [what, f] of broken) {
   const d = structuredClone(good);
