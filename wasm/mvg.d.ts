@@ -49,11 +49,36 @@ export interface ParseOptions {
 
 export type Method = 'hartley' | 'factorization';
 
+/** A K entry: k_u, skew s, p_u, k_v, p_v (K = [k_u s p_u; 0 k_v p_v; 0 0 1]). */
+export type KEntry = 'k_u' | 'skew' | 'p_u' | 'k_v' | 'p_v';
+
+/** The calibration model's name: its constraints joined by '+' ("full" when none). */
+export type CalibrationModelName = 'full' | 'zero-skew' | 'zero-skew+square-pixels' |
+  'zero-skew+square-pixels+fixed-pp' | string;
+
+/**
+ * Options of reconstruct.  The calibration model is set as `mvg reconstruct`
+ * sets it from its flags: any of zeroSkew, squarePixels, principalPoint
+ * forces the model they make (and wins over fullK); fullK alone keeps the
+ * five K entries free without selection; none of them (the default): the
+ * model is chosen from the data, the richest one they determine (Hartley's
+ * route; the factorization route runs no selection and estimates the full
+ * K).  result.calibration says which and why.  An unknown option, an option
+ * of the wrong type or a bad principalPoint throws MvgError MVG_EINVAL.
+ */
 export interface ReconstructOptions {
   /** 'hartley' (default): Hartley's route; 'factorization': Kanatani's. */
   method?: Method;
+  /** Force s = 0 (--zero-skew). */
   zeroSkew?: boolean;
+  /** Force k_u = k_v (--square-pixels). */
   squarePixels?: boolean;
+  /** All five K entries free, no model selection (--full-k). */
+  fullK?: boolean;
+  /** Hold (p_u, p_v) at [x, y] px in the final bundle (--principal-point X
+   *  Y): two finite numbers; Hartley's route only (with method
+   *  'factorization': MVG_EINVAL).  null or absent: not held. */
+  principalPoint?: [number, number] | null;
   /** Run the final Euclidean bundle (default true). */
   bundle?: boolean;
   /** Seed of the random choices (default 1). */
@@ -123,10 +148,91 @@ export interface Camera {
 /** Standard deviations of the K entries (px): k_u, skew, p_u, k_v, p_v. */
 export interface KStd { ku: number; s: number; pu: number; kv: number; pv: number; }
 
+/** One model of the calibration ladder whose stages 3-6 ran, with the
+ *  criterion's figures (include/mvg/recon.h mvg_recon_calib_figures). */
+export interface CalibrationCandidate {
+  model: CalibrationModelName;
+  /** Its constraints: MVG_RECON_ZERO_SKEW 1 | SQUARE_PIXELS 2 | FIXED_PP 4. */
+  flags: number;
+  /** 0 full, 1 zero skew, 2 + square pixels, 3 + principal point held. */
+  ladderIndex: number;
+  /** The K entries it estimates. */
+  free: KEntry[];
+  /** Of its run, and of its final bundle (MVG_ENOCONV: the iteration limit). */
+  status: StatusName;
+  bundleStatus: StatusName;
+  /** K entries it fixes against the full model. */
+  nFixed: number;
+  /** Observations of its final bundle. */
+  nObs: number;
+  /** C: its final bundle's sum of squared residuals (px^2). */
+  cost: number;
+  /** RMS reprojection error (px) and residual standard deviation (px). */
+  rms: number;
+  sigma: number;
+  /** (C_m - C_0) / sigma_0^2 against chi2Limit = chi^2_0.99(nFixed); both 0 for the full model. */
+  chi2: number;
+  chi2Limit: number;
+  /** Largest relative standard deviation of a free K entry. */
+  maxRelSd: number;
+  /** Least eigenvalue of the free entries' correlation matrix. */
+  minCorrEig: number;
+  /** Its K is determined by the data (no weak direction, bundle converged). */
+  determined: boolean;
+  /** The weak direction in words, e.g. "the skew s and k_v trade off"; "none" when determined. */
+  weak: string;
+  /** That direction over (k_u, s, p_u, k_v, p_v). */
+  weakDirection: Float64Array;
+  /** Its K (9, row-major) and standard deviations (0 for a fixed entry). */
+  K: Float64Array;
+  Kstd: KStd;
+}
+
+/** Another stage-6 result of the returned model with a different K. */
+export interface CalibrationAlternative {
+  K: Float64Array;        // 9
+  /** C (px^2) and RMS (px) of its bundle. */
+  cost: number;
+  rms: number;
+  /** Observations behind a camera. */
+  behind: number;
+}
+
+/** The calibration model of the result and why (model.json's
+ *  "calibration_model" and "calibration"). */
+export interface Calibration {
+  model: CalibrationModelName;
+  /** MVG_RECON_* constraints of the model: ZERO_SKEW 1 | SQUARE_PIXELS 2 | FIXED_PP 4. */
+  flags: number;
+  free: KEntry[];
+  /** The ladder index of the model (-1: a forced model off the ladder, e.g. square pixels alone). */
+  ladderIndex: number;
+  /** 'chosen' from the data; 'forced' by the options; 'none': the route has
+   *  no selection (factorization: no candidates, bestCost null). */
+  selection: 'chosen' | 'forced' | 'none';
+  /** Why, in model.json's words, and its MVG_RECON_CALIB_* code. */
+  reason: string;
+  reasonCode: number;
+  /** Where the model holds (p_u, p_v) (px), null when it is free. */
+  principalPoint: [number, number] | null;
+  principalPointSource: 'none' | 'given' | 'image centre' | "centre of the observations' bounding box";
+  /** The models tried, in ladder order (forced: the forced model alone). */
+  candidates: CalibrationCandidate[];
+  /** Another K fits within the noise (the MVG_RECON_W_AMBIGUOUS warning):
+   *  C_alt - C_best <= chi^2_0.99(free entries) sigma^2 with no more points behind a camera. */
+  ambiguous: boolean;
+  /** C of the answer's bundle (px^2); null without selection. */
+  bestCost: number | null;
+  /** The other stage-6 results with a different K, by cost (up to 3). */
+  alternatives: CalibrationAlternative[];
+}
+
 export interface Result {
   K: Float64Array;
   /** null when the bundle computed none (bundle false, singular system). */
   Kstd: KStd | null;
+  /** The calibration model: which, why, the candidates' figures, ambiguity. */
+  calibration: Calibration;
   rms: number;
   refView: number;
   cameras: Camera[];
@@ -222,6 +328,21 @@ export interface Model {
   views: Array<{ name: string; R: number[][]; t: number[]; rms_px: number | null; ok: boolean; inliers?: number }>;
   points: Array<{ X: number[]; track: number; inliers?: number }>;
   outliers?: Array<[number, number]>;
+  /** On success (both routes): the model's name and why (docs/model.schema.json). */
+  calibration_model?: CalibrationModelName;
+  calibration?: {
+    free: KEntry[];
+    reason: string;
+    principal_point_held: [number, number] | null;
+    principal_point_source: string;
+    candidates: Array<{
+      model: string; status: string; bundle_status: string; n_fixed: number; n_obs: number;
+      cost_px2: number | null; rms_px: number | null; sigma_px: number | null; chi2: number | null;
+      chi2_limit: number | null; max_rel_sd: number | null; min_corr_eig: number | null;
+      determined: boolean; weak: string; K: Array<number | null>;
+      K_std: { k_u: number | null; skew: number | null; p_u: number | null; k_v: number | null; p_v: number | null };
+    }>;
+  };
   [extra: string]: unknown;
 }
 export interface ModelOptions { viewNames?: string[]; }
