@@ -13,7 +13,23 @@ const plain = (v) => JSON.parse(JSON.stringify(v, (k, x) => (ArrayBuffer.isView(
 window.mvgDemo = { state: () => ({ result: result && plain(result), truth, drawn, obsDrawn, error: $('error').textContent,
   stage: $('stage').textContent, outliers: $('outl').textContent, hint: $('hint').style.display !== 'none',
   warnings: Array.from(document.querySelectorAll('#warnings li'), (li) => li.textContent),
-  ktable: $('ktable').rows.length, json: files.json }), selectView: (v) => { sel = v; drawObs(); } };
+  ktable: $('ktable').rows.length, json: files.json, calibration: $('calmodel').textContent,
+  candidates: Array.from(document.querySelectorAll('#calcands li'), (li) => li.textContent),
+  ambiguity: $('calamb').textContent }), selectView: (v) => { sel = v; drawObs(); } };
+
+// The calibration model the user asks for, as the API's options (the CLI's
+// --full-k, --zero-skew, --square-pixels, --principal-point X Y); the
+// principal point's text goes to the API as typed (a bad one is its error).
+$('calib').onchange = () => { $('ppbox').hidden = $('calib').value !== 'zssppp'; };
+function calibOptions() {
+  const v = $('calib').value, num = (id) => ($(id).value.trim() === '' ? NaN : Number($(id).value));
+  if (v === 'full') return { fullK: true };
+  if (v === 'zs') return { zeroSkew: true };
+  if (v === 'sp') return { squarePixels: true };
+  if (v === 'zssp') return { zeroSkew: true, squarePixels: true };
+  if (v === 'zssppp') return { zeroSkew: true, squarePixels: true, principalPoint: [num('ppx'), num('ppy')] };
+  return {};
+}
 
 $('preset').onchange = () => {
   const t1 = $('preset').value === '1';
@@ -24,6 +40,7 @@ $('preset').onchange = () => {
 function clearResult() {
   result = null; obs = inl = bad = null; files = { json: '', ply: '' };
   $('ktable').innerHTML = ''; $('rms').textContent = ''; $('outl').textContent = '';
+  $('calmodel').textContent = ''; $('calcands').replaceChildren(); $('calamb').textContent = '';
   $('warnings').replaceChildren(); $('dljson').disabled = $('dlply').disabled = true;
   draw(); showBars(); drawObs();
 }
@@ -49,8 +66,7 @@ async function run(getTracks) {
     $('stage').textContent = `input: ${tracks.nViews} views, ${tracks.nTracks} tracks, ${tracks.obs.length / 4} observations`;
     const t0 = performance.now();
     const r = await mvg.reconstruct(tracks, {
-      method, zeroSkew: $('zeroSkew').checked, squarePixels: $('squarePixels').checked,
-      robust: $('robust').checked, inlierThreshold: Math.max(0, +$('thr').value || 0), signal: ctl.signal,
+      method, ...calibOptions(), robust: $('robust').checked, inlierThreshold: Math.max(0, +$('thr').value || 0), signal: ctl.signal,
       onProgress: (stage, name) => { $('prog').value = stage; $('stage').textContent = `stage ${stage}: ${name}`; },
     });
     if (ctl.signal.aborted) return;
@@ -61,7 +77,7 @@ async function run(getTracks) {
     const nout = outliersPerView();
     sel = nout.reduce((b, c, i) => (c > nout[b] ? i : b), 0);
     $('prog').value = $('prog').max; $('stage').textContent = `done in ${ms.toFixed(0)} ms`;
-    showK(); showOutliers(); showBars(); draw(); drawObs();
+    showK(); showCalibration(); showOutliers(); showBars(); draw(); drawObs();
     showWarnings(r.warnings.length ? r.warnings : ['no warnings']);
     $('dljson').disabled = $('dlply').disabled = false;
   } catch (e) {
@@ -122,6 +138,28 @@ function showK() {
   $('ktable').innerHTML = '<tr><th></th><th>true</th><th>estimated</th><th>&plusmn;</th></tr>' + rows.map(([n, i, s]) =>
     `<tr><td>${n}</td><td>${truth ? truth.K[i].toFixed(2) : '-'}</td><td id="k_${n}">${K[i].toFixed(2)}</td><td>${typeof s === 'number' ? s.toFixed(2) : '-'}</td></tr>`).join('');
   $('rms').textContent = `RMS reprojection error ${result.rms.toFixed(4)} px; ${result.report.viewsOk} views, ${result.report.pointsOk} points`;
+}
+
+// The model and why: each candidate's criterion figures, the chosen one in
+// bold, and whether another calibration fits as well.
+function showCalibration() {
+  const c = result.calibration, f = (x, d = 3) => (Number.isFinite(x) ? x.toPrecision(d) : '-');
+  const how = { chosen: 'chosen from the data', forced: 'forced', none: 'no selection' }[c.selection];
+  $('calmodel').textContent = `${c.model} (${how}): ${c.reason}` +
+    (c.principalPoint ? `; principal point held at (${+c.principalPoint[0].toPrecision(6)}, ${+c.principalPoint[1].toPrecision(6)}) px, ${c.principalPointSource}` : '') +
+    `; free: ${c.free.join(', ')}`;
+  $('calcands').replaceChildren(...c.candidates.map((k) => {
+    const li = document.createElement('li');
+    if (k.model === c.model) li.className = 'chosen';
+    const test = k.chi2Limit > 0 ? `, \u03c7\u00b2 ${f(k.chi2)} ${k.chi2 <= k.chi2Limit ? '\u2264' : '>'} ${f(k.chi2Limit)}` : '';
+    li.textContent = `${k.model}: cost ${f(k.cost, 6)} px\u00b2, RMS ${f(k.rms)} px${test}, max sd ${f(100 * k.maxRelSd, 2)}%, ` +
+      (k.determined ? 'determined' : `weak: ${k.weak}`) + (k.bundleStatus !== 'MVG_OK' ? ` (bundle ${k.bundleStatus})` : '');
+    return li;
+  }));
+  const alt = c.alternatives.map((a) => `k_u ${f(a.K[0], 5)} k_v ${f(a.K[4], 5)} s ${f(a.K[1])} p (${f(a.K[2], 4)}, ${f(a.K[5], 4)}) ` +
+    `at cost ${f(a.cost, 6)} px\u00b2${a.behind ? `, ${a.behind} observations behind a camera` : ''}`);
+  $('calamb').textContent = c.ambiguous ? `ambiguous: another K fits within the noise (best cost ${f(c.bestCost, 6)} px\u00b2): ${alt.join('; ')}`
+    : c.selection === 'none' ? '' : alt.length ? `not ambiguous; other solutions: ${alt.join('; ')}` : 'not ambiguous';
 }
 
 function outliersPerView() {

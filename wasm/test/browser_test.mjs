@@ -1,7 +1,9 @@
 // wasm/test/browser_test.mjs - the demo in Debian's headless chromium via
 // playwright-core (the package's Web Worker API underneath): the first-run
 // hint and the one-click sample, Table-2 preset through the UI, K near the
-// truth, the 3-D view drew, warnings as a list, a malformed track file
+// truth, the 3-D view drew, warnings as a list, the calibration model
+// (the default run names the one chosen and why, forcing square pixels
+// gives that model, a bad principal point a clear error), a malformed track file
 // gives a readable error naming the file and clears the old result; at
 // 1280 and 400 px wide no control leaves the viewport or is clipped, and
 // the canvas stays usable; screenshots in build/wasm-test/ (CI artefacts).
@@ -110,6 +112,40 @@ try {
   const ktext = await page.textContent('#k_k_u');
   check(Math.abs(+ktext - K[0]) < 0.01, `K table shows k_u ${ktext}`);
   await page.screenshot({ path: 'build/wasm-test/demo.png' });
+  // the calibration model: the default run names the model chosen and why
+  const cal = st.result.calibration;
+  check(typeof cal.model === 'string' && cal.model.length > 0 && cal.selection === 'chosen' && cal.candidates.length > 0 &&
+    st.calibration.startsWith(`${cal.model} (chosen from the data)`) && st.candidates.length === cal.candidates.length,
+  `default run: calibration model "${cal.model}" shown: ${st.calibration}; ${st.candidates.length} candidates (${st.candidates[0]})`);
+  // forcing square pixels through the page: that model, K obeys it
+  await page.selectOption('#calib', 'sp');
+  await page.click('#run');
+  const sq = await waitRun();
+  const Ks = sq.result && sq.result.K;
+  check(!sq.error && sq.result.calibration.model === 'square-pixels' && sq.result.calibration.selection === 'forced' &&
+    Ks[0] === Ks[4] && /^square-pixels \(forced\)/.test(sq.calibration),
+  `forced square pixels: ${sq.error || sq.calibration} (k_u ${Ks && Ks[0].toFixed(3)} = k_v ${Ks && Ks[4].toFixed(3)})`);
+  const lsq = await layout();
+  check(lsq.bad.length === 0, `1280 px, calibration shown: nothing overflows (${lsq.bad.join('; ') || 'ok'})`);
+  await page.screenshot({ path: 'build/wasm-test/demo-square-pixels.png' });
+  // a bad option (a principal point that is not a number): a clear error, no result
+  await page.selectOption('#calib', 'zssppp');
+  check(await page.isVisible('#ppx'), 'principal point fields shown for the fixed-pp model');
+  await page.fill('#ppx', 'abc'); await page.fill('#ppy', '400');
+  await page.click('#run');
+  const sbad = await waitRun();
+  check(/MVG_EINVAL: principalPoint: expected \[x, y\]/.test(sbad.error) && sbad.result === null && sbad.calibration === '',
+    `bad principal point: error shown "${sbad.error}", no result`);
+  // the same model with a good principal point: held there
+  await page.fill('#ppx', '500'); await page.fill('#ppy', '400');
+  await page.click('#run');
+  const spp = await waitRun();
+  const cpp = spp.result && spp.result.calibration;
+  check(!spp.error && cpp.model === 'zero-skew+square-pixels+fixed-pp' && cpp.principalPoint[0] === 500 && cpp.principalPoint[1] === 400 &&
+    Math.abs(spp.result.K[2] - 500) < 1e-6 && Math.abs(spp.result.K[5] - 400) < 1e-6 && /held at \(500, 400\)/.test(spp.calibration),
+  `principal point held: ${spp.error || spp.calibration}`);
+  await page.selectOption('#calib', 'auto');
+  check(!(await page.isVisible('#ppx')), 'principal point fields hidden again');
   // the same scene by Kanatani's route, against Hartley's with every
   // observation trusted (on this clean scene the robust stage rejects one
   // observation at its 3.5-sigma threshold, which moves K a little)
