@@ -154,7 +154,8 @@ export interface CalibrationCandidate {
   model: CalibrationModelName;
   /** Its constraints: MVG_RECON_ZERO_SKEW 1 | SQUARE_PIXELS 2 | FIXED_PP 4. */
   flags: number;
-  /** 0 full, 1 zero skew, 2 + square pixels, 3 + principal point held. */
+  /** Its place on the ladder: 0 full, 1 zero skew, 2 + square pixels, 3 +
+   *  principal point held; -1 for a forced model off it (square pixels alone, ...). */
   ladderIndex: number;
   /** The K entries it estimates. */
   free: KEntry[];

@@ -77,6 +77,7 @@ const invalid = (msg) => new MvgError('MVG_EINVAL', STATUS.MVG_EINVAL, msg);
 // a model's constraints (MVG_RECON_ZERO_SKEW, SQUARE_PIXELS, FIXED_PP of
 // mvg/recon.h) and the K entries (k_u, s, p_u, k_v, p_v) they leave free
 const M_ZERO_SKEW = 1, M_SQUARE_PIXELS = 2, M_FIXED_PP = 4;
+const LADDER = [0, M_ZERO_SKEW, M_ZERO_SKEW | M_SQUARE_PIXELS, M_ZERO_SKEW | M_SQUARE_PIXELS | M_FIXED_PP];
 const freeEntries = (fl) => K_NAMES.filter((_, k) => !((k === 1 && (fl & M_ZERO_SKEW)) ||
   (k === 0 && (fl & M_SQUARE_PIXELS)) || ((k === 2 || k === 4) && (fl & M_FIXED_PP))));
 
@@ -117,6 +118,9 @@ export class MVG {
   // calibration model chosen"; mvg.d.ts Calibration)
   _calibration(hp, b) {
     const c = b + CAL, str = (a) => this.m.UTF8ToString(a);
+    // the layout this file reads is the one mvg_wasm.c wrote (its header size)
+    if (hp[c] !== CAL + C.N + hp[c + C.NMODELS] * KC.N + hp[c + C.ALTMAX] * AC.N)
+      throw new MvgError('MVG_EINVAL', STATUS.MVG_EINVAL, 'internal: the module\'s result layout differs from mvg.js\'s (a stale build?)');
     const kstd = (a) => ({ ku: a[0], s: a[1], pu: a[2], kv: a[3], pv: a[4] });
     const fl = hp[c + C.MODEL], noSel = hp[c + C.NO_SELECTION] !== 0, reason = hp[c + C.REASON];
     const candidates = [];
@@ -125,7 +129,7 @@ export class MVG {
       if (!hp[d + KC.TRIED]) continue;   // not run: no figures
       const determined = hp[d + KC.DETERMINED] !== 0;
       candidates.push({
-        model: str(hp[d + KC.NAME]), flags: hp[d + KC.FLAGS], ladderIndex: i,
+        model: str(hp[d + KC.NAME]), flags: hp[d + KC.FLAGS], ladderIndex: LADDER.indexOf(hp[d + KC.FLAGS]),
         free: freeEntries(hp[d + KC.FLAGS]),
         status: this._statusName(hp[d + KC.STATUS]), bundleStatus: this._statusName(hp[d + KC.BA_STATUS]),
         nFixed: hp[d + KC.NFIXED], nObs: hp[d + KC.NOBS], cost: hp[d + KC.COST], rms: hp[d + KC.RMS],

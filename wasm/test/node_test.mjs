@@ -209,7 +209,7 @@ const calibErrs = [];
     } else {
       // the figures: C = n_obs RMS^2 (the RMS over the bundle's observations), sigma^2 = C / dof < C / (n_obs - params)
       const k = c.candidates[c.candidates.length - 1];
-      check(k.model === c.model && Math.abs(k.cost - k.nObs * k.rms * k.rms) <= 1e-9 * k.cost && k.sigma > 0 &&
+      check(k.model === c.model && k.ladderIndex === c.ladderIndex && Math.abs(k.cost - k.nObs * k.rms * k.rms) <= 1e-9 * k.cost && k.sigma > 0 &&
         k.K.every((x, i) => Math.abs(x - r.K[i]) <= 0.01 * r.K[4]) && k.Kstd.kv > 0 && (fl & 4 ? k.Kstd.pu === 0 : k.Kstd.pu > 0),
       `calibration, ${name}: candidate ${k.model} cost ${k.cost.toFixed(2)} px^2 = ${k.nObs} x RMS^2 (${k.rms.toFixed(4)} px), sigma ${k.sigma.toFixed(4)}, sd(k_v) ${k.Kstd.kv.toFixed(3)}`);
       check(c.principalPointSource === (fl & 4 ? 'given' : 'none') &&
