@@ -232,6 +232,8 @@ export interface Result {
   K: Float64Array;
   /** null when the bundle computed none (bundle false, singular system). */
   Kstd: KStd | null;
+  /** The calibration model's name (= calibration.model), e.g. "full", "zero-skew". */
+  calibrationModel: CalibrationModelName;
   /** The calibration model: which, why, the candidates' figures, ambiguity. */
   calibration: Calibration;
   rms: number;

@@ -10,7 +10,8 @@
 //   // r.K (Float64Array 9, row-major), r.Kstd {ku, s, pu, kv, pv} (null
 //   // when the bundle gave none), r.cameras [{ok, R, t, C, rms, inliers}],
 //   // r.points {ok: Uint8Array, X: Float64Array 3m, inliers: Int32Array m},
-//   // r.rms, r.report {...}, r.warnings [string], r.calibration (the
+//   // r.rms, r.report {...}, r.warnings [string], r.calibrationModel
+//   // ("full", "zero-skew", ...), r.calibration (the
 //   // model chosen or forced, why, each candidate's figures, ambiguity),
 //   // the robust verdicts
 //   // r.inliers (Uint8Array, 1 per inlier observation), r.outliers
@@ -365,9 +366,10 @@ export class MVG {
         else if (vok[v] && pok[j]) outliers.push([v, j]);
       }
       const tested = report.verdicts && robust;
+      const calibration = this._calibration(hp, b);
       return {
         K, Kstd: report.covarianceOk ? { ku: sd[0], s: sd[1], pu: sd[2], kv: sd[3], pv: sd[4] } : null,
-        calibration: this._calibration(hp, b),
+        calibrationModel: calibration.model, calibration,
         cameras, points: { ok: Uint8Array.from(pok), X, inliers: pin },
         rms: hp[b + 3], refView: hp[b + 4], report, warnings,
         inliers, outliers, nOutliers: outliers.length, viewInliers,

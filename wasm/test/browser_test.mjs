@@ -114,7 +114,7 @@ try {
   await page.screenshot({ path: 'build/wasm-test/demo.png' });
   // the calibration model: the default run names the model chosen and why
   const cal = st.result.calibration;
-  check(typeof cal.model === 'string' && cal.model.length > 0 && cal.selection === 'chosen' && cal.candidates.length > 0 &&
+  check(typeof cal.model === 'string' && cal.model.length > 0 && st.result.calibrationModel === cal.model && cal.selection === 'chosen' && cal.candidates.length > 0 &&
     st.calibration.startsWith(`${cal.model} (chosen from the data)`) && st.candidates.length === cal.candidates.length,
   `default run: calibration model "${cal.model}" shown: ${st.calibration}; ${st.candidates.length} candidates (${st.candidates[0]})`);
   // forcing square pixels through the page: that model, K obeys it
@@ -122,7 +122,7 @@ try {
   await page.click('#run');
   const sq = await waitRun();
   const Ks = sq.result && sq.result.K;
-  check(!sq.error && sq.result.calibration.model === 'square-pixels' && sq.result.calibration.selection === 'forced' &&
+  check(!sq.error && sq.result.calibrationModel === 'square-pixels' && sq.result.calibration.model === 'square-pixels' && sq.result.calibration.selection === 'forced' &&
     Ks[0] === Ks[4] && /^square-pixels \(forced\)/.test(sq.calibration),
   `forced square pixels: ${sq.error || sq.calibration} (k_u ${Ks && Ks[0].toFixed(3)} = k_v ${Ks && Ks[4].toFixed(3)})`);
   const lsq = await layout();

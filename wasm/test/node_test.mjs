@@ -191,7 +191,7 @@ const calibErrs = [];
     const fact = opts.method === 'factorization';
     const kSame = Kn.every((x, i) => Math.abs(r.K[i] - x) <= 1e-7 * Math.abs(Kn[4]));
     const forced = flags.some((f) => f !== '--method' && f !== 'factorization');
-    check(c.model === nat.calibration_model && kSame && c.reason === nat.calibration.reason &&
+    check(c.model === nat.calibration_model && r.calibrationModel === c.model && kSame && c.reason === nat.calibration.reason &&
       c.candidates.length === nat.calibration.candidates.length &&
       c.selection === (fact ? 'none' : forced ? 'forced' : 'chosen'),
     `calibration, ${name}: ${c.model} (${c.selection}: ${c.reason}), ${c.candidates.length} candidates, K as the CLI's ${flags.join(' ') || '(no flag)'}`);

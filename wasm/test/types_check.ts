@@ -21,6 +21,7 @@ const rc: Result = mvg.reconstruct(s.tracks, { zeroSkew: true, squarePixels: tru
 const cal: Calibration = rc.calibration;
 const why: string = cal.candidates.length ? cal.candidates[0].weak : cal.reason;
 const sel: 'chosen' | 'forced' | 'none' = cal.selection;
+const modelName: string = rc.calibrationModel;
 const alt: number = cal.alternatives.length ? cal.alternatives[0].cost : 0;
 mvg.reconstruct(s.tracks, { fullK: true });
 // @ts-expect-error: a principal point is two numbers
@@ -35,4 +36,4 @@ mvg.reconstruct(s.tracks, { method: 'bogus' });
 const bad: number = r.Kstd.ku;
 // @ts-expect-error: the worker's calls are promises
 const notSync: Result = w.reconstruct(t);
-export { k, r2, m, j, c, bad, notSync, why, sel, alt, bc };
+export { k, r2, m, j, c, bad, notSync, why, sel, alt, bc, modelName };
