@@ -146,6 +146,22 @@ try {
   `principal point held: ${spp.error || spp.calibration}`);
   await page.selectOption('#calib', 'auto');
   check(!(await page.isVisible('#ppx')), 'principal point fields hidden again');
+  // a three-view scene whose full K is weak: the page lists the models
+  // tried, why each was left (its weak direction), the chosen one in bold
+  await page.selectOption('#preset', '1');
+  await page.fill('#views', '3'); await page.fill('#points', '50'); await page.fill('#sigma', '1'); await page.fill('#seed', '3');
+  await page.click('#run');
+  const s1 = await waitRun();
+  const c1 = s1.result && s1.result.calibration;
+  const bold = await page.$$eval('#calcands li.chosen', (l) => l.map((x) => x.textContent));
+  check(!s1.error && c1.candidates.length >= 2 && s1.candidates.length === c1.candidates.length &&
+    bold.length === 1 && bold[0].startsWith(`${c1.model}:`) && /weak: \S/.test(s1.candidates[0]) && /\u03c7\u00b2/.test(s1.candidates[1]),
+  `Table 1 (weak full K): ${s1.calibration}; candidates: ${s1.candidates.join(' | ')}; ${s1.ambiguity}`);
+  const l1t = await layout();
+  check(l1t.bad.length === 0, `1280 px, candidates listed: nothing overflows (${l1t.bad.join('; ') || 'ok'})`);
+  await page.screenshot({ path: 'build/wasm-test/demo-calibration.png' });
+  await page.selectOption('#preset', '2');
+  await page.fill('#views', '15'); await page.fill('#points', '50'); await page.fill('#sigma', '1'); await page.fill('#seed', '1');
   // the same scene by Kanatani's route, against Hartley's with every
   // observation trusted (on this clean scene the robust stage rejects one
   // observation at its 3.5-sigma threshold, which moves K a little)
