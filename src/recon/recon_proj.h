@@ -17,6 +17,13 @@ typedef struct proj_ctx {
                                    bundles' list: inactive ones predict
                                    themselves, see mvg__proj_project) */
     unsigned char *fcam, *fpt;
+    mvg_ba_obs *cobs;           /* [no] the bundles' compact list, or
+                                   NULL (proj_ba_list)               */
+    int *cmap;                  /* [no] its entries' indices in bobs  */
+    int *cptr, *cidx;           /* its by-point index (CSR)           */
+    unsigned char *cfix, *pfix; /* the bundles' charts: the entry of each
+                                   P (0..11) and X (0..3) held fixed
+                                   (recon_projective.c, proj_charts)     */
     const mvg_real **Ps;        /* [nv] camera pointers           */
     int ref;
     mvg_ba_solver solver;       /* of the bundles                 */

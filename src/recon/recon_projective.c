@@ -119,15 +119,64 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
 
 /* --------------------------------------------------- projective bundle */
 
-/* u = (P X)_{1,2} / (P X)_3; NaN on the principal plane (a rejected step) */
+/* The bundles' charts (11-parameter cameras, 3-parameter points).  The
+ * cost is invariant to the scale of each P and each X, so a 12 x 4
+ * additive parameterization leaves one free direction per camera and per
+ * point that only the damping holds (Hartley §6 notes the scale
+ * ambiguity).  Each bundle instead holds, for every free camera, the entry
+ * of P of largest magnitude at its start fixed (cfix, an index 0..11) and
+ * steps the other eleven additively; likewise each point's largest entry
+ * (pfix, 0..3) and the other three.  P with P_m fixed at its largest value
+ * is a chart of the projective camera around the start (P_m stays away
+ * from 0 along any step that could be taken before another entry
+ * outgrows it; the bundles renormalize afterwards).  The reduced camera
+ * system shrinks from 12 to 11 unknowns a camera (the Schur rank-2 updates
+ * by 121/144, the Cholesky by (11/12)^3) and each point block from 4 x 4
+ * to 3 x 3.  Tangent coordinate j of a block maps to the ambient entry
+ * j + (j >= m). */
+static void proj_charts(proj_ctx *c)
+{
+    int k, i;
+    for (k = 0; k < c->nv; k++) {
+        const mvg_real *P = c->x + 12 * k;
+        int m = 0;
+        for (i = 1; i < 12; i++)
+            if (MVG_M(fabs)(P[i]) > MVG_M(fabs)(P[m])) m = i;
+        c->cfix[k] = (unsigned char)m;
+    }
+    for (k = 0; k < c->np; k++) {
+        const mvg_real *X = c->x + 12 * c->nv + 4 * k;
+        int m = 0;
+        for (i = 1; i < 4; i++)
+            if (MVG_M(fabs)(X[i]) > MVG_M(fabs)(X[m])) m = i;
+        c->pfix[k] = (unsigned char)m;
+    }
+}
+
+/* the mvg_ba_problem `plus`: the chart's additive step, the held entry
+ * unchanged */
+static int proj_plus(void *user, mvg_ba_block kind, int index, const mvg_real *x,
+                     const mvg_real *d, mvg_real *xn)
+{
+    const proj_ctx *c = (const proj_ctx *)user;
+    int n = kind == MVG_BA_CAMERA ? 12 : 4, i, j;
+    int m = kind == MVG_BA_CAMERA ? c->cfix[index] : c->pfix[index];
+    for (i = 0, j = 0; i < n; i++) xn[i] = i == m ? x[i] : x[i] + d[j++];
+    return 0;
+}
+
+/* u = (P X)_{1,2} / (P X)_3; NaN on the principal plane (a rejected step).
+ * With the Jacobians (a bundle: user is the context) they are of the
+ * charts above: 2 x 11 for the camera, 2 x 3 for the point. */
 int mvg__proj_project(void *user, int k, int cam, int pt, const mvg_real *shared,
                       const mvg_real *P, const mvg_real *X, mvg_real pred[2],
                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
 {
-    mvg_real y[3];
-    int r, c;
+    mvg_real y[3], w, g[2][12], h[2][4];
+    int r, c, mc, mp;
     const proj_ctx *ctx = (const proj_ctx *)user;
     (void)shared; (void)Js;
+    if (ctx && ctx->cmap) k = ctx->cmap[k];   /* the compact list's entry k */
     if (ctx && (!ctx->vok[cam] || !ctx->pok[pt] || (ctx->act && !ctx->act[k]))) {
         /* an observation of a view or track not (yet) estimated, or one
          * rejected as an outlier: zero
@@ -137,9 +186,9 @@ int mvg__proj_project(void *user, int k, int cam, int pt, const mvg_real *shared
         pred[0] = ctx->bobs[k].x[0];
         pred[1] = ctx->bobs[k].x[1];
         if (Jc)
-            for (r = 0; r < 24; r++) Jc[r] = 0;
+            for (r = 0; r < 22; r++) Jc[r] = 0;
         if (Jp)
-            for (r = 0; r < 8; r++) Jp[r] = 0;
+            for (r = 0; r < 6; r++) Jp[r] = 0;
         return 0;
     }
     for (r = 0; r < 3; r++)
@@ -150,18 +199,59 @@ int mvg__proj_project(void *user, int k, int cam, int pt, const mvg_real *shared
     }
     pred[0] = y[0] / y[2];
     pred[1] = y[1] / y[2];
-    if (!Jc) return 0;
+    if (!Jc || !ctx) return 0;
+    /* the 12 x 4 Jacobian (d pred_r / d P: row r of P gets X / y3, row 3
+     * -pred_r X / y3; d pred_r / d X = (P_r - pred_r P_3) / y3), then the
+     * chart's columns: the held entries' dropped */
+    w = 1 / y[2];
     for (r = 0; r < 2; r++) {
-        for (c = 0; c < 12; c++) Jc[12 * r + c] = 0;
+        for (c = 0; c < 12; c++) g[r][c] = 0;
         for (c = 0; c < 4; c++) {
-            Jc[12 * r + 4 * r + c] = X[c] / y[2];
-            Jc[12 * r + 8 + c] = -pred[r] * X[c] / y[2];
-            Jp[4 * r + c] = (P[4 * r + c] - pred[r] * P[8 + c]) / y[2];
+            g[r][4 * r + c] = X[c] * w;
+            g[r][8 + c] = -pred[r] * X[c] * w;
+            h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
         }
+    }
+    mc = ctx->cfix[cam];
+    mp = ctx->pfix[pt];
+    for (r = 0; r < 2; r++) {
+        for (c = 0; c < mc; c++) Jc[11 * r + c] = g[r][c];
+        for (c = mc + 1; c < 12; c++) Jc[11 * r + c - 1] = g[r][c];
+        for (c = 0; c < mp; c++) Jp[3 * r + c] = h[r][c];
+        for (c = mp + 1; c < 4; c++) Jp[3 * r + c - 1] = h[r][c];
     }
     return 0;
 }
 
+
+/* The bundle's list of observations: the whole normalized list (bobs and
+ * its by-track index) where there is no room for a second one (MVG_BA_CG,
+ * the small-RAM solver: cobs NULL), else the active observations alone -
+ * those of an estimated view and point not rejected as outliers - copied in
+ * their order to cobs with their index into bobs in cmap and their by-point
+ * index (cptr, cidx).  The observations left out predict themselves with a
+ * zero Jacobian (mvg__proj_project) and add exact zeros to every sum of
+ * the solver, so both lists give the same bundle; the compact one spares
+ * the solver their rows (before every view is estimated most of the list,
+ * 2/3 of it at the fifth of 15 views).  Returns the list's length. */
+static int proj_ba_list(proj_ctx *c)
+{
+    int k, j, n = 0;
+    if (!c->cobs) return c->no;
+    for (j = 0; j <= c->np; j++) c->cptr[j] = 0;
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *o = &c->t->obs[k];
+        if (!c->vok[o->view] || !c->pok[o->track] || (c->act && !c->act[k])) continue;
+        c->cobs[n] = c->bobs[k];
+        c->cmap[n++] = k;
+        c->cptr[o->track + 1]++;
+    }
+    for (j = 0; j < c->np; j++) c->cptr[j + 1] += c->cptr[j];
+    for (k = 0; k < n; k++) c->cidx[c->cptr[c->cobs[k].point]++] = k;
+    for (j = c->np; j > 0; j--) c->cptr[j] = c->cptr[j - 1];
+    c->cptr[0] = 0;
+    return n;
+}
 
 static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
 {
@@ -170,14 +260,23 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->n_points = c->np;
     pb->cam_dim = 12;
     pb->point_dim = 4;
+    pb->cam_tan = 11;
+    pb->point_tan = 3;
     pb->n_obs = n_obs;
-    pb->obs = c->bobs;
     pb->project = mvg__proj_project;
+    pb->plus = proj_plus;
     pb->user = c;
     pb->fixed_cams = c->fcam;
     pb->fixed_points = c->fpt;
-    pb->point_ptr = c->tptr;    /* bobs is in observation order: the */
-    pb->point_obs = c->tobs;    /* by-track index is the by-point one */
+    if (c->cobs) {
+        pb->obs = c->cobs;
+        pb->point_ptr = c->cptr;
+        pb->point_obs = c->cidx;
+    } else {
+        pb->obs = c->bobs;
+        pb->point_ptr = c->tptr;    /* bobs is in observation order: the */
+        pb->point_obs = c->tobs;    /* by-track index is the by-point one */
+    }
 }
 
 /* fixed flags of the bundle: views and tracks not (yet) estimated, and
@@ -231,7 +330,8 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
             if (c->pok[tr] && (!c->act || c->act[o])) c->fpt[tr] = 0;
         }
     }
-    proj_ba_problem(c, &pb, c->no);
+    proj_charts(c);
+    proj_ba_problem(c, &pb, proj_ba_list(c));
     mvg_ba_options_default(&bo);
     bo.solver = c->solver;
     bo.cg_tol = MVG_R(1e-3);   /* MVG_BA_CG: inexact LM steps; the same results as the
@@ -400,7 +500,10 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.n_points = np;
     pb.cam_dim = 12;
     pb.point_dim = 4;
+    pb.cam_tan = 11;
+    pb.point_tan = 3;
     pb.project = mvg__proj_project;
+    pb.plus = proj_plus;
     pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
     return mvg__recon_ba_workspace(&pb, no, solver);
 }
@@ -425,14 +528,26 @@ static mvg_status proj_plan(int nv, int np, int no, const mvg_recon_projective_o
     c->tobs = mvg_arena_ints(ws, (size_t)no);
     c->x = mvg_arena_reals(ws, mvg_size_add(mvg_size_mul(12, (size_t)nv),
                                             mvg_size_mul(4, (size_t)np)));
-    c->vok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(3, (size_t)nv));
-    c->pok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, (size_t)np));
+    c->vok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(4, (size_t)nv));
+    c->pok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(3, (size_t)np));
     c->bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
     c->Ps = (const mvg_real **)mvg_arena_alloc(ws, mvg_size_mul((size_t)nv, sizeof(mvg_real *)));
     c->act = o->robust ? (unsigned char *)mvg_arena_alloc(ws, (size_t)(no > 0 ? no : 1)) : NULL;
     if (!c->vptr || !c->vobs || !c->tptr || !c->tobs || !c->x || !c->vok || !c->pok ||
         !c->bobs || !c->Ps || (o->robust && !c->act))
         return MVG_ENOMEM;
+    /* the bundles' compact list (proj_ba_list), but for the small-RAM
+     * solver: 24 + 12 bytes an observation in double, beside the 2 (11 + 3
+     * + 1) reals an observation the other solvers keep */
+    c->cobs = NULL;
+    c->cmap = c->cptr = c->cidx = NULL;
+    if (o->solver != MVG_BA_CG) {
+        c->cobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
+        c->cmap = mvg_arena_ints(ws, (size_t)no);
+        c->cptr = mvg_arena_ints(ws, (size_t)np + 1);
+        c->cidx = mvg_arena_ints(ws, (size_t)no);
+        if (!c->cobs || !c->cmap || !c->cptr || !c->cidx) return MVG_ENOMEM;
+    }
     mark = mvg_arena_mark(ws);
     /* the bundles (whole and local: the same problem) */
     if ((st = mvg_arena_need(ws, proj_ba_bytes(nv, np, no, o->solver))) != MVG_OK) return st;
@@ -583,7 +698,9 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     }
     c.fcam = c.vok + c.nv;
     c.vfail = c.vok + 2 * c.nv;
+    c.cfix = c.vok + 3 * c.nv;
     c.fpt = c.pok + c.np;
+    c.pfix = c.pok + 2 * c.np;
     for (k = 0; k < c.nv; k++) c.vok[k] = c.vfail[k] = 0;
     for (k = 0; k < c.np; k++) c.pok[k] = 0;
     for (k = 0; k < 12 * c.nv + 4 * c.np; k++) c.x[k] = 0;
