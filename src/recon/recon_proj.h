@@ -15,7 +15,7 @@ typedef struct proj_ctx {
     unsigned char *vok, *pok, *vfail;
     mvg_ba_obs *bobs;           /* [no] observation k, normalized (the
                                    bundles' list: inactive ones predict
-                                   themselves, see mvg__proj_project) */
+                                   themselves, see mvg__recon_project) */
     unsigned char *fcam, *fpt;
     mvg_ba_obs *cobs;           /* [no] the bundles' compact list, or
                                    NULL (proj_ba_list)               */
@@ -45,12 +45,12 @@ typedef struct proj_ctx {
 
 /* u = (P X)_{1,2} / (P X)_3 for observation k of camera cam and point pt
  * (the mvg_ba_problem callback; user NULL: no activity test). */
-int mvg__proj_project(void *user, int k, int cam, int pt, const mvg_real *shared,
+int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *shared,
                       const mvg_real *P, const mvg_real *X, mvg_real pred[2],
                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp);
 /* Reprojection error |x_k - proj| (normalized) of observation k with the
  * current cameras and points; MVG_REAL_MAX on the principal plane. */
-mvg_real mvg__proj_err(const proj_ctx *c, int k);
+mvg_real mvg__recon_err(const proj_ctx *c, int k);
 
 /* Robust steps (recon_robust.c).  All take their scratch from c->ws and
  * give it back; MVG_ENOMEM is the only error they return, else MVG_OK. */
@@ -62,30 +62,30 @@ mvg_real mvg__proj_err(const proj_ctx *c, int k);
  * threshold and noise, report fields.  *degen: MVG_RECON_DEGEN_* when
  * every candidate pair is better explained by a homography.  The n_excl
  * pairs a * nv + b of excl (a < b) are not candidates. */
-mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
+mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
                                  int *a, int *b, mvg_real F[9], mvg_recon_projective_report *r,
                                  unsigned *degen);
-size_t mvg__proj_pair_robust_workspace(int nv, int np, int no);
+size_t mvg__recon_pair_robust_workspace(int nv, int np, int no);
 /* View v by RANSAC over 6-point DLT resections from its observations of
  * reconstructed tracks, refit on the consensus.  *ok = 0 when the
  * consensus is below min_resection or not a majority (min_inlier_ratio);
  * *few = 1 when that was for too few inliers (enough candidates).  On
  * *ok = 1 the camera is in P and the view's act flags are set. */
-mvg_status mvg__proj_resect_robust(proj_ctx *c, int v, int min_resection, mvg_real P[12],
+mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_real P[12],
                                    int *ok, int *few);
-size_t mvg__proj_resect_robust_workspace(int nv, int np, int no);
+size_t mvg__recon_resect_robust_workspace(int nv, int np, int no);
 /* Track j's point from all its observations in estimated views: the DLT
  * when every one fits, else the best two-view pair's consensus; sets
  * pok[j] and the act flags of those observations. */
-mvg_status mvg__proj_tri_robust(proj_ctx *c, int j, mvg_real max_ratio);
-size_t mvg__proj_tri_robust_workspace(int nv);
+mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio);
+size_t mvg__recon_tri_robust_workspace(int nv);
 /* Noise and threshold from the current residuals (when not fixed). */
-mvg_status mvg__proj_scale(proj_ctx *c);
+mvg_status mvg__recon_scale(proj_ctx *c);
 /* Every observation of an estimated view and point re-tested against the
  * current model (act = error <= thr, and the sign test of Hartley's
  * cheirality when sign != 0); points left with fewer than two inliers or
  * a minority triangulated again robustly.  *changed: act flags that
  * changed. */
-mvg_status mvg__proj_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *changed);
+mvg_status mvg__recon_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *changed);
 
 #endif

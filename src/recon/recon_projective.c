@@ -168,7 +168,7 @@ static int proj_plus(void *user, mvg_ba_block kind, int index, const mvg_real *x
 /* u = (P X)_{1,2} / (P X)_3; NaN on the principal plane (a rejected step).
  * With the Jacobians (a bundle: user is the context) they are of the
  * charts above: 2 x 11 for the camera, 2 x 3 for the point. */
-int mvg__proj_project(void *user, int k, int cam, int pt, const mvg_real *shared,
+int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *shared,
                       const mvg_real *P, const mvg_real *X, mvg_real pred[2],
                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
 {
@@ -230,7 +230,7 @@ int mvg__proj_project(void *user, int k, int cam, int pt, const mvg_real *shared
  * those of an estimated view and point not rejected as outliers - copied in
  * their order to cobs with their index into bobs in cmap and their by-point
  * index (cptr, cidx).  The observations left out predict themselves with a
- * zero Jacobian (mvg__proj_project) and add exact zeros to every sum of
+ * zero Jacobian (mvg__recon_project) and add exact zeros to every sum of
  * the solver, so both lists give the same bundle; the compact one spares
  * the solver their rows (before every view is estimated most of the list,
  * 2/3 of it at the fifth of 15 views).  Returns the list's length. */
@@ -263,7 +263,7 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->cam_tan = 11;
     pb->point_tan = 3;
     pb->n_obs = n_obs;
-    pb->project = mvg__proj_project;
+    pb->project = mvg__recon_project;
     pb->plus = proj_plus;
     pb->user = c;
     pb->fixed_cams = c->fcam;
@@ -297,7 +297,7 @@ static mvg_real proj_rms(const proj_ctx *c)
         const mvg_obs *o = &c->t->obs[k];
         mvg_real pred[2], d0, d1;
         if (!c->vok[o->view] || !c->pok[o->track] || (c->act && !c->act[k])) continue;
-        mvg__proj_project(NULL, k, 0, 0, NULL, c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track,
+        mvg__recon_project(NULL, k, 0, 0, NULL, c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track,
                      pred, NULL, NULL, NULL);
         d0 = pred[0] - c->bobs[k].x[0];
         d1 = pred[1] - c->bobs[k].x[1];
@@ -502,7 +502,7 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.point_dim = 4;
     pb.cam_tan = 11;
     pb.point_tan = 3;
-    pb.project = mvg__proj_project;
+    pb.project = mvg__recon_project;
     pb.plus = proj_plus;
     pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
     return mvg__recon_ba_workspace(&pb, no, solver);
@@ -573,16 +573,16 @@ static mvg_status proj_plan(int nv, int np, int no, const mvg_recon_projective_o
         return MVG_OK;
     }
     /* robust steps (recon_robust.c) */
-    if ((st = mvg_arena_need(ws, mvg__proj_pair_robust_workspace(nv, np, no))) != MVG_OK) return st;
-    if ((st = mvg_arena_need(ws, mvg__proj_resect_robust_workspace(nv, np, no))) != MVG_OK)
+    if ((st = mvg_arena_need(ws, mvg__recon_pair_robust_workspace(nv, np, no))) != MVG_OK) return st;
+    if ((st = mvg_arena_need(ws, mvg__recon_resect_robust_workspace(nv, np, no))) != MVG_OK)
         return st;
-    if ((st = mvg_arena_need(ws, mvg__proj_tri_robust_workspace(nv))) != MVG_OK) return st;
-    /* mvg__proj_scale: the residuals, the counts */
+    if ((st = mvg_arena_need(ws, mvg__recon_tri_robust_workspace(nv))) != MVG_OK) return st;
+    /* mvg__recon_scale: the residuals, the counts */
     if (!mvg_arena_reals(ws, (size_t)(no > 0 ? no : 1)) ||
         !mvg_arena_ints(ws, mvg_size_add((size_t)nv, (size_t)np)))
         return MVG_ENOMEM;
     mvg_arena_reset(ws, mark);
-    /* mvg__proj_retest: the counts and the signs (then released before
+    /* mvg__recon_retest: the counts and the signs (then released before
      * its re-triangulations, covered above) */
     if (!mvg_arena_ints(ws, mvg_size_add((size_t)nv, (size_t)np)) ||
         !mvg_arena_alloc(ws, mvg_size_add((size_t)nv, (size_t)np)))
@@ -615,8 +615,8 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
     mvg_status st = proj_bundle(c, iter, ftol, rep);
     *changed = 0;
     if (st != MVG_OK) return st;
-    st = mvg__proj_scale(c);
-    if (st == MVG_OK) st = mvg__proj_retest(c, max_ratio, sign, changed);
+    st = mvg__recon_scale(c);
+    if (st == MVG_OK) st = mvg__recon_retest(c, max_ratio, sign, changed);
     return st;
 }
 
@@ -734,7 +734,7 @@ attempt:
         c.loss = MVG_BA_LOSS_NONE;     /* the re-tests keep outliers out; Cauchy in the final bundle */
         c.thr_fixed = o->inlier_threshold > 0;
         c.thr = c.thr_fixed ? o->inlier_threshold * T[0] : MVG_R(0.01);
-        st = mvg__proj_pair_robust(&c, o->min_shared, excl, n_excl, &a, &b, F, &r, &degen);
+        st = mvg__recon_pair_robust(&c, o->min_shared, excl, n_excl, &a, &b, F, &r, &degen);
         if (st != MVG_OK) {
             mvg_arena_reset(ws, mark);
             return st;
@@ -811,7 +811,7 @@ attempt:
          * for a third view */
         for (j = 0; j < c.np; j++) {
             if (!c.fpt[j]) continue;
-            st = mvg__proj_tri_robust(&c, j, o->max_ray_ratio);
+            st = mvg__recon_tri_robust(&c, j, o->max_ray_ratio);
             if (st != MVG_OK) break;
         }
         if (st == MVG_OK) {
@@ -850,7 +850,7 @@ attempt:
         if (best < 0 || bestn < o->min_resection) break;
         if (o->robust) {
             int ok, few;
-            st = mvg__proj_resect_robust(&c, best, o->min_resection, P, &ok, &few);
+            st = mvg__recon_resect_robust(&c, best, o->min_resection, P, &ok, &few);
             if (st != MVG_OK) {
                 mvg_arena_reset(ws, mark);
                 return st;
@@ -904,7 +904,7 @@ attempt:
         for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
             int tr = t->obs[c.vobs[k]].track;
             if (c.pok[tr]) continue;
-            st = o->robust ? mvg__proj_tri_robust(&c, tr, o->max_ray_ratio)
+            st = o->robust ? mvg__recon_tri_robust(&c, tr, o->max_ray_ratio)
                            : proj_triangulate(&c, tr, o->max_ray_ratio);
             if (st != MVG_OK) {
                 mvg_arena_reset(ws, mark);
@@ -948,8 +948,8 @@ attempt:
                 /* the verdicts as after a whole bundle: noise, threshold
                  * and every observation again (cheap: one pass) */
                 int changed;
-                st = mvg__proj_scale(&c);
-                if (st == MVG_OK) st = mvg__proj_retest(&c, o->max_ray_ratio, 0, &changed);
+                st = mvg__recon_scale(&c);
+                if (st == MVG_OK) st = mvg__recon_retest(&c, o->max_ray_ratio, 0, &changed);
             }
             if (st == MVG_ENOMEM) {
                 mvg_arena_reset(ws, mark);
@@ -962,7 +962,7 @@ attempt:
     /* late points: tracks whose views all arrived */
     for (j = 0; j < c.np; j++)
         if (!c.pok[j]) {
-            st = o->robust ? mvg__proj_tri_robust(&c, j, o->max_ray_ratio)
+            st = o->robust ? mvg__recon_tri_robust(&c, j, o->max_ray_ratio)
                            : proj_triangulate(&c, j, o->max_ray_ratio);
             if (st != MVG_OK) {
                 mvg_arena_reset(ws, mark);

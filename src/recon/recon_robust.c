@@ -81,7 +81,7 @@ static mvg_real rb_err(const mvg_real *P, const mvg_real *X, const mvg_real *x)
     return isfinite(du) ? du : MVG_REAL_MAX;
 }
 
-mvg_real mvg__proj_err(const proj_ctx *c, int k)
+mvg_real mvg__recon_err(const proj_ctx *c, int k)
 {
     const mvg_obs *o = &c->t->obs[k];
     return rb_err(c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track, c->bobs[k].x);
@@ -126,7 +126,7 @@ typedef struct rb_pair {
     unsigned char *mask, *mbest;
 } rb_pair;
 
-/* The allocation plan of mvg__proj_pair_robust (and of its size query):
+/* The allocation plan of mvg__recon_pair_robust (and of its size query):
  * the pair counts cnt (nv^2 ints), the matches' table p (disp: 2 np reals;
  * x1 | x2 | d: 6 mv reals; trk: mv ints; mask | mbest: 2 mv bytes, mv =
  * min(np, no) the most tracks two views share), then room for the steps
@@ -156,7 +156,7 @@ static mvg_status rb_pair_plan(int nv, int np, int no, mvg_arena *ws, int **cnt,
     return MVG_OK;
 }
 
-size_t mvg__proj_pair_robust_workspace(int nv, int np, int no)
+size_t mvg__recon_pair_robust_workspace(int nv, int np, int no)
 {
     mvg_arena a;
     int *cnt;
@@ -308,7 +308,7 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     return MVG_OK;
 }
 
-mvg_status mvg__proj_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
+mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
                                  int *pa, int *pb, mvg_real F[9], mvg_recon_projective_report *r,
                                  unsigned *degen)
 {
@@ -433,7 +433,7 @@ done:
 
 /* --------------------------------------------------------- resection */
 
-/* The allocation plan of mvg__proj_resect_robust (and of its size query,
+/* The allocation plan of mvg__recon_resect_robust (and of its size query,
  * for n = min(np, no), the most reconstructed tracks a view sees): X | x |
  * Xc | xc (12 n reals), the observations' index (n ints), mask | mbest
  * (2 n bytes), then room for the DLT resections (of n points at most). */
@@ -447,7 +447,7 @@ static mvg_status rb_resect_plan(int n, mvg_arena *ws, mvg_real **X, int **oi,
     return mvg_arena_need(ws, mvg__resect_h_workspace(n > 6 ? n : 6));
 }
 
-size_t mvg__proj_resect_robust_workspace(int nv, int np, int no)
+size_t mvg__recon_resect_robust_workspace(int nv, int np, int no)
 {
     mvg_arena a;
     mvg_real *X;
@@ -477,7 +477,7 @@ static int rb_count(const mvg_real P[12], int n, const mvg_real *X, const mvg_re
     return m;
 }
 
-mvg_status mvg__proj_resect_robust(proj_ctx *c, int v, int min_resection, mvg_real P[12],
+mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_real P[12],
                                    int *ok, int *few)
 {
     size_t mark = mvg_arena_mark(c->ws);
@@ -572,7 +572,7 @@ done:
 
 /* ------------------------------------------------------ triangulation */
 
-/* The allocation plan of mvg__proj_tri_robust (and of its size query,
+/* The allocation plan of mvg__recon_tri_robust (and of its size query,
  * for len = n_views, the most observations a track has): x | xs (4 len
  * reals), the observations' index (len ints), mask | mbest (2 len bytes),
  * then room for the DLT triangulations (of 2..len views). */
@@ -587,7 +587,7 @@ static mvg_status rb_tri_plan(int len, mvg_arena *ws, mvg_real **x, int **oi,
     return mvg_arena_need(ws, mvg__tri_h_workspace(len > 2 ? len : 2));   /* n >= 2 views */
 }
 
-size_t mvg__proj_tri_robust_workspace(int nv)
+size_t mvg__recon_tri_robust_workspace(int nv)
 {
     mvg_arena a;
     mvg_real *x;
@@ -598,7 +598,7 @@ size_t mvg__proj_tri_robust_workspace(int nv)
     return mvg_arena_query(&a, rb_tri_plan(nv, &a, &x, &oi, &mask));
 }
 
-mvg_status mvg__proj_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
+mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
 {
     size_t mark = mvg_arena_mark(c->ws);
     int len = c->tptr[j + 1] - c->tptr[j], n = 0, k, a, b, best = 0, m;
@@ -731,7 +731,7 @@ static mvg_real rb_std_err(const proj_ctx *c, int k, const int *cnt)
 {
     const mvg_obs *o = &c->t->obs[k];
     int in = c->act[k] != 0, nv = cnt[o->view] + !in, np = cnt[c->nv + o->track] + !in;
-    mvg_real h = 0, e = mvg__proj_err(c, k);
+    mvg_real h = 0, e = mvg__recon_err(c, k);
     if (np > 0) h += MVG_R(1.5) / (mvg_real)np;
     if (nv > 0 && o->view != c->ref) h += MVG_R(5.5) / (mvg_real)nv;
     if (h > MVG_R(0.9)) h = MVG_R(0.9);
@@ -739,7 +739,7 @@ static mvg_real rb_std_err(const proj_ctx *c, int k, const int *cnt)
     return in ? e / MVG_M(sqrt)(1 - h) : e / MVG_M(sqrt)(1 + h);
 }
 
-mvg_status mvg__proj_scale(proj_ctx *c)
+mvg_status mvg__recon_scale(proj_ctx *c)
 {
     size_t mark = mvg_arena_mark(c->ws);
     mvg_real *e = mvg_arena_reals(c->ws, (size_t)(c->no > 0 ? c->no : 1)), sig;
@@ -859,7 +859,7 @@ static mvg_status rb_refit_all(proj_ctx *c, int j, mvg_real max_ratio, int *back
     return MVG_OK;
 }
 
-mvg_status mvg__proj_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *changed)
+mvg_status mvg__recon_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *changed)
 {
     size_t mark = mvg_arena_mark(c->ws);
     signed char *sg = NULL;
@@ -909,7 +909,7 @@ mvg_status mvg__proj_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *chan
             }
             continue;
         }
-        st = mvg__proj_tri_robust(c, j, max_ratio);
+        st = mvg__recon_tri_robust(c, j, max_ratio);
         if (st != MVG_OK) return st;
         ch++;
     }
