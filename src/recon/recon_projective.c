@@ -13,6 +13,19 @@
 
 #define PROJ_ATTEMPTS 3   /* robust starts from different initial pairs */
 
+/* When a bundle before the final one stops: a relative cost decrease of
+ * at most PROJ_STEP_FTOL in a step (mvg_ba_options.ftol).  These bundles -
+ * the whole-scene and local ones between resections, and the final
+ * route's Cauchy pass, which is run for its verdicts only - seed later
+ * steps: the next resections and triangulations, the re-test against the
+ * threshold (a few sigma), the final least-squares bundle (ftol 1e-12),
+ * which converges whatever they leave.  Their LM steps after the first
+ * two or three lower the cost by 1e-4 - 1e-6 of it; those are not taken.
+ * Measured (issue 22): 15 x 50 3-4 solves -> 2-3 per bundle, 481.9 M ->
+ * 399.4 M x86 instructions for the whole run; `make tables` RUNS=50 and
+ * the robust benchmark's verdicts unchanged (docs/bench/pipeline.md). */
+#define PROJ_STEP_FTOL MVG_R(1e-4)
+
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
 {
     if (!o) return;
@@ -631,7 +644,7 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
     /* Cauchy (a few steps: only the verdicts are wanted from it), then
      * every observation re-tested with the cheirality signs */
     c->loss = MVG_BA_LOSS_CAUCHY;
-    st = proj_robust_bundle(c, o->final_iter < 10 ? o->final_iter : 10, MVG_R(1e-6),
+    st = proj_robust_bundle(c, o->final_iter < 10 ? o->final_iter : 10, PROJ_STEP_FTOL,
                             o->max_ray_ratio, 1, br, &changed);
     c->loss = MVG_BA_LOSS_NONE;
     if (st != MVG_OK) return st;
@@ -932,10 +945,10 @@ attempt:
             (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled)) {
             if (o->robust) {
                 int changed;
-                st = proj_robust_bundle(&c, o->step_iter, MVG_R(1e-6), o->max_ray_ratio, 0, NULL,
+                st = proj_robust_bundle(&c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, NULL,
                                         &changed);
             } else {
-                st = proj_bundle(&c, o->step_iter, MVG_R(1e-6), NULL);
+                st = proj_bundle(&c, o->step_iter, PROJ_STEP_FTOL, NULL);
             }
             if (st == MVG_ENOMEM) {
                 mvg_arena_reset(ws, mark);
@@ -943,7 +956,7 @@ attempt:
             }
             n_bundled = n_est;
         } else if (o->step_iter > 0 && n_est <= 2 * o->step_first) {
-            st = proj_bundle_in(&c, o->step_iter, MVG_R(1e-6), best, NULL);
+            st = proj_bundle_in(&c, o->step_iter, PROJ_STEP_FTOL, best, NULL);
             if (st == MVG_OK && o->robust) {
                 /* the verdicts as after a whole bundle: noise, threshold
                  * and every observation again (cheap: one pass) */
