@@ -38,6 +38,7 @@ typedef struct proj_ctx {
     mvg_real floor;             /* least threshold (rounding level)      */
     int thr_fixed;              /* the caller gave the threshold         */
     mvg_ba_loss loss;           /* of the bundles                         */
+    mvg_real lambda0;           /* their starting damping (0: the BA's)   */
     int ransac_iter;
     mvg_real min_inlier_ratio;
     mvg_rng rng;

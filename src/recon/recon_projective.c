@@ -26,6 +26,15 @@
  * the robust benchmark's verdicts unchanged (docs/bench/pipeline.md). */
 #define PROJ_STEP_FTOL MVG_R(1e-4)
 
+/* The damping the final least-squares bundles start with (Hartley §4.2
+ * starts at 1e-3, mvg_ba_options_default).  They start where the Cauchy
+ * pass, or the least-squares bundle before a re-test, has just converged
+ * for nearly the same cost, so the first steps need next to no damping; a
+ * step that does not lower the cost raises lambda tenfold as always.
+ * Measured (issue 22): 15 x 50 4 -> 3 solves for the same cost to 12
+ * digits; 100 x 5000 6 + 5 -> 4 + 3 full-size solves. */
+#define PROJ_WARM_LAMBDA0 MVG_R(1e-5)
+
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
 {
     if (!o) return;
@@ -351,6 +360,7 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
                                   dense solve on the 100-scene sweep (footprint.md) */
     bo.max_iter = max_iter;
     bo.ftol = ftol;
+    if (c->lambda0 > 0) bo.lambda0 = c->lambda0;
     if (c->act && c->loss != MVG_BA_LOSS_NONE) {
         /* Cauchy at a = 2.385 sigma (95% efficiency at the Gaussian) */
         bo.loss = c->loss;
@@ -649,9 +659,12 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
     c->loss = MVG_BA_LOSS_NONE;
     if (st != MVG_OK) return st;
     /* least squares on the inliers, re-tested once more: the answer is the
-     * least-squares (ML) estimate of the inliers it reports */
+     * least-squares (ML) estimate of the inliers it reports (both bundles
+     * start warm: PROJ_WARM_LAMBDA0) */
+    c->lambda0 = PROJ_WARM_LAMBDA0;
     st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-12), o->max_ray_ratio, 0, br, &changed);
     if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, MVG_R(1e-12), br);
+    c->lambda0 = 0;
     return st;
 }
 
