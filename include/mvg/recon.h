@@ -84,7 +84,7 @@ typedef struct mvg_recon_projective_options {
                                  last view (the final bundles follow).  Each
                                  other added view gets a local bundle: its
                                  camera and the points it sees, the rest
-                                 fixed (a 12-parameter reduced system).
+                                 fixed (an 11-parameter reduced system).
                                  Keeps stage 1 at O(log n) whole-scene
                                  bundles instead of O(n) on long sequences  */
     int final_iter;           /* LM iterations of the final bundle (100)       */
@@ -178,8 +178,9 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
  * the pair refined by LM; then views are added one at a time, always the
  * one that sees the most reconstructed points, by DLT resection from >= 6
  * of them; a track gets its point (DLT) as soon as two of its views have
- * cameras; finally all cameras (12 parameters; the reference held at
- * (I | 0)) and homogeneous points are refined by the block-sparse LM.
+ * cameras; finally all cameras (12 entries stepped in 11 - the largest
+ * held, a chart per bundle -; the reference held at (I | 0)) and
+ * homogeneous points (4 entries in 3) are refined by the block-sparse LM.
  * Triangulation and resection are homogeneous (points may lie anywhere,
  * including near the plane at infinity of the projective frame).
  * Robust mode (o->robust, the default; src/recon/recon_robust.c): among
