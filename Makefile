@@ -87,6 +87,9 @@ IO_OBJ  := $(IO_SRC:%.c=$(BUILD)/%.o)
 LIB   := $(BUILD)/libmvg.a
 IOLIB := $(BUILD)/libmvgio.a
 HDRS  := $(wildcard include/*.h include/mvg/*.h)
+# each object also depends on the private headers it includes (src/*/...
+# _internal.h, recon_proj.h): the compiler writes them to OBJ.d beside it
+DEPFLAGS := -MMD -MP
 
 MVG_DATA ?= $(abspath ../shared/data)
 export MVG_DATA
@@ -97,11 +100,11 @@ lib: $(LIB) $(IOLIB)
 
 $(BUILD)/src/%.o: src/%.c $(HDRS) src/core/libc_only.h | $(BUILD)/.dir
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_LIB) -c $< -o $@
+	$(CC) $(CFLAGS_LIB) $(DEPFLAGS) -c $< -o $@
 # the file layer may use the C library (and libm): no libc_only.h there
 $(BUILD)/src/io/%.o: src/io/%.c $(HDRS) | $(BUILD)/.dir
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_IO) -c $< -o $@
+	$(CC) $(CFLAGS_IO) $(DEPFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 $(IOLIB): $(IO_OBJ)
@@ -140,7 +143,7 @@ BAL_MODEL_OBJ := $(BUILD)/tools-obj/bal_model.o
 $(BUILD)/tests/test_ba $(BUILD)/tests/test_ba_bal: $(BAL_MODEL_OBJ)
 $(BUILD)/tools-obj/%.o: tools/%.c $(HDRS) $(wildcard tools/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_TEST) -Itools -c $< -o $@
+	$(CC) $(CFLAGS_TEST) -Itools $(DEPFLAGS) -c $< -o $@
 
 # a change of CMOCKA rebuilds the support objects (and so the suites)
 CMOCKA_STAMP := $(BUILD)/tests/.cmocka-$(CMOCKA)
@@ -162,7 +165,7 @@ $(BUILD)/tests/cmocka_shim.o: embedded/cmocka/cmocka_shim.c embedded/cmocka/cmoc
 
 $(BUILD)/tests/support/%.o: tests/support/%.c $(wildcard tests/*.h) $(HDRS) $(CMOCKA_STAMP) | cmocka-check
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_TEST) $(CMOCKA_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS_TEST) $(CMOCKA_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB) $(IOLIB) $(wildcard tests/*.h) | cmocka-check
 	@mkdir -p $(dir $@)
@@ -212,3 +215,4 @@ clean:
 	rm -rf build
 
 -include $(sort $(wildcard mk/*.mk))
+-include $(wildcard $(BUILD)/src/*/*.d $(BUILD)/tools-obj/*.d $(BUILD)/tools-obj/*/*.d $(BUILD)/tests/support/*.d)
