@@ -1,6 +1,7 @@
 /* src/recon/recon_ebundle.c - Euclidean bundle adjustment with one shared
  * calibration (Hartley §5, §10 step 5) and the standard deviations of K
  * from the reduced normal equations. */
+#include <stddef.h>
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/ba.h"
@@ -181,16 +182,20 @@ static void eb_cov_options(const mvg_recon_ebundle_options *o, mvg_ba_options *b
  * shared covariance and its 5 x 5 eigen-decomposition, one after another.
  * The bundle's own queries (ba.c) are upper bounds. */
 static mvg_status eb_plan(int nv, int np, int no, const mvg_recon_ebundle_options *o,
-                          mvg_arena *ws, eb_ctx *c)
+                          int own_obs, mvg_arena *ws, eb_ctx *c)
 {
     size_t nvs = (size_t)nv, nps = (size_t)np;
     mvg_status st;
     c->x = mvg_arena_reals(ws, mvg_size_add(5 + mvg_size_mul(12, nvs), mvg_size_mul(3, nps)));
-    c->bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
+    /* own_obs 0: the caller's list is converted in place
+     * (mvg__recon_euclidean_ba_inplace) */
+    c->bobs = NULL;
+    if (own_obs)
+        c->bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
     c->fcam = (unsigned char *)mvg_arena_alloc(ws, nvs + nps);
     c->fpar = (unsigned char *)mvg_arena_alloc(ws, mvg_size_add(5 + mvg_size_mul(6, nvs),
                                                                 mvg_size_mul(3, nps)));
-    if (!c->x || !c->bobs || !c->fcam || !c->fpar) return MVG_ENOMEM;
+    if (!c->x || (own_obs && !c->bobs) || !c->fcam || !c->fpar) return MVG_ENOMEM;
     c->fpt = c->fcam + nv;
     if ((st = mvg_arena_need(ws, eb_ba_bytes(nv, np, no, o->solver))) != MVG_OK) return st;
     if (o->covariance) {
@@ -206,8 +211,7 @@ static mvg_status eb_plan(int nv, int np, int no, const mvg_recon_ebundle_option
     return MVG_OK;
 }
 
-size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
-                                        const mvg_recon_ebundle_options *o)
+static size_t eb_workspace(const mvg_tracks *t, const mvg_recon_ebundle_options *o, int own_obs)
 {
     mvg_recon_ebundle_options od;
     mvg_arena a;
@@ -220,7 +224,19 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
     if (!t || t->n_views < 1 || t->n_tracks < 0 || t->n_obs < 0 || (t->n_obs && !t->obs))
         return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    return mvg_arena_query(&a, eb_plan(t->n_views, t->n_tracks, t->n_obs, o, &a, &c));
+    return mvg_arena_query(&a, eb_plan(t->n_views, t->n_tracks, t->n_obs, o, own_obs, &a, &c));
+}
+
+size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
+                                        const mvg_recon_ebundle_options *o)
+{
+    return eb_workspace(t, o, 1);
+}
+
+size_t mvg__recon_euclidean_ba_inplace_workspace(const mvg_tracks *t,
+                                                 const mvg_recon_ebundle_options *o)
+{
+    return eb_workspace(t, o, 0);
 }
 
 /* K's standard deviations, the least eigenvalue of the free parameters'
@@ -291,9 +307,11 @@ static mvg_status eb_covariance(const eb_ctx *c, const mvg_ba_problem *pb,
     return MVG_OK;
 }
 
-mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
-                                  mvg_euclidean *io, mvg_recon_ebundle_report *rep,
-                                  mvg_arena *ws)
+/* mvg_recon_euclidean_ba; own_obs 0: the bundle's list is t->obs itself,
+ * converted in place (mvg__recon_euclidean_ba_inplace) */
+static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                         mvg_euclidean *io, mvg_recon_ebundle_report *rep, int own_obs,
+                         mvg_arena *ws)
 {
     mvg_recon_ebundle_options od;
     mvg_recon_ebundle_report r;
@@ -329,10 +347,14 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
     mark = mvg_arena_mark(ws);
-    if ((st = eb_plan(t->n_views, t->n_tracks, t->n_obs, o, ws, &c)) != MVG_OK) {
+    if ((st = eb_plan(t->n_views, t->n_tracks, t->n_obs, o, own_obs, ws, &c)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
     }
+    /* the same bytes at the same offsets (checked at compile time): each
+     * record of t->obs becomes its mvg_ba_obs where it lies (read before
+     * written, mvg__recon_normalize_obs) */
+    if (!own_obs) c.bobs = (mvg_ba_obs *)(void *)t->obs;
     c.nv = t->n_views;
     c.np = t->n_tracks;
     c.vok = io->view_ok;
@@ -501,4 +523,25 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;
+}
+
+mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                                  mvg_euclidean *io, mvg_recon_ebundle_report *rep,
+                                  mvg_arena *ws)
+{
+    return eb_run(t, o, io, rep, 1, ws);
+}
+
+mvg_status mvg__recon_euclidean_ba_inplace(mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                                           mvg_euclidean *io, mvg_recon_ebundle_report *rep,
+                                           mvg_arena *ws)
+{
+    typedef char same_layout[sizeof(mvg_obs) == sizeof(mvg_ba_obs) &&
+                                     offsetof(mvg_obs, view) == offsetof(mvg_ba_obs, cam) &&
+                                     offsetof(mvg_obs, track) == offsetof(mvg_ba_obs, point) &&
+                                     offsetof(mvg_obs, x) == offsetof(mvg_ba_obs, x) &&
+                                     offsetof(mvg_obs, y) == offsetof(mvg_ba_obs, x) + sizeof(mvg_real)
+                                 ? 1 : -1];
+    (void)sizeof(same_layout);
+    return eb_run(t, o, io, rep, 0, ws);
 }

@@ -225,7 +225,9 @@ mvg_status mvg__recon_readmit_rounds(const mvg_tracks *t, mvg_euclidean *e,
         ++*n_rounds;
         if (!run_bundle) break;
         memset(&r2, 0, sizeof r2);
-        st = mvg_recon_euclidean_ba(*tu, eo, e, &r2, ws);
+        /* in the list itself (no copy of it), rebuilt after */
+        st = mvg__recon_euclidean_ba_inplace(ti, eo, e, &r2, ws);
+        mvg__recon_filter(t, inl, iobs, ti);
         if (st == MVG_ENOMEM) return st;
         if (st != MVG_OK) break;
         *er = r2;

@@ -96,6 +96,19 @@ size_t mvg__recon_ba_workspace(mvg_ba_problem *pb, int no, mvg_ba_solver solver)
  * track), their x normalized by Hartley's similarity T of them all
  * (MVG_OK; MVG_EDEGENERATE: all coincide; MVG_EINVAL). */
 mvg_status mvg__recon_normalize_obs(const mvg_tracks *t, mvg_ba_obs *obs, mvg_real T[9]);
+/* mvg_recon_euclidean_ba on a list the caller can give up: the bundle's
+ * observation list is t->obs itself (mvg_obs and mvg_ba_obs have the same
+ * layout), normalized in place, so the bundle holds no copy of it.  On
+ * return (any status but MVG_EINVAL from the input checks) t->obs holds
+ * the bundle's compacted, normalized list: the caller rebuilds its list
+ * (mvg__recon_filter) before reading it again.  Same results, bit for bit,
+ * as mvg_recon_euclidean_ba on the same list; arena
+ * mvg__recon_euclidean_ba_inplace_workspace (n_obs mvg_ba_obs less). */
+mvg_status mvg__recon_euclidean_ba_inplace(mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                                           mvg_euclidean *io, mvg_recon_ebundle_report *rep,
+                                           mvg_arena *ws);
+size_t mvg__recon_euclidean_ba_inplace_workspace(const mvg_tracks *t,
+                                                 const mvg_recon_ebundle_options *o);
 /* A pipeline's workspace query against the arena, once the tracks are
  * validated: MVG_EINVAL for a query of 0 (then the options are invalid),
  * MVG_ENOMEM when the arena has less, else MVG_OK. */

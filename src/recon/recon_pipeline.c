@@ -415,7 +415,9 @@ static mvg_status pl_alloc(pl_state *s)
     /* the stages */
     if ((st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_recon_search_workspace(nv, np))) != MVG_OK ||
-        (st = mvg_arena_need(ws, mvg_recon_euclidean_ba_workspace(s->t, &o->ebundle))) != MVG_OK ||
+        (st = mvg_arena_need(ws, o->proj.robust
+                                     ? mvg__recon_euclidean_ba_inplace_workspace(s->t, &o->ebundle)
+                                     : mvg_recon_euclidean_ba_workspace(s->t, &o->ebundle))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_tracks_validate_workspace(nv, np, no))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_size_add(mvg_recon_upgrade_workspace(),
                                               mvg_recon_k_from_plane_workspace(nv)))) != MVG_OK ||
@@ -504,9 +506,11 @@ static mvg_status pl_projective(pl_state *s)
     if (r->proj.n_views_few_inliers > 0) r->warnings |= MVG_RECON_W_FEW_INLIERS;
     r->noise_px = r->proj.noise_px;
     r->threshold_px = r->proj.threshold_px;
-    if (s->inl && r->proj.n_outliers > 0) {
+    if (s->inl) {
         /* stages 2-6 on the inliers only (Hartley's stages assume every
-         * observation true) */
+         * observation true); the list also when every observation is one
+         * (the same observations in the same order): stage 6's bundles
+         * work in it (pl_bundle) */
         mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
         s->tu = &s->ti;
     }
@@ -616,6 +620,20 @@ static void pl_keep(pl_state *s)
     pl_copy_eu(&s->eb, &s->eu);
 }
 
+/* stage 6's bundle of eu on the observations stages 2-6 see.  Robust:
+ * in the inliers' list itself (mvg__recon_euclidean_ba_inplace, no copy
+ * of the observations in the arena), rebuilt from the input and the
+ * verdicts afterwards (the same list, bit for bit); else on a copy. */
+static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo,
+                            mvg_recon_ebundle_report *er)
+{
+    mvg_status st;
+    if (s->tu != &s->ti) return mvg_recon_euclidean_ba(s->tu, eo, &s->eu, er, s->ws);
+    st = mvg__recon_euclidean_ba_inplace(&s->ti, eo, &s->eu, er, s->ws);
+    mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
+    return st;
+}
+
 /* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
  * candidates (by K) of the pool; the fewest observations behind their
  * camera win, then the lowest reprojection error */
@@ -658,7 +676,7 @@ static mvg_status pl_finals(pl_state *s)
             eo.flags = s->flags;
             eo.pp[0] = s->pp[0];
             eo.pp[1] = s->pp[1];
-            st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eu, &er, s->ws);
+            st = pl_bundle(s, &eo, &er);
             if (st == MVG_ENOMEM) return st;
             if (st != MVG_OK) continue;
             rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
@@ -782,7 +800,7 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
     eo.pp[0] = s->pp[0];
     eo.pp[1] = s->pp[1];
     memset(&er, 0, sizeof er);
-    st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eu, &er, s->ws);
+    st = pl_bundle(s, &eo, &er);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return st_search;
     rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
