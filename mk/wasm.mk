@@ -6,8 +6,17 @@ WASM_EMCC := NODE_PATH=/usr/share/nodejs emcc
 WASM_OUT := wasm/build
 WASM_LIB_SRC := $(foreach l,core linalg opt geom recon,$(sort $(wildcard src/$(l)/*.c))) src/io/tracks.c
 WASM_EXPORTS := _mvg_wasm_reconstruct,_mvg_wasm_synth,_mvg_wasm_parse,_mvg_wasm_error,_mvg_wasm_status_name,_mvg_wasm_warning_text,_mvg_wasm_free,_mvg_wasm_malloc,_mvg_wasm_heap_used,_malloc,_free
-WASM_FLAGS := -std=c99 -ffp-contract=off -O3 -Wall -Wextra -Werror -Iinclude \
-   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker \
+# Size (issue 22, footprint; both routes' module, gzip -9): -O3 334,634 B raw /
+# 136,737 gz; -Oz 219,486 / 98,959 (-Os 218,902 / 99,494); + -flto (one
+# module: cross-file inlining and dead code) 218,664 / 98,691; +
+# -sMALLOC=emmalloc (the small allocator instead of dlmalloc; the module
+# mallocs a handful of blocks a call: tracks, arena, result) 210,983 /
+# 95,842.  Not available here: --closure 1 (no closure-compiler in the
+# Debian emscripten package).  A further wasm-opt -Oz --converge gains ~100
+# B gz: not run.  -Oz and -flto change no value (no fast-math; contraction
+# off; make check-identical compares wasm with native and the M7).
+WASM_FLAGS := -std=c99 -ffp-contract=off -Oz -flto -Wall -Wextra -Werror -Iinclude \
+   -sMALLOC=emmalloc -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker \
    -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sFILESYSTEM=1 \
    -sEXPORTED_FUNCTIONS=$(WASM_EXPORTS) \
    -sEXPORTED_RUNTIME_METHODS=FS,UTF8ToString,stringToUTF8,lengthBytesUTF8
