@@ -323,18 +323,32 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
 
 #define PL_NCAND (2 * MVG_RECON_SEARCH_KEEP)
 
+/* Stages 3-6's tables, in the arena above the inliers' list (allocated
+ * when stage 1 has returned, pl_alloc_post, so not under stage 1's peak;
+ * on a thread's stack they were ~4 KB of the deepest call chain): the
+ * pool of refined candidates (K, plane, cost of eq. (5), their order),
+ * pl_search's report of one sign's search, pl_finals' table of every
+ * bundled result (for the ambiguity) and the candidates it used. */
+typedef struct pl_pool {
+    mvg_real cK[PL_NCAND][9], cv[PL_NCAND][3], cc[PL_NCAND];
+    int ord[PL_NCAND];
+    mvg_recon_search_report sr;
+    mvg_real aK[PL_NCAND][9], acost[PL_NCAND], arms[PL_NCAND];
+    int abehind[PL_NCAND], used[PL_NCAND];
+} pl_pool;
+
 typedef struct pl_state {
     const mvg_tracks *t;          /* the input                              */
     const mvg_tracks *tu;         /* the observations stages 2-6 see        */
     mvg_tracks ti;                /* the inliers' list (robust)             */
     const mvg_reconstruct_options *o;
-    mvg_reconstruct_report r;
+    mvg_reconstruct_report *r;    /* the run's report (its caller's frame)  */
     mvg_projective pr;            /* stage 1 (normalized after it)          */
     mvg_euclidean eu;             /* a candidate's upgrade and bundle       */
     mvg_euclidean eb;             /* the best so far, then the result       */
     mvg_real Ni[9];               /* the normalization's inverse            */
-    mvg_real cK[PL_NCAND][9], cv[PL_NCAND][3], cc[PL_NCAND];   /* the pool */
-    int nc, ord[PL_NCAND];
+    pl_pool *pool;                /* stages 3-6 (arena, after stage 1)      */
+    int nc;                       /* candidates in the pool                 */
     mvg_real v[3];                /* the winner's plane                     */
     int flags;                    /* the calibration model being run        */
     mvg_real pp[2];               /* the principal point FIXED_PP holds     */
@@ -346,23 +360,29 @@ typedef struct pl_state {
     mvg_arena *ws;
 } pl_state;
 
-/* Robust: the inliers' list and the re-admission's counts, allocated when
- * stage 1 has returned (pl_projective), at the top of the state, where
- * stage 1's scratch was: stage 1 never sees them, so they do not sit
- * under its peak (the list, n_obs observations, is the state's largest
- * block).  Kept to the end of the run. */
-static mvg_status pl_alloc_inliers(pl_state *s)
+/* Robust: the inliers' list and the re-admission's counts; then stages
+ * 3-6's tables (pl_pool).  Allocated when stage 1 has returned
+ * (pl_projective), at the top of the state, where stage 1's scratch was:
+ * stage 1 never sees them, so they do not sit under its peak (the list,
+ * n_obs observations, is the state's largest block).  Kept to the end of
+ * the run. */
+static mvg_status pl_alloc_post(pl_state *s)
 {
-    return s->o->proj.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, s->ws) : MVG_OK;
+    mvg_status st = s->o->proj.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, s->ws)
+                                      : MVG_OK;
+    if (st != MVG_OK) return st;
+    s->pool = (pl_pool *)mvg_arena_alloc(s->ws, sizeof(pl_pool));
+    return s->pool ? MVG_OK : MVG_ENOMEM;
 }
 
 /* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
  * query, on a measuring arena): the state's arrays (released by the
  * caller's mark), then room for the larger of stage 1 with the input
- * checks, and the inliers' list (pl_alloc_inliers) with the largest of the
- * stages after stage 1, which run one after another above it.  Every
- * block is a multiple of MVG_ALIGN, so the sums do not depend on the
- * order. */
+ * checks, and the inliers' list and stages 3-6's tables (pl_alloc_post)
+ * with the largest of the stages after stage 1, which run one after
+ * another above it.  Every block is a multiple of MVG_ALIGN, so the sums
+ * do not depend on the order.  The report is the entry's (its frame),
+ * never the plan's: the query's frame holds only the state's pointers. */
 static mvg_status pl_alloc(pl_state *s)
 {
     mvg_arena *ws = s->ws;
@@ -405,12 +425,13 @@ static mvg_status pl_alloc(pl_state *s)
     mvg_arena_reset(ws, mark);
     /* after stage 1, where its scratch was: the inliers' list (kept to
      * the end), then stages 2-6 and what follows them */
-    if ((st = pl_alloc_inliers(s)) != MVG_OK) return st;
-    /* the calibration ladder's copy of the accepted model (pl_select),
+    if ((st = pl_alloc_post(s)) != MVG_OK) return st;
+    /* the calibration ladder's copy of the accepted model and its report (pl_select),
      * under the stages that run again above it (an upper bound for the
      * stages that run before it) */
     if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
-        !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np))
+        !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
+        !mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report)))
         return MVG_ENOMEM;
     /* the stages */
     if ((st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
@@ -470,21 +491,21 @@ static mvg_status pl_checks(pl_state *s)
     mvg_tracks_counts(t, s->vc, NULL);
     for (k = 0; k < nv; k++)
         if (s->vc[k] < 6) {
-            s->r.warnings |= MVG_RECON_W_SHORT_VIEW;
-            if (s->r.short_view < 0) s->r.short_view = k;
+            s->r->warnings |= MVG_RECON_W_SHORT_VIEW;
+            if (s->r->short_view < 0) s->r->short_view = k;
         }
     dmax = mvg_arena_reals(s->ws, (size_t)nv * (size_t)nv);
     tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
     tobs = mvg_arena_ints(s->ws, (size_t)t->n_obs);
     if (!dmax || !tptr || !tobs) return MVG_ENOMEM;
     mvg__recon_by_track(t, tptr, tobs);
-    if (pl_identical(t, tptr, tobs, dmax, &s->r.identical[0], &s->r.identical[1]))
-        s->r.warnings |= MVG_RECON_W_IDENTICAL;
+    if (pl_identical(t, tptr, tobs, dmax, &s->r->identical[0], &s->r->identical[1]))
+        s->r->warnings |= MVG_RECON_W_IDENTICAL;
     mvg_arena_reset(s->ws, mi);
     for (k = 0; k < nv; k++) usable += s->vc[k] >= 6;
-    if (s->r.warnings & MVG_RECON_W_IDENTICAL) usable--;
+    if (s->r->warnings & MVG_RECON_W_IDENTICAL) usable--;
     if (usable < 3) {
-        s->r.warnings |= MVG_RECON_W_FEW_VIEWS;
+        s->r->warnings |= MVG_RECON_W_FEW_VIEWS;
         return MVG_EDEGENERATE;
     }
     return MVG_OK;
@@ -494,11 +515,11 @@ static mvg_status pl_checks(pl_state *s)
  * then the normalization of stages 2-5 */
 static mvg_status pl_projective(pl_state *s)
 {
-    mvg_reconstruct_report *r = &s->r;
+    mvg_reconstruct_report *r = s->r;
     mvg_status st;
     if (pl_stage(s->o, r, 1)) return MVG_ECALLBACK;
     st = mvg_recon_projective(s->t, &s->o->proj, &s->pr, s->inl, &r->proj, s->ws);
-    if (st == MVG_OK) st = pl_alloc_inliers(s);
+    if (st == MVG_OK) st = pl_alloc_post(s);
     if (r->proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r->warnings |= MVG_RECON_W_NO_PARALLAX;
     if (r->proj.degeneracy & MVG_RECON_DEGEN_PLANAR) r->warnings |= MVG_RECON_W_PLANAR;
     if (st != MVG_OK) return st;
@@ -528,10 +549,10 @@ static mvg_status pl_quasi_affine(pl_state *s)
 {
     mvg_real v0[3];
     mvg_status st;
-    if (pl_stage(s->o, &s->r, 2)) return MVG_ECALLBACK;
-    st = mvg_recon_quasi_affine(s->tu, &s->pr, v0, &s->r.cheiral, s->ws);
+    if (pl_stage(s->o, s->r, 2)) return MVG_ECALLBACK;
+    st = mvg_recon_quasi_affine(s->tu, &s->pr, v0, &s->r->cheiral, s->ws);
     if (st != MVG_OK) return st;
-    if (s->r.cheiral.n_sign_conflicts > 0) s->r.warnings |= MVG_RECON_W_SIGN_CONFLICT;
+    if (s->r->cheiral.n_sign_conflicts > 0) s->r->warnings |= MVG_RECON_W_SIGN_CONFLICT;
     return MVG_OK;
 }
 
@@ -541,9 +562,9 @@ static mvg_status pl_quasi_affine(pl_state *s)
  * both pooled in the order of eq. (5) */
 static mvg_status pl_search(pl_state *s)
 {
-    mvg_reconstruct_report *r = &s->r;
+    mvg_reconstruct_report *r = s->r;
     mvg_recon_search_options so;
-    mvg_recon_search_report sr;
+    mvg_recon_search_report *sr = &s->pool->sr;
     mvg_real Kc[9], vcand[3];
     int sg, found = 0, j, k;
     if (pl_stage(s->o, r, 3)) return MVG_ECALLBACK;
@@ -553,21 +574,21 @@ static mvg_status pl_search(pl_state *s)
     for (sg = 0; sg < 2; sg++) {
         mvg_status s2;
         if (!r->cheiral.feasible[sg]) continue;
-        s2 = mvg_recon_search(s->tu, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, &sr, s->ws);
+        s2 = mvg_recon_search(s->tu, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, sr, s->ws);
         if (s2 == MVG_ENOMEM) return s2;
-        if (s2 == MVG_OK && (!found || sr.best_cost < r->search.best_cost)) {
-            r->search = sr;
+        if (s2 == MVG_OK && (!found || sr->best_cost < r->search.best_cost)) {
+            r->search = *sr;
             r->search_sign = sg;
             found = 1;
         } else if (!found) {
-            r->search = sr;             /* what was tried, for the report */
+            r->search = *sr;             /* what was tried, for the report */
             r->search_sign = sg;
         }
         if (s2 == MVG_OK)
-            for (j = 0; j < sr.n_kept && s->nc < PL_NCAND; j++, s->nc++) {
-                for (k = 0; k < 9; k++) s->cK[s->nc][k] = sr.kept_K[j][k];
-                for (k = 0; k < 3; k++) s->cv[s->nc][k] = sr.kept_v[j][k];
-                s->cc[s->nc] = sr.kept_cost[j];
+            for (j = 0; j < sr->n_kept && s->nc < PL_NCAND; j++, s->nc++) {
+                for (k = 0; k < 9; k++) s->pool->cK[s->nc][k] = sr->kept_K[j][k];
+                for (k = 0; k < 3; k++) s->pool->cv[s->nc][k] = sr->kept_v[j][k];
+                s->pool->cc[s->nc] = sr->kept_cost[j];
             }
     }
     if (!found) return MVG_ENOTPD;
@@ -575,11 +596,11 @@ static mvg_status pl_search(pl_state *s)
     /* the pool in order of eq. (5) (insertion sort of indices, at most 16) */
     for (j = 0; j < s->nc; j++) {
         int i2 = j;
-        while (i2 > 0 && s->cc[s->ord[i2 - 1]] > s->cc[j]) {
-            s->ord[i2] = s->ord[i2 - 1];
+        while (i2 > 0 && s->pool->cc[s->pool->ord[i2 - 1]] > s->pool->cc[j]) {
+            s->pool->ord[i2] = s->pool->ord[i2 - 1];
             i2--;
         }
-        s->ord[i2] = j;
+        s->pool->ord[i2] = j;
     }
     return MVG_OK;
 }
@@ -640,11 +661,11 @@ static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo,
 static mvg_status pl_finals(pl_state *s)
 {
     const mvg_reconstruct_options *o = s->o;
-    mvg_reconstruct_report *r = &s->r;
+    mvg_reconstruct_report *r = s->r;
     mvg_recon_ebundle_options eo;
-    int used[PL_NCAND], nused = 0, oi, have = 0, k, behind, best_behind = 0, na = 0, a;
-    mvg_real aK[PL_NCAND][9], acost[PL_NCAND], arms[PL_NCAND];
-    int abehind[PL_NCAND];
+    int *used = s->pool->used, nused = 0, oi, have = 0, k, behind, best_behind = 0, na = 0, a;
+    mvg_real (*aK)[9] = s->pool->aK, *acost = s->pool->acost, *arms = s->pool->arms;
+    int *abehind = s->pool->abehind;
     int nfin = o->n_final < 1 ? 1 : o->n_final;
     mvg_real best_rms = MVG_REAL_MAX;
     mvg_status st = MVG_OK;
@@ -652,10 +673,10 @@ static mvg_status pl_finals(pl_state *s)
     for (oi = 0; oi < s->nc && nused < nfin; oi++) {
         mvg_recon_ebundle_report er;
         mvg_real rms5, rms6;
-        int u, dup = 0, ci = s->ord[oi];
+        int u, dup = 0, ci = s->pool->ord[oi];
         for (u = 0; u < nused && !dup; u++) {
             mvg_real d = 0;
-            const mvg_real *Ka = s->cK[used[u]], *Kb = s->cK[ci];
+            const mvg_real *Ka = s->pool->cK[used[u]], *Kb = s->pool->cK[ci];
             for (k = 0; k < 9; k++)
                 if (MVG_M(fabs)(Ka[k] - Kb[k]) > d) d = MVG_M(fabs)(Ka[k] - Kb[k]);
             if (d <= MVG_R(1e-3) * Ka[4]) dup = 1;
@@ -663,7 +684,7 @@ static mvg_status pl_finals(pl_state *s)
         if (dup) continue;
         used[nused++] = ci;
         if (pl_stage(o, r, 5)) return MVG_ECALLBACK;
-        st = mvg_recon_upgrade(s->tu, &s->pr, s->cK[ci], s->cv[ci], &s->eu, s->ws);
+        st = mvg_recon_upgrade(s->tu, &s->pr, s->pool->cK[ci], s->pool->cv[ci], &s->eu, s->ws);
         if (st == MVG_ENOMEM) return st;
         if (st != MVG_OK) continue;
         mvg__recon_denormalize_k(s->Ni, s->eu.K);          /* R, t, X are the same */
@@ -700,8 +721,8 @@ static mvg_status pl_finals(pl_state *s)
             r->rms_stage5 = rms5;
             r->rms_stage6 = rms6;
             r->ebundle = er;
-            r->p2e_cost = s->cc[ci];
-            for (k = 0; k < 3; k++) s->v[k] = s->cv[ci][k];
+            r->p2e_cost = s->pool->cc[ci];
+            for (k = 0; k < 3; k++) s->v[k] = s->pool->cv[ci][k];
             pl_keep(s);
         }
     }
@@ -756,11 +777,11 @@ static mvg_status pl_calib_init(pl_state *s)
     if (o->principal_point_set) {
         s->pp[0] = o->principal_point[0];
         s->pp[1] = o->principal_point[1];
-        s->r.calib_pp_source = MVG_RECON_PP_GIVEN;
+        s->r->calib_pp_source = MVG_RECON_PP_GIVEN;
     } else if (mvg_all_finite(o->image_size, 2) && o->image_size[0] > 0 && o->image_size[1] > 0) {
         s->pp[0] = (o->image_size[0] - 1) / 2;
         s->pp[1] = (o->image_size[1] - 1) / 2;
-        s->r.calib_pp_source = MVG_RECON_PP_IMAGE;
+        s->r->calib_pp_source = MVG_RECON_PP_IMAGE;
     } else {
         mvg_real lo[2] = {0, 0}, hi[2] = {0, 0};
         for (k = 0; k < t->n_obs; k++) {
@@ -772,7 +793,7 @@ static mvg_status pl_calib_init(pl_state *s)
         }
         s->pp[0] = (lo[0] + hi[0]) / 2;
         s->pp[1] = (lo[1] + hi[1]) / 2;
-        s->r.calib_pp_source = MVG_RECON_PP_OBS_BOX;
+        s->r->calib_pp_source = MVG_RECON_PP_OBS_BOX;
     }
     return MVG_OK;
 }
@@ -787,7 +808,7 @@ static mvg_status pl_calib_init(pl_state *s)
 static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_real vkeep[3],
                               mvg_status st_search)
 {
-    mvg_reconstruct_report *r = &s->r;
+    mvg_reconstruct_report *r = s->r;
     mvg_recon_ebundle_options eo;
     mvg_recon_ebundle_report er;
     mvg_real rms6;
@@ -865,8 +886,8 @@ static mvg_status pl_select(pl_state *s)
     static const int ladder[MVG_RECON_CALIB_MODELS] = {
         0, MVG_RECON_ZERO_SKEW, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS,
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
-    mvg_reconstruct_report *r = &s->r;
-    mvg_reconstruct_report keep;
+    mvg_reconstruct_report *r = s->r;
+    mvg_reconstruct_report *keep;
     mvg_recon_calib_figures fig;
     mvg_euclidean sv;
     mvg_real s0sq, vkeep[3];
@@ -892,7 +913,8 @@ static mvg_status pl_select(pl_state *s)
     sv.t = mvg_arena_reals(s->ws, 3 * (size_t)nv);
     sv.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
-    if (!sv.R || !sv.t || !sv.X || !sv.view_ok) return MVG_ENOMEM;
+    keep = (mvg_reconstruct_report *)mvg_arena_alloc(s->ws, sizeof *keep);
+    if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) return MVG_ENOMEM;
     sv.point_ok = sv.view_ok + nv;
     r->calib_reason = MVG_RECON_CALIB_DETERMINED;
     for (m = 0; !r->calib[m].determined; m++) {
@@ -901,7 +923,7 @@ static mvg_status pl_select(pl_state *s)
             break;
         }
         pl_copy_eu(&sv, &s->eb);
-        keep = *r;
+        *keep = *r;
         for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
         s->flags = ladder[m + 1];
         pp_used |= (s->flags & MVG_RECON_FIXED_PP) != 0;
@@ -924,7 +946,7 @@ static mvg_status pl_select(pl_state *s)
         if (st != MVG_OK || fig.chi2 > fig.chi2_limit) {
             /* back to model m */
             pl_copy_eu(&s->eb, &sv);
-            *r = keep;
+            *r = *keep;
             for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
             r->calib[m + 1] = fig;
             s->flags = ladder[m];
@@ -961,10 +983,10 @@ static mvg_status pl_readmit(pl_state *s)
     eo.pp[0] = s->pp[0];
     eo.pp[1] = s->pp[1];
     st = mvg__recon_readmit_rounds(s->t, &s->eb, &eo, s->o->run_bundle,
-                                   s->o->proj.inlier_threshold > 0, 0, &s->r.threshold_px, s->icnt,
-                                   s->inl, s->iobs, &s->ti, &s->tu, &s->r.ebundle,
-                                   &s->r.n_readmitted, &rounds, s->ws);
-    if (st == MVG_OK && rounds > 0) s->r.rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+                                   s->o->proj.inlier_threshold > 0, 0, &s->r->threshold_px, s->icnt,
+                                   s->inl, s->iobs, &s->ti, &s->tu, &s->r->ebundle,
+                                   &s->r->n_readmitted, &rounds, s->ws);
+    if (st == MVG_OK && rounds > 0) s->r->rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
     return st;
 }
 
@@ -972,7 +994,7 @@ static mvg_status pl_readmit(pl_state *s)
  * final plane, common rotation axis (§11.3), weak K, collinear centres */
 static mvg_status pl_warnings(pl_state *s)
 {
-    mvg_reconstruct_report *r = &s->r;
+    mvg_reconstruct_report *r = s->r;
     mvg_euclidean *eu = &s->eb;
     mvg_recon_kinf_info kinf;
     mvg_real Kk[9];
@@ -1016,18 +1038,21 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         pl_select, pl_readmit, pl_warnings
     };
     mvg_reconstruct_options od;
+    mvg_reconstruct_report rr;
     pl_state s;
     size_t mark, k;
     mvg_status st;
 
     memset(&s, 0, sizeof s);
-    s.r.short_view = -1;
-    s.r.identical[0] = s.r.identical[1] = -1;
-    s.r.cheiral.chosen = -1;
+    memset(&rr, 0, sizeof rr);
+    s.r = &rr;
+    s.r->short_view = -1;
+    s.r->identical[0] = s.r->identical[1] = -1;
+    s.r->cheiral.chosen = -1;
     /* every early failure still writes the report (stage 0) */
     if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
         (t->n_tracks > 0 && !res->X)) {
-        if (rep) *rep = s.r;
+        if (rep) *rep = *s.r;
         return MVG_EINVAL;
     }
     if (!o) {
@@ -1037,35 +1062,35 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     /* mvg_reconstruct's method, then every stage's options, before any
      * work (issue 19 item 4) */
     if (o->method != MVG_RECON_METHOD_HARTLEY || mvg__recon_options_check(o) != MVG_OK) {
-        if (rep) *rep = s.r;
+        if (rep) *rep = *s.r;
         return MVG_EINVAL;
     }
     s.t = s.tu = t;
     s.o = o;
     s.ws = ws;
-    st = mvg_tracks_validate(t, &s.r.tracks, ws);
+    st = mvg_tracks_validate(t, &s.r->tracks, ws);
     if (st == MVG_OK) {
-        if (t->n_views < 3) s.r.warnings |= MVG_RECON_W_FEW_VIEWS;
-        if (s.r.tracks.n_usable_tracks < 8) s.r.warnings |= MVG_RECON_W_FEW_TRACKS;
-        if (s.r.warnings) st = MVG_EDEGENERATE;
+        if (t->n_views < 3) s.r->warnings |= MVG_RECON_W_FEW_VIEWS;
+        if (s.r->tracks.n_usable_tracks < 8) s.r->warnings |= MVG_RECON_W_FEW_TRACKS;
+        if (s.r->warnings) st = MVG_EDEGENERATE;
     }
     if (st == MVG_OK) st = mvg__recon_arena_check(mvg_reconstruct_uncalibrated_workspace(t, o), ws);
     if (st != MVG_OK) {
-        if (rep) *rep = s.r;
+        if (rep) *rep = *s.r;
         return st;
     }
     mark = mvg_arena_mark(ws);
     st = pl_alloc(&s);
     for (k = 0; k < sizeof stages / sizeof *stages && st == MVG_OK; k++) st = stages[k](&s);
     if (st == MVG_OK) {
-        mvg__recon_result_out(s.tu, &s.eb, &s.r.ebundle, s.ref, res, s.vc);
+        mvg__recon_result_out(s.tu, &s.eb, &s.r->ebundle, s.ref, res, s.vc);
         mvg__recon_inlier_out(t, &s.eb, s.inl, res);
-        res->noise_px = s.r.noise_px;
-        res->threshold_px = s.r.threshold_px;
-        s.r.n_outliers = res->n_outliers;
-        if (s.r.n_outliers > 0) s.r.warnings |= MVG_RECON_W_OUTLIERS;
+        res->noise_px = s.r->noise_px;
+        res->threshold_px = s.r->threshold_px;
+        s.r->n_outliers = res->n_outliers;
+        if (s.r->n_outliers > 0) s.r->warnings |= MVG_RECON_W_OUTLIERS;
     }
     mvg_arena_reset(ws, mark);
-    if (rep) *rep = s.r;
+    if (rep) *rep = *s.r;
     return st;
 }
