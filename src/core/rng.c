@@ -35,13 +35,28 @@ uint64_t mvg_rng_u64(mvg_rng *r)
     return res;
 }
 
+/* x mod n (n > 0) by 32-bit division and 32 restoring steps: the same
+ * value as x % n without a 64-bit division (on 32-bit targets libgcc's
+ * __aeabi_uldivmod, ~750 bytes of a firmware's flash) */
+static uint32_t rng_mod(uint64_t x, uint32_t n)
+{
+    uint32_t lo = (uint32_t)x;
+    uint64_t rem = (uint32_t)(x >> 32) % n;
+    int i;
+    for (i = 31; i >= 0; i--) {
+        rem = (rem << 1) | ((lo >> i) & 1u);      /* rem < 2n <= 2^33 */
+        if (rem >= n) rem -= n;
+    }
+    return (uint32_t)rem;
+}
+
 uint32_t mvg_rng_below(mvg_rng *r, uint32_t n)
 {
     uint64_t x, lim;
     if (n == 0) return 0;
-    lim = UINT64_MAX - UINT64_MAX % n;   /* reject the biased tail */
+    lim = UINT64_MAX - rng_mod(UINT64_MAX, n);   /* reject the biased tail */
     do x = mvg_rng_u64(r); while (x >= lim);
-    return (uint32_t)(x % n);
+    return rng_mod(x, n);
 }
 
 mvg_real mvg_rng_uniform(mvg_rng *r)
