@@ -8,14 +8,17 @@
  * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
-/* the small-RAM query for 15 x 50 with the robust stage 1: 70016 bytes on
- * M7 (probe0.log, line query-cg 15 50; 86280 before the inliers' list left
- * stage 1's peak, more than the 86016 this buffer had; 64128 before the
- * robust stage).  The peak is now stage 6 (the Euclidean bundle); issue 22
- * has the way under 64 KB of whole RAM.  MVG_ALIGN - 1 bytes more: a char
- * array's start is not promised aligned (include/mvg/core.h). */
+/* the small-RAM query for 15 x 50 with the robust stage 1: 59984 bytes on
+ * M7 (probe0.log, line query-cg 15 50; make arena-table, column small, of
+ * build/embedded/arena-m7.txt).  70016 before issue 22's footprint work
+ * (stage 6's bundle kept its own copy of the observations, and the
+ * Euclidean models sat under stage 1's peak); 86280 before the inliers'
+ * list left stage 1's peak; 64128 before the robust stage.  Stage 1 (the
+ * projective reconstruction and its bundles) now sets the peak.
+ * MVG_ALIGN - 1 bytes more: a char array's start is not promised aligned
+ * (include/mvg/core.h). */
 #ifndef EMB_ARENA_BYTES
-#define EMB_ARENA_BYTES (70016 + MVG_ALIGN - 1)
+#define EMB_ARENA_BYTES (59984 + MVG_ALIGN - 1)
 #endif
 
 static mvg_obs obs[15 * 50];

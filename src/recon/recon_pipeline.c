@@ -361,18 +361,33 @@ typedef struct pl_state {
 } pl_state;
 
 /* Robust: the inliers' list and the re-admission's counts; then stages
- * 3-6's tables (pl_pool).  Allocated when stage 1 has returned
+ * 3-6's tables (pl_pool) and the Euclidean models (eu, eb).  Allocated when stage 1 has returned
  * (pl_projective), at the top of the state, where stage 1's scratch was:
  * stage 1 never sees them, so they do not sit under its peak (the list,
  * n_obs observations, is the state's largest block).  Kept to the end of
  * the run. */
 static mvg_status pl_alloc_post(pl_state *s)
 {
-    mvg_status st = s->o->proj.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, s->ws)
+    mvg_arena *ws = s->ws;
+    int nv = s->t->n_views, np = s->t->n_tracks;
+    mvg_status st = s->o->proj.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, ws)
                                       : MVG_OK;
     if (st != MVG_OK) return st;
-    s->pool = (pl_pool *)mvg_arena_alloc(s->ws, sizeof(pl_pool));
-    return s->pool ? MVG_OK : MVG_ENOMEM;
+    s->pool = (pl_pool *)mvg_arena_alloc(ws, sizeof(pl_pool));
+    /* the Euclidean candidate and the best so far (stages 5-6) */
+    s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
+    s->eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    s->eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    s->eb = s->eu;
+    s->eb.R = mvg_arena_reals(ws, 9 * (size_t)nv);
+    s->eb.t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    s->eb.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    s->eb.view_ok = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv + (size_t)np);
+    s->eb.point_ok = s->eb.view_ok ? s->eb.view_ok + nv : NULL;
+    return s->pool && s->eu.R && s->eu.t && s->eu.X && s->eb.R && s->eb.t && s->eb.X &&
+                   s->eb.view_ok
+               ? MVG_OK
+               : MVG_ENOMEM;
 }
 
 /* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
@@ -394,21 +409,11 @@ static mvg_status pl_alloc(pl_state *s)
     s->pr.n_points = s->eu.n_points = np;
     s->pr.P = mvg_arena_reals(ws, 12 * (size_t)nv);
     s->pr.X = mvg_arena_reals(ws, 4 * (size_t)np);
-    s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    s->eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
-    s->eb = s->eu;
-    s->eb.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->eb.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    s->eb.X = mvg_arena_reals(ws, 3 * (size_t)np);
-    s->eb.view_ok = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv + (size_t)np);
-    s->eb.point_ok = s->eb.view_ok ? s->eb.view_ok + nv : NULL;
     s->pr.view_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)nv);
     s->pr.point_ok = (unsigned char *)mvg_arena_alloc(ws, 2 * (size_t)np);
     s->vc = mvg_arena_ints(ws, 2 * (size_t)nv);
     if (s->o->proj.robust) s->inl = (unsigned char *)mvg_arena_alloc(ws, (size_t)s->t->n_obs + 1);
-    if (!s->pr.P || !s->pr.X || !s->eu.R || !s->eu.t || !s->eu.X || !s->eb.R || !s->eb.t ||
-        !s->eb.X || !s->eb.view_ok || !s->pr.view_ok || !s->pr.point_ok || !s->vc ||
+    if (!s->pr.P || !s->pr.X || !s->pr.view_ok || !s->pr.point_ok || !s->vc ||
         (s->o->proj.robust && !s->inl))
         return MVG_ENOMEM;
     s->eu.view_ok = s->pr.view_ok + nv;
