@@ -90,3 +90,6 @@ for t in $tg; do
 done
 echo
 cat embedded/bench_notes.md 2>/dev/null || true
+echo
+EMB_DIR=$D embedded/flash_table.sh
+cat embedded/flash_notes.md

@@ -9,16 +9,17 @@
  * places it in RAM, NOLOAD, 8-byte aligned); its size is the size query's
  * answer for the largest problem the firmware accepts, here 15 views x 50
  * tracks, every track in every view, small-RAM options (matrix-free
- * bundles): 70,016 bytes on the M7 (double), 43,648 on the M4F (float),
- * from `make arena-table` (embedded/README.md has the table). */
+ * bundles): 59,984 bytes on the M7 (double), 37,296 on the M4F (float),
+ * from `make arena-table` (build/embedded/arena-m7.txt, -m4f.txt, column
+ * small; 70,016 and 43,648 before issue 22's footprint work). */
 #include "mvg/recon.h"
 
 #define MAX_VIEWS 15
 #define MAX_TRACKS 50
 #ifdef MVG_REAL_FLOAT
-#define ARENA_BYTES 43648u
+#define ARENA_BYTES 37296u
 #else
-#define ARENA_BYTES 70016u
+#define ARENA_BYTES 59984u
 #endif
 
 static unsigned char arena_buf[ARENA_BYTES] __attribute__((section(".mvg_arena"), aligned(8)));

@@ -132,7 +132,7 @@ if [ -z "$libm_members" ]; then
         echo "- $t: $(arm-none-eabi-nm -u $D/$t/libmvg.a | awk '$1 == "U" && $2 !~ /^mvg/ {print $2}' | sort -u | tr '\n' ' ')"
     done
     echo "(fmaxf/fminf on M4F and fmax/fmin on M3 are libm's, one instruction on the M7; sqrt on M3, no FPU;"
-    echo "__aeabi_uldivmod is mvg_rng_below's 64-bit modulo, not reached by the pipeline; __aeabi_d* are"
+    echo "mvg_rng_below reduces mod n without a 64-bit division (no __aeabi_uldivmod since issue 22); __aeabi_d* are"
     echo "soft double: all of the M3's arithmetic, on the M4F the bundle's time bookkeeping in src/opt/ba.c.)"
 else
     echo "libm members still linked: $libm_members."
@@ -356,4 +356,13 @@ echo
 note=""
 echo "With the default (dense) bundle solver the M7 15x50 arena is ${arena_dense:-?} bytes; the line below is the small-RAM options' (the minimal program's)."
 echo
+# the whole RAM of the 15 x 50 run with the small-RAM options: the arena, the static
+# worst-case stack and the caller's observations (750 mvg_obs of 24 bytes in double)
+if [ -n "$arena" ] && [ -n "$stack_static" ]; then
+    whole=$((arena + stack_static + 750 * 24))
+    echo "Whole RAM of the M7 15x50 run (small-RAM options): arena $arena + static worst-case stack $stack_static"
+    echo "+ the caller's observations 18000 (750 x 24) = $whole bytes ($((whole - 65536)) from the 64 KB aim; the"
+    echo "outputs, report and R/t/X arrays, are the caller's besides)."
+    echo
+fi
 echo "pipeline M7: $flash bytes flash, ${stack_static:-?} bytes stack, ${arena:-?} bytes arena for 15x50$note"

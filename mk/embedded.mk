@@ -16,11 +16,12 @@
 # Stack gate: no library function may have a frame above EMB_STACK_MAX bytes
 # (-Wstack-usage, an error under -Werror; VLAs/alloca, i.e. unbounded
 # frames, fail it too).  6144 bytes: the largest legitimate fixed-size
-# frame is the pipeline driver mvg_reconstruct_uncalibrated (its report
-# struct and the stage-4 candidate Ks, ~4.8 KB on M7 and M3), then the
-# search (~2.5 KB) and geom's dense 12-parameter LM (2.75 KB: J^T J and its
-# damped copy).  Nothing that grows with the problem may be on the stack:
-# it belongs in the arena.  The worst-case chain (docs/footprint.md, ~6 KB
+# frames are the daq upgrade and Kanatani's driver (~4.5 KB on M7), the
+# pipeline driver mvg_reconstruct_uncalibrated (its report struct, ~3.4 KB
+# since issue 22 moved stages 3-6's tables into the arena), the search
+# (~3 KB) and geom's dense 12-parameter LM (2.75 KB: J^T J and its damped
+# copy).  Nothing that grows with the problem may be on the stack:
+# it belongs in the arena.  The worst-case chain (docs/footprint.md, ~10 KB
 # on M7) is what sizes a task's stack; the gate keeps single frames from
 # creeping up unnoticed.
 
