@@ -15,6 +15,11 @@ WASM_EXPORTS := _mvg_wasm_reconstruct,_mvg_wasm_synth,_mvg_wasm_parse,_mvg_wasm_
 # Debian emscripten package).  A further wasm-opt -Oz --converge gains ~100
 # B gz: not run.  -Oz and -flto change no value (no fast-math; contraction
 # off; make check-identical compares wasm with native and the M7).
+# The price is speed: `make wasm-bench` back to back on a loaded machine
+# (load average 11-15 on 2 cores), WASM / native, -O3 vs this: Table 2
+# 1.48-1.86 vs 2.18-2.20, 30 x 500 1.22-1.40 vs 1.90-1.97 (-Os the same as
+# -Oz).  A hybrid (src/opt/ba*.c and src/linalg at -O3, the rest -Oz, no
+# LTO) is 247,063 / 107,187: over the 100 KB aim.
 WASM_FLAGS := -std=c99 -ffp-contract=off -Oz -flto -Wall -Wextra -Werror -Iinclude \
    -sMALLOC=emmalloc -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMvgModule -sENVIRONMENT=web,worker \
    -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sFILESYSTEM=1 \
