@@ -2,8 +2,13 @@
  * include/mvg/recon.h "the calibration model chosen"): a scene whose
  * rotations share one axis picks a reduced model and recovers its K; a
  * general scene keeps the full K as determined; a reduced model the data
- * contradict (a large skew) is rejected by its chi^2; forced models and
- * the held principal point; bad options; the words of a weak direction. */
+ * contradict is rejected by its chi^2 against the richest plausible
+ * model, not against a richer model whose bundle ends at an implausible K
+ * (that one falls back); no plausible model (aspect 3) returns the full
+ * fit, flagged; the plausibility figures; the Oxford
+ * house (when $MVG_DATA has it) ends at a plausible, converged model;
+ * forced models and the held principal point; bad options; the words of a
+ * weak direction and of the verdicts. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -12,6 +17,7 @@
 #include "testutil.h"
 #include "recon_scene.h"
 #include "mvg/rotation.h"
+#include "support/oxford.h"
 
 #define AX_N 6
 #define AX_M 60
@@ -116,10 +122,14 @@ static void print_calib(const char *what)
     for (m = 0; m < MVG_RECON_CALIB_MODELS; m++) {
         const mvg_recon_calib_figures *f = &OUT.rep.calib[m];
         if (!f->tried) continue;
-        print_message("  %s: cost %.4g chi2 %.3g (limit %.3g) rel sd %.3g min eig %.3g determined %d: %s\n",
+        print_message("  %s: cost %.4g chi2 %.3g (limit %.3g, against %d) rel sd %.3g min eig %.3g "
+                      "determined %d: %s; %s, %s (aspect %.3g, field %.1f)\n",
                       mvg_recon_calib_model_name(f->flags), (double)f->cost, (double)f->chi2,
-                      (double)f->chi2_limit, (double)f->k_rel_sd_max, (double)f->k_corr_min_eig,
-                      f->determined, mvg_recon_k_weak_text(f->k_weak_dir));
+                      (double)f->chi2_limit, f->chi2_ref, (double)f->k_rel_sd_max,
+                      (double)f->k_corr_min_eig, f->determined, mvg_recon_k_weak_text(f->k_weak_dir),
+                      mvg_recon_calib_verdict_text(f->verdict),
+                      mvg_recon_calib_implausible_text(f->implausible), (double)f->aspect,
+                      (double)f->field_deg);
     }
 }
 
@@ -162,23 +172,37 @@ static void test_common_axis_reduced(void **state)
     }
 }
 
-/* the same motion with a large skew: the zero-skew model's cost increase
- * is far beyond chi^2_0.99(1), so the (weak) full K is kept and said to be */
+/* The same motion with a large skew (120 at f 800): the full model's
+ * bundle, settled (recon.h: a bundle at its limit at a plausible K goes
+ * on), descends along the common axis to a degenerate K (field of view
+ * above 150 degrees): implausible, so it is neither the answer nor the
+ * reference.  Zero skew converges to a plausible K and is the reference;
+ * the held principal point is tested against it (not against the full
+ * model) and rejected by its chi^2; the answer fits the images as well as
+ * the full model (the skew is not recoverable from one axis). */
 static void test_common_axis_skew_rejected(void **state)
 {
     mvg_reconstruct_options o;
+    int m;
     (void)state;
     ax_make(MVG_R(800.0), MVG_R(120.0), MVG_R(0.3), 8);
     mvg_reconstruct_options_default(&o);
     assert_ok(run(&A.tracks, &o));
     print_calib("common axis, skew 120");
     assert_int_equal(OUT.rep.calib[0].determined, 0);
-    assert_int_equal(OUT.rep.calib[1].tried, 1);
-    assert_int_equal(OUT.rep.calib[1].flags, MVG_RECON_ZERO_SKEW);
-    assert_true(OUT.rep.calib[1].chi2 > OUT.rep.calib[1].chi2_limit);
-    assert_int_equal(OUT.rep.calib_model, 0);
+    assert_int_equal(OUT.rep.calib[0].verdict, MVG_RECON_CAND_IMPLAUSIBLE);
+    assert_true(OUT.rep.calib[0].implausible != 0);
+    m = OUT.rep.calib_index;
+    assert_true(m >= 1 && m < MVG_RECON_CALIB_MODELS - 1);
+    assert_int_equal(OUT.rep.calib[m].verdict, MVG_RECON_CAND_REFERENCE);
+    assert_int_equal(OUT.rep.calib[m].ba_status, MVG_OK);
     assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_REJECTED);
-    assert_int_equal(OUT.rep.calib[2].tried, 0);
+    assert_int_equal(OUT.rep.calib[3].tried, 1);
+    assert_int_equal(OUT.rep.calib[3].verdict, MVG_RECON_CAND_REJECTED_CHI2);
+    assert_int_equal(OUT.rep.calib[3].chi2_ref, m);
+    assert_true(OUT.rep.calib[3].chi2 > OUT.rep.calib[3].chi2_limit);
+    assert_true(OUT.rep.calib[m].rms <= MVG_R(1.05) * OUT.rep.calib[0].rms);
+    assert_true(OUT.rep.calib[3].rms > MVG_R(1.5) * OUT.rep.calib[0].rms);
 }
 
 /* Table 2 (skew -50, aspect 0.9, general motion): the full K is determined
@@ -408,6 +432,177 @@ static void test_ambiguous(void **state)
     assert_false(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
 }
 
+/* No plausible model: Table 2's general motion with the camera's aspect
+ * k_u / k_v = 3 (outside [1/2, 2], recon.h "plausible").  The full K is
+ * determined at aspect 3 (forced, the data give it), the reductions cannot
+ * fit (square pixels) or end at implausible K; the answer is the full
+ * model's fit, flagged NONE_PLAUSIBLE - not the last model tried. */
+static void test_none_plausible(void **state)
+{
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    const mvg_recon_calib_figures *f0 = &OUT.rep.calib[0];
+    mvg_real rms_full, K_full[9];
+    int m, k;
+    (void)state;
+    mvg_synth_options_table2(&so);
+    so.sigma = MVG_R(0.5);
+    so.aspect = 3;
+    rs_make(&S, &so, 5, MVG_R(0.1));
+    mvg_reconstruct_options_default(&o);
+    o.calib_auto = 0;
+    assert_ok(run(&S.tracks, &o));
+    print_calib("aspect 3, full K forced");
+    assert_int_equal(f0->verdict, MVG_RECON_CAND_FORCED);
+    assert_true(fabs((double)OUT.res.K[0] / (double)OUT.res.K[4] - 3) < 0.03);
+    assert_true(f0->implausible & MVG_RECON_IMPL_ASPECT);
+    assert_true(fabs((double)f0->aspect - (double)(f0->K[0] / f0->K[4])) < 1e-6 * (double)f0->aspect);
+    rms_full = OUT.res.rms;
+    memcpy(K_full, OUT.res.K, sizeof K_full);
+
+    mvg_reconstruct_options_default(&o);
+    assert_ok(run(&S.tracks, &o));
+    print_calib("aspect 3, default");
+    assert_int_equal(f0->ba_status, MVG_OK);
+    assert_int_equal(f0->determined, 1);
+    assert_int_equal(f0->verdict, MVG_RECON_CAND_IMPLAUSIBLE);
+    for (m = 1; m < MVG_RECON_CALIB_MODELS; m++) {
+        const mvg_recon_calib_figures *f = &OUT.rep.calib[m];
+        assert_int_equal(f->tried, 1);
+        assert_true(f->verdict == MVG_RECON_CAND_IMPLAUSIBLE ||
+                    f->verdict == MVG_RECON_CAND_NOT_CONVERGED || f->verdict == MVG_RECON_CAND_FAILED);
+        if (f->verdict == MVG_RECON_CAND_IMPLAUSIBLE) assert_true(f->implausible != 0);
+    }
+    assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_NONE_PLAUSIBLE);
+    assert_int_equal(OUT.rep.calib_index, 0);
+    assert_int_equal(OUT.rep.calib_model, 0);
+    assert_true(OUT.res.rms <= MVG_R(1.01) * rms_full);
+    for (k = 0; k < 9; k++) assert_true(fabs((double)(OUT.res.K[k] - K_full[k])) <= 0.01 * (double)K_full[4]);
+}
+
+/* The plausibility figures of a K, against the frame: the image when
+ * image_size is given, else the observations' bounding box; and the
+ * rule's bits on a K made implausible one way at a time (a forced
+ * model's figures carry the verdict "forced" and the bits) */
+static void test_plausible_figures(void **state)
+{
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    const mvg_recon_calib_figures *f0 = &OUT.rep.calib[0];
+    const mvg_real *K;
+    double fw, fh, hw = 500, hh = 400, field, off;
+    (void)state;
+    mvg_synth_options_table2(&so);
+    so.sigma = MVG_R(0.5);
+    rs_make(&S, &so, 4, MVG_R(0.1));
+    mvg_reconstruct_options_default(&o);
+    o.image_size[0] = 1000;
+    o.image_size[1] = 800;
+    assert_ok(run(&S.tracks, &o));
+    K = f0->K;
+    assert_int_equal(f0->verdict, MVG_RECON_CAND_REFERENCE);
+    assert_int_equal(f0->implausible, 0);
+    assert_true(fabs((double)f0->aspect - (double)K[0] / (double)K[4]) <= 1e-6);
+    assert_true(fabs((double)f0->skew_ratio - fabs((double)K[1]) / (double)K[0]) <= 1e-6);
+    fw = 2 * atan(hw / (double)K[0]) * 180 / 3.14159265358979;
+    fh = 2 * atan(hh / (double)K[4]) * 180 / 3.14159265358979;
+    field = fw > fh ? fw : fh;
+    assert_true(fabs((double)f0->field_deg - field) <= 1e-3 * field);
+    off = fabs((double)K[2] - 499.5) / 1000;
+    if (fabs((double)K[5] - 399.5) / 800 > off) off = fabs((double)K[5] - 399.5) / 800;
+    assert_true(fabs((double)f0->pp_offset - off) <= 1e-4);
+    /* a frame 100 times the image (100000 x 80000 px) is seen under more
+     * than 150 degrees; its centre puts the principal point 0.5 frame away
+     * at most (plausible) */
+    o.image_size[0] = 100000;
+    o.image_size[1] = 80000;
+    assert_ok(run(&S.tracks, &o));
+    assert_true(f0->implausible & MVG_RECON_IMPL_FIELD);
+    assert_true(f0->field_deg > 150);
+    assert_int_equal(f0->implausible & MVG_RECON_IMPL_PP, 0);
+    /* a frame 20 x 16 px at the origin: the principal point (500, 400) is
+     * tens of frames off */
+    o.image_size[0] = 20;
+    o.image_size[1] = 16;
+    assert_ok(run(&S.tracks, &o));
+    assert_true(f0->implausible & MVG_RECON_IMPL_PP);
+    assert_true(f0->pp_offset > 1.5);
+    assert_string_equal(mvg_recon_calib_implausible_text(MVG_RECON_IMPL_PP),
+                        "principal point more than 1.5 frame sizes off the frame's centre");
+    /* a skew of 0.8 k_u (axes 51 degrees apart) */
+    so.skew = MVG_R(0.8) * so.aspect * so.k_v;
+    rs_make(&S, &so, 4, MVG_R(0.1));
+    mvg_reconstruct_options_default(&o);
+    o.calib_auto = 0;
+    assert_ok(run(&S.tracks, &o));
+    assert_true(f0->implausible & MVG_RECON_IMPL_SKEW);
+    assert_true(fabs((double)f0->skew_ratio - 0.8) < 0.02);
+}
+
+/* The Oxford house as a user runs it (no flags): the full and zero-skew
+ * bundles descend toward a degenerate K along the common axis (Hartley
+ * §11.3) and are neither converged-and-plausible nor the reference; the
+ * answer is a plausible model whose bundle converged, the RMS within the
+ * issue's 0.7 px.  Skipped without the data. */
+static void test_house_default(void **state)
+{
+    tu_oxford ox;
+    static mvg_obs obs[10 * 672];
+    mvg_tracks t;
+    mvg_reconstruct_options o;
+    int j, v, n = 0, m;
+    char dir[512];
+    const char *data = getenv("MVG_DATA");
+    (void)state;
+    snprintf(dir, sizeof dir, "%s/oxford-house", data ? data : "../shared/data");
+    if (tu_oxford_load(dir, &ox) != 0) {
+        print_message("oxford-house not found: skipped\n");
+        skip();
+    }
+    for (j = 0; j < ox.np && j < 672; j++)
+        for (v = 0; v < ox.nv; v++)
+            if (ox.vis[j * ox.nv + v]) {
+                obs[n].view = v;
+                obs[n].track = j;
+                obs[n].x = ox.x[2 * (j * ox.nv + v)];
+                obs[n].y = ox.x[2 * (j * ox.nv + v) + 1];
+                n++;
+            }
+    memset(&t, 0, sizeof t);
+    t.n_views = ox.nv;
+    t.n_tracks = ox.np < 672 ? ox.np : 672;
+    t.n_obs = n;
+    t.obs = obs;
+    mvg_reconstruct_options_default(&o);
+    {
+        static mvg_real R[9 * 10], tt[3 * 10], X[3 * 672];
+        static unsigned char vok[10], pok[672];
+        static mvg_reconstruct_report rep;
+        mvg_reconstruct_result res;
+        tu_arena ta;
+        memset(&res, 0, sizeof res);
+        res.R = R; res.t = tt; res.X = X; res.view_ok = vok; res.point_ok = pok;
+        tu_arena_open(&ta, mvg_reconstruct_workspace(&t, &o));
+        assert_ok(mvg_reconstruct_uncalibrated(&t, &o, &res, &rep, &ta.a));
+        tu_arena_close(&ta, 0);
+        OUT.rep = rep;
+        OUT.res.K[0] = res.K[0]; OUT.res.K[1] = res.K[1]; OUT.res.K[2] = res.K[2];
+        OUT.res.K[4] = res.K[4]; OUT.res.K[5] = res.K[5]; OUT.res.rms = res.rms;
+        print_calib("the Oxford house, default");
+        m = rep.calib_index;
+        assert_true(m >= 1);
+        assert_true(rep.calib[0].verdict == MVG_RECON_CAND_NOT_CONVERGED ||
+                    rep.calib[0].verdict == MVG_RECON_CAND_IMPLAUSIBLE);
+        assert_true(rep.calib[m].verdict == MVG_RECON_CAND_REFERENCE ||
+                    rep.calib[m].verdict == MVG_RECON_CAND_ACCEPTED);
+        assert_int_equal(rep.calib[m].ba_status, MVG_OK);
+        assert_int_equal(rep.calib[m].implausible, 0);
+        assert_true(res.K[0] / res.K[4] >= MVG_R(0.5) && res.K[0] / res.K[4] <= 2);
+        assert_true(res.rms <= MVG_R(0.7));
+    }
+    tu_oxford_free(&ox);
+}
+
 static void test_words(void **state)
 {
     const mvg_real pv_kv[5] = {0, 0, 0, MVG_R(0.7), MVG_R(-0.7)};
@@ -424,6 +619,11 @@ static void test_words(void **state)
     assert_string_equal(mvg_recon_calib_model_name(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS),
                         "zero-skew+square-pixels");
     assert_string_equal(mvg_recon_calib_model_name(99), "unknown");
+    assert_string_equal(mvg_recon_calib_verdict_text(MVG_RECON_CAND_IMPLAUSIBLE), "implausible K");
+    assert_string_equal(mvg_recon_calib_verdict_text(-1), "unknown");
+    assert_string_equal(mvg_recon_calib_implausible_text(0), "plausible");
+    assert_string_equal(mvg_recon_calib_implausible_text(MVG_RECON_IMPL_ASPECT | MVG_RECON_IMPL_PP),
+                        "aspect k_u/k_v outside [1/2, 2]");
 }
 
 int main(void)
@@ -435,6 +635,9 @@ int main(void)
         cmocka_unit_test(test_general_full),
         cmocka_unit_test(test_forced),
         cmocka_unit_test(test_ambiguous),
+        cmocka_unit_test(test_none_plausible),
+        cmocka_unit_test(test_plausible_figures),
+        cmocka_unit_test(test_house_default),
         cmocka_unit_test(test_bad_options),
         cmocka_unit_test(test_workspace_short),
     };

@@ -364,6 +364,13 @@ static void test_perturb_report(void **state)
     check_real(&rep.calib[1].k_weak_dir[4], "rep.calib.k_weak_dir[1]");
     check_real(&rep.calib[3].K[8], "rep.calib.K[3]");
     check_real(&rep.calib[0].k_sd[0], "rep.calib.k_sd[0]");
+    check_int(&rep.calib[1].verdict, "rep.calib.ints[1]");
+    check_int(&rep.calib[2].chi2_ref, "rep.calib.ints[2]");
+    check_int(&rep.calib[0].implausible, "rep.calib.ints[0]");
+    check_real(&rep.calib[1].aspect, "rep.calib.reals[1]");
+    check_real(&rep.calib[3].skew_ratio, "rep.calib.reals[3]");
+    check_real(&rep.calib[0].field_deg, "rep.calib.reals[0]");
+    check_real(&rep.calib[2].pp_offset, "rep.calib.reals[2]");
     check_int(&rep.ambiguous, "rep.ambiguous");
     check_real(&rep.best_cost, "rep.best_cost");
     check_int(&rep.n_alt, "rep.n_alt");
@@ -416,7 +423,7 @@ static void test_order_matters(void **state)
 struct dg_align { char c; double d; };
 static void test_layout(void **state)
 {
-    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1508 : 1492) : 2704, res_sz;
+    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1620 : 1604) : 2896, res_sz;
     (void)state;
     if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
         printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");

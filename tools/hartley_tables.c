@@ -104,9 +104,12 @@ static double delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsign
     return (double)rms;
 }
 
+static void print_calib(const mvg_reconstruct_report *rep);
+
 typedef struct run_out {
     int ok, optimum, model;   /* model: the calibration model chosen (flags) */
     double pu, pv, kv, skew, ratio, d1, d2, d3, d1s, secs;
+    double c, cs;             /* final costs (px^2): the run's, the reference's */
 } run_out;
 
 static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab, run_out *ro)
@@ -123,7 +126,7 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
     mvg_arena a;
     mvg_status st;
     double t0;
-    int i, j, k;
+    int i, j, k, n_ref_obs = -1;
 
     memset(ro, 0, sizeof *ro);
     memset(&sc, 0, sizeof sc);
@@ -155,6 +158,7 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         ro->d2 = (double)rep.rms_stage5;
         ro->d3 = (double)rep.rms_stage6;
         ro->model = rep.calib_model;
+        ro->c = (double)rep.ebundle.rms_after * (double)rep.ebundle.rms_after * rep.ebundle.n_obs_used;
     }
     /* Delta_1*: the stage-6 bundle from the ground truth (view 0 frame) */
     {
@@ -209,21 +213,30 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
             eo.pp[1] = rep.calib_pp[1];
         }
         if (mvg_recon_euclidean_ba(&sc.tracks, &eo, &e,
-                                   &er, get_arena(ab, mvg_recon_euclidean_ba_workspace(&sc.tracks, &eo), &a)) == MVG_OK)
+                                   &er, get_arena(ab, mvg_recon_euclidean_ba_workspace(&sc.tracks, &eo), &a)) == MVG_OK) {
             ro->d1s = delta1(so->n_points, Xg, X, pokg, 0, ab);
-        else
+            ro->cs = (double)er.rms_after * (double)er.rms_after * er.n_obs_used;
+            n_ref_obs = er.n_obs_used;
+        } else {
             ro->d1s = NAN;
+        }
     }
     if (getenv("HT_VERBOSE") && ro->ok)
-        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f iters %d %s warn 0x%x cand %d fb %d model %s amb %d alts %d\n",
-                (unsigned long long)seed, (double)so->sigma, ro->d1, ro->d1s, ro->d3,
+        fprintf(stderr, "seed %llu sigma %g: d1 %.4e d1* %.4e d3 %.4f C %.6g C* %.6g iters %d %s warn 0x%x cand %d fb %d model %s amb %d alts %d\n",
+                (unsigned long long)seed, (double)so->sigma, ro->d1, ro->d1s, ro->d3, ro->c, ro->cs,
                 rep.ebundle.iterations, mvg_status_name(rep.ebundle.ba_status), rep.warnings,
                 rep.search.refined, rep.search.fallback, mvg_recon_calib_model_name(rep.calib_model),
                 rep.ambiguous, rep.n_alt);
+    if (getenv("HT_CALIB") && ro->ok) print_calib(&rep);     /* each candidate's figures */
     if (ro->ok && ro->d1s == ro->d1s)
         /* within 1% (with a floor for the noise-free rows, where both are
-         * rounding errors) */
-        ro->optimum = fabs(ro->d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-9;
+         * rounding errors), or at a cost no higher than the reference's on
+         * the same observations: the ML optimum is the least cost, and a
+         * reference from the truth can stop in a neighbouring minimum of a
+         * flat valley (Table 1 sigma 2 seed 32: C 543.807 against 543.908
+         * px^2, Delta1 1.078e-2 against 1.163e-2) */
+        ro->optimum = fabs(ro->d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-9 ||
+                      (rep.ebundle.n_obs_used == n_ref_obs && ro->c <= ro->cs);
 }
 
 /* One table's figures per noise level, kept for the SVG plot. */
@@ -327,11 +340,12 @@ static void table(const char *title, const mvg_synth_options *base, const double
 /* the calibration model's figures of a report (recon.h) */
 static void print_calib(const mvg_reconstruct_report *rep)
 {
-    static const char *why[5] = {"forced", "determined", "the next model rejected by chi^2",
-                                 "last of the ladder, still weak", "the next model failed"};
+    static const char *why[6] = {"forced", "determined", "a further model rejected by chi^2",
+                                 "last accepted of the ladder, still weak", "the next model failed",
+                                 "no model converged to a plausible K"};
     int m;
     printf("calibration model: %s (%s)", mvg_recon_calib_model_name(rep->calib_model),
-           rep->calib_reason >= 0 && rep->calib_reason < 5 ? why[rep->calib_reason] : "?");
+           rep->calib_reason >= 0 && rep->calib_reason < 6 ? why[rep->calib_reason] : "?");
     if (rep->calib_model & MVG_RECON_FIXED_PP)
         printf(", principal point held at (%.1f, %.1f)%s", (double)rep->calib_pp[0],
                (double)rep->calib_pp[1],
@@ -348,6 +362,10 @@ static void print_calib(const mvg_reconstruct_report *rep)
                (double)f->k_rel_sd_max, (double)f->k_corr_min_eig,
                f->determined ? "determined" : "not determined",
                f->determined ? "-" : mvg_recon_k_weak_text(f->k_weak_dir));
+        printf("  %-34s %s%s%s; aspect %.3g, |s|/k_u %.3g, field %.1f deg, p offset %.2f frames\n", "",
+               mvg_recon_calib_verdict_text(f->verdict), f->implausible ? ": " : "",
+               f->implausible ? mvg_recon_calib_implausible_text(f->implausible) : "",
+               (double)f->aspect, (double)f->skew_ratio, (double)f->field_deg, (double)f->pp_offset);
     }
 }
 

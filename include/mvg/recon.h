@@ -539,39 +539,115 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  *   0 full K (5 parameters)  ->  1 zero skew (ZERO_SKEW)  ->
  *   2 zero skew, unit aspect (ZERO_SKEW | SQUARE_PIXELS)  ->
  *   3 the same with the principal point fixed (... | FIXED_PP),
- * the richest model the data determine:
- *  - a model is "determined" when its final bundle (stage 6) converged
- *    and its K covariance (mvg_recon_ebundle_report) has no weak
- *    direction: every free K entry's standard deviation is at most 5% of
- *    its scale (k_u, k_v: themselves; s, p_u, p_v: k_v) and the least
- *    eigenvalue of the free entries' correlation matrix is at least 1e-3
- *    (the k_weak rules of the warnings); a covariance that cannot be had
- *    (its system singular) means not determined, and with
- *    ebundle.covariance 0 only the convergence is judged;
- *  - starting at the full model, while the current model is not
- *    determined, the next one is run (stages 3-6 under its constraints,
- *    as a forced model would be) and accepted when its cost increase over
- *    the full model is within the noise:
- *        chi2 = (C_m - C_0) / sigma_0^2 <= chi^2_0.99(d_m),
+ * the richest model the data determine and that is physically plausible
+ * (issue 21).  Each model m the ladder runs gets a verdict (figures
+ * calib[m].verdict, MVG_RECON_CAND_*):
+ *  - "determined": its final bundle (stage 6) converged and its K
+ *    covariance (mvg_recon_ebundle_report) has no weak direction: every
+ *    free K entry's standard deviation is at most 5% of its scale (k_u,
+ *    k_v: themselves; s, p_u, p_v: k_v) and the least eigenvalue of the
+ *    free entries' correlation matrix is at least 1e-3 (the k_weak rules of
+ *    the warnings); a covariance that cannot be had (its system singular)
+ *    means not determined, and with ebundle.covariance 0 only the
+ *    convergence is judged;
+ *  - "plausible" (mvg_recon_calib_figures.implausible == 0): K is finite,
+ *    k_u, k_v > 0, and
+ *      aspect  1/2 <= k_u / k_v <= 2: the widest pixel aspect in use is the
+ *              2x anamorphic squeeze; the non-square video pixels of
+ *              ITU-R BT.601 are 0.9-1.46 (Hartley's Table 2 uses 0.9);
+ *      skew    |s| <= k_u / sqrt(3): the pixel axes at least 60 degrees
+ *              apart (s = k_u tan theta, theta the axes' deviation from
+ *              90 degrees, Kanatani eq. (4), mvg/camera.h); sensors are
+ *              within a fraction of a degree of 90;
+ *      field   the frame (options.image_size, else the observations'
+ *              bounding box) seen under at most 150 degrees in each axis,
+ *              2 atan(w / (2 k_u)) and 2 atan(h / (2 k_v)): a pinhole
+ *              (rectilinear) lens does not reach it, the widest made
+ *              have about 130 degrees across the diagonal;
+ *      p       the principal point (the foot of the optical axis) within
+ *              the frame grown by its own width and height on each side:
+ *              at the frame's centre for a lens without shift, at most a
+ *              third of the frame off with a shift lens, and the
+ *              observations cover part of the image;
+ *      regular with ebundle.covariance on, the K covariance exists (its
+ *              system is not singular): a singular one means a K
+ *              direction the data do not constrain at all where the
+ *              bundle ended, a degenerate K (e.g. a focal length running
+ *              to infinity, the affine limit);
+ *  - the reference is the first model of the ladder (the richest) whose
+ *    bundle converged to a plausible K (verdict REFERENCE); a model after
+ *    it is accepted (ACCEPTED) when it converged to a plausible K and its
+ *    cost increase over the reference is within the noise, the
+ *    likelihood-ratio test
+ *        chi2 = (C_m - C_r) / sigma_r^2 <= chi^2_0.99(d_m - d_r),
  *    C the sum of squared reprojection residuals (px^2) of the final
- *    bundle, sigma_0^2 = C_0 / dof_0 the full model's noise estimate, d_m
- *    the K parameters model m fixes (1, 2, 4); a model the data reject
- *    (chi2 above the limit) stops the descent at the one before.
+ *    bundle, sigma_r^2 = C_r / dof_r the reference's noise estimate, d the
+ *    K parameters a model fixes (0, 1, 2, 4), and C_r the lowest cost of
+ *    the reference and the models accepted after it (the ladder is nested:
+ *    each of them is a point of the reference's model too, so the lowest
+ *    is the best estimate of its optimum; a reference bundle that ended in
+ *    a worse basin does not make the reductions look rejected); a model
+ *    whose bundle stopped at its iteration limit (NOT_CONVERGED: a bundle
+ *    at its limit at a plausible K first goes on, from where it stopped,
+ *    to MVG_RECON_SETTLE_ITER times ebundle.max_iter steps in all, since
+ *    its verdict needs its optimum), is at an implausible K (IMPLAUSIBLE)
+ *    or whose run failed (FAILED) is neither a reference nor an answer.
+ *    The test's premise, an interior maximum-likelihood estimate of the
+ *    richer model, fails where the motions leave a K combination free
+ *    (rotations about one axis, Hartley §11.3): there the richer model's
+ *    likelihood grows toward a degenerate K (the Oxford house: aspect
+ *    ~40), and testing against it would reject every physical reduction;
+ *  - starting at the full model, the ladder goes down while no accepted
+ *    (or reference) model is determined, and stops at the first that is
+ *    (calib_reason DETERMINED); else at its end the answer is the last
+ *    accepted model (reason REJECTED when a model after it was rejected
+ *    by the test, else LAST), and with no model accepted at all the full
+ *    model, the best fit, reason NONE_PLAUSIBLE, its K not to be trusted.
+ *    A rejected model does not stop the descent (a further one may fit
+ *    better: its bundle can reach a basin the richer one missed).  Each
+ *    model after the full one runs stages 3-6 under its constraints (as a
+ *    forced model would), and a stage-6 continuation from the last
+ *    accepted model (before any, the full model), the better of the two
+ *    kept.
  * The fixed principal point of model 3 is options.principal_point when
  * principal_point_set, else the image centre ((w - 1) / 2, (h - 1) / 2,
  * pixel centres at integer coordinates) when image_size is given, else
  * the centre of the observations' bounding box (report calib_pp_source).
  * Nonzero options.flags force that model (no selection). */
 #define MVG_RECON_CALIB_MODELS 4
+#define MVG_RECON_SETTLE_ITER 10      /* a ladder model's bundle at its limit
+                                         at a plausible K goes on to this
+                                         many times ebundle.max_iter        */
 #define MVG_RECON_ALT_MAX 3           /* alternative calibrations reported   */
 
 #define MVG_RECON_CALIB_FORCED     0  /* options.flags (or calib_auto 0)     */
 #define MVG_RECON_CALIB_DETERMINED 1  /* the chosen model is determined      */
-#define MVG_RECON_CALIB_REJECTED   2  /* weak, but the next model's chi2 is
+#define MVG_RECON_CALIB_REJECTED   2  /* weak, but a further model's chi2 is
                                          above its limit: the data reject it */
-#define MVG_RECON_CALIB_LAST       3  /* the last model of the ladder, still
-                                         weak (warnings say so)              */
-#define MVG_RECON_CALIB_NEXT_FAILED 4 /* weak, and the next model's run failed */
+#define MVG_RECON_CALIB_LAST       3  /* the last accepted model of the
+                                         ladder, still weak (warnings say so) */
+#define MVG_RECON_CALIB_NEXT_FAILED 4 /* (no longer returned: a failed run
+                                         goes on down the ladder)            */
+#define MVG_RECON_CALIB_NONE_PLAUSIBLE 5 /* no model converged to a plausible
+                                         K: the last one with a result       */
+
+/* A ladder model's verdict (figures.verdict) */
+#define MVG_RECON_CAND_NOT_TRIED     0 /* not run: the ladder stopped before */
+#define MVG_RECON_CAND_REFERENCE     1 /* the richest converged, plausible one */
+#define MVG_RECON_CAND_ACCEPTED      2 /* chi2 against the reference in limit */
+#define MVG_RECON_CAND_REJECTED_CHI2 3 /* chi2 above the limit               */
+#define MVG_RECON_CAND_IMPLAUSIBLE   4 /* converged, K implausible (bits)    */
+#define MVG_RECON_CAND_NOT_CONVERGED 5 /* its bundle stopped at its limit    */
+#define MVG_RECON_CAND_FAILED        6 /* its run gave no result (status)    */
+#define MVG_RECON_CAND_FORCED        7 /* a forced model (no selection)      */
+
+/* Why a K is implausible (figures.implausible, OR-ed; rule above) */
+#define MVG_RECON_IMPL_NONFINITE 0x1  /* K not finite, or k_u or k_v <= 0    */
+#define MVG_RECON_IMPL_ASPECT    0x2  /* k_u / k_v outside [1/2, 2]          */
+#define MVG_RECON_IMPL_SKEW      0x4  /* |s| / k_u above 1 / sqrt(3)         */
+#define MVG_RECON_IMPL_FIELD     0x8  /* field of view above 150 degrees     */
+#define MVG_RECON_IMPL_PP        0x10 /* principal point off the grown frame */
+#define MVG_RECON_IMPL_SINGULAR  0x20 /* K covariance asked for but singular */
 
 #define MVG_RECON_PP_NONE     0       /* no model held the principal point   */
 #define MVG_RECON_PP_GIVEN    1       /* options.principal_point             */
@@ -589,15 +665,33 @@ typedef struct mvg_recon_calib_figures {
     mvg_real cost;            /* C_m: sum of squared residuals (px^2)         */
     mvg_real rms;             /* px                                           */
     mvg_real sigma;           /* residual standard deviation (px)            */
-    mvg_real chi2;            /* (C_m - C_0) / sigma_0^2 (0 for the full)     */
-    mvg_real chi2_limit;      /* chi^2_0.99(n_fixed) (0 for the full)         */
+    mvg_real chi2;            /* (C_m - C_r) / sigma_r^2 against the
+                                 reference r = chi2_ref (0: none, or itself) */
+    mvg_real chi2_limit;      /* chi^2_0.99(n_fixed - n_fixed(r)) (0: none)   */
     mvg_real k_rel_sd_max;    /* largest relative std. dev. of a free K entry */
     mvg_real k_corr_min_eig;  /* as in mvg_recon_ebundle_report               */
     mvg_real k_weak_dir[5];   /* its direction over (k_u, s, p_u, k_v, p_v)   */
     int determined;           /* 1: by the rule above                         */
     mvg_real K[9];            /* its calibration (px)                         */
     mvg_real k_sd[5];
+    /* the plausibility rule (above), its figures whatever the verdict */
+    int verdict;              /* MVG_RECON_CAND_*                             */
+    int chi2_ref;             /* ladder index chi2 is against (-1: none)      */
+    int implausible;          /* MVG_RECON_IMPL_* bits (0: plausible)         */
+    mvg_real aspect;          /* k_u / k_v                                    */
+    mvg_real skew_ratio;      /* |s| / k_u                                    */
+    mvg_real field_deg;       /* the larger field of view of the frame (deg)  */
+    mvg_real pp_offset;       /* principal point's offset from the frame's
+                                 centre in frame sizes (the larger of the
+                                 two axes; plausible <= 1.5)                */
 } mvg_recon_calib_figures;
+
+/* Static English words for a verdict, e.g. "accepted", "implausible" (never
+ * NULL). */
+const char *mvg_recon_calib_verdict_text(int verdict);
+/* Static English words for the first implausibility bit set, e.g.
+ * "aspect k_u/k_v outside [1/2, 2]" ("plausible" for 0; never NULL). */
+const char *mvg_recon_calib_implausible_text(int bits);
 
 /* Static English words for a weak direction over (k_u, s, p_u, k_v, p_v):
  * its one or two largest components, e.g. "p_v and k_v trade off" (never

@@ -80,11 +80,12 @@ static mvg_status close_out(FILE *f, const char *path, char *err, size_t errlen)
  * and every ladder model's criterion figures. */
 static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
 {
-    static const char *const why[5] = {
-        "forced by the options", "the richest model whose K the data determine",
-        "K weakly determined, but the next model's cost increase exceeds chi^2_0.99",
-        "the last model of the ladder (K still weakly determined)",
-        "K weakly determined, and the next model's run failed"};
+    static const char *const why[6] = {
+        "forced by the options", "the richest plausible model whose K the data determine",
+        "K weakly determined, but a further model's cost increase over the reference exceeds chi^2_0.99",
+        "the last accepted model of the ladder (K still weakly determined)",
+        "K weakly determined, and the next model's run failed",
+        "no model of the ladder converged to a plausible K: the last one with a result"};
     static const char *const src[4] = {"none", "given", "image centre",
                                        "centre of the observations' bounding box"};
     static const char *const kn[5] = {"k_u", "skew", "p_u", "k_v", "p_v"};
@@ -101,7 +102,7 @@ static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
         jstr(f, kn[k]);
     }
     fputs("], \"reason\": ", f);
-    jstr(f, r->calib_reason >= 0 && r->calib_reason < 5 ? why[r->calib_reason] : "unknown");
+    jstr(f, r->calib_reason >= 0 && r->calib_reason < 6 ? why[r->calib_reason] : "unknown");
     fputs(", \"principal_point_held\": ", f);
     if (fl & MVG_RECON_FIXED_PP) {
         fputc('[', f); num(f, r->calib_pp[0]); fputs(", ", f); num(f, r->calib_pp[1]); fputc(']', f);
@@ -128,6 +129,17 @@ static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
         fputs(", \"chi2_limit\": ", f); num(f, c->chi2_limit);
         fputs(", \"max_rel_sd\": ", f); num(f, c->k_rel_sd_max);
         fputs(", \"min_corr_eig\": ", f); num(f, c->k_corr_min_eig);
+        fputs(", \"verdict\": ", f);
+        jstr(f, mvg_recon_calib_verdict_text(c->verdict));
+        fputs(", \"plausible\": ", f);
+        jstr(f, mvg_recon_calib_implausible_text(c->implausible));
+        fputs(", \"aspect\": ", f); num(f, c->aspect);
+        fputs(", \"skew_over_k_u\": ", f); num(f, c->skew_ratio);
+        fputs(", \"field_deg\": ", f); num(f, c->field_deg);
+        fputs(", \"pp_offset_frames\": ", f); num(f, c->pp_offset);
+        fprintf(f, ", \"chi2_against\": %s%s%s", c->chi2_ref >= 0 ? "\"" : "",
+                c->chi2_ref >= 0 ? mvg_recon_calib_model_name(r->calib[c->chi2_ref].flags) : "null",
+                c->chi2_ref >= 0 ? "\"" : "");
         fprintf(f, ", \"determined\": %s, \"weak\": ", c->determined ? "true" : "false");
         jstr(f, c->determined ? "none" : mvg_recon_k_weak_text(c->k_weak_dir));
         fputs(", \"K\": [", f);

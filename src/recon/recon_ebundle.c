@@ -455,7 +455,27 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
     bo.xtol = MVG_R(1e-12);
     st = MVG_OK;
     br.iterations = 0;
-    if (o->max_iter > 0) st = mvg_ba_solve(&pb, &bo, c.x, &br, ws);
+    /* two-phase damping: Hartley's x10 / /10 rule (§4.2) for the first
+     * EB_PHASE1 steps (it converges there on well-determined scenes, in
+     * fewer solves than the gain ratio), then, only when it has not, the
+     * gain-ratio rule (ba.h, MVG_BA_DAMP_GAIN_RATIO) from the point and
+     * lambda reached: Hartley's rule oscillates between a rejected and an
+     * accepted lambda on slow descents and stops at the limit
+     * (docs/bench/recon.md, "stage 6's iteration limit") */
+    if (o->max_iter > 0) {
+        enum { EB_PHASE1 = 10 };
+        int it1;
+        bo.max_iter = o->max_iter < EB_PHASE1 ? o->max_iter : EB_PHASE1;
+        st = mvg_ba_solve(&pb, &bo, c.x, &br, ws);
+        it1 = br.iterations;
+        if (st == MVG_ENOCONV && br.termination == MVG_BA_MAX_ITER && o->max_iter > EB_PHASE1) {
+            bo.damping = MVG_BA_DAMP_GAIN_RATIO;
+            if (br.lambda > 0 && isfinite(br.lambda)) bo.lambda0 = br.lambda;
+            bo.max_iter = o->max_iter - EB_PHASE1;
+            st = mvg_ba_solve(&pb, &bo, c.x, &br, ws);
+            br.iterations += it1;
+        }
+    }
     r.ba_status = st;
     r.iterations = br.iterations;
     if (st != MVG_OK && st != MVG_ENOCONV) {

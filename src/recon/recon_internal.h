@@ -165,5 +165,12 @@ mvg_real mvg__recon_chi2_99(int d);
 int mvg__recon_calib_n_fixed(int flags);
 void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[9], int flags,
                            int cov_wanted, mvg_recon_calib_figures *f);
+/* The plausibility rule (recon.h): the frame (image, else the
+ * observations' box: centre u, v, width, height), a figures' K judged in
+ * it, and the verdict of ladder model m against the reference *ref
+ * (*cref: the lowest cost of the accepted models). */
+void mvg__recon_calib_frame(const mvg_tracks *t, const mvg_real image_size[2], mvg_real box[4]);
+void mvg__recon_calib_plausible(const mvg_real box[4], mvg_recon_calib_figures *f);
+void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_real *cref);
 
 #endif

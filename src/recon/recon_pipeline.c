@@ -835,13 +835,41 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
     return MVG_OK;
 }
 
+/* A ladder model whose bundle stopped at its iteration limit at a
+ * plausible K (recon.h, "the calibration model chosen": its verdict needs
+ * its optimum): the bundle goes on from where it stopped, up to
+ * MVG_RECON_SETTLE_ITER times its limit in all, and figures f are taken
+ * again.  Keeps the model as it was when that bundle fails. */
+static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_figures *f)
+{
+    mvg_recon_ebundle_options eo;
+    mvg_recon_ebundle_report er;
+    mvg_status st;
+    if (f->status != MVG_OK || f->ba_status != MVG_ENOCONV || f->implausible) return MVG_OK;
+    eo = s->o->ebundle;
+    eo.flags = s->flags;
+    eo.pp[0] = s->pp[0];
+    eo.pp[1] = s->pp[1];
+    eo.max_iter = (MVG_RECON_SETTLE_ITER - 1) * eo.max_iter;
+    memset(&er, 0, sizeof er);
+    st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eb, &er, s->ws);
+    if (st != MVG_OK) return st == MVG_ENOMEM ? st : MVG_OK;
+    er.iterations += s->r.ebundle.iterations;
+    s->r.ebundle = er;
+    s->r.rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    s->r.best_cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
+    mvg__recon_calib_fill(&er, s->eb.K, s->flags, s->o->ebundle.covariance, f);
+    mvg__recon_calib_plausible(box, f);
+    return MVG_OK;
+}
+
 /* The calibration model (include/mvg/recon.h, "the calibration model
- * chosen"): from the full model's result (pl_finals), while the current
- * model is not determined, the next of the ladder through stages 3-6
- * (pl_search, pl_finals under its constraints, the same route a forced
- * model takes) and its chi-square test against the full model; a model
- * the data reject, or whose run fails, leaves the one before (saved in
- * sv, with the report) as the answer. */
+ * chosen"): from the full model's result (pl_finals) down the ladder, each
+ * model through stages 3-6 (pl_search, pl_finals under its constraints,
+ * the same route a forced model takes) and a continuation (pl_continue)
+ * from the model held in sv (the last accepted one, before any the full
+ * model), judged by mvg__recon_calib_judge (recon_select.c);
+ * the answer not the last run comes back from sv with its report. */
 static mvg_status pl_select(pl_state *s)
 {
     static const int ladder[MVG_RECON_CALIB_MODELS] = {
@@ -849,10 +877,11 @@ static mvg_status pl_select(pl_state *s)
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
     mvg_reconstruct_report *r = &s->r;
     mvg_reconstruct_report keep;
-    mvg_recon_calib_figures fig;
+    mvg_recon_calib_figures cal[MVG_RECON_CALIB_MODELS];
     mvg_euclidean sv;
-    mvg_real s0sq, vkeep[3];
-    int m, k, nv = s->t->n_views, np = s->t->n_tracks, pp_used = 0;
+    mvg_real vkeep[3], box[4], cref = 0;
+    int m, k, nv = s->t->n_views, np = s->t->n_tracks, pp_used = 0, ref = -1, ans = -1, held = 0,
+        rejected = 0;
     size_t mark;
     mvg_status st = MVG_OK;
 
@@ -860,14 +889,21 @@ static mvg_status pl_select(pl_state *s)
     for (m = 0; m < MVG_RECON_CALIB_MODELS; m++)
         if (ladder[m] == s->flags) r->calib_index = m;
     r->calib_model = s->flags;
-    mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &r->calib[0]);
+    mvg__recon_calib_frame(s->t, s->o->image_size, box);
+    memset(cal, 0, sizeof cal);
+    mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &cal[0]);
+    mvg__recon_calib_plausible(box, &cal[0]);
+    if (!s->flags && s->o->calib_auto && s->o->run_bundle &&
+        (st = pl_settle(s, box, &cal[0])) != MVG_OK)
+        return st;
     if (s->flags || !s->o->calib_auto || !s->o->run_bundle) {
+        cal[0].verdict = MVG_RECON_CAND_FORCED;
+        r->calib[0] = cal[0];
         r->calib_reason = MVG_RECON_CALIB_FORCED;
         if (!(s->flags & MVG_RECON_FIXED_PP)) r->calib_pp_source = MVG_RECON_PP_NONE;
         else r->calib_pp[0] = s->pp[0], r->calib_pp[1] = s->pp[1];
         return MVG_OK;
     }
-    s0sq = r->calib[0].sigma * r->calib[0].sigma;
     mark = mvg_arena_mark(s->ws);
     sv = s->eb;
     sv.R = mvg_arena_reals(s->ws, 9 * (size_t)nv);
@@ -876,15 +912,23 @@ static mvg_status pl_select(pl_state *s)
     sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
     if (!sv.R || !sv.t || !sv.X || !sv.view_ok) return MVG_ENOMEM;
     sv.point_ok = sv.view_ok + nv;
-    r->calib_reason = MVG_RECON_CALIB_DETERMINED;
-    for (m = 0; !r->calib[m].determined; m++) {
-        if (m + 1 >= MVG_RECON_CALIB_MODELS || !(s0sq > 0)) {
-            r->calib_reason = MVG_RECON_CALIB_LAST;
-            break;
+    keep = *r;
+    for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
+    for (m = 0;; m++) {
+        mvg__recon_calib_judge(cal, m, &ref, &cref);
+        if (cal[m].verdict == MVG_RECON_CAND_REFERENCE || cal[m].verdict == MVG_RECON_CAND_ACCEPTED) {
+            ans = m;
+            if (cal[m].determined) break;
         }
-        pl_copy_eu(&sv, &s->eb);
-        keep = *r;
-        for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
+        if (m + 1 >= MVG_RECON_CALIB_MODELS) break;
+        if (cal[m].status == MVG_OK && (ans == m || (ans < 0 && m == 0))) {
+            /* hold model m: the answer so far; before one, the full model
+             * (the answer when no model is plausible) */
+            pl_copy_eu(&sv, &s->eb);
+            keep = *r;
+            for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
+            held = m;
+        }
         s->flags = ladder[m + 1];
         pp_used |= (s->flags & MVG_RECON_FIXED_PP) != 0;
         st = pl_search(s);
@@ -892,34 +936,43 @@ static mvg_status pl_select(pl_state *s)
         if (st == MVG_ENOMEM || st == MVG_ECALLBACK) break;
         st = pl_continue(s, &sv, vkeep, st);
         if (st == MVG_ENOMEM || st == MVG_ECALLBACK) break;
-        memset(&fig, 0, sizeof fig);
         if (st == MVG_OK) {
-            mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &fig);
-            fig.chi2 = (fig.cost - r->calib[0].cost) / s0sq;
-            fig.chi2_limit = mvg__recon_chi2_99(fig.n_fixed);
+            mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &cal[m + 1]);
+            mvg__recon_calib_plausible(box, &cal[m + 1]);
+            if ((st = pl_settle(s, box, &cal[m + 1])) != MVG_OK) break;
         } else {
-            fig.flags = s->flags;
-            fig.tried = 1;
-            fig.status = st;
-            fig.n_fixed = mvg__recon_calib_n_fixed(s->flags);
+            cal[m + 1].flags = s->flags;
+            cal[m + 1].tried = 1;
+            cal[m + 1].status = st;
+            cal[m + 1].n_fixed = mvg__recon_calib_n_fixed(s->flags);
         }
-        if (st != MVG_OK || fig.chi2 > fig.chi2_limit) {
-            /* back to model m */
-            pl_copy_eu(&s->eb, &sv);
-            *r = keep;
-            for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
-            r->calib[m + 1] = fig;
-            s->flags = ladder[m];
-            r->calib_reason = st == MVG_OK ? MVG_RECON_CALIB_REJECTED : MVG_RECON_CALIB_NEXT_FAILED;
-            st = MVG_OK;
-            break;
-        }
-        r->calib[m + 1] = fig;
+        st = MVG_OK;
+    }
+    if (st != MVG_OK) {
+        mvg_arena_reset(s->ws, mark);
+        return st;
+    }
+    if (ans < 0) ans = held;
+    if (ans != m) {
+        /* back to the answer, held in sv */
+        pl_copy_eu(&s->eb, &sv);
+        *r = keep;
+        for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
     }
     mvg_arena_reset(s->ws, mark);
-    if (st != MVG_OK) return st;
+    s->flags = ladder[ans];
+    for (k = 0; k < MVG_RECON_CALIB_MODELS; k++) {
+        r->calib[k] = cal[k];
+        if (k > ans && cal[k].verdict == MVG_RECON_CAND_REJECTED_CHI2) rejected = 1;
+    }
+    r->calib_reason = cal[ans].verdict != MVG_RECON_CAND_REFERENCE &&
+                              cal[ans].verdict != MVG_RECON_CAND_ACCEPTED
+                          ? MVG_RECON_CALIB_NONE_PLAUSIBLE
+                      : cal[ans].determined                        ? MVG_RECON_CALIB_DETERMINED
+                      : rejected                                   ? MVG_RECON_CALIB_REJECTED
+                                                                   : MVG_RECON_CALIB_LAST;
     r->calib_model = s->flags;
-    r->calib_index = m;
+    r->calib_index = ans;
     if (pp_used) {
         r->calib_pp[0] = s->pp[0];
         r->calib_pp[1] = s->pp[1];

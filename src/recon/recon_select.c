@@ -1,8 +1,9 @@
 /* src/recon/recon_select.c - the calibration model's figures and words:
  * which K entries a final bundle determines (its K covariance), the
  * chi-square limits of the nested-model test and the names the report and
- * model.json use (the rule itself: include/mvg/recon.h, "the calibration
- * model chosen"; the ladder runs in recon_pipeline.c, pl_select). */
+ * model.json use, the plausibility of a K and each ladder model's verdict
+ * (the rule itself: include/mvg/recon.h, "the calibration model chosen";
+ * the ladder runs its models in recon_pipeline.c, pl_select). */
 #include "mvg/recon.h"
 #include "recon_internal.h"
 
@@ -55,9 +56,142 @@ void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[
         if (rel > f->k_rel_sd_max) f->k_rel_sd_max = rel;
     }
     f->k_corr_min_eig = eb->cov_ok ? eb->k_corr_min_eig : 1;
+    f->verdict = MVG_RECON_CAND_NOT_TRIED;
+    f->chi2_ref = -1;
+    f->chi2 = f->chi2_limit = 0;
+    /* a covariance asked for but singular: some K direction is not
+     * constrained at all where the bundle ended (e.g. the focal length
+     * running to infinity) - a degenerate K (recon.h, "plausible") */
+    f->implausible = cov_wanted && !eb->cov_ok ? MVG_RECON_IMPL_SINGULAR : 0;
     f->determined = eb->ba_status == MVG_OK && (eb->cov_ok || !cov_wanted);
     if (eb->cov_ok && (f->k_rel_sd_max > MVG_R(0.05) || f->k_corr_min_eig < MVG_R(1e-3)))
         f->determined = 0;
+}
+
+/* The frame K is judged against (recon.h, "plausible"): the image
+ * (pixel centres at integers) when image_size is given, else the
+ * observations' bounding box; box = (centre u, centre v, width, height). */
+void mvg__recon_calib_frame(const mvg_tracks *t, const mvg_real image_size[2], mvg_real box[4])
+{
+    mvg_real lo[2] = {0, 0}, hi[2] = {0, 0};
+    int k;
+    if (image_size && mvg_all_finite(image_size, 2) && image_size[0] > 0 && image_size[1] > 0) {
+        box[0] = (image_size[0] - 1) / 2;
+        box[1] = (image_size[1] - 1) / 2;
+        box[2] = image_size[0];
+        box[3] = image_size[1];
+        return;
+    }
+    for (k = 0; k < t->n_obs; k++) {
+        mvg_real x = t->obs[k].x, y = t->obs[k].y;
+        if (k == 0 || x < lo[0]) lo[0] = x;
+        if (k == 0 || x > hi[0]) hi[0] = x;
+        if (k == 0 || y < lo[1]) lo[1] = y;
+        if (k == 0 || y > hi[1]) hi[1] = y;
+    }
+    box[0] = (lo[0] + hi[0]) / 2;
+    box[1] = (lo[1] + hi[1]) / 2;
+    box[2] = hi[0] - lo[0];
+    box[3] = hi[1] - lo[1];
+}
+
+/* The plausibility of f->K in the frame box (recon.h: aspect in [1/2, 2],
+ * |s| <= k_u / sqrt(3), field of view <= 150 degrees per axis, i.e.
+ * w / (2 k) <= tan 75 = 2 + sqrt 3, the principal point within 1.5 frame
+ * sizes of the frame's centre); the figures, then the bits. */
+void mvg__recon_calib_plausible(const mvg_real box[4], mvg_recon_calib_figures *f)
+{
+    const mvg_real *K = f->K;
+    mvg_real ku = K[0], kv = K[4], hw, hh, du, dv;
+    f->implausible &= MVG_RECON_IMPL_SINGULAR;           /* (from the fill) */
+    f->aspect = f->skew_ratio = f->field_deg = f->pp_offset = 0;
+    if (!mvg_all_finite(K, 9) || !(ku > 0) || !(kv > 0)) {
+        f->implausible |= MVG_RECON_IMPL_NONFINITE;
+        return;
+    }
+    hw = box[2] / 2;
+    hh = box[3] / 2;
+    f->aspect = ku / kv;
+    f->skew_ratio = MVG_M(fabs)(K[1]) / ku;
+    f->field_deg = 2 * MVG_M(atan)((hw / ku > hh / kv ? hw / ku : hh / kv)) * (180 / MVG_PI);
+    du = box[2] > 0 ? MVG_M(fabs)(K[2] - box[0]) / box[2] : 0;
+    dv = box[3] > 0 ? MVG_M(fabs)(K[5] - box[1]) / box[3] : 0;
+    f->pp_offset = du > dv ? du : dv;
+    if (!(f->aspect >= MVG_R(0.5) && f->aspect <= 2)) f->implausible |= MVG_RECON_IMPL_ASPECT;
+    if (!(f->skew_ratio <= 1 / MVG_M(sqrt)(MVG_R(3.0)))) f->implausible |= MVG_RECON_IMPL_SKEW;
+    if (!(hw <= (2 + MVG_M(sqrt)(MVG_R(3.0))) * ku && hh <= (2 + MVG_M(sqrt)(MVG_R(3.0))) * kv))
+        f->implausible |= MVG_RECON_IMPL_FIELD;
+    /* a degenerate frame (one observation, or all on a line) gives no
+     * scale for the principal point: then only the other rules */
+    if (box[2] > 0 && box[3] > 0 && !(f->pp_offset <= MVG_R(1.5)))
+        f->implausible |= MVG_RECON_IMPL_PP;
+}
+
+/* The verdict of ladder model m (its figures cal[m] filled, or tried with
+ * a failed status), against the reference *ref (the first converged,
+ * plausible model; -1 before it, then set here) and *cref, the lowest
+ * cost of the accepted models so far (every later model of the nested
+ * ladder is a point of the reference's model too, so the lowest cost seen
+ * is the best estimate of the reference's optimum; updated here). */
+void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_real *cref)
+{
+    mvg_recon_calib_figures *f = &cal[m];
+    f->chi2_ref = -1;
+    f->chi2 = f->chi2_limit = 0;
+    if (!f->tried || f->status != MVG_OK) {
+        f->verdict = f->tried ? MVG_RECON_CAND_FAILED : MVG_RECON_CAND_NOT_TRIED;
+        return;
+    }
+    /* a K already implausible where the bundle is (converged or not) is
+     * not an answer; a plausible one counts only at a converged bundle */
+    if (f->implausible) {
+        f->verdict = MVG_RECON_CAND_IMPLAUSIBLE;
+        return;
+    }
+    if (f->ba_status != MVG_OK) {
+        f->verdict = MVG_RECON_CAND_NOT_CONVERGED;
+        return;
+    }
+    if (*ref < 0 || *ref == m) {
+        *ref = m;
+        *cref = f->cost;
+        f->chi2_ref = m;
+        f->verdict = MVG_RECON_CAND_REFERENCE;
+        return;
+    }
+    {
+        const mvg_recon_calib_figures *r = &cal[*ref];
+        mvg_real s2 = r->sigma * r->sigma, dc = f->cost - *cref;
+        f->chi2_ref = *ref;
+        /* a reference that fits exactly (sigma 0): only an exact fit is
+         * within its noise */
+        f->chi2 = s2 > 0 ? dc / s2 : (dc > 0 ? MVG_R(1e30) : 0);
+        f->chi2_limit = mvg__recon_chi2_99(f->n_fixed - r->n_fixed);
+        f->verdict = f->chi2 <= f->chi2_limit ? MVG_RECON_CAND_ACCEPTED : MVG_RECON_CAND_REJECTED_CHI2;
+        if (f->verdict == MVG_RECON_CAND_ACCEPTED && f->cost < *cref) *cref = f->cost;
+    }
+}
+
+const char *mvg_recon_calib_verdict_text(int verdict)
+{
+    static const char *const t[8] = {
+        "not tried", "reference: the richest model converged to a plausible K",
+        "accepted: its cost increase over the reference is within chi^2_0.99",
+        "rejected: its cost increase over the reference exceeds chi^2_0.99",
+        "implausible K", "its bundle stopped at the iteration limit", "its run failed", "forced"};
+    return verdict >= 0 && verdict < 8 ? t[verdict] : "unknown";
+}
+
+const char *mvg_recon_calib_implausible_text(int bits)
+{
+    if (!bits) return "plausible";
+    if (bits & MVG_RECON_IMPL_NONFINITE) return "K not finite or a focal length <= 0";
+    if (bits & MVG_RECON_IMPL_ASPECT) return "aspect k_u/k_v outside [1/2, 2]";
+    if (bits & MVG_RECON_IMPL_FIELD) return "field of view above 150 degrees";
+    if (bits & MVG_RECON_IMPL_SKEW) return "pixel axes less than 60 degrees apart (|s| > k_u/sqrt 3)";
+    if (bits & MVG_RECON_IMPL_PP) return "principal point more than 1.5 frame sizes off the frame's centre";
+    if (bits & MVG_RECON_IMPL_SINGULAR) return "K covariance singular: a K direction unconstrained";
+    return "unknown";
 }
 
 static const char *const sel_pairs[5][5] = {

@@ -348,8 +348,8 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
     DG_I("rep.calib_pp_source", rep->calib_pp_source);
     for (i = 0; i < MVG_RECON_CALIB_MODELS; i++) {
         const mvg_recon_calib_figures *f = &rep->calib[i];
-        int iv[7];
-        mvg_real rv[8];
+        int iv[10];
+        mvg_real rv[11];
         iv[0] = f->flags;
         iv[1] = f->tried;
         iv[2] = f->n_fixed;
@@ -357,7 +357,10 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
         iv[4] = f->determined;
         iv[5] = (int)f->status;
         iv[6] = (int)f->ba_status;
-        dg_ints(d, "rep.calib.ints", i, iv, 7);
+        iv[7] = f->verdict;
+        iv[8] = f->chi2_ref;
+        iv[9] = f->implausible;
+        dg_ints(d, "rep.calib.ints", i, iv, 10);
         rv[0] = f->cost;
         rv[1] = f->rms;
         rv[2] = f->sigma;
@@ -365,7 +368,11 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
         rv[4] = f->chi2_limit;
         rv[5] = f->k_rel_sd_max;
         rv[6] = f->k_corr_min_eig;
-        dg_reals(d, "rep.calib.reals", i, rv, 7);
+        rv[7] = f->aspect;
+        rv[8] = f->skew_ratio;
+        rv[9] = f->field_deg;
+        rv[10] = f->pp_offset;
+        dg_reals(d, "rep.calib.reals", i, rv, 11);
         dg_reals(d, "rep.calib.k_weak_dir", i, f->k_weak_dir, 5);
         dg_reals(d, "rep.calib.K", i, f->K, 9);
         dg_reals(d, "rep.calib.k_sd", i, f->k_sd, 5);
