@@ -45,7 +45,16 @@ static ax_scene A;
  * -30 .. 30 degrees over AX_N views (an arc, not a full turntable): every
  * relative rotation is about that one axis (Hartley §11.3's critical
  * case for K).  Images x ~ K (Rot_i X + (0, 0, 4)), Gaussian noise sigma. */
+static void ax_make_turn(mvg_real f, mvg_real skew, mvg_real sigma, uint64_t seed, mvg_real ang0,
+                         mvg_real dang);
 static void ax_make(mvg_real f, mvg_real skew, mvg_real sigma, uint64_t seed)
+{
+    ax_make_turn(f, skew, sigma, seed, MVG_R(-30.0), MVG_R(12.0));
+}
+
+/* the same with view i at ang0 + i dang degrees about the axis */
+static void ax_make_turn(mvg_real f, mvg_real skew, mvg_real sigma, uint64_t seed, mvg_real ang0,
+                         mvg_real dang)
 {
     mvg_rng rng;
     mvg_real ax[3] = {MVG_R(0.25), MVG_R(1.0), MVG_R(0.45)}, nn;
@@ -65,7 +74,7 @@ static void ax_make(mvg_real f, mvg_real skew, mvg_real sigma, uint64_t seed)
         for (k = 0; k < 3; k++) A.X[3 * j + k] = p[k];
     }
     for (i = 0; i < AX_N; i++) {
-        mvg_real w[3], R[9], ang = (MVG_R(-30.0) + MVG_R(12.0) * (mvg_real)i) * MVG_PI / 180;
+        mvg_real w[3], R[9], ang = (ang0 + dang * (mvg_real)i) * MVG_PI / 180;
         for (k = 0; k < 3; k++) w[k] = ang * ax[k];
         assert_ok(mvg_rot_rodrigues(w, R));
         for (j = 0; j < AX_M; j++) {
@@ -432,6 +441,36 @@ static void test_ambiguous(void **state)
     assert_false(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
 }
 
+/* A full turntable (six views 60 degrees apart about one axis: the exact
+ * critical motion of Hartley §11.3) stays flagged: the common-axis
+ * warning, and whatever model the ladder returns its figures say why
+ * (the answer is a model whose bundle converged to a plausible K, or the
+ * full fit flagged NONE_PLAUSIBLE). */
+static void test_turntable_flagged(void **state)
+{
+    mvg_reconstruct_options o;
+    int m;
+    (void)state;
+    ax_make_turn(MVG_R(800.0), 0, MVG_R(0.3), 9, 0, MVG_R(60.0));
+    mvg_reconstruct_options_default(&o);
+    assert_ok(run(&A.tracks, &o));
+    print_calib("turntable");
+    assert_true(OUT.rep.warnings & MVG_RECON_W_COMMON_AXIS);
+    assert_true(OUT.rep.axis_spread_deg < 10);
+    m = OUT.rep.calib_index;
+    assert_true(m >= 0 && m < MVG_RECON_CALIB_MODELS);
+    if (OUT.rep.calib_reason == MVG_RECON_CALIB_NONE_PLAUSIBLE) {
+        assert_int_equal(m, 0);
+    } else {
+        assert_true(OUT.rep.calib[m].verdict == MVG_RECON_CAND_REFERENCE ||
+                    OUT.rep.calib[m].verdict == MVG_RECON_CAND_ACCEPTED);
+        assert_int_equal(OUT.rep.calib[m].implausible, 0);
+        assert_int_equal(OUT.rep.calib[m].ba_status, MVG_OK);
+    }
+    /* a weak answer is said to be weak */
+    if (!OUT.rep.calib[m].determined) assert_true(OUT.rep.warnings & MVG_RECON_W_WEAK_K);
+}
+
 /* No plausible model: Table 2's general motion with the camera's aspect
  * k_u / k_v = 3 (outside [1/2, 2], recon.h "plausible").  The full K is
  * determined at aspect 3 (forced, the data give it), the reductions cannot
@@ -636,6 +675,7 @@ int main(void)
         cmocka_unit_test(test_forced),
         cmocka_unit_test(test_ambiguous),
         cmocka_unit_test(test_none_plausible),
+        cmocka_unit_test(test_turntable_flagged),
         cmocka_unit_test(test_plausible_figures),
         cmocka_unit_test(test_house_default),
         cmocka_unit_test(test_bad_options),
