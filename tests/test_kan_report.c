@@ -236,7 +236,8 @@ static void test_model_json(void **state)
     assert_non_null(c);
     assert_non_null(strstr(c, "\"free\": [\"k_u\", \"skew\", \"p_u\", \"k_v\", \"p_v\"]"));
     assert_non_null(strstr(c, "\"reason\": \"no selection: the factorization route"));
-    assert_non_null(strstr(c, "\"candidates\": []}"));
+    assert_non_null(strstr(c, "\"candidates\": [],"));
+    assert_non_null(strstr(c, "\"ambiguous\": false, \"best_cost_px2\": null, \"alternatives\": []}"));
     free(txt);
     /* Hartley's: a candidate with figures */
     assert_ok(run(&S.tracks, MVG_RECON_METHOD_HARTLEY, 0, &r, NULL));

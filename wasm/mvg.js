@@ -63,10 +63,11 @@ const AC = { K: 0, COST: 9, RMS: 10, BEHIND: 11, N: 12 };
 const F_ZERO_SKEW = 1, F_SQUARE_PIXELS = 2, F_FACTORIZATION = 4, F_FULL_K = 8, F_FIXED_PP = 16;
 // the words of model.json's "calibration" block (src/io/model_io.c,
 // write_calib_block): why the model, where the held principal point came from
-const CALIB_REASONS = ['forced by the options', 'the richest model whose K the data determine',
-  "K weakly determined, but the next model's cost increase exceeds chi^2_0.99",
-  'the last model of the ladder (K still weakly determined)',
-  "K weakly determined, and the next model's run failed"];
+const CALIB_REASONS = ['forced by the options', 'the richest plausible model whose K the data determine',
+  "K weakly determined, but a further model's cost increase over the reference exceeds chi^2_0.99",
+  'the last accepted model of the ladder (K still weakly determined)',
+  "K weakly determined, and the next model's run failed",
+  'no model of the ladder converged to a plausible K: the last one with a result'];
 const CALIB_NO_SELECTION = 'no selection: the factorization route estimates the K its options give ' +
   '(the full K unless constrained)';
 const PP_SOURCES = ['none', 'given', 'image centre', "centre of the observations' bounding box"];
@@ -441,6 +442,10 @@ function calibrationBlock(c) {
         cost_px2: numOrNull(k.cost), rms_px: numOrNull(k.rms), sigma_px: numOrNull(k.sigma), chi2: numOrNull(k.chi2),
         chi2_limit: numOrNull(k.chi2Limit), max_rel_sd: numOrNull(k.maxRelSd), min_corr_eig: numOrNull(k.minCorrEig),
         determined: k.determined, weak: k.weak, K: Array.from(k.K, numOrNull), K_std: sdo(k.Kstd),
+      })),
+      ambiguous: c.ambiguous, best_cost_px2: c.bestCost === null ? null : numOrNull(c.bestCost),
+      alternatives: c.alternatives.map((a) => ({
+        K: Array.from(a.K, numOrNull), cost_px2: numOrNull(a.cost), rms_px: numOrNull(a.rms), behind: a.behind,
       })),
     },
   };

@@ -155,6 +155,19 @@ static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
         }
         fputs("}}", f);
     }
+    /* the ambiguity (recon.h: alternatives differ from the answer's K by
+     * more than 1% of k_v); the factorization route has none */
+    fprintf(f, "],\n    \"ambiguous\": %s, \"best_cost_px2\": ", r->ambiguous ? "true" : "false");
+    if (r->calib_no_selection) fputs("null", f);
+    else num(f, r->best_cost);
+    fputs(", \"alternatives\": [", f);
+    for (i = 0; i < r->n_alt && i < MVG_RECON_ALT_MAX; i++) {
+        fputs(i ? ",\n      {\"K\": [" : "\n      {\"K\": [", f);
+        for (k = 0; k < 9; k++) { if (k) fputs(", ", f); num(f, r->alt_K[i][k]); }
+        fputs("], \"cost_px2\": ", f); num(f, r->alt_cost[i]);
+        fputs(", \"rms_px\": ", f); num(f, r->alt_rms[i]);
+        fprintf(f, ", \"behind\": %d}", r->alt_behind[i]);
+    }
     fputs("]}", f);
 }
 

@@ -629,6 +629,17 @@ static mvg_real pl_delta2(pl_state *s)
 }
 
 /* d = a (same sizes) */
+/* 1 when calibration a is another K than b: some entry differs by more
+ * than 1% of b's k_v (recon.h: the alternatives' rule) */
+static int pl_k_differs(const mvg_real a[9], const mvg_real b[9])
+{
+    mvg_real d = 0;
+    int j;
+    for (j = 0; j < 9; j++)
+        if (MVG_M(fabs)(a[j] - b[j]) > d) d = MVG_M(fabs)(a[j] - b[j]);
+    return d > MVG_R(0.01) * b[4];
+}
+
 static void pl_copy_eu(mvg_euclidean *d, const mvg_euclidean *a)
 {
     int nv = a->n_views, np = a->n_points, k;
@@ -743,11 +754,8 @@ static mvg_status pl_finals(pl_state *s)
         int bi = -1;
         mvg_real lim;
         for (a = 0; a < na; a++) {
-            mvg_real d = 0;
             if (abehind[a] < 0) continue;                 /* taken */
-            for (k = 0; k < 9; k++)
-                if (MVG_M(fabs)(aK[a][k] - s->eb.K[k]) > d) d = MVG_M(fabs)(aK[a][k] - s->eb.K[k]);
-            if (!(d > MVG_R(0.01) * s->eb.K[4])) {
+            if (!pl_k_differs(aK[a], s->eb.K)) {
                 abehind[a] = -1;                          /* the answer's K */
                 continue;
             }
@@ -835,34 +843,43 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
         int bb = mvg__recon_behind(s->tu, &s->eb), a, j, at = 0;
         mvg_real lim, cost;
         if (behind > bb || (behind == bb && !(rms6 < r->rms_stage6))) return MVG_OK;
-        /* the search's answer becomes an alternative (in cost order, the
-         * costliest dropped when full), and the ambiguity is judged again
-         * against this answer */
+        /* the search's answer becomes an alternative when its K is another
+         * (in cost order, the costliest dropped when full), alternatives
+         * with the continuation's own K are dropped (they are this answer),
+         * and the ambiguity is judged again against this answer */
+        for (a = j = 0; a < r->n_alt; a++) {
+            if (!pl_k_differs(r->alt_K[a], s->eu.K)) continue;
+            if (j != a) {
+                memcpy(r->alt_K[j], r->alt_K[a], sizeof r->alt_K[j]);
+                r->alt_cost[j] = r->alt_cost[a];
+                r->alt_rms[j] = r->alt_rms[a];
+                r->alt_behind[j] = r->alt_behind[a];
+            }
+            j++;
+        }
+        r->n_alt = j;
         while (at < r->n_alt && r->alt_cost[at] <= r->best_cost) at++;
         if (at >= MVG_RECON_ALT_MAX) at = MVG_RECON_ALT_MAX - 1;
-        if (r->n_alt >= MVG_RECON_ALT_MAX) r->n_alt = MVG_RECON_ALT_MAX - 1;
-        for (a = r->n_alt; a > at; a--) {
-            for (j = 0; j < 9; j++) r->alt_K[a][j] = r->alt_K[a - 1][j];
-            r->alt_cost[a] = r->alt_cost[a - 1];
-            r->alt_rms[a] = r->alt_rms[a - 1];
-            r->alt_behind[a] = r->alt_behind[a - 1];
+        if (pl_k_differs(s->eb.K, s->eu.K)) {
+            if (r->n_alt >= MVG_RECON_ALT_MAX) r->n_alt = MVG_RECON_ALT_MAX - 1;
+            for (a = r->n_alt; a > at; a--) {
+                for (j = 0; j < 9; j++) r->alt_K[a][j] = r->alt_K[a - 1][j];
+                r->alt_cost[a] = r->alt_cost[a - 1];
+                r->alt_rms[a] = r->alt_rms[a - 1];
+                r->alt_behind[a] = r->alt_behind[a - 1];
+            }
+            for (j = 0; j < 9; j++) r->alt_K[at][j] = s->eb.K[j];
+            r->alt_cost[at] = r->best_cost;
+            r->alt_rms[at] = r->rms_stage6;
+            r->alt_behind[at] = bb;
+            r->n_alt++;
         }
-        for (j = 0; j < 9; j++) r->alt_K[at][j] = s->eb.K[j];
-        r->alt_cost[at] = r->best_cost;
-        r->alt_rms[at] = r->rms_stage6;
-        r->alt_behind[at] = bb;
-        r->n_alt++;
         cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
         lim = mvg__recon_chi2_99(5 - mvg__recon_calib_n_fixed(s->flags)) * er.sigma * er.sigma;
         r->best_cost = cost;
         r->ambiguous = 0;
         for (a = 0; a < r->n_alt; a++) {
-            mvg_real d = 0;
-            for (j = 0; j < 9; j++)
-                if (MVG_M(fabs)(r->alt_K[a][j] - s->eu.K[j]) > d) d = MVG_M(fabs)(r->alt_K[a][j] - s->eu.K[j]);
-            if (d > MVG_R(0.01) * s->eu.K[4] && r->alt_behind[a] <= behind &&
-                r->alt_cost[a] - cost <= lim)
-                r->ambiguous = 1;
+            if (r->alt_behind[a] <= behind && r->alt_cost[a] - cost <= lim) r->ambiguous = 1;
         }
         if (r->ambiguous) r->warnings |= MVG_RECON_W_AMBIGUOUS;
         else r->warnings &= ~MVG_RECON_W_AMBIGUOUS;

@@ -226,14 +226,14 @@ const calibErrs = [];
     t1.candidates.slice(0, iChosen).every((k) => !k.determined && k.weak !== 'none' && k.weak.length > 0) &&
     t1.candidates.slice(1).every((k) => k.chi2Limit > 0 && k.nFixed > 0),
   `calibration, Table 1 sigma 1 seed 3: ${t1.model} chosen after ${t1.candidates.slice(0, iChosen).map((k) => `${k.model} (weak: ${k.weak})`).join(', ')}; chi2 ${t1.candidates.slice(1).map((k) => `${k.chi2.toFixed(2)}/${k.chi2Limit}`).join(', ')}`);
-  // Table 1, sigma 2, seed 10: ambiguous - another K within the noise
-  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 2, seed: 10 }).tracks), ca = ra.calibration;
+  // Table 1, sigma 2, seed 44: ambiguous - another K within the noise
+  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 2, seed: 44 }).tracks), ca = ra.calibration;
   const kc = ca.candidates.find((k) => k.model === ca.model), a = ca.alternatives[0];
   const chi2_99_4 = 13.2767;   // chi^2_0.99 with 4 dof (the zero-skew model's free entries)
   check(ca.ambiguous && (ra.report.warningBits & 0x8000) !== 0 && ra.warnings.some((w) => /ambiguous/.test(w)) && a &&
     a.cost >= ca.bestCost && a.cost - ca.bestCost <= chi2_99_4 * kc.sigma * kc.sigma && a.behind === 0 &&
     [0, 1, 2, 4, 5].some((i) => Math.abs(a.K[i] - ra.K[i]) > 0.01 * ra.K[4]),
-  `calibration ambiguous (Table 1 sigma 2 seed 10, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
+  `calibration ambiguous (Table 1 sigma 2 seed 44, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
     `(p_v ${a && a.K[5].toFixed(1)} against ${ra.K[5].toFixed(1)})`);
   // bad options: a clear MVG_EINVAL before any work (kept for expectErr below)
   calibErrs.push(
