@@ -1339,10 +1339,63 @@ static void test_zero_sizes(void **state)
     assert_true(x[12] == 1 && x[13] == 2 && x[14] == 3);
 }
 
+/* The rotation cache of the BAL model (tools/bal_model.c,
+ * bal_ba_project_cached): the same bits as bal_project, with the camera
+ * changing under the cache (a new w must not reuse the old rotation; a
+ * small-angle w takes the Taylor branch), and a whole solve with it the
+ * same bits as without. */
+static void test_bal_rotation_cache(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report r0, r1;
+    mvg_real x0[9 * SC_MAXC + 3 * SC_MAXP], x1[9 * SC_MAXC + 3 * SC_MAXP];
+    bal_rot rot[SC_MAXC];
+    mvg_real cam[9];
+    int k, j, i;
+    (void)state;
+    scene_make(&s, 4, 30, MVG_R(0.5), 11);
+    memset(rot, 0, sizeof rot);
+    for (k = 0; k < 200; k++) {
+        mvg_real ua[2], ub[2], Jca[18], Jcb[18], Jpa[6], Jpb[6];
+        const mvg_real *X = s.x_true + 9 * s.C + 3 * (k % s.P);
+        int want_j = k % 3 != 0;
+        j = (k * 7) % s.C;
+        memcpy(cam, s.x0 + 9 * j, sizeof cam);
+        if (k % 5 == 0) cam[k % 3] += MVG_R(1e-3) * (mvg_real)(k + 1);   /* a new w */
+        if (k % 11 == 0) { cam[0] = MVG_R(1e-9); cam[1] = 0; cam[2] = MVG_R(-1e-9); }
+        memset(Jca, 0, sizeof Jca); memset(Jcb, 0, sizeof Jcb);
+        memset(Jpa, 0, sizeof Jpa); memset(Jpb, 0, sizeof Jpb);
+        assert_int_equal(bal_project(cam, X, ua, want_j ? Jca : NULL, want_j ? Jpa : NULL), 0);
+        assert_int_equal(bal_project_cached(&rot[j], cam, X, ub, want_j ? Jcb : NULL,
+                                            want_j ? Jpb : NULL), 0);
+        assert_memory_equal(ua, ub, sizeof ua);
+        assert_memory_equal(Jca, Jcb, sizeof Jca);
+        assert_memory_equal(Jpa, Jpb, sizeof Jpa);
+        assert_memory_equal(rot[j].w, cam, sizeof rot[j].w);
+    }
+    scene_make(&s, 5, 40, MVG_R(0.5), 12);
+    scene_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    o.damping = MVG_BA_DAMP_GAIN_RATIO;
+    for (i = 0; i < 9 * s.C + 3 * s.P; i++) x0[i] = x1[i] = s.x0[i];
+    assert_ok(solve(&pb, &o, x0, &r0));
+    memset(rot, 0, sizeof rot);
+    pb.project = bal_ba_project_cached;
+    pb.user = rot;
+    assert_ok(solve(&pb, &o, x1, &r1));
+    assert_true(r0.iterations > 1);
+    assert_int_equal(r0.iterations, r1.iterations);
+    assert_memory_equal(&r0.final_cost, &r1.final_cost, sizeof r0.final_cost);
+    assert_memory_equal(x0, x1, sizeof(mvg_real) * (size_t)(9 * s.C + 3 * s.P));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bal_jacobian_fd),
+        cmocka_unit_test(test_bal_rotation_cache),
         cmocka_unit_test(test_synthetic_noise_level),
         cmocka_unit_test(test_damping_gain_ratio),
         cmocka_unit_test(test_fixed_exact),

@@ -1,4 +1,5 @@
 /* tools/bal_model.c - the BAL camera model with analytic Jacobians. */
+#include <string.h>
 #include "bal_model.h"
 
 /* R(w) by Rodrigues' formula and Jl = left Jacobian of SO(3) at w (both
@@ -33,13 +34,13 @@ static void bal_rotation(const mvg_real w[3], mvg_real R[9], mvg_real *Jl)
     Jl[0] += 1; Jl[4] += 1; Jl[8] += 1;
 }
 
-int bal_project(const mvg_real cam[9], const mvg_real X[3], mvg_real u[2],
-                mvg_real *Jc, mvg_real *Jp)
+/* The model from R(w) and Jl(w) (bal_rotation's; Jl read only with Jc). */
+static int bal_project_rot(const mvg_real cam[9], const mvg_real R[9], const mvg_real Jl[9],
+                           const mvg_real X[3], mvg_real u[2], mvg_real *Jc, mvg_real *Jp)
 {
-    mvg_real P[3], Jl[9], p[2], r2, rad, f = cam[6], k1 = cam[7], k2 = cam[8];
-    mvg_real dudp[4], dpdP[6], dudP[6], R[9];
+    mvg_real P[3], p[2], r2, rad, f = cam[6], k1 = cam[7], k2 = cam[8];
+    mvg_real dudp[4], dpdP[6], dudP[6];
     int i, j, l;
-    bal_rotation(cam, R, Jc ? Jl : NULL);
     for (i = 0; i < 3; i++)
         P[i] = R[3 * i] * X[0] + R[3 * i + 1] * X[1] + R[3 * i + 2] * X[2] + cam[3 + i];
     if (P[2] == 0) return 1;
@@ -97,6 +98,35 @@ int bal_project(const mvg_real cam[9], const mvg_real X[3], mvg_real u[2],
             }
     }
     return 0;
+}
+
+int bal_project(const mvg_real cam[9], const mvg_real X[3], mvg_real u[2],
+                mvg_real *Jc, mvg_real *Jp)
+{
+    mvg_real R[9], Jl[9];
+    bal_rotation(cam, R, Jc ? Jl : NULL);
+    return bal_project_rot(cam, R, Jl, X, u, Jc, Jp);
+}
+
+int bal_project_cached(bal_rot *rc, const mvg_real cam[9], const mvg_real X[3],
+                       mvg_real u[2], mvg_real *Jc, mvg_real *Jp)
+{
+    /* the same w bit for bit: the same R and Jl (compared as bytes, so
+     * that -0 and +0, or a NaN, are never taken for one another) */
+    if (!rc->valid || memcmp(rc->w, cam, sizeof rc->w) != 0) {
+        memcpy(rc->w, cam, sizeof rc->w);
+        bal_rotation(cam, rc->R, rc->Jl);
+        rc->valid = 1;
+    }
+    return bal_project_rot(cam, rc->R, rc->Jl, X, u, Jc, Jp);
+}
+
+int bal_ba_project_cached(void *user, int k, int cam, int pt, const mvg_real *shared,
+                          const mvg_real *cam_x, const mvg_real *point_x, mvg_real pred[2],
+                          mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    (void)k; (void)pt; (void)shared; (void)Js;
+    return bal_project_cached((bal_rot *)user + cam, cam_x, point_x, pred, Jc, Jp);
 }
 
 int bal_ba_project(void *user, int k, int cam, int pt, const mvg_real *shared,

@@ -21,7 +21,13 @@
  * Ladybug-49, Trafalgar-21 and the synthetic 400-camera problem (names
  * problem-49-*, problem-21-*, synth-400-*); the lines before it give
  * the same for mvg CHOLMOD vs Ceres SPARSE_SCHUR over every problem, and
- * mvg CG vs Ceres ITERATIVE_SCHUR with the peak-memory ratio. */
+ * mvg CG vs Ceres ITERATIVE_SCHUR with the peak-memory ratio.
+ *
+ * The camera model is tools/bal_model.c on both sides; mvg calls it
+ * through bal_ba_project_cached (the rotation and its derivative computed
+ * once per camera and parameter value, the callback knowing the camera's
+ * index), Ceres through a SizedCostFunction per residual, as Ceres's own
+ * BAL example evaluates it. */
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -73,7 +79,11 @@ static int mvg_run(mvg_bal *b, mvg_ba_solver solver, int store_j, int hartley,
     pb.point_dim = BAL_POINT_DIM;
     pb.n_obs = b->n_obs;
     pb.obs = b->obs;
-    pb.project = bal_ba_project;
+    /* the camera model with its rotation kept per camera (bal_model.h:
+     * the same bits, the trigonometry once per camera and value) */
+    pb.project = bal_ba_project_cached;
+    pb.user = calloc((size_t)(b->n_cams > 0 ? b->n_cams : 1), sizeof(bal_rot));
+    if (!pb.user) return 1;
     mvg_ba_options_default(&o);
     o.max_iter = bo->max_iter;
     o.ftol = bo->ftol;
@@ -89,9 +99,10 @@ static int mvg_run(mvg_bal *b, mvg_ba_solver solver, int store_j, int hartley,
     o.clock = now;
     need = mvg_ba_workspace(&pb, &o);
     buf = malloc(need);
-    if (!buf || mvg_arena_init(&a, buf, need) != MVG_OK) return 1;
+    if (!buf || mvg_arena_init(&a, buf, need) != MVG_OK) { free(buf); free(pb.user); return 1; }
     st = mvg_ba_solve(&pb, &o, b->x, &rep, &a);
     free(buf);
+    free(pb.user);
     r->initial_cost = rep.initial_cost;
     r->final_cost = rep.final_cost;
     r->time = rep.time_total;
