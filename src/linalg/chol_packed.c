@@ -144,12 +144,21 @@ static void panel_update(int n, mvg_real *R, int K, int kb, mvg_real *W)
         for (k = 0; k < kb; k++) {
             const mvg_real *Lk = R + ptri((size_t)(K + k)) + K;
             mvg_real *wk = Wg + (size_t)k * MR, inv = 1 / Lk[k];
+            /* the four rows in registers (wk and wl share W: through
+             * memory every l would wait for the last store) */
+            mvg_real t0 = wk[0], t1 = wk[1], t2 = wk[2], t3 = wk[3];
             for (l = 0; l < k; l++) {
                 const mvg_real *wl = Wg + (size_t)l * MR;
                 mvg_real f = Lk[l];
-                for (q = 0; q < MR; q++) wk[q] -= f * wl[q];
+                t0 -= f * wl[0];
+                t1 -= f * wl[1];
+                t2 -= f * wl[2];
+                t3 -= f * wl[3];
             }
-            for (q = 0; q < MR; q++) wk[q] *= inv;
+            wk[0] = t0 * inv;
+            wk[1] = t1 * inv;
+            wk[2] = t2 * inv;
+            wk[3] = t3 * inv;
         }
         for (q = 0; q < MR; q++) {                   /* back into R */
             int i = r0 + MR * g + q;

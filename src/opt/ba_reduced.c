@@ -54,6 +54,27 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
     }
 }
 
+/* ba_sub_rank2 for a 9 x 9 block below the diagonal (the BAL camera, 9
+ * parameters): the same arithmetic, element by element, fully unrolled so
+ * that the compiler vectorises each row without a remainder loop.  Row q
+ * at Cm + q ldc + inc q (q - 1) / 2. */
+#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[9 + j]
+static void ba_sub_rank2_9(const mvg_real *restrict A, const mvg_real *restrict T,
+                           mvg_real *restrict Cm, int ldc, int inc)
+{
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm;
+    int i;
+    for (i = 0; i < 9; i++) {
+        mvg_real a0 = A[i], a1 = A[9 + i];
+        BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4);
+        BA_R2(5); BA_R2(6); BA_R2(7); BA_R2(8);
+        c += step;
+        step += (size_t)inc;
+    }
+}
+#undef BA_R2
+
 /* ------------------------------------------------------------ dense */
 
 /* Dense solve of the reduced system (the packed lower triangle R, row i
@@ -246,7 +267,9 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
 {
     int ld, inc;
     mvg_real *B = ba_block(c, a, b, &ld, &inc);
-    ba_sub_rank2(mvg__ba_bsize(&c->d, a), mvg__ba_bsize(&c->d, b), Ja, T, B, ld, inc, a == b);
+    int m = mvg__ba_bsize(&c->d, a), n = mvg__ba_bsize(&c->d, b);
+    if (m == 9 && n == 9 && a != b) ba_sub_rank2_9(Ja, T, B, ld, inc);
+    else ba_sub_rank2(m, n, Ja, T, B, ld, inc, a == b);
 }
 
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B)
