@@ -73,6 +73,31 @@ static void ba_sub_rank2_9(const mvg_real *restrict A, const mvg_real *restrict 
         step += (size_t)inc;
     }
 }
+
+/* The same for a diagonal 9 x 9 block: its lower triangle, row i columns
+ * 0..i (ba_sub_rank2 with lower = 1). */
+static void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restrict T,
+                            mvg_real *restrict Cm, int ldc, int inc)
+{
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm, a0, a1;
+#define BA_ROW(i) a0 = A[i]; a1 = A[9 + i]
+#define BA_NEXT c += step; step += (size_t)inc
+    BA_ROW(0); BA_R2(0); BA_NEXT;
+    BA_ROW(1); BA_R2(0); BA_R2(1); BA_NEXT;
+    BA_ROW(2); BA_R2(0); BA_R2(1); BA_R2(2); BA_NEXT;
+    BA_ROW(3); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_NEXT;
+    BA_ROW(4); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_NEXT;
+    BA_ROW(5); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_NEXT;
+    BA_ROW(6); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_NEXT;
+    BA_ROW(7); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_R2(7); BA_NEXT;
+    BA_ROW(8); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_R2(7); BA_R2(8);
+#undef BA_ROW
+#undef BA_NEXT
+}
 #undef BA_R2
 
 /* ------------------------------------------------------------ dense */
@@ -269,6 +294,7 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
     mvg_real *B = ba_block(c, a, b, &ld, &inc);
     int m = mvg__ba_bsize(&c->d, a), n = mvg__ba_bsize(&c->d, b);
     if (m == 9 && n == 9 && a != b) ba_sub_rank2_9(Ja, T, B, ld, inc);
+    else if (m == 9 && n == 9) ba_sub_rank2_9l(Ja, T, B, ld, inc);
     else ba_sub_rank2(m, n, Ja, T, B, ld, inc, a == b);
 }
 
