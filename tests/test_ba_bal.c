@@ -402,12 +402,84 @@ static void test_backends_same_minimum(void **state)
     }
 }
 
+/* The gain ratio with a stored Jacobian (dense, CHOLMOD) evaluates each
+ * trial point with its Jacobian rows (no cost-only pass) and, after a
+ * rejected step, the current point's rows again (ba.c, spec): project()
+ * calls with and without Jacobians match the report's counters, steps are
+ * rejected here (a tiny lambda0: Gauss-Newton steps first), and the cost
+ * reached is the cost at the x returned. */
+static long trial_calls[2];
+static int count_project(void *user, int k, int cam, int pt, const mvg_real *sh,
+                         const mvg_real *c, const mvg_real *X, mvg_real pred[2],
+                         mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    trial_calls[Jc != NULL]++;
+    return bal_ba_project(user, k, cam, pt, sh, c, X, pred, Js, Jc, Jp);
+}
+
+static void test_gain_ratio_trial_rows(void **state)
+{
+    char path[1200];
+    mvg_bal b;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report r;
+    mvg_real c, *x0;
+    size_t nx;
+    int m;
+    (void)state;
+    if (!bal_path("dubrovnik-3-7-pre.txt", path, sizeof path)) return;
+    assert_ok(mvg_bal_read(path, &b));
+    bal_problem(&b, &pb);
+    pb.project = count_project;
+    nx = mvg_ba_n_params(&pb);
+    x0 = (mvg_real *)malloc(nx * sizeof(mvg_real));
+    assert_non_null(x0);
+    memcpy(x0, b.x, nx * sizeof(mvg_real));
+    for (m = 0; m < 3; m++) {
+        mvg_ba_options_default(&o);
+        o.damping = m == 2 ? MVG_BA_DAMP_HARTLEY : MVG_BA_DAMP_GAIN_RATIO;
+        o.lambda0 = MVG_R(1e-9);
+        o.max_iter = 50;
+#ifdef MVG_WITH_CHOLMOD
+        if (m == 1) o.solver = MVG_BA_CHOLMOD;
+#else
+        if (m == 1) o.solver = MVG_BA_CG;       /* no trial rows: cost-only */
+        o.cg_store_jacobian = 1;
+#endif
+        memcpy(b.x, x0, nx * sizeof(mvg_real));
+        trial_calls[0] = trial_calls[1] = 0;
+        (void)solve(&pb, &o, b.x, &r);
+        print_message("%s %s: %d steps, %d rejected, %d Jacobian and %d cost passes\n",
+                      m == 2 ? "Hartley" : "gain ratio", o.solver == MVG_BA_CG ? "CG" : "direct",
+                      r.iterations, r.n_rejected, r.n_jacobians, r.n_evals);
+        assert_true(r.n_rejected > 0);
+        assert_int_equal(trial_calls[0], (long)r.n_evals * b.n_obs);
+        assert_int_equal(trial_calls[1], (long)r.n_jacobians * b.n_obs);
+        if (o.damping == MVG_BA_DAMP_GAIN_RATIO && o.solver != MVG_BA_CG) {
+            assert_int_equal(r.n_evals, 0);
+            /* the start, one per trial point (every step taken had one),
+             * one again after each rejected trial followed by a solve */
+            assert_true(r.n_jacobians >= 1 + r.iterations);
+            assert_true(r.n_jacobians <= 1 + 2 * r.n_solves);
+        } else {                                /* a cost pass per trial point */
+            assert_true(r.n_evals >= r.iterations && r.n_evals <= r.n_solves);
+        }
+        assert_ok(mvg_ba_cost(&pb, &o, b.x, &c));
+        assert_near(c, r.final_cost, TOL(10) * r.final_cost + 1e-30);
+        assert_le(r.final_cost, 1e-3 * r.initial_cost);
+    }
+    free(x0);
+    mvg_bal_free(&b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bal_read_costs),
         cmocka_unit_test(test_bal_read_errors),
         cmocka_unit_test(test_bal_dubrovnik),
+        cmocka_unit_test(test_gain_ratio_trial_rows),
         cmocka_unit_test(test_bal_ladybug_subset),
         cmocka_unit_test(test_dense_vs_cholmod),
         cmocka_unit_test(test_damping_same_minimum),

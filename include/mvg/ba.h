@@ -381,11 +381,21 @@ typedef struct mvg_ba_report {
                                 not those stopped at a point block that was
                                 not positive definite                       */
     mvg_real gain_ratio;     /* rho of the last step taken (both dampings) */
-    int n_evals;             /* cost-only evaluations of all observations   */
+    int n_evals;             /* cost-only evaluations of all observations
+                                (the trial points; none with the gain ratio
+                                and MVG_BA_DENSE / MVG_BA_CHOLMOD, which
+                                evaluate a trial point with its Jacobian,
+                                below)                                      */
     int n_jacobians;         /* Jacobian evaluations of all observations
                                 (matrix-free MVG_BA_CG: every pass, i.e.
                                 per solve 2 + its CG iterations, + 1 per
-                                accepted step)                              */
+                                accepted step).  With the gain ratio and
+                                MVG_BA_DENSE / MVG_BA_CHOLMOD: the start,
+                                one per trial point (so a step taken needs
+                                no second pass) and one at the current
+                                point again after a rejected trial, before
+                                the next solve.  The same arithmetic as
+                                cost-only trials: only the count moves     */
     mvg_real initial_cost;
     mvg_real final_cost;
     mvg_real lambda;         /* damping at the end                          */
@@ -397,7 +407,8 @@ typedef struct mvg_ba_report {
      * reading needs more digits than a float has. */
     double time_total;
     double time_jacobian;    /* project() with Jacobians                    */
-    double time_cost;        /* project() without Jacobians (trial points)  */
+    double time_cost;        /* project() without Jacobians (trial points;
+                                with Jacobians they count in time_jacobian) */
     double time_schur;       /* normal equations + Schur complement         */
     double time_factor;      /* factorization + solve of reduced system     */
     double time_backsub;     /* point back-substitution + plus updates      */

@@ -418,6 +418,14 @@ static mvg_status ba_run(mvg__ba_ctx *c)
     mvg_status st;
     double t;
     int it, gain = o->damping == MVG_BA_DAMP_GAIN_RATIO;
+    /* With the gain ratio nearly every step is taken, so the dense and
+     * CHOLMOD solvers evaluate a trial point with its Jacobian rows at
+     * once (spec): a taken step then needs no second pass over the
+     * observations.  fresh: the rows hold the Jacobian at the point just
+     * taken; stale: the rows are not xc's (a trial overwrote them), to be
+     * evaluated again before the next solve.  The same arithmetic either
+     * way: only the number of passes changes. */
+    int spec = gain && c->full, fresh = 0, stale = 0;
 
     for (it = 0;; it++) {
         mvg_real newcost = 0, snorm = 0, lam_used = lambda, rho = 0;
@@ -425,10 +433,11 @@ static mvg_status ba_run(mvg__ba_ctx *c)
         /* Jacobian (the cost too at the start; matrix-free CG evaluates
          * it point by point in each pass) and gradient at xc */
         t = ba_now(o);
-        st = it == 0 || c->stored ? mvg__ba_eval(c->pb, o, &c->d, w->xc, c->stored, w, &newcost)
-                                  : MVG_OK;
+        st = (it == 0 || c->stored) && !fresh
+                 ? mvg__ba_eval(c->pb, o, &c->d, w->xc, c->stored, w, &newcost) : MVG_OK;
         if (st == MVG_OK) st = mvg__ba_grad(c, &g);
-        rep->n_jacobians++;
+        if (!fresh) rep->n_jacobians++;
+        fresh = 0;
         rep->time_jacobian += ba_now(o) - t;
         if (st != MVG_OK) {       /* after the start, the cost evaluated fine a moment ago */
             if (it > 0 || st == MVG_ECALLBACK) return ba_failed(rep, st);
@@ -443,6 +452,15 @@ static mvg_status ba_run(mvg__ba_ctx *c)
             int ok;
             if (lambda > o->lambda_max) break;
             rep->n_solves++;
+            if (stale) {                            /* xc's rows again */
+                mvg_real c2;
+                t = ba_now(o);
+                st = mvg__ba_eval(c->pb, o, &c->d, w->xc, 1, w, &c2);
+                rep->n_jacobians++;
+                rep->time_jacobian += ba_now(o) - t;
+                if (st != MVG_OK) return ba_failed(rep, st);
+                stale = 0;
+            }
             t = ba_now(o);
             st = mvg__ba_schur(c, lambda, &ok);
             rep->time_schur += ba_now(o) - t;
@@ -473,8 +491,20 @@ static mvg_status ba_run(mvg__ba_ctx *c)
                 }
                 rep->time_backsub += ba_now(o) - t;
                 t = ba_now(o);
-                st = mvg__ba_eval(c->pb, o, &c->d, w->xt, 0, w, &newcost);
-                rep->n_evals++;
+                if (spec) {                         /* with its rows */
+                    st = mvg__ba_eval(c->pb, o, &c->d, w->xt, 1, w, &newcost);
+                    rep->n_jacobians++;
+                    stale = 1;
+                    fresh = st == MVG_OK;
+                    rep->time_jacobian += ba_now(o) - t;
+                    t = ba_now(o);
+                }
+                if (!spec || st == MVG_ENONFINITE) {
+                    /* (a finite cost with a non-finite Jacobian row is
+                     * judged by its cost, as without spec) */
+                    st = mvg__ba_eval(c->pb, o, &c->d, w->xt, 0, w, &newcost);
+                    rep->n_evals++;
+                }
                 rep->time_cost += ba_now(o) - t;
                 if (st == MVG_ECALLBACK) {
                     rep->termination = MVG_BA_CALLBACK_FAILED;
@@ -487,8 +517,10 @@ static mvg_status ba_run(mvg__ba_ctx *c)
                 ok = st == MVG_OK && newcost < cost && (!gain || rho > o->min_gain);
             }
             lam_used = lambda;
+            if (!ok) fresh = 0;
             if (ok) {
                 accepted = 1;
+                stale = 0;              /* the rows are (or will be) the new xc's */
                 if (gain) {                         /* Nielsen's rule */
                     mvg_real q = 2 * rho - 1, f = 1 - q * q * q;
                     lambda *= f > MVG_R(1.0) / 3 ? f : MVG_R(1.0) / 3;
