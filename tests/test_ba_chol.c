@@ -102,6 +102,80 @@ static void test_packed_factor_solve(void **state)
     }
 }
 
+/* The blocked factorization's operation order, written out plainly (no
+ * packing, no groups of rows, no unrolling): Jacobi scaling R_ij *= s_i
+ * s_j; per panel K..K+kb-1 (kb = MVG_CHOL_PACKED_NB) the row Cholesky of
+ * its diagonal block, then for every row i below it l_ik = (a_ik - sum_{l
+ * < k} l_kl l_il) * (1 / l_kk) (l ascending), then a_ij -= (sum_k l_ik
+ * l_jk) with the sum over the panel from 0, k ascending.  The library
+ * (whatever vector width it dispatches to, src/linalg/chol_packed.c) must
+ * give these bits exactly. */
+static void ref_blocked(int n, mvg_real *R, mvg_real *s)
+{
+    int i, j, k, l, K;
+    mvg_real tol = (mvg_real)n * MVG_EPS;
+    for (i = 0; i < n; i++) s[i] = 1 / MVG_M(sqrt)(R[pk(i, i)]);
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++) R[pk(i, j)] *= s[i] * s[j];
+    for (K = 0; K < n; K += MVG_CHOL_PACKED_NB) {
+        int kb = n - K < MVG_CHOL_PACKED_NB ? n - K : MVG_CHOL_PACKED_NB, r0 = K + kb;
+        for (i = K; i < r0; i++) {
+            mvg_real t;
+            for (j = K; j < i; j++) {
+                t = R[pk(i, j)];
+                for (k = K; k < j; k++) t -= R[pk(i, k)] * R[pk(j, k)];
+                R[pk(i, j)] = t / R[pk(j, j)];
+            }
+            t = R[pk(i, i)];
+            for (k = K; k < i; k++) t -= R[pk(i, k)] * R[pk(i, k)];
+            assert_true(t > tol);
+            R[pk(i, i)] = MVG_M(sqrt)(t);
+        }
+        for (i = r0; i < n; i++)
+            for (k = 0; k < kb; k++) {
+                mvg_real t = R[pk(i, K + k)], inv = 1 / R[pk(K + k, K + k)];
+                for (l = 0; l < k; l++) t -= R[pk(K + k, K + l)] * R[pk(i, K + l)];
+                R[pk(i, K + k)] = t * inv;
+            }
+        for (i = r0; i < n; i++)
+            for (j = r0; j <= i; j++) {
+                mvg_real acc = 0;
+                for (k = 0; k < kb; k++) acc += R[pk(i, K + k)] * R[pk(j, K + k)];
+                R[pk(i, j)] -= acc;
+            }
+    }
+}
+
+static void test_packed_blocked_bits(void **state)
+{
+    static const int sizes[] = {MVG_CHOL_PACKED_BLOCK_MIN, 441,
+                                MVG_CHOL_PACKED_BLOCK_MIN + MVG_CHOL_PACKED_NB + 1};
+    size_t t;
+    (void)state;
+#ifdef MVG_CHOL_PACKED_UNBLOCKED
+    skip();
+#endif
+    for (t = 0; t < sizeof sizes / sizeof sizes[0]; t++) {
+        int n = sizes[t];
+        size_t np = pk(n, 0), need = mvg_chol_packed_workspace(n);
+        mvg_real *A = (mvg_real *)malloc(sizeof(mvg_real) * np);
+        mvg_real *L = (mvg_real *)malloc(sizeof(mvg_real) * np);
+        mvg_real *s = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)n);
+        mvg_real *s2 = (mvg_real *)malloc(sizeof(mvg_real) * (size_t)n);
+        tu_arena ta;
+        assert_true(A && L && s && s2);
+        spd_packed(n, 91 + (uint64_t)n, 1, A);
+        memcpy(L, A, sizeof(mvg_real) * np);
+        tu_arena_open(&ta, need);
+        assert_ok(mvg_chol_packed_factor(n, L, s, &ta.a));
+        tu_arena_close(&ta, 0);
+        ref_blocked(n, A, s2);
+        assert_memory_equal(s, s2, sizeof(mvg_real) * (size_t)n);
+        assert_memory_equal(L, A, sizeof(mvg_real) * np);
+        free(A); free(L); free(s); free(s2);
+    }
+}
+
 /* Indefinite (a negative pivot after the first panel), a NaN entry, a
  * non-positive diagonal: MVG_ENOTPD.  Arena one byte short: MVG_ENOMEM with
  * R untouched.  Invalid arguments: MVG_EINVAL, R untouched. */
@@ -160,6 +234,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_packed_factor_solve),
+        cmocka_unit_test(test_packed_blocked_bits),
         cmocka_unit_test(test_packed_failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

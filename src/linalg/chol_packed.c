@@ -22,6 +22,36 @@
 #define NB MVG_CHOL_PACKED_NB
 #define MR 4
 
+/* x86 with GCC or Clang: the panel update is compiled twice, as plain C
+ * (the baseline ISA, SSE2 on x86-64) and for AVX2, and the factorization
+ * takes the AVX2 copy when the processor and the OS support it (cpuid
+ * leaf 7 and XGETBV, asked on each call: no global state).  The same C
+ * source, so the same operations in the same order on every element: AVX2
+ * only widens the vectors (no FMA: the target adds no "fma", and the build
+ * has -ffp-contract=off), and the results are bit-identical to the plain
+ * path (tests/test_chol.c checks it where AVX2 runs).  Define
+ * MVG_NO_X86_DISPATCH to build the plain path only. */
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) && \
+    !defined(MVG_NO_X86_DISPATCH) && !defined(MVG_CHOL_PACKED_UNBLOCKED)
+#define PACKED_AVX2 1
+#include <cpuid.h>
+#define PACKED_INLINE static inline __attribute__((always_inline))
+static int packed_cpu_avx2(void)
+{
+    unsigned a, b, c, d, lo, hi;
+    if (!__get_cpuid(1, &a, &b, &c, &d)) return 0;
+    if (!(c & bit_OSXSAVE) || !(c & bit_AVX)) return 0;
+    __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    (void)hi;
+    if ((lo & 6u) != 6u) return 0;                   /* XMM and YMM state */
+    if (__get_cpuid_max(0, NULL) < 7) return 0;
+    __cpuid_count(7, 0, a, b, c, d);
+    return (b & bit_AVX2) != 0;
+}
+#else
+#define PACKED_INLINE static
+#endif
+
 static size_t ptri(size_t i) { return i * (i + 1) / 2; }
 
 size_t mvg_chol_packed_scratch(int n)
@@ -103,7 +133,7 @@ static mvg_status rows_factor(mvg_real *R, int r0, int r1, int c0, int c1, mvg_r
 /* acc (4 x 4, row-major) = sum_k a[k][0..3] (x) b[k][0..3], a and b two
  * kb x 4 slices of the packed panel: 16 independent accumulators, 8 loads
  * per 16 multiply-adds. */
-static void kernel_4x4(int kb, const mvg_real *restrict a, const mvg_real *restrict b,
+PACKED_INLINE void kernel_4x4(int kb, const mvg_real *restrict a, const mvg_real *restrict b,
                        mvg_real acc[MR * MR])
 {
     mvg_real c00 = 0, c01 = 0, c02 = 0, c03 = 0, c10 = 0, c11 = 0, c12 = 0, c13 = 0;
@@ -125,7 +155,7 @@ static void kernel_4x4(int kb, const mvg_real *restrict a, const mvg_real *restr
 
 /* One panel K..K+kb-1 of the blocked factorization (steps 2 and 3; step 1
  * done): rows K+kb..n-1. */
-static void panel_update(int n, mvg_real *R, int K, int kb, mvg_real *W)
+PACKED_INLINE void panel_update_body(int n, mvg_real *R, int K, int kb, mvg_real *W)
 {
     int r0 = K + kb, m = n - r0, ng = (m + MR - 1) / MR, g, h, k, l, q;
     size_t gs = (size_t)kb * MR;                     /* one group's reals */
@@ -187,6 +217,19 @@ static void panel_update(int n, mvg_real *R, int K, int kb, mvg_real *W)
     }
 }
 
+static void panel_update(int n, mvg_real *R, int K, int kb, mvg_real *W)
+{
+    panel_update_body(n, R, K, kb, W);
+}
+
+#ifdef PACKED_AVX2
+__attribute__((target("avx2"))) static void panel_update_avx2(int n, mvg_real *R, int K, int kb,
+                                                              mvg_real *W)
+{
+    panel_update_body(n, R, K, kb, W);
+}
+#endif
+
 #endif
 
 mvg_status mvg_chol_packed_factor_work(int n, mvg_real *R, mvg_real *scale, mvg_real *work)
@@ -204,11 +247,23 @@ mvg_status mvg_chol_packed_factor_work(int n, mvg_real *R, mvg_real *scale, mvg_
     }
     if (mvg_chol_packed_scratch(n) == 0) return rows_factor(R, 0, n, 0, n, tol);
 #ifndef MVG_CHOL_PACKED_UNBLOCKED
-    for (K = 0; K < n; K += NB) {
-        int kb = n - K < NB ? n - K : NB;
-        mvg_status st = rows_factor(R, K, K + kb, K, K + kb, tol);
-        if (st != MVG_OK) return st;
-        if (K + kb < n) panel_update(n, R, K, kb, work);
+    {
+#ifdef PACKED_AVX2
+        int avx2 = packed_cpu_avx2();
+#endif
+        for (K = 0; K < n; K += NB) {
+            int kb = n - K < NB ? n - K : NB;
+            mvg_status st = rows_factor(R, K, K + kb, K, K + kb, tol);
+            if (st != MVG_OK) return st;
+            if (K + kb >= n) continue;
+#ifdef PACKED_AVX2
+            if (avx2) {
+                panel_update_avx2(n, R, K, kb, work);
+                continue;
+            }
+#endif
+            panel_update(n, R, K, kb, work);
+        }
     }
 #else
     (void)K;
