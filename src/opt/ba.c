@@ -587,6 +587,7 @@ static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, mvg_ba_opti
     c->sp = NULL;
     c->stored = ba_stored(o);
     c->full = o->solver != MVG_BA_CG;
+    c->wide = c->d.ct == 9 ? mvg__ba_red_wide() : 0;
     memset(&c->rep, 0, sizeof c->rep);
     c->rep.n_reduced = c->d.nr;
     *mark = mvg_arena_mark(ws);

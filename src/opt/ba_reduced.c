@@ -54,12 +54,43 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
     }
 }
 
+/* x86 with GCC or Clang: the 9 x 9 kernels below are also compiled for
+ * AVX2 (the same source inlined into a target("avx2") copy: wider vectors,
+ * the same operations in the same order, no FMA), taken when
+ * mvg__ba_red_wide says the processor runs them (ctx.wide).
+ * MVG_NO_X86_DISPATCH: the plain copies only. */
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) && \
+    !defined(MVG_NO_X86_DISPATCH)
+#define BA_AVX2 1
+#include <cpuid.h>
+#define BA_KERNEL static inline __attribute__((always_inline))
+#else
+#define BA_KERNEL static
+#endif
+
+int mvg__ba_red_wide(void)
+{
+#ifdef BA_AVX2
+    unsigned a, b, c, d, lo, hi;
+    if (!__get_cpuid(1, &a, &b, &c, &d)) return 0;
+    if (!(c & bit_OSXSAVE) || !(c & bit_AVX)) return 0;
+    __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    (void)hi;
+    if ((lo & 6u) != 6u) return 0;                   /* XMM and YMM state */
+    if (__get_cpuid_max(0, NULL) < 7) return 0;
+    __cpuid_count(7, 0, a, b, c, d);
+    return (b & bit_AVX2) != 0;
+#else
+    return 0;
+#endif
+}
+
 /* ba_sub_rank2 for a 9 x 9 block below the diagonal (the BAL camera, 9
  * parameters): the same arithmetic, element by element, fully unrolled so
  * that the compiler vectorises each row without a remainder loop.  Row q
  * at Cm + q ldc + inc q (q - 1) / 2. */
 #define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[9 + j]
-static void ba_sub_rank2_9(const mvg_real *restrict A, const mvg_real *restrict T,
+BA_KERNEL void ba_sub_rank2_9(const mvg_real *restrict A, const mvg_real *restrict T,
                            mvg_real *restrict Cm, int ldc, int inc)
 {
     size_t step = (size_t)ldc;
@@ -76,7 +107,7 @@ static void ba_sub_rank2_9(const mvg_real *restrict A, const mvg_real *restrict 
 
 /* The same for a diagonal 9 x 9 block: its lower triangle, row i columns
  * 0..i (ba_sub_rank2 with lower = 1). */
-static void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restrict T,
+BA_KERNEL void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restrict T,
                             mvg_real *restrict Cm, int ldc, int inc)
 {
     size_t step = (size_t)ldc;
@@ -99,6 +130,24 @@ static void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restrict
 #undef BA_NEXT
 }
 #undef BA_R2
+
+/* The two kernels as one call (lower: the diagonal block), plain and, on
+ * x86, for AVX2. */
+static void ba_rank2_9(const mvg_real *A, const mvg_real *T, mvg_real *Cm, int ldc, int inc,
+                       int lower)
+{
+    if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
+    else ba_sub_rank2_9(A, T, Cm, ldc, inc);
+}
+#ifdef BA_AVX2
+__attribute__((target("avx2"))) static void ba_rank2_9_avx2(const mvg_real *A,
+                                                             const mvg_real *T, mvg_real *Cm,
+                                                             int ldc, int inc, int lower)
+{
+    if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
+    else ba_sub_rank2_9(A, T, Cm, ldc, inc);
+}
+#endif
 
 /* ------------------------------------------------------------ dense */
 
@@ -293,9 +342,17 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
     int ld, inc;
     mvg_real *B = ba_block(c, a, b, &ld, &inc);
     int m = mvg__ba_bsize(&c->d, a), n = mvg__ba_bsize(&c->d, b);
-    if (m == 9 && n == 9 && a != b) ba_sub_rank2_9(Ja, T, B, ld, inc);
-    else if (m == 9 && n == 9) ba_sub_rank2_9l(Ja, T, B, ld, inc);
-    else ba_sub_rank2(m, n, Ja, T, B, ld, inc, a == b);
+    if (m == 9 && n == 9) {
+#ifdef BA_AVX2
+        if (c->wide) {
+            ba_rank2_9_avx2(Ja, T, B, ld, inc, a == b);
+            return;
+        }
+#endif
+        ba_rank2_9(Ja, T, B, ld, inc, a == b);
+    } else {
+        ba_sub_rank2(m, n, Ja, T, B, ld, inc, a == b);
+    }
 }
 
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B)
