@@ -477,12 +477,14 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
                     M10 += Q[pt + i] * Jp[i];
                     M11 += Q[pt + i] * Jp[pt + i];
                 }
+#if !defined(__OPTIMIZE_SIZE__)                 /* (not in builds for size) */
                 if (ct == 9) {                      /* T = M Jc_b (2 x ct) */
 #define BA_T9(m) T[m] = M00 * Jc[m] + M01 * Jc[9 + m], T[9 + m] = M10 * Jc[m] + M11 * Jc[9 + m]
                     BA_T9(0); BA_T9(1); BA_T9(2); BA_T9(3); BA_T9(4);
                     BA_T9(5); BA_T9(6); BA_T9(7); BA_T9(8);
 #undef BA_T9
                 } else
+#endif
                     for (m = 0; m < ct; m++) {      /* (the same, any ct) */
                         T[m] = M00 * Jc[m] + M01 * Jc[ct + m];
                         T[ct + m] = M10 * Jc[m] + M11 * Jc[ct + m];

@@ -54,13 +54,21 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
     }
 }
 
+/* The unrolled 9 x 9 kernels are left out of builds for size (-Os, the
+ * microcontroller builds: __OPTIMIZE_SIZE__), which take the loops above:
+ * the same operations in the same order, so the same bits, in ~1.4 KB
+ * less flash. */
+#if !defined(__OPTIMIZE_SIZE__)
+#define BA_UNROLL9 1
+#endif
+
 /* x86 with GCC or Clang: the 9 x 9 kernels below are also compiled for
  * AVX2 (the same source inlined into a target("avx2") copy: wider vectors,
  * the same operations in the same order, no FMA), taken when
  * mvg__ba_red_wide says the processor runs them (ctx.wide).
  * MVG_NO_X86_DISPATCH: the plain copies only. */
 #if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) && \
-    !defined(MVG_NO_X86_DISPATCH)
+    !defined(MVG_NO_X86_DISPATCH) && defined(BA_UNROLL9)
 #define BA_AVX2 1
 #include <cpuid.h>
 #define BA_KERNEL static inline __attribute__((always_inline))
@@ -85,6 +93,7 @@ int mvg__ba_red_wide(void)
 #endif
 }
 
+#ifdef BA_UNROLL9
 /* ba_sub_rank2 for a 9 x 9 block below the diagonal (the BAL camera, 9
  * parameters): the same arithmetic, element by element, fully unrolled so
  * that the compiler vectorises each row without a remainder loop.  Row q
@@ -147,6 +156,8 @@ __attribute__((target("avx2"))) static void ba_rank2_9_avx2(const mvg_real *A,
     if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
     else ba_sub_rank2_9(A, T, Cm, ldc, inc);
 }
+#endif
+
 #endif
 
 /* ------------------------------------------------------------ dense */
@@ -342,6 +353,7 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
     int ld, inc;
     mvg_real *B = ba_block(c, a, b, &ld, &inc);
     int m = mvg__ba_bsize(&c->d, a), n = mvg__ba_bsize(&c->d, b);
+#ifdef BA_UNROLL9
     if (m == 9 && n == 9) {
 #ifdef BA_AVX2
         if (c->wide) {
@@ -350,9 +362,10 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
         }
 #endif
         ba_rank2_9(Ja, T, B, ld, inc, a == b);
-    } else {
-        ba_sub_rank2(m, n, Ja, T, B, ld, inc, a == b);
+        return;
     }
+#endif
+    ba_sub_rank2(m, n, Ja, T, B, ld, inc, a == b);
 }
 
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B)
