@@ -10,6 +10,7 @@
 #include "mvg/ba.h"
 #include "mvg/chol.h"
 #include "../tools/bal_model.h"
+#include "../src/opt/ba_internal.h"
 
 /* ------------------------------------------------------------ scene */
 
@@ -1339,10 +1340,111 @@ static void test_zero_sizes(void **state)
     assert_true(x[12] == 1 && x[13] == 2 && x[14] == 3);
 }
 
+/* The rotation cache of the BAL model (tools/bal_model.c,
+ * bal_ba_project_cached): the same bits as bal_project, with the camera
+ * changing under the cache (a new w must not reuse the old rotation; a
+ * small-angle w takes the Taylor branch), and a whole solve with it the
+ * same bits as without. */
+static void test_bal_rotation_cache(void **state)
+{
+    scene s;
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report r0, r1;
+    mvg_real x0[9 * SC_MAXC + 3 * SC_MAXP], x1[9 * SC_MAXC + 3 * SC_MAXP];
+    bal_rot rot[SC_MAXC];
+    mvg_real cam[9];
+    int k, j, i;
+    (void)state;
+    scene_make(&s, 4, 30, MVG_R(0.5), 11);
+    memset(rot, 0, sizeof rot);
+    for (k = 0; k < 200; k++) {
+        mvg_real ua[2], ub[2], Jca[18], Jcb[18], Jpa[6], Jpb[6];
+        const mvg_real *X = s.x_true + 9 * s.C + 3 * (k % s.P);
+        int want_j = k % 3 != 0;
+        j = (k * 7) % s.C;
+        memcpy(cam, s.x0 + 9 * j, sizeof cam);
+        if (k % 5 == 0) cam[k % 3] += MVG_R(1e-3) * (mvg_real)(k + 1);   /* a new w */
+        if (k % 11 == 0) { cam[0] = MVG_R(1e-9); cam[1] = 0; cam[2] = MVG_R(-1e-9); }
+        memset(Jca, 0, sizeof Jca); memset(Jcb, 0, sizeof Jcb);
+        memset(Jpa, 0, sizeof Jpa); memset(Jpb, 0, sizeof Jpb);
+        assert_int_equal(bal_project(cam, X, ua, want_j ? Jca : NULL, want_j ? Jpa : NULL), 0);
+        assert_int_equal(bal_project_cached(&rot[j], cam, X, ub, want_j ? Jcb : NULL,
+                                            want_j ? Jpb : NULL), 0);
+        assert_memory_equal(ua, ub, sizeof ua);
+        assert_memory_equal(Jca, Jcb, sizeof Jca);
+        assert_memory_equal(Jpa, Jpb, sizeof Jpa);
+        assert_memory_equal(rot[j].w, cam, sizeof rot[j].w);
+    }
+    scene_make(&s, 5, 40, MVG_R(0.5), 12);
+    scene_problem(&s, &pb);
+    mvg_ba_options_default(&o);
+    o.damping = MVG_BA_DAMP_GAIN_RATIO;
+    for (i = 0; i < 9 * s.C + 3 * s.P; i++) x0[i] = x1[i] = s.x0[i];
+    assert_ok(solve(&pb, &o, x0, &r0));
+    memset(rot, 0, sizeof rot);
+    pb.project = bal_ba_project_cached;
+    pb.user = rot;
+    assert_ok(solve(&pb, &o, x1, &r1));
+    assert_true(r0.iterations > 1);
+    assert_int_equal(r0.iterations, r1.iterations);
+    assert_memory_equal(&r0.final_cost, &r1.final_cost, sizeof r0.final_cost);
+    assert_memory_equal(x0, x1, sizeof(mvg_real) * (size_t)(9 * s.C + 3 * s.P));
+}
+
+/* The Schur complement's 9 x 9 block updates (ba_reduced.c,
+ * mvg__ba_red_sub_rank2: unrolled, and on x86 an AVX2 copy when the
+ * processor has it): every entry of the packed reduced matrix is c - (a0
+ * t0 + a1 t1) in the order of the updates, the same bits on either copy
+ * and against that formula written out here. */
+static void test_rank2_block_bits(void **state)
+{
+    enum { NC = 5, NR = 9 * NC };
+    static mvg_real R[2][NR * (NR + 1) / 2], ref[NR * (NR + 1) / 2];
+    mvg_real Ja[18], T[18];
+    mvg__ba_ctx c;
+    mvg_rng r;
+    int u, v, i, j, a, b;
+    (void)state;
+    memset(&c, 0, sizeof c);
+    c.d.C = NC;
+    c.d.ct = 9;
+    c.d.nb = NC;
+    c.d.nr = NR;
+    c.full = 1;
+    mvg_rng_seed(&r, 5);
+    for (i = 0; i < NR * (NR + 1) / 2; i++)
+        R[0][i] = R[1][i] = ref[i] = mvg_rng_range(&r, MVG_R(-1.0), MVG_R(1.0));
+    for (u = 0; u < 200; u++) {
+        a = u % NC;
+        b = (u / NC) % (a + 1);                  /* b <= a; a == b: lower triangle */
+        for (i = 0; i < 18; i++) {
+            Ja[i] = mvg_rng_range(&r, MVG_R(-2.0), MVG_R(2.0));
+            T[i] = mvg_rng_range(&r, MVG_R(-2.0), MVG_R(2.0));
+        }
+        for (v = 0; v < 2; v++) {
+            c.wide = v ? mvg__ba_red_wide() : 0;
+            c.w.R = R[v];
+            mvg__ba_red_sub_rank2(&c, a, b, Ja, T);
+        }
+        for (i = 0; i < 9; i++)
+            for (j = 0; j < (a == b ? i + 1 : 9); j++) {
+                size_t row = (size_t)(9 * a + i);
+                mvg_real *e = &ref[row * (row + 1) / 2 + (size_t)(9 * b + j)];
+                *e -= Ja[i] * T[j] + Ja[9 + i] * T[9 + j];
+            }
+    }
+    print_message("9 x 9 block updates: AVX2 copy %s\n", mvg__ba_red_wide() ? "run" : "not run (no AVX2)");
+    assert_memory_equal(R[0], ref, sizeof ref);
+    assert_memory_equal(R[1], ref, sizeof ref);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bal_jacobian_fd),
+        cmocka_unit_test(test_bal_rotation_cache),
+        cmocka_unit_test(test_rank2_block_bits),
         cmocka_unit_test(test_synthetic_noise_level),
         cmocka_unit_test(test_damping_gain_ratio),
         cmocka_unit_test(test_fixed_exact),
