@@ -1,7 +1,8 @@
 /* tests/test_p2e.c - mvg_recon_p2e (Hartley §7, eq. (5)) on the small
- * dense LM of the geom layer (mvg_refine_lm_small, Hartley §4.2): badly scaled
+ * dense LM of the opt layer (mvg_lm_small_solve, Hartley §4.2): badly scaled
  * parameters, the workspace bound, the iteration limit; and mvg_refine_lm_small
- * itself on a problem whose columns are 1/eps apart. */
+ * (the geom layer's wrapper of it) on a problem whose columns are 1/eps
+ * apart. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>

@@ -316,6 +316,137 @@ mvg_status mvg_lm_check_jacobian(const mvg_lm_problem *p, const mvg_real *x,
                                  mvg_real *max_err, int *row, int *col,
                                  mvg_arena *ws);
 
+/* ================================================================ small LM
+ *
+ * mvg_lm_small_solve: the small dense LM of the library's own refinements
+ * (triangulation and resection, mvg/refine.h; stage 5's projective ->
+ * Euclidean LM, Hartley §7; the DAQ polish, Kanatani App. A).  One
+ * contract:
+ *
+ *   cost      C(x) = 1/2 sum_i r_i(x)^2, given by the caller's eval together
+ *             with, on request, N = J^T J (n x n, row-major) and
+ *             g = J^T r (n), J = dr/dx: the problem is given by its normal
+ *             equations, so that a caller may form them without storing J
+ *             (the triangulation sums 2 x 3 blocks).
+ *   step      (Hartley §4.2, Marquardt's scaling) with c_j = sqrt(N_jj)
+ *             (1 for a zero column), the system
+ *                 (C^-1 N C^-1 + (lambda + MVG_REAL_MIN) I) y = -C^-1 g,
+ *             delta = C^-1 y, is factored by Cholesky: the positive-
+ *             definiteness test does not depend on the units of x.  A
+ *             failed factorization counts as a rejected trial.
+ *   renorm    optional: the trial x + delta is passed to o->renorm before it
+ *             is evaluated (a parametrisation with a gauge: the DAQ polish
+ *             rescales its 4 x 3 G to unit norm).
+ *   damping   MVG_LM_DAMP_HARTLEY: lambda /= lambda_down (never below
+ *             MVG_EPS) after a step that lowers C, lambda *= lambda_up after
+ *             one that does not (the rule of mvg_lm_solve, the same code);
+ *             MVG_LM_DAMP_GAIN_RATIO: Nielsen's rule (Madsen, Nielsen &
+ *             Tingleff 2004, eq. 3.16; as mvg/ba.h's MVG_BA_DAMP_GAIN_RATIO):
+ *             rho = (C(x) - C(x + delta)) / (L(0) - L(delta)) with the
+ *             model L(delta) = C + delta^T g + 1/2 delta^T N delta; a step
+ *             is taken when rho > min_gain, then lambda *= max(1/3,
+ *             1 - (2 rho - 1)^3), nu = 2; otherwise lambda *= nu, nu *= 2.
+ *   stopping  the tests of mvg_lm_solve (mvg/lm.h step 5; one definition,
+ *             src/opt/lm_rules.c), in this order:
+ *               gradient    max_j |g_j| / sqrt(N_jj sum r^2) <= gtol, after
+ *                           each Jacobian (gtol = 0: not tested);
+ *               small cost  C == 0 (at the start or after a step);
+ *               cost        C_old - C_new <= ftol C_old after a step;
+ *               increment   per component as mvg_lm_solve
+ *                           (MVG_LM_STEP_COMPONENT), or on the whole vector
+ *                           |delta| <= xtol (|x| + xtol)
+ *                           (MVG_LM_STEP_NORM), after every trial;
+ *               lambda      lambda > lambda_max after a rejected trial;
+ *               iterations  max_iter trials (accepted or rejected: unlike
+ *                           mvg_lm_solve's count of Jacobians).
+ *
+ * Statuses: MVG_OK (rep->termination says which test stopped it,
+ *   MVG_LM_MAX_ITER included); MVG_EINVAL (n < 1, NULL x or eval, invalid
+ *   options; x untouched); MVG_EDEGENERATE (eval fails at the start: x
+ *   untouched); MVG_ECALLBACK (o->progress or o->renorm returned nonzero:
+ *   x = the last accepted point); MVG_ENOMEM (arena below
+ *   mvg_lm_small_workspace; x untouched).  rep may be NULL; it is written
+ *   on MVG_OK and MVG_ECALLBACK.  A failure of eval at a trial point is a
+ *   rejected step; at an accepted point (where the Jacobian is asked for)
+ *   it ends the run with MVG_LM_NONFINITE, status MVG_OK and x = that
+ *   point, its cost the one eval gave without the Jacobian.
+ */
+
+/* eval: *cost = 1/2 sum r(x)^2 and, when N != NULL, N = J^T J (n x n) and
+ * g = J^T r (n).  x must not be modified.  Nonzero: x is outside the
+ * domain (a rejected trial). */
+typedef int (*mvg_lm_small_eval)(void *user, const mvg_real *x, mvg_real *cost,
+                                 mvg_real *N, mvg_real *g);
+
+typedef enum mvg_lm_step_test {
+    MVG_LM_STEP_COMPONENT = 0,  /* per component, as mvg_lm_solve            */
+    MVG_LM_STEP_NORM            /* |delta|_2 <= xtol (|x|_2 + xtol)          */
+} mvg_lm_step_test;
+
+typedef enum mvg_lm_small_damping {
+    MVG_LM_DAMP_HARTLEY = 0,    /* x lambda_up / lambda_down (Hartley §4.2)  */
+    MVG_LM_DAMP_GAIN_RATIO      /* Nielsen's gain-ratio rule                 */
+} mvg_lm_small_damping;
+
+typedef struct mvg_lm_small_options {
+    int max_iter;               /* trial steps                          50  */
+    mvg_real ftol;              /* relative cost reduction    100 MVG_EPS   */
+    mvg_real xtol;              /* increment             1e-2 sqrt(MVG_EPS) */
+    mvg_real gtol;              /* gradient cosine (0: off)       MVG_EPS   */
+    mvg_lm_step_test step_test; /*                     MVG_LM_STEP_COMPONENT */
+    mvg_lm_small_damping damping; /*                     MVG_LM_DAMP_HARTLEY */
+    mvg_real lambda0;           /* initial lambda (>= MVG_EPS)        1e-3  */
+    mvg_real lambda_up;         /* Hartley: factor after a rejection    10  */
+    mvg_real lambda_down;       /* Hartley: divisor after a step        10  */
+    mvg_real lambda_max;        /* give up above this                 1e12  */
+    mvg_real min_gain;          /* gain ratio: take a step if rho > this,
+                                   in [0, 1)                          1e-3  */
+    /* optional: map a trial point onto the parametrisation in place
+     * (before eval).  Nonzero stops the run (MVG_ECALLBACK). */
+    int (*renorm)(void *user, mvg_real *x);
+    /* optional: after each accepted step, with the trial count and C.
+     * Nonzero stops the run (MVG_ECALLBACK). */
+    int (*progress)(void *user, int iter, mvg_real cost);
+    void *user;                 /* passed to renorm and progress            */
+} mvg_lm_small_options;
+
+typedef struct mvg_lm_small_report {
+    mvg_lm_termination termination; /* CONV_GRAD, CONV_STEP, CONV_COST,
+                                   CONV_SMALL_COST (C == 0), NO_REDUCTION,
+                                   MAX_ITER, USER_STOP, NONFINITE           */
+    int iterations;             /* trials (accepted or rejected)             */
+    int accepted;               /* steps taken                               */
+    int n_eval;                 /* eval calls                                */
+    mvg_real initial_cost;      /* C(x0) = 1/2 sum r^2                       */
+    mvg_real final_cost;        /* C at the returned x                       */
+    mvg_real lambda;            /* final lambda                              */
+} mvg_lm_small_report;
+
+/* Fill o with the defaults above (no-op on NULL). */
+void mvg_lm_small_options_default(mvg_lm_small_options *o);
+/* MVG_OK if the options are in range (max_iter >= 0; ftol, xtol, gtol >= 0;
+ * lambda0 >= MVG_EPS; lambda_up, lambda_down > 1; lambda_max > lambda0;
+ * 0 <= min_gain < 1; all finite; enums valid), MVG_EINVAL otherwise. */
+mvg_status mvg_lm_small_options_check(const mvg_lm_small_options *o);
+
+/* Reals of caller scratch mvg_lm_small_solve_buf needs for n unknowns. */
+#define MVG_LM_SMALL_SCRATCH(n) (2 * (n) * (n) + 3 * (n))
+/* Bytes of arena mvg_lm_small_solve needs (exact; 0 for n < 1, SIZE_MAX on
+ * overflow): one block of MVG_LM_SMALL_SCRATCH(n) reals. */
+size_t mvg_lm_small_workspace(int n);
+
+/* Minimise C from x (in: x0, out: the best point found; n).  o may be NULL
+ * (defaults).  The arena is restored to its entry mark.  Statuses above. */
+mvg_status mvg_lm_small_solve(int n, mvg_real *x, mvg_lm_small_eval eval, void *user,
+                              const mvg_lm_small_options *o, mvg_lm_small_report *rep,
+                              mvg_arena *ws);
+/* The same with caller scratch of MVG_LM_SMALL_SCRATCH(n) reals (not
+ * aliasing x) instead of an arena, for fixed small n on the stack; NULL
+ * scratch is MVG_EINVAL. */
+mvg_status mvg_lm_small_solve_buf(int n, mvg_real *x, mvg_lm_small_eval eval, void *user,
+                                  const mvg_lm_small_options *o, mvg_lm_small_report *rep,
+                                  mvg_real *scratch);
+
 #ifdef __cplusplus
 }
 #endif

@@ -41,9 +41,12 @@ typedef struct mvg_refine_report {
 /* Fill o with the defaults above (no-op on NULL). */
 void mvg_refine_options_default(mvg_refine_options *o);
 
-/* The small dense LM these refinements (and stage 5 of the pipeline) run:
- * Hartley §4.2 damping on the normal equations, solved by the Cholesky of
- * the Jacobi-scaled J^T J.  The caller's eval gives the cost (sum of
+/* The small dense LM these refinements run: the opt layer's
+ * mvg_lm_small_solve (mvg/lm.h, which stage 5 of the pipeline calls
+ * directly) with Hartley's x10 / /10 damping from 1e-3 up to 1e12, the
+ * step test on the whole vector (xtol) and the cost test (ftol), no
+ * gradient test: Hartley §4.2 damping on the normal equations, solved by
+ * the Cholesky of the Jacobi-scaled J^T J.  The caller's eval gives the cost (sum of
  * squares) at p and, when JtJ != NULL, J^T J (np x np, row-major) and
  * J^T r (np); a nonzero return says p is outside the domain (a rejected
  * step).  Scratch: MVG_REFINE_LM_SCRATCH(np) reals, caller-owned, not
@@ -52,7 +55,7 @@ void mvg_refine_options_default(mvg_refine_options *o);
  *   NULL p, eval, o or scratch, invalid options); MVG_EDEGENERATE (eval
  *   fails at the start; p untouched); MVG_ECALLBACK (progress stop; p =
  *   best so far).  rep may be NULL. */
-#define MVG_REFINE_LM_SCRATCH(np) (2 * (np) * (np) + 3 * (np))
+#define MVG_REFINE_LM_SCRATCH(np) (2 * (np) * (np) + 3 * (np)) /* = MVG_LM_SMALL_SCRATCH */
 typedef int (*mvg_refine_lm_eval)(void *ctx, const mvg_real *p, mvg_real *cost, mvg_real *JtJ,
                                   mvg_real *Jtr);
 mvg_status mvg_refine_lm_small(int np, mvg_real *p, mvg_refine_lm_eval eval, void *ctx,

@@ -131,7 +131,7 @@ mvg_status mvg_camera_centre(const mvg_real P[12], mvg_real C[4])
                 if (j != col) m[3 * i + k++] = P[4 * i + j];
         c[col] = ((col & 1) ? MVG_R(-1.0) : MVG_R(1.0)) * mvg_det3(m);
     }
-    if (!(mvg__unit(4, c) > 16 * MVG_EPS * nP * MVG_M(sqrt)(nP)))
+    if (!(mvg__geom_unit(4, c) > 16 * MVG_EPS * nP * MVG_M(sqrt)(nP)))
         return MVG_EDEGENERATE;
     if (c[3] < 0)
         for (i = 0; i < 4; i++) c[i] = -c[i];
@@ -145,18 +145,18 @@ mvg_status mvg_camera_project(const mvg_real P[12], int n, const mvg_real *X, in
     mvg_real y[3], n3;
     int i;
     if (!P || !MVG__FINITE(P, 12) || n < 0 || ldX < 3 || ldx < 2 ||
-        (n > 0 && !x) || mvg__check_pts(n, 3, X, ldX) != MVG_OK)
+        (n > 0 && !x) || mvg__geom_check_pts(n, 3, X, ldX) != MVG_OK)
         return MVG_EINVAL;
     n3 = MVG_M(fabs)(P[8]) + MVG_M(fabs)(P[9]) + MVG_M(fabs)(P[10]) + MVG_M(fabs)(P[11]);
     /* first pass: refuse points on the principal plane, write nothing */
     for (i = 0; i < n; i++) {
         const mvg_real *Xi = X + (size_t)i * ldX;
         mvg_real sc = n3 * (1 + MVG_M(fabs)(Xi[0]) + MVG_M(fabs)(Xi[1]) + MVG_M(fabs)(Xi[2]));
-        mvg__proj(P, Xi, y);
+        mvg__geom_proj(P, Xi, y);
         if (!(MVG_M(fabs)(y[2]) > MVG_EPS * sc)) return MVG_EDEGENERATE;
     }
     for (i = 0; i < n; i++) {
-        mvg__proj(P, X + (size_t)i * ldX, y);   /* Kanatani (17) */
+        mvg__geom_proj(P, X + (size_t)i * ldX, y);   /* Kanatani (17) */
         x[(size_t)i * ldx] = y[0] / y[2];
         x[(size_t)i * ldx + 1] = y[1] / y[2];
         if (depth) depth[i] = y[2];

@@ -94,7 +94,7 @@ mvg_status mvg_essential_pose(const mvg_real E[9], int n, const mvg_real *x1, in
     mvg_status st;
     int k, i, best = -1, kbest = 0;
     if (!E || !R || !t || !ws || !MVG__FINITE(E, 9) ||
-        mvg__check_pts(n, 2, x1, ld1) != MVG_OK || mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+        mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK || mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     if (n == 0) return MVG_EDEGENERATE;
     st = decompose(E, Rs, ts, ws);

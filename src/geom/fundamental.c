@@ -12,7 +12,7 @@
 
 static mvg_status check_pairs(int n, const mvg_real *x1, int ld1, const mvg_real *x2, int ld2)
 {
-    if (mvg__check_pts(n, 2, x1, ld1) != MVG_OK || mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+    if (mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK || mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     return MVG_OK;
 }
@@ -36,7 +36,7 @@ static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_re
     mvg_transpose3(T2, T2t);
     mvg_mul3(T2t, Fn, A);
     mvg_mul3(A, T1, F);
-    mvg__sign_unit(9, F);
+    mvg__geom_sign_unit(9, F);
 }
 
 /* The supported range of the 8-point routine (issue 19 item 5): the
@@ -106,7 +106,7 @@ static void f8_denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg
             }
         }
     for (k = 0; k < 9; k++) F[k] = mvg_ldexp(F[k], ex[k] - top);
-    mvg__sign_unit(9, F);
+    mvg__geom_sign_unit(9, F);
 }
 
 /* The allocation plan of mvg_fundamental_8pt (and of its size query): the
@@ -386,9 +386,9 @@ mvg_status mvg_fundamental_from_cameras(const mvg_real P1[12], const mvg_real P2
      * F_ij = 4 det(P2^k; P2^l; P1^m; P1^n) for the cyclic (i,k,l), (j,m,n). */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
-            out[3 * i + j] = 4 * mvg__det4_rows(P2 + 4 * ck[i], P2 + 4 * cl[i],
+            out[3 * i + j] = 4 * mvg__geom_det4_rows(P2 + 4 * ck[i], P2 + 4 * cl[i],
                                                 P1 + 4 * ck[j], P1 + 4 * cl[j]);
-    nf = mvg__sign_unit(9, out);
+    nf = mvg__geom_sign_unit(9, out);
     if (!(nf > DEG_TOL * n1 * n2)) return MVG_EDEGENERATE;
     memcpy(F, out, sizeof out);
     return MVG_OK;
@@ -411,8 +411,8 @@ static mvg_status epipoles(const mvg_real F[9], mvg_real e1[3], mvg_real e2[3],
     if (st != MVG_OK) return st;
     if (!(s[1] > DEG_TOL * s[0])) return MVG_EDEGENERATE;
     for (i = 0; i < 3; i++) { e1[i] = V[3 * i + 2]; e2[i] = U[3 * i + 2]; }
-    mvg__sign_unit(3, e1);
-    mvg__sign_unit(3, e2);
+    mvg__geom_sign_unit(3, e1);
+    mvg__geom_sign_unit(3, e2);
     return MVG_OK;
 }
 
@@ -434,7 +434,7 @@ mvg_status mvg_fundamental_epilines(const mvg_real F[9], int view, int n, const 
 {
     int pass, i, k;
     if (!F || !MVG__FINITE(F, 9) || (view != 1 && view != 2) || ldl < 3 ||
-        (n > 0 && !l) || mvg__check_pts(n, 2, x, ld) != MVG_OK)
+        (n > 0 && !l) || mvg__geom_check_pts(n, 2, x, ld) != MVG_OK)
         return MVG_EINVAL;
     /* pass 0 checks every line is defined, pass 1 writes */
     for (pass = 0; pass < 2; pass++)
@@ -461,7 +461,7 @@ mvg_status mvg_fundamental_sampson(const mvg_real F[9], int n, const mvg_real *x
     if (!F || !MVG__FINITE(F, 9) || (n > 0 && !d) || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     for (i = 0; i < n; i++)
-        d[i] = mvg__sampson1(F, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+        d[i] = mvg__geom_sampson1(F, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
     return MVG_OK;
 }
 

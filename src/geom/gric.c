@@ -49,7 +49,7 @@ mvg_status mvg_gric_fh(const mvg_real F[9], const mvg_real H[9], int n, const mv
     mvg_real af = 0, ah = 0, inv;
     int i, m = 0;
     if (!F || !H || !MVG__FINITE(F, 9) || !MVG__FINITE(H, 9) || !sigma_ok(sigma) ||
-        mvg__check_pts(n, 2, x1, ld1) != MVG_OK || mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+        mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK || mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     inv = 1 / (sigma * sigma);
     for (i = 0; i < n; i++) {
@@ -57,9 +57,9 @@ mvg_status mvg_gric_fh(const mvg_real F[9], const mvg_real H[9], int n, const mv
         mvg_real df;
         if (use && !use[i]) continue;
         m++;
-        df = mvg__sampson1(F, a, b);
+        df = mvg__geom_sampson1(F, a, b);
         af += gric_rho(df * df, inv, MVG_R(2.0));           /* r 4, d 3 */
-        ah += gric_rho(mvg__hsampson2(H, a, b), inv, MVG_R(4.0));   /* d 2 */
+        ah += gric_rho(mvg__geom_hsampson2(H, a, b), inv, MVG_R(4.0));   /* d 2 */
     }
     if (m < 1) return MVG_EINVAL;
     if (gric_f) *gric_f = af + gric_penalty(m, 4, 3, 7);
@@ -162,11 +162,11 @@ mvg_status mvg_homography_is_rotation(const mvg_real H[9], int n, const mvg_real
     mvg_real Hs[9], z[3], det, c, t, s, dev = 0, ct, er;
     int i, nr, rot;
     if (!H || !is_rotation || !MVG__FINITE(H, 9) || !(tol >= 0) || !(elation_tol >= 0) ||
-        !(tol < MVG_REAL_MAX) || mvg__check_pts(n, 2, x1, ld1) != MVG_OK ||
-        mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+        !(tol < MVG_REAL_MAX) || mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK ||
+        mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     memcpy(Hs, H, sizeof Hs);
-    if (!(mvg__unit(9, Hs) > 0)) return MVG_EDEGENERATE;
+    if (!(mvg__geom_unit(9, Hs) > 0)) return MVG_EDEGENERATE;
     det = mvg_det3(Hs);
     if (!(MVG_M(fabs)(det) > 64 * MVG_EPS * MVG_EPS)) return MVG_EDEGENERATE;
     c = mvg_cbrt(det);
@@ -306,8 +306,8 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
     mvg_status st = MVG_OK;
     int i, m;
     if (opt) o = *opt; else mvg_pair_degeneracy_options_default(&o);
-    if (!report || !ws || !options_ok(&o) || mvg__check_pts(n, 2, x1, ld1) != MVG_OK ||
-        mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+    if (!report || !ws || !options_ok(&o) || mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK ||
+        mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     report_clear(&rep, n);
     if (n < 8) { *report = rep; return MVG_EDEGENERATE; }
@@ -347,7 +347,7 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
     if (rep.status_f == MVG_OK && rep.status_h == MVG_OK) {
         for (i = 0, m = 0; i < n; i++)
             if (mf[i]) {
-                mvg_real q = mvg__hsampson2(rep.H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+                mvg_real q = mvg__geom_hsampson2(rep.H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
                 e[m++] = q < MVG_REAL_MAX ? MVG_M(sqrt)(q) : MVG_REAL_MAX;
             }
         rep.parallax = median(e, m);
@@ -389,7 +389,7 @@ mvg_status mvg_points_shape(int n, const mvg_real *X, int ld, mvg_real sv[3])
     mvg_real c[3] = {0, 0, 0}, S[9], w[3];
     mvg_status st;
     int i, j, k;
-    if (!sv || ld < 3 || mvg__check_pts(n, 3, X, ld) != MVG_OK) return MVG_EINVAL;
+    if (!sv || ld < 3 || mvg__geom_check_pts(n, 3, X, ld) != MVG_OK) return MVG_EINVAL;
     if (mvg_eig_workspace(3) > sizeof buf) return MVG_ENOMEM;
     memset(S, 0, sizeof S);
     if (n > 0) {

@@ -16,7 +16,7 @@
 
 static mvg_status check_pairs(int n, const mvg_real *x1, int ld1, const mvg_real *x2, int ld2)
 {
-    if (mvg__check_pts(n, 2, x1, ld1) != MVG_OK || mvg__check_pts(n, 2, x2, ld2) != MVG_OK)
+    if (mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK || mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     return MVG_OK;
 }
@@ -65,7 +65,7 @@ static void h_denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_
     T2i[8] = 1;
     mvg_mul3(T2i, Hn, A9);
     mvg_mul3(A9, T1, H);
-    mvg__sign_unit(9, H);
+    mvg__geom_sign_unit(9, H);
 }
 
 mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
@@ -94,7 +94,7 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
     if (st == MVG_OK && !(s[7] > SYS_TOL * s[0])) st = MVG_EDEGENERATE;
     if (st == MVG_OK) {
         for (i = 0; i < 9; i++) Hn[i] = V[i * 9 + 8];
-        mvg__unit(9, Hn);
+        mvg__geom_unit(9, Hn);
         if (!(MVG_M(fabs)(mvg_det3(Hn)) > SING_TOL)) st = MVG_EDEGENERATE;
     }
     if (st == MVG_OK) h_denormalize(T1, T2, Hn, H);
@@ -140,7 +140,7 @@ static mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9
     }
     mvg_adj3(Mp, Ap);
     mvg_mul3(Mq, Ap, Hn);
-    if (!MVG__FINITE(Hn, 9) || !(mvg__unit(9, Hn) > 0)) return MVG_EDEGENERATE;
+    if (!MVG__FINITE(Hn, 9) || !(mvg__geom_unit(9, Hn) > 0)) return MVG_EDEGENERATE;
     if (!(MVG_M(fabs)(mvg_det3(Hn)) > SING_TOL)) return MVG_EDEGENERATE;
     h_denormalize(T1, T2, Hn, H);
     return MVG_OK;
@@ -148,7 +148,7 @@ static mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9
 
 /* ------------------------------------------------------------ distances */
 
-mvg_real mvg__hsampson2(const mvg_real H[9], const mvg_real x1[2], const mvg_real x2[2])
+mvg_real mvg__geom_hsampson2(const mvg_real H[9], const mvg_real x1[2], const mvg_real x2[2])
 {
     mvg_real y0 = H[0] * x1[0] + H[1] * x1[1] + H[2];
     mvg_real y1 = H[3] * x1[0] + H[4] * x1[1] + H[5];
@@ -173,7 +173,7 @@ mvg_status mvg_homography_sampson(const mvg_real H[9], int n, const mvg_real *x1
     if (!H || !MVG__FINITE(H, 9) || (n > 0 && !d) || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
     for (i = 0; i < n; i++) {
-        mvg_real e = mvg__hsampson2(H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+        mvg_real e = mvg__geom_hsampson2(H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
         d[i] = e < MVG_REAL_MAX ? MVG_M(sqrt)(e) : MVG_REAL_MAX;
     }
     return MVG_OK;
@@ -211,13 +211,13 @@ mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x
 /* --------------------------------------------------------------- RANSAC */
 
 /* The allocation plan of mvg_homography_ransac (and of its size query):
- * mvg__ransac_blocks (c1, c2, the current and the refit mask), then room
+ * mvg__geom_ransac_blocks (c1, c2, the current and the refit mask), then room
  * for the 4-point fits and the refit on up to n points. */
 static mvg_status hransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
                                unsigned char **mask, unsigned char **mnew)
 {
     mvg_status st;
-    if (mvg__ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
+    if (mvg__geom_ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_homography_dlt_workspace(4))) != MVG_OK) return st;
     return mvg_arena_need(ws, mvg_homography_dlt_workspace(n));
 }
@@ -241,7 +241,7 @@ static int h_inliers(const mvg_real H[9], int n, const mvg_real *x1, int ld1,
     mvg_real acc = 0;
     int i, c = 0;
     for (i = 0; i < n; i++) {
-        mvg_real e = mvg__hsampson2(H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+        mvg_real e = mvg__geom_hsampson2(H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
         int in = e <= thr2;
         if (mask) mask[i] = (unsigned char)in;
         if (in) { c++; acc += e; }
@@ -250,7 +250,7 @@ static int h_inliers(const mvg_real H[9], int n, const mvg_real *x1, int ld1,
     return c;
 }
 
-int mvg__ransac_trials(int n_in, int n, int k, mvg_real conf, int cap)
+int mvg__geom_ransac_trials(int n_in, int n, int k, mvg_real conf, int cap)
 {
     /* N = log(1 - conf) / log(1 - w^k), w the inlier fraction (HZ 4.7.1) */
     mvg_real w = (mvg_real)n_in / (mvg_real)n, p = 1, lden, t;
@@ -328,7 +328,7 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
             if (c > nbest) {
                 nbest = c;
                 memcpy(best, cand, sizeof best);
-                lim = mvg__ransac_trials(nbest, n, 4, o.confidence, o.max_iter);
+                lim = mvg__geom_ransac_trials(nbest, n, 4, o.confidence, o.max_iter);
                 if (lim <= it + 1) lim = it + 1;
             }
         }

@@ -14,7 +14,7 @@ size_t mvg_horn_workspace(void)
 
 static mvg_status check_sets(int n, const mvg_real *A, int ldA, const mvg_real *B, int ldB)
 {
-    if (mvg__check_pts(n, 3, A, ldA) != MVG_OK || mvg__check_pts(n, 3, B, ldB) != MVG_OK)
+    if (mvg__geom_check_pts(n, 3, A, ldA) != MVG_OK || mvg__geom_check_pts(n, 3, B, ldB) != MVG_OK)
         return MVG_EINVAL;
     return MVG_OK;
 }

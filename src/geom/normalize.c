@@ -33,7 +33,7 @@ static mvg_real centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_rea
 mvg_status mvg_normalize_2d(int n, const mvg_real *x, int ld, mvg_real T[9])
 {
     mvg_real c[2], md, s;
-    if (!T || ld < 2 || mvg__check_pts(n, 2, x, ld) != MVG_OK) return MVG_EINVAL;
+    if (!T || ld < 2 || mvg__geom_check_pts(n, 2, x, ld) != MVG_OK) return MVG_EINVAL;
     if (n == 0) return MVG_EDEGENERATE;
     md = centroid_spread(n, 2, x, ld, c);
     if (md == 0) return MVG_EDEGENERATE;
@@ -62,7 +62,7 @@ mvg_status mvg_normalize_3d(int n, const mvg_real *X, int ld, mvg_real T[16])
 {
     mvg_real c[3], md, s;
     int k;
-    if (!T || ld < 3 || mvg__check_pts(n, 3, X, ld) != MVG_OK) return MVG_EINVAL;
+    if (!T || ld < 3 || mvg__geom_check_pts(n, 3, X, ld) != MVG_OK) return MVG_EINVAL;
     if (n == 0) return MVG_EDEGENERATE;
     md = centroid_spread(n, 3, X, ld, c);
     if (md == 0) return MVG_EDEGENERATE;
@@ -81,7 +81,7 @@ mvg_status mvg_normalize_apply_2d(const mvg_real T[9], int n, const mvg_real *x,
 {
     int i;
     if (!T || !MVG__FINITE(T, 9) || T[6] != 0 || T[7] != 0 || T[8] != 1 || ldy < 2 ||
-        (n > 0 && !y) || mvg__check_pts(n, 2, x, ld) != MVG_OK)
+        (n > 0 && !y) || mvg__geom_check_pts(n, 2, x, ld) != MVG_OK)
         return MVG_EINVAL;
     for (i = 0; i < n; i++) {
         mvg_real a = x[(size_t)i * ld], b = x[(size_t)i * ld + 1];

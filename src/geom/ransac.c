@@ -17,7 +17,7 @@ void mvg_ransac_options_default(mvg_ransac_options *o)
     o->user = NULL;
 }
 
-mvg_status mvg__ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
+mvg_status mvg__geom_ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
                               unsigned char **mask, unsigned char **mnew)
 {
     *c1 = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 2));
@@ -28,14 +28,14 @@ mvg_status mvg__ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2
 }
 
 /* The allocation plan of mvg_fundamental_ransac (and of its size query):
- * mvg__ransac_blocks, then room for the minimal solvers (7- and 8-point,
+ * mvg__geom_ransac_blocks, then room for the minimal solvers (7- and 8-point,
  * whichever the options pick) and the refit on up to n points, run one
  * after another. */
 static mvg_status ransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
                               unsigned char **mask, unsigned char **mnew)
 {
     mvg_status st;
-    if (mvg__ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
+    if (mvg__geom_ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(n))) != MVG_OK) return st;
     if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(8))) != MVG_OK) return st;
     return mvg_arena_need(ws, mvg_fundamental_7pt_workspace());
@@ -58,7 +58,7 @@ static int count_inliers(const mvg_real F[9], int n, const mvg_real *x1, int ld1
     int i, c = 0;
     mvg_real acc = 0;
     for (i = 0; i < n; i++) {
-        mvg_real d = mvg__sampson1(F, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+        mvg_real d = mvg__geom_sampson1(F, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
         int in = d <= thr;
         if (mask) mask[i] = (unsigned char)in;
         if (in) { c++; acc += d * d; }
@@ -97,8 +97,8 @@ mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_
     mvg_status st = MVG_OK;
     int it, lim, k, i, j, nbest = -1, idx[8];
     if (opt) o = *opt; else mvg_ransac_options_default(&o);
-    if (!F || !ws || mvg__check_pts(n, 2, x1, ld1) != MVG_OK ||
-        mvg__check_pts(n, 2, x2, ld2) != MVG_OK || !(o.threshold > 0) || o.max_iter < 1 ||
+    if (!F || !ws || mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK ||
+        mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK || !(o.threshold > 0) || o.max_iter < 1 ||
         !(o.confidence > 0 && o.confidence < 1) || o.max_refits < 0)
         return MVG_EINVAL;
     if (n < 8) return MVG_EDEGENERATE;

@@ -11,7 +11,7 @@
 
 static mvg_status check_in(int n, const mvg_real *X, int ldX, const mvg_real *x, int ldx)
 {
-    if (mvg__check_pts(n, 3, X, ldX) != MVG_OK || mvg__check_pts(n, 2, x, ldx) != MVG_OK)
+    if (mvg__geom_check_pts(n, 3, X, ldX) != MVG_OK || mvg__geom_check_pts(n, 2, x, ldx) != MVG_OK)
         return MVG_EINVAL;
     return MVG_OK;
 }
@@ -72,10 +72,10 @@ static void norm_P(const mvg_real T2[9], const mvg_real T3[16], const mvg_real P
 static void fix_sign(int n, const mvg_real *X, int ldX, mvg_real P[12])
 {
     int i, pos = 0;
-    mvg__unit(12, P);
+    mvg__geom_unit(12, P);
     for (i = 0; i < n; i++) {
         mvg_real y[3];
-        mvg__proj(P, X + (size_t)i * ldX, y);
+        mvg__geom_proj(P, X + (size_t)i * ldX, y);
         pos += y[2] > 0 ? 1 : -1;
     }
     if (pos < 0)
@@ -116,7 +116,7 @@ mvg_status mvg_resection_dlt(int n, const mvg_real *X, int ldX, const mvg_real *
     if (n < 6) return MVG_EDEGENERATE;
     if ((st = mvg_normalize_2d(n, x, ldx, T2)) != MVG_OK) return st;
     if ((st = mvg_normalize_3d(n, X, ldX, T3)) != MVG_OK) return st;
-    if (mvg__collinear2(n, x, ldx, MVG_M(sqrt)(MVG_EPS))) return MVG_EDEGENERATE;
+    if (mvg__geom_collinear2(n, x, ldx, MVG_M(sqrt)(MVG_EPS))) return MVG_EDEGENERATE;
     m = 2 * n < 12 ? 12 : 2 * n;
     mark = mvg_arena_mark(ws);
     if ((st = dlt_plan(m, ws, &A, &V)) != MVG_OK) { mvg_arena_reset(ws, mark); return st; }
@@ -173,7 +173,7 @@ static int res_eval(void *c, const mvg_real *p, mvg_real *cost, mvg_real *JtJ, m
         tr3(t->T3, t->X + (size_t)i * t->ldX, q);
         q[3] = 1;
         tr2(t->T2, t->x + (size_t)i * t->ldx, u);
-        mvg__proj(p, q, y);
+        mvg__geom_proj(p, q, y);
         if (!(y[2] != 0)) return 1;
         r[0] = (y[0] / y[2] - u[0]) * inv;
         r[1] = (y[1] / y[2] - u[1]) * inv;
@@ -234,7 +234,7 @@ mvg_status mvg_resection_refine(int n, const mvg_real *X, int ldX, const mvg_rea
     size_t mark;
     int i;
     if (opt) o = *opt; else mvg_refine_options_default(&o);
-    if (!P || !ws || !MVG__FINITE(P, 12) || !mvg__refine_options_ok(&o) ||
+    if (!P || !ws || !MVG__FINITE(P, 12) || !mvg__geom_refine_options_ok(&o) ||
         check_in(n, X, ldX, x, ldx) != MVG_OK)
         return MVG_EINVAL;
     if (n < 6) return MVG_EDEGENERATE;
@@ -244,12 +244,12 @@ mvg_status mvg_resection_refine(int n, const mvg_real *X, int ldX, const mvg_rea
     mark = mvg_arena_mark(ws);
     if (refine_plan(ws, &scratch) != MVG_OK) { mvg_arena_reset(ws, mark); return MVG_ENOMEM; }
     norm_P(c.T2, c.T3, P, p);
-    mvg__unit(12, p);
+    mvg__geom_unit(12, p);
     st = mvg_refine_lm_small(12, p, res_eval, &c, &o, rep, scratch);
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK && st != MVG_ECALLBACK) return st;
     denorm_P(c.T2, c.T3, p, out);
-    mvg__unit(12, out);
+    mvg__geom_unit(12, out);
     for (i = 0; i < 12; i++) sgn += out[i] * P[i];   /* keep the caller's sign */
     if (sgn < 0)
         for (i = 0; i < 12; i++) out[i] = -out[i];

@@ -92,7 +92,7 @@ mvg_status mvg_rot_from_quat(const mvg_real q[4], mvg_real R[9])
     mvg_real u[4], w, x, y, z;
     if (!q || !R || !MVG__FINITE(q, 4)) return MVG_EINVAL;
     memcpy(u, q, sizeof u);
-    if (!(mvg__unit(4, u) > 0)) return MVG_EINVAL;
+    if (!(mvg__geom_unit(4, u) > 0)) return MVG_EINVAL;
     w = u[0]; x = u[1]; y = u[2]; z = u[3];
     R[0] = 1 - 2 * (y * y + z * z); R[1] = 2 * (x * y - w * z);     R[2] = 2 * (x * z + w * y);
     R[3] = 2 * (x * y + w * z);     R[4] = 1 - 2 * (x * x + z * z); R[5] = 2 * (y * z - w * x);
@@ -126,7 +126,7 @@ mvg_status mvg_rot_to_quat(const mvg_real R[9], mvg_real q[4])
     }
     if (u[0] < 0)
         for (i = 0; i < 4; i++) u[i] = -u[i];
-    mvg__unit(4, u);
+    mvg__geom_unit(4, u);
     memcpy(q, u, sizeof u);
     return MVG_OK;
 }

@@ -20,7 +20,7 @@ static mvg_real sq_norm(int n, const mvg_real *a)
  * scale prod of |P|^2. */
 static mvg_status finish(int n, mvg_real *t, mvg_real scale, mvg_real *out)
 {
-    if (!(mvg__sign_unit(n, t) > 64 * MVG_EPS * scale)) return MVG_EDEGENERATE;
+    if (!(mvg__geom_sign_unit(n, t) > 64 * MVG_EPS * scale)) return MVG_EDEGENERATE;
     memcpy(out, t, (size_t)n * sizeof *t);
     return MVG_OK;
 }
@@ -37,7 +37,7 @@ mvg_status mvg_trifocal_from_cameras(const mvg_real P1[12], const mvg_real P2[12
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             for (k = 0; k < 3; k++)
-                t[9 * i + 3 * j + k] = 2 * mvg__det4_rows(P1 + 4 * cyc_l[i], P1 + 4 * cyc_m[i],
+                t[9 * i + 3 * j + k] = 2 * mvg__geom_det4_rows(P1 + 4 * cyc_l[i], P1 + 4 * cyc_m[i],
                                                           P2 + 4 * j, P3 + 4 * k);
     return finish(27, t, sq_norm(12, P1) * MVG_M(sqrt)(sq_norm(12, P2) * sq_norm(12, P3)), T);
 }
@@ -95,7 +95,7 @@ mvg_status mvg_quadrifocal_from_cameras(const mvg_real P1[12], const mvg_real P2
             for (k = 0; k < 3; k++)
                 for (l = 0; l < 3; l++)
                     q[27 * i + 9 * j + 3 * k + l] =
-                        mvg__det4_rows(P1 + 4 * i, P2 + 4 * j, P3 + 4 * k, P4 + 4 * l);
+                        mvg__geom_det4_rows(P1 + 4 * i, P2 + 4 * j, P3 + 4 * k, P4 + 4 * l);
     return finish(81, q, MVG_M(sqrt)(sq_norm(12, P1) * sq_norm(12, P2) * sq_norm(12, P3) *
                                      sq_norm(12, P4)), Q);
 }

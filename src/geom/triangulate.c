@@ -85,7 +85,7 @@ mvg_status mvg_triangulate_dlt(int nv, const mvg_real *P, const mvg_real *x, int
         if (!VIS(v)) continue;
         for (c = 0; c < 2; c++, r++) {   /* Kanatani (17): u p3 - p1 = 0 ... */
             for (k = 0; k < 4; k++) A[4 * r + k] = xv[c] * Pv[8 + k] - Pv[4 * c + k];
-            mvg__unit(4, A + 4 * r);
+            mvg__geom_unit(4, A + 4 * r);
         }
     }
     st = mvg_svd(m, 4, A, 4, s, NULL, 4, V, 4, 0, ws);
@@ -93,7 +93,7 @@ mvg_status mvg_triangulate_dlt(int nv, const mvg_real *P, const mvg_real *x, int
     if (st != MVG_OK) return st;
     if (!(s[2] > 64 * MVG_EPS * s[0])) return MVG_EDEGENERATE;
     for (k = 0; k < 4; k++) h[k] = V[4 * k + 3];
-    if (!(MVG_M(fabs)(h[3]) > 64 * MVG_EPS * mvg__unit(4, h))) return MVG_EDEGENERATE;
+    if (!(MVG_M(fabs)(h[3]) > 64 * MVG_EPS * mvg__geom_unit(4, h))) return MVG_EDEGENERATE;
     for (k = 0; k < 3; k++) X[k] = h[k] / h[3];
     return MVG_OK;
 }
@@ -112,7 +112,7 @@ static int tri_eval(void *c, const mvg_real *p, mvg_real *cost, mvg_real *JtJ, m
     if (JtJ) { memset(JtJ, 0, 9 * sizeof *JtJ); memset(Jtr, 0, 3 * sizeof *Jtr); }
     for (v = 0; v < t->nv; v++) {
         if (t->vis && !t->vis[v]) continue;
-        if (!mvg__reproj(t->P + 12 * v, p, t->x + (size_t)v * t->ldx, r, JtJ ? J : NULL))
+        if (!mvg__geom_reproj(t->P + 12 * v, p, t->x + (size_t)v * t->ldx, r, JtJ ? J : NULL))
             return 1;
         acc += r[0] * r[0] + r[1] * r[1];
         if (JtJ)
@@ -136,7 +136,7 @@ mvg_status mvg_triangulate_refine(int nv, const mvg_real *P, const mvg_real *x, 
     mvg_status st;
     int nvis;
     if (opt) o = *opt; else mvg_refine_options_default(&o);
-    if (!X || !MVG__FINITE(X, 3) || !mvg__refine_options_ok(&o) ||
+    if (!X || !MVG__FINITE(X, 3) || !mvg__geom_refine_options_ok(&o) ||
         check_views(nv, P, x, ldx, vis, &nvis) != MVG_OK)
         return MVG_EINVAL;
     if (nvis < 2) return MVG_EDEGENERATE;

@@ -1,7 +1,7 @@
 /* src/geom/util.c - small private helpers of the geom layer. */
 #include "geom_internal.h"
 
-mvg_real mvg__det4_rows(const mvg_real *a, const mvg_real *b,
+mvg_real mvg__geom_det4_rows(const mvg_real *a, const mvg_real *b,
                         const mvg_real *c, const mvg_real *d)
 {
     /* Laplace expansion along 2x2 minors of rows (a, b) and (c, d). */
@@ -14,14 +14,14 @@ mvg_real mvg__det4_rows(const mvg_real *a, const mvg_real *b,
     return s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
 }
 
-int mvg__levi(int i, int j, int k)
+int mvg__geom_levi(int i, int j, int k)
 {
     if (i == j || j == k || i == k) return 0;
     /* even permutations of (0,1,2): 012, 120, 201 */
     return ((j - i + 3) % 3 == 1) ? 1 : -1;
 }
 
-mvg_real mvg__unit(int n, mvg_real *v)
+mvg_real mvg__geom_unit(int n, mvg_real *v)
 {
     mvg_real s = 0;
     int i;
@@ -32,24 +32,24 @@ mvg_real mvg__unit(int n, mvg_real *v)
     return s;
 }
 
-mvg_status mvg__check_pts(int n, int c, const mvg_real *x, int ld)
+mvg_status mvg__geom_check_pts(int n, int c, const mvg_real *x, int ld)
 {
     return mvg_check_mat_finite(n, c, x, ld);
 }
 
-void mvg__proj(const mvg_real P[12], const mvg_real X[3], mvg_real y[3])
+void mvg__geom_proj(const mvg_real P[12], const mvg_real X[3], mvg_real y[3])
 {
     int i;
     for (i = 0; i < 3; i++)
         y[i] = P[4 * i] * X[0] + P[4 * i + 1] * X[1] + P[4 * i + 2] * X[2] + P[4 * i + 3];
 }
 
-int mvg__reproj(const mvg_real P[12], const mvg_real X[3], const mvg_real x[2],
+int mvg__geom_reproj(const mvg_real P[12], const mvg_real X[3], const mvg_real x[2],
                 mvg_real r[2], mvg_real J[6])
 {
     mvg_real y[3], w;
     int i, k;
-    mvg__proj(P, X, y);
+    mvg__geom_proj(P, X, y);
     if (!(y[2] != 0)) return 0;
     w = y[2];
     r[0] = y[0] / w - x[0];
@@ -61,7 +61,7 @@ int mvg__reproj(const mvg_real P[12], const mvg_real X[3], const mvg_real x[2],
     return 1;
 }
 
-int mvg__collinear2(int n, const mvg_real *x, int ld, mvg_real tol)
+int mvg__geom_collinear2(int n, const mvg_real *x, int ld, mvg_real tol)
 {
     mvg_real cx = 0, cy = 0, sxx = 0, sxy = 0, syy = 0, tr, dt, disc, lmax, lmin;
     int i;
@@ -82,19 +82,19 @@ int mvg__collinear2(int n, const mvg_real *x, int ld, mvg_real tol)
     return lmin <= tol * tol * lmax;
 }
 
-mvg_real mvg__sign_unit(int n, mvg_real *v)
+mvg_real mvg__geom_sign_unit(int n, mvg_real *v)
 {
     mvg_real s, big = 0;
     int i, ib = 0;
     for (i = 0; i < n; i++)
         if (MVG_M(fabs)(v[i]) > big) { big = MVG_M(fabs)(v[i]); ib = i; }
-    s = mvg__unit(n, v);
+    s = mvg__geom_unit(n, v);
     if (s > 0 && v[ib] < 0)
         for (i = 0; i < n; i++) v[i] = -v[i];
     return s;
 }
 
-mvg_real mvg__sampson1(const mvg_real F[9], const mvg_real x1[2], const mvg_real x2[2])
+mvg_real mvg__geom_sampson1(const mvg_real F[9], const mvg_real x1[2], const mvg_real x2[2])
 {
     mvg_real a0 = F[0] * x1[0] + F[1] * x1[1] + F[2];   /* F x1   */
     mvg_real a1 = F[3] * x1[0] + F[4] * x1[1] + F[5];

@@ -161,44 +161,6 @@ static int lm_solve_damped(int m, int n, const mvg_real *N, const mvg_real *A,
     return 1;
 }
 
-/* Gradient measure of stop test 5: max_j |g_j| / sqrt(N_jj C). */
-static mvg_real lm_grad_cos(int m, const mvg_real *N, const mvg_real *g, mvg_real cost)
-{
-    mvg_real worst = 0, sc = MVG_M(sqrt)(cost);
-    int j;
-    for (j = 0; j < m; j++) {
-        mvg_real d = MVG_M(sqrt)(N[(size_t)j * m + j]) * sc, v;
-        if (g[j] == 0 || d == 0) continue;  /* zero column (to working precision) */
-        v = MVG_M(fabs)(g[j]) / d;
-        if (v > worst) worst = v;
-    }
-    return worst;
-}
-
-/* increment test of step 5: |delta_i| <= xtol (|x_i| + xtol), or
- * x_i + delta_i == x_i (the step is below the resolution of x), for all i */
-static int lm_small_step(int m, const mvg_real *x, const mvg_real *delta, mvg_real xtol)
-{
-    int i;
-    for (i = 0; i < m; i++)
-        if (!(MVG_M(fabs)(delta[i]) <= xtol * (MVG_M(fabs)(x[i]) + xtol)) &&
-            x[i] + delta[i] != x[i])
-            return 0;
-    return 1;
-}
-
-static mvg_real lm_raise(mvg_real lambda, const mvg_lm_options *o)
-{
-    return lambda > 0 ? lambda * o->lambda_up : MVG_EPS;
-}
-
-static mvg_real lm_lower(mvg_real lambda, const mvg_lm_options *o)
-{
-    mvg_real l = lambda / o->lambda_down;
-    if (lambda > MVG_EPS && l < MVG_EPS) l = MVG_EPS;
-    return lambda > MVG_EPS ? l : lambda;
-}
-
 static mvg_lm_termination lm_term_of(mvg_status st)
 {
     return st == MVG_ECALLBACK ? MVG_LM_USER_STOP : MVG_LM_NONFINITE;
@@ -305,7 +267,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
         /* N = A^T A = J^T W J, g = A^T e = J^T W eps (Hartley §4.3) */
         mvg_mat_ata(n, m, s.A, m, N, m);
         mvg_mat_tvec(n, m, s.A, m, s.e, g);
-        r.grad_cos = lm_grad_cos(m, N, g, cost);
+        r.grad_cos = mvg__lm_grad_cos(m, N, g, cost);
         if (r.grad_cos <= o->gtol) {
             r.termination = MVG_LM_CONV_GRAD;
             break;
@@ -343,7 +305,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
             }
             if (kind >= 0) {
                 dn = mvg_vec_norm2(m, delta);
-                small = lm_small_step(m, x0, delta, o->xtol);
+                small = mvg__lm_step_small(m, x0, delta, o->xtol);
                 for (i = 0; i < m; i++) s.xt[i] = x0[i] + delta[i];
                 st = mvg__lm_resid(&ctx, s.xt, ft, et, &cost_t);
                 if (st == MVG_ECALLBACK || (st == MVG_ENONFINITE && !o->nonfinite_retry)) {
@@ -359,7 +321,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
                 st = MVG_OK;
                 goto done;
             }
-            lambda = lm_raise(lambda, o);
+            lambda = mvg__lm_raise(lambda, o->lambda_up);
             if (lambda > o->lambda_max) {
                 r.termination = MVG_LM_NO_REDUCTION;
                 st = MVG_OK;
@@ -371,7 +333,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
         memcpy(s.f, ft, (size_t)n * sizeof *ft);
         memcpy(s.e, et, (size_t)n * sizeof *et);
         cost = cost_t;
-        lambda = lm_lower(lambda, o);
+        lambda = mvg__lm_lower(lambda, o->lambda_down);
         r.step_norm = dn;
         if (p->after_step) {
             /* Hartley §5: the callback may rewrite x (fold rotations) */
@@ -417,7 +379,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
             r.termination = MVG_LM_CONV_SMALL_COST;
             break;
         }
-        if (old - cost <= o->ftol * old) {
+        if (mvg__lm_cost_small(old, cost, o->ftol)) {
             r.termination = MVG_LM_CONV_COST;
             break;
         }

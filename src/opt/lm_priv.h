@@ -52,4 +52,32 @@ mvg_status mvg__lm_scratch_plan(mvg__lm_scratch *s, int m, int n, mvg_arena *ws)
  * queries return 0 otherwise. */
 int mvg__lm_dims_ok(const mvg_lm_problem *p);
 
+/* ---- the stopping tests and damping rules of both dense LMs
+ * (mvg_lm_solve, mvg/lm.h step 5; mvg_lm_small_solve), one definition
+ * each, in src/opt/lm_rules.c. */
+
+/* Gradient test: max_j |g_j| / sqrt(N_jj rr) over the columns with N_jj
+ * > 0 and g_j != 0 (N n x n, rr = sum r^2): the largest cosine between
+ * the residual and a column of J (MINPACK's gtol). */
+mvg_real mvg__lm_grad_cos(int n, const mvg_real *N, const mvg_real *g, mvg_real rr);
+/* Increment test per component: 1 if |delta_i| <= xtol (|x_i| + xtol) or
+ * x_i + delta_i == x_i for every i. */
+int mvg__lm_step_small(int n, const mvg_real *x, const mvg_real *delta, mvg_real xtol);
+/* Increment test on the whole vector: 1 if |delta|_2 <= xtol (|x|_2 +
+ * xtol). */
+int mvg__lm_step_norm_small(int n, const mvg_real *x, const mvg_real *delta, mvg_real xtol);
+/* Cost test: 1 if old - now <= ftol old (a step lowered the cost from
+ * old to now). */
+int mvg__lm_cost_small(mvg_real old, mvg_real now, mvg_real ftol);
+/* Hartley §4.2: lambda after a rejected trial (times up; 0 goes to
+ * MVG_EPS) and after an accepted one (divided by down, never below
+ * MVG_EPS unless it already was). */
+mvg_real mvg__lm_raise(mvg_real lambda, mvg_real up);
+mvg_real mvg__lm_lower(mvg_real lambda, mvg_real down);
+/* Nielsen's rule (Madsen, Nielsen & Tingleff 2004, eq. 3.16) for the gain
+ * ratio rho of the last trial: taken (rho > min_gain) lambda *= max(1/3,
+ * 1 - (2 rho - 1)^3) (never below MVG_EPS), *nu = 2; otherwise lambda *= *nu, *nu *= 2.  Returns
+ * the new lambda. */
+mvg_real mvg__lm_gain_update(mvg_real lambda, mvg_real rho, int taken, mvg_real *nu);
+
 #endif

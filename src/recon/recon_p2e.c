@@ -4,7 +4,7 @@
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/qr.h"
-#include "mvg/refine.h"
+#include "mvg/lm.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
 
@@ -15,9 +15,9 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
     o->max_iter = 200;
 }
 
-/* Eq. (5) by the small dense LM of the geom layer (mvg_refine_lm_small: normal
+/* Eq. (5) by the small dense LM of the opt layer (mvg_lm_small_solve: normal
  * equations J^T J + mu diag(J^T J), Jacobi-scaled Cholesky; Hartley §4.2).
- * Its eval gets the cost and, on request, J^T J and J^T r from a
+ * Its eval gets the cost 1/2 sum f^2 and, on request, J^T J and J^T r from a
  * forward-difference Jacobian (Hartley §4.3: delta_k = max(1e-4 |x_k|,
  * 1e-6), mvg_lm's defaults).  At most 8 parameters: J is 6(n-1) x 8 in the
  * arena.  The LM works in y = x / sc (K in units of the start's k_v, v in
@@ -25,7 +25,7 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
  * parameter alike.
  *
  * Why the normal equations are adequate here.  They square cond(J), but
- * the Cholesky of the column-scaled J^T J (what mvg_refine_lm_small factors) is
+ * the Cholesky of the column-scaled J^T J (what mvg_lm_small_solve factors) is
  * governed by the condition of the column-equilibrated J (van der Sluis),
  * not of J.  Measured at the solution (docs/benchmarks.md, "Stage 5's LM
  * on the small dense LM"; the tool, tools/p2e_cond.c, is in the tree only
@@ -113,7 +113,7 @@ static int p2e_func(const p2e_ctx *c, const mvg_real *x, mvg_real *f)
     return p2e_resid(c->pr, q, f, c->ws);
 }
 
-/* mvg_refine_lm_eval in the scaled variables y (x = sc y): cost = sum f^2;
+/* mvg_lm_small_eval in the scaled variables y (x = sc y): cost = 1/2 sum f^2;
  * 1 if a camera is singular there (the trial step is rejected).  The
  * Jacobian is differenced in x with mvg_lm's step rule; a forward point
  * where a camera is singular is retried backwards. */
@@ -127,7 +127,7 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
     if (p2e_func(c, x, c->f)) return 1;
     for (i = 0; i < n; i++) s += c->f[i] * c->f[i];
     if (!isfinite(s)) return 1;
-    *cost = s;
+    *cost = MVG_R(0.5) * s;
     if (!JtJ) return 0;
     memcpy(xt, x, (size_t)m * sizeof *xt);
     for (j = 0; j < m; j++) {
@@ -159,7 +159,7 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
 /* arena reals of mvg_recon_p2e besides mvg_rq's scratch: f, fp, J, the LM's */
 static size_t p2e_reals(int nres)
 {
-    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG_REFINE_LM_SCRATCH(8));
+    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG_LM_SMALL_SCRATCH(8));
 }
 
 /* The allocation plan of mvg_recon_p2e (and of its size query) for nres
@@ -195,8 +195,8 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
                          mvg_arena *ws)
 {
     mvg_recon_p2e_options od;
-    mvg_refine_options lo;
-    mvg_refine_report lr;
+    mvg_lm_small_options lo;
+    mvg_lm_small_report lr;
     p2e_ctx c;
     mvg_real q[8], x[8], *buf, u;
     size_t mark;
@@ -245,11 +245,13 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
      * §4.2) or a step below eps |y|: mvg_lm's 1e-2 sqrt(eps) was per
      * component, on the whole |y| it stops float runs early (the 100-scene
      * sweep's K errors grew), so the tail runs until the damping gives up */
-    mvg_refine_options_default(&lo);
+    mvg_lm_small_options_default(&lo);
     lo.max_iter = o->max_iter;
     lo.ftol = MVG_R(100.0) * MVG_EPS;
     lo.xtol = MVG_EPS;
-    st = mvg_refine_lm_small(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
+    lo.step_test = MVG_LM_STEP_NORM;
+    lo.gtol = 0;
+    st = mvg_lm_small_solve_buf(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK) return MVG_ESINGULAR;   /* singular at the start */
     for (k = 0; k < c.n_free; k++) x[k] *= c.sc[k];
@@ -258,10 +260,10 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     mvg__k_from_params(q, K);
     for (k = 0; k < 3; k++) v[k] = q[5 + k];
     if (rep) {
-        rep->initial_cost = lr.initial_cost;
-        rep->final_cost = lr.final_cost;
+        rep->initial_cost = 2 * lr.initial_cost;     /* sum f^2 */
+        rep->final_cost = 2 * lr.final_cost;
         rep->iterations = lr.iterations;
-        rep->lm_status = lr.termination == MVG_REFINE_MAX_ITER ? MVG_ENOCONV : MVG_OK;
+        rep->lm_status = lr.termination == MVG_LM_MAX_ITER ? MVG_ENOCONV : MVG_OK;
     }
     return MVG_OK;
 }
