@@ -5,6 +5,7 @@
 #include "mvg/eig.h"
 #include "mvg/svd.h"
 #include "mvg/lu.h"
+#include "mvg/lm.h"
 #include "mvg/mat3.h"
 #include <limits.h>
 #include <string.h>
@@ -316,7 +317,8 @@ mvg_status mvg_daq_motion(const mvg_projective *pr, const mvg_tracks *t,
  * block A for A, A-dagger, V, w (256 + 100 + 100 + 10), the used views
  * idx (nv), the motion step's scratch and room (daq_scratch_plan), then
  * room for the SVD of Q (3 nv x 4 at most), the eigen-decompositions
- * (10 x 10, 4 x 4) and the polish's 12 x 12 solves, one after another. */
+ * (10 x 10, 4 x 4) and the polish's small LM (12 unknowns), one after
+ * another. */
 static mvg_status daq_plan(int nv, int np, mvg_arena *ws, mvg_real **Pc, mvg_real **Qs,
                            mvg_real **kf, mvg_real **A, int **idx, daq_scratch *s)
 {
@@ -334,7 +336,7 @@ static mvg_status daq_plan(int nv, int np, mvg_arena *ws, mvg_real **Pc, mvg_rea
         (st = mvg_arena_need(ws, mvg_eig_workspace(10))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_eig_workspace(4))) != MVG_OK)
         return st;
-    return mvg_arena_need(ws, mvg_lu_workspace(12));
+    return mvg_arena_need(ws, mvg_lm_small_workspace(12));
 }
 
 size_t mvg_daq_workspace(int n_views, int n_points)
@@ -511,102 +513,97 @@ static int skew_aspect(const mvg_real C[9], const mvg_real *dC, mvg_real g[2], m
     return 1;
 }
 
-static mvg_real polish_cost(int m, const mvg_real *kf, const mvg_real *gam, const mvg_real *Pc,
-                            const mvg_real *W, const mvg_real G[12])
+/* The polish's problem for the small LM: the views' data and weights. */
+typedef struct polish_ctx {
+    int m;
+    const mvg_real *kf, *gam, *Pc, *W;
+} polish_ctx;
+
+/* mvg_lm_small_eval of the polish: C = 1/2 sum_k W_k (g1^2 + g2^2) over
+ * the residuals of skew_aspect for C_k = Q_k G G^T Q_k^T, and on request
+ * J^T W J and J^T W g (dC / dG_rc = q_r b_c^T + b_c q_r^T, q_r column r of
+ * Q_k, b_c column c of B = Q_k G).  1 where a view has c33 <= 0 or D <= 0
+ * (outside the domain: a rejected trial). */
+static int polish_eval(void *user, const mvg_real *G, mvg_real *cost, mvg_real *N, mvg_real *gr)
 {
-    mvg_real c = 0, g[2], Q[12], B[9], C[9];
-    int a;
-    for (a = 0; a < m; a++) {
-        if (W[a] == 0) continue;
-        q_of(kf + 3 * a, gam[a], Pc + 12 * (size_t)a, Q);
-        bc_of(Q, G, B, C);
-        if (!skew_aspect(C, NULL, g, NULL)) return MVG_REAL_MAX;
-        c += W[a] * (g[0] * g[0] + g[1] * g[1]);
+    const polish_ctx *p = (const polish_ctx *)user;
+    mvg_real c = 0;
+    int a, b, i, l;
+    if (N) {
+        memset(N, 0, 144 * sizeof *N);
+        memset(gr, 0, 12 * sizeof *gr);
     }
-    return c;
+    for (a = 0; a < p->m; a++) {
+        mvg_real Q[12], B[9], C[9], g[2], J1[12], J2[12];
+        if (p->W[a] == 0) continue;
+        q_of(p->kf + 3 * a, p->gam[a], p->Pc + 12 * (size_t)a, Q);
+        bc_of(Q, G, B, C);
+        if (!skew_aspect(C, NULL, g, NULL)) return 1;
+        c += p->W[a] * (g[0] * g[0] + g[1] * g[1]);
+        if (!N) continue;
+        for (b = 0; b < 12; b++) {
+            int r = b / 3, cc = b % 3;
+            mvg_real dC[9], dg[2];
+            for (i = 0; i < 3; i++)
+                for (l = 0; l < 3; l++)
+                    dC[3 * i + l] = Q[4 * i + r] * B[3 * l + cc] + B[3 * i + cc] * Q[4 * l + r];
+            skew_aspect(C, dC, g, dg);
+            J1[b] = dg[0];
+            J2[b] = dg[1];
+        }
+        for (i = 0; i < 12; i++) {
+            gr[i] += p->W[a] * (g[0] * J1[i] + g[1] * J2[i]);
+            for (b = 0; b < 12; b++) N[12 * i + b] += p->W[a] * (J1[i] * J1[b] + J2[i] * J2[b]);
+        }
+    }
+    if (!isfinite(c)) return 1;
+    *cost = MVG_R(0.5) * c;
+    return 0;
+}
+
+/* renorm hook of the polish: G to unit norm (the scale of G is a gauge) */
+static int polish_renorm(void *user, mvg_real *G)
+{
+    mvg_real nn = 0;
+    int i;
+    (void)user;
+    for (i = 0; i < 12; i++) nn += G[i] * G[i];
+    nn = MVG_M(sqrt)(nn);
+    if (nn > 0)
+        for (i = 0; i < 12; i++) G[i] /= nn;
+    return 0;
 }
 
 /* Levenberg-Marquardt on the 2M equations of skew_aspect for C_k = Q_k G
  * G^T Q_k^T over the 4x3 G (the first three columns of H (79), so Omega
  * = G G^T stays rank-3 semi-definite (73)), from the G of the A.4
- * iteration.  Not in the paper: A.4 converges linearly, and slowly along
- * the principal points, which Omega absorbs to first order.  The residuals
- * do not change under G -> s G U (U orthogonal): the damping takes care
- * of those four directions; G is rescaled to unit norm after each step. */
+ * iteration, by the library's small LM (mvg_lm_small_solve: Hartley's
+ * damping, Marquardt-scaled; stop at a relative cost drop of MVG_EPS).
+ * Not in the paper: A.4 converges linearly, and slowly along the
+ * principal points, which Omega absorbs to first order.  The residuals do
+ * not change under G -> s G U (U orthogonal): the damping takes care of
+ * those four directions; the renorm hook rescales every trial G to unit
+ * norm.  *iters = steps taken.  G is left as it was when no step lowers
+ * the cost or the start is outside the domain. */
 static mvg_status daq_polish(int m, const mvg_real *kf, const mvg_real *gam, const mvg_real *Pc,
                              const mvg_real *W, mvg_real G[12], int *iters, mvg_arena *ws)
 {
-    mvg_real N[144], Nd[144], gr[12], dx[12], Gn[12], cost, mu = MVG_R(1e-3), nc = 0, nn;
-    int it, a, b, i, l;
+    polish_ctx p;
+    mvg_lm_small_options o;
+    mvg_lm_small_report r;
     mvg_status st;
-    nn = 0;
-    for (i = 0; i < 12; i++) nn += G[i] * G[i];
-    nn = MVG_M(sqrt)(nn);
-    for (i = 0; i < 12; i++) G[i] /= nn;
-    cost = polish_cost(m, kf, gam, Pc, W, G);
+    p.m = m; p.kf = kf; p.gam = gam; p.Pc = Pc; p.W = W;
     *iters = 0;
-    for (it = 0; it < 100 && cost > 0 && cost < MVG_REAL_MAX; it++) {
-        memset(N, 0, sizeof N);
-        memset(gr, 0, sizeof gr);
-        for (a = 0; a < m; a++) {
-            mvg_real Q[12], B[9], C[9], g[2], J1[12], J2[12];
-            int ok = 1;
-            if (W[a] == 0) continue;
-            q_of(kf + 3 * a, gam[a], Pc + 12 * (size_t)a, Q);
-            bc_of(Q, G, B, C);
-            for (b = 0; b < 12 && ok; b++) {
-                /* dC / dG_rc = q_r b_c^T + b_c q_r^T (q_r: column r of Q) */
-                int r = b / 3, c = b % 3;
-                mvg_real dC[9], dg[2] = {0, 0};
-                for (i = 0; i < 3; i++)
-                    for (l = 0; l < 3; l++)
-                        dC[3 * i + l] = Q[4 * i + r] * B[3 * l + c] + B[3 * i + c] * Q[4 * l + r];
-                ok = skew_aspect(C, dC, g, dg);
-                J1[b] = dg[0];
-                J2[b] = dg[1];
-            }
-            if (!ok) continue;
-            for (i = 0; i < 12; i++) {
-                gr[i] -= W[a] * (g[0] * J1[i] + g[1] * J2[i]);
-                for (b = 0; b < 12; b++) N[12 * i + b] += W[a] * (J1[i] * J1[b] + J2[i] * J2[b]);
-            }
-        }
-        for (;;) {
-            mvg_real dmax = 0;
-            for (i = 0; i < 12; i++)
-                if (N[13 * i] > dmax) dmax = N[13 * i];
-            memcpy(Nd, N, sizeof Nd);
-            for (i = 0; i < 12; i++) Nd[13 * i] += mu * (N[13 * i] + MVG_EPS * dmax);
-            memcpy(dx, gr, sizeof dx);
-            st = mvg_lu_solve(12, 1, Nd, 12, dx, 1, ws);
-            if (st != MVG_OK && st != MVG_ESINGULAR) return st;
-            nc = MVG_REAL_MAX;
-            if (st == MVG_OK) {
-                nn = 0;
-                for (i = 0; i < 12; i++) {
-                    Gn[i] = G[i] + dx[i];
-                    nn += Gn[i] * Gn[i];
-                }
-                nn = MVG_M(sqrt)(nn);
-                for (i = 0; i < 12; i++) Gn[i] /= nn;
-                nc = polish_cost(m, kf, gam, Pc, W, Gn);
-            }
-            if (nc < cost) {
-                memcpy(G, Gn, sizeof Gn);
-                mu *= MVG_R(0.3);
-                break;
-            }
-            mu *= 10;
-            if (mu >= MVG_R(1e8)) break;
-        }
-        if (!(nc < cost)) break;
-        (*iters)++;
-        if (cost - nc <= MVG_EPS * cost) {
-            cost = nc;
-            break;
-        }
-        cost = nc;
-    }
+    polish_renorm(NULL, G);
+    mvg_lm_small_options_default(&o);
+    o.max_iter = 300;
+    o.ftol = MVG_EPS;
+    o.xtol = 0;                        /* only a step that cannot change G */
+    o.renorm = polish_renorm;
+    st = mvg_lm_small_solve(12, G, polish_eval, &p, &o, &r, ws);
+    if (st == MVG_EDEGENERATE) return MVG_OK;      /* outside the domain: G kept */
+    if (st != MVG_OK) return st;
+    *iters = r.accepted;
     return MVG_OK;
 }
 
