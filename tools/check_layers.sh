@@ -10,7 +10,13 @@
 #      outside src/M) -- tests/ and tools/ may include the private header
 #      of the layer they test (listed, not a failure);
 #   4. no file anywhere includes a .c file of src/ (tools and tests link the
-#      library instead).
+#      library instead);
+#   5. private names by module: every mvg__ name in src/geom carries
+#      mvg__geom_, in the dense LM's files (src/opt/lm*) mvg__lm_ (the
+#      modules that follow the rule so far; the others' unprefixed names
+#      are counted in a note).
+# Then tools/long_functions.sh lists the library functions over 150 lines
+# (informational).
 # Every public header must be in the table below: a new header is added
 # with its layer.  Prints each violation as FILE:LINE: what; exit 1 if any.
 set -eu
@@ -89,8 +95,28 @@ notes=$(printf '%s\n' "$out" | grep -c '^N ' || true)
 printf '%s\n' "$out" | sed -n 's/^N /check-layers: note: /p'
 v=$(printf '%s\n' "$out" | sed -n 's/^V /check-layers: /p')
 if [ -n "$v" ]; then printf '%s\n' "$v"; bad=$((bad + $(printf '%s\n' "$v" | wc -l))); fi
+# 5: private prefixes by module (word = mvg__ then the rest of the name)
+prefix_rule() {   # FILES PREFIX
+    pre=$1; shift
+    for f in "$@"; do
+        grep -noE '\bmvg__[A-Za-z0-9_]+' "$f" | while IFS=: read -r ln name; do
+            case $name in "$pre"*) ;; *) echo "check-layers: $f:$ln: private name $name without the module prefix $pre" ;; esac
+        done
+    done
+}
+pv=$( { prefix_rule mvg__geom_ src/geom/*.[ch]; prefix_rule mvg__lm_ src/opt/lm*.[ch]; } )
+if [ -n "$pv" ]; then printf '%s\n' "$pv"; bad=$((bad + $(printf '%s\n' "$pv" | wc -l))); fi
+for d in core linalg opt recon io; do
+    n=$(grep -hoE '\bmvg__[A-Za-z0-9_]+' src/$d/*.[ch] 2>/dev/null | grep -vE "^mvg__(${d}|lm|ba|lp|recon|geom)_" | sort -u | wc -l)
+    [ "$n" -eq 0 ] || echo "check-layers: note: src/$d: $n private names without a module prefix (mvg__<module>_)"
+done
 if [ "$bad" -ne 0 ]; then
-    echo "check-layers: $bad violation(s) in $nfiles include lines"
+    echo "check-layers: $bad violation(s) in $nfiles include lines and the private names"
     exit 1
+fi
+lf=$(sh tools/long_functions.sh 150)
+if [ -n "$lf" ]; then
+    echo "check-layers: note: library functions over 150 lines (tools/long_functions.sh):"
+    printf '%s\n' "$lf" | sed 's/^/check-layers: note:   /'
 fi
 echo "check-layers: $nfiles include lines, layers core < linalg < opt < geom < recon < io respected ($notes white-box notes)"

@@ -215,6 +215,82 @@ static int lm_accel(mvg__lm_ctx *ctx, const mvg_lm_options *o, int m, int n,
     return 0;
 }
 
+/* The damping diagonal of mvg/lm.h step 2 from N (m x m): D_i = N_ii
+ * (Moré's running max dhist_i of it for MVG_LM_MARQUARDT_MAX; 1 for
+ * Levenberg), max_j N_jj for a vanishing column (g_i = 0 there), and the
+ * scaling c_i = sqrt of it.  Returns 1 if a column vanished (N_ii == 0,
+ * the restart rule of step 8). */
+static int lm_scaling(int m, const mvg_real *N, mvg_lm_damping damping, mvg_real *dhist,
+                      mvg_real *c, mvg_real *D)
+{
+    mvg_real maxd = 0;
+    int i, vanished = 0;
+    for (i = 0; i < m; i++)
+        if (N[(size_t)i * m + i] > maxd) maxd = N[(size_t)i * m + i];
+    for (i = 0; i < m; i++)
+        if (N[(size_t)i * m + i] == 0) vanished = 1;
+    for (i = 0; i < m; i++) {
+        mvg_real d = N[(size_t)i * m + i];
+        if (damping == MVG_LM_MARQUARDT_MAX) {   /* Moré's running max */
+            if (d > dhist[i]) dhist[i] = d;
+            d = dhist[i];
+        }
+        c[i] = MVG_M(sqrt)(d > 0 ? d : maxd);
+        D[i] = damping == MVG_LM_LEVENBERG ? MVG_R(1.0) : c[i] * c[i];
+    }
+    return vanished;
+}
+
+/* After an accepted step (x0, f, e in s, cost *cost): the after_step
+ * callback of step 6 (which may rewrite x0: f is evaluated again there;
+ * xs, ft, et keep the accepted point to fall back on) and the progress
+ * callback.  MVG_OK to go on; otherwise r->termination is set and the
+ * status ends the run (x0 the last good point). */
+static mvg_status lm_hooks(const mvg_lm_problem *p, const mvg_lm_options *o, mvg__lm_ctx *ctx,
+                           mvg_real *x0, mvg_real *xs, const mvg__lm_scratch *s,
+                           const mvg_real *ft, const mvg_real *et, mvg_real *cost,
+                           mvg_lm_report *r, mvg_real dn, mvg_real lambda)
+{
+    int m = p->n_params, n = p->n_resid;
+    mvg_status st;
+    mvg_real cost_t;
+    if (p->after_step) {
+        /* Hartley §5: the callback may rewrite x (fold rotations) */
+        memcpy(xs, x0, (size_t)m * sizeof *xs);
+        if (p->after_step(p->user, x0) != 0) {
+            memcpy(x0, xs, (size_t)m * sizeof *xs);
+            r->termination = MVG_LM_USER_STOP;
+            return MVG_ECALLBACK;
+        }
+        if (memcmp(xs, x0, (size_t)m * sizeof *xs) != 0) {
+            st = mvg__lm_resid(ctx, x0, s->f, s->e, &cost_t);
+            if (st != MVG_OK) {      /* keep the last good point */
+                memcpy(x0, xs, (size_t)m * sizeof *xs);
+                memcpy(s->f, ft, (size_t)n * sizeof *ft);
+                memcpy(s->e, et, (size_t)n * sizeof *et);
+                r->termination = lm_term_of(st);
+                return st;
+            }
+            *cost = cost_t;
+        }
+    }
+    if (o->progress) {
+        mvg_lm_iter it;
+        it.iteration = r->iterations;
+        it.cost = *cost;
+        it.lambda = lambda;
+        it.step_norm = dn;
+        it.grad_cos = r->grad_cos;
+        it.n_fev = ctx->n_fev;
+        it.x = x0;
+        if (o->progress(o->progress_user, &it) != 0) {
+            r->termination = MVG_LM_USER_STOP;
+            return MVG_ECALLBACK;
+        }
+    }
+    return MVG_OK;
+}
+
 /* One run of the LM loop (mvg/lm.h steps 2-6) from xstart on the planned
  * work w: the result in w->x0 and *rep (final_cost -1 when f failed at
  * xstart), *pctx's counters carried on.  *vanished: 1 if the last Jacobian
@@ -251,7 +327,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
 
     for (;;) {
         int accepted = 0, small = 0;
-        mvg_real dn = 0, old = cost, maxd = 0;
+        mvg_real dn = 0, old = cost;
         if (r.iterations >= o->max_iter) {
             r.termination = MVG_LM_MAX_ITER;
             st = MVG_ENOCONV;
@@ -272,20 +348,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
             r.termination = MVG_LM_CONV_GRAD;
             break;
         }
-        /* D_i = N_ii, or max_j N_jj for a vanishing column (g_i = 0 there) */
-        for (i = 0; i < m; i++)
-            if (N[(size_t)i * m + i] > maxd) maxd = N[(size_t)i * m + i];
-        for (*vanished = 0, i = 0; i < m; i++)
-            if (N[(size_t)i * m + i] == 0) *vanished = 1;
-        for (i = 0; i < m; i++) {
-            mvg_real d = N[(size_t)i * m + i];
-            if (o->damping == MVG_LM_MARQUARDT_MAX) {   /* Moré's running max */
-                if (d > dhist[i]) dhist[i] = d;
-                d = dhist[i];
-            }
-            c[i] = MVG_M(sqrt)(d > 0 ? d : maxd);
-            D[i] = o->damping == MVG_LM_LEVENBERG ? MVG_R(1.0) : c[i] * c[i];
-        }
+        *vanished = lm_scaling(m, N, o->damping, dhist, c, D);
         /* one LM iteration: raise lambda until a step lowers C (§4.2) */
         while (!accepted) {
             r.n_solves++;
@@ -335,42 +398,8 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
         cost = cost_t;
         lambda = mvg__lm_lower(lambda, o->lambda_down);
         r.step_norm = dn;
-        if (p->after_step) {
-            /* Hartley §5: the callback may rewrite x (fold rotations) */
-            memcpy(xs, x0, (size_t)m * sizeof *xs);
-            if (p->after_step(p->user, x0) != 0) {
-                memcpy(x0, xs, (size_t)m * sizeof *xs);
-                r.termination = MVG_LM_USER_STOP;
-                st = MVG_ECALLBACK;
-                goto done;
-            }
-            if (memcmp(xs, x0, (size_t)m * sizeof *xs) != 0) {
-                st = mvg__lm_resid(&ctx, x0, s.f, s.e, &cost_t);
-                if (st != MVG_OK) {      /* keep the last good point */
-                    memcpy(x0, xs, (size_t)m * sizeof *xs);
-                    memcpy(s.f, ft, (size_t)n * sizeof *ft);
-                    memcpy(s.e, et, (size_t)n * sizeof *et);
-                    r.termination = lm_term_of(st);
-                    goto done;
-                }
-                cost = cost_t;
-            }
-        }
-        if (o->progress) {
-            mvg_lm_iter it;
-            it.iteration = r.iterations;
-            it.cost = cost;
-            it.lambda = lambda;
-            it.step_norm = dn;
-            it.grad_cos = r.grad_cos;
-            it.n_fev = ctx.n_fev;
-            it.x = x0;
-            if (o->progress(o->progress_user, &it) != 0) {
-                r.termination = MVG_LM_USER_STOP;
-                st = MVG_ECALLBACK;
-                goto done;
-            }
-        }
+        st = lm_hooks(p, o, &ctx, x0, xs, &s, ft, et, &cost, &r, dn, lambda);
+        if (st != MVG_OK) goto done;
         if (small) {
             r.termination = MVG_LM_CONV_STEP;
             break;

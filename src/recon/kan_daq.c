@@ -607,6 +607,121 @@ static mvg_status daq_polish(int m, const mvg_real *kf, const mvg_real *gam, con
     return MVG_OK;
 }
 
+/* Step 2 of A.4 for the m used views idx: K_k (61) from f0, u0, v0 (kf,
+ * 3 per view), gamma_k normalizing K^-1 P~ (gam), unit weights W; the
+ * frame conditioned by the SVD of the stacked normalized K^-1 P~ (Qs, 12 m
+ * scratch): T = V S^-1 (4 x 4) and the conditioned cameras Pc = P~ T.
+ * MVG_EDEGENERATE for a zero camera or a rank-deficient stack; the SVD's
+ * status otherwise. */
+static mvg_status daq_condition(const mvg_projective *pr, const mvg_daq_options *o, int m,
+                                const int *idx, mvg_real *kf, mvg_real *gam, mvg_real *W,
+                                mvg_real *Qs, mvg_real *Pc, mvg_real T[16], mvg_arena *ws)
+{
+    mvg_real sv[4], Vs[16];
+    int a, i, l;
+    mvg_status st;
+    for (a = 0; a < m; a++) {
+        mvg_real nn = 0, *q = Qs + 12 * (size_t)a;
+        kf[3 * a] = o->f0;
+        kf[3 * a + 1] = o->u0;
+        kf[3 * a + 2] = o->v0;
+        q_of(kf + 3 * a, 1, pr->P + 12 * (size_t)idx[a], q);
+        for (l = 0; l < 12; l++) nn += q[l] * q[l];
+        nn = MVG_M(sqrt)(nn);
+        if (!(nn > 0)) return MVG_EDEGENERATE;
+        gam[a] = 1 / nn;
+        for (l = 0; l < 12; l++) q[l] *= gam[a];
+        W[a] = 1;
+    }
+    st = mvg_svd(3 * m, 4, Qs, 4, sv, NULL, 1, Vs, 4, 0, ws);
+    if (st != MVG_OK) return st;
+    if (!(sv[3] > MVG_R(100.0) * MVG_EPS * (mvg_real)m * sv[0])) return MVG_EDEGENERATE;
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 4; l++) T[4 * i + l] = Vs[4 * i + l] / sv[l];     /* T = V S^-1 */
+    for (a = 0; a < m; a++) {
+        const mvg_real *P = pr->P + 12 * (size_t)idx[a];
+        mvg_real *Pk = Pc + 12 * (size_t)a;
+        for (i = 0; i < 3; i++)
+            for (l = 0; l < 4; l++)
+                Pk[4 * i + l] = P[4 * i] * T[l] + P[4 * i + 1] * T[4 + l] + P[4 * i + 2] * T[8 + l] +
+                                P[4 * i + 3] * T[12 + l];
+    }
+    return MVG_OK;
+}
+
+/* The polish after the A.4 iteration: daq_polish from the best pass's G
+ * (the first three columns of Hb, with its K kb and gamma gb, unit weights
+ * on its valid views), Omega = G G^T, H (79), and K (76), (82) with J (81)
+ * of the result (kf, gam, J, srt scratch).  The polished H, K, J replace
+ * Hb, kb, Jb (and r's figures) when valid for most views. */
+static mvg_status daq_polish_apply(int m, const mvg_real *Pc, mvg_real *W, mvg_real *J,
+                                   mvg_real *srt, mvg_real *kf, mvg_real *gam, mvg_real *kb,
+                                   const mvg_real *gb, mvg_real *Jb, mvg_real Hb[16],
+                                   mvg_daq_report *rp, mvg_arena *ws)
+{
+    mvg_real sg[4], jmed, G[12], Om[16], wc[10], Hc[16];
+    int bad, nused, a, i, l;
+    mvg_status st;
+    for (a = 0; a < m; a++) W[a] = Jb[a] < MVG_REAL_MAX ? 1 : 0;
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 3; l++) G[3 * i + l] = Hb[4 * i + l];
+    st = daq_polish(m, kb, gb, Pc, W, G, &rp->polish_iterations, ws);
+    if (st != MVG_OK) return st;
+    /* Omega = G G^T as w (70), then H (79) */
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 4; l++)
+            Om[4 * i + l] = G[3 * i] * G[3 * l] + G[3 * i + 1] * G[3 * l + 1] + G[3 * i + 2] * G[3 * l + 2];
+    for (a = 0; a < 10; a++) wc[a] = Om[4 * PI_[a] + PJ_[a]] * (a < 4 ? 1 : SQRT2);
+    st = omega_h(wc, Hc, sg, &bad, ws);
+    if (st != MVG_OK || bad) return st;
+    /* K from the polished Omega (76), (82), then J (81) of the result: one
+     * more update, whose J is the criterion */
+    memcpy(kf, kb, 3 * (size_t)m * sizeof(mvg_real));
+    memcpy(gam, gb, (size_t)m * sizeof(mvg_real));
+    views_update(m, kf, gam, Pc, Hc, J);
+    nused = views_update(m, kf, gam, Pc, Hc, J);
+    jmed = median_lower(m, J, srt);
+    /* J (81) measures the last K update, not the fit: A.4 creeping along a
+     * slow direction has a small J far from the solution.  The polished
+     * Omega is kept when it is valid for most views. */
+    if (2 * nused > m) {
+        memcpy(Hb, Hc, 16 * sizeof(mvg_real));
+        memcpy(kb, kf, 3 * (size_t)m * sizeof(mvg_real));
+        memcpy(Jb, J, (size_t)m * sizeof(mvg_real));
+        memcpy(rp->omega_eig, sg, sizeof sg);
+        rp->final_criterion = jmed;
+        rp->n_views_used = nused;
+        rp->polished = 1;
+    }
+    return MVG_OK;
+}
+
+/* The motion step's input in s from the result of A.4 (and the polish):
+ * H = T Hb in the input frame, K of each used view from kb (identity for
+ * the others), the views to estimate (a finite J). */
+static void daq_motion_input(int nv, int m, const int *idx, const mvg_real T[16],
+                             const mvg_real Hb[16], const mvg_real *kb, const mvg_real *Jb,
+                             daq_scratch *s)
+{
+    int i, l, k, a;
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 4; l++)
+            s->r.H[4 * i + l] = T[4 * i] * Hb[l] + T[4 * i + 1] * Hb[4 + l] +
+                                T[4 * i + 2] * Hb[8 + l] + T[4 * i + 3] * Hb[12 + l];
+    memset(s->vin, 0, (size_t)nv);
+    for (k = 0; k < nv; k++) {
+        mvg_real *K = s->r.K + 9 * (size_t)k;
+        for (l = 0; l < 9; l++) K[l] = (l % 4 == 0) ? 1 : 0;
+    }
+    for (a = 0; a < m; a++) {
+        mvg_real *K = s->r.K + 9 * (size_t)idx[a];
+        K[0] = K[4] = kb[3 * a];
+        K[2] = kb[3 * a + 1];
+        K[5] = kb[3 * a + 2];
+        s->vin[idx[a]] = Jb[a] < MVG_REAL_MAX;
+    }
+}
+
 mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
                            const mvg_daq_options *o, mvg_daq_result *out,
                            mvg_daq_report *rep, mvg_arena *ws)
@@ -615,9 +730,9 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
     mvg_daq_report r;
     daq_scratch s;
     mvg_real *Pc, *Qs, *kf, *kb, *gam, *W, *J, *Jb, *srt, *A, *Ad, *V, *ev;
-    mvg_real T[16], sv[4], Vs[16], Hc[16], Hb[16], wc[10], wb[10], Jhat = MVG_REAL_MAX;
+    mvg_real T[16], Hc[16], Hb[16], wc[10], wb[10], Jhat = MVG_REAL_MAX;
     mvg_real *gb;
-    int *idx, nv, np, m = 0, a, b, k, i, l, pass, have = 0, nused_b = 0;
+    int *idx, nv, np, m = 0, a, b, k, pass, have = 0, nused_b = 0;
     size_t mark;
     mvg_status st;
 
@@ -653,34 +768,8 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
         if (vok_in(pr, k)) idx[m++] = k;
     if (m < 3) { st = MVG_EDEGENERATE; goto done; }   /* 4M >= 9 (Remark 17) */
 
-    /* step 2: K_k (61) from f0, u0, v0; the frame conditioned by the SVD
-     * of the stacked normalized K^-1 P~ (see the header) */
-    for (a = 0; a < m; a++) {
-        mvg_real nn = 0, *q = Qs + 12 * (size_t)a;
-        kf[3 * a] = o->f0;
-        kf[3 * a + 1] = o->u0;
-        kf[3 * a + 2] = o->v0;
-        q_of(kf + 3 * a, 1, pr->P + 12 * (size_t)idx[a], q);
-        for (l = 0; l < 12; l++) nn += q[l] * q[l];
-        nn = MVG_M(sqrt)(nn);
-        if (!(nn > 0)) { st = MVG_EDEGENERATE; goto done; }
-        gam[a] = 1 / nn;
-        for (l = 0; l < 12; l++) q[l] *= gam[a];
-        W[a] = 1;
-    }
-    st = mvg_svd(3 * m, 4, Qs, 4, sv, NULL, 1, Vs, 4, 0, ws);
+    st = daq_condition(pr, o, m, idx, kf, gam, W, Qs, Pc, T, ws);
     if (st != MVG_OK) goto done;
-    if (!(sv[3] > MVG_R(100.0) * MVG_EPS * (mvg_real)m * sv[0])) { st = MVG_EDEGENERATE; goto done; }
-    for (i = 0; i < 4; i++)
-        for (l = 0; l < 4; l++) T[4 * i + l] = Vs[4 * i + l] / sv[l];     /* T = V S^-1 */
-    for (a = 0; a < m; a++) {
-        const mvg_real *P = pr->P + 12 * (size_t)idx[a];
-        mvg_real *Pk = Pc + 12 * (size_t)a;
-        for (i = 0; i < 3; i++)
-            for (l = 0; l < 4; l++)
-                Pk[4 * i + l] = P[4 * i] * T[l] + P[4 * i + 1] * T[4 + l] + P[4 * i + 2] * T[8 + l] +
-                                P[4 * i + 3] * T[12 + l];
-    }
 
     for (pass = 1; pass <= o->max_iter; pass++) {
         mvg_real sg[4], jmed;
@@ -754,61 +843,11 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
     r.final_criterion = Jhat;
     r.n_views_used = nused_b;
     if (o->polish && r.termination != MVG_DAQ_CONVERGED) {
-        mvg_real sg[4], jmed;
-        int bad, nused;
-        mvg_real G[12], Om[16];
-        for (a = 0; a < m; a++) W[a] = Jb[a] < MVG_REAL_MAX ? 1 : 0;
-        for (i = 0; i < 4; i++)
-            for (l = 0; l < 3; l++) G[3 * i + l] = Hb[4 * i + l];
-        st = daq_polish(m, kb, gb, Pc, W, G, &r.polish_iterations, ws);
+        st = daq_polish_apply(m, Pc, W, J, srt, kf, gam, kb, gb, Jb, Hb, &r, ws);
         if (st != MVG_OK) goto done;
-        /* Omega = G G^T as w (70), then H (79) */
-        for (i = 0; i < 4; i++)
-            for (l = 0; l < 4; l++)
-                Om[4 * i + l] = G[3 * i] * G[3 * l] + G[3 * i + 1] * G[3 * l + 1] + G[3 * i + 2] * G[3 * l + 2];
-        for (a = 0; a < 10; a++) wc[a] = Om[4 * PI_[a] + PJ_[a]] * (a < 4 ? 1 : SQRT2);
-        st = omega_h(wc, Hc, sg, &bad, ws);
-        if (st != MVG_OK) goto done;
-        if (!bad) {
-            /* K from the polished Omega (76), (82), then J (81) of the
-             * result: one more update, whose J is the criterion */
-            memcpy(kf, kb, 3 * (size_t)m * sizeof(mvg_real));
-            memcpy(gam, gb, (size_t)m * sizeof(mvg_real));
-            views_update(m, kf, gam, Pc, Hc, J);
-            nused = views_update(m, kf, gam, Pc, Hc, J);
-            jmed = median_lower(m, J, srt);
-            /* J (81) measures the last K update, not the fit: A.4 creeping
-             * along a slow direction has a small J far from the solution.
-             * The polished Omega is kept when it is valid for most views. */
-            if (2 * nused > m) {
-                memcpy(Hb, Hc, sizeof Hb);
-                memcpy(kb, kf, 3 * (size_t)m * sizeof(mvg_real));
-                memcpy(Jb, J, (size_t)m * sizeof(mvg_real));
-                memcpy(r.omega_eig, sg, sizeof sg);
-                r.final_criterion = jmed;
-                r.n_views_used = nused;
-                r.polished = 1;
-            }
-        }
     }
 
-    /* H in the input frame: T Hb */
-    for (i = 0; i < 4; i++)
-        for (l = 0; l < 4; l++)
-            s.r.H[4 * i + l] = T[4 * i] * Hb[l] + T[4 * i + 1] * Hb[4 + l] +
-                               T[4 * i + 2] * Hb[8 + l] + T[4 * i + 3] * Hb[12 + l];
-    memset(s.vin, 0, (size_t)nv);
-    for (k = 0; k < nv; k++) {
-        mvg_real *K = s.r.K + 9 * (size_t)k;
-        for (l = 0; l < 9; l++) K[l] = (l % 4 == 0) ? 1 : 0;
-    }
-    for (a = 0; a < m; a++) {
-        mvg_real *K = s.r.K + 9 * (size_t)idx[a];
-        K[0] = K[4] = kb[3 * a];
-        K[2] = kb[3 * a + 1];
-        K[5] = kb[3 * a + 2];
-        s.vin[idx[a]] = Jb[a] < MVG_REAL_MAX;
-    }
+    daq_motion_input(nv, m, idx, T, Hb, kb, Jb, &s);
     st = daq_motion_core(pr, t, &s, &r.mirrored, &r.depth_sign_sum, ws);
     if (st != MVG_OK) goto done;
     if (t)
