@@ -41,8 +41,10 @@ typedef struct p2e_ctx {
     const mvg_projective *pr;
     int flags;
     int n_free, nres;
-    mvg_real *f, *fp, *J;     /* [nres], [nres], [nres x n_free] */
+    mvg_real *f, *fp, *J;     /* [nres], [nres], J by columns [n_free][nres] */
     mvg_real sc[8];           /* units of the free parameters: x = sc y */
+    mvg_real ylast[8];        /* the point f was last evaluated at ...     */
+    int have_last;            /* ... if 1 (f holds f(ylast))               */
     mvg_arena *ws;
 } p2e_ctx;
 
@@ -72,6 +74,53 @@ static int p2e_pack(int flags, const mvg_real q[8], mvg_real *x)
     return k;
 }
 
+/* Y = A K for K = [k_u s p_u; 0 k_v p_v; 0 0 1] (the +0 entries and the 1
+ * checked): mvg_mul3's operations in its order with the terms whose factor
+ * is K's +0 or 1 left out.  Those terms are +-0 (or the other factor
+ * itself), which leave a finite nonzero sum unchanged, so the result has
+ * mvg_mul3's bits whenever every entry comes out finite and nonzero
+ * (checked at once: their product is finite and nonzero only then; an
+ * over- or underflow of the product merely takes the general path); if
+ * one does not (or K is not of that form), mvg_mul3 itself is used. */
+static void p2e_mul_ak(const mvg_real A[9], const mvg_real K[9], mvg_real Y[9])
+{
+    mvg_real p;
+    if (K[3] == 0 && K[6] == 0 && K[7] == 0 && K[8] == 1) {
+        Y[0] = A[0] * K[0];
+        Y[1] = A[0] * K[1] + A[1] * K[4];
+        Y[2] = A[0] * K[2] + A[1] * K[5] + A[2];
+        Y[3] = A[3] * K[0];
+        Y[4] = A[3] * K[1] + A[4] * K[4];
+        Y[5] = A[3] * K[2] + A[4] * K[5] + A[5];
+        Y[6] = A[6] * K[0];
+        Y[7] = A[6] * K[1] + A[7] * K[4];
+        Y[8] = A[6] * K[2] + A[7] * K[5] + A[8];
+        p = ((Y[0] * Y[1]) * (Y[2] * Y[3])) * ((Y[4] * Y[5]) * (Y[6] * Y[7])) * Y[8];
+        if (p != 0 && isfinite(p)) return;
+    }
+    mvg_mul3(A, K, Y);
+}
+
+/* The upper triangle of X = Ki Kp (X[0], X[1], X[2], X[4], X[5], X[8];
+ * the rest is not used) for upper-triangular Ki and Kp (their zeros
+ * checked), with mvg_mul3's bits by the argument of p2e_mul_ak: the terms
+ * left out have a zero factor, the others keep mvg_mul3's order. */
+static void p2e_mul_kik(const mvg_real Ki[9], const mvg_real Kp[9], mvg_real X[9])
+{
+    mvg_real p;
+    if (Ki[3] == 0 && Ki[6] == 0 && Ki[7] == 0 && Kp[3] == 0 && Kp[6] == 0 && Kp[7] == 0) {
+        X[0] = Ki[0] * Kp[0];
+        X[1] = Ki[0] * Kp[1] + Ki[1] * Kp[4];
+        X[2] = Ki[0] * Kp[2] + Ki[1] * Kp[5] + Ki[2] * Kp[8];
+        X[4] = Ki[4] * Kp[4];
+        X[5] = Ki[4] * Kp[5] + Ki[5] * Kp[8];
+        X[8] = Ki[8] * Kp[8];
+        p = ((X[0] * X[1]) * (X[2] * X[4])) * (X[5] * X[8]);
+        if (p != 0 && isfinite(p)) return;
+    }
+    mvg_mul3(Ki, Kp, X);
+}
+
 /* residuals of eq. (5) at q; 0 on success, 1 when a camera is singular */
 static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
                      mvg_arena *ws)
@@ -86,12 +135,12 @@ static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
         mvg_status st;
         if (i == pr->ref_view || !MVG__VIEW_OK(pr, i)) continue;
         mvg__plane_left(pr->P + 12 * i, q + 5, A);        /* A_i (I + t_i v^T) */
-        mvg_mul3(A, K, Y);
+        p2e_mul_ak(A, K, Y);
         mark = mvg_arena_mark(ws);
         st = mvg_rq(3, Y, 3, Kp, 3, NULL, 3, ws);         /* eq. (4): K'_i R_i */
         mvg_arena_reset(ws, mark);
         if (st != MVG_OK) return 1;
-        mvg_mul3(Ki, Kp, X);                               /* X_i = K^-1 K'_i */
+        p2e_mul_kik(Ki, Kp, X);                            /* X_i = K^-1 K'_i */
         ss = X[0] * X[0] + X[4] * X[4] + X[8] * X[8];
         if (!(ss > 0) || !isfinite(ss)) return 1;
         alpha = MVG_M(sqrt)(MVG_R(3.0) / ss);              /* sum diag^2 = 3 */
@@ -116,7 +165,10 @@ static int p2e_func(const p2e_ctx *c, const mvg_real *x, mvg_real *f)
 /* mvg_lm_small_eval in the scaled variables y (x = sc y): cost = 1/2 sum f^2;
  * 1 if a camera is singular there (the trial step is rejected).  The
  * Jacobian is differenced in x with mvg_lm's step rule; a forward point
- * where a camera is singular is retried backwards. */
+ * where a camera is singular is retried backwards.  The LM asks for the
+ * Jacobian at the trial point it has just evaluated and accepted: f is
+ * then taken from that evaluation (same point bit for bit, so the same
+ * f) instead of being computed again. */
 static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ,
                     mvg_real *Jtr)
 {
@@ -124,7 +176,12 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
     mvg_real x[8], xt[8], s = 0;
     int i, j, k, m = c->n_free, n = c->nres;
     for (j = 0; j < m; j++) x[j] = c->sc[j] * y[j];
-    if (p2e_func(c, x, c->f)) return 1;
+    if (!c->have_last || memcmp(c->ylast, y, (size_t)m * sizeof *y) != 0) {
+        c->have_last = 0;
+        if (p2e_func(c, x, c->f)) return 1;
+        memcpy(c->ylast, y, (size_t)m * sizeof *y);
+        c->have_last = 1;
+    }
     for (i = 0; i < n; i++) s += c->f[i] * c->f[i];
     if (!isfinite(s)) return 1;
     *cost = MVG_R(0.5) * s;
@@ -140,18 +197,25 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
         }
         h = (xt[j] - x[j]) / c->sc[j];     /* the step actually taken, in y */
         xt[j] = x[j];
-        for (i = 0; i < n; i++) c->J[i * m + j] = (c->fp[i] - c->f[i]) / h;
+        for (i = 0; i < n; i++) c->J[(size_t)j * n + i] = (c->fp[i] - c->f[i]) / h;
     }
     if (!mvg_all_finite(c->J, (size_t)n * (size_t)m)) return 1;
+    /* J^T J and J^T f: each entry a dot product over the rows in order
+     * (J is kept by columns, J[j n + i], so that both are read with unit
+     * stride) */
     for (j = 0; j < m; j++) {
-        mvg_real g = 0;
+        const mvg_real *cj = c->J + (size_t)j * n;
         for (k = j; k < m; k++) {
+            const mvg_real *ck = c->J + (size_t)k * n;
             mvg_real a = 0;
-            for (i = 0; i < n; i++) a += c->J[i * m + j] * c->J[i * m + k];
+            for (i = 0; i < n; i++) a += cj[i] * ck[i];
             JtJ[j * m + k] = JtJ[k * m + j] = a;
         }
-        for (i = 0; i < n; i++) g += c->J[i * m + j] * c->f[i];
-        Jtr[j] = g;
+        {
+            mvg_real g = 0;
+            for (i = 0; i < n; i++) g += cj[i] * c->f[i];
+            Jtr[j] = g;
+        }
     }
     return 0;
 }
@@ -218,6 +282,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     c.pr = pr;
     c.flags = o->flags;
     c.ws = ws;
+    c.have_last = 0;
     c.nres = 6 * mvg__other_views(pr);
     mvg__k_to_params(K, q);
     q[5] = v[0]; q[6] = v[1]; q[7] = v[2];
