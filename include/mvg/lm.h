@@ -45,7 +45,8 @@
  *    diff_abs) = max(|1e-4 x_i|, 1e-6) by default (Hartley §4.3); the
  *    central option uses (f(x + h_i e_i) - f(x - h_i e_i)) / (2 h_i).
  *    h_i is rounded so that (x_i + h_i) - x_i is exact.
- * 5. Stopping, tested in this order:
+ * 5. Stopping, tested in this order (each test is one function of
+ *    src/opt/lm_rules.c, the same for the small LM below):
  *      gradient:  max_j |g_j| / sqrt(N_jj * C) <= gtol (the cosine of the
  *                 angle between e and a column of A, MINPACK's gtol), or
  *                 g == 0, tested after each Jacobian;
