@@ -11,7 +11,8 @@
  * ||eps||^2).
  *
  * ---------------------------------------------------------------- algorithm
- * (these are the conventions the block-sparse LM is meant to follow)
+ * (mvg_lm_solve's conventions; the small LM at the end of this header and
+ * the block-sparse LM of mvg/ba.h take the cost as 1/2 sum r^2)
  *
  * 1. Whitening.  W = S^T S with S = I, diag(sqrt(w_i)), or S = L^T from the
  *    Cholesky factor W = L L^T.  The solver works on e = S eps and

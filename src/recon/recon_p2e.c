@@ -84,18 +84,15 @@ static int p2e_pack(int flags, const mvg_real q[8], mvg_real *x)
  * one does not (or K is not of that form), mvg_mul3 itself is used. */
 static void p2e_mul_ak(const mvg_real A[9], const mvg_real K[9], mvg_real Y[9])
 {
-    mvg_real p;
+    mvg_real p = 1;
+    int i;
     if (K[3] == 0 && K[6] == 0 && K[7] == 0 && K[8] == 1) {
-        Y[0] = A[0] * K[0];
-        Y[1] = A[0] * K[1] + A[1] * K[4];
-        Y[2] = A[0] * K[2] + A[1] * K[5] + A[2];
-        Y[3] = A[3] * K[0];
-        Y[4] = A[3] * K[1] + A[4] * K[4];
-        Y[5] = A[3] * K[2] + A[4] * K[5] + A[5];
-        Y[6] = A[6] * K[0];
-        Y[7] = A[6] * K[1] + A[7] * K[4];
-        Y[8] = A[6] * K[2] + A[7] * K[5] + A[8];
-        p = ((Y[0] * Y[1]) * (Y[2] * Y[3])) * ((Y[4] * Y[5]) * (Y[6] * Y[7])) * Y[8];
+        for (i = 0; i < 9; i += 3) {
+            Y[i] = A[i] * K[0];
+            Y[i + 1] = A[i] * K[1] + A[i + 1] * K[4];
+            Y[i + 2] = A[i] * K[2] + A[i + 1] * K[5] + A[i + 2];
+            p *= Y[i] * Y[i + 1] * Y[i + 2];
+        }
         if (p != 0 && isfinite(p)) return;
     }
     mvg_mul3(A, K, Y);
