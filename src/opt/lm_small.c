@@ -26,21 +26,17 @@ void mvg_lm_small_options_default(mvg_lm_small_options *o)
     o->user = NULL;
 }
 
-static int small_nonneg(mvg_real v) { return isfinite(v) && v >= 0; }
-
 mvg_status mvg_lm_small_options_check(const mvg_lm_small_options *o)
 {
+    mvg_real v[8];
     if (!o || o->max_iter < 0) return MVG_EINVAL;
-    if (!small_nonneg(o->ftol) || !small_nonneg(o->xtol) || !small_nonneg(o->gtol) ||
-        !small_nonneg(o->min_gain) || !(o->min_gain < 1))
+    v[0] = o->ftol; v[1] = o->xtol; v[2] = o->gtol; v[3] = o->min_gain;
+    v[4] = o->lambda0; v[5] = o->lambda_up; v[6] = o->lambda_down; v[7] = o->lambda_max;
+    if (!mvg_all_finite(v, 8) || !(v[0] >= 0 && v[1] >= 0 && v[2] >= 0 && v[3] >= 0 && v[3] < 1) ||
+        !(v[4] >= MVG_EPS && v[5] > 1 && v[6] > 1 && v[7] > v[4]))
         return MVG_EINVAL;
-    if (!isfinite(o->lambda0) || !(o->lambda0 >= MVG_EPS) || !(o->lambda_up > 1) ||
-        !isfinite(o->lambda_up) || !(o->lambda_down > 1) || !isfinite(o->lambda_down) ||
-        !isfinite(o->lambda_max) || !(o->lambda_max > o->lambda0))
-        return MVG_EINVAL;
-    if (o->step_test != MVG_LM_STEP_COMPONENT && o->step_test != MVG_LM_STEP_NORM)
-        return MVG_EINVAL;
-    if (o->damping != MVG_LM_DAMP_HARTLEY && o->damping != MVG_LM_DAMP_GAIN_RATIO)
+    if ((unsigned)o->step_test > (unsigned)MVG_LM_STEP_NORM ||
+        (unsigned)o->damping > (unsigned)MVG_LM_DAMP_GAIN_RATIO)
         return MVG_EINVAL;
     return MVG_OK;
 }
