@@ -161,44 +161,6 @@ static int lm_solve_damped(int m, int n, const mvg_real *N, const mvg_real *A,
     return 1;
 }
 
-/* Gradient measure of stop test 5: max_j |g_j| / sqrt(N_jj C). */
-static mvg_real lm_grad_cos(int m, const mvg_real *N, const mvg_real *g, mvg_real cost)
-{
-    mvg_real worst = 0, sc = MVG_M(sqrt)(cost);
-    int j;
-    for (j = 0; j < m; j++) {
-        mvg_real d = MVG_M(sqrt)(N[(size_t)j * m + j]) * sc, v;
-        if (g[j] == 0 || d == 0) continue;  /* zero column (to working precision) */
-        v = MVG_M(fabs)(g[j]) / d;
-        if (v > worst) worst = v;
-    }
-    return worst;
-}
-
-/* increment test of step 5: |delta_i| <= xtol (|x_i| + xtol), or
- * x_i + delta_i == x_i (the step is below the resolution of x), for all i */
-static int lm_small_step(int m, const mvg_real *x, const mvg_real *delta, mvg_real xtol)
-{
-    int i;
-    for (i = 0; i < m; i++)
-        if (!(MVG_M(fabs)(delta[i]) <= xtol * (MVG_M(fabs)(x[i]) + xtol)) &&
-            x[i] + delta[i] != x[i])
-            return 0;
-    return 1;
-}
-
-static mvg_real lm_raise(mvg_real lambda, const mvg_lm_options *o)
-{
-    return lambda > 0 ? lambda * o->lambda_up : MVG_EPS;
-}
-
-static mvg_real lm_lower(mvg_real lambda, const mvg_lm_options *o)
-{
-    mvg_real l = lambda / o->lambda_down;
-    if (lambda > MVG_EPS && l < MVG_EPS) l = MVG_EPS;
-    return lambda > MVG_EPS ? l : lambda;
-}
-
 static mvg_lm_termination lm_term_of(mvg_status st)
 {
     return st == MVG_ECALLBACK ? MVG_LM_USER_STOP : MVG_LM_NONFINITE;
@@ -253,6 +215,82 @@ static int lm_accel(mvg__lm_ctx *ctx, const mvg_lm_options *o, int m, int n,
     return 0;
 }
 
+/* The damping diagonal of mvg/lm.h step 2 from N (m x m): D_i = N_ii
+ * (Moré's running max dhist_i of it for MVG_LM_MARQUARDT_MAX; 1 for
+ * Levenberg), max_j N_jj for a vanishing column (g_i = 0 there), and the
+ * scaling c_i = sqrt of it.  Returns 1 if a column vanished (N_ii == 0,
+ * the restart rule of step 8). */
+static int lm_scaling(int m, const mvg_real *N, mvg_lm_damping damping, mvg_real *dhist,
+                      mvg_real *c, mvg_real *D)
+{
+    mvg_real maxd = 0;
+    int i, vanished = 0;
+    for (i = 0; i < m; i++)
+        if (N[(size_t)i * m + i] > maxd) maxd = N[(size_t)i * m + i];
+    for (i = 0; i < m; i++)
+        if (N[(size_t)i * m + i] == 0) vanished = 1;
+    for (i = 0; i < m; i++) {
+        mvg_real d = N[(size_t)i * m + i];
+        if (damping == MVG_LM_MARQUARDT_MAX) {   /* Moré's running max */
+            if (d > dhist[i]) dhist[i] = d;
+            d = dhist[i];
+        }
+        c[i] = MVG_M(sqrt)(d > 0 ? d : maxd);
+        D[i] = damping == MVG_LM_LEVENBERG ? MVG_R(1.0) : c[i] * c[i];
+    }
+    return vanished;
+}
+
+/* After an accepted step (x0, f, e in s, cost *cost): the after_step
+ * callback of step 6 (which may rewrite x0: f is evaluated again there;
+ * xs, ft, et keep the accepted point to fall back on) and the progress
+ * callback.  MVG_OK to go on; otherwise r->termination is set and the
+ * status ends the run (x0 the last good point). */
+static mvg_status lm_hooks(const mvg_lm_problem *p, const mvg_lm_options *o, mvg__lm_ctx *ctx,
+                           mvg_real *x0, mvg_real *xs, const mvg__lm_scratch *s,
+                           const mvg_real *ft, const mvg_real *et, mvg_real *cost,
+                           mvg_lm_report *r, mvg_real dn, mvg_real lambda)
+{
+    int m = p->n_params, n = p->n_resid;
+    mvg_status st;
+    mvg_real cost_t;
+    if (p->after_step) {
+        /* Hartley §5: the callback may rewrite x (fold rotations) */
+        memcpy(xs, x0, (size_t)m * sizeof *xs);
+        if (p->after_step(p->user, x0) != 0) {
+            memcpy(x0, xs, (size_t)m * sizeof *xs);
+            r->termination = MVG_LM_USER_STOP;
+            return MVG_ECALLBACK;
+        }
+        if (memcmp(xs, x0, (size_t)m * sizeof *xs) != 0) {
+            st = mvg__lm_resid(ctx, x0, s->f, s->e, &cost_t);
+            if (st != MVG_OK) {      /* keep the last good point */
+                memcpy(x0, xs, (size_t)m * sizeof *xs);
+                memcpy(s->f, ft, (size_t)n * sizeof *ft);
+                memcpy(s->e, et, (size_t)n * sizeof *et);
+                r->termination = lm_term_of(st);
+                return st;
+            }
+            *cost = cost_t;
+        }
+    }
+    if (o->progress) {
+        mvg_lm_iter it;
+        it.iteration = r->iterations;
+        it.cost = *cost;
+        it.lambda = lambda;
+        it.step_norm = dn;
+        it.grad_cos = r->grad_cos;
+        it.n_fev = ctx->n_fev;
+        it.x = x0;
+        if (o->progress(o->progress_user, &it) != 0) {
+            r->termination = MVG_LM_USER_STOP;
+            return MVG_ECALLBACK;
+        }
+    }
+    return MVG_OK;
+}
+
 /* One run of the LM loop (mvg/lm.h steps 2-6) from xstart on the planned
  * work w: the result in w->x0 and *rep (final_cost -1 when f failed at
  * xstart), *pctx's counters carried on.  *vanished: 1 if the last Jacobian
@@ -289,7 +327,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
 
     for (;;) {
         int accepted = 0, small = 0;
-        mvg_real dn = 0, old = cost, maxd = 0;
+        mvg_real dn = 0, old = cost;
         if (r.iterations >= o->max_iter) {
             r.termination = MVG_LM_MAX_ITER;
             st = MVG_ENOCONV;
@@ -305,25 +343,12 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
         /* N = A^T A = J^T W J, g = A^T e = J^T W eps (Hartley §4.3) */
         mvg_mat_ata(n, m, s.A, m, N, m);
         mvg_mat_tvec(n, m, s.A, m, s.e, g);
-        r.grad_cos = lm_grad_cos(m, N, g, cost);
+        r.grad_cos = mvg__lm_grad_cos(m, N, g, cost);
         if (r.grad_cos <= o->gtol) {
             r.termination = MVG_LM_CONV_GRAD;
             break;
         }
-        /* D_i = N_ii, or max_j N_jj for a vanishing column (g_i = 0 there) */
-        for (i = 0; i < m; i++)
-            if (N[(size_t)i * m + i] > maxd) maxd = N[(size_t)i * m + i];
-        for (*vanished = 0, i = 0; i < m; i++)
-            if (N[(size_t)i * m + i] == 0) *vanished = 1;
-        for (i = 0; i < m; i++) {
-            mvg_real d = N[(size_t)i * m + i];
-            if (o->damping == MVG_LM_MARQUARDT_MAX) {   /* Moré's running max */
-                if (d > dhist[i]) dhist[i] = d;
-                d = dhist[i];
-            }
-            c[i] = MVG_M(sqrt)(d > 0 ? d : maxd);
-            D[i] = o->damping == MVG_LM_LEVENBERG ? MVG_R(1.0) : c[i] * c[i];
-        }
+        *vanished = lm_scaling(m, N, o->damping, dhist, c, D);
         /* one LM iteration: raise lambda until a step lowers C (§4.2) */
         while (!accepted) {
             r.n_solves++;
@@ -343,7 +368,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
             }
             if (kind >= 0) {
                 dn = mvg_vec_norm2(m, delta);
-                small = lm_small_step(m, x0, delta, o->xtol);
+                small = mvg__lm_step_small(m, x0, delta, o->xtol);
                 for (i = 0; i < m; i++) s.xt[i] = x0[i] + delta[i];
                 st = mvg__lm_resid(&ctx, s.xt, ft, et, &cost_t);
                 if (st == MVG_ECALLBACK || (st == MVG_ENONFINITE && !o->nonfinite_retry)) {
@@ -359,7 +384,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
                 st = MVG_OK;
                 goto done;
             }
-            lambda = lm_raise(lambda, o);
+            lambda = mvg__lm_raise(lambda, o->lambda_up);
             if (lambda > o->lambda_max) {
                 r.termination = MVG_LM_NO_REDUCTION;
                 st = MVG_OK;
@@ -371,44 +396,10 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
         memcpy(s.f, ft, (size_t)n * sizeof *ft);
         memcpy(s.e, et, (size_t)n * sizeof *et);
         cost = cost_t;
-        lambda = lm_lower(lambda, o);
+        lambda = mvg__lm_lower(lambda, o->lambda_down);
         r.step_norm = dn;
-        if (p->after_step) {
-            /* Hartley §5: the callback may rewrite x (fold rotations) */
-            memcpy(xs, x0, (size_t)m * sizeof *xs);
-            if (p->after_step(p->user, x0) != 0) {
-                memcpy(x0, xs, (size_t)m * sizeof *xs);
-                r.termination = MVG_LM_USER_STOP;
-                st = MVG_ECALLBACK;
-                goto done;
-            }
-            if (memcmp(xs, x0, (size_t)m * sizeof *xs) != 0) {
-                st = mvg__lm_resid(&ctx, x0, s.f, s.e, &cost_t);
-                if (st != MVG_OK) {      /* keep the last good point */
-                    memcpy(x0, xs, (size_t)m * sizeof *xs);
-                    memcpy(s.f, ft, (size_t)n * sizeof *ft);
-                    memcpy(s.e, et, (size_t)n * sizeof *et);
-                    r.termination = lm_term_of(st);
-                    goto done;
-                }
-                cost = cost_t;
-            }
-        }
-        if (o->progress) {
-            mvg_lm_iter it;
-            it.iteration = r.iterations;
-            it.cost = cost;
-            it.lambda = lambda;
-            it.step_norm = dn;
-            it.grad_cos = r.grad_cos;
-            it.n_fev = ctx.n_fev;
-            it.x = x0;
-            if (o->progress(o->progress_user, &it) != 0) {
-                r.termination = MVG_LM_USER_STOP;
-                st = MVG_ECALLBACK;
-                goto done;
-            }
-        }
+        st = lm_hooks(p, o, &ctx, x0, xs, &s, ft, et, &cost, &r, dn, lambda);
+        if (st != MVG_OK) goto done;
         if (small) {
             r.termination = MVG_LM_CONV_STEP;
             break;
@@ -417,7 +408,7 @@ static mvg_status lm_run(const mvg_lm_problem *p, const mvg_lm_options *o, lm_wo
             r.termination = MVG_LM_CONV_SMALL_COST;
             break;
         }
-        if (old - cost <= o->ftol * old) {
+        if (mvg__lm_cost_small(old, cost, o->ftol)) {
             r.termination = MVG_LM_CONV_COST;
             break;
         }

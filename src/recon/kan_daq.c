@@ -5,6 +5,7 @@
 #include "mvg/eig.h"
 #include "mvg/svd.h"
 #include "mvg/lu.h"
+#include "mvg/lm.h"
 #include "mvg/mat3.h"
 #include <limits.h>
 #include <string.h>
@@ -316,7 +317,8 @@ mvg_status mvg_daq_motion(const mvg_projective *pr, const mvg_tracks *t,
  * block A for A, A-dagger, V, w (256 + 100 + 100 + 10), the used views
  * idx (nv), the motion step's scratch and room (daq_scratch_plan), then
  * room for the SVD of Q (3 nv x 4 at most), the eigen-decompositions
- * (10 x 10, 4 x 4) and the polish's 12 x 12 solves, one after another. */
+ * (10 x 10, 4 x 4) and the polish's small LM (12 unknowns), one after
+ * another. */
 static mvg_status daq_plan(int nv, int np, mvg_arena *ws, mvg_real **Pc, mvg_real **Qs,
                            mvg_real **kf, mvg_real **A, int **idx, daq_scratch *s)
 {
@@ -334,7 +336,7 @@ static mvg_status daq_plan(int nv, int np, mvg_arena *ws, mvg_real **Pc, mvg_rea
         (st = mvg_arena_need(ws, mvg_eig_workspace(10))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_eig_workspace(4))) != MVG_OK)
         return st;
-    return mvg_arena_need(ws, mvg_lu_workspace(12));
+    return mvg_arena_need(ws, mvg_lm_small_workspace(12));
 }
 
 size_t mvg_daq_workspace(int n_views, int n_points)
@@ -511,103 +513,213 @@ static int skew_aspect(const mvg_real C[9], const mvg_real *dC, mvg_real g[2], m
     return 1;
 }
 
-static mvg_real polish_cost(int m, const mvg_real *kf, const mvg_real *gam, const mvg_real *Pc,
-                            const mvg_real *W, const mvg_real G[12])
+/* The polish's problem for the small LM: the views' data and weights. */
+typedef struct polish_ctx {
+    int m;
+    const mvg_real *kf, *gam, *Pc, *W;
+} polish_ctx;
+
+/* mvg_lm_small_eval of the polish: C = 1/2 sum_k W_k (g1^2 + g2^2) over
+ * the residuals of skew_aspect for C_k = Q_k G G^T Q_k^T, and on request
+ * J^T W J and J^T W g (dC / dG_rc = q_r b_c^T + b_c q_r^T, q_r column r of
+ * Q_k, b_c column c of B = Q_k G).  1 where a view has c33 <= 0 or D <= 0
+ * (outside the domain: a rejected trial). */
+static int polish_eval(void *user, const mvg_real *G, mvg_real *cost, mvg_real *N, mvg_real *gr)
 {
-    mvg_real c = 0, g[2], Q[12], B[9], C[9];
-    int a;
-    for (a = 0; a < m; a++) {
-        if (W[a] == 0) continue;
-        q_of(kf + 3 * a, gam[a], Pc + 12 * (size_t)a, Q);
-        bc_of(Q, G, B, C);
-        if (!skew_aspect(C, NULL, g, NULL)) return MVG_REAL_MAX;
-        c += W[a] * (g[0] * g[0] + g[1] * g[1]);
+    const polish_ctx *p = (const polish_ctx *)user;
+    mvg_real c = 0;
+    int a, b, i, l;
+    if (N) {
+        memset(N, 0, 144 * sizeof *N);
+        memset(gr, 0, 12 * sizeof *gr);
     }
-    return c;
+    for (a = 0; a < p->m; a++) {
+        mvg_real Q[12], B[9], C[9], g[2], J1[12], J2[12];
+        if (p->W[a] == 0) continue;
+        q_of(p->kf + 3 * a, p->gam[a], p->Pc + 12 * (size_t)a, Q);
+        bc_of(Q, G, B, C);
+        if (!skew_aspect(C, NULL, g, NULL)) return 1;
+        c += p->W[a] * (g[0] * g[0] + g[1] * g[1]);
+        if (!N) continue;
+        for (b = 0; b < 12; b++) {
+            int r = b / 3, cc = b % 3;
+            mvg_real dC[9], dg[2];
+            for (i = 0; i < 3; i++)
+                for (l = 0; l < 3; l++)
+                    dC[3 * i + l] = Q[4 * i + r] * B[3 * l + cc] + B[3 * i + cc] * Q[4 * l + r];
+            skew_aspect(C, dC, g, dg);
+            J1[b] = dg[0];
+            J2[b] = dg[1];
+        }
+        for (i = 0; i < 12; i++) {
+            gr[i] += p->W[a] * (g[0] * J1[i] + g[1] * J2[i]);
+            for (b = 0; b < 12; b++) N[12 * i + b] += p->W[a] * (J1[i] * J1[b] + J2[i] * J2[b]);
+        }
+    }
+    if (!isfinite(c)) return 1;
+    *cost = MVG_R(0.5) * c;
+    return 0;
+}
+
+/* renorm hook of the polish: G to unit norm (the scale of G is a gauge) */
+static int polish_renorm(void *user, mvg_real *G)
+{
+    mvg_real nn = 0;
+    int i;
+    (void)user;
+    for (i = 0; i < 12; i++) nn += G[i] * G[i];
+    nn = MVG_M(sqrt)(nn);
+    if (nn > 0)
+        for (i = 0; i < 12; i++) G[i] /= nn;
+    return 0;
 }
 
 /* Levenberg-Marquardt on the 2M equations of skew_aspect for C_k = Q_k G
  * G^T Q_k^T over the 4x3 G (the first three columns of H (79), so Omega
  * = G G^T stays rank-3 semi-definite (73)), from the G of the A.4
- * iteration.  Not in the paper: A.4 converges linearly, and slowly along
- * the principal points, which Omega absorbs to first order.  The residuals
- * do not change under G -> s G U (U orthogonal): the damping takes care
- * of those four directions; G is rescaled to unit norm after each step. */
+ * iteration, by the library's small LM (mvg_lm_small_solve: Hartley's
+ * damping, Marquardt-scaled; stop at a relative cost drop of MVG_EPS).
+ * Not in the paper: A.4 converges linearly, and slowly along the
+ * principal points, which Omega absorbs to first order.  The residuals do
+ * not change under G -> s G U (U orthogonal): the damping takes care of
+ * those four directions; the renorm hook rescales every trial G to unit
+ * norm.  *iters = steps taken.  G is left as it was when no step lowers
+ * the cost or the start is outside the domain. */
 static mvg_status daq_polish(int m, const mvg_real *kf, const mvg_real *gam, const mvg_real *Pc,
                              const mvg_real *W, mvg_real G[12], int *iters, mvg_arena *ws)
 {
-    mvg_real N[144], Nd[144], gr[12], dx[12], Gn[12], cost, mu = MVG_R(1e-3), nc = 0, nn;
-    int it, a, b, i, l;
+    polish_ctx p;
+    mvg_lm_small_options o;
+    mvg_lm_small_report r;
     mvg_status st;
-    nn = 0;
-    for (i = 0; i < 12; i++) nn += G[i] * G[i];
-    nn = MVG_M(sqrt)(nn);
-    for (i = 0; i < 12; i++) G[i] /= nn;
-    cost = polish_cost(m, kf, gam, Pc, W, G);
+    p.m = m; p.kf = kf; p.gam = gam; p.Pc = Pc; p.W = W;
     *iters = 0;
-    for (it = 0; it < 100 && cost > 0 && cost < MVG_REAL_MAX; it++) {
-        memset(N, 0, sizeof N);
-        memset(gr, 0, sizeof gr);
-        for (a = 0; a < m; a++) {
-            mvg_real Q[12], B[9], C[9], g[2], J1[12], J2[12];
-            int ok = 1;
-            if (W[a] == 0) continue;
-            q_of(kf + 3 * a, gam[a], Pc + 12 * (size_t)a, Q);
-            bc_of(Q, G, B, C);
-            for (b = 0; b < 12 && ok; b++) {
-                /* dC / dG_rc = q_r b_c^T + b_c q_r^T (q_r: column r of Q) */
-                int r = b / 3, c = b % 3;
-                mvg_real dC[9], dg[2] = {0, 0};
-                for (i = 0; i < 3; i++)
-                    for (l = 0; l < 3; l++)
-                        dC[3 * i + l] = Q[4 * i + r] * B[3 * l + c] + B[3 * i + c] * Q[4 * l + r];
-                ok = skew_aspect(C, dC, g, dg);
-                J1[b] = dg[0];
-                J2[b] = dg[1];
-            }
-            if (!ok) continue;
-            for (i = 0; i < 12; i++) {
-                gr[i] -= W[a] * (g[0] * J1[i] + g[1] * J2[i]);
-                for (b = 0; b < 12; b++) N[12 * i + b] += W[a] * (J1[i] * J1[b] + J2[i] * J2[b]);
-            }
-        }
-        for (;;) {
-            mvg_real dmax = 0;
-            for (i = 0; i < 12; i++)
-                if (N[13 * i] > dmax) dmax = N[13 * i];
-            memcpy(Nd, N, sizeof Nd);
-            for (i = 0; i < 12; i++) Nd[13 * i] += mu * (N[13 * i] + MVG_EPS * dmax);
-            memcpy(dx, gr, sizeof dx);
-            st = mvg_lu_solve(12, 1, Nd, 12, dx, 1, ws);
-            if (st != MVG_OK && st != MVG_ESINGULAR) return st;
-            nc = MVG_REAL_MAX;
-            if (st == MVG_OK) {
-                nn = 0;
-                for (i = 0; i < 12; i++) {
-                    Gn[i] = G[i] + dx[i];
-                    nn += Gn[i] * Gn[i];
-                }
-                nn = MVG_M(sqrt)(nn);
-                for (i = 0; i < 12; i++) Gn[i] /= nn;
-                nc = polish_cost(m, kf, gam, Pc, W, Gn);
-            }
-            if (nc < cost) {
-                memcpy(G, Gn, sizeof Gn);
-                mu *= MVG_R(0.3);
-                break;
-            }
-            mu *= 10;
-            if (mu >= MVG_R(1e8)) break;
-        }
-        if (!(nc < cost)) break;
-        (*iters)++;
-        if (cost - nc <= MVG_EPS * cost) {
-            cost = nc;
-            break;
-        }
-        cost = nc;
+    polish_renorm(NULL, G);
+    mvg_lm_small_options_default(&o);
+    o.max_iter = 300;
+    o.ftol = MVG_EPS;
+    o.xtol = 0;                        /* only a step that cannot change G */
+    o.renorm = polish_renorm;
+    st = mvg_lm_small_solve(12, G, polish_eval, &p, &o, &r, ws);
+    if (st == MVG_EDEGENERATE) return MVG_OK;      /* outside the domain: G kept */
+    if (st != MVG_OK) return st;
+    *iters = r.accepted;
+    return MVG_OK;
+}
+
+/* Step 2 of A.4 for the m used views idx: K_k (61) from f0, u0, v0 (kf,
+ * 3 per view), gamma_k normalizing K^-1 P~ (gam), unit weights W; the
+ * frame conditioned by the SVD of the stacked normalized K^-1 P~ (Qs, 12 m
+ * scratch): T = V S^-1 (4 x 4) and the conditioned cameras Pc = P~ T.
+ * MVG_EDEGENERATE for a zero camera or a rank-deficient stack; the SVD's
+ * status otherwise. */
+static mvg_status daq_condition(const mvg_projective *pr, const mvg_daq_options *o, int m,
+                                const int *idx, mvg_real *kf, mvg_real *gam, mvg_real *W,
+                                mvg_real *Qs, mvg_real *Pc, mvg_real T[16], mvg_arena *ws)
+{
+    mvg_real sv[4], Vs[16];
+    int a, i, l;
+    mvg_status st;
+    for (a = 0; a < m; a++) {
+        mvg_real nn = 0, *q = Qs + 12 * (size_t)a;
+        kf[3 * a] = o->f0;
+        kf[3 * a + 1] = o->u0;
+        kf[3 * a + 2] = o->v0;
+        q_of(kf + 3 * a, 1, pr->P + 12 * (size_t)idx[a], q);
+        for (l = 0; l < 12; l++) nn += q[l] * q[l];
+        nn = MVG_M(sqrt)(nn);
+        if (!(nn > 0)) return MVG_EDEGENERATE;
+        gam[a] = 1 / nn;
+        for (l = 0; l < 12; l++) q[l] *= gam[a];
+        W[a] = 1;
+    }
+    st = mvg_svd(3 * m, 4, Qs, 4, sv, NULL, 1, Vs, 4, 0, ws);
+    if (st != MVG_OK) return st;
+    if (!(sv[3] > MVG_R(100.0) * MVG_EPS * (mvg_real)m * sv[0])) return MVG_EDEGENERATE;
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 4; l++) T[4 * i + l] = Vs[4 * i + l] / sv[l];     /* T = V S^-1 */
+    for (a = 0; a < m; a++) {
+        const mvg_real *P = pr->P + 12 * (size_t)idx[a];
+        mvg_real *Pk = Pc + 12 * (size_t)a;
+        for (i = 0; i < 3; i++)
+            for (l = 0; l < 4; l++)
+                Pk[4 * i + l] = P[4 * i] * T[l] + P[4 * i + 1] * T[4 + l] + P[4 * i + 2] * T[8 + l] +
+                                P[4 * i + 3] * T[12 + l];
     }
     return MVG_OK;
+}
+
+/* The polish after the A.4 iteration: daq_polish from the best pass's G
+ * (the first three columns of Hb, with its K kb and gamma gb, unit weights
+ * on its valid views), Omega = G G^T, H (79), and K (76), (82) with J (81)
+ * of the result (kf, gam, J, srt scratch).  The polished H, K, J replace
+ * Hb, kb, Jb (and r's figures) when valid for most views. */
+static mvg_status daq_polish_apply(int m, const mvg_real *Pc, mvg_real *W, mvg_real *J,
+                                   mvg_real *srt, mvg_real *kf, mvg_real *gam, mvg_real *kb,
+                                   const mvg_real *gb, mvg_real *Jb, mvg_real Hb[16],
+                                   mvg_daq_report *rp, mvg_arena *ws)
+{
+    mvg_real sg[4], jmed, G[12], Om[16], wc[10], Hc[16];
+    int bad, nused, a, i, l;
+    mvg_status st;
+    for (a = 0; a < m; a++) W[a] = Jb[a] < MVG_REAL_MAX ? 1 : 0;
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 3; l++) G[3 * i + l] = Hb[4 * i + l];
+    st = daq_polish(m, kb, gb, Pc, W, G, &rp->polish_iterations, ws);
+    if (st != MVG_OK) return st;
+    /* Omega = G G^T as w (70), then H (79) */
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 4; l++)
+            Om[4 * i + l] = G[3 * i] * G[3 * l] + G[3 * i + 1] * G[3 * l + 1] + G[3 * i + 2] * G[3 * l + 2];
+    for (a = 0; a < 10; a++) wc[a] = Om[4 * PI_[a] + PJ_[a]] * (a < 4 ? 1 : SQRT2);
+    st = omega_h(wc, Hc, sg, &bad, ws);
+    if (st != MVG_OK || bad) return st;
+    /* K from the polished Omega (76), (82), then J (81) of the result: one
+     * more update, whose J is the criterion */
+    memcpy(kf, kb, 3 * (size_t)m * sizeof(mvg_real));
+    memcpy(gam, gb, (size_t)m * sizeof(mvg_real));
+    views_update(m, kf, gam, Pc, Hc, J);
+    nused = views_update(m, kf, gam, Pc, Hc, J);
+    jmed = median_lower(m, J, srt);
+    /* J (81) measures the last K update, not the fit: A.4 creeping along a
+     * slow direction has a small J far from the solution.  The polished
+     * Omega is kept when it is valid for most views. */
+    if (2 * nused > m) {
+        memcpy(Hb, Hc, 16 * sizeof(mvg_real));
+        memcpy(kb, kf, 3 * (size_t)m * sizeof(mvg_real));
+        memcpy(Jb, J, (size_t)m * sizeof(mvg_real));
+        memcpy(rp->omega_eig, sg, sizeof sg);
+        rp->final_criterion = jmed;
+        rp->n_views_used = nused;
+        rp->polished = 1;
+    }
+    return MVG_OK;
+}
+
+/* The motion step's input in s from the result of A.4 (and the polish):
+ * H = T Hb in the input frame, K of each used view from kb (identity for
+ * the others), the views to estimate (a finite J). */
+static void daq_motion_input(int nv, int m, const int *idx, const mvg_real T[16],
+                             const mvg_real Hb[16], const mvg_real *kb, const mvg_real *Jb,
+                             daq_scratch *s)
+{
+    int i, l, k, a;
+    for (i = 0; i < 4; i++)
+        for (l = 0; l < 4; l++)
+            s->r.H[4 * i + l] = T[4 * i] * Hb[l] + T[4 * i + 1] * Hb[4 + l] +
+                                T[4 * i + 2] * Hb[8 + l] + T[4 * i + 3] * Hb[12 + l];
+    memset(s->vin, 0, (size_t)nv);
+    for (k = 0; k < nv; k++) {
+        mvg_real *K = s->r.K + 9 * (size_t)k;
+        for (l = 0; l < 9; l++) K[l] = (l % 4 == 0) ? 1 : 0;
+    }
+    for (a = 0; a < m; a++) {
+        mvg_real *K = s->r.K + 9 * (size_t)idx[a];
+        K[0] = K[4] = kb[3 * a];
+        K[2] = kb[3 * a + 1];
+        K[5] = kb[3 * a + 2];
+        s->vin[idx[a]] = Jb[a] < MVG_REAL_MAX;
+    }
 }
 
 mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
@@ -618,9 +730,9 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
     mvg_daq_report r;
     daq_scratch s;
     mvg_real *Pc, *Qs, *kf, *kb, *gam, *W, *J, *Jb, *srt, *A, *Ad, *V, *ev;
-    mvg_real T[16], sv[4], Vs[16], Hc[16], Hb[16], wc[10], wb[10], Jhat = MVG_REAL_MAX;
+    mvg_real T[16], Hc[16], Hb[16], wc[10], wb[10], Jhat = MVG_REAL_MAX;
     mvg_real *gb;
-    int *idx, nv, np, m = 0, a, b, k, i, l, pass, have = 0, nused_b = 0;
+    int *idx, nv, np, m = 0, a, b, k, pass, have = 0, nused_b = 0;
     size_t mark;
     mvg_status st;
 
@@ -656,34 +768,8 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
         if (vok_in(pr, k)) idx[m++] = k;
     if (m < 3) { st = MVG_EDEGENERATE; goto done; }   /* 4M >= 9 (Remark 17) */
 
-    /* step 2: K_k (61) from f0, u0, v0; the frame conditioned by the SVD
-     * of the stacked normalized K^-1 P~ (see the header) */
-    for (a = 0; a < m; a++) {
-        mvg_real nn = 0, *q = Qs + 12 * (size_t)a;
-        kf[3 * a] = o->f0;
-        kf[3 * a + 1] = o->u0;
-        kf[3 * a + 2] = o->v0;
-        q_of(kf + 3 * a, 1, pr->P + 12 * (size_t)idx[a], q);
-        for (l = 0; l < 12; l++) nn += q[l] * q[l];
-        nn = MVG_M(sqrt)(nn);
-        if (!(nn > 0)) { st = MVG_EDEGENERATE; goto done; }
-        gam[a] = 1 / nn;
-        for (l = 0; l < 12; l++) q[l] *= gam[a];
-        W[a] = 1;
-    }
-    st = mvg_svd(3 * m, 4, Qs, 4, sv, NULL, 1, Vs, 4, 0, ws);
+    st = daq_condition(pr, o, m, idx, kf, gam, W, Qs, Pc, T, ws);
     if (st != MVG_OK) goto done;
-    if (!(sv[3] > MVG_R(100.0) * MVG_EPS * (mvg_real)m * sv[0])) { st = MVG_EDEGENERATE; goto done; }
-    for (i = 0; i < 4; i++)
-        for (l = 0; l < 4; l++) T[4 * i + l] = Vs[4 * i + l] / sv[l];     /* T = V S^-1 */
-    for (a = 0; a < m; a++) {
-        const mvg_real *P = pr->P + 12 * (size_t)idx[a];
-        mvg_real *Pk = Pc + 12 * (size_t)a;
-        for (i = 0; i < 3; i++)
-            for (l = 0; l < 4; l++)
-                Pk[4 * i + l] = P[4 * i] * T[l] + P[4 * i + 1] * T[4 + l] + P[4 * i + 2] * T[8 + l] +
-                                P[4 * i + 3] * T[12 + l];
-    }
 
     for (pass = 1; pass <= o->max_iter; pass++) {
         mvg_real sg[4], jmed;
@@ -757,61 +843,11 @@ mvg_status mvg_daq_upgrade(const mvg_projective *pr, const mvg_tracks *t,
     r.final_criterion = Jhat;
     r.n_views_used = nused_b;
     if (o->polish && r.termination != MVG_DAQ_CONVERGED) {
-        mvg_real sg[4], jmed;
-        int bad, nused;
-        mvg_real G[12], Om[16];
-        for (a = 0; a < m; a++) W[a] = Jb[a] < MVG_REAL_MAX ? 1 : 0;
-        for (i = 0; i < 4; i++)
-            for (l = 0; l < 3; l++) G[3 * i + l] = Hb[4 * i + l];
-        st = daq_polish(m, kb, gb, Pc, W, G, &r.polish_iterations, ws);
+        st = daq_polish_apply(m, Pc, W, J, srt, kf, gam, kb, gb, Jb, Hb, &r, ws);
         if (st != MVG_OK) goto done;
-        /* Omega = G G^T as w (70), then H (79) */
-        for (i = 0; i < 4; i++)
-            for (l = 0; l < 4; l++)
-                Om[4 * i + l] = G[3 * i] * G[3 * l] + G[3 * i + 1] * G[3 * l + 1] + G[3 * i + 2] * G[3 * l + 2];
-        for (a = 0; a < 10; a++) wc[a] = Om[4 * PI_[a] + PJ_[a]] * (a < 4 ? 1 : SQRT2);
-        st = omega_h(wc, Hc, sg, &bad, ws);
-        if (st != MVG_OK) goto done;
-        if (!bad) {
-            /* K from the polished Omega (76), (82), then J (81) of the
-             * result: one more update, whose J is the criterion */
-            memcpy(kf, kb, 3 * (size_t)m * sizeof(mvg_real));
-            memcpy(gam, gb, (size_t)m * sizeof(mvg_real));
-            views_update(m, kf, gam, Pc, Hc, J);
-            nused = views_update(m, kf, gam, Pc, Hc, J);
-            jmed = median_lower(m, J, srt);
-            /* J (81) measures the last K update, not the fit: A.4 creeping
-             * along a slow direction has a small J far from the solution.
-             * The polished Omega is kept when it is valid for most views. */
-            if (2 * nused > m) {
-                memcpy(Hb, Hc, sizeof Hb);
-                memcpy(kb, kf, 3 * (size_t)m * sizeof(mvg_real));
-                memcpy(Jb, J, (size_t)m * sizeof(mvg_real));
-                memcpy(r.omega_eig, sg, sizeof sg);
-                r.final_criterion = jmed;
-                r.n_views_used = nused;
-                r.polished = 1;
-            }
-        }
     }
 
-    /* H in the input frame: T Hb */
-    for (i = 0; i < 4; i++)
-        for (l = 0; l < 4; l++)
-            s.r.H[4 * i + l] = T[4 * i] * Hb[l] + T[4 * i + 1] * Hb[4 + l] +
-                               T[4 * i + 2] * Hb[8 + l] + T[4 * i + 3] * Hb[12 + l];
-    memset(s.vin, 0, (size_t)nv);
-    for (k = 0; k < nv; k++) {
-        mvg_real *K = s.r.K + 9 * (size_t)k;
-        for (l = 0; l < 9; l++) K[l] = (l % 4 == 0) ? 1 : 0;
-    }
-    for (a = 0; a < m; a++) {
-        mvg_real *K = s.r.K + 9 * (size_t)idx[a];
-        K[0] = K[4] = kb[3 * a];
-        K[2] = kb[3 * a + 1];
-        K[5] = kb[3 * a + 2];
-        s.vin[idx[a]] = Jb[a] < MVG_REAL_MAX;
-    }
+    daq_motion_input(nv, m, idx, T, Hb, kb, Jb, &s);
     st = daq_motion_core(pr, t, &s, &r.mirrored, &r.depth_sign_sum, ws);
     if (st != MVG_OK) goto done;
     if (t)

@@ -4,7 +4,7 @@
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/qr.h"
-#include "mvg/refine.h"
+#include "mvg/lm.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
 
@@ -15,9 +15,9 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
     o->max_iter = 200;
 }
 
-/* Eq. (5) by the small dense LM of the geom layer (mvg_refine_lm_small: normal
+/* Eq. (5) by the small dense LM of the opt layer (mvg_lm_small_solve: normal
  * equations J^T J + mu diag(J^T J), Jacobi-scaled Cholesky; Hartley §4.2).
- * Its eval gets the cost and, on request, J^T J and J^T r from a
+ * Its eval gets the cost 1/2 sum f^2 and, on request, J^T J and J^T r from a
  * forward-difference Jacobian (Hartley §4.3: delta_k = max(1e-4 |x_k|,
  * 1e-6), mvg_lm's defaults).  At most 8 parameters: J is 6(n-1) x 8 in the
  * arena.  The LM works in y = x / sc (K in units of the start's k_v, v in
@@ -25,7 +25,7 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
  * parameter alike.
  *
  * Why the normal equations are adequate here.  They square cond(J), but
- * the Cholesky of the column-scaled J^T J (what mvg_refine_lm_small factors) is
+ * the Cholesky of the column-scaled J^T J (what mvg_lm_small_solve factors) is
  * governed by the condition of the column-equilibrated J (van der Sluis),
  * not of J.  Measured at the solution (docs/benchmarks.md, "Stage 5's LM
  * on the small dense LM"; the tool, tools/p2e_cond.c, is in the tree only
@@ -41,8 +41,10 @@ typedef struct p2e_ctx {
     const mvg_projective *pr;
     int flags;
     int n_free, nres;
-    mvg_real *f, *fp, *J;     /* [nres], [nres], [nres x n_free] */
+    mvg_real *f, *fp, *J;     /* [nres], [nres], J by columns [n_free][nres] */
     mvg_real sc[8];           /* units of the free parameters: x = sc y */
+    mvg_real ylast[8];        /* the point f was last evaluated at ...     */
+    int have_last;            /* ... if 1 (f holds f(ylast))               */
     mvg_arena *ws;
 } p2e_ctx;
 
@@ -72,6 +74,50 @@ static int p2e_pack(int flags, const mvg_real q[8], mvg_real *x)
     return k;
 }
 
+/* Y = A K for K = [k_u s p_u; 0 k_v p_v; 0 0 1] (the +0 entries and the 1
+ * checked): mvg_mul3's operations in its order with the terms whose factor
+ * is K's +0 or 1 left out.  Those terms are +-0 (or the other factor
+ * itself), which leave a finite nonzero sum unchanged, so the result has
+ * mvg_mul3's bits whenever every entry comes out finite and nonzero
+ * (checked at once: their product is finite and nonzero only then; an
+ * over- or underflow of the product merely takes the general path); if
+ * one does not (or K is not of that form), mvg_mul3 itself is used. */
+static void p2e_mul_ak(const mvg_real A[9], const mvg_real K[9], mvg_real Y[9])
+{
+    mvg_real p = 1;
+    int i;
+    if (K[3] == 0 && K[6] == 0 && K[7] == 0 && K[8] == 1) {
+        for (i = 0; i < 9; i += 3) {
+            Y[i] = A[i] * K[0];
+            Y[i + 1] = A[i] * K[1] + A[i + 1] * K[4];
+            Y[i + 2] = A[i] * K[2] + A[i + 1] * K[5] + A[i + 2];
+            p *= Y[i] * Y[i + 1] * Y[i + 2];
+        }
+        if (p != 0 && isfinite(p)) return;
+    }
+    mvg_mul3(A, K, Y);
+}
+
+/* The upper triangle of X = Ki Kp (X[0], X[1], X[2], X[4], X[5], X[8];
+ * the rest is not used) for upper-triangular Ki and Kp (their zeros
+ * checked), with mvg_mul3's bits by the argument of p2e_mul_ak: the terms
+ * left out have a zero factor, the others keep mvg_mul3's order. */
+static void p2e_mul_kik(const mvg_real Ki[9], const mvg_real Kp[9], mvg_real X[9])
+{
+    mvg_real p;
+    if (Ki[3] == 0 && Ki[6] == 0 && Ki[7] == 0 && Kp[3] == 0 && Kp[6] == 0 && Kp[7] == 0) {
+        X[0] = Ki[0] * Kp[0];
+        X[1] = Ki[0] * Kp[1] + Ki[1] * Kp[4];
+        X[2] = Ki[0] * Kp[2] + Ki[1] * Kp[5] + Ki[2] * Kp[8];
+        X[4] = Ki[4] * Kp[4];
+        X[5] = Ki[4] * Kp[5] + Ki[5] * Kp[8];
+        X[8] = Ki[8] * Kp[8];
+        p = ((X[0] * X[1]) * (X[2] * X[4])) * (X[5] * X[8]);
+        if (p != 0 && isfinite(p)) return;
+    }
+    mvg_mul3(Ki, Kp, X);
+}
+
 /* residuals of eq. (5) at q; 0 on success, 1 when a camera is singular */
 static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
                      mvg_arena *ws)
@@ -86,12 +132,12 @@ static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
         mvg_status st;
         if (i == pr->ref_view || !MVG__VIEW_OK(pr, i)) continue;
         mvg__plane_left(pr->P + 12 * i, q + 5, A);        /* A_i (I + t_i v^T) */
-        mvg_mul3(A, K, Y);
+        p2e_mul_ak(A, K, Y);
         mark = mvg_arena_mark(ws);
         st = mvg_rq(3, Y, 3, Kp, 3, NULL, 3, ws);         /* eq. (4): K'_i R_i */
         mvg_arena_reset(ws, mark);
         if (st != MVG_OK) return 1;
-        mvg_mul3(Ki, Kp, X);                               /* X_i = K^-1 K'_i */
+        p2e_mul_kik(Ki, Kp, X);                            /* X_i = K^-1 K'_i */
         ss = X[0] * X[0] + X[4] * X[4] + X[8] * X[8];
         if (!(ss > 0) || !isfinite(ss)) return 1;
         alpha = MVG_M(sqrt)(MVG_R(3.0) / ss);              /* sum diag^2 = 3 */
@@ -113,10 +159,13 @@ static int p2e_func(const p2e_ctx *c, const mvg_real *x, mvg_real *f)
     return p2e_resid(c->pr, q, f, c->ws);
 }
 
-/* mvg_refine_lm_eval in the scaled variables y (x = sc y): cost = sum f^2;
+/* mvg_lm_small_eval in the scaled variables y (x = sc y): cost = 1/2 sum f^2;
  * 1 if a camera is singular there (the trial step is rejected).  The
  * Jacobian is differenced in x with mvg_lm's step rule; a forward point
- * where a camera is singular is retried backwards. */
+ * where a camera is singular is retried backwards.  The LM asks for the
+ * Jacobian at the trial point it has just evaluated and accepted: f is
+ * then taken from that evaluation (same point bit for bit, so the same
+ * f) instead of being computed again. */
 static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ,
                     mvg_real *Jtr)
 {
@@ -124,10 +173,15 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
     mvg_real x[8], xt[8], s = 0;
     int i, j, k, m = c->n_free, n = c->nres;
     for (j = 0; j < m; j++) x[j] = c->sc[j] * y[j];
-    if (p2e_func(c, x, c->f)) return 1;
+    if (!c->have_last || memcmp(c->ylast, y, (size_t)m * sizeof *y) != 0) {
+        c->have_last = 0;
+        if (p2e_func(c, x, c->f)) return 1;
+        memcpy(c->ylast, y, (size_t)m * sizeof *y);
+        c->have_last = 1;
+    }
     for (i = 0; i < n; i++) s += c->f[i] * c->f[i];
     if (!isfinite(s)) return 1;
-    *cost = s;
+    *cost = MVG_R(0.5) * s;
     if (!JtJ) return 0;
     memcpy(xt, x, (size_t)m * sizeof *xt);
     for (j = 0; j < m; j++) {
@@ -140,18 +194,25 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
         }
         h = (xt[j] - x[j]) / c->sc[j];     /* the step actually taken, in y */
         xt[j] = x[j];
-        for (i = 0; i < n; i++) c->J[i * m + j] = (c->fp[i] - c->f[i]) / h;
+        for (i = 0; i < n; i++) c->J[(size_t)j * n + i] = (c->fp[i] - c->f[i]) / h;
     }
     if (!mvg_all_finite(c->J, (size_t)n * (size_t)m)) return 1;
+    /* J^T J and J^T f: each entry a dot product over the rows in order
+     * (J is kept by columns, J[j n + i], so that both are read with unit
+     * stride) */
     for (j = 0; j < m; j++) {
-        mvg_real g = 0;
+        const mvg_real *cj = c->J + (size_t)j * n;
         for (k = j; k < m; k++) {
+            const mvg_real *ck = c->J + (size_t)k * n;
             mvg_real a = 0;
-            for (i = 0; i < n; i++) a += c->J[i * m + j] * c->J[i * m + k];
+            for (i = 0; i < n; i++) a += cj[i] * ck[i];
             JtJ[j * m + k] = JtJ[k * m + j] = a;
         }
-        for (i = 0; i < n; i++) g += c->J[i * m + j] * c->f[i];
-        Jtr[j] = g;
+        {
+            mvg_real g = 0;
+            for (i = 0; i < n; i++) g += cj[i] * c->f[i];
+            Jtr[j] = g;
+        }
     }
     return 0;
 }
@@ -159,7 +220,7 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
 /* arena reals of mvg_recon_p2e besides mvg_rq's scratch: f, fp, J, the LM's */
 static size_t p2e_reals(int nres)
 {
-    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG_REFINE_LM_SCRATCH(8));
+    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG_LM_SMALL_SCRATCH(8));
 }
 
 /* The allocation plan of mvg_recon_p2e (and of its size query) for nres
@@ -195,8 +256,8 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
                          mvg_arena *ws)
 {
     mvg_recon_p2e_options od;
-    mvg_refine_options lo;
-    mvg_refine_report lr;
+    mvg_lm_small_options lo;
+    mvg_lm_small_report lr;
     p2e_ctx c;
     mvg_real q[8], x[8], *buf, u;
     size_t mark;
@@ -218,6 +279,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     c.pr = pr;
     c.flags = o->flags;
     c.ws = ws;
+    c.have_last = 0;
     c.nres = 6 * mvg__other_views(pr);
     mvg__k_to_params(K, q);
     q[5] = v[0]; q[6] = v[1]; q[7] = v[2];
@@ -245,11 +307,13 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
      * §4.2) or a step below eps |y|: mvg_lm's 1e-2 sqrt(eps) was per
      * component, on the whole |y| it stops float runs early (the 100-scene
      * sweep's K errors grew), so the tail runs until the damping gives up */
-    mvg_refine_options_default(&lo);
+    mvg_lm_small_options_default(&lo);
     lo.max_iter = o->max_iter;
     lo.ftol = MVG_R(100.0) * MVG_EPS;
     lo.xtol = MVG_EPS;
-    st = mvg_refine_lm_small(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
+    lo.step_test = MVG_LM_STEP_NORM;
+    lo.gtol = 0;
+    st = mvg_lm_small_solve_buf(c.n_free, x, p2e_eval, &c, &lo, &lr, c.J + 8 * c.nres);
     mvg_arena_reset(ws, mark);
     if (st != MVG_OK) return MVG_ESINGULAR;   /* singular at the start */
     for (k = 0; k < c.n_free; k++) x[k] *= c.sc[k];
@@ -258,10 +322,10 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     mvg__k_from_params(q, K);
     for (k = 0; k < 3; k++) v[k] = q[5 + k];
     if (rep) {
-        rep->initial_cost = lr.initial_cost;
-        rep->final_cost = lr.final_cost;
+        rep->initial_cost = 2 * lr.initial_cost;     /* sum f^2 */
+        rep->final_cost = 2 * lr.final_cost;
         rep->iterations = lr.iterations;
-        rep->lm_status = lr.termination == MVG_REFINE_MAX_ITER ? MVG_ENOCONV : MVG_OK;
+        rep->lm_status = lr.termination == MVG_LM_MAX_ITER ? MVG_ENOCONV : MVG_OK;
     }
     return MVG_OK;
 }
