@@ -354,6 +354,9 @@ typedef struct mvg_recon_search_options {
     int n_sweep;              /* best planes whose pencil f v is searched too
                                  (0..MVG_RECON_SEARCH_KEEP; 3)               */
     uint64_t seed;            /* PRNG seed (1)                                */
+    int modulus;              /* 1: with exactly three views, also start
+                                 stage 5 from every plane of the cheiral
+                                 region the modulus constraint admits (1)   */
     mvg_recon_p2e_options p2e;
 } mvg_recon_search_options;
 
@@ -374,6 +377,11 @@ typedef struct mvg_recon_search_report {
     mvg_real kept_K[MVG_RECON_SEARCH_KEEP][9];
     mvg_real kept_v[MVG_RECON_SEARCH_KEEP][3];
     mvg_real kept_cost[MVG_RECON_SEARCH_KEEP];
+    int modulus_roots;        /* real and near-real roots of the modulus
+                                 constraints (-1: not run)                  */
+    int modulus_region;       /* ... inside the cheiral region              */
+    int modulus_refined;      /* ... refined by stage 5                      */
+    int modulus_lost;         /* of its 64 paths, those the tracker lost     */
 } mvg_recon_search_report;
 
 void mvg_recon_search_options_default(mvg_recon_search_options *o);
@@ -394,7 +402,13 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * n_sweep best refined planes v are also tried along two pencils, f v and
  * (v_1, v_2, f v_3), f = 2^(k/2) for 1/8 <= f <= 16 (K from the §8 system
  * at the new plane, the candidate's own K where that C is not positive
- * definite).  pr must satisfy
+ * definite).  With exactly three estimated views and o->modulus, stage 5
+ * also starts from every real or near-real root of the three modulus
+ * constraints (src/recon/recon_modulus.c: all 64 paths of a total-degree
+ * homotopy) that lies inside the region (every point and camera centre on
+ * the side of the plane it has under v0), with K from the §8 system there
+ * (clipped C if not positive definite): the basins the two motions admit,
+ * beside the draws'.  pr must satisfy
  * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
  * @param v0    the LP plane
  * @param K, v  out: the winner

@@ -8,6 +8,9 @@
 #include "mvg/eig.h"
 #include "mvg/chol.h"
 #include "recon_internal.h"
+#ifdef MOD_DEBUG
+#include <stdio.h>
+#endif
 
 /* Homogeneous centre of P = (A | p) with the sign convention of (8):
  * C = (-adj(A) p, det A), so (v^T 1) C = det A - v^T adj(A) p = (1 + t^T v)
@@ -258,6 +261,38 @@ static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const m
     r->kept_cost[i] = cost;
 }
 
+/* A modulus start into the report's list: when it is full, the entry
+ * given up is the costliest one whose K repeats a cheaper entry's (within
+ * 1e-3 of k_v, the pipeline's test of distinct finals), so that the
+ * distinct basins stay in the list; without such an entry, search_keep's
+ * rule (the costliest goes). */
+static void search_keep_distinct(mvg_recon_search_report *r, const mvg_real K[9], const mvg_real v[3],
+                                 mvg_real cost)
+{
+    int i, j, k, drop = -1;
+    if (r->n_kept < MVG_RECON_SEARCH_KEEP) {
+        search_keep(r, K, v, cost);
+        return;
+    }
+    for (i = r->n_kept - 1; i > 0 && drop < 0; i--)
+        for (j = 0; j < i && drop < 0; j++) {
+            mvg_real d = 0;
+            for (k = 0; k < 9; k++)
+                if (MVG_M(fabs)(r->kept_K[i][k] - r->kept_K[j][k]) > d)
+                    d = MVG_M(fabs)(r->kept_K[i][k] - r->kept_K[j][k]);
+            if (d <= MVG_R(1e-3) * r->kept_K[j][4]) drop = i;
+        }
+    if (drop >= 0) {
+        for (i = drop; i + 1 < r->n_kept; i++) {
+            for (k = 0; k < 9; k++) r->kept_K[i][k] = r->kept_K[i + 1][k];
+            for (k = 0; k < 3; k++) r->kept_v[i][k] = r->kept_v[i + 1][k];
+            r->kept_cost[i] = r->kept_cost[i + 1];
+        }
+        r->n_kept--;
+    }
+    search_keep(r, K, v, cost);
+}
+
 /* K from C made positive definite (eigenvalues clipped at 1e-3 of the
  * largest), K33 = 1; 0 if C has no positive eigenvalue */
 static int search_clip_k(const mvg_real C[9], mvg_real Kc[9], mvg_arena *ws)
@@ -281,18 +316,20 @@ static int search_clip_k(const mvg_real C[9], mvg_real Kc[9], mvg_arena *ws)
 }
 
 /* Stage 5 from (Kc, vc) (both overwritten); a success is kept in the
- * report's list and becomes the best if its eq. (5) is the lowest so far
- * (cost out, may be NULL).  The status of mvg_recon_p2e. */
-static mvg_status search_refine(const mvg_projective *pr, const mvg_recon_search_options *o,
-                                mvg_real Kc[9], mvg_real vc[3], mvg_recon_search_report *r,
-                                mvg_real bestK[9], mvg_real bestv[3], mvg_real *cost,
-                                mvg_arena *ws)
+ * report's list (by search_keep_distinct when distinct, else search_keep)
+ * and becomes the best if its eq. (5) is the lowest so far (cost out, may
+ * be NULL).  The status of mvg_recon_p2e. */
+static mvg_status search_refine_keep(const mvg_projective *pr, const mvg_recon_search_options *o,
+                                     mvg_real Kc[9], mvg_real vc[3], mvg_recon_search_report *r,
+                                     mvg_real bestK[9], mvg_real bestv[3], mvg_real *cost,
+                                     int distinct, mvg_arena *ws)
 {
     mvg_recon_p2e_report pre;
     int k;
     mvg_status st = mvg_recon_p2e(pr, &o->p2e, Kc, vc, &pre, ws);
     if (st != MVG_OK) return st;
-    search_keep(r, Kc, vc, pre.final_cost);
+    if (distinct) search_keep_distinct(r, Kc, vc, pre.final_cost);
+    else search_keep(r, Kc, vc, pre.final_cost);
     if (pre.final_cost < r->best_cost) {
         r->best_cost = pre.final_cost;
         r->best = r->refined;
@@ -304,6 +341,14 @@ static mvg_status search_refine(const mvg_projective *pr, const mvg_recon_search
     return MVG_OK;
 }
 
+static mvg_status search_refine(const mvg_projective *pr, const mvg_recon_search_options *o,
+                                mvg_real Kc[9], mvg_real vc[3], mvg_recon_search_report *r,
+                                mvg_real bestK[9], mvg_real bestv[3], mvg_real *cost,
+                                mvg_arena *ws)
+{
+    return search_refine_keep(pr, o, Kc, vc, r, bestK, bestv, cost, 0, ws);
+}
+
 void mvg_recon_search_options_default(mvg_recon_search_options *o)
 {
     if (!o) return;
@@ -311,6 +356,7 @@ void mvg_recon_search_options_default(mvg_recon_search_options *o)
     o->max_tries = 5000;
     o->n_sweep = 3;
     o->seed = 1;
+    o->modulus = 1;
     mvg_recon_p2e_options_default(&o->p2e);
 }
 
@@ -329,13 +375,98 @@ static mvg_status search_plan(int nv, int np, mvg_arena *ws, mvg_real **Z)
     return mvg_arena_need(ws, mvg_recon_p2e_workspace(nv));
 }
 
+/* The allocation plan of the modulus starts (search_modulus), run after
+ * search_plan's blocks: the roots (3 each) and their kinds, then room for
+ * the enumeration, and for K from the plane, the clipping and stage 5
+ * after it. */
+static mvg_status modulus_plan(int nv, mvg_arena *ws, mvg_real **roots, int **kinds)
+{
+    mvg_status st;
+    *roots = mvg_arena_reals(ws, 3 * MVG__MODULUS_PATHS);
+    *kinds = mvg_arena_ints(ws, MVG__MODULUS_PATHS);
+    if (!*roots || !*kinds) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg__recon_modulus_workspace())) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_recon_k_from_plane_workspace(nv))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_eig_workspace(3))) != MVG_OK)
+        return st;
+    return mvg_arena_need(ws, mvg_recon_p2e_workspace(nv));
+}
+
 size_t mvg_recon_search_workspace(int n_views, int n_points)
 {
     mvg_arena a;
-    mvg_real *Z;
+    mvg_real *Z, *roots;
+    int *kinds;
+    mvg_status st;
     if (n_views < 1 || n_points < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    return mvg_arena_query(&a, search_plan(n_views, n_points, &a, &Z));
+    st = search_plan(n_views, n_points, &a, &Z);
+    /* the modulus starts need three views, any of which may be the
+     * estimated ones */
+    if (st == MVG_OK && n_views >= 3) st = modulus_plan(n_views, &a, &roots, &kinds);
+    return mvg_arena_query(&a, st);
+}
+
+/* The modulus starts (three views): every real or near-real root of the
+ * modulus constraints inside the region 1 + w . Z_j > 0 (w = p - v0; Z the
+ * nz quasi-affine coordinates of the points and centres, the first np_ok
+ * the points), refined by stage 5 from K of the §8 system there (clipped C
+ * when not positive definite).  MVG_OK or MVG_ENOMEM. */
+static mvg_status search_modulus(const mvg_projective *pr, const mvg_real v0[3], const mvg_real *Z,
+                                 int nz, int np_ok, const mvg_recon_search_options *o,
+                                 mvg_recon_search_report *r, mvg_real bestK[9],
+                                 mvg_real bestv[3], mvg_arena *ws)
+{
+    mvg__modulus_report mr;
+    mvg_recon_kinf_info kinf;
+    mvg_real *roots, s = 0;
+    int *kinds, nroots = 0, j, k, m;
+    size_t mark = mvg_arena_mark(ws);
+    mvg_status st;
+    if ((st = modulus_plan(pr->n_views, ws, &roots, &kinds)) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    /* the length of the region: 1 / RMS |Z| over the points */
+    for (j = 0; j < np_ok; j++) s += Z[3 * j] * Z[3 * j] + Z[3 * j + 1] * Z[3 * j + 1] + Z[3 * j + 2] * Z[3 * j + 2];
+    s = MVG_M(sqrt)(s / (mvg_real)np_ok);
+    s = s > 0 ? 1 / s : 1;
+    st = mvg__recon_modulus(pr, v0, s, roots, kinds, &nroots, &mr, ws);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st == MVG_ENOMEM ? st : MVG_OK;
+    }
+    r->modulus_roots = nroots;
+    r->modulus_lost = mr.n_failed;
+    for (m = 0; m < nroots; m++) {
+        mvg_real vc[3], Kc[9], w[3];
+        for (k = 0; k < 3; k++) {
+            vc[k] = roots[3 * m + k];
+            w[k] = vc[k] - v0[k];
+        }
+#ifdef MOD_DEBUG
+        { int nb = 0, nbp = 0; mvg_real Kd[9]; mvg_recon_kinf_info kd; mvg_status sd;
+          for (j = 0; j < nz; j++) if (!(1 + w[0] * Z[3 * j] + w[1] * Z[3 * j + 1] + w[2] * Z[3 * j + 2] > 0)) { nb++; if (j < np_ok) nbp++; }
+          sd = mvg_recon_k_from_plane(pr, vc, Kd, &kd, ws);
+          fprintf(stderr, "root %d kind %d viol %d (points %d) of %d  kinf %d K %g %g %g %g %g\n", m, kinds[m], nb, nbp, nz, sd, (double)Kd[0], (double)Kd[1], (double)Kd[2], (double)Kd[4], (double)Kd[5]); }
+#endif
+        for (j = 0; j < nz; j++)
+            if (!(1 + w[0] * Z[3 * j] + w[1] * Z[3 * j + 1] + w[2] * Z[3 * j + 2] > 0)) break;
+        if (j < nz) continue;
+        r->modulus_region++;
+        st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
+        if (st == MVG_ENOMEM) break;
+        if (st == MVG_ENOTPD) {
+            if (!search_clip_k(kinf.C, Kc, ws)) continue;
+        } else if (st != MVG_OK) {
+            continue;
+        }
+        st = search_refine_keep(pr, o, Kc, vc, r, bestK, bestv, NULL, 1, ws);
+        if (st == MVG_ENOMEM) break;
+        if (st == MVG_OK) r->modulus_refined++;
+    }
+    mvg_arena_reset(ws, mark);
+    return st == MVG_ENOMEM ? st : MVG_OK;
 }
 
 mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
@@ -364,7 +495,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         o = &od;
     }
     if (o->n_candidates < 1 || o->max_tries < 0 || o->n_sweep < 0 ||
-        o->n_sweep > MVG_RECON_SEARCH_KEEP)
+        o->n_sweep > MVG_RECON_SEARCH_KEEP || (o->modulus != 0 && o->modulus != 1))
         return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
     mark = mvg_arena_mark(ws);
@@ -406,6 +537,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     memset(&r, 0, sizeof r);
     r.best = -1;
     r.lp_cost = -1;
+    r.modulus_roots = -1;
     r.best_cost = MVG_REAL_MAX;
     mvg_rng_seed(&rng, o->seed);
     for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates; tries++) {
@@ -525,6 +657,14 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
                     return st;
                 }
             }
+    }
+    /* the basins the two motions admit (three views) */
+    if (o->modulus && mvg__other_views(pr) == 2) {
+        st = search_modulus(pr, v0, Z, nz, np_ok, o, &r, bestK, bestv, ws);
+        if (st == MVG_ENOMEM) {
+            mvg_arena_reset(ws, mark);
+            return st;
+        }
     }
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;

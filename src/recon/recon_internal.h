@@ -166,4 +166,45 @@ int mvg__recon_calib_n_fixed(int flags);
 void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[9], int flags,
                            int cov_wanted, mvg_recon_calib_figures *f);
 
+/* The planes at infinity the modulus constraint admits for three views
+ * (recon_modulus.c; Pollefeys & Van Gool): with P_ref = (I | 0) and the
+ * other two estimated views a, b, the roots p of the three quartics
+ * d2^3 d0 = d1^3 d3 of the pencils det(lambda X - Y), (X, Y) = (I, H_a),
+ * (I, H_b), (H_a, H_b), H_i = A_i - a_i p^T, by total-degree homotopy
+ * continuation (64 paths) in the variable q, p = pc + s q (pc a point and
+ * s a length of the region searched: paths are followed while |q| < 100 /
+ * sqrt(MVG_EPS)).  Out: the n_roots distinct real or near-real end points
+ * (roots: room for 3 MVG__MODULUS_PATHS reals, p for each; kind_out: room
+ * for MVG__MODULUS_PATHS ints), in path order.  kind MVG__MODULUS_REAL:
+ * |Im q| <= 100 sqrt(MVG_EPS) (1 + |q|) and Newton on the real system from
+ * Re q reaches a relative residual |F_e| / (|d2^3 d0| + |d1^3 d3|) <= 1e3
+ * MVG_EPS (p is that point); MVG__MODULUS_NEAR: |Im q| <= 0.05 (1 + |q|)
+ * otherwise (p = Re q: the true plane of noise-free views is a singular
+ * root, which noise can split into a complex cluster).  End points within
+ * 1e-4 (1 + |q|) of one kept are merged (a REAL one replacing a NEAR one).
+ * Scratch mvg__recon_modulus_workspace().  MVG_OK; MVG_EINVAL (NULL, pc
+ * not finite, s <= 0 or not finite, pr invalid or not exactly three
+ * estimated views); MVG_EDEGENERATE (an equation vanishes identically);
+ * MVG_ENOMEM (nothing written). */
+#define MVG__MODULUS_PATHS 64
+#define MVG__MODULUS_REAL 1
+#define MVG__MODULUS_NEAR 2
+typedef struct mvg__modulus_report {
+    int n_paths;              /* paths tracked (64)                          */
+    int n_finite;             /* ... reaching t = 1 at a finite point        */
+    int n_stalled;            /* ... whose step fell below its floor past
+                                 t = 1 - 1e-6 (a singular end point or one
+                                 at infinity, approached slowly)            */
+    int n_infinite;           /* ... leaving |q| < 100 / sqrt(MVG_EPS)       */
+    int n_failed;             /* ... lost before t = 1 - 1e-6                */
+    int n_real;               /* distinct starts of kind REAL                */
+    int n_near;               /* ... of kind NEAR                            */
+    int n_repeated;           /* end points merged into one kept             */
+    long steps;               /* predictor-corrector steps, all paths        */
+} mvg__modulus_report;
+size_t mvg__recon_modulus_workspace(void);
+mvg_status mvg__recon_modulus(const mvg_projective *pr, const mvg_real pc[3], mvg_real s,
+                              mvg_real *roots, int *kind, int *n_roots,
+                              mvg__modulus_report *rep, mvg_arena *ws);
+
 #endif

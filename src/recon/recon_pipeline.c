@@ -631,6 +631,9 @@ static mvg_status pl_finals(pl_state *s)
     mvg_real best_rms = MVG_REAL_MAX;
     mvg_status st = MVG_OK;
     if (!o->run_bundle) nfin = 1;
+    /* three views: every distinct candidate (the modulus basins among them,
+     * recon_cheiral.c) goes through stage 6 */
+    if (o->run_bundle && o->search.modulus && mvg__other_views(&s->pr) == 2) nfin = PL_NCAND;
     for (oi = 0; oi < s->nc && nused < nfin; oi++) {
         mvg_recon_ebundle_report er;
         mvg_real rms5, rms6;
