@@ -335,6 +335,10 @@ static void test_perturb_report(void **state)
     check_int(&rep.cheiral.n_rows, "rep.cheiral.n_rows");
     check_int(&rep.search.tried, "rep.search.tried");
     check_int(&rep.search.n_kept, "rep.search.n_kept");
+    check_int(&rep.search.modulus_roots, "rep.search.modulus_roots");
+    check_int(&rep.search.modulus_region, "rep.search.modulus_region");
+    check_int(&rep.search.modulus_refined, "rep.search.modulus_refined");
+    check_int(&rep.search.modulus_lost, "rep.search.modulus_lost");
     check_int(&rep.n_final_tried, "rep.n_final_tried");
     check_int(&rep.ebundle.iterations, "rep.ebundle.iterations");
     check_int(&rep.ebundle.cov_ok, "rep.ebundle.cov_ok");
@@ -416,7 +420,7 @@ static void test_order_matters(void **state)
 struct dg_align { char c; double d; };
 static void test_layout(void **state)
 {
-    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1508 : 1492) : 2704, res_sz;
+    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1524 : 1508) : 2720, res_sz;
     (void)state;
     if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
         printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");

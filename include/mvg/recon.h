@@ -356,7 +356,9 @@ typedef struct mvg_recon_search_options {
     uint64_t seed;            /* PRNG seed (1)                                */
     int modulus;              /* 1: with exactly three views, also start
                                  stage 5 from every plane of the cheiral
-                                 region the modulus constraint admits (1)   */
+                                 region the modulus constraint admits (1 in
+                                 double; 0 in float, where its paths are
+                                 lost on Table-1 scenes)                    */
     mvg_recon_p2e_options p2e;
 } mvg_recon_search_options;
 

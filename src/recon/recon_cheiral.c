@@ -8,9 +8,6 @@
 #include "mvg/eig.h"
 #include "mvg/chol.h"
 #include "recon_internal.h"
-#ifdef MOD_DEBUG
-#include <stdio.h>
-#endif
 
 /* Homogeneous centre of P = (A | p) with the sign convention of (8):
  * C = (-adj(A) p, det A), so (v^T 1) C = det A - v^T adj(A) p = (1 + t^T v)
@@ -356,23 +353,11 @@ void mvg_recon_search_options_default(mvg_recon_search_options *o)
     o->max_tries = 5000;
     o->n_sweep = 3;
     o->seed = 1;
-    o->modulus = 1;
+    /* in float the 64 paths are lost on Table-1 scenes (the true plane is a
+     * singular root, the tracker's corrector cannot converge in 24 bits):
+     * off by default there */
+    o->modulus = sizeof(mvg_real) == 8 ? 1 : 0;
     mvg_recon_p2e_options_default(&o->p2e);
-}
-
-/* The allocation plan of mvg_recon_search (and of its size query): the
- * quasi-affine coordinates Z ((nv + np) x 3), then room for K from the
- * plane, the clipping eigen-decomposition and stage 5, run one after
- * another. */
-static mvg_status search_plan(int nv, int np, mvg_arena *ws, mvg_real **Z)
-{
-    mvg_status st;
-    *Z = mvg_arena_reals(ws, mvg_size_mul((size_t)nv + (size_t)np, 3));
-    if (!*Z) return MVG_ENOMEM;
-    if ((st = mvg_arena_need(ws, mvg_recon_k_from_plane_workspace(nv))) != MVG_OK ||
-        (st = mvg_arena_need(ws, mvg_eig_workspace(3))) != MVG_OK)
-        return st;
-    return mvg_arena_need(ws, mvg_recon_p2e_workspace(nv));
 }
 
 /* The allocation plan of the modulus starts (search_modulus), run after
@@ -392,19 +377,39 @@ static mvg_status modulus_plan(int nv, mvg_arena *ws, mvg_real **roots, int **ki
     return mvg_arena_need(ws, mvg_recon_p2e_workspace(nv));
 }
 
+static size_t modulus_workspace(int nv)
+{
+    mvg_arena a;
+    mvg_real *roots;
+    int *kinds;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, modulus_plan(nv, &a, &roots, &kinds));
+}
+
+/* The allocation plan of mvg_recon_search (and of its size query): the
+ * quasi-affine coordinates Z ((nv + np) x 3), then room for K from the
+ * plane, the clipping eigen-decomposition and stage 5, run one after
+ * another, and with three or more views (any three may be the estimated
+ * ones) for the modulus starts after them. */
+static mvg_status search_plan(int nv, int np, mvg_arena *ws, mvg_real **Z)
+{
+    mvg_status st;
+    *Z = mvg_arena_reals(ws, mvg_size_mul((size_t)nv + (size_t)np, 3));
+    if (!*Z) return MVG_ENOMEM;
+    if ((st = mvg_arena_need(ws, mvg_recon_k_from_plane_workspace(nv))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_eig_workspace(3))) != MVG_OK ||
+        (st = mvg_arena_need(ws, mvg_recon_p2e_workspace(nv))) != MVG_OK)
+        return st;
+    return nv >= 3 ? mvg_arena_need(ws, modulus_workspace(nv)) : MVG_OK;
+}
+
 size_t mvg_recon_search_workspace(int n_views, int n_points)
 {
     mvg_arena a;
-    mvg_real *Z, *roots;
-    int *kinds;
-    mvg_status st;
+    mvg_real *Z;
     if (n_views < 1 || n_points < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    st = search_plan(n_views, n_points, &a, &Z);
-    /* the modulus starts need three views, any of which may be the
-     * estimated ones */
-    if (st == MVG_OK && n_views >= 3) st = modulus_plan(n_views, &a, &roots, &kinds);
-    return mvg_arena_query(&a, st);
+    return mvg_arena_query(&a, search_plan(n_views, n_points, &a, &Z));
 }
 
 /* The modulus starts (three views): every real or near-real root of the
@@ -444,12 +449,6 @@ static mvg_status search_modulus(const mvg_projective *pr, const mvg_real v0[3],
             vc[k] = roots[3 * m + k];
             w[k] = vc[k] - v0[k];
         }
-#ifdef MOD_DEBUG
-        { int nb = 0, nbp = 0; mvg_real Kd[9]; mvg_recon_kinf_info kd; mvg_status sd;
-          for (j = 0; j < nz; j++) if (!(1 + w[0] * Z[3 * j] + w[1] * Z[3 * j + 1] + w[2] * Z[3 * j + 2] > 0)) { nb++; if (j < np_ok) nbp++; }
-          sd = mvg_recon_k_from_plane(pr, vc, Kd, &kd, ws);
-          fprintf(stderr, "root %d kind %d viol %d (points %d) of %d  kinf %d K %g %g %g %g %g\n", m, kinds[m], nb, nbp, nz, sd, (double)Kd[0], (double)Kd[1], (double)Kd[2], (double)Kd[4], (double)Kd[5]); }
-#endif
         for (j = 0; j < nz; j++)
             if (!(1 + w[0] * Z[3 * j] + w[1] * Z[3 * j + 1] + w[2] * Z[3 * j + 2] > 0)) break;
         if (j < nz) continue;

@@ -308,6 +308,10 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
     DG_R("rep.search.best_cost", se->best_cost);
     DG_R("rep.search.lp_cost", se->lp_cost);
     DG_I("rep.search.n_kept", se->n_kept);
+    DG_I("rep.search.modulus_roots", se->modulus_roots);
+    DG_I("rep.search.modulus_region", se->modulus_region);
+    DG_I("rep.search.modulus_refined", se->modulus_refined);
+    DG_I("rep.search.modulus_lost", se->modulus_lost);
     for (i = 0; i < MVG_RECON_SEARCH_KEEP; i++) {
         dg_reals(d, "rep.search.kept_K", i, se->kept_K[i], 9);
         dg_reals(d, "rep.search.kept_v", i, se->kept_v[i], 3);
