@@ -25,6 +25,8 @@
 #include "mvg/tracks_io.h"
 #include "mvg/horn.h"
 #include "mvg/camera.h"
+/* the three-view basins' column times the enumeration itself (private) */
+#include "../src/recon/recon_internal.h"
 
 #define MAXV 16
 #define MAXP 64
@@ -226,6 +228,145 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
         ro->optimum = fabs(ro->d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-9;
 }
 
+/* ---- three-view basins (src/recon/recon_modulus.c; issue 21) ----------
+ * Per noise level: the modulus starts of each run (real and near-real roots
+ * of the three modulus constraints, those inside the winning LP region),
+ * the distinct candidates bundled by stage 6 and the alternatives left, the
+ * runs not at the optimum and how many of them are flagged ambiguous; the
+ * same scenes with the starts off (search option modulus = 0): "=opt" and
+ * the time per run, so the ratio is measured in one run; and the
+ * enumeration alone (64 paths) on each scene's own normalized projective
+ * reconstruction, timed over BASINS_REPS calls. */
+#define BASINS_REPS 20
+typedef struct basins_acc {
+    int n, starts_sum, starts_max, region_sum, finals_sum, finals_max, alts_sum, lost_sum;
+    int miss, miss_flagged, opt_off;
+    long steps_sum;
+    double secs_on, secs_off, secs_enum;
+    int n_enum;
+} basins_acc;
+
+static void basins_run(const mvg_synth_options *so, uint64_t seed, const run_out *ro,
+                       arena_buf *ab, basins_acc *b)
+{
+    static mvg_real R[9 * MAXV], t[3 * MAXV], X[3 * MAXP], Re[9 * MAXV], te[3 * MAXV],
+        Xe[3 * MAXP], P[12 * MAXV], Xh[4 * MAXP], roots[3 * MVG__MODULUS_PATHS];
+    static mvg_obs obs[MAXV * MAXP];
+    static unsigned char vok[MAXV], pok[MAXP], pvok[MAXV], ppok[MAXP];
+    static int kinds[MVG__MODULUS_PATHS];
+    mvg_synth_scene sc;
+    mvg_rng rng;
+    mvg_reconstruct_options o;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    mvg_arena a;
+    double t0;
+    int pass, k;
+    memset(&sc, 0, sizeof sc);
+    sc.R = R;
+    sc.t = t;
+    sc.X = X;
+    sc.obs = obs;
+    mvg_rng_seed(&rng, seed);
+    if (mvg_synth_generate(so, &rng, &sc) != MVG_OK) return;
+    for (pass = 0; pass < 2; pass++) {          /* 0: as the table, 1: the starts off */
+        mvg_status st;
+        mvg_reconstruct_options_default(&o);
+        if (pass) o.search.modulus = 0;
+        memset(&res, 0, sizeof res);
+        res.R = Re;
+        res.t = te;
+        res.X = Xe;
+        res.view_ok = vok;
+        res.point_ok = pok;
+        t0 = now();
+        st = mvg_reconstruct_uncalibrated(&sc.tracks, &o, &res, &rep,
+                                          get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&sc.tracks, &o), &a));
+        if (pass == 0) {
+            b->secs_on += now() - t0;
+            if (st != MVG_OK) continue;
+            b->n++;
+            k = rep.search.modulus_roots > 0 ? rep.search.modulus_roots : 0;
+            b->starts_sum += k;
+            if (k > b->starts_max) b->starts_max = k;
+            b->region_sum += rep.search.modulus_region;
+            b->finals_sum += rep.n_final_tried;
+            if (rep.n_final_tried > b->finals_max) b->finals_max = rep.n_final_tried;
+            b->alts_sum += rep.n_alt;
+            b->lost_sum += rep.search.modulus_lost;
+            if (ro->ok && !ro->optimum) {
+                b->miss++;
+                b->miss_flagged += rep.ambiguous != 0;
+            }
+            if (getenv("HT_VERBOSE"))
+                fprintf(stderr, "seed %llu sigma %g basins: starts %d in region %d refined %d lost %d; finals %d alts %d amb %d%s\n",
+                        (unsigned long long)seed, (double)so->sigma, rep.search.modulus_roots,
+                        rep.search.modulus_region, rep.search.modulus_refined, rep.search.modulus_lost,
+                        rep.n_final_tried, rep.n_alt, rep.ambiguous, ro->ok && !ro->optimum ? " MISS" : "");
+        } else {
+            b->secs_off += now() - t0;
+            if (st == MVG_OK && ro->d1s == ro->d1s) {
+                double d1 = delta1(so->n_points, Xe, X, pok, 0, ab);
+                b->opt_off += fabs(d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-9;
+            }
+        }
+    }
+    /* the enumeration alone, on the scene's projective reconstruction as
+     * the pipeline sees it (normalized, signs fixed by the cheiral LP) */
+    {
+        mvg_recon_projective_options po;
+        mvg_recon_cheiral_report cr;
+        mvg_projective pr;
+        mvg__modulus_report mr;
+        mvg_real Ni[9], v0[3], sZ = 0;
+        int j, n, np = 0, r;
+        mvg_recon_projective_options_default(&po);
+        memset(&pr, 0, sizeof pr);
+        pr.n_views = so->n_views;
+        pr.n_points = so->n_points;
+        pr.P = P;
+        pr.X = Xh;
+        pr.view_ok = pvok;
+        pr.point_ok = ppok;
+        if (mvg_recon_projective(&sc.tracks, &po, &pr, NULL, NULL,
+                                 get_arena(ab, mvg_recon_projective_workspace(&sc.tracks, &po), &a)) != MVG_OK)
+            return;
+        mvg__recon_normalize(&sc.tracks, &pr, Ni);
+        if (mvg_recon_quasi_affine(&sc.tracks, &pr, v0, &cr,
+                                   get_arena(ab, mvg_recon_quasi_affine_workspace(pr.n_views, pr.n_points, sc.tracks.n_obs), &a)) != MVG_OK)
+            return;
+        for (j = 0; j < pr.n_points; j++) {       /* the search's length: 1 / RMS |Z| */
+            const mvg_real *Y = Xh + 4 * j;
+            mvg_real w = v0[0] * Y[0] + v0[1] * Y[1] + v0[2] * Y[2] + Y[3];
+            if (!ppok[j] || !(fabs((double)w) > 0)) continue;
+            sZ += (Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2]) / (w * w);
+            np++;
+        }
+        if (np < 1 || !(sZ > 0)) return;
+        sZ = 1 / (mvg_real)sqrt((double)(sZ / (mvg_real)np));
+        get_arena(ab, mvg__recon_modulus_workspace(), &a);
+        t0 = now();
+        for (r = 0; r < BASINS_REPS; r++)
+            if (mvg__recon_modulus(&pr, v0, sZ, roots, kinds, &n, &mr, &a) != MVG_OK) return;
+        b->secs_enum += (now() - t0) / BASINS_REPS;
+        b->steps_sum += mr.steps;
+        b->n_enum++;
+    }
+}
+
+static void basins_print(const basins_acc *b, int runs)
+{
+    if (b->n < 1) return;
+    printf("       basins: modulus starts %.1f per run (max %d), %.1f in the winning LP region; stage-6 finals %.1f (max %d), alternatives %.1f; paths lost %d\n",
+           (double)b->starts_sum / b->n, b->starts_max, (double)b->region_sum / b->n,
+           (double)b->finals_sum / b->n, b->finals_max, (double)b->alts_sum / b->n, b->lost_sum);
+    printf("       basins: not at the optimum %d, of which flagged ambiguous %d; without the starts =opt %d/%d; s/run %.3f with, %.3f without (x%.2f); enumeration alone %.2f ms (%ld steps) per run over %d runs\n",
+           b->miss, b->miss_flagged, b->opt_off, runs, b->secs_on / runs, b->secs_off / runs,
+           b->secs_off > 0 ? b->secs_on / b->secs_off : 0.0,
+           b->n_enum ? 1e3 * b->secs_enum / b->n_enum : 0.0, b->n_enum ? b->steps_sum / b->n_enum : 0L,
+           b->n_enum);
+}
+
 /* One table's figures per noise level, kept for the SVG plot. */
 #define PLOT_MAXS 8
 typedef struct plot_series {
@@ -304,6 +445,12 @@ static void table(const char *title, const mvg_synth_options *base, const double
             if (nred)
                 printf("       calibration model reduced from the full K in %d of %d runs (Delta1* and =opt: the chosen model's optimum)\n",
                        nred, nok);
+        }
+        if (base->n_views == 3 && getenv("HT_BASINS")) {       /* three-view basins */
+            basins_acc ba;
+            memset(&ba, 0, sizeof ba);
+            for (r = 0; r < runs; r++) basins_run(&o, seed + (uint64_t)r, &ro[r], ab, &ba);
+            basins_print(&ba, runs);
         }
         if (ps && si < PLOT_MAXS) {
             ps->sigma[si] = sig[si];
