@@ -110,11 +110,16 @@ static void test_roots_noise_free(void **state)
         assert_int_equal(r.n_finite + r.n_stalled + r.n_infinite + r.n_failed, 64);
         assert_int_equal(r.n_real + r.n_near, n);
         if (!IS_DOUBLE) {
-            /* float: the corrector cannot converge near the singular true
-             * root in 24 bits; the paths are lost (the search's option is
-             * off by default in float) */
-            print_message("float, Table 1 seed %2d: %d of 64 paths lost, %d starts\n", seed,
-                          r.n_failed, n);
+            /* float: Newton's step near the (singular) true root is
+             * below the corrector's tolerance of 24 bits only rarely:
+             * nearly every path stalls short of t = 1 and the starts are
+             * rough (the search's option is off by default in float) */
+            double bf = 1e300;
+            for (j = 0; j < n; j++)
+                if (t_rel(roots + 3 * j, S.v) < bf) bf = t_rel(roots + 3 * j, S.v);
+            print_message("float, Table 1 seed %2d: paths %d finite, %d stalled, %d lost; %d starts, "
+                          "the nearest at %.2e of the true plane\n",
+                          seed, r.n_finite, r.n_stalled, r.n_failed, n, bf);
             continue;
         }
         if (IS_DOUBLE) assert_true(r.n_real >= 1);

@@ -233,14 +233,15 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
  * of the three modulus constraints, those inside the winning LP region),
  * the distinct candidates bundled by stage 6 and the alternatives left, the
  * runs not at the optimum and how many of them are flagged ambiguous; the
- * same scenes with the starts off (search option modulus = 0): "=opt" and
- * the time per run, so the ratio is measured in one run; and the
+ * same scenes with the starts off (search option modulus = 0): the runs
+ * whose K differs (by more than 1e-3 k_v) and the time per run, so the
+ * ratio is measured in one run; and the
  * enumeration alone (64 paths) on each scene's own normalized projective
  * reconstruction, timed over BASINS_REPS calls. */
 #define BASINS_REPS 20
 typedef struct basins_acc {
     int n, starts_sum, starts_max, region_sum, finals_sum, finals_max, alts_sum, lost_sum;
-    int miss, miss_flagged, opt_off;
+    int miss, miss_flagged, differ;
     long steps_sum;
     double secs_on, secs_off, secs_enum;
     int n_enum;
@@ -261,7 +262,8 @@ static void basins_run(const mvg_synth_options *so, uint64_t seed, const run_out
     mvg_reconstruct_report rep;
     mvg_arena a;
     double t0;
-    int pass, k;
+    mvg_real Kon[9];
+    int pass, k, on_ok = 0;
     memset(&sc, 0, sizeof sc);
     sc.R = R;
     sc.t = t;
@@ -285,6 +287,8 @@ static void basins_run(const mvg_synth_options *so, uint64_t seed, const run_out
         if (pass == 0) {
             b->secs_on += now() - t0;
             if (st != MVG_OK) continue;
+            on_ok = 1;
+            memcpy(Kon, res.K, sizeof Kon);
             b->n++;
             k = rep.search.modulus_roots > 0 ? rep.search.modulus_roots : 0;
             b->starts_sum += k;
@@ -305,9 +309,13 @@ static void basins_run(const mvg_synth_options *so, uint64_t seed, const run_out
                         rep.n_final_tried, rep.n_alt, rep.ambiguous, ro->ok && !ro->optimum ? " MISS" : "");
         } else {
             b->secs_off += now() - t0;
-            if (st == MVG_OK && ro->d1s == ro->d1s) {
-                double d1 = delta1(so->n_points, Xe, X, pok, 0, ab);
-                b->opt_off += fabs(d1 - ro->d1s) <= 0.01 * ro->d1s + 1e-9;
+            if (st == MVG_OK && on_ok) {
+                double d = 0;
+                for (k = 0; k < 9; k++)
+                    if (fabs((double)(res.K[k] - Kon[k])) > d) d = fabs((double)(res.K[k] - Kon[k]));
+                b->differ += d > 1e-3 * (double)Kon[4];
+            } else if (st != MVG_OK && on_ok) {
+                b->differ++;
             }
         }
     }
@@ -360,8 +368,8 @@ static void basins_print(const basins_acc *b, int runs)
     printf("       basins: modulus starts %.1f per run (max %d), %.1f in the winning LP region; stage-6 finals %.1f (max %d), alternatives %.1f; paths lost %d\n",
            (double)b->starts_sum / b->n, b->starts_max, (double)b->region_sum / b->n,
            (double)b->finals_sum / b->n, b->finals_max, (double)b->alts_sum / b->n, b->lost_sum);
-    printf("       basins: not at the optimum %d, of which flagged ambiguous %d; without the starts =opt %d/%d; s/run %.3f with, %.3f without (x%.2f); enumeration alone %.2f ms (%ld steps) per run over %d runs\n",
-           b->miss, b->miss_flagged, b->opt_off, runs, b->secs_on / runs, b->secs_off / runs,
+    printf("       basins: not at the optimum %d, of which flagged ambiguous %d; K other than with the starts off in %d; s/run %.3f with, %.3f without (x%.2f); enumeration alone %.2f ms (%ld steps) per run over %d runs\n",
+           b->miss, b->miss_flagged, b->differ, b->secs_on / runs, b->secs_off / runs,
            b->secs_off > 0 ? b->secs_on / b->secs_off : 0.0,
            b->n_enum ? 1e3 * b->secs_enum / b->n_enum : 0.0, b->n_enum ? b->steps_sum / b->n_enum : 0L,
            b->n_enum);

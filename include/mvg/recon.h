@@ -410,7 +410,10 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * homotopy) that lies inside the region (every point and camera centre on
  * the side of the plane it has under v0), with K from the §8 system there
  * (clipped C if not positive definite): the basins the two motions admit,
- * beside the draws'.  pr must satisfy
+ * beside the draws'; in the kept list they take, when it is full, the place
+ * of an entry whose K repeats a cheaper one's (within 1e-3 k_v).  The
+ * pipeline then takes every distinct kept candidate of three views through
+ * stage 6 (not only n_final).  pr must satisfy
  * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
  * @param v0    the LP plane
  * @param K, v  out: the winner
@@ -639,7 +642,9 @@ typedef struct mvg_reconstruct_options {
     int n_final;              /* distinct stage-5 solutions (by K) taken
                                  through stage 6, the lowest reprojection
                                  error wins (3; the eq. (5) minimum is not
-                                 always the maximum-likelihood basin)       */
+                                 always the maximum-likelihood basin; with
+                                 three views and search.modulus: all of
+                                 them, up to 2 MVG_RECON_SEARCH_KEEP)       */
     mvg_recon_projective_options proj;
     mvg_recon_search_options search;
     mvg_recon_ebundle_options ebundle;

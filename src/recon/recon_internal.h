@@ -193,10 +193,11 @@ typedef struct mvg__modulus_report {
     int n_paths;              /* paths tracked (64)                          */
     int n_finite;             /* ... reaching t = 1 at a finite point        */
     int n_stalled;            /* ... whose step fell below its floor past
-                                 t = 1 - 1e-6 (a singular end point or one
-                                 at infinity, approached slowly)            */
+                                 t = 1 - 1e-6 (1.2e-3 in float: a singular
+                                 end point or one at infinity, approached
+                                 slowly)                                    */
     int n_infinite;           /* ... leaving |q| < 100 / sqrt(MVG_EPS)       */
-    int n_failed;             /* ... lost before t = 1 - 1e-6                */
+    int n_failed;             /* ... lost before that                        */
     int n_real;               /* distinct starts of kind REAL                */
     int n_near;               /* ... of kind NEAR                            */
     int n_repeated;           /* end points merged into one kept             */

@@ -75,6 +75,10 @@ static mc c_div(mc a, mc b)
 #define MOD_BIG (MVG_R(100.0) / MVG_M(sqrt)(MVG_EPS))   /* |q| at infinity */
 #define MOD_NEAR_REAL MVG_R(0.05)   /* |Im q| / (1 + |q|) of a near-real root */
 #define MOD_SAME MVG_R(1e-4)        /* |q - q'| / (1 + |q|) of one start     */
+/* 1 - t below which a path whose step hit its floor (16 MVG_EPS) counts as
+ * stalled at its end point: 1e-6 in double, 1e4 MVG_EPS (1.2e-3) in float,
+ * where t itself has a spacing of MVG_EPS / 2 below 1 */
+#define MOD_STALL (MVG_R(1e4) * MVG_EPS > MVG_R(1e-6) ? MVG_R(1e4) * MVG_EPS : MVG_R(1e-6))
 
 /* the affine forms d_k(q) = D[k][0] + sum_j D[k][1 + j] q_j, k = 0..3, of
  * one pair, scaled to a unit largest coefficient */
@@ -264,7 +268,7 @@ enum { MOD_PATH_FINITE = 0, MOD_PATH_INFINITE = 1, MOD_PATH_STALLED = 2, MOD_PAT
 
 /* one path from q (in place, the start root) to t = 1; the steps taken
  * are added to *steps.  MOD_PATH_STALLED: the step fell below its floor
- * past t = 1 - 1e-6 (a singular end point, reached at the rate
+ * past t = 1 - MOD_STALL (a singular end point, reached at the rate
  * (1 - t)^(1/m) for multiplicity m, or one at infinity, approached as
  * (1 - t)^(-1/m)); q is the last point. */
 static int hom_track(const mod_eq e[3], mc q[3], long *steps)
@@ -304,7 +308,7 @@ static int hom_track(const mod_eq e[3], mc q[3], long *steps)
             if (dt < dtmin) break;
         }
     }
-    return 1 - t <= MVG_R(1e-6) ? MOD_PATH_STALLED : MOD_PATH_FAILED;
+    return 1 - t <= MOD_STALL ? MOD_PATH_STALLED : MOD_PATH_FAILED;
 }
 
 /* Newton on F from q (in place), up to 8 steps; the largest relative
