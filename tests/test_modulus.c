@@ -250,6 +250,68 @@ static void test_pipeline_exact(void **state)
     }
 }
 
+/* Hartley Table 1, seed 21 at sigma = 2 px (the scene of hartley_tables):
+ * without the modulus starts the search's candidates all lie in a wrong
+ * basin (k_v about a seventh of the truth); with them the true basin is
+ * among the stage-6 finals and wins (cheirality first, then the
+ * reprojection error): K within 5% of k_v of the truth, the wrong basin's
+ * K among the alternatives.  Double only. */
+static void test_pipeline_noisy_basin(void **state)
+{
+    static mvg_real R0[27], t0[9], X0[3 * RS_MAXP], R[27], t[9], X[3 * RS_MAXP];
+    static mvg_obs obs[3 * RS_MAXP];
+    static unsigned char vok[3], pok[RS_MAXP];
+    mvg_synth_options so;
+    mvg_synth_scene sc;
+    mvg_rng rng;
+    mvg_reconstruct_options ro;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    tu_arena ta;
+    double err[2], cost[2];
+    int pass, a, found = 0;
+    (void)state;
+    if (!IS_DOUBLE) {
+        print_message("[  SKIP    ] Table 1 seed 21 sigma 2 with the modulus starts: double only\n");
+        return;
+    }
+    mvg_synth_options_table1(&so);
+    so.sigma = MVG_R(2.0);
+    memset(&sc, 0, sizeof sc);
+    sc.R = R0;
+    sc.t = t0;
+    sc.X = X0;
+    sc.obs = obs;
+    mvg_rng_seed(&rng, 21);
+    assert_ok(mvg_synth_generate(&so, &rng, &sc));
+    for (pass = 0; pass < 2; pass++) {
+        mvg_reconstruct_options_default(&ro);
+        ro.search.modulus = pass == 0;
+        memset(&res, 0, sizeof res);
+        res.R = R;
+        res.t = t;
+        res.X = X;
+        res.view_ok = vok;
+        res.point_ok = pok;
+        tu_arena_open(&ta, mvg_reconstruct_uncalibrated_workspace(&sc.tracks, &ro));
+        assert_ok(mvg_reconstruct_uncalibrated(&sc.tracks, &ro, &res, &rep, &ta.a));
+        tu_arena_close(&ta, 0);
+        err[pass] = rs_k_err(res.K, sc.K);
+        cost[pass] = (double)rep.best_cost;
+        print_message("seed 21 sigma 2, modulus %d: K (%.1f %.1f %.1f %.1f %.1f), error %.3f of k_v, RMS %.3f px, "
+                      "cost %.1f px^2, finals %d, alternatives %d, ambiguous %d\n",
+                      pass == 0, (double)res.K[0], (double)res.K[1], (double)res.K[2], (double)res.K[4],
+                      (double)res.K[5], err[pass], (double)res.rms, cost[pass], rep.n_final_tried,
+                      rep.n_alt, rep.ambiguous);
+        if (pass == 0)
+            for (a = 0; a < rep.n_alt; a++)
+                if (rs_k_err(rep.alt_K[a], sc.K) > 0.5) found = 1;
+    }
+    assert_le(err[0], 0.05);
+    assert_true(err[1] > 0.5);
+    assert_true(found);           /* the wrong basin is reported as an alternative */
+}
+
 /* The search's options: modulus must be 0 or 1; with it off the report
  * says the enumeration did not run. */
 static void test_search_option(void **state)
@@ -281,6 +343,7 @@ int main(void)
         cmocka_unit_test(test_roots_noise_free),
         cmocka_unit_test(test_roots_bad_input),
         cmocka_unit_test(test_pipeline_exact),
+        cmocka_unit_test(test_pipeline_noisy_basin),
         cmocka_unit_test(test_search_option),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
