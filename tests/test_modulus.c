@@ -14,6 +14,10 @@
 #include <cmocka.h>
 #include "testutil.h"
 #include "recon_scene.h"
+#include "mvg/lm.h"
+#include "mvg/mat3.h"
+#include "mvg/rotation.h"
+#include "mvg/qr.h"
 #include "../src/recon/recon_internal.h"
 
 #define IS_DOUBLE (sizeof(mvg_real) == 8)
@@ -312,6 +316,221 @@ static void test_pipeline_noisy_basin(void **state)
     assert_true(found);           /* the wrong basin is reported as an alternative */
 }
 
+/* ------------------------------------------- a constructed ambiguity */
+
+/* Two Euclidean interpretations of one three-view projective
+ * reconstruction.  In scene 1 (K1 = I) the cameras are (I | 0), (R_a | t_a),
+ * (R_b | t_b); the plane d^T X + 1 = 0 is the plane at infinity of scene 2
+ * when both H_i = R_i - t_i d^T are nu_i G R'_i G^-1 for one G (then K2 is
+ * the triangular factor of K1 G): with R_a, R_b and d_3 fixed, LM over G
+ * (G_33 = 1), t_a, t_b (unit), R'_a, R'_b (Rodrigues), nu_a, nu_b, d_1,
+ * d_2 solves the 18 + 2 equations exactly (24 unknowns). */
+typedef struct amb_eq {
+    mvg_real Ra[9], Rb[9], d3;
+} amb_eq;
+
+static void amb_mul(const mvg_real *A, const mvg_real *B, mvg_real *C)
+{
+    mvg_real T[9];
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            mvg_real v = 0;
+            for (k = 0; k < 3; k++) v += A[3 * i + k] * B[3 * k + j];
+            T[3 * i + j] = v;
+        }
+    memcpy(C, T, sizeof T);
+}
+
+static int amb_func(void *user, const mvg_real *x, mvg_real *f)
+{
+    const amb_eq *u = (const amb_eq *)user;
+    mvg_real G[9], Gi[9], d[3];
+    int v, i, j, k;
+    for (k = 0; k < 8; k++) G[k] = x[k];
+    G[8] = 1;
+    if (mvg_inv3(G, Gi) != MVG_OK) return 1;
+    d[0] = x[22];
+    d[1] = x[23];
+    d[2] = u->d3;
+    for (v = 0; v < 2; v++) {
+        const mvg_real *R = v ? u->Rb : u->Ra, *t = x + 8 + 3 * v;
+        mvg_real Rp[9], M[9];
+        if (mvg_rot_rodrigues(x + 14 + 3 * v, Rp) != MVG_OK) return 1;
+        amb_mul(G, Rp, M);
+        amb_mul(M, Gi, M);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) f[9 * v + 3 * i + j] = R[3 * i + j] - t[i] * d[j] - x[20 + v] * M[3 * i + j];
+        f[18 + v] = t[0] * t[0] + t[1] * t[1] + t[2] * t[2] - 1;
+    }
+    return 0;
+}
+
+/* The scene: K1 = Table 1's, the constructed motions, 50 points in the
+ * ball of radius 1 about (0, 0, 5) (in front of every camera, and on the
+ * side of the plane d^T X + 1 = 0 the centres are on, so both
+ * interpretations are quasi-affine), sigma = 0.05 px.  The pipeline with
+ * the full K forced must return one of K1, K2 and report the other as an
+ * alternative at a cost within the chi^2 margin: flagged ambiguous.
+ * (Without the modulus starts the search finds one of them only.) */
+static void test_constructed_ambiguity(void **state)
+{
+    static mvg_obs obs[3 * 50];
+    static mvg_real R[27], t[9], X[150];
+    static unsigned char vok[3], pok[50];
+    amb_eq u;
+    mvg_real x[24], wa[3] = {MVG_R(0.1), MVG_R(0.5), MVG_R(0.1)}, wb[3] = {MVG_R(-0.3), MVG_R(-0.4), MVG_R(0.2)};
+    mvg_real f[20], K1[9], K2[9], KG[9], Q[9], Pc[3][12], d[3];
+    mvg_lm_problem lp;
+    mvg_lm_options lo;
+    mvg_synth_options so;
+    mvg_rng rng;
+    mvg_tracks tr;
+    mvg_reconstruct_options ro;
+    mvg_reconstruct_result res;
+    mvg_reconstruct_report rep;
+    tu_arena ta;
+    double c = 0, e1, e2, ea1 = 1e300, ea2 = 1e300;
+    int i, j, k, n = 0, a;
+    (void)state;
+    if (!IS_DOUBLE) {
+        print_message("[  SKIP    ] the constructed ambiguity: double only (the modulus starts are off in float)\n");
+        return;
+    }
+    assert_ok(mvg_rot_rodrigues(wa, u.Ra));
+    assert_ok(mvg_rot_rodrigues(wb, u.Rb));
+    u.d3 = MVG_R(0.12);
+    memset(x, 0, sizeof x);
+    x[0] = 1; x[4] = 1; x[1] = MVG_R(0.1); x[5] = MVG_R(0.05);
+    x[8] = MVG_R(0.8); x[9] = MVG_R(0.1); x[10] = MVG_R(0.6);
+    x[11] = MVG_R(-0.6); x[12] = MVG_R(0.2); x[13] = MVG_R(0.77);
+    for (k = 0; k < 3; k++) {
+        x[14 + k] = wa[k];
+        x[17 + k] = wb[k];
+    }
+    x[20] = x[21] = 1;
+    x[22] = MVG_R(0.05);
+    x[23] = MVG_R(-0.08);
+    memset(&lp, 0, sizeof lp);
+    lp.n_params = 24;
+    lp.n_resid = 20;
+    lp.func = amb_func;
+    lp.user = &u;
+    mvg_lm_options_default(&lo);
+    lo.max_iter = 2000;
+    tu_arena_open(&ta, mvg_lm_workspace(&lp));
+    assert_ok(mvg_lm_solve(&lp, &lo, x, NULL, &ta.a));
+    tu_arena_close(&ta, 0);
+    assert_int_equal(amb_func(&u, x, f), 0);
+    for (k = 0; k < 20; k++) c += (double)f[k] * (double)f[k];
+    assert_le(c, 1e-24);                       /* an exact second interpretation */
+
+    /* K1 and K2 = the triangular factor of K1 G (positive diagonal, K33 1) */
+    mvg_synth_options_table1(&so);
+    K1[0] = so.aspect * so.k_v; K1[1] = so.skew; K1[2] = so.p_u;
+    K1[3] = 0; K1[4] = so.k_v; K1[5] = so.p_v;
+    K1[6] = 0; K1[7] = 0; K1[8] = 1;
+    {
+        mvg_real G[9];
+        for (k = 0; k < 8; k++) G[k] = x[k];
+        G[8] = 1;
+        amb_mul(K1, G, KG);
+        tu_arena_open(&ta, 4096);
+        assert_ok(mvg_rq(3, KG, 3, K2, 3, Q, 3, &ta.a));
+        tu_arena_close(&ta, 0);
+        for (k = 0; k < 9; k++) K2[k] /= K2[8];
+    }
+    e2 = rs_k_err(K2, K1);
+    print_message("constructed: K1 (%.1f %.1f %.1f %.1f %.1f), K2 (%.1f %.1f %.1f %.1f %.1f): %.3f of k_v apart\n",
+                  (double)K1[0], (double)K1[1], (double)K1[2], (double)K1[4], (double)K1[5],
+                  (double)K2[0], (double)K2[1], (double)K2[2], (double)K2[4], (double)K2[5], e2);
+    assert_true(e2 > 0.1);                      /* two calibrations, far apart */
+    assert_true(K2[0] > 0 && K2[4] > 0);
+
+    /* cameras K1 (R_i | t_i), points, images */
+    d[0] = x[22];
+    d[1] = x[23];
+    d[2] = u.d3;
+    for (i = 0; i < 3; i++) {
+        mvg_real Rt[12], Ri[9];
+        if (i == 0) for (k = 0; k < 9; k++) Ri[k] = (k % 4 == 0) ? 1 : 0;
+        else memcpy(Ri, i == 1 ? u.Ra : u.Rb, sizeof Ri);
+        for (j = 0; j < 3; j++) {
+            for (k = 0; k < 3; k++) Rt[4 * j + k] = Ri[3 * j + k];
+            Rt[4 * j + 3] = i == 0 ? 0 : x[8 + 3 * (i - 1) + j];
+        }
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 4; k++)
+                Pc[i][4 * j + k] = K1[3 * j] * Rt[k] + K1[3 * j + 1] * Rt[4 + k] + K1[3 * j + 2] * Rt[8 + k];
+        /* the centre on the quasi-affine side of both planes */
+        if (i > 0) {
+            const mvg_real *ti = x + 8 + 3 * (i - 1);
+            mvg_real C[3];
+            for (k = 0; k < 3; k++) C[k] = -(Ri[k] * ti[0] + Ri[3 + k] * ti[1] + Ri[6 + k] * ti[2]);
+            assert_true(d[0] * C[0] + d[1] * C[1] + d[2] * C[2] + 1 > 0);
+        }
+    }
+    mvg_rng_seed(&rng, 7);
+    for (j = 0; j < 50; j++) {
+        mvg_real p[3], nr;
+        do {
+            for (k = 0; k < 3; k++) p[k] = 2 * (mvg_real)mvg_rng_uniform(&rng) - 1;
+            nr = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+        } while (nr > 1);
+        p[2] += 5;
+        assert_true(d[0] * p[0] + d[1] * p[1] + d[2] * p[2] + 1 > 0);
+        for (i = 0; i < 3; i++) {
+            mvg_real h[3];
+            for (k = 0; k < 3; k++)
+                h[k] = Pc[i][4 * k] * p[0] + Pc[i][4 * k + 1] * p[1] + Pc[i][4 * k + 2] * p[2] + Pc[i][4 * k + 3];
+            assert_true(h[2] > 0);                  /* in front of every camera */
+            obs[n].view = i;
+            obs[n].track = j;
+            obs[n].x = h[0] / h[2] + MVG_R(0.05) * mvg_rng_gauss(&rng);
+            obs[n].y = h[1] / h[2] + MVG_R(0.05) * mvg_rng_gauss(&rng);
+            n++;
+        }
+    }
+    tr.n_views = 3;
+    tr.n_tracks = 50;
+    tr.n_obs = n;
+    tr.obs = obs;
+
+    mvg_reconstruct_options_default(&ro);
+    ro.calib_auto = 0;                          /* the full K: the basins, not the model */
+    memset(&res, 0, sizeof res);
+    res.R = R;
+    res.t = t;
+    res.X = X;
+    res.view_ok = vok;
+    res.point_ok = pok;
+    tu_arena_open(&ta, mvg_reconstruct_uncalibrated_workspace(&tr, &ro));
+    assert_ok(mvg_reconstruct_uncalibrated(&tr, &ro, &res, &rep, &ta.a));
+    tu_arena_close(&ta, 0);
+    e1 = rs_k_err(res.K, K1);
+    e2 = rs_k_err(res.K, K2);
+    for (a = 0; a < rep.n_alt; a++) {
+        if (rs_k_err(rep.alt_K[a], K1) < ea1) ea1 = rs_k_err(rep.alt_K[a], K1);
+        if (rs_k_err(rep.alt_K[a], K2) < ea2) ea2 = rs_k_err(rep.alt_K[a], K2);
+        print_message("  alternative %d: K (%.1f %.1f %.1f %.1f %.1f), cost %.4f (answer %.4f), behind %d\n", a,
+                      (double)rep.alt_K[a][0], (double)rep.alt_K[a][1], (double)rep.alt_K[a][2],
+                      (double)rep.alt_K[a][4], (double)rep.alt_K[a][5], (double)rep.alt_cost[a],
+                      (double)rep.best_cost, rep.alt_behind[a]);
+    }
+    print_message("answer K (%.1f %.1f %.1f %.1f %.1f), RMS %.3f px: %.2e from K1, %.2e from K2; ambiguous %d; "
+                  "modulus starts %d (in the region %d), finals %d\n",
+                  (double)res.K[0], (double)res.K[1], (double)res.K[2], (double)res.K[4], (double)res.K[5],
+                  (double)res.rms, e1, e2, rep.ambiguous, rep.search.modulus_roots,
+                  rep.search.modulus_region, rep.n_final_tried);
+    /* one of the two is the answer, the other an alternative: K1 and K2
+     * are 0.37 of k_v apart, and three views at 0.05 px leave K to about
+     * 1-3% of k_v (the alternatives near K1 differ by that among
+     * themselves) */
+    assert_true((e1 < 0.05 && ea2 < 0.05) || (e2 < 0.05 && ea1 < 0.05));
+    assert_int_equal(rep.ambiguous, 1);
+    assert_true(rep.warnings & MVG_RECON_W_AMBIGUOUS);
+}
+
 /* The search's options: modulus must be 0 or 1; with it off the report
  * says the enumeration did not run. */
 static void test_search_option(void **state)
@@ -344,6 +563,7 @@ int main(void)
         cmocka_unit_test(test_roots_bad_input),
         cmocka_unit_test(test_pipeline_exact),
         cmocka_unit_test(test_pipeline_noisy_basin),
+        cmocka_unit_test(test_constructed_ambiguity),
         cmocka_unit_test(test_search_option),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
