@@ -13,6 +13,10 @@
  * --svg FILE also draws Delta_1 against sigma (log-log) for the tables run:
  * our median with its 90th percentile, the optimum Delta_1* and, for
  * Table 2, the paper's values.
+ * HT_VERBOSE=1 prints one line per run (stderr); HT_BASINS=1 adds, under
+ * each Table-1 row, the three-view basins' lines (basins_run: each scene
+ * run again with and without the modulus starts, and the enumeration
+ * timed alone).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
