@@ -24,10 +24,13 @@
  * "gamma trick": for all but finitely many gamma on the unit circle the
  * paths are smooth for t < 1, and every isolated root of F is the end of
  * one; Sommese & Wampler, The Numerical Solution of Systems of Polynomials,
- * 2005, §8.4).  A path that leaves |q| < MOD_BIG has gone to a root at
- * infinity (or beyond any plane the cheiral region admits); one that the
- * tracker cannot follow is counted as failed, so the report says whether
- * the enumeration was complete.  Predictor: classical Runge-Kutta on
+ * 2005).  A path that leaves |q| < MOD_BIG has gone to a root at infinity
+ * (or beyond any plane the cheiral region admits); one whose step falls to
+ * its floor within MOD_STALL of t = 1 ends at a singular root (the true
+ * plane of noise-free views is one) or creeps to infinity, and is kept as
+ * "stalled" with its last point; one the tracker loses before that is
+ * counted as failed, so the report says whether the enumeration was
+ * complete.  Predictor: classical Runge-Kutta on
  * dq/dt = -h_q^-1 h_t; corrector: Newton at the new t, at most 3 steps,
  * each at most half the last (else the step is halved); three accepted
  * steps in a row double it.  End points are polished by Newton on F. */
