@@ -309,10 +309,14 @@ static void test_pipeline_noisy_basin(void **state)
                       rep.n_alt, rep.ambiguous);
         if (pass == 0)
             for (a = 0; a < rep.n_alt; a++)
-                if (rs_k_err(rep.alt_K[a], sc.K) > 0.5) found = 1;
+                if (rs_k_err(rep.alt_K[a], sc.K) > 0.2) found = 1;
     }
+    /* with the starts: the true basin, at a lower cost than the basin the
+     * search alone ends in (0.25 of k_v off under the calibration ladder's
+     * criterion; 0.86 before it) */
     assert_le(err[0], 0.05);
-    assert_true(err[1] > 0.5);
+    assert_true(err[1] > 0.2);
+    assert_true(cost[0] < cost[1]);
     assert_true(found);           /* the wrong basin is reported as an alternative */
 }
 
