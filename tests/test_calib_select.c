@@ -441,6 +441,28 @@ static void test_ambiguous(void **state)
     assert_false(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
 }
 
+/* Settling (pl_settle: a bundle stopped at its limit goes on) runs within
+ * the size query: Table 1 scenes whose ladder settles a model, each in an
+ * arena of exactly the queried size (run()), must succeed - with stage 6
+ * bundling the inliers' list in place, a settle that copied the
+ * observations ran out of arena (MVG_ENOMEM at stage 6). */
+static void test_settle_in_query(void **state)
+{
+    static const struct { double sigma; int seed; } sc[] = {{1, 11}, {1, 30}, {2, 28}, {2, 43}};
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    int i;
+    (void)state;
+    for (i = 0; i < (int)(sizeof sc / sizeof sc[0]); i++) {
+        mvg_synth_options_table1(&so);
+        so.sigma = (mvg_real)sc[i].sigma;
+        rs_make(&S, &so, (uint64_t)sc[i].seed, MVG_R(0.1));
+        mvg_reconstruct_options_default(&o);
+        assert_ok(run(&S.tracks, &o));
+        assert_int_equal(OUT.rep.calib_index >= 0, 1);
+    }
+}
+
 /* A full turntable (six views 60 degrees apart about one axis: the exact
  * critical motion of Hartley §11.3) stays flagged: the common-axis
  * warning, and whatever model the ladder returns its figures say why
@@ -680,6 +702,7 @@ int main(void)
         cmocka_unit_test(test_house_default),
         cmocka_unit_test(test_bad_options),
         cmocka_unit_test(test_workspace_short),
+        cmocka_unit_test(test_settle_in_query),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -661,12 +661,12 @@ static void pl_keep(pl_state *s)
  * in the inliers' list itself (mvg__recon_euclidean_ba_inplace, no copy
  * of the observations in the arena), rebuilt from the input and the
  * verdicts afterwards (the same list, bit for bit); else on a copy. */
-static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo,
+static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo, mvg_euclidean *eu,
                             mvg_recon_ebundle_report *er)
 {
     mvg_status st;
-    if (s->tu != &s->ti) return mvg_recon_euclidean_ba(s->tu, eo, &s->eu, er, s->ws);
-    st = mvg__recon_euclidean_ba_inplace(&s->ti, eo, &s->eu, er, s->ws);
+    if (s->tu != &s->ti) return mvg_recon_euclidean_ba(s->tu, eo, eu, er, s->ws);
+    st = mvg__recon_euclidean_ba_inplace(&s->ti, eo, eu, er, s->ws);
     mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
     return st;
 }
@@ -716,7 +716,7 @@ static mvg_status pl_finals(pl_state *s)
             eo.flags = s->flags;
             eo.pp[0] = s->pp[0];
             eo.pp[1] = s->pp[1];
-            st = pl_bundle(s, &eo, &er);
+            st = pl_bundle(s, &eo, &s->eu, &er);
             if (st == MVG_ENOMEM) return st;
             if (st != MVG_OK) continue;
             rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
@@ -837,7 +837,7 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
     eo.pp[0] = s->pp[0];
     eo.pp[1] = s->pp[1];
     memset(&er, 0, sizeof er);
-    st = pl_bundle(s, &eo, &er);
+    st = pl_bundle(s, &eo, &s->eu, &er);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return st_search;
     rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
@@ -916,7 +916,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
     eo.pp[1] = s->pp[1];
     eo.max_iter = (MVG_RECON_SETTLE_ITER - 1) * eo.max_iter;
     memset(&er, 0, sizeof er);
-    st = mvg_recon_euclidean_ba(s->tu, &eo, &s->eb, &er, s->ws);
+    st = pl_bundle(s, &eo, &s->eb, &er);
     if (st != MVG_OK) return st == MVG_ENOMEM ? st : MVG_OK;
     er.iterations += s->r->ebundle.iterations;
     s->r->ebundle = er;
