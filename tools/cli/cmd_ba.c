@@ -80,6 +80,7 @@ int cmd_ba(int argc, char **argv)
 {
     mvg_bal b;
     mvg_ba_problem pb;
+    bal_rot *rot = NULL;
     mvg_ba_options o;
     mvg_ba_report rep;
     mvg_arena ws;
@@ -139,9 +140,14 @@ int cmd_ba(int argc, char **argv)
     pb.point_dim = BAL_POINT_DIM;
     pb.n_obs = b.n_obs;
     pb.obs = b.obs;
-    pb.project = bal_ba_project;
+    /* the BAL model with its per-camera rotation cache (tools/bal_model.h:
+     * the same bits as bal_ba_project, the trigonometry once per camera) */
+    rot = (bal_rot *)calloc((size_t)(b.n_cams > 0 ? b.n_cams : 1), sizeof *rot);
+    if (!rot) { fprintf(stderr, "mvg ba: out of memory\n"); mvg_bal_free(&b); return CLI_FAILED; }
+    pb.project = bal_ba_project_cached;
+    pb.user = rot;
     need = mvg_ba_workspace(&pb, &o);
-    if (need == 0) { fprintf(stderr, "mvg ba: %s: problem rejected (invalid sizes or options)\n", file); mvg_bal_free(&b); return CLI_USAGE; }
+    if (need == 0) { fprintf(stderr, "mvg ba: %s: problem rejected (invalid sizes or options)\n", file); free(rot); mvg_bal_free(&b); return CLI_USAGE; }
     cli_arena(&ws, need, &buf);
     printf("problem: %s: %d cameras, %d points, %d observations; %s solver%s, workspace %.1f MB\n",
            file, b.n_cams, b.n_points, b.n_obs,
@@ -152,6 +158,7 @@ int cmd_ba(int argc, char **argv)
     if (st == MVG_EINVAL || st == MVG_ENOMEM || st == MVG_EUNSUPPORTED) {
         cli_status_error("ba", "cannot solve", st);
         free(buf);
+        free(rot);
         mvg_bal_free(&b);
         return st == MVG_EINVAL ? CLI_USAGE : CLI_FAILED;
     }
@@ -170,6 +177,7 @@ int cmd_ba(int argc, char **argv)
         else printf("wrote %s\n", out);
     }
     free(buf);
+    free(rot);
     mvg_bal_free(&b);
     return (st == MVG_OK || st == MVG_ENOCONV) ? CLI_OK : CLI_FAILED;
 }
