@@ -785,8 +785,7 @@ static mvg_status pl_finals(pl_state *s)
 static mvg_status pl_calib_init(pl_state *s)
 {
     const mvg_reconstruct_options *o = s->o;
-    const mvg_tracks *t = s->t;
-    int k;
+    mvg_real box[4];
     /* (the flags and a given principal point were checked at the entry,
      * mvg__recon_options_check) */
     s->flags = o->flags;
@@ -794,23 +793,17 @@ static mvg_status pl_calib_init(pl_state *s)
         s->pp[0] = o->principal_point[0];
         s->pp[1] = o->principal_point[1];
         s->r->calib_pp_source = MVG_RECON_PP_GIVEN;
-    } else if (mvg_all_finite(o->image_size, 2) && o->image_size[0] > 0 && o->image_size[1] > 0) {
-        s->pp[0] = (o->image_size[0] - 1) / 2;
-        s->pp[1] = (o->image_size[1] - 1) / 2;
-        s->r->calib_pp_source = MVG_RECON_PP_IMAGE;
-    } else {
-        mvg_real lo[2] = {0, 0}, hi[2] = {0, 0};
-        for (k = 0; k < t->n_obs; k++) {
-            mvg_real x = t->obs[k].x, y = t->obs[k].y;
-            if (k == 0 || x < lo[0]) lo[0] = x;
-            if (k == 0 || x > hi[0]) hi[0] = x;
-            if (k == 0 || y < lo[1]) lo[1] = y;
-            if (k == 0 || y > hi[1]) hi[1] = y;
-        }
-        s->pp[0] = (lo[0] + hi[0]) / 2;
-        s->pp[1] = (lo[1] + hi[1]) / 2;
-        s->r->calib_pp_source = MVG_RECON_PP_OBS_BOX;
+        return MVG_OK;
     }
+    /* else the centre of the frame K is judged against: the image's when
+     * its size is given, else the observations' bounding box's */
+    mvg__recon_calib_frame(s->t, o->image_size, box);
+    s->pp[0] = box[0];
+    s->pp[1] = box[1];
+    s->r->calib_pp_source = mvg_all_finite(o->image_size, 2) && o->image_size[0] > 0 &&
+                                    o->image_size[1] > 0
+                                ? MVG_RECON_PP_IMAGE
+                                : MVG_RECON_PP_OBS_BOX;
     return MVG_OK;
 }
 
