@@ -174,7 +174,10 @@ double mvg_nist_lre(double est, double cert)
 #define E(k) MVG_M(exp)(k)
 #define B(k) b[(k) - 1]
 
-/* one observation: value and (if g) gradient g[0..n_params) */
+/* one observation: value and (if g) gradient g[0..n_params).
+ * Long: one case per NIST StRD model (the certified functions and their
+ * derivatives, written out as the data sets state them); a table of
+ * formulas, not a procedure to split. */
 static mvg_real nist_eval1(int model, const mvg_real *b, const mvg_real *xi, mvg_real *g)
 {
     const mvg_real x = xi[0], one = MVG_R(1.0);

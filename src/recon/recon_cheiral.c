@@ -155,7 +155,7 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
     mvg_status st, lst[2];
 
     if (!t || !pr || !v || !ws) return MVG_EINVAL;
-    st = mvg__proj_check(pr);
+    st = mvg__recon_proj_check(pr);
     if (st != MVG_OK) return st;
     if (!tracks_match(t, pr)) return MVG_EINVAL;
     nv = pr->n_views;
@@ -485,7 +485,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     mvg_status st;
 
     if (!pr || !v0 || !K || !v || !ws) return MVG_EINVAL;
-    st = mvg__proj_check(pr);
+    st = mvg__recon_proj_check(pr);
     if (st != MVG_OK) return st;
     if (t && !tracks_match(t, pr)) return MVG_EINVAL;
     if (!mvg_all_finite(v0, 3)) return MVG_EINVAL;

@@ -12,7 +12,7 @@
 /* Validate the header of a projective reconstruction (sizes, pointers,
  * ref_view in range and estimated, estimated cameras and points finite,
  * reference camera (I | 0) to 1e3 MVG_EPS of its norm). */
-mvg_status mvg__proj_check(const mvg_projective *pr);
+mvg_status mvg__recon_proj_check(const mvg_projective *pr);
 
 /* A' = A - p v^T for camera P = (A | p) (Hartley §7: A (I + t v^T)). */
 void mvg__plane_left(const mvg_real P[12], const mvg_real v[3], mvg_real Ap[9]);
@@ -83,7 +83,7 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
 void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9]);
 /* P' = N P diag(N^-1, 1), X' = diag(N, 1) X in place, unit norms, the
  * reference camera kept (I | 0); views/points not ok untouched. */
-void mvg__proj_similarity(mvg_projective *pr, const mvg_real N[9], const mvg_real Ni[9]);
+void mvg__recon_proj_similarity(mvg_projective *pr, const mvg_real N[9], const mvg_real Ni[9]);
 void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9]);
 
 

@@ -7,7 +7,7 @@
 #include "mvg/svd.h"
 #include "recon_internal.h"
 
-mvg_status mvg__proj_check(const mvg_projective *pr)
+mvg_status mvg__recon_proj_check(const mvg_projective *pr)
 {
     int i, j, k;
     mvg_real nrm = 0, err = 0;
@@ -187,7 +187,7 @@ mvg_status mvg_recon_k_from_plane(const mvg_projective *pr, const mvg_real v[3],
     mvg_status st;
 
     if (!pr || !v || !K || !ws) return MVG_EINVAL;
-    st = mvg__proj_check(pr);
+    st = mvg__recon_proj_check(pr);
     if (st != MVG_OK) return st;
     if (!mvg_all_finite(v, 3)) return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;

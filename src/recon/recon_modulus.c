@@ -367,7 +367,7 @@ mvg_status mvg__recon_modulus(const mvg_projective *pr, const mvg_real pc[3], mv
 
     if (!pr || !pc || !roots || !kind_out || !n_roots || !ws) return MVG_EINVAL;
     if (!mvg_all_finite(pc, 3) || !(s > 0) || !(s <= MVG_REAL_MAX)) return MVG_EINVAL;
-    if ((st = mvg__proj_check(pr)) != MVG_OK) return st;
+    if ((st = mvg__recon_proj_check(pr)) != MVG_OK) return st;
     for (i = 0; i < pr->n_views; i++)
         if (i != pr->ref_view && MVG__VIEW_OK(pr, i)) {
             if (nvw == 2) return MVG_EINVAL;      /* three estimated views only */

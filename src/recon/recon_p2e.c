@@ -265,7 +265,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     mvg_status st;
 
     if (!pr || !K || !v || !ws) return MVG_EINVAL;
-    st = mvg__proj_check(pr);
+    st = mvg__recon_proj_check(pr);
     if (st != MVG_OK) return st;
     if (!o) {
         mvg_recon_p2e_options_default(&od);
@@ -355,7 +355,7 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
     mvg_status st;
     if (!pr || !K || !v || !out || !ws || !out->R || !out->t) return MVG_EINVAL;
     if (pr->n_points > 0 && !out->X) return MVG_EINVAL;
-    st = mvg__proj_check(pr);
+    st = mvg__recon_proj_check(pr);
     if (st != MVG_OK) return st;
     if (out->n_views != pr->n_views || out->n_points != pr->n_points) return MVG_EINVAL;
     if (p2e_check_k(K) != MVG_OK || !mvg_all_finite(v, 3)) return MVG_EINVAL;

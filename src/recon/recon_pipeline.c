@@ -263,14 +263,14 @@ void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9
     Ni[2] = cx;
     Ni[5] = cy;
     Ni[8] = 1;
-    mvg__proj_similarity(pr, N, Ni);
+    mvg__recon_proj_similarity(pr, N, Ni);
 }
 
 /* The image similarity N (inverse Ni) applied to a projective
  * reconstruction in place: P' = N P diag(N^-1, 1) = (N A N^-1 | N p),
  * X' = diag(N, 1) X, each camera and point scaled to unit norm; the
  * reference camera stays (I | 0); views and points not ok are left alone. */
-void mvg__proj_similarity(mvg_projective *pr, const mvg_real N[9], const mvg_real Ni[9])
+void mvg__recon_proj_similarity(mvg_projective *pr, const mvg_real N[9], const mvg_real Ni[9])
 {
     mvg_real A[9], B[9];
     int k, i, j;

@@ -1066,7 +1066,7 @@ attempt:
             inlier[k] = (unsigned char)(c.vok[t->obs[k].view] && c.pok[t->obs[k].track] &&
                                         (!c.act || c.act[k]));
     out->ref_view = c.ref;
-    mvg__proj_similarity(out, Ti, T);
+    mvg__recon_proj_similarity(out, Ti, T);
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;
