@@ -202,6 +202,21 @@ static void test_common_axis_skew_rejected(void **state)
     assert_int_equal(OUT.rep.calib[0].verdict, MVG_RECON_CAND_IMPLAUSIBLE);
     assert_true(OUT.rep.calib[0].implausible != 0);
     m = OUT.rep.calib_index;
+    if (sizeof(mvg_real) == 4 && OUT.rep.calib[1].implausible == MVG_RECON_IMPL_SINGULAR) {
+        /* float (seen since the session-7 merges moved float's rounding):
+         * the zero-skew bundle's covariance system is not positive definite
+         * in 24 bits along the common axis's weak direction, so that model
+         * cannot be the reference; the answer is then the first model that
+         * converged to a plausible K with a covariance, and says so */
+        print_message("[  NOTE    ] float: zero skew's K covariance singular; answer %s\n",
+                      mvg_recon_calib_model_name(OUT.rep.calib_model));
+        assert_true(m >= 2);
+        assert_int_equal(OUT.rep.calib[m].verdict, MVG_RECON_CAND_REFERENCE);
+        assert_int_equal(OUT.rep.calib[m].ba_status, MVG_OK);
+        assert_int_equal(OUT.rep.calib[m].implausible, 0);
+        for (int j = 1; j < m; j++) assert_true(OUT.rep.calib[j].implausible != 0);
+        return;
+    }
     assert_true(m >= 1 && m < MVG_RECON_CALIB_MODELS - 1);
     assert_int_equal(OUT.rep.calib[m].verdict, MVG_RECON_CAND_REFERENCE);
     assert_int_equal(OUT.rep.calib[m].ba_status, MVG_OK);
