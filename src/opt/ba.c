@@ -407,6 +407,31 @@ static mvg_status ba_failed(mvg_ba_report *rep, mvg_status st)
     return st == MVG_ECALLBACK ? st : MVG_ENONFINITE;
 }
 
+/* The damping after a trial step: in lambda, nu (the gain rule's growth
+ * factor) and rep->n_rejected; out the next lambda and nu.  ok: the step
+ * is taken; gain: Nielsen's rule with rho, else Hartley's x up / down. */
+static void ba_damp(const mvg_ba_options *o, int gain, int ok, mvg_real rho,
+                    mvg_real *lambda, mvg_real *nu, mvg_ba_report *rep)
+{
+    if (ok) {
+        if (gain) {                         /* Nielsen's rule */
+            mvg_real q = 2 * rho - 1, f = 1 - q * q * q;
+            *lambda *= f > MVG_R(1.0) / 3 ? f : MVG_R(1.0) / 3;
+            *nu = 2;
+        } else {
+            *lambda /= o->lambda_down;
+        }
+    } else {
+        rep->n_rejected++;
+        if (gain) {
+            *lambda *= *nu;
+            *nu *= 2;
+        } else {
+            *lambda *= o->lambda_up;
+        }
+    }
+}
+
 /* The LM loop on a set-up context.  Returns the final status; c->rep and
  * c->w.xc (best point) are filled. */
 static mvg_status ba_run(mvg__ba_ctx *c)
@@ -521,22 +546,8 @@ static mvg_status ba_run(mvg__ba_ctx *c)
             if (ok) {
                 accepted = 1;
                 stale = 0;              /* the rows are (or will be) the new xc's */
-                if (gain) {                         /* Nielsen's rule */
-                    mvg_real q = 2 * rho - 1, f = 1 - q * q * q;
-                    lambda *= f > MVG_R(1.0) / 3 ? f : MVG_R(1.0) / 3;
-                    nu = 2;
-                } else {
-                    lambda /= o->lambda_down;
-                }
-            } else {
-                rep->n_rejected++;
-                if (gain) {
-                    lambda *= nu;
-                    nu *= 2;
-                } else {
-                    lambda *= o->lambda_up;
-                }
             }
+            ba_damp(o, gain, ok, rho, &lambda, &nu, rep);
         }
         rep->lambda = lambda;
         if (!accepted) { rep->termination = MVG_BA_NO_REDUCTION; break; }
