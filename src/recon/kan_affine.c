@@ -180,6 +180,221 @@ static int min_views(mvg_affine_model model)
     }
 }
 
+/* Steps 1-2 and the matrix of step 3: in the n tracks uv (ld apart, d = 2M
+ * coordinates each); out the centroid uc (56) (d) and the full symmetric
+ * scatter C (57) (d x d). */
+static void aff_scatter(int d, int n, const mvg_real *uv, int ld, mvg_real *uc, mvg_real *C)
+{
+    int i, j, a;
+    for (i = 0; i < d; i++) {
+        mvg_real s = 0;
+        for (a = 0; a < n; a++) s += uv[(size_t)a * ld + i];
+        uc[i] = s / (mvg_real)n;
+    }
+    for (i = 0; i < d; i++)
+        for (j = 0; j <= i; j++) {
+            mvg_real s = 0;
+            for (a = 0; a < n; a++)
+                s += (uv[(size_t)a * ld + i] - uc[i]) * (uv[(size_t)a * ld + j] - uc[j]);
+            C[(size_t)i * d + j] = s;
+            C[(size_t)j * d + i] = s;
+        }
+}
+
+/* Step 5: in Q (2M x 3), uc, f; out the metric matrix T (124), for the
+ * non-orthographic models with det T >= 0.  MVG_OK, MVG_EDEGENERATE (B
+ * singular, or its least eigenvalue not simple) or the kernels' status. */
+static mvg_status aff_metric(mvg_affine_model model, int m, const mvg_real *Q,
+                             const mvg_real *uc, const mvg_real *f, mvg_real T[9],
+                             mvg_arena *ws)
+{
+    mvg_real B[36], c[6], tau[6], w6[6], V6[36];
+    mvg_status st;
+    int i;
+    metric_system(model, m, Q, uc, f, B, c);
+    if (model == MVG_AFFINE_ORTHOGRAPHIC) {
+        memcpy(tau, c, sizeof tau);
+        st = mvg_lu_solve(6, 1, B, 6, tau, 1, ws);   /* (123) */
+        if (st == MVG_ESINGULAR) st = MVG_EDEGENERATE;
+        if (st != MVG_OK) return st;
+    } else {
+        st = mvg_eig_jacobi(6, B, 6, w6, V6, 6, NULL, ws);
+        if (st != MVG_OK) return st;
+        /* the least eigenvalue must be simple, else T is not determined */
+        if (!(w6[1] > MVG_R(64.0) * MVG_EPS * (MVG_M(fabs)(w6[5]) + MVG_REAL_MIN)) )
+            return MVG_EDEGENERATE;
+        for (i = 0; i < 6; i++) tau[i] = V6[i * 6];
+    }
+    T[0] = tau[0]; T[4] = tau[1]; T[8] = tau[2];       /* (124) */
+    T[5] = T[7] = tau[3] / SQRT2;
+    T[2] = T[6] = tau[4] / SQRT2;
+    T[1] = T[3] = tau[5] / SQRT2;
+    if (model != MVG_AFFINE_ORTHOGRAPHIC) {
+        if (mvg_det3(T) < 0)
+            for (i = 0; i < 9; i++) T[i] = -T[i];
+    }
+    return MVG_OK;
+}
+
+/* Steps 7 and 10 for view k: in Q, the motion Mot (both 2M x 3), uc, T
+ * and f; out the matrix X whose SVD gives R_k (3 x ncol, *ncol 2 or 3),
+ * Pi_k (2 x 3) and t_k (tt).  MVG_OK or MVG_EDEGENERATE. */
+static mvg_status aff_view(mvg_affine_model model, int k, const mvg_real *Q,
+                           const mvg_real *Mot, const mvg_real *uc, const mvg_real T[9],
+                           const mvg_real *f, mvg_real X[9], mvg_real Pi[6],
+                           mvg_real tt[3], int *ncol)
+{
+    const mvg_real *q1 = Q + (size_t)(2 * k) * 3, *q2 = q1 + 3;
+    const mvg_real *m1 = Mot + (size_t)(2 * k) * 3, *m2 = m1 + 3;
+    mvg_real ttx = uc[2 * k], tty = uc[2 * k + 1];
+    mvg_real tx, ty, tz;
+    mvg_real q11 = quad(T, q1, q1), q22 = quad(T, q2, q2), q12 = quad(T, q1, q2);
+    int i;
+    *ncol = 2;
+    switch (model) {
+    case MVG_AFFINE_ORTHOGRAPHIC:
+        tx = ttx; ty = tty; tz = 0;
+        for (i = 0; i < 3; i++) { X[i * 2] = m1[i]; X[i * 2 + 1] = m2[i]; }
+        Pi[0] = 1; Pi[1] = 0; Pi[2] = 0; Pi[3] = 0; Pi[4] = 1; Pi[5] = 0;   /* (127) */
+        break;
+    case MVG_AFFINE_WEAK_PERSPECTIVE: {
+        mvg_real den = q11 + q22, sc;
+        if (!(den > 0)) return MVG_EDEGENERATE;
+        tz = f[k] * MVG_M(sqrt)(2 / den);                 /* (130) */
+        sc = tz / f[k];
+        tx = sc * ttx; ty = sc * tty;                     /* (131) */
+        for (i = 0; i < 3; i++) { X[i * 2] = sc * m1[i]; X[i * 2 + 1] = sc * m2[i]; } /* (132) */
+        Pi[0] = 1 / sc; Pi[1] = 0; Pi[2] = 0;             /* (133) */
+        Pi[3] = 0; Pi[4] = 1 / sc; Pi[5] = 0;
+        break;
+    }
+    case MVG_AFFINE_PARAPERSPECTIVE: {
+        mvg_real f2 = f[k] * f[k];
+        mvg_real al = 1 / (1 + ttx * ttx / f2), be = 1 / (1 + tty * tty / f2);
+        mvg_real den = al * q11 + be * q22, sc, ax, ay, r3[3], mc[3], g;
+        if (!(den > 0)) return MVG_EDEGENERATE;
+        tz = f[k] * MVG_M(sqrt)(2 / den);                 /* (137) */
+        sc = tz / f[k];
+        tx = sc * ttx; ty = sc * tty;                     /* (131) */
+        ax = tx / tz; ay = ty / tz;
+        mvg_cross3(m1, m2, mc);
+        g = sc / (1 + ax * ax + ay * ay);
+        for (i = 0; i < 3; i++) r3[i] = g * (sc * mc[i] - ax * m1[i] - ay * m2[i]); /* (138) */
+        for (i = 0; i < 3; i++) {
+            X[i * 3] = sc * m1[i] + ax * r3[i];
+            X[i * 3 + 1] = sc * m2[i] + ay * r3[i];
+            X[i * 3 + 2] = r3[i];
+        }
+        *ncol = 3;
+        Pi[0] = 1 / sc; Pi[1] = 0; Pi[2] = -ax / sc;      /* (140) */
+        Pi[3] = 0; Pi[4] = 1 / sc; Pi[5] = -ay / sc;
+        break;
+    }
+    default: {   /* generic: (145)-(148) */
+        /* (145) is the normal equation of (142) for 1/zeta^2, beta^2;
+         * it is solved in the variable b = beta^2 |~t|^2 with the unit
+         * direction c = ~t/|~t| (same solution, condition number <= 6
+         * instead of ~|~t|^4). */
+        mvg_real s2 = ttx * ttx + tty * tty, iz2, be2, ze, be, r3[3], mc[3], g;
+        if (!(s2 > MVG_EPS * (q11 + q22) / (MVG_M(fabs)(T[0]) + MVG_M(fabs)(T[4]) + MVG_M(fabs)(T[8]) + MVG_REAL_MIN))) {
+            iz2 = (q11 + q22) / 2; be2 = 0;   /* ~t = 0: beta unobservable */
+        } else {
+            mvg_real rr = MVG_M(sqrt)(s2), cx = ttx / rr, cy = tty / rr;
+            mvg_real a22 = cx * cx * cx * cx + cy * cy * cy * cy + cx * cx * cy * cy;
+            mvg_real b1 = q11 + q22, b2 = cx * cx * q11 + cy * cy * q22 + cx * cy * q12;
+            mvg_real det = 2 * a22 - 1;
+            iz2 = (a22 * b1 - b2) / det;
+            be2 = (2 * b2 - b1) / det / s2;
+        }
+        if (!(iz2 > 0)) return MVG_EDEGENERATE;
+        if (be2 < 0) be2 = 0;
+        ze = 1 / MVG_M(sqrt)(iz2);
+        be = MVG_M(sqrt)(be2);
+        tx = ze * ttx; ty = ze * tty; tz = 0;             /* (146) */
+        mvg_cross3(m1, m2, mc);
+        g = ze / (1 + be2 * (tx * tx + ty * ty));
+        for (i = 0; i < 3; i++)
+            r3[i] = g * (ze * mc[i] - be * (tx * m1[i] + ty * m2[i])); /* (147) */
+        for (i = 0; i < 3; i++) {
+            X[i * 3] = ze * m1[i] + be * tx * r3[i];
+            X[i * 3 + 1] = ze * m2[i] + be * ty * r3[i];
+            X[i * 3 + 2] = r3[i];
+        }
+        *ncol = 3;
+        Pi[0] = 1 / ze; Pi[1] = 0; Pi[2] = -be * tx / ze; /* (148) */
+        Pi[3] = 0; Pi[4] = 1 / ze; Pi[5] = -be * ty / ze;
+        break;
+    }
+    }
+    tt[0] = tx; tt[1] = ty; tt[2] = tz;
+    return MVG_OK;
+}
+
+/* Steps 11 and 13 for view k: in Pi_k (2 x 3), R_k (Rv), uc; out block k of
+ * the motion Mot (112) and of P (Pk8: 2 x 4, the centroid last) and the
+ * mirror rotation R'_k = Omega_k R_k (Rmv). */
+static void aff_view_finish(int k, const mvg_real Pi[6], const mvg_real *Rv,
+                            const mvg_real *uc, mvg_real *Mot, mvg_real *Pk8, mvg_real *Rmv)
+{
+    mvg_real n3[3], Om[9], nn;
+    int a, i, j;
+    /* Step 11 (112): block k of M = Pi_k R_k. */
+    for (a = 0; a < 2; a++)
+        for (j = 0; j < 3; j++) {
+            mvg_real s = 0;
+            for (i = 0; i < 3; i++) s += Pi[a * 3 + i] * Rv[i * 3 + j];
+            Mot[(size_t)(2 * k + a) * 3 + j] = s;
+            Pk8[a * 4 + j] = s;
+        }
+    Pk8[3] = uc[2 * k];
+    Pk8[7] = uc[2 * k + 1];
+    /* Step 13: Omega_k = 2 n n^T / |n|^2 - I, n spanning the null space
+     * of Pi_k: (0,0,1) for (127)/(133), t_k for (141), (149). */
+    mvg_cross3(Pi, Pi + 3, n3);
+    nn = n3[0] * n3[0] + n3[1] * n3[1] + n3[2] * n3[2];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) Om[i * 3 + j] = 2 * n3[i] * n3[j] / nn - (i == j ? 1 : 0);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            mvg_real s = 0;
+            for (a = 0; a < 3; a++) s += Om[i * 3 + a] * Rv[a * 3 + j];
+            Rmv[i * 3 + j] = s;
+        }
+}
+
+/* Step 12 (113): in uv (n tracks, ld apart), uc and the motion Mot (d x 3);
+ * out the shape Sk (n x 3), s = (M^T M)^-1 M^T (u - u_C), and *res2 the sum
+ * of squared residuals.  MVG_OK or MVG_EDEGENERATE (M^T M singular). */
+static mvg_status aff_shape(int d, int n, const mvg_real *uv, int ld, const mvg_real *uc,
+                            const mvg_real *Mot, mvg_real *Sk, mvg_real *res2)
+{
+    mvg_real MtM[9], iM[9], r2 = 0;
+    int a, i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            mvg_real s = 0;
+            for (k = 0; k < d; k++) s += Mot[(size_t)k * 3 + i] * Mot[(size_t)k * 3 + j];
+            MtM[i * 3 + j] = s;
+        }
+    if (mvg_inv3(MtM, iM) != MVG_OK) return MVG_EDEGENERATE;
+    for (a = 0; a < n; a++) {
+        mvg_real b[3] = {0, 0, 0};
+        const mvg_real *u = uv + (size_t)a * ld;
+        for (k = 0; k < d; k++)
+            for (j = 0; j < 3; j++) b[j] += Mot[(size_t)k * 3 + j] * (u[k] - uc[k]);
+        for (j = 0; j < 3; j++)
+            Sk[(size_t)a * 3 + j] = iM[j * 3] * b[0] + iM[j * 3 + 1] * b[1] + iM[j * 3 + 2] * b[2];
+        for (k = 0; k < d; k++) {
+            const mvg_real *mr = Mot + (size_t)k * 3;
+            mvg_real e = u[k] - uc[k] - (mr[0] * Sk[(size_t)a * 3] + mr[1] * Sk[(size_t)a * 3 + 1]
+                                         + mr[2] * Sk[(size_t)a * 3 + 2]);
+            r2 += e * e;
+        }
+    }
+    *res2 = r2;
+    return MVG_OK;
+}
+
 mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
                                 mvg_affine_model model, const mvg_real *f,
                                 mvg_real *R, mvg_real *Rm, mvg_real *t,
@@ -187,9 +402,9 @@ mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
                                 mvg_affine_report *rep, mvg_arena *ws)
 {
     size_t mark;
-    int d, k, a, i, j, need_f;
+    int d, k, i, j, need_f;
     mvg_real *C, *E, *ev, *uc, *Mot, *Rk, *tk, *Pk, *Sk;
-    mvg_real B[36], c[6], tau[6], T[9], lam[3], Vt[9], w6[6], V6[36];
+    mvg_real T[9], lam[3], Vt[9];
     mvg_real res2 = 0, sig[4] = {0, 0, 0, 0};
     mvg_status st = MVG_OK;
 
@@ -211,22 +426,10 @@ mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
     tk = Rk + (size_t)m * 18;     /* Rk: R (9m) then R' (9m) */
     Pk = tk + (size_t)m * 3;
 
-    /* Steps 1-2: centroid (56); ~t_k = its components. */
-    for (i = 0; i < d; i++) {
-        mvg_real s = 0;
-        for (a = 0; a < n; a++) s += uv[(size_t)a * ld + i];
-        uc[i] = s / (mvg_real)n;
-    }
-    /* Step 3: basis of the fitted affine space, eigenvectors of C (57) for
-     * the three largest eigenvalues. */
-    for (i = 0; i < d; i++)
-        for (j = 0; j <= i; j++) {
-            mvg_real s = 0;
-            for (a = 0; a < n; a++)
-                s += (uv[(size_t)a * ld + i] - uc[i]) * (uv[(size_t)a * ld + j] - uc[j]);
-            C[(size_t)i * d + j] = s;
-            C[(size_t)j * d + i] = s;
-        }
+    /* Steps 1-2: centroid (56); ~t_k = its components.  Step 3: basis of
+     * the fitted affine space, eigenvectors of C (57) for the three
+     * largest eigenvalues. */
+    aff_scatter(d, n, uv, ld, uc, C);
     st = mvg_eig_jacobi(d, C, d, ev, E, d, NULL, ws);
     if (st != MVG_OK) goto out;
     for (i = 0; i < 4 && i < d; i++)
@@ -241,30 +444,7 @@ mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
         for (j = 0; j < 3; j++) C[(size_t)i * 3 + j] = E[(size_t)i * d + (d - 1 - j)];
 
     /* Step 5: metric matrix T. */
-    metric_system(model, m, C, uc, f, B, c);
-    if (model == MVG_AFFINE_ORTHOGRAPHIC) {
-        memcpy(tau, c, sizeof tau);
-        st = mvg_lu_solve(6, 1, B, 6, tau, 1, ws);   /* (123) */
-        if (st == MVG_ESINGULAR) st = MVG_EDEGENERATE;
-        if (st != MVG_OK) goto out;
-    } else {
-        st = mvg_eig_jacobi(6, B, 6, w6, V6, 6, NULL, ws);
-        if (st != MVG_OK) goto out;
-        /* the least eigenvalue must be simple, else T is not determined */
-        if (!(w6[1] > MVG_R(64.0) * MVG_EPS * (MVG_M(fabs)(w6[5]) + MVG_REAL_MIN)) ) {
-            st = MVG_EDEGENERATE;
-            goto out;
-        }
-        for (i = 0; i < 6; i++) tau[i] = V6[i * 6];
-    }
-    T[0] = tau[0]; T[4] = tau[1]; T[8] = tau[2];       /* (124) */
-    T[5] = T[7] = tau[3] / SQRT2;
-    T[2] = T[6] = tau[4] / SQRT2;
-    T[1] = T[3] = tau[5] / SQRT2;
-    if (model != MVG_AFFINE_ORTHOGRAPHIC) {
-        if (mvg_det3(T) < 0)
-            for (i = 0; i < 9; i++) T[i] = -T[i];
-    }
+    if ((st = aff_metric(model, m, C, uc, f, T, ws)) != MVG_OK) goto out;
     /* Step 6: eigen-decomposition of T. */
     st = mvg_eig_jacobi(3, T, 3, lam, Vt, 3, NULL, ws);
     if (st != MVG_OK) goto out;
@@ -281,141 +461,18 @@ mvg_status mvg_affine_factorize(int m, int n, const mvg_real *uv, int ld,
 
     /* Steps 7, 10, 11 and 13 per view. */
     for (k = 0; k < m; k++) {
-        const mvg_real *q1 = C + (size_t)(2 * k) * 3, *q2 = q1 + 3;
-        const mvg_real *m1 = Mot + (size_t)(2 * k) * 3, *m2 = m1 + 3;
-        mvg_real ttx = uc[2 * k], tty = uc[2 * k + 1];
-        mvg_real tx, ty, tz, X[9], Pi[6], n3[3], Om[9], nn;
+        mvg_real X[9], Pi[6], tt[3];
         mvg_real *Rv = Rk + (size_t)k * 9, *Rmv = Rk + (size_t)(m + k) * 9;
-        mvg_real q11 = quad(T, q1, q1), q22 = quad(T, q2, q2), q12 = quad(T, q1, q2);
-        int ncol = 2;
-        switch (model) {
-        case MVG_AFFINE_ORTHOGRAPHIC:
-            tx = ttx; ty = tty; tz = 0;
-            for (i = 0; i < 3; i++) { X[i * 2] = m1[i]; X[i * 2 + 1] = m2[i]; }
-            Pi[0] = 1; Pi[1] = 0; Pi[2] = 0; Pi[3] = 0; Pi[4] = 1; Pi[5] = 0;   /* (127) */
-            break;
-        case MVG_AFFINE_WEAK_PERSPECTIVE: {
-            mvg_real den = q11 + q22, sc;
-            if (!(den > 0)) { st = MVG_EDEGENERATE; goto out; }
-            tz = f[k] * MVG_M(sqrt)(2 / den);                 /* (130) */
-            sc = tz / f[k];
-            tx = sc * ttx; ty = sc * tty;                     /* (131) */
-            for (i = 0; i < 3; i++) { X[i * 2] = sc * m1[i]; X[i * 2 + 1] = sc * m2[i]; } /* (132) */
-            Pi[0] = 1 / sc; Pi[1] = 0; Pi[2] = 0;             /* (133) */
-            Pi[3] = 0; Pi[4] = 1 / sc; Pi[5] = 0;
-            break;
-        }
-        case MVG_AFFINE_PARAPERSPECTIVE: {
-            mvg_real f2 = f[k] * f[k];
-            mvg_real al = 1 / (1 + ttx * ttx / f2), be = 1 / (1 + tty * tty / f2);
-            mvg_real den = al * q11 + be * q22, sc, ax, ay, r3[3], mc[3], g;
-            if (!(den > 0)) { st = MVG_EDEGENERATE; goto out; }
-            tz = f[k] * MVG_M(sqrt)(2 / den);                 /* (137) */
-            sc = tz / f[k];
-            tx = sc * ttx; ty = sc * tty;                     /* (131) */
-            ax = tx / tz; ay = ty / tz;
-            mvg_cross3(m1, m2, mc);
-            g = sc / (1 + ax * ax + ay * ay);
-            for (i = 0; i < 3; i++) r3[i] = g * (sc * mc[i] - ax * m1[i] - ay * m2[i]); /* (138) */
-            for (i = 0; i < 3; i++) {
-                X[i * 3] = sc * m1[i] + ax * r3[i];
-                X[i * 3 + 1] = sc * m2[i] + ay * r3[i];
-                X[i * 3 + 2] = r3[i];
-            }
-            ncol = 3;
-            Pi[0] = 1 / sc; Pi[1] = 0; Pi[2] = -ax / sc;      /* (140) */
-            Pi[3] = 0; Pi[4] = 1 / sc; Pi[5] = -ay / sc;
-            break;
-        }
-        default: {   /* generic: (145)-(148) */
-            /* (145) is the normal equation of (142) for 1/zeta^2, beta^2;
-             * it is solved in the variable b = beta^2 |~t|^2 with the unit
-             * direction c = ~t/|~t| (same solution, condition number <= 6
-             * instead of ~|~t|^4). */
-            mvg_real s2 = ttx * ttx + tty * tty, iz2, be2, ze, be, r3[3], mc[3], g;
-            if (!(s2 > MVG_EPS * (q11 + q22) / (MVG_M(fabs)(T[0]) + MVG_M(fabs)(T[4]) + MVG_M(fabs)(T[8]) + MVG_REAL_MIN))) {
-                iz2 = (q11 + q22) / 2; be2 = 0;   /* ~t = 0: beta unobservable */
-            } else {
-                mvg_real rr = MVG_M(sqrt)(s2), cx = ttx / rr, cy = tty / rr;
-                mvg_real a22 = cx * cx * cx * cx + cy * cy * cy * cy + cx * cx * cy * cy;
-                mvg_real b1 = q11 + q22, b2 = cx * cx * q11 + cy * cy * q22 + cx * cy * q12;
-                mvg_real det = 2 * a22 - 1;
-                iz2 = (a22 * b1 - b2) / det;
-                be2 = (2 * b2 - b1) / det / s2;
-            }
-            if (!(iz2 > 0)) { st = MVG_EDEGENERATE; goto out; }
-            if (be2 < 0) be2 = 0;
-            ze = 1 / MVG_M(sqrt)(iz2);
-            be = MVG_M(sqrt)(be2);
-            tx = ze * ttx; ty = ze * tty; tz = 0;             /* (146) */
-            mvg_cross3(m1, m2, mc);
-            g = ze / (1 + be2 * (tx * tx + ty * ty));
-            for (i = 0; i < 3; i++)
-                r3[i] = g * (ze * mc[i] - be * (tx * m1[i] + ty * m2[i])); /* (147) */
-            for (i = 0; i < 3; i++) {
-                X[i * 3] = ze * m1[i] + be * tx * r3[i];
-                X[i * 3 + 1] = ze * m2[i] + be * ty * r3[i];
-                X[i * 3 + 2] = r3[i];
-            }
-            ncol = 3;
-            Pi[0] = 1 / ze; Pi[1] = 0; Pi[2] = -be * tx / ze; /* (148) */
-            Pi[3] = 0; Pi[4] = 1 / ze; Pi[5] = -be * ty / ze;
-            break;
-        }
-        }
+        int ncol;
+        if ((st = aff_view(model, k, C, Mot, uc, T, f, X, Pi, tt, &ncol)) != MVG_OK) goto out;
         st = rot_from(X, ncol, Rv, ws);                        /* (126) */
         if (st != MVG_OK) goto out;
-        tk[3 * k] = tx; tk[3 * k + 1] = ty; tk[3 * k + 2] = tz;
-        /* Step 11 (112): block k of M = Pi_k R_k. */
-        for (a = 0; a < 2; a++)
-            for (j = 0; j < 3; j++) {
-                mvg_real s = 0;
-                for (i = 0; i < 3; i++) s += Pi[a * 3 + i] * Rv[i * 3 + j];
-                Mot[(size_t)(2 * k + a) * 3 + j] = s;
-                Pk[(size_t)k * 8 + a * 4 + j] = s;
-            }
-        Pk[(size_t)k * 8 + 3] = uc[2 * k];
-        Pk[(size_t)k * 8 + 7] = uc[2 * k + 1];
-        /* Step 13: Omega_k = 2 n n^T / |n|^2 - I, n spanning the null space
-         * of Pi_k: (0,0,1) for (127)/(133), t_k for (141), (149). */
-        mvg_cross3(Pi, Pi + 3, n3);
-        nn = n3[0] * n3[0] + n3[1] * n3[1] + n3[2] * n3[2];
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++) Om[i * 3 + j] = 2 * n3[i] * n3[j] / nn - (i == j ? 1 : 0);
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++) {
-                mvg_real s = 0;
-                for (a = 0; a < 3; a++) s += Om[i * 3 + a] * Rv[a * 3 + j];
-                Rmv[i * 3 + j] = s;
-            }
+        tk[3 * k] = tt[0]; tk[3 * k + 1] = tt[1]; tk[3 * k + 2] = tt[2];
+        aff_view_finish(k, Pi, Rv, uc, Mot, Pk + (size_t)k * 8, Rmv);
     }
 
     /* Step 12 (113): s = (M^T M)^-1 M^T (u - u_C). */
-    {
-        mvg_real MtM[9], iM[9];
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++) {
-                mvg_real s = 0;
-                for (k = 0; k < d; k++) s += Mot[(size_t)k * 3 + i] * Mot[(size_t)k * 3 + j];
-                MtM[i * 3 + j] = s;
-            }
-        st = mvg_inv3(MtM, iM);
-        if (st != MVG_OK) { st = MVG_EDEGENERATE; goto out; }
-        for (a = 0; a < n; a++) {
-            mvg_real b[3] = {0, 0, 0};
-            const mvg_real *u = uv + (size_t)a * ld;
-            for (k = 0; k < d; k++)
-                for (j = 0; j < 3; j++) b[j] += Mot[(size_t)k * 3 + j] * (u[k] - uc[k]);
-            for (j = 0; j < 3; j++)
-                Sk[(size_t)a * 3 + j] = iM[j * 3] * b[0] + iM[j * 3 + 1] * b[1] + iM[j * 3 + 2] * b[2];
-            for (k = 0; k < d; k++) {
-                const mvg_real *mr = Mot + (size_t)k * 3;
-                mvg_real e = u[k] - uc[k] - (mr[0] * Sk[(size_t)a * 3] + mr[1] * Sk[(size_t)a * 3 + 1]
-                                             + mr[2] * Sk[(size_t)a * 3 + 2]);
-                res2 += e * e;
-            }
-        }
-    }
+    if ((st = aff_shape(d, n, uv, ld, uc, Mot, Sk, &res2)) != MVG_OK) goto out;
     if (!mvg_all_finite(Rk, (size_t)m * 29) || !mvg_all_finite(Sk, (size_t)n * 3)) {
         st = MVG_EDEGENERATE;
         goto out;
