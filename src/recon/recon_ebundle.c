@@ -307,28 +307,13 @@ static mvg_status eb_covariance(const eb_ctx *c, const mvg_ba_problem *pb,
     return MVG_OK;
 }
 
-/* mvg_recon_euclidean_ba; own_obs 0: the bundle's list is t->obs itself,
- * converted in place (mvg__recon_euclidean_ba_inplace) */
-static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
-                         mvg_euclidean *io, mvg_recon_ebundle_report *rep, int own_obs,
-                         mvg_arena *ws)
+/* The arguments of eb_run past the NULL checks, o resolved: MVG_OK or
+ * MVG_EINVAL (options, sizes, K, an observation out of range or
+ * non-finite). */
+static mvg_status eb_check(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                           const mvg_euclidean *io)
 {
-    mvg_recon_ebundle_options od;
-    mvg_recon_ebundle_report r;
-    mvg_ba_problem pb;
-    mvg_ba_options bo;
-    mvg_ba_report br;
-    eb_ctx c;
-    mvg_real T[9], Ti[9], Kn[9], far = -1;
-    int k, j, n, nvo = 0, escale = 0;
-    size_t mark;
-    mvg_status st;
-
-    if (!t || !io || !ws || !io->R || !io->t || (t->n_tracks > 0 && !io->X)) return MVG_EINVAL;
-    if (!o) {
-        mvg_recon_ebundle_options_default(&od);
-        o = &od;
-    }
+    int k;
     if (o->max_iter < 0 ||
         (o->flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP)) ||
         !mvg__recon_solver_ok(o->solver) ||
@@ -344,6 +329,234 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
             !isfinite(ob->x) || !isfinite(ob->y))
             return MVG_EINVAL;
     }
+    return MVG_OK;
+}
+
+/* c->ref from io: the first usable view with R = I, t = 0 (from
+ * mvg_recon_upgrade), else the first usable view (c->vok set). */
+static void eb_pick_ref(eb_ctx *c, const mvg_euclidean *io)
+{
+    int k;
+    c->ref = -1;
+    for (k = 0; k < c->nv && c->ref < 0; k++) {
+        const mvg_real *R = io->R + 9 * k, *tt = io->t + 3 * k;
+        if (c->vok && !c->vok[k]) continue;
+        if (R[0] == 1 && R[4] == 1 && R[8] == 1 && R[1] == 0 && R[2] == 0 && R[3] == 0 &&
+            R[5] == 0 && R[6] == 0 && R[7] == 0 && tt[0] == 0 && tt[1] == 0 && tt[2] == 0)
+            c->ref = k;
+    }
+    if (c->ref < 0)
+        for (k = 0; k < c->nv && c->ref < 0; k++)
+            if (!c->vok || c->vok[k]) c->ref = k;
+}
+
+/* The start c->x from io in normalized coordinates (T the normalization,
+ * out Kn = T K): the shared block (the flags' fixed values), the cameras
+ * (an unusable view as R = I, t = 0) and points (an unusable or non-finite
+ * one as 0); c->fcam (unusable or the reference) and c->fpt. */
+static void eb_load(eb_ctx *c, const mvg_recon_ebundle_options *o, const mvg_euclidean *io,
+                    const mvg_real T[9], mvg_real Kn[9])
+{
+    int k, j;
+    mvg_mul3(T, io->K, Kn);
+    eb_q_from_k(Kn, c->x);
+    if (o->flags & MVG_RECON_SQUARE_PIXELS) c->x[0] = 1;
+    if (o->flags & MVG_RECON_ZERO_SKEW) c->x[1] = 0;
+    if (o->flags & MVG_RECON_FIXED_PP) {
+        /* the principal point in normalized coordinates: T (p_u, p_v, 1) */
+        c->x[2] = T[0] * o->pp[0] + T[1] * o->pp[1] + T[2];
+        c->x[4] = T[3] * o->pp[0] + T[4] * o->pp[1] + T[5];
+    }
+    for (k = 0; k < c->nv; k++) {
+        int ok = !c->vok || c->vok[k];
+        for (j = 0; j < 9; j++) c->x[5 + 12 * k + j] = ok ? io->R[9 * k + j] : (j % 4 == 0);
+        for (j = 0; j < 3; j++) c->x[5 + 12 * k + 9 + j] = ok ? io->t[3 * k + j] : 0;
+        c->fcam[k] = (unsigned char)(!ok || k == c->ref);
+    }
+    for (j = 0; j < c->np; j++) {
+        int ok = !c->pok || c->pok[j];
+        if (ok && !mvg_all_finite(io->X + 3 * j, 3)) ok = 0;
+        for (k = 0; k < 3; k++) c->x[5 + 12 * c->nv + 3 * j + k] = ok ? io->X[3 * j + k] : 0;
+        c->fpt[j] = (unsigned char)!ok;
+    }
+}
+
+/* The scene in c->x scaled by 2^-e so the RMS point distance from the
+ * reference camera is in [0.5, 1) (exact; undone on output): the normal
+ * equations and the covariance would otherwise depend on the frame's
+ * arbitrary scale, and in float fail for a far-off one.  Returns e. */
+static int eb_rescale(eb_ctx *c)
+{
+    mvg_real ss = 0;
+    int cntp = 0, escale = 0, j, k;
+    for (j = 0; j < c->np; j++)
+        if (!c->fpt[j]) {
+            const mvg_real *X = c->x + 5 + 12 * c->nv + 3 * j;
+            ss += X[0] * X[0] + X[1] * X[1] + X[2] * X[2];
+            cntp++;
+        }
+    if (cntp > 0 && ss > 0 && mvg_all_finite(&ss, 1))
+        (void)mvg_frexp(MVG_M(sqrt)(ss / (mvg_real)cntp), &escale);
+    for (k = 0; k < c->nv; k++)
+        for (j = 0; j < 3; j++) c->x[5 + 12 * k + 9 + j] = mvg_ldexp(c->x[5 + 12 * k + 9 + j], -escale);
+    for (j = 0; j < 3 * c->np; j++) c->x[5 + 12 * c->nv + j] = mvg_ldexp(c->x[5 + 12 * c->nv + j], -escale);
+    return escale;
+}
+
+/* The fixed parameters c->fpar: the flags' shared ones and the gauge, the
+ * scale by the largest |t| coordinate (c->scale_coord) of the free view
+ * farthest from the reference (c->scale_view, -1 if none). */
+static void eb_gauge(eb_ctx *c, const mvg_recon_ebundle_options *o)
+{
+    mvg_real far = -1;
+    int k;
+    c->scale_view = -1;
+    for (k = 0; k < c->nv; k++) {
+        const mvg_real *tt = c->x + 5 + 12 * k + 9;
+        mvg_real d = tt[0] * tt[0] + tt[1] * tt[1] + tt[2] * tt[2];
+        if (c->fcam[k]) continue;
+        if (d > far) {
+            far = d;
+            c->scale_view = k;
+        }
+    }
+    for (k = 0; k < 5 + 6 * c->nv + 3 * c->np; k++) c->fpar[k] = 0;
+    if (o->flags & MVG_RECON_SQUARE_PIXELS) c->fpar[0] = 1;
+    if (o->flags & MVG_RECON_ZERO_SKEW) c->fpar[1] = 1;
+    if (o->flags & MVG_RECON_FIXED_PP) c->fpar[2] = c->fpar[4] = 1;
+    if (c->scale_view >= 0) {
+        const mvg_real *tt = c->x + 5 + 12 * c->scale_view + 9;
+        int m = 0;
+        for (k = 1; k < 3; k++)
+            if (MVG_M(fabs)(tt[k]) > MVG_M(fabs)(tt[m])) m = k;
+        c->scale_coord = m;
+        c->fpar[5 + 6 * c->scale_view + 3 + m] = 1;
+    }
+}
+
+/* The first no records of c->bobs compacted in place to those of free
+ * points in free views or the reference; returns their number. */
+static int eb_compact(eb_ctx *c, int no)
+{
+    int k, n = 0;
+    for (k = 0; k < no; k++) {          /* compact in place (n <= k) */
+        const mvg_ba_obs *ob = &c->bobs[k];
+        if (c->fcam[ob->cam] && ob->cam != c->ref) continue;
+        if (c->fpt[ob->point]) continue;
+        c->bobs[n++] = *ob;
+    }
+    return n;
+}
+
+/* The bundle of pb from x (in place) with o's solver and limit; out br.
+ * The status of the last mvg_ba_solve (MVG_OK for max_iter 0). */
+static mvg_status eb_solve(const mvg_ba_problem *pb, const mvg_recon_ebundle_options *o,
+                           mvg_real *x, mvg_ba_report *br, mvg_arena *ws)
+{
+    mvg_ba_options bo;
+    mvg_status st;
+    mvg_ba_options_default(&bo);
+    bo.solver = o->solver;
+    bo.cg_tol = MVG_R(1e-3);   /* MVG_BA_CG: inexact LM steps; the same results as the
+                                  dense solve on the 100-scene sweep (footprint.md) */
+    bo.max_iter = o->max_iter;
+    bo.ftol = MVG_R(1e-12);
+    bo.xtol = MVG_R(1e-12);
+    st = MVG_OK;
+    br->iterations = 0;
+    /* two-phase damping: Hartley's x10 / /10 rule (§4.2) for the first
+     * EB_PHASE1 steps (it converges there on well-determined scenes, in
+     * fewer solves than the gain ratio), then, only when it has not, the
+     * gain-ratio rule (ba.h, MVG_BA_DAMP_GAIN_RATIO) from the point and
+     * lambda reached: Hartley's rule oscillates between a rejected and an
+     * accepted lambda on slow descents and stops at the limit
+     * (docs/bench/recon.md, "stage 6's iteration limit") */
+    if (o->max_iter > 0) {
+        enum { EB_PHASE1 = 10 };
+        int it1;
+        bo.max_iter = o->max_iter < EB_PHASE1 ? o->max_iter : EB_PHASE1;
+        st = mvg_ba_solve(pb, &bo, x, br, ws);
+        it1 = br->iterations;
+        if (st == MVG_ENOCONV && br->termination == MVG_BA_MAX_ITER && o->max_iter > EB_PHASE1) {
+            bo.damping = MVG_BA_DAMP_GAIN_RATIO;
+            if (br->lambda > 0 && isfinite(br->lambda)) bo.lambda0 = br->lambda;
+            bo.max_iter = o->max_iter - EB_PHASE1;
+            st = mvg_ba_solve(pb, &bo, x, br, ws);
+            br->iterations += it1;
+        }
+    }
+    return st;
+}
+
+/* r->sigma from r->rms_after (n observations, T0 the normalization's
+ * scale) and the degrees of freedom, then the covariance of K
+ * (eb_covariance; r->cov_ok 0 when it fails).  MVG_OK, or MVG_ENOMEM. */
+static mvg_status eb_sigma(const eb_ctx *c, const mvg_ba_problem *pb,
+                           const mvg_recon_ebundle_options *o, int n, mvg_real T0,
+                           mvg_recon_ebundle_report *r, mvg_arena *ws)
+{
+    int dof = 2 * n, u;
+    mvg_real ss = 0;
+    mvg_status st;
+    for (u = 0; u < 5; u++) dof -= !c->fpar[u];
+    for (u = 0; u < c->nv; u++)
+        if (!c->fcam[u]) dof -= 6;
+    if (c->scale_view >= 0) dof += 1;
+    for (u = 0; u < c->np; u++)
+        if (!c->fpt[u]) dof -= 3;
+    ss = r->rms_after * T0;
+    ss = ss * ss * (mvg_real)n;          /* sum of squares, normalized units */
+    r->sigma = dof > 0 ? MVG_M(sqrt)(ss / (mvg_real)dof) / T0 : 0;
+    if (dof > 0) {
+        st = eb_covariance(c, pb, o, T0, ss / (mvg_real)dof, r, ws);
+        if (st == MVG_ENOMEM) return st;
+        if (st != MVG_OK) r->cov_ok = 0;
+    }
+    return MVG_OK;
+}
+
+/* Back into io: K = T^-1 K_n (Ti = T^-1), the usable views' R and t and
+ * the free points, the scale 2^escale undone. */
+static void eb_store(const eb_ctx *c, const mvg_real Ti[9], int escale, mvg_euclidean *io)
+{
+    mvg_real Kn[9];
+    int k, j;
+    eb_k_from_q(c->x, Kn);
+    mvg_mul3(Ti, Kn, io->K);
+    io->K[3] = io->K[6] = io->K[7] = 0;
+    io->K[8] = 1;
+    for (k = 0; k < c->nv; k++) {
+        if (c->vok && !c->vok[k]) continue;
+        for (j = 0; j < 9; j++) io->R[9 * k + j] = c->x[5 + 12 * k + j];
+        for (j = 0; j < 3; j++) io->t[3 * k + j] = mvg_ldexp(c->x[5 + 12 * k + 9 + j], escale);
+    }
+    for (j = 0; j < c->np; j++)
+        if (!c->fpt[j])
+            for (k = 0; k < 3; k++) io->X[3 * j + k] = mvg_ldexp(c->x[5 + 12 * c->nv + 3 * j + k], escale);
+}
+
+/* mvg_recon_euclidean_ba; own_obs 0: the bundle's list is t->obs itself,
+ * converted in place (mvg__recon_euclidean_ba_inplace) */
+static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+                         mvg_euclidean *io, mvg_recon_ebundle_report *rep, int own_obs,
+                         mvg_arena *ws)
+{
+    mvg_recon_ebundle_options od;
+    mvg_recon_ebundle_report r;
+    mvg_ba_problem pb;
+    mvg_ba_report br;
+    eb_ctx c;
+    mvg_real T[9], Ti[9], Kn[9];
+    int k, n, nvo = 0, escale;
+    size_t mark;
+    mvg_status st;
+
+    if (!t || !io || !ws || !io->R || !io->t || (t->n_tracks > 0 && !io->X)) return MVG_EINVAL;
+    if (!o) {
+        mvg_recon_ebundle_options_default(&od);
+        o = &od;
+    }
+    if ((st = eb_check(t, o, io)) != MVG_OK) return st;
     memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
     mark = mvg_arena_mark(ws);
@@ -371,19 +584,7 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
         mvg_arena_reset(ws, mark);
         return MVG_EDEGENERATE;
     }
-
-    /* the reference: R = I, t = 0 (from mvg_recon_upgrade), else view 0 */
-    c.ref = -1;
-    for (k = 0; k < c.nv && c.ref < 0; k++) {
-        const mvg_real *R = io->R + 9 * k, *tt = io->t + 3 * k;
-        if (c.vok && !c.vok[k]) continue;
-        if (R[0] == 1 && R[4] == 1 && R[8] == 1 && R[1] == 0 && R[2] == 0 && R[3] == 0 &&
-            R[5] == 0 && R[6] == 0 && R[7] == 0 && tt[0] == 0 && tt[1] == 0 && tt[2] == 0)
-            c.ref = k;
-    }
-    if (c.ref < 0)
-        for (k = 0; k < c.nv && c.ref < 0; k++)
-            if (!c.vok || c.vok[k]) c.ref = k;
+    eb_pick_ref(&c, io);
 
     /* normalized image coordinates: x_n = T x, K_n = T K, in the bundle's
      * observation list (all observations here, compacted below) */
@@ -392,112 +593,15 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
         mvg_arena_reset(ws, mark);
         return st == MVG_OK ? MVG_EDEGENERATE : st;
     }
-    mvg_mul3(T, io->K, Kn);
-    eb_q_from_k(Kn, c.x);
-    if (o->flags & MVG_RECON_SQUARE_PIXELS) c.x[0] = 1;
-    if (o->flags & MVG_RECON_ZERO_SKEW) c.x[1] = 0;
-    if (o->flags & MVG_RECON_FIXED_PP) {
-        /* the principal point in normalized coordinates: T (p_u, p_v, 1) */
-        c.x[2] = T[0] * o->pp[0] + T[1] * o->pp[1] + T[2];
-        c.x[4] = T[3] * o->pp[0] + T[4] * o->pp[1] + T[5];
-    }
-    for (k = 0; k < c.nv; k++) {
-        int ok = !c.vok || c.vok[k];
-        for (j = 0; j < 9; j++) c.x[5 + 12 * k + j] = ok ? io->R[9 * k + j] : (j % 4 == 0);
-        for (j = 0; j < 3; j++) c.x[5 + 12 * k + 9 + j] = ok ? io->t[3 * k + j] : 0;
-        c.fcam[k] = (unsigned char)(!ok || k == c.ref);
-    }
-    for (j = 0; j < c.np; j++) {
-        int ok = !c.pok || c.pok[j];
-        if (ok && !mvg_all_finite(io->X + 3 * j, 3)) ok = 0;
-        for (k = 0; k < 3; k++) c.x[5 + 12 * c.nv + 3 * j + k] = ok ? io->X[3 * j + k] : 0;
-        c.fpt[j] = (unsigned char)!ok;
-    }
-    {
-        /* the scene scaled by 2^-e so the RMS point distance from the
-         * reference camera is in [0.5, 1) (exact; undone on output): the
-         * normal equations and the covariance would otherwise depend on
-         * the frame's arbitrary scale, and in float fail for a far-off one */
-        mvg_real ss = 0;
-        int cntp = 0;
-        for (j = 0; j < c.np; j++)
-            if (!c.fpt[j]) {
-                const mvg_real *X = c.x + 5 + 12 * c.nv + 3 * j;
-                ss += X[0] * X[0] + X[1] * X[1] + X[2] * X[2];
-                cntp++;
-            }
-        escale = 0;
-        if (cntp > 0 && ss > 0 && mvg_all_finite(&ss, 1))
-            (void)mvg_frexp(MVG_M(sqrt)(ss / (mvg_real)cntp), &escale);
-        for (k = 0; k < c.nv; k++)
-            for (j = 0; j < 3; j++) c.x[5 + 12 * k + 9 + j] = mvg_ldexp(c.x[5 + 12 * k + 9 + j], -escale);
-        for (j = 0; j < 3 * c.np; j++) c.x[5 + 12 * c.nv + j] = mvg_ldexp(c.x[5 + 12 * c.nv + j], -escale);
-    }
-    /* gauge: the scale by the largest |t| coordinate of the view farthest
-     * from the reference (relative to it) */
-    c.scale_view = -1;
-    for (k = 0; k < c.nv; k++) {
-        const mvg_real *tt = c.x + 5 + 12 * k + 9;
-        mvg_real d = tt[0] * tt[0] + tt[1] * tt[1] + tt[2] * tt[2];
-        if (c.fcam[k]) continue;
-        if (d > far) {
-            far = d;
-            c.scale_view = k;
-        }
-    }
-    for (k = 0; k < 5 + 6 * c.nv + 3 * c.np; k++) c.fpar[k] = 0;
-    if (o->flags & MVG_RECON_SQUARE_PIXELS) c.fpar[0] = 1;
-    if (o->flags & MVG_RECON_ZERO_SKEW) c.fpar[1] = 1;
-    if (o->flags & MVG_RECON_FIXED_PP) c.fpar[2] = c.fpar[4] = 1;
-    if (c.scale_view >= 0) {
-        const mvg_real *tt = c.x + 5 + 12 * c.scale_view + 9;
-        int m = 0;
-        for (k = 1; k < 3; k++)
-            if (MVG_M(fabs)(tt[k]) > MVG_M(fabs)(tt[m])) m = k;
-        c.scale_coord = m;
-        c.fpar[5 + 6 * c.scale_view + 3 + m] = 1;
-    }
-    n = 0;
-    for (k = 0; k < t->n_obs; k++) {          /* compact in place (n <= k) */
-        const mvg_ba_obs *ob = &c.bobs[k];
-        if (c.fcam[ob->cam] && ob->cam != c.ref) continue;
-        if (c.fpt[ob->point]) continue;
-        c.bobs[n++] = *ob;
-    }
+    eb_load(&c, o, io, T, Kn);
+    escale = eb_rescale(&c);
+    eb_gauge(&c, o);
+    n = eb_compact(&c, t->n_obs);
     r.n_obs_used = n;
     r.scale_view = c.scale_view;
     r.rms_before = eb_rms(&c, n) / T[0];
     eb_problem(&c, n, &pb);
-    mvg_ba_options_default(&bo);
-    bo.solver = o->solver;
-    bo.cg_tol = MVG_R(1e-3);   /* MVG_BA_CG: inexact LM steps; the same results as the
-                                  dense solve on the 100-scene sweep (footprint.md) */
-    bo.max_iter = o->max_iter;
-    bo.ftol = MVG_R(1e-12);
-    bo.xtol = MVG_R(1e-12);
-    st = MVG_OK;
-    br.iterations = 0;
-    /* two-phase damping: Hartley's x10 / /10 rule (§4.2) for the first
-     * EB_PHASE1 steps (it converges there on well-determined scenes, in
-     * fewer solves than the gain ratio), then, only when it has not, the
-     * gain-ratio rule (ba.h, MVG_BA_DAMP_GAIN_RATIO) from the point and
-     * lambda reached: Hartley's rule oscillates between a rejected and an
-     * accepted lambda on slow descents and stops at the limit
-     * (docs/bench/recon.md, "stage 6's iteration limit") */
-    if (o->max_iter > 0) {
-        enum { EB_PHASE1 = 10 };
-        int it1;
-        bo.max_iter = o->max_iter < EB_PHASE1 ? o->max_iter : EB_PHASE1;
-        st = mvg_ba_solve(&pb, &bo, c.x, &br, ws);
-        it1 = br.iterations;
-        if (st == MVG_ENOCONV && br.termination == MVG_BA_MAX_ITER && o->max_iter > EB_PHASE1) {
-            bo.damping = MVG_BA_DAMP_GAIN_RATIO;
-            if (br.lambda > 0 && isfinite(br.lambda)) bo.lambda0 = br.lambda;
-            bo.max_iter = o->max_iter - EB_PHASE1;
-            st = mvg_ba_solve(&pb, &bo, c.x, &br, ws);
-            br.iterations += it1;
-        }
-    }
+    st = eb_solve(&pb, o, c.x, &br, ws);
     r.ba_status = st;
     r.iterations = br.iterations;
     if (st != MVG_OK && st != MVG_ENOCONV) {
@@ -506,40 +610,11 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
         return st;
     }
     r.rms_after = eb_rms(&c, n) / T[0];
-    if (o->covariance && n > 0) {
-        int dof = 2 * n, u;
-        mvg_real ss = 0;
-        for (u = 0; u < 5; u++) dof -= !c.fpar[u];
-        for (u = 0; u < c.nv; u++)
-            if (!c.fcam[u]) dof -= 6;
-        if (c.scale_view >= 0) dof += 1;
-        for (u = 0; u < c.np; u++)
-            if (!c.fpt[u]) dof -= 3;
-        ss = r.rms_after * T[0];
-        ss = ss * ss * (mvg_real)n;          /* sum of squares, normalized units */
-        r.sigma = dof > 0 ? MVG_M(sqrt)(ss / (mvg_real)dof) / T[0] : 0;
-        if (dof > 0) {
-            st = eb_covariance(&c, &pb, o, T[0], ss / (mvg_real)dof, &r, ws);
-            if (st == MVG_ENOMEM) {
-                mvg_arena_reset(ws, mark);
-                return st;
-            }
-            if (st != MVG_OK) r.cov_ok = 0;
-        }
+    if (o->covariance && n > 0 && eb_sigma(&c, &pb, o, n, T[0], &r, ws) == MVG_ENOMEM) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
     }
-    /* back: K = T^-1 K_n */
-    eb_k_from_q(c.x, Kn);
-    mvg_mul3(Ti, Kn, io->K);
-    io->K[3] = io->K[6] = io->K[7] = 0;
-    io->K[8] = 1;
-    for (k = 0; k < c.nv; k++) {
-        if (c.vok && !c.vok[k]) continue;
-        for (j = 0; j < 9; j++) io->R[9 * k + j] = c.x[5 + 12 * k + j];
-        for (j = 0; j < 3; j++) io->t[3 * k + j] = mvg_ldexp(c.x[5 + 12 * k + 9 + j], escale);
-    }
-    for (j = 0; j < c.np; j++)
-        if (!c.fpt[j])
-            for (k = 0; k < 3; k++) io->X[3 * j + k] = mvg_ldexp(c.x[5 + 12 * c.nv + 3 * j + k], escale);
+    eb_store(&c, Ti, escale, io);
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
     return MVG_OK;
