@@ -668,6 +668,409 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
     return st;
 }
 
+/* every view and point unestimated: vok, vfail, pok and x cleared */
+static void proj_clear(proj_ctx *c)
+{
+    int k;
+    for (k = 0; k < c->nv; k++) c->vok[k] = c->vfail[k] = 0;
+    for (k = 0; k < c->np; k++) c->pok[k] = 0;
+    for (k = 0; k < 12 * c->nv + 4 * c->np; k++) c->x[k] = 0;
+}
+
+/* the state's derived pointers (fcam, vfail, cfix in vok's block; fpt, pfix
+ * in pok's) and a clear start: every view and point unestimated, x zero */
+static void proj_state_init(proj_ctx *c)
+{
+    c->fcam = c->vok + c->nv;
+    c->vfail = c->vok + 2 * c->nv;
+    c->cfix = c->vok + 3 * c->nv;
+    c->fpt = c->pok + c->np;
+    c->pfix = c->pok + 2 * c->np;
+    proj_clear(c);
+}
+
+/* a fresh robust start, the n_excl-th: in: o, T (the normalization of the
+ * observations); out: every observation active, the state cleared, the
+ * RANSAC seeded by the start's number, the threshold set, r's per-start
+ * counts reset */
+static void proj_robust_start(proj_ctx *c, const mvg_recon_projective_options *o,
+                              const mvg_real T[9], int n_excl, mvg_recon_projective_report *r)
+{
+    int k;
+    for (k = 0; k < c->no; k++) c->act[k] = 1;
+    proj_clear(c);
+    r->first_failed_view = r->few_inlier_view = -1;
+    r->n_views_few_inliers = 0;
+    c->sigma = 0;
+    mvg_rng_seed(&c->rng, o->seed + (uint64_t)n_excl * 0x9e3779b97f4a7c15ull);
+    c->ransac_iter = o->ransac_iter;
+    c->min_inlier_ratio = o->min_inlier_ratio;
+    c->floor = MVG_R(1e4) * MVG_EPS;
+    c->loss = MVG_BA_LOSS_NONE;     /* the re-tests keep outliers out; Cauchy in the final bundle */
+    c->thr_fixed = o->inlier_threshold > 0;
+    c->thr = c->thr_fixed ? o->inlier_threshold * T[0] : MVG_R(0.01);
+}
+
+/* the plain route's pair correspondences: in: views a, b with nshared
+ * shared tracks, disp (2 np reals of scratch); out: *x1, *x2 (2 nshared
+ * reals each, from the arena: the caller releases them), fpt marking the
+ * tracks b sees; returns their number, or -1 when the arena is short */
+static int proj_pair_points(proj_ctx *c, int a, int b, int nshared, mvg_real *disp,
+                            mvg_real **px1, mvg_real **px2)
+{
+    const mvg_tracks *t = c->t;
+    mvg_real *x1, *x2;
+    int j, k;
+    x1 = mvg_arena_reals(c->ws, 2 * (size_t)nshared);
+    x2 = mvg_arena_reals(c->ws, 2 * (size_t)nshared);
+    if (!x1 || !x2) return -1;
+    for (j = 0; j < c->np; j++) c->fpt[j] = 0;
+    for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) {
+        int o2 = c->vobs[k], tr = t->obs[o2].track;
+        c->fpt[tr] = 1;
+        disp[2 * tr] = c->bobs[o2].x[0];
+        disp[2 * tr + 1] = c->bobs[o2].x[1];
+    }
+    j = 0;
+    for (k = c->vptr[a]; k < c->vptr[a + 1]; k++) {
+        int o2 = c->vobs[k], tr = t->obs[o2].track;
+        if (!c->fpt[tr]) continue;
+        x1[2 * j] = c->bobs[o2].x[0];
+        x1[2 * j + 1] = c->bobs[o2].x[1];
+        x2[2 * j] = disp[2 * tr];
+        x2[2 * j + 1] = disp[2 * tr + 1];
+        j++;
+    }
+    *px1 = x1;
+    *px2 = x2;
+    return j;
+}
+
+/* track j's point by the route's triangulation (robust or plain) */
+static mvg_status proj_tri(proj_ctx *c, const mvg_recon_projective_options *o, int j)
+{
+    return o->robust ? mvg__recon_tri_robust(c, j, o->max_ray_ratio)
+                     : proj_triangulate(c, j, o->max_ray_ratio);
+}
+
+/* the initial pair's scene: in: the pair's cameras in x and vok (robust:
+ * its consensus tracks in fpt); out: their points triangulated (robust:
+ * the consensus tracks only; the other shared ones wait for a third view)
+ * and bundled; returns the first failing status */
+static mvg_status proj_pair_scene(proj_ctx *c, const mvg_recon_projective_options *o)
+{
+    mvg_status st = MVG_OK;
+    int j;
+    if (o->robust) {
+        for (j = 0; j < c->np; j++) {
+            if (!c->fpt[j]) continue;
+            st = mvg__recon_tri_robust(c, j, o->max_ray_ratio);
+            if (st != MVG_OK) break;
+        }
+        if (st == MVG_OK) {
+            int changed;
+            st = proj_robust_bundle(c, o->pair_iter, MVG_R(1e-8), o->max_ray_ratio, 0, NULL,
+                                    &changed);
+        }
+    } else {
+        for (j = 0; j < c->np; j++) {
+            st = proj_triangulate(c, j, o->max_ray_ratio);
+            if (st != MVG_OK) break;
+        }
+        if (st == MVG_OK) st = proj_bundle(c, o->pair_iter, MVG_R(1e-8), NULL);
+    }
+    return st;
+}
+
+/* the next view to resect: of those neither estimated nor failed, the
+ * first that sees the most estimated points; out: *bestn their number;
+ * returns the view, or -1 */
+static int proj_next_view(const proj_ctx *c, int *bestn)
+{
+    int best = -1, v, k, n;
+    *bestn = 0;
+    for (v = 0; v < c->nv; v++) {
+        if (c->vok[v] || c->vfail[v]) continue;
+        n = 0;
+        for (k = c->vptr[v]; k < c->vptr[v + 1]; k++)
+            if (c->pok[c->t->obs[c->vobs[k]].track]) n++;
+        if (n > *bestn) {
+            *bestn = n;
+            best = v;
+        }
+    }
+    return best;
+}
+
+/* view best's camera from the bestn estimated points it sees (robust: by
+ * RANSAC; plain: the homogeneous DLT, refused on coplanar points); out: P,
+ * *ok (0: the view failed, marked in vfail and in r); returns MVG_OK or
+ * the status that ends the run */
+static mvg_status proj_resect(proj_ctx *c, const mvg_recon_projective_options *o, int best,
+                              int bestn, mvg_real P[12], mvg_recon_projective_report *r, int *ok)
+{
+    const mvg_tracks *t = c->t;
+    mvg_arena *ws = c->ws;
+    mvg_real *tmp, ratio;
+    size_t m2;
+    int k, j, n;
+    mvg_status st;
+    if (o->robust) {
+        int few;
+        st = mvg__recon_resect_robust(c, best, o->min_resection, P, ok, &few);
+        if (st != MVG_OK) return st;
+        if (!*ok) {
+            c->vfail[best] = 1;
+            if (r->first_failed_view < 0) r->first_failed_view = best;
+            if (few) {
+                r->n_views_few_inliers++;
+                if (r->few_inlier_view < 0) r->few_inlier_view = best;
+            }
+        }
+        return MVG_OK;
+    }
+    /* gather X (4 each) and x into tmp: 4n + 2n reals */
+    m2 = mvg_arena_mark(ws);
+    tmp = mvg_arena_reals(ws, 6 * (size_t)bestn);
+    if (!tmp) return MVG_ENOMEM;
+    n = 0;
+    for (k = c->vptr[best]; k < c->vptr[best + 1]; k++) {
+        int o2 = c->vobs[k], tr = t->obs[o2].track;
+        if (!c->pok[tr]) continue;
+        for (j = 0; j < 4; j++) tmp[4 * n + j] = c->x[12 * c->nv + 4 * tr + j];
+        n++;
+    }
+    j = 0;
+    for (k = c->vptr[best]; k < c->vptr[best + 1]; k++) {
+        int o2 = c->vobs[k], tr = t->obs[o2].track;
+        if (!c->pok[tr]) continue;
+        tmp[4 * n + 2 * j] = c->bobs[o2].x[0];
+        tmp[4 * n + 2 * j + 1] = c->bobs[o2].x[1];
+        j++;
+    }
+    st = mvg__resect_h(n, tmp, tmp + 4 * n, P, &ratio, ws);
+    mvg_arena_reset(ws, m2);
+    if (st == MVG_ENOMEM) return st;
+    *ok = st == MVG_OK && ratio < MVG_R(0.5);
+    if (!*ok) {
+        c->vfail[best] = 1;            /* coplanar points seen, or worse */
+        if (r->first_failed_view < 0) r->first_failed_view = best;
+    }
+    return MVG_OK;
+}
+
+/* view best joins: in: its camera P; out: x, vok set, the points of its
+ * tracks not yet estimated triangulated; returns the first failing status */
+static mvg_status proj_add_view(proj_ctx *c, const mvg_recon_projective_options *o, int best,
+                                const mvg_real P[12])
+{
+    int k;
+    mvg_status st;
+    for (k = 0; k < 12; k++) c->x[12 * best + k] = P[k];
+    c->vok[best] = 1;
+    for (k = c->vptr[best]; k < c->vptr[best + 1]; k++) {
+        int tr = c->t->obs[c->vobs[k]].track;
+        if (c->pok[tr]) continue;
+        st = proj_tri(c, o, tr);
+        if (st != MVG_OK) return st;
+    }
+    return MVG_OK;
+}
+
+/* the bundle after view best joined (n_est views estimated; *n_bundled
+ * their number at the last whole-scene bundle, updated): whole, local or
+ * none, by the schedule below; returns its status (the caller stops only
+ * on MVG_ENOMEM).
+ *
+ * A bundle over the whole scene only when the schedule says it
+ * pays (while at most step_first views are estimated, then once
+ * their number has grown by step_growth since the last one, but
+ * not after the last view: the final bundles follow at once).
+ * Between them a local bundle over the new view (its camera and
+ * the points it sees; every other camera and point fixed) takes
+ * up most of the new view's excess residual - on Table 2 it
+ * lowers the cost by ~95% of what the whole-scene bundle would -
+ * at the price of a 12-parameter reduced system.  Only up to
+ * 2 step_first views: each local bundle still passes over every
+ * observation and clears the reduced matrix of all the cameras
+ * (O(n_obs + views^2) per step), so beyond that, where the whole
+ * bundles come at growing intervals, O(n) of them cost more than
+ * they save (100 x 5000: 18.0 s CPU with them after every view
+ * against 13.3 s before this schedule). */
+static mvg_status proj_step_bundle(proj_ctx *c, const mvg_recon_projective_options *o, int best,
+                                   int n_est, int *n_bundled)
+{
+    int v, left, changed;
+    mvg_status st = MVG_OK;
+    for (v = 0, left = 0; v < c->nv; v++) left += !c->vok[v] && !c->vfail[v];
+    if (n_est <= o->step_first ||
+        (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)*n_bundled)) {
+        if (o->robust)
+            st = proj_robust_bundle(c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, NULL,
+                                    &changed);
+        else
+            st = proj_bundle(c, o->step_iter, PROJ_STEP_FTOL, NULL);
+        if (st != MVG_ENOMEM) *n_bundled = n_est;
+    } else if (o->step_iter > 0 && n_est <= 2 * o->step_first) {
+        st = proj_bundle_in(c, o->step_iter, PROJ_STEP_FTOL, best, NULL);
+        if (st == MVG_OK && o->robust) {
+            /* the verdicts as after a whole bundle: noise, threshold
+             * and every observation again (cheap: one pass) */
+            st = mvg__recon_scale(c);
+            if (st == MVG_OK) st = mvg__recon_retest(c, o->max_ray_ratio, 0, &changed);
+        }
+    }
+    return st;
+}
+
+/* the starts of the robust route: those excluded pairs (a * nv + b), the
+ * best start so far by its estimated views, and whether this is the rerun */
+typedef struct proj_starts {
+    int excl[PROJ_ATTEMPTS], n_excl, best_views, best_attempt, rerun;
+} proj_starts;
+
+/* Robust: whether to start again after a start (its report r, pair a, b;
+ * s updated).  A start that leaves a third of the views out for too few
+ * inliers (at high mismatch rates a wrong initial pair can be
+ * self-consistent) is tried again from the next candidate pair, up to
+ * PROJ_ATTEMPTS starts; if none does better the one with the most
+ * views is run again (each start's RANSAC is seeded by its number, so
+ * the rerun is the same).  Returns 1 to start again. */
+static int proj_restart(const proj_ctx *c, const mvg_recon_projective_report *r, int a, int b,
+                        proj_starts *s)
+{
+    int k, nvok = 0, bad = r->n_views_few_inliers >= (c->nv + 2) / 3 && r->n_views_few_inliers >= 2;
+    for (k = 0; k < c->nv; k++) nvok += c->vok[k];
+    if (nvok > s->best_views) {
+        s->best_views = nvok;
+        s->best_attempt = s->n_excl;
+    }
+    if (bad && s->n_excl + 1 < PROJ_ATTEMPTS) {
+        s->excl[s->n_excl++] = a * c->nv + b;
+        return 1;
+    }
+    if (bad && s->best_attempt != s->n_excl) {
+        s->n_excl = s->best_attempt;
+        s->rerun = 1;
+        return 1;
+    }
+    return 0;
+}
+
+/* the report's counts after the final bundle: in: the state, T; out: r's
+ * observations used and outliers (between estimated views and tracks),
+ * views and points estimated, rms_after, and (robust) noise, threshold */
+static void proj_tally(const proj_ctx *c, const mvg_recon_projective_options *o,
+                       const mvg_real T[9], mvg_recon_projective_report *r)
+{
+    const mvg_tracks *t = c->t;
+    int k;
+    r->rms_after = proj_rms(c) / T[0];
+    for (k = 0; k < c->no; k++) {               /* observations between estimated */
+        int used = c->vok[t->obs[k].view] && c->pok[t->obs[k].track];   /* views, tracks */
+        r->n_obs_used += used && (!c->act || c->act[k]);
+        r->n_outliers += used && c->act && !c->act[k];
+    }
+    for (k = 0; k < c->nv; k++) r->n_views_ok += c->vok[k];
+    for (k = 0; k < c->np; k++) r->n_points_ok += c->pok[k];
+    if (o->robust) {
+        /* c.sigma is of the leverage-standardized residuals (recon_robust.c):
+         * the noise's, not the fitted residuals' */
+        r->noise_px = c->sigma / T[0];
+        r->threshold_px = c->thr / T[0];
+    }
+}
+
+/* back to the input's coordinates: P' = T^-1 P H, X' = H^-1 X with
+ * H = diag(T, 1), so (I | 0) stays (I | 0); out: out (cameras, points,
+ * flags, ref_view), inlier if given.  MVG_EDEGENERATE (T not invertible)
+ * before anything is written, else MVG_OK. */
+static mvg_status proj_write(const proj_ctx *c, const mvg_real T[9], mvg_projective *out,
+                             unsigned char *inlier)
+{
+    const mvg_tracks *t = c->t;
+    mvg_real Ti[9];
+    int k, j;
+    if (mvg_normalize_inverse_2d(T, Ti) != MVG_OK) return MVG_EDEGENERATE;
+    for (k = 0; k < c->nv; k++) {
+        out->view_ok[k] = c->vok[k];
+        for (j = 0; j < 12; j++)
+            out->P[12 * k + j] = k == c->ref ? (mvg_real)(j == 0 || j == 5 || j == 10) : c->vok[k] ? c->x[12 * k + j] : 0;
+    }
+    for (j = 0; j < c->np; j++) {
+        out->point_ok[j] = c->pok[j];
+        for (k = 0; k < 4; k++) out->X[4 * j + k] = c->pok[j] ? c->x[12 * c->nv + 4 * j + k] : 0;
+    }
+    if (inlier)
+        for (k = 0; k < c->no; k++)
+            inlier[k] = (unsigned char)(c->vok[t->obs[k].view] && c->pok[t->obs[k].track] &&
+                                        (!c->act || c->act[k]));
+    out->ref_view = c->ref;
+    mvg__recon_proj_similarity(out, Ti, T);
+    return MVG_OK;
+}
+
+/* the run's state: c's sizes and blocks (proj_plan: MVG_ENOMEM here,
+ * before anything is written), the observations normalized by one
+ * similarity T for all views (keeps a common K common) in the bundles'
+ * list, their lists by view and by track; the plain route's pair tables
+ * *cnt, *disp (from the arena after *mpair; NULL when robust).  Returns
+ * MVG_OK or the status to return (the caller releases the arena). */
+static mvg_status proj_setup(proj_ctx *c, const mvg_tracks *t,
+                             const mvg_recon_projective_options *o, mvg_real T[9], int **cnt,
+                             mvg_real **disp, size_t *mpair, mvg_arena *ws)
+{
+    mvg_status st;
+    memset(c, 0, sizeof *c);
+    c->t = t;
+    c->nv = t->n_views;
+    c->np = t->n_tracks;
+    c->no = t->n_obs;
+    c->ws = ws;
+    c->solver = o->solver;
+    st = proj_plan(c->nv, c->np, c->no, o, c, ws);
+    if (st != MVG_OK) return st;
+    *mpair = mvg_arena_mark(ws);       /* the pair's tables, released after it */
+    *cnt = o->robust ? NULL : mvg_arena_ints(ws, (size_t)c->nv * (size_t)c->nv);
+    *disp = o->robust ? NULL : mvg_arena_reals(ws, 2 * (size_t)c->np);
+    if (!o->robust && (!*cnt || !*disp)) return MVG_ENOMEM;   /* (in the plan: not reached) */
+    proj_state_init(c);
+    st = mvg__recon_normalize_obs(t, c->bobs, T);
+    if (st != MVG_OK) return st;
+    mvg__recon_csr(c->nv, c->no, t->obs, 1, c->vptr, c->vobs);
+    mvg__recon_csr(c->np, c->no, t->obs, 0, c->tptr, c->tobs);
+    return MVG_OK;
+}
+
+/* the robust route's initial pair, from a fresh start (proj_robust_start;
+ * when another start finds no pair, the best start again): out: *pa, *pb
+ * (-1: none), F, r's pair and (first start) degeneracy; returns MVG_OK or
+ * the status that ends the run */
+static mvg_status proj_pair_ransac(proj_ctx *c, const mvg_recon_projective_options *o,
+                                   const mvg_real T[9], proj_starts *s, int *pa, int *pb,
+                                   mvg_real F[9], mvg_recon_projective_report *r)
+{
+    unsigned degen;
+    mvg_status st;
+    for (;;) {
+        degen = 0;
+        proj_robust_start(c, o, T, s->n_excl, r);
+        st = mvg__recon_pair_robust(c, o->min_shared, s->excl, s->n_excl, pa, pb, F, r, &degen);
+        if (st != MVG_OK) return st;
+        if (*pa < 0 && s->n_excl > 0 && !s->rerun) {
+            /* no other pair: the best attempt again */
+            s->n_excl = s->best_attempt;
+            s->rerun = 1;
+            continue;
+        }
+        break;
+    }
+    r->pair[0] = *pa;
+    r->pair[1] = *pb;
+    if (s->n_excl == 0) r->degeneracy = degen;
+    return MVG_OK;
+}
+
 mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_options *o,
                                 mvg_projective *out, unsigned char *inlier,
                                 mvg_recon_projective_report *rep, mvg_arena *ws)
@@ -676,9 +1079,9 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     mvg_recon_projective_report r;
     mvg_tracks_info info;
     proj_ctx c;
-    mvg_real T[9], Ti[9], *disp, *x1, *x2, *tmp, F[9], P1[12], P2[12];
+    proj_starts s;
+    mvg_real T[9], *disp, *x1, *x2, F[9], P1[12], P2[12];
     int *cnt, a = -1, b = -1, k, j, nshared, n_est, n_bundled;
-    int left, excl[PROJ_ATTEMPTS], n_excl = 0, best_views = -1, best_attempt = 0, rerun = 0;
     size_t mark, m2, mpair;
     mvg_status st;
     mvg_ba_report br;
@@ -697,84 +1100,26 @@ mvg_status mvg_recon_projective(const mvg_tracks *t, const mvg_recon_projective_
     st = mvg_tracks_validate(t, &info, ws);
     if (st != MVG_OK) return st;
 
-    memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
+    memset(&s, 0, sizeof s);
+    s.best_views = -1;
     r.first_failed_view = -1;
     r.few_inlier_view = -1;
-    c.t = t;
-    c.nv = t->n_views;
-    c.np = t->n_tracks;
-    c.no = t->n_obs;
-    c.ws = ws;
-    c.solver = o->solver;
     mark = mvg_arena_mark(ws);
-    /* the state's blocks, and the check that every step's scratch fits:
-     * MVG_ENOMEM here, before anything is written */
-    st = proj_plan(c.nv, c.np, c.no, o, &c, ws);
+    st = proj_setup(&c, t, o, T, &cnt, &disp, &mpair, ws);
     if (st != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
     }
-    mpair = mvg_arena_mark(ws);       /* the pair's tables, released after it */
-    cnt = o->robust ? NULL : mvg_arena_ints(ws, (size_t)c.nv * (size_t)c.nv);
-    disp = o->robust ? NULL : mvg_arena_reals(ws, 2 * (size_t)c.np);
-    if (!o->robust && (!cnt || !disp)) {     /* (in the plan: not reached) */
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
-    c.fcam = c.vok + c.nv;
-    c.vfail = c.vok + 2 * c.nv;
-    c.cfix = c.vok + 3 * c.nv;
-    c.fpt = c.pok + c.np;
-    c.pfix = c.pok + 2 * c.np;
-    for (k = 0; k < c.nv; k++) c.vok[k] = c.vfail[k] = 0;
-    for (k = 0; k < c.np; k++) c.pok[k] = 0;
-    for (k = 0; k < 12 * c.nv + 4 * c.np; k++) c.x[k] = 0;
-
-    /* one normalizing similarity for all views (keeps a common K common),
-     * applied in the bundles' observation list */
-    st = mvg__recon_normalize_obs(t, c.bobs, T);
-    if (st != MVG_OK) {
-        mvg_arena_reset(ws, mark);
-        return st;
-    }
-    mvg__recon_csr(c.nv, c.no, t->obs, 1, c.vptr, c.vobs);
-    mvg__recon_csr(c.np, c.no, t->obs, 0, c.tptr, c.tobs);
 
     /* ---- initial pair (§6) */
 attempt:
     if (o->robust) {
-        unsigned degen = 0;
-        /* a fresh start (a restart from another pair: below) */
-        for (k = 0; k < c.no; k++) c.act[k] = 1;
-        for (k = 0; k < c.nv; k++) c.vok[k] = c.vfail[k] = 0;
-        for (k = 0; k < c.np; k++) c.pok[k] = 0;
-        for (k = 0; k < 12 * c.nv + 4 * c.np; k++) c.x[k] = 0;
-        r.first_failed_view = r.few_inlier_view = -1;
-        r.n_views_few_inliers = 0;
-        c.sigma = 0;
-        mvg_rng_seed(&c.rng, o->seed + (uint64_t)n_excl * 0x9e3779b97f4a7c15ull);
-        c.ransac_iter = o->ransac_iter;
-        c.min_inlier_ratio = o->min_inlier_ratio;
-        c.floor = MVG_R(1e4) * MVG_EPS;
-        c.loss = MVG_BA_LOSS_NONE;     /* the re-tests keep outliers out; Cauchy in the final bundle */
-        c.thr_fixed = o->inlier_threshold > 0;
-        c.thr = c.thr_fixed ? o->inlier_threshold * T[0] : MVG_R(0.01);
-        st = mvg__recon_pair_robust(&c, o->min_shared, excl, n_excl, &a, &b, F, &r, &degen);
+        st = proj_pair_ransac(&c, o, T, &s, &a, &b, F, &r);
         if (st != MVG_OK) {
             mvg_arena_reset(ws, mark);
             return st;
         }
-        if (a < 0 && n_excl > 0 && !rerun) {
-            /* no other pair: the best attempt again */
-            n_excl = best_attempt;
-            rerun = 1;
-            goto attempt;
-        }
-        r.pair[0] = a;
-        r.pair[1] = b;
-        if (n_excl == 0) r.degeneracy = degen;
-        nshared = a < 0 ? 0 : r.pair_inliers;
         if (a < 0) {
             mvg_arena_reset(ws, mark);
             if (rep) *rep = r;
@@ -794,28 +1139,10 @@ attempt:
         }
         c.ref = a;
         m2 = mvg_arena_mark(ws);
-        x1 = mvg_arena_reals(ws, 2 * (size_t)nshared);
-        x2 = mvg_arena_reals(ws, 2 * (size_t)nshared);
-        if (!x1 || !x2) {
+        j = proj_pair_points(&c, a, b, nshared, disp, &x1, &x2);
+        if (j < 0) {
             mvg_arena_reset(ws, mark);
             return MVG_ENOMEM;
-        }
-        for (j = 0; j < c.np; j++) c.fpt[j] = 0;
-        for (k = c.vptr[b]; k < c.vptr[b + 1]; k++) {
-            int o2 = c.vobs[k], tr = t->obs[o2].track;
-            c.fpt[tr] = 1;
-            disp[2 * tr] = c.bobs[o2].x[0];
-            disp[2 * tr + 1] = c.bobs[o2].x[1];
-        }
-        j = 0;
-        for (k = c.vptr[a]; k < c.vptr[a + 1]; k++) {
-            int o2 = c.vobs[k], tr = t->obs[o2].track;
-            if (!c.fpt[tr]) continue;
-            x1[2 * j] = c.bobs[o2].x[0];
-            x1[2 * j + 1] = c.bobs[o2].x[1];
-            x2[2 * j] = disp[2 * tr];
-            x2[2 * j + 1] = disp[2 * tr + 1];
-            j++;
         }
         st = mvg_fundamental_8pt(j, x1, 2, x2, 2, F, ws);
         if (st == MVG_OK) st = mvg_fundamental_cameras(F, P1, P2, ws);
@@ -832,26 +1159,7 @@ attempt:
         c.x[12 * b + k] = P2[k];
     }
     c.vok[a] = c.vok[b] = 1;
-    if (o->robust) {
-        /* the pair's consensus tracks (in fpt); the other shared ones wait
-         * for a third view */
-        for (j = 0; j < c.np; j++) {
-            if (!c.fpt[j]) continue;
-            st = mvg__recon_tri_robust(&c, j, o->max_ray_ratio);
-            if (st != MVG_OK) break;
-        }
-        if (st == MVG_OK) {
-            int changed;
-            st = proj_robust_bundle(&c, o->pair_iter, MVG_R(1e-8), o->max_ray_ratio, 0, NULL,
-                                    &changed);
-        }
-    } else {
-        for (j = 0; j < c.np; j++) {
-            st = proj_triangulate(&c, j, o->max_ray_ratio);
-            if (st != MVG_OK) break;
-        }
-        if (st == MVG_OK) st = proj_bundle(&c, o->pair_iter, MVG_R(1e-8), NULL);
-    }
+    st = proj_pair_scene(&c, o);
     if (st != MVG_OK && st != MVG_ECALLBACK && st != MVG_ENONFINITE) {
         mvg_arena_reset(ws, mark);
         if (rep) *rep = r;
@@ -861,126 +1169,20 @@ attempt:
     /* ---- resection, one view at a time (§6) */
     n_est = n_bundled = 2;
     for (;;) {
-        int best = -1, bestn = 0, v, n;
-        mvg_real P[12], ratio;
-        for (v = 0; v < c.nv; v++) {
-            if (c.vok[v] || c.vfail[v]) continue;
-            n = 0;
-            for (k = c.vptr[v]; k < c.vptr[v + 1]; k++)
-                if (c.pok[t->obs[c.vobs[k]].track]) n++;
-            if (n > bestn) {
-                bestn = n;
-                best = v;
-            }
-        }
+        int bestn, ok, best = proj_next_view(&c, &bestn);
+        mvg_real P[12];
         if (best < 0 || bestn < o->min_resection) break;
-        if (o->robust) {
-            int ok, few;
-            st = mvg__recon_resect_robust(&c, best, o->min_resection, P, &ok, &few);
-            if (st != MVG_OK) {
-                mvg_arena_reset(ws, mark);
-                return st;
-            }
-            if (!ok) {
-                c.vfail[best] = 1;
-                if (r.first_failed_view < 0) r.first_failed_view = best;
-                if (few) {
-                    r.n_views_few_inliers++;
-                    if (r.few_inlier_view < 0) r.few_inlier_view = best;
-                }
-                continue;
-            }
-        } else {
-            /* gather X (4 each) and x into tmp: 4n + 2n reals */
-            m2 = mvg_arena_mark(ws);
-            tmp = mvg_arena_reals(ws, 6 * (size_t)bestn);
-            if (!tmp) {
-                mvg_arena_reset(ws, mark);
-                return MVG_ENOMEM;
-            }
-            n = 0;
-            for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
-                int o2 = c.vobs[k], tr = t->obs[o2].track;
-                if (!c.pok[tr]) continue;
-                for (j = 0; j < 4; j++) tmp[4 * n + j] = c.x[12 * c.nv + 4 * tr + j];
-                n++;
-            }
-            j = 0;
-            for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
-                int o2 = c.vobs[k], tr = t->obs[o2].track;
-                if (!c.pok[tr]) continue;
-                tmp[4 * n + 2 * j] = c.bobs[o2].x[0];
-                tmp[4 * n + 2 * j + 1] = c.bobs[o2].x[1];
-                j++;
-            }
-            st = mvg__resect_h(n, tmp, tmp + 4 * n, P, &ratio, ws);
-            mvg_arena_reset(ws, m2);
-            if (st == MVG_ENOMEM) {
-                mvg_arena_reset(ws, mark);
-                return st;
-            }
-            if (st != MVG_OK || !(ratio < MVG_R(0.5))) {
-                c.vfail[best] = 1;            /* coplanar points seen, or worse */
-                if (r.first_failed_view < 0) r.first_failed_view = best;
-                continue;
-            }
+        st = proj_resect(&c, o, best, bestn, P, &r, &ok);
+        if (st == MVG_OK && ok) st = proj_add_view(&c, o, best, P);
+        if (st != MVG_OK) {
+            mvg_arena_reset(ws, mark);
+            return st;
         }
-        for (k = 0; k < 12; k++) c.x[12 * best + k] = P[k];
-        c.vok[best] = 1;
-        for (k = c.vptr[best]; k < c.vptr[best + 1]; k++) {
-            int tr = t->obs[c.vobs[k]].track;
-            if (c.pok[tr]) continue;
-            st = o->robust ? mvg__recon_tri_robust(&c, tr, o->max_ray_ratio)
-                           : proj_triangulate(&c, tr, o->max_ray_ratio);
-            if (st != MVG_OK) {
-                mvg_arena_reset(ws, mark);
-                return st;
-            }
-        }
+        if (!ok) continue;
         n_est++;
-        /* A bundle over the whole scene only when the schedule says it
-         * pays (while at most step_first views are estimated, then once
-         * their number has grown by step_growth since the last one, but
-         * not after the last view: the final bundles follow at once).
-         * Between them a local bundle over the new view (its camera and
-         * the points it sees; every other camera and point fixed) takes
-         * up most of the new view's excess residual - on Table 2 it
-         * lowers the cost by ~95% of what the whole-scene bundle would -
-         * at the price of a 12-parameter reduced system.  Only up to
-         * 2 step_first views: each local bundle still passes over every
-         * observation and clears the reduced matrix of all the cameras
-         * (O(n_obs + views^2) per step), so beyond that, where the whole
-         * bundles come at growing intervals, O(n) of them cost more than
-         * they save (100 x 5000: 18.0 s CPU with them after every view
-         * against 13.3 s before this schedule). */
-        for (v = 0, left = 0; v < c.nv; v++) left += !c.vok[v] && !c.vfail[v];
-        if (n_est <= o->step_first ||
-            (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)n_bundled)) {
-            if (o->robust) {
-                int changed;
-                st = proj_robust_bundle(&c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, NULL,
-                                        &changed);
-            } else {
-                st = proj_bundle(&c, o->step_iter, PROJ_STEP_FTOL, NULL);
-            }
-            if (st == MVG_ENOMEM) {
-                mvg_arena_reset(ws, mark);
-                return st;
-            }
-            n_bundled = n_est;
-        } else if (o->step_iter > 0 && n_est <= 2 * o->step_first) {
-            st = proj_bundle_in(&c, o->step_iter, PROJ_STEP_FTOL, best, NULL);
-            if (st == MVG_OK && o->robust) {
-                /* the verdicts as after a whole bundle: noise, threshold
-                 * and every observation again (cheap: one pass) */
-                int changed;
-                st = mvg__recon_scale(&c);
-                if (st == MVG_OK) st = mvg__recon_retest(&c, o->max_ray_ratio, 0, &changed);
-            }
-            if (st == MVG_ENOMEM) {
-                mvg_arena_reset(ws, mark);
-                return st;
-            }
+        if (proj_step_bundle(&c, o, best, n_est, &n_bundled) == MVG_ENOMEM) {
+            mvg_arena_reset(ws, mark);
+            return MVG_ENOMEM;
         }
     }
     for (k = 0; k < c.nv; k++)
@@ -988,38 +1190,14 @@ attempt:
     /* late points: tracks whose views all arrived */
     for (j = 0; j < c.np; j++)
         if (!c.pok[j]) {
-            st = o->robust ? mvg__recon_tri_robust(&c, j, o->max_ray_ratio)
-                           : proj_triangulate(&c, j, o->max_ray_ratio);
+            st = proj_tri(&c, o, j);
             if (st != MVG_OK) {
                 mvg_arena_reset(ws, mark);
                 return st;
             }
         }
-
-    /* Robust: a start that leaves a third of the views out for too few
-     * inliers (at high mismatch rates a wrong initial pair can be
-     * self-consistent) is tried again from the next candidate pair, up to
-     * PROJ_ATTEMPTS starts; if none does better the one with the most
-     * views is run again (each start's RANSAC is seeded by its number, so
-     * the rerun is the same) */
-    if (o->robust && !rerun) {
-        int nvok = 0, bad = r.n_views_few_inliers >= (c.nv + 2) / 3 && r.n_views_few_inliers >= 2;
-        for (k = 0; k < c.nv; k++) nvok += c.vok[k];
-        if (nvok > best_views) {
-            best_views = nvok;
-            best_attempt = n_excl;
-        }
-        if (bad && n_excl + 1 < PROJ_ATTEMPTS) {
-            excl[n_excl++] = a * c.nv + b;
-            goto attempt;
-        }
-        if (bad && best_attempt != n_excl) {
-            n_excl = best_attempt;
-            rerun = 1;
-            goto attempt;
-        }
-    }
-    r.n_restarts = n_excl;
+    if (o->robust && !s.rerun && proj_restart(&c, &r, a, b, &s)) goto attempt;
+    r.n_restarts = s.n_excl;
 
     /* ---- final bundle (§6, §10 step 1d) */
     r.rms_before = proj_rms(&c) / T[0];
@@ -1031,43 +1209,10 @@ attempt:
         if (rep) *rep = r;
         return st;
     }
-    r.rms_after = proj_rms(&c) / T[0];
-    for (k = 0; k < c.no; k++) {               /* observations between estimated */
-        int used = c.vok[t->obs[k].view] && c.pok[t->obs[k].track];   /* views, tracks */
-        r.n_obs_used += used && (!c.act || c.act[k]);
-        r.n_outliers += used && c.act && !c.act[k];
-    }
-    for (k = 0; k < c.nv; k++) r.n_views_ok += c.vok[k];
-    for (k = 0; k < c.np; k++) r.n_points_ok += c.pok[k];
-    if (o->robust) {
-        /* c.sigma is of the leverage-standardized residuals (recon_robust.c):
-         * the noise's, not the fitted residuals' */
-        r.noise_px = c.sigma / T[0];
-        r.threshold_px = c.thr / T[0];
-    }
-
-    /* ---- back to the input's coordinates: P' = T^-1 P H, X' = H^-1 X
-     * with H = diag(T, 1), so (I | 0) stays (I | 0) */
-    if (mvg_normalize_inverse_2d(T, Ti) != MVG_OK) {
-        mvg_arena_reset(ws, mark);
-        return MVG_EDEGENERATE;
-    }
-    for (k = 0; k < c.nv; k++) {
-        out->view_ok[k] = c.vok[k];
-        for (j = 0; j < 12; j++)
-            out->P[12 * k + j] = k == c.ref ? (mvg_real)(j == 0 || j == 5 || j == 10) : c.vok[k] ? c.x[12 * k + j] : 0;
-    }
-    for (j = 0; j < c.np; j++) {
-        out->point_ok[j] = c.pok[j];
-        for (k = 0; k < 4; k++) out->X[4 * j + k] = c.pok[j] ? c.x[12 * c.nv + 4 * j + k] : 0;
-    }
-    if (inlier)
-        for (k = 0; k < c.no; k++)
-            inlier[k] = (unsigned char)(c.vok[t->obs[k].view] && c.pok[t->obs[k].track] &&
-                                        (!c.act || c.act[k]));
-    out->ref_view = c.ref;
-    mvg__recon_proj_similarity(out, Ti, T);
+    proj_tally(&c, o, T, &r);
+    st = proj_write(&c, T, out, inlier);
     mvg_arena_reset(ws, mark);
+    if (st != MVG_OK) return st;
     if (rep) *rep = r;
     return MVG_OK;
 }
