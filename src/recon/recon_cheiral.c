@@ -468,6 +468,158 @@ static mvg_status search_modulus(const mvg_projective *pr, const mvg_real v0[3],
     return st == MVG_ENOMEM ? st : MVG_OK;
 }
 
+/* the quasi-affine inhomogeneous coordinates zbar = Y[0:3] / ((v0 1) Y) of
+ * the points and camera centres (every cheiral inequality then reads
+ * w . zbar + 1 > 0 for the relative plane (w, 1)): out: Z (3 each; the
+ * points first, *np_ok of them, then the centres), c the sum of the
+ * points' (the caller divides); returns their number nz */
+static int search_coords(const mvg_projective *pr, const mvg_real v0[3], mvg_real *Z,
+                         mvg_real c[3], int *np_ok)
+{
+    int nz = 0, i, j, k;
+    for (j = 0; j < pr->n_points; j++) {
+        const mvg_real *X = pr->X + 4 * j;
+        mvg_real a;
+        if (!MVG__POINT_OK(pr, j)) continue;
+        a = v0[0] * X[0] + v0[1] * X[1] + v0[2] * X[2] + X[3];
+        if (!(MVG_M(fabs)(a) > 0)) continue;
+        for (k = 0; k < 3; k++) {
+            Z[3 * nz + k] = X[k] / a;
+            c[k] += Z[3 * nz + k];
+        }
+        nz++;
+    }
+    *np_ok = nz;
+    for (i = 0; i < pr->n_views; i++) {
+        mvg_real C[4], b;
+        if (!MVG__VIEW_OK(pr, i)) continue;
+        cheiral_centre(pr->P + 12 * i, C);
+        b = v0[0] * C[0] + v0[1] * C[1] + v0[2] * C[2] + C[3];
+        if (!(MVG_M(fabs)(b) > 0)) continue;
+        for (k = 0; k < 3; k++) Z[3 * nz + k] = C[k] / b;
+        nz++;
+    }
+    return nz;
+}
+
+/* a uniform point of the star-shaped region (Z, nz as search_coords; c
+ * the point centroid) along a random ray from its centre (the plane at
+ * infinity of the quasi-affine frame, translated to the point centroid):
+ * out: w, relative to v0 in the untranslated frame; returns 0 when the ray
+ * is unbounded or the plane cannot be translated back (the try is
+ * skipped), else 1 */
+static int search_sample(mvg_rng *rng, const mvg_real *Z, int nz, const mvg_real c[3],
+                         mvg_real w[3])
+{
+    mvg_real d[3], tmax = MVG_REAL_MAX, nd, u, den;
+    int j, k;
+    do {
+        for (k = 0; k < 3; k++) d[k] = mvg_rng_gauss(rng);
+        nd = MVG_M(sqrt)(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    } while (!(nd > 0));
+    for (k = 0; k < 3; k++) d[k] /= nd;
+    for (j = 0; j < nz; j++) {
+        mvg_real g = d[0] * (Z[3 * j] - c[0]) + d[1] * (Z[3 * j + 1] - c[1]) +
+                     d[2] * (Z[3 * j + 2] - c[2]);
+        if (g < 0 && -MVG_R(1.0) / g < tmax) tmax = -MVG_R(1.0) / g;
+    }
+    if (tmax == MVG_REAL_MAX) return 0;       /* unbounded: skip */
+    u = mvg_cbrt(mvg_rng_uniform(rng));
+    for (k = 0; k < 3; k++) w[k] = tmax * u * d[k];
+    /* back to the untranslated frame: v_rel = w / (1 - w.c) */
+    den = 1 - (w[0] * c[0] + w[1] * c[1] + w[2] * c[2]);
+    if (!(den > 0)) return 0;
+    for (k = 0; k < 3; k++) w[k] /= den;
+    return 1;
+}
+
+/* the fallback planes: keep plane vc (whose §8 system gave no positive
+ * definite C: kinf) among the SEARCH_FALLBACK whose system comes closest
+ * to a solution (smallest null ratio); fb_v (3 each), fb_C (9 each),
+ * fb_score and *nfb updated */
+static void search_fb_keep(const mvg_recon_kinf_info *kinf, const mvg_real vc[3], mvg_real *fb_v,
+                           mvg_real *fb_C, mvg_real *fb_score, int *nfb)
+{
+    int worst = 0, take, k;
+    if (*nfb < SEARCH_FALLBACK) {
+        worst = (*nfb)++;
+        take = 1;
+    } else {
+        for (k = 1; k < SEARCH_FALLBACK; k++)
+            if (fb_score[k] > fb_score[worst]) worst = k;
+        take = kinf->null_ratio < fb_score[worst];
+    }
+    if (take) {
+        fb_score[worst] = kinf->null_ratio;
+        for (k = 0; k < 3; k++) fb_v[3 * worst + k] = vc[k];
+        for (k = 0; k < 9; k++) fb_C[9 * worst + k] = kinf->C[k];
+    }
+}
+
+/* no positive-definite C anywhere (small PD region, e.g. three views):
+ * stage 5 from the nfb fallback planes (fb_v, fb_C as search_fb_keep),
+ * with K from C made positive definite (eigenvalues clipped); r, bestK,
+ * bestv updated as search_refine.  MVG_OK or MVG_ENOMEM. */
+static mvg_status search_fallback(const mvg_projective *pr, const mvg_recon_search_options *o,
+                                  const mvg_real *fb_v, const mvg_real *fb_C, int nfb,
+                                  mvg_recon_search_report *r, mvg_real bestK[9],
+                                  mvg_real bestv[3], mvg_arena *ws)
+{
+    int j, k;
+    for (j = 0; j < nfb; j++) {
+        mvg_real Kc[9], vc[3];
+        if (!search_clip_k(fb_C + 9 * j, Kc, ws)) continue;
+        for (k = 0; k < 3; k++) vc[k] = fb_v[3 * j + k];
+        r->fallback++;
+        if (search_refine(pr, o, Kc, vc, r, bestK, bestv, NULL, ws) == MVG_ENOMEM)
+            return MVG_ENOMEM;
+    }
+    return MVG_OK;
+}
+
+/* the pencil f v of each of the n_sweep best planes (f = 2^(k/2),
+ * 1/8 .. 16): with three views the eq. (5) basin of the true plane is
+ * narrow along it, and the search above may land beside it (a local
+ * minimum with a wrong K); K from the §8 system at f v (clipped C if
+ * not positive definite).  r, bestK, bestv updated as search_refine.
+ * MVG_OK or MVG_ENOMEM. */
+static mvg_status search_sweep(const mvg_projective *pr, const mvg_recon_search_options *o,
+                               mvg_recon_search_report *r, mvg_real bestK[9], mvg_real bestv[3],
+                               mvg_arena *ws)
+{
+    mvg_recon_kinf_info kinf;
+    mvg_real swK[MVG_RECON_SEARCH_KEEP][9], swv[MVG_RECON_SEARCH_KEEP][3];
+    int nsw = r->n_kept < o->n_sweep ? r->n_kept : o->n_sweep, f, pencil, j, k;
+    mvg_status st;
+    if (mvg__other_views(pr) > 3) nsw = 0;
+    for (j = 0; j < nsw; j++) {
+        for (k = 0; k < 9; k++) swK[j][k] = r->kept_K[j][k];
+        for (k = 0; k < 3; k++) swv[j][k] = r->kept_v[j][k];
+    }
+    for (j = 0; j < nsw; j++)
+        for (f = -6; f <= 8; f++)
+        for (pencil = 0; pencil < 2; pencil++) {
+            /* sc = 2^(f/2) by ldexp (pow would pull 8 KB of libm
+             * into an embedded image) */
+            mvg_real Kc[9], vc[3],
+                sc = f % 2 == 0 ? mvg_ldexp(MVG_R(1.0), f / 2)
+                                : mvg_ldexp(MVG_R(1.4142135623730951), (f - 1) / 2);
+            if (f == 0) continue;
+            for (k = 0; k < 3; k++) vc[k] = (k == 2 || pencil) ? sc * swv[j][k] : swv[j][k];
+            st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
+            if (st == MVG_ENOMEM) return st;
+            if (st == MVG_ENOTPD) {
+                for (k = 0; k < 9; k++) Kc[k] = swK[j][k];
+            } else if (st != MVG_OK) {
+                continue;
+            }
+            r->swept++;
+            st = search_refine(pr, o, Kc, vc, r, bestK, bestv, NULL, ws);
+            if (st == MVG_ENOMEM) return st;
+        }
+    return MVG_OK;
+}
+
 mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
                             const mvg_real v0[3], const mvg_recon_search_options *o,
                             mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
@@ -480,7 +632,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     int nfb = 0;
     mvg_rng rng;
     mvg_real *Z, c[3] = {0, 0, 0}, bestK[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, bestv[3] = {0, 0, 0};
-    int nz = 0, np_ok = 0, i, j, k, tries, use_fb;
+    int nz = 0, np_ok = 0, k, tries;
     size_t mark;
     mvg_status st;
 
@@ -502,31 +654,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         mvg_arena_reset(ws, mark);
         return st;
     }
-    /* quasi-affine inhomogeneous coordinates zbar = Y[0:3] / ((v0 1) Y) of
-     * the points and camera centres; every cheiral inequality then reads
-     * w . zbar + 1 > 0 for the relative plane (w, 1) */
-    for (j = 0; j < pr->n_points; j++) {
-        const mvg_real *X = pr->X + 4 * j;
-        mvg_real a;
-        if (!MVG__POINT_OK(pr, j)) continue;
-        a = v0[0] * X[0] + v0[1] * X[1] + v0[2] * X[2] + X[3];
-        if (!(MVG_M(fabs)(a) > 0)) continue;
-        for (k = 0; k < 3; k++) {
-            Z[3 * nz + k] = X[k] / a;
-            c[k] += Z[3 * nz + k];
-        }
-        nz++;
-    }
-    np_ok = nz;
-    for (i = 0; i < pr->n_views; i++) {
-        mvg_real C[4], b;
-        if (!MVG__VIEW_OK(pr, i)) continue;
-        cheiral_centre(pr->P + 12 * i, C);
-        b = v0[0] * C[0] + v0[1] * C[1] + v0[2] * C[2] + C[3];
-        if (!(MVG_M(fabs)(b) > 0)) continue;
-        for (k = 0; k < 3; k++) Z[3 * nz + k] = C[k] / b;
-        nz++;
-    }
+    nz = search_coords(pr, v0, Z, c, &np_ok);
     if (np_ok < 1) {
         mvg_arena_reset(ws, mark);
         return MVG_EDEGENERATE;
@@ -541,31 +669,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     mvg_rng_seed(&rng, o->seed);
     for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates; tries++) {
         mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9], cost = 0;
-        if (tries > 0) {
-            /* a uniform point of the star-shaped region along a random ray
-             * from its centre (the plane at infinity of the quasi-affine
-             * frame, translated to the point centroid) */
-            mvg_real d[3], tmax = MVG_REAL_MAX, nd, u;
-            do {
-                for (k = 0; k < 3; k++) d[k] = mvg_rng_gauss(&rng);
-                nd = MVG_M(sqrt)(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            } while (!(nd > 0));
-            for (k = 0; k < 3; k++) d[k] /= nd;
-            for (j = 0; j < nz; j++) {
-                mvg_real g = d[0] * (Z[3 * j] - c[0]) + d[1] * (Z[3 * j + 1] - c[1]) +
-                             d[2] * (Z[3 * j + 2] - c[2]);
-                if (g < 0 && -MVG_R(1.0) / g < tmax) tmax = -MVG_R(1.0) / g;
-            }
-            if (tmax == MVG_REAL_MAX) continue;       /* unbounded: skip */
-            u = mvg_cbrt(mvg_rng_uniform(&rng));
-            for (k = 0; k < 3; k++) w[k] = tmax * u * d[k];
-            /* back to the untranslated frame: v_rel = w / (1 - w.c) */
-            {
-                mvg_real den = 1 - (w[0] * c[0] + w[1] * c[1] + w[2] * c[2]);
-                if (!(den > 0)) continue;
-                for (k = 0; k < 3; k++) w[k] /= den;
-            }
-        }
+        if (tries > 0 && !search_sample(&rng, Z, nz, c, w)) continue;
         for (k = 0; k < 3; k++) vc[k] = v0[k] + w[k];
         r.tried++;
         st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
@@ -573,24 +677,9 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
             mvg_arena_reset(ws, mark);
             return st;
         }
-        if (st == MVG_ENOTPD) {
-            /* keep the planes whose system comes closest to a solution
-             * (smallest null ratio) for the fallback below */
-            int worst = 0, take;
-            if (nfb < SEARCH_FALLBACK) {
-                worst = nfb++;
-                take = 1;
-            } else {
-                for (k = 1; k < SEARCH_FALLBACK; k++)
-                    if (fb_score[k] > fb_score[worst]) worst = k;
-                take = kinf.null_ratio < fb_score[worst];
-            }
-            if (take) {
-                fb_score[worst] = kinf.null_ratio;
-                for (k = 0; k < 3; k++) fb_v[3 * worst + k] = vc[k];
-                for (k = 0; k < 9; k++) fb_C[9 * worst + k] = kinf.C[k];
-            }
-        }
+        /* keep the planes whose system comes closest to a solution for the
+         * fallback below */
+        if (st == MVG_ENOTPD) search_fb_keep(&kinf, vc, fb_v, fb_C, fb_score, &nfb);
         if (st != MVG_OK) continue;
         r.positive_definite++;
         st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, &cost, ws);
@@ -601,69 +690,14 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         if (st != MVG_OK) continue;
         if (tries == 0) r.lp_cost = cost;
     }
-    /* no positive-definite C anywhere (small PD region, e.g. three views):
-     * start stage 5 from the planes closest to a solution, with K from C
-     * made positive definite (eigenvalues clipped) */
-    use_fb = r.best < 0;
-    for (j = 0; use_fb && j < nfb; j++) {
-        mvg_real Kc[9], vc[3];
-        if (!search_clip_k(fb_C + 9 * j, Kc, ws)) continue;
-        for (k = 0; k < 3; k++) vc[k] = fb_v[3 * j + k];
-        r.fallback++;
-        st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, NULL, ws);
-        if (st == MVG_ENOMEM) {
-            mvg_arena_reset(ws, mark);
-            return st;
-        }
-    }
-    /* the pencil f v of each of the n_sweep best planes (f = 2^(k/2),
-     * 1/8 .. 16): with three views the eq. (5) basin of the true plane is
-     * narrow along it, and the search above may land beside it (a local
-     * minimum with a wrong K); K from the §8 system at f v (clipped C if
-     * not positive definite) */
-    {
-        mvg_real swK[MVG_RECON_SEARCH_KEEP][9], swv[MVG_RECON_SEARCH_KEEP][3];
-        int nsw = r.n_kept < o->n_sweep ? r.n_kept : o->n_sweep, f, pencil;
-        if (mvg__other_views(pr) > 3) nsw = 0;
-        for (j = 0; j < nsw; j++) {
-            for (k = 0; k < 9; k++) swK[j][k] = r.kept_K[j][k];
-            for (k = 0; k < 3; k++) swv[j][k] = r.kept_v[j][k];
-        }
-        for (j = 0; j < nsw; j++)
-            for (f = -6; f <= 8; f++)
-            for (pencil = 0; pencil < 2; pencil++) {
-                /* sc = 2^(f/2) by ldexp (pow would pull 8 KB of libm
-                 * into an embedded image) */
-                mvg_real Kc[9], vc[3],
-                    sc = f % 2 == 0 ? mvg_ldexp(MVG_R(1.0), f / 2)
-                                    : mvg_ldexp(MVG_R(1.4142135623730951), (f - 1) / 2);
-                if (f == 0) continue;
-                for (k = 0; k < 3; k++) vc[k] = (k == 2 || pencil) ? sc * swv[j][k] : swv[j][k];
-                st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
-                if (st == MVG_ENOMEM) {
-                    mvg_arena_reset(ws, mark);
-                    return st;
-                }
-                if (st == MVG_ENOTPD) {
-                    for (k = 0; k < 9; k++) Kc[k] = swK[j][k];
-                } else if (st != MVG_OK) {
-                    continue;
-                }
-                r.swept++;
-                st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, NULL, ws);
-                if (st == MVG_ENOMEM) {
-                    mvg_arena_reset(ws, mark);
-                    return st;
-                }
-            }
-    }
+    st = r.best < 0 ? search_fallback(pr, o, fb_v, fb_C, nfb, &r, bestK, bestv, ws) : MVG_OK;
+    if (st == MVG_OK) st = search_sweep(pr, o, &r, bestK, bestv, ws);
     /* the basins the two motions admit (three views) */
-    if (o->modulus && mvg__other_views(pr) == 2) {
+    if (st == MVG_OK && o->modulus && mvg__other_views(pr) == 2)
         st = search_modulus(pr, v0, Z, nz, np_ok, o, &r, bestK, bestv, ws);
-        if (st == MVG_ENOMEM) {
-            mvg_arena_reset(ws, mark);
-            return st;
-        }
+    if (st == MVG_ENOMEM) {
+        mvg_arena_reset(ws, mark);
+        return st;
     }
     mvg_arena_reset(ws, mark);
     if (rep) *rep = r;
