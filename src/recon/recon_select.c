@@ -113,7 +113,7 @@ void mvg__recon_calib_plausible(const mvg_real box[4], mvg_recon_calib_figures *
     hh = box[3] / 2;
     f->aspect = ku / kv;
     f->skew_ratio = MVG_M(fabs)(K[1]) / ku;
-    f->field_deg = 2 * MVG_M(atan)((hw / ku > hh / kv ? hw / ku : hh / kv)) * (180 / MVG_PI);
+    f->field_deg = 2 * mvg_atan2(hw / ku > hh / kv ? hw / ku : hh / kv, MVG_R(1.0)) * (180 / MVG_PI);
     du = box[2] > 0 ? MVG_M(fabs)(K[2] - box[0]) / box[2] : 0;
     dv = box[3] > 0 ? MVG_M(fabs)(K[5] - box[1]) / box[3] : 0;
     f->pp_offset = du > dv ? du : dv;
