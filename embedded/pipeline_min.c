@@ -8,9 +8,10 @@
  * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
-/* the small-RAM query for 15 x 50 with the robust stage 1: 59984 bytes on
+/* the small-RAM query for 15 x 50 with the robust stage 1: 60048 bytes on
  * M7 (probe0.log, line query-cg 15 50; make arena-table, column small, of
- * build/embedded/arena-m7.txt).  70016 before issue 22's footprint work
+ * build/embedded/arena-m7.txt).  59984 before session 7's merges of the
+ * stage-1 charts and the calibration ladder; 70016 before issue 22's footprint work
  * (stage 6's bundle kept its own copy of the observations, and the
  * Euclidean models sat under stage 1's peak); 86280 before the inliers'
  * list left stage 1's peak; 64128 before the robust stage.  Stage 1 (the
@@ -18,7 +19,7 @@
  * MVG_ALIGN - 1 bytes more: a char array's start is not promised aligned
  * (include/mvg/core.h). */
 #ifndef EMB_ARENA_BYTES
-#define EMB_ARENA_BYTES (59984 + MVG_ALIGN - 1)
+#define EMB_ARENA_BYTES (60048 + MVG_ALIGN - 1)
 #endif
 
 static mvg_obs obs[15 * 50];
