@@ -357,6 +357,9 @@ static void test_colmap_oxford_size(void **state)
     assert_true(from && from->type == MVG_JS_STR);
     assert_string_equal(from->str, "house.000.pgm");
     mvg__js_free(&root);
+    /* the size is also the frame the calibration ladder judges K in: its
+     * held principal point is the image centre, not the observations' box */
+    assert_true(cli_file_has(cli_tp("oxr/model.json"), "\"principal_point_source\": \"image centre\""));
     /* --image-size wins over the header */
     assert_int_equal(cli_runf("reconstruct %s/ox/house.nview-corners --image-size 800 600 --out %s/oxr --quiet",
                           cli_tmp, cli_tmp), 0);

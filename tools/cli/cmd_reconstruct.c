@@ -41,8 +41,10 @@ static void help(FILE *f)
           "export drops K's skew, and model.json (\"colmap\") states the RMS of the\n"
           "exported model; a warning is given when dropping the skew raises the\n"
           "RMS by more than 1% (and 0.01 px).  --image-size W H: the image size\n"
-          "written in cameras.txt (default: the size in the headers of NAME.000.pgm\n"
-          "or .ppm beside an Oxford file, else the extent of the observations).\n"
+          "written in cameras.txt and the frame the calibration model is judged in,\n"
+          "whose centre a held principal point takes (default: the size in the\n"
+          "headers of NAME.000.pgm or .ppm beside an Oxford file, else the extent\n"
+          "of the observations).\n"
           "--zero-skew / --square-pixels constrain K in stages 5 and 6, --principal-point\n"
           "X Y holds (p_u, p_v) in stage 6, --full-k keeps all five K entries free;\n"
           "without any of them the calibration model is chosen from the data (the\n"
@@ -442,6 +444,19 @@ int cmd_reconstruct(int argc, char **argv)
     o.principal_point[0] = (mvg_real)ppx;
     o.principal_point[1] = (mvg_real)ppy;
     o.principal_point_set = pp_set;
+    {
+        /* the image size, when known (--image-size, else an Oxford
+         * sequence's NAME.000.pgm header), is the frame the calibration
+         * model is judged in and the centre a held principal point takes
+         * (mvg/recon.h, options.image_size) */
+        int iw = img_w, ih = img_h;
+        char from[64];
+        if (!(iw > 0 && ih > 0) && oxford_image_size(file, &iw, &ih, from, sizeof from) != 0) iw = ih = 0;
+        if (iw > 0 && ih > 0) {
+            o.image_size[0] = (mvg_real)iw;
+            o.image_size[1] = (mvg_real)ih;
+        }
+    }
     o.run_bundle = !no_bundle;
     o.search.seed = (uint64_t)seed;
     o.proj.seed = (uint64_t)seed;
