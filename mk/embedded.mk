@@ -71,7 +71,7 @@ EMB_WRAP := -Wl,$(subst $(space),$(comma),$(patsubst %,--wrap=%,$(EMB_HEAP_SYMS)
 # on the target unchanged.  EMB_NATIVE_ONLY may be extended by hand.
 EMB_IO_HDRS := $(sort $(filter-out $(shell grep -ho 'mvg/[a-z0-9_]*\.h' $(LIB_SRC) /dev/null),\
     $(shell grep -ho 'mvg/[a-z0-9_]*\.h' $(IO_SRC) /dev/null)))
-EMB_IO_RE := $(subst $(space),|,$(strip mkdtemp mkstemp $(foreach h,$(EMB_IO_HDRS),[<"]$(subst .,\.,$(h))[>"])))
+EMB_IO_RE := $(subst $(space),|,$(strip mkdtemp mkstemp clitest\.h $(foreach h,$(EMB_IO_HDRS),[<"]$(subst .,\.,$(h))[>"])))
 EMB_NATIVE_ONLY := $(EMB_NATIVE_ONLY) $(shell grep -lE '$(EMB_IO_RE)' tests/test_*.c 2>/dev/null)
 EMB_TEST_SRC := $(filter-out $(EMB_NATIVE_ONLY),$(sort $(wildcard tests/test_*.c)))
 EMB_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
