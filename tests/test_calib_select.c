@@ -478,6 +478,36 @@ static void test_settle_in_query(void **state)
     }
 }
 
+/* The alternatives are other calibrations (recon.h: K differing from the
+ * answer's by more than 1% of k_v), also when a ladder model's
+ * continuation wins over its own search (pl_continue): Table 1 scenes
+ * where the continuation and the search land in one basin listed the
+ * answer itself as its alternative. */
+static void test_alternatives_differ(void **state)
+{
+    static const struct { double sigma; int seed; } sc[] = {{2, 10}, {2, 7}, {2, 9}, {1, 3}, {1, 10}, {1, 12}};
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    int i, a, k, n_alt = 0;
+    (void)state;
+    for (i = 0; i < (int)(sizeof sc / sizeof sc[0]); i++) {
+        mvg_synth_options_table1(&so);
+        so.sigma = (mvg_real)sc[i].sigma;
+        rs_make(&S, &so, (uint64_t)sc[i].seed, MVG_R(0.1));
+        mvg_reconstruct_options_default(&o);
+        assert_ok(run(&S.tracks, &o));
+        for (a = 0; a < OUT.rep.n_alt; a++) {
+            double dk = 0;
+            for (k = 0; k < 9; k++)
+                if (fabs((double)(OUT.rep.alt_K[a][k] - OUT.res.K[k])) > dk)
+                    dk = fabs((double)(OUT.rep.alt_K[a][k] - OUT.res.K[k]));
+            assert_true(dk > 0.01 * (double)OUT.res.K[4]);
+            n_alt++;
+        }
+    }
+    print_message("alternatives checked: %d\n", n_alt);
+}
+
 /* A full turntable (six views 60 degrees apart about one axis: the exact
  * critical motion of Hartley §11.3) stays flagged: the common-axis
  * warning, and whatever model the ladder returns its figures say why
@@ -718,6 +748,7 @@ int main(void)
         cmocka_unit_test(test_bad_options),
         cmocka_unit_test(test_workspace_short),
         cmocka_unit_test(test_settle_in_query),
+        cmocka_unit_test(test_alternatives_differ),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
