@@ -203,6 +203,24 @@ static void test_roots_bad_input(void **state)
  * the report's counts are of the winning LP region's search, the true
  * plane may be in the other's).  Double only (the §8 system of
  * three views in float: test_recon_pipeline.c). */
+/* the pipeline on tr under ro into the caller's arrays (res cleared and
+ * pointed at them), in an arena of exactly the queried size; must succeed */
+static void run_pipeline(const mvg_tracks *tr, const mvg_reconstruct_options *ro, mvg_real *R,
+                         mvg_real *t, mvg_real *X, unsigned char *vok, unsigned char *pok,
+                         mvg_reconstruct_result *res, mvg_reconstruct_report *rep)
+{
+    tu_arena ta;
+    memset(res, 0, sizeof *res);
+    res->R = R;
+    res->t = t;
+    res->X = X;
+    res->view_ok = vok;
+    res->point_ok = pok;
+    tu_arena_open(&ta, mvg_reconstruct_uncalibrated_workspace(tr, ro));
+    assert_ok(mvg_reconstruct_uncalibrated(tr, ro, res, rep, &ta.a));
+    tu_arena_close(&ta, 0);
+}
+
 static void test_pipeline_exact(void **state)
 {
     mvg_synth_options o;
@@ -226,15 +244,7 @@ static void test_pipeline_exact(void **state)
         mvg_reconstruct_options_default(&ro);
         ro.search.max_tries = 0;
         ro.search.n_sweep = 0;
-        memset(&res, 0, sizeof res);
-        res.R = R;
-        res.t = t;
-        res.X = X;
-        res.view_ok = vok;
-        res.point_ok = pok;
-        tu_arena_open(&ta, mvg_reconstruct_uncalibrated_workspace(&S.tracks, &ro));
-        assert_ok(mvg_reconstruct_uncalibrated(&S.tracks, &ro, &res, &rep, &ta.a));
-        tu_arena_close(&ta, 0);
+        run_pipeline(&S.tracks, &ro, R, t, X, vok, pok, &res, &rep);
         kerr = rs_k_err(res.K, S.K);
         rms = (double)res.rms;
         nroots = rep.search.modulus_roots;
@@ -271,7 +281,6 @@ static void test_pipeline_noisy_basin(void **state)
     mvg_reconstruct_options ro;
     mvg_reconstruct_result res;
     mvg_reconstruct_report rep;
-    tu_arena ta;
     double err[2], cost[2];
     int pass, a, found = 0;
     (void)state;
@@ -291,15 +300,7 @@ static void test_pipeline_noisy_basin(void **state)
     for (pass = 0; pass < 2; pass++) {
         mvg_reconstruct_options_default(&ro);
         ro.search.modulus = pass == 0;
-        memset(&res, 0, sizeof res);
-        res.R = R;
-        res.t = t;
-        res.X = X;
-        res.view_ok = vok;
-        res.point_ok = pok;
-        tu_arena_open(&ta, mvg_reconstruct_uncalibrated_workspace(&sc.tracks, &ro));
-        assert_ok(mvg_reconstruct_uncalibrated(&sc.tracks, &ro, &res, &rep, &ta.a));
-        tu_arena_close(&ta, 0);
+        run_pipeline(&sc.tracks, &ro, R, t, X, vok, pok, &res, &rep);
         err[pass] = rs_k_err(res.K, sc.K);
         cost[pass] = (double)rep.best_cost;
         print_message("seed 21 sigma 2, modulus %d: K (%.1f %.1f %.1f %.1f %.1f), error %.3f of k_v, RMS %.3f px, "

@@ -118,6 +118,30 @@ typedef struct run_out {
     double c, cs;             /* final costs (px^2): the run's, the reference's */
 } run_out;
 
+/* mvg_reconstruct_uncalibrated of t under o into the caller's arrays
+ * (res cleared and pointed at Re, te, Xe, vok, pok), on an arena of the
+ * queried size from ab; *secs its wall time */
+static mvg_status ht_reconstruct(const mvg_tracks *t, const mvg_reconstruct_options *o,
+                                 mvg_real *Re, mvg_real *te, mvg_real *Xe, unsigned char *vok,
+                                 unsigned char *pok, mvg_reconstruct_result *res,
+                                 mvg_reconstruct_report *rep, arena_buf *ab, double *secs)
+{
+    mvg_arena a;
+    mvg_status st;
+    double t0;
+    memset(res, 0, sizeof *res);
+    res->R = Re;
+    res->t = te;
+    res->X = Xe;
+    res->view_ok = vok;
+    res->point_ok = pok;
+    t0 = now();
+    st = mvg_reconstruct_uncalibrated(t, o, res, rep,
+                                      get_arena(ab, mvg_reconstruct_uncalibrated_workspace(t, o), &a));
+    *secs = now() - t0;
+    return st;
+}
+
 static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab, run_out *ro)
 {
     static mvg_real R[9 * MAXV], t[3 * MAXV], X[3 * MAXP], Re[9 * MAXV], te[3 * MAXV],
@@ -131,7 +155,6 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
     mvg_reconstruct_report rep;
     mvg_arena a;
     mvg_status st;
-    double t0;
     int i, j, k, n_ref_obs = -1;
 
     memset(ro, 0, sizeof *ro);
@@ -143,16 +166,7 @@ static void run_scene(const mvg_synth_options *so, uint64_t seed, arena_buf *ab,
     mvg_rng_seed(&rng, seed);
     if (mvg_synth_generate(so, &rng, &sc) != MVG_OK) return;
     mvg_reconstruct_options_default(&o);
-    memset(&res, 0, sizeof res);
-    res.R = Re;
-    res.t = te;
-    res.X = Xe;
-    res.view_ok = vok;
-    res.point_ok = pok;
-    t0 = now();
-    st = mvg_reconstruct_uncalibrated(&sc.tracks, &o, &res, &rep,
-                                      get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&sc.tracks, &o), &a));
-    ro->secs = now() - t0;
+    st = ht_reconstruct(&sc.tracks, &o, Re, te, Xe, vok, pok, &res, &rep, ab, &ro->secs);
     if (st == MVG_OK) {
         ro->ok = 1;
         ro->pu = (double)res.K[2];
@@ -278,7 +292,7 @@ static void basins_run(const mvg_synth_options *so, uint64_t seed, const run_out
     mvg_reconstruct_result res;
     mvg_reconstruct_report rep;
     mvg_arena a;
-    double t0;
+    double t0, secs;
     mvg_real Kon[9];
     int pass, k, on_ok = 0;
     memset(&sc, 0, sizeof sc);
@@ -292,17 +306,9 @@ static void basins_run(const mvg_synth_options *so, uint64_t seed, const run_out
         mvg_status st;
         mvg_reconstruct_options_default(&o);
         if (pass) o.search.modulus = 0;
-        memset(&res, 0, sizeof res);
-        res.R = Re;
-        res.t = te;
-        res.X = Xe;
-        res.view_ok = vok;
-        res.point_ok = pok;
-        t0 = now();
-        st = mvg_reconstruct_uncalibrated(&sc.tracks, &o, &res, &rep,
-                                          get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&sc.tracks, &o), &a));
+        st = ht_reconstruct(&sc.tracks, &o, Re, te, Xe, vok, pok, &res, &rep, ab, &secs);
         if (pass == 0) {
-            b->secs_on += now() - t0;
+            b->secs_on += secs;
             if (st != MVG_OK) continue;
             on_ok = 1;
             memcpy(Kon, res.K, sizeof Kon);
@@ -325,7 +331,7 @@ static void basins_run(const mvg_synth_options *so, uint64_t seed, const run_out
                         rep.search.modulus_region, rep.search.modulus_refined, rep.search.modulus_lost,
                         rep.n_final_tried, rep.n_alt, rep.ambiguous, ro->ok && !ro->optimum ? " MISS" : "");
         } else {
-            b->secs_off += now() - t0;
+            b->secs_off += secs;
             if (st == MVG_OK && on_ok) {
                 double d = 0;
                 for (k = 0; k < 9; k++)
