@@ -17,10 +17,10 @@ void mvg_recon_p2e_options_default(mvg_recon_p2e_options *o)
 
 /* Eq. (5) by the small dense LM of the opt layer (mvg_lm_small_solve: normal
  * equations J^T J + mu diag(J^T J), Jacobi-scaled Cholesky; Hartley §4.2).
- * Its eval gets the cost 1/2 sum f^2 and, on request, J^T J and J^T r from a
- * forward-difference Jacobian (Hartley §4.3: delta_k = max(1e-4 |x_k|,
- * 1e-6), mvg_lm's defaults).  At most 8 parameters: J is 6(n-1) x 8 in the
- * arena.  The LM works in y = x / sc (K in units of the start's k_v, v in
+ * Its eval gets the cost 1/2 sum f^2 and, on request, J^T J and J^T r from
+ * the analytic Jacobian of eq. (5) (p2e_resid_jac: the derivative of the
+ * RQ of each camera; tests/test_p2e_jac.c checks it against central
+ * differences).  At most 8 parameters: J is 6(n-1) x 8 in the arena.  The LM works in y = x / sc (K in units of the start's k_v, v in
  * units of 1/k_v, sc a power of 2) so that its |step| test weighs every
  * parameter alike.
  *
@@ -41,10 +41,9 @@ typedef struct p2e_ctx {
     const mvg_projective *pr;
     int flags;
     int n_free, nres;
-    mvg_real *f, *fp, *J;     /* [nres], [nres], J by columns [n_free][nres] */
+    mvg_real *f, *J;          /* [nres], J by columns [8][nres] (the first
+                                 n_free after p2e_eval's mapping) */
     mvg_real sc[8];           /* units of the free parameters: x = sc y */
-    mvg_real ylast[8];        /* the point f was last evaluated at ...     */
-    int have_last;            /* ... if 1 (f holds f(ylast))               */
     mvg_arena *ws;
 } p2e_ctx;
 
@@ -118,23 +117,53 @@ static void p2e_mul_kik(const mvg_real Ki[9], const mvg_real Kp[9], mvg_real X[9
     mvg_mul3(Ki, Kp, X);
 }
 
-/* residuals of eq. (5) at q; 0 on success, 1 when a camera is singular */
-static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
-                     mvg_arena *ws)
+/* x = U^-1 b for an upper-triangular U with a nonzero diagonal */
+static void p2e_solve_upper(const mvg_real U[9], const mvg_real b[3], mvg_real x[3])
 {
+    x[2] = b[2] / U[8];
+    x[1] = (b[1] - U[5] * x[2]) / U[4];
+    x[0] = (b[0] - U[1] * x[1] - U[2] * x[2]) / U[0];
+}
+
+/* Residuals of eq. (5) at q (k_u, s, p_u, k_v, p_v, v) and, when J is not
+ * NULL, their analytic derivatives with respect to the 8 entries of q:
+ * J[j * ldj + r] = d f_r / d q_j (by columns).  0 on success, 1 when a
+ * camera is singular (f and J then hold nothing meaningful).
+ *
+ * Per view i: A = A_i - a_i v^T (a_i the last column of P_i), Y = A K,
+ * Y = K' Q (eq. (4), mvg_rq: K' upper with a positive diagonal, Q
+ * orthogonal), X = K^-1 K', f = upper(alpha X) - upper(I) with alpha =
+ * +-sqrt(3 / sum_k X_kk^2) (the scale of eq. (5); sign so det > 0).
+ *
+ * The derivative of the RQ (the standard triangular/orthogonal split): from
+ * dY = dK' Q + K' dQ, G = K'^-1 dY Q^T = K'^-1 dK' + dQ Q^T, an upper-
+ * triangular part M = K'^-1 dK' plus the skew-symmetric dQ Q^T; the strict
+ * lower triangle of G is that of the skew part, so M_kk = G_kk and M_kl =
+ * G_kl + G_lk (k < l), and dK' = K' M.  Then dX = K^-1 dK' - K^-1 dK X
+ * = X M - K^-1 dK X, and d alpha = -alpha sum_k X_kk dX_kk / sum_k X_kk^2.
+ * Every parameter's dY is of rank one, dY = a w'^T, so G = u w^T with
+ * u = K'^-1 a and w = Q w': K's entry (a, b) gives dY = A e_a e_b^T (u =
+ * K'^-1 A e_a, w = Q e_b); v_c gives dY = -a_i e_c^T K (u = -K'^-1 a_i,
+ * w = Q K^T e_c). */
+static int p2e_resid_jac(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
+                         mvg_real *J, size_t ldj, mvg_arena *ws)
+{
+    /* K's entry (row, column) of parameter j < 5 */
+    static const int kr[5] = {0, 0, 0, 1, 1}, kc[5] = {0, 1, 2, 1, 2};
     mvg_real K[9], Ki[9];
     int i, n = 0;
     mvg__k_from_params(q, K);
     if (mvg_inv3(K, Ki) != MVG_OK) return 1;
     for (i = 0; i < pr->n_views; i++) {
-        mvg_real A[9], Y[9], Kp[9], X[9], ss, alpha;
+        mvg_real A[9], Y[9], Kp[9], Q[9], X[9], ss, alpha;
         size_t mark;
         mvg_status st;
+        int j;
         if (i == pr->ref_view || !MVG__VIEW_OK(pr, i)) continue;
         mvg__plane_left(pr->P + 12 * i, q + 5, A);        /* A_i (I + t_i v^T) */
         p2e_mul_ak(A, K, Y);
-        mark = mvg_arena_mark(ws);
-        st = mvg_rq(3, Y, 3, Kp, 3, NULL, 3, ws);         /* eq. (4): K'_i R_i */
+        mark = mvg_arena_mark(ws);                         /* eq. (4): K'_i R_i */
+        st = mvg_rq(3, Y, 3, Kp, 3, J ? Q : NULL, 3, ws);
         mvg_arena_reset(ws, mark);
         if (st != MVG_OK) return 1;
         p2e_mul_kik(Ki, Kp, X);                            /* X_i = K^-1 K'_i */
@@ -142,59 +171,100 @@ static int p2e_resid(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
         if (!(ss > 0) || !isfinite(ss)) return 1;
         alpha = MVG_M(sqrt)(MVG_R(3.0) / ss);              /* sum diag^2 = 3 */
         if (X[0] * X[4] * X[8] < 0) alpha = -alpha;        /* det > 0 */
-        f[n++] = alpha * X[0] - 1;
-        f[n++] = alpha * X[1];
-        f[n++] = alpha * X[2];
-        f[n++] = alpha * X[4] - 1;
-        f[n++] = alpha * X[5];
-        f[n++] = alpha * X[8] - 1;
+        f[n] = alpha * X[0] - 1;
+        f[n + 1] = alpha * X[1];
+        f[n + 2] = alpha * X[2];
+        f[n + 3] = alpha * X[4] - 1;
+        f[n + 4] = alpha * X[5];
+        f[n + 5] = alpha * X[8] - 1;
+        if (J) {
+            mvg_real ua[2][3], up[3], a[3], Xu[6];
+            Xu[0] = X[0]; Xu[1] = X[1]; Xu[2] = X[2];
+            Xu[3] = X[4]; Xu[4] = X[5]; Xu[5] = X[8];
+            for (j = 0; j < 2; j++) {
+                a[0] = A[j]; a[1] = A[3 + j]; a[2] = A[6 + j];
+                p2e_solve_upper(Kp, a, ua[j]);
+            }
+            for (j = 0; j < 3; j++) a[j] = -pr->P[12 * i + 4 * j + 3];
+            p2e_solve_upper(Kp, a, up);
+            for (j = 0; j < 8; j++) {
+                const mvg_real *u;
+                mvg_real w[3], M[6], dX[6], t;
+                int k;
+                if (j < 5) {
+                    u = ua[kr[j]];
+                    for (k = 0; k < 3; k++) w[k] = Q[3 * k + kc[j]];
+                } else {
+                    const mvg_real *kk = K + 3 * (j - 5);   /* row c of K */
+                    u = up;
+                    for (k = 0; k < 3; k++)
+                        w[k] = Q[3 * k] * kk[0] + Q[3 * k + 1] * kk[1] + Q[3 * k + 2] * kk[2];
+                }
+                M[0] = u[0] * w[0];                        /* M = K'^-1 dK' */
+                M[1] = u[0] * w[1] + u[1] * w[0];
+                M[2] = u[0] * w[2] + u[2] * w[0];
+                M[3] = u[1] * w[1];
+                M[4] = u[1] * w[2] + u[2] * w[1];
+                M[5] = u[2] * w[2];
+                dX[0] = X[0] * M[0];                       /* upper(X M) */
+                dX[1] = X[0] * M[1] + X[1] * M[3];
+                dX[2] = X[0] * M[2] + X[1] * M[4] + X[2] * M[5];
+                dX[3] = X[4] * M[3];
+                dX[4] = X[4] * M[4] + X[5] * M[5];
+                dX[5] = X[8] * M[5];
+                if (j < 5) {
+                    /* - K^-1 e_a e_b^T X: entry (r, s) -Ki[r][a] X[b][s],
+                     * X upper (X[b][s] = 0 for s < b) */
+                    int ra = kr[j], cb = kc[j], r, s, e = 0;
+                    for (r = 0; r < 3; r++)
+                        for (s = r; s < 3; s++, e++)
+                            if (r <= ra && s >= cb) dX[e] -= Ki[3 * r + ra] * X[3 * cb + s];
+                }
+                t = -alpha * (X[0] * dX[0] + X[4] * dX[3] + X[8] * dX[5]) / ss;
+                for (k = 0; k < 6; k++)
+                    J[(size_t)j * ldj + (size_t)(n + k)] = t * Xu[k] + alpha * dX[k];
+            }
+        }
+        n += 6;
     }
     return 0;
 }
 
-static int p2e_func(const p2e_ctx *c, const mvg_real *x, mvg_real *f)
+int mvg__p2e_resid_jac(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
+                       mvg_real *J, mvg_arena *ws)
 {
-    mvg_real q[8];
-    p2e_unpack(c, x, q);
-    return p2e_resid(c->pr, q, f, c->ws);
+    return p2e_resid_jac(pr, q, f, J, (size_t)(6 * mvg__other_views(pr)), ws);
 }
 
 /* mvg_lm_small_eval in the scaled variables y (x = sc y): cost = 1/2 sum f^2;
- * 1 if a camera is singular there (the trial step is rejected).  The
- * Jacobian is differenced in x with mvg_lm's step rule; a forward point
- * where a camera is singular is retried backwards.  The LM asks for the
- * Jacobian at the trial point it has just evaluated and accepted: f is
- * then taken from that evaluation (same point bit for bit, so the same
- * f) instead of being computed again. */
+ * 1 if a camera is singular there (the trial step is rejected).  With N
+ * requested, the analytic Jacobian of p2e_resid_jac (one evaluation gives f
+ * and J; before, a forward-difference Jacobian took 1 + 8 evaluations):
+ * its 8 columns d f / d q mapped to the free parameters (square pixels:
+ * k_u = k_v, the column of k_v is d/dq_0 + d/dq_3; zero skew: no column of
+ * s) and scaled to y (d/dy_j = sc_j d/dx_j). */
 static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ,
                     mvg_real *Jtr)
 {
     p2e_ctx *c = (p2e_ctx *)user;
-    mvg_real x[8], xt[8], s = 0;
+    mvg_real x[8], q[8], s = 0;
     int i, j, k, m = c->n_free, n = c->nres;
     for (j = 0; j < m; j++) x[j] = c->sc[j] * y[j];
-    if (!c->have_last || memcmp(c->ylast, y, (size_t)m * sizeof *y) != 0) {
-        c->have_last = 0;
-        if (p2e_func(c, x, c->f)) return 1;
-        memcpy(c->ylast, y, (size_t)m * sizeof *y);
-        c->have_last = 1;
-    }
+    p2e_unpack(c, x, q);
+    if (p2e_resid_jac(c->pr, q, c->f, JtJ ? c->J : NULL, (size_t)n, c->ws)) return 1;
     for (i = 0; i < n; i++) s += c->f[i] * c->f[i];
     if (!isfinite(s)) return 1;
     *cost = MVG_R(0.5) * s;
     if (!JtJ) return 0;
-    memcpy(xt, x, (size_t)m * sizeof *xt);
-    for (j = 0; j < m; j++) {
-        mvg_real h = MVG_M(fabs)(MVG_R(1e-4) * x[j]);
-        if (h < MVG_R(1e-6)) h = MVG_R(1e-6);
-        xt[j] = x[j] + h;
-        if (p2e_func(c, xt, c->fp)) {
-            xt[j] = x[j] - h;
-            if (p2e_func(c, xt, c->fp)) return 1;
-        }
-        h = (xt[j] - x[j]) / c->sc[j];     /* the step actually taken, in y */
-        xt[j] = x[j];
-        for (i = 0; i < n; i++) c->J[(size_t)j * n + i] = (c->fp[i] - c->f[i]) / h;
+    if (c->flags & MVG_RECON_SQUARE_PIXELS)
+        for (i = 0; i < n; i++) c->J[3 * (size_t)n + i] += c->J[i];
+    for (j = 0, k = 0; j < 8; j++) {               /* compact to the free columns */
+        mvg_real *src = c->J + (size_t)j * n, *dst = c->J + (size_t)k * n, sj;
+        if (j == 0 && (c->flags & MVG_RECON_SQUARE_PIXELS)) continue;
+        if (j == 1 && (c->flags & MVG_RECON_ZERO_SKEW)) continue;
+        sj = c->sc[k];
+        for (i = 0; i < n; i++) dst[i] = sj * src[i];
+        k++;
     }
     if (!mvg_all_finite(c->J, (size_t)n * (size_t)m)) return 1;
     /* J^T J and J^T f: each entry a dot product over the rows in order
@@ -217,15 +287,15 @@ static int p2e_eval(void *user, const mvg_real *y, mvg_real *cost, mvg_real *JtJ
     return 0;
 }
 
-/* arena reals of mvg_recon_p2e besides mvg_rq's scratch: f, fp, J, the LM's */
+/* arena reals of mvg_recon_p2e besides mvg_rq's scratch: f, J, the LM's */
 static size_t p2e_reals(int nres)
 {
-    return mvg_size_add(mvg_size_mul((size_t)nres, 2 + 8), MVG_LM_SMALL_SCRATCH(8));
+    return mvg_size_add(mvg_size_mul((size_t)nres, 1 + 8), MVG_LM_SMALL_SCRATCH(8));
 }
 
 /* The allocation plan of mvg_recon_p2e (and of its size query) for nres
  * residuals (6 per estimated view besides the reference; the query takes
- * every view as estimated): one block for f, fp, J and the small LM's
+ * every view as estimated): one block for f, J and the small LM's
  * scratch, then room for the RQ of the evaluations. */
 static mvg_status p2e_plan(int nres, mvg_arena *ws, mvg_real **buf)
 {
@@ -279,7 +349,6 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
     c.pr = pr;
     c.flags = o->flags;
     c.ws = ws;
-    c.have_last = 0;
     c.nres = 6 * mvg__other_views(pr);
     mvg__k_to_params(K, q);
     q[5] = v[0]; q[6] = v[1]; q[7] = v[2];
@@ -301,8 +370,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
         return st;
     }
     c.f = buf;
-    c.fp = c.f + c.nres;
-    c.J = c.fp + c.nres;
+    c.J = c.f + c.nres;
     /* stop at a relative cost drop of 100 eps (mvg_lm's default, Hartley
      * §4.2) or a step below eps |y|: mvg_lm's 1e-2 sqrt(eps) was per
      * component, on the whole |y| it stops float runs early (the 100-scene
