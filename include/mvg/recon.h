@@ -396,7 +396,12 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * centroid is the origin, where the region is convex and bounded; planes
  * are drawn uniformly along random rays from its centre (the plane at
  * infinity of the quasi-affine frame); those with a positive-definite C
- * are refined by stage 5, and the lowest eq. (5) wins.  If none does
+ * are refined by stage 5, and the lowest eq. (5) wins.  The draws stop at
+ * n_candidates refines or, with more than four views, once 8 consecutive
+ * refines have landed in the best candidate's basin (K within 1e-3 of
+ * k_v; a refine elsewhere restarts the count): a cheaper basin that a
+ * fraction p of the draws reach is then missed with probability
+ * (1 - p)^8 (tests/test_search_stop.c).  If none does
  * (the positive-definite set can be tiny with three views), stage 5 starts
  * from the 8 planes whose §8 system came closest to a solution, with K from
  * their C made positive definite by clipping its eigenvalues (all 8 are

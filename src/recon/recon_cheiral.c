@@ -235,6 +235,20 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
 /* ------------------------------------------------------- stage 4 search */
 
 #define SEARCH_FALLBACK 8
+/* the draws' stopping rule (mvg_recon_search, more than four views): this
+ * many consecutive refines in the best candidate's basin */
+#define SEARCH_AGREE 8
+
+/* 1 when a and b are the same calibration for the search's stopping rule:
+ * every entry within 1e-3 of b's k_v (the pipeline's test of distinct
+ * finals) */
+static int search_same_k(const mvg_real a[9], const mvg_real b[9])
+{
+    int k;
+    for (k = 0; k < 9; k++)
+        if (!(MVG_M(fabs)(a[k] - b[k]) <= MVG_R(1e-3) * b[4])) return 0;
+    return 1;
+}
 
 /* insert a refined candidate into the report's list (sorted by cost) */
 static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const mvg_real v[3],
@@ -632,7 +646,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     int nfb = 0;
     mvg_rng rng;
     mvg_real *Z, c[3] = {0, 0, 0}, bestK[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, bestv[3] = {0, 0, 0};
-    int nz = 0, np_ok = 0, k, tries;
+    int nz = 0, np_ok = 0, k, tries, agree, many;
     size_t mark;
     mvg_status st;
 
@@ -649,6 +663,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         o->n_sweep > MVG_RECON_SEARCH_KEEP || (o->modulus != 0 && o->modulus != 1))
         return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
+    many = mvg__other_views(pr) > 3;
     mark = mvg_arena_mark(ws);
     if ((st = search_plan(pr->n_views, pr->n_points, ws, &Z)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
@@ -667,8 +682,21 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     r.modulus_roots = -1;
     r.best_cost = MVG_REAL_MAX;
     mvg_rng_seed(&rng, o->seed);
-    for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates; tries++) {
-        mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9], cost = 0;
+    /* The draws stop at n_candidates refines, or earlier, with more than
+     * four views (where the pencil sweep is off: eq. (5)'s basin of the
+     * true plane is wide), once SEARCH_AGREE consecutive refines have
+     * landed in the best candidate's basin (K within 1e-3 of k_v,
+     * search_same_k; a refine elsewhere restarts the count).  A basin
+     * of lower cost that a fraction p of the draws would reach is then
+     * missed with probability (1 - p)^SEARCH_AGREE (0.058 at p = 0.3,
+     * 0.004 at p = 0.5; with every refine in one basin, the 32 draws gave
+     * 0.7^32 = 1e-5 at p = 0.3). */
+    agree = 0;
+    for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates &&
+                    !(many && agree >= SEARCH_AGREE);
+         tries++) {
+        mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9], cost = 0, prevK[9];
+        int had = r.best >= 0;
         if (tries > 0 && !search_sample(&rng, Z, nz, c, w)) continue;
         for (k = 0; k < 3; k++) vc[k] = v0[k] + w[k];
         r.tried++;
@@ -682,6 +710,7 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         if (st == MVG_ENOTPD) search_fb_keep(&kinf, vc, fb_v, fb_C, fb_score, &nfb);
         if (st != MVG_OK) continue;
         r.positive_definite++;
+        for (k = 0; k < 9; k++) prevK[k] = bestK[k];
         st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, &cost, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
@@ -689,6 +718,10 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         }
         if (st != MVG_OK) continue;
         if (tries == 0) r.lp_cost = cost;
+        /* Kc: the refined K; a new best in another basin restarts at 1 */
+        if (!search_same_k(Kc, bestK)) agree = 0;
+        else if (had && !search_same_k(bestK, prevK)) agree = 1;
+        else agree++;
     }
     st = r.best < 0 ? search_fallback(pr, o, fb_v, fb_C, nfb, &r, bestK, bestv, ws) : MVG_OK;
     if (st == MVG_OK) st = search_sweep(pr, o, &r, bestK, bestv, ws);
