@@ -401,8 +401,8 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * refines have landed in the best candidate's basin (K within 1e-3 of
  * k_v; a refine elsewhere restarts the count): a cheaper basin that a
  * fraction p of the draws reach is then missed with probability
- * (1 - p)^8 (tests/test_search_stop.c).  If none does
- * (the positive-definite set can be tiny with three views), stage 5 starts
+ * (1 - p)^8 (tests/test_search_stop.c).  If no plane gives a positive
+ * definite C (the positive-definite set can be tiny with three views), stage 5 starts
  * from the 8 planes whose §8 system came closest to a solution, with K from
  * their C made positive definite by clipping its eigenvalues (all 8 are
  * refined).  With at most four views (three motions) the eq. (5) basin of
