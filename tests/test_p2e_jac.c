@@ -42,7 +42,7 @@ static double jac_err(const mvg_projective *pr, const mvg_real q[8])
 {
     static mvg_real f[NRES], fp[NRES], fm[NRES], J[8 * NRES];
     mvg_real qt[8];
-    double worst = 0, he = pow((double)MVG_EPS, 1.0 / 3.0) * (getenv("P2E_H") ? atof(getenv("P2E_H")) : 1.0);
+    double worst = 0, he = pow((double)MVG_EPS, 1.0 / 3.0);
     int n = 6 * mvg__other_views(pr), j, r;
     tu_arena ta;
     tu_arena_open(&ta, mvg_rq_workspace(3));
