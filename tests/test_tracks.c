@@ -336,6 +336,13 @@ static void test_io_errors(void **state)
     expect_parse_error("hello\n", MVG_EPARSE, ":1: expected \"mvg-tracks 1\"");
     expect_parse_error("mvg-tracks 1\ntracks 2\n", MVG_EPARSE, ":2: expected \"views N\"");
     expect_parse_error("mvg-tracks 1\nviews -3\n", MVG_EPARSE, ":2: bad count");
+    /* the header's first word: after any white space, the whole word */
+    expect_parse_error("mvg-tracks 1\nviewsx 3\n", MVG_EPARSE, ":2: expected \"views N\"");
+    expect_parse_error("mvg-tracks 1\nviews2\n", MVG_EPARSE, ":2: expected \"views N\"");
+    expect_parse_error("mvg-tracks 1\nx views 2\n", MVG_EPARSE, ":2: expected \"views N\"");
+    expect_parse_error("mvg-tracks 1\nviews 2\ntrack 2\n", MVG_EPARSE, ":3: expected \"tracks N\"");
+    expect_parse_error("mvg-tracks 1\n \t views\t2\n\f\v tracks 2 \n0 5 1 2\n", MVG_EPARSE,
+                       ":4: track 5 out of range");
     expect_parse_error("mvg-tracks 1\nviews 3\n", MVG_EPARSE, "truncated header");
     expect_parse_error("", MVG_EPARSE, "empty file");
     assert_status(mvg_tracks_read("/nonexistent/x.tracks", &t, err, sizeof err), MVG_EIO);

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <errno.h>
+#include <ctype.h>
 #include <math.h>
 #include "mvg/tracks_io.h"
 
@@ -228,7 +229,7 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
         return MVG_EIO;
     }
     while ((r = tio_getline(f, line, sizeof line, &lineno)) == 1) {
-        char *p = line, key[32];
+        char *p = line;
         long a = 0, b;
         double x, y;
         if (tio_blank(line)) continue;
@@ -251,12 +252,17 @@ mvg_status mvg_tracks_read(const char *path, mvg_tracks *out, char *err, size_t 
         if (state == 1 || state == 2) {
             const char *want = state == 1 ? "views" : "tracks";
             long lim = 0x3fffffffL;
-            if (sscanf(line, "%31s", key) != 1 || strcmp(key, want) != 0) {
+            size_t nw = strlen(want);
+            /* the line's first word is want (what sscanf "%31s" and a
+             * strcmp said, without scanf: it is most of the WASM module's
+             * libc, issue 22) */
+            while (isspace((unsigned char)*p)) p++;
+            if (strncmp(p, want, nw) != 0 || (p[nw] && !isspace((unsigned char)p[nw]))) {
                 tio_msg(&e, path, lineno, "expected \"%s N\"", want, 0);
                 st = MVG_EPARSE;
                 break;
             }
-            p = strstr(line, want) + strlen(want);
+            p += nw;
             if (!tio_long(&p, &a) || a < 0 || a > lim || !tio_blank(p)) {
                 tio_msg(&e, path, lineno, "bad count after \"%s\"", want, 0);
                 st = MVG_EPARSE;
