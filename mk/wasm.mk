@@ -26,9 +26,26 @@ WASM_FLAGS := -std=c99 -ffp-contract=off -Oz -flto -Wall -Wextra -Werror -Iinclu
    -sEXPORTED_FUNCTIONS=$(WASM_EXPORTS) \
    -sEXPORTED_RUNTIME_METHODS=FS,UTF8ToString,stringToUTF8,lengthBytesUTF8
 
-$(WASM_OUT)/mvg_core.mjs: $(WASM_LIB_SRC) wasm/mvg_wasm.c $(wildcard include/mvg/*.h) mk/wasm.mk
+# A second binaryen pass over the linked module (emcc's own is one -Oz
+# before its meta-DCE; this one iterates -Oz to a fixed point on the final
+# module, whose imports and exports it leaves as they are, so the glue
+# still matches): 228,012 -> 227,133 B raw, 103,428 -> ~102,950 gz
+# (issue 22).  Same semantics: binaryen's passes keep every value (no
+# fast-math; --low-memory-unused and --zero-filled-memory are the two
+# assumptions emcc's own pass makes for this layout: GLOBAL_BASE 1024,
+# memory fresh from the glue).
+WASM_OPT := wasm-opt
+WASM_OPT_FLAGS := -Oz --converge --low-memory-unused --zero-filled-memory
+
+# wasm/libc_small.c: the module's strtod and snprintf instead of musl's
+# (its long-double strtod and full printf were ~9 KB of the gzipped
+# module; see the file), checked against glibc by wasm-libc-check.
+WASM_GLUE_SRC := wasm/mvg_wasm.c wasm/libc_small.c
+
+$(WASM_OUT)/mvg_core.mjs: $(WASM_LIB_SRC) $(WASM_GLUE_SRC) $(wildcard include/mvg/*.h) mk/wasm.mk
 	@mkdir -p $(WASM_OUT)
-	$(WASM_EMCC) $(WASM_FLAGS) $(WASM_LIB_SRC) wasm/mvg_wasm.c -o $@
+	$(WASM_EMCC) $(WASM_FLAGS) $(WASM_LIB_SRC) $(WASM_GLUE_SRC) -o $@
+	$(WASM_OPT) $(WASM_OPT_FLAGS) $(WASM_OUT)/mvg_core.wasm -o $(WASM_OUT)/mvg_core.wasm
 	cp $(WASM_OUT)/mvg_core.wasm $(WASM_OUT)/mvg.wasm
 
 .PHONY: wasm wasm-check wasm-bench wasm-size
@@ -37,13 +54,31 @@ wasm: $(WASM_OUT)/mvg_core.mjs
 	  echo "wasm: $(WASM_OUT)/mvg.wasm $$raw bytes raw, $$gz bytes gzip -9"
 
 WASM_NATIVE := build/double/tools/mvg
-wasm-check: wasm $(WASM_NATIVE)
+wasm-check: wasm $(WASM_NATIVE) wasm-libc-check
 	node wasm/test/node_test.mjs $(WASM_NATIVE)
 	@if [ -d wasm/node_modules/ajv ]; then node wasm/test/schema_test.mjs $(WASM_NATIVE); \
 	else echo "wasm-check: the schema test needs 'npm ci' in wasm/"; exit 1; fi
 	@if [ ! -f wasm/test/browser_test.mjs ]; then echo "wasm-check: no browser test yet"; \
 	elif [ -d wasm/node_modules/playwright-core ] && [ -x /usr/bin/chromium ]; then node wasm/test/browser_test.mjs; \
 	else echo "wasm-check: browser test needs 'npm ci' in wasm/ and /usr/bin/chromium"; exit 1; fi
+
+# wasm/libc_small.c against the host's C library: the same case program
+# built natively (glibc's strtod and snprintf) and with emcc + libc_small.c
+# (run by node) must print the same lines.
+WASM_LIBC_T := build/wasm-test/libc_small
+$(WASM_LIBC_T)/cases.js: wasm/test/libc_small_cases.c wasm/libc_small.c mk/wasm.mk
+	@mkdir -p $(WASM_LIBC_T)
+	$(WASM_EMCC) -std=c99 -O2 -Wall -Wextra -Werror -sENVIRONMENT=node -sWASM_ASYNC_COMPILATION=0 wasm/test/libc_small_cases.c wasm/libc_small.c -o $@
+$(WASM_LIBC_T)/cases-native: wasm/test/libc_small_cases.c mk/wasm.mk
+	@mkdir -p $(WASM_LIBC_T)
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror wasm/test/libc_small_cases.c -o $@ -lm
+.PHONY: wasm-libc-check
+wasm-libc-check: $(WASM_LIBC_T)/cases.js $(WASM_LIBC_T)/cases-native
+	$(WASM_LIBC_T)/cases-native > $(WASM_LIBC_T)/native.txt
+	node $(WASM_LIBC_T)/cases.js > $(WASM_LIBC_T)/wasm.txt
+	@if cmp -s $(WASM_LIBC_T)/native.txt $(WASM_LIBC_T)/wasm.txt; then \
+	  echo "wasm-libc-check: libc_small.c = the host libc on $$(wc -l < $(WASM_LIBC_T)/native.txt) cases"; \
+	else diff $(WASM_LIBC_T)/native.txt $(WASM_LIBC_T)/wasm.txt | head -20; echo "wasm-libc-check: FAIL"; exit 1; fi
 
 wasm-bench: wasm $(WASM_NATIVE)
 	node wasm/test/bench.mjs $(WASM_NATIVE)

@@ -299,6 +299,40 @@ try { mvg.parseTracks('bad', 'mvg', { name: 'x.tracks' }); } catch (e) { check(!
 expectErr(() => mvg.parseTracks('0 1\n0 *\n', 'oxford', { name: 'scan.nview-corners', corners: ['1 2\n', 'oops\n'] }),
   'MVG_EPARSE', /scan\.001\.corners/, 'oxford: the corner file named as the caller would');
 expectErr(() => mvg.parseTracks('x', 'bogus'), 'MVG_EINVAL', /format 'bogus'/, 'unknown format');
+// The readers' messages in the module (its own strtod and snprintf,
+// wasm/libc_small.c) are the native CLI's, word for word, on malformed
+// files: numbers strtod stops inside, overflow, counts, long lines, the
+// Oxford reader's %03d corner names and %ld counts.
+{
+  const dir = path.join(work, 'parse-errors');
+  fs.mkdirSync(dir, { recursive: true });
+  const head = 'mvg-tracks 1\nviews 3\ntracks 2\n';
+  const cases = [
+    ['mvg', head + '0 0 1.0\n'], ['mvg', 'hello\n'], ['mvg', 'mvg-tracks 2\n'],
+    ['mvg', 'mvg-tracks 1\n  viewsx 3\n'], ['mvg', 'mvg-tracks 1\nviews\n'], ['mvg', 'mvg-tracks 1\nviews 99999999999\n'],
+    ['mvg', 'mvg-tracks 1\n\tviews 3 x\n'], ['mvg', head + '0 0 1e999 2\n'], ['mvg', head + '0 0 1.5e 2\n'],
+    ['mvg', head + '0 0 - 2\n'], ['mvg', head + '0 0 0x1p3q 2\n'], ['mvg', head + '0 0 infx 2\n'],
+    ['mvg', head + '0 0 nan(1 2\n'], ['mvg', head + '0 5 1 2\n'], ['mvg', head + '0 0 1 2 3\n'],
+    ['mvg', 'mvg-tracks 1\n' + 'x'.repeat(9000) + '\n'], ['mvg', head + '0 0 1 2\n0 0 3 4\n'],
+    ['oxford', '0 5\n', ['1 2\n', '3 4\n']], ['oxford', '0 0\n', ['1 2\n', '3 4.5.6\n']],
+    ['oxford', '0 *\n* 0\n1 x\n', ['1 2\n3 4\n', '5 6\n']],
+  ];
+  cases.forEach(([format, text, corners], i) => {
+    const name = format === 'oxford' ? `c${i}.nview-corners` : `c${i}.tracks`;
+    const file = path.join(dir, name);
+    fs.writeFileSync(file, text);
+    (corners || []).forEach((c, j) => fs.writeFileSync(path.join(dir, `c${i}.${String(j).padStart(3, '0')}.corners`), c));
+    let native = null;
+    try { execFileSync(cli, ['reconstruct', file, '--out', dir, '--quiet'], { stdio: ['ignore', 'ignore', 'pipe'] }); }
+    catch (e) { native = String(e.stderr).trim(); }
+    let wasm = null;
+    try { mvg.parseTracks(text, format, { name, corners }); } catch (e) { wasm = e.message; }
+    const pre = `mvg reconstruct: ${dir}/`;
+    const nat = native && native.startsWith(pre) ? native.slice(pre.length) : null;
+    check(nat !== null && wasm !== null && wasm.replace(/^MVG_E[A-Z]+: /, '') === nat,
+      `parse error ${i} (${format}) as the native CLI's: ${wasm} | native: ${native}`);
+  });
+}
 expectErr(() => mvg.reconstruct(null), 'MVG_EINVAL', /tracks/, 'reconstruct(null)');
 {
   const r = mvg.reconstruct(small, { bundle: false });
