@@ -12,9 +12,15 @@ WASM_EXPORTS := _mvg_wasm_reconstruct,_mvg_wasm_synth,_mvg_wasm_parse,_mvg_wasm_
 # -sMALLOC=emmalloc (the small allocator instead of dlmalloc; the module
 # mallocs a handful of blocks a call: tracks, arena, result) 210,983 /
 # 95,842.  Not available here: --closure 1 (no closure-compiler in the
-# Debian emscripten package).  A further wasm-opt -Oz --converge gains ~100
-# B gz: not run.  -Oz and -flto change no value (no fast-math; contraction
-# off; make check-identical compares wasm with native and the M7).
+# Debian emscripten package; it would shrink the glue, not the module).
+# -Oz and -flto change no value (no fast-math; contraction off; make
+# check-identical compares wasm with native and the M7).
+# Session 8 (issue 22, after the modulus homotopy and the calibration
+# ladder had taken it to 228,012 / 103,428): the module's own strtod and
+# snprintf (WASM_GLUE_SRC below) 200,215 / 89,800 with the second wasm-opt
+# pass (alone that pass: 227,133 / 102,954).  Tried and not kept:
+# -sBINARYEN_EXTRA_PASSES=-Oz,--converge inside emcc (103,096: runs before
+# the meta-DCE), -sBINARYEN_IGNORE_IMPLICIT_TRAPS=1 (larger gz).
 # The price is speed: `make wasm-bench` back to back on a loaded machine
 # (load average 11-15 on 2 cores), WASM / native, -O3 vs this: Table 2
 # 1.48-1.86 vs 2.18-2.20, 30 x 500 1.22-1.40 vs 1.90-1.97 (-Os the same as
@@ -29,7 +35,7 @@ WASM_FLAGS := -std=c99 -ffp-contract=off -Oz -flto -Wall -Wextra -Werror -Iinclu
 # A second binaryen pass over the linked module (emcc's own is one -Oz
 # before its meta-DCE; this one iterates -Oz to a fixed point on the final
 # module, whose imports and exports it leaves as they are, so the glue
-# still matches): 228,012 -> 227,133 B raw, 103,428 -> ~102,950 gz
+# still matches): 228,012 -> 227,133 B raw, 103,428 -> 102,954 gz
 # (issue 22).  Same semantics: binaryen's passes keep every value (no
 # fast-math; --low-memory-unused and --zero-filled-memory are the two
 # assumptions emcc's own pass makes for this layout: GLOBAL_BASE 1024,

@@ -24,12 +24,16 @@
  *
  * snprintf/vsnprintf: the conversions the module's messages use - d i u
  * x c s % with the flags '-' and '0', a width, a precision (for s: at
- * most that many characters) and the length modifiers h l z; the return
+ * most that many characters; for integers: at least that many digits) and
+ * the length modifiers h l ll z (no '*' width, no '+', ' ' or '#'); the return
  * value is the length the whole output would have (the corner-file path
  * check in src/io/tracks.c relies on it).  Any other conversion (%g, %p,
  * ...) is copied to the output as written, so that a message someone
- * gives a new format shows it instead of a wrong number; the node test
- * compares the module's parse errors with the native CLI's. */
+ * gives a new format shows it instead of a wrong number.
+ *
+ * Checked by `make wasm-libc-check` (wasm/test/libc_small_cases.c: the
+ * same cases natively against glibc) and by wasm/test/node_test.mjs (the
+ * module's parse errors are the native CLI's, word for word). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
