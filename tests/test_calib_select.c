@@ -20,6 +20,7 @@
 #include "support/oxford.h"
 
 #define AX_N 6
+#define IS_FLOAT (sizeof(mvg_real) == 4)
 #define AX_M 60
 
 static rs_scene S;
@@ -396,10 +397,12 @@ static void test_workspace_short(void **state)
     assert_true(R[0] != 0 && R[0] == R[1]);
 }
 
-/* Ambiguity among the stage-6 results (report alt_*): Table 1 seed 44 at
- * sigma 2 (three views, two motions) ends with another K at a cost within
- * chi^2_0.99 sigma^2 of the answer's, both in front of the cameras: flagged,
- * with the alternative's K and cost.  The full K forced on the common-axis
+/* Ambiguity among the stage-6 results (report alt_*): Table 1 seed 10 at
+ * sigma 0.5 (three views, two motions) ends with another plausible K at a
+ * cost within chi^2_0.99 sigma^2 of the answer's, both in front of the
+ * cameras: flagged, with the alternative's K and cost.  (In float: seed 30 at
+ * sigma 2.)  (Seed 44 at sigma 2, this test's scene before, is ambiguous only by an alternative with
+ * p_v ~ -870: implausible, so not flagged - test_alternatives_plausible.)  The full K forced on the common-axis
  * arc has other K too, but with points behind a camera: not ambiguous.
  * Table 2 is not ambiguous. */
 static void test_ambiguous(void **state)
@@ -410,11 +413,15 @@ static void test_ambiguous(void **state)
     double lim;
     (void)state;
     mvg_synth_options_table1(&so);
-    so.sigma = MVG_R(2.0);
-    rs_make(&S, &so, 44, MVG_R(0.1));
+    /* in float (the modulus starts off, recon.h) the scenes end elsewhere:
+     * there seed 30 at sigma 2 is the Table-1 run (of seeds 1..50) with a
+     * plausible alternative within the margin */
+    so.sigma = IS_FLOAT ? MVG_R(2.0) : MVG_R(0.5);
+    rs_make(&S, &so, IS_FLOAT ? 30 : 10, MVG_R(0.1));
     mvg_reconstruct_options_default(&o);
     assert_ok(run(&S.tracks, &o));
-    print_message("table 1 seed 44: model %s, best cost %.4f sigma %.3f, K k_u %.1f k_v %.1f; %d alternatives\n",
+    print_message("table 1 seed %d sigma %g: model", IS_FLOAT ? 30 : 10, (double)so.sigma);
+    print_message(" %s, best cost %.4f sigma %.3f, K k_u %.1f k_v %.1f; %d alternatives\n",
                   mvg_recon_calib_model_name(OUT.rep.calib_model), (double)OUT.rep.best_cost,
                   (double)OUT.rep.ebundle.sigma, (double)OUT.rep.calib[OUT.rep.calib_index].K[0],
                   (double)OUT.rep.calib[OUT.rep.calib_index].K[4], OUT.rep.n_alt);
@@ -433,7 +440,9 @@ static void test_ambiguous(void **state)
             if (fabs((double)(OUT.rep.alt_K[a][k] - Kb[k])) > dk) dk = fabs((double)(OUT.rep.alt_K[a][k] - Kb[k]));
         assert_true(dk > 0.01 * (double)Kb[4]);          /* another K */
         if (a > 0) assert_true(OUT.rep.alt_cost[a] >= OUT.rep.alt_cost[a - 1]);
-        if (OUT.rep.alt_behind[a] == 0 && (double)(OUT.rep.alt_cost[a] - OUT.rep.best_cost) <= lim) n_close++;
+        if (OUT.rep.alt_behind[a] == 0 && OUT.rep.alt_implausible[a] == 0 &&
+            (double)(OUT.rep.alt_cost[a] - OUT.rep.best_cost) <= lim)
+            n_close++;
     }
     assert_true(n_close >= 1);
     assert_int_equal(OUT.rep.ambiguous, 1);
@@ -506,6 +515,90 @@ static void test_alternatives_differ(void **state)
         }
     }
     print_message("alternatives checked: %d\n", n_alt);
+}
+
+/* K entries a model's flags hold (zero skew 1, square pixels 1, the
+ * principal point 2) */
+static int mvg__test_n_fixed(int flags)
+{
+    return !!(flags & MVG_RECON_ZERO_SKEW) + !!(flags & MVG_RECON_SQUARE_PIXELS) +
+           2 * !!(flags & MVG_RECON_FIXED_PP);
+}
+
+/* The test's own plausibility of K (recon.h, "plausible", without the
+ * covariance rule) in the frame of the observations' bounding box: 0 when
+ * plausible, else 1 */
+static int own_implausible(const mvg_tracks *t, const mvg_real K[9])
+{
+    double lo[2] = {0, 0}, hi[2] = {0, 0}, c[2], w, h, ku = (double)K[0], kv = (double)K[4];
+    int k;
+    for (k = 0; k < t->n_obs; k++) {
+        double x = (double)t->obs[k].x, y = (double)t->obs[k].y;
+        if (k == 0 || x < lo[0]) lo[0] = x;
+        if (k == 0 || x > hi[0]) hi[0] = x;
+        if (k == 0 || y < lo[1]) lo[1] = y;
+        if (k == 0 || y > hi[1]) hi[1] = y;
+    }
+    c[0] = (lo[0] + hi[0]) / 2;
+    c[1] = (lo[1] + hi[1]) / 2;
+    w = hi[0] - lo[0];
+    h = hi[1] - lo[1];
+    if (!(ku > 0) || !(kv > 0)) return 1;
+    if (ku / kv < 0.5 || ku / kv > 2) return 1;
+    if (fabs((double)K[1]) / ku > 1 / sqrt(3.0)) return 1;
+    if (w / 2 > (2 + sqrt(3.0)) * ku || h / 2 > (2 + sqrt(3.0)) * kv) return 1;
+    if (fabs((double)K[2] - c[0]) > 1.5 * w || fabs((double)K[5] - c[1]) > 1.5 * h) return 1;
+    return 0;
+}
+
+/* Only a plausible alternative makes the calibration ambiguous (recon.h,
+ * alt_implausible): on Table 1 scenes with alternatives, every listed
+ * alternative's verdict agrees with the rule computed here from its K
+ * (the covariance bit aside), an ambiguous run has a plausible
+ * alternative, and sigma 2 seed 44 - whose alternative at p_v ~ -870 fits
+ * within the chi^2 margin - lists it as implausible and is not flagged
+ * (before the rule it was, by that alternative alone). */
+static void test_alternatives_plausible(void **state)
+{
+    static const struct { double sigma; int seed; } sc[] = {
+        {2, 44}, {0.5, 10}, {2, 5}, {2, 10}, {1, 3}, {1, 12}};
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    int i, a, n_alt = 0, n_impl = 0;
+    (void)state;
+    for (i = 0; i < (int)(sizeof sc / sizeof sc[0]); i++) {
+        int any_plausible = 0, impl_within = 0;
+        double lim;
+        mvg_synth_options_table1(&so);
+        so.sigma = (mvg_real)sc[i].sigma;
+        rs_make(&S, &so, (uint64_t)sc[i].seed, MVG_R(0.1));
+        mvg_reconstruct_options_default(&o);
+        assert_ok(run(&S.tracks, &o));
+        lim = mvg__test_chi2(5 - mvg__test_n_fixed(OUT.rep.calib_model)) *
+              (double)OUT.rep.ebundle.sigma * (double)OUT.rep.ebundle.sigma;
+        for (a = 0; a < OUT.rep.n_alt; a++) {
+            int bits = OUT.rep.alt_implausible[a], own = own_implausible(&S.tracks, OUT.rep.alt_K[a]);
+            print_message("sigma %g seed %d alt %d: p_u %.1f p_v %.1f k_v %.1f aspect %.3f cost %.3f "
+                          "(best %.3f, margin %.3f) implausible 0x%x (own %d)\n",
+                          sc[i].sigma, sc[i].seed, a, (double)OUT.rep.alt_K[a][2],
+                          (double)OUT.rep.alt_K[a][5], (double)OUT.rep.alt_K[a][4],
+                          (double)(OUT.rep.alt_K[a][0] / OUT.rep.alt_K[a][4]),
+                          (double)OUT.rep.alt_cost[a], (double)OUT.rep.best_cost, lim, bits, own);
+            assert_int_equal((bits & ~MVG_RECON_IMPL_SINGULAR) != 0, own);
+            if (!bits) any_plausible = 1;
+            else if ((double)(OUT.rep.alt_cost[a] - OUT.rep.best_cost) <= lim) impl_within = 1;
+            n_alt++;
+            n_impl += bits != 0;
+        }
+        assert_int_equal(OUT.rep.ambiguous, (OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS) != 0);
+        if (OUT.rep.ambiguous) assert_true(any_plausible);
+        if (sc[i].seed == 44) {
+            assert_true(impl_within);
+            assert_false(OUT.rep.ambiguous);
+        }
+    }
+    print_message("alternatives checked: %d, implausible: %d\n", n_alt, n_impl);
+    assert_true(n_impl > 0);
 }
 
 /* A full turntable (six views 60 degrees apart about one axis: the exact
@@ -749,6 +842,7 @@ int main(void)
         cmocka_unit_test(test_workspace_short),
         cmocka_unit_test(test_settle_in_query),
         cmocka_unit_test(test_alternatives_differ),
+        cmocka_unit_test(test_alternatives_plausible),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

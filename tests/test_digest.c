@@ -382,6 +382,7 @@ static void test_perturb_report(void **state)
     check_real(&rep.alt_cost[1], "rep.alt_cost[1]");
     check_real(&rep.alt_rms[0], "rep.alt_rms[0]");
     check_int(&rep.alt_behind[2], "rep.alt_behind[2]");
+    check_int(&rep.alt_implausible[1], "rep.alt_implausible[1]");
     check_int(&rep.calib_no_selection, "rep.calib_no_selection");
     ukeep = rep.proj.degeneracy;
     rep.proj.degeneracy ^= MVG_RECON_DEGEN_PLANAR;
@@ -428,7 +429,7 @@ static void test_order_matters(void **state)
 struct dg_align { char c; double d; };
 static void test_layout(void **state)
 {
-    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1640 : 1624) : 2912, res_sz;
+    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1652 : 1636) : 2928, res_sz;
     (void)state;
     if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
         printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");

@@ -125,6 +125,61 @@ static void test_json_verdicts(void **state)
     mvg_model_free(&a);
 }
 
+/* The alternatives' plausibility in model.json (issue 21, recon.h
+ * alt_implausible): each listed alternative says whether its K is
+ * plausible, in the words of mvg_recon_calib_implausible_text, and the
+ * file stays readable. */
+static void test_json_alternatives(void **state)
+{
+    static mvg_reconstruct_report rep;
+    mvg_model a, b;
+    mvg_rng r;
+    char path[300], err[256], *buf, *p1, *p2, *alt;
+    FILE *f;
+    long n;
+    int k;
+    (void)state;
+    mvg_rng_seed(&r, 9);
+    assert_ok(mvg_model_alloc(&a, 4, 7, 0));
+    fill(&a, &r);
+    memset(&rep, 0, sizeof rep);
+    rep.calib_index = 0;
+    rep.ambiguous = 1;
+    rep.best_cost = MVG_R(10.0);
+    rep.n_alt = 2;
+    for (k = 0; k < 9; k++) rep.alt_K[0][k] = rep.alt_K[1][k] = k % 4 == 0 ? 1 : 0;
+    rep.alt_K[1][5] = MVG_R(-870.0);
+    rep.alt_cost[0] = MVG_R(11.0);
+    rep.alt_cost[1] = MVG_R(12.0);
+    rep.alt_implausible[0] = 0;
+    rep.alt_implausible[1] = MVG_RECON_IMPL_PP;
+    a.calib = &rep;
+    snprintf(path, sizeof path, "%s/alt.json", tmpdir);
+    assert_ok(mvg_model_write_json(path, &a, err, sizeof err));
+    f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    buf = (char *)calloc((size_t)n + 1, 1);
+    assert_non_null(buf);
+    assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    alt = strstr(buf, "\"alternatives\"");
+    assert_non_null(alt);
+    p1 = strstr(alt, "\"plausible\": \"plausible\"");
+    assert_non_null(p1);
+    p2 = strstr(p1 + 1, "\"plausible\": \"");
+    assert_non_null(p2);
+    assert_non_null(strstr(p2, mvg_recon_calib_implausible_text(MVG_RECON_IMPL_PP)));
+    assert_null(strstr(p2 + 1, "\"plausible\": \""));   /* two alternatives, two verdicts */
+    free(buf);
+    assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
+    mvg_model_free(&b);
+    a.calib = NULL;
+    mvg_model_free(&a);
+}
+
 /* Each malformed input gives MVG_EPARSE, names the source and the line, and
  * leaves the model empty. */
 static void test_json_malformed(void **state)
@@ -422,6 +477,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json_round_trip),
         cmocka_unit_test(test_json_verdicts),
+        cmocka_unit_test(test_json_alternatives),
         cmocka_unit_test(test_json_malformed),
         cmocka_unit_test(test_json_errors),
         cmocka_unit_test(test_writers),

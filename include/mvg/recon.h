@@ -864,7 +864,9 @@ typedef struct mvg_reconstruct_report {
      * to n_final distinct stage-5 solutions): those whose K differs from
      * the answer's (some entry by more than 1% of k_v), by cost.  The
      * calibration is ambiguous (MVG_RECON_W_AMBIGUOUS) when one of them
-     * has no more points behind a camera and a cost within the noise:
+     * has a plausible K (alt_implausible 0: the rule the ladder's
+     * references meet), no more points behind a camera and a cost within
+     * the noise:
      *     C_alt - C_best <= chi^2_0.99(free K entries) sigma^2,
      * C the bundle's sum of squared residuals (px^2), sigma the answer's
      * residual standard deviation.  Hartley's route only. */
@@ -876,6 +878,13 @@ typedef struct mvg_reconstruct_report {
     mvg_real alt_cost[MVG_RECON_ALT_MAX];   /* C (px^2)                       */
     mvg_real alt_rms[MVG_RECON_ALT_MAX];    /* px                             */
     int alt_behind[MVG_RECON_ALT_MAX];      /* observations behind a camera   */
+    int alt_implausible[MVG_RECON_ALT_MAX]; /* MVG_RECON_IMPL_* bits of its K
+                                 by the ladder's rule ("plausible" above, in
+                                 the same frame; SINGULAR: its bundle's K
+                                 covariance asked for but singular); 0:
+                                 plausible.  An implausible alternative is
+                                 listed but never makes the calibration
+                                 ambiguous                                 */
     int calib_no_selection;   /* 1: the route has no model selection - the
                                  factorization route (mvg_reconstruct with
                                  MVG_RECON_METHOD_FACTORIZATION), which

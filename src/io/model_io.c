@@ -166,7 +166,11 @@ static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
         for (k = 0; k < 9; k++) { if (k) fputs(", ", f); num(f, r->alt_K[i][k]); }
         fputs("], \"cost_px2\": ", f); num(f, r->alt_cost[i]);
         fputs(", \"rms_px\": ", f); num(f, r->alt_rms[i]);
-        fprintf(f, ", \"behind\": %d}", r->alt_behind[i]);
+        fprintf(f, ", \"behind\": %d, \"plausible\": ", r->alt_behind[i]);
+        /* the ladder's rule (recon.h): an implausible one is listed, and
+         * does not make the calibration ambiguous */
+        jstr(f, mvg_recon_calib_implausible_text(r->alt_implausible[i]));
+        fputc('}', f);
     }
     fputs("]}", f);
 }

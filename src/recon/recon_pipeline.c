@@ -334,7 +334,7 @@ typedef struct pl_pool {
     int ord[PL_NCAND];
     mvg_recon_search_report sr;
     mvg_real aK[PL_NCAND][9], acost[PL_NCAND], arms[PL_NCAND];
-    int abehind[PL_NCAND], used[PL_NCAND];
+    int abehind[PL_NCAND], aimpl[PL_NCAND], used[PL_NCAND];
 } pl_pool;
 
 typedef struct pl_state {
@@ -640,6 +640,20 @@ static int pl_k_differs(const mvg_real a[9], const mvg_real b[9])
     return d > MVG_R(0.01) * b[4];
 }
 
+/* the MVG_RECON_IMPL_* bits of the K a stage-6 bundle (report er) ended
+ * at, by the ladder's rule (recon_select.c) in the frame it judges in:
+ * an alternative calibration is judged as the ladder's references are */
+static int pl_implausible(const pl_state *s, const mvg_recon_ebundle_report *er, const mvg_real K[9])
+{
+    mvg_recon_calib_figures f;
+    mvg_real box[4];
+    mvg__recon_calib_frame(s->t, s->o->image_size, box);
+    memset(&f, 0, sizeof f);
+    mvg__recon_calib_fill(er, K, s->flags, s->o->ebundle.covariance, &f);
+    mvg__recon_calib_plausible(box, &f);
+    return f.implausible;
+}
+
 static void pl_copy_eu(mvg_euclidean *d, const mvg_euclidean *a)
 {
     int nv = a->n_views, np = a->n_points, k;
@@ -681,7 +695,7 @@ static mvg_status pl_finals(pl_state *s)
     mvg_recon_ebundle_options eo;
     int *used = s->pool->used, nused = 0, oi, have = 0, k, behind, best_behind = 0, na = 0, a;
     mvg_real (*aK)[9] = s->pool->aK, *acost = s->pool->acost, *arms = s->pool->arms;
-    int *abehind = s->pool->abehind;
+    int *abehind = s->pool->abehind, *aimpl = s->pool->aimpl;
     int nfin = o->n_final < 1 ? 1 : o->n_final;
     mvg_real best_rms = MVG_REAL_MAX;
     mvg_status st = MVG_OK;
@@ -731,6 +745,7 @@ static mvg_status pl_finals(pl_state *s)
             acost[na] = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
             arms[na] = rms6;
             abehind[na] = behind;
+            aimpl[na] = pl_implausible(s, &er, s->eu.K);
             na++;
         }
         if (!have || behind < best_behind || (behind == best_behind && rms6 < best_rms)) {
@@ -769,9 +784,12 @@ static mvg_status pl_finals(pl_state *s)
         r->alt_cost[r->n_alt] = acost[bi];
         r->alt_rms[r->n_alt] = arms[bi];
         r->alt_behind[r->n_alt] = abehind[bi];
+        r->alt_implausible[r->n_alt] = aimpl[bi];
         lim = mvg__recon_chi2_99(5 - mvg__recon_calib_n_fixed(s->flags)) * r->ebundle.sigma *
               r->ebundle.sigma;
-        if (abehind[bi] <= best_behind && acost[bi] - r->best_cost <= lim) r->ambiguous = 1;
+        /* only a plausible alternative makes the calibration ambiguous */
+        if (!aimpl[bi] && abehind[bi] <= best_behind && acost[bi] - r->best_cost <= lim)
+            r->ambiguous = 1;
         abehind[bi] = -1;
         r->n_alt++;
     }
@@ -850,6 +868,7 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
                 r->alt_cost[j] = r->alt_cost[a];
                 r->alt_rms[j] = r->alt_rms[a];
                 r->alt_behind[j] = r->alt_behind[a];
+                r->alt_implausible[j] = r->alt_implausible[a];
             }
             j++;
         }
@@ -863,11 +882,13 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
                 r->alt_cost[a] = r->alt_cost[a - 1];
                 r->alt_rms[a] = r->alt_rms[a - 1];
                 r->alt_behind[a] = r->alt_behind[a - 1];
+                r->alt_implausible[a] = r->alt_implausible[a - 1];
             }
             for (j = 0; j < 9; j++) r->alt_K[at][j] = s->eb.K[j];
             r->alt_cost[at] = r->best_cost;
             r->alt_rms[at] = r->rms_stage6;
             r->alt_behind[at] = bb;
+            r->alt_implausible[at] = pl_implausible(s, &r->ebundle, s->eb.K);
             r->n_alt++;
         }
         cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
@@ -875,7 +896,8 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
         r->best_cost = cost;
         r->ambiguous = 0;
         for (a = 0; a < r->n_alt; a++) {
-            if (r->alt_behind[a] <= behind && r->alt_cost[a] - cost <= lim) r->ambiguous = 1;
+            if (!r->alt_implausible[a] && r->alt_behind[a] <= behind && r->alt_cost[a] - cost <= lim)
+                r->ambiguous = 1;
         }
         if (r->ambiguous) r->warnings |= MVG_RECON_W_AMBIGUOUS;
         else r->warnings &= ~MVG_RECON_W_AMBIGUOUS;

@@ -389,6 +389,7 @@ uint64_t dg_reconstruction(dg_state *d, mvg_status st, const mvg_reconstruct_res
         dg_reals(d, "rep.alt_cost", i, &rep->alt_cost[i], 1);
         dg_reals(d, "rep.alt_rms", i, &rep->alt_rms[i], 1);
         dg_ints(d, "rep.alt_behind", i, &rep->alt_behind[i], 1);
+        dg_ints(d, "rep.alt_implausible", i, &rep->alt_implausible[i], 1);
     }
     DG_I("rep.calib_no_selection", rep->calib_no_selection);
     return d->h;
