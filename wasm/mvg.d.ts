@@ -187,6 +187,23 @@ export interface CalibrationCandidate {
   /** Its K (9, row-major) and standard deviations (0 for a fixed entry). */
   K: Float64Array;
   Kstd: KStd;
+  /** Its verdict on the ladder (MVG_RECON_CAND_* code, and model.json's words). */
+  verdictCode: number;
+  verdict: string;
+  /** MVG_RECON_IMPL_* bits of its K (0: plausible) and in words: "plausible",
+   *  else the first rule its K breaks (include/mvg/recon.h, "plausible"). */
+  implausible: number;
+  plausible: string;
+  /** The figures the plausibility is judged from: k_u/k_v, |s|/k_u, the
+   *  field of view (degrees), the principal point's offset from the frame's
+   *  centre (frame sizes). */
+  aspect: number;
+  skewOverKu: number;
+  fieldDeg: number;
+  ppOffsetFrames: number;
+  /** The ladder index, and the name, of the model its chi^2 is against (-1 / null: none). */
+  chi2RefIndex: number;
+  chi2Against: CalibrationModelName | null;
 }
 
 /** Another stage-6 result of the returned model with a different K. */
@@ -197,6 +214,10 @@ export interface CalibrationAlternative {
   rms: number;
   /** Observations behind a camera. */
   behind: number;
+  /** MVG_RECON_IMPL_* bits of its K by the ladder's rule (0: plausible) and
+   *  in words; only a plausible alternative makes the calibration ambiguous. */
+  implausible: number;
+  plausible: string;
 }
 
 /** The calibration model of the result and why (model.json's
@@ -219,7 +240,7 @@ export interface Calibration {
   principalPointSource: 'none' | 'given' | 'image centre' | "centre of the observations' bounding box";
   /** The models tried, in ladder order (forced: the forced model alone). */
   candidates: CalibrationCandidate[];
-  /** Another K fits within the noise (the MVG_RECON_W_AMBIGUOUS warning):
+  /** Another plausible K fits within the noise (the MVG_RECON_W_AMBIGUOUS warning):
    *  C_alt - C_best <= chi^2_0.99(free entries) sigma^2 with no more points behind a camera. */
   ambiguous: boolean;
   /** C of the answer's bundle (px^2); null without selection. */

@@ -57,8 +57,9 @@ const C = { NMODELS: 1, ALTMAX: 2, MODEL: 3, INDEX: 4, REASON: 5, PP0: 6, PP1: 7
   NO_SELECTION: 9, NAME: 10, AMBIGUOUS: 11, BEST_COST: 12, NALT: 13, N: 16 };
 const KC = { FLAGS: 0, TRIED: 1, STATUS: 2, BA_STATUS: 3, NFIXED: 4, NOBS: 5, COST: 6, RMS: 7, SIGMA: 8,
   CHI2: 9, CHI2_LIMIT: 10, REL_SD: 11, CORR_EIG: 12, DETERMINED: 13, NAME: 14, WEAK_TEXT: 15,
-  WEAK_DIR: 16, K: 21, SD: 30, N: 35 };
-const AC = { K: 0, COST: 9, RMS: 10, BEHIND: 11, N: 12 };
+  WEAK_DIR: 16, K: 21, SD: 30, VERDICT: 35, VERDICT_TEXT: 36, IMPLAUSIBLE: 37, PLAUSIBLE_TEXT: 38,
+  ASPECT: 39, SKEW_RATIO: 40, FIELD: 41, PP_OFFSET: 42, CHI2_REF: 43, N: 44 };
+const AC = { K: 0, COST: 9, RMS: 10, BEHIND: 11, IMPLAUSIBLE: 12, PLAUSIBLE_TEXT: 13, N: 14 };
 // option bits of mvg_wasm_reconstruct's flags
 const F_ZERO_SKEW = 1, F_SQUARE_PIXELS = 2, F_FACTORIZATION = 4, F_FULL_K = 8, F_FIXED_PP = 16;
 // the words of model.json's "calibration" block (src/io/model_io.c,
@@ -140,14 +141,23 @@ export class MVG {
         weak: determined ? 'none' : str(hp[d + KC.WEAK_TEXT]),
         weakDirection: hp.slice(d + KC.WEAK_DIR, d + KC.WEAK_DIR + 5),
         K: hp.slice(d + KC.K, d + KC.K + 9), Kstd: kstd(hp.subarray(d + KC.SD, d + KC.SD + 5)),
+        verdictCode: hp[d + KC.VERDICT], verdict: str(hp[d + KC.VERDICT_TEXT]),
+        implausible: hp[d + KC.IMPLAUSIBLE], plausible: str(hp[d + KC.PLAUSIBLE_TEXT]),
+        aspect: hp[d + KC.ASPECT], skewOverKu: hp[d + KC.SKEW_RATIO], fieldDeg: hp[d + KC.FIELD],
+        ppOffsetFrames: hp[d + KC.PP_OFFSET], chi2RefIndex: hp[d + KC.CHI2_REF],
       });
+    }
+    // the model each chi^2 is against, by name (model.json's chi2_against)
+    for (const k of candidates) {
+      const ref = k.chi2RefIndex >= 0 ? c + C.N + k.chi2RefIndex * KC.N : -1;
+      k.chi2Against = ref >= 0 ? str(hp[ref + KC.NAME]) : null;
     }
     const alternatives = [];
     const a0 = c + C.N + hp[c + C.NMODELS] * KC.N;
     for (let i = 0; i < hp[c + C.NALT] && i < hp[c + C.ALTMAX]; i++) {
       const d = a0 + i * AC.N;
       alternatives.push({ K: hp.slice(d + AC.K, d + AC.K + 9), cost: hp[d + AC.COST], rms: hp[d + AC.RMS],
-        behind: hp[d + AC.BEHIND] });
+        behind: hp[d + AC.BEHIND], implausible: hp[d + AC.IMPLAUSIBLE], plausible: str(hp[d + AC.PLAUSIBLE_TEXT]) });
     }
     return {
       model: str(hp[c + C.NAME]), flags: fl, free: freeEntries(fl), ladderIndex: hp[c + C.INDEX],
@@ -441,11 +451,14 @@ function calibrationBlock(c) {
         model: k.model, status: k.status, bundle_status: k.bundleStatus, n_fixed: k.nFixed, n_obs: k.nObs,
         cost_px2: numOrNull(k.cost), rms_px: numOrNull(k.rms), sigma_px: numOrNull(k.sigma), chi2: numOrNull(k.chi2),
         chi2_limit: numOrNull(k.chi2Limit), max_rel_sd: numOrNull(k.maxRelSd), min_corr_eig: numOrNull(k.minCorrEig),
+        verdict: k.verdict, plausible: k.plausible, aspect: numOrNull(k.aspect), skew_over_k_u: numOrNull(k.skewOverKu),
+        field_deg: numOrNull(k.fieldDeg), pp_offset_frames: numOrNull(k.ppOffsetFrames), chi2_against: k.chi2Against,
         determined: k.determined, weak: k.weak, K: Array.from(k.K, numOrNull), K_std: sdo(k.Kstd),
       })),
       ambiguous: c.ambiguous, best_cost_px2: c.bestCost === null ? null : numOrNull(c.bestCost),
       alternatives: c.alternatives.map((a) => ({
         K: Array.from(a.K, numOrNull), cost_px2: numOrNull(a.cost), rms_px: numOrNull(a.rms), behind: a.behind,
+        plausible: a.plausible,
       })),
     },
   };

@@ -87,8 +87,13 @@ enum {
     C_NO_SELECTION, C_NAME, C_AMBIGUOUS, C_BEST_COST, C_NALT, C_N = 16,
     K_FLAGS = 0, K_TRIED, K_STATUS, K_BA_STATUS, K_NFIXED, K_NOBS, K_COST, K_RMS, K_SIGMA,
     K_CHI2, K_CHI2_LIMIT, K_REL_SD, K_CORR_EIG, K_DETERMINED, K_NAME, K_WEAK_TEXT,
-    K_WEAK_DIR, K_K = K_WEAK_DIR + 5, K_SD = K_K + 9, R_CAND_N = K_SD + 5,
-    A_K = 0, A_COST = 9, A_RMS, A_BEHIND, R_ALT_N,
+    K_WEAK_DIR, K_K = K_WEAK_DIR + 5, K_SD = K_K + 9,
+    /* its verdict (MVG_RECON_CAND_*, and in words), the plausibility bits
+     * (MVG_RECON_IMPL_*, and in words), the figures they come from, and
+     * the ladder index its chi^2 is against (-1: none) */
+    K_VERDICT = K_SD + 5, K_VERDICT_TEXT, K_IMPLAUSIBLE, K_PLAUSIBLE_TEXT, K_ASPECT,
+    K_SKEW_RATIO, K_FIELD, K_PP_OFFSET, K_CHI2_REF, R_CAND_N,
+    A_K = 0, A_COST = 9, A_RMS, A_BEHIND, A_IMPLAUSIBLE, A_PLAUSIBLE_TEXT, R_ALT_N,
     R_CAND = R_CAL + C_N,
     R_ALT = R_CAND + MVG_RECON_CALIB_MODELS * R_CAND_N,
     R_HEADER = R_ALT + MVG_RECON_ALT_MAX * R_ALT_N
@@ -138,6 +143,15 @@ static void put_calib(double *out, const mvg_reconstruct_report *r)
         for (k = 0; k < 5; k++) d[K_WEAK_DIR + k] = (double)f->k_weak_dir[k];
         for (k = 0; k < 9; k++) d[K_K + k] = (double)f->K[k];
         for (k = 0; k < 5; k++) d[K_SD + k] = (double)f->k_sd[k];
+        d[K_VERDICT] = f->verdict;
+        d[K_VERDICT_TEXT] = str_addr(mvg_recon_calib_verdict_text(f->verdict));
+        d[K_IMPLAUSIBLE] = f->implausible;
+        d[K_PLAUSIBLE_TEXT] = str_addr(mvg_recon_calib_implausible_text(f->implausible));
+        d[K_ASPECT] = (double)f->aspect;
+        d[K_SKEW_RATIO] = (double)f->skew_ratio;
+        d[K_FIELD] = (double)f->field_deg;
+        d[K_PP_OFFSET] = (double)f->pp_offset;
+        d[K_CHI2_REF] = f->chi2_ref;
     }
     for (i = 0; i < MVG_RECON_ALT_MAX; i++) {
         double *d = out + R_ALT + i * R_ALT_N;
@@ -145,6 +159,8 @@ static void put_calib(double *out, const mvg_reconstruct_report *r)
         d[A_COST] = (double)r->alt_cost[i];
         d[A_RMS] = (double)r->alt_rms[i];
         d[A_BEHIND] = r->alt_behind[i];
+        d[A_IMPLAUSIBLE] = r->alt_implausible[i];
+        d[A_PLAUSIBLE_TEXT] = str_addr(mvg_recon_calib_implausible_text(r->alt_implausible[i]));
     }
 }
 

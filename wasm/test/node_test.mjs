@@ -212,6 +212,17 @@ const calibErrs = [];
       check(k.model === c.model && k.ladderIndex === c.ladderIndex && Math.abs(k.cost - k.nObs * k.rms * k.rms) <= 1e-9 * k.cost && k.sigma > 0 &&
         k.K.every((x, i) => Math.abs(x - r.K[i]) <= 0.01 * r.K[4]) && k.Kstd.kv > 0 && (fl & 4 ? k.Kstd.pu === 0 : k.Kstd.pu > 0),
       `calibration, ${name}: candidate ${k.model} cost ${k.cost.toFixed(2)} px^2 = ${k.nObs} x RMS^2 (${k.rms.toFixed(4)} px), sigma ${k.sigma.toFixed(4)}, sd(k_v) ${k.Kstd.kv.toFixed(3)}`);
+      // each candidate's verdict and the figures it is judged by, as the CLI's model.json has them
+      const near = (x, y) => (x === null ? y === null : Math.abs(x - y) <= 1e-9 * Math.max(1, Math.abs(y)));
+      const bad = c.candidates.filter((q, i) => {
+        const n = nat.calibration.candidates[i];
+        return !(q.verdict === n.verdict && q.plausible === n.plausible && q.chi2Against === n.chi2_against &&
+          near(q.aspect, n.aspect) && near(q.skewOverKu, n.skew_over_k_u) && near(q.fieldDeg, n.field_deg) &&
+          near(q.ppOffsetFrames, n.pp_offset_frames) && typeof q.verdictCode === 'number' && (q.implausible === 0) === (q.plausible === 'plausible'));
+      });
+      check(bad.length === 0 && c.alternatives.length === nat.calibration.alternatives.length &&
+        c.alternatives.every((q, i) => q.plausible === nat.calibration.alternatives[i].plausible),
+      `calibration, ${name}: verdicts as model.json's (${c.candidates.map((q) => `${q.model}: ${q.verdict}; ${q.plausible}; aspect ${q.aspect.toFixed(3)}; chi2 against ${q.chi2Against}`).join(' | ')})`);
       check(c.principalPointSource === (fl & 4 ? 'given' : 'none') &&
         (fl & 4 ? c.principalPoint[0] === 500.5 && c.principalPoint[1] === 402 : c.principalPoint === null),
       `calibration, ${name}: principal point held ${JSON.stringify(c.principalPoint)} (${c.principalPointSource})`);
@@ -226,15 +237,23 @@ const calibErrs = [];
     t1.candidates.slice(0, iChosen).every((k) => !k.determined && k.weak !== 'none' && k.weak.length > 0) &&
     t1.candidates.slice(1).every((k) => k.chi2Limit > 0 && k.nFixed > 0),
   `calibration, Table 1 sigma 1 seed 3: ${t1.model} chosen after ${t1.candidates.slice(0, iChosen).map((k) => `${k.model} (weak: ${k.weak})`).join(', ')}; chi2 ${t1.candidates.slice(1).map((k) => `${k.chi2.toFixed(2)}/${k.chi2Limit}`).join(', ')}`);
-  // Table 1, sigma 2, seed 44: ambiguous - another K within the noise
-  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 2, seed: 44 }).tracks), ca = ra.calibration;
+  // Table 1, sigma 0.5, seed 10: ambiguous - another plausible K within the noise
+  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 0.5, seed: 10 }).tracks), ca = ra.calibration;
   const kc = ca.candidates.find((k) => k.model === ca.model), a = ca.alternatives[0];
-  const chi2_99_4 = 13.2767;   // chi^2_0.99 with 4 dof (the zero-skew model's free entries)
+  const chi2_99 = { 5: 15.0863, 4: 13.2767, 3: 11.3449 };   // chi^2_0.99 by the model's free entries
+  const lim = (c) => chi2_99[c.free.length] * c.candidates.find((k) => k.model === c.model).sigma ** 2;
   check(ca.ambiguous && (ra.report.warningBits & 0x8000) !== 0 && ra.warnings.some((w) => /ambiguous/.test(w)) && a &&
-    a.cost >= ca.bestCost && a.cost - ca.bestCost <= chi2_99_4 * kc.sigma * kc.sigma && a.behind === 0 &&
-    [0, 1, 2, 4, 5].some((i) => Math.abs(a.K[i] - ra.K[i]) > 0.01 * ra.K[4]),
-  `calibration ambiguous (Table 1 sigma 2 seed 44, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
-    `(p_v ${a && a.K[5].toFixed(1)} against ${ra.K[5].toFixed(1)})`);
+    a.cost >= ca.bestCost && a.cost - ca.bestCost <= lim(ca) && a.behind === 0 && a.implausible === 0 && a.plausible === 'plausible' &&
+    [0, 1, 2, 4, 5].some((i) => Math.abs(a.K[i] - ra.K[i]) > 0.01 * ra.K[4]) && kc,
+  `calibration ambiguous (Table 1 sigma 0.5 seed 10, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
+    `(${a && a.plausible}; p_v ${a && a.K[5].toFixed(1)} against ${ra.K[5].toFixed(1)})`);
+  // Table 1, sigma 2, seed 44: the alternative within the noise has p_v ~ -870 -
+  // implausible (the principal point far off the frame): listed, not ambiguous
+  const rb = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 2, seed: 44 }).tracks), cb = rb.calibration;
+  const b = cb.alternatives.find((q) => q.cost - cb.bestCost <= lim(cb));
+  check(!cb.ambiguous && (rb.report.warningBits & 0x8000) === 0 && b && b.implausible !== 0 && /principal point/.test(b.plausible),
+    `calibration not ambiguous (Table 1 sigma 2 seed 44, ${cb.model}): alternative C ${b && b.cost.toFixed(3)} within the margin, ` +
+    `p_v ${b && b.K[5].toFixed(1)}: ${b && b.plausible}`);
   // bad options: a clear MVG_EINVAL before any work (kept for expectErr below)
   calibErrs.push(
     [() => mvg.reconstruct(tr, { fullk: true }), /option 'fullk' unknown/, 'unknown option'],
