@@ -13,6 +13,9 @@
  * --svg FILE also draws Delta_1 against sigma (log-log) for the tables run:
  * our median with its 90th percentile, the optimum Delta_1* and, for
  * Table 2, the paper's values.
+ * HT_TRUTH=1 adds, under each house run, the chosen model's bundle started
+ * from the given cameras and points, on the run's inliers and on every
+ * observation (its cost, K and Delta_1).
  * HT_VERBOSE=1 prints one line per run (stderr); HT_BASINS=1 adds, under
  * each Table-1 row, the three-view basins' lines (basins_run: each scene
  * run again with and without the modulus starts, and the enumeration
@@ -534,6 +537,124 @@ static void print_calib(const mvg_reconstruct_report *rep)
     }
 }
 
+/* HT_TRUTH=1 (the house): the stage-6 bundle of the model the run chose,
+ * started from the given cameras (house.NNN.P, decomposed; their mean K
+ * with the model's constraints imposed) and points (house.p3d), run to
+ * convergence on the run's inliers (inl) and on every observation, with
+ * its cost and Delta_1: where the ML optimum of that model is, and how
+ * much the robust verdicts move it (docs/bench/recon.md, session 8). */
+static void house_truth(const char *dir, const mvg_tracks *t, const unsigned char *inl,
+                        const mvg_reconstruct_report *rep, const mvg_real *Xt, arena_buf *ab)
+{
+    int nv = t->n_views, np = t->n_tracks, k, j, pass;
+    mvg_real *Rg = (mvg_real *)malloc(sizeof(mvg_real) * 9 * (size_t)nv);
+    mvg_real *tg = (mvg_real *)malloc(sizeof(mvg_real) * 3 * (size_t)nv);
+    mvg_real *Xg = (mvg_real *)malloc(sizeof(mvg_real) * 3 * (size_t)np);
+    unsigned char *vg = (unsigned char *)malloc((size_t)nv), *pg = (unsigned char *)malloc((size_t)np);
+    mvg_obs *ob = (mvg_obs *)malloc(sizeof(mvg_obs) * (size_t)(t->n_obs > 0 ? t->n_obs : 1));
+    mvg_real Kg[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    char path[1024];
+    int refl = 0, ng = 0;
+    for (k = 0; k < nv; k++) {
+        mvg_real P[12], Kk[9], Rk[9], tk[3], C[3], sc, det;
+        mvg_arena a2;
+        FILE *f;
+        int ok = 1;
+        snprintf(path, sizeof path, "%s/house.%03d.P", dir, k);
+        if (!(f = fopen(path, "r"))) break;
+        for (j = 0; j < 12; j++) {
+            double d;
+            if (fscanf(f, "%lf", &d) != 1) ok = 0;
+            P[j] = (mvg_real)d;
+        }
+        fclose(f);
+        if (!ok || mvg_camera_decompose(P, Kk, Rk, tk, C, &sc,
+                                        get_arena(ab, mvg_camera_decompose_workspace(), &a2)) != MVG_OK)
+            break;
+        det = Rk[0] * (Rk[4] * Rk[8] - Rk[5] * Rk[7]) - Rk[1] * (Rk[3] * Rk[8] - Rk[5] * Rk[6]) +
+              Rk[2] * (Rk[3] * Rk[7] - Rk[4] * Rk[6]);
+        if (det < 0) {            /* the given frame is left-handed: z flipped */
+            refl = 1;
+            for (j = 0; j < 3; j++) Rk[3 * j + 2] = -Rk[3 * j + 2];
+        }
+        for (j = 0; j < 9; j++) Kg[j] += Kk[j] / (mvg_real)nv;
+        for (j = 0; j < 9; j++) Rg[9 * k + j] = Rk[j];
+        for (j = 0; j < 3; j++) tg[3 * k + j] = tk[j];
+        vg[k] = 1;
+        ng++;
+    }
+    if (ng == nv) {
+        if (rep->calib_model & MVG_RECON_ZERO_SKEW) Kg[1] = 0;
+        if (rep->calib_model & MVG_RECON_SQUARE_PIXELS) Kg[0] = Kg[4] = (Kg[0] + Kg[4]) / 2;
+        if (rep->calib_model & MVG_RECON_FIXED_PP) { Kg[2] = rep->calib_pp[0]; Kg[5] = rep->calib_pp[1]; }
+        for (pass = 0; pass < 2; pass++) {
+            mvg_tracks t2 = *t;
+            mvg_euclidean e;
+            mvg_recon_ebundle_options eo;
+            mvg_recon_ebundle_report er;
+            mvg_arena a;
+            mvg_status st;
+            int n2 = 0;
+            for (k = 0; k < t->n_obs; k++)
+                if (pass || !inl || inl[k]) ob[n2++] = t->obs[k];
+            t2.obs = ob;
+            t2.n_obs = n2;
+            for (j = 0; j < np; j++) {
+                Xg[3 * j] = Xt[3 * j];
+                Xg[3 * j + 1] = Xt[3 * j + 1];
+                Xg[3 * j + 2] = refl ? -Xt[3 * j + 2] : Xt[3 * j + 2];
+                pg[j] = 1;
+            }
+            memset(&e, 0, sizeof e);
+            e.n_views = nv;
+            e.n_points = np;
+            memcpy(e.K, Kg, sizeof e.K);
+            e.R = Rg;
+            e.t = tg;
+            e.X = Xg;
+            e.view_ok = vg;
+            e.point_ok = pg;
+            mvg_recon_ebundle_options_default(&eo);
+            eo.covariance = 0;
+            eo.max_iter = 2000;
+            eo.flags = rep->calib_model;
+            eo.pp[0] = rep->calib_pp[0];
+            eo.pp[1] = rep->calib_pp[1];
+            st = mvg_recon_euclidean_ba(&t2, &eo, &e, &er,
+                                        get_arena(ab, mvg_recon_euclidean_ba_workspace(&t2, &eo), &a));
+            printf("truth-started bundle, %s, %s (%d obs): %s, C %.3f px^2, RMS %.4f px, "
+                   "K k_u %.2f s %.2f p_u %.2f k_v %.2f p_v %.2f, Delta1 %.4f\n",
+                   mvg_recon_calib_model_name(rep->calib_model), pass ? "every observation" : "the run's inliers",
+                   n2, mvg_status_name(st), (double)(er.rms_after * er.rms_after * (mvg_real)er.n_obs_used),
+                   (double)er.rms_after, (double)e.K[0], (double)e.K[1], (double)e.K[2], (double)e.K[4],
+                   (double)e.K[5], st == MVG_OK ? delta1(np, Xg, Xt, pg, MVG_HORN_REFLECT, ab) : -1.0);
+            /* the bundle moved the given cameras: start the next pass from them again */
+            for (k = 0; k < nv && pass == 0; k++) {
+                FILE *f;
+                mvg_real P[12], Kk[9], Rk[9], tk[3], C[3], sc;
+                mvg_arena a2;
+                snprintf(path, sizeof path, "%s/house.%03d.P", dir, k);
+                if (!(f = fopen(path, "r"))) break;
+                for (j = 0; j < 12; j++) {
+                    double d;
+                    if (fscanf(f, "%lf", &d) != 1) d = 0;
+                    P[j] = (mvg_real)d;
+                }
+                fclose(f);
+                if (mvg_camera_decompose(P, Kk, Rk, tk, C, &sc,
+                                         get_arena(ab, mvg_camera_decompose_workspace(), &a2)) != MVG_OK)
+                    break;
+                if (refl)
+                    for (j = 0; j < 3; j++) Rk[3 * j + 2] = -Rk[3 * j + 2];
+                for (j = 0; j < 9; j++) Rg[9 * k + j] = Rk[j];
+                for (j = 0; j < 3; j++) tg[3 * k + j] = tk[j];
+                vg[k] = 1;
+            }
+        }
+    }
+    free(Rg); free(tg); free(Xg); free(vg); free(pg); free(ob);
+}
+
 static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
 {
     char path[1024], err[512];
@@ -544,7 +665,7 @@ static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
     mvg_arena a;
     mvg_status st;
     mvg_real *R, *tt, *X, *vr, *Xt;
-    unsigned char *vok, *pok;
+    unsigned char *vok, *pok, *inl;
     double t0;
     int k, j, nv, np;
     unsigned b;
@@ -562,6 +683,7 @@ static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
     Xt = (mvg_real *)malloc(sizeof(mvg_real) * 3 * (size_t)np);
     vok = (unsigned char *)malloc((size_t)nv);
     pok = (unsigned char *)malloc((size_t)np);
+    inl = (unsigned char *)malloc((size_t)(t.n_obs > 0 ? t.n_obs : 1));
     mvg_reconstruct_options_default(&o);
     o.flags = flags;
     o.calib_auto = auto_sel;
@@ -572,6 +694,7 @@ static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
     res.view_ok = vok;
     res.point_ok = pok;
     res.view_rms = vr;
+    res.obs_inlier = inl;
     t0 = now();
     st = mvg_reconstruct_uncalibrated(&t, &o, &res, &rep,
                                       get_arena(ab, mvg_reconstruct_uncalibrated_workspace(&t, &o), &a));
@@ -633,6 +756,7 @@ static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
                 /* the given frame is left-handed (data README): allow a reflection */
                 d1 = delta1(np, X, Xt, pok, MVG_HORN_REFLECT, ab);
                 printf("3-D error against house.p3d after Horn alignment with scale (reflection allowed): %.4f\n", d1);
+                if (getenv("HT_TRUTH")) house_truth(dir, &t, inl, &rep, Xt, ab);
             }
         }
         print_calib(&rep);
@@ -650,7 +774,7 @@ static int house(const char *dir, arena_buf *ab, int flags, int auto_sel)
         printf("\n");
     }
     mvg_tracks_free(&t);
-    free(R); free(tt); free(vr); free(X); free(Xt); free(vok); free(pok);
+    free(R); free(tt); free(vr); free(X); free(Xt); free(vok); free(pok); free(inl);
     return 0;
 }
 
