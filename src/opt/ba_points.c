@@ -478,11 +478,16 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
                     M11 += Q[pt + i] * Jp[pt + i];
                 }
 #if !defined(__OPTIMIZE_SIZE__)                 /* (not in builds for size) */
-                if (ct == 9) {                      /* T = M Jc_b (2 x ct) */
+                if (ct == 9) {                      /* T = M Jc_b (2 x ct); BAL */
 #define BA_T9(m) T[m] = M00 * Jc[m] + M01 * Jc[9 + m], T[9 + m] = M10 * Jc[m] + M11 * Jc[9 + m]
                     BA_T9(0); BA_T9(1); BA_T9(2); BA_T9(3); BA_T9(4);
                     BA_T9(5); BA_T9(6); BA_T9(7); BA_T9(8);
 #undef BA_T9
+                } else if (ct == 11) {              /* (stage 1's projective camera) */
+#define BA_T11(m) T[m] = M00 * Jc[m] + M01 * Jc[11 + m], T[11 + m] = M10 * Jc[m] + M11 * Jc[11 + m]
+                    BA_T11(0); BA_T11(1); BA_T11(2); BA_T11(3); BA_T11(4); BA_T11(5);
+                    BA_T11(6); BA_T11(7); BA_T11(8); BA_T11(9); BA_T11(10);
+#undef BA_T11
                 } else
 #endif
                     for (m = 0; m < ct; m++) {      /* (the same, any ct) */

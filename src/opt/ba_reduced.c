@@ -54,15 +54,15 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
     }
 }
 
-/* The unrolled 9 x 9 kernels are left out of builds for size (-Os, the
+/* The unrolled 9 x 9 and 11 x 11 kernels are left out of builds for size (-Os, the
  * microcontroller builds: __OPTIMIZE_SIZE__), which take the loops above:
- * the same operations in the same order, so the same bits, in ~1.4 KB
+ * the same operations in the same order, so the same bits, in ~3 KB
  * less flash. */
 #if !defined(__OPTIMIZE_SIZE__)
 #define BA_UNROLL9 1
 #endif
 
-/* x86 with GCC or Clang: the 9 x 9 kernels below are also compiled for
+/* x86 with GCC or Clang: the 9 x 9 and 11 x 11 kernels below are also compiled for
  * AVX2 (the same source inlined into a target("avx2") copy: wider vectors,
  * the same operations in the same order, no FMA), taken when
  * mvg__ba_red_wide says the processor runs them (ctx.wide).
@@ -140,21 +140,79 @@ BA_KERNEL void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restr
 }
 #undef BA_R2
 
-/* The two kernels as one call (lower: the diagonal block), plain and, on
- * x86, for AVX2. */
-static void ba_rank2_9(const mvg_real *A, const mvg_real *T, mvg_real *Cm, int ldc, int inc,
-                       int lower)
+/* The same two kernels for an 11 x 11 block: the projective camera of
+ * stage 1 in its chart (recon_projective.c: eleven of the twelve entries of
+ * P free).  Element by element the arithmetic of ba_sub_rank2, so the same
+ * bits. */
+#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[11 + j]
+BA_KERNEL void ba_sub_rank2_11(const mvg_real *restrict A, const mvg_real *restrict T,
+                            mvg_real *restrict Cm, int ldc, int inc)
 {
-    if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
-    else ba_sub_rank2_9(A, T, Cm, ldc, inc);
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm;
+    int i;
+    for (i = 0; i < 11; i++) {
+        mvg_real a0 = A[i], a1 = A[11 + i];
+        BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5);
+        BA_R2(6); BA_R2(7); BA_R2(8); BA_R2(9); BA_R2(10);
+        c += step;
+        step += (size_t)inc;
+    }
+}
+
+BA_KERNEL void ba_sub_rank2_11l(const mvg_real *restrict A, const mvg_real *restrict T,
+                             mvg_real *restrict Cm, int ldc, int inc)
+{
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm, a0, a1;
+#define BA_ROW(i) a0 = A[i]; a1 = A[11 + i]
+#define BA_NEXT c += step; step += (size_t)inc
+    BA_ROW(0); BA_R2(0); BA_NEXT;
+    BA_ROW(1); BA_R2(0); BA_R2(1); BA_NEXT;
+    BA_ROW(2); BA_R2(0); BA_R2(1); BA_R2(2); BA_NEXT;
+    BA_ROW(3); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_NEXT;
+    BA_ROW(4); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_NEXT;
+    BA_ROW(5); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_NEXT;
+    BA_ROW(6); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_NEXT;
+    BA_ROW(7); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_R2(7); BA_NEXT;
+    BA_ROW(8); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_R2(7); BA_R2(8); BA_NEXT;
+    BA_ROW(9); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_R2(7); BA_R2(8); BA_R2(9); BA_NEXT;
+    BA_ROW(10); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5); BA_R2(6);
+    BA_R2(7); BA_R2(8); BA_R2(9); BA_R2(10);
+#undef BA_ROW
+#undef BA_NEXT
+}
+#undef BA_R2
+
+/* The kernels as one call (n: 9 or 11; lower: the diagonal block), plain
+ * and, on x86, for AVX2. */
+static void ba_rank2_fix(int n, const mvg_real *A, const mvg_real *T, mvg_real *Cm, int ldc,
+                         int inc, int lower)
+{
+    if (n == 9) {
+        if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
+        else ba_sub_rank2_9(A, T, Cm, ldc, inc);
+    } else {
+        if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);
+        else ba_sub_rank2_11(A, T, Cm, ldc, inc);
+    }
 }
 #ifdef BA_AVX2
-__attribute__((target("avx2"))) static void ba_rank2_9_avx2(const mvg_real *A,
-                                                             const mvg_real *T, mvg_real *Cm,
-                                                             int ldc, int inc, int lower)
+__attribute__((target("avx2"))) static void ba_rank2_fix_avx2(int n, const mvg_real *A,
+                                                               const mvg_real *T, mvg_real *Cm,
+                                                               int ldc, int inc, int lower)
 {
-    if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
-    else ba_sub_rank2_9(A, T, Cm, ldc, inc);
+    if (n == 9) {
+        if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
+        else ba_sub_rank2_9(A, T, Cm, ldc, inc);
+    } else {
+        if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);
+        else ba_sub_rank2_11(A, T, Cm, ldc, inc);
+    }
 }
 #endif
 
@@ -354,14 +412,14 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
     mvg_real *B = ba_block(c, a, b, &ld, &inc);
     int m = mvg__ba_bsize(&c->d, a), n = mvg__ba_bsize(&c->d, b);
 #ifdef BA_UNROLL9
-    if (m == 9 && n == 9) {
+    if (m == n && (n == 9 || n == 11)) {
 #ifdef BA_AVX2
         if (c->wide) {
-            ba_rank2_9_avx2(Ja, T, B, ld, inc, a == b);
+            ba_rank2_fix_avx2(n, Ja, T, B, ld, inc, a == b);
             return;
         }
 #endif
-        ba_rank2_9(Ja, T, B, ld, inc, a == b);
+        ba_rank2_fix(n, Ja, T, B, ld, inc, a == b);
         return;
     }
 #endif
