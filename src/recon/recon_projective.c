@@ -666,6 +666,31 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
  * 8)". */
 #define PROJ_GROSS_MULT MVG_R(1.0)
 
+/* The final least-squares bundles of the robust route stop when a step
+ * lowers the cost by at most PROJ_FINAL_EPS sigma^2: at the optimum the
+ * cost is about m sigma^2 / 2 for m residuals (two per active
+ * observation), so the relative tolerance is ftol = 2 PROJ_FINAL_EPS / m
+ * (at least 1e-12, the tolerance before this rule).  A decrease of
+ * eps sigma^2 is a step of sqrt(2 eps) standard deviations of the
+ * estimate (in the metric of its covariance, J^T J / sigma^2): 0.045 for
+ * eps = 1e-3, far below what the noise leaves.  Measured (issue 22,
+ * session 8): with ftol 1e-12 the last step of each final bundle lowered
+ * the cost by ~1e-15 of it and the one before by ~5e-9 (100 x 5000: 2 /
+ * 250,070 = 8e-9), i.e. one solve a bundle was spent on nothing. */
+#define PROJ_FINAL_EPS MVG_R(1e-3)
+
+static mvg_real proj_final_ftol(const proj_ctx *c)
+{
+    mvg_real f;
+    int k, n = 0;
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *ob = &c->t->obs[k];
+        n += c->act[k] && c->vok[ob->view] && c->pok[ob->track];
+    }
+    f = n > 0 ? PROJ_FINAL_EPS / (mvg_real)n : 0;     /* 2 eps / (2 n) */
+    return f > MVG_R(1e-12) ? f : MVG_R(1e-12);
+}
+
 /* the last bundles of the robust route: when the start shows a gross error
  * (PROJ_GROSS_MULT) robust, outliers re-tested (the cheirality signs
  * too), else least squares, re-tested likewise; then, if that changed a
@@ -689,7 +714,7 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
     } else {
         /* least squares from the step bundles' state (Hartley's lambda0),
          * then every observation re-tested with the cheirality signs */
-        st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-12), o->max_ray_ratio, 1, br,
+        st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 1, br,
                                 &changed);
         if (st != MVG_OK || !changed) return st;
     }
@@ -697,8 +722,9 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
      * least-squares (ML) estimate of the inliers it reports (both bundles
      * start warm: PROJ_WARM_LAMBDA0) */
     c->lambda0 = PROJ_WARM_LAMBDA0;
-    st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-12), o->max_ray_ratio, 0, br, &changed);
-    if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, MVG_R(1e-12), br);
+    st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 0, br,
+                            &changed);
+    if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, proj_final_ftol(c), br);
     c->lambda0 = 0;
     return st;
 }
