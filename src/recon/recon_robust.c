@@ -124,12 +124,16 @@ typedef struct rb_pair {
     mvg_real *x1, *x2, *d, *disp;
     int *trk;
     unsigned char *mask, *mbest;
+    unsigned char *cons;      /* candidate i's F consensus (its mask), a bit
+                                 a match, at cons + i cbytes             */
+    size_t cbytes;
 } rb_pair;
 
 /* The allocation plan of mvg__recon_pair_robust (and of its size query):
  * the pair counts cnt (nv^2 ints), the matches' table p (disp: 2 np reals;
  * x1 | x2 | d: 6 mv reals; trk: mv ints; mask | mbest: 2 mv bytes, mv =
- * min(np, no) the most tracks two views share), then room for the steps
+ * min(np, no) the most tracks two views share; the candidates' consensus
+ * sets, RB_NDEGEN bitsets of mv bits), then room for the steps
  * on a candidate's m <= mv matches, one after another: F's RANSAC, the
  * refit (4 m reals, then the 8-point F), the verdict (4 m reals, then
  * mvg_pair_degeneracy). */
@@ -142,7 +146,9 @@ static mvg_status rb_pair_plan(int nv, int np, int no, mvg_arena *ws, int **cnt,
     p->x1 = mvg_arena_reals(ws, mvg_size_mul(6, mv));
     p->trk = mvg_arena_ints(ws, mv);
     p->mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, mv));
-    if (!*cnt || !p->disp || !p->x1 || !p->trk || !p->mask) return MVG_ENOMEM;
+    p->cons = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(RB_NDEGEN, (mv + 7) / 8));
+    if (!*cnt || !p->disp || !p->x1 || !p->trk || !p->mask || !p->cons) return MVG_ENOMEM;
+    p->cbytes = (mv + 7) / 8;
     p->x2 = p->x1 + 2 * mv;
     p->d = p->x2 + 2 * mv;
     p->mbest = p->mask + mv;
@@ -260,10 +266,11 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
     return MVG_OK;
 }
 
-/* F or a homography for the n matches of p (GRIC, mvg/homography.h):
- * *verdict MVG_PAIR_*, g = (GRIC of F, GRIC of H) */
+/* F or a homography for the n matches of p (GRIC, mvg/homography.h; its
+ * RANSACs seeded by seed): *verdict MVG_PAIR_*, g = (GRIC of F, GRIC of
+ * H) */
 static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real thr,
-                                  mvg_real sig, int *verdict, mvg_real g[2])
+                                  mvg_real sig, uint64_t seed, int *verdict, mvg_real g[2])
 {
     mvg_pair_degeneracy_options dopt;
     mvg_pair_degeneracy_report drep;
@@ -293,7 +300,7 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     mvg_pair_degeneracy_options_default(&dopt);
     dopt.threshold = thr;
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
-    dopt.ransac.seed = mvg_rng_u64(&c->rng);
+    dopt.ransac.seed = seed;
     dopt.ransac.max_iter = c->ransac_iter < RB_VERDICT_ITER ? c->ransac_iter : RB_VERDICT_ITER;
     st = mvg_pair_degeneracy(m, y1, 4, y1 + 2, 4, &dopt, NULL, NULL, &drep, c->ws);
     mvg_arena_reset(c->ws, mark);
@@ -314,7 +321,7 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
 {
     size_t mark = mvg_arena_mark(c->ws);
     int nv = c->nv, np = c->np;
-    int *cnt, a, b, k, j, best = 0, nc = 0, ca[RB_NDEGEN], cb[RB_NDEGEN], ci, nbest = 0;
+    int *cnt, a, b, k, j, best = 0, nc = 0, ca[RB_NDEGEN], cb[RB_NDEGEN], ci;
     int n_rot = 0, n_plane = 0;
     mvg_real cd[RB_NDEGEN];
     rb_pair p;
@@ -372,45 +379,84 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
         }
     /* RANSAC on the candidates: the most inliers wins, the widest of those
      * within 90% of it; pairs a homography explains as well are skipped
-     * (after RB_NCAND general ones, or RB_NDEGEN in all, stop) */
+     * (fits until RB_NCAND candidates are open - fitted with min_shared
+     * inliers and not judged a homography -, RB_NDEGEN in all).  The
+     * verdict (GRIC, rb_pair_verdict: two RANSACs of its own) is asked
+     * only where it decides: of the winner and of the candidate with the
+     * most inliers (which sets the 90% mark); when either is a homography
+     * it is dropped, another candidate is fitted, and the choice made
+     * again.  When every candidate is general - the usual case - this is
+     * the choice of judging every candidate, with the same seeds (the
+     * verdicts' are drawn where they were) and the same random state
+     * after; when some are not, a homography pair never judged (never the
+     * winner nor the most inliers) still holds its place among the
+     * RB_NCAND.  Measured (issue 22, session 8): 15 x 50 8 verdicts -> 1-2,
+     * docs/bench/pipeline.md "Stage 1 (session 8)". */
     {
-        int win = -1, n_general = 0, ne, n, i;
+        int nfit = 0, nopen = 0, win = -1, top, n, i, q;
         int nin[RB_NDEGEN];
-        mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9];
-        for (ci = 0; ci < nc && n_general < RB_NCAND; ci++) {
-            int ni, verdict;
-            mvg_real thr = c->thr, sig = 0, g[2];
-            n = rb_gather_pair(c, ca[ci], cb[ci], &p);
-            nin[ci] = 0;
-            st = rb_pair_fit(c, n, &p, Fs[ci], &ni, &thr, &sig);
-            if (st != MVG_OK) goto done;
-            if (ni < min_shared) continue;
-            st = rb_pair_verdict(c, n, &p, thr, sig, &verdict, g);
-            if (st != MVG_OK) goto done;
-            if (ci == 0 || verdict == MVG_PAIR_GENERAL) {
-                if (win < 0) {
-                    r->pair_gric[0] = g[0];
-                    r->pair_gric[1] = g[1];
-                }
+        signed char vd[RB_NDEGEN];       /* verdict: -1 not asked, else MVG_PAIR_* */
+        uint64_t vseed[RB_NDEGEN];
+        mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9], gc[RB_NDEGEN][2];
+        for (;;) {
+            while (nfit < nc && nopen < RB_NCAND) {
+                int ni;
+                mvg_real thr = c->thr, sig = 0;
+                unsigned char *bits = p.cons + (size_t)nfit * p.cbytes;
+                ci = nfit++;
+                n = rb_gather_pair(c, ca[ci], cb[ci], &p);
+                nin[ci] = 0;
+                vd[ci] = -1;
+                st = rb_pair_fit(c, n, &p, Fs[ci], &ni, &thr, &sig);
+                if (st != MVG_OK) goto done;
+                if (ni < min_shared) continue;
+                vseed[ci] = mvg_rng_u64(&c->rng);
+                memset(bits, 0, p.cbytes);
+                for (i = 0; i < n; i++)
+                    if (p.mask[i]) bits[i >> 3] = (unsigned char)(bits[i >> 3] | (1u << (i & 7)));
+                nin[ci] = ni;
+                thr_c[ci] = thr;
+                sig_c[ci] = sig;
+                nopen++;
             }
-            if (verdict == MVG_PAIR_HOMOGRAPHY_ROTATION) { n_rot++; continue; }
-            if (verdict != MVG_PAIR_GENERAL) { n_plane++; continue; }
-            n_general++;
-            nin[ci] = ni;
-            thr_c[ci] = thr;
-            sig_c[ci] = sig;
-            if (ni > nbest) nbest = ni;
-            if (win < 0) win = ci;
+            /* among the open candidates: the most inliers, the widest
+             * within 90% of it */
+            top = -1;
+            for (i = 0; i < nfit; i++)
+                if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top]))
+                    top = i;
+            if (top < 0) break;
+            for (win = 0; win < nfit; win++)
+                if (nin[win] > 0 && vd[win] <= MVG_PAIR_GENERAL && 10 * nin[win] >= 9 * nin[top])
+                    break;
+            for (q = 0; q < 2; q++) {
+                int k2 = q ? top : win, verdict;
+                const unsigned char *bits = p.cons + (size_t)k2 * p.cbytes;
+                if (vd[k2] >= 0) continue;
+                n = rb_gather_pair(c, ca[k2], cb[k2], &p);
+                for (i = 0; i < n; i++) p.mask[i] = (unsigned char)((bits[i >> 3] >> (i & 7)) & 1u);
+                st = rb_pair_verdict(c, n, &p, thr_c[k2], sig_c[k2], vseed[k2], &verdict, gc[k2]);
+                if (st != MVG_OK) goto done;
+                vd[k2] = (signed char)verdict;
+                if (verdict == MVG_PAIR_GENERAL) continue;
+                if (verdict == MVG_PAIR_HOMOGRAPHY_ROTATION) n_rot++;
+                else n_plane++;
+                nopen--;
+            }
+            if (vd[win] == MVG_PAIR_GENERAL && vd[top] == MVG_PAIR_GENERAL) break;
+            win = -1;
         }
-        ne = ci;
         if (win < 0) {
+            if (nfit > 0 && vd[0] >= 0) {             /* the widest's figures */
+                r->pair_gric[0] = gc[0][0];
+                r->pair_gric[1] = gc[0][1];
+            }
             if (n_rot + n_plane > 0)
                 *degen = n_rot >= n_plane ? MVG_RECON_DEGEN_NO_PARALLAX : MVG_RECON_DEGEN_PLANAR;
             goto done;
         }
-        for (ci = 0; ci < ne; ci++)          /* the widest within 90% of the most */
-            if (nin[ci] > 0 && 10 * nin[ci] >= 9 * nbest) break;
-        win = ci;
+        r->pair_gric[0] = gc[win][0];
+        r->pair_gric[1] = gc[win][1];
         n = rb_gather_pair(c, ca[win], cb[win], &p);
         for (i = 0; i < 9; i++) F[i] = Fs[win][i];
         st = mvg_fundamental_sampson(F, n, p.x1, 2, p.x2, 2, p.d);
