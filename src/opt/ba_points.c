@@ -421,8 +421,16 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
-            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
-            ba_sub_t2v(pt, r.Jp, r.e, gb);
+#if !defined(__OPTIMIZE_SIZE__)
+            if (pt == 3) {                         /* constant sizes: unrolled */
+                ba_add_t2(3, 3, r.Jp, r.Jp, V, 3);
+                ba_sub_t2v(3, r.Jp, r.e, gb);
+            } else
+#endif
+            {
+                ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+                ba_sub_t2v(pt, r.Jp, r.e, gb);
+            }
         }
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
         else if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;
@@ -447,6 +455,17 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
                 mvg__ba_red_sub_rank2(c, 0, 0, r.Js, w->T);
             }
             if (!r.cfree) continue;                /* a unit block */
+#if !defined(__OPTIMIZE_SIZE__)                 /* (not in builds for size) */
+            if (pt == 3 && !fixed) {               /* Q = Jp_a C*^-1, 3-parameter points: */
+                for (q = 0; q < 2; q++) {          /* the loop below, unrolled */
+                    const mvg_real *jp = r.Jp + 3 * q;
+                    mvg_real *Qq = Q + 3 * q;
+                    Qq[0] = ((Qq[0] + jp[0] * Vi[0]) + jp[1] * Vi[3]) + jp[2] * Vi[6];
+                    Qq[1] = ((Qq[1] + jp[0] * Vi[1]) + jp[1] * Vi[4]) + jp[2] * Vi[7];
+                    Qq[2] = ((Qq[2] + jp[0] * Vi[2]) + jp[1] * Vi[5]) + jp[2] * Vi[8];
+                }
+            } else
+#endif
             for (q = 0; q < 2 && !fixed; q++)      /* Q = Jp_a C*^-1 */
                 for (i = 0; i < pt; i++) {
                     int l;
@@ -471,6 +490,14 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
                 mvg_real *T = w->T;
                 if ((fixed && b != a) || jl > r.cam || mvg__ba_cam_fixed(c, jl) || (!c->full && jl != r.cam))
                     continue;
+#if !defined(__OPTIMIZE_SIZE__)
+                if (pt == 3) {                      /* M = Q_a Jp_b^T - [a == b] I, */
+                    M00 = ((M00 + Q[0] * Jp[0]) + Q[1] * Jp[1]) + Q[2] * Jp[2];   /* unrolled */
+                    M01 = ((M01 + Q[0] * Jp[3]) + Q[1] * Jp[4]) + Q[2] * Jp[5];
+                    M10 = ((M10 + Q[3] * Jp[0]) + Q[4] * Jp[1]) + Q[5] * Jp[2];
+                    M11 = ((M11 + Q[3] * Jp[3]) + Q[4] * Jp[4]) + Q[5] * Jp[5];
+                } else
+#endif
                 for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T - [a == b] I */
                     M00 += Q[i] * Jp[i];
                     M01 += Q[i] * Jp[pt + i];
