@@ -647,7 +647,7 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
  * lowers the cost by at most PROJ_FINAL_EPS sigma^2: at the optimum the
  * cost is about m sigma^2 / 2 for m residuals (two per active
  * observation), so the relative tolerance is ftol = 2 PROJ_FINAL_EPS / m
- * (at least 1e-12, the tolerance before this rule).  A decrease of
+ * (the tolerance before this rule was 1e-12).  A decrease of
  * eps sigma^2 is a step of sqrt(2 eps) standard deviations of the
  * estimate (in the metric of its covariance, J^T J / sigma^2): 0.045 for
  * eps = 1e-3, far below what the noise leaves.  Measured (issue 22,
