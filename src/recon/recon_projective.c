@@ -643,6 +643,36 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
     return st;
 }
 
+/* The final least-squares bundles of the robust route stop when a step
+ * lowers the cost by at most PROJ_FINAL_EPS sigma^2: at the optimum the
+ * cost is about m sigma^2 / 2 for m residuals (two per active
+ * observation), so the relative tolerance is ftol = 2 PROJ_FINAL_EPS / m
+ * (the tolerance before this rule was 1e-12).  A decrease of
+ * eps sigma^2 is a step of sqrt(2 eps) standard deviations of the
+ * estimate (in the metric of its covariance, J^T J / sigma^2): 0.045 for
+ * eps = 1e-3, far below what the noise leaves.  Measured (issue 22,
+ * session 8): with ftol 1e-12 the last step of each final bundle lowered
+ * the cost by ~1e-15 of it and the one before by ~5e-9 (100 x 5000: 2 /
+ * 250,070 = 8e-9), i.e. one solve a bundle was spent on nothing.  Only
+ * where that tolerance is well above the rounding of the cost (1e3
+ * MVG_EPS: always in double; never in float, where 1e-3 / n is a few ulps
+ * of the cost and the stop would be decided by rounding): else 1e-12 as
+ * before. */
+#define PROJ_FINAL_EPS MVG_R(1e-3)
+
+static mvg_real proj_final_ftol(const proj_ctx *c)
+{
+    mvg_real f;
+    int k, n = 0;
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *ob = &c->t->obs[k];
+        n += c->act[k] && c->vok[ob->view] && c->pok[ob->track];
+    }
+    f = n > 0 ? PROJ_FINAL_EPS / (mvg_real)n : 0;     /* 2 eps / (2 n) */
+    if (!(f >= MVG_R(1e3) * MVG_EPS)) return MVG_R(1e-12);   /* below the cost's rounding */
+    return f;
+}
+
 /* the last bundles of the robust route: robust, outliers re-tested (the
  * cheirality signs too), then least squares on the inliers until their set
  * stops changing (at most three rounds): the ML estimate of the inliers */
@@ -660,10 +690,11 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
     if (st != MVG_OK) return st;
     /* least squares on the inliers, re-tested once more: the answer is the
      * least-squares (ML) estimate of the inliers it reports (both bundles
-     * start warm: PROJ_WARM_LAMBDA0) */
+     * start warm: PROJ_WARM_LAMBDA0; both stop by proj_final_ftol) */
     c->lambda0 = PROJ_WARM_LAMBDA0;
-    st = proj_robust_bundle(c, o->final_iter, MVG_R(1e-12), o->max_ray_ratio, 0, br, &changed);
-    if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, MVG_R(1e-12), br);
+    st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 0, br,
+                            &changed);
+    if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, proj_final_ftol(c), br);
     c->lambda0 = 0;
     return st;
 }
