@@ -136,7 +136,32 @@ static void test_mismatches(void **state)
     check_all(1);
 }
 
-/* stage 1 no longer runs above the inliers' list */
+/* stage 1 no longer runs above the inliers' list.  Checked on the run
+ * itself (the progress callback sees the arena at each stage's start):
+ * when stage 1 starts, less than the list's bytes are taken (the
+ * pipeline's own arrays); when stage 2 starts (stage 1 returned), the
+ * list has been taken above them.
+ * With the default options also the plan's shape: the query below stage
+ * 1's query plus the list (both stacked would need more).  The small-RAM
+ * stage 1 reads the input through the normalization (no copy: issue 22),
+ * so there stages 2-6 with the list, not stage 1, set the query, and that
+ * shape does not hold (nor need to). */
+typedef struct lay_probe {
+    mvg_arena *a;
+    size_t used[8];
+    int seen[8];
+} lay_probe;
+
+static int lay_cb(void *user, int stage)
+{
+    lay_probe *p = (lay_probe *)user;
+    if (stage >= 0 && stage < 8 && !p->seen[stage]) {
+        p->seen[stage] = 1;
+        p->used[stage] = mvg_arena_mark(p->a);
+    }
+    return 0;
+}
+
 static void test_layout(void **state)
 {
     int lowmem;
@@ -144,17 +169,36 @@ static void test_layout(void **state)
     scene(1);
     for (lowmem = 0; lowmem < 2; lowmem++) {
         mvg_reconstruct_options o;
+        mvg_reconstruct_report rep;
         size_t q, q1, list;
+        lay_probe p;
+        tu_arena t;
         mvg_reconstruct_options_default(&o);
         if (lowmem) o.proj.solver = o.ebundle.solver = MVG_BA_CG;
         q = mvg_reconstruct_uncalibrated_workspace(&S.tracks, &o);
         q1 = mvg_recon_projective_workspace(&S.tracks, &o.proj);
-        list = ((size_t)S.tracks.n_obs + 1) * sizeof(mvg_obs);
-        assert_true(q1 > 0 && q1 != SIZE_MAX);
-        if (!(q < q1 + list))
-            print_error("lowmem %d: query %lu >= stage 1's %lu + the list's %lu\n", lowmem,
-                        (unsigned long)q, (unsigned long)q1, (unsigned long)list);
-        assert_true(q < q1 + list);
+        list = (size_t)S.tracks.n_obs * sizeof(mvg_obs);
+        assert_true(q1 > 0 && q1 != SIZE_MAX && q > 0 && q != SIZE_MAX);
+        if (!lowmem) {
+            if (!(q < q1 + list))
+                print_error("query %lu >= stage 1's %lu + the list's %lu\n", (unsigned long)q,
+                            (unsigned long)q1, (unsigned long)list);
+            assert_true(q < q1 + list);
+        }
+        memset(&p, 0, sizeof p);
+        out_init(&O);
+        tu_arena_open(&t, q);
+        p.a = &t.a;
+        o.progress = lay_cb;
+        o.progress_user = &p;
+        assert_ok(mvg_reconstruct_uncalibrated(&S.tracks, &o, &O.res, &rep, &t.a));
+        assert_true(p.seen[1] && p.seen[2]);
+        if (!(p.used[1] < list && p.used[2] >= p.used[1] + list))
+            print_error("lowmem %d: taken at stage 1 %lu, at stage 2 %lu, list %lu\n", lowmem,
+                        (unsigned long)p.used[1], (unsigned long)p.used[2], (unsigned long)list);
+        assert_true(p.used[1] < list);                  /* no list below stage 1 */
+        assert_true(p.used[2] >= p.used[1] + list);     /* the list after it */
+        tu_arena_close(&t, 0);
     }
 }
 

@@ -256,6 +256,16 @@ typedef struct mvg_ba_problem {
      * built in the arena. */
     const int *point_ptr;
     const int *point_obs;
+    /* Optional 2 x 3 affine map M (6 finite reals, row-major) of the
+     * observed positions: observation k is measured at
+     * (M0 x0 + M1 x1 + M2, M3 x0 + M4 x1 + M5), x = obs[k].x, computed in
+     * that order each time it is used, instead of at x.  A caller whose
+     * observations are in pixels and whose model predicts in normalized
+     * coordinates (Hartley's normalization) passes the normalization here
+     * and needs no normalized copy of the list.  NULL: x as given (a
+     * zeroed problem).  A non-finite entry: MVG_EINVAL from the solver,
+     * the covariance and the size query alike. */
+    const mvg_real *obs_map;
 } mvg_ba_problem;
 
 typedef enum mvg_ba_loss {

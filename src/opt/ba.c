@@ -134,6 +134,9 @@ static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
     if (!pb || !o || !ba_dims(pb, d) || !ba_options_ok(o)) return MVG_EINVAL;
     if (!pb->project) return MVG_EINVAL;
     if (scan && d->N > 0 && !pb->obs) return MVG_EINVAL;
+    if (pb->obs_map)
+        for (k = 0; k < 6; k++)
+            if (!mvg__ba_finite(pb->obs_map[k])) return MVG_EINVAL;
     for (k = 0; scan && k < d->N; k++) {
         const mvg_ba_obs *ob = &pb->obs[k];
         mvg_real u[3];

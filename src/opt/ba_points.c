@@ -84,8 +84,14 @@ static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
                     xcam + (size_t)ob->cam * d->ca, xpt + (size_t)ob->point * d->pa,
                     pred, Jc ? Js : NULL, Jc, Jc ? Jp : NULL))
         return MVG_ECALLBACK;
-    r0 = pred[0] - ob->x[0];
-    r1 = pred[1] - ob->x[1];
+    if (pb->obs_map) {       /* the measured position through the map (ba.h) */
+        const mvg_real *M = pb->obs_map;
+        r0 = pred[0] - (M[0] * ob->x[0] + M[1] * ob->x[1] + M[2]);
+        r1 = pred[1] - (M[3] * ob->x[0] + M[4] * ob->x[1] + M[5]);
+    } else {
+        r0 = pred[0] - ob->x[0];
+        r1 = pred[1] - ob->x[1];
+    }
     if (pb->weights) {
         mvg__ba_weight_factor(pb->weights + 4 * (size_t)k, u);   /* checked */
         up = u;

@@ -15,7 +15,13 @@ typedef struct proj_ctx {
     unsigned char *vok, *pok, *vfail;
     mvg_ba_obs *bobs;           /* [no] observation k, normalized (the
                                    bundles' list: inactive ones predict
-                                   themselves, see mvg__recon_project) */
+                                   themselves, see mvg__recon_project),
+                                   or NULL (MVG_BA_CG, the small-RAM
+                                   solver): then t->obs through T, on the
+                                   fly (mvg__recon_obs_xy), and the
+                                   bundles read t->obs with T as their
+                                   obs_map                              */
+    mvg_real T[9];              /* the normalization (proj_setup)     */
     unsigned char *fcam, *fpt;
     mvg_ba_obs *cobs;           /* [no] the bundles' compact list, or
                                    NULL (proj_ba_list)               */
@@ -43,6 +49,22 @@ typedef struct proj_ctx {
     mvg_real min_inlier_ratio;
     mvg_rng rng;
 } proj_ctx;
+
+/* Observation k in normalized coordinates: bobs[k].x, or without the
+ * copy T applied to t->obs[k] by the expression of
+ * mvg_normalize_apply_2d (the same bits as the copy). */
+static inline void mvg__recon_obs_xy(const proj_ctx *c, int k, mvg_real xy[2])
+{
+    if (c->bobs) {
+        xy[0] = c->bobs[k].x[0];
+        xy[1] = c->bobs[k].x[1];
+    } else {
+        const mvg_obs *o = &c->t->obs[k];
+        const mvg_real *T = c->T;
+        xy[0] = T[0] * o->x + T[1] * o->y + T[2];
+        xy[1] = T[3] * o->x + T[4] * o->y + T[5];
+    }
+}
 
 /* u = (P X)_{1,2} / (P X)_3 for observation k of camera cam and point pt
  * (the mvg_ba_problem callback; user NULL: no activity test). */

@@ -1,6 +1,7 @@
 /* src/recon/recon_projective.c - projective reconstruction with missing
  * data (Hartley §6, §10 step 1): initial pair from F, resection, homogeneous
  * triangulation, projective bundle adjustment with (I | 0) held fixed. */
+#include <stddef.h>
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/ba.h"
@@ -205,8 +206,7 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
          * residual, zero Jacobian - it adds exactly nothing to the bundle,
          * so the bundles take the whole list and no copy of the active
          * part is made */
-        pred[0] = ctx->bobs[k].x[0];
-        pred[1] = ctx->bobs[k].x[1];
+        mvg__recon_obs_xy(ctx, k, pred);
         if (Jc)
             for (r = 0; r < 22; r++) Jc[r] = 0;
         if (Jp)
@@ -246,11 +246,11 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
 }
 
 
-/* The bundle's list of observations: the whole normalized list (bobs and
- * its by-track index) where there is no room for a second one (MVG_BA_CG,
- * the small-RAM solver: cobs NULL), else the active observations alone -
- * those of an estimated view and point not rejected as outliers - copied in
- * their order to cobs with their index into bobs in cmap and their by-point
+/* The bundle's list of observations: the whole list and its by-track
+ * index where there is no room for a second one (MVG_BA_CG, the small-RAM
+ * solver: cobs and bobs NULL, the input's list read through T), else the
+ * active observations alone - those of an estimated view and point not
+ * rejected as outliers - copied in their order to cobs with their index into bobs in cmap and their by-point
  * index (cptr, cidx).  The observations left out predict themselves with a
  * zero Jacobian (mvg__recon_project) and add exact zeros to every sum of
  * the solver, so both lists give the same bundle; the compact one spares
@@ -264,7 +264,7 @@ static int proj_ba_list(proj_ctx *c)
     for (k = 0; k < c->no; k++) {
         const mvg_obs *o = &c->t->obs[k];
         if (!c->vok[o->view] || !c->pok[o->track] || (c->act && !c->act[k])) continue;
-        c->cobs[n] = c->bobs[k];
+        c->cobs[n] = c->bobs[k];   /* (cobs only beside bobs: proj_plan) */
         c->cmap[n++] = k;
         c->cptr[o->track + 1]++;
     }
@@ -295,9 +295,13 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
         pb->point_ptr = c->cptr;
         pb->point_obs = c->cidx;
     } else {
-        pb->obs = c->bobs;
-        pb->point_ptr = c->tptr;    /* bobs is in observation order: the */
-        pb->point_obs = c->tobs;    /* by-track index is the by-point one */
+        /* the whole list in observation order: the by-track index is the
+         * by-point one; without bobs (MVG_BA_CG) the input's own list,
+         * measured through T (obs_map: the same bits as bobs) */
+        pb->obs = c->bobs ? c->bobs : (const mvg_ba_obs *)(const void *)c->t->obs;
+        pb->obs_map = c->bobs ? NULL : c->T;
+        pb->point_ptr = c->tptr;
+        pb->point_obs = c->tobs;
     }
 }
 
@@ -317,12 +321,13 @@ static mvg_real proj_rms(const proj_ctx *c)
     int k, n = 0;
     for (k = 0; k < c->no; k++) {
         const mvg_obs *o = &c->t->obs[k];
-        mvg_real pred[2], d0, d1;
+        mvg_real pred[2], xy[2], d0, d1;
         if (!c->vok[o->view] || !c->pok[o->track] || (c->act && !c->act[k])) continue;
         mvg__recon_project(NULL, k, 0, 0, NULL, c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track,
                      pred, NULL, NULL, NULL);
-        d0 = pred[0] - c->bobs[k].x[0];
-        d1 = pred[1] - c->bobs[k].x[1];
+        mvg__recon_obs_xy(c, k, xy);
+        d0 = pred[0] - xy[0];
+        d1 = pred[1] - xy[1];
         ss += d0 * d0 + d1 * d1;
         n++;
     }
@@ -407,8 +412,7 @@ static mvg_status proj_triangulate(proj_ctx *c, int j, mvg_real max_ratio)
         int o = c->tobs[k], v = c->t->obs[o].view;
         if (!c->vok[v]) continue;
         c->Ps[n] = c->x + 12 * v;
-        xs[2 * n] = c->bobs[o].x[0];
-        xs[2 * n + 1] = c->bobs[o].x[1];
+        mvg__recon_obs_xy(c, o, xs + 2 * n);
         n++;
     }
     st = n < 2 ? MVG_EDEGENERATE : mvg__tri_h(n, c->Ps, xs, X, &ratio, c->ws);
@@ -447,17 +451,17 @@ static int proj_pair(proj_ctx *c, int *pa, int *pb, int *cnt, mvg_real *disp)
             /* displacement: view b's coordinates per track into disp */
             for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) {
                 int o = c->vobs[k];
-                disp[2 * c->t->obs[o].track] = c->bobs[o].x[0];
-                disp[2 * c->t->obs[o].track + 1] = c->bobs[o].x[1];
+                mvg__recon_obs_xy(c, o, disp + 2 * c->t->obs[o].track);
             }
             for (j = 0; j < c->np; j++) c->fpt[j] = 0;
             for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) c->fpt[c->t->obs[c->vobs[k]].track] = 1;
             for (k = c->vptr[a]; k < c->vptr[a + 1]; k++) {
                 int o = c->vobs[k], tr = c->t->obs[o].track;
-                mvg_real dx, dy;
+                mvg_real dx, dy, xy[2];
                 if (!c->fpt[tr]) continue;
-                dx = c->bobs[o].x[0] - disp[2 * tr];
-                dy = c->bobs[o].x[1] - disp[2 * tr + 1];
+                mvg__recon_obs_xy(c, o, xy);
+                dx = xy[0] - disp[2 * tr];
+                dy = xy[1] - disp[2 * tr + 1];
                 d += MVG_M(sqrt)(dx * dx + dy * dy);
                 n++;
             }
@@ -553,11 +557,16 @@ static mvg_status proj_plan(int nv, int np, int no, const mvg_recon_projective_o
                                             mvg_size_mul(4, (size_t)np)));
     c->vok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(4, (size_t)nv));
     c->pok = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(3, (size_t)np));
-    c->bobs = (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
+    /* the normalized copy of the observations, but for the small-RAM
+     * solver (n_obs x 24 bytes in double): that reads the input through
+     * the normalization (mvg__recon_obs_xy, the bundles' obs_map) */
+    c->bobs = o->solver == MVG_BA_CG
+                  ? NULL
+                  : (mvg_ba_obs *)mvg_arena_alloc(ws, mvg_size_mul((size_t)no, sizeof(mvg_ba_obs)));
     c->Ps = (const mvg_real **)mvg_arena_alloc(ws, mvg_size_mul((size_t)nv, sizeof(mvg_real *)));
     c->act = o->robust ? (unsigned char *)mvg_arena_alloc(ws, (size_t)(no > 0 ? no : 1)) : NULL;
     if (!c->vptr || !c->vobs || !c->tptr || !c->tobs || !c->x || !c->vok || !c->pok ||
-        !c->bobs || !c->Ps || (o->robust && !c->act))
+        (o->solver != MVG_BA_CG && !c->bobs) || !c->Ps || (o->robust && !c->act))
         return MVG_ENOMEM;
     /* the bundles' compact list (proj_ba_list), but for the small-RAM
      * solver: 24 + 12 bytes an observation in double, beside the 2 (11 + 3
@@ -728,15 +737,13 @@ static int proj_pair_points(proj_ctx *c, int a, int b, int nshared, mvg_real *di
     for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) {
         int o2 = c->vobs[k], tr = t->obs[o2].track;
         c->fpt[tr] = 1;
-        disp[2 * tr] = c->bobs[o2].x[0];
-        disp[2 * tr + 1] = c->bobs[o2].x[1];
+        mvg__recon_obs_xy(c, o2, disp + 2 * tr);
     }
     j = 0;
     for (k = c->vptr[a]; k < c->vptr[a + 1]; k++) {
         int o2 = c->vobs[k], tr = t->obs[o2].track;
         if (!c->fpt[tr]) continue;
-        x1[2 * j] = c->bobs[o2].x[0];
-        x1[2 * j + 1] = c->bobs[o2].x[1];
+        mvg__recon_obs_xy(c, o2, x1 + 2 * j);
         x2[2 * j] = disp[2 * tr];
         x2[2 * j + 1] = disp[2 * tr + 1];
         j++;
@@ -844,8 +851,7 @@ static mvg_status proj_resect(proj_ctx *c, const mvg_recon_projective_options *o
     for (k = c->vptr[best]; k < c->vptr[best + 1]; k++) {
         int o2 = c->vobs[k], tr = t->obs[o2].track;
         if (!c->pok[tr]) continue;
-        tmp[4 * n + 2 * j] = c->bobs[o2].x[0];
-        tmp[4 * n + 2 * j + 1] = c->bobs[o2].x[1];
+        mvg__recon_obs_xy(c, o2, tmp + 4 * n + 2 * j);
         j++;
     }
     st = mvg__resect_h(n, tmp, tmp + 4 * n, P, &ratio, ws);
@@ -1035,8 +1041,24 @@ static mvg_status proj_setup(proj_ctx *c, const mvg_tracks *t,
     *disp = o->robust ? NULL : mvg_arena_reals(ws, 2 * (size_t)c->np);
     if (!o->robust && (!*cnt || !*disp)) return MVG_ENOMEM;   /* (in the plan: not reached) */
     proj_state_init(c);
-    st = mvg__recon_normalize_obs(t, c->bobs, T);
+    if (c->bobs) {
+        st = mvg__recon_normalize_obs(t, c->bobs, T);
+    } else {
+        typedef char obs_layout[sizeof(mvg_obs) == sizeof(mvg_ba_obs) &&
+                                offsetof(mvg_obs, view) == offsetof(mvg_ba_obs, cam) &&
+                                offsetof(mvg_obs, track) == offsetof(mvg_ba_obs, point) &&
+                                offsetof(mvg_obs, x) == offsetof(mvg_ba_obs, x) &&
+                                offsetof(mvg_obs, y) == offsetof(mvg_ba_obs, x) + sizeof(mvg_real) &&
+                                sizeof(mvg_obs) % sizeof(mvg_real) == 0 ? 1 : -1];
+        (void)sizeof(obs_layout);
+        /* T from the input's own x (at the stride of its records, the
+         * layout of mvg_ba_obs: the same numbers in the same order as
+         * mvg__recon_normalize_obs sees in the copy, so the same T) */
+        st = mvg_normalize_2d(c->no, c->no > 0 ? &t->obs[0].x : NULL,
+                              (int)(sizeof(mvg_obs) / sizeof(mvg_real)), T);
+    }
     if (st != MVG_OK) return st;
+    memcpy(c->T, T, sizeof c->T);
     mvg__recon_csr(c->nv, c->no, t->obs, 1, c->vptr, c->vobs);
     mvg__recon_csr(c->np, c->no, t->obs, 0, c->tptr, c->tobs);
     return MVG_OK;

@@ -84,7 +84,9 @@ static mvg_real rb_err(const mvg_real *P, const mvg_real *X, const mvg_real *x)
 mvg_real mvg__recon_err(const proj_ctx *c, int k)
 {
     const mvg_obs *o = &c->t->obs[k];
-    return rb_err(c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track, c->bobs[k].x);
+    mvg_real xy[2];
+    mvg__recon_obs_xy(c, k, xy);
+    return rb_err(c->x + 12 * o->view, c->x + 12 * c->nv + 4 * o->track, xy);
 }
 
 /* sigma from the median of the values within thr, iterated with thr =
@@ -173,15 +175,13 @@ static int rb_gather_pair(const proj_ctx *c, int a, int b, rb_pair *p)
     int k, n = 0;
     for (k = c->vptr[b]; k < c->vptr[b + 1]; k++) {
         int o = c->vobs[k], tr = c->t->obs[o].track;
-        p->disp[2 * tr] = c->bobs[o].x[0];
-        p->disp[2 * tr + 1] = c->bobs[o].x[1];
+        mvg__recon_obs_xy(c, o, p->disp + 2 * tr);
         c->fpt[tr] = 1;
     }
     for (k = c->vptr[a]; k < c->vptr[a + 1]; k++) {
         int o = c->vobs[k], tr = c->t->obs[o].track;
         if (!c->fpt[tr]) continue;
-        p->x1[2 * n] = c->bobs[o].x[0];
-        p->x1[2 * n + 1] = c->bobs[o].x[1];
+        mvg__recon_obs_xy(c, o, p->x1 + 2 * n);
         p->x2[2 * n] = p->disp[2 * tr];
         p->x2[2 * n + 1] = p->disp[2 * tr + 1];
         p->trk[n++] = tr;
@@ -501,8 +501,7 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
         int o = c->vobs[k], tr = c->t->obs[o].track, l;
         if (!c->pok[tr]) continue;
         for (l = 0; l < 4; l++) X[4 * i + l] = c->x[12 * c->nv + 4 * tr + l];
-        x[2 * i] = c->bobs[o].x[0];
-        x[2 * i + 1] = c->bobs[o].x[1];
+        mvg__recon_obs_xy(c, o, x + 2 * i);
         oi[i++] = o;
     }
     /* all of them first: clean views need no sampling */
@@ -617,8 +616,7 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
     for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
         int o = c->tobs[k], v = c->t->obs[o].view;
         if (!c->vok[v]) continue;
-        x[2 * n] = c->bobs[o].x[0];
-        x[2 * n + 1] = c->bobs[o].x[1];
+        mvg__recon_obs_xy(c, o, x + 2 * n);
         oi[n++] = o;
     }
     if (n < 2) goto done;
@@ -834,8 +832,7 @@ static mvg_status rb_refit_all(proj_ctx *c, int j, mvg_real max_ratio, int *back
         int o = c->tobs[k], v = c->t->obs[o].view;
         if (!c->vok[v]) continue;
         c->Ps[n] = c->x + 12 * v;
-        x[2 * n] = c->bobs[o].x[0];
-        x[2 * n + 1] = c->bobs[o].x[1];
+        mvg__recon_obs_xy(c, o, x + 2 * n);
         oi[n++] = o;
     }
     st = n >= 2 ? mvg__tri_h(n, c->Ps, x, X, &ratio, c->ws) : MVG_EDEGENERATE;
