@@ -52,19 +52,9 @@ typedef struct proj_ctx {
 
 /* Observation k in normalized coordinates: bobs[k].x, or without the
  * copy T applied to t->obs[k] by the expression of
- * mvg_normalize_apply_2d (the same bits as the copy). */
-static inline void mvg__recon_obs_xy(const proj_ctx *c, int k, mvg_real xy[2])
-{
-    if (c->bobs) {
-        xy[0] = c->bobs[k].x[0];
-        xy[1] = c->bobs[k].x[1];
-    } else {
-        const mvg_obs *o = &c->t->obs[k];
-        const mvg_real *T = c->T;
-        xy[0] = T[0] * o->x + T[1] * o->y + T[2];
-        xy[1] = T[3] * o->x + T[4] * o->y + T[5];
-    }
-}
+ * mvg_normalize_apply_2d (the same bits as the copy).  Out of line
+ * (recon_projective.c): one call is smaller than its body at every use. */
+void mvg__recon_obs_xy(const proj_ctx *c, int k, mvg_real xy[2]);
 
 /* u = (P X)_{1,2} / (P X)_3 for observation k of camera cam and point pt
  * (the mvg_ba_problem callback; user NULL: no activity test). */

@@ -176,6 +176,19 @@ static void proj_charts(proj_ctx *c)
     }
 }
 
+void mvg__recon_obs_xy(const proj_ctx *c, int k, mvg_real xy[2])
+{
+    if (c->bobs) {
+        xy[0] = c->bobs[k].x[0];
+        xy[1] = c->bobs[k].x[1];
+    } else {
+        const mvg_obs *o = &c->t->obs[k];
+        const mvg_real *T = c->T;
+        xy[0] = T[0] * o->x + T[1] * o->y + T[2];
+        xy[1] = T[3] * o->x + T[4] * o->y + T[5];
+    }
+}
+
 /* the mvg_ba_problem `plus`: the chart's additive step, the held entry
  * unchanged */
 static int proj_plus(void *user, mvg_ba_block kind, int index, const mvg_real *x,
