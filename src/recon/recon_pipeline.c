@@ -327,12 +327,13 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
  * when stage 1 has returned, pl_alloc_post, so not under stage 1's peak;
  * on a thread's stack they were ~4 KB of the deepest call chain): the
  * pool of refined candidates (K, plane, cost of eq. (5), their order),
- * pl_search's report of one sign's search, pl_finals' table of every
- * bundled result (for the ambiguity) and the candidates it used. */
+ * pl_finals' table of every bundled result (for the ambiguity) and the
+ * candidates it used.  pl_search's report of one sign's search is not
+ * here: pl_search takes it from the arena while it runs (the bundles'
+ * peak never sees it). */
 typedef struct pl_pool {
     mvg_real cK[PL_NCAND][9], cv[PL_NCAND][3], cc[PL_NCAND];
     int ord[PL_NCAND];
-    mvg_recon_search_report sr;
     mvg_real aK[PL_NCAND][9], acost[PL_NCAND], arms[PL_NCAND];
     int abehind[PL_NCAND], used[PL_NCAND];
 } pl_pool;
@@ -390,6 +391,17 @@ static mvg_status pl_alloc_post(pl_state *s)
                : MVG_ENOMEM;
 }
 
+/* pl_search's need: one sign's report, then the search above it */
+static mvg_status pl_need_search(mvg_arena *ws, int nv, int np)
+{
+    size_t mark = mvg_arena_mark(ws);
+    mvg_status st;
+    if (!mvg_arena_alloc(ws, sizeof(mvg_recon_search_report))) return MVG_ENOMEM;
+    st = mvg_arena_need(ws, mvg_recon_search_workspace(nv, np));
+    mvg_arena_reset(ws, mark);
+    return st;
+}
+
 /* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
  * query, on a measuring arena): the state's arrays (released by the
  * caller's mark), then room for the larger of stage 1 with the input
@@ -440,7 +452,7 @@ static mvg_status pl_alloc(pl_state *s)
         return MVG_ENOMEM;
     /* the stages */
     if ((st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
-        (st = mvg_arena_need(ws, mvg_recon_search_workspace(nv, np))) != MVG_OK ||
+        (st = pl_need_search(ws, nv, np)) != MVG_OK ||
         (st = mvg_arena_need(ws, o->proj.robust
                                      ? mvg__recon_euclidean_ba_inplace_workspace(s->t, &o->ebundle)
                                      : mvg_recon_euclidean_ba_workspace(s->t, &o->ebundle))) != MVG_OK ||
@@ -569,10 +581,15 @@ static mvg_status pl_search(pl_state *s)
 {
     mvg_reconstruct_report *r = s->r;
     mvg_recon_search_options so;
-    mvg_recon_search_report *sr = &s->pool->sr;
+    mvg_recon_search_report *sr;
     mvg_real Kc[9], vcand[3];
     int sg, found = 0, j, k;
+    size_t mark = mvg_arena_mark(s->ws);
     if (pl_stage(s->o, r, 3)) return MVG_ECALLBACK;
+    /* one sign's report: in the arena while the search runs (the stages'
+     * plan, pl_alloc), not under the later stages' bundles */
+    sr = (mvg_recon_search_report *)mvg_arena_alloc(s->ws, sizeof *sr);
+    if (!sr) return MVG_ENOMEM;
     so = s->o->search;
     so.p2e.flags = s->flags & (MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS);
     s->nc = 0;
@@ -580,7 +597,10 @@ static mvg_status pl_search(pl_state *s)
         mvg_status s2;
         if (!r->cheiral.feasible[sg]) continue;
         s2 = mvg_recon_search(s->tu, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, sr, s->ws);
-        if (s2 == MVG_ENOMEM) return s2;
+        if (s2 == MVG_ENOMEM) {
+            mvg_arena_reset(s->ws, mark);
+            return s2;
+        }
         if (s2 == MVG_OK && (!found || sr->best_cost < r->search.best_cost)) {
             r->search = *sr;
             r->search_sign = sg;
@@ -596,6 +616,7 @@ static mvg_status pl_search(pl_state *s)
                 s->pool->cc[s->nc] = sr->kept_cost[j];
             }
     }
+    mvg_arena_reset(s->ws, mark);
     if (!found) return MVG_ENOTPD;
     for (j = 0; j < r->search.n_kept; j++) mvg__recon_denormalize_k(s->Ni, r->search.kept_K[j]);
     /* the pool in order of eq. (5) (insertion sort of indices, at most 16) */
