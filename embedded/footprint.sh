@@ -353,6 +353,14 @@ echo '```'
 cat $NT/stages-double.log $NT/stages-float.log | grep -E '^(15x50|peak|arena)'
 echo '```'
 echo
+echo "The same with the small-RAM options (\`EMB_LOWMEM=1 $NT/pipeline_native-double stages\`, and -float;"
+echo "stage 0's line is the input checks and the pipeline's plan, whose blocks are taken and given back"
+echo "on the arena before stage 1, not a stage's use):"
+echo
+echo '```'
+cat $NT/stages-lowmem-double.log $NT/stages-lowmem-float.log 2>/dev/null | grep -E '^(15x50|peak|arena)' || true
+echo '```'
+echo
 note=""
 echo "With the default (dense) bundle solver the M7 15x50 arena is ${arena_dense:-?} bytes; the line below is the small-RAM options' (the minimal program's)."
 echo

@@ -198,7 +198,12 @@ $(EMB_NATIVE)/sweep-%.log: $(EMB_NATIVE)/pipeline_native-%
 	$< sweep $(EMB_SWEEP_SEEDS) > $@.tmp && mv $@.tmp $@
 $(EMB_NATIVE)/stages-%.log: $(EMB_NATIVE)/pipeline_native-%
 	$< stages 15 50 1 1 > $@.tmp && mv $@.tmp $@
-EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_NATIVE)/stages-$(r).log)
+# the same with the small-RAM options (the minimal program's): what each
+# stage holds when the bundles are matrix-free
+$(EMB_NATIVE)/stages-lowmem-%.log: $(EMB_NATIVE)/pipeline_native-%
+	EMB_LOWMEM=1 $< stages 15 50 1 1 > $@.tmp && mv $@.tmp $@
+EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_NATIVE)/stages-$(r).log \
+    $(EMB_NATIVE)/stages-lowmem-$(r).log)
 .PRECIOUS: $(EMB_NATIVE)/pipeline_native-%
 
 footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_LTO_DIR)/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
