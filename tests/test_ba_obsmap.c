@@ -119,10 +119,9 @@ static void problem(fixture *f, mvg_ba_problem *pb, int mapped)
 static void run(fixture *f, int mapped, mvg_ba_solver solver, mvg_ba_loss loss, mvg_real *x,
                 mvg_ba_report *rep)
 {
-    static unsigned char buf[1 << 14];
     mvg_ba_problem pb;
     mvg_ba_options o;
-    mvg_arena a;
+    tu_arena ta;
     size_t q;
     problem(f, &pb, mapped);
     mvg_ba_options_default(&o);
@@ -131,13 +130,17 @@ static void run(fixture *f, int mapped, mvg_ba_solver solver, mvg_ba_loss loss, 
     o.loss_scale = MVG_R(0.01);
     o.max_iter = 30;
     q = mvg_ba_workspace(&pb, &o);
-    assert_true(q > 0 && q < sizeof buf);
-    assert_int_equal(mvg_arena_init(&a, buf, q), MVG_OK);
+    assert_true(q > 0 && q != SIZE_MAX);
+    tu_arena_open(&ta, q);                 /* exactly the query */
     memcpy(x, f->x0, sizeof f->x0);
     {
-        mvg_status st = mvg_ba_solve(&pb, &o, x, rep, &a);
+        mvg_status st = mvg_ba_solve(&pb, &o, x, rep, &ta.a);
+        if (!(st == MVG_OK || st == MVG_ENOCONV))
+            print_error("solver %d loss %d mapped %d: %s (query %lu)\n", (int)solver, (int)loss,
+                        mapped, mvg_status_name(st), (unsigned long)q);
         assert_true(st == MVG_OK || st == MVG_ENOCONV);
     }
+    tu_arena_close(&ta, 0);
 }
 
 static void test_obsmap_same_bits(void **state)
@@ -166,12 +169,11 @@ static void test_obsmap_same_bits(void **state)
 
 static void test_obsmap_nonfinite(void **state)
 {
-    static unsigned char buf[1 << 14];
     fixture f;
     mvg_ba_problem pb;
     mvg_ba_options o;
     mvg_ba_report rep;
-    mvg_arena a;
+    tu_arena ta;
     mvg_real x[3 * NC + 3 * NP], map[6];
     int e;
     (void)state;
@@ -184,10 +186,11 @@ static void test_obsmap_nonfinite(void **state)
         problem(&f, &pb, 1);
         pb.obs_map = map;
         assert_int_equal(mvg_ba_workspace(&pb, &o), MVG_WS_INVALID);
-        assert_int_equal(mvg_arena_init(&a, buf, sizeof buf), MVG_OK);
+        tu_arena_open(&ta, 1 << 14);
         memcpy(x, f.x0, sizeof x);
-        assert_int_equal(mvg_ba_solve(&pb, &o, x, &rep, &a), MVG_EINVAL);
+        assert_int_equal(mvg_ba_solve(&pb, &o, x, &rep, &ta.a), MVG_EINVAL);
         assert_memory_equal(x, f.x0, sizeof x);
+        tu_arena_close(&ta, 0);
     }
 }
 
