@@ -15,7 +15,13 @@ typedef struct proj_ctx {
     unsigned char *vok, *pok, *vfail;
     mvg_ba_obs *bobs;           /* [no] observation k, normalized (the
                                    bundles' list: inactive ones predict
-                                   themselves, see mvg__recon_project) */
+                                   themselves, see mvg__recon_project),
+                                   or NULL (MVG_BA_CG, the small-RAM
+                                   solver): then t->obs through T, on the
+                                   fly (mvg__recon_obs_xy), and the
+                                   bundles read t->obs with T as their
+                                   obs_map                              */
+    mvg_real T[9];              /* the normalization (proj_setup)     */
     unsigned char *fcam, *fpt;
     mvg_ba_obs *cobs;           /* [no] the bundles' compact list, or
                                    NULL (proj_ba_list)               */
@@ -43,6 +49,12 @@ typedef struct proj_ctx {
     mvg_real min_inlier_ratio;
     mvg_rng rng;
 } proj_ctx;
+
+/* Observation k in normalized coordinates: bobs[k].x, or without the
+ * copy T applied to t->obs[k] by the expression of
+ * mvg_normalize_apply_2d (the same bits as the copy).  Out of line
+ * (recon_projective.c): one call is smaller than its body at every use. */
+void mvg__recon_obs_xy(const proj_ctx *c, int k, mvg_real xy[2]);
 
 /* u = (P X)_{1,2} / (P X)_3 for observation k of camera cam and point pt
  * (the mvg_ba_problem callback; user NULL: no activity test). */
