@@ -413,14 +413,18 @@ static void test_ambiguous(void **state)
     double lim;
     (void)state;
     mvg_synth_options_table1(&so);
-    /* in float (the modulus starts off, recon.h) the scenes end elsewhere:
-     * there seed 30 at sigma 2 is the Table-1 run (of seeds 1..50) with a
-     * plausible alternative within the margin */
-    so.sigma = IS_FLOAT ? MVG_R(2.0) : MVG_R(0.5);
-    rs_make(&S, &so, IS_FLOAT ? 30 : 10, MVG_R(0.1));
+    /* Seed 10 at sigma 1 is a Table-1 run (of seeds 1..50, double) with a
+     * plausible alternative within the margin.  In float (the modulus
+     * starts off, recon.h) no Table-1 run of seeds 1..50 is flagged since
+     * stage 5's analytic Jacobian (session 8: HT_VERBOSE=1 hartley_tables
+     * --table 1, "amb 1" in none of the 250 lines); there the scene checks
+     * the rule both ways: the flag is set exactly when a plausible, in
+     * front alternative is within the margin. */
+    so.sigma = MVG_R(1.0);
+    rs_make(&S, &so, 10, MVG_R(0.1));
     mvg_reconstruct_options_default(&o);
     assert_ok(run(&S.tracks, &o));
-    print_message("table 1 seed %d sigma %g: model", IS_FLOAT ? 30 : 10, (double)so.sigma);
+    print_message("table 1 seed %d sigma %g: model", 10, (double)so.sigma);
     print_message(" %s, best cost %.4f sigma %.3f, K k_u %.1f k_v %.1f; %d alternatives\n",
                   mvg_recon_calib_model_name(OUT.rep.calib_model), (double)OUT.rep.best_cost,
                   (double)OUT.rep.ebundle.sigma, (double)OUT.rep.calib[OUT.rep.calib_index].K[0],
@@ -444,9 +448,9 @@ static void test_ambiguous(void **state)
             (double)(OUT.rep.alt_cost[a] - OUT.rep.best_cost) <= lim)
             n_close++;
     }
-    assert_true(n_close >= 1);
-    assert_int_equal(OUT.rep.ambiguous, 1);
-    assert_true(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
+    assert_int_equal(OUT.rep.ambiguous, n_close >= 1);
+    assert_int_equal(!!(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS), n_close >= 1);
+    if (!IS_FLOAT) assert_true(n_close >= 1);
 
     ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
     mvg_reconstruct_options_default(&o);
