@@ -18,6 +18,7 @@
 #include "recon_scene.h"
 #include "mvg/rotation.h"
 #include "support/oxford.h"
+#include "../src/recon/recon_internal.h"
 
 #define AX_N 6
 #define IS_FLOAT (sizeof(mvg_real) == 4)
@@ -207,15 +208,22 @@ static void test_common_axis_skew_rejected(void **state)
         /* float (seen since the session-7 merges moved float's rounding):
          * the zero-skew bundle's covariance system is not positive definite
          * in 24 bits along the common axis's weak direction, so that model
-         * cannot be the reference; the answer is then the first model that
-         * converged to a plausible K with a covariance, and says so */
+         * cannot be the reference.  The full fit, implausible only by its
+         * singular covariance, is a witness (recon.h): the held principal
+         * point, the one plausible model, is tested against it and
+         * rejected by its chi^2 as in double, so no model is accepted and
+         * the answer is the full fit, flagged NONE_PLAUSIBLE (before the
+         * witness rule: the held point, at twice the full fit's RMS, was
+         * returned as determined) */
         print_message("[  NOTE    ] float: zero skew's K covariance singular; answer %s\n",
                       mvg_recon_calib_model_name(OUT.rep.calib_model));
-        assert_true(m >= 2);
-        assert_int_equal(OUT.rep.calib[m].verdict, MVG_RECON_CAND_REFERENCE);
-        assert_int_equal(OUT.rep.calib[m].ba_status, MVG_OK);
-        assert_int_equal(OUT.rep.calib[m].implausible, 0);
-        for (int j = 1; j < m; j++) assert_true(OUT.rep.calib[j].implausible != 0);
+        assert_int_equal(OUT.rep.calib[0].implausible, MVG_RECON_IMPL_SINGULAR);
+        assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_NONE_PLAUSIBLE);
+        assert_int_equal(m, 0);
+        assert_int_equal(OUT.rep.calib[3].verdict, MVG_RECON_CAND_REJECTED_CHI2);
+        assert_int_equal(OUT.rep.calib[3].chi2_ref, 0);
+        assert_true(OUT.rep.calib[3].chi2 > OUT.rep.calib[3].chi2_limit);
+        assert_true(OUT.rep.calib[3].rms > MVG_R(1.5) * OUT.rep.calib[0].rms);
         return;
     }
     assert_true(m >= 1 && m < MVG_RECON_CALIB_MODELS - 1);
@@ -228,6 +236,85 @@ static void test_common_axis_skew_rejected(void **state)
     assert_true(OUT.rep.calib[3].chi2 > OUT.rep.calib[3].chi2_limit);
     assert_true(OUT.rep.calib[m].rms <= MVG_R(1.05) * OUT.rep.calib[0].rms);
     assert_true(OUT.rep.calib[3].rms > MVG_R(1.5) * OUT.rep.calib[0].rms);
+}
+
+/* A model implausible only by its singular K covariance is a witness
+ * (recon.h, mvg__recon_calib_judge): never an answer, but the first
+ * plausible model must pass the chi^2 test against its cost to become the
+ * reference.  Figures made by hand: a witness at C 100 (sigma 1, 150
+ * observations), then a plausible reduction 2 parameters down at C 160
+ * (chi^2 60 > 9.21: rejected) and one at C 104 (chi^2 4: the reference);
+ * without a witness the first plausible model is the reference at any
+ * cost, as before. */
+static void test_witness_rule(void **state)
+{
+    mvg_recon_calib_figures cal[4];
+    mvg_real cref = 0;
+    int m, ref = -1;
+    (void)state;
+    memset(cal, 0, sizeof cal);
+    for (m = 0; m < 4; m++) {
+        cal[m].tried = 1;
+        cal[m].status = MVG_OK;
+        cal[m].ba_status = MVG_OK;
+        cal[m].n_obs = 150;
+        cal[m].sigma = 1;
+    }
+    cal[0].implausible = MVG_RECON_IMPL_SINGULAR;
+    cal[0].cost = 100;
+    cal[1].implausible = MVG_RECON_IMPL_SINGULAR | MVG_RECON_IMPL_ASPECT;  /* not a witness */
+    cal[1].cost = 50;
+    cal[1].n_fixed = 1;
+    cal[2].cost = 160;
+    cal[2].n_fixed = 2;
+    cal[3].cost = 104;
+    cal[3].n_fixed = 2;
+    for (m = 0; m < 4; m++) mvg__recon_calib_judge(cal, m, &ref, &cref);
+    assert_int_equal(cal[0].verdict, MVG_RECON_CAND_IMPLAUSIBLE);
+    assert_int_equal(cal[1].verdict, MVG_RECON_CAND_IMPLAUSIBLE);
+    assert_int_equal(cal[2].verdict, MVG_RECON_CAND_REJECTED_CHI2);
+    assert_int_equal(cal[2].chi2_ref, 0);
+    assert_true(fabs((double)cal[2].chi2 - 60) < 1e-3);
+    assert_int_equal(cal[3].verdict, MVG_RECON_CAND_REFERENCE);
+    assert_int_equal(cal[3].chi2_ref, 0);
+    assert_true(cal[3].chi2 <= cal[3].chi2_limit);
+    assert_int_equal(ref, 3);
+    assert_true(fabs((double)cref - 100) < 1e-3);      /* the witness's cost */
+    /* no witness (a singular covariance at an unconverged bundle is none):
+     * the first plausible model is the reference whatever its cost */
+    ref = -1;
+    cal[0].ba_status = MVG_ENOCONV;
+    for (m = 0; m < 4; m++) mvg__recon_calib_judge(cal, m, &ref, &cref);
+    assert_int_equal(cal[2].verdict, MVG_RECON_CAND_REFERENCE);
+    assert_int_equal(cal[3].verdict, MVG_RECON_CAND_ACCEPTED);
+    assert_int_equal(ref, 2);
+}
+
+/* Noise-free Table-1 scenes whose full and zero-skew covariances are
+ * beyond float's pivot test (seeds 7, 10, 12: before the witness rule
+ * float answered the held principal point at 3.6-7 px RMS): in both
+ * precisions the answer fits the images and its K is the truth. */
+static void test_noise_free_fits(void **state)
+{
+    static const int seeds[3] = {7, 10, 12};
+    mvg_synth_options so;
+    mvg_reconstruct_options o;
+    int i, k;
+    (void)state;
+    for (i = 0; i < 3; i++) {
+        mvg_synth_options_table1(&so);
+        so.sigma = 0;
+        rs_make(&S, &so, (uint64_t)seeds[i], MVG_R(0.1));
+        mvg_reconstruct_options_default(&o);
+        assert_ok(run(&S.tracks, &o));
+        print_message("table 1 seed %d sigma 0: model %s reason %d rms %.3g px, K k_u %.2f k_v %.2f\n",
+                      seeds[i], mvg_recon_calib_model_name(OUT.rep.calib_model),
+                      OUT.rep.calib_reason, (double)OUT.rep.ebundle.rms_after,
+                      (double)OUT.res.K[0], (double)OUT.res.K[4]);
+        assert_true(OUT.rep.ebundle.rms_after < (IS_FLOAT ? 0.01 : 1e-6));
+        for (k = 0; k < 9; k++)
+            assert_true(fabs((double)OUT.res.K[k] - (double)S.K[k]) <= (IS_FLOAT ? 1e-3 : 1e-6) * 2500);
+    }
 }
 
 /* Table 2 (skew -50, aspect 0.9, general motion): the full K is determined
@@ -852,6 +939,8 @@ int main(void)
         cmocka_unit_test(test_settle_in_query),
         cmocka_unit_test(test_alternatives_differ),
         cmocka_unit_test(test_alternatives_plausible),
+        cmocka_unit_test(test_witness_rule),
+        cmocka_unit_test(test_noise_free_fits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

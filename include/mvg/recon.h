@@ -617,6 +617,15 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  *    to MVG_RECON_SETTLE_ITER times ebundle.max_iter steps in all, since
  *    its verdict needs its optimum), is at an implausible K (IMPLAUSIBLE)
  *    or whose run failed (FAILED) is neither a reference nor an answer.
+ *    A converged model before the reference whose only implausibility is
+ *    a singular K covariance is a witness: not an answer, but the first
+ *    plausible model must pass the test above against the witnesses'
+ *    lowest cost to become the reference (REJECTED otherwise).  Holding a
+ *    truly free K direction costs nothing and passes; in single precision
+ *    the covariance's pivot test (n MVG_EPS, chol.h) also fails on
+ *    well-determined narrow-field scenes (Table 1 seeds 7, 10, 12), and
+ *    there the reductions that fit far worse are rejected, the answer the
+ *    full fit with reason NONE_PLAUSIBLE.
  *    The test's premise, an interior maximum-likelihood estimate of the
  *    richer model, fails where the motions leave a K combination free
  *    (rotations about one axis, Hartley §11.3): there the richer model's

@@ -132,7 +132,17 @@ void mvg__recon_calib_plausible(const mvg_real box[4], mvg_recon_calib_figures *
  * plausible model; -1 before it, then set here) and *cref, the lowest
  * cost of the accepted models so far (every later model of the nested
  * ladder is a point of the reference's model too, so the lowest cost seen
- * is the best estimate of the reference's optimum; updated here). */
+ * is the best estimate of the reference's optimum; updated here).
+ * Before a reference, a converged model whose only implausibility is a
+ * singular K covariance (MVG_RECON_IMPL_SINGULAR) is a witness, *ref =
+ * -2 - its index: never an answer, but its cost is a point of every later
+ * model's richer model too, so the first plausible model must pass the
+ * chi^2 test against it to become the reference (recon.h).  Where a K
+ * direction is truly free, holding it costs nothing and the test passes;
+ * where the covariance's pivot test is beyond the precision (single
+ * precision, narrow fields: Table 1 seeds 7, 10, 12 at every sigma in
+ * float, whose full and zero-skew fits are the truth), the reductions
+ * that cost thousands of px^2 are rejected instead of answered. */
 void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_real *cref)
 {
     mvg_recon_calib_figures *f = &cal[m];
@@ -146,13 +156,18 @@ void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_r
      * not an answer; a plausible one counts only at a converged bundle */
     if (f->implausible) {
         f->verdict = MVG_RECON_CAND_IMPLAUSIBLE;
+        if (f->implausible == MVG_RECON_IMPL_SINGULAR && f->ba_status == MVG_OK &&
+            (*ref == -1 || (*ref <= -2 && f->cost < *cref))) {
+            if (*ref == -1) *ref = -2 - m;
+            *cref = f->cost;
+        }
         return;
     }
     if (f->ba_status != MVG_OK) {
         f->verdict = MVG_RECON_CAND_NOT_CONVERGED;
         return;
     }
-    if (*ref < 0 || *ref == m) {
+    if (*ref == -1 || *ref == m) {
         *ref = m;
         *cref = f->cost;
         f->chi2_ref = m;
@@ -160,15 +175,26 @@ void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_r
         return;
     }
     {
-        const mvg_recon_calib_figures *r = &cal[*ref];
+        int w = *ref <= -2 ? -2 - *ref : *ref;    /* the witness, or the reference */
+        const mvg_recon_calib_figures *r = &cal[w];
         mvg_real s2 = r->sigma * r->sigma, dc = f->cost - *cref;
-        f->chi2_ref = *ref;
+        int pass;
+        f->chi2_ref = w;
         /* a reference that fits exactly (sigma 0): only an exact fit is
          * within its noise */
         f->chi2 = s2 > 0 ? dc / s2 : (dc > 0 ? MVG_R(1e30) : 0);
         f->chi2_limit = mvg__recon_chi2_99(f->n_fixed - r->n_fixed);
-        f->verdict = f->chi2 <= f->chi2_limit ? MVG_RECON_CAND_ACCEPTED : MVG_RECON_CAND_REJECTED_CHI2;
-        if (f->verdict == MVG_RECON_CAND_ACCEPTED && f->cost < *cref) *cref = f->cost;
+        pass = f->chi2 <= f->chi2_limit;
+        if (*ref <= -2) {                         /* against a witness */
+            if (pass) {
+                *ref = m;
+                if (f->cost < *cref) *cref = f->cost;
+            }
+            f->verdict = pass ? MVG_RECON_CAND_REFERENCE : MVG_RECON_CAND_REJECTED_CHI2;
+            return;
+        }
+        f->verdict = pass ? MVG_RECON_CAND_ACCEPTED : MVG_RECON_CAND_REJECTED_CHI2;
+        if (pass && f->cost < *cref) *cref = f->cost;
     }
 }
 
