@@ -202,11 +202,13 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
  * sigma is re-estimated (median of the leverage-standardized residual
  * norms over sqrt(2 ln 2), iterated within the threshold) and every
  * observation re-tested: inlier when its standardized error is at most
- * thr = 5 sigma (or the caller's inlier_threshold).  The final bundle
- * runs a few steps with a Cauchy loss (a = 2.385 sigma), re-tests with
- * Hartley's cheirality signs too (an observation whose depth sign
- * disagrees with its camera's and point's is an outlier), then least
- * squares on the inliers, re-tested once more.  inlier (n_obs, may be
+ * thr = 5 sigma (or the caller's inlier_threshold).  The final bundle,
+ * when some inlier's standardized error is above thr at its start, runs a
+ * few steps with a Cauchy loss (a = 2.385 sigma), else least squares,
+ * re-tests with Hartley's cheirality signs too (an observation whose
+ * depth sign disagrees with its camera's and point's is an outlier), then
+ * (after the Cauchy steps, or when a verdict changed) least squares on
+ * the inliers, re-tested once more.  inlier (n_obs, may be
  * NULL) gets 1 for the observations used (estimated view and point,
  * inlier).  Without robust mode every observation is trusted (the plain
  * §6 stage).

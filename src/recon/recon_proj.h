@@ -94,6 +94,11 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio);
 size_t mvg__recon_tri_robust_workspace(int nv);
 /* Noise and threshold from the current residuals (when not fixed). */
 mvg_status mvg__recon_scale(proj_ctx *c);
+/* *gross = 1 when some active observation (an inlier of an estimated view
+ * and point) has a standardized error (the re-test's) above mult * thr
+ * or not finite (a point on the camera's principal plane); else 0.  Scratch: nv + np ints.  MVG_OK or
+ * MVG_ENOMEM. */
+mvg_status mvg__recon_gross(proj_ctx *c, mvg_real mult, int *gross);
 /* Every observation of an estimated view and point re-tested against the
  * current model (act = error <= thr, and the sign test of Hartley's
  * cheirality when sign != 0); points left with fewer than two inliers or

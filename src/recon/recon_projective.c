@@ -622,7 +622,8 @@ static mvg_status proj_plan(int nv, int np, int no, const mvg_recon_projective_o
     if ((st = mvg_arena_need(ws, mvg__recon_resect_robust_workspace(nv, np, no))) != MVG_OK)
         return st;
     if ((st = mvg_arena_need(ws, mvg__recon_tri_robust_workspace(nv))) != MVG_OK) return st;
-    /* mvg__recon_scale: the residuals, the counts */
+    /* mvg__recon_scale: the residuals, the counts (mvg__recon_gross: the
+     * counts alone) */
     if (!mvg_arena_reals(ws, (size_t)(no > 0 ? no : 1)) ||
         !mvg_arena_ints(ws, mvg_size_add((size_t)nv, (size_t)np)))
         return MVG_ENOMEM;
@@ -665,6 +666,28 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
     return st;
 }
 
+/* The final robust sequence runs its Cauchy pass only when the state it
+ * starts from shows a gross error: an active observation (an inlier at
+ * the last re-test, or taken in since by a resection or triangulation)
+ * whose standardized residual (the re-test's) is above PROJ_GROSS_MULT
+ * times the threshold (mvg__recon_gross; 1: 5 sigma).  Without one the
+ * re-test would keep every inlier as it is, no observation the fit holds
+ * is one the robust loss would discount as an outlier, and least squares
+ * on them, then the re-test with the cheirality signs, gives the verdicts
+ * (the step bundles before are least squares + re-test too).  With one
+ * (views resected since the last whole bundle - 30 x 500 and 100 x 5000
+ * -, real corners with heavy-tailed errors - the house -, mismatches) the
+ * sequence is the one before this rule, step for step.
+ * Measured (issue 22, session 8): 15 x 50 the Cauchy pass and one of the
+ * two least-squares bundles left out (6 -> 4 solves, 348.7 M -> 323.0 M
+ * x86 instructions for the whole run); `make tables` "=opt" and Delta1
+ * medians the same or better, bench_robust the same; tried and dropped:
+ * least squares first, then the test on its residuals (and Cauchy from
+ * it when it fails): the house's 3-D error 0.0803 -> 0.0830 (threshold
+ * 1) or 0.0955 (threshold 2); docs/bench/pipeline.md "Stage 1 (session
+ * 8)". */
+#define PROJ_GROSS_MULT MVG_R(1.0)
+
 /* The final least-squares bundles of the robust route stop when a step
  * lowers the cost by at most PROJ_FINAL_EPS sigma^2: at the optimum the
  * cost is about m sigma^2 / 2 for m residuals (two per active
@@ -695,24 +718,36 @@ static mvg_real proj_final_ftol(const proj_ctx *c)
     return f;
 }
 
-/* the last bundles of the robust route: robust, outliers re-tested (the
- * cheirality signs too), then least squares on the inliers until their set
- * stops changing (at most three rounds): the ML estimate of the inliers */
+/* the last bundles of the robust route: when the start shows a gross error
+ * (PROJ_GROSS_MULT) robust, outliers re-tested (the cheirality signs
+ * too), else least squares, re-tested likewise; then, if that changed a
+ * verdict (always after the robust pass), least squares on the inliers
+ * until their set stops changing (at most two more rounds): the ML
+ * estimate of the inliers */
 static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_options *o,
                                     mvg_ba_report *br)
 {
-    int changed;
-    mvg_status st;
-    /* Cauchy (a few steps: only the verdicts are wanted from it), then
-     * every observation re-tested with the cheirality signs */
-    c->loss = MVG_BA_LOSS_CAUCHY;
-    st = proj_robust_bundle(c, o->final_iter < 10 ? o->final_iter : 10, PROJ_STEP_FTOL,
-                            o->max_ray_ratio, 1, br, &changed);
-    c->loss = MVG_BA_LOSS_NONE;
+    int changed, gross;
+    mvg_status st = mvg__recon_gross(c, PROJ_GROSS_MULT, &gross);
     if (st != MVG_OK) return st;
+    if (gross) {
+        /* Cauchy (a few steps: only the verdicts are wanted from it), then
+         * every observation re-tested with the cheirality signs */
+        c->loss = MVG_BA_LOSS_CAUCHY;
+        st = proj_robust_bundle(c, o->final_iter < 10 ? o->final_iter : 10, PROJ_STEP_FTOL,
+                                o->max_ray_ratio, 1, br, &changed);
+        c->loss = MVG_BA_LOSS_NONE;
+        if (st != MVG_OK) return st;
+    } else {
+        /* least squares from the step bundles' state (Hartley's lambda0),
+         * then every observation re-tested with the cheirality signs */
+        st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 1, br,
+                                &changed);
+        if (st != MVG_OK || !changed) return st;
+    }
     /* least squares on the inliers, re-tested once more: the answer is the
      * least-squares (ML) estimate of the inliers it reports (both bundles
-     * start warm: PROJ_WARM_LAMBDA0; both stop by proj_final_ftol) */
+     * start warm: PROJ_WARM_LAMBDA0) */
     c->lambda0 = PROJ_WARM_LAMBDA0;
     st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 0, br,
                             &changed);

@@ -811,6 +811,23 @@ mvg_status mvg__recon_scale(proj_ctx *c)
     return MVG_OK;
 }
 
+mvg_status mvg__recon_gross(proj_ctx *c, mvg_real mult, int *gross)
+{
+    size_t mark = mvg_arena_mark(c->ws);
+    int *cnt = mvg_arena_ints(c->ws, (size_t)c->nv + (size_t)c->np);
+    int k, g = 0;
+    if (!cnt) return MVG_ENOMEM;
+    rb_counts(c, cnt);
+    for (k = 0; k < c->no && !g; k++) {
+        const mvg_obs *o = &c->t->obs[k];
+        if (c->act[k] && c->vok[o->view] && c->pok[o->track])
+            g = !(rb_std_err(c, k, cnt) <= mult * c->thr);   /* not finite: gross */
+    }
+    mvg_arena_reset(c->ws, mark);
+    *gross = g;
+    return MVG_OK;
+}
+
 /* signs s_v of the cameras and t_j of the points that most observations
  * agree with (Hartley §9: for a real scene sign(P_v X_j)_3 = s_v t_j for
  * every observation); sg: nv + np signed chars */
