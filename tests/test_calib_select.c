@@ -53,19 +53,30 @@ static void ax_make(mvg_real f, mvg_real skew, mvg_real sigma, uint64_t seed)
     ax_make_turn(f, skew, sigma, seed, MVG_R(-30.0), MVG_R(12.0));
 }
 
+/* the general form: the axis (unnormalized) and the principal point given */
+static void ax_make_gen(mvg_real f, mvg_real skew, mvg_real pu, mvg_real pv, const mvg_real axis[3],
+                        mvg_real sigma, uint64_t seed, mvg_real ang0, mvg_real dang);
+
 /* the same with view i at ang0 + i dang degrees about the axis */
 static void ax_make_turn(mvg_real f, mvg_real skew, mvg_real sigma, uint64_t seed, mvg_real ang0,
                          mvg_real dang)
 {
+    static const mvg_real axis[3] = {MVG_R(0.25), MVG_R(1.0), MVG_R(0.45)};
+    ax_make_gen(f, skew, MVG_R(330.0), MVG_R(250.0), axis, sigma, seed, ang0, dang);
+}
+
+static void ax_make_gen(mvg_real f, mvg_real skew, mvg_real pu, mvg_real pv, const mvg_real axis[3],
+                        mvg_real sigma, uint64_t seed, mvg_real ang0, mvg_real dang)
+{
     mvg_rng rng;
-    mvg_real ax[3] = {MVG_R(0.25), MVG_R(1.0), MVG_R(0.45)}, nn;
+    mvg_real ax[3], nn;
     int i, j, k;
     mvg_rng_seed(&rng, seed);
-    nn = MVG_M(sqrt)(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
-    for (k = 0; k < 3; k++) ax[k] /= nn;
+    nn = MVG_M(sqrt)(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    for (k = 0; k < 3; k++) ax[k] = axis[k] / nn;
     memset(A.K, 0, sizeof A.K);
-    A.K[0] = f; A.K[1] = skew; A.K[2] = MVG_R(330.0);
-    A.K[4] = f; A.K[5] = MVG_R(250.0); A.K[8] = 1;
+    A.K[0] = f; A.K[1] = skew; A.K[2] = pu;
+    A.K[4] = f; A.K[5] = pv; A.K[8] = 1;
     for (j = 0; j < AX_M; j++) {
         mvg_real p[3], r2;
         do {
@@ -182,6 +193,73 @@ static void test_common_axis_reduced(void **state)
     }
 }
 
+/* Rotations about one axis near the image's vertical (as the Oxford
+ * house's, Hartley §11.3): the principal point's v coordinate trades off
+ * against the focal length and the rotations, its u coordinate does not.
+ * The true point (380, 250) is 60 px right of the frame's centre (319.5,
+ * 239.5) and 10 px below: the ladder holds only the weak p_v there (model
+ * 3, accepted by its chi^2), p_u comes out of the data near its truth;
+ * holding p_u instead, forced, is rejected by the same test. */
+static void test_common_axis_one_pp(void **state)
+{
+    static const mvg_real axis[3] = {MVG_R(0.05), MVG_R(1.0), MVG_R(0.35)};
+    mvg_reconstruct_options o;
+    const mvg_recon_calib_figures *f3 = &OUT.rep.calib[3];
+    double cref, s2, chi2_pu, tol = IS_FLOAT ? 1e-4 : 1e-9;
+    int m, r, n_fixed_r;
+    (void)state;
+    ax_make_gen(MVG_R(800.0), 0, MVG_R(380.0), MVG_R(250.0), axis, MVG_R(0.3), 8, MVG_R(-30.0),
+                MVG_R(12.0));
+    mvg_reconstruct_options_default(&o);
+    o.image_size[0] = 640;
+    o.image_size[1] = 480;
+    assert_ok(run(&A.tracks, &o));
+    print_calib("common axis near the vertical");
+    assert_true(OUT.rep.warnings & MVG_RECON_W_COMMON_AXIS);
+    /* the answer: p_v alone held, at the image's centre */
+    assert_int_equal(OUT.rep.calib_model,
+                     MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PV);
+    assert_int_equal(OUT.rep.calib_index, 3);
+    assert_int_equal(f3->tried, 1);
+    assert_int_equal(f3->flags, OUT.rep.calib_model);
+    assert_int_equal(f3->n_fixed, 3);
+    assert_int_equal(f3->verdict, MVG_RECON_CAND_ACCEPTED);
+    assert_true(f3->chi2 <= f3->chi2_limit);
+    assert_int_equal(OUT.rep.calib_pp_source, MVG_RECON_PP_IMAGE);
+    assert_true(fabs((double)OUT.res.K[5] - 239.5) <= tol * 240);
+    assert_true(OUT.res.K_sd[4] == 0 && OUT.res.K_sd[2] > 0);
+    /* the model the coordinate was chosen by had p_v the weaker (relative
+     * to the frame's height against p_u's to its width) */
+    r = f3->chi2_ref;
+    assert_true(r >= 0 && r < 3);
+    for (m = 2; m >= 0 && OUT.rep.calib[m].verdict != MVG_RECON_CAND_ACCEPTED &&
+                OUT.rep.calib[m].verdict != MVG_RECON_CAND_REFERENCE;
+         m--)
+        ;
+    assert_true(m >= 0);
+    assert_true((double)OUT.rep.calib[m].k_sd[4] / 480 > (double)OUT.rep.calib[m].k_sd[2] / 640);
+    /* p_u and f from the data, near the truth (p_u 60 px off the centre) */
+    assert_true(fabs((double)OUT.res.K[2] - 380) <= 3 * (double)OUT.res.K_sd[2] + 0.5);
+    assert_true(fabs((double)OUT.res.K[2] - 380) <= 5);
+    assert_true(fabs((double)OUT.res.K[0] - 800) <= 3 * (double)OUT.res.K_sd[0] + 0.5);
+    assert_true(fabs((double)OUT.res.K[0] - 800) <= 0.05 * 800);
+    /* the other coordinate held (forced) is rejected by the same test
+     * against the same reference: p_u is determined, and off the centre */
+    cref = (double)OUT.rep.calib[r].cost;
+    for (m = r + 1; m < 3; m++)
+        if (OUT.rep.calib[m].verdict == MVG_RECON_CAND_ACCEPTED && (double)OUT.rep.calib[m].cost < cref)
+            cref = (double)OUT.rep.calib[m].cost;
+    s2 = (double)OUT.rep.calib[r].sigma * (double)OUT.rep.calib[r].sigma;
+    n_fixed_r = OUT.rep.calib[r].n_fixed;
+    o.flags = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PU;
+    assert_ok(run(&A.tracks, &o));
+    print_calib("the same, p_u held (forced)");
+    chi2_pu = ((double)OUT.rep.calib[0].cost - cref) / s2;
+    print_message("  p_u held: chi2 %.1f against the limit %.2f\n", chi2_pu,
+                  mvg__test_chi2(3 - n_fixed_r));
+    assert_true(chi2_pu > mvg__test_chi2(3 - n_fixed_r));
+}
+
 /* The same motion with a large skew (120 at f 800): the full model's
  * bundle, settled (recon.h: a bundle at its limit at a plausible K goes
  * on), descends along the common axis to a degenerate K (field of view
@@ -215,19 +293,25 @@ static void test_common_axis_skew_rejected(void **state)
         assert_int_equal(OUT.rep.calib[m].verdict, MVG_RECON_CAND_REFERENCE);
         assert_int_equal(OUT.rep.calib[m].ba_status, MVG_OK);
         assert_int_equal(OUT.rep.calib[m].implausible, 0);
-        for (int j = 1; j < m; j++) assert_true(OUT.rep.calib[j].implausible != 0);
+        /* (model 3 needs an accepted model's covariance: not tried) */
+        for (int j = 1; j < m; j++)
+            assert_true(!OUT.rep.calib[j].tried || OUT.rep.calib[j].implausible != 0);
         return;
     }
-    assert_true(m >= 1 && m < MVG_RECON_CALIB_MODELS - 1);
+    assert_true(m >= 1 && m < 3);
     assert_int_equal(OUT.rep.calib[m].verdict, MVG_RECON_CAND_REFERENCE);
     assert_int_equal(OUT.rep.calib[m].ba_status, MVG_OK);
     assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_REJECTED);
-    assert_int_equal(OUT.rep.calib[3].tried, 1);
-    assert_int_equal(OUT.rep.calib[3].verdict, MVG_RECON_CAND_REJECTED_CHI2);
-    assert_int_equal(OUT.rep.calib[3].chi2_ref, m);
-    assert_true(OUT.rep.calib[3].chi2 > OUT.rep.calib[3].chi2_limit);
+    /* the skew is real: holding the principal point, one coordinate
+     * (model 3) or both (model 4), is rejected too */
+    for (int j = 3; j < MVG_RECON_CALIB_MODELS; j++) {
+        assert_int_equal(OUT.rep.calib[j].tried, 1);
+        assert_int_equal(OUT.rep.calib[j].verdict, MVG_RECON_CAND_REJECTED_CHI2);
+        assert_int_equal(OUT.rep.calib[j].chi2_ref, m);
+        assert_true(OUT.rep.calib[j].chi2 > OUT.rep.calib[j].chi2_limit);
+        assert_true(OUT.rep.calib[j].rms > MVG_R(1.5) * OUT.rep.calib[0].rms);
+    }
     assert_true(OUT.rep.calib[m].rms <= MVG_R(1.05) * OUT.rep.calib[0].rms);
-    assert_true(OUT.rep.calib[3].rms > MVG_R(1.5) * OUT.rep.calib[0].rms);
 }
 
 /* Table 2 (skew -50, aspect 0.9, general motion): the full K is determined
@@ -274,7 +358,7 @@ static void test_forced(void **state)
     o.principal_point[1] = MVG_R(249.25);
     assert_ok(run(&A.tracks, &o));
     assert_int_equal(OUT.rep.calib_model, o.flags);
-    assert_int_equal(OUT.rep.calib_index, 3);
+    assert_int_equal(OUT.rep.calib_index, 4);
     assert_int_equal(OUT.rep.calib_reason, MVG_RECON_CALIB_FORCED);
     assert_int_equal(OUT.rep.calib_pp_source, MVG_RECON_PP_GIVEN);
     assert_true(fabs((double)OUT.res.K[2] - 331.5) <= tol * 331.5);
@@ -282,6 +366,24 @@ static void test_forced(void **state)
     assert_true(OUT.res.K[0] == OUT.res.K[4]);
     assert_true(OUT.res.K[1] == 0);
     assert_true(OUT.res.K_sd[2] == 0 && OUT.res.K_sd[4] == 0);
+    /* one coordinate held (ladder model 3, forced): that one at the given
+     * point's, the other free and estimated */
+    o.flags = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PV;
+    assert_ok(run(&A.tracks, &o));
+    assert_int_equal(OUT.rep.calib_model, o.flags);
+    assert_int_equal(OUT.rep.calib_index, 3);
+    assert_string_equal(mvg_recon_calib_model_name(OUT.rep.calib_model),
+                        "zero-skew+square-pixels+fixed-pv");
+    assert_true(fabs((double)OUT.res.K[5] - 249.25) <= tol * 249.25);
+    assert_true(OUT.res.K_sd[4] == 0 && OUT.res.K_sd[2] > 0);
+    assert_true(fabs((double)OUT.res.K[2] - 331.5) > tol * 331.5);
+    o.flags = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PU;
+    assert_ok(run(&A.tracks, &o));
+    assert_int_equal(OUT.rep.calib_index, 3);
+    assert_true(fabs((double)OUT.res.K[2] - 331.5) <= tol * 331.5);
+    assert_true(OUT.res.K_sd[2] == 0 && OUT.res.K_sd[4] > 0);
+    assert_true(fabs((double)OUT.res.K[5] - 249.25) > tol * 249.25);
+    o.flags = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP;
     /* without a given point: the image centre, else the observations' box */
     o.principal_point_set = 0;
     o.image_size[0] = 641;
@@ -321,7 +423,14 @@ static void test_bad_options(void **state)
     (void)state;
     ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
     mvg_reconstruct_options_default(&o);
-    o.flags = 8;
+    o.flags = 4;                      /* no constraint (the old FIXED_PP) */
+    assert_status(run(&A.tracks, &o), MVG_EINVAL);
+    o.flags = 32;
+    assert_status(run(&A.tracks, &o), MVG_EINVAL);
+    o.flags = MVG_RECON_FIXED_PV;
+    o.principal_point_set = 1;
+    o.principal_point[0] = 0;
+    o.principal_point[1] = (mvg_real)INFINITY;
     assert_status(run(&A.tracks, &o), MVG_EINVAL);
     o.flags = MVG_RECON_FIXED_PP;
     o.principal_point_set = 1;
@@ -363,8 +472,12 @@ static void test_bad_options(void **state)
         assert_status(mvg_reconstruct(&A.tracks, &o, &rr, NULL, &tb.a), MVG_EINVAL);
         tu_arena_close(&tb, 0);
     }
-    eo.flags = 16;
+    eo.flags = 4;                     /* no constraint (the old FIXED_PP) */
     eo.pp[1] = 0;
+    tu_arena_open(&ta, mvg_recon_euclidean_ba_workspace(&S.tracks, &eo));
+    assert_status(mvg_recon_euclidean_ba(&S.tracks, &eo, &e, NULL, &ta.a), MVG_EINVAL);
+    tu_arena_close(&ta, 0);
+    eo.flags = 32;
     tu_arena_open(&ta, mvg_recon_euclidean_ba_workspace(&S.tracks, &eo));
     assert_status(mvg_recon_euclidean_ba(&S.tracks, &eo, &e, NULL, &ta.a), MVG_EINVAL);
     tu_arena_close(&ta, 0);
@@ -420,13 +533,15 @@ static void test_ambiguous(void **state)
     rs_make(&S, &so, IS_FLOAT ? 30 : 10, MVG_R(0.1));
     mvg_reconstruct_options_default(&o);
     assert_ok(run(&S.tracks, &o));
+    print_calib("table 1, ambiguous");
     print_message("table 1 seed %d sigma %g: model", IS_FLOAT ? 30 : 10, (double)so.sigma);
     print_message(" %s, best cost %.4f sigma %.3f, K k_u %.1f k_v %.1f; %d alternatives\n",
                   mvg_recon_calib_model_name(OUT.rep.calib_model), (double)OUT.rep.best_cost,
                   (double)OUT.rep.ebundle.sigma, (double)OUT.rep.calib[OUT.rep.calib_index].K[0],
                   (double)OUT.rep.calib[OUT.rep.calib_index].K[4], OUT.rep.n_alt);
     lim = (double)mvg__test_chi2(5 - ((OUT.rep.calib_model & 1) + ((OUT.rep.calib_model >> 1) & 1) +
-                                      2 * ((OUT.rep.calib_model >> 2) & 1))) *
+                                      !!(OUT.rep.calib_model & MVG_RECON_FIXED_PU) +
+                                      !!(OUT.rep.calib_model & MVG_RECON_FIXED_PV))) *
           (double)OUT.rep.ebundle.sigma * (double)OUT.rep.ebundle.sigma;
     for (a = 0; a < OUT.rep.n_alt; a++) {
         double dk = 0;
@@ -527,7 +642,7 @@ static void test_alternatives_differ(void **state)
 static int mvg__test_n_fixed(int flags)
 {
     return !!(flags & MVG_RECON_ZERO_SKEW) + !!(flags & MVG_RECON_SQUARE_PIXELS) +
-           2 * !!(flags & MVG_RECON_FIXED_PP);
+           !!(flags & MVG_RECON_FIXED_PU) + !!(flags & MVG_RECON_FIXED_PV);
 }
 
 /* The test's own plausibility of K (recon.h, "plausible", without the
@@ -672,6 +787,13 @@ static void test_none_plausible(void **state)
     assert_int_equal(f0->verdict, MVG_RECON_CAND_IMPLAUSIBLE);
     for (m = 1; m < MVG_RECON_CALIB_MODELS; m++) {
         const mvg_recon_calib_figures *f = &OUT.rep.calib[m];
+        /* model 3 (one coordinate held) needs an accepted model's
+         * covariance to name its coordinate: none here, not tried */
+        if (m == 3) {
+            assert_int_equal(f->tried, 0);
+            assert_int_equal(f->verdict, MVG_RECON_CAND_NOT_TRIED);
+            continue;
+        }
         assert_int_equal(f->tried, 1);
         assert_true(f->verdict == MVG_RECON_CAND_IMPLAUSIBLE ||
                     f->verdict == MVG_RECON_CAND_NOT_CONVERGED || f->verdict == MVG_RECON_CAND_FAILED);
@@ -835,6 +957,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_words),
         cmocka_unit_test(test_common_axis_reduced),
+        cmocka_unit_test(test_common_axis_one_pp),
         cmocka_unit_test(test_common_axis_skew_rejected),
         cmocka_unit_test(test_general_full),
         cmocka_unit_test(test_forced),

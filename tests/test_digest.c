@@ -371,6 +371,9 @@ static void test_perturb_report(void **state)
     check_int(&rep.calib[1].verdict, "rep.calib.ints[1]");
     check_int(&rep.calib[2].chi2_ref, "rep.calib.ints[2]");
     check_int(&rep.calib[0].implausible, "rep.calib.ints[0]");
+    check_int(&rep.calib[4].tried, "rep.calib.ints[4]");
+    check_real(&rep.calib[4].sigma, "rep.calib.reals[4]");
+    check_real(&rep.calib[4].K[5], "rep.calib.K[4]");
     check_real(&rep.calib[1].aspect, "rep.calib.reals[1]");
     check_real(&rep.calib[3].skew_ratio, "rep.calib.reals[3]");
     check_real(&rep.calib[0].field_deg, "rep.calib.reals[0]");
@@ -429,7 +432,7 @@ static void test_order_matters(void **state)
 struct dg_align { char c; double d; };
 static void test_layout(void **state)
 {
-    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1652 : 1636) : 2928, res_sz;
+    size_t rep_sz = IS_FLOAT ? (sizeof(void *) == 8 ? 1812 : 1792) : 3216, res_sz;
     (void)state;
     if (offsetof(struct dg_align, d) != 8 || (sizeof(void *) != 8 && sizeof(void *) != 4)) {
         printf("[  SKIP    ] struct sizes recorded for LP64 and ILP32 with 8-byte double only\n");

@@ -515,8 +515,11 @@ static void print_calib(const mvg_reconstruct_report *rep)
     printf("calibration model: %s (%s)", mvg_recon_calib_model_name(rep->calib_model),
            rep->calib_reason >= 0 && rep->calib_reason < 6 ? why[rep->calib_reason] : "?");
     if (rep->calib_model & MVG_RECON_FIXED_PP)
-        printf(", principal point held at (%.1f, %.1f)%s", (double)rep->calib_pp[0],
-               (double)rep->calib_pp[1],
+        printf(", principal point %s held at (%.1f, %.1f)%s",
+               (rep->calib_model & MVG_RECON_FIXED_PP) == MVG_RECON_FIXED_PP ? "(both)"
+               : rep->calib_model & MVG_RECON_FIXED_PU                      ? "p_u"
+                                                                             : "p_v",
+               (double)rep->calib_pp[0], (double)rep->calib_pp[1],
                rep->calib_pp_source == MVG_RECON_PP_OBS_BOX ? " (observations' bounding-box centre)"
                : rep->calib_pp_source == MVG_RECON_PP_IMAGE ? " (image centre)" : " (given)");
     printf("\n");
@@ -586,7 +589,8 @@ static void house_truth(const char *dir, const mvg_tracks *t, const unsigned cha
     if (ng == nv) {
         if (rep->calib_model & MVG_RECON_ZERO_SKEW) Kg[1] = 0;
         if (rep->calib_model & MVG_RECON_SQUARE_PIXELS) Kg[0] = Kg[4] = (Kg[0] + Kg[4]) / 2;
-        if (rep->calib_model & MVG_RECON_FIXED_PP) { Kg[2] = rep->calib_pp[0]; Kg[5] = rep->calib_pp[1]; }
+        if (rep->calib_model & MVG_RECON_FIXED_PU) Kg[2] = rep->calib_pp[0];
+        if (rep->calib_model & MVG_RECON_FIXED_PV) Kg[5] = rep->calib_pp[1];
         for (pass = 0; pass < 2; pass++) {
             mvg_tracks t2 = *t;
             mvg_euclidean e;
@@ -957,6 +961,8 @@ int main(int argc, char **argv)
         house(hdir, &ab, 0, 0);                /* each model forced */
         house(hdir, &ab, MVG_RECON_ZERO_SKEW, 0);
         house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS, 0);
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PU, 0);
+        house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PV, 0);
         house(hdir, &ab, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP, 0);
     }
     free(ab.buf);

@@ -54,6 +54,7 @@ export type KEntry = 'k_u' | 'skew' | 'p_u' | 'k_v' | 'p_v';
 
 /** The calibration model's name: its constraints joined by '+' ("full" when none). */
 export type CalibrationModelName = 'full' | 'zero-skew' | 'zero-skew+square-pixels' |
+  'zero-skew+square-pixels+fixed-pv' | 'zero-skew+square-pixels+fixed-pu' |
   'zero-skew+square-pixels+fixed-pp' | string;
 
 /**
@@ -152,10 +153,12 @@ export interface KStd { ku: number; s: number; pu: number; kv: number; pv: numbe
  *  criterion's figures (include/mvg/recon.h mvg_recon_calib_figures). */
 export interface CalibrationCandidate {
   model: CalibrationModelName;
-  /** Its constraints: MVG_RECON_ZERO_SKEW 1 | SQUARE_PIXELS 2 | FIXED_PP 4. */
+  /** Its constraints: MVG_RECON_ZERO_SKEW 1 | SQUARE_PIXELS 2 | FIXED_PU 8 |
+   *  FIXED_PV 16 (FIXED_PP 24: both). */
   flags: number;
   /** Its place on the ladder: 0 full, 1 zero skew, 2 + square pixels, 3 +
-   *  principal point held; -1 for a forced model off it (square pixels alone, ...). */
+   *  the weak principal-point coordinate held (p_u or p_v), 4 + principal
+   *  point held; -1 for a forced model off it (square pixels alone, ...). */
   ladderIndex: number;
   /** The K entries it estimates. */
   free: KEntry[];
@@ -224,7 +227,8 @@ export interface CalibrationAlternative {
  *  "calibration_model" and "calibration"). */
 export interface Calibration {
   model: CalibrationModelName;
-  /** MVG_RECON_* constraints of the model: ZERO_SKEW 1 | SQUARE_PIXELS 2 | FIXED_PP 4. */
+  /** MVG_RECON_* constraints of the model: ZERO_SKEW 1 | SQUARE_PIXELS 2 |
+   *  FIXED_PU 8 | FIXED_PV 16 (FIXED_PP 24: both). */
   flags: number;
   free: KEntry[];
   /** The ladder index of the model (-1: a forced model off the ladder, e.g. square pixels alone). */
@@ -235,8 +239,9 @@ export interface Calibration {
   /** Why, in model.json's words, and its MVG_RECON_CALIB_* code. */
   reason: string;
   reasonCode: number;
-  /** Where the model holds (p_u, p_v) (px), null when it is free. */
-  principalPoint: [number, number] | null;
+  /** Where the model holds (p_u, p_v) (px; a coordinate it leaves free:
+   *  null), null when both are free. */
+  principalPoint: [number | null, number | null] | null;
   principalPointSource: 'none' | 'given' | 'image centre' | "centre of the observations' bounding box";
   /** The models tried, in ladder order (forced: the forced model alone). */
   candidates: CalibrationCandidate[];
@@ -357,7 +362,7 @@ export interface Model {
   calibration?: {
     free: KEntry[];
     reason: string;
-    principal_point_held: [number, number] | null;
+    principal_point_held: [number | null, number | null] | null;
     principal_point_source: string;
     candidates: Array<{
       model: string; status: string; bundle_status: string; n_fixed: number; n_obs: number;

@@ -77,12 +77,16 @@ const RECONSTRUCT_OPTIONS = ['method', 'zeroSkew', 'squarePixels', 'fullK', 'pri
   'seed', 'robust', 'inlierThreshold', 'onProgress'];
 const invalid = (msg) => new MvgError('MVG_EINVAL', STATUS.MVG_EINVAL, msg);
 
-// a model's constraints (MVG_RECON_ZERO_SKEW, SQUARE_PIXELS, FIXED_PP of
-// mvg/recon.h) and the K entries (k_u, s, p_u, k_v, p_v) they leave free
-const M_ZERO_SKEW = 1, M_SQUARE_PIXELS = 2, M_FIXED_PP = 4;
-const LADDER = [0, M_ZERO_SKEW, M_ZERO_SKEW | M_SQUARE_PIXELS, M_ZERO_SKEW | M_SQUARE_PIXELS | M_FIXED_PP];
+// a model's constraints (MVG_RECON_ZERO_SKEW, SQUARE_PIXELS, FIXED_PU,
+// FIXED_PV of mvg/recon.h; FIXED_PP both) and the K entries (k_u, s, p_u,
+// k_v, p_v) they leave free
+const M_ZERO_SKEW = 1, M_SQUARE_PIXELS = 2, M_FIXED_PU = 8, M_FIXED_PV = 16, M_FIXED_PP = M_FIXED_PU | M_FIXED_PV;
+const M_ZS_SQ = M_ZERO_SKEW | M_SQUARE_PIXELS;
+// ladder index of a model's flags (model 3 holds p_u or p_v, the weak one)
+const ladderIndex = (fl) => fl === 0 ? 0 : fl === M_ZERO_SKEW ? 1 : fl === M_ZS_SQ ? 2 :
+  fl === (M_ZS_SQ | M_FIXED_PU) || fl === (M_ZS_SQ | M_FIXED_PV) ? 3 : fl === (M_ZS_SQ | M_FIXED_PP) ? 4 : -1;
 const freeEntries = (fl) => K_NAMES.filter((_, k) => !((k === 1 && (fl & M_ZERO_SKEW)) ||
-  (k === 0 && (fl & M_SQUARE_PIXELS)) || ((k === 2 || k === 4) && (fl & M_FIXED_PP))));
+  (k === 0 && (fl & M_SQUARE_PIXELS)) || (k === 2 && (fl & M_FIXED_PU)) || (k === 4 && (fl & M_FIXED_PV))));
 
 export class MVG {
   constructor(mod) { this.m = mod; this.onProgress = null; }
@@ -132,7 +136,7 @@ export class MVG {
       if (!hp[d + KC.TRIED]) continue;   // not run: no figures
       const determined = hp[d + KC.DETERMINED] !== 0;
       candidates.push({
-        model: str(hp[d + KC.NAME]), flags: hp[d + KC.FLAGS], ladderIndex: LADDER.indexOf(hp[d + KC.FLAGS]),
+        model: str(hp[d + KC.NAME]), flags: hp[d + KC.FLAGS], ladderIndex: ladderIndex(hp[d + KC.FLAGS]),
         free: freeEntries(hp[d + KC.FLAGS]),
         status: this._statusName(hp[d + KC.STATUS]), bundleStatus: this._statusName(hp[d + KC.BA_STATUS]),
         nFixed: hp[d + KC.NFIXED], nObs: hp[d + KC.NOBS], cost: hp[d + KC.COST], rms: hp[d + KC.RMS],
@@ -163,7 +167,7 @@ export class MVG {
       model: str(hp[c + C.NAME]), flags: fl, free: freeEntries(fl), ladderIndex: hp[c + C.INDEX],
       selection: noSel ? 'none' : reason === 0 ? 'forced' : 'chosen',
       reasonCode: reason, reason: noSel ? CALIB_NO_SELECTION : CALIB_REASONS[reason] || 'unknown',
-      principalPoint: fl & M_FIXED_PP ? [hp[c + C.PP0], hp[c + C.PP1]] : null,
+      principalPoint: fl & M_FIXED_PP ? [fl & M_FIXED_PU ? hp[c + C.PP0] : null, fl & M_FIXED_PV ? hp[c + C.PP1] : null] : null,
       principalPointSource: PP_SOURCES[hp[c + C.PP_SRC]] || 'unknown',
       candidates, ambiguous: hp[c + C.AMBIGUOUS] !== 0,
       bestCost: noSel ? null : hp[c + C.BEST_COST], alternatives,
@@ -445,7 +449,7 @@ function calibrationBlock(c) {
     calibration_model: c.model,
     calibration: {
       free: c.free.slice(), reason: c.reason,
-      principal_point_held: c.principalPoint ? c.principalPoint.map(numOrNull) : null,
+      principal_point_held: c.principalPoint ? c.principalPoint.map((v) => v === null ? null : numOrNull(v)) : null,
       principal_point_source: c.principalPointSource,
       candidates: c.candidates.map((k) => ({
         model: k.model, status: k.status, bundle_status: k.bundleStatus, n_fixed: k.nFixed, n_obs: k.nObs,

@@ -39,9 +39,16 @@ struct mvg_kanatani_report;   /* mvg/kanatani.h */
 /* Calibration constraints (Hartley §7 footnote 2), OR-ed into flags. */
 #define MVG_RECON_ZERO_SKEW     1   /* s = 0                         */
 #define MVG_RECON_SQUARE_PIXELS 2   /* k_u = k_v                     */
-#define MVG_RECON_FIXED_PP      4   /* (p_u, p_v) held at a given point
+#define MVG_RECON_FIXED_PU      8   /* p_u held at the given point's u
                                        (stage 6 only: stage 5 leaves it
                                        free)                          */
+#define MVG_RECON_FIXED_PV      16  /* p_v held at the given point's v
+                                       (stage 6 only)                 */
+#define MVG_RECON_FIXED_PP      (MVG_RECON_FIXED_PU | MVG_RECON_FIXED_PV)
+                                    /* (p_u, p_v) held at a given point
+                                       (stage 6 only); a test
+                                       flags & FIXED_PP asks whether
+                                       either coordinate is held      */
 
 /* ------------------------------------------------------- reconstructions */
 
@@ -470,9 +477,11 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
 
 typedef struct mvg_recon_ebundle_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS
-                                 | MVG_RECON_FIXED_PP                        */
-    mvg_real pp[2];           /* the principal point (px, finite) held with
-                                 MVG_RECON_FIXED_PP (0, 0; unused without) */
+                                 | MVG_RECON_FIXED_PU | MVG_RECON_FIXED_PV
+                                 (both: MVG_RECON_FIXED_PP)                 */
+    mvg_real pp[2];           /* the principal point (px, finite) whose
+                                 coordinates FIXED_PU / FIXED_PV hold (0, 0;
+                                 unused without) */
     int max_iter;             /* LM iterations (100)                           */
     int covariance;           /* nonzero (default): K standard deviations (a
                                  dense (5 + 6 views)^2 system in the arena;
@@ -506,7 +515,8 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
 
 /* Euclidean bundle adjustment with one shared K (Hartley §5, §10 step 5):
  * parameters K (k_u/k_v, s, p_u, k_v, p_v, with the flags' constraints
- * held: MVG_RECON_FIXED_PP holds (p_u, p_v) = o->pp), each camera's R as incremental Euler angles about its current
+ * held: MVG_RECON_FIXED_PU holds p_u = o->pp[0], MVG_RECON_FIXED_PV
+ * p_v = o->pp[1]), each camera's R as incremental Euler angles about its current
  * rotation (folded back after every step, §5) and t, and the points; the
  * reference view (R = I, t = 0: the first view with R = I and t = 0 in
  * io, else view 0) is held fixed, and the largest translation coordinate
@@ -514,7 +524,7 @@ size_t mvg_recon_euclidean_ba_workspace(const mvg_tracks *t,
  * coordinates internally; io keeps the input's units.
  * @param io  in: the start (from mvg_recon_upgrade); out: refined
  * @return MVG_OK (also on the iteration limit; rep->ba_status); MVG_EINVAL
- *   (also an unknown flag, or MVG_RECON_FIXED_PP with a non-finite pp);
+ *   (also an unknown flag, or FIXED_PU / FIXED_PV with a non-finite pp);
  *   MVG_EDEGENERATE (fewer than 2 estimated views); MVG_ENOMEM; an LM
  *   failure (MVG_ENONFINITE). */
 mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
@@ -563,7 +573,9 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  * pipeline chooses the calibration model itself, from the nested ladder
  *   0 full K (5 parameters)  ->  1 zero skew (ZERO_SKEW)  ->
  *   2 zero skew, unit aspect (ZERO_SKEW | SQUARE_PIXELS)  ->
- *   3 the same with the principal point fixed (... | FIXED_PP),
+ *   3 the same with ONE principal-point coordinate held (... | FIXED_PU
+ *     or ... | FIXED_PV: the weak one, rule below)  ->
+ *   4 the same with the principal point held (... | FIXED_PP),
  * the richest model the data determine and that is physically plausible
  * (issue 21).  Each model m the ladder runs gets a verdict (figures
  * calib[m].verdict, MVG_RECON_CAND_*):
@@ -607,7 +619,7 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  *        chi2 = (C_m - C_r) / sigma_r^2 <= chi^2_0.99(d_m - d_r),
  *    C the sum of squared reprojection residuals (px^2) of the final
  *    bundle, sigma_r^2 = C_r / dof_r the reference's noise estimate, d the
- *    K parameters a model fixes (0, 1, 2, 4), and C_r the lowest cost of
+ *    K parameters a model fixes (0, 1, 2, 3, 4), and C_r the lowest cost of
  *    the reference and the models accepted after it (the ladder is nested:
  *    each of them is a point of the reference's model too, so the lowest
  *    is the best estimate of its optimum; a reference bundle that ended in
@@ -634,12 +646,27 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  *    forced model would), and a stage-6 continuation from the last
  *    accepted model (before any, the full model), the better of the two
  *    kept.
- * The fixed principal point of model 3 is options.principal_point when
+ * Model 3 holds the principal-point coordinate the data determine least:
+ * of the K covariance of the answer so far (the last accepted model, or
+ * the reference), the coordinate whose standard deviation is
+ * the larger fraction of the frame's size along its axis, sd(p_u) / w
+ * against sd(p_v) / h (the frame of "plausible" above; ties: p_v); the
+ * other coordinate stays free.  (Rotations about one axis leave the
+ * principal point's coordinate across that axis trading off against the
+ * focal length and the rotations, Hartley §11.3: the Oxford house's p_v,
+ * +-63 px, while its p_u is had to +-2 px.)  With no answer yet (no
+ * model before it accepted: there is no estimate whose weak coordinate
+ * could be named) or no covariance to read (ebundle.covariance 0, or it
+ * singular) model 3 is not tried and the ladder goes on to model 4.  Model 3 is judged as any other (1 degree of
+ * freedom against model 2), so when it is determined the ladder stops
+ * there and model 4, holding a coordinate the data do determine, is not
+ * run.
+ * The held principal point of models 3 and 4 is options.principal_point when
  * principal_point_set, else the image centre ((w - 1) / 2, (h - 1) / 2,
  * pixel centres at integer coordinates) when image_size is given, else
  * the centre of the observations' bounding box (report calib_pp_source).
  * Nonzero options.flags force that model (no selection). */
-#define MVG_RECON_CALIB_MODELS 4
+#define MVG_RECON_CALIB_MODELS 5
 #define MVG_RECON_SETTLE_ITER 10      /* a ladder model's bundle at its limit
                                          at a plausible K goes on to this
                                          many times ebundle.max_iter        */
@@ -723,20 +750,24 @@ const char *mvg_recon_calib_implausible_text(int bits);
  * NULL; "none" for a zero vector or NULL). */
 const char *mvg_recon_k_weak_text(const mvg_real dir[5]);
 /* Static name of a model's flags: "full", "zero-skew",
- * "zero-skew+square-pixels", "zero-skew+square-pixels+fixed-pp", or for
- * other combinations the constraints joined with '+' ("fixed-pp", ...). */
+ * "zero-skew+square-pixels", "zero-skew+square-pixels+fixed-pv" (p_v held;
+ * "fixed-pu": p_u held), "zero-skew+square-pixels+fixed-pp" (both), or for
+ * other combinations the constraints joined with '+' ("fixed-pp", ...);
+ * "unknown" for a bit outside ZERO_SKEW | SQUARE_PIXELS | FIXED_PP. */
 const char *mvg_recon_calib_model_name(int flags);
 
 typedef struct mvg_reconstruct_options {
     int flags;                /* MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS
-                                 | MVG_RECON_FIXED_PP for stages 5 and 6
-                                 (FIXED_PP: stage 6): nonzero forces the
+                                 | MVG_RECON_FIXED_PU | MVG_RECON_FIXED_PV
+                                 (both: FIXED_PP) for stages 5 and 6
+                                 (FIXED_PU/PV: stage 6): nonzero forces the
                                  model; 0 with calib_auto: chosen (above)  */
     int calib_auto;           /* nonzero (default): choose the model when
                                  flags == 0; 0: the full K, no selection    */
     mvg_real image_size[2];   /* width, height (px; 0, 0 = unknown: the
                                  default)                                    */
-    mvg_real principal_point[2]; /* used by FIXED_PP when principal_point_set */
+    mvg_real principal_point[2]; /* held by FIXED_PU / FIXED_PV when
+                                 principal_point_set                         */
     int principal_point_set;  /* 0 (default)                                */
     int run_bundle;           /* nonzero (default): stage 6                  */
     int n_final;              /* distinct stage-5 solutions (by K) taken
@@ -858,9 +889,11 @@ typedef struct mvg_reconstruct_report {
     /* The calibration model (above); chosen on Hartley's route only (the
      * factorization route: calib_no_selection at the end). */
     int calib_model;          /* MVG_RECON_* flags of the model returned      */
-    int calib_index;          /* its ladder index (0..3; -1: forced off it)   */
+    int calib_index;          /* its ladder index (0..4; -1: forced off it)   */
     int calib_reason;         /* MVG_RECON_CALIB_*                            */
-    mvg_real calib_pp[2];     /* the principal point FIXED_PP holds (px)      */
+    mvg_real calib_pp[2];     /* the principal point whose coordinates
+                                 FIXED_PU / FIXED_PV hold (px; both given
+                                 whichever a model holds)                   */
     int calib_pp_source;      /* MVG_RECON_PP_*                               */
     mvg_recon_calib_figures calib[MVG_RECON_CALIB_MODELS];
                               /* each ladder model's figures (forced: [0]
@@ -968,7 +1001,7 @@ size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_rec
  *   NaN/Inf or out-of-range observation: report->tracks says which;
  *   options->method not MVG_RECON_METHOD_HARTLEY, a stage's options out of
  *   range, e.g. a bundle solver this build lacks; a flag other than
- *   ZERO_SKEW | SQUARE_PIXELS | FIXED_PP, or principal_point_set with a
+ *   ZERO_SKEW | SQUARE_PIXELS | FIXED_PU | FIXED_PV, or principal_point_set with a
  *   non-finite principal_point);
  *   MVG_EDEGENERATE (fewer than 3 usable views, too few tracks, coplanar
  *   points or identical views leaving the initial pair undetermined, pure

@@ -96,7 +96,7 @@ static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
     for (k = 0; k < 5; k++) {
         int fixed = (k == 1 && (fl & MVG_RECON_ZERO_SKEW)) ||
                     (k == 0 && (fl & MVG_RECON_SQUARE_PIXELS)) ||
-                    ((k == 2 || k == 4) && (fl & MVG_RECON_FIXED_PP));
+                    (k == 2 && (fl & MVG_RECON_FIXED_PU)) || (k == 4 && (fl & MVG_RECON_FIXED_PV));
         if (fixed) continue;
         fputs(nf++ ? ", " : "", f);
         jstr(f, kn[k]);
@@ -109,7 +109,14 @@ static void write_calib_block(FILE *f, const mvg_reconstruct_report *r)
         jstr(f, r->calib_reason >= 0 && r->calib_reason < 6 ? why[r->calib_reason] : "unknown");
     fputs(", \"principal_point_held\": ", f);
     if (fl & MVG_RECON_FIXED_PP) {
-        fputc('[', f); num(f, r->calib_pp[0]); fputs(", ", f); num(f, r->calib_pp[1]); fputc(']', f);
+        /* the coordinates held, null for one the model leaves free */
+        fputc('[', f);
+        if (fl & MVG_RECON_FIXED_PU) num(f, r->calib_pp[0]);
+        else fputs("null", f);
+        fputs(", ", f);
+        if (fl & MVG_RECON_FIXED_PV) num(f, r->calib_pp[1]);
+        else fputs("null", f);
+        fputc(']', f);
     } else {
         fputs("null", f);
     }

@@ -362,11 +362,11 @@ static void eb_load(eb_ctx *c, const mvg_recon_ebundle_options *o, const mvg_euc
     eb_q_from_k(Kn, c->x);
     if (o->flags & MVG_RECON_SQUARE_PIXELS) c->x[0] = 1;
     if (o->flags & MVG_RECON_ZERO_SKEW) c->x[1] = 0;
-    if (o->flags & MVG_RECON_FIXED_PP) {
-        /* the principal point in normalized coordinates: T (p_u, p_v, 1) */
-        c->x[2] = T[0] * o->pp[0] + T[1] * o->pp[1] + T[2];
-        c->x[4] = T[3] * o->pp[0] + T[4] * o->pp[1] + T[5];
-    }
+    /* a held coordinate of the principal point in normalized coordinates,
+     * its row of T (p_u, p_v, 1); only the held one is set, the other
+     * starts where the start's K has it */
+    if (o->flags & MVG_RECON_FIXED_PU) c->x[2] = T[0] * o->pp[0] + T[1] * o->pp[1] + T[2];
+    if (o->flags & MVG_RECON_FIXED_PV) c->x[4] = T[3] * o->pp[0] + T[4] * o->pp[1] + T[5];
     for (k = 0; k < c->nv; k++) {
         int ok = !c->vok || c->vok[k];
         for (j = 0; j < 9; j++) c->x[5 + 12 * k + j] = ok ? io->R[9 * k + j] : (j % 4 == 0);
@@ -423,7 +423,8 @@ static void eb_gauge(eb_ctx *c, const mvg_recon_ebundle_options *o)
     for (k = 0; k < 5 + 6 * c->nv + 3 * c->np; k++) c->fpar[k] = 0;
     if (o->flags & MVG_RECON_SQUARE_PIXELS) c->fpar[0] = 1;
     if (o->flags & MVG_RECON_ZERO_SKEW) c->fpar[1] = 1;
-    if (o->flags & MVG_RECON_FIXED_PP) c->fpar[2] = c->fpar[4] = 1;
+    if (o->flags & MVG_RECON_FIXED_PU) c->fpar[2] = 1;
+    if (o->flags & MVG_RECON_FIXED_PV) c->fpar[4] = 1;
     if (c->scale_view >= 0) {
         const mvg_real *tt = c->x + 5 + 12 * c->scale_view + 9;
         int m = 0;

@@ -193,6 +193,9 @@ void mvg__recon_calib_fill(const mvg_recon_ebundle_report *eb, const mvg_real K[
 void mvg__recon_calib_frame(const mvg_tracks *t, const mvg_real image_size[2], mvg_real box[4]);
 void mvg__recon_calib_plausible(const mvg_real box[4], mvg_recon_calib_figures *f);
 void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_real *cref);
+/* The principal-point coordinate ladder model 3 holds (MVG_RECON_FIXED_PU
+ * or _PV; 0: no covariance in f to choose by), recon.h's rule. */
+int mvg__recon_calib_weak_pp(const mvg_recon_calib_figures *f, const mvg_real box[4]);
 
 /* The planes at infinity the modulus constraint admits for three views
  * (recon_modulus.c; Pollefeys & Van Gool): with P_ref = (I | 0) and the

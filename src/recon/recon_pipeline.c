@@ -951,8 +951,10 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
  * the answer not the last run comes back from sv with its report. */
 static mvg_status pl_select(pl_state *s)
 {
-    static const int ladder[MVG_RECON_CALIB_MODELS] = {
+    /* model 3's coordinate (FIXED_PV here) is chosen when it is reached */
+    int ladder[MVG_RECON_CALIB_MODELS] = {
         0, MVG_RECON_ZERO_SKEW, MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS,
+        MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PV,
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
     mvg_reconstruct_report *r = s->r;
     mvg_reconstruct_report *keep;  /* in the arena: the frame stays small */
@@ -967,6 +969,8 @@ static mvg_status pl_select(pl_state *s)
     r->calib_index = -1;
     for (m = 0; m < MVG_RECON_CALIB_MODELS; m++)
         if (ladder[m] == s->flags) r->calib_index = m;
+    if (s->flags == (MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PU))
+        r->calib_index = 3;                       /* model 3 on its other coordinate */
     r->calib_model = s->flags;
     mvg__recon_calib_frame(s->t, s->o->image_size, box);
     memset(cal, 0, sizeof cal);
@@ -1008,6 +1012,13 @@ static mvg_status pl_select(pl_state *s)
             *keep = *r;
             for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
             held = m;
+        }
+        if (m + 1 == 3) {
+            /* the weak coordinate by the accepted answer's K covariance;
+             * no answer yet, or no covariance to read: not tried */
+            int w = ans >= 0 ? mvg__recon_calib_weak_pp(&cal[ans], box) : 0;
+            if (!w) continue;
+            ladder[3] = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | w;
         }
         s->flags = ladder[m + 1];
         pp_used |= (s->flags & MVG_RECON_FIXED_PP) != 0;

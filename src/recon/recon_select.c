@@ -20,7 +20,24 @@ mvg_real mvg__recon_chi2_99(int d)
 int mvg__recon_calib_n_fixed(int flags)
 {
     return !!(flags & MVG_RECON_ZERO_SKEW) + !!(flags & MVG_RECON_SQUARE_PIXELS) +
-           2 * !!(flags & MVG_RECON_FIXED_PP);
+           !!(flags & MVG_RECON_FIXED_PU) + !!(flags & MVG_RECON_FIXED_PV);
+}
+
+/* The principal-point coordinate ladder model 3 holds (recon.h, "the
+ * calibration model chosen"), from the figures f of the answer so far and
+ * the frame box (centre u, v, width, height): MVG_RECON_FIXED_PU when
+ * sd(p_u) / w exceeds sd(p_v) / h, else MVG_RECON_FIXED_PV (a degenerate
+ * frame axis: the standard deviations themselves); 0 when f has no
+ * covariance to read (both 0, or either not finite). */
+int mvg__recon_calib_weak_pp(const mvg_recon_calib_figures *f, const mvg_real box[4])
+{
+    mvg_real su = f->k_sd[2], sv = f->k_sd[4];
+    if (!(su >= 0) || !(sv >= 0) || !mvg_all_finite(box, 4) || (su == 0 && sv == 0)) return 0;
+    if (box[2] > 0 && box[3] > 0) {
+        su /= box[2];
+        sv /= box[3];
+    }
+    return su > sv ? MVG_RECON_FIXED_PU : MVG_RECON_FIXED_PV;
 }
 
 /* f from a final bundle's report eb (its K in K): cost, rms, sigma, the
@@ -226,9 +243,16 @@ const char *mvg_recon_k_weak_text(const mvg_real dir[5])
 
 const char *mvg_recon_calib_model_name(int flags)
 {
-    static const char *const names[8] = {
-        "full", "zero-skew", "square-pixels", "zero-skew+square-pixels", "fixed-pp",
-        "zero-skew+fixed-pp", "square-pixels+fixed-pp", "zero-skew+square-pixels+fixed-pp"};
-    if (flags < 0 || flags > 7) return "unknown";
-    return names[flags];
+    /* [held principal-point coordinates: none, p_u, p_v, both][flags & 3] */
+    static const char *const names[4][4] = {
+        {"full", "zero-skew", "square-pixels", "zero-skew+square-pixels"},
+        {"fixed-pu", "zero-skew+fixed-pu", "square-pixels+fixed-pu",
+         "zero-skew+square-pixels+fixed-pu"},
+        {"fixed-pv", "zero-skew+fixed-pv", "square-pixels+fixed-pv",
+         "zero-skew+square-pixels+fixed-pv"},
+        {"fixed-pp", "zero-skew+fixed-pp", "square-pixels+fixed-pp",
+         "zero-skew+square-pixels+fixed-pp"}};
+    if (flags & ~(MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP))
+        return "unknown";
+    return names[!!(flags & MVG_RECON_FIXED_PU) + 2 * !!(flags & MVG_RECON_FIXED_PV)][flags & 3];
 }

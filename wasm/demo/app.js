@@ -146,7 +146,7 @@ function showCalibration() {
   const c = result.calibration, f = (x, d = 3) => (Number.isFinite(x) ? x.toPrecision(d) : '-');
   const how = { chosen: 'chosen from the data', forced: 'forced', none: 'no selection' }[c.selection];
   $('calmodel').textContent = `${c.model} (${how}): ${c.reason}` +
-    (c.principalPoint ? `; principal point held at (${+c.principalPoint[0].toPrecision(6)}, ${+c.principalPoint[1].toPrecision(6)}) px, ${c.principalPointSource}` : '') +
+    (c.principalPoint ? `; principal point held at (${c.principalPoint.map((v) => v === null ? 'free' : +v.toPrecision(6)).join(', ')}) px, ${c.principalPointSource}` : '') +
     `; free: ${c.free.join(', ')}`;
   $('calcands').replaceChildren(...c.candidates.map((k) => {
     const li = document.createElement('li');

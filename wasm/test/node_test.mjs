@@ -196,12 +196,15 @@ const calibErrs = [];
       c.selection === (fact ? 'none' : forced ? 'forced' : 'chosen'),
     `calibration, ${name}: ${c.model} (${c.selection}: ${c.reason}), ${c.candidates.length} candidates, K as the CLI's ${flags.join(' ') || '(no flag)'}`);
     // the K obeys the model named
-    const fl = c.flags;
+    // (MVG_RECON_FIXED_PU 8, FIXED_PV 16: the coordinate held where
+    // c.principalPoint says, the given point when forced)
+    const fl = c.flags, pp = c.principalPoint;
     const obeys = (!(fl & 1) || r.K[1] === 0) && (!(fl & 2) || r.K[0] === r.K[4]) &&
-      (!(fl & 4) || (Math.abs(r.K[2] - opts.principalPoint[0]) <= 1e-9 * r.K[4] &&
-        Math.abs(r.K[5] - opts.principalPoint[1]) <= 1e-9 * r.K[4])) &&
+      (!(fl & 8) || Math.abs(r.K[2] - pp[0]) <= 1e-9 * r.K[4]) &&
+      (!(fl & 16) || Math.abs(r.K[5] - pp[1]) <= 1e-9 * r.K[4]) &&
+      (!(fl & 24) || forced || (pp[0] === null) === !(fl & 8)) &&
       ((fl & 1) || r.K[1] !== 0) && ((fl & 2) || r.K[0] !== r.K[4]);
-    check(obeys && c.free.length === 5 - ((fl & 1) ? 1 : 0) - ((fl & 2) ? 1 : 0) - ((fl & 4) ? 2 : 0),
+    check(obeys && c.free.length === 5 - ((fl & 1) ? 1 : 0) - ((fl & 2) ? 1 : 0) - ((fl & 8) ? 1 : 0) - ((fl & 16) ? 1 : 0),
       `calibration, ${name}: K obeys ${c.model} (k_u ${r.K[0].toFixed(2)} k_v ${r.K[4].toFixed(2)} s ${r.K[1].toFixed(3)} p ${r.K[2].toFixed(2)}, ${r.K[5].toFixed(2)}), free ${c.free.join(' ')}`);
     if (fact) {
       check(c.candidates.length === 0 && c.bestCost === null && !c.ambiguous && c.alternatives.length === 0 && /^no selection/.test(c.reason),
@@ -210,7 +213,7 @@ const calibErrs = [];
       // the figures: C = n_obs RMS^2 (the RMS over the bundle's observations), sigma^2 = C / dof < C / (n_obs - params)
       const k = c.candidates[c.candidates.length - 1];
       check(k.model === c.model && k.ladderIndex === c.ladderIndex && Math.abs(k.cost - k.nObs * k.rms * k.rms) <= 1e-9 * k.cost && k.sigma > 0 &&
-        k.K.every((x, i) => Math.abs(x - r.K[i]) <= 0.01 * r.K[4]) && k.Kstd.kv > 0 && (fl & 4 ? k.Kstd.pu === 0 : k.Kstd.pu > 0),
+        k.K.every((x, i) => Math.abs(x - r.K[i]) <= 0.01 * r.K[4]) && k.Kstd.kv > 0 && (fl & 8 ? k.Kstd.pu === 0 : k.Kstd.pu > 0),
       `calibration, ${name}: candidate ${k.model} cost ${k.cost.toFixed(2)} px^2 = ${k.nObs} x RMS^2 (${k.rms.toFixed(4)} px), sigma ${k.sigma.toFixed(4)}, sd(k_v) ${k.Kstd.kv.toFixed(3)}`);
       // each candidate's verdict and the figures it is judged by, as the CLI's model.json has them
       const near = (x, y) => (x === null ? y === null : Math.abs(x - y) <= 1e-9 * Math.max(1, Math.abs(y)));
@@ -223,8 +226,10 @@ const calibErrs = [];
       check(bad.length === 0 && c.alternatives.length === nat.calibration.alternatives.length &&
         c.alternatives.every((q, i) => q.plausible === nat.calibration.alternatives[i].plausible),
       `calibration, ${name}: verdicts as model.json's (${c.candidates.map((q) => `${q.model}: ${q.verdict}; ${q.plausible}; aspect ${q.aspect.toFixed(3)}; chi2 against ${q.chi2Against}`).join(' | ')})`);
-      check(c.principalPointSource === (fl & 4 ? 'given' : 'none') &&
-        (fl & 4 ? c.principalPoint[0] === 500.5 && c.principalPoint[1] === 402 : c.principalPoint === null),
+      const given = forced && (fl & 24) === 24;
+      check(c.principalPointSource === (given ? 'given' : fl & 24 ? c.principalPointSource : 'none') &&
+        (given ? c.principalPoint[0] === 500.5 && c.principalPoint[1] === 402
+          : fl & 24 ? c.principalPointSource !== 'none' && c.principalPointSource !== 'given' : c.principalPoint === null),
       `calibration, ${name}: principal point held ${JSON.stringify(c.principalPoint)} (${c.principalPointSource})`);
     }
   }
