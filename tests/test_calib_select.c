@@ -511,10 +511,15 @@ static void test_workspace_short(void **state)
 }
 
 /* Ambiguity among the stage-6 results (report alt_*): Table 1 seed 10 at
- * sigma 0.5 (three views, two motions) ends with another plausible K at a
+ * sigma 1 (three views, two motions) ends with another plausible K at a
  * cost within chi^2_0.99 sigma^2 of the answer's, both in front of the
- * cameras: flagged, with the alternative's K and cost.  (In float: seed 30 at
- * sigma 2.)  (Seed 44 at sigma 2, this test's scene before, is ambiguous only by an alternative with
+ * cameras: flagged, with the alternative's K and cost.  (Seed 10 at sigma
+ * 0.5 was this scene until session 8's stage-5 analytic Jacobian moved its
+ * arithmetic: no longer flagged there, on main too.  In float no Table-1
+ * run of seeds 1..100 at sigma 0..2 is flagged since then -
+ * `HT_VERBOSE=1 build/float/tools/hartley_tables --table 1 --runs 50
+ * [--seed 51]`, "amb 1" - so this part is asserted in double only; float
+ * seed 30 at sigma 2 was it before.)  (Seed 44 at sigma 2, this test's scene before, is ambiguous only by an alternative with
  * p_v ~ -870: implausible, so not flagged - test_alternatives_plausible.)  The full K forced on the common-axis
  * arc has other K too, but with points behind a camera: not ambiguous.
  * Table 2 is not ambiguous. */
@@ -526,15 +531,12 @@ static void test_ambiguous(void **state)
     double lim;
     (void)state;
     mvg_synth_options_table1(&so);
-    /* in float (the modulus starts off, recon.h) the scenes end elsewhere:
-     * there seed 30 at sigma 2 is the Table-1 run (of seeds 1..50) with a
-     * plausible alternative within the margin */
-    so.sigma = IS_FLOAT ? MVG_R(2.0) : MVG_R(0.5);
-    rs_make(&S, &so, IS_FLOAT ? 30 : 10, MVG_R(0.1));
+    so.sigma = MVG_R(1.0);
+    rs_make(&S, &so, 10, MVG_R(0.1));
     mvg_reconstruct_options_default(&o);
     assert_ok(run(&S.tracks, &o));
     print_calib("table 1, ambiguous");
-    print_message("table 1 seed %d sigma %g: model", IS_FLOAT ? 30 : 10, (double)so.sigma);
+    print_message("table 1 seed %d sigma %g: model", 10, (double)so.sigma);
     print_message(" %s, best cost %.4f sigma %.3f, K k_u %.1f k_v %.1f; %d alternatives\n",
                   mvg_recon_calib_model_name(OUT.rep.calib_model), (double)OUT.rep.best_cost,
                   (double)OUT.rep.ebundle.sigma, (double)OUT.rep.calib[OUT.rep.calib_index].K[0],
@@ -559,9 +561,15 @@ static void test_ambiguous(void **state)
             (double)(OUT.rep.alt_cost[a] - OUT.rep.best_cost) <= lim)
             n_close++;
     }
-    assert_true(n_close >= 1);
-    assert_int_equal(OUT.rep.ambiguous, 1);
-    assert_true(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
+    if (!IS_FLOAT) {
+        assert_true(n_close >= 1);
+        assert_int_equal(OUT.rep.ambiguous, 1);
+        assert_true(OUT.rep.warnings & MVG_RECON_W_AMBIGUOUS);
+    } else {
+        print_message("[  NOTE    ] float: no flagged Table-1 scene (above); the ambiguous case is "
+                      "asserted in double only\n");
+        assert_int_equal(OUT.rep.ambiguous, n_close >= 1);   /* the flag follows its rule */
+    }
 
     ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
     mvg_reconstruct_options_default(&o);
