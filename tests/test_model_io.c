@@ -180,6 +180,65 @@ static void test_json_alternatives(void **state)
     mvg_model_free(&a);
 }
 
+/* One principal-point coordinate held (ladder model 3, fixed-pv): model.json
+ * names the model, lists p_u free and p_v not, and principal_point_held
+ * gives the held v with null for the free u; the file stays readable.
+ * Both held (fixed-pp): both numbers, neither free. */
+static void test_json_one_pp_held(void **state)
+{
+    static mvg_reconstruct_report rep;
+    mvg_model a, b;
+    mvg_rng r;
+    char path[300], err[256], *buf, *fr, *held;
+    FILE *f;
+    long n;
+    int pass;
+    (void)state;
+    mvg_rng_seed(&r, 10);
+    assert_ok(mvg_model_alloc(&a, 4, 7, 0));
+    fill(&a, &r);
+    snprintf(path, sizeof path, "%s/pp.json", tmpdir);
+    for (pass = 0; pass < 2; pass++) {
+        memset(&rep, 0, sizeof rep);
+        rep.calib_model = MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS |
+                          (pass ? MVG_RECON_FIXED_PP : MVG_RECON_FIXED_PV);
+        rep.calib_index = pass ? 4 : 3;
+        rep.calib_reason = MVG_RECON_CALIB_DETERMINED;
+        rep.calib_pp[0] = MVG_R(381.5);
+        rep.calib_pp[1] = MVG_R(321.25);
+        rep.calib_pp_source = MVG_RECON_PP_OBS_BOX;
+        a.calib = &rep;
+        assert_ok(mvg_model_write_json(path, &a, err, sizeof err));
+        f = fopen(path, "rb");
+        assert_non_null(f);
+        fseek(f, 0, SEEK_END);
+        n = ftell(f);
+        fseek(f, 0, SEEK_SET);
+        buf = (char *)calloc((size_t)n + 1, 1);
+        assert_non_null(buf);
+        assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
+        fclose(f);
+        assert_non_null(strstr(buf, pass ? "\"calibration_model\": \"zero-skew+square-pixels+fixed-pp\""
+                                         : "\"calibration_model\": \"zero-skew+square-pixels+fixed-pv\""));
+        fr = strstr(buf, "\"free\": [");
+        assert_non_null(fr);
+        {
+            const char *want = pass ? "\"free\": [\"k_v\"]" : "\"free\": [\"p_u\", \"k_v\"]";
+            assert_true(strncmp(fr, want, strlen(want)) == 0);
+        }
+        held = strstr(buf, "\"principal_point_held\": ");
+        assert_non_null(held);
+        held += strlen("\"principal_point_held\": ");
+        if (pass) assert_true(strncmp(held, "[381.5, 321.25]", strlen("[381.5, 321.25]")) == 0);
+        else assert_true(strncmp(held, "[null, 321.25]", strlen("[null, 321.25]")) == 0);
+        free(buf);
+        assert_ok(mvg_model_read_json(path, &b, err, sizeof err));
+        mvg_model_free(&b);
+    }
+    a.calib = NULL;
+    mvg_model_free(&a);
+}
+
 /* Each malformed input gives MVG_EPARSE, names the source and the line, and
  * leaves the model empty. */
 static void test_json_malformed(void **state)
@@ -478,6 +537,7 @@ int main(void)
         cmocka_unit_test(test_json_round_trip),
         cmocka_unit_test(test_json_verdicts),
         cmocka_unit_test(test_json_alternatives),
+        cmocka_unit_test(test_json_one_pp_held),
         cmocka_unit_test(test_json_malformed),
         cmocka_unit_test(test_json_errors),
         cmocka_unit_test(test_writers),
