@@ -508,6 +508,21 @@ static void test_workspace_short(void **state)
     assert_status(mvg_reconstruct_uncalibrated(&A.tracks, &o, &res, NULL, &ta.a), MVG_ENOMEM);
     tu_arena_close(&ta, 0);
     assert_true(R[0] != 0 && R[0] == R[1]);
+    /* the scene whose ladder runs model 3 (test_common_axis_one_pp; there
+     * run() gives the exact queried size and succeeds): one byte short */
+    {
+        static const mvg_real axis[3] = {MVG_R(0.05), MVG_R(1.0), MVG_R(0.35)};
+        ax_make_gen(MVG_R(800.0), 0, MVG_R(380.0), MVG_R(250.0), axis, MVG_R(0.3), 8,
+                    MVG_R(-30.0), MVG_R(12.0));
+        o.image_size[0] = 640;
+        o.image_size[1] = 480;
+        need = mvg_reconstruct_workspace(&A.tracks, &o);
+        assert_true(need > 0);
+        tu_arena_open(&ta, need - 1);
+        assert_status(mvg_reconstruct_uncalibrated(&A.tracks, &o, &res, NULL, &ta.a), MVG_ENOMEM);
+        tu_arena_close(&ta, 0);
+        assert_true(R[0] != 0 && R[0] == R[1]);
+    }
 }
 
 /* Ambiguity among the stage-6 results (report alt_*): Table 1 seed 10 at
