@@ -242,15 +242,16 @@ const calibErrs = [];
     t1.candidates.slice(0, iChosen).every((k) => !k.determined && k.weak !== 'none' && k.weak.length > 0) &&
     t1.candidates.slice(1).every((k) => k.chi2Limit > 0 && k.nFixed > 0),
   `calibration, Table 1 sigma 1 seed 3: ${t1.model} chosen after ${t1.candidates.slice(0, iChosen).map((k) => `${k.model} (weak: ${k.weak})`).join(', ')}; chi2 ${t1.candidates.slice(1).map((k) => `${k.chi2.toFixed(2)}/${k.chi2Limit}`).join(', ')}`);
-  // Table 1, sigma 0.5, seed 10: ambiguous - another plausible K within the noise
-  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 0.5, seed: 10 }).tracks), ca = ra.calibration;
+  // Table 1, sigma 1, seed 10: ambiguous - another plausible K within the noise
+  // (sigma 0.5 was it until session 8's stage-5 analytic Jacobian; as tests/test_calib_select.c)
+  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 1, seed: 10 }).tracks), ca = ra.calibration;
   const kc = ca.candidates.find((k) => k.model === ca.model), a = ca.alternatives[0];
   const chi2_99 = { 5: 15.0863, 4: 13.2767, 3: 11.3449 };   // chi^2_0.99 by the model's free entries
   const lim = (c) => chi2_99[c.free.length] * c.candidates.find((k) => k.model === c.model).sigma ** 2;
   check(ca.ambiguous && (ra.report.warningBits & 0x8000) !== 0 && ra.warnings.some((w) => /ambiguous/.test(w)) && a &&
     a.cost >= ca.bestCost && a.cost - ca.bestCost <= lim(ca) && a.behind === 0 && a.implausible === 0 && a.plausible === 'plausible' &&
     [0, 1, 2, 4, 5].some((i) => Math.abs(a.K[i] - ra.K[i]) > 0.01 * ra.K[4]) && kc,
-  `calibration ambiguous (Table 1 sigma 0.5 seed 10, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
+  `calibration ambiguous (Table 1 sigma 1 seed 10, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
     `(${a && a.plausible}; p_v ${a && a.K[5].toFixed(1)} against ${ra.K[5].toFixed(1)})`);
   // Table 1, sigma 2, seed 44: the alternative within the noise has p_v ~ -870 -
   // implausible (the principal point far off the frame): listed, not ambiguous
@@ -296,6 +297,18 @@ if (fs.existsSync(ox)) {
       .map((f) => fs.readFileSync(path.join(ox, f), 'utf8'));
     const t = mvg.parseTracks(fs.readFileSync(path.join(ox, nv), 'utf8'), 'oxford', { name: nv, corners });
     check(t.nViews === corners.length && t.nTracks > 0, `oxford house parsed: ${t.nViews} views, ${t.nTracks} tracks, ${t.obs.length / 4} observations`);
+    // the default run holds only the weak coordinate p_v (ladder model 3,
+    // mvg/recon.h): p_u free and estimated, principalPoint [null, v]
+    const h = mvg.reconstruct(t), hc = h.calibration, last = hc.candidates[hc.candidates.length - 1];
+    check(hc.model === 'zero-skew+square-pixels+fixed-pv' && hc.flags === (1 | 2 | 16) && hc.ladderIndex === 3 &&
+      hc.free.join(' ') === 'p_u k_v' && hc.principalPoint[0] === null && Math.abs(hc.principalPoint[1] - h.K[5]) <= 1e-9 * h.K[4] &&
+      last.ladderIndex === 3 && last.Kstd.pv === 0 && last.Kstd.pu > 0 && last.nFixed === 3,
+    `oxford house default: ${hc.model} (${hc.reason}), free ${hc.free.join(' ')}, principal point held ${JSON.stringify(hc.principalPoint)}, ` +
+      `candidates ${hc.candidates.map((q) => `${q.model} [${q.ladderIndex}] chi2 ${q.chi2.toFixed(2)}/${q.chi2Limit.toFixed(2)}`).join(', ')}`);
+    const hm = JSON.parse(resultToJSON(h));
+    check(hm.calibration_model === hc.model && hm.calibration.principal_point_held[0] === null &&
+      hm.calibration.principal_point_held[1] === hc.principalPoint[1],
+    `oxford house default, model.json: principal_point_held ${JSON.stringify(hm.calibration.principal_point_held)}`);
   }
 } else console.log('skip oxford house (data absent)');
 
