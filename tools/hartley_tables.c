@@ -514,12 +514,15 @@ static void print_calib(const mvg_reconstruct_report *rep)
     int m;
     printf("calibration model: %s (%s)", mvg_recon_calib_model_name(rep->calib_model),
            rep->calib_reason >= 0 && rep->calib_reason < 6 ? why[rep->calib_reason] : "?");
+    if ((rep->calib_model & MVG_RECON_FIXED_PP) == MVG_RECON_FIXED_PP)
+        printf(", principal point held at (%.1f, %.1f)", (double)rep->calib_pp[0],
+               (double)rep->calib_pp[1]);
+    else if (rep->calib_model & MVG_RECON_FIXED_PU)
+        printf(", p_u alone held at %.1f", (double)rep->calib_pp[0]);
+    else if (rep->calib_model & MVG_RECON_FIXED_PV)
+        printf(", p_v alone held at %.1f", (double)rep->calib_pp[1]);
     if (rep->calib_model & MVG_RECON_FIXED_PP)
-        printf(", principal point %s held at (%.1f, %.1f)%s",
-               (rep->calib_model & MVG_RECON_FIXED_PP) == MVG_RECON_FIXED_PP ? "(both)"
-               : rep->calib_model & MVG_RECON_FIXED_PU                      ? "p_u"
-                                                                             : "p_v",
-               (double)rep->calib_pp[0], (double)rep->calib_pp[1],
+        printf("%s",
                rep->calib_pp_source == MVG_RECON_PP_OBS_BOX ? " (observations' bounding-box centre)"
                : rep->calib_pp_source == MVG_RECON_PP_IMAGE ? " (image centre)" : " (given)");
     printf("\n");
