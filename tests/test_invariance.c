@@ -176,7 +176,7 @@ static void sp_sweep(mvg_reconstruct_options *o) { o->search.n_sweep = MVG_RECON
 static void sp_sweep_neg(mvg_reconstruct_options *o) { o->search.n_sweep = -1; }
 static void sp_p2e_iter(mvg_reconstruct_options *o) { o->search.p2e.max_iter = 0; }
 static void sp_p2e_flags(mvg_reconstruct_options *o) { o->search.p2e.flags = 64; }
-static void sp_flags(mvg_reconstruct_options *o) { o->flags = 8; }
+static void sp_flags(mvg_reconstruct_options *o) { o->flags = 32; }   /* no constraint (8, 16: FIXED_PU, FIXED_PV) */
 static void sp_nfinal(mvg_reconstruct_options *o) { o->n_final = 0; }
 static void sp_method(mvg_reconstruct_options *o) { o->method = 7; }
 static void sp_proj_iter(mvg_reconstruct_options *o) { o->proj.ransac_iter = 0; }
@@ -190,7 +190,7 @@ static void test_options_refused(void **state)
         {"search.n_candidates = -1", sp_ncand}, {"search.n_candidates = 0", sp_ncand0},
         {"search.max_tries = -1", sp_tries}, {"search.n_sweep = KEEP + 1", sp_sweep},
         {"search.n_sweep = -1", sp_sweep_neg}, {"search.p2e.max_iter = 0", sp_p2e_iter},
-        {"search.p2e.flags = 64", sp_p2e_flags}, {"flags = 8", sp_flags},
+        {"search.p2e.flags = 64", sp_p2e_flags}, {"flags = 32", sp_flags},
         {"n_final = 0", sp_nfinal}, {"method = 7", sp_method},
         {"proj.ransac_iter = 0", sp_proj_iter}, {"proj.inlier_threshold = -1", sp_proj_thr},
         {"proj.max_ray_ratio = NaN", sp_proj_nan}, {"ebundle.solver = 99", sp_eb_solver},
