@@ -196,12 +196,15 @@ const calibErrs = [];
       c.selection === (fact ? 'none' : forced ? 'forced' : 'chosen'),
     `calibration, ${name}: ${c.model} (${c.selection}: ${c.reason}), ${c.candidates.length} candidates, K as the CLI's ${flags.join(' ') || '(no flag)'}`);
     // the K obeys the model named
-    const fl = c.flags;
+    // (MVG_RECON_FIXED_PU 8, FIXED_PV 16: the coordinate held where
+    // c.principalPoint says, the given point when forced)
+    const fl = c.flags, pp = c.principalPoint;
     const obeys = (!(fl & 1) || r.K[1] === 0) && (!(fl & 2) || r.K[0] === r.K[4]) &&
-      (!(fl & 4) || (Math.abs(r.K[2] - opts.principalPoint[0]) <= 1e-9 * r.K[4] &&
-        Math.abs(r.K[5] - opts.principalPoint[1]) <= 1e-9 * r.K[4])) &&
+      (!(fl & 8) || Math.abs(r.K[2] - pp[0]) <= 1e-9 * r.K[4]) &&
+      (!(fl & 16) || Math.abs(r.K[5] - pp[1]) <= 1e-9 * r.K[4]) &&
+      (!(fl & 24) || forced || (pp[0] === null) === !(fl & 8)) &&
       ((fl & 1) || r.K[1] !== 0) && ((fl & 2) || r.K[0] !== r.K[4]);
-    check(obeys && c.free.length === 5 - ((fl & 1) ? 1 : 0) - ((fl & 2) ? 1 : 0) - ((fl & 4) ? 2 : 0),
+    check(obeys && c.free.length === 5 - ((fl & 1) ? 1 : 0) - ((fl & 2) ? 1 : 0) - ((fl & 8) ? 1 : 0) - ((fl & 16) ? 1 : 0),
       `calibration, ${name}: K obeys ${c.model} (k_u ${r.K[0].toFixed(2)} k_v ${r.K[4].toFixed(2)} s ${r.K[1].toFixed(3)} p ${r.K[2].toFixed(2)}, ${r.K[5].toFixed(2)}), free ${c.free.join(' ')}`);
     if (fact) {
       check(c.candidates.length === 0 && c.bestCost === null && !c.ambiguous && c.alternatives.length === 0 && /^no selection/.test(c.reason),
@@ -210,7 +213,7 @@ const calibErrs = [];
       // the figures: C = n_obs RMS^2 (the RMS over the bundle's observations), sigma^2 = C / dof < C / (n_obs - params)
       const k = c.candidates[c.candidates.length - 1];
       check(k.model === c.model && k.ladderIndex === c.ladderIndex && Math.abs(k.cost - k.nObs * k.rms * k.rms) <= 1e-9 * k.cost && k.sigma > 0 &&
-        k.K.every((x, i) => Math.abs(x - r.K[i]) <= 0.01 * r.K[4]) && k.Kstd.kv > 0 && (fl & 4 ? k.Kstd.pu === 0 : k.Kstd.pu > 0),
+        k.K.every((x, i) => Math.abs(x - r.K[i]) <= 0.01 * r.K[4]) && k.Kstd.kv > 0 && (fl & 8 ? k.Kstd.pu === 0 : k.Kstd.pu > 0),
       `calibration, ${name}: candidate ${k.model} cost ${k.cost.toFixed(2)} px^2 = ${k.nObs} x RMS^2 (${k.rms.toFixed(4)} px), sigma ${k.sigma.toFixed(4)}, sd(k_v) ${k.Kstd.kv.toFixed(3)}`);
       // each candidate's verdict and the figures it is judged by, as the CLI's model.json has them
       const near = (x, y) => (x === null ? y === null : Math.abs(x - y) <= 1e-9 * Math.max(1, Math.abs(y)));
@@ -223,8 +226,10 @@ const calibErrs = [];
       check(bad.length === 0 && c.alternatives.length === nat.calibration.alternatives.length &&
         c.alternatives.every((q, i) => q.plausible === nat.calibration.alternatives[i].plausible),
       `calibration, ${name}: verdicts as model.json's (${c.candidates.map((q) => `${q.model}: ${q.verdict}; ${q.plausible}; aspect ${q.aspect.toFixed(3)}; chi2 against ${q.chi2Against}`).join(' | ')})`);
-      check(c.principalPointSource === (fl & 4 ? 'given' : 'none') &&
-        (fl & 4 ? c.principalPoint[0] === 500.5 && c.principalPoint[1] === 402 : c.principalPoint === null),
+      const given = forced && (fl & 24) === 24;
+      check(c.principalPointSource === (given ? 'given' : fl & 24 ? c.principalPointSource : 'none') &&
+        (given ? c.principalPoint[0] === 500.5 && c.principalPoint[1] === 402
+          : fl & 24 ? c.principalPointSource !== 'none' && c.principalPointSource !== 'given' : c.principalPoint === null),
       `calibration, ${name}: principal point held ${JSON.stringify(c.principalPoint)} (${c.principalPointSource})`);
     }
   }
@@ -237,15 +242,16 @@ const calibErrs = [];
     t1.candidates.slice(0, iChosen).every((k) => !k.determined && k.weak !== 'none' && k.weak.length > 0) &&
     t1.candidates.slice(1).every((k) => k.chi2Limit > 0 && k.nFixed > 0),
   `calibration, Table 1 sigma 1 seed 3: ${t1.model} chosen after ${t1.candidates.slice(0, iChosen).map((k) => `${k.model} (weak: ${k.weak})`).join(', ')}; chi2 ${t1.candidates.slice(1).map((k) => `${k.chi2.toFixed(2)}/${k.chi2Limit}`).join(', ')}`);
-  // Table 1, sigma 0.5, seed 10: ambiguous - another plausible K within the noise
-  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 0.5, seed: 10 }).tracks), ca = ra.calibration;
+  // Table 1, sigma 1, seed 10: ambiguous - another plausible K within the noise
+  // (sigma 0.5 was it until session 8's stage-5 analytic Jacobian; as tests/test_calib_select.c)
+  const ra = mvg.reconstruct(mvg.synth({ preset: 1, sigma: 1, seed: 10 }).tracks), ca = ra.calibration;
   const kc = ca.candidates.find((k) => k.model === ca.model), a = ca.alternatives[0];
   const chi2_99 = { 5: 15.0863, 4: 13.2767, 3: 11.3449 };   // chi^2_0.99 by the model's free entries
   const lim = (c) => chi2_99[c.free.length] * c.candidates.find((k) => k.model === c.model).sigma ** 2;
   check(ca.ambiguous && (ra.report.warningBits & 0x8000) !== 0 && ra.warnings.some((w) => /ambiguous/.test(w)) && a &&
     a.cost >= ca.bestCost && a.cost - ca.bestCost <= lim(ca) && a.behind === 0 && a.implausible === 0 && a.plausible === 'plausible' &&
     [0, 1, 2, 4, 5].some((i) => Math.abs(a.K[i] - ra.K[i]) > 0.01 * ra.K[4]) && kc,
-  `calibration ambiguous (Table 1 sigma 0.5 seed 10, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
+  `calibration ambiguous (Table 1 sigma 1 seed 10, ${ca.model}): best C ${ca.bestCost.toFixed(3)}, alternative C ${a && a.cost.toFixed(3)} ` +
     `(${a && a.plausible}; p_v ${a && a.K[5].toFixed(1)} against ${ra.K[5].toFixed(1)})`);
   // Table 1, sigma 2, seed 44: the alternative within the noise has p_v ~ -870 -
   // implausible (the principal point far off the frame): listed, not ambiguous
@@ -291,6 +297,18 @@ if (fs.existsSync(ox)) {
       .map((f) => fs.readFileSync(path.join(ox, f), 'utf8'));
     const t = mvg.parseTracks(fs.readFileSync(path.join(ox, nv), 'utf8'), 'oxford', { name: nv, corners });
     check(t.nViews === corners.length && t.nTracks > 0, `oxford house parsed: ${t.nViews} views, ${t.nTracks} tracks, ${t.obs.length / 4} observations`);
+    // the default run holds only the weak coordinate p_v (ladder model 3,
+    // mvg/recon.h): p_u free and estimated, principalPoint [null, v]
+    const h = mvg.reconstruct(t), hc = h.calibration, last = hc.candidates[hc.candidates.length - 1];
+    check(hc.model === 'zero-skew+square-pixels+fixed-pv' && hc.flags === (1 | 2 | 16) && hc.ladderIndex === 3 &&
+      hc.free.join(' ') === 'p_u k_v' && hc.principalPoint[0] === null && Math.abs(hc.principalPoint[1] - h.K[5]) <= 1e-9 * h.K[4] &&
+      last.ladderIndex === 3 && last.Kstd.pv === 0 && last.Kstd.pu > 0 && last.nFixed === 3,
+    `oxford house default: ${hc.model} (${hc.reason}), free ${hc.free.join(' ')}, principal point held ${JSON.stringify(hc.principalPoint)}, ` +
+      `candidates ${hc.candidates.map((q) => `${q.model} [${q.ladderIndex}] chi2 ${q.chi2.toFixed(2)}/${q.chi2Limit.toFixed(2)}`).join(', ')}`);
+    const hm = JSON.parse(resultToJSON(h));
+    check(hm.calibration_model === hc.model && hm.calibration.principal_point_held[0] === null &&
+      hm.calibration.principal_point_held[1] === hc.principalPoint[1],
+    `oxford house default, model.json: principal_point_held ${JSON.stringify(hm.calibration.principal_point_held)}`);
   }
 } else console.log('skip oxford house (data absent)');
 
