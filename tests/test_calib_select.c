@@ -392,6 +392,26 @@ static void test_witness_rule(void **state)
     assert_int_equal(cal[2].verdict, MVG_RECON_CAND_REFERENCE);
     assert_int_equal(cal[3].verdict, MVG_RECON_CAND_ACCEPTED);
     assert_int_equal(ref, 2);
+    /* later witnesses against the first: C 103 one parameter down (chi^2
+     * 3 <= 6.63) within, C 200 two down (chi^2 100) not; a plausible model
+     * four down at C 300 is rejected against them, so no model is accepted
+     * and the pipeline's answer is the last witness within (model 1) */
+    ref = -1;
+    cal[0].ba_status = MVG_OK;
+    cal[1].implausible = MVG_RECON_IMPL_SINGULAR;
+    cal[1].cost = 103;
+    cal[2].implausible = MVG_RECON_IMPL_SINGULAR;
+    cal[2].cost = 200;
+    cal[3].cost = 300;
+    cal[3].n_fixed = 4;
+    for (m = 0; m < 4; m++) mvg__recon_calib_judge(cal, m, &ref, &cref);
+    assert_true(mvg__recon_calib_witness_ok(&cal[0]));
+    assert_true(mvg__recon_calib_witness_ok(&cal[1]));
+    assert_true(fabs((double)cal[1].chi2 - 3) < 1e-3);
+    assert_false(mvg__recon_calib_witness_ok(&cal[2]));
+    assert_int_equal(cal[3].verdict, MVG_RECON_CAND_REJECTED_CHI2);
+    assert_int_equal(cal[3].chi2_ref, 0);
+    assert_true(ref <= -2);                           /* no reference */
 }
 
 /* Noise-free Table-1 scenes whose full and zero-skew covariances are
