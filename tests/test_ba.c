@@ -1392,33 +1392,42 @@ static void test_bal_rotation_cache(void **state)
     assert_memory_equal(x0, x1, sizeof(mvg_real) * (size_t)(9 * s.C + 3 * s.P));
 }
 
-/* The Schur complement's 9 x 9 and 11 x 11 block updates (ba_reduced.c,
+/* The Schur complement's fixed-size block updates (ba_reduced.c,
  * mvg__ba_red_sub_rank2: unrolled, and on x86 an AVX2 copy when the
  * processor has it; 9: the BAL camera, 11: stage 1's projective camera in
- * its chart): every entry of the packed reduced matrix is c - (a0 t0 + a1
- * t1) in the order of the updates, the same bits on either copy and
- * against that formula written out here. */
-static void rank2_block_bits(int n)
+ * its chart, 6 with a shared block of 5: stage 6's Euclidean camera and K,
+ * whose 6 x 6, 6 x 5 and 5 x 5 blocks have kernels of their own; 6 and 4
+ * without: blocks the loops take): every entry of the packed reduced
+ * matrix is c - (a0 t0 + a1 t1) in the order of the updates, the same bits
+ * on either copy and against that formula written out here. */
+static void rank2_block_bits(int st, int n)
 {
-    enum { NC = 5, NMAX = 11, NR = NMAX * NC };
+    enum { NC = 5, NMAX = 11, NR = NMAX * NC + NMAX };
     static mvg_real R[2][NR * (NR + 1) / 2], ref[NR * (NR + 1) / 2];
     mvg_real Ja[2 * NMAX], T[2 * NMAX];
     mvg__ba_ctx c;
     mvg_rng r;
-    int u, v, i, j, a, b, nr = n * NC;
+    int u, v, i, j, a, b, hs = st > 0, nb = NC + hs, nr = st + n * NC;
     memset(&c, 0, sizeof c);
     c.d.C = NC;
     c.d.ct = n;
-    c.d.nb = NC;
+    c.d.st = st;
+    c.d.hs = hs;
+    c.d.nb = nb;
     c.d.nr = nr;
     c.full = 1;
     mvg_rng_seed(&r, 5);
     for (i = 0; i < nr * (nr + 1) / 2; i++)
         R[0][i] = R[1][i] = ref[i] = mvg_rng_range(&r, MVG_R(-1.0), MVG_R(1.0));
     for (u = 0; u < 200; u++) {
-        a = u % NC;
-        b = (u / NC) % (a + 1);                  /* b <= a; a == b: lower triangle */
-        for (i = 0; i < 2 * n; i++) {
+        int ma, nb_, oa, ob;
+        a = u % nb;
+        b = (u / nb) % (a + 1);                  /* b <= a; a == b: lower triangle */
+        ma = mvg__ba_bsize(&c.d, a);
+        nb_ = mvg__ba_bsize(&c.d, b);
+        oa = mvg__ba_boff(&c.d, a);
+        ob = mvg__ba_boff(&c.d, b);
+        for (i = 0; i < 2 * NMAX; i++) {
             Ja[i] = mvg_rng_range(&r, MVG_R(-2.0), MVG_R(2.0));
             T[i] = mvg_rng_range(&r, MVG_R(-2.0), MVG_R(2.0));
         }
@@ -1427,14 +1436,14 @@ static void rank2_block_bits(int n)
             c.w.R = R[v];
             mvg__ba_red_sub_rank2(&c, a, b, Ja, T);
         }
-        for (i = 0; i < n; i++)
-            for (j = 0; j < (a == b ? i + 1 : n); j++) {
-                size_t row = (size_t)(n * a + i);
-                mvg_real *e = &ref[row * (row + 1) / 2 + (size_t)(n * b + j)];
-                *e -= Ja[i] * T[j] + Ja[n + i] * T[n + j];
+        for (i = 0; i < ma; i++)
+            for (j = 0; j < (a == b ? i + 1 : nb_); j++) {
+                size_t row = (size_t)(oa + i);
+                mvg_real *e = &ref[row * (row + 1) / 2 + (size_t)(ob + j)];
+                *e -= Ja[i] * T[j] + Ja[ma + i] * T[nb_ + j];
             }
     }
-    print_message("%d x %d block updates: AVX2 copy %s\n", n, n,
+    print_message("%d x %d block updates (shared %d): AVX2 copy %s\n", n, n, st,
                   mvg__ba_red_wide() ? "run" : "not run (no AVX2)");
     assert_memory_equal(R[0], ref, sizeof(mvg_real) * (size_t)(nr * (nr + 1) / 2));
     assert_memory_equal(R[1], ref, sizeof(mvg_real) * (size_t)(nr * (nr + 1) / 2));
@@ -1443,8 +1452,12 @@ static void rank2_block_bits(int n)
 static void test_rank2_block_bits(void **state)
 {
     (void)state;
-    rank2_block_bits(9);
-    rank2_block_bits(11);
+    rank2_block_bits(0, 9);
+    rank2_block_bits(0, 11);
+    rank2_block_bits(0, 6);
+    rank2_block_bits(5, 6);                      /* stage 6: 6 x 6, 6 x 5, 5 x 5 */
+    rank2_block_bits(4, 6);                      /* 6 x 4, 4 x 4: the loops */
+    rank2_block_bits(5, 9);                      /* 9 x 5, 5 x 5 */
 }
 
 int main(void)

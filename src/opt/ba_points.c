@@ -479,6 +479,16 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
                 }
             if (st && c->full) {                   /* (cam, shared): Q Ws^T - Js */
                 int m;
+#if !defined(__OPTIMIZE_SIZE__)
+                if (pt == 3)                       /* the loop below, unrolled */
+                    for (q = 0; q < 2; q++)
+                        for (m = 0; m < st; m++) {
+                            const mvg_real *ws = w->Ws + 3 * m, *Qq = Q + 3 * q;
+                            w->T[q * st + m] =
+                                ((-r.Js[q * st + m] + Qq[0] * ws[0]) + Qq[1] * ws[1]) + Qq[2] * ws[2];
+                        }
+                else
+#endif
                 for (q = 0; q < 2; q++)
                     for (m = 0; m < st; m++) {
                         mvg_real t = -r.Js[q * st + m];
@@ -516,6 +526,10 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
                     BA_T9(0); BA_T9(1); BA_T9(2); BA_T9(3); BA_T9(4);
                     BA_T9(5); BA_T9(6); BA_T9(7); BA_T9(8);
 #undef BA_T9
+                } else if (ct == 6) {               /* (stage 6's Euclidean camera) */
+#define BA_T6(m) T[m] = M00 * Jc[m] + M01 * Jc[6 + m], T[6 + m] = M10 * Jc[m] + M11 * Jc[6 + m]
+                    BA_T6(0); BA_T6(1); BA_T6(2); BA_T6(3); BA_T6(4); BA_T6(5);
+#undef BA_T6
                 } else if (ct == 11) {              /* (stage 1's projective camera) */
 #define BA_T11(m) T[m] = M00 * Jc[m] + M01 * Jc[11 + m], T[11 + m] = M10 * Jc[m] + M11 * Jc[11 + m]
                     BA_T11(0); BA_T11(1); BA_T11(2); BA_T11(3); BA_T11(4); BA_T11(5);

@@ -54,7 +54,7 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
     }
 }
 
-/* The unrolled 9 x 9 and 11 x 11 kernels are left out of builds for size (-Os, the
+/* The unrolled 9 x 9, 11 x 11, 6 x 6, 6 x 5 and 5 x 5 kernels are left out of builds for size (-Os, the
  * microcontroller builds: __OPTIMIZE_SIZE__), which take the loops above:
  * the same operations in the same order, so the same bits, in ~3 KB
  * less flash. */
@@ -62,7 +62,7 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
 #define BA_UNROLL9 1
 #endif
 
-/* x86 with GCC or Clang: the 9 x 9 and 11 x 11 kernels below are also compiled for
+/* x86 with GCC or Clang: the fixed-size kernels below are also compiled for
  * AVX2 (the same source inlined into a target("avx2") copy: wider vectors,
  * the same operations in the same order, no FMA), taken when
  * mvg__ba_red_wide says the processor runs them (ctx.wide).
@@ -188,33 +188,116 @@ BA_KERNEL void ba_sub_rank2_11l(const mvg_real *restrict A, const mvg_real *rest
 }
 #undef BA_R2
 
-/* The kernels as one call (n: 9 or 11; lower: the diagonal block), plain
- * and, on x86, for AVX2. */
-static void ba_rank2_fix(int n, const mvg_real *A, const mvg_real *T, mvg_real *Cm, int ldc,
-                         int inc, int lower)
+/* The same for stage 6 (recon_ebundle.c: the Euclidean camera's 6 tangent
+ * parameters, the shared K block's 5): the 6 x 6 camera-camera blocks
+ * (below the diagonal and diagonal), the 6 x 5 camera-shared blocks (rows:
+ * the camera's 6 coordinates, A = Jc 2 x 6; columns: the shared block's 5,
+ * T 2 x 5) and the diagonal 5 x 5 shared block.  Element by element the
+ * arithmetic of ba_sub_rank2, so the same bits. */
+#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[6 + j]
+BA_KERNEL void ba_sub_rank2_6(const mvg_real *restrict A, const mvg_real *restrict T,
+                              mvg_real *restrict Cm, int ldc, int inc)
 {
-    if (n == 9) {
-        if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
-        else ba_sub_rank2_9(A, T, Cm, ldc, inc);
-    } else {
-        if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);
-        else ba_sub_rank2_11(A, T, Cm, ldc, inc);
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm;
+    int i;
+    for (i = 0; i < 6; i++) {
+        mvg_real a0 = A[i], a1 = A[6 + i];
+        BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5);
+        c += step;
+        step += (size_t)inc;
     }
 }
+
+BA_KERNEL void ba_sub_rank2_6l(const mvg_real *restrict A, const mvg_real *restrict T,
+                               mvg_real *restrict Cm, int ldc, int inc)
+{
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm, a0, a1;
+#define BA_ROW(i) a0 = A[i]; a1 = A[6 + i]
+#define BA_NEXT c += step; step += (size_t)inc
+    BA_ROW(0); BA_R2(0); BA_NEXT;
+    BA_ROW(1); BA_R2(0); BA_R2(1); BA_NEXT;
+    BA_ROW(2); BA_R2(0); BA_R2(1); BA_R2(2); BA_NEXT;
+    BA_ROW(3); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_NEXT;
+    BA_ROW(4); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_NEXT;
+    BA_ROW(5); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4); BA_R2(5);
+#undef BA_ROW
+#undef BA_NEXT
+}
+#undef BA_R2
+
+/* 6 x 5: A 2 x 6 (row stride 6), T 2 x 5 (row stride 5). */
+#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[5 + j]
+BA_KERNEL void ba_sub_rank2_65(const mvg_real *restrict A, const mvg_real *restrict T,
+                               mvg_real *restrict Cm, int ldc, int inc)
+{
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm;
+    int i;
+    for (i = 0; i < 6; i++) {
+        mvg_real a0 = A[i], a1 = A[6 + i];
+        BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4);
+        c += step;
+        step += (size_t)inc;
+    }
+}
+
+BA_KERNEL void ba_sub_rank2_5l(const mvg_real *restrict A, const mvg_real *restrict T,
+                               mvg_real *restrict Cm, int ldc, int inc)
+{
+    size_t step = (size_t)ldc;
+    mvg_real *restrict c = Cm, a0, a1;
+#define BA_ROW(i) a0 = A[i]; a1 = A[5 + i]
+#define BA_NEXT c += step; step += (size_t)inc
+    BA_ROW(0); BA_R2(0); BA_NEXT;
+    BA_ROW(1); BA_R2(0); BA_R2(1); BA_NEXT;
+    BA_ROW(2); BA_R2(0); BA_R2(1); BA_R2(2); BA_NEXT;
+    BA_ROW(3); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_NEXT;
+    BA_ROW(4); BA_R2(0); BA_R2(1); BA_R2(2); BA_R2(3); BA_R2(4);
+#undef BA_ROW
+#undef BA_NEXT
+}
+#undef BA_R2
+
+/* 1 if a block of m x n (lower: the diagonal block) has a kernel above. */
+static int ba_rank2_has_fix(int m, int n, int lower)
+{
+    if (m == n) return n == 9 || n == 11 || n == 6 || (n == 5 && lower);
+    return m == 6 && n == 5 && !lower;
+}
+
+/* The kernels as one call (m x n as ba_rank2_has_fix admits; lower: the
+ * diagonal block), plain and, on x86, for AVX2. */
+#define BA_RANK2_FIX_BODY                                                   \
+    if (n == 9) {                                                           \
+        if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);                     \
+        else ba_sub_rank2_9(A, T, Cm, ldc, inc);                            \
+    } else if (n == 11) {                                                   \
+        if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);                    \
+        else ba_sub_rank2_11(A, T, Cm, ldc, inc);                           \
+    } else if (n == 6) {                                                    \
+        if (lower) ba_sub_rank2_6l(A, T, Cm, ldc, inc);                     \
+        else ba_sub_rank2_6(A, T, Cm, ldc, inc);                            \
+    } else if (m == 6) {                                                    \
+        ba_sub_rank2_65(A, T, Cm, ldc, inc);                                \
+    } else {                                                                \
+        ba_sub_rank2_5l(A, T, Cm, ldc, inc);                                \
+    }
+static void ba_rank2_fix(int m, int n, const mvg_real *A, const mvg_real *T, mvg_real *Cm,
+                         int ldc, int inc, int lower)
+{
+    BA_RANK2_FIX_BODY
+}
 #ifdef BA_AVX2
-__attribute__((target("avx2"))) static void ba_rank2_fix_avx2(int n, const mvg_real *A,
+__attribute__((target("avx2"))) static void ba_rank2_fix_avx2(int m, int n, const mvg_real *A,
                                                                const mvg_real *T, mvg_real *Cm,
                                                                int ldc, int inc, int lower)
 {
-    if (n == 9) {
-        if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);
-        else ba_sub_rank2_9(A, T, Cm, ldc, inc);
-    } else {
-        if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);
-        else ba_sub_rank2_11(A, T, Cm, ldc, inc);
-    }
+    BA_RANK2_FIX_BODY
 }
 #endif
+#undef BA_RANK2_FIX_BODY
 
 #endif
 
@@ -412,14 +495,14 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
     mvg_real *B = ba_block(c, a, b, &ld, &inc);
     int m = mvg__ba_bsize(&c->d, a), n = mvg__ba_bsize(&c->d, b);
 #ifdef BA_UNROLL9
-    if (m == n && (n == 9 || n == 11)) {
+    if (ba_rank2_has_fix(m, n, a == b)) {
 #ifdef BA_AVX2
         if (c->wide) {
-            ba_rank2_fix_avx2(n, Ja, T, B, ld, inc, a == b);
+            ba_rank2_fix_avx2(m, n, Ja, T, B, ld, inc, a == b);
             return;
         }
 #endif
-        ba_rank2_fix(n, Ja, T, B, ld, inc, a == b);
+        ba_rank2_fix(m, n, Ja, T, B, ld, inc, a == b);
         return;
     }
 #endif
