@@ -601,7 +601,7 @@ static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, mvg_ba_opti
     c->sp = NULL;
     c->stored = ba_stored(o);
     c->full = o->solver != MVG_BA_CG;
-    c->wide = c->d.ct == 9 ? mvg__ba_red_wide() : 0;
+    c->wide = (c->d.ct == 9 || c->d.ct == 6) ? mvg__ba_red_wide() : 0;
     memset(&c->rep, 0, sizeof c->rep);
     c->rep.n_reduced = c->d.nr;
     *mark = mvg_arena_mark(ws);
@@ -673,7 +673,7 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     mvg__ba_ctx c;
     size_t mark;
     mvg_status st;
-    mvg_real g, cost, *out;
+    mvg_real cost, *out;
     int i, j, ok, stn, m = 0;
     ba_cov_options(o, &oc);
     if (!cov || !mvg__ba_finite(sigma2) || sigma2 < 0) return MVG_EINVAL;
@@ -681,7 +681,14 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     if (st != MVG_OK) return st;
     stn = c.d.st;
     st = c.stored ? mvg__ba_eval(pb, &oc, &c.d, x, 1, &c.w, &cost) : MVG_OK;
-    if (st == MVG_OK) st = mvg__ba_grad(&c, &g);
+    /* Undamped (lambda 0): mvg__ba_damp(dii, 0, ...) - dii is +0 on a free
+     * coordinate whatever dii (finite) and 1 on a fixed one (whose column is
+     * zero, dii 0), so the diagonal the Schur pass starts from, and CG's
+     * lambda D v, do not depend on dA: it is zeroed instead of summed by a
+     * gradient pass, which costs a pass over the observations (the same
+     * bits; only a sum of squares overflowing to Inf would start from NaN
+     * instead of 0, and fail the factorization either way: MVG_ENOTPD). */
+    memset(c.w.dA, 0, sizeof(mvg_real) * (size_t)c.d.nr);
     if (st == MVG_OK) st = mvg__ba_schur(&c, 0, &ok);         /* undamped */
     if (st == MVG_OK && !ok) st = MVG_ENOTPD;
     if (st == MVG_OK && c.full) st = mvg__ba_red_factor(&c, &m);
