@@ -222,6 +222,21 @@ static int ba_small_inv(int n, const mvg_real *A, mvg_real *Ainv)
 }
 
 
+#if !defined(__OPTIMIZE_SIZE__)
+/* T = M Jc (2 x 6) for M = [M00 M01; M10 M11] and Jc 2 x 6: the Schur
+ * pass's loop for ct 6 (stage 6's Euclidean camera) with its size fixed,
+ * element by element the same arithmetic; T and Jc do not overlap
+ * (restrict: the compiler vectorises the rows without a run-time
+ * check). */
+static inline void ba_t6(mvg_real M00, mvg_real M01, mvg_real M10, mvg_real M11,
+                         const mvg_real *restrict Jc, mvg_real *restrict T)
+{
+    int m;
+    for (m = 0; m < 6; m++) T[m] = M00 * Jc[m] + M01 * Jc[6 + m];
+    for (m = 0; m < 6; m++) T[6 + m] = M10 * Jc[m] + M11 * Jc[6 + m];
+}
+#endif
+
 /* ------------------------------------------------------------ point passes */
 
 /* Every solver visits the points one by one: the point's observations'
@@ -297,11 +312,41 @@ static void ba_add_t2v(int n, const mvg_real *A, const mvg_real *v, mvg_real *y)
     for (i = 0; i < n; i++) y[i] += A[i] * v[0] + A[n + i] * v[1];
 }
 
+#if !defined(__OPTIMIZE_SIZE__)
+/* ba_add_t2v for A, v, y that do not overlap (restrict), called with a
+ * constant n (stage 6's camera 6 and shared block 5): the same arithmetic,
+ * unrolled and vectorised by the compiler.  Not in builds for size. */
+static inline void ba_add_t2v_r(int n, const mvg_real *restrict A, const mvg_real *restrict v,
+                                mvg_real *restrict y)
+{
+    int i;
+    for (i = 0; i < n; i++) y[i] += A[i] * v[0] + A[n + i] * v[1];
+}
+
+/* u (2) = J_a v_a (ba_ja_times below) for ct 6, st 5: the same sums in the
+ * same order, the sizes constant. */
+static inline void ba_ja_times_65(const ba_orow *r, const mvg_real *v, mvg_real u[2])
+{
+    const mvg_real *vc = v + 5 + (size_t)r->cam * 6;
+    int l;
+    u[0] = u[1] = 0;
+    if (r->cfree)
+        for (l = 0; l < 6; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[6 + l] * vc[l]; }
+    for (l = 0; l < 5; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[5 + l] * v[l]; }
+}
+#endif
+
 /* u (2) = J_a v_a for observation r: camera block and shared block. */
 static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
 {
     int st = c->d.st, ct = c->d.ct, l;
     const mvg_real *vc = v + st + (size_t)r->cam * ct;
+#if !defined(__OPTIMIZE_SIZE__)
+    if (ct == 6 && st == 5) {                      /* stage 6 */
+        ba_ja_times_65(r, v, u);
+        return;
+    }
+#endif
     u[0] = u[1] = 0;
     if (r->cfree)
         for (l = 0; l < ct; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[ct + l] * vc[l]; }
@@ -316,6 +361,13 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
     mvg_real su[2];
     su[0] = s * u[0];
     su[1] = s * u[1];
+#if !defined(__OPTIMIZE_SIZE__)
+    if (ct == 6 && st == 5) {                      /* stage 6: sizes constant */
+        if (r->cfree) ba_add_t2v_r(6, r->Jc, su, y + 5 + (size_t)r->cam * 6);
+        ba_add_t2v_r(5, r->Js, su, y);
+        return;
+    }
+#endif
     if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
     if (st) ba_add_t2v(st, r->Js, su, y);
 }
@@ -426,6 +478,10 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+#if !defined(__OPTIMIZE_SIZE__)
+            if (st && pt == 3) ba_add_t2(st, 3, r.Js, r.Jp, w->Ws, 3);   /* (unrolled) */
+            else
+#endif
             if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
 #if !defined(__OPTIMIZE_SIZE__)
             if (pt == 3) {                         /* constant sizes: unrolled */
@@ -527,9 +583,7 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
                     BA_T9(5); BA_T9(6); BA_T9(7); BA_T9(8);
 #undef BA_T9
                 } else if (ct == 6) {               /* (stage 6's Euclidean camera) */
-#define BA_T6(m) T[m] = M00 * Jc[m] + M01 * Jc[6 + m], T[6 + m] = M10 * Jc[m] + M11 * Jc[6 + m]
-                    BA_T6(0); BA_T6(1); BA_T6(2); BA_T6(3); BA_T6(4); BA_T6(5);
-#undef BA_T6
+                    ba_t6(M00, M01, M10, M11, Jc, T);
                 } else if (ct == 11) {              /* (stage 1's projective camera) */
 #define BA_T11(m) T[m] = M00 * Jc[m] + M01 * Jc[11 + m], T[11 + m] = M10 * Jc[m] + M11 * Jc[11 + m]
                     BA_T11(0); BA_T11(1); BA_T11(2); BA_T11(3); BA_T11(4); BA_T11(5);
