@@ -375,7 +375,7 @@ static mvg_real *ba_cg_block(const mvg__ba_ctx *c, int a)
  * at mvg__ba_row(q, *ld, *inc).  Dense: the packed lower triangle (row r at
  * r (r + 1) / 2), so ld = r0 + 1, inc = 1; CHOLMOD: a row-major block;
  * CG (a == b only): the packed diagonal block, ld = 1, inc = 1. */
-static mvg_real *ba_block(mvg__ba_ctx *c, int a, int b, int *ld, int *inc)
+static inline mvg_real *ba_block(mvg__ba_ctx *c, int a, int b, int *ld, int *inc)
 {
     size_t r0;
     *inc = 1;
