@@ -58,6 +58,14 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
                           const unsigned char *fr)
 {
     int c;
+#if !defined(__OPTIMIZE_SIZE__)
+    if (!u && sc == 1) {          /* no weight, no loss: 1 x = x, so only the */
+        if (fr)                   /* fixed columns change (the same bits; not */
+            for (c = 0; c < n; c++)           /* in builds for size)          */
+                if (!fr[c]) J[c] = J[n + c] = 0;
+        return;
+    }
+#endif
     for (c = 0; c < n; c++) {
         mvg_real j0 = J[c], j1 = J[n + c];
         if (u) { j0 = u[0] * j0 + u[1] * j1; j1 = u[2] * j1; }
