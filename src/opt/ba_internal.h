@@ -92,8 +92,9 @@ typedef struct mvg__ba_ctx {
                                 CHOLMOD), not only its diagonal blocks (CG) */
     mvg_real model;          /* decrease of the Gauss-Newton model by the
                                 last step, L(0) - L(delta) (backsub)        */
-    int wide;                /* the 9 x 9 block updates take their AVX2
-                                copies (mvg__ba_red_wide)                  */
+    int wide;                /* the fixed-size block updates (camera
+                                blocks of 6, 9, 11) take their AVX2 copies
+                                (mvg__ba_red_wide)                         */
 } mvg__ba_ctx;
 
 /* ---------------------------------------------------------- small helpers */
@@ -192,7 +193,7 @@ mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda);
 /* ------------------------------------------ reduced-system back ends
  * (ba_reduced.c).  Blocks a, b in 0..nb-1 (mvg__ba_bsize/boff above). */
 
-/* 1 if this processor runs the AVX2 copies of the 9 x 9 block updates
+/* 1 if this processor runs the AVX2 copies of the fixed-size block updates
  * (x86 built with GCC or Clang, AVX2 and its OS state: cpuid, XGETBV), 0
  * otherwise and in every other build.  The copies are the same C source:
  * the same operations in the same order on every element, bit-identical
