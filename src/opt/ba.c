@@ -602,9 +602,9 @@ static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, mvg_ba_opti
     c->stored = ba_stored(o);
     c->full = o->solver != MVG_BA_CG;
     /* the AVX2 copies of the fixed-size block updates (ba_reduced.c: the
-     * camera blocks of 6, 9 and 11 and their shared blocks) where the
+     * camera blocks of 6, 9 and 11 and the shared block of 5) where the
      * processor runs them; the same bits either way */
-    c->wide = (c->d.ct == 6 || c->d.ct == 9 || c->d.ct == 11) ? mvg__ba_red_wide() : 0;
+    c->wide = mvg__ba_red_wide();
     memset(&c->rep, 0, sizeof c->rep);
     c->rep.n_reduced = c->d.nr;
     *mark = mvg_arena_mark(ws);

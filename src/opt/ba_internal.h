@@ -92,9 +92,8 @@ typedef struct mvg__ba_ctx {
                                 CHOLMOD), not only its diagonal blocks (CG) */
     mvg_real model;          /* decrease of the Gauss-Newton model by the
                                 last step, L(0) - L(delta) (backsub)        */
-    int wide;                /* the fixed-size block updates (camera
-                                blocks of 6, 9, 11) take their AVX2 copies
-                                (mvg__ba_red_wide)                         */
+    int wide;                /* the fixed-size block updates take their
+                                AVX2 copies (mvg__ba_red_wide)             */
 } mvg__ba_ctx;
 
 /* ---------------------------------------------------------- small helpers */
