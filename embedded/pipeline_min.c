@@ -8,9 +8,11 @@
  * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
-/* the small-RAM query for 15 x 50 with the robust stage 1: 58192 bytes on
+/* the small-RAM query for 15 x 50 with the robust stage 1: 58560 bytes on
  * M7 (probe0.log, line query-cg 15 50; make arena-table, column small, of
- * build/embedded/arena-m7.txt).  60048 before session 8's stage 1 without
+ * build/embedded/arena-m7.txt).  58192 before the merges of session 8's
+ * five-model calibration ladder (its held model and saved report, the
+ * figures of a fifth model).  60048 before session 8's stage 1 without
  * its normalized copy of the observations (mvg_ba_problem.obs_map; stage
  * 1's peak 60,096 -> 42,096, the query then set by stages 2-6 with the
  * inliers' list) and pl_search's report out of the pool.  59984 before session 7's merges of the
@@ -22,7 +24,7 @@
  * MVG_ALIGN - 1 bytes more: a char array's start is not promised aligned
  * (include/mvg/core.h). */
 #ifndef EMB_ARENA_BYTES
-#define EMB_ARENA_BYTES (58192 + MVG_ALIGN - 1)
+#define EMB_ARENA_BYTES (58560 + MVG_ALIGN - 1)
 #endif
 
 static mvg_obs obs[15 * 50];
