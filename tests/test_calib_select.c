@@ -610,18 +610,15 @@ static void test_bad_options(void **state)
     tu_arena_close(&ta, 0);
 }
 
-/* one byte short of the workspace: MVG_ENOMEM, the result untouched */
-static void test_workspace_short(void **state)
+/* A.tracks under o in an arena one byte short of its query: MVG_ENOMEM,
+ * the result (R filled with a pattern) untouched */
+static void short_by_one(const mvg_reconstruct_options *o)
 {
-    mvg_reconstruct_options o;
     mvg_reconstruct_result res;
     static mvg_real R[9 * AX_N], t[3 * AX_N], X[3 * AX_M];
     static unsigned char vok[AX_N], pok[AX_M];
     tu_arena ta;
     size_t need;
-    (void)state;
-    ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
-    mvg_reconstruct_options_default(&o);
     memset(&res, 0, sizeof res);
     memset(R, 0x5a, sizeof R);
     res.R = R;
@@ -629,27 +626,30 @@ static void test_workspace_short(void **state)
     res.X = X;
     res.view_ok = vok;
     res.point_ok = pok;
-    need = mvg_reconstruct_workspace(&A.tracks, &o);
+    need = mvg_reconstruct_workspace(&A.tracks, o);
     assert_true(need > 0);
     tu_arena_open(&ta, need - 1);
-    assert_status(mvg_reconstruct_uncalibrated(&A.tracks, &o, &res, NULL, &ta.a), MVG_ENOMEM);
+    assert_status(mvg_reconstruct_uncalibrated(&A.tracks, o, &res, NULL, &ta.a), MVG_ENOMEM);
     tu_arena_close(&ta, 0);
     assert_true(R[0] != 0 && R[0] == R[1]);
+}
+
+/* one byte short of the workspace: MVG_ENOMEM, the result untouched */
+static void test_workspace_short(void **state)
+{
+    mvg_reconstruct_options o;
+    static const mvg_real axis[3] = {MVG_R(0.05), MVG_R(1.0), MVG_R(0.35)};
+    (void)state;
+    ax_make(MVG_R(800.0), 0, MVG_R(0.3), 7);
+    mvg_reconstruct_options_default(&o);
+    short_by_one(&o);
     /* the scene whose ladder runs model 3 (test_common_axis_one_pp; there
      * run() gives the exact queried size and succeeds): one byte short */
-    {
-        static const mvg_real axis[3] = {MVG_R(0.05), MVG_R(1.0), MVG_R(0.35)};
-        ax_make_gen(MVG_R(800.0), 0, MVG_R(380.0), MVG_R(250.0), axis, MVG_R(0.3), 8,
-                    MVG_R(-30.0), MVG_R(12.0));
-        o.image_size[0] = 640;
-        o.image_size[1] = 480;
-        need = mvg_reconstruct_workspace(&A.tracks, &o);
-        assert_true(need > 0);
-        tu_arena_open(&ta, need - 1);
-        assert_status(mvg_reconstruct_uncalibrated(&A.tracks, &o, &res, NULL, &ta.a), MVG_ENOMEM);
-        tu_arena_close(&ta, 0);
-        assert_true(R[0] != 0 && R[0] == R[1]);
-    }
+    ax_make_gen(MVG_R(800.0), 0, MVG_R(380.0), MVG_R(250.0), axis, MVG_R(0.3), 8, MVG_R(-30.0),
+                MVG_R(12.0));
+    o.image_size[0] = 640;
+    o.image_size[1] = 480;
+    short_by_one(&o);
 }
 
 /* Ambiguity among the stage-6 results (report alt_*): Table 1 seed 10 at
