@@ -962,9 +962,51 @@ static mvg_status proj_add_view(proj_ctx *c, const mvg_recon_projective_options 
     return MVG_OK;
 }
 
+/* When a step's bundle is left out (robust route, step_iter > 0): up to
+ * 2 step_first views, when no active observation - the new view's
+ * resection inliers and the points triangulated with it included - has a
+ * standardized reprojection error above the robust threshold
+ * (mvg__recon_gross with multiple 1: the re-test after the bundle would
+ * keep every inlier as it is; the views and points it would refine
+ * already fit within the noise) and, while at most step_first views are
+ * estimated (where every step had a whole-scene bundle), the scene has
+ * grown by less than PROJ_SKIP_GROWTH since the last whole bundle
+ * (n_est - n_bundled < PROJ_SKIP_GROWTH n_bundled: with 0.25 the whole
+ * bundles of Table 2 come after views 3, 4, 5, 7 and 9, not 3-10).  A
+ * gross observation, or faster growth, gets the bundle of the schedule
+ * below as before (whole or local); beyond 2 step_first views nothing
+ * changes.  The next whole bundle, or the final ones, refine what was
+ * left (the final sequence's own gross test then runs its Cauchy pass
+ * when the state calls for it).
+ * Measured (issue 22, session 8, docs/bench/pipeline.md "Stage 1
+ * schedule (session 8, late)"): 15 x 50 13 step bundles -> 5 (8 whole +
+ * 5 local -> 5 whole), 179.5 M -> 140.1 M x86 instructions for the whole
+ * process, Delta1 1.303e-3 and RMS 1.283 px as before; `make tables`
+ * "=opt", the house and bench_robust the same. */
+#define PROJ_SKIP_GROWTH MVG_R(0.25)
+
+/* out: *skip = 1 when the rule above leaves the bundle after this step
+ * (n_est views estimated, n_bundled at the last whole bundle) out;
+ * returns MVG_OK or MVG_ENOMEM (scratch: nv + np ints, given back) */
+static mvg_status proj_step_skip(proj_ctx *c, const mvg_recon_projective_options *o, int n_est,
+                                 int n_bundled, int *skip)
+{
+    int gross;
+    mvg_status st;
+    *skip = 0;
+    if (!o->robust || o->step_iter <= 0 || n_est > 2 * o->step_first) return MVG_OK;
+    if (n_est <= o->step_first &&
+        !((mvg_real)(n_est - n_bundled) < PROJ_SKIP_GROWTH * (mvg_real)n_bundled))
+        return MVG_OK;
+    st = mvg__recon_gross(c, MVG_R(1.0), &gross);
+    if (st == MVG_OK) *skip = !gross;
+    return st;
+}
+
 /* the bundle after view best joined (n_est views estimated; *n_bundled
- * their number at the last whole-scene bundle, updated): whole, local or
- * none, by the schedule below; returns its status (the caller stops only
+ * their number at the last whole-scene bundle, updated): none when
+ * proj_step_skip says so, else whole, local or none by the schedule
+ * below; returns its status (the caller stops only
  * on MVG_ENOMEM).
  *
  * A bundle over the whole scene only when the schedule says it
@@ -985,11 +1027,17 @@ static mvg_status proj_add_view(proj_ctx *c, const mvg_recon_projective_options 
 static mvg_status proj_step_bundle(proj_ctx *c, const mvg_recon_projective_options *o, int best,
                                    int n_est, int *n_bundled)
 {
-    int v, left, changed;
+    int v, left, changed, skip, nb;
     mvg_status st = MVG_OK;
     for (v = 0, left = 0; v < c->nv; v++) left += !c->vok[v] && !c->vfail[v];
+    /* the growth schedule counts from step_first views at the least: a
+     * whole bundle proj_step_skip left out before that does not bring
+     * the next one forward */
+    nb = n_est > o->step_first && *n_bundled < o->step_first ? o->step_first : *n_bundled;
+    st = proj_step_skip(c, o, n_est, *n_bundled, &skip);
+    if (st != MVG_OK || skip) return st;
     if (n_est <= o->step_first ||
-        (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)*n_bundled)) {
+        (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)nb)) {
         if (o->robust)
             st = proj_robust_bundle(c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, NULL,
                                     &changed);
