@@ -972,29 +972,32 @@ static mvg_status proj_add_view(proj_ctx *c, const mvg_recon_projective_options 
  * estimated (where every step had a whole-scene bundle), the scene has
  * grown by less than PROJ_SKIP_GROWTH since the last whole bundle
  * (n_est - n_bundled < PROJ_SKIP_GROWTH n_bundled: with 0.25 the whole
- * bundles of Table 2 come after views 3, 4, 5, 7 and 9, not 3-10).  A
- * gross observation, or faster growth, gets the bundle of the schedule
- * below as before (whole or local); beyond 2 step_first views nothing
- * changes.  The next whole bundle, or the final ones, refine what was
- * left (the final sequence's own gross test then runs its Cauchy pass
- * when the state calls for it).
+ * bundles of Table 2 come after views 3, 4, 5, 7 and 9, not 3-10).
+ * Never after the last view to be resected (none left): the final
+ * sequence starts from that bundle's re-tested verdicts and noise
+ * estimate (without this clause float's test_calib_select
+ * test_common_axis_reduced, 6 views, went to a wrong full K).  A gross
+ * observation, or faster growth, gets the bundle of the schedule below
+ * as before (whole or local); beyond 2 step_first views nothing changes.
+ * The next whole bundle, or the final ones, refine what was left.
  * Measured (issue 22, session 8, docs/bench/pipeline.md "Stage 1
- * schedule (session 8, late)"): 15 x 50 13 step bundles -> 5 (8 whole +
- * 5 local -> 5 whole), 179.5 M -> 140.1 M x86 instructions for the whole
- * process, Delta1 1.303e-3 and RMS 1.283 px as before; `make tables`
- * "=opt", the house and bench_robust the same. */
+ * schedule (session 8, late)"): 15 x 50 13 step bundles -> 6 (8 whole +
+ * 5 local -> 5 whole + 1 local), 179.5 M -> 143.8 M x86 instructions
+ * for the whole process, Delta1 1.303e-3 and RMS 1.283 px as before;
+ * `make tables` "=opt", the house and bench_robust the same. */
 #define PROJ_SKIP_GROWTH MVG_R(0.25)
 
 /* out: *skip = 1 when the rule above leaves the bundle after this step
- * (n_est views estimated, n_bundled at the last whole bundle) out;
+ * (n_est views estimated, n_bundled at the last whole bundle, left views
+ * neither estimated nor failed) out;
  * returns MVG_OK or MVG_ENOMEM (scratch: nv + np ints, given back) */
 static mvg_status proj_step_skip(proj_ctx *c, const mvg_recon_projective_options *o, int n_est,
-                                 int n_bundled, int *skip)
+                                 int n_bundled, int left, int *skip)
 {
     int gross;
     mvg_status st;
     *skip = 0;
-    if (!o->robust || o->step_iter <= 0 || n_est > 2 * o->step_first) return MVG_OK;
+    if (!o->robust || o->step_iter <= 0 || left <= 0 || n_est > 2 * o->step_first) return MVG_OK;
     if (n_est <= o->step_first &&
         !((mvg_real)(n_est - n_bundled) < PROJ_SKIP_GROWTH * (mvg_real)n_bundled))
         return MVG_OK;
@@ -1034,7 +1037,7 @@ static mvg_status proj_step_bundle(proj_ctx *c, const mvg_recon_projective_optio
      * whole bundle proj_step_skip left out before that does not bring
      * the next one forward */
     nb = n_est > o->step_first && *n_bundled < o->step_first ? o->step_first : *n_bundled;
-    st = proj_step_skip(c, o, n_est, *n_bundled, &skip);
+    st = proj_step_skip(c, o, n_est, *n_bundled, left, &skip);
     if (st != MVG_OK || skip) return st;
     if (n_est <= o->step_first ||
         (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)nb)) {
