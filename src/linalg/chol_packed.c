@@ -103,29 +103,102 @@ static int packed_scale(int n, mvg_real *R, mvg_real *s)
     return 1;
 }
 
+/* Row i of the unblocked row Cholesky from column j0 on (entries c0..j0-1
+ * of row i final): l_ij = (a_ij - sum_{c0<=k<j} l_ik l_jk) / l_jj for
+ * j0 <= j < je, then the pivot when the row's diagonal is in the columns
+ * (diag).  Every sum runs over k in increasing order, one term at a time. */
+static mvg_status row_finish(mvg_real *R, int i, int j0, int je, int c0, int diag, mvg_real tol)
+{
+    mvg_real *Ri = R + ptri((size_t)i), t;
+    int j, k;
+    for (j = j0; j < je; j++) {
+        const mvg_real *Rj = R + ptri((size_t)j);
+        t = Ri[j];
+        for (k = c0; k < j; k++) t -= Ri[k] * Rj[k];
+        Ri[j] = t / Rj[j];
+    }
+    if (diag) {
+        t = Ri[i];
+        for (k = c0; k < i; k++) t -= Ri[k] * Ri[k];
+        if (!(t > tol)) return MVG_ENOTPD;           /* also NaN */
+        Ri[i] = MVG_M(sqrt)(t);
+    }
+    return MVG_OK;
+}
+
+/* Register blocking of the row algorithm (not in size-optimised builds,
+ * i.e. the microcontroller ones: __OPTIMIZE_SIZE__, which take
+ * row_finish alone).  Two rows (a = row i, b = row i + 1) times four
+ * columns j..j+3 (< i, rows j..j+3 final): the eight dot products of
+ * row_finish as eight independent chains sharing their loads (6 loads per
+ * 8 multiply-subtracts, where row_finish waits on one chain).  Each chain
+ * still subtracts its terms one at a time for k = c0, c0+1, ..., j+3 (the
+ * last ones, k in j..j+2, inside the 4-column triangle once l_ij..l_ij+2
+ * are known), and divides last, so every element gets the operations of
+ * row_finish in the same order: the same bits. */
+#if !defined(__OPTIMIZE_SIZE__)
+#define ROWS_2X4 1
+static void rows_block_2x4(mvg_real *restrict a, mvg_real *restrict b, const mvg_real *R,
+                           int j, int c0)
+{
+    const mvg_real *r0 = R + ptri((size_t)j), *r1 = R + ptri((size_t)j + 1);
+    const mvg_real *r2 = R + ptri((size_t)j + 2), *r3 = R + ptri((size_t)j + 3);
+    mvg_real a0 = a[j], a1 = a[j + 1], a2 = a[j + 2], a3 = a[j + 3];
+    mvg_real b0 = b[j], b1 = b[j + 1], b2 = b[j + 2], b3 = b[j + 3];
+    int k;
+    for (k = c0; k < j; k++) {
+        mvg_real x = a[k], y = b[k], u0 = r0[k], u1 = r1[k], u2 = r2[k], u3 = r3[k];
+        a0 -= x * u0; a1 -= x * u1; a2 -= x * u2; a3 -= x * u3;
+        b0 -= y * u0; b1 -= y * u1; b2 -= y * u2; b3 -= y * u3;
+    }
+    /* the triangle of columns j..j+3: k = j, j+1, j+2 in order */
+    a0 /= r0[j];
+    b0 /= r0[j];
+    a1 -= a0 * r1[j];
+    b1 -= b0 * r1[j];
+    a1 /= r1[j + 1];
+    b1 /= r1[j + 1];
+    a2 -= a0 * r2[j];
+    b2 -= b0 * r2[j];
+    a2 -= a1 * r2[j + 1];
+    b2 -= b1 * r2[j + 1];
+    a2 /= r2[j + 2];
+    b2 /= r2[j + 2];
+    a3 -= a0 * r3[j];
+    b3 -= b0 * r3[j];
+    a3 -= a1 * r3[j + 1];
+    b3 -= b1 * r3[j + 1];
+    a3 -= a2 * r3[j + 2];
+    b3 -= b2 * r3[j + 2];
+    a3 /= r3[j + 3];
+    b3 /= r3[j + 3];
+    a[j] = a0; a[j + 1] = a1; a[j + 2] = a2; a[j + 3] = a3;
+    b[j] = b0; b[j + 1] = b1; b[j + 2] = b2; b[j + 3] = b3;
+}
+#endif
+
 /* Unblocked row Cholesky of rows r0..r1-1 restricted to columns c0..: for
  * each row i, l_ij = (a_ij - sum_{c0<=k<j} l_ik l_jk) / l_jj for c0 <= j <
  * min(i, c1), and for i < c1 also the pivot.  Rows < c1 of the columns
- * c0..c1-1 must already be final when a row >= c1 is processed. */
+ * c0..c1-1 must already be final when a row >= c1 is processed.  Rows go
+ * by pairs through rows_block_2x4 where it is compiled (the columns below
+ * both rows' diagonal, four at a time), then row_finish does the rest of
+ * each row, row i before row i + 1 (whose column i needs l_ii). */
 static mvg_status rows_factor(mvg_real *R, int r0, int r1, int c0, int c1, mvg_real tol)
 {
-    int i, j, k;
-    for (i = r0; i < r1; i++) {
-        mvg_real *Ri = R + ptri((size_t)i), t;
-        int je = i < c1 ? i : c1;
-        for (j = c0; j < je; j++) {
-            const mvg_real *Rj = R + ptri((size_t)j);
-            t = Ri[j];
-            for (k = c0; k < j; k++) t -= Ri[k] * Rj[k];
-            Ri[j] = t / Rj[j];
-        }
-        if (i < c1) {
-            t = Ri[i];
-            for (k = c0; k < i; k++) t -= Ri[k] * Ri[k];
-            if (!(t > tol)) return MVG_ENOTPD;       /* also NaN */
-            Ri[i] = MVG_M(sqrt)(t);
-        }
+    int i = r0;
+    mvg_status st;
+#ifdef ROWS_2X4
+    for (; i + 1 < r1; i += 2) {
+        mvg_real *a = R + ptri((size_t)i), *b = R + ptri((size_t)i + 1);
+        int je = i < c1 ? i : c1, je1 = i + 1 < c1 ? i + 1 : c1, j;
+        for (j = c0; j + 4 <= je; j += 4) rows_block_2x4(a, b, R, j, c0);
+        if ((st = row_finish(R, i, j, je, c0, i < c1, tol)) != MVG_OK) return st;
+        if ((st = row_finish(R, i + 1, j, je1, c0, i + 1 < c1, tol)) != MVG_OK) return st;
     }
+#endif
+    for (; i < r1; i++)
+        if ((st = row_finish(R, i, c0, i < c1 ? i : c1, c0, i < c1, tol)) != MVG_OK) return st;
     return MVG_OK;
 }
 
