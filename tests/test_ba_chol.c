@@ -192,7 +192,8 @@ static void test_packed_failures(void **state)
     assert_true(A && L && W);
     spd_packed(n, 3, 1, A);
     memcpy(L, A, sizeof(mvg_real) * np);
-    L[pk(n - 5, n - 7)] = L[pk(n - 5, n - 5)] * 100;   /* no longer definite */
+    /* no longer definite: |a_ij| > sqrt(a_ii a_jj), whatever the scales */
+    L[pk(n - 5, n - 7)] = 100 * MVG_M(sqrt)(L[pk(n - 5, n - 5)] * L[pk(n - 7, n - 7)]);
     L[pk(n - 7, n - 5)] = 0;
     assert_status(mvg_chol_packed_factor_work(n, L, s, W), MVG_ENOTPD);
     memcpy(L, A, sizeof(mvg_real) * np);

@@ -120,11 +120,12 @@ static mvg_status check_bits(int n, const mvg_real *A, int scaled)
 }
 
 /* Every n from 0 to 41 (all remainders of the pairs and of the 4-column
- * blocks), then the sizes of the pipeline's reduced systems (30 views x
- * 11 = 330) and just below the blocking threshold. */
+ * blocks), then reduced-system sizes (10 and 15 views x 11) and just
+ * below the blocking threshold (tests/test_ba_chol.c checks the blocked
+ * path's bits from the threshold on). */
 static void test_unblocked_bits(void **state)
 {
-    static const int big[] = {63, 64, 65, 165, 329, 330, 331, MVG_CHOL_PACKED_BLOCK_MIN - 2,
+    static const int big[] = {63, 64, 65, 110, 164, 165, MVG_CHOL_PACKED_BLOCK_MIN - 2,
                               MVG_CHOL_PACKED_BLOCK_MIN - 1};
     int n, g;
     size_t t;
@@ -157,7 +158,7 @@ static void test_unblocked_bits(void **state)
  * factor it gives reproduces A to rounding relative to the diagonal. */
 static void test_unblocked_near_singular(void **state)
 {
-    static const int sizes[] = {5, 8, 13, 36, 110, 330};
+    static const int sizes[] = {5, 8, 13, 36, 110, MVG_CHOL_PACKED_BLOCK_MIN - 1};
     size_t t;
     (void)state;
     for (t = 0; t < sizeof sizes / sizeof sizes[0]; t++) {

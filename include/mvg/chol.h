@@ -43,7 +43,12 @@ mvg_status mvg_chol_upper(int n, const mvg_real *C, int ldc, mvg_real *K, int ld
  * n >= MVG_CHOL_PACKED_BLOCK_MIN: right-looking blocked factorization in
  * panels of MVG_CHOL_PACKED_NB columns with a scratch of
  * mvg_chol_packed_scratch(n) reals (about NB n); below: the unblocked row
- * algorithm, no scratch.  Both are plain C99.  -DMVG_CHOL_PACKED_UNBLOCKED
+ * algorithm (two rows by four columns at a time, the same bits as one
+ * entry at a time), no scratch.  Both are plain C99.  The threshold, 176:
+ * the blocked path is faster from n ~ 100 on (docs/bench/linalg.md,
+ * tools/bench_linalg_packed), but every system of 15 views or fewer
+ * (15 x 11 = 165: Hartley's tables, the 15 x 50 scenes, the embedded
+ * programs) stays on the scratch-free path, with its bits.  -DMVG_CHOL_PACKED_UNBLOCKED
  * compiles the blocked path out (scratch always 0; the same results below
  * the threshold): ~1.7 KB of Cortex-M7 flash for programs whose systems
  * never reach it. */
@@ -51,7 +56,7 @@ mvg_status mvg_chol_upper(int n, const mvg_real *C, int ldc, mvg_real *K, int ld
 #define MVG_CHOL_PACKED_NB 64
 #endif
 #ifndef MVG_CHOL_PACKED_BLOCK_MIN
-#define MVG_CHOL_PACKED_BLOCK_MIN 384
+#define MVG_CHOL_PACKED_BLOCK_MIN 176
 #endif
 /* Scratch reals for size n (0 for n < MVG_CHOL_PACKED_BLOCK_MIN). */
 size_t mvg_chol_packed_scratch(int n);
