@@ -93,7 +93,16 @@ typedef struct mvg_recon_projective_options {
                                  camera and the points it sees, the rest
                                  fixed (an 11-parameter reduced system).
                                  Keeps stage 1 at O(log n) whole-scene
-                                 bundles instead of O(n) on long sequences  */
+                                 bundles instead of O(n) on long sequences.
+                                 On the robust route, up to 2 step_first
+                                 views, a bundle that would follow an added
+                                 view is left out when it does not pay: no
+                                 active observation's standardized error is
+                                 above the robust threshold, the scene grew
+                                 by less than 25% since the last whole
+                                 bundle (while at most step_first views are
+                                 estimated), and views are left to try
+                                 (recon_projective.c, proj_step_skip)      */
     int final_iter;           /* LM iterations of the final bundle (100)       */
     mvg_real max_ray_ratio;   /* a point is triangulated only when the
                                  smallest/second singular value ratio of its
