@@ -631,7 +631,8 @@ const char *mvg_reconstruct_warning_text(unsigned bit);
  *    C the sum of squared reprojection residuals (px^2) of the final
  *    bundle, sigma_r^2 = C_r / dof_r the reference's noise estimate, d the
  *    K parameters a model fixes (0, 1, 2, 3, 4), and C_r the lowest cost of
- *    the reference and the models accepted after it (the ladder is nested:
+ *    the reference, the models accepted after it and the witnesses (below)
+ *    before it (the ladder is nested:
  *    each of them is a point of the reference's model too, so the lowest
  *    is the best estimate of its optimum; a reference bundle that ended in
  *    a worse basin does not make the reductions look rejected); a model
