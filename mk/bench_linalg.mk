@@ -38,9 +38,9 @@ bench:: bench-linalg
 # tools/bench_linalg_packed: the packed Cholesky's paths side by side by n
 # (the unblocked/blocked crossover, MVG_CHOL_PACKED_BLOCK_MIN).  No LAPACK.
 BENCH_LINALG_PACKED := $(BUILD)/tools/bench_linalg_packed
-$(BENCH_LINALG_PACKED): tools/bench_linalg_packed.c src/linalg/chol_packed.c $(HDRS) $(LIB) mk/bench_linalg.mk
+$(BENCH_LINALG_PACKED): tools/bench_linalg_packed.c $(HDRS) $(LIB) mk/bench_linalg.mk
 	@mkdir -p $(dir $@)
-	$(CC) $(CSTD) $(OPT) -Wall -Wextra $(CPPFLAGS) -Isrc/linalg $< $(LIB) -lm -o $@
+	$(CC) $(CSTD) $(OPT) -Wall -Wextra $(CPPFLAGS) $< $(LIB) -lm -o $@
 .PHONY: bench-linalg-packed
 bench-linalg-packed: $(BENCH_LINALG_PACKED)
 	$(BENCH_LINALG_PACKED)
