@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include "testutil.h"
+#include "tu_linalg.h"
 #include "mvg/chol.h"
 
 static size_t pk(int i, int j) { return (size_t)i * (size_t)(i + 1) / 2 + (size_t)j; }
@@ -35,22 +36,6 @@ static void spd_packed(int n, uint64_t seed, int spread, mvg_real *A)
         }
     free(G);
     free(sc);
-}
-
-/* max |(S^-1 L L^T S^-1 - A)_ij| / sqrt(a_ii a_jj) */
-static double resid(int n, const mvg_real *A, const mvg_real *L, const mvg_real *s)
-{
-    double worst = 0;
-    int i, j, k;
-    for (i = 0; i < n; i++)
-        for (j = 0; j <= i; j++) {
-            double t = 0;
-            for (k = 0; k <= j; k++) t += (double)L[pk(i, k)] * (double)L[pk(j, k)];
-            if (s) t /= (double)s[i] * (double)s[j];
-            t = fabs(t - (double)A[pk(i, j)]) / sqrt((double)A[pk(i, i)] * (double)A[pk(j, j)]);
-            if (t > worst) worst = t;
-        }
-    return worst;
 }
 
 static void test_packed_factor_solve(void **state)
@@ -82,7 +67,7 @@ static void test_packed_factor_solve(void **state)
             tu_arena_close(&ta, 0);
             /* scaled (the spread matrix): relative to the diagonal,
              * the error is that of the unit-diagonal matrix */
-            assert_le(resid(n, A, L, sc ? s : NULL), TOL(50 * (n + 1)));
+            assert_le(tu_packed_chol_resid(n, A, L, sc ? s : NULL), TOL(50 * (n + 1)));
             for (i = 0; i < n; i++) x[i] = (mvg_real)sin(1.0 + i) / MVG_M(sqrt)(A[pk(i, i)]);
             for (i = 0; i < n; i++) {                 /* b = A x */
                 double u = 0;

@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include "testutil.h"
+#include "tu_linalg.h"
 #include "mvg/chol.h"
 
 static size_t pk(int i, int j) { return (size_t)i * (size_t)(i + 1) / 2 + (size_t)j; }
@@ -73,22 +74,6 @@ static mvg_status ref_rows(int n, mvg_real *R, mvg_real *s)
         R[pk(i, i)] = MVG_M(sqrt)(t);
     }
     return MVG_OK;
-}
-
-/* max |(S^-1 L L^T S^-1 - A)_ij| / sqrt(a_ii a_jj) */
-static double resid(int n, const mvg_real *A, const mvg_real *L, const mvg_real *s)
-{
-    double worst = 0;
-    int i, j, k;
-    for (i = 0; i < n; i++)
-        for (j = 0; j <= i; j++) {
-            double t = 0;
-            for (k = 0; k <= j; k++) t += (double)L[pk(i, k)] * (double)L[pk(j, k)];
-            if (s) t /= (double)s[i] * (double)s[j];
-            t = fabs(t - (double)A[pk(i, j)]) / sqrt((double)A[pk(i, i)] * (double)A[pk(j, j)]);
-            if (t > worst) worst = t;
-        }
-    return worst;
 }
 
 /* One factorization by the library against the reference: same status,
@@ -173,7 +158,7 @@ static void test_unblocked_near_singular(void **state)
             if (check_bits(n, A, sc) == MVG_OK) {
                 memcpy(L, A, sizeof(mvg_real) * np);
                 assert_ok(mvg_chol_packed_factor(n, L, sc ? s : NULL, NULL));
-                assert_le(resid(n, A, L, sc ? s : NULL), TOL(50 * (n + 1)));
+                assert_le(tu_packed_chol_resid(n, A, L, sc ? s : NULL), TOL(50 * (n + 1)));
             }
         /* rank n - 1: the last row a copy of the one before it */
         {

@@ -144,6 +144,27 @@ static inline double tu_det(int n, const mvg_real *A, int lda)
     return d;
 }
 
+/* Entry (i, j), j <= i, of a lower triangle packed by rows (chol.h). */
+static inline size_t tu_pk(int i, int j) { return (size_t)i * (size_t)(i + 1) / 2 + (size_t)j; }
+
+/* A packed Cholesky factor's residual, max |(S^-1 L L^T S^-1 - A)_ij| /
+ * sqrt(a_ii a_jj), in double (s NULL: S = I; n x n, packed by rows). */
+static inline double tu_packed_chol_resid(int n, const mvg_real *A, const mvg_real *L,
+                                          const mvg_real *s)
+{
+    double worst = 0;
+    int i, j, k;
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++) {
+            double t = 0;
+            for (k = 0; k <= j; k++) t += (double)L[tu_pk(i, k)] * (double)L[tu_pk(j, k)];
+            if (s) t /= (double)s[i] * (double)s[j];
+            t = fabs(t - (double)A[tu_pk(i, j)]) / sqrt((double)A[tu_pk(i, i)] * (double)A[tu_pk(j, j)]);
+            if (t > worst) worst = t;
+        }
+    return worst;
+}
+
 /* Random symmetric positive definite: A = M M^T / n + shift I. */
 static inline void tu_rand_spd(mvg_rng *r, int n, mvg_real shift, mvg_real *A, int ld)
 {
