@@ -207,6 +207,29 @@ void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda);
  * (CHOLMOD: the cameras share a point). */
 void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
                            const mvg_real *T);
+/* One observation of the current point as mvg__ba_red_sub_pairs reads it:
+ * its rows Jc (2 x ct) and Jp (2 x pt) and the reduced-system block of its
+ * camera (hs + camera), or -1 when the camera is fixed (its Jc is zero:
+ * no block of it is written). */
+typedef struct mvg__ba_pobs {
+    const mvg_real *Jc, *Jp;
+    int blk;
+} mvg__ba_pobs;
+/* The camera-camera terms of one observation oa of a point (Hartley §4.4,
+ * A* and - B C*^-1 B^T together): for every observation ob[b], b = 0..n-1,
+ * whose block is not after oa's (and, without c->full, is oa's: CG's
+ * diagonal blocks), block (oa->blk, ob[b].blk) -= Jc_a^T T with T = M
+ * Jc_b (2 x ct), M = Q Jp_b^T - [b == self] I (2 x 2; Q = Jp_a C*_p^-1,
+ * 2 x pt, zero for a fixed point; self: the index of oa itself in ob, or
+ * -1 when ob does not hold it).  M is summed over the point's pt
+ * coordinates in order, T and the update are the arithmetic of
+ * mvg__ba_red_sub_rank2, each block's updates in the order of b: the same
+ * bits as one mvg__ba_red_sub_rank2 call per pair, on every path (fixed
+ * sizes ct 6, 9, 11, their AVX2 copies under c->wide, the loops; c->w.T
+ * is the loops' scratch).  oa->blk >= 0.  Nothing is read or written
+ * outside the blocks named. */
+void mvg__ba_red_sub_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
+                           const mvg__ba_pobs *ob, int n, int self);
 /* Block (a, a) of M* -= A B^T for A, B bsize(a) x k (lower triangle). */
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B);
 /* After the last block: CG factors its diagonal blocks (the block-Jacobi

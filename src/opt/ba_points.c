@@ -455,6 +455,168 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
     return MVG_OK;
 }
 
+/* The Schur pass (mvg__ba_schur below) in its pieces, one point at a
+ * time. */
+
+/* Point p's sums over its n observations' rows: V += Jp^T Jp (pt x pt,
+ * undamped), gb = r_b,p -= Jp^T e, w.Ws += Js^T Jp (st x pt; zeroed
+ * here) and rhs -= J_a^T e (r_a). */
+static mvg_status ba_schur_sums(mvg__ba_ctx *c, int p, int n, int buf, mvg_real *V, mvg_real *gb)
+{
+    const mvg__ba_dims *d = &c->d;
+    mvg__ba_work *w = &c->w;
+    int st = d->st, pt = d->pt, a;
+    mvg_status s;
+    if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
+    for (a = 0; a < n; a++) {
+        ba_orow r;
+        if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+        if (r.inert) continue;
+        ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+#if !defined(__OPTIMIZE_SIZE__)
+        if (st && pt == 3) ba_add_t2(st, 3, r.Js, r.Jp, w->Ws, 3);   /* (unrolled) */
+        else
+#endif
+        if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
+#if !defined(__OPTIMIZE_SIZE__)
+        if (pt == 3) {                             /* constant sizes: unrolled */
+            ba_add_t2(3, 3, r.Jp, r.Jp, V, 3);
+            ba_sub_t2v(3, r.Jp, r.e, gb);
+        } else
+#endif
+        {
+            ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
+            ba_sub_t2v(pt, r.Jp, r.e, gb);
+        }
+    }
+    return MVG_OK;
+}
+
+/* Q = Jp C*^-1 (2 x pt) for Jp 2 x pt and Vi = C*^-1 (pt x pt): each entry
+ * summed over l in order from 0. */
+static void ba_schur_q(int pt, const mvg_real *Jp, const mvg_real *Vi, mvg_real *Q)
+{
+    int q, i, l;
+#if !defined(__OPTIMIZE_SIZE__)                 /* (not in builds for size) */
+    if (pt == 3) {                                 /* 3-parameter points: */
+        for (q = 0; q < 2; q++) {                  /* the loop below, unrolled */
+            const mvg_real *jp = Jp + 3 * q;
+            mvg_real *Qq = Q + 3 * q;
+            Qq[0] = ((0 + jp[0] * Vi[0]) + jp[1] * Vi[3]) + jp[2] * Vi[6];
+            Qq[1] = ((0 + jp[0] * Vi[1]) + jp[1] * Vi[4]) + jp[2] * Vi[7];
+            Qq[2] = ((0 + jp[0] * Vi[2]) + jp[1] * Vi[5]) + jp[2] * Vi[8];
+        }
+        return;
+    }
+#endif
+    for (q = 0; q < 2; q++)
+        for (i = 0; i < pt; i++) {
+            mvg_real t = 0;
+            for (l = 0; l < pt; l++) t += Jp[q * pt + l] * Vi[l * pt + i];
+            Q[q * pt + i] = t;
+        }
+}
+
+/* Block (camera of r, shared) -= Jc^T T, T = Q Ws^T - Js (2 x st). */
+static void ba_schur_cam_shared(mvg__ba_ctx *c, const ba_orow *r, const mvg_real *Q)
+{
+    mvg__ba_work *w = &c->w;
+    int st = c->d.st, pt = c->d.pt, q, m, i;
+#if !defined(__OPTIMIZE_SIZE__)
+    if (pt == 3)                                   /* the loop below, unrolled */
+        for (q = 0; q < 2; q++)
+            for (m = 0; m < st; m++) {
+                const mvg_real *ws = w->Ws + 3 * m, *Qq = Q + 3 * q;
+                w->T[q * st + m] = ((-r->Js[q * st + m] + Qq[0] * ws[0]) + Qq[1] * ws[1]) + Qq[2] * ws[2];
+            }
+    else
+#endif
+    for (q = 0; q < 2; q++)
+        for (m = 0; m < st; m++) {
+            mvg_real t = -r->Js[q * st + m];
+            for (i = 0; i < pt; i++) t += Q[q * pt + i] * w->Ws[m * pt + i];
+            w->T[q * st + m] = t;
+        }
+    mvg__ba_red_sub_rank2(c, c->d.hs + r->cam, 0, r->Jc, w->T);
+}
+
+/* The point's observations b0 .. b0 + cnt - 1 as the pair kernel reads them
+ * (held rows: the buffer or the stored Jacobian). */
+static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_pobs *t)
+{
+    const mvg__ba_dims *d = &c->d;
+    const mvg__ba_work *w = &c->w;
+    const int *ob = w->pt_obs + w->pt_ptr[p] + b0;
+    int b;
+    for (b = 0; b < cnt; b++) {
+        int l = ob[b], j = c->pb->obs[l].cam;
+        size_t row = (size_t)(c->stored ? l : b0 + b);
+        t[b].Jc = w->Jc + row * 2 * (size_t)d->ct;
+        t[b].Jp = w->Jp + row * 2 * (size_t)d->pt;
+        t[b].blk = mvg__ba_cam_fixed(c, j) ? -1 : d->hs + j;
+    }
+}
+
+/* Observations of one point the pair table holds at once (on the stack);
+ * a point with more takes them in runs of this many for every
+ * observation. */
+#define BA_PAIR_RUN 64
+
+/* Observation a's terms of the reduced system: rhs -= J_a^T Jp_a z, the
+ * shared block's A* term (-= Js^T (-Js)), and for a free camera the
+ * (camera, shared) block and the camera pairs (mvg__ba_red_sub_pairs)
+ * over the point's held observations (tab: all n of them when n <=
+ * BA_PAIR_RUN, else NULL; only a itself when the point is fixed or not
+ * held, buf = 0). */
+static mvg_status ba_schur_obs(mvg__ba_ctx *c, int p, int a, int n, int buf, int fixed,
+                               const mvg_real *z, const mvg_real *Vi, const mvg__ba_pobs *tab)
+{
+    mvg__ba_work *w = &c->w;
+    int st = c->d.st, pt = c->d.pt, q, b0;
+    ba_orow r;
+    mvg__ba_pobs self, run[BA_PAIR_RUN];
+    mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN] = {0};
+    mvg_status s;
+    if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
+    if (r.inert) return MVG_OK;
+    u[0] = u[1] = 0;                               /* rhs -= J_a^T Jp z */
+    for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
+    ba_ja_t_add(c, &r, u, -1, w->rhs);
+    if (st) {                                      /* shared -= Js^T (-Js) */
+        for (q = 0; q < 2 * st; q++) w->T[q] = -r.Js[q];
+        mvg__ba_red_sub_rank2(c, 0, 0, r.Js, w->T);
+    }
+    if (!r.cfree) return MVG_OK;                   /* a unit block */
+    if (!fixed) ba_schur_q(pt, r.Jp, Vi, Q);       /* Q = Jp_a C*^-1 */
+    if (st && c->full) ba_schur_cam_shared(c, &r, Q);
+    self.Jc = r.Jc;
+    self.Jp = r.Jp;
+    self.blk = c->d.hs + r.cam;
+    if (fixed || !buf)                             /* b == a only */
+        mvg__ba_red_sub_pairs(c, &self, Q, &self, 1, 0);
+    else if (tab)
+        mvg__ba_red_sub_pairs(c, &self, Q, tab, n, a);
+    else
+        for (b0 = 0; b0 < n; b0 += BA_PAIR_RUN) {
+            int cnt = n - b0 < BA_PAIR_RUN ? n - b0 : BA_PAIR_RUN;
+            ba_schur_pobs(c, p, b0, cnt, run);
+            mvg__ba_red_sub_pairs(c, &self, Q, run, cnt, a >= b0 && a < b0 + cnt ? a - b0 : -1);
+        }
+    return MVG_OK;
+}
+
+/* Shared block -= Ws C*^-1 Ws^T for a free point (Ys = Ws C*^-1). */
+static void ba_schur_shared(mvg__ba_ctx *c, const mvg_real *Vi)
+{
+    mvg__ba_work *w = &c->w;
+    int st = c->d.st, pt = c->d.pt, q, l;
+    for (q = 0; q < st * pt; q++) {
+        w->Ys[q] = 0;
+        for (l = 0; l < pt; l++) w->Ys[q] += w->Ws[q - q % pt + l] * Vi[l * pt + q % pt];
+    }
+    mvg__ba_red_sub_abt(c, 0, pt, w->Ys, w->Ws);
+}
+
 /* Per-linear-solve pass: the reduced right-hand side rhs = r_a - B C*^-1
  * r_b and the reduced matrix M* = A* - B C*^-1 B^T (Hartley §4.4), for the
  * dense and CHOLMOD solvers whole (lower block triangle), for CG only its
@@ -463,12 +625,21 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
  * *ok = 0 when a point block or a preconditioner block is not positive
  * definite (the caller raises lambda).  Only blocks (a, b) with a >= b
  * are written, and a camera pair only when the two see this point: the
- * lower block triangle of the pairs that share a point. */
+ * lower block triangle of the pairs that share a point.
+ *
+ * Observation a's terms of A* and of - B C*^-1 B^T go together: the
+ * camera blocks -= Jc_a^T (Q_a Jp_b^T - [a == b] I) Jc_b with Q_a = Jp_a
+ * C*^-1 (zero for a fixed point), over the point's observations b in a
+ * camera not after a's (CG: in the same camera: b == a when every
+ * (camera, point) pair is unique; an unbuffered point uses b == a only,
+ * the preconditioner is then approximate); the shared blocks likewise.
+ * A*_jj costs no rank-2 update of its own. */
 mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
 {
     const mvg__ba_dims *d = &c->d;
     mvg__ba_work *w = &c->w;
-    int st = d->st, ct = d->ct, hs = d->hs, pt = d->pt, p, a, b, n, buf, q, i;
+    int st = d->st, pt = d->pt, p, a, n, buf;
+    mvg__ba_pobs tab[BA_PAIR_RUN];
     mvg_status s;
     *ok = 0;
     if (!c->stored) c->rep.n_jacobians++;   /* a pass of project() */
@@ -478,142 +649,17 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         mvg_real Vb[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
         mvg_real *Vi = c->stored ? w->Vp + (size_t)p * pt * pt : Vb;
-        int fixed = mvg__ba_point_fixed(c, p);
+        int fixed = mvg__ba_point_fixed(c, p), tabbed;
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
-        if (st) memset(w->Ws, 0, sizeof(mvg_real) * (size_t)st * pt);
-        for (a = 0; a < n; a++) {                  /* r_a, V, r_b, W_s */
-            ba_orow r;
-            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
-            if (r.inert) continue;
-            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
-#if !defined(__OPTIMIZE_SIZE__)
-            if (st && pt == 3) ba_add_t2(st, 3, r.Js, r.Jp, w->Ws, 3);   /* (unrolled) */
-            else
-#endif
-            if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
-#if !defined(__OPTIMIZE_SIZE__)
-            if (pt == 3) {                         /* constant sizes: unrolled */
-                ba_add_t2(3, 3, r.Jp, r.Jp, V, 3);
-                ba_sub_t2v(3, r.Jp, r.e, gb);
-            } else
-#endif
-            {
-                ba_add_t2(pt, pt, r.Jp, r.Jp, V, pt);
-                ba_sub_t2v(pt, r.Jp, r.e, gb);
-            }
-        }
+        if ((s = ba_schur_sums(c, p, n, buf, V, gb)) != MVG_OK) return s;
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
         else if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;
-        /* Observation a's terms of A* and of - B C*^-1 B^T together: the
-         * camera blocks -= Jc_a^T (Q_a Jp_b^T - [a == b] I) Jc_b with Q_a =
-         * Jp_a C*^-1 (zero for a fixed point), over the point's
-         * observations b in a camera not after a's (CG: in the same
-         * camera: b == a when every (camera, point) pair is unique; an
-         * unbuffered point uses b == a only, the preconditioner is then
-         * approximate); the shared blocks likewise.  A*_jj costs no
-         * rank-2 update of its own. */
-        for (a = 0; a < n; a++) {
-            ba_orow r;
-            mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN] = {0};
-            if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
-            if (r.inert) continue;
-            u[0] = u[1] = 0;                       /* rhs -= J_a^T Jp z */
-            for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
-            ba_ja_t_add(c, &r, u, -1, w->rhs);
-            if (st) {                              /* shared -= Js^T (-Js) */
-                for (q = 0; q < 2 * st; q++) w->T[q] = -r.Js[q];
-                mvg__ba_red_sub_rank2(c, 0, 0, r.Js, w->T);
-            }
-            if (!r.cfree) continue;                /* a unit block */
-#if !defined(__OPTIMIZE_SIZE__)                 /* (not in builds for size) */
-            if (pt == 3 && !fixed) {               /* Q = Jp_a C*^-1, 3-parameter points: */
-                for (q = 0; q < 2; q++) {          /* the loop below, unrolled */
-                    const mvg_real *jp = r.Jp + 3 * q;
-                    mvg_real *Qq = Q + 3 * q;
-                    Qq[0] = ((Qq[0] + jp[0] * Vi[0]) + jp[1] * Vi[3]) + jp[2] * Vi[6];
-                    Qq[1] = ((Qq[1] + jp[0] * Vi[1]) + jp[1] * Vi[4]) + jp[2] * Vi[7];
-                    Qq[2] = ((Qq[2] + jp[0] * Vi[2]) + jp[1] * Vi[5]) + jp[2] * Vi[8];
-                }
-            } else
-#endif
-            for (q = 0; q < 2 && !fixed; q++)      /* Q = Jp_a C*^-1 */
-                for (i = 0; i < pt; i++) {
-                    int l;
-                    for (l = 0; l < pt; l++) Q[q * pt + i] += r.Jp[q * pt + l] * Vi[l * pt + i];
-                }
-            if (st && c->full) {                   /* (cam, shared): Q Ws^T - Js */
-                int m;
-#if !defined(__OPTIMIZE_SIZE__)
-                if (pt == 3)                       /* the loop below, unrolled */
-                    for (q = 0; q < 2; q++)
-                        for (m = 0; m < st; m++) {
-                            const mvg_real *ws = w->Ws + 3 * m, *Qq = Q + 3 * q;
-                            w->T[q * st + m] =
-                                ((-r.Js[q * st + m] + Qq[0] * ws[0]) + Qq[1] * ws[1]) + Qq[2] * ws[2];
-                        }
-                else
-#endif
-                for (q = 0; q < 2; q++)
-                    for (m = 0; m < st; m++) {
-                        mvg_real t = -r.Js[q * st + m];
-                        for (i = 0; i < pt; i++) t += Q[q * pt + i] * w->Ws[m * pt + i];
-                        w->T[q * st + m] = t;
-                    }
-                mvg__ba_red_sub_rank2(c, hs + r.cam, 0, r.Jc, w->T);
-            }
-            for (b = buf ? 0 : a; b < (buf ? n : a + 1); b++) {
-                int l = w->pt_obs[w->pt_ptr[p] + b], jl = c->pb->obs[l].cam, m;
-                size_t row = (size_t)(c->stored ? l : b);
-                const mvg_real *Jp = buf ? w->Jp + row * 2 * pt : r.Jp;
-                const mvg_real *Jc = buf ? w->Jc + row * 2 * ct : r.Jc;
-                mvg_real M00 = b == a ? MVG_R(-1.0) : 0, M01 = 0, M10 = 0, M11 = M00;
-                mvg_real *T = w->T;
-                if ((fixed && b != a) || jl > r.cam || mvg__ba_cam_fixed(c, jl) || (!c->full && jl != r.cam))
-                    continue;
-#if !defined(__OPTIMIZE_SIZE__)
-                if (pt == 3) {                      /* M = Q_a Jp_b^T - [a == b] I, */
-                    M00 = ((M00 + Q[0] * Jp[0]) + Q[1] * Jp[1]) + Q[2] * Jp[2];   /* unrolled */
-                    M01 = ((M01 + Q[0] * Jp[3]) + Q[1] * Jp[4]) + Q[2] * Jp[5];
-                    M10 = ((M10 + Q[3] * Jp[0]) + Q[4] * Jp[1]) + Q[5] * Jp[2];
-                    M11 = ((M11 + Q[3] * Jp[3]) + Q[4] * Jp[4]) + Q[5] * Jp[5];
-                } else
-#endif
-                for (i = 0; i < pt; i++) {          /* M = Q_a Jp_b^T - [a == b] I */
-                    M00 += Q[i] * Jp[i];
-                    M01 += Q[i] * Jp[pt + i];
-                    M10 += Q[pt + i] * Jp[i];
-                    M11 += Q[pt + i] * Jp[pt + i];
-                }
-#if !defined(__OPTIMIZE_SIZE__)                 /* (not in builds for size) */
-                if (ct == 9) {                      /* T = M Jc_b (2 x ct); BAL */
-#define BA_T9(m) T[m] = M00 * Jc[m] + M01 * Jc[9 + m], T[9 + m] = M10 * Jc[m] + M11 * Jc[9 + m]
-                    BA_T9(0); BA_T9(1); BA_T9(2); BA_T9(3); BA_T9(4);
-                    BA_T9(5); BA_T9(6); BA_T9(7); BA_T9(8);
-#undef BA_T9
-                } else if (ct == 6) {               /* (stage 6's Euclidean camera) */
-                    ba_t6(M00, M01, M10, M11, Jc, T);
-                } else if (ct == 11) {              /* (stage 1's projective camera) */
-#define BA_T11(m) T[m] = M00 * Jc[m] + M01 * Jc[11 + m], T[11 + m] = M10 * Jc[m] + M11 * Jc[11 + m]
-                    BA_T11(0); BA_T11(1); BA_T11(2); BA_T11(3); BA_T11(4); BA_T11(5);
-                    BA_T11(6); BA_T11(7); BA_T11(8); BA_T11(9); BA_T11(10);
-#undef BA_T11
-                } else
-#endif
-                    for (m = 0; m < ct; m++) {      /* (the same, any ct) */
-                        T[m] = M00 * Jc[m] + M01 * Jc[ct + m];
-                        T[ct + m] = M10 * Jc[m] + M11 * Jc[ct + m];
-                    }
-                mvg__ba_red_sub_rank2(c, hs + r.cam, hs + jl, r.Jc, T);   /* -= Jc_a^T T */
-            }
-        }
-        if (st && !fixed) {                        /* shared -= Ws C*^-1 Ws^T */
-            for (q = 0; q < st * pt; q++) {         /* Ys = Ws C*^-1 */
-                int l;
-                w->Ys[q] = 0;
-                for (l = 0; l < pt; l++) w->Ys[q] += w->Ws[q - q % pt + l] * Vi[l * pt + q % pt];
-            }
-            mvg__ba_red_sub_abt(c, 0, pt, w->Ys, w->Ws);
-        }
+        tabbed = buf && !fixed && n <= BA_PAIR_RUN;
+        if (tabbed) ba_schur_pobs(c, p, 0, n, tab);
+        for (a = 0; a < n; a++)
+            if ((s = ba_schur_obs(c, p, a, n, buf, fixed, z, Vi, tabbed ? tab : NULL)) != MVG_OK)
+                return s;
+        if (st && !fixed) ba_schur_shared(c, Vi);
     }
     *ok = mvg__ba_red_finish(c);
     return MVG_OK;

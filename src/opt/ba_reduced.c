@@ -72,8 +72,10 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
 #define BA_AVX2 1
 #include <cpuid.h>
 #define BA_KERNEL static inline __attribute__((always_inline))
+#define BA_PAIR_FN static inline __attribute__((always_inline))
 #else
 #define BA_KERNEL static
+#define BA_PAIR_FN static inline
 #endif
 
 int mvg__ba_red_wide(void)
@@ -507,6 +509,118 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
     }
 #endif
     ba_sub_rank2(m, n, Ja, T, B, ld, inc, a == b);
+}
+
+/* M = Q Jp^T + dg I (2 x 2) for 2-row Q and Jp (2 x pt): each entry
+ * summed over the coordinates in order from dg (or 0), as the Schur pass
+ * always has. */
+BA_PAIR_FN void ba_pair_m(int pt, const mvg_real *Q, const mvg_real *Jp, mvg_real dg,
+                          mvg_real *M)
+{
+    int i;
+    M[0] = dg;
+    M[1] = 0;
+    M[2] = 0;
+    M[3] = dg;
+    for (i = 0; i < pt; i++) {
+        M[0] += Q[i] * Jp[i];
+        M[1] += Q[i] * Jp[pt + i];
+        M[2] += Q[pt + i] * Jp[i];
+        M[3] += Q[pt + i] * Jp[pt + i];
+    }
+}
+
+/* T = M Jc (2 x ct) for the 2 x 2 M above. */
+BA_PAIR_FN void ba_pair_t(int ct, const mvg_real *M, const mvg_real *restrict Jc,
+                          mvg_real *restrict T)
+{
+    mvg_real m0 = M[0], m1 = M[1], m2 = M[2], m3 = M[3];
+    int m;
+    for (m = 0; m < ct; m++) T[m] = m0 * Jc[m] + m1 * Jc[ct + m];          /* (row by  */
+    for (m = 0; m < ct; m++) T[ct + m] = m2 * Jc[m] + m3 * Jc[ct + m];     /* row: SLP) */
+}
+
+/* One pass over ob for mvg__ba_red_sub_pairs (below), plain and, on x86,
+ * for AVX2: per pair M, T and the block update in one place, T in the
+ * fixed-size kernels' registers (ct 6, 9, 11), no call per pair. */
+#ifdef BA_UNROLL9
+#define BA_PAIR_FIX(N)                                                          \
+    if (ct == N) {                                                              \
+        mvg_real Tn[2 * N];                                                     \
+        if (pt == 3) ba_pair_m(3, Q, o->Jp, dg, M);                             \
+        else ba_pair_m(pt, Q, o->Jp, dg, M);                                    \
+        BA_PAIR_T##N(Tn, o->Jc);                                                \
+        if (o->blk == oa->blk) ba_sub_rank2_##N##l(oa->Jc, Tn, B, ld, inc);     \
+        else ba_sub_rank2_##N(oa->Jc, Tn, B, ld, inc);                          \
+        continue;                                                               \
+    }
+/* T = M Jc for ct = N written out (ba_pair_t's arithmetic): straight
+ * lines, which the compiler's SLP vectoriser packs where -O2 leaves the
+ * loop scalar. */
+#define BA_PT(T, J, N, j) T[j] = M[0] * J[j] + M[1] * J[N + j], T[N + j] = M[2] * J[j] + M[3] * J[N + j]
+#define BA_PAIR_T6(T, J) BA_PT(T, J, 6, 0); BA_PT(T, J, 6, 1); BA_PT(T, J, 6, 2); \
+    BA_PT(T, J, 6, 3); BA_PT(T, J, 6, 4); BA_PT(T, J, 6, 5)
+#define BA_PAIR_T9(T, J) BA_PT(T, J, 9, 0); BA_PT(T, J, 9, 1); BA_PT(T, J, 9, 2); \
+    BA_PT(T, J, 9, 3); BA_PT(T, J, 9, 4); BA_PT(T, J, 9, 5); BA_PT(T, J, 9, 6);   \
+    BA_PT(T, J, 9, 7); BA_PT(T, J, 9, 8)
+#define BA_PAIR_T11(T, J) BA_PT(T, J, 11, 0); BA_PT(T, J, 11, 1); BA_PT(T, J, 11, 2); \
+    BA_PT(T, J, 11, 3); BA_PT(T, J, 11, 4); BA_PT(T, J, 11, 5); BA_PT(T, J, 11, 6);  \
+    BA_PT(T, J, 11, 7); BA_PT(T, J, 11, 8); BA_PT(T, J, 11, 9); BA_PT(T, J, 11, 10)
+#define BA_PAIR_FIXES BA_PAIR_FIX(11) BA_PAIR_FIX(9) BA_PAIR_FIX(6)
+#else
+#define BA_PAIR_FIXES
+#endif
+#define BA_PAIRS_BODY                                                           \
+    int ct = c->d.ct, pt = c->d.pt, b, ld = 0, inc = 1;                         \
+    int dense = c->full && !c->sp;                                              \
+    mvg_real *Ba = NULL;                                                        \
+    if (dense) {                                                                \
+        size_t r0 = (size_t)mvg__ba_boff(&c->d, oa->blk);                      \
+        ld = (int)r0 + 1;                                                       \
+        Ba = c->w.R + r0 * (r0 + 1) / 2;                                        \
+    }                                                                           \
+    for (b = 0; b < n; b++) {                                                   \
+        const mvg__ba_pobs *o = ob + b;                                         \
+        mvg_real M[4], *B, dg = b == self ? MVG_R(-1.0) : 0;                    \
+        if (o->blk < 0 || o->blk > oa->blk || (!c->full && o->blk != oa->blk))  \
+            continue;                                                           \
+        B = dense ? Ba + mvg__ba_boff(&c->d, o->blk) : ba_block(c, oa->blk, o->blk, &ld, &inc); \
+        BA_PAIR_FIXES                                                           \
+        ba_pair_m(pt, Q, o->Jp, dg, M);                                         \
+        ba_pair_t(ct, M, o->Jc, c->w.T);                                        \
+        ba_sub_rank2(ct, ct, oa->Jc, c->w.T, B, ld, inc, o->blk == oa->blk);    \
+    }
+static void ba_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
+                     const mvg__ba_pobs *ob, int n, int self)
+{
+    BA_PAIRS_BODY
+}
+#ifdef BA_AVX2
+__attribute__((target("avx2"))) static void ba_pairs_avx2(mvg__ba_ctx *c, const mvg__ba_pobs *oa,
+                                                          const mvg_real *Q,
+                                                          const mvg__ba_pobs *ob, int n, int self)
+{
+    BA_PAIRS_BODY
+}
+#endif
+#undef BA_PAIRS_BODY
+#undef BA_PAIR_FIXES
+#undef BA_PAIR_FIX
+#undef BA_PT
+#undef BA_PAIR_T6
+#undef BA_PAIR_T9
+#undef BA_PAIR_T11
+
+void mvg__ba_red_sub_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
+                           const mvg__ba_pobs *ob, int n, int self)
+{
+#ifdef BA_AVX2
+    if (c->wide) {
+        ba_pairs_avx2(c, oa, Q, ob, n, self);
+        return;
+    }
+#endif
+    ba_pairs(c, oa, Q, ob, n, self);
 }
 
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B)
