@@ -44,12 +44,15 @@ static mvg_real ba_loss(const mvg_ba_options *o, mvg_real s, mvg_real *drho)
     }
 }
 
+/* 1 if every v[i] is finite: v - v is +0 for a finite v and NaN for
+ * NaN or Inf, so the sum of them is 0 exactly when all are finite (no
+ * branch per entry: the Jacobian rows of every observation pass here). */
 static int ba_all_finite(const mvg_real *v, int n)
 {
+    mvg_real z = 0;
     int i;
-    for (i = 0; i < n; i++)
-        if (!mvg__ba_finite(v[i])) return 0;
-    return 1;
+    for (i = 0; i < n; i++) z += v[i] - v[i];
+    return z == 0;
 }
 
 /* Whiten and loss-scale one 2-row Jacobian block in place:
@@ -275,7 +278,7 @@ typedef struct ba_orow {
 /* Observation a (0-based) of point p: from the buffer when the point fits
  * (buffered; fill: evaluate it into its row now), else evaluated now into
  * row 0; with a stored Jacobian, the stored row. */
-static mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, int fill, ba_orow *r)
+static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, int fill, ba_orow *r)
 {
     const mvg__ba_dims *d = &c->d;
     mvg__ba_work *w = &c->w;
@@ -342,6 +345,18 @@ static inline void ba_ja_times_65(const ba_orow *r, const mvg_real *v, mvg_real 
         for (l = 0; l < 6; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[6 + l] * vc[l]; }
     for (l = 0; l < 5; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[5 + l] * v[l]; }
 }
+
+/* u (2) = J_a v_a (ba_ja_times below) for ct 11, st 0 (stage 1's
+ * projective camera): the same sums in the same order, the size
+ * constant. */
+static inline void ba_ja_times_11(const ba_orow *r, const mvg_real *v, mvg_real u[2])
+{
+    const mvg_real *vc = v + (size_t)r->cam * 11;
+    int l;
+    u[0] = u[1] = 0;
+    if (r->cfree)
+        for (l = 0; l < 11; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[11 + l] * vc[l]; }
+}
 #endif
 
 /* u (2) = J_a v_a for observation r: camera block and shared block. */
@@ -352,6 +367,10 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
 #if !defined(__OPTIMIZE_SIZE__)
     if (ct == 6 && st == 5) {                      /* stage 6 */
         ba_ja_times_65(r, v, u);
+        return;
+    }
+    if (ct == 11 && st == 0) {                     /* stage 1 */
+        ba_ja_times_11(r, v, u);
         return;
     }
 #endif
@@ -373,6 +392,10 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
     if (ct == 6 && st == 5) {                      /* stage 6: sizes constant */
         if (r->cfree) ba_add_t2v_r(6, r->Jc, su, y + 5 + (size_t)r->cam * 6);
         ba_add_t2v_r(5, r->Js, su, y);
+        return;
+    }
+    if (ct == 11 && st == 0) {                     /* stage 1 */
+        if (r->cfree) ba_add_t2v_r(11, r->Jc, su, y + (size_t)r->cam * 11);
         return;
     }
 #endif
@@ -557,24 +580,30 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
     }
 }
 
-/* Observations of one point the pair table holds at once (on the stack);
- * a point with more takes them in runs of this many for every
- * observation. */
+/* Observations of one point the pair table holds at once (on the stack
+ * of mvg__ba_schur: 64 x 24 bytes on x86-64, 16 x 12 bytes in builds for
+ * size); a point with more takes them in runs of this many for every
+ * observation (the same pairs in the same order). */
+#if defined(__OPTIMIZE_SIZE__)
+#define BA_PAIR_RUN 16
+#else
 #define BA_PAIR_RUN 64
+#endif
 
 /* Observation a's terms of the reduced system: rhs -= J_a^T Jp_a z, the
  * shared block's A* term (-= Js^T (-Js)), and for a free camera the
  * (camera, shared) block and the camera pairs (mvg__ba_red_sub_pairs)
- * over the point's held observations (tab: all n of them when n <=
- * BA_PAIR_RUN, else NULL; only a itself when the point is fixed or not
- * held, buf = 0). */
+ * over the point's held observations (tab, BA_PAIR_RUN entries: all n of
+ * them when tabbed, else refilled run by run here; only a itself when the
+ * point is fixed or not held, buf = 0). */
 static mvg_status ba_schur_obs(mvg__ba_ctx *c, int p, int a, int n, int buf, int fixed,
-                               const mvg_real *z, const mvg_real *Vi, const mvg__ba_pobs *tab)
+                               const mvg_real *z, const mvg_real *Vi, mvg__ba_pobs *tab,
+                               int tabbed)
 {
     mvg__ba_work *w = &c->w;
     int st = c->d.st, pt = c->d.pt, q, b0;
     ba_orow r;
-    mvg__ba_pobs self, run[BA_PAIR_RUN];
+    mvg__ba_pobs self;
     mvg_real u[2], Q[2 * MVG_BA_MAX_POINT_TAN] = {0};
     mvg_status s;
     if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
@@ -594,13 +623,13 @@ static mvg_status ba_schur_obs(mvg__ba_ctx *c, int p, int a, int n, int buf, int
     self.blk = c->d.hs + r.cam;
     if (fixed || !buf)                             /* b == a only */
         mvg__ba_red_sub_pairs(c, &self, Q, &self, 1, 0);
-    else if (tab)
+    else if (tabbed)
         mvg__ba_red_sub_pairs(c, &self, Q, tab, n, a);
     else
         for (b0 = 0; b0 < n; b0 += BA_PAIR_RUN) {
             int cnt = n - b0 < BA_PAIR_RUN ? n - b0 : BA_PAIR_RUN;
-            ba_schur_pobs(c, p, b0, cnt, run);
-            mvg__ba_red_sub_pairs(c, &self, Q, run, cnt, a >= b0 && a < b0 + cnt ? a - b0 : -1);
+            ba_schur_pobs(c, p, b0, cnt, tab);
+            mvg__ba_red_sub_pairs(c, &self, Q, tab, cnt, a >= b0 && a < b0 + cnt ? a - b0 : -1);
         }
     return MVG_OK;
 }
@@ -657,7 +686,7 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         tabbed = buf && !fixed && n <= BA_PAIR_RUN;
         if (tabbed) ba_schur_pobs(c, p, 0, n, tab);
         for (a = 0; a < n; a++)
-            if ((s = ba_schur_obs(c, p, a, n, buf, fixed, z, Vi, tabbed ? tab : NULL)) != MVG_OK)
+            if ((s = ba_schur_obs(c, p, a, n, buf, fixed, z, Vi, tab, tabbed)) != MVG_OK)
                 return s;
         if (st && !fixed) ba_schur_shared(c, Vi);
     }
