@@ -540,6 +540,62 @@ BA_PAIR_FN void ba_pair_t(int ct, const mvg_real *M, const mvg_real *restrict Jc
     for (m = 0; m < ct; m++) T[ct + m] = m2 * Jc[m] + m3 * Jc[ct + m];     /* row: SLP) */
 }
 
+#if defined(BA_AVX2) && !defined(MVG_REAL_FLOAT)
+/* The 11 x 11 pair update of the AVX2 copy, double (stage 1's projective
+ * camera), written with the AVX2 operations themselves: T = M Jc (2 x 11)
+ * formed in registers (T[j] = M0 Jc[j] + M1 Jc[11 + j], as ba_pair_t), then
+ * row i of the block c[j] -= Ja[i] T0[j] + Ja[11 + i] T1[j] (as
+ * ba_sub_rank2) four columns at a time, the last 1..3 columns of a row by
+ * masked loads and stores (nothing outside the block is read or written;
+ * the masked-off lanes compute on zeros and are dropped).  Separate
+ * multiplies, adds and subtracts in the order of the scalar code, no FMA:
+ * the same bits as the plain copy.  lower: the diagonal block, row i
+ * columns 0..i. */
+#define BA_W11 1
+#include <immintrin.h>
+static const long long ba_w11_mask[4][4] = {
+    {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}};
+__attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
+ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int ldc, int inc,
+            int lower)
+{
+    const __m256i m3 = _mm256_loadu_si256((const __m256i *)(const void *)ba_w11_mask[3]);
+    const __m256d M0 = _mm256_set1_pd(M[0]), M1 = _mm256_set1_pd(M[1]);
+    const __m256d M2 = _mm256_set1_pd(M[2]), M3 = _mm256_set1_pd(M[3]);
+    __m256d j0, j1, t0[3], t1[3];
+    size_t step = (size_t)ldc;
+    double *c = Cm;
+    int i, g;
+#define BA_W11_T(g, J0, J1)                                                     \
+    j0 = J0;                                                                    \
+    j1 = J1;                                                                    \
+    t0[g] = _mm256_add_pd(_mm256_mul_pd(M0, j0), _mm256_mul_pd(M1, j1));        \
+    t1[g] = _mm256_add_pd(_mm256_mul_pd(M2, j0), _mm256_mul_pd(M3, j1))
+    BA_W11_T(0, _mm256_loadu_pd(Jc), _mm256_loadu_pd(Jc + 11));
+    BA_W11_T(1, _mm256_loadu_pd(Jc + 4), _mm256_loadu_pd(Jc + 15));
+    BA_W11_T(2, _mm256_maskload_pd(Jc + 8, m3), _mm256_maskload_pd(Jc + 19, m3));
+#undef BA_W11_T
+    for (i = 0; i < 11; i++) {
+        const __m256d a0 = _mm256_set1_pd(Ja[i]), a1 = _mm256_set1_pd(Ja[11 + i]);
+        int nj = lower ? i + 1 : 11;
+        for (g = 0; 4 * g + 4 <= nj; g++) {
+            __m256d v = _mm256_loadu_pd(c + 4 * g);
+            v = _mm256_sub_pd(v, _mm256_add_pd(_mm256_mul_pd(a0, t0[g]), _mm256_mul_pd(a1, t1[g])));
+            _mm256_storeu_pd(c + 4 * g, v);
+        }
+        if (nj & 3) {
+            const __m256i mk =
+                _mm256_loadu_si256((const __m256i *)(const void *)ba_w11_mask[nj & 3]);
+            __m256d v = _mm256_maskload_pd(c + 4 * g, mk);
+            v = _mm256_sub_pd(v, _mm256_add_pd(_mm256_mul_pd(a0, t0[g]), _mm256_mul_pd(a1, t1[g])));
+            _mm256_maskstore_pd(c + 4 * g, mk, v);
+        }
+        c += step;
+        step += (size_t)inc;
+    }
+}
+#endif
+
 /* One pass over ob for mvg__ba_red_sub_pairs (below), plain and, on x86,
  * for AVX2: per pair M, T and the block update in one place, T in the
  * fixed-size kernels' registers (ct 6, 9, 11), no call per pair. */
@@ -567,10 +623,25 @@ BA_PAIR_FN void ba_pair_t(int ct, const mvg_real *M, const mvg_real *restrict Jc
     BA_PT(T, J, 11, 3); BA_PT(T, J, 11, 4); BA_PT(T, J, 11, 5); BA_PT(T, J, 11, 6);  \
     BA_PT(T, J, 11, 7); BA_PT(T, J, 11, 8); BA_PT(T, J, 11, 9); BA_PT(T, J, 11, 10)
 #define BA_PAIR_FIXES BA_PAIR_FIX(11) BA_PAIR_FIX(9) BA_PAIR_FIX(6)
+#ifdef BA_W11
+/* ct 11 in the AVX2 copy (double): ba_w11_pair, T held in registers */
+#define BA_PAIR_FIX11W                                                          \
+    if (ct == 11) {                                                             \
+        if (pt == 3) ba_pair_m(3, Q, o->Jp, dg, M);                             \
+        else ba_pair_m(pt, Q, o->Jp, dg, M);                                    \
+        if (o->blk == oa->blk) ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 1);    \
+        else ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 0);                      \
+        continue;                                                               \
+    }
+#define BA_PAIR_FIXES_WIDE BA_PAIR_FIX11W BA_PAIR_FIX(9) BA_PAIR_FIX(6)
+#else
+#define BA_PAIR_FIXES_WIDE BA_PAIR_FIXES
+#endif
 #else
 #define BA_PAIR_FIXES
+#define BA_PAIR_FIXES_WIDE
 #endif
-#define BA_PAIRS_BODY                                                           \
+#define BA_PAIRS_BODY(FIXES)                                                    \
     int ct = c->d.ct, pt = c->d.pt, b, ld = 0, inc = 1;                         \
     int dense = c->full && !c->sp;                                              \
     mvg_real *Ba = NULL;                                                        \
@@ -585,7 +656,7 @@ BA_PAIR_FN void ba_pair_t(int ct, const mvg_real *M, const mvg_real *restrict Jc
         if (o->blk < 0 || o->blk > oa->blk || (!c->full && o->blk != oa->blk))  \
             continue;                                                           \
         B = dense ? Ba + mvg__ba_boff(&c->d, o->blk) : ba_block(c, oa->blk, o->blk, &ld, &inc); \
-        BA_PAIR_FIXES                                                           \
+        FIXES                                                                   \
         ba_pair_m(pt, Q, o->Jp, dg, M);                                         \
         ba_pair_t(ct, M, o->Jc, c->w.T);                                        \
         ba_sub_rank2(ct, ct, oa->Jc, c->w.T, B, ld, inc, o->blk == oa->blk);    \
@@ -593,18 +664,20 @@ BA_PAIR_FN void ba_pair_t(int ct, const mvg_real *M, const mvg_real *restrict Jc
 static void ba_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
                      const mvg__ba_pobs *ob, int n, int self)
 {
-    BA_PAIRS_BODY
+    BA_PAIRS_BODY(BA_PAIR_FIXES)
 }
 #ifdef BA_AVX2
 __attribute__((target("avx2"))) static void ba_pairs_avx2(mvg__ba_ctx *c, const mvg__ba_pobs *oa,
                                                           const mvg_real *Q,
                                                           const mvg__ba_pobs *ob, int n, int self)
 {
-    BA_PAIRS_BODY
+    BA_PAIRS_BODY(BA_PAIR_FIXES_WIDE)
 }
 #endif
 #undef BA_PAIRS_BODY
 #undef BA_PAIR_FIXES
+#undef BA_PAIR_FIXES_WIDE
+#undef BA_PAIR_FIX11W
 #undef BA_PAIR_FIX
 #undef BA_PT
 #undef BA_PAIR_T6
