@@ -299,6 +299,37 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
 }
 
+/* With a stored Jacobian, ask the cache for point p's rows (Jc, Jp, e of
+ * each of its observations; Js too) ahead of their use: the rows of one
+ * point lie wherever its observations fall in the problem's list (a
+ * scene's are grouped by camera), 2 x (ct + pt + 1) reals apart from the
+ * next point's, which the processor's own prefetcher cannot guess.  The
+ * passes call it for point p + 1 while they work on p.  A hint only: no
+ * value changes; nothing in builds for size or without GCC/Clang. */
+static void ba_prefetch_point(const mvg__ba_ctx *c, int p)
+{
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(__OPTIMIZE_SIZE__)
+    const mvg__ba_dims *d = &c->d;
+    const mvg__ba_work *w = &c->w;
+    int a, e;
+    if (!c->stored || p >= d->P) return;
+    for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++) {
+        size_t k = (size_t)w->pt_obs[a];
+        const char *jc = (const char *)(w->Jc + k * 2 * (size_t)d->ct);
+        const char *jp = (const char *)(w->Jp + k * 2 * (size_t)d->pt);
+        for (e = 0; e < (int)(2 * (size_t)d->ct * sizeof(mvg_real)); e += 64) __builtin_prefetch(jc + e);
+        __builtin_prefetch(jc + 2 * (size_t)d->ct * sizeof(mvg_real) - 1);
+        __builtin_prefetch(jp);
+        __builtin_prefetch(jp + 2 * (size_t)d->pt * sizeof(mvg_real) - 1);
+        __builtin_prefetch(w->e + 2 * k);
+        if (d->st) __builtin_prefetch(w->Js + k * 2 * (size_t)d->st);
+    }
+#else
+    (void)c;
+    (void)p;
+#endif
+}
+
 /* Evaluate point p's observations into the buffer if they fit.  *n: how
  * many; *buffered: 1 if held. */
 static mvg_status ba_pt_fill(mvg__ba_ctx *c, int p, int *n, int *buffered)
@@ -456,6 +487,7 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
     memset(w->dA, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (p = 0; p < d->P; p++) {
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0};
+        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n; a++) {
             ba_orow r;
@@ -679,6 +711,7 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
         mvg_real *Vi = c->stored ? w->Vp + (size_t)p * pt * pt : Vb;
         int fixed = mvg__ba_point_fixed(c, p), tabbed;
+        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if ((s = ba_schur_sums(c, p, n, buf, V, gb)) != MVG_OK) return s;
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
@@ -709,6 +742,7 @@ mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
         int fixed = mvg__ba_point_fixed(c, p);
+        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n; a++) {                  /* A v; y = B^T v */
             ba_orow r;
@@ -754,6 +788,7 @@ mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda)
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real *db = w->delta + d->nr + (size_t)p * pt;
         int fixed = mvg__ba_point_fixed(c, p);
+        ba_prefetch_point(c, p + 1);
         for (q = 0; q < pt; q++) db[q] = 0;
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n && !fixed; a++) {
