@@ -300,7 +300,8 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
 }
 
 /* With a stored Jacobian, ask the cache for point p's rows (Jc, Jp, e of
- * each of its observations; Js too) ahead of their use: the rows of one
+ * each of its observations; Js too) and its entries of the problem's
+ * observation list (the camera index) ahead of their use: the rows of one
  * point lie wherever its observations fall in the problem's list (a
  * scene's are grouped by camera), 2 x (ct + pt + 1) reals apart from the
  * next point's, which the processor's own prefetcher cannot guess.  The
@@ -322,6 +323,7 @@ static void ba_prefetch_point(const mvg__ba_ctx *c, int p)
         __builtin_prefetch(jp);
         __builtin_prefetch(jp + 2 * (size_t)d->pt * sizeof(mvg_real) - 1);
         __builtin_prefetch(w->e + 2 * k);
+        __builtin_prefetch(&c->pb->obs[k]);      /* its camera index */
         if (d->st) __builtin_prefetch(w->Js + k * 2 * (size_t)d->st);
     }
 #else
@@ -722,6 +724,8 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
             if ((s = ba_schur_obs(c, p, a, n, buf, fixed, z, Vi, tab, tabbed)) != MVG_OK)
                 return s;
         if (st && !fixed) ba_schur_shared(c, Vi);
+        ba_prefetch_point(c, p + 1);              /* (after p's block updates, which
+                                                     pass over much of the cache) */
     }
     *ok = mvg__ba_red_finish(c);
     return MVG_OK;
@@ -742,7 +746,6 @@ mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
         int fixed = mvg__ba_point_fixed(c, p);
-        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n; a++) {                  /* A v; y = B^T v */
             ba_orow r;
