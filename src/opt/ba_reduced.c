@@ -598,18 +598,8 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
 
 /* One pass over ob for mvg__ba_red_sub_pairs (below), plain and, on x86,
  * for AVX2: per pair M, T and the block update in one place, T in the
- * fixed-size kernels' registers (ct 6, 9, 11), no call per pair. */
-#ifdef BA_UNROLL9
-#define BA_PAIR_FIX(N)                                                          \
-    if (ct == N) {                                                              \
-        mvg_real Tn[2 * N];                                                     \
-        if (pt == 3) ba_pair_m(3, Q, o->Jp, dg, M);                             \
-        else ba_pair_m(pt, Q, o->Jp, dg, M);                                    \
-        BA_PAIR_T##N(Tn, o->Jc);                                                \
-        if (o->blk == oa->blk) ba_sub_rank2_##N##l(oa->Jc, Tn, B, ld, inc);     \
-        else ba_sub_rank2_##N(oa->Jc, Tn, B, ld, inc);                          \
-        continue;                                                               \
-    }
+ * fixed-size kernels' registers (ct 6, 9, 11), no call per pair, the
+ * loop itself per size. */
 /* T = M Jc for ct = N written out (ba_pair_t's arithmetic): straight
  * lines, which the compiler's SLP vectoriser packs where -O2 leaves the
  * loop scalar. */
@@ -622,18 +612,49 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
 #define BA_PAIR_T11(T, J) BA_PT(T, J, 11, 0); BA_PT(T, J, 11, 1); BA_PT(T, J, 11, 2); \
     BA_PT(T, J, 11, 3); BA_PT(T, J, 11, 4); BA_PT(T, J, 11, 5); BA_PT(T, J, 11, 6);  \
     BA_PT(T, J, 11, 7); BA_PT(T, J, 11, 8); BA_PT(T, J, 11, 9); BA_PT(T, J, 11, 10)
-#define BA_PAIR_FIXES BA_PAIR_FIX(11) BA_PAIR_FIX(9) BA_PAIR_FIX(6)
+
+/* The loop over ob with the point size PT (a constant where it can be)
+ * and the update UPD of block B from M; dense: block (a, b) at Ba +
+ * boff(b), boff(b) = hs st + (b - hs) ct for a camera block b >= hs. */
+#define BA_PAIRS_LOOP(PT, UPD)                                                  \
+    for (b = 0; b < n; b++) {                                                   \
+        const mvg__ba_pobs *o = ob + b;                                         \
+        mvg_real M[4], *B;                                                      \
+        if (o->blk < 0 || o->blk > oa->blk || (!full && o->blk != oa->blk))     \
+            continue;                                                           \
+        B = dense ? Ba + (o->blk * ct + off0) : ba_block(c, oa->blk, o->blk, &ld, &inc); \
+        ba_pair_m(PT, Q, o->Jp, b == self ? MVG_R(-1.0) : 0, M);                \
+        UPD()                                                                   \
+    }
+#define BA_UPD_ANY()                                                            \
+    ba_pair_t(ct, M, o->Jc, c->w.T);                                            \
+    ba_sub_rank2(ct, ct, oa->Jc, c->w.T, B, ld, inc, o->blk == oa->blk);
+#define BA_PAIR_CASE(N, UPD)                                                    \
+    if (ct == N) {                                                              \
+        if (pt == 3) BA_PAIRS_LOOP(3, UPD)                                      \
+        else BA_PAIRS_LOOP(pt, UPD)                                             \
+        return;                                                                 \
+    }
+#ifdef BA_UNROLL9
+#define BA_UPD_FIX(N)                                                           \
+    {                                                                           \
+        mvg_real Tn[2 * N];                                                     \
+        BA_PAIR_T##N(Tn, o->Jc);                                                \
+        if (o->blk == oa->blk) ba_sub_rank2_##N##l(oa->Jc, Tn, B, ld, inc);     \
+        else ba_sub_rank2_##N(oa->Jc, Tn, B, ld, inc);                          \
+    }
+#define BA_UPD_F11() BA_UPD_FIX(11)
+#define BA_UPD_F9() BA_UPD_FIX(9)
+#define BA_UPD_F6() BA_UPD_FIX(6)
+#define BA_PAIR_FIXES                                                           \
+    BA_PAIR_CASE(11, BA_UPD_F11) BA_PAIR_CASE(9, BA_UPD_F9) BA_PAIR_CASE(6, BA_UPD_F6)
 #ifdef BA_W11
 /* ct 11 in the AVX2 copy (double): ba_w11_pair, T held in registers */
-#define BA_PAIR_FIX11W                                                          \
-    if (ct == 11) {                                                             \
-        if (pt == 3) ba_pair_m(3, Q, o->Jp, dg, M);                             \
-        else ba_pair_m(pt, Q, o->Jp, dg, M);                                    \
-        if (o->blk == oa->blk) ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 1);    \
-        else ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 0);                      \
-        continue;                                                               \
-    }
-#define BA_PAIR_FIXES_WIDE BA_PAIR_FIX11W BA_PAIR_FIX(9) BA_PAIR_FIX(6)
+#define BA_UPD_W11()                                                            \
+    if (o->blk == oa->blk) ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 1);        \
+    else ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 0);
+#define BA_PAIR_FIXES_WIDE                                                      \
+    BA_PAIR_CASE(11, BA_UPD_W11) BA_PAIR_CASE(9, BA_UPD_F9) BA_PAIR_CASE(6, BA_UPD_F6)
 #else
 #define BA_PAIR_FIXES_WIDE BA_PAIR_FIXES
 #endif
@@ -642,25 +663,16 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
 #define BA_PAIR_FIXES_WIDE
 #endif
 #define BA_PAIRS_BODY(FIXES)                                                    \
-    int ct = c->d.ct, pt = c->d.pt, b, ld = 0, inc = 1;                         \
-    int dense = c->full && !c->sp;                                              \
+    int ct = c->d.ct, pt = c->d.pt, b, ld = 0, inc = 1, full = c->full;         \
+    int dense = full && !c->sp, off0 = c->d.hs * (c->d.st - ct);                \
     mvg_real *Ba = NULL;                                                        \
     if (dense) {                                                                \
         size_t r0 = (size_t)mvg__ba_boff(&c->d, oa->blk);                      \
         ld = (int)r0 + 1;                                                       \
         Ba = c->w.R + r0 * (r0 + 1) / 2;                                        \
     }                                                                           \
-    for (b = 0; b < n; b++) {                                                   \
-        const mvg__ba_pobs *o = ob + b;                                         \
-        mvg_real M[4], *B, dg = b == self ? MVG_R(-1.0) : 0;                    \
-        if (o->blk < 0 || o->blk > oa->blk || (!c->full && o->blk != oa->blk))  \
-            continue;                                                           \
-        B = dense ? Ba + mvg__ba_boff(&c->d, o->blk) : ba_block(c, oa->blk, o->blk, &ld, &inc); \
-        FIXES                                                                   \
-        ba_pair_m(pt, Q, o->Jp, dg, M);                                         \
-        ba_pair_t(ct, M, o->Jc, c->w.T);                                        \
-        ba_sub_rank2(ct, ct, oa->Jc, c->w.T, B, ld, inc, o->blk == oa->blk);    \
-    }
+    FIXES                                                                       \
+    BA_PAIRS_LOOP(pt, BA_UPD_ANY)
 static void ba_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
                      const mvg__ba_pobs *ob, int n, int self)
 {
@@ -675,10 +687,16 @@ __attribute__((target("avx2"))) static void ba_pairs_avx2(mvg__ba_ctx *c, const 
 }
 #endif
 #undef BA_PAIRS_BODY
+#undef BA_PAIRS_LOOP
+#undef BA_PAIR_CASE
 #undef BA_PAIR_FIXES
 #undef BA_PAIR_FIXES_WIDE
-#undef BA_PAIR_FIX11W
-#undef BA_PAIR_FIX
+#undef BA_UPD_ANY
+#undef BA_UPD_FIX
+#undef BA_UPD_W11
+#undef BA_UPD_F11
+#undef BA_UPD_F9
+#undef BA_UPD_F6
 #undef BA_PT
 #undef BA_PAIR_T6
 #undef BA_PAIR_T9
