@@ -10,12 +10,16 @@
  * block, and CG's diagonal blocks (!full); fixed cameras (blk -1) and
  * blocks after a's untouched; one call on a run of observations the same
  * bits as the calls on its pieces (the Schur pass's runs for a point with
- * more observations than its table). */
+ * more observations than its table).  And the per-observation test of the
+ * Jacobian rows (ba_points.c, ba_all_finite, a sum of v - v): +Inf, -Inf
+ * and NaN in any block, first or last entry, stop a whole solve with
+ * MVG_ENONFINITE and the input untouched. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
 #include <string.h>
+#include <math.h>
 #include <cmocka.h>
 #include "testutil.h"
 #include "mvg/ba.h"
@@ -205,6 +209,86 @@ static void test_pairs_self_only(void **state)
     assert_true(R0[ent(&s.c, s.oa.blk, s.oa.blk, 0, 0)] > 0);
 }
 
+/* A linear model with a shared block: pred = s[0..1] + c[0..1] c[2] +
+ * X[0..1] (shared 2, camera 3, point 2); Jacobians exact.  bad_k, bad_blk
+ * (0 shared, 1 camera, 2 point), bad_at (entry) and bad_v: one entry of
+ * one observation's Jacobian replaced. */
+static int bad_k, bad_blk, bad_at;
+static mvg_real bad_v;
+static int lin_project(void *user, int k, int cam, int pt, const mvg_real *sh,
+                       const mvg_real *c, const mvg_real *X, mvg_real pred[2],
+                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
+{
+    (void)user;
+    (void)cam;
+    (void)pt;
+    pred[0] = sh[0] + c[0] * c[2] + X[0];
+    pred[1] = sh[1] + c[1] * c[2] + X[1];
+    if (Jc) {
+        mvg_real jc[6], jp[4] = {1, 0, 0, 1}, js[4] = {1, 0, 0, 1};
+        jc[0] = c[2]; jc[1] = 0; jc[2] = c[0];
+        jc[3] = 0; jc[4] = c[2]; jc[5] = c[1];
+        if (k == bad_k) (bad_blk == 0 ? js : bad_blk == 1 ? jc : jp)[bad_at] = bad_v;
+        memcpy(Jc, jc, sizeof jc);
+        memcpy(Jp, jp, sizeof jp);
+        memcpy(Js, js, sizeof js);
+    }
+    return 0;
+}
+
+static void test_nonfinite_rows(void **state)
+{
+    enum { C = 3, P = 4, N = C * P, NX = 2 + 3 * C + 2 * P };
+    mvg_ba_obs obs[N];
+    mvg_ba_problem pb;
+    mvg_ba_options o;
+    mvg_ba_report rep;
+    mvg_real x[NX], x0[NX];
+    const mvg_real vals[3] = {(mvg_real)INFINITY, -(mvg_real)INFINITY, (mvg_real)NAN};
+    const int last[3] = {3, 5, 3};
+    int i, v, blk, at, cases = 0;
+    tu_arena t;
+    (void)state;
+    for (i = 0; i < N; i++) {
+        obs[i].cam = i % C;
+        obs[i].point = i / C;
+        obs[i].x[0] = MVG_R(0.1) * (mvg_real)i;
+        obs[i].x[1] = MVG_R(-0.05) * (mvg_real)i;
+    }
+    for (i = 0; i < NX; i++) x0[i] = MVG_R(0.5) + MVG_R(0.01) * (mvg_real)i;
+    memset(&pb, 0, sizeof pb);
+    pb.n_cams = C;
+    pb.n_points = P;
+    pb.shared_dim = 2;
+    pb.cam_dim = 3;
+    pb.point_dim = 2;
+    pb.n_obs = N;
+    pb.obs = obs;
+    pb.project = lin_project;
+    pb.fixed_cams = NULL;
+    mvg_ba_options_default(&o);
+    bad_k = -1;                                  /* the clean problem solves */
+    memcpy(x, x0, sizeof x);
+    tu_arena_open(&t, mvg_ba_workspace(&pb, &o));
+    assert_true(mvg_ba_solve(&pb, &o, x, &rep, &t.a) == MVG_OK);
+    tu_arena_close(&t, 0);
+    for (v = 0; v < 3; v++)
+        for (blk = 0; blk < 3; blk++)
+            for (at = 0; at <= last[blk]; at += last[blk]) {
+                bad_k = 7;
+                bad_blk = blk;
+                bad_at = at;
+                bad_v = vals[v];
+                memcpy(x, x0, sizeof x);
+                tu_arena_open(&t, mvg_ba_workspace(&pb, &o));
+                assert_int_equal(mvg_ba_solve(&pb, &o, x, &rep, &t.a), MVG_ENONFINITE);
+                tu_arena_close(&t, 0);
+                assert_memory_equal(x, x0, sizeof x);
+                cases++;
+            }
+    assert_int_equal(cases, 18);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -212,6 +296,7 @@ int main(void)
         cmocka_unit_test(test_pairs_loops),
         cmocka_unit_test(test_pairs_cg_blocks),
         cmocka_unit_test(test_pairs_self_only),
+        cmocka_unit_test(test_nonfinite_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -49,10 +49,14 @@ static mvg_real ba_loss(const mvg_ba_options *o, mvg_real s, mvg_real *drho)
  * branch per entry: the Jacobian rows of every observation pass here). */
 static int ba_all_finite(const mvg_real *v, int n)
 {
-    mvg_real z = 0;
-    int i;
-    for (i = 0; i < n; i++) z += v[i] - v[i];
-    return z == 0;
+    mvg_real z0 = 0, z1 = 0;                       /* (two sums: paired by the */
+    int i;                                         /* compiler's vectoriser)   */
+    for (i = 0; i + 1 < n; i += 2) {
+        z0 += v[i] - v[i];
+        z1 += v[i + 1] - v[i + 1];
+    }
+    if (i < n) z0 += v[i] - v[i];
+    return z0 + z1 == 0;
 }
 
 /* Whiten and loss-scale one 2-row Jacobian block in place:
@@ -174,7 +178,7 @@ mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
 /* ------------------------------------------------------------ small blocks */
 
 /* C (m x n) += A^T B for 2-row A (2 x m) and B (2 x n). */
-static void ba_add_t2(int m, int n, const mvg_real *A, const mvg_real *B,
+static inline void ba_add_t2(int m, int n, const mvg_real *A, const mvg_real *B,
                       mvg_real *Cm, int ldc)
 {
     int i, j;
@@ -187,7 +191,7 @@ static void ba_add_t2(int m, int n, const mvg_real *A, const mvg_real *B,
 
 
 /* g (n) -= A^T e for 2-row A (2 x n). */
-static void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_real *g)
+static inline void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_real *g)
 {
     int i;
     for (i = 0; i < n; i++) g[i] -= A[i] * e[0] + A[n + i] * e[1];
