@@ -619,13 +619,16 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
 }
 
 /* Observations of one point the pair table holds at once (on the stack
- * of mvg__ba_schur: 64 x 24 bytes on x86-64, 16 x 12 bytes in builds for
- * size); a point with more takes them in runs of this many for every
- * observation (the same pairs in the same order). */
+ * of mvg__ba_schur: 256 x 24 bytes on x86-64, 16 x 12 bytes in builds for
+ * size: the microcontrollers and WebAssembly); a point with more takes
+ * them in runs of this many, refilled for every observation (the same
+ * pairs in the same order, the table filled n^2 / BA_PAIR_RUN times
+ * instead of once: 9% of the instructions of a 100-view x 500-point run
+ * with 64 entries, where points are seen ~75 times). */
 #if defined(__OPTIMIZE_SIZE__)
 #define BA_PAIR_RUN 16
 #else
-#define BA_PAIR_RUN 64
+#define BA_PAIR_RUN 256
 #endif
 
 /* Observation a's terms of the reduced system: rhs -= J_a^T Jp_a z, the
