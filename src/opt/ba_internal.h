@@ -174,7 +174,8 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g);
 
 /* The Schur complement for damping lambda (Hartley §4.4): the reduced
  * right-hand side rhs = r_a - B C*^-1 r_b and the reduced matrix M* = A* -
- * B C*^-1 B^T, written through mvg__ba_red_zero / _sub_rank2 / _sub_abt
+ * B C*^-1 B^T, written through mvg__ba_red_zero / _sub_pairs (the camera
+ * blocks) / _sub_rank2 and _sub_abt (the shared block's)
  * (whole lower block triangle when c->full, else only the diagonal
  * blocks), then mvg__ba_red_finish.  *ok = 0 when a point block or a
  * preconditioner block is not positive definite (raise lambda). */

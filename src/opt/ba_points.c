@@ -619,14 +619,15 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
 }
 
 /* Observations of one point the pair table holds at once (on the stack
- * of mvg__ba_schur: 256 x 24 bytes on x86-64, 16 x 12 bytes in builds for
+ * of mvg__ba_schur: 256 x 24 bytes on x86-64, 4 x 12 bytes in builds for
  * size: the microcontrollers and WebAssembly); a point with more takes
  * them in runs of this many, refilled for every observation (the same
- * pairs in the same order, the table filled n^2 / BA_PAIR_RUN times
- * instead of once: 9% of the instructions of a 100-view x 500-point run
- * with 64 entries, where points are seen ~75 times). */
+ * pairs in the same order; n fills per observation instead of n per
+ * point: 9% of the x86 instructions of a 100-view x 500-point run with 64
+ * entries, where every point is seen 100 times, a few percent of a
+ * microcontroller's, whose scalar block updates cost more). */
 #if defined(__OPTIMIZE_SIZE__)
-#define BA_PAIR_RUN 16
+#define BA_PAIR_RUN 4
 #else
 #define BA_PAIR_RUN 256
 #endif
