@@ -371,6 +371,29 @@ static inline void ba_add_t2v_r(int n, const mvg_real *restrict A, const mvg_rea
     for (i = 0; i < n; i++) y[i] += A[i] * v[0] + A[n + i] * v[1];
 }
 
+/* ba_add_t2v_r for n = 11 written out: straight lines, which the
+ * compiler's SLP vectoriser pairs (an 11-trip loop stays scalar at -O2);
+ * the same arithmetic per entry. */
+#define BA_AV(i) y[i] += A[i] * v0 + A[11 + i] * v1
+static inline void ba_add_t2v_11(const mvg_real *restrict A, const mvg_real *restrict v,
+                                 mvg_real *restrict y)
+{
+    const mvg_real v0 = v[0], v1 = v[1];
+    BA_AV(0); BA_AV(1); BA_AV(2); BA_AV(3); BA_AV(4); BA_AV(5);
+    BA_AV(6); BA_AV(7); BA_AV(8); BA_AV(9); BA_AV(10);
+}
+#undef BA_AV
+
+/* d (11) += the squared column norms of a 2 x 11 block (diag(J^T J)),
+ * written out as ba_add_t2v_11. */
+#define BA_SQ(i) d[i] += J[i] * J[i] + J[11 + i] * J[11 + i]
+static inline void ba_sq_11(const mvg_real *restrict J, mvg_real *restrict d)
+{
+    BA_SQ(0); BA_SQ(1); BA_SQ(2); BA_SQ(3); BA_SQ(4); BA_SQ(5);
+    BA_SQ(6); BA_SQ(7); BA_SQ(8); BA_SQ(9); BA_SQ(10);
+}
+#undef BA_SQ
+
 /* u (2) = J_a v_a (ba_ja_times below) for ct 6, st 5: the same sums in the
  * same order, the sizes constant. */
 static inline void ba_ja_times_65(const ba_orow *r, const mvg_real *v, mvg_real u[2])
@@ -432,7 +455,7 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
         return;
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
-        if (r->cfree) ba_add_t2v_r(11, r->Jc, su, y + (size_t)r->cam * 11);
+        if (r->cfree) ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
         return;
     }
 #endif
@@ -502,6 +525,10 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
+#if !defined(__OPTIMIZE_SIZE__)
+            if (r.cfree && ct == 11) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
+            else
+#endif
             if (r.cfree)
                 for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
             for (q = 0; q < st; q++) w->dA[q] += r.Js[q] * r.Js[q] + r.Js[st + q] * r.Js[st + q];
