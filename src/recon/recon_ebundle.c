@@ -40,8 +40,46 @@ static void eb_k_from_q(const mvg_real q[5], mvg_real K[9])
     K[6] = 0; K[7] = 0; K[8] = 1;
 }
 
+/* The bundle's state.  bobs: its list (an own copy, or the caller's
+ * converted in place); NULL in the map mode (mvg__recon_euclidean_ba_sel):
+ * the caller's list tobs (the same layout) read through the normalization
+ * T (the solver's obs_map) with the verdicts sel (NULL: all). */
+typedef struct eb_ctx {
+    int nv, np, no, ref, scale_view, scale_coord;
+    mvg_real *x;             /* [5 | 12 nv | 3 np] */
+    mvg_ba_obs *bobs;
+    unsigned char *fcam, *fpt, *fpar;
+    const unsigned char *vok, *pok;
+    const mvg_obs *tobs;     /* the map mode: the caller's list            */
+    const unsigned char *sel;
+    const mvg_real *T;
+} eb_ctx;
+
+/* the map mode: 1 when observation k (camera cam, point pt) is not the
+ * bundle's - not an inlier, or of a point or a view (but the reference)
+ * held fixed: those eb_compact drops from a list */
+static int eb_left_out(const eb_ctx *c, int k, int cam, int pt)
+{
+    return (c->sel && !c->sel[k]) || (c->fcam[cam] && cam != c->ref) || c->fpt[pt];
+}
+
+/* observation k measured through T: the expression of
+ * mvg_normalize_apply_2d and of the solver's obs_map (the bits of the
+ * normalized list) */
+static void eb_obs_xy(const eb_ctx *c, int k, mvg_real xy[2])
+{
+    const mvg_obs *o = &c->tobs[k];
+    const mvg_real *T = c->T;
+    xy[0] = T[0] * o->x + T[1] * o->y + T[2];
+    xy[1] = T[3] * o->x + T[4] * o->y + T[5];
+}
+
 /* prediction and Jacobians (tangent: shared 5, camera [Euler 3, dt 3],
- * point 3) of x ~ K (R X + t) */
+ * point 3) of x ~ K (R X + t).  user: the map mode's context (else NULL):
+ * an observation not the bundle's predicts itself with zero Jacobians,
+ * a zero residual that adds exactly nothing to any of the solver's sums
+ * (as in stage 1's bundles, mvg__recon_project), so the whole list gives
+ * the bundle of the compacted one without a copy of it. */
 static int eb_project(void *user, int k, int cam, int pt, const mvg_real *q,
                       const mvg_real *cx, const mvg_real *X, mvg_real pred[2],
                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
@@ -49,7 +87,16 @@ static int eb_project(void *user, int k, int cam, int pt, const mvg_real *q,
     const mvg_real *R = cx, *t = cx + 9;
     mvg_real c[3], x, y, a = q[0], s = q[1], kv = q[3], du[3], dv[3], ex[3][3];
     int r, l;
-    (void)user; (void)k; (void)cam; (void)pt;
+    const eb_ctx *ctx = (const eb_ctx *)user;
+    if (ctx && eb_left_out(ctx, k, cam, pt)) {
+        eb_obs_xy(ctx, k, pred);
+        if (Jc) {
+            for (r = 0; r < 10; r++) Js[r] = 0;
+            for (r = 0; r < 12; r++) Jc[r] = 0;
+            for (r = 0; r < 6; r++) Jp[r] = 0;
+        }
+        return 0;
+    }
     for (r = 0; r < 3; r++) c[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + t[r];
     if (c[2] == 0) {
         pred[0] = pred[1] = (mvg_real)NAN;
@@ -100,13 +147,6 @@ static int eb_plus(void *user, mvg_ba_block kind, int index, const mvg_real *x,
     return 0;
 }
 
-typedef struct eb_ctx {
-    int nv, np, no, ref, scale_view, scale_coord;
-    mvg_real *x;             /* [5 | 12 nv | 3 np] */
-    mvg_ba_obs *bobs;
-    unsigned char *fcam, *fpt, *fpar;
-    const unsigned char *vok, *pok;
-} eb_ctx;
 
 static void eb_problem(const eb_ctx *c, int n, mvg_ba_problem *pb)
 {
@@ -119,6 +159,14 @@ static void eb_problem(const eb_ctx *c, int n, mvg_ba_problem *pb)
     pb->point_dim = 3;
     pb->n_obs = n;
     pb->obs = c->bobs;
+    if (!c->bobs) {
+        /* the map mode: the caller's whole list, through T, the left-out
+         * observations predicting themselves (eb_project) */
+        pb->n_obs = c->no;
+        pb->obs = (const mvg_ba_obs *)(const void *)c->tobs;
+        pb->obs_map = c->T;
+        pb->user = (void *)c;
+    }
     pb->project = eb_project;
     pb->plus = eb_plus;
     pb->fixed_cams = c->fcam;
@@ -126,17 +174,31 @@ static void eb_problem(const eb_ctx *c, int n, mvg_ba_problem *pb)
     pb->fixed_params = c->fpar;
 }
 
+/* RMS over the bundle's n observations: the first n of bobs, or in the
+ * map mode those of the caller's c->no not left out (the same ones in the
+ * same order) */
 static mvg_real eb_rms(const eb_ctx *c, int n)
 {
     mvg_real ss = 0;
-    int k;
-    for (k = 0; k < n; k++) {
-        mvg_real pred[2], d0, d1;
-        const mvg_ba_obs *o = &c->bobs[k];
-        eb_project(NULL, k, o->cam, o->point, c->x, c->x + 5 + 12 * o->cam,
-                   c->x + 5 + 12 * c->nv + 3 * o->point, pred, NULL, NULL, NULL);
-        d0 = pred[0] - o->x[0];
-        d1 = pred[1] - o->x[1];
+    int k, m = c->bobs ? n : c->no;
+    for (k = 0; k < m; k++) {
+        mvg_real pred[2], d0, d1, xy[2];
+        int cam, pt;
+        if (c->bobs) {
+            cam = c->bobs[k].cam;
+            pt = c->bobs[k].point;
+            xy[0] = c->bobs[k].x[0];
+            xy[1] = c->bobs[k].x[1];
+        } else {
+            cam = c->tobs[k].view;
+            pt = c->tobs[k].track;
+            if (eb_left_out(c, k, cam, pt)) continue;
+            eb_obs_xy(c, k, xy);
+        }
+        eb_project(NULL, k, cam, pt, c->x, c->x + 5 + 12 * cam,
+                   c->x + 5 + 12 * c->nv + 3 * pt, pred, NULL, NULL, NULL);
+        d0 = pred[0] - xy[0];
+        d1 = pred[1] - xy[1];
         ss += d0 * d0 + d1 * d1;
     }
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
@@ -436,10 +498,15 @@ static void eb_gauge(eb_ctx *c, const mvg_recon_ebundle_options *o)
 }
 
 /* The first no records of c->bobs compacted in place to those of free
- * points in free views or the reference; returns their number. */
+ * points in free views or the reference; returns their number (the map
+ * mode: the number of those, nothing moved). */
 static int eb_compact(eb_ctx *c, int no)
 {
     int k, n = 0;
+    if (!c->bobs) {
+        for (k = 0; k < no; k++) n += !eb_left_out(c, k, c->tobs[k].view, c->tobs[k].track);
+        return n;
+    }
     for (k = 0; k < no; k++) {          /* compact in place (n <= k) */
         const mvg_ba_obs *ob = &c->bobs[k];
         if (c->fcam[ob->cam] && ob->cam != c->ref) continue;
@@ -536,9 +603,51 @@ static void eb_store(const eb_ctx *c, const mvg_real Ti[9], int escale, mvg_eucl
             for (k = 0; k < 3; k++) io->X[3 * j + k] = mvg_ldexp(c->x[5 + 12 * c->nv + 3 * j + k], escale);
 }
 
-/* mvg_recon_euclidean_ba; own_obs 0: the bundle's list is t->obs itself,
- * converted in place (mvg__recon_euclidean_ba_inplace) */
-static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o,
+/* The map mode's T: Hartley's normalization of the observations of t with
+ * sel[k] (NULL: all), the arithmetic of mvg_normalize_2d (its centroid and
+ * mean distance, src/geom/normalize.c, term by term in the same order) on
+ * them, so T is the bits mvg__recon_normalize_obs gives on their filtered
+ * list.  MVG_OK, or MVG_EDEGENERATE (none, or all coincide). */
+static mvg_status eb_normalize_sel(const mvg_tracks *t, const unsigned char *sel, mvg_real T[9])
+{
+    mvg_real c0 = 0, c1 = 0, md = 0, big = 0, s;
+    int k, n = 0;
+    for (k = 0; k < t->n_obs; k++) {
+        if (sel && !sel[k]) continue;
+        c0 += t->obs[k].x;
+        big = MVG_M(fmax)(big, MVG_M(fabs)(t->obs[k].x));
+        c1 += t->obs[k].y;
+        big = MVG_M(fmax)(big, MVG_M(fabs)(t->obs[k].y));
+        n++;
+    }
+    if (n == 0) return MVG_EDEGENERATE;
+    c0 /= (mvg_real)n;
+    c1 /= (mvg_real)n;
+    for (k = 0; k < t->n_obs; k++) {
+        mvg_real q = 0, e;
+        if (sel && !sel[k]) continue;
+        e = t->obs[k].x - c0;
+        q += e * e;
+        e = t->obs[k].y - c1;
+        q += e * e;
+        md += MVG_M(sqrt)(q);
+    }
+    md /= (mvg_real)n;
+    if (!(md > 4 * MVG_EPS * big) || !(md > MVG_REAL_MIN)) return MVG_EDEGENERATE;
+    s = MVG_M(sqrt)(MVG_R(2.0)) / md;
+    T[0] = s; T[1] = 0; T[2] = -s * c0;
+    T[3] = 0; T[4] = s; T[5] = -s * c1;
+    T[6] = 0; T[7] = 0; T[8] = 1;
+    return MVG_OK;
+}
+
+/* mvg_recon_euclidean_ba; own_obs 1: an own normalized copy of the list;
+ * 0: the bundle's list is t->obs itself, converted in place
+ * (mvg__recon_euclidean_ba_inplace); EB_MAP: t->obs read as it is through
+ * the normalization with the verdicts sel (mvg__recon_euclidean_ba_sel) */
+#define EB_MAP 2
+static mvg_status eb_run(const mvg_tracks *t, const unsigned char *sel,
+                         const mvg_recon_ebundle_options *o,
                          mvg_euclidean *io, mvg_recon_ebundle_report *rep, int own_obs,
                          mvg_arena *ws)
 {
@@ -561,7 +670,7 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
     memset(&c, 0, sizeof c);
     memset(&r, 0, sizeof r);
     mark = mvg_arena_mark(ws);
-    if ((st = eb_plan(t->n_views, t->n_tracks, t->n_obs, o, own_obs, ws, &c)) != MVG_OK) {
+    if ((st = eb_plan(t->n_views, t->n_tracks, t->n_obs, o, own_obs == 1, ws, &c)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
     }
@@ -569,6 +678,12 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
      * record of t->obs becomes its mvg_ba_obs where it lies (read before
      * written, mvg__recon_normalize_obs) */
     if (!own_obs) c.bobs = (mvg_ba_obs *)(void *)t->obs;
+    if (own_obs == EB_MAP) {
+        c.tobs = t->obs;
+        c.sel = sel;
+        c.T = T;
+    }
+    c.no = t->n_obs;
     c.nv = t->n_views;
     c.np = t->n_tracks;
     c.vok = io->view_ok;
@@ -589,7 +704,7 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
 
     /* normalized image coordinates: x_n = T x, K_n = T K, in the bundle's
      * observation list (all observations here, compacted below) */
-    st = mvg__recon_normalize_obs(t, c.bobs, T);
+    st = own_obs == EB_MAP ? eb_normalize_sel(t, sel, T) : mvg__recon_normalize_obs(t, c.bobs, T);
     if (st != MVG_OK || mvg_normalize_inverse_2d(T, Ti) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st == MVG_OK ? MVG_EDEGENERATE : st;
@@ -625,7 +740,7 @@ mvg_status mvg_recon_euclidean_ba(const mvg_tracks *t, const mvg_recon_ebundle_o
                                   mvg_euclidean *io, mvg_recon_ebundle_report *rep,
                                   mvg_arena *ws)
 {
-    return eb_run(t, o, io, rep, 1, ws);
+    return eb_run(t, NULL, o, io, rep, 1, ws);
 }
 
 mvg_status mvg__recon_euclidean_ba_inplace(mvg_tracks *t, const mvg_recon_ebundle_options *o,
@@ -639,5 +754,14 @@ mvg_status mvg__recon_euclidean_ba_inplace(mvg_tracks *t, const mvg_recon_ebundl
                                      offsetof(mvg_obs, y) == offsetof(mvg_ba_obs, x) + sizeof(mvg_real)
                                  ? 1 : -1];
     (void)sizeof(same_layout);
-    return eb_run(t, o, io, rep, 0, ws);
+    return eb_run(t, NULL, o, io, rep, 0, ws);
+}
+
+mvg_status mvg__recon_euclidean_ba_sel(const mvg_tracks *t, const unsigned char *sel,
+                                       const mvg_recon_ebundle_options *o, mvg_euclidean *io,
+                                       mvg_recon_ebundle_report *rep, mvg_arena *ws)
+{
+    /* the caller's records read as the solver's (pb->obs): the layout
+     * checked above */
+    return eb_run(t, sel, o, io, rep, EB_MAP, ws);
 }

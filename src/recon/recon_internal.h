@@ -89,6 +89,34 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
  * in that frame is K' = N K: mvg__recon_denormalize_k gives K = N^-1 K'
  * (K33 = 1).  R, t and points of an upgrade are the same in both frames. */
 void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9]);
+
+/* The stages after a robust stage 1 on the caller's list t with stage 1's
+ * verdicts sel (t->n_obs bytes, nonzero: an inlier; NULL: every
+ * observation), read where it is instead of a filtered copy (issue 22:
+ * n_obs mvg_obs less arena): each reads the observations with sel[k] in
+ * t's order, the same ones in the same order as on mvg__recon_filter's
+ * list, so with the same results bit for bit.  mvg__recon_quasi_affine_sel,
+ * mvg__recon_upgrade_sel: mvg_recon_quasi_affine, mvg_recon_upgrade (their
+ * statuses, arenas and aliasing; the public ones are these with sel NULL);
+ * mvg__recon_rms_sel, mvg__recon_result_out_sel, mvg__recon_normalize_sel,
+ * mvg__recon_behind_sel: mvg__recon_rms, mvg__recon_result_out,
+ * mvg__recon_normalize, mvg__recon_behind. */
+mvg_status mvg__recon_quasi_affine_sel(const mvg_tracks *t, const unsigned char *sel,
+                                       mvg_projective *pr, mvg_real v[3],
+                                       mvg_recon_cheiral_report *rep, mvg_arena *ws);
+mvg_status mvg__recon_upgrade_sel(const mvg_tracks *t, const unsigned char *sel,
+                                  const mvg_projective *pr, const mvg_real K[9],
+                                  const mvg_real v[3], mvg_euclidean *out, mvg_arena *ws);
+mvg_real mvg__recon_rms_sel(const mvg_tracks *t, const unsigned char *sel, const mvg_real *K,
+                            int k_stride, const mvg_real *R, const mvg_real *tr,
+                            const mvg_real *X, const unsigned char *vok,
+                            const unsigned char *pok, mvg_real *vr, int *cnt);
+void mvg__recon_result_out_sel(const mvg_tracks *t, const unsigned char *sel,
+                               const mvg_euclidean *eu, const mvg_recon_ebundle_report *eb,
+                               int ref, mvg_reconstruct_result *res, int *cnt);
+void mvg__recon_normalize_sel(const mvg_tracks *t, const unsigned char *sel, mvg_projective *pr,
+                              mvg_real Ni[9]);
+int mvg__recon_behind_sel(const mvg_tracks *t, const unsigned char *sel, const mvg_euclidean *e);
 /* P' = N P diag(N^-1, 1), X' = diag(N, 1) X in place, unit norms, the
  * reference camera kept (I | 0); views/points not ok untouched. */
 void mvg__recon_proj_similarity(mvg_projective *pr, const mvg_real N[9], const mvg_real Ni[9]);
@@ -117,6 +145,19 @@ mvg_status mvg__recon_euclidean_ba_inplace(mvg_tracks *t, const mvg_recon_ebundl
                                            mvg_arena *ws);
 size_t mvg__recon_euclidean_ba_inplace_workspace(const mvg_tracks *t,
                                                  const mvg_recon_ebundle_options *o);
+/* mvg_recon_euclidean_ba on the observations of t with sel[k] nonzero
+ * (sel: t->n_obs verdicts; NULL: all), read where they are: no list is
+ * copied or written.  The bundle takes t's whole list, measured through the
+ * normalization T of the selected observations (mvg_ba_problem.obs_map),
+ * and the observations it does not use (not selected, or of a point or
+ * view it holds fixed) predict themselves with zero Jacobians, adding
+ * exact zeros to the solver's sums: the same results, bit for bit, as
+ * mvg_recon_euclidean_ba on the filtered list (mvg__recon_filter).  t is
+ * not modified.  Arena mvg__recon_euclidean_ba_inplace_workspace(t, o);
+ * statuses those of mvg_recon_euclidean_ba. */
+mvg_status mvg__recon_euclidean_ba_sel(const mvg_tracks *t, const unsigned char *sel,
+                                       const mvg_recon_ebundle_options *o, mvg_euclidean *io,
+                                       mvg_recon_ebundle_report *rep, mvg_arena *ws);
 /* A pipeline's workspace query against the arena, once the tracks are
  * validated: MVG_EINVAL for a query of 0 (then the options are invalid),
  * MVG_ENOMEM when the arena has less, else MVG_OK. */
@@ -166,7 +207,9 @@ void mvg__recon_inlier_out(const mvg_tracks *t, const mvg_euclidean *e, const un
  * points left with fewer than two inliers lose point_ok; icnt: n_tracks
  * ints of scratch), the first always bundling when force, each
  * followed, when it changed something and run_bundle, by the bundle eo on
- * the new inliers (ti from iobs; *tu then points at it; *er its report; a
+ * the new inliers (ti from iobs; *tu then points at it; iobs NULL: no
+ * list, ti and tu untouched, the bundle on t with inl,
+ * mvg__recon_euclidean_ba_sel; *er its report; a
  * bundle that fails other than MVG_ENOMEM ends the rounds with the model
  * before it).  *n_readmitted: inliers gained; *n_rounds: re-filterings of
  * ti.  MVG_OK or MVG_ENOMEM. */
