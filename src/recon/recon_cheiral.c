@@ -79,17 +79,20 @@ static mvg_real cheiral_w(const mvg_tracks *t, const mvg_projective *pr, int k)
 
 /* One vote round.  to_points: eta_j from the views (else eps_i from the
  * points); only_unknown: assign only slots still 0.  Returns assignments. */
-static int cheiral_vote(const mvg_tracks *t, const mvg_projective *pr, int *eps, int *eta,
-                        int *vote, int to_points, int only_unknown)
+static int cheiral_vote(const mvg_tracks *t, const unsigned char *sel, const mvg_projective *pr,
+                        int *eps, int *eta, int *vote, int to_points, int only_unknown)
 {
     int n = to_points ? pr->n_points : pr->n_views, k, changed = 0;
     int *dst = to_points ? eta : eps;
     const int *src = to_points ? eps : eta;
     for (k = 0; k < n; k++) vote[k] = 0;
     for (k = 0; k < t->n_obs; k++) {
-        mvg_real w = cheiral_w(t, pr, k);
-        int a = to_points ? t->obs[k].track : t->obs[k].view;
-        int b = to_points ? t->obs[k].view : t->obs[k].track;
+        mvg_real w;
+        int a, b;
+        if (sel && !sel[k]) continue;
+        w = cheiral_w(t, pr, k);
+        a = to_points ? t->obs[k].track : t->obs[k].view;
+        b = to_points ? t->obs[k].view : t->obs[k].track;
         if (w == 0 || src[b] == 0) continue;
         if (only_unknown && dst[a] != 0) continue;
         vote[a] += w > 0 ? src[b] : -src[b];
@@ -107,21 +110,21 @@ static int cheiral_vote(const mvg_tracks *t, const mvg_projective *pr, int *eps,
 /* eps_i, eta_j with eps_i eta_j w_ij > 0 (Hartley §9): propagation from the
  * reference view, then two majority rounds; returns the number of
  * observations left with eps eta w <= 0 */
-static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps, int *eta,
-                         int *vote, unsigned char *bad)
+static int cheiral_signs(const mvg_tracks *t, const unsigned char *sel, const mvg_projective *pr,
+                         int *eps, int *eta, int *vote, unsigned char *bad)
 {
     int i, j, k, round, conflicts = 0;
     for (i = 0; i < pr->n_views; i++) eps[i] = 0;
     for (j = 0; j < pr->n_points; j++) eta[j] = 0;
     eps[pr->ref_view] = 1;
     for (round = 0; round < pr->n_views + pr->n_points + 1; round++) {
-        int c = cheiral_vote(t, pr, eps, eta, vote, 1, 1);
-        c += cheiral_vote(t, pr, eps, eta, vote, 0, 1);
+        int c = cheiral_vote(t, sel, pr, eps, eta, vote, 1, 1);
+        c += cheiral_vote(t, sel, pr, eps, eta, vote, 0, 1);
         if (c == 0) break;
     }
     for (round = 0; round < 2; round++) {
-        cheiral_vote(t, pr, eps, eta, vote, 1, 0);
-        cheiral_vote(t, pr, eps, eta, vote, 0, 0);
+        cheiral_vote(t, sel, pr, eps, eta, vote, 1, 0);
+        cheiral_vote(t, sel, pr, eps, eta, vote, 0, 0);
     }
     for (i = 0; i < pr->n_views; i++)
         if (eps[i] == 0) eps[i] = 1;
@@ -130,8 +133,10 @@ static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps
         bad[j] = 0;
     }
     for (k = 0; k < t->n_obs; k++) {
-        mvg_real w = cheiral_w(t, pr, k);
+        mvg_real w;
         int vi = t->obs[k].view, pj = t->obs[k].track;
+        if (sel && !sel[k]) continue;
+        w = cheiral_w(t, pr, k);
         if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
         if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
         if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) {
@@ -145,6 +150,13 @@ static int cheiral_signs(const mvg_tracks *t, const mvg_projective *pr, int *eps
 mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
                                   mvg_real v[3], mvg_recon_cheiral_report *rep,
                                   mvg_arena *ws)
+{
+    return mvg__recon_quasi_affine_sel(t, NULL, pr, v, rep, ws);
+}
+
+mvg_status mvg__recon_quasi_affine_sel(const mvg_tracks *t, const unsigned char *sel,
+                                       mvg_projective *pr, mvg_real v[3],
+                                       mvg_recon_cheiral_report *rep, mvg_arena *ws)
 {
     mvg_recon_cheiral_report r;
     mvg_lp_margin_report lr;
@@ -168,7 +180,7 @@ mvg_status mvg_recon_quasi_affine(const mvg_tracks *t, mvg_projective *pr,
         return st;
     }
 
-    r.n_sign_conflicts = cheiral_signs(t, pr, eps, eta, vote, bad);
+    r.n_sign_conflicts = cheiral_signs(t, sel, pr, eps, eta, vote, bad);
     for (j = 0; j < np; j++)
         if (MVG__POINT_OK(pr, j)) nbad += bad[j];
     /* a point whose observed depths disagree in sign has no side of the

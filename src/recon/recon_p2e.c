@@ -418,6 +418,13 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
                              const mvg_real K[9], const mvg_real v[3],
                              mvg_euclidean *out, mvg_arena *ws)
 {
+    return mvg__recon_upgrade_sel(t, NULL, pr, K, v, out, ws);
+}
+
+mvg_status mvg__recon_upgrade_sel(const mvg_tracks *t, const unsigned char *sel,
+                                  const mvg_projective *pr, const mvg_real K[9],
+                                  const mvg_real v[3], mvg_euclidean *out, mvg_arena *ws)
+{
     mvg_real Ki[9];
     int i, j, k, pass, n_pos = 0, n_neg = 0;
     mvg_status st;
@@ -478,6 +485,7 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
             int vi = t->obs[k].view, pj = t->obs[k].track;
             const mvg_real *R, *X, *tt;
             mvg_real d;
+            if (sel && !sel[k]) continue;
             if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
             if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
             if (out->point_ok && !out->point_ok[pj]) continue;
