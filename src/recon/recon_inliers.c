@@ -61,9 +61,15 @@ mvg_real mvg__recon_select(int n, mvg_real *a, int k)
 
 int mvg__recon_behind(const mvg_tracks *t, const mvg_euclidean *e)
 {
+    return mvg__recon_behind_sel(t, NULL, e);
+}
+
+int mvg__recon_behind_sel(const mvg_tracks *t, const unsigned char *sel, const mvg_euclidean *e)
+{
     int k, n = 0;
     for (k = 0; k < t->n_obs; k++) {
         const mvg_obs *ob = &t->obs[k];
+        if (sel && !sel[k]) continue;
         if (e->view_ok[ob->view] && e->point_ok[ob->track] && ri_err(e, ob) == MVG_REAL_MAX) n++;
     }
     return n;
@@ -220,14 +226,21 @@ mvg_status mvg__recon_readmit_rounds(const mvg_tracks *t, mvg_euclidean *e,
         if (st != MVG_OK) return st;
         if (!ch && !force) break;
         force = 0;
-        mvg__recon_filter(t, inl, iobs, ti);
-        *tu = ti;
+        if (iobs) {
+            mvg__recon_filter(t, inl, iobs, ti);
+            *tu = ti;
+        }
         ++*n_rounds;
         if (!run_bundle) break;
         memset(&r2, 0, sizeof r2);
-        /* in the list itself (no copy of it), rebuilt after */
-        st = mvg__recon_euclidean_ba_inplace(ti, eo, e, &r2, ws);
-        mvg__recon_filter(t, inl, iobs, ti);
+        if (iobs) {
+            /* in the list itself (no copy of it), rebuilt after */
+            st = mvg__recon_euclidean_ba_inplace(ti, eo, e, &r2, ws);
+            mvg__recon_filter(t, inl, iobs, ti);
+        } else {
+            /* no list: the input with the verdicts (the same bundle) */
+            st = mvg__recon_euclidean_ba_sel(t, inl, eo, e, &r2, ws);
+        }
         if (st == MVG_ENOMEM) return st;
         if (st != MVG_OK) break;
         *er = r2;

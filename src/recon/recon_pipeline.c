@@ -61,6 +61,14 @@ mvg_real mvg__recon_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, co
                         const mvg_real *tr, const mvg_real *X, const unsigned char *vok,
                         const unsigned char *pok, mvg_real *vr, int *cnt)
 {
+    return mvg__recon_rms_sel(t, NULL, K, k_stride, R, tr, X, vok, pok, vr, cnt);
+}
+
+mvg_real mvg__recon_rms_sel(const mvg_tracks *t, const unsigned char *sel, const mvg_real *K,
+                            int k_stride, const mvg_real *R, const mvg_real *tr,
+                            const mvg_real *X, const unsigned char *vok,
+                            const unsigned char *pok, mvg_real *vr, int *cnt)
+{
     mvg_real ss = 0;
     int l, i, n = 0;
     if (vr)
@@ -73,7 +81,7 @@ mvg_real mvg__recon_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, co
         const mvg_real *Rk = R + 9 * (size_t)ob->view, *tk = tr + 3 * (size_t)ob->view;
         const mvg_real *Xj = X + 3 * (size_t)ob->track, *Kk = K + (size_t)k_stride * (size_t)ob->view;
         mvg_real c[3], u, v;
-        if (!vok[ob->view] || !pok[ob->track]) continue;
+        if ((sel && !sel[l]) || !vok[ob->view] || !pok[ob->track]) continue;
         for (i = 0; i < 3; i++) c[i] = Rk[3 * i] * Xj[0] + Rk[3 * i + 1] * Xj[1] + Rk[3 * i + 2] * Xj[2] + tk[i];
         if (c[2] == 0) continue;
         u = (Kk[0] * c[0] + Kk[1] * c[1] + Kk[2] * c[2]) / c[2] - ob->x;
@@ -94,6 +102,13 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
                            const mvg_recon_ebundle_report *eb, int ref,
                            mvg_reconstruct_result *res, int *cnt)
 {
+    mvg__recon_result_out_sel(t, NULL, eu, eb, ref, res, cnt);
+}
+
+void mvg__recon_result_out_sel(const mvg_tracks *t, const unsigned char *sel,
+                               const mvg_euclidean *eu, const mvg_recon_ebundle_report *eb,
+                               int ref, mvg_reconstruct_result *res, int *cnt)
+{
     int nv = t->n_views, np = t->n_tracks, k, l;
     for (k = 0; k < 9; k++) res->K[k] = eu->K[k];
     for (k = 0; k < 5; k++) res->K_sd[k] = eb->cov_ok ? eb->k_sd[k] : 0;
@@ -108,14 +123,16 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
             for (l = 0; l < 3; l++)
                 res->C[3 * k + l] = eu->view_ok[k] ? -(R[l] * tt[0] + R[3 + l] * tt[1] + R[6 + l] * tt[2]) : 0;
         }
-    res->rms = mvg__recon_rms(t, eu->K, 0, eu->R, eu->t, eu->X, eu->view_ok, eu->point_ok, res->view_rms, cnt);
+    res->rms = mvg__recon_rms_sel(t, sel, eu->K, 0, eu->R, eu->t, eu->X, eu->view_ok, eu->point_ok, res->view_rms, cnt);
     res->ref_view = ref;
 }
 
-/* the same for a Euclidean reconstruction with one K */
-static mvg_real pl_rms(const mvg_tracks *t, const mvg_euclidean *e, mvg_real *vr, int *cnt)
+/* the same for a Euclidean reconstruction with one K, on the observations
+ * of t with sel (NULL: all) */
+static mvg_real pl_rms(const mvg_tracks *t, const unsigned char *sel, const mvg_euclidean *e)
 {
-    return mvg__recon_rms(t, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, vr, cnt);
+    return mvg__recon_rms_sel(t, sel, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, NULL,
+                              NULL);
 }
 
 /* views with identical images: shared tracks >= 8 and zero displacement */
@@ -239,9 +256,16 @@ static int pl_stage(const mvg_reconstruct_options *o, mvg_reconstruct_report *r,
  * precision at 1000 px), and a K found there is K = N^-1 K'.  Ni = N^-1. */
 void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9])
 {
+    mvg__recon_normalize_sel(t, NULL, pr, Ni);
+}
+
+void mvg__recon_normalize_sel(const mvg_tracks *t, const unsigned char *sel, mvg_projective *pr,
+                              mvg_real Ni[9])
+{
     mvg_real cx = 0, cy = 0, d = 0, sc = 1, N[9];
     int k, n = 0;
     for (k = 0; k < t->n_obs; k++) {
+        if (sel && !sel[k]) continue;
         cx += t->obs[k].x;
         cy += t->obs[k].y;
         n++;
@@ -250,7 +274,8 @@ void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9
         cx /= (mvg_real)n;
         cy /= (mvg_real)n;
         for (k = 0; k < t->n_obs; k++)
-            d += MVG_M(sqrt)((t->obs[k].x - cx) * (t->obs[k].x - cx) + (t->obs[k].y - cy) * (t->obs[k].y - cy));
+            if (!sel || sel[k])
+                d += MVG_M(sqrt)((t->obs[k].x - cx) * (t->obs[k].x - cx) + (t->obs[k].y - cy) * (t->obs[k].y - cy));
         d /= (mvg_real)n;
     }
     if (d > 0) sc = MVG_M(sqrt)(MVG_R(2.0)) / d;
@@ -340,8 +365,6 @@ typedef struct pl_pool {
 
 typedef struct pl_state {
     const mvg_tracks *t;          /* the input                              */
-    const mvg_tracks *tu;         /* the observations stages 2-6 see        */
-    mvg_tracks ti;                /* the inliers' list (robust)             */
     const mvg_reconstruct_options *o;
     mvg_reconstruct_report *r;    /* the run's report (its caller's frame)  */
     mvg_projective pr;            /* stage 1 (normalized after it)          */
@@ -354,26 +377,28 @@ typedef struct pl_state {
     int flags;                    /* the calibration model being run        */
     mvg_real pp[2];               /* the principal point FIXED_PP holds     */
     int *vc;                      /* [2 n_views] counts                      */
-    unsigned char *inl;           /* [n_obs] robust verdicts (NULL: none)   */
+    /* [n_obs] robust verdicts (NULL: none): the observations stages 2-6
+     * see are those of t with inl[k], read in t itself (the *_sel readers,
+     * recon_internal.h; no filtered copy of them) */
+    unsigned char *inl;
     int *icnt;                    /* [n_tracks] scratch of the re-admission */
-    mvg_obs *iobs;                /* [n_obs] the inliers' list              */
     int ref;                      /* the result's reference view            */
     mvg_arena *ws;
 } pl_state;
 
-/* Robust: the inliers' list and the re-admission's counts; then stages
- * 3-6's tables (pl_pool) and the Euclidean models (eu, eb).  Allocated when stage 1 has returned
+/* Robust: the re-admission's counts; then stages 3-6's tables (pl_pool)
+ * and the Euclidean models (eu, eb).  Allocated when stage 1 has returned
  * (pl_projective), at the top of the state, where stage 1's scratch was:
- * stage 1 never sees them, so they do not sit under its peak (the list,
- * n_obs observations, is the state's largest block).  Kept to the end of
- * the run. */
+ * stage 1 never sees them, so they do not sit under its peak.  Kept to the
+ * end of the run.  (Until issue 22's session 9 the inliers' list, a
+ * filtered copy of n_obs + 1 mvg_obs, was here too: 18,024 bytes at
+ * 15 x 50 in double, the largest block of the state; stages 2-6 now read
+ * the input with the verdicts inl.) */
 static mvg_status pl_alloc_post(pl_state *s)
 {
     mvg_arena *ws = s->ws;
     int nv = s->t->n_views, np = s->t->n_tracks;
-    mvg_status st = s->o->proj.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, ws)
-                                      : MVG_OK;
-    if (st != MVG_OK) return st;
+    if (s->o->proj.robust && !(s->icnt = mvg_arena_ints(ws, (size_t)np + 1))) return MVG_ENOMEM;
     s->pool = (pl_pool *)mvg_arena_alloc(ws, sizeof(pl_pool));
     /* the Euclidean candidate and the best so far (stages 5-6) */
     s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
@@ -487,7 +512,7 @@ size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_rec
     if (o->method != MVG_RECON_METHOD_HARTLEY) return MVG_WS_INVALID;   /* mvg_reconstruct */
     if (mvg__recon_options_check(o) != MVG_OK) return MVG_WS_INVALID;  /* every stage's options */
     memset(&s, 0, sizeof s);
-    s.t = s.tu = t;
+    s.t = t;
     s.o = o;
     mvg_arena_init_measure(&m);
     s.ws = &m;
@@ -544,20 +569,14 @@ static mvg_status pl_projective(pl_state *s)
     if (r->proj.n_views_few_inliers > 0) r->warnings |= MVG_RECON_W_FEW_INLIERS;
     r->noise_px = r->proj.noise_px;
     r->threshold_px = r->proj.threshold_px;
-    if (s->inl) {
-        /* stages 2-6 on the inliers only (Hartley's stages assume every
-         * observation true); the list also when every observation is one
-         * (the same observations in the same order): stage 6's bundles
-         * work in it (pl_bundle) */
-        mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
-        s->tu = &s->ti;
-    }
+    /* robust: stages 2-6 on the inliers only (Hartley's stages assume
+     * every observation true), read in the input with the verdicts s->inl */
     if (r->proj.n_views_ok < 3) {
         r->warnings |= MVG_RECON_W_FEW_VIEWS;
         return MVG_EDEGENERATE;
     }
     if (r->proj.ba_status == MVG_ENOCONV) r->warnings |= MVG_RECON_W_NO_CONV;
-    mvg__recon_normalize(s->tu, &s->pr, s->Ni);
+    mvg__recon_normalize_sel(s->t, s->inl, &s->pr, s->Ni);
     return MVG_OK;
 }
 
@@ -567,7 +586,7 @@ static mvg_status pl_quasi_affine(pl_state *s)
     mvg_real v0[3];
     mvg_status st;
     if (pl_stage(s->o, s->r, 2)) return MVG_ECALLBACK;
-    st = mvg_recon_quasi_affine(s->tu, &s->pr, v0, &s->r->cheiral, s->ws);
+    st = mvg__recon_quasi_affine_sel(s->t, s->inl, &s->pr, v0, &s->r->cheiral, s->ws);
     if (st != MVG_OK) return st;
     if (s->r->cheiral.n_sign_conflicts > 0) s->r->warnings |= MVG_RECON_W_SIGN_CONFLICT;
     return MVG_OK;
@@ -596,7 +615,7 @@ static mvg_status pl_search(pl_state *s)
     for (sg = 0; sg < 2; sg++) {
         mvg_status s2;
         if (!r->cheiral.feasible[sg]) continue;
-        s2 = mvg_recon_search(s->tu, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, sr, s->ws);
+        s2 = mvg_recon_search(s->t, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, sr, s->ws);
         if (s2 == MVG_ENOMEM) {
             mvg_arena_reset(s->ws, mark);
             return s2;
@@ -631,6 +650,22 @@ static mvg_status pl_search(pl_state *s)
     return MVG_OK;
 }
 
+/* the observations of t with sel (NULL: all) grouped by track: the
+ * stable counting sort of mvg__recon_csr over them, indices into t (tptr
+ * n_tracks + 1, tobs up to n_obs) */
+static void pl_by_track(const mvg_tracks *t, const unsigned char *sel, int *tptr, int *tobs)
+{
+    int k, j, n = t->n_tracks;
+    for (j = 0; j <= n; j++) tptr[j] = 0;
+    for (k = 0; k < t->n_obs; k++)
+        if (!sel || sel[k]) tptr[t->obs[k].track + 1]++;
+    for (j = 0; j < n; j++) tptr[j + 1] += tptr[j];
+    for (k = 0; k < t->n_obs; k++)
+        if (!sel || sel[k]) tobs[tptr[t->obs[k].track]++] = k;
+    for (j = n; j > 0; j--) tptr[j] = tptr[j - 1];
+    tptr[0] = 0;
+}
+
 /* Delta_2 of candidate eu: the stage-5 cameras with re-triangulated points */
 static mvg_real pl_delta2(pl_state *s)
 {
@@ -640,11 +675,11 @@ static mvg_real pl_delta2(pl_state *s)
     mvg_real rms5;
     e5.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
-    tobs = mvg_arena_ints(s->ws, (size_t)s->tu->n_obs);
-    if (tptr && tobs) mvg__recon_by_track(s->tu, tptr, tobs);
-    if (!e5.X || !tptr || !tobs || mvg__recon_retriangulate(s->tu, tptr, tobs, &s->eu, e5.X, s->ws) != MVG_OK)
+    tobs = mvg_arena_ints(s->ws, (size_t)s->t->n_obs);
+    if (tptr && tobs) pl_by_track(s->t, s->inl, tptr, tobs);
+    if (!e5.X || !tptr || !tobs || mvg__recon_retriangulate(s->t, tptr, tobs, &s->eu, e5.X, s->ws) != MVG_OK)
         e5.X = s->eu.X;
-    rms5 = pl_rms(s->tu, &e5, NULL, NULL);
+    rms5 = pl_rms(s->t, s->inl, &e5);
     mvg_arena_reset(s->ws, m5);
     return rms5;
 }
@@ -693,17 +728,14 @@ static void pl_keep(pl_state *s)
 }
 
 /* stage 6's bundle of eu on the observations stages 2-6 see.  Robust:
- * in the inliers' list itself (mvg__recon_euclidean_ba_inplace, no copy
- * of the observations in the arena), rebuilt from the input and the
- * verdicts afterwards (the same list, bit for bit); else on a copy. */
+ * on the input with the verdicts (mvg__recon_euclidean_ba_sel: no copy
+ * of the observations in the arena, the same bundle as on the filtered
+ * list, bit for bit); else on a copy. */
 static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo, mvg_euclidean *eu,
                             mvg_recon_ebundle_report *er)
 {
-    mvg_status st;
-    if (s->tu != &s->ti) return mvg_recon_euclidean_ba(s->tu, eo, eu, er, s->ws);
-    st = mvg__recon_euclidean_ba_inplace(&s->ti, eo, eu, er, s->ws);
-    mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
-    return st;
+    if (!s->inl) return mvg_recon_euclidean_ba(s->t, eo, eu, er, s->ws);
+    return mvg__recon_euclidean_ba_sel(s->t, s->inl, eo, eu, er, s->ws);
 }
 
 /* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
@@ -738,12 +770,12 @@ static mvg_status pl_finals(pl_state *s)
         if (dup) continue;
         used[nused++] = ci;
         if (pl_stage(o, r, 5)) return MVG_ECALLBACK;
-        st = mvg_recon_upgrade(s->tu, &s->pr, s->pool->cK[ci], s->pool->cv[ci], &s->eu, s->ws);
+        st = mvg__recon_upgrade_sel(s->t, s->inl, &s->pr, s->pool->cK[ci], s->pool->cv[ci], &s->eu, s->ws);
         if (st == MVG_ENOMEM) return st;
         if (st != MVG_OK) continue;
         mvg__recon_denormalize_k(s->Ni, s->eu.K);          /* R, t, X are the same */
         rms5 = pl_delta2(s);
-        rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
+        rms6 = pl_rms(s->t, s->inl, &s->eu);
         memset(&er, 0, sizeof er);
         if (o->run_bundle) {
             if (pl_stage(o, r, 6)) return MVG_ECALLBACK;
@@ -754,13 +786,13 @@ static mvg_status pl_finals(pl_state *s)
             st = pl_bundle(s, &eo, &s->eu, &er);
             if (st == MVG_ENOMEM) return st;
             if (st != MVG_OK) continue;
-            rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
+            rms6 = pl_rms(s->t, s->inl, &s->eu);
         }
         /* cheirality first (Hartley §9: a true reconstruction has every
          * point in front of the cameras that see it; reprojection alone
          * cannot tell a view turned through the point cloud), then the
          * reprojection error */
-        behind = mvg__recon_behind(s->tu, &s->eu);
+        behind = mvg__recon_behind_sel(s->t, s->inl, &s->eu);
         if (o->run_bundle) {                   /* every result, for the ambiguity */
             for (k = 0; k < 9; k++) aK[na][k] = s->eu.K[k];
             acost[na] = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
@@ -872,10 +904,10 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
     st = pl_bundle(s, &eo, &s->eu, &er);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return st_search;
-    rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
-    behind = mvg__recon_behind(s->tu, &s->eu);
+    rms6 = pl_rms(s->t, s->inl, &s->eu);
+    behind = mvg__recon_behind_sel(s->t, s->inl, &s->eu);
     if (st_search == MVG_OK) {
-        int bb = mvg__recon_behind(s->tu, &s->eb), a, j, at = 0;
+        int bb = mvg__recon_behind_sel(s->t, s->inl, &s->eb), a, j, at = 0;
         mvg_real lim, cost;
         if (behind > bb || (behind == bb && !(rms6 < r->rms_stage6))) return MVG_OK;
         /* the search's answer becomes an alternative when its K is another
@@ -956,7 +988,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
     if (st != MVG_OK) return st == MVG_ENOMEM ? st : MVG_OK;
     er.iterations += s->r->ebundle.iterations;
     s->r->ebundle = er;
-    s->r->rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    s->r->rms_stage6 = pl_rms(s->t, s->inl, &s->eb);
     s->r->best_cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
     mvg__recon_calib_fill(&er, s->eb.K, s->flags, s->o->ebundle.covariance, f);
     mvg__recon_calib_plausible(box, f);
@@ -1111,9 +1143,9 @@ static mvg_status pl_readmit(pl_state *s)
     eo.pp[1] = s->pp[1];
     st = mvg__recon_readmit_rounds(s->t, &s->eb, &eo, s->o->run_bundle,
                                    s->o->proj.inlier_threshold > 0, 0, &s->r->threshold_px, s->icnt,
-                                   s->inl, s->iobs, &s->ti, &s->tu, &s->r->ebundle,
+                                   s->inl, NULL, NULL, NULL, &s->r->ebundle,
                                    &s->r->n_readmitted, &rounds, s->ws);
-    if (st == MVG_OK && rounds > 0) s->r->rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    if (st == MVG_OK && rounds > 0) s->r->rms_stage6 = pl_rms(s->t, s->inl, &s->eb);
     return st;
 }
 
@@ -1192,7 +1224,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         if (rep) *rep = *s.r;
         return MVG_EINVAL;
     }
-    s.t = s.tu = t;
+    s.t = t;
     s.o = o;
     s.ws = ws;
     st = mvg_tracks_validate(t, &s.r->tracks, ws);
@@ -1210,7 +1242,7 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     st = pl_alloc(&s);
     for (k = 0; k < sizeof stages / sizeof *stages && st == MVG_OK; k++) st = stages[k](&s);
     if (st == MVG_OK) {
-        mvg__recon_result_out(s.tu, &s.eb, &s.r->ebundle, s.ref, res, s.vc);
+        mvg__recon_result_out_sel(s.t, s.inl, &s.eb, &s.r->ebundle, s.ref, res, s.vc);
         mvg__recon_inlier_out(t, &s.eb, s.inl, res);
         res->noise_px = s.r->noise_px;
         res->threshold_px = s.r->threshold_px;
