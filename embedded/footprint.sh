@@ -13,6 +13,19 @@ sizes() { # objects... -> "text data bss" totals
     if [ $# -eq 0 ]; then echo "0 0 0"; return; fi
     arm-none-eabi-size -t "$@" | tail -1 | awk '{print $1, $2, $3}'
 }
+taken_list() { # target -> file: the functions of its minimal program whose
+    # address is taken (a data relocation - table entry or literal pool - of a
+    # linked object, not a call), the candidates of every indirect call for
+    # embedded/tools/stackdepth -t
+    local t=$1 f=$D/$1/fp/taken.txt
+    arm-none-eabi-nm $D/$t/pipeline_min.elf | awk '$2 ~ /^[tTwW]$/ {print $3}' | sort -u > $f.syms
+    for o in $D/$t/libmvg.a $D/$t/fp/*.o; do arm-none-eabi-objdump -r $o; done |
+        awk '/^RELOCATION RECORDS FOR/ {sec=$4; next}
+             sec !~ /debug|exidx|ARM.attributes/ && $2 ~ /R_ARM_ABS32|MOVW|MOVT|PREL31/ {print $3}' |
+        sed 's/[+-]0x[0-9a-f]*$//' | sort -u | comm -12 $f.syms - > $f
+    rm -f $f.syms
+    echo $f
+}
 probe_field() { # log kind(probe|query) n m field: first matching line
     awk -v k="$2" -v n="$3" -v m="$4" -v f="$5" '$1==k && $2==n && $3==m {
         for (i = 4; i <= NF; i++) { split($i, kv, "="); if (kv[1]==f) print kv[2] } }' "$1" | head -1
@@ -187,15 +200,20 @@ echo "## Worst-case stack depth"
 echo
 ci_files=$(ls $D/m7/src/*/*.ci $D/m7/fp/pipeline_min.ci $D/m7/fp/workload.ci 2>/dev/null)
 set +e
-sdout=$($SD main $ci_files); sdrc=$?
+sdout=$($SD -t $(taken_list m7) main $ci_files); sdrc=$?
 set -e
 stack_static=$(echo "$sdout" | awk '$1=="depth" {print $2; exit}')
-echo "Static, from the \`-fcallgraph-info=su\` call graph of the library and the M7 program (embedded/tools/stackdepth.c):"
+echo "Static, from the \`-fcallgraph-info=su\` call graph of the library and the M7 program (embedded/tools/stackdepth.c);"
+echo "every indirect call bounded by the deepest function whose address the program takes ($(tr '\n' ' ' < $D/m7/fp/taken.txt | sed 's/ $//')):"
 echo
 echo '```'
 echo "$sdout"
 echo '```'
-if [ $sdrc -eq 2 ]; then echo "**Recursion in the call graph: the static bound does not hold.**"; fi
+if [ $sdrc -eq 2 ]; then
+    echo "**A cycle in the call graph: the static bound does not hold as it stands.** All indirect calls"
+    echo "are one node of the graph, so a callback that itself calls a function pointer (the back edge"
+    echo "named above) closes a cycle through it; whether that is a recursion the graph cannot tell."
+fi
 echo "libc leaves (memset, memcpy, ...) have no stack information and count 0; the"
 echo "measured figures (painted stack on QEMU) include them."
 echo
@@ -203,7 +221,7 @@ echo "| target | static worst case (bytes) | measured, 15x50 at 1 px (bytes) |"
 echo "|---|---:|---:|"
 for t in m7 m4f; do
     L=$D/$t/probe0.log
-    st=$($SD main $(ls $D/$t/src/*/*.ci $D/$t/fp/pipeline_min.ci $D/$t/fp/workload.ci 2>/dev/null) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
+    st=$($SD -t $(taken_list $t) main $(ls $D/$t/src/*/*.ci $D/$t/fp/pipeline_min.ci $D/$t/fp/workload.ci 2>/dev/null) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
     echo "| $t | ${st:-?} | $(probe_field $L probe 15 50 stack) |"
 done
 echo

@@ -3,6 +3,9 @@
  *
  *   stackdepth ROOT file.ci...     deepest call chain from ROOT
  *   stackdepth -a file.ci...       deepest chain from every defined function
+ *   stackdepth -t TAKEN ROOT|-a file.ci...
+ *                                  indirect calls bounded by the functions
+ *                                  named in the file TAKEN (one a line)
  *
  * Prints "depth BYTES ROOT" and the chain (frame bytes per function).
  * Calls to functions without frame information (libc, libgcc) count 0 and
@@ -11,6 +14,11 @@
  * bounded by the deepest file-local (static) function that has no direct
  * caller: such a function is only reachable through its address (else it
  * would be unused), so it is a candidate target of every indirect call.
+ * With -t, by the deepest of the functions whose address the program
+ * takes instead (embedded/footprint.sh lists them: the functions of the
+ * linked program referenced by a data relocation - a pointer in a table
+ * or a literal pool - rather than a call): every possible target, static
+ * or not, and no function that is only ever called by name.
  * Host tool, not library code.
  */
 #include <stdio.h>
@@ -33,7 +41,37 @@ static node nodes[MAXN];
 static int nn;
 static int esrc[MAXE], edst[MAXE], ne;
 static int cycle_found;
+static int cycle_at = -1, cycle_from = -1;  /* the first back edge seen */
+static int cur = -1;                         /* the node being expanded */
 static int indirect = -1; /* the "__indirect_call" node */
+static char taken[MAXN][128]; /* -t: the address-taken functions */
+static int ntaken = -1;       /* -1: no -t, the static heuristic */
+
+static int is_taken(const char *name)
+{
+    const char *p = strrchr(name, ':');
+    int k;
+    p = p ? p + 1 : name;
+    for (k = 0; k < ntaken; k++)
+        if (strcmp(taken[k], p) == 0) return 1;
+    return 0;
+}
+
+static void read_taken(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char line[256];
+    if (!f) { fprintf(stderr, "stackdepth: cannot open %s\n", path); exit(1); }
+    ntaken = 0;
+    while (fgets(line, sizeof line, f) && ntaken < MAXN) {
+        line[strcspn(line, " \t\r\n")] = 0;
+        if (!line[0]) continue;
+        if (strlen(line) >= sizeof taken[0]) continue;   /* no such names */
+        memcpy(taken[ntaken], line, strlen(line) + 1);
+        ntaken++;
+    }
+    fclose(f);
+}
 
 static int find(const char *name, int create)
 {
@@ -102,23 +140,36 @@ static long depth(int i)
     int e;
     long best = 0;
     if (nodes[i].state == 2) return nodes[i].depth;
-    if (nodes[i].state == 1) { cycle_found = 1; return 0; }
+    if (nodes[i].state == 1) {
+        if (!cycle_found) { cycle_at = i; cycle_from = cur; }
+        cycle_found = 1;
+        return 0;
+    }
     nodes[i].state = 1;
     if (i == indirect) {
         int j;
         for (j = 0; j < nn; j++) {
             int called = 0;
-            if (nodes[j].bytes < 0 || !strchr(nodes[j].name, ':')) continue;
-            for (e = 0; e < ne && !called; e++) called = edst[e] == j;
+            if (nodes[j].bytes < 0) continue;
+            if (ntaken >= 0) {
+                called = !is_taken(nodes[j].name);
+            } else {
+                if (!strchr(nodes[j].name, ':')) continue;
+                for (e = 0; e < ne && !called; e++) called = edst[e] == j;
+            }
             if (!called) {
-                long d = depth(j);
+                long d;
+                cur = i;
+                d = depth(j);
                 if (d > best || nodes[i].next < 0) { best = d; nodes[i].next = j; }
             }
         }
     }
     for (e = 0; e < ne; e++)
         if (esrc[e] == i) {
-            long d = depth(edst[e]);
+            long d;
+            cur = i;
+            d = depth(edst[e]);
             if (d > best || nodes[i].next < 0) { best = d; nodes[i].next = edst[e]; }
         }
     nodes[i].state = 2;
@@ -139,8 +190,13 @@ static void report(int root)
 int main(int argc, char **argv)
 {
     int i, all = 0, root = -1, first = 2;
+    if (argc >= 3 && strcmp(argv[1], "-t") == 0) {
+        read_taken(argv[2]);
+        argv += 2;
+        argc -= 2;
+    }
     if (argc < 3) {
-        fprintf(stderr, "usage: stackdepth ROOT|-a file.ci...\n");
+        fprintf(stderr, "usage: stackdepth [-t TAKEN] ROOT|-a file.ci...\n");
         return 1;
     }
     all = strcmp(argv[1], "-a") == 0;
@@ -159,7 +215,8 @@ int main(int argc, char **argv)
     report(root);
     for (i = 0; i < nn; i++) {
         if (i == indirect && nodes[i].state == 2)
-            printf("indirect calls reached: bounded by the deepest static function with no direct caller\n");
+            printf(ntaken >= 0 ? "indirect calls reached: bounded by the deepest function whose address the program takes\n"
+                               : "indirect calls reached: bounded by the deepest static function with no direct caller\n");
         if (nodes[i].state == 2 && nodes[i].dynamic)
             printf("dynamic (unbounded) frame: %s\n", nodes[i].name);
     }
@@ -167,6 +224,10 @@ int main(int argc, char **argv)
     for (i = 0; i < nn; i++)
         if (nodes[i].state == 2 && nodes[i].bytes < 0 && i != indirect) printf(" %s", nodes[i].name);
     printf("\n");
-    if (cycle_found) { printf("recursion found: depth unbounded\n"); return 2; }
+    if (cycle_found) {
+        printf("recursion found: depth unbounded (first back edge: %s -> %s)\n",
+               cycle_from >= 0 ? nodes[cycle_from].name : "?", nodes[cycle_at].name);
+        return 2;
+    }
     return 0;
 }

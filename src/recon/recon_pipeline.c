@@ -340,9 +340,19 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
     K[3] = K[6] = K[7] = 0;
 }
 
+/* The stages below are called one after another by
+ * mvg_reconstruct_uncalibrated; kept out of line so that their frames do
+ * not add up in its own (inlined, the nine made one frame of 5,960 bytes on
+ * Cortex-M7 instead of 3,912 + the deepest stage's). */
+#if defined(__GNUC__)
+#define PL_STAGE_FN static __attribute__((noinline)) mvg_status
+#else
+#define PL_STAGE_FN static mvg_status
+#endif
+
 /* ------------------------------------------------ the route, stage by stage
  *
- * mvg_reconstruct_uncalibrated is the list of stage functions below, run
+ * mvg_reconstruct_uncalibrated calls the stage functions below, run
  * in order over one state; each returns MVG_OK to go on, or the status
  * the run ends with (the report says where). */
 
@@ -524,7 +534,7 @@ size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_rec
 
 /* input checks: views with fewer than 6 tracks, identical views, fewer
  * than 3 usable views */
-static mvg_status pl_checks(pl_state *s)
+PL_STAGE_FN pl_checks(pl_state *s)
 {
     const mvg_tracks *t = s->t;
     int nv = t->n_views, np = t->n_tracks, k, usable = 0, *tptr, *tobs;
@@ -555,7 +565,7 @@ static mvg_status pl_checks(pl_state *s)
 
 /* stage 1 (§6; robust: the verdicts, the later stages on the inliers),
  * then the normalization of stages 2-5 */
-static mvg_status pl_projective(pl_state *s)
+PL_STAGE_FN pl_projective(pl_state *s)
 {
     mvg_reconstruct_report *r = s->r;
     mvg_status st;
@@ -581,7 +591,7 @@ static mvg_status pl_projective(pl_state *s)
 }
 
 /* stage 2 (§9): the cheiral LPs */
-static mvg_status pl_quasi_affine(pl_state *s)
+PL_STAGE_FN pl_quasi_affine(pl_state *s)
 {
     mvg_real v0[3];
     mvg_status st;
@@ -596,7 +606,7 @@ static mvg_status pl_quasi_affine(pl_state *s)
  * feasible (§9: "at least one of these problems has a solution, maybe
  * both": the true plane is in one of the two), the refined candidates of
  * both pooled in the order of eq. (5) */
-static mvg_status pl_search(pl_state *s)
+PL_STAGE_FN pl_search(pl_state *s)
 {
     mvg_reconstruct_report *r = s->r;
     mvg_recon_search_options so;
@@ -741,7 +751,7 @@ static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo, mv
 /* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
  * candidates (by K) of the pool; the fewest observations behind their
  * camera win, then the lowest reprojection error */
-static mvg_status pl_finals(pl_state *s)
+PL_STAGE_FN pl_finals(pl_state *s)
 {
     const mvg_reconstruct_options *o = s->o;
     mvg_reconstruct_report *r = s->r;
@@ -853,7 +863,7 @@ static mvg_status pl_finals(pl_state *s)
 /* the calibration model to start with (options.flags) and the principal
  * point a FIXED_PP model holds (recon.h: given, image centre, else the
  * centre of the observations' bounding box) */
-static mvg_status pl_calib_init(pl_state *s)
+PL_STAGE_FN pl_calib_init(pl_state *s)
 {
     const mvg_reconstruct_options *o = s->o;
     mvg_real box[4];
@@ -1002,7 +1012,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
  * from the model held in sv (the last accepted one, before any the full
  * model), judged by mvg__recon_calib_judge (recon_select.c);
  * the answer not the last run comes back from sv with its report. */
-static mvg_status pl_select(pl_state *s)
+PL_STAGE_FN pl_select(pl_state *s)
 {
     /* model 3's coordinate (FIXED_PV here) is chosen when it is reached */
     int ladder[MVG_RECON_CALIB_MODELS] = {
@@ -1131,7 +1141,7 @@ static mvg_status pl_select(pl_state *s)
 /* robust: stage 1's outliers that fit the final model come back, points
  * behind a camera go; the bundle again on the new set (twice at most):
  * the result is the ML estimate of the inliers it lists */
-static mvg_status pl_readmit(pl_state *s)
+PL_STAGE_FN pl_readmit(pl_state *s)
 {
     mvg_recon_ebundle_options eo;
     mvg_status st;
@@ -1151,7 +1161,7 @@ static mvg_status pl_readmit(pl_state *s)
 
 /* the result's frame and the warnings from the data: the §8 system at the
  * final plane, common rotation axis (§11.3), weak K, collinear centres */
-static mvg_status pl_warnings(pl_state *s)
+PL_STAGE_FN pl_warnings(pl_state *s)
 {
     mvg_reconstruct_report *r = s->r;
     mvg_euclidean *eu = &s->eb;
@@ -1192,14 +1202,10 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                                         mvg_reconstruct_result *res,
                                         mvg_reconstruct_report *rep, mvg_arena *ws)
 {
-    static mvg_status (*const stages[])(pl_state *) = {
-        pl_checks, pl_projective, pl_quasi_affine, pl_calib_init, pl_search, pl_finals,
-        pl_select, pl_readmit, pl_warnings
-    };
     mvg_reconstruct_options od;
     mvg_reconstruct_report rr;
     pl_state s;
-    size_t mark, k;
+    size_t mark;
     mvg_status st;
 
     memset(&s, 0, sizeof s);
@@ -1240,7 +1246,19 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     }
     mark = mvg_arena_mark(ws);
     st = pl_alloc(&s);
-    for (k = 0; k < sizeof stages / sizeof *stages && st == MVG_OK; k++) st = stages[k](&s);
+    /* the stages in order, called by name (a table of function pointers
+     * made every indirect call of the library - progress, residual and
+     * model callbacks - a possible call of the deepest stage for the static
+     * stack bound, embedded/tools/stackdepth.c, and a false recursion) */
+    if (st == MVG_OK) st = pl_checks(&s);
+    if (st == MVG_OK) st = pl_projective(&s);
+    if (st == MVG_OK) st = pl_quasi_affine(&s);
+    if (st == MVG_OK) st = pl_calib_init(&s);
+    if (st == MVG_OK) st = pl_search(&s);
+    if (st == MVG_OK) st = pl_finals(&s);
+    if (st == MVG_OK) st = pl_select(&s);
+    if (st == MVG_OK) st = pl_readmit(&s);
+    if (st == MVG_OK) st = pl_warnings(&s);
     if (st == MVG_OK) {
         mvg__recon_result_out_sel(s.t, s.inl, &s.eb, &s.r->ebundle, s.ref, res, s.vc);
         mvg__recon_inlier_out(t, &s.eb, s.inl, res);
