@@ -8,9 +8,12 @@
  * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
-/* the small-RAM query for 15 x 50 with the robust stage 1: 58560 bytes on
- * M7 (probe0.log, line query-cg 15 50; make arena-table, column small, of
- * build/embedded/arena-m7.txt).  58192 before the merges of session 8's
+/* the small-RAM query for 15 x 50 with the robust stage 1: 42048 bytes on
+ * M7 (probe0.log, line query-cg 15 50, and the run in exactly it; one byte
+ * short, line short-cg: MVG_ENOMEM; make arena-table, column small, of
+ * build/embedded/arena-m7.txt).  58560 before session 9's stages 2-6 on
+ * the input with stage 1's verdicts (no filtered copy of the inliers,
+ * 18,024 bytes; stage 1 sets the peak again).  58192 before the merges of session 8's
  * five-model calibration ladder (its held model and saved report, the
  * figures of a fifth model).  60048 before session 8's stage 1 without
  * its normalized copy of the observations (mvg_ba_problem.obs_map; stage
@@ -19,12 +22,11 @@
  * stage-1 charts and the calibration ladder; 70016 before issue 22's footprint work
  * (stage 6's bundle kept its own copy of the observations, and the
  * Euclidean models sat under stage 1's peak); 86280 before the inliers'
- * list left stage 1's peak; 64128 before the robust stage.  Stage 1 (the
- * projective reconstruction and its bundles) now sets the peak.
+ * list left stage 1's peak; 64128 before the robust stage.
  * MVG_ALIGN - 1 bytes more: a char array's start is not promised aligned
  * (include/mvg/core.h). */
 #ifndef EMB_ARENA_BYTES
-#define EMB_ARENA_BYTES (58560 + MVG_ALIGN - 1)
+#define EMB_ARENA_BYTES (42048 + MVG_ALIGN - 1)
 #endif
 
 static mvg_obs obs[15 * 50];

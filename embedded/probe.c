@@ -166,6 +166,39 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
     free(s.R); free(s.t); free(s.X); free(s.obs);
 }
 
+/* The run in an arena one byte short of the query: it must refuse with
+ * MVG_ENOMEM (at the entry, mvg__recon_arena_check; the native tests check
+ * that nothing is written, tests/test_workspace.c).  Line "short[-cg] n m
+ * ws=<query - 1> status=...". */
+static void run_short(int n, int m)
+{
+    mvg_synth_options o;
+    mvg_synth_scene s;
+    mvg_rng rng;
+    mvg_arena a;
+    size_t ws;
+    unsigned char *buf = NULL;
+    mvg_status st = MVG_EINVAL;
+    mvg_synth_options_table2(&o);
+    o.n_views = n;
+    o.n_points = m;
+    memset(&s, 0, sizeof s);
+    s.R = malloc(sizeof(mvg_real) * 9 * (size_t)n);
+    s.t = malloc(sizeof(mvg_real) * 3 * (size_t)n);
+    s.X = malloc(sizeof(mvg_real) * 3 * (size_t)m);
+    s.obs = malloc(sizeof(mvg_obs) * (size_t)n * (size_t)m);
+    mvg_rng_seed(&rng, 1u);
+    ws = 0;
+    if (s.R && s.t && s.X && s.obs && mvg_synth_generate(&o, &rng, &s) == MVG_OK)
+        ws = emb_workload_workspace(&s.tracks);
+    if (ws > 1 && (buf = malloc(ws - 1)) != NULL && mvg_arena_init(&a, buf, ws - 1) == MVG_OK)
+        st = emb_workload_run(&s.tracks, &a, NULL);
+    printf("%s %d %d ws=%lu status=%s\n", emb_small_ram ? "short-cg" : "short", n, m,
+           (unsigned long)(ws ? ws - 1 : 0), mvg_status_name(st));
+    free(buf);
+    free(s.R); free(s.t); free(s.X); free(s.obs);
+}
+
 /* calibration: a loop of known length (4 instructions per iteration) */
 static __attribute__((noinline)) void spin(uint32_t n)
 {
@@ -209,7 +242,7 @@ int main(void)
            sizeof(mvg_real) == 4 ? "float" : "double");
     systick_start();
 #if EMB_PROBE_MODE == 2
-    (void)t0; (void)t1; (void)spin; (void)query;
+    (void)t0; (void)t1; (void)spin; (void)query; (void)run_short;
     run(15, 50, 1.0, 1u, 1);
 #else
     t0 = ticks();
@@ -234,6 +267,7 @@ int main(void)
     /* the small-RAM options, an arena of exactly the query */
     emb_small_ram = 1;
     run(15, 50, 1.0, 1u, 0);
+    run_short(15, 50);
     query(15, 50);
     query(30, 200);
     emb_small_ram = 0;

@@ -478,10 +478,12 @@ static mvg_status pl_alloc(pl_state *s)
     /* after stage 1, where its scratch was: the inliers' list (kept to
      * the end), then stages 2-6 and what follows them */
     if ((st = pl_alloc_post(s)) != MVG_OK) return st;
-    /* the calibration ladder's copy of the accepted model and its report (pl_select),
+    /* the calibration ladder's figures, its copy of the accepted model and
+     * its report (pl_select),
      * under the stages that run again above it (an upper bound for the
      * stages that run before it) */
-    if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
+    if (!mvg_arena_alloc(ws, MVG_RECON_CALIB_MODELS * sizeof(mvg_recon_calib_figures)) ||
+        !mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
         !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
         !mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report)))
         return MVG_ENOMEM;
@@ -1012,7 +1014,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
  * from the model held in sv (the last accepted one, before any the full
  * model), judged by mvg__recon_calib_judge (recon_select.c);
  * the answer not the last run comes back from sv with its report. */
-PL_STAGE_FN pl_select(pl_state *s)
+static mvg_status pl_select_in(pl_state *s, mvg_recon_calib_figures *cal)
 {
     /* model 3's coordinate (FIXED_PV here) is chosen when it is reached */
     int ladder[MVG_RECON_CALIB_MODELS] = {
@@ -1021,7 +1023,6 @@ PL_STAGE_FN pl_select(pl_state *s)
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
     mvg_reconstruct_report *r = s->r;
     mvg_reconstruct_report *keep;  /* in the arena: the frame stays small */
-    mvg_recon_calib_figures cal[MVG_RECON_CALIB_MODELS];
     mvg_euclidean sv;
     mvg_real vkeep[3], box[4], cref = 0;
     int m, k, nv = s->t->n_views, np = s->t->n_tracks, pp_used = 0, ref = -1, ans = -1, held = 0,
@@ -1036,7 +1037,7 @@ PL_STAGE_FN pl_select(pl_state *s)
         r->calib_index = 3;                       /* model 3 on its other coordinate */
     r->calib_model = s->flags;
     mvg__recon_calib_frame(s->t, s->o->image_size, box);
-    memset(cal, 0, sizeof cal);
+    memset(cal, 0, MVG_RECON_CALIB_MODELS * sizeof *cal);
     mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &cal[0]);
     mvg__recon_calib_plausible(box, &cal[0]);
     if (!s->flags && s->o->calib_auto && s->o->run_bundle &&
@@ -1136,6 +1137,21 @@ PL_STAGE_FN pl_select(pl_state *s)
         r->calib_pp_source = MVG_RECON_PP_NONE;
     }
     return MVG_OK;
+}
+
+/* pl_select_in with the ladder's figures (MVG_RECON_CALIB_MODELS of them,
+ * 1,440 bytes on Cortex-M7) in the arena, not in the frame: the ladder
+ * runs stages 3-6 again below it, on the deepest call chain of stages 3-6
+ * (pl_search, mvg_recon_search), while the arena there is well below
+ * stage 1's peak (pl_alloc's plan counts the block) */
+PL_STAGE_FN pl_select(pl_state *s)
+{
+    size_t mark = mvg_arena_mark(s->ws);
+    mvg_recon_calib_figures *cal = (mvg_recon_calib_figures *)mvg_arena_alloc(
+        s->ws, MVG_RECON_CALIB_MODELS * sizeof(mvg_recon_calib_figures));
+    mvg_status st = cal ? pl_select_in(s, cal) : MVG_ENOMEM;
+    mvg_arena_reset(s->ws, mark);
+    return st;
 }
 
 /* robust: stage 1's outliers that fit the final model come back, points
