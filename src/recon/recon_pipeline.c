@@ -373,10 +373,29 @@ typedef struct pl_pool {
     int abehind[PL_NCAND], aimpl[PL_NCAND], used[PL_NCAND];
 } pl_pool;
 
+/* What the input checks and stage 1 write of the run's report, while the
+ * report itself is not yet there: the report (3,216 bytes on Cortex-M7)
+ * is allocated in the arena when stage 1 has returned (pl_alloc_post), so
+ * no frame holds it - it was a local of mvg_reconstruct_uncalibrated, on
+ * every stage's call chain, because rep may be NULL.  The arena's plan
+ * pays it beside stages 5-6 (M7 small-RAM 15 x 50: query +1,648 over
+ * stage 1's, stack's worst case -3,032).  pl_report_head makes a report
+ * of the head. */
+typedef struct pl_head {
+    int stage;
+    unsigned warnings;
+    mvg_tracks_info tracks;
+    int short_view, identical[2];
+    mvg_recon_projective_report proj;
+} pl_head;
+
 typedef struct pl_state {
     const mvg_tracks *t;          /* the input                              */
     const mvg_reconstruct_options *o;
-    mvg_reconstruct_report *r;    /* the run's report (its caller's frame)  */
+    pl_head h;                    /* stages 0-1's part of the report        */
+    mvg_reconstruct_report *rfull;/* [1] the report's block (pl_alloc_post) */
+    mvg_reconstruct_report *r;    /* the run's report from stage 1's end on
+                                     (rfull, filled from h; NULL before)    */
     mvg_projective pr;            /* stage 1 (normalized after it)          */
     mvg_euclidean eu;             /* a candidate's upgrade and bundle       */
     mvg_euclidean eb;             /* the best so far, then the result       */
@@ -409,6 +428,8 @@ static mvg_status pl_alloc_post(pl_state *s)
     mvg_arena *ws = s->ws;
     int nv = s->t->n_views, np = s->t->n_tracks;
     if (s->o->proj.robust && !(s->icnt = mvg_arena_ints(ws, (size_t)np + 1))) return MVG_ENOMEM;
+    if (!(s->rfull = (mvg_reconstruct_report *)mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report))))
+        return MVG_ENOMEM;
     s->pool = (pl_pool *)mvg_arena_alloc(ws, sizeof(pl_pool));
     /* the Euclidean candidate and the best so far (stages 5-6) */
     s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
@@ -440,11 +461,11 @@ static mvg_status pl_need_search(mvg_arena *ws, int nv, int np)
 /* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
  * query, on a measuring arena): the state's arrays (released by the
  * caller's mark), then room for the larger of stage 1 with the input
- * checks, and the inliers' list and stages 3-6's tables (pl_alloc_post)
- * with the largest of the stages after stage 1, which run one after
- * another above it.  Every block is a multiple of MVG_ALIGN, so the sums
- * do not depend on the order.  The report is the entry's (its frame),
- * never the plan's: the query's frame holds only the state's pointers. */
+ * checks, and the run's report, the re-admission's counts and stages
+ * 3-6's tables (pl_alloc_post) with the largest of the stages after stage
+ * 1, which run one after another above it.  Every block is a multiple of
+ * MVG_ALIGN, so the sums do not depend on the order.  (The report before
+ * stage 1 has returned is the state's head, pl_head.) */
 static mvg_status pl_alloc(pl_state *s)
 {
     mvg_arena *ws = s->ws;
@@ -478,12 +499,10 @@ static mvg_status pl_alloc(pl_state *s)
     /* after stage 1, where its scratch was: the inliers' list (kept to
      * the end), then stages 2-6 and what follows them */
     if ((st = pl_alloc_post(s)) != MVG_OK) return st;
-    /* the calibration ladder's figures, its copy of the accepted model and
-     * its report (pl_select),
+    /* the calibration ladder's copy of the accepted model and its report (pl_select),
      * under the stages that run again above it (an upper bound for the
      * stages that run before it) */
-    if (!mvg_arena_alloc(ws, MVG_RECON_CALIB_MODELS * sizeof(mvg_recon_calib_figures)) ||
-        !mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
+    if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
         !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
         !mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report)))
         return MVG_ENOMEM;
@@ -534,6 +553,21 @@ size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_rec
     return mvg_arena_query(&m, st);
 }
 
+/* d = the report of a run that has got as far as head h: h's fields, the
+ * rest as at the start (0; cheiral.chosen -1) */
+static void pl_report_head(const pl_head *h, mvg_reconstruct_report *d)
+{
+    memset(d, 0, sizeof *d);
+    d->stage = h->stage;
+    d->warnings = h->warnings;
+    d->tracks = h->tracks;
+    d->short_view = h->short_view;
+    d->identical[0] = h->identical[0];
+    d->identical[1] = h->identical[1];
+    d->proj = h->proj;
+    d->cheiral.chosen = -1;
+}
+
 /* input checks: views with fewer than 6 tracks, identical views, fewer
  * than 3 usable views */
 PL_STAGE_FN pl_checks(pl_state *s)
@@ -545,21 +579,21 @@ PL_STAGE_FN pl_checks(pl_state *s)
     mvg_tracks_counts(t, s->vc, NULL);
     for (k = 0; k < nv; k++)
         if (s->vc[k] < 6) {
-            s->r->warnings |= MVG_RECON_W_SHORT_VIEW;
-            if (s->r->short_view < 0) s->r->short_view = k;
+            s->h.warnings |= MVG_RECON_W_SHORT_VIEW;
+            if (s->h.short_view < 0) s->h.short_view = k;
         }
     dmax = mvg_arena_reals(s->ws, (size_t)nv * (size_t)nv);
     tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
     tobs = mvg_arena_ints(s->ws, (size_t)t->n_obs);
     if (!dmax || !tptr || !tobs) return MVG_ENOMEM;
     mvg__recon_by_track(t, tptr, tobs);
-    if (pl_identical(t, tptr, tobs, dmax, &s->r->identical[0], &s->r->identical[1]))
-        s->r->warnings |= MVG_RECON_W_IDENTICAL;
+    if (pl_identical(t, tptr, tobs, dmax, &s->h.identical[0], &s->h.identical[1]))
+        s->h.warnings |= MVG_RECON_W_IDENTICAL;
     mvg_arena_reset(s->ws, mi);
     for (k = 0; k < nv; k++) usable += s->vc[k] >= 6;
-    if (s->r->warnings & MVG_RECON_W_IDENTICAL) usable--;
+    if (s->h.warnings & MVG_RECON_W_IDENTICAL) usable--;
     if (usable < 3) {
-        s->r->warnings |= MVG_RECON_W_FEW_VIEWS;
+        s->h.warnings |= MVG_RECON_W_FEW_VIEWS;
         return MVG_EDEGENERATE;
     }
     return MVG_OK;
@@ -569,14 +603,19 @@ PL_STAGE_FN pl_checks(pl_state *s)
  * then the normalization of stages 2-5 */
 PL_STAGE_FN pl_projective(pl_state *s)
 {
-    mvg_reconstruct_report *r = s->r;
+    pl_head *h = &s->h;
+    mvg_reconstruct_report *r;
     mvg_status st;
-    if (pl_stage(s->o, r, 1)) return MVG_ECALLBACK;
-    st = mvg_recon_projective(s->t, &s->o->proj, &s->pr, s->inl, &r->proj, s->ws);
+    h->stage = 1;                                  /* (pl_stage on the head) */
+    if (s->o->progress && s->o->progress(s->o->progress_user, 1)) return MVG_ECALLBACK;
+    st = mvg_recon_projective(s->t, &s->o->proj, &s->pr, s->inl, &h->proj, s->ws);
     if (st == MVG_OK) st = pl_alloc_post(s);
-    if (r->proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r->warnings |= MVG_RECON_W_NO_PARALLAX;
-    if (r->proj.degeneracy & MVG_RECON_DEGEN_PLANAR) r->warnings |= MVG_RECON_W_PLANAR;
+    if (h->proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) h->warnings |= MVG_RECON_W_NO_PARALLAX;
+    if (h->proj.degeneracy & MVG_RECON_DEGEN_PLANAR) h->warnings |= MVG_RECON_W_PLANAR;
     if (st != MVG_OK) return st;
+    /* from here on the whole report, in the arena */
+    r = s->r = s->rfull;
+    pl_report_head(h, r);
     if (r->proj.n_views_ok < s->t->n_views) r->warnings |= MVG_RECON_W_VIEW_LEFT_OUT;
     if (r->proj.n_views_few_inliers > 0) r->warnings |= MVG_RECON_W_FEW_INLIERS;
     r->noise_px = r->proj.noise_px;
@@ -1014,7 +1053,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
  * from the model held in sv (the last accepted one, before any the full
  * model), judged by mvg__recon_calib_judge (recon_select.c);
  * the answer not the last run comes back from sv with its report. */
-static mvg_status pl_select_in(pl_state *s, mvg_recon_calib_figures *cal)
+PL_STAGE_FN pl_select(pl_state *s)
 {
     /* model 3's coordinate (FIXED_PV here) is chosen when it is reached */
     int ladder[MVG_RECON_CALIB_MODELS] = {
@@ -1023,6 +1062,10 @@ static mvg_status pl_select_in(pl_state *s, mvg_recon_calib_figures *cal)
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
     mvg_reconstruct_report *r = s->r;
     mvg_reconstruct_report *keep;  /* in the arena: the frame stays small */
+    /* (the figures, 1,440 bytes on M7, stay in the frame: in the arena they
+     * were on top of the plan's largest region, stages 5-6 with the report,
+     * while the stack's worst chain is stage 1's) */
+    mvg_recon_calib_figures cal[MVG_RECON_CALIB_MODELS];
     mvg_euclidean sv;
     mvg_real vkeep[3], box[4], cref = 0;
     int m, k, nv = s->t->n_views, np = s->t->n_tracks, pp_used = 0, ref = -1, ans = -1, held = 0,
@@ -1037,7 +1080,7 @@ static mvg_status pl_select_in(pl_state *s, mvg_recon_calib_figures *cal)
         r->calib_index = 3;                       /* model 3 on its other coordinate */
     r->calib_model = s->flags;
     mvg__recon_calib_frame(s->t, s->o->image_size, box);
-    memset(cal, 0, MVG_RECON_CALIB_MODELS * sizeof *cal);
+    memset(cal, 0, sizeof cal);
     mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &cal[0]);
     mvg__recon_calib_plausible(box, &cal[0]);
     if (!s->flags && s->o->calib_auto && s->o->run_bundle &&
@@ -1139,21 +1182,6 @@ static mvg_status pl_select_in(pl_state *s, mvg_recon_calib_figures *cal)
     return MVG_OK;
 }
 
-/* pl_select_in with the ladder's figures (MVG_RECON_CALIB_MODELS of them,
- * 1,440 bytes on Cortex-M7) in the arena, not in the frame: the ladder
- * runs stages 3-6 again below it, on the deepest call chain of stages 3-6
- * (pl_search, mvg_recon_search), while the arena there is well below
- * stage 1's peak (pl_alloc's plan counts the block) */
-PL_STAGE_FN pl_select(pl_state *s)
-{
-    size_t mark = mvg_arena_mark(s->ws);
-    mvg_recon_calib_figures *cal = (mvg_recon_calib_figures *)mvg_arena_alloc(
-        s->ws, MVG_RECON_CALIB_MODELS * sizeof(mvg_recon_calib_figures));
-    mvg_status st = cal ? pl_select_in(s, cal) : MVG_ENOMEM;
-    mvg_arena_reset(s->ws, mark);
-    return st;
-}
-
 /* robust: stage 1's outliers that fit the final model come back, points
  * behind a camera go; the bundle again on the new set (twice at most):
  * the result is the ML estimate of the inliers it lists */
@@ -1219,21 +1247,17 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                                         mvg_reconstruct_report *rep, mvg_arena *ws)
 {
     mvg_reconstruct_options od;
-    mvg_reconstruct_report rr;
     pl_state s;
     size_t mark;
     mvg_status st;
 
     memset(&s, 0, sizeof s);
-    memset(&rr, 0, sizeof rr);
-    s.r = &rr;
-    s.r->short_view = -1;
-    s.r->identical[0] = s.r->identical[1] = -1;
-    s.r->cheiral.chosen = -1;
+    s.h.short_view = -1;
+    s.h.identical[0] = s.h.identical[1] = -1;
     /* every early failure still writes the report (stage 0) */
     if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
         (t->n_tracks > 0 && !res->X)) {
-        if (rep) *rep = *s.r;
+        if (rep) pl_report_head(&s.h, rep);
         return MVG_EINVAL;
     }
     if (!o) {
@@ -1243,21 +1267,21 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     /* mvg_reconstruct's method, then every stage's options, before any
      * work (issue 19 item 4) */
     if (o->method != MVG_RECON_METHOD_HARTLEY || mvg__recon_options_check(o) != MVG_OK) {
-        if (rep) *rep = *s.r;
+        if (rep) pl_report_head(&s.h, rep);
         return MVG_EINVAL;
     }
     s.t = t;
     s.o = o;
     s.ws = ws;
-    st = mvg_tracks_validate(t, &s.r->tracks, ws);
+    st = mvg_tracks_validate(t, &s.h.tracks, ws);
     if (st == MVG_OK) {
-        if (t->n_views < 3) s.r->warnings |= MVG_RECON_W_FEW_VIEWS;
-        if (s.r->tracks.n_usable_tracks < 8) s.r->warnings |= MVG_RECON_W_FEW_TRACKS;
-        if (s.r->warnings) st = MVG_EDEGENERATE;
+        if (t->n_views < 3) s.h.warnings |= MVG_RECON_W_FEW_VIEWS;
+        if (s.h.tracks.n_usable_tracks < 8) s.h.warnings |= MVG_RECON_W_FEW_TRACKS;
+        if (s.h.warnings) st = MVG_EDEGENERATE;
     }
     if (st == MVG_OK) st = mvg__recon_arena_check(mvg_reconstruct_uncalibrated_workspace(t, o), ws);
     if (st != MVG_OK) {
-        if (rep) *rep = *s.r;
+        if (rep) pl_report_head(&s.h, rep);
         return st;
     }
     mark = mvg_arena_mark(ws);
@@ -1283,7 +1307,11 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
         s.r->n_outliers = res->n_outliers;
         if (s.r->n_outliers > 0) s.r->warnings |= MVG_RECON_W_OUTLIERS;
     }
+    /* the report out before the arena it is in is given back */
+    if (rep) {
+        if (s.r) *rep = *s.r;
+        else pl_report_head(&s.h, rep);
+    }
     mvg_arena_reset(ws, mark);
-    if (rep) *rep = *s.r;
     return st;
 }
