@@ -10,7 +10,11 @@
  * high-water mark within the query, canaries intact, the arena given
  * back; one byte short gives MVG_ENOMEM with the result untouched.  And
  * the layout itself: Hartley's query stays below stage 1's own query plus
- * the inliers' list (it held both, one on the other, before). */
+ * the inliers' list (it held both, one on the other, before); since issue
+ * 22's session 9 Hartley's route keeps no inliers' list at all (stages 2-6
+ * read the input with stage 1's verdicts): what it allocates when stage 1
+ * has returned - the report, the re-admission's counts, stages 3-6's pool
+ * and the two Euclidean models - is less than a list. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -193,11 +197,12 @@ static void test_layout(void **state)
         o.progress_user = &p;
         assert_ok(mvg_reconstruct_uncalibrated(&S.tracks, &o, &O.res, &rep, &t.a));
         assert_true(p.seen[1] && p.seen[2]);
-        if (!(p.used[1] < list && p.used[2] >= p.used[1] + list))
+        if (!(p.used[1] < list && p.used[2] > p.used[1] && p.used[2] < p.used[1] + list))
             print_error("lowmem %d: taken at stage 1 %lu, at stage 2 %lu, list %lu\n", lowmem,
                         (unsigned long)p.used[1], (unsigned long)p.used[2], (unsigned long)list);
         assert_true(p.used[1] < list);                  /* no list below stage 1 */
-        assert_true(p.used[2] >= p.used[1] + list);     /* the list after it */
+        assert_true(p.used[2] > p.used[1]);             /* the later stages' state after it, */
+        assert_true(p.used[2] < p.used[1] + list);      /* and no list in it */
         tu_arena_close(&t, 0);
     }
 }

@@ -389,6 +389,49 @@ typedef struct pl_head {
     mvg_recon_projective_report proj;
 } pl_head;
 
+/* What a ladder model's run (pl_search, pl_finals, pl_continue,
+ * pl_settle, pl_stage) writes of the report: the part of the answer's
+ * report pl_select holds to restore it (1,424 bytes on Cortex-M7 instead
+ * of a copy of the whole report, 3,216: with the report in the arena, on
+ * top of the plan's largest region, stages 5-6 in the ladder). */
+typedef struct pl_held {
+    int stage;
+    unsigned warnings;
+    mvg_recon_search_report search;
+    int search_sign, n_final_tried;
+    mvg_recon_ebundle_report ebundle;
+    mvg_real p2e_cost, rms_stage5, rms_stage6;
+    int ambiguous;
+    mvg_real best_cost;
+    int n_alt;
+    mvg_real alt_K[MVG_RECON_ALT_MAX][9], alt_cost[MVG_RECON_ALT_MAX], alt_rms[MVG_RECON_ALT_MAX];
+    int alt_behind[MVG_RECON_ALT_MAX], alt_implausible[MVG_RECON_ALT_MAX];
+} pl_held;
+
+/* the fields of pl_held, copied by name from a to b (the one list for
+ * both directions) */
+#define PL_HELD_COPY(b, a)                                                    \
+    do {                                                                      \
+        (b)->stage = (a)->stage;                                              \
+        (b)->warnings = (a)->warnings;                                        \
+        (b)->search = (a)->search;                                            \
+        (b)->search_sign = (a)->search_sign;                                  \
+        (b)->n_final_tried = (a)->n_final_tried;                              \
+        (b)->ebundle = (a)->ebundle;                                          \
+        (b)->p2e_cost = (a)->p2e_cost;                                        \
+        (b)->rms_stage5 = (a)->rms_stage5;                                    \
+        (b)->rms_stage6 = (a)->rms_stage6;                                    \
+        (b)->ambiguous = (a)->ambiguous;                                      \
+        (b)->best_cost = (a)->best_cost;                                      \
+        (b)->n_alt = (a)->n_alt;                                              \
+        memcpy((b)->alt_K, (a)->alt_K, sizeof (b)->alt_K);                    \
+        memcpy((b)->alt_cost, (a)->alt_cost, sizeof (b)->alt_cost);           \
+        memcpy((b)->alt_rms, (a)->alt_rms, sizeof (b)->alt_rms);              \
+        memcpy((b)->alt_behind, (a)->alt_behind, sizeof (b)->alt_behind);     \
+        memcpy((b)->alt_implausible, (a)->alt_implausible,                    \
+               sizeof (b)->alt_implausible);                                  \
+    } while (0)
+
 typedef struct pl_state {
     const mvg_tracks *t;          /* the input                              */
     const mvg_reconstruct_options *o;
@@ -504,7 +547,7 @@ static mvg_status pl_alloc(pl_state *s)
      * stages that run before it) */
     if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
         !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
-        !mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report)))
+        !mvg_arena_alloc(ws, sizeof(pl_held)))
         return MVG_ENOMEM;
     /* the stages */
     if ((st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
@@ -1061,7 +1104,7 @@ PL_STAGE_FN pl_select(pl_state *s)
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PV,
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
     mvg_reconstruct_report *r = s->r;
-    mvg_reconstruct_report *keep;  /* in the arena: the frame stays small */
+    pl_held *keep;                 /* in the arena: the frame stays small */
     /* (the figures, 1,440 bytes on M7, stay in the frame: in the arena they
      * were on top of the plan's largest region, stages 5-6 with the report,
      * while the stack's worst chain is stage 1's) */
@@ -1100,10 +1143,10 @@ PL_STAGE_FN pl_select(pl_state *s)
     sv.t = mvg_arena_reals(s->ws, 3 * (size_t)nv);
     sv.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
-    keep = (mvg_reconstruct_report *)mvg_arena_alloc(s->ws, sizeof *keep);
+    keep = (pl_held *)mvg_arena_alloc(s->ws, sizeof *keep);
     if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) return MVG_ENOMEM;
     sv.point_ok = sv.view_ok + nv;
-    *keep = *r;
+    PL_HELD_COPY(keep, r);
     for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
     for (m = 0;; m++) {
         mvg__recon_calib_judge(cal, m, &ref, &cref);
@@ -1118,7 +1161,7 @@ PL_STAGE_FN pl_select(pl_state *s)
              * witness within the chi^2 limit, else the full model (the
              * answer when no model is plausible) */
             pl_copy_eu(&sv, &s->eb);
-            *keep = *r;
+            PL_HELD_COPY(keep, r);
             for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
             held = m;
         }
@@ -1156,7 +1199,7 @@ PL_STAGE_FN pl_select(pl_state *s)
     if (ans != m) {
         /* back to the answer, held in sv */
         pl_copy_eu(&s->eb, &sv);
-        *r = *keep;
+        PL_HELD_COPY(r, keep);
         for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
     }
     mvg_arena_reset(s->ws, mark);
