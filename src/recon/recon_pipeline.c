@@ -378,9 +378,10 @@ typedef struct pl_pool {
  * is allocated in the arena when stage 1 has returned (pl_alloc_post), so
  * no frame holds it - it was a local of mvg_reconstruct_uncalibrated, on
  * every stage's call chain, because rep may be NULL.  The arena's plan
- * pays it beside stages 5-6 (M7 small-RAM 15 x 50: query +1,648 over
- * stage 1's, stack's worst case -3,032).  pl_report_head makes a report
- * of the head. */
+ * has it beside stages 5-6, below stage 1's peak now that pl_select holds
+ * only a part of it (pl_held; M7 small-RAM 15 x 50: query unchanged, the
+ * stack's static worst case 12,376 -> 9,344).  pl_report_head makes a
+ * report of the head. */
 typedef struct pl_head {
     int stage;
     unsigned warnings;
@@ -391,7 +392,7 @@ typedef struct pl_head {
 
 /* What a ladder model's run (pl_search, pl_finals, pl_continue,
  * pl_settle, pl_stage) writes of the report: the part of the answer's
- * report pl_select holds to restore it (1,424 bytes on Cortex-M7 instead
+ * report pl_select holds to restore it (1,384 bytes on Cortex-M7 instead
  * of a copy of the whole report, 3,216: with the report in the arena, on
  * top of the plan's largest region, stages 5-6 in the ladder). */
 typedef struct pl_held {
@@ -431,6 +432,16 @@ typedef struct pl_held {
         memcpy((b)->alt_implausible, (a)->alt_implausible,                    \
                sizeof (b)->alt_implausible);                                  \
     } while (0)
+
+static void pl_hold(pl_held *h, const mvg_reconstruct_report *r)
+{
+    PL_HELD_COPY(h, r);
+}
+
+static void pl_unhold(mvg_reconstruct_report *r, const pl_held *h)
+{
+    PL_HELD_COPY(r, h);
+}
 
 typedef struct pl_state {
     const mvg_tracks *t;          /* the input                              */
@@ -1146,7 +1157,7 @@ PL_STAGE_FN pl_select(pl_state *s)
     keep = (pl_held *)mvg_arena_alloc(s->ws, sizeof *keep);
     if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) return MVG_ENOMEM;
     sv.point_ok = sv.view_ok + nv;
-    PL_HELD_COPY(keep, r);
+    pl_hold(keep, r);
     for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
     for (m = 0;; m++) {
         mvg__recon_calib_judge(cal, m, &ref, &cref);
@@ -1161,7 +1172,7 @@ PL_STAGE_FN pl_select(pl_state *s)
              * witness within the chi^2 limit, else the full model (the
              * answer when no model is plausible) */
             pl_copy_eu(&sv, &s->eb);
-            PL_HELD_COPY(keep, r);
+            pl_hold(keep, r);
             for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
             held = m;
         }
@@ -1199,7 +1210,7 @@ PL_STAGE_FN pl_select(pl_state *s)
     if (ans != m) {
         /* back to the answer, held in sv */
         pl_copy_eu(&s->eb, &sv);
-        PL_HELD_COPY(r, keep);
+        pl_unhold(r, keep);
         for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
     }
     mvg_arena_reset(s->ws, mark);
