@@ -61,6 +61,14 @@ mvg_real mvg__recon_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, co
                         const mvg_real *tr, const mvg_real *X, const unsigned char *vok,
                         const unsigned char *pok, mvg_real *vr, int *cnt)
 {
+    return mvg__recon_rms_sel(t, NULL, K, k_stride, R, tr, X, vok, pok, vr, cnt);
+}
+
+mvg_real mvg__recon_rms_sel(const mvg_tracks *t, const unsigned char *sel, const mvg_real *K,
+                            int k_stride, const mvg_real *R, const mvg_real *tr,
+                            const mvg_real *X, const unsigned char *vok,
+                            const unsigned char *pok, mvg_real *vr, int *cnt)
+{
     mvg_real ss = 0;
     int l, i, n = 0;
     if (vr)
@@ -73,7 +81,7 @@ mvg_real mvg__recon_rms(const mvg_tracks *t, const mvg_real *K, int k_stride, co
         const mvg_real *Rk = R + 9 * (size_t)ob->view, *tk = tr + 3 * (size_t)ob->view;
         const mvg_real *Xj = X + 3 * (size_t)ob->track, *Kk = K + (size_t)k_stride * (size_t)ob->view;
         mvg_real c[3], u, v;
-        if (!vok[ob->view] || !pok[ob->track]) continue;
+        if ((sel && !sel[l]) || !vok[ob->view] || !pok[ob->track]) continue;
         for (i = 0; i < 3; i++) c[i] = Rk[3 * i] * Xj[0] + Rk[3 * i + 1] * Xj[1] + Rk[3 * i + 2] * Xj[2] + tk[i];
         if (c[2] == 0) continue;
         u = (Kk[0] * c[0] + Kk[1] * c[1] + Kk[2] * c[2]) / c[2] - ob->x;
@@ -94,6 +102,13 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
                            const mvg_recon_ebundle_report *eb, int ref,
                            mvg_reconstruct_result *res, int *cnt)
 {
+    mvg__recon_result_out_sel(t, NULL, eu, eb, ref, res, cnt);
+}
+
+void mvg__recon_result_out_sel(const mvg_tracks *t, const unsigned char *sel,
+                               const mvg_euclidean *eu, const mvg_recon_ebundle_report *eb,
+                               int ref, mvg_reconstruct_result *res, int *cnt)
+{
     int nv = t->n_views, np = t->n_tracks, k, l;
     for (k = 0; k < 9; k++) res->K[k] = eu->K[k];
     for (k = 0; k < 5; k++) res->K_sd[k] = eb->cov_ok ? eb->k_sd[k] : 0;
@@ -108,14 +123,16 @@ void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
             for (l = 0; l < 3; l++)
                 res->C[3 * k + l] = eu->view_ok[k] ? -(R[l] * tt[0] + R[3 + l] * tt[1] + R[6 + l] * tt[2]) : 0;
         }
-    res->rms = mvg__recon_rms(t, eu->K, 0, eu->R, eu->t, eu->X, eu->view_ok, eu->point_ok, res->view_rms, cnt);
+    res->rms = mvg__recon_rms_sel(t, sel, eu->K, 0, eu->R, eu->t, eu->X, eu->view_ok, eu->point_ok, res->view_rms, cnt);
     res->ref_view = ref;
 }
 
-/* the same for a Euclidean reconstruction with one K */
-static mvg_real pl_rms(const mvg_tracks *t, const mvg_euclidean *e, mvg_real *vr, int *cnt)
+/* the same for a Euclidean reconstruction with one K, on the observations
+ * of t with sel (NULL: all) */
+static mvg_real pl_rms(const mvg_tracks *t, const unsigned char *sel, const mvg_euclidean *e)
 {
-    return mvg__recon_rms(t, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, vr, cnt);
+    return mvg__recon_rms_sel(t, sel, e->K, 0, e->R, e->t, e->X, e->view_ok, e->point_ok, NULL,
+                              NULL);
 }
 
 /* views with identical images: shared tracks >= 8 and zero displacement */
@@ -239,9 +256,16 @@ static int pl_stage(const mvg_reconstruct_options *o, mvg_reconstruct_report *r,
  * precision at 1000 px), and a K found there is K = N^-1 K'.  Ni = N^-1. */
 void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9])
 {
+    mvg__recon_normalize_sel(t, NULL, pr, Ni);
+}
+
+void mvg__recon_normalize_sel(const mvg_tracks *t, const unsigned char *sel, mvg_projective *pr,
+                              mvg_real Ni[9])
+{
     mvg_real cx = 0, cy = 0, d = 0, sc = 1, N[9];
     int k, n = 0;
     for (k = 0; k < t->n_obs; k++) {
+        if (sel && !sel[k]) continue;
         cx += t->obs[k].x;
         cy += t->obs[k].y;
         n++;
@@ -250,7 +274,8 @@ void mvg__recon_normalize(const mvg_tracks *t, mvg_projective *pr, mvg_real Ni[9
         cx /= (mvg_real)n;
         cy /= (mvg_real)n;
         for (k = 0; k < t->n_obs; k++)
-            d += MVG_M(sqrt)((t->obs[k].x - cx) * (t->obs[k].x - cx) + (t->obs[k].y - cy) * (t->obs[k].y - cy));
+            if (!sel || sel[k])
+                d += MVG_M(sqrt)((t->obs[k].x - cx) * (t->obs[k].x - cx) + (t->obs[k].y - cy) * (t->obs[k].y - cy));
         d /= (mvg_real)n;
     }
     if (d > 0) sc = MVG_M(sqrt)(MVG_R(2.0)) / d;
@@ -315,9 +340,19 @@ void mvg__recon_denormalize_k(const mvg_real Ni[9], mvg_real K[9])
     K[3] = K[6] = K[7] = 0;
 }
 
+/* The stages below are called one after another by
+ * mvg_reconstruct_uncalibrated; kept out of line so that their frames do
+ * not add up in its own (inlined, the nine made one frame of 5,960 bytes on
+ * Cortex-M7 instead of 3,912 + the deepest stage's). */
+#if defined(__GNUC__)
+#define PL_STAGE_FN static __attribute__((noinline)) mvg_status
+#else
+#define PL_STAGE_FN static mvg_status
+#endif
+
 /* ------------------------------------------------ the route, stage by stage
  *
- * mvg_reconstruct_uncalibrated is the list of stage functions below, run
+ * mvg_reconstruct_uncalibrated calls the stage functions below, run
  * in order over one state; each returns MVG_OK to go on, or the status
  * the run ends with (the report says where). */
 
@@ -338,12 +373,83 @@ typedef struct pl_pool {
     int abehind[PL_NCAND], aimpl[PL_NCAND], used[PL_NCAND];
 } pl_pool;
 
+/* What the input checks and stage 1 write of the run's report, while the
+ * report itself is not yet there: the report (3,216 bytes on Cortex-M7)
+ * is allocated in the arena when stage 1 has returned (pl_alloc_post), so
+ * no frame holds it - it was a local of mvg_reconstruct_uncalibrated, on
+ * every stage's call chain, because rep may be NULL.  The arena's plan
+ * has it beside stages 5-6, below stage 1's peak now that pl_select holds
+ * only a part of it (pl_held; M7 small-RAM 15 x 50: query unchanged, the
+ * stack's static worst case 12,376 -> 9,344).  pl_report_head makes a
+ * report of the head. */
+typedef struct pl_head {
+    int stage;
+    unsigned warnings;
+    mvg_tracks_info tracks;
+    int short_view, identical[2];
+    mvg_recon_projective_report proj;
+} pl_head;
+
+/* What a ladder model's run (pl_search, pl_finals, pl_continue,
+ * pl_settle, pl_stage) writes of the report: the part of the answer's
+ * report pl_select holds to restore it (1,384 bytes on Cortex-M7 instead
+ * of a copy of the whole report, 3,216: with the report in the arena, on
+ * top of the plan's largest region, stages 5-6 in the ladder). */
+typedef struct pl_held {
+    int stage;
+    unsigned warnings;
+    mvg_recon_search_report search;
+    int search_sign, n_final_tried;
+    mvg_recon_ebundle_report ebundle;
+    mvg_real p2e_cost, rms_stage5, rms_stage6;
+    int ambiguous;
+    mvg_real best_cost;
+    int n_alt;
+    mvg_real alt_K[MVG_RECON_ALT_MAX][9], alt_cost[MVG_RECON_ALT_MAX], alt_rms[MVG_RECON_ALT_MAX];
+    int alt_behind[MVG_RECON_ALT_MAX], alt_implausible[MVG_RECON_ALT_MAX];
+} pl_held;
+
+/* the fields of pl_held, copied by name from a to b (the one list for
+ * both directions) */
+#define PL_HELD_COPY(b, a)                                                    \
+    do {                                                                      \
+        (b)->stage = (a)->stage;                                              \
+        (b)->warnings = (a)->warnings;                                        \
+        (b)->search = (a)->search;                                            \
+        (b)->search_sign = (a)->search_sign;                                  \
+        (b)->n_final_tried = (a)->n_final_tried;                              \
+        (b)->ebundle = (a)->ebundle;                                          \
+        (b)->p2e_cost = (a)->p2e_cost;                                        \
+        (b)->rms_stage5 = (a)->rms_stage5;                                    \
+        (b)->rms_stage6 = (a)->rms_stage6;                                    \
+        (b)->ambiguous = (a)->ambiguous;                                      \
+        (b)->best_cost = (a)->best_cost;                                      \
+        (b)->n_alt = (a)->n_alt;                                              \
+        memcpy((b)->alt_K, (a)->alt_K, sizeof (b)->alt_K);                    \
+        memcpy((b)->alt_cost, (a)->alt_cost, sizeof (b)->alt_cost);           \
+        memcpy((b)->alt_rms, (a)->alt_rms, sizeof (b)->alt_rms);              \
+        memcpy((b)->alt_behind, (a)->alt_behind, sizeof (b)->alt_behind);     \
+        memcpy((b)->alt_implausible, (a)->alt_implausible,                    \
+               sizeof (b)->alt_implausible);                                  \
+    } while (0)
+
+static void pl_hold(pl_held *h, const mvg_reconstruct_report *r)
+{
+    PL_HELD_COPY(h, r);
+}
+
+static void pl_unhold(mvg_reconstruct_report *r, const pl_held *h)
+{
+    PL_HELD_COPY(r, h);
+}
+
 typedef struct pl_state {
     const mvg_tracks *t;          /* the input                              */
-    const mvg_tracks *tu;         /* the observations stages 2-6 see        */
-    mvg_tracks ti;                /* the inliers' list (robust)             */
     const mvg_reconstruct_options *o;
-    mvg_reconstruct_report *r;    /* the run's report (its caller's frame)  */
+    pl_head h;                    /* stages 0-1's part of the report        */
+    mvg_reconstruct_report *rfull;/* [1] the report's block (pl_alloc_post) */
+    mvg_reconstruct_report *r;    /* the run's report from stage 1's end on
+                                     (rfull, filled from h; NULL before)    */
     mvg_projective pr;            /* stage 1 (normalized after it)          */
     mvg_euclidean eu;             /* a candidate's upgrade and bundle       */
     mvg_euclidean eb;             /* the best so far, then the result       */
@@ -354,26 +460,30 @@ typedef struct pl_state {
     int flags;                    /* the calibration model being run        */
     mvg_real pp[2];               /* the principal point FIXED_PP holds     */
     int *vc;                      /* [2 n_views] counts                      */
-    unsigned char *inl;           /* [n_obs] robust verdicts (NULL: none)   */
+    /* [n_obs] robust verdicts (NULL: none): the observations stages 2-6
+     * see are those of t with inl[k], read in t itself (the *_sel readers,
+     * recon_internal.h; no filtered copy of them) */
+    unsigned char *inl;
     int *icnt;                    /* [n_tracks] scratch of the re-admission */
-    mvg_obs *iobs;                /* [n_obs] the inliers' list              */
     int ref;                      /* the result's reference view            */
     mvg_arena *ws;
 } pl_state;
 
-/* Robust: the inliers' list and the re-admission's counts; then stages
- * 3-6's tables (pl_pool) and the Euclidean models (eu, eb).  Allocated when stage 1 has returned
+/* Robust: the re-admission's counts; then stages 3-6's tables (pl_pool)
+ * and the Euclidean models (eu, eb).  Allocated when stage 1 has returned
  * (pl_projective), at the top of the state, where stage 1's scratch was:
- * stage 1 never sees them, so they do not sit under its peak (the list,
- * n_obs observations, is the state's largest block).  Kept to the end of
- * the run. */
+ * stage 1 never sees them, so they do not sit under its peak.  Kept to the
+ * end of the run.  (Until issue 22's session 9 the inliers' list, a
+ * filtered copy of n_obs + 1 mvg_obs, was here too: 18,024 bytes at
+ * 15 x 50 in double, the largest block of the state; stages 2-6 now read
+ * the input with the verdicts inl.) */
 static mvg_status pl_alloc_post(pl_state *s)
 {
     mvg_arena *ws = s->ws;
     int nv = s->t->n_views, np = s->t->n_tracks;
-    mvg_status st = s->o->proj.robust ? mvg__recon_alloc_inliers(s->t, &s->icnt, &s->iobs, ws)
-                                      : MVG_OK;
-    if (st != MVG_OK) return st;
+    if (s->o->proj.robust && !(s->icnt = mvg_arena_ints(ws, (size_t)np + 1))) return MVG_ENOMEM;
+    if (!(s->rfull = (mvg_reconstruct_report *)mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report))))
+        return MVG_ENOMEM;
     s->pool = (pl_pool *)mvg_arena_alloc(ws, sizeof(pl_pool));
     /* the Euclidean candidate and the best so far (stages 5-6) */
     s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
@@ -405,11 +515,11 @@ static mvg_status pl_need_search(mvg_arena *ws, int nv, int np)
 /* The allocation plan of mvg_reconstruct_uncalibrated (and of its size
  * query, on a measuring arena): the state's arrays (released by the
  * caller's mark), then room for the larger of stage 1 with the input
- * checks, and the inliers' list and stages 3-6's tables (pl_alloc_post)
- * with the largest of the stages after stage 1, which run one after
- * another above it.  Every block is a multiple of MVG_ALIGN, so the sums
- * do not depend on the order.  The report is the entry's (its frame),
- * never the plan's: the query's frame holds only the state's pointers. */
+ * checks, and the run's report, the re-admission's counts and stages
+ * 3-6's tables (pl_alloc_post) with the largest of the stages after stage
+ * 1, which run one after another above it.  Every block is a multiple of
+ * MVG_ALIGN, so the sums do not depend on the order.  (The report before
+ * stage 1 has returned is the state's head, pl_head.) */
 static mvg_status pl_alloc(pl_state *s)
 {
     mvg_arena *ws = s->ws;
@@ -448,7 +558,7 @@ static mvg_status pl_alloc(pl_state *s)
      * stages that run before it) */
     if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
         !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
-        !mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report)))
+        !mvg_arena_alloc(ws, sizeof(pl_held)))
         return MVG_ENOMEM;
     /* the stages */
     if ((st = mvg_arena_need(ws, mvg_recon_quasi_affine_workspace(nv, np, no))) != MVG_OK ||
@@ -487,7 +597,7 @@ size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_rec
     if (o->method != MVG_RECON_METHOD_HARTLEY) return MVG_WS_INVALID;   /* mvg_reconstruct */
     if (mvg__recon_options_check(o) != MVG_OK) return MVG_WS_INVALID;  /* every stage's options */
     memset(&s, 0, sizeof s);
-    s.t = s.tu = t;
+    s.t = t;
     s.o = o;
     mvg_arena_init_measure(&m);
     s.ws = &m;
@@ -497,9 +607,24 @@ size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_rec
     return mvg_arena_query(&m, st);
 }
 
+/* d = the report of a run that has got as far as head h: h's fields, the
+ * rest as at the start (0; cheiral.chosen -1) */
+static void pl_report_head(const pl_head *h, mvg_reconstruct_report *d)
+{
+    memset(d, 0, sizeof *d);
+    d->stage = h->stage;
+    d->warnings = h->warnings;
+    d->tracks = h->tracks;
+    d->short_view = h->short_view;
+    d->identical[0] = h->identical[0];
+    d->identical[1] = h->identical[1];
+    d->proj = h->proj;
+    d->cheiral.chosen = -1;
+}
+
 /* input checks: views with fewer than 6 tracks, identical views, fewer
  * than 3 usable views */
-static mvg_status pl_checks(pl_state *s)
+PL_STAGE_FN pl_checks(pl_state *s)
 {
     const mvg_tracks *t = s->t;
     int nv = t->n_views, np = t->n_tracks, k, usable = 0, *tptr, *tobs;
@@ -508,21 +633,21 @@ static mvg_status pl_checks(pl_state *s)
     mvg_tracks_counts(t, s->vc, NULL);
     for (k = 0; k < nv; k++)
         if (s->vc[k] < 6) {
-            s->r->warnings |= MVG_RECON_W_SHORT_VIEW;
-            if (s->r->short_view < 0) s->r->short_view = k;
+            s->h.warnings |= MVG_RECON_W_SHORT_VIEW;
+            if (s->h.short_view < 0) s->h.short_view = k;
         }
     dmax = mvg_arena_reals(s->ws, (size_t)nv * (size_t)nv);
     tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
     tobs = mvg_arena_ints(s->ws, (size_t)t->n_obs);
     if (!dmax || !tptr || !tobs) return MVG_ENOMEM;
     mvg__recon_by_track(t, tptr, tobs);
-    if (pl_identical(t, tptr, tobs, dmax, &s->r->identical[0], &s->r->identical[1]))
-        s->r->warnings |= MVG_RECON_W_IDENTICAL;
+    if (pl_identical(t, tptr, tobs, dmax, &s->h.identical[0], &s->h.identical[1]))
+        s->h.warnings |= MVG_RECON_W_IDENTICAL;
     mvg_arena_reset(s->ws, mi);
     for (k = 0; k < nv; k++) usable += s->vc[k] >= 6;
-    if (s->r->warnings & MVG_RECON_W_IDENTICAL) usable--;
+    if (s->h.warnings & MVG_RECON_W_IDENTICAL) usable--;
     if (usable < 3) {
-        s->r->warnings |= MVG_RECON_W_FEW_VIEWS;
+        s->h.warnings |= MVG_RECON_W_FEW_VIEWS;
         return MVG_EDEGENERATE;
     }
     return MVG_OK;
@@ -530,44 +655,43 @@ static mvg_status pl_checks(pl_state *s)
 
 /* stage 1 (§6; robust: the verdicts, the later stages on the inliers),
  * then the normalization of stages 2-5 */
-static mvg_status pl_projective(pl_state *s)
+PL_STAGE_FN pl_projective(pl_state *s)
 {
-    mvg_reconstruct_report *r = s->r;
+    pl_head *h = &s->h;
+    mvg_reconstruct_report *r;
     mvg_status st;
-    if (pl_stage(s->o, r, 1)) return MVG_ECALLBACK;
-    st = mvg_recon_projective(s->t, &s->o->proj, &s->pr, s->inl, &r->proj, s->ws);
+    h->stage = 1;                                  /* (pl_stage on the head) */
+    if (s->o->progress && s->o->progress(s->o->progress_user, 1)) return MVG_ECALLBACK;
+    st = mvg_recon_projective(s->t, &s->o->proj, &s->pr, s->inl, &h->proj, s->ws);
     if (st == MVG_OK) st = pl_alloc_post(s);
-    if (r->proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) r->warnings |= MVG_RECON_W_NO_PARALLAX;
-    if (r->proj.degeneracy & MVG_RECON_DEGEN_PLANAR) r->warnings |= MVG_RECON_W_PLANAR;
+    if (h->proj.degeneracy & MVG_RECON_DEGEN_NO_PARALLAX) h->warnings |= MVG_RECON_W_NO_PARALLAX;
+    if (h->proj.degeneracy & MVG_RECON_DEGEN_PLANAR) h->warnings |= MVG_RECON_W_PLANAR;
     if (st != MVG_OK) return st;
+    /* from here on the whole report, in the arena */
+    r = s->r = s->rfull;
+    pl_report_head(h, r);
     if (r->proj.n_views_ok < s->t->n_views) r->warnings |= MVG_RECON_W_VIEW_LEFT_OUT;
     if (r->proj.n_views_few_inliers > 0) r->warnings |= MVG_RECON_W_FEW_INLIERS;
     r->noise_px = r->proj.noise_px;
     r->threshold_px = r->proj.threshold_px;
-    if (s->inl) {
-        /* stages 2-6 on the inliers only (Hartley's stages assume every
-         * observation true); the list also when every observation is one
-         * (the same observations in the same order): stage 6's bundles
-         * work in it (pl_bundle) */
-        mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
-        s->tu = &s->ti;
-    }
+    /* robust: stages 2-6 on the inliers only (Hartley's stages assume
+     * every observation true), read in the input with the verdicts s->inl */
     if (r->proj.n_views_ok < 3) {
         r->warnings |= MVG_RECON_W_FEW_VIEWS;
         return MVG_EDEGENERATE;
     }
     if (r->proj.ba_status == MVG_ENOCONV) r->warnings |= MVG_RECON_W_NO_CONV;
-    mvg__recon_normalize(s->tu, &s->pr, s->Ni);
+    mvg__recon_normalize_sel(s->t, s->inl, &s->pr, s->Ni);
     return MVG_OK;
 }
 
 /* stage 2 (§9): the cheiral LPs */
-static mvg_status pl_quasi_affine(pl_state *s)
+PL_STAGE_FN pl_quasi_affine(pl_state *s)
 {
     mvg_real v0[3];
     mvg_status st;
     if (pl_stage(s->o, s->r, 2)) return MVG_ECALLBACK;
-    st = mvg_recon_quasi_affine(s->tu, &s->pr, v0, &s->r->cheiral, s->ws);
+    st = mvg__recon_quasi_affine_sel(s->t, s->inl, &s->pr, v0, &s->r->cheiral, s->ws);
     if (st != MVG_OK) return st;
     if (s->r->cheiral.n_sign_conflicts > 0) s->r->warnings |= MVG_RECON_W_SIGN_CONFLICT;
     return MVG_OK;
@@ -577,7 +701,7 @@ static mvg_status pl_quasi_affine(pl_state *s)
  * feasible (§9: "at least one of these problems has a solution, maybe
  * both": the true plane is in one of the two), the refined candidates of
  * both pooled in the order of eq. (5) */
-static mvg_status pl_search(pl_state *s)
+PL_STAGE_FN pl_search(pl_state *s)
 {
     mvg_reconstruct_report *r = s->r;
     mvg_recon_search_options so;
@@ -596,7 +720,7 @@ static mvg_status pl_search(pl_state *s)
     for (sg = 0; sg < 2; sg++) {
         mvg_status s2;
         if (!r->cheiral.feasible[sg]) continue;
-        s2 = mvg_recon_search(s->tu, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, sr, s->ws);
+        s2 = mvg_recon_search(s->t, &s->pr, r->cheiral.v[sg], &so, Kc, vcand, sr, s->ws);
         if (s2 == MVG_ENOMEM) {
             mvg_arena_reset(s->ws, mark);
             return s2;
@@ -631,6 +755,22 @@ static mvg_status pl_search(pl_state *s)
     return MVG_OK;
 }
 
+/* the observations of t with sel (NULL: all) grouped by track: the
+ * stable counting sort of mvg__recon_csr over them, indices into t (tptr
+ * n_tracks + 1, tobs up to n_obs) */
+static void pl_by_track(const mvg_tracks *t, const unsigned char *sel, int *tptr, int *tobs)
+{
+    int k, j, n = t->n_tracks;
+    for (j = 0; j <= n; j++) tptr[j] = 0;
+    for (k = 0; k < t->n_obs; k++)
+        if (!sel || sel[k]) tptr[t->obs[k].track + 1]++;
+    for (j = 0; j < n; j++) tptr[j + 1] += tptr[j];
+    for (k = 0; k < t->n_obs; k++)
+        if (!sel || sel[k]) tobs[tptr[t->obs[k].track]++] = k;
+    for (j = n; j > 0; j--) tptr[j] = tptr[j - 1];
+    tptr[0] = 0;
+}
+
 /* Delta_2 of candidate eu: the stage-5 cameras with re-triangulated points */
 static mvg_real pl_delta2(pl_state *s)
 {
@@ -640,11 +780,11 @@ static mvg_real pl_delta2(pl_state *s)
     mvg_real rms5;
     e5.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
-    tobs = mvg_arena_ints(s->ws, (size_t)s->tu->n_obs);
-    if (tptr && tobs) mvg__recon_by_track(s->tu, tptr, tobs);
-    if (!e5.X || !tptr || !tobs || mvg__recon_retriangulate(s->tu, tptr, tobs, &s->eu, e5.X, s->ws) != MVG_OK)
+    tobs = mvg_arena_ints(s->ws, (size_t)s->t->n_obs);
+    if (tptr && tobs) pl_by_track(s->t, s->inl, tptr, tobs);
+    if (!e5.X || !tptr || !tobs || mvg__recon_retriangulate(s->t, tptr, tobs, &s->eu, e5.X, s->ws) != MVG_OK)
         e5.X = s->eu.X;
-    rms5 = pl_rms(s->tu, &e5, NULL, NULL);
+    rms5 = pl_rms(s->t, s->inl, &e5);
     mvg_arena_reset(s->ws, m5);
     return rms5;
 }
@@ -693,23 +833,20 @@ static void pl_keep(pl_state *s)
 }
 
 /* stage 6's bundle of eu on the observations stages 2-6 see.  Robust:
- * in the inliers' list itself (mvg__recon_euclidean_ba_inplace, no copy
- * of the observations in the arena), rebuilt from the input and the
- * verdicts afterwards (the same list, bit for bit); else on a copy. */
+ * on the input with the verdicts (mvg__recon_euclidean_ba_sel: no copy
+ * of the observations in the arena, the same bundle as on the filtered
+ * list, bit for bit); else on a copy. */
 static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo, mvg_euclidean *eu,
                             mvg_recon_ebundle_report *er)
 {
-    mvg_status st;
-    if (s->tu != &s->ti) return mvg_recon_euclidean_ba(s->tu, eo, eu, er, s->ws);
-    st = mvg__recon_euclidean_ba_inplace(&s->ti, eo, eu, er, s->ws);
-    mvg__recon_filter(s->t, s->inl, s->iobs, &s->ti);
-    return st;
+    if (!s->inl) return mvg_recon_euclidean_ba(s->t, eo, eu, er, s->ws);
+    return mvg__recon_euclidean_ba_sel(s->t, s->inl, eo, eu, er, s->ws);
 }
 
 /* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
  * candidates (by K) of the pool; the fewest observations behind their
  * camera win, then the lowest reprojection error */
-static mvg_status pl_finals(pl_state *s)
+PL_STAGE_FN pl_finals(pl_state *s)
 {
     const mvg_reconstruct_options *o = s->o;
     mvg_reconstruct_report *r = s->r;
@@ -738,12 +875,12 @@ static mvg_status pl_finals(pl_state *s)
         if (dup) continue;
         used[nused++] = ci;
         if (pl_stage(o, r, 5)) return MVG_ECALLBACK;
-        st = mvg_recon_upgrade(s->tu, &s->pr, s->pool->cK[ci], s->pool->cv[ci], &s->eu, s->ws);
+        st = mvg__recon_upgrade_sel(s->t, s->inl, &s->pr, s->pool->cK[ci], s->pool->cv[ci], &s->eu, s->ws);
         if (st == MVG_ENOMEM) return st;
         if (st != MVG_OK) continue;
         mvg__recon_denormalize_k(s->Ni, s->eu.K);          /* R, t, X are the same */
         rms5 = pl_delta2(s);
-        rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
+        rms6 = pl_rms(s->t, s->inl, &s->eu);
         memset(&er, 0, sizeof er);
         if (o->run_bundle) {
             if (pl_stage(o, r, 6)) return MVG_ECALLBACK;
@@ -754,13 +891,13 @@ static mvg_status pl_finals(pl_state *s)
             st = pl_bundle(s, &eo, &s->eu, &er);
             if (st == MVG_ENOMEM) return st;
             if (st != MVG_OK) continue;
-            rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
+            rms6 = pl_rms(s->t, s->inl, &s->eu);
         }
         /* cheirality first (Hartley §9: a true reconstruction has every
          * point in front of the cameras that see it; reprojection alone
          * cannot tell a view turned through the point cloud), then the
          * reprojection error */
-        behind = mvg__recon_behind(s->tu, &s->eu);
+        behind = mvg__recon_behind_sel(s->t, s->inl, &s->eu);
         if (o->run_bundle) {                   /* every result, for the ambiguity */
             for (k = 0; k < 9; k++) aK[na][k] = s->eu.K[k];
             acost[na] = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
@@ -821,7 +958,7 @@ static mvg_status pl_finals(pl_state *s)
 /* the calibration model to start with (options.flags) and the principal
  * point a FIXED_PP model holds (recon.h: given, image centre, else the
  * centre of the observations' bounding box) */
-static mvg_status pl_calib_init(pl_state *s)
+PL_STAGE_FN pl_calib_init(pl_state *s)
 {
     const mvg_reconstruct_options *o = s->o;
     mvg_real box[4];
@@ -872,10 +1009,10 @@ static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_re
     st = pl_bundle(s, &eo, &s->eu, &er);
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return st_search;
-    rms6 = pl_rms(s->tu, &s->eu, NULL, NULL);
-    behind = mvg__recon_behind(s->tu, &s->eu);
+    rms6 = pl_rms(s->t, s->inl, &s->eu);
+    behind = mvg__recon_behind_sel(s->t, s->inl, &s->eu);
     if (st_search == MVG_OK) {
-        int bb = mvg__recon_behind(s->tu, &s->eb), a, j, at = 0;
+        int bb = mvg__recon_behind_sel(s->t, s->inl, &s->eb), a, j, at = 0;
         mvg_real lim, cost;
         if (behind > bb || (behind == bb && !(rms6 < r->rms_stage6))) return MVG_OK;
         /* the search's answer becomes an alternative when its K is another
@@ -956,7 +1093,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
     if (st != MVG_OK) return st == MVG_ENOMEM ? st : MVG_OK;
     er.iterations += s->r->ebundle.iterations;
     s->r->ebundle = er;
-    s->r->rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    s->r->rms_stage6 = pl_rms(s->t, s->inl, &s->eb);
     s->r->best_cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
     mvg__recon_calib_fill(&er, s->eb.K, s->flags, s->o->ebundle.covariance, f);
     mvg__recon_calib_plausible(box, f);
@@ -970,7 +1107,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
  * from the model held in sv (the last accepted one, before any the full
  * model), judged by mvg__recon_calib_judge (recon_select.c);
  * the answer not the last run comes back from sv with its report. */
-static mvg_status pl_select(pl_state *s)
+PL_STAGE_FN pl_select(pl_state *s)
 {
     /* model 3's coordinate (FIXED_PV here) is chosen when it is reached */
     int ladder[MVG_RECON_CALIB_MODELS] = {
@@ -978,7 +1115,10 @@ static mvg_status pl_select(pl_state *s)
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PV,
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
     mvg_reconstruct_report *r = s->r;
-    mvg_reconstruct_report *keep;  /* in the arena: the frame stays small */
+    pl_held *keep;                 /* in the arena: the frame stays small */
+    /* (the figures, 1,440 bytes on M7, stay in the frame: in the arena they
+     * were on top of the plan's largest region, stages 5-6 with the report,
+     * while the stack's worst chain is stage 1's) */
     mvg_recon_calib_figures cal[MVG_RECON_CALIB_MODELS];
     mvg_euclidean sv;
     mvg_real vkeep[3], box[4], cref = 0;
@@ -1014,10 +1154,10 @@ static mvg_status pl_select(pl_state *s)
     sv.t = mvg_arena_reals(s->ws, 3 * (size_t)nv);
     sv.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
-    keep = (mvg_reconstruct_report *)mvg_arena_alloc(s->ws, sizeof *keep);
+    keep = (pl_held *)mvg_arena_alloc(s->ws, sizeof *keep);
     if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) return MVG_ENOMEM;
     sv.point_ok = sv.view_ok + nv;
-    *keep = *r;
+    pl_hold(keep, r);
     for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
     for (m = 0;; m++) {
         mvg__recon_calib_judge(cal, m, &ref, &cref);
@@ -1032,7 +1172,7 @@ static mvg_status pl_select(pl_state *s)
              * witness within the chi^2 limit, else the full model (the
              * answer when no model is plausible) */
             pl_copy_eu(&sv, &s->eb);
-            *keep = *r;
+            pl_hold(keep, r);
             for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
             held = m;
         }
@@ -1070,7 +1210,7 @@ static mvg_status pl_select(pl_state *s)
     if (ans != m) {
         /* back to the answer, held in sv */
         pl_copy_eu(&s->eb, &sv);
-        *r = *keep;
+        pl_unhold(r, keep);
         for (k = 0; k < 3; k++) s->v[k] = vkeep[k];
     }
     mvg_arena_reset(s->ws, mark);
@@ -1099,7 +1239,7 @@ static mvg_status pl_select(pl_state *s)
 /* robust: stage 1's outliers that fit the final model come back, points
  * behind a camera go; the bundle again on the new set (twice at most):
  * the result is the ML estimate of the inliers it lists */
-static mvg_status pl_readmit(pl_state *s)
+PL_STAGE_FN pl_readmit(pl_state *s)
 {
     mvg_recon_ebundle_options eo;
     mvg_status st;
@@ -1111,15 +1251,15 @@ static mvg_status pl_readmit(pl_state *s)
     eo.pp[1] = s->pp[1];
     st = mvg__recon_readmit_rounds(s->t, &s->eb, &eo, s->o->run_bundle,
                                    s->o->proj.inlier_threshold > 0, 0, &s->r->threshold_px, s->icnt,
-                                   s->inl, s->iobs, &s->ti, &s->tu, &s->r->ebundle,
+                                   s->inl, NULL, NULL, NULL, &s->r->ebundle,
                                    &s->r->n_readmitted, &rounds, s->ws);
-    if (st == MVG_OK && rounds > 0) s->r->rms_stage6 = pl_rms(s->tu, &s->eb, NULL, NULL);
+    if (st == MVG_OK && rounds > 0) s->r->rms_stage6 = pl_rms(s->t, s->inl, &s->eb);
     return st;
 }
 
 /* the result's frame and the warnings from the data: the §8 system at the
  * final plane, common rotation axis (§11.3), weak K, collinear centres */
-static mvg_status pl_warnings(pl_state *s)
+PL_STAGE_FN pl_warnings(pl_state *s)
 {
     mvg_reconstruct_report *r = s->r;
     mvg_euclidean *eu = &s->eb;
@@ -1160,26 +1300,18 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
                                         mvg_reconstruct_result *res,
                                         mvg_reconstruct_report *rep, mvg_arena *ws)
 {
-    static mvg_status (*const stages[])(pl_state *) = {
-        pl_checks, pl_projective, pl_quasi_affine, pl_calib_init, pl_search, pl_finals,
-        pl_select, pl_readmit, pl_warnings
-    };
     mvg_reconstruct_options od;
-    mvg_reconstruct_report rr;
     pl_state s;
-    size_t mark, k;
+    size_t mark;
     mvg_status st;
 
     memset(&s, 0, sizeof s);
-    memset(&rr, 0, sizeof rr);
-    s.r = &rr;
-    s.r->short_view = -1;
-    s.r->identical[0] = s.r->identical[1] = -1;
-    s.r->cheiral.chosen = -1;
+    s.h.short_view = -1;
+    s.h.identical[0] = s.h.identical[1] = -1;
     /* every early failure still writes the report (stage 0) */
     if (!t || !res || !ws || !res->R || !res->t || !res->view_ok || !res->point_ok ||
         (t->n_tracks > 0 && !res->X)) {
-        if (rep) *rep = *s.r;
+        if (rep) pl_report_head(&s.h, rep);
         return MVG_EINVAL;
     }
     if (!o) {
@@ -1189,35 +1321,51 @@ mvg_status mvg_reconstruct_uncalibrated(const mvg_tracks *t, const mvg_reconstru
     /* mvg_reconstruct's method, then every stage's options, before any
      * work (issue 19 item 4) */
     if (o->method != MVG_RECON_METHOD_HARTLEY || mvg__recon_options_check(o) != MVG_OK) {
-        if (rep) *rep = *s.r;
+        if (rep) pl_report_head(&s.h, rep);
         return MVG_EINVAL;
     }
-    s.t = s.tu = t;
+    s.t = t;
     s.o = o;
     s.ws = ws;
-    st = mvg_tracks_validate(t, &s.r->tracks, ws);
+    st = mvg_tracks_validate(t, &s.h.tracks, ws);
     if (st == MVG_OK) {
-        if (t->n_views < 3) s.r->warnings |= MVG_RECON_W_FEW_VIEWS;
-        if (s.r->tracks.n_usable_tracks < 8) s.r->warnings |= MVG_RECON_W_FEW_TRACKS;
-        if (s.r->warnings) st = MVG_EDEGENERATE;
+        if (t->n_views < 3) s.h.warnings |= MVG_RECON_W_FEW_VIEWS;
+        if (s.h.tracks.n_usable_tracks < 8) s.h.warnings |= MVG_RECON_W_FEW_TRACKS;
+        if (s.h.warnings) st = MVG_EDEGENERATE;
     }
     if (st == MVG_OK) st = mvg__recon_arena_check(mvg_reconstruct_uncalibrated_workspace(t, o), ws);
     if (st != MVG_OK) {
-        if (rep) *rep = *s.r;
+        if (rep) pl_report_head(&s.h, rep);
         return st;
     }
     mark = mvg_arena_mark(ws);
     st = pl_alloc(&s);
-    for (k = 0; k < sizeof stages / sizeof *stages && st == MVG_OK; k++) st = stages[k](&s);
+    /* the stages in order, called by name (a table of function pointers
+     * made every indirect call of the library - progress, residual and
+     * model callbacks - a possible call of the deepest stage for the static
+     * stack bound, embedded/tools/stackdepth.c, and a false recursion) */
+    if (st == MVG_OK) st = pl_checks(&s);
+    if (st == MVG_OK) st = pl_projective(&s);
+    if (st == MVG_OK) st = pl_quasi_affine(&s);
+    if (st == MVG_OK) st = pl_calib_init(&s);
+    if (st == MVG_OK) st = pl_search(&s);
+    if (st == MVG_OK) st = pl_finals(&s);
+    if (st == MVG_OK) st = pl_select(&s);
+    if (st == MVG_OK) st = pl_readmit(&s);
+    if (st == MVG_OK) st = pl_warnings(&s);
     if (st == MVG_OK) {
-        mvg__recon_result_out(s.tu, &s.eb, &s.r->ebundle, s.ref, res, s.vc);
+        mvg__recon_result_out_sel(s.t, s.inl, &s.eb, &s.r->ebundle, s.ref, res, s.vc);
         mvg__recon_inlier_out(t, &s.eb, s.inl, res);
         res->noise_px = s.r->noise_px;
         res->threshold_px = s.r->threshold_px;
         s.r->n_outliers = res->n_outliers;
         if (s.r->n_outliers > 0) s.r->warnings |= MVG_RECON_W_OUTLIERS;
     }
+    /* the report out before the arena it is in is given back */
+    if (rep) {
+        if (s.r) *rep = *s.r;
+        else pl_report_head(&s.h, rep);
+    }
     mvg_arena_reset(ws, mark);
-    if (rep) *rep = *s.r;
     return st;
 }
