@@ -41,14 +41,22 @@ static void eb_k_from_q(const mvg_real q[5], mvg_real K[9])
 }
 
 /* prediction and Jacobians (tangent: shared 5, camera [Euler 3, dt 3],
- * point 3) of x ~ K (R X + t) */
+ * point 3) of x ~ K (R X + t), analytic.  With c = R X + t, the image
+ * rows' gradients in c are du, dv (below); the point's Jacobian is
+ * du^T R, dv^T R, and the rotation's, for the incremental rotation
+ * R Delta(theta) of Hartley §5, dc/dtheta_k = R (e_k x X), so
+ * du . R (e_k x X) = (R^T du) . (e_k x X) = e_k . (X x R^T du): the
+ * point's row crossed with X, with no per-observation product of R and
+ * the skew matrix of X (the rotation itself is held as its 9 entries, per
+ * view, never rebuilt here). */
 static int eb_project(void *user, int k, int cam, int pt, const mvg_real *q,
                       const mvg_real *cx, const mvg_real *X, mvg_real pred[2],
                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
 {
     const mvg_real *R = cx, *t = cx + 9;
-    mvg_real c[3], x, y, a = q[0], s = q[1], kv = q[3], du[3], dv[3], ex[3][3];
-    int r, l;
+    mvg_real c[3], x, y, a = q[0], s = q[1], kv = q[3], akv, du[3], dv1, dv2;
+    mvg_real *pu, *pv;
+    int r;
     (void)user; (void)k; (void)cam; (void)pt;
     for (r = 0; r < 3; r++) c[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + t[r];
     if (c[2] == 0) {
@@ -57,31 +65,33 @@ static int eb_project(void *user, int k, int cam, int pt, const mvg_real *q,
     }
     x = c[0] / c[2];
     y = c[1] / c[2];
-    pred[0] = a * kv * x + s * y + q[2];
+    akv = a * kv;
+    pred[0] = akv * x + s * y + q[2];
     pred[1] = kv * y + q[4];
     if (!Jc) return 0;
     Js[0] = kv * x; Js[1] = y; Js[2] = 1; Js[3] = a * x; Js[4] = 0;
     Js[5] = 0; Js[6] = 0; Js[7] = 0; Js[8] = y; Js[9] = 1;
-    du[0] = a * kv / c[2]; du[1] = s / c[2]; du[2] = -(a * kv * x + s * y) / c[2];
-    dv[0] = 0; dv[1] = kv / c[2]; dv[2] = -kv * y / c[2];
-    /* dc/dtheta_k = R (e_k x X) (incremental rotation R Delta, §5) */
-    {
-        mvg_real e[3][3];
-        e[0][0] = 0; e[0][1] = -X[2]; e[0][2] = X[1];
-        e[1][0] = X[2]; e[1][1] = 0; e[1][2] = -X[0];
-        e[2][0] = -X[1]; e[2][1] = X[0]; e[2][2] = 0;
-        for (l = 0; l < 3; l++)
-            for (r = 0; r < 3; r++)
-                ex[l][r] = R[3 * r] * e[l][0] + R[3 * r + 1] * e[l][1] + R[3 * r + 2] * e[l][2];
+    /* d(pred)/dc: du = (a k_v, s, -(a k_v x + s y)) / c_2,
+     * dv = (0, k_v, -k_v y) / c_2 */
+    du[0] = akv / c[2];
+    du[1] = s / c[2];
+    du[2] = -(akv * x + s * y) / c[2];
+    dv1 = kv / c[2];
+    dv2 = -kv * y / c[2];
+    pu = Jp;
+    pv = Jp + 3;
+    for (r = 0; r < 3; r++) {                  /* R^T du, R^T dv */
+        pu[r] = du[0] * R[r] + du[1] * R[3 + r] + du[2] * R[6 + r];
+        pv[r] = dv1 * R[3 + r] + dv2 * R[6 + r];
     }
-    for (l = 0; l < 3; l++) {
-        Jc[l] = du[0] * ex[l][0] + du[1] * ex[l][1] + du[2] * ex[l][2];
-        Jc[6 + l] = dv[0] * ex[l][0] + dv[1] * ex[l][1] + dv[2] * ex[l][2];
-        Jc[3 + l] = du[l];
-        Jc[9 + l] = dv[l];
-        Jp[l] = du[0] * R[l] + du[1] * R[3 + l] + du[2] * R[6 + l];
-        Jp[3 + l] = dv[0] * R[l] + dv[1] * R[3 + l] + dv[2] * R[6 + l];
-    }
+    Jc[0] = X[1] * pu[2] - X[2] * pu[1];       /* X x R^T du */
+    Jc[1] = X[2] * pu[0] - X[0] * pu[2];
+    Jc[2] = X[0] * pu[1] - X[1] * pu[0];
+    Jc[3] = du[0]; Jc[4] = du[1]; Jc[5] = du[2];
+    Jc[6] = X[1] * pv[2] - X[2] * pv[1];       /* X x R^T dv */
+    Jc[7] = X[2] * pv[0] - X[0] * pv[2];
+    Jc[8] = X[0] * pv[1] - X[1] * pv[0];
+    Jc[9] = 0; Jc[10] = dv1; Jc[11] = dv2;
     return 0;
 }
 
