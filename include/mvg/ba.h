@@ -375,6 +375,36 @@ typedef struct mvg_ba_options {
      * exceeds min_gain, in [0, 1); default 1e-3 (Ceres's
      * min_relative_decrease). */
     mvg_real min_gain;
+    /* A second cost test, for nearly Gauss-Newton steps (a step taken
+     * with damping lambda <= gn_lambda and a gain ratio - actual over
+     * predicted decrease - of at least 1/2).  Near the optimum such a step
+     * on a cost its quadratic model describes covers nearly all the way to
+     * it, so a small decrease there bounds what is left; a heavily damped
+     * step's small decrease does not (it moves a fraction lambda-dependent
+     * of the way along a weakly determined direction), nor does a step the
+     * model mispredicts (a small gain ratio: far from the optimum of a
+     * model that does not fit), which is why ftol (every step) is usually
+     * kept far smaller.  All >= 0, default 0 (off).
+     *   gn_check 0: such a step that lowers the cost by at most
+     *     gn_ftol * (the cost before it), with |delta| <= gn_xtol |x|
+     *     (Euclidean norms), is the last (MVG_BA_CONV_COST).
+     *   gn_check 1 (MVG_BA_DENSE only; else as 0 without the test): after
+     *     such a step that lowered the cost by at most gn_peek * (the cost
+     *     before it), the next iteration first solves undamped (lambda 0,
+     *     the Gauss-Newton step) at the new point; when that step would
+     *     lower the cost model by at most gn_ftol * cost with |delta| <=
+     *     gn_xtol |x|, the run ends there without taking it
+     *     (MVG_BA_CONV_COST): what is left to gain is below the gates, and
+     *     the reduced matrix just factored is the undamped one at the
+     *     answer, which mvg_ba_solve_cov turns into the covariance.
+     *     Otherwise the step is not taken and the run goes on exactly as
+     *     without the check (it counts in n_solves and n_rejected; one
+     *     that ends the run in n_solves only). */
+    mvg_real gn_ftol;
+    mvg_real gn_lambda;
+    mvg_real gn_xtol;
+    int gn_check;            /* 0 or 1 */
+    mvg_real gn_peek;
 } mvg_ba_options;
 
 typedef struct mvg_ba_report {
@@ -382,10 +412,12 @@ typedef struct mvg_ba_report {
     int iterations;          /* accepted LM steps                           */
     int n_solves;            /* reduced systems formed (incl. rejected):
                                 iterations + n_rejected, + 1 when the last
-                                step was too short to take (CONV_STEP)      */
+                                step was too short to take (CONV_STEP) or
+                                a gn_check solve ended the run              */
     int n_rejected;          /* trial steps not taken: the cost did not go
                                 down (gain ratio: rho <= min_gain), or the
-                                system was not definite                     */
+                                system was not definite; and gn_check's
+                                solves that did not end the run             */
     int n_linear_solves;     /* of n_solves, those whose reduced system was
                                 factored (dense, CHOLMOD) or iterated (CG):
                                 not those stopped at a point block that was
@@ -428,7 +460,7 @@ typedef struct mvg_ba_report {
 void mvg_ba_options_default(mvg_ba_options *o);
 /* MVG_OK if every option is in range (max_iter >= 0, tolerances >= 0,
  * lambda0 > 0, lambda_up > 1, lambda_down > 1, lambda_max >= lambda0,
- * 0 <= min_gain < 1,
+ * 0 <= min_gain < 1, gn_ftol, gn_lambda, gn_xtol, gn_peek >= 0, gn_check 0 or 1,
  * min_diag > 0, loss_scale > 0 with a loss, enums valid), MVG_EINVAL
  * otherwise (also for NULL). */
 mvg_status mvg_ba_options_check(const mvg_ba_options *o);
@@ -493,6 +525,23 @@ mvg_status mvg_ba_cost(const mvg_ba_problem *pb, const mvg_ba_options *o,
  * The arena is restored on every path. */
 mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
                         mvg_real *x, mvg_ba_report *rep, mvg_arena *ws);
+
+/* mvg_ba_solve, and when the run ends by the gn_check test (options
+ * above; *cov_ok 1) also the shared block's covariance at the returned x
+ * for sigma2 = 1 (as mvg_ba_shared_covariance: shared_tan x shared_tan,
+ * row-major, symmetrized, fixed rows and columns 0) from the undamped
+ * factorization the run ended with - no pass of its own; the same matrix
+ * mvg_ba_shared_covariance factors at that x.  Otherwise *cov_ok 0 and cov
+ * untouched (call mvg_ba_shared_covariance).  Arena:
+ * mvg_ba_solve_cov_workspace(pb, n_obs, o) (the solve's and shared_tan^2
+ * reals).  Statuses as mvg_ba_solve; also MVG_EINVAL for NULL cov or
+ * cov_ok or no shared block. */
+mvg_status mvg_ba_solve_cov(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                            mvg_real *x, mvg_ba_report *rep, mvg_real *cov, int *cov_ok,
+                            mvg_arena *ws);
+/* Its arena for any list of n_obs observations (0: invalid; SIZE_MAX:
+ * overflow). */
+size_t mvg_ba_solve_cov_workspace(const mvg_ba_problem *pb, int n_obs, const mvg_ba_options *o);
 
 /* Covariance of the shared block at x: sigma2 times the shared rows and
  * columns of (J^T J)^-1, i.e. the inverse of the reduced system with the

@@ -33,6 +33,11 @@ void mvg_ba_options_default(mvg_ba_options *o)
     o->cg_store_jacobian = 0;
     o->damping = MVG_BA_DAMP_HARTLEY;
     o->min_gain = MVG_R(1e-3);
+    o->gn_ftol = 0;
+    o->gn_lambda = 0;
+    o->gn_xtol = 0;
+    o->gn_check = 0;
+    o->gn_peek = 0;
 }
 
 const char *mvg_ba_termination_name(mvg_ba_termination t)
@@ -62,11 +67,16 @@ static int ba_options_ok(const mvg_ba_options *o)
     for (i = 0; i < 10; i++)
         if (!mvg__ba_finite(v[i]) || !(i < 5 ? v[i] >= lo[i] : v[i] > lo[i])) return 0;
     if (!mvg__ba_finite(o->min_gain) || !(o->min_gain >= 0) || !(o->min_gain < 1)) return 0;
+    if (!mvg__ba_finite(o->gn_ftol) || !(o->gn_ftol >= 0) || !mvg__ba_finite(o->gn_lambda) ||
+        !(o->gn_lambda >= 0) || !mvg__ba_finite(o->gn_xtol) || !(o->gn_xtol >= 0) ||
+        !mvg__ba_finite(o->gn_peek) || !(o->gn_peek >= 0))
+        return 0;
     return o->max_iter >= 0 && o->cg_max_iter >= 0 &&
            (unsigned)o->damping <= (unsigned)MVG_BA_DAMP_GAIN_RATIO &&
            (unsigned)o->loss <= (unsigned)MVG_BA_LOSS_CAUCHY &&
            (unsigned)o->solver <= (unsigned)MVG_BA_AUTO &&
-           (o->cg_store_jacobian == 0 || o->cg_store_jacobian == 1);
+           (o->cg_store_jacobian == 0 || o->cg_store_jacobian == 1) &&
+           (o->gn_check == 0 || o->gn_check == 1);
 }
 
 mvg_status mvg_ba_options_check(const mvg_ba_options *o)
@@ -436,8 +446,10 @@ static void ba_damp(const mvg_ba_options *o, int gain, int ok, mvg_real rho,
 }
 
 /* The LM loop on a set-up context.  Returns the final status; c->rep and
- * c->w.xc (best point) are filled. */
-static mvg_status ba_run(mvg__ba_ctx *c)
+ * c->w.xc (best point) are filled; *gn_stop 1 when gn_check's test ended
+ * the run (the undamped reduced matrix at xc then factored in w.R, dense
+ * solver: mvg_ba_solve_cov). */
+static mvg_status ba_run(mvg__ba_ctx *c, int *gn_stop)
 {
     const mvg_ba_options *o = c->o;
     mvg_ba_report *rep = &c->rep;
@@ -454,7 +466,9 @@ static mvg_status ba_run(mvg__ba_ctx *c)
      * evaluated again before the next solve.  The same arithmetic either
      * way: only the number of passes changes. */
     int spec = gain && c->full, fresh = 0, stale = 0;
+    int peek = 0;                /* gn_check's undamped solve before the next step */
 
+    *gn_stop = 0;
     for (it = 0;; it++) {
         mvg_real newcost = 0, snorm = 0, lam_used = lambda, rho = 0;
         int accepted = 0;
@@ -476,6 +490,38 @@ static mvg_status ba_run(mvg__ba_ctx *c)
         rep->grad_inf = g;
         if (g <= o->gtol) { rep->termination = MVG_BA_CONV_GRAD; break; }
         if (it >= o->max_iter) { rep->termination = MVG_BA_MAX_ITER; break; }
+        if (peek) {
+            /* gn_check (ba.h): the undamped (Gauss-Newton) solve at xc,
+             * never taken as a step; when what it would still gain is
+             * below the gates, xc is the answer and the undamped reduced
+             * matrix at it stays factored in w.R (*gn_stop); else the run
+             * goes on as without it */
+            int ok;
+            peek = 0;
+            rep->n_solves++;
+            t = ba_now(o);
+            st = mvg__ba_schur(c, 0, &ok);
+            rep->time_schur += ba_now(o) - t;
+            if (st == MVG_OK && ok) {
+                rep->n_linear_solves++;
+                t = ba_now(o);
+                st = mvg__ba_red_solve(c, 0, &ok);
+                rep->time_factor += ba_now(o) - t;
+            }
+            if (st == MVG_OK && ok) {
+                t = ba_now(o);
+                st = mvg__ba_backsub(c, 0);
+                rep->time_backsub += ba_now(o) - t;
+            }
+            if (st != MVG_OK) return ba_failed(rep, st);
+            if (ok && c->model <= o->gn_ftol * cost &&
+                mvg__ba_norm(w->delta, c->d.nt) <= o->gn_xtol * mvg__ba_norm(w->xc, c->d.nx)) {
+                rep->termination = MVG_BA_CONV_COST;
+                *gn_stop = 1;
+                break;
+            }
+            rep->n_rejected++;                      /* (not taken) */
+        }
         while (!accepted) {                         /* Hartley §4.2; Nielsen */
             int ok;
             if (lambda > o->lambda_max) break;
@@ -578,6 +624,16 @@ static mvg_status ba_run(mvg__ba_ctx *c)
                 }
             }
             if (old - cost <= o->ftol * old) { rep->termination = MVG_BA_CONV_COST; break; }
+            /* the nearly Gauss-Newton step's gates (ba.h: gn_ftol) */
+            if (lam_used <= o->gn_lambda && rho >= MVG_R(0.5)) {
+                if (o->gn_check) {
+                    peek = c->full && !c->sp && old - cost <= o->gn_peek * old;
+                } else if (old - cost <= o->gn_ftol * old &&
+                           snorm <= o->gn_xtol * mvg__ba_norm(w->xc, c->d.nx)) {
+                    rep->termination = MVG_BA_CONV_COST;
+                    break;
+                }
+            }
         }
     }
     return rep->termination == MVG_BA_MAX_ITER ? MVG_ENOCONV : MVG_OK;
@@ -589,11 +645,12 @@ static mvg_status ba_run(mvg__ba_ctx *c)
  * covariance, extra non-NULL, st^2 more reals, *extra) and set up.  MVG_OK
  * or the status to return, the arena as it was. */
 static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, mvg_ba_options *o,
-                           const mvg_real *x, mvg_arena *ws, mvg_real **extra, size_t *mark)
+                           const mvg_real *x, mvg_arena *ws, mvg_real **extra, int cov,
+                           size_t *mark)
 {
     mvg_status st = ba_check(pb, o, &c->d, 1);
     if (st != MVG_OK) return st;
-    ba_resolve(o, &c->d, extra != NULL);
+    ba_resolve(o, &c->d, cov);
     if (!x || !ws || (extra && c->d.st == 0) || !mvg_all_finite(x, c->d.nx))
         return MVG_EINVAL;
     c->pb = pb;
@@ -620,18 +677,53 @@ static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, mvg_ba_opti
     return MVG_OK;
 }
 
-mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
-                        mvg_real *x, mvg_ba_report *rep, mvg_arena *ws)
+/* The st x st covariance block from the reduced matrix as the Schur pass
+ * left it (c->full: factored by mvg__ba_red_factor or a dense solve, m
+ * free coordinates; CG: solved per column): sigma2 times the shared rows
+ * and columns of its inverse into out (scratch, st^2), symmetrized into
+ * cov.  Uses w.rhs.  MVG_OK or the CG solve's statuses (MVG_ENOTPD). */
+static mvg_status ba_cov_cols(mvg__ba_ctx *c, int m, mvg_real sigma2, mvg_real *out,
+                              mvg_real *cov)
+{
+    int i, j, ok, stn = c->d.st;
+    mvg_status st = MVG_OK;
+    for (i = 0; i < stn && st == MVG_OK; i++) {             /* column i */
+        for (j = 0; j < stn; j++) out[j * stn + i] = 0;
+        if (!c->w.fr[i]) continue;                          /* fixed: 0 */
+        memset(c->w.rhs, 0, sizeof(mvg_real) * (size_t)c->d.nr);
+        c->w.rhs[i] = 1;
+        if (c->full) mvg__ba_red_back(c, m);
+        else {
+            st = mvg__ba_red_solve(c, 0, &ok);
+            if (st == MVG_OK && !ok) st = MVG_ENOTPD;
+        }
+        for (j = 0; j < stn && st == MVG_OK; j++)
+            out[j * stn + i] = c->w.fr[j] ? sigma2 * c->w.rhs[j] : 0;
+    }
+    if (st == MVG_OK)
+        for (i = 0; i < stn; i++)                           /* symmetric part */
+            for (j = 0; j < stn; j++)
+                cov[i * stn + j] = (out[i * stn + j] + out[j * stn + i]) / 2;
+    return st;
+}
+
+/* mvg_ba_solve; with cov non-NULL also mvg_ba_solve_cov's covariance
+ * (*cov_ok). */
+static mvg_status ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o, mvg_real *x,
+                           mvg_ba_report *rep, mvg_real *cov, int *cov_ok, mvg_arena *ws)
 {
     mvg_ba_options oc;
     mvg__ba_ctx c;
     size_t mark;
     mvg_status st;
+    mvg_real *out = NULL;
     double t0;
+    int gn_stop = 0;
     if (o) oc = *o;
     else mvg_ba_options_default(&oc);
     o = &oc;
-    st = ba_begin(&c, pb, &oc, x, ws, NULL, &mark);
+    if (cov && !cov_ok) return MVG_EINVAL;
+    st = ba_begin(&c, pb, &oc, x, ws, cov ? &out : NULL, 0, &mark);
     if (st != MVG_OK) return st;
     t0 = ba_now(o);
 #ifdef MVG_WITH_CHOLMOD
@@ -641,7 +733,7 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
         return MVG_ENOMEM;
     }
 #endif
-    st = ba_run(&c);
+    st = ba_run(&c, &gn_stop);
 #ifdef MVG_WITH_CHOLMOD
     if (c.sp) mvg__ba_sparse_destroy(c.sp);
 #endif
@@ -649,12 +741,47 @@ mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
         mvg_arena_reset(ws, mark);
         return st;
     }
+    if (cov) {
+        /* the undamped factorization the run ended with is the covariance's
+         * (mvg_ba_shared_covariance at the same x: the same matrix) */
+        int m = 0, i;
+        *cov_ok = 0;
+        if (st == MVG_OK && gn_stop) {
+            for (i = 0; i < c.d.nr; i++) m += c.w.fr[i] != 0;
+            *cov_ok = ba_cov_cols(&c, m, 1, out, cov) == MVG_OK;
+        }
+    }
     /* the best point (equal to the input when nothing was accepted) */
     if (c.w.xc != x) memcpy(x, c.w.xc, sizeof(mvg_real) * c.d.nx);
     c.rep.time_total = ba_now(o) - t0;
     if (rep) *rep = c.rep;
     mvg_arena_reset(ws, mark);
     return st;
+}
+
+mvg_status mvg_ba_solve(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                        mvg_real *x, mvg_ba_report *rep, mvg_arena *ws)
+{
+    return ba_solve(pb, o, x, rep, NULL, NULL, ws);
+}
+
+mvg_status mvg_ba_solve_cov(const mvg_ba_problem *pb, const mvg_ba_options *o,
+                            mvg_real *x, mvg_ba_report *rep, mvg_real *cov, int *cov_ok,
+                            mvg_arena *ws)
+{
+    if (!cov) return MVG_EINVAL;
+    return ba_solve(pb, o, x, rep, cov, cov_ok, ws);
+}
+
+size_t mvg_ba_solve_cov_workspace(const mvg_ba_problem *pb, int n_obs, const mvg_ba_options *o)
+{
+    mvg_ba_options oc;
+    mvg__ba_dims d;
+    if (o) oc = *o;
+    else mvg_ba_options_default(&oc);
+    if (!ba_bound_dims(pb, n_obs, &oc, &d) || d.st == 0) return MVG_WS_INVALID;
+    ba_resolve(&oc, &d, 0);
+    return ba_query(&d, &oc, 1);
 }
 
 /* ------------------------------------------------------------ covariance */
@@ -677,12 +804,11 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     size_t mark;
     mvg_status st;
     mvg_real cost, *out;
-    int i, j, ok, stn, m = 0;
+    int ok, m = 0;
     ba_cov_options(o, &oc);
     if (!cov || !mvg__ba_finite(sigma2) || sigma2 < 0) return MVG_EINVAL;
-    st = ba_begin(&c, pb, &oc, x, ws, &out, &mark);
+    st = ba_begin(&c, pb, &oc, x, ws, &out, 1, &mark);
     if (st != MVG_OK) return st;
-    stn = c.d.st;
     st = c.stored ? mvg__ba_eval(pb, &oc, &c.d, x, 1, &c.w, &cost) : MVG_OK;
     /* Undamped (lambda 0): mvg__ba_damp(dii, 0, ...) - dii is +0 on a free
      * coordinate whatever dii (finite) and 1 on a fixed one (whose column is
@@ -695,26 +821,8 @@ mvg_status mvg_ba_shared_covariance(const mvg_ba_problem *pb, const mvg_ba_optio
     if (st == MVG_OK) st = mvg__ba_schur(&c, 0, &ok);         /* undamped */
     if (st == MVG_OK && !ok) st = MVG_ENOTPD;
     if (st == MVG_OK && c.full) st = mvg__ba_red_factor(&c, &m);
-    for (i = 0; i < stn && st == MVG_OK; i++) {             /* column i */
-        for (j = 0; j < stn; j++) out[j * stn + i] = 0;
-        if (!c.w.fr[i]) continue;                           /* fixed: 0 */
-        memset(c.w.rhs, 0, sizeof(mvg_real) * (size_t)c.d.nr);
-        c.w.rhs[i] = 1;
-        if (c.full) mvg__ba_red_back(&c, m);
-        else {
-            st = mvg__ba_red_solve(&c, 0, &ok);
-            if (st == MVG_OK && !ok) st = MVG_ENOTPD;
-        }
-        for (j = 0; j < stn && st == MVG_OK; j++)
-            out[j * stn + i] = c.w.fr[j] ? sigma2 * c.w.rhs[j] : 0;
-    }
-    if (st == MVG_OK) {
-        for (i = 0; i < stn; i++)                           /* symmetric part */
-            for (j = 0; j < stn; j++)
-                cov[i * stn + j] = (out[i * stn + j] + out[j * stn + i]) / 2;
-    } else if (st != MVG_ECALLBACK && st != MVG_ENOTPD) {
-        st = MVG_ENONFINITE;
-    }
+    if (st == MVG_OK) st = ba_cov_cols(&c, m, sigma2, out, cov);
+    if (st != MVG_OK && st != MVG_ECALLBACK && st != MVG_ENOTPD) st = MVG_ENONFINITE;
     mvg_arena_reset(ws, mark);
     return st;
 }

@@ -189,7 +189,8 @@ static void eb_cov_options(const mvg_recon_ebundle_options *o, mvg_ba_options *b
  * (5 + 12 nv + 3 np), the bundle's observations, the fixed flags of the
  * cameras and points (nv + np) and of the parameters (5 + 6 nv + 3 np),
  * then room for the bundle adjustment and, with the covariance, for the
- * shared covariance and its 5 x 5 eigen-decomposition, one after another.
+ * shared covariance (and the dense bundle's own, mvg_ba_solve_cov) and its
+ * 5 x 5 eigen-decomposition, one after another.
  * The bundle's own queries (ba.c) are upper bounds. */
 static mvg_status eb_plan(int nv, int np, int no, const mvg_recon_ebundle_options *o,
                           int own_obs, mvg_arena *ws, eb_ctx *c)
@@ -215,6 +216,8 @@ static mvg_status eb_plan(int nv, int np, int no, const mvg_recon_ebundle_option
         eb_cov_options(o, &bo);
         if ((st = mvg_arena_need(ws, mvg_ba_shared_covariance_workspace(&pb, no, &bo))) !=
                 MVG_OK ||
+            (o->solver != MVG_BA_CG &&         /* eb_solve's mvg_ba_solve_cov */
+             (st = mvg_arena_need(ws, mvg_ba_solve_cov_workspace(&pb, no, &bo))) != MVG_OK) ||
             (st = mvg_arena_need(ws, mvg_eig_workspace(5))) != MVG_OK)
             return st;
     }
@@ -294,20 +297,25 @@ static void eb_cov_report(const eb_ctx *c, const mvg_real cov[25], const int sfr
     rep->cov_ok = 1;
 }
 
-/* The same from the bundle's own problem (mvg_ba_shared_covariance: the
+/* The same from the bundle's own problem: cov1 (non-NULL) the bundle's
+ * covariance for sigma^2 1 from the factorization its last solve left
+ * (mvg_ba_solve_cov, the dense solver), else mvg_ba_shared_covariance (the
  * undamped reduced system, dense or by five CG solves, eb_cov_options). */
 static mvg_status eb_covariance(const eb_ctx *c, const mvg_ba_problem *pb,
                                 const mvg_recon_ebundle_options *o, mvg_real T0,
-                                mvg_real sigma2, mvg_recon_ebundle_report *rep,
-                                mvg_arena *ws)
+                                mvg_real sigma2, const mvg_real *cov1,
+                                mvg_recon_ebundle_report *rep, mvg_arena *ws)
 {
     mvg_ba_options bo;
     mvg_real full[25], cov[25];
     int sfree[5], ns = 0, k, u;
-    mvg_status st;
+    mvg_status st = MVG_OK;
     for (k = 0; k < 5; k++) sfree[k] = c->fpar[k] ? -1 : ns++;
     eb_cov_options(o, &bo);
-    st = mvg_ba_shared_covariance(pb, &bo, c->x, sigma2, full, ws);
+    if (cov1)                       /* the bundle's own (mvg_ba_solve_cov), sigma^2 1 */
+        for (u = 0; u < 25; u++) full[u] = sigma2 * cov1[u];
+    else
+        st = mvg_ba_shared_covariance(pb, &bo, c->x, sigma2, full, ws);
     if (st != MVG_OK) return st;
     for (u = 0; u < 25; u++) cov[u] = 0;
     for (u = 0; u < 5; u++)
@@ -459,10 +467,52 @@ static int eb_compact(eb_ctx *c, int no)
     return n;
 }
 
-/* The bundle of pb from x (in place) with o's solver and limit; out br.
- * The status of the last mvg_ba_solve (MVG_OK for max_iter 0). */
+/* The degrees of freedom of the bundle on n observations: 2 n less the
+ * free parameters (the gauge's fixed scale coordinate given back). */
+static int eb_dof(const eb_ctx *c, int n)
+{
+    int dof = 2 * n, u;
+    for (u = 0; u < 5; u++) dof -= !c->fpar[u];
+    for (u = 0; u < c->nv; u++)
+        if (!c->fcam[u]) dof -= 6;
+    if (c->scale_view >= 0) dof += 1;
+    for (u = 0; u < c->np; u++)
+        if (!c->fpt[u]) dof -= 3;
+    return dof;
+}
+
+/* The stop rule of the dense bundle (ba.h, gn_check): a step taken with
+ * little damping (lambda <= EB_GN_LAMBDA, Hartley's rule has divided it
+ * down from 1e-3 twice) and a gain ratio of at least 1/2 that lowered the
+ * cost C = 1/2 sum |r|^2 by at most EB_PEEK sigma^2 (sigma^2 = 2 C / dof,
+ * the noise variance the residuals give) is followed by one undamped
+ * (Gauss-Newton) solve at the new point.  Near the optimum C(x) - C(x*) =
+ * 1/2 |x - x*|^2 in the metric J^T J, and the Gauss-Newton model's
+ * decrease is that distance: when it is at most EB_TAU sigma^2 (the point
+ * within sqrt(2 EB_TAU) ~ 1.4e-4 standard deviations of the optimum, the
+ * covariance J^T J / sigma^2 its inverse) and the step at most EB_GN_XTOL
+ * |x|, the bundle stops there: below what the printed figures show even
+ * for the least determined parameters (a k_u of 647 +- 46 px printed to
+ * 0.01 px is 2e-4 standard deviations), and the reduced matrix just
+ * factored is the undamped one at the answer, which gives the covariance
+ * without a pass of its own (mvg_ba_solve_cov).  When the test fails the
+ * solve is not taken as a step and the bundle goes on exactly as without
+ * it: its path (the slow descents among the calibration ladder's models
+ * included, which stop at the iteration limit) is the old one, step for
+ * step.  The 15 x 50 scene's fourth step lowered C by 4e-6 sigma^2 and
+ * its fifth by 0: the check after the fourth ends it, a solve and the
+ * covariance's pass less (docs/bench/pipeline.md, "Stage 6, session 9"). */
+#define EB_TAU MVG_R(1e-8)
+#define EB_PEEK MVG_R(1e-3)
+#define EB_GN_LAMBDA MVG_R(1e-5)
+#define EB_GN_XTOL MVG_R(1e-6)
+
+/* The bundle of pb from x (in place) with o's solver and limit, dof its
+ * degrees of freedom (eb_dof; the stop rule); out br.  The status of the
+ * last mvg_ba_solve (MVG_OK for max_iter 0). */
 static mvg_status eb_solve(const mvg_ba_problem *pb, const mvg_recon_ebundle_options *o,
-                           mvg_real *x, mvg_ba_report *br, mvg_arena *ws)
+                           int dof, mvg_real *x, mvg_ba_report *br, mvg_real cov1[25],
+                           int *cov_ok, mvg_arena *ws)
 {
     mvg_ba_options bo;
     mvg_status st;
@@ -473,7 +523,18 @@ static mvg_status eb_solve(const mvg_ba_problem *pb, const mvg_recon_ebundle_opt
     bo.max_iter = o->max_iter;
     bo.ftol = MVG_R(1e-12);
     bo.xtol = MVG_R(1e-12);
+    /* the dense solver's noise-tied stop (EB_TAU; MVG_BA_AUTO where it
+     * picks the dense solver, ba.c tells); none without degrees of freedom
+     * (as many unknowns as measurements: no noise to compare with) */
+    if (dof > 0 && o->solver != MVG_BA_CG) {
+        bo.gn_check = 1;
+        bo.gn_ftol = 2 * EB_TAU / (mvg_real)dof;
+        bo.gn_peek = 2 * EB_PEEK / (mvg_real)dof;
+        bo.gn_lambda = EB_GN_LAMBDA;
+        bo.gn_xtol = EB_GN_XTOL;
+    }
     st = MVG_OK;
+    *cov_ok = 0;
     br->iterations = 0;
     /* two-phase damping: Hartley's x10 / /10 rule (§4.2) for the first
      * EB_PHASE1 steps (it converges there on well-determined scenes, in
@@ -486,10 +547,14 @@ static mvg_status eb_solve(const mvg_ba_problem *pb, const mvg_recon_ebundle_opt
         enum { EB_PHASE1 = 10 };
         int it1;
         bo.max_iter = o->max_iter < EB_PHASE1 ? o->max_iter : EB_PHASE1;
-        st = mvg_ba_solve(pb, &bo, x, br, ws);
+        st = o->covariance && bo.gn_check ? mvg_ba_solve_cov(pb, &bo, x, br, cov1, cov_ok, ws)
+                                           : mvg_ba_solve(pb, &bo, x, br, ws);
         it1 = br->iterations;
         if (st == MVG_ENOCONV && br->termination == MVG_BA_MAX_ITER && o->max_iter > EB_PHASE1) {
             bo.damping = MVG_BA_DAMP_GAIN_RATIO;
+            bo.gn_check = 0;    /* a slow descent: to rounding, as before (EB_TAU) */
+            bo.gn_ftol = 0;
+            *cov_ok = 0;
             if (br->lambda > 0 && isfinite(br->lambda)) bo.lambda0 = br->lambda;
             bo.max_iter = o->max_iter - EB_PHASE1;
             st = mvg_ba_solve(pb, &bo, x, br, ws);
@@ -504,22 +569,16 @@ static mvg_status eb_solve(const mvg_ba_problem *pb, const mvg_recon_ebundle_opt
  * (eb_covariance; r->cov_ok 0 when it fails).  MVG_OK, or MVG_ENOMEM. */
 static mvg_status eb_sigma(const eb_ctx *c, const mvg_ba_problem *pb,
                            const mvg_recon_ebundle_options *o, int n, mvg_real T0,
-                           mvg_recon_ebundle_report *r, mvg_arena *ws)
+                           const mvg_real *cov1, mvg_recon_ebundle_report *r, mvg_arena *ws)
 {
-    int dof = 2 * n, u;
+    int dof = eb_dof(c, n);
     mvg_real ss = 0;
     mvg_status st;
-    for (u = 0; u < 5; u++) dof -= !c->fpar[u];
-    for (u = 0; u < c->nv; u++)
-        if (!c->fcam[u]) dof -= 6;
-    if (c->scale_view >= 0) dof += 1;
-    for (u = 0; u < c->np; u++)
-        if (!c->fpt[u]) dof -= 3;
     ss = r->rms_after * T0;
     ss = ss * ss * (mvg_real)n;          /* sum of squares, normalized units */
     r->sigma = dof > 0 ? MVG_M(sqrt)(ss / (mvg_real)dof) / T0 : 0;
     if (dof > 0) {
-        st = eb_covariance(c, pb, o, T0, ss / (mvg_real)dof, r, ws);
+        st = eb_covariance(c, pb, o, T0, ss / (mvg_real)dof, cov1, r, ws);
         if (st == MVG_ENOMEM) return st;
         if (st != MVG_OK) r->cov_ok = 0;
     }
@@ -557,8 +616,8 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
     mvg_ba_problem pb;
     mvg_ba_report br;
     eb_ctx c;
-    mvg_real T[9], Ti[9], Kn[9];
-    int k, n, nvo = 0, escale;
+    mvg_real T[9], Ti[9], Kn[9], cov1[25];
+    int k, n, nvo = 0, escale, cov_ok = 0;
     size_t mark;
     mvg_status st;
 
@@ -612,7 +671,7 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
     r.scale_view = c.scale_view;
     r.rms_before = eb_rms(&c, n) / T[0];
     eb_problem(&c, n, &pb);
-    st = eb_solve(&pb, o, c.x, &br, ws);
+    st = eb_solve(&pb, o, eb_dof(&c, n), c.x, &br, cov1, &cov_ok, ws);
     r.ba_status = st;
     r.iterations = br.iterations;
     if (st != MVG_OK && st != MVG_ENOCONV) {
@@ -621,7 +680,8 @@ static mvg_status eb_run(const mvg_tracks *t, const mvg_recon_ebundle_options *o
         return st;
     }
     r.rms_after = eb_rms(&c, n) / T[0];
-    if (o->covariance && n > 0 && eb_sigma(&c, &pb, o, n, T[0], &r, ws) == MVG_ENOMEM) {
+    if (o->covariance && n > 0 &&
+        eb_sigma(&c, &pb, o, n, T[0], cov_ok ? cov1 : NULL, &r, ws) == MVG_ENOMEM) {
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
