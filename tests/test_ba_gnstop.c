@@ -262,12 +262,46 @@ static void test_check_cov(void **state)
     assert_int_equal(r.n_solves - rr.n_solves, r.n_rejected - rr.n_rejected);
 }
 
+/* trial_jacobian (Hartley's rule, dense): the same run bit for bit, each
+ * trial point up to the first rejected one evaluated with its Jacobian (no
+ * cost-only pass), so a step taken needs no pass of its own; 0 or 1 only. */
+static void test_trial_jacobian(void **state)
+{
+    static gscene s;
+    mvg_real xr[GS_NX], x[GS_NX];
+    mvg_ba_options o;
+    mvg_ba_report rr, r;
+    (void)state;
+    gs_make(&s, 1, 13);
+    mvg_ba_options_default(&o);
+    o.ftol = MVG_EPS > 1e-10 ? MVG_R(1e-5) : MVG_R(1e-12);
+    assert_ok(gs_solve(&s, &o, xr, &rr));
+    assert_true(rr.n_evals > 0);
+    o.trial_jacobian = 1;
+    assert_ok(gs_solve(&s, &o, x, &r));
+    assert_memory_equal(x, xr, sizeof x);
+    assert_int_equal(r.iterations, rr.iterations);
+    assert_int_equal(r.n_solves, rr.n_solves);
+    assert_true(r.final_cost == rr.final_cost);
+    if (r.n_rejected == 0) assert_int_equal(r.n_evals, 0);   /* (else cost-only after it) */
+    assert_true(r.n_evals < rr.n_evals);
+    /* the start, one per trial, one again after a rejected trial (at
+     * most): a pass less per step taken, one more per trial rejected */
+    assert_true(r.n_jacobians <= 1 + r.n_solves + r.n_rejected);
+    assert_true(r.n_jacobians + r.n_evals <=
+                rr.n_jacobians + rr.n_evals - r.iterations + 1 + 2 * rr.n_rejected);
+    if (rr.n_rejected == 0) assert_true(r.n_jacobians + r.n_evals < rr.n_jacobians + rr.n_evals);
+    o.trial_jacobian = 2;
+    assert_status(mvg_ba_options_check(&o), MVG_EINVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_options),
         cmocka_unit_test(test_gates),
         cmocka_unit_test(test_check_cov),
+        cmocka_unit_test(test_trial_jacobian),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -405,6 +405,14 @@ typedef struct mvg_ba_options {
     mvg_real gn_xtol;
     int gn_check;            /* 0 or 1 */
     mvg_real gn_peek;
+    /* MVG_BA_DENSE / MVG_BA_CHOLMOD, 0 or 1 (default 0): a trial point is
+     * evaluated with its Jacobian rows, as the gain-ratio damping always
+     * does (n_jacobians below), with Hartley's rule too, until the first
+     * trial that is not taken: a step taken then needs no second pass over
+     * the observations, a trial rejected costs the Jacobian's evaluation
+     * and the current point's again (so a run that rejects goes back to
+     * cost-only trials).  The same arithmetic either way. */
+    int trial_jacobian;
 } mvg_ba_options;
 
 typedef struct mvg_ba_report {
@@ -425,14 +433,16 @@ typedef struct mvg_ba_report {
     mvg_real gain_ratio;     /* rho of the last step taken (both dampings) */
     int n_evals;             /* cost-only evaluations of all observations
                                 (the trial points; none with the gain ratio
-                                and MVG_BA_DENSE / MVG_BA_CHOLMOD, which
+                                or trial_jacobian and MVG_BA_DENSE /
+                                MVG_BA_CHOLMOD, which
                                 evaluate a trial point with its Jacobian,
                                 below)                                      */
     int n_jacobians;         /* Jacobian evaluations of all observations
                                 (matrix-free MVG_BA_CG: every pass, i.e.
                                 per solve 2 + its CG iterations, + 1 per
-                                accepted step).  With the gain ratio and
-                                MVG_BA_DENSE / MVG_BA_CHOLMOD: the start,
+                                accepted step).  With the gain ratio (or
+                                trial_jacobian) and MVG_BA_DENSE /
+                                MVG_BA_CHOLMOD: the start,
                                 one per trial point (so a step taken needs
                                 no second pass) and one at the current
                                 point again after a rejected trial, before
@@ -460,7 +470,7 @@ typedef struct mvg_ba_report {
 void mvg_ba_options_default(mvg_ba_options *o);
 /* MVG_OK if every option is in range (max_iter >= 0, tolerances >= 0,
  * lambda0 > 0, lambda_up > 1, lambda_down > 1, lambda_max >= lambda0,
- * 0 <= min_gain < 1, gn_ftol, gn_lambda, gn_xtol, gn_peek >= 0, gn_check 0 or 1,
+ * 0 <= min_gain < 1, gn_ftol, gn_lambda, gn_xtol, gn_peek >= 0, gn_check and trial_jacobian 0 or 1,
  * min_diag > 0, loss_scale > 0 with a loss, enums valid), MVG_EINVAL
  * otherwise (also for NULL). */
 mvg_status mvg_ba_options_check(const mvg_ba_options *o);

@@ -38,6 +38,7 @@ void mvg_ba_options_default(mvg_ba_options *o)
     o->gn_xtol = 0;
     o->gn_check = 0;
     o->gn_peek = 0;
+    o->trial_jacobian = 0;
 }
 
 const char *mvg_ba_termination_name(mvg_ba_termination t)
@@ -76,7 +77,8 @@ static int ba_options_ok(const mvg_ba_options *o)
            (unsigned)o->loss <= (unsigned)MVG_BA_LOSS_CAUCHY &&
            (unsigned)o->solver <= (unsigned)MVG_BA_AUTO &&
            (o->cg_store_jacobian == 0 || o->cg_store_jacobian == 1) &&
-           (o->gn_check == 0 || o->gn_check == 1);
+           (o->gn_check == 0 || o->gn_check == 1) &&
+           (o->trial_jacobian == 0 || o->trial_jacobian == 1);
 }
 
 mvg_status mvg_ba_options_check(const mvg_ba_options *o)
@@ -460,12 +462,13 @@ static mvg_status ba_run(mvg__ba_ctx *c, int *gn_stop)
     int it, gain = o->damping == MVG_BA_DAMP_GAIN_RATIO;
     /* With the gain ratio nearly every step is taken, so the dense and
      * CHOLMOD solvers evaluate a trial point with its Jacobian rows at
-     * once (spec): a taken step then needs no second pass over the
+     * once (spec; with Hartley's rule too when trial_jacobian, ba.h):
+     * a taken step then needs no second pass over the
      * observations.  fresh: the rows hold the Jacobian at the point just
      * taken; stale: the rows are not xc's (a trial overwrote them), to be
      * evaluated again before the next solve.  The same arithmetic either
      * way: only the number of passes changes. */
-    int spec = gain && c->full, fresh = 0, stale = 0;
+    int spec = (gain || o->trial_jacobian) && c->full, fresh = 0, stale = 0;
     int peek = 0;                /* gn_check's undamped solve before the next step */
 
     *gn_stop = 0;
@@ -592,6 +595,8 @@ static mvg_status ba_run(mvg__ba_ctx *c, int *gn_stop)
             }
             lam_used = lambda;
             if (!ok) fresh = 0;
+            /* trial_jacobian: until the first trial not taken (ba.h) */
+            if (!ok && !gain) spec = 0;
             if (ok) {
                 accepted = 1;
                 stale = 0;              /* the rows are (or will be) the new xc's */

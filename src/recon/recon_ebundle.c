@@ -523,6 +523,9 @@ static mvg_status eb_solve(const mvg_ba_problem *pb, const mvg_recon_ebundle_opt
     bo.max_iter = o->max_iter;
     bo.ftol = MVG_R(1e-12);
     bo.xtol = MVG_R(1e-12);
+    /* a trial point with its Jacobian (ba.h): stage 6's steps are nearly
+     * all taken (none rejected on 15 x 50), so each saves a pass */
+    bo.trial_jacobian = 1;
     /* the dense solver's noise-tied stop (EB_TAU; MVG_BA_AUTO where it
      * picks the dense solver, ba.c tells); none without degrees of freedom
      * (as many unknowns as measurements: no noise to compare with) */
