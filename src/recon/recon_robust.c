@@ -527,7 +527,7 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
                                    int *ok, int *few)
 {
     size_t mark = mvg_arena_mark(c->ws);
-    int n = 0, k, i, it, lim, best = -1, *oi;
+    int n = 0, k, i, it, lim, best = -1, *oi, all;
     mvg_real *X, *x, *Xc, *xc, Pc[12], ratio;
     unsigned char *mask, *mbest;
     mvg_status st = MVG_OK;
@@ -557,7 +557,8 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
         best = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mbest);
         for (k = 0; k < 12; k++) P[k] = Pc[k];
     }
-    lim = best == n ? 0 : rb_needed((mvg_real)(best > 0 ? best : 0) / (mvg_real)n, 6, c->ransac_iter);
+    all = best == n;         /* P is the fit on every point, all agree */
+    lim = all ? 0 : rb_needed((mvg_real)(best > 0 ? best : 0) / (mvg_real)n, 6, c->ransac_iter);
     for (it = 0; it < lim; it++) {
         int s[6], a, m;
         for (a = 0; a < 6; a++) {
@@ -582,8 +583,13 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
             lim = rb_needed((mvg_real)best / (mvg_real)n, 6, c->ransac_iter);
         }
     }
-    /* refit on the consensus until it stops changing */
-    for (it = 0; it < 4 && best >= 6; it++) {
+    /* refit on the consensus until it stops changing.  Not when the
+     * consensus of the fit on all the points is all of them (best == n
+     * before any sample, lim = 0): the refit would solve the same system
+     * again (the same rows in the same order, hence the same P to the bit
+     * and the same consensus) - half of the resections of a clean view
+     * (issue 22, session 9: 26 -> 13 DLTs on 15 x 50) */
+    for (it = all ? 4 : 0; it < 4 && best >= 6; it++) {
         int m = 0, l, same = 1;
         for (k = 0; k < n; k++) {
             if (!mbest[k]) continue;
