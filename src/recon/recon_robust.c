@@ -315,6 +315,40 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     return MVG_OK;
 }
 
+/* Whether the choice among the candidates is already made by the nfit
+ * fitted first (the widest): the winner is the widest open candidate with
+ * at least 90% of the most inliers, and no candidate still to fit can
+ * have more inliers than the tracks its pair shares (cnt).  So when the
+ * widest open candidate within 90% of the most fitted inliers is also
+ * within 90% of every unfitted candidate's shared tracks, fitting them
+ * cannot move the 90% mark above it, nor put a wider one before it: the
+ * fits left would not change the winner, only spend their RANSACs.  The
+ * verdicts (rb_pair_verdict) are asked as before of the winner and of
+ * the most inliers among those fitted; when one is a homography it is
+ * dropped and the rule asked again (more candidates fitted as needed).
+ * The fits taken draw the same seeds in the same order as fitting all
+ * RB_NCAND did (each fit's draws are its own, made in candidate order),
+ * so the pair, its F and consensus are the ones of fitting all when the
+ * candidates asked are general; only the random state after differs (the
+ * resections' samples, drawn only where a view has outliers).  On clean
+ * tracks every pair's inliers are about its shared tracks and the first
+ * fit decides; with mismatches (a pair at 10% mismatches keeps ~81% of
+ * its tracks) the rule seldom holds and every candidate is fitted as
+ * before.  Measured (issue 22, session 9): 15 x 50 8 -> 1 RANSAC of F. */
+static int rb_pair_settled(int nfit, int nc, const int *nin, const signed char *vd,
+                           const int *ca, const int *cb, const int *cnt, int nv)
+{
+    int i, top = -1, win;
+    for (i = 0; i < nfit; i++)
+        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top])) top = i;
+    if (top < 0) return 0;
+    for (win = 0; win < nfit; win++)
+        if (nin[win] > 0 && vd[win] <= MVG_PAIR_GENERAL && 10 * nin[win] >= 9 * nin[top]) break;
+    for (i = nfit; i < nc; i++)
+        if (10 * nin[win] < 9 * cnt[ca[i] * nv + cb[i]]) return 0;
+    return 1;
+}
+
 mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
                                  int *pa, int *pb, mvg_real F[9], mvg_recon_projective_report *r,
                                  unsigned *degen)
@@ -399,7 +433,7 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
         uint64_t vseed[RB_NDEGEN];
         mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9], gc[RB_NDEGEN][2];
         for (;;) {
-            while (nfit < nc && nopen < RB_NCAND) {
+            while (nfit < nc && nopen < RB_NCAND && !rb_pair_settled(nfit, nc, nin, vd, ca, cb, cnt, nv)) {
                 int ni;
                 mvg_real thr = c->thr, sig = 0;
                 unsigned char *bits = p.cons + (size_t)nfit * p.cbytes;
