@@ -33,7 +33,9 @@
  * for nearly the same cost, so the first steps need next to no damping; a
  * step that does not lower the cost raises lambda tenfold as always.
  * Measured (issue 22): 15 x 50 4 -> 3 solves for the same cost to 12
- * digits; 100 x 5000 6 + 5 -> 4 + 3 full-size solves. */
+ * digits; 100 x 5000 6 + 5 -> 4 + 3 full-size solves.  The least-squares
+ * bundle of the final route without a gross error starts with it too
+ * (proj_robust_final, session 9). */
 #define PROJ_WARM_LAMBDA0 MVG_R(1e-5)
 
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
@@ -739,10 +741,22 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
         c->loss = MVG_BA_LOSS_NONE;
         if (st != MVG_OK) return st;
     } else {
-        /* least squares from the step bundles' state (Hartley's lambda0),
-         * then every observation re-tested with the cheirality signs */
+        /* least squares from the step bundles' state, then every
+         * observation re-tested with the cheirality signs.  It starts warm
+         * too (PROJ_WARM_LAMBDA0, not Hartley's 1e-3): no observation
+         * there is a gross error (PROJ_GROSS_MULT), every view but those
+         * resected since the last bundle sits at a bundle's optimum, so
+         * the first step is all but the Gauss-Newton one, and the next one
+         * already lowers the cost by less than PROJ_FINAL_EPS sigma^2;
+         * with 1e-3 the first step stopped short and a third solve was
+         * needed to meet the stop.  A step that does not lower the cost
+         * raises lambda tenfold as always.  Measured (issue 22, session
+         * 9): 15 x 50 3 -> 2 solves for the same cost to 6 digits and the
+         * same Delta1, stage 1 67.62 -> 58.65 M x86 instructions. */
+        c->lambda0 = PROJ_WARM_LAMBDA0;
         st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 1, br,
                                 &changed);
+        c->lambda0 = 0;
         if (st != MVG_OK || !changed) return st;
     }
     /* least squares on the inliers, re-tested once more: the answer is the
