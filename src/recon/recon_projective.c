@@ -35,7 +35,8 @@
  * Measured (issue 22): 15 x 50 4 -> 3 solves for the same cost to 12
  * digits; 100 x 5000 6 + 5 -> 4 + 3 full-size solves.  The least-squares
  * bundle of the final route without a gross error starts with it too
- * (proj_robust_final, session 9). */
+ * (proj_robust_final, session 9), and so do the intermediate bundles of
+ * the robust route (PROJ_STEP_MODEL). */
 #define PROJ_WARM_LAMBDA0 MVG_R(1e-5)
 
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
@@ -349,13 +350,42 @@ static mvg_real proj_rms(const proj_ctx *c)
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
+/* The intermediate bundles of the robust route (after an added view, whole
+ * or local: they seed the next resections and re-tests, the final bundles
+ * converge whatever they leave) start warm (PROJ_WARM_LAMBDA0: every view
+ * but the new one sits at the last bundle's optimum) and stop after their
+ * first step when it was the step its quadratic model predicted: the
+ * actual decrease within PROJ_STEP_MODEL sigma^2 of the predicted one
+ * (actual / rho, rho the gain ratio of the step; sigma the noise estimate
+ * of the last re-test, in the residuals' units).  With lambda 1e-5 the
+ * step is the Gauss-Newton one to 1e-5 of the diagonal, so its model's
+ * minimum is the Gauss-Newton point; a model that held along the step
+ * leaves a decrease of about its own error to a second step.  Otherwise
+ * (the model was off, a robust loss, no sigma yet) the bundle goes on as
+ * before, from the damping the first step left, with the same stop
+ * (ftol, max_iter).  Measured (issue 22, session 9, 15 x 50): the model
+ * matched to 0.01-0.33 sigma^2 and the second steps left out would have
+ * lowered the cost by 0-0.13 sigma^2; 14 -> 6 solves, the final cost and
+ * Delta1 the same; stage 1 58.65 -> 48.77 M x86 instructions. */
+#define PROJ_STEP_MODEL MVG_R(1.0)
+
+/* whether the first step r of an intermediate bundle ends it (above) */
+static int proj_step_done(const proj_ctx *c, const mvg_ba_report *r)
+{
+    mvg_real d = r->initial_cost - r->final_cost, rho = r->gain_ratio;
+    if (r->termination != MVG_BA_MAX_ITER) return 1;   /* it stopped on its own */
+    if (!(rho > 0) || !(d > 0)) return 0;
+    return MVG_M(fabs)(d - d / rho) <= PROJ_STEP_MODEL * c->sigma * c->sigma;
+}
+
 /* The bundle over the whole scene (local < 0), or a local one over view
  * `local` alone: that camera and the points it sees free, every other
  * camera and point fixed (so the reduced system is that camera's 12 x 12
  * block and the other observations of its points only fill the point
- * blocks). */
+ * blocks). step:
+ * an intermediate bundle of the robust route (PROJ_STEP_MODEL above). */
 static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int local,
-                                 mvg_ba_report *rep)
+                                 int step, mvg_ba_report *rep)
 {
     mvg_ba_problem pb;
     mvg_ba_options bo;
@@ -386,7 +416,28 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
         bo.loss = c->loss;
         bo.loss_scale = c->thr * (MVG_R(2.385) / MVG__RECON_THR_MULT);
     }
-    st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+    if (step && max_iter > 1 && c->sigma > 0 && bo.loss == MVG_BA_LOSS_NONE) {
+        /* an intermediate bundle: warm, and one step when it was the model's */
+        if (!(c->lambda0 > 0)) bo.lambda0 = PROJ_WARM_LAMBDA0;
+        bo.max_iter = 1;
+        st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+        if ((st == MVG_OK || st == MVG_ENOCONV) && r.iterations == 1 && !proj_step_done(c, &r)) {
+            mvg_ba_report r2;
+            bo.max_iter = max_iter - 1;
+            bo.lambda0 = r.lambda;            /* where the first step left it */
+            st = mvg_ba_solve(&pb, &bo, c->x, &r2, c->ws);
+            if (st == MVG_OK || st == MVG_ENOCONV) {
+                r2.initial_cost = r.initial_cost;
+                r2.iterations += r.iterations;
+                r2.n_solves += r.n_solves;
+                r2.n_rejected += r.n_rejected;
+                r2.n_linear_solves += r.n_linear_solves;
+                r = r2;
+            }
+        }
+    } else {
+        st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+    }
     if (rep) *rep = r;
     if (st == MVG_ENOCONV) st = MVG_OK;
     /* unit scale for cameras (but the reference) and points */
@@ -411,7 +462,7 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
 
 static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_report *rep)
 {
-    return proj_bundle_in(c, max_iter, ftol, -1, rep);
+    return proj_bundle_in(c, max_iter, ftol, -1, 0, rep);
 }
 
 /* triangulate track j from its estimated views (>= 2) */
@@ -658,9 +709,9 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
 
 /* the robust bundle, then noise, threshold and every observation again */
 static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_real max_ratio,
-                                     int sign, mvg_ba_report *rep, int *changed)
+                                     int sign, int step, mvg_ba_report *rep, int *changed)
 {
-    mvg_status st = proj_bundle(c, iter, ftol, rep);
+    mvg_status st = proj_bundle_in(c, iter, ftol, -1, step, rep);
     *changed = 0;
     if (st != MVG_OK) return st;
     st = mvg__recon_scale(c);
@@ -737,7 +788,7 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
          * every observation re-tested with the cheirality signs */
         c->loss = MVG_BA_LOSS_CAUCHY;
         st = proj_robust_bundle(c, o->final_iter < 10 ? o->final_iter : 10, PROJ_STEP_FTOL,
-                                o->max_ray_ratio, 1, br, &changed);
+                                o->max_ray_ratio, 1, 0, br, &changed);
         c->loss = MVG_BA_LOSS_NONE;
         if (st != MVG_OK) return st;
     } else {
@@ -754,7 +805,7 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
          * 9): 15 x 50 3 -> 2 solves for the same cost to 6 digits and the
          * same Delta1, stage 1 67.62 -> 58.65 M x86 instructions. */
         c->lambda0 = PROJ_WARM_LAMBDA0;
-        st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 1, br,
+        st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 1, 0, br,
                                 &changed);
         c->lambda0 = 0;
         if (st != MVG_OK || !changed) return st;
@@ -763,7 +814,7 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
      * least-squares (ML) estimate of the inliers it reports (both bundles
      * start warm: PROJ_WARM_LAMBDA0) */
     c->lambda0 = PROJ_WARM_LAMBDA0;
-    st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 0, br,
+    st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 0, 0, br,
                             &changed);
     if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, proj_final_ftol(c), br);
     c->lambda0 = 0;
@@ -869,7 +920,7 @@ static mvg_status proj_pair_scene(proj_ctx *c, const mvg_recon_projective_option
         }
         if (st == MVG_OK) {
             int changed;
-            st = proj_robust_bundle(c, o->pair_iter, MVG_R(1e-8), o->max_ray_ratio, 0, NULL,
+            st = proj_robust_bundle(c, o->pair_iter, MVG_R(1e-8), o->max_ray_ratio, 0, 0, NULL,
                                     &changed);
         }
     } else {
@@ -1056,13 +1107,13 @@ static mvg_status proj_step_bundle(proj_ctx *c, const mvg_recon_projective_optio
     if (n_est <= o->step_first ||
         (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)nb)) {
         if (o->robust)
-            st = proj_robust_bundle(c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, NULL,
+            st = proj_robust_bundle(c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, 1, NULL,
                                     &changed);
         else
             st = proj_bundle(c, o->step_iter, PROJ_STEP_FTOL, NULL);
         if (st != MVG_ENOMEM) *n_bundled = n_est;
     } else if (o->step_iter > 0 && n_est <= 2 * o->step_first) {
-        st = proj_bundle_in(c, o->step_iter, PROJ_STEP_FTOL, best, NULL);
+        st = proj_bundle_in(c, o->step_iter, PROJ_STEP_FTOL, best, o->robust, NULL);
         if (st == MVG_OK && o->robust) {
             /* the verdicts as after a whole bundle: noise, threshold
              * and every observation again (cheap: one pass) */
