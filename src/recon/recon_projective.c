@@ -8,6 +8,7 @@
 #include "mvg/fundamental.h"
 #include "mvg/normalize.h"
 #include "mvg/svd.h"
+#include "mvg/qr.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
 #include "recon_proj.h"
@@ -111,10 +112,69 @@ mvg_status mvg__tri_h(int k, const mvg_real *const *Ps, const mvg_real *x, mvg_r
     return st;
 }
 
+/* The DLT resection's system (Hartley §6): for each point two rows of
+ * A p = 0 (2n x 12, p the rows p1 | p2 | p3 of P),
+ *   u (p3 . X) - p1 . X = 0,  v (p3 . X) - p2 . X = 0,
+ * i.e. [-X 0 uX] and [0 -X vX].  P is its unit null vector (the smallest
+ * right singular vector).  Beyond six points the 2n x 12 matrix is first
+ * reduced to a 12 x 12 triangle R with the same singular values and right
+ * vectors (R = Q^T A, Q orthogonal), using its zeros and its twice-repeated
+ * X block: the rows [-X 0 uX] and [0 -X vX] are two row blocks that share
+ * the block X, so one Householder QR of X (n x 4, Q1^T X = [Rx; 0]) applied
+ * to the columns uX and vX gives Q1^T [X uX] = [Rx U1; 0 U2] and Q1^T [X vX]
+ * = [Rx V1; 0 V2]; then the QR of [U2; V2] (2(n - 4) x 4) gives R33:
+ *   R = [-Rx 0 U1; 0 -Rx V1; 0 0 R33]
+ * (the blocks' row order and signs do not change the singular vectors).
+ * That is ~160 n flops instead of the ~580 n of the Householder QR of the
+ * whole matrix (mvg_null_vector's reduction), the same backward-stable
+ * orthogonal reduction.  Up to six points the square (or wide) system goes
+ * to mvg_null_vector as it is.  Measured (issue 22, session 9, 15 x 50):
+ * mvg__resect_h 4.94 -> 3.51 M x86 instructions (13 calls), the final cost and
+ * Delta1 the same. */
+#define RESECT_SQUARE 6   /* points up to which A goes to mvg_null_vector as it is */
+
+/* the allocation plan of mvg__resect_h (and of its size query): n > 6:
+ * B = [X | uX | vX] (n x 12), S = [U2; V2] (2(n - 4) x 4), R (12 x 12), the
+ * reflectors' tau (4 + 4), then mvg_null_vector's room for R; else A (2n x
+ * 12) and mvg_null_vector's room for it */
+static mvg_status resect_plan(int n, mvg_arena *ws, mvg_real **B, mvg_real **S, mvg_real **R,
+                              mvg_real **tau)
+{
+    if (n <= RESECT_SQUARE) {
+        *B = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 24));
+        *S = *R = *tau = NULL;
+        if (!*B) return MVG_ENOMEM;
+        return mvg_arena_need(ws, mvg_null_vector_workspace(2 * n, 12));
+    }
+    *B = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 12));
+    *S = mvg_arena_reals(ws, mvg_size_mul((size_t)n - 4, 8));
+    *R = mvg_arena_reals(ws, 144);
+    *tau = mvg_arena_reals(ws, 8);
+    if (!*B || !*S || !*R || !*tau) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_null_vector_workspace(12, 12));
+}
+
 size_t mvg__resect_h_workspace(int n)
 {
-    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)n, 24)),
-                        mvg_null_vector_workspace(2 * n, 12));
+    mvg_arena a;
+    mvg_real *B, *S, *R, *tau;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, resect_plan(n, &a, &B, &S, &R, &tau));
+}
+
+/* y (m entries, stride ld) <- H^T y for the Householder reflector k of an
+ * mvg_qr_factor'ed m x nc matrix F (v_k below the diagonal of column k,
+ * implicit 1 at (k, k)): y -= tau (v . y) v */
+static void resect_reflect(int m, int k, const mvg_real *F, int ldf, mvg_real tau,
+                           mvg_real *y, int ld)
+{
+    mvg_real d = y[(size_t)k * ld];
+    int i;
+    for (i = k + 1; i < m; i++) d += F[(size_t)i * ldf + k] * y[(size_t)i * ld];
+    d *= tau;
+    y[(size_t)k * ld] -= d;
+    for (i = k + 1; i < m; i++) y[(size_t)i * ld] -= d * F[(size_t)i * ldf + k];
 }
 
 /* P (12) from n >= 6 homogeneous points X (4 each, unit) and images x.
@@ -122,23 +182,71 @@ size_t mvg__resect_h_workspace(int n)
 mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P[12],
                          mvg_real *ratio, mvg_arena *ws)
 {
-    mvg_real *A, smin;
+    mvg_real *A, *S, *R, *tau, smin;
     size_t mark = mvg_arena_mark(ws);
-    int i, c;
+    int i, c, k;
     mvg_status st;
-    A = mvg_arena_reals(ws, (size_t)n * 24);
-    if (!A) return MVG_ENOMEM;
+    if (n < 0 || (n > 0 && (!X || !x))) return MVG_EINVAL;
+    if (resect_plan(n, ws, &A, &S, &R, &tau) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    if (n <= RESECT_SQUARE) {
+        for (i = 0; i < n; i++) {
+            const mvg_real *Xi = X + 4 * i;
+            mvg_real u = x[2 * i], v = x[2 * i + 1];
+            mvg_real *r0 = A + 24 * i, *r1 = r0 + 12;
+            for (c = 0; c < 4; c++) {
+                /* u (p3 . X) - p1 . X = 0,  v (p3 . X) - p2 . X = 0 */
+                r0[c] = -Xi[c]; r0[4 + c] = 0; r0[8 + c] = u * Xi[c];
+                r1[c] = 0; r1[4 + c] = -Xi[c]; r1[8 + c] = v * Xi[c];
+            }
+        }
+        st = mvg_null_vector(2 * n, 12, A, 12, P, &smin, ratio, ws);
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    /* B = [X | uX | vX]; the QR of its first four columns (in place) and
+     * its reflectors applied to the other eight */
     for (i = 0; i < n; i++) {
         const mvg_real *Xi = X + 4 * i;
-        mvg_real u = x[2 * i], v = x[2 * i + 1];
-        mvg_real *r0 = A + 24 * i, *r1 = r0 + 12;
+        mvg_real u = x[2 * i], v = x[2 * i + 1], *b = A + 12 * i;
         for (c = 0; c < 4; c++) {
-            /* u (p3 . X) - p1 . X = 0,  v (p3 . X) - p2 . X = 0 */
-            r0[c] = -Xi[c]; r0[4 + c] = 0; r0[8 + c] = u * Xi[c];
-            r1[c] = 0; r1[4 + c] = -Xi[c]; r1[8 + c] = v * Xi[c];
+            b[c] = Xi[c];
+            b[4 + c] = u * Xi[c];
+            b[8 + c] = v * Xi[c];
         }
     }
-    st = mvg_null_vector(2 * n, 12, A, 12, P, &smin, ratio, ws);
+    st = mvg_qr_factor(n, 4, A, 12, tau);
+    if (st != MVG_OK) {                       /* NaN / Inf input */
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    for (k = 0; k < 4; k++)
+        for (c = 4; c < 12; c++) resect_reflect(n, k, A, 12, tau[k], A + c, 12);
+    /* S = [U2; V2], its R33 (in place) */
+    for (i = 4; i < n; i++)
+        for (c = 0; c < 4; c++) {
+            S[4 * (i - 4) + c] = A[12 * i + 4 + c];
+            S[4 * (n - 4 + i - 4) + c] = A[12 * i + 8 + c];
+        }
+    st = mvg_qr_factor(2 * (n - 4), 4, S, 4, tau + 4);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    /* R = [-Rx 0 U1; 0 -Rx V1; 0 0 R33] */
+    for (i = 0; i < 144; i++) R[i] = 0;
+    for (i = 0; i < 4; i++)
+        for (c = 0; c < 4; c++) {
+            mvg_real rx = c >= i ? -A[12 * i + c] : 0;
+            R[12 * i + c] = rx;
+            R[12 * (4 + i) + 4 + c] = rx;
+            R[12 * i + 8 + c] = A[12 * i + 4 + c];
+            R[12 * (4 + i) + 8 + c] = A[12 * i + 8 + c];
+            R[12 * (8 + i) + 8 + c] = c >= i ? S[4 * i + c] : 0;
+        }
+    st = mvg_null_vector(12, 12, R, 12, P, &smin, ratio, ws);
     mvg_arena_reset(ws, mark);
     return st;
 }
