@@ -165,7 +165,8 @@ static void test_resect_coplanar(void **state)
             int k;
             X[4 * i + 2] = 0;
             for (k = 0; k < 3; k++)
-                y[k] = P0[4 * k] * X[4 * i] + P0[4 * k + 1] * X[4 * i + 1] + P0[4 * k + 3] * X[4 * i + 3];
+                y[k] = P0[4 * k] * X[4 * i] + P0[4 * k + 1] * X[4 * i + 1] +
+                       P0[4 * k + 3] * X[4 * i + 3];
             x[2 * i] = y[0] / y[2];
             x[2 * i + 1] = y[1] / y[2];
         }

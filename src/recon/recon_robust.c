@@ -433,7 +433,8 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
         uint64_t vseed[RB_NDEGEN];
         mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9], gc[RB_NDEGEN][2];
         for (;;) {
-            while (nfit < nc && nopen < RB_NCAND && !rb_pair_settled(nfit, nc, nin, vd, ca, cb, cnt, nv)) {
+            while (nfit < nc && nopen < RB_NCAND &&
+                   !rb_pair_settled(nfit, nc, nin, vd, ca, cb, cnt, nv)) {
                 int ni;
                 mvg_real thr = c->thr, sig = 0;
                 unsigned char *bits = p.cons + (size_t)nfit * p.cbytes;
