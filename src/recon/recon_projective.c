@@ -129,18 +129,23 @@ mvg_status mvg__tri_h(int k, const mvg_real *const *Ps, const mvg_real *x, mvg_r
  * whole matrix (mvg_null_vector's reduction), the same backward-stable
  * orthogonal reduction.  Up to six points the square (or wide) system goes
  * to mvg_null_vector as it is.  Measured (issue 22, session 9, 15 x 50):
- * mvg__resect_h 4.94 -> 3.51 M x86 instructions (13 calls), the final cost and
- * Delta1 the same. */
+ * mvg__resect_h 4.94 -> 3.51 M x86 instructions (13 calls), the final
+ * cost and Delta1 the same.  In double only (RESECT_STRUCTURED): in float
+ * the same rounding-level change moves a weakly determined calibration
+ * (test_calib_select's common-axis scene) into another basin; float keeps
+ * the whole system and its results as before. */
 #define RESECT_SQUARE 6   /* points up to which A goes to mvg_null_vector as it is */
+#define RESECT_STRUCTURED (MVG_EPS < MVG_R(1e-10))   /* double */
 
-/* the allocation plan of mvg__resect_h (and of its size query): n > 6:
+/* the allocation plan of mvg__resect_h (and of its size query): n > 6
+ * (double):
  * B = [X | uX | vX] (n x 12), S = [U2; V2] (2(n - 4) x 4), R (12 x 12), the
  * reflectors' tau (4 + 4), then mvg_null_vector's room for R; else A (2n x
  * 12) and mvg_null_vector's room for it */
 static mvg_status resect_plan(int n, mvg_arena *ws, mvg_real **B, mvg_real **S, mvg_real **R,
                               mvg_real **tau)
 {
-    if (n <= RESECT_SQUARE) {
+    if (n <= RESECT_SQUARE || !RESECT_STRUCTURED) {
         *B = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 24));
         *S = *R = *tau = NULL;
         if (!*B) return MVG_ENOMEM;
@@ -191,7 +196,7 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
         mvg_arena_reset(ws, mark);
         return MVG_ENOMEM;
     }
-    if (n <= RESECT_SQUARE) {
+    if (n <= RESECT_SQUARE || !RESECT_STRUCTURED) {
         for (i = 0; i < n; i++) {
             const mvg_real *Xi = X + 4 * i;
             mvg_real u = x[2 * i], v = x[2 * i + 1];
@@ -474,8 +479,13 @@ static mvg_real proj_rms(const proj_ctx *c)
  * (ftol, max_iter).  Measured (issue 22, session 9, 15 x 50): the model
  * matched to 0.01-0.33 sigma^2 and the second steps left out would have
  * lowered the cost by 0-0.13 sigma^2; 14 -> 6 solves, the final cost and
- * Delta1 the same; stage 1 58.65 -> 48.77 M x86 instructions. */
+ * Delta1 the same; stage 1 58.65 -> 48.77 M x86 instructions.  In double
+ * only (PROJ_STEP_RULE), as PROJ_FINAL_EPS: in float the Oxford house's
+ * default run (test_calib_select's test_house_default) then lands its
+ * calibration search in the full model's implausible basin; float keeps
+ * the bundles as before. */
 #define PROJ_STEP_MODEL MVG_R(1.0)
+#define PROJ_STEP_RULE (MVG_EPS < MVG_R(1e-10))   /* double */
 
 /* whether the first step r of an intermediate bundle ends it (above) */
 static int proj_step_done(const proj_ctx *c, const mvg_ba_report *r)
@@ -524,7 +534,7 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
         bo.loss = c->loss;
         bo.loss_scale = c->thr * (MVG_R(2.385) / MVG__RECON_THR_MULT);
     }
-    if (step && max_iter > 1 && c->sigma > 0 && bo.loss == MVG_BA_LOSS_NONE) {
+    if (step && PROJ_STEP_RULE && max_iter > 1 && c->sigma > 0 && bo.loss == MVG_BA_LOSS_NONE) {
         /* an intermediate bundle: warm, and one step when it was the model's */
         if (!(c->lambda0 > 0)) bo.lambda0 = PROJ_WARM_LAMBDA0;
         bo.max_iter = 1;
