@@ -540,17 +540,19 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
         bo.max_iter = 1;
         st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
         if ((st == MVG_OK || st == MVG_ENOCONV) && r.iterations == 1 && !proj_step_done(c, &r)) {
-            mvg_ba_report r2;
+            /* (the first step's counts kept in scalars, not a second
+             * report: the stack of the microcontroller builds) */
+            mvg_real c0 = r.initial_cost;
+            int n0 = r.n_solves, j0 = r.n_rejected, l0 = r.n_linear_solves;
             bo.max_iter = max_iter - 1;
             bo.lambda0 = r.lambda;            /* where the first step left it */
-            st = mvg_ba_solve(&pb, &bo, c->x, &r2, c->ws);
+            st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
             if (st == MVG_OK || st == MVG_ENOCONV) {
-                r2.initial_cost = r.initial_cost;
-                r2.iterations += r.iterations;
-                r2.n_solves += r.n_solves;
-                r2.n_rejected += r.n_rejected;
-                r2.n_linear_solves += r.n_linear_solves;
-                r = r2;
+                r.initial_cost = c0;
+                r.iterations += 1;
+                r.n_solves += n0;
+                r.n_rejected += j0;
+                r.n_linear_solves += l0;
             }
         }
     } else {
