@@ -8,6 +8,7 @@
 #include "mvg/fundamental.h"
 #include "mvg/normalize.h"
 #include "mvg/svd.h"
+#include "mvg/qr.h"
 #include "mvg/mat3.h"
 #include "recon_internal.h"
 #include "recon_proj.h"
@@ -33,7 +34,10 @@
  * for nearly the same cost, so the first steps need next to no damping; a
  * step that does not lower the cost raises lambda tenfold as always.
  * Measured (issue 22): 15 x 50 4 -> 3 solves for the same cost to 12
- * digits; 100 x 5000 6 + 5 -> 4 + 3 full-size solves. */
+ * digits; 100 x 5000 6 + 5 -> 4 + 3 full-size solves.  The least-squares
+ * bundle of the final route without a gross error starts with it too
+ * (proj_robust_final, session 9), and so do the intermediate bundles of
+ * the robust route (PROJ_STEP_MODEL). */
 #define PROJ_WARM_LAMBDA0 MVG_R(1e-5)
 
 void mvg_recon_projective_options_default(mvg_recon_projective_options *o)
@@ -108,10 +112,74 @@ mvg_status mvg__tri_h(int k, const mvg_real *const *Ps, const mvg_real *x, mvg_r
     return st;
 }
 
+/* The DLT resection's system (Hartley §6): for each point two rows of
+ * A p = 0 (2n x 12, p the rows p1 | p2 | p3 of P),
+ *   u (p3 . X) - p1 . X = 0,  v (p3 . X) - p2 . X = 0,
+ * i.e. [-X 0 uX] and [0 -X vX].  P is its unit null vector (the smallest
+ * right singular vector).  Beyond six points the 2n x 12 matrix is first
+ * reduced to a 12 x 12 triangle R with the same singular values and right
+ * vectors (R = Q^T A, Q orthogonal), using its zeros and its twice-repeated
+ * X block: the rows [-X 0 uX] and [0 -X vX] are two row blocks that share
+ * the block X, so one Householder QR of X (n x 4, Q1^T X = [Rx; 0]) applied
+ * to the columns uX and vX gives Q1^T [X uX] = [Rx U1; 0 U2] and Q1^T [X vX]
+ * = [Rx V1; 0 V2]; then the QR of [U2; V2] (2(n - 4) x 4) gives R33:
+ *   R = [-Rx 0 U1; 0 -Rx V1; 0 0 R33]
+ * (the blocks' row order and signs do not change the singular vectors).
+ * That is ~160 n flops instead of the ~580 n of the Householder QR of the
+ * whole matrix (mvg_null_vector's reduction), the same backward-stable
+ * orthogonal reduction.  Up to six points the square (or wide) system goes
+ * to mvg_null_vector as it is.  Measured (issue 22, session 9, 15 x 50):
+ * mvg__resect_h 4.94 -> 3.51 M x86 instructions (13 calls), the final
+ * cost and Delta1 the same.  In double only (RESECT_STRUCTURED): in float
+ * the same rounding-level change moves a weakly determined calibration
+ * (test_calib_select's common-axis scene) into another basin; float keeps
+ * the whole system and its results as before. */
+#define RESECT_SQUARE 6   /* points up to which A goes to mvg_null_vector as it is */
+#define RESECT_STRUCTURED (MVG_EPS < MVG_R(1e-10))   /* double */
+
+/* the allocation plan of mvg__resect_h (and of its size query): n > 6
+ * (double):
+ * B = [X | uX | vX] (n x 12), S = [U2; V2] (2(n - 4) x 4), R (12 x 12), the
+ * reflectors' tau (4 + 4), then mvg_null_vector's room for R; else A (2n x
+ * 12) and mvg_null_vector's room for it */
+static mvg_status resect_plan(int n, mvg_arena *ws, mvg_real **B, mvg_real **S, mvg_real **R,
+                              mvg_real **tau)
+{
+    if (n <= RESECT_SQUARE || !RESECT_STRUCTURED) {
+        *B = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 24));
+        *S = *R = *tau = NULL;
+        if (!*B) return MVG_ENOMEM;
+        return mvg_arena_need(ws, mvg_null_vector_workspace(2 * n, 12));
+    }
+    *B = mvg_arena_reals(ws, mvg_size_mul((size_t)n, 12));
+    *S = mvg_arena_reals(ws, mvg_size_mul((size_t)n - 4, 8));
+    *R = mvg_arena_reals(ws, 144);
+    *tau = mvg_arena_reals(ws, 8);
+    if (!*B || !*S || !*R || !*tau) return MVG_ENOMEM;
+    return mvg_arena_need(ws, mvg_null_vector_workspace(12, 12));
+}
+
 size_t mvg__resect_h_workspace(int n)
 {
-    return mvg_size_add(mvg_ws_reals(mvg_size_mul((size_t)n, 24)),
-                        mvg_null_vector_workspace(2 * n, 12));
+    mvg_arena a;
+    mvg_real *B, *S, *R, *tau;
+    if (n < 0) return MVG_WS_INVALID;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, resect_plan(n, &a, &B, &S, &R, &tau));
+}
+
+/* y (m entries, stride ld) <- H^T y for the Householder reflector k of an
+ * mvg_qr_factor'ed m x nc matrix F (v_k below the diagonal of column k,
+ * implicit 1 at (k, k)): y -= tau (v . y) v */
+static void resect_reflect(int m, int k, const mvg_real *F, int ldf, mvg_real tau,
+                           mvg_real *y, int ld)
+{
+    mvg_real d = y[(size_t)k * ld];
+    int i;
+    for (i = k + 1; i < m; i++) d += F[(size_t)i * ldf + k] * y[(size_t)i * ld];
+    d *= tau;
+    y[(size_t)k * ld] -= d;
+    for (i = k + 1; i < m; i++) y[(size_t)i * ld] -= d * F[(size_t)i * ldf + k];
 }
 
 /* P (12) from n >= 6 homogeneous points X (4 each, unit) and images x.
@@ -119,23 +187,71 @@ size_t mvg__resect_h_workspace(int n)
 mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P[12],
                          mvg_real *ratio, mvg_arena *ws)
 {
-    mvg_real *A, smin;
+    mvg_real *A, *S, *R, *tau, smin;
     size_t mark = mvg_arena_mark(ws);
-    int i, c;
+    int i, c, k;
     mvg_status st;
-    A = mvg_arena_reals(ws, (size_t)n * 24);
-    if (!A) return MVG_ENOMEM;
+    if (n < 0 || (n > 0 && (!X || !x))) return MVG_EINVAL;
+    if (resect_plan(n, ws, &A, &S, &R, &tau) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return MVG_ENOMEM;
+    }
+    if (n <= RESECT_SQUARE || !RESECT_STRUCTURED) {
+        for (i = 0; i < n; i++) {
+            const mvg_real *Xi = X + 4 * i;
+            mvg_real u = x[2 * i], v = x[2 * i + 1];
+            mvg_real *r0 = A + 24 * i, *r1 = r0 + 12;
+            for (c = 0; c < 4; c++) {
+                /* u (p3 . X) - p1 . X = 0,  v (p3 . X) - p2 . X = 0 */
+                r0[c] = -Xi[c]; r0[4 + c] = 0; r0[8 + c] = u * Xi[c];
+                r1[c] = 0; r1[4 + c] = -Xi[c]; r1[8 + c] = v * Xi[c];
+            }
+        }
+        st = mvg_null_vector(2 * n, 12, A, 12, P, &smin, ratio, ws);
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    /* B = [X | uX | vX]; the QR of its first four columns (in place) and
+     * its reflectors applied to the other eight */
     for (i = 0; i < n; i++) {
         const mvg_real *Xi = X + 4 * i;
-        mvg_real u = x[2 * i], v = x[2 * i + 1];
-        mvg_real *r0 = A + 24 * i, *r1 = r0 + 12;
+        mvg_real u = x[2 * i], v = x[2 * i + 1], *b = A + 12 * i;
         for (c = 0; c < 4; c++) {
-            /* u (p3 . X) - p1 . X = 0,  v (p3 . X) - p2 . X = 0 */
-            r0[c] = -Xi[c]; r0[4 + c] = 0; r0[8 + c] = u * Xi[c];
-            r1[c] = 0; r1[4 + c] = -Xi[c]; r1[8 + c] = v * Xi[c];
+            b[c] = Xi[c];
+            b[4 + c] = u * Xi[c];
+            b[8 + c] = v * Xi[c];
         }
     }
-    st = mvg_null_vector(2 * n, 12, A, 12, P, &smin, ratio, ws);
+    st = mvg_qr_factor(n, 4, A, 12, tau);
+    if (st != MVG_OK) {                       /* NaN / Inf input */
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    for (k = 0; k < 4; k++)
+        for (c = 4; c < 12; c++) resect_reflect(n, k, A, 12, tau[k], A + c, 12);
+    /* S = [U2; V2], its R33 (in place) */
+    for (i = 4; i < n; i++)
+        for (c = 0; c < 4; c++) {
+            S[4 * (i - 4) + c] = A[12 * i + 4 + c];
+            S[4 * (n - 4 + i - 4) + c] = A[12 * i + 8 + c];
+        }
+    st = mvg_qr_factor(2 * (n - 4), 4, S, 4, tau + 4);
+    if (st != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    /* R = [-Rx 0 U1; 0 -Rx V1; 0 0 R33] */
+    for (i = 0; i < 144; i++) R[i] = 0;
+    for (i = 0; i < 4; i++)
+        for (c = 0; c < 4; c++) {
+            mvg_real rx = c >= i ? -A[12 * i + c] : 0;
+            R[12 * i + c] = rx;
+            R[12 * (4 + i) + 4 + c] = rx;
+            R[12 * i + 8 + c] = A[12 * i + 4 + c];
+            R[12 * (4 + i) + 8 + c] = A[12 * i + 8 + c];
+            R[12 * (8 + i) + 8 + c] = c >= i ? S[4 * i + c] : 0;
+        }
+    st = mvg_null_vector(12, 12, R, 12, P, &smin, ratio, ws);
     mvg_arena_reset(ws, mark);
     return st;
 }
@@ -347,13 +463,47 @@ static mvg_real proj_rms(const proj_ctx *c)
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
+/* The intermediate bundles of the robust route (after an added view, whole
+ * or local: they seed the next resections and re-tests, the final bundles
+ * converge whatever they leave) start warm (PROJ_WARM_LAMBDA0: every view
+ * but the new one sits at the last bundle's optimum) and stop after their
+ * first step when it was the step its quadratic model predicted: the
+ * actual decrease within PROJ_STEP_MODEL sigma^2 of the predicted one
+ * (actual / rho, rho the gain ratio of the step; sigma the noise estimate
+ * of the last re-test, in the residuals' units).  With lambda 1e-5 the
+ * step is the Gauss-Newton one to 1e-5 of the diagonal, so its model's
+ * minimum is the Gauss-Newton point; a model that held along the step
+ * leaves a decrease of about its own error to a second step.  Otherwise
+ * (the model was off, a robust loss, no sigma yet) the bundle goes on as
+ * before, from the damping the first step left, with the same stop
+ * (ftol, max_iter).  Measured (issue 22, session 9, 15 x 50): the model
+ * matched to 0.01-0.33 sigma^2 and the second steps left out would have
+ * lowered the cost by 0-0.13 sigma^2; 14 -> 6 solves, the final cost and
+ * Delta1 the same; stage 1 58.65 -> 48.77 M x86 instructions.  In double
+ * only (PROJ_STEP_RULE), as PROJ_FINAL_EPS: in float the Oxford house's
+ * default run (test_calib_select's test_house_default) then lands its
+ * calibration search in the full model's implausible basin; float keeps
+ * the bundles as before. */
+#define PROJ_STEP_MODEL MVG_R(1.0)
+#define PROJ_STEP_RULE (MVG_EPS < MVG_R(1e-10))   /* double */
+
+/* whether the first step r of an intermediate bundle ends it (above) */
+static int proj_step_done(const proj_ctx *c, const mvg_ba_report *r)
+{
+    mvg_real d = r->initial_cost - r->final_cost, rho = r->gain_ratio;
+    if (r->termination != MVG_BA_MAX_ITER) return 1;   /* it stopped on its own */
+    if (!(rho > 0) || !(d > 0)) return 0;
+    return MVG_M(fabs)(d - d / rho) <= PROJ_STEP_MODEL * c->sigma * c->sigma;
+}
+
 /* The bundle over the whole scene (local < 0), or a local one over view
  * `local` alone: that camera and the points it sees free, every other
  * camera and point fixed (so the reduced system is that camera's 12 x 12
  * block and the other observations of its points only fill the point
- * blocks). */
+ * blocks). step:
+ * an intermediate bundle of the robust route (PROJ_STEP_MODEL above). */
 static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int local,
-                                 mvg_ba_report *rep)
+                                 int step, mvg_ba_report *rep)
 {
     mvg_ba_problem pb;
     mvg_ba_options bo;
@@ -384,7 +534,30 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
         bo.loss = c->loss;
         bo.loss_scale = c->thr * (MVG_R(2.385) / MVG__RECON_THR_MULT);
     }
-    st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+    if (step && PROJ_STEP_RULE && max_iter > 1 && c->sigma > 0 && bo.loss == MVG_BA_LOSS_NONE) {
+        /* an intermediate bundle: warm, and one step when it was the model's */
+        if (!(c->lambda0 > 0)) bo.lambda0 = PROJ_WARM_LAMBDA0;
+        bo.max_iter = 1;
+        st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+        if ((st == MVG_OK || st == MVG_ENOCONV) && r.iterations == 1 && !proj_step_done(c, &r)) {
+            /* (the first step's counts kept in scalars, not a second
+             * report: the stack of the microcontroller builds) */
+            mvg_real c0 = r.initial_cost;
+            int n0 = r.n_solves, j0 = r.n_rejected, l0 = r.n_linear_solves;
+            bo.max_iter = max_iter - 1;
+            bo.lambda0 = r.lambda;            /* where the first step left it */
+            st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+            if (st == MVG_OK || st == MVG_ENOCONV) {
+                r.initial_cost = c0;
+                r.iterations += 1;
+                r.n_solves += n0;
+                r.n_rejected += j0;
+                r.n_linear_solves += l0;
+            }
+        }
+    } else {
+        st = mvg_ba_solve(&pb, &bo, c->x, &r, c->ws);
+    }
     if (rep) *rep = r;
     if (st == MVG_ENOCONV) st = MVG_OK;
     /* unit scale for cameras (but the reference) and points */
@@ -409,7 +582,7 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
 
 static mvg_status proj_bundle(proj_ctx *c, int max_iter, mvg_real ftol, mvg_ba_report *rep)
 {
-    return proj_bundle_in(c, max_iter, ftol, -1, rep);
+    return proj_bundle_in(c, max_iter, ftol, -1, 0, rep);
 }
 
 /* triangulate track j from its estimated views (>= 2) */
@@ -656,9 +829,9 @@ size_t mvg_recon_projective_workspace(const mvg_tracks *t,
 
 /* the robust bundle, then noise, threshold and every observation again */
 static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_real max_ratio,
-                                     int sign, mvg_ba_report *rep, int *changed)
+                                     int sign, int step, mvg_ba_report *rep, int *changed)
 {
-    mvg_status st = proj_bundle(c, iter, ftol, rep);
+    mvg_status st = proj_bundle_in(c, iter, ftol, -1, step, rep);
     *changed = 0;
     if (st != MVG_OK) return st;
     st = mvg__recon_scale(c);
@@ -735,21 +908,33 @@ static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_opti
          * every observation re-tested with the cheirality signs */
         c->loss = MVG_BA_LOSS_CAUCHY;
         st = proj_robust_bundle(c, o->final_iter < 10 ? o->final_iter : 10, PROJ_STEP_FTOL,
-                                o->max_ray_ratio, 1, br, &changed);
+                                o->max_ray_ratio, 1, 0, br, &changed);
         c->loss = MVG_BA_LOSS_NONE;
         if (st != MVG_OK) return st;
     } else {
-        /* least squares from the step bundles' state (Hartley's lambda0),
-         * then every observation re-tested with the cheirality signs */
-        st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 1, br,
+        /* least squares from the step bundles' state, then every
+         * observation re-tested with the cheirality signs.  It starts warm
+         * too (PROJ_WARM_LAMBDA0, not Hartley's 1e-3): no observation
+         * there is a gross error (PROJ_GROSS_MULT), every view but those
+         * resected since the last bundle sits at a bundle's optimum, so
+         * the first step is all but the Gauss-Newton one, and the next one
+         * already lowers the cost by less than PROJ_FINAL_EPS sigma^2;
+         * with 1e-3 the first step stopped short and a third solve was
+         * needed to meet the stop.  A step that does not lower the cost
+         * raises lambda tenfold as always.  Measured (issue 22, session
+         * 9): 15 x 50 3 -> 2 solves for the same cost to 6 digits and the
+         * same Delta1, stage 1 67.62 -> 58.65 M x86 instructions. */
+        c->lambda0 = PROJ_WARM_LAMBDA0;
+        st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 1, 0, br,
                                 &changed);
+        c->lambda0 = 0;
         if (st != MVG_OK || !changed) return st;
     }
     /* least squares on the inliers, re-tested once more: the answer is the
      * least-squares (ML) estimate of the inliers it reports (both bundles
      * start warm: PROJ_WARM_LAMBDA0) */
     c->lambda0 = PROJ_WARM_LAMBDA0;
-    st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 0, br,
+    st = proj_robust_bundle(c, o->final_iter, proj_final_ftol(c), o->max_ray_ratio, 0, 0, br,
                             &changed);
     if (st == MVG_OK && changed) st = proj_bundle(c, o->final_iter, proj_final_ftol(c), br);
     c->lambda0 = 0;
@@ -855,7 +1040,7 @@ static mvg_status proj_pair_scene(proj_ctx *c, const mvg_recon_projective_option
         }
         if (st == MVG_OK) {
             int changed;
-            st = proj_robust_bundle(c, o->pair_iter, MVG_R(1e-8), o->max_ray_ratio, 0, NULL,
+            st = proj_robust_bundle(c, o->pair_iter, MVG_R(1e-8), o->max_ray_ratio, 0, 0, NULL,
                                     &changed);
         }
     } else {
@@ -1042,13 +1227,13 @@ static mvg_status proj_step_bundle(proj_ctx *c, const mvg_recon_projective_optio
     if (n_est <= o->step_first ||
         (left > 0 && (mvg_real)n_est >= (1 + o->step_growth) * (mvg_real)nb)) {
         if (o->robust)
-            st = proj_robust_bundle(c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, NULL,
+            st = proj_robust_bundle(c, o->step_iter, PROJ_STEP_FTOL, o->max_ray_ratio, 0, 1, NULL,
                                     &changed);
         else
             st = proj_bundle(c, o->step_iter, PROJ_STEP_FTOL, NULL);
         if (st != MVG_ENOMEM) *n_bundled = n_est;
     } else if (o->step_iter > 0 && n_est <= 2 * o->step_first) {
-        st = proj_bundle_in(c, o->step_iter, PROJ_STEP_FTOL, best, NULL);
+        st = proj_bundle_in(c, o->step_iter, PROJ_STEP_FTOL, best, o->robust, NULL);
         if (st == MVG_OK && o->robust) {
             /* the verdicts as after a whole bundle: noise, threshold
              * and every observation again (cheap: one pass) */

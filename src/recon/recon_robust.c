@@ -315,6 +315,40 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     return MVG_OK;
 }
 
+/* Whether the choice among the candidates is already made by the nfit
+ * fitted first (the widest): the winner is the widest open candidate with
+ * at least 90% of the most inliers, and no candidate still to fit can
+ * have more inliers than the tracks its pair shares (cnt).  So when the
+ * widest open candidate within 90% of the most fitted inliers is also
+ * within 90% of every unfitted candidate's shared tracks, fitting them
+ * cannot move the 90% mark above it, nor put a wider one before it: the
+ * fits left would not change the winner, only spend their RANSACs.  The
+ * verdicts (rb_pair_verdict) are asked as before of the winner and of
+ * the most inliers among those fitted; when one is a homography it is
+ * dropped and the rule asked again (more candidates fitted as needed).
+ * The fits taken draw the same seeds in the same order as fitting all
+ * RB_NCAND did (each fit's draws are its own, made in candidate order),
+ * so the pair, its F and consensus are the ones of fitting all when the
+ * candidates asked are general; only the random state after differs (the
+ * resections' samples, drawn only where a view has outliers).  On clean
+ * tracks every pair's inliers are about its shared tracks and the first
+ * fit decides; with mismatches (a pair at 10% mismatches keeps ~81% of
+ * its tracks) the rule seldom holds and every candidate is fitted as
+ * before.  Measured (issue 22, session 9): 15 x 50 8 -> 1 RANSAC of F. */
+static int rb_pair_settled(int nfit, int nc, const int *nin, const signed char *vd,
+                           const int *ca, const int *cb, const int *cnt, int nv)
+{
+    int i, top = -1, win;
+    for (i = 0; i < nfit; i++)
+        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top])) top = i;
+    if (top < 0) return 0;
+    for (win = 0; win < nfit; win++)
+        if (nin[win] > 0 && vd[win] <= MVG_PAIR_GENERAL && 10 * nin[win] >= 9 * nin[top]) break;
+    for (i = nfit; i < nc; i++)
+        if (10 * nin[win] < 9 * cnt[ca[i] * nv + cb[i]]) return 0;
+    return 1;
+}
+
 mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
                                  int *pa, int *pb, mvg_real F[9], mvg_recon_projective_report *r,
                                  unsigned *degen)
@@ -399,7 +433,8 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
         uint64_t vseed[RB_NDEGEN];
         mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9], gc[RB_NDEGEN][2];
         for (;;) {
-            while (nfit < nc && nopen < RB_NCAND) {
+            while (nfit < nc && nopen < RB_NCAND &&
+                   !rb_pair_settled(nfit, nc, nin, vd, ca, cb, cnt, nv)) {
                 int ni;
                 mvg_real thr = c->thr, sig = 0;
                 unsigned char *bits = p.cons + (size_t)nfit * p.cbytes;
@@ -527,7 +562,7 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
                                    int *ok, int *few)
 {
     size_t mark = mvg_arena_mark(c->ws);
-    int n = 0, k, i, it, lim, best = -1, *oi;
+    int n = 0, k, i, it, lim, best = -1, *oi, all;
     mvg_real *X, *x, *Xc, *xc, Pc[12], ratio;
     unsigned char *mask, *mbest;
     mvg_status st = MVG_OK;
@@ -557,7 +592,8 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
         best = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mbest);
         for (k = 0; k < 12; k++) P[k] = Pc[k];
     }
-    lim = best == n ? 0 : rb_needed((mvg_real)(best > 0 ? best : 0) / (mvg_real)n, 6, c->ransac_iter);
+    all = best == n;         /* P is the fit on every point, all agree */
+    lim = all ? 0 : rb_needed((mvg_real)(best > 0 ? best : 0) / (mvg_real)n, 6, c->ransac_iter);
     for (it = 0; it < lim; it++) {
         int s[6], a, m;
         for (a = 0; a < 6; a++) {
@@ -582,8 +618,13 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
             lim = rb_needed((mvg_real)best / (mvg_real)n, 6, c->ransac_iter);
         }
     }
-    /* refit on the consensus until it stops changing */
-    for (it = 0; it < 4 && best >= 6; it++) {
+    /* refit on the consensus until it stops changing.  Not when the
+     * consensus of the fit on all the points is all of them (best == n
+     * before any sample, lim = 0): the refit would solve the same system
+     * again (the same rows in the same order, hence the same P to the bit
+     * and the same consensus) - half of the resections of a clean view
+     * (issue 22, session 9: 26 -> 13 DLTs on 15 x 50) */
+    for (it = all ? 4 : 0; it < 4 && best >= 6; it++) {
         int m = 0, l, same = 1;
         for (k = 0; k < n; k++) {
             if (!mbest[k]) continue;
