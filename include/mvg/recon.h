@@ -81,7 +81,16 @@ typedef struct mvg_recon_projective_options {
                                  added by DLT resection (>= 6; 6)             */
     int pair_iter;            /* LM iterations refining the initial pair (30)  */
     int step_iter;            /* LM iterations of the intermediate bundles,
-                                 whole-scene and local (10; 0 = none)        */
+                                 whole-scene and local (10; 0 = none).  On
+                                 the robust route, in double, they start at
+                                 lambda 1e-5 and end after their first step
+                                 when its actual cost decrease is within
+                                 1 sigma^2 of the decrease its quadratic
+                                 model predicted (recon_projective.c,
+                                 proj_step_done); the final least-squares
+                                 bundle without a gross error also starts
+                                 at 1e-5, in both precisions (not
+                                 Hartley's 1e-3)                           */
     int step_first;           /* an intermediate bundle of the whole scene
                                  follows every added view while at most this
                                  many views are estimated (10; >= 2) ...     */
