@@ -439,6 +439,10 @@ size_t mvg_recon_search_workspace(int n_views, int n_points);
  * pipeline then takes every distinct kept candidate of three views through
  * stage 6 (not only n_final).  pr must satisfy
  * the sign conditions of stage 2 (call mvg_recon_quasi_affine first).
+ * Workspace: mvg_recon_search_workspace(pr->n_views, pr->n_points) (its
+ * tables - the report it fills, the fallback planes, the sweep's copy of
+ * the kept candidates - the quasi-affine coordinates, and stages 3 and 5
+ * one after another); rep may not lie in ws's free part.
  * @param v0    the LP plane
  * @param K, v  out: the winner
  * @return MVG_OK; MVG_EINVAL; MVG_ENOTPD (no plane of max_tries gave a

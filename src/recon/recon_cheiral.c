@@ -412,16 +412,29 @@ static size_t modulus_workspace(int nv)
     return mvg_arena_query(&a, modulus_plan(nv, &a, &roots, &kinds));
 }
 
-/* The allocation plan of mvg_recon_search (and of its size query): the
- * quasi-affine coordinates Z ((nv + np) x 3), then room for K from the
+/* mvg_recon_search's tables, in its arena instead of its frame (stages
+ * 3-4 run far below the pipeline's arena peak, while their frames were on
+ * the stack's worst chain): the report it fills (copied out at the end),
+ * the options when none are given, the fallback planes (search_fb_keep)
+ * and the sweep's copy of the kept candidates (search_sweep) */
+typedef struct search_tab {
+    mvg_recon_search_report r;
+    mvg_recon_search_options od;
+    mvg_real fb_v[3 * SEARCH_FALLBACK], fb_C[9 * SEARCH_FALLBACK], fb_score[SEARCH_FALLBACK];
+    mvg_real swK[MVG_RECON_SEARCH_KEEP][9], swv[MVG_RECON_SEARCH_KEEP][3];
+} search_tab;
+
+/* The allocation plan of mvg_recon_search (and of its size query): its
+ * tables (search_tab), the quasi-affine coordinates Z ((nv + np) x 3), then room for K from the
  * plane, the clipping eigen-decomposition and stage 5, run one after
  * another, and with three or more views (any three may be the estimated
  * ones) for the modulus starts after them. */
-static mvg_status search_plan(int nv, int np, mvg_arena *ws, mvg_real **Z)
+static mvg_status search_plan(int nv, int np, mvg_arena *ws, mvg_real **Z, search_tab **tab)
 {
     mvg_status st;
+    *tab = (search_tab *)mvg_arena_alloc(ws, sizeof(search_tab));
     *Z = mvg_arena_reals(ws, mvg_size_mul((size_t)nv + (size_t)np, 3));
-    if (!*Z) return MVG_ENOMEM;
+    if (!*tab || !*Z) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_recon_k_from_plane_workspace(nv))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_eig_workspace(3))) != MVG_OK ||
         (st = mvg_arena_need(ws, mvg_recon_p2e_workspace(nv))) != MVG_OK)
@@ -433,9 +446,10 @@ size_t mvg_recon_search_workspace(int n_views, int n_points)
 {
     mvg_arena a;
     mvg_real *Z;
+    search_tab *tab;
     if (n_views < 1 || n_points < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    return mvg_arena_query(&a, search_plan(n_views, n_points, &a, &Z));
+    return mvg_arena_query(&a, search_plan(n_views, n_points, &a, &Z, &tab));
 }
 
 /* The modulus starts (three views): every real or near-real root of the
@@ -607,14 +621,14 @@ static mvg_status search_fallback(const mvg_projective *pr, const mvg_recon_sear
  * 1/8 .. 16): with three views the eq. (5) basin of the true plane is
  * narrow along it, and the search above may land beside it (a local
  * minimum with a wrong K); K from the §8 system at f v (clipped C if
- * not positive definite).  r, bestK, bestv updated as search_refine.
- * MVG_OK or MVG_ENOMEM. */
+ * not positive definite).  r, bestK, bestv updated as search_refine;
+ * swK, swv (MVG_RECON_SEARCH_KEEP each): room for the copy of the kept
+ * candidates the sweep starts from.  MVG_OK or MVG_ENOMEM. */
 static mvg_status search_sweep(const mvg_projective *pr, const mvg_recon_search_options *o,
                                mvg_recon_search_report *r, mvg_real bestK[9], mvg_real bestv[3],
-                               mvg_arena *ws)
+                               mvg_real (*swK)[9], mvg_real (*swv)[3], mvg_arena *ws)
 {
     mvg_recon_kinf_info kinf;
-    mvg_real swK[MVG_RECON_SEARCH_KEEP][9], swv[MVG_RECON_SEARCH_KEEP][3];
     int nsw = r->n_kept < o->n_sweep ? r->n_kept : o->n_sweep, f, pencil, j, k;
     mvg_status st;
     if (mvg__other_views(pr) > 3) nsw = 0;
@@ -651,10 +665,9 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
                             mvg_real K[9], mvg_real v[3], mvg_recon_search_report *rep,
                             mvg_arena *ws)
 {
-    mvg_recon_search_options od;
-    mvg_recon_search_report r;
+    search_tab *tab;
+    mvg_recon_search_report *r;
     mvg_recon_kinf_info kinf;
-    mvg_real fb_v[3 * SEARCH_FALLBACK], fb_C[9 * SEARCH_FALLBACK], fb_score[SEARCH_FALLBACK];
     int nfb = 0;
     mvg_rng rng;
     mvg_real *Z, c[3] = {0, 0, 0}, bestK[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, bestv[3] = {0, 0, 0};
@@ -667,20 +680,21 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     if (st != MVG_OK) return st;
     if (t && !tracks_match(t, pr)) return MVG_EINVAL;
     if (!mvg_all_finite(v0, 3)) return MVG_EINVAL;
-    if (!o) {
-        mvg_recon_search_options_default(&od);
-        o = &od;
-    }
-    if (o->n_candidates < 1 || o->max_tries < 0 || o->n_sweep < 0 ||
-        o->n_sweep > MVG_RECON_SEARCH_KEEP || (o->modulus != 0 && o->modulus != 1))
+    if (o && (o->n_candidates < 1 || o->max_tries < 0 || o->n_sweep < 0 ||
+        o->n_sweep > MVG_RECON_SEARCH_KEEP || (o->modulus != 0 && o->modulus != 1)))
         return MVG_EINVAL;
     if (mvg__other_views(pr) < 2) return MVG_EDEGENERATE;
     many = mvg__other_views(pr) > 3;
     mark = mvg_arena_mark(ws);
-    if ((st = search_plan(pr->n_views, pr->n_points, ws, &Z)) != MVG_OK) {
+    if ((st = search_plan(pr->n_views, pr->n_points, ws, &Z, &tab)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
     }
+    if (!o) {
+        mvg_recon_search_options_default(&tab->od);
+        o = &tab->od;
+    }
+    r = &tab->r;
     nz = search_coords(pr, v0, Z, c, &np_ok);
     if (np_ok < 1) {
         mvg_arena_reset(ws, mark);
@@ -688,11 +702,11 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
     }
     for (k = 0; k < 3; k++) c[k] /= (mvg_real)np_ok;
 
-    memset(&r, 0, sizeof r);
-    r.best = -1;
-    r.lp_cost = -1;
-    r.modulus_roots = -1;
-    r.best_cost = MVG_REAL_MAX;
+    memset(r, 0, sizeof *r);
+    r->best = -1;
+    r->lp_cost = -1;
+    r->modulus_roots = -1;
+    r->best_cost = MVG_REAL_MAX;
     mvg_rng_seed(&rng, o->seed);
     /* The draws stop at n_candidates refines, or earlier, with more than
      * four views (where the pencil sweep is off: eq. (5)'s basin of the
@@ -704,14 +718,14 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
      * 0.004 at p = 0.5; with every refine in one basin, the 32 draws gave
      * 0.7^32 = 1e-5 at p = 0.3). */
     agree = 0;
-    for (tries = 0; tries <= o->max_tries && r.refined < o->n_candidates &&
+    for (tries = 0; tries <= o->max_tries && r->refined < o->n_candidates &&
                     !(many && agree >= SEARCH_AGREE);
          tries++) {
         mvg_real w[3] = {0, 0, 0}, vc[3], Kc[9], cost = 0, prevK[9];
-        int had = r.best >= 0;
+        int had = r->best >= 0;
         if (tries > 0 && !search_sample(&rng, Z, nz, c, w)) continue;
         for (k = 0; k < 3; k++) vc[k] = v0[k] + w[k];
-        r.tried++;
+        r->tried++;
         st = mvg_recon_k_from_plane(pr, vc, Kc, &kinf, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
@@ -719,34 +733,35 @@ mvg_status mvg_recon_search(const mvg_tracks *t, const mvg_projective *pr,
         }
         /* keep the planes whose system comes closest to a solution for the
          * fallback below */
-        if (st == MVG_ENOTPD) search_fb_keep(&kinf, vc, fb_v, fb_C, fb_score, &nfb);
+        if (st == MVG_ENOTPD) search_fb_keep(&kinf, vc, tab->fb_v, tab->fb_C, tab->fb_score, &nfb);
         if (st != MVG_OK) continue;
-        r.positive_definite++;
+        r->positive_definite++;
         for (k = 0; k < 9; k++) prevK[k] = bestK[k];
-        st = search_refine(pr, o, Kc, vc, &r, bestK, bestv, &cost, ws);
+        st = search_refine(pr, o, Kc, vc, r, bestK, bestv, &cost, ws);
         if (st == MVG_ENOMEM) {
             mvg_arena_reset(ws, mark);
             return st;
         }
         if (st != MVG_OK) continue;
-        if (tries == 0) r.lp_cost = cost;
+        if (tries == 0) r->lp_cost = cost;
         /* Kc: the refined K; a new best in another basin restarts at 1 */
         if (!search_same_k(Kc, bestK)) agree = 0;
         else if (had && !search_same_k(bestK, prevK)) agree = 1;
         else agree++;
     }
-    st = r.best < 0 ? search_fallback(pr, o, fb_v, fb_C, nfb, &r, bestK, bestv, ws) : MVG_OK;
-    if (st == MVG_OK) st = search_sweep(pr, o, &r, bestK, bestv, ws);
+    st = r->best < 0 ? search_fallback(pr, o, tab->fb_v, tab->fb_C, nfb, r, bestK, bestv, ws) : MVG_OK;
+    if (st == MVG_OK) st = search_sweep(pr, o, r, bestK, bestv, tab->swK, tab->swv, ws);
     /* the basins the two motions admit (three views) */
     if (st == MVG_OK && o->modulus && mvg__other_views(pr) == 2)
-        st = search_modulus(pr, v0, Z, nz, np_ok, o, &r, bestK, bestv, ws);
+        st = search_modulus(pr, v0, Z, nz, np_ok, o, r, bestK, bestv, ws);
     if (st == MVG_ENOMEM) {
         mvg_arena_reset(ws, mark);
         return st;
     }
+    if (rep) *rep = *r;
+    st = r->best < 0 ? MVG_ENOTPD : MVG_OK;
     mvg_arena_reset(ws, mark);
-    if (rep) *rep = r;
-    if (r.best < 0) return MVG_ENOTPD;
+    if (st != MVG_OK) return st;
     for (k = 0; k < 9; k++) K[k] = bestK[k];
     for (k = 0; k < 3; k++) v[k] = bestv[k];
     return MVG_OK;
