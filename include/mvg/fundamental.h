@@ -152,7 +152,9 @@ typedef struct mvg_ransac_report {
 
 void mvg_ransac_options_default(mvg_ransac_options *o);
 /* Bytes of arena mvg_fundamental_ransac(n, ...) takes, for either
- * minimal solver (0 for n < 0). */
+ * minimal solver (0 for n < 0): the refit's copies of the inliers (4 n
+ * reals), two masks (n bytes each), the samples and the candidate and best
+ * models (68 reals), and the solvers' own. */
 size_t mvg_fundamental_ransac_workspace(int n);
 /* Robust F: RANSAC over minimal samples (7- or 8-point), inliers by Sampson
  * distance, then the normalized 8-point refit on the inliers, repeated until

@@ -63,7 +63,9 @@ mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x
 /* --------------------------------------------------------------- RANSAC */
 
 /* Arena bytes mvg_homography_ransac(n, ...) takes (the rule of core.h; the
- * refit on all n counted, and checked before anything is written); 0 for
+ * refit on all n counted, and checked before anything is written): the
+ * refit's copies of the inliers (4 n reals), two masks (n bytes each), the
+ * samples and the candidate and best H (34 reals), and the DLT's own; 0 for
  * n < 0. */
 size_t mvg_homography_ransac_workspace(int n);
 /* Robust H: RANSAC over 4-point samples (a sample with three points
@@ -208,7 +210,10 @@ typedef struct mvg_pair_degeneracy_report {
 
 void mvg_pair_degeneracy_options_default(mvg_pair_degeneracy_options *o);
 /* Arena bytes mvg_pair_degeneracy(n, ...) takes (the rule of core.h; both
- * RANSACs' room checked before anything is written); 0 for n < 0. */
+ * RANSACs' room checked before anything is written): three masks (n bytes
+ * each), n residuals, the report under construction and the RANSACs'
+ * options (copied to *report at the end: report may not lie in ws's free
+ * part), then the larger RANSAC's; 0 for n < 0. */
 size_t mvg_pair_degeneracy_workspace(int n);
 /* Classify a pair of views from its n matches.  Runs mvg_fundamental_ransac
  * and mvg_homography_ransac on the same matches with the same threshold and

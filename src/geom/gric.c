@@ -212,18 +212,27 @@ void mvg_pair_degeneracy_options_default(mvg_pair_degeneracy_options *o)
     mvg_ransac_options_default(&o->ransac);
 }
 
+/* mvg_pair_degeneracy's report under construction and the RANSACs'
+ * options, in its arena (pd_plan) instead of its frame: the frame is under
+ * the RANSACs' progress callback on the stack's worst chain */
+typedef struct pd_tab {
+    mvg_pair_degeneracy_report rep;
+    mvg_ransac_options ro;
+} pd_tab;
+
 /* The allocation plan of mvg_pair_degeneracy (and of its size query): the
- * F, H and union inlier masks (n each), the residuals e (n), then room for
- * the two RANSACs, run one after the other. */
+ * F, H and union inlier masks (n each), the residuals e (n), its tables
+ * (pd_tab), then room for the two RANSACs, run one after the other. */
 static mvg_status pd_plan(int n, mvg_arena *ws, unsigned char **mf, unsigned char **mh,
-                          unsigned char **mu, mvg_real **e)
+                          unsigned char **mu, mvg_real **e, pd_tab **tab)
 {
     mvg_status st;
     *mf = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
     *mh = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
     *mu = (unsigned char *)mvg_arena_alloc(ws, (size_t)n);
     *e = mvg_arena_reals(ws, (size_t)n);
-    if (!*mf || !*mh || !*mu || !*e) return MVG_ENOMEM;
+    *tab = (pd_tab *)mvg_arena_alloc(ws, sizeof(pd_tab));
+    if (!*mf || !*mh || !*mu || !*e || !*tab) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_fundamental_ransac_workspace(n))) != MVG_OK) return st;
     return mvg_arena_need(ws, mvg_homography_ransac_workspace(n));
 }
@@ -233,9 +242,10 @@ size_t mvg_pair_degeneracy_workspace(int n)
     mvg_arena a;
     unsigned char *mf, *mh, *mu;
     mvg_real *e;
+    pd_tab *tab;
     if (n < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    return mvg_arena_query(&a, pd_plan(n, &a, &mf, &mh, &mu, &e));
+    return mvg_arena_query(&a, pd_plan(n, &a, &mf, &mh, &mu, &e, &tab));
 }
 
 /* k-th smallest of v[0..m) (0 <= k < m), v reordered (Hoare's FIND). */
@@ -298,8 +308,9 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
                                mvg_pair_degeneracy_report *report, mvg_arena *ws)
 {
     mvg_pair_degeneracy_options o;
-    mvg_pair_degeneracy_report rep;
-    mvg_ransac_options ro;
+    mvg_pair_degeneracy_report *rp;
+    mvg_ransac_options *ro;
+    pd_tab *tab;
     unsigned char *mf, *mh, *mu;
     mvg_real *e;
     size_t mark;
@@ -309,72 +320,77 @@ mvg_status mvg_pair_degeneracy(int n, const mvg_real *x1, int ld1, const mvg_rea
     if (!report || !ws || !options_ok(&o) || mvg__geom_check_pts(n, 2, x1, ld1) != MVG_OK ||
         mvg__geom_check_pts(n, 2, x2, ld2) != MVG_OK)
         return MVG_EINVAL;
-    report_clear(&rep, n);
-    if (n < 8) { *report = rep; return MVG_EDEGENERATE; }
+    if (n < 8) { report_clear(report, n); return MVG_EDEGENERATE; }
     mark = mvg_arena_mark(ws);
-    if ((st = pd_plan(n, ws, &mf, &mh, &mu, &e)) != MVG_OK) goto done;
+    if ((st = pd_plan(n, ws, &mf, &mh, &mu, &e, &tab)) != MVG_OK) {
+        mvg_arena_reset(ws, mark);
+        return st;
+    }
+    rp = &tab->rep;
+    ro = &tab->ro;
+    report_clear(rp, n);
     memset(mf, 0, (size_t)n);
     memset(mh, 0, (size_t)n);
-    ro = o.ransac;
-    ro.threshold = o.threshold;
-    rep.status_f = mvg_fundamental_ransac(n, x1, ld1, x2, ld2, &ro, rep.F, mf, &rep.ransac_f, ws);
-    if (rep.status_f != MVG_OK && rep.status_f != MVG_EDEGENERATE) { st = rep.status_f; goto done; }
-    rep.status_h = mvg_homography_ransac(n, x1, ld1, x2, ld2, &ro, rep.H, mh, &rep.ransac_h, ws);
-    if (rep.status_h != MVG_OK && rep.status_h != MVG_EDEGENERATE) { st = rep.status_h; goto done; }
-    if (rep.status_f != MVG_OK) { memset(rep.F, 0, sizeof rep.F); memset(mf, 0, (size_t)n); }
-    if (rep.status_h != MVG_OK) { memset(rep.H, 0, sizeof rep.H); memset(mh, 0, (size_t)n); }
-    rep.n_inliers_f = rep.status_f == MVG_OK ? rep.ransac_f.n_inliers : 0;
-    rep.n_inliers_h = rep.status_h == MVG_OK ? rep.ransac_h.n_inliers : 0;
-    if (rep.status_f != MVG_OK && rep.status_h != MVG_OK) {
+    *ro = o.ransac;
+    ro->threshold = o.threshold;
+    rp->status_f = mvg_fundamental_ransac(n, x1, ld1, x2, ld2, ro, rp->F, mf, &rp->ransac_f, ws);
+    if (rp->status_f != MVG_OK && rp->status_f != MVG_EDEGENERATE) { st = rp->status_f; goto done; }
+    rp->status_h = mvg_homography_ransac(n, x1, ld1, x2, ld2, ro, rp->H, mh, &rp->ransac_h, ws);
+    if (rp->status_h != MVG_OK && rp->status_h != MVG_EDEGENERATE) { st = rp->status_h; goto done; }
+    if (rp->status_f != MVG_OK) { memset(rp->F, 0, sizeof rp->F); memset(mf, 0, (size_t)n); }
+    if (rp->status_h != MVG_OK) { memset(rp->H, 0, sizeof rp->H); memset(mh, 0, (size_t)n); }
+    rp->n_inliers_f = rp->status_f == MVG_OK ? rp->ransac_f.n_inliers : 0;
+    rp->n_inliers_h = rp->status_h == MVG_OK ? rp->ransac_h.n_inliers : 0;
+    if (rp->status_f != MVG_OK && rp->status_h != MVG_OK) {
         st = MVG_EDEGENERATE;
         goto done;
     }
     /* the GRIC set: matches explained by F or by H */
     for (i = 0; i < n; i++) {
         mu[i] = (unsigned char)(mf[i] | mh[i]);
-        rep.n_scored += mu[i];
+        rp->n_scored += mu[i];
     }
-    if (rep.status_f == MVG_OK && rep.status_h == MVG_OK) {
-        st = mvg_gric_fh(rep.F, rep.H, n, x1, ld1, x2, ld2, mu, o.sigma, &rep.gric_f,
-                         &rep.gric_h);
+    if (rp->status_f == MVG_OK && rp->status_h == MVG_OK) {
+        st = mvg_gric_fh(rp->F, rp->H, n, x1, ld1, x2, ld2, mu, o.sigma, &rp->gric_f,
+                         &rp->gric_h);
         if (st != MVG_OK) goto done;
-    } else if (rep.status_f == MVG_OK) {
-        rep.gric_f = 0;                  /* only F: it wins, gric_h stays MAX */
+    } else if (rp->status_f == MVG_OK) {
+        rp->gric_f = 0;                  /* only F: it wins, gric_h stays MAX */
     } else {
-        rep.gric_h = 0;
+        rp->gric_h = 0;
     }
     /* parallax: median H residual of F's inliers */
-    if (rep.status_f == MVG_OK && rep.status_h == MVG_OK) {
+    if (rp->status_f == MVG_OK && rp->status_h == MVG_OK) {
         for (i = 0, m = 0; i < n; i++)
             if (mf[i]) {
-                mvg_real q = mvg__geom_hsampson2(rep.H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
+                mvg_real q = mvg__geom_hsampson2(rp->H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
                 e[m++] = q < MVG_REAL_MAX ? MVG_M(sqrt)(q) : MVG_REAL_MAX;
             }
-        rep.parallax = median(e, m);
-    } else if (rep.status_f == MVG_OK) {
-        rep.parallax = MVG_REAL_MAX;
+        rp->parallax = median(e, m);
+    } else if (rp->status_f == MVG_OK) {
+        rp->parallax = MVG_REAL_MAX;
     }
-    if (rep.status_h == MVG_OK) {
+    if (rp->status_h == MVG_OK) {
         int rot = 0, h_wins;
-        mvg_status sr = mvg_homography_is_rotation(rep.H, n, x1, ld1, x2, ld2, o.rotation_tol,
-                                                   o.elation_tol, &rot, &rep.trace_gap,
-                                                   &rep.eig_dev, &rep.theta);
+        mvg_status sr = mvg_homography_is_rotation(rp->H, n, x1, ld1, x2, ld2, o.rotation_tol,
+                                                   o.elation_tol, &rot, &rp->trace_gap,
+                                                   &rp->eig_dev, &rp->theta);
         if (sr != MVG_OK) rot = 0;   /* singular H: not a rotation */
         /* GRIC, and the median-parallax guard for its small-sample misses */
-        h_wins = rep.gric_h <= rep.gric_f;
-        if (!h_wins && rep.status_f == MVG_OK && rep.parallax <= o.parallax_tol * o.sigma &&
-            4 * (rep.n_scored - rep.n_inliers_h) <= rep.n_inliers_f) {
+        h_wins = rp->gric_h <= rp->gric_f;
+        if (!h_wins && rp->status_f == MVG_OK && rp->parallax <= o.parallax_tol * o.sigma &&
+            4 * (rp->n_scored - rp->n_inliers_h) <= rp->n_inliers_f) {
             h_wins = 1;
-            rep.by_parallax = 1;
+            rp->by_parallax = 1;
         }
         if (h_wins)
-            rep.verdict = rot ? MVG_PAIR_HOMOGRAPHY_ROTATION : MVG_PAIR_HOMOGRAPHY_PLANE;
+            rp->verdict = rot ? MVG_PAIR_HOMOGRAPHY_ROTATION : MVG_PAIR_HOMOGRAPHY_PLANE;
     }
 done:
     if (st == MVG_OK || st == MVG_EDEGENERATE) {
         if (F_inliers) memcpy(F_inliers, mf, (size_t)n);
         if (H_inliers) memcpy(H_inliers, mh, (size_t)n);
-        *report = rep;
+        *report = *rp;
     }
     mvg_arena_reset(ws, mark);
     return st;

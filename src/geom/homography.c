@@ -111,8 +111,10 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
  * factor det[p0 p1 p2]); likewise M_q, and Hn = M_q adj(M_p).  No division
  * but the normalization's: MVG_EDEGENERATE when the sample's triples are
  * (numerically) collinear, i.e. |det Hn| of the unit Hn is below SING_TOL,
- * as for the DLT. */
-static mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9])
+ * as for the DLT.  Kept out of line: inlined, its ~800 bytes of 3 x 3
+ * tables sat in mvg_homography_ransac's frame, under the progress
+ * callback it calls (the stack's worst chain, docs/footprint.md). */
+static __attribute__((noinline)) mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9])
 {
     mvg_real T1[9], T2[9], p[12], q[12], Mp[9], Mq[9], Ap[9], Hn[9], l[3];
     mvg_status st;
@@ -211,13 +213,18 @@ mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x
 /* --------------------------------------------------------------- RANSAC */
 
 /* The allocation plan of mvg_homography_ransac (and of its size query):
- * mvg__geom_ransac_blocks (c1, c2, the current and the refit mask), then room
- * for the 4-point fits and the refit on up to n points. */
+ * mvg__geom_ransac_blocks (c1, c2, the current and the refit mask), the
+ * sample and model tables (HRANSAC_TAB reals: the two 4-point samples, the
+ * candidate and the best H; in the arena, not the frame, which is under the
+ * progress callback on the stack's worst chain), then room for the 4-point
+ * fits and the refit on up to n points. */
+#define HRANSAC_TAB (8 + 8 + 9 + 9)
 static mvg_status hransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
-                               unsigned char **mask, unsigned char **mnew)
+                               unsigned char **mask, unsigned char **mnew, mvg_real **tab)
 {
     mvg_status st;
     if (mvg__geom_ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
+    if (!(*tab = mvg_arena_reals(ws, HRANSAC_TAB))) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_homography_dlt_workspace(4))) != MVG_OK) return st;
     return mvg_arena_need(ws, mvg_homography_dlt_workspace(n));
 }
@@ -225,11 +232,11 @@ static mvg_status hransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c
 size_t mvg_homography_ransac_workspace(int n)
 {
     mvg_arena a;
-    mvg_real *c1, *c2;
+    mvg_real *c1, *c2, *tab;
     unsigned char *mask, *mnew;
     if (n < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    return mvg_arena_query(&a, hransac_plan(n, &a, &c1, &c2, &mask, &mnew));
+    return mvg_arena_query(&a, hransac_plan(n, &a, &c1, &c2, &mask, &mnew, &tab));
 }
 
 /* Matches with squared H Sampson distance <= thr2; mask and the sum of the
@@ -287,7 +294,7 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
 {
     mvg_ransac_options o;
     mvg_ransac_report rep;
-    mvg_real best[9], cand[9], s1[8], s2[8], *c1, *c2, thr2, ss;
+    mvg_real *best, *cand, *s1, *s2, *c1, *c2, *tab, thr2, ss;
     unsigned char *mask, *mnew;
     mvg_rng rng;
     size_t mark;
@@ -301,10 +308,14 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
     if (n < 4) return MVG_EDEGENERATE;
     thr2 = o.threshold * o.threshold;
     mark = mvg_arena_mark(ws);
-    if ((st = hransac_plan(n, ws, &c1, &c2, &mask, &mnew)) != MVG_OK) {
+    if ((st = hransac_plan(n, ws, &c1, &c2, &mask, &mnew, &tab)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
     }
+    s1 = tab;
+    s2 = tab + 8;
+    cand = tab + 16;
+    best = tab + 25;
     memset(&rep, 0, sizeof rep);
     rep.termination = MVG_RANSAC_MAX_ITER;
     mvg_rng_seed(&rng, o.seed);
@@ -327,7 +338,7 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
             int c = h_inliers(cand, n, x1, ld1, x2, ld2, thr2, NULL, NULL);
             if (c > nbest) {
                 nbest = c;
-                memcpy(best, cand, sizeof best);
+                memcpy(best, cand, 9 * sizeof(mvg_real));
                 lim = mvg__geom_ransac_trials(nbest, n, 4, o.confidence, o.max_iter);
                 if (lim <= it + 1) lim = it + 1;
             }
@@ -355,7 +366,7 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
         if (st != MVG_OK) { st = MVG_OK; break; }     /* keep the sample model */
         cnew = h_inliers(cand, n, x1, ld1, x2, ld2, thr2, mnew, NULL);
         if (cnew < 4 || cnew < nbest) break;          /* refit lost support: keep */
-        memcpy(best, cand, sizeof best);
+        memcpy(best, cand, 9 * sizeof(mvg_real));
         nbest = cnew;
         if (memcmp(mask, mnew, (size_t)n) == 0) { rep.refits++; break; }
         memcpy(mask, mnew, (size_t)n);
@@ -364,7 +375,7 @@ mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_r
     if (nbest < 4) { st = MVG_EDEGENERATE; goto done; }
     rep.n_inliers = nbest;
     rep.inlier_rms = MVG_M(sqrt)(ss / (mvg_real)nbest);
-    memcpy(H, best, sizeof best);
+    memcpy(H, best, 9 * sizeof(mvg_real));
     if (inlier) memcpy(inlier, mask, (size_t)n);
     if (report) *report = rep;
 done:

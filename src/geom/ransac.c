@@ -28,14 +28,19 @@ mvg_status mvg__geom_ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real
 }
 
 /* The allocation plan of mvg_fundamental_ransac (and of its size query):
- * mvg__geom_ransac_blocks, then room for the minimal solvers (7- and 8-point,
- * whichever the options pick) and the refit on up to n points, run one
- * after another. */
+ * mvg__geom_ransac_blocks, the sample and model tables (RANSAC_TAB reals:
+ * the two 8-point samples, the 7-point solver's up to three candidates and
+ * the best model; in the arena, not the frame, which is under the
+ * progress callback on the stack's worst chain), then room for the minimal
+ * solvers (7- and 8-point, whichever the options pick) and the refit on
+ * up to n points, run one after another. */
+#define RANSAC_TAB (16 + 16 + 27 + 9)
 static mvg_status ransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
-                              unsigned char **mask, unsigned char **mnew)
+                              unsigned char **mask, unsigned char **mnew, mvg_real **tab)
 {
     mvg_status st;
     if (mvg__geom_ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
+    if (!(*tab = mvg_arena_reals(ws, RANSAC_TAB))) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(n))) != MVG_OK) return st;
     if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace(8))) != MVG_OK) return st;
     return mvg_arena_need(ws, mvg_fundamental_7pt_workspace());
@@ -44,11 +49,11 @@ static mvg_status ransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2
 size_t mvg_fundamental_ransac_workspace(int n)
 {
     mvg_arena m;
-    mvg_real *c1, *c2;
+    mvg_real *c1, *c2, *tab;
     unsigned char *mask, *mnew;
     if (n < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&m);
-    return mvg_arena_query(&m, ransac_plan(n, &m, &c1, &c2, &mask, &mnew));
+    return mvg_arena_query(&m, ransac_plan(n, &m, &c1, &c2, &mask, &mnew, &tab));
 }
 
 static int count_inliers(const mvg_real F[9], int n, const mvg_real *x1, int ld1,
@@ -90,7 +95,7 @@ mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_
 {
     mvg_ransac_options o;
     mvg_ransac_report rep;
-    mvg_real best[9], cand[27], s1[16], s2[16], *c1, *c2, ss;
+    mvg_real *best, *cand, *s1, *s2, *c1, *c2, *tab, ss;
     unsigned char *mask, *mnew;
     mvg_rng rng;
     size_t mark;
@@ -103,10 +108,14 @@ mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_
         return MVG_EINVAL;
     if (n < 8) return MVG_EDEGENERATE;
     mark = mvg_arena_mark(ws);
-    if ((st = ransac_plan(n, ws, &c1, &c2, &mask, &mnew)) != MVG_OK) {
+    if ((st = ransac_plan(n, ws, &c1, &c2, &mask, &mnew, &tab)) != MVG_OK) {
         mvg_arena_reset(ws, mark);
         return st;
     }
+    s1 = tab;
+    s2 = tab + 16;
+    cand = tab + 32;
+    best = tab + 59;
     memset(&rep, 0, sizeof rep);
     rep.termination = MVG_RANSAC_MAX_ITER;
     mvg_rng_seed(&rng, o.seed);
@@ -136,7 +145,7 @@ mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_
                 int c = count_inliers(cand + 9 * s, n, x1, ld1, x2, ld2, o.threshold, NULL, NULL);
                 if (c > nbest) {
                     nbest = c;
-                    memcpy(best, cand + 9 * s, sizeof best);
+                    memcpy(best, cand + 9 * s, 9 * sizeof(mvg_real));
                     lim = needed(nbest, n, k, o.confidence, o.max_iter);
                     if (lim <= it + 1) lim = it + 1;
                 }
@@ -164,7 +173,7 @@ mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_
         if (st != MVG_OK) { st = MVG_OK; break; }   /* keep the sample model */
         cnew = count_inliers(cand, n, x1, ld1, x2, ld2, o.threshold, mnew, NULL);
         if (cnew < 8 || cnew < nbest / 2) break;     /* refit collapsed: keep */
-        memcpy(best, cand, sizeof best);
+        memcpy(best, cand, 9 * sizeof(mvg_real));
         nbest = cnew;
         if (memcmp(mask, mnew, (size_t)n) == 0) { rep.refits++; break; }
         memcpy(mask, mnew, (size_t)n);
@@ -173,7 +182,7 @@ mvg_status mvg_fundamental_ransac(int n, const mvg_real *x1, int ld1, const mvg_
     if (nbest < 8) { st = MVG_EDEGENERATE; goto done; }
     rep.n_inliers = nbest;
     rep.inlier_rms = MVG_M(sqrt)(ss / (mvg_real)nbest);
-    memcpy(F, best, sizeof best);
+    memcpy(F, best, 9 * sizeof(mvg_real));
     if (inlier) memcpy(inlier, mask, (size_t)n);
     if (report) *report = rep;
 done:
