@@ -990,7 +990,8 @@ PL_STAGE_FN pl_calib_init(pl_state *s)
  * a camera more than in the search's best (in eb when st_search is
  * MVG_OK) and its reprojection error is lower; returns MVG_OK when either
  * gave a result. */
-static mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv, const mvg_real vkeep[3],
+static __attribute__((noinline)) mvg_status pl_continue(pl_state *s, const mvg_euclidean *sv,
+                                                       const mvg_real vkeep[3],
                               mvg_status st_search)
 {
     mvg_reconstruct_report *r = s->r;
@@ -1116,10 +1117,13 @@ PL_STAGE_FN pl_select(pl_state *s)
         MVG_RECON_ZERO_SKEW | MVG_RECON_SQUARE_PIXELS | MVG_RECON_FIXED_PP};
     mvg_reconstruct_report *r = s->r;
     pl_held *keep;                 /* in the arena: the frame stays small */
-    /* (the figures, 1,440 bytes on M7, stay in the frame: in the arena they
-     * were on top of the plan's largest region, stages 5-6 with the report,
-     * while the stack's worst chain is stage 1's) */
-    mvg_recon_calib_figures cal[MVG_RECON_CALIB_MODELS];
+    /* the figures are taken where the report keeps them (r->calib, in the
+     * arena: no run of a ladder model writes them, pl_held), not in a copy
+     * in the frame (1,440 bytes on M7, on the stack's worst chain) nor in
+     * another block of the arena (on top of the plan's largest region
+     * after stage 1, stages 5-6, which would raise the query); every exit
+     * but MVG_OK clears them, as they were before */
+    mvg_recon_calib_figures *cal = r->calib;
     mvg_euclidean sv;
     mvg_real vkeep[3], box[4], cref = 0;
     int m, k, nv = s->t->n_views, np = s->t->n_tracks, pp_used = 0, ref = -1, ans = -1, held = 0,
@@ -1134,15 +1138,16 @@ PL_STAGE_FN pl_select(pl_state *s)
         r->calib_index = 3;                       /* model 3 on its other coordinate */
     r->calib_model = s->flags;
     mvg__recon_calib_frame(s->t, s->o->image_size, box);
-    memset(cal, 0, sizeof cal);
+    memset(r->calib, 0, sizeof r->calib);
     mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &cal[0]);
     mvg__recon_calib_plausible(box, &cal[0]);
     if (!s->flags && s->o->calib_auto && s->o->run_bundle &&
-        (st = pl_settle(s, box, &cal[0])) != MVG_OK)
+        (st = pl_settle(s, box, &cal[0])) != MVG_OK) {
+        memset(r->calib, 0, sizeof r->calib);
         return st;
+    }
     if (s->flags || !s->o->calib_auto || !s->o->run_bundle) {
         cal[0].verdict = MVG_RECON_CAND_FORCED;
-        r->calib[0] = cal[0];
         r->calib_reason = MVG_RECON_CALIB_FORCED;
         if (!(s->flags & MVG_RECON_FIXED_PP)) r->calib_pp_source = MVG_RECON_PP_NONE;
         else r->calib_pp[0] = s->pp[0], r->calib_pp[1] = s->pp[1];
@@ -1155,7 +1160,10 @@ PL_STAGE_FN pl_select(pl_state *s)
     sv.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
     keep = (pl_held *)mvg_arena_alloc(s->ws, sizeof *keep);
-    if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) return MVG_ENOMEM;
+    if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) {
+        memset(r->calib, 0, sizeof r->calib);
+        return MVG_ENOMEM;
+    }
     sv.point_ok = sv.view_ok + nv;
     pl_hold(keep, r);
     for (k = 0; k < 3; k++) vkeep[k] = s->v[k];
@@ -1203,6 +1211,7 @@ PL_STAGE_FN pl_select(pl_state *s)
         st = MVG_OK;
     }
     if (st != MVG_OK) {
+        memset(r->calib, 0, sizeof r->calib);
         mvg_arena_reset(s->ws, mark);
         return st;
     }
@@ -1215,10 +1224,8 @@ PL_STAGE_FN pl_select(pl_state *s)
     }
     mvg_arena_reset(s->ws, mark);
     s->flags = ladder[ans];
-    for (k = 0; k < MVG_RECON_CALIB_MODELS; k++) {
-        r->calib[k] = cal[k];
-        if (k > ans && cal[k].verdict == MVG_RECON_CAND_REJECTED_CHI2) rejected = 1;
-    }
+    for (k = ans + 1; k < MVG_RECON_CALIB_MODELS; k++)
+        if (cal[k].verdict == MVG_RECON_CAND_REJECTED_CHI2) rejected = 1;
     r->calib_reason = cal[ans].verdict != MVG_RECON_CAND_REFERENCE &&
                               cal[ans].verdict != MVG_RECON_CAND_ACCEPTED
                           ? MVG_RECON_CALIB_NONE_PLAUSIBLE
