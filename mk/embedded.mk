@@ -54,6 +54,18 @@ EMB_LD_m7    := -Wl,--defsym=__psram_base=0x60000000
 # each library references nothing but memcpy/memmove/memset/memcmp and
 # libgcc's helpers (make embedded).
 EMB_LIBDEFS_m3 := -DMVG__SOFT_SQRT
+# MVG_BA_FIXED_KERNELS: the bundle adjuster's fixed-size paths of the
+# pipeline's bundles (src/opt/ba_points.c, ba_reduced.c: stage 1's
+# 11-parameter camera, stage 6's 6 + 5, 3-parameter points; the generic
+# loops' arithmetic, so the same bits) at -Os too: on the M7, 15 x 50 in
+# 110.6 M instructions instead of 141.8 M for +5.8 KB of the pipeline
+# program's flash (docs/bench/embedded.md "M7 instructions, session 9").
+# EMB_LIBDEFS= builds without them.
+EMB_LIBDEFS ?= -DMVG_BA_FIXED_KERNELS
+# EMB_O2_SRC: library sources compiled at -O2 instead of $(EMB_OPT) (the
+# rest stays for size); empty by default (the same section: what -O2 of
+# the whole library or of the bundle adjuster alone gives)
+EMB_O2_SRC ?=
 EMB_LIBFLAGS := $(CSTD) $(EMB_OPT) $(WARN) -Werror -Iinclude \
    -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) \
    -fstack-usage -fcallgraph-info=su -Wstack-usage=$(EMB_STACK_MAX)
@@ -81,9 +93,9 @@ EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim
 
 define EMB_target
 EMB_OBJ_$(1) := $$(LIB_SRC:%.c=$(EMB_DIR)/$(1)/%.o)
-$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h) src/core/libc_only.h
+$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h) src/core/libc_only.h mk/embedded.mk
 	@mkdir -p $$(dir $$@)
-	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) $(EMB_LIBDEFS_$(1)) -c $$< -o $$@
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) $(EMB_LIBDEFS) $(EMB_LIBDEFS_$(1)) $$(if $$(filter $$<,$(EMB_O2_SRC)),-O2) -c $$< -o $$@
 $(EMB_DIR)/$(1)/libmvg.a: $$(EMB_OBJ_$(1))
 	@rm -f $$@
 	$(EMB_AR) rcs $$@ $$^
@@ -168,7 +180,7 @@ $(foreach t,m7 m4f,$(eval $(call EMB_fp_target,$(t))))
 # with LTO links.  Flash only (the stack analysis is of the -fstack-usage
 # build above).
 EMB_LTO_DIR := $(EMB_DIR)/m7-lto
-EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) -flto
+EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) $(EMB_LIBDEFS) -flto
 $(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h embedded/*.h embedded/*.inc)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded  -c $< -o $@

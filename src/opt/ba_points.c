@@ -7,6 +7,18 @@
 #include "mvg/ba.h"
 #include "ba_internal.h"
 
+/* The fixed-size paths below (stage 6's 6 + 5 and stage 1's 11-parameter
+ * camera, 3-parameter points: the generic loops with their sizes constant,
+ * the same operations in the same order, so the same bits) are compiled
+ * unless the build is for size (-Os: __OPTIMIZE_SIZE__, the
+ * microcontroller builds) without MVG_BA_FIXED_KERNELS; that define (make
+ * embedded's default, mk/embedded.mk) puts them back at -Os: docs/bench/
+ * embedded.md "M7 instructions, session 9" has what they cost in flash
+ * and save in instructions. */
+#if !defined(__OPTIMIZE_SIZE__) || defined(MVG_BA_FIXED_KERNELS)
+#define BA_FIXED 1
+#endif
+
 /* Upper factor U of a 2x2 weight (U^T U = W): u[0] = U00, u[1] = U01,
  * u[2] = U11.  0 if W is not symmetric positive definite. */
 int mvg__ba_weight_factor(const mvg_real *w, mvg_real u[3])
@@ -65,7 +77,7 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
                           const unsigned char *fr)
 {
     int c;
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
     if (!u && sc == 1) {          /* no weight, no loss: 1 x = x, so only the */
         if (fr)                   /* fixed columns change (the same bits; not */
             for (c = 0; c < n; c++)           /* in builds for size)          */
@@ -237,7 +249,7 @@ static int ba_small_inv(int n, const mvg_real *A, mvg_real *Ainv)
 }
 
 
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
 /* T = M Jc (2 x 6) for M = [M00 M01; M10 M11] and Jc 2 x 6: the Schur
  * pass's loop for ct 6 (stage 6's Euclidean camera) with its size fixed,
  * element by element the same arithmetic; T and Jc do not overlap
@@ -360,7 +372,7 @@ static void ba_add_t2v(int n, const mvg_real *A, const mvg_real *v, mvg_real *y)
     for (i = 0; i < n; i++) y[i] += A[i] * v[0] + A[n + i] * v[1];
 }
 
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
 /* ba_add_t2v for A, v, y that do not overlap (restrict), called with a
  * constant n (stage 6's camera 6 and shared block 5): the same arithmetic,
  * unrolled and vectorised by the compiler.  Not in builds for size. */
@@ -424,7 +436,7 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
 {
     int st = c->d.st, ct = c->d.ct, l;
     const mvg_real *vc = v + st + (size_t)r->cam * ct;
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
     if (ct == 6 && st == 5) {                      /* stage 6 */
         ba_ja_times_65(r, v, u);
         return;
@@ -448,7 +460,7 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
     mvg_real su[2];
     su[0] = s * u[0];
     su[1] = s * u[1];
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
     if (ct == 6 && st == 5) {                      /* stage 6: sizes constant */
         if (r->cfree) ba_add_t2v_r(6, r->Jc, su, y + 5 + (size_t)r->cam * 6);
         ba_add_t2v_r(5, r->Js, su, y);
@@ -525,7 +537,7 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
             if (r.cfree && ct == 11) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
             else
 #endif
@@ -561,12 +573,12 @@ static mvg_status ba_schur_sums(mvg__ba_ctx *c, int p, int n, int buf, mvg_real 
         if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
         if (r.inert) continue;
         ba_ja_t_add(c, &r, r.e, -1, w->rhs);
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
         if (st && pt == 3) ba_add_t2(st, 3, r.Js, r.Jp, w->Ws, 3);   /* (unrolled) */
         else
 #endif
         if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
         if (pt == 3) {                             /* constant sizes: unrolled */
             ba_add_t2(3, 3, r.Jp, r.Jp, V, 3);
             ba_sub_t2v(3, r.Jp, r.e, gb);
@@ -585,7 +597,7 @@ static mvg_status ba_schur_sums(mvg__ba_ctx *c, int p, int n, int buf, mvg_real 
 static void ba_schur_q(int pt, const mvg_real *Jp, const mvg_real *Vi, mvg_real *Q)
 {
     int q, i, l;
-#if !defined(__OPTIMIZE_SIZE__)                 /* (not in builds for size) */
+#ifdef BA_FIXED               /* (not in builds for size) */
     if (pt == 3) {                                 /* 3-parameter points: */
         for (q = 0; q < 2; q++) {                  /* the loop below, unrolled */
             const mvg_real *jp = Jp + 3 * q;
@@ -610,7 +622,7 @@ static void ba_schur_cam_shared(mvg__ba_ctx *c, const ba_orow *r, const mvg_real
 {
     mvg__ba_work *w = &c->w;
     int st = c->d.st, pt = c->d.pt, q, m, i;
-#if !defined(__OPTIMIZE_SIZE__)
+#ifdef BA_FIXED
     if (pt == 3)                                   /* the loop below, unrolled */
         for (q = 0; q < 2; q++)
             for (m = 0; m < st; m++) {

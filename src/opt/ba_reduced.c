@@ -56,9 +56,18 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
 
 /* The unrolled 9 x 9, 11 x 11, 6 x 6, 6 x 5 and 5 x 5 kernels are left out of builds for size (-Os, the
  * microcontroller builds: __OPTIMIZE_SIZE__), which take the loops above:
- * the same operations in the same order, so the same bits, in ~3 KB
- * less flash. */
+ * the same operations in the same order, so the same bits, in ~8 KB
+ * less flash on the M7.  MVG_BA_FIXED_KERNELS keeps, at -Os, those of the
+ * pipeline's bundles (stage 1's 11-parameter camera, stage 6's 6 + 5) for
+ * 3-parameter points, ~4 KB (as ba_points.c's fixed-size paths; make
+ * embedded's default: docs/bench/embedded.md "M7 instructions, session
+ * 9"); BA_FIX9 (the BAL camera's 9 x 9) and BA_FIX_ALL (the fixed
+ * camera sizes with points of other sizes) only outside builds for size. */
 #if !defined(__OPTIMIZE_SIZE__)
+#define BA_UNROLL9 1
+#define BA_FIX9 1
+#define BA_FIX_ALL 1
+#elif defined(MVG_BA_FIXED_KERNELS)
 #define BA_UNROLL9 1
 #endif
 
@@ -95,7 +104,7 @@ int mvg__ba_red_wide(void)
 #endif
 }
 
-#ifdef BA_UNROLL9
+#ifdef BA_FIX9
 /* ba_sub_rank2 for a 9 x 9 block below the diagonal (the BAL camera, 9
  * parameters): the same arithmetic, element by element, fully unrolled so
  * that the compiler vectorises each row without a remainder loop.  Row q
@@ -141,7 +150,9 @@ BA_KERNEL void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restr
 #undef BA_NEXT
 }
 #undef BA_R2
+#endif /* BA_FIX9 */
 
+#ifdef BA_UNROLL9
 /* The same two kernels for an 11 x 11 block: the projective camera of
  * stage 1 in its chart (recon_projective.c: eleven of the twelve entries of
  * P free).  Element by element the arithmetic of ba_sub_rank2, so the same
@@ -265,17 +276,26 @@ BA_KERNEL void ba_sub_rank2_5l(const mvg_real *restrict A, const mvg_real *restr
 /* 1 if a block of m x n (lower: the diagonal block) has a kernel above. */
 static int ba_rank2_has_fix(int m, int n, int lower)
 {
-    if (m == n) return n == 9 || n == 11 || n == 6 || (n == 5 && lower);
+#ifdef BA_FIX9
+    if (m == n && n == 9) return 1;
+#endif
+    if (m == n) return n == 11 || n == 6 || (n == 5 && lower);
     return m == 6 && n == 5 && !lower;
 }
 
 /* The kernels as one call (m x n as ba_rank2_has_fix admits; lower: the
  * diagonal block), plain and, on x86, for AVX2. */
-#define BA_RANK2_FIX_BODY                                                   \
+#ifdef BA_FIX9
+#define BA_RANK2_FIX9                                                       \
     if (n == 9) {                                                           \
         if (lower) ba_sub_rank2_9l(A, T, Cm, ldc, inc);                     \
         else ba_sub_rank2_9(A, T, Cm, ldc, inc);                            \
-    } else if (n == 11) {                                                   \
+    } else
+#else
+#define BA_RANK2_FIX9
+#endif
+#define BA_RANK2_FIX_BODY                                                   \
+    BA_RANK2_FIX9 if (n == 11) {                                            \
         if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);                    \
         else ba_sub_rank2_11(A, T, Cm, ldc, inc);                           \
     } else if (n == 6) {                                                    \
@@ -629,12 +649,20 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
 #define BA_UPD_ANY()                                                            \
     ba_pair_t(ct, M, o->Jc, c->w.T);                                            \
     ba_sub_rank2(ct, ct, oa->Jc, c->w.T, B, ld, inc, o->blk == oa->blk);
+#ifdef BA_FIX_ALL
 #define BA_PAIR_CASE(N, UPD)                                                    \
     if (ct == N) {                                                              \
         if (pt == 3) BA_PAIRS_LOOP(3, UPD)                                      \
         else BA_PAIRS_LOOP(pt, UPD)                                             \
         return;                                                                 \
     }
+#else                                   /* builds for size: 3-parameter points */
+#define BA_PAIR_CASE(N, UPD)                                                    \
+    if (ct == N && pt == 3) {                                                   \
+        BA_PAIRS_LOOP(3, UPD)                                                   \
+        return;                                                                 \
+    }
+#endif
 #ifdef BA_UNROLL9
 #define BA_UPD_FIX(N)                                                           \
     {                                                                           \
@@ -646,8 +674,12 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
 #define BA_UPD_F11() BA_UPD_FIX(11)
 #define BA_UPD_F9() BA_UPD_FIX(9)
 #define BA_UPD_F6() BA_UPD_FIX(6)
+#ifdef BA_FIX9
 #define BA_PAIR_FIXES                                                           \
     BA_PAIR_CASE(11, BA_UPD_F11) BA_PAIR_CASE(9, BA_UPD_F9) BA_PAIR_CASE(6, BA_UPD_F6)
+#else
+#define BA_PAIR_FIXES BA_PAIR_CASE(11, BA_UPD_F11) BA_PAIR_CASE(6, BA_UPD_F6)
+#endif
 #ifdef BA_W11
 /* ct 11 in the AVX2 copy (double): ba_w11_pair, T held in registers */
 #define BA_UPD_W11()                                                            \
