@@ -58,14 +58,17 @@ EMB_LIBDEFS_m3 := -DMVG__SOFT_SQRT
 # pipeline's bundles (src/opt/ba_points.c, ba_reduced.c: stage 1's
 # 11-parameter camera, stage 6's 6 + 5, 3-parameter points; the generic
 # loops' arithmetic, so the same bits) at -Os too: on the M7, 15 x 50 in
-# 110.6 M instructions instead of 141.8 M for +5.8 KB of the pipeline
+# 107.2 M instructions instead of 141.8 M for +6.0 KB of the pipeline
 # program's flash (docs/bench/embedded.md "M7 instructions, session 9").
 # EMB_LIBDEFS= builds without them.
 EMB_LIBDEFS ?= -DMVG_BA_FIXED_KERNELS
 # EMB_O2_SRC: library sources compiled at -O2 instead of $(EMB_OPT) (the
-# rest stays for size); empty by default (the same section: what -O2 of
-# the whole library or of the bundle adjuster alone gives)
-EMB_O2_SRC ?=
+# rest stays for size).  By default the packed Cholesky factor of the
+# bundles' reduced system (its register-blocked rows are left out at -Os:
+# the same bits either way): on the M7 15 x 50 in 10 M instructions fewer
+# for ~1 KB of flash, which takes the run under 1e8.  The same section has
+# what -O2 of the whole library or of other layers gives.
+EMB_O2_SRC ?= src/linalg/chol_packed.c
 EMB_LIBFLAGS := $(CSTD) $(EMB_OPT) $(WARN) -Werror -Iinclude \
    -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) \
    -fstack-usage -fcallgraph-info=su -Wstack-usage=$(EMB_STACK_MAX)

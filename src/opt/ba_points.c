@@ -17,6 +17,13 @@
  * and save in instructions. */
 #if !defined(__OPTIMIZE_SIZE__) || defined(MVG_BA_FIXED_KERNELS)
 #define BA_FIXED 1
+/* the fixed-size helpers inlined at -Os too (their sizes constant only
+ * where inlined) */
+#if defined(__GNUC__) || defined(__clang__)
+#define BA_FIXED_INLINE static inline __attribute__((always_inline))
+#else
+#define BA_FIXED_INLINE static inline
+#endif
 #endif
 
 /* Upper factor U of a 2x2 weight (U^T U = W): u[0] = U00, u[1] = U01,
@@ -209,6 +216,26 @@ static inline void ba_sub_t2v(int n, const mvg_real *A, const mvg_real *e, mvg_r
     for (i = 0; i < n; i++) g[i] -= A[i] * e[0] + A[n + i] * e[1];
 }
 
+#ifdef BA_FIXED
+/* ba_add_t2 (m x 3, ldc 3) and ba_sub_t2v (n 3) for 3-parameter points:
+ * the same loops with the point size constant. */
+BA_FIXED_INLINE void ba_add_t2_3(int m, const mvg_real *A, const mvg_real *B, mvg_real *Cm)
+{
+    int i, j;
+    for (i = 0; i < m; i++) {
+        mvg_real a0 = A[i], a1 = A[m + i];
+        mvg_real *c = Cm + (size_t)i * 3;
+        for (j = 0; j < 3; j++) c[j] += a0 * B[j] + a1 * B[3 + j];
+    }
+}
+
+BA_FIXED_INLINE void ba_sub_t2v_3(const mvg_real *A, const mvg_real *e, mvg_real *g)
+{
+    int i;
+    for (i = 0; i < 3; i++) g[i] -= A[i] * e[0] + A[3 + i] * e[1];
+}
+#endif
+
 /* Inverse of a small symmetric positive definite n x n block (n <=
  * MVG_BA_MAX_POINT_TAN) by Cholesky: the fixed-size point-block inverse of
  * the Schur complement (Hartley §4.4).  0 if not positive definite. */
@@ -376,7 +403,7 @@ static void ba_add_t2v(int n, const mvg_real *A, const mvg_real *v, mvg_real *y)
 /* ba_add_t2v for A, v, y that do not overlap (restrict), called with a
  * constant n (stage 6's camera 6 and shared block 5): the same arithmetic,
  * unrolled and vectorised by the compiler.  Not in builds for size. */
-static inline void ba_add_t2v_r(int n, const mvg_real *restrict A, const mvg_real *restrict v,
+BA_FIXED_INLINE void ba_add_t2v_r(int n, const mvg_real *restrict A, const mvg_real *restrict v,
                                 mvg_real *restrict y)
 {
     int i;
@@ -574,14 +601,14 @@ static mvg_status ba_schur_sums(mvg__ba_ctx *c, int p, int n, int buf, mvg_real 
         if (r.inert) continue;
         ba_ja_t_add(c, &r, r.e, -1, w->rhs);
 #ifdef BA_FIXED
-        if (st && pt == 3) ba_add_t2(st, 3, r.Js, r.Jp, w->Ws, 3);   /* (unrolled) */
+        if (st && pt == 3) ba_add_t2_3(st, r.Js, r.Jp, w->Ws);       /* (unrolled) */
         else
 #endif
         if (st) ba_add_t2(st, pt, r.Js, r.Jp, w->Ws, pt);
 #ifdef BA_FIXED
         if (pt == 3) {                             /* constant sizes: unrolled */
-            ba_add_t2(3, 3, r.Jp, r.Jp, V, 3);
-            ba_sub_t2v(3, r.Jp, r.e, gb);
+            ba_add_t2_3(3, r.Jp, r.Jp, V);
+            ba_sub_t2v_3(r.Jp, r.e, gb);
         } else
 #endif
         {

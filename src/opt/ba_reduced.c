@@ -84,7 +84,12 @@ static void ba_sub_rank2(int m, int n, const mvg_real *restrict A,
 #define BA_PAIR_FN static inline __attribute__((always_inline))
 #else
 #define BA_KERNEL static
+#if defined(BA_UNROLL9) && (defined(__GNUC__) || defined(__clang__))
+/* (inlined at -Os too: the pair loop's M for its constant point size) */
+#define BA_PAIR_FN static inline __attribute__((always_inline))
+#else
 #define BA_PAIR_FN static inline
+#endif
 #endif
 
 int mvg__ba_red_wide(void)
