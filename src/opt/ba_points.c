@@ -86,8 +86,8 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
     int c;
 #ifdef BA_FIXED
     if (!u && sc == 1) {          /* no weight, no loss: 1 x = x, so only the */
-        if (fr)                   /* fixed columns change (the same bits; not */
-            for (c = 0; c < n; c++)           /* in builds for size)          */
+        if (fr)                   /* fixed columns change (the same bits;     */
+            for (c = 0; c < n; c++)           /* BA_FIXED, above)              */
                 if (!fr[c]) J[c] = J[n + c] = 0;
         return;
     }
@@ -402,7 +402,7 @@ static void ba_add_t2v(int n, const mvg_real *A, const mvg_real *v, mvg_real *y)
 #ifdef BA_FIXED
 /* ba_add_t2v for A, v, y that do not overlap (restrict), called with a
  * constant n (stage 6's camera 6 and shared block 5): the same arithmetic,
- * unrolled and vectorised by the compiler.  Not in builds for size. */
+ * unrolled and vectorised by the compiler (BA_FIXED, above). */
 BA_FIXED_INLINE void ba_add_t2v_r(int n, const mvg_real *restrict A, const mvg_real *restrict v,
                                 mvg_real *restrict y)
 {
@@ -624,7 +624,7 @@ static mvg_status ba_schur_sums(mvg__ba_ctx *c, int p, int n, int buf, mvg_real 
 static void ba_schur_q(int pt, const mvg_real *Jp, const mvg_real *Vi, mvg_real *Q)
 {
     int q, i, l;
-#ifdef BA_FIXED               /* (not in builds for size) */
+#ifdef BA_FIXED                      /* (BA_FIXED above) */
     if (pt == 3) {                                 /* 3-parameter points: */
         for (q = 0; q < 2; q++) {                  /* the loop below, unrolled */
             const mvg_real *jp = Jp + 3 * q;
