@@ -131,34 +131,18 @@ typedef struct rb_pair {
     size_t cbytes;
 } rb_pair;
 
-/* The candidate pairs' figures (RB_NDEGEN of each), in the arena with the
- * matches' table rather than in mvg__recon_pair_robust's frame: its
- * 2.7 KB there (M7, double) sat on the stack's worst chain, under the
- * RANSACs and their callbacks (issue 22, M7 whole RAM). */
-typedef struct rb_cands {
-    mvg_real cd[RB_NDEGEN];                   /* median displacement        */
-    mvg_real thr[RB_NDEGEN], sig[RB_NDEGEN];  /* the fit's threshold, noise */
-    mvg_real F[RB_NDEGEN][9], gric[RB_NDEGEN][2];
-    uint64_t vseed[RB_NDEGEN];                /* the verdict's seed         */
-    int ca[RB_NDEGEN], cb[RB_NDEGEN], nin[RB_NDEGEN];
-    signed char vd[RB_NDEGEN];   /* verdict: -1 not asked, else MVG_PAIR_* */
-} rb_cands;
-
 /* The allocation plan of mvg__recon_pair_robust (and of its size query):
- * the candidates' figures (rb_cands), the pair counts cnt (nv^2 ints), the matches' table p (disp: 2 np reals;
+ * the pair counts cnt (nv^2 ints), the matches' table p (disp: 2 np reals;
  * x1 | x2 | d: 6 mv reals; trk: mv ints; mask | mbest: 2 mv bytes, mv =
  * min(np, no) the most tracks two views share; the candidates' consensus
  * sets, RB_NDEGEN bitsets of mv bits), then room for the steps
  * on a candidate's m <= mv matches, one after another: F's RANSAC, the
  * refit (4 m reals, then the 8-point F), the verdict (4 m reals, then
  * mvg_pair_degeneracy). */
-static mvg_status rb_pair_plan(int nv, int np, int no, mvg_arena *ws, int **cnt, rb_pair *p,
-                               rb_cands **cd)
+static mvg_status rb_pair_plan(int nv, int np, int no, mvg_arena *ws, int **cnt, rb_pair *p)
 {
     size_t mv = (size_t)(np < no ? np : no), mark;
     mvg_status st;
-    *cd = (rb_cands *)mvg_arena_alloc(ws, sizeof(rb_cands));
-    if (!*cd) return MVG_ENOMEM;
     *cnt = mvg_arena_ints(ws, mvg_size_mul((size_t)nv, (size_t)nv));
     p->disp = mvg_arena_reals(ws, mvg_size_mul(2, (size_t)np));
     p->x1 = mvg_arena_reals(ws, mvg_size_mul(6, mv));
@@ -185,10 +169,9 @@ size_t mvg__recon_pair_robust_workspace(int nv, int np, int no)
     mvg_arena a;
     int *cnt;
     rb_pair p;
-    rb_cands *cd;
     if (nv < 0 || np < 0 || no < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    return mvg_arena_query(&a, rb_pair_plan(nv, np, no, &a, &cnt, &p, &cd));
+    return mvg_arena_query(&a, rb_pair_plan(nv, np, no, &a, &cnt, &p));
 }
 
 /* the matches of views a, b (normalized) into p->x1, x2, tracks into
@@ -372,21 +355,17 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
 {
     size_t mark = mvg_arena_mark(c->ws);
     int nv = c->nv, np = c->np;
-    int *cnt, a, b, k, j, best = 0, nc = 0, *ca, *cb, ci;
+    int *cnt, a, b, k, j, best = 0, nc = 0, ca[RB_NDEGEN], cb[RB_NDEGEN], ci;
     int n_rot = 0, n_plane = 0;
-    mvg_real *cd;
+    mvg_real cd[RB_NDEGEN];
     rb_pair p;
-    rb_cands *cs;
     mvg_status st = MVG_OK;
     *pa = *pb = -1;
     *degen = 0;
-    if (rb_pair_plan(nv, np, c->no, c->ws, &cnt, &p, &cs) != MVG_OK) {
+    if (rb_pair_plan(nv, np, c->no, c->ws, &cnt, &p) != MVG_OK) {
         mvg_arena_reset(c->ws, mark);
         return MVG_ENOMEM;
     }
-    ca = cs->ca;
-    cb = cs->cb;
-    cd = cs->cd;
     for (k = 0; k < np; k++) c->fpt[k] = 0;
     for (k = 0; k < nv * nv; k++) cnt[k] = 0;
     for (j = 0; j < np; j++)
@@ -449,10 +428,10 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
      * docs/bench/pipeline.md "Stage 1 (session 8)". */
     {
         int nfit = 0, nopen = 0, win = -1, top, n, i, q;
-        int *nin = cs->nin;
-        signed char *vd = cs->vd;
-        uint64_t *vseed = cs->vseed;
-        mvg_real *thr_c = cs->thr, *sig_c = cs->sig, (*Fs)[9] = cs->F, (*gc)[2] = cs->gric;
+        int nin[RB_NDEGEN];
+        signed char vd[RB_NDEGEN];       /* verdict: -1 not asked, else MVG_PAIR_* */
+        uint64_t vseed[RB_NDEGEN];
+        mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9], gc[RB_NDEGEN][2];
         for (;;) {
             while (nfit < nc && nopen < RB_NCAND &&
                    !rb_pair_settled(nfit, nc, nin, vd, ca, cb, cnt, nv)) {
