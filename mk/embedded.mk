@@ -222,7 +222,7 @@ EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_N
 .PRECIOUS: $(EMB_NATIVE)/pipeline_native-%
 
 footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_LTO_DIR)/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
-	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
+	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) EMB_LIBDEFS="$(EMB_LIBDEFS)" EMB_O2_SRC="$(EMB_O2_SRC)" LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
 	  embedded/footprint.sh > $(EMB_DIR)/footprint.md.tmp && mv $(EMB_DIR)/footprint.md.tmp build/footprint.md
 	@tail -1 build/footprint.md
