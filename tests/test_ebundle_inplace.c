@@ -16,60 +16,14 @@
 #include <cmocka.h>
 #include "testutil.h"
 #include "recon_scene.h"
+#include "tu_ebundle.h"
 #include "../src/recon/recon_internal.h"
 
 static rs_scene S;
 static mvg_obs noisy[RS_MAXV * RS_MAXP], work[RS_MAXV * RS_MAXP + 1];
 static unsigned char inl[RS_MAXV * RS_MAXP];
 
-typedef struct eb_out {
-    mvg_real R[9 * RS_MAXV], t[3 * RS_MAXV], X[3 * RS_MAXP];
-    unsigned char vok[RS_MAXV], pok[RS_MAXP];
-    mvg_euclidean e;
-    mvg_recon_ebundle_report rep;
-} eb_out;
-
 static eb_out A, B;
-
-/* the outputs of p and q are the same bytes */
-static void same(const eb_out *p, const eb_out *q)
-{
-    assert_memory_equal(p->e.K, q->e.K, sizeof p->e.K);
-    assert_memory_equal(p->R, q->R, sizeof p->R);
-    assert_memory_equal(p->t, q->t, sizeof p->t);
-    assert_memory_equal(p->X, q->X, sizeof p->X);
-    assert_memory_equal(p->vok, q->vok, sizeof p->vok);
-    assert_memory_equal(p->pok, q->pok, sizeof p->pok);
-    assert_memory_equal(&p->rep, &q->rep, sizeof p->rep);
-}
-
-/* the start: the truth perturbed (K by a few %, t and X by 1%), view 3 and
- * points 5, 17 not estimated */
-static void start(eb_out *p)
-{
-    mvg_rng rng;
-    int k;
-    memset(p, 0, sizeof *p);
-    p->e.n_views = S.n;
-    p->e.n_points = S.m;
-    p->e.R = p->R;
-    p->e.t = p->t;
-    p->e.X = p->X;
-    p->e.view_ok = p->vok;
-    p->e.point_ok = p->pok;
-    memset(p->vok, 1, sizeof p->vok);
-    memset(p->pok, 1, sizeof p->pok);
-    p->vok[3] = 0;
-    p->pok[5] = p->pok[17] = 0;
-    memcpy(p->e.K, S.K, sizeof p->e.K);
-    p->e.K[0] *= MVG_R(1.02); p->e.K[1] += 5; p->e.K[2] += 8; p->e.K[4] *= MVG_R(0.99); p->e.K[5] -= 6;
-    memcpy(p->R, S.R, sizeof(mvg_real) * 9 * (size_t)S.n);
-    memcpy(p->t, S.t, sizeof(mvg_real) * 3 * (size_t)S.n);
-    memcpy(p->X, S.X, sizeof(mvg_real) * 3 * (size_t)S.m);
-    mvg_rng_seed(&rng, 9);
-    for (k = 3; k < 3 * S.n; k++) p->t[k] += MVG_R(0.01) * mvg_rng_gauss(&rng);
-    for (k = 0; k < 3 * S.m; k++) p->X[k] += MVG_R(0.01) * mvg_rng_gauss(&rng);
-}
 
 static int setup(void **state)
 {
@@ -114,18 +68,18 @@ static void test_same_bits(void **state)
             assert_true(qc - qi >= (size_t)ti.n_obs * sizeof(mvg_ba_obs));
             assert_true(qc - qi < (size_t)ti.n_obs * sizeof(mvg_ba_obs) + 2 * MVG_ALIGN);
 
-            start(&A);
+            tu_eb_start(&A, &S);
             tu_arena_open(&ta, qc);
             assert_ok(mvg_recon_euclidean_ba(&ti, &o, &A.e, &A.rep, &ta.a));
             tu_arena_close(&ta, 0);
             assert_true(A.rep.rms_after < A.rep.rms_before);
             assert_true(A.rep.n_obs_used > 0 && A.rep.n_obs_used < ti.n_obs);
 
-            start(&B);
+            tu_eb_start(&B, &S);
             tu_arena_open(&ta, qi);
             assert_ok(mvg__recon_euclidean_ba_inplace(&ti, &o, &B.e, &B.rep, &ta.a));
             tu_arena_close(&ta, 0);
-            same(&A, &B);
+            tu_eb_same(&A, &B);
             /* the list was the bundle's: rebuilt, it is the input's again */
             mvg__recon_filter(&tn, inl, work, &tr);
             assert_int_equal(tr.n_obs, ti.n_obs);
@@ -136,13 +90,13 @@ static void test_same_bits(void **state)
             }
 
             /* one byte short: MVG_ENOMEM, nothing written, the list intact */
-            start(&B);
+            tu_eb_start(&B, &S);
             tu_arena_open(&ta, qi - 1);
             assert_status(mvg__recon_euclidean_ba_inplace(&ti, &o, &B.e, &B.rep, &ta.a),
                           MVG_ENOMEM);
             tu_arena_close(&ta, 0);
-            start(&A);
-            same(&A, &B);
+            tu_eb_start(&A, &S);
+            tu_eb_same(&A, &B);
             {
                 int k, n = 0;
                 for (k = 0; k < tn.n_obs; k++)
@@ -163,13 +117,13 @@ static void test_refused_input(void **state)
     mvg__recon_filter(&tn, inl, work, &ti);
     work[ti.n_obs / 2].y = (mvg_real)NAN;
     memcpy(keep, work, sizeof keep);
-    start(&B);
+    tu_eb_start(&B, &S);
     tu_arena_open(&ta, mvg__recon_euclidean_ba_inplace_workspace(&ti, NULL));
     assert_status(mvg__recon_euclidean_ba_inplace(&ti, NULL, &B.e, &B.rep, &ta.a), MVG_EINVAL);
     tu_arena_close(&ta, 0);
     assert_memory_equal(keep, work, sizeof keep);
-    start(&A);
-    same(&A, &B);
+    tu_eb_start(&A, &S);
+    tu_eb_same(&A, &B);
 }
 
 int main(void)
