@@ -78,7 +78,33 @@ void emb_stage(const char *name)
     }
 }
 
+/* A Table 2 scene of n views x m points at sigma from seed into s (its
+ * arrays malloc'ed; probe_scene_free releases them): 1, or 0 when memory
+ * or the generation fails. */
+static int probe_scene(int n, int m, double sigma, uint64_t seed, mvg_synth_scene *sc)
+{
+    mvg_synth_options o;
+    mvg_rng rng;
+    mvg_synth_options_table2(&o);
+    o.n_views = n;
+    o.n_points = m;
+    o.sigma = (mvg_real)sigma;
+    memset(sc, 0, sizeof *sc);
+    sc->R = malloc(sizeof(mvg_real) * 9 * (size_t)n);
+    sc->t = malloc(sizeof(mvg_real) * 3 * (size_t)n);
+    sc->X = malloc(sizeof(mvg_real) * 3 * (size_t)m);
+    sc->obs = malloc(sizeof(mvg_obs) * (size_t)n * (size_t)m);
+    mvg_rng_seed(&rng, seed);
+    return sc->R && sc->t && sc->X && sc->obs && mvg_synth_generate(&o, &rng, sc) == MVG_OK;
+}
+
+static void probe_scene_free(mvg_synth_scene *sc)
+{
+    free(sc->R); free(sc->t); free(sc->X); free(sc->obs);
+}
+
 static uint32_t *paint_lo;
+
 /* Paint PAINT_BYTES below the caller's stack pointer (leaving 256 bytes). */
 static __attribute__((noinline)) void paint_stack(void)
 {
@@ -97,9 +123,7 @@ static size_t stack_used(uint32_t sp_at_call)
 
 static void run(int n, int m, double sigma, unsigned seed, int show_stages)
 {
-    mvg_synth_options o;
     mvg_synth_scene s;
-    mvg_rng rng;
     mvg_arena a;
     size_t ws, cap;
     unsigned char *buf;
@@ -109,18 +133,9 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
     mvg_real K[9];
     mvg_status st;
     int i;
-    mvg_synth_options_table2(&o);
-    o.n_views = n;
-    o.n_points = m;
-    o.sigma = (mvg_real)sigma;
-    memset(&s, 0, sizeof s);
-    s.R = malloc(sizeof(mvg_real) * 9 * (size_t)n);
-    s.t = malloc(sizeof(mvg_real) * 3 * (size_t)n);
-    s.X = malloc(sizeof(mvg_real) * 3 * (size_t)m);
-    s.obs = malloc(sizeof(mvg_obs) * (size_t)n * (size_t)m);
-    mvg_rng_seed(&rng, seed);
-    if (!s.R || !s.t || !s.X || !s.obs || mvg_synth_generate(&o, &rng, &s) != MVG_OK) {
+    if (!probe_scene(n, m, sigma, seed, &s)) {
         printf("probe %d %d %g scene generation failed\n", n, m, sigma);
+        probe_scene_free(&s);
         return;
     }
     ws = emb_workload_workspace(&s.tracks);
@@ -128,6 +143,8 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
     buf = malloc(cap);
     if (!buf || mvg_arena_init(&a, buf, cap) != MVG_OK) {
         printf("probe %d %d %g no memory for the arena\n", n, m, sigma);
+        free(buf);
+        probe_scene_free(&s);
         return;
     }
     paint_stack();
@@ -163,7 +180,7 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
                (unsigned long long)((stage_t0[i + 1] - stage_t0[i]) * INSN_PER_TICK),
                (unsigned long)stage_peak[i], stage_name[i] ? stage_name[i] : "?");
     free(buf);
-    free(s.R); free(s.t); free(s.X); free(s.obs);
+    probe_scene_free(&s);
 }
 
 /* The run in an arena one byte short of the query: it must refuse with
@@ -172,31 +189,18 @@ static void run(int n, int m, double sigma, unsigned seed, int show_stages)
  * ws=<query - 1> status=...". */
 static void run_short(int n, int m)
 {
-    mvg_synth_options o;
     mvg_synth_scene s;
-    mvg_rng rng;
     mvg_arena a;
-    size_t ws;
+    size_t ws = 0;
     unsigned char *buf = NULL;
     mvg_status st = MVG_EINVAL;
-    mvg_synth_options_table2(&o);
-    o.n_views = n;
-    o.n_points = m;
-    memset(&s, 0, sizeof s);
-    s.R = malloc(sizeof(mvg_real) * 9 * (size_t)n);
-    s.t = malloc(sizeof(mvg_real) * 3 * (size_t)n);
-    s.X = malloc(sizeof(mvg_real) * 3 * (size_t)m);
-    s.obs = malloc(sizeof(mvg_obs) * (size_t)n * (size_t)m);
-    mvg_rng_seed(&rng, 1u);
-    ws = 0;
-    if (s.R && s.t && s.X && s.obs && mvg_synth_generate(&o, &rng, &s) == MVG_OK)
-        ws = emb_workload_workspace(&s.tracks);
+    if (probe_scene(n, m, 0, 1u, &s)) ws = emb_workload_workspace(&s.tracks);
     if (ws > 1 && (buf = malloc(ws - 1)) != NULL && mvg_arena_init(&a, buf, ws - 1) == MVG_OK)
         st = emb_workload_run(&s.tracks, &a, NULL);
     printf("%s %d %d ws=%lu status=%s\n", emb_small_ram ? "short-cg" : "short", n, m,
            (unsigned long)(ws ? ws - 1 : 0), mvg_status_name(st));
     free(buf);
-    free(s.R); free(s.t); free(s.X); free(s.obs);
+    probe_scene_free(&s);
 }
 
 /* calibration: a loop of known length (4 instructions per iteration) */
@@ -208,22 +212,11 @@ static __attribute__((noinline)) void spin(uint32_t n)
 /* workspace query only (no run): for problems too long to emulate in CI */
 static void query(int n, int m)
 {
-    mvg_synth_options o;
     mvg_synth_scene s;
-    mvg_rng rng;
-    mvg_synth_options_table2(&o);
-    o.n_views = n;
-    o.n_points = m;
-    memset(&s, 0, sizeof s);
-    s.R = malloc(sizeof(mvg_real) * 9 * (size_t)n);
-    s.t = malloc(sizeof(mvg_real) * 3 * (size_t)n);
-    s.X = malloc(sizeof(mvg_real) * 3 * (size_t)m);
-    s.obs = malloc(sizeof(mvg_obs) * (size_t)n * (size_t)m);
-    mvg_rng_seed(&rng, 1u);
-    if (s.R && s.t && s.X && s.obs && mvg_synth_generate(&o, &rng, &s) == MVG_OK)
+    if (probe_scene(n, m, 0, 1u, &s))
         printf("%s %d %d ws=%lu\n", emb_small_ram ? "query-cg" : "query", n, m,
                (unsigned long)emb_workload_workspace(&s.tracks));
-    free(s.R); free(s.t); free(s.X); free(s.obs);
+    probe_scene_free(&s);
 }
 
 /* EMB_PROBE_MODE 0 (make footprint, CI): one 15 x 50 run at 1 px with the
