@@ -28,18 +28,10 @@ static eb_out A, B;
 static int setup(void **state)
 {
     mvg_synth_options o;
-    mvg_rng rng;
-    int k;
     (void)state;
     mvg_synth_options_table2(&o);
     rs_make(&S, &o, 61, 0);
-    mvg_rng_seed(&rng, 5);
-    for (k = 0; k < S.tracks.n_obs; k++) {
-        noisy[k] = S.tracks.obs[k];
-        noisy[k].x += mvg_rng_gauss(&rng);
-        noisy[k].y += mvg_rng_gauss(&rng);
-        inl[k] = (unsigned char)(k % 7 != 3);    /* some observations out */
-    }
+    tu_eb_noisy(&S, noisy, inl, 0);
     return 0;
 }
 

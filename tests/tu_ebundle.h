@@ -57,4 +57,22 @@ static inline void tu_eb_start(eb_out *p, const rs_scene *S)
     for (k = 0; k < 3 * S->m; k++) p->X[k] += MVG_R(0.01) * mvg_rng_gauss(&rng);
 }
 
+/* noisy: S's observations with unit Gaussian noise (seed 5); inl: the
+ * verdicts, every seventh observation (k % 7 == 3) rejected; gross != 0:
+ * the rejected ones moved by gross pixels in x as well */
+static inline void tu_eb_noisy(const rs_scene *S, mvg_obs *noisy, unsigned char *inl,
+                               mvg_real gross)
+{
+    mvg_rng rng;
+    int k;
+    mvg_rng_seed(&rng, 5);
+    for (k = 0; k < S->tracks.n_obs; k++) {
+        noisy[k] = S->tracks.obs[k];
+        noisy[k].x += mvg_rng_gauss(&rng);
+        noisy[k].y += mvg_rng_gauss(&rng);
+        inl[k] = (unsigned char)(k % 7 != 3);
+        if (!inl[k] && gross != 0) noisy[k].x += gross;
+    }
+}
+
 #endif
