@@ -1,5 +1,6 @@
 /* src/recon/recon_pipeline.c - Hartley's algorithm outline (§10): the six
  * stages chained, with the checks and warnings for ill-posed input. */
+#include <stddef.h>
 #include <string.h>
 #include "mvg/recon.h"
 #include "mvg/rotation.h"
@@ -409,38 +410,41 @@ typedef struct pl_held {
     int alt_behind[MVG_RECON_ALT_MAX], alt_implausible[MVG_RECON_ALT_MAX];
 } pl_held;
 
-/* the fields of pl_held, copied by name from a to b (the one list for
- * both directions) */
-#define PL_HELD_COPY(b, a)                                                    \
-    do {                                                                      \
-        (b)->stage = (a)->stage;                                              \
-        (b)->warnings = (a)->warnings;                                        \
-        (b)->search = (a)->search;                                            \
-        (b)->search_sign = (a)->search_sign;                                  \
-        (b)->n_final_tried = (a)->n_final_tried;                              \
-        (b)->ebundle = (a)->ebundle;                                          \
-        (b)->p2e_cost = (a)->p2e_cost;                                        \
-        (b)->rms_stage5 = (a)->rms_stage5;                                    \
-        (b)->rms_stage6 = (a)->rms_stage6;                                    \
-        (b)->ambiguous = (a)->ambiguous;                                      \
-        (b)->best_cost = (a)->best_cost;                                      \
-        (b)->n_alt = (a)->n_alt;                                              \
-        memcpy((b)->alt_K, (a)->alt_K, sizeof (b)->alt_K);                    \
-        memcpy((b)->alt_cost, (a)->alt_cost, sizeof (b)->alt_cost);           \
-        memcpy((b)->alt_rms, (a)->alt_rms, sizeof (b)->alt_rms);              \
-        memcpy((b)->alt_behind, (a)->alt_behind, sizeof (b)->alt_behind);     \
-        memcpy((b)->alt_implausible, (a)->alt_implausible,                    \
-               sizeof (b)->alt_implausible);                                  \
-    } while (0)
+/* The fields of pl_held and where each is in the report: one table for
+ * both directions (pl_hold, pl_unhold), each field copied as its bytes
+ * (memcpy; a copy moves no value).  Table-driven: the two expansions of a
+ * field-by-field copy were 472 bytes of Cortex-M7 code. */
+#define PL_HF(f) {offsetof(pl_held, f), offsetof(mvg_reconstruct_report, f), sizeof(((pl_held *)0)->f)}
+static const struct pl_hfield {
+    unsigned short h, r, n;
+} pl_hfields[] = {
+    PL_HF(stage), PL_HF(warnings), PL_HF(search), PL_HF(search_sign), PL_HF(n_final_tried),
+    PL_HF(ebundle), PL_HF(p2e_cost), PL_HF(rms_stage5), PL_HF(rms_stage6), PL_HF(ambiguous),
+    PL_HF(best_cost), PL_HF(n_alt), PL_HF(alt_K), PL_HF(alt_cost), PL_HF(alt_rms),
+    PL_HF(alt_behind), PL_HF(alt_implausible)};
+#undef PL_HF
+
+/* the offsets fit the table's unsigned short */
+typedef char pl_hfields_fit[sizeof(mvg_reconstruct_report) <= 65535 ? 1 : -1];
+
+/* the held fields from src to dst: a report into a pl_held (to_r 0), or a
+ * pl_held into a report (to_r 1) */
+static void pl_held_copy(unsigned char *dst, const unsigned char *src, int to_r)
+{
+    size_t k;
+    for (k = 0; k < sizeof pl_hfields / sizeof pl_hfields[0]; k++)
+        memcpy(dst + (to_r ? pl_hfields[k].r : pl_hfields[k].h),
+               src + (to_r ? pl_hfields[k].h : pl_hfields[k].r), pl_hfields[k].n);
+}
 
 static void pl_hold(pl_held *h, const mvg_reconstruct_report *r)
 {
-    PL_HELD_COPY(h, r);
+    pl_held_copy((unsigned char *)h, (const unsigned char *)r, 0);
 }
 
 static void pl_unhold(mvg_reconstruct_report *r, const pl_held *h)
 {
-    PL_HELD_COPY(r, h);
+    pl_held_copy((unsigned char *)r, (const unsigned char *)h, 1);
 }
 
 typedef struct pl_state {
