@@ -6,6 +6,12 @@
 #include "mvg/chol.h"
 #include "lm_priv.h"
 
+/* kept out of line (GCC): mvg_lm_small_solve_buf's default options call
+ * it, and at -Os a copy inlined there was 112 bytes of Cortex-M7 code
+ * besides this one */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 void mvg_lm_small_options_default(mvg_lm_small_options *o)
 {
     if (!o) return;
