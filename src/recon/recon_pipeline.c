@@ -805,6 +805,32 @@ static int pl_k_differs(const mvg_real a[9], const mvg_real b[9])
     return d > MVG_R(0.01) * b[4];
 }
 
+/* stage 6's options for the model being run: the caller's, with the
+ * model's flags and the principal point a FIXED_PP model holds */
+static void pl_eb_options(const pl_state *s, mvg_recon_ebundle_options *eo)
+{
+    *eo = s->o->ebundle;
+    eo->flags = s->flags;
+    eo->pp[0] = s->pp[0];
+    eo->pp[1] = s->pp[1];
+}
+
+/* the sum of squares a stage-6 bundle ended at, rms^2 n (the cost the
+ * alternatives and the ambiguity compare) */
+static mvg_real pl_eb_cost(const mvg_recon_ebundle_report *er)
+{
+    return er->rms_after * er->rms_after * (mvg_real)er->n_obs_used;
+}
+
+/* the ladder's figures f of the K a stage-6 bundle (report er) ended at
+ * under the model being run, judged in frame box (recon_select.c) */
+static void pl_figures(const pl_state *s, const mvg_recon_ebundle_report *er, const mvg_real K[9],
+                       const mvg_real box[4], mvg_recon_calib_figures *f)
+{
+    mvg__recon_calib_fill(er, K, s->flags, s->o->ebundle.covariance, f);
+    mvg__recon_calib_plausible(box, f);
+}
+
 /* the MVG_RECON_IMPL_* bits of the K a stage-6 bundle (report er) ended
  * at, by the ladder's rule (recon_select.c) in the frame it judges in:
  * an alternative calibration is judged as the ladder's references are */
@@ -814,8 +840,7 @@ static int pl_implausible(const pl_state *s, const mvg_recon_ebundle_report *er,
     mvg_real box[4];
     mvg__recon_calib_frame(s->t, s->o->image_size, box);
     memset(&f, 0, sizeof f);
-    mvg__recon_calib_fill(er, K, s->flags, s->o->ebundle.covariance, &f);
-    mvg__recon_calib_plausible(box, &f);
+    pl_figures(s, er, K, box, &f);
     return f.implausible;
 }
 
@@ -845,6 +870,25 @@ static mvg_status pl_bundle(pl_state *s, const mvg_recon_ebundle_options *eo, mv
 {
     if (!s->inl) return mvg_recon_euclidean_ba(s->t, eo, eu, er, s->ws);
     return mvg__recon_euclidean_ba_sel(s->t, s->inl, eo, eu, er, s->ws);
+}
+
+/* the report's alternative a: calibration K, cost, reprojection error,
+ * points behind, implausibility bits */
+static void pl_alt_set(mvg_reconstruct_report *r, int a, const mvg_real K[9], mvg_real cost,
+                       mvg_real rms, int behind, int impl)
+{
+    memcpy(r->alt_K[a], K, sizeof r->alt_K[a]);
+    r->alt_cost[a] = cost;
+    r->alt_rms[a] = rms;
+    r->alt_behind[a] = behind;
+    r->alt_implausible[a] = impl;
+}
+
+/* alternative b of the report becomes its alternative a (a != b) */
+static void pl_alt_move(mvg_reconstruct_report *r, int a, int b)
+{
+    pl_alt_set(r, a, r->alt_K[b], r->alt_cost[b], r->alt_rms[b], r->alt_behind[b],
+               r->alt_implausible[b]);
 }
 
 /* stage 5's result -> Euclidean, stage 6 (§5), for the n_final distinct
@@ -888,10 +932,7 @@ PL_STAGE_FN pl_finals(pl_state *s)
         memset(&er, 0, sizeof er);
         if (o->run_bundle) {
             if (pl_stage(o, r, 6)) return MVG_ECALLBACK;
-            eo = o->ebundle;
-            eo.flags = s->flags;
-            eo.pp[0] = s->pp[0];
-            eo.pp[1] = s->pp[1];
+            pl_eb_options(s, &eo);
             st = pl_bundle(s, &eo, &s->eu, &er);
             if (st == MVG_ENOMEM) return st;
             if (st != MVG_OK) continue;
@@ -904,7 +945,7 @@ PL_STAGE_FN pl_finals(pl_state *s)
         behind = mvg__recon_behind_sel(s->t, s->inl, &s->eu);
         if (o->run_bundle) {                   /* every result, for the ambiguity */
             for (k = 0; k < 9; k++) aK[na][k] = s->eu.K[k];
-            acost[na] = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
+            acost[na] = pl_eb_cost(&er);
             arms[na] = rms6;
             abehind[na] = behind;
             aimpl[na] = pl_implausible(s, &er, s->eu.K);
@@ -928,7 +969,7 @@ PL_STAGE_FN pl_finals(pl_state *s)
      * within chi^2_0.99(free K) sigma^2 with no more points behind */
     r->n_alt = 0;
     r->ambiguous = 0;
-    r->best_cost = r->ebundle.rms_after * r->ebundle.rms_after * (mvg_real)r->ebundle.n_obs_used;
+    r->best_cost = pl_eb_cost(&r->ebundle);
     r->warnings &= ~MVG_RECON_W_AMBIGUOUS;
     for (;;) {
         int bi = -1;
@@ -942,11 +983,7 @@ PL_STAGE_FN pl_finals(pl_state *s)
             if (bi < 0 || acost[a] < acost[bi]) bi = a;
         }
         if (bi < 0 || r->n_alt >= MVG_RECON_ALT_MAX) break;
-        for (k = 0; k < 9; k++) r->alt_K[r->n_alt][k] = aK[bi][k];
-        r->alt_cost[r->n_alt] = acost[bi];
-        r->alt_rms[r->n_alt] = arms[bi];
-        r->alt_behind[r->n_alt] = abehind[bi];
-        r->alt_implausible[r->n_alt] = aimpl[bi];
+        pl_alt_set(r, r->n_alt, aK[bi], acost[bi], arms[bi], abehind[bi], aimpl[bi]);
         lim = mvg__recon_chi2_99(5 - mvg__recon_calib_n_fixed(s->flags)) * r->ebundle.sigma *
               r->ebundle.sigma;
         /* only a plausible alternative makes the calibration ambiguous */
@@ -1006,10 +1043,7 @@ static __attribute__((noinline)) mvg_status pl_continue(pl_state *s, const mvg_e
     mvg_status st;
     pl_copy_eu(&s->eu, sv);
     if (pl_stage(s->o, r, 6)) return MVG_ECALLBACK;
-    eo = s->o->ebundle;
-    eo.flags = s->flags;
-    eo.pp[0] = s->pp[0];
-    eo.pp[1] = s->pp[1];
+    pl_eb_options(s, &eo);
     memset(&er, 0, sizeof er);
     st = pl_bundle(s, &eo, &s->eu, &er);
     if (st == MVG_ENOMEM) return st;
@@ -1026,13 +1060,7 @@ static __attribute__((noinline)) mvg_status pl_continue(pl_state *s, const mvg_e
          * and the ambiguity is judged again against this answer */
         for (a = j = 0; a < r->n_alt; a++) {
             if (!pl_k_differs(r->alt_K[a], s->eu.K)) continue;
-            if (j != a) {
-                memcpy(r->alt_K[j], r->alt_K[a], sizeof r->alt_K[j]);
-                r->alt_cost[j] = r->alt_cost[a];
-                r->alt_rms[j] = r->alt_rms[a];
-                r->alt_behind[j] = r->alt_behind[a];
-                r->alt_implausible[j] = r->alt_implausible[a];
-            }
+            if (j != a) pl_alt_move(r, j, a);
             j++;
         }
         r->n_alt = j;
@@ -1040,21 +1068,12 @@ static __attribute__((noinline)) mvg_status pl_continue(pl_state *s, const mvg_e
         if (at >= MVG_RECON_ALT_MAX) at = MVG_RECON_ALT_MAX - 1;
         if (pl_k_differs(s->eb.K, s->eu.K)) {
             if (r->n_alt >= MVG_RECON_ALT_MAX) r->n_alt = MVG_RECON_ALT_MAX - 1;
-            for (a = r->n_alt; a > at; a--) {
-                for (j = 0; j < 9; j++) r->alt_K[a][j] = r->alt_K[a - 1][j];
-                r->alt_cost[a] = r->alt_cost[a - 1];
-                r->alt_rms[a] = r->alt_rms[a - 1];
-                r->alt_behind[a] = r->alt_behind[a - 1];
-                r->alt_implausible[a] = r->alt_implausible[a - 1];
-            }
-            for (j = 0; j < 9; j++) r->alt_K[at][j] = s->eb.K[j];
-            r->alt_cost[at] = r->best_cost;
-            r->alt_rms[at] = r->rms_stage6;
-            r->alt_behind[at] = bb;
-            r->alt_implausible[at] = pl_implausible(s, &r->ebundle, s->eb.K);
+            for (a = r->n_alt; a > at; a--) pl_alt_move(r, a, a - 1);
+            pl_alt_set(r, at, s->eb.K, r->best_cost, r->rms_stage6, bb,
+                       pl_implausible(s, &r->ebundle, s->eb.K));
             r->n_alt++;
         }
-        cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
+        cost = pl_eb_cost(&er);
         lim = mvg__recon_chi2_99(5 - mvg__recon_calib_n_fixed(s->flags)) * er.sigma * er.sigma;
         r->best_cost = cost;
         r->ambiguous = 0;
@@ -1068,7 +1087,7 @@ static __attribute__((noinline)) mvg_status pl_continue(pl_state *s, const mvg_e
         r->n_alt = 0;                 /* no search result: no alternative */
         r->ambiguous = 0;
         r->warnings &= ~MVG_RECON_W_AMBIGUOUS;
-        r->best_cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
+        r->best_cost = pl_eb_cost(&er);
     }
     r->rms_stage6 = rms6;
     r->ebundle = er;
@@ -1088,10 +1107,7 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
     mvg_recon_ebundle_report er;
     mvg_status st;
     if (f->status != MVG_OK || f->ba_status != MVG_ENOCONV || f->implausible) return MVG_OK;
-    eo = s->o->ebundle;
-    eo.flags = s->flags;
-    eo.pp[0] = s->pp[0];
-    eo.pp[1] = s->pp[1];
+    pl_eb_options(s, &eo);
     eo.max_iter = (MVG_RECON_SETTLE_ITER - 1) * eo.max_iter;
     memset(&er, 0, sizeof er);
     st = pl_bundle(s, &eo, &s->eb, &er);
@@ -1099,9 +1115,8 @@ static mvg_status pl_settle(pl_state *s, const mvg_real box[4], mvg_recon_calib_
     er.iterations += s->r->ebundle.iterations;
     s->r->ebundle = er;
     s->r->rms_stage6 = pl_rms(s->t, s->inl, &s->eb);
-    s->r->best_cost = er.rms_after * er.rms_after * (mvg_real)er.n_obs_used;
-    mvg__recon_calib_fill(&er, s->eb.K, s->flags, s->o->ebundle.covariance, f);
-    mvg__recon_calib_plausible(box, f);
+    s->r->best_cost = pl_eb_cost(&er);
+    pl_figures(s, &er, s->eb.K, box, f);
     return MVG_OK;
 }
 
@@ -1143,8 +1158,7 @@ PL_STAGE_FN pl_select(pl_state *s)
     r->calib_model = s->flags;
     mvg__recon_calib_frame(s->t, s->o->image_size, box);
     memset(r->calib, 0, sizeof r->calib);
-    mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &cal[0]);
-    mvg__recon_calib_plausible(box, &cal[0]);
+    pl_figures(s, &r->ebundle, s->eb.K, box, &cal[0]);
     if (!s->flags && s->o->calib_auto && s->o->run_bundle &&
         (st = pl_settle(s, box, &cal[0])) != MVG_OK) {
         memset(r->calib, 0, sizeof r->calib);
@@ -1203,8 +1217,7 @@ PL_STAGE_FN pl_select(pl_state *s)
         st = pl_continue(s, &sv, vkeep, st);
         if (st == MVG_ENOMEM || st == MVG_ECALLBACK) break;
         if (st == MVG_OK) {
-            mvg__recon_calib_fill(&r->ebundle, s->eb.K, s->flags, s->o->ebundle.covariance, &cal[m + 1]);
-            mvg__recon_calib_plausible(box, &cal[m + 1]);
+            pl_figures(s, &r->ebundle, s->eb.K, box, &cal[m + 1]);
             if ((st = pl_settle(s, box, &cal[m + 1])) != MVG_OK) break;
         } else {
             cal[m + 1].flags = s->flags;
@@ -1256,10 +1269,7 @@ PL_STAGE_FN pl_readmit(pl_state *s)
     mvg_status st;
     int rounds;
     if (!s->inl) return MVG_OK;
-    eo = s->o->ebundle;
-    eo.flags = s->flags;
-    eo.pp[0] = s->pp[0];
-    eo.pp[1] = s->pp[1];
+    pl_eb_options(s, &eo);
     st = mvg__recon_readmit_rounds(s->t, &s->eb, &eo, s->o->run_bundle,
                                    s->o->proj.inlier_threshold > 0, 0, &s->r->threshold_px, s->icnt,
                                    s->inl, NULL, NULL, NULL, &s->r->ebundle,
