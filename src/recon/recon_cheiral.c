@@ -262,25 +262,31 @@ static int search_same_k(const mvg_real a[9], const mvg_real b[9])
     return 1;
 }
 
+/* the n entries of the report's list from src on copied to dst on (the
+ * ranges may overlap) */
+static void search_move(mvg_recon_search_report *r, int dst, int src, int n)
+{
+    memmove(r->kept_K[dst], r->kept_K[src], (size_t)n * sizeof r->kept_K[0]);
+    memmove(r->kept_v[dst], r->kept_v[src], (size_t)n * sizeof r->kept_v[0]);
+    memmove(&r->kept_cost[dst], &r->kept_cost[src], (size_t)n * sizeof r->kept_cost[0]);
+}
+
 /* insert a refined candidate into the report's list (sorted by cost) */
 static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const mvg_real v[3],
                         mvg_real cost)
 {
-    int i = r->n_kept, k;
-    if (i == MVG_RECON_SEARCH_KEEP) {
-        if (cost >= r->kept_cost[i - 1]) return;
-        i--;
+    int n = r->n_kept, i;
+    if (n == MVG_RECON_SEARCH_KEEP) {
+        if (cost >= r->kept_cost[n - 1]) return;
+        n--;                                    /* the costliest goes */
     } else {
         r->n_kept++;
     }
-    while (i > 0 && r->kept_cost[i - 1] > cost) {
-        for (k = 0; k < 9; k++) r->kept_K[i][k] = r->kept_K[i - 1][k];
-        for (k = 0; k < 3; k++) r->kept_v[i][k] = r->kept_v[i - 1][k];
-        r->kept_cost[i] = r->kept_cost[i - 1];
-        i--;
-    }
-    for (k = 0; k < 9; k++) r->kept_K[i][k] = K[k];
-    for (k = 0; k < 3; k++) r->kept_v[i][k] = v[k];
+    /* after every entry of no greater cost; entries i..n-1 move up one */
+    for (i = n; i > 0 && r->kept_cost[i - 1] > cost; i--) {}
+    search_move(r, i + 1, i, n - i);
+    memcpy(r->kept_K[i], K, sizeof r->kept_K[i]);
+    memcpy(r->kept_v[i], v, sizeof r->kept_v[i]);
     r->kept_cost[i] = cost;
 }
 
@@ -306,11 +312,7 @@ static void search_keep_distinct(mvg_recon_search_report *r, const mvg_real K[9]
             if (d <= MVG_R(1e-3) * r->kept_K[j][4]) drop = i;
         }
     if (drop >= 0) {
-        for (i = drop; i + 1 < r->n_kept; i++) {
-            for (k = 0; k < 9; k++) r->kept_K[i][k] = r->kept_K[i + 1][k];
-            for (k = 0; k < 3; k++) r->kept_v[i][k] = r->kept_v[i + 1][k];
-            r->kept_cost[i] = r->kept_cost[i + 1];
-        }
+        search_move(r, drop, drop + 1, r->n_kept - drop - 1);
         r->n_kept--;
     }
     search_keep(r, K, v, cost);
