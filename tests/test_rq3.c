@@ -1,4 +1,4 @@
-/* tests/test_rq3.c - mvg_rq's 3 x 3 path (src/linalg/qr.c: rq3, the RQ of
+/* tests/test_rq3.c - mvg_rq's 3 x 3 path (src/linalg/qr.c: mvg_rq3, the RQ of
  * every camera in stage 5's objective).  It must be the general Householder
  * arithmetic to the last bit: A = R Q is computed as the QR of A^T E
  * (E = exchange matrix), A^T E = Q0 R0, R = E R0^T E, Q = E Q0^T, signs
@@ -60,7 +60,7 @@ static int rq_reference(const mvg_real *A, int lda, mvg_real R[9], mvg_real Q[9]
  * arena given back.  Returns 1 when the call succeeded. */
 static int check_rq3(const mvg_real *A, int lda)
 {
-    mvg_real Rr[9], Qr[9], R[9], Q[9], Ac[15], R2[9];
+    mvg_real Rr[9], Qr[9], R[9], Q[9], Ac[15], R2[9], R3[9], Q3[9];
     int sing = rq_reference(A, lda, Rr, Qr), i;
     mvg_status st;
     tu_arena t;
@@ -70,6 +70,14 @@ static int check_rq3(const mvg_real *A, int lda)
     tu_arena_open(&t, mvg_rq_workspace(3));
     st = mvg_rq(3, A, lda, R, 3, Q, 3, &t.a);
     assert_memory_equal(A, Ac, sizeof(mvg_real) * (size_t)(2 * lda + 3));
+    /* the entry of its own (mvg_rq3, what stage 5 calls): the same status
+     * and bits, A untouched */
+    tu_fill(R3, 9, 7);
+    tu_fill(Q3, 9, 7);
+    assert_status(mvg_rq3(A, lda, R3, 3, Q3, 3, &t.a), st);
+    assert_memory_equal(A, Ac, sizeof(mvg_real) * (size_t)(2 * lda + 3));
+    assert_memory_equal(R3, R, sizeof R);
+    assert_memory_equal(Q3, Q, sizeof Q);
     if (sing) {
         assert_status(st, MVG_ESINGULAR);
         assert_true(tu_all_equal(R, 9, 7));
@@ -227,7 +235,13 @@ static void test_rq3_invalid(void **state)
     assert_status(mvg_rq(3, B, 3, R, 3, Q, 2, &t.a), MVG_EINVAL);    /* ldq < 3 */
     assert_status(mvg_rq(3, NULL, 3, R, 3, Q, 3, &t.a), MVG_EINVAL);
     assert_status(mvg_rq(3, B, 3, R, 3, Q, 3, NULL), MVG_EINVAL);
+    assert_status(mvg_rq3(B, 2, R, 3, Q, 3, &t.a), MVG_EINVAL);
+    assert_status(mvg_rq3(B, 3, R, 2, Q, 3, &t.a), MVG_EINVAL);
+    assert_status(mvg_rq3(B, 3, R, 3, Q, 2, &t.a), MVG_EINVAL);
+    assert_status(mvg_rq3(NULL, 3, R, 3, Q, 3, &t.a), MVG_EINVAL);
+    assert_status(mvg_rq3(B, 3, R, 3, Q, 3, NULL), MVG_EINVAL);
     assert_true(tu_all_equal(R, 9, 3));
+    assert_true(tu_all_equal(Q, 9, 3));
     tu_arena_close(&t, 0);
 }
 
@@ -261,6 +275,12 @@ static mvg_status call_rq3(void *ctx, mvg_arena *a)
     return mvg_rq(3, c->A, 3, c->out, 3, c->want_q ? c->out + 9 : NULL, 3, a);
 }
 
+static mvg_status call_rq3_direct(void *ctx, mvg_arena *a)
+{
+    rq3_ctx *c = ctx;
+    return mvg_rq3(c->A, 3, c->out, 3, c->want_q ? c->out + 9 : NULL, 3, a);
+}
+
 /* The workspace rule holds on the 3 x 3 path too (also with Q = NULL):
  * every capacity below the query's is MVG_ENOMEM with outputs untouched,
  * one byte short of the usage fails. */
@@ -274,6 +294,11 @@ static void test_rq3_workspace(void **state)
     assert_true(tu_ws_sweep(call_rq3, &c, mvg_rq_workspace(3), out, 18) > 0);
     c.want_q = 0;
     assert_true(tu_ws_sweep(call_rq3, &c, mvg_rq_workspace(3), out, 18) > 0);
+    /* mvg_rq3's own query is mvg_rq(3)'s, and its rule the same */
+    assert_int_equal(mvg_rq3_workspace(), mvg_rq_workspace(3));
+    assert_true(tu_ws_sweep(call_rq3_direct, &c, mvg_rq3_workspace(), out, 18) > 0);
+    c.want_q = 1;
+    assert_true(tu_ws_sweep(call_rq3_direct, &c, mvg_rq3_workspace(), out, 18) > 0);
 }
 
 int main(void)

@@ -137,6 +137,8 @@ static mvg_status r_lstsq(mvg_arena *ws)
 }
 static size_t q_rq(void) { return mvg_rq_workspace(5); }
 static mvg_status r_rq(mvg_arena *ws) { return mvg_rq(5, F.A, 8, OUTR(0), 5, OUTR(32), 5, ws); }
+static size_t q_rq3(void) { return mvg_rq3_workspace(); }
+static mvg_status r_rq3(mvg_arena *ws) { return mvg_rq3(F.A, 8, OUTR(0), 3, OUTR(9), 3, ws); }
 static size_t q_svd_tall(void) { return mvg_svd_workspace(7, 4, 0); }
 static mvg_status r_svd_tall(mvg_arena *ws)
 {
@@ -585,6 +587,7 @@ static const ws_entry table[] = {
     {"mvg_qr", q_qr, NULL, r_qr},
     {"mvg_qr_lstsq", q_lstsq, NULL, r_lstsq},
     {"mvg_rq", q_rq, NULL, r_rq},
+    {"mvg_rq3", q_rq3, NULL, r_rq3},
     {"mvg_svd (tall, V)", q_svd_tall, NULL, r_svd_tall},
     {"mvg_svd (wide, full U)", q_svd_wide, NULL, r_svd_wide},
     {"mvg_null_vector (tall)", q_null_tall, NULL, r_null_tall},

@@ -51,6 +51,15 @@ size_t mvg_rq_workspace(int n);
 mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
                   mvg_real *Q, int ldq, mvg_arena *ws);
 
+size_t mvg_rq3_workspace(void);
+/* mvg_rq for n == 3 (mvg_rq(3, ...) is this call): the same contract,
+ * statuses, aliasing and outputs, bit for bit, with lda, ldr, ldq >= 3
+ * (MVG_EINVAL otherwise).  Workspace mvg_rq3_workspace() (equal to
+ * mvg_rq_workspace(3)); a program whose matrices are all 3 x 3 (every
+ * camera's K R: stage 5, the upgrade) calls it and links no general RQ. */
+mvg_status mvg_rq3(const mvg_real *A, int lda, mvg_real *R, int ldr, mvg_real *Q, int ldq,
+                   mvg_arena *ws);
+
 #ifdef __cplusplus
 }
 #endif

@@ -304,17 +304,33 @@ static void qr_house3(mvg_real W[9], mvg_real tau[3])
 #define RQ3_BYTES                                                              \
     (2 * RQ3_BLOCK(9 * sizeof(mvg_real)) + RQ3_BLOCK(3 * sizeof(mvg_real)))
 
-/* mvg_rq for n == 3: the same checks in the same order (EINVAL, then
- * ENOMEM by the workspace rule: the arena must hold qr_plan's W, tau and
- * Q0, taken as one block of the same size and given back at once), then
- * the general path's arithmetic (identical bits) on local storage, and Q0
- * only when Q is wanted.  Outputs untouched unless MVG_OK. */
-static mvg_status rq3(const mvg_real *A, int lda, mvg_real *R, int ldr, mvg_real *Q,
-                      int ldq, mvg_arena *ws)
+/* The allocation plan of mvg_rq3 (and of its size query): qr_plan's W,
+ * tau and Q0 of n = 3, taken as one block of the same size (the arena is
+ * only checked: the arithmetic runs on local storage). */
+static mvg_status rq3_plan(mvg_arena *ws)
+{
+    return mvg_arena_alloc(ws, RQ3_BYTES) ? MVG_OK : MVG_ENOMEM;
+}
+
+size_t mvg_rq3_workspace(void)
+{
+    mvg_arena a;
+    mvg_arena_init_measure(&a);
+    return mvg_arena_query(&a, rq3_plan(&a));
+}
+
+/* mvg_rq for n == 3 (mvg_rq calls it; a caller with 3 x 3 matrices only
+ * links it alone): the same checks in the same order (EINVAL, then ENOMEM
+ * by the workspace rule, rq3_plan, given back at once), then the general
+ * path's arithmetic (identical bits) on local storage, and Q0 only when Q
+ * is wanted.  Outputs untouched unless MVG_OK. */
+mvg_status mvg_rq3(const mvg_real *A, int lda, mvg_real *R, int ldr, mvg_real *Q, int ldq,
+                   mvg_arena *ws)
 {
     mvg_real W[9], tau[3], Q0[9], amax = MVG_R(0.0), z = MVG_R(0.0), mn, mx, sg[3];
     int i, j;
     size_t mark;
+    mvg_status st;
     if (!ws || !A || lda < 3 || (R && ldr < 3) || (Q && ldq < 3)) return MVG_EINVAL;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
@@ -326,11 +342,9 @@ static mvg_status rq3(const mvg_real *A, int lda, mvg_real *R, int ldr, mvg_real
         }
     if (z != MVG_R(0.0)) return MVG_EINVAL;
     mark = mvg_arena_mark(ws);
-    if (!mvg_arena_alloc(ws, RQ3_BYTES)) {
-        mvg_arena_reset(ws, mark);
-        return MVG_ENOMEM;
-    }
+    st = rq3_plan(ws);
     mvg_arena_reset(ws, mark);
+    if (st != MVG_OK) return st;
     qr_house3(W, tau);
     diag_range(3, W, 3, &mn, &mx);
     if (mn <= (mvg_real)3 * MVG_EPS * amax) return MVG_ESINGULAR;
@@ -360,7 +374,7 @@ mvg_status mvg_rq(int n, const mvg_real *A, int lda, mvg_real *R, int ldr,
     mvg_real *W, *tau, *C, *w, *Q0, amax, mn, mx;
     int i, j, ldw = n > 0 ? n : 1;
     size_t mark;
-    if (n == 3) return rq3(A, lda, R, ldr, Q, ldq, ws);
+    if (n == 3) return mvg_rq3(A, lda, R, ldr, Q, ldq, ws);
     if (!ws || mvg_check_mat_finite(n, n, A, lda) != MVG_OK ||
         (R && mvg_check_mat(n, n, R, ldr) != MVG_OK) ||
         (Q && mvg_check_mat(n, n, Q, ldq) != MVG_OK))

@@ -27,7 +27,7 @@ void mvg__k_to_params(const mvg_real K[9], mvg_real q[5]);
 /* The residuals f (6 per estimated view besides the reference) of Hartley
  * §7 eq. (5) at q = (k_u, s, p_u, k_v, p_v, v) and, when J is not NULL,
  * their analytic derivatives J[j nres + r] = d f_r / d q_j (8 columns of
- * nres) (recon_p2e.c).  Scratch mvg_rq_workspace(3).  0 on success, 1 when
+ * nres) (recon_p2e.c).  Scratch mvg_rq3_workspace().  0 on success, 1 when
  * K or a camera is singular there. */
 int mvg__p2e_resid_jac(const mvg_projective *pr, const mvg_real q[8], mvg_real *f,
                        mvg_real *J, mvg_arena *ws);

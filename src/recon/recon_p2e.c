@@ -163,7 +163,7 @@ static int p2e_resid_jac(const mvg_projective *pr, const mvg_real q[8], mvg_real
         mvg__plane_left(pr->P + 12 * i, q + 5, A);        /* A_i (I + t_i v^T) */
         p2e_mul_ak(A, K, Y);
         mark = mvg_arena_mark(ws);                         /* eq. (4): K'_i R_i */
-        st = mvg_rq(3, Y, 3, Kp, 3, J ? Q : NULL, 3, ws);
+        st = mvg_rq3(Y, 3, Kp, 3, J ? Q : NULL, 3, ws);
         mvg_arena_reset(ws, mark);
         if (st != MVG_OK) return 1;
         p2e_mul_kik(Ki, Kp, X);                            /* X_i = K^-1 K'_i */
@@ -301,7 +301,7 @@ static mvg_status p2e_plan(int nres, mvg_arena *ws, mvg_real **buf)
 {
     *buf = mvg_arena_reals(ws, p2e_reals(nres));
     if (!*buf) return MVG_ENOMEM;
-    return mvg_arena_need(ws, mvg_rq_workspace(3));
+    return mvg_arena_need(ws, mvg_rq3_workspace());
 }
 
 size_t mvg_recon_p2e_workspace(int n_views)
@@ -404,7 +404,7 @@ mvg_status mvg_recon_p2e(const mvg_projective *pr, const mvg_recon_p2e_options *
  * block of its own, room for the RQ of each camera. */
 static mvg_status upgrade_plan(mvg_arena *ws)
 {
-    return mvg_arena_need(ws, mvg_rq_workspace(3));
+    return mvg_arena_need(ws, mvg_rq3_workspace());
 }
 
 size_t mvg_recon_upgrade_workspace(void)
@@ -449,7 +449,7 @@ mvg_status mvg__recon_upgrade_sel(const mvg_tracks *t, const unsigned char *sel,
         mvg__plane_left(pr->P + 12 * i, v, A);
         mvg_mul3(A, K, Y);                  /* P_i H^-1 = ((A - p v^T) K | p) */
         mark = mvg_arena_mark(ws);
-        st = mvg_rq(3, Y, 3, Kp, 3, Q, 3, ws);
+        st = mvg_rq3(Y, 3, Kp, 3, Q, 3, ws);
         mvg_arena_reset(ws, mark);
         if (st == MVG_ENOMEM) return st;
         if (st != MVG_OK) return MVG_ESINGULAR;
