@@ -102,27 +102,38 @@ mvg_status mvg_rot_from_quat(const mvg_real q[4], mvg_real R[9])
 
 mvg_status mvg_rot_to_quat(const mvg_real R[9], mvg_real q[4])
 {
+    /* Shepperd's four cases, one table: in case c the largest of 4w^2,
+     * 4x^2, 4y^2, 4z^2 is component c's, s = 2 sqrt(that); the other three
+     * components are (R[a] + g R[b]) / s with g = -1 or +1 (x - y and
+     * x + (-1) y are the same IEEE operation, so each case's arithmetic
+     * is that of its formula written out).  Row c: the diagonal's signs in
+     * 1 + d0 R0 + d1 R4 + d2 R8 (c > 0), then a, b, g of the components
+     * in order, component c's left as is. */
+    static const signed char tab[4][4][3] = {
+        {{0, 0, 0}, {7, 5, -1}, {2, 6, -1}, {3, 1, -1}},
+        {{7, 5, -1}, {1, -1, -1}, {1, 3, 1}, {2, 6, 1}},
+        {{2, 6, -1}, {1, 3, 1}, {-1, 1, -1}, {5, 7, 1}},
+        {{3, 1, -1}, {2, 6, 1}, {5, 7, 1}, {-1, -1, 1}}};
     mvg_real tr, s, u[4];
-    int i;
+    int i, c;
     if (!R || !q || !MVG__FINITE(R, 9)) return MVG_EINVAL;
     tr = R[0] + R[4] + R[8];
     /* Shepperd: divide by the largest of 4w^2, 4x^2, 4y^2, 4z^2 */
-    if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
+    if (tr >= R[0] && tr >= R[4] && tr >= R[8]) c = 0;
+    else if (R[0] >= R[4] && R[0] >= R[8]) c = 1;
+    else if (R[4] >= R[8]) c = 2;
+    else c = 3;
+    if (c == 0) {
         s = 2 * MVG_M(sqrt)(1 + tr);
-        u[0] = s / 4;
-        u[1] = (R[7] - R[5]) / s; u[2] = (R[2] - R[6]) / s; u[3] = (R[3] - R[1]) / s;
-    } else if (R[0] >= R[4] && R[0] >= R[8]) {
-        s = 2 * MVG_M(sqrt)(MVG_M(fmax)(1 + R[0] - R[4] - R[8], MVG_EPS));
-        u[1] = s / 4;
-        u[0] = (R[7] - R[5]) / s; u[2] = (R[1] + R[3]) / s; u[3] = (R[2] + R[6]) / s;
-    } else if (R[4] >= R[8]) {
-        s = 2 * MVG_M(sqrt)(MVG_M(fmax)(1 - R[0] + R[4] - R[8], MVG_EPS));
-        u[2] = s / 4;
-        u[0] = (R[2] - R[6]) / s; u[1] = (R[1] + R[3]) / s; u[3] = (R[5] + R[7]) / s;
     } else {
-        s = 2 * MVG_M(sqrt)(MVG_M(fmax)(1 - R[0] - R[4] + R[8], MVG_EPS));
-        u[3] = s / 4;
-        u[0] = (R[3] - R[1]) / s; u[1] = (R[2] + R[6]) / s; u[2] = (R[5] + R[7]) / s;
+        const signed char *d = tab[c][c];     /* the signs of R0, R4, R8 */
+        s = 2 * MVG_M(sqrt)(MVG_M(fmax)(1 + (mvg_real)d[0] * R[0] + (mvg_real)d[1] * R[4] +
+                                            (mvg_real)d[2] * R[8],
+                                        MVG_EPS));
+    }
+    for (i = 0; i < 4; i++) {
+        const signed char *e = tab[c][i];
+        u[i] = i == c ? s / 4 : (R[e[0]] + (mvg_real)e[2] * R[e[1]]) / s;
     }
     if (u[0] < 0)
         for (i = 0; i < 4; i++) u[i] = -u[i];
