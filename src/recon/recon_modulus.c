@@ -56,7 +56,12 @@ static mc c_mul(mc a, mc b) { return c_mk(a.re * b.re - a.im * b.im, a.re * b.im
 static mc c_scale(mc a, mvg_real s) { return c_mk(a.re * s, a.im * s); }
 static mvg_real c_abs2(mc a) { return a.re * a.re + a.im * a.im; }
 static mvg_real c_abs(mc a) { return MVG_M(sqrt)(c_abs2(a)); }
-/* a / b by Smith's method (no overflow of |b|^2); b != 0 */
+/* a / b by Smith's method (no overflow of |b|^2); b != 0.  Out of line
+ * (GCC): c_solve3's two divisions inlined were 144 bytes of Cortex-M7 code
+ * for this function's 90 */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 static mc c_div(mc a, mc b)
 {
     mvg_real r, d;
