@@ -144,6 +144,20 @@ void mvg__recon_calib_plausible(const mvg_real box[4], mvg_recon_calib_figures *
         f->implausible |= MVG_RECON_IMPL_PP;
 }
 
+/* f's chi^2 test against model w of cal (the reference or a witness),
+ * cref the lowest cost of the accepted models: the statistic (cost above
+ * cref in units of w's sigma^2; a reference that fits exactly, sigma 0:
+ * only an exact fit is within its noise) and its 0.99 limit for the
+ * parameters f holds beyond w's */
+static void judge_chi2(mvg_recon_calib_figures *f, const mvg_recon_calib_figures *cal, int w,
+                       mvg_real cref)
+{
+    mvg_real s2 = cal[w].sigma * cal[w].sigma, dc = f->cost - cref;
+    f->chi2_ref = w;
+    f->chi2 = s2 > 0 ? dc / s2 : (dc > 0 ? MVG_R(1e30) : 0);
+    f->chi2_limit = mvg__recon_chi2_99(f->n_fixed - cal[w].n_fixed);
+}
+
 /* The verdict of ladder model m (its figures cal[m] filled, or tried with
  * a failed status), against the reference *ref (the first converged,
  * plausible model; -1 before it, then set here) and *cref, the lowest
@@ -180,11 +194,7 @@ void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_r
                 *cref = f->cost;
                 f->chi2_ref = m;
             } else {                        /* a later one: against the first */
-                const mvg_recon_calib_figures *w = &cal[-2 - *ref];
-                mvg_real s2 = w->sigma * w->sigma, dc = f->cost - *cref;
-                f->chi2_ref = -2 - *ref;
-                f->chi2 = s2 > 0 ? dc / s2 : (dc > 0 ? MVG_R(1e30) : 0);
-                f->chi2_limit = mvg__recon_chi2_99(f->n_fixed - w->n_fixed);
+                judge_chi2(f, cal, -2 - *ref, *cref);
                 if (f->cost < *cref) *cref = f->cost;
             }
         }
@@ -202,15 +212,8 @@ void mvg__recon_calib_judge(mvg_recon_calib_figures *cal, int m, int *ref, mvg_r
         return;
     }
     {
-        int w = *ref <= -2 ? -2 - *ref : *ref;    /* the witness, or the reference */
-        const mvg_recon_calib_figures *r = &cal[w];
-        mvg_real s2 = r->sigma * r->sigma, dc = f->cost - *cref;
         int pass;
-        f->chi2_ref = w;
-        /* a reference that fits exactly (sigma 0): only an exact fit is
-         * within its noise */
-        f->chi2 = s2 > 0 ? dc / s2 : (dc > 0 ? MVG_R(1e30) : 0);
-        f->chi2_limit = mvg__recon_chi2_99(f->n_fixed - r->n_fixed);
+        judge_chi2(f, cal, *ref <= -2 ? -2 - *ref : *ref, *cref);  /* the witness, or the reference */
         pass = f->chi2 <= f->chi2_limit;
         if (*ref <= -2) {                         /* against a witness */
             if (pass) {
