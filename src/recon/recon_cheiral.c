@@ -65,16 +65,20 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs)
     return mvg_arena_query(&a, qa_plan(n_views, n_points, &a, &eps, &eta, &vote, &A, &bad));
 }
 
-/* w_ij = (P_i X_j)_3 of observation k, or 0 when it does not count */
-static mvg_real cheiral_w(const mvg_tracks *t, const mvg_projective *pr, int k)
+/* *w = w_ij = (P_i X_j)_3 of observation k and 1, or 0 (*w = 0) when the
+ * observation does not count (its view or point out of range or not
+ * estimated) */
+static int cheiral_w(const mvg_tracks *t, const mvg_projective *pr, int k, mvg_real *w)
 {
     int vi = t->obs[k].view, pj = t->obs[k].track;
     const mvg_real *P, *X;
+    *w = 0;
     if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) return 0;
     if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) return 0;
     P = pr->P + 12 * vi;
     X = pr->X + 4 * pj;
-    return P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+    *w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+    return 1;
 }
 
 /* One vote round.  to_points: eta_j from the views (else eps_i from the
@@ -90,7 +94,7 @@ static int cheiral_vote(const mvg_tracks *t, const unsigned char *sel, const mvg
         mvg_real w;
         int a, b;
         if (sel && !sel[k]) continue;
-        w = cheiral_w(t, pr, k);
+        (void)cheiral_w(t, pr, k, &w);
         a = to_points ? t->obs[k].track : t->obs[k].view;
         b = to_points ? t->obs[k].view : t->obs[k].track;
         if (w == 0 || src[b] == 0) continue;
@@ -136,9 +140,7 @@ static int cheiral_signs(const mvg_tracks *t, const unsigned char *sel, const mv
         mvg_real w;
         int vi = t->obs[k].view, pj = t->obs[k].track;
         if (sel && !sel[k]) continue;
-        w = cheiral_w(t, pr, k);
-        if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
-        if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
+        if (!cheiral_w(t, pr, k, &w)) continue;
         if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) {
             conflicts++;
             bad[pj] = 1;
