@@ -65,16 +65,20 @@ size_t mvg_recon_quasi_affine_workspace(int n_views, int n_points, int n_obs)
     return mvg_arena_query(&a, qa_plan(n_views, n_points, &a, &eps, &eta, &vote, &A, &bad));
 }
 
-/* w_ij = (P_i X_j)_3 of observation k, or 0 when it does not count */
-static mvg_real cheiral_w(const mvg_tracks *t, const mvg_projective *pr, int k)
+/* *w = w_ij = (P_i X_j)_3 of observation k and 1, or 0 (*w = 0) when the
+ * observation does not count (its view or point out of range or not
+ * estimated) */
+static int cheiral_w(const mvg_tracks *t, const mvg_projective *pr, int k, mvg_real *w)
 {
     int vi = t->obs[k].view, pj = t->obs[k].track;
     const mvg_real *P, *X;
+    *w = 0;
     if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) return 0;
     if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) return 0;
     P = pr->P + 12 * vi;
     X = pr->X + 4 * pj;
-    return P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+    *w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+    return 1;
 }
 
 /* One vote round.  to_points: eta_j from the views (else eps_i from the
@@ -90,7 +94,7 @@ static int cheiral_vote(const mvg_tracks *t, const unsigned char *sel, const mvg
         mvg_real w;
         int a, b;
         if (sel && !sel[k]) continue;
-        w = cheiral_w(t, pr, k);
+        (void)cheiral_w(t, pr, k, &w);
         a = to_points ? t->obs[k].track : t->obs[k].view;
         b = to_points ? t->obs[k].view : t->obs[k].track;
         if (w == 0 || src[b] == 0) continue;
@@ -136,9 +140,7 @@ static int cheiral_signs(const mvg_tracks *t, const unsigned char *sel, const mv
         mvg_real w;
         int vi = t->obs[k].view, pj = t->obs[k].track;
         if (sel && !sel[k]) continue;
-        w = cheiral_w(t, pr, k);
-        if (vi < 0 || vi >= pr->n_views || pj < 0 || pj >= pr->n_points) continue;
-        if (!MVG__VIEW_OK(pr, vi) || !MVG__POINT_OK(pr, pj)) continue;
+        if (!cheiral_w(t, pr, k, &w)) continue;
         if (!((mvg_real)(eps[vi] * eta[pj]) * w > 0)) {
             conflicts++;
             bad[pj] = 1;
@@ -262,25 +264,31 @@ static int search_same_k(const mvg_real a[9], const mvg_real b[9])
     return 1;
 }
 
+/* the n entries of the report's list from src on copied to dst on (the
+ * ranges may overlap) */
+static void search_move(mvg_recon_search_report *r, int dst, int src, int n)
+{
+    memmove(r->kept_K[dst], r->kept_K[src], (size_t)n * sizeof r->kept_K[0]);
+    memmove(r->kept_v[dst], r->kept_v[src], (size_t)n * sizeof r->kept_v[0]);
+    memmove(&r->kept_cost[dst], &r->kept_cost[src], (size_t)n * sizeof r->kept_cost[0]);
+}
+
 /* insert a refined candidate into the report's list (sorted by cost) */
 static void search_keep(mvg_recon_search_report *r, const mvg_real K[9], const mvg_real v[3],
                         mvg_real cost)
 {
-    int i = r->n_kept, k;
-    if (i == MVG_RECON_SEARCH_KEEP) {
-        if (cost >= r->kept_cost[i - 1]) return;
-        i--;
+    int n = r->n_kept, i;
+    if (n == MVG_RECON_SEARCH_KEEP) {
+        if (cost >= r->kept_cost[n - 1]) return;
+        n--;                                    /* the costliest goes */
     } else {
         r->n_kept++;
     }
-    while (i > 0 && r->kept_cost[i - 1] > cost) {
-        for (k = 0; k < 9; k++) r->kept_K[i][k] = r->kept_K[i - 1][k];
-        for (k = 0; k < 3; k++) r->kept_v[i][k] = r->kept_v[i - 1][k];
-        r->kept_cost[i] = r->kept_cost[i - 1];
-        i--;
-    }
-    for (k = 0; k < 9; k++) r->kept_K[i][k] = K[k];
-    for (k = 0; k < 3; k++) r->kept_v[i][k] = v[k];
+    /* after every entry of no greater cost; entries i..n-1 move up one */
+    for (i = n; i > 0 && r->kept_cost[i - 1] > cost; i--) {}
+    search_move(r, i + 1, i, n - i);
+    memcpy(r->kept_K[i], K, sizeof r->kept_K[i]);
+    memcpy(r->kept_v[i], v, sizeof r->kept_v[i]);
     r->kept_cost[i] = cost;
 }
 
@@ -306,11 +314,7 @@ static void search_keep_distinct(mvg_recon_search_report *r, const mvg_real K[9]
             if (d <= MVG_R(1e-3) * r->kept_K[j][4]) drop = i;
         }
     if (drop >= 0) {
-        for (i = drop; i + 1 < r->n_kept; i++) {
-            for (k = 0; k < 9; k++) r->kept_K[i][k] = r->kept_K[i + 1][k];
-            for (k = 0; k < 3; k++) r->kept_v[i][k] = r->kept_v[i + 1][k];
-            r->kept_cost[i] = r->kept_cost[i + 1];
-        }
+        search_move(r, drop, drop + 1, r->n_kept - drop - 1);
         r->n_kept--;
     }
     search_keep(r, K, v, cost);
