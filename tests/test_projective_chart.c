@@ -1,14 +1,20 @@
 /* tests/test_projective_chart.c - the Jacobians of stage 1's bundles
  * (src/recon/recon_projective.c: mvg__recon_project with a context).  The
  * bundles step 11 of the 12 entries of each camera P and 3 of the 4 of each
- * point X (the entry held is cfix / pfix: proj_charts), so column j of the
- * 2 x 11 camera block must be d pred / d P_e with e = j + (j >= cfix), and
- * column j of the 2 x 3 point block d pred / d X_e with e = j + (j >= pfix).
+ * point X (the entry held is cfix / pfix: proj_charts).  In double the
+ * camera is a linear camera (mvg_ba_problem.cam_held, ba.h): the callback
+ * gives A = d pred / d y (2 x 3, y = P X), and d pred / d P_e must be
+ * A[r][e / 4] X[e % 4] for every entry e (the solver forms the 2 x 11
+ * block from it, the held column dropped: tests/test_ba_kron.c); in float
+ * it gives that block, column j d pred / d P_e with e = j + (j >= cfix).
+ * Column j of the 2 x 3
+ * point block must be d pred / d X_e with e = j + (j >= pfix).
  * Checked against central differences of the prediction itself, for every
  * held entry, on random cameras and points; then the observations that
  * add nothing (a view or point not estimated, an outlier, reached through
  * the compact list's map) and the principal plane, and that the callback
- * writes exactly 22 and 6 Jacobian entries. */
+ * writes exactly 6 (float 22) and 6 Jacobian entries (22 zeros and 6 for
+ * an observation that adds nothing). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -89,10 +95,14 @@ static void test_chart_jacobian_fd(void **state)
             for (j = 0; j < 24; j++) Jc[j] = MVG_R(7.0);    /* canaries */
             for (j = 0; j < 8; j++) Jp[j] = MVG_R(7.0);
             assert_int_equal(mvg__recon_project(&f.c, 0, 1, 0, NULL, P, X, u, NULL, Jc, Jp), 0);
-            assert_true(Jc[22] == MVG_R(7.0) && Jc[23] == MVG_R(7.0));
+#ifdef MVG_REAL_FLOAT                  /* float: the 2 x 11 block itself */
+            for (j = 22; j < 24; j++) assert_true(Jc[j] == MVG_R(7.0));
+#else                                  /* double: A alone */
+            for (j = 6; j < 24; j++) assert_true(Jc[j] == MVG_R(7.0));
+#endif
             assert_true(Jp[6] == MVG_R(7.0) && Jp[7] == MVG_R(7.0));
-            for (j = 0; j < 11; j++) {
-                int e = j + (j >= m);
+            for (j = 0; j < 12; j++) {                /* every entry of P */
+                int e = j;
                 mvg_real Pp[12], Pm[12], up[2], um[2];
                 memcpy(Pp, P, sizeof Pp);
                 memcpy(Pm, P, sizeof Pm);
@@ -103,9 +113,18 @@ static void test_chart_jacobian_fd(void **state)
                 for (q = 0; q < 2; q++) {
                     mvg_real fd = (up[q] - um[q]) / (2 * FD_STEP);
                     mvg_real tol = FD_TOL * (1 + MVG_M(fabs)(fd));
-                    if (!(MVG_M(fabs)(Jc[11 * q + j] - fd) <= tol))
-                        fail_msg("camera column %d (entry %d, held %d), row %d: %g against %g", j,
-                                 e, m, q, (double)Jc[11 * q + j], (double)fd);
+#ifdef MVG_REAL_FLOAT
+                    mvg_real de = Jc[11 * q + e - (e > m)];
+                    if (e == m) {                 /* held: no column */
+                        checked++;
+                        continue;
+                    }
+#else
+                    mvg_real de = Jc[3 * q + e / 4] * X[e % 4];
+#endif
+                    if (!(MVG_M(fabs)(de - fd) <= tol))
+                        fail_msg("camera entry %d (held %d), row %d: %g against %g", e, m, q,
+                                 (double)de, (double)fd);
                     checked++;
                 }
             }
@@ -129,7 +148,7 @@ static void test_chart_jacobian_fd(void **state)
             }
         }
     }
-    assert_int_equal(checked, 20 * 12 * (22 + 6));
+    assert_int_equal(checked, 20 * 12 * (24 + 6));
 }
 
 /* an observation that adds nothing predicts itself with a zero Jacobian

@@ -266,6 +266,29 @@ typedef struct mvg_ba_problem {
      * zeroed problem).  A non-finite entry: MVG_EINVAL from the solver,
      * the covariance and the size query alike. */
     const mvg_real *obs_map;
+    /* Optional (NULL: the general model): the camera block is a linear
+     * camera in a chart, which the solver then exploits.  Given, it says:
+     * the camera's ambient block is a 3 x 4 matrix P (cam_dim 12,
+     * row-major), the point's is a homogeneous 4-vector X (point_dim 4),
+     * the prediction is pred = h(P X) for some h: R^3 -> R^2, and
+     * camera j's step is additive on the 11 entries of P other than
+     * cam_held[j] (0..11), which it holds (cam_tan 11; tangent coordinate
+     * q is ambient entry q + (q >= cam_held[j]); `plus` must make that
+     * step).  No shared block (shared_dim 0).  The camera Jacobian is then
+     * exactly Jc = A (x) X^T with column cam_held[j] dropped, A = dh/dy at
+     * y = P X (2 x 3), and project, asked for Jacobians, writes into Jc
+     * only A (its first 6 reals, row-major; Jp as usual): the solver forms
+     * the 2 x 11 block itself, and the dense and CHOLMOD solvers sum each
+     * camera pair's block of the reduced system as sum_p (A_j^T M_p A_k)
+     * (x) X_p X_p^T over the points, 9 x 10 distinct products (the 3 x 3
+     * and the 10 entries of the symmetric X X^T), instead of the 11 x 11
+     * rank-2 updates: the same matrix to rounding.  n_cams entries.
+     * Sizes not those above: MVG_EINVAL (every size query: 0); an entry
+     * above 11: MVG_EINVAL from the solver, the covariance and
+     * mvg_ba_workspace (mvg_ba_workspace_bound, which reads no data, only
+     * sees that it is given).  Arena: 6 reals more an observation with
+     * MVG_BA_DENSE / MVG_BA_CHOLMOD (the A of each), none with MVG_BA_CG. */
+    const unsigned char *cam_held;
 } mvg_ba_problem;
 
 typedef enum mvg_ba_loss {

@@ -108,6 +108,8 @@ static int ba_dims(const mvg_ba_problem *pb, mvg__ba_dims *d)
     if (d->sa == 0 && d->st != 0) return 0;
     if (d->pt > MVG_BA_MAX_POINT_TAN) return 0;
     if (!pb->plus && (d->st != d->sa || d->ct != d->ca || d->pt != d->pa)) return 0;
+    d->kr = pb->cam_held != NULL;          /* the linear camera's chart (ba.h) */
+    if (d->kr && (d->ca != 12 || d->ct != 11 || d->pa != 4 || d->sa != 0)) return 0;
     d->hs = d->st > 0;
     nx = mvg_size_add(mvg_size_add((size_t)d->sa, mvg_size_mul((size_t)d->C, (size_t)d->ca)),
                       mvg_size_mul((size_t)d->P, (size_t)d->pa));
@@ -149,6 +151,8 @@ static mvg_status ba_check(const mvg_ba_problem *pb, const mvg_ba_options *o,
     if (pb->obs_map)
         for (k = 0; k < 6; k++)
             if (!mvg__ba_finite(pb->obs_map[k])) return MVG_EINVAL;
+    for (k = 0; scan && d->kr && k < d->C; k++)
+        if (pb->cam_held[k] > 11) return MVG_EINVAL;
     for (k = 0; scan && k < d->N; k++) {
         const mvg_ba_obs *ob = &pb->obs[k];
         mvg_real u[3];
@@ -231,6 +235,13 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->Js = ba_take_reals(a, mvg_size_mul(2 * st, held), &ok);
     w->Jc = ba_take_reals(a, mvg_size_mul(2 * ct, held), &ok);
     w->Jp = ba_take_reals(a, mvg_size_mul(2 * pt, held), &ok);
+    w->Ka = ba_take_reals(a, d->kr && !cg ? mvg_size_mul(6, N) : 0, &ok);
+#ifdef MVG__BA_KRON_OWN
+    w->Kc = ba_take_reals(a, d->kr && dense && C > 1 ? mvg_size_mul(90, C * (C - 1) / 2) : 0, &ok);
+    if (!(d->kr && dense && C > 1)) w->Kc = NULL;
+#else
+    w->Kc = NULL;
+#endif
     w->T = ba_take_reals(a, 2 * (ct > st ? ct : st), &ok);
     w->rhs = ba_take_reals(a, nr, &ok);
     w->R = ba_take_reals(a, dense ? ba_tri_sat(nr)
@@ -663,6 +674,9 @@ static mvg_status ba_begin(mvg__ba_ctx *c, const mvg_ba_problem *pb, mvg_ba_opti
     c->sp = NULL;
     c->stored = ba_stored(o);
     c->full = o->solver != MVG_BA_CG;
+    /* the camera pairs' blocks by their Kronecker form (ba.h, cam_held):
+     * where the whole reduced matrix is formed */
+    c->kron = c->d.kr && c->full;
     /* the AVX2 copies of the fixed-size block updates (ba_reduced.c: the
      * camera blocks of 6, 9 and 11 and the shared block of 5) where the
      * processor runs them; the same bits either way */

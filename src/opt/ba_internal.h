@@ -21,6 +21,17 @@
 #include <stddef.h>
 #include "mvg/ba.h"
 
+/* The dense solver's camera pairs in the Kronecker form (ba.h cam_held)
+ * sum into an array of their own (w.Kc, 90 reals a pair: one contiguous
+ * run that the pass over a point's pairs walks in order, instead of nine
+ * rows spread over the block) where memory is not scarce; in builds for
+ * size (the microcontrollers, WebAssembly) they sum in the blocks'
+ * storage itself, no arena more.  The same sums in the same order: the
+ * same bits either way. */
+#if !defined(__OPTIMIZE_SIZE__)
+#define MVG__BA_KRON_OWN 1
+#endif
+
 /* Sizes of one solve, all validated by mvg__ba_check. */
 typedef struct mvg__ba_dims {
     int C, P, N;             /* cameras, points, observations               */
@@ -33,6 +44,7 @@ typedef struct mvg__ba_dims {
     int nr;                  /* scalar size of the reduced system           */
     size_t nx, nt;           /* ambient and tangent lengths                 */
     int hg;                  /* 1: the problem gives the by-point grouping  */
+    int kr;                  /* 1: the linear camera's chart (cam_held)    */
     int bc;                  /* MVG_BA_CG: observations of one point held at
                                 once (min(N, C), >= 1); a point with more is
                                 evaluated again per use                    */
@@ -51,6 +63,15 @@ typedef struct mvg__ba_work {
     mvg_real *e;             /* whitened, loss-scaled residuals (2 per held
                                 observation)                                */
     mvg_real *Js, *Jc, *Jp;  /* Jacobian blocks per held observation        */
+    mvg_real *Kc;            /* cam_held, dense, MVG__BA_KRON_OWN: the
+                                compact sums of the camera pairs (a, b), a
+                                > b, 90 reals each at (a (a - 1) / 2 + b)
+                                90, rows of 10 (mvg__ba_red_sub_pairs);
+                                else NULL: they are held in the blocks   */
+    mvg_real *Ka;            /* cam_held, dense / CHOLMOD: each
+                                observation's whitened, loss-scaled A (2 x
+                                3, row-major: Jc = A (x) X^T, ba.h), n_obs x
+                                6; else NULL                                */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed
@@ -94,6 +115,14 @@ typedef struct mvg__ba_ctx {
                                 last step, L(0) - L(delta) (backsub)        */
     int wide;                /* the fixed-size block updates take their
                                 AVX2 copies (mvg__ba_red_wide)             */
+    int kron;                /* d.kr with the whole reduced matrix (dense,
+                                CHOLMOD): the camera pairs' blocks below the
+                                diagonal are summed in their Kronecker form
+                                (mvg__ba_red_sub_pairs) and expanded by
+                                mvg__ba_red_kron_expand                    */
+    mvg_real kxx[10];        /* kron: the current point's X X^T, its
+                                distinct entries (0,0) (0,1) (0,2) (0,3)
+                                (1,1) (1,2) (1,3) (2,2) (2,3) (3,3)        */
 } mvg__ba_ctx;
 
 /* ---------------------------------------------------------- small helpers */
@@ -214,6 +243,7 @@ void mvg__ba_red_sub_rank2(mvg__ba_ctx *c, int a, int b, const mvg_real *Ja,
  * no block of it is written). */
 typedef struct mvg__ba_pobs {
     const mvg_real *Jc, *Jp;
+    const mvg_real *Ka;      /* c->kron: its A (w.Ka), else unused          */
     int blk;
 } mvg__ba_pobs;
 /* The camera-camera terms of one observation oa of a point (Hartley §4.4,
@@ -231,6 +261,23 @@ typedef struct mvg__ba_pobs {
  * outside the blocks named. */
 void mvg__ba_red_sub_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
                            const mvg__ba_pobs *ob, int n, int self);
+/* With c->kron (the linear camera's chart, ba.h cam_held) the pairs of
+ * two cameras (oa->blk > ob[b].blk) are summed in their Kronecker form
+ * instead: Jc_a^T M Jc_b = (A_a^T M A_b) (x) (X X^T) with the held rows and
+ * columns dropped (A: the pobs' Ka, 2 x 3; X X^T: c->kxx, the point's),
+ * so block (a, b) holds, until mvg__ba_red_kron_expand, its compact sums
+ * S[s][t] -= C[s] kxx[t] (C = A_a^T M A_b, 3 x 3 row-major, s = 0..8, t =
+ * 0..9) in its rows s, columns t (M and C summed in a fixed order, each
+ * entry a multiply then a subtract: the same bits on every path, plain or
+ * AVX2).  The diagonal blocks (oa->blk == ob[b].blk) take the rank-2
+ * update above. */
+/* After the Schur pass with c->kron: every block (a, b), a > b, of two
+ * free cameras (CHOLMOD: in the pattern) from its compact sums to its
+ * 11 x 11 entries, entry (q, r) = S[3 i + i'][t(c, c')] for the ambient
+ * entries 4 i + c = q + (q >= held_a) and 4 i' + c' = r + (r >= held_b),
+ * 0 in the rows and columns of fixed coordinates (as the zero columns of
+ * their Jc give). */
+void mvg__ba_red_kron_expand(mvg__ba_ctx *c);
 /* Block (a, a) of M* -= A B^T for A, B bsize(a) x k (lower triangle). */
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B);
 /* After the last block: CG factors its diagonal blocks (the block-Jacobi

@@ -105,10 +105,32 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
  * non-NULL also the whitened, loss-scaled residual e[2] and Jacobian
  * blocks, fixed columns zeroed (fr: the tangent free mask).  MVG_OK,
  * MVG_ECALLBACK, MVG_ENONFINITE. */
+/* The linear camera's chart (ba.h, cam_held): project wrote A (2 x 3) to
+ * Jc[0..5]; whiten and loss-scale it as the rows of any block, keep it in
+ * Ka (6, or NULL) and form the 2 x 11 camera block Jc[r][q] = A[r][i] X[c]
+ * (ambient entry 4 i + c = q + (q >= held)), the fixed coordinates'
+ * columns zero.  0 if the block is not finite. */
+static int ba_kron_row(mvg_real *Jc, const mvg_real *X, int held, const mvg_real *u,
+                       mvg_real sc, const unsigned char *fr, mvg_real *Ka)
+{
+    mvg_real A[6];
+    int q, r;
+    ba_scale_rows(Jc, 3, u, sc, NULL);
+    for (q = 0; q < 6; q++) A[q] = Jc[q];
+    if (Ka)
+        for (q = 0; q < 6; q++) Ka[q] = A[q];
+    for (r = 0; r < 2; r++)
+        for (q = 0; q < 11; q++) {
+            int m = q + (q >= held);
+            Jc[11 * r + q] = fr[q] ? A[3 * r + (m >> 2)] * X[m & 3] : 0;
+        }
+    return ba_all_finite(Jc, 22);
+}
+
 static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
                               const mvg__ba_dims *d, const mvg_real *x, int k,
                               const unsigned char *fr, mvg_real *Js, mvg_real *Jc,
-                              mvg_real *Jp, mvg_real *e, mvg_real *rho)
+                              mvg_real *Jp, mvg_real *e, mvg_real *rho, mvg_real *Ka)
 {
     const mvg_ba_obs *ob = &pb->obs[k];
     const mvg_real *xcam = x + d->sa;
@@ -137,11 +159,17 @@ static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
     *rho = ba_loss(o, s, &drho);
     if (Jc) {
         mvg_real sc = o->loss == MVG_BA_LOSS_NONE ? 1 : MVG_M(sqrt)(drho);
-        if (!ba_all_finite(Jc, 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
+        const unsigned char *fc = fr + d->st + (size_t)ob->cam * d->ct;
+        if (!ba_all_finite(Jc, d->kr ? 6 : 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
             (Js && !ba_all_finite(Js, 2 * d->st)))
             return MVG_ENONFINITE;
         if (Js) ba_scale_rows(Js, d->st, up, sc, fr);
-        ba_scale_rows(Jc, d->ct, up, sc, fr + d->st + (size_t)ob->cam * d->ct);
+        if (d->kr) {                      /* Jc = A (x) X^T (ba.h, cam_held) */
+            if (!ba_kron_row(Jc, xpt + (size_t)ob->point * d->pa, pb->cam_held[ob->cam], up,
+                             sc, fc, Ka))
+                return MVG_ENONFINITE;
+        } else
+            ba_scale_rows(Jc, d->ct, up, sc, fc);
         ba_scale_rows(Jp, d->pt, up, sc, fr + d->nr + (size_t)ob->point * d->pt);
         e[0] = sc * r0;
         e[1] = sc * r1;
@@ -180,9 +208,9 @@ mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
             st = ba_eval_one(pb, o, d, x, k, w->fr,
                              d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
                              w->Jc + (size_t)k * 2 * d->ct, w->Jp + (size_t)k * 2 * d->pt,
-                             w->e + 2 * (size_t)k, &rho);
+                             w->e + 2 * (size_t)k, &rho, w->Ka ? w->Ka + 6 * (size_t)k : NULL);
         else
-            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho);
+            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho, NULL);
         if (st != MVG_OK) return st;
         t = sum + rho;
         comp += MVG_M(fabs)(sum) >= MVG_M(fabs)(rho) ? (sum - t) + rho : (rho - t) + sum;
@@ -316,6 +344,7 @@ typedef struct ba_orow {
     int cfree;               /* the camera is not fixed as a whole (else its
                                 Jc is zero: its sums are skipped)          */
     int inert;               /* ba_inert: no rows; skip it */
+    const mvg_real *Ka;      /* its A (w.Ka), or NULL                      */
 } ba_orow;
 
 /* Observation a (0-based) of point p: from the buffer when the point fits
@@ -335,11 +364,12 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->Jc = Jc;
     r->Jp = Jp;
     r->e = e;
+    r->Ka = w->Ka && c->stored ? w->Ka + 6 * (size_t)k : NULL;
     r->cam = c->pb->obs[k].cam;
     r->cfree = !mvg__ba_cam_fixed(c, r->cam);
     r->inert = !r->cfree && ba_inert(c->pb, d, k);
     if (r->inert || c->stored || (buffered && !fill)) return MVG_OK;   /* held */
-    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
+    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho, NULL);
 }
 
 /* With a stored Jacobian, ask the cache for point p's rows (Jc, Jp, e of
@@ -680,6 +710,7 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
         size_t row = (size_t)(c->stored ? l : b0 + b);
         t[b].Jc = w->Jc + row * 2 * (size_t)d->ct;
         t[b].Jp = w->Jp + row * 2 * (size_t)d->pt;
+        t[b].Ka = w->Ka ? w->Ka + 6 * (size_t)l : NULL;
         t[b].blk = mvg__ba_cam_fixed(c, j) ? -1 : d->hs + j;
     }
 }
@@ -728,6 +759,7 @@ static mvg_status ba_schur_obs(mvg__ba_ctx *c, int p, int a, int n, int buf, int
     if (st && c->full) ba_schur_cam_shared(c, &r, Q);
     self.Jc = r.Jc;
     self.Jp = r.Jp;
+    self.Ka = r.Ka;
     self.blk = c->d.hs + r.cam;
     if (fixed || !buf)                             /* b == a only */
         mvg__ba_red_sub_pairs(c, &self, Q, &self, 1, 0);
@@ -792,6 +824,13 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         if ((s = ba_schur_sums(c, p, n, buf, V, gb)) != MVG_OK) return s;
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
         else if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;
+        if (c->kron) {                              /* X X^T (ba_internal.h) */
+            const mvg_real *X = w->xc + (size_t)d->C * 12 + (size_t)p * 4;
+            mvg_real *xx = c->kxx;
+            xx[0] = X[0] * X[0]; xx[1] = X[0] * X[1]; xx[2] = X[0] * X[2]; xx[3] = X[0] * X[3];
+            xx[4] = X[1] * X[1]; xx[5] = X[1] * X[2]; xx[6] = X[1] * X[3];
+            xx[7] = X[2] * X[2]; xx[8] = X[2] * X[3]; xx[9] = X[3] * X[3];
+        }
         tabbed = buf && !fixed && n <= BA_PAIR_RUN;
         if (tabbed) ba_schur_pobs(c, p, 0, n, tab);
         for (a = 0; a < n; a++)
@@ -801,6 +840,7 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         ba_prefetch_point(c, p + 1);              /* (after p's block updates, which
                                                      pass over much of the cache) */
     }
+    if (c->kron) mvg__ba_red_kron_expand(c);
     *ok = mvg__ba_red_finish(c);
     return MVG_OK;
 }

@@ -158,11 +158,15 @@ BA_KERNEL void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restr
 #endif /* BA_FIX9 */
 
 #ifdef BA_UNROLL9
-/* The same two kernels for an 11 x 11 block: the projective camera of
- * stage 1 in its chart (recon_projective.c: eleven of the twelve entries of
- * P free).  Element by element the arithmetic of ba_sub_rank2, so the same
- * bits. */
+/* ba_sub_rank2 for a diagonal 11 x 11 block (lower = 1): the projective
+ * camera of stage 1 in its chart (recon_projective.c: eleven of the twelve
+ * entries of P free; the blocks below the diagonal are summed in their
+ * Kronecker form, ba_kron_pair).  Element by element the arithmetic of
+ * ba_sub_rank2, so the same bits.  Row q at Cm + q ldc + inc q (q - 1) / 2. */
 #define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[11 + j]
+#ifdef MVG_REAL_FLOAT
+/* float builds, whose stage 1 keeps the 2 x 11 blocks (recon_projective.c,
+ * PROJ_KRON): the block below the diagonal too */
 BA_KERNEL void ba_sub_rank2_11(const mvg_real *restrict A, const mvg_real *restrict T,
                             mvg_real *restrict Cm, int ldc, int inc)
 {
@@ -177,6 +181,7 @@ BA_KERNEL void ba_sub_rank2_11(const mvg_real *restrict A, const mvg_real *restr
         step += (size_t)inc;
     }
 }
+#endif
 
 BA_KERNEL void ba_sub_rank2_11l(const mvg_real *restrict A, const mvg_real *restrict T,
                              mvg_real *restrict Cm, int ldc, int inc)
@@ -284,7 +289,11 @@ static int ba_rank2_has_fix(int m, int n, int lower)
 #ifdef BA_FIX9
     if (m == n && n == 9) return 1;
 #endif
+#ifdef MVG_REAL_FLOAT
     if (m == n) return n == 11 || n == 6 || (n == 5 && lower);
+#else
+    if (m == n) return n == 6 || ((n == 11 || n == 5) && lower);
+#endif
     return m == 6 && n == 5 && !lower;
 }
 
@@ -299,10 +308,16 @@ static int ba_rank2_has_fix(int m, int n, int lower)
 #else
 #define BA_RANK2_FIX9
 #endif
+#ifdef MVG_REAL_FLOAT
+#define BA_RANK2_11                                                         \
+    if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);                        \
+    else ba_sub_rank2_11(A, T, Cm, ldc, inc);
+#else
+#define BA_RANK2_11 ba_sub_rank2_11l(A, T, Cm, ldc, inc);
+#endif
 #define BA_RANK2_FIX_BODY                                                   \
     BA_RANK2_FIX9 if (n == 11) {                                            \
-        if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);                    \
-        else ba_sub_rank2_11(A, T, Cm, ldc, inc);                           \
+        BA_RANK2_11                                                         \
     } else if (n == 6) {                                                    \
         if (lower) ba_sub_rank2_6l(A, T, Cm, ldc, inc);                     \
         else ba_sub_rank2_6(A, T, Cm, ldc, inc);                            \
@@ -325,6 +340,7 @@ __attribute__((target("avx2"))) static void ba_rank2_fix_avx2(int m, int n, cons
 }
 #endif
 #undef BA_RANK2_FIX_BODY
+#undef BA_RANK2_11
 
 #endif
 
@@ -504,6 +520,8 @@ void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda)
         memset(w->R, 0, sizeof(mvg_real) * (c->full ? mvg__ba_tri((size_t)d->nr)
                  : mvg__ba_tri((size_t)d->st) + (size_t)d->C * mvg__ba_tri((size_t)d->ct)));
     }
+    if (w->Kc)
+        memset(w->Kc, 0, sizeof(mvg_real) * 90 * ((size_t)d->C * (size_t)(d->C - 1) / 2));
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
         int bo = mvg__ba_boff(d, i);
@@ -566,23 +584,22 @@ BA_PAIR_FN void ba_pair_t(int ct, const mvg_real *M, const mvg_real *restrict Jc
 }
 
 #if defined(BA_AVX2) && !defined(MVG_REAL_FLOAT)
-/* The 11 x 11 pair update of the AVX2 copy, double (stage 1's projective
- * camera), written with the AVX2 operations themselves: T = M Jc (2 x 11)
- * formed in registers (T[j] = M0 Jc[j] + M1 Jc[11 + j], as ba_pair_t), then
- * row i of the block c[j] -= Ja[i] T0[j] + Ja[11 + i] T1[j] (as
- * ba_sub_rank2) four columns at a time, the last 1..3 columns of a row by
- * masked loads and stores (nothing outside the block is read or written;
- * the masked-off lanes compute on zeros and are dropped).  Separate
- * multiplies, adds and subtracts in the order of the scalar code, no FMA:
- * the same bits as the plain copy.  lower: the diagonal block, row i
- * columns 0..i. */
+/* The diagonal 11 x 11 pair update of the AVX2 copy, double (stage 1's
+ * projective camera), written with the AVX2 operations themselves: T = M
+ * Jc (2 x 11) formed in registers (T[j] = M0 Jc[j] + M1 Jc[11 + j], as
+ * ba_pair_t), then row i of the block, columns 0..i, c[j] -= Ja[i] T0[j] +
+ * Ja[11 + i] T1[j] (as ba_sub_rank2 with lower) four columns at a time,
+ * the last 1..3 columns of a row by masked loads and stores (nothing
+ * outside the block's lower triangle is read or written; the masked-off
+ * lanes compute on zeros and are dropped).  Separate multiplies, adds and
+ * subtracts in the order of the scalar code, no FMA: the same bits as the
+ * plain copy. */
 #define BA_W11 1
 #include <immintrin.h>
 static const long long ba_w11_mask[4][4] = {
     {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}};
 __attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
-ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int ldc, int inc,
-            int lower)
+ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int ldc, int inc)
 {
     const __m256i m3 = _mm256_loadu_si256((const __m256i *)(const void *)ba_w11_mask[3]);
     const __m256d M0 = _mm256_set1_pd(M[0]), M1 = _mm256_set1_pd(M[1]);
@@ -602,7 +619,7 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
 #undef BA_W11_T
     for (i = 0; i < 11; i++) {
         const __m256d a0 = _mm256_set1_pd(Ja[i]), a1 = _mm256_set1_pd(Ja[11 + i]);
-        int nj = lower ? i + 1 : 11;
+        int nj = i + 1;
         for (g = 0; 4 * g + 4 <= nj; g++) {
             __m256d v = _mm256_loadu_pd(c + 4 * g);
             v = _mm256_sub_pd(v, _mm256_add_pd(_mm256_mul_pd(a0, t0[g]), _mm256_mul_pd(a1, t1[g])));
@@ -619,11 +636,70 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
         step += (size_t)inc;
     }
 }
+
+/* ba_kron_pair (below) with the AVX2 operations, double: the ten columns
+ * of a compact row as 4 + 4 + 2 lanes, each lane c[t] - C[s] xx[t] (a
+ * multiply, then a subtract), C as the plain copy forms it: the same
+ * bits. */
+__attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
+ba_kron_pair_w(const double *Aa, const double *M, const double *Ab, const double *xx,
+               double *B, int ld, int inc)
+{
+    const __m256d x0 = _mm256_loadu_pd(xx), x1 = _mm256_loadu_pd(xx + 4);
+    const __m128d x2 = _mm_loadu_pd(xx + 8);
+    double t0[3], t1[3];
+    size_t step = (size_t)ld;
+    double *c = B;
+    int i, j;
+    for (j = 0; j < 3; j++) {
+        t0[j] = M[0] * Ab[j] + M[1] * Ab[3 + j];
+        t1[j] = M[2] * Ab[j] + M[3] * Ab[3 + j];
+    }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            const double cs = Aa[i] * t0[j] + Aa[3 + i] * t1[j];
+            const __m256d cv = _mm256_set1_pd(cs);
+            _mm256_storeu_pd(c, _mm256_sub_pd(_mm256_loadu_pd(c), _mm256_mul_pd(cv, x0)));
+            _mm256_storeu_pd(c + 4, _mm256_sub_pd(_mm256_loadu_pd(c + 4), _mm256_mul_pd(cv, x1)));
+            _mm_storeu_pd(c + 8, _mm_sub_pd(_mm_loadu_pd(c + 8),
+                                            _mm_mul_pd(_mm256_castpd256_pd128(cv), x2)));
+            c += step;
+            step += (size_t)inc;
+        }
+}
 #endif
+
+/* One camera pair of a point in the Kronecker form (c->kron,
+ * ba_internal.h): C = A_a^T (M A_b) (3 x 3; T = M A_b first, each entry
+ * summed as ba_pair_t sums), then row s = 3 i + i' of the block's compact
+ * sums c[t] -= C[s] xx[t], t = 0..9 (rows at ld, inc as the blocks').  The
+ * 9 x 10 products of Jc_a^T M Jc_b's 121 (the rank-2 update's 242
+ * multiplies: 90 and 30). */
+BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_real *Ab,
+                             const mvg_real *restrict xx, mvg_real *restrict B, int ld, int inc)
+{
+    mvg_real t0[3], t1[3];
+    size_t step = (size_t)ld;
+    mvg_real *restrict c = B;
+    int i, j;
+    for (j = 0; j < 3; j++) {
+        t0[j] = M[0] * Ab[j] + M[1] * Ab[3 + j];
+        t1[j] = M[2] * Ab[j] + M[3] * Ab[3 + j];
+    }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            const mvg_real cs = Aa[i] * t0[j] + Aa[3 + i] * t1[j];
+            c[0] -= cs * xx[0]; c[1] -= cs * xx[1]; c[2] -= cs * xx[2]; c[3] -= cs * xx[3];
+            c[4] -= cs * xx[4]; c[5] -= cs * xx[5]; c[6] -= cs * xx[6]; c[7] -= cs * xx[7];
+            c[8] -= cs * xx[8]; c[9] -= cs * xx[9];
+            c += step;
+            step += (size_t)inc;
+        }
+}
 
 /* One pass over ob for mvg__ba_red_sub_pairs (below), plain and, on x86,
  * for AVX2: per pair M, T and the block update in one place, T in the
- * fixed-size kernels' registers (ct 6, 9, 11), no call per pair, the
+ * fixed-size kernels' registers (ct 6, 9), no call per pair, the
  * loop itself per size. */
 /* T = M Jc for ct = N written out (ba_pair_t's arithmetic): straight
  * lines, which the compiler's SLP vectoriser packs where -O2 leaves the
@@ -676,28 +752,40 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
         if (o->blk == oa->blk) ba_sub_rank2_##N##l(oa->Jc, Tn, B, ld, inc);     \
         else ba_sub_rank2_##N(oa->Jc, Tn, B, ld, inc);                          \
     }
-#define BA_UPD_F11() BA_UPD_FIX(11)
 #define BA_UPD_F9() BA_UPD_FIX(9)
 #define BA_UPD_F6() BA_UPD_FIX(6)
+#ifdef MVG_REAL_FLOAT               /* (float: stage 1's 2 x 11 blocks) */
+#define BA_UPD_F11() BA_UPD_FIX(11)
+#define BA_PAIR_F11 BA_PAIR_CASE(11, BA_UPD_F11)
+#else
+#define BA_PAIR_F11
+#endif
 #ifdef BA_FIX9
-#define BA_PAIR_FIXES                                                           \
-    BA_PAIR_CASE(11, BA_UPD_F11) BA_PAIR_CASE(9, BA_UPD_F9) BA_PAIR_CASE(6, BA_UPD_F6)
+#define BA_PAIR_FIXES BA_PAIR_F11 BA_PAIR_CASE(9, BA_UPD_F9) BA_PAIR_CASE(6, BA_UPD_F6)
 #else
-#define BA_PAIR_FIXES BA_PAIR_CASE(11, BA_UPD_F11) BA_PAIR_CASE(6, BA_UPD_F6)
+#define BA_PAIR_FIXES BA_PAIR_F11 BA_PAIR_CASE(6, BA_UPD_F6)
 #endif
-#ifdef BA_W11
-/* ct 11 in the AVX2 copy (double): ba_w11_pair, T held in registers */
-#define BA_UPD_W11()                                                            \
-    if (o->blk == oa->blk) ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 1);        \
-    else ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc, 0);
-#define BA_PAIR_FIXES_WIDE                                                      \
-    BA_PAIR_CASE(11, BA_UPD_W11) BA_PAIR_CASE(9, BA_UPD_F9) BA_PAIR_CASE(6, BA_UPD_F6)
-#else
-#define BA_PAIR_FIXES_WIDE BA_PAIR_FIXES
-#endif
+/* the diagonal block of the Kronecker pass (ct 11): the rank-2 update */
+#define BA_KDIAG_PLAIN()                                                        \
+    {                                                                           \
+        mvg_real Tn[22];                                                        \
+        BA_PAIR_T11(Tn, o->Jc);                                                 \
+        ba_sub_rank2_11l(oa->Jc, Tn, B, ld, inc);                               \
+    }
 #else
 #define BA_PAIR_FIXES
-#define BA_PAIR_FIXES_WIDE
+#define BA_KDIAG_PLAIN()                                                        \
+    ba_pair_t(11, M, o->Jc, c->w.T);                                            \
+    ba_sub_rank2(11, 11, oa->Jc, c->w.T, B, ld, inc, 1);
+#endif
+#define BA_PAIR_FIXES_WIDE BA_PAIR_FIXES
+#define BA_KPAIR_PLAIN() ba_kron_pair(oa->Ka, M, o->Ka, c->kxx, B, kld, kinc);
+#ifdef BA_W11
+#define BA_KDIAG_WIDE() ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc);
+#define BA_KPAIR_WIDE() ba_kron_pair_w(oa->Ka, M, o->Ka, c->kxx, B, kld, kinc);
+#else
+#define BA_KDIAG_WIDE BA_KDIAG_PLAIN
+#define BA_KPAIR_WIDE BA_KPAIR_PLAIN
 #endif
 #define BA_PAIRS_BODY(FIXES)                                                    \
     int ct = c->d.ct, pt = c->d.pt, b, ld = 0, inc = 1, full = c->full;         \
@@ -710,10 +798,48 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
     }                                                                           \
     FIXES                                                                       \
     BA_PAIRS_LOOP(pt, BA_UPD_ANY)
+/* The Kronecker pass (c->kron: ct 11, no shared block, the whole matrix):
+ * the diagonal block by DIAG, the others by KP. */
+#define BA_KRON_LOOP(PT, DIAG, KP)                                              \
+    for (b = 0; b < n; b++) {                                                   \
+        const mvg__ba_pobs *o = ob + b;                                         \
+        mvg_real M[4], *B;                                                      \
+        int kld, kinc;                                                          \
+        if (o->blk < 0 || o->blk > oa->blk) continue;                           \
+        if (o->blk != oa->blk && Kr) {                                          \
+            B = Kr + (size_t)o->blk * 90;                                       \
+            kld = 10;                                                           \
+            kinc = 0;                                                           \
+        } else {                                                                \
+            B = dense ? Ba + (size_t)o->blk * 11 : ba_block(c, oa->blk, o->blk, &ld, &inc); \
+            kld = ld;                                                           \
+            kinc = inc;                                                         \
+        }                                                                       \
+        ba_pair_m(PT, Q, o->Jp, b == self ? MVG_R(-1.0) : 0, M);                \
+        if (o->blk == oa->blk) { DIAG() }                                       \
+        else { KP() }                                                           \
+    }
+#define BA_KRON_BODY(DIAG, KP)                                                  \
+    int pt = c->d.pt, b, ld = 0, inc = 1, dense = !c->sp;                       \
+    mvg_real *Ba = NULL, *Kr = NULL;                                            \
+    if (dense) {                                                                \
+        size_t r0 = (size_t)oa->blk * 11;                                       \
+        ld = (int)r0 + 1;                                                       \
+        Ba = c->w.R + r0 * (r0 + 1) / 2;                                        \
+        if (c->w.Kc)                                                            \
+            Kr = c->w.Kc + (size_t)oa->blk * (size_t)(oa->blk - 1) / 2 * 90;   \
+    }                                                                           \
+    if (pt == 3) BA_KRON_LOOP(3, DIAG, KP)                                      \
+    else BA_KRON_LOOP(pt, DIAG, KP)
 static void ba_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
                      const mvg__ba_pobs *ob, int n, int self)
 {
     BA_PAIRS_BODY(BA_PAIR_FIXES)
+}
+static void ba_pairs_kron(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
+                          const mvg__ba_pobs *ob, int n, int self)
+{
+    BA_KRON_BODY(BA_KDIAG_PLAIN, BA_KPAIR_PLAIN)
 }
 #ifdef BA_AVX2
 __attribute__((target("avx2"))) static void ba_pairs_avx2(mvg__ba_ctx *c, const mvg__ba_pobs *oa,
@@ -722,18 +848,32 @@ __attribute__((target("avx2"))) static void ba_pairs_avx2(mvg__ba_ctx *c, const 
 {
     BA_PAIRS_BODY(BA_PAIR_FIXES_WIDE)
 }
+__attribute__((target("avx2"))) static void ba_pairs_kron_avx2(mvg__ba_ctx *c,
+                                                               const mvg__ba_pobs *oa,
+                                                               const mvg_real *Q,
+                                                               const mvg__ba_pobs *ob, int n,
+                                                               int self)
+{
+    BA_KRON_BODY(BA_KDIAG_WIDE, BA_KPAIR_WIDE)
+}
 #endif
 #undef BA_PAIRS_BODY
 #undef BA_PAIRS_LOOP
+#undef BA_KRON_BODY
+#undef BA_KRON_LOOP
 #undef BA_PAIR_CASE
 #undef BA_PAIR_FIXES
 #undef BA_PAIR_FIXES_WIDE
 #undef BA_UPD_ANY
 #undef BA_UPD_FIX
-#undef BA_UPD_W11
-#undef BA_UPD_F11
 #undef BA_UPD_F9
 #undef BA_UPD_F6
+#undef BA_UPD_F11
+#undef BA_PAIR_F11
+#undef BA_KDIAG_PLAIN
+#undef BA_KDIAG_WIDE
+#undef BA_KPAIR_PLAIN
+#undef BA_KPAIR_WIDE
 #undef BA_PT
 #undef BA_PAIR_T6
 #undef BA_PAIR_T9
@@ -744,11 +884,58 @@ void mvg__ba_red_sub_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_rea
 {
 #ifdef BA_AVX2
     if (c->wide) {
-        ba_pairs_avx2(c, oa, Q, ob, n, self);
+        if (c->kron) ba_pairs_kron_avx2(c, oa, Q, ob, n, self);
+        else ba_pairs_avx2(c, oa, Q, ob, n, self);
         return;
     }
 #endif
-    ba_pairs(c, oa, Q, ob, n, self);
+    if (c->kron) ba_pairs_kron(c, oa, Q, ob, n, self);
+    else ba_pairs(c, oa, Q, ob, n, self);
+}
+
+void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
+{
+    /* t(c, c') of ba_internal.h's kxx order, symmetric */
+    static const unsigned char kt[16] = {0, 1, 2, 3, 1, 4, 5, 6, 2, 5, 7, 8, 3, 6, 8, 9};
+    const unsigned char *held = c->pb->cam_held;
+    int C = c->d.C, a, b, q, r, s, t, ld, inc;
+    for (a = 1; a < C; a++) {
+        const unsigned char *fa = c->w.fr + (size_t)a * 11;
+        int ha = held[a];
+        if (mvg__ba_cam_fixed(c, a)) continue;
+        for (b = 0; b < a; b++) {
+            const unsigned char *fb = c->w.fr + (size_t)b * 11;
+            unsigned char col[4][11];
+            mvg_real S[90], *B, *row;
+            size_t step;
+            int hb = held[b];
+            if (mvg__ba_cam_fixed(c, b)) continue;
+            B = ba_block(c, a, b, &ld, &inc);
+            if (!B) continue;                          /* (CHOLMOD: no such pair) */
+            if (c->w.Kc)                               /* the sums' own array */
+                memcpy(S, c->w.Kc + ((size_t)a * (size_t)(a - 1) / 2 + (size_t)b) * 90,
+                       sizeof S);
+            else
+                for (s = 0, row = B, step = (size_t)ld; s < 9; s++) {
+                    for (t = 0; t < 10; t++) S[10 * s + t] = row[t];
+                    row += step;
+                    step += (size_t)inc;
+                }
+            for (r = 0; r < 11; r++) {                 /* column r: 10 i' + t(c, c') */
+                int m = r + (r >= hb);
+                for (q = 0; q < 4; q++)
+                    col[q][r] = fb[r] ? (unsigned char)(10 * (m >> 2) + kt[4 * q + (m & 3)]) : 255;
+            }
+            for (q = 0, row = B, step = (size_t)ld; q < 11; q++) {
+                int m = q + (q >= ha);
+                const mvg_real *Sq = S + 30 * (m >> 2);
+                const unsigned char *cq = col[m & 3];
+                for (r = 0; r < 11; r++) row[r] = fa[q] && cq[r] != 255 ? Sq[cq[r]] : 0;
+                row += step;
+                step += (size_t)inc;
+            }
+        }
+    }
 }
 
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B)

@@ -258,6 +258,18 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
 
 /* --------------------------------------------------- projective bundle */
 
+/* The camera pairs of the bundles' reduced systems in their Kronecker
+ * form (mvg_ba_problem.cam_held, ba.h: the chart's camera is a linear
+ * camera, Jc = A (x) X^T): in double.  Float keeps the 2 x 11 blocks and
+ * their rank-2 updates, as before: the calibration selection's float
+ * tests (test_calib_select: test_common_axis_one_pp,
+ * test_alternatives_plausible) flip to another basin on stage 1's
+ * rounding-level change (docs/bench/pipeline.md "Kronecker camera blocks,
+ * session 10"), as recon.h's step rules are double-only. */
+#ifndef MVG_REAL_FLOAT
+#define PROJ_KRON 1
+#endif
+
 /* The bundles' charts (11-parameter cameras, 3-parameter points).  The
  * cost is invariant to the scale of each P and each X, so a 12 x 4
  * additive parameterization leaves one free direction per camera and per
@@ -324,8 +336,8 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
                       const mvg_real *P, const mvg_real *X, mvg_real pred[2],
                       mvg_real *Js, mvg_real *Jc, mvg_real *Jp)
 {
-    mvg_real y[3], w, g[2][12], h[2][4];
-    int r, c, mc, mp;
+    mvg_real y[3], w, h[2][4];
+    int r, c, mp;
     const proj_ctx *ctx = (const proj_ctx *)user;
     (void)shared; (void)Js;
     if (ctx && ctx->cmap) k = ctx->cmap[k];   /* the compact list's entry k */
@@ -351,23 +363,44 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
     pred[0] = y[0] / y[2];
     pred[1] = y[1] / y[2];
     if (!Jc || !ctx) return 0;
-    /* the 12 x 4 Jacobian (d pred_r / d P: row r of P gets X / y3, row 3
-     * -pred_r X / y3; d pred_r / d X = (P_r - pred_r P_3) / y3), then the
-     * chart's columns: the held entries' dropped */
+    /* double (PROJ_KRON): the camera in its chart is a linear camera
+     * (mvg_ba_problem.cam_held, proj_ba_problem): Jc gets A = d pred / d y
+     * = [1 0 -u; 0 1 -v] / y3 (2 x 3), from which the solver forms d pred
+     * / d P = A (x) X^T without the held column; float: the 2 x 11 block
+     * itself.  d pred_r / d X = (P_r - pred_r P_3) / y3, the chart's
+     * columns: the held entry's dropped */
     w = 1 / y[2];
-    for (r = 0; r < 2; r++) {
-        for (c = 0; c < 12; c++) g[r][c] = 0;
-        for (c = 0; c < 4; c++) {
-            g[r][4 * r + c] = X[c] * w;
-            g[r][8 + c] = -pred[r] * X[c] * w;
-            h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
+#ifdef PROJ_KRON
+    Jc[0] = w;
+    Jc[1] = 0;
+    Jc[2] = -pred[0] * w;
+    Jc[3] = 0;
+    Jc[4] = w;
+    Jc[5] = -pred[1] * w;
+    for (r = 0; r < 2; r++)
+        for (c = 0; c < 4; c++) h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
+#else
+    {   /* float: the 12 x 4 Jacobian (d pred_r / d P: row r of P gets X /
+         * y3, row 3 -pred_r X / y3), then the chart's columns: the held
+         * entry's dropped */
+        mvg_real g[2][12];
+        int mc = ctx->cfix[cam];
+        for (r = 0; r < 2; r++) {
+            for (c = 0; c < 12; c++) g[r][c] = 0;
+            for (c = 0; c < 4; c++) {
+                g[r][4 * r + c] = X[c] * w;
+                g[r][8 + c] = -pred[r] * X[c] * w;
+                h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
+            }
+        }
+        for (r = 0; r < 2; r++) {
+            for (c = 0; c < mc; c++) Jc[11 * r + c] = g[r][c];
+            for (c = mc + 1; c < 12; c++) Jc[11 * r + c - 1] = g[r][c];
         }
     }
-    mc = ctx->cfix[cam];
+#endif
     mp = ctx->pfix[pt];
     for (r = 0; r < 2; r++) {
-        for (c = 0; c < mc; c++) Jc[11 * r + c] = g[r][c];
-        for (c = mc + 1; c < 12; c++) Jc[11 * r + c - 1] = g[r][c];
         for (c = 0; c < mp; c++) Jp[3 * r + c] = h[r][c];
         for (c = mp + 1; c < 4; c++) Jp[3 * r + c - 1] = h[r][c];
     }
@@ -419,6 +452,9 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->user = c;
     pb->fixed_cams = c->fcam;
     pb->fixed_points = c->fpt;
+#ifdef PROJ_KRON
+    pb->cam_held = c->cfix;       /* the charts: linear cameras (ba.h) */
+#endif
     if (c->cobs) {
         pb->obs = c->cobs;
         pb->point_ptr = c->cptr;
@@ -707,6 +743,7 @@ int mvg__recon_solver_ok(mvg_ba_solver s)
 
 static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
 {
+    static const unsigned char held = 0;
     mvg_ba_problem pb;
     memset(&pb, 0, sizeof pb);
     pb.n_cams = nv;
@@ -718,6 +755,11 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.project = mvg__recon_project;
     pb.plus = proj_plus;
     pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
+#ifdef PROJ_KRON
+    pb.cam_held = &held;                   /* given (the bound reads no entry) */
+#else
+    (void)held;
+#endif
     return mvg__recon_ba_workspace(&pb, no, solver);
 }
 
