@@ -12,8 +12,7 @@
  *     the same bits, those below it to rounding (|difference| <= 64 eps
  *     times the sum of the magnitudes of the terms of that entry), the
  *     rows and columns of fixed coordinates exact zeros; the plain and the
- *     AVX2 copies, and the sums in their own array (natively) or in the
- *     blocks (builds for size), the same bits;
+ *     AVX2 copies the same bits;
  *   - whole solves of a random projective scene, the model given with and
  *     without cam_held: the same final cost to rounding, with the dense
  *     solver and with CG (which forms the camera block from A alone);
@@ -32,7 +31,7 @@
 
 /* ------------------------------------------------------------ the kernel */
 
-enum { KC = 12, KN = 14, KNR = 11 * KC, KNP = KNR * (KNR + 1) / 2, KPAIRS = KC * (KC - 1) / 2 };
+enum { KC = 12, KN = 14, KNR = 11 * KC, KNP = KNR * (KNR + 1) / 2 };
 
 typedef struct kset {
     mvg__ba_ctx c;
@@ -121,7 +120,7 @@ static size_t kent(int a, int b, int i, int j)
     return row * (row + 1) / 2 + (size_t)(11 * b + j);
 }
 
-static mvg_real Rk[4][KNP], Rg[KNP], Rmag[KNP], Kown[KPAIRS * 90];
+static mvg_real Rk[2][KNP], Rg[KNP], Rmag[KNP];
 
 /* |terms| of every entry: sum over the pairs of |Jc_a|^T |M| |Jc_b| with
  * M as the kernel forms it (Q_a Jp_b^T - [b == a] I). */
@@ -169,18 +168,16 @@ static void test_kron_blocks(void **state)
         s.c.wide = mvg__ba_red_wide();
         s.c.w.R = Rg;
         kset_pass(&s);
-        /* the Kronecker pass: plain / wide x own array / in the blocks */
-        for (v = 0; v < 4; v++) {
+        /* the Kronecker pass: plain and wide */
+        for (v = 0; v < 2; v++) {
             memset(Rk[v], 0, sizeof Rk[v]);
-            memset(Kown, 0, sizeof Kown);
             s.c.kron = 1;
-            s.c.wide = (v & 1) ? mvg__ba_red_wide() : 0;
+            s.c.wide = v ? mvg__ba_red_wide() : 0;
             s.c.w.R = Rk[v];
-            s.c.w.Kc = (v & 2) ? Kown : NULL;
             kset_pass(&s);
             mvg__ba_red_kron_expand(&s.c);
         }
-        for (v = 1; v < 4; v++) assert_memory_equal(Rk[0], Rk[v], sizeof Rk[0]);
+        assert_memory_equal(Rk[0], Rk[1], sizeof Rk[0]);
         kset_magnitude(&s, Rmag);
         for (a = 0; a < KC; a++)
             for (b = 0; b <= a; b++)

@@ -236,12 +236,6 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->Jc = ba_take_reals(a, mvg_size_mul(2 * ct, held), &ok);
     w->Jp = ba_take_reals(a, mvg_size_mul(2 * pt, held), &ok);
     w->Ka = ba_take_reals(a, d->kr && !cg ? mvg_size_mul(6, N) : 0, &ok);
-#ifdef MVG__BA_KRON_OWN
-    w->Kc = ba_take_reals(a, d->kr && dense && C > 1 ? mvg_size_mul(90, C * (C - 1) / 2) : 0, &ok);
-    if (!(d->kr && dense && C > 1)) w->Kc = NULL;
-#else
-    w->Kc = NULL;
-#endif
     w->T = ba_take_reals(a, 2 * (ct > st ? ct : st), &ok);
     w->rhs = ba_take_reals(a, nr, &ok);
     w->R = ba_take_reals(a, dense ? ba_tri_sat(nr)

@@ -21,17 +21,6 @@
 #include <stddef.h>
 #include "mvg/ba.h"
 
-/* The dense solver's camera pairs in the Kronecker form (ba.h cam_held)
- * sum into an array of their own (w.Kc, 90 reals a pair: one contiguous
- * run that the pass over a point's pairs walks in order, instead of nine
- * rows spread over the block) where memory is not scarce; in builds for
- * size (the microcontrollers, WebAssembly) they sum in the blocks'
- * storage itself, no arena more.  The same sums in the same order: the
- * same bits either way. */
-#if !defined(__OPTIMIZE_SIZE__)
-#define MVG__BA_KRON_OWN 1
-#endif
-
 /* Sizes of one solve, all validated by mvg__ba_check. */
 typedef struct mvg__ba_dims {
     int C, P, N;             /* cameras, points, observations               */
@@ -63,11 +52,6 @@ typedef struct mvg__ba_work {
     mvg_real *e;             /* whitened, loss-scaled residuals (2 per held
                                 observation)                                */
     mvg_real *Js, *Jc, *Jp;  /* Jacobian blocks per held observation        */
-    mvg_real *Kc;            /* cam_held, dense, MVG__BA_KRON_OWN: the
-                                compact sums of the camera pairs (a, b), a
-                                > b, 90 reals each at (a (a - 1) / 2 + b)
-                                90, rows of 10 (mvg__ba_red_sub_pairs);
-                                else NULL: they are held in the blocks   */
     mvg_real *Ka;            /* cam_held, dense / CHOLMOD: each
                                 observation's whitened, loss-scaled A (2 x
                                 3, row-major: Jc = A (x) X^T, ba.h), n_obs x

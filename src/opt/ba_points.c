@@ -113,17 +113,20 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
 static int ba_kron_row(mvg_real *Jc, const mvg_real *X, int held, const mvg_real *u,
                        mvg_real sc, const unsigned char *fr, mvg_real *Ka)
 {
-    mvg_real A[6];
+    mvg_real A[6], g[2][12];
     int q, r;
     ba_scale_rows(Jc, 3, u, sc, NULL);
     for (q = 0; q < 6; q++) A[q] = Jc[q];
     if (Ka)
         for (q = 0; q < 6; q++) Ka[q] = A[q];
-    for (r = 0; r < 2; r++)
-        for (q = 0; q < 11; q++) {
-            int m = q + (q >= held);
-            Jc[11 * r + q] = fr[q] ? A[3 * r + (m >> 2)] * X[m & 3] : 0;
-        }
+    for (r = 0; r < 2; r++)                        /* the 2 x 12 A (x) X^T */
+        for (q = 0; q < 12; q++) g[r][q] = A[3 * r + q / 4] * X[q % 4];
+    for (r = 0; r < 2; r++) {                      /* the held column dropped */
+        for (q = 0; q < held; q++) Jc[11 * r + q] = g[r][q];
+        for (q = held; q < 11; q++) Jc[11 * r + q] = g[r][q + 1];
+    }
+    for (q = 0; q < 11; q++)
+        if (!fr[q]) Jc[q] = Jc[11 + q] = 0;
     return ba_all_finite(Jc, 22);
 }
 

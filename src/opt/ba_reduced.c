@@ -520,8 +520,6 @@ void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda)
         memset(w->R, 0, sizeof(mvg_real) * (c->full ? mvg__ba_tri((size_t)d->nr)
                  : mvg__ba_tri((size_t)d->st) + (size_t)d->C * mvg__ba_tri((size_t)d->ct)));
     }
-    if (w->Kc)
-        memset(w->Kc, 0, sizeof(mvg_real) * 90 * ((size_t)d->C * (size_t)(d->C - 1) / 2));
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
         int bo = mvg__ba_boff(d, i);
@@ -637,35 +635,47 @@ ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int
     }
 }
 
-/* ba_kron_pair (below) with the AVX2 operations, double: the ten columns
- * of a compact row as 4 + 4 + 2 lanes, each lane c[t] - C[s] xx[t] (a
- * multiply, then a subtract), C as the plain copy forms it: the same
- * bits. */
+/* ba_kron_pair (below) with the AVX2 operations, double: T = M A_b as two
+ * 3-lane vectors (t0[j] = M0 Ab[j] + M1 Ab[3 + j], as the plain copy),
+ * each row of C = A_a^T T as one (Aa[i] t0[j] + Aa[3 + i] t1[j]), each
+ * C[s] broadcast from its row by a lane permute, and the ten columns of a
+ * compact row as 4 + 4 + 2 lanes, c[t] - C[s] xx[t] (a multiply, then a
+ * subtract).  The lanes past 3 of A's rows are masked off (never read).
+ * The same operations on every value as the plain copy: the same bits. */
 __attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
 ba_kron_pair_w(const double *Aa, const double *M, const double *Ab, const double *xx,
                double *B, int ld, int inc)
 {
+    const __m256i m3 = _mm256_loadu_si256((const __m256i *)(const void *)ba_w11_mask[3]);
     const __m256d x0 = _mm256_loadu_pd(xx), x1 = _mm256_loadu_pd(xx + 4);
     const __m128d x2 = _mm_loadu_pd(xx + 8);
-    double t0[3], t1[3];
+    const __m256d b0 = _mm256_maskload_pd(Ab, m3), b1 = _mm256_maskload_pd(Ab + 3, m3);
+    const __m256d t0 = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(M[0]), b0),
+                                     _mm256_mul_pd(_mm256_set1_pd(M[1]), b1));
+    const __m256d t1 = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(M[2]), b0),
+                                     _mm256_mul_pd(_mm256_set1_pd(M[3]), b1));
     size_t step = (size_t)ld;
     double *c = B;
-    int i, j;
-    for (j = 0; j < 3; j++) {
-        t0[j] = M[0] * Ab[j] + M[1] * Ab[3 + j];
-        t1[j] = M[2] * Ab[j] + M[3] * Ab[3 + j];
+    int i;
+#define BA_KW_ROW(cv)                                                           \
+    _mm256_storeu_pd(c, _mm256_sub_pd(_mm256_loadu_pd(c), _mm256_mul_pd(cv, x0))); \
+    _mm256_storeu_pd(c + 4, _mm256_sub_pd(_mm256_loadu_pd(c + 4), _mm256_mul_pd(cv, x1))); \
+    _mm_storeu_pd(c + 8, _mm_sub_pd(_mm_loadu_pd(c + 8),                         \
+                                    _mm_mul_pd(_mm256_castpd256_pd128(cv), x2))); \
+    c += step;                                                                  \
+    step += (size_t)inc
+    for (i = 0; i < 3; i++) {
+        const __m256d ci = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(Aa[i]), t0),
+                                         _mm256_mul_pd(_mm256_set1_pd(Aa[3 + i]), t1));
+        __m256d cv;
+        cv = _mm256_permute4x64_pd(ci, 0x00);
+        BA_KW_ROW(cv);
+        cv = _mm256_permute4x64_pd(ci, 0x55);
+        BA_KW_ROW(cv);
+        cv = _mm256_permute4x64_pd(ci, 0xAA);
+        BA_KW_ROW(cv);
     }
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            const double cs = Aa[i] * t0[j] + Aa[3 + i] * t1[j];
-            const __m256d cv = _mm256_set1_pd(cs);
-            _mm256_storeu_pd(c, _mm256_sub_pd(_mm256_loadu_pd(c), _mm256_mul_pd(cv, x0)));
-            _mm256_storeu_pd(c + 4, _mm256_sub_pd(_mm256_loadu_pd(c + 4), _mm256_mul_pd(cv, x1)));
-            _mm_storeu_pd(c + 8, _mm_sub_pd(_mm_loadu_pd(c + 8),
-                                            _mm_mul_pd(_mm256_castpd256_pd128(cv), x2)));
-            c += step;
-            step += (size_t)inc;
-        }
+#undef BA_KW_ROW
 }
 #endif
 
@@ -779,10 +789,10 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
     ba_sub_rank2(11, 11, oa->Jc, c->w.T, B, ld, inc, 1);
 #endif
 #define BA_PAIR_FIXES_WIDE BA_PAIR_FIXES
-#define BA_KPAIR_PLAIN() ba_kron_pair(oa->Ka, M, o->Ka, c->kxx, B, kld, kinc);
+#define BA_KPAIR_PLAIN() ba_kron_pair(oa->Ka, M, o->Ka, c->kxx, B, ld, inc);
 #ifdef BA_W11
 #define BA_KDIAG_WIDE() ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc);
-#define BA_KPAIR_WIDE() ba_kron_pair_w(oa->Ka, M, o->Ka, c->kxx, B, kld, kinc);
+#define BA_KPAIR_WIDE() ba_kron_pair_w(oa->Ka, M, o->Ka, c->kxx, B, ld, inc);
 #else
 #define BA_KDIAG_WIDE BA_KDIAG_PLAIN
 #define BA_KPAIR_WIDE BA_KPAIR_PLAIN
@@ -804,30 +814,19 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
     for (b = 0; b < n; b++) {                                                   \
         const mvg__ba_pobs *o = ob + b;                                         \
         mvg_real M[4], *B;                                                      \
-        int kld, kinc;                                                          \
         if (o->blk < 0 || o->blk > oa->blk) continue;                           \
-        if (o->blk != oa->blk && Kr) {                                          \
-            B = Kr + (size_t)o->blk * 90;                                       \
-            kld = 10;                                                           \
-            kinc = 0;                                                           \
-        } else {                                                                \
-            B = dense ? Ba + (size_t)o->blk * 11 : ba_block(c, oa->blk, o->blk, &ld, &inc); \
-            kld = ld;                                                           \
-            kinc = inc;                                                         \
-        }                                                                       \
+        B = dense ? Ba + (size_t)o->blk * 11 : ba_block(c, oa->blk, o->blk, &ld, &inc); \
         ba_pair_m(PT, Q, o->Jp, b == self ? MVG_R(-1.0) : 0, M);                \
         if (o->blk == oa->blk) { DIAG() }                                       \
         else { KP() }                                                           \
     }
 #define BA_KRON_BODY(DIAG, KP)                                                  \
     int pt = c->d.pt, b, ld = 0, inc = 1, dense = !c->sp;                       \
-    mvg_real *Ba = NULL, *Kr = NULL;                                            \
+    mvg_real *Ba = NULL;                                                        \
     if (dense) {                                                                \
         size_t r0 = (size_t)oa->blk * 11;                                       \
         ld = (int)r0 + 1;                                                       \
         Ba = c->w.R + r0 * (r0 + 1) / 2;                                        \
-        if (c->w.Kc)                                                            \
-            Kr = c->w.Kc + (size_t)oa->blk * (size_t)(oa->blk - 1) / 2 * 90;   \
     }                                                                           \
     if (pt == 3) BA_KRON_LOOP(3, DIAG, KP)                                      \
     else BA_KRON_LOOP(pt, DIAG, KP)
@@ -912,15 +911,11 @@ void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
             if (mvg__ba_cam_fixed(c, b)) continue;
             B = ba_block(c, a, b, &ld, &inc);
             if (!B) continue;                          /* (CHOLMOD: no such pair) */
-            if (c->w.Kc)                               /* the sums' own array */
-                memcpy(S, c->w.Kc + ((size_t)a * (size_t)(a - 1) / 2 + (size_t)b) * 90,
-                       sizeof S);
-            else
-                for (s = 0, row = B, step = (size_t)ld; s < 9; s++) {
-                    for (t = 0; t < 10; t++) S[10 * s + t] = row[t];
-                    row += step;
-                    step += (size_t)inc;
-                }
+            for (s = 0, row = B, step = (size_t)ld; s < 9; s++) {
+                for (t = 0; t < 10; t++) S[10 * s + t] = row[t];
+                row += step;
+                step += (size_t)inc;
+            }
             for (r = 0; r < 11; r++) {                 /* column r: 10 i' + t(c, c') */
                 int m = r + (r >= hb);
                 for (q = 0; q < 4; q++)
