@@ -8,14 +8,17 @@
  *   - the kernel: one point's pairs over 12 cameras, camera j holding
  *     entry j (every held index 0..11), one camera fixed, fixed
  *     coordinates in another, a camera seen twice; every block against the
- *     rank-2 path on the same Jc (the generic pass): the diagonal blocks
- *     the same bits, those below it to rounding (|difference| <= 64 eps
- *     times the sum of the magnitudes of the terms of that entry), the
+ *     rank-2 path on the same Jc (the generic pass), every entry of the
+ *     lower block triangle to rounding (|difference| <= 64 eps times the
+ *     sum of the magnitudes of the terms of that entry; the diagonal
+ *     blocks' sums in w.Kd added to what the block held), the
  *     rows and columns of fixed coordinates exact zeros; the plain and the
  *     AVX2 copies the same bits;
  *   - whole solves of a random projective scene, the model given with and
  *     without cam_held: the same final cost to rounding, with the dense
- *     solver and with CG (which forms the camera block from A alone);
+ *     solver (whose passes then form every product from A and X: J^T e,
+ *     J v, diag J^T J) and with CG (which forms the camera block from A),
+ *     once with fixed coordinates (fixed_params);
  *   - the contract: sizes other than the linear camera's, a held index
  *     above 11, a non-finite A, an arena one byte short. */
 #include <stdarg.h>
@@ -120,7 +123,7 @@ static size_t kent(int a, int b, int i, int j)
     return row * (row + 1) / 2 + (size_t)(11 * b + j);
 }
 
-static mvg_real Rk[2][KNP], Rg[KNP], Rmag[KNP];
+static mvg_real Rk[2][KNP], Rg[KNP], Rmag[KNP], Kd[KC * 90];
 
 /* |terms| of every entry: sum over the pairs of |Jc_a|^T |M| |Jc_b| with
  * M as the kernel forms it (Q_a Jp_b^T - [b == a] I). */
@@ -171,6 +174,8 @@ static void test_kron_blocks(void **state)
         /* the Kronecker pass: plain and wide */
         for (v = 0; v < 2; v++) {
             memset(Rk[v], 0, sizeof Rk[v]);
+            memset(Kd, 0, sizeof Kd);
+            s.c.w.Kd = Kd;
             s.c.kron = 1;
             s.c.wide = v ? mvg__ba_red_wide() : 0;
             s.c.w.R = Rk[v];
@@ -185,10 +190,6 @@ static void test_kron_blocks(void **state)
                     for (j = 0; j < (a == b ? i + 1 : 11); j++) {
                         size_t e = kent(a, b, i, j);
                         mvg_real d = Rk[0][e] - Rg[e];
-                        if (a == b) {             /* the rank-2 update itself */
-                            assert_memory_equal(&Rk[0][e], &Rg[e], sizeof(mvg_real));
-                            continue;
-                        }
                         if (!s.fr[11 * a + i] || !s.fr[11 * b + j]) {
                             assert_true(Rk[0][e] == 0 && Rg[e] == 0);
                             nzero++;
@@ -203,11 +204,11 @@ static void test_kron_blocks(void **state)
                         if (Rmag[e] > 0) nbelow++;
                     }
     }
-    /* the pairs of every free camera with every other (11 of them, 55
-     * blocks, 121 entries, 3 seeds) but camera 2's fixed rows/columns */
-    assert_true(nbelow > 3 * 40 * 100);
+    /* the pairs of every free camera with every other and itself (11 of
+     * them, 66 blocks, 3 seeds) but camera 2's fixed rows/columns */
+    assert_true(nbelow > 3 * 50 * 100);
     assert_true(nzero > 0);
-    print_message("Kronecker pairs: %d entries below the diagonal to rounding, %d fixed zeros; "
+    print_message("Kronecker pairs: %d entries to rounding, %d fixed zeros; "
                   "AVX2 copy %s\n", nbelow, nzero, mvg__ba_red_wide() ? "run" : "not run");
 }
 
@@ -272,7 +273,7 @@ static int sc_plus(void *user, mvg_ba_block kind, int index, const mvg_real *x,
 typedef struct sdata {
     mvg_ba_obs obs[SMAXOBS];
     int n;
-    mvg_real x0[12 * SC + 4 * SP];
+    mvg_real x0[12 * SC + 4 * SP], xt[12 * SC + 4 * SP];   /* start, truth */
     unsigned char fixc[SC];
 } sdata;
 
@@ -312,6 +313,8 @@ static void scene_make(sdata *d, uint64_t seed)
         }
     for (i = 0; i < 12 * SC; i++) d->x0[i] = Pt[i] + (i < 12 ? 0 : mvg_rng_range(&r, MVG_R(-1e-2), MVG_R(1e-2)));
     for (i = 0; i < 4 * SP; i++) d->x0[12 * SC + i] = Xt[i] + mvg_rng_range(&r, MVG_R(-1e-2), MVG_R(1e-2));
+    memcpy(d->xt, Pt, sizeof Pt);
+    memcpy(d->xt + 12 * SC, Xt, sizeof Xt);
 }
 
 static void scene_problem(mvg_ba_problem *pb, sdata *d, scene *s, int kron)
@@ -335,7 +338,14 @@ static void scene_problem(mvg_ba_problem *pb, sdata *d, scene *s, int kron)
     pb->cam_held = kron ? s->held : NULL;
 }
 
-static mvg_real solve_cost(sdata *d, int kron, mvg_ba_solver solver, mvg_ba_report *rep)
+/* fixed tangent coordinates (fixed_params): camera 3's 0, 4 and 10, point
+ * 5's 2, started at their true values (a start off the truth there would
+ * move the constrained minimum along the scene's flat projective
+ * directions, where LM crawls); NULL without fixf */
+static unsigned char fixp[11 * SC + 4 * SP];
+
+static mvg_real solve_cost(sdata *d, int kron, mvg_ba_solver solver, int fixf,
+                           mvg_ba_report *rep)
 {
     mvg_ba_problem pb;
     mvg_ba_options o;
@@ -344,10 +354,21 @@ static mvg_real solve_cost(sdata *d, int kron, mvg_ba_solver solver, mvg_ba_repo
     tu_arena t;
     mvg_status st;
     scene_problem(&pb, d, &s, kron);
+    memset(fixp, 0, sizeof fixp);
+    fixp[11 * 3 + 0] = fixp[11 * 3 + 4] = fixp[11 * 3 + 10] = 1;
+    fixp[11 * SC + 4 * 5 + 2] = 1;
+    pb.fixed_params = fixf ? fixp : NULL;
     mvg_ba_options_default(&o);
     o.solver = solver;
     o.max_iter = 50;
     memcpy(x, d->x0, sizeof x);
+    if (fixf) {                                  /* the fixed entries at the truth */
+        const int e[3] = {0, 4, 10};             /* (camera 3 holds entry 11) */
+        int i;
+        assert_int_equal(s.held[3], 11);
+        for (i = 0; i < 3; i++) x[12 * 3 + e[i]] = d->xt[12 * 3 + e[i]];
+        x[12 * SC + 4 * 5 + 2] = d->xt[12 * SC + 4 * 5 + 2];
+    }
     tu_arena_open(&t, mvg_ba_workspace(&pb, &o));
     st = mvg_ba_solve(&pb, &o, x, rep, &t.a);
     tu_arena_close(&t, 0);
@@ -365,10 +386,11 @@ static void test_kron_solves(void **state)
         mvg_ba_report r0, r1, r2, r3;
         mvg_real c0, c1, c2, c3;
         scene_make(&d, (uint64_t)(40 + seed));
-        c0 = solve_cost(&d, 0, MVG_BA_DENSE, &r0);
-        c1 = solve_cost(&d, 1, MVG_BA_DENSE, &r1);
-        c2 = solve_cost(&d, 0, MVG_BA_CG, &r2);
-        c3 = solve_cost(&d, 1, MVG_BA_CG, &r3);
+        int fixf = seed == 2;                    /* with fixed coordinates */
+        c0 = solve_cost(&d, 0, MVG_BA_DENSE, fixf, &r0);
+        c1 = solve_cost(&d, 1, MVG_BA_DENSE, fixf, &r1);
+        c2 = solve_cost(&d, 0, MVG_BA_CG, fixf, &r2);
+        c3 = solve_cost(&d, 1, MVG_BA_CG, fixf, &r3);
         print_message("seed %d: cost %.9g -> dense %.9g / %.9g (%d / %d it), CG %.9g / %.9g\n",
                       seed, (double)r0.initial_cost, (double)c0, (double)c1, r0.iterations,
                       r1.iterations, (double)c2, (double)c3);
@@ -400,10 +422,13 @@ static void test_kron_contract(void **state)
     need = mvg_ba_workspace(&pb, &o);
     assert_true(need > 0 && need != SIZE_MAX);
     assert_int_equal(mvg_ba_workspace_bound(&pb, d.n, &o), need);
-    q = pb;                                      /* A per observation: more arena */
-    q.cam_held = NULL;
+    q = pb;                                      /* A in place of Jc: 16 reals an */
+    q.cam_held = NULL;                           /* observation less, 90 a camera more */
     gen = mvg_ba_workspace(&q, &o);
-    assert_true(need >= gen + 6 * sizeof(mvg_real) * (size_t)d.n);
+    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n <=
+                gen + 90 * sizeof(mvg_real) * SC + 4 * MVG_ALIGN);
+    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 4 * MVG_ALIGN >=
+                gen + 90 * sizeof(mvg_real) * SC);
     o.solver = MVG_BA_CG;                        /* none with CG */
     assert_int_equal(mvg_ba_workspace(&pb, &o), mvg_ba_workspace(&q, &o));
     mvg_ba_options_default(&o);

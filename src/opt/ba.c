@@ -227,15 +227,17 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     size_t st = (size_t)d->st, ct = (size_t)d->ct, pt = (size_t)d->pt;
     size_t nr = (size_t)d->nr;
     int dense = o->solver == MVG_BA_DENSE, cg = o->solver == MVG_BA_CG, ok = 1;
+    int kf = d->kr && !cg;     /* the linear camera, whole matrix: A, no Jc */
     size_t held = ba_stored(o) ? N : (size_t)d->bc;   /* observations' rows held */
     w->xc = ba_take_reals(a, o->solver == MVG_BA_CHOLMOD ? d->nx : 0, &ok);
     w->xt = ba_take_reals(a, d->nx, &ok);
     w->delta = ba_take_reals(a, d->nt, &ok);
     w->e = ba_take_reals(a, mvg_size_mul(2, held), &ok);
     w->Js = ba_take_reals(a, mvg_size_mul(2 * st, held), &ok);
-    w->Jc = ba_take_reals(a, mvg_size_mul(2 * ct, held), &ok);
+    w->Jc = ba_take_reals(a, kf ? 0 : mvg_size_mul(2 * ct, held), &ok);
     w->Jp = ba_take_reals(a, mvg_size_mul(2 * pt, held), &ok);
-    w->Ka = ba_take_reals(a, d->kr && !cg ? mvg_size_mul(6, N) : 0, &ok);
+    w->Ka = ba_take_reals(a, kf ? mvg_size_mul(6, N) : 0, &ok);
+    w->Kd = ba_take_reals(a, kf ? mvg_size_mul(90, C) : 0, &ok);
     w->T = ba_take_reals(a, 2 * (ct > st ? ct : st), &ok);
     w->rhs = ba_take_reals(a, nr, &ok);
     w->R = ba_take_reals(a, dense ? ba_tri_sat(nr)
@@ -255,6 +257,7 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     if (extra) *extra = ba_take_reals(a, st * st, &ok);
     w->pt_ptr = w->own_ptr;
     w->pt_obs = w->own_obs;
+    if (!kf) w->Ka = w->Kd = NULL;         /* (ba_internal.h: NULL = not kron) */
     return ok ? MVG_OK : MVG_ENOMEM;
 }
 

@@ -55,7 +55,12 @@ typedef struct mvg__ba_work {
     mvg_real *Ka;            /* cam_held, dense / CHOLMOD: each
                                 observation's whitened, loss-scaled A (2 x
                                 3, row-major: Jc = A (x) X^T, ba.h), n_obs x
-                                6; else NULL                                */
+                                6, in place of its Jc (then not held: every
+                                pass forms its products from A and the
+                                point's X); else NULL                       */
+    mvg_real *Kd;            /* with Ka: the diagonal camera blocks' compact
+                                sums (mvg__ba_red_sub_pairs), 90 a camera;
+                                else NULL                                   */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed
@@ -100,8 +105,8 @@ typedef struct mvg__ba_ctx {
     int wide;                /* the fixed-size block updates take their
                                 AVX2 copies (mvg__ba_red_wide)             */
     int kron;                /* d.kr with the whole reduced matrix (dense,
-                                CHOLMOD): the camera pairs' blocks below the
-                                diagonal are summed in their Kronecker form
+                                CHOLMOD; w.Ka given): the camera pairs'
+                                blocks are summed in their Kronecker form
                                 (mvg__ba_red_sub_pairs) and expanded by
                                 mvg__ba_red_kron_expand                    */
     mvg_real kxx[10];        /* kron: the current point's X X^T, its
@@ -245,22 +250,22 @@ typedef struct mvg__ba_pobs {
  * outside the blocks named. */
 void mvg__ba_red_sub_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
                            const mvg__ba_pobs *ob, int n, int self);
-/* With c->kron (the linear camera's chart, ba.h cam_held) the pairs of
- * two cameras (oa->blk > ob[b].blk) are summed in their Kronecker form
- * instead: Jc_a^T M Jc_b = (A_a^T M A_b) (x) (X X^T) with the held rows and
- * columns dropped (A: the pobs' Ka, 2 x 3; X X^T: c->kxx, the point's),
- * so block (a, b) holds, until mvg__ba_red_kron_expand, its compact sums
- * S[s][t] -= C[s] kxx[t] (C = A_a^T M A_b, 3 x 3 row-major, s = 0..8, t =
- * 0..9) in its rows s, columns t (M and C summed in a fixed order, each
- * entry a multiply then a subtract: the same bits on every path, plain or
- * AVX2).  The diagonal blocks (oa->blk == ob[b].blk) take the rank-2
- * update above. */
+/* With c->kron (the linear camera's chart, ba.h cam_held) every pair is
+ * summed in its Kronecker form instead: Jc_a^T M Jc_b = (A_a^T M A_b) (x)
+ * (X X^T) with the held rows and columns dropped (A: the pobs' Ka, 2 x 3;
+ * X X^T: c->kxx, the point's; Jc is not read), so block (a, b), a > b,
+ * holds, until mvg__ba_red_kron_expand, its compact sums S[s][t] -= C[s]
+ * kxx[t] (C = A_a^T M A_b, 3 x 3 row-major, s = 0..8, t = 0..9) in its
+ * rows s, columns t, and the diagonal block's go to w.Kd (90 a camera,
+ * rows of 10): M and C summed in a fixed order, each entry a multiply then
+ * a subtract, the same bits on every path, plain or AVX2. */
 /* After the Schur pass with c->kron: every block (a, b), a > b, of two
  * free cameras (CHOLMOD: in the pattern) from its compact sums to its
  * 11 x 11 entries, entry (q, r) = S[3 i + i'][t(c, c')] for the ambient
  * entries 4 i + c = q + (q >= held_a) and 4 i' + c' = r + (r >= held_b),
- * 0 in the rows and columns of fixed coordinates (as the zero columns of
- * their Jc give). */
+ * 0 in the rows and columns of fixed coordinates (as zero columns of Jc
+ * would give); every free camera's diagonal block (lower triangle) gets
+ * its sums from w.Kd added to the damping mvg__ba_red_zero put there. */
 void mvg__ba_red_kron_expand(mvg__ba_ctx *c);
 /* Block (a, a) of M* -= A B^T for A, B bsize(a) x k (lower triangle). */
 void mvg__ba_red_sub_abt(mvg__ba_ctx *c, int a, int k, const mvg_real *A, const mvg_real *B);

@@ -105,20 +105,16 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
  * non-NULL also the whitened, loss-scaled residual e[2] and Jacobian
  * blocks, fixed columns zeroed (fr: the tangent free mask).  MVG_OK,
  * MVG_ECALLBACK, MVG_ENONFINITE. */
-/* The linear camera's chart (ba.h, cam_held): project wrote A (2 x 3) to
- * Jc[0..5]; whiten and loss-scale it as the rows of any block, keep it in
- * Ka (6, or NULL) and form the 2 x 11 camera block Jc[r][q] = A[r][i] X[c]
- * (ambient entry 4 i + c = q + (q >= held)), the fixed coordinates'
- * columns zero.  0 if the block is not finite. */
-static int ba_kron_row(mvg_real *Jc, const mvg_real *X, int held, const mvg_real *u,
-                       mvg_real sc, const unsigned char *fr, mvg_real *Ka)
+/* The linear camera's chart (ba.h, cam_held): A (2 x 3, whitened and
+ * loss-scaled) in Jc[0..5] to the 2 x 11 camera block Jc[r][q] = A[r][i]
+ * X[c] (ambient entry 4 i + c = q + (q >= held)), the fixed coordinates'
+ * columns zero (CG, which keeps the block; the other solvers keep A).  0
+ * if the block is not finite. */
+static int ba_kron_row(mvg_real *Jc, const mvg_real *X, int held, const unsigned char *fr)
 {
     mvg_real A[6], g[2][12];
     int q, r;
-    ba_scale_rows(Jc, 3, u, sc, NULL);
     for (q = 0; q < 6; q++) A[q] = Jc[q];
-    if (Ka)
-        for (q = 0; q < 6; q++) Ka[q] = A[q];
     for (r = 0; r < 2; r++)                        /* the 2 x 12 A (x) X^T */
         for (q = 0; q < 12; q++) g[r][q] = A[3 * r + q / 4] * X[q % 4];
     for (r = 0; r < 2; r++) {                      /* the held column dropped */
@@ -133,7 +129,7 @@ static int ba_kron_row(mvg_real *Jc, const mvg_real *X, int held, const mvg_real
 static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
                               const mvg__ba_dims *d, const mvg_real *x, int k,
                               const unsigned char *fr, mvg_real *Js, mvg_real *Jc,
-                              mvg_real *Jp, mvg_real *e, mvg_real *rho, mvg_real *Ka)
+                              mvg_real *Jp, mvg_real *e, mvg_real *rho, int keepA)
 {
     const mvg_ba_obs *ob = &pb->obs[k];
     const mvg_real *xcam = x + d->sa;
@@ -168,8 +164,9 @@ static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
             return MVG_ENONFINITE;
         if (Js) ba_scale_rows(Js, d->st, up, sc, fr);
         if (d->kr) {                      /* Jc = A (x) X^T (ba.h, cam_held) */
-            if (!ba_kron_row(Jc, xpt + (size_t)ob->point * d->pa, pb->cam_held[ob->cam], up,
-                             sc, fc, Ka))
+            ba_scale_rows(Jc, 3, up, sc, NULL);
+            if (!keepA && !ba_kron_row(Jc, xpt + (size_t)ob->point * d->pa,
+                                       pb->cam_held[ob->cam], fc))
                 return MVG_ENONFINITE;
         } else
             ba_scale_rows(Jc, d->ct, up, sc, fc);
@@ -207,13 +204,14 @@ mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
     for (k = 0; k < d->N; k++) {
         mvg_real rho, t;
         mvg_status st;
-        if (jac && !ba_inert(pb, d, k))
+        if (jac && !ba_inert(pb, d, k))   /* (Ka: A alone, in place of Jc) */
             st = ba_eval_one(pb, o, d, x, k, w->fr,
                              d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
-                             w->Jc + (size_t)k * 2 * d->ct, w->Jp + (size_t)k * 2 * d->pt,
-                             w->e + 2 * (size_t)k, &rho, w->Ka ? w->Ka + 6 * (size_t)k : NULL);
+                             w->Ka ? w->Ka + 6 * (size_t)k : w->Jc + (size_t)k * 2 * d->ct,
+                             w->Jp + (size_t)k * 2 * d->pt, w->e + 2 * (size_t)k, &rho,
+                             w->Ka != NULL);
         else
-            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho, NULL);
+            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho, 0);
         if (st != MVG_OK) return st;
         t = sum + rho;
         comp += MVG_M(fabs)(sum) >= MVG_M(fabs)(rho) ? (sum - t) + rho : (rho - t) + sum;
@@ -347,7 +345,12 @@ typedef struct ba_orow {
     int cfree;               /* the camera is not fixed as a whole (else its
                                 Jc is zero: its sums are skipped)          */
     int inert;               /* ba_inert: no rows; skip it */
-    const mvg_real *Ka;      /* its A (w.Ka), or NULL                      */
+    /* c->kron (w.Ka): its A in place of Jc (NULL), the point's ambient X
+     * at xc, the camera's held entry and its tangent mask (NULL: no
+     * fixed_params, every coordinate free) */
+    const mvg_real *Ka, *X;
+    const unsigned char *kf;
+    int held;
 } ba_orow;
 
 /* Observation a (0-based) of point p: from the buffer when the point fits
@@ -367,12 +370,18 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->Jc = Jc;
     r->Jp = Jp;
     r->e = e;
-    r->Ka = w->Ka && c->stored ? w->Ka + 6 * (size_t)k : NULL;
     r->cam = c->pb->obs[k].cam;
+    r->Ka = w->Ka ? w->Ka + 6 * (size_t)k : NULL;  /* (stored: dense, CHOLMOD) */
+    if (r->Ka) {
+        r->Jc = NULL;
+        r->X = w->xc + (size_t)d->C * 12 + (size_t)c->pb->obs[k].point * 4;
+        r->held = c->pb->cam_held[r->cam];
+        r->kf = c->pb->fixed_params ? w->fr + (size_t)r->cam * 11 : NULL;
+    }
     r->cfree = !mvg__ba_cam_fixed(c, r->cam);
     r->inert = !r->cfree && ba_inert(c->pb, d, k);
     if (r->inert || c->stored || (buffered && !fill)) return MVG_OK;   /* held */
-    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho, NULL);
+    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho, 0);
 }
 
 /* With a stored Jacobian, ask the cache for point p's rows (Jc, Jp, e of
@@ -392,10 +401,12 @@ static void ba_prefetch_point(const mvg__ba_ctx *c, int p)
     if (!c->stored || p >= d->P) return;
     for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++) {
         size_t k = (size_t)w->pt_obs[a];
-        const char *jc = (const char *)(w->Jc + k * 2 * (size_t)d->ct);
+        const mvg_real *jr = w->Ka ? w->Ka + 6 * k : w->Jc + k * 2 * (size_t)d->ct;
+        const char *jc = (const char *)jr;
         const char *jp = (const char *)(w->Jp + k * 2 * (size_t)d->pt);
-        for (e = 0; e < (int)(2 * (size_t)d->ct * sizeof(mvg_real)); e += 64) __builtin_prefetch(jc + e);
-        __builtin_prefetch(jc + 2 * (size_t)d->ct * sizeof(mvg_real) - 1);
+        int jn = (int)((w->Ka ? 6 : 2 * (size_t)d->ct) * sizeof(mvg_real));
+        for (e = 0; e < jn; e += 64) __builtin_prefetch(jc + e);
+        __builtin_prefetch(jc + jn - 1);
         __builtin_prefetch(jp);
         __builtin_prefetch(jp + 2 * (size_t)d->pt * sizeof(mvg_real) - 1);
         __builtin_prefetch(w->e + 2 * k);
@@ -491,11 +502,51 @@ static inline void ba_ja_times_11(const ba_orow *r, const mvg_real *v, mvg_real 
 }
 #endif
 
+/* The linear camera (r->Ka): u (2) = Jc v_c = A (V X), V the 3 x 4 of
+ * the camera's step v_c (11) with 0 at the held entry and the fixed
+ * coordinates (ba.h, cam_held; Jc = A (x) X^T without the held column). */
+static void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
+{
+    mvg_real V[12], w0, w1, w2;
+    const mvg_real *A = r->Ka, *X = r->X;
+    int q;
+    for (q = 0; q < 11; q++) V[q + (q >= r->held)] = r->kf && !r->kf[q] ? 0 : vc[q];
+    V[r->held] = 0;
+    w0 = V[0] * X[0] + V[1] * X[1] + V[2] * X[2] + V[3] * X[3];
+    w1 = V[4] * X[0] + V[5] * X[1] + V[6] * X[2] + V[7] * X[3];
+    w2 = V[8] * X[0] + V[9] * X[1] + V[10] * X[2] + V[11] * X[3];
+    u[0] = A[0] * w0 + A[1] * w1 + A[2] * w2;
+    u[1] = A[3] * w0 + A[4] * w1 + A[5] * w2;
+}
+
+/* y (11) += Jc^T su = (A^T su) (x) X without the held entry, 0 on the
+ * fixed coordinates (r->Ka, as ba_kron_times). */
+static void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
+{
+    const mvg_real *A = r->Ka, *X = r->X;
+    mvg_real g[3], G[12];
+    int q, h = r->held;
+    for (q = 0; q < 3; q++) g[q] = A[q] * su[0] + A[3 + q] * su[1];
+    for (q = 0; q < 12; q++) G[q] = g[q / 4] * X[q % 4];
+    if (r->kf) {
+        for (q = 0; q < 11; q++)
+            if (r->kf[q]) y[q] += G[q + (q >= h)];
+        return;
+    }
+    for (q = 0; q < h; q++) y[q] += G[q];
+    for (q = h; q < 11; q++) y[q] += G[q + 1];
+}
+
 /* u (2) = J_a v_a for observation r: camera block and shared block. */
 static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
 {
     int st = c->d.st, ct = c->d.ct, l;
     const mvg_real *vc = v + st + (size_t)r->cam * ct;
+    if (r->Ka) {                                   /* (st 0) */
+        if (r->cfree) ba_kron_times(r, vc, u);
+        else u[0] = u[1] = 0;
+        return;
+    }
 #ifdef BA_FIXED
     if (ct == 6 && st == 5) {                      /* stage 6 */
         ba_ja_times_65(r, v, u);
@@ -520,6 +571,10 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
     mvg_real su[2];
     su[0] = s * u[0];
     su[1] = s * u[1];
+    if (r->Ka) {                                   /* (st 0) */
+        if (r->cfree) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
+        return;
+    }
 #ifdef BA_FIXED
     if (ct == 6 && st == 5) {                      /* stage 6: sizes constant */
         if (r->cfree) ba_add_t2v_r(6, r->Jc, su, y + 5 + (size_t)r->cam * 6);
@@ -597,6 +652,16 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
+            if (r.Ka) {                            /* diag(Jc^T Jc), A (x) X^T */
+                if (r.cfree) {
+                    mvg_real aa[3];
+                    for (q = 0; q < 3; q++) aa[q] = r.Ka[q] * r.Ka[q] + r.Ka[3 + q] * r.Ka[3 + q];
+                    for (q = 0; q < 11; q++) {
+                        int m = q + (q >= r.held);
+                        if (!r.kf || r.kf[q]) dc[q] += aa[m / 4] * (r.X[m % 4] * r.X[m % 4]);
+                    }
+                }
+            } else
 #ifdef BA_FIXED
             if (r.cfree && ct == 11) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
             else
@@ -711,7 +776,7 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
     for (b = 0; b < cnt; b++) {
         int l = ob[b], j = c->pb->obs[l].cam;
         size_t row = (size_t)(c->stored ? l : b0 + b);
-        t[b].Jc = w->Jc + row * 2 * (size_t)d->ct;
+        t[b].Jc = w->Ka ? NULL : w->Jc + row * 2 * (size_t)d->ct;
         t[b].Jp = w->Jp + row * 2 * (size_t)d->pt;
         t[b].Ka = w->Ka ? w->Ka + 6 * (size_t)l : NULL;
         t[b].blk = mvg__ba_cam_fixed(c, j) ? -1 : d->hs + j;

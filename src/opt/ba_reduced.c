@@ -520,6 +520,7 @@ void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda)
         memset(w->R, 0, sizeof(mvg_real) * (c->full ? mvg__ba_tri((size_t)d->nr)
                  : mvg__ba_tri((size_t)d->st) + (size_t)d->C * mvg__ba_tri((size_t)d->ct)));
     }
+    if (w->Kd) memset(w->Kd, 0, sizeof(mvg_real) * 90 * (size_t)d->C);
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
         int bo = mvg__ba_boff(d, i);
@@ -582,59 +583,9 @@ BA_PAIR_FN void ba_pair_t(int ct, const mvg_real *M, const mvg_real *restrict Jc
 }
 
 #if defined(BA_AVX2) && !defined(MVG_REAL_FLOAT)
-/* The diagonal 11 x 11 pair update of the AVX2 copy, double (stage 1's
- * projective camera), written with the AVX2 operations themselves: T = M
- * Jc (2 x 11) formed in registers (T[j] = M0 Jc[j] + M1 Jc[11 + j], as
- * ba_pair_t), then row i of the block, columns 0..i, c[j] -= Ja[i] T0[j] +
- * Ja[11 + i] T1[j] (as ba_sub_rank2 with lower) four columns at a time,
- * the last 1..3 columns of a row by masked loads and stores (nothing
- * outside the block's lower triangle is read or written; the masked-off
- * lanes compute on zeros and are dropped).  Separate multiplies, adds and
- * subtracts in the order of the scalar code, no FMA: the same bits as the
- * plain copy. */
-#define BA_W11 1
+#define BA_KW 1
 #include <immintrin.h>
-static const long long ba_w11_mask[4][4] = {
-    {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}};
-__attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
-ba_w11_pair(const double *Ja, const double *M, const double *Jc, double *Cm, int ldc, int inc)
-{
-    const __m256i m3 = _mm256_loadu_si256((const __m256i *)(const void *)ba_w11_mask[3]);
-    const __m256d M0 = _mm256_set1_pd(M[0]), M1 = _mm256_set1_pd(M[1]);
-    const __m256d M2 = _mm256_set1_pd(M[2]), M3 = _mm256_set1_pd(M[3]);
-    __m256d j0, j1, t0[3], t1[3];
-    size_t step = (size_t)ldc;
-    double *c = Cm;
-    int i, g;
-#define BA_W11_T(g, J0, J1)                                                     \
-    j0 = J0;                                                                    \
-    j1 = J1;                                                                    \
-    t0[g] = _mm256_add_pd(_mm256_mul_pd(M0, j0), _mm256_mul_pd(M1, j1));        \
-    t1[g] = _mm256_add_pd(_mm256_mul_pd(M2, j0), _mm256_mul_pd(M3, j1))
-    BA_W11_T(0, _mm256_loadu_pd(Jc), _mm256_loadu_pd(Jc + 11));
-    BA_W11_T(1, _mm256_loadu_pd(Jc + 4), _mm256_loadu_pd(Jc + 15));
-    BA_W11_T(2, _mm256_maskload_pd(Jc + 8, m3), _mm256_maskload_pd(Jc + 19, m3));
-#undef BA_W11_T
-    for (i = 0; i < 11; i++) {
-        const __m256d a0 = _mm256_set1_pd(Ja[i]), a1 = _mm256_set1_pd(Ja[11 + i]);
-        int nj = i + 1;
-        for (g = 0; 4 * g + 4 <= nj; g++) {
-            __m256d v = _mm256_loadu_pd(c + 4 * g);
-            v = _mm256_sub_pd(v, _mm256_add_pd(_mm256_mul_pd(a0, t0[g]), _mm256_mul_pd(a1, t1[g])));
-            _mm256_storeu_pd(c + 4 * g, v);
-        }
-        if (nj & 3) {
-            const __m256i mk =
-                _mm256_loadu_si256((const __m256i *)(const void *)ba_w11_mask[nj & 3]);
-            __m256d v = _mm256_maskload_pd(c + 4 * g, mk);
-            v = _mm256_sub_pd(v, _mm256_add_pd(_mm256_mul_pd(a0, t0[g]), _mm256_mul_pd(a1, t1[g])));
-            _mm256_maskstore_pd(c + 4 * g, mk, v);
-        }
-        c += step;
-        step += (size_t)inc;
-    }
-}
-
+static const long long ba_kw_mask[4] = {-1, -1, -1, 0};
 /* ba_kron_pair (below) with the AVX2 operations, double: T = M A_b as two
  * 3-lane vectors (t0[j] = M0 Ab[j] + M1 Ab[3 + j], as the plain copy),
  * each row of C = A_a^T T as one (Aa[i] t0[j] + Aa[3 + i] t1[j]), each
@@ -646,7 +597,7 @@ __attribute__((target("avx2"))) static inline __attribute__((always_inline)) voi
 ba_kron_pair_w(const double *Aa, const double *M, const double *Ab, const double *xx,
                double *B, int ld, int inc)
 {
-    const __m256i m3 = _mm256_loadu_si256((const __m256i *)(const void *)ba_w11_mask[3]);
+    const __m256i m3 = _mm256_loadu_si256((const __m256i *)(const void *)ba_kw_mask);
     const __m256d x0 = _mm256_loadu_pd(xx), x1 = _mm256_loadu_pd(xx + 4);
     const __m128d x2 = _mm_loadu_pd(xx + 8);
     const __m256d b0 = _mm256_maskload_pd(Ab, m3), b1 = _mm256_maskload_pd(Ab + 3, m3);
@@ -775,26 +726,14 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
 #else
 #define BA_PAIR_FIXES BA_PAIR_F11 BA_PAIR_CASE(6, BA_UPD_F6)
 #endif
-/* the diagonal block of the Kronecker pass (ct 11): the rank-2 update */
-#define BA_KDIAG_PLAIN()                                                        \
-    {                                                                           \
-        mvg_real Tn[22];                                                        \
-        BA_PAIR_T11(Tn, o->Jc);                                                 \
-        ba_sub_rank2_11l(oa->Jc, Tn, B, ld, inc);                               \
-    }
 #else
 #define BA_PAIR_FIXES
-#define BA_KDIAG_PLAIN()                                                        \
-    ba_pair_t(11, M, o->Jc, c->w.T);                                            \
-    ba_sub_rank2(11, 11, oa->Jc, c->w.T, B, ld, inc, 1);
 #endif
 #define BA_PAIR_FIXES_WIDE BA_PAIR_FIXES
-#define BA_KPAIR_PLAIN() ba_kron_pair(oa->Ka, M, o->Ka, c->kxx, B, ld, inc);
-#ifdef BA_W11
-#define BA_KDIAG_WIDE() ba_w11_pair(oa->Jc, M, o->Jc, B, ld, inc);
-#define BA_KPAIR_WIDE() ba_kron_pair_w(oa->Ka, M, o->Ka, c->kxx, B, ld, inc);
+#define BA_KPAIR_PLAIN() ba_kron_pair(oa->Ka, M, o->Ka, c->kxx, B, kl, ki);
+#ifdef BA_KW
+#define BA_KPAIR_WIDE() ba_kron_pair_w(oa->Ka, M, o->Ka, c->kxx, B, kl, ki);
 #else
-#define BA_KDIAG_WIDE BA_KDIAG_PLAIN
 #define BA_KPAIR_WIDE BA_KPAIR_PLAIN
 #endif
 #define BA_PAIRS_BODY(FIXES)                                                    \
@@ -810,17 +749,23 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
     BA_PAIRS_LOOP(pt, BA_UPD_ANY)
 /* The Kronecker pass (c->kron: ct 11, no shared block, the whole matrix):
  * the diagonal block by DIAG, the others by KP. */
-#define BA_KRON_LOOP(PT, DIAG, KP)                                              \
+#define BA_KRON_LOOP(PT, KP)                                                    \
     for (b = 0; b < n; b++) {                                                   \
         const mvg__ba_pobs *o = ob + b;                                         \
         mvg_real M[4], *B;                                                      \
+        int kl = 10, ki = 0;                                                    \
         if (o->blk < 0 || o->blk > oa->blk) continue;                           \
-        B = dense ? Ba + (size_t)o->blk * 11 : ba_block(c, oa->blk, o->blk, &ld, &inc); \
+        if (o->blk == oa->blk)                                                  \
+            B = c->w.Kd + (size_t)o->blk * 90;                                  \
+        else {                                                                  \
+            B = dense ? Ba + (size_t)o->blk * 11 : ba_block(c, oa->blk, o->blk, &ld, &inc); \
+            kl = ld;                                                            \
+            ki = inc;                                                           \
+        }                                                                       \
         ba_pair_m(PT, Q, o->Jp, b == self ? MVG_R(-1.0) : 0, M);                \
-        if (o->blk == oa->blk) { DIAG() }                                       \
-        else { KP() }                                                           \
+        KP()                                                                    \
     }
-#define BA_KRON_BODY(DIAG, KP)                                                  \
+#define BA_KRON_BODY(KP)                                                        \
     int pt = c->d.pt, b, ld = 0, inc = 1, dense = !c->sp;                       \
     mvg_real *Ba = NULL;                                                        \
     if (dense) {                                                                \
@@ -828,8 +773,8 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
         ld = (int)r0 + 1;                                                       \
         Ba = c->w.R + r0 * (r0 + 1) / 2;                                        \
     }                                                                           \
-    if (pt == 3) BA_KRON_LOOP(3, DIAG, KP)                                      \
-    else BA_KRON_LOOP(pt, DIAG, KP)
+    if (pt == 3) BA_KRON_LOOP(3, KP)                                            \
+    else BA_KRON_LOOP(pt, KP)
 static void ba_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
                      const mvg__ba_pobs *ob, int n, int self)
 {
@@ -838,7 +783,7 @@ static void ba_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
 static void ba_pairs_kron(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_real *Q,
                           const mvg__ba_pobs *ob, int n, int self)
 {
-    BA_KRON_BODY(BA_KDIAG_PLAIN, BA_KPAIR_PLAIN)
+    BA_KRON_BODY(BA_KPAIR_PLAIN)
 }
 #ifdef BA_AVX2
 __attribute__((target("avx2"))) static void ba_pairs_avx2(mvg__ba_ctx *c, const mvg__ba_pobs *oa,
@@ -853,7 +798,7 @@ __attribute__((target("avx2"))) static void ba_pairs_kron_avx2(mvg__ba_ctx *c,
                                                                const mvg__ba_pobs *ob, int n,
                                                                int self)
 {
-    BA_KRON_BODY(BA_KDIAG_WIDE, BA_KPAIR_WIDE)
+    BA_KRON_BODY(BA_KPAIR_WIDE)
 }
 #endif
 #undef BA_PAIRS_BODY
@@ -869,8 +814,6 @@ __attribute__((target("avx2"))) static void ba_pairs_kron_avx2(mvg__ba_ctx *c,
 #undef BA_UPD_F6
 #undef BA_UPD_F11
 #undef BA_PAIR_F11
-#undef BA_KDIAG_PLAIN
-#undef BA_KDIAG_WIDE
 #undef BA_KPAIR_PLAIN
 #undef BA_KPAIR_WIDE
 #undef BA_PT
@@ -898,14 +841,37 @@ void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
     static const unsigned char kt[16] = {0, 1, 2, 3, 1, 4, 5, 6, 2, 5, 7, 8, 3, 6, 8, 9};
     const unsigned char *held = c->pb->cam_held;
     int C = c->d.C, a, b, q, r, s, t, ld, inc;
-    for (a = 1; a < C; a++) {
+    mvg_real *B;
+    for (a = 0; a < C; a++) {
         const unsigned char *fa = c->w.fr + (size_t)a * 11;
         int ha = held[a];
         if (mvg__ba_cam_fixed(c, a)) continue;
+        {                                          /* the diagonal block, lower */
+            const mvg_real *S = c->w.Kd + (size_t)a * 90;
+            unsigned char col[4][11];
+            mvg_real *row;
+            size_t step;
+            B = ba_block(c, a, a, &ld, &inc);
+            for (r = 0; r < 11; r++) {
+                int m = r + (r >= ha);
+                for (q = 0; q < 4; q++)
+                    col[q][r] = fa[r] ? (unsigned char)(10 * (m >> 2) + kt[4 * q + (m & 3)]) : 255;
+            }
+            for (q = 0, row = B, step = (size_t)ld; q < 11; q++) {
+                int m = q + (q >= ha);
+                const mvg_real *Sq = S + 30 * (m >> 2);
+                const unsigned char *cq = col[m & 3];
+                if (fa[q])
+                    for (r = 0; r <= q; r++)
+                        if (cq[r] != 255) row[r] += Sq[cq[r]];
+                row += step;
+                step += (size_t)inc;
+            }
+        }
         for (b = 0; b < a; b++) {
             const unsigned char *fb = c->w.fr + (size_t)b * 11;
             unsigned char col[4][11];
-            mvg_real S[90], *B, *row;
+            mvg_real S[90], *row;
             size_t step;
             int hb = held[b];
             if (mvg__ba_cam_fixed(c, b)) continue;
