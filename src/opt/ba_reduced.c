@@ -158,15 +158,14 @@ BA_KERNEL void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restr
 #endif /* BA_FIX9 */
 
 #ifdef BA_UNROLL9
-/* ba_sub_rank2 for a diagonal 11 x 11 block (lower = 1): the projective
- * camera of stage 1 in its chart (recon_projective.c: eleven of the twelve
- * entries of P free; the blocks below the diagonal are summed in their
- * Kronecker form, ba_kron_pair).  Element by element the arithmetic of
- * ba_sub_rank2, so the same bits.  Row q at Cm + q ldc + inc q (q - 1) / 2. */
-#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[11 + j]
 #ifdef MVG_REAL_FLOAT
-/* float builds, whose stage 1 keeps the 2 x 11 blocks (recon_projective.c,
- * PROJ_KRON): the block below the diagonal too */
+/* ba_sub_rank2 for the 11 x 11 blocks of stage 1's projective camera in its
+ * chart (recon_projective.c: eleven of the twelve entries of P free), float
+ * builds only: in double stage 1 sums its camera pairs in their Kronecker
+ * form (ba_kron_pair; ba.h cam_held) and never forms these blocks.
+ * Element by element the arithmetic of ba_sub_rank2, so the same bits.
+ * Row q at Cm + q ldc + inc q (q - 1) / 2. */
+#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[11 + j]
 BA_KERNEL void ba_sub_rank2_11(const mvg_real *restrict A, const mvg_real *restrict T,
                             mvg_real *restrict Cm, int ldc, int inc)
 {
@@ -181,7 +180,6 @@ BA_KERNEL void ba_sub_rank2_11(const mvg_real *restrict A, const mvg_real *restr
         step += (size_t)inc;
     }
 }
-#endif
 
 BA_KERNEL void ba_sub_rank2_11l(const mvg_real *restrict A, const mvg_real *restrict T,
                              mvg_real *restrict Cm, int ldc, int inc)
@@ -210,6 +208,7 @@ BA_KERNEL void ba_sub_rank2_11l(const mvg_real *restrict A, const mvg_real *rest
 #undef BA_NEXT
 }
 #undef BA_R2
+#endif /* MVG_REAL_FLOAT */
 
 /* The same for stage 6 (recon_ebundle.c: the Euclidean camera's 6 tangent
  * parameters, the shared K block's 5): the 6 x 6 camera-camera blocks
@@ -292,7 +291,7 @@ static int ba_rank2_has_fix(int m, int n, int lower)
 #ifdef MVG_REAL_FLOAT
     if (m == n) return n == 11 || n == 6 || (n == 5 && lower);
 #else
-    if (m == n) return n == 6 || ((n == 11 || n == 5) && lower);
+    if (m == n) return n == 6 || (n == 5 && lower);
 #endif
     return m == 6 && n == 5 && !lower;
 }
@@ -313,7 +312,7 @@ static int ba_rank2_has_fix(int m, int n, int lower)
     if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);                        \
     else ba_sub_rank2_11(A, T, Cm, ldc, inc);
 #else
-#define BA_RANK2_11 ba_sub_rank2_11l(A, T, Cm, ldc, inc);
+#define BA_RANK2_11
 #endif
 #define BA_RANK2_FIX_BODY                                                   \
     BA_RANK2_FIX9 if (n == 11) {                                            \
