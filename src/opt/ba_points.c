@@ -509,9 +509,14 @@ static void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
 {
     mvg_real V[12], w0, w1, w2;
     const mvg_real *A = r->Ka, *X = r->X;
-    int q;
-    for (q = 0; q < 11; q++) V[q + (q >= r->held)] = r->kf && !r->kf[q] ? 0 : vc[q];
-    V[r->held] = 0;
+    int q, h = r->held;
+    if (r->kf)
+        for (q = 0; q < 11; q++) V[q + (q >= h)] = r->kf[q] ? vc[q] : 0;
+    else {
+        for (q = 0; q < h; q++) V[q] = vc[q];
+        for (q = h; q < 11; q++) V[q + 1] = vc[q];
+    }
+    V[h] = 0;
     w0 = V[0] * X[0] + V[1] * X[1] + V[2] * X[2] + V[3] * X[3];
     w1 = V[4] * X[0] + V[5] * X[1] + V[6] * X[2] + V[7] * X[3];
     w2 = V[8] * X[0] + V[9] * X[1] + V[10] * X[2] + V[11] * X[3];
@@ -519,23 +524,51 @@ static void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
     u[1] = A[3] * w0 + A[4] * w1 + A[5] * w2;
 }
 
-/* y (11) += Jc^T su = (A^T su) (x) X without the held entry, 0 on the
- * fixed coordinates (r->Ka, as ba_kron_times). */
-static void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
+/* y (11) += G (12, ambient) without the held entry h, on the free
+ * coordinates (kf, or NULL: all). */
+static void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *kf, mvg_real *y)
 {
-    const mvg_real *A = r->Ka, *X = r->X;
-    mvg_real g[3], G[12];
-    int q, h = r->held;
-    for (q = 0; q < 3; q++) g[q] = A[q] * su[0] + A[3 + q] * su[1];
-    for (q = 0; q < 12; q++) G[q] = g[q / 4] * X[q % 4];
-    if (r->kf) {
+    int q;
+    if (kf) {
         for (q = 0; q < 11; q++)
-            if (r->kf[q]) y[q] += G[q + (q >= h)];
+            if (kf[q]) y[q] += G[q + (q >= h)];
         return;
     }
     for (q = 0; q < h; q++) y[q] += G[q];
     for (q = h; q < 11; q++) y[q] += G[q + 1];
 }
+
+/* G (12) = g (x) X: G[4 i + c] = g[i] X[c] */
+#define BA_KRON_G(G, g0, g1, g2, X)                                             \
+    G[0] = g0 * X[0], G[1] = g0 * X[1], G[2] = g0 * X[2], G[3] = g0 * X[3],     \
+    G[4] = g1 * X[0], G[5] = g1 * X[1], G[6] = g1 * X[2], G[7] = g1 * X[3],     \
+    G[8] = g2 * X[0], G[9] = g2 * X[1], G[10] = g2 * X[2], G[11] = g2 * X[3]
+
+/* y (11) += Jc^T su = (A^T su) (x) X without the held entry, 0 on the
+ * fixed coordinates (r->Ka, as ba_kron_times). */
+static void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
+{
+    const mvg_real *A = r->Ka, *X = r->X;
+    const mvg_real g0 = A[0] * su[0] + A[3] * su[1], g1 = A[1] * su[0] + A[4] * su[1];
+    const mvg_real g2 = A[2] * su[0] + A[5] * su[1];
+    mvg_real G[12];
+    BA_KRON_G(G, g0, g1, g2, X);
+    ba_kron_fold(G, r->held, r->kf, y);
+}
+
+/* d (11) += diag(Jc^T Jc) = (A0^2 + A1^2) (x) X^2 (columnwise), as
+ * ba_kron_t_add. */
+static void ba_kron_sq(const ba_orow *r, mvg_real *d)
+{
+    const mvg_real *A = r->Ka, *X = r->X;
+    const mvg_real g0 = A[0] * A[0] + A[3] * A[3], g1 = A[1] * A[1] + A[4] * A[4];
+    const mvg_real g2 = A[2] * A[2] + A[5] * A[5];
+    const mvg_real X2[4] = {X[0] * X[0], X[1] * X[1], X[2] * X[2], X[3] * X[3]};
+    mvg_real G[12];
+    BA_KRON_G(G, g0, g1, g2, X2);
+    ba_kron_fold(G, r->held, r->kf, d);
+}
+#undef BA_KRON_G
 
 /* u (2) = J_a v_a for observation r: camera block and shared block. */
 static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
@@ -653,14 +686,7 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
             if (r.Ka) {                            /* diag(Jc^T Jc), A (x) X^T */
-                if (r.cfree) {
-                    mvg_real aa[3];
-                    for (q = 0; q < 3; q++) aa[q] = r.Ka[q] * r.Ka[q] + r.Ka[3 + q] * r.Ka[3 + q];
-                    for (q = 0; q < 11; q++) {
-                        int m = q + (q >= r.held);
-                        if (!r.kf || r.kf[q]) dc[q] += aa[m / 4] * (r.X[m % 4] * r.X[m % 4]);
-                    }
-                }
+                if (r.cfree) ba_kron_sq(&r, dc);
             } else
 #ifdef BA_FIXED
             if (r.cfree && ct == 11) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
