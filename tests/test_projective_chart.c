@@ -6,7 +6,8 @@
  * gives A = d pred / d y (2 x 3, y = P X), and d pred / d P_e must be
  * A[r][e / 4] X[e % 4] for every entry e (the solver forms the 2 x 11
  * block from it, the held column dropped: tests/test_ba_kron.c); in float
- * it gives that block, column j d pred / d P_e with e = j + (j >= cfix).
+ * and for MVG_BA_CG it gives that block, column j d pred / d P_e with e =
+ * j + (j >= cfix).
  * Column j of the 2 x 3
  * point block must be d pred / d X_e with e = j + (j >= pfix).
  * Checked against central differences of the prediction itself, for every
@@ -85,8 +86,12 @@ static void test_chart_jacobian_fd(void **state)
     (void)state;
     fix_init(&f);
     mvg_rng_seed(&r, 22);
-    for (trial = 0; trial < 20; trial++) {
+    for (trial = 0; trial < 40; trial++) {
+        /* trials 20..39: the bundles' MVG_BA_CG, which takes the 2 x 11
+         * block in double too (recon_projective.c, proj_kron) */
+        int full = sizeof(mvg_real) == 4 || trial >= 20;
         mvg_real P[12], X[4], u[2], Jc[24], Jp[8];
+        f.c.solver = trial >= 20 ? MVG_BA_CG : MVG_BA_DENSE;
         random_pair(&r, P, X);
         for (m = 0; m < 12; m++) {
             mp = m % 4;
@@ -95,11 +100,7 @@ static void test_chart_jacobian_fd(void **state)
             for (j = 0; j < 24; j++) Jc[j] = MVG_R(7.0);    /* canaries */
             for (j = 0; j < 8; j++) Jp[j] = MVG_R(7.0);
             assert_int_equal(mvg__recon_project(&f.c, 0, 1, 0, NULL, P, X, u, NULL, Jc, Jp), 0);
-#ifdef MVG_REAL_FLOAT                  /* float: the 2 x 11 block itself */
-            for (j = 22; j < 24; j++) assert_true(Jc[j] == MVG_R(7.0));
-#else                                  /* double: A alone */
-            for (j = 6; j < 24; j++) assert_true(Jc[j] == MVG_R(7.0));
-#endif
+            for (j = full ? 22 : 6; j < 24; j++) assert_true(Jc[j] == MVG_R(7.0));
             assert_true(Jp[6] == MVG_R(7.0) && Jp[7] == MVG_R(7.0));
             for (j = 0; j < 12; j++) {                /* every entry of P */
                 int e = j;
@@ -113,15 +114,11 @@ static void test_chart_jacobian_fd(void **state)
                 for (q = 0; q < 2; q++) {
                     mvg_real fd = (up[q] - um[q]) / (2 * FD_STEP);
                     mvg_real tol = FD_TOL * (1 + MVG_M(fabs)(fd));
-#ifdef MVG_REAL_FLOAT
-                    mvg_real de = Jc[11 * q + e - (e > m)];
-                    if (e == m) {                 /* held: no column */
+mvg_real de = full ? Jc[11 * q + e - (e > m)] : Jc[3 * q + e / 4] * X[e % 4];
+                    if (full && e == m) {         /* held: no column */
                         checked++;
                         continue;
                     }
-#else
-                    mvg_real de = Jc[3 * q + e / 4] * X[e % 4];
-#endif
                     if (!(MVG_M(fabs)(de - fd) <= tol))
                         fail_msg("camera entry %d (held %d), row %d: %g against %g", e, m, q,
                                  (double)de, (double)fd);
@@ -148,7 +145,7 @@ static void test_chart_jacobian_fd(void **state)
             }
         }
     }
-    assert_int_equal(checked, 20 * 12 * (24 + 6));
+    assert_int_equal(checked, 40 * 12 * (24 + 6));
 }
 
 /* an observation that adds nothing predicts itself with a zero Jacobian

@@ -374,7 +374,7 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->Ka = w->Ka ? w->Ka + 6 * (size_t)k : NULL;  /* (stored: dense, CHOLMOD) */
     if (r->Ka) {
         r->Jc = NULL;
-        r->X = w->xc + (size_t)d->C * 12 + (size_t)c->pb->obs[k].point * 4;
+        r->X = w->xc + (size_t)d->C * 12 + (size_t)p * 4;   /* (observation k sees p) */
         r->held = c->pb->cam_held[r->cam];
         r->kf = c->pb->fixed_params ? w->fr + (size_t)r->cam * 11 : NULL;
     }

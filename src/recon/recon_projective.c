@@ -265,9 +265,17 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
  * tests (test_calib_select: test_common_axis_one_pp,
  * test_alternatives_plausible) flip to another basin on stage 1's
  * rounding-level change (docs/bench/pipeline.md "Kronecker camera blocks,
- * session 10"), as recon.h's step rules are double-only. */
+ * session 10"), as recon.h's step rules are double-only.  So does
+ * MVG_BA_CG in double (proj_kron). */
 #ifndef MVG_REAL_FLOAT
 #define PROJ_KRON 1
+/* the bundles give the Kronecker form (cam_held) to the solvers that form
+ * the whole reduced matrix; MVG_BA_CG (the small-RAM solver: no stored
+ * Jacobian, only the diagonal blocks) keeps the 2 x 11 blocks, as before */
+static int proj_kron(const proj_ctx *c)
+{
+    return c->solver != MVG_BA_CG;
+}
 #endif
 
 /* The bundles' charts (11-parameter cameras, 3-parameter points).  The
@@ -363,26 +371,29 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
     pred[0] = y[0] / y[2];
     pred[1] = y[1] / y[2];
     if (!Jc || !ctx) return 0;
-    /* double (PROJ_KRON): the camera in its chart is a linear camera
-     * (mvg_ba_problem.cam_held, proj_ba_problem): Jc gets A = d pred / d y
-     * = [1 0 -u; 0 1 -v] / y3 (2 x 3), from which the solver forms d pred
-     * / d P = A (x) X^T without the held column; float: the 2 x 11 block
-     * itself.  d pred_r / d X = (P_r - pred_r P_3) / y3, the chart's
-     * columns: the held entry's dropped */
+    /* double with the dense / CHOLMOD solvers (proj_kron): the camera in
+     * its chart is a linear camera (mvg_ba_problem.cam_held,
+     * proj_ba_problem): Jc gets A = d pred / d y = [1 0 -u; 0 1 -v] / y3
+     * (2 x 3), from which the solver forms its products with d pred / d P
+     * = A (x) X^T without the held column; float and MVG_BA_CG: the 2 x
+     * 11 block itself.  d pred_r / d X = (P_r - pred_r P_3) / y3, the
+     * chart's columns: the held entry's dropped */
     w = 1 / y[2];
 #ifdef PROJ_KRON
-    Jc[0] = w;
-    Jc[1] = 0;
-    Jc[2] = -pred[0] * w;
-    Jc[3] = 0;
-    Jc[4] = w;
-    Jc[5] = -pred[1] * w;
-    for (r = 0; r < 2; r++)
-        for (c = 0; c < 4; c++) h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
-#else
-    {   /* float: the 12 x 4 Jacobian (d pred_r / d P: row r of P gets X /
-         * y3, row 3 -pred_r X / y3), then the chart's columns: the held
-         * entry's dropped */
+    if (proj_kron(ctx)) {
+        Jc[0] = w;
+        Jc[1] = 0;
+        Jc[2] = -pred[0] * w;
+        Jc[3] = 0;
+        Jc[4] = w;
+        Jc[5] = -pred[1] * w;
+        for (r = 0; r < 2; r++)
+            for (c = 0; c < 4; c++) h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
+    } else
+#endif
+    {   /* float and MVG_BA_CG: the 12 x 4 Jacobian (d pred_r / d P: row r
+         * of P gets X / y3, row 3 -pred_r X / y3), then the chart's
+         * columns: the held entry's dropped */
         mvg_real g[2][12];
         int mc = ctx->cfix[cam];
         for (r = 0; r < 2; r++) {
@@ -398,7 +409,6 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
             for (c = mc + 1; c < 12; c++) Jc[11 * r + c - 1] = g[r][c];
         }
     }
-#endif
     mp = ctx->pfix[pt];
     for (r = 0; r < 2; r++) {
         for (c = 0; c < mp; c++) Jp[3 * r + c] = h[r][c];
@@ -453,7 +463,7 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->fixed_cams = c->fcam;
     pb->fixed_points = c->fpt;
 #ifdef PROJ_KRON
-    pb->cam_held = c->cfix;       /* the charts: linear cameras (ba.h) */
+    if (proj_kron(c)) pb->cam_held = c->cfix;   /* the charts: linear cameras (ba.h) */
 #endif
     if (c->cobs) {
         pb->obs = c->cobs;
@@ -756,7 +766,7 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.plus = proj_plus;
     pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
 #ifdef PROJ_KRON
-    pb.cam_held = &held;                   /* given (the bound reads no entry) */
+    if (solver != MVG_BA_CG) pb.cam_held = &held;   /* given (the bound reads no entry) */
 #else
     (void)held;
 #endif
