@@ -575,21 +575,25 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
 {
     int st = c->d.st, ct = c->d.ct, l;
     const mvg_real *vc = v + st + (size_t)r->cam * ct;
-    if (r->Ka) {                                   /* (st 0) */
-        if (r->cfree) ba_kron_times(r, vc, u);
-        else u[0] = u[1] = 0;
-        return;
-    }
 #ifdef BA_FIXED
     if (ct == 6 && st == 5) {                      /* stage 6 */
         ba_ja_times_65(r, v, u);
         return;
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
-        ba_ja_times_11(r, v, u);
+        if (r->Ka) {
+            if (r->cfree) ba_kron_times(r, vc, u);
+            else u[0] = u[1] = 0;
+        } else
+            ba_ja_times_11(r, v, u);
         return;
     }
 #endif
+    if (r->Ka) {                                   /* (ct 11, st 0) */
+        if (r->cfree) ba_kron_times(r, vc, u);
+        else u[0] = u[1] = 0;
+        return;
+    }
     u[0] = u[1] = 0;
     if (r->cfree)
         for (l = 0; l < ct; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[ct + l] * vc[l]; }
@@ -604,10 +608,6 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
     mvg_real su[2];
     su[0] = s * u[0];
     su[1] = s * u[1];
-    if (r->Ka) {                                   /* (st 0) */
-        if (r->cfree) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
-        return;
-    }
 #ifdef BA_FIXED
     if (ct == 6 && st == 5) {                      /* stage 6: sizes constant */
         if (r->cfree) ba_add_t2v_r(6, r->Jc, su, y + 5 + (size_t)r->cam * 6);
@@ -615,10 +615,17 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
         return;
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
-        if (r->cfree) ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
+        if (r->cfree) {
+            if (r->Ka) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
+            else ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
+        }
         return;
     }
 #endif
+    if (r->Ka) {                                   /* (ct 11, st 0) */
+        if (r->cfree) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
+        return;
+    }
     if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
     if (st) ba_add_t2v(st, r->Js, su, y);
 }
@@ -685,13 +692,13 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             if (r.inert) continue;
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
+#ifdef BA_FIXED
+            if (r.cfree && ct == 11 && !r.Ka) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
+            else
+#endif
             if (r.Ka) {                            /* diag(Jc^T Jc), A (x) X^T */
                 if (r.cfree) ba_kron_sq(&r, dc);
             } else
-#ifdef BA_FIXED
-            if (r.cfree && ct == 11) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
-            else
-#endif
             if (r.cfree)
                 for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
             for (q = 0; q < st; q++) w->dA[q] += r.Js[q] * r.Js[q] + r.Js[st + q] * r.Js[st + q];
