@@ -502,10 +502,18 @@ static inline void ba_ja_times_11(const ba_orow *r, const mvg_real *v, mvg_real 
 }
 #endif
 
+/* The linear camera's helpers below: inlined into their two callers each
+ * natively (GCC / Clang), calls in builds for size. */
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(__OPTIMIZE_SIZE__)
+#define BA_KRON_FN static inline __attribute__((always_inline))
+#else
+#define BA_KRON_FN static
+#endif
+
 /* The linear camera (r->Ka): u (2) = Jc v_c = A (V X), V the 3 x 4 of
  * the camera's step v_c (11) with 0 at the held entry and the fixed
  * coordinates (ba.h, cam_held; Jc = A (x) X^T without the held column). */
-static void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
+BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
 {
     mvg_real V[12], w0, w1, w2;
     const mvg_real *A = r->Ka, *X = r->X;
@@ -526,7 +534,7 @@ static void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
 
 /* y (11) += G (12, ambient) without the held entry h, on the free
  * coordinates (kf, or NULL: all). */
-static void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *kf, mvg_real *y)
+BA_KRON_FN void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *kf, mvg_real *y)
 {
     int q;
     if (kf) {
@@ -546,7 +554,7 @@ static void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *kf, m
 
 /* y (11) += Jc^T su = (A^T su) (x) X without the held entry, 0 on the
  * fixed coordinates (r->Ka, as ba_kron_times). */
-static void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
+BA_KRON_FN void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
 {
     const mvg_real *A = r->Ka, *X = r->X;
     const mvg_real g0 = A[0] * su[0] + A[3] * su[1], g1 = A[1] * su[0] + A[4] * su[1];
