@@ -277,17 +277,21 @@ typedef struct mvg_ba_problem {
      * step).  No shared block (shared_dim 0).  The camera Jacobian is then
      * exactly Jc = A (x) X^T with column cam_held[j] dropped, A = dh/dy at
      * y = P X (2 x 3), and project, asked for Jacobians, writes into Jc
-     * only A (its first 6 reals, row-major; Jp as usual): the solver forms
-     * the 2 x 11 block itself, and the dense and CHOLMOD solvers sum each
-     * camera pair's block of the reduced system as sum_p (A_j^T M_p A_k)
-     * (x) X_p X_p^T over the points, 9 x 10 distinct products (the 3 x 3
-     * and the 10 entries of the symmetric X X^T), instead of the 11 x 11
-     * rank-2 updates: the same matrix to rounding.  n_cams entries.
-     * Sizes not those above: MVG_EINVAL (every size query: 0); an entry
-     * above 11: MVG_EINVAL from the solver, the covariance and
-     * mvg_ba_workspace (mvg_ba_workspace_bound, which reads no data, only
-     * sees that it is given).  Arena: 6 reals more an observation with
-     * MVG_BA_DENSE / MVG_BA_CHOLMOD (the A of each), none with MVG_BA_CG. */
+     * only A (its first 6 reals, row-major; Jp as usual).  MVG_BA_DENSE
+     * and MVG_BA_CHOLMOD then keep A (whitened, loss-scaled) in place of
+     * the 2 x 11 block and form every product from A and X (J^T u =
+     * (A^T u) (x) X, J v, diag J^T J), and sum each camera pair's block of
+     * the reduced system as sum_p (A_j^T M_p A_k) (x) X_p X_p^T over the
+     * points, 9 x 10 distinct products (the 3 x 3 and the 10 entries of
+     * the symmetric X X^T), expanded to 11 x 11 once per system, instead
+     * of the rank-2 updates: the same matrix to rounding; MVG_BA_CG forms
+     * the 2 x 11 block from A.  n_cams entries, only read.  Sizes not
+     * those above: MVG_EINVAL (every size query: 0); an entry above 11:
+     * MVG_EINVAL from the solver, the covariance and mvg_ba_workspace
+     * (mvg_ba_workspace_bound, which reads no data, only sees that it is
+     * given).  Arena with MVG_BA_DENSE / MVG_BA_CHOLMOD: 16 reals less an
+     * observation (6 for A instead of 22 for Jc), 90 more a camera (the
+     * diagonal blocks' sums); with MVG_BA_CG the same as without. */
     const unsigned char *cam_held;
 } mvg_ba_problem;
 
