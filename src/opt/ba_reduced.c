@@ -158,15 +158,14 @@ BA_KERNEL void ba_sub_rank2_9l(const mvg_real *restrict A, const mvg_real *restr
 #endif /* BA_FIX9 */
 
 #ifdef BA_UNROLL9
-/* ba_sub_rank2 for the 11 x 11 blocks of stage 1's projective camera in its
- * chart (recon_projective.c: eleven of the twelve entries of P free): the
- * block below the diagonal in float builds only (in double stage 1's dense
- * solves sum their camera pairs in the Kronecker form, ba_kron_pair; ba.h
- * cam_held), the diagonal one (_11l) also for double's MVG_BA_CG, whose
- * preconditioner blocks are these.  Element by element the arithmetic of
- * ba_sub_rank2, so the same bits.  Row q at Cm + q ldc + inc q (q - 1) / 2. */
-#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[11 + j]
 #ifdef MVG_REAL_FLOAT
+/* ba_sub_rank2 for the 11 x 11 blocks of stage 1's projective camera in its
+ * chart (recon_projective.c: eleven of the twelve entries of P free), float
+ * builds only: in double stage 1 sums its camera pairs in their Kronecker
+ * form (ba_kron_pair; ba.h cam_held) and never forms these blocks.
+ * Element by element the arithmetic of ba_sub_rank2, so the same bits.
+ * Row q at Cm + q ldc + inc q (q - 1) / 2. */
+#define BA_R2(j) c[j] -= a0 * T[j] + a1 * T[11 + j]
 BA_KERNEL void ba_sub_rank2_11(const mvg_real *restrict A, const mvg_real *restrict T,
                             mvg_real *restrict Cm, int ldc, int inc)
 {
@@ -181,7 +180,6 @@ BA_KERNEL void ba_sub_rank2_11(const mvg_real *restrict A, const mvg_real *restr
         step += (size_t)inc;
     }
 }
-#endif
 
 BA_KERNEL void ba_sub_rank2_11l(const mvg_real *restrict A, const mvg_real *restrict T,
                              mvg_real *restrict Cm, int ldc, int inc)
@@ -210,6 +208,7 @@ BA_KERNEL void ba_sub_rank2_11l(const mvg_real *restrict A, const mvg_real *rest
 #undef BA_NEXT
 }
 #undef BA_R2
+#endif /* MVG_REAL_FLOAT */
 
 /* The same for stage 6 (recon_ebundle.c: the Euclidean camera's 6 tangent
  * parameters, the shared K block's 5): the 6 x 6 camera-camera blocks
@@ -292,7 +291,7 @@ static int ba_rank2_has_fix(int m, int n, int lower)
 #ifdef MVG_REAL_FLOAT
     if (m == n) return n == 11 || n == 6 || (n == 5 && lower);
 #else
-    if (m == n) return n == 6 || ((n == 11 || n == 5) && lower);
+    if (m == n) return n == 6 || (n == 5 && lower);
 #endif
     return m == 6 && n == 5 && !lower;
 }
@@ -313,7 +312,7 @@ static int ba_rank2_has_fix(int m, int n, int lower)
     if (lower) ba_sub_rank2_11l(A, T, Cm, ldc, inc);                        \
     else ba_sub_rank2_11(A, T, Cm, ldc, inc);
 #else
-#define BA_RANK2_11 ba_sub_rank2_11l(A, T, Cm, ldc, inc);
+#define BA_RANK2_11
 #endif
 #define BA_RANK2_FIX_BODY                                                   \
     BA_RANK2_FIX9 if (n == 11) {                                            \
@@ -717,17 +716,10 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
 #define BA_UPD_F6() BA_UPD_FIX(6)
 #ifdef MVG_REAL_FLOAT               /* (float: stage 1's 2 x 11 blocks) */
 #define BA_UPD_F11() BA_UPD_FIX(11)
-#else                               /* (double: MVG_BA_CG's diagonal blocks) */
-#define BA_UPD_F11()                                                            \
-    if (o->blk == oa->blk) {                                                    \
-        mvg_real Tn[22];                                                        \
-        BA_PAIR_T11(Tn, o->Jc);                                                 \
-        ba_sub_rank2_11l(oa->Jc, Tn, B, ld, inc);                               \
-    } else {                                                                    \
-        BA_UPD_ANY()                                                            \
-    }
-#endif
 #define BA_PAIR_F11 BA_PAIR_CASE(11, BA_UPD_F11)
+#else
+#define BA_PAIR_F11
+#endif
 #ifdef BA_FIX9
 #define BA_PAIR_FIXES BA_PAIR_F11 BA_PAIR_CASE(9, BA_UPD_F9) BA_PAIR_CASE(6, BA_UPD_F6)
 #else
