@@ -18,7 +18,8 @@
  *     without cam_held: the same final cost to rounding, with the dense
  *     solver (whose passes then form every product from A and X: J^T e,
  *     J v, diag J^T J) and with CG (which forms the camera block from A),
- *     once with fixed coordinates (fixed_params);
+ *     once with fixed coordinates (fixed_params); in a WITH_CHOLMOD build
+ *     also with MVG_BA_CHOLMOD (its row-major pattern blocks);
  *   - the contract: sizes other than the linear camera's, a held index
  *     above 11, a non-finite A, an arena one byte short. */
 #include <stdarg.h>
@@ -400,6 +401,16 @@ static void test_kron_solves(void **state)
         assert_true(MVG_M(fabs)(c1 - c0) <= MVG_R(1e-6) * c0 + MVG_R(1e2) * MVG_EPS * r0.initial_cost);
         assert_true(MVG_M(fabs)(c3 - c2) <= MVG_R(1e-6) * c2 + MVG_R(1e2) * MVG_EPS * r2.initial_cost);
         assert_true(c0 < MVG_R(1e-3) * r0.initial_cost || c0 < MVG_R(1e-4));
+#ifdef MVG_WITH_CHOLMOD
+        {                                        /* the sparse blocks alike */
+            mvg_ba_report r4, r5;
+            mvg_real c4 = solve_cost(&d, 0, MVG_BA_CHOLMOD, fixf, &r4);
+            mvg_real c5 = solve_cost(&d, 1, MVG_BA_CHOLMOD, fixf, &r5);
+            print_message("seed %d: CHOLMOD %.9g / %.9g\n", seed, (double)c4, (double)c5);
+            assert_true(MVG_M(fabs)(c5 - c4) <= MVG_R(1e-6) * c4 + MVG_R(1e2) * MVG_EPS * r4.initial_cost);
+            assert_true(MVG_M(fabs)(c5 - c1) <= MVG_R(1e-6) * c1 + MVG_R(1e2) * MVG_EPS * r1.initial_cost);
+        }
+#endif
     }
 }
 
