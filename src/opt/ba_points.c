@@ -105,10 +105,31 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
  * non-NULL also the whitened, loss-scaled residual e[2] and Jacobian
  * blocks, fixed columns zeroed (fr: the tangent free mask).  MVG_OK,
  * MVG_ECALLBACK, MVG_ENONFINITE. */
+/* The linear camera's chart (ba.h, cam_held): A (2 x 3, whitened and
+ * loss-scaled) in Jc[0..5] to the 2 x 11 camera block Jc[r][q] = A[r][i]
+ * X[c] (ambient entry 4 i + c = q + (q >= held)), the fixed coordinates'
+ * columns zero (CG, which keeps the block; the other solvers keep A).  0
+ * if the block is not finite. */
+static int ba_kron_row(mvg_real *Jc, const mvg_real *X, int held, const unsigned char *fr)
+{
+    mvg_real A[6], g[2][12];
+    int q, r;
+    for (q = 0; q < 6; q++) A[q] = Jc[q];
+    for (r = 0; r < 2; r++)                        /* the 2 x 12 A (x) X^T */
+        for (q = 0; q < 12; q++) g[r][q] = A[3 * r + q / 4] * X[q % 4];
+    for (r = 0; r < 2; r++) {                      /* the held column dropped */
+        for (q = 0; q < held; q++) Jc[11 * r + q] = g[r][q];
+        for (q = held; q < 11; q++) Jc[11 * r + q] = g[r][q + 1];
+    }
+    for (q = 0; q < 11; q++)
+        if (!fr[q]) Jc[q] = Jc[11 + q] = 0;
+    return ba_all_finite(Jc, 22);
+}
+
 static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
                               const mvg__ba_dims *d, const mvg_real *x, int k,
                               const unsigned char *fr, mvg_real *Js, mvg_real *Jc,
-                              mvg_real *Jp, mvg_real *e, mvg_real *rho)
+                              mvg_real *Jp, mvg_real *e, mvg_real *rho, int keepA)
 {
     const mvg_ba_obs *ob = &pb->obs[k];
     const mvg_real *xcam = x + d->sa;
@@ -137,11 +158,18 @@ static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
     *rho = ba_loss(o, s, &drho);
     if (Jc) {
         mvg_real sc = o->loss == MVG_BA_LOSS_NONE ? 1 : MVG_M(sqrt)(drho);
-        if (!ba_all_finite(Jc, 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
+        const unsigned char *fc = fr + d->st + (size_t)ob->cam * d->ct;
+        if (!ba_all_finite(Jc, d->kr ? 6 : 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
             (Js && !ba_all_finite(Js, 2 * d->st)))
             return MVG_ENONFINITE;
         if (Js) ba_scale_rows(Js, d->st, up, sc, fr);
-        ba_scale_rows(Jc, d->ct, up, sc, fr + d->st + (size_t)ob->cam * d->ct);
+        if (d->kr) {                      /* Jc = A (x) X^T (ba.h, cam_held) */
+            ba_scale_rows(Jc, 3, up, sc, NULL);
+            if (!keepA && !ba_kron_row(Jc, xpt + (size_t)ob->point * d->pa,
+                                       pb->cam_held[ob->cam], fc))
+                return MVG_ENONFINITE;
+        } else
+            ba_scale_rows(Jc, d->ct, up, sc, fc);
         ba_scale_rows(Jp, d->pt, up, sc, fr + d->nr + (size_t)ob->point * d->pt);
         e[0] = sc * r0;
         e[1] = sc * r1;
@@ -176,13 +204,14 @@ mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
     for (k = 0; k < d->N; k++) {
         mvg_real rho, t;
         mvg_status st;
-        if (jac && !ba_inert(pb, d, k))
+        if (jac && !ba_inert(pb, d, k))   /* (Ka: A alone, in place of Jc) */
             st = ba_eval_one(pb, o, d, x, k, w->fr,
                              d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
-                             w->Jc + (size_t)k * 2 * d->ct, w->Jp + (size_t)k * 2 * d->pt,
-                             w->e + 2 * (size_t)k, &rho);
+                             w->Ka ? w->Ka + 6 * (size_t)k : w->Jc + (size_t)k * 2 * d->ct,
+                             w->Jp + (size_t)k * 2 * d->pt, w->e + 2 * (size_t)k, &rho,
+                             w->Ka != NULL);
         else
-            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho);
+            st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho, 0);
         if (st != MVG_OK) return st;
         t = sum + rho;
         comp += MVG_M(fabs)(sum) >= MVG_M(fabs)(rho) ? (sum - t) + rho : (rho - t) + sum;
@@ -316,6 +345,12 @@ typedef struct ba_orow {
     int cfree;               /* the camera is not fixed as a whole (else its
                                 Jc is zero: its sums are skipped)          */
     int inert;               /* ba_inert: no rows; skip it */
+    /* c->kron (w.Ka): its A in place of Jc (NULL), the point's ambient X
+     * at xc, the camera's held entry and its tangent mask (NULL: no
+     * fixed_params, every coordinate free) */
+    const mvg_real *Ka, *X;
+    const unsigned char *kf;
+    int held;
 } ba_orow;
 
 /* Observation a (0-based) of point p: from the buffer when the point fits
@@ -336,10 +371,17 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->Jp = Jp;
     r->e = e;
     r->cam = c->pb->obs[k].cam;
+    r->Ka = w->Ka ? w->Ka + 6 * (size_t)k : NULL;  /* (stored: dense, CHOLMOD) */
+    if (r->Ka) {
+        r->Jc = NULL;
+        r->X = w->xc + (size_t)d->C * 12 + (size_t)p * 4;   /* (observation k sees p) */
+        r->held = c->pb->cam_held[r->cam];
+        r->kf = c->pb->fixed_params ? w->fr + (size_t)r->cam * 11 : NULL;
+    }
     r->cfree = !mvg__ba_cam_fixed(c, r->cam);
     r->inert = !r->cfree && ba_inert(c->pb, d, k);
     if (r->inert || c->stored || (buffered && !fill)) return MVG_OK;   /* held */
-    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho);
+    return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho, 0);
 }
 
 /* With a stored Jacobian, ask the cache for point p's rows (Jc, Jp, e of
@@ -359,10 +401,12 @@ static void ba_prefetch_point(const mvg__ba_ctx *c, int p)
     if (!c->stored || p >= d->P) return;
     for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++) {
         size_t k = (size_t)w->pt_obs[a];
-        const char *jc = (const char *)(w->Jc + k * 2 * (size_t)d->ct);
+        const mvg_real *jr = w->Ka ? w->Ka + 6 * k : w->Jc + k * 2 * (size_t)d->ct;
+        const char *jc = (const char *)jr;
         const char *jp = (const char *)(w->Jp + k * 2 * (size_t)d->pt);
-        for (e = 0; e < (int)(2 * (size_t)d->ct * sizeof(mvg_real)); e += 64) __builtin_prefetch(jc + e);
-        __builtin_prefetch(jc + 2 * (size_t)d->ct * sizeof(mvg_real) - 1);
+        int jn = (int)((w->Ka ? 6 : 2 * (size_t)d->ct) * sizeof(mvg_real));
+        for (e = 0; e < jn; e += 64) __builtin_prefetch(jc + e);
+        __builtin_prefetch(jc + jn - 1);
         __builtin_prefetch(jp);
         __builtin_prefetch(jp + 2 * (size_t)d->pt * sizeof(mvg_real) - 1);
         __builtin_prefetch(w->e + 2 * k);
@@ -458,6 +502,82 @@ static inline void ba_ja_times_11(const ba_orow *r, const mvg_real *v, mvg_real 
 }
 #endif
 
+/* The linear camera's helpers below: inlined into their two callers each
+ * natively (GCC / Clang), calls in builds for size. */
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(__OPTIMIZE_SIZE__)
+#define BA_KRON_FN static inline __attribute__((always_inline))
+#else
+#define BA_KRON_FN static
+#endif
+
+/* The linear camera (r->Ka): u (2) = Jc v_c = A (V X), V the 3 x 4 of
+ * the camera's step v_c (11) with 0 at the held entry and the fixed
+ * coordinates (ba.h, cam_held; Jc = A (x) X^T without the held column). */
+BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
+{
+    mvg_real V[12], w0, w1, w2;
+    const mvg_real *A = r->Ka, *X = r->X;
+    int q, h = r->held;
+    if (r->kf)
+        for (q = 0; q < 11; q++) V[q + (q >= h)] = r->kf[q] ? vc[q] : 0;
+    else {
+        for (q = 0; q < h; q++) V[q] = vc[q];
+        for (q = h; q < 11; q++) V[q + 1] = vc[q];
+    }
+    V[h] = 0;
+    w0 = V[0] * X[0] + V[1] * X[1] + V[2] * X[2] + V[3] * X[3];
+    w1 = V[4] * X[0] + V[5] * X[1] + V[6] * X[2] + V[7] * X[3];
+    w2 = V[8] * X[0] + V[9] * X[1] + V[10] * X[2] + V[11] * X[3];
+    u[0] = A[0] * w0 + A[1] * w1 + A[2] * w2;
+    u[1] = A[3] * w0 + A[4] * w1 + A[5] * w2;
+}
+
+/* y (11) += G (12, ambient) without the held entry h, on the free
+ * coordinates (kf, or NULL: all). */
+BA_KRON_FN void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *kf, mvg_real *y)
+{
+    int q;
+    if (kf) {
+        for (q = 0; q < 11; q++)
+            if (kf[q]) y[q] += G[q + (q >= h)];
+        return;
+    }
+    for (q = 0; q < h; q++) y[q] += G[q];
+    for (q = h; q < 11; q++) y[q] += G[q + 1];
+}
+
+/* G (12) = g (x) X: G[4 i + c] = g[i] X[c] */
+#define BA_KRON_G(G, g0, g1, g2, X)                                             \
+    G[0] = g0 * X[0], G[1] = g0 * X[1], G[2] = g0 * X[2], G[3] = g0 * X[3],     \
+    G[4] = g1 * X[0], G[5] = g1 * X[1], G[6] = g1 * X[2], G[7] = g1 * X[3],     \
+    G[8] = g2 * X[0], G[9] = g2 * X[1], G[10] = g2 * X[2], G[11] = g2 * X[3]
+
+/* y (11) += Jc^T su = (A^T su) (x) X without the held entry, 0 on the
+ * fixed coordinates (r->Ka, as ba_kron_times). */
+BA_KRON_FN void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
+{
+    const mvg_real *A = r->Ka, *X = r->X;
+    const mvg_real g0 = A[0] * su[0] + A[3] * su[1], g1 = A[1] * su[0] + A[4] * su[1];
+    const mvg_real g2 = A[2] * su[0] + A[5] * su[1];
+    mvg_real G[12];
+    BA_KRON_G(G, g0, g1, g2, X);
+    ba_kron_fold(G, r->held, r->kf, y);
+}
+
+/* d (11) += diag(Jc^T Jc) = (A0^2 + A1^2) (x) X^2 (columnwise), as
+ * ba_kron_t_add. */
+static void ba_kron_sq(const ba_orow *r, mvg_real *d)
+{
+    const mvg_real *A = r->Ka, *X = r->X;
+    const mvg_real g0 = A[0] * A[0] + A[3] * A[3], g1 = A[1] * A[1] + A[4] * A[4];
+    const mvg_real g2 = A[2] * A[2] + A[5] * A[5];
+    const mvg_real X2[4] = {X[0] * X[0], X[1] * X[1], X[2] * X[2], X[3] * X[3]};
+    mvg_real G[12];
+    BA_KRON_G(G, g0, g1, g2, X2);
+    ba_kron_fold(G, r->held, r->kf, d);
+}
+#undef BA_KRON_G
+
 /* u (2) = J_a v_a for observation r: camera block and shared block. */
 static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
 {
@@ -469,10 +589,19 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
         return;
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
-        ba_ja_times_11(r, v, u);
+        if (r->Ka) {
+            if (r->cfree) ba_kron_times(r, vc, u);
+            else u[0] = u[1] = 0;
+        } else
+            ba_ja_times_11(r, v, u);
         return;
     }
 #endif
+    if (r->Ka) {                                   /* (ct 11, st 0) */
+        if (r->cfree) ba_kron_times(r, vc, u);
+        else u[0] = u[1] = 0;
+        return;
+    }
     u[0] = u[1] = 0;
     if (r->cfree)
         for (l = 0; l < ct; l++) { u[0] += r->Jc[l] * vc[l]; u[1] += r->Jc[ct + l] * vc[l]; }
@@ -494,10 +623,17 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
         return;
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
-        if (r->cfree) ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
+        if (r->cfree) {
+            if (r->Ka) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
+            else ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
+        }
         return;
     }
 #endif
+    if (r->Ka) {                                   /* (ct 11, st 0) */
+        if (r->cfree) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
+        return;
+    }
     if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
     if (st) ba_add_t2v(st, r->Js, su, y);
 }
@@ -565,9 +701,12 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             ba_ja_t_add(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
 #ifdef BA_FIXED
-            if (r.cfree && ct == 11) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
+            if (r.cfree && ct == 11 && !r.Ka) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
             else
 #endif
+            if (r.Ka) {                            /* diag(Jc^T Jc), A (x) X^T */
+                if (r.cfree) ba_kron_sq(&r, dc);
+            } else
             if (r.cfree)
                 for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
             for (q = 0; q < st; q++) w->dA[q] += r.Js[q] * r.Js[q] + r.Js[st + q] * r.Js[st + q];
@@ -678,8 +817,9 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
     for (b = 0; b < cnt; b++) {
         int l = ob[b], j = c->pb->obs[l].cam;
         size_t row = (size_t)(c->stored ? l : b0 + b);
-        t[b].Jc = w->Jc + row * 2 * (size_t)d->ct;
+        t[b].Jc = w->Ka ? NULL : w->Jc + row * 2 * (size_t)d->ct;
         t[b].Jp = w->Jp + row * 2 * (size_t)d->pt;
+        t[b].Ka = w->Ka ? w->Ka + 6 * (size_t)l : NULL;
         t[b].blk = mvg__ba_cam_fixed(c, j) ? -1 : d->hs + j;
     }
 }
@@ -728,6 +868,7 @@ static mvg_status ba_schur_obs(mvg__ba_ctx *c, int p, int a, int n, int buf, int
     if (st && c->full) ba_schur_cam_shared(c, &r, Q);
     self.Jc = r.Jc;
     self.Jp = r.Jp;
+    self.Ka = r.Ka;
     self.blk = c->d.hs + r.cam;
     if (fixed || !buf)                             /* b == a only */
         mvg__ba_red_sub_pairs(c, &self, Q, &self, 1, 0);
@@ -792,6 +933,13 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         if ((s = ba_schur_sums(c, p, n, buf, V, gb)) != MVG_OK) return s;
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
         else if (!ba_pt_inv(c, p, V, lambda, Vi, gb, z)) return MVG_OK;
+        if (c->kron) {                              /* X X^T (ba_internal.h) */
+            const mvg_real *X = w->xc + (size_t)d->C * 12 + (size_t)p * 4;
+            mvg_real *xx = c->kxx;
+            xx[0] = X[0] * X[0]; xx[1] = X[0] * X[1]; xx[2] = X[0] * X[2]; xx[3] = X[0] * X[3];
+            xx[4] = X[1] * X[1]; xx[5] = X[1] * X[2]; xx[6] = X[1] * X[3];
+            xx[7] = X[2] * X[2]; xx[8] = X[2] * X[3]; xx[9] = X[3] * X[3];
+        }
         tabbed = buf && !fixed && n <= BA_PAIR_RUN;
         if (tabbed) ba_schur_pobs(c, p, 0, n, tab);
         for (a = 0; a < n; a++)
@@ -801,6 +949,7 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         ba_prefetch_point(c, p + 1);              /* (after p's block updates, which
                                                      pass over much of the cache) */
     }
+    if (c->kron) mvg__ba_red_kron_expand(c);
     *ok = mvg__ba_red_finish(c);
     return MVG_OK;
 }
