@@ -129,37 +129,58 @@ typedef struct rb_pair {
     unsigned char *cons;      /* candidate i's F consensus (its mask), a bit
                                  a match, at cons + i cbytes             */
     size_t cbytes;
+    size_t np, mv;            /* the plan's sizes (rb_pair_scratch)      */
+    size_t top;               /* the arena's mark below disp | d         */
 } rb_pair;
 
+/* disp | d, the last block of the pair's tables (2 np + 2 mv reals): read
+ * by the gathering, the displacements and the fit, dead during a verdict,
+ * which runs where they are (rb_pair_verdict) and takes them again after:
+ * at the same mark, the same size, so the same addresses.  0: no room. */
+static int rb_pair_scratch(mvg_arena *ws, rb_pair *p)
+{
+    mvg_real *s = mvg_arena_reals(ws, mvg_size_add(mvg_size_mul(2, p->np), mvg_size_mul(2, p->mv)));
+    if (!s) return 0;
+    p->disp = s;
+    p->d = s + 2 * p->np;
+    return 1;
+}
+
 /* The allocation plan of mvg__recon_pair_robust (and of its size query):
- * the pair counts cnt (nv^2 ints), the matches' table p (disp: 2 np reals;
- * x1 | x2 | d: 6 mv reals; trk: mv ints; mask | mbest: 2 mv bytes, mv =
- * min(np, no) the most tracks two views share; the candidates' consensus
- * sets, RB_NDEGEN bitsets of mv bits), then room for the steps
- * on a candidate's m <= mv matches, one after another: F's RANSAC, the
- * refit (4 m reals, then the 8-point F), the verdict (4 m reals, then
- * mvg_pair_degeneracy). */
+ * the pair counts cnt (nv^2 ints), the matches' table p (x1 | x2: 4 mv
+ * reals; trk: mv ints; mask | mbest: 2 mv bytes, mv = min(np, no) the most
+ * tracks two views share; the candidates' consensus sets, RB_NDEGEN
+ * bitsets of mv bits; then disp | d, 2 np + 2 mv reals, rb_pair_scratch),
+ * then room for the steps on a candidate's m <= mv matches, one after
+ * another: F's RANSAC and the refit (4 m reals, then the 8-point F) above
+ * disp | d; the verdict (mvg_pair_degeneracy on the consensus compacted
+ * in x1 and x2 themselves) where disp | d were, dead while it runs.
+ * Before issue 22's session 10 the verdict took a compacted copy (4 m
+ * reals) above disp | d: 3,200 bytes more at 15 x 50 in double, which
+ * set stage 1's part of the pipeline's query. */
 static mvg_status rb_pair_plan(int nv, int np, int no, mvg_arena *ws, int **cnt, rb_pair *p)
 {
     size_t mv = (size_t)(np < no ? np : no), mark;
     mvg_status st;
+    p->np = (size_t)np;
+    p->mv = mv;
     *cnt = mvg_arena_ints(ws, mvg_size_mul((size_t)nv, (size_t)nv));
-    p->disp = mvg_arena_reals(ws, mvg_size_mul(2, (size_t)np));
-    p->x1 = mvg_arena_reals(ws, mvg_size_mul(6, mv));
+    p->x1 = mvg_arena_reals(ws, mvg_size_mul(4, mv));
     p->trk = mvg_arena_ints(ws, mv);
     p->mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, mv));
     p->cons = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(RB_NDEGEN, (mv + 7) / 8));
-    if (!*cnt || !p->disp || !p->x1 || !p->trk || !p->mask || !p->cons) return MVG_ENOMEM;
+    if (!*cnt || !p->x1 || !p->trk || !p->mask || !p->cons) return MVG_ENOMEM;
     p->cbytes = (mv + 7) / 8;
     p->x2 = p->x1 + 2 * mv;
-    p->d = p->x2 + 2 * mv;
     p->mbest = p->mask + mv;
+    p->top = mvg_arena_mark(ws);
+    /* the verdict, where disp | d will be */
+    if ((st = mvg_arena_need(ws, mvg_pair_degeneracy_workspace((int)mv))) != MVG_OK) return st;
+    if (!rb_pair_scratch(ws, p)) return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg_fundamental_ransac_workspace((int)mv))) != MVG_OK) return st;
     mark = mvg_arena_mark(ws);
     if (!mvg_arena_reals(ws, mvg_size_mul(4, mv > 0 ? mv : 1))) return MVG_ENOMEM;
-    if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace((int)mv))) != MVG_OK ||
-        (st = mvg_arena_need(ws, mvg_pair_degeneracy_workspace((int)mv))) != MVG_OK)
-        return st;
+    if ((st = mvg_arena_need(ws, mvg_fundamental_8pt_workspace((int)mv))) != MVG_OK) return st;
     mvg_arena_reset(ws, mark);
     return MVG_OK;
 }
@@ -268,15 +289,17 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
 
 /* F or a homography for the n matches of p (GRIC, mvg/homography.h; its
  * RANSACs seeded by seed): *verdict MVG_PAIR_*, g = (GRIC of F, GRIC of
- * H) */
-static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real thr,
+ * H).  The consensus is compacted in p->x1 and p->x2 themselves (the
+ * caller gathers them again before reading them), and the verdict runs
+ * where disp | d are (dead here: rb_pair_plan), taken again after. */
+static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
                                   mvg_real sig, uint64_t seed, int *verdict, mvg_real g[2])
 {
     mvg_pair_degeneracy_options dopt;
     mvg_pair_degeneracy_report drep;
     mvg_status st;
     size_t mark = mvg_arena_mark(c->ws);
-    mvg_real *y1;
+    mvg_real *disp = p->disp;
     int i, m = 0;
     *verdict = MVG_PAIR_GENERAL;
     g[0] = g[1] = 0;
@@ -284,17 +307,15 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
      * once and the H RANSAC needs few samples where H is true (the
      * consensus is then mostly H's); where it is not, a short H RANSAC
      * finds no homography either.  Without this the two RANSACs ran to
-     * their sample limit on every general pair: half of a clean run */
-    for (i = 0; i < n; i++) m += p->mask[i];
-    y1 = mvg_arena_reals(c->ws, 4 * (size_t)(m > 0 ? m : 1));
-    if (!y1) return MVG_ENOMEM;
-    m = 0;
+     * their sample limit on every general pair: half of a clean run.
+     * Compacted forwards (m <= i), so no match is overwritten before it
+     * is read; the same matches in the same order as a copy */
     for (i = 0; i < n; i++)
         if (p->mask[i]) {
-            y1[4 * m] = p->x1[2 * i];
-            y1[4 * m + 1] = p->x1[2 * i + 1];
-            y1[4 * m + 2] = p->x2[2 * i];
-            y1[4 * m + 3] = p->x2[2 * i + 1];
+            p->x1[2 * m] = p->x1[2 * i];
+            p->x1[2 * m + 1] = p->x1[2 * i + 1];
+            p->x2[2 * m] = p->x2[2 * i];
+            p->x2[2 * m + 1] = p->x2[2 * i + 1];
             m++;
         }
     mvg_pair_degeneracy_options_default(&dopt);
@@ -302,8 +323,13 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, const rb_pair *p, mvg_real
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
     dopt.ransac.seed = seed;
     dopt.ransac.max_iter = c->ransac_iter < RB_VERDICT_ITER ? c->ransac_iter : RB_VERDICT_ITER;
-    st = mvg_pair_degeneracy(m, y1, 4, y1 + 2, 4, &dopt, NULL, NULL, &drep, c->ws);
-    mvg_arena_reset(c->ws, mark);
+    mvg_arena_reset(c->ws, p->top);           /* disp | d released */
+    st = mvg_pair_degeneracy(m, p->x1, 2, p->x2, 2, &dopt, NULL, NULL, &drep, c->ws);
+    /* disp | d again: the mark and the size of the plan, so the same
+     * block (never short: it was there before) */
+    if (mvg_arena_mark(c->ws) != p->top || !rb_pair_scratch(c->ws, p) || p->disp != disp ||
+        mvg_arena_mark(c->ws) != mark)
+        return MVG_ENOMEM;
     if (st == MVG_ENOMEM) return st;
     if (st != MVG_OK) return MVG_OK;
     /* (decided by GRIC and, where GRIC's margin is within the noise at
