@@ -131,7 +131,21 @@ typedef struct rb_pair {
     size_t cbytes;
     size_t np, mv;            /* the plan's sizes (rb_pair_scratch)      */
     size_t top;               /* the arena's mark below disp | d         */
+    struct rb_cands *cand;    /* the candidates' table                   */
 } rb_pair;
+
+/* The candidate pairs (at most RB_NDEGEN): views ca < cb, median
+ * displacement cd; once fitted, inliers nin, verdict vd (-1 not asked,
+ * else MVG_PAIR_*) and its seed, threshold, noise, F and the GRIC pair g.
+ * In the arena (rb_pair_plan), not the frame of mvg__recon_pair_robust:
+ * that frame is under the RANSACs of the initial pair, the deepest chain
+ * of the stack (3,280 bytes on M7 with the table, issue 22 session 9). */
+typedef struct rb_cands {
+    int ca[RB_NDEGEN], cb[RB_NDEGEN], nin[RB_NDEGEN];
+    signed char vd[RB_NDEGEN];
+    uint64_t vseed[RB_NDEGEN];
+    mvg_real cd[RB_NDEGEN], thr[RB_NDEGEN], sig[RB_NDEGEN], F[RB_NDEGEN][9], g[RB_NDEGEN][2];
+} rb_cands;
 
 /* disp | d, the last block of the pair's tables (2 np + 2 mv reals): read
  * by the gathering, the displacements and the fit, dead during a verdict,
@@ -147,7 +161,8 @@ static int rb_pair_scratch(mvg_arena *ws, rb_pair *p)
 }
 
 /* The allocation plan of mvg__recon_pair_robust (and of its size query):
- * the pair counts cnt (nv^2 ints), the matches' table p (x1 | x2: 4 mv
+ * the pair counts cnt (nv^2 ints), the candidates' table (rb_cands), the
+ * matches' table p (x1 | x2: 4 mv
  * reals; trk: mv ints; mask | mbest: 2 mv bytes, mv = min(np, no) the most
  * tracks two views share; the candidates' consensus sets, RB_NDEGEN
  * bitsets of mv bits; then disp | d, 2 np + 2 mv reals, rb_pair_scratch),
@@ -165,11 +180,12 @@ static mvg_status rb_pair_plan(int nv, int np, int no, mvg_arena *ws, int **cnt,
     p->np = (size_t)np;
     p->mv = mv;
     *cnt = mvg_arena_ints(ws, mvg_size_mul((size_t)nv, (size_t)nv));
+    p->cand = (rb_cands *)mvg_arena_alloc(ws, sizeof(rb_cands));
     p->x1 = mvg_arena_reals(ws, mvg_size_mul(4, mv));
     p->trk = mvg_arena_ints(ws, mv);
     p->mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, mv));
     p->cons = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(RB_NDEGEN, (mv + 7) / 8));
-    if (!*cnt || !p->x1 || !p->trk || !p->mask || !p->cons) return MVG_ENOMEM;
+    if (!*cnt || !p->cand || !p->x1 || !p->trk || !p->mask || !p->cons) return MVG_ENOMEM;
     p->cbytes = (mv + 7) / 8;
     p->x2 = p->x1 + 2 * mv;
     p->mbest = p->mask + mv;
@@ -381,9 +397,9 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
 {
     size_t mark = mvg_arena_mark(c->ws);
     int nv = c->nv, np = c->np;
-    int *cnt, a, b, k, j, best = 0, nc = 0, ca[RB_NDEGEN], cb[RB_NDEGEN], ci;
+    int *cnt, a, b, k, j, best = 0, nc = 0, *ca, *cb, ci;
     int n_rot = 0, n_plane = 0;
-    mvg_real cd[RB_NDEGEN];
+    mvg_real *cd;
     rb_pair p;
     mvg_status st = MVG_OK;
     *pa = *pb = -1;
@@ -392,6 +408,9 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
         mvg_arena_reset(c->ws, mark);
         return MVG_ENOMEM;
     }
+    ca = p.cand->ca;
+    cb = p.cand->cb;
+    cd = p.cand->cd;
     for (k = 0; k < np; k++) c->fpt[k] = 0;
     for (k = 0; k < nv * nv; k++) cnt[k] = 0;
     for (j = 0; j < np; j++)
@@ -454,10 +473,11 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
      * docs/bench/pipeline.md "Stage 1 (session 8)". */
     {
         int nfit = 0, nopen = 0, win = -1, top, n, i, q;
-        int nin[RB_NDEGEN];
-        signed char vd[RB_NDEGEN];       /* verdict: -1 not asked, else MVG_PAIR_* */
-        uint64_t vseed[RB_NDEGEN];
-        mvg_real thr_c[RB_NDEGEN], sig_c[RB_NDEGEN], Fs[RB_NDEGEN][9], gc[RB_NDEGEN][2];
+        int *nin = p.cand->nin;
+        signed char *vd = p.cand->vd;    /* verdict: -1 not asked, else MVG_PAIR_* */
+        uint64_t *vseed = p.cand->vseed;
+        mvg_real *thr_c = p.cand->thr, *sig_c = p.cand->sig, (*Fs)[9] = p.cand->F,
+                 (*gc)[2] = p.cand->g;
         for (;;) {
             while (nfit < nc && nopen < RB_NCAND &&
                    !rb_pair_settled(nfit, nc, nin, vd, ca, cb, cnt, nv)) {
