@@ -318,8 +318,10 @@ size_t mvg__recon_euclidean_ba_inplace_workspace(const mvg_tracks *t,
 /* K's standard deviations, the least eigenvalue of the free parameters'
  * correlation matrix and its direction into rep, from the covariance cov
  * of the free shared parameters (ns x ns at a stride of 5, in the order of
- * sfree) */
-static void eb_cov_report(const eb_ctx *c, const mvg_real cov[25], const int sfree[5], int ns,
+ * sfree).  Out of line (as eb_covariance): their tables (~1.1 KB on M7)
+ * are not in eb_run's frame, which is under the bundle's whole chain, the
+ * stack's deepest (issue 22, session 10). */
+static __attribute__((noinline)) void eb_cov_report(const eb_ctx *c, const mvg_real cov[25], const int sfree[5], int ns,
                           mvg_real T0, mvg_recon_ebundle_report *rep, mvg_arena *ws)
 {
     mvg_real q[5], sdq[5], corr[25], w5[5], V5[25];
@@ -364,26 +366,35 @@ static void eb_cov_report(const eb_ctx *c, const mvg_real cov[25], const int sfr
  * covariance for sigma^2 1 from the factorization its last solve left
  * (mvg_ba_solve_cov, the dense solver), else mvg_ba_shared_covariance (the
  * undamped reduced system, dense or by five CG solves, eb_cov_options). */
-static mvg_status eb_covariance(const eb_ctx *c, const mvg_ba_problem *pb,
-                                const mvg_recon_ebundle_options *o, mvg_real T0,
-                                mvg_real sigma2, const mvg_real *cov1,
-                                mvg_recon_ebundle_report *rep, mvg_arena *ws)
+static __attribute__((noinline)) mvg_status eb_covariance(const eb_ctx *c,
+                                                         const mvg_ba_problem *pb,
+                                                         const mvg_recon_ebundle_options *o,
+                                                         mvg_real T0, mvg_real sigma2,
+                                                         const mvg_real *cov1,
+                                                         mvg_recon_ebundle_report *rep,
+                                                         mvg_arena *ws)
 {
     mvg_ba_options bo;
-    mvg_real full[25], cov[25];
+    mvg_real cov[25];
     int sfree[5], ns = 0, k, u;
     mvg_status st = MVG_OK;
     for (k = 0; k < 5; k++) sfree[k] = c->fpar[k] ? -1 : ns++;
     eb_cov_options(o, &bo);
     if (cov1)                       /* the bundle's own (mvg_ba_solve_cov), sigma^2 1 */
-        for (u = 0; u < 25; u++) full[u] = sigma2 * cov1[u];
+        for (u = 0; u < 25; u++) cov[u] = sigma2 * cov1[u];
     else
-        st = mvg_ba_shared_covariance(pb, &bo, c->x, sigma2, full, ws);
+        st = mvg_ba_shared_covariance(pb, &bo, c->x, sigma2, cov, ws);
     if (st != MVG_OK) return st;
-    for (u = 0; u < 25; u++) cov[u] = 0;
+    /* the free parameters' block compacted where it is (ns x ns at a
+     * stride of 5): entry (u, k) moves to (sfree[u], sfree[k]), never
+     * past where it was, and in row-major order no entry is written
+     * before it has been read; then the rest cleared */
     for (u = 0; u < 5; u++)
         for (k = 0; k < 5; k++)
-            if (sfree[u] >= 0 && sfree[k] >= 0) cov[5 * sfree[u] + sfree[k]] = full[5 * u + k];
+            if (sfree[u] >= 0 && sfree[k] >= 0) cov[5 * sfree[u] + sfree[k]] = cov[5 * u + k];
+    for (u = 0; u < 5; u++)
+        for (k = 0; k < 5; k++)
+            if (u >= ns || k >= ns) cov[5 * u + k] = 0;
     eb_cov_report(c, cov, sfree, ns, T0, rep, ws);
     return MVG_OK;
 }
