@@ -26,6 +26,27 @@ taken_list() { # target -> file: the functions of its minimal program whose
     rm -f $f.syms
     echo $f
 }
+taken_data_list() { # target -> file: those of them referenced from a data
+    # section (a static initializer: not seen in the GIMPLE dumps, so taken as
+    # reaching every indirect call; stackdepth -e)
+    local t=$1 f=$D/$1/fp/taken_data.txt
+    for o in $D/$t/libmvg.a $D/$t/fp/*.o; do arm-none-eabi-objdump -r $o; done |
+        awk '/^RELOCATION RECORDS FOR/ {sec=$4; next}
+             sec !~ /debug|exidx|ARM.attributes|^\[\.text/ && $2 ~ /R_ARM_ABS32|MOVW|MOVT|PREL31/ {print $3}' |
+        sed 's/[+-]0x[0-9a-f]*$//' | sort -u | comm -12 $D/$t/fp/taken.txt - > $f
+    echo $f
+}
+dump_list() { # target -> file: its GIMPLE dumps (-fdump-tree-optimized-lineno)
+    # of the library and the program's objects, for stackdepth -d
+    local t=$1 f=$D/$1/fp/dumps.txt
+    ls $D/$t/src/*/*.optimized $D/$t/fp/pipeline_min.c.*.optimized $D/$t/fp/workload.c.*.optimized > $f
+    echo $f
+}
+sd_args() { # target -> stackdepth's options and call graphs for main
+    local t=$1 tk
+    tk=$(taken_list $t)
+    echo "-t $tk -d $(dump_list $t) -e $(taken_data_list $t) main $(ls $D/$t/src/*/*.ci $D/$t/fp/pipeline_min.ci $D/$t/fp/workload.ci 2>/dev/null)"
+}
 probe_field() { # log kind(probe|query) n m field: first matching line
     awk -v k="$2" -v n="$3" -v m="$4" -v f="$5" '$1==k && $2==n && $3==m {
         for (i = 4; i <= NF; i++) { split($i, kv, "="); if (kv[1]==f) print kv[2] } }' "$1" | head -1
@@ -198,13 +219,18 @@ echo '```'
 echo
 echo "## Worst-case stack depth"
 echo
-ci_files=$(ls $D/m7/src/*/*.ci $D/m7/fp/pipeline_min.ci $D/m7/fp/workload.ci 2>/dev/null)
 set +e
-sdout=$($SD -t $(taken_list m7) main $ci_files); sdrc=$?
+sdout=$($SD $(sd_args m7)); sdrc=$?
 set -e
 stack_static=$(echo "$sdout" | awk '$1=="depth" {print $2; exit}')
 echo "Static, from the \`-fcallgraph-info=su\` call graph of the library and the M7 program (embedded/tools/stackdepth.c);"
-echo "every indirect call bounded by the deepest function whose address the program takes ($(tr '\n' ' ' < $D/m7/fp/taken.txt | sed 's/ $//')):"
+echo "each indirect call bounded by the deepest of the functions whose address the program takes ($(tr '\n' ' ' < $D/m7/fp/taken.txt | sed 's/ $//'))"
+echo "that take as many parameters as the call passes and whose value can reach the call: both read from GCC's"
+echo "GIMPLE of the same build (\`-fdump-tree-optimized-lineno\`: the call's arguments, each function's definition, and"
+echo "the copies, fields - by struct and name - and parameters a function's value passes through; a value that leaves"
+echo "them, a conversion of a function pointer, or a function referenced from data makes every taken function a"
+echo "target; embedded/tools/stackdepth.c says why this is a bound and what it assumes: C's rule that a function is"
+echo "called only through a pointer of its own type, and no function pointer read as another type through memory):"
 echo
 echo '```'
 echo "$sdout"
@@ -221,7 +247,7 @@ echo "| target | static worst case (bytes) | measured, 15x50 at 1 px (bytes) |"
 echo "|---|---:|---:|"
 for t in m7 m4f; do
     L=$D/$t/probe0.log
-    st=$($SD -t $(taken_list $t) main $(ls $D/$t/src/*/*.ci $D/$t/fp/pipeline_min.ci $D/$t/fp/workload.ci 2>/dev/null) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
+    st=$($SD $(sd_args $t) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
     echo "| $t | ${st:-?} | $(probe_field $L probe 15 50 stack) |"
 done
 echo

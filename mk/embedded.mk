@@ -16,14 +16,15 @@
 # Stack gate: no library function may have a frame above EMB_STACK_MAX bytes
 # (-Wstack-usage, an error under -Werror; VLAs/alloca, i.e. unbounded
 # frames, fail it too).  6144 bytes: the largest legitimate fixed-size
-# frames are the daq upgrade and Kanatani's driver (~4.5 KB on M7), the
-# pipeline driver mvg_reconstruct_uncalibrated (its report struct, ~3.4 KB
-# since issue 22 moved stages 3-6's tables into the arena), the search
-# (~3 KB) and geom's dense 12-parameter LM (2.75 KB: J^T J and its damped
-# copy).  Nothing that grows with the problem may be on the stack:
-# it belongs in the arena.  The worst-case chain (docs/footprint.md, ~10 KB
-# on M7) is what sizes a task's stack; the gate keeps single frames from
-# creeping up unnoticed.
+# frames are the Kanatani route's (rm_kanatani ~5.3 KB on M7, its driver
+# and size query ~2.4 KB, the daq upgrade and the projective factorization
+# ~1.9 KB) and the quadrifocal residual (1.6 KB); since issue 22 the
+# Hartley pipeline's are smaller (mvg_recon_projective 1,280, eb_run
+# 1,160, mvg_reconstruct_uncalibrated 872, the search 792 bytes: their
+# tables in the arena).  Nothing that grows with the problem may be on the
+# stack: it belongs in the arena.  The worst-case chain (docs/footprint.md,
+# ~5.6 KB on M7 for the pipeline) is what sizes a task's stack; the gate
+# keeps single frames from creeping up unnoticed.
 
 comma := ,
 empty :=
@@ -69,9 +70,14 @@ EMB_LIBDEFS ?= -DMVG_BA_FIXED_KERNELS
 # for ~1 KB of flash, which takes the run under 1e8.  The same section has
 # what -O2 of the whole library or of other layers gives.
 EMB_O2_SRC ?= src/linalg/chol_packed.c
+# -fdump-tree-optimized-lineno: the compiler's GIMPLE of each object
+# (<object dir>/<source>.<pass>.optimized, beside the .su and .ci files;
+# no effect on the code), from which embedded/tools/stackdepth -d reads
+# how many arguments each indirect call passes and how many parameters
+# each function takes (make footprint's stack bound).
 EMB_LIBFLAGS := $(CSTD) $(EMB_OPT) $(WARN) -Werror -Iinclude \
    -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) \
-   -fstack-usage -fcallgraph-info=su -Wstack-usage=$(EMB_STACK_MAX)
+   -fstack-usage -fcallgraph-info=su -fdump-tree-optimized-lineno -Wstack-usage=$(EMB_STACK_MAX)
 # test images: the suites' own flags plus the shim ahead of any cmocka.h
 EMB_TESTFLAGS := $(CSTD) -O2 -g -Wall -Wextra -Wno-unused-parameter -Werror \
    -Werror=implicit-function-declaration -ffunction-sections -fdata-sections \
@@ -158,7 +164,7 @@ ci-extra:: embedded footprint check-qemu
 EMB_PIPELINE_HDR := include/mvg/recon.h
 
 define EMB_fp_target
-$(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h)
+$(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h) mk/embedded.mk
 	@mkdir -p $$(dir $$@)
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded  -c $$< -o $$@
 # the no-heap link: no syscall library, every heap entry point wrapped
