@@ -464,24 +464,27 @@ typedef struct pl_state {
      * see are those of t with inl[k], read in t itself (the *_sel readers,
      * recon_internal.h; no filtered copy of them) */
     unsigned char *inl;
-    int *icnt;                    /* [n_tracks] scratch of the re-admission */
+    int *icnt;                    /* [n_tracks] scratch of the re-admission
+                                     (pl_readmit's, in the arena while it runs) */
     int ref;                      /* the result's reference view            */
     mvg_arena *ws;
 } pl_state;
 
-/* Robust: the re-admission's counts; then stages 3-6's tables (pl_pool)
- * and the Euclidean models (eu, eb).  Allocated when stage 1 has returned
+/* Stages 3-6's tables (pl_pool) and the Euclidean models (eu, eb).
+ * Allocated when stage 1 has returned
  * (pl_projective), at the top of the state, where stage 1's scratch was:
  * stage 1 never sees them, so they do not sit under its peak.  Kept to the
  * end of the run.  (Until issue 22's session 9 the inliers' list, a
  * filtered copy of n_obs + 1 mvg_obs, was here too: 18,024 bytes at
  * 15 x 50 in double, the largest block of the state; stages 2-6 now read
- * the input with the verdicts inl.) */
+ * the input with the verdicts inl.  The re-admission's counts were here
+ * too until session 10: pl_readmit takes them, after the ladder's copy
+ * is given back, so they are not under stage 6's bundle in the ladder,
+ * the plan's largest region.) */
 static mvg_status pl_alloc_post(pl_state *s)
 {
     mvg_arena *ws = s->ws;
     int nv = s->t->n_views, np = s->t->n_tracks;
-    if (s->o->proj.robust && !(s->icnt = mvg_arena_ints(ws, (size_t)np + 1))) return MVG_ENOMEM;
     if (!(s->rfull = (mvg_reconstruct_report *)mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report))))
         return MVG_ENOMEM;
     s->pool = (pl_pool *)mvg_arena_alloc(ws, sizeof(pl_pool));
@@ -525,7 +528,7 @@ static mvg_status pl_alloc(pl_state *s)
     mvg_arena *ws = s->ws;
     const mvg_reconstruct_options *o = s->o;
     int nv = s->t->n_views, np = s->t->n_tracks, no = s->t->n_obs;
-    size_t mark;
+    size_t mark, post;
     mvg_status st;
     s->pr.n_views = s->eu.n_views = nv;
     s->pr.n_points = s->eu.n_points = np;
@@ -553,6 +556,7 @@ static mvg_status pl_alloc(pl_state *s)
     /* after stage 1, where its scratch was: the inliers' list (kept to
      * the end), then stages 2-6 and what follows them */
     if ((st = pl_alloc_post(s)) != MVG_OK) return st;
+    post = mvg_arena_mark(ws);
     /* the calibration ladder's copy of the accepted model and its report (pl_select),
      * under the stages that run again above it (an upper bound for the
      * stages that run before it) */
@@ -578,6 +582,16 @@ static mvg_status pl_alloc(pl_state *s)
         !mvg_arena_ints(ws, (size_t)np + 1) || !mvg_arena_ints(ws, (size_t)no))
         return MVG_ENOMEM;
     if ((st = mvg_arena_need(ws, mvg__recon_retri_workspace(nv))) != MVG_OK) return st;
+    /* robust: the re-admission (pl_readmit, after the ladder has given its
+     * copy back): its counts, then its own scratch and its bundles */
+    mvg_arena_reset(ws, post);
+    if (o->proj.robust) {
+        if (!mvg_arena_ints(ws, (size_t)np + 1)) return MVG_ENOMEM;
+        if ((st = mvg_arena_need(ws, mvg__recon_readmit_workspace(no))) != MVG_OK ||
+            (st = mvg_arena_need(ws, mvg__recon_euclidean_ba_inplace_workspace(s->t, &o->ebundle))) !=
+                MVG_OK)
+            return st;
+    }
     mvg_arena_reset(ws, mark);
     return MVG_OK;
 }
@@ -1250,8 +1264,11 @@ PL_STAGE_FN pl_readmit(pl_state *s)
 {
     mvg_recon_ebundle_options eo;
     mvg_status st;
+    size_t mark = mvg_arena_mark(s->ws);
     int rounds;
     if (!s->inl) return MVG_OK;
+    /* the counts here, not in pl_alloc_post: not under the ladder (pl_alloc) */
+    if (!(s->icnt = mvg_arena_ints(s->ws, (size_t)s->t->n_tracks + 1))) return MVG_ENOMEM;
     eo = s->o->ebundle;
     eo.flags = s->flags;
     eo.pp[0] = s->pp[0];
@@ -1260,6 +1277,8 @@ PL_STAGE_FN pl_readmit(pl_state *s)
                                    s->o->proj.inlier_threshold > 0, 0, &s->r->threshold_px, s->icnt,
                                    s->inl, NULL, NULL, NULL, &s->r->ebundle,
                                    &s->r->n_readmitted, &rounds, s->ws);
+    mvg_arena_reset(s->ws, mark);
+    s->icnt = NULL;
     if (st == MVG_OK && rounds > 0) s->r->rms_stage6 = pl_rms(s->t, s->inl, &s->eb);
     return st;
 }
