@@ -13,7 +13,10 @@
  * observation a gross mismatch (few), every 3rd (many: stage 1's RANSACs
  * and verdicts on every candidate pair), planar (every pair a homography:
  * the verdict's homography RANSAC refits on all its matches, the pair
- * plan's largest step) and nearly planar with mismatches - with the
+ * plan's largest step), nearly planar with mismatches, and turning about
+ * one axis (the calibration ladder goes on past the full model: stage 6's
+ * bundle runs above the ladder's copy, the pipeline plan's largest
+ * region, which sets the M7 query) - with the
  * default options and the small-RAM ones (both bundles MVG_BA_CG), for
  * stage 1 alone (mvg_recon_projective) and the whole pipeline
  * (mvg_reconstruct_uncalibrated):
@@ -27,8 +30,10 @@
  * The queries are computed from the sizes only (mvg_arena_query on the
  * plan): an upper bound for any tracks of those dimensions, which these
  * inputs exercise; the expected results are those of the larger arena,
- * not recorded values.  On the emulated targets (QEMU, ~30x slower) the
- * 15 x 50 small-RAM runs of the many-mismatch and planar scenes only. */
+ * not recorded values.  The common-axis scene at 15 x 50 only (its ladder
+ * runs cost most of the suite's time); on the emulated targets (QEMU,
+ * ~30x slower) the 15 x 50 small-RAM runs of the many-mismatch and planar
+ * scenes only. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -37,15 +42,17 @@
 #include "testutil.h"
 #include "mvg/recon.h"
 #include "mvg/synth.h"
+#include "mvg/rotation.h"
 
 #define NV_MAX 15
 #define NP_MAX 50
 #define SENT 0x5A
 #define EXTRA 65536
 
-enum { SC_CLEAN, SC_FEW, SC_MANY, SC_PLANAR, SC_NEAR_PLANAR, SC_COUNT };
+enum { SC_CLEAN, SC_FEW, SC_MANY, SC_PLANAR, SC_NEAR_PLANAR, SC_AXIS, SC_COUNT };
 static const char *const sc_name[SC_COUNT] = {"clean", "every 17th gross", "every 3rd gross",
-                                              "planar", "near-planar, every 17th gross"};
+                                              "planar", "near-planar, every 17th gross",
+                                              "common axis"};
 
 typedef struct scene {
     mvg_real R[9 * NV_MAX], t[3 * NV_MAX], X[3 * NP_MAX];
@@ -57,7 +64,46 @@ static scene SC;
 
 /* Table 2 scene of n x m at 1 px, then the kind's changes: points on a
  * plane (z = 0, re-projected; near-planar: z scaled by 0.02 for the first
- * 40 points) and gross mismatches (150-250 px moves) */
+ * 40 points) and gross mismatches (150-250 px moves).  Common axis: the
+ * points turn about one tilted axis by -30 .. 30 degrees over the views,
+ * 4 units from a camera with f 800, zero skew, (330, 250) (as in
+ * tests/test_calib_select.c): the full K is not determined, so the
+ * calibration ladder runs its models' stages 3-6 with the accepted model
+ * held - the pipeline plan's largest region (recon_pipeline.c, pl_alloc) */
+static void make_axis(int n, int m, mvg_rng *rng)
+{
+    static const mvg_real axis[3] = {MVG_R(0.25), MVG_R(1.0), MVG_R(0.45)};
+    mvg_real ax[3], nn;
+    int i, j, k;
+    nn = MVG_M(sqrt)(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    for (k = 0; k < 3; k++) ax[k] = axis[k] / nn;
+    for (j = 0; j < m; j++) {
+        mvg_real r2;
+        do {
+            for (k = 0; k < 3; k++) SC.X[3 * j + k] = mvg_rng_range(rng, MVG_R(-1.0), MVG_R(1.0));
+            r2 = SC.X[3 * j] * SC.X[3 * j] + SC.X[3 * j + 1] * SC.X[3 * j + 1] +
+                 SC.X[3 * j + 2] * SC.X[3 * j + 2];
+        } while (r2 > 1);
+    }
+    for (i = 0; i < n; i++) {
+        mvg_real w[3], R[9], ang = (MVG_R(-30.0) + MVG_R(60.0) * (mvg_real)i / (mvg_real)(n - 1)) *
+                                   MVG_PI / 180;
+        for (k = 0; k < 3; k++) w[k] = ang * ax[k];
+        assert_ok(mvg_rot_rodrigues(w, R));
+        for (j = 0; j < m; j++) {
+            const mvg_real *X = SC.X + 3 * j;
+            mvg_real c[3];
+            mvg_obs *o = &SC.obs[i * m + j];
+            for (k = 0; k < 3; k++) c[k] = R[3 * k] * X[0] + R[3 * k + 1] * X[1] + R[3 * k + 2] * X[2];
+            c[2] += 4;
+            o->view = i;
+            o->track = j;
+            o->x = (800 * c[0] + 330 * c[2]) / c[2] + MVG_R(0.5) * mvg_rng_gauss(rng);
+            o->y = (800 * c[1] + 250 * c[2]) / c[2] + MVG_R(0.5) * mvg_rng_gauss(rng);
+        }
+    }
+}
+
 static void make_scene(int n, int m, int kind, uint64_t seed)
 {
     mvg_synth_options so;
@@ -74,6 +120,7 @@ static void make_scene(int n, int m, int kind, uint64_t seed)
     SC.s.obs = SC.obs;
     mvg_rng_seed(&rng, seed);
     assert_ok(mvg_synth_generate(&so, &rng, &SC.s));
+    if (kind == SC_AXIS) make_axis(n, m, &rng);
     if (kind == SC_PLANAR || kind == SC_NEAR_PLANAR)
         for (k = 0; k < n * m; k++) {
             int v = SC.obs[k].view, j = SC.obs[k].track;
@@ -235,6 +282,7 @@ static void check_size(int n, int m, uint64_t seed)
 #if defined(__arm__)
         if (kind != SC_MANY && kind != SC_PLANAR) continue;
 #endif
+        if (kind == SC_AXIS && n != 15) continue;         /* the M7 figure's size only */
         make_scene(n, m, kind, seed + (uint64_t)kind);
         for (cg = 0; cg < 2; cg++) {
 #if defined(__arm__)
@@ -249,6 +297,9 @@ static void check_size(int n, int m, uint64_t seed)
                      cg ? "small-RAM" : "default");
             check_plan(what, mvg_reconstruct_uncalibrated_workspace(&SC.s.tracks, &o), run_recon, &o,
                        1);
+            /* the common axis: the ladder ran past the full model (REF is
+             * the larger arena's run) */
+            if (kind == SC_AXIS) assert_true(REF.rep.calib[1].tried);
         }
     }
 }
