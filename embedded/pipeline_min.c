@@ -8,10 +8,13 @@
  * Linked, measured, not run (probe.c runs the workload). */
 #include "workload.h"
 
-/* the small-RAM query for 15 x 50 with the robust stage 1: 41920 bytes on
+/* the small-RAM query for 15 x 50 with the robust stage 1: 41712 bytes on
  * M7 (probe0.log, line query-cg 15 50, and the run in exactly it; one byte
  * short, line short-cg: MVG_ENOMEM; make arena-table, column small, of
- * build/embedded/arena-m7.txt).  42048 before the rest of session 9's
+ * build/embedded/arena-m7.txt), set by stage 6's bundle under the
+ * calibration ladder's copy (embedded/arena_notes.md, session 10).  41920
+ * before session 10's re-admission counts out of that region (taken by
+ * the re-admission itself).  42048 before the rest of session 9's
  * merges (measured, not itemized).  58560 before session 9's stages 2-6 on
  * the input with stage 1's verdicts (no filtered copy of the inliers,
  * 18,024 bytes; stage 1 sets the peak again).  58192 before the merges of session 8's
@@ -27,7 +30,7 @@
  * MVG_ALIGN - 1 bytes more: a char array's start is not promised aligned
  * (include/mvg/core.h). */
 #ifndef EMB_ARENA_BYTES
-#define EMB_ARENA_BYTES (41920 + MVG_ALIGN - 1)
+#define EMB_ARENA_BYTES (41712 + MVG_ALIGN - 1)
 #endif
 
 static mvg_obs obs[15 * 50];
