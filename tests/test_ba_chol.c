@@ -133,8 +133,10 @@ static void ref_blocked(int n, mvg_real *R, mvg_real *s)
 
 static void test_packed_blocked_bits(void **state)
 {
+    /* 184 and 250 besides: with NB 64, panels whose row-group counts are
+     * 2 and 3 mod 4 (the AVX2 substitution takes four groups at a time) */
     static const int sizes[] = {MVG_CHOL_PACKED_BLOCK_MIN, 441,
-                                MVG_CHOL_PACKED_BLOCK_MIN + MVG_CHOL_PACKED_NB + 1};
+                                MVG_CHOL_PACKED_BLOCK_MIN + MVG_CHOL_PACKED_NB + 1, 184, 250};
     size_t t;
     (void)state;
 #ifdef MVG_CHOL_PACKED_UNBLOCKED

@@ -295,7 +295,148 @@ static void panel_update(int n, mvg_real *R, int K, int kb, mvg_real *W)
     panel_update_body(n, R, K, kb, W);
 }
 
-#ifdef PACKED_AVX2
+#if defined(PACKED_AVX2) && !defined(MVG_REAL_FLOAT)
+/* The AVX2 panel update in double, written with the vector operations
+ * (panel_update_body's SLP code spent five lane permutes per k of the 4 x 4
+ * kernel and ran its substitution as one dependent chain a group).  Every
+ * element gets panel_update_body's operations in its order:
+ *  - substitution: t = w_ik; t -= l_kl w_il for l = 0..k-1; w_ik = t * (1 /
+ *    l_kk), as four groups' independent chains side by side (one broadcast
+ *    of l_kl, four loads);
+ *  - trailing update: acc = 0; acc += w_ik w_jk for k = 0..kb-1 (a multiply,
+ *    then an add: no FMA), then a_ij -= acc, with rows of a group as
+ *    broadcasts (from memory) against 4 x 8 columns of two groups (8
+ *    accumulators: 6 loads per 32 multiply-adds where the 4 x 4 kernel made
+ *    8 per 16); the lone group and the diagonal block by the 4 x 4 form.
+ * Products commute exactly, so the same bits as the plain copy
+ * (tests/test_ba_chol.c, test_packed_blocked_bits, checks it against the
+ * order written out plainly). */
+#include <immintrin.h>
+#define PK_AVX2 __attribute__((target("avx2")))
+
+/* acc rows r = 0..3 of columns of groups b0 (and b1 if nb == 2) */
+PK_AVX2 static inline __attribute__((always_inline)) void
+pk_kernel(int kb, const double *a, const double *b0, const double *b1, int nb, __m256d acc[8])
+{
+    __m256d c0 = _mm256_setzero_pd(), c1 = c0, c2 = c0, c3 = c0, d0 = c0, d1 = c0, d2 = c0, d3 = c0;
+    int k;
+    if (nb == 2) {
+        for (k = 0; k < kb; k++, a += MR, b0 += MR, b1 += MR) {
+            const __m256d x = _mm256_loadu_pd(b0), y = _mm256_loadu_pd(b1);
+            __m256d f = _mm256_broadcast_sd(a);
+            c0 = _mm256_add_pd(c0, _mm256_mul_pd(f, x));
+            d0 = _mm256_add_pd(d0, _mm256_mul_pd(f, y));
+            f = _mm256_broadcast_sd(a + 1);
+            c1 = _mm256_add_pd(c1, _mm256_mul_pd(f, x));
+            d1 = _mm256_add_pd(d1, _mm256_mul_pd(f, y));
+            f = _mm256_broadcast_sd(a + 2);
+            c2 = _mm256_add_pd(c2, _mm256_mul_pd(f, x));
+            d2 = _mm256_add_pd(d2, _mm256_mul_pd(f, y));
+            f = _mm256_broadcast_sd(a + 3);
+            c3 = _mm256_add_pd(c3, _mm256_mul_pd(f, x));
+            d3 = _mm256_add_pd(d3, _mm256_mul_pd(f, y));
+        }
+    } else {
+        for (k = 0; k < kb; k++, a += MR, b0 += MR) {
+            const __m256d x = _mm256_loadu_pd(b0);
+            c0 = _mm256_add_pd(c0, _mm256_mul_pd(_mm256_broadcast_sd(a), x));
+            c1 = _mm256_add_pd(c1, _mm256_mul_pd(_mm256_broadcast_sd(a + 1), x));
+            c2 = _mm256_add_pd(c2, _mm256_mul_pd(_mm256_broadcast_sd(a + 2), x));
+            c3 = _mm256_add_pd(c3, _mm256_mul_pd(_mm256_broadcast_sd(a + 3), x));
+        }
+    }
+    acc[0] = c0; acc[1] = c1; acc[2] = c2; acc[3] = c3;
+    acc[4] = d0; acc[5] = d1; acc[6] = d2; acc[7] = d3;
+}
+
+PK_AVX2 static void panel_update_avx2(int n, double *R, int K, int kb, double *W)
+{
+    int r0 = K + kb, m = n - r0, ng = (m + MR - 1) / MR, g, h, k, l, q, r, u;
+    size_t gs = (size_t)kb * MR;
+    for (g = 0; g < ng; g++) {                       /* pack, as the body */
+        double *Wg = W + (size_t)g * gs;
+        for (q = 0; q < MR; q++) {
+            int i = r0 + MR * g + q;
+            const double *Ri = i < n ? R + ptri((size_t)i) + K : NULL;
+            for (k = 0; k < kb; k++) Wg[(size_t)k * MR + q] = Ri ? Ri[k] : 0;
+        }
+    }
+    /* substitution, four groups at a time (then the rest one by one) */
+    for (g = 0; g < ng; g += 4) {
+        int ne = ng - g < 4 ? ng - g : 4;
+        double *W0 = W + (size_t)g * gs;
+        for (k = 0; k < kb; k++) {
+            const double *Lk = R + ptri((size_t)(K + k)) + K;
+            const __m256d inv = _mm256_set1_pd(1 / Lk[k]);
+            double *wk = W0 + (size_t)k * MR;
+            if (ne == 4) {
+                __m256d t0 = _mm256_loadu_pd(wk), t1 = _mm256_loadu_pd(wk + gs);
+                __m256d t2 = _mm256_loadu_pd(wk + 2 * gs), t3 = _mm256_loadu_pd(wk + 3 * gs);
+                for (l = 0; l < k; l++) {
+                    const double *wl = W0 + (size_t)l * MR;
+                    const __m256d f = _mm256_broadcast_sd(Lk + l);
+                    t0 = _mm256_sub_pd(t0, _mm256_mul_pd(f, _mm256_loadu_pd(wl)));
+                    t1 = _mm256_sub_pd(t1, _mm256_mul_pd(f, _mm256_loadu_pd(wl + gs)));
+                    t2 = _mm256_sub_pd(t2, _mm256_mul_pd(f, _mm256_loadu_pd(wl + 2 * gs)));
+                    t3 = _mm256_sub_pd(t3, _mm256_mul_pd(f, _mm256_loadu_pd(wl + 3 * gs)));
+                }
+                _mm256_storeu_pd(wk, _mm256_mul_pd(t0, inv));
+                _mm256_storeu_pd(wk + gs, _mm256_mul_pd(t1, inv));
+                _mm256_storeu_pd(wk + 2 * gs, _mm256_mul_pd(t2, inv));
+                _mm256_storeu_pd(wk + 3 * gs, _mm256_mul_pd(t3, inv));
+            } else {
+                for (u = 0; u < ne; u++) {
+                    double *wu = wk + (size_t)u * gs;
+                    __m256d t = _mm256_loadu_pd(wu);
+                    for (l = 0; l < k; l++)
+                        t = _mm256_sub_pd(t, _mm256_mul_pd(_mm256_broadcast_sd(Lk + l),
+                                                           _mm256_loadu_pd(W0 + (size_t)u * gs +
+                                                                           (size_t)l * MR)));
+                    _mm256_storeu_pd(wu, _mm256_mul_pd(t, inv));
+                }
+            }
+        }
+    }
+    for (g = 0; g < ng; g++) {                       /* back into R */
+        const double *Wg = W + (size_t)g * gs;
+        for (q = 0; q < MR; q++) {
+            int i = r0 + MR * g + q;
+            double *Ri;
+            if (i >= n) break;
+            Ri = R + ptri((size_t)i) + K;
+            for (k = 0; k < kb; k++) Ri[k] = Wg[(size_t)k * MR + q];
+        }
+    }
+    /* A22 -= L21 L21^T: off-diagonal blocks two groups at a time, then the
+     * diagonal block's lower triangle */
+    for (g = 0; g < ng; g++) {
+        const double *Wg = W + (size_t)g * gs;
+        __m256d acc[8];
+        for (h = 0; h < g; h += 2) {
+            int nb = h + 1 < g ? 2 : 1, j0 = r0 + MR * h;
+            pk_kernel(kb, Wg, W + (size_t)h * gs, W + (size_t)(h + nb - 1) * gs, nb, acc);
+            for (r = 0; r < MR; r++) {
+                int i = r0 + MR * g + r;
+                double *Ri;
+                if (i >= n) break;
+                Ri = R + ptri((size_t)i) + j0;
+                _mm256_storeu_pd(Ri, _mm256_sub_pd(_mm256_loadu_pd(Ri), acc[r]));
+                if (nb == 2)
+                    _mm256_storeu_pd(Ri + MR, _mm256_sub_pd(_mm256_loadu_pd(Ri + MR), acc[4 + r]));
+            }
+        }
+        pk_kernel(kb, Wg, Wg, Wg, 1, acc);
+        for (r = 0; r < MR; r++) {
+            int i = r0 + MR * g + r;
+            double *Ri, a[MR];
+            if (i >= n) break;
+            Ri = R + ptri((size_t)i) + r0 + MR * g;
+            _mm256_storeu_pd(a, acc[r]);
+            for (q = 0; q <= r; q++) Ri[q] -= a[q];
+        }
+    }
+}
+#elif defined(PACKED_AVX2)
 __attribute__((target("avx2"))) static void panel_update_avx2(int n, mvg_real *R, int K, int kb,
                                                               mvg_real *W)
 {
