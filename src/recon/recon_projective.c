@@ -574,6 +574,11 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
                                   dense solve on the 100-scene sweep (footprint.md) */
     bo.max_iter = max_iter;
     bo.ftol = ftol;
+    /* a trial point evaluated with its Jacobian rows (dense / CHOLMOD; ba.h:
+     * the same arithmetic, fewer passes): the steps of these bundles are
+     * nearly all taken, and a one-step bundle (below) then needs no second
+     * pass over the observations for the gradient at the point it ends on */
+    bo.trial_jacobian = 1;
     if (c->lambda0 > 0) bo.lambda0 = c->lambda0;
     if (c->act && c->loss != MVG_BA_LOSS_NONE) {
         /* Cauchy at a = 2.385 sigma (95% efficiency at the Gaussian) */
