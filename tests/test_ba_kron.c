@@ -434,12 +434,12 @@ static void test_kron_contract(void **state)
     assert_true(need > 0 && need != SIZE_MAX);
     assert_int_equal(mvg_ba_workspace_bound(&pb, d.n, &o), need);
     q = pb;                                      /* A in place of Jc: 16 reals an */
-    q.cam_held = NULL;                           /* observation less, 90 a camera more */
-    gen = mvg_ba_workspace(&q, &o);
+    q.cam_held = NULL;                           /* observation less, 90 + 12 a camera */
+    gen = mvg_ba_workspace(&q, &o);              /* more (Kd, Kr: ba_internal.h) */
     assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n <=
-                gen + 90 * sizeof(mvg_real) * SC + 4 * MVG_ALIGN);
-    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 4 * MVG_ALIGN >=
-                gen + 90 * sizeof(mvg_real) * SC);
+                gen + 102 * sizeof(mvg_real) * SC + 5 * MVG_ALIGN);
+    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 5 * MVG_ALIGN >=
+                gen + 102 * sizeof(mvg_real) * SC);
     o.solver = MVG_BA_CG;                        /* none with CG */
     assert_int_equal(mvg_ba_workspace(&pb, &o), mvg_ba_workspace(&q, &o));
     mvg_ba_options_default(&o);

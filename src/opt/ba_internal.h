@@ -61,6 +61,11 @@ typedef struct mvg__ba_work {
     mvg_real *Kd;            /* with Ka: the diagonal camera blocks' compact
                                 sums (mvg__ba_red_sub_pairs), 90 a camera;
                                 else NULL                                   */
+    mvg_real *Kr;            /* with Ka: the cameras' terms of rhs in the
+                                ambient 12 entries of P (12 a camera),
+                                summed there by the passes and folded into
+                                rhs at their end (src/opt/ba_points.c,
+                                ba_kron_amb_add); else NULL                 */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed

@@ -532,49 +532,62 @@ BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2
     u[1] = A[3] * w0 + A[4] * w1 + A[5] * w2;
 }
 
-/* y (11) += G (12, ambient) without the held entry h, on the free
- * coordinates (kf, or NULL: all). */
-BA_KRON_FN void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *kf, mvg_real *y)
-{
-    int q;
-    if (kf) {
-        for (q = 0; q < 11; q++)
-            if (kf[q]) y[q] += G[q + (q >= h)];
-        return;
-    }
-    for (q = 0; q < h; q++) y[q] += G[q];
-    for (q = h; q < 11; q++) y[q] += G[q + 1];
-}
-
 /* G (12) = g (x) X: G[4 i + c] = g[i] X[c] */
 #define BA_KRON_G(G, g0, g1, g2, X)                                             \
     G[0] = g0 * X[0], G[1] = g0 * X[1], G[2] = g0 * X[2], G[3] = g0 * X[3],     \
     G[4] = g1 * X[0], G[5] = g1 * X[1], G[6] = g1 * X[2], G[7] = g1 * X[3],     \
     G[8] = g2 * X[0], G[9] = g2 * X[1], G[10] = g2 * X[2], G[11] = g2 * X[3]
 
-/* y (11) += Jc^T su = (A^T su) (x) X without the held entry, 0 on the
- * fixed coordinates (r->Ka, as ba_kron_times). */
-BA_KRON_FN void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
+/* The camera terms of a pass's y (rhs, dA) are summed in the ambient 12
+ * entries of P (Y, 12 a camera: w.Kr, or w.Kd's first 12 C reals in the
+ * gradient pass) and folded into y once at the pass's end
+ * (ba_kron_unfold): per observation 12 straight adds in place of the fold
+ * of the held entry and the fixed coordinates.  Each free entry gets the
+ * same additions in the same order from the same zero: the same bits. */
+
+/* Y (12) += Jc^T su = (A^T su) (x) X on every ambient entry (r->Ka). */
+BA_KRON_FN void ba_kron_amb_add(const ba_orow *r, const mvg_real su[2], mvg_real *restrict Y)
 {
     const mvg_real *A = r->Ka, *X = r->X;
     const mvg_real g0 = A[0] * su[0] + A[3] * su[1], g1 = A[1] * su[0] + A[4] * su[1];
     const mvg_real g2 = A[2] * su[0] + A[5] * su[1];
     mvg_real G[12];
+    int q;
     BA_KRON_G(G, g0, g1, g2, X);
-    ba_kron_fold(G, r->held, r->kf, y);
+    for (q = 0; q < 12; q++) Y[q] += G[q];
 }
 
-/* d (11) += diag(Jc^T Jc) = (A0^2 + A1^2) (x) X^2 (columnwise), as
- * ba_kron_t_add. */
-static void ba_kron_sq(const ba_orow *r, mvg_real *d)
+/* Y (12) += diag(Jc^T Jc) = (A0^2 + A1^2) (x) X^2 (columnwise), as
+ * ba_kron_amb_add. */
+static void ba_kron_amb_sq(const ba_orow *r, mvg_real *restrict Y)
 {
     const mvg_real *A = r->Ka, *X = r->X;
     const mvg_real g0 = A[0] * A[0] + A[3] * A[3], g1 = A[1] * A[1] + A[4] * A[4];
     const mvg_real g2 = A[2] * A[2] + A[5] * A[5];
     const mvg_real X2[4] = {X[0] * X[0], X[1] * X[1], X[2] * X[2], X[3] * X[3]};
     mvg_real G[12];
+    int q;
     BA_KRON_G(G, g0, g1, g2, X2);
-    ba_kron_fold(G, r->held, r->kf, d);
+    for (q = 0; q < 12; q++) Y[q] += G[q];
+}
+
+/* y (11 a camera, zero before the pass) := Y's entries without each
+ * camera's held one, on its free coordinates (with fixed_params; the
+ * others stay zero, as the fold left them). */
+static void ba_kron_unfold(const mvg__ba_ctx *c, const mvg_real *Y, mvg_real *y)
+{
+    const unsigned char *kf = c->pb->fixed_params ? c->w.fr : NULL;
+    int j, q;
+    for (j = 0; j < c->d.C; j++, Y += 12, y += 11) {
+        int h = c->pb->cam_held[j];
+        if (kf) {
+            for (q = 0; q < 11; q++)
+                if (kf[11 * (size_t)j + q]) y[q] = Y[q + (q >= h)];
+            continue;
+        }
+        for (q = 0; q < h; q++) y[q] = Y[q];
+        for (q = h; q < 11; q++) y[q] = Y[q + 1];
+    }
 }
 #undef BA_KRON_G
 
@@ -608,7 +621,8 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
     for (l = 0; l < st; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[st + l] * v[l]; }
 }
 
-/* y (nr) += s J_a^T u for observation r. */
+/* y (nr) += s J_a^T u for observation r (r->Ka: into w.Kr in y's place,
+ * ba_kron_unfold at the pass's end; y is then rhs). */
 static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u[2],
                         mvg_real s, mvg_real *y)
 {
@@ -624,14 +638,14 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
         if (r->cfree) {
-            if (r->Ka) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
+            if (r->Ka) ba_kron_amb_add(r, su, c->w.Kr + (size_t)r->cam * 12);
             else ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
         }
         return;
     }
 #endif
     if (r->Ka) {                                   /* (ct 11, st 0) */
-        if (r->cfree) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
+        if (r->cfree) ba_kron_amb_add(r, su, c->w.Kr + (size_t)r->cam * 12);
         return;
     }
     if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
@@ -689,6 +703,10 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
     mvg_status s;
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     memset(w->dA, 0, sizeof(mvg_real) * (size_t)d->nr);
+    if (w->Ka) {                         /* ambient sums: rhs in Kr, dA in Kd */
+        memset(w->Kr, 0, sizeof(mvg_real) * 12 * (size_t)d->C);
+        memset(w->Kd, 0, sizeof(mvg_real) * 12 * (size_t)d->C);
+    }
     for (p = 0; p < d->P; p++) {
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0};
         ba_prefetch_point(c, p + 1);
@@ -705,7 +723,7 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             else
 #endif
             if (r.Ka) {                            /* diag(Jc^T Jc), A (x) X^T */
-                if (r.cfree) ba_kron_sq(&r, dc);
+                if (r.cfree) ba_kron_amb_sq(&r, w->Kd + (size_t)r.cam * 12);
             } else
             if (r.cfree)
                 for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
@@ -714,6 +732,10 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
         }
         for (q = 0; q < pt; q++)
             if (MVG_M(fabs)(gb[q]) > gm) gm = MVG_M(fabs)(gb[q]);
+    }
+    if (w->Ka) {
+        ba_kron_unfold(c, w->Kr, w->rhs);
+        ba_kron_unfold(c, w->Kd, w->dA);
     }
     for (q = 0; q < d->nr; q++)
         if (MVG_M(fabs)(w->rhs[q]) > gm) gm = MVG_M(fabs)(w->rhs[q]);
@@ -922,6 +944,7 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
     *ok = 0;
     if (!c->stored) c->rep.n_jacobians++;   /* a pass of project() */
     mvg__ba_red_zero(c, lambda);
+    if (w->Kr) memset(w->Kr, 0, sizeof(mvg_real) * 12 * (size_t)d->C);
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real Vb[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
@@ -949,6 +972,7 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         ba_prefetch_point(c, p + 1);              /* (after p's block updates, which
                                                      pass over much of the cache) */
     }
+    if (w->Kr) ba_kron_unfold(c, w->Kr, w->rhs);
     if (c->kron) mvg__ba_red_kron_expand(c);
     *ok = mvg__ba_red_finish(c);
     return MVG_OK;
