@@ -510,26 +510,38 @@ static inline void ba_ja_times_11(const ba_orow *r, const mvg_real *v, mvg_real 
 #define BA_KRON_FN static
 #endif
 
-/* The linear camera (r->Ka): u (2) = Jc v_c = A (V X), V the 3 x 4 of
- * the camera's step v_c (11) with 0 at the held entry and the fixed
- * coordinates (ba.h, cam_held; Jc = A (x) X^T without the held column). */
-BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
+/* The linear camera (r->Ka): u (2) = Jc v_c = A (V X), V (12: the 3 x 4
+ * of the camera's step v_c, 0 at the held entry and the fixed
+ * coordinates; ba.h, cam_held; Jc = A (x) X^T without the held column),
+ * from ba_kron_steps. */
+BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *restrict V, mvg_real u[2])
 {
-    mvg_real V[12], w0, w1, w2;
     const mvg_real *A = r->Ka, *X = r->X;
-    int q, h = r->held;
-    if (r->kf)
-        for (q = 0; q < 11; q++) V[q + (q >= h)] = r->kf[q] ? vc[q] : 0;
-    else {
-        for (q = 0; q < h; q++) V[q] = vc[q];
-        for (q = h; q < 11; q++) V[q + 1] = vc[q];
-    }
-    V[h] = 0;
+    mvg_real w0, w1, w2;
     w0 = V[0] * X[0] + V[1] * X[1] + V[2] * X[2] + V[3] * X[3];
     w1 = V[4] * X[0] + V[5] * X[1] + V[6] * X[2] + V[7] * X[3];
     w2 = V[8] * X[0] + V[9] * X[1] + V[10] * X[2] + V[11] * X[3];
     u[0] = A[0] * w0 + A[1] * w1 + A[2] * w2;
     u[1] = A[3] * w0 + A[4] * w1 + A[5] * w2;
+}
+
+/* V (12 a camera, w.Kr) of every camera's step in v (the cameras' 11 a
+ * camera): once per pass, where ba_kron_times formed it for each
+ * observation (the same values: copies and zeros). */
+static void ba_kron_steps(const mvg__ba_ctx *c, const mvg_real *v, mvg_real *V)
+{
+    const unsigned char *kf = c->pb->fixed_params ? c->w.fr : NULL;
+    int j, q;
+    for (j = 0; j < c->d.C; j++, V += 12, v += 11) {
+        int h = c->pb->cam_held[j];
+        if (kf)
+            for (q = 0; q < 11; q++) V[q + (q >= h)] = kf[11 * (size_t)j + q] ? v[q] : 0;
+        else {
+            for (q = 0; q < h; q++) V[q] = v[q];
+            for (q = h; q < 11; q++) V[q + 1] = v[q];
+        }
+        V[h] = 0;
+    }
 }
 
 /* G (12) = g (x) X: G[4 i + c] = g[i] X[c] */
@@ -591,7 +603,8 @@ static void ba_kron_unfold(const mvg__ba_ctx *c, const mvg_real *Y, mvg_real *y)
 }
 #undef BA_KRON_G
 
-/* u (2) = J_a v_a for observation r: camera block and shared block. */
+/* u (2) = J_a v_a for observation r: camera block and shared block
+ * (r->Ka: from the steps ba_kron_steps put in w.Kr for v). */
 static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
 {
     int st = c->d.st, ct = c->d.ct, l;
@@ -603,7 +616,7 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
         if (r->Ka) {
-            if (r->cfree) ba_kron_times(r, vc, u);
+            if (r->cfree) ba_kron_times(r, c->w.Kr + (size_t)r->cam * 12, u);
             else u[0] = u[1] = 0;
         } else
             ba_ja_times_11(r, v, u);
@@ -611,7 +624,7 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
     }
 #endif
     if (r->Ka) {                                   /* (ct 11, st 0) */
-        if (r->cfree) ba_kron_times(r, vc, u);
+        if (r->cfree) ba_kron_times(r, c->w.Kr + (size_t)r->cam * 12, u);
         else u[0] = u[1] = 0;
         return;
     }
@@ -987,6 +1000,7 @@ mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
     int pt = d->pt, p, a, n, buf, q, i;
     mvg_status s;
     if (!c->stored) c->rep.n_jacobians++;
+    if (w->Ka) ba_kron_steps(c, v, w->Kr);        /* (ba_ja_times; CG has no Ka) */
     for (i = 0; i < d->nr; i++)                    /* lambda D v, v on fixed */
         out[i] = (mvg__ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
     for (p = 0; p < d->P; p++) {
@@ -1032,6 +1046,7 @@ mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda)
     mvg_real model = 0;
     mvg_status s;
     memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
+    if (w->Ka) ba_kron_steps(c, w->delta, w->Kr);   /* (ba_ja_times) */
     if (!c->stored) c->rep.n_jacobians++;
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
