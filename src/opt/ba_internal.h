@@ -83,6 +83,12 @@ typedef struct mvg__ba_work {
                                 problem's, or own_ptr / own_obs            */
     int *own_ptr, *own_obs;  /* the grouping built in the arena (P + 1, N),
                                 NULL when the problem gives one             */
+    int *slot;               /* stored Jacobian (dense, CHOLMOD): the row of
+                                observation k, its place in pt_obs (N), so
+                                that a point's rows (e, Js, Jc or Ka, Jp)
+                                lie next to each other in the order the
+                                passes read them; else NULL (the rows of
+                                the one-point buffer)                       */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
     mvg_real *cw;            /* dense: the blocked Cholesky's panel scratch
                                 (mvg_chol_packed_scratch(nr), 0 when small) */

@@ -204,13 +204,14 @@ mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
     for (k = 0; k < d->N; k++) {
         mvg_real rho, t;
         mvg_status st;
-        if (jac && !ba_inert(pb, d, k))   /* (Ka: A alone, in place of Jc) */
+        if (jac && !ba_inert(pb, d, k)) {   /* (Ka: A alone, in place of Jc) */
+            size_t l = w->slot ? (size_t)w->slot[k] : (size_t)k;   /* its row */
             st = ba_eval_one(pb, o, d, x, k, w->fr,
-                             d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
-                             w->Ka ? w->Ka + 6 * (size_t)k : w->Jc + (size_t)k * 2 * d->ct,
-                             w->Jp + (size_t)k * 2 * d->pt, w->e + 2 * (size_t)k, &rho,
+                             d->st ? w->Js + l * 2 * d->st : NULL,
+                             w->Ka ? w->Ka + 6 * l : w->Jc + l * 2 * d->ct,
+                             w->Jp + l * 2 * d->pt, w->e + 2 * l, &rho,
                              w->Ka != NULL);
-        else
+        } else
             st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho, 0);
         if (st != MVG_OK) return st;
         t = sum + rho;
@@ -361,7 +362,7 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     const mvg__ba_dims *d = &c->d;
     mvg__ba_work *w = &c->w;
     int k = w->pt_obs[w->pt_ptr[p] + a];
-    int row = c->stored ? k : buffered ? a : 0;
+    int row = c->stored ? w->pt_ptr[p] + a : buffered ? a : 0;   /* (w.slot) */
     mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
     mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
     mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
@@ -371,7 +372,7 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->Jp = Jp;
     r->e = e;
     r->cam = c->pb->obs[k].cam;
-    r->Ka = w->Ka ? w->Ka + 6 * (size_t)k : NULL;  /* (stored: dense, CHOLMOD) */
+    r->Ka = w->Ka ? w->Ka + 6 * (size_t)row : NULL;   /* (stored: dense, CHOLMOD) */
     if (r->Ka) {
         r->Jc = NULL;
         r->X = w->xc + (size_t)d->C * 12 + (size_t)p * 4;   /* (observation k sees p) */
@@ -384,35 +385,23 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho, 0);
 }
 
-/* With a stored Jacobian, ask the cache for point p's rows (Jc, Jp, e of
- * each of its observations; Js too) and its entries of the problem's
- * observation list (the camera index) ahead of their use: the rows of one
- * point lie wherever its observations fall in the problem's list (a
- * scene's are grouped by camera), 2 x (ct + pt + 1) reals apart from the
- * next point's, which the processor's own prefetcher cannot guess.  The
- * passes call it for point p + 1 while they work on p.  A hint only: no
- * value changes; nothing in builds for size or without GCC/Clang. */
+/* With a stored Jacobian, ask the cache for point p's entries of the
+ * problem's observation list (the camera index) ahead of their use: they
+ * lie wherever its observations fall in the list (a scene's are grouped
+ * by camera), which the processor's own prefetcher cannot guess.  (The
+ * rows themselves lie in point order, w.slot: its prefetcher follows
+ * them.)  The passes call it for point p + 1 while they work on p.  A
+ * hint only: no value changes; nothing in builds for size or without
+ * GCC/Clang. */
 static void ba_prefetch_point(const mvg__ba_ctx *c, int p)
 {
 #if (defined(__GNUC__) || defined(__clang__)) && !defined(__OPTIMIZE_SIZE__)
     const mvg__ba_dims *d = &c->d;
     const mvg__ba_work *w = &c->w;
-    int a, e;
+    int a;
     if (!c->stored || p >= d->P) return;
-    for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++) {
-        size_t k = (size_t)w->pt_obs[a];
-        const mvg_real *jr = w->Ka ? w->Ka + 6 * k : w->Jc + k * 2 * (size_t)d->ct;
-        const char *jc = (const char *)jr;
-        const char *jp = (const char *)(w->Jp + k * 2 * (size_t)d->pt);
-        int jn = (int)((w->Ka ? 6 : 2 * (size_t)d->ct) * sizeof(mvg_real));
-        for (e = 0; e < jn; e += 64) __builtin_prefetch(jc + e);
-        __builtin_prefetch(jc + jn - 1);
-        __builtin_prefetch(jp);
-        __builtin_prefetch(jp + 2 * (size_t)d->pt * sizeof(mvg_real) - 1);
-        __builtin_prefetch(w->e + 2 * k);
-        __builtin_prefetch(&c->pb->obs[k]);      /* its camera index */
-        if (d->st) __builtin_prefetch(w->Js + k * 2 * (size_t)d->st);
-    }
+    for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++)
+        __builtin_prefetch(&c->pb->obs[w->pt_obs[a]]);   /* its camera index */
 #else
     (void)c;
     (void)p;
@@ -851,10 +840,10 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
     int b;
     for (b = 0; b < cnt; b++) {
         int l = ob[b], j = c->pb->obs[l].cam;
-        size_t row = (size_t)(c->stored ? l : b0 + b);
+        size_t row = (size_t)(c->stored ? w->pt_ptr[p] + b0 + b : b0 + b);   /* (w.slot) */
         t[b].Jc = w->Ka ? NULL : w->Jc + row * 2 * (size_t)d->ct;
         t[b].Jp = w->Jp + row * 2 * (size_t)d->pt;
-        t[b].Ka = w->Ka ? w->Ka + 6 * (size_t)l : NULL;
+        t[b].Ka = w->Ka ? w->Ka + 6 * row : NULL;
         t[b].blk = mvg__ba_cam_fixed(c, j) ? -1 : d->hs + j;
     }
 }
