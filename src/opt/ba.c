@@ -254,12 +254,13 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->own_ptr = (int *)ba_take(a, d->hg ? 0 : mvg_size_add(P, 1), sizeof(int), &ok);
     w->own_obs = (int *)ba_take(a, d->hg ? 0 : N, sizeof(int), &ok);
     w->slot = (int *)ba_take(a, ba_stored(o) ? N : 0, sizeof(int), &ok);
+    w->scam = (int *)ba_take(a, ba_stored(o) ? N : 0, sizeof(int), &ok);
     w->fr = (unsigned char *)ba_take(a, d->nt, 1, &ok);
     w->cw = ba_take_reals(a, dense ? mvg_chol_packed_scratch(d->nr) : 0, &ok);
     if (extra) *extra = ba_take_reals(a, st * st, &ok);
     w->pt_ptr = w->own_ptr;
     w->pt_obs = w->own_obs;
-    if (!ba_stored(o)) w->slot = NULL;
+    if (!ba_stored(o)) w->slot = w->scam = NULL;
     if (!kf) w->Ka = w->Kd = w->Kr = NULL;         /* (ba_internal.h: NULL = not kron) */
     return ok ? MVG_OK : MVG_ENOMEM;
 }
@@ -415,7 +416,10 @@ static void ba_setup(mvg__ba_ctx *c, const mvg_real *x)
         pp[0] = 0;
     }
     if (w->slot)                        /* (pt_obs is a permutation: ba_check) */
-        for (k = 0; k < d->N; k++) w->slot[w->pt_obs[k]] = k;
+        for (k = 0; k < d->N; k++) {
+            w->slot[w->pt_obs[k]] = k;
+            w->scam[k] = pb->obs[w->pt_obs[k]].cam;
+        }
 }
 
 static double ba_now(const mvg_ba_options *o)

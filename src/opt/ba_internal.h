@@ -89,6 +89,8 @@ typedef struct mvg__ba_work {
                                 lie next to each other in the order the
                                 passes read them; else NULL (the rows of
                                 the one-point buffer)                       */
+    int *scam;               /* with slot: the camera of row s (N), read in
+                                the passes' order; else NULL                */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
     mvg_real *cw;            /* dense: the blocked Cholesky's panel scratch
                                 (mvg_chol_packed_scratch(nr), 0 when small) */

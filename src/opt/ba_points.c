@@ -371,7 +371,7 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->Jc = Jc;
     r->Jp = Jp;
     r->e = e;
-    r->cam = c->pb->obs[k].cam;
+    r->cam = c->stored ? w->scam[row] : c->pb->obs[k].cam;
     r->Ka = w->Ka ? w->Ka + 6 * (size_t)row : NULL;   /* (stored: dense, CHOLMOD) */
     if (r->Ka) {
         r->Jc = NULL;
@@ -839,8 +839,9 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
     const int *ob = w->pt_obs + w->pt_ptr[p] + b0;
     int b;
     for (b = 0; b < cnt; b++) {
-        int l = ob[b], j = c->pb->obs[l].cam;
+        int l = ob[b];
         size_t row = (size_t)(c->stored ? w->pt_ptr[p] + b0 + b : b0 + b);   /* (w.slot) */
+        int j = c->stored ? w->scam[row] : c->pb->obs[l].cam;
         t[b].Jc = w->Ka ? NULL : w->Jc + row * 2 * (size_t)d->ct;
         t[b].Jp = w->Jp + row * 2 * (size_t)d->pt;
         t[b].Ka = w->Ka ? w->Ka + 6 * row : NULL;
