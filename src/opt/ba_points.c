@@ -385,29 +385,6 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho, 0);
 }
 
-/* With a stored Jacobian, ask the cache for point p's entries of the
- * problem's observation list (the camera index) ahead of their use: they
- * lie wherever its observations fall in the list (a scene's are grouped
- * by camera), which the processor's own prefetcher cannot guess.  (The
- * rows themselves lie in point order, w.slot: its prefetcher follows
- * them.)  The passes call it for point p + 1 while they work on p.  A
- * hint only: no value changes; nothing in builds for size or without
- * GCC/Clang. */
-static void ba_prefetch_point(const mvg__ba_ctx *c, int p)
-{
-#if (defined(__GNUC__) || defined(__clang__)) && !defined(__OPTIMIZE_SIZE__)
-    const mvg__ba_dims *d = &c->d;
-    const mvg__ba_work *w = &c->w;
-    int a;
-    if (!c->stored || p >= d->P) return;
-    for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++)
-        __builtin_prefetch(&c->pb->obs[w->pt_obs[a]]);   /* its camera index */
-#else
-    (void)c;
-    (void)p;
-#endif
-}
-
 /* Evaluate point p's observations into the buffer if they fit.  *n: how
  * many; *buffered: 1 if held. */
 static mvg_status ba_pt_fill(mvg__ba_ctx *c, int p, int *n, int *buffered)
@@ -711,7 +688,6 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
     }
     for (p = 0; p < d->P; p++) {
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0};
-        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n; a++) {
             ba_orow r;
@@ -954,7 +930,6 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
         mvg_real *Vi = c->stored ? w->Vp + (size_t)p * pt * pt : Vb;
         int fixed = mvg__ba_point_fixed(c, p), tabbed;
-        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if ((s = ba_schur_sums(c, p, n, buf, V, gb)) != MVG_OK) return s;
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
@@ -972,8 +947,6 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
             if ((s = ba_schur_obs(c, p, a, n, buf, fixed, z, Vi, tab, tabbed)) != MVG_OK)
                 return s;
         if (st && !fixed) ba_schur_shared(c, Vi);
-        ba_prefetch_point(c, p + 1);              /* (after p's block updates, which
-                                                     pass over much of the cache) */
     }
     if (w->Kr) ba_kron_unfold(c, w->Kr, w->rhs);
     if (c->kron) mvg__ba_red_kron_expand(c);
@@ -1043,7 +1016,6 @@ mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda)
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real *db = w->delta + d->nr + (size_t)p * pt;
         int fixed = mvg__ba_point_fixed(c, p);
-        ba_prefetch_point(c, p + 1);
         for (q = 0; q < pt; q++) db[q] = 0;
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n && !fixed; a++) {
