@@ -361,8 +361,8 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
 {
     const mvg__ba_dims *d = &c->d;
     mvg__ba_work *w = &c->w;
-    int k = w->pt_obs[w->pt_ptr[p] + a];
-    int row = c->stored ? w->pt_ptr[p] + a : buffered ? a : 0;   /* (w.slot) */
+    int s = w->pt_ptr[p] + a, k = w->pt_obs[s];
+    int row = c->stored ? s : buffered ? a : 0;  /* (stored: in point order, w.slot) */
     mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
     mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
     mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
@@ -371,7 +371,7 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->Jc = Jc;
     r->Jp = Jp;
     r->e = e;
-    r->cam = c->stored ? w->scam[row] : c->pb->obs[k].cam;
+    r->cam = w->scam ? w->scam[s] : c->pb->obs[k].cam;
     r->Ka = w->Ka ? w->Ka + 6 * (size_t)row : NULL;   /* (stored: dense, CHOLMOD) */
     if (r->Ka) {
         r->Jc = NULL;

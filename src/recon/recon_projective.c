@@ -578,7 +578,7 @@ static mvg_status proj_bundle_in(proj_ctx *c, int max_iter, mvg_real ftol, int l
      * the same arithmetic, fewer passes): the steps of these bundles are
      * nearly all taken, and a one-step bundle (below) then needs no second
      * pass over the observations for the gradient at the point it ends on */
-    bo.trial_jacobian = 1;
+    bo.trial_jacobian = PROJ_STEP_RULE;
     if (c->lambda0 > 0) bo.lambda0 = c->lambda0;
     if (c->act && c->loss != MVG_BA_LOSS_NONE) {
         /* Cauchy at a = 2.385 sigma (95% efficiency at the Gaussian) */
