@@ -213,7 +213,8 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g);
 mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok);
 
 /* out (nr) = M* v, one pass over the observations (CG).  Also
- * MVG_ENOTPD (a point block that passed mvg__ba_schur no longer does). */
+ * MVG_ENOTPD (a point block that passed mvg__ba_schur no longer does);
+ * MVG_EINVAL with w.Ka (the Kronecker rows: never with CG). */
 mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg_real *out);
 
 /* delta = [rhs | C*^-1 (r_b - B^T delta_a) per free point] (rhs holds the

@@ -361,17 +361,23 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
 {
     const mvg__ba_dims *d = &c->d;
     mvg__ba_work *w = &c->w;
-    int s = w->pt_ptr[p] + a, k = w->pt_obs[s];
-    int row = c->stored ? s : buffered ? a : 0;  /* (stored: in point order, w.slot) */
-    mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
-    mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
-    mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
-    mvg_real *e = w->e + 2 * (size_t)row, rho;
+    int s = w->pt_ptr[p] + a, k = w->pt_obs[s], row;
+    mvg_real *Js, *Jc, *Jp, *e, rho;
+    if (c->stored) {                 /* in point order (w.slot, w.scam) */
+        row = s;
+        r->cam = w->scam[s];
+    } else {
+        row = buffered ? a : 0;
+        r->cam = c->pb->obs[k].cam;
+    }
+    Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
+    Jc = w->Jc + (size_t)row * 2 * d->ct;
+    Jp = w->Jp + (size_t)row * 2 * d->pt;
+    e = w->e + 2 * (size_t)row;
     r->Js = Js;
     r->Jc = Jc;
     r->Jp = Jp;
     r->e = e;
-    r->cam = w->scam ? w->scam[s] : c->pb->obs[k].cam;
     r->Ka = w->Ka ? w->Ka + 6 * (size_t)row : NULL;   /* (stored: dense, CHOLMOD) */
     if (r->Ka) {
         r->Jc = NULL;
@@ -600,8 +606,8 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
     for (l = 0; l < st; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[st + l] * v[l]; }
 }
 
-/* y (nr) += s J_a^T u for observation r (r->Ka: into w.Kr in y's place,
- * ba_kron_unfold at the pass's end; y is then rhs). */
+/* y (nr) += s J_a^T u for observation r with its Jc (no r->Ka: the
+ * matrix-free passes call it directly). */
 static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u[2],
                         mvg_real s, mvg_real *y)
 {
@@ -616,19 +622,27 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
         return;
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
-        if (r->cfree) {
-            if (r->Ka) ba_kron_amb_add(r, su, c->w.Kr + (size_t)r->cam * 12);
-            else ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
-        }
+        if (r->cfree) ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
         return;
     }
 #endif
-    if (r->Ka) {                                   /* (ct 11, st 0) */
-        if (r->cfree) ba_kron_amb_add(r, su, c->w.Kr + (size_t)r->cam * 12);
-        return;
-    }
     if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
     if (st) ba_add_t2v(st, r->Js, su, y);
+}
+
+/* ba_ja_t_add, and for r->Ka (ct 11, st 0) into w.Kr in y's place
+ * (ba_kron_unfold at the pass's end; y is then rhs). */
+static void ba_ja_t_add_k(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u[2],
+                          mvg_real s, mvg_real *y)
+{
+    mvg_real su[2];
+    if (!r->Ka) {
+        ba_ja_t_add(c, r, u, s, y);
+        return;
+    }
+    su[0] = s * u[0];
+    su[1] = s * u[1];
+    if (r->cfree) ba_kron_amb_add(r, su, c->w.Kr + (size_t)r->cam * 12);
 }
 
 /* z (n) = A y for A n x n. */
@@ -694,7 +708,7 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
             mvg_real *dc;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
-            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+            ba_ja_t_add_k(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
 #ifdef BA_FIXED
             if (r.cfree && ct == 11 && !r.Ka) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
@@ -738,7 +752,7 @@ static mvg_status ba_schur_sums(mvg__ba_ctx *c, int p, int n, int buf, mvg_real 
         ba_orow r;
         if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
         if (r.inert) continue;
-        ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+        ba_ja_t_add_k(c, &r, r.e, -1, w->rhs);
 #ifdef BA_FIXED
         if (st && pt == 3) ba_add_t2_3(st, r.Js, r.Jp, w->Ws);       /* (unrolled) */
         else
@@ -859,7 +873,7 @@ static mvg_status ba_schur_obs(mvg__ba_ctx *c, int p, int a, int n, int buf, int
     if (r.inert) return MVG_OK;
     u[0] = u[1] = 0;                               /* rhs -= J_a^T Jp z */
     for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
-    ba_ja_t_add(c, &r, u, -1, w->rhs);
+    ba_ja_t_add_k(c, &r, u, -1, w->rhs);
     if (st) {                                      /* shared -= Js^T (-Js) */
         for (q = 0; q < 2 * st; q++) w->T[q] = -r.Js[q];
         mvg__ba_red_sub_rank2(c, 0, 0, r.Js, w->T);
@@ -963,7 +977,7 @@ mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
     int pt = d->pt, p, a, n, buf, q, i;
     mvg_status s;
     if (!c->stored) c->rep.n_jacobians++;
-    if (w->Ka) ba_kron_steps(c, v, w->Kr);        /* (ba_ja_times; CG has no Ka) */
+    if (w->Ka) return MVG_EINVAL;     /* (never: w.Ka only with the dense / CHOLMOD solvers) */
     for (i = 0; i < d->nr; i++)                    /* lambda D v, v on fixed */
         out[i] = (mvg__ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
     for (p = 0; p < d->P; p++) {
