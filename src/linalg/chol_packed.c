@@ -25,12 +25,14 @@
 /* x86 with GCC or Clang: the panel update is compiled twice, as plain C
  * (the baseline ISA, SSE2 on x86-64) and for AVX2, and the factorization
  * takes the AVX2 copy when the processor and the OS support it (cpuid
- * leaf 7 and XGETBV, asked on each call: no global state).  The same C
- * source, so the same operations in the same order on every element: AVX2
- * only widens the vectors (no FMA: the target adds no "fma", and the build
- * has -ffp-contract=off), and the results are bit-identical to the plain
- * path (tests/test_chol.c checks it where AVX2 runs).  Define
- * MVG_NO_X86_DISPATCH to build the plain path only. */
+ * leaf 7 and XGETBV, asked on each call: no global state).  In float the
+ * AVX2 copy is the same C source; in double it is written with the AVX2
+ * operations (panel_update_avx2 below: wider register blocks), with the
+ * same operations in the same order on every element.  No FMA (the target
+ * adds no "fma", the build has -ffp-contract=off), so the results are
+ * bit-identical to the plain path (tests/test_ba_chol.c,
+ * test_packed_blocked_bits, checks both against the order written out
+ * plainly).  Define MVG_NO_X86_DISPATCH to build the plain path only. */
 #if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) && \
     !defined(MVG_NO_X86_DISPATCH) && !defined(MVG_CHOL_PACKED_UNBLOCKED)
 #define PACKED_AVX2 1
