@@ -238,6 +238,7 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->Jp = ba_take_reals(a, mvg_size_mul(2 * pt, held), &ok);
     w->Ka = ba_take_reals(a, kf ? mvg_size_mul(6, N) : 0, &ok);
     w->Kd = ba_take_reals(a, kf ? mvg_size_mul(90, C) : 0, &ok);
+    w->Kr = ba_take_reals(a, kf ? mvg_size_mul(12, C) : 0, &ok);
     w->T = ba_take_reals(a, 2 * (ct > st ? ct : st), &ok);
     w->rhs = ba_take_reals(a, nr, &ok);
     w->R = ba_take_reals(a, dense ? ba_tri_sat(nr)
@@ -252,12 +253,15 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->cq = ba_take_reals(a, cg ? nr : 0, &ok);
     w->own_ptr = (int *)ba_take(a, d->hg ? 0 : mvg_size_add(P, 1), sizeof(int), &ok);
     w->own_obs = (int *)ba_take(a, d->hg ? 0 : N, sizeof(int), &ok);
+    w->slot = (int *)ba_take(a, ba_stored(o) ? N : 0, sizeof(int), &ok);
+    w->scam = (int *)ba_take(a, ba_stored(o) ? N : 0, sizeof(int), &ok);
     w->fr = (unsigned char *)ba_take(a, d->nt, 1, &ok);
     w->cw = ba_take_reals(a, dense ? mvg_chol_packed_scratch(d->nr) : 0, &ok);
     if (extra) *extra = ba_take_reals(a, st * st, &ok);
     w->pt_ptr = w->own_ptr;
     w->pt_obs = w->own_obs;
-    if (!kf) w->Ka = w->Kd = NULL;         /* (ba_internal.h: NULL = not kron) */
+    if (!ba_stored(o)) w->slot = w->scam = NULL;
+    if (!kf) w->Ka = w->Kd = w->Kr = NULL;         /* (ba_internal.h: NULL = not kron) */
     return ok ? MVG_OK : MVG_ENOMEM;
 }
 
@@ -411,6 +415,11 @@ static void ba_setup(mvg__ba_ctx *c, const mvg_real *x)
         for (j = d->P; j > 0; j--) pp[j] = pp[j - 1];
         pp[0] = 0;
     }
+    if (w->slot)                        /* (pt_obs is a permutation: ba_check) */
+        for (k = 0; k < d->N; k++) {
+            w->slot[w->pt_obs[k]] = k;
+            w->scam[k] = pb->obs[w->pt_obs[k]].cam;
+        }
 }
 
 static double ba_now(const mvg_ba_options *o)

@@ -61,6 +61,11 @@ typedef struct mvg__ba_work {
     mvg_real *Kd;            /* with Ka: the diagonal camera blocks' compact
                                 sums (mvg__ba_red_sub_pairs), 90 a camera;
                                 else NULL                                   */
+    mvg_real *Kr;            /* with Ka: the cameras' terms of rhs in the
+                                ambient 12 entries of P (12 a camera),
+                                summed there by the passes and folded into
+                                rhs at their end (src/opt/ba_points.c,
+                                ba_kron_amb_add); else NULL                 */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed
@@ -78,6 +83,14 @@ typedef struct mvg__ba_work {
                                 problem's, or own_ptr / own_obs            */
     int *own_ptr, *own_obs;  /* the grouping built in the arena (P + 1, N),
                                 NULL when the problem gives one             */
+    int *slot;               /* stored Jacobian (dense, CHOLMOD): the row of
+                                observation k, its place in pt_obs (N), so
+                                that a point's rows (e, Js, Jc or Ka, Jp)
+                                lie next to each other in the order the
+                                passes read them; else NULL (the rows of
+                                the one-point buffer)                       */
+    int *scam;               /* with slot: the camera of row s (N), read in
+                                the passes' order; else NULL                */
     unsigned char *fr;       /* [nt] 1 = tangent coordinate is not fixed    */
     mvg_real *cw;            /* dense: the blocked Cholesky's panel scratch
                                 (mvg_chol_packed_scratch(nr), 0 when small) */
@@ -200,7 +213,8 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g);
 mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok);
 
 /* out (nr) = M* v, one pass over the observations (CG).  Also
- * MVG_ENOTPD (a point block that passed mvg__ba_schur no longer does). */
+ * MVG_ENOTPD (a point block that passed mvg__ba_schur no longer does);
+ * MVG_EINVAL with w.Ka (the Kronecker rows: never with CG). */
 mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg_real *out);
 
 /* delta = [rhs | C*^-1 (r_b - B^T delta_a) per free point] (rhs holds the

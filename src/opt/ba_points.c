@@ -204,13 +204,14 @@ mvg_status mvg__ba_eval(const mvg_ba_problem *pb, const mvg_ba_options *o,
     for (k = 0; k < d->N; k++) {
         mvg_real rho, t;
         mvg_status st;
-        if (jac && !ba_inert(pb, d, k))   /* (Ka: A alone, in place of Jc) */
+        if (jac && !ba_inert(pb, d, k)) {   /* (Ka: A alone, in place of Jc) */
+            size_t l = w->slot ? (size_t)w->slot[k] : (size_t)k;   /* its row */
             st = ba_eval_one(pb, o, d, x, k, w->fr,
-                             d->st ? w->Js + (size_t)k * 2 * d->st : NULL,
-                             w->Ka ? w->Ka + 6 * (size_t)k : w->Jc + (size_t)k * 2 * d->ct,
-                             w->Jp + (size_t)k * 2 * d->pt, w->e + 2 * (size_t)k, &rho,
+                             d->st ? w->Js + l * 2 * d->st : NULL,
+                             w->Ka ? w->Ka + 6 * l : w->Jc + l * 2 * d->ct,
+                             w->Jp + l * 2 * d->pt, w->e + 2 * l, &rho,
                              w->Ka != NULL);
-        else
+        } else
             st = ba_eval_one(pb, o, d, x, k, NULL, NULL, NULL, NULL, NULL, &rho, 0);
         if (st != MVG_OK) return st;
         t = sum + rho;
@@ -360,18 +361,24 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
 {
     const mvg__ba_dims *d = &c->d;
     mvg__ba_work *w = &c->w;
-    int k = w->pt_obs[w->pt_ptr[p] + a];
-    int row = c->stored ? k : buffered ? a : 0;
-    mvg_real *Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
-    mvg_real *Jc = w->Jc + (size_t)row * 2 * d->ct;
-    mvg_real *Jp = w->Jp + (size_t)row * 2 * d->pt;
-    mvg_real *e = w->e + 2 * (size_t)row, rho;
+    int s = w->pt_ptr[p] + a, k = w->pt_obs[s], row;
+    mvg_real *Js, *Jc, *Jp, *e, rho;
+    if (c->stored) {                 /* in point order (w.slot, w.scam) */
+        row = s;
+        r->cam = w->scam[s];
+    } else {
+        row = buffered ? a : 0;
+        r->cam = c->pb->obs[k].cam;
+    }
+    Js = d->st ? w->Js + (size_t)row * 2 * d->st : NULL;
+    Jc = w->Jc + (size_t)row * 2 * d->ct;
+    Jp = w->Jp + (size_t)row * 2 * d->pt;
+    e = w->e + 2 * (size_t)row;
     r->Js = Js;
     r->Jc = Jc;
     r->Jp = Jp;
     r->e = e;
-    r->cam = c->pb->obs[k].cam;
-    r->Ka = w->Ka ? w->Ka + 6 * (size_t)k : NULL;  /* (stored: dense, CHOLMOD) */
+    r->Ka = w->Ka ? w->Ka + 6 * (size_t)row : NULL;   /* (stored: dense, CHOLMOD) */
     if (r->Ka) {
         r->Jc = NULL;
         r->X = w->xc + (size_t)d->C * 12 + (size_t)p * 4;   /* (observation k sees p) */
@@ -382,41 +389,6 @@ static inline mvg_status ba_pt_row(mvg__ba_ctx *c, int p, int a, int buffered, i
     r->inert = !r->cfree && ba_inert(c->pb, d, k);
     if (r->inert || c->stored || (buffered && !fill)) return MVG_OK;   /* held */
     return ba_eval_one(c->pb, c->o, d, w->xc, k, w->fr, Js, Jc, Jp, e, &rho, 0);
-}
-
-/* With a stored Jacobian, ask the cache for point p's rows (Jc, Jp, e of
- * each of its observations; Js too) and its entries of the problem's
- * observation list (the camera index) ahead of their use: the rows of one
- * point lie wherever its observations fall in the problem's list (a
- * scene's are grouped by camera), 2 x (ct + pt + 1) reals apart from the
- * next point's, which the processor's own prefetcher cannot guess.  The
- * passes call it for point p + 1 while they work on p.  A hint only: no
- * value changes; nothing in builds for size or without GCC/Clang. */
-static void ba_prefetch_point(const mvg__ba_ctx *c, int p)
-{
-#if (defined(__GNUC__) || defined(__clang__)) && !defined(__OPTIMIZE_SIZE__)
-    const mvg__ba_dims *d = &c->d;
-    const mvg__ba_work *w = &c->w;
-    int a, e;
-    if (!c->stored || p >= d->P) return;
-    for (a = w->pt_ptr[p]; a < w->pt_ptr[p + 1]; a++) {
-        size_t k = (size_t)w->pt_obs[a];
-        const mvg_real *jr = w->Ka ? w->Ka + 6 * k : w->Jc + k * 2 * (size_t)d->ct;
-        const char *jc = (const char *)jr;
-        const char *jp = (const char *)(w->Jp + k * 2 * (size_t)d->pt);
-        int jn = (int)((w->Ka ? 6 : 2 * (size_t)d->ct) * sizeof(mvg_real));
-        for (e = 0; e < jn; e += 64) __builtin_prefetch(jc + e);
-        __builtin_prefetch(jc + jn - 1);
-        __builtin_prefetch(jp);
-        __builtin_prefetch(jp + 2 * (size_t)d->pt * sizeof(mvg_real) - 1);
-        __builtin_prefetch(w->e + 2 * k);
-        __builtin_prefetch(&c->pb->obs[k]);      /* its camera index */
-        if (d->st) __builtin_prefetch(w->Js + k * 2 * (size_t)d->st);
-    }
-#else
-    (void)c;
-    (void)p;
-#endif
 }
 
 /* Evaluate point p's observations into the buffer if they fit.  *n: how
@@ -510,21 +482,14 @@ static inline void ba_ja_times_11(const ba_orow *r, const mvg_real *v, mvg_real 
 #define BA_KRON_FN static
 #endif
 
-/* The linear camera (r->Ka): u (2) = Jc v_c = A (V X), V the 3 x 4 of
- * the camera's step v_c (11) with 0 at the held entry and the fixed
- * coordinates (ba.h, cam_held; Jc = A (x) X^T without the held column). */
-BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2])
+/* The linear camera (r->Ka): u (2) = Jc v_c = A (V X), V (12: the 3 x 4
+ * of the camera's step v_c, 0 at the held entry and the fixed
+ * coordinates; ba.h, cam_held; Jc = A (x) X^T without the held column),
+ * from ba_kron_steps. */
+BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *restrict V, mvg_real u[2])
 {
-    mvg_real V[12], w0, w1, w2;
     const mvg_real *A = r->Ka, *X = r->X;
-    int q, h = r->held;
-    if (r->kf)
-        for (q = 0; q < 11; q++) V[q + (q >= h)] = r->kf[q] ? vc[q] : 0;
-    else {
-        for (q = 0; q < h; q++) V[q] = vc[q];
-        for (q = h; q < 11; q++) V[q + 1] = vc[q];
-    }
-    V[h] = 0;
+    mvg_real w0, w1, w2;
     w0 = V[0] * X[0] + V[1] * X[1] + V[2] * X[2] + V[3] * X[3];
     w1 = V[4] * X[0] + V[5] * X[1] + V[6] * X[2] + V[7] * X[3];
     w2 = V[8] * X[0] + V[9] * X[1] + V[10] * X[2] + V[11] * X[3];
@@ -532,18 +497,23 @@ BA_KRON_FN void ba_kron_times(const ba_orow *r, const mvg_real *vc, mvg_real u[2
     u[1] = A[3] * w0 + A[4] * w1 + A[5] * w2;
 }
 
-/* y (11) += G (12, ambient) without the held entry h, on the free
- * coordinates (kf, or NULL: all). */
-BA_KRON_FN void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *kf, mvg_real *y)
+/* V (12 a camera, w.Kr) of every camera's step in v (the cameras' 11 a
+ * camera): once per pass, where ba_kron_times formed it for each
+ * observation (the same values: copies and zeros). */
+static void ba_kron_steps(const mvg__ba_ctx *c, const mvg_real *v, mvg_real *V)
 {
-    int q;
-    if (kf) {
-        for (q = 0; q < 11; q++)
-            if (kf[q]) y[q] += G[q + (q >= h)];
-        return;
+    const unsigned char *kf = c->pb->fixed_params ? c->w.fr : NULL;
+    int j, q;
+    for (j = 0; j < c->d.C; j++, V += 12, v += 11) {
+        int h = c->pb->cam_held[j];
+        if (kf)
+            for (q = 0; q < 11; q++) V[q + (q >= h)] = kf[11 * (size_t)j + q] ? v[q] : 0;
+        else {
+            for (q = 0; q < h; q++) V[q] = v[q];
+            for (q = h; q < 11; q++) V[q + 1] = v[q];
+        }
+        V[h] = 0;
     }
-    for (q = 0; q < h; q++) y[q] += G[q];
-    for (q = h; q < 11; q++) y[q] += G[q + 1];
 }
 
 /* G (12) = g (x) X: G[4 i + c] = g[i] X[c] */
@@ -552,33 +522,61 @@ BA_KRON_FN void ba_kron_fold(const mvg_real G[12], int h, const unsigned char *k
     G[4] = g1 * X[0], G[5] = g1 * X[1], G[6] = g1 * X[2], G[7] = g1 * X[3],     \
     G[8] = g2 * X[0], G[9] = g2 * X[1], G[10] = g2 * X[2], G[11] = g2 * X[3]
 
-/* y (11) += Jc^T su = (A^T su) (x) X without the held entry, 0 on the
- * fixed coordinates (r->Ka, as ba_kron_times). */
-BA_KRON_FN void ba_kron_t_add(const ba_orow *r, const mvg_real su[2], mvg_real *y)
+/* The camera terms of a pass's y (rhs, dA) are summed in the ambient 12
+ * entries of P (Y, 12 a camera: w.Kr, or w.Kd's first 12 C reals in the
+ * gradient pass) and folded into y once at the pass's end
+ * (ba_kron_unfold): per observation 12 straight adds in place of the fold
+ * of the held entry and the fixed coordinates.  Each free entry gets the
+ * same additions in the same order from the same zero: the same bits. */
+
+/* Y (12) += Jc^T su = (A^T su) (x) X on every ambient entry (r->Ka). */
+BA_KRON_FN void ba_kron_amb_add(const ba_orow *r, const mvg_real su[2], mvg_real *restrict Y)
 {
     const mvg_real *A = r->Ka, *X = r->X;
     const mvg_real g0 = A[0] * su[0] + A[3] * su[1], g1 = A[1] * su[0] + A[4] * su[1];
     const mvg_real g2 = A[2] * su[0] + A[5] * su[1];
     mvg_real G[12];
+    int q;
     BA_KRON_G(G, g0, g1, g2, X);
-    ba_kron_fold(G, r->held, r->kf, y);
+    for (q = 0; q < 12; q++) Y[q] += G[q];
 }
 
-/* d (11) += diag(Jc^T Jc) = (A0^2 + A1^2) (x) X^2 (columnwise), as
- * ba_kron_t_add. */
-static void ba_kron_sq(const ba_orow *r, mvg_real *d)
+/* Y (12) += diag(Jc^T Jc) = (A0^2 + A1^2) (x) X^2 (columnwise), as
+ * ba_kron_amb_add. */
+static void ba_kron_amb_sq(const ba_orow *r, mvg_real *restrict Y)
 {
     const mvg_real *A = r->Ka, *X = r->X;
     const mvg_real g0 = A[0] * A[0] + A[3] * A[3], g1 = A[1] * A[1] + A[4] * A[4];
     const mvg_real g2 = A[2] * A[2] + A[5] * A[5];
     const mvg_real X2[4] = {X[0] * X[0], X[1] * X[1], X[2] * X[2], X[3] * X[3]};
     mvg_real G[12];
+    int q;
     BA_KRON_G(G, g0, g1, g2, X2);
-    ba_kron_fold(G, r->held, r->kf, d);
+    for (q = 0; q < 12; q++) Y[q] += G[q];
+}
+
+/* y (11 a camera, zero before the pass) := Y's entries without each
+ * camera's held one, on its free coordinates (with fixed_params; the
+ * others stay zero, as the fold left them). */
+static void ba_kron_unfold(const mvg__ba_ctx *c, const mvg_real *Y, mvg_real *y)
+{
+    const unsigned char *kf = c->pb->fixed_params ? c->w.fr : NULL;
+    int j, q;
+    for (j = 0; j < c->d.C; j++, Y += 12, y += 11) {
+        int h = c->pb->cam_held[j];
+        if (kf) {
+            for (q = 0; q < 11; q++)
+                if (kf[11 * (size_t)j + q]) y[q] = Y[q + (q >= h)];
+            continue;
+        }
+        for (q = 0; q < h; q++) y[q] = Y[q];
+        for (q = h; q < 11; q++) y[q] = Y[q + 1];
+    }
 }
 #undef BA_KRON_G
 
-/* u (2) = J_a v_a for observation r: camera block and shared block. */
+/* u (2) = J_a v_a for observation r: camera block and shared block
+ * (r->Ka: from the steps ba_kron_steps put in w.Kr for v). */
 static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *v, mvg_real u[2])
 {
     int st = c->d.st, ct = c->d.ct, l;
@@ -590,7 +588,7 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
         if (r->Ka) {
-            if (r->cfree) ba_kron_times(r, vc, u);
+            if (r->cfree) ba_kron_times(r, c->w.Kr + (size_t)r->cam * 12, u);
             else u[0] = u[1] = 0;
         } else
             ba_ja_times_11(r, v, u);
@@ -598,7 +596,7 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
     }
 #endif
     if (r->Ka) {                                   /* (ct 11, st 0) */
-        if (r->cfree) ba_kron_times(r, vc, u);
+        if (r->cfree) ba_kron_times(r, c->w.Kr + (size_t)r->cam * 12, u);
         else u[0] = u[1] = 0;
         return;
     }
@@ -608,7 +606,8 @@ static void ba_ja_times(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real *
     for (l = 0; l < st; l++) { u[0] += r->Js[l] * v[l]; u[1] += r->Js[st + l] * v[l]; }
 }
 
-/* y (nr) += s J_a^T u for observation r. */
+/* y (nr) += s J_a^T u for observation r with its Jc (no r->Ka: the
+ * matrix-free passes call it directly). */
 static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u[2],
                         mvg_real s, mvg_real *y)
 {
@@ -623,19 +622,27 @@ static void ba_ja_t_add(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u
         return;
     }
     if (ct == 11 && st == 0) {                     /* stage 1 */
-        if (r->cfree) {
-            if (r->Ka) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
-            else ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
-        }
+        if (r->cfree) ba_add_t2v_11(r->Jc, su, y + (size_t)r->cam * 11);
         return;
     }
 #endif
-    if (r->Ka) {                                   /* (ct 11, st 0) */
-        if (r->cfree) ba_kron_t_add(r, su, y + (size_t)r->cam * 11);
-        return;
-    }
     if (r->cfree) ba_add_t2v(ct, r->Jc, su, y + st + (size_t)r->cam * ct);
     if (st) ba_add_t2v(st, r->Js, su, y);
+}
+
+/* ba_ja_t_add, and for r->Ka (ct 11, st 0) into w.Kr in y's place
+ * (ba_kron_unfold at the pass's end; y is then rhs). */
+static void ba_ja_t_add_k(const mvg__ba_ctx *c, const ba_orow *r, const mvg_real u[2],
+                          mvg_real s, mvg_real *y)
+{
+    mvg_real su[2];
+    if (!r->Ka) {
+        ba_ja_t_add(c, r, u, s, y);
+        return;
+    }
+    su[0] = s * u[0];
+    su[1] = s * u[1];
+    if (r->cfree) ba_kron_amb_add(r, su, c->w.Kr + (size_t)r->cam * 12);
 }
 
 /* z (n) = A y for A n x n. */
@@ -689,23 +696,26 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
     mvg_status s;
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     memset(w->dA, 0, sizeof(mvg_real) * (size_t)d->nr);
+    if (w->Ka) {                         /* ambient sums: rhs in Kr, dA in Kd */
+        memset(w->Kr, 0, sizeof(mvg_real) * 12 * (size_t)d->C);
+        memset(w->Kd, 0, sizeof(mvg_real) * 12 * (size_t)d->C);
+    }
     for (p = 0; p < d->P; p++) {
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0};
-        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n; a++) {
             ba_orow r;
             mvg_real *dc;
             if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
             if (r.inert) continue;
-            ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+            ba_ja_t_add_k(c, &r, r.e, -1, w->rhs);
             dc = w->dA + st + (size_t)r.cam * ct;
 #ifdef BA_FIXED
             if (r.cfree && ct == 11 && !r.Ka) ba_sq_11(r.Jc, dc);   /* the loop below, written out */
             else
 #endif
             if (r.Ka) {                            /* diag(Jc^T Jc), A (x) X^T */
-                if (r.cfree) ba_kron_sq(&r, dc);
+                if (r.cfree) ba_kron_amb_sq(&r, w->Kd + (size_t)r.cam * 12);
             } else
             if (r.cfree)
                 for (q = 0; q < ct; q++) dc[q] += r.Jc[q] * r.Jc[q] + r.Jc[ct + q] * r.Jc[ct + q];
@@ -714,6 +724,10 @@ mvg_status mvg__ba_grad(mvg__ba_ctx *c, mvg_real *g)
         }
         for (q = 0; q < pt; q++)
             if (MVG_M(fabs)(gb[q]) > gm) gm = MVG_M(fabs)(gb[q]);
+    }
+    if (w->Ka) {
+        ba_kron_unfold(c, w->Kr, w->rhs);
+        ba_kron_unfold(c, w->Kd, w->dA);
     }
     for (q = 0; q < d->nr; q++)
         if (MVG_M(fabs)(w->rhs[q]) > gm) gm = MVG_M(fabs)(w->rhs[q]);
@@ -738,7 +752,7 @@ static mvg_status ba_schur_sums(mvg__ba_ctx *c, int p, int n, int buf, mvg_real 
         ba_orow r;
         if ((s = ba_pt_row(c, p, a, buf, 0, &r)) != MVG_OK) return s;
         if (r.inert) continue;
-        ba_ja_t_add(c, &r, r.e, -1, w->rhs);
+        ba_ja_t_add_k(c, &r, r.e, -1, w->rhs);
 #ifdef BA_FIXED
         if (st && pt == 3) ba_add_t2_3(st, r.Js, r.Jp, w->Ws);       /* (unrolled) */
         else
@@ -815,11 +829,12 @@ static void ba_schur_pobs(const mvg__ba_ctx *c, int p, int b0, int cnt, mvg__ba_
     const int *ob = w->pt_obs + w->pt_ptr[p] + b0;
     int b;
     for (b = 0; b < cnt; b++) {
-        int l = ob[b], j = c->pb->obs[l].cam;
-        size_t row = (size_t)(c->stored ? l : b0 + b);
+        int l = ob[b];
+        size_t row = (size_t)(c->stored ? w->pt_ptr[p] + b0 + b : b0 + b);   /* (w.slot) */
+        int j = c->stored ? w->scam[row] : c->pb->obs[l].cam;
         t[b].Jc = w->Ka ? NULL : w->Jc + row * 2 * (size_t)d->ct;
         t[b].Jp = w->Jp + row * 2 * (size_t)d->pt;
-        t[b].Ka = w->Ka ? w->Ka + 6 * (size_t)l : NULL;
+        t[b].Ka = w->Ka ? w->Ka + 6 * row : NULL;
         t[b].blk = mvg__ba_cam_fixed(c, j) ? -1 : d->hs + j;
     }
 }
@@ -858,7 +873,7 @@ static mvg_status ba_schur_obs(mvg__ba_ctx *c, int p, int a, int n, int buf, int
     if (r.inert) return MVG_OK;
     u[0] = u[1] = 0;                               /* rhs -= J_a^T Jp z */
     for (q = 0; q < pt; q++) { u[0] += r.Jp[q] * z[q]; u[1] += r.Jp[pt + q] * z[q]; }
-    ba_ja_t_add(c, &r, u, -1, w->rhs);
+    ba_ja_t_add_k(c, &r, u, -1, w->rhs);
     if (st) {                                      /* shared -= Js^T (-Js) */
         for (q = 0; q < 2 * st; q++) w->T[q] = -r.Js[q];
         mvg__ba_red_sub_rank2(c, 0, 0, r.Js, w->T);
@@ -922,13 +937,13 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
     *ok = 0;
     if (!c->stored) c->rep.n_jacobians++;   /* a pass of project() */
     mvg__ba_red_zero(c, lambda);
+    if (w->Kr) memset(w->Kr, 0, sizeof(mvg_real) * 12 * (size_t)d->C);
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real Vb[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN];
         mvg_real gb[MVG_BA_MAX_POINT_TAN] = {0}, z[MVG_BA_MAX_POINT_TAN];
         mvg_real *Vi = c->stored ? w->Vp + (size_t)p * pt * pt : Vb;
         int fixed = mvg__ba_point_fixed(c, p), tabbed;
-        ba_prefetch_point(c, p + 1);
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         if ((s = ba_schur_sums(c, p, n, buf, V, gb)) != MVG_OK) return s;
         if (fixed) memset(z, 0, sizeof z);          /* z = C*^-1 r_b */
@@ -946,9 +961,8 @@ mvg_status mvg__ba_schur(mvg__ba_ctx *c, mvg_real lambda, int *ok)
             if ((s = ba_schur_obs(c, p, a, n, buf, fixed, z, Vi, tab, tabbed)) != MVG_OK)
                 return s;
         if (st && !fixed) ba_schur_shared(c, Vi);
-        ba_prefetch_point(c, p + 1);              /* (after p's block updates, which
-                                                     pass over much of the cache) */
     }
+    if (w->Kr) ba_kron_unfold(c, w->Kr, w->rhs);
     if (c->kron) mvg__ba_red_kron_expand(c);
     *ok = mvg__ba_red_finish(c);
     return MVG_OK;
@@ -963,6 +977,7 @@ mvg_status mvg__ba_apply(mvg__ba_ctx *c, mvg_real lambda, const mvg_real *v, mvg
     int pt = d->pt, p, a, n, buf, q, i;
     mvg_status s;
     if (!c->stored) c->rep.n_jacobians++;
+    if (w->Ka) return MVG_EINVAL;     /* (never: w.Ka only with the dense / CHOLMOD solvers) */
     for (i = 0; i < d->nr; i++)                    /* lambda D v, v on fixed */
         out[i] = (mvg__ba_damp(w->dA[i], lambda, c->o->min_diag, w->fr[i]) - w->dA[i]) * v[i];
     for (p = 0; p < d->P; p++) {
@@ -1008,13 +1023,13 @@ mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda)
     mvg_real model = 0;
     mvg_status s;
     memcpy(w->delta, w->rhs, sizeof(mvg_real) * (size_t)d->nr);
+    if (w->Ka) ba_kron_steps(c, w->delta, w->Kr);   /* (ba_ja_times) */
     if (!c->stored) c->rep.n_jacobians++;
     for (p = 0; p < d->P; p++) {
         mvg_real V[MVG_BA_MAX_POINT_TAN * MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real y[MVG_BA_MAX_POINT_TAN] = {0};
         mvg_real *db = w->delta + d->nr + (size_t)p * pt;
         int fixed = mvg__ba_point_fixed(c, p);
-        ba_prefetch_point(c, p + 1);
         for (q = 0; q < pt; q++) db[q] = 0;
         if ((s = ba_pt_fill(c, p, &n, &buf)) != MVG_OK) return s;
         for (a = 0; a < n && !fixed; a++) {
