@@ -102,7 +102,10 @@ EMB_RT_SRC := embedded/startup.c embedded/syscalls.c embedded/cmocka/cmocka_shim
 
 define EMB_target
 EMB_OBJ_$(1) := $$(LIB_SRC:%.c=$(EMB_DIR)/$(1)/%.o)
-$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h) src/core/libc_only.h mk/embedded.mk
+# every private header too (src/*/*.h: ba_internal.h's struct layouts are
+# compiled into several objects; without them a changed header left
+# objects of the old layout beside new ones)
+$(EMB_DIR)/$(1)/src/%.o: src/%.c $$(wildcard include/mvg/*.h src/*/*.h) src/core/libc_only.h mk/embedded.mk
 	@mkdir -p $$(dir $$@)
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) $(EMB_LIBDEFS) $(EMB_LIBDEFS_$(1)) $$(if $$(filter $$<,$(EMB_O2_SRC)),-O2) -c $$< -o $$@
 $(EMB_DIR)/$(1)/libmvg.a: $$(EMB_OBJ_$(1))
@@ -190,7 +193,7 @@ $(foreach t,m7 m4f,$(eval $(call EMB_fp_target,$(t))))
 # build above).
 EMB_LTO_DIR := $(EMB_DIR)/m7-lto
 EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) $(EMB_LIBDEFS) -flto
-$(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h embedded/*.h embedded/*.inc)
+$(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h src/*/*.h embedded/*.h embedded/*.inc)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded  -c $< -o $@
 $(EMB_LTO_DIR)/pipeline_min.elf: $(LIB_SRC:%.c=$(EMB_LTO_DIR)/%.o) $(EMB_LTO_DIR)/embedded/pipeline_min.o $(EMB_LTO_DIR)/embedded/workload.o $(EMB_DIR)/m7/rt/startup.o embedded/mps2.ld

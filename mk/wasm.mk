@@ -48,7 +48,7 @@ WASM_OPT_FLAGS := -Oz --converge --low-memory-unused --zero-filled-memory
 # module; see the file), checked against glibc by wasm-libc-check.
 WASM_GLUE_SRC := wasm/mvg_wasm.c wasm/libc_small.c
 
-$(WASM_OUT)/mvg_core.mjs: $(WASM_LIB_SRC) $(WASM_GLUE_SRC) $(wildcard include/mvg/*.h) mk/wasm.mk
+$(WASM_OUT)/mvg_core.mjs: $(WASM_LIB_SRC) $(WASM_GLUE_SRC) $(wildcard include/mvg/*.h src/*/*.h) mk/wasm.mk
 	@mkdir -p $(WASM_OUT)
 	$(WASM_EMCC) $(WASM_FLAGS) $(WASM_LIB_SRC) $(WASM_GLUE_SRC) -o $@
 	$(WASM_OPT) $(WASM_OPT_FLAGS) $(WASM_OUT)/mvg_core.wasm -o $(WASM_OUT)/mvg_core.wasm
