@@ -112,15 +112,17 @@ static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
  * if the block is not finite. */
 static int ba_kron_row(mvg_real *Jc, const mvg_real *X, int held, const unsigned char *fr)
 {
-    mvg_real A[6], g[2][12];
-    int q, r;
+    mvg_real A[6];
+    int q, r, a;
     for (q = 0; q < 6; q++) A[q] = Jc[q];
-    for (r = 0; r < 2; r++)                        /* the 2 x 12 A (x) X^T */
-        for (q = 0; q < 12; q++) g[r][q] = A[3 * r + q / 4] * X[q % 4];
-    for (r = 0; r < 2; r++) {                      /* the held column dropped */
-        for (q = 0; q < held; q++) Jc[11 * r + q] = g[r][q];
-        for (q = held; q < 11; q++) Jc[11 * r + q] = g[r][q + 1];
-    }
+    /* the 2 x 12 A (x) X^T, the held column dropped, entry by entry into
+     * Jc (no 2 x 12 copy: it was in ba_eval_one's frame, on the stack's
+     * deepest chain on M7) */
+    for (r = 0; r < 2; r++)
+        for (q = 0; q < 11; q++) {
+            a = q + (q >= held);
+            Jc[11 * r + q] = A[3 * r + a / 4] * X[a % 4];
+        }
     for (q = 0; q < 11; q++)
         if (!fr[q]) Jc[q] = Jc[11 + q] = 0;
     return ba_all_finite(Jc, 22);
