@@ -124,7 +124,7 @@ static size_t kent(int a, int b, int i, int j)
     return row * (row + 1) / 2 + (size_t)(11 * b + j);
 }
 
-static mvg_real Rk[2][KNP], Rg[KNP], Rmag[KNP], Kd[KC * 90];
+static mvg_real Rk[2][KNP], Rg[KNP], Rmag[KNP], Kd[KC * 90], Ks[90];
 
 /* |terms| of every entry: sum over the pairs of |Jc_a|^T |M| |Jc_b| with
  * M as the kernel forms it (Q_a Jp_b^T - [b == a] I). */
@@ -177,6 +177,7 @@ static void test_kron_blocks(void **state)
             memset(Rk[v], 0, sizeof Rk[v]);
             memset(Kd, 0, sizeof Kd);
             s.c.w.Kd = Kd;
+            s.c.w.Ks = Ks;                   /* the expansion's block copy */
             s.c.kron = 1;
             s.c.wide = v ? mvg__ba_red_wide() : 0;
             s.c.w.R = Rk[v];
@@ -435,11 +436,11 @@ static void test_kron_contract(void **state)
     assert_int_equal(mvg_ba_workspace_bound(&pb, d.n, &o), need);
     q = pb;                                      /* A in place of Jc: 16 reals an */
     q.cam_held = NULL;                           /* observation less, 90 + 12 a camera */
-    gen = mvg_ba_workspace(&q, &o);              /* more (Kd, Kr: ba_internal.h) */
+    gen = mvg_ba_workspace(&q, &o);              /* and 90 more (Kd, Kr, Ks: ba_internal.h) */
     assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n <=
-                gen + 102 * sizeof(mvg_real) * SC + 5 * MVG_ALIGN);
-    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 5 * MVG_ALIGN >=
-                gen + 102 * sizeof(mvg_real) * SC);
+                gen + (102 * SC + 90) * sizeof(mvg_real) + 6 * MVG_ALIGN);
+    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 6 * MVG_ALIGN >=
+                gen + (102 * SC + 90) * sizeof(mvg_real));
     o.solver = MVG_BA_CG;                        /* none with CG */
     assert_int_equal(mvg_ba_workspace(&pb, &o), mvg_ba_workspace(&q, &o));
     mvg_ba_options_default(&o);

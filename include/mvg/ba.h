@@ -290,8 +290,10 @@ typedef struct mvg_ba_problem {
      * MVG_EINVAL from the solver, the covariance and mvg_ba_workspace
      * (mvg_ba_workspace_bound, which reads no data, only sees that it is
      * given).  Arena with MVG_BA_DENSE / MVG_BA_CHOLMOD: 16 reals less an
-     * observation (6 for A instead of 22 for Jc), 90 more a camera (the
-     * diagonal blocks' sums); with MVG_BA_CG the same as without. */
+     * observation (6 for A instead of 22 for Jc), 102 more a camera (the
+     * diagonal blocks' sums, 90, and the gradient's ambient terms, 12)
+     * and 90 once (one block's sums while it is expanded); with MVG_BA_CG
+     * the same as without. */
     const unsigned char *cam_held;
 } mvg_ba_problem;
 

@@ -239,6 +239,7 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->Ka = ba_take_reals(a, kf ? mvg_size_mul(6, N) : 0, &ok);
     w->Kd = ba_take_reals(a, kf ? mvg_size_mul(90, C) : 0, &ok);
     w->Kr = ba_take_reals(a, kf ? mvg_size_mul(12, C) : 0, &ok);
+    w->Ks = ba_take_reals(a, kf ? 90 : 0, &ok);
     w->T = ba_take_reals(a, 2 * (ct > st ? ct : st), &ok);
     w->rhs = ba_take_reals(a, nr, &ok);
     w->R = ba_take_reals(a, dense ? ba_tri_sat(nr)
@@ -261,7 +262,7 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->pt_ptr = w->own_ptr;
     w->pt_obs = w->own_obs;
     if (!ba_stored(o)) w->slot = w->scam = NULL;
-    if (!kf) w->Ka = w->Kd = w->Kr = NULL;         /* (ba_internal.h: NULL = not kron) */
+    if (!kf) w->Ka = w->Kd = w->Kr = w->Ks = NULL;         /* (ba_internal.h: NULL = not kron) */
     return ok ? MVG_OK : MVG_ENOMEM;
 }
 

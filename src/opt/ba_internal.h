@@ -66,6 +66,12 @@ typedef struct mvg__ba_work {
                                 summed there by the passes and folded into
                                 rhs at their end (src/opt/ba_points.c,
                                 ba_kron_amb_add); else NULL                 */
+    mvg_real *Ks;            /* with Ka: one off-diagonal block's compact
+                                sums, 90, copied out of the block while
+                                mvg__ba_red_kron_expand writes it (in the
+                                arena, not that function's frame, which is
+                                under mvg__ba_schur on every bundle's
+                                chain); else NULL                           */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed

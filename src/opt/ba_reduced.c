@@ -870,7 +870,7 @@ void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
         for (b = 0; b < a; b++) {
             const unsigned char *fb = c->w.fr + (size_t)b * 11;
             unsigned char col[4][11];
-            mvg_real S[90], *row;
+            mvg_real *S = c->w.Ks, *row;
             size_t step;
             int hb = held[b];
             if (mvg__ba_cam_fixed(c, b)) continue;
