@@ -413,7 +413,8 @@ echo
 if [ -n "$arena" ] && [ -n "$stack_static" ]; then
     whole=$((arena + stack_static + 750 * 24))
     echo "Whole RAM of the M7 15x50 run (small-RAM options): arena $arena + static worst-case stack $stack_static"
-    echo "+ the caller's observations 18000 (750 x 24) = $whole bytes ($((whole - 65536)) from the 64 KB aim; the"
+    if [ "$whole" -le 65536 ]; then rel="$((65536 - whole)) under"; else rel="$((whole - 65536)) over"; fi
+    echo "+ the caller's observations 18000 (750 x 24) = $whole bytes ($rel the 64 KB aim; the"
     echo "outputs, report and R/t/X arrays, are the caller's besides)."
     echo
 fi
