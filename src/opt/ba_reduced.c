@@ -834,10 +834,23 @@ void mvg__ba_red_sub_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_rea
     else ba_pairs(c, oa, Q, ob, n, self);
 }
 
-void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
+/* The compact sums' column of each tangent column r of a camera (free
+ * mask f, held entry h): col[c][r] = 10 i' + t(c, c') with ambient entry
+ * 4 i' + c' = r + (r >= h), for each X-row c; 255 for a fixed column. */
+static void ba_kron_cols(const unsigned char *f, int h, unsigned char col[4][11])
 {
     /* t(c, c') of ba_internal.h's kxx order, symmetric */
     static const unsigned char kt[16] = {0, 1, 2, 3, 1, 4, 5, 6, 2, 5, 7, 8, 3, 6, 8, 9};
+    int q, r;
+    for (r = 0; r < 11; r++) {
+        int m = r + (r >= h);
+        for (q = 0; q < 4; q++)
+            col[q][r] = f[r] ? (unsigned char)(10 * (m >> 2) + kt[4 * q + (m & 3)]) : 255;
+    }
+}
+
+void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
+{
     const unsigned char *held = c->pb->cam_held;
     int C = c->d.C, a, b, q, r, s, t, ld, inc;
     mvg_real *B;
@@ -851,11 +864,7 @@ void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
             mvg_real *row;
             size_t step;
             B = ba_block(c, a, a, &ld, &inc);
-            for (r = 0; r < 11; r++) {
-                int m = r + (r >= ha);
-                for (q = 0; q < 4; q++)
-                    col[q][r] = fa[r] ? (unsigned char)(10 * (m >> 2) + kt[4 * q + (m & 3)]) : 255;
-            }
+            ba_kron_cols(fa, ha, col);
             for (q = 0, row = B, step = (size_t)ld; q < 11; q++) {
                 int m = q + (q >= ha);
                 const mvg_real *Sq = S + 30 * (m >> 2);
@@ -881,11 +890,7 @@ void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
                 row += step;
                 step += (size_t)inc;
             }
-            for (r = 0; r < 11; r++) {                 /* column r: 10 i' + t(c, c') */
-                int m = r + (r >= hb);
-                for (q = 0; q < 4; q++)
-                    col[q][r] = fb[r] ? (unsigned char)(10 * (m >> 2) + kt[4 * q + (m & 3)]) : 255;
-            }
+            ba_kron_cols(fb, hb, col);
             for (q = 0, row = B, step = (size_t)ld; q < 11; q++) {
                 int m = q + (q >= ha);
                 const mvg_real *Sq = S + 30 * (m >> 2);
