@@ -271,10 +271,12 @@ mvg_status mvg__resect_h(int n, const mvg_real *X, const mvg_real *x, mvg_real P
 #define PROJ_KRON 1
 /* the bundles give the Kronecker form (cam_held) to the solvers that form
  * the whole reduced matrix; MVG_BA_CG (the small-RAM solver: no stored
- * Jacobian, only the diagonal blocks) keeps the 2 x 11 blocks, as before */
-static int proj_kron(const proj_ctx *c)
+ * Jacobian, only the diagonal blocks) keeps the 2 x 11 blocks, as before.
+ * The one rule for the bundles (proj_ba_problem, mvg__recon_project) and
+ * their size query (proj_ba_bytes). */
+static int proj_kron(mvg_ba_solver s)
 {
-    return c->solver != MVG_BA_CG;
+    return s != MVG_BA_CG;
 }
 #endif
 
@@ -379,16 +381,16 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
      * 11 block itself.  d pred_r / d X = (P_r - pred_r P_3) / y3, the
      * chart's columns: the held entry's dropped */
     w = 1 / y[2];
+    for (r = 0; r < 2; r++)
+        for (c = 0; c < 4; c++) h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
 #ifdef PROJ_KRON
-    if (proj_kron(ctx)) {
+    if (proj_kron(ctx->solver)) {
         Jc[0] = w;
         Jc[1] = 0;
         Jc[2] = -pred[0] * w;
         Jc[3] = 0;
         Jc[4] = w;
         Jc[5] = -pred[1] * w;
-        for (r = 0; r < 2; r++)
-            for (c = 0; c < 4; c++) h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
     } else
 #endif
     {   /* float and MVG_BA_CG: the 12 x 4 Jacobian (d pred_r / d P: row r
@@ -401,7 +403,6 @@ int mvg__recon_project(void *user, int k, int cam, int pt, const mvg_real *share
             for (c = 0; c < 4; c++) {
                 g[r][4 * r + c] = X[c] * w;
                 g[r][8 + c] = -pred[r] * X[c] * w;
-                h[r][c] = (P[4 * r + c] - pred[r] * P[8 + c]) * w;
             }
         }
         for (r = 0; r < 2; r++) {
@@ -463,7 +464,7 @@ static void proj_ba_problem(proj_ctx *c, mvg_ba_problem *pb, int n_obs)
     pb->fixed_cams = c->fcam;
     pb->fixed_points = c->fpt;
 #ifdef PROJ_KRON
-    if (proj_kron(c)) pb->cam_held = c->cfix;   /* the charts: linear cameras (ba.h) */
+    if (proj_kron(c->solver)) pb->cam_held = c->cfix;   /* the charts: linear cameras (ba.h) */
 #endif
     if (c->cobs) {
         pb->obs = c->cobs;
@@ -758,7 +759,9 @@ int mvg__recon_solver_ok(mvg_ba_solver s)
 
 static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
 {
+#ifdef PROJ_KRON
     static const unsigned char held = 0;
+#endif
     mvg_ba_problem pb;
     memset(&pb, 0, sizeof pb);
     pb.n_cams = nv;
@@ -771,9 +774,7 @@ static size_t proj_ba_bytes(int nv, int np, int no, mvg_ba_solver solver)
     pb.plus = proj_plus;
     pb.point_ptr = pb.point_obs = &no;     /* given (proj_ba_problem) */
 #ifdef PROJ_KRON
-    if (solver != MVG_BA_CG) pb.cam_held = &held;   /* given (the bound reads no entry) */
-#else
-    (void)held;
+    if (proj_kron(solver)) pb.cam_held = &held;   /* given (the bound reads no entry) */
 #endif
     return mvg__recon_ba_workspace(&pb, no, solver);
 }
