@@ -12,8 +12,9 @@
  *     lower block triangle to rounding (|difference| <= 64 eps times the
  *     sum of the magnitudes of the terms of that entry; the diagonal
  *     blocks' sums in w.Kd added to what the block held), the
- *     rows and columns of fixed coordinates exact zeros; the plain and the
- *     AVX2 copies the same bits;
+ *     rows and columns of fixed coordinates exact zeros; the plain, the
+ *     AVX2 and the AVX-512 copies, in the blocks' rows and (builds not
+ *     for size) in w.Kp, the same bits;
  *   - whole solves of a random projective scene, the model given with and
  *     without cam_held: the same final cost to rounding, with the dense
  *     solver (whose passes then form every product from A and X: J^T e,
@@ -124,7 +125,11 @@ static size_t kent(int a, int b, int i, int j)
     return row * (row + 1) / 2 + (size_t)(11 * b + j);
 }
 
-static mvg_real Rk[2][KNP], Rg[KNP], Rmag[KNP], Kd[KC * 90], Ks[90];
+/* the pass's variants: plain, wide (the blocks' rows of R), and with the
+ * off-diagonal sums in w.Kp (builds not for size: ba_internal.h) plain,
+ * AVX2 and the processor's widest (AVX-512 where it runs) */
+enum { KV = 5, KKP = 90 * KC * (KC - 1) / 2 };
+static mvg_real Rk[KV][KNP], Rg[KNP], Rmag[KNP], Kd[KC * 90], Ks[90], Kpb[KKP];
 
 /* |terms| of every entry: sum over the pairs of |Jc_a|^T |M| |Jc_b| with
  * M as the kernel forms it (Q_a Jp_b^T - [b == a] I). */
@@ -172,19 +177,30 @@ static void test_kron_blocks(void **state)
         s.c.wide = mvg__ba_red_wide();
         s.c.w.R = Rg;
         kset_pass(&s);
-        /* the Kronecker pass: plain and wide */
-        for (v = 0; v < 2; v++) {
+        /* the Kronecker pass: plain and wide, then with w.Kp */
+        for (v = 0; v < KV; v++) {
+            int wide = mvg__ba_red_wide();
+#ifndef MVG__BA_KP
+            if (v >= 2) break;
+#endif
             memset(Rk[v], 0, sizeof Rk[v]);
             memset(Kd, 0, sizeof Kd);
+            memset(Kpb, 0, sizeof Kpb);
             s.c.w.Kd = Kd;
             s.c.w.Ks = Ks;                   /* the expansion's block copy */
+#ifdef MVG__BA_KP
+            s.c.w.Kp = v >= 2 ? Kpb : NULL;
+#endif
             s.c.kron = 1;
-            s.c.wide = v ? mvg__ba_red_wide() : 0;
+            s.c.wide = v == 0 || v == 2 ? 0 : v == 3 && wide ? 1 : wide;
             s.c.w.R = Rk[v];
             kset_pass(&s);
             mvg__ba_red_kron_expand(&s.c);
+            if (v > 0) assert_memory_equal(Rk[0], Rk[v], sizeof Rk[0]);
         }
-        assert_memory_equal(Rk[0], Rk[1], sizeof Rk[0]);
+#ifdef MVG__BA_KP
+        s.c.w.Kp = NULL;
+#endif
         kset_magnitude(&s, Rmag);
         for (a = 0; a < KC; a++)
             for (b = 0; b <= a; b++)
@@ -211,7 +227,9 @@ static void test_kron_blocks(void **state)
     assert_true(nbelow > 3 * 50 * 100);
     assert_true(nzero > 0);
     print_message("Kronecker pairs: %d entries to rounding, %d fixed zeros; "
-                  "AVX2 copy %s\n", nbelow, nzero, mvg__ba_red_wide() ? "run" : "not run");
+                  "AVX2 copy %s, AVX-512 copy %s\n", nbelow, nzero,
+                  mvg__ba_red_wide() ? "run" : "not run",
+                  mvg__ba_red_wide() == 2 && sizeof(mvg_real) == 8 ? "run" : "not run");
 }
 
 /* ---------------------------------------------------- whole solves */
@@ -426,7 +444,7 @@ static void test_kron_contract(void **state)
     scene s;
     mvg_real x[12 * SC + 4 * SP];
     tu_arena t;
-    size_t need, gen;
+    size_t need, gen, kp = 0;
     (void)state;
     scene_make(&d, 77);
     scene_problem(&pb, &d, &s, 1);
@@ -437,10 +455,13 @@ static void test_kron_contract(void **state)
     q = pb;                                      /* A in place of Jc: 16 reals an */
     q.cam_held = NULL;                           /* observation less, 90 + 12 a camera */
     gen = mvg_ba_workspace(&q, &o);              /* and 90 more (Kd, Kr, Ks: ba_internal.h) */
+#ifdef MVG__BA_KP
+    kp = 90 * (SC * (SC - 1) / 2) * sizeof(mvg_real);   /* w.Kp (dense): the pairs */
+#endif
     assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n <=
-                gen + (102 * SC + 90) * sizeof(mvg_real) + 6 * MVG_ALIGN);
-    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 6 * MVG_ALIGN >=
-                gen + (102 * SC + 90) * sizeof(mvg_real));
+                gen + (102 * SC + 90) * sizeof(mvg_real) + kp + 7 * MVG_ALIGN);
+    assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 7 * MVG_ALIGN >=
+                gen + (102 * SC + 90) * sizeof(mvg_real) + kp);
     o.solver = MVG_BA_CG;                        /* none with CG */
     assert_int_equal(mvg_ba_workspace(&pb, &o), mvg_ba_workspace(&q, &o));
     mvg_ba_options_default(&o);

@@ -39,6 +39,16 @@ typedef struct mvg__ba_dims {
                                 evaluated again per use                    */
 } mvg__ba_dims;
 
+/* Builds not for size (native) sum the dense Kronecker pass's off-diagonal
+ * camera pairs in one array of their own (w.Kp): a pair's 90 sums in 12
+ * consecutive cache lines instead of 9 rows of R some 9 KB apart (100
+ * views); builds for size (the microcontrollers, WebAssembly) in the
+ * blocks' rows of R: no arena, no field more.  The same sums in the same
+ * order either way. */
+#if !defined(__OPTIMIZE_SIZE__)
+#define MVG__BA_KP 1
+#endif
+
 /* The arrays mvg_ba_solve takes from the arena (ba.c's plan, ba_plan, is
  * the one list of them).  Every solver runs the same point passes (one
  * point at a time: its observations' rows, its block C*_p and its inverse,
@@ -72,6 +82,15 @@ typedef struct mvg__ba_work {
                                 arena, not that function's frame, which is
                                 under mvg__ba_schur on every bundle's
                                 chain); else NULL                           */
+#ifdef MVG__BA_KP
+    mvg_real *Kp;            /* with Ka, dense: the off-diagonal camera
+                                pairs' compact sums, 90 a pair (rows of 10),
+                                pair (a, b), a > b, at 90 (a (a - 1) / 2 +
+                                b), one after the other, in place of the
+                                blocks' own rows (9 rows apart in R; the
+                                pass over the points writes 90 of them per
+                                pair and point); else NULL                  */
+#endif
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed
@@ -122,7 +141,9 @@ typedef struct mvg__ba_ctx {
     mvg_real model;          /* decrease of the Gauss-Newton model by the
                                 last step, L(0) - L(delta) (backsub)        */
     int wide;                /* the fixed-size block updates take their
-                                AVX2 copies (mvg__ba_red_wide)             */
+                                AVX2 copies (mvg__ba_red_wide: 1), the
+                                Kronecker pairs in double their AVX-512
+                                copy (2)                                    */
     int kron;                /* d.kr with the whole reduced matrix (dense,
                                 CHOLMOD; w.Ka given): the camera pairs'
                                 blocks are summed in their Kronecker form
@@ -232,8 +253,9 @@ mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda);
  * (ba_reduced.c).  Blocks a, b in 0..nb-1 (mvg__ba_bsize/boff above). */
 
 /* 1 if this processor runs the AVX2 copies of the fixed-size block updates
- * (x86 built with GCC or Clang, AVX2 and its OS state: cpuid, XGETBV), 0
- * otherwise and in every other build.  The copies are the same C source:
+ * (x86 built with GCC or Clang, AVX2 and its OS state: cpuid, XGETBV), 2
+ * if it also runs AVX-512F (and its OS state) for the Kronecker pairs'
+ * copy, 0 otherwise and in every other build.  The copies are the same C source:
  * the same operations in the same order on every element, bit-identical
  * results. */
 int mvg__ba_red_wide(void);

@@ -78,6 +78,24 @@ static int ba_all_finite(const mvg_real *v, int n)
     return z0 + z1 == 0;
 }
 
+#if !defined(__OPTIMIZE_SIZE__)
+/* ba_all_finite over a (6 or 12) and b (6) at once, for the camera and
+ * point blocks of stage 1's (A, 2 x 3) and stage 6's (2 x 6) bundles
+ * with 3-parameter points: the same test (v - v is +0 exactly for a
+ * finite v), its terms summed as a tree, inlined, instead of two calls
+ * of two chains each (3.5% of the 100 x 5000 run's samples were those
+ * calls).  Not in builds for size: their eval frame stays as it is. */
+static inline __attribute__((always_inline)) int ba_finite_6(const mvg_real *a,
+                                                             const mvg_real *b)
+{
+    mvg_real s0 = (a[0] - a[0]) + (b[0] - b[0]), s1 = (a[1] - a[1]) + (b[1] - b[1]);
+    mvg_real s2 = (a[2] - a[2]) + (b[2] - b[2]), s3 = (a[3] - a[3]) + (b[3] - b[3]);
+    mvg_real s4 = (a[4] - a[4]) + (b[4] - b[4]), s5 = (a[5] - a[5]) + (b[5] - b[5]);
+    return ((s0 + s1) + (s2 + s3)) + (s4 + s5) == 0;
+}
+#define BA_FINITE_FAST 1
+#endif
+
 /* Whiten and loss-scale one 2-row Jacobian block in place:
  * J <- sc * U J, then zero the columns of fixed coordinates. */
 static void ba_scale_rows(mvg_real *J, int n, const mvg_real *u, mvg_real sc,
@@ -161,6 +179,14 @@ static mvg_status ba_eval_one(const mvg_ba_problem *pb, const mvg_ba_options *o,
     if (Jc) {
         mvg_real sc = o->loss == MVG_BA_LOSS_NONE ? 1 : MVG_M(sqrt)(drho);
         const unsigned char *fc = fr + d->st + (size_t)ob->cam * d->ct;
+#ifdef BA_FINITE_FAST
+        int nc = d->kr ? 6 : 2 * d->ct;
+        if (d->pt == 3 && (nc == 6 || nc == 12)) {
+            if (!ba_finite_6(Jc, Jp) || (nc == 12 && !ba_finite_6(Jc + 6, Jc + 6)) ||
+                (Js && !ba_all_finite(Js, 2 * d->st)))
+                return MVG_ENONFINITE;
+        } else
+#endif
         if (!ba_all_finite(Jc, d->kr ? 6 : 2 * d->ct) || !ba_all_finite(Jp, 2 * d->pt) ||
             (Js && !ba_all_finite(Js, 2 * d->st)))
             return MVG_ENONFINITE;

@@ -103,7 +103,9 @@ int mvg__ba_red_wide(void)
     if ((lo & 6u) != 6u) return 0;                   /* XMM and YMM state */
     if (__get_cpuid_max(0, NULL) < 7) return 0;
     __cpuid_count(7, 0, a, b, c, d);
-    return (b & bit_AVX2) != 0;
+    if (!(b & bit_AVX2)) return 0;
+    /* AVX-512F with its OS state (opmask, the upper ZMM halves, ZMM16-31) */
+    return (b & bit_AVX512F) && (lo & 0xE6u) == 0xE6u ? 2 : 1;
 #else
     return 0;
 #endif
@@ -520,6 +522,9 @@ void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda)
                  : mvg__ba_tri((size_t)d->st) + (size_t)d->C * mvg__ba_tri((size_t)d->ct)));
     }
     if (w->Kd) memset(w->Kd, 0, sizeof(mvg_real) * 90 * (size_t)d->C);
+#ifdef MVG__BA_KP
+    if (w->Kp && d->C > 1) memset(w->Kp, 0, sizeof(mvg_real) * 90 * mvg__ba_tri((size_t)d->C - 1));
+#endif
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
     for (i = 0; i < d->nb; i++) {                  /* lambda D, 1 on fixed */
         int bo = mvg__ba_boff(d, i);
@@ -627,6 +632,41 @@ ba_kron_pair_w(const double *Aa, const double *M, const double *Ab, const double
     }
 #undef BA_KW_ROW
 }
+
+/* The AVX-512 copy of the Kronecker pair kernel (c->wide 2, double): C
+ * summed as ba_kron_pair_w sums it, then each row s of the compact sums
+ * as an 8-lane and a 2-lane vector, c[t] - C[s] xx[t] (a multiply, then a
+ * subtract; 18 of each a pair where the AVX2 copy takes 27), C[s]
+ * broadcast from its row's store.  The same operations on every value as
+ * the plain copy: the same bits. */
+#define BA_KZ 1
+__attribute__((target("avx512f"))) static inline __attribute__((always_inline)) void
+ba_kron_pair_z(const double *Aa, const double *M, const double *Ab, __m512d x0, __m128d x1,
+               double *B, int ld, int inc)
+{
+    const __m256i m3 = _mm256_loadu_si256((const __m256i *)(const void *)ba_kw_mask);
+    const __m256d b0 = _mm256_maskload_pd(Ab, m3), b1 = _mm256_maskload_pd(Ab + 3, m3);
+    const __m256d t0 = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(M[0]), b0),
+                                     _mm256_mul_pd(_mm256_set1_pd(M[1]), b1));
+    const __m256d t1 = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(M[2]), b0),
+                                     _mm256_mul_pd(_mm256_set1_pd(M[3]), b1));
+    double Cs[12];
+    size_t step = (size_t)ld;
+    double *c = B;
+    int i, j;
+    for (i = 0; i < 3; i++)                 /* row i of C: C[3 i .. 3 i + 2] */
+        _mm256_storeu_pd(Cs + 4 * i, _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(Aa[i]), t0),
+                                                   _mm256_mul_pd(_mm256_set1_pd(Aa[3 + i]), t1)));
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            const __m512d cv = _mm512_set1_pd(Cs[4 * i + j]);
+            _mm512_storeu_pd(c, _mm512_sub_pd(_mm512_loadu_pd(c), _mm512_mul_pd(cv, x0)));
+            _mm_storeu_pd(c + 8, _mm_sub_pd(_mm_loadu_pd(c + 8),
+                                            _mm_mul_pd(_mm512_castpd512_pd128(cv), x1)));
+            c += step;
+            step += (size_t)inc;
+        }
+}
 #endif
 
 /* One camera pair of a point in the Kronecker form (c->kron,
@@ -730,6 +770,9 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
 #endif
 #define BA_PAIR_FIXES_WIDE BA_PAIR_FIXES
 #define BA_KPAIR_PLAIN() ba_kron_pair(oa->Ka, M, o->Ka, c->kxx, B, kl, ki);
+#ifdef BA_KZ
+#define BA_KPAIR_Z() ba_kron_pair_z(oa->Ka, M, o->Ka, kx0, kx1, B, kl, ki);
+#endif
 #ifdef BA_KW
 #define BA_KPAIR_WIDE() ba_kron_pair_w(oa->Ka, M, o->Ka, c->kxx, B, kl, ki);
 #else
@@ -746,6 +789,12 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
     }                                                                           \
     FIXES                                                                       \
     BA_PAIRS_LOOP(pt, BA_UPD_ANY)
+/* w.Kp's pairs (a, 0) (NULL without w.Kp): pair (a, b) at 90 (a (a - 1) / 2 + b) */
+#ifdef MVG__BA_KP
+#define BA_KP_ROW(c, a) ((c)->w.Kp ? (c)->w.Kp + ((a) ? 90 * mvg__ba_tri((size_t)(a) - 1) : 0) : NULL)
+#else
+#define BA_KP_ROW(c, a) NULL
+#endif
 /* The Kronecker pass (c->kron: ct 11, no shared block, the whole matrix):
  * the diagonal block by DIAG, the others by KP. */
 #define BA_KRON_LOOP(PT, KP)                                                    \
@@ -756,6 +805,8 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
         if (o->blk < 0 || o->blk > oa->blk) continue;                           \
         if (o->blk == oa->blk)                                                  \
             B = c->w.Kd + (size_t)o->blk * 90;                                  \
+        else if (Kp)                                                            \
+            B = Kp + (size_t)o->blk * 90;                                       \
         else {                                                                  \
             B = dense ? Ba + (size_t)o->blk * 11 : ba_block(c, oa->blk, o->blk, &ld, &inc); \
             kl = ld;                                                            \
@@ -766,8 +817,8 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
     }
 #define BA_KRON_BODY(KP)                                                        \
     int pt = c->d.pt, b, ld = 0, inc = 1, dense = !c->sp;                       \
-    mvg_real *Ba = NULL;                                                        \
-    if (dense) {                                                                \
+    mvg_real *Ba = NULL, *Kp = BA_KP_ROW(c, oa->blk);                           \
+    if (!Kp && dense) {                                                         \
         size_t r0 = (size_t)oa->blk * 11;                                       \
         ld = (int)r0 + 1;                                                       \
         Ba = c->w.R + r0 * (r0 + 1) / 2;                                        \
@@ -799,6 +850,20 @@ __attribute__((target("avx2"))) static void ba_pairs_kron_avx2(mvg__ba_ctx *c,
 {
     BA_KRON_BODY(BA_KPAIR_WIDE)
 }
+#ifdef BA_KZ
+__attribute__((target("avx512f"))) static void ba_pairs_kron_avx512(mvg__ba_ctx *c,
+                                                                   const mvg__ba_pobs *oa,
+                                                                   const mvg_real *Q,
+                                                                   const mvg__ba_pobs *ob,
+                                                                   int n, int self)
+{
+    const __m512d kx0 = _mm512_loadu_pd(c->kxx);
+    const __m128d kx1 = _mm_loadu_pd(c->kxx + 8);
+    {
+        BA_KRON_BODY(BA_KPAIR_Z)
+    }
+}
+#endif
 #endif
 #undef BA_PAIRS_BODY
 #undef BA_PAIRS_LOOP
@@ -815,6 +880,7 @@ __attribute__((target("avx2"))) static void ba_pairs_kron_avx2(mvg__ba_ctx *c,
 #undef BA_PAIR_F11
 #undef BA_KPAIR_PLAIN
 #undef BA_KPAIR_WIDE
+#undef BA_KPAIR_Z
 #undef BA_PT
 #undef BA_PAIR_T6
 #undef BA_PAIR_T9
@@ -825,6 +891,12 @@ void mvg__ba_red_sub_pairs(mvg__ba_ctx *c, const mvg__ba_pobs *oa, const mvg_rea
 {
 #ifdef BA_AVX2
     if (c->wide) {
+#ifdef BA_KZ
+        if (c->kron && c->wide == 2) {
+            ba_pairs_kron_avx512(c, oa, Q, ob, n, self);
+            return;
+        }
+#endif
         if (c->kron) ba_pairs_kron_avx2(c, oa, Q, ob, n, self);
         else ba_pairs_avx2(c, oa, Q, ob, n, self);
         return;
@@ -885,11 +957,16 @@ void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
             if (mvg__ba_cam_fixed(c, b)) continue;
             B = ba_block(c, a, b, &ld, &inc);
             if (!B) continue;                          /* (CHOLMOD: no such pair) */
-            for (s = 0, row = B, step = (size_t)ld; s < 9; s++) {
-                for (t = 0; t < 10; t++) S[10 * s + t] = row[t];
-                row += step;
-                step += (size_t)inc;
-            }
+#ifdef MVG__BA_KP
+            if (c->w.Kp)                               /* (summed there) */
+                S = BA_KP_ROW(c, a) + 90 * (size_t)b;
+            else
+#endif
+                for (s = 0, row = B, step = (size_t)ld; s < 9; s++) {
+                    for (t = 0; t < 10; t++) S[10 * s + t] = row[t];
+                    row += step;
+                    step += (size_t)inc;
+                }
             ba_kron_cols(fb, hb, col);
             for (q = 0, row = B, step = (size_t)ld; q < 11; q++) {
                 int m = q + (q >= ha);
