@@ -919,6 +919,38 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
  * 8)". */
 #define PROJ_GROSS_MULT MVG_R(1.0)
 
+/* ... and only where that test can tell a gross error from the noise.  n
+ * active observations of Gaussian noise (2-D, sigma a coordinate: P(r > z
+ * sigma) = exp(-z^2 / 2)) put one above z = 5 PROJ_GROSS_MULT sigma with
+ * probability ~ n exp(-z^2 / 2): where that is above PROJ_GROSS_ALARM
+ * (n > 13,481 at z = 5: no scene of the tables, the house, bench_robust's
+ * default scenes or tests/ident) the test says little about gross errors,
+ * and at 100 x 5000 (125,000 observations, a false alarm in ~37% of runs
+ * on the noise alone) it fired on every seed 1-8, mostly on the views
+ * resected since the last whole bundle: the Cauchy pass then cost 4-6
+ * solves over the whole scene and the least-squares rounds after it 4-6
+ * (8-12 in all), against 5-9 for the least-squares rounds alone, with the
+ * same Delta1 and RMS to the printed digits (docs/bench/pipeline.md "100 x 5000, session
+ * 11").  There the route without a gross error is taken: least squares,
+ * every observation re-tested against the threshold (so a gross error is
+ * still found and left out), least squares on the inliers while the
+ * verdicts change. */
+#define PROJ_GROSS_ALARM MVG_R(0.05)
+
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))    /* (its frame not under the bundles' chain) */
+#endif
+static int proj_gross_blind(const proj_ctx *c)
+{
+    mvg_real z = PROJ_GROSS_MULT * MVG__RECON_THR_MULT;
+    int k, n = 0;
+    for (k = 0; k < c->no; k++) {
+        const mvg_obs *ob = &c->t->obs[k];
+        n += c->act[k] && c->vok[ob->view] && c->pok[ob->track];
+    }
+    return (mvg_real)n * mvg_exp(-z * z / 2) > PROJ_GROSS_ALARM;
+}
+
 /* The final least-squares bundles of the robust route stop when a step
  * lowers the cost by at most PROJ_FINAL_EPS sigma^2: at the optimum the
  * cost is about m sigma^2 / 2 for m residuals (two per active
@@ -958,8 +990,9 @@ static mvg_real proj_final_ftol(const proj_ctx *c)
 static mvg_status proj_robust_final(proj_ctx *c, const mvg_recon_projective_options *o,
                                     mvg_ba_report *br)
 {
-    int changed, gross;
-    mvg_status st = mvg__recon_gross(c, PROJ_GROSS_MULT, &gross);
+    int changed, gross = 0;
+    mvg_status st = MVG_OK;
+    if (!proj_gross_blind(c)) st = mvg__recon_gross(c, PROJ_GROSS_MULT, &gross);
     if (st != MVG_OK) return st;
     if (gross) {
         /* Cauchy (a few steps: only the verdicts are wanted from it), then
