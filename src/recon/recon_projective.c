@@ -923,7 +923,7 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
  * active observations of Gaussian noise (2-D, sigma a coordinate: P(r > z
  * sigma) = exp(-z^2 / 2)) put one above z = 5 PROJ_GROSS_MULT sigma with
  * probability ~ n exp(-z^2 / 2): where that is above PROJ_GROSS_ALARM
- * (n > 13,481 at z = 5: no scene of the tables, the house, bench_robust's
+ * (n > 13,416 at z = 5: no scene of the tables, the house, bench_robust's
  * default scenes or tests/ident) the test says little about gross errors,
  * and at 100 x 5000 (125,000 observations, a false alarm in ~37% of runs
  * on the noise alone) it fired on every seed 1-8, mostly on the views
@@ -936,19 +936,21 @@ static mvg_status proj_robust_bundle(proj_ctx *c, int iter, mvg_real ftol, mvg_r
  * still found and left out), least squares on the inliers while the
  * verdicts change. */
 #define PROJ_GROSS_ALARM MVG_R(0.05)
+/* exp(-z^2 / 2) for z = 5 PROJ_GROSS_MULT = 5 (a constant: no exp in the
+ * microcontroller programs' flash; change it with PROJ_GROSS_MULT) */
+#define PROJ_GROSS_TAIL MVG_R(3.7266531720786709e-06)
 
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((noinline))    /* (its frame not under the bundles' chain) */
 #endif
 static int proj_gross_blind(const proj_ctx *c)
 {
-    mvg_real z = PROJ_GROSS_MULT * MVG__RECON_THR_MULT;
     int k, n = 0;
     for (k = 0; k < c->no; k++) {
         const mvg_obs *ob = &c->t->obs[k];
         n += c->act[k] && c->vok[ob->view] && c->pok[ob->track];
     }
-    return (mvg_real)n * mvg_exp(-z * z / 2) > PROJ_GROSS_ALARM;
+    return (mvg_real)n * PROJ_GROSS_TAIL > PROJ_GROSS_ALARM;
 }
 
 /* The final least-squares bundles of the robust route stop when a step
