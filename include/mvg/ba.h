@@ -292,8 +292,11 @@ typedef struct mvg_ba_problem {
      * given).  Arena with MVG_BA_DENSE / MVG_BA_CHOLMOD: 16 reals less an
      * observation (6 for A instead of 22 for Jc), 102 more a camera (the
      * diagonal blocks' sums, 90, and the gradient's ambient terms, 12)
-     * and 90 once (one block's sums while it is expanded); with MVG_BA_CG
-     * the same as without. */
+     * and 90 once (one block's sums while it is expanded); with
+     * MVG_BA_DENSE in builds not for size (not -Os / -Oz) also 90 a pair
+     * of cameras, n_cams (n_cams - 1) / 2 pairs (their sums, held apart
+     * from the reduced matrix until it is expanded: 3.6 MB in double at
+     * 100 cameras); with MVG_BA_CG the same as without. */
     const unsigned char *cam_held;
 } mvg_ba_problem;
 
