@@ -600,6 +600,13 @@ static mvg_status pl_alloc(pl_state *s)
     return MVG_OK;
 }
 
+/* out of line (GCC): with link-time optimisation its 856-byte M7 frame
+ * (the size query, run by the entry's arena check) was merged into the
+ * entry's, on the pipeline's deepest stack chain (docs/bench/embedded.md
+ * "LTO, session 11") */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 size_t mvg_reconstruct_uncalibrated_workspace(const mvg_tracks *t, const mvg_reconstruct_options *o)
 {
     mvg_reconstruct_options od;
