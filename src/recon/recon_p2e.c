@@ -421,6 +421,12 @@ mvg_status mvg_recon_upgrade(const mvg_tracks *t, const mvg_projective *pr,
     return mvg__recon_upgrade_sel(t, NULL, pr, K, v, out, ws);
 }
 
+/* out of line (GCC): with link-time optimisation its 560-byte M7 frame
+ * was merged into its one caller's on the pipeline's deepest stack chain
+ * (pl_finals, 344 -> 880 bytes; docs/bench/embedded.md "LTO, session 11") */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 mvg_status mvg__recon_upgrade_sel(const mvg_tracks *t, const unsigned char *sel,
                                   const mvg_projective *pr, const mvg_real K[9],
                                   const mvg_real v[3], mvg_euclidean *out, mvg_arena *ws)
