@@ -328,6 +328,13 @@ size_t mvg_fundamental_7pt_workspace(void)
     return mvg_arena_query(&m, f7_plan(&m, &A));
 }
 
+/* out of line (GCC): with link-time optimisation its 872-byte M7 frame
+ * was merged into the F RANSAC's, which then calls the 8-point solver on
+ * top of it on the pipeline's deepest stack chain (docs/bench/embedded.md
+ * "LTO, session 11") */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 mvg_status mvg_fundamental_7pt(const mvg_real *x1, int ld1, const mvg_real *x2, int ld2,
                                mvg_real F[27], int *nsol, mvg_arena *ws)
 {
