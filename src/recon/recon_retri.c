@@ -28,6 +28,13 @@ size_t mvg__recon_retri_workspace(int nv)
     return mvg_arena_query(&a, retri_plan(nv, &a, &P, &x, &vis));
 }
 
+/* out of line (GCC): with link-time optimisation its frame and the DLT
+ * triangulation's were merged into its one caller's (pl_finals), under
+ * which stage 6's bundle runs on the pipeline's deepest stack chain
+ * (docs/bench/embedded.md "LTO, session 11") */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 mvg_status mvg__recon_retriangulate(const mvg_tracks *t, const int *tptr, const int *tobs,
                                     const mvg_euclidean *e, mvg_real *X, mvg_arena *ws)
 {
