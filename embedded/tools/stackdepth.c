@@ -14,6 +14,22 @@
  *                                  -fdump-tree-optimized-lineno files of the
  *                                  same compilation, DATA those of TAKEN
  *                                  referenced from a data section (see below)
+ *   ... -s SYMS ROOT file.ci...    and identical code folded: SYMS holds the
+ *                                  linked program's function symbols as
+ *                                  "ADDRESS SYMBOL" lines (nm's); a node
+ *                                  without a frame whose symbol shares an
+ *                                  address with a function of the graph is
+ *                                  taken as that function (read_folded)
+ *
+ * Link-time optimisation (issue 22, session 11): the .ci, .su and GIMPLE
+ * files of an LTO link (-flto-partition=one: one ltrans unit, whose nodes
+ * are "unit.o:SYMBOL") are read as those of separate objects are.  ROOT
+ * may then be a static function's name: the one node "file:ROOT" or
+ * "file:ROOT.<clone suffix>" (e.g. "run.constprop.0").  Symbols that the
+ * dumps print under another name (LTO's "f.lto_priv.N" for statics of two
+ * files sharing a name, clones "f.constprop.0") are matched to the dumps
+ * through the ";; Function NAME (SYMBOL, ...)" headers; a printed name
+ * that two taken symbols share stands for both (taken_mask).
  *
  * Prints "depth BYTES ROOT" and the chain (frame bytes per function).
  * Calls to functions without frame information (libc, libgcc) count 0 and
@@ -106,6 +122,46 @@ typedef struct fnar {
 static fnar fns[MAXN];
 static int nfns;
 static int have_dumps;
+/* -d: the functions whose symbol (the call graph's and the relocations'
+ * name) differs from the name the dumps print for them: ";; Function NAME
+ * (SYMBOL, ...)".  Link-time optimisation renames the static functions of
+ * two files that share a name ("rot_rows.lto_priv.0", "...lto_priv.1":
+ * both printed "rot_rows"), and clones are "f.constprop.0" printed
+ * "f.constprop". */
+typedef struct alias {
+    char sym[128], name[128];
+} alias;
+static alias aliases[MAXN];
+static int naliases;
+
+/* the dumps' name of symbol sym (sym itself when it has no other) */
+static const char *dump_name(const char *sym)
+{
+    int k;
+    for (k = 0; k < naliases; k++)
+        if (strcmp(aliases[k].sym, sym) == 0) return aliases[k].name;
+    return sym;
+}
+
+static void read_alias(const char *line)
+{
+    /* ";; Function NAME (SYMBOL, funcdef_no=..." */
+    const char *n = line + 12, *p = strchr(n, ' '), *q, *e;
+    size_t nl, sl;
+    if (!p || p[1] != '(') return;
+    nl = (size_t)(p - n);
+    q = p + 2;
+    e = q + strcspn(q, ",)");
+    sl = (size_t)(e - q);
+    if (nl == 0 || sl == 0 || nl >= sizeof aliases[0].name || sl >= sizeof aliases[0].sym) return;
+    if (nl == sl && strncmp(n, q, nl) == 0) return;
+    if (naliases == MAXN) { fprintf(stderr, "stackdepth: too many renamed functions\n"); exit(1); }
+    memcpy(aliases[naliases].sym, q, sl);
+    aliases[naliases].sym[sl] = 0;
+    memcpy(aliases[naliases].name, n, nl);
+    aliases[naliases].name[nl] = 0;
+    naliases++;
+}
 
 static int is_taken(const char *name)
 {
@@ -269,6 +325,7 @@ static void read_dump_fns(const char *path)
     while (fgets(line, sizeof line, f)) {
         if (strncmp(line, ";; Function ", 12) == 0) {
             size_t n = strcspn(line + 12, " (\n");
+            read_alias(line);
             if (n >= sizeof want - 4) n = sizeof want - 4;
             want[0] = ' ';
             memcpy(want + 1, line + 12, n);
@@ -342,11 +399,29 @@ static uint64_t escaped;       /* functions stored other than in a named field *
 static uint64_t stored;        /* every function stored anywhere in memory     */
 static int flow_ready;
 
+/* the taken functions that name (as the dumps print it) can be: the
+ * symbol itself, or each symbol printed so (two renamed statics print one
+ * name: both) */
+static uint64_t taken_mask(const char *name)
+{
+    uint64_t m = 0;
+    int k;
+    for (k = 0; k < ntaken && k < 64; k++)
+        if (strcmp(taken[k], name) == 0 || strcmp(dump_name(taken[k]), name) == 0) m |= (uint64_t)1 << k;
+    return m;
+}
+
 static int taken_index(const char *name)
+{
+    return taken_mask(name) ? 0 : -1;
+}
+
+/* the taken function that is symbol sym, -1 none */
+static int taken_sym(const char *sym)
 {
     int k;
     for (k = 0; k < ntaken && k < 64; k++)
-        if (strcmp(taken[k], name) == 0) return k;
+        if (strcmp(taken[k], sym) == 0) return k;
     return -1;
 }
 
@@ -745,7 +820,7 @@ static uint64_t flow_ssa(int fn, const char *tok, size_t n)
 static uint64_t flow_value(int fn, const char *tok, size_t n)
 {
     char name[128], field[64];
-    int k, addr = 0;
+    int addr = 0;
     while (n && *tok == ' ') tok++, n--;
     while (n && tok[n - 1] == ' ') n--;
     if (n == 0 || n >= sizeof name) return FLOW_ALL;
@@ -756,7 +831,7 @@ static uint64_t flow_value(int fn, const char *tok, size_t n)
                   name[0] == '-' || name[0] == '"' || strcmp(name, "Nan") == 0 ||
                   strcmp(name, "Inf") == 0))
         return 0;                                           /* a constant */
-    if ((k = taken_index(name)) >= 0) return (uint64_t)1 << k;
+    if (taken_mask(name)) return taken_mask(name);
     if (dfunc_index(name) >= 0) return 0;                   /* not in the program's taken list */
     if (addr) return 0;                                     /* the address of data */
     if (is_ssa(name, n)) return flow_ssa(fn, name, n);
@@ -1265,9 +1340,9 @@ static int site_may_call(int s, int j)
     const char *p = strrchr(nodes[j].name, ':');
     int k, t;
     if (s < 0 || sites[s].nargs < 0 || sites[s].mixed) return 1;
-    t = taken_index(p ? p + 1 : nodes[j].name);
+    t = taken_sym(p ? p + 1 : nodes[j].name);
     if (t >= 0 && sites[s].flow != FLOW_ALL && !(sites[s].flow & ((uint64_t)1 << t))) return 0;
-    k = fn_index(p ? p + 1 : nodes[j].name);
+    k = fn_index(dump_name(p ? p + 1 : nodes[j].name));
     return k < 0 || fns[k].nparams < 0 || fns[k].nparams == sites[s].nargs;
 }
 
@@ -1315,6 +1390,59 @@ static long depth(int i)
     return nodes[i].depth;
 }
 
+/* -s: symbols at one address are one function's code (identical code
+ * folding - GCC's -fipa-icf, at link time across files too - leaves the
+ * folded function a second symbol of the kept one's code, and the call
+ * graph a node with no frame for it): a node without frame information
+ * whose symbol shares its address, in the linked program's symbol table
+ * (file SYMS: "ADDRESS SYMBOL" lines, nm's), with a function of the graph
+ * calls that function (every such one: its depth is theirs). */
+static void read_folded(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char line[512], (*sym)[128];
+    unsigned long *adr;
+    int ns = 0, i, a, b, j;
+    if (!f) { fprintf(stderr, "stackdepth: cannot open %s\n", path); exit(1); }
+    sym = malloc(sizeof *sym * MAXN);
+    adr = malloc(sizeof *adr * MAXN);
+    if (!sym || !adr) exit(1);
+    while (fgets(line, sizeof line, f) && ns < MAXN) {
+        char name[256];
+        unsigned long v;
+        if (sscanf(line, "%lx %255s", &v, name) != 2 || strlen(name) >= sizeof sym[0]) continue;
+        memcpy(sym[ns], name, strlen(name) + 1);
+        adr[ns++] = v & ~1ul;                  /* the Thumb bit */
+    }
+    fclose(f);
+    for (i = 0; i < nn; i++) {
+        const char *p = strrchr(nodes[i].name, ':');
+        p = p ? p + 1 : nodes[i].name;
+        if (nodes[i].bytes >= 0 || i == indirect || nodes[i].site >= 0) continue;
+        for (a = 0; a < ns; a++) {
+            if (strcmp(sym[a], p) != 0) continue;
+            for (b = 0; b < ns; b++) {
+                if (b == a || adr[b] != adr[a]) continue;
+                for (j = 0; j < nn; j++) {
+                    const char *q = strrchr(nodes[j].name, ':');
+                    q = q ? q + 1 : nodes[j].name;
+                    if (j != i && nodes[j].bytes >= 0 && strcmp(q, sym[b]) == 0 && ne < MAXE) {
+                        esrc[ne] = i;
+                        edst[ne] = j;
+                        elabel[ne][0] = 0;
+                        esite[ne] = -1;
+                        ne++;
+                        nodes[i].bytes = 0;
+                        printf("folded: %s is %s's code\n", nodes[i].name, nodes[j].name);
+                    }
+                }
+            }
+        }
+    }
+    free(sym);
+    free(adr);
+}
+
 static void report(int root)
 {
     int i, k;
@@ -1328,7 +1456,7 @@ static void report(int root)
 int main(int argc, char **argv)
 {
     int i, all = 0, root = -1, first = 2;
-    const char *dumps = NULL;
+    const char *dumps = NULL, *folded = NULL;
     if (argc >= 3 && strcmp(argv[1], "-t") == 0) {
         read_taken(argv[2]);
         argv += 2;
@@ -1344,20 +1472,41 @@ int main(int argc, char **argv)
         argv += 2;
         argc -= 2;
     }
+    if (argc >= 3 && strcmp(argv[1], "-s") == 0) {
+        folded = argv[2];
+        argv += 2;
+        argc -= 2;
+    }
     if (argc < 3 || (dumps && ntaken < 0)) {
-        fprintf(stderr, "usage: stackdepth [-t TAKEN [-d DUMPS [-e DATA_TAKEN]]] ROOT|-a file.ci...\n");
+        fprintf(stderr, "usage: stackdepth [-t TAKEN [-d DUMPS [-e DATA_TAKEN]]] [-s SYMS] ROOT|-a file.ci...\n");
         return 1;
     }
     all = strcmp(argv[1], "-a") == 0;
     for (i = first; i < argc; i++) read_ci(argv[i]);
     indirect = find("__indirect_call", 0);
     if (dumps && indirect >= 0) read_dumps(dumps);
+    if (folded) read_folded(folded);
     if (all) {
         long best = -1;
         for (i = 0; i < nn; i++)
             if (nodes[i].bytes >= 0 && depth(i) > best) { best = nodes[i].depth; root = i; }
     } else {
         root = find(argv[1], 0);
+        if (root < 0) {
+            /* a static root: "file:ROOT" (an LTO unit's "unit.o:ROOT"), or
+             * its one clone "file:ROOT.constprop.0" and the like, if one */
+            size_t rl = strlen(argv[1]);
+            int n = 0;
+            for (i = 0; i < nn; i++) {
+                const char *q = strrchr(nodes[i].name, ':');
+                q = q ? q + 1 : nodes[i].name;
+                if (nodes[i].bytes >= 0 && strncmp(q, argv[1], rl) == 0 && (q[rl] == 0 || q[rl] == '.')) {
+                    root = i;
+                    n++;
+                }
+            }
+            if (n > 1) { fprintf(stderr, "stackdepth: %s names %d functions\n", argv[1], n); return 1; }
+        }
         if (root < 0) { fprintf(stderr, "stackdepth: %s not in the call graph\n", argv[1]); return 1; }
         depth(root);
     }
