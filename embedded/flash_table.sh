@@ -1,13 +1,20 @@
 #!/bin/bash
 # embedded/flash_table.sh - the M7 pipeline program's flash by contributor
 # (markdown on stdout): what embedded/bench.sh puts in docs/bench/embedded.md
-# under "Flash", from build/embedded/m7/pipeline_min.elf and its link map
-# (make build/embedded/m7/pipeline_min.elf; the -flto figure from
-# build/embedded/m7-lto/pipeline_min.elf when it exists).
+# under "Flash", from the plain (non-LTO) program and its link map, whose
+# input sections name the library's objects: build/embedded/m7/
+# pipeline_min-nolto.elf when the M7 program is built with -flto
+# (mk/embedded.mk, EMB_LTO_TARGETS: the default), else pipeline_min.elf;
+# the -flto figure from build/embedded/m7/pipeline_min.elf then.
 set -eu
 D=${EMB_DIR:-build/embedded}
-P=$D/m7/pipeline_min.elf
-L=$D/m7-lto/pipeline_min.elf
+if [ -f $D/m7/pipeline_min-nolto.elf ]; then
+    P=$D/m7/pipeline_min-nolto.elf
+    L=$D/m7/pipeline_min.elf
+else
+    P=$D/m7/pipeline_min.elf
+    L=/nonexistent
+fi
 [ -f $P ] || { echo "flash_table.sh: $P missing (make $P)" >&2; exit 1; }
 flash=$(arm-none-eabi-size -A $P | awk '$1 == ".text" || $1 == ".data" || $1 == ".ARM.exidx" || $1 ~ /^\.rodata/ { s += $2 } END { print s }')
 # input sections (.text*, .rodata*) kept by --gc-sections: bytes object

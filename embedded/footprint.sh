@@ -13,39 +13,100 @@ sizes() { # objects... -> "text data bss" totals
     if [ $# -eq 0 ]; then echo "0 0 0"; return; fi
     arm-none-eabi-size -t "$@" | tail -1 | awk '{print $1, $2, $3}'
 }
-taken_list() { # target -> file: the functions of its minimal program whose
+# A program linked with -flto (mk/embedded.mk, EMB_LTO_TARGETS) has its
+# frames, call graph, GIMPLE and object beside it (PROGRAM.ltrans0.ltrans.*,
+# one partition); the plain program those of its objects.
+is_lto() { [ -f "$1.ltrans0.ltrans.ci" ]; }
+reloc_objs() { # program target -> the objects whose relocations it links
+    if is_lto $1; then ls $1.ltrans*.ltrans.o; else ls $D/$2/libmvg.a $D/$2/fp/*.o; fi
+}
+taken_list() { # program target -> file: the functions of the program whose
     # address is taken (a data relocation - table entry or literal pool - of a
     # linked object, not a call), the candidates of every indirect call for
     # embedded/tools/stackdepth -t
-    local t=$1 f=$D/$1/fp/taken.txt
-    arm-none-eabi-nm $D/$t/pipeline_min.elf | awk '$2 ~ /^[tTwW]$/ {print $3}' | sort -u > $f.syms
-    for o in $D/$t/libmvg.a $D/$t/fp/*.o; do arm-none-eabi-objdump -r $o; done |
+    local P=$1 t=$2 f=$1.taken.txt
+    arm-none-eabi-nm $P | awk '$2 ~ /^[tTwW]$/ {print $3}' | sort -u > $f.syms
+    for o in $(reloc_objs $P $t); do arm-none-eabi-objdump -r $o; done |
         awk '/^RELOCATION RECORDS FOR/ {sec=$4; next}
              sec !~ /debug|exidx|ARM.attributes/ && $2 ~ /R_ARM_ABS32|MOVW|MOVT|PREL31/ {print $3}' |
         sed 's/[+-]0x[0-9a-f]*$//' | sort -u | comm -12 $f.syms - > $f
     rm -f $f.syms
     echo $f
 }
-taken_data_list() { # target -> file: those of them referenced from a data
+taken_data_list() { # program target -> file: those of them referenced from a data
     # section (a static initializer: not seen in the GIMPLE dumps, so taken as
     # reaching every indirect call; stackdepth -e)
-    local t=$1 f=$D/$1/fp/taken_data.txt
-    for o in $D/$t/libmvg.a $D/$t/fp/*.o; do arm-none-eabi-objdump -r $o; done |
+    local P=$1 t=$2 f=$1.taken_data.txt
+    for o in $(reloc_objs $P $t); do arm-none-eabi-objdump -r $o; done |
         awk '/^RELOCATION RECORDS FOR/ {sec=$4; next}
              sec !~ /debug|exidx|ARM.attributes|^\[\.text/ && $2 ~ /R_ARM_ABS32|MOVW|MOVT|PREL31/ {print $3}' |
-        sed 's/[+-]0x[0-9a-f]*$//' | sort -u | comm -12 $D/$t/fp/taken.txt - > $f
+        sed 's/[+-]0x[0-9a-f]*$//' | sort -u | comm -12 $1.taken.txt - > $f
     echo $f
 }
-dump_list() { # target -> file: its GIMPLE dumps (-fdump-tree-optimized-lineno)
+code_section_refs() { # program target -> the relocations (outside debug
+    # information) against a code section's symbol instead of a function's:
+    # an address in code the taken list cannot name (none is expected: the
+    # assembler keeps Thumb functions' own symbols in relocations)
+    for o in $(reloc_objs $1 $2); do arm-none-eabi-objdump -r $o; done |
+        awk '/^RELOCATION RECORDS FOR/ {sec=$4; next}
+             sec !~ /debug|exidx|ARM.attributes/ && $2 ~ /R_ARM_ABS32|MOVW|MOVT|PREL31/ && $3 ~ /^\.text/ {print sec, $3}' | sort -u
+}
+dump_list() { # program target -> file: its GIMPLE dumps (-fdump-tree-optimized-lineno)
     # of the library and the program's objects, for stackdepth -d
-    local t=$1 f=$D/$1/fp/dumps.txt
-    ls $D/$t/src/*/*.optimized $D/$t/fp/pipeline_min.c.*.optimized $D/$t/fp/workload.c.*.optimized > $f
+    local P=$1 t=$2 f=$1.dumps.txt
+    if is_lto $P; then ls $P.ltrans*.optimized > $f
+    else ls $D/$t/src/*/*.optimized $D/$t/fp/pipeline_min.c.*.optimized $D/$t/fp/workload.c.*.optimized > $f; fi
     echo $f
 }
-sd_args() { # target -> stackdepth's options and call graphs for main
-    local t=$1 tk
-    tk=$(taken_list $t)
-    echo "-t $tk -d $(dump_list $t) -e $(taken_data_list $t) main $(ls $D/$t/src/*/*.ci $D/$t/fp/pipeline_min.ci $D/$t/fp/workload.ci 2>/dev/null)"
+sym_list() { # program -> file: its function symbols and addresses (stackdepth -s:
+    # identical code folded into one function leaves two symbols at one address)
+    arm-none-eabi-nm $1 | awk '$2 ~ /^[tTwW]$/ {print $1, $3}' > $1.syms.txt
+    echo $1.syms.txt
+}
+leaf_ci() { # program -> file: the frames of the functions the call graphs
+    # name without stack information (libc's memcpy, memset, ...), read from
+    # the program's disassembly, as call-graph nodes for stackdepth: a
+    # function counts when every branch of its code stays inside it (no call,
+    # no jump into other code) and sp moves only by push/vpush/stmdb/
+    # pre-indexed stores/sub sp,#N (their sum is its frame); else it is left
+    # out (counted 0 by stackdepth and listed as external)
+    local P=$1 f=$1.leaves.ci names
+    names=$(cat $(if is_lto $P; then ls $P.ltrans*.ltrans.ci; else ls $D/$2/src/*/*.ci $D/$2/fp/*.ci; fi) |
+            awk '/^node:/ && !/ bytes \(/ { if (match($0, /title: "[^":]*"/)) print substr($0, RSTART + 8, RLENGTH - 9) }' | sort -u)
+    : > $f
+    for n in $names; do
+        arm-none-eabi-objdump -d --no-show-raw-insn $P | awk -v want="<$n>:" '
+            function hex(h,   i, v, c) { v = 0; h = tolower(h); for (i = 1; i <= length(h); i++) { c = index("0123456789abcdef", substr(h, i, 1)) - 1; if (c < 0) return -1; v = v * 16 + c }; return v }
+            function regs(s,   a, i, k, r, m, lo, hi) { sub(/.*\{/, "", s); sub(/\}.*/, "", s); k = split(s, a, ","); m = 0
+                for (i = 1; i <= k; i++) { r = a[i]; gsub(/ /, "", r)
+                    if (r ~ /-/) { split(r, b, "-"); lo = substr(b[1], 2) + 0; hi = substr(b[2], 2) + 0; m += (hi - lo + 1) * (r ~ /^d/ ? 8 : 4) }
+                    else m += (r ~ /^d/ ? 8 : 4) }
+                return m }
+            $2 == want { on = 1; lo = hex($1); next }
+            on && /^$/ { done = 1; exit }
+            on && $1 ~ /^[0-9a-f]+:$/ && $2 !~ /^\./ {
+                a = $1; sub(/:$/, "", a); hi = hex(a) + 4; op = $2; if (op != "nop") last = $0
+                if (op ~ /^(push|vpush)/ || (op ~ /^stmdb/ && $3 ~ /^sp!/)) fr += regs($0)
+                else if (op ~ /^str/ && $0 ~ /\[sp, #-[0-9]+\]!/) { x = $0; sub(/.*\[sp, #-/, "", x); fr += x + 0 }
+                else if (op ~ /^sub/ && $3 ~ /^sp,/) { if ($0 ~ /#[0-9]+/) { x = $0; sub(/.*#/, "", x); fr += x + 0 } else bad = 1 }
+                else if ($3 ~ /^sp,/ && op !~ /^(add|ldr|pop|vpop|ldm)/) bad = 1
+                if (op ~ /^(bl|blx)(\.|$)/ || (op ~ /^b/ && op !~ /^(bic|bfc|bfi)/ && $3 !~ /^lr$/ && $3 !~ /^[0-9a-f]+$/)) bad = 1
+                if ((op ~ /^b/ && op !~ /^(bic|bfc|bfi|bx)/ && $3 ~ /^[0-9a-f]+$/) || op ~ /^cbn?z/) { t = (op ~ /^cb/) ? $4 : $3; t = hex(t); tg[++nt] = t }
+                if (op ~ /^cbn?z/) { x = $3; sub(/,.*/, "", x); t = hex($4) }
+            }
+            END { if (!done && !on) exit; for (i = 1; i <= nt; i++) if (tg[i] < lo || tg[i] >= hi) bad = 1
+                  # the last instruction returns or branches (no falling into the next symbol)
+                  split(last, l, " "); if (!(l[2] ~ /^(bx|pop|ldmia\.w|b|b\.n|b\.w)$/ && (l[2] !~ /^(pop|ldm)/ || last ~ /pc/) && (l[2] != "bx" || l[3] == "lr"))) bad = 1
+                  if (!bad) printf "node: { title: \"%s\" label: \"%s\\nthe linked program, disassembly\\n%d bytes (static)\" }\n", substr(want, 2, length(want) - 3), substr(want, 2, length(want) - 3), fr }' >> $f
+    done
+    echo $f
+}
+sd_args() { # program target [root] -> stackdepth's options and call graphs
+    local P=$1 t=$2 tk cis
+    tk=$(taken_list $P $t)
+    if is_lto $P; then cis=$(ls $P.ltrans*.ltrans.ci)
+    else cis=$(ls $D/$t/src/*/*.ci $D/$t/fp/pipeline_min.ci $D/$t/fp/workload.ci 2>/dev/null); fi
+    echo "-t $tk -d $(dump_list $P $t) -e $(taken_data_list $P $t) -s $(sym_list $P) ${3:-main} $cis $(leaf_ci $P $t)"
 }
 probe_field() { # log kind(probe|query) n m field: first matching line
     awk -v k="$2" -v n="$3" -v m="$4" -v f="$5" '$1==k && $2==n && $3==m {
@@ -116,17 +177,27 @@ echo "(vector table, .data copy, .bss clear, FPU enable, semihosting exit)."
 echo
 echo "| target | .text | .data | .bss | FLASH (.text + .data) | static RAM (.data + .bss) |"
 echo "|---|---:|---:|---:|---:|---:|"
-echo "| m7 | $ptx | $pda | $pbs | $flash | $((pda + pbs)) |"
-arm-none-eabi-size $D/m4f/pipeline_min.elf | tail -1 | awk '{printf "| m4f | %d | %d | %d | %d | %d |\n", $1, $2, $3, $1 + $2, $2 + $3}'
-if [ -f $D/m7-lto/pipeline_min.elf ]; then
-    arm-none-eabi-size $D/m7-lto/pipeline_min.elf | tail -1 | awk '{printf "| m7, built with -flto | %d | %d | %d | %d | %d |\n", $1, $2, $3, $1 + $2, $2 + $3}'
-fi
+lto_tag() { if is_lto $1; then echo ", -flto"; fi; }
+echo "| m7$(lto_tag $P) | $ptx | $pda | $pbs | $flash | $((pda + pbs)) |"
+arm-none-eabi-size $D/m4f/pipeline_min.elf | tail -1 | awk -v tag="$(lto_tag $D/m4f/pipeline_min.elf)" '{printf "| m4f%s | %d | %d | %d | %d | %d |\n", tag, $1, $2, $3, $1 + $2, $2 + $3}'
+for t in m7 m4f; do
+    if [ -f $D/$t/pipeline_min-nolto.elf ]; then
+        arm-none-eabi-size $D/$t/pipeline_min-nolto.elf | tail -1 | awk -v t=$t '{printf "| %s, without -flto | %d | %d | %d | %d | %d |\n", t, $1, $2, $3, $1 + $2, $2 + $3}'
+    fi
+done
 echo
 echo ".bss holds the program's own buffers: the ${arena_buf:-?}-byte arena, the 15 x 50 observations and the output arrays."
-echo "The -flto row: library, workload and program compiled with \`-Os -flto\` and linked with"
-echo "\`-flto\` (what a firmware built with link-time optimisation links; cross-module inlining"
-echo "and constant propagation of the options structs). The summary line below is the"
-echo "plain build's."
+if is_lto $P; then
+    echo "The -flto rows (the default: mk/embedded.mk, EMB_LTO_TARGETS=${EMB_LTO_TARGETS:-}): library, workload and program"
+    echo "compiled with the library's flags and \`-flto\` (${EMB_O2_SRC:-no file} at \`-O2\`, as in the plain build), linked"
+    echo "with \`-flto -flto-partition=one\`: what a firmware built with link-time optimisation links (cross-module"
+    echo "inlining, constant propagation of the options structs, identical code folded). The rows without -flto: the"
+    echo "same program linked from the plain objects and libmvg.a. The summary line at the end is the -flto program's;"
+    echo "its stack bound is computed from the code as linked (the LTO unit's frames and call graph, below)."
+    PM=$D/m7/pipeline_min-nolto.elf
+else
+    PM=$P
+fi
 echo
 # input-section lines of the map: " .text.f  0xADDR  0xSIZE  object" (long
 # section names put address/size/object on the next line); printed as
@@ -147,7 +218,7 @@ lib_members() { # map archive-regex
 }
 libm_members=$(lib_members $P.map 'libm\.a\(')
 libgcc_members=$(lib_members $P.map 'libgcc\.a\(')
-libmvg_bytes=$(map_sections $P.map | awk '$2 ~ /libmvg\.a\(/ { t += $1 } END { print t + 0 }')
+libmvg_bytes=$(map_sections $PM.map | awk '$2 ~ /libmvg\.a\(/ { t += $1 } END { print t + 0 }')
 read -r big_sz big_fn <<<"$(arm-none-eabi-nm -S --size-sort -t d $P | awk '$3 ~ /[tT]/' | tail -1 | awk '{print $2 + 0, $4}')"
 echo "The optimisation level is already the small one: the library objects at \`-O2\` make the"
 echo "M7 program ~10 KB larger; GCC 12's \`-Oz\` gives the same code as \`-Os\` here. No printf"
@@ -188,17 +259,17 @@ if [ $flash -le 65536 ]; then
         echo "(with its QR least squares, ~4.5 KB); both general solvers stay in the library."
     fi
 else
-    echo "The program is $flash bytes, $((flash - 65536)) above the 64 KB aim; $libmvg_bytes of them are the"
-    echo "library's own code, so what remains is in the stages themselves (the largest function is"
+    echo "The program is $flash bytes, $((flash - 65536)) above the 64 KB aim; $libmvg_bytes of the plain link's"
+    echo "($PM) are the library's own code, so what remains is in the stages themselves (the largest function is"
     echo "$big_fn, $big_sz bytes), not in flags, dead code (--gc-sections drops it) or runtime libraries."
 fi
 echo
 echo "Where the M7 program's flash goes (input sections kept by \`--gc-sections\`, from the link map"
-echo "$P.map; .text and .rodata):"
+echo "$PM.map; .text and .rodata$(if [ "$PM" != "$P" ]; then echo "; the plain link's: the -flto one has the library, workload and main in one LTO unit"; fi)):"
 echo
 echo "| from | bytes |"
 echo "|---|---:|"
-map_sections $P.map | awk -v libm="$libm_members" -v libgcc="$libgcc_members" -v libc="$(lib_members $P.map 'libc_nano\.a\(')" '{
+map_sections $PM.map | awk -v libm="$libm_members" -v libgcc="$libgcc_members" -v libc="$(lib_members $PM.map 'libc_nano\.a\(')" '{
         if ($2 ~ /libmvg\.a\(/) k = "libmvg.a (the library)"
         else if ($2 ~ /libm\.a/) k = "libm.a (newlib; members: " libm ")"
         else if ($2 ~ /libgcc/) k = "libgcc.a (" libgcc ")"
@@ -207,7 +278,7 @@ map_sections $P.map | awk -v libm="$libm_members" -v libgcc="$libgcc_members" -v
         tot[k] += $1 }
      END { for (k in tot) printf "| %s | %d |\n", k, tot[k] }' | sort -t'|' -k3,3nr
 echo
-echo "Library objects by size in that program: $(map_sections $P.map | awk '$2 ~ /libmvg\.a\(/ {
+echo "Library objects by size in that program: $(map_sections $PM.map | awk '$2 ~ /libmvg\.a\(/ {
         o = $2; sub(/.*\(/, "", o); sub(/\)$/, "", o); lay[o] += $1 }
      END { for (o in lay) printf "%d %s\n", lay[o], o }' | sort -nr | head -12 | awk '{printf "%s%s %d", (NR>1?", ":""), $2, $1}')."
 echo
@@ -220,11 +291,17 @@ echo
 echo "## Worst-case stack depth"
 echo
 set +e
-sdout=$($SD $(sd_args m7)); sdrc=$?
+sdout=$($SD $(sd_args $P m7)); sdrc=$?
 set -e
 stack_static=$(echo "$sdout" | awk '$1=="depth" {print $2; exit}')
-echo "Static, from the \`-fcallgraph-info=su\` call graph of the library and the M7 program (embedded/tools/stackdepth.c);"
-echo "each indirect call bounded by the deepest of the functions whose address the program takes ($(tr '\n' ' ' < $D/m7/fp/taken.txt | sed 's/ $//'))"
+secrefs=$(code_section_refs $P m7)
+if is_lto $P; then
+    echo "Static, from the \`-fcallgraph-info=su\` call graph of the M7 program as linked with \`-flto\` (the frames and"
+    echo "calls of the LTO unit's code, $P.ltrans0.ltrans.su and .ci, written at the link; embedded/tools/stackdepth.c);"
+else
+    echo "Static, from the \`-fcallgraph-info=su\` call graph of the library and the M7 program (embedded/tools/stackdepth.c);"
+fi
+echo "each indirect call bounded by the deepest of the functions whose address the program takes ($(tr '\n' ' ' < $P.taken.txt | sed 's/ $//'))"
 echo "that take as many parameters as the call passes and whose value can reach the call: both read from GCC's"
 echo "GIMPLE of the same build (\`-fdump-tree-optimized-lineno\`: the call's arguments, each function's definition, and"
 echo "the copies, fields - by struct and name - and parameters a function's value passes through; a value that leaves"
@@ -235,20 +312,38 @@ echo
 echo '```'
 echo "$sdout"
 echo '```'
+if [ -n "$secrefs" ]; then
+    echo "**Relocations against a code section's symbol (an address in code the taken list cannot name): the static"
+    echo "bound does not hold as it stands:** $(echo $secrefs)"
+    stack_static=""
+fi
 if [ $sdrc -eq 2 ]; then
     echo "**A cycle in the call graph: the static bound does not hold as it stands.** All indirect calls"
     echo "are one node of the graph, so a callback that itself calls a function pointer (the back edge"
     echo "named above) closes a cycle through it; whether that is a recursion the graph cannot tell."
 fi
-echo "libc leaves (memset, memcpy, ...) have no stack information and count 0; the"
-echo "measured figures (painted stack on QEMU) include them."
+echo "Functions without stack information in the call graphs (libc's memcpy, memset, ...) count with the frame read"
+echo "from the linked program's disassembly where their code is a leaf (embedded/footprint.sh, leaf_ci: no call, no"
+echo "branch out of it, sp moved only by push, vpush or sub sp, #N); those left are listed as external above and count"
+echo "0 (the measured figures, painted stack on QEMU, include them)."
 echo
-echo "| target | static worst case (bytes) | measured, 15x50 at 1 px (bytes) |"
-echo "|---|---:|---:|"
+echo "Measured: the painted stack of the probe's runs (embedded/probe.c, QEMU), from the probe's stack pointer at the"
+echo "call of the workload: default options and the small-RAM ones (the minimal program's). The probe is a program"
+echo "of its own: with -flto its library code is inlined and specialised for its calls, not the minimal program's, so"
+echo "the last column is the static bound of the probe's own link (root: its run(), whose frame the measurement"
+echo "leaves out), which each measured figure must not exceed."
+echo
+echo "| target | static worst case, minimal program (bytes) | measured, 15x50 at 1 px (bytes) | measured, small-RAM options (bytes) | static worst case, probe program (bytes) |"
+echo "|---|---:|---:|---:|---:|"
 for t in m7 m4f; do
     L=$D/$t/probe0.log
-    st=$($SD $(sd_args $t) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
-    echo "| $t | ${st:-?} | $(probe_field $L probe 15 50 stack) |"
+    st=$($SD $(sd_args $D/$t/pipeline_min.elf $t) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
+    pst="-"
+    if is_lto $D/$t/probe0.elf; then
+        pst=$($SD $(sd_args $D/$t/probe0.elf $t run) 2>/dev/null | awk '$1=="depth" {print $2; exit}' || true)
+        [ -n "$(code_section_refs $D/$t/probe0.elf $t)" ] && pst="? (code section relocations)"
+    fi
+    echo "| $t | ${st:-?} | $(probe_field $L probe 15 50 stack) | $(probe_field $L probe-cg 15 50 stack) | ${pst:-?} |"
 done
 echo
 echo "## Arena bytes"

@@ -8,7 +8,12 @@
 #                     with -fstack-usage and the stack gate below; checks
 #                     that no object references the heap (arm-none-eabi-nm -u)
 #   make footprint    build/footprint.md (sizes, stack depth, arena bytes);
-#                     make footprint-publish copies it to docs/footprint.md
+#                     make footprint-publish copies it to docs/footprint.md.
+#                     The M7 and M4F pipeline programs and probes are
+#                     linked with -flto (EMB_LTO_TARGETS, below); the plain
+#                     ones are <target>/pipeline_min-nolto.elf, nolto-probe*
+#   make check-identical-lto  the bits of the -flto build on QEMU = native
+#                     (make check-identical runs it)
 #   make check-qemu   tests/test_*.c through the CMocka shim under QEMU:
 #                     M7 on mps2-an500 (double), M4F on mps2-an386 (float)
 #   make check-qemu-m3  the same on mps2-an385 (Cortex-M3, soft double)
@@ -166,38 +171,94 @@ ci-extra:: embedded footprint check-qemu
 # include/mvg/recon.h.
 EMB_PIPELINE_HDR := include/mvg/recon.h
 
+# Link-time optimisation (issue 22, session 11): the pipeline program and
+# the probes of the targets in EMB_LTO_TARGETS are linked as a firmware
+# built with LTO is - library, workload and program compiled with -flto
+# (EMB_LTO_FLAGS: the library's flags and EMB_O2_SRC at -O2, as the plain
+# build; GCC keeps each function's own optimisation level through LTO),
+# linked with -flto into one partition (-flto-partition=one: one ltrans
+# unit, the smallest program here, and one set of the files below).  The
+# link also writes, beside the program (<program>.ltrans0.ltrans.*): the
+# frames (.su) and call graph (.ci) of the code as linked, GCC's GIMPLE of
+# it (.optimized) and the ltrans object (.o, -save-temps: its relocations
+# give the functions whose address is taken), from which make footprint's
+# static stack bound is computed (embedded/tools/stackdepth).  The plain
+# (non-LTO) programs stay as <dir>/<target>/pipeline_min-nolto.elf and
+# nolto-probe<N>.elf.  EMB_LTO_TARGETS= restores the plain build as the
+# default.  docs/bench/embedded.md "LTO, session 11": M7 flash 119,544 ->
+# 113,920 bytes, static stack bound 5,800 -> 5,640, the same bits.
+EMB_LTO_TARGETS ?= m7 m4f
+EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) $(EMB_LIBDEFS) -flto
+EMB_LTO_LINK := -Os -flto=auto -flto-partition=one -fstack-usage -fcallgraph-info=su -fdump-tree-optimized-lineno -save-temps
+EMB_PROBE_RUN = timeout $(if $(filter 0,$(2)),$(EMB_TIMEOUT),1800) $(EMB_QEMU) $(EMB_QEMU_$(1)) -icount shift=0 -nographic -monitor none -serial none \
+	  -chardev stdio,id=sh0 -semihosting-config enable=on,target=native,chardev=sh0 -kernel $< > $@.tmp 2>&1 </dev/null \
+	  || { cat $@.tmp; echo "probe on $(1) failed"; }; mv $@.tmp $@
+
+# $(1) target, $(2) the plain programs' prefix ("" or "nolto-"/"-nolto")
 define EMB_fp_target
 $(EMB_DIR)/$(1)/fp/%.o: embedded/%.c embedded/workload.h $$(wildcard embedded/*.inc include/mvg/*.h) mk/embedded.mk
 	@mkdir -p $$(dir $$@)
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded  -c $$< -o $$@
 # the no-heap link: no syscall library, every heap entry point wrapped
-$(EMB_DIR)/$(1)/pipeline_min.elf: $(EMB_DIR)/$(1)/fp/pipeline_min.o $(EMB_DIR)/$(1)/fp/workload.o $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld mk/embedded.mk
+$(EMB_DIR)/$(1)/pipeline_min$(3).elf: $(EMB_DIR)/$(1)/fp/pipeline_min.o $(EMB_DIR)/$(1)/fp/workload.o $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld mk/embedded.mk
 	$(EMB_CC) $(EMB_ARCH_$(1)) --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) -Wl,-Map=$$@.map $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
 $(EMB_DIR)/$(1)/fp/probe-mode%.o: embedded/probe.c embedded/workload.h $$(wildcard include/mvg/*.h)
 	@mkdir -p $$(dir $$@)
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LIBFLAGS) -Wno-missing-prototypes -Iembedded  -DEMB_PROBE_MODE=$$* -c $$< -o $$@
-$(EMB_DIR)/$(1)/probe%.elf: $(EMB_DIR)/$(1)/fp/probe-mode%.o $(EMB_DIR)/$(1)/fp/workload.o $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld
+$(EMB_DIR)/$(1)/$(2)probe%.elf: $(EMB_DIR)/$(1)/fp/probe-mode%.o $(EMB_DIR)/$(1)/fp/workload.o $$(EMB_RT_$(1)) $(EMB_DIR)/$(1)/libmvg.a embedded/mps2.ld
 	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$(filter %.o %.a,$$^) -lm -lc -lgcc -o $$@
 # probe0: make footprint (CI); probe1: noise sweep (make bench)
-$(EMB_DIR)/$(1)/probe%.log: $(EMB_DIR)/$(1)/probe%.elf
-	timeout $$(if $$(filter 0,$$*),$(EMB_TIMEOUT),1800) $(EMB_QEMU) $(EMB_QEMU_$(1)) -icount shift=0 -nographic -monitor none -serial none \
-	  -chardev stdio,id=sh0 -semihosting-config enable=on,target=native,chardev=sh0 -kernel $$< > $$@.tmp 2>&1 </dev/null \
-	  || { cat $$@.tmp; echo "probe on $(1) failed"; }
-	@mv $$@.tmp $$@
+$(EMB_DIR)/$(1)/$(2)probe%.log: $(EMB_DIR)/$(1)/$(2)probe%.elf
+	$$(call EMB_PROBE_RUN,$(1),$$*)
 endef
-$(foreach t,m7 m4f,$(eval $(call EMB_fp_target,$(t))))
+# the LTO objects (<dir>/<target>-lto/) and programs of target $(1)
+define EMB_lto_target
+EMB_LTO_OBJ_$(1) := $$(LIB_SRC:%.c=$(EMB_DIR)/$(1)-lto/%.o)
+$(EMB_DIR)/$(1)-lto/%.o: %.c $$(wildcard include/mvg/*.h src/*/*.h embedded/*.h embedded/*.inc) src/core/libc_only.h mk/embedded.mk
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LTO_FLAGS) $(EMB_LIBDEFS_$(1)) $$(if $$(filter $$<,$(EMB_O2_SRC)),-O2) -Wno-missing-prototypes -Iembedded  -c $$< -o $$@
+$(EMB_DIR)/$(1)-lto/embedded/probe-mode%.o: embedded/probe.c embedded/workload.h $$(wildcard include/mvg/*.h) mk/embedded.mk
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded  -DEMB_PROBE_MODE=$$* -c $$< -o $$@
+$(EMB_DIR)/$(1)/pipeline_min.elf: $(EMB_DIR)/$(1)-lto/embedded/pipeline_min.o $(EMB_DIR)/$(1)-lto/embedded/workload.o $(EMB_DIR)/$(1)/rt/startup.o $$(EMB_LTO_OBJ_$(1)) embedded/mps2.ld mk/embedded.mk
+	@rm -f $$@.ltrans*
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LTO_LINK) --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) -Wl,-Map=$$@.map $$(filter %.o,$$^) -lm -lc -lgcc -o $$@
+$(EMB_DIR)/$(1)/probe%.elf: $(EMB_DIR)/$(1)-lto/embedded/probe-mode%.o $(EMB_DIR)/$(1)-lto/embedded/workload.o $$(EMB_RT_$(1)) $$(EMB_LTO_OBJ_$(1)) embedded/mps2.ld
+	@rm -f $$@.ltrans*
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(EMB_LTO_LINK) $(EMB_LDFLAGS) $(EMB_LD_$(1)) $$(filter %.o,$$^) -lm -lc -lgcc -o $$@
+$(EMB_DIR)/$(1)/probe%.log: $(EMB_DIR)/$(1)/probe%.elf
+	$$(call EMB_PROBE_RUN,$(1),$$*)
+endef
+$(foreach t,m7 m4f,$(if $(filter $(t),$(EMB_LTO_TARGETS)),\
+  $(eval $(call EMB_fp_target,$(t),nolto-,-nolto))$(eval $(call EMB_lto_target,$(t))),\
+  $(eval $(call EMB_fp_target,$(t),,))))
+.PRECIOUS: $(foreach t,m7 m4f,$(EMB_DIR)/$(t)-lto/embedded/probe-mode%.o $(EMB_DIR)/$(t)/nolto-probe%.elf)
+# the plain programs beside the LTO ones (make footprint's "without -flto" rows)
+EMB_NOLTO_ELF := $(foreach t,$(filter m7 m4f,$(EMB_LTO_TARGETS)),$(EMB_DIR)/$(t)/pipeline_min-nolto.elf)
 
-# The same M7 program with link-time optimisation (library, workload and
-# program compiled with -flto, linked with -flto -Os): what a firmware built
-# with LTO links.  Flash only (the stack analysis is of the -fstack-usage
-# build above).
-EMB_LTO_DIR := $(EMB_DIR)/m7-lto
-EMB_LTO_FLAGS := $(CSTD) -Os $(WARN) -Werror -Iinclude -ffunction-sections -fdata-sections $(MVG_LIB_FLAGS) $(EMB_LIBDEFS) -flto
-$(EMB_LTO_DIR)/%.o: %.c $(wildcard include/mvg/*.h src/*/*.h embedded/*.h embedded/*.inc)
-	@mkdir -p $(dir $@)
-	$(EMB_CC) $(EMB_ARCH_m7) $(EMB_LTO_FLAGS) -Wno-missing-prototypes -Iembedded  -c $< -o $@
-$(EMB_LTO_DIR)/pipeline_min.elf: $(LIB_SRC:%.c=$(EMB_LTO_DIR)/%.o) $(EMB_LTO_DIR)/embedded/pipeline_min.o $(EMB_LTO_DIR)/embedded/workload.o $(EMB_DIR)/m7/rt/startup.o embedded/mps2.ld
-	$(EMB_CC) $(EMB_ARCH_m7) -Os -flto=auto --specs=nano.specs $(EMB_LDFLAGS) $(EMB_WRAP) $(filter %.o,$^) -lm -lc -lgcc -o $@
+# The same bits with LTO: tests/ident/ident.c (mk/ident.mk) compiled with
+# -flto and linked with the LTO objects as the programs above are, run on
+# QEMU and compared byte for byte with the native run of its precision.
+# make check-identical runs it too (the prerequisite below): the M7 and M4F
+# programs are built so by default.
+EMB_IDENT_LTO := $(foreach t,$(filter m7 m4f,$(EMB_LTO_TARGETS)),build/ident/$(t)-lto.txt)
+EMB_IDENT_REAL_m7 := double
+EMB_IDENT_REAL_m4f := float
+define EMB_ident_lto
+build/ident/$(1)-lto/ident.elf: tests/ident/ident.c tests/support/digest.c tests/support/digest.h $$(EMB_LTO_OBJ_$(1)) $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/rt/syscalls.o embedded/mps2.ld mk/embedded.mk
+	@mkdir -p $$(dir $$@)
+	$(EMB_CC) $(EMB_ARCH_$(1)) $(CSTD) -O2 -g -Wall -Wextra -Werror -Iinclude -Itests -Iembedded -ffunction-sections -fdata-sections \
+	  -flto=auto -flto-partition=one $(EMB_LDFLAGS) $(EMB_LD_$(1)) tests/ident/ident.c tests/support/digest.c \
+	  $(EMB_DIR)/$(1)/rt/startup.o $(EMB_DIR)/$(1)/rt/syscalls.o $$(EMB_LTO_OBJ_$(1)) -lm -lc -lgcc -o $$@
+build/ident/$(1)-lto.txt: build/ident/$(1)-lto/ident.elf ident-force
+	$$(call ident_run,timeout $$(IDENT_TIMEOUT) $(EMB_QEMU) $(EMB_QEMU_$(1)) $$(IDENT_QEMU_IO) -kernel $$<)
+endef
+$(foreach t,$(filter m7 m4f,$(EMB_LTO_TARGETS)),$(eval $(call EMB_ident_lto,$(t))))
+.PHONY: check-identical-lto
+check-identical-lto: $(EMB_IDENT_LTO) $(foreach t,$(filter m7 m4f,$(EMB_LTO_TARGETS)),build/ident/native-$(EMB_IDENT_REAL_$(t)).txt)
+	@s=0; $(foreach t,$(filter m7 m4f,$(EMB_LTO_TARGETS)),tests/ident/compare.sh $(EMB_IDENT_REAL_$(t)) \
+	  native-$(EMB_IDENT_REAL_$(t))=build/ident/native-$(EMB_IDENT_REAL_$(t)).txt $(t)-lto=build/ident/$(t)-lto.txt || s=1;) exit $$s
+check-identical: check-identical-lto
 
 $(EMB_DIR)/tools/stackdepth: embedded/tools/stackdepth.c
 	@mkdir -p $(dir $@)
@@ -230,8 +291,8 @@ EMB_NATIVE_LOGS := $(foreach r,double float,$(EMB_NATIVE)/sweep-$(r).log $(EMB_N
     $(EMB_NATIVE)/stages-lowmem-$(r).log)
 .PRECIOUS: $(EMB_NATIVE)/pipeline_native-%
 
-footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_LTO_DIR)/pipeline_min.elf $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
-	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) EMB_LIBDEFS="$(EMB_LIBDEFS)" EMB_O2_SRC="$(EMB_O2_SRC)" LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
+footprint: embedded $(EMB_DIR)/tools/stackdepth $(EMB_DIR)/m7/pipeline_min.elf $(EMB_DIR)/m4f/pipeline_min.elf $(EMB_NOLTO_ELF) $(EMB_DIR)/m7/probe0.log $(EMB_DIR)/m4f/probe0.log $(EMB_NATIVE_LOGS)
+	@EMB_DIR=$(EMB_DIR) EMB_STACK_MAX=$(EMB_STACK_MAX) EMB_LIBDEFS="$(EMB_LIBDEFS)" EMB_O2_SRC="$(EMB_O2_SRC)" EMB_LTO_TARGETS="$(EMB_LTO_TARGETS)" LAYERS="$(LIB_LAYERS)" EMB_SWEEP_SEEDS=$(EMB_SWEEP_SEEDS) \
 	  PIPELINE_HDR="$(EMB_PIPELINE_HDR)" HEAP_SYMS="$(EMB_HEAP_SYMS)" \
 	  embedded/footprint.sh > $(EMB_DIR)/footprint.md.tmp && mv $(EMB_DIR)/footprint.md.tmp build/footprint.md
 	@tail -1 build/footprint.md
