@@ -63,11 +63,12 @@
  * coordinates, is far below sigma = 1 px).  The same as tests/test_robust.c
  * (RECALL_MIN, PRECISION_MIN, OPT_RATIO) which holds the 15 x 50 scenes,
  * below the bound, to them: the rule's claim is that above it the
- * pipeline does as well, and with 20-50 times the observations per scene
+ * pipeline does as well, and with 10-32 times the observations per scene
  * the proportions are less noisy, not more.  RECALL_DISP is 8 sigma (the
- * brief's figure; test_robust.c uses 5): the threshold is 3.5 times the
- * noise estimate, a mismatch within a few sigma of it can be an inlier by
- * chance, one beyond 8 sigma cannot (P(chi_2 > 64) ~ 1e-14). */
+ * brief's figure; test_robust.c uses 5): the threshold is 3.5 to 5 times
+ * the noise estimate (recon.h gives both factors), a mismatch within it of
+ * its true image is an inlier by right; one beyond 8 sigma is 3 sigma
+ * clear of the highest threshold. */
 #define RECALL_MIN 0.95
 #define RECALL_DISP 8.0
 #define PRECISION_MIN 0.90
@@ -351,9 +352,10 @@ static void out_close(sc_out *p)
     memset(p, 0, sizeof *p);
 }
 
-/* mvg_reconstruct, default options, in an arena of exactly the workspace
- * query (canaries checked, the arena given back) */
-static mvg_status run(const sc_scene *s, sc_out *p)
+/* mvg_reconstruct, default options, in an arena of `bytes` (0: exactly
+ * the workspace query; canaries checked, the arena given back); *high
+ * (if not NULL) = the arena's high-water mark */
+static mvg_status run_in(const sc_scene *s, sc_out *p, size_t bytes, size_t *high)
 {
     mvg_reconstruct_options o;
     tu_arena ta;
@@ -361,10 +363,16 @@ static mvg_status run(const sc_scene *s, sc_out *p)
     mvg_reconstruct_options_default(&o);
     need = mvg_reconstruct_method_workspace(&s->tracks, &o);
     assert_true(need > 0 && need != SIZE_MAX);
-    tu_arena_open(&ta, need);
+    tu_arena_open(&ta, bytes ? bytes : need);
     p->st = mvg_reconstruct(&s->tracks, &o, &p->res, &p->rep, &ta.a);
+    if (high) *high = mvg_arena_high_water(&ta.a);
     tu_arena_close(&ta, 0);
     return p->st;
+}
+
+static mvg_status run(const sc_scene *s, sc_out *p)
+{
+    return run_in(s, p, 0, NULL);
 }
 
 /* the verdicts agree with themselves (recon.h: obs_inlier 0 for a view or
@@ -621,6 +629,91 @@ static void test_below(void **state)
     cases(c, 2);
 }
 
+/* The workspace query at this size (it grows with the scene): exactly the
+ * query is enough and the peak within it; one byte short of the query and
+ * of the peak is MVG_ENOMEM with no result written (recon.h: "nothing is
+ * written to outputs on MVG_EINVAL or MVG_ENOMEM"; as tests/test_robust.c
+ * notes, the pipeline lets view_ok / point_ok change on a failure, so
+ * those two are not compared) */
+static void same_bytes(const void *a, const void *b, size_t n, const char *what, int *bad)
+{
+    if (memcmp(a, b, n)) {
+        print_message("FAIL one byte short: %s written\n", what);
+        ++*bad;
+    }
+}
+
+static void test_workspace_short(void **state)
+{
+    mvg_reconstruct_options o;
+    sc_scene S;
+    sc_out P, Q;
+    size_t need, high = 0, sizes[2];
+    int i, bad = 0;
+    (void)state;
+#if defined(__arm__)
+    skip();
+#endif
+    make_scene(&S, 40, 600, 1, 1.0, MM_UNIFORM, 0.10, -1);
+    mvg_reconstruct_options_default(&o);
+    need = mvg_reconstruct_method_workspace(&S.tracks, &o);
+    out_open(&P, &S);
+    assert_ok(run_in(&S, &P, need, &high));
+    print_message("40 x 600, 10%% uniform: workspace query %zu bytes, peak %zu\n", need, high);
+    assert_true(high > 0 && high <= need);
+    out_close(&P);
+    sizes[0] = need - 1;
+    sizes[1] = high - 1;
+    for (i = 0; i < 2; i++) {
+        out_open(&P, &S);
+        out_open(&Q, &S);
+        /* the same sentinels in both: Q is never run */
+        memset(P.R, 0x5C, 9 * (size_t)S.n * sizeof(mvg_real));
+        memset(P.t, 0x5C, 3 * (size_t)S.n * sizeof(mvg_real));
+        memset(P.C, 0x5C, 3 * (size_t)S.n * sizeof(mvg_real));
+        memset(P.X, 0x5C, 3 * (size_t)S.m * sizeof(mvg_real));
+        memset(P.vr, 0x5C, (size_t)S.n * sizeof(mvg_real));
+        memset(P.vin, 0x5C, (size_t)S.n * sizeof(int));
+        memset(P.res.K, 0x5C, sizeof P.res.K);
+        memset(&P.res.rms, 0x5C, sizeof P.res.rms);
+        memset(&P.res.noise_px, 0x5C, sizeof P.res.noise_px);
+        memset(&P.res.threshold_px, 0x5C, sizeof P.res.threshold_px);
+        memset(&P.res.n_outliers, 0x5C, sizeof P.res.n_outliers);
+        memcpy(Q.R, P.R, 9 * (size_t)S.n * sizeof(mvg_real));
+        memcpy(Q.t, P.t, 3 * (size_t)S.n * sizeof(mvg_real));
+        memcpy(Q.C, P.C, 3 * (size_t)S.n * sizeof(mvg_real));
+        memcpy(Q.X, P.X, 3 * (size_t)S.m * sizeof(mvg_real));
+        memcpy(Q.vr, P.vr, (size_t)S.n * sizeof(mvg_real));
+        memcpy(Q.vin, P.vin, (size_t)S.n * sizeof(int));
+        memcpy(Q.res.K, P.res.K, sizeof P.res.K);
+        Q.res.rms = P.res.rms;
+        Q.res.noise_px = P.res.noise_px;
+        Q.res.threshold_px = P.res.threshold_px;
+        Q.res.n_outliers = P.res.n_outliers;
+        if (run_in(&S, &P, sizes[i], NULL) != MVG_ENOMEM) {
+            print_message("FAIL %zu bytes (%s - 1): %s, not MVG_ENOMEM\n", sizes[i], i ? "peak" : "query",
+                          mvg_status_name(P.st));
+            bad++;
+        }
+        same_bytes(P.R, Q.R, 9 * (size_t)S.n * sizeof(mvg_real), "R", &bad);
+        same_bytes(P.t, Q.t, 3 * (size_t)S.n * sizeof(mvg_real), "t", &bad);
+        same_bytes(P.C, Q.C, 3 * (size_t)S.n * sizeof(mvg_real), "C", &bad);
+        same_bytes(P.X, Q.X, 3 * (size_t)S.m * sizeof(mvg_real), "X", &bad);
+        same_bytes(P.vr, Q.vr, (size_t)S.n * sizeof(mvg_real), "view_rms", &bad);
+        same_bytes(P.vin, Q.vin, (size_t)S.n * sizeof(int), "view_inliers", &bad);
+        same_bytes(P.inl, Q.inl, (size_t)S.no, "obs_inlier", &bad);
+        same_bytes(P.res.K, Q.res.K, sizeof P.res.K, "K", &bad);
+        same_bytes(&P.res.rms, &Q.res.rms, sizeof P.res.rms, "rms", &bad);
+        same_bytes(&P.res.noise_px, &Q.res.noise_px, sizeof P.res.noise_px, "noise_px", &bad);
+        same_bytes(&P.res.threshold_px, &Q.res.threshold_px, sizeof P.res.threshold_px, "threshold_px", &bad);
+        same_bytes(&P.res.n_outliers, &Q.res.n_outliers, sizeof P.res.n_outliers, "n_outliers", &bad);
+        out_close(&P);
+        out_close(&Q);
+    }
+    free_scene(&S);
+    assert_int_equal(bad, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -628,6 +721,7 @@ int main(void)
         cmocka_unit_test(test_above_near),
         cmocka_unit_test(test_above_half_view),
         cmocka_unit_test(test_below),
+        cmocka_unit_test(test_workspace_short),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
