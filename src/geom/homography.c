@@ -111,10 +111,10 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
  * factor det[p0 p1 p2]); likewise M_q, and Hn = M_q adj(M_p).  No division
  * but the normalization's: MVG_EDEGENERATE when the sample's triples are
  * (numerically) collinear, i.e. |det Hn| of the unit Hn is below SING_TOL,
- * as for the DLT.  Kept out of line: inlined, its ~800 bytes of 3 x 3
- * tables sat in mvg_homography_ransac's frame, under the progress
- * callback it calls (the stack's worst chain, docs/footprint.md). */
-static __attribute__((noinline)) mvg_status h_minimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9])
+ * as for the DLT.  Out of line (called from mvg__geom_ransac_run,
+ * ransac.c): its ~800 bytes of 3 x 3 tables are not in the RANSAC's
+ * frame, under the progress callback it calls. */
+mvg_status mvg__geom_hminimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9])
 {
     mvg_real T1[9], T2[9], p[12], q[12], Mp[9], Mq[9], Ap[9], Hn[9], l[3];
     mvg_status st;
@@ -219,8 +219,8 @@ mvg_status mvg_homography_transfer(const mvg_real H[9], int n, const mvg_real *x
  * progress callback on the stack's worst chain), then room for the 4-point
  * fits and the refit on up to n points. */
 #define HRANSAC_TAB (8 + 8 + 9 + 9)
-static mvg_status hransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
-                               unsigned char **mask, unsigned char **mnew, mvg_real **tab)
+mvg_status mvg__geom_hransac_plan(int n, mvg_arena *ws, mvg_real **c1, mvg_real **c2,
+                                  unsigned char **mask, unsigned char **mnew, mvg_real **tab)
 {
     mvg_status st;
     if (mvg__geom_ransac_blocks(n, ws, c1, c2, mask, mnew) != MVG_OK) return MVG_ENOMEM;
@@ -236,25 +236,7 @@ size_t mvg_homography_ransac_workspace(int n)
     unsigned char *mask, *mnew;
     if (n < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
-    return mvg_arena_query(&a, hransac_plan(n, &a, &c1, &c2, &mask, &mnew, &tab));
-}
-
-/* Matches with squared H Sampson distance <= thr2; mask and the sum of the
- * inliers' squared distances optional. */
-static int h_inliers(const mvg_real H[9], int n, const mvg_real *x1, int ld1,
-                     const mvg_real *x2, int ld2, mvg_real thr2, unsigned char *mask,
-                     mvg_real *ss)
-{
-    mvg_real acc = 0;
-    int i, c = 0;
-    for (i = 0; i < n; i++) {
-        mvg_real e = mvg__geom_hsampson2(H, x1 + (size_t)i * ld1, x2 + (size_t)i * ld2);
-        int in = e <= thr2;
-        if (mask) mask[i] = (unsigned char)in;
-        if (in) { c++; acc += e; }
-    }
-    if (ss) *ss = acc;
-    return c;
+    return mvg_arena_query(&a, mvg__geom_hransac_plan(n, &a, &c1, &c2, &mask, &mnew, &tab));
 }
 
 int mvg__geom_ransac_trials(int n_in, int n, int k, mvg_real conf, int cap)
@@ -287,98 +269,15 @@ static int bad_sample(const mvg_real *s)
            collinear3(s, s + 4, s + 6) || collinear3(s + 2, s + 4, s + 6);
 }
 
+int mvg__geom_hsample_bad(const mvg_real *s1, const mvg_real *s2)
+{
+    return bad_sample(s1) || bad_sample(s2);
+}
+
 mvg_status mvg_homography_ransac(int n, const mvg_real *x1, int ld1, const mvg_real *x2,
                                  int ld2, const mvg_ransac_options *opt, mvg_real H[9],
                                  unsigned char *inlier, mvg_ransac_report *report,
                                  mvg_arena *ws)
 {
-    mvg_ransac_options o;
-    mvg_ransac_report rep;
-    mvg_real *best, *cand, *s1, *s2, *c1, *c2, *tab, thr2, ss;
-    unsigned char *mask, *mnew;
-    mvg_rng rng;
-    size_t mark;
-    mvg_status st = MVG_OK;
-    int it, lim, i, j, nbest = -1, idx[4];
-    if (opt) o = *opt; else mvg_ransac_options_default(&o);
-    if (!H || !ws || check_pairs(n, x1, ld1, x2, ld2) != MVG_OK || !(o.threshold > 0) ||
-        !(o.threshold < MVG_REAL_MAX) || o.max_iter < 1 ||
-        !(o.confidence > 0 && o.confidence < 1) || o.max_refits < 0)
-        return MVG_EINVAL;
-    if (n < 4) return MVG_EDEGENERATE;
-    thr2 = o.threshold * o.threshold;
-    mark = mvg_arena_mark(ws);
-    if ((st = hransac_plan(n, ws, &c1, &c2, &mask, &mnew, &tab)) != MVG_OK) {
-        mvg_arena_reset(ws, mark);
-        return st;
-    }
-    s1 = tab;
-    s2 = tab + 8;
-    cand = tab + 16;
-    best = tab + 25;
-    memset(&rep, 0, sizeof rep);
-    rep.termination = MVG_RANSAC_MAX_ITER;
-    mvg_rng_seed(&rng, o.seed);
-    lim = o.max_iter;
-    for (it = 0; it < lim; it++) {
-        for (i = 0; i < 4; i++) {            /* 4 distinct indices */
-            int dup;
-            do {
-                idx[i] = (int)mvg_rng_below(&rng, (uint32_t)n);
-                for (dup = 0, j = 0; j < i; j++) dup |= idx[j] == idx[i];
-            } while (dup);
-            memcpy(s1 + 2 * i, x1 + (size_t)idx[i] * ld1, 2 * sizeof(mvg_real));
-            memcpy(s2 + 2 * i, x2 + (size_t)idx[i] * ld2, 2 * sizeof(mvg_real));
-        }
-        rep.iterations = it + 1;
-        st = (bad_sample(s1) || bad_sample(s2)) ? MVG_EDEGENERATE
-                                                : h_minimal(s1, s2, cand);
-        if (st == MVG_ENOMEM) goto done;
-        if (st == MVG_OK) {
-            int c = h_inliers(cand, n, x1, ld1, x2, ld2, thr2, NULL, NULL);
-            if (c > nbest) {
-                nbest = c;
-                memcpy(best, cand, 9 * sizeof(mvg_real));
-                lim = mvg__geom_ransac_trials(nbest, n, 4, o.confidence, o.max_iter);
-                if (lim <= it + 1) lim = it + 1;
-            }
-        }
-        if (it + 1 >= lim && lim < o.max_iter) rep.termination = MVG_RANSAC_CONFIDENCE;
-        if (o.progress && o.progress(o.user, it + 1, nbest < 0 ? 0 : nbest)) {
-            rep.termination = MVG_RANSAC_USER_STOP;
-            break;
-        }
-    }
-    st = MVG_OK;
-    if (nbest < 4) { st = MVG_EDEGENERATE; goto done; }
-    /* refit on the inliers until the set stops changing (HZ 4.7.1) */
-    nbest = h_inliers(best, n, x1, ld1, x2, ld2, thr2, mask, NULL);
-    for (rep.refits = 0; rep.refits < o.max_refits; rep.refits++) {
-        int m = 0, cnew;
-        for (i = 0; i < n; i++)
-            if (mask[i]) {
-                memcpy(c1 + 2 * m, x1 + (size_t)i * ld1, 2 * sizeof(mvg_real));
-                memcpy(c2 + 2 * m, x2 + (size_t)i * ld2, 2 * sizeof(mvg_real));
-                m++;
-            }
-        st = mvg_homography_dlt(m, c1, 2, c2, 2, cand, ws);
-        if (st == MVG_ENOMEM) goto done;
-        if (st != MVG_OK) { st = MVG_OK; break; }     /* keep the sample model */
-        cnew = h_inliers(cand, n, x1, ld1, x2, ld2, thr2, mnew, NULL);
-        if (cnew < 4 || cnew < nbest) break;          /* refit lost support: keep */
-        memcpy(best, cand, 9 * sizeof(mvg_real));
-        nbest = cnew;
-        if (memcmp(mask, mnew, (size_t)n) == 0) { rep.refits++; break; }
-        memcpy(mask, mnew, (size_t)n);
-    }
-    nbest = h_inliers(best, n, x1, ld1, x2, ld2, thr2, mask, &ss);
-    if (nbest < 4) { st = MVG_EDEGENERATE; goto done; }
-    rep.n_inliers = nbest;
-    rep.inlier_rms = MVG_M(sqrt)(ss / (mvg_real)nbest);
-    memcpy(H, best, 9 * sizeof(mvg_real));
-    if (inlier) memcpy(inlier, mask, (size_t)n);
-    if (report) *report = rep;
-done:
-    mvg_arena_reset(ws, mark);
-    return st;
+    return mvg__geom_ransac_run(1, n, x1, ld1, x2, ld2, opt, H, inlier, report, ws);
 }
