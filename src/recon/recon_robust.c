@@ -233,6 +233,23 @@ static int rb_gather_pair(const proj_ctx *c, int a, int b, rb_pair *p)
     return n;
 }
 
+/* The matches i < n of p with p->mask[i] set, in order, into y1 and y2
+ * (2 each); returns their count.  y1, y2 may be p->x1, p->x2 themselves
+ * (compacted forwards: no match is overwritten before it is read). */
+static int rb_compact(int n, const rb_pair *p, mvg_real *y1, mvg_real *y2)
+{
+    int i, m = 0;
+    for (i = 0; i < n; i++)
+        if (p->mask[i]) {
+            y1[2 * m] = p->x1[2 * i];
+            y1[2 * m + 1] = p->x1[2 * i + 1];
+            y2[2 * m] = p->x2[2 * i];
+            y2[2 * m + 1] = p->x2[2 * i + 1];
+            m++;
+        }
+    return m;
+}
+
 /* RANSAC F on n matches, then the consensus and (unless fixed) the scale
  * iterated: F refit on the matches within thr, thr from their Sampson
  * distances.  *n_in (0 when F fails), mask, *thr, *sigma out. */
@@ -281,17 +298,9 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
         {   /* refit on the consensus (compacted into d's space: 4 m <= 6 n) */
             size_t mk = mvg_arena_mark(c->ws);
             mvg_real *y1 = mvg_arena_reals(c->ws, 4 * (size_t)m), *y2;
-            int j = 0;
             if (!y1) return MVG_ENOMEM;
             y2 = y1 + 2 * m;
-            for (i = 0; i < n; i++)
-                if (p->mask[i]) {
-                    y1[2 * j] = p->x1[2 * i];
-                    y1[2 * j + 1] = p->x1[2 * i + 1];
-                    y2[2 * j] = p->x2[2 * i];
-                    y2[2 * j + 1] = p->x2[2 * i + 1];
-                    j++;
-                }
+            rb_compact(n, p, y1, y2);
             st = mvg_fundamental_8pt(m, y1, 2, y2, 2, F, c->ws);
             mvg_arena_reset(c->ws, mk);
             if (st == MVG_ENOMEM) return st;
@@ -316,7 +325,7 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
     mvg_status st;
     size_t mark = mvg_arena_mark(c->ws);
     mvg_real *disp = p->disp;
-    int i, m = 0;
+    int m;
     *verdict = MVG_PAIR_GENERAL;
     g[0] = g[1] = 0;
     /* judged on F's consensus (p->mask): its own F RANSAC then ends at
@@ -326,14 +335,7 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
      * their sample limit on every general pair: half of a clean run.
      * Compacted forwards (m <= i), so no match is overwritten before it
      * is read; the same matches in the same order as a copy */
-    for (i = 0; i < n; i++)
-        if (p->mask[i]) {
-            p->x1[2 * m] = p->x1[2 * i];
-            p->x1[2 * m + 1] = p->x1[2 * i + 1];
-            p->x2[2 * m] = p->x2[2 * i];
-            p->x2[2 * m + 1] = p->x2[2 * i + 1];
-            m++;
-        }
+    m = rb_compact(n, p, p->x1, p->x2);
     mvg_pair_degeneracy_options_default(&dopt);
     dopt.threshold = thr;
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
@@ -355,6 +357,22 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
     return MVG_OK;
+}
+
+/* Among the nfit fitted candidates, the open ones (inliers nin > 0, the
+ * verdict vd not asked or general): returns the one with the most inliers
+ * (the first of ties), -1 when none is open; *win = the first (the widest)
+ * open one with at least 90% of its inliers (set only when one is open). */
+static int rb_pair_top(int nfit, const int *nin, const signed char *vd, int *win)
+{
+    int i, top = -1;
+    for (i = 0; i < nfit; i++)
+        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top])) top = i;
+    if (top < 0) return -1;
+    for (i = 0; i < nfit; i++)
+        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && 10 * nin[i] >= 9 * nin[top]) break;
+    *win = i;
+    return top;
 }
 
 /* Whether the choice among the candidates is already made by the nfit
@@ -380,12 +398,8 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
 static int rb_pair_settled(int nfit, int nc, const int *nin, const signed char *vd,
                            const int *ca, const int *cb, const int *cnt, int nv)
 {
-    int i, top = -1, win;
-    for (i = 0; i < nfit; i++)
-        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top])) top = i;
-    if (top < 0) return 0;
-    for (win = 0; win < nfit; win++)
-        if (nin[win] > 0 && vd[win] <= MVG_PAIR_GENERAL && 10 * nin[win] >= 9 * nin[top]) break;
+    int i, win;
+    if (rb_pair_top(nfit, nin, vd, &win) < 0) return 0;
     for (i = nfit; i < nc; i++)
         if (10 * nin[win] < 9 * cnt[ca[i] * nv + cb[i]]) return 0;
     return 1;
@@ -502,14 +516,7 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
             }
             /* among the open candidates: the most inliers, the widest
              * within 90% of it */
-            top = -1;
-            for (i = 0; i < nfit; i++)
-                if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top]))
-                    top = i;
-            if (top < 0) break;
-            for (win = 0; win < nfit; win++)
-                if (nin[win] > 0 && vd[win] <= MVG_PAIR_GENERAL && 10 * nin[win] >= 9 * nin[top])
-                    break;
+            if ((top = rb_pair_top(nfit, nin, vd, &win)) < 0) break;
             for (q = 0; q < 2; q++) {
                 int k2 = q ? top : win, verdict;
                 const unsigned char *bits = p.cons + (size_t)k2 * p.cbytes;
