@@ -737,6 +737,42 @@ size_t mvg__recon_tri_robust_workspace(int nv)
     return mvg_arena_query(&a, rb_tri_plan(nv, &a, &x, &oi, &mask));
 }
 
+/* The observations of track j in estimated views, in track order: their
+ * points (normalized) into x (2 each), indices into oi, cameras into
+ * c->Ps; returns their count. */
+static int rb_track_obs(proj_ctx *c, int j, mvg_real *x, int *oi)
+{
+    int k, n = 0;
+    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+        int o = c->tobs[k], v = c->t->obs[o].view;
+        if (!c->vok[v]) continue;
+        c->Ps[n] = c->x + 12 * v;
+        mvg__recon_obs_xy(c, o, x + 2 * n);
+        oi[n++] = o;
+    }
+    return n;
+}
+
+/* The n observations oi (points x, 2 each) of a track that X (4) fits
+ * within the threshold: mask[k] = 1 for those; returns their count, and
+ * with ss the sum of their squared reprojection errors. */
+static int rb_tri_count(const proj_ctx *c, int n, const int *oi, const mvg_real *X,
+                        const mvg_real *x, unsigned char *mask, mvg_real *ss)
+{
+    mvg_real acc = 0;
+    int k, m = 0;
+    for (k = 0; k < n; k++) {
+        mvg_real e = rb_err(c->x + 12 * c->t->obs[oi[k]].view, X, x + 2 * k);
+        mask[k] = (unsigned char)(e <= c->thr);
+        if (mask[k]) {
+            m++;
+            if (ss) acc += e * e;
+        }
+    }
+    if (ss) *ss = acc;
+    return m;
+}
+
 mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
 {
     size_t mark = mvg_arena_mark(c->ws);
@@ -753,23 +789,13 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
     }
     xs = x + 2 * len;
     mbest = mask + len;
-    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
-        int o = c->tobs[k], v = c->t->obs[o].view;
-        if (!c->vok[v]) continue;
-        mvg__recon_obs_xy(c, o, x + 2 * n);
-        oi[n++] = o;
-    }
+    n = rb_track_obs(c, j, x, oi);
     if (n < 2) goto done;
 #define RB_CAM(i) (c->x + 12 * c->t->obs[oi[i]].view)
-    for (k = 0; k < n; k++) c->Ps[k] = RB_CAM(k);
     st = mvg__tri_h(n, c->Ps, x, X, &ratio, c->ws);
     if (st == MVG_ENOMEM) goto done;
     if (st == MVG_OK && ratio < max_ratio) {
-        m = 0;
-        for (k = 0; k < n; k++) {
-            mbest[k] = (unsigned char)(rb_err(RB_CAM(k), X, x + 2 * k) <= c->thr);
-            m += mbest[k];
-        }
+        m = rb_tri_count(c, n, oi, X, x, mbest, NULL);
         if (m == n) {
             best = n;
             for (k = 0; k < 4; k++) Xb[k] = X[k];
@@ -781,7 +807,7 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
         best = 0;
         for (a = 0; a < lim; a++)
             for (b = a + 1; b < lim; b++) {
-                mvg_real ss = 0, e;
+                mvg_real ss;
                 Pp[0] = RB_CAM(a);
                 Pp[1] = RB_CAM(b);
                 xs[0] = x[2 * a];
@@ -791,15 +817,7 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
                 st = mvg__tri_h(2, Pp, xs, X, &ratio, c->ws);
                 if (st == MVG_ENOMEM) goto done;
                 if (st != MVG_OK || !(ratio < max_ratio)) continue;
-                m = 0;
-                for (k = 0; k < n; k++) {
-                    e = rb_err(RB_CAM(k), X, x + 2 * k);
-                    mask[k] = (unsigned char)(e <= c->thr);
-                    if (mask[k]) {
-                        m++;
-                        ss += e * e;
-                    }
-                }
+                m = rb_tri_count(c, n, oi, X, x, mask, &ss);
                 if (m > best || (m == best && ss < bss)) {
                     best = m;
                     bss = ss;
@@ -820,13 +838,8 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
             st = mvg__tri_h(m, c->Ps, xs, Xb, &ratio, c->ws);
             if (st == MVG_ENOMEM) goto done;
             if (st != MVG_OK || !(ratio < max_ratio)) best = 0;
-            else {
-                best = 0;
-                for (k = 0; k < n; k++) {
-                    mbest[k] = (unsigned char)(rb_err(RB_CAM(k), Xb, x + 2 * k) <= c->thr);
-                    best += mbest[k];
-                }
-            }
+            else
+                best = rb_tri_count(c, n, oi, Xb, x, mbest, NULL);
         }
     }
 #undef RB_CAM
@@ -985,13 +998,7 @@ static mvg_status rb_refit_all(proj_ctx *c, int j, mvg_real max_ratio, int *back
         mvg_arena_reset(c->ws, mark);
         return MVG_ENOMEM;
     }
-    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
-        int o = c->tobs[k], v = c->t->obs[o].view;
-        if (!c->vok[v]) continue;
-        c->Ps[n] = c->x + 12 * v;
-        mvg__recon_obs_xy(c, o, x + 2 * n);
-        oi[n++] = o;
-    }
+    n = rb_track_obs(c, j, x, oi);
     st = n >= 2 ? mvg__tri_h(n, c->Ps, x, X, &ratio, c->ws) : MVG_EDEGENERATE;
     if (st == MVG_ENOMEM) {
         mvg_arena_reset(c->ws, mark);
