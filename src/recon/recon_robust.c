@@ -935,6 +935,39 @@ mvg_status mvg__recon_gross(proj_ctx *c, mvg_real mult, int *gross)
     return MVG_OK;
 }
 
+/* The third coordinate of P_v X_j (homogeneous X_j, Hartley §9's sign of
+ * observation (v, j)). */
+static mvg_real rb_depth(const proj_ctx *c, int v, int j)
+{
+    const mvg_real *P = c->x + 12 * v, *X = c->x + 12 * c->nv + 4 * j;
+    return P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+}
+
+/* One half of rb_signs' round: by track (tracks = 1: sout = the points'
+ * t_j from the cameras' s_v in sref) or by view (tracks = 0: sout = s_v
+ * from t_j), each estimated one set to the sign of the sum over its
+ * active observations in estimated counterparts of sign(w) times the
+ * counterpart's sign. */
+static void rb_sign_pass(const proj_ctx *c, int tracks, const signed char *sref,
+                         signed char *sout)
+{
+    int ne = tracks ? c->np : c->nv, e, l;
+    const int *ptr = tracks ? c->tptr : c->vptr, *lst = tracks ? c->tobs : c->vobs;
+    const unsigned char *ok = tracks ? c->pok : c->vok, *okr = tracks ? c->vok : c->pok;
+    for (e = 0; e < ne; e++) {
+        int s = 0;
+        if (!ok[e]) continue;
+        for (l = ptr[e]; l < ptr[e + 1]; l++) {
+            int o = lst[l], r = tracks ? c->t->obs[o].view : c->t->obs[o].track;
+            mvg_real w;
+            if (!okr[r] || !c->act[o]) continue;
+            w = tracks ? rb_depth(c, r, e) : rb_depth(c, e, r);
+            s += (w > 0 ? 1 : w < 0 ? -1 : 0) * sref[r];
+        }
+        sout[e] = (signed char)(s >= 0 ? 1 : -1);
+    }
+}
+
 /* signs s_v of the cameras and t_j of the points that most observations
  * agree with (Hartley §9: for a real scene sign(P_v X_j)_3 = s_v t_j for
  * every observation); sg: nv + np signed chars */
@@ -944,33 +977,8 @@ static void rb_signs(const proj_ctx *c, signed char *sg)
     signed char *sv = sg, *tp = sg + c->nv;
     for (k = 0; k < c->nv; k++) sv[k] = 1;
     for (it = 0; it < 3; it++) {
-        int j, l;
-        for (j = 0; j < c->np; j++) {
-            int s = 0;
-            if (!c->pok[j]) continue;
-            for (l = c->tptr[j]; l < c->tptr[j + 1]; l++) {
-                int o = c->tobs[l], v = c->t->obs[o].view;
-                const mvg_real *P = c->x + 12 * v, *X = c->x + 12 * c->nv + 4 * j;
-                mvg_real w;
-                if (!c->vok[v] || !c->act[o]) continue;
-                w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
-                s += (w > 0 ? 1 : w < 0 ? -1 : 0) * sv[v];
-            }
-            tp[j] = (signed char)(s >= 0 ? 1 : -1);
-        }
-        for (l = 0; l < c->nv; l++) {
-            int s = 0;
-            if (!c->vok[l]) continue;
-            for (k = c->vptr[l]; k < c->vptr[l + 1]; k++) {
-                int o = c->vobs[k], j2 = c->t->obs[o].track;
-                const mvg_real *P = c->x + 12 * l, *X = c->x + 12 * c->nv + 4 * j2;
-                mvg_real w;
-                if (!c->pok[j2] || !c->act[o]) continue;
-                w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
-                s += (w > 0 ? 1 : w < 0 ? -1 : 0) * tp[j2];
-            }
-            sv[l] = (signed char)(s >= 0 ? 1 : -1);
-        }
+        rb_sign_pass(c, 1, sv, tp);
+        rb_sign_pass(c, 0, tp, sv);
     }
 }
 
@@ -1042,11 +1050,9 @@ mvg_status mvg__recon_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *cha
         unsigned char in;
         if (!c->vok[o->view] || !c->pok[o->track]) continue;
         in = (unsigned char)(rb_std_err(c, k, cnt) <= c->thr);
-        if (in && sg) {
-            const mvg_real *P = c->x + 12 * o->view, *X = c->x + 12 * c->nv + 4 * o->track;
-            mvg_real w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
-            if (w * (mvg_real)(sg[o->view] * sg[c->nv + o->track]) <= 0) in = 0;
-        }
+        if (in && sg &&
+            rb_depth(c, o->view, o->track) * (mvg_real)(sg[o->view] * sg[c->nv + o->track]) <= 0)
+            in = 0;
         ch += in != c->act[k];
         c->act[k] = in;
     }
