@@ -196,6 +196,31 @@ mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_rea
 
 /* ----------------------------------------------------------- 7-point */
 
+/* The real roots of the monic cubic l^3 + a l^2 + b l + c in closed form
+ * (Numerical Recipes 5.6: three by the trigonometric form when R^2 < Q^3,
+ * else one by Cardano's), unpolished; returns their count, 1 or 3.  The
+ * 7-point solver (below) and the rotation test of a homography (gric.c)
+ * polish them by Newton on their own polynomials. */
+int mvg__geom_cubic_monic(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3])
+{
+    mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
+    mvg_real Q3 = Q * Q * Q;
+    if (R * R < Q3) {                                /* three real roots */
+        mvg_real cth = R / MVG_M(sqrt)(Q3), sq = -2 * MVG_M(sqrt)(Q);
+        mvg_real th = mvg_atan2(MVG_M(sqrt)((1 - cth) * (1 + cth)), cth);  /* acos */
+        z[0] = sq * mvg_cos(th / 3) - a / 3;
+        z[1] = sq * mvg_cos((th + 2 * MVG_PI) / 3) - a / 3;
+        z[2] = sq * mvg_cos((th - 2 * MVG_PI) / 3) - a / 3;
+        return 3;
+    } else {
+        mvg_real A = (R >= 0 ? MVG_R(-1.0) : MVG_R(1.0)) *
+                     mvg_cbrt(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
+        mvg_real B = (A != 0) ? Q / A : 0;
+        z[0] = (A + B) - a / 3;
+        return 1;
+    }
+}
+
 /* Real roots of c3 a^3 + c2 a^2 + c1 a + c0; returns the count (0..3). */
 static int cubic_roots(mvg_real c3, mvg_real c2, mvg_real c1, mvg_real c0, mvg_real r[3])
 {
@@ -217,23 +242,7 @@ static int cubic_roots(mvg_real c3, mvg_real c2, mvg_real c1, mvg_real c0, mvg_r
             return nr;
         }
     } else {
-        mvg_real a = c2 / c3, b = c1 / c3, c = c0 / c3;
-        mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
-        mvg_real Q3 = Q * Q * Q;
-        if (R * R < Q3) {                            /* three real roots */
-            mvg_real cth = R / MVG_M(sqrt)(Q3), sq = -2 * MVG_M(sqrt)(Q);
-            mvg_real th = mvg_atan2(MVG_M(sqrt)((1 - cth) * (1 + cth)), cth);  /* acos */
-            r[0] = sq * mvg_cos(th / 3) - a / 3;
-            r[1] = sq * mvg_cos((th + 2 * MVG_PI) / 3) - a / 3;
-            r[2] = sq * mvg_cos((th - 2 * MVG_PI) / 3) - a / 3;
-            nr = 3;
-        } else {
-            mvg_real A = (R >= 0 ? MVG_R(-1.0) : MVG_R(1.0)) *
-                         mvg_cbrt(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
-            mvg_real B = (A != 0) ? Q / A : 0;
-            r[0] = (A + B) - a / 3;
-            nr = 1;
-        }
+        nr = mvg__geom_cubic_monic(c2 / c3, c1 / c3, c0 / c3, r);
         for (i = 0; i < nr; i++)                     /* polish by Newton */
             for (it = 0; it < 2; it++) {
                 mvg_real x = r[i];

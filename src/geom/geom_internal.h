@@ -37,6 +37,9 @@ mvg_status mvg__geom_ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real
 /* Scale v (n) to unit norm with its entry of largest magnitude positive;
  * returns the old norm (0: v unchanged). */
 mvg_real mvg__geom_sign_unit(int n, mvg_real *v);
+/* The real roots of the monic cubic l^3 + a l^2 + b l + c in closed form,
+ * unpolished (fundamental.c); returns their count, 1 or 3. */
+int mvg__geom_cubic_monic(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3]);
 /* Sampson distance (pixels) of one match under F (x2^T F x1 = 0). */
 mvg_real mvg__geom_sampson1(const mvg_real F[9], const mvg_real x1[2], const mvg_real x2[2]);
 

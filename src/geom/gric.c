@@ -105,25 +105,11 @@ static mvg_real frob(const mvg_real A[9])
 }
 
 /* Real roots of the monic cubic l^3 + a l^2 + b l + c (Numerical Recipes
- * 5.6), each polished by two Newton steps; returns their count, 1 or 3. */
+ * 5.6, mvg__geom_cubic_monic), each polished by two Newton steps; returns
+ * their count, 1 or 3. */
 static int cubic_real_roots(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3])
 {
-    mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
-    mvg_real Q3 = Q * Q * Q;
-    int nr, i, k;
-    if (R * R < Q3) {
-        mvg_real ct = R / MVG_M(sqrt)(Q3), sq = -2 * MVG_M(sqrt)(Q);
-        mvg_real th = mvg_atan2(MVG_M(sqrt)((1 - ct) * (1 + ct)), ct);
-        z[0] = sq * mvg_cos(th / 3) - a / 3;
-        z[1] = sq * mvg_cos((th + 2 * MVG_PI) / 3) - a / 3;
-        z[2] = sq * mvg_cos((th - 2 * MVG_PI) / 3) - a / 3;
-        nr = 3;
-    } else {
-        mvg_real A = -(R >= 0 ? MVG_R(1.0) : MVG_R(-1.0)) *
-                     mvg_cbrt(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
-        z[0] = A + (A != 0 ? Q / A : 0) - a / 3;
-        nr = 1;
-    }
+    int nr = mvg__geom_cubic_monic(a, b, c, z), i, k;
     for (i = 0; i < nr; i++)
         for (k = 0; k < 2; k++) {
             mvg_real l = z[i], f = ((l + a) * l + b) * l + c, g = (3 * l + 2 * a) * l + b;
