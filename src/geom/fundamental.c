@@ -49,37 +49,19 @@ static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_re
 static mvg_status f8_normalize(int n, const mvg_real *x, int ld, mvg_real Tt[9],
                                mvg_real *sc, int *e)
 {
-    mvg_real c[2] = {0, 0}, md = 0, big = 0, sg, s;
+    mvg_real c[2], md, big = 0;
     int i, k;
     for (i = 0; i < n; i++)
         for (k = 0; k < 2; k++) big = MVG_M(fmax)(big, MVG_M(fabs)(x[(size_t)i * ld + k]));
     *e = 0;
     if (big > 0) (void)mvg_frexp(big, e);
     while (!(mvg_ldexp(MVG_R(1.0), -*e) <= MVG_REAL_MAX)) (*e)++;
-    sg = *sc = mvg_ldexp(MVG_R(1.0), -*e);
-    big = 0;
-    /* centroid and mean distance of y (the arithmetic of normalize.c) */
-    for (i = 0; i < n; i++)
-        for (k = 0; k < 2; k++) {
-            mvg_real y = sg * x[(size_t)i * ld + k];
-            c[k] += y;
-            big = MVG_M(fmax)(big, MVG_M(fabs)(y));
-        }
-    for (k = 0; k < 2; k++) c[k] /= (mvg_real)n;
-    for (i = 0; i < n; i++) {
-        mvg_real q = 0;
-        for (k = 0; k < 2; k++) {
-            mvg_real d = sg * x[(size_t)i * ld + k] - c[k];
-            q += d * d;
-        }
-        md += MVG_M(sqrt)(q);
-    }
-    md /= (mvg_real)n;
-    if (!(md > 4 * MVG_EPS * big) || !(md > MVG_REAL_MIN)) return MVG_EDEGENERATE;
-    s = MVG_M(sqrt)(MVG_R(2.0)) / md;
-    Tt[0] = s; Tt[1] = 0; Tt[2] = -s * c[0];
-    Tt[3] = 0; Tt[4] = s; Tt[5] = -s * c[1];
-    Tt[6] = 0; Tt[7] = 0; Tt[8] = 1;
+    *sc = mvg_ldexp(MVG_R(1.0), -*e);
+    /* centroid and mean distance of y = sc x: the arithmetic of
+     * mvg_normalize_2d (normalize.c), on y */
+    md = mvg__geom_centroid_spread(n, 2, x, ld, *sc, c);
+    if (md == 0) return MVG_EDEGENERATE;
+    mvg__geom_similarity_2d(md, c, Tt);
     return MVG_OK;
 }
 

@@ -3,23 +3,23 @@
 #include "geom_internal.h"
 #include <string.h>
 
-/* centroid c[d] and mean distance of n points of dimension d; 0 on
- * coincident points. */
-static mvg_real centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_real *c)
+mvg_real mvg__geom_centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_real sc,
+                                   mvg_real *c)
 {
     mvg_real md = 0, big = 0;
     int i, k;
     for (k = 0; k < d; k++) c[k] = 0;
     for (i = 0; i < n; i++)
         for (k = 0; k < d; k++) {
-            c[k] += x[(size_t)i * ld + k];
-            big = MVG_M(fmax)(big, MVG_M(fabs)(x[(size_t)i * ld + k]));
+            mvg_real y = sc * x[(size_t)i * ld + k];
+            c[k] += y;
+            big = MVG_M(fmax)(big, MVG_M(fabs)(y));
         }
     for (k = 0; k < d; k++) c[k] /= (mvg_real)n;
     for (i = 0; i < n; i++) {
         mvg_real s = 0;
         for (k = 0; k < d; k++) {
-            mvg_real e = x[(size_t)i * ld + k] - c[k];
+            mvg_real e = sc * x[(size_t)i * ld + k] - c[k];
             s += e * e;
         }
         md += MVG_M(sqrt)(s);
@@ -30,17 +30,22 @@ static mvg_real centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_rea
     return md;
 }
 
-mvg_status mvg_normalize_2d(int n, const mvg_real *x, int ld, mvg_real T[9])
+void mvg__geom_similarity_2d(mvg_real md, const mvg_real c[2], mvg_real T[9])
 {
-    mvg_real c[2], md, s;
-    if (!T || ld < 2 || mvg__geom_check_pts(n, 2, x, ld) != MVG_OK) return MVG_EINVAL;
-    if (n == 0) return MVG_EDEGENERATE;
-    md = centroid_spread(n, 2, x, ld, c);
-    if (md == 0) return MVG_EDEGENERATE;
-    s = MVG_M(sqrt)(MVG_R(2.0)) / md;
+    mvg_real s = MVG_M(sqrt)(MVG_R(2.0)) / md;
     T[0] = s; T[1] = 0; T[2] = -s * c[0];
     T[3] = 0; T[4] = s; T[5] = -s * c[1];
     T[6] = 0; T[7] = 0; T[8] = 1;
+}
+
+mvg_status mvg_normalize_2d(int n, const mvg_real *x, int ld, mvg_real T[9])
+{
+    mvg_real c[2], md;
+    if (!T || ld < 2 || mvg__geom_check_pts(n, 2, x, ld) != MVG_OK) return MVG_EINVAL;
+    if (n == 0) return MVG_EDEGENERATE;
+    md = mvg__geom_centroid_spread(n, 2, x, ld, MVG_R(1.0), c);
+    if (md == 0) return MVG_EDEGENERATE;
+    mvg__geom_similarity_2d(md, c, T);
     return MVG_OK;
 }
 
@@ -64,7 +69,7 @@ mvg_status mvg_normalize_3d(int n, const mvg_real *X, int ld, mvg_real T[16])
     int k;
     if (!T || ld < 3 || mvg__geom_check_pts(n, 3, X, ld) != MVG_OK) return MVG_EINVAL;
     if (n == 0) return MVG_EDEGENERATE;
-    md = centroid_spread(n, 3, X, ld, c);
+    md = mvg__geom_centroid_spread(n, 3, X, ld, MVG_R(1.0), c);
     if (md == 0) return MVG_EDEGENERATE;
     s = MVG_M(sqrt)(MVG_R(3.0)) / md;
     memset(T, 0, 16 * sizeof(mvg_real));
