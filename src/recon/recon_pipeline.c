@@ -858,15 +858,16 @@ static int pl_implausible(const pl_state *s, const mvg_recon_ebundle_report *er,
     return f.implausible;
 }
 
+/* d's K, R, t, X and flags = a's (a's sizes; d's arrays distinct from a's) */
 static void pl_copy_eu(mvg_euclidean *d, const mvg_euclidean *a)
 {
-    int nv = a->n_views, np = a->n_points, k;
-    for (k = 0; k < 9; k++) d->K[k] = a->K[k];
-    for (k = 0; k < 9 * nv; k++) d->R[k] = a->R[k];
-    for (k = 0; k < 3 * nv; k++) d->t[k] = a->t[k];
-    for (k = 0; k < 3 * np; k++) d->X[k] = a->X[k];
-    for (k = 0; k < nv; k++) d->view_ok[k] = a->view_ok[k];
-    for (k = 0; k < np; k++) d->point_ok[k] = a->point_ok[k];
+    size_t nv = (size_t)a->n_views, np = (size_t)a->n_points;
+    memcpy(d->K, a->K, sizeof d->K);
+    memcpy(d->R, a->R, 9 * nv * sizeof *d->R);
+    memcpy(d->t, a->t, 3 * nv * sizeof *d->t);
+    memcpy(d->X, a->X, 3 * np * sizeof *d->X);
+    memcpy(d->view_ok, a->view_ok, nv * sizeof *d->view_ok);
+    memcpy(d->point_ok, a->point_ok, np * sizeof *d->point_ok);
 }
 
 /* the candidate in eu becomes the best (eb) */
