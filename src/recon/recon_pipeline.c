@@ -99,6 +99,20 @@ mvg_real mvg__recon_rms_sel(const mvg_tracks *t, const unsigned char *sel, const
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
+/* K, R, t, X and the flags of a (nv views, np points) into the arrays
+ * given (distinct from a's) */
+static void pl_copy_arrays(const mvg_euclidean *a, int nv, int np, mvg_real K[9], mvg_real *R,
+                           mvg_real *t, mvg_real *X, unsigned char *view_ok,
+                           unsigned char *point_ok)
+{
+    memcpy(K, a->K, 9 * sizeof *K);
+    memcpy(R, a->R, 9 * (size_t)nv * sizeof *R);
+    memcpy(t, a->t, 3 * (size_t)nv * sizeof *t);
+    memcpy(X, a->X, 3 * (size_t)np * sizeof *X);
+    memcpy(view_ok, a->view_ok, (size_t)nv);
+    memcpy(point_ok, a->point_ok, (size_t)np);
+}
+
 void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
                            const mvg_recon_ebundle_report *eb, int ref,
                            mvg_reconstruct_result *res, int *cnt)
@@ -110,14 +124,10 @@ void mvg__recon_result_out_sel(const mvg_tracks *t, const unsigned char *sel,
                                const mvg_euclidean *eu, const mvg_recon_ebundle_report *eb,
                                int ref, mvg_reconstruct_result *res, int *cnt)
 {
-    int nv = t->n_views, np = t->n_tracks, k, l;
-    for (k = 0; k < 9; k++) res->K[k] = eu->K[k];
+    int nv = t->n_views, k, l;
+    pl_copy_arrays(eu, nv, t->n_tracks, res->K, res->R, res->t, res->X, res->view_ok,
+                   res->point_ok);
     for (k = 0; k < 5; k++) res->K_sd[k] = eb->cov_ok ? eb->k_sd[k] : 0;
-    for (k = 0; k < 9 * nv; k++) res->R[k] = eu->R[k];
-    for (k = 0; k < 3 * nv; k++) res->t[k] = eu->t[k];
-    for (k = 0; k < 3 * np; k++) res->X[k] = eu->X[k];
-    for (k = 0; k < nv; k++) res->view_ok[k] = eu->view_ok[k];
-    for (k = 0; k < np; k++) res->point_ok[k] = eu->point_ok[k];
     if (res->C)
         for (k = 0; k < nv; k++) {
             const mvg_real *R = eu->R + 9 * k, *tt = eu->t + 3 * k;
@@ -858,16 +868,9 @@ static int pl_implausible(const pl_state *s, const mvg_recon_ebundle_report *er,
     return f.implausible;
 }
 
-/* d's K, R, t, X and flags = a's (a's sizes; d's arrays distinct from a's) */
 static void pl_copy_eu(mvg_euclidean *d, const mvg_euclidean *a)
 {
-    size_t nv = (size_t)a->n_views, np = (size_t)a->n_points;
-    memcpy(d->K, a->K, sizeof d->K);
-    memcpy(d->R, a->R, 9 * nv * sizeof *d->R);
-    memcpy(d->t, a->t, 3 * nv * sizeof *d->t);
-    memcpy(d->X, a->X, 3 * np * sizeof *d->X);
-    memcpy(d->view_ok, a->view_ok, nv * sizeof *d->view_ok);
-    memcpy(d->point_ok, a->point_ok, np * sizeof *d->point_ok);
+    pl_copy_arrays(a, a->n_views, a->n_points, d->K, d->R, d->t, d->X, d->view_ok, d->point_ok);
 }
 
 /* the candidate in eu becomes the best (eb) */
