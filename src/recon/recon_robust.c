@@ -567,6 +567,19 @@ done:
 
 /* --------------------------------------------------------- resection */
 
+/* The blocks of the resection's and the triangulation's plans: r n reals
+ * (*x), n ints (*oi), 2 n bytes (*mask), then room for need bytes (the
+ * DLTs' workspace). */
+static mvg_status rb_plan(size_t r, size_t n, size_t need, mvg_arena *ws, mvg_real **x,
+                          int **oi, unsigned char **mask)
+{
+    *x = mvg_arena_reals(ws, mvg_size_mul(r, n));
+    *oi = mvg_arena_ints(ws, n);
+    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, n));
+    if (!*x || !*oi || !*mask) return MVG_ENOMEM;
+    return mvg_arena_need(ws, need);
+}
+
 /* The allocation plan of mvg__recon_resect_robust (and of its size query,
  * for n = min(np, no), the most reconstructed tracks a view sees): X | x |
  * Xc | xc (12 n reals), the observations' index (n ints), mask | mbest
@@ -574,11 +587,7 @@ done:
 static mvg_status rb_resect_plan(int n, mvg_arena *ws, mvg_real **X, int **oi,
                                  unsigned char **mask)
 {
-    *X = mvg_arena_reals(ws, mvg_size_mul(12, (size_t)n));
-    *oi = mvg_arena_ints(ws, (size_t)n);
-    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, (size_t)n));
-    if (!*X || !*oi || !*mask) return MVG_ENOMEM;
-    return mvg_arena_need(ws, mvg__resect_h_workspace(n > 6 ? n : 6));
+    return rb_plan(12, (size_t)n, mvg__resect_h_workspace(n > 6 ? n : 6), ws, X, oi, mask);
 }
 
 size_t mvg__recon_resect_robust_workspace(int nv, int np, int no)
@@ -718,12 +727,8 @@ done:
 static mvg_status rb_tri_plan(int len, mvg_arena *ws, mvg_real **x, int **oi,
                               unsigned char **mask)
 {
-    size_t l = (size_t)(len > 0 ? len : 1);
-    *x = mvg_arena_reals(ws, mvg_size_mul(4, l));
-    *oi = mvg_arena_ints(ws, l);
-    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, l));
-    if (!*x || !*oi || !*mask) return MVG_ENOMEM;
-    return mvg_arena_need(ws, mvg__tri_h_workspace(len > 2 ? len : 2));   /* n >= 2 views */
+    return rb_plan(4, (size_t)(len > 0 ? len : 1), mvg__tri_h_workspace(len > 2 ? len : 2), ws,
+                   x, oi, mask);                            /* n >= 2 views */
 }
 
 size_t mvg__recon_tri_robust_workspace(int nv)
