@@ -620,6 +620,13 @@ static int rb_count(const mvg_real P[12], int n, const mvg_real *X, const mvg_re
     return m;
 }
 
+/* point i of X | x (4 + 2 reals) into slot m of Xc | xc */
+static void rb_put(const mvg_real *X, const mvg_real *x, int i, mvg_real *Xc, mvg_real *xc, int m)
+{
+    memcpy(Xc + 4 * m, X + 4 * i, 4 * sizeof *X);
+    memcpy(xc + 2 * m, x + 2 * i, 2 * sizeof *x);
+}
+
 mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_real P[12],
                                    int *ok, int *few)
 {
@@ -652,7 +659,7 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
     if (st == MVG_ENOMEM) goto done;
     if (st == MVG_OK && ratio < MVG_R(0.5)) {
         best = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mbest);
-        for (k = 0; k < 12; k++) P[k] = Pc[k];
+        memcpy(P, Pc, sizeof Pc);
     }
     all = best == n;         /* P is the fit on every point, all agree */
     lim = all ? 0 : rb_needed((mvg_real)(best > 0 ? best : 0) / (mvg_real)n, 6, c->ransac_iter);
@@ -665,9 +672,7 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
                 dup = 0;
                 for (b = 0; b < a; b++) dup |= s[b] == s[a];
             } while (dup);
-            for (b = 0; b < 4; b++) Xc[4 * a + b] = X[4 * s[a] + b];
-            xc[2 * a] = x[2 * s[a]];
-            xc[2 * a + 1] = x[2 * s[a] + 1];
+            rb_put(X, x, s[a], Xc, xc, a);
         }
         st = mvg__resect_h(6, Xc, xc, Pc, &ratio, c->ws);
         if (st == MVG_ENOMEM) goto done;
@@ -675,8 +680,8 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
         m = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mask);
         if (m > best) {
             best = m;
-            for (k = 0; k < 12; k++) P[k] = Pc[k];
-            for (k = 0; k < n; k++) mbest[k] = mask[k];
+            memcpy(P, Pc, sizeof Pc);
+            memcpy(mbest, mask, (size_t)n);
             lim = rb_needed((mvg_real)best / (mvg_real)n, 6, c->ransac_iter);
         }
     }
@@ -687,13 +692,10 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
      * and the same consensus) - half of the resections of a clean view
      * (issue 22, session 9: 26 -> 13 DLTs on 15 x 50) */
     for (it = all ? 4 : 0; it < 4 && best >= 6; it++) {
-        int m = 0, l, same = 1;
+        int m = 0, same = 1;
         for (k = 0; k < n; k++) {
             if (!mbest[k]) continue;
-            for (l = 0; l < 4; l++) Xc[4 * m + l] = X[4 * k + l];
-            xc[2 * m] = x[2 * k];
-            xc[2 * m + 1] = x[2 * k + 1];
-            m++;
+            rb_put(X, x, k, Xc, xc, m++);
         }
         st = mvg__resect_h(m, Xc, xc, Pc, &ratio, c->ws);
         if (st == MVG_ENOMEM) goto done;
@@ -702,8 +704,8 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
         if (m < best) break;
         for (k = 0; k < n; k++) same &= mask[k] == mbest[k];
         best = m;
-        for (k = 0; k < 12; k++) P[k] = Pc[k];
-        for (k = 0; k < n; k++) mbest[k] = mask[k];
+        memcpy(P, Pc, sizeof Pc);
+        memcpy(mbest, mask, (size_t)n);
         if (same) break;
     }
     st = MVG_OK;
