@@ -942,33 +942,32 @@ mvg_status mvg__recon_gross(proj_ctx *c, mvg_real mult, int *gross)
     return MVG_OK;
 }
 
-/* The third coordinate of P_v X_j (homogeneous X_j, Hartley §9's sign of
- * observation (v, j)). */
-static mvg_real rb_depth(const proj_ctx *c, int v, int j)
-{
-    const mvg_real *P = c->x + 12 * v, *X = c->x + 12 * c->nv + 4 * j;
-    return P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
-}
-
 /* One half of rb_signs' round: by track (tracks = 1: sout = the points'
  * t_j from the cameras' s_v in sref) or by view (tracks = 0: sout = s_v
  * from t_j), each estimated one set to the sign of the sum over its
  * active observations in estimated counterparts of sign(w) times the
- * counterpart's sign. */
+ * counterpart's sign, w = P_v^3 X_j (Hartley §9: the third coordinate of
+ * P_v X_j).  w as the sum of the four products of P_v's third row and X_j
+ * in the order of their index, each product's operands in either order
+ * (the same bits): e's four numbers in E, the counterpart r's at
+ * rbase + rstride r. */
 static void rb_sign_pass(const proj_ctx *c, int tracks, const signed char *sref,
                          signed char *sout)
 {
-    int ne = tracks ? c->np : c->nv, e, l;
+    int ne = tracks ? c->np : c->nv, e, l, rstride = tracks ? 12 : 4;
     const int *ptr = tracks ? c->tptr : c->vptr, *lst = tracks ? c->tobs : c->vobs;
     const unsigned char *ok = tracks ? c->pok : c->vok, *okr = tracks ? c->vok : c->pok;
+    const mvg_real *Xs = c->x + 12 * c->nv, *rbase = tracks ? c->x + 8 : Xs;
     for (e = 0; e < ne; e++) {
+        const mvg_real *E = tracks ? Xs + 4 * e : c->x + 12 * e + 8;
         int s = 0;
         if (!ok[e]) continue;
         for (l = ptr[e]; l < ptr[e + 1]; l++) {
             int o = lst[l], r = tracks ? c->t->obs[o].view : c->t->obs[o].track;
+            const mvg_real *q = rbase + rstride * r;
             mvg_real w;
             if (!okr[r] || !c->act[o]) continue;
-            w = tracks ? rb_depth(c, r, e) : rb_depth(c, e, r);
+            w = E[0] * q[0] + E[1] * q[1] + E[2] * q[2] + E[3] * q[3];
             s += (w > 0 ? 1 : w < 0 ? -1 : 0) * sref[r];
         }
         sout[e] = (signed char)(s >= 0 ? 1 : -1);
@@ -1057,9 +1056,11 @@ mvg_status mvg__recon_retest(proj_ctx *c, mvg_real max_ratio, int sign, int *cha
         unsigned char in;
         if (!c->vok[o->view] || !c->pok[o->track]) continue;
         in = (unsigned char)(rb_std_err(c, k, cnt) <= c->thr);
-        if (in && sg &&
-            rb_depth(c, o->view, o->track) * (mvg_real)(sg[o->view] * sg[c->nv + o->track]) <= 0)
-            in = 0;
+        if (in && sg) {
+            const mvg_real *P = c->x + 12 * o->view, *X = c->x + 12 * c->nv + 4 * o->track;
+            mvg_real w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+            if (w * (mvg_real)(sg[o->view] * sg[c->nv + o->track]) <= 0) in = 0;
+        }
         ch += in != c->act[k];
         c->act[k] = in;
     }
