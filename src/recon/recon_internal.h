@@ -56,6 +56,10 @@ size_t mvg__recon_retri_workspace(int nv);
  * n + 1, idx no), in input order within a group (stable
  * counting sort; every index in range) */
 void mvg__recon_csr(int n, int no, const mvg_obs *obs, int by_view, int *ptr, int *idx);
+/* the same over the observations k with sel[k] set (sel NULL: all);
+ * indices into obs, idx up to no */
+void mvg__recon_csr_sel(int n, int no, const mvg_obs *obs, int by_view, const unsigned char *sel,
+                        int *ptr, int *idx);
 /* Observations of t grouped by track (CSR, stable counting sort): tptr
  * [n_tracks + 1], tobs [n_obs]; every obs[k].track in range. */
 void mvg__recon_by_track(const mvg_tracks *t, int *tptr, int *tobs);

@@ -783,22 +783,6 @@ PL_STAGE_FN pl_search(pl_state *s)
     return MVG_OK;
 }
 
-/* the observations of t with sel (NULL: all) grouped by track: the
- * stable counting sort of mvg__recon_csr over them, indices into t (tptr
- * n_tracks + 1, tobs up to n_obs) */
-static void pl_by_track(const mvg_tracks *t, const unsigned char *sel, int *tptr, int *tobs)
-{
-    int k, j, n = t->n_tracks;
-    for (j = 0; j <= n; j++) tptr[j] = 0;
-    for (k = 0; k < t->n_obs; k++)
-        if (!sel || sel[k]) tptr[t->obs[k].track + 1]++;
-    for (j = 0; j < n; j++) tptr[j + 1] += tptr[j];
-    for (k = 0; k < t->n_obs; k++)
-        if (!sel || sel[k]) tobs[tptr[t->obs[k].track]++] = k;
-    for (j = n; j > 0; j--) tptr[j] = tptr[j - 1];
-    tptr[0] = 0;
-}
-
 /* Delta_2 of candidate eu: the stage-5 cameras with re-triangulated points */
 static mvg_real pl_delta2(pl_state *s)
 {
@@ -809,7 +793,8 @@ static mvg_real pl_delta2(pl_state *s)
     e5.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
     tobs = mvg_arena_ints(s->ws, (size_t)s->t->n_obs);
-    if (tptr && tobs) pl_by_track(s->t, s->inl, tptr, tobs);
+    if (tptr && tobs)     /* the observations with the verdicts, by track */
+        mvg__recon_csr_sel(s->t->n_tracks, s->t->n_obs, s->t->obs, 0, s->inl, tptr, tobs);
     if (!e5.X || !tptr || !tobs || mvg__recon_retriangulate(s->t, tptr, tobs, &s->eu, e5.X, s->ws) != MVG_OK)
         e5.X = s->eu.X;
     rms5 = pl_rms(s->t, s->inl, &e5);
