@@ -484,6 +484,20 @@ typedef struct pl_state {
     mvg_arena *ws;
 } pl_state;
 
+/* R, t and X of a Euclidean model (nv views, np points) from ws, into e's
+ * (e NULL: the plan's sizing only); 1 when all three were had */
+static int pl_alloc_rtx(mvg_arena *ws, int nv, int np, mvg_euclidean *e)
+{
+    mvg_real *R = mvg_arena_reals(ws, 9 * (size_t)nv), *t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    mvg_real *X = mvg_arena_reals(ws, 3 * (size_t)np);
+    if (e) {
+        e->R = R;
+        e->t = t;
+        e->X = X;
+    }
+    return R && t && X;
+}
+
 /* Stages 3-6's tables (pl_pool) and the Euclidean models (eu, eb).
  * Allocated when stage 1 has returned
  * (pl_projective), at the top of the state, where stage 1's scratch was:
@@ -501,21 +515,15 @@ static mvg_status pl_alloc_post(pl_state *s)
     int nv = s->t->n_views, np = s->t->n_tracks;
     if (!(s->rfull = (mvg_reconstruct_report *)mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report))))
         return MVG_ENOMEM;
+    int ok;
     s->pool = (pl_pool *)mvg_arena_alloc(ws, sizeof(pl_pool));
     /* the Euclidean candidate and the best so far (stages 5-6) */
-    s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    s->eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    ok = pl_alloc_rtx(ws, nv, np, &s->eu);
     s->eb = s->eu;
-    s->eb.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->eb.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    s->eb.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    ok &= pl_alloc_rtx(ws, nv, np, &s->eb);
     s->eb.view_ok = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv + (size_t)np);
     s->eb.point_ok = s->eb.view_ok ? s->eb.view_ok + nv : NULL;
-    return s->pool && s->eu.R && s->eu.t && s->eu.X && s->eb.R && s->eb.t && s->eb.X &&
-                   s->eb.view_ok
-               ? MVG_OK
-               : MVG_ENOMEM;
+    return s->pool && ok && s->eb.view_ok ? MVG_OK : MVG_ENOMEM;
 }
 
 /* pl_search's need: one sign's report, then the search above it */
@@ -574,8 +582,7 @@ static mvg_status pl_alloc(pl_state *s)
     /* the calibration ladder's copy of the accepted model and its report (pl_select),
      * under the stages that run again above it (an upper bound for the
      * stages that run before it) */
-    if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
-        !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
+    if (!pl_alloc_rtx(ws, nv, np, NULL) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
         !mvg_arena_alloc(ws, sizeof(pl_held)))
         return MVG_ENOMEM;
     /* the stages */
@@ -1176,12 +1183,10 @@ PL_STAGE_FN pl_select(pl_state *s)
     }
     mark = mvg_arena_mark(s->ws);
     sv = s->eb;
-    sv.R = mvg_arena_reals(s->ws, 9 * (size_t)nv);
-    sv.t = mvg_arena_reals(s->ws, 3 * (size_t)nv);
-    sv.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
+    k = pl_alloc_rtx(s->ws, nv, np, &sv);
     sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
     keep = (pl_held *)mvg_arena_alloc(s->ws, sizeof *keep);
-    if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) {
+    if (!k || !sv.view_ok || !keep) {
         memset(r->calib, 0, sizeof r->calib);
         return MVG_ENOMEM;
     }
