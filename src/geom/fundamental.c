@@ -49,7 +49,7 @@ static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_re
 static mvg_status f8_normalize(int n, const mvg_real *x, int ld, mvg_real Tt[9],
                                mvg_real *sc, int *e)
 {
-    mvg_real c[2], md, big = 0;
+    mvg_real big = 0;
     int i, k;
     for (i = 0; i < n; i++)
         for (k = 0; k < 2; k++) big = MVG_M(fmax)(big, MVG_M(fabs)(x[(size_t)i * ld + k]));
@@ -57,12 +57,9 @@ static mvg_status f8_normalize(int n, const mvg_real *x, int ld, mvg_real Tt[9],
     if (big > 0) (void)mvg_frexp(big, e);
     while (!(mvg_ldexp(MVG_R(1.0), -*e) <= MVG_REAL_MAX)) (*e)++;
     *sc = mvg_ldexp(MVG_R(1.0), -*e);
-    /* centroid and mean distance of y = sc x: the arithmetic of
-     * mvg_normalize_2d (normalize.c), on y */
-    md = mvg__geom_centroid_spread(n, 2, x, ld, *sc, c);
-    if (md == 0) return MVG_EDEGENERATE;
-    mvg__geom_similarity_2d(md, c, Tt);
-    return MVG_OK;
+    /* centroid, mean distance and similarity of y = sc x: the arithmetic
+     * of mvg_normalize_2d (normalize.c), on y */
+    return mvg__geom_similarity_2d(n, x, ld, *sc, Tt);
 }
 
 /* F = diag(2^-e2, 2^-e2, 1) G diag(2^-e1, 2^-e1, 1) / norm for G = Tt2^T

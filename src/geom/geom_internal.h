@@ -37,15 +37,13 @@ mvg_status mvg__geom_ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real
 /* Scale v (n) to unit norm with its entry of largest magnitude positive;
  * returns the old norm (0: v unchanged). */
 mvg_real mvg__geom_sign_unit(int n, mvg_real *v);
-/* Centroid c[d] and mean distance to it of the n points y_i = sc x_i of
- * dimension d (x: n x d, stride ld; sc a power of two or 1, so that the
- * arithmetic is that of x scaled exactly); 0 when the points coincide to
- * the rounding of their coordinates (normalize.c). */
-mvg_real mvg__geom_centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_real sc,
-                                   mvg_real *c);
-/* Hartley's normalizing similarity T (3 x 3) of 2-D points with centroid
- * c and mean distance md > 0: scale sqrt(2) / md about c. */
-void mvg__geom_similarity_2d(mvg_real md, const mvg_real c[2], mvg_real T[9]);
+/* Hartley's normalizing similarity T (3 x 3: scale sqrt(2) / mean distance
+ * about the centroid) of the n 2-D points y_i = sc x_i (x: n x 2, stride
+ * ld; sc a power of two or 1, so that the arithmetic is that of x scaled
+ * exactly; normalize.c, mvg_normalize_2d's).  MVG_OK, or MVG_EDEGENERATE
+ * when the points coincide to the rounding of their coordinates (T
+ * untouched). */
+mvg_status mvg__geom_similarity_2d(int n, const mvg_real *x, int ld, mvg_real sc, mvg_real T[9]);
 /* The real roots of the monic cubic l^3 + a l^2 + b l + c in closed form,
  * unpolished (fundamental.c); returns their count, 1 or 3. */
 int mvg__geom_cubic_monic(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3]);

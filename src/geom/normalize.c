@@ -3,8 +3,11 @@
 #include "geom_internal.h"
 #include <string.h>
 
-mvg_real mvg__geom_centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_real sc,
-                                   mvg_real *c)
+/* centroid c[d] and mean distance of the n points y_i = sc x_i of
+ * dimension d (sc a power of two or 1: the arithmetic of x scaled
+ * exactly); 0 on coincident points. */
+static mvg_real centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_real sc,
+                                mvg_real *c)
 {
     mvg_real md = 0, big = 0;
     int i, k;
@@ -30,23 +33,22 @@ mvg_real mvg__geom_centroid_spread(int n, int d, const mvg_real *x, int ld, mvg_
     return md;
 }
 
-void mvg__geom_similarity_2d(mvg_real md, const mvg_real c[2], mvg_real T[9])
+mvg_status mvg__geom_similarity_2d(int n, const mvg_real *x, int ld, mvg_real sc, mvg_real T[9])
 {
-    mvg_real s = MVG_M(sqrt)(MVG_R(2.0)) / md;
+    mvg_real c[2], md = centroid_spread(n, 2, x, ld, sc, c), s;
+    if (md == 0) return MVG_EDEGENERATE;
+    s = MVG_M(sqrt)(MVG_R(2.0)) / md;
     T[0] = s; T[1] = 0; T[2] = -s * c[0];
     T[3] = 0; T[4] = s; T[5] = -s * c[1];
     T[6] = 0; T[7] = 0; T[8] = 1;
+    return MVG_OK;
 }
 
 mvg_status mvg_normalize_2d(int n, const mvg_real *x, int ld, mvg_real T[9])
 {
-    mvg_real c[2], md;
     if (!T || ld < 2 || mvg__geom_check_pts(n, 2, x, ld) != MVG_OK) return MVG_EINVAL;
     if (n == 0) return MVG_EDEGENERATE;
-    md = mvg__geom_centroid_spread(n, 2, x, ld, MVG_R(1.0), c);
-    if (md == 0) return MVG_EDEGENERATE;
-    mvg__geom_similarity_2d(md, c, T);
-    return MVG_OK;
+    return mvg__geom_similarity_2d(n, x, ld, MVG_R(1.0), T);
 }
 
 mvg_status mvg_normalize_inverse_2d(const mvg_real T[9], mvg_real Ti[9])
@@ -69,7 +71,7 @@ mvg_status mvg_normalize_3d(int n, const mvg_real *X, int ld, mvg_real T[16])
     int k;
     if (!T || ld < 3 || mvg__geom_check_pts(n, 3, X, ld) != MVG_OK) return MVG_EINVAL;
     if (n == 0) return MVG_EDEGENERATE;
-    md = mvg__geom_centroid_spread(n, 3, X, ld, MVG_R(1.0), c);
+    md = centroid_spread(n, 3, X, ld, MVG_R(1.0), c);
     if (md == 0) return MVG_EDEGENERATE;
     s = MVG_M(sqrt)(MVG_R(3.0)) / md;
     memset(T, 0, 16 * sizeof(mvg_real));
