@@ -44,6 +44,10 @@ mvg_real mvg__geom_sign_unit(int n, mvg_real *v);
  * when the points coincide to the rounding of their coordinates (T
  * untouched). */
 mvg_status mvg__geom_similarity_2d(int n, const mvg_real *x, int ld, mvg_real sc, mvg_real T[9]);
+/* Ti = T^-1 for a similarity T = [a 0 b; 0 c d; 0 0 1] (normalize.c;
+ * a = c for the normalizations): [1/a 0 -b/a; 0 1/c -d/c; 0 0 1]
+ * unchecked (mvg_normalize_inverse_2d checks first). */
+void mvg__geom_similarity_inverse(const mvg_real T[9], mvg_real Ti[9]);
 /* The real roots of the monic cubic l^3 + a l^2 + b l + c in closed form,
  * unpolished (fundamental.c); returns their count, 1 or 3. */
 int mvg__geom_cubic_monic(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3]);

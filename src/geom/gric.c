@@ -125,11 +125,7 @@ static mvg_real elation_measure(const mvg_real Hs[9], int n, const mvg_real *x1,
 {
     mvg_real T[9], Ti[9], A[9], D[9], D2[9], nd;
     pooled_similarity(n, x1, ld1, x2, ld2, T);
-    memset(Ti, 0, sizeof Ti);
-    Ti[0] = Ti[4] = 1 / T[0];
-    Ti[2] = -T[2] / T[0];
-    Ti[5] = -T[5] / T[4];
-    Ti[8] = 1;
+    mvg__geom_similarity_inverse(T, Ti);
     mvg_mul3(T, Hs, A);
     mvg_mul3(A, Ti, D);
     D[0] -= 1; D[4] -= 1; D[8] -= 1;

@@ -53,16 +53,13 @@ static void dlt_rows(const mvg_real p[2], const mvg_real q[2], mvg_real *r)
     r[9 + 6] = -q[1] * p[0]; r[9 + 7] = -q[1] * p[1]; r[9 + 8] = -q[1];
 }
 
-/* H = T2^-1 Hn T1 with T2^-1 = [1/s 0 -tx/s; 0 1/s -ty/s; 0 0 1], unit
- * norm, sign fixed */
+/* H = T2^-1 Hn T1 with T2^-1 = [1/s 0 -tx/s; 0 1/s -ty/s; 0 0 1]
+ * (mvg__geom_similarity_inverse), unit norm, sign fixed */
 static void h_denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_real Hn[9],
                           mvg_real H[9])
 {
     mvg_real T2i[9], A9[9];
-    memset(T2i, 0, sizeof T2i);
-    T2i[0] = 1 / T2[0]; T2i[2] = -T2[2] / T2[0];
-    T2i[4] = 1 / T2[4]; T2i[5] = -T2[5] / T2[4];
-    T2i[8] = 1;
+    mvg__geom_similarity_inverse(T2, T2i);
     mvg_mul3(T2i, Hn, A9);
     mvg_mul3(A9, T1, H);
     mvg__geom_sign_unit(9, H);

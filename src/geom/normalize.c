@@ -51,6 +51,13 @@ mvg_status mvg_normalize_2d(int n, const mvg_real *x, int ld, mvg_real T[9])
     return mvg__geom_similarity_2d(n, x, ld, MVG_R(1.0), T);
 }
 
+void mvg__geom_similarity_inverse(const mvg_real T[9], mvg_real Ti[9])
+{
+    Ti[0] = 1 / T[0]; Ti[1] = 0; Ti[2] = -T[2] / T[0];
+    Ti[3] = 0; Ti[4] = 1 / T[4]; Ti[5] = -T[5] / T[4];
+    Ti[6] = 0; Ti[7] = 0; Ti[8] = 1;
+}
+
 mvg_status mvg_normalize_inverse_2d(const mvg_real T[9], mvg_real Ti[9])
 {
     mvg_real s;
@@ -58,9 +65,7 @@ mvg_status mvg_normalize_inverse_2d(const mvg_real T[9], mvg_real Ti[9])
     s = T[0];
     if (!(s > 0) || T[4] != s || T[1] != 0 || T[3] != 0 || T[6] != 0 || T[7] != 0 || T[8] != 1)
         return MVG_EINVAL;
-    Ti[0] = 1 / s; Ti[1] = 0; Ti[2] = -T[2] / s;
-    Ti[3] = 0; Ti[4] = 1 / s; Ti[5] = -T[5] / s;
-    Ti[6] = 0; Ti[7] = 0; Ti[8] = 1;
+    mvg__geom_similarity_inverse(T, Ti);        /* T[4] = T[0] = s */
     if (!MVG__FINITE(Ti, 9)) return MVG_EINVAL;
     return MVG_OK;
 }
