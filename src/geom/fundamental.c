@@ -49,38 +49,17 @@ static void denormalize(const mvg_real T1[9], const mvg_real T2[9], const mvg_re
 static mvg_status f8_normalize(int n, const mvg_real *x, int ld, mvg_real Tt[9],
                                mvg_real *sc, int *e)
 {
-    mvg_real c[2] = {0, 0}, md = 0, big = 0, sg, s;
+    mvg_real big = 0;
     int i, k;
     for (i = 0; i < n; i++)
         for (k = 0; k < 2; k++) big = MVG_M(fmax)(big, MVG_M(fabs)(x[(size_t)i * ld + k]));
     *e = 0;
     if (big > 0) (void)mvg_frexp(big, e);
     while (!(mvg_ldexp(MVG_R(1.0), -*e) <= MVG_REAL_MAX)) (*e)++;
-    sg = *sc = mvg_ldexp(MVG_R(1.0), -*e);
-    big = 0;
-    /* centroid and mean distance of y (the arithmetic of normalize.c) */
-    for (i = 0; i < n; i++)
-        for (k = 0; k < 2; k++) {
-            mvg_real y = sg * x[(size_t)i * ld + k];
-            c[k] += y;
-            big = MVG_M(fmax)(big, MVG_M(fabs)(y));
-        }
-    for (k = 0; k < 2; k++) c[k] /= (mvg_real)n;
-    for (i = 0; i < n; i++) {
-        mvg_real q = 0;
-        for (k = 0; k < 2; k++) {
-            mvg_real d = sg * x[(size_t)i * ld + k] - c[k];
-            q += d * d;
-        }
-        md += MVG_M(sqrt)(q);
-    }
-    md /= (mvg_real)n;
-    if (!(md > 4 * MVG_EPS * big) || !(md > MVG_REAL_MIN)) return MVG_EDEGENERATE;
-    s = MVG_M(sqrt)(MVG_R(2.0)) / md;
-    Tt[0] = s; Tt[1] = 0; Tt[2] = -s * c[0];
-    Tt[3] = 0; Tt[4] = s; Tt[5] = -s * c[1];
-    Tt[6] = 0; Tt[7] = 0; Tt[8] = 1;
-    return MVG_OK;
+    *sc = mvg_ldexp(MVG_R(1.0), -*e);
+    /* centroid, mean distance and similarity of y = sc x: the arithmetic
+     * of mvg_normalize_2d (normalize.c), on y */
+    return mvg__geom_similarity_2d(n, x, ld, *sc, Tt);
 }
 
 /* F = diag(2^-e2, 2^-e2, 1) G diag(2^-e1, 2^-e1, 1) / norm for G = Tt2^T
@@ -196,6 +175,31 @@ mvg_status mvg_fundamental_8pt(int n, const mvg_real *x1, int ld1, const mvg_rea
 
 /* ----------------------------------------------------------- 7-point */
 
+/* The real roots of the monic cubic l^3 + a l^2 + b l + c in closed form
+ * (Numerical Recipes 5.6: three by the trigonometric form when R^2 < Q^3,
+ * else one by Cardano's), unpolished; returns their count, 1 or 3.  The
+ * 7-point solver (below) and the rotation test of a homography (gric.c)
+ * polish them by Newton on their own polynomials. */
+int mvg__geom_cubic_monic(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3])
+{
+    mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
+    mvg_real Q3 = Q * Q * Q;
+    if (R * R < Q3) {                                /* three real roots */
+        mvg_real cth = R / MVG_M(sqrt)(Q3), sq = -2 * MVG_M(sqrt)(Q);
+        mvg_real th = mvg_atan2(MVG_M(sqrt)((1 - cth) * (1 + cth)), cth);  /* acos */
+        z[0] = sq * mvg_cos(th / 3) - a / 3;
+        z[1] = sq * mvg_cos((th + 2 * MVG_PI) / 3) - a / 3;
+        z[2] = sq * mvg_cos((th - 2 * MVG_PI) / 3) - a / 3;
+        return 3;
+    } else {
+        mvg_real A = (R >= 0 ? MVG_R(-1.0) : MVG_R(1.0)) *
+                     mvg_cbrt(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
+        mvg_real B = (A != 0) ? Q / A : 0;
+        z[0] = (A + B) - a / 3;
+        return 1;
+    }
+}
+
 /* Real roots of c3 a^3 + c2 a^2 + c1 a + c0; returns the count (0..3). */
 static int cubic_roots(mvg_real c3, mvg_real c2, mvg_real c1, mvg_real c0, mvg_real r[3])
 {
@@ -217,23 +221,7 @@ static int cubic_roots(mvg_real c3, mvg_real c2, mvg_real c1, mvg_real c0, mvg_r
             return nr;
         }
     } else {
-        mvg_real a = c2 / c3, b = c1 / c3, c = c0 / c3;
-        mvg_real Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
-        mvg_real Q3 = Q * Q * Q;
-        if (R * R < Q3) {                            /* three real roots */
-            mvg_real cth = R / MVG_M(sqrt)(Q3), sq = -2 * MVG_M(sqrt)(Q);
-            mvg_real th = mvg_atan2(MVG_M(sqrt)((1 - cth) * (1 + cth)), cth);  /* acos */
-            r[0] = sq * mvg_cos(th / 3) - a / 3;
-            r[1] = sq * mvg_cos((th + 2 * MVG_PI) / 3) - a / 3;
-            r[2] = sq * mvg_cos((th - 2 * MVG_PI) / 3) - a / 3;
-            nr = 3;
-        } else {
-            mvg_real A = (R >= 0 ? MVG_R(-1.0) : MVG_R(1.0)) *
-                         mvg_cbrt(MVG_M(fabs)(R) + MVG_M(sqrt)(R * R - Q3));
-            mvg_real B = (A != 0) ? Q / A : 0;
-            r[0] = (A + B) - a / 3;
-            nr = 1;
-        }
+        nr = mvg__geom_cubic_monic(c2 / c3, c1 / c3, c0 / c3, r);
         for (i = 0; i < nr; i++)                     /* polish by Newton */
             for (it = 0; it < 2; it++) {
                 mvg_real x = r[i];

@@ -37,6 +37,20 @@ mvg_status mvg__geom_ransac_blocks(int n, mvg_arena *ws, mvg_real **c1, mvg_real
 /* Scale v (n) to unit norm with its entry of largest magnitude positive;
  * returns the old norm (0: v unchanged). */
 mvg_real mvg__geom_sign_unit(int n, mvg_real *v);
+/* Hartley's normalizing similarity T (3 x 3: scale sqrt(2) / mean distance
+ * about the centroid) of the n 2-D points y_i = sc x_i (x: n x 2, stride
+ * ld; sc a power of two or 1, so that the arithmetic is that of x scaled
+ * exactly; normalize.c, mvg_normalize_2d's).  MVG_OK, or MVG_EDEGENERATE
+ * when the points coincide to the rounding of their coordinates (T
+ * untouched). */
+mvg_status mvg__geom_similarity_2d(int n, const mvg_real *x, int ld, mvg_real sc, mvg_real T[9]);
+/* Ti = T^-1 for a similarity T = [a 0 b; 0 c d; 0 0 1] (normalize.c;
+ * a = c for the normalizations): [1/a 0 -b/a; 0 1/c -d/c; 0 0 1]
+ * unchecked (mvg_normalize_inverse_2d checks first). */
+void mvg__geom_similarity_inverse(const mvg_real T[9], mvg_real Ti[9]);
+/* The real roots of the monic cubic l^3 + a l^2 + b l + c in closed form,
+ * unpolished (fundamental.c); returns their count, 1 or 3. */
+int mvg__geom_cubic_monic(mvg_real a, mvg_real b, mvg_real c, mvg_real z[3]);
 /* Sampson distance (pixels) of one match under F (x2^T F x1 = 0). */
 mvg_real mvg__geom_sampson1(const mvg_real F[9], const mvg_real x1[2], const mvg_real x2[2]);
 

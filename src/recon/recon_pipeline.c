@@ -99,6 +99,20 @@ mvg_real mvg__recon_rms_sel(const mvg_tracks *t, const unsigned char *sel, const
     return n ? MVG_M(sqrt)(ss / (mvg_real)n) : 0;
 }
 
+/* K, R, t, X and the flags of a (nv views, np points) into the arrays
+ * given (distinct from a's) */
+static void pl_copy_arrays(const mvg_euclidean *a, int nv, int np, mvg_real K[9], mvg_real *R,
+                           mvg_real *t, mvg_real *X, unsigned char *view_ok,
+                           unsigned char *point_ok)
+{
+    memcpy(K, a->K, 9 * sizeof *K);
+    memcpy(R, a->R, 9 * (size_t)nv * sizeof *R);
+    memcpy(t, a->t, 3 * (size_t)nv * sizeof *t);
+    memcpy(X, a->X, 3 * (size_t)np * sizeof *X);
+    memcpy(view_ok, a->view_ok, (size_t)nv);
+    memcpy(point_ok, a->point_ok, (size_t)np);
+}
+
 void mvg__recon_result_out(const mvg_tracks *t, const mvg_euclidean *eu,
                            const mvg_recon_ebundle_report *eb, int ref,
                            mvg_reconstruct_result *res, int *cnt)
@@ -110,14 +124,10 @@ void mvg__recon_result_out_sel(const mvg_tracks *t, const unsigned char *sel,
                                const mvg_euclidean *eu, const mvg_recon_ebundle_report *eb,
                                int ref, mvg_reconstruct_result *res, int *cnt)
 {
-    int nv = t->n_views, np = t->n_tracks, k, l;
-    for (k = 0; k < 9; k++) res->K[k] = eu->K[k];
+    int nv = t->n_views, k, l;
+    pl_copy_arrays(eu, nv, t->n_tracks, res->K, res->R, res->t, res->X, res->view_ok,
+                   res->point_ok);
     for (k = 0; k < 5; k++) res->K_sd[k] = eb->cov_ok ? eb->k_sd[k] : 0;
-    for (k = 0; k < 9 * nv; k++) res->R[k] = eu->R[k];
-    for (k = 0; k < 3 * nv; k++) res->t[k] = eu->t[k];
-    for (k = 0; k < 3 * np; k++) res->X[k] = eu->X[k];
-    for (k = 0; k < nv; k++) res->view_ok[k] = eu->view_ok[k];
-    for (k = 0; k < np; k++) res->point_ok[k] = eu->point_ok[k];
     if (res->C)
         for (k = 0; k < nv; k++) {
             const mvg_real *R = eu->R + 9 * k, *tt = eu->t + 3 * k;
@@ -474,6 +484,20 @@ typedef struct pl_state {
     mvg_arena *ws;
 } pl_state;
 
+/* R, t and X of a Euclidean model (nv views, np points) from ws, into e's
+ * (e NULL: the plan's sizing only); 1 when all three were had */
+static int pl_alloc_rtx(mvg_arena *ws, int nv, int np, mvg_euclidean *e)
+{
+    mvg_real *R = mvg_arena_reals(ws, 9 * (size_t)nv), *t = mvg_arena_reals(ws, 3 * (size_t)nv);
+    mvg_real *X = mvg_arena_reals(ws, 3 * (size_t)np);
+    if (e) {
+        e->R = R;
+        e->t = t;
+        e->X = X;
+    }
+    return R && t && X;
+}
+
 /* Stages 3-6's tables (pl_pool) and the Euclidean models (eu, eb).
  * Allocated when stage 1 has returned
  * (pl_projective), at the top of the state, where stage 1's scratch was:
@@ -491,21 +515,15 @@ static mvg_status pl_alloc_post(pl_state *s)
     int nv = s->t->n_views, np = s->t->n_tracks;
     if (!(s->rfull = (mvg_reconstruct_report *)mvg_arena_alloc(ws, sizeof(mvg_reconstruct_report))))
         return MVG_ENOMEM;
+    int ok;
     s->pool = (pl_pool *)mvg_arena_alloc(ws, sizeof(pl_pool));
     /* the Euclidean candidate and the best so far (stages 5-6) */
-    s->eu.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->eu.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    s->eu.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    ok = pl_alloc_rtx(ws, nv, np, &s->eu);
     s->eb = s->eu;
-    s->eb.R = mvg_arena_reals(ws, 9 * (size_t)nv);
-    s->eb.t = mvg_arena_reals(ws, 3 * (size_t)nv);
-    s->eb.X = mvg_arena_reals(ws, 3 * (size_t)np);
+    ok &= pl_alloc_rtx(ws, nv, np, &s->eb);
     s->eb.view_ok = (unsigned char *)mvg_arena_alloc(ws, (size_t)nv + (size_t)np);
     s->eb.point_ok = s->eb.view_ok ? s->eb.view_ok + nv : NULL;
-    return s->pool && s->eu.R && s->eu.t && s->eu.X && s->eb.R && s->eb.t && s->eb.X &&
-                   s->eb.view_ok
-               ? MVG_OK
-               : MVG_ENOMEM;
+    return s->pool && ok && s->eb.view_ok ? MVG_OK : MVG_ENOMEM;
 }
 
 /* pl_search's need: one sign's report, then the search above it */
@@ -564,8 +582,7 @@ static mvg_status pl_alloc(pl_state *s)
     /* the calibration ladder's copy of the accepted model and its report (pl_select),
      * under the stages that run again above it (an upper bound for the
      * stages that run before it) */
-    if (!mvg_arena_reals(ws, 9 * (size_t)nv) || !mvg_arena_reals(ws, 3 * (size_t)nv) ||
-        !mvg_arena_reals(ws, 3 * (size_t)np) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
+    if (!pl_alloc_rtx(ws, nv, np, NULL) || !mvg_arena_alloc(ws, (size_t)nv + (size_t)np) ||
         !mvg_arena_alloc(ws, sizeof(pl_held)))
         return MVG_ENOMEM;
     /* the stages */
@@ -780,22 +797,6 @@ PL_STAGE_FN pl_search(pl_state *s)
     return MVG_OK;
 }
 
-/* the observations of t with sel (NULL: all) grouped by track: the
- * stable counting sort of mvg__recon_csr over them, indices into t (tptr
- * n_tracks + 1, tobs up to n_obs) */
-static void pl_by_track(const mvg_tracks *t, const unsigned char *sel, int *tptr, int *tobs)
-{
-    int k, j, n = t->n_tracks;
-    for (j = 0; j <= n; j++) tptr[j] = 0;
-    for (k = 0; k < t->n_obs; k++)
-        if (!sel || sel[k]) tptr[t->obs[k].track + 1]++;
-    for (j = 0; j < n; j++) tptr[j + 1] += tptr[j];
-    for (k = 0; k < t->n_obs; k++)
-        if (!sel || sel[k]) tobs[tptr[t->obs[k].track]++] = k;
-    for (j = n; j > 0; j--) tptr[j] = tptr[j - 1];
-    tptr[0] = 0;
-}
-
 /* Delta_2 of candidate eu: the stage-5 cameras with re-triangulated points */
 static mvg_real pl_delta2(pl_state *s)
 {
@@ -806,7 +807,8 @@ static mvg_real pl_delta2(pl_state *s)
     e5.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
     tptr = mvg_arena_ints(s->ws, (size_t)np + 1);
     tobs = mvg_arena_ints(s->ws, (size_t)s->t->n_obs);
-    if (tptr && tobs) pl_by_track(s->t, s->inl, tptr, tobs);
+    if (tptr && tobs)     /* the observations with the verdicts, by track */
+        mvg__recon_csr_sel(s->t->n_tracks, s->t->n_obs, s->t->obs, 0, s->inl, tptr, tobs);
     if (!e5.X || !tptr || !tobs || mvg__recon_retriangulate(s->t, tptr, tobs, &s->eu, e5.X, s->ws) != MVG_OK)
         e5.X = s->eu.X;
     rms5 = pl_rms(s->t, s->inl, &e5);
@@ -867,13 +869,7 @@ static int pl_implausible(const pl_state *s, const mvg_recon_ebundle_report *er,
 
 static void pl_copy_eu(mvg_euclidean *d, const mvg_euclidean *a)
 {
-    int nv = a->n_views, np = a->n_points, k;
-    for (k = 0; k < 9; k++) d->K[k] = a->K[k];
-    for (k = 0; k < 9 * nv; k++) d->R[k] = a->R[k];
-    for (k = 0; k < 3 * nv; k++) d->t[k] = a->t[k];
-    for (k = 0; k < 3 * np; k++) d->X[k] = a->X[k];
-    for (k = 0; k < nv; k++) d->view_ok[k] = a->view_ok[k];
-    for (k = 0; k < np; k++) d->point_ok[k] = a->point_ok[k];
+    pl_copy_arrays(a, a->n_views, a->n_points, d->K, d->R, d->t, d->X, d->view_ok, d->point_ok);
 }
 
 /* the candidate in eu becomes the best (eb) */
@@ -1194,12 +1190,10 @@ PL_STAGE_FN pl_select(pl_state *s)
     }
     mark = mvg_arena_mark(s->ws);
     sv = s->eb;
-    sv.R = mvg_arena_reals(s->ws, 9 * (size_t)nv);
-    sv.t = mvg_arena_reals(s->ws, 3 * (size_t)nv);
-    sv.X = mvg_arena_reals(s->ws, 3 * (size_t)np);
+    k = pl_alloc_rtx(s->ws, nv, np, &sv);
     sv.view_ok = (unsigned char *)mvg_arena_alloc(s->ws, (size_t)nv + (size_t)np);
     keep = (pl_held *)mvg_arena_alloc(s->ws, sizeof *keep);
-    if (!sv.R || !sv.t || !sv.X || !sv.view_ok || !keep) {
+    if (!k || !sv.view_ok || !keep) {
         memset(r->calib, 0, sizeof r->calib);
         return MVG_ENOMEM;
     }

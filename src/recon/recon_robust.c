@@ -233,6 +233,23 @@ static int rb_gather_pair(const proj_ctx *c, int a, int b, rb_pair *p)
     return n;
 }
 
+/* The matches i < n of p with p->mask[i] set, in order, into y1 and y2
+ * (2 each); returns their count.  y1, y2 may be p->x1, p->x2 themselves
+ * (compacted forwards: no match is overwritten before it is read). */
+static int rb_compact(int n, const rb_pair *p, mvg_real *y1, mvg_real *y2)
+{
+    int i, m = 0;
+    for (i = 0; i < n; i++)
+        if (p->mask[i]) {
+            y1[2 * m] = p->x1[2 * i];
+            y1[2 * m + 1] = p->x1[2 * i + 1];
+            y2[2 * m] = p->x2[2 * i];
+            y2[2 * m + 1] = p->x2[2 * i + 1];
+            m++;
+        }
+    return m;
+}
+
 /* RANSAC F on n matches, then the consensus and (unless fixed) the scale
  * iterated: F refit on the matches within thr, thr from their Sampson
  * distances.  *n_in (0 when F fails), mask, *thr, *sigma out. */
@@ -281,17 +298,9 @@ static mvg_status rb_pair_fit(proj_ctx *c, int n, rb_pair *p, mvg_real F[9], int
         {   /* refit on the consensus (compacted into d's space: 4 m <= 6 n) */
             size_t mk = mvg_arena_mark(c->ws);
             mvg_real *y1 = mvg_arena_reals(c->ws, 4 * (size_t)m), *y2;
-            int j = 0;
             if (!y1) return MVG_ENOMEM;
             y2 = y1 + 2 * m;
-            for (i = 0; i < n; i++)
-                if (p->mask[i]) {
-                    y1[2 * j] = p->x1[2 * i];
-                    y1[2 * j + 1] = p->x1[2 * i + 1];
-                    y2[2 * j] = p->x2[2 * i];
-                    y2[2 * j + 1] = p->x2[2 * i + 1];
-                    j++;
-                }
+            rb_compact(n, p, y1, y2);
             st = mvg_fundamental_8pt(m, y1, 2, y2, 2, F, c->ws);
             mvg_arena_reset(c->ws, mk);
             if (st == MVG_ENOMEM) return st;
@@ -316,7 +325,7 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
     mvg_status st;
     size_t mark = mvg_arena_mark(c->ws);
     mvg_real *disp = p->disp;
-    int i, m = 0;
+    int m;
     *verdict = MVG_PAIR_GENERAL;
     g[0] = g[1] = 0;
     /* judged on F's consensus (p->mask): its own F RANSAC then ends at
@@ -326,14 +335,7 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
      * their sample limit on every general pair: half of a clean run.
      * Compacted forwards (m <= i), so no match is overwritten before it
      * is read; the same matches in the same order as a copy */
-    for (i = 0; i < n; i++)
-        if (p->mask[i]) {
-            p->x1[2 * m] = p->x1[2 * i];
-            p->x1[2 * m + 1] = p->x1[2 * i + 1];
-            p->x2[2 * m] = p->x2[2 * i];
-            p->x2[2 * m + 1] = p->x2[2 * i + 1];
-            m++;
-        }
+    m = rb_compact(n, p, p->x1, p->x2);
     mvg_pair_degeneracy_options_default(&dopt);
     dopt.threshold = thr;
     dopt.sigma = sig > 0 ? sig : thr / RB_THR_MULT;
@@ -355,6 +357,22 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
     g[0] = drep.gric_f;
     g[1] = drep.gric_h;
     return MVG_OK;
+}
+
+/* Among the nfit fitted candidates, the open ones (inliers nin > 0, the
+ * verdict vd not asked or general): returns the one with the most inliers
+ * (the first of ties), -1 when none is open; *win = the first (the widest)
+ * open one with at least 90% of its inliers (set only when one is open). */
+static int rb_pair_top(int nfit, const int *nin, const signed char *vd, int *win)
+{
+    int i, top = -1;
+    for (i = 0; i < nfit; i++)
+        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top])) top = i;
+    if (top < 0) return -1;
+    for (i = 0; i < nfit; i++)
+        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && 10 * nin[i] >= 9 * nin[top]) break;
+    *win = i;
+    return top;
 }
 
 /* Whether the choice among the candidates is already made by the nfit
@@ -380,12 +398,8 @@ static mvg_status rb_pair_verdict(proj_ctx *c, int n, rb_pair *p, mvg_real thr,
 static int rb_pair_settled(int nfit, int nc, const int *nin, const signed char *vd,
                            const int *ca, const int *cb, const int *cnt, int nv)
 {
-    int i, top = -1, win;
-    for (i = 0; i < nfit; i++)
-        if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top])) top = i;
-    if (top < 0) return 0;
-    for (win = 0; win < nfit; win++)
-        if (nin[win] > 0 && vd[win] <= MVG_PAIR_GENERAL && 10 * nin[win] >= 9 * nin[top]) break;
+    int i, win;
+    if (rb_pair_top(nfit, nin, vd, &win) < 0) return 0;
     for (i = nfit; i < nc; i++)
         if (10 * nin[win] < 9 * cnt[ca[i] * nv + cb[i]]) return 0;
     return 1;
@@ -502,14 +516,7 @@ mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, 
             }
             /* among the open candidates: the most inliers, the widest
              * within 90% of it */
-            top = -1;
-            for (i = 0; i < nfit; i++)
-                if (nin[i] > 0 && vd[i] <= MVG_PAIR_GENERAL && (top < 0 || nin[i] > nin[top]))
-                    top = i;
-            if (top < 0) break;
-            for (win = 0; win < nfit; win++)
-                if (nin[win] > 0 && vd[win] <= MVG_PAIR_GENERAL && 10 * nin[win] >= 9 * nin[top])
-                    break;
+            if ((top = rb_pair_top(nfit, nin, vd, &win)) < 0) break;
             for (q = 0; q < 2; q++) {
                 int k2 = q ? top : win, verdict;
                 const unsigned char *bits = p.cons + (size_t)k2 * p.cbytes;
@@ -560,6 +567,19 @@ done:
 
 /* --------------------------------------------------------- resection */
 
+/* The blocks of the resection's and the triangulation's plans: r n reals
+ * (*x), n ints (*oi), 2 n bytes (*mask), then room for need bytes (the
+ * DLTs' workspace). */
+static mvg_status rb_plan(size_t r, size_t n, size_t need, mvg_arena *ws, mvg_real **x,
+                          int **oi, unsigned char **mask)
+{
+    *x = mvg_arena_reals(ws, mvg_size_mul(r, n));
+    *oi = mvg_arena_ints(ws, n);
+    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, n));
+    if (!*x || !*oi || !*mask) return MVG_ENOMEM;
+    return mvg_arena_need(ws, need);
+}
+
 /* The allocation plan of mvg__recon_resect_robust (and of its size query,
  * for n = min(np, no), the most reconstructed tracks a view sees): X | x |
  * Xc | xc (12 n reals), the observations' index (n ints), mask | mbest
@@ -567,11 +587,7 @@ done:
 static mvg_status rb_resect_plan(int n, mvg_arena *ws, mvg_real **X, int **oi,
                                  unsigned char **mask)
 {
-    *X = mvg_arena_reals(ws, mvg_size_mul(12, (size_t)n));
-    *oi = mvg_arena_ints(ws, (size_t)n);
-    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, (size_t)n));
-    if (!*X || !*oi || !*mask) return MVG_ENOMEM;
-    return mvg_arena_need(ws, mvg__resect_h_workspace(n > 6 ? n : 6));
+    return rb_plan(12, (size_t)n, mvg__resect_h_workspace(n > 6 ? n : 6), ws, X, oi, mask);
 }
 
 size_t mvg__recon_resect_robust_workspace(int nv, int np, int no)
@@ -602,6 +618,13 @@ static int rb_count(const mvg_real P[12], int n, const mvg_real *X, const mvg_re
         m += in;
     }
     return m;
+}
+
+/* point i of X | x (4 + 2 reals) into slot m of Xc | xc */
+static void rb_put(const mvg_real *X, const mvg_real *x, int i, mvg_real *Xc, mvg_real *xc, int m)
+{
+    memcpy(Xc + 4 * m, X + 4 * i, 4 * sizeof *X);
+    memcpy(xc + 2 * m, x + 2 * i, 2 * sizeof *x);
 }
 
 mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_real P[12],
@@ -636,7 +659,7 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
     if (st == MVG_ENOMEM) goto done;
     if (st == MVG_OK && ratio < MVG_R(0.5)) {
         best = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mbest);
-        for (k = 0; k < 12; k++) P[k] = Pc[k];
+        memcpy(P, Pc, sizeof Pc);
     }
     all = best == n;         /* P is the fit on every point, all agree */
     lim = all ? 0 : rb_needed((mvg_real)(best > 0 ? best : 0) / (mvg_real)n, 6, c->ransac_iter);
@@ -649,9 +672,7 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
                 dup = 0;
                 for (b = 0; b < a; b++) dup |= s[b] == s[a];
             } while (dup);
-            for (b = 0; b < 4; b++) Xc[4 * a + b] = X[4 * s[a] + b];
-            xc[2 * a] = x[2 * s[a]];
-            xc[2 * a + 1] = x[2 * s[a] + 1];
+            rb_put(X, x, s[a], Xc, xc, a);
         }
         st = mvg__resect_h(6, Xc, xc, Pc, &ratio, c->ws);
         if (st == MVG_ENOMEM) goto done;
@@ -659,8 +680,8 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
         m = rb_count(Pc, n, X, x, RB_RESECT_MULT * c->thr, mask);
         if (m > best) {
             best = m;
-            for (k = 0; k < 12; k++) P[k] = Pc[k];
-            for (k = 0; k < n; k++) mbest[k] = mask[k];
+            memcpy(P, Pc, sizeof Pc);
+            memcpy(mbest, mask, (size_t)n);
             lim = rb_needed((mvg_real)best / (mvg_real)n, 6, c->ransac_iter);
         }
     }
@@ -671,13 +692,10 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
      * and the same consensus) - half of the resections of a clean view
      * (issue 22, session 9: 26 -> 13 DLTs on 15 x 50) */
     for (it = all ? 4 : 0; it < 4 && best >= 6; it++) {
-        int m = 0, l, same = 1;
+        int m = 0, same = 1;
         for (k = 0; k < n; k++) {
             if (!mbest[k]) continue;
-            for (l = 0; l < 4; l++) Xc[4 * m + l] = X[4 * k + l];
-            xc[2 * m] = x[2 * k];
-            xc[2 * m + 1] = x[2 * k + 1];
-            m++;
+            rb_put(X, x, k, Xc, xc, m++);
         }
         st = mvg__resect_h(m, Xc, xc, Pc, &ratio, c->ws);
         if (st == MVG_ENOMEM) goto done;
@@ -686,8 +704,8 @@ mvg_status mvg__recon_resect_robust(proj_ctx *c, int v, int min_resection, mvg_r
         if (m < best) break;
         for (k = 0; k < n; k++) same &= mask[k] == mbest[k];
         best = m;
-        for (k = 0; k < 12; k++) P[k] = Pc[k];
-        for (k = 0; k < n; k++) mbest[k] = mask[k];
+        memcpy(P, Pc, sizeof Pc);
+        memcpy(mbest, mask, (size_t)n);
         if (same) break;
     }
     st = MVG_OK;
@@ -711,12 +729,8 @@ done:
 static mvg_status rb_tri_plan(int len, mvg_arena *ws, mvg_real **x, int **oi,
                               unsigned char **mask)
 {
-    size_t l = (size_t)(len > 0 ? len : 1);
-    *x = mvg_arena_reals(ws, mvg_size_mul(4, l));
-    *oi = mvg_arena_ints(ws, l);
-    *mask = (unsigned char *)mvg_arena_alloc(ws, mvg_size_mul(2, l));
-    if (!*x || !*oi || !*mask) return MVG_ENOMEM;
-    return mvg_arena_need(ws, mvg__tri_h_workspace(len > 2 ? len : 2));   /* n >= 2 views */
+    return rb_plan(4, (size_t)(len > 0 ? len : 1), mvg__tri_h_workspace(len > 2 ? len : 2), ws,
+                   x, oi, mask);                            /* n >= 2 views */
 }
 
 size_t mvg__recon_tri_robust_workspace(int nv)
@@ -728,6 +742,42 @@ size_t mvg__recon_tri_robust_workspace(int nv)
     if (nv < 0) return MVG_WS_INVALID;
     mvg_arena_init_measure(&a);
     return mvg_arena_query(&a, rb_tri_plan(nv, &a, &x, &oi, &mask));
+}
+
+/* The observations of track j in estimated views, in track order: their
+ * points (normalized) into x (2 each), indices into oi, cameras into
+ * c->Ps; returns their count. */
+static int rb_track_obs(proj_ctx *c, int j, mvg_real *x, int *oi)
+{
+    int k, n = 0;
+    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
+        int o = c->tobs[k], v = c->t->obs[o].view;
+        if (!c->vok[v]) continue;
+        c->Ps[n] = c->x + 12 * v;
+        mvg__recon_obs_xy(c, o, x + 2 * n);
+        oi[n++] = o;
+    }
+    return n;
+}
+
+/* The n observations oi (points x, 2 each) of a track that X (4) fits
+ * within the threshold: mask[k] = 1 for those; returns their count, and
+ * with ss the sum of their squared reprojection errors. */
+static int rb_tri_count(const proj_ctx *c, int n, const int *oi, const mvg_real *X,
+                        const mvg_real *x, unsigned char *mask, mvg_real *ss)
+{
+    mvg_real acc = 0;
+    int k, m = 0;
+    for (k = 0; k < n; k++) {
+        mvg_real e = rb_err(c->x + 12 * c->t->obs[oi[k]].view, X, x + 2 * k);
+        mask[k] = (unsigned char)(e <= c->thr);
+        if (mask[k]) {
+            m++;
+            if (ss) acc += e * e;
+        }
+    }
+    if (ss) *ss = acc;
+    return m;
 }
 
 mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
@@ -746,23 +796,13 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
     }
     xs = x + 2 * len;
     mbest = mask + len;
-    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
-        int o = c->tobs[k], v = c->t->obs[o].view;
-        if (!c->vok[v]) continue;
-        mvg__recon_obs_xy(c, o, x + 2 * n);
-        oi[n++] = o;
-    }
+    n = rb_track_obs(c, j, x, oi);
     if (n < 2) goto done;
 #define RB_CAM(i) (c->x + 12 * c->t->obs[oi[i]].view)
-    for (k = 0; k < n; k++) c->Ps[k] = RB_CAM(k);
     st = mvg__tri_h(n, c->Ps, x, X, &ratio, c->ws);
     if (st == MVG_ENOMEM) goto done;
     if (st == MVG_OK && ratio < max_ratio) {
-        m = 0;
-        for (k = 0; k < n; k++) {
-            mbest[k] = (unsigned char)(rb_err(RB_CAM(k), X, x + 2 * k) <= c->thr);
-            m += mbest[k];
-        }
+        m = rb_tri_count(c, n, oi, X, x, mbest, NULL);
         if (m == n) {
             best = n;
             for (k = 0; k < 4; k++) Xb[k] = X[k];
@@ -774,7 +814,7 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
         best = 0;
         for (a = 0; a < lim; a++)
             for (b = a + 1; b < lim; b++) {
-                mvg_real ss = 0, e;
+                mvg_real ss;
                 Pp[0] = RB_CAM(a);
                 Pp[1] = RB_CAM(b);
                 xs[0] = x[2 * a];
@@ -784,15 +824,7 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
                 st = mvg__tri_h(2, Pp, xs, X, &ratio, c->ws);
                 if (st == MVG_ENOMEM) goto done;
                 if (st != MVG_OK || !(ratio < max_ratio)) continue;
-                m = 0;
-                for (k = 0; k < n; k++) {
-                    e = rb_err(RB_CAM(k), X, x + 2 * k);
-                    mask[k] = (unsigned char)(e <= c->thr);
-                    if (mask[k]) {
-                        m++;
-                        ss += e * e;
-                    }
-                }
+                m = rb_tri_count(c, n, oi, X, x, mask, &ss);
                 if (m > best || (m == best && ss < bss)) {
                     best = m;
                     bss = ss;
@@ -813,13 +845,8 @@ mvg_status mvg__recon_tri_robust(proj_ctx *c, int j, mvg_real max_ratio)
             st = mvg__tri_h(m, c->Ps, xs, Xb, &ratio, c->ws);
             if (st == MVG_ENOMEM) goto done;
             if (st != MVG_OK || !(ratio < max_ratio)) best = 0;
-            else {
-                best = 0;
-                for (k = 0; k < n; k++) {
-                    mbest[k] = (unsigned char)(rb_err(RB_CAM(k), Xb, x + 2 * k) <= c->thr);
-                    best += mbest[k];
-                }
-            }
+            else
+                best = rb_tri_count(c, n, oi, Xb, x, mbest, NULL);
         }
     }
 #undef RB_CAM
@@ -915,6 +942,38 @@ mvg_status mvg__recon_gross(proj_ctx *c, mvg_real mult, int *gross)
     return MVG_OK;
 }
 
+/* One half of rb_signs' round: by track (tracks = 1: sout = the points'
+ * t_j from the cameras' s_v in sref) or by view (tracks = 0: sout = s_v
+ * from t_j), each estimated one set to the sign of the sum over its
+ * active observations in estimated counterparts of sign(w) times the
+ * counterpart's sign, w = P_v^3 X_j (Hartley §9: the third coordinate of
+ * P_v X_j).  w as the sum of the four products of P_v's third row and X_j
+ * in the order of their index, each product's operands in either order
+ * (the same bits): e's four numbers in E, the counterpart r's at
+ * rbase + rstride r. */
+static void rb_sign_pass(const proj_ctx *c, int tracks, const signed char *sref,
+                         signed char *sout)
+{
+    int ne = tracks ? c->np : c->nv, e, l, rstride = tracks ? 12 : 4;
+    const int *ptr = tracks ? c->tptr : c->vptr, *lst = tracks ? c->tobs : c->vobs;
+    const unsigned char *ok = tracks ? c->pok : c->vok, *okr = tracks ? c->vok : c->pok;
+    const mvg_real *Xs = c->x + 12 * c->nv, *rbase = tracks ? c->x + 8 : Xs;
+    for (e = 0; e < ne; e++) {
+        const mvg_real *E = tracks ? Xs + 4 * e : c->x + 12 * e + 8;
+        int s = 0;
+        if (!ok[e]) continue;
+        for (l = ptr[e]; l < ptr[e + 1]; l++) {
+            int o = lst[l], r = tracks ? c->t->obs[o].view : c->t->obs[o].track;
+            const mvg_real *q = rbase + rstride * r;
+            mvg_real w;
+            if (!okr[r] || !c->act[o]) continue;
+            w = E[0] * q[0] + E[1] * q[1] + E[2] * q[2] + E[3] * q[3];
+            s += (w > 0 ? 1 : w < 0 ? -1 : 0) * sref[r];
+        }
+        sout[e] = (signed char)(s >= 0 ? 1 : -1);
+    }
+}
+
 /* signs s_v of the cameras and t_j of the points that most observations
  * agree with (Hartley §9: for a real scene sign(P_v X_j)_3 = s_v t_j for
  * every observation); sg: nv + np signed chars */
@@ -924,33 +983,8 @@ static void rb_signs(const proj_ctx *c, signed char *sg)
     signed char *sv = sg, *tp = sg + c->nv;
     for (k = 0; k < c->nv; k++) sv[k] = 1;
     for (it = 0; it < 3; it++) {
-        int j, l;
-        for (j = 0; j < c->np; j++) {
-            int s = 0;
-            if (!c->pok[j]) continue;
-            for (l = c->tptr[j]; l < c->tptr[j + 1]; l++) {
-                int o = c->tobs[l], v = c->t->obs[o].view;
-                const mvg_real *P = c->x + 12 * v, *X = c->x + 12 * c->nv + 4 * j;
-                mvg_real w;
-                if (!c->vok[v] || !c->act[o]) continue;
-                w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
-                s += (w > 0 ? 1 : w < 0 ? -1 : 0) * sv[v];
-            }
-            tp[j] = (signed char)(s >= 0 ? 1 : -1);
-        }
-        for (l = 0; l < c->nv; l++) {
-            int s = 0;
-            if (!c->vok[l]) continue;
-            for (k = c->vptr[l]; k < c->vptr[l + 1]; k++) {
-                int o = c->vobs[k], j2 = c->t->obs[o].track;
-                const mvg_real *P = c->x + 12 * l, *X = c->x + 12 * c->nv + 4 * j2;
-                mvg_real w;
-                if (!c->pok[j2] || !c->act[o]) continue;
-                w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
-                s += (w > 0 ? 1 : w < 0 ? -1 : 0) * tp[j2];
-            }
-            sv[l] = (signed char)(s >= 0 ? 1 : -1);
-        }
+        rb_sign_pass(c, 1, sv, tp);
+        rb_sign_pass(c, 0, tp, sv);
     }
 }
 
@@ -978,13 +1012,7 @@ static mvg_status rb_refit_all(proj_ctx *c, int j, mvg_real max_ratio, int *back
         mvg_arena_reset(c->ws, mark);
         return MVG_ENOMEM;
     }
-    for (k = c->tptr[j]; k < c->tptr[j + 1]; k++) {
-        int o = c->tobs[k], v = c->t->obs[o].view;
-        if (!c->vok[v]) continue;
-        c->Ps[n] = c->x + 12 * v;
-        mvg__recon_obs_xy(c, o, x + 2 * n);
-        oi[n++] = o;
-    }
+    n = rb_track_obs(c, j, x, oi);
     st = n >= 2 ? mvg__tri_h(n, c->Ps, x, X, &ratio, c->ws) : MVG_EDEGENERATE;
     if (st == MVG_ENOMEM) {
         mvg_arena_reset(c->ws, mark);
