@@ -110,7 +110,12 @@ mvg_status mvg_homography_dlt(int n, const mvg_real *x1, int ld1, const mvg_real
  * (numerically) collinear, i.e. |det Hn| of the unit Hn is below SING_TOL,
  * as for the DLT.  Out of line (called from mvg__geom_ransac_run,
  * ransac.c): its ~800 bytes of 3 x 3 tables are not in the RANSAC's
- * frame, under the progress callback it calls. */
+ * frame, under the progress callback it calls (noinline: with link-time
+ * optimisation GCC merged it back into the RANSAC's frame, on stage 1's
+ * initial-pair chain, docs/bench/embedded.md "LTO, session 11"). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 mvg_status mvg__geom_hminimal(const mvg_real *s1, const mvg_real *s2, mvg_real H[9])
 {
     mvg_real T1[9], T2[9], p[12], q[12], Mp[9], Mq[9], Ap[9], Hn[9], l[3];

@@ -405,6 +405,14 @@ static int rb_pair_settled(int nfit, int nc, const int *nin, const signed char *
     return 1;
 }
 
+/* out of line (GCC): with link-time optimisation its frame (the RANSACs of
+ * F and H and the pair's degeneracy tests inlined) was merged into its one
+ * caller's, mvg_recon_projective, under which every bundle of stage 1
+ * runs; it runs on the initial pair only, so its frame stays off that
+ * chain (docs/bench/embedded.md "LTO, session 11") */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 mvg_status mvg__recon_pair_robust(proj_ctx *c, int min_shared, const int *excl, int n_excl,
                                  int *pa, int *pb, mvg_real F[9], mvg_recon_projective_report *r,
                                  unsigned *degen)
