@@ -12,6 +12,7 @@
 #include "mvg/kanatani.h"
 #include "mvg/horn.h"
 #include "mvg/projfact.h"
+#include "support/geomtest.h"
 
 #define IS_DOUBLE (sizeof(mvg_real) == 8)
 
@@ -41,23 +42,14 @@ static void out_init(kp_out *p)
 static double horn_rms(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned char *ok)
 {
     mvg_real *A = malloc(sizeof(mvg_real) * 3 * (size_t)m), *B = malloc(sizeof(mvg_real) * 3 * (size_t)m);
-    unsigned char buf[4096];
-    mvg_arena a;
-    mvg_real rms = -1;
-    int j, k, n = 0;
-    for (j = 0; j < m; j++) {
-        if (ok && !ok[j]) continue;
-        for (k = 0; k < 3; k++) {
-            A[3 * n + k] = Xe[3 * j + k];
-            B[3 * n + k] = Xt[3 * j + k];
-        }
-        n++;
-    }
-    mvg_arena_init(&a, buf, sizeof buf);
-    assert_ok(mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, NULL, &rms, &a));
+    double d;
+    assert_non_null(A);
+    assert_non_null(B);
+    d = tu_delta1(m, Xe, Xt, ok, A, B);
     free(A);
     free(B);
-    return (double)rms;
+    assert_true(d >= 0);
+    return d;
 }
 
 static mvg_status run_kanatani(const mvg_tracks *t, const mvg_kanatani_options *o, kp_out *p,

@@ -11,6 +11,7 @@
 #include "recon_scene.h"
 #include "mvg/horn.h"
 #include "mvg/tracks_io.h"
+#include "support/geomtest.h"
 
 #define IS_DOUBLE (sizeof(mvg_real) == 8)
 /* "recovers the truth": 1e-8 relative in double; float reaches ~1e-3 */
@@ -42,22 +43,9 @@ static double proj_rms(const mvg_tracks *t, const mvg_projective *pr)
 static double delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned char *ok)
 {
     static mvg_real A[3 * RS_MAXP], B[3 * RS_MAXP];
-    unsigned char buf[4096];
-    mvg_arena a;
-    mvg_real rms = -1;
-    int j, k, n = 0;
-    for (j = 0; j < m; j++) {
-        if (ok && !ok[j]) continue;
-        for (k = 0; k < 3; k++) {
-            A[3 * n + k] = Xe[3 * j + k];
-            B[3 * n + k] = Xt[3 * j + k];
-        }
-        n++;
-    }
-    assert_true(mvg_horn_workspace() <= sizeof buf);
-    mvg_arena_init(&a, buf, sizeof buf);
-    assert_ok(mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, NULL, &rms, &a));
-    return (double)rms;
+    double d = tu_delta1(m, Xe, Xt, ok, A, B);
+    assert_true(d >= 0);
+    return d;
 }
 
 /* ------------------------------------------------------------ stage 1 */

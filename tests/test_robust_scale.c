@@ -46,6 +46,7 @@
 #include "mvg/synth.h"
 #include "mvg/recon.h"
 #include "mvg/horn.h"
+#include "support/geomtest.h"
 
 /* The bound of proj_gross_blind, from its definition: n exp(-z^2 / 2) >
  * 0.05 at z = 5 (PROJ_GROSS_MULT 1 times 5 sigma): n > 13,415.9 */
@@ -221,25 +222,11 @@ static void free_scene(sc_scene *s)
 static double delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned char *ok)
 {
     mvg_real *A = xcalloc(3 * (size_t)m, sizeof(mvg_real)), *B = xcalloc(3 * (size_t)m, sizeof(mvg_real));
-    unsigned char buf[4096];
-    mvg_arena a;
-    mvg_real rms = -1;
-    int j, k, n = 0;
-    for (j = 0; j < m; j++) {
-        if (ok && !ok[j]) continue;
-        for (k = 0; k < 3; k++) {
-            A[3 * n + k] = Xe[3 * j + k];
-            B[3 * n + k] = Xt[3 * j + k];
-        }
-        n++;
-    }
-    assert_true(n >= 3);
-    assert_true(mvg_horn_workspace() <= sizeof buf);
-    mvg_arena_init(&a, buf, sizeof buf);
-    assert_ok(mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, NULL, &rms, &a));
+    double d = tu_delta1(m, Xe, Xt, ok, A, B);
     free(A);
     free(B);
-    return (double)rms;
+    assert_true(d >= 0);
+    return d;
 }
 
 /* Delta1*: the inlier-only maximum-likelihood optimum - the stage-6 bundle

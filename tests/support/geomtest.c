@@ -3,6 +3,7 @@
 #include "geomtest.h"
 #include "mvg/rotation.h"
 #include "mvg/camera.h"
+#include "mvg/horn.h"
 
 void tu_random_rotation(mvg_rng *r, mvg_real R[9])
 {
@@ -91,4 +92,25 @@ double tu_prop_err(const mvg_real *a, const mvg_real *b, int n)
         dp += (u + w) * (u + w);
     }
     return sqrt(dm < dp ? dm : dp);
+}
+
+double tu_delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned char *ok,
+                 mvg_real *A, mvg_real *B)
+{
+    unsigned char buf[4096];
+    mvg_arena a;
+    mvg_real rms = -1;
+    int j, k, n = 0;
+    for (j = 0; j < m; j++) {
+        if (ok && !ok[j]) continue;
+        for (k = 0; k < 3; k++) {
+            A[3 * n + k] = Xe[3 * j + k];
+            B[3 * n + k] = Xt[3 * j + k];
+        }
+        n++;
+    }
+    if (n < 3 || mvg_horn_workspace() > sizeof buf || mvg_arena_init(&a, buf, sizeof buf) != MVG_OK ||
+        mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, NULL, &rms, &a) != MVG_OK)
+        return -1;
+    return (double)rms;
 }

@@ -21,4 +21,12 @@ void tu_scene(mvg_rng *r, int nv, int np, mvg_real dist, mvg_real sigma, mvg_rea
  * min |a/|a| -+ b/|b||. */
 double tu_prop_err(const mvg_real *a, const mvg_real *b, int n);
 
+/* Delta_1 of Hartley §11: the RMS 3-D distance between the estimated
+ * points Xe and the true ones Xt (m x 3 each) over the points with ok[j]
+ * (every point if ok is NULL) after the best similarity (Horn, with
+ * scale).  A, B: 3 m reals of scratch each.  -1 when fewer than 3 points
+ * count or the alignment fails. */
+double tu_delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned char *ok,
+                 mvg_real *A, mvg_real *B);
+
 #endif
