@@ -180,17 +180,13 @@ static void test_kron_blocks(void **state)
         /* the Kronecker pass: plain and wide, then with w.Kp */
         for (v = 0; v < KV; v++) {
             int wide = mvg__ba_red_wide();
-#ifndef MVG__BA_KP
-            if (v >= 2) break;
-#endif
+            if (v >= 2 && !mvg__ba_red_kp()) break;     /* (no w.Kp in this build) */
             memset(Rk[v], 0, sizeof Rk[v]);
             memset(Kd, 0, sizeof Kd);
             memset(Kpb, 0, sizeof Kpb);
             s.c.w.Kd = Kd;
             s.c.w.Ks = Ks;                   /* the expansion's block copy */
-#ifdef MVG__BA_KP
             s.c.w.Kp = v >= 2 ? Kpb : NULL;
-#endif
             s.c.kron = 1;
             s.c.wide = v == 0 || v == 2 ? 0 : v == 3 && wide ? 1 : wide;
             s.c.w.R = Rk[v];
@@ -198,9 +194,7 @@ static void test_kron_blocks(void **state)
             mvg__ba_red_kron_expand(&s.c);
             if (v > 0) assert_memory_equal(Rk[0], Rk[v], sizeof Rk[0]);
         }
-#ifdef MVG__BA_KP
         s.c.w.Kp = NULL;
-#endif
         kset_magnitude(&s, Rmag);
         for (a = 0; a < KC; a++)
             for (b = 0; b <= a; b++)
@@ -455,9 +449,7 @@ static void test_kron_contract(void **state)
     q = pb;                                      /* A in place of Jc: 16 reals an */
     q.cam_held = NULL;                           /* observation less, 90 + 12 a camera */
     gen = mvg_ba_workspace(&q, &o);              /* and 90 more (Kd, Kr, Ks: ba_internal.h) */
-#ifdef MVG__BA_KP
-    kp = 90 * (SC * (SC - 1) / 2) * sizeof(mvg_real);   /* w.Kp (dense): the pairs */
-#endif
+    if (mvg__ba_red_kp()) kp = 90 * (SC * (SC - 1) / 2) * sizeof(mvg_real);   /* w.Kp (dense) */
     assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n <=
                 gen + (102 * SC + 90) * sizeof(mvg_real) + kp + 7 * MVG_ALIGN);
     assert_true(need + 16 * sizeof(mvg_real) * (size_t)d.n + 7 * MVG_ALIGN >=

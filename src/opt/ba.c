@@ -242,6 +242,8 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->Ks = ba_take_reals(a, kf ? 90 : 0, &ok);
 #ifdef MVG__BA_KP
     w->Kp = ba_take_reals(a, kf && dense ? mvg_size_mul(90, C ? ba_tri_sat(C - 1) : 0) : 0, &ok);
+#else
+    w->Kp = NULL;
 #endif
     w->T = ba_take_reals(a, 2 * (ct > st ? ct : st), &ok);
     w->rhs = ba_take_reals(a, nr, &ok);

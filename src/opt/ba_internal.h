@@ -82,15 +82,18 @@ typedef struct mvg__ba_work {
                                 arena, not that function's frame, which is
                                 under mvg__ba_schur on every bundle's
                                 chain); else NULL                           */
-#ifdef MVG__BA_KP
-    mvg_real *Kp;            /* with Ka, dense: the off-diagonal camera
-                                pairs' compact sums, 90 a pair (rows of 10),
-                                pair (a, b), a > b, at 90 (a (a - 1) / 2 +
-                                b), one after the other, in place of the
-                                blocks' own rows (9 rows apart in R; the
-                                pass over the points writes 90 of them per
-                                pair and point); else NULL                  */
-#endif
+    mvg_real *Kp;            /* with Ka, dense, MVG__BA_KP: the
+                                off-diagonal camera pairs' compact sums, 90
+                                a pair (rows of 10), pair (a, b), a > b, at
+                                90 (a (a - 1) / 2 + b), one after the other,
+                                in place of the blocks' own rows (9 rows
+                                apart in R; the pass over the points writes
+                                90 of them per pair and point); else NULL.
+                                (The field is in every build: the layout
+                                must not depend on the optimisation level,
+                                since objects built for size and for speed
+                                meet, e.g. the microcontrollers' -O2 test
+                                images on their -Os library.) */
     mvg_real *T;             /* 2 x max(ct, st) scratch                     */
     mvg_real *rhs;           /* reduced right-hand side (nr)                */
     mvg_real *R;             /* dense reduced matrix, lower triangle packed
@@ -259,6 +262,11 @@ mvg_status mvg__ba_backsub(mvg__ba_ctx *c, mvg_real lambda);
  * the same operations in the same order on every element, bit-identical
  * results. */
 int mvg__ba_red_wide(void);
+/* 1 if this build of the library sums the Kronecker pass's pairs in w.Kp
+ * (MVG__BA_KP: builds not for size), 0 if in the blocks' rows of R; for
+ * code compiled apart from the library (the tests), whose own
+ * optimisation level says nothing about the library's. */
+int mvg__ba_red_kp(void);
 /* Zero M* and rhs, and put lambda D (the damping's part of the augmented
  * diagonal, Hartley §4.2; 1 on fixed coordinates) on M*'s diagonal. */
 void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda);

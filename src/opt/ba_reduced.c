@@ -111,6 +111,15 @@ int mvg__ba_red_wide(void)
 #endif
 }
 
+int mvg__ba_red_kp(void)
+{
+#ifdef MVG__BA_KP
+    return 1;
+#else
+    return 0;
+#endif
+}
+
 #ifdef BA_FIX9
 /* ba_sub_rank2 for a 9 x 9 block below the diagonal (the BAL camera, 9
  * parameters): the same arithmetic, element by element, fully unrolled so
