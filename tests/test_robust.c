@@ -290,10 +290,7 @@ static double optimum(const rb_scene *sc, int skip_view)
     return delta1(s->m, X, s->X, pok);
 }
 
-typedef struct rb_score {
-    int tp, fp, fn_far, n_bad, n_far;
-    double precision, recall;
-} rb_score;
+typedef tu_outlier_score rb_score;
 
 /* outlier precision and recall of the result's verdicts against the known
  * mismatches: an observation is flagged when obs_inlier is 0 (which
@@ -303,25 +300,7 @@ typedef struct rb_score {
  * counts every flagged mismatch as right. */
 static rb_score score(const rb_scene *sc, const rb_out *p, double min_disp)
 {
-    rb_score r;
-    int k;
-    memset(&r, 0, sizeof r);
-    for (k = 0; k < sc->s.tracks.n_obs; k++) {
-        int flagged = !p->inl[k];
-        if (sc->bad[k]) {
-            r.n_bad++;
-            r.tp += flagged;
-            if (sc->disp[k] > min_disp) {
-                r.n_far++;
-                r.fn_far += !flagged;
-            }
-        } else {
-            r.fp += flagged;
-        }
-    }
-    r.precision = r.tp + r.fp ? (double)r.tp / (r.tp + r.fp) : 1;
-    r.recall = r.n_far ? (double)(r.n_far - r.fn_far) / r.n_far : 1;
-    return r;
+    return tu_outlier_score_of(sc->s.tracks.n_obs, sc->s.obs, p->inl, sc->bad, sc->disp, min_disp, -1);
 }
 
 /* views with fewer than 40% mismatches must be kept: their majority is
@@ -375,7 +354,7 @@ static int outliers_scene(int method, double f, uint64_t seed)
     print_message("%s: Delta1 %.3e, Delta1* %.3e (ratio %.3f), mismatches %d, flagged right %d "
                   "wrong %d, far missed %d of %d, precision %.3f recall %.3f, noise %.3f px, "
                   "threshold %.3f px, views %d, warnings 0x%x\n", what, d1, d1s, d1 / d1s, q.n_bad,
-                  q.tp, q.fp, q.fn_far, q.n_far, q.precision, q.recall, (double)OUT.res.noise_px,
+                  q.tp, q.fp, q.far_missed, q.n_far, q.precision, q.recall, (double)OUT.res.noise_px,
                   (double)OUT.res.threshold_px, OUT.rep.proj.n_views_ok, OUT.rep.warnings);
     for (v = 0; v < SC.s.n; v++) {
         int nb = 0, no = 0, k;
@@ -507,7 +486,7 @@ static int exact_scene(int method, uint64_t seed)
     for (k = 0; k < SC.s.m; k++) pk += OUT.pok[k];
     print_message("noise-free, 30%% mismatches, seed %d, method %d: Delta1 %.3e (bound %.1e), "
                   "clean flagged %d, displaced (> %.0f px) missed %d of %d, views %d, points %d, "
-                  "threshold %.3g px\n", (int)seed, method, d1, EXACT_D1, q.fp, EXACT_DISP, q.fn_far,
+                  "threshold %.3g px\n", (int)seed, method, d1, EXACT_D1, q.fp, EXACT_DISP, q.far_missed,
                   q.n_far, vk, pk, (double)OUT.res.threshold_px);
     if (vk != SC.s.n || pk != SC.s.m) {
         print_message("FAIL seed %d: %d of %d views, %d of %d points\n", (int)seed, vk, SC.s.n, pk, SC.s.m);
@@ -517,8 +496,8 @@ static int exact_scene(int method, uint64_t seed)
         print_message("FAIL seed %d: Delta1 %.3e > %.1e\n", (int)seed, d1, EXACT_D1);
         bad++;
     }
-    if (q.fn_far) {           /* every displaced mismatch flagged */
-        print_message("FAIL seed %d: %d displaced mismatches taken as inliers\n", (int)seed, q.fn_far);
+    if (q.far_missed) {           /* every displaced mismatch flagged */
+        print_message("FAIL seed %d: %d displaced mismatches taken as inliers\n", (int)seed, q.far_missed);
         bad++;
     }
     if (q.fp) {               /* no clean observation flagged */

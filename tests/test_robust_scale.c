@@ -399,10 +399,7 @@ static int check_consistent(const sc_scene *s, const sc_out *p, const char *what
     return bad + behind;
 }
 
-typedef struct sc_score {
-    int tp, fp, n_bad, n_far, far_missed;
-    double precision, recall;
-} sc_score;
+typedef tu_outlier_score sc_score;
 
 /* outlier precision and recall of obs_inlier against the known
  * mismatches, over the views other than skip_view (-1: all).  Flagged =
@@ -411,26 +408,7 @@ typedef struct sc_score {
  * every flagged mismatch as right. */
 static sc_score score(const sc_scene *s, const sc_out *p, double min_disp, int skip_view)
 {
-    sc_score r;
-    int k;
-    memset(&r, 0, sizeof r);
-    for (k = 0; k < s->no; k++) {
-        int flagged = !p->inl[k];
-        if (s->obs[k].view == skip_view) continue;
-        if (s->bad[k]) {
-            r.n_bad++;
-            r.tp += flagged;
-            if (s->disp[k] > min_disp) {
-                r.n_far++;
-                r.far_missed += !flagged;
-            }
-        } else {
-            r.fp += flagged;
-        }
-    }
-    r.precision = r.tp + r.fp ? (double)r.tp / (r.tp + r.fp) : 1;
-    r.recall = r.n_far ? (double)(r.n_far - r.far_missed) / r.n_far : 1;
-    return r;
+    return tu_outlier_score_of(s->no, s->obs, p->inl, s->bad, s->disp, min_disp, skip_view);
 }
 
 enum { SIDE_BELOW, SIDE_ABOVE };

@@ -1,5 +1,6 @@
 /* tests/support/geomtest.c - synthetic scenes for the geom suites. */
 #include <math.h>
+#include <string.h>
 #include "geomtest.h"
 #include "mvg/rotation.h"
 #include "mvg/camera.h"
@@ -113,4 +114,30 @@ double tu_delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned c
         mvg_horn_align(n, A, 3, B, 3, MVG_HORN_SCALE, NULL, NULL, NULL, &rms, &a) != MVG_OK)
         return -1;
     return (double)rms;
+}
+
+tu_outlier_score tu_outlier_score_of(int n, const mvg_obs *obs, const unsigned char *inl,
+                                     const unsigned char *bad, const double *disp,
+                                     double min_disp, int skip_view)
+{
+    tu_outlier_score r;
+    int k;
+    memset(&r, 0, sizeof r);
+    for (k = 0; k < n; k++) {
+        int flagged = !inl[k];
+        if (obs[k].view == skip_view) continue;
+        if (bad[k]) {
+            r.n_bad++;
+            r.tp += flagged;
+            if (disp[k] > min_disp) {
+                r.n_far++;
+                r.far_missed += !flagged;
+            }
+        } else {
+            r.fp += flagged;
+        }
+    }
+    r.precision = r.tp + r.fp ? (double)r.tp / (r.tp + r.fp) : 1;
+    r.recall = r.n_far ? (double)(r.n_far - r.far_missed) / r.n_far : 1;
+    return r;
 }

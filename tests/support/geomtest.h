@@ -3,6 +3,7 @@
 #ifndef MVG_GEOMTEST_H
 #define MVG_GEOMTEST_H
 #include "mvg/core.h"
+#include "mvg/tracks.h"
 
 /* Random rotation (uniform via a Gaussian quaternion). */
 void tu_random_rotation(mvg_rng *r, mvg_real R[9]);
@@ -28,5 +29,23 @@ double tu_prop_err(const mvg_real *a, const mvg_real *b, int n);
  * count or the alignment fails. */
 double tu_delta1(int m, const mvg_real *Xe, const mvg_real *Xt, const unsigned char *ok,
                  mvg_real *A, mvg_real *B);
+
+/* The outlier verdicts inl (n observations obs; inl[k] 0 = flagged an
+ * outlier, including an observation of a view or track not estimated)
+ * scored against the known mismatches bad[k], over the observations whose
+ * view is not skip_view (-1: all).  Recall counts only the mismatches
+ * displaced by more than min_disp px from their true image (disp[k]; one
+ * within the noise of it cannot be told from a true observation);
+ * precision counts every flagged mismatch as right. */
+typedef struct tu_outlier_score {
+    int n_bad;               /* mismatches counted                          */
+    int tp, fp;              /* flagged: mismatches, true observations      */
+    int n_far;               /* mismatches displaced by more than min_disp  */
+    int far_missed;          /* of those, taken as inliers                  */
+    double precision, recall;
+} tu_outlier_score;
+tu_outlier_score tu_outlier_score_of(int n, const mvg_obs *obs, const unsigned char *inl,
+                                     const unsigned char *bad, const double *disp,
+                                     double min_disp, int skip_view);
 
 #endif
