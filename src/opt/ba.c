@@ -240,11 +240,8 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->Kd = ba_take_reals(a, kf ? mvg_size_mul(90, C) : 0, &ok);
     w->Kr = ba_take_reals(a, kf ? mvg_size_mul(12, C) : 0, &ok);
     w->Ks = ba_take_reals(a, kf ? 90 : 0, &ok);
-#ifdef MVG__BA_KP
-    w->Kp = ba_take_reals(a, kf && dense ? mvg_size_mul(90, C ? ba_tri_sat(C - 1) : 0) : 0, &ok);
-#else
-    w->Kp = NULL;
-#endif
+    w->Kp = !MVG__BA_KP ? NULL            /* (builds for size: not taken at all) */
+            : ba_take_reals(a, kf && dense ? mvg_size_mul(90, C ? ba_tri_sat(C - 1) : 0) : 0, &ok);
     w->T = ba_take_reals(a, 2 * (ct > st ? ct : st), &ok);
     w->rhs = ba_take_reals(a, nr, &ok);
     w->R = ba_take_reals(a, dense ? ba_tri_sat(nr)
@@ -268,9 +265,7 @@ static mvg_status ba_plan(mvg_arena *a, const mvg__ba_dims *d, const mvg_ba_opti
     w->pt_obs = w->own_obs;
     if (!ba_stored(o)) w->slot = w->scam = NULL;
     if (!kf) w->Ka = w->Kd = w->Kr = w->Ks = NULL;         /* (ba_internal.h: NULL = not kron) */
-#ifdef MVG__BA_KP
-    if (!kf || !dense) w->Kp = NULL;
-#endif
+    if (!MVG__BA_KP || !kf || !dense) w->Kp = NULL;
     return ok ? MVG_OK : MVG_ENOMEM;
 }
 

@@ -47,6 +47,8 @@ typedef struct mvg__ba_dims {
  * order either way. */
 #if !defined(__OPTIMIZE_SIZE__)
 #define MVG__BA_KP 1
+#else
+#define MVG__BA_KP 0
 #endif
 
 /* The arrays mvg_ba_solve takes from the arena (ba.c's plan, ba_plan, is

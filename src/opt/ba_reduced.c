@@ -113,11 +113,7 @@ int mvg__ba_red_wide(void)
 
 int mvg__ba_red_kp(void)
 {
-#ifdef MVG__BA_KP
-    return 1;
-#else
-    return 0;
-#endif
+    return MVG__BA_KP;
 }
 
 #ifdef BA_FIX9
@@ -531,7 +527,7 @@ void mvg__ba_red_zero(mvg__ba_ctx *c, mvg_real lambda)
                  : mvg__ba_tri((size_t)d->st) + (size_t)d->C * mvg__ba_tri((size_t)d->ct)));
     }
     if (w->Kd) memset(w->Kd, 0, sizeof(mvg_real) * 90 * (size_t)d->C);
-#ifdef MVG__BA_KP
+#if MVG__BA_KP
     if (w->Kp && d->C > 1) memset(w->Kp, 0, sizeof(mvg_real) * 90 * mvg__ba_tri((size_t)d->C - 1));
 #endif
     memset(w->rhs, 0, sizeof(mvg_real) * (size_t)d->nr);
@@ -799,7 +795,7 @@ BA_PAIR_FN void ba_kron_pair(const mvg_real *Aa, const mvg_real *M, const mvg_re
     FIXES                                                                       \
     BA_PAIRS_LOOP(pt, BA_UPD_ANY)
 /* w.Kp's pairs (a, 0) (NULL without w.Kp): pair (a, b) at 90 (a (a - 1) / 2 + b) */
-#ifdef MVG__BA_KP
+#if MVG__BA_KP
 #define BA_KP_ROW(c, a) ((c)->w.Kp ? (c)->w.Kp + ((a) ? 90 * mvg__ba_tri((size_t)(a) - 1) : 0) : NULL)
 #else
 #define BA_KP_ROW(c, a) NULL
@@ -966,7 +962,7 @@ void mvg__ba_red_kron_expand(mvg__ba_ctx *c)
             if (mvg__ba_cam_fixed(c, b)) continue;
             B = ba_block(c, a, b, &ld, &inc);
             if (!B) continue;                          /* (CHOLMOD: no such pair) */
-#ifdef MVG__BA_KP
+#if MVG__BA_KP
             if (c->w.Kp)                               /* (summed there) */
                 S = BA_KP_ROW(c, a) + 90 * (size_t)b;
             else
