@@ -368,18 +368,7 @@ static int outliers_scene(int method, double f, uint64_t seed)
             bad++;
         }
     }
-    if (!(q.recall >= RECALL_MIN)) {
-        print_message("FAIL %s: recall %.3f < %.2f\n", what, q.recall, RECALL_MIN);
-        bad++;
-    }
-    if (!(q.precision >= PRECISION_MIN)) {
-        print_message("FAIL %s: precision %.3f < %.2f\n", what, q.precision, PRECISION_MIN);
-        bad++;
-    }
-    if (!(d1 <= OPT_RATIO * d1s)) {
-        print_message("FAIL %s: Delta1 / Delta1* = %.3f > %.1f\n", what, d1 / d1s, OPT_RATIO);
-        bad++;
-    }
+    bad += tu_outlier_check(what, &q, d1, d1s, RECALL_MIN, PRECISION_MIN, OPT_RATIO);
     if (!(OUT.res.noise_px > 0.5 * SC.sigma && OUT.res.noise_px < 2 * SC.sigma)) {
         /* gross only: test_noise_estimate holds it to its standard error */
         print_message("FAIL %s: noise_px %.3f, sigma %.1f\n", what, (double)OUT.res.noise_px, SC.sigma);

@@ -510,18 +510,7 @@ static int scene_case(const sc_case *c)
             bad++;
             break;
         }
-    if (!(q.recall >= RECALL_MIN)) {
-        print_message("FAIL %s: recall %.4f < %.2f\n", what, q.recall, RECALL_MIN);
-        bad++;
-    }
-    if (!(q.precision >= PRECISION_MIN)) {
-        print_message("FAIL %s: precision %.4f < %.2f\n", what, q.precision, PRECISION_MIN);
-        bad++;
-    }
-    if (!(d1 <= OPT_RATIO * d1s)) {
-        print_message("FAIL %s: Delta1 / Delta1* = %.3f > %.1f\n", what, d1 / d1s, OPT_RATIO);
-        bad++;
-    }
+    bad += tu_outlier_check(what, &q, d1, d1s, RECALL_MIN, PRECISION_MIN, OPT_RATIO);
     if (!(P.rep.warnings & MVG_RECON_W_OUTLIERS)) {
         print_message("FAIL %s: no MVG_RECON_W_OUTLIERS\n", what);
         bad++;

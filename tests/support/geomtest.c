@@ -1,5 +1,6 @@
 /* tests/support/geomtest.c - synthetic scenes for the geom suites. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include "geomtest.h"
 #include "mvg/rotation.h"
@@ -140,4 +141,23 @@ tu_outlier_score tu_outlier_score_of(int n, const mvg_obs *obs, const unsigned c
     r.precision = r.tp + r.fp ? (double)r.tp / (r.tp + r.fp) : 1;
     r.recall = r.n_far ? (double)(r.n_far - r.far_missed) / r.n_far : 1;
     return r;
+}
+
+int tu_outlier_check(const char *what, const tu_outlier_score *q, double d1, double d1s,
+                     double recall_min, double precision_min, double opt_ratio)
+{
+    int bad = 0;
+    if (!(q->recall >= recall_min)) {
+        printf("FAIL %s: recall %.4f < %.2f\n", what, q->recall, recall_min);
+        bad++;
+    }
+    if (!(q->precision >= precision_min)) {
+        printf("FAIL %s: precision %.4f < %.2f\n", what, q->precision, precision_min);
+        bad++;
+    }
+    if (!(d1 <= opt_ratio * d1s)) {
+        printf("FAIL %s: Delta1 / Delta1* = %.3f > %.1f\n", what, d1 / d1s, opt_ratio);
+        bad++;
+    }
+    return bad;
 }

@@ -48,4 +48,11 @@ tu_outlier_score tu_outlier_score_of(int n, const mvg_obs *obs, const unsigned c
                                      const unsigned char *bad, const double *disp,
                                      double min_disp, int skip_view);
 
+/* The bounds a robust reconstruction's verdicts and points are held to:
+ * q's recall >= recall_min and precision >= precision_min, Delta_1 d1 <=
+ * opt_ratio times the optimum d1s.  Prints each violation with what (the
+ * scene's reproducer) and returns their number (0: all hold). */
+int tu_outlier_check(const char *what, const tu_outlier_score *q, double d1, double d1s,
+                     double recall_min, double precision_min, double opt_ratio);
+
 #endif
